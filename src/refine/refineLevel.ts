@@ -15,7 +15,7 @@ import {
   vertexRule,
 } from '../rules/crease.js';
 import type { CreasingMethod } from '../mesh/cage.js';
-import { type Level, buildVertexRelations, invertRelation, ownersOf } from '../topology/level.js';
+import type { Level } from '../topology/level.js';
 
 export function refineTopology(parent: Level, creasing: CreasingMethod): Level {
   const nV = parent.numVertices;
@@ -72,10 +72,12 @@ export function refineTopology(parent: Level, creasing: CreasingMethod): Level {
 
   // Edges: face-interior ones (face point → edge point), then the halves of parent edges.
   const cEdgeVertices = new Uint32Array(2 * cE);
-  const cornerFace = ownersOf(faceOffsets);
-  for (let k = 0; k < nCorners; k++) {
-    cEdgeVertices[2 * k] = faceChild(cornerFace[k]!);
-    cEdgeVertices[2 * k + 1] = edgeChild(faceEdges[k]!);
+  for (let f = 0; f < nF; f++) {
+    const fc = faceChild(f);
+    for (let k = faceOffsets[f]!; k < faceOffsets[f + 1]!; k++) {
+      cEdgeVertices[2 * k] = fc;
+      cEdgeVertices[2 * k + 1] = edgeChild(faceEdges[k]!);
+    }
   }
   for (let e = 0; e < nE; e++) {
     const c = nCorners + 2 * e;
@@ -84,9 +86,113 @@ export function refineTopology(parent: Level, creasing: CreasingMethod): Level {
     cEdgeVertices[2 * c + 2] = edgeChild(e);
     cEdgeVertices[2 * c + 3] = edgeVertices[2 * e + 1]!;
   }
-  const childFaceOfSlot = (k: number) => k >>> 2;
-  const ef = invertRelation(cE, cFaceEdges, childFaceOfSlot);
-  const vr = buildVertexRelations(cV, cFaceOffsets, cFaceVertices, cEdgeVertices);
+
+  // Incidence, filled directly from the parent's (no sorting): the counts are known.
+  const { vertexFaceOffsets: pVF, vertexEdgeOffsets: pVE, edgeFaceOffsets: pEF } = parent;
+  const cVF = new Uint32Array(cV + 1);
+  const cVE = new Uint32Array(cV + 1);
+  for (let v = 0; v < nV; v++) {
+    cVF[v + 1] = cVF[v]! + (pVF[v + 1]! - pVF[v]!);
+    cVE[v + 1] = cVE[v]! + (pVE[v + 1]! - pVE[v]!);
+  }
+  for (let f = 0; f < nF; f++) {
+    const n = faceOffsets[f + 1]! - faceOffsets[f]!;
+    cVF[nV + f + 1] = cVF[nV + f]! + n;
+    cVE[nV + f + 1] = cVE[nV + f]! + n;
+  }
+  for (let e = 0; e < nE; e++) {
+    const m = pEF[e + 1]! - pEF[e]!;
+    const i = nV + nF + e;
+    cVF[i + 1] = cVF[i]! + 2 * m;
+    cVE[i + 1] = cVE[i]! + 2 + m;
+  }
+  const cVertexFaces = new Uint32Array(cVF[cV]!);
+  const cVertexFaceCorner = new Uint16Array(cVF[cV]!);
+  const cVertexEdges = new Uint32Array(cVE[cV]!);
+  const cVertexEdgeEnd = new Uint8Array(cVE[cV]!);
+  const cEF = new Uint32Array(cE + 1);
+  for (let k = 0; k < nCorners; k++) cEF[k + 1] = cEF[k]! + 2;
+  for (let e = 0; e < nE; e++) {
+    const m = pEF[e + 1]! - pEF[e]!;
+    const c = nCorners + 2 * e;
+    cEF[c + 1] = cEF[c]! + m;
+    cEF[c + 2] = cEF[c + 1]! + m;
+  }
+  const cEdgeFaces = new Uint32Array(cEF[cE]!);
+  const cEdgeFaceEdge = new Uint16Array(cEF[cE]!);
+
+  // Children of vertices: one child face per incident face corner, one half per incident edge.
+  for (let v = 0; v < nV; v++) {
+    let w = cVF[v]!;
+    for (let k = pVF[v]!; k < pVF[v + 1]!; k++, w++) {
+      const f = parent.vertexFaces[k]!;
+      const c = parent.vertexFaceCorner[k]!;
+      cVertexFaces[w] = faceOffsets[f]! + c;
+      cVertexFaceCorner[w] = faceOffsets[f + 1]! - faceOffsets[f]! === 4 ? c : 0;
+    }
+    w = cVE[v]!;
+    for (let k = pVE[v]!; k < pVE[v + 1]!; k++, w++) {
+      cVertexEdges[w] = nCorners + 2 * parent.vertexEdges[k]! + parent.vertexEdgeEnd[k]!;
+      cVertexEdgeEnd[w] = 1;
+    }
+  }
+  // Face points: the face's child faces and interior edges; interior edges: two child faces.
+  for (let f = 0; f < nF; f++) {
+    const o = faceOffsets[f]!;
+    const n = faceOffsets[f + 1]! - o;
+    const wf = cVF[nV + f]!;
+    const we = cVE[nV + f]!;
+    for (let j = 0; j < n; j++) {
+      const jNext = j + 1 < n ? j + 1 : 0;
+      cVertexFaces[wf + j] = o + j;
+      cVertexFaceCorner[wf + j] = n === 4 ? (j + 2) & 3 : 2;
+      cVertexEdges[we + j] = o + j;
+      cVertexEdgeEnd[we + j] = 0;
+      const ef = cEF[o + j]!;
+      cEdgeFaces[ef] = o + j;
+      cEdgeFaceEdge[ef] = n === 4 ? (j + 1) & 3 : 1;
+      cEdgeFaces[ef + 1] = o + jNext;
+      cEdgeFaceEdge[ef + 1] = n === 4 ? (jNext + 2) & 3 : 2;
+    }
+  }
+  // Edge points: two halves plus one interior edge and two child faces per incident face.
+  for (let e = 0; e < nE; e++) {
+    const c = nCorners + 2 * e;
+    const i = nV + nF + e;
+    let wf = cVF[i]!;
+    let we = cVE[i]!;
+    cVertexEdges[we] = c;
+    cVertexEdgeEnd[we++] = 0;
+    const m = pEF[e + 1]! - pEF[e]!;
+    const h0 = cEF[c]!;
+    const h1 = cEF[c + 1]!;
+    for (let t = 0; t < m; t++) {
+      const f = parent.edgeFaces[pEF[e]! + t]!;
+      const k = parent.edgeFaceEdge[pEF[e]! + t]!;
+      const o = faceOffsets[f]!;
+      const n = faceOffsets[f + 1]! - o;
+      const kNext = k + 1 < n ? k + 1 : 0;
+      cVertexFaces[wf] = o + k;
+      cVertexFaceCorner[wf++] = n === 4 ? (k + 1) & 3 : 1;
+      cVertexFaces[wf] = o + kNext;
+      cVertexFaceCorner[wf++] = n === 4 ? (kNext + 3) & 3 : 3;
+      cVertexEdges[we] = o + k;
+      cVertexEdgeEnd[we++] = 1;
+      // Face edge k runs from corner k to corner k+1: the half touching corner k is that
+      // corner's "next" child edge, the other half corner k+1's "previous" one.
+      const a = edgeVertices[2 * e]!;
+      const b = edgeVertices[2 * e + 1]!;
+      const hNext = a !== b ? (a !== faceVertices[o + k] ? 1 : 0) : 0;
+      const slotNext = (hNext ? h1 : h0) + t;
+      const slotPrev = (hNext ? h0 : h1) + t;
+      cEdgeFaces[slotNext] = o + k;
+      cEdgeFaceEdge[slotNext] = n === 4 ? k : 0;
+      cEdgeFaces[slotPrev] = o + kNext;
+      cEdgeFaceEdge[slotPrev] = n === 4 ? (kNext + 3) & 3 : 3;
+    }
+    cVertexEdges[we] = c + 1;
+    cVertexEdgeEnd[we] = 0;
+  }
 
   // Sharpness: interior edges smooth; halves of parent edges decay (per end for Chaikin).
   const chaikin = creasing === 'chaikin';
@@ -116,15 +222,22 @@ export function refineTopology(parent: Level, creasing: CreasingMethod): Level {
   const cVertexSharpness = new Float32Array(cV);
   for (let v = 0; v < nV; v++) cVertexSharpness[v] = decrementSharpness(parent.vertexSharpness[v]!);
 
-  // Rules follow from sharpness at every level (equivalent to OpenSubdiv's tag propagation).
-  const cVertexRule = new Uint8Array(cV);
-  for (let v = 0; v < cV; v++) {
-    let sharp = 0;
-    for (let k = vr.vertexEdgeOffsets[v]!; k < vr.vertexEdgeOffsets[v + 1]!; k++) {
-      if (isSharp(cEdgeSharpness[vr.vertexEdges[k]!]!)) sharp++;
+  // Rules follow from sharpness at every level (equivalent to OpenSubdiv's tag propagation);
+  // only halves of sharp parent edges can be sharp, so count those at their two ends.
+  const sharpCount = new Uint8Array(cV);
+  for (let e = 0; e < nE; e++) {
+    if (!isSharp(parent.edgeSharpness[e]!)) continue;
+    const c = nCorners + 2 * e;
+    for (let k = 0; k < 2; k++) {
+      if (!isSharp(cEdgeSharpness[c + k]!)) continue;
+      const a = cEdgeVertices[2 * (c + k)]!;
+      const b = cEdgeVertices[2 * (c + k) + 1]!;
+      if (sharpCount[a]! < 3) sharpCount[a]!++;
+      if (sharpCount[b]! < 3) sharpCount[b]!++;
     }
-    cVertexRule[v] = vertexRule(cVertexSharpness[v]!, sharp);
   }
+  const cVertexRule = new Uint8Array(cV);
+  for (let v = 0; v < cV; v++) cVertexRule[v] = vertexRule(cVertexSharpness[v]!, sharpCount[v]!);
 
   const cVertexNonManifold = new Uint8Array(cV);
   cVertexNonManifold.set(parent.vertexNonManifold, 0);
@@ -138,9 +251,15 @@ export function refineTopology(parent: Level, creasing: CreasingMethod): Level {
     faceVertices: cFaceVertices,
     faceEdges: cFaceEdges,
     edgeVertices: cEdgeVertices,
-    edgeFaceOffsets: ef.offsets,
-    edgeFaces: ef.items,
-    ...vr,
+    edgeFaceOffsets: cEF,
+    edgeFaces: cEdgeFaces,
+    edgeFaceEdge: cEdgeFaceEdge,
+    vertexFaceOffsets: cVF,
+    vertexFaces: cVertexFaces,
+    vertexFaceCorner: cVertexFaceCorner,
+    vertexEdgeOffsets: cVE,
+    vertexEdges: cVertexEdges,
+    vertexEdgeEnd: cVertexEdgeEnd,
     vertexOrdered: new Uint8Array(cV),
     edgeSharpness: cEdgeSharpness,
     vertexSharpness: cVertexSharpness,

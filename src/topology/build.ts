@@ -23,7 +23,7 @@
 import { CcError } from '../mesh/errors.js';
 import { type Cage, numFaces, numVertices } from '../mesh/cage.js';
 import { SHARPNESS_INFINITE, isInfinite, isSharp, vertexRule } from '../rules/crease.js';
-import { type Level, buildVertexRelations, invertRelation, ownersOf } from './level.js';
+import { type Level, invertCorners, ownersOf } from './level.js';
 
 export interface Topology {
   level: Level;
@@ -118,8 +118,32 @@ export function buildTopology(cage: Cage, opts: TopologyOptions = {}): Topology 
   }
   const edgeVertices = edgeVerts.slice(0, nE * 2);
   const cornerFace = ownersOf(faceOffsets);
-  const ef = invertRelation(nE, faceEdges, (k) => cornerFace[k]!);
-  const vr = buildVertexRelations(nV, faceOffsets, faceVertices, edgeVertices);
+  const ef = invertCorners(nE, faceEdges);
+  const edgeFaces = new Uint32Array(ef.corners.length);
+  const edgeFaceEdge = new Uint16Array(ef.corners.length);
+  for (let i = 0; i < ef.corners.length; i++) {
+    const k = ef.corners[i]!;
+    const f = cornerFace[k]!;
+    edgeFaces[i] = f;
+    edgeFaceEdge[i] = k - faceOffsets[f]!;
+  }
+  const vf = invertCorners(nV, faceVertices);
+  const vertexFaces = new Uint32Array(vf.corners.length);
+  const vertexFaceCorner = new Uint16Array(vf.corners.length);
+  for (let i = 0; i < vf.corners.length; i++) {
+    const k = vf.corners[i]!;
+    const f = cornerFace[k]!;
+    vertexFaces[i] = f;
+    vertexFaceCorner[i] = k - faceOffsets[f]!;
+  }
+  // Each edge at its first then its second vertex: for a degenerate edge, end 0 comes first.
+  const ve = invertCorners(nV, edgeVertices);
+  const vertexEdges = new Uint32Array(ve.corners.length);
+  const vertexEdgeEnd = new Uint8Array(ve.corners.length);
+  for (let i = 0; i < ve.corners.length; i++) {
+    vertexEdges[i] = ve.corners[i]! >>> 1;
+    vertexEdgeEnd[i] = ve.corners[i]! & 1;
+  }
 
   const edgeNonManifold = new Uint8Array(nE);
   const vertexNonManifold = new Uint8Array(nV);
@@ -138,8 +162,14 @@ export function buildTopology(cage: Cage, opts: TopologyOptions = {}): Topology 
     faceEdges,
     edgeVertices,
     edgeFaceOffsets: ef.offsets,
-    edgeFaces: ef.items,
-    ...vr,
+    edgeFaces,
+    edgeFaceEdge,
+    vertexFaceOffsets: vf.offsets,
+    vertexFaces,
+    vertexFaceCorner,
+    vertexEdgeOffsets: ve.offsets,
+    vertexEdges,
+    vertexEdgeEnd,
     vertexOrdered: new Uint8Array(nV),
     edgeSharpness: new Float32Array(nE),
     vertexSharpness: new Float32Array(nV),
@@ -150,7 +180,7 @@ export function buildTopology(cage: Cage, opts: TopologyOptions = {}): Topology 
   };
 
   // --- Rotational order of manifold vertices; a failed walk makes the vertex non-manifold.
-  const scratch = new Uint32Array(2 * Math.max(1, maxCount(vr.vertexEdgeOffsets), maxCount(vr.vertexFaceOffsets)));
+  const scratch = new Uint32Array(2 * Math.max(1, maxCount(ve.offsets), maxCount(vf.offsets)));
   for (let v = 0; v < nV; v++) {
     if (vertexNonManifold[v]) continue;
     if (orderVertex(level, v, scratch)) level.vertexOrdered[v] = 1;
@@ -253,6 +283,7 @@ function orderVertex(level: Level, v: number, scratch: Uint32Array): boolean {
     eStart = eNext;
   }
   level.vertexFaces.set(facesOrdered, f0);
+  for (let i = 0; i < fCount; i++) level.vertexFaceCorner[f0 + i] = cornerOf(facesOrdered[i]!, v);
   level.vertexEdges.set(edgesOrdered, e0);
   for (let i = 0; i < eCount; i++) {
     const e = edgesOrdered[i]!;
@@ -346,6 +377,9 @@ function applyTags(level: Level, cage: Cage, warnings: string[]): void {
   }
 }
 
+/** Largest face (corner indices within a face are 16-bit, as OpenSubdiv's `LocalIndex`). */
+export const MAX_FACE_SIZE = 65535;
+
 /** Rejects what no subdivision can use; everything OpenSubdiv accepts passes. */
 export function validateCage(cage: Cage, file?: string): void {
   const nV = numVertices(cage);
@@ -362,6 +396,7 @@ export function validateCage(cage: Cage, file?: string): void {
     const o = cage.faceOffsets[f]!;
     const n = cage.faceOffsets[f + 1]! - o;
     if (n < 3) throw new CcError('topology', `face has ${n} corner${n === 1 ? '' : 's'}; at least 3 are needed`, at({ face: f }));
+    if (n > MAX_FACE_SIZE) throw new CcError('limit', `face has ${n} corners; at most ${MAX_FACE_SIZE} are supported`, at({ face: f }));
     for (let i = 0; i < n; i++) {
       const v = cage.faceVertices[o + i]!;
       if (v >= nV) throw new CcError('topology', `vertex index ${v} is out of range (the mesh has ${nV} vertices)`, at({ face: f }));

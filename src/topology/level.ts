@@ -33,11 +33,15 @@ export interface Level {
   vertexEdges: Uint32Array;
   /** For each vertexEdges entry: which end (0 or 1) of the edge the vertex is. */
   vertexEdgeEnd: Uint8Array;
+  /** For each vertexFaces entry: the corner of that face the vertex is. */
+  vertexFaceCorner: Uint16Array;
+  /** For each edgeFaces entry: which edge of that face (faceEdges index within the face) it is. */
+  edgeFaceEdge: Uint16Array;
   /**
    * 1 where the vertex's faces and edges are in counter-clockwise rotational order
    * (face i lies between edges i and i+1; on a boundary edge 0 is the leading boundary edge).
    * Level 0 orders every manifold vertex; refined levels leave this 0 (refinement masks are
-   * symmetric sums and do not need it).
+   * symmetric sums and do not need it; the plan orders the rings it extracts itself).
    */
   vertexOrdered: Uint8Array;
 
@@ -73,21 +77,18 @@ export function edgeFaceCount(level: Level, e: number): number {
 }
 
 /**
- * CSR "who points at me" by counting sort: for items 0..numTargets−1, the sources that name
- * them in `targets` (source of entry k is `sourceOf(k)`), kept in entry order.
+ * CSR inverse of a "corner → target" array: for each target, the corners naming it, in
+ * corner order (a counting sort). Returns offsets (numTargets + 1) and corner indices.
  */
-export function invertRelation(
-  numTargets: number,
-  targets: Uint32Array,
-  sourceOfEntry: (k: number) => number,
-): { offsets: Uint32Array; items: Uint32Array } {
+export function invertCorners(numTargets: number, targets: Uint32Array): { offsets: Uint32Array; corners: Uint32Array } {
   const offsets = new Uint32Array(numTargets + 1);
-  for (let k = 0; k < targets.length; k++) offsets[targets[k]! + 1]!++;
+  const n = targets.length;
+  for (let k = 0; k < n; k++) offsets[targets[k]! + 1]!++;
   for (let i = 0; i < numTargets; i++) offsets[i + 1]! += offsets[i]!;
   const fill = offsets.slice(0, numTargets);
-  const items = new Uint32Array(targets.length);
-  for (let k = 0; k < targets.length; k++) items[fill[targets[k]!]!++] = sourceOfEntry(k);
-  return { offsets, items };
+  const corners = new Uint32Array(n);
+  for (let k = 0; k < n; k++) corners[fill[targets[k]!]!++] = k;
+  return { offsets, corners };
 }
 
 /** Offsets → per-entry owner index (entry k belongs to owner `ownerOf[k]`). */
@@ -96,36 +97,4 @@ export function ownersOf(offsets: Uint32Array): Uint32Array {
   const owner = new Uint32Array(offsets[n]!);
   for (let i = 0; i < n; i++) owner.fill(i, offsets[i]!, offsets[i + 1]!);
   return owner;
-}
-
-/**
- * Vertex→faces (one entry per face corner, in face order) and vertex→edges (in edge order,
- * each edge at its first then its second vertex), with the end index of each vertex-edge.
- */
-export function buildVertexRelations(
-  numVertices: number,
-  faceOffsets: Uint32Array,
-  faceVertices: Uint32Array,
-  edgeVertices: Uint32Array,
-): Pick<Level, 'vertexFaceOffsets' | 'vertexFaces' | 'vertexEdgeOffsets' | 'vertexEdges' | 'vertexEdgeEnd'> {
-  const faceOfCorner = ownersOf(faceOffsets);
-  const vf = invertRelation(numVertices, faceVertices, (k) => faceOfCorner[k]!);
-  const ve = invertRelation(numVertices, edgeVertices, (k) => k >>> 1);
-  // End index: for a degenerate edge (both ends the same vertex) the first occurrence is end 0.
-  const vertexEdgeEnd = new Uint8Array(ve.items.length);
-  for (let v = 0; v < numVertices; v++) {
-    for (let k = ve.offsets[v]!; k < ve.offsets[v + 1]!; k++) {
-      const e = ve.items[k]!;
-      const a = edgeVertices[2 * e]!;
-      const b = edgeVertices[2 * e + 1]!;
-      vertexEdgeEnd[k] = a !== b ? (v === b ? 1 : 0) : k > ve.offsets[v]! && ve.items[k - 1] === e ? 1 : 0;
-    }
-  }
-  return {
-    vertexFaceOffsets: vf.offsets,
-    vertexFaces: vf.items,
-    vertexEdgeOffsets: ve.offsets,
-    vertexEdges: ve.items,
-    vertexEdgeEnd,
-  };
 }
