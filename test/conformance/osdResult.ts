@@ -1,0 +1,223 @@
+// Reader for the binary output of `osd_harness refine` (test/conformance/osd_harness.cpp)
+// and helpers that build and run the harness.
+//
+// Layout (little-endian, no padding):
+//   char[4] "OSDR"; int32 version (=1); int32 numLevels
+//   per level:
+//     int32 level, numVertices, numFaces, numFaceVertexIndices
+//     float64[numVertices*3] positions
+//     int32[numFaces] faceSizes
+//     int32[numFaceVertexIndices] faceVertices
+//     uint8[numFaces] holes
+//     int32 numEdges
+//     int32[numEdges*2] edgeVertices
+//     float32[numEdges] edgeSharpness
+//     float32[numVertices] vertexSharpness
+
+import { execFileSync } from "node:child_process";
+import { mkdtempSync, readFileSync, rmSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join } from "node:path";
+import { fileURLToPath } from "node:url";
+
+export interface OsdLevel {
+  level: number;
+  /** x,y,z per vertex (double precision, PrimvarRefinerReal<double>). */
+  positions: Float64Array;
+  faceSizes: Int32Array;
+  faceVertices: Int32Array;
+  /** 1 where TopologyLevel::IsFaceHole, else 0. */
+  holes: Uint8Array;
+  /** Two vertex indices per edge. */
+  edgeVertices: Int32Array;
+  edgeSharpness: Float32Array;
+  vertexSharpness: Float32Array;
+}
+
+const MAGIC = "OSDR";
+const VERSION = 1;
+
+const hostIsLittleEndian = new Uint8Array(new Uint32Array([1]).buffer)[0] === 1;
+
+type TypedCtor<T> = {
+  new (buffer: ArrayBuffer): T;
+  new (length: number): T;
+  readonly BYTES_PER_ELEMENT: number;
+};
+
+class Cursor {
+  private readonly view: DataView;
+  offset = 0;
+
+  constructor(private readonly buf: Uint8Array) {
+    this.view = new DataView(buf.buffer, buf.byteOffset, buf.byteLength);
+  }
+
+  private need(bytes: number, what: string): void {
+    if (bytes < 0 || this.offset + bytes > this.buf.byteLength) {
+      throw new Error(
+        `osd result: truncated while reading ${what} at byte ${this.offset} ` +
+          `(need ${bytes}, have ${this.buf.byteLength - this.offset})`,
+      );
+    }
+  }
+
+  int32(what: string): number {
+    this.need(4, what);
+    const v = this.view.getInt32(this.offset, true);
+    this.offset += 4;
+    return v;
+  }
+
+  count(what: string): number {
+    const n = this.int32(what);
+    if (n < 0) throw new Error(`osd result: negative ${what} (${n}) at byte ${this.offset - 4}`);
+    return n;
+  }
+
+  bytes(n: number, what: string): Uint8Array {
+    this.need(n, what);
+    const out = this.buf.slice(this.offset, this.offset + n);
+    this.offset += n;
+    return out;
+  }
+
+  array<T extends Float64Array | Float32Array | Int32Array>(
+    ctor: TypedCtor<T>,
+    n: number,
+    what: string,
+    get: (view: DataView, byteOffset: number) => number,
+  ): T {
+    const size = ctor.BYTES_PER_ELEMENT;
+    this.need(n * size, what);
+    let out: T;
+    if (hostIsLittleEndian) {
+      // slice() copies into a fresh, aligned ArrayBuffer.
+      const start = this.buf.byteOffset + this.offset;
+      out = new ctor(this.buf.buffer.slice(start, start + n * size) as ArrayBuffer);
+    } else {
+      out = new ctor(n);
+      for (let i = 0; i < n; i++) out[i] = get(this.view, this.offset + i * size);
+    }
+    this.offset += n * size;
+    return out;
+  }
+
+  get remaining(): number {
+    return this.buf.byteLength - this.offset;
+  }
+}
+
+const f64 = (v: DataView, o: number) => v.getFloat64(o, true);
+const f32 = (v: DataView, o: number) => v.getFloat32(o, true);
+const i32 = (v: DataView, o: number) => v.getInt32(o, true);
+
+/** Parses the file written by `osd_harness refine`; throws on any malformed input. */
+export function readOsdRefineResult(buf: Uint8Array): OsdLevel[] {
+  const c = new Cursor(buf);
+  const magic = String.fromCharCode(...c.bytes(4, "magic"));
+  if (magic !== MAGIC) throw new Error(`osd result: bad magic ${JSON.stringify(magic)} (expected "${MAGIC}")`);
+  const version = c.int32("version");
+  if (version !== VERSION) throw new Error(`osd result: unsupported version ${version} (expected ${VERSION})`);
+  const numLevels = c.count("numLevels");
+
+  const levels: OsdLevel[] = [];
+  for (let l = 0; l < numLevels; l++) {
+    const level = c.int32("level");
+    const nv = c.count("numVertices");
+    const nf = c.count("numFaces");
+    const nfv = c.count("numFaceVertexIndices");
+    const positions = c.array(Float64Array, nv * 3, "positions", f64);
+    const faceSizes = c.array(Int32Array, nf, "faceSizes", i32);
+    const faceVertices = c.array(Int32Array, nfv, "faceVertices", i32);
+    const holes = c.bytes(nf, "holes");
+    const ne = c.count("numEdges");
+    const edgeVertices = c.array(Int32Array, ne * 2, "edgeVertices", i32);
+    const edgeSharpness = c.array(Float32Array, ne, "edgeSharpness", f32);
+    const vertexSharpness = c.array(Float32Array, nv, "vertexSharpness", f32);
+
+    let sum = 0;
+    for (let i = 0; i < nf; i++) sum += faceSizes[i]!;
+    if (sum !== nfv) {
+      throw new Error(`osd result: level ${level}: face sizes sum to ${sum}, expected ${nfv}`);
+    }
+    levels.push({ level, positions, faceSizes, faceVertices, holes, edgeVertices, edgeSharpness, vertexSharpness });
+  }
+  if (c.remaining !== 0) throw new Error(`osd result: ${c.remaining} trailing bytes after ${numLevels} levels`);
+  return levels;
+}
+
+/** Repository root, derived from this file's location (test/conformance/). */
+export const repoRoot: string = fileURLToPath(new URL("../../", import.meta.url));
+export const osdHarnessBinary: string = join(repoRoot, "build", "osd_harness");
+const buildScript = join(repoRoot, "test", "conformance", "build.sh");
+
+let built = false;
+
+function errorText(e: unknown): string {
+  const err = e as { stderr?: Buffer | string; status?: number | null; message?: string };
+  const stderr = err.stderr ? err.stderr.toString().trim() : "";
+  return stderr || err.message || String(e);
+}
+
+/** Builds build/osd_harness via build.sh (a no-op when it is up to date). */
+export function ensureOsdHarness(): string {
+  if (!built) {
+    try {
+      execFileSync("sh", [buildScript], { cwd: repoRoot, stdio: ["ignore", "pipe", "pipe"] });
+    } catch (e) {
+      throw new Error(`osd_harness build failed: ${errorText(e)}`);
+    }
+    built = true;
+  }
+  return osdHarnessBinary;
+}
+
+/** Builds (if needed) and runs osd_harness with `args`; throws with its stderr on failure. */
+export function runOsdHarness(args: string[]): { stdout: string } {
+  const bin = ensureOsdHarness();
+  try {
+    const stdout = execFileSync(bin, args, {
+      cwd: repoRoot,
+      encoding: "utf8",
+      stdio: ["ignore", "pipe", "pipe"],
+      maxBuffer: 64 * 1024 * 1024,
+    });
+    return { stdout };
+  } catch (e) {
+    const status = (e as { status?: number | null }).status;
+    throw new Error(`osd_harness ${args.join(" ")} failed (exit ${status ?? "?"}): ${errorText(e)}`);
+  }
+}
+
+/** Summary line printed by `osd_harness refine`. */
+export interface OsdRefineSummary {
+  levels: number;
+  vertices: number[];
+  faces: number[];
+  edges: number[];
+  warnings: string[];
+  ignoredTags: string[];
+  sdc: { scheme: string; boundary: string; creasing: string; triangles: string; fvarLinear: string };
+  bytes: number;
+}
+
+/**
+ * Runs `osd_harness refine objPath --level level [...extraArgs]` into a temporary
+ * file and returns the parsed levels 1..level plus the JSON summary.
+ */
+export function runOsdRefine(
+  objPath: string,
+  level: number,
+  extraArgs: string[] = [],
+): { levels: OsdLevel[]; summary: OsdRefineSummary } {
+  const dir = mkdtempSync(join(tmpdir(), "osd-harness-"));
+  try {
+    const out = join(dir, "refine.bin");
+    const { stdout } = runOsdHarness(["refine", objPath, "--level", String(level), "-o", out, ...extraArgs]);
+    const summary = JSON.parse(stdout) as OsdRefineSummary;
+    return { levels: readOsdRefineResult(new Uint8Array(readFileSync(out))), summary };
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+}
