@@ -26,7 +26,11 @@ export interface RefineOptions {
   triangles?: SubdivisionOptions['triangles'];
   /** Used in error locations. */
   file?: string;
+  /** Refuse (with a `CcError` of kind 'limit') to make more faces than this. Default 2^25. */
+  maxFaces?: number;
 }
+
+export const DEFAULT_MAX_FACES = 2 ** 25;
 
 /** The most levels we refine to: 4^12 faces per quad is already beyond any memory. */
 export const MAX_UNIFORM_LEVEL = 12;
@@ -40,6 +44,16 @@ export function refineUniform(cage: Cage, level: number, opts: RefineOptions = {
     creasing: opts.creasing ?? cage.options.creasing,
     triangles: opts.triangles ?? cage.options.triangles,
   };
+  const maxFaces = opts.maxFaces ?? DEFAULT_MAX_FACES;
+  // Level 1 has one quad per cage corner; each later level four times as many.
+  const facesAtLevel = level === 0 ? cage.faceOffsets.length - 1 : cage.faceVertices.length * 4 ** (level - 1);
+  if (facesAtLevel > maxFaces) {
+    throw new CcError(
+      'limit',
+      `level ${level} would make ${facesAtLevel} faces, more than the limit of ${maxFaces}; choose a lower level`,
+      opts.file !== undefined ? { file: opts.file } : {},
+    );
+  }
   const effective: Cage = { ...cage, options };
   const topo = buildTopology(effective, opts.file !== undefined ? { file: opts.file } : {});
   const levels: Level[] = [topo.level];

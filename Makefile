@@ -1,0 +1,44 @@
+# ccsubdiv — quick start: `make demo`, `make test` (a fresh Debian machine is enough:
+# each target installs what it needs when it is missing).
+SHELL := /bin/bash
+NODE_DEPS := node_modules/.package-lock.json
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: all build test demo bench deps apt-deps harness clean
+
+all: build
+
+# npm packages, from the lock file (again whenever the lock changes).
+$(NODE_DEPS): package.json package-lock.json
+	npm ci --no-audit --no-fund
+	@touch $@
+
+# Debian packages the tests need: g++ and OpenSubdiv (the reference), installed when missing.
+apt-deps:
+	@missing=""; \
+	command -v g++ >/dev/null 2>&1 || missing="$$missing g++"; \
+	[ -f /usr/include/opensubdiv/far/topologyRefiner.h ] || missing="$$missing libosd-dev"; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Debian packages:$$missing"; \
+	  $(SUDO) apt-get update -qq && $(SUDO) DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
+	fi
+
+deps: $(NODE_DEPS)
+
+build: $(NODE_DEPS)
+	npm run --silent build
+
+harness: apt-deps
+	sh test/conformance/build.sh
+
+test: build harness
+	npx vitest run
+
+demo: build
+	node dist/cli/main.js demo
+
+bench: build harness
+	node bench/refine.mjs
+
+clean:
+	rm -rf dist build

@@ -1,0 +1,249 @@
+#!/usr/bin/env node
+/**
+ * The `ccsubdiv` command. Every failure is one line on stderr and a non-zero exit:
+ * 1 for bad input (the message names file, line, face or vertex), 2 for bad usage,
+ * 70 for an internal error (a bug: please report it). Never a stack trace.
+ */
+import { performance } from 'node:perf_hooks';
+import type { SubdivisionOptions } from '../mesh/cage.js';
+import { BUILTIN_CAGES } from '../mesh/builtin.js';
+import { CcError } from '../mesh/errors.js';
+import { writeObj } from '../mesh/obj.js';
+import { readObjFile, writeTextFile } from '../node/files.js';
+import { refineUniform } from '../refine/uniform.js';
+import { refinedCage } from '../refine/output.js';
+import { buildTopology } from '../topology/build.js';
+import { topologyStats } from '../topology/stats.js';
+import { mkdirSync } from 'node:fs';
+import { join } from 'node:path';
+
+const VERSION = '0.1.0';
+
+class UsageError extends Error {}
+
+const USAGE = `usage: ccsubdiv <command> [options]
+
+commands:
+  refine IN.obj --level N -o OUT.obj   uniform Catmull-Clark refinement (OpenSubdiv-exact)
+         [--boundary none|edge|edge-and-corner] [--creasing uniform|chaikin]
+         [--triangles catmark|smooth] [--force]
+  info IN.obj [--json]                 what the cage is made of
+  demo [--out DIR] [--level N]         refine the built-in cages and report
+  help                                 this text
+  version                              the version
+
+Options given on the command line override the cage's own tags.`;
+
+interface Args {
+  positional: string[];
+  options: Map<string, string | true>;
+}
+
+/** `--key value`, `--key=value`, `-o value`, bare `--flag`s listed in `flags`. */
+function parseArgs(argv: string[], valued: string[], flags: string[]): Args {
+  const positional: string[] = [];
+  const options = new Map<string, string | true>();
+  for (let i = 0; i < argv.length; i++) {
+    const a = argv[i]!;
+    if (a === '--') {
+      positional.push(...argv.slice(i + 1));
+      break;
+    }
+    if (a.startsWith('-') && a !== '-') {
+      let key = a.replace(/^--?/, '');
+      let value: string | undefined;
+      const eq = key.indexOf('=');
+      if (eq >= 0) {
+        value = key.slice(eq + 1);
+        key = key.slice(0, eq);
+      }
+      if (flags.includes(key)) {
+        if (value !== undefined) throw new UsageError(`--${key} takes no value`);
+        options.set(key, true);
+      } else if (valued.includes(key)) {
+        if (value === undefined) {
+          value = argv[++i];
+          if (value === undefined) throw new UsageError(`${a} needs a value`);
+        }
+        options.set(key, value);
+      } else {
+        throw new UsageError(`unknown option ${a}`);
+      }
+    } else {
+      positional.push(a);
+    }
+  }
+  return { positional, options };
+}
+
+function str(args: Args, key: string): string | undefined {
+  const v = args.options.get(key);
+  return typeof v === 'string' ? v : undefined;
+}
+
+function intOption(args: Args, key: string, min: number, max: number, fallback?: number): number {
+  const v = str(args, key);
+  if (v === undefined) {
+    if (fallback === undefined) throw new UsageError(`--${key} is required`);
+    return fallback;
+  }
+  if (!/^\d+$/.test(v) || +v < min || +v > max) throw new UsageError(`--${key} must be an integer from ${min} to ${max}, got '${v}'`);
+  return +v;
+}
+
+function choice<T extends string>(args: Args, key: string, map: Record<string, T>): T | undefined {
+  const v = str(args, key);
+  if (v === undefined) return undefined;
+  const r = map[v];
+  if (r === undefined) throw new UsageError(`--${key} must be one of ${Object.keys(map).join(', ')}, got '${v}'`);
+  return r;
+}
+
+function overrides(args: Args): Partial<SubdivisionOptions> {
+  const o: Partial<SubdivisionOptions> = {};
+  const b = choice(args, 'boundary', { none: 'none', edge: 'edge-only', 'edge-only': 'edge-only', 'edge-and-corner': 'edge-and-corner' } as const);
+  const c = choice(args, 'creasing', { uniform: 'uniform', normal: 'uniform', chaikin: 'chaikin' } as const);
+  const t = choice(args, 'triangles', { catmark: 'catmark', smooth: 'smooth' } as const);
+  if (b) o.boundary = b;
+  if (c) o.creasing = c;
+  if (t) o.triangles = t;
+  return o;
+}
+
+function oneInput(args: Args, command: string): string {
+  if (args.positional.length !== 1) throw new UsageError(`${command} takes exactly one input file`);
+  return args.positional[0]!;
+}
+
+function printWarnings(warnings: { line?: number; message: string }[], file: string): void {
+  for (const w of warnings) console.error(`ccsubdiv: warning: ${file}${w.line !== undefined ? `:${w.line}` : ''}: ${w.message}`);
+}
+
+function cmdRefine(argv: string[]): void {
+  const args = parseArgs(argv, ['level', 'o', 'output', 'boundary', 'creasing', 'triangles'], ['force']);
+  const input = oneInput(args, 'refine');
+  const level = intOption(args, 'level', 0, 8);
+  const out = str(args, 'o') ?? str(args, 'output');
+  if (out === undefined) throw new UsageError('refine needs an output file: -o OUT.obj (or -o - for standard output)');
+  const { cage, warnings } = readObjFile(input);
+  printWarnings(warnings, input);
+  const t0 = performance.now();
+  const r = refineUniform(cage, level, { ...overrides(args), file: input });
+  const ms = performance.now() - t0;
+  printWarnings(r.warnings.map((message) => ({ message })), input);
+  const refined = refinedCage(r, level);
+  const text = writeObj(refined, {
+    header: `ccsubdiv ${VERSION}: ${input} refined to level ${level} (boundary ${r.options.boundary}, creasing ${r.options.creasing}, triangles ${r.options.triangles})`,
+  });
+  if (out === '-') process.stdout.write(text);
+  else writeTextFile(out, text, { force: args.options.has('force'), protect: [input] });
+  const nF = refined.faceOffsets.length - 1;
+  if (out !== '-') console.log(`${out}: ${refined.positions.length / 3} vertices, ${nF} faces (level ${level}, ${ms.toFixed(1)} ms)`);
+}
+
+function cmdInfo(argv: string[]): void {
+  const args = parseArgs(argv, ['boundary', 'creasing', 'triangles'], ['json']);
+  const input = oneInput(args, 'info');
+  const { cage, warnings } = readObjFile(input);
+  const options = { ...cage.options, ...overrides(args) };
+  const topo = buildTopology({ ...cage, options }, { file: input });
+  const s = topologyStats(topo.level, cage);
+  const allWarnings = [...warnings.map((w) => `${input}:${w.line}: ${w.message}`), ...topo.warnings.map((w) => `${input}: ${w}`)];
+  if (args.options.has('json')) {
+    console.log(JSON.stringify({ file: input, options, ...s, warnings: allWarnings }));
+    return;
+  }
+  const hist = (h: Record<string, number>) =>
+    Object.keys(h).length
+      ? Object.entries(h)
+          .sort((a, b) => +a[0] - +b[0])
+          .map(([k, v]) => `${k}:${v}`)
+          .join(' ')
+      : 'none';
+  const lines = [
+    `file                 ${input}`,
+    `vertices             ${s.vertices}${s.unusedVertices ? ` (${s.unusedVertices} unused)` : ''}`,
+    `faces                ${s.faces} (by size ${hist(s.facesBySize)})`,
+    `edges                ${s.edges}`,
+    `boundary edges       ${s.boundaryEdges} in ${s.boundaryLoops} loop${s.boundaryLoops === 1 ? '' : 's'}`,
+    `extraordinary verts  ${s.extraordinaryVertices} (by valence ${hist(s.extraordinaryByValence)})`,
+    `max valence          ${s.maxValence}`,
+    `creases              ${s.semiSharpEdges} semisharp, ${s.infinitelySharpCreaseEdges} infinitely sharp edges`,
+    `corners              ${s.corners}`,
+    `holes                ${s.holes}`,
+    `non-manifold         ${s.nonManifoldEdges} edges, ${s.nonManifoldVertices} vertices (handled as OpenSubdiv does: made sharp)`,
+    `components           ${s.components}`,
+    `closed manifold      ${s.closedManifold ? 'yes' : 'no'}`,
+    `options              boundary ${options.boundary}, creasing ${options.creasing}, triangles ${options.triangles}`,
+  ];
+  console.log(lines.join('\n'));
+  for (const w of allWarnings) console.error(`ccsubdiv: warning: ${w}`);
+}
+
+function cmdDemo(argv: string[]): void {
+  const args = parseArgs(argv, ['out', 'level'], []);
+  if (args.positional.length) throw new UsageError('demo takes no input file');
+  const dir = str(args, 'out') ?? join('build', 'demo');
+  const level = intOption(args, 'level', 1, 6, 3);
+  mkdirSync(dir, { recursive: true });
+  console.log(`ccsubdiv ${VERSION} demo: built-in cages refined to level ${level} (float64 reference refiner)\n`);
+  console.log('cage           cage V   cage F  level-' + level + ' V  level-' + level + ' F   time ms  file');
+  for (const [name, make] of Object.entries(BUILTIN_CAGES)) {
+    const cage = make();
+    const t0 = performance.now();
+    const r = refineUniform(cage, level);
+    const ms = performance.now() - t0;
+    const refined = refinedCage(r, level);
+    const file = join(dir, `${name}-level${level}.obj`);
+    writeTextFile(file, writeObj(refined, { header: `ccsubdiv demo: built-in cage '${name}' refined to level ${level}` }), { force: true });
+    const nV = refined.positions.length / 3;
+    const nF = refined.faceOffsets.length - 1;
+    console.log(
+      `${name.padEnd(13)} ${String(cage.positions.length / 3).padStart(7)} ${String(cage.faceOffsets.length - 1).padStart(8)} ${String(nV).padStart(10)} ${String(nF).padStart(10)} ${ms.toFixed(1).padStart(9)}  ${file}`,
+    );
+  }
+  console.log(`\nNext: ccsubdiv info ${join(dir, 'creased-cube-level' + level + '.obj')}`);
+}
+
+export function main(argv: string[]): number {
+  const [command, ...rest] = argv;
+  try {
+    switch (command) {
+      case 'refine':
+        cmdRefine(rest);
+        return 0;
+      case 'info':
+        cmdInfo(rest);
+        return 0;
+      case 'demo':
+        cmdDemo(rest);
+        return 0;
+      case undefined:
+      case 'help':
+      case '--help':
+      case '-h':
+        console.log(USAGE);
+        return command === undefined ? 2 : 0;
+      case 'version':
+      case '--version':
+        console.log(VERSION);
+        return 0;
+      default:
+        throw new UsageError(`unknown command '${command}'`);
+    }
+  } catch (e) {
+    if (e instanceof UsageError) {
+      console.error(`ccsubdiv: ${e.message} (see 'ccsubdiv help')`);
+      return 2;
+    }
+    if (e instanceof CcError) {
+      console.error(`ccsubdiv: ${e.message}`);
+      return 1;
+    }
+    const msg = e instanceof Error ? e.message : String(e);
+    console.error(`ccsubdiv: internal error: ${msg.split('\n')[0]} (this is a bug; please report it with the input)`);
+    return 70;
+  }
+}
+
+process.exitCode = main(process.argv.slice(2));

@@ -1,0 +1,127 @@
+/**
+ * Reference refiner vs OpenSubdiv's Far::TopologyRefiner + PrimvarRefiner (DESIGN.md,
+ * Testing 1). Every shape in ../shared/meshes/opensubdiv/ and every model in
+ * ../shared/meshes/models/ is discovered (never listed by hand), refined to levels 1–3
+ * (and 4 under 1,000 faces) under its own tags and once more with its boundary mode
+ * switched, and compared level by level: vertex, face and edge counts, the faces and edges
+ * themselves (our numbering is OpenSubdiv's, so they compare index for index), hole flags,
+ * edge and vertex sharpness, and positions within 1e-6 × the cage's bounding-box diagonal.
+ * The table is printed and written to build/conformance/refine.json.
+ */
+import { mkdirSync, readFileSync, readdirSync, writeFileSync, existsSync } from 'node:fs';
+import { join } from 'node:path';
+import { afterAll, describe, expect, test } from 'vitest';
+import { parseObj } from '../../src/mesh/obj.js';
+import type { BoundaryInterpolation, Cage } from '../../src/mesh/cage.js';
+import { refineUniform } from '../../src/refine/uniform.js';
+import { repoRoot, runOsdRefine } from './osdResult.js';
+
+const sharedMeshes = join(repoRoot, '..', 'shared', 'meshes');
+const shapeDirs = ['opensubdiv', 'models'];
+
+/** Shapes we cannot match yet, with the OpenSubdiv option we do not support. Empty: all match. */
+const UNSUPPORTED: Record<string, string> = {};
+
+interface Row {
+  shape: string;
+  boundary: BoundaryInterpolation;
+  level: number;
+  vertices: number;
+  faces: number;
+  maxError: number;
+  relError: number;
+  ok: boolean;
+  problem?: string;
+}
+const rows: Row[] = [];
+
+function discover(): string[] {
+  const files: string[] = [];
+  for (const d of shapeDirs) {
+    const dir = join(sharedMeshes, d);
+    if (!existsSync(dir)) continue;
+    for (const f of readdirSync(dir).sort()) if (f.endsWith('.obj')) files.push(join(dir, f));
+  }
+  return files;
+}
+
+function bboxDiagonal(cage: Cage): number {
+  const p = cage.positions;
+  const lo = [Infinity, Infinity, Infinity];
+  const hi = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < p.length; i += 3) {
+    for (let c = 0; c < 3; c++) {
+      lo[c] = Math.min(lo[c]!, p[i + c]!);
+      hi[c] = Math.max(hi[c]!, p[i + c]!);
+    }
+  }
+  return Math.hypot(hi[0]! - lo[0]!, hi[1]! - lo[1]!, hi[2]! - lo[2]!);
+}
+
+const switched = (b: BoundaryInterpolation): BoundaryInterpolation => (b === 'edge-only' ? 'edge-and-corner' : 'edge-only');
+const harnessBoundary = (b: BoundaryInterpolation) => (b === 'edge-only' ? 'edge' : b);
+
+function firstDifference(a: ArrayLike<number>, b: ArrayLike<number>): number {
+  if (a.length !== b.length) return Math.min(a.length, b.length);
+  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return i;
+  return -1;
+}
+
+const files = discover();
+
+test('the shared shapes are there', () => {
+  expect(files.length, `no OBJ files under ${sharedMeshes}/{${shapeDirs.join(',')}}`).toBeGreaterThan(0);
+});
+
+describe.each(files.map((f) => [f.split('/').slice(-2).join('/'), f] as const))('%s', (name, file) => {
+  const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
+  const maxLevel = cage.faceOffsets.length - 1 < 1000 ? 4 : 3;
+  const diag = bboxDiagonal(cage);
+  const modes: BoundaryInterpolation[] = [cage.options.boundary, switched(cage.options.boundary)];
+
+  test.each(modes)(`boundary %s, levels 1–${maxLevel}`, (boundary) => {
+    if (UNSUPPORTED[name]) {
+      rows.push({ shape: name, boundary, level: 0, vertices: 0, faces: 0, maxError: NaN, relError: NaN, ok: false, problem: UNSUPPORTED[name] });
+      return;
+    }
+    const osd = runOsdRefine(file, maxLevel, ['--boundary', harnessBoundary(boundary)]);
+    const ours = refineUniform(cage, maxLevel, { boundary });
+    const problems: string[] = [];
+    for (let l = 1; l <= maxLevel; l++) {
+      const a = ours.levels[l]!;
+      const b = osd.levels[l - 1]!;
+      const P = ours.positions[l]!;
+      let problem: string | undefined;
+      const d = (what: string, x: ArrayLike<number>, y: ArrayLike<number>) => {
+        const i = firstDifference(x, y);
+        if (i >= 0 && !problem) problem = `${what} differ at index ${i} (ours ${x[i]}, OpenSubdiv ${y[i]})`;
+      };
+      if (a.numVertices * 3 !== b.positions.length) problem = `${a.numVertices} vertices, OpenSubdiv ${b.positions.length / 3}`;
+      d('face vertices', a.faceVertices, b.faceVertices);
+      d('hole flags', a.faceHole, b.holes);
+      d('edge vertices', a.edgeVertices, b.edgeVertices);
+      d('edge sharpness', a.edgeSharpness, b.edgeSharpness);
+      d('vertex sharpness', a.vertexSharpness, b.vertexSharpness);
+      let maxError = 0;
+      if (!problem) for (let i = 0; i < P.length; i++) maxError = Math.max(maxError, Math.abs(P[i]! - b.positions[i]!));
+      const relError = diag > 0 ? maxError / diag : maxError;
+      if (!problem && !(relError <= 1e-6)) problem = `max position error ${relError.toExponential(2)} × diagonal`;
+      rows.push({ shape: name, boundary, level: l, vertices: a.numVertices, faces: a.numFaces, maxError, relError, ok: !problem, ...(problem ? { problem } : {}) });
+      if (problem) problems.push(`level ${l}: ${problem}`);
+    }
+    expect(problems, `${name} (boundary ${boundary})`).toEqual([]);
+  });
+});
+
+afterAll(() => {
+  if (!rows.length) return;
+  const out = join(repoRoot, 'build', 'conformance');
+  mkdirSync(out, { recursive: true });
+  writeFileSync(join(out, 'refine.json'), JSON.stringify(rows, null, 1));
+  const lines = ['shape | boundary | level | verts | faces | max |Δp| / diag | result', '--- | --- | ---: | ---: | ---: | ---: | ---'];
+  for (const r of rows) {
+    lines.push(`${r.shape} | ${r.boundary} | ${r.level} | ${r.vertices} | ${r.faces} | ${r.relError.toExponential(1)} | ${r.ok ? 'ok' : 'FAIL: ' + r.problem}`);
+  }
+  const failed = rows.filter((r) => !r.ok).length;
+  console.log(`\nRefinement conformance vs OpenSubdiv: ${rows.length} shape × boundary × level rows, ${failed} failing\n` + lines.join('\n'));
+});
