@@ -209,6 +209,22 @@ function growI(a: Int32Array, n: number): Int32Array<ArrayBuffer> {
   return b;
 }
 
+/** Corner of face f at vertex v (the first, if it repeats). */
+function cornerOf(level: Level, f: number, v: number): number {
+  const o = level.faceOffsets[f]!;
+  const n = level.faceOffsets[f + 1]! - o;
+  for (let i = 0; i < n; i++) if (level.faceVertices[o + i] === v) return i;
+  return n;
+}
+
+/** Index of edge e within face f. */
+function edgeInFace(level: Level, f: number, e: number): number {
+  const o = level.faceOffsets[f]!;
+  const n = level.faceOffsets[f + 1]! - o;
+  for (let i = 0; i < n; i++) if (level.faceEdges[o + i] === e) return i;
+  return n;
+}
+
 /**
  * Orders the faces and edges around a vertex counter-clockwise (OpenSubdiv
  * `Level::orderVertexFacesAndEdges`): start at the first face (interior) or at the leading
@@ -216,32 +232,19 @@ function growI(a: Int32Array, n: number): Int32Array<ArrayBuffer> {
  * where the faces do not form one fan.
  */
 function orderVertex(level: Level, v: number, scratch: Uint32Array): boolean {
-  const { faceOffsets, faceVertices, faceEdges, edgeFaceOffsets, edgeFaces } = level;
+  const { faceOffsets, faceEdges, edgeFaceOffsets, edgeFaces } = level;
   const f0 = level.vertexFaceOffsets[v]!;
   const fCount = level.vertexFaceOffsets[v + 1]! - f0;
   const e0 = level.vertexEdgeOffsets[v]!;
   const eCount = level.vertexEdgeOffsets[v + 1]! - e0;
   if (fCount === 0 || eCount < 2 || eCount - fCount > 1) return false;
 
-  const cornerOf = (f: number, vertex: number): number => {
-    const o = faceOffsets[f]!;
-    const n = faceOffsets[f + 1]! - o;
-    for (let i = 0; i < n; i++) if (faceVertices[o + i] === vertex) return i;
-    return n;
-  };
-  const edgeInFace = (f: number, e: number): number => {
-    const o = faceOffsets[f]!;
-    const n = faceOffsets[f + 1]! - o;
-    for (let i = 0; i < n; i++) if (faceEdges[o + i] === e) return i;
-    return n;
-  };
-
   let fStart: number;
   let eStart = -1;
   let fvStart = 0;
   if (eCount === fCount) {
     fStart = level.vertexFaces[f0]!;
-    fvStart = cornerOf(fStart, v);
+    fvStart = cornerOf(level, fStart, v);
     eStart = faceEdges[faceOffsets[fStart]! + fvStart]!;
   } else {
     fStart = -1;
@@ -250,19 +253,20 @@ function orderVertex(level: Level, v: number, scratch: Uint32Array): boolean {
       if (edgeFaceOffsets[e + 1]! - edgeFaceOffsets[e]! === 1) {
         eStart = e;
         fStart = edgeFaces[edgeFaceOffsets[e]!]!;
-        fvStart = cornerOf(fStart, v);
+        fvStart = cornerOf(level, fStart, v);
         if (eStart === faceEdges[faceOffsets[fStart]! + fvStart]) break;
       }
     }
     if (fStart < 0) return false;
   }
 
-  const facesOrdered = scratch.subarray(0, fCount);
-  const edgesOrdered = scratch.subarray(scratch.length >> 1, (scratch.length >> 1) + eCount);
+  // scratch[0 .. fCount) holds the faces, scratch[half ..) the edges (no subarray views:
+  // they cost more than the walk itself on small meshes).
+  const half = scratch.length >> 1;
   let eOrdered = 1;
   let fOrdered = 1;
-  facesOrdered[0] = fStart;
-  edgesOrdered[0] = eStart;
+  scratch[0] = fStart;
+  scratch[half] = eStart;
   const eFirst = eStart;
   while (eOrdered < eCount) {
     const o = faceOffsets[fStart]!;
@@ -270,23 +274,26 @@ function orderVertex(level: Level, v: number, scratch: Uint32Array): boolean {
     const feNext = fvStart ? fvStart - 1 : n - 1;
     const eNext = faceEdges[o + feNext]!;
     if (eNext === eStart || eNext === eFirst) return false;
-    edgesOrdered[eOrdered++] = eNext;
+    scratch[half + eOrdered++] = eNext;
     if (fOrdered < fCount) {
       const a = edgeFaceOffsets[eNext]!;
       const c = edgeFaceOffsets[eNext + 1]! - a;
       if (c === 0) return false;
       if (c === 1 && edgeFaces[a] === fStart) return false;
       fStart = edgeFaces[a + (edgeFaces[a] === fStart ? 1 : 0)]!;
-      fvStart = edgeInFace(fStart, eNext);
-      facesOrdered[fOrdered++] = fStart;
+      fvStart = edgeInFace(level, fStart, eNext);
+      scratch[fOrdered++] = fStart;
     }
     eStart = eNext;
   }
-  level.vertexFaces.set(facesOrdered, f0);
-  for (let i = 0; i < fCount; i++) level.vertexFaceCorner[f0 + i] = cornerOf(facesOrdered[i]!, v);
-  level.vertexEdges.set(edgesOrdered, e0);
+  for (let i = 0; i < fCount; i++) {
+    const f = scratch[i]!;
+    level.vertexFaces[f0 + i] = f;
+    level.vertexFaceCorner[f0 + i] = cornerOf(level, f, v);
+  }
   for (let i = 0; i < eCount; i++) {
-    const e = edgesOrdered[i]!;
+    const e = scratch[half + i]!;
+    level.vertexEdges[e0 + i] = e;
     level.vertexEdgeEnd[e0 + i] = level.edgeVertices[2 * e + 1] === v ? 1 : 0;
   }
   return true;
