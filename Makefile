@@ -4,7 +4,7 @@ SHELL := /bin/bash
 NODE_DEPS := node_modules/.package-lock.json
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build test demo bench deps apt-deps harness clean
+.PHONY: all build test demo bench deps apt-deps harness clean docs
 
 all: build
 
@@ -42,3 +42,8 @@ bench: build harness
 
 clean:
 	rm -rf dist build
+
+# Regenerate the conformance tables in docs/ from a fresh test run.
+docs: build harness
+	npx vitest run test/conformance
+	node test/conformance/write-doc.mjs
