@@ -5,13 +5,7 @@
  * points, then edge points (which use the new face points), then vertex points.
  */
 import type { SubdivisionOptions } from '../mesh/cage.js';
-import {
-  type EdgeMask,
-  VertexMask,
-  VertexMaskScratch,
-  edgeVertexMask,
-  vertexVertexMask,
-} from '../rules/catmark.js';
+import { StepMasks } from './masks.js';
 import { Rule } from '../rules/crease.js';
 import type { Level } from '../topology/level.js';
 
@@ -25,7 +19,6 @@ export function interpolateLevel(
   const nV = parent.numVertices;
   const nF = parent.numFaces;
   const nE = parent.numEdges;
-  const nCorners = parent.faceVertices.length;
   const dst = new Float64Array(child.numVertices * dim);
   const { faceOffsets, faceVertices } = parent;
 
@@ -42,39 +35,22 @@ export function interpolateLevel(
   }
 
   // Edge points.
-  const smoothTriangles = options.triangles === 'smooth';
-  const em: EdgeMask = { vertexWeight: 0, faceWeight: 0 };
+  const masks = new StepMasks(parent, child, options);
   for (let e = 0; e < nE; e++) {
     const a = parent.edgeVertices[2 * e]! * dim;
     const b = parent.edgeVertices[2 * e + 1]! * dim;
-    const f0 = parent.edgeFaceOffsets[e]!;
-    const fCount = parent.edgeFaceOffsets[e + 1]! - f0;
-    const ec = nV + nF + e;
-    let tri0 = false;
-    let tri1 = false;
-    if (smoothTriangles && fCount === 2) {
-      const g0 = parent.edgeFaces[f0]!;
-      const g1 = parent.edgeFaces[f0 + 1]!;
-      tri0 = faceOffsets[g0 + 1]! - faceOffsets[g0]! === 3;
-      tri1 = faceOffsets[g1 + 1]! - faceOffsets[g1]! === 3;
-    }
-    edgeVertexMask(em, parent.edgeSharpness[e]!, child.vertexRule[ec]! as Rule, fCount, smoothTriangles, tri0, tri1);
-    const d = ec * dim;
+    const em = masks.edgeMask(e);
+    const d = (nV + nF + e) * dim;
     for (let c = 0; c < dim; c++) dst[d + c] = em.vertexWeight * src[a + c]! + em.vertexWeight * src[b + c]!;
     if (em.faceWeight !== 0) {
-      for (let i = 0; i < fCount; i++) {
-        const fp = (nV + parent.edgeFaces[f0 + i]!) * dim;
+      for (let i = parent.edgeFaceOffsets[e]!; i < parent.edgeFaceOffsets[e + 1]!; i++) {
+        const fp = (nV + parent.edgeFaces[i]!) * dim;
         for (let c = 0; c < dim; c++) dst[d + c]! += em.faceWeight * dst[fp + c]!;
       }
     }
   }
 
   // Vertex points.
-  const chaikin = options.creasing === 'chaikin';
-  const vm = new VertexMask();
-  const scratch = new VertexMaskScratch();
-  let pSharp = new Float32Array(16);
-  let cSharp = new Float32Array(16);
   for (let v = 0; v < nV; v++) {
     const pRule = parent.vertexRule[v]! as Rule;
     const cRule = child.vertexRule[v]! as Rule;
@@ -107,28 +83,7 @@ export function interpolateLevel(
       continue;
     }
 
-    if (eCount > pSharp.length) {
-      pSharp = new Float32Array(eCount * 2);
-      cSharp = new Float32Array(eCount * 2);
-    }
-    for (let i = 0; i < eCount; i++) {
-      const e = parent.vertexEdges[e0 + i]!;
-      pSharp[i] = parent.edgeSharpness[e]!;
-      cSharp[i] = child.edgeSharpness[nCorners + 2 * e + parent.vertexEdgeEnd[e0 + i]!]!;
-    }
-    vertexVertexMask(
-      vm,
-      scratch,
-      eCount,
-      fCount,
-      pRule,
-      cRule,
-      parent.vertexSharpness[v]!,
-      child.vertexSharpness[v]!,
-      pSharp,
-      cSharp,
-      chaikin,
-    );
+    const vm = masks.vertexMask(v);
     if (vm.hasFaceWeights) {
       for (let i = 0; i < fCount; i++) {
         const fp = (nV + parent.vertexFaces[f0 + i]!) * dim;
