@@ -1,0 +1,257 @@
+/**
+ * The `ccsubdiv` command, run as users run it: `node dist/cli/main.js` in a child process
+ * (build first: `make build`). Exit codes: 0 ok, 1 bad input, 2 bad usage. Every failure is
+ * one line on stderr without a stack trace. All files are written under a fresh temp dir.
+ */
+import { type SpawnSyncReturns, spawnSync } from 'node:child_process';
+import { existsSync, mkdtempSync, readFileSync, readdirSync, rmSync, statSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { BUILTIN_CAGES, cubeCage, pyramidCage } from '../../src/mesh/builtin.js';
+import { parseObj, writeObj } from '../../src/mesh/obj.js';
+
+const CLI = fileURLToPath(new URL('../../dist/cli/main.js', import.meta.url));
+const CATMARK_CUBE = fileURLToPath(new URL('../../../shared/meshes/opensubdiv/catmark_cube.obj', import.meta.url));
+
+let tmp = '';
+beforeAll(() => {
+  if (!existsSync(CLI)) throw new Error(`${CLI} is missing: run \`make build\` first`);
+  tmp = mkdtempSync(join(tmpdir(), 'ccsubdiv-cli-'));
+});
+afterAll(() => {
+  if (tmp) rmSync(tmp, { recursive: true, force: true });
+});
+
+function cli(...args: string[]): SpawnSyncReturns<string> {
+  const r = spawnSync(process.execPath, [CLI, ...args], { encoding: 'utf8', cwd: tmp, timeout: 20_000 });
+  if (r.error) throw r.error;
+  return r;
+}
+
+/** Lines of stderr (without the trailing newline). */
+const errLines = (r: SpawnSyncReturns<string>) => r.stderr.split('\n').filter((l) => l !== '');
+
+/** A failure as the CLI promises it: the exit code and exactly one line, no stack trace. */
+function expectOneLineFailure(r: SpawnSyncReturns<string>, status: number): string {
+  expect(r.status).toBe(status);
+  const lines = errLines(r);
+  expect(lines).toHaveLength(1);
+  expect(lines[0]).toMatch(/^ccsubdiv: /);
+  expect(r.stderr).not.toMatch(/^\s+at /m);
+  return lines[0]!;
+}
+
+/** A file in the temp dir holding `text`. */
+function file(name: string, text: string): string {
+  const p = join(tmp, name);
+  writeFileSync(p, text);
+  return p;
+}
+
+const faceCount = (text: string) => parseObj(text).cage.faceOffsets.length - 1;
+
+describe('usage', () => {
+  it('help: exit 0, usage on stdout', () => {
+    const r = cli('help');
+    expect(r.status).toBe(0);
+    expect(r.stdout).toMatch(/^usage: ccsubdiv <command>/);
+    expect(r.stdout).toContain('refine IN.obj --level N -o OUT.obj');
+    expect(r.stderr).toBe('');
+  });
+
+  it('no arguments: the usage and exit 2', () => {
+    const r = cli();
+    expect(r.status).toBe(2);
+    expect(r.stdout).toMatch(/^usage: /);
+  });
+
+  it('version: exit 0', () => {
+    const r = cli('version');
+    expect(r.status).toBe(0);
+    expect(r.stdout.trim()).toMatch(/^\d+\.\d+\.\d+$/);
+  });
+
+  it('an unknown command: exit 2, one line on stderr', () => {
+    const line = expectOneLineFailure(cli('frobnicate'), 2);
+    expect(line).toContain("unknown command 'frobnicate'");
+  });
+
+  it('an unknown option: exit 2', () => {
+    expect(expectOneLineFailure(cli('info', 'x.obj', '--bogus'), 2)).toContain('unknown option --bogus');
+  });
+
+  it.each([['abc'], ['-1'], ['9'], ['1.5']])('--level %s: exit 2', (level) => {
+    const input = file('lvl.obj', writeObj(cubeCage()));
+    const line = expectOneLineFailure(cli('refine', input, '--level', level, '-o', join(tmp, 'lvl-out.obj')), 2);
+    expect(line).toContain('--level must be an integer from 0 to 8');
+    expect(existsSync(join(tmp, 'lvl-out.obj'))).toBe(false);
+  });
+
+  it('refine without -o or without --level: exit 2', () => {
+    const input = file('noout.obj', writeObj(cubeCage()));
+    expect(expectOneLineFailure(cli('refine', input, '--level', '1'), 2)).toContain('-o');
+    expect(expectOneLineFailure(cli('refine', input, '-o', join(tmp, 'x.obj')), 2)).toContain('--level is required');
+  });
+
+  it('a bad --boundary value: exit 2', () => {
+    const input = file('bnd.obj', writeObj(cubeCage()));
+    expect(expectOneLineFailure(cli('refine', input, '--level', '1', '-o', '-', '--boundary', 'sideways'), 2)).toContain('--boundary must be one of');
+  });
+});
+
+describe('refine: bad input', () => {
+  it('a missing file: exit 1, one line naming the file', () => {
+    const missing = join(tmp, 'does-not-exist.obj');
+    const line = expectOneLineFailure(cli('refine', missing, '--level', '1', '-o', join(tmp, 'never.obj')), 1);
+    expect(line).toContain(missing);
+    expect(line).toContain('no such file');
+    expect(existsSync(join(tmp, 'never.obj'))).toBe(false);
+  });
+
+  it('a malformed OBJ: exit 1, the message names file:line', () => {
+    const bad = file('bad.obj', 'v 0 0 0\nv 1 0 0\nv 1 1 0\n# a comment\nf 1 2 x\n');
+    const line = expectOneLineFailure(cli('refine', bad, '--level', '1', '-o', join(tmp, 'bad-out.obj')), 1);
+    expect(line).toContain(`${bad}:5:`);
+    expect(line).toContain("'x'");
+  });
+
+  it('a face index out of range in the OBJ: exit 1, file:line', () => {
+    const bad = file('range.obj', 'v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 7\n');
+    expect(expectOneLineFailure(cli('refine', bad, '--level', '1', '-o', '-'), 1)).toContain(`${bad}:4:`);
+  });
+});
+
+describe('refine', () => {
+  it('--level 2 -o out.obj: exit 0; the output parses with the right face count', () => {
+    const input = file('pyramid.obj', writeObj(pyramidCage()));
+    const out = join(tmp, 'pyramid-2.obj');
+    const r = cli('refine', input, '--level', '2', '-o', out);
+    expect(r.status).toBe(0);
+    expect(r.stderr).toBe('');
+    expect(r.stdout).toContain(`${out}: 66 vertices, 64 faces (level 2`);
+    const cage = parseObj(readFileSync(out, 'utf8')).cage;
+    expect(cage.faceOffsets.length - 1).toBe(16 * 4); // 16 corners, × 4 per later level
+    expect(cage.positions.length / 3).toBe(66);
+    // No temporary file is left behind.
+    expect(readdirSync(tmp).filter((n) => n.endsWith('.tmp'))).toEqual([]);
+  });
+
+  it('writes the remaining sharpness as tags', () => {
+    const cube = cubeCage();
+    cube.creaseVertices = Uint32Array.of(0, 1);
+    cube.creaseSharpness = Float32Array.of(2.5);
+    const input = file('creased.obj', writeObj(cube));
+    const r = cli('refine', input, '--level', '1', '-o', '-');
+    expect(r.status).toBe(0);
+    const cage = parseObj(r.stdout).cage;
+    expect(Array.from(cage.creaseSharpness)).toEqual([1.5, 1.5]);
+  });
+
+  it('refuses to overwrite an existing output without --force; --force replaces it', () => {
+    const input = file('cube.obj', writeObj(cubeCage()));
+    const out = file('existing.obj', 'keep me\n');
+    const line = expectOneLineFailure(cli('refine', input, '--level', '1', '-o', out), 1);
+    expect(line).toContain(out);
+    expect(line).toContain('--force');
+    expect(readFileSync(out, 'utf8')).toBe('keep me\n');
+
+    const r = cli('refine', input, '--level', '1', '-o', out, '--force');
+    expect(r.status).toBe(0);
+    expect(faceCount(readFileSync(out, 'utf8'))).toBe(24);
+  });
+
+  it('refuses the input as output, even with --force', () => {
+    const text = writeObj(cubeCage());
+    const input = file('self.obj', text);
+    const before = statSync(input).mtimeMs;
+    for (const extra of [[], ['--force']]) {
+      const line = expectOneLineFailure(cli('refine', input, '--level', '1', '-o', input, ...extra), 1);
+      expect(line).toContain('refusing to overwrite the input file');
+    }
+    // Also through a different spelling of the same path.
+    expectOneLineFailure(cli('refine', input, '--level', '1', '-o', join(tmp, '.', 'self.obj'), '--force'), 1);
+    expect(readFileSync(input, 'utf8')).toBe(text);
+    expect(statSync(input).mtimeMs).toBe(before);
+  });
+
+  it('-o - writes the OBJ to stdout and nothing else', () => {
+    const input = file('cube-stdout.obj', writeObj(cubeCage()));
+    const r = cli('refine', input, '--level', '2', '-o', '-');
+    expect(r.status).toBe(0);
+    expect(r.stderr).toBe('');
+    expect(r.stdout).toMatch(/^# ccsubdiv /);
+    expect(faceCount(r.stdout)).toBe(96);
+  });
+
+  it('command-line options override the cage: --boundary none on a grid drops the border faces', () => {
+    const input = file('grid.obj', writeObj(BUILTIN_CAGES.grid!()));
+    const edge = cli('refine', input, '--level', '1', '-o', '-');
+    const none = cli('refine', input, '--level', '1', '-o', '-', '--boundary', 'none');
+    expect([edge.status, none.status]).toEqual([0, 0]);
+    expect(faceCount(edge.stdout)).toBe(64);
+    expect(faceCount(none.stdout)).toBe(16); // only the 4 interior faces of the 4 × 4 grid remain
+    expect(none.stdout).toContain('interpolateboundary');
+  });
+});
+
+describe('info', () => {
+  it('--json on catmark_cube: 8 vertices, 6 faces, a closed manifold', () => {
+    const r = cli('info', CATMARK_CUBE, '--json');
+    expect(r.status).toBe(0);
+    const s = JSON.parse(r.stdout);
+    expect(s.vertices).toBe(8);
+    expect(s.faces).toBe(6);
+    expect(s.edges).toBe(12);
+    expect(s.closedManifold).toBe(true);
+    expect(s.extraordinaryVertices).toBe(8);
+    expect(s.file).toBe(CATMARK_CUBE);
+    expect(s.options).toEqual({ boundary: 'edge-only', creasing: 'uniform', triangles: 'catmark' });
+  });
+
+  it('text mode reports the closed manifold', () => {
+    const r = cli('info', CATMARK_CUBE);
+    expect(r.status).toBe(0);
+    expect(r.stdout).toContain('closed manifold      yes');
+    expect(r.stdout).toMatch(/^vertices {13}8$/m);
+    expect(r.stdout).toMatch(/^faces {16}6 \(by size 4:6\)$/m);
+  });
+
+  it('text mode on an open grid: not closed, one boundary loop', () => {
+    const input = file('grid-info.obj', writeObj(BUILTIN_CAGES.grid!()));
+    const r = cli('info', input);
+    expect(r.status).toBe(0);
+    expect(r.stdout).toContain('closed manifold      no');
+    expect(r.stdout).toContain('boundary edges       16 in 1 loop\n');
+  });
+
+  it('a crease tag that names no edge: a warning on stderr, still exit 0', () => {
+    const input = file('warn.obj', 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\nt crease 2/1/0 0 2 1.5\n');
+    const r = cli('info', input);
+    expect(r.status).toBe(0);
+    expect(errLines(r)).toEqual([`ccsubdiv: warning: ${input}: crease 0: vertices 0 and 2 do not share an edge; ignored`]);
+  });
+});
+
+describe('demo', () => {
+  it('--out DIR: exit 0, one OBJ per built-in cage, each parsing with the right face count', () => {
+    const dir = join(tmp, 'demo');
+    const r = cli('demo', '--out', dir);
+    expect(r.status).toBe(0);
+    expect(r.stderr).toBe('');
+    const names = Object.keys(BUILTIN_CAGES);
+    expect(readdirSync(dir).sort()).toEqual(names.map((n) => `${n}-level3.obj`).sort());
+    for (const n of names) {
+      const corners = BUILTIN_CAGES[n]!().faceVertices.length;
+      expect(faceCount(readFileSync(join(dir, `${n}-level3.obj`), 'utf8'))).toBe(corners * 16);
+    }
+  });
+
+  it('--level 1 names the files by level; a stray argument is a usage error', () => {
+    const dir = join(tmp, 'demo1');
+    expect(cli('demo', '--out', dir, '--level', '1').status).toBe(0);
+    expect(readdirSync(dir)).toContain('cube-level1.obj');
+    expectOneLineFailure(cli('demo', 'extra.obj'), 2);
+  });
+});
