@@ -32,6 +32,7 @@ harness: apt-deps
 	sh test/conformance/build.sh
 
 test: build harness
+	npm run --silent typecheck
 	npx vitest run
 
 demo: build

@@ -7,8 +7,10 @@ import type { UniformRefinement } from './uniform.js';
 
 /**
  * The cage of refinement level L: faces with a surface (holes dropped), the vertices they
- * use (renumbered in order), the sharpness that remains as crease/corner tags and the
- * options as tags, so that the written file describes the same limit surface.
+ * use (renumbered in order of first use), the sharpness that remains as crease/corner tags
+ * and the options as tags. Without holes (and with boundary edge-only or edge-and-corner)
+ * the written file describes the same limit surface as the input. Where faces were dropped,
+ * their edges become boundaries of the written mesh, so its surface differs near them.
  */
 export function refinedCage(r: UniformRefinement, level: number): Cage {
   const lv = r.levels[level]!;
