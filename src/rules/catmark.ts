@@ -201,3 +201,48 @@ export function vertexVertexMask(
     }
   }
 }
+
+/**
+ * Limit position mask of a vertex (where the limit surface passes through it), by rule:
+ * smooth and dart — the Catmull-Clark limit stencil (Halstead, Kass, DeRose, SIGGRAPH 1993),
+ * `face[i]` applying to the vertex *opposite* v in its i-th (quad) face; crease — 2/3 · v +
+ * 1/6 · each crease end; corner — v. Valence 2 smooth vertices are treated as corners, as
+ * OpenSubdiv does.
+ */
+export function limitVertexMask(
+  m: VertexMask,
+  rule: Rule,
+  edgeCount: number,
+  faceCount: number,
+  edgeSharpness: ArrayLike<number>,
+  ends: Int32Array,
+): void {
+  if (rule === Rule.Smooth || rule === Rule.Dart) {
+    const n = faceCount;
+    if (n === 2) {
+      cornerVertexMask(m);
+      return;
+    }
+    m.reserve(n);
+    const f = n === 4 ? 1 / 36 : 1 / (n * (n + 5));
+    const e = n === 4 ? 1 / 9 : 4 * f;
+    m.vertex = n === 4 ? 4 / 9 : 1 - n * (e + f);
+    for (let i = 0; i < n; i++) {
+      m.edge[i] = e;
+      m.face[i] = f;
+    }
+    m.hasEdgeWeights = true;
+    m.hasFaceWeights = true;
+  } else if (rule === Rule.Crease) {
+    creaseEnds(edgeSharpness, edgeCount, ends);
+    m.reserve(edgeCount);
+    m.vertex = 2 / 3;
+    m.edge.fill(0, 0, edgeCount);
+    m.edge[ends[0]!] = 1 / 6;
+    m.edge[ends[1]!] = 1 / 6;
+    m.hasEdgeWeights = true;
+    m.hasFaceWeights = false;
+  } else {
+    cornerVertexMask(m);
+  }
+}

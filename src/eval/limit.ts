@@ -1,0 +1,356 @@
+/**
+ * Limit surface evaluation from a plan: position, ∂/∂u, ∂/∂v and unit normal at any
+ * (ptex face, u, v), with OpenSubdiv's ptex numbering and orientation (docs/limit.md).
+ *
+ * - Patch regions: the tensor-product crease B-spline of eval/bspline.ts (exact).
+ * - Ring and local regions: Catmull-Clark iterated on the small local mesh alone, with the
+ *   same rules as everything else (refine/), halving toward (u, v) until the cell holding
+ *   it is a patch (exact), down to the plan's finest level; there the innermost cell is
+ *   interpolated between the exact limit points of its corners (limit masks).
+ *
+ * The level a ring sample lands on is ⌊−log2(max(u, v))⌋ below the region's level, as in
+ * the article; refined local meshes are cached per region, so many samples cost little more
+ * than one.
+ */
+import { type Cage, type SubdivisionOptions, makeCage } from '../mesh/cage.js';
+import { CcError } from '../mesh/errors.js';
+import { type Plan, RegionKind } from '../plan/plan.js';
+import { faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, ringIsClean } from '../plan/regular.js';
+import { interpolateLevel } from '../refine/interpolate.js';
+import { refineTopology } from '../refine/refineLevel.js';
+import { VertexMask, limitVertexMask } from '../rules/catmark.js';
+import type { Rule } from '../rules/crease.js';
+import { buildTopology } from '../topology/build.js';
+import type { Level } from '../topology/level.js';
+import { curveWeights } from './bspline.js';
+
+/** One limit sample: position, derivatives in ptex (u, v), unit normal (du × dv normalised). */
+export interface LimitSample {
+  position: [number, number, number];
+  du: [number, number, number];
+  dv: [number, number, number];
+  normal: [number, number, number];
+}
+
+interface MiniNode {
+  level: Level;
+  positions: Float64Array;
+  absLevel: number;
+  refined?: { level: Level; positions: Float64Array };
+  /** Child neighbourhoods by key (ring vertex, or face·4 + quadrant). */
+  children: Map<string, { node: MiniNode; faceOf: Map<number, number> }>;
+}
+
+const QUADRANT_CORNER = [0, 1, 3, 2];
+
+export class LimitEvaluator {
+  /** Plan points (x, y, z each): the stencils applied to the cage positions. */
+  readonly points: Float64Array;
+  private readonly roots = new Map<number, MiniNode>();
+  private readonly miniOptions: SubdivisionOptions;
+  private readonly grid = new Int32Array(16);
+  private readonly sharp = new Float32Array(4);
+  private readonly wu = new Float64Array(4);
+  private readonly dwu = new Float64Array(4);
+  private readonly wv = new Float64Array(4);
+  private readonly dwv = new Float64Array(4);
+  private readonly mask = new VertexMask();
+  private readonly ends = new Int32Array(2);
+  private readonly sharpBuf = new Float32Array(64);
+
+  constructor(
+    readonly plan: Plan,
+    cagePositions: Float64Array,
+  ) {
+    if (cagePositions.length !== plan.numBaseVertices * 3) {
+      throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cagePositions.length / 3}`);
+    }
+    // The subdivision pass of the CPU mirror: every plan point from its stencil.
+    const n = plan.stencilOffsets.length - 1;
+    const pts = new Float64Array(3 * n);
+    for (let i = 0; i < n; i++) {
+      let x = 0;
+      let y = 0;
+      let z = 0;
+      for (let k = plan.stencilOffsets[i]!; k < plan.stencilOffsets[i + 1]!; k++) {
+        const w = plan.stencilWeights[k]!;
+        const b = 3 * plan.stencilVertices[k]!;
+        x += w * cagePositions[b]!;
+        y += w * cagePositions[b + 1]!;
+        z += w * cagePositions[b + 2]!;
+      }
+      pts[3 * i] = x;
+      pts[3 * i + 1] = y;
+      pts[3 * i + 2] = z;
+    }
+    this.points = pts;
+    // Local meshes: artificial borders may be anything; real corners carry their sharpness as tags.
+    this.miniOptions = { boundary: 'edge-only', creasing: plan.options.creasing, triangles: plan.options.triangles };
+  }
+
+  get numPtexFaces(): number {
+    return this.plan.ptexDepth.length;
+  }
+
+  /**
+   * Evaluates ptex face `ptex` at (u, v) ∈ [0,1]² into `out` (12 numbers: position, du, dv,
+   * normal). Returns false (and NaNs) where the face has no surface (holes).
+   */
+  evaluate(ptex: number, u: number, v: number, out: Float64Array): boolean {
+    const plan = this.plan;
+    if (!(ptex >= 0 && ptex < plan.ptexDepth.length) || !(u >= 0 && u <= 1 && v >= 0 && v <= 1)) {
+      throw new CcError('option', `sample (${ptex}, ${u}, ${v}) is outside the ptex faces [0, ${plan.ptexDepth.length}) × [0,1]²`);
+    }
+    const d = plan.ptexDepth[ptex]!;
+    const n = 1 << d;
+    const x = Math.min(n - 1, Math.floor(u * n));
+    const y = Math.min(n - 1, Math.floor(v * n));
+    const s = u * n - x;
+    const t = v * n - y;
+    const r = plan.ptexRegionOffset[ptex]! + y * n + x;
+    const kind = plan.regionKind[r]!;
+    let ok = true;
+    if (kind === RegionKind.Patch) {
+      const p = plan.regionIndex[r]!;
+      for (let i = 0; i < 16; i++) this.grid[i] = plan.patchPoints[16 * p + i]!;
+      for (let i = 0; i < 4; i++) this.sharp[i] = plan.patchSharpness[4 * p + i]!;
+      this.evalPatch(this.points, this.grid, this.sharp, s, t, n, out);
+    } else if (kind === RegionKind.Ring || kind === RegionKind.Local) {
+      const node = this.root(plan.regionIndex[r]!, plan.regionLevel[r]!);
+      this.evalNode(node, plan.regionLocalFace[r]!, s, t, n, out);
+    } else {
+      out.fill(NaN);
+      ok = false;
+    }
+    if (ok) normalFromDerivatives(out);
+    return ok;
+  }
+
+  /** Tensor-product crease B-spline over 16 points of `P` (indices −1 only where weights vanish). */
+  private evalPatch(P: Float64Array, grid: Int32Array, sharp: Float32Array, s: number, t: number, scale: number, out: Float64Array): void {
+    const { wu, dwu, wv, dwv } = this;
+    curveWeights(s, sharp[0]!, sharp[1]!, wu, dwu);
+    curveWeights(t, sharp[2]!, sharp[3]!, wv, dwv);
+    out.fill(0, 0, 9);
+    for (let j = 0; j < 4; j++) {
+      for (let i = 0; i < 4; i++) {
+        const g = grid[4 * j + i]!;
+        const w = wv[j]! * wu[i]!;
+        const a = wv[j]! * dwu[i]!;
+        const b = dwv[j]! * wu[i]!;
+        if (g < 0) continue; // beyond an infinitely sharp line: its weights are zero
+        const px = P[3 * g]!;
+        const py = P[3 * g + 1]!;
+        const pz = P[3 * g + 2]!;
+        out[0]! += w * px;
+        out[1]! += w * py;
+        out[2]! += w * pz;
+        out[3]! += a * px;
+        out[4]! += a * py;
+        out[5]! += a * pz;
+        out[6]! += b * px;
+        out[7]! += b * py;
+        out[8]! += b * pz;
+      }
+    }
+    for (let i = 3; i < 9; i++) out[i]! *= scale;
+  }
+
+  private root(mesh: number, absLevel: number): MiniNode {
+    let node = this.roots.get(mesh);
+    if (node) return node;
+    const plan = this.plan;
+    const v0 = plan.localVertexOffsets[mesh]!;
+    const nv = plan.localVertexOffsets[mesh + 1]! - v0;
+    const positions = new Float64Array(3 * nv);
+    for (let i = 0; i < nv; i++) {
+      const p = plan.localVertexPoints[v0 + i]!;
+      positions[3 * i] = this.points[3 * p]!;
+      positions[3 * i + 1] = this.points[3 * p + 1]!;
+      positions[3 * i + 2] = this.points[3 * p + 2]!;
+    }
+    const faces: number[][] = [];
+    for (let f = plan.localFaceOffsets[mesh]!; f < plan.localFaceOffsets[mesh + 1]!; f++) {
+      faces.push(Array.from(plan.localFaceVertices.subarray(plan.localFaceVertexOffsets[f]!, plan.localFaceVertexOffsets[f + 1]!)));
+    }
+    const c0 = plan.localCreaseOffsets[mesh]!;
+    const c1 = plan.localCreaseOffsets[mesh + 1]!;
+    const k0 = plan.localCornerOffsets[mesh]!;
+    const k1 = plan.localCornerOffsets[mesh + 1]!;
+    const cage = makeCage(positions, faces, {
+      creaseVertices: plan.localCreaseVertices.slice(2 * c0, 2 * c1),
+      creaseSharpness: plan.localCreaseSharpness.slice(c0, c1),
+      cornerVertices: plan.localCornerVertices.slice(k0, k1),
+      cornerSharpness: plan.localCornerSharpness.slice(k0, k1),
+      options: this.miniOptions,
+    });
+    node = this.node(cage, absLevel);
+    this.roots.set(mesh, node);
+    return node;
+  }
+
+  private node(cage: Cage, absLevel: number): MiniNode {
+    return { level: buildTopology(cage).level, positions: cage.positions, absLevel, children: new Map() };
+  }
+
+  private evalNode(node: MiniNode, face: number, s: number, t: number, scale: number, out: Float64Array): void {
+    const lv = node.level;
+    if (isRegularPatch(lv, face)) {
+      gatherGrid(lv, face, this.grid);
+      lineSharpness(lv, face, this.sharp);
+      this.evalPatch(node.positions, this.grid, this.sharp, s, t, scale, out);
+      return;
+    }
+    if (node.absLevel >= this.plan.finestLevel) {
+      this.evalInnermost(node, face, s, t, scale, out);
+      return;
+    }
+    const qx = s < 0.5 ? 0 : 1;
+    const qy = t < 0.5 ? 0 : 1;
+    if (!node.refined) {
+      const level = refineTopology(lv, this.miniOptions.creasing);
+      node.refined = { level, positions: interpolateLevel(lv, level, node.positions, 3, this.miniOptions) };
+    }
+    const R = node.refined;
+    const c = lv.faceOffsets[face]! + QUADRANT_CORNER[qy * 2 + qx]!;
+    const irr = irregularCorners(R.level, c);
+    const o = R.level.faceOffsets[c]!;
+    const ringVertex = irr.length === 1 ? R.level.faceVertices[o + irr[0]!]! : -1;
+    const useRing = ringVertex >= 0 && ringIsClean(R.level, ringVertex);
+    const key = useRing ? `r${ringVertex}` : `f${c}`;
+    let child = node.children.get(key);
+    if (!child) {
+      const around = useRing ? [ringVertex] : Array.from(R.level.faceVertices.subarray(o, o + 4));
+      child = this.extract(R.level, R.positions, faceNeighbourhood(R.level, around), node.absLevel + 1);
+      node.children.set(key, child);
+    }
+    this.evalNode(child.node, child.faceOf.get(c)!, 2 * s - qx, 2 * t - qy, 2 * scale, out);
+  }
+
+  /** A local mesh of the given faces of a level, with that level's sharpness as tags. */
+  private extract(lv: Level, P: Float64Array, faces: number[], absLevel: number): { node: MiniNode; faceOf: Map<number, number> } {
+    const localOf = new Map<number, number>();
+    const faceOf = new Map<number, number>();
+    const localFaces: number[][] = [];
+    const edges = new Set<number>();
+    for (const f of faces) {
+      faceOf.set(f, localFaces.length);
+      const face: number[] = [];
+      for (let q = lv.faceOffsets[f]!; q < lv.faceOffsets[f + 1]!; q++) {
+        const v = lv.faceVertices[q]!;
+        if (!localOf.has(v)) localOf.set(v, localOf.size);
+        face.push(localOf.get(v)!);
+        edges.add(lv.faceEdges[q]!);
+      }
+      localFaces.push(face);
+    }
+    const positions = new Float64Array(3 * localOf.size);
+    const cornerVertices: number[] = [];
+    const cornerSharpness: number[] = [];
+    for (const [v, i] of localOf) {
+      positions[3 * i] = P[3 * v]!;
+      positions[3 * i + 1] = P[3 * v + 1]!;
+      positions[3 * i + 2] = P[3 * v + 2]!;
+      if (lv.vertexSharpness[v]! > 0) {
+        cornerVertices.push(i);
+        cornerSharpness.push(lv.vertexSharpness[v]!);
+      }
+    }
+    const creaseVertices: number[] = [];
+    const creaseSharpness: number[] = [];
+    for (const e of edges) {
+      if (lv.edgeSharpness[e]! > 0) {
+        creaseVertices.push(localOf.get(lv.edgeVertices[2 * e]!)!, localOf.get(lv.edgeVertices[2 * e + 1]!)!);
+        creaseSharpness.push(lv.edgeSharpness[e]!);
+      }
+    }
+    const cage = makeCage(positions, localFaces, {
+      creaseVertices: Uint32Array.from(creaseVertices),
+      creaseSharpness: Float32Array.from(creaseSharpness),
+      cornerVertices: Uint32Array.from(cornerVertices),
+      cornerSharpness: Float32Array.from(cornerSharpness),
+      options: this.miniOptions,
+    });
+    return { node: this.node(cage, absLevel), faceOf };
+  }
+
+  /** Innermost cell: bilinear between the exact limit points of its four corners. */
+  private evalInnermost(node: MiniNode, face: number, s: number, t: number, scale: number, out: Float64Array): void {
+    const lv = node.level;
+    const o = lv.faceOffsets[face]!;
+    const L = INNER;
+    for (let k = 0; k < 4; k++) this.limitPoint(lv, node.positions, lv.faceVertices[o + k]!, L, 3 * k);
+    const w = [(1 - s) * (1 - t), s * (1 - t), s * t, (1 - s) * t];
+    for (let c = 0; c < 3; c++) {
+      out[c] = w[0]! * L[c]! + w[1]! * L[3 + c]! + w[2]! * L[6 + c]! + w[3]! * L[9 + c]!;
+      out[3 + c] = scale * ((1 - t) * (L[3 + c]! - L[c]!) + t * (L[6 + c]! - L[9 + c]!));
+      out[6 + c] = scale * ((1 - s) * (L[9 + c]! - L[c]!) + s * (L[6 + c]! - L[3 + c]!));
+    }
+  }
+
+  /** Limit position of vertex v of a local level (exact, by its rule's limit mask). */
+  private limitPoint(lv: Level, P: Float64Array, v: number, out: Float64Array, at: number): void {
+    const e0 = lv.vertexEdgeOffsets[v]!;
+    const eCount = lv.vertexEdgeOffsets[v + 1]! - e0;
+    const f0 = lv.vertexFaceOffsets[v]!;
+    const fCount = lv.vertexFaceOffsets[v + 1]! - f0;
+    const sharp = eCount <= this.sharpBuf.length ? this.sharpBuf : new Float32Array(eCount);
+    for (let i = 0; i < eCount; i++) sharp[i] = lv.edgeSharpness[lv.vertexEdges[e0 + i]!]!;
+    const m = this.mask;
+    limitVertexMask(m, lv.vertexRule[v]! as Rule, eCount, fCount, sharp, this.ends);
+    for (let c = 0; c < 3; c++) out[at + c] = m.vertex * P[3 * v + c]!;
+    if (m.hasEdgeWeights) {
+      for (let i = 0; i < eCount; i++) {
+        const e = lv.vertexEdges[e0 + i]!;
+        const far = lv.edgeVertices[2 * e] === v ? lv.edgeVertices[2 * e + 1]! : lv.edgeVertices[2 * e]!;
+        for (let c = 0; c < 3; c++) out[at + c]! += m.edge[i]! * P[3 * far + c]!;
+      }
+    }
+    if (m.hasFaceWeights) {
+      for (let i = 0; i < fCount; i++) {
+        const f = lv.vertexFaces[f0 + i]!;
+        const opposite = lv.faceVertices[lv.faceOffsets[f]! + ((lv.vertexFaceCorner[f0 + i]! + 2) & 3)]!;
+        for (let c = 0; c < 3; c++) out[at + c]! += m.face[i]! * P[3 * opposite + c]!;
+      }
+    }
+  }
+}
+
+const INNER = new Float64Array(12);
+
+function normalFromDerivatives(out: Float64Array): void {
+  const nx = out[4]! * out[8]! - out[5]! * out[7]!;
+  const ny = out[5]! * out[6]! - out[3]! * out[8]!;
+  const nz = out[3]! * out[7]! - out[4]! * out[6]!;
+  const len = Math.hypot(nx, ny, nz);
+  if (len > 0) {
+    out[9] = nx / len;
+    out[10] = ny / len;
+    out[11] = nz / len;
+  } else {
+    out[9] = out[10] = out[11] = 0;
+  }
+}
+
+const evaluators = new WeakMap<Plan, WeakMap<Float64Array, LimitEvaluator>>();
+
+/**
+ * The limit surface at (ptexFace, u, v): position, ∂/∂u, ∂/∂v and unit normal, or null where
+ * the face has no surface. Caches an evaluator per (plan, positions) pair.
+ */
+export function evaluateLimit(plan: Plan, points: Float64Array, ptexFace: number, u: number, v: number): LimitSample | null {
+  let byPoints = evaluators.get(plan);
+  if (!byPoints) evaluators.set(plan, (byPoints = new WeakMap()));
+  let ev = byPoints.get(points);
+  if (!ev) byPoints.set(points, (ev = new LimitEvaluator(plan, points)));
+  const out = new Float64Array(12);
+  if (!ev.evaluate(ptexFace, u, v, out)) return null;
+  return {
+    position: [out[0]!, out[1]!, out[2]!],
+    du: [out[3]!, out[4]!, out[5]!],
+    dv: [out[6]!, out[7]!, out[8]!],
+    normal: [out[9]!, out[10]!, out[11]!],
+  };
+}
+
+
