@@ -5,15 +5,19 @@
  * 70 for an internal error (a bug: please report it). Never a stack trace.
  */
 import { performance } from 'node:perf_hooks';
-import type { SubdivisionOptions } from '../mesh/cage.js';
+import { type SubdivisionOptions, makeCage } from '../mesh/cage.js';
 import { BUILTIN_CAGES } from '../mesh/builtin.js';
 import { CcError } from '../mesh/errors.js';
 import { writeObj } from '../mesh/obj.js';
-import { readObjFile, writeTextFile } from '../node/files.js';
+import { readObjFile, readTextFile, writeTextFile } from '../node/files.js';
 import { refineUniform } from '../refine/uniform.js';
 import { refinedCage } from '../refine/output.js';
 import { buildTopology } from '../topology/build.js';
 import { topologyStats } from '../topology/stats.js';
+import { buildPlan, planStats } from '../plan/plan.js';
+import { LimitEvaluator } from '../eval/limit.js';
+import { tessellateUniform } from '../tess/uniform.js';
+
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 
@@ -27,7 +31,14 @@ commands:
   refine IN.obj --level N -o OUT.obj   uniform Catmull-Clark refinement (OpenSubdiv-exact)
          [--boundary none|edge|edge-and-corner] [--creasing uniform|chaikin]
          [--triangles catmark|smooth] [--force]
-  info IN.obj [--json]                 what the cage is made of
+  (refine, info, limit and tessellate take --boundary, --creasing, --triangles)
+  info IN.obj [--json]                 what the cage is made of (and its patch plan)
+  limit IN.obj (--grid N | --samples FILE) -o OUT.txt
+                                       limit positions and normals, one line per sample:
+                                       ptexFace u v x y z nx ny nz
+  tessellate IN.obj --segments K -o OUT.obj
+                                       the limit surface, K×K per ptex face (K/2 for the
+                                       ptex faces of triangles and n-gons), shared vertices
   demo [--out DIR] [--level N]         refine the built-in cages and report
   help                                 this text
   version                              the version
@@ -148,9 +159,12 @@ function cmdInfo(argv: string[]): void {
   const options = { ...cage.options, ...overrides(args) };
   const topo = buildTopology({ ...cage, options }, { file: input });
   const s = topologyStats(topo.level, cage);
+  const t0 = performance.now();
+  const plan = planStats(buildPlan(cage, { ...options, file: input }));
+  const planMs = performance.now() - t0;
   const allWarnings = [...warnings.map((w) => `${input}:${w.line}: ${w.message}`), ...topo.warnings.map((w) => `${input}: ${w}`)];
   if (args.options.has('json')) {
-    console.log(JSON.stringify({ file: input, options, ...s, warnings: allWarnings }));
+    console.log(JSON.stringify({ file: input, options, ...s, plan: { ...plan, buildMs: planMs }, warnings: allWarnings }));
     return;
   }
   const hist = (h: Record<string, number>) =>
@@ -175,9 +189,93 @@ function cmdInfo(argv: string[]): void {
     `components           ${s.components}`,
     `closed manifold      ${s.closedManifold ? 'yes' : 'no'}`,
     `options              boundary ${options.boundary}, creasing ${options.creasing}, triangles ${options.triangles}`,
+    `plan                 ${plan.bytes} bytes, built in ${planMs.toFixed(1)} ms`,
+    `  faces              ${hist(plan.faces)}`,
+    `  ptex faces         ${plan.ptexFaces}`,
+    `  regions            ${plan.regions.patch} patches, ${plan.regions.ring} ring sections, ${plan.regions.local} local, ${plan.regions.none} without surface`,
+    `  rings              ${plan.rings} irregular rings, ${plan.localMeshes} local meshes`,
+    `  points             ${plan.points} (${plan.stencilEntries} stencil entries)`,
   ];
   console.log(lines.join('\n'));
   for (const w of allWarnings) console.error(`ccsubdiv: warning: ${w}`);
+}
+
+function loadPlan(input: string, args: Args) {
+  const { cage, warnings } = readObjFile(input);
+  printWarnings(warnings, input);
+  const options = { ...cage.options, ...overrides(args) };
+  const plan = buildPlan(cage, { ...options, file: input });
+  return { cage: { ...cage, options }, plan, evaluator: new LimitEvaluator(plan, cage.positions) };
+}
+
+function num(x: number): string {
+  return Number.isNaN(x) ? 'nan' : String(x);
+}
+
+function cmdLimit(argv: string[]): void {
+  const args = parseArgs(argv, ['grid', 'samples', 'o', 'output', 'boundary', 'creasing', 'triangles'], ['force']);
+  const input = oneInput(args, 'limit');
+  const out = str(args, 'o') ?? str(args, 'output');
+  if (out === undefined) throw new UsageError('limit needs an output file: -o OUT.txt (or -o - for standard output)');
+  const samplesFile = str(args, 'samples');
+  if ((samplesFile === undefined) === (str(args, 'grid') === undefined)) throw new UsageError('limit needs exactly one of --grid N and --samples FILE');
+  const grid = samplesFile === undefined ? intOption(args, 'grid', 2, 1025) : 0;
+  const { evaluator } = loadPlan(input, args);
+  const lines: string[] = [];
+  const o = new Float64Array(12);
+  const emit = (p: number, u: number, v: number) => {
+    const ok = evaluator.evaluate(p, u, v, o);
+    const vals = ok ? [o[0]!, o[1]!, o[2]!, o[9]!, o[10]!, o[11]!] : [NaN, NaN, NaN, NaN, NaN, NaN];
+    lines.push(`${p} ${num(u)} ${num(v)} ${vals.map(num).join(' ')}`);
+  };
+  if (samplesFile !== undefined) {
+    const text = readTextFile(samplesFile);
+    text.split(/\r?\n/).forEach((line, i) => {
+      const t = line.trim();
+      if (!t || t.startsWith('#')) return;
+      const parts = t.split(/\s+/);
+      const p = Number(parts[0]);
+      const u = Number(parts[1]);
+      const v = Number(parts[2]);
+      if (parts.length !== 3 || !Number.isInteger(p) || p < 0 || p >= evaluator.numPtexFaces || !(u >= 0 && u <= 1) || !(v >= 0 && v <= 1)) {
+        throw new CcError('parse', `expected 'ptexFace u v' with 0 <= ptexFace < ${evaluator.numPtexFaces} and u, v in [0, 1], got '${t}'`, { file: samplesFile, line: i + 1 });
+      }
+      emit(p, u, v);
+    });
+  } else {
+    for (let p = 0; p < evaluator.numPtexFaces; p++) {
+      for (let j = 0; j < grid; j++) for (let i = 0; i < grid; i++) emit(p, i / (grid - 1), j / (grid - 1));
+    }
+  }
+  const text = lines.join('\n') + (lines.length ? '\n' : '');
+  if (out === '-') process.stdout.write(text);
+  else {
+    writeTextFile(out, text, { force: args.options.has('force'), protect: [input, ...(samplesFile ? [samplesFile] : [])] });
+    console.log(`${out}: ${lines.length} samples`);
+  }
+}
+
+function cmdTessellate(argv: string[]): void {
+  const args = parseArgs(argv, ['segments', 'o', 'output', 'boundary', 'creasing', 'triangles'], ['force']);
+  const input = oneInput(args, 'tessellate');
+  const out = str(args, 'o') ?? str(args, 'output');
+  if (out === undefined) throw new UsageError('tessellate needs an output file: -o OUT.obj (or -o - for standard output)');
+  const K = intOption(args, 'segments', 1, 1024);
+  const { cage, plan, evaluator } = loadPlan(input, args);
+  const t0 = performance.now();
+  const mesh = tessellateUniform(plan, buildTopology(cage).level, evaluator, K);
+  const ms = performance.now() - t0;
+  const faces: number[][] = [];
+  for (let i = 0; i < mesh.triangles.length; i += 3) faces.push([mesh.triangles[i]!, mesh.triangles[i + 1]!, mesh.triangles[i + 2]!]);
+  const text = writeObj(makeCage(mesh.positions, faces), {
+    normals: mesh.normals,
+    header: `ccsubdiv ${VERSION}: limit surface of ${input}, ${K} segments per ptex face`,
+  });
+  if (out === '-') process.stdout.write(text);
+  else {
+    writeTextFile(out, text, { force: args.options.has('force'), protect: [input] });
+    console.log(`${out}: ${mesh.positions.length / 3} vertices, ${faces.length} triangles (${ms.toFixed(1)} ms)`);
+  }
 }
 
 function cmdDemo(argv: string[]): void {
@@ -214,6 +312,12 @@ export function main(argv: string[]): number {
         return 0;
       case 'info':
         cmdInfo(rest);
+        return 0;
+      case 'limit':
+        cmdLimit(rest);
+        return 0;
+      case 'tessellate':
+        cmdTessellate(rest);
         return 0;
       case 'demo':
         cmdDemo(rest);

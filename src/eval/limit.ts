@@ -205,6 +205,15 @@ export class LimitEvaluator {
       this.evalInnermost(node, face, s, t, scale, out);
       return;
     }
+    // A sample exactly on an irregular corner: the surface passes through that vertex's limit
+    // point, so no further subdivision is needed (and a 9×9 grid never recurses deeply).
+    if ((s === 0 || s === 1) && (t === 0 || t === 1)) {
+      const k = s === 0 ? (t === 0 ? 0 : 3) : t === 0 ? 1 : 2;
+      if (irregularCorners(lv, face).includes(k) && this.limitIsExact(lv, lv.faceVertices[lv.faceOffsets[face]! + k]!)) {
+        this.evalCorner(node, face, k, scale, out);
+        return;
+      }
+    }
     const qx = s < 0.5 ? 0 : 1;
     const qy = t < 0.5 ? 0 : 1;
     if (!node.refined) {
@@ -286,6 +295,106 @@ export class LimitEvaluator {
       out[3 + c] = scale * ((1 - t) * (L[3 + c]! - L[c]!) + t * (L[6 + c]! - L[9 + c]!));
       out[6 + c] = scale * ((1 - s) * (L[9 + c]! - L[c]!) + s * (L[6 + c]! - L[3 + c]!));
     }
+  }
+
+  /**
+   * At corner k of a cell whose vertex is irregular: the exact limit point; the tangents are
+   * the cell's edge chords to its neighbouring corners' limit points, projected onto the exact
+   * limit tangent plane where the vertex is smooth and ordered (elsewhere used as they are).
+   */
+  private evalCorner(node: MiniNode, face: number, k: number, scale: number, out: Float64Array): void {
+    const lv = node.level;
+    const o = lv.faceOffsets[face]!;
+    const L = INNER;
+    for (let i = 0; i < 4; i++) this.limitPoint(lv, node.positions, lv.faceVertices[o + i]!, L, 3 * i);
+    // Chords along the cell's u and v edges at corner k, pointing toward +u and +v.
+    const next = (k + 1) & 3;
+    const prev = (k + 3) & 3;
+    const du = [0, 0, 0];
+    const dv = [0, 0, 0];
+    for (let c = 0; c < 3; c++) {
+      const a = L[3 * next + c]! - L[3 * k + c]!;
+      const b = L[3 * prev + c]! - L[3 * k + c]!;
+      // Corner 0: next is +u, prev is +v; corner 1: next is +v, prev is −u; and so on around.
+      const [uc, vc] = k === 0 ? [a, b] : k === 1 ? [-b, a] : k === 2 ? [-a, -b] : [b, -a];
+      du[c] = scale * uc;
+      dv[c] = scale * vc;
+      out[c] = L[3 * k + c]!;
+    }
+    const v = lv.faceVertices[o + k]!;
+    const n = this.smoothLimitNormal(lv, node.positions, v);
+    if (n) {
+      const cross = [du[1]! * dv[2]! - du[2]! * dv[1]!, du[2]! * dv[0]! - du[0]! * dv[2]!, du[0]! * dv[1]! - du[1]! * dv[0]!];
+      if (cross[0]! * n[0]! + cross[1]! * n[1]! + cross[2]! * n[2]! < 0) for (let c = 0; c < 3; c++) n[c] = -n[c]!;
+      for (const d of [du, dv]) {
+        const dot = d[0]! * n[0]! + d[1]! * n[1]! + d[2]! * n[2]!;
+        for (let c = 0; c < 3; c++) d[c] = d[c]! - dot * n[c]!;
+      }
+    }
+    for (let c = 0; c < 3; c++) {
+      out[3 + c] = du[c]!;
+      out[6 + c] = dv[c]!;
+    }
+  }
+
+  /**
+   * Whether the limit mask of v is exact at this level: a smooth vertex (valence ≥ 3, quads,
+   * no sharp edge — its 1-ring then refines by the smooth rules alone), or an infinitely sharp
+   * corner (which never moves).
+   */
+  private limitIsExact(lv: Level, v: number): boolean {
+    if (lv.vertexNonManifold[v]) return false;
+    const rule = lv.vertexRule[v]!;
+    if (rule === 8) return lv.vertexSharpness[v]! >= 10;
+    if (rule !== 1) return false;
+    const e0 = lv.vertexEdgeOffsets[v]!;
+    const e1 = lv.vertexEdgeOffsets[v + 1]!;
+    const f0 = lv.vertexFaceOffsets[v]!;
+    const f1 = lv.vertexFaceOffsets[v + 1]!;
+    if (f1 - f0 < 3 || e1 - e0 !== f1 - f0) return false;
+    for (let k = e0; k < e1; k++) if (lv.edgeSharpness[lv.vertexEdges[k]!]! > 0) return false;
+    for (let k = f0; k < f1; k++) {
+      const f = lv.vertexFaces[k]!;
+      if (lv.faceOffsets[f + 1]! - lv.faceOffsets[f]! !== 4) return false;
+    }
+    return true;
+  }
+
+  /**
+   * Unit limit normal of a smooth, rotationally ordered vertex from the Catmull-Clark limit
+   * tangent masks (as OpenSubdiv's), or null where those do not apply.
+   */
+  private smoothLimitNormal(lv: Level, P: Float64Array, v: number): number[] | null {
+    const rule = lv.vertexRule[v]!;
+    if (!lv.vertexOrdered[v] || (rule !== 1 && rule !== 2)) return null;
+    const e0 = lv.vertexEdgeOffsets[v]!;
+    const f0 = lv.vertexFaceOffsets[v]!;
+    const n = lv.vertexFaceOffsets[v + 1]! - f0;
+    if (n < 3 || lv.vertexEdgeOffsets[v + 1]! - e0 !== n) return null;
+    const t1 = [0, 0, 0];
+    const t2 = [0, 0, 0];
+    const theta = (2 * Math.PI) / n;
+    const lambda = 5 / 16 + (Math.cos(theta) + Math.cos(theta / 2) * Math.sqrt(2 * (9 + Math.cos(theta)))) / 16;
+    const faceScale = 1 / (4 * lambda - 1);
+    for (let i = 0; i < n; i++) {
+      const e = lv.vertexEdges[e0 + i]!;
+      const far = lv.edgeVertices[2 * e] === v ? lv.edgeVertices[2 * e + 1]! : lv.edgeVertices[2 * e]!;
+      const f = lv.vertexFaces[f0 + i]!;
+      const opp = lv.faceVertices[lv.faceOffsets[f]! + ((lv.vertexFaceCorner[f0 + i]! + 2) & 3)]!;
+      const ew1 = 4 * Math.cos(i * theta);
+      const fw1 = faceScale * (Math.cos(i * theta) + Math.cos((i + 1) * theta));
+      const ew2 = 4 * Math.cos((i - 1) * theta);
+      const fw2 = faceScale * (Math.cos((i - 1) * theta) + Math.cos(i * theta));
+      for (let c = 0; c < 3; c++) {
+        t1[c]! += ew1 * P[3 * far + c]! + fw1 * P[3 * opp + c]!;
+        t2[c]! += ew2 * P[3 * far + c]! + fw2 * P[3 * opp + c]!;
+      }
+    }
+    const nx = t1[1]! * t2[2]! - t1[2]! * t2[1]!;
+    const ny = t1[2]! * t2[0]! - t1[0]! * t2[2]!;
+    const nz = t1[0]! * t2[1]! - t1[1]! * t2[0]!;
+    const len = Math.hypot(nx, ny, nz);
+    return len > 0 ? [nx / len, ny / len, nz / len] : null;
   }
 
   /** Limit position of vertex v of a local level (exact, by its rule's limit mask). */
