@@ -1,7 +1,7 @@
-// Reader for the binary output of `osd_harness refine` (test/conformance/osd_harness.cpp)
-// and helpers that build and run the harness.
+// Readers for the binary output of `osd_harness refine` and `osd_harness limit`
+// (test/conformance/osd_harness.cpp) and helpers that build and run the harness.
 //
-// Layout (little-endian, no padding):
+// `refine` layout (little-endian, no padding):
 //   char[4] "OSDR"; int32 version (=1); int32 numLevels
 //   per level:
 //     int32 level, numVertices, numFaces, numFaceVertexIndices
@@ -13,6 +13,13 @@
 //     int32[numEdges*2] edgeVertices
 //     float32[numEdges] edgeSharpness
 //     float32[numVertices] vertexSharpness
+//
+// `limit` layout (little-endian, no padding):
+//   char[4] "OSDL"; int32 version (=1); int32 numPtexFaces; int32 N
+//   per sample (numPtexFaces*N*N; ptex face by ptex face, then j (v) by i (u),
+//   u = i/(N-1), v = j/(N-1)):
+//     float64[3] P, float64[3] du, float64[3] dv, float64[3] normal
+//     int8 found, int8 depth, int8 kind, int8 boundary    (100 bytes per sample)
 
 import { execFileSync } from "node:child_process";
 import { mkdtempSync, readFileSync, rmSync } from "node:fs";
@@ -147,6 +154,93 @@ export function readOsdRefineResult(buf: Uint8Array): OsdLevel[] {
   return levels;
 }
 
+/** Sample kinds of `osd_harness limit` (the `kind` byte). */
+export const OsdPatchKind = {
+  /** No patch: a hole, or a face OpenSubdiv gives no limit surface (e.g. boundary faces with boundary none). */
+  none: 0,
+  /** A regular B-spline patch (PatchDescriptor REGULAR), possibly with boundary edges. */
+  regular: 1,
+  /** An end cap around an extraordinary feature at the isolation level (GREGORY_BASIS). */
+  endCap: 2,
+  /** Any other patch type. */
+  other: 3,
+} as const;
+
+/** The limit surface by Far::PatchTable, sampled on an N×N grid of every ptex face. */
+export interface OsdLimitResult {
+  ptexFaces: number;
+  N: number;
+  /** x,y,z per sample; NaN where found is 0. Sample s = (face*N + j)*N + i, u = i/(N-1), v = j/(N-1). */
+  P: Float64Array;
+  /** dP/du w.r.t. the ptex face's u, 3 per sample. */
+  du: Float64Array;
+  /** dP/dv w.r.t. the ptex face's v, 3 per sample. */
+  dv: Float64Array;
+  /** normalize(du × dv), 3 per sample; the zero vector where du × dv degenerates. */
+  normal: Float64Array;
+  /** 1 where a patch was found, else 0. */
+  found: Uint8Array;
+  /** PatchParam::GetDepth() of the patch (from the base face; ≥ 1 in sub-faces of non-quads), -1 if none. */
+  depth: Int8Array;
+  /** OsdPatchKind of the patch. */
+  kind: Uint8Array;
+  /** PatchParam::GetBoundary() of the patch: bit k set if patch edge k is a boundary / inf-sharp edge. */
+  boundary: Uint8Array;
+}
+
+const LIMIT_MAGIC = "OSDL";
+const LIMIT_VERSION = 1;
+const LIMIT_SAMPLE_BYTES = 12 * 8 + 4;
+
+/** Parses the file written by `osd_harness limit`; throws on any malformed input. */
+export function readOsdLimitResult(buf: Uint8Array): OsdLimitResult {
+  const c = new Cursor(buf);
+  const magic = String.fromCharCode(...c.bytes(4, "magic"));
+  if (magic !== LIMIT_MAGIC) {
+    throw new Error(`osd limit result: bad magic ${JSON.stringify(magic)} (expected "${LIMIT_MAGIC}")`);
+  }
+  const version = c.int32("version");
+  if (version !== LIMIT_VERSION) {
+    throw new Error(`osd limit result: unsupported version ${version} (expected ${LIMIT_VERSION})`);
+  }
+  const ptexFaces = c.count("numPtexFaces");
+  const N = c.count("N");
+  if (N < 2) throw new Error(`osd limit result: grid size N=${N} (expected >= 2)`);
+  const S = ptexFaces * N * N;
+  if (c.remaining !== S * LIMIT_SAMPLE_BYTES) {
+    throw new Error(
+      `osd limit result: ${c.remaining} bytes of samples, expected ${S * LIMIT_SAMPLE_BYTES} ` +
+        `(${ptexFaces} ptex faces x ${N}x${N} samples x ${LIMIT_SAMPLE_BYTES} bytes)`,
+    );
+  }
+  const raw = c.bytes(S * LIMIT_SAMPLE_BYTES, "samples");
+  const view = new DataView(raw.buffer, raw.byteOffset, raw.byteLength);
+  const P = new Float64Array(3 * S);
+  const du = new Float64Array(3 * S);
+  const dv = new Float64Array(3 * S);
+  const normal = new Float64Array(3 * S);
+  const found = new Uint8Array(S);
+  const depth = new Int8Array(S);
+  const kind = new Uint8Array(S);
+  const boundary = new Uint8Array(S);
+  for (let s = 0, o = 0; s < S; s++) {
+    for (let k = 0; k < 3; k++, o += 8) P[3 * s + k] = view.getFloat64(o, true);
+    for (let k = 0; k < 3; k++, o += 8) du[3 * s + k] = view.getFloat64(o, true);
+    for (let k = 0; k < 3; k++, o += 8) dv[3 * s + k] = view.getFloat64(o, true);
+    for (let k = 0; k < 3; k++, o += 8) normal[3 * s + k] = view.getFloat64(o, true);
+    const f = view.getInt8(o);
+    if (f !== 0 && f !== 1) throw new Error(`osd limit result: sample ${s}: found flag ${f} (expected 0 or 1)`);
+    found[s] = f;
+    depth[s] = view.getInt8(o + 1);
+    const k = view.getInt8(o + 2);
+    if (k < 0 || k > 3) throw new Error(`osd limit result: sample ${s}: patch kind ${k} (expected 0..3)`);
+    kind[s] = k;
+    boundary[s] = view.getUint8(o + 3);
+    o += 4;
+  }
+  return { ptexFaces, N, P, du, dv, normal, found, depth, kind, boundary };
+}
+
 /** Repository root, derived from this file's location (test/conformance/). */
 export const repoRoot: string = fileURLToPath(new URL("../../", import.meta.url));
 export const osdHarnessBinary: string = join(repoRoot, "build", "osd_harness");
@@ -217,6 +311,58 @@ export function runOsdRefine(
     const { stdout } = runOsdHarness(["refine", objPath, "--level", String(level), "-o", out, ...extraArgs]);
     const summary = JSON.parse(stdout) as OsdRefineSummary;
     return { levels: readOsdRefineResult(new Uint8Array(readFileSync(out))), summary };
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+}
+
+/** Summary line printed by `osd_harness limit`. */
+export interface OsdLimitSummary {
+  file: string;
+  ptexFaces: number;
+  N: number;
+  samples: number;
+  found: number;
+  /** Isolation level used (the requested one, clamped to 10). */
+  isolation: number;
+  requestedIsolation: number;
+  maxLevel: number;
+  endCap: string;
+  patchPrecision: string;
+  legacySharpCorners: boolean;
+  /** Patch count per PatchDescriptor type name, e.g. { REGULAR: 648, GREGORY_BASIS: 24 }. */
+  patchesByType: Record<string, number>;
+  numPatches: number;
+  refinedVertices: number;
+  localPoints: number;
+  samplesByKind: { none: number; regular: number; endCap: number; other: number };
+  /** Samples whose normal is the zero vector (du, dv parallel within 1e-6 or zero). */
+  zeroNormals: number;
+  maxDepth: number;
+  ptexFacesWithoutSurface: number;
+  ptexFacesPartlyWithoutSurface: number;
+  ms: { patchTable: number; vertices: number; samples: number };
+  sdc: { scheme: string; boundary: string; creasing: string; triangles: string; fvarLinear: string };
+  osdVersion: number;
+  warnings: string[];
+  ignoredTags: string[];
+}
+
+/**
+ * Runs `osd_harness limit objPath --grid N [...extraArgs]` (e.g. `--isolation 6`,
+ * `--boundary none`) into a temporary file and returns the samples plus the JSON summary.
+ */
+export function runOsdLimit(
+  objPath: string,
+  N: number,
+  extraArgs: string[] = [],
+): { limit: OsdLimitResult; summary: OsdLimitSummary } {
+  const dir = mkdtempSync(join(tmpdir(), "osd-harness-"));
+  try {
+    const out = join(dir, "limit.bin");
+    const { stdout } = runOsdHarness(["limit", objPath, "--grid", String(N), "-o", out, ...extraArgs]);
+    const summary = JSON.parse(stdout) as OsdLimitSummary;
+    return { limit: readOsdLimitResult(new Uint8Array(readFileSync(out))), summary };
   } finally {
     rmSync(dir, { recursive: true, force: true });
   }

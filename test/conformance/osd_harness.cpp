@@ -16,12 +16,80 @@
 //       RefineUniform and float PrimvarRefiner interpolation; one JSON line.
 //   osd_harness info FILE.obj [overrides]
 //       level-0 topology counts and the Sdc options in use; one JSON line.
+//   osd_harness limit FILE.obj --grid N -o OUT.bin [--isolation L] [limit options] [overrides]
+//       the limit surface by Far::PatchTable (adaptive refinement to isolation
+//       level L, Gregory-basis end caps, double precision) sampled on an N x N
+//       grid of every ptex face; writes OUT.bin (layout below) and one JSON line.
+//   osd_harness plantime FILE.obj [--isolation L] [--reps R] [limit options] [overrides]
+//       median timings (R reps after 1 warm-up) of building everything `limit`
+//       evaluates with, plus a stencil table for the refined vertices and local
+//       points; table sizes in bytes; one JSON line.
 //
 // Overrides (applied after the file's tags):
 //   --boundary none|edge|edge-and-corner   (edge == edge-only)
 //   --creasing uniform|chaikin
 //   --triangles catmark|smooth
 //   --validate          ask the factory for full topology validation
+//
+// Limit options (modes limit and plantime):
+//   --isolation L           adaptive isolation level, default 10; values above
+//                           10 (PatchTableFactory's maximum) are clamped to 10
+//   --legacy-sharp-corners  PatchTableFactory's legacy sharp patches at smooth
+//                           corners (its default, not the true limit surface);
+//                           off unless given
+//
+// Patch table set-up of `limit` and `plantime` (Far, OpenSubdiv 3.5):
+//   TopologyRefiner::RefineAdaptive(PatchTableFactory::Options::
+//   GetRefineAdaptiveOptions()): isolationLevel L, useSingleCreasePatch false,
+//   useInfSharpPatch true, considerFVarChannels false.
+//   PatchTableFactory::Options(L): endCapType ENDCAP_GREGORY_BASIS (the most
+//   accurate end cap 3.5 offers; BSPLINE_BASIS and BILINEAR_BASIS approximate
+//   more coarsely, LEGACY_GREGORY is the 2.x form of the same patch),
+//   useInfSharpPatch true, useSingleCreasePatch false, generateAllLevels
+//   false, shareEndCapPatchPoints true (default), patch precision double,
+//   generateLegacySharpCornerPatches false (unless --legacy-sharp-corners),
+//   no varying or face-varying tables.
+//   Vertex buffer = all refined vertices (level 0..L, PrimvarRefinerReal<double>)
+//   followed by the local points (end-cap points), computed with
+//   PatchTable::GetLocalPointStencilTable<double>().
+//
+// Sampling of `limit`: ptex faces in Far::PtexIndices order (a quad is one
+// ptex face; an n-gon, triangles included, is n ptex faces, sub-face i at its
+// corner i); per ptex face an N x N grid, v-major: for j in 0..N-1, for i in
+// 0..N-1: u = i/(N-1), v = j/(N-1). Each sample: PatchMap::FindPatch(face, u, v),
+// PatchTable::EvaluateBasis(handle, u, v, wP, wDu, wDv) on the patch's
+// control vertices. EvaluateBasis maps (u,v) into the patch's sub-domain
+// (PatchParam::Normalize) and scales the derivative weights by 2^depth, which
+// gives derivatives with respect to the ptex face's (u,v) for patches of quad
+// faces. For patches of non-quad faces (PatchParam::NonQuadRoot) the sub-face
+// covers the ptex face at depth 1, not at depth 0, but the scale is still
+// 2^depth: such derivatives come out twice d/du of the ptex face. The harness
+// halves them, so du/dv are always d/du and d/dv of the ptex face (checked
+// against finite differences).
+// normal = normalize(du x dv); the zero vector where |du x dv| <= 1e-6 |du||dv|
+// (du, dv parallel or zero; see kNormalSinEps).
+// Isolation L bounds the surface's exactness: the regular patches are exact,
+// the Gregory end caps (the 2^-L corner of a ptex face at each extraordinary
+// vertex) interpolate the exact limit point and tangent plane at the vertex
+// only, and semi-sharp creases sharper than L are cut off at level L. At L = 0
+// non-quad faces get no patches at all (a warning says so).
+//
+// `plantime` times, per rep: createMs = TopologyRefinerFactory::Create;
+// refineMs = RefineAdaptive; patchTableMs = PatchTableFactory::Create;
+// stencilTableMs = StencilTableFactoryReal<double>::Create (INTERPOLATE_VERTEX,
+// generateOffsets true, generateIntermediateLevels *true*, maxLevel = the
+// refiner's) + AppendLocalPointStencilTable (factorized); totalMs = their sum.
+// Intermediate levels are needed because adaptive patches index vertices of
+// every level (Osd::Mesh does the same); with generateIntermediateLevels false
+// AppendLocalPointStencilTable rejects the base table and returns NULL.
+// patchMapMs (PatchMap construction) is reported but not in totalMs.
+// patchTableBytes = patch control vertex indices (4 B each) + PatchParams (8 B)
+// + sharpness indices (4 B) and values (4 B) + quad offsets and vertex
+// valences (4 B; legacy Gregory only, empty here) + the local point stencil
+// table; stencilTableBytes = the appended table (refined vertices + local
+// points); a stencil table counts sizes (4 B), offsets (4 B), control indices
+// (4 B) and weights (8 B, double). Patch array descriptors, vector capacity
+// slack and object headers are not counted.
 //
 // Binary layout of OUT.bin (little-endian, no padding):
 //   char[4] "OSDR"; int32 version (=1); int32 numLevels (=N)
@@ -36,10 +104,32 @@
 //     float32[numEdges]           edge sharpness (TopologyLevel::GetEdgeSharpness)
 //     float32[numVertices]        vertex sharpness (TopologyLevel::GetVertexSharpness)
 //
+// Binary layout of the `limit` OUT.bin (little-endian, no padding):
+//   char[4] "OSDL"; int32 version (=1); int32 numPtexFaces; int32 N
+//   per sample (numPtexFaces*N*N, ptex face by ptex face, v-major grid):
+//     float64[3] P, float64[3] dP/du, float64[3] dP/dv, float64[3] unit normal
+//     int8 found     1 if PatchMap::FindPatch found a patch, else 0 (holes,
+//                    faces without a limit surface such as boundary faces with
+//                    --boundary none); the 12 doubles are then NaN
+//     int8 depth     PatchParam::GetDepth() of the patch (counted from the base
+//                    face, so >= 1 for sub-faces of non-quads); -1 if not found
+//     int8 kind      0 none, 1 regular (PatchDescriptor REGULAR, a B-spline
+//                    patch), 2 end cap (GREGORY_BASIS), 3 other patch types
+//     int8 boundary  PatchParam::GetBoundary(), the patch's boundary edge mask
+//                    (bit k: edge k of the patch is a boundary or infinitely
+//                    sharp); 0 if not found
+//   100 bytes per sample; files over 2 GiB are refused (exit 2).
+//
 // Exit status: 0 on success, 2 on any error (one line on stderr).
 
 #include <opensubdiv/far/error.h>
+#include <opensubdiv/far/patchMap.h>
+#include <opensubdiv/far/patchTable.h>
+#include <opensubdiv/far/patchTableFactory.h>
 #include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/ptexIndices.h>
+#include <opensubdiv/far/stencilTable.h>
+#include <opensubdiv/far/stencilTableFactory.h>
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
 #include <opensubdiv/sdc/options.h>
@@ -57,6 +147,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <new>
@@ -91,12 +182,17 @@ const char* kUsage =
     "  osd_harness refine FILE.obj --level N -o OUT.bin [overrides]\n"
     "  osd_harness time   FILE.obj --level N [--reps R] [overrides]\n"
     "  osd_harness info   FILE.obj [overrides]\n"
+    "  osd_harness limit  FILE.obj --grid N -o OUT.bin [--isolation L] [limit options] [overrides]\n"
+    "  osd_harness plantime FILE.obj [--isolation L] [--reps R] [limit options] [overrides]\n"
     "overrides:\n"
     "  --boundary none|edge|edge-and-corner\n"
     "  --creasing uniform|chaikin\n"
     "  --triangles catmark|smooth\n"
     "  --validate         (full topology validation in the factory)\n"
-    "N is 1..15, R is 1..100000 (default 7, after 1 warm-up).\n";
+    "limit options:\n"
+    "  --legacy-sharp-corners  (sharp patches at smooth corners, Far's legacy default)\n"
+    "--level N is 1..15, R is 1..100000 (default 7, after 1 warm-up),\n"
+    "--grid N is 2..1024, --isolation L is 0..15 (default 10; above 10 clamped to 10).\n";
 
 //------------------------------------------------------------------------------
 // OpenSubdiv message capture (Far::SetErrorCallback / SetWarningCallback)
@@ -595,6 +691,9 @@ struct Args {
     int level = -1;
     int reps = 7;
     bool hasReps = false;
+    int grid = -1;
+    int isolation = 10;
+    bool legacySharpCorners = false;
     Overrides ov;
 };
 
@@ -894,6 +993,426 @@ int modeInfo(const Args& a) {
 }
 
 //------------------------------------------------------------------------------
+// Adaptive refinement and patch table (modes limit and plantime)
+//------------------------------------------------------------------------------
+
+// PatchTableFactory::Options::maxIsolationLevel is documented as "max. 10";
+// AdaptiveOptions holds 4 bits (0..15) but patch tables stop at 10.
+const int kMaxIsolation = 10;
+
+int effectiveIsolation(int requested, std::vector<std::string>& notes) {
+    if (requested > kMaxIsolation) {
+        notes.push_back("isolation " + std::to_string(requested) + " clamped to " +
+                        std::to_string(kMaxIsolation) + " (PatchTableFactory maximum)");
+        return kMaxIsolation;
+    }
+    return requested;
+}
+
+Far::PatchTableFactory::Options limitPatchOptions(int isolation, bool legacySharpCorners) {
+    typedef Far::PatchTableFactory::Options PO;
+    PO po(static_cast<unsigned int>(isolation));
+    po.SetEndCapType(PO::ENDCAP_GREGORY_BASIS);
+    po.useInfSharpPatch = true;
+    po.useSingleCreasePatch = false;
+    po.generateAllLevels = false;
+    po.shareEndCapPatchPoints = true;  // the default
+    po.SetPatchPrecision<double>();
+    po.generateVaryingTables = false;
+    po.generateVaryingLocalPoints = false;
+    po.generateFVarTables = false;
+    po.generateLegacySharpCornerPatches = legacySharpCorners ? 1 : 0;
+    return po;
+}
+
+Far::TopologyRefiner::AdaptiveOptions limitAdaptiveOptions(const Far::PatchTableFactory::Options& po) {
+    Far::TopologyRefiner::AdaptiveOptions ao = po.GetRefineAdaptiveOptions();
+    ao.useSingleCreasePatch = false;
+    ao.useInfSharpPatch = true;
+    ao.considerFVarChannels = false;
+    return ao;
+}
+
+const char* patchTypeName(Far::PatchDescriptor::Type t) {
+    switch (t) {
+        case Far::PatchDescriptor::NON_PATCH: return "NON_PATCH";
+        case Far::PatchDescriptor::POINTS: return "POINTS";
+        case Far::PatchDescriptor::LINES: return "LINES";
+        case Far::PatchDescriptor::QUADS: return "QUADS";
+        case Far::PatchDescriptor::TRIANGLES: return "TRIANGLES";
+        case Far::PatchDescriptor::LOOP: return "LOOP";
+        case Far::PatchDescriptor::REGULAR: return "REGULAR";
+        case Far::PatchDescriptor::GREGORY: return "GREGORY";
+        case Far::PatchDescriptor::GREGORY_BOUNDARY: return "GREGORY_BOUNDARY";
+        case Far::PatchDescriptor::GREGORY_BASIS: return "GREGORY_BASIS";
+        case Far::PatchDescriptor::GREGORY_TRIANGLE: return "GREGORY_TRIANGLE";
+    }
+    return "UNKNOWN";
+}
+
+// Sample kinds in the `limit` output.
+enum SampleKind { KIND_NONE = 0, KIND_REGULAR = 1, KIND_END_CAP = 2, KIND_OTHER = 3 };
+
+int sampleKind(Far::PatchDescriptor::Type t) {
+    if (t == Far::PatchDescriptor::REGULAR) return KIND_REGULAR;
+    if (t == Far::PatchDescriptor::GREGORY_BASIS) return KIND_END_CAP;
+    return KIND_OTHER;
+}
+
+std::string patchesByTypeJson(const Far::PatchTable& t) {
+    std::map<std::string, int> counts;
+    for (int a = 0; a < t.GetNumPatchArrays(); ++a)
+        counts[patchTypeName(t.GetPatchArrayDescriptor(a).GetType())] += t.GetNumPatches(a);
+    std::string j = "{";
+    bool first = true;
+    for (auto& kv : counts) {
+        if (!first) j += ",";
+        first = false;
+        j += jsonString(kv.first) + ":" + std::to_string(kv.second);
+    }
+    return j + "}";
+}
+
+[[noreturn]] void failPatchTable(const std::string& path, const std::string& what) {
+    std::string msg = path + ":0: " + what;
+    for (const std::string& w : g_osdMessages) msg += "; " + w;
+    fail(msg);
+}
+
+template <class REAL>
+size_t stencilTableBytes(const Far::StencilTableReal<REAL>* st) {
+    if (!st) return 0;
+    return st->GetSizes().size() * sizeof(int) + st->GetOffsets().size() * sizeof(Far::Index) +
+           st->GetControlIndices().size() * sizeof(Far::Index) + st->GetWeights().size() * sizeof(REAL);
+}
+
+// Bytes of the patch table's public arrays: patch control vertex indices,
+// patch params, sharpness indices and values, quad offsets and vertex valences
+// (legacy Gregory only, empty here) and the local point stencil table.
+size_t patchTableBytes(const Far::PatchTable& t) {
+    return t.GetPatchControlVerticesTable().size() * sizeof(Far::Index) +
+           t.GetPatchParamTable().size() * sizeof(Far::PatchParam) +
+           t.GetSharpnessIndexTable().size() * sizeof(Far::Index) +
+           t.GetSharpnessValues().size() * sizeof(float) +
+           t.GetQuadOffsetsTable().size() * sizeof(unsigned int) +
+           t.GetVertexValenceTable().size() * sizeof(Far::Index) +
+           stencilTableBytes(t.GetLocalPointStencilTable<double>());
+}
+
+// du and dv closer to parallel than this (sine of their angle) give a zero
+// normal. Where the limit tangents are collinear (smooth boundary corners,
+// some valence-2 and non-manifold vertices) |du x dv| / (|du||dv|) comes out
+// as rounding noise, 1e-16..1e-8 on the shapes of the conformance set, while
+// genuine angles start near 1e-3 (high-valence vertices).
+const double kNormalSinEps = 1e-6;
+
+int modeLimit(const Args& a) {
+    typedef std::chrono::steady_clock Clock;
+    auto ms = [](Clock::time_point t0, Clock::time_point t1) {
+        return std::chrono::duration<double, std::milli>(t1 - t0).count();
+    };
+    Mesh m = parseObj(a.file);
+    Setup s;
+    buildSetup(a.file, m, a.ov, s);
+    std::vector<std::string> notes;
+    const int iso = effectiveIsolation(a.isolation, notes);
+
+    Clock::time_point t0 = Clock::now();
+    std::unique_ptr<Far::TopologyRefiner> refiner(createRefiner(s, a.ov.validate));
+    if (!refiner) failCreate(a.file);
+    const Far::PatchTableFactory::Options po = limitPatchOptions(iso, a.legacySharpCorners);
+    refiner->RefineAdaptive(limitAdaptiveOptions(po));
+    std::unique_ptr<const Far::PatchTable> table(Far::PatchTableFactory::Create(*refiner, po));
+    if (!table) failPatchTable(a.file, "OpenSubdiv could not create the patch table");
+    Clock::time_point t1 = Clock::now();
+
+    // One buffer: refined vertices of every level, then the local points.
+    const int nRefined = refiner->GetNumVerticesTotal();
+    const int nLocal = table->GetNumLocalPoints();
+    std::vector<PointD> verts(static_cast<size_t>(nRefined) + static_cast<size_t>(nLocal));
+    const int nv0 = refiner->GetLevel(0).GetNumVertices();
+    for (int i = 0; i < nv0; ++i)
+        for (int k = 0; k < 3; ++k) verts[i].p[k] = m.positions[3 * i + k];
+    {
+        Far::PrimvarRefinerReal<double> primvar(*refiner);
+        PointD* src = verts.data();
+        for (int l = 1; l <= refiner->GetMaxLevel(); ++l) {
+            PointD* dst = src + refiner->GetLevel(l - 1).GetNumVertices();
+            primvar.Interpolate(l, src, dst);
+            src = dst;
+        }
+    }
+    if (nLocal > 0) {
+        const Far::StencilTableReal<double>* lp = table->GetLocalPointStencilTable<double>();
+        if (!lp || lp->GetNumStencils() != nLocal)
+            failPatchTable(a.file, "patch table has " + std::to_string(nLocal) +
+                                   " local points but no matching double-precision stencil table");
+        lp->UpdateValues(verts.data(), verts.data() + nRefined);
+    }
+    Clock::time_point t2 = Clock::now();
+
+    Far::PtexIndices ptex(*refiner);
+    const int numPtex = ptex.GetNumFaces();
+    Far::PatchMap patchMap(*table);
+    const int N = a.grid;
+    const int64_t numSamples = static_cast<int64_t>(numPtex) * N * N;
+    // Node's readFileSync (osdResult.ts) reads at most 2 GiB.
+    const int64_t outBytes = 16 + numSamples * 100;
+    if (outBytes > INT32_MAX)
+        fail(a.file + ":0: " + std::to_string(numPtex) + " ptex faces x " + std::to_string(N) + "x" +
+             std::to_string(N) + " samples would write " + std::to_string(outBytes) +
+             " bytes (limit 2 GiB); use a smaller --grid");
+
+    int maxCVs = 0;
+    for (int ar = 0; ar < table->GetNumPatchArrays(); ++ar)
+        maxCVs = std::max(maxCVs, table->GetNumControlVertices(ar));
+    std::vector<double> wP(maxCVs), wDu(maxCVs), wDv(maxCVs);
+
+    std::ofstream out(a.out, std::ios::binary | std::ios::trunc);
+    if (!out) fail(a.out + ":0: cannot open output file for writing: " + std::strerror(errno));
+    ByteWriter w;
+    w.buf.reserve((1 << 20) + 128);
+    auto flush = [&]() {
+        out.write(reinterpret_cast<const char*>(w.buf.data()), static_cast<std::streamsize>(w.buf.size()));
+        w.buf.clear();
+    };
+    w.putArray("OSDL", 4);
+    w.put<int32_t>(1);
+    w.put<int32_t>(numPtex);
+    w.put<int32_t>(N);
+
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    int64_t found = 0, written = 0;
+    int64_t byKind[4] = {0, 0, 0, 0};
+    int64_t zeroNormals = 0;
+    int maxDepth = -1, facesWithoutSurface = 0, facesPartial = 0;
+    for (int face = 0; face < numPtex; ++face) {
+        int faceFound = 0;
+        for (int j = 0; j < N; ++j) {
+            const double v = static_cast<double>(j) / (N - 1);
+            for (int i = 0; i < N; ++i, ++written) {
+                const double u = static_cast<double>(i) / (N - 1);
+                const Far::PatchMap::Handle* h = patchMap.FindPatch(face, u, v);
+                if (!h) {
+                    for (int k = 0; k < 12; ++k) w.put<double>(nan);
+                    w.put<int8_t>(0);
+                    w.put<int8_t>(-1);
+                    w.put<int8_t>(KIND_NONE);
+                    w.put<int8_t>(0);
+                    ++byKind[KIND_NONE];
+                } else {
+                    const Far::PatchParam param = table->GetPatchParam(*h);
+                    const Far::PatchDescriptor::Type type =
+                        table->GetPatchArrayDescriptor(h->arrayIndex).GetType();
+                    Far::ConstIndexArray cvs = table->GetPatchVertices(*h);
+                    table->EvaluateBasis(*h, u, v, wP.data(), wDu.data(), wDv.data());
+                    // EvaluateBasis scales derivatives by 2^depth; a non-quad
+                    // face's sub-face spans its ptex face at depth 1, so the
+                    // factor is one power of two too large there.
+                    const double dScale = param.NonQuadRoot() ? 0.5 : 1.0;
+                    double P[3] = {0, 0, 0}, du[3] = {0, 0, 0}, dv[3] = {0, 0, 0};
+                    for (int c = 0; c < cvs.size(); ++c) {
+                        const PointD& q = verts[cvs[c]];
+                        for (int k = 0; k < 3; ++k) {
+                            P[k] += wP[c] * q.p[k];
+                            du[k] += wDu[c] * q.p[k];
+                            dv[k] += wDv[c] * q.p[k];
+                        }
+                    }
+                    for (int k = 0; k < 3; ++k) {
+                        du[k] *= dScale;
+                        dv[k] *= dScale;
+                    }
+                    double n[3] = {du[1] * dv[2] - du[2] * dv[1], du[2] * dv[0] - du[0] * dv[2],
+                                   du[0] * dv[1] - du[1] * dv[0]};
+                    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+                    const double lu = std::sqrt(du[0] * du[0] + du[1] * du[1] + du[2] * du[2]);
+                    const double lv = std::sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]);
+                    if (len > 0.0 && len > kNormalSinEps * lu * lv && std::isfinite(len)) {
+                        for (int k = 0; k < 3; ++k) n[k] /= len;
+                    } else {
+                        n[0] = n[1] = n[2] = 0.0;
+                        ++zeroNormals;
+                    }
+                    for (int k = 0; k < 3; ++k) w.put<double>(P[k]);
+                    for (int k = 0; k < 3; ++k) w.put<double>(du[k]);
+                    for (int k = 0; k < 3; ++k) w.put<double>(dv[k]);
+                    for (int k = 0; k < 3; ++k) w.put<double>(n[k]);
+                    const int depth = param.GetDepth();
+                    const int kind = sampleKind(type);
+                    w.put<int8_t>(1);
+                    w.put<int8_t>(static_cast<int8_t>(depth));
+                    w.put<int8_t>(static_cast<int8_t>(kind));
+                    w.put<int8_t>(static_cast<int8_t>(param.GetBoundary()));
+                    ++found;
+                    ++faceFound;
+                    ++byKind[kind];
+                    maxDepth = std::max(maxDepth, depth);
+                }
+                if (w.buf.size() >= (1u << 20)) {
+                    flush();
+                    if (!out) break;
+                }
+            }
+        }
+        if (faceFound == 0) ++facesWithoutSurface;
+        else if (faceFound < N * N) ++facesPartial;
+        if (!out) break;
+    }
+    flush();
+    out.close();
+    if (!out || written != numSamples) {
+        std::remove(a.out.c_str());
+        fail(a.out + ":0: error writing output file");
+    }
+    Clock::time_point t3 = Clock::now();
+
+    if (iso == 0 && found < numSamples)
+        notes.push_back("isolation 0: PatchTableFactory makes no patches for non-quad faces");
+    std::vector<std::string> warnings = g_osdMessages;
+    warnings.insert(warnings.end(), notes.begin(), notes.end());
+
+    std::string j = "{\"file\":" + jsonString(a.file);
+    j += ",\"ptexFaces\":" + std::to_string(numPtex);
+    j += ",\"N\":" + std::to_string(N);
+    j += ",\"samples\":" + std::to_string(numSamples);
+    j += ",\"found\":" + std::to_string(found);
+    j += ",\"isolation\":" + std::to_string(iso);
+    j += ",\"requestedIsolation\":" + std::to_string(a.isolation);
+    j += ",\"maxLevel\":" + std::to_string(refiner->GetMaxLevel());
+    j += ",\"endCap\":\"gregory-basis\"";
+    j += ",\"patchPrecision\":\"double\"";
+    j += std::string(",\"legacySharpCorners\":") + (a.legacySharpCorners ? "true" : "false");
+    j += ",\"patchesByType\":" + patchesByTypeJson(*table);
+    j += ",\"numPatches\":" + std::to_string(table->GetNumPatchesTotal());
+    j += ",\"refinedVertices\":" + std::to_string(nRefined);
+    j += ",\"localPoints\":" + std::to_string(nLocal);
+    j += ",\"samplesByKind\":{\"none\":" + std::to_string(byKind[KIND_NONE]) +
+         ",\"regular\":" + std::to_string(byKind[KIND_REGULAR]) +
+         ",\"endCap\":" + std::to_string(byKind[KIND_END_CAP]) +
+         ",\"other\":" + std::to_string(byKind[KIND_OTHER]) + "}";
+    j += ",\"zeroNormals\":" + std::to_string(zeroNormals);
+    j += ",\"maxDepth\":" + std::to_string(maxDepth);
+    j += ",\"ptexFacesWithoutSurface\":" + std::to_string(facesWithoutSurface);
+    j += ",\"ptexFacesPartlyWithoutSurface\":" + std::to_string(facesPartial);
+    j += ",\"ms\":{\"patchTable\":" + jsonMs(ms(t0, t1)) + ",\"vertices\":" + jsonMs(ms(t1, t2)) +
+         ",\"samples\":" + jsonMs(ms(t2, t3)) + "}";
+    j += ",\"sdc\":" + sdcJson(refiner->GetSchemeOptions());
+    j += ",\"osdVersion\":" + std::to_string(OPENSUBDIV_VERSION_NUMBER);
+    j += ",\"warnings\":" + jsonStringArray(warnings);
+    j += ",\"ignoredTags\":" + jsonStringArray(s.ignoredTags);
+    j += "}";
+    std::printf("%s\n", j.c_str());
+    return 0;
+}
+
+int modePlanTime(const Args& a) {
+    typedef std::chrono::steady_clock Clock;
+    auto ms = [](Clock::time_point t0, Clock::time_point t1) {
+        return std::chrono::duration<double, std::milli>(t1 - t0).count();
+    };
+    Mesh m = parseObj(a.file);
+    Setup s;
+    buildSetup(a.file, m, a.ov, s);
+    std::vector<std::string> notes;
+    const int iso = effectiveIsolation(a.isolation, notes);
+    const Far::PatchTableFactory::Options po = limitPatchOptions(iso, a.legacySharpCorners);
+    const Far::TopologyRefiner::AdaptiveOptions ao = limitAdaptiveOptions(po);
+    typedef Far::StencilTableFactoryReal<double> StencilFactory;
+
+    std::vector<double> tCreate, tRefine, tPatch, tStencil, tTotal, tMap;
+    size_t patchBytes = 0, stencilBytes = 0;
+    int numPatches = 0, numStencils = 0, numLocal = 0, maxLevel = 0, refinedVerts = 0;
+    size_t numWeights = 0;
+    std::string byType = "{}";
+    std::vector<std::string> firstMessages;
+    for (int rep = 0; rep < a.reps + 1; ++rep) {
+        Clock::time_point t0 = Clock::now();
+        Far::TopologyRefiner* r = createRefiner(s, a.ov.validate);
+        Clock::time_point t1 = Clock::now();
+        if (!r) failCreate(a.file);
+        std::unique_ptr<Far::TopologyRefiner> refiner(r);
+        refiner->RefineAdaptive(ao);
+        Clock::time_point t2 = Clock::now();
+        std::unique_ptr<const Far::PatchTable> table(Far::PatchTableFactory::Create(*refiner, po));
+        Clock::time_point t3 = Clock::now();
+        if (!table) failPatchTable(a.file, "OpenSubdiv could not create the patch table");
+
+        // Patches index vertices of every level, so the stencils must cover
+        // the intermediate levels too (as Osd::Mesh does for adaptive meshes);
+        // with generateIntermediateLevels false AppendLocalPointStencilTable
+        // rejects the base table (see the comment at the top).
+        StencilFactory::Options so;
+        so.interpolationMode = StencilFactory::INTERPOLATE_VERTEX;
+        so.generateIntermediateLevels = true;
+        so.generateOffsets = true;
+        so.generateControlVerts = false;
+        so.maxLevel = static_cast<unsigned int>(refiner->GetMaxLevel());
+        std::unique_ptr<const Far::StencilTableReal<double>> base(StencilFactory::Create(*refiner, so));
+        if (!base) failPatchTable(a.file, "OpenSubdiv could not create the stencil table");
+        std::unique_ptr<const Far::StencilTableReal<double>> full;
+        const Far::StencilTableReal<double>* lp = table->GetLocalPointStencilTable<double>();
+        if (lp && lp->GetNumStencils() > 0) {
+            full.reset(StencilFactory::AppendLocalPointStencilTable(*refiner, base.get(), lp));
+            if (!full) failPatchTable(a.file, "AppendLocalPointStencilTable failed");
+        }
+        Clock::time_point t4 = Clock::now();
+        { Far::PatchMap map(*table); }
+        Clock::time_point t5 = Clock::now();
+        const Far::StencilTableReal<double>* st = full ? full.get() : base.get();
+
+        patchBytes = patchTableBytes(*table);
+        stencilBytes = stencilTableBytes(st);
+        numPatches = table->GetNumPatchesTotal();
+        numStencils = st->GetNumStencils();
+        numWeights = st->GetWeights().size();
+        numLocal = table->GetNumLocalPoints();
+        maxLevel = refiner->GetMaxLevel();
+        refinedVerts = refiner->GetNumVerticesTotal();
+        if (rep == 0) {
+            byType = patchesByTypeJson(*table);
+            firstMessages = g_osdMessages;
+            g_captureMessages = false;
+            continue;
+        }
+        tCreate.push_back(ms(t0, t1));
+        tRefine.push_back(ms(t1, t2));
+        tPatch.push_back(ms(t2, t3));
+        tStencil.push_back(ms(t3, t4));
+        tMap.push_back(ms(t4, t5));
+        tTotal.push_back(ms(t0, t4));
+    }
+    firstMessages.insert(firstMessages.end(), notes.begin(), notes.end());
+
+    std::string j = "{\"file\":" + jsonString(a.file);
+    j += ",\"isolation\":" + std::to_string(iso);
+    j += ",\"createMs\":" + jsonMs(median(tCreate));
+    j += ",\"refineMs\":" + jsonMs(median(tRefine));
+    j += ",\"patchTableMs\":" + jsonMs(median(tPatch));
+    j += ",\"stencilTableMs\":" + jsonMs(median(tStencil));
+    j += ",\"totalMs\":" + jsonMs(median(tTotal));
+    j += ",\"minTotalMs\":" + jsonMs(*std::min_element(tTotal.begin(), tTotal.end()));
+    j += ",\"patchMapMs\":" + jsonMs(median(tMap));
+    j += ",\"patchTableBytes\":" + std::to_string(patchBytes);
+    j += ",\"stencilTableBytes\":" + std::to_string(stencilBytes);
+    j += ",\"numPatches\":" + std::to_string(numPatches);
+    j += ",\"numStencils\":" + std::to_string(numStencils);
+    j += ",\"numStencilWeights\":" + std::to_string(numWeights);
+    j += ",\"localPoints\":" + std::to_string(numLocal);
+    j += ",\"refinedVertices\":" + std::to_string(refinedVerts);
+    j += ",\"maxLevel\":" + std::to_string(maxLevel);
+    j += ",\"patchesByType\":" + byType;
+    j += ",\"reps\":" + std::to_string(a.reps);
+    j += ",\"warmup\":1,\"precision\":\"double\",\"endCap\":\"gregory-basis\"";
+    j += std::string(",\"legacySharpCorners\":") + (a.legacySharpCorners ? "true" : "false");
+    j += ",\"osdVersion\":" + std::to_string(OPENSUBDIV_VERSION_NUMBER);
+    j += ",\"warnings\":" + jsonStringArray(firstMessages);
+    j += "}";
+    std::printf("%s\n", j.c_str());
+    return 0;
+}
+
+//------------------------------------------------------------------------------
 // Command line
 //------------------------------------------------------------------------------
 
@@ -913,8 +1432,10 @@ Args parseArgs(int argc, char** argv) {
         std::fputs(kUsage, stdout);
         std::exit(0);
     }
-    if (a.mode != "refine" && a.mode != "time" && a.mode != "info")
+    if (a.mode != "refine" && a.mode != "time" && a.mode != "info" && a.mode != "limit" &&
+        a.mode != "plantime")
         fail("unknown mode '" + a.mode + "'", true);
+    const bool adaptiveMode = a.mode == "limit" || a.mode == "plantime";
 
     for (int i = 2; i < argc; ++i) {
         std::string arg = argv[i];
@@ -936,12 +1457,18 @@ Args parseArgs(int argc, char** argv) {
         if (arg == "-h" || arg == "--help") {
             std::fputs(kUsage, stdout);
             std::exit(0);
-        } else if (arg == "--level" && a.mode != "info") {
+        } else if (arg == "--level" && (a.mode == "refine" || a.mode == "time")) {
             a.level = parseIntArg(arg, value(), 1, 15);
-        } else if ((arg == "-o" || arg == "--out") && a.mode == "refine") {
+        } else if ((arg == "-o" || arg == "--out") && (a.mode == "refine" || a.mode == "limit")) {
             a.out = value();
             if (a.out.empty()) fail("-o needs a non-empty path", true);
-        } else if (arg == "--reps" && a.mode == "time") {
+        } else if (arg == "--grid" && a.mode == "limit") {
+            a.grid = parseIntArg(arg, value(), 2, 1024);
+        } else if (arg == "--isolation" && adaptiveMode) {
+            a.isolation = parseIntArg(arg, value(), 0, 15);
+        } else if (arg == "--legacy-sharp-corners" && adaptiveMode && !hasInline) {
+            a.legacySharpCorners = true;
+        } else if (arg == "--reps" && (a.mode == "time" || a.mode == "plantime")) {
             a.reps = parseIntArg(arg, value(), 1, 100000);
             a.hasReps = true;
         } else if (arg == "--boundary") {
@@ -973,8 +1500,11 @@ Args parseArgs(int argc, char** argv) {
         }
     }
     if (a.file.empty()) fail("missing input FILE.obj", true);
-    if (a.mode != "info" && a.level < 0) fail("--level N is required for mode " + a.mode, true);
-    if (a.mode == "refine" && a.out.empty()) fail("-o OUT.bin is required for mode refine", true);
+    if ((a.mode == "refine" || a.mode == "time") && a.level < 0)
+        fail("--level N is required for mode " + a.mode, true);
+    if (a.mode == "limit" && a.grid < 0) fail("--grid N is required for mode limit", true);
+    if ((a.mode == "refine" || a.mode == "limit") && a.out.empty())
+        fail("-o OUT.bin is required for mode " + a.mode, true);
     return a;
 }
 
@@ -988,6 +1518,8 @@ int main(int argc, char** argv) {
         Args a = parseArgs(argc, argv);
         if (a.mode == "refine") return modeRefine(a);
         if (a.mode == "time") return modeTime(a);
+        if (a.mode == "limit") return modeLimit(a);
+        if (a.mode == "plantime") return modePlanTime(a);
         return modeInfo(a);
     } catch (const HarnessError& e) {
         std::fprintf(stderr, "osd_harness: %s\n", e.message.c_str());
