@@ -15,7 +15,7 @@
 import { type Cage, type SubdivisionOptions, makeCage } from '../mesh/cage.js';
 import { CcError } from '../mesh/errors.js';
 import { type Plan, RegionKind } from '../plan/plan.js';
-import { faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, ringIsClean } from '../plan/regular.js';
+import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, ringIsClean } from '../plan/regular.js';
 import { interpolateLevel } from '../refine/interpolate.js';
 import { refineTopology } from '../refine/refineLevel.js';
 import { VertexMask, limitVertexMask } from '../rules/catmark.js';
@@ -36,6 +36,8 @@ interface MiniNode {
   level: Level;
   positions: Float64Array;
   absLevel: number;
+  /** Local index of the irregular vertex this mesh is the 3-ring of, or −1. */
+  anchor: number;
   refined?: { level: Level; positions: Float64Array };
   /** Child neighbourhoods by key (ring vertex, or face·4 + quadrant). */
   children: Map<string, { node: MiniNode; faceOf: Map<number, number> }>;
@@ -44,9 +46,17 @@ interface MiniNode {
 const QUADRANT_CORNER = [0, 1, 3, 2];
 
 export class LimitEvaluator {
+  /**
+   * How the last sample was evaluated: 1 on a patch (exact), 2 at an irregular corner's limit
+   * point (exact position and normal), 3 in an innermost cell (interpolated between exact
+   * corner limit points), 0 no surface.
+   */
+  lastSampleKind = 0;
   /** Plan points (x, y, z each): the stencils applied to the cage positions. */
   readonly points: Float64Array;
   private readonly roots = new Map<number, MiniNode>();
+  /** Refined local meshes since the cache was last dropped (bounds memory: samples come in ptex order). */
+  private nodesBuilt = 0;
   private readonly miniOptions: SubdivisionOptions;
   private readonly grid = new Int32Array(16);
   private readonly sharp = new Float32Array(4);
@@ -110,6 +120,7 @@ export class LimitEvaluator {
     const r = plan.ptexRegionOffset[ptex]! + y * n + x;
     const kind = plan.regionKind[r]!;
     let ok = true;
+    this.lastSampleKind = 1;
     if (kind === RegionKind.Patch) {
       const p = plan.regionIndex[r]!;
       for (let i = 0; i < 16; i++) this.grid[i] = plan.patchPoints[16 * p + i]!;
@@ -121,6 +132,7 @@ export class LimitEvaluator {
     } else {
       out.fill(NaN);
       ok = false;
+      this.lastSampleKind = 0;
     }
     if (ok) normalFromDerivatives(out);
     return ok;
@@ -159,6 +171,10 @@ export class LimitEvaluator {
   private root(mesh: number, absLevel: number): MiniNode {
     let node = this.roots.get(mesh);
     if (node) return node;
+    if (this.nodesBuilt > MAX_CACHED_NODES) {
+      this.roots.clear();
+      this.nodesBuilt = 0;
+    }
     const plan = this.plan;
     const v0 = plan.localVertexOffsets[mesh]!;
     const nv = plan.localVertexOffsets[mesh + 1]! - v0;
@@ -184,13 +200,14 @@ export class LimitEvaluator {
       cornerSharpness: plan.localCornerSharpness.slice(k0, k1),
       options: this.miniOptions,
     });
-    node = this.node(cage, absLevel);
+    node = this.node(cage, absLevel, plan.localAnchor[mesh]!);
     this.roots.set(mesh, node);
     return node;
   }
 
-  private node(cage: Cage, absLevel: number): MiniNode {
-    return { level: buildTopology(cage).level, positions: cage.positions, absLevel, children: new Map() };
+  private node(cage: Cage, absLevel: number, anchor = -1): MiniNode {
+    this.nodesBuilt++;
+    return { level: buildTopology(cage).level, positions: cage.positions, absLevel, anchor, children: new Map() };
   }
 
   private evalNode(node: MiniNode, face: number, s: number, t: number, scale: number, out: Float64Array): void {
@@ -224,20 +241,27 @@ export class LimitEvaluator {
     const c = lv.faceOffsets[face]! + QUADRANT_CORNER[qy * 2 + qx]!;
     const irr = irregularCorners(R.level, c);
     const o = R.level.faceOffsets[c]!;
-    const ringVertex = irr.length === 1 ? R.level.faceVertices[o + irr[0]!]! : -1;
+    // Which neighbourhood of c to carry down (each lies inside the exactly refined part of R):
+    // the anchor's 3-ring while c still touches the anchor (its vertex child keeps its index),
+    // the clean ring of c's single irregular corner, or else c's own 2-ring.
+    const cornerVertices = Array.from(R.level.faceVertices.subarray(o, o + 4));
+    const keepsAnchor = node.anchor >= 0 && irr.some((k) => cornerVertices[k] === node.anchor);
+    const ringVertex = !keepsAnchor && irr.length === 1 ? cornerVertices[irr[0]!]! : -1;
     const useRing = ringVertex >= 0 && ringIsClean(R.level, ringVertex);
-    const key = useRing ? `r${ringVertex}` : `f${c}`;
+    const key = keepsAnchor ? 'a' : useRing ? `r${ringVertex}` : `f${c}`;
     let child = node.children.get(key);
     if (!child) {
-      const around = useRing ? [ringVertex] : Array.from(R.level.faceVertices.subarray(o, o + 4));
-      child = this.extract(R.level, R.positions, faceNeighbourhood(R.level, around), node.absLevel + 1);
+      const faces = keepsAnchor
+        ? anchorNeighbourhood(R.level, node.anchor)
+        : faceNeighbourhood(R.level, useRing ? [ringVertex] : cornerVertices);
+      child = this.extract(R.level, R.positions, faces, node.absLevel + 1, keepsAnchor ? node.anchor : -1);
       node.children.set(key, child);
     }
     this.evalNode(child.node, child.faceOf.get(c)!, 2 * s - qx, 2 * t - qy, 2 * scale, out);
   }
 
   /** A local mesh of the given faces of a level, with that level's sharpness as tags. */
-  private extract(lv: Level, P: Float64Array, faces: number[], absLevel: number): { node: MiniNode; faceOf: Map<number, number> } {
+  private extract(lv: Level, P: Float64Array, faces: number[], absLevel: number, anchor: number): { node: MiniNode; faceOf: Map<number, number> } {
     const localOf = new Map<number, number>();
     const faceOf = new Map<number, number>();
     const localFaces: number[][] = [];
@@ -280,11 +304,12 @@ export class LimitEvaluator {
       cornerSharpness: Float32Array.from(cornerSharpness),
       options: this.miniOptions,
     });
-    return { node: this.node(cage, absLevel), faceOf };
+    return { node: this.node(cage, absLevel, anchor >= 0 ? localOf.get(anchor)! : -1), faceOf };
   }
 
   /** Innermost cell: bilinear between the exact limit points of its four corners. */
   private evalInnermost(node: MiniNode, face: number, s: number, t: number, scale: number, out: Float64Array): void {
+    this.lastSampleKind = 3;
     const lv = node.level;
     const o = lv.faceOffsets[face]!;
     const L = INNER;
@@ -303,6 +328,7 @@ export class LimitEvaluator {
    * limit tangent plane where the vertex is smooth and ordered (elsewhere used as they are).
    */
   private evalCorner(node: MiniNode, face: number, k: number, scale: number, out: Float64Array): void {
+    this.lastSampleKind = 2;
     const lv = node.level;
     const o = lv.faceOffsets[face]!;
     const L = INNER;
@@ -322,7 +348,7 @@ export class LimitEvaluator {
       out[c] = L[3 * k + c]!;
     }
     const v = lv.faceVertices[o + k]!;
-    const n = this.smoothLimitNormal(lv, node.positions, v);
+    const n = this.smoothLimitNormal(lv, node.positions, v) ?? this.creaseLimitNormal(lv, node.positions, v, face);
     if (n) {
       const cross = [du[1]! * dv[2]! - du[2]! * dv[1]!, du[2]! * dv[0]! - du[0]! * dv[2]!, du[0]! * dv[1]! - du[1]! * dv[0]!];
       if (cross[0]! * n[0]! + cross[1]! * n[1]! + cross[2]! * n[2]! < 0) for (let c = 0; c < 3; c++) n[c] = -n[c]!;
@@ -340,15 +366,16 @@ export class LimitEvaluator {
   /**
    * Whether the limit mask of v is exact at this level: a smooth vertex (valence ≥ 3, quads,
    * no sharp edge — its 1-ring then refines by the smooth rules alone), or an infinitely sharp
-   * corner (which never moves).
+   * corner. Everything else is refined to the finest level instead.
    */
   private limitIsExact(lv: Level, v: number): boolean {
-    if (lv.vertexNonManifold[v]) return false;
     const rule = lv.vertexRule[v]!;
-    if (rule === 8) return lv.vertexSharpness[v]! >= 10;
-    if (rule !== 1) return false;
     const e0 = lv.vertexEdgeOffsets[v]!;
     const e1 = lv.vertexEdgeOffsets[v + 1]!;
+    // Corners and creases are exact too, but their one-sided tangents are not worth the code:
+    // only a corner that is infinitely sharp itself takes the short cut.
+    if (rule === 8) return lv.vertexSharpness[v]! >= 10;
+    if (rule !== 1 || lv.vertexNonManifold[v]) return false;
     const f0 = lv.vertexFaceOffsets[v]!;
     const f1 = lv.vertexFaceOffsets[v + 1]!;
     if (f1 - f0 < 3 || e1 - e0 !== f1 - f0) return false;
@@ -397,6 +424,79 @@ export class LimitEvaluator {
     return len > 0 ? [nx / len, ny / len, nz / len] : null;
   }
 
+  /**
+   * Unit limit normal at a crease vertex (rotationally ordered) on the side of the crease
+   * that holds `face`, from the crease limit tangent masks (along: half the difference of
+   * the crease ends; across: the B-spline or Biermann et al. weights, as OpenSubdiv's), or
+   * null where they do not apply.
+   */
+  private creaseLimitNormal(lv: Level, P: Float64Array, v: number, face: number): number[] | null {
+    if (lv.vertexRule[v] !== 4 || !lv.vertexOrdered[v]) return null;
+    const e0 = lv.vertexEdgeOffsets[v]!;
+    const nE = lv.vertexEdgeOffsets[v + 1]! - e0;
+    const f0 = lv.vertexFaceOffsets[v]!;
+    const nF = lv.vertexFaceOffsets[v + 1]! - f0;
+    const sharpAt: number[] = [];
+    for (let i = 0; i < nE; i++) if (lv.edgeSharpness[lv.vertexEdges[e0 + i]!]! > 0) sharpAt.push(i);
+    if (sharpAt.length !== 2) return null;
+    const fi = (() => {
+      for (let i = 0; i < nF; i++) if (lv.vertexFaces[f0 + i] === face) return i;
+      return -1;
+    })();
+    if (fi < 0) return null;
+    // The span of faces holding `face`: from crease edge p (leading) to crease edge q; face i
+    // lies between edges i and i + 1.
+    let [p, q] = [sharpAt[0]!, sharpAt[1]!];
+    if (!(fi >= p && fi < q)) [p, q] = [q, p + nE]; // the other side (interior creases wrap)
+    const far = (i: number) => {
+      const e = lv.vertexEdges[e0 + (i % nE)]!;
+      return lv.edgeVertices[2 * e] === v ? lv.edgeVertices[2 * e + 1]! : lv.edgeVertices[2 * e]!;
+    };
+    const opp = (i: number) => {
+      const j = f0 + (i % nE);
+      const f = lv.vertexFaces[j]!;
+      return lv.faceVertices[lv.faceOffsets[f]! + ((lv.vertexFaceCorner[j]! + 2) & 3)]!;
+    };
+    const t1 = [0, 0, 0];
+    const t2 = [0, 0, 0];
+    const add = (t: number[], w: number, x: number) => {
+      for (let c = 0; c < 3; c++) t[c]! += w * P[3 * x + c]!;
+    };
+    add(t1, 0.5, far(p));
+    add(t1, -0.5, far(q));
+    const interior = q - p - 1;
+    if (interior === 0) {
+      add(t2, -6, v);
+      add(t2, 3, far(p));
+      add(t2, 3, far(q));
+    } else if (interior === 1) {
+      add(t2, -4 / 6, v);
+      add(t2, -1 / 6, far(p));
+      add(t2, 4 / 6, far(p + 1));
+      add(t2, -1 / 6, far(q));
+      add(t2, 1 / 6, opp(p));
+      add(t2, 1 / 6, opp(p + 1));
+    } else {
+      const k = interior + 1;
+      const theta = Math.PI / k;
+      const cd = 1 / (k * (3 + Math.cos(theta)));
+      const R = (Math.cos(theta) + 1) / Math.sin(theta);
+      add(t2, 4 * R * (Math.cos(theta) - 1) * cd, v);
+      add(t2, -R * (1 + 2 * Math.cos(theta)) * cd, far(p));
+      add(t2, -R * (1 + 2 * Math.cos(theta)) * cd, far(q));
+      add(t2, Math.sin(theta) * cd, opp(p));
+      for (let i = 1; i < k; i++) {
+        add(t2, 4 * Math.sin(i * theta) * cd, far(p + i));
+        add(t2, (Math.sin(i * theta) + Math.sin((i + 1) * theta)) * cd, opp(p + i));
+      }
+    }
+    const nx = t1[1]! * t2[2]! - t1[2]! * t2[1]!;
+    const ny = t1[2]! * t2[0]! - t1[0]! * t2[2]!;
+    const nz = t1[0]! * t2[1]! - t1[1]! * t2[0]!;
+    const len = Math.hypot(nx, ny, nz);
+    return len > 0 ? [nx / len, ny / len, nz / len] : null;
+  }
+
   /** Limit position of vertex v of a local level (exact, by its rule's limit mask). */
   private limitPoint(lv: Level, P: Float64Array, v: number, out: Float64Array, at: number): void {
     const e0 = lv.vertexEdgeOffsets[v]!;
@@ -426,6 +526,7 @@ export class LimitEvaluator {
 }
 
 const INNER = new Float64Array(12);
+const MAX_CACHED_NODES = 2048;
 
 function normalFromDerivatives(out: Float64Array): void {
   const nx = out[4]! * out[8]! - out[5]! * out[7]!;

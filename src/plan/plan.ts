@@ -14,7 +14,9 @@
  *   vertex's **irregular ring** (6n + 1 points for valence n), shared by the n cells around
  *   it; the evaluator iterates Catmull-Clark on the ring alone down to the finest level.
  * - Anything else left at level 2 (two irregular corners, non-manifold neighbourhoods) is a
- *   **local** region: the cell's two-ring neighbourhood, refined the same way.
+ *   **local** region: a local mesh around one of its irregular corners (the anchor: faces
+ *   within two rings of the anchor's one-ring, shared by every cell at that vertex), refined
+ *   the same way.
  *
  * Every control point is a stencil (weights over cage vertices) of a level-0, -1 or -2 point.
  */
@@ -24,6 +26,7 @@ import { refineTopology } from '../refine/refineLevel.js';
 import { buildTopology } from '../topology/build.js';
 import type { Level } from '../topology/level.js';
 import {
+  anchorNeighbourhood,
   faceNeighbourhood,
   gatherGrid,
   irregularCorners,
@@ -97,6 +100,8 @@ export interface Plan {
   localCornerVertices: Uint32Array;
   localCornerSharpness: Float32Array;
   localCenter: Int32Array;
+  /** For local meshes shared by the cells around one irregular vertex: its local index (else −1). */
+  localAnchor: Int32Array;
 }
 
 export const DEFAULT_FINEST_LEVEL = 8;
@@ -210,9 +215,11 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
     cornerVertices: [] as number[],
     cornerSharpness: [] as number[],
     center: [] as number[],
+    anchor: [] as number[],
   };
   const ringIds = new Map<number, { id: number; faceLocal: Map<number, number> }>();
-  const addLocalMesh = (k: number, faces: number[], center: number): { id: number; faceLocal: Map<number, number> } => {
+  const anchorIds = new Map<number, { id: number; faceLocal: Map<number, number> }>();
+  const addLocalMesh = (k: number, faces: number[], center: number, anchor = -1): { id: number; faceLocal: Map<number, number> } => {
     const lv = levels[k]!;
     const localOf = new Map<number, number>();
     const faceLocal = new Map<number, number>();
@@ -249,6 +256,7 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
     local.creaseOffsets.push(local.creaseSharpness.length);
     local.cornerOffsets.push(local.cornerSharpness.length);
     local.center.push(center >= 0 ? localOf.get(center)! : -1);
+    local.anchor.push(anchor >= 0 ? localOf.get(anchor)! : -1);
     return { id: local.center.length - 1, faceLocal };
   };
 
@@ -293,8 +301,14 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
       regionLocalFace.push(ring.faceLocal.get(f)!);
       return;
     }
-    const corners = Array.from(lv.faceVertices.subarray(lv.faceOffsets[f]!, lv.faceOffsets[f + 1]!));
-    const mesh = addLocalMesh(k, faceNeighbourhood(lv, corners), -1);
+    // Shared by all cells around one irregular corner (the anchor): its 3-ring.
+    const anchor = lv.faceVertices[lv.faceOffsets[f]! + irr[0]!]!;
+    const key = k * 0x10000000 + anchor;
+    let mesh = anchorIds.get(key);
+    if (!mesh) {
+      mesh = addLocalMesh(k, anchorNeighbourhood(lv, anchor), -1, anchor);
+      anchorIds.set(key, mesh);
+    }
     regionKind.push(RegionKind.Local);
     regionIndex.push(mesh.id);
     regionLocalFace.push(mesh.faceLocal.get(f)!);
@@ -376,5 +390,6 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
     localCornerVertices: Uint32Array.from(local.cornerVertices),
     localCornerSharpness: Float32Array.from(local.cornerSharpness),
     localCenter: Int32Array.from(local.center),
+    localAnchor: Int32Array.from(local.anchor),
   };
 }

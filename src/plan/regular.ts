@@ -26,16 +26,16 @@ export function isRegularVertex(level: Level, v: number): boolean {
     if (level.faceOffsets[f + 1]! - level.faceOffsets[f]! !== 4) return false;
   }
   const vs = level.vertexSharpness[v]!;
-  const s = (i: number) => level.edgeSharpness[level.vertexEdges[e0 + i]!]!;
   if (eCount === 4 && fCount === 4) {
     // Opposite pairs: edges that share no face at v.
     const opp = oppositeOf(level, v, 0);
     if (opp < 0) return false;
-    const others = [1, 2, 3].filter((i) => i !== opp);
-    if (sharedFace(level, v, others[0]!, others[1]!)) return false;
-    const sa = s(0);
-    const sb = s(others[0]!);
-    if (sa !== s(opp) || sb !== s(others[1]!)) return false;
+    const b0 = opp === 1 ? 2 : 1;
+    const b1 = 6 - opp - b0; // the remaining index of 1, 2, 3
+    if (sharedFace(level, v, b0, b1)) return false;
+    const sa = level.edgeSharpness[level.vertexEdges[e0]!]!;
+    const sb = level.edgeSharpness[level.vertexEdges[e0 + b0]!]!;
+    if (sa !== level.edgeSharpness[level.vertexEdges[e0 + opp]!]! || sb !== level.edgeSharpness[level.vertexEdges[e0 + b1]!]!) return false;
     if (isSemiSharp(sa) && isSemiSharp(sb)) return false;
     if (vs !== 0 && !(isInfinite(sa) && isInfinite(sb))) return false;
     return true;
@@ -50,7 +50,7 @@ export function isRegularVertex(level: Level, v: number): boolean {
       else if (n === 2) interior = i;
     }
     if (boundaryEdges !== 2 || interior < 0) return false;
-    if (vs !== 0 && !isInfinite(s(interior))) return false;
+    if (vs !== 0 && !isInfinite(level.edgeSharpness[level.vertexEdges[e0 + interior]!]!)) return false;
     return true;
   }
   if (eCount === 2 && fCount === 1) return isInfinite(vs); // a corner by rule; edge-only corners are not
@@ -202,4 +202,18 @@ export function faceNeighbourhood(level: Level, vertices: ArrayLike<number>): nu
     for (let k = level.vertexFaceOffsets[w]!; k < level.vertexFaceOffsets[w + 1]!; k++) faces.add(level.vertexFaces[k]!);
   }
   return [...faces].sort((a, b) => a - b);
+}
+
+/**
+ * Faces within two vertex-rings of every vertex of v's faces (the "3-ring" of v): enough
+ * around v for every cell that touches v, so such cells can share one local mesh.
+ */
+export function anchorNeighbourhood(level: Level, v: number): number[] {
+  const around = new Set<number>();
+  for (let k = level.vertexFaceOffsets[v]!; k < level.vertexFaceOffsets[v + 1]!; k++) {
+    const f = level.vertexFaces[k]!;
+    for (let q = level.faceOffsets[f]!; q < level.faceOffsets[f + 1]!; q++) around.add(level.faceVertices[q]!);
+  }
+  if (!around.size) around.add(v);
+  return faceNeighbourhood(level, [...around]);
 }
