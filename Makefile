@@ -40,6 +40,7 @@ demo: build
 
 bench: build harness
 	node bench/refine.mjs
+	node bench/plan.mjs
 
 clean:
 	rm -rf dist build
@@ -48,3 +49,4 @@ clean:
 docs: build harness
 	npx vitest run test/conformance
 	node test/conformance/write-doc.mjs
+	node bench/figures.mjs

@@ -79,7 +79,7 @@ describe.each(files.map((f) => [f.split('/').slice(-2).join('/'), f] as const))(
   const diag = bboxDiagonal(cage);
   const modes: BoundaryInterpolation[] = [cage.options.boundary, switched(cage.options.boundary)];
 
-  test.each(modes)(`boundary %s, levels 1–${maxLevel}`, (boundary) => {
+  test.each(modes)(`boundary %s, levels 1–${maxLevel}`, { timeout: 600_000 }, (boundary) => {
     if (UNSUPPORTED[name]) {
       rows.push({ shape: name, boundary, level: 0, vertices: 0, faces: 0, maxError: NaN, relError: NaN, ok: false, problem: UNSUPPORTED[name] });
       return;

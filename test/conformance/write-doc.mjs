@@ -40,3 +40,19 @@ for (const [shape, s] of [...byShape].sort((a, b) => a[0].localeCompare(b[0]))) 
 }
 replaceSection(doc, 'Uniform refinement vs OpenSubdiv Far (table)', lines.join('\n'));
 console.log(`wrote ${doc}`);
+
+const limitPath = join(root, 'build', 'conformance', 'limit.json');
+if (existsSync(limitPath)) {
+  const lrows = JSON.parse(readFileSync(limitPath, 'utf8'));
+  const worst = (k) => Math.max(...lrows.map((r) => r[k] || 0));
+  const out = [
+    `${lrows.length} shapes, ${lrows.reduce((s, r) => s + r.samples, 0)} samples (9×9 per ptex face), ${lrows.filter((r) => !r.ok).length} failing.`,
+    `Worst over all shapes: position ${worst('maxError').toExponential(1)} × diagonal overall (bound 1e-4), ${worst('maxRegularError').toExponential(1)} on OpenSubdiv's regular patches (bound 1e-6), normals ${worst('maxNormalDeg').toFixed(3)}° where both sides evaluate regular patches (bound 0.5°).`,
+    '',
+    '| shape | samples | max error / diag | on regular patches | normals checked | max normal error ° | result |',
+    '| --- | ---: | ---: | ---: | ---: | ---: | --- |',
+    ...lrows.map((r) => `| ${r.shape} | ${r.samples} | ${r.maxError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.normalsChecked} | ${r.maxNormalDeg.toFixed(3)} | ${r.ok ? 'ok' : 'FAIL: ' + r.problem} |`),
+  ];
+  replaceSection(doc, 'Limit surface vs OpenSubdiv PatchTable (table)', out.join('\n'));
+  console.log(`wrote the limit table to ${doc}`);
+}

@@ -1,0 +1,48 @@
+#!/usr/bin/env node
+// Renders the documentation figures from the library itself (compiled dist/):
+//   docs/img/ptex-pyramid.svg — the ptex faces of the built-in pyramid cage seen from above,
+//   each outlined on the limit surface, with its index and its u (red) and v (blue) axes.
+// usage: node bench/figures.mjs   (run by `make docs`)
+import { writeFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { join } from 'node:path';
+import { pyramidCage } from '../dist/mesh/builtin.js';
+import { buildPlan } from '../dist/plan/plan.js';
+import { LimitEvaluator } from '../dist/eval/limit.js';
+
+const root = fileURLToPath(new URL('..', import.meta.url));
+const cage = pyramidCage();
+const plan = buildPlan(cage);
+const ev = new LimitEvaluator(plan, cage.positions);
+const out = new Float64Array(12);
+const S = 260;
+const at = (p, u, v) => {
+  ev.evaluate(p, u, v, out);
+  // Top view: x to the right, z downward on the page (looking down −Y).
+  return [S * 1.05 + out[0] * S * 0.9, S * 1.05 + out[2] * S * 0.9];
+};
+const parts = [];
+for (let p = 0; p < ev.numPtexFaces; p++) {
+  const pts = [];
+  for (let i = 0; i <= 16; i++) pts.push(at(p, i / 16, 0));
+  for (let i = 0; i <= 16; i++) pts.push(at(p, 1, i / 16));
+  for (let i = 16; i >= 0; i--) pts.push(at(p, i / 16, 1));
+  for (let i = 16; i >= 0; i--) pts.push(at(p, 0, i / 16));
+  const fill = p === 0 ? '#f3e7c9' : ['#dbe9f6', '#e2f2dc', '#f6dde0'][p % 3];
+  parts.push(`<polygon points="${pts.map(([x, y]) => `${x.toFixed(1)},${y.toFixed(1)}`).join(' ')}" fill="${fill}" stroke="#333" stroke-width="1"/>`);
+  const [ox, oy] = at(p, 0.12, 0.12);
+  const [ux, uy] = at(p, 0.45, 0.12);
+  const [vx, vy] = at(p, 0.12, 0.45);
+  parts.push(`<line x1="${ox}" y1="${oy}" x2="${ux}" y2="${uy}" stroke="#c0392b" stroke-width="2.5" marker-end="url(#a)"/>`);
+  parts.push(`<line x1="${ox}" y1="${oy}" x2="${vx}" y2="${vy}" stroke="#2166ac" stroke-width="2.5" marker-end="url(#a)"/>`);
+  const [cx, cy] = at(p, 0.55, 0.55);
+  parts.push(`<text x="${cx}" y="${cy}" font-family="sans-serif" font-size="15" text-anchor="middle" dominant-baseline="middle">${p}</text>`);
+}
+const svg = `<svg xmlns="http://www.w3.org/2000/svg" width="${2.1 * S}" height="${2.1 * S}" viewBox="0 0 ${2.1 * S} ${2.1 * S}">
+<defs><marker id="a" markerWidth="8" markerHeight="8" refX="6" refY="3" orient="auto"><path d="M0,0 L6,3 L0,6 z" fill="#333"/></marker></defs>
+<rect width="100%" height="100%" fill="white"/>
+${parts.join('\n')}
+<text x="10" y="${2.1 * S - 12}" font-family="sans-serif" font-size="12">pyramid cage from above: ptex 0 is the quad base (1 ptex face); each triangle is 3 ptex faces (one per corner); u red, v blue</text>
+</svg>`;
+writeFileSync(join(root, 'docs', 'img', 'ptex-pyramid.svg'), svg);
+console.log('wrote docs/img/ptex-pyramid.svg');
