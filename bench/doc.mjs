@@ -1,6 +1,7 @@
 // Rewrites one "## Title" section of a Markdown file in place (creating the file or the
 // section when missing), so several bench scripts can each own their part of
 // docs/benchmarks.md without touching the others'.
+import { execFileSync } from 'node:child_process';
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 
 export function replaceSection(path, title, body) {
@@ -17,4 +18,19 @@ export function replaceSection(path, title, body) {
     text = text.slice(0, start) + section + (next < 0 ? '' : text.slice(next));
   }
   writeFileSync(path, text);
+}
+
+/** Median of a list of numbers. */
+export function median(xs) {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
+}
+
+/** The short commit hash of the checkout at `root`, or 'unknown'. */
+export function commitOf(root) {
+  try {
+    return execFileSync('git', ['rev-parse', '--short', 'HEAD'], { cwd: root, encoding: 'utf8' }).trim();
+  } catch {
+    return 'unknown';
+  }
 }

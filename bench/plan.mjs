@@ -13,7 +13,7 @@ import { fileURLToPath } from 'node:url';
 import { performance } from 'node:perf_hooks';
 import { parseObj } from '../dist/mesh/obj.js';
 import { buildPlan, planBytes } from '../dist/plan/plan.js';
-import { replaceSection } from './doc.mjs';
+import { commitOf, median, replaceSection } from './doc.mjs';
 
 const root = fileURLToPath(new URL('..', import.meta.url));
 const harness = join(root, 'build', 'osd_harness');
@@ -34,10 +34,6 @@ if (!files.length || !existsSync(harness)) {
   console.error('bench/plan: needs ../shared/meshes/models and build/osd_harness (run `make bench`)');
   process.exit(1);
 }
-const median = (xs) => {
-  const s = [...xs].sort((a, b) => a - b);
-  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
-};
 
 const rows = [];
 for (const file of files) {
@@ -56,13 +52,7 @@ for (const file of files) {
   rows.push({ mesh: basename(file, '.obj'), faces: cage.faceOffsets.length - 1, ours, osdMs: osd.totalMs, bytes, osdBytes });
   console.error(`  ${basename(file)}: ours ${ours.toFixed(1)} ms ${bytes} B, OpenSubdiv ${osd.totalMs.toFixed(1)} ms ${osdBytes} B`);
 }
-const commit = (() => {
-  try {
-    return execFileSync('git', ['rev-parse', '--short', 'HEAD'], { cwd: root, encoding: 'utf8' }).trim();
-  } catch {
-    return 'unknown';
-  }
-})();
+const commit = commitOf(root);
 const mb = (b) => (b / 1e6).toFixed(2);
 const header = `Measured ${new Date().toISOString().slice(0, 10)}, commit ${commit}, ${cpus()[0]?.model ?? 'CPU'} × ${cpus().length}, Node ${process.version}, OpenSubdiv 3.5. CPU only, single thread.`;
 const table = [

@@ -14,7 +14,7 @@ import { fileURLToPath } from 'node:url';
 import { performance } from 'node:perf_hooks';
 import { parseObj } from '../dist/mesh/obj.js';
 import { refineUniform } from '../dist/refine/uniform.js';
-import { replaceSection } from './doc.mjs';
+import { commitOf, median, replaceSection } from './doc.mjs';
 
 const root = fileURLToPath(new URL('..', import.meta.url));
 const harness = join(root, 'build', 'osd_harness');
@@ -46,10 +46,6 @@ if (!existsSync(harness)) {
   process.exit(1);
 }
 
-const median = (xs) => {
-  const s = [...xs].sort((a, b) => a - b);
-  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
-};
 
 const rows = [];
 for (const file of files) {
@@ -73,13 +69,7 @@ for (const file of files) {
   }
 }
 
-const commit = (() => {
-  try {
-    return execFileSync('git', ['rev-parse', '--short', 'HEAD'], { cwd: root, encoding: 'utf8' }).trim();
-  } catch {
-    return 'unknown';
-  }
-})();
+const commit = commitOf(root);
 const cpu = cpus()[0]?.model ?? 'unknown CPU';
 const header = `Measured ${new Date().toISOString().slice(0, 10)}, commit ${commit}, ${cpu} × ${cpus().length}, Node ${process.version}, OpenSubdiv 3.5 (Debian libosd-dev). CPU only, single thread.`;
 const table = [

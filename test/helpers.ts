@@ -62,3 +62,17 @@ export function expectConsistent(l: Level): void {
   }
   expect(bad).toEqual([]);
 }
+
+/** Length of the diagonal of the cage's bounding box (the scale conformance errors are relative to). */
+export function bboxDiagonal(cage: { positions: Float64Array }): number {
+  const p = cage.positions;
+  const lo = [Infinity, Infinity, Infinity];
+  const hi = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < p.length; i += 3) {
+    for (let c = 0; c < 3; c++) {
+      lo[c] = Math.min(lo[c]!, p[i + c]!);
+      hi[c] = Math.max(hi[c]!, p[i + c]!);
+    }
+  }
+  return Math.hypot(hi[0]! - lo[0]!, hi[1]! - lo[1]!, hi[2]! - lo[2]!);
+}

@@ -16,9 +16,9 @@ import { existsSync, mkdirSync, readFileSync, readdirSync, writeFileSync } from 
 import { join } from 'node:path';
 import { afterAll, describe, expect, test } from 'vitest';
 import { LimitEvaluator } from '../../src/eval/limit.js';
-import type { Cage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
 import { buildPlan } from '../../src/plan/plan.js';
+import { bboxDiagonal } from '../helpers.js';
 import { repoRoot, runOsdLimit } from './osdResult.js';
 
 const N = 9;
@@ -45,18 +45,6 @@ interface Row {
 }
 const rows: Row[] = [];
 
-function bboxDiagonal(cage: Cage): number {
-  const p = cage.positions;
-  const lo = [Infinity, Infinity, Infinity];
-  const hi = [-Infinity, -Infinity, -Infinity];
-  for (let i = 0; i < p.length; i += 3) {
-    for (let c = 0; c < 3; c++) {
-      lo[c] = Math.min(lo[c]!, p[i + c]!);
-      hi[c] = Math.max(hi[c]!, p[i + c]!);
-    }
-  }
-  return Math.hypot(hi[0]! - lo[0]!, hi[1]! - lo[1]!, hi[2]! - lo[2]!);
-}
 
 test('the shared shapes are there', () => {
   expect(files.length, `no OBJ files under ${sharedMeshes}`).toBeGreaterThan(0);

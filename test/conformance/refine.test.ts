@@ -12,8 +12,9 @@ import { mkdirSync, readFileSync, readdirSync, writeFileSync, existsSync } from 
 import { join } from 'node:path';
 import { afterAll, describe, expect, test } from 'vitest';
 import { parseObj } from '../../src/mesh/obj.js';
-import type { BoundaryInterpolation, Cage } from '../../src/mesh/cage.js';
+import type { BoundaryInterpolation } from '../../src/mesh/cage.js';
 import { refineUniform } from '../../src/refine/uniform.js';
+import { bboxDiagonal } from '../helpers.js';
 import { repoRoot, runOsdRefine } from './osdResult.js';
 
 const sharedMeshes = join(repoRoot, '..', 'shared', 'meshes');
@@ -45,18 +46,6 @@ function discover(): string[] {
   return files;
 }
 
-function bboxDiagonal(cage: Cage): number {
-  const p = cage.positions;
-  const lo = [Infinity, Infinity, Infinity];
-  const hi = [-Infinity, -Infinity, -Infinity];
-  for (let i = 0; i < p.length; i += 3) {
-    for (let c = 0; c < 3; c++) {
-      lo[c] = Math.min(lo[c]!, p[i + c]!);
-      hi[c] = Math.max(hi[c]!, p[i + c]!);
-    }
-  }
-  return Math.hypot(hi[0]! - lo[0]!, hi[1]! - lo[1]!, hi[2]! - lo[2]!);
-}
 
 const switched = (b: BoundaryInterpolation): BoundaryInterpolation => (b === 'edge-only' ? 'edge-and-corner' : 'edge-only');
 const harnessBoundary = (b: BoundaryInterpolation) => (b === 'edge-only' ? 'edge' : b);
