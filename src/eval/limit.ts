@@ -108,7 +108,7 @@ export class LimitEvaluator {
    */
   evaluate(ptex: number, u: number, v: number, out: Float64Array): boolean {
     const plan = this.plan;
-    if (!(ptex >= 0 && ptex < plan.ptexDepth.length) || !(u >= 0 && u <= 1 && v >= 0 && v <= 1)) {
+    if (!(Number.isInteger(ptex) && ptex >= 0 && ptex < plan.ptexDepth.length) || !(u >= 0 && u <= 1 && v >= 0 && v <= 1)) {
       throw new CcError('option', `sample (${ptex}, ${u}, ${v}) is outside the ptex faces [0, ${plan.ptexDepth.length}) × [0,1]²`);
     }
     const d = plan.ptexDepth[ptex]!;
