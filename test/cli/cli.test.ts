@@ -255,3 +255,123 @@ describe('demo', () => {
     expectOneLineFailure(cli('demo', 'extra.obj'), 2);
   });
 });
+
+describe('limit', () => {
+  /** Lines of a limit output file, each split into numbers. */
+  const rows = (text: string) =>
+    text
+      .split('\n')
+      .filter((l) => l !== '')
+      .map((l) => l.split(' ').map(Number));
+
+  it('--grid 3 on catmark_cube: 6·9 lines of 9 numbers, ptexFace u v x y z nx ny nz, v-major', () => {
+    const out = join(tmp, 'cube-grid3.txt');
+    const r = cli('limit', CATMARK_CUBE, '--grid', '3', '-o', out);
+    expect(r.status).toBe(0);
+    expect(r.stderr).toBe('');
+    expect(r.stdout).toContain(`${out}: 54 samples`);
+    const text = readFileSync(out, 'utf8');
+    const lines = rows(text);
+    expect(lines).toHaveLength(6 * 9);
+    lines.forEach((l, n) => {
+      expect(l).toHaveLength(9);
+      for (const x of l) expect(Number.isFinite(x)).toBe(true);
+      const p = Math.floor(n / 9);
+      const j = Math.floor((n % 9) / 3);
+      const i = n % 3;
+      expect(l.slice(0, 3)).toEqual([p, i / 2, j / 2]);
+      expect(Math.hypot(l[6]!, l[7]!, l[8]!)).toBeCloseTo(1, 12);
+      // Outward: catmark_cube is centred at the origin.
+      expect(l[3]! * l[6]! + l[4]! * l[7]! + l[5]! * l[8]!).toBeGreaterThan(0);
+    });
+    // The (u, v) of the first lines spelled as the CLI spells them.
+    expect(text.split('\n').slice(0, 4).map((l) => l.split(' ').slice(0, 3).join(' '))).toEqual(['0 0 0', '0 0.5 0', '0 1 0', '0 0 0.5']);
+  });
+
+  it('--samples FILE: one line per valid sample, equal to the grid lines', () => {
+    const grid = join(tmp, 'cube-grid3-b.txt');
+    expect(cli('limit', CATMARK_CUBE, '--grid', '3', '-o', grid).status).toBe(0);
+    const gridLines = readFileSync(grid, 'utf8').split('\n');
+    const samples = file('samples.txt', '# ptexFace u v\n2 0.5 0\n\n5 1 0.5\n');
+    const out = join(tmp, 'cube-samples.txt');
+    const r = cli('limit', CATMARK_CUBE, '--samples', samples, '-o', out);
+    expect(r.status).toBe(0);
+    const lines = readFileSync(out, 'utf8').split('\n').filter((l) => l !== '');
+    expect(lines).toEqual([gridLines[2 * 9 + 0 * 3 + 1], gridLines[5 * 9 + 1 * 3 + 2]]);
+  });
+
+  it.each([
+    ['a u outside [0, 1]', '0 0.5 0.5\n1 1.5 0\n', 2],
+    ['a ptex face out of range', '\n\n6 0 0\n', 3],
+    ['a fractional ptex face', '1.5 0 0\n', 1],
+    ['too few numbers', '# x\n0 0.5\n', 2],
+    ['not a number', '0 a 0\n', 1],
+  ])('a bad samples line (%s): exit 1, FILE:LINE in one line', (_what, text, line) => {
+    const samples = file('bad-samples.txt', text);
+    const out = join(tmp, 'bad-samples-out.txt');
+    const msg = expectOneLineFailure(cli('limit', CATMARK_CUBE, '--samples', samples, '-o', out), 1);
+    expect(msg).toContain(`${samples}:${line}:`);
+    expect(existsSync(out)).toBe(false);
+  });
+
+  it('both or neither of --grid and --samples: exit 2', () => {
+    const samples = file('ok-samples.txt', '0 0 0\n');
+    const out = join(tmp, 'never-limit.txt');
+    expect(expectOneLineFailure(cli('limit', CATMARK_CUBE, '--grid', '3', '--samples', samples, '-o', out), 2)).toContain('exactly one of --grid N and --samples FILE');
+    expect(expectOneLineFailure(cli('limit', CATMARK_CUBE, '-o', out), 2)).toContain('exactly one of --grid N and --samples FILE');
+    expect(expectOneLineFailure(cli('limit', CATMARK_CUBE, '--grid', '1', '-o', out), 2)).toContain('--grid must be an integer from 2');
+    expect(existsSync(out)).toBe(false);
+  });
+});
+
+describe('tessellate', () => {
+  it('--segments 4 on catmark_cube: a triangle OBJ with 6·16·2 faces and normals, a closed manifold', () => {
+    const out = join(tmp, 'cube-tess4.obj');
+    const r = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', out);
+    expect(r.status).toBe(0);
+    expect(r.stderr).toBe('');
+    expect(r.stdout).toContain(`${out}: 98 vertices, 192 triangles`);
+    const text = readFileSync(out, 'utf8');
+    const { cage } = parseObj(text);
+    const nF = cage.faceOffsets.length - 1;
+    expect(nF).toBe(6 * 16 * 2);
+    for (let f = 0; f < nF; f++) expect(cage.faceOffsets[f + 1]! - cage.faceOffsets[f]!).toBe(3);
+    expect(cage.positions.length / 3).toBe(98);
+    expect(text.split('\n').filter((l) => l.startsWith('vn '))).toHaveLength(98);
+    const info = cli('info', out);
+    expect(info.status).toBe(0);
+    expect(info.stdout).toContain('closed manifold      yes');
+  });
+
+  it('--segments 3 on catmark_pyramid (triangles): exit 1, the message says even', () => {
+    const pyramid = fileURLToPath(new URL('../../../shared/meshes/opensubdiv/catmark_pyramid.obj', import.meta.url));
+    const out = join(tmp, 'pyr-tess3.obj');
+    const line = expectOneLineFailure(cli('tessellate', pyramid, '--segments', '3', '-o', out), 1);
+    expect(line).toContain('even');
+    expect(existsSync(out)).toBe(false);
+  });
+
+  it('without --segments: exit 2', () => {
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '-o', join(tmp, 'x-tess.obj')), 2)).toContain('--segments is required');
+  });
+});
+
+describe('info: the plan', () => {
+  it('--json includes a plan object with bytes and faces by kind', () => {
+    const r = cli('info', CATMARK_CUBE, '--json');
+    expect(r.status).toBe(0);
+    const { plan } = JSON.parse(r.stdout);
+    expect(plan).toBeTypeOf('object');
+    expect(plan.bytes).toBeGreaterThan(0);
+    expect(plan.faces).toEqual({ 'subdiv-1': 6 });
+    expect(plan.ptexFaces).toBe(6);
+    expect(plan.regions).toEqual({ patch: 0, ring: 24, local: 0, none: 0 });
+    expect(plan.rings).toBe(8);
+  });
+
+  it('text mode reports the plan', () => {
+    const r = cli('info', CATMARK_CUBE);
+    expect(r.stdout).toMatch(/^plan {17}\d+ bytes, built in [\d.]+ ms$/m);
+    expect(r.stdout).toContain('  regions            0 patches, 24 ring sections, 0 local, 0 without surface');
+  });
+});
