@@ -24,7 +24,7 @@ import { buildTopology } from '../topology/build.js';
 import type { Level } from '../topology/level.js';
 import { curveWeights } from './bspline.js';
 
-/** One limit sample: position, derivatives in ptex (u, v), unit normal (du × dv normalised). */
+/** One limit sample: position, derivatives in ptex (u, v), unit normal (du × dv normalised; zero where du × dv vanishes, as on faces that repeat a vertex). */
 export interface LimitSample {
   position: [number, number, number];
   du: [number, number, number];
@@ -75,9 +75,21 @@ export class LimitEvaluator {
     if (cagePositions.length !== plan.numBaseVertices * 3) {
       throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cagePositions.length / 3}`);
     }
+    this.points = new Float64Array(3 * (plan.stencilOffsets.length - 1));
+    this.setCage(cagePositions);
+    // Local meshes: artificial borders may be anything; real corners carry their sharpness as tags.
+    this.miniOptions = { boundary: 'edge-only', creasing: plan.options.creasing, triangles: plan.options.triangles };
+  }
+
+  /** New cage positions (same topology): reruns the subdivision pass and drops cached local meshes. */
+  setCage(cagePositions: Float64Array): void {
+    const plan = this.plan;
+    if (cagePositions.length !== plan.numBaseVertices * 3) {
+      throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cagePositions.length / 3}`);
+    }
     // The subdivision pass of the CPU mirror: every plan point from its stencil.
     const n = plan.stencilOffsets.length - 1;
-    const pts = new Float64Array(3 * n);
+    const pts = this.points;
     for (let i = 0; i < n; i++) {
       let x = 0;
       let y = 0;
@@ -93,9 +105,8 @@ export class LimitEvaluator {
       pts[3 * i + 1] = y;
       pts[3 * i + 2] = z;
     }
-    this.points = pts;
-    // Local meshes: artificial borders may be anything; real corners carry their sharpness as tags.
-    this.miniOptions = { boundary: 'edge-only', creasing: plan.options.creasing, triangles: plan.options.triangles };
+    this.roots.clear();
+    this.nodesBuilt = 0;
   }
 
   get numPtexFaces(): number {
@@ -546,7 +557,8 @@ const evaluators = new WeakMap<Plan, WeakMap<Float64Array, LimitEvaluator>>();
 
 /**
  * The limit surface at (ptexFace, u, v): position, ∂/∂u, ∂/∂v and unit normal, or null where
- * the face has no surface. Caches an evaluator per (plan, positions) pair.
+ * the face has no surface. Caches an evaluator per (plan, positions array): when the cage
+ * moves, pass a new array (or keep a `LimitEvaluator` and call its `setCage`).
  */
 export function evaluateLimit(plan: Plan, points: Float64Array, ptexFace: number, u: number, v: number): LimitSample | null {
   let byPoints = evaluators.get(plan);

@@ -302,7 +302,7 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
       return;
     }
     // Shared by all cells around one irregular corner (the anchor): its 3-ring.
-    const anchor = lv.faceVertices[lv.faceOffsets[f]! + irr[0]!]!;
+    const anchor = lv.faceVertices[lv.faceOffsets[f]! + (irr[0] ?? 0)]!; // a non-patch cell always has one
     const key = k * 0x10000000 + anchor;
     let mesh = anchorIds.get(key);
     if (!mesh) {

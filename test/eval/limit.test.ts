@@ -480,3 +480,24 @@ describe('an infinitely sharp crease loop (creased cube, sharpness 10 on the top
     }
   });
 });
+
+describe('setCage', () => {
+  it('a moved cage moves the surface (scaling the cage scales every sample)', () => {
+    const cage = cubeCage();
+    const plan = buildPlan(cage);
+    const ev = new LimitEvaluator(plan, cage.positions);
+    const a = new Float64Array(12);
+    const b = new Float64Array(12);
+    ev.evaluate(0, 0.3, 0.7, a);
+    ev.evaluate(2, 0, 0, b); // an extraordinary corner (cached local mesh)
+    const before = [Array.from(a), Array.from(b)];
+    ev.setCage(cage.positions.map((x) => 2 * x));
+    ev.evaluate(0, 0.3, 0.7, a);
+    ev.evaluate(2, 0, 0, b);
+    for (let c = 0; c < 3; c++) {
+      expect(a[c]).toBeCloseTo(2 * before[0]![c]!, 12);
+      expect(b[c]).toBeCloseTo(2 * before[1]![c]!, 12);
+    }
+    expect(() => ev.setCage(new Float64Array(3))).toThrow(/plan is for 8 vertices/);
+  });
+});
