@@ -4,7 +4,7 @@ SHELL := /bin/bash
 NODE_DEPS := node_modules/.package-lock.json
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build test demo bench deps apt-deps harness clean docs
+.PHONY: all build test demo bench deps apt-deps harness clean docs fuzz
 
 all: build
 
@@ -50,3 +50,7 @@ docs: build harness
 	npx vitest run test/conformance
 	node test/conformance/write-doc.mjs
 	node bench/figures.mjs
+
+# A long fuzz run (the short one is part of `make test`): prints cases tried and outcomes.
+fuzz: build
+	FUZZ_RUNS=$${FUZZ_RUNS:-20000} npx vitest run test/fuzz

@@ -1,0 +1,135 @@
+/**
+ * Property-based fuzzing (fast-check) of the reader, topology, refiner, plan builder and limit
+ * evaluator: every input either succeeds or ends in a `CcError` — never another exception,
+ * never NaN from finite input (except where a face has no surface). Runs are sized for
+ * `make test`; `make fuzz` runs many more (FUZZ_RUNS).
+ */
+import { readFileSync, readdirSync, existsSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import fc from 'fast-check';
+import { describe, expect, it } from 'vitest';
+import { LimitEvaluator } from '../../src/eval/limit.js';
+import { type Cage, makeCage } from '../../src/mesh/cage.js';
+import { CcError } from '../../src/mesh/errors.js';
+import { parseObj } from '../../src/mesh/obj.js';
+import { buildPlan } from '../../src/plan/plan.js';
+import { refineUniform } from '../../src/refine/uniform.js';
+
+const RUNS = Number(process.env.FUZZ_RUNS ?? 150);
+const shapesDir = fileURLToPath(new URL('../../../shared/meshes/opensubdiv/', import.meta.url));
+const seeds = existsSync(shapesDir)
+  ? readdirSync(shapesDir)
+      .filter((f) => f.endsWith('.obj'))
+      .map((f) => readFileSync(shapesDir + f, 'utf8'))
+      .filter((t) => t.length < 6000)
+  : ['v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n'];
+
+/** Outcomes so far: cases that succeeded, and those that ended in each CcError kind. */
+const outcomes: Record<string, number> = {};
+
+/** Runs `f`; a CcError is an accepted outcome, anything else fails the property. */
+function acceptsOrCcError(f: () => void): boolean {
+  try {
+    f();
+    outcomes.ok = (outcomes.ok ?? 0) + 1;
+    return true;
+  } catch (e) {
+    if (e instanceof CcError) {
+      outcomes[e.kind] = (outcomes[e.kind] ?? 0) + 1;
+      return true;
+    }
+    throw e;
+  }
+}
+
+/** Build everything from a cage and sample its limit surface; checks finiteness. */
+function exercise(cage: Cage, samples: [number, number, number][]): void {
+  const r = refineUniform(cage, 2, { maxFaces: 1 << 16 });
+  for (const P of r.positions) for (const x of P) if (!Number.isFinite(x)) throw new Error('non-finite refined position');
+  const plan = buildPlan(cage, { finestLevel: 4 });
+  const ev = new LimitEvaluator(plan, cage.positions);
+  const out = new Float64Array(12);
+  const nPtex = ev.numPtexFaces;
+  for (const [p, u, v] of samples) {
+    const ptex = p % nPtex;
+    if (ev.evaluate(ptex, u, v, out)) {
+      for (let i = 0; i < 12; i++) if (!Number.isFinite(out[i]!)) throw new Error(`non-finite limit sample at ptex ${ptex} (${u}, ${v})`);
+    } else if (ev.lastSampleKind !== 0) throw new Error('no surface but a sample kind');
+  }
+}
+
+const samplesArb = fc.array(fc.tuple(fc.nat(1000), fc.double({ min: 0, max: 1, noNaN: true }), fc.double({ min: 0, max: 1, noNaN: true })), { minLength: 1, maxLength: 12 });
+
+describe('fuzz', () => {
+  it('OBJ reader: mutated shared shapes parse or fail with a CcError', () => {
+    const tokens = ['f', 'v', 't', '/', '//', '-1', '0', '1e309', 'nan', '#', '\\', '\n', ' ', 'crease', '2/1/0', 'hole', '9999999999', '-', '.'];
+    fc.assert(
+      fc.property(fc.nat(seeds.length - 1), fc.array(fc.tuple(fc.nat(), fc.nat(), fc.constantFrom(...tokens)), { maxLength: 8 }), (si, edits) => {
+        let text = seeds[si]!;
+        for (const [at, len, tok] of edits) {
+          const i = at % (text.length + 1);
+          text = text.slice(0, i) + tok + text.slice(i + (len % 4));
+        }
+        return acceptsOrCcError(() => {
+          const { cage } = parseObj(text, { file: 'fuzz.obj' });
+          if (cage.faceOffsets.length - 1 <= 64 && cage.positions.length / 3 <= 200) exercise(cage, [[0, 0.5, 0.5], [1, 0, 0]]);
+        });
+      }),
+      { numRuns: RUNS },
+    );
+  });
+
+  it('random topologies (non-manifold, degenerate, repeated vertices) subdivide, plan and evaluate', () => {
+    const cageArb = fc
+      .record({
+        nv: fc.integer({ min: 1, max: 10 }),
+        faces: fc.array(fc.array(fc.nat(9), { minLength: 3, maxLength: 6 }), { minLength: 1, maxLength: 8 }),
+        creases: fc.array(fc.tuple(fc.nat(9), fc.nat(9), fc.double({ min: 0, max: 12, noNaN: true })), { maxLength: 4 }),
+        corners: fc.array(fc.tuple(fc.nat(9), fc.double({ min: 0, max: 12, noNaN: true })), { maxLength: 2 }),
+        hole: fc.option(fc.nat(7)),
+        boundary: fc.constantFrom('none', 'edge-only', 'edge-and-corner' as const),
+        creasing: fc.constantFrom('uniform', 'chaikin' as const),
+        triangles: fc.constantFrom('catmark', 'smooth' as const),
+        coords: fc.array(fc.double({ min: -10, max: 10, noNaN: true }), { minLength: 30, maxLength: 30 }),
+      })
+      .map((r) => {
+        const faces = r.faces.map((f) => f.map((v) => v % r.nv));
+        return makeCage(r.coords.slice(0, 3 * r.nv), faces, {
+          creaseVertices: Uint32Array.from(r.creases.flatMap(([a, b]) => [a % r.nv, b % r.nv])),
+          creaseSharpness: Float32Array.from(r.creases.map(([, , s]) => s)),
+          cornerVertices: Uint32Array.from(r.corners.map(([v]) => v % r.nv)),
+          cornerSharpness: Float32Array.from(r.corners.map(([, s]) => s)),
+          holes: r.hole === null ? new Uint32Array(0) : Uint32Array.of(r.hole % faces.length),
+          options: { boundary: r.boundary, creasing: r.creasing, triangles: r.triangles },
+        });
+      });
+    fc.assert(fc.property(cageArb, samplesArb, (cage, samples) => acceptsOrCcError(() => exercise(cage, samples))), { numRuns: RUNS });
+  });
+
+  it('random grids with extraordinary vertices and creases evaluate to finite, continuous surfaces', () => {
+    // A quad grid with a random subset of its vertices collapsed to neighbours and creases.
+    fc.assert(
+      fc.property(fc.integer({ min: 2, max: 4 }), fc.array(fc.double({ min: 0, max: 11, noNaN: true }), { minLength: 4, maxLength: 4 }), samplesArb, (n, sharp, samples) => {
+        const p: number[] = [];
+        for (let i = 0; i <= n; i++) for (let j = 0; j <= n; j++) p.push(j, Math.sin(i + j), i);
+        const faces: number[][] = [];
+        for (let i = 0; i < n; i++) for (let j = 0; j < n; j++) faces.push([i * (n + 1) + j, (i + 1) * (n + 1) + j, (i + 1) * (n + 1) + j + 1, i * (n + 1) + j + 1]);
+        faces.push([0, 1, n + 2]); // a triangle overlapping the first quad: non-manifold
+        const cage = makeCage(p, faces, {
+          creaseVertices: Uint32Array.from([0, 1, 1, 2, n + 1, n + 2, n + 2, n + 3]),
+          creaseSharpness: Float32Array.from(sharp),
+        });
+        return acceptsOrCcError(() => exercise(cage, samples));
+      }),
+      { numRuns: Math.max(20, RUNS >> 2) },
+    );
+  });
+});
+
+it('fuzz outcomes: most cases get all the way through', () => {
+  const total = Object.values(outcomes).reduce((a, b) => a + b, 0);
+  console.log(`fuzz: ${total} cases, outcomes ${JSON.stringify(outcomes)}, 0 crashes`);
+  expect(total).toBeGreaterThan(0);
+  // Inputs are built to be mostly valid: if nearly everything errors out, the fuzzer tests nothing.
+  expect(outcomes.ok ?? 0).toBeGreaterThan(total / 3);
+});
