@@ -46,3 +46,54 @@ ${parts.join('\n')}
 </svg>`;
 writeFileSync(join(root, 'docs', 'img', 'ptex-pyramid.svg'), svg);
 console.log('wrote docs/img/ptex-pyramid.svg');
+
+// Shaded pictures of limit surfaces, rendered on the CPU from the uniform tessellation.
+import { rasterize } from '../dist/node/raster.js';
+import { tessellateUniform } from '../dist/tess/uniform.js';
+import { buildTopology } from '../dist/topology/build.js';
+import { creasedCubeCage, cubeCage, torusCage } from '../dist/mesh/builtin.js';
+import { parseObj } from '../dist/mesh/obj.js';
+import { existsSync, readFileSync } from 'node:fs';
+
+const KIND_COLOURS = [
+  [1, 1, 1], // hole
+  [0.62, 0.74, 0.9], // regular
+  [0.6, 0.85, 0.55], // subdiv-1
+  [0.98, 0.75, 0.45], // subdiv-2
+  [0.95, 0.5, 0.5], // triangle
+  [0.75, 0.6, 0.9], // n-gon
+];
+
+function picture(name, cage, K, opts = {}) {
+  const plan = buildPlan(cage);
+  const base = buildTopology(cage).level;
+  const mesh = tessellateUniform(plan, base, new LimitEvaluator(plan, cage.positions), K);
+  let colours;
+  if (opts.regions) {
+    // Triangles come face by face: K² × 2 per quad, (K/2)² × 2 per ptex face of other faces.
+    colours = new Float32Array(mesh.triangles.length);
+    let t = 0;
+    for (let f = 0; f < base.numFaces; f++) {
+      const n = base.faceOffsets[f + 1] - base.faceOffsets[f];
+      const count = n === 4 ? 2 * K * K : n * 2 * (K / 2) * (K / 2);
+      const col = KIND_COLOURS[plan.faceKind[f]];
+      if (plan.faceKind[f] === 0) continue;
+      for (let i = 0; i < count; i++, t++) colours.set(col, 3 * t);
+    }
+  }
+  const png = rasterize(mesh.positions, mesh.normals, mesh.triangles, { width: opts.size ?? 360, height: opts.size ?? 360, eye: opts.eye, triangleColors: colours, wireframe: opts.wireframe });
+  writeFileSync(join(root, 'docs', 'img', `${name}.png`), png);
+  console.log(`wrote docs/img/${name}.png (${mesh.triangles.length / 3} triangles)`);
+}
+
+picture('limit-cube', cubeCage(), 8, { eye: [1.2, 1.0, 1.6], wireframe: true });
+picture('limit-creased-cube', creasedCubeCage(2.5), 8, { eye: [1.2, 1.0, 1.6], wireframe: true });
+picture('limit-creased-cube-sharp', creasedCubeCage(10), 8, { eye: [1.2, 1.0, 1.6], wireframe: true });
+picture('limit-torus', torusCage(), 8, { eye: [0, 2.2, 2.6] });
+picture('regions-pyramid', pyramidCage(), 8, { eye: [1.1, 1.5, 1.9], regions: true, wireframe: true });
+const models = join(root, '..', 'shared', 'meshes', 'models');
+for (const [file, K] of [['bigguy.obj', 4], ['imrod.obj', 2]]) {
+  if (!existsSync(join(models, file))) continue;
+  const { cage } = parseObj(readFileSync(join(models, file), 'utf8'));
+  picture(`regions-${file.replace('.obj', '')}`, cage, K, { regions: true, size: 480 });
+}
