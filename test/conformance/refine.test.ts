@@ -13,9 +13,9 @@ import { join } from 'node:path';
 import { afterAll, describe, expect, test } from 'vitest';
 import { parseObj } from '../../src/mesh/obj.js';
 import type { BoundaryInterpolation } from '../../src/mesh/cage.js';
-import { refineUniform } from '../../src/refine/uniform.js';
 import { bboxDiagonal } from '../helpers.js';
-import { repoRoot, runOsdRefine } from './osdResult.js';
+import { type RefineRow, compareRefine } from './compare.js';
+import { repoRoot } from './osdResult.js';
 
 const sharedMeshes = join(repoRoot, '..', 'shared', 'meshes');
 const shapeDirs = ['opensubdiv', 'models'];
@@ -23,18 +23,7 @@ const shapeDirs = ['opensubdiv', 'models'];
 /** Shapes we cannot match yet, with the OpenSubdiv option we do not support. Empty: all match. */
 const UNSUPPORTED: Record<string, string> = {};
 
-interface Row {
-  shape: string;
-  boundary: BoundaryInterpolation;
-  level: number;
-  vertices: number;
-  faces: number;
-  maxError: number;
-  relError: number;
-  ok: boolean;
-  problem?: string;
-}
-const rows: Row[] = [];
+const rows: RefineRow[] = [];
 
 function discover(): string[] {
   const files: string[] = [];
@@ -48,13 +37,6 @@ function discover(): string[] {
 
 
 const switched = (b: BoundaryInterpolation): BoundaryInterpolation => (b === 'edge-only' ? 'edge-and-corner' : 'edge-only');
-const harnessBoundary = (b: BoundaryInterpolation) => (b === 'edge-only' ? 'edge' : b);
-
-function firstDifference(a: ArrayLike<number>, b: ArrayLike<number>): number {
-  if (a.length !== b.length) return Math.min(a.length, b.length);
-  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return i;
-  return -1;
-}
 
 const files = discover();
 
@@ -73,31 +55,8 @@ describe.each(files.map((f) => [f.split('/').slice(-2).join('/'), f] as const))(
       rows.push({ shape: name, boundary, level: 0, vertices: 0, faces: 0, maxError: NaN, relError: NaN, ok: false, problem: UNSUPPORTED[name] });
       return;
     }
-    const osd = runOsdRefine(file, maxLevel, ['--boundary', harnessBoundary(boundary)]);
-    const ours = refineUniform(cage, maxLevel, { boundary });
-    const problems: string[] = [];
-    for (let l = 1; l <= maxLevel; l++) {
-      const a = ours.levels[l]!;
-      const b = osd.levels[l - 1]!;
-      const P = ours.positions[l]!;
-      let problem: string | undefined;
-      const d = (what: string, x: ArrayLike<number>, y: ArrayLike<number>) => {
-        const i = firstDifference(x, y);
-        if (i >= 0 && !problem) problem = `${what} differ at index ${i} (ours ${x[i]}, OpenSubdiv ${y[i]})`;
-      };
-      if (a.numVertices * 3 !== b.positions.length) problem = `${a.numVertices} vertices, OpenSubdiv ${b.positions.length / 3}`;
-      d('face vertices', a.faceVertices, b.faceVertices);
-      d('hole flags', a.faceHole, b.holes);
-      d('edge vertices', a.edgeVertices, b.edgeVertices);
-      d('edge sharpness', a.edgeSharpness, b.edgeSharpness);
-      d('vertex sharpness', a.vertexSharpness, b.vertexSharpness);
-      let maxError = 0;
-      if (!problem) for (let i = 0; i < P.length; i++) maxError = Math.max(maxError, Math.abs(P[i]! - b.positions[i]!));
-      const relError = diag > 0 ? maxError / diag : maxError;
-      if (!problem && !(relError <= 1e-6)) problem = `max position error ${relError.toExponential(2)} × diagonal`;
-      rows.push({ shape: name, boundary, level: l, vertices: a.numVertices, faces: a.numFaces, maxError, relError, ok: !problem, ...(problem ? { problem } : {}) });
-      if (problem) problems.push(`level ${l}: ${problem}`);
-    }
+    const { problems, rows: levelRows } = compareRefine(name, file, cage, maxLevel, boundary, diag);
+    rows.push(...levelRows);
     expect(problems, `${name} (boundary ${boundary})`).toEqual([]);
   });
 });
