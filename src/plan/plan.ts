@@ -352,11 +352,7 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
   const sv: number[] = [];
   const sw: number[] = [];
   pointKeys.forEach((key, i) => {
-    const s = stencils.get(Math.floor(key / 0x10000000), key % 0x10000000);
-    for (let j = 0; j < s.vertices.length; j++) {
-      sv.push(s.vertices[j]!);
-      sw.push(s.weights[j]!);
-    }
+    stencils.appendTo(Math.floor(key / 0x10000000), key % 0x10000000, sv, sw);
     stencilOffsets[i + 1] = sv.length;
   });
 

@@ -1,0 +1,99 @@
+#!/usr/bin/env node
+// Scaling: generated cages from 1 k to 1 M faces (a closed torus grid of quads with one quad
+// in 16 split into two triangles, which makes valence-3 and valence-5 vertices), timing each
+// stage — OBJ parse, topology, plan build, CPU limit tessellation (2×2 per ptex face) — and
+// the peak memory, each size in a fresh process. Target: linear (the per-face cost at 1 M
+// within 1.5× of that at 10 k). Prints a table and rewrites the "Scaling (CPU)" section of
+// docs/benchmarks.md.
+//
+// usage: node bench/scaling.mjs [--max FACES] [--no-doc]
+import { execFileSync } from 'node:child_process';
+import { cpus } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { performance } from 'node:perf_hooks';
+import { commitOf, replaceSection } from './doc.mjs';
+
+const root = fileURLToPath(new URL('..', import.meta.url));
+const argv = process.argv.slice(2);
+
+if (argv[0] === '--one') {
+  const { makeCage } = await import('../dist/mesh/cage.js');
+  const { parseObj, writeObj } = await import('../dist/mesh/obj.js');
+  const { buildTopology } = await import('../dist/topology/build.js');
+  const { buildPlan, planBytes } = await import('../dist/plan/plan.js');
+  const { LimitEvaluator } = await import('../dist/eval/limit.js');
+  const { tessellateUniform } = await import('../dist/tess/uniform.js');
+  const target = Number(argv[1]);
+  const rows = Math.max(4, Math.round(Math.sqrt(target / 2)));
+  const cols = Math.max(4, Math.round(target / rows));
+  const p = [];
+  for (let i = 0; i < rows; i++) {
+    const a = (2 * Math.PI * i) / rows;
+    for (let j = 0; j < cols; j++) {
+      const b = (2 * Math.PI * j) / cols;
+      p.push((3 + Math.cos(a)) * Math.cos(b), Math.sin(a), (3 + Math.cos(a)) * Math.sin(b));
+    }
+  }
+  const faces = [];
+  const at = (i, j) => (i % rows) * cols + (j % cols);
+  for (let i = 0; i < rows; i++) {
+    for (let j = 0; j < cols; j++) {
+      const q = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)];
+      if ((i * 7 + j * 3) % 16 === 0) faces.push([q[0], q[1], q[2]], [q[0], q[2], q[3]]);
+      else faces.push(q);
+    }
+  }
+  const text = writeObj(makeCage(p, faces));
+  const t = {};
+  let t0 = performance.now();
+  const { cage } = parseObj(text);
+  t.parse = performance.now() - t0;
+  t0 = performance.now();
+  const topo = buildTopology(cage);
+  t.topology = performance.now() - t0;
+  t0 = performance.now();
+  const plan = buildPlan(cage);
+  t.plan = performance.now() - t0;
+  t0 = performance.now();
+  const ev = new LimitEvaluator(plan, cage.positions);
+  const mesh = tessellateUniform(plan, topo.level, ev, 2);
+  t.tessellate = performance.now() - t0;
+  console.log(JSON.stringify({ faces: faces.length, ...t, planBytes: planBytes(plan), triangles: mesh.triangles.length / 3, peakMB: process.resourceUsage().maxRSS / 1024 }));
+  process.exit(0);
+}
+
+let max = 1_000_000;
+let writeDoc = true;
+for (let i = 0; i < argv.length; i++) {
+  if (argv[i] === '--max') max = Number(argv[++i]);
+  else if (argv[i] === '--no-doc') writeDoc = false;
+}
+const sizes = [1_000, 10_000, 100_000, 1_000_000].filter((n) => n <= max);
+const results = [];
+for (const n of sizes) {
+  const out = execFileSync(process.execPath, ['--max-old-space-size=16384', fileURLToPath(import.meta.url), '--one', String(n)], { encoding: 'utf8', maxBuffer: 1 << 20 });
+  const r = JSON.parse(out.trim().split('\n').pop());
+  results.push(r);
+  console.error(`  ${r.faces} faces: parse ${r.parse.toFixed(0)} ms, topology ${r.topology.toFixed(0)} ms, plan ${r.plan.toFixed(0)} ms, tessellate ${r.tessellate.toFixed(0)} ms, peak ${r.peakMB.toFixed(0)} MB`);
+}
+const us = (ms, f) => ((1000 * ms) / f).toFixed(2);
+const table = [
+  '| faces | parse µs/face | topology µs/face | plan µs/face | tessellate µs/face | plan bytes/face | peak MB |',
+  '| ---: | ---: | ---: | ---: | ---: | ---: | ---: |',
+  ...results.map((r) => `| ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${r.peakMB.toFixed(0)} |`),
+];
+const ref = results.find((r) => r.faces >= 9000 && r.faces <= 11000);
+const big = results[results.length - 1];
+const ratio = (k) => (ref && big && big !== ref ? (big[k] / big.faces / (ref[k] / ref.faces)).toFixed(2) : 'n/a');
+const summary = `Per-face cost at ${big.faces} faces relative to 10 k: parse ${ratio('parse')}×, topology ${ratio('topology')}×, plan ${ratio('plan')}×, tessellation ${ratio('tessellate')}× (target ≤ 1.5×).`;
+const header = `Measured ${new Date().toISOString().slice(0, 10)}, commit ${commitOf(root)}, ${cpus()[0]?.model ?? 'CPU'} × ${cpus().length}, Node ${process.version}; one fresh process per size, peak = maximum resident set size of that process.`;
+console.log(`\nScaling (${header})\n\n${table.join('\n')}\n\n${summary}`);
+if (writeDoc) {
+  replaceSection(
+    join(root, 'docs', 'benchmarks.md'),
+    'Scaling (CPU)',
+    [header, '', 'Closed torus grids of quads with one quad in 16 split into two triangles (valence-3 and -5 vertices). Stages: OBJ parse, level-0 topology, plan build, CPU limit tessellation at 2×2 per ptex face. Written by `bench/scaling.mjs` (`make bench`).', '', ...table, '', summary].join('\n'),
+  );
+  console.log('\nwrote docs/benchmarks.md');
+}
