@@ -39,7 +39,7 @@ commands:
   tessellate IN.obj --segments K -o OUT.obj
                                        the limit surface, K×K per ptex face (K/2 for the
                                        ptex faces of triangles and n-gons), shared vertices
-  demo [--out DIR] [--level N]         refine the built-in cages and report
+  demo [--out DIR] [--level N]         refine the built-in cages, tessellate their limit surfaces, report
   help                                 this text
   version                              the version
 
@@ -284,23 +284,48 @@ function cmdDemo(argv: string[]): void {
   const dir = str(args, 'out') ?? join('build', 'demo');
   const level = intOption(args, 'level', 1, 6, 3);
   mkdirSync(dir, { recursive: true });
-  console.log(`ccsubdiv ${VERSION} demo: built-in cages refined to level ${level} (float64 reference refiner)\n`);
-  console.log('cage           cage V   cage F  level-' + level + ' V  level-' + level + ' F   time ms  file');
+  console.log(`ccsubdiv ${VERSION} demo: the built-in cages, refined to level ${level} (float64 reference refiner)`);
+  console.log('and their exact limit surfaces from the patch plan (8×8 per ptex face, watertight)\n');
+  console.log('cage          cage V cage F | level-' + level + ' F  ms | plan: patches rings bytes   ms | limit tris   ms  files');
   for (const [name, make] of Object.entries(BUILTIN_CAGES)) {
     const cage = make();
-    const t0 = performance.now();
+    let t0 = performance.now();
     const r = refineUniform(cage, level);
-    const ms = performance.now() - t0;
+    const refineMs = performance.now() - t0;
     const refined = refinedCage(r, level);
     const file = join(dir, `${name}-level${level}.obj`);
     writeTextFile(file, writeObj(refined, { header: `ccsubdiv demo: built-in cage '${name}' refined to level ${level}` }), { force: true });
-    const nV = refined.positions.length / 3;
-    const nF = refined.faceOffsets.length - 1;
-    console.log(
-      `${name.padEnd(13)} ${String(cage.positions.length / 3).padStart(7)} ${String(cage.faceOffsets.length - 1).padStart(8)} ${String(nV).padStart(10)} ${String(nF).padStart(10)} ${ms.toFixed(1).padStart(9)}  ${file}`,
-    );
+    t0 = performance.now();
+    const plan = buildPlan(cage);
+    const planMs = performance.now() - t0;
+    const stats = planStats(plan);
+    t0 = performance.now();
+    const mesh = tessellateUniform(plan, r.levels[0]!, new LimitEvaluator(plan, cage.positions), 8);
+    const tessMs = performance.now() - t0;
+    const tris: number[][] = [];
+    for (let i = 0; i < mesh.triangles.length; i += 3) tris.push([mesh.triangles[i]!, mesh.triangles[i + 1]!, mesh.triangles[i + 2]!]);
+    const limitFile = join(dir, `${name}-limit.obj`);
+    writeTextFile(limitFile, writeObj(makeCage(mesh.positions, tris), { normals: mesh.normals, header: `ccsubdiv demo: limit surface of built-in cage '${name}'` }), { force: true });
+    const cols = [
+      name.padEnd(13),
+      String(cage.positions.length / 3).padStart(6),
+      String(cage.faceOffsets.length - 1).padStart(6),
+      '|',
+      String(refined.faceOffsets.length - 1).padStart(9),
+      refineMs.toFixed(1).padStart(5),
+      '|',
+      String(stats.patches).padStart(13),
+      String(stats.rings).padStart(5),
+      String(stats.bytes).padStart(6),
+      planMs.toFixed(1).padStart(5),
+      '|',
+      String(tris.length).padStart(10),
+      tessMs.toFixed(1).padStart(5),
+      ` ${file}, ${limitFile}`,
+    ];
+    console.log(cols.join(' '));
   }
-  console.log(`\nNext: ccsubdiv info ${join(dir, 'creased-cube-level' + level + '.obj')}`);
+  console.log(`\nNext: ccsubdiv info ${join(dir, 'creased-cube-level' + level + '.obj')}, or open the *-limit.obj files in any viewer.`);
 }
 
 export function main(argv: string[]): number {

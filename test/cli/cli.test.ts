@@ -235,16 +235,23 @@ describe('info', () => {
 });
 
 describe('demo', () => {
-  it('--out DIR: exit 0, one OBJ per built-in cage, each parsing with the right face count', () => {
+  it('--out DIR: exit 0, a refined and a limit OBJ per built-in cage, each parsing with the right face count', () => {
     const dir = join(tmp, 'demo');
     const r = cli('demo', '--out', dir);
     expect(r.status).toBe(0);
     expect(r.stderr).toBe('');
     const names = Object.keys(BUILTIN_CAGES);
-    expect(readdirSync(dir).sort()).toEqual(names.map((n) => `${n}-level3.obj`).sort());
+    expect(readdirSync(dir).sort()).toEqual(names.flatMap((n) => [`${n}-level3.obj`, `${n}-limit.obj`]).sort());
     for (const n of names) {
-      const corners = BUILTIN_CAGES[n]!().faceVertices.length;
-      expect(faceCount(readFileSync(join(dir, `${n}-level3.obj`), 'utf8'))).toBe(corners * 16);
+      const cage = BUILTIN_CAGES[n]!();
+      expect(faceCount(readFileSync(join(dir, `${n}-level3.obj`), 'utf8'))).toBe(cage.faceVertices.length * 16);
+      // 8×8 per quad ptex face, 4×4 per ptex face of other faces, two triangles each.
+      let tris = 0;
+      for (let f = 0; f + 1 < cage.faceOffsets.length; f++) {
+        const k = cage.faceOffsets[f + 1]! - cage.faceOffsets[f]!;
+        tris += k === 4 ? 2 * 64 : k * 2 * 16;
+      }
+      expect(faceCount(readFileSync(join(dir, `${n}-limit.obj`), 'utf8'))).toBe(tris);
     }
   });
 
