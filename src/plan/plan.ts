@@ -34,6 +34,7 @@ import {
   lineSharpness,
   ringIsClean,
 } from './regular.js';
+import { Growable } from './growable.js';
 import { StencilBuilder } from './stencils.js';
 
 /** How a base face is split (`Plan.faceKind`). */
@@ -180,12 +181,12 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
   const ptexDepth: number[] = [];
   const ptexRootLevel: number[] = [];
   const ptexRegionOffset: number[] = [0];
-  const regionKind: number[] = [];
-  const regionLevel: number[] = [];
-  const regionIndex: number[] = [];
-  const regionLocalFace: number[] = [];
-  const patchPoints: number[] = [];
-  const patchSharpness: number[] = [];
+  const regionKind = new Growable(Uint8Array);
+  const regionLevel = new Growable(Uint8Array);
+  const regionIndex = new Growable(Uint32Array);
+  const regionLocalFace = new Growable(Uint32Array);
+  const patchPoints = new Growable(Int32Array);
+  const patchSharpness = new Growable(Float32Array);
 
   // Points, deduplicated by (level, vertex).
   const pointIds = new Map<number, number>();
@@ -204,10 +205,10 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
   // Local meshes.
   const local = {
     vertexOffsets: [0],
-    vertexPoints: [] as number[],
+    vertexPoints: new Growable(Uint32Array),
     faceOffsets: [0],
-    faceVertexOffsets: [0],
-    faceVertices: [] as number[],
+    faceVertexOffsets: new Growable(Uint32Array),
+    faceVertices: new Growable(Uint32Array),
     creaseOffsets: [0],
     creaseVertices: [] as number[],
     creaseSharpness: [] as number[],
@@ -217,6 +218,7 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
     center: [] as number[],
     anchor: [] as number[],
   };
+  local.faceVertexOffsets.push(0);
   const ringIds = new Map<number, { id: number; faceLocal: Map<number, number> }>();
   const anchorIds = new Map<number, { id: number; faceLocal: Map<number, number> }>();
   const addLocalMesh = (k: number, faces: number[], center: number, anchor = -1): { id: number; faceLocal: Map<number, number> } => {
@@ -349,8 +351,8 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
 
   // Stencils of all points.
   const stencilOffsets = new Uint32Array(pointKeys.length + 1);
-  const sv: number[] = [];
-  const sw: number[] = [];
+  const sv = new Growable(Uint32Array);
+  const sw = new Growable(Float64Array);
   pointKeys.forEach((key, i) => {
     stencils.appendTo(Math.floor(key / 0x10000000), key % 0x10000000, sv, sw);
     stencilOffsets[i + 1] = sv.length;
@@ -365,20 +367,20 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
     ptexDepth: Uint8Array.from(ptexDepth),
     ptexRegionOffset: Uint32Array.from(ptexRegionOffset),
     ptexRootLevel: Uint8Array.from(ptexRootLevel),
-    regionKind: Uint8Array.from(regionKind),
-    regionLevel: Uint8Array.from(regionLevel),
-    regionIndex: Uint32Array.from(regionIndex),
-    regionLocalFace: Uint32Array.from(regionLocalFace),
-    patchPoints: Int32Array.from(patchPoints),
-    patchSharpness: Float32Array.from(patchSharpness),
+    regionKind: regionKind.toArray(),
+    regionLevel: regionLevel.toArray(),
+    regionIndex: regionIndex.toArray(),
+    regionLocalFace: regionLocalFace.toArray(),
+    patchPoints: patchPoints.toArray(),
+    patchSharpness: patchSharpness.toArray(),
     stencilOffsets,
-    stencilVertices: Uint32Array.from(sv),
-    stencilWeights: Float64Array.from(sw),
+    stencilVertices: sv.toArray(),
+    stencilWeights: sw.toArray(),
     localVertexOffsets: Uint32Array.from(local.vertexOffsets),
-    localVertexPoints: Uint32Array.from(local.vertexPoints),
+    localVertexPoints: local.vertexPoints.toArray(),
     localFaceOffsets: Uint32Array.from(local.faceOffsets),
-    localFaceVertexOffsets: Uint32Array.from(local.faceVertexOffsets),
-    localFaceVertices: Uint32Array.from(local.faceVertices),
+    localFaceVertexOffsets: local.faceVertexOffsets.toArray(),
+    localFaceVertices: local.faceVertices.toArray(),
     localCreaseOffsets: Uint32Array.from(local.creaseOffsets),
     localCreaseVertices: Uint32Array.from(local.creaseVertices),
     localCreaseSharpness: Float32Array.from(local.creaseSharpness),

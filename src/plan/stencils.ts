@@ -48,7 +48,7 @@ export class StencilBuilder {
   }
 
   /** Appends the stencil of (k, v) to `outV`/`outW` (plain arrays, for the plan). */
-  appendTo(k: number, v: number, outV: number[], outW: number[]): void {
+  appendTo(k: number, v: number, outV: { push(x: number): void }, outW: { push(x: number): void }): void {
     if (k === 0) {
       outV.push(v);
       outW.push(1);

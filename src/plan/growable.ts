@@ -1,0 +1,28 @@
+/**
+ * An append-only typed array that doubles as it grows: plan tables reach hundreds of
+ * millions of entries on million-face cages, past what a plain JS array may hold.
+ */
+type TypedCtor = Int32ArrayConstructor | Uint32ArrayConstructor | Float32ArrayConstructor | Float64ArrayConstructor | Uint8ArrayConstructor;
+
+export class Growable<C extends TypedCtor> {
+  private data: InstanceType<C>;
+  length = 0;
+
+  constructor(private readonly ctor: C, capacity = 1024) {
+    this.data = new ctor(capacity) as InstanceType<C>;
+  }
+
+  push(...values: number[]): void {
+    if (this.length + values.length > this.data.length) {
+      const bigger = new this.ctor(Math.max(this.length + values.length, this.data.length * 2)) as InstanceType<C>;
+      bigger.set(this.data as never);
+      this.data = bigger;
+    }
+    for (const v of values) this.data[this.length++] = v;
+  }
+
+  /** The filled part, as a typed array of exactly `length` (copied). */
+  toArray(): InstanceType<C> {
+    return this.data.slice(0, this.length) as InstanceType<C>;
+  }
+}
