@@ -41,6 +41,7 @@ demo: build
 bench: build harness
 	node bench/refine.mjs
 	node bench/plan.mjs
+	node bench/scaling.mjs
 
 clean:
 	rm -rf dist build
