@@ -359,7 +359,7 @@ export class LimitEvaluator {
       out[c] = L[3 * k + c]!;
     }
     const v = lv.faceVertices[o + k]!;
-    const n = this.smoothLimitNormal(lv, node.positions, v) ?? this.creaseLimitNormal(lv, node.positions, v, face);
+    const n = this.smoothLimitNormal(lv, node.positions, v);
     if (n) {
       const cross = [du[1]! * dv[2]! - du[2]! * dv[1]!, du[2]! * dv[0]! - du[0]! * dv[2]!, du[0]! * dv[1]! - du[1]! * dv[0]!];
       if (cross[0]! * n[0]! + cross[1]! * n[1]! + cross[2]! * n[2]! < 0) for (let c = 0; c < 3; c++) n[c] = -n[c]!;
@@ -426,79 +426,6 @@ export class LimitEvaluator {
       for (let c = 0; c < 3; c++) {
         t1[c]! += ew1 * P[3 * far + c]! + fw1 * P[3 * opp + c]!;
         t2[c]! += ew2 * P[3 * far + c]! + fw2 * P[3 * opp + c]!;
-      }
-    }
-    const nx = t1[1]! * t2[2]! - t1[2]! * t2[1]!;
-    const ny = t1[2]! * t2[0]! - t1[0]! * t2[2]!;
-    const nz = t1[0]! * t2[1]! - t1[1]! * t2[0]!;
-    const len = Math.hypot(nx, ny, nz);
-    return len > 0 ? [nx / len, ny / len, nz / len] : null;
-  }
-
-  /**
-   * Unit limit normal at a crease vertex (rotationally ordered) on the side of the crease
-   * that holds `face`, from the crease limit tangent masks (along: half the difference of
-   * the crease ends; across: the B-spline or Biermann et al. weights, as OpenSubdiv's), or
-   * null where they do not apply.
-   */
-  private creaseLimitNormal(lv: Level, P: Float64Array, v: number, face: number): number[] | null {
-    if (lv.vertexRule[v] !== 4 || !lv.vertexOrdered[v]) return null;
-    const e0 = lv.vertexEdgeOffsets[v]!;
-    const nE = lv.vertexEdgeOffsets[v + 1]! - e0;
-    const f0 = lv.vertexFaceOffsets[v]!;
-    const nF = lv.vertexFaceOffsets[v + 1]! - f0;
-    const sharpAt: number[] = [];
-    for (let i = 0; i < nE; i++) if (lv.edgeSharpness[lv.vertexEdges[e0 + i]!]! > 0) sharpAt.push(i);
-    if (sharpAt.length !== 2) return null;
-    const fi = (() => {
-      for (let i = 0; i < nF; i++) if (lv.vertexFaces[f0 + i] === face) return i;
-      return -1;
-    })();
-    if (fi < 0) return null;
-    // The span of faces holding `face`: from crease edge p (leading) to crease edge q; face i
-    // lies between edges i and i + 1.
-    let [p, q] = [sharpAt[0]!, sharpAt[1]!];
-    if (!(fi >= p && fi < q)) [p, q] = [q, p + nE]; // the other side (interior creases wrap)
-    const far = (i: number) => {
-      const e = lv.vertexEdges[e0 + (i % nE)]!;
-      return lv.edgeVertices[2 * e] === v ? lv.edgeVertices[2 * e + 1]! : lv.edgeVertices[2 * e]!;
-    };
-    const opp = (i: number) => {
-      const j = f0 + (i % nE);
-      const f = lv.vertexFaces[j]!;
-      return lv.faceVertices[lv.faceOffsets[f]! + ((lv.vertexFaceCorner[j]! + 2) & 3)]!;
-    };
-    const t1 = [0, 0, 0];
-    const t2 = [0, 0, 0];
-    const add = (t: number[], w: number, x: number) => {
-      for (let c = 0; c < 3; c++) t[c]! += w * P[3 * x + c]!;
-    };
-    add(t1, 0.5, far(p));
-    add(t1, -0.5, far(q));
-    const interior = q - p - 1;
-    if (interior === 0) {
-      add(t2, -6, v);
-      add(t2, 3, far(p));
-      add(t2, 3, far(q));
-    } else if (interior === 1) {
-      add(t2, -4 / 6, v);
-      add(t2, -1 / 6, far(p));
-      add(t2, 4 / 6, far(p + 1));
-      add(t2, -1 / 6, far(q));
-      add(t2, 1 / 6, opp(p));
-      add(t2, 1 / 6, opp(p + 1));
-    } else {
-      const k = interior + 1;
-      const theta = Math.PI / k;
-      const cd = 1 / (k * (3 + Math.cos(theta)));
-      const R = (Math.cos(theta) + 1) / Math.sin(theta);
-      add(t2, 4 * R * (Math.cos(theta) - 1) * cd, v);
-      add(t2, -R * (1 + 2 * Math.cos(theta)) * cd, far(p));
-      add(t2, -R * (1 + 2 * Math.cos(theta)) * cd, far(q));
-      add(t2, Math.sin(theta) * cd, opp(p));
-      for (let i = 1; i < k; i++) {
-        add(t2, 4 * Math.sin(i * theta) * cd, far(p + i));
-        add(t2, (Math.sin(i * theta) + Math.sin((i + 1) * theta)) * cd, opp(p + i));
       }
     }
     const nx = t1[1]! * t2[2]! - t1[2]! * t2[1]!;
