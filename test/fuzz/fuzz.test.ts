@@ -16,6 +16,11 @@ import { buildPlan } from '../../src/plan/plan.js';
 import { refineUniform } from '../../src/refine/uniform.js';
 
 const RUNS = Number(process.env.FUZZ_RUNS ?? 150);
+// The short run in `make test` is deterministic (CI must not go red by chance); long runs
+// (`make fuzz`) take a fresh seed each time unless FUZZ_SEED is given. fast-check prints the
+// seed and the shrunk case of any failure.
+const SEED = process.env.FUZZ_SEED ? Number(process.env.FUZZ_SEED) : process.env.FUZZ_RUNS ? Date.now() % 2 ** 31 : 20261212;
+fc.configureGlobal({ seed: SEED });
 const shapesDir = fileURLToPath(new URL('../../../shared/meshes/opensubdiv/', import.meta.url));
 const seeds = existsSync(shapesDir)
   ? readdirSync(shapesDir)
@@ -128,7 +133,7 @@ describe('fuzz', () => {
 
 it('fuzz outcomes: most cases get all the way through', () => {
   const total = Object.values(outcomes).reduce((a, b) => a + b, 0);
-  console.log(`fuzz: ${total} cases, outcomes ${JSON.stringify(outcomes)}, 0 crashes`);
+  console.log(`fuzz: ${total} cases (seed ${SEED}), outcomes ${JSON.stringify(outcomes)}, 0 crashes`);
   expect(total).toBeGreaterThan(0);
   // Inputs are built to be mostly valid: if nearly everything errors out, the fuzzer tests nothing.
   expect(outcomes.ok ?? 0).toBeGreaterThan(total / 3);
