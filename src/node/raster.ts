@@ -88,7 +88,7 @@ export function rasterize(positions: Float64Array, normals: Float64Array, triang
         const spec = Math.pow(lambert, 40);
         const edge = o.wireframe && Math.min(w0, w1, w2) * Math.abs(area) / Math.max(...[dist(a, b, sx, sy), dist(b, c, sx, sy), dist(c, a, sx, sy)]) < 0.6;
         for (let q = 0; q < 3; q++) {
-          let v = col[q]! * (0.15 + 0.8 * lambert) + 0.25 * spec;
+          let v = col[q]! * (0.15 + 0.7 * lambert) + 0.15 * spec;
           if (edge) v *= 0.35;
           rgb[3 * k + q] = Math.max(0, Math.min(255, Math.round(255 * v)));
         }
