@@ -3,8 +3,8 @@ import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { type Cage, makeCage } from '../../src/mesh/cage.js';
-import { CcError } from '../../src/mesh/errors.js';
 import { parseObj, writeObj } from '../../src/mesh/obj.js';
+import { thrown } from '../helpers.js';
 
 const MESHES = fileURLToPath(new URL('../../../shared/meshes/', import.meta.url));
 const SHAPE_DIRS = ['opensubdiv', 'models'].map((d) => join(MESHES, d));
@@ -33,16 +33,6 @@ function faces(c: Cage, indices: Uint32Array = c.faceVertices): number[][] {
   return out;
 }
 
-/** The CcError thrown by `fn` (fails the test when nothing or something else is thrown). */
-function thrown(fn: () => unknown): CcError {
-  try {
-    fn();
-  } catch (e) {
-    expect(e).toBeInstanceOf(CcError);
-    return e as CcError;
-  }
-  throw new Error('expected a CcError, nothing was thrown');
-}
 
 const V4 = 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n';
 const VT4 = 'vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n';
