@@ -18,11 +18,11 @@ import { type Plan, RegionKind } from '../plan/plan.js';
 import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, ringIsClean } from '../plan/regular.js';
 import { interpolateLevel } from '../refine/interpolate.js';
 import { refineTopology } from '../refine/refineLevel.js';
-import { VertexMask, limitVertexMask } from '../rules/catmark.js';
-import type { Rule } from '../rules/crease.js';
+import { applyWeights, limitIsExact, limitPositionWeights, limitTangentWeights } from '../plan/limitMasks.js';
 import { buildTopology } from '../topology/build.js';
 import type { Level } from '../topology/level.js';
 import { curveWeights } from './bspline.js';
+import { normalFromDerivatives } from './descentEval.js';
 
 /** One limit sample: position, derivatives in ptex (u, v), unit normal (du × dv normalised; zero where du × dv vanishes, as on faces that repeat a vertex). */
 export interface LimitSample {
@@ -64,9 +64,6 @@ export class LimitEvaluator {
   private readonly dwu = new Float64Array(4);
   private readonly wv = new Float64Array(4);
   private readonly dwv = new Float64Array(4);
-  private readonly mask = new VertexMask();
-  private readonly ends = new Int32Array(2);
-  private readonly sharpBuf = new Float32Array(64);
 
   constructor(
     readonly plan: Plan,
@@ -237,7 +234,7 @@ export class LimitEvaluator {
     // point, so no further subdivision is needed (and a 9×9 grid never recurses deeply).
     if ((s === 0 || s === 1) && (t === 0 || t === 1)) {
       const k = s === 0 ? (t === 0 ? 0 : 3) : t === 0 ? 1 : 2;
-      if (irregularCorners(lv, face).includes(k) && this.limitIsExact(lv, lv.faceVertices[lv.faceOffsets[face]! + k]!)) {
+      if (irregularCorners(lv, face).includes(k) && limitIsExact(lv, lv.faceVertices[lv.faceOffsets[face]! + k]!)) {
         this.evalCorner(node, face, k, scale, out);
         return;
       }
@@ -374,60 +371,14 @@ export class LimitEvaluator {
     }
   }
 
-  /**
-   * Whether the limit mask of v is exact at this level: a smooth vertex (valence ≥ 3, quads,
-   * no sharp edge — its 1-ring then refines by the smooth rules alone), or an infinitely sharp
-   * corner. Everything else is refined to the finest level instead.
-   */
-  private limitIsExact(lv: Level, v: number): boolean {
-    const rule = lv.vertexRule[v]!;
-    const e0 = lv.vertexEdgeOffsets[v]!;
-    const e1 = lv.vertexEdgeOffsets[v + 1]!;
-    // Corners and creases are exact too, but their one-sided tangents are not worth the code:
-    // only a corner that is infinitely sharp itself takes the short cut.
-    if (rule === 8) return lv.vertexSharpness[v]! >= 10;
-    if (rule !== 1 || lv.vertexNonManifold[v]) return false;
-    const f0 = lv.vertexFaceOffsets[v]!;
-    const f1 = lv.vertexFaceOffsets[v + 1]!;
-    if (f1 - f0 < 3 || e1 - e0 !== f1 - f0) return false;
-    for (let k = e0; k < e1; k++) if (lv.edgeSharpness[lv.vertexEdges[k]!]! > 0) return false;
-    for (let k = f0; k < f1; k++) {
-      const f = lv.vertexFaces[k]!;
-      if (lv.faceOffsets[f + 1]! - lv.faceOffsets[f]! !== 4) return false;
-    }
-    return true;
-  }
-
-  /**
-   * Unit limit normal of a smooth, rotationally ordered vertex from the Catmull-Clark limit
-   * tangent masks (as OpenSubdiv's), or null where those do not apply.
-   */
+  /** Unit limit normal of a smooth, rotationally ordered vertex (limit tangent masks), or null. */
   private smoothLimitNormal(lv: Level, P: Float64Array, v: number): number[] | null {
-    const rule = lv.vertexRule[v]!;
-    if (!lv.vertexOrdered[v] || (rule !== 1 && rule !== 2)) return null;
-    const e0 = lv.vertexEdgeOffsets[v]!;
-    const f0 = lv.vertexFaceOffsets[v]!;
-    const n = lv.vertexFaceOffsets[v + 1]! - f0;
-    if (n < 3 || lv.vertexEdgeOffsets[v + 1]! - e0 !== n) return null;
+    const masks = limitTangentWeights(lv, v);
+    if (!masks) return null;
     const t1 = [0, 0, 0];
     const t2 = [0, 0, 0];
-    const theta = (2 * Math.PI) / n;
-    const lambda = 5 / 16 + (Math.cos(theta) + Math.cos(theta / 2) * Math.sqrt(2 * (9 + Math.cos(theta)))) / 16;
-    const faceScale = 1 / (4 * lambda - 1);
-    for (let i = 0; i < n; i++) {
-      const e = lv.vertexEdges[e0 + i]!;
-      const far = lv.edgeVertices[2 * e] === v ? lv.edgeVertices[2 * e + 1]! : lv.edgeVertices[2 * e]!;
-      const f = lv.vertexFaces[f0 + i]!;
-      const opp = lv.faceVertices[lv.faceOffsets[f]! + ((lv.vertexFaceCorner[f0 + i]! + 2) & 3)]!;
-      const ew1 = 4 * Math.cos(i * theta);
-      const fw1 = faceScale * (Math.cos(i * theta) + Math.cos((i + 1) * theta));
-      const ew2 = 4 * Math.cos((i - 1) * theta);
-      const fw2 = faceScale * (Math.cos((i - 1) * theta) + Math.cos(i * theta));
-      for (let c = 0; c < 3; c++) {
-        t1[c]! += ew1 * P[3 * far + c]! + fw1 * P[3 * opp + c]!;
-        t2[c]! += ew2 * P[3 * far + c]! + fw2 * P[3 * opp + c]!;
-      }
-    }
+    applyWeights(masks[0], P, t1, 0);
+    applyWeights(masks[1], P, t2, 0);
     const nx = t1[1]! * t2[2]! - t1[2]! * t2[1]!;
     const ny = t1[2]! * t2[0]! - t1[0]! * t2[2]!;
     const nz = t1[0]! * t2[1]! - t1[1]! * t2[0]!;
@@ -437,48 +388,12 @@ export class LimitEvaluator {
 
   /** Limit position of vertex v of a local level (exact, by its rule's limit mask). */
   private limitPoint(lv: Level, P: Float64Array, v: number, out: Float64Array, at: number): void {
-    const e0 = lv.vertexEdgeOffsets[v]!;
-    const eCount = lv.vertexEdgeOffsets[v + 1]! - e0;
-    const f0 = lv.vertexFaceOffsets[v]!;
-    const fCount = lv.vertexFaceOffsets[v + 1]! - f0;
-    const sharp = eCount <= this.sharpBuf.length ? this.sharpBuf : new Float32Array(eCount);
-    for (let i = 0; i < eCount; i++) sharp[i] = lv.edgeSharpness[lv.vertexEdges[e0 + i]!]!;
-    const m = this.mask;
-    limitVertexMask(m, lv.vertexRule[v]! as Rule, eCount, fCount, sharp, this.ends);
-    for (let c = 0; c < 3; c++) out[at + c] = m.vertex * P[3 * v + c]!;
-    if (m.hasEdgeWeights) {
-      for (let i = 0; i < eCount; i++) {
-        const e = lv.vertexEdges[e0 + i]!;
-        const far = lv.edgeVertices[2 * e] === v ? lv.edgeVertices[2 * e + 1]! : lv.edgeVertices[2 * e]!;
-        for (let c = 0; c < 3; c++) out[at + c]! += m.edge[i]! * P[3 * far + c]!;
-      }
-    }
-    if (m.hasFaceWeights) {
-      for (let i = 0; i < fCount; i++) {
-        const f = lv.vertexFaces[f0 + i]!;
-        const opposite = lv.faceVertices[lv.faceOffsets[f]! + ((lv.vertexFaceCorner[f0 + i]! + 2) & 3)]!;
-        for (let c = 0; c < 3; c++) out[at + c]! += m.face[i]! * P[3 * opposite + c]!;
-      }
-    }
+    applyWeights(limitPositionWeights(lv, v), P, out, at);
   }
 }
 
 const INNER = new Float64Array(12);
 const MAX_CACHED_NODES = 2048;
-
-function normalFromDerivatives(out: Float64Array): void {
-  const nx = out[4]! * out[8]! - out[5]! * out[7]!;
-  const ny = out[5]! * out[6]! - out[3]! * out[8]!;
-  const nz = out[3]! * out[7]! - out[4]! * out[6]!;
-  const len = Math.hypot(nx, ny, nz);
-  if (len > 0) {
-    out[9] = nx / len;
-    out[10] = ny / len;
-    out[11] = nz / len;
-  } else {
-    out[9] = out[10] = out[11] = 0;
-  }
-}
 
 const evaluators = new WeakMap<Plan, WeakMap<Float64Array, LimitEvaluator>>();
 

@@ -21,6 +21,11 @@ export class Growable<C extends TypedCtor> {
     for (const v of values) this.data[this.length++] = v;
   }
 
+  /** Overwrites entry i (< length). */
+  set(i: number, value: number): void {
+    this.data[i] = value;
+  }
+
   /** The filled part, as a typed array of exactly `length` (copied). */
   toArray(): InstanceType<C> {
     return this.data.slice(0, this.length) as InstanceType<C>;

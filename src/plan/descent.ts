@@ -1,0 +1,373 @@
+/**
+ * The descent: the plan's ring and local regions compiled, once per topology, into data a GPU
+ * (or the CPU mirror, eval/descentEval.ts) walks without any topology code:
+ *
+ * - **Derived points**, each a small weighted sum of earlier points (plan points or derived
+ *   points of the previous wave) — the refinement of each local mesh toward its irregular
+ *   vertices, one Catmull-Clark step per wave, restricted to the neighbourhoods the evaluator
+ *   keeps (the irregular ring, the anchor's 3-ring, a regular cell's 2-ring), plus the exact
+ *   limit points and limit tangents the evaluator needs. Per frame the subdivision pass
+ *   evaluates wave after wave; the cost is proportional to the irregular vertices, never to the
+ *   output. This is the per-level subdivision-table scheme of Nießner, Loop, Meyer and DeRose,
+ *   "Feature-Adaptive GPU Rendering of Catmull-Clark Subdivision Surfaces" (TOG 2012), with the
+ *   tables made exact for every rule by composing the reference refiner's own masks.
+ * - **Cells**: every region is the root of a tree of cells. A *patch* cell is a bicubic
+ *   B-spline (16 point ids + line sharpness, as plan patches); a *split* cell halves (u, v)
+ *   and continues in one of four children, after the short cut for a sample exactly on one of
+ *   its irregular corners (exact limit point, chords to its neighbours' limit points projected
+ *   onto the exact tangent plane); an *inner* cell, at the plan's finest level, is bilinear
+ *   between its corners' limit points.
+ *
+ * It follows LimitEvaluator (eval/limit.ts) decision for decision — same neighbourhoods, same
+ * masks, same short cuts — so that the GPU and the CPU evaluate the same surface; the test
+ * test/eval/descent.test.ts holds them together.
+ */
+import { makeCage } from '../mesh/cage.js';
+import type { SubdivisionOptions } from '../mesh/cage.js';
+import { refineTopology } from '../refine/refineLevel.js';
+import { buildTopology } from '../topology/build.js';
+import type { Level } from '../topology/level.js';
+import { Growable } from './growable.js';
+import { type VertexWeights, limitIsExact, limitPositionWeights, limitTangentWeights } from './limitMasks.js';
+import { type Plan, RegionKind } from './plan.js';
+import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, ringIsClean } from './regular.js';
+import { StencilBuilder } from './stencils.js';
+
+/** Cell kinds (`Descent.cells[CELL_STRIDE·c]`). */
+export const CellKind = { Patch: 1, Split: 2, Inner: 3 } as const;
+
+/**
+ * Int32 words per cell:
+ * - patch: [kind, patch id]
+ * - inner: [kind, limit point of corner 0, 1, 2, 3]
+ * - split: [kind, child of quadrant 0..3 (qy·2 + qx), corner mask (bit k: the exact short cut
+ *   applies at corner k), limit point of corner 0..3 (when the mask is not 0), then per corner
+ *   k the two limit tangent points (or −1, −1)].
+ */
+export const CELL_STRIDE = 18;
+
+export interface Descent {
+  /** Points [0, numPlanPoints) are the plan's points (stencils over the cage). */
+  numPlanPoints: number;
+  /** Derived point numPlanPoints + i = Σ pointWeights · points[pointSources] over its CSR range. */
+  pointOffsets: Uint32Array;
+  pointSources: Uint32Array;
+  pointWeights: Float64Array;
+  /** Derived point ranges per wave (relative to numPlanPoints): wave w reads only earlier waves. */
+  waveOffsets: Uint32Array;
+  /** All patches: the plan's first (same ids), then the descent's. 16 point ids (−1 where unused) and 4 line sharpnesses. */
+  patchPoints: Int32Array;
+  patchSharpness: Float32Array;
+  cells: Int32Array;
+  /** Per region: its root cell, or −1 (no surface). */
+  regionCell: Int32Array;
+}
+
+interface Node {
+  level: Level;
+  /** Point id (temporary numbering) of each local vertex. */
+  pts: Int32Array;
+  absLevel: number;
+  /** Depth below the region's root: its points are in wave `depth` (0 = plan points). */
+  depth: number;
+  anchor: number;
+  refined?: { level: Level; stencils: StencilBuilder; pts: Int32Array };
+  children: Map<string, { node: Node; faceOf: Map<number, number> }>;
+  cells: Map<number, number>;
+  limits: Map<number, number>;
+  tangents: Map<number, [number, number] | null>;
+}
+
+const QUADRANT_CORNER = [0, 1, 3, 2];
+
+/** Compiles the descent of every ring and local region of a plan (see the file comment). */
+export function compileDescent(plan: Plan): Descent {
+  const numPlanPoints = plan.stencilOffsets.length - 1;
+  const miniOptions: SubdivisionOptions = { boundary: 'edge-only', creasing: plan.options.creasing, triangles: plan.options.triangles };
+  const finest = plan.finestLevel;
+
+  // Derived points in creation order, with their wave; renumbered by wave at the end.
+  const dWave = new Growable(Uint8Array);
+  const dOffsets = new Growable(Uint32Array);
+  dOffsets.push(0);
+  const dSources = new Growable(Int32Array); // temporary ids
+  const dWeights = new Growable(Float64Array);
+  // Temporary ids: plan points as they are, derived point i as numPlanPoints + i.
+  const derive = (wave: number, node: Node, w: VertexWeights): number => {
+    // Merge repeated vertices (a local vertex may appear twice in a mask).
+    const acc = new Map<number, number>();
+    for (let i = 0; i < w.vertices.length; i++) {
+      const p = node.pts[w.vertices[i]!]!;
+      acc.set(p, (acc.get(p) ?? 0) + w.weights[i]!);
+    }
+    for (const [p, c] of acc) {
+      if (c === 0) continue;
+      dSources.push(p);
+      dWeights.push(c);
+    }
+    dOffsets.push(dSources.length);
+    dWave.push(wave);
+    return numPlanPoints + dWave.length - 1;
+  };
+
+  const patchPoints = new Growable(Int32Array);
+  const patchSharpness = new Growable(Float32Array);
+  for (let i = 0; i < plan.patchPoints.length; i++) patchPoints.push(plan.patchPoints[i]!);
+  for (let i = 0; i < plan.patchSharpness.length; i++) patchSharpness.push(plan.patchSharpness[i]!);
+  const cells = new Growable(Int32Array);
+  const newCell = (): number => {
+    const c = cells.length / CELL_STRIDE;
+    for (let i = 0; i < CELL_STRIDE; i++) cells.push(-1);
+    return c;
+  };
+  const grid = new Int32Array(16);
+  const sharp = new Float32Array(4);
+
+  const limitOf = (node: Node, v: number): number => {
+    let id = node.limits.get(v);
+    if (id === undefined) node.limits.set(v, (id = derive(node.depth + 1, node, limitPositionWeights(node.level, v))));
+    return id;
+  };
+  const tangentsOf = (node: Node, v: number): [number, number] | null => {
+    let t = node.tangents.get(v);
+    if (t === undefined) {
+      const m = limitTangentWeights(node.level, v);
+      t = m ? [derive(node.depth + 1, node, m[0]), derive(node.depth + 1, node, m[1])] : null;
+      node.tangents.set(v, t);
+    }
+    return t;
+  };
+  const makeNode = (level: Level, pts: Int32Array, absLevel: number, depth: number, anchor: number): Node => ({
+    level,
+    pts,
+    absLevel,
+    depth,
+    anchor,
+    children: new Map(),
+    cells: new Map(),
+    limits: new Map(),
+    tangents: new Map(),
+  });
+
+  /** A point of the node's refinement (created on first use, in the next wave). */
+  const refinedPoint = (node: Node, v: number): number => {
+    const R = node.refined!;
+    let id = R.pts[v]!;
+    if (id < 0) {
+      const w: VertexWeights = { vertices: [], weights: [] };
+      R.stencils.appendTo(1, v, w.vertices, w.weights);
+      id = derive(node.depth + 1, node, w);
+      R.pts[v] = id;
+    }
+    return id;
+  };
+
+  /** The child neighbourhood of node's refinement, as in LimitEvaluator.extract. */
+  const extract = (node: Node, faces: number[], anchor: number): { node: Node; faceOf: Map<number, number> } => {
+    const lv = node.refined!.level;
+    const localOf = new Map<number, number>();
+    const faceOf = new Map<number, number>();
+    const localFaces: number[][] = [];
+    const edges = new Set<number>();
+    for (const f of faces) {
+      faceOf.set(f, localFaces.length);
+      const face: number[] = [];
+      for (let q = lv.faceOffsets[f]!; q < lv.faceOffsets[f + 1]!; q++) {
+        const v = lv.faceVertices[q]!;
+        if (!localOf.has(v)) localOf.set(v, localOf.size);
+        face.push(localOf.get(v)!);
+        edges.add(lv.faceEdges[q]!);
+      }
+      localFaces.push(face);
+    }
+    const pts = new Int32Array(localOf.size);
+    const cornerVertices: number[] = [];
+    const cornerSharpness: number[] = [];
+    for (const [v, i] of localOf) {
+      pts[i] = refinedPoint(node, v);
+      if (lv.vertexSharpness[v]! > 0) {
+        cornerVertices.push(i);
+        cornerSharpness.push(lv.vertexSharpness[v]!);
+      }
+    }
+    const creaseVertices: number[] = [];
+    const creaseSharpness: number[] = [];
+    for (const e of edges) {
+      if (lv.edgeSharpness[e]! > 0) {
+        creaseVertices.push(localOf.get(lv.edgeVertices[2 * e]!)!, localOf.get(lv.edgeVertices[2 * e + 1]!)!);
+        creaseSharpness.push(lv.edgeSharpness[e]!);
+      }
+    }
+    const cage = makeCage(new Float64Array(3 * localOf.size), localFaces, {
+      creaseVertices: Uint32Array.from(creaseVertices),
+      creaseSharpness: Float32Array.from(creaseSharpness),
+      cornerVertices: Uint32Array.from(cornerVertices),
+      cornerSharpness: Float32Array.from(cornerSharpness),
+      options: miniOptions,
+    });
+    const child = makeNode(buildTopology(cage).level, pts, node.absLevel + 1, node.depth + 1, anchor >= 0 ? localOf.get(anchor)! : -1);
+    return { node: child, faceOf };
+  };
+
+  const compileCell = (node: Node, face: number): number => {
+    const known = node.cells.get(face);
+    if (known !== undefined) return known;
+    const lv = node.level;
+    const c = newCell();
+    node.cells.set(face, c);
+    const at = c * CELL_STRIDE;
+    const o = lv.faceOffsets[face]!;
+    if (isRegularPatch(lv, face)) {
+      gatherGrid(lv, face, grid);
+      lineSharpness(lv, face, sharp);
+      cells.set(at, CellKind.Patch);
+      cells.set(at + 1, patchSharpness.length / 4);
+      for (let i = 0; i < 16; i++) patchPoints.push(grid[i]! >= 0 ? node.pts[grid[i]!]! : -1);
+      for (let i = 0; i < 4; i++) patchSharpness.push(sharp[i]!);
+      return c;
+    }
+    if (node.absLevel >= finest) {
+      cells.set(at, CellKind.Inner);
+      for (let k = 0; k < 4; k++) cells.set(at + 1 + k, limitOf(node, lv.faceVertices[o + k]!));
+      return c;
+    }
+    cells.set(at, CellKind.Split);
+    const irr = irregularCorners(lv, face);
+    let mask = 0;
+    for (const k of irr) if (limitIsExact(lv, lv.faceVertices[o + k]!)) mask |= 1 << k;
+    cells.set(at + 5, mask);
+    if (mask) {
+      for (let k = 0; k < 4; k++) cells.set(at + 6 + k, limitOf(node, lv.faceVertices[o + k]!));
+      for (let k = 0; k < 4; k++) {
+        if (!(mask & (1 << k))) continue;
+        const t = tangentsOf(node, lv.faceVertices[o + k]!);
+        if (t) {
+          cells.set(at + 10 + 2 * k, t[0]);
+          cells.set(at + 11 + 2 * k, t[1]);
+        }
+      }
+    }
+    if (!node.refined) {
+      const level = refineTopology(lv, miniOptions.creasing);
+      node.refined = { level, stencils: new StencilBuilder([lv, level], miniOptions), pts: new Int32Array(level.numVertices).fill(-1) };
+    }
+    const R = node.refined.level;
+    for (let q = 0; q < 4; q++) {
+      const cf = lv.faceOffsets[face]! + QUADRANT_CORNER[q]!;
+      const ri = irregularCorners(R, cf);
+      const ro = R.faceOffsets[cf]!;
+      const cornerVertices = Array.from(R.faceVertices.subarray(ro, ro + 4));
+      const keepsAnchor = node.anchor >= 0 && ri.some((k) => cornerVertices[k] === node.anchor);
+      const ringVertex = !keepsAnchor && ri.length === 1 ? cornerVertices[ri[0]!]! : -1;
+      const useRing = ringVertex >= 0 && ringIsClean(R, ringVertex);
+      const key = keepsAnchor ? 'a' : useRing ? `r${ringVertex}` : `f${cf}`;
+      let child = node.children.get(key);
+      if (!child) {
+        const faces = keepsAnchor ? anchorNeighbourhood(R, node.anchor) : faceNeighbourhood(R, useRing ? [ringVertex] : cornerVertices);
+        child = extract(node, faces, keepsAnchor ? node.anchor : -1);
+        node.children.set(key, child);
+      }
+      cells.set(at + 1 + q, compileCell(child.node, child.faceOf.get(cf)!));
+    }
+    return c;
+  };
+
+  // Roots: one node per local mesh of the plan, over plan points.
+  const roots = new Map<number, Node>();
+  const rootOf = (mesh: number, absLevel: number): Node => {
+    let node = roots.get(mesh);
+    if (node) return node;
+    const v0 = plan.localVertexOffsets[mesh]!;
+    const nv = plan.localVertexOffsets[mesh + 1]! - v0;
+    const faces: number[][] = [];
+    for (let f = plan.localFaceOffsets[mesh]!; f < plan.localFaceOffsets[mesh + 1]!; f++) {
+      faces.push(Array.from(plan.localFaceVertices.subarray(plan.localFaceVertexOffsets[f]!, plan.localFaceVertexOffsets[f + 1]!)));
+    }
+    const c0 = plan.localCreaseOffsets[mesh]!;
+    const c1 = plan.localCreaseOffsets[mesh + 1]!;
+    const k0 = plan.localCornerOffsets[mesh]!;
+    const k1 = plan.localCornerOffsets[mesh + 1]!;
+    const cage = makeCage(new Float64Array(3 * nv), faces, {
+      creaseVertices: plan.localCreaseVertices.slice(2 * c0, 2 * c1),
+      creaseSharpness: plan.localCreaseSharpness.slice(c0, c1),
+      cornerVertices: plan.localCornerVertices.slice(k0, k1),
+      cornerSharpness: plan.localCornerSharpness.slice(k0, k1),
+      options: miniOptions,
+    });
+    const pts = Int32Array.from(plan.localVertexPoints.subarray(v0, v0 + nv));
+    node = makeNode(buildTopology(cage).level, pts, absLevel, 0, plan.localAnchor[mesh]!);
+    roots.set(mesh, node);
+    return node;
+  };
+
+  const nR = plan.regionKind.length;
+  const regionCell = new Int32Array(nR).fill(-1);
+  for (let r = 0; r < nR; r++) {
+    const kind = plan.regionKind[r]!;
+    if (kind === RegionKind.Patch) {
+      const c = newCell();
+      cells.set(c * CELL_STRIDE, CellKind.Patch);
+      cells.set(c * CELL_STRIDE + 1, plan.regionIndex[r]!);
+      regionCell[r] = c;
+    } else if (kind === RegionKind.Ring || kind === RegionKind.Local) {
+      regionCell[r] = compileCell(rootOf(plan.regionIndex[r]!, plan.regionLevel[r]!), plan.regionLocalFace[r]!);
+    }
+  }
+
+  // Renumber derived points by wave (stable), and every reference to them.
+  const nD = dWave.length;
+  const waves = dWave.toArray();
+  let numWaves = 0;
+  for (let i = 0; i < nD; i++) numWaves = Math.max(numWaves, waves[i]!);
+  const waveOffsets = new Uint32Array(numWaves + 1);
+  for (let i = 0; i < nD; i++) waveOffsets[waves[i]!]!++; // wave w ≥ 1 counted at index w
+  for (let w = 1; w <= numWaves; w++) waveOffsets[w]! += waveOffsets[w - 1]!;
+  // waveOffsets[w] is now the end of wave w, so wave w starts at waveOffsets[w − 1].
+  const next = new Uint32Array(numWaves + 1);
+  for (let w = 1; w <= numWaves; w++) next[w] = waveOffsets[w - 1]!;
+  const newId = new Int32Array(nD);
+  for (let i = 0; i < nD; i++) newId[i] = next[waves[i]!]!++;
+  const remap = (p: number): number => (p >= numPlanPoints ? numPlanPoints + newId[p - numPlanPoints]! : p);
+  const srcOff = dOffsets.toArray();
+  const srcIds = dSources.toArray();
+  const srcW = dWeights.toArray();
+  const sizes = new Uint32Array(nD);
+  for (let i = 0; i < nD; i++) sizes[newId[i]!] = srcOff[i + 1]! - srcOff[i]!;
+  const pointOffsets = new Uint32Array(nD + 1);
+  for (let i = 0; i < nD; i++) pointOffsets[i + 1] = pointOffsets[i]! + sizes[i]!;
+  const pointSources = new Uint32Array(srcIds.length);
+  const pointWeights = new Float64Array(srcIds.length);
+  for (let i = 0; i < nD; i++) {
+    let at = pointOffsets[newId[i]!]!;
+    for (let k = srcOff[i]!; k < srcOff[i + 1]!; k++) {
+      pointSources[at] = remap(srcIds[k]!);
+      pointWeights[at++] = srcW[k]!;
+    }
+  }
+  const pp = patchPoints.toArray();
+  for (let i = plan.patchPoints.length; i < pp.length; i++) if (pp[i]! >= 0) pp[i] = remap(pp[i]!);
+  const cc = cells.toArray();
+  for (let c = 0; c < cc.length; c += CELL_STRIDE) {
+    const kind = cc[c]!;
+    const refs = kind === CellKind.Inner ? [1, 2, 3, 4] : kind === CellKind.Split ? [6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17] : [];
+    for (const k of refs) if (cc[c + k]! >= 0) cc[c + k] = remap(cc[c + k]!);
+  }
+  return {
+    numPlanPoints,
+    pointOffsets,
+    pointSources,
+    pointWeights,
+    waveOffsets,
+    patchPoints: pp,
+    patchSharpness: patchSharpness.toArray(),
+    cells: cc,
+    regionCell,
+  };
+}
+
+/** Byte size of a descent's arrays. */
+export function descentBytes(d: Descent): number {
+  let n = 0;
+  for (const v of Object.values(d)) if (ArrayBuffer.isView(v)) n += v.byteLength;
+  return n;
+}

@@ -1,0 +1,81 @@
+/**
+ * The descent (plan/descent.ts) walked by the CPU mirror of the GPU passes
+ * (eval/descentEval.ts) against the reference evaluator (eval/limit.ts, itself held to
+ * OpenSubdiv): the same surface, position and normal, on every shared shape and model.
+ */
+import { existsSync, readFileSync, readdirSync } from 'node:fs';
+import { join } from 'node:path';
+import { describe, expect, test } from 'vitest';
+import { DescentEvaluator } from '../../src/eval/descentEval.js';
+import { LimitEvaluator } from '../../src/eval/limit.js';
+import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
+import type { Cage } from '../../src/mesh/cage.js';
+import { parseObj } from '../../src/mesh/obj.js';
+import { compileDescent } from '../../src/plan/descent.js';
+import { buildPlan } from '../../src/plan/plan.js';
+import { bboxDiagonal } from '../helpers.js';
+
+const sharedMeshes = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes');
+const files: string[] = [];
+for (const d of ['opensubdiv', 'models']) {
+  const dir = join(sharedMeshes, d);
+  if (existsSync(dir)) for (const f of readdirSync(dir).sort()) if (f.endsWith('.obj')) files.push(join(dir, f));
+}
+
+/** Max position difference / diagonal and max normal angle (degrees) over an N×N grid per sampled ptex face. */
+function compare(cage: Cage, N: number, maxPtex = Infinity) {
+  const plan = buildPlan(cage);
+  const descent = compileDescent(plan);
+  const ref = new LimitEvaluator(plan, cage.positions);
+  const mirror = new DescentEvaluator(plan, descent, cage.positions);
+  const a = new Float64Array(12);
+  const b = new Float64Array(12);
+  const diag = bboxDiagonal(cage);
+  let maxP = 0;
+  let maxDeg = 0;
+  let samples = 0;
+  const nP = plan.ptexDepth.length;
+  const step = Math.max(1, Math.floor(nP / maxPtex));
+  for (let p = 0; p < nP; p += step) {
+    for (let j = 0; j < N; j++) {
+      for (let i = 0; i < N; i++) {
+        const u = i / (N - 1);
+        const v = j / (N - 1);
+        const okA = ref.evaluate(p, u, v, a);
+        const okB = mirror.evaluate(p, u, v, b);
+        expect(okB, `ptex ${p} (${u}, ${v}) has surface`).toBe(okA);
+        if (!okA) continue;
+        samples++;
+        maxP = Math.max(maxP, Math.hypot(a[0]! - b[0]!, a[1]! - b[1]!, a[2]! - b[2]!) / diag);
+        const la = Math.hypot(a[9]!, a[10]!, a[11]!);
+        const lb = Math.hypot(b[9]!, b[10]!, b[11]!);
+        if (la > 0 && lb > 0) {
+          const c = Math.min(1, (a[9]! * b[9]! + a[10]! * b[10]! + a[11]! * b[11]!) / (la * lb));
+          maxDeg = Math.max(maxDeg, (Math.acos(c) * 180) / Math.PI);
+        } else {
+          expect(la === 0, `ptex ${p} (${u}, ${v}) normal defined on one side only`).toBe(lb === 0);
+        }
+      }
+    }
+  }
+  return { maxP, maxDeg, samples };
+}
+
+test('the shared shapes are there', () => {
+  expect(files.length).toBeGreaterThan(0);
+});
+
+describe('descent mirror = reference evaluator', () => {
+  test.each(Object.keys(BUILTIN_CAGES))('built-in %s', (name) => {
+    const r = compare(BUILTIN_CAGES[name as keyof typeof BUILTIN_CAGES](), 9);
+    expect(r.maxP).toBeLessThan(1e-12);
+    expect(r.maxDeg).toBeLessThan(1e-4);
+  });
+  test.each(files.map((f) => [f.split('/').slice(-2).join('/'), f] as const))('%s', { timeout: 600_000 }, (name, file) => {
+    const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
+    const r = compare(cage, name.startsWith('models/') ? 3 : 7, name.startsWith('models/') ? 400 : Infinity);
+    expect(r.samples).toBeGreaterThan(0);
+    expect(r.maxP, name).toBeLessThan(1e-12);
+    expect(r.maxDeg, name).toBeLessThan(1e-4);
+  });
+});
