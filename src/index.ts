@@ -14,6 +14,6 @@ export { refineUniform, surfaceFaces, MAX_UNIFORM_LEVEL, type UniformRefinement,
 export { buildPlan, planBytes, planStats, FaceKind, RegionKind, FACE_KIND_NAMES, DEFAULT_FINEST_LEVEL, type Plan, type PlanOptions } from './plan/plan.js';
 export { LimitEvaluator, evaluateLimit, type LimitSample } from './eval/limit.js';
 export { bsplineWeights, curveWeights } from './eval/bspline.js';
-export { tessellateUniform, type Tessellation } from './tess/uniform.js';
+export { tessellateUniform, tessLayout, faceInteriorCount, faceTriangleCount, faceBlockOffsets, type Tessellation, type TessLayout } from './tess/uniform.js';
 export { parseObj, writeObj, type ObjParseResult, type ObjWarning, type ObjParseOptions, type ObjWriteOptions } from './mesh/obj.js';
 export { BUILTIN_CAGES, cubeCage, creasedCubeCage, torusCage, pyramidCage, gridCage } from './mesh/builtin.js';
