@@ -1,0 +1,221 @@
+// Limit evaluation at (ptex, u, v): a line-by-line mirror of DescentEvaluator.evaluate and
+// its helpers (src/eval/descentEval.ts) and of curveWeights (src/eval/bspline.ts). Included
+// by shaders that bind `plan` (array<u32>: the header below, then the sections it points at)
+// and `points` (array<vec4f>: the cage, then the plan's points, then the derived points).
+
+// Header words of `plan`: where each section starts (in u32 words).
+const H_PTEX = 0u;            // per ptex face: depth, first region
+const H_REGION_CELL = 1u;     // per region: root cell (i32, −1 = no surface)
+const H_CELLS = 2u;           // CELL_STRIDE i32 per cell
+const H_PATCH_POINTS = 3u;    // 16 i32 per patch
+const H_PATCH_SHARP = 4u;     // 4 f32 per patch
+const H_NUM_BASE = 5u;        // the value: cage vertices at the front of `points`
+const CELL_STRIDE = 18u;
+const CELL_PATCH = 1;
+const CELL_SPLIT = 2;
+const CELL_INNER = 3;
+
+struct Sample {
+  position: vec3f,
+  du: vec3f,
+  dv: vec3f,
+  normal: vec3f,
+  ok: bool,
+};
+
+fn planI32(i: u32) -> i32 {
+  return bitcast<i32>(plan[i]);
+}
+
+// Plan point p (ids as in the plan and descent: the cage comes first in the buffer).
+fn point(p: i32) -> vec3f {
+  return points[u32(p) + plan[H_NUM_BASE]].xyz;
+}
+
+fn cellWord(c: i32, k: u32) -> i32 {
+  return planI32(plan[H_CELLS] + u32(c) * CELL_STRIDE + k);
+}
+
+fn decrementSharpness(s: f32) -> f32 {
+  if (s <= 0.0) { return 0.0; }
+  if (s >= 10.0) { return 10.0; }
+  if (s > 1.0) { return s - 1.0; }
+  return 0.0;
+}
+
+struct Curve {
+  w: vec4f,
+  dw: vec4f,
+};
+
+// Weights on P0..P3 of the segment P1–P2 at t with sharpness s1 at P1, s2 at P2 (bspline.ts).
+fn curveWeights(t0: f32, s1: f32, s2: f32) -> Curve {
+  // m: the current local control points as rows of weights on P0..P3 (starts as identity).
+  var m = array<vec4f, 4>(vec4f(1.0, 0.0, 0.0, 0.0), vec4f(0.0, 1.0, 0.0, 0.0), vec4f(0.0, 0.0, 1.0, 0.0), vec4f(0.0, 0.0, 0.0, 1.0));
+  var t = t0;
+  var scale = 1.0;
+  var a = s1;
+  var b = s2;
+  for (var step = 0; step < 32; step++) {
+    if (a >= 10.0) { m[0] = 2.0 * m[1] - m[2]; } // phantom Q0 = 2 Q1 − Q2
+    if (b >= 10.0) { m[3] = 2.0 * m[2] - m[1]; } // phantom Q3 = 2 Q2 − Q1
+    let aDone = a <= 0.0 || a >= 10.0;
+    let bDone = b <= 0.0 || b >= 10.0;
+    if (aDone && bDone) { break; }
+    let wa = min(a, 1.0);
+    let wb = min(b, 1.0);
+    let q0 = m[0];
+    let q1 = m[1];
+    let q2 = m[2];
+    let q3 = m[3];
+    let e01 = 0.5 * (q0 + q1);
+    let e12 = 0.5 * (q1 + q2);
+    let e23 = 0.5 * (q2 + q3);
+    let v1 = wa * q1 + (1.0 - wa) * ((q0 + 6.0 * q1 + q2) / 8.0);
+    let v2 = wb * q2 + (1.0 - wb) * ((q1 + 6.0 * q2 + q3) / 8.0);
+    if (t < 0.5) {
+      m = array<vec4f, 4>(e01, v1, e12, v2);
+      t = 2.0 * t;
+      a = decrementSharpness(a);
+      b = 0.0;
+    } else {
+      m = array<vec4f, 4>(v1, e12, v2, e23);
+      t = 2.0 * t - 1.0;
+      a = 0.0;
+      b = decrementSharpness(b);
+    }
+    scale *= 2.0;
+  }
+  // bsplineWeights(t)
+  let s = 1.0 - t;
+  let t2 = t * t;
+  let bw = vec4f(s * s * s / 6.0, (3.0 * t2 * t - 6.0 * t2 + 4.0) / 6.0, (-3.0 * t2 * t + 3.0 * t2 + 3.0 * t + 1.0) / 6.0, t2 * t / 6.0);
+  let bd = vec4f(-s * s / 2.0, (3.0 * t2 - 4.0 * t) / 2.0, (-3.0 * t2 + 2.0 * t + 1.0) / 2.0, t2 / 2.0);
+  var out: Curve;
+  out.w = bw.x * m[0] + bw.y * m[1] + bw.z * m[2] + bw.w * m[3];
+  out.dw = scale * (bd.x * m[0] + bd.y * m[1] + bd.z * m[2] + bd.w * m[3]);
+  return out;
+}
+
+fn evalPatch(patch: u32, s: f32, t: f32, scale: f32) -> Sample {
+  let sh = plan[H_PATCH_SHARP] + 4u * patch;
+  let cu = curveWeights(s, bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u]));
+  let cv = curveWeights(t, bitcast<f32>(plan[sh + 2u]), bitcast<f32>(plan[sh + 3u]));
+  var out: Sample;
+  out.position = vec3f(0.0);
+  out.du = vec3f(0.0);
+  out.dv = vec3f(0.0);
+  let base = plan[H_PATCH_POINTS] + 16u * patch;
+  for (var j = 0u; j < 4u; j++) {
+    for (var i = 0u; i < 4u; i++) {
+      let g = planI32(base + 4u * j + i);
+      if (g < 0) { continue; } // beyond an infinitely sharp line: its weights are zero
+      let p = point(g);
+      out.position += (cv.w[j] * cu.w[i]) * p;
+      out.du += (cv.w[j] * cu.dw[i]) * p;
+      out.dv += (cv.dw[j] * cu.w[i]) * p;
+    }
+  }
+  out.du *= scale;
+  out.dv *= scale;
+  return out;
+}
+
+// Innermost cell: bilinear between the limit points of its four corners (cell words 1..4).
+fn evalInner(c: i32, s: f32, t: f32, scale: f32) -> Sample {
+  let p0 = point(cellWord(c, 1u));
+  let p1 = point(cellWord(c, 2u));
+  let p2 = point(cellWord(c, 3u));
+  let p3 = point(cellWord(c, 4u));
+  var out: Sample;
+  out.position = (1.0 - s) * (1.0 - t) * p0 + s * (1.0 - t) * p1 + s * t * p2 + (1.0 - s) * t * p3;
+  out.du = scale * ((1.0 - t) * (p1 - p0) + t * (p2 - p3));
+  out.dv = scale * ((1.0 - s) * (p3 - p0) + s * (p2 - p1));
+  return out;
+}
+
+// Exactly on irregular corner k of a split cell: its limit point; chords to the neighbouring
+// corners' limit points, projected onto the exact tangent plane.
+fn evalCorner(c: i32, k: u32, scale: f32) -> Sample {
+  let lk = point(cellWord(c, 6u + k));
+  let a = point(cellWord(c, 6u + ((k + 1u) & 3u))) - lk;
+  let b = point(cellWord(c, 6u + ((k + 3u) & 3u))) - lk;
+  // Corner 0: next is +u, prev is +v; corner 1: next is +v, prev is −u; and so on around.
+  var du = a;
+  var dv = b;
+  if (k == 1u) { du = -b; dv = a; }
+  if (k == 2u) { du = -a; dv = -b; }
+  if (k == 3u) { du = b; dv = -a; }
+  du *= scale;
+  dv *= scale;
+  let t1 = cellWord(c, 10u + 2u * k);
+  let t2 = cellWord(c, 11u + 2u * k);
+  if (t1 >= 0) {
+    var n = cross(point(t1), point(t2));
+    let len = length(n);
+    if (len > 0.0) {
+      n = n / len;
+      if (dot(cross(du, dv), n) < 0.0) { n = -n; }
+      du = du - dot(du, n) * n;
+      dv = dv - dot(dv, n) * n;
+    }
+  }
+  var out: Sample;
+  out.position = lk;
+  out.du = du;
+  out.dv = dv;
+  return out;
+}
+
+// The limit surface at ptex face `ptex`, (u, v) ∈ [0,1]² (DescentEvaluator.evaluate).
+fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
+  let depth = plan[plan[H_PTEX] + 2u * ptex];
+  let n = 1u << depth;
+  let nf = f32(n);
+  let x = min(n - 1u, u32(floor(u * nf)));
+  let y = min(n - 1u, u32(floor(v * nf)));
+  var s = u * nf - f32(x);
+  var t = v * nf - f32(y);
+  var c = planI32(plan[H_REGION_CELL] + plan[plan[H_PTEX] + 2u * ptex + 1u] + y * n + x);
+  var out: Sample;
+  out.ok = false;
+  if (c < 0) {
+    return out;
+  }
+  var scale = nf;
+  for (var level = 0; level < 32; level++) {
+    let kind = cellWord(c, 0u);
+    if (kind == CELL_PATCH) {
+      out = evalPatch(u32(cellWord(c, 1u)), s, t, scale);
+      out.ok = true;
+      break;
+    }
+    if (kind == CELL_INNER) {
+      out = evalInner(c, s, t, scale);
+      out.ok = true;
+      break;
+    }
+    // Split: a sample exactly on an irregular corner with an exact limit takes the short cut.
+    let mask = u32(cellWord(c, 5u));
+    if (mask != 0u && (s == 0.0 || s == 1.0) && (t == 0.0 || t == 1.0)) {
+      var k = 0u;
+      if (s == 0.0) { k = select(3u, 0u, t == 0.0); } else { k = select(2u, 1u, t == 0.0); }
+      if (((mask >> k) & 1u) != 0u) {
+        out = evalCorner(c, k, scale);
+        out.ok = true;
+        break;
+      }
+    }
+    let qx = select(1u, 0u, s < 0.5);
+    let qy = select(1u, 0u, t < 0.5);
+    c = cellWord(c, 1u + qy * 2u + qx);
+    s = 2.0 * s - f32(qx);
+    t = 2.0 * t - f32(qy);
+    scale *= 2.0;
+  }
+  // normalFromDerivatives: du × dv normalised, zero where it vanishes.
+  let nrm = cross(out.du, out.dv);
+  let len = length(nrm);
+  out.normal = select(vec3f(0.0), nrm / len, len > 0.0);
+  return out;
+}

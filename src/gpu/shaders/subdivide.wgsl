@@ -1,0 +1,32 @@
+// The subdivision pass (mirror: DescentEvaluator.setCage in src/eval/descentEval.ts).
+// Every row of one CSR table is a point of the point buffer: the plan's points (stencils over
+// the cage, which sits at the front of the same buffer) and then the descent's derived points,
+// wave after wave. One dispatch per wave; one thread per point.
+
+struct Rows {
+  // Rows [begin, end) of the table; row r writes points[dstBase + r].
+  begin: u32,
+  end: u32,
+  dstBase: u32,
+  // Threads per row of the dispatch grid (x size · 64), for grids wider than 65535 groups.
+  stride: u32,
+};
+
+@group(0) @binding(0) var<uniform> rows: Rows;
+@group(0) @binding(1) var<storage, read> rowOffsets: array<u32>;
+@group(0) @binding(2) var<storage, read> sources: array<u32>;
+@group(0) @binding(3) var<storage, read> weights: array<f32>;
+@group(0) @binding(4) var<storage, read_write> points: array<vec4f>;
+
+@compute @workgroup_size(64)
+fn applyRows(@builtin(global_invocation_id) id: vec3u) {
+  let r = rows.begin + id.x + id.y * rows.stride;
+  if (r >= rows.end) {
+    return;
+  }
+  var p = vec3f(0.0);
+  for (var k = rowOffsets[r]; k < rowOffsets[r + 1u]; k++) {
+    p += weights[k] * points[sources[k]].xyz;
+  }
+  points[rows.dstBase + r] = vec4f(p, 1.0);
+}
