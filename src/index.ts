@@ -17,3 +17,17 @@ export { bsplineWeights, curveWeights } from './eval/bspline.js';
 export { tessellateUniform, type Tessellation } from './tess/uniform.js';
 export { parseObj, writeObj, type ObjParseResult, type ObjWarning, type ObjParseOptions, type ObjWriteOptions } from './mesh/obj.js';
 export { BUILTIN_CAGES, cubeCage, creasedCubeCage, torusCage, pyramidCage, gridCage } from './mesh/builtin.js';
+export { type Camera, type Vec3, DEFAULT_FOV_DEG, parseCamera, frameCamera, viewProjection, cameraBasis, transformPoint, bounds } from './gpu/camera.js';
+export {
+  SurfaceRenderer,
+  REGION_PALETTE,
+  RegionCode,
+  TriangleInfo,
+  DEFAULT_MATERIAL,
+  type ColorMode,
+  type SurfaceBuffers,
+  type SurfaceView,
+  type RenderOptions,
+  type SurfaceRendererOptions,
+} from './gpu/render.js';
+export { uploadSurface, markQuadDiagonals, type SurfaceMesh, type UploadedSurface } from './gpu/surface.js';

@@ -11,7 +11,8 @@ export type CcErrorKind =
   | 'geometry' // NaN / Inf coordinates and similar
   | 'option' // an invalid option value
   | 'io' // file system (Node-only helpers and CLI)
-  | 'limit'; // a size or budget exceeded
+  | 'limit' // a size or budget exceeded
+  | 'gpu'; // WebGPU unavailable, or a GPU resource the caller passed that cannot be used
 
 /** Where it went wrong; every field optional, the more the better. */
 export interface CcLocation {

@@ -1,0 +1,281 @@
+/// <reference types="@webgpu/types" />
+/**
+ * Offscreen surface renderer: draws indexed triangles (positions + normals, a region code per
+ * triangle) into a 4× multisampled rgba8unorm target with a depth24plus buffer, resolves it,
+ * and reads the image back. Drawing is by vertex pulling from storage buffers and
+ * `drawIndirect`, so the triangle count can come from a compute pass without a CPU round trip.
+ * Shader and buffer layouts: src/gpu/shaders/render.wgsl. Takes a GPUDevice, never creates one.
+ */
+import { CcError } from '../mesh/errors.js';
+import { type Camera, cameraBasis, viewProjection } from './camera.js';
+import { renderWgsl } from './shaders/generated.js';
+
+/**
+ * `triangleInfo` layout, one u32 per triangle: bits 0–2 region code; bits 3–4 the wireframe's
+ * hidden edge (0 none, k = 1..3 the edge opposite corner k − 1, i.e. a quad's diagonal); bits
+ * 5–31 unused by the renderer. A quad split as (a,b,c), (a,c,d) has its diagonal a–c opposite
+ * corner 1 of the first triangle and corner 2 of the second: HIDE_EDGE_1 and HIDE_EDGE_2.
+ */
+export const TriangleInfo = {
+  REGION_MASK: 0x7,
+  HIDDEN_EDGE_SHIFT: 3,
+  /** Hide the edge opposite corner 0 / 1 / 2. */
+  HIDE_EDGE_0: 1 << 3,
+  HIDE_EDGE_1: 2 << 3,
+  HIDE_EDGE_2: 3 << 3,
+} as const;
+
+/** Region codes of `triangleInfo` (its low 3 bits). */
+export const RegionCode = { RegularPatch: 0, Subdiv1: 1, Subdiv2: 2, Triangle: 3, Ngon: 4, Ring: 5, Local: 6, Other: 7 } as const;
+export type RegionCode = (typeof RegionCode)[keyof typeof RegionCode];
+
+/**
+ * The 'regions' palette, linear RGB in 0..1, indexed by region code: 0 regular patch soft blue,
+ * 1 Subdiv-1 green, 2 Subdiv-2 amber, 3 triangle red, 4 n-gon violet, 5 ring/irregular magenta,
+ * 6 local cyan, 7 other grey. Multiplied by the shading like the material.
+ */
+export const REGION_PALETTE: readonly (readonly [number, number, number])[] = Object.freeze([
+  [0.55, 0.7, 0.95],
+  [0.5, 0.85, 0.5],
+  [0.98, 0.78, 0.3],
+  [0.95, 0.42, 0.38],
+  [0.7, 0.5, 0.95],
+  [0.95, 0.45, 0.8],
+  [0.4, 0.88, 0.9],
+  [0.75, 0.75, 0.75],
+] as const);
+
+/** The shaded mode's surface colour (that of src/node/raster.ts). */
+export const DEFAULT_MATERIAL: readonly [number, number, number] = [0.8, 0.8, 0.82];
+
+export type ColorMode = 'shaded' | 'regions';
+
+/** What a draw reads; every buffer is the caller's (the renderer never destroys them). */
+export interface SurfaceBuffers {
+  /** STORAGE; 6 f32 per vertex: position xyz, normal xyz. */
+  vertices: GPUBuffer;
+  /** STORAGE; 3 u32 per triangle, counter-clockwise. */
+  indices: GPUBuffer;
+  /** STORAGE; 1 u32 per triangle: region code and hidden edge (see TriangleInfo). */
+  triangleInfo: GPUBuffer;
+  /** INDIRECT; at `drawArgsOffset`: u32 [3 × triangles, 1, 0, 0] (a non-indexed draw). */
+  drawArgs: GPUBuffer;
+  /** Byte offset of the four u32 in `drawArgs`, a multiple of 4 (default 0). */
+  drawArgsOffset?: number;
+}
+
+/**
+ * Where from: a camera (see camera.ts), or a ready column-major clip-from-world matrix and the
+ * eye. The headlight shines along the view direction (taken from the matrix's w row for a
+ * perspective matrix), or from the eye as a point light when the matrix has none (orthographic).
+ */
+export type SurfaceView = { camera: Camera } | { viewProjection: Float32Array; eye: ArrayLike<number> };
+
+export interface RenderOptions {
+  /** Dark ~1 px lines along the triangle edges, except each triangle's hidden edge (quad diagonals). */
+  wireframe?: boolean;
+  /** 'shaded' (default): the material colour; 'regions': the palette colour of each triangle's code. */
+  colorMode?: ColorMode;
+}
+
+export interface SurfaceRendererOptions {
+  width: number;
+  height: number;
+  /** Shaded mode's surface colour, RGB 0..1 (default DEFAULT_MATERIAL). */
+  material?: readonly [number, number, number];
+}
+
+/** Bytes of the `Uniforms` struct of render.wgsl: mat4 + 4 vec4 + 8 vec4 palette. */
+const UNIFORM_BYTES = 64 + 4 * 16 + 8 * 16;
+
+export class SurfaceRenderer {
+  static readonly format: GPUTextureFormat = 'rgba8unorm';
+  static readonly depthFormat: GPUTextureFormat = 'depth24plus';
+  static readonly sampleCount = 4;
+
+  readonly width: number;
+  readonly height: number;
+  /** The resolved single-sample image (RENDER_ATTACHMENT | COPY_SRC | TEXTURE_BINDING), for callers that want the texture. */
+  readonly colorTexture: GPUTexture;
+  private readonly msaaTexture: GPUTexture;
+  private readonly depthTexture: GPUTexture;
+  private readonly uniformBuffer: GPUBuffer;
+  private readonly pipeline: GPURenderPipeline;
+  private readonly layout: GPUBindGroupLayout;
+  private readonly material: readonly [number, number, number];
+  private bindGroupCache: { key: GPUBuffer[]; group: GPUBindGroup } | undefined;
+
+  constructor(
+    readonly device: GPUDevice,
+    opts: SurfaceRendererOptions,
+  ) {
+    const { width, height } = opts;
+    const max = device.limits.maxTextureDimension2D;
+    if (!Number.isInteger(width) || !Number.isInteger(height) || width < 1 || height < 1 || width > max || height > max) {
+      throw new CcError('option', `image size must be whole pixels from 1 to ${max} on each side, got ${width}×${height}`);
+    }
+    this.width = width;
+    this.height = height;
+    this.material = opts.material ?? DEFAULT_MATERIAL;
+    const size = { width, height };
+    // Multisampled colour target the pass draws into (resolved, then discarded).
+    this.msaaTexture = device.createTexture({ label: 'ccsubdiv render msaa colour', size, format: SurfaceRenderer.format, sampleCount: SurfaceRenderer.sampleCount, usage: GPUTextureUsage.RENDER_ATTACHMENT });
+    // Resolved image: what readPixels copies out.
+    this.colorTexture = device.createTexture({
+      label: 'ccsubdiv render colour',
+      size,
+      format: SurfaceRenderer.format,
+      usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC | GPUTextureUsage.TEXTURE_BINDING,
+    });
+    // Multisampled depth buffer, cleared every pass.
+    this.depthTexture = device.createTexture({ label: 'ccsubdiv render depth', size, format: SurfaceRenderer.depthFormat, sampleCount: SurfaceRenderer.sampleCount, usage: GPUTextureUsage.RENDER_ATTACHMENT });
+    // Camera, mode flags, material and palette (render.wgsl `Uniforms`), written by encode().
+    this.uniformBuffer = device.createBuffer({ label: 'ccsubdiv render uniforms', size: UNIFORM_BYTES, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
+    // Bind group layout: the uniform and the three read-only storage buffers of vertex pulling.
+    this.layout = device.createBindGroupLayout({
+      label: 'ccsubdiv render bindings',
+      entries: [
+        { binding: 0, visibility: GPUShaderStage.VERTEX | GPUShaderStage.FRAGMENT, buffer: { type: 'uniform', minBindingSize: UNIFORM_BYTES } },
+        { binding: 1, visibility: GPUShaderStage.VERTEX, buffer: { type: 'read-only-storage' } },
+        { binding: 2, visibility: GPUShaderStage.VERTEX, buffer: { type: 'read-only-storage' } },
+        { binding: 3, visibility: GPUShaderStage.VERTEX, buffer: { type: 'read-only-storage' } },
+      ],
+    });
+    // Shader module: render.wgsl (vertex `vs`, fragment `fs`).
+    const module = device.createShaderModule({ label: 'ccsubdiv render.wgsl', code: renderWgsl });
+    // Pipeline: no vertex buffers, triangle list, no culling (two-sided), depth test less, 4× MSAA.
+    this.pipeline = device.createRenderPipeline({
+      label: 'ccsubdiv render pipeline',
+      layout: device.createPipelineLayout({ bindGroupLayouts: [this.layout] }),
+      vertex: { module, entryPoint: 'vs' },
+      fragment: { module, entryPoint: 'fs', targets: [{ format: SurfaceRenderer.format }] },
+      primitive: { topology: 'triangle-list', frontFace: 'ccw', cullMode: 'none' },
+      depthStencil: { format: SurfaceRenderer.depthFormat, depthWriteEnabled: true, depthCompare: 'less' },
+      multisample: { count: SurfaceRenderer.sampleCount },
+    });
+  }
+
+  /**
+   * Records the render pass (clear to white, draw the surface) into `encoder`. The uniforms are
+   * written with `queue.writeBuffer` now, so submit this encoder before the next encode() on
+   * the same renderer (two encodes in one submission would both see the second's camera).
+   */
+  encode(encoder: GPUCommandEncoder, buffers: SurfaceBuffers, view: SurfaceView, options: RenderOptions = {}): void {
+    const offset = buffers.drawArgsOffset ?? 0;
+    checkBuffer(buffers.vertices, 'vertices', GPUBufferUsage.STORAGE, 'STORAGE');
+    checkBuffer(buffers.indices, 'indices', GPUBufferUsage.STORAGE, 'STORAGE');
+    checkBuffer(buffers.triangleInfo, 'triangleInfo', GPUBufferUsage.STORAGE, 'STORAGE');
+    checkBuffer(buffers.drawArgs, 'drawArgs', GPUBufferUsage.INDIRECT, 'INDIRECT');
+    if (!Number.isInteger(offset) || offset < 0 || offset % 4 !== 0 || offset + 16 > buffers.drawArgs.size) {
+      throw new CcError('gpu', `drawArgsOffset must be a multiple of 4 with 16 bytes after it in drawArgs (${buffers.drawArgs.size} bytes), got ${offset}`);
+    }
+    let vp: Float32Array;
+    let light: number[];
+    if ('camera' in view) {
+      vp = viewProjection(view.camera, this.width, this.height);
+      const f = cameraBasis(view.camera).forward;
+      light = [-f[0], -f[1], -f[2], 1];
+    } else {
+      if (view.viewProjection.length !== 16) throw new CcError('option', `viewProjection must have 16 numbers, got ${view.viewProjection.length}`);
+      vp = view.viewProjection;
+      // w_clip = forward · (p − eye) for a perspective matrix: its w row holds the view direction.
+      const f = [vp[3]!, vp[7]!, vp[11]!];
+      const len = Math.hypot(f[0]!, f[1]!, f[2]!);
+      light = len > 0 ? [-f[0]! / len, -f[1]! / len, -f[2]! / len, 1] : [view.eye[0]!, view.eye[1]!, view.eye[2]!, 0];
+    }
+    const colorMode = options.colorMode ?? 'shaded';
+    if (colorMode !== 'shaded' && colorMode !== 'regions') throw new CcError('option', `colour mode must be 'shaded' or 'regions', got '${String(colorMode)}'`);
+    const data = new ArrayBuffer(UNIFORM_BYTES);
+    const f = new Float32Array(data);
+    const m = new Uint32Array(data);
+    f.set(vp, 0);
+    f.set(light, 16);
+    m.set([options.wireframe ? 1 : 0, colorMode === 'regions' ? 1 : 0, 0, 0], 20);
+    f.set([...this.material, 1], 24);
+    f.set([0.5, 0.35, 0, 0], 28); // line half-width 0.5 px, line colour 0.35 × surface (raster.ts)
+    REGION_PALETTE.forEach((c, i) => f.set([...c, 1], 32 + 4 * i));
+    this.device.queue.writeBuffer(this.uniformBuffer, 0, data);
+
+    const pass = encoder.beginRenderPass({
+      label: 'ccsubdiv surface',
+      colorAttachments: [{ view: this.msaaTexture.createView(), resolveTarget: this.colorTexture.createView(), clearValue: { r: 1, g: 1, b: 1, a: 1 }, loadOp: 'clear', storeOp: 'discard' }],
+      depthStencilAttachment: { view: this.depthTexture.createView(), depthClearValue: 1, depthLoadOp: 'clear', depthStoreOp: 'discard' },
+    });
+    pass.setPipeline(this.pipeline);
+    pass.setBindGroup(0, this.bindGroup(buffers));
+    pass.drawIndirect(buffers.drawArgs, offset);
+    pass.end();
+  }
+
+  /** encode() into a fresh encoder and submit it. */
+  render(buffers: SurfaceBuffers, view: SurfaceView, options: RenderOptions = {}): void {
+    const encoder = this.device.createCommandEncoder({ label: 'ccsubdiv render' });
+    this.encode(encoder, buffers, view, options);
+    this.device.queue.submit([encoder.finish()]);
+  }
+
+  /**
+   * The resolved image as tightly packed RGB bytes (3 per pixel, width × height), row 0 at the
+   * top — what encodePng takes. Waits for the work submitted so far.
+   */
+  async readPixels(): Promise<Uint8Array> {
+    const { width: W, height: H, device } = this;
+    const bytesPerRow = Math.ceil((4 * W) / 256) * 256; // copyTextureToBuffer needs 256-byte rows
+    // Staging buffer for one read-back, destroyed after it.
+    const staging = device.createBuffer({ label: 'ccsubdiv render read-back', size: bytesPerRow * H, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST });
+    try {
+      const encoder = device.createCommandEncoder({ label: 'ccsubdiv read-back' });
+      encoder.copyTextureToBuffer({ texture: this.colorTexture }, { buffer: staging, bytesPerRow, rowsPerImage: H }, { width: W, height: H });
+      device.queue.submit([encoder.finish()]);
+      await staging.mapAsync(GPUMapMode.READ);
+      const src = new Uint8Array(staging.getMappedRange()); // once: a second call on Dawn throws
+      const rgb = new Uint8Array(3 * W * H);
+      for (let y = 0; y < H; y++) {
+        for (let x = 0; x < W; x++) {
+          const s = y * bytesPerRow + 4 * x;
+          const d = 3 * (y * W + x);
+          rgb[d] = src[s]!;
+          rgb[d + 1] = src[s + 1]!;
+          rgb[d + 2] = src[s + 2]!;
+        }
+      }
+      staging.unmap();
+      return rgb;
+    } finally {
+      staging.destroy();
+    }
+  }
+
+  /** Frees the renderer's own textures and buffers (not the caller's). */
+  destroy(): void {
+    this.msaaTexture.destroy();
+    this.colorTexture.destroy();
+    this.depthTexture.destroy();
+    this.uniformBuffer.destroy();
+    this.bindGroupCache = undefined;
+  }
+
+  private bindGroup(b: SurfaceBuffers): GPUBindGroup {
+    const key = [b.vertices, b.indices, b.triangleInfo];
+    const c = this.bindGroupCache;
+    if (c && c.key.every((x, i) => x === key[i])) return c.group;
+    // Bind group of this mesh's buffers (cached while the same buffers are drawn).
+    const group = this.device.createBindGroup({
+      label: 'ccsubdiv render mesh',
+      layout: this.layout,
+      entries: [
+        { binding: 0, resource: { buffer: this.uniformBuffer } },
+        { binding: 1, resource: { buffer: b.vertices } },
+        { binding: 2, resource: { buffer: b.indices } },
+        { binding: 3, resource: { buffer: b.triangleInfo } },
+      ],
+    });
+    this.bindGroupCache = { key, group };
+    return group;
+  }
+}
+
+function checkBuffer(b: GPUBuffer, name: string, usage: number, usageName: string): void {
+  if ((b.usage & usage) === 0) throw new CcError('gpu', `${name} buffer needs usage ${usageName}`);
+  if (b.size < 4 || b.size % 4 !== 0) throw new CcError('gpu', `${name} buffer must be a non-zero multiple of 4 bytes, got ${b.size}`);
+}

@@ -1,0 +1,112 @@
+/**
+ * CPU triangles → the buffers SurfaceRenderer draws (src/gpu/render.ts): interleaved
+ * position/normal vertices, indices, one region code per triangle, and the indirect draw
+ * arguments [3 × triangles, 1, 0, 0] written on the CPU. For a CPU tessellation
+ * (src/tess/uniform.ts) or any indexed mesh; the GPU tessellator writes the same layout itself.
+ */
+import { CcError } from '../mesh/errors.js';
+import { type Vec3, bounds } from './camera.js';
+import { RegionCode, type SurfaceBuffers, TriangleInfo } from './render.js';
+
+export interface SurfaceMesh {
+  /** x, y, z per vertex. */
+  positions: ArrayLike<number>;
+  /** x, y, z per vertex (need not be unit length). */
+  normals: ArrayLike<number>;
+  /** Three vertex indices per triangle, counter-clockwise. */
+  triangles: ArrayLike<number>;
+  /** One region code per triangle, or one code for all (default RegionCode.Other); the TriangleInfo layout. */
+  triangleInfo?: ArrayLike<number> | number;
+  /**
+   * Mark quad diagonals as hidden edges for the wireframe (default true): every consecutive
+   * pair (a,b,c), (a,c,d) — how src/tess/uniform.ts splits a quad — whose info has no hidden
+   * edge yet gets HIDE_EDGE_1 on the first and HIDE_EDGE_2 on the second.
+   */
+  hideQuadDiagonals?: boolean;
+}
+
+export interface UploadedSurface extends Required<SurfaceBuffers> {
+  vertexCount: number;
+  triangleCount: number;
+  /** Bounding box of the positions (for camera framing). */
+  bounds: { min: Vec3; max: Vec3 };
+  /** Destroys the four buffers. */
+  destroy(): void;
+}
+
+/** Uploads a mesh; every buffer also has COPY_DST so it can be rewritten in place (animation). */
+export function uploadSurface(device: GPUDevice, mesh: SurfaceMesh): UploadedSurface {
+  const nv = mesh.positions.length / 3;
+  const nt = mesh.triangles.length / 3;
+  if (!Number.isInteger(nv) || mesh.normals.length !== mesh.positions.length) {
+    throw new CcError('option', `surface: positions (${mesh.positions.length}) and normals (${mesh.normals.length}) must be the same multiple of 3`);
+  }
+  if (!Number.isInteger(nt)) throw new CcError('option', `surface: triangle indices (${mesh.triangles.length}) must be a multiple of 3`);
+  const info = mesh.triangleInfo ?? RegionCode.Other;
+  if (typeof info !== 'number' && info.length !== nt) throw new CcError('option', `surface: ${info.length} triangle codes for ${nt} triangles`);
+
+  const vertexData = new Float32Array(Math.max(6, 6 * nv));
+  for (let i = 0; i < nv; i++) {
+    for (let c = 0; c < 3; c++) {
+      vertexData[6 * i + c] = mesh.positions[3 * i + c]!;
+      vertexData[6 * i + 3 + c] = mesh.normals[3 * i + c]!;
+    }
+  }
+  const indexData = new Uint32Array(Math.max(3, 3 * nt));
+  for (let i = 0; i < 3 * nt; i++) {
+    const v = mesh.triangles[i]!;
+    if (!(Number.isInteger(v) && v >= 0 && v < nv)) throw new CcError('option', `surface: triangle ${Math.floor(i / 3)} uses vertex ${v}, the mesh has ${nv}`);
+    indexData[i] = v;
+  }
+  const infoData = new Uint32Array(Math.max(1, nt));
+  if (typeof info === 'number') infoData.fill(info);
+  else infoData.set(Array.from(info));
+  if (mesh.hideQuadDiagonals ?? true) markQuadDiagonals(indexData, infoData, nt);
+
+  const make = (label: string, data: ArrayBufferView & { byteLength: number }, usage: number): GPUBuffer => {
+    const buffer = device.createBuffer({ label, size: data.byteLength, usage: usage | GPUBufferUsage.COPY_DST, mappedAtCreation: true });
+    new Uint8Array(buffer.getMappedRange()).set(new Uint8Array(data.buffer, data.byteOffset, data.byteLength));
+    buffer.unmap();
+    return buffer;
+  };
+  // Interleaved position + normal, 6 f32 per vertex (vertex pulling).
+  const vertices = make('ccsubdiv surface vertices', vertexData, GPUBufferUsage.STORAGE);
+  // Triangle corners, 3 u32 per triangle.
+  const indices = make('ccsubdiv surface indices', indexData, GPUBufferUsage.STORAGE);
+  // Region code per triangle.
+  const triangleInfo = make('ccsubdiv surface triangle info', infoData, GPUBufferUsage.STORAGE);
+  // Indirect draw arguments: vertexCount, instanceCount, firstVertex, firstInstance.
+  const drawArgs = make('ccsubdiv surface draw args', Uint32Array.of(3 * nt, 1, 0, 0), GPUBufferUsage.INDIRECT | GPUBufferUsage.STORAGE);
+  return {
+    vertices,
+    indices,
+    triangleInfo,
+    drawArgs,
+    drawArgsOffset: 0,
+    vertexCount: nv,
+    triangleCount: nt,
+    bounds: bounds(mesh.positions),
+    destroy() {
+      vertices.destroy();
+      indices.destroy();
+      triangleInfo.destroy();
+      drawArgs.destroy();
+    },
+  };
+}
+
+/** Sets the hidden-edge bits of (a,b,c), (a,c,d) pairs that have none; returns how many pairs. */
+export function markQuadDiagonals(indices: ArrayLike<number>, info: Uint32Array, triangleCount: number): number {
+  const hidden = 3 << TriangleInfo.HIDDEN_EDGE_SHIFT;
+  let pairs = 0;
+  for (let t = 0; t + 1 < triangleCount; t++) {
+    const o = 3 * t;
+    if (indices[o + 3] !== indices[o] || indices[o + 4] !== indices[o + 2]) continue;
+    if ((info[t]! & hidden) !== 0 || (info[t + 1]! & hidden) !== 0) continue;
+    info[t] = info[t]! | TriangleInfo.HIDE_EDGE_1;
+    info[t + 1] = info[t + 1]! | TriangleInfo.HIDE_EDGE_2;
+    pairs++;
+    t++;
+  }
+  return pairs;
+}

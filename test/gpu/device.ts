@@ -1,0 +1,58 @@
+/**
+ * The GPU tests' device (not a test file). GPU tests run wherever WebGPU exists — SwiftShader
+ * in CI — and are skipped only when CCSUBDIV_NO_GPU=1 says so; a machine without an adapter
+ * and without that variable fails them, loudly, instead of passing by skipping.
+ */
+import { inflateSync } from 'node:zlib';
+import { expect } from 'vitest';
+import { type NodeDevice, gpuAvailable, requestNodeDevice } from '../../src/node/gpu.js';
+
+export const NO_GPU = process.env.CCSUBDIV_NO_GPU === '1';
+
+/** A fresh device; throws (failing the suite) when there is no adapter. `uncaptured` collects errors no scope caught. */
+export async function testDevice(): Promise<NodeDevice & { uncaptured: string[] }> {
+  if (!(await gpuAvailable())) throw new Error('no WebGPU adapter (install chromium and libvulkan1, or set CCSUBDIV_NO_GPU=1 to skip the GPU tests)');
+  const d = await requestNodeDevice();
+  const uncaptured: string[] = [];
+  d.device.onuncapturederror = (e) => uncaptured.push(e.error.message);
+  return { ...d, uncaptured };
+}
+
+/** Runs `fn` inside validation and internal error scopes and expects neither to catch anything. */
+export async function expectNoGpuErrors<T>(device: GPUDevice, fn: () => Promise<T> | T): Promise<T> {
+  device.pushErrorScope('validation');
+  device.pushErrorScope('internal');
+  device.pushErrorScope('out-of-memory');
+  let result: T;
+  try {
+    result = await fn();
+  } finally {
+    const errors = [await device.popErrorScope(), await device.popErrorScope(), await device.popErrorScope()];
+    expect(errors.map((e) => e?.message ?? null)).toEqual([null, null, null]);
+  }
+  return result;
+}
+
+/** RGB pixels of a PNG written by encodePng (one IDAT, filter 0 on every row). */
+export function decodePng(png: Uint8Array): { width: number; height: number; rgb: Uint8Array } {
+  const dv = new DataView(png.buffer, png.byteOffset, png.byteLength);
+  let width = 0;
+  let height = 0;
+  const idat: Uint8Array[] = [];
+  for (let o = 8; o < png.length; ) {
+    const len = dv.getUint32(o);
+    const type = String.fromCharCode(...png.subarray(o + 4, o + 8));
+    if (type === 'IHDR') {
+      width = dv.getUint32(o + 8);
+      height = dv.getUint32(o + 12);
+    } else if (type === 'IDAT') idat.push(png.subarray(o + 8, o + 8 + len));
+    o += 12 + len;
+  }
+  const raw = inflateSync(Buffer.concat(idat));
+  const rgb = new Uint8Array(3 * width * height);
+  for (let y = 0; y < height; y++) {
+    if (raw[y * (3 * width + 1)] !== 0) throw new Error('decodePng: only filter 0 rows');
+    rgb.set(raw.subarray(y * (3 * width + 1) + 1, (y + 1) * (3 * width + 1)), 3 * width * y);
+  }
+  return { width, height, rgb };
+}
