@@ -97,15 +97,15 @@ fn curveWeights(t0: f32, s1: f32, s2: f32) -> Curve {
   return out;
 }
 
-fn evalPatch(patch: u32, s: f32, t: f32, scale: f32) -> Sample {
-  let sh = plan[H_PATCH_SHARP] + 4u * patch;
+fn evalPatch(pid: u32, s: f32, t: f32, scale: f32) -> Sample {
+  let sh = plan[H_PATCH_SHARP] + 4u * pid;
   let cu = curveWeights(s, bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u]));
   let cv = curveWeights(t, bitcast<f32>(plan[sh + 2u]), bitcast<f32>(plan[sh + 3u]));
   var out: Sample;
   out.position = vec3f(0.0);
   out.du = vec3f(0.0);
   out.dv = vec3f(0.0);
-  let base = plan[H_PATCH_POINTS] + 16u * patch;
+  let base = plan[H_PATCH_POINTS] + 16u * pid;
   for (var j = 0u; j < 4u; j++) {
     for (var i = 0u; i < 4u; i++) {
       let g = planI32(base + 4u * j + i);

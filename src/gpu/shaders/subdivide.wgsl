@@ -8,8 +8,7 @@ struct Rows {
   begin: u32,
   end: u32,
   dstBase: u32,
-  // Threads per row of the dispatch grid (x size · 64), for grids wider than 65535 groups.
-  stride: u32,
+  pad: u32,
 };
 
 @group(0) @binding(0) var<uniform> rows: Rows;
@@ -19,8 +18,8 @@ struct Rows {
 @group(0) @binding(4) var<storage, read_write> points: array<vec4f>;
 
 @compute @workgroup_size(64)
-fn applyRows(@builtin(global_invocation_id) id: vec3u) {
-  let r = rows.begin + id.x + id.y * rows.stride;
+fn applyRows(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let r = rows.begin + id.x + id.y * groups.x * 64u;
   if (r >= rows.end) {
     return;
   }

@@ -17,12 +17,16 @@ const H_NUM_FACES = 14u;       // value
 const H_NUM_USED_VERTICES = 15u; // value
 const H_NUM_USED_EDGES = 16u;  // value
 const H_REGION_KIND = 17u;     // per region: RegionKind
+// triangleInfo bits 3–4 (render.ts TriangleInfo): the grid cell's diagonal a–c is not drawn in
+// the wireframe; it is opposite corner 1 of (a, b, c) and corner 2 of (a, c, d).
+const HIDE_EDGE_1 = 16u;
+const HIDE_EDGE_2 = 24u;
 
 struct Tess {
   segments: u32,        // K (even when the cage has non-quads)
   maxVertices: u32,     // capacity of `vertices` (in vertices)
   maxTriangles: u32,    // capacity of `indices` (in triangles)
-  gridX: u32,           // workgroups along x of the 2D dispatch grids (faces beyond 65535)
+  pad: u32,
 };
 
 struct Stats {
@@ -61,8 +65,8 @@ fn faceCount(f: u32) -> vec2u {
 }
 
 @compute @workgroup_size(64)
-fn countFaces(@builtin(global_invocation_id) id: vec3u) {
-  let f = id.x + id.y * tess.gridX * 64u;
+fn countFaces(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let f = id.x + id.y * groups.x * 64u;
   if (f < plan[H_NUM_FACES]) {
     faceCounts[f] = faceCount(f);
   }
@@ -207,8 +211,8 @@ fn writeTriangle(t: u32, a: u32, b: u32, c: u32, code: u32) {
 }
 
 @compute @workgroup_size(64)
-fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index) lid: u32) {
-  let f = wid.x + wid.y * tess.gridX;
+fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index) lid: u32, @builtin(num_workgroups) groups: vec3u) {
+  let f = wid.x + wid.y * groups.x;
   if (f >= plan[H_NUM_FACES] || stats.overflow != 0u) { return; }
   let kind = faceWord(f, 3u);
   if (kind == 0u) { return; }
@@ -234,8 +238,8 @@ fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index
       let c = quadPoint(f, o, block, i + 1u, j + 1u).slot;
       let d = quadPoint(f, o, block, i, j + 1u).slot;
       let code = regionCode(kind, p0, (f32(i) + 0.5) / f32(K), (f32(j) + 0.5) / f32(K));
-      writeTriangle(firstTriangle + 2u * idx, a, b, c, code);
-      writeTriangle(firstTriangle + 2u * idx + 1u, a, c, d, code);
+      writeTriangle(firstTriangle + 2u * idx, a, b, c, code | HIDE_EDGE_1);
+      writeTriangle(firstTriangle + 2u * idx + 1u, a, c, d, code | HIDE_EDGE_2);
     }
     return;
   }
@@ -259,7 +263,7 @@ fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index
     let cc = subPoint(f, o, n, block, c, i + 1u, j + 1u).slot;
     let d = subPoint(f, o, n, block, c, i, j + 1u).slot;
     let code = regionCode(kind, p0 + c, (f32(i) + 0.5) / f32(M), (f32(j) + 0.5) / f32(M));
-    writeTriangle(firstTriangle + 2u * idx, a, b, cc, code);
-    writeTriangle(firstTriangle + 2u * idx + 1u, a, cc, d, code);
+    writeTriangle(firstTriangle + 2u * idx, a, b, cc, code | HIDE_EDGE_1);
+    writeTriangle(firstTriangle + 2u * idx + 1u, a, cc, d, code | HIDE_EDGE_2);
   }
 }

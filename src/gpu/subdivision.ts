@@ -1,0 +1,531 @@
+/**
+ * The GPU runtime: a plan uploaded once, then per frame the subdivision pass (plan stencils
+ * and the descent's waves, shaders/subdivide.wgsl) and the uniform tessellation pass (counts →
+ * prefix sum → one workgroup per face writing its points and triangles, shaders/tessellate.wgsl)
+ * recorded into the caller's command encoder. The output buffers are what SurfaceRenderer
+ * draws, with indirect arguments written on the GPU.
+ *
+ * Takes a GPUDevice and never creates one (a browser's navigator.gpu or Node's `webgpu`
+ * package alike). Every buffer is checked against the device's limits before it is created.
+ *
+ * Budget (documented in docs/gpu.md): the output for K segments has a size known in closed
+ * form, so `encode` lowers K to the largest value whose output fits the triangle budget and
+ * the device's buffer limits (degrading evenly over the whole surface, never dropping faces);
+ * when not even the smallest K fits it records nothing and reports zero triangles. Independently
+ * the GPU checks its own totals against the allocated capacity before writing anything: output
+ * that would not fit is never written and the draw is empty (`stats.overflow`).
+ */
+import { CcError } from '../mesh/errors.js';
+import { type Descent, compileDescent } from '../plan/descent.js';
+import type { Plan } from '../plan/plan.js';
+import { type TessLayout, tessLayout } from '../tess/uniform.js';
+import type { Tessellation } from '../tess/uniform.js';
+import type { Level } from '../topology/level.js';
+import type { SurfaceBuffers } from './render.js';
+import { evaluateWgsl, scanWgsl, subdivideWgsl, tessellateWgsl } from './shaders/generated.js';
+
+export interface GpuSubdivisionOptions {
+  /** The compiled descent of the plan (compiled here when absent). */
+  descent?: Descent;
+  /** Most triangles the tessellation may output (default 2^24); K is lowered to fit. */
+  maxTriangles?: number;
+  /** Test hook: a smaller storage-buffer size limit than the device's, to exercise degrading. */
+  maxBufferBytes?: number;
+}
+
+export interface TessellationSettings {
+  /** K: segments per quad ptex face edge (K/2 for the ptex faces of triangles and n-gons). */
+  segments: number;
+  /**
+   * Test hook: keep K even when the output does not fit the allocated buffers (exercises the
+   * GPU's own overflow guard). Default false.
+   */
+  noDegrade?: boolean;
+}
+
+export interface EncodedTessellation {
+  /** The K actually used (lower than asked when the output would not fit), or 0: nothing recorded. */
+  segments: number;
+  vertices: number;
+  triangles: number;
+  /** Whether K was lowered (or nothing fits). */
+  degraded: boolean;
+}
+
+const WORKGROUP = 64;
+const SCAN_BLOCK = 1024;
+const MAX_GROUPS_X = 65535;
+/** Bytes per output vertex (position, normal as f32) and per triangle (3 indices + 1 info word). */
+const VERTEX_BYTES = 24;
+const INDEX_BYTES = 12;
+
+/** A 2D dispatch grid for `groups` workgroups (x ≤ 65535). */
+function grid(groups: number): [number, number] {
+  const x = Math.max(1, Math.min(groups, MAX_GROUPS_X));
+  return [x, Math.max(1, Math.ceil(groups / x))];
+}
+
+export class GpuSubdivision {
+  readonly descent: Descent;
+  readonly layout: TessLayout;
+  /** The output buffers (SurfaceRenderer's input); reallocated when a larger output is encoded. */
+  readonly buffers: SurfaceBuffers & { stats: GPUBuffer };
+  private readonly numBase: number;
+  private readonly numRows: number;
+  private readonly maxBinding: number;
+  private readonly maxTriangles: number;
+  private readonly staticCounts: { quads: number; others: number; otherCorners: number; nonQuads: boolean };
+  private cageDirty = false;
+  private lastEncoded: EncodedTessellation = { segments: 0, vertices: 0, triangles: 0, degraded: false };
+  private capacity = { vertices: 0, triangles: 0 };
+  private readonly cageScratch: Float32Array;
+
+  // GPU resources (one-line intent each).
+  /** Cage, plan points and derived points, vec4<f32> each: written by setCage and the subdivision pass. */
+  private readonly points: GPUBuffer;
+  /** CSR row offsets / sources / weights of every plan and derived point. */
+  private readonly rowOffsets: GPUBuffer;
+  private readonly rowSources: GPUBuffer;
+  private readonly rowWeights: GPUBuffer;
+  /** The plan and tessellation layout as one u32 table with a header of section offsets. */
+  private readonly planTable: GPUBuffer;
+  /** One 256-byte uniform slot per wave: the row range each subdivision dispatch covers. */
+  private readonly waveUniforms: GPUBuffer;
+  /** Tessellation settings (K, capacities, grid width). */
+  private readonly tessUniform: GPUBuffer;
+  /** Per-face (vertex block, triangles) counts, scanned in place into offsets. */
+  private readonly faceCounts: GPUBuffer;
+  /** Block sums of each scan level, and each level's uniform. */
+  private readonly scanLevels: { count: number; sums: GPUBuffer; uniform: GPUBuffer }[] = [];
+  private readonly waveRanges: { begin: number; end: number }[] = [];
+
+  private readonly subdividePipeline: GPUComputePipeline;
+  private readonly waveBindGroups: GPUBindGroup[] = [];
+  private readonly tessLayoutBG: GPUBindGroupLayout;
+  private readonly countPipeline: GPUComputePipeline;
+  private readonly finishPipeline: GPUComputePipeline;
+  private readonly writePipeline: GPUComputePipeline;
+  private tessBindGroup!: GPUBindGroup;
+  private readonly scanBlocksPipeline: GPUComputePipeline;
+  private readonly scanAddPipeline: GPUComputePipeline;
+  private readonly scanBindGroups: GPUBindGroup[] = [];
+
+  constructor(
+    readonly device: GPUDevice,
+    readonly plan: Plan,
+    readonly base: Level,
+    opts: GpuSubdivisionOptions = {},
+  ) {
+    this.descent = opts.descent ?? compileDescent(plan);
+    this.layout = tessLayout(plan, base);
+    const d = this.descent;
+    this.maxBinding = Math.min(device.limits.maxStorageBufferBindingSize, device.limits.maxBufferSize, opts.maxBufferBytes ?? Infinity);
+    this.maxTriangles = opts.maxTriangles ?? 2 ** 24;
+    this.numBase = plan.numBaseVertices;
+    const numDerived = d.pointOffsets.length - 1;
+    this.numRows = d.numPlanPoints + numDerived;
+
+    // Static tables, built on the CPU once.
+    const nPlanEntries = plan.stencilVertices.length;
+    const offsets = new Uint32Array(this.numRows + 1);
+    offsets.set(plan.stencilOffsets);
+    for (let i = 1; i <= numDerived; i++) offsets[d.numPlanPoints + i] = nPlanEntries + d.pointOffsets[i]!;
+    const sources = new Uint32Array(Math.max(1, nPlanEntries + d.pointSources.length));
+    sources.set(plan.stencilVertices);
+    for (let i = 0; i < d.pointSources.length; i++) sources[nPlanEntries + i] = d.pointSources[i]! + this.numBase; // point ids → buffer index
+    const weights = new Float32Array(sources.length);
+    for (let i = 0; i < nPlanEntries; i++) weights[i] = plan.stencilWeights[i]!;
+    for (let i = 0; i < d.pointWeights.length; i++) weights[nPlanEntries + i] = d.pointWeights[i]!;
+    const table = this.buildTable();
+    const { quads, others, otherCorners } = this.countFaces();
+    this.staticCounts = { quads, others, otherCorners, nonQuads: others > 0 };
+
+    const STORAGE = GPUBufferUsage.STORAGE;
+    const DST = GPUBufferUsage.COPY_DST;
+    this.points = this.createBuffer('points', 16 * (this.numBase + this.numRows), STORAGE | DST | GPUBufferUsage.COPY_SRC);
+    this.rowOffsets = this.upload('stencil offsets', offsets);
+    this.rowSources = this.upload('stencil sources', sources);
+    this.rowWeights = this.upload('stencil weights', weights);
+    this.planTable = this.upload('plan table', table);
+    this.cageScratch = new Float32Array(4 * this.numBase);
+
+    // Subdivision pass: one uniform slot and bind group per wave (wave 0: the plan's points).
+    this.waveRanges.push({ begin: 0, end: d.numPlanPoints });
+    for (let w = 1; w < d.waveOffsets.length; w++) {
+      this.waveRanges.push({ begin: d.numPlanPoints + d.waveOffsets[w - 1]!, end: d.numPlanPoints + d.waveOffsets[w]! });
+    }
+    this.waveUniforms = this.createBuffer('wave uniforms', 256 * this.waveRanges.length, GPUBufferUsage.UNIFORM | DST);
+    const waveData = new Uint32Array(64 * this.waveRanges.length);
+    this.waveRanges.forEach((r, w) => waveData.set([r.begin, r.end, this.numBase, 0], 64 * w));
+    device.queue.writeBuffer(this.waveUniforms, 0, waveData);
+    const subdivideModule = device.createShaderModule({ label: 'ccsubdiv subdivide', code: subdivideWgsl });
+    this.subdividePipeline = device.createComputePipeline({ label: 'ccsubdiv subdivide', layout: 'auto', compute: { module: subdivideModule, entryPoint: 'applyRows' } });
+    for (let w = 0; w < this.waveRanges.length; w++) {
+      this.waveBindGroups.push(
+        device.createBindGroup({
+          layout: this.subdividePipeline.getBindGroupLayout(0),
+          entries: [
+            { binding: 0, resource: { buffer: this.waveUniforms, offset: 256 * w, size: 16 } },
+            { binding: 1, resource: { buffer: this.rowOffsets } },
+            { binding: 2, resource: { buffer: this.rowSources } },
+            { binding: 3, resource: { buffer: this.rowWeights } },
+            { binding: 4, resource: { buffer: this.points } },
+          ],
+        }),
+      );
+    }
+
+    // Tessellation pass: one explicit layout shared by its three entry points.
+    const nF = base.numFaces;
+    this.tessUniform = this.createBuffer('tessellation uniform', 16, GPUBufferUsage.UNIFORM | DST);
+    this.faceCounts = this.createBuffer('face counts', 8 * Math.max(1, nF), STORAGE | DST | GPUBufferUsage.COPY_SRC);
+    const storage = (binding: number, type: GPUBufferBindingType): GPUBindGroupLayoutEntry => ({ binding, visibility: GPUShaderStage.COMPUTE, buffer: { type } });
+    this.tessLayoutBG = device.createBindGroupLayout({
+      label: 'ccsubdiv tessellate',
+      entries: [
+        storage(0, 'uniform'),
+        storage(1, 'read-only-storage'),
+        storage(2, 'read-only-storage'),
+        storage(3, 'storage'),
+        storage(4, 'storage'),
+        storage(5, 'storage'),
+        storage(6, 'storage'),
+        storage(7, 'storage'),
+        storage(8, 'storage'),
+      ],
+    });
+    const tessModule = device.createShaderModule({ label: 'ccsubdiv tessellate', code: evaluateWgsl + '\n' + tessellateWgsl });
+    const tessPipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [this.tessLayoutBG] });
+    const entry = (entryPoint: string) => device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: tessPipelineLayout, compute: { module: tessModule, entryPoint } });
+    this.countPipeline = entry('countFaces');
+    this.finishPipeline = entry('finish');
+    this.writePipeline = entry('writeFaces');
+
+    // Prefix sum: levels of block sums until one block holds everything.
+    const scanModule = device.createShaderModule({ label: 'ccsubdiv scan', code: scanWgsl });
+    this.scanBlocksPipeline = device.createComputePipeline({ label: 'ccsubdiv scan blocks', layout: 'auto', compute: { module: scanModule, entryPoint: 'scanBlocks' } });
+    this.scanAddPipeline = device.createComputePipeline({ label: 'ccsubdiv scan add', layout: 'auto', compute: { module: scanModule, entryPoint: 'addBlockSums' } });
+    let data = this.faceCounts;
+    let count = Math.max(1, nF);
+    for (;;) {
+      const blocks = Math.ceil(count / SCAN_BLOCK);
+      const sums = this.createBuffer('scan block sums', 8 * blocks, STORAGE);
+      const uniform = this.createBuffer('scan uniform', 16, GPUBufferUsage.UNIFORM | DST);
+      device.queue.writeBuffer(uniform, 0, Uint32Array.of(count, 0, 0, 0));
+      this.scanLevels.push({ count, sums, uniform });
+      const entries = (layout: GPUBindGroupLayout) =>
+        device.createBindGroup({
+          layout,
+          entries: [
+            { binding: 0, resource: { buffer: uniform } },
+            { binding: 1, resource: { buffer: data } },
+            { binding: 2, resource: { buffer: sums } },
+          ],
+        });
+      this.scanBindGroups.push(entries(this.scanBlocksPipeline.getBindGroupLayout(0)), entries(this.scanAddPipeline.getBindGroupLayout(0)));
+      if (blocks === 1) break;
+      data = sums;
+      count = blocks;
+    }
+
+    this.buffers = {
+      vertices: this.createBuffer('output vertices', VERTEX_BYTES, STORAGE | GPUBufferUsage.COPY_SRC),
+      indices: this.createBuffer('output indices', INDEX_BYTES, STORAGE | GPUBufferUsage.COPY_SRC),
+      triangleInfo: this.createBuffer('output triangle info', 4, STORAGE | GPUBufferUsage.COPY_SRC),
+      drawArgs: this.createBuffer('indirect draw arguments', 16, STORAGE | GPUBufferUsage.INDIRECT | GPUBufferUsage.COPY_SRC | DST),
+      drawArgsOffset: 0,
+      stats: this.createBuffer('tessellation totals', 16, STORAGE | GPUBufferUsage.COPY_SRC | DST),
+    };
+    this.capacity = { vertices: 1, triangles: 1 };
+    this.makeTessBindGroup();
+  }
+
+  /** New base positions (x, y, z per cage vertex): the next `encode` reruns the subdivision pass. */
+  setCage(positions: ArrayLike<number>): void {
+    if (positions.length !== 3 * this.numBase) {
+      throw new CcError('option', `the plan is for ${this.numBase} vertices, got positions for ${positions.length / 3}`);
+    }
+    const s = this.cageScratch;
+    for (let i = 0; i < this.numBase; i++) {
+      s[4 * i] = positions[3 * i]!;
+      s[4 * i + 1] = positions[3 * i + 1]!;
+      s[4 * i + 2] = positions[3 * i + 2]!;
+      s[4 * i + 3] = 1;
+    }
+    this.device.queue.writeBuffer(this.points, 0, s);
+    this.cageDirty = true;
+  }
+
+  /** Output vertices and triangles of uniform tessellation with K segments (closed form of the layout). */
+  outputSize(K: number): { vertices: number; triangles: number } {
+    const { quads, others, otherCorners } = this.staticCounts;
+    const L = this.layout;
+    const M = Math.floor(K / 2);
+    const vertices = L.numUsedVertices + L.numUsedEdges * (K - 1) + quads * (K - 1) ** 2 + (others > 0 ? others + otherCorners * (M - 1) + otherCorners * (M - 1) ** 2 : 0);
+    return { vertices, triangles: 2 * quads * K * K + 2 * otherCorners * M * M };
+  }
+
+  /** The largest K' ≤ K (even when the cage has non-quads) whose output fits the budget and the device, or 0. */
+  fittingSegments(K: number): number {
+    const step = this.staticCounts.nonQuads ? 2 : 1;
+    const maxV = Math.floor(this.maxBinding / VERTEX_BYTES);
+    const maxT = Math.min(this.maxTriangles, Math.floor(this.maxBinding / INDEX_BYTES));
+    for (let k = K - (K % step); k >= step; k -= step) {
+      const s = this.outputSize(k);
+      if (s.vertices <= maxV && s.triangles <= maxT && s.vertices < 2 ** 32) return k;
+    }
+    return 0;
+  }
+
+  /**
+   * Records the subdivision pass (when the cage changed since the last encode) and the
+   * tessellation pass into `encoder`. Uniforms are written with queue.writeBuffer: submit
+   * before encoding again with other settings.
+   */
+  encode(encoder: GPUCommandEncoder, settings: TessellationSettings): EncodedTessellation {
+    const K0 = settings.segments;
+    if (!Number.isInteger(K0) || K0 < 1 || K0 > 1024) throw new CcError('option', `segments must be an integer from 1 to 1024, got ${K0}`);
+    if (this.staticCounts.nonQuads && K0 % 2 !== 0) {
+      throw new CcError('option', `segments must be even for a cage with triangles or n-gons (each of their ptex faces gets K/2), got ${K0}`);
+    }
+    const K = settings.noDegrade ? K0 : this.fittingSegments(K0);
+    if (this.cageDirty) {
+      this.encodeSubdivision(encoder);
+      this.cageDirty = false;
+    }
+    if (K === 0) {
+      this.device.queue.writeBuffer(this.buffers.drawArgs, 0, Uint32Array.of(0, 1, 0, 0));
+      this.lastEncoded = { segments: 0, vertices: 0, triangles: 0, degraded: true };
+      return this.lastEncoded;
+    }
+    const size = this.outputSize(K);
+    if (!settings.noDegrade) this.ensureCapacity(size.vertices, size.triangles);
+    const nF = this.base.numFaces;
+    const [gx, gy] = grid(nF);
+    const [cx, cy] = grid(Math.ceil(nF / WORKGROUP));
+    this.device.queue.writeBuffer(this.tessUniform, 0, Uint32Array.of(K, this.capacity.vertices, this.capacity.triangles, 0));
+    const pass = encoder.beginComputePass({ label: 'ccsubdiv tessellation' });
+    pass.setBindGroup(0, this.tessBindGroup);
+    if (nF > 0) {
+      pass.setPipeline(this.countPipeline);
+      pass.dispatchWorkgroups(cx, cy);
+      this.encodeScan(pass);
+    }
+    pass.setBindGroup(0, this.tessBindGroup);
+    pass.setPipeline(this.finishPipeline);
+    pass.dispatchWorkgroups(1);
+    if (nF > 0) {
+      pass.setPipeline(this.writePipeline);
+      pass.dispatchWorkgroups(gx, gy);
+    }
+    pass.end();
+    this.lastEncoded = { segments: K, ...size, degraded: K !== K0 };
+    return this.lastEncoded;
+  }
+
+  /** Reads the last encoded output back (after its command buffer was submitted): the CPU Tessellation format. */
+  async readTessellation(): Promise<Tessellation> {
+    const { vertices, triangles } = this.lastEncoded;
+    const [v, i] = await Promise.all([this.read(this.buffers.vertices, vertices * VERTEX_BYTES), this.read(this.buffers.indices, triangles * INDEX_BYTES)]);
+    const vf = new Float32Array(v);
+    const positions = new Float64Array(3 * vertices);
+    const normals = new Float64Array(3 * vertices);
+    for (let k = 0; k < vertices; k++) {
+      for (let c = 0; c < 3; c++) {
+        positions[3 * k + c] = vf[6 * k + c]!;
+        normals[3 * k + c] = vf[6 * k + 3 + c]!;
+      }
+    }
+    return { positions, normals, triangles: new Uint32Array(i) };
+  }
+
+  /** The GPU's own totals of the last tessellation pass (vertices, triangles, overflow flag). */
+  async readStats(): Promise<{ vertices: number; triangles: number; overflow: boolean }> {
+    const s = new Uint32Array(await this.read(this.buffers.stats, 16));
+    return { vertices: s[0]!, triangles: s[1]!, overflow: s[2] !== 0 };
+  }
+
+  /** The points buffer (cage, plan points, derived points; x, y, z per point) after the subdivision pass. */
+  async readPoints(): Promise<Float32Array> {
+    const raw = new Float32Array(await this.read(this.points, 16 * (this.numBase + this.numRows)));
+    const out = new Float32Array(3 * this.numRows);
+    for (let i = 0; i < this.numRows; i++) for (let c = 0; c < 3; c++) out[3 * i + c] = raw[4 * (this.numBase + i) + c]!;
+    return out;
+  }
+
+  /** Frees every buffer. */
+  destroy(): void {
+    for (const b of [this.points, this.rowOffsets, this.rowSources, this.rowWeights, this.planTable, this.waveUniforms, this.tessUniform, this.faceCounts]) b.destroy();
+    for (const l of this.scanLevels) {
+      l.sums.destroy();
+      l.uniform.destroy();
+    }
+    for (const b of [this.buffers.vertices, this.buffers.indices, this.buffers.triangleInfo, this.buffers.drawArgs, this.buffers.stats]) b.destroy();
+  }
+
+  private encodeSubdivision(encoder: GPUCommandEncoder): void {
+    const pass = encoder.beginComputePass({ label: 'ccsubdiv subdivision' });
+    pass.setPipeline(this.subdividePipeline);
+    this.waveRanges.forEach((r, w) => {
+      if (r.end <= r.begin) return;
+      pass.setBindGroup(0, this.waveBindGroups[w]!);
+      const [x, y] = grid(Math.ceil((r.end - r.begin) / WORKGROUP));
+      pass.dispatchWorkgroups(x, y);
+    });
+    pass.end();
+  }
+
+  private encodeScan(pass: GPUComputePassEncoder): void {
+    const n = this.scanLevels.length;
+    for (let l = 0; l < n; l++) {
+      pass.setPipeline(this.scanBlocksPipeline);
+      pass.setBindGroup(0, this.scanBindGroups[2 * l]!);
+      const [x, y] = grid(Math.ceil(this.scanLevels[l]!.count / SCAN_BLOCK));
+      pass.dispatchWorkgroups(x, y);
+    }
+    for (let l = n - 2; l >= 0; l--) {
+      pass.setPipeline(this.scanAddPipeline);
+      pass.setBindGroup(0, this.scanBindGroups[2 * l + 1]!);
+      const [x, y] = grid(Math.ceil(this.scanLevels[l]!.count / SCAN_BLOCK));
+      pass.dispatchWorkgroups(x, y);
+    }
+  }
+
+  private ensureCapacity(vertices: number, triangles: number): void {
+    if (vertices <= this.capacity.vertices && triangles <= this.capacity.triangles) return;
+    const STORAGE = GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC;
+    const v = Math.max(vertices, this.capacity.vertices);
+    const t = Math.max(triangles, this.capacity.triangles);
+    this.buffers.vertices.destroy();
+    this.buffers.indices.destroy();
+    this.buffers.triangleInfo.destroy();
+    this.buffers.vertices = this.createBuffer('output vertices', VERTEX_BYTES * v, STORAGE);
+    this.buffers.indices = this.createBuffer('output indices', INDEX_BYTES * t, STORAGE);
+    this.buffers.triangleInfo = this.createBuffer('output triangle info', 4 * t, STORAGE);
+    this.capacity = { vertices: v, triangles: t };
+    this.makeTessBindGroup();
+  }
+
+  private makeTessBindGroup(): void {
+    const b = (buffer: GPUBuffer): GPUBindGroupEntry['resource'] => ({ buffer });
+    this.tessBindGroup = this.device.createBindGroup({
+      layout: this.tessLayoutBG,
+      entries: [
+        { binding: 0, resource: b(this.tessUniform) },
+        { binding: 1, resource: b(this.planTable) },
+        { binding: 2, resource: b(this.points) },
+        { binding: 3, resource: b(this.faceCounts) },
+        { binding: 4, resource: b(this.buffers.vertices) },
+        { binding: 5, resource: b(this.buffers.indices) },
+        { binding: 6, resource: b(this.buffers.triangleInfo) },
+        { binding: 7, resource: b(this.buffers.stats) },
+        { binding: 8, resource: b(this.buffers.drawArgs) },
+      ],
+    });
+  }
+
+  private createBuffer(label: string, size: number, usage: GPUBufferUsageFlags): GPUBuffer {
+    const bytes = Math.max(16, Math.ceil(size / 4) * 4);
+    if (bytes > this.maxBinding) {
+      throw new CcError('gpu', `the ${label} buffer needs ${bytes} bytes, more than this device allows in one storage binding (${this.maxBinding}); the cage is too large for this device`);
+    }
+    return this.device.createBuffer({ label: `ccsubdiv ${label}`, size: bytes, usage });
+  }
+
+  private upload(label: string, data: Uint32Array | Float32Array): GPUBuffer {
+    const buffer = this.createBuffer(label, data.byteLength, GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST);
+    this.device.queue.writeBuffer(buffer, 0, data);
+    return buffer;
+  }
+
+  private async read(buffer: GPUBuffer, bytes: number): Promise<ArrayBuffer> {
+    if (bytes === 0) return new ArrayBuffer(0);
+    const size = Math.ceil(bytes / 4) * 4;
+    const staging = this.device.createBuffer({ label: 'ccsubdiv readback', size, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST });
+    const enc = this.device.createCommandEncoder();
+    enc.copyBufferToBuffer(buffer, 0, staging, 0, size);
+    this.device.queue.submit([enc.finish()]);
+    await staging.mapAsync(GPUMapMode.READ);
+    const out = staging.getMappedRange().slice(0, bytes);
+    staging.unmap();
+    staging.destroy();
+    return out;
+  }
+
+  /** Non-hole quads, other faces, and the corners of the other faces. */
+  private countFaces(): { quads: number; others: number; otherCorners: number } {
+    let quads = 0;
+    let others = 0;
+    let otherCorners = 0;
+    const b = this.base;
+    for (let f = 0; f < b.numFaces; f++) {
+      if (!this.layout.faceUsed[f]) continue;
+      const n = b.faceOffsets[f + 1]! - b.faceOffsets[f]!;
+      if (n === 4) quads++;
+      else {
+        others++;
+        otherCorners += n;
+      }
+    }
+    return { quads, others, otherCorners };
+  }
+
+  /** The u32 table of evaluate.wgsl and tessellate.wgsl: header (section offsets), then the sections. */
+  private buildTable(): Uint32Array {
+    const plan = this.plan;
+    const d = this.descent;
+    const b = this.base;
+    const L = this.layout;
+    const HEADER = 32;
+    const nP = plan.ptexDepth.length;
+    const ptex = new Uint32Array(2 * nP);
+    for (let p = 0; p < nP; p++) {
+      ptex[2 * p] = plan.ptexDepth[p]!;
+      ptex[2 * p + 1] = plan.ptexRegionOffset[p]!;
+    }
+    const faceInfo = new Uint32Array(4 * b.numFaces);
+    for (let f = 0; f < b.numFaces; f++) {
+      faceInfo[4 * f] = b.faceOffsets[f]!;
+      faceInfo[4 * f + 1] = b.faceOffsets[f + 1]! - b.faceOffsets[f]!;
+      faceInfo[4 * f + 2] = plan.facePtexOffset[f]!;
+      faceInfo[4 * f + 3] = L.faceUsed[f] ? plan.faceKind[f]! : 0;
+    }
+    const regionKind = Uint32Array.from(plan.regionKind);
+    const u32 = (a: Int32Array | Float32Array | Uint32Array) => new Uint32Array(a.buffer, a.byteOffset, a.length);
+    // Sections in header order (evaluate.wgsl H_*, tessellate.wgsl H_*); index 5 is a value.
+    const sections: (Uint32Array | number)[] = [
+      ptex,
+      u32(d.regionCell),
+      u32(d.cells),
+      u32(d.patchPoints),
+      u32(d.patchSharpness),
+      this.plan.numBaseVertices,
+      faceInfo,
+      u32(b.faceVertices),
+      u32(b.faceEdges),
+      u32(b.edgeVertices),
+      u32(L.vertexOwner),
+      u32(L.vertexSlot),
+      u32(L.edgeOwner),
+      u32(L.edgeRank),
+      b.numFaces,
+      L.numUsedVertices,
+      L.numUsedEdges,
+      regionKind,
+    ];
+    let size = HEADER;
+    for (const s of sections) if (typeof s !== 'number') size += s.length;
+    const table = new Uint32Array(size);
+    let at = HEADER;
+    sections.forEach((s, i) => {
+      if (typeof s === 'number') {
+        table[i] = s;
+      } else {
+        table[i] = at;
+        table.set(s, at);
+        at += s.length;
+      }
+    });
+    return table;
+  }
+}
