@@ -5,7 +5,7 @@
  * 70 for an internal error (a bug: please report it). Never a stack trace.
  */
 import { performance } from 'node:perf_hooks';
-import { type SubdivisionOptions, makeCage } from '../mesh/cage.js';
+import { type Cage, type SubdivisionOptions, makeCage } from '../mesh/cage.js';
 import { BUILTIN_CAGES } from '../mesh/builtin.js';
 import { CcError } from '../mesh/errors.js';
 import { writeObj } from '../mesh/obj.js';
@@ -14,9 +14,13 @@ import { refineUniform } from '../refine/uniform.js';
 import { refinedCage } from '../refine/output.js';
 import { buildTopology } from '../topology/build.js';
 import { topologyStats } from '../topology/stats.js';
-import { buildPlan, planStats } from '../plan/plan.js';
+import { type Plan, buildPlan, planStats } from '../plan/plan.js';
 import { LimitEvaluator } from '../eval/limit.js';
-import { tessellateUniform } from '../tess/uniform.js';
+import { type Tessellation, tessellateUniform } from '../tess/uniform.js';
+import { GpuSubdivision } from '../gpu/subdivision.js';
+import { type Camera, bounds, parseCamera } from '../gpu/camera.js';
+import { type NodeDevice, requestNodeDevice } from '../node/gpu.js';
+import { parseSize, renderToPng } from '../node/renderPng.js';
 
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
@@ -36,9 +40,14 @@ commands:
   limit IN.obj (--grid N | --samples FILE) -o OUT.txt
                                        limit positions and normals, one line per sample:
                                        ptexFace u v x y z nx ny nz
-  tessellate IN.obj --segments K -o OUT.obj
+  tessellate IN.obj --segments K -o OUT.obj [--backend gpu|cpu]
                                        the limit surface, K×K per ptex face (K/2 for the
-                                       ptex faces of triangles and n-gons), shared vertices
+                                       ptex faces of triangles and n-gons), shared vertices;
+                                       on the GPU when WebGPU is available (the default)
+  render IN.obj -o OUT.png [--size WxH] [--segments K] [--wireframe] [--color shaded|regions]
+         [--camera eye=x,y,z,target=x,y,z,fov=deg] [--force]
+                                       a picture of the limit surface (WebGPU); without a
+                                       camera it frames the model
   demo [--out DIR] [--level N]         refine the built-in cages, tessellate their limit surfaces, report
   help                                 this text
   version                              the version
@@ -255,26 +264,93 @@ function cmdLimit(argv: string[]): void {
   }
 }
 
-function cmdTessellate(argv: string[]): void {
-  const args = parseArgs(argv, ['segments', 'o', 'output', 'boundary', 'creasing', 'triangles'], ['force']);
+/** A WebGPU device for the CLI, or null when there is none and the caller may fall back. */
+async function cliDevice(required: boolean): Promise<NodeDevice | null> {
+  try {
+    return await requestNodeDevice();
+  } catch (e) {
+    if (required || !(e instanceof CcError)) throw e;
+    return null;
+  }
+}
+
+/** Uniform tessellation on the GPU: the passes, then the output read back. */
+async function gpuTessellation(device: GPUDevice, cage: Cage, plan: Plan, K: number): Promise<{ gpu: GpuSubdivision; mesh: Tessellation; segments: number }> {
+  const gpu = new GpuSubdivision(device, plan, buildTopology(cage).level);
+  gpu.setCage(cage.positions);
+  const enc = device.createCommandEncoder();
+  const r = gpu.encode(enc, { segments: K });
+  device.queue.submit([enc.finish()]);
+  if (r.segments !== K) console.error(`ccsubdiv: warning: the output for ${K} segments does not fit this device; used ${r.segments}`);
+  return { gpu, mesh: await gpu.readTessellation(), segments: r.segments };
+}
+
+async function cmdTessellate(argv: string[]): Promise<void> {
+  const args = parseArgs(argv, ['segments', 'o', 'output', 'boundary', 'creasing', 'triangles', 'backend'], ['force']);
   const input = oneInput(args, 'tessellate');
   const out = str(args, 'o') ?? str(args, 'output');
   if (out === undefined) throw new UsageError('tessellate needs an output file: -o OUT.obj (or -o - for standard output)');
   const K = intOption(args, 'segments', 1, 1024);
+  const backend = choice(args, 'backend', { gpu: 'gpu', cpu: 'cpu' } as const);
   const { cage, plan, evaluator } = loadPlan(input, args);
+  const nd = backend === 'cpu' ? null : await cliDevice(backend === 'gpu');
   const t0 = performance.now();
-  const mesh = tessellateUniform(plan, buildTopology(cage).level, evaluator, K);
+  let mesh: Tessellation;
+  let segments = K;
+  if (nd) {
+    console.error(`ccsubdiv: tessellating on the GPU: ${nd.adapterName}`);
+    try {
+      const r = await gpuTessellation(nd.device, cage, plan, K);
+      mesh = r.mesh;
+      segments = r.segments;
+      r.gpu.destroy();
+    } finally {
+      nd.device.destroy();
+    }
+  } else {
+    if (backend === undefined) console.error('ccsubdiv: no WebGPU adapter: tessellating on the CPU');
+    mesh = tessellateUniform(plan, buildTopology(cage).level, evaluator, K);
+  }
   const ms = performance.now() - t0;
   const faces: number[][] = [];
   for (let i = 0; i < mesh.triangles.length; i += 3) faces.push([mesh.triangles[i]!, mesh.triangles[i + 1]!, mesh.triangles[i + 2]!]);
   const text = writeObj(makeCage(mesh.positions, faces), {
     normals: mesh.normals,
-    header: `ccsubdiv ${VERSION}: limit surface of ${input}, ${K} segments per ptex face`,
+    header: `ccsubdiv ${VERSION}: limit surface of ${input}, ${segments} segments per ptex face`,
+    // float32 from the GPU: the 9 digits that read back to the same float32.
+    ...(nd ? { precision: 9 } : {}),
   });
   if (out === '-') process.stdout.write(text);
   else {
     writeTextFile(out, text, { force: args.options.has('force'), protect: [input] });
     console.log(`${out}: ${mesh.positions.length / 3} vertices, ${faces.length} triangles (${ms.toFixed(1)} ms)`);
+  }
+}
+
+async function cmdRender(argv: string[]): Promise<void> {
+  const args = parseArgs(argv, ['segments', 'o', 'output', 'size', 'color', 'camera', 'boundary', 'creasing', 'triangles'], ['force', 'wireframe']);
+  const input = oneInput(args, 'render');
+  const out = str(args, 'o') ?? str(args, 'output');
+  if (out === undefined) throw new UsageError('render needs an output file: -o OUT.png');
+  if (!out.toLowerCase().endsWith('.png')) throw new UsageError(`render writes PNG: the output file must end in .png, got '${out}'`);
+  const K = intOption(args, 'segments', 1, 1024, 8);
+  const colorMode = choice(args, 'color', { shaded: 'shaded', regions: 'regions' } as const) ?? 'shaded';
+  const { width, height } = parseSize(str(args, 'size') ?? '1024x768');
+  const camera: Partial<Camera> = str(args, 'camera') !== undefined ? parseCamera(str(args, 'camera')!) : {};
+  const { cage, plan } = loadPlan(input, args);
+  const hasNonQuads = plan.faceKind.some((k) => k === 4 || k === 5);
+  const segments = hasNonQuads && K % 2 ? K + 1 : K;
+  const nd = (await cliDevice(true))!;
+  try {
+    const t0 = performance.now();
+    const { gpu, mesh } = await gpuTessellation(nd.device, cage, plan, segments);
+    const box = mesh.positions.length ? bounds(mesh.positions) : bounds(cage.positions);
+    const png = await renderToPng(nd.device, { ...gpu.buffers, bounds: box }, { width, height, camera, wireframe: args.options.has('wireframe'), colorMode });
+    gpu.destroy();
+    writeTextFile(out, png, { force: args.options.has('force'), protect: [input] });
+    console.log(`${out}: ${width}×${height}, ${mesh.triangles.length / 3} triangles (${segments} segments, ${(performance.now() - t0).toFixed(0)} ms on ${nd.adapterName})`);
+  } finally {
+    nd.device.destroy();
   }
 }
 
@@ -328,7 +404,7 @@ function cmdDemo(argv: string[]): void {
   console.log(`\nNext: ccsubdiv info ${join(dir, 'creased-cube-level' + level + '.obj')}, or open the *-limit.obj files in any viewer.`);
 }
 
-export function main(argv: string[]): number {
+export async function main(argv: string[]): Promise<number> {
   const [command, ...rest] = argv;
   try {
     switch (command) {
@@ -342,7 +418,10 @@ export function main(argv: string[]): number {
         cmdLimit(rest);
         return 0;
       case 'tessellate':
-        cmdTessellate(rest);
+        await cmdTessellate(rest);
+        return 0;
+      case 'render':
+        await cmdRender(rest);
         return 0;
       case 'demo':
         cmdDemo(rest);
@@ -375,4 +454,4 @@ export function main(argv: string[]): number {
   }
 }
 
-process.exitCode = main(process.argv.slice(2));
+process.exitCode = await main(process.argv.slice(2));

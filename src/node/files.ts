@@ -40,11 +40,11 @@ function sameFile(a: string, b: string): boolean {
 }
 
 /**
- * Writes `content` to `path` via a temporary file and a rename, so a failed write never
+ * Writes `content` (text or bytes) to `path` via a temporary file and a rename, so a failed write never
  * leaves half a file. Refuses to replace an existing file without `force`, and an input
  * file ever.
  */
-export function writeTextFile(path: string, content: string, opts: WriteOptions = {}): void {
+export function writeTextFile(path: string, content: string | Uint8Array, opts: WriteOptions = {}): void {
   for (const p of opts.protect ?? []) {
     if (existsSync(path) && sameFile(path, p)) {
       throw new CcError('io', 'refusing to overwrite the input file', { file: path });

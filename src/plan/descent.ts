@@ -61,7 +61,21 @@ export interface Descent {
   cells: Int32Array;
   /** Per region: its root cell, or −1 (no surface). */
   regionCell: Int32Array;
+  /**
+   * Local meshes whose descent hit MAX_MESH_POINTS: below that point their cells are inner
+   * cells at the level reached, so there the surface is the bilinear interpolation of exact
+   * limit points at a coarser level than the evaluator's (only pathological neighbourhoods —
+   * non-manifold fans of hundreds of faces — get there).
+   */
+  truncatedMeshes: number;
 }
+
+/**
+ * Most derived points one local mesh may add: a valence-n ring needs about 100·n over the
+ * eight levels, so this covers rings past valence 300; past it, memory and compile time would
+ * grow with the square of the fan (each level's neighbourhood holds the whole fan).
+ */
+export const MAX_MESH_POINTS = 40_000;
 
 interface Node {
   level: Level;
@@ -109,6 +123,11 @@ export function compileDescent(plan: Plan): Descent {
     dWave.push(wave);
     return numPlanPoints + dWave.length - 1;
   };
+
+  // Derived points of the local mesh being compiled (its budget, MAX_MESH_POINTS).
+  let meshStart = 0;
+  const meshPoints = (): number => dWave.length - meshStart;
+  let meshTruncated = false;
 
   const patchPoints = new Growable(Int32Array);
   const patchSharpness = new Growable(Float32Array);
@@ -209,6 +228,21 @@ export function compileDescent(plan: Plan): Descent {
     return { node: child, faceOf };
   };
 
+  /** A patch of face f of level lv, its grid points named by `pointOf`. */
+  const newPatch = (lv: Level, f: number, pointOf: (v: number) => number): number => {
+    gatherGrid(lv, f, grid);
+    lineSharpness(lv, f, sharp);
+    for (let i = 0; i < 16; i++) patchPoints.push(grid[i]! >= 0 ? pointOf(grid[i]!) : -1);
+    for (let i = 0; i < 4; i++) patchSharpness.push(sharp[i]!);
+    return patchSharpness.length / 4 - 1;
+  };
+  const patchCell = (lv: Level, f: number, pointOf: (v: number) => number): number => {
+    const c = newCell();
+    cells.set(c * CELL_STRIDE, CellKind.Patch);
+    cells.set(c * CELL_STRIDE + 1, newPatch(lv, f, pointOf));
+    return c;
+  };
+
   const compileCell = (node: Node, face: number): number => {
     const known = node.cells.get(face);
     if (known !== undefined) return known;
@@ -218,15 +252,13 @@ export function compileDescent(plan: Plan): Descent {
     const at = c * CELL_STRIDE;
     const o = lv.faceOffsets[face]!;
     if (isRegularPatch(lv, face)) {
-      gatherGrid(lv, face, grid);
-      lineSharpness(lv, face, sharp);
       cells.set(at, CellKind.Patch);
-      cells.set(at + 1, patchSharpness.length / 4);
-      for (let i = 0; i < 16; i++) patchPoints.push(grid[i]! >= 0 ? node.pts[grid[i]!]! : -1);
-      for (let i = 0; i < 4; i++) patchSharpness.push(sharp[i]!);
+      cells.set(at + 1, newPatch(lv, face, (v) => node.pts[v]!));
       return c;
     }
-    if (node.absLevel >= finest) {
+    // Past the budget (the refinement has about 4× the node's vertices): stop refining here.
+    if (node.absLevel >= finest || meshPoints() + 4 * lv.numVertices > MAX_MESH_POINTS) {
+      if (node.absLevel < finest) meshTruncated = true;
       cells.set(at, CellKind.Inner);
       for (let k = 0; k < 4; k++) cells.set(at + 1 + k, limitOf(node, lv.faceVertices[o + k]!));
       return c;
@@ -254,6 +286,12 @@ export function compileDescent(plan: Plan): Descent {
     const R = node.refined.level;
     for (let q = 0; q < 4; q++) {
       const cf = lv.faceOffsets[face]! + QUADRANT_CORNER[q]!;
+      // A quadrant that is a patch in the refinement is the patch the evaluator finds in that
+      // quadrant's 2-ring (which holds the one-rings of its corners): no need to extract it.
+      if (isRegularPatch(R, cf)) {
+        cells.set(at + 1 + q, patchCell(R, cf, (v) => refinedPoint(node, v)));
+        continue;
+      }
       const ri = irregularCorners(R, cf);
       const ro = R.faceOffsets[cf]!;
       const cornerVertices = Array.from(R.faceVertices.subarray(ro, ro + 4));
@@ -273,10 +311,7 @@ export function compileDescent(plan: Plan): Descent {
   };
 
   // Roots: one node per local mesh of the plan, over plan points.
-  const roots = new Map<number, Node>();
   const rootOf = (mesh: number, absLevel: number): Node => {
-    let node = roots.get(mesh);
-    if (node) return node;
     const v0 = plan.localVertexOffsets[mesh]!;
     const nv = plan.localVertexOffsets[mesh + 1]! - v0;
     const faces: number[][] = [];
@@ -295,13 +330,13 @@ export function compileDescent(plan: Plan): Descent {
       options: miniOptions,
     });
     const pts = Int32Array.from(plan.localVertexPoints.subarray(v0, v0 + nv));
-    node = makeNode(buildTopology(cage).level, pts, absLevel, 0, plan.localAnchor[mesh]!);
-    roots.set(mesh, node);
-    return node;
+    return makeNode(buildTopology(cage).level, pts, absLevel, 0, plan.localAnchor[mesh]!);
   };
 
   const nR = plan.regionKind.length;
   const regionCell = new Int32Array(nR).fill(-1);
+  // Regions grouped by local mesh: each mesh's tree is compiled whole, then let go (bounded memory).
+  const byMesh = new Map<number, number[]>();
   for (let r = 0; r < nR; r++) {
     const kind = plan.regionKind[r]!;
     if (kind === RegionKind.Patch) {
@@ -310,8 +345,19 @@ export function compileDescent(plan: Plan): Descent {
       cells.set(c * CELL_STRIDE + 1, plan.regionIndex[r]!);
       regionCell[r] = c;
     } else if (kind === RegionKind.Ring || kind === RegionKind.Local) {
-      regionCell[r] = compileCell(rootOf(plan.regionIndex[r]!, plan.regionLevel[r]!), plan.regionLocalFace[r]!);
+      const m = plan.regionIndex[r]!;
+      const list = byMesh.get(m);
+      if (list) list.push(r);
+      else byMesh.set(m, [r]);
     }
+  }
+  let truncatedMeshes = 0;
+  for (const [mesh, regions] of byMesh) {
+    meshStart = dWave.length;
+    meshTruncated = false;
+    const root = rootOf(mesh, plan.regionLevel[regions[0]!]!);
+    for (const r of regions) regionCell[r] = compileCell(root, plan.regionLocalFace[r]!);
+    if (meshTruncated) truncatedMeshes++;
   }
 
   // Renumber derived points by wave (stable), and every reference to them.
@@ -362,6 +408,7 @@ export function compileDescent(plan: Plan): Descent {
     patchSharpness: patchSharpness.toArray(),
     cells: cc,
     regionCell,
+    truncatedMeshes,
   };
 }
 

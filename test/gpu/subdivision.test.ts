@@ -18,7 +18,7 @@ import { compileDescent } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { tessellateUniform } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
-import { bboxDiagonal, expectConsistent } from '../helpers.js';
+import { bboxDiagonal } from '../helpers.js';
 
 const skip = process.env.CCSUBDIV_NO_GPU === '1';
 let device: GPUDevice;
