@@ -13,11 +13,15 @@ $(NODE_DEPS): package.json package-lock.json
 	npm ci --no-audit --no-fund
 	@touch $@
 
-# Debian packages the tests need: g++ and OpenSubdiv (the reference), installed when missing.
+# Debian packages the tests need, installed when missing: g++ and OpenSubdiv (the reference);
+# chromium for its SwiftShader Vulkan driver and libvulkan1 (WebGPU on the CPU, for the GPU
+# tests and `ccsubdiv render`; Dawn refuses Mesa's llvmpipe).
 apt-deps:
 	@missing=""; \
 	command -v g++ >/dev/null 2>&1 || missing="$$missing g++"; \
 	[ -f /usr/include/opensubdiv/far/topologyRefiner.h ] || missing="$$missing libosd-dev"; \
+	[ -f /usr/lib/chromium/vk_swiftshader_icd.json ] || missing="$$missing chromium"; \
+	ldconfig -p 2>/dev/null | grep -q 'libvulkan\.so\.1 ' || [ -e /usr/lib/x86_64-linux-gnu/libvulkan.so.1 ] || missing="$$missing libvulkan1"; \
 	if [ -n "$$missing" ]; then \
 	  echo "installing Debian packages:$$missing"; \
 	  $(SUDO) apt-get update -qq && $(SUDO) DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \

@@ -14,7 +14,7 @@ import { refineUniform } from '../refine/uniform.js';
 import { refinedCage } from '../refine/output.js';
 import { buildTopology } from '../topology/build.js';
 import { topologyStats } from '../topology/stats.js';
-import { type Plan, buildPlan, planStats } from '../plan/plan.js';
+import { FaceKind, type Plan, buildPlan, planStats } from '../plan/plan.js';
 import { LimitEvaluator } from '../eval/limit.js';
 import { type Tessellation, tessellateUniform } from '../tess/uniform.js';
 import { GpuSubdivision } from '../gpu/subdivision.js';
@@ -293,6 +293,9 @@ async function cmdTessellate(argv: string[]): Promise<void> {
   const K = intOption(args, 'segments', 1, 1024);
   const backend = choice(args, 'backend', { gpu: 'gpu', cpu: 'cpu' } as const);
   const { cage, plan, evaluator } = loadPlan(input, args);
+  if (K % 2 && plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon)) {
+    throw new CcError('option', `segments must be even for a cage with triangles or n-gons (each of their ptex faces gets K/2), got ${K}`);
+  }
   const nd = backend === 'cpu' ? null : await cliDevice(backend === 'gpu');
   const t0 = performance.now();
   let mesh: Tessellation;
@@ -338,7 +341,7 @@ async function cmdRender(argv: string[]): Promise<void> {
   const { width, height } = parseSize(str(args, 'size') ?? '1024x768');
   const camera: Partial<Camera> = str(args, 'camera') !== undefined ? parseCamera(str(args, 'camera')!) : {};
   const { cage, plan } = loadPlan(input, args);
-  const hasNonQuads = plan.faceKind.some((k) => k === 4 || k === 5);
+  const hasNonQuads = plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon);
   const segments = hasNonQuads && K % 2 ? K + 1 : K;
   const nd = (await cliDevice(true))!;
   try {

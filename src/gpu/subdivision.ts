@@ -76,6 +76,7 @@ export class GpuSubdivision {
   private readonly maxTriangles: number;
   private readonly staticCounts: { quads: number; others: number; otherCorners: number; nonQuads: boolean };
   private cageDirty = false;
+  private lost: string | null = null;
   private lastEncoded: EncodedTessellation = { segments: 0, vertices: 0, triangles: 0, degraded: false };
   private capacity = { vertices: 0, triangles: 0 };
   private readonly cageScratch: Float32Array;
@@ -116,6 +117,10 @@ export class GpuSubdivision {
     readonly base: Level,
     opts: GpuSubdivisionOptions = {},
   ) {
+    // Device loss (driver reset, GPU removed, destroy()): reported by every later call.
+    void device.lost.then((info) => {
+      this.lost = `${info.reason}${info.message ? `: ${info.message}` : ''}`;
+    });
     this.descent = opts.descent ?? compileDescent(plan);
     this.layout = tessLayout(plan, base);
     const d = this.descent;
@@ -240,8 +245,20 @@ export class GpuSubdivision {
     this.makeTessBindGroup();
   }
 
+  /** Why the device was lost, once it was (then every call throws a CcError of kind 'gpu'). */
+  get lostReason(): string | null {
+    return this.lost;
+  }
+
+  private checkDevice(): void {
+    if (this.lost !== null) {
+      throw new CcError('gpu', `the GPU device was lost (${this.lost}): request a new device and build a new GpuSubdivision from the same plan`);
+    }
+  }
+
   /** New base positions (x, y, z per cage vertex): the next `encode` reruns the subdivision pass. */
   setCage(positions: ArrayLike<number>): void {
+    this.checkDevice();
     if (positions.length !== 3 * this.numBase) {
       throw new CcError('option', `the plan is for ${this.numBase} vertices, got positions for ${positions.length / 3}`);
     }
@@ -283,6 +300,7 @@ export class GpuSubdivision {
    * before encoding again with other settings.
    */
   encode(encoder: GPUCommandEncoder, settings: TessellationSettings): EncodedTessellation {
+    this.checkDevice();
     const K0 = settings.segments;
     if (!Number.isInteger(K0) || K0 < 1 || K0 > 1024) throw new CcError('option', `segments must be an integer from 1 to 1024, got ${K0}`);
     if (this.staticCounts.nonQuads && K0 % 2 !== 0) {
@@ -325,6 +343,7 @@ export class GpuSubdivision {
 
   /** Reads the last encoded output back (after its command buffer was submitted): the CPU Tessellation format. */
   async readTessellation(): Promise<Tessellation> {
+    this.checkDevice();
     const { vertices, triangles } = this.lastEncoded;
     const [v, i] = await Promise.all([this.read(this.buffers.vertices, vertices * VERTEX_BYTES), this.read(this.buffers.indices, triangles * INDEX_BYTES)]);
     const vf = new Float32Array(v);

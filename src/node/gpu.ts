@@ -11,6 +11,7 @@
  * used instead when the caller sets VK_ICD_FILENAMES to its ICD.
  */
 import { existsSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { create, globals } from 'webgpu';
 import { CcError } from '../mesh/errors.js';
 
@@ -41,6 +42,9 @@ let gpu: GPU | undefined;
 function nodeGpu(): GPU {
   if (gpu) return gpu;
   if (process.env.VK_ICD_FILENAMES === undefined && existsSync(SWIFTSHADER_ICD)) process.env.VK_ICD_FILENAMES = SWIFTSHADER_ICD;
+  // Without it the Vulkan loader prints "XDG_RUNTIME_DIR is invalid" twice on stderr (it
+  // probes for a display we never use): harmless, but it would break one-line CLI errors.
+  if (process.env.XDG_RUNTIME_DIR === undefined) process.env.XDG_RUNTIME_DIR = tmpdir();
   const g = globalThis as Record<string, unknown>;
   for (const [k, v] of Object.entries(globals)) if (g[k] === undefined) g[k] = v;
   gpu = create([]);

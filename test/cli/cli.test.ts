@@ -334,7 +334,7 @@ describe('limit', () => {
 describe('tessellate', () => {
   it('--segments 4 on catmark_cube: a triangle OBJ with 6·16·2 faces and normals, a closed manifold', () => {
     const out = join(tmp, 'cube-tess4.obj');
-    const r = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', out);
+    const r = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', out, '--backend', 'cpu');
     expect(r.status).toBe(0);
     expect(r.stderr).toBe('');
     expect(r.stdout).toContain(`${out}: 98 vertices, 192 triangles`);
@@ -380,5 +380,41 @@ describe('info: the plan', () => {
     const r = cli('info', CATMARK_CUBE);
     expect(r.stdout).toMatch(/^plan {17}\d+ bytes, built in [\d.]+ ms$/m);
     expect(r.stdout).toContain('  regions            0 patches, 24 ring sections, 0 local, 0 without surface');
+  });
+});
+
+describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
+  const skip = process.env.CCSUBDIV_NO_GPU === '1';
+  it.skipIf(skip)('tessellate: GPU by default (one notice naming the adapter), the same mesh as --backend cpu', () => {
+    const gpu = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', 'cube-gpu.obj');
+    expect(gpu.status).toBe(0);
+    expect(errLines(gpu)).toEqual([expect.stringMatching(/^ccsubdiv: tessellating on the GPU: \S/)]);
+    const cpu = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', 'cube-cpu.obj', '--backend', 'cpu');
+    expect(cpu.status).toBe(0);
+    expect(cpu.stderr).toBe('');
+    const a = parseObj(readFileSync(join(tmp, 'cube-gpu.obj'), 'utf8')).cage;
+    const b = parseObj(readFileSync(join(tmp, 'cube-cpu.obj'), 'utf8')).cage;
+    expect(Array.from(a.faceVertices)).toEqual(Array.from(b.faceVertices));
+    expect(a.positions.length).toBe(b.positions.length);
+    let max = 0;
+    for (let i = 0; i < a.positions.length; i++) max = Math.max(max, Math.abs(a.positions[i]! - b.positions[i]!));
+    expect(max).toBeLessThan(1e-5);
+  });
+  it.skipIf(skip)('render: a PNG of the asked size; never overwrites without --force; bad options are one-line errors', () => {
+    const r = cli('render', CATMARK_CUBE, '-o', 'cube.png', '--size', '64x48', '--segments', '4', '--wireframe', '--color', 'regions');
+    expect(r.status).toBe(0);
+    expect(r.stdout).toMatch(/^cube\.png: 64×48, 192 triangles/);
+    const png = readFileSync(join(tmp, 'cube.png'));
+    expect(png.subarray(1, 4).toString()).toBe('PNG');
+    expect([png.readUInt32BE(16), png.readUInt32BE(20)]).toEqual([64, 48]);
+    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'cube.png', '--size', '64x48'), 1)).toMatch(/already exists; pass --force/);
+    expect(cli('render', CATMARK_CUBE, '-o', 'cube.png', '--size', '64x48', '--force').status).toBe(0);
+    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--size', '64by48'), 1)).toMatch(/--size/);
+    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--camera', 'eye=1,2'), 1)).toMatch(/eye/);
+    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.txt'), 2)).toMatch(/PNG/);
+    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--color', 'rainbow'), 2)).toMatch(/--color/);
+  });
+  it('tessellate --backend cpu never touches WebGPU; --backend must be gpu or cpu', () => {
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'b.obj', '--backend', 'tpu'), 2)).toMatch(/--backend/);
   });
 });

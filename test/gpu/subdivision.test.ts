@@ -86,11 +86,167 @@ describe.skipIf(skip)('GPU = CPU mirror', () => {
     expect(r.maxP).toBeLessThan(1e-5);
     expect(r.maxNormalDeg).toBeLessThan(0.5); // float32: du × dv is ill-conditioned at a few degenerate corners
   });
-  const sample = ['catmark_fan.obj', 'catmark_chaikin1.obj', 'catmark_nonman_bareverts.obj', 'catmark_hole_test2.obj', 'catmark_gregory_test8.obj', 'catmark_edgecorner.obj'];
+  const sample = ['catmark_pole360.obj', 'catmark_fan.obj', 'catmark_chaikin1.obj', 'catmark_nonman_bareverts.obj', 'catmark_hole_test2.obj', 'catmark_gregory_test8.obj', 'catmark_edgecorner.obj'];
   test.each(sample.filter((f) => existsSync(join(shapes, f))))('%s, K = 4', async (name) => {
     const r = await compare(shared(name), 4);
-    expect(r.maxQ).toBeLessThan(1e-5);
-    expect(r.maxP).toBeLessThan(1e-5);
+    console.log(`${name}: points ${r.maxQ.toExponential(1)}, positions ${r.maxP.toExponential(1)} × diagonal, normals ${r.maxNormalDeg.toFixed(3)}°`);
+    // float32 sums: valence 360 means 721-term stencils, compounded over seven waves.
+    expect(r.maxQ).toBeLessThan(5e-5);
+    expect(r.maxP).toBeLessThan(5e-5);
     expect(r.maxNormalDeg).toBeLessThan(0.5); // float32: du × dv is ill-conditioned at a few degenerate corners
   });
 });
+
+describe.skipIf(skip)('GPU budgets and animation', () => {
+  const cage = () => BUILTIN_CAGES['creased-cube']!();
+
+  test('a triangle budget lowers K; the output stays a closed manifold and matches the CPU at that K', async () => {
+    const c = cage();
+    const plan = buildPlan(c);
+    const base = buildTopology(c).level;
+    const full = new GpuSubdivision(device, plan, base).outputSize(16).triangles;
+    const gpu = new GpuSubdivision(device, plan, base, { maxTriangles: Math.floor(full / 3) });
+    try {
+      gpu.setCage(c.positions);
+      const r = await run(gpu, 16);
+      expect(r.degraded).toBe(true);
+      expect(r.segments).toBeLessThan(16);
+      expect(r.triangles).toBeLessThanOrEqual(Math.floor(full / 3));
+      expect(gpu.outputSize(r.segments + 1).triangles).toBeGreaterThan(Math.floor(full / 3)); // the largest K that fits
+      expect(await gpu.readStats()).toEqual({ vertices: r.vertices, triangles: r.triangles, overflow: false });
+      const mesh = await gpu.readTessellation();
+      expectClosedManifold(mesh.triangles, r.vertices);
+      const want = tessellateUniform(plan, base, new LimitEvaluator(plan, c.positions), r.segments);
+      expect(mesh.triangles).toEqual(want.triangles);
+    } finally {
+      gpu.destroy();
+    }
+  });
+
+  test('device buffer limits lower K too; nothing fits → nothing is recorded and the draw is empty', async () => {
+    const c = cage();
+    const plan = buildPlan(c);
+    const base = buildTopology(c).level;
+    const probe = new GpuSubdivision(device, plan, base);
+    const bytes = probe.outputSize(8).vertices * 24 + 16;
+    probe.destroy();
+    const gpu = new GpuSubdivision(device, plan, base, { maxBufferBytes: Math.max(bytes, 1 << 18) });
+    try {
+      gpu.setCage(c.positions);
+      const r = await run(gpu, 64);
+      expect(r.degraded).toBe(true);
+      expect(r.vertices * 24).toBeLessThanOrEqual(Math.max(bytes, 1 << 18));
+      const none = new GpuSubdivision(device, plan, base, { maxTriangles: 1 });
+      try {
+        none.setCage(c.positions);
+        const z = await run(none, 4);
+        expect(z).toEqual({ segments: 0, vertices: 0, triangles: 0, degraded: true });
+        const args = new Uint32Array(await readBuffer(none.buffers.drawArgs, 16));
+        expect(args[0]).toBe(0);
+      } finally {
+        none.destroy();
+      }
+    } finally {
+      gpu.destroy();
+    }
+  });
+
+  test('the GPU guard: output larger than the buffers is never written and draws nothing', async () => {
+    const c = cage();
+    const plan = buildPlan(c);
+    const base = buildTopology(c).level;
+    const gpu = new GpuSubdivision(device, plan, base);
+    try {
+      gpu.setCage(c.positions);
+      await run(gpu, 2); // allocates buffers for K = 2
+      const before = new Uint8Array(await readBuffer(gpu.buffers.indices, gpu.outputSize(2).triangles * 12));
+      const r = await run(gpu, 12, { noDegrade: true }); // far too big for them
+      expect(r.segments).toBe(12);
+      const stats = await gpu.readStats();
+      expect(stats).toEqual({ vertices: gpu.outputSize(12).vertices, triangles: gpu.outputSize(12).triangles, overflow: true });
+      expect(new Uint32Array(await readBuffer(gpu.buffers.drawArgs, 16))[0]).toBe(0);
+      expect(new Uint8Array(await readBuffer(gpu.buffers.indices, before.length))).toEqual(before);
+    } finally {
+      gpu.destroy();
+    }
+  });
+
+  test('setCage: a moved cage gives the CPU surface of the moved cage (the subdivision pass reruns)', async () => {
+    const c = cage();
+    const plan = buildPlan(c);
+    const base = buildTopology(c).level;
+    const gpu = new GpuSubdivision(device, plan, base);
+    try {
+      gpu.setCage(c.positions);
+      await run(gpu, 4);
+      const moved = c.positions.map((x, i) => x * (1 + 0.3 * Math.sin(i)));
+      gpu.setCage(moved);
+      await run(gpu, 4);
+      const got = await gpu.readTessellation();
+      const want = tessellateUniform(plan, base, new LimitEvaluator(plan, moved), 4);
+      let max = 0;
+      for (let i = 0; i < want.positions.length; i++) max = Math.max(max, Math.abs(got.positions[i]! - want.positions[i]!));
+      expect(max).toBeLessThan(1e-5);
+      // Static: without setCage, encode skips the subdivision pass and the output stays.
+      await run(gpu, 4);
+      const again = await gpu.readTessellation();
+      expect(again.positions).toEqual(got.positions);
+    } finally {
+      gpu.destroy();
+    }
+  });
+
+  test('a cage bigger than the device allows is a clear error, not a validation error', () => {
+    const c = BUILTIN_CAGES.torus!();
+    const plan = buildPlan(c);
+    expect(() => new GpuSubdivision(device, plan, buildTopology(c).level, { maxBufferBytes: 64 })).toThrow(/more than this device allows/);
+  });
+});
+
+describe.skipIf(skip)('device loss', () => {
+  test('is reported by every later call as a CcError naming what to do, never a crash', async () => {
+    const own = (await requestNodeDevice()).device;
+    const c = BUILTIN_CAGES.cube!();
+    const gpu = new GpuSubdivision(own, buildPlan(c), buildTopology(c).level);
+    gpu.setCage(c.positions);
+    own.destroy();
+    await own.lost;
+    await new Promise((r) => setTimeout(r, 0));
+    expect(gpu.lostReason).toMatch(/destroyed/);
+    expect(() => gpu.encode(own.createCommandEncoder(), { segments: 2 })).toThrow(/device was lost .*new GpuSubdivision/);
+    expect(() => gpu.setCage(c.positions)).toThrow(/device was lost/);
+  });
+});
+
+async function readBuffer(buffer: GPUBuffer, bytes: number): Promise<ArrayBuffer> {
+  const size = Math.max(4, Math.ceil(bytes / 4) * 4);
+  const staging = device.createBuffer({ size, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST });
+  const enc = device.createCommandEncoder();
+  enc.copyBufferToBuffer(buffer, 0, staging, 0, size);
+  device.queue.submit([enc.finish()]);
+  await staging.mapAsync(GPUMapMode.READ);
+  const out = staging.getMappedRange().slice(0);
+  staging.destroy();
+  return out;
+}
+
+/** Every undirected edge in exactly two triangles, once in each direction; every vertex used. */
+function expectClosedManifold(tris: Uint32Array, nv: number): void {
+  const directed = new Map<string, number>();
+  const used = new Uint8Array(nv);
+  for (let t = 0; t < tris.length; t += 3) {
+    for (let k = 0; k < 3; k++) {
+      const a = tris[t + k]!;
+      const b = tris[t + ((k + 1) % 3)]!;
+      used[a] = 1;
+      directed.set(`${a},${b}`, (directed.get(`${a},${b}`) ?? 0) + 1);
+    }
+  }
+  let bad = 0;
+  for (const [key, n] of directed) {
+    const [a, b] = key.split(',');
+    if (n !== 1 || directed.get(`${b},${a}`) !== 1) bad++;
+  }
+  expect(bad).toBe(0);
+  expect(used.every((u) => u === 1)).toBe(true);
+}
