@@ -1,7 +1,8 @@
 #!/usr/bin/env node
 // Scaling: generated cages from 1 k to 1 M faces (a closed torus grid of quads with one quad
 // in 16 split into two triangles, which makes valence-3 and valence-5 vertices), timing each
-// stage — OBJ parse, topology, plan build, CPU limit tessellation (2×2 per ptex face) — and
+// stage — OBJ parse, topology, plan build, CPU limit tessellation (2×2 per ptex face), and up to
+// --gpu-max faces the descent compile and one GPU frame at 2×2 — and
 // the peak memory, each size in a fresh process. Target: linear (the per-face cost at 1 M
 // within 1.5× of that at 10 k). Prints a table and rewrites the "Scaling (CPU)" section of
 // docs/benchmarks.md.
@@ -59,29 +60,69 @@ if (argv[0] === '--one') {
   const ev = new LimitEvaluator(plan, cage.positions);
   const mesh = tessellateUniform(plan, topo.level, ev, 2);
   t.tessellate = performance.now() - t0;
-  console.log(JSON.stringify({ faces: faces.length, ...t, planBytes: planBytes(plan), triangles: mesh.triangles.length / 3, peakMB: process.resourceUsage().maxRSS / 1024 }));
+  // GPU (WebGPU; SwiftShader here = CPU emulation, not GPU speed): the descent compiled on the
+  // CPU, then per frame the subdivision and tessellation passes at the same 2×2, wall clock to
+  // onSubmittedWorkDone, median of 5 after one warm-up frame.
+  const gpu = {};
+  if (faces.length <= Number(argv[2] ?? 0)) {
+    const { compileDescent, descentBytes } = await import('../dist/plan/descent.js');
+    const { GpuSubdivision } = await import('../dist/gpu/subdivision.js');
+    const { requestNodeDevice } = await import('../dist/node/gpu.js');
+    const { device, adapterName } = await requestNodeDevice();
+    t0 = performance.now();
+    const descent = compileDescent(plan);
+    gpu.descent = performance.now() - t0;
+    gpu.descentBytes = descentBytes(descent);
+    const g = new GpuSubdivision(device, plan, topo.level, { descent });
+    const frame = async () => {
+      g.setCage(cage.positions);
+      const enc = device.createCommandEncoder();
+      g.encode(enc, { segments: 2 });
+      const s = performance.now();
+      device.queue.submit([enc.finish()]);
+      await device.queue.onSubmittedWorkDone();
+      return performance.now() - s;
+    };
+    await frame();
+    const times = [];
+    for (let i = 0; i < 5; i++) times.push(await frame());
+    times.sort((a, b) => a - b);
+    gpu.frame = times[2];
+    gpu.adapter = adapterName;
+    g.destroy();
+    device.destroy();
+  }
+  console.log(JSON.stringify({ faces: faces.length, ...t, gpu, planBytes: planBytes(plan), triangles: mesh.triangles.length / 3, peakMB: process.resourceUsage().maxRSS / 1024 }));
   process.exit(0);
 }
 
 let max = 1_000_000;
+// The GPU column stops here: the descent tables take about 11 KB per face of these cages (see
+// docs/gpu.md), 100 k faces already ~1.1 GB.
+let gpuMax = 100_000;
 let writeDoc = true;
 for (let i = 0; i < argv.length; i++) {
   if (argv[i] === '--max') max = Number(argv[++i]);
+  else if (argv[i] === '--gpu-max') gpuMax = Number(argv[++i]);
   else if (argv[i] === '--no-doc') writeDoc = false;
 }
 const sizes = [1_000, 10_000, 100_000, 1_000_000].filter((n) => n <= max);
 const results = [];
 for (const n of sizes) {
-  const out = execFileSync(process.execPath, ['--max-old-space-size=16384', fileURLToPath(import.meta.url), '--one', String(n)], { encoding: 'utf8', maxBuffer: 1 << 20 });
+  const out = execFileSync(process.execPath, ['--max-old-space-size=16384', fileURLToPath(import.meta.url), '--one', String(n), String(gpuMax)], { encoding: 'utf8', maxBuffer: 1 << 20 });
   const r = JSON.parse(out.trim().split('\n').pop());
   results.push(r);
   console.error(`  ${r.faces} faces: parse ${r.parse.toFixed(0)} ms, topology ${r.topology.toFixed(0)} ms, plan ${r.plan.toFixed(0)} ms, tessellate ${r.tessellate.toFixed(0)} ms, peak ${r.peakMB.toFixed(0)} MB`);
 }
 const us = (ms, f) => ((1000 * ms) / f).toFixed(2);
 const table = [
-  '| faces | parse µs/face | topology µs/face | plan µs/face | tessellate µs/face | plan bytes/face | peak MB |',
-  '| ---: | ---: | ---: | ---: | ---: | ---: | ---: |',
-  ...results.map((r) => `| ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${r.peakMB.toFixed(0)} |`),
+  '| faces | parse µs/face | topology µs/face | plan µs/face | tessellate µs/face | plan bytes/face | descent µs/face | descent bytes/face | GPU frame µs/face (SwiftShader) | peak MB |',
+  '| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |',
+  ...results.map((r) => {
+    const g = r.gpu ?? {};
+    const gpuCols = g.frame !== undefined ? `${us(g.descent, r.faces)} | ${(g.descentBytes / r.faces).toFixed(0)} | ${us(g.frame, r.faces)}` : '– | – | –';
+    return `| ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${gpuCols} | ${r.peakMB.toFixed(0)} |`;
+  }),
 ];
 const ref = results.find((r) => r.faces >= 9000 && r.faces <= 11000);
 const big = results[results.length - 1];
@@ -93,7 +134,7 @@ if (writeDoc) {
   replaceSection(
     join(root, 'docs', 'benchmarks.md'),
     'Scaling (CPU)',
-    [header, '', 'Closed torus grids of quads with one quad in 16 split into two triangles (valence-3 and -5 vertices). Stages: OBJ parse, level-0 topology, plan build, CPU limit tessellation at 2×2 per ptex face. Written by `bench/scaling.mjs` (`make bench`).', '', ...table, '', summary].join('\n'),
+    [header, '', 'Closed torus grids of quads with one quad in 16 split into two triangles (valence-3 and -5 vertices). Stages: OBJ parse, level-0 topology, plan build, CPU limit tessellation at 2×2 per ptex face; for the GPU (up to ' + gpuMax + ' faces): the descent compiled on the CPU, and one frame of the subdivision + tessellation passes at 2×2 (wall clock to onSubmittedWorkDone, median of 5, on ' + (results.find((r) => r.gpu?.adapter)?.gpu.adapter ?? 'no adapter') + ' — SwiftShader is CPU emulation, not GPU speed). Written by `bench/scaling.mjs` (`make bench`).', '', ...table, '', summary].join('\n'),
   );
   console.log('\nwrote docs/benchmarks.md');
 }
