@@ -97,3 +97,33 @@ for (const [file, K] of [['bigguy.obj', 4], ['imrod.obj', 2]]) {
   const { cage } = parseObj(readFileSync(join(models, file), 'utf8'));
   picture(`regions-${file.replace('.obj', '')}`, cage, K, { regions: true, size: 480 });
 }
+
+// The same surfaces drawn by the WebGPU pipeline (GpuSubdivision + SurfaceRenderer, the code
+// path of `ccsubdiv render`), on whatever adapter this machine has (SwiftShader in CI).
+import { GpuSubdivision } from '../dist/gpu/subdivision.js';
+import { bounds as boundsOf } from '../dist/gpu/camera.js';
+import { requestNodeDevice } from '../dist/node/gpu.js';
+import { renderToPng } from '../dist/node/renderPng.js';
+
+async function gpuPicture(name, cage, K, opts) {
+  const { device } = await requestNodeDevice();
+  const plan = buildPlan(cage);
+  const gpu = new GpuSubdivision(device, plan, buildTopology(cage).level);
+  gpu.setCage(cage.positions);
+  const enc = device.createCommandEncoder();
+  gpu.encode(enc, { segments: K });
+  device.queue.submit([enc.finish()]);
+  const mesh = await gpu.readTessellation();
+  const png = await renderToPng(device, { ...gpu.buffers, bounds: boundsOf(mesh.positions) }, { width: 640, height: 480, ...opts });
+  writeFileSync(join(root, 'docs', 'img', name), png);
+  console.log(`wrote docs/img/${name}`);
+  gpu.destroy();
+  device.destroy();
+}
+await gpuPicture('gpu-creased-cube.png', creasedCubeCage(), 8, { wireframe: true, camera: { eye: [1.25, 1.0, 1.7] } });
+const bigguyFile = join(root, '..', 'shared', 'meshes', 'models', 'bigguy.obj');
+if (existsSync(bigguyFile)) {
+  const bigguy = parseObj(readFileSync(bigguyFile, 'utf8'), { file: bigguyFile }).cage;
+  await gpuPicture('gpu-bigguy.png', bigguy, 6, {});
+  await gpuPicture('gpu-bigguy-regions.png', bigguy, 4, { wireframe: true, colorMode: 'regions', camera: { eye: [7, 12, 18], target: [0, 7, 0], fovDeg: 30 } });
+}

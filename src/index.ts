@@ -31,3 +31,6 @@ export {
   type SurfaceRendererOptions,
 } from './gpu/render.js';
 export { uploadSurface, markQuadDiagonals, type SurfaceMesh, type UploadedSurface } from './gpu/surface.js';
+export { compileDescent, descentBytes, CellKind, CELL_STRIDE, MAX_MESH_POINTS, type Descent } from './plan/descent.js';
+export { DescentEvaluator } from './eval/descentEval.js';
+export { GpuSubdivision, type GpuSubdivisionOptions, type TessellationSettings, type EncodedTessellation } from './gpu/subdivision.js';
