@@ -22,7 +22,7 @@ import { type TessLayout, tessLayout } from '../tess/uniform.js';
 import type { Tessellation } from '../tess/uniform.js';
 import type { Level } from '../topology/level.js';
 import type { SurfaceBuffers } from './render.js';
-import { evaluateWgsl, scanWgsl, subdivideWgsl, tessellateWgsl } from './shaders/generated.js';
+import { evaluateWgsl, scanWgsl, subdivideWgsl, tessCommonWgsl, tessellateWgsl } from './shaders/generated.js';
 
 export interface GpuSubdivisionOptions {
   /** The compiled descent of the plan (compiled here when absent). */
@@ -199,7 +199,7 @@ export class GpuSubdivision {
         storage(8, 'storage'),
       ],
     });
-    const tessModule = device.createShaderModule({ label: 'ccsubdiv tessellate', code: evaluateWgsl + '\n' + tessellateWgsl });
+    const tessModule = device.createShaderModule({ label: 'ccsubdiv tessellate', code: [evaluateWgsl, tessCommonWgsl, tessellateWgsl].join('\n') });
     const tessPipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [this.tessLayoutBG] });
     const entry = (entryPoint: string) => device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: tessPipelineLayout, compute: { module: tessModule, entryPoint } });
     this.countPipeline = entry('countFaces');

@@ -2,25 +2,8 @@
 // header comment is the layout contract). Three steps: `countFaces` writes each face's
 // (vertex block, triangle count); a prefix sum (scan.wgsl) turns them into offsets;
 // `finish` writes the totals and the indirect draw arguments; `writeFaces` (one workgroup per
-// face) evaluates every point the face owns and writes its triangles. Prepended: evaluate.wgsl.
-
-// Further header words of `plan` (after evaluate.wgsl's).
-const H_FACE_INFO = 6u;        // per face: first corner, size n, first ptex, face kind (0 = hole)
-const H_FACE_VERTICES = 7u;
-const H_FACE_EDGES = 8u;
-const H_EDGE_VERTICES = 9u;    // 2 per edge
-const H_VERTEX_OWNER = 10u;    // i32 per vertex
-const H_VERTEX_SLOT = 11u;     // i32 per vertex
-const H_EDGE_OWNER = 12u;      // i32 per edge
-const H_EDGE_RANK = 13u;       // i32 per edge
-const H_NUM_FACES = 14u;       // value
-const H_NUM_USED_VERTICES = 15u; // value
-const H_NUM_USED_EDGES = 16u;  // value
-const H_REGION_KIND = 17u;     // per region: RegionKind
-// triangleInfo bits 3–4 (render.ts TriangleInfo): the grid cell's diagonal a–c is not drawn in
-// the wireframe; it is opposite corner 1 of (a, b, c) and corner 2 of (a, c, d).
-const HIDE_EDGE_1 = 16u;
-const HIDE_EDGE_2 = 24u;
+// face) evaluates every point the face owns and writes its triangles. Prepended: evaluate.wgsl,
+// tess-common.wgsl.
 
 struct Tess {
   segments: u32,        // K (even when the cage has non-quads)
@@ -45,10 +28,6 @@ struct Stats {
 @group(0) @binding(6) var<storage, read_write> triangleInfo: array<u32>;
 @group(0) @binding(7) var<storage, read_write> stats: Stats;
 @group(0) @binding(8) var<storage, read_write> drawArgs: array<u32, 4>;
-
-fn faceWord(f: u32, k: u32) -> u32 {
-  return plan[plan[H_FACE_INFO] + 4u * f + k];
-}
 
 // (vertex block size, triangles) of face f for K = tess.segments (tessLayout's faceInteriorCount).
 fn faceCount(f: u32) -> vec2u {
@@ -187,19 +166,6 @@ fn writeVertex(slot: u32, ptex: u32, u: f32, v: f32) {
   vertices[6u * slot + 3u] = s.normal.x;
   vertices[6u * slot + 4u] = s.normal.y;
   vertices[6u * slot + 5u] = s.normal.z;
-}
-
-// Region colour code of the cell around (u, v) of a ptex face: the face kind (0 regular,
-// 1 Subdiv-1, 2 Subdiv-2, 3 triangle, 4 n-gon), or 5 in a ring region, 6 in a local one.
-fn regionCode(faceKind: u32, ptex: u32, u: f32, v: f32) -> u32 {
-  let depth = plan[plan[H_PTEX] + 2u * ptex];
-  let n = 1u << depth;
-  let x = min(n - 1u, u32(floor(u * f32(n))));
-  let y = min(n - 1u, u32(floor(v * f32(n))));
-  let kind = plan[plan[H_REGION_KIND] + plan[plan[H_PTEX] + 2u * ptex + 1u] + y * n + x];
-  if (kind == 2u) { return 5u; }
-  if (kind == 3u) { return 6u; }
-  return faceKind - 1u;
 }
 
 fn writeTriangle(t: u32, a: u32, b: u32, c: u32, code: u32) {

@@ -1,0 +1,39 @@
+// What the uniform and adaptive tessellation passes share: the plan table's tessellation
+// sections (after evaluate.wgsl's header words), face records and the region colour codes.
+// Included after evaluate.wgsl by shaders that bind `plan`.
+
+// Further header words of `plan` (after evaluate.wgsl's).
+const H_FACE_INFO = 6u;        // per face: first corner, size n, first ptex, face kind (0 = hole)
+const H_FACE_VERTICES = 7u;
+const H_FACE_EDGES = 8u;
+const H_EDGE_VERTICES = 9u;    // 2 per edge
+const H_VERTEX_OWNER = 10u;    // i32 per vertex
+const H_VERTEX_SLOT = 11u;     // i32 per vertex
+const H_EDGE_OWNER = 12u;      // i32 per edge
+const H_EDGE_RANK = 13u;       // i32 per edge
+const H_NUM_FACES = 14u;       // value
+const H_NUM_USED_VERTICES = 15u; // value
+const H_NUM_USED_EDGES = 16u;  // value
+const H_REGION_KIND = 17u;     // per region: RegionKind
+// triangleInfo bits 3–4 (render.ts TriangleInfo): the grid cell's diagonal a–c is not drawn in
+// the wireframe; it is opposite corner 1 of (a, b, c) and corner 2 of (a, c, d).
+const HIDE_EDGE_1 = 16u;
+const HIDE_EDGE_2 = 24u;
+
+fn faceWord(f: u32, k: u32) -> u32 {
+  return plan[plan[H_FACE_INFO] + 4u * f + k];
+}
+
+// Region colour code of the cell around (u, v) of a ptex face: the face kind (0 regular,
+// 1 Subdiv-1, 2 Subdiv-2, 3 triangle, 4 n-gon), or 5 in a ring region, 6 in a local one.
+fn regionCode(faceKind: u32, ptex: u32, u: f32, v: f32) -> u32 {
+  let depth = plan[plan[H_PTEX] + 2u * ptex];
+  let n = 1u << depth;
+  let x = min(n - 1u, u32(floor(u * f32(n))));
+  let y = min(n - 1u, u32(floor(v * f32(n))));
+  let kind = plan[plan[H_REGION_KIND] + plan[plan[H_PTEX] + 2u * ptex + 1u] + y * n + x];
+  if (kind == 2u) { return 5u; }
+  if (kind == 3u) { return 6u; }
+  return faceKind - 1u;
+}
+
