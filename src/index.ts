@@ -15,6 +15,18 @@ export { buildPlan, planBytes, planStats, FaceKind, RegionKind, FACE_KIND_NAMES,
 export { LimitEvaluator, evaluateLimit, type LimitSample } from './eval/limit.js';
 export { bsplineWeights, curveWeights } from './eval/bspline.js';
 export { tessellateUniform, tessLayout, faceInteriorCount, faceTriangleCount, faceBlockOffsets, type Tessellation, type TessLayout } from './tess/uniform.js';
+export {
+  tessellateAdaptive,
+  validateAdaptiveFactors,
+  adaptiveCounts,
+  adaptiveOutputSize,
+  adaptiveFaceInteriorCount,
+  adaptiveFaceTriangleCount,
+  domainTriangleCount,
+  MAX_ADAPTIVE_FACTOR,
+  type AdaptiveFactors,
+  type AdaptiveCounts,
+} from './tess/adaptive.js';
 export { parseObj, writeObj, type ObjParseResult, type ObjWarning, type ObjParseOptions, type ObjWriteOptions } from './mesh/obj.js';
 export { BUILTIN_CAGES, cubeCage, creasedCubeCage, torusCage, pyramidCage, gridCage } from './mesh/builtin.js';
 export { type Camera, type Vec3, DEFAULT_FOV_DEG, parseCamera, frameCamera, viewProjection, cameraBasis, transformPoint, bounds } from './gpu/camera.js';
