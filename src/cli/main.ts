@@ -16,9 +16,11 @@ import { buildTopology } from '../topology/build.js';
 import { topologyStats } from '../topology/stats.js';
 import { FaceKind, type Plan, buildPlan, planStats } from '../plan/plan.js';
 import { LimitEvaluator } from '../eval/limit.js';
-import { type Tessellation, tessellateUniform } from '../tess/uniform.js';
+import { type Tessellation, tessLayout, tessellateUniform } from '../tess/uniform.js';
 import { GpuSubdivision } from '../gpu/subdivision.js';
-import { type Camera, bounds, parseCamera } from '../gpu/camera.js';
+import { type Camera, type Vec3, bounds, frameCamera, parseCamera, viewProjection } from '../gpu/camera.js';
+import { ADAPTIVE_DEFAULTS, adaptiveFactors } from '../tess/factors.js';
+import { tessellateAdaptive } from '../tess/adaptive.js';
 import { type NodeDevice, requestNodeDevice } from '../node/gpu.js';
 import { parseSize, renderToPng } from '../node/renderPng.js';
 
@@ -40,11 +42,14 @@ commands:
   limit IN.obj (--grid N | --samples FILE) -o OUT.txt
                                        limit positions and normals, one line per sample:
                                        ptexFace u v x y z nx ny nz
-  tessellate IN.obj --segments K -o OUT.obj [--backend gpu|cpu]
+  tessellate IN.obj (--segments K | --adaptive [--error-px E] [--camera …] [--size WxH])
+         -o OUT.obj [--backend gpu|cpu]
                                        the limit surface, K×K per ptex face (K/2 for the
                                        ptex faces of triangles and n-gons), shared vertices;
-                                       on the GPU when WebGPU is available (the default)
-  render IN.obj -o OUT.png [--size WxH] [--segments K] [--wireframe] [--color shaded|regions]
+                                       on the GPU when WebGPU is available (the default);
+                                       --adaptive: factors from the camera, E px (0.5) error
+  render IN.obj -o OUT.png [--size WxH] [--segments K | --adaptive [--error-px E]]
+         [--wireframe] [--color shaded|regions]
          [--camera eye=x,y,z,target=x,y,z,fov=deg] [--force]
                                        a picture of the limit surface (WebGPU); without a
                                        camera it frames the model
@@ -285,12 +290,26 @@ async function gpuTessellation(device: GPUDevice, cage: Cage, plan: Plan, K: num
   return { gpu, mesh: await gpu.readTessellation(), segments: r.segments };
 }
 
+/** --adaptive's view: --size WxH (default 1024x768), --camera (framed from the limit surface's bounds), --error-px. */
+function adaptiveView(args: Args, box: { min: Vec3; max: Vec3 }) {
+  const { width, height } = parseSize(str(args, 'size') ?? '1024x768');
+  const partial: Partial<Camera> = str(args, 'camera') !== undefined ? parseCamera(str(args, 'camera')!) : {};
+  const camera = frameCamera(box.min, box.max, width, height, partial);
+  const e = str(args, 'error-px');
+  const errorPx = e === undefined ? ADAPTIVE_DEFAULTS.errorPx : Number(e);
+  if (!(errorPx > 0 && errorPx <= 1000)) throw new UsageError(`--error-px must be a number of pixels in (0, 1000], got '${e}'`);
+  return { width, height, camera, errorPx, viewProjection: viewProjection(camera, width, height) };
+}
+
 async function cmdTessellate(argv: string[]): Promise<void> {
-  const args = parseArgs(argv, ['segments', 'o', 'output', 'boundary', 'creasing', 'triangles', 'backend'], ['force']);
+  const args = parseArgs(argv, ['segments', 'o', 'output', 'boundary', 'creasing', 'triangles', 'backend', 'error-px', 'camera', 'size'], ['force', 'adaptive']);
   const input = oneInput(args, 'tessellate');
   const out = str(args, 'o') ?? str(args, 'output');
   if (out === undefined) throw new UsageError('tessellate needs an output file: -o OUT.obj (or -o - for standard output)');
-  const K = intOption(args, 'segments', 1, 1024);
+  const adaptive = args.options.has('adaptive');
+  if (!adaptive) for (const k of ['error-px', 'camera', 'size']) if (args.options.has(k)) throw new UsageError(`--${k} needs --adaptive`);
+  if (adaptive && args.options.has('segments')) throw new UsageError('--segments and --adaptive exclude each other');
+  const K = adaptive ? 2 : intOption(args, 'segments', 1, 1024);
   const backend = choice(args, 'backend', { gpu: 'gpu', cpu: 'cpu' } as const);
   const { cage, plan, evaluator } = loadPlan(input, args);
   if (K % 2 && plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon)) {
@@ -300,26 +319,45 @@ async function cmdTessellate(argv: string[]): Promise<void> {
   const t0 = performance.now();
   let mesh: Tessellation;
   let segments = K;
+  let what = `${K} segments per ptex face`;
   if (nd) {
     console.error(`ccsubdiv: tessellating on the GPU: ${nd.adapterName}`);
     try {
       const r = await gpuTessellation(nd.device, cage, plan, K);
       mesh = r.mesh;
       segments = r.segments;
+      what = `${segments} segments per ptex face`;
+      if (adaptive) {
+        const view = adaptiveView(args, bounds(mesh.positions.length ? mesh.positions : cage.positions));
+        const enc = nd.device.createCommandEncoder();
+        r.gpu.encodeAdaptive(enc, { viewProjection: view.viewProjection, eye: view.camera.eye, width: view.width, height: view.height, errorPx: view.errorPx });
+        nd.device.queue.submit([enc.finish()]);
+        const stats = await r.gpu.readStats();
+        if (stats.overflow) throw new CcError('limit', `the adaptive tessellation (${stats.triangles} triangles) does not fit the triangle budget; raise --error-px`);
+        mesh = await r.gpu.readTessellation();
+        what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
+      }
       r.gpu.destroy();
     } finally {
       nd.device.destroy();
     }
   } else {
     if (backend === undefined) console.error('ccsubdiv: no WebGPU adapter: tessellating on the CPU');
-    mesh = tessellateUniform(plan, buildTopology(cage).level, evaluator, K);
+    const base = buildTopology(cage).level;
+    mesh = tessellateUniform(plan, base, evaluator, K);
+    if (adaptive) {
+      const view = adaptiveView(args, bounds(mesh.positions.length ? mesh.positions : cage.positions));
+      const factors = adaptiveFactors(plan, base, tessLayout(plan, base), evaluator, { viewProjection: view.viewProjection, eye: view.camera.eye, width: view.width, height: view.height, errorPx: view.errorPx });
+      mesh = tessellateAdaptive(plan, base, evaluator, factors);
+      what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
+    }
   }
   const ms = performance.now() - t0;
   const faces: number[][] = [];
   for (let i = 0; i < mesh.triangles.length; i += 3) faces.push([mesh.triangles[i]!, mesh.triangles[i + 1]!, mesh.triangles[i + 2]!]);
   const text = writeObj(makeCage(mesh.positions, faces), {
     normals: mesh.normals,
-    header: `ccsubdiv ${VERSION}: limit surface of ${input}, ${segments} segments per ptex face`,
+    header: `ccsubdiv ${VERSION}: limit surface of ${input}, ${what}`,
     // float32 from the GPU: the 9 digits that read back to the same float32.
     ...(nd ? { precision: 9 } : {}),
   });
@@ -331,7 +369,7 @@ async function cmdTessellate(argv: string[]): Promise<void> {
 }
 
 async function cmdRender(argv: string[]): Promise<void> {
-  const args = parseArgs(argv, ['segments', 'o', 'output', 'size', 'color', 'camera', 'boundary', 'creasing', 'triangles'], ['force', 'wireframe']);
+  const args = parseArgs(argv, ['segments', 'o', 'output', 'size', 'color', 'camera', 'boundary', 'creasing', 'triangles', 'error-px'], ['force', 'wireframe', 'adaptive']);
   const input = oneInput(args, 'render');
   const out = str(args, 'o') ?? str(args, 'output');
   if (out === undefined) throw new UsageError('render needs an output file: -o OUT.png');
@@ -346,12 +384,27 @@ async function cmdRender(argv: string[]): Promise<void> {
   const nd = (await cliDevice(true))!;
   try {
     const t0 = performance.now();
-    const { gpu, mesh } = await gpuTessellation(nd.device, cage, plan, segments);
+    const adaptive = args.options.has('adaptive');
+    if (adaptive && args.options.has('segments')) throw new UsageError('--segments and --adaptive exclude each other');
+    if (!adaptive && args.options.has('error-px')) throw new UsageError('--error-px needs --adaptive');
+    const { gpu, mesh } = await gpuTessellation(nd.device, cage, plan, adaptive ? 2 : segments);
     const box = mesh.positions.length ? bounds(mesh.positions) : bounds(cage.positions);
+    let triangles = mesh.triangles.length / 3;
+    let what = `${segments} segments`;
+    if (adaptive) {
+      const view = adaptiveView(args, box);
+      const enc = nd.device.createCommandEncoder();
+      gpu.encodeAdaptive(enc, { viewProjection: view.viewProjection, eye: view.camera.eye, width, height, errorPx: view.errorPx });
+      nd.device.queue.submit([enc.finish()]);
+      const stats = await gpu.readStats();
+      triangles = stats.overflow ? 0 : stats.triangles;
+      if (stats.overflow) console.error(`ccsubdiv: warning: the adaptive tessellation (${stats.triangles} triangles) does not fit the triangle budget: nothing drawn; raise --error-px`);
+      what = `adaptive, ${view.errorPx} px`;
+    }
     const png = await renderToPng(nd.device, { ...gpu.buffers, bounds: box }, { width, height, camera, wireframe: args.options.has('wireframe'), colorMode });
     gpu.destroy();
     writeTextFile(out, png, { force: args.options.has('force'), protect: [input] });
-    console.log(`${out}: ${width}×${height}, ${mesh.triangles.length / 3} triangles (${segments} segments, ${(performance.now() - t0).toFixed(0)} ms on ${nd.adapterName})`);
+    console.log(`${out}: ${width}×${height}, ${triangles} triangles (${what}, ${(performance.now() - t0).toFixed(0)} ms on ${nd.adapterName})`);
   } finally {
     nd.device.destroy();
   }

@@ -20,15 +20,18 @@ import { type Descent, compileDescent } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
 import { type TessLayout, tessLayout } from '../tess/uniform.js';
 import type { Tessellation } from '../tess/uniform.js';
+import { ADAPTIVE_DEFAULTS } from '../tess/factors.js';
 import type { Level } from '../topology/level.js';
 import type { SurfaceBuffers } from './render.js';
-import { evaluateWgsl, scanWgsl, subdivideWgsl, tessCommonWgsl, tessellateWgsl } from './shaders/generated.js';
+import { adaptiveWgsl, evaluateWgsl, scanWgsl, subdivideWgsl, tessCommonWgsl, tessellateWgsl } from './shaders/generated.js';
 
 export interface GpuSubdivisionOptions {
   /** The compiled descent of the plan (compiled here when absent). */
   descent?: Descent;
-  /** Most triangles the tessellation may output (default 2^24); K is lowered to fit. */
+  /** Most triangles the uniform tessellation may output (default 2^24); K is lowered to fit. */
   maxTriangles?: number;
+  /** Triangle budget of adaptive tessellation (default 2^22): its output buffers are this big. */
+  maxAdaptiveTriangles?: number;
   /** Test hook: a smaller storage-buffer size limit than the device's, to exercise degrading. */
   maxBufferBytes?: number;
 }
@@ -41,6 +44,21 @@ export interface TessellationSettings {
    * GPU's own overflow guard). Default false.
    */
   noDegrade?: boolean;
+}
+
+/** Adaptive tessellation from a camera (tess/factors.ts has the metric). */
+export interface AdaptiveTessellationSettings {
+  /** Column-major view-projection (camera.ts viewProjection) and the eye. */
+  viewProjection: ArrayLike<number>;
+  eye: ArrayLike<number>;
+  width: number;
+  height: number;
+  /** Target on-screen error in pixels (default 0.5). */
+  errorPx?: number;
+  maxSegmentPx?: number;
+  maxFactor?: number;
+  cullMargin?: number;
+  backfaceCos?: number;
 }
 
 export interface EncodedTessellation {
@@ -59,6 +77,11 @@ const MAX_GROUPS_X = 65535;
 const VERTEX_BYTES = 24;
 const INDEX_BYTES = 12;
 
+interface ScanChain {
+  levels: { count: number; sums: GPUBuffer; uniform: GPUBuffer }[];
+  bindGroups: GPUBindGroup[];
+}
+
 /** A 2D dispatch grid for `groups` workgroups (x ≤ 65535). */
 function grid(groups: number): [number, number] {
   const x = Math.max(1, Math.min(groups, MAX_GROUPS_X));
@@ -74,8 +97,24 @@ export class GpuSubdivision {
   private readonly numRows: number;
   private readonly maxBinding: number;
   private readonly maxTriangles: number;
+  private readonly maxTrianglesAdaptive: number;
   private readonly staticCounts: { quads: number; others: number; otherCorners: number; nonQuads: boolean };
   private cageDirty = false;
+  private lastMode: 'uniform' | 'adaptive' = 'uniform';
+  private adaptive?: {
+    pipelines: Record<'edgeFactors' | 'faceFactors' | 'scaleFactors' | 'countAdaptive' | 'finishAdaptive' | 'writeAdaptive', GPUComputePipeline>;
+    layout: GPUBindGroupLayout;
+    /** Settings of the two rounds (first count, after the budget step), 256 bytes apart. */
+    uniform: GPUBuffer;
+    /** Per-face then per-edge (vertex, triangle) counts, scanned in place. */
+    counts: GPUBuffer;
+    /** Edge factors, face factors, then control words (budget scale, edge-section size). */
+    factors: GPUBuffer;
+    scan: ScanChain;
+    bindGroups: [GPUBindGroup, GPUBindGroup];
+    /** Bind groups again (after the output buffers were reallocated). */
+    rebind: () => [GPUBindGroup, GPUBindGroup];
+  };
   private lost: string | null = null;
   private lastEncoded: EncodedTessellation = { segments: 0, vertices: 0, triangles: 0, degraded: false };
   private capacity = { vertices: 0, triangles: 0 };
@@ -96,8 +135,8 @@ export class GpuSubdivision {
   private readonly tessUniform: GPUBuffer;
   /** Per-face (vertex block, triangles) counts, scanned in place into offsets. */
   private readonly faceCounts: GPUBuffer;
-  /** Block sums of each scan level, and each level's uniform. */
-  private readonly scanLevels: { count: number; sums: GPUBuffer; uniform: GPUBuffer }[] = [];
+  /** The prefix sum over the per-face counts: block sums and uniform of each level. */
+  private readonly faceScan: ScanChain;
   private readonly waveRanges: { begin: number; end: number }[] = [];
 
   private readonly subdividePipeline: GPUComputePipeline;
@@ -109,7 +148,6 @@ export class GpuSubdivision {
   private tessBindGroup!: GPUBindGroup;
   private readonly scanBlocksPipeline: GPUComputePipeline;
   private readonly scanAddPipeline: GPUComputePipeline;
-  private readonly scanBindGroups: GPUBindGroup[] = [];
 
   constructor(
     readonly device: GPUDevice,
@@ -126,6 +164,7 @@ export class GpuSubdivision {
     const d = this.descent;
     this.maxBinding = Math.min(device.limits.maxStorageBufferBindingSize, device.limits.maxBufferSize, opts.maxBufferBytes ?? Infinity);
     this.maxTriangles = opts.maxTriangles ?? 2 ** 24;
+    this.maxTrianglesAdaptive = opts.maxAdaptiveTriangles ?? 2 ** 22;
     this.numBase = plan.numBaseVertices;
     const numDerived = d.pointOffsets.length - 1;
     this.numRows = d.numPlanPoints + numDerived;
@@ -210,34 +249,14 @@ export class GpuSubdivision {
     const scanModule = device.createShaderModule({ label: 'ccsubdiv scan', code: scanWgsl });
     this.scanBlocksPipeline = device.createComputePipeline({ label: 'ccsubdiv scan blocks', layout: 'auto', compute: { module: scanModule, entryPoint: 'scanBlocks' } });
     this.scanAddPipeline = device.createComputePipeline({ label: 'ccsubdiv scan add', layout: 'auto', compute: { module: scanModule, entryPoint: 'addBlockSums' } });
-    let data = this.faceCounts;
-    let count = Math.max(1, nF);
-    for (;;) {
-      const blocks = Math.ceil(count / SCAN_BLOCK);
-      const sums = this.createBuffer('scan block sums', 8 * blocks, STORAGE);
-      const uniform = this.createBuffer('scan uniform', 16, GPUBufferUsage.UNIFORM | DST);
-      device.queue.writeBuffer(uniform, 0, Uint32Array.of(count, 0, 0, 0));
-      this.scanLevels.push({ count, sums, uniform });
-      const entries = (layout: GPUBindGroupLayout) =>
-        device.createBindGroup({
-          layout,
-          entries: [
-            { binding: 0, resource: { buffer: uniform } },
-            { binding: 1, resource: { buffer: data } },
-            { binding: 2, resource: { buffer: sums } },
-          ],
-        });
-      this.scanBindGroups.push(entries(this.scanBlocksPipeline.getBindGroupLayout(0)), entries(this.scanAddPipeline.getBindGroupLayout(0)));
-      if (blocks === 1) break;
-      data = sums;
-      count = blocks;
-    }
+    this.faceScan = this.makeScan(this.faceCounts, Math.max(1, nF));
 
     this.buffers = {
       vertices: this.createBuffer('output vertices', VERTEX_BYTES, STORAGE | GPUBufferUsage.COPY_SRC),
       indices: this.createBuffer('output indices', INDEX_BYTES, STORAGE | GPUBufferUsage.COPY_SRC),
       triangleInfo: this.createBuffer('output triangle info', 4, STORAGE | GPUBufferUsage.COPY_SRC),
-      drawArgs: this.createBuffer('indirect draw arguments', 16, STORAGE | GPUBufferUsage.INDIRECT | GPUBufferUsage.COPY_SRC | DST),
+      // 4 draw words, then (adaptive) the GPU's totals: vertices, triangles, overflow.
+      drawArgs: this.createBuffer('indirect draw arguments', 32, STORAGE | GPUBufferUsage.INDIRECT | GPUBufferUsage.COPY_SRC | DST),
       drawArgsOffset: 0,
       stats: this.createBuffer('tessellation totals', 16, STORAGE | GPUBufferUsage.COPY_SRC | DST),
     };
@@ -314,6 +333,7 @@ export class GpuSubdivision {
     if (K === 0) {
       this.device.queue.writeBuffer(this.buffers.drawArgs, 0, Uint32Array.of(0, 1, 0, 0));
       this.lastEncoded = { segments: 0, vertices: 0, triangles: 0, degraded: true };
+      this.lastMode = 'uniform';
       return this.lastEncoded;
     }
     const size = this.outputSize(K);
@@ -327,7 +347,7 @@ export class GpuSubdivision {
     if (nF > 0) {
       pass.setPipeline(this.countPipeline);
       pass.dispatchWorkgroups(cx, cy);
-      this.encodeScan(pass);
+      this.encodeScan(pass, this.faceScan);
     }
     pass.setBindGroup(0, this.tessBindGroup);
     pass.setPipeline(this.finishPipeline);
@@ -338,13 +358,124 @@ export class GpuSubdivision {
     }
     pass.end();
     this.lastEncoded = { segments: K, ...size, degraded: K !== K0 };
+    this.lastMode = 'uniform';
     return this.lastEncoded;
+  }
+
+  /**
+   * Records the subdivision pass (when the cage changed) and the adaptive tessellation pass:
+   * factors from the camera, the budget step, counts, prefix sum, points and triangles, all on
+   * the GPU. The output's size is known only there: read it with readStats() (or draw it —
+   * the indirect arguments are written by the GPU). The buffers are sized for the triangle
+   * budget (`maxTriangles`, default 2²², capped by the device's limits).
+   */
+  encodeAdaptive(encoder: GPUCommandEncoder, settings: AdaptiveTessellationSettings): void {
+    this.checkDevice();
+    const A = this.ensureAdaptive();
+    if (this.cageDirty) {
+      this.encodeSubdivision(encoder);
+      this.cageDirty = false;
+    }
+    const data = new ArrayBuffer(512);
+    for (const round of [0, 1]) {
+      const f = new Float32Array(data, 256 * round, 64);
+      const u = new Uint32Array(data, 256 * round, 64);
+      f.set(Array.from(settings.viewProjection), 0);
+      f.set([settings.eye[0]!, settings.eye[1]!, settings.eye[2]!, 1], 16);
+      f.set([settings.width, settings.height, settings.errorPx ?? ADAPTIVE_DEFAULTS.errorPx, settings.maxSegmentPx ?? ADAPTIVE_DEFAULTS.maxSegmentPx], 20);
+      u.set([settings.maxFactor ?? ADAPTIVE_DEFAULTS.maxFactor, Math.min(this.capacity.triangles, this.maxTrianglesAdaptive), this.capacity.vertices, round], 24);
+      f.set([settings.cullMargin ?? ADAPTIVE_DEFAULTS.cullMargin, settings.backfaceCos ?? ADAPTIVE_DEFAULTS.backfaceCos], 28);
+    }
+    const eps = settings.errorPx ?? ADAPTIVE_DEFAULTS.errorPx;
+    if (!(eps > 0)) throw new CcError('option', `errorPx must be a positive number of pixels, got ${eps}`);
+    const mf = settings.maxFactor ?? ADAPTIVE_DEFAULTS.maxFactor;
+    if (!Number.isInteger(mf) || mf < 2 || mf > 4096) throw new CcError('option', `maxFactor must be an integer from 2 to 4096, got ${mf}`);
+    this.device.queue.writeBuffer(A.uniform, 0, data);
+    const nF = this.base.numFaces;
+    const nE = this.base.numEdges;
+    const threads = (n: number) => grid(Math.ceil(Math.max(1, n) / WORKGROUP));
+    const pass = encoder.beginComputePass({ label: 'ccsubdiv adaptive tessellation' });
+    const P = A.pipelines;
+    pass.setBindGroup(0, A.bindGroups[0]);
+    pass.setPipeline(P.edgeFactors);
+    pass.dispatchWorkgroups(...threads(nE));
+    pass.setPipeline(P.faceFactors);
+    pass.dispatchWorkgroups(...threads(nF));
+    for (const round of [0, 1] as const) {
+      pass.setBindGroup(0, A.bindGroups[round]);
+      if (round === 1) {
+        pass.setPipeline(P.scaleFactors);
+        pass.dispatchWorkgroups(...threads(nE + nF));
+      }
+      pass.setPipeline(P.countAdaptive);
+      pass.dispatchWorkgroups(...threads(nE + nF));
+      this.encodeScan(pass, A.scan);
+      pass.setBindGroup(0, A.bindGroups[round]);
+      pass.setPipeline(P.finishAdaptive);
+      pass.dispatchWorkgroups(1);
+    }
+    pass.setPipeline(P.writeAdaptive);
+    pass.dispatchWorkgroups(...grid(Math.max(1, nF)));
+    pass.end();
+    this.lastMode = 'adaptive';
+  }
+
+  private ensureAdaptive(): NonNullable<GpuSubdivision['adaptive']> {
+    if (this.adaptive) return this.adaptive;
+    const device = this.device;
+    const nF = this.base.numFaces;
+    const nE = this.base.numEdges;
+    const entry = (binding: number, type: GPUBufferBindingType): GPUBindGroupLayoutEntry => ({ binding, visibility: GPUShaderStage.COMPUTE, buffer: { type } });
+    const layout = device.createBindGroupLayout({
+      label: 'ccsubdiv adaptive',
+      entries: [entry(0, 'uniform'), entry(1, 'read-only-storage'), entry(2, 'read-only-storage'), ...[3, 4, 5, 6, 7, 8].map((b) => entry(b, 'storage'))],
+    });
+    const module = device.createShaderModule({ label: 'ccsubdiv adaptive', code: [evaluateWgsl, tessCommonWgsl, adaptiveWgsl].join('\n') });
+    const pipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [layout] });
+    const names = ['edgeFactors', 'faceFactors', 'scaleFactors', 'countAdaptive', 'finishAdaptive', 'writeAdaptive'] as const;
+    const pipelines = Object.fromEntries(names.map((n) => [n, device.createComputePipeline({ label: `ccsubdiv ${n}`, layout: pipelineLayout, compute: { module, entryPoint: n } })])) as NonNullable<GpuSubdivision['adaptive']>['pipelines'];
+    const uniform = this.createBuffer('adaptive uniforms', 512, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
+    const counts = this.createBuffer('adaptive counts', 8 * Math.max(1, nF + nE), GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
+    const factors = this.createBuffer('adaptive factors', 4 * (nE + nF + 4), GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
+    const scan = this.makeScan(counts, Math.max(1, nF + nE));
+    // Output sized for the budget: T triangles need about T/2 vertices on a closed surface; edge
+    // samples of culled faces come on top (at most maxFactor − 1 per edge, bounded here by 4).
+    const triangles = Math.min(this.maxTrianglesAdaptive, Math.floor(this.maxBinding / INDEX_BYTES));
+    const vertices = Math.min(Math.floor(this.maxBinding / VERTEX_BYTES), triangles + this.layout.numUsedVertices + 4 * nE);
+    this.ensureCapacity(vertices, triangles);
+    const bind = (round: number) =>
+      device.createBindGroup({
+        layout,
+        entries: [
+          { binding: 0, resource: { buffer: uniform, offset: 256 * round, size: 128 } },
+          { binding: 1, resource: { buffer: this.planTable } },
+          { binding: 2, resource: { buffer: this.points } },
+          { binding: 3, resource: { buffer: counts } },
+          { binding: 4, resource: { buffer: factors } },
+          { binding: 5, resource: { buffer: this.buffers.vertices } },
+          { binding: 6, resource: { buffer: this.buffers.indices } },
+          { binding: 7, resource: { buffer: this.buffers.triangleInfo } },
+          { binding: 8, resource: { buffer: this.buffers.drawArgs } },
+        ],
+      });
+    this.adaptive = { pipelines, layout, uniform, counts, factors, scan, bindGroups: [bind(0), bind(1)], rebind: () => [bind(0), bind(1)] };
+    return this.adaptive;
+  }
+
+  /** The factors of the last adaptive pass (edge, face), read back. */
+  async readFactors(): Promise<{ edge: Uint32Array; face: Uint32Array }> {
+    const A = this.ensureAdaptive();
+    const nE = this.base.numEdges;
+    const w = new Uint32Array(await this.read(A.factors, 4 * (nE + this.base.numFaces)));
+    return { edge: w.slice(0, nE), face: w.slice(nE) };
   }
 
   /** Reads the last encoded output back (after its command buffer was submitted): the CPU Tessellation format. */
   async readTessellation(): Promise<Tessellation> {
     this.checkDevice();
-    const { vertices, triangles } = this.lastEncoded;
+    const stats = this.lastMode === 'adaptive' ? await this.readStats() : null;
+    if (stats?.overflow) return { positions: new Float64Array(0), normals: new Float64Array(0), triangles: new Uint32Array(0) };
+    const { vertices, triangles } = stats ?? this.lastEncoded;
     const [v, i] = await Promise.all([this.read(this.buffers.vertices, vertices * VERTEX_BYTES), this.read(this.buffers.indices, triangles * INDEX_BYTES)]);
     const vf = new Float32Array(v);
     const positions = new Float64Array(3 * vertices);
@@ -360,6 +491,10 @@ export class GpuSubdivision {
 
   /** The GPU's own totals of the last tessellation pass (vertices, triangles, overflow flag). */
   async readStats(): Promise<{ vertices: number; triangles: number; overflow: boolean }> {
+    if (this.lastMode === 'adaptive') {
+      const d = new Uint32Array(await this.read(this.buffers.drawArgs, 32));
+      return { vertices: d[4]!, triangles: d[5]!, overflow: d[6] !== 0 };
+    }
     const s = new Uint32Array(await this.read(this.buffers.stats, 16));
     return { vertices: s[0]!, triangles: s[1]!, overflow: s[2] !== 0 };
   }
@@ -375,10 +510,15 @@ export class GpuSubdivision {
   /** Frees every buffer. */
   destroy(): void {
     for (const b of [this.points, this.rowOffsets, this.rowSources, this.rowWeights, this.planTable, this.waveUniforms, this.tessUniform, this.faceCounts]) b.destroy();
-    for (const l of this.scanLevels) {
-      l.sums.destroy();
-      l.uniform.destroy();
+    for (const chain of [this.faceScan, this.adaptive?.scan]) {
+      for (const l of chain?.levels ?? []) {
+        l.sums.destroy();
+        l.uniform.destroy();
+      }
     }
+    this.adaptive?.counts.destroy();
+    this.adaptive?.factors.destroy();
+    this.adaptive?.uniform.destroy();
     for (const b of [this.buffers.vertices, this.buffers.indices, this.buffers.triangleInfo, this.buffers.drawArgs, this.buffers.stats]) b.destroy();
   }
 
@@ -394,19 +534,44 @@ export class GpuSubdivision {
     pass.end();
   }
 
-  private encodeScan(pass: GPUComputePassEncoder): void {
-    const n = this.scanLevels.length;
+  private encodeScan(pass: GPUComputePassEncoder, chain: ScanChain): void {
+    const n = chain.levels.length;
     for (let l = 0; l < n; l++) {
       pass.setPipeline(this.scanBlocksPipeline);
-      pass.setBindGroup(0, this.scanBindGroups[2 * l]!);
-      const [x, y] = grid(Math.ceil(this.scanLevels[l]!.count / SCAN_BLOCK));
+      pass.setBindGroup(0, chain.bindGroups[2 * l]!);
+      const [x, y] = grid(Math.ceil(chain.levels[l]!.count / SCAN_BLOCK));
       pass.dispatchWorkgroups(x, y);
     }
     for (let l = n - 2; l >= 0; l--) {
       pass.setPipeline(this.scanAddPipeline);
-      pass.setBindGroup(0, this.scanBindGroups[2 * l + 1]!);
-      const [x, y] = grid(Math.ceil(this.scanLevels[l]!.count / SCAN_BLOCK));
+      pass.setBindGroup(0, chain.bindGroups[2 * l + 1]!);
+      const [x, y] = grid(Math.ceil(chain.levels[l]!.count / SCAN_BLOCK));
       pass.dispatchWorkgroups(x, y);
+    }
+  }
+
+  /** An in-place exclusive prefix sum over `count` vec2<u32> of `data`: levels of block sums until one block holds everything. */
+  private makeScan(data: GPUBuffer, count: number): ScanChain {
+    const chain: ScanChain = { levels: [], bindGroups: [] };
+    for (;;) {
+      const blocks = Math.ceil(count / SCAN_BLOCK);
+      const sums = this.createBuffer('scan block sums', 8 * blocks, GPUBufferUsage.STORAGE);
+      const uniform = this.createBuffer('scan uniform', 16, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
+      this.device.queue.writeBuffer(uniform, 0, Uint32Array.of(count, 0, 0, 0));
+      chain.levels.push({ count, sums, uniform });
+      const entries = (layout: GPUBindGroupLayout) =>
+        this.device.createBindGroup({
+          layout,
+          entries: [
+            { binding: 0, resource: { buffer: uniform } },
+            { binding: 1, resource: { buffer: data } },
+            { binding: 2, resource: { buffer: sums } },
+          ],
+        });
+      chain.bindGroups.push(entries(this.scanBlocksPipeline.getBindGroupLayout(0)), entries(this.scanAddPipeline.getBindGroupLayout(0)));
+      if (blocks === 1) return chain;
+      data = sums;
+      count = blocks;
     }
   }
 
@@ -423,6 +588,7 @@ export class GpuSubdivision {
     this.buffers.triangleInfo = this.createBuffer('output triangle info', 4 * t, STORAGE);
     this.capacity = { vertices: v, triangles: t };
     this.makeTessBindGroup();
+    if (this.adaptive) this.adaptive.bindGroups = this.adaptive.rebind();
   }
 
   private makeTessBindGroup(): void {
@@ -510,6 +676,11 @@ export class GpuSubdivision {
       faceInfo[4 * f + 3] = L.faceUsed[f] ? plan.faceKind[f]! : 0;
     }
     const regionKind = Uint32Array.from(plan.regionKind);
+    const edgeFlags = new Uint32Array(b.numEdges);
+    for (let f = 0; f < b.numFaces; f++) {
+      const n = b.faceOffsets[f + 1]! - b.faceOffsets[f]!;
+      if (n !== 4 && L.faceUsed[f]) for (let k = b.faceOffsets[f]!; k < b.faceOffsets[f + 1]!; k++) edgeFlags[b.faceEdges[k]!] = 1;
+    }
     const u32 = (a: Int32Array | Float32Array | Uint32Array) => new Uint32Array(a.buffer, a.byteOffset, a.length);
     // Sections in header order (evaluate.wgsl H_*, tessellate.wgsl H_*); index 5 is a value.
     const sections: (Uint32Array | number)[] = [
@@ -531,6 +702,8 @@ export class GpuSubdivision {
       L.numUsedVertices,
       L.numUsedEdges,
       regionKind,
+      edgeFlags,
+      b.numEdges,
     ];
     let size = HEADER;
     for (const s of sections) if (typeof s !== 'number') size += s.length;

@@ -6,7 +6,9 @@
  * (read that first: `tessLayout` owners/slots/ranks, holes, corner(k)/edge(k), p0, "t steps
  * along edge(k) from corner k"), with K replaced by k_e on edges and M by k_e/2 or m_f.
  *
- * Factors: `edge[e]` = k_e, `face[f]` = m_f (lengths numEdges / numFaces exactly). Checked on
+ * Factors: `edge[e]` = k_e, `face[f]` = m_f (lengths numEdges / numFaces exactly; m_f = 0: the
+ * face is culled — no interior, no triangles, but it still evaluates the corners and edge
+ * samples it owns, which its neighbours may use). Checked on
  * non-hole faces and their edges only (CcError 'option' naming the face / edge): m_f ∈
  * [2, 4096]; k_e ∈ [1, 4096], and k_e even when the edge belongs to a non-hole face with n ≠ 4
  * (its midpoint is a sample). Entries of holes and unused edges are ignored.
@@ -109,8 +111,8 @@ export function validateAdaptiveFactors(layout: TessLayout, base: Level, factors
   for (let f = 0; f < base.numFaces; f++) {
     if (!layout.faceUsed[f]) continue;
     const m = face[f]!;
-    if (m < 2 || m > MAX_ADAPTIVE_FACTOR) {
-      throw new CcError('option', `face factor must be from 2 to ${MAX_ADAPTIVE_FACTOR}, got ${m}`, { face: f });
+    if ((m < 2 && m !== 0) || m > MAX_ADAPTIVE_FACTOR) {
+      throw new CcError('option', `face factor must be 0 (culled) or from 2 to ${MAX_ADAPTIVE_FACTOR}, got ${m}`, { face: f });
     }
     const n = fo[f + 1]! - fo[f]!;
     for (let k = fo[f]!; k < fo[f + 1]!; k++) {
@@ -133,6 +135,7 @@ function describeLength(x: unknown): string {
 
 /** Size of a non-hole face's block for face factor m: (m−1)² for a quad, 1 + n(m−1) + n(m−1)² otherwise. */
 export function adaptiveFaceInteriorCount(n: number, m: number): number {
+  if (m === 0) return 0; // culled
   const m1 = m - 1;
   return n === 4 ? m1 * m1 : 1 + n * m1 + n * m1 * m1;
 }
@@ -147,6 +150,7 @@ export function adaptiveFaceTriangleCount(base: Level, f: number, factors: Adapt
   const o = base.faceOffsets[f]!;
   const n = base.faceOffsets[f + 1]! - o;
   const m = factors.face[f]!;
+  if (m === 0) return 0; // culled
   let sum = 0;
   for (let k = 0; k < n; k++) sum += factors.edge[base.faceEdges[o + k]!]!;
   return n === 4 ? 2 * (m - 2) * (m - 2) + 4 * (m - 2) + sum : n * (2 * (m - 2) * (m - 2) + 6 * m - 8) + sum;
@@ -310,6 +314,7 @@ export function tessellateAdaptive(plan: Plan, base: Level, evaluator: LimitEval
           else put(index, p0, 0, (K - t) / K);
         }
       }
+      if (m === 0) continue; // culled: its owned corners and edge samples only
       for (let j = 1; j < m; j++) for (let i = 1; i < m; i++) put(block + (i - 1) + (j - 1) * m1, p0, i / m, j / m);
 
       // Connectivity.
@@ -324,7 +329,7 @@ export function tessellateAdaptive(plan: Plan, base: Level, evaluator: LimitEval
       const spokes = block + 1; // + c·(m−1) + j − 1
       const inner = block + 1 + n * m1; // + c·(m−1)² + (i−1) + (j−1)(m−1)
       // Evaluation.
-      put(block, p0, 1, 1); // centre, on sub-face 0
+      if (m > 0) put(block, p0, 1, 1); // centre, on sub-face 0
       for (let c = 0; c < n; c++) {
         const ptex = p0 + c;
         const v = fv[o + c]!;
@@ -340,13 +345,14 @@ export function tessellateAdaptive(plan: Plan, base: Level, evaluator: LimitEval
             else put(index, next, 0, (K - t) / h);
           }
         }
+        if (m === 0) continue; // culled: its owned corners and edge samples only
         for (let j = 1; j < m; j++) put(spokes + c * m1 + (j - 1), ptex, 1, j / m);
         const sub = inner + c * m1 * m1;
         for (let j = 1; j < m; j++) for (let i = 1; i < m; i++) put(sub + (i - 1) + (j - 1) * m1, ptex, i / m, j / m);
       }
 
       // Connectivity, one sub-face at a time.
-      for (let c = 0; c < n; c++) {
+      for (let c = 0; m > 0 && c < n; c++) {
         const cp = (c + n - 1) % n;
         const h = kE[fe[o + c]!]! / 2;
         const hp = kE[fe[o + cp]!]! / 2;

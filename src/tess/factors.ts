@@ -27,6 +27,7 @@
 import type { LimitEvaluator } from '../eval/limit.js';
 import type { Plan } from '../plan/plan.js';
 import type { Level } from '../topology/level.js';
+import type { AdaptiveFactors } from './adaptive.js';
 import type { TessLayout } from './uniform.js';
 
 export interface AdaptiveSettings {
@@ -47,12 +48,6 @@ export interface AdaptiveSettings {
   backfaceCos?: number;
 }
 
-export interface AdaptiveFactors {
-  /** Segments per base edge (0: unused). */
-  edge: Uint32Array;
-  /** Interior factor per base face (0: hole or culled). */
-  face: Uint32Array;
-}
 
 export const ADAPTIVE_DEFAULTS = { errorPx: 0.5, maxSegmentPx: 64, maxFactor: 64, cullMargin: 0.1, backfaceCos: 0.2 } as const;
 

@@ -418,3 +418,33 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
     expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'b.obj', '--backend', 'tpu'), 2)).toMatch(/--backend/);
   });
 });
+
+describe('adaptive tessellation from the command line', () => {
+  const skip = process.env.CCSUBDIV_NO_GPU === '1';
+  it.skipIf(skip)('tessellate --adaptive: GPU and CPU write the same kind of mesh; a finer --error-px gives more triangles', () => {
+    const tris = (f: string) => faceCount(readFileSync(join(tmp, f), 'utf8'));
+    const coarse = cli('tessellate', CATMARK_CUBE, '--adaptive', '--error-px', '4', '--size', '200x150', '-o', 'ad-coarse.obj');
+    expect(coarse.status).toBe(0);
+    const fine = cli('tessellate', CATMARK_CUBE, '--adaptive', '--error-px', '0.25', '--size', '200x150', '-o', 'ad-fine.obj');
+    expect(fine.status).toBe(0);
+    expect(tris('ad-fine.obj')).toBeGreaterThan(tris('ad-coarse.obj'));
+    const cpu = cli('tessellate', CATMARK_CUBE, '--adaptive', '--error-px', '0.25', '--size', '200x150', '-o', 'ad-cpu.obj', '--backend', 'cpu');
+    expect(cpu.status).toBe(0);
+    // float32 vs float64 factors may round one edge differently: the counts agree closely.
+    expect(Math.abs(tris('ad-cpu.obj') - tris('ad-fine.obj'))).toBeLessThanOrEqual(0.05 * tris('ad-fine.obj'));
+  });
+  it('--adaptive options are checked', () => {
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--adaptive', '--segments', '4', '-o', 'x.obj', '--backend', 'cpu'), 2)).toMatch(/exclude/);
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--error-px', '1', '--segments', '4', '-o', 'x.obj', '--backend', 'cpu'), 2)).toMatch(/needs --adaptive/);
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--adaptive', '--error-px', '-1', '-o', 'x.obj', '--backend', 'cpu'), 2)).toMatch(/--error-px/);
+  });
+  it.skipIf(skip)('render --adaptive draws fewer triangles than a fine fixed render of the same view', () => {
+    const a = cli('render', CATMARK_CUBE, '--adaptive', '--size', '160x120', '-o', 'ad.png');
+    expect(a.status).toBe(0);
+    const f = cli('render', CATMARK_CUBE, '--segments', '32', '--size', '160x120', '-o', 'fx.png');
+    expect(f.status).toBe(0);
+    const n = (s: string) => Number(/(\d+) triangles/.exec(s)![1]);
+    expect(n(a.stdout)).toBeGreaterThan(0);
+    expect(n(a.stdout)).toBeLessThan(n(f.stdout));
+  });
+});

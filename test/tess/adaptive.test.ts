@@ -490,13 +490,30 @@ describe('factor validation', () => {
     }
   });
 
-  it('m_f < 2 or > 4096: an option error naming the face', () => {
-    for (const m of [0, 1, 4097]) {
+  it('m_f = 1 or > 4096: an option error naming the face (0 means culled)', () => {
+    for (const m of [1, 4097]) {
       const err = thrown(run('torus', (F) => (F.face[7] = m)));
       expect(err.kind).toBe('option');
       expect(err.location.face).toBe(7);
       expect(err.message).toContain('face 7');
     }
+  });
+
+  it('m_f = 0 culls the face: no interior, no triangles, its owned edge samples still evaluated', () => {
+    const cage = BUILTIN_CAGES.cube!();
+    const plan = buildPlan(cage);
+    const base = buildTopology(cage).level;
+    const ev = new LimitEvaluator(plan, cage.positions);
+    const edge = new Uint32Array(base.numEdges).fill(3);
+    const all = tessellateAdaptive(plan, base, ev, { edge, face: new Uint32Array(base.numFaces).fill(3) });
+    const face = new Uint32Array(base.numFaces).fill(3);
+    face[0] = 0;
+    const culled = tessellateAdaptive(plan, base, ev, { edge, face });
+    // One face fewer: 2(m−2)² + 4(m−2) + 4·3 = 18 triangles and (m−1)² = 4 interior points.
+    expect(culled.triangles.length / 3).toBe(all.triangles.length / 3 - 18);
+    expect(culled.positions.length / 3).toBe(all.positions.length / 3 - 4);
+    // Face 0 owns its edges' samples and corners: they are still there, at the same places.
+    expect(Array.from(culled.positions.subarray(0, 3 * (8 + 12 * 2)))).toEqual(Array.from(all.positions.subarray(0, 3 * (8 + 12 * 2))));
   });
 
   it('an odd k_e on an edge of a triangle or n-gon: an option error that names the edge and says even', () => {

@@ -15,6 +15,8 @@ const H_NUM_FACES = 14u;       // value
 const H_NUM_USED_VERTICES = 15u; // value
 const H_NUM_USED_EDGES = 16u;  // value
 const H_REGION_KIND = 17u;     // per region: RegionKind
+const H_EDGE_FLAGS = 18u;      // per edge: 1 when a non-hole triangle or n-gon has it (even factors)
+const H_NUM_EDGES = 19u;       // value
 // triangleInfo bits 3–4 (render.ts TriangleInfo): the grid cell's diagonal a–c is not drawn in
 // the wireframe; it is opposite corner 1 of (a, b, c) and corner 2 of (a, c, d).
 const HIDE_EDGE_1 = 16u;

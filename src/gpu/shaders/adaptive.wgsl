@@ -1,0 +1,454 @@
+// The adaptive tessellation pass: per-edge and per-face factors from the camera (mirror:
+// adaptiveFactors in src/tess/factors.ts), the budget step (scaleFactors), the counts, their
+// prefix sum (scan.wgsl, over faces then edges), and the writing of points and triangles in the
+// layout of tessellateAdaptive (src/tess/adaptive.ts, whose header is the contract).
+// Prepended: evaluate.wgsl, tess-common.wgsl.
+
+struct Adaptive {
+  viewProjection: mat4x4f,
+  eye: vec4f,
+  viewport: vec2f,
+  errorPx: f32,
+  maxSegmentPx: f32,
+  maxFactor: u32,
+  maxTriangles: u32,   // the budget and the capacity of `indices`
+  maxVertices: u32,    // the capacity of `vertices`
+  round: u32,          // 0: first count (may scale); 1: after the budget step
+  cullMargin: f32,
+  backfaceCos: f32,
+  pad0: u32,
+  pad1: u32,
+};
+
+@group(0) @binding(0) var<uniform> ad: Adaptive;
+@group(0) @binding(1) var<storage, read> plan: array<u32>;
+@group(0) @binding(2) var<storage, read> points: array<vec4f>;
+@group(0) @binding(3) var<storage, read_write> counts: array<vec2u>;   // faces, then edges
+@group(0) @binding(4) var<storage, read_write> factors: array<u32>;    // edges, faces, then CONTROL words
+@group(0) @binding(5) var<storage, read_write> vertices: array<f32>;
+@group(0) @binding(6) var<storage, read_write> indices: array<u32>;
+@group(0) @binding(7) var<storage, read_write> triangleInfo: array<u32>;
+@group(0) @binding(8) var<storage, read_write> drawArgs: array<u32>;   // 4 draw words, then vertices, triangles, overflow
+
+// Control words after the factors: the budget scale (f32 bits), the edge-section size.
+const C_SCALE = 0u;
+const C_EDGE_TOTAL = 1u;
+
+fn numFaces() -> u32 { return plan[H_NUM_FACES]; }
+fn numEdges() -> u32 { return plan[H_NUM_EDGES]; }
+fn edgeFactor(e: u32) -> u32 { return factors[e]; }
+fn faceFactor(f: u32) -> u32 { return factors[numEdges() + f]; }
+fn control(k: u32) -> u32 { return factors[numEdges() + numFaces() + k]; }
+
+// Pixel position of p (x, y) and whether it is in front of the eye.
+fn project(p: vec3f) -> vec3f {
+  let c = ad.viewProjection * vec4f(p, 1.0);
+  if (!(c.w > 1e-9)) { return vec3f(0.0, 0.0, 0.0); }
+  return vec3f((c.x / c.w * 0.5 + 0.5) * ad.viewport.x, (0.5 - c.y / c.w * 0.5) * ad.viewport.y, 1.0);
+}
+
+// Where the point at t along local edge k (from corner k) of face f lies (edgeSampleParam).
+fn edgeParam(f: u32, k: u32, t: f32) -> vec3f {
+  let n = faceWord(f, 1u);
+  let p0 = f32(faceWord(f, 2u));
+  if (n == 4u) {
+    if (k == 0u) { return vec3f(p0, t, 0.0); }
+    if (k == 1u) { return vec3f(p0, 1.0, t); }
+    if (k == 2u) { return vec3f(p0, 1.0 - t, 1.0); }
+    return vec3f(p0, 0.0, 1.0 - t);
+  }
+  if (t <= 0.5) { return vec3f(p0 + f32(k), 2.0 * t, 0.0); }
+  return vec3f(p0 + f32((k + 1u) % n), 0.0, 2.0 * (1.0 - t));
+}
+
+fn inNonQuad(e: u32) -> bool {
+  return plan[plan[H_EDGE_FLAGS] + e] != 0u;
+}
+
+@compute @workgroup_size(64)
+fn edgeFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let e = id.x + id.y * groups.x * 64u;
+  if (e >= numEdges()) { return; }
+  let owner = planI32(plan[H_EDGE_OWNER] + e);
+  if (owner < 0) { factors[e] = 0u; return; }
+  let f = u32(owner);
+  let o = faceWord(f, 0u);
+  var k = 0u;
+  while (k < faceWord(f, 1u) && plan[plan[H_FACE_EDGES] + o + k] != e) { k++; }
+  var px: array<vec3f, 5>;
+  var behind = false;
+  for (var i = 0u; i < 5u; i++) {
+    let q = edgeParam(f, k, f32(i) / 4.0);
+    let s = evaluatePtex(u32(q.x), q.y, q.z);
+    px[i] = project(s.position);
+    if (px[i].z == 0.0) { behind = true; }
+  }
+  var factor = ad.maxFactor;
+  if (!behind) {
+    var d = 0.0;
+    var len = 0.0;
+    for (var i = 1u; i < 4u; i++) { d = max(d, length(px[i - 1u].xy - 2.0 * px[i].xy + px[i + 1u].xy)); }
+    for (var i = 0u; i < 4u; i++) { len += length(px[i + 1u].xy - px[i].xy); }
+    var fk = max(1.0, ceil(sqrt(2.0 * d / ad.errorPx)));
+    if (ad.maxSegmentPx > 0.0) { fk = max(fk, ceil(len / ad.maxSegmentPx)); }
+    factor = u32(min(fk, f32(ad.maxFactor)));
+  }
+  if (inNonQuad(e) && (factor % 2u) != 0u) { factor = select(factor + 1u, factor - 1u, factor + 1u > ad.maxFactor); }
+  if (inNonQuad(e) && factor < 2u) { factor = 2u; }
+  factors[e] = factor;
+}
+
+@compute @workgroup_size(64)
+fn faceFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let f = id.x + id.y * groups.x * 64u;
+  if (f >= numFaces()) { return; }
+  let at = numEdges() + f;
+  if (faceWord(f, 3u) == 0u) { factors[at] = 0u; return; }
+  let o = faceWord(f, 0u);
+  let n = faceWord(f, 1u);
+  let p0 = faceWord(f, 2u);
+  let domains = select(n, 1u, n == 4u);
+  var d = 0.0;
+  var outside = 63u;
+  var allBack = true;
+  var behind = false;
+  var grid: array<vec3f, 9>;
+  for (var c = 0u; c < domains; c++) {
+    for (var j = 0u; j < 3u; j++) {
+      for (var i = 0u; i < 3u; i++) {
+        let s = evaluatePtex(p0 + c, f32(i) / 2.0, f32(j) / 2.0);
+        let cl = ad.viewProjection * vec4f(s.position, 1.0);
+        let w = abs(cl.w) * (1.0 + ad.cullMargin);
+        var bits = 0u;
+        if (cl.x < -w) { bits |= 1u; }
+        if (cl.x > w) { bits |= 2u; }
+        if (cl.y < -w) { bits |= 4u; }
+        if (cl.y > w) { bits |= 8u; }
+        if (cl.w <= 0.0) { bits |= 16u; }
+        if (cl.z > w) { bits |= 32u; }
+        outside &= bits;
+        let toEye = ad.eye.xyz - s.position;
+        let l = length(toEye);
+        var dn = 0.0;
+        if (l > 0.0) { dn = dot(s.normal, toEye) / l; }
+        if (!(dn < -ad.backfaceCos)) { allBack = false; }
+        grid[3u * j + i] = project(s.position);
+        if (grid[3u * j + i].z == 0.0) { behind = true; }
+      }
+    }
+    if (!behind) {
+      for (var r = 0u; r < 3u; r++) {
+        d = max(d, length(grid[3u * r].xy - 2.0 * grid[3u * r + 1u].xy + grid[3u * r + 2u].xy));
+        d = max(d, length(grid[r].xy - 2.0 * grid[r + 3u].xy + grid[r + 6u].xy));
+      }
+    }
+  }
+  let culled = (ad.cullMargin >= 0.0 && outside != 0u) || (ad.backfaceCos < 1.0 && allBack);
+  if (culled) { factors[at] = 0u; return; }
+  var sides = 0u;
+  for (var k = 0u; k < n; k++) { sides += edgeFactor(plan[plan[H_FACE_EDGES] + o + k]); }
+  var mean = f32(sides) / 4.0;
+  if (n != 4u) { mean = f32(sides) / (2.0 * f32(n)); }
+  var mf = f32(ad.maxFactor);
+  if (!behind) { mf = max(ceil(sqrt(d / (2.0 * ad.errorPx))), ceil(mean)); }
+  factors[at] = u32(min(max(mf, 2.0), f32(ad.maxFactor)));
+}
+
+// The budget step (scaleFactors): every factor times the scale finish() wrote, rounded down.
+@compute @workgroup_size(64)
+fn scaleFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let i = id.x + id.y * groups.x * 64u;
+  let scale = bitcast<f32>(control(C_SCALE));
+  if (scale >= 1.0 || i >= numEdges() + numFaces()) { return; }
+  let k = factors[i];
+  if (k == 0u) { return; }
+  if (i < numEdges()) {
+    var s = max(1u, u32(floor(f32(k) * scale)));
+    if (inNonQuad(i)) { s = max(2u, s - (s % 2u)); }
+    factors[i] = s;
+  } else {
+    factors[i] = max(2u, u32(floor(f32(k) * scale)));
+  }
+}
+
+// Sides of domain c of face f (tessellateAdaptive): segments of side 0..3.
+fn domainSides(f: u32, c: u32) -> vec4u {
+  let o = faceWord(f, 0u);
+  let n = faceWord(f, 1u);
+  let m = faceFactor(f);
+  if (n == 4u) {
+    return vec4u(edgeFactor(plan[plan[H_FACE_EDGES] + o]), edgeFactor(plan[plan[H_FACE_EDGES] + o + 1u]),
+                 edgeFactor(plan[plan[H_FACE_EDGES] + o + 2u]), edgeFactor(plan[plan[H_FACE_EDGES] + o + 3u]));
+  }
+  let prev = (c + n - 1u) % n;
+  return vec4u(edgeFactor(plan[plan[H_FACE_EDGES] + o + c]) / 2u, m, m, edgeFactor(plan[plan[H_FACE_EDGES] + o + prev]) / 2u);
+}
+
+fn domainTriangles(sides: vec4u, m: u32) -> u32 {
+  return 2u * (m - 2u) * (m - 2u) + sides.x + sides.y + sides.z + sides.w + 4u * (m - 2u);
+}
+
+// (vertex block, triangles) of face f; 0 for holes and culled faces.
+fn adaptiveFaceCount(f: u32) -> vec2u {
+  let m = faceFactor(f);
+  if (faceWord(f, 3u) == 0u || m == 0u) { return vec2u(0u); }
+  let n = faceWord(f, 1u);
+  if (n == 4u) { return vec2u((m - 1u) * (m - 1u), domainTriangles(domainSides(f, 0u), m)); }
+  var t = 0u;
+  for (var c = 0u; c < n; c++) { t += domainTriangles(domainSides(f, c), m); }
+  return vec2u(1u + n * (m - 1u) + n * (m - 1u) * (m - 1u), t);
+}
+
+fn edgeCount(e: u32) -> u32 {
+  let k = edgeFactor(e);
+  return select(0u, k - 1u, k > 0u);
+}
+
+@compute @workgroup_size(64)
+fn countAdaptive(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let i = id.x + id.y * groups.x * 64u;
+  let nF = numFaces();
+  if (i < nF) {
+    counts[i] = adaptiveFaceCount(i);
+  } else if (i < nF + numEdges()) {
+    counts[i] = vec2u(edgeCount(i - nF), 0u);
+  }
+}
+
+@compute @workgroup_size(1)
+fn finishAdaptive() {
+  let nF = numFaces();
+  let nE = numEdges();
+  if (nF + nE == 0u) { return; }
+  let last = nF + nE - 1u;
+  var lastCount = vec2u(0u);
+  if (nE > 0u) { lastCount = vec2u(edgeCount(nE - 1u), 0u); } else if (nF > 0u) { lastCount = adaptiveFaceCount(nF - 1u); }
+  let total = counts[last] + lastCount;
+  var faceBlocks = total.x;
+  if (nE > 0u) { faceBlocks = counts[nF].x; }
+  let edgeTotal = total.x - faceBlocks;
+  factors[nE + nF + C_EDGE_TOTAL] = edgeTotal;
+  let nv = plan[H_NUM_USED_VERTICES] + edgeTotal + faceBlocks;
+  let nt = total.y;
+  if (ad.round == 0u) {
+    var scale = 1.0;
+    if (nt > ad.maxTriangles) { scale = sqrt(f32(ad.maxTriangles) / f32(nt)); }
+    factors[nE + nF + C_SCALE] = bitcast<u32>(scale);
+  }
+  let overflow = nv > ad.maxVertices || nt > ad.maxTriangles;
+  drawArgs[0] = select(3u * nt, 0u, overflow);
+  drawArgs[1] = 1u;
+  drawArgs[2] = 0u;
+  drawArgs[3] = 0u;
+  drawArgs[4] = nv;
+  drawArgs[5] = nt;
+  drawArgs[6] = select(0u, 1u, overflow);
+}
+
+// ---- writing ----
+
+fn edgeSlot(e: u32, s: u32) -> u32 {
+  return plan[H_NUM_USED_VERTICES] + counts[numFaces() + e].x - counts[numFaces()].x + s - 1u;
+}
+
+fn cornerSlot(f: u32, k: u32) -> u32 {
+  let v = plan[plan[H_FACE_VERTICES] + faceWord(f, 0u) + k];
+  return u32(planI32(plan[H_VERTEX_SLOT] + v));
+}
+
+// The point tk steps along local edge k of face f, measured from corner k (0 and k_e: corners).
+fn edgePointSlot(f: u32, k: u32, tk: u32) -> u32 {
+  let o = faceWord(f, 0u);
+  let n = faceWord(f, 1u);
+  let e = plan[plan[H_FACE_EDGES] + o + k];
+  let ke = edgeFactor(e);
+  if (tk == 0u) { return cornerSlot(f, k); }
+  if (tk == ke) { return cornerSlot(f, (k + 1u) % n); }
+  let s = select(ke - tk, tk, plan[plan[H_EDGE_VERTICES] + 2u * e] == plan[plan[H_FACE_VERTICES] + o + k]);
+  return edgeSlot(e, s);
+}
+
+fn faceBase(f: u32) -> u32 {
+  return plan[H_NUM_USED_VERTICES] + control(C_EDGE_TOTAL) + counts[f].x;
+}
+
+// Interior point (i, j) ∈ [1, m−1]² of domain c.
+fn interiorSlot(f: u32, c: u32, i: u32, j: u32) -> u32 {
+  let m = faceFactor(f);
+  let n = faceWord(f, 1u);
+  if (n == 4u) { return faceBase(f) + (i - 1u) + (j - 1u) * (m - 1u); }
+  return faceBase(f) + 1u + n * (m - 1u) + c * (m - 1u) * (m - 1u) + (i - 1u) + (j - 1u) * (m - 1u);
+}
+
+// Spoke c sample j (0: the midpoint of edge c, m: the centre) of a non-quad face.
+fn spokeSlot(f: u32, c: u32, j: u32) -> u32 {
+  let o = faceWord(f, 0u);
+  let m = faceFactor(f);
+  if (j == m) { return faceBase(f); }
+  if (j == 0u) { return edgePointSlot(f, c, edgeFactor(plan[plan[H_FACE_EDGES] + o + c]) / 2u); }
+  return faceBase(f) + 1u + c * (m - 1u) + (j - 1u);
+}
+
+// Outer point a of side k of domain c.
+fn outerSlot(f: u32, c: u32, k: u32, a: u32, sides: vec4u) -> u32 {
+  let n = faceWord(f, 1u);
+  let m = faceFactor(f);
+  if (n == 4u) { return edgePointSlot(f, k, a); }
+  let prev = (c + n - 1u) % n;
+  if (k == 0u) { return edgePointSlot(f, c, a); }
+  if (k == 1u) { return spokeSlot(f, c, a); }
+  if (k == 2u) { return spokeSlot(f, prev, m - a); }
+  return edgePointSlot(f, prev, sides.w + a); // k_{c−1}/2 + a steps from corner c−1
+}
+
+// Inner point b (0 .. m−2) of side k.
+fn innerSlot(f: u32, c: u32, k: u32, b: u32) -> u32 {
+  let m = faceFactor(f);
+  if (k == 0u) { return interiorSlot(f, c, b + 1u, 1u); }
+  if (k == 1u) { return interiorSlot(f, c, m - 1u, b + 1u); }
+  if (k == 2u) { return interiorSlot(f, c, m - 1u - b, m - 1u); }
+  return interiorSlot(f, c, 1u, m - 1u - b);
+}
+
+fn writeVertexAt(slot: u32, ptex: u32, u: f32, v: f32) {
+  if (slot >= ad.maxVertices) { return; }
+  let s = evaluatePtex(ptex, u, v);
+  vertices[6u * slot] = s.position.x;
+  vertices[6u * slot + 1u] = s.position.y;
+  vertices[6u * slot + 2u] = s.position.z;
+  vertices[6u * slot + 3u] = s.normal.x;
+  vertices[6u * slot + 4u] = s.normal.y;
+  vertices[6u * slot + 5u] = s.normal.z;
+}
+
+fn emit(t: u32, a: u32, b: u32, c: u32, code: u32) {
+  if (t >= ad.maxTriangles) { return; }
+  indices[3u * t] = a;
+  indices[3u * t + 1u] = b;
+  indices[3u * t + 2u] = c;
+  triangleInfo[t] = code;
+}
+
+fn ownsEdge(f: u32, e: u32) -> bool {
+  return planI32(plan[H_EDGE_OWNER] + e) == i32(f);
+}
+
+@compute @workgroup_size(64)
+fn writeAdaptive(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index) lid: u32, @builtin(num_workgroups) groups: vec3u) {
+  let f = wid.x + wid.y * groups.x;
+  if (f >= numFaces() || drawArgs[6] != 0u) { return; }
+  let kind = faceWord(f, 3u);
+  let m = faceFactor(f);
+  if (kind == 0u) { return; }
+  // A culled face (m = 0) emits no interior and no triangles, but still writes the edge
+  // samples and corners it owns: its neighbours may be drawn.
+  let o = faceWord(f, 0u);
+  let n = faceWord(f, 1u);
+  let p0 = faceWord(f, 2u);
+  let quad = n == 4u;
+  let domains = select(n, 1u, quad);
+  let mf = f32(m);
+  let drawn = m > 0u;
+  // Interior points of every domain.
+  for (var idx = lid; drawn && idx < domains * (m - 1u) * (m - 1u); idx += 64u) {
+    let c = idx / ((m - 1u) * (m - 1u));
+    let r = idx % ((m - 1u) * (m - 1u));
+    let i = r % (m - 1u) + 1u;
+    let j = r / (m - 1u) + 1u;
+    writeVertexAt(interiorSlot(f, c, i, j), p0 + c, f32(i) / mf, f32(j) / mf);
+  }
+  // Non-quads: the centre (sub-face 0) and spoke c on sub-face c's column u = 1.
+  if (!quad && drawn) {
+    for (var idx = lid; idx < 1u + n * (m - 1u); idx += 64u) {
+      if (idx == 0u) {
+        writeVertexAt(faceBase(f), p0, 1.0, 1.0);
+      } else {
+        let c = (idx - 1u) / (m - 1u);
+        let j = (idx - 1u) % (m - 1u) + 1u;
+        writeVertexAt(spokeSlot(f, c, j), p0 + c, 1.0, f32(j) / mf);
+      }
+    }
+  }
+  // Edge samples this face owns (each local edge: tk = 1 .. k_e − 1 from corner k).
+  var total = 0u;
+  for (var k = 0u; k < n; k++) { total += edgeCount(plan[plan[H_FACE_EDGES] + o + k]); }
+  for (var idx = lid; idx < total; idx += 64u) {
+    var k = 0u;
+    var rest = idx;
+    loop {
+      let cnt = edgeCount(plan[plan[H_FACE_EDGES] + o + k]);
+      if (rest < cnt) { break; }
+      rest -= cnt;
+      k++;
+    }
+    let e = plan[plan[H_FACE_EDGES] + o + k];
+    if (!ownsEdge(f, e)) { continue; }
+    let ke = edgeFactor(e);
+    let tk = rest + 1u;
+    let slot = edgePointSlot(f, k, tk);
+    if (quad) {
+      let q = edgeParam(f, k, f32(tk) / f32(ke));
+      writeVertexAt(slot, u32(q.x), q.y, q.z);
+    } else if (tk <= ke / 2u) {
+      writeVertexAt(slot, p0 + k, f32(tk) / f32(ke / 2u), 0.0);
+    } else {
+      writeVertexAt(slot, p0 + (k + 1u) % n, 0.0, f32(ke - tk) / f32(ke / 2u));
+    }
+  }
+  // Corners this face owns, at its lowest local corner holding the vertex.
+  for (var k = lid; k < n; k += 64u) {
+    let v = plan[plan[H_FACE_VERTICES] + o + k];
+    var first = planI32(plan[H_VERTEX_OWNER] + v) == i32(f);
+    for (var q = 0u; q < k; q++) {
+      if (plan[plan[H_FACE_VERTICES] + o + q] == v) { first = false; }
+    }
+    if (!first) { continue; }
+    if (quad) {
+      let q = edgeParam(f, k, 0.0);
+      writeVertexAt(cornerSlot(f, k), u32(q.x), q.y, q.z);
+    } else {
+      writeVertexAt(cornerSlot(f, k), p0 + k, 0.0, 0.0);
+    }
+  }
+  if (!drawn) { return; }
+  // Triangles: per domain its inner cells, then its four strips (one thread per strip).
+  var t0 = counts[f].y;
+  for (var c = 0u; c < domains; c++) {
+    let sides = domainSides(f, c);
+    let cells = (m - 2u) * (m - 2u);
+    let code = regionCode(kind, p0 + c, 0.5, 0.5);
+    for (var idx = lid; idx < cells; idx += 64u) {
+      let i = idx % (m - 2u) + 1u;
+      let j = idx / (m - 2u) + 1u;
+      let a = interiorSlot(f, c, i, j);
+      let b = interiorSlot(f, c, i + 1u, j);
+      let cc = interiorSlot(f, c, i + 1u, j + 1u);
+      let d = interiorSlot(f, c, i, j + 1u);
+      emit(t0 + 2u * idx, a, b, cc, code | HIDE_EDGE_1);
+      emit(t0 + 2u * idx + 1u, a, cc, d, code | HIDE_EDGE_2);
+    }
+    var ts = t0 + 2u * cells;
+    for (var k = 0u; k < 4u; k++) {
+      let sk = sides[k];
+      if (lid == k) {
+        var a = 0u;
+        var b = 0u;
+        var t = ts;
+        loop {
+          if (a >= sk && b >= m - 2u) { break; }
+          let outer = b == m - 2u || (a < sk && (a + 1u) * m <= (b + 2u) * sk);
+          if (outer) {
+            emit(t, outerSlot(f, c, k, a, sides), outerSlot(f, c, k, a + 1u, sides), innerSlot(f, c, k, b), code);
+            a++;
+          } else {
+            emit(t, outerSlot(f, c, k, a, sides), innerSlot(f, c, k, b + 1u), innerSlot(f, c, k, b), code);
+            b++;
+          }
+          t++;
+        }
+      }
+      ts += sk + m - 2u;
+    }
+    t0 = ts;
+  }
+}

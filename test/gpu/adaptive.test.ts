@@ -1,0 +1,153 @@
+/**
+ * Adaptive tessellation on the GPU (shaders/adaptive.wgsl) against its CPU mirrors: the
+ * factors against adaptiveFactors (tess/factors.ts), the output against tessellateAdaptive
+ * (tess/adaptive.ts) given the GPU's own factors — index for index — and the invariants:
+ * closed cages stay closed indexed manifolds at seeded random cameras, off-screen faces emit
+ * nothing, the triangle budget is never exceeded.
+ */
+import { afterAll, beforeAll, describe, expect, test } from 'vitest';
+import { LimitEvaluator } from '../../src/eval/limit.js';
+import { frameCamera, viewProjection, bounds, type Camera } from '../../src/gpu/camera.js';
+import { GpuSubdivision } from '../../src/gpu/subdivision.js';
+import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
+import type { Cage } from '../../src/mesh/cage.js';
+import { requestNodeDevice } from '../../src/node/gpu.js';
+import { buildPlan } from '../../src/plan/plan.js';
+import { tessellateAdaptive } from '../../src/tess/adaptive.js';
+import { adaptiveFactors } from '../../src/tess/factors.js';
+import { tessLayout } from '../../src/tess/uniform.js';
+import { buildTopology } from '../../src/topology/build.js';
+
+const skip = process.env.CCSUBDIV_NO_GPU === '1';
+let device: GPUDevice;
+beforeAll(async () => {
+  if (skip) return;
+  device = (await requestNodeDevice()).device;
+});
+afterAll(() => device?.destroy());
+
+const W = 320;
+const H = 240;
+
+/** A seeded camera around the cage: random direction, distance 1.5–4 bounding radii. */
+function randomCamera(cage: Cage, seed: number): Camera {
+  let x = seed * 2654435761 + 1;
+  const rnd = () => ((x = (x * 1103515245 + 12345) >>> 0) / 2 ** 32);
+  const box = bounds(cage.positions);
+  const c = [0, 1, 2].map((i) => (box.min[i]! + box.max[i]!) / 2) as [number, number, number];
+  const r = 0.5 * Math.hypot(box.max[0] - box.min[0], box.max[1] - box.min[1], box.max[2] - box.min[2]);
+  const th = 2 * Math.PI * rnd();
+  const ph = Math.acos(2 * rnd() - 1);
+  const d = r * (1.5 + 2.5 * rnd());
+  const eye: [number, number, number] = [c[0] + d * Math.sin(ph) * Math.cos(th), c[1] + d * Math.cos(ph), c[2] + d * Math.sin(ph) * Math.sin(th)];
+  return frameCamera(box.min, box.max, W, H, { eye, target: c, fovDeg: 40 });
+}
+
+async function runAdaptive(gpu: GpuSubdivision, camera: Camera, extra: Record<string, number> = {}) {
+  device.pushErrorScope('validation');
+  const enc = device.createCommandEncoder();
+  gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, W, H), eye: camera.eye, width: W, height: H, ...extra });
+  device.queue.submit([enc.finish()]);
+  expect((await device.popErrorScope())?.message ?? null).toBeNull();
+  return gpu.readStats();
+}
+
+function closedManifold(tris: Uint32Array): number {
+  const directed = new Map<number, number>();
+  const key = (a: number, b: number) => a * 0x100000 + b;
+  for (let t = 0; t < tris.length; t += 3) {
+    for (let k = 0; k < 3; k++) {
+      const a = tris[t + k]!;
+      const b = tris[t + ((k + 1) % 3)]!;
+      directed.set(key(a, b), (directed.get(key(a, b)) ?? 0) + 1);
+    }
+  }
+  let bad = 0;
+  for (const [k, n] of directed) {
+    const a = Math.floor(k / 0x100000);
+    const b = k % 0x100000;
+    if (n !== 1 || directed.get(key(b, a)) !== 1) bad++;
+  }
+  return bad;
+}
+
+const NO_CULL = { cullMargin: -1, backfaceCos: 2 };
+
+describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
+  test.each(['cube', 'creased-cube', 'torus', 'pyramid'])('%s: GPU = CPU (factors, layout, positions) at seeded cameras; closed', async (name) => {
+    const cage = BUILTIN_CAGES[name]!();
+    const plan = buildPlan(cage);
+    const base = buildTopology(cage).level;
+    const gpu = new GpuSubdivision(device, plan, base, { maxAdaptiveTriangles: 1 << 18 });
+    const ev = new LimitEvaluator(plan, cage.positions);
+    const layout = tessLayout(plan, base);
+    try {
+      gpu.setCage(cage.positions);
+      for (let seed = 1; seed <= 3; seed++) {
+        const camera = randomCamera(cage, seed + name.length * 7);
+        const stats = await runAdaptive(gpu, camera, { ...NO_CULL, errorPx: 0.5 });
+        expect(stats.overflow).toBe(false);
+        const got = await gpu.readTessellation();
+        const factors = await gpu.readFactors();
+        // Factors: the CPU metric in float64 — equal up to rounding at an integer boundary.
+        const cpu = adaptiveFactors(plan, base, layout, ev, { viewProjection: viewProjection(camera, W, H), eye: camera.eye, width: W, height: H, ...NO_CULL });
+        let off = 0;
+        for (let e = 0; e < factors.edge.length; e++) off = Math.max(off, Math.abs(factors.edge[e]! - cpu.edge[e]!));
+        for (let f = 0; f < factors.face.length; f++) off = Math.max(off, Math.abs(factors.face[f]! - cpu.face[f]!));
+        expect(off).toBeLessThanOrEqual(2);
+        // Output: index for index the CPU's with the GPU's factors.
+        const want = tessellateAdaptive(plan, base, ev, factors);
+        expect(got.triangles).toEqual(want.triangles);
+        let maxP = 0;
+        for (let i = 0; i < want.positions.length; i++) maxP = Math.max(maxP, Math.abs(got.positions[i]! - want.positions[i]!));
+        expect(maxP).toBeLessThan(1e-4);
+        expect(closedManifold(got.triangles)).toBe(0);
+        expect(stats.triangles).toBe(got.triangles.length / 3);
+      }
+    } finally {
+      gpu.destroy();
+    }
+  });
+
+  test('a finer error target gives more triangles; faces behind the camera or off screen emit nothing', async () => {
+    const cage = BUILTIN_CAGES.torus!();
+    const plan = buildPlan(cage);
+    const gpu = new GpuSubdivision(device, plan, buildTopology(cage).level, { maxAdaptiveTriangles: 1 << 18 });
+    try {
+      gpu.setCage(cage.positions);
+      const camera = randomCamera(cage, 5);
+      const coarse = await runAdaptive(gpu, camera, { errorPx: 2 });
+      const fine = await runAdaptive(gpu, camera, { errorPx: 0.25 });
+      expect(fine.triangles).toBeGreaterThan(coarse.triangles);
+      const away: Camera = { ...camera, target: [2 * camera.eye[0] - camera.target[0], 2 * camera.eye[1] - camera.target[1], 2 * camera.eye[2] - camera.target[2]] };
+      const none = await runAdaptive(gpu, away, {});
+      expect(none.triangles).toBe(0);
+    } finally {
+      gpu.destroy();
+    }
+  });
+
+  test('the triangle budget is never exceeded: factors are scaled down on the GPU, or nothing is drawn', async () => {
+    const cage = BUILTIN_CAGES.torus!();
+    const plan = buildPlan(cage);
+    const base = buildTopology(cage).level;
+    for (const budget of [20_000, 3_000, 50]) {
+      const gpu = new GpuSubdivision(device, plan, base, { maxAdaptiveTriangles: budget });
+      try {
+        gpu.setCage(cage.positions);
+        const stats = await runAdaptive(gpu, randomCamera(cage, 9), { errorPx: 0.05, ...NO_CULL });
+        if (stats.overflow) {
+          const d = new Uint32Array((await gpu.readTessellation()).triangles);
+          expect(d.length).toBe(0);
+        } else {
+          expect(stats.triangles).toBeLessThanOrEqual(budget);
+          const got = await gpu.readTessellation();
+          expect(closedManifold(got.triangles)).toBe(0);
+        }
+        if (budget === 20_000) expect(stats.overflow).toBe(false);
+      } finally {
+        gpu.destroy();
+      }
+    }
+  });
+});
