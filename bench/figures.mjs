@@ -127,3 +127,27 @@ if (existsSync(bigguyFile)) {
   await gpuPicture('gpu-bigguy.png', bigguy, 6, {});
   await gpuPicture('gpu-bigguy-regions.png', bigguy, 4, { wireframe: true, colorMode: 'regions', camera: { eye: [7, 12, 18], target: [0, 7, 0], fovDeg: 30 } });
 }
+
+// The adaptive pattern of one quad domain (src/tess/adaptive.ts): sides of 3, 6, 2 and 5
+// segments around an interior factor of 4, drawn in (u, v).
+import { domainTriangles } from '../dist/tess/error.js';
+{
+  const quad = { faceOffsets: Uint32Array.of(0, 4), faceEdges: Uint32Array.of(0, 1, 2, 3), numFaces: 1 };
+  const planLike = { facePtexOffset: Uint32Array.of(0), ptexRegionOffset: Uint32Array.of(0), regionKind: Uint8Array.of(1) };
+  const tris = domainTriangles(planLike, quad, { factors: { edge: Uint32Array.of(3, 6, 2, 5), face: Uint32Array.of(4) } });
+  const S = 420;
+  const P = (u, v) => `${(30 + u * S).toFixed(1)},${(30 + (1 - v) * S).toFixed(1)}`;
+  const parts = [];
+  const m = 4;
+  const cells = 2 * (m - 2) * (m - 2);
+  for (let t = 0; t < tris.length / 9; t++) {
+    const fill = t < cells ? '#dbe9f6' : ['#f6dde0', '#e2f2dc', '#f3e7c9', '#e6defa'][0];
+    parts.push(`<polygon points="${[0, 1, 2].map((k) => P(tris[9 * t + 3 * k + 1], tris[9 * t + 3 * k + 2])).join(' ')}" fill="${fill}" stroke="#333" stroke-width="1.2"/>`);
+  }
+  const label = (x, y, s) => `<text x="${x}" y="${y}" font-family="sans-serif" font-size="14" text-anchor="middle">${s}</text>`;
+  parts.push(label(30 + S / 2, 30 + S + 22, 'side 0: 3 segments'), label(30 + S / 2, 20, 'side 2: 2 segments'));
+  parts.push(`<text x="${30 + S + 12}" y="${30 + S / 2}" font-family="sans-serif" font-size="14">side 1: 6</text>`, `<text x="2" y="${30 + S / 2 - 12}" font-family="sans-serif" font-size="14">side 3:</text>`, `<text x="2" y="${30 + S / 2 + 6}" font-family="sans-serif" font-size="14">5</text>`);
+  const svg = `<svg xmlns="http://www.w3.org/2000/svg" width="${S + 110}" height="${S + 70}" viewBox="0 0 ${S + 110} ${S + 70}"><rect width="100%" height="100%" fill="white"/>${parts.join('\n')}</svg>`;
+  writeFileSync(join(root, 'docs', 'img', 'adaptive-pattern.svg'), svg);
+  console.log('wrote docs/img/adaptive-pattern.svg');
+}

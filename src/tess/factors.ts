@@ -11,11 +11,11 @@
  * deviates from the curve by about |P''| / (8 k²) = 2 Δ / k². So k = ⌈√(2 Δ / ε)⌉ for a
  * target error ε pixels, and also at least the projected length over `maxSegmentPx` (no
  * triangle edge longer than that on screen). A face's interior factor is the same bound from
- * a 3×3 grid of samples per ptex face (spacing ½: deviation Δ / (2 m²)), and at least the mean
+ * a 5×5 grid of samples per ptex face (spacing ¼: deviation 2 Δ / m²), and at least the mean
  * of its sides, clamped to [2, maxFactor]. Edges of triangles and n-gons get an even factor
  * (their two halves belong to two ptex faces).
  *
- * Culling: a face whose 3×3 samples all lie outside one plane of the view frustum (with a
+ * Culling: a face whose 5×5 samples all lie outside one plane of the view frustum (with a
  * margin of `cullMargin` of the clip extent), or whose sampled normals all face away from the
  * eye by more than `backfaceCos`, emits nothing. These are tests on samples, not bounds: the
  * margins are what keeps silhouettes and bulges between samples.
@@ -48,6 +48,16 @@ export interface AdaptiveSettings {
   backfaceCos?: number;
 }
 
+
+/**
+ * The sampled second differences underestimate the deviation where curvature is concentrated
+ * (semisharp creases, extraordinary vertices, silhouettes): measured without it, the largest
+ * on-screen error was 1.9–6× the target (docs/adaptive.md). Δ is multiplied by this.
+ */
+export const ERROR_SAFETY = 4;
+
+/** Samples per side of the grid each ptex face of a face is sampled on for its interior factor. */
+export const FACE_GRID = 5;
 
 export const ADAPTIVE_DEFAULTS = { errorPx: 0.5, maxSegmentPx: 64, maxFactor: 64, cullMargin: 0.1, backfaceCos: 0.2 } as const;
 
@@ -114,7 +124,7 @@ export function adaptiveFactors(plan: Plan, base: Level, layout: TessLayout, eva
       let len = 0;
       for (let i = 1; i < 4; i++) d = Math.max(d, Math.hypot(px[2 * i - 2]! - 2 * px[2 * i]! + px[2 * i + 2]!, px[2 * i - 1]! - 2 * px[2 * i + 1]! + px[2 * i + 3]!));
       for (let i = 0; i < 4; i++) len += Math.hypot(px[2 * i + 2]! - px[2 * i]!, px[2 * i + 3]! - px[2 * i + 1]!);
-      factor = Math.max(1, Math.ceil(Math.sqrt((2 * d) / eps)), maxSeg > 0 ? Math.ceil(len / maxSeg) : 1);
+      factor = Math.max(1, Math.ceil(Math.sqrt((2 * ERROR_SAFETY * d) / eps)), maxSeg > 0 ? Math.ceil(len / maxSeg) : 1);
       factor = Math.min(factor, maxFactor);
     }
     if (inNonQuad[e] && factor % 2) factor = factor + 1 > maxFactor ? factor - 1 : factor + 1;
@@ -122,7 +132,8 @@ export function adaptiveFactors(plan: Plan, base: Level, layout: TessLayout, eva
     edge[e] = factor;
     void n;
   }
-  const grid = new Float64Array(18);
+  const G = FACE_GRID;
+  const grid = new Float64Array(2 * G * G);
   const toEye = [0, 0, 0];
   for (let f = 0; f < base.numFaces; f++) {
     if (!layout.faceUsed[f]) continue;
@@ -136,9 +147,9 @@ export function adaptiveFactors(plan: Plan, base: Level, layout: TessLayout, eva
     let allBack = true;
     let behind = false;
     for (let c = 0; c < domains; c++) {
-      for (let j = 0; j < 3; j++) {
-        for (let i = 0; i < 3; i++) {
-          evaluator.evaluate(p0 + c, i / 2, j / 2, sample);
+      for (let j = 0; j < G; j++) {
+        for (let i = 0; i < G; i++) {
+          evaluator.evaluate(p0 + c, i / (G - 1), j / (G - 1), sample);
           const x = sample[0]!;
           const y = sample[1]!;
           const z = sample[2]!;
@@ -161,16 +172,18 @@ export function adaptiveFactors(plan: Plan, base: Level, layout: TessLayout, eva
           const l = Math.hypot(toEye[0]!, toEye[1]!, toEye[2]!);
           const dn = l > 0 ? (sample[9]! * toEye[0]! + sample[10]! * toEye[1]! + sample[11]! * toEye[2]!) / l : 0;
           if (!(dn < -backCos)) allBack = false;
-          if (!project(m, x, y, z, s.width, s.height, grid, 2 * (3 * j + i))) behind = true;
+          if (!project(m, x, y, z, s.width, s.height, grid, 2 * (G * j + i))) behind = true;
         }
       }
       if (!behind) {
-        for (let r = 0; r < 3; r++) {
-          // Along u at row r, along v at column r.
-          const a = 2 * (3 * r);
-          d = Math.max(d, Math.hypot(grid[a]! - 2 * grid[a + 2]! + grid[a + 4]!, grid[a + 1]! - 2 * grid[a + 3]! + grid[a + 5]!));
-          const b = 2 * r;
-          d = Math.max(d, Math.hypot(grid[b]! - 2 * grid[b + 6]! + grid[b + 12]!, grid[b + 1]! - 2 * grid[b + 7]! + grid[b + 13]!));
+        // Second differences along u (rows) and along v (columns).
+        for (let r = 0; r < G; r++) {
+          for (let q = 1; q < G - 1; q++) {
+            const a = 2 * (G * r + q);
+            d = Math.max(d, Math.hypot(grid[a - 2]! - 2 * grid[a]! + grid[a + 2]!, grid[a - 1]! - 2 * grid[a + 1]! + grid[a + 3]!));
+            const b = 2 * (G * q + r);
+            d = Math.max(d, Math.hypot(grid[b - 2 * G]! - 2 * grid[b]! + grid[b + 2 * G]!, grid[b - 2 * G + 1]! - 2 * grid[b + 1]! + grid[b + 2 * G + 1]!));
+          }
         }
       }
     }
@@ -179,7 +192,9 @@ export function adaptiveFactors(plan: Plan, base: Level, layout: TessLayout, eva
     let sides = 0;
     for (let k = 0; k < n; k++) sides += edge[base.faceEdges[o + k]!]!;
     const mean = n === 4 ? sides / 4 : sides / (2 * n);
-    let mf = behind ? maxFactor : Math.max(Math.ceil(Math.sqrt(d / (2 * eps))), Math.ceil(mean));
+    // Spacing h = 1/(G−1): |P''| ≈ Δ/h², a chord over 1/m deviates |P''|/(8m²).
+    const h2 = (G - 1) * (G - 1);
+    let mf = behind ? maxFactor : Math.max(Math.ceil(Math.sqrt((ERROR_SAFETY * h2 * d) / (8 * eps))), Math.ceil(mean));
     mf = Math.min(Math.max(mf, 2), maxFactor);
     face[f] = mf;
   }

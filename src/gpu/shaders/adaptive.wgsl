@@ -30,6 +30,11 @@ struct Adaptive {
 @group(0) @binding(7) var<storage, read_write> triangleInfo: array<u32>;
 @group(0) @binding(8) var<storage, read_write> drawArgs: array<u32>;   // 4 draw words, then vertices, triangles, overflow
 
+// Samples per side of the grid a face's interior factor is estimated on (factors.ts FACE_GRID).
+const FACE_GRID = 5u;
+// factors.ts ERROR_SAFETY: the sampled second differences are multiplied by it.
+const ERROR_SAFETY = 4.0;
+
 // Control words after the factors: the budget scale (f32 bits), the edge-section size.
 const C_SCALE = 0u;
 const C_EDGE_TOTAL = 1u;
@@ -89,7 +94,7 @@ fn edgeFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
     var len = 0.0;
     for (var i = 1u; i < 4u; i++) { d = max(d, length(px[i - 1u].xy - 2.0 * px[i].xy + px[i + 1u].xy)); }
     for (var i = 0u; i < 4u; i++) { len += length(px[i + 1u].xy - px[i].xy); }
-    var fk = max(1.0, ceil(sqrt(2.0 * d / ad.errorPx)));
+    var fk = max(1.0, ceil(sqrt(2.0 * ERROR_SAFETY * d / ad.errorPx)));
     if (ad.maxSegmentPx > 0.0) { fk = max(fk, ceil(len / ad.maxSegmentPx)); }
     factor = u32(min(fk, f32(ad.maxFactor)));
   }
@@ -112,11 +117,11 @@ fn faceFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   var outside = 63u;
   var allBack = true;
   var behind = false;
-  var grid: array<vec3f, 9>;
+  var grid: array<vec3f, 25>;
   for (var c = 0u; c < domains; c++) {
-    for (var j = 0u; j < 3u; j++) {
-      for (var i = 0u; i < 3u; i++) {
-        let s = evaluatePtex(p0 + c, f32(i) / 2.0, f32(j) / 2.0);
+    for (var j = 0u; j < FACE_GRID; j++) {
+      for (var i = 0u; i < FACE_GRID; i++) {
+        let s = evaluatePtex(p0 + c, f32(i) / f32(FACE_GRID - 1u), f32(j) / f32(FACE_GRID - 1u));
         let cl = ad.viewProjection * vec4f(s.position, 1.0);
         let w = abs(cl.w) * (1.0 + ad.cullMargin);
         var bits = 0u;
@@ -132,14 +137,19 @@ fn faceFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
         var dn = 0.0;
         if (l > 0.0) { dn = dot(s.normal, toEye) / l; }
         if (!(dn < -ad.backfaceCos)) { allBack = false; }
-        grid[3u * j + i] = project(s.position);
-        if (grid[3u * j + i].z == 0.0) { behind = true; }
+        grid[FACE_GRID * j + i] = project(s.position);
+        if (grid[FACE_GRID * j + i].z == 0.0) { behind = true; }
       }
     }
     if (!behind) {
-      for (var r = 0u; r < 3u; r++) {
-        d = max(d, length(grid[3u * r].xy - 2.0 * grid[3u * r + 1u].xy + grid[3u * r + 2u].xy));
-        d = max(d, length(grid[r].xy - 2.0 * grid[r + 3u].xy + grid[r + 6u].xy));
+      // Second differences along u (rows) and along v (columns).
+      for (var r = 0u; r < FACE_GRID; r++) {
+        for (var q = 1u; q < FACE_GRID - 1u; q++) {
+          let a = FACE_GRID * r + q;
+          d = max(d, length(grid[a - 1u].xy - 2.0 * grid[a].xy + grid[a + 1u].xy));
+          let b = FACE_GRID * q + r;
+          d = max(d, length(grid[b - FACE_GRID].xy - 2.0 * grid[b].xy + grid[b + FACE_GRID].xy));
+        }
       }
     }
   }
@@ -150,7 +160,9 @@ fn faceFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   var mean = f32(sides) / 4.0;
   if (n != 4u) { mean = f32(sides) / (2.0 * f32(n)); }
   var mf = f32(ad.maxFactor);
-  if (!behind) { mf = max(ceil(sqrt(d / (2.0 * ad.errorPx))), ceil(mean)); }
+  // Spacing h = 1/(G−1): |P''| ≈ Δ/h², a chord over 1/m deviates |P''|/(8m²).
+  let h2 = f32((FACE_GRID - 1u) * (FACE_GRID - 1u));
+  if (!behind) { mf = max(ceil(sqrt(ERROR_SAFETY * h2 * d / (8.0 * ad.errorPx))), ceil(mean)); }
   factors[at] = u32(min(max(mf, 2.0), f32(ad.maxFactor)));
 }
 
