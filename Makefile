@@ -46,6 +46,7 @@ bench: build harness
 	node bench/refine.mjs
 	node bench/plan.mjs
 	node bench/scaling.mjs
+	node bench/adaptive.mjs
 
 clean:
 	rm -rf dist build
