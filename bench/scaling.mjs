@@ -98,8 +98,8 @@ if (argv[0] === '--one') {
 
 let max = 1_000_000;
 // The GPU column stops here: the descent tables take about 11 KB per face of these cages (see
-// docs/gpu.md), 100 k faces already ~1.1 GB.
-let gpuMax = 100_000;
+// docs/gpu.md), 100 k faces already ~1.2 GB.
+let gpuMax = 110_000;
 let writeDoc = true;
 for (let i = 0; i < argv.length; i++) {
   if (argv[i] === '--max') max = Number(argv[++i]);
