@@ -45,5 +45,5 @@ export {
 export { uploadSurface, markQuadDiagonals, type SurfaceMesh, type UploadedSurface } from './gpu/surface.js';
 export { compileDescent, descentBytes, CellKind, CELL_STRIDE, MAX_MESH_POINTS, type Descent } from './plan/descent.js';
 export { DescentEvaluator } from './eval/descentEval.js';
-export { GpuSubdivision, type GpuSubdivisionOptions, type TessellationSettings, type EncodedTessellation, type AdaptiveTessellationSettings } from './gpu/subdivision.js';
+export { GpuSubdivision, type GpuSubdivisionOptions, type PassTimestampWrites, type TessellationSettings, type EncodedTessellation, type AdaptiveTessellationSettings } from './gpu/subdivision.js';
 export { adaptiveFactors, scaleFactors, edgeSampleParam, ADAPTIVE_DEFAULTS, type AdaptiveSettings } from './tess/factors.js';

@@ -1,8 +1,9 @@
 /// <reference types="@webgpu/types" />
 /**
- * Offscreen surface renderer: draws indexed triangles (positions + normals, a region code per
- * triangle) into a 4× multisampled rgba8unorm target with a depth24plus buffer, resolves it,
- * and reads the image back. Drawing is by vertex pulling from storage buffers and
+ * Surface renderer: draws indexed triangles (positions + normals, a region code per triangle)
+ * into a 4× multisampled target with a depth24plus buffer and resolves it — offscreen into its
+ * own rgba8unorm image that readPixels reads back, or into a view the caller passes (a canvas's
+ * current texture, in the canvas's format). Drawing is by vertex pulling from storage buffers and
  * `drawIndirect`, so the triangle count can come from a compute pass without a CPU round trip.
  * Shader and buffer layouts: src/gpu/shaders/render.wgsl. Takes a GPUDevice, never creates one.
  */
@@ -74,6 +75,11 @@ export type SurfaceView = { camera: Camera } | { viewProjection: Float32Array; e
 export interface RenderOptions {
   /** Dark ~1 px lines along the triangle edges, except each triangle's hidden edge (quad diagonals). */
   wireframe?: boolean;
+  /**
+   * Resolve into this view (e.g. a canvas's `getCurrentTexture().createView()`: the renderer's
+   * size and `format`, RENDER_ATTACHMENT) instead of `colorTexture`. Default: `colorTexture`.
+   */
+  target?: GPUTextureView;
   /** 'shaded' (default): the material colour; 'regions': the palette colour of each triangle's code. */
   colorMode?: ColorMode;
 }
@@ -83,6 +89,8 @@ export interface SurfaceRendererOptions {
   height: number;
   /** Shaded mode's surface colour, RGB 0..1 (default DEFAULT_MATERIAL). */
   material?: readonly [number, number, number];
+  /** Colour format of the target (default 'rgba8unorm'); for a canvas, its configured format (`navigator.gpu.getPreferredCanvasFormat()`). */
+  format?: GPUTextureFormat;
 }
 
 /** Bytes of the `Uniforms` struct of render.wgsl: mat4 + 4 vec4 + 8 vec4 palette. */
@@ -93,12 +101,15 @@ export class SurfaceRenderer {
   static readonly depthFormat: GPUTextureFormat = 'depth24plus';
   static readonly sampleCount = 4;
 
-  readonly width: number;
-  readonly height: number;
-  /** The resolved single-sample image (RENDER_ATTACHMENT | COPY_SRC | TEXTURE_BINDING), for callers that want the texture. */
-  readonly colorTexture: GPUTexture;
-  private readonly msaaTexture: GPUTexture;
-  private readonly depthTexture: GPUTexture;
+  /** Size of the targets; changed by resize(). */
+  width = 0;
+  height = 0;
+  /** Colour format of the targets and the pipeline. */
+  readonly format: GPUTextureFormat;
+  /** The resolved single-sample image (RENDER_ATTACHMENT | COPY_SRC | TEXTURE_BINDING), for callers that want the texture; replaced by resize(). */
+  colorTexture!: GPUTexture;
+  private msaaTexture!: GPUTexture;
+  private depthTexture!: GPUTexture;
   private readonly uniformBuffer: GPUBuffer;
   private readonly pipeline: GPURenderPipeline;
   private readonly layout: GPUBindGroupLayout;
@@ -109,26 +120,9 @@ export class SurfaceRenderer {
     readonly device: GPUDevice,
     opts: SurfaceRendererOptions,
   ) {
-    const { width, height } = opts;
-    const max = device.limits.maxTextureDimension2D;
-    if (!Number.isInteger(width) || !Number.isInteger(height) || width < 1 || height < 1 || width > max || height > max) {
-      throw new CcError('option', `image size must be whole pixels from 1 to ${max} on each side, got ${width}×${height}`);
-    }
-    this.width = width;
-    this.height = height;
+    this.format = opts.format ?? SurfaceRenderer.format;
     this.material = opts.material ?? DEFAULT_MATERIAL;
-    const size = { width, height };
-    // Multisampled colour target the pass draws into (resolved, then discarded).
-    this.msaaTexture = device.createTexture({ label: 'ccsubdiv render msaa colour', size, format: SurfaceRenderer.format, sampleCount: SurfaceRenderer.sampleCount, usage: GPUTextureUsage.RENDER_ATTACHMENT });
-    // Resolved image: what readPixels copies out.
-    this.colorTexture = device.createTexture({
-      label: 'ccsubdiv render colour',
-      size,
-      format: SurfaceRenderer.format,
-      usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC | GPUTextureUsage.TEXTURE_BINDING,
-    });
-    // Multisampled depth buffer, cleared every pass.
-    this.depthTexture = device.createTexture({ label: 'ccsubdiv render depth', size, format: SurfaceRenderer.depthFormat, sampleCount: SurfaceRenderer.sampleCount, usage: GPUTextureUsage.RENDER_ATTACHMENT });
+    this.resize(opts.width, opts.height);
     // Camera, mode flags, material and palette (render.wgsl `Uniforms`), written by encode().
     this.uniformBuffer = device.createBuffer({ label: 'ccsubdiv render uniforms', size: UNIFORM_BYTES, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
     // Bind group layout: the uniform and the three read-only storage buffers of vertex pulling.
@@ -148,11 +142,38 @@ export class SurfaceRenderer {
       label: 'ccsubdiv render pipeline',
       layout: device.createPipelineLayout({ bindGroupLayouts: [this.layout] }),
       vertex: { module, entryPoint: 'vs' },
-      fragment: { module, entryPoint: 'fs', targets: [{ format: SurfaceRenderer.format }] },
+      fragment: { module, entryPoint: 'fs', targets: [{ format: this.format }] },
       primitive: { topology: 'triangle-list', frontFace: 'ccw', cullMode: 'none' },
       depthStencil: { format: SurfaceRenderer.depthFormat, depthWriteEnabled: true, depthCompare: 'less' },
       multisample: { count: SurfaceRenderer.sampleCount },
     });
+  }
+
+  /** New target size (a canvas resized): recreates the colour, MSAA and depth textures. */
+  resize(width: number, height: number): void {
+    const max = this.device.limits.maxTextureDimension2D;
+    if (!Number.isInteger(width) || !Number.isInteger(height) || width < 1 || height < 1 || width > max || height > max) {
+      throw new CcError('option', `image size must be whole pixels from 1 to ${max} on each side, got ${width}×${height}`);
+    }
+    if (width === this.width && height === this.height) return;
+    this.colorTexture?.destroy();
+    this.msaaTexture?.destroy();
+    this.depthTexture?.destroy();
+    this.width = width;
+    this.height = height;
+    const { device, format } = this;
+    const size = { width, height };
+    // Multisampled colour target the pass draws into (resolved, then discarded).
+    this.msaaTexture = device.createTexture({ label: 'ccsubdiv render msaa colour', size, format, sampleCount: SurfaceRenderer.sampleCount, usage: GPUTextureUsage.RENDER_ATTACHMENT });
+    // Resolved image: what readPixels copies out (unless encode() resolves into a caller's view).
+    this.colorTexture = device.createTexture({
+      label: 'ccsubdiv render colour',
+      size,
+      format,
+      usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC | GPUTextureUsage.TEXTURE_BINDING,
+    });
+    // Multisampled depth buffer, cleared every pass.
+    this.depthTexture = device.createTexture({ label: 'ccsubdiv render depth', size, format: SurfaceRenderer.depthFormat, sampleCount: SurfaceRenderer.sampleCount, usage: GPUTextureUsage.RENDER_ATTACHMENT });
   }
 
   /**
@@ -198,7 +219,7 @@ export class SurfaceRenderer {
 
     const pass = encoder.beginRenderPass({
       label: 'ccsubdiv surface',
-      colorAttachments: [{ view: this.msaaTexture.createView(), resolveTarget: this.colorTexture.createView(), clearValue: { r: 1, g: 1, b: 1, a: 1 }, loadOp: 'clear', storeOp: 'discard' }],
+      colorAttachments: [{ view: this.msaaTexture.createView(), resolveTarget: options.target ?? this.colorTexture.createView(), clearValue: { r: 1, g: 1, b: 1, a: 1 }, loadOp: 'clear', storeOp: 'discard' }],
       depthStencilAttachment: { view: this.depthTexture.createView(), depthClearValue: 1, depthLoadOp: 'clear', depthStoreOp: 'discard' },
     });
     pass.setPipeline(this.pipeline);
@@ -216,7 +237,8 @@ export class SurfaceRenderer {
 
   /**
    * The resolved image as tightly packed RGB bytes (3 per pixel, width × height), row 0 at the
-   * top — what encodePng takes. Waits for the work submitted so far.
+   * top — what encodePng takes. Waits for the work submitted so far. (`colorTexture` only: not
+   * a `target` view passed to encode.)
    */
   async readPixels(): Promise<Uint8Array> {
     const { width: W, height: H, device } = this;
@@ -230,13 +252,14 @@ export class SurfaceRenderer {
       await staging.mapAsync(GPUMapMode.READ);
       const src = new Uint8Array(staging.getMappedRange()); // once: a second call on Dawn throws
       const rgb = new Uint8Array(3 * W * H);
+      const [r, b] = this.format === 'bgra8unorm' ? [2, 0] : [0, 2];
       for (let y = 0; y < H; y++) {
         for (let x = 0; x < W; x++) {
           const s = y * bytesPerRow + 4 * x;
           const d = 3 * (y * W + x);
-          rgb[d] = src[s]!;
+          rgb[d] = src[s + r]!;
           rgb[d + 1] = src[s + 1]!;
-          rgb[d + 2] = src[s + 2]!;
+          rgb[d + 2] = src[s + b]!;
         }
       }
       staging.unmap();

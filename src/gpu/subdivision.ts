@@ -36,9 +36,22 @@ export interface GpuSubdivisionOptions {
   maxBufferBytes?: number;
 }
 
+/**
+ * GPU timestamps of the passes an encode records (the device needs the feature
+ * 'timestamp-query'), written into the caller's query set at the given indices.
+ */
+export interface PassTimestampWrites {
+  /** The subdivision pass: recorded only when the cage changed (setCage) since the last encode. */
+  subdivision?: GPUComputePassTimestampWrites;
+  /** The tessellation pass: not recorded when nothing fits (uniform, `segments: 0`). */
+  tessellation?: GPUComputePassTimestampWrites;
+}
+
 export interface TessellationSettings {
   /** K: segments per quad ptex face edge (K/2 for the ptex faces of triangles and n-gons). */
   segments: number;
+  /** Optional GPU timestamps of the passes. */
+  timestampWrites?: PassTimestampWrites;
   /**
    * Test hook: keep K even when the output does not fit the allocated buffers (exercises the
    * GPU's own overflow guard). Default false.
@@ -59,6 +72,8 @@ export interface AdaptiveTessellationSettings {
   maxFactor?: number;
   cullMargin?: number;
   backfaceCos?: number;
+  /** Optional GPU timestamps of the passes. */
+  timestampWrites?: PassTimestampWrites;
 }
 
 export interface EncodedTessellation {
@@ -80,6 +95,11 @@ const INDEX_BYTES = 12;
 interface ScanChain {
   levels: { count: number; sums: GPUBuffer; uniform: GPUBuffer }[];
   bindGroups: GPUBindGroup[];
+}
+
+/** A compute pass descriptor, with timestamp writes only when given (leaves the descriptor as before otherwise). */
+function passDescriptor(label: string, timestampWrites?: GPUComputePassTimestampWrites): GPUComputePassDescriptor {
+  return timestampWrites ? { label, timestampWrites } : { label };
 }
 
 /** A 2D dispatch grid for `groups` workgroups (x ≤ 65535). */
@@ -327,7 +347,7 @@ export class GpuSubdivision {
     }
     const K = settings.noDegrade ? K0 : this.fittingSegments(K0);
     if (this.cageDirty) {
-      this.encodeSubdivision(encoder);
+      this.encodeSubdivision(encoder, settings.timestampWrites?.subdivision);
       this.cageDirty = false;
     }
     if (K === 0) {
@@ -342,7 +362,7 @@ export class GpuSubdivision {
     const [gx, gy] = grid(nF);
     const [cx, cy] = grid(Math.ceil(nF / WORKGROUP));
     this.device.queue.writeBuffer(this.tessUniform, 0, Uint32Array.of(K, this.capacity.vertices, this.capacity.triangles, 0));
-    const pass = encoder.beginComputePass({ label: 'ccsubdiv tessellation' });
+    const pass = encoder.beginComputePass(passDescriptor('ccsubdiv tessellation', settings.timestampWrites?.tessellation));
     pass.setBindGroup(0, this.tessBindGroup);
     if (nF > 0) {
       pass.setPipeline(this.countPipeline);
@@ -373,7 +393,7 @@ export class GpuSubdivision {
     this.checkDevice();
     const A = this.ensureAdaptive();
     if (this.cageDirty) {
-      this.encodeSubdivision(encoder);
+      this.encodeSubdivision(encoder, settings.timestampWrites?.subdivision);
       this.cageDirty = false;
     }
     const data = new ArrayBuffer(512);
@@ -394,7 +414,7 @@ export class GpuSubdivision {
     const nF = this.base.numFaces;
     const nE = this.base.numEdges;
     const threads = (n: number) => grid(Math.ceil(Math.max(1, n) / WORKGROUP));
-    const pass = encoder.beginComputePass({ label: 'ccsubdiv adaptive tessellation' });
+    const pass = encoder.beginComputePass(passDescriptor('ccsubdiv adaptive tessellation', settings.timestampWrites?.tessellation));
     const P = A.pipelines;
     pass.setBindGroup(0, A.bindGroups[0]);
     pass.setPipeline(P.edgeFactors);
@@ -522,8 +542,8 @@ export class GpuSubdivision {
     for (const b of [this.buffers.vertices, this.buffers.indices, this.buffers.triangleInfo, this.buffers.drawArgs, this.buffers.stats]) b.destroy();
   }
 
-  private encodeSubdivision(encoder: GPUCommandEncoder): void {
-    const pass = encoder.beginComputePass({ label: 'ccsubdiv subdivision' });
+  private encodeSubdivision(encoder: GPUCommandEncoder, timestampWrites?: GPUComputePassTimestampWrites): void {
+    const pass = encoder.beginComputePass(passDescriptor('ccsubdiv subdivision', timestampWrites));
     pass.setPipeline(this.subdividePipeline);
     this.waveRanges.forEach((r, w) => {
       if (r.end <= r.begin) return;

@@ -247,6 +247,44 @@ describe.skipIf(NO_GPU)('SurfaceRenderer', () => {
     args.destroy();
   });
 
+  it('renders into a caller\'s view in another format (a canvas texture, bgra8unorm) the same image; resize keeps working', async () => {
+    const t = tessellate('torus', 4);
+    const s = upload(t);
+    const camera = frameCamera(s.bounds.min, s.bounds.max, W, H, { eye: [1.6, 2.2, 2.6] });
+    const want = await draw(s, camera, { wireframe: true, colorMode: 'regions' });
+    const bgra = await expectNoGpuErrors(gpu.device, () => new SurfaceRenderer(gpu.device, { width: 8, height: 8, format: 'bgra8unorm' }));
+    // Stands in for a canvas's current texture: the caller's, in the caller's format.
+    const target = gpu.device.createTexture({ size: { width: W, height: H }, format: 'bgra8unorm', usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC });
+    try {
+      bgra.resize(W, H);
+      expect([bgra.width, bgra.height, bgra.colorTexture.width]).toEqual([W, H, W]);
+      await expectNoGpuErrors(gpu.device, () => bgra.render(s, { camera }, { wireframe: true, colorMode: 'regions', target: target.createView() }));
+      const bytesPerRow = Math.ceil((4 * W) / 256) * 256;
+      const staging = gpu.device.createBuffer({ size: bytesPerRow * H, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST });
+      const enc = gpu.device.createCommandEncoder();
+      enc.copyTextureToBuffer({ texture: target }, { buffer: staging, bytesPerRow }, { width: W, height: H });
+      gpu.device.queue.submit([enc.finish()]);
+      await staging.mapAsync(GPUMapMode.READ);
+      const src = new Uint8Array(staging.getMappedRange());
+      let maxDiff = 0;
+      for (let y = 0; y < H; y++) {
+        for (let x = 0; x < W; x++) {
+          for (const [c, b] of [[0, 2], [1, 1], [2, 0]]) maxDiff = Math.max(maxDiff, Math.abs(want[3 * (y * W + x) + c!]! - src[y * bytesPerRow + 4 * x + b!]!));
+        }
+      }
+      staging.destroy();
+      expect(maxDiff).toBeLessThanOrEqual(1);
+      // Its own image was never drawn into (zeros); drawn into, readPixels swaps bgra to rgb.
+      expect(px(await bgra.readPixels(), 0, 0)).toEqual([0, 0, 0]);
+      await expectNoGpuErrors(gpu.device, () => bgra.render(s, { camera }, { wireframe: true, colorMode: 'regions' }));
+      const own = await bgra.readPixels();
+      expect(Math.max(...own.map((v, i) => Math.abs(v - want[i]!)))).toBeLessThanOrEqual(1);
+    } finally {
+      target.destroy();
+      bgra.destroy();
+    }
+  });
+
   it('renderToPng returns a PNG of the requested size', async () => {
     const s = upload(tessellate('pyramid', 4));
     const png = await expectNoGpuErrors(gpu.device, () => renderToPng(gpu.device, s, { width: 40, height: 30, wireframe: true, colorMode: 'regions' }));

@@ -9,6 +9,7 @@ import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, test } from 'vitest';
 import { DescentEvaluator } from '../../src/eval/descentEval.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
+import { viewProjection } from '../../src/gpu/camera.js';
 import { GpuSubdivision } from '../../src/gpu/subdivision.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import type { Cage } from '../../src/mesh/cage.js';
@@ -193,6 +194,50 @@ describe.skipIf(skip)('GPU budgets and animation', () => {
       expect(again.positions).toEqual(got.positions);
     } finally {
       gpu.destroy();
+    }
+  });
+
+  test('timestampWrites: the passes write GPU timestamps when asked (subdivision only when the cage changed)', async () => {
+    if (!device.features.has('timestamp-query')) return; // the adapter has no timestamps: nothing to test
+    const c = cage();
+    const plan = buildPlan(c);
+    const base = buildTopology(c).level;
+    const gpu = new GpuSubdivision(device, plan, base);
+    const querySet = device.createQuerySet({ type: 'timestamp', count: 4 });
+    const resolve = device.createBuffer({ size: 32, usage: GPUBufferUsage.QUERY_RESOLVE | GPUBufferUsage.COPY_SRC | GPUBufferUsage.COPY_DST });
+    const writes = (querySet: GPUQuerySet) => ({
+      subdivision: { querySet, beginningOfPassWriteIndex: 0, endOfPassWriteIndex: 1 },
+      tessellation: { querySet, beginningOfPassWriteIndex: 2, endOfPassWriteIndex: 3 },
+    });
+    const timestampWrites = writes(querySet);
+    const frame = async (encode: (enc: GPUCommandEncoder) => void, qs = querySet) => {
+      device.pushErrorScope('validation');
+      const enc = device.createCommandEncoder();
+      enc.clearBuffer(resolve);
+      encode(enc);
+      enc.resolveQuerySet(qs, 0, 4, resolve, 0);
+      device.queue.submit([enc.finish()]);
+      expect((await device.popErrorScope())?.message ?? null).toBeNull();
+      return new BigUint64Array(await readBuffer(resolve, 32));
+    };
+    try {
+      gpu.setCage(c.positions);
+      const t = await frame((enc) => gpu.encode(enc, { segments: 4, timestampWrites }));
+      expect(t[1]! >= t[0]! && t[3]! >= t[2]! && t[2]! > 0n).toBe(true);
+      gpu.setCage(c.positions);
+      const eye = [0, 0, 4];
+      const a = await frame((enc) => gpu.encodeAdaptive(enc, { viewProjection: viewProjection({ eye: [0, 0, 4], target: [0, 0, 0], fovDeg: 45 }, 64, 64), eye, width: 64, height: 64, timestampWrites }));
+      expect(a[1]! >= a[0]! && a[3]! >= a[2]! && a[2]! > 0n).toBe(true);
+      expect((await gpu.readStats()).triangles).toBeGreaterThan(0);
+      // The cage did not change: no subdivision pass, so a fresh query set's first two stay unwritten (0).
+      const fresh = device.createQuerySet({ type: 'timestamp', count: 4 });
+      const s = await frame((enc) => gpu.encode(enc, { segments: 4, timestampWrites: writes(fresh) }), fresh);
+      fresh.destroy();
+      expect([s[0], s[1], s[2]! > 0n]).toEqual([0n, 0n, true]);
+    } finally {
+      gpu.destroy();
+      querySet.destroy();
+      resolve.destroy();
     }
   });
 
