@@ -4,7 +4,7 @@ SHELL := /bin/bash
 NODE_DEPS := node_modules/.package-lock.json
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build test demo bench deps apt-deps harness clean docs fuzz
+.PHONY: all build test demo viewer bench deps apt-deps harness clean docs fuzz
 
 all: build
 
@@ -39,8 +39,16 @@ test: build harness
 	npm run --silent typecheck
 	npx vitest run
 
+# The CLI demo, then the viewer on Vite's dev server until Ctrl-C (from a terminal; elsewhere,
+# e.g. CI, it says how to start it instead of serving forever).
 demo: build
 	node dist/cli/main.js demo
+	@if [ -t 0 ] && [ -t 1 ]; then node scripts/viewer.mjs; \
+	else echo; echo "viewer: not served (not an interactive terminal): 'make viewer' serves it until Ctrl-C"; fi
+
+# The viewer (viewer/) on Vite's dev server, with ../shared/meshes; prints its URL.
+viewer: $(NODE_DEPS)
+	node scripts/viewer.mjs
 
 bench: build harness
 	node bench/refine.mjs
@@ -49,7 +57,7 @@ bench: build harness
 	node bench/adaptive.mjs
 
 clean:
-	rm -rf dist build
+	rm -rf dist build viewer/dist
 
 # Regenerate the conformance tables in docs/ from a fresh test run.
 docs: build harness

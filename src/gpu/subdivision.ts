@@ -138,7 +138,7 @@ export class GpuSubdivision {
   private lost: string | null = null;
   private lastEncoded: EncodedTessellation = { segments: 0, vertices: 0, triangles: 0, degraded: false };
   private capacity = { vertices: 0, triangles: 0 };
-  private readonly cageScratch: Float32Array;
+  private readonly cageScratch: Float32Array<ArrayBuffer>;
 
   // GPU resources (one-line intent each).
   /** Cage, plan points and derived points, vec4<f32> each: written by setCage and the subdivision pass. */
@@ -637,7 +637,7 @@ export class GpuSubdivision {
     return this.device.createBuffer({ label: `ccsubdiv ${label}`, size: bytes, usage });
   }
 
-  private upload(label: string, data: Uint32Array | Float32Array): GPUBuffer {
+  private upload(label: string, data: Uint32Array<ArrayBuffer> | Float32Array<ArrayBuffer>): GPUBuffer {
     const buffer = this.createBuffer(label, data.byteLength, GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST);
     this.device.queue.writeBuffer(buffer, 0, data);
     return buffer;
@@ -676,7 +676,7 @@ export class GpuSubdivision {
   }
 
   /** The u32 table of evaluate.wgsl and tessellate.wgsl: header (section offsets), then the sections. */
-  private buildTable(): Uint32Array {
+  private buildTable(): Uint32Array<ArrayBuffer> {
     const plan = this.plan;
     const d = this.descent;
     const b = this.base;

@@ -1,0 +1,616 @@
+/**
+ * The ccsubdiv viewer: a cage's limit surface tessellated and drawn by the library's WebGPU
+ * passes every frame, into a full-window canvas. Uses the library's public API only
+ * (`ccsubdiv` is src/index.ts); the viewer's own GPU work is the crease lines (creases.ts) and
+ * the pass timestamps (gpuTimer.ts).
+ *
+ * `window.__ccsubdiv` is the page's state (camera, size, stats, ...) for tests and the console.
+ */
+import {
+  BUILTIN_CAGES,
+  type Cage,
+  type Camera,
+  CcError,
+  type ColorMode,
+  type Descent,
+  FaceKind,
+  GpuSubdivision,
+  type Level,
+  type Plan,
+  SurfaceRenderer,
+  bounds,
+  buildPlan,
+  buildTopology,
+  compileDescent,
+  numFaces,
+  numVertices,
+  parseObj,
+  viewProjection,
+} from 'ccsubdiv';
+import { CreaseLines } from './creases.js';
+import { PassTimer } from './gpuTimer.js';
+import { type Box, Orbit } from './orbit.js';
+
+// ---------------------------------------------------------------------------------------
+// Page elements and settings
+
+const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
+const canvas = $<HTMLCanvasElement>('view');
+const form = $<HTMLFormElement>('controls');
+const picker = $<HTMLSelectElement>('model');
+const fileInput = $<HTMLInputElement>('file');
+const segmentsInput = $<HTMLInputElement>('segments');
+const errorInput = $<HTMLInputElement>('error-px');
+const alertBox = $<HTMLDivElement>('alert');
+const statusLine = $<HTMLParagraphElement>('status');
+
+interface Settings {
+  mode: 'fixed' | 'adaptive';
+  segments: number;
+  errorPx: number;
+  color: ColorMode;
+  wireframe: boolean;
+  creases: boolean;
+  animate: boolean;
+}
+
+function readSettings(): Settings {
+  const data = new FormData(form);
+  return {
+    mode: data.get('mode') === 'adaptive' ? 'adaptive' : 'fixed',
+    segments: Number(segmentsInput.value),
+    errorPx: Number(errorInput.value),
+    color: data.get('color') === 'regions' ? 'regions' : 'shaded',
+    wireframe: $<HTMLInputElement>('wireframe').checked,
+    creases: $<HTMLInputElement>('creases').checked,
+    animate: $<HTMLInputElement>('animate').checked,
+  };
+}
+
+/** Output size the overlay shows, with the settings that produced it. */
+interface Stats {
+  model: string;
+  mode: 'fixed' | 'adaptive';
+  /** Fixed: K asked for, and K used (lower when the output would not fit). */
+  segments?: number;
+  segmentsUsed?: number;
+  errorPx?: number;
+  vertices: number;
+  triangles: number;
+  overflow?: boolean;
+}
+
+/** The page's state for tests and the console (`window.__ccsubdiv`). */
+const state = {
+  adapter: '',
+  device: null as GPUDevice | null,
+  /** Name of the model on screen; `loads` counts finished loads. */
+  model: '',
+  loads: 0,
+  loading: false,
+  settings: readSettings(),
+  /** The camera and canvas size of the last frame drawn. */
+  camera: null as Camera | null,
+  width: 0,
+  height: 0,
+  stats: null as Stats | null,
+  timings: { subdivisionMs: null as number | null, tessellationMs: null as number | null, available: false },
+  /** Frames whose GPU work finished. */
+  frames: 0,
+  error: '',
+  /** Nothing left to draw or read back, no load running. */
+  get idle(): boolean {
+    return !dirty && !inFlight && !settings.animate && !this.loading && !statsReading && adaptiveUnread === null && pendingSize === null;
+  },
+};
+declare global {
+  interface Window {
+    __ccsubdiv: typeof state;
+  }
+}
+window.__ccsubdiv = state;
+
+// ---------------------------------------------------------------------------------------
+// Messages: progress in the status line, errors in the alert (role="alert")
+
+function progress(text: string): void {
+  statusLine.textContent = text;
+}
+
+function showError(text: string, action?: { label: string; run: () => void }): void {
+  state.error = text;
+  alertBox.replaceChildren(text);
+  const button = document.createElement('button');
+  button.type = 'button';
+  button.textContent = action?.label ?? 'Dismiss';
+  button.addEventListener('click', action?.run ?? clearError);
+  alertBox.append(button);
+}
+
+function clearError(): void {
+  state.error = '';
+  alertBox.replaceChildren();
+}
+
+const describe = (e: unknown) => (e instanceof CcError ? e.message : `internal error: ${e instanceof Error ? e.message : String(e)}`);
+
+/** Resolves after the browser has had a chance to paint (so progress text shows during long steps). */
+const paint = () => new Promise<void>((r) => requestAnimationFrame(() => setTimeout(r, 0)));
+
+// ---------------------------------------------------------------------------------------
+// WebGPU
+
+interface Gpu {
+  device: GPUDevice;
+  context: GPUCanvasContext;
+  format: GPUTextureFormat;
+  renderer: SurfaceRenderer;
+  creases: CreaseLines;
+  /** null: the adapter has no 'timestamp-query'. */
+  timer: PassTimer | null;
+}
+
+let gpu: Gpu | null = null;
+let lost = false;
+
+function noWebGpu(why: string): void {
+  const main = document.createElement('main');
+  main.className = 'no-webgpu';
+  main.setAttribute('role', 'alert');
+  main.innerHTML = `<h1>This viewer needs WebGPU</h1><p></p>
+    <p>WebGPU is available in Chrome and Edge 113 or later (Windows, macOS, ChromeOS; Android from 121;
+    on Linux behind <code>chrome://flags/#enable-unsafe-webgpu</code>), Safari 26 or later (macOS, iOS, iPadOS)
+    and Firefox 141 or later on Windows. The page must be served over HTTPS or from localhost.</p>`;
+  main.querySelector('p')!.textContent = why;
+  document.body.replaceChildren(main);
+  state.error = main.textContent ?? why;
+}
+
+function adapterName(adapter: GPUAdapter): string {
+  const i = adapter.info;
+  const head = [i.vendor, i.architecture].filter((s) => s).join(' ');
+  const detail = i.description || i.device;
+  return [head, detail ? `(${detail})` : ''].filter((s) => s).join(' ') || 'unknown adapter';
+}
+
+async function createGpu(): Promise<Gpu> {
+  const adapter = await navigator.gpu.requestAdapter();
+  if (!adapter) throw new CcError('gpu', 'no WebGPU adapter (the browser has WebGPU, but no GPU it can use)');
+  // Timestamps only when offered; storage limits raised to the adapter's (big models need them).
+  const requiredFeatures: GPUFeatureName[] = adapter.features.has('timestamp-query') ? ['timestamp-query'] : [];
+  const { maxStorageBufferBindingSize, maxBufferSize, maxStorageBuffersPerShaderStage } = adapter.limits;
+  const device = await adapter.requestDevice({ label: 'ccsubdiv viewer', requiredFeatures, requiredLimits: { maxStorageBufferBindingSize, maxBufferSize, maxStorageBuffersPerShaderStage } });
+  void device.lost.then((info) => {
+    if (gpu?.device !== device) return;
+    lost = true;
+    showError(`The GPU device was lost (${info.reason}${info.message ? `: ${info.message}` : ''}). Reload recreates the device and the model.`, { label: 'Reload', run: () => void reload() });
+  });
+  device.onuncapturederror = (e) => showError(`GPU error: ${e.error.message}`);
+  const context = canvas.getContext('webgpu');
+  if (!context) throw new CcError('gpu', 'the canvas has no WebGPU context');
+  const format = navigator.gpu.getPreferredCanvasFormat();
+  context.configure({ device, format, alphaMode: 'opaque' });
+  const size = canvasSize();
+  state.adapter = adapterName(adapter);
+  state.device = device;
+  state.timings.available = requiredFeatures.length > 0;
+  return { device, context, format, renderer: new SurfaceRenderer(device, { ...size, format }), creases: new CreaseLines(device, format), timer: PassTimer.create(device) };
+}
+
+/** After device loss: a new device, renderer and GpuSubdivision for the same model (its plan and descent are reused). */
+async function reload(): Promise<void> {
+  clearError();
+  progress('Recreating the GPU device…');
+  try {
+    gpu = await createGpu();
+    subdivision = null;
+    if (model) installModel(model, await createSubdivision(model), false);
+    lost = false;
+    dirty = true;
+    progress('');
+  } catch (e) {
+    progress('');
+    showError(`Could not recreate the GPU device: ${describe(e)}`, { label: 'Reload', run: () => void reload() });
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Models
+
+interface Model {
+  name: string;
+  /** The picker's option value. */
+  key: string;
+  cage: Cage;
+  plan: Plan;
+  descent: Descent;
+  base: Level;
+  nonQuads: boolean;
+  /** Bounds of the limit surface (what the CLI frames). */
+  box: Box;
+}
+
+let model: Model | null = null;
+let subdivision: GpuSubdivision | null = null;
+let loadSeq = 0;
+/** Opened local files by option value, so they can be picked again. */
+const opened = new Map<string, Cage>();
+
+/** A GpuSubdivision for the model, its cage set, and the limit surface's bounds from one 2×2 tessellation (as the CLI frames). */
+async function createSubdivision(m: Omit<Model, 'box'>): Promise<{ sub: GpuSubdivision; box: Box }> {
+  const device = gpu!.device;
+  const sub = new GpuSubdivision(device, m.plan, m.base, { descent: m.descent });
+  sub.setCage(m.cage.positions);
+  const enc = device.createCommandEncoder({ label: 'viewer bounds' });
+  sub.encode(enc, { segments: 2 });
+  device.queue.submit([enc.finish()]);
+  const t = await sub.readTessellation();
+  sub.setCage(m.cage.positions); // the first frame runs (and times) the subdivision pass
+  return { sub, box: t.positions.length ? bounds(t.positions) : bounds(m.cage.positions) };
+}
+
+/** Parses, plans and uploads a cage; on any error the model on screen stays and the error shows. */
+async function load(name: string, key: string, read: () => Promise<Cage> | Cage): Promise<boolean> {
+  const seq = ++loadSeq;
+  const stale = () => seq !== loadSeq;
+  state.loading = true;
+  try {
+    progress(`Opening ${name}…`);
+    await paint();
+    const cage = await read();
+    if (numFaces(cage) === 0) throw new CcError('parse', 'no faces: nothing to subdivide', { file: name });
+    if (stale()) return false;
+    progress(`Building the patch plan (${numFaces(cage)} faces, ${numVertices(cage)} vertices)…`);
+    await paint();
+    const base = buildTopology(cage, { file: name }).level;
+    const plan = buildPlan(cage);
+    if (stale()) return false;
+    progress(`Compiling the subdivision tables of ${plan.faceKind.length} faces…`);
+    await paint();
+    const descent = compileDescent(plan);
+    if (stale()) return false;
+    progress('Uploading to the GPU…');
+    await paint();
+    const nonQuads = plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon);
+    const m = { name, key, cage, plan, descent, base, nonQuads };
+    const made = await createSubdivision(m);
+    if (stale() || lost) {
+      made.sub.destroy();
+      return false;
+    }
+    installModel({ ...m, box: made.box }, made, true);
+    clearError();
+    state.loads++;
+    return true;
+  } catch (e) {
+    if (!stale() && !lost) {
+      showError(`Could not open ${name}: ${describe(e)}`);
+      if (model) picker.value = model.key;
+    }
+    return false;
+  } finally {
+    if (!stale()) {
+      state.loading = false;
+      progress('');
+    }
+  }
+}
+
+function installModel(m: Model, made: { sub: GpuSubdivision }, frame: boolean): void {
+  subdivision?.destroy();
+  subdivision = made.sub;
+  model = m;
+  state.model = m.name;
+  state.stats = null;
+  adaptiveUnread = null;
+  picker.value = m.key;
+  animated = new Float64Array(m.cage.positions.length);
+  cageChanged = true;
+  gpu!.creases.setCage(m.cage);
+  gpu!.timer?.reset();
+  // K must be even on cages with triangles or n-gons (their ptex faces get K/2).
+  segmentsInput.min = m.nonQuads ? '2' : '1';
+  segmentsInput.step = m.nonQuads ? '2' : '1';
+  if (m.nonQuads && Number(segmentsInput.value) % 2) segmentsInput.value = String(Number(segmentsInput.value) + 1);
+  settingsChanged();
+  if (frame) orbit.frame(m.box, canvasSize().width, canvasSize().height);
+  $('stat-cage').textContent = `${numVertices(m.cage)} vertices, ${numFaces(m.cage)} faces`;
+}
+
+function addOption(group: HTMLOptGroupElement, value: string, label: string): void {
+  const o = document.createElement('option');
+  o.value = value;
+  o.textContent = label;
+  group.append(o);
+}
+
+function optGroup(label: string): HTMLOptGroupElement {
+  const g = document.createElement('optgroup');
+  g.label = label;
+  picker.append(g);
+  return g;
+}
+
+/** The dev server lists ../shared/meshes at meshes/index.json; a static build has none (built-ins only). */
+async function listSharedMeshes(): Promise<void> {
+  let files: string[] = [];
+  try {
+    const r = await fetch(new URL('meshes/index.json', document.baseURI));
+    if (r.ok && (r.headers.get('content-type') ?? '').includes('json')) files = ((await r.json()) as { meshes?: string[] }).meshes ?? [];
+  } catch {
+    return; // not served: built-ins only
+  }
+  const groups = new Map<string, HTMLOptGroupElement>();
+  for (const f of files) {
+    const folder = f.includes('/') ? f.slice(0, f.lastIndexOf('/')) : '';
+    if (!groups.has(folder)) groups.set(folder, optGroup(folder === 'models' ? 'Models' : folder === 'opensubdiv' ? 'OpenSubdiv shapes' : folder || 'Meshes'));
+    addOption(groups.get(folder)!, `mesh:${f}`, f.slice(f.lastIndexOf('/') + 1).replace(/\.obj$/, ''));
+  }
+  if (model) picker.value = model.key;
+}
+
+async function fetchCage(path: string, name: string): Promise<Cage> {
+  const r = await fetch(new URL(`meshes/${path}`, document.baseURI));
+  if (!r.ok) throw new CcError('io', `HTTP ${r.status} ${r.statusText}`, { file: name });
+  return parseObj(await r.text(), { file: name }).cage;
+}
+
+function pick(key: string): void {
+  const label = picker.selectedOptions[0]?.textContent ?? key;
+  if (key.startsWith('builtin:')) void load(key.slice(8), key, () => BUILTIN_CAGES[key.slice(8)]!());
+  else if (key.startsWith('mesh:')) void load(key.slice(5).split('/').pop()!, key, () => fetchCage(key.slice(5), key.slice(5).split('/').pop()!));
+  else if (opened.has(key)) void load(label, key, () => opened.get(key)!);
+}
+
+let openedGroup: HTMLOptGroupElement | null = null;
+let openedCount = 0;
+
+/** A local OBJ (file dialog or drop): on success it joins the picker under "Opened". */
+async function openFile(file: File): Promise<void> {
+  const key = `local:${++openedCount}`;
+  const read: { cage?: Cage } = {};
+  const ok = await load(file.name, key, async () => (read.cage = parseObj(await file.text(), { file: file.name }).cage));
+  if (!ok || !read.cage) return;
+  opened.set(key, read.cage);
+  openedGroup ??= optGroup('Opened');
+  addOption(openedGroup, key, file.name);
+  picker.value = key;
+}
+
+// ---------------------------------------------------------------------------------------
+// The frame loop: draw when something changed (or every frame while animating), one frame in flight
+
+const orbit = new Orbit(() => (dirty = true));
+let settings = state.settings;
+let dirty = true;
+let inFlight = false;
+/** setCage was called since the last encode: the next encode runs the subdivision pass. */
+let cageChanged = false;
+let animated = new Float64Array(0);
+let pendingSize: { width: number; height: number } | null = null;
+let lastDrawn = 0;
+let frameMs: number | null = null;
+/** Adaptive: the settings of the last encode whose triangle count is not read back yet. */
+let adaptiveUnread: Stats | null = null;
+let statsReading = false;
+let lastStatsRead = -Infinity;
+let lastOverlay = -Infinity;
+
+function canvasSize(): { width: number; height: number } {
+  return pendingSize ?? { width: canvas.width, height: canvas.height };
+}
+
+function settingsChanged(): void {
+  const was = settings;
+  settings = state.settings = readSettings();
+  if (model?.nonQuads && settings.segments % 2) settings.segments++;
+  $('segments-value').textContent = String(settings.segments);
+  $('error-px-value').textContent = settings.errorPx.toFixed(1);
+  $('row-segments').hidden = settings.mode !== 'fixed';
+  $('row-error').hidden = settings.mode !== 'adaptive';
+  if (was.animate && !settings.animate && model && subdivision) {
+    subdivision.setCage(model.cage.positions); // back to the cage at rest
+    gpu?.creases.update(model.cage.positions);
+    cageChanged = true;
+  }
+  dirty = true;
+}
+
+/** A gentle per-vertex sine wobble of the cage (1.5 % of its size), every frame while animating. */
+function wobble(m: Model, now: number): Float64Array {
+  const p = m.cage.positions;
+  const a = 0.015 * Math.hypot(m.box.max[0] - m.box.min[0], m.box.max[1] - m.box.min[1], m.box.max[2] - m.box.min[2]);
+  const t = now / 1000;
+  for (let i = 0; i < p.length; i++) animated[i] = p[i]! + a * Math.sin(2.2 * t + 0.9 * i);
+  return animated;
+}
+
+function draw(now: number): void {
+  if (!gpu || !subdivision || !model || lost || inFlight || !(dirty || settings.animate)) return;
+  const { device, renderer, creases, timer } = gpu;
+  if (pendingSize) {
+    canvas.width = pendingSize.width;
+    canvas.height = pendingSize.height;
+    renderer.resize(pendingSize.width, pendingSize.height);
+    pendingSize = null;
+  }
+  dirty = false;
+  const width = canvas.width;
+  const height = canvas.height;
+  if (settings.animate) {
+    const p = wobble(model, now);
+    subdivision.setCage(p);
+    creases.update(p);
+    cageChanged = true;
+  }
+  const camera = orbit.camera(width, height);
+  const vp = viewProjection(camera, width, height);
+  const encoder = device.createCommandEncoder({ label: 'viewer frame' });
+  const timestampWrites = timer?.begin(now);
+  let tessellated = true;
+  if (settings.mode === 'fixed') {
+    const r = subdivision.encode(encoder, { segments: settings.segments, timestampWrites });
+    tessellated = r.segments > 0;
+    adaptiveUnread = null;
+    state.stats = { model: model.name, mode: 'fixed', segments: settings.segments, segmentsUsed: r.segments, vertices: r.vertices, triangles: r.triangles };
+  } else {
+    subdivision.encodeAdaptive(encoder, { viewProjection: vp, eye: camera.eye, width, height, errorPx: settings.errorPx, timestampWrites });
+    adaptiveUnread = { model: model.name, mode: 'adaptive', errorPx: settings.errorPx, vertices: 0, triangles: 0 };
+  }
+  const view = gpu.context.getCurrentTexture().createView();
+  renderer.encode(encoder, subdivision.buffers, { camera }, { wireframe: settings.wireframe, colorMode: settings.color, target: view });
+  if (settings.creases) creases.encode(encoder, view, vp);
+  timer?.resolve(encoder);
+  device.queue.submit([encoder.finish()]);
+  timer?.read(cageChanged, tessellated, () => (lastOverlay = -Infinity));
+  cageChanged = false;
+  inFlight = true;
+  const done = () => {
+    inFlight = false;
+    state.frames++;
+  };
+  device.queue.onSubmittedWorkDone().then(done, done);
+  frameMs = lastDrawn && now - lastDrawn < 1000 ? (frameMs ?? now - lastDrawn) * 0.8 + (now - lastDrawn) * 0.2 : frameMs;
+  lastDrawn = now;
+  state.camera = camera;
+  state.width = width;
+  state.height = height;
+}
+
+/** Adaptive output sizes are known only on the GPU: read back at most 4 times a second, never waited on. */
+function readAdaptiveStats(now: number): void {
+  if (!adaptiveUnread || statsReading || lost || !subdivision || now - lastStatsRead < 250) return;
+  const info = adaptiveUnread;
+  const sub = subdivision;
+  adaptiveUnread = null;
+  statsReading = true;
+  lastStatsRead = now;
+  // The copy is recorded now, after the frame that encoded `info`: it reads that frame's totals.
+  sub.readStats().then(
+    (s) => {
+      statsReading = false;
+      if (sub === subdivision) state.stats = { ...info, vertices: s.vertices, triangles: s.overflow ? 0 : s.triangles, overflow: s.overflow };
+    },
+    () => (statsReading = false),
+  );
+}
+
+function formatMs(ms: number | null): string {
+  if (ms === null) return '—';
+  return ms < 1 ? `${(ms * 1000).toFixed(0)} µs` : `${ms.toFixed(2)} ms`;
+}
+
+function updateOverlay(now: number): void {
+  if (now - lastOverlay < 250) return;
+  lastOverlay = now;
+  $('stat-adapter').textContent = state.adapter || '—';
+  const s = state.stats;
+  const fmt = (n: number) => n.toLocaleString('en-US');
+  $('stat-output').textContent = !s
+    ? '—'
+    : s.overflow
+      ? 'over the triangle budget: nothing drawn'
+      : `${fmt(s.vertices)} vertices, ${fmt(s.triangles)} triangles` + (s.segmentsUsed !== undefined && s.segmentsUsed !== s.segments ? ` (K lowered to ${s.segmentsUsed} to fit)` : '');
+  const timer = gpu?.timer;
+  state.timings.subdivisionMs = timer?.subdivisionMs ?? null;
+  state.timings.tessellationMs = timer?.tessellationMs ?? null;
+  $('stat-subdivision').textContent = !timer ? 'n/a (no timestamp-query)' : formatMs(timer.subdivisionMs) + (timer.subdivisionMs !== null && !settings.animate ? ' (last run)' : '');
+  $('stat-tessellation').textContent = !timer ? 'n/a (no timestamp-query)' : formatMs(timer.tessellationMs);
+  const recent = now - lastDrawn < 1000;
+  $('stat-frame').textContent = recent && frameMs !== null ? `${frameMs.toFixed(1)} ms (${(1000 / frameMs).toFixed(0)} fps)` : 'idle';
+}
+
+function tick(now: number): void {
+  requestAnimationFrame(tick);
+  try {
+    draw(now);
+  } catch (e) {
+    dirty = false;
+    if (!lost) showError(`Drawing failed: ${describe(e)}`);
+  }
+  readAdaptiveStats(now);
+  updateOverlay(now);
+}
+
+// ---------------------------------------------------------------------------------------
+// Start
+
+function watchSize(): void {
+  const max = () => gpu?.device.limits.maxTextureDimension2D ?? 8192;
+  const set = (w: number, h: number) => {
+    const width = Math.max(1, Math.min(max(), Math.round(w)));
+    const height = Math.max(1, Math.min(max(), Math.round(h)));
+    if (width === canvas.width && height === canvas.height) pendingSize = null;
+    else pendingSize = { width, height };
+    dirty = true;
+  };
+  set(canvas.clientWidth * devicePixelRatio, canvas.clientHeight * devicePixelRatio);
+  const observer = new ResizeObserver(([e]) => {
+    const box = e?.devicePixelContentBoxSize?.[0];
+    if (box) set(box.inlineSize, box.blockSize);
+    else if (e) set(e.contentRect.width * devicePixelRatio, e.contentRect.height * devicePixelRatio);
+  });
+  try {
+    observer.observe(canvas, { box: 'device-pixel-content-box' });
+  } catch {
+    observer.observe(canvas);
+  }
+}
+
+function wireUi(): void {
+  // Small screens start with the panel folded (its summary opens it).
+  if (matchMedia('(max-width: 560px)').matches) document.querySelector('details')!.open = false;
+  const builtin = $<HTMLOptGroupElement>('group-builtin');
+  for (const name of Object.keys(BUILTIN_CAGES)) addOption(builtin, `builtin:${name}`, name);
+  form.addEventListener('input', settingsChanged);
+  form.addEventListener('change', settingsChanged);
+  form.addEventListener('submit', (e) => e.preventDefault());
+  picker.addEventListener('change', (e) => {
+    e.stopPropagation();
+    pick(picker.value);
+  });
+  fileInput.addEventListener('change', (e) => {
+    e.stopPropagation();
+    const f = fileInput.files?.[0];
+    if (f) void openFile(f);
+    fileInput.value = '';
+  });
+  $('reset').addEventListener('click', () => model && orbit.frame(model.box, canvasSize().width, canvasSize().height));
+  // Drop an OBJ anywhere on the window.
+  const hasFiles = (e: DragEvent) => e.dataTransfer?.types.includes('Files') ?? false;
+  window.addEventListener('dragover', (e) => {
+    if (!hasFiles(e)) return;
+    e.preventDefault();
+    document.body.classList.add('dropping');
+  });
+  window.addEventListener('dragleave', (e) => {
+    if (e.relatedTarget === null) document.body.classList.remove('dropping');
+  });
+  window.addEventListener('drop', (e) => {
+    e.preventDefault();
+    document.body.classList.remove('dropping');
+    const f = e.dataTransfer?.files[0];
+    if (f) void openFile(f);
+  });
+  orbit.attach(canvas);
+}
+
+async function main(): Promise<void> {
+  if (!('gpu' in navigator) || !navigator.gpu) {
+    noWebGpu('This browser does not offer WebGPU (navigator.gpu is missing).');
+    return;
+  }
+  watchSize();
+  try {
+    gpu = await createGpu();
+  } catch (e) {
+    noWebGpu(`WebGPU could not start: ${describe(e)}`);
+    return;
+  }
+  wireUi();
+  requestAnimationFrame(tick);
+  void listSharedMeshes();
+  await load('creased-cube', 'builtin:creased-cube', () => BUILTIN_CAGES['creased-cube']!());
+}
+
+void main();
