@@ -60,7 +60,7 @@ function readSettings(): Settings {
     mode: data.get('mode') === 'adaptive' ? 'adaptive' : 'fixed',
     segments: Number(segmentsInput.value),
     errorPx: Number(errorInput.value),
-    color: data.get('color') === 'regions' ? 'regions' : 'shaded',
+    color: (['regions', 'factors', 'normals'] as const).find((c) => c === data.get('color')) ?? 'shaded',
     wireframe: $<HTMLInputElement>('wireframe').checked,
     creases: $<HTMLInputElement>('creases').checked,
     animate: $<HTMLInputElement>('animate').checked,

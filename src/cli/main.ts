@@ -49,7 +49,7 @@ commands:
                                        on the GPU when WebGPU is available (the default);
                                        --adaptive: factors from the camera, E px (0.5) error
   render IN.obj -o OUT.png [--size WxH] [--segments K | --adaptive [--error-px E]]
-         [--wireframe] [--color shaded|regions]
+         [--wireframe] [--color shaded|regions|factors|normals]
          [--camera eye=x,y,z,target=x,y,z,fov=deg] [--force]
                                        a picture of the limit surface (WebGPU); without a
                                        camera it frames the model
@@ -375,7 +375,7 @@ async function cmdRender(argv: string[]): Promise<void> {
   if (out === undefined) throw new UsageError('render needs an output file: -o OUT.png');
   if (!out.toLowerCase().endsWith('.png')) throw new UsageError(`render writes PNG: the output file must end in .png, got '${out}'`);
   const K = intOption(args, 'segments', 1, 1024, 8);
-  const colorMode = choice(args, 'color', { shaded: 'shaded', regions: 'regions' } as const) ?? 'shaded';
+  const colorMode = choice(args, 'color', { shaded: 'shaded', regions: 'regions', factors: 'factors', normals: 'normals' } as const) ?? 'shaded';
   const { width, height } = parseSize(str(args, 'size') ?? '1024x768');
   const camera: Partial<Camera> = str(args, 'camera') !== undefined ? parseCamera(str(args, 'camera')!) : {};
   const { cage, plan } = loadPlan(input, args);

@@ -49,7 +49,8 @@ export const REGION_PALETTE: readonly (readonly [number, number, number])[] = Ob
 /** The shaded mode's surface colour (that of src/node/raster.ts). */
 export const DEFAULT_MATERIAL: readonly [number, number, number] = [0.8, 0.8, 0.82];
 
-export type ColorMode = 'shaded' | 'regions';
+export type ColorMode = 'shaded' | 'regions' | 'factors' | 'normals';
+const COLOR_MODES: readonly ColorMode[] = ['shaded', 'regions', 'factors', 'normals'];
 
 /** What a draw reads; every buffer is the caller's (the renderer never destroys them). */
 export interface SurfaceBuffers {
@@ -80,7 +81,7 @@ export interface RenderOptions {
    * size and `format`, RENDER_ATTACHMENT) instead of `colorTexture`. Default: `colorTexture`.
    */
   target?: GPUTextureView;
-  /** 'shaded' (default): the material colour; 'regions': the palette colour of each triangle's code. */
+  /** 'shaded' (default): the material colour; 'regions': the palette colour of each triangle's code; 'factors': a heat map of its tessellation factor (triangleInfo bits 8–15); 'normals': the unit normal as a colour. */
   colorMode?: ColorMode;
 }
 
@@ -205,13 +206,13 @@ export class SurfaceRenderer {
       light = len > 0 ? [-f[0]! / len, -f[1]! / len, -f[2]! / len, 1] : [view.eye[0]!, view.eye[1]!, view.eye[2]!, 0];
     }
     const colorMode = options.colorMode ?? 'shaded';
-    if (colorMode !== 'shaded' && colorMode !== 'regions') throw new CcError('option', `colour mode must be 'shaded' or 'regions', got '${String(colorMode)}'`);
+    if (!COLOR_MODES.includes(colorMode)) throw new CcError('option', `colour mode must be one of ${COLOR_MODES.join(', ')}, got '${String(colorMode)}'`);
     const data = new ArrayBuffer(UNIFORM_BYTES);
     const f = new Float32Array(data);
     const m = new Uint32Array(data);
     f.set(vp, 0);
     f.set(light, 16);
-    m.set([options.wireframe ? 1 : 0, colorMode === 'regions' ? 1 : 0, 0, 0], 20);
+    m.set([options.wireframe ? 1 : 0, COLOR_MODES.indexOf(colorMode), 0, 0], 20);
     f.set([...this.material, 1], 24);
     f.set([0.5, 0.35, 0, 0], 28); // line half-width 0.5 px, line colour 0.35 × surface (raster.ts)
     REGION_PALETTE.forEach((c, i) => f.set([...c, 1], 32 + 4 * i));

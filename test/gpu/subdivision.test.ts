@@ -15,6 +15,8 @@ import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import type { Cage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
 import { requestNodeDevice } from '../../src/node/gpu.js';
+import { renderToRgb } from '../../src/node/renderPng.js';
+import { bounds } from '../../src/gpu/camera.js';
 import { compileDescent } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { tessellateUniform } from '../../src/tess/uniform.js';
@@ -245,6 +247,33 @@ describe.skipIf(skip)('GPU budgets and animation', () => {
     const c = BUILTIN_CAGES.torus!();
     const plan = buildPlan(c);
     expect(() => new GpuSubdivision(device, plan, buildTopology(c).level, { maxBufferBytes: 64 })).toThrow(/more than this device allows/);
+  });
+});
+
+describe.skipIf(skip)('colour modes of the GPU output', () => {
+  test("'factors' shows the tessellation factor (K = 2 blue, K = 32 red); 'normals' the normal (facing the eye: blue)", async () => {
+    const c = BUILTIN_CAGES.cube!();
+    const plan = buildPlan(c);
+    const gpu = new GpuSubdivision(device, plan, buildTopology(c).level);
+    try {
+      gpu.setCage(c.positions);
+      const centre = async (K: number, colorMode: 'factors' | 'normals') => {
+        await run(gpu, K);
+        const box = bounds((await gpu.readTessellation()).positions);
+        const rgb = await renderToRgb(device, { ...gpu.buffers, bounds: box }, { width: 32, height: 24, colorMode });
+        const at = 3 * (12 * 32 + 16);
+        return [rgb[at]!, rgb[at + 1]!, rgb[at + 2]!];
+      };
+      const low = await centre(2, 'factors');
+      const high = await centre(32, 'factors');
+      expect(low[2]).toBeGreaterThan(low[0]!); // blue end
+      expect(high[0]).toBeGreaterThan(high[2]!); // red end
+      const n = await centre(4, 'normals');
+      expect(n[2]).toBeGreaterThan(200); // normal ≈ +Z (toward the default eye) → (128, 128, 255)
+      expect(Math.abs(n[0]! - 128)).toBeLessThan(40);
+    } finally {
+      gpu.destroy();
+    }
   });
 });
 

@@ -428,7 +428,7 @@ fn writeAdaptive(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_in
   for (var c = 0u; c < domains; c++) {
     let sides = domainSides(f, c);
     let cells = (m - 2u) * (m - 2u);
-    let code = regionCode(kind, p0 + c, 0.5, 0.5);
+    let code = regionCode(kind, p0 + c, 0.5, 0.5) | (min(m, 255u) << 8u);
     for (var idx = lid; idx < cells; idx += 64u) {
       let i = idx % (m - 2u) + 1u;
       let j = idx / (m - 2u) + 1u;

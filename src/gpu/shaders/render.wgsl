@@ -8,7 +8,10 @@
 //               bits 0–2  region code, for the 'regions' colour mode (palette below)
 //               bits 3–4  hidden edge for the wireframe: 0 none, k = 1..3 the edge opposite
 //                         corner k − 1 (a quad's diagonal)
-//               bits 5–31 free for the producer's own use (ignored here)
+//               bits 5–7  free
+//               bits 8–15 the triangle's tessellation factor (its domain's K or interior
+//                         factor m, capped at 255), for the 'factors' heat map
+//               bits 16–31 free for the producer's own use (ignored here)
 //
 // Shading: a headlight — light from the eye along the view direction, as src/node/raster.ts
 // does it (a point light at the eye where no view direction is known) — with Blinn-Phong (light
@@ -33,7 +36,7 @@
 struct Uniforms {
   viewProjection: mat4x4<f32>,
   light: vec4<f32>,        // w = 1: xyz unit direction towards the light; w = 0: xyz the eye (point light)
-  mode: vec4<u32>,         // x: wireframe (0/1), y: colour mode (0 shaded, 1 regions), zw reserved
+  mode: vec4<u32>,         // x: wireframe (0/1), y: colour mode (0 shaded, 1 regions, 2 factors, 3 normals), zw reserved
   material: vec4<f32>,     // rgb: the shaded mode's surface colour
   wire: vec4<f32>,         // x: line half-width in pixels, y: darkening factor on the line
   palette: array<vec4<f32>, 8>,
@@ -67,6 +70,11 @@ fn vs(@builtin(vertex_index) vertexIndex: u32) -> VertexOut {
   return out;
 }
 
+// Blue → cyan → green → yellow → red for t ∈ [0, 1].
+fn heat(t: f32) -> vec3<f32> {
+  return clamp(vec3<f32>(1.5 - abs(4.0 * t - 3.0), 1.5 - abs(4.0 * t - 2.0), 1.5 - abs(4.0 * t - 1.0)), vec3<f32>(0.0), vec3<f32>(1.0));
+}
+
 @fragment
 fn fs(in: VertexOut) -> @location(0) vec4<f32> {
   // Derivatives first, in uniform control flow.
@@ -87,7 +95,14 @@ fn fs(in: VertexOut) -> @location(0) vec4<f32> {
   if (u.mode.y == 1u) {
     base = u.palette[in.info & 7u].rgb;
   }
+  if (u.mode.y == 2u) {
+    // Heat map of the factor: log scale from 1 (dark blue) through 8 (green) to 64+ (red).
+    base = heat(clamp(log2(max(f32((in.info >> 8u) & 255u), 1.0)) / 6.0, 0.0, 1.0));
+  }
   var c = base * (0.15 + 0.7 * lambert) + vec3<f32>(0.15 * spec);
+  if (u.mode.y == 3u) {
+    c = 0.5 * n + vec3<f32>(0.5); // the unit normal as a colour, unlit
+  }
   if (u.mode.x == 1u) {
     // Distance in pixels to each edge (edge k is opposite corner k); the hidden one is far away.
     var d = in.barycentric / max(bw, vec3<f32>(1e-8));

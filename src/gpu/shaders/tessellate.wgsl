@@ -203,7 +203,7 @@ fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index
       let b = quadPoint(f, o, block, i + 1u, j).slot;
       let c = quadPoint(f, o, block, i + 1u, j + 1u).slot;
       let d = quadPoint(f, o, block, i, j + 1u).slot;
-      let code = regionCode(kind, p0, (f32(i) + 0.5) / f32(K), (f32(j) + 0.5) / f32(K));
+      let code = regionCode(kind, p0, (f32(i) + 0.5) / f32(K), (f32(j) + 0.5) / f32(K)) | (min(K, 255u) << 8u);
       writeTriangle(firstTriangle + 2u * idx, a, b, c, code | HIDE_EDGE_1);
       writeTriangle(firstTriangle + 2u * idx + 1u, a, c, d, code | HIDE_EDGE_2);
     }
@@ -228,7 +228,7 @@ fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index
     let b = subPoint(f, o, n, block, c, i + 1u, j).slot;
     let cc = subPoint(f, o, n, block, c, i + 1u, j + 1u).slot;
     let d = subPoint(f, o, n, block, c, i, j + 1u).slot;
-    let code = regionCode(kind, p0 + c, (f32(i) + 0.5) / f32(M), (f32(j) + 0.5) / f32(M));
+    let code = regionCode(kind, p0 + c, (f32(i) + 0.5) / f32(M), (f32(j) + 0.5) / f32(M)) | (min(M, 255u) << 8u);
     writeTriangle(firstTriangle + 2u * idx, a, b, cc, code | HIDE_EDGE_1);
     writeTriangle(firstTriangle + 2u * idx + 1u, a, cc, d, code | HIDE_EDGE_2);
   }
