@@ -251,6 +251,25 @@ describe.skipIf(skip)('GPU budgets and animation', () => {
 });
 
 describe.skipIf(skip)('colour modes of the GPU output', () => {
+  test('triangles in ring regions carry their ring level: deeper toward the extraordinary vertex', async () => {
+    const c = BUILTIN_CAGES.cube!();
+    const gpu = new GpuSubdivision(device, buildPlan(c), buildTopology(c).level);
+    try {
+      gpu.setCage(c.positions);
+      const r = await run(gpu, 16);
+      const info = new Uint32Array(await readBuffer(gpu.buffers.triangleInfo, 4 * r.triangles));
+      const levels = new Set<number>();
+      for (const w of info) if ((w & 7) === 5) levels.add((w >>> 16) & 15);
+      // K = 16 on a ring section of a Subdiv-1 face (level 1): samples reach 3 halvings.
+      // A ring region's root cell always splits: its triangles start at level 1.
+      expect(Math.max(...levels)).toBeGreaterThanOrEqual(3);
+      expect(Math.min(...levels)).toBe(1);
+      for (const w of info) expect((w >>> 8) & 255).toBe(16);
+    } finally {
+      gpu.destroy();
+    }
+  });
+
   test("'factors' shows the tessellation factor (K = 2 blue, K = 32 red); 'normals' the normal (facing the eye: blue)", async () => {
     const c = BUILTIN_CAGES.cube!();
     const plan = buildPlan(c);

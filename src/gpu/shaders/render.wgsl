@@ -11,7 +11,10 @@
 //               bits 5–7  free
 //               bits 8–15 the triangle's tessellation factor (its domain's K or interior
 //                         factor m, capped at 255), for the 'factors' heat map
-//               bits 16–31 free for the producer's own use (ignored here)
+//               bits 16–19 the ring level of ring/local regions (codes 5, 6): the 'regions'
+//                         colour darkens by 12 % per level past the first, so the halving toward an
+//                         extraordinary vertex shows
+//               bits 20–31 free for the producer's own use (ignored here)
 //
 // Shading: a headlight — light from the eye along the view direction, as src/node/raster.ts
 // does it (a point light at the eye where no view direction is known) — with Blinn-Phong (light
@@ -94,6 +97,9 @@ fn fs(in: VertexOut) -> @location(0) vec4<f32> {
   var base = u.material.rgb;
   if (u.mode.y == 1u) {
     base = u.palette[in.info & 7u].rgb;
+    if ((in.info & 7u) == 5u || (in.info & 7u) == 6u) {
+      base *= 1.0 - 0.12 * f32(min(max((in.info >> 16u) & 15u, 1u) - 1u, 6u));
+    }
   }
   if (u.mode.y == 2u) {
     // Heat map of the factor: log scale from 1 (dark blue) through 8 (green) to 64+ (red).

@@ -27,15 +27,40 @@ fn faceWord(f: u32, k: u32) -> u32 {
 }
 
 // Region colour code of the cell around (u, v) of a ptex face: the face kind (0 regular,
-// 1 Subdiv-1, 2 Subdiv-2, 3 triangle, 4 n-gon), or 5 in a ring region, 6 in a local one.
+// 1 Subdiv-1, 2 Subdiv-2, 3 triangle, 4 n-gon), or 5 in a ring region, 6 in a local one, those
+// two with their ring level in bits 16–19.
 fn regionCode(faceKind: u32, ptex: u32, u: f32, v: f32) -> u32 {
   let depth = plan[plan[H_PTEX] + 2u * ptex];
   let n = 1u << depth;
   let x = min(n - 1u, u32(floor(u * f32(n))));
   let y = min(n - 1u, u32(floor(v * f32(n))));
   let kind = plan[plan[H_REGION_KIND] + plan[plan[H_PTEX] + 2u * ptex + 1u] + y * n + x];
-  if (kind == 2u) { return 5u; }
-  if (kind == 3u) { return 6u; }
+  if (kind == 2u) { return 5u | (ringLevel(ptex, u, v) << 16u); }
+  if (kind == 3u) { return 6u | (ringLevel(ptex, u, v) << 16u); }
   return faceKind - 1u;
+}
+
+// How many times the cell tree of (u, v)'s region halves before it reaches a patch or an inner
+// cell (0..15): the ring level, for the 'regions' colouring (triangleInfo bits 16–19).
+fn ringLevel(ptex: u32, u: f32, v: f32) -> u32 {
+  let depth = plan[plan[H_PTEX] + 2u * ptex];
+  let n = 1u << depth;
+  let nf = f32(n);
+  let x = min(n - 1u, u32(floor(u * nf)));
+  let y = min(n - 1u, u32(floor(v * nf)));
+  var s = u * nf - f32(x);
+  var t = v * nf - f32(y);
+  var c = planI32(plan[H_REGION_CELL] + plan[plan[H_PTEX] + 2u * ptex + 1u] + y * n + x);
+  var level = 0u;
+  loop {
+    if (c < 0 || cellWord(c, 0u) != CELL_SPLIT || level >= 15u) { break; }
+    let qx = select(1u, 0u, s < 0.5);
+    let qy = select(1u, 0u, t < 0.5);
+    c = cellWord(c, 1u + qy * 2u + qx);
+    s = 2.0 * s - f32(qx);
+    t = 2.0 * t - f32(qy);
+    level++;
+  }
+  return level;
 }
 
