@@ -10,6 +10,7 @@
 import { CcError } from '../mesh/errors.js';
 import { CELL_STRIDE, CellKind, type Descent } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
+import { applyStencilRows } from '../plan/stencils.js';
 import { curveWeights } from './bspline.js';
 
 export class DescentEvaluator {
@@ -35,38 +36,9 @@ export class DescentEvaluator {
     if (cage.length !== plan.numBaseVertices * 3) {
       throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cage.length / 3}`);
     }
-    for (let i = 0; i < d.numPlanPoints; i++) {
-      let x = 0;
-      let y = 0;
-      let z = 0;
-      for (let k = plan.stencilOffsets[i]!; k < plan.stencilOffsets[i + 1]!; k++) {
-        const w = plan.stencilWeights[k]!;
-        const b = 3 * plan.stencilVertices[k]!;
-        x += w * cage[b]!;
-        y += w * cage[b + 1]!;
-        z += w * cage[b + 2]!;
-      }
-      P[3 * i] = x;
-      P[3 * i + 1] = y;
-      P[3 * i + 2] = z;
-    }
+    applyStencilRows(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, cage, P);
     // Waves in order (each reads only earlier ones; within a wave the order is free).
-    for (let i = 0; i < d.pointOffsets.length - 1; i++) {
-      let x = 0;
-      let y = 0;
-      let z = 0;
-      for (let k = d.pointOffsets[i]!; k < d.pointOffsets[i + 1]!; k++) {
-        const w = d.pointWeights[k]!;
-        const b = 3 * d.pointSources[k]!;
-        x += w * P[b]!;
-        y += w * P[b + 1]!;
-        z += w * P[b + 2]!;
-      }
-      const at = 3 * (d.numPlanPoints + i);
-      P[at] = x;
-      P[at + 1] = y;
-      P[at + 2] = z;
-    }
+    applyStencilRows(d.pointOffsets, d.pointSources, d.pointWeights, P, P, d.numPlanPoints);
   }
 
   /**

@@ -12,11 +12,13 @@
  * the article; refined local meshes are cached per region, so many samples cost little more
  * than one.
  */
-import { type Cage, type SubdivisionOptions, makeCage } from '../mesh/cage.js';
+import type { Cage, SubdivisionOptions } from '../mesh/cage.js';
 import { CcError } from '../mesh/errors.js';
 import { type Plan, RegionKind } from '../plan/plan.js';
 import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, ringIsClean } from '../plan/regular.js';
 import { interpolateLevel } from '../refine/interpolate.js';
+import { neighbourhoodCage, planLocalCage } from '../plan/localMesh.js';
+import { applyStencilRows } from '../plan/stencils.js';
 import { refineTopology } from '../refine/refineLevel.js';
 import { applyWeights, limitIsExact, limitPositionWeights, limitTangentWeights } from '../plan/limitMasks.js';
 import { buildTopology } from '../topology/build.js';
@@ -85,23 +87,7 @@ export class LimitEvaluator {
       throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cagePositions.length / 3}`);
     }
     // The subdivision pass of the CPU mirror: every plan point from its stencil.
-    const n = plan.stencilOffsets.length - 1;
-    const pts = this.points;
-    for (let i = 0; i < n; i++) {
-      let x = 0;
-      let y = 0;
-      let z = 0;
-      for (let k = plan.stencilOffsets[i]!; k < plan.stencilOffsets[i + 1]!; k++) {
-        const w = plan.stencilWeights[k]!;
-        const b = 3 * plan.stencilVertices[k]!;
-        x += w * cagePositions[b]!;
-        y += w * cagePositions[b + 1]!;
-        z += w * cagePositions[b + 2]!;
-      }
-      pts[3 * i] = x;
-      pts[3 * i + 1] = y;
-      pts[3 * i + 2] = z;
-    }
+    applyStencilRows(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, cagePositions, this.points);
     this.roots.clear();
     this.nodesBuilt = 0;
   }
@@ -193,21 +179,7 @@ export class LimitEvaluator {
       positions[3 * i + 1] = this.points[3 * p + 1]!;
       positions[3 * i + 2] = this.points[3 * p + 2]!;
     }
-    const faces: number[][] = [];
-    for (let f = plan.localFaceOffsets[mesh]!; f < plan.localFaceOffsets[mesh + 1]!; f++) {
-      faces.push(Array.from(plan.localFaceVertices.subarray(plan.localFaceVertexOffsets[f]!, plan.localFaceVertexOffsets[f + 1]!)));
-    }
-    const c0 = plan.localCreaseOffsets[mesh]!;
-    const c1 = plan.localCreaseOffsets[mesh + 1]!;
-    const k0 = plan.localCornerOffsets[mesh]!;
-    const k1 = plan.localCornerOffsets[mesh + 1]!;
-    const cage = makeCage(positions, faces, {
-      creaseVertices: plan.localCreaseVertices.slice(2 * c0, 2 * c1),
-      creaseSharpness: plan.localCreaseSharpness.slice(c0, c1),
-      cornerVertices: plan.localCornerVertices.slice(k0, k1),
-      cornerSharpness: plan.localCornerSharpness.slice(k0, k1),
-      options: this.miniOptions,
-    });
+    const cage = planLocalCage(plan, mesh, positions, this.miniOptions);
     node = this.node(cage, absLevel, plan.localAnchor[mesh]!);
     this.roots.set(mesh, node);
     return node;
@@ -270,48 +242,7 @@ export class LimitEvaluator {
 
   /** A local mesh of the given faces of a level, with that level's sharpness as tags. */
   private extract(lv: Level, P: Float64Array, faces: number[], absLevel: number, anchor: number): { node: MiniNode; faceOf: Map<number, number> } {
-    const localOf = new Map<number, number>();
-    const faceOf = new Map<number, number>();
-    const localFaces: number[][] = [];
-    const edges = new Set<number>();
-    for (const f of faces) {
-      faceOf.set(f, localFaces.length);
-      const face: number[] = [];
-      for (let q = lv.faceOffsets[f]!; q < lv.faceOffsets[f + 1]!; q++) {
-        const v = lv.faceVertices[q]!;
-        if (!localOf.has(v)) localOf.set(v, localOf.size);
-        face.push(localOf.get(v)!);
-        edges.add(lv.faceEdges[q]!);
-      }
-      localFaces.push(face);
-    }
-    const positions = new Float64Array(3 * localOf.size);
-    const cornerVertices: number[] = [];
-    const cornerSharpness: number[] = [];
-    for (const [v, i] of localOf) {
-      positions[3 * i] = P[3 * v]!;
-      positions[3 * i + 1] = P[3 * v + 1]!;
-      positions[3 * i + 2] = P[3 * v + 2]!;
-      if (lv.vertexSharpness[v]! > 0) {
-        cornerVertices.push(i);
-        cornerSharpness.push(lv.vertexSharpness[v]!);
-      }
-    }
-    const creaseVertices: number[] = [];
-    const creaseSharpness: number[] = [];
-    for (const e of edges) {
-      if (lv.edgeSharpness[e]! > 0) {
-        creaseVertices.push(localOf.get(lv.edgeVertices[2 * e]!)!, localOf.get(lv.edgeVertices[2 * e + 1]!)!);
-        creaseSharpness.push(lv.edgeSharpness[e]!);
-      }
-    }
-    const cage = makeCage(positions, localFaces, {
-      creaseVertices: Uint32Array.from(creaseVertices),
-      creaseSharpness: Float32Array.from(creaseSharpness),
-      cornerVertices: Uint32Array.from(cornerVertices),
-      cornerSharpness: Float32Array.from(cornerSharpness),
-      options: this.miniOptions,
-    });
+    const { cage, localOf, faceOf } = neighbourhoodCage(lv, faces, P, this.miniOptions);
     return { node: this.node(cage, absLevel, anchor >= 0 ? localOf.get(anchor)! : -1), faceOf };
   }
 

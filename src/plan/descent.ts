@@ -22,7 +22,6 @@
  * masks, same short cuts — so that the GPU and the CPU evaluate the same surface; the test
  * test/eval/descent.test.ts holds them together.
  */
-import { makeCage } from '../mesh/cage.js';
 import type { SubdivisionOptions } from '../mesh/cage.js';
 import { refineTopology } from '../refine/refineLevel.js';
 import { buildTopology } from '../topology/build.js';
@@ -32,6 +31,7 @@ import { type VertexWeights, limitIsExact, limitPositionWeights, limitTangentWei
 import { type Plan, RegionKind } from './plan.js';
 import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, ringIsClean } from './regular.js';
 import { StencilBuilder } from './stencils.js';
+import { neighbourhoodCage, planLocalCage } from './localMesh.js';
 
 /** Cell kinds (`Descent.cells[CELL_STRIDE·c]`). */
 export const CellKind = { Patch: 1, Split: 2, Inner: 3 } as const;
@@ -183,47 +183,9 @@ export function compileDescent(plan: Plan): Descent {
 
   /** The child neighbourhood of node's refinement, as in LimitEvaluator.extract. */
   const extract = (node: Node, faces: number[], anchor: number): { node: Node; faceOf: Map<number, number> } => {
-    const lv = node.refined!.level;
-    const localOf = new Map<number, number>();
-    const faceOf = new Map<number, number>();
-    const localFaces: number[][] = [];
-    const edges = new Set<number>();
-    for (const f of faces) {
-      faceOf.set(f, localFaces.length);
-      const face: number[] = [];
-      for (let q = lv.faceOffsets[f]!; q < lv.faceOffsets[f + 1]!; q++) {
-        const v = lv.faceVertices[q]!;
-        if (!localOf.has(v)) localOf.set(v, localOf.size);
-        face.push(localOf.get(v)!);
-        edges.add(lv.faceEdges[q]!);
-      }
-      localFaces.push(face);
-    }
+    const { cage, localOf, faceOf } = neighbourhoodCage(node.refined!.level, faces, null, miniOptions);
     const pts = new Int32Array(localOf.size);
-    const cornerVertices: number[] = [];
-    const cornerSharpness: number[] = [];
-    for (const [v, i] of localOf) {
-      pts[i] = refinedPoint(node, v);
-      if (lv.vertexSharpness[v]! > 0) {
-        cornerVertices.push(i);
-        cornerSharpness.push(lv.vertexSharpness[v]!);
-      }
-    }
-    const creaseVertices: number[] = [];
-    const creaseSharpness: number[] = [];
-    for (const e of edges) {
-      if (lv.edgeSharpness[e]! > 0) {
-        creaseVertices.push(localOf.get(lv.edgeVertices[2 * e]!)!, localOf.get(lv.edgeVertices[2 * e + 1]!)!);
-        creaseSharpness.push(lv.edgeSharpness[e]!);
-      }
-    }
-    const cage = makeCage(new Float64Array(3 * localOf.size), localFaces, {
-      creaseVertices: Uint32Array.from(creaseVertices),
-      creaseSharpness: Float32Array.from(creaseSharpness),
-      cornerVertices: Uint32Array.from(cornerVertices),
-      cornerSharpness: Float32Array.from(cornerSharpness),
-      options: miniOptions,
-    });
+    for (const [v, i] of localOf) pts[i] = refinedPoint(node, v);
     const child = makeNode(buildTopology(cage).level, pts, node.absLevel + 1, node.depth + 1, anchor >= 0 ? localOf.get(anchor)! : -1);
     return { node: child, faceOf };
   };
@@ -313,24 +275,8 @@ export function compileDescent(plan: Plan): Descent {
   // Roots: one node per local mesh of the plan, over plan points.
   const rootOf = (mesh: number, absLevel: number): Node => {
     const v0 = plan.localVertexOffsets[mesh]!;
-    const nv = plan.localVertexOffsets[mesh + 1]! - v0;
-    const faces: number[][] = [];
-    for (let f = plan.localFaceOffsets[mesh]!; f < plan.localFaceOffsets[mesh + 1]!; f++) {
-      faces.push(Array.from(plan.localFaceVertices.subarray(plan.localFaceVertexOffsets[f]!, plan.localFaceVertexOffsets[f + 1]!)));
-    }
-    const c0 = plan.localCreaseOffsets[mesh]!;
-    const c1 = plan.localCreaseOffsets[mesh + 1]!;
-    const k0 = plan.localCornerOffsets[mesh]!;
-    const k1 = plan.localCornerOffsets[mesh + 1]!;
-    const cage = makeCage(new Float64Array(3 * nv), faces, {
-      creaseVertices: plan.localCreaseVertices.slice(2 * c0, 2 * c1),
-      creaseSharpness: plan.localCreaseSharpness.slice(c0, c1),
-      cornerVertices: plan.localCornerVertices.slice(k0, k1),
-      cornerSharpness: plan.localCornerSharpness.slice(k0, k1),
-      options: miniOptions,
-    });
-    const pts = Int32Array.from(plan.localVertexPoints.subarray(v0, v0 + nv));
-    return makeNode(buildTopology(cage).level, pts, absLevel, 0, plan.localAnchor[mesh]!);
+    const pts = Int32Array.from(plan.localVertexPoints.subarray(v0, plan.localVertexOffsets[mesh + 1]!));
+    return makeNode(buildTopology(planLocalCage(plan, mesh, null, miniOptions)).level, pts, absLevel, 0, plan.localAnchor[mesh]!);
   };
 
   const nR = plan.regionKind.length;

@@ -147,3 +147,33 @@ export class StencilBuilder {
     }
   }
 }
+
+/**
+ * Applies a CSR table of stencils to 3-vectors: row i writes dst[3·(at + i) ..] = Σ weight ·
+ * src[3·source ..]. src may be dst when every row reads only earlier rows (the descent's waves).
+ */
+export function applyStencilRows(
+  offsets: ArrayLike<number>,
+  sources: ArrayLike<number>,
+  weights: ArrayLike<number>,
+  src: Float64Array,
+  dst: Float64Array,
+  at = 0,
+): void {
+  for (let i = 0; i < offsets.length - 1; i++) {
+    let x = 0;
+    let y = 0;
+    let z = 0;
+    for (let k = offsets[i]!; k < offsets[i + 1]!; k++) {
+      const w = weights[k]!;
+      const b = 3 * sources[k]!;
+      x += w * src[b]!;
+      y += w * src[b + 1]!;
+      z += w * src[b + 2]!;
+    }
+    const o = 3 * (at + i);
+    dst[o] = x;
+    dst[o + 1] = y;
+    dst[o + 2] = z;
+  }
+}

@@ -70,7 +70,7 @@ import { CcError } from '../mesh/errors.js';
 import type { LimitEvaluator } from '../eval/limit.js';
 import type { Plan } from '../plan/plan.js';
 import type { Level } from '../topology/level.js';
-import { type TessLayout, type Tessellation, tessLayout } from './uniform.js';
+import { type TessLayout, type Tessellation, sampleWriter, tessLayout } from './uniform.js';
 
 /** Tessellation factors: segments per base edge, interior density per base face. */
 export interface AdaptiveFactors {
@@ -213,17 +213,7 @@ export function tessellateAdaptive(plan: Plan, base: Level, evaluator: LimitEval
   const positions = new Float64Array(3 * counts.vertices);
   const normals = new Float64Array(3 * counts.vertices);
   const triangles = new Uint32Array(3 * counts.triangles);
-  const sample = new Float64Array(12);
-  const put = (index: number, ptex: number, u: number, v: number): void => {
-    evaluator.evaluate(ptex, u, v, sample);
-    const b = 3 * index;
-    positions[b] = sample[0]!;
-    positions[b + 1] = sample[1]!;
-    positions[b + 2] = sample[2]!;
-    normals[b] = sample[9]!;
-    normals[b + 1] = sample[10]!;
-    normals[b + 2] = sample[11]!;
-  };
+  const put = sampleWriter(evaluator, positions, normals);
   const edgeBase = layout.numUsedVertices - 1; // + edgeOffset + s
   /** Output index of the point t ∈ [0, k_e] steps along local edge k of the face at o (n corners), from corner k. */
   const along = (o: number, n: number, k: number, t: number): number => {

@@ -158,6 +158,21 @@ export function faceBlockOffsets(layout: TessLayout, base: Level, K: number): Ui
   return out;
 }
 
+/** put(index, ptex, u, v): the limit position and normal at (ptex, u, v) into output vertex `index`. */
+export function sampleWriter(evaluator: Pick<LimitEvaluator, 'evaluate'>, positions: Float64Array, normals: Float64Array): (index: number, ptex: number, u: number, v: number) => void {
+  const sample = new Float64Array(12);
+  return (index, ptex, u, v) => {
+    evaluator.evaluate(ptex, u, v, sample);
+    const b = 3 * index;
+    positions[b] = sample[0]!;
+    positions[b + 1] = sample[1]!;
+    positions[b + 2] = sample[2]!;
+    normals[b] = sample[9]!;
+    normals[b + 1] = sample[10]!;
+    normals[b + 2] = sample[11]!;
+  };
+}
+
 export function tessellateUniform(plan: Plan, base: Level, evaluator: LimitEvaluator, segments: number): Tessellation {
   const K = segments;
   if (!Number.isInteger(K) || K < 1 || K > 1024) throw new CcError('option', `segments must be an integer from 1 to 1024, got ${segments}`);
@@ -183,17 +198,7 @@ export function tessellateUniform(plan: Plan, base: Level, evaluator: LimitEvalu
   const positions = new Float64Array(3 * numOut);
   const normals = new Float64Array(3 * numOut);
   const triangles = new Uint32Array(3 * numTriangles);
-  const sample = new Float64Array(12);
-  const put = (index: number, ptex: number, u: number, v: number): void => {
-    evaluator.evaluate(ptex, u, v, sample);
-    const b = 3 * index;
-    positions[b] = sample[0]!;
-    positions[b + 1] = sample[1]!;
-    positions[b + 2] = sample[2]!;
-    normals[b] = sample[9]!;
-    normals[b + 1] = sample[10]!;
-    normals[b + 2] = sample[11]!;
-  };
+  const put = sampleWriter(evaluator, positions, normals);
   const edgeBase = layout.numUsedVertices - 1; // + rank·(K−1) + s
   /** Output index of the point t ∈ [1, K−1] steps along edge e = edge(k) measured from corner(k) = `from`. */
   const edgePoint = (e: number, from: number, t: number): number =>

@@ -323,14 +323,7 @@ fn innerSlot(f: u32, c: u32, k: u32, b: u32) -> u32 {
 }
 
 fn writeVertexAt(slot: u32, ptex: u32, u: f32, v: f32) {
-  if (slot >= ad.maxVertices) { return; }
-  let s = evaluatePtex(ptex, u, v);
-  vertices[6u * slot] = s.position.x;
-  vertices[6u * slot + 1u] = s.position.y;
-  vertices[6u * slot + 2u] = s.position.z;
-  vertices[6u * slot + 3u] = s.normal.x;
-  vertices[6u * slot + 4u] = s.normal.y;
-  vertices[6u * slot + 5u] = s.normal.z;
+  storeVertex(slot, ad.maxVertices, ptex, u, v);
 }
 
 fn emit(t: u32, a: u32, b: u32, c: u32, code: u32) {
@@ -399,8 +392,14 @@ fn writeAdaptive(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_in
     let tk = rest + 1u;
     let slot = edgePointSlot(f, k, tk);
     if (quad) {
-      let q = edgeParam(f, k, f32(tk) / f32(ke));
-      writeVertexAt(slot, u32(q.x), q.y, q.z);
+      // As tessellateAdaptive writes them: (k_e − t)/k_e on sides 2 and 3, not 1 − t/k_e.
+      let a = f32(tk) / f32(ke);
+      let b = f32(ke - tk) / f32(ke);
+      var uv = vec2f(a, 0.0);
+      if (k == 1u) { uv = vec2f(1.0, a); }
+      if (k == 2u) { uv = vec2f(b, 1.0); }
+      if (k == 3u) { uv = vec2f(0.0, b); }
+      writeVertexAt(slot, p0, uv.x, uv.y);
     } else if (tk <= ke / 2u) {
       writeVertexAt(slot, p0 + k, f32(tk) / f32(ke / 2u), 0.0);
     } else {

@@ -64,3 +64,16 @@ fn ringLevel(ptex: u32, u: f32, v: f32) -> u32 {
   return level;
 }
 
+
+// Output vertex `slot` (below `capacity`): the limit position and normal at (ptex, u, v).
+// Included by shaders that bind `vertices: array<f32>` (6 per vertex).
+fn storeVertex(slot: u32, capacity: u32, ptex: u32, u: f32, v: f32) {
+  if (slot >= capacity) { return; }
+  let s = evaluatePtex(ptex, u, v);
+  vertices[6u * slot] = s.position.x;
+  vertices[6u * slot + 1u] = s.position.y;
+  vertices[6u * slot + 2u] = s.position.z;
+  vertices[6u * slot + 3u] = s.normal.x;
+  vertices[6u * slot + 4u] = s.normal.y;
+  vertices[6u * slot + 5u] = s.normal.z;
+}

@@ -158,14 +158,7 @@ fn subPoint(f: u32, o: u32, n: u32, block: u32, c: u32, i: u32, j: u32) -> Point
 }
 
 fn writeVertex(slot: u32, ptex: u32, u: f32, v: f32) {
-  if (slot >= tess.maxVertices) { return; }
-  let s = evaluatePtex(ptex, u, v);
-  vertices[6u * slot] = s.position.x;
-  vertices[6u * slot + 1u] = s.position.y;
-  vertices[6u * slot + 2u] = s.position.z;
-  vertices[6u * slot + 3u] = s.normal.x;
-  vertices[6u * slot + 4u] = s.normal.y;
-  vertices[6u * slot + 5u] = s.normal.z;
+  storeVertex(slot, tess.maxVertices, ptex, u, v);
 }
 
 fn writeTriangle(t: u32, a: u32, b: u32, c: u32, code: u32) {
