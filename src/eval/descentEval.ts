@@ -8,13 +8,14 @@
  * itself held to OpenSubdiv) and test/gpu/ holds the WGSL to this mirror.
  */
 import { CcError } from '../mesh/errors.js';
-import { CELL_STRIDE, CellKind, type Descent } from '../plan/descent.js';
+import { CELL_STRIDE, CellKind, type Descent, RING_NORMAL_SLOT, RING_STRIDE } from '../plan/descent.js';
+import { RING_SECTOR_POINTS, ringBlockSize, ringSlot } from '../plan/sectorRing.js';
 import type { Plan } from '../plan/plan.js';
 import { applyStencilRows } from '../plan/stencils.js';
 import { curveWeights } from './bspline.js';
 
 export class DescentEvaluator {
-  /** x, y, z per point: plan points, then derived points (the GPU's point buffer minus the cage). */
+  /** x, y, z per point: plan points, derived points, ring points (the GPU's point buffer minus the cage). */
   readonly points: Float64Array;
   private readonly wu = new Float64Array(4);
   private readonly dwu = new Float64Array(4);
@@ -26,7 +27,7 @@ export class DescentEvaluator {
     readonly descent: Descent,
     cagePositions: Float64Array,
   ) {
-    this.points = new Float64Array(3 * (descent.numPlanPoints + descent.pointOffsets.length - 1));
+    this.points = new Float64Array(3 * (descent.ringPointBase + descent.numRingPoints));
     this.setCage(cagePositions);
   }
 
@@ -39,6 +40,135 @@ export class DescentEvaluator {
     applyStencilRows(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, cage, P);
     // Waves in order (each reads only earlier ones; within a wave the order is free).
     applyStencilRows(d.pointOffsets, d.pointSources, d.pointWeights, P, P, d.numPlanPoints);
+    // The ring iteration (shaders/ring.wgsl): one thread per sector; a dispatch per step.
+    const threads = d.ringThreads.length;
+    for (let th = 0; th < threads; th++) this.ringCopy(th);
+    for (let step = 0; step < d.ringStepThreads.length; step++) {
+      for (let th = 0; th < d.ringStepThreads[step]!; th++) this.ringStep(th, step);
+    }
+    for (let r = 0; r < d.rings.length / RING_STRIDE; r++) this.ringLimits(r);
+  }
+
+  // ---- The ring iteration (ring.wgsl), sector coordinates as in plan/sectorRing.ts. ----
+
+  /** Point id of lattice point (a, b) of sector i in block `block` of ring r. */
+  private ringPoint(r: number, block: number, i: number, a: number, b: number): number {
+    const d = this.descent;
+    const n = d.rings[RING_STRIDE * r]!;
+    return d.ringPointBase + d.rings[RING_STRIDE * r + 4]! + block * ringBlockSize(n) + ringSlot(n, i, a, b);
+  }
+
+  private copyPoint(to: number, from: number): void {
+    for (let c = 0; c < 3; c++) this.points[3 * to + c] = this.points[3 * from + c]!;
+  }
+
+  /** Block 0 of thread th's sector: its six points (and the EV, sector 0) from the ring's sources. */
+  private ringCopy(th: number): void {
+    const d = this.descent;
+    const r = d.ringThreads[th]!;
+    const i = th - d.rings[RING_STRIDE * r + 5]!;
+    const src = d.rings[RING_STRIDE * r + 3]!;
+    if (i === 0) this.copyPoint(this.ringPoint(r, 0, 0, 0, 0), d.ringSources[src]!);
+    for (let k = 0; k < 6; k++) {
+      const [a, b] = RING_SECTOR_POINTS[k]!;
+      this.copyPoint(this.ringPoint(r, 0, i, a, b), d.ringSources[src + 1 + 6 * i + k]!);
+    }
+  }
+
+  /** One Catmull-Clark step of thread th's sector: block `step` → the 12 points (and EV) of block step + 1. */
+  private ringStep(th: number, step: number): void {
+    const d = this.descent;
+    const r = d.ringThreads[th]!;
+    const R = RING_STRIDE * r;
+    const n = d.rings[R]!;
+    const i = th - d.rings[R + 5]!;
+    const P = this.points;
+    const out = (a: number, b: number) => 3 * this.ringPoint(r, step + 1, i, a, b);
+    for (let c = 0; c < 3; c++) {
+      const p = (a: number, b: number) => P[3 * this.ringPoint(r, step, i, a, b) + c]!;
+      // Face points of the level's quads (0,0), (1,0), (0,1), (1,1), (0,−1), (1,−1).
+      const f00 = (p(0, 0) + p(1, 0) + p(1, 1) + p(0, 1)) / 4;
+      const f10 = (p(1, 0) + p(2, 0) + p(2, 1) + p(1, 1)) / 4;
+      const f01 = (p(0, 1) + p(1, 1) + p(1, 2) + p(0, 2)) / 4;
+      const f11 = (p(1, 1) + p(2, 1) + p(2, 2) + p(1, 2)) / 4;
+      const f0m = (p(0, 0) + p(1, 0) + p(1, -1) + p(0, -1)) / 4;
+      const f1m = (p(1, 0) + p(2, 0) + p(2, -1) + p(1, -1)) / 4;
+      P[out(1, 1) + c] = f00;
+      P[out(3, 1) + c] = f10;
+      P[out(1, 3) + c] = f01;
+      P[out(3, 3) + c] = f11;
+      // Edge points: the two ends and the two new face points.
+      P[out(1, 0) + c] = (p(0, 0) + p(1, 0) + f00 + f0m) / 4;
+      P[out(3, 0) + c] = (p(1, 0) + p(2, 0) + f10 + f1m) / 4;
+      P[out(2, 1) + c] = (p(1, 0) + p(1, 1) + f00 + f10) / 4;
+      P[out(1, 2) + c] = (p(0, 1) + p(1, 1) + f00 + f01) / 4;
+      P[out(3, 2) + c] = (p(1, 1) + p(2, 1) + f10 + f11) / 4;
+      P[out(2, 3) + c] = (p(1, 1) + p(1, 2) + f01 + f11) / 4;
+      // Vertex points of the two valence-4 vertices e_i = (1,0) and f_i = (1,1).
+      P[out(2, 0) + c] = (9 / 16) * p(1, 0) + (3 / 32) * (p(0, 0) + p(2, 0) + p(1, 1) + p(1, -1)) + (1 / 64) * (p(0, 1) + p(2, 1) + p(2, -1) + p(0, -1));
+      P[out(2, 2) + c] = (9 / 16) * p(1, 1) + (3 / 32) * (p(1, 0) + p(0, 1) + p(2, 1) + p(1, 2)) + (1 / 64) * (p(0, 0) + p(2, 0) + p(2, 2) + p(0, 2));
+      if (i === 0) {
+        // The EV: (1 − 7/(4n)) v + 3/(2n²) Σ e_j + 1/(4n²) Σ f_j, as v plus sums of offsets
+        // from v (the weights sum to one: no cancellation of large positions in float32).
+        let se = 0;
+        let sf = 0;
+        for (let j = 0; j < n; j++) {
+          se += P[3 * this.ringPoint(r, step, j, 1, 0) + c]! - p(0, 0);
+          sf += P[3 * this.ringPoint(r, step, j, 1, 1) + c]! - p(0, 0);
+        }
+        P[out(0, 0) + c] = p(0, 0) + (3 / (2 * n * n)) * se + (1 / (4 * n * n)) * sf;
+      }
+    }
+  }
+
+  /** The EV's limit point at the first and last blocks, and its unit limit normal at the first (tangent masks of limitMasks.ts). */
+  private ringLimits(r: number): void {
+    const d = this.descent;
+    const R = RING_STRIDE * r;
+    const n = d.rings[R]!;
+    const blocks = d.rings[R + 2]!;
+    const extra = d.ringPointBase + d.rings[R + 4]! + blocks * ringBlockSize(n);
+    const P = this.points;
+    const f32 = new Float32Array(d.rings.buffer, d.rings.byteOffset + 4 * (R + 6), 3);
+    const cosT = f32[0]!;
+    const sinT = f32[1]!;
+    const faceScale = f32[2]!;
+    for (const [block, slot] of [[0, 0], [blocks - 1, 1]] as const) {
+      for (let c = 0; c < 3; c++) {
+        // (n² v + 4 Σ e_j + Σ f_j) / (n (n + 5)), as v plus offsets from v.
+        const v0 = P[3 * this.ringPoint(r, block, 0, 0, 0) + c]!;
+        let se = 0;
+        let sf = 0;
+        for (let j = 0; j < n; j++) {
+          se += P[3 * this.ringPoint(r, block, j, 1, 0) + c]! - v0;
+          sf += P[3 * this.ringPoint(r, block, j, 1, 1) + c]! - v0;
+        }
+        P[3 * (extra + slot) + c] = v0 + (4 * se + sf) / (n * (n + 5));
+      }
+    }
+    const t1 = [0, 0, 0];
+    const t2 = [0, 0, 0];
+    // cos jθ, sin jθ by rotation: cos (j ± 1)θ from them. The masks sum to zero, so they are
+    // applied to offsets from the EV: the same tangents, without the cancellation of positions.
+    const v = [0, 1, 2].map((c) => P[3 * this.ringPoint(r, 0, 0, 0, 0) + c]!);
+    let cj = 1;
+    let sj = 0;
+    for (let j = 0; j < n; j++) {
+      const cNext = cj * cosT - sj * sinT;
+      const cPrev = cj * cosT + sj * sinT;
+      for (let c = 0; c < 3; c++) {
+        const e = P[3 * this.ringPoint(r, 0, j, 1, 0) + c]! - v[c]!;
+        const f = P[3 * this.ringPoint(r, 0, j, 1, 1) + c]! - v[c]!;
+        t1[c]! += 4 * cj * e + faceScale * (cj + cNext) * f;
+        t2[c]! += 4 * cPrev * e + faceScale * (cPrev + cj) * f;
+      }
+      const sNext = sj * cosT + cj * sinT;
+      cj = cNext;
+      sj = sNext;
+    }
+    const nrm = cross(t1, t2);
+    const len = Math.hypot(nrm[0]!, nrm[1]!, nrm[2]!);
+    for (let c = 0; c < 3; c++) P[3 * (extra + RING_NORMAL_SLOT) + c] = len > 0 ? nrm[c]! / len : 0;
   }
 
   /**
@@ -70,6 +200,10 @@ export class DescentEvaluator {
         this.evalInner(base + 1, s, t, scale, out);
         break;
       }
+      if (kind === CellKind.Ring) {
+        this.evalRing(base, s, t, scale, out);
+        break;
+      }
       // Split: a sample exactly on an irregular corner with an exact limit takes the short cut.
       const mask = d.cells[base + 5]!;
       if (mask !== 0 && (s === 0 || s === 1) && (t === 0 || t === 1)) {
@@ -92,6 +226,132 @@ export class DescentEvaluator {
 
   private point(p: number, c: number): number {
     return this.points[3 * p + c]!;
+  }
+
+  /**
+   * A ring cell (LimitEvaluator.evalNode on a smooth ring, decision for decision): halve
+   * toward the EV corner k0 until the sample leaves it — then the quadrant is a regular patch
+   * of the next block — or the finest block is reached (bilinear between limit points); a
+   * sample exactly on the EV takes the corner short cut at the first block.
+   */
+  private evalRing(base: number, s: number, t: number, scale: number, out: Float64Array): void {
+    const d = this.descent;
+    const cells = d.cells;
+    const r = cells[base + 1]!;
+    const j = cells[base + 2]!;
+    const k0 = cells[base + 3]!;
+    const R = RING_STRIDE * r;
+    const blocks = d.rings[R + 2]!;
+    // Sector axes in the face's frame: a toward corner k0 + 1, b toward corner k0 + 3.
+    const ox = CORNER_X[k0]!;
+    const oy = CORNER_Y[k0]!;
+    const ax = CORNER_X[(k0 + 1) & 3]! - ox;
+    const ay = CORNER_Y[(k0 + 1) & 3]! - oy;
+    const bx = CORNER_X[(k0 + 3) & 3]! - ox;
+    const by = CORNER_Y[(k0 + 3) & 3]! - oy;
+    for (let block = 0; ; block++) {
+      if (block === blocks - 1) {
+        this.ringInner(r, block, j, k0, s, t, scale, out);
+        return;
+      }
+      if (block === 0 && (s === 0 || s === 1) && (t === 0 || t === 1) && s === ox && t === oy) {
+        this.ringCorner(r, j, k0, scale, out);
+        return;
+      }
+      const qx = s < 0.5 ? 0 : 1;
+      const qy = t < 0.5 ? 0 : 1;
+      s = 2 * s - qx;
+      t = 2 * t - qy;
+      scale *= 2;
+      if (QUADRANT_CORNER[qy * 2 + qx] === k0) continue;
+      // A regular patch of block + 1: the 4×4 grid around quadrant (qx, qy) of the cell, whose
+      // lattice (x, y) is [0, 2]² in the face's frame, in sector coordinates.
+      const { wu, dwu, wv, dwv } = this;
+      curveWeights(s, 0, 0, wu, dwu);
+      curveWeights(t, 0, 0, wv, dwv);
+      out.fill(0, 0, 9);
+      for (let gj = 0; gj < 4; gj++) {
+        for (let gi = 0; gi < 4; gi++) {
+          const x = qx - 1 + gi - 2 * ox;
+          const y = qy - 1 + gj - 2 * oy;
+          const g = this.ringPoint(r, block + 1, j, x * ax + y * ay, x * bx + y * by);
+          const w = wv[gj]! * wu[gi]!;
+          const a = wv[gj]! * dwu[gi]!;
+          const b = dwv[gj]! * wu[gi]!;
+          for (let c = 0; c < 3; c++) {
+            const p = this.point(g, c);
+            out[c]! += w * p;
+            out[3 + c]! += a * p;
+            out[6 + c]! += b * p;
+          }
+        }
+      }
+      for (let i = 3; i < 9; i++) out[i]! *= scale;
+      return;
+    }
+  }
+
+  /** Limit point (component c) of the sector point at face corner k of a ring cell: the EV's stored limit, else the regular mask. */
+  private ringCornerLimit(r: number, block: number, j: number, k0: number, k: number, c: number): number {
+    const d = this.descent;
+    const R = RING_STRIDE * r;
+    const n = d.rings[R]!;
+    const m = (k - k0) & 3;
+    if (m === 0) {
+      const extra = d.ringPointBase + d.rings[R + 4]! + d.rings[R + 2]! * ringBlockSize(n);
+      return this.point(extra + (block === 0 ? 0 : 1), c);
+    }
+    const a = m === 1 || m === 2 ? 1 : 0;
+    const b = m === 2 || m === 3 ? 1 : 0;
+    const p = (x: number, y: number) => this.point(this.ringPoint(r, block, j, x, y), c);
+    const edges = p(a - 1, b) + p(a + 1, b) + p(a, b - 1) + p(a, b + 1);
+    const diagonals = p(a - 1, b - 1) + p(a + 1, b - 1) + p(a + 1, b + 1) + p(a - 1, b + 1);
+    return (16 * p(a, b) + 4 * edges + diagonals) / 36;
+  }
+
+  /** Innermost ring cell: bilinear between its corners' limit points (evalInner). */
+  private ringInner(r: number, block: number, j: number, k0: number, s: number, t: number, scale: number, out: Float64Array): void {
+    for (let c = 0; c < 3; c++) {
+      const p0 = this.ringCornerLimit(r, block, j, k0, 0, c);
+      const p1 = this.ringCornerLimit(r, block, j, k0, 1, c);
+      const p2 = this.ringCornerLimit(r, block, j, k0, 2, c);
+      const p3 = this.ringCornerLimit(r, block, j, k0, 3, c);
+      out[c] = (1 - s) * (1 - t) * p0 + s * (1 - t) * p1 + s * t * p2 + (1 - s) * t * p3;
+      out[3 + c] = scale * ((1 - t) * (p1 - p0) + t * (p2 - p3));
+      out[6 + c] = scale * ((1 - s) * (p3 - p0) + s * (p2 - p1));
+    }
+  }
+
+  /** Exactly on the EV (corner k0) at the first block: as evalCorner, with the ring's stored limit point and normal. */
+  private ringCorner(r: number, j: number, k0: number, scale: number, out: Float64Array): void {
+    const d = this.descent;
+    const R = RING_STRIDE * r;
+    const extra = d.ringPointBase + d.rings[R + 4]! + d.rings[R + 2]! * ringBlockSize(d.rings[R]!);
+    const k = k0;
+    const du = [0, 0, 0];
+    const dv = [0, 0, 0];
+    for (let c = 0; c < 3; c++) {
+      const lk = this.ringCornerLimit(r, 0, j, k0, k, c);
+      const a = this.ringCornerLimit(r, 0, j, k0, (k + 1) & 3, c) - lk;
+      const b = this.ringCornerLimit(r, 0, j, k0, (k + 3) & 3, c) - lk;
+      du[c] = scale * (k === 0 ? a : k === 1 ? -b : k === 2 ? -a : b);
+      dv[c] = scale * (k === 0 ? b : k === 1 ? a : k === 2 ? -b : -a);
+      out[c] = lk;
+    }
+    let nrm = [this.point(extra + RING_NORMAL_SLOT, 0), this.point(extra + RING_NORMAL_SLOT, 1), this.point(extra + RING_NORMAL_SLOT, 2)];
+    if (nrm[0] !== 0 || nrm[1] !== 0 || nrm[2] !== 0) {
+      if (dot(cross(du, dv), nrm) < 0) nrm = nrm.map((x) => -x);
+      const pu = dot(du, nrm);
+      const pv = dot(dv, nrm);
+      for (let c = 0; c < 3; c++) {
+        du[c] = du[c]! - pu * nrm[c]!;
+        dv[c] = dv[c]! - pv * nrm[c]!;
+      }
+    }
+    for (let c = 0; c < 3; c++) {
+      out[3 + c] = du[c]!;
+      out[6 + c] = dv[c]!;
+    }
   }
 
   private evalPatch(patch: number, s: number, t: number, scale: number, out: Float64Array): void {
@@ -175,6 +435,11 @@ export class DescentEvaluator {
     }
   }
 }
+
+/** Face corner k's position in its face's (u, v) frame. */
+const CORNER_X = [0, 1, 1, 0];
+const CORNER_Y = [0, 0, 1, 1];
+const QUADRANT_CORNER = [0, 1, 3, 2];
 
 function cross(a: number[], b: number[]): number[] {
   return [a[1]! * b[2]! - a[2]! * b[1]!, a[2]! * b[0]! - a[0]! * b[2]!, a[0]! * b[1]! - a[1]! * b[0]!];

@@ -16,14 +16,14 @@
  * that would not fit is never written and the draw is empty (`stats.overflow`).
  */
 import { CcError } from '../mesh/errors.js';
-import { type Descent, compileDescent } from '../plan/descent.js';
+import { type Descent, RING_STRIDE, compileDescent } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
 import { type TessLayout, tessLayout } from '../tess/uniform.js';
 import type { Tessellation } from '../tess/uniform.js';
 import { ADAPTIVE_DEFAULTS } from '../tess/factors.js';
 import type { Level } from '../topology/level.js';
 import type { SurfaceBuffers } from './render.js';
-import { adaptiveWgsl, evaluateWgsl, scanWgsl, subdivideWgsl, tessCommonWgsl, tessellateWgsl } from './shaders/generated.js';
+import { adaptiveWgsl, evaluateWgsl, ringWgsl, scanWgsl, subdivideWgsl, tessCommonWgsl, tessellateWgsl } from './shaders/generated.js';
 
 export interface GpuSubdivisionOptions {
   /** The compiled descent of the plan (compiled here when absent). */
@@ -115,6 +115,8 @@ export class GpuSubdivision {
   readonly buffers: SurfaceBuffers & { stats: GPUBuffer };
   private readonly numBase: number;
   private readonly numRows: number;
+  /** Every point after the cage: plan points, derived points, ring points. */
+  private readonly numPoints: number;
   private readonly maxBinding: number;
   private readonly maxTriangles: number;
   private readonly maxTrianglesAdaptive: number;
@@ -141,7 +143,7 @@ export class GpuSubdivision {
   private readonly cageScratch: Float32Array<ArrayBuffer>;
 
   // GPU resources (one-line intent each).
-  /** Cage, plan points and derived points, vec4<f32> each: written by setCage and the subdivision pass. */
+  /** Cage, plan points, derived points and ring points, vec4<f32> each: written by setCage and the subdivision pass. */
   private readonly points: GPUBuffer;
   /** CSR row offsets / sources / weights of every plan and derived point. */
   private readonly rowOffsets: GPUBuffer;
@@ -161,6 +163,9 @@ export class GpuSubdivision {
 
   private readonly subdividePipeline: GPUComputePipeline;
   private readonly waveBindGroups: GPUBindGroup[] = [];
+  /** Ring iteration: one 256-byte uniform slot per dispatch (copy, each step, limits): thread count and step. */
+  private readonly ringUniforms: GPUBuffer;
+  private readonly ringDispatches: { pipeline: GPUComputePipeline; bindGroup: GPUBindGroup; threads: number }[] = [];
   private readonly tessLayoutBG: GPUBindGroupLayout;
   private readonly countPipeline: GPUComputePipeline;
   private readonly finishPipeline: GPUComputePipeline;
@@ -188,6 +193,7 @@ export class GpuSubdivision {
     this.numBase = plan.numBaseVertices;
     const numDerived = d.pointOffsets.length - 1;
     this.numRows = d.numPlanPoints + numDerived;
+    this.numPoints = d.ringPointBase + d.numRingPoints;
 
     // Static tables, built on the CPU once.
     const nPlanEntries = plan.stencilVertices.length;
@@ -206,7 +212,7 @@ export class GpuSubdivision {
 
     const STORAGE = GPUBufferUsage.STORAGE;
     const DST = GPUBufferUsage.COPY_DST;
-    this.points = this.createBuffer('points', 16 * (this.numBase + this.numRows), STORAGE | DST | GPUBufferUsage.COPY_SRC);
+    this.points = this.createBuffer('points', 16 * (this.numBase + this.numPoints), STORAGE | DST | GPUBufferUsage.COPY_SRC);
     this.rowOffsets = this.upload('stencil offsets', offsets);
     this.rowSources = this.upload('stencil sources', sources);
     this.rowWeights = this.upload('stencil weights', weights);
@@ -238,6 +244,35 @@ export class GpuSubdivision {
         }),
       );
     }
+
+    // Ring iteration (after the waves: a ring's first block may be derived points): copy, steps, limits.
+    const numRings = d.rings.length / RING_STRIDE;
+    const ringPasses: [string, number, number][] = [['ringCopy', d.ringThreads.length, 0]];
+    d.ringStepThreads.forEach((threads, step) => ringPasses.push(['ringStep', threads, step]));
+    ringPasses.push(['ringLimits', numRings, 0]);
+    this.ringUniforms = this.createBuffer('ring uniforms', 256 * ringPasses.length, GPUBufferUsage.UNIFORM | DST);
+    const ringData = new Uint32Array(64 * ringPasses.length);
+    ringPasses.forEach(([, threads, step], k) => ringData.set([threads, step, 0, 0], 64 * k));
+    device.queue.writeBuffer(this.ringUniforms, 0, ringData);
+    const ringModule = device.createShaderModule({ label: 'ccsubdiv ring', code: [evaluateWgsl, ringWgsl].join('\n') });
+    const ringPipelines = new Map<string, GPUComputePipeline>();
+    ringPasses.forEach(([entryPoint, threads], k) => {
+      if (threads === 0) return;
+      let pipeline = ringPipelines.get(entryPoint);
+      if (!pipeline) {
+        pipeline = device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: 'auto', compute: { module: ringModule, entryPoint } });
+        ringPipelines.set(entryPoint, pipeline);
+      }
+      const bindGroup = device.createBindGroup({
+        layout: pipeline.getBindGroupLayout(0),
+        entries: [
+          { binding: 0, resource: { buffer: this.ringUniforms, offset: 256 * k, size: 16 } },
+          { binding: 1, resource: { buffer: this.planTable } },
+          { binding: 2, resource: { buffer: this.points } },
+        ],
+      });
+      this.ringDispatches.push({ pipeline, bindGroup, threads });
+    });
 
     // Tessellation pass: one explicit layout shared by its three entry points.
     const nF = base.numFaces;
@@ -519,17 +554,17 @@ export class GpuSubdivision {
     return { vertices: s[0]!, triangles: s[1]!, overflow: s[2] !== 0 };
   }
 
-  /** The points buffer (cage, plan points, derived points; x, y, z per point) after the subdivision pass. */
+  /** The points after the cage (plan points, derived points, ring points; x, y, z each) after the subdivision pass. */
   async readPoints(): Promise<Float32Array> {
-    const raw = new Float32Array(await this.read(this.points, 16 * (this.numBase + this.numRows)));
-    const out = new Float32Array(3 * this.numRows);
-    for (let i = 0; i < this.numRows; i++) for (let c = 0; c < 3; c++) out[3 * i + c] = raw[4 * (this.numBase + i) + c]!;
+    const raw = new Float32Array(await this.read(this.points, 16 * (this.numBase + this.numPoints)));
+    const out = new Float32Array(3 * this.numPoints);
+    for (let i = 0; i < this.numPoints; i++) for (let c = 0; c < 3; c++) out[3 * i + c] = raw[4 * (this.numBase + i) + c]!;
     return out;
   }
 
   /** Frees every buffer. */
   destroy(): void {
-    for (const b of [this.points, this.rowOffsets, this.rowSources, this.rowWeights, this.planTable, this.waveUniforms, this.tessUniform, this.faceCounts]) b.destroy();
+    for (const b of [this.points, this.rowOffsets, this.rowSources, this.rowWeights, this.planTable, this.waveUniforms, this.ringUniforms, this.tessUniform, this.faceCounts]) b.destroy();
     for (const chain of [this.faceScan, this.adaptive?.scan]) {
       for (const l of chain?.levels ?? []) {
         l.sums.destroy();
@@ -551,6 +586,12 @@ export class GpuSubdivision {
       const [x, y] = grid(Math.ceil((r.end - r.begin) / WORKGROUP));
       pass.dispatchWorkgroups(x, y);
     });
+    for (const r of this.ringDispatches) {
+      pass.setPipeline(r.pipeline);
+      pass.setBindGroup(0, r.bindGroup);
+      const [x, y] = grid(Math.ceil(r.threads / WORKGROUP));
+      pass.dispatchWorkgroups(x, y);
+    }
     pass.end();
   }
 
@@ -724,6 +765,10 @@ export class GpuSubdivision {
       regionKind,
       edgeFlags,
       b.numEdges,
+      d.rings,
+      d.ringSources,
+      d.ringThreads,
+      d.ringPointBase,
     ];
     let size = HEADER;
     for (const s of sections) if (typeof s !== 'number') size += s.length;

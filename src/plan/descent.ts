@@ -32,9 +32,10 @@ import { type Plan, RegionKind } from './plan.js';
 import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, ringIsClean } from './regular.js';
 import { StencilBuilder } from './stencils.js';
 import { neighbourhoodCage, planLocalCage } from './localMesh.js';
+import { type SectorRing, ringBlockSize, sectorRing } from './sectorRing.js';
 
 /** Cell kinds (`Descent.cells[CELL_STRIDE·c]`). */
-export const CellKind = { Patch: 1, Split: 2, Inner: 3 } as const;
+export const CellKind = { Patch: 1, Split: 2, Inner: 3, Ring: 4 } as const;
 
 /**
  * Int32 words per cell:
@@ -43,8 +44,24 @@ export const CellKind = { Patch: 1, Split: 2, Inner: 3 } as const;
  * - split: [kind, child of quadrant 0..3 (qy·2 + qx), corner mask (bit k: the exact short cut
  *   applies at corner k), limit point of corner 0..3 (when the mask is not 0), then per corner
  *   k the two limit tangent points (or −1, −1)].
+ * - ring: [kind, ring id, sector, the EV's corner in the cell's face] — a sector of a smooth
+ *   irregular ring (plan/sectorRing.ts), iterated in closed form, no tables below it.
  */
 export const CELL_STRIDE = 18;
+
+/**
+ * Words per ring (`Descent.rings`): valence n, level of its first block, blocks (levels
+ * first..finest; 1 when the first is the finest), first source (`ringSources`: 6n + 1 point
+ * ids in sector order), first point (relative to `ringPointBase`), first thread
+ * (`ringThreads`), then as float32 bits cos θ, sin θ (θ = 2π/n) and the tangent masks' face
+ * scale (plan/limitMasks.ts), so that no shader needs trigonometry (WGSL's cos is only good
+ * to 2⁻¹¹). A ring's points: per block 12n + 1 (plan/sectorRing.ts `ringSlot`), then the EV's
+ * limit point at the first and at the last block, then its unit limit normal at the first.
+ */
+export const RING_STRIDE = 9;
+export const RING_EXTRA_POINTS = 3;
+/** Offset (from a ring's first extra point) of its unit limit normal: a direction, not a position. */
+export const RING_NORMAL_SLOT = 2;
 
 export interface Descent {
   /** Points [0, numPlanPoints) are the plan's points (stencils over the cage). */
@@ -61,6 +78,18 @@ export interface Descent {
   cells: Int32Array;
   /** Per region: its root cell, or −1 (no surface). */
   regionCell: Int32Array;
+  /** Smooth irregular rings, RING_STRIDE words each (see there). */
+  rings: Uint32Array;
+  ringSources: Uint32Array;
+  /**
+   * One entry (ring id) per sector thread, rings with more blocks first, so that step d of
+   * the ring iteration (block d → d + 1) runs threads [0, ringStepThreads[d]).
+   */
+  ringThreads: Uint32Array;
+  ringStepThreads: Uint32Array;
+  /** Point id of the first ring point: numPlanPoints + derived points. */
+  ringPointBase: number;
+  numRingPoints: number;
   /**
    * Local meshes whose descent hit MAX_MESH_POINTS: below that point their cells are inner
    * cells at the level reached, so there the surface is the bilinear interpolation of exact
@@ -82,6 +111,10 @@ interface Node {
   /** Point id (temporary numbering) of each local vertex. */
   pts: Int32Array;
   absLevel: number;
+  /** Local index of the ring's irregular vertex when this is a ring neighbourhood, else −1. */
+  center: number;
+  /** Its smooth sector layout (null: not one), once asked; and the ring's id. */
+  ring?: { layout: SectorRing; id: number; sectorOf: Map<number, number> } | null;
   /** Depth below the region's root: its points are in wave `depth` (0 = plan points). */
   depth: number;
   anchor: number;
@@ -156,10 +189,11 @@ export function compileDescent(plan: Plan): Descent {
     }
     return t;
   };
-  const makeNode = (level: Level, pts: Int32Array, absLevel: number, depth: number, anchor: number): Node => ({
+  const makeNode = (level: Level, pts: Int32Array, absLevel: number, depth: number, anchor: number, center: number): Node => ({
     level,
     pts,
     absLevel,
+    center,
     depth,
     anchor,
     children: new Map(),
@@ -182,11 +216,12 @@ export function compileDescent(plan: Plan): Descent {
   };
 
   /** The child neighbourhood of node's refinement, as in LimitEvaluator.extract. */
-  const extract = (node: Node, faces: number[], anchor: number): { node: Node; faceOf: Map<number, number> } => {
+  const extract = (node: Node, faces: number[], anchor: number, center: number): { node: Node; faceOf: Map<number, number> } => {
     const { cage, localOf, faceOf } = neighbourhoodCage(node.refined!.level, faces, null, miniOptions);
     const pts = new Int32Array(localOf.size);
     for (const [v, i] of localOf) pts[i] = refinedPoint(node, v);
-    const child = makeNode(buildTopology(cage).level, pts, node.absLevel + 1, node.depth + 1, anchor >= 0 ? localOf.get(anchor)! : -1);
+    const local = (v: number) => (v >= 0 ? localOf.get(v)! : -1);
+    const child = makeNode(buildTopology(cage).level, pts, node.absLevel + 1, node.depth + 1, local(anchor), local(center));
     return { node: child, faceOf };
   };
 
@@ -205,6 +240,32 @@ export function compileDescent(plan: Plan): Descent {
     return c;
   };
 
+  // Smooth irregular rings: sources and records (temporary point ids, remapped at the end).
+  const ringRecords: number[] = [];
+  const ringSrc = new Growable(Int32Array);
+  let ringPoints = 0;
+  /** The node's smooth ring (the LimitEvaluator reaches the same ring: see sectorRing.ts). */
+  const ringOf = (node: Node) => {
+    if (node.ring !== undefined) return node.ring;
+    node.ring = null;
+    if (node.center < 0 || node.anchor >= 0) return null;
+    const layout = sectorRing(node.level, node.center);
+    if (!layout) return null;
+    const n = layout.valence;
+    const blocks = node.absLevel >= finest ? 1 : finest - node.absLevel + 1;
+    const id = ringRecords.length / RING_STRIDE;
+    const theta = (2 * Math.PI) / n;
+    const lambda = 5 / 16 + (Math.cos(theta) + Math.cos(theta / 2) * Math.sqrt(2 * (9 + Math.cos(theta)))) / 16;
+    const trig = new Uint32Array(Float32Array.of(Math.cos(theta), Math.sin(theta), 1 / (4 * lambda - 1)).buffer);
+    ringRecords.push(n, node.absLevel, blocks, ringSrc.length, ringPoints, 0, trig[0]!, trig[1]!, trig[2]!);
+    for (let k = 0; k < layout.vertices.length; k++) ringSrc.push(node.pts[layout.vertices[k]!]!);
+    ringPoints += blocks * ringBlockSize(n) + RING_EXTRA_POINTS;
+    const sectorOf = new Map<number, number>();
+    for (let i = 0; i < n; i++) sectorOf.set(layout.faces[i]!, i);
+    node.ring = { layout, id, sectorOf };
+    return node.ring;
+  };
+
   const compileCell = (node: Node, face: number): number => {
     const known = node.cells.get(face);
     if (known !== undefined) return known;
@@ -213,6 +274,15 @@ export function compileDescent(plan: Plan): Descent {
     node.cells.set(face, c);
     const at = c * CELL_STRIDE;
     const o = lv.faceOffsets[face]!;
+    const ring = ringOf(node);
+    const sector = ring?.sectorOf.get(face);
+    if (ring && sector !== undefined) {
+      cells.set(at, CellKind.Ring);
+      cells.set(at + 1, ring.id);
+      cells.set(at + 2, sector);
+      cells.set(at + 3, ring.layout.corners[sector]!);
+      return c;
+    }
     if (isRegularPatch(lv, face)) {
       cells.set(at, CellKind.Patch);
       cells.set(at + 1, newPatch(lv, face, (v) => node.pts[v]!));
@@ -264,7 +334,7 @@ export function compileDescent(plan: Plan): Descent {
       let child = node.children.get(key);
       if (!child) {
         const faces = keepsAnchor ? anchorNeighbourhood(R, node.anchor) : faceNeighbourhood(R, useRing ? [ringVertex] : cornerVertices);
-        child = extract(node, faces, keepsAnchor ? node.anchor : -1);
+        child = extract(node, faces, keepsAnchor ? node.anchor : -1, useRing ? ringVertex : -1);
         node.children.set(key, child);
       }
       cells.set(at + 1 + q, compileCell(child.node, child.faceOf.get(cf)!));
@@ -276,7 +346,7 @@ export function compileDescent(plan: Plan): Descent {
   const rootOf = (mesh: number, absLevel: number): Node => {
     const v0 = plan.localVertexOffsets[mesh]!;
     const pts = Int32Array.from(plan.localVertexPoints.subarray(v0, plan.localVertexOffsets[mesh + 1]!));
-    return makeNode(buildTopology(planLocalCage(plan, mesh, null, miniOptions)).level, pts, absLevel, 0, plan.localAnchor[mesh]!);
+    return makeNode(buildTopology(planLocalCage(plan, mesh, null, miniOptions)).level, pts, absLevel, 0, plan.localAnchor[mesh]!, plan.localCenter[mesh]!);
   };
 
   const nR = plan.regionKind.length;
@@ -344,8 +414,32 @@ export function compileDescent(plan: Plan): Descent {
     const refs = kind === CellKind.Inner ? [1, 2, 3, 4] : kind === CellKind.Split ? [6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17] : [];
     for (const k of refs) if (cc[c + k]! >= 0) cc[c + k] = remap(cc[c + k]!);
   }
+  // Rings: sources remapped; sector threads ordered by blocks (most first).
+  const rings = Uint32Array.from(ringRecords);
+  const numRings = rings.length / RING_STRIDE;
+  const ringSources = Uint32Array.from(ringSrc.toArray(), remap);
+  const order = Array.from({ length: numRings }, (_, r) => r).sort((a, b) => rings[RING_STRIDE * b + 2]! - rings[RING_STRIDE * a + 2]! || a - b);
+  const threads: number[] = [];
+  let maxSteps = 0;
+  for (const r of order) {
+    rings[RING_STRIDE * r + 5] = threads.length;
+    for (let i = 0; i < rings[RING_STRIDE * r]!; i++) threads.push(r);
+    maxSteps = Math.max(maxSteps, rings[RING_STRIDE * r + 2]! - 1);
+  }
+  const ringStepThreads = new Uint32Array(maxSteps);
+  for (let dStep = 0; dStep < maxSteps; dStep++) {
+    let k = 0;
+    for (const r of order) if (rings[RING_STRIDE * r + 2]! - 1 > dStep) k += rings[RING_STRIDE * r]!;
+    ringStepThreads[dStep] = k;
+  }
   return {
     numPlanPoints,
+    rings,
+    ringSources,
+    ringThreads: Uint32Array.from(threads),
+    ringStepThreads,
+    ringPointBase: numPlanPoints + nD,
+    numRingPoints: ringPoints,
     pointOffsets,
     pointSources,
     pointWeights,

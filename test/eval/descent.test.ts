@@ -97,3 +97,70 @@ describe('descent mirror = reference evaluator', () => {
   });
   test.skipIf(full).each(named.filter(([name]) => SLOW.has(name)))('%s (slow to compile: CCSUBDIV_FULL=1)', () => {});
 });
+
+/**
+ * Ring cells (smooth irregular rings iterated in closed form) near their EV: samples at
+ * 2^-k of the cell toward the EV corner reach every block down to the innermost (bilinear)
+ * cell and the corner short cut, which the grids above never sample.
+ */
+describe('descent mirror = reference evaluator, toward the extraordinary vertices', () => {
+  const cages: [string, () => Cage][] = [
+    ['built-in cube', BUILTIN_CAGES.cube!],
+    ['built-in creased-cube', BUILTIN_CAGES['creased-cube']!],
+    ['built-in pyramid', BUILTIN_CAGES.pyramid!],
+  ];
+  for (const name of ['catmark_bishop.obj', 'catmark_pole360.obj', 'catmark_gregory_test8.obj']) {
+    const file = join(sharedMeshes, 'opensubdiv', name);
+    if (existsSync(file)) cages.push([name, () => parseObj(readFileSync(file, 'utf8'), { file }).cage]);
+  }
+  test.each(cages.flatMap(([name, make]) => [8, 3].map((finestLevel) => [name, finestLevel, make] as const)))('%s, finest level %i', (_name, finestLevel, make) => {
+    const cage = make();
+    const plan = buildPlan(cage, { finestLevel });
+    const descent = compileDescent(plan);
+    const ref = new LimitEvaluator(plan, cage.positions);
+    const mirror = new DescentEvaluator(plan, descent, cage.positions);
+    const diag = bboxDiagonal(cage);
+    const a = new Float64Array(12);
+    const b = new Float64Array(12);
+    const kinds = new Set<number>();
+    let maxP = 0;
+    let maxDeg = 0;
+    let ringRegions = 0;
+    for (let p = 0; p < plan.ptexDepth.length; p++) {
+      const d = plan.ptexDepth[p]!;
+      const n = 1 << d;
+      for (let r = 0; r < n * n; r++) {
+        const cell = descent.regionCell[plan.ptexRegionOffset[p]! + r]!;
+        if (cell < 0 || descent.cells[cell * 18] !== 4 || ringRegions >= 48) continue;
+        ringRegions++;
+        const k0 = descent.cells[cell * 18 + 3]!;
+        const cx = k0 === 1 || k0 === 2 ? 1 : 0;
+        const cy = k0 >= 2 ? 1 : 0;
+        for (let k = 0; k <= 11; k++) {
+          for (const [x, y] of [[0, 0], [1, 0], [0, 1], [1, 1], [3, 1], [1, 3], [0.5, 0.25]]) {
+            const h = 2 ** -k;
+            // Toward the EV corner (cx, cy) of region r of the ptex face.
+            const s = cx ? 1 - x! * h : x! * h;
+            const t = cy ? 1 - y! * h : y! * h;
+            if (s < 0 || s > 1 || t < 0 || t > 1) continue;
+            const u = ((r % n) + s) / n;
+            const v = (Math.floor(r / n) + t) / n;
+            ref.evaluate(p, u, v, a);
+            mirror.evaluate(p, u, v, b);
+            kinds.add(ref.lastSampleKind);
+            maxP = Math.max(maxP, Math.hypot(a[0]! - b[0]!, a[1]! - b[1]!, a[2]! - b[2]!) / diag);
+            if (wellDefined(a, diag)) {
+              const c = Math.min(1, a[9]! * b[9]! + a[10]! * b[10]! + a[11]! * b[11]!);
+              maxDeg = Math.max(maxDeg, (Math.acos(c) * 180) / Math.PI);
+            }
+          }
+        }
+      }
+    }
+    expect(ringRegions).toBeGreaterThan(0);
+    // Patches, the corner short cut and innermost cells were all sampled.
+    expect([...kinds].sort()).toEqual([1, 2, 3]);
+    expect(maxP).toBeLessThan(1e-12);
+    expect(maxDeg).toBeLessThan(1e-4);
+  });
+});

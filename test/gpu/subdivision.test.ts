@@ -49,8 +49,8 @@ async function run(gpu: GpuSubdivision, K: number, extra: { noDegrade?: boolean 
 }
 
 /** GPU vs CPU on one cage at K: identical triangles, positions within tolerance, points vs the mirror. */
-async function compare(cage: Cage, K: number) {
-  const plan = buildPlan(cage);
+async function compare(cage: Cage, K: number, finestLevel?: number) {
+  const plan = buildPlan(cage, finestLevel === undefined ? {} : { finestLevel });
   const base = buildTopology(cage).level;
   const descent = compileDescent(plan);
   const gpu = new GpuSubdivision(device, plan, base, { descent });
@@ -88,6 +88,13 @@ describe.skipIf(skip)('GPU = CPU mirror', () => {
     expect(r.maxQ).toBeLessThan(1e-5);
     expect(r.maxP).toBeLessThan(1e-5);
     expect(r.maxNormalDeg).toBeLessThan(0.5); // float32: du × dv is ill-conditioned at a few degenerate corners
+  });
+  // Finest level 3: the ring iteration's innermost (bilinear) cells and every block are sampled at K = 16.
+  test.each(['cube', 'pyramid'])('built-in %s, finest level 3, K = 16 (ring cells down to the innermost)', async (name) => {
+    const r = await compare(BUILTIN_CAGES[name]!(), 16, 3);
+    expect(r.maxQ).toBeLessThan(1e-5);
+    expect(r.maxP).toBeLessThan(1e-5);
+    expect(r.maxNormalDeg).toBeLessThan(0.5);
   });
   const sample = ['catmark_pole360.obj', 'catmark_fan.obj', 'catmark_chaikin1.obj', 'catmark_nonman_bareverts.obj', 'catmark_hole_test2.obj', 'catmark_gregory_test8.obj', 'catmark_edgecorner.obj'];
   test.each(sample.filter((f) => existsSync(join(shapes, f))))('%s, K = 4', async (name) => {

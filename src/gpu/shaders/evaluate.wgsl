@@ -10,10 +10,17 @@ const H_CELLS = 2u;           // CELL_STRIDE i32 per cell
 const H_PATCH_POINTS = 3u;    // 16 i32 per patch
 const H_PATCH_SHARP = 4u;     // 4 f32 per patch
 const H_NUM_BASE = 5u;        // the value: cage vertices at the front of `points`
+const H_RINGS = 20u;          // RING_STRIDE u32 per smooth ring (plan/descent.ts)
+const H_RING_SOURCES = 21u;   // 6n + 1 point ids per ring
+const H_RING_THREADS = 22u;   // ring id per sector thread
+const H_RING_BASE = 23u;      // the value: point id of the first ring point
 const CELL_STRIDE = 18u;
 const CELL_PATCH = 1;
 const CELL_SPLIT = 2;
 const CELL_INNER = 3;
+const CELL_RING = 4;
+const RING_STRIDE = 9u;
+const RING_NORMAL_SLOT = 2;      // extra point: the EV's unit limit normal
 
 struct Sample {
   position: vec3f,
@@ -167,6 +174,161 @@ fn evalCorner(c: i32, k: u32, scale: f32) -> Sample {
   return out;
 }
 
+// ---- Smooth irregular rings (plan/sectorRing.ts; DescentEvaluator.evalRing and helpers). ----
+
+fn ringWord(r: u32, k: u32) -> u32 {
+  return plan[plan[H_RINGS] + RING_STRIDE * r + k];
+}
+
+// Index within a block of lattice point (a, b) of sector i (sectorRing.ts ringSlot).
+fn ringSlot(n: u32, i0: u32, a0: i32, b0: i32) -> u32 {
+  var i = i0;
+  var a = a0;
+  var b = b0;
+  for (var guard = 0; guard < 4; guard++) {
+    if (a == 0 && b == 0) { return 0u; }
+    if (b < 0) {
+      // Across e_i into sector i − 1, where this point is (1, a).
+      i = (i + n - 1u) % n;
+      b = a;
+      a = 1;
+    } else if (a <= 0) {
+      // Across e_{i+1} into sector i + 1: (0, b) is its (b, 0), (−1, b) its (b, 1).
+      i = (i + 1u) % n;
+      let t = a;
+      a = b;
+      b = -t;
+    } else {
+      break;
+    }
+  }
+  return 1u + 12u * i + 3u * u32(b) + u32(a) - 1u;
+}
+
+// Point id of lattice point (a, b) of sector i in block `block` of ring r.
+fn ringPointId(r: u32, block: u32, i: u32, a: i32, b: i32) -> i32 {
+  let n = ringWord(r, 0u);
+  return i32(plan[H_RING_BASE] + ringWord(r, 4u) + block * (12u * n + 1u) + ringSlot(n, i, a, b));
+}
+
+// First of the ring's three extra points: EV limit at the first and last blocks, its unit normal.
+fn ringExtra(r: u32) -> i32 {
+  let n = ringWord(r, 0u);
+  return i32(plan[H_RING_BASE] + ringWord(r, 4u) + ringWord(r, 2u) * (12u * n + 1u));
+}
+
+// Face corner k's position in its face's (u, v) frame; the corner of quadrant (qx, qy).
+fn cornerX(k: u32) -> i32 { return select(0, 1, k == 1u || k == 2u); }
+fn cornerY(k: u32) -> i32 { return select(0, 1, k >= 2u); }
+fn quadrantCorner(qx: u32, qy: u32) -> u32 { return select(qx, 3u - qx, qy == 1u); }
+
+// Limit point of the sector point at face corner k of a ring cell: the EV's stored limit, else the regular mask.
+fn ringCornerLimit(r: u32, block: u32, j: u32, k0: u32, k: u32) -> vec3f {
+  let m = (k + 4u - k0) & 3u;
+  if (m == 0u) {
+    return point(ringExtra(r) + select(1, 0, block == 0u));
+  }
+  let a = select(0, 1, m == 1u || m == 2u);
+  let b = select(0, 1, m == 2u || m == 3u);
+  let edges = point(ringPointId(r, block, j, a - 1, b)) + point(ringPointId(r, block, j, a + 1, b)) + point(ringPointId(r, block, j, a, b - 1)) + point(ringPointId(r, block, j, a, b + 1));
+  let diagonals = point(ringPointId(r, block, j, a - 1, b - 1)) + point(ringPointId(r, block, j, a + 1, b - 1)) + point(ringPointId(r, block, j, a + 1, b + 1)) + point(ringPointId(r, block, j, a - 1, b + 1));
+  return (16.0 * point(ringPointId(r, block, j, a, b)) + 4.0 * edges + diagonals) / 36.0;
+}
+
+// Innermost ring cell: bilinear between its corners' limit points (evalInner).
+fn ringInner(r: u32, block: u32, j: u32, k0: u32, s: f32, t: f32, scale: f32) -> Sample {
+  let p0 = ringCornerLimit(r, block, j, k0, 0u);
+  let p1 = ringCornerLimit(r, block, j, k0, 1u);
+  let p2 = ringCornerLimit(r, block, j, k0, 2u);
+  let p3 = ringCornerLimit(r, block, j, k0, 3u);
+  var out: Sample;
+  out.position = (1.0 - s) * (1.0 - t) * p0 + s * (1.0 - t) * p1 + s * t * p2 + (1.0 - s) * t * p3;
+  out.du = scale * ((1.0 - t) * (p1 - p0) + t * (p2 - p3));
+  out.dv = scale * ((1.0 - s) * (p3 - p0) + s * (p2 - p1));
+  return out;
+}
+
+// Exactly on the EV (corner k0) at the first block: as evalCorner, with the ring's stored limit point and normal.
+fn ringCorner(r: u32, j: u32, k0: u32, scale: f32) -> Sample {
+  let k = k0;
+  let lk = ringCornerLimit(r, 0u, j, k0, k);
+  let a = ringCornerLimit(r, 0u, j, k0, (k + 1u) & 3u) - lk;
+  let b = ringCornerLimit(r, 0u, j, k0, (k + 3u) & 3u) - lk;
+  var du = a;
+  var dv = b;
+  if (k == 1u) { du = -b; dv = a; }
+  if (k == 2u) { du = -a; dv = -b; }
+  if (k == 3u) { du = b; dv = -a; }
+  du *= scale;
+  dv *= scale;
+  var n = point(ringExtra(r) + RING_NORMAL_SLOT);
+  if (any(n != vec3f(0.0))) {
+    if (dot(cross(du, dv), n) < 0.0) { n = -n; }
+    du = du - dot(du, n) * n;
+    dv = dv - dot(dv, n) * n;
+  }
+  var out: Sample;
+  out.position = lk;
+  out.du = du;
+  out.dv = dv;
+  return out;
+}
+
+// A ring cell (DescentEvaluator.evalRing): halve toward the EV corner k0 until the sample
+// leaves it (a regular patch of the next block) or the finest block is reached.
+fn evalRing(c: i32, s0: f32, t0: f32, scale0: f32) -> Sample {
+  let r = u32(cellWord(c, 1u));
+  let j = u32(cellWord(c, 2u));
+  let k0 = u32(cellWord(c, 3u));
+  let blocks = ringWord(r, 2u);
+  // Sector axes in the face's frame: a toward corner k0 + 1, b toward corner k0 + 3.
+  let ox = cornerX(k0);
+  let oy = cornerY(k0);
+  let ax = cornerX((k0 + 1u) & 3u) - ox;
+  let ay = cornerY((k0 + 1u) & 3u) - oy;
+  let bx = cornerX((k0 + 3u) & 3u) - ox;
+  let by = cornerY((k0 + 3u) & 3u) - oy;
+  var s = s0;
+  var t = t0;
+  var scale = scale0;
+  var out: Sample;
+  for (var block = 0u; block < blocks; block++) {
+    if (block == blocks - 1u) {
+      return ringInner(r, block, j, k0, s, t, scale);
+    }
+    if (block == 0u && s == f32(ox) && t == f32(oy)) {
+      return ringCorner(r, j, k0, scale);
+    }
+    let qx = select(1u, 0u, s < 0.5);
+    let qy = select(1u, 0u, t < 0.5);
+    s = 2.0 * s - f32(qx);
+    t = 2.0 * t - f32(qy);
+    scale *= 2.0;
+    if (quadrantCorner(qx, qy) == k0) { continue; }
+    // A regular patch of block + 1: the 4×4 grid around quadrant (qx, qy) of the cell, whose
+    // lattice (x, y) is [0, 2]² in the face's frame, in sector coordinates.
+    let cu = curveWeights(s, 0.0, 0.0);
+    let cv = curveWeights(t, 0.0, 0.0);
+    out.position = vec3f(0.0);
+    out.du = vec3f(0.0);
+    out.dv = vec3f(0.0);
+    for (var gj = 0; gj < 4; gj++) {
+      for (var gi = 0; gi < 4; gi++) {
+        let x = i32(qx) - 1 + gi - 2 * ox;
+        let y = i32(qy) - 1 + gj - 2 * oy;
+        let p = point(ringPointId(r, block + 1u, j, x * ax + y * ay, x * bx + y * by));
+        out.position += (cv.w[gj] * cu.w[gi]) * p;
+        out.du += (cv.w[gj] * cu.dw[gi]) * p;
+        out.dv += (cv.dw[gj] * cu.w[gi]) * p;
+      }
+    }
+    out.du *= scale;
+    out.dv *= scale;
+    return out;
+  }
+  return out;
+}
+
 // The limit surface at ptex face `ptex`, (u, v) ∈ [0,1]² (DescentEvaluator.evaluate).
 fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
   let depth = plan[plan[H_PTEX] + 2u * ptex];
@@ -192,6 +354,11 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
     }
     if (kind == CELL_INNER) {
       out = evalInner(c, s, t, scale);
+      out.ok = true;
+      break;
+    }
+    if (kind == CELL_RING) {
+      out = evalRing(c, s, t, scale);
       out.ok = true;
       break;
     }

@@ -53,6 +53,20 @@ fn ringLevel(ptex: u32, u: f32, v: f32) -> u32 {
   var c = planI32(plan[H_REGION_CELL] + plan[plan[H_PTEX] + 2u * ptex + 1u] + y * n + x);
   var level = 0u;
   loop {
+    if (c >= 0 && cellWord(c, 0u) == CELL_RING) {
+      // A ring cell halves toward its EV corner until the sample leaves it or the finest block.
+      let r = u32(cellWord(c, 1u));
+      let k0 = u32(cellWord(c, 3u));
+      for (var block = 0u; block + 1u < ringWord(r, 2u) && level < 15u; block++) {
+        let qx = select(1u, 0u, s < 0.5);
+        let qy = select(1u, 0u, t < 0.5);
+        s = 2.0 * s - f32(qx);
+        t = 2.0 * t - f32(qy);
+        level++;
+        if (quadrantCorner(qx, qy) != k0) { break; }
+      }
+      break;
+    }
     if (c < 0 || cellWord(c, 0u) != CELL_SPLIT || level >= 15u) { break; }
     let qx = select(1u, 0u, s < 0.5);
     let qy = select(1u, 0u, t < 0.5);
