@@ -8,8 +8,8 @@
  * itself held to OpenSubdiv) and test/gpu/ holds the WGSL to this mirror.
  */
 import { CcError } from '../mesh/errors.js';
-import { CELL_STRIDE, CellKind, type Descent, RING_NORMAL_SLOT, RING_STRIDE } from '../plan/descent.js';
-import { RING_SECTOR_POINTS, ringBlockSize, ringSlot } from '../plan/sectorRing.js';
+import { CELL_STRIDE, CellKind, type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE } from '../plan/descent.js';
+import { RING_SECTOR_POINTS, ringBlockSize, ringSlotAround } from '../plan/sectorRing.js';
 import type { Plan } from '../plan/plan.js';
 import { applyStencilRows } from '../plan/stencils.js';
 import { curveWeights } from './bspline.js';
@@ -46,16 +46,28 @@ export class DescentEvaluator {
     for (let step = 0; step < d.ringStepThreads.length; step++) {
       for (let th = 0; th < d.ringStepThreads[step]!; th++) this.ringStep(th, step);
     }
-    for (let r = 0; r < d.rings.length / RING_STRIDE; r++) this.ringLimits(r);
+    for (let th = 0; th < threads; th++) this.ringLimits(th);
   }
 
   // ---- The ring iteration (ring.wgsl), sector coordinates as in plan/sectorRing.ts. ----
 
-  /** Point id of lattice point (a, b) of sector i in block `block` of ring r. */
-  private ringPoint(r: number, block: number, i: number, a: number, b: number): number {
+  /** Ring r seen from sector i (ring.wgsl `ringView`). */
+  private ringView(r: number, i: number): RingView {
     const d = this.descent;
-    const n = d.rings[RING_STRIDE * r]!;
-    return d.ringPointBase + d.rings[RING_STRIDE * r + 4]! + block * ringBlockSize(n) + ringSlot(n, i, a, b);
+    const R = RING_STRIDE * r;
+    const n = d.rings[R]!;
+    const blocks = d.rings[R + 2]!;
+    const first = d.ringPointBase + d.rings[R + 4]!;
+    const size = ringBlockSize(n);
+    const im = i === 0 ? n - 1 : i - 1;
+    const ip = i + 1 === n ? 0 : i + 1;
+    const ip2 = ip + 1 === n ? 0 : ip + 1;
+    return { n, blocks, first, size, extra: first + blocks * size, i, im, ip, ip2 };
+  }
+
+  /** Point id of lattice point (a, b) of the view's sector in block `block`. */
+  private ringAt(w: RingView, block: number, a: number, b: number): number {
+    return w.first + block * w.size + ringSlotAround(w.i, w.im, w.ip, w.ip2, a, b);
   }
 
   private copyPoint(to: number, from: number): void {
@@ -66,12 +78,12 @@ export class DescentEvaluator {
   private ringCopy(th: number): void {
     const d = this.descent;
     const r = d.ringThreads[th]!;
-    const i = th - d.rings[RING_STRIDE * r + 5]!;
+    const w = this.ringView(r, th - d.rings[RING_STRIDE * r + 5]!);
     const src = d.rings[RING_STRIDE * r + 3]!;
-    if (i === 0) this.copyPoint(this.ringPoint(r, 0, 0, 0, 0), d.ringSources[src]!);
+    if (w.i === 0) this.copyPoint(this.ringAt(w, 0, 0, 0), d.ringSources[src]!);
     for (let k = 0; k < 6; k++) {
       const [a, b] = RING_SECTOR_POINTS[k]!;
-      this.copyPoint(this.ringPoint(r, 0, i, a, b), d.ringSources[src + 1 + 6 * i + k]!);
+      this.copyPoint(this.ringAt(w, 0, a, b), d.ringSources[src + 1 + 6 * w.i + k]!);
     }
   }
 
@@ -79,13 +91,12 @@ export class DescentEvaluator {
   private ringStep(th: number, step: number): void {
     const d = this.descent;
     const r = d.ringThreads[th]!;
-    const R = RING_STRIDE * r;
-    const n = d.rings[R]!;
-    const i = th - d.rings[R + 5]!;
+    const w = this.ringView(r, th - d.rings[RING_STRIDE * r + 5]!);
+    const n = w.n;
     const P = this.points;
-    const out = (a: number, b: number) => 3 * this.ringPoint(r, step + 1, i, a, b);
+    const out = (a: number, b: number) => 3 * this.ringAt(w, step + 1, a, b);
     for (let c = 0; c < 3; c++) {
-      const p = (a: number, b: number) => P[3 * this.ringPoint(r, step, i, a, b) + c]!;
+      const p = (a: number, b: number) => P[3 * this.ringAt(w, step, a, b) + c]!;
       // Face points of the level's quads (0,0), (1,0), (0,1), (1,1), (0,−1), (1,−1).
       const f00 = (p(0, 0) + p(1, 0) + p(1, 1) + p(0, 1)) / 4;
       const f10 = (p(1, 0) + p(2, 0) + p(2, 1) + p(1, 1)) / 4;
@@ -107,58 +118,74 @@ export class DescentEvaluator {
       // Vertex points of the two valence-4 vertices e_i = (1,0) and f_i = (1,1).
       P[out(2, 0) + c] = (9 / 16) * p(1, 0) + (3 / 32) * (p(0, 0) + p(2, 0) + p(1, 1) + p(1, -1)) + (1 / 64) * (p(0, 1) + p(2, 1) + p(2, -1) + p(0, -1));
       P[out(2, 2) + c] = (9 / 16) * p(1, 1) + (3 / 32) * (p(1, 0) + p(0, 1) + p(2, 1) + p(1, 2)) + (1 / 64) * (p(0, 0) + p(2, 0) + p(2, 2) + p(0, 2));
-      if (i === 0) {
+      if (w.i === 0) {
         // The EV: (1 − 7/(4n)) v + 3/(2n²) Σ e_j + 1/(4n²) Σ f_j, as v plus sums of offsets
         // from v (the weights sum to one: no cancellation of large positions in float32).
         let se = 0;
         let sf = 0;
         for (let j = 0; j < n; j++) {
-          se += P[3 * this.ringPoint(r, step, j, 1, 0) + c]! - p(0, 0);
-          sf += P[3 * this.ringPoint(r, step, j, 1, 1) + c]! - p(0, 0);
+          se += P[3 * (w.first + step * w.size + 1 + 12 * j) + c]! - p(0, 0);
+          sf += P[3 * (w.first + step * w.size + 1 + 12 * j + 3) + c]! - p(0, 0);
         }
         P[out(0, 0) + c] = p(0, 0) + (3 / (2 * n * n)) * se + (1 / (4 * n * n)) * sf;
       }
     }
   }
 
-  /** The EV's limit point at the first and last blocks, and its unit limit normal at the first (tangent masks of limitMasks.ts). */
-  private ringLimits(r: number): void {
+  /**
+   * Limit points the ring cells read (ring.wgsl `ringLimits`, one thread per sector): its
+   * sector's e_i = (1,0) and f_i = (1,1) at the first and last blocks (regular masks), and
+   * (sector 0) the EV's limit point at both and its unit limit normal at the first (tangent
+   * masks of limitMasks.ts; cos jθ by rotation from the ring's cos θ, sin θ).
+   */
+  private ringLimits(th: number): void {
     const d = this.descent;
-    const R = RING_STRIDE * r;
-    const n = d.rings[R]!;
-    const blocks = d.rings[R + 2]!;
-    const extra = d.ringPointBase + d.rings[R + 4]! + blocks * ringBlockSize(n);
+    const r = d.ringThreads[th]!;
+    const w = this.ringView(r, th - d.rings[RING_STRIDE * r + 5]!);
+    const n = w.n;
     const P = this.points;
-    const f32 = new Float32Array(d.rings.buffer, d.rings.byteOffset + 4 * (R + 6), 3);
-    const cosT = f32[0]!;
-    const sinT = f32[1]!;
-    const faceScale = f32[2]!;
-    for (const [block, slot] of [[0, 0], [blocks - 1, 1]] as const) {
+    for (let last = 0; last < 2; last++) {
+      const block = last ? w.blocks - 1 : 0;
+      for (const [slot, a, b] of [[0, 1, 0], [1, 1, 1]] as const) {
+        for (let c = 0; c < 3; c++) {
+          const p = (x: number, y: number) => P[3 * this.ringAt(w, block, x, y) + c]!;
+          const edges = p(a - 1, b) + p(a + 1, b) + p(a, b - 1) + p(a, b + 1);
+          const diagonals = p(a - 1, b - 1) + p(a + 1, b - 1) + p(a + 1, b + 1) + p(a - 1, b + 1);
+          P[3 * (w.extra + RING_SECTOR_LIMITS + 4 * w.i + 2 * last + slot) + c] = (16 * p(a, b) + 4 * edges + diagonals) / 36;
+        }
+      }
+    }
+    if (w.i !== 0) return;
+    for (let last = 0; last < 2; last++) {
+      const block = last ? w.blocks - 1 : 0;
       for (let c = 0; c < 3; c++) {
         // (n² v + 4 Σ e_j + Σ f_j) / (n (n + 5)), as v plus offsets from v.
-        const v0 = P[3 * this.ringPoint(r, block, 0, 0, 0) + c]!;
+        const v0 = P[3 * this.ringAt(w, block, 0, 0) + c]!;
         let se = 0;
         let sf = 0;
         for (let j = 0; j < n; j++) {
-          se += P[3 * this.ringPoint(r, block, j, 1, 0) + c]! - v0;
-          sf += P[3 * this.ringPoint(r, block, j, 1, 1) + c]! - v0;
+          se += P[3 * (w.first + block * w.size + 1 + 12 * j) + c]! - v0;
+          sf += P[3 * (w.first + block * w.size + 1 + 12 * j + 3) + c]! - v0;
         }
-        P[3 * (extra + slot) + c] = v0 + (4 * se + sf) / (n * (n + 5));
+        P[3 * (w.extra + last) + c] = v0 + (4 * se + sf) / (n * (n + 5));
       }
     }
+    const f32 = new Float32Array(d.rings.buffer, d.rings.byteOffset + 4 * (RING_STRIDE * r + 6), 3);
+    const cosT = f32[0]!;
+    const sinT = f32[1]!;
+    const faceScale = f32[2]!;
     const t1 = [0, 0, 0];
     const t2 = [0, 0, 0];
-    // cos jθ, sin jθ by rotation: cos (j ± 1)θ from them. The masks sum to zero, so they are
-    // applied to offsets from the EV: the same tangents, without the cancellation of positions.
-    const v = [0, 1, 2].map((c) => P[3 * this.ringPoint(r, 0, 0, 0, 0) + c]!);
+    // The masks sum to zero: applied to offsets from the EV (no cancellation of positions).
+    const v = [0, 1, 2].map((c) => P[3 * this.ringAt(w, 0, 0, 0) + c]!);
     let cj = 1;
     let sj = 0;
     for (let j = 0; j < n; j++) {
       const cNext = cj * cosT - sj * sinT;
       const cPrev = cj * cosT + sj * sinT;
       for (let c = 0; c < 3; c++) {
-        const e = P[3 * this.ringPoint(r, 0, j, 1, 0) + c]! - v[c]!;
-        const f = P[3 * this.ringPoint(r, 0, j, 1, 1) + c]! - v[c]!;
+        const e = P[3 * (w.first + 1 + 12 * j) + c]! - v[c]!;
+        const f = P[3 * (w.first + 1 + 12 * j + 3) + c]! - v[c]!;
         t1[c]! += 4 * cj * e + faceScale * (cj + cNext) * f;
         t2[c]! += 4 * cPrev * e + faceScale * (cPrev + cj) * f;
       }
@@ -168,7 +195,7 @@ export class DescentEvaluator {
     }
     const nrm = cross(t1, t2);
     const len = Math.hypot(nrm[0]!, nrm[1]!, nrm[2]!);
-    for (let c = 0; c < 3; c++) P[3 * (extra + RING_NORMAL_SLOT) + c] = len > 0 ? nrm[c]! / len : 0;
+    for (let c = 0; c < 3; c++) P[3 * (w.extra + RING_NORMAL_SLOT) + c] = len > 0 ? nrm[c]! / len : 0;
   }
 
   /**
@@ -232,16 +259,13 @@ export class DescentEvaluator {
    * A ring cell (LimitEvaluator.evalNode on a smooth ring, decision for decision): halve
    * toward the EV corner k0 until the sample leaves it — then the quadrant is a regular patch
    * of the next block — or the finest block is reached (bilinear between limit points); a
-   * sample exactly on the EV takes the corner short cut at the first block.
+   * sample exactly on the EV takes the corner short cut at the first block (later blocks
+   * cannot see it first: halving maps the EV corner to itself).
    */
   private evalRing(base: number, s: number, t: number, scale: number, out: Float64Array): void {
-    const d = this.descent;
-    const cells = d.cells;
-    const r = cells[base + 1]!;
-    const j = cells[base + 2]!;
+    const cells = this.descent.cells;
+    const w = this.ringView(cells[base + 1]!, cells[base + 2]!);
     const k0 = cells[base + 3]!;
-    const R = RING_STRIDE * r;
-    const blocks = d.rings[R + 2]!;
     // Sector axes in the face's frame: a toward corner k0 + 1, b toward corner k0 + 3.
     const ox = CORNER_X[k0]!;
     const oy = CORNER_Y[k0]!;
@@ -249,13 +273,13 @@ export class DescentEvaluator {
     const ay = CORNER_Y[(k0 + 1) & 3]! - oy;
     const bx = CORNER_X[(k0 + 3) & 3]! - ox;
     const by = CORNER_Y[(k0 + 3) & 3]! - oy;
-    for (let block = 0; ; block++) {
-      if (block === blocks - 1) {
-        this.ringInner(r, block, j, k0, s, t, scale, out);
+    for (let block = 0; block < w.blocks; block++) {
+      if (block === w.blocks - 1) {
+        this.ringInner(w, k0, s, t, scale, out);
         return;
       }
-      if (block === 0 && (s === 0 || s === 1) && (t === 0 || t === 1) && s === ox && t === oy) {
-        this.ringCorner(r, j, k0, scale, out);
+      if (block === 0 && s === ox && t === oy) {
+        this.ringCorner(w, k0, scale, out);
         return;
       }
       const qx = s < 0.5 ? 0 : 1;
@@ -274,13 +298,13 @@ export class DescentEvaluator {
         for (let gi = 0; gi < 4; gi++) {
           const x = qx - 1 + gi - 2 * ox;
           const y = qy - 1 + gj - 2 * oy;
-          const g = this.ringPoint(r, block + 1, j, x * ax + y * ay, x * bx + y * by);
-          const w = wv[gj]! * wu[gi]!;
+          const g = this.ringAt(w, block + 1, x * ax + y * ay, x * bx + y * by);
+          const wt = wv[gj]! * wu[gi]!;
           const a = wv[gj]! * dwu[gi]!;
           const b = dwv[gj]! * wu[gi]!;
           for (let c = 0; c < 3; c++) {
             const p = this.point(g, c);
-            out[c]! += w * p;
+            out[c]! += wt * p;
             out[3 + c]! += a * p;
             out[6 + c]! += b * p;
           }
@@ -291,54 +315,48 @@ export class DescentEvaluator {
     }
   }
 
-  /** Limit point (component c) of the sector point at face corner k of a ring cell: the EV's stored limit, else the regular mask. */
-  private ringCornerLimit(r: number, block: number, j: number, k0: number, k: number, c: number): number {
-    const d = this.descent;
-    const R = RING_STRIDE * r;
-    const n = d.rings[R]!;
+  /** Point id of the limit point at face corner k of a ring cell (EV at k0), at the first or the last block. */
+  private ringCornerLimit(w: RingView, k0: number, k: number, last: number): number {
     const m = (k - k0) & 3;
-    if (m === 0) {
-      const extra = d.ringPointBase + d.rings[R + 4]! + d.rings[R + 2]! * ringBlockSize(n);
-      return this.point(extra + (block === 0 ? 0 : 1), c);
-    }
-    const a = m === 1 || m === 2 ? 1 : 0;
-    const b = m === 2 || m === 3 ? 1 : 0;
-    const p = (x: number, y: number) => this.point(this.ringPoint(r, block, j, x, y), c);
-    const edges = p(a - 1, b) + p(a + 1, b) + p(a, b - 1) + p(a, b + 1);
-    const diagonals = p(a - 1, b - 1) + p(a + 1, b - 1) + p(a + 1, b + 1) + p(a - 1, b + 1);
-    return (16 * p(a, b) + 4 * edges + diagonals) / 36;
+    if (m === 0) return w.extra + last;
+    // e_i, f_i of this sector; e_{i+1} is sector i + 1's e.
+    const sector = m === 3 ? w.ip : w.i;
+    return w.extra + RING_SECTOR_LIMITS + 4 * sector + 2 * last + (m === 2 ? 1 : 0);
   }
 
-  /** Innermost ring cell: bilinear between its corners' limit points (evalInner). */
-  private ringInner(r: number, block: number, j: number, k0: number, s: number, t: number, scale: number, out: Float64Array): void {
+  /** Innermost ring cell (the last block): bilinear between its corners' limit points (evalInner). */
+  private ringInner(w: RingView, k0: number, s: number, t: number, scale: number, out: Float64Array): void {
+    const l0 = this.ringCornerLimit(w, k0, 0, 1);
+    const l1 = this.ringCornerLimit(w, k0, 1, 1);
+    const l2 = this.ringCornerLimit(w, k0, 2, 1);
+    const l3 = this.ringCornerLimit(w, k0, 3, 1);
     for (let c = 0; c < 3; c++) {
-      const p0 = this.ringCornerLimit(r, block, j, k0, 0, c);
-      const p1 = this.ringCornerLimit(r, block, j, k0, 1, c);
-      const p2 = this.ringCornerLimit(r, block, j, k0, 2, c);
-      const p3 = this.ringCornerLimit(r, block, j, k0, 3, c);
+      const p0 = this.point(l0, c);
+      const p1 = this.point(l1, c);
+      const p2 = this.point(l2, c);
+      const p3 = this.point(l3, c);
       out[c] = (1 - s) * (1 - t) * p0 + s * (1 - t) * p1 + s * t * p2 + (1 - s) * t * p3;
       out[3 + c] = scale * ((1 - t) * (p1 - p0) + t * (p2 - p3));
       out[6 + c] = scale * ((1 - s) * (p3 - p0) + s * (p2 - p1));
     }
   }
 
-  /** Exactly on the EV (corner k0) at the first block: as evalCorner, with the ring's stored limit point and normal. */
-  private ringCorner(r: number, j: number, k0: number, scale: number, out: Float64Array): void {
-    const d = this.descent;
-    const R = RING_STRIDE * r;
-    const extra = d.ringPointBase + d.rings[R + 4]! + d.rings[R + 2]! * ringBlockSize(d.rings[R]!);
+  /** Exactly on the EV (corner k0) at the first block: as evalCorner, with the ring's stored limit points and normal. */
+  private ringCorner(w: RingView, k0: number, scale: number, out: Float64Array): void {
     const k = k0;
+    const lk = this.ringCornerLimit(w, k0, k, 0);
+    const ln = this.ringCornerLimit(w, k0, (k + 1) & 3, 0);
+    const lp = this.ringCornerLimit(w, k0, (k + 3) & 3, 0);
     const du = [0, 0, 0];
     const dv = [0, 0, 0];
     for (let c = 0; c < 3; c++) {
-      const lk = this.ringCornerLimit(r, 0, j, k0, k, c);
-      const a = this.ringCornerLimit(r, 0, j, k0, (k + 1) & 3, c) - lk;
-      const b = this.ringCornerLimit(r, 0, j, k0, (k + 3) & 3, c) - lk;
+      const a = this.point(ln, c) - this.point(lk, c);
+      const b = this.point(lp, c) - this.point(lk, c);
       du[c] = scale * (k === 0 ? a : k === 1 ? -b : k === 2 ? -a : b);
       dv[c] = scale * (k === 0 ? b : k === 1 ? a : k === 2 ? -b : -a);
-      out[c] = lk;
+      out[c] = this.point(lk, c);
     }
-    let nrm = [this.point(extra + RING_NORMAL_SLOT, 0), this.point(extra + RING_NORMAL_SLOT, 1), this.point(extra + RING_NORMAL_SLOT, 2)];
+    let nrm = [this.point(w.extra + RING_NORMAL_SLOT, 0), this.point(w.extra + RING_NORMAL_SLOT, 1), this.point(w.extra + RING_NORMAL_SLOT, 2)];
     if (nrm[0] !== 0 || nrm[1] !== 0 || nrm[2] !== 0) {
       if (dot(cross(du, dv), nrm) < 0) nrm = nrm.map((x) => -x);
       const pu = dot(du, nrm);
@@ -434,6 +452,19 @@ export class DescentEvaluator {
       out[6 + c] = dv[c]!;
     }
   }
+}
+
+/** A ring as one sector's thread sees it: valence, blocks, first point id, block size, first extra point, the sector and its neighbours. */
+interface RingView {
+  n: number;
+  blocks: number;
+  first: number;
+  size: number;
+  extra: number;
+  i: number;
+  im: number;
+  ip: number;
+  ip2: number;
 }
 
 /** Face corner k's position in its face's (u, v) frame. */

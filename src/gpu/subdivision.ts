@@ -16,7 +16,7 @@
  * that would not fit is never written and the draw is empty (`stats.overflow`).
  */
 import { CcError } from '../mesh/errors.js';
-import { type Descent, RING_STRIDE, compileDescent } from '../plan/descent.js';
+import { type Descent, compileDescent } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
 import { type TessLayout, tessLayout } from '../tess/uniform.js';
 import type { Tessellation } from '../tess/uniform.js';
@@ -246,10 +246,9 @@ export class GpuSubdivision {
     }
 
     // Ring iteration (after the waves: a ring's first block may be derived points): copy, steps, limits.
-    const numRings = d.rings.length / RING_STRIDE;
     const ringPasses: [string, number, number][] = [['ringCopy', d.ringThreads.length, 0]];
     d.ringStepThreads.forEach((threads, step) => ringPasses.push(['ringStep', threads, step]));
-    ringPasses.push(['ringLimits', numRings, 0]);
+    ringPasses.push(['ringLimits', d.ringThreads.length, 0]);
     this.ringUniforms = this.createBuffer('ring uniforms', 256 * ringPasses.length, GPUBufferUsage.UNIFORM | DST);
     const ringData = new Uint32Array(64 * ringPasses.length);
     ringPasses.forEach(([, threads, step], k) => ringData.set([threads, step, 0, 0], 64 * k));

@@ -55,13 +55,18 @@ export const CELL_STRIDE = 18;
  * ids in sector order), first point (relative to `ringPointBase`), first thread
  * (`ringThreads`), then as float32 bits cos θ, sin θ (θ = 2π/n) and the tangent masks' face
  * scale (plan/limitMasks.ts), so that no shader needs trigonometry (WGSL's cos is only good
- * to 2⁻¹¹). A ring's points: per block 12n + 1 (plan/sectorRing.ts `ringSlot`), then the EV's
- * limit point at the first and at the last block, then its unit limit normal at the first.
+ * to 2⁻¹¹). A ring's points: per block 12n + 1 (plan/sectorRing.ts `ringSlot`), then the
+ * extra points the cells read: the EV's limit point at the first and at the last block, its
+ * unit limit normal at the first, then per sector the limit points of e_i = (1,0) and
+ * f_i = (1,1) at the first block and at the last (4n).
  */
 export const RING_STRIDE = 9;
-export const RING_EXTRA_POINTS = 3;
+/** Extra points of a ring of valence n. */
+export const ringExtraPoints = (n: number): number => RING_SECTOR_LIMITS + 4 * n;
 /** Offset (from a ring's first extra point) of its unit limit normal: a direction, not a position. */
 export const RING_NORMAL_SLOT = 2;
+/** Offset of the per-sector limit points. */
+export const RING_SECTOR_LIMITS = 3;
 
 export interface Descent {
   /** Points [0, numPlanPoints) are the plan's points (stencils over the cage). */
@@ -259,7 +264,7 @@ export function compileDescent(plan: Plan): Descent {
     const trig = new Uint32Array(Float32Array.of(Math.cos(theta), Math.sin(theta), 1 / (4 * lambda - 1)).buffer);
     ringRecords.push(n, node.absLevel, blocks, ringSrc.length, ringPoints, 0, trig[0]!, trig[1]!, trig[2]!);
     for (let k = 0; k < layout.vertices.length; k++) ringSrc.push(node.pts[layout.vertices[k]!]!);
-    ringPoints += blocks * ringBlockSize(n) + RING_EXTRA_POINTS;
+    ringPoints += blocks * ringBlockSize(n) + ringExtraPoints(n);
     const sectorOf = new Map<number, number>();
     for (let i = 0; i < n; i++) sectorOf.set(layout.faces[i]!, i);
     node.ring = { layout, id, sectorOf };

@@ -64,6 +64,19 @@ export function ringSlot(n: number, i: number, a: number, b: number): number {
   }
 }
 
+/**
+ * `ringSlot` for sector i with its neighbours im = i − 1, ip = i + 1, ip2 = i + 2 (mod n)
+ * given: no loop and no integer division, as the shaders need it (same slots).
+ */
+export function ringSlotAround(i: number, im: number, ip: number, ip2: number, a: number, b: number): number {
+  if (a === 0 && b === 0) return 0;
+  // (a, −1) is sector i − 1's (1, a).
+  if (b < 0) return 1 + 12 * im + 3 * a;
+  // (−1, 0) is sector i + 1's (0, 1), which is sector i + 2's (1, 0); (a ≤ 0, b) is sector i + 1's (b, −a).
+  if (a <= 0) return b === 0 ? 1 + 12 * ip2 : 1 + 12 * ip - 3 * a + b - 1;
+  return 1 + 12 * i + 3 * b + a - 1;
+}
+
 /** Whether v is a smooth interior vertex with quads only and no sharpness on it or its edges. */
 function smoothQuadVertex(lv: Level, v: number): boolean {
   if (lv.vertexNonManifold[v] || lv.vertexRule[v] !== 1 || lv.vertexSharpness[v] !== 0) return false;

@@ -11,7 +11,7 @@ import { cubeCage, creasedCubeCage, gridCage } from '../../src/mesh/builtin.js';
 import { parseObj } from '../../src/mesh/obj.js';
 import { RING_STRIDE, compileDescent, descentBytes } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
-import { RING_SECTOR_POINTS, ringBlockSize, ringSlot, sectorRing } from '../../src/plan/sectorRing.js';
+import { RING_SECTOR_POINTS, ringBlockSize, ringSlot, ringSlotAround, sectorRing } from '../../src/plan/sectorRing.js';
 import { planLocalCage } from '../../src/plan/localMesh.js';
 import { buildTopology, findEdge } from '../../src/topology/build.js';
 import type { Level } from '../../src/topology/level.js';
@@ -33,6 +33,11 @@ describe('ringSlot', () => {
       for (let a = 0; a <= 3; a++) expect(ringSlot(n, i, a, -1)).toBe(ringSlot(n, (i + n - 1) % n, 1, a));
     }
     expect(seen.size).toBe(ringBlockSize(n) - 1);
+    // The shaders' form, with the neighbouring sectors given: the same slot for every point used.
+    for (let i = 0; i < n; i++) {
+      const [im, ip, ip2] = [(i + n - 1) % n, (i + 1) % n, (i + 2) % n];
+      for (let a = -1; a <= 3; a++) for (let b = -1; b <= 3; b++) if (a >= 0 || b >= 0) expect(ringSlotAround(i, im, ip, ip2, a, b), `${i} (${a},${b})`).toBe(ringSlot(n, i, a, b));
+    }
     expect(Math.max(...seen)).toBe(ringBlockSize(n) - 1);
   });
 });

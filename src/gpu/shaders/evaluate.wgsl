@@ -21,6 +21,7 @@ const CELL_INNER = 3;
 const CELL_RING = 4;
 const RING_STRIDE = 9u;
 const RING_NORMAL_SLOT = 2;      // extra point: the EV's unit limit normal
+const RING_SECTOR_LIMITS = 3u;   // extra points: per sector, limits of e_i, f_i at the first and last blocks
 
 struct Sample {
   position: vec3f,
@@ -180,41 +181,47 @@ fn ringWord(r: u32, k: u32) -> u32 {
   return plan[plan[H_RINGS] + RING_STRIDE * r + k];
 }
 
-// Index within a block of lattice point (a, b) of sector i (sectorRing.ts ringSlot).
-fn ringSlot(n: u32, i0: u32, a0: i32, b0: i32) -> u32 {
-  var i = i0;
-  var a = a0;
-  var b = b0;
-  for (var guard = 0; guard < 4; guard++) {
-    if (a == 0 && b == 0) { return 0u; }
-    if (b < 0) {
-      // Across e_i into sector i − 1, where this point is (1, a).
-      i = (i + n - 1u) % n;
-      b = a;
-      a = 1;
-    } else if (a <= 0) {
-      // Across e_{i+1} into sector i + 1: (0, b) is its (b, 0), (−1, b) its (b, 1).
-      i = (i + 1u) % n;
-      let t = a;
-      a = b;
-      b = -t;
-    } else {
-      break;
-    }
-  }
-  return 1u + 12u * i + 3u * u32(b) + u32(a) - 1u;
+// A ring as one sector's thread sees it (DescentEvaluator.ringView): valence, blocks, first
+// point id, block size, first extra point, the sector and its neighbours.
+struct RingView {
+  n: u32,
+  blocks: u32,
+  first: u32,
+  size: u32,
+  extra: u32,
+  i: u32,
+  im: u32,
+  ip: u32,
+  ip2: u32,
+};
+
+fn ringView(r: u32, i: u32) -> RingView {
+  var w: RingView;
+  w.n = ringWord(r, 0u);
+  w.blocks = ringWord(r, 2u);
+  w.first = plan[H_RING_BASE] + ringWord(r, 4u);
+  w.size = 12u * w.n + 1u;
+  w.extra = w.first + w.blocks * w.size;
+  w.i = i;
+  w.im = select(i - 1u, w.n - 1u, i == 0u);
+  w.ip = select(i + 1u, 0u, i + 1u == w.n);
+  w.ip2 = select(w.ip + 1u, 0u, w.ip + 1u == w.n);
+  return w;
 }
 
-// Point id of lattice point (a, b) of sector i in block `block` of ring r.
-fn ringPointId(r: u32, block: u32, i: u32, a: i32, b: i32) -> i32 {
-  let n = ringWord(r, 0u);
-  return i32(plan[H_RING_BASE] + ringWord(r, 4u) + block * (12u * n + 1u) + ringSlot(n, i, a, b));
+// Slot of lattice point (a, b) of the view's sector in a block (sectorRing.ts ringSlotAround).
+fn ringSlotAround(w: RingView, a: i32, b: i32) -> u32 {
+  if (a == 0 && b == 0) { return 0u; }
+  // (a, −1) is sector i − 1's (1, a).
+  if (b < 0) { return 1u + 12u * w.im + 3u * u32(a); }
+  // (−1, 0) is sector i + 1's (0, 1), which is sector i + 2's (1, 0); (a ≤ 0, b) is sector i + 1's (b, −a).
+  if (a <= 0) { return select(1u + 12u * w.ip + 3u * u32(-a) + u32(b) - 1u, 1u + 12u * w.ip2, b == 0); }
+  return 1u + 12u * w.i + 3u * u32(b) + u32(a) - 1u;
 }
 
-// First of the ring's three extra points: EV limit at the first and last blocks, its unit normal.
-fn ringExtra(r: u32) -> i32 {
-  let n = ringWord(r, 0u);
-  return i32(plan[H_RING_BASE] + ringWord(r, 4u) + ringWord(r, 2u) * (12u * n + 1u));
+// Point id of lattice point (a, b) of the view's sector in block `block`.
+fn ringAt(w: RingView, block: u32, a: i32, b: i32) -> i32 {
+  return i32(w.first + block * w.size + ringSlotAround(w, a, b));
 }
 
 // Face corner k's position in its face's (u, v) frame; the corner of quadrant (qx, qy).
@@ -222,25 +229,21 @@ fn cornerX(k: u32) -> i32 { return select(0, 1, k == 1u || k == 2u); }
 fn cornerY(k: u32) -> i32 { return select(0, 1, k >= 2u); }
 fn quadrantCorner(qx: u32, qy: u32) -> u32 { return select(qx, 3u - qx, qy == 1u); }
 
-// Limit point of the sector point at face corner k of a ring cell: the EV's stored limit, else the regular mask.
-fn ringCornerLimit(r: u32, block: u32, j: u32, k0: u32, k: u32) -> vec3f {
+// Point id of the limit point at face corner k of a ring cell (EV at k0), at the first or the last block.
+fn ringCornerLimit(w: RingView, k0: u32, k: u32, last: u32) -> i32 {
   let m = (k + 4u - k0) & 3u;
-  if (m == 0u) {
-    return point(ringExtra(r) + select(1, 0, block == 0u));
-  }
-  let a = select(0, 1, m == 1u || m == 2u);
-  let b = select(0, 1, m == 2u || m == 3u);
-  let edges = point(ringPointId(r, block, j, a - 1, b)) + point(ringPointId(r, block, j, a + 1, b)) + point(ringPointId(r, block, j, a, b - 1)) + point(ringPointId(r, block, j, a, b + 1));
-  let diagonals = point(ringPointId(r, block, j, a - 1, b - 1)) + point(ringPointId(r, block, j, a + 1, b - 1)) + point(ringPointId(r, block, j, a + 1, b + 1)) + point(ringPointId(r, block, j, a - 1, b + 1));
-  return (16.0 * point(ringPointId(r, block, j, a, b)) + 4.0 * edges + diagonals) / 36.0;
+  if (m == 0u) { return i32(w.extra + last); }
+  // e_i, f_i of this sector; e_{i+1} is sector i + 1's e.
+  let sector = select(w.i, w.ip, m == 3u);
+  return i32(w.extra + RING_SECTOR_LIMITS + 4u * sector + 2u * last + select(0u, 1u, m == 2u));
 }
 
-// Innermost ring cell: bilinear between its corners' limit points (evalInner).
-fn ringInner(r: u32, block: u32, j: u32, k0: u32, s: f32, t: f32, scale: f32) -> Sample {
-  let p0 = ringCornerLimit(r, block, j, k0, 0u);
-  let p1 = ringCornerLimit(r, block, j, k0, 1u);
-  let p2 = ringCornerLimit(r, block, j, k0, 2u);
-  let p3 = ringCornerLimit(r, block, j, k0, 3u);
+// Innermost ring cell (the last block): bilinear between its corners' limit points (evalInner).
+fn ringInner(w: RingView, k0: u32, s: f32, t: f32, scale: f32) -> Sample {
+  let p0 = point(ringCornerLimit(w, k0, 0u, 1u));
+  let p1 = point(ringCornerLimit(w, k0, 1u, 1u));
+  let p2 = point(ringCornerLimit(w, k0, 2u, 1u));
+  let p3 = point(ringCornerLimit(w, k0, 3u, 1u));
   var out: Sample;
   out.position = (1.0 - s) * (1.0 - t) * p0 + s * (1.0 - t) * p1 + s * t * p2 + (1.0 - s) * t * p3;
   out.du = scale * ((1.0 - t) * (p1 - p0) + t * (p2 - p3));
@@ -248,12 +251,12 @@ fn ringInner(r: u32, block: u32, j: u32, k0: u32, s: f32, t: f32, scale: f32) ->
   return out;
 }
 
-// Exactly on the EV (corner k0) at the first block: as evalCorner, with the ring's stored limit point and normal.
-fn ringCorner(r: u32, j: u32, k0: u32, scale: f32) -> Sample {
+// Exactly on the EV (corner k0) at the first block: as evalCorner, with the ring's stored limit points and normal.
+fn ringCorner(w: RingView, k0: u32, scale: f32) -> Sample {
   let k = k0;
-  let lk = ringCornerLimit(r, 0u, j, k0, k);
-  let a = ringCornerLimit(r, 0u, j, k0, (k + 1u) & 3u) - lk;
-  let b = ringCornerLimit(r, 0u, j, k0, (k + 3u) & 3u) - lk;
+  let lk = point(ringCornerLimit(w, k0, k, 0u));
+  let a = point(ringCornerLimit(w, k0, (k + 1u) & 3u, 0u)) - lk;
+  let b = point(ringCornerLimit(w, k0, (k + 3u) & 3u, 0u)) - lk;
   var du = a;
   var dv = b;
   if (k == 1u) { du = -b; dv = a; }
@@ -261,7 +264,7 @@ fn ringCorner(r: u32, j: u32, k0: u32, scale: f32) -> Sample {
   if (k == 3u) { du = b; dv = -a; }
   du *= scale;
   dv *= scale;
-  var n = point(ringExtra(r) + RING_NORMAL_SLOT);
+  var n = point(i32(w.extra) + RING_NORMAL_SLOT);
   if (any(n != vec3f(0.0))) {
     if (dot(cross(du, dv), n) < 0.0) { n = -n; }
     du = du - dot(du, n) * n;
@@ -277,10 +280,8 @@ fn ringCorner(r: u32, j: u32, k0: u32, scale: f32) -> Sample {
 // A ring cell (DescentEvaluator.evalRing): halve toward the EV corner k0 until the sample
 // leaves it (a regular patch of the next block) or the finest block is reached.
 fn evalRing(c: i32, s0: f32, t0: f32, scale0: f32) -> Sample {
-  let r = u32(cellWord(c, 1u));
-  let j = u32(cellWord(c, 2u));
+  let w = ringView(u32(cellWord(c, 1u)), u32(cellWord(c, 2u)));
   let k0 = u32(cellWord(c, 3u));
-  let blocks = ringWord(r, 2u);
   // Sector axes in the face's frame: a toward corner k0 + 1, b toward corner k0 + 3.
   let ox = cornerX(k0);
   let oy = cornerY(k0);
@@ -292,12 +293,12 @@ fn evalRing(c: i32, s0: f32, t0: f32, scale0: f32) -> Sample {
   var t = t0;
   var scale = scale0;
   var out: Sample;
-  for (var block = 0u; block < blocks; block++) {
-    if (block == blocks - 1u) {
-      return ringInner(r, block, j, k0, s, t, scale);
+  for (var block = 0u; block < w.blocks; block++) {
+    if (block == w.blocks - 1u) {
+      return ringInner(w, k0, s, t, scale);
     }
     if (block == 0u && s == f32(ox) && t == f32(oy)) {
-      return ringCorner(r, j, k0, scale);
+      return ringCorner(w, k0, scale);
     }
     let qx = select(1u, 0u, s < 0.5);
     let qy = select(1u, 0u, t < 0.5);
@@ -316,7 +317,7 @@ fn evalRing(c: i32, s0: f32, t0: f32, scale0: f32) -> Sample {
       for (var gi = 0; gi < 4; gi++) {
         let x = i32(qx) - 1 + gi - 2 * ox;
         let y = i32(qy) - 1 + gj - 2 * oy;
-        let p = point(ringPointId(r, block + 1u, j, x * ax + y * ay, x * bx + y * by));
+        let p = point(ringAt(w, block + 1u, x * ax + y * ay, x * bx + y * by));
         out.position += (cv.w[gj] * cu.w[gi]) * p;
         out.du += (cv.w[gj] * cu.dw[gi]) * p;
         out.dv += (cv.dw[gj] * cu.w[gi]) * p;

@@ -30,15 +30,15 @@ fn ringCopy(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) g
   let th = threadIndex(id, groups);
   if (th >= pass_.count) { return; }
   let r = plan[plan[H_RING_THREADS] + th];
-  let i = th - ringWord(r, 5u);
-  let src = plan[H_RING_SOURCES] + ringWord(r, 3u);
-  if (i == 0u) { storePoint(ringPointId(r, 0u, 0u, 0, 0), point(i32(plan[src]))); }
-  storePoint(ringPointId(r, 0u, i, 1, 0), point(i32(plan[src + 1u + 6u * i])));
-  storePoint(ringPointId(r, 0u, i, 2, 0), point(i32(plan[src + 2u + 6u * i])));
-  storePoint(ringPointId(r, 0u, i, 1, 1), point(i32(plan[src + 3u + 6u * i])));
-  storePoint(ringPointId(r, 0u, i, 2, 1), point(i32(plan[src + 4u + 6u * i])));
-  storePoint(ringPointId(r, 0u, i, 1, 2), point(i32(plan[src + 5u + 6u * i])));
-  storePoint(ringPointId(r, 0u, i, 2, 2), point(i32(plan[src + 6u + 6u * i])));
+  let w = ringView(r, th - ringWord(r, 5u));
+  let src = plan[H_RING_SOURCES] + ringWord(r, 3u) + 1u + 6u * w.i;
+  if (w.i == 0u) { storePoint(ringAt(w, 0u, 0, 0), point(i32(plan[src - 1u]))); }
+  storePoint(ringAt(w, 0u, 1, 0), point(i32(plan[src])));
+  storePoint(ringAt(w, 0u, 2, 0), point(i32(plan[src + 1u])));
+  storePoint(ringAt(w, 0u, 1, 1), point(i32(plan[src + 2u])));
+  storePoint(ringAt(w, 0u, 2, 1), point(i32(plan[src + 3u])));
+  storePoint(ringAt(w, 0u, 1, 2), point(i32(plan[src + 4u])));
+  storePoint(ringAt(w, 0u, 2, 2), point(i32(plan[src + 5u])));
 }
 
 // One Catmull-Clark step of a sector: block `step` → its 12 points (and the EV) of block step + 1.
@@ -47,21 +47,21 @@ fn ringStep(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) g
   let th = threadIndex(id, groups);
   if (th >= pass_.count) { return; }
   let r = plan[plan[H_RING_THREADS] + th];
-  let n = ringWord(r, 0u);
-  let i = th - ringWord(r, 5u);
+  let w = ringView(r, th - ringWord(r, 5u));
+  let n = w.n;
   let b = pass_.step;
-  let p00 = point(ringPointId(r, b, i, 0, 0));
-  let p10 = point(ringPointId(r, b, i, 1, 0));
-  let p20 = point(ringPointId(r, b, i, 2, 0));
-  let p01 = point(ringPointId(r, b, i, 0, 1));
-  let p11 = point(ringPointId(r, b, i, 1, 1));
-  let p21 = point(ringPointId(r, b, i, 2, 1));
-  let p02 = point(ringPointId(r, b, i, 0, 2));
-  let p12 = point(ringPointId(r, b, i, 1, 2));
-  let p22 = point(ringPointId(r, b, i, 2, 2));
-  let p0m = point(ringPointId(r, b, i, 0, -1));
-  let p1m = point(ringPointId(r, b, i, 1, -1));
-  let p2m = point(ringPointId(r, b, i, 2, -1));
+  let p00 = point(ringAt(w, b, 0, 0));
+  let p10 = point(ringAt(w, b, 1, 0));
+  let p20 = point(ringAt(w, b, 2, 0));
+  let p01 = point(ringAt(w, b, 0, 1));
+  let p11 = point(ringAt(w, b, 1, 1));
+  let p21 = point(ringAt(w, b, 2, 1));
+  let p02 = point(ringAt(w, b, 0, 2));
+  let p12 = point(ringAt(w, b, 1, 2));
+  let p22 = point(ringAt(w, b, 2, 2));
+  let p0m = point(ringAt(w, b, 0, -1));
+  let p1m = point(ringAt(w, b, 1, -1));
+  let p2m = point(ringAt(w, b, 2, -1));
   // Face points of the level's quads (0,0), (1,0), (0,1), (1,1), (0,−1), (1,−1).
   let f00 = (p00 + p10 + p11 + p01) / 4.0;
   let f10 = (p10 + p20 + p21 + p11) / 4.0;
@@ -70,70 +70,86 @@ fn ringStep(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) g
   let f0m = (p00 + p10 + p1m + p0m) / 4.0;
   let f1m = (p10 + p20 + p2m + p1m) / 4.0;
   let o = b + 1u;
-  storePoint(ringPointId(r, o, i, 1, 1), f00);
-  storePoint(ringPointId(r, o, i, 3, 1), f10);
-  storePoint(ringPointId(r, o, i, 1, 3), f01);
-  storePoint(ringPointId(r, o, i, 3, 3), f11);
+  storePoint(ringAt(w, o, 1, 1), f00);
+  storePoint(ringAt(w, o, 3, 1), f10);
+  storePoint(ringAt(w, o, 1, 3), f01);
+  storePoint(ringAt(w, o, 3, 3), f11);
   // Edge points: the two ends and the two new face points.
-  storePoint(ringPointId(r, o, i, 1, 0), (p00 + p10 + f00 + f0m) / 4.0);
-  storePoint(ringPointId(r, o, i, 3, 0), (p10 + p20 + f10 + f1m) / 4.0);
-  storePoint(ringPointId(r, o, i, 2, 1), (p10 + p11 + f00 + f10) / 4.0);
-  storePoint(ringPointId(r, o, i, 1, 2), (p01 + p11 + f00 + f01) / 4.0);
-  storePoint(ringPointId(r, o, i, 3, 2), (p11 + p21 + f10 + f11) / 4.0);
-  storePoint(ringPointId(r, o, i, 2, 3), (p11 + p12 + f01 + f11) / 4.0);
+  storePoint(ringAt(w, o, 1, 0), (p00 + p10 + f00 + f0m) / 4.0);
+  storePoint(ringAt(w, o, 3, 0), (p10 + p20 + f10 + f1m) / 4.0);
+  storePoint(ringAt(w, o, 2, 1), (p10 + p11 + f00 + f10) / 4.0);
+  storePoint(ringAt(w, o, 1, 2), (p01 + p11 + f00 + f01) / 4.0);
+  storePoint(ringAt(w, o, 3, 2), (p11 + p21 + f10 + f11) / 4.0);
+  storePoint(ringAt(w, o, 2, 3), (p11 + p12 + f01 + f11) / 4.0);
   // Vertex points of the two valence-4 vertices e_i = (1,0) and f_i = (1,1).
-  storePoint(ringPointId(r, o, i, 2, 0), (9.0 / 16.0) * p10 + (3.0 / 32.0) * (p00 + p20 + p11 + p1m) + (1.0 / 64.0) * (p01 + p21 + p2m + p0m));
-  storePoint(ringPointId(r, o, i, 2, 2), (9.0 / 16.0) * p11 + (3.0 / 32.0) * (p10 + p01 + p21 + p12) + (1.0 / 64.0) * (p00 + p20 + p22 + p02));
-  if (i == 0u) {
+  storePoint(ringAt(w, o, 2, 0), (9.0 / 16.0) * p10 + (3.0 / 32.0) * (p00 + p20 + p11 + p1m) + (1.0 / 64.0) * (p01 + p21 + p2m + p0m));
+  storePoint(ringAt(w, o, 2, 2), (9.0 / 16.0) * p11 + (3.0 / 32.0) * (p10 + p01 + p21 + p12) + (1.0 / 64.0) * (p00 + p20 + p22 + p02));
+  if (w.i == 0u) {
     // The EV: (1 − 7/(4n)) v + 3/(2n²) Σ e_j + 1/(4n²) Σ f_j, as v plus sums of offsets
     // from v (the weights sum to one: no cancellation of large positions in float32).
     var se = vec3f(0.0);
     var sf = vec3f(0.0);
     for (var j = 0u; j < n; j++) {
-      se += point(ringPointId(r, b, j, 1, 0)) - p00;
-      sf += point(ringPointId(r, b, j, 1, 1)) - p00;
+      se += point(i32(w.first + b * w.size + 1u + 12u * j)) - p00;
+      sf += point(i32(w.first + b * w.size + 4u + 12u * j)) - p00;
     }
     let nf = f32(n);
-    storePoint(ringPointId(r, o, 0u, 0, 0), p00 + (3.0 / (2.0 * nf * nf)) * se + (1.0 / (4.0 * nf * nf)) * sf);
+    storePoint(ringAt(w, o, 0, 0), p00 + (3.0 / (2.0 * nf * nf)) * se + (1.0 / (4.0 * nf * nf)) * sf);
   }
 }
 
-// The EV's limit point at the first and last blocks, and its unit limit normal at the first
-// (tangent masks of limitMasks.ts; cos jθ by rotation from the ring's cos θ, sin θ); one thread per ring.
+// Regular limit mask (1/36 [1 4 1; 4 16 4; 1 4 1]) at lattice point (a, b) of a block.
+fn regularLimit(w: RingView, block: u32, a: i32, b: i32) -> vec3f {
+  let edges = point(ringAt(w, block, a - 1, b)) + point(ringAt(w, block, a + 1, b)) + point(ringAt(w, block, a, b - 1)) + point(ringAt(w, block, a, b + 1));
+  let diagonals = point(ringAt(w, block, a - 1, b - 1)) + point(ringAt(w, block, a + 1, b - 1)) + point(ringAt(w, block, a + 1, b + 1)) + point(ringAt(w, block, a - 1, b + 1));
+  return (16.0 * point(ringAt(w, block, a, b)) + 4.0 * edges + diagonals) / 36.0;
+}
+
+// Limit points the ring cells read, one thread per sector (DescentEvaluator.ringLimits): its
+// sector's e_i and f_i at the first and last blocks, and (sector 0) the EV's limit point at
+// both and its unit limit normal at the first (tangent masks of limitMasks.ts; cos jθ by
+// rotation from the ring's cos θ, sin θ).
 @compute @workgroup_size(64)
 fn ringLimits(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
-  let r = threadIndex(id, groups);
-  if (r >= pass_.count) { return; }
-  let n = ringWord(r, 0u);
-  let blocks = ringWord(r, 2u);
-  let extra = ringExtra(r);
+  let th = threadIndex(id, groups);
+  if (th >= pass_.count) { return; }
+  let r = plan[plan[H_RING_THREADS] + th];
+  let w = ringView(r, th - ringWord(r, 5u));
+  let n = w.n;
+  for (var last = 0u; last < 2u; last++) {
+    let block = select(0u, w.blocks - 1u, last == 1u);
+    let at = i32(w.extra + RING_SECTOR_LIMITS + 4u * w.i + 2u * last);
+    storePoint(at, regularLimit(w, block, 1, 0));
+    storePoint(at + 1, regularLimit(w, block, 1, 1));
+  }
+  if (w.i != 0u) { return; }
   let nf = f32(n);
-  let cosT = bitcast<f32>(ringWord(r, 6u));
-  let sinT = bitcast<f32>(ringWord(r, 7u));
-  let faceScale = bitcast<f32>(ringWord(r, 8u));
-  for (var slot = 0u; slot < 2u; slot++) {
-    let block = select(blocks - 1u, 0u, slot == 0u);
+  for (var last = 0u; last < 2u; last++) {
+    let block = select(0u, w.blocks - 1u, last == 1u);
     // (n² v + 4 Σ e_j + Σ f_j) / (n (n + 5)), as v plus offsets from v.
-    let v0 = point(ringPointId(r, block, 0u, 0, 0));
+    let v0 = point(ringAt(w, block, 0, 0));
     var se = vec3f(0.0);
     var sf = vec3f(0.0);
     for (var j = 0u; j < n; j++) {
-      se += point(ringPointId(r, block, j, 1, 0)) - v0;
-      sf += point(ringPointId(r, block, j, 1, 1)) - v0;
+      se += point(i32(w.first + block * w.size + 1u + 12u * j)) - v0;
+      sf += point(i32(w.first + block * w.size + 4u + 12u * j)) - v0;
     }
-    storePoint(extra + i32(slot), v0 + (4.0 * se + sf) / (nf * (nf + 5.0)));
+    storePoint(i32(w.extra + last), v0 + (4.0 * se + sf) / (nf * (nf + 5.0)));
   }
+  let cosT = bitcast<f32>(ringWord(r, 6u));
+  let sinT = bitcast<f32>(ringWord(r, 7u));
+  let faceScale = bitcast<f32>(ringWord(r, 8u));
   var t1 = vec3f(0.0);
   var t2 = vec3f(0.0);
   // The masks sum to zero: applied to offsets from the EV (no cancellation of positions).
-  let v = point(ringPointId(r, 0u, 0u, 0, 0));
+  let v = point(ringAt(w, 0u, 0, 0));
   var cj = 1.0;
   var sj = 0.0;
   for (var j = 0u; j < n; j++) {
     let cNext = cj * cosT - sj * sinT;
     let cPrev = cj * cosT + sj * sinT;
-    let e = point(ringPointId(r, 0u, j, 1, 0)) - v;
-    let f = point(ringPointId(r, 0u, j, 1, 1)) - v;
+    let e = point(i32(w.first + 1u + 12u * j)) - v;
+    let f = point(i32(w.first + 4u + 12u * j)) - v;
     t1 += 4.0 * cj * e + faceScale * (cj + cNext) * f;
     t2 += 4.0 * cPrev * e + faceScale * (cPrev + cj) * f;
     let sNext = sj * cosT + cj * sinT;
@@ -142,5 +158,5 @@ fn ringLimits(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups)
   }
   let nrm = cross(t1, t2);
   let len = length(nrm);
-  storePoint(extra + RING_NORMAL_SLOT, select(vec3f(0.0), nrm / len, len > 0.0));
+  storePoint(i32(w.extra) + RING_NORMAL_SLOT, select(vec3f(0.0), nrm / len, len > 0.0));
 }
