@@ -20,6 +20,16 @@
 //       the limit surface by Far::PatchTable (adaptive refinement to isolation
 //       level L, Gregory-basis end caps, double precision) sampled on an N x N
 //       grid of every ptex face; writes OUT.bin (layout below) and one JSON line.
+//   osd_harness fvar FILE.obj --level N --grid G -o OUT.bin [--fvar M] [--isolation L] [overrides]
+//       the face-varying UV channel (OBJ `vt` and per-corner indices): uniform
+//       refinement to level N with PrimvarRefinerReal<double>::InterpolateFaceVarying
+//       (the value of every face corner of levels 1..N), and the face-varying
+//       limit by Far::PatchTable with face-varying patches (considerFVarChannels,
+//       generateFVarTables, generateFVarLegacyLinearPatches false, Gregory-basis
+//       end caps, double precision; the rest as `limit`) on the same G x G grid
+//       of every ptex face, through PatchTable::EvaluateBasisFaceVarying.
+//       --fvar M (0..5) overrides the file's facevaryinginterpolateboundary tag
+//       (Sdc::Options::FVarLinearInterpolation, same integers).
 //   osd_harness plantime FILE.obj [--isolation L] [--reps R] [limit options] [overrides]
 //       median timings (R reps after 1 warm-up) of building everything `limit`
 //       evaluates with, plus a stencil table for the refined vertices and local
@@ -120,6 +130,15 @@
 //                    sharp); 0 if not found
 //   100 bytes per sample; files over 2 GiB are refused (exit 2).
 //
+// Binary layout of the `fvar` OUT.bin (little-endian, no padding):
+//   char[4] "OSDF"; int32 version (=1); int32 numLevels (=N); int32 numPtexFaces; int32 G
+//   per level 1..N: int32 level, int32 numFaceVertexIndices,
+//     float64[numFaceVertexIndices*2]  u, v of each face corner (faces in order,
+//                                      TopologyLevel::GetFaceFVarValues)
+//   per sample (numPtexFaces*G*G, as in `limit`): float64[2] u, v (NaN if no patch);
+//     int8 kind: 0 none, 1 regular face-varying patch, 2 irregular (end cap),
+//     3 linear (the channel's patches are QUADS)
+//
 // Exit status: 0 on success, 2 on any error (one line on stderr).
 
 #include <opensubdiv/far/error.h>
@@ -184,6 +203,7 @@ const char* kUsage =
     "  osd_harness info   FILE.obj [overrides]\n"
     "  osd_harness limit  FILE.obj --grid N -o OUT.bin [--isolation L] [limit options] [overrides]\n"
     "  osd_harness plantime FILE.obj [--isolation L] [--reps R] [limit options] [overrides]\n"
+    "  osd_harness fvar   FILE.obj --level N --grid G -o OUT.bin [--fvar 0..5] [--isolation L] [overrides]\n"
     "overrides:\n"
     "  --boundary none|edge|edge-and-corner\n"
     "  --creasing uniform|chaikin\n"
@@ -294,6 +314,8 @@ struct Mesh {
     std::vector<int> faceVerts;     // 0-based
     std::vector<int> faceLines;     // source line of each face
     std::vector<Tag> tags;
+    std::vector<double> uvs;        // 2 per `vt`
+    std::vector<int> faceUVs;       // per face corner, 0-based; -1 where a corner has none
     int numVertices() const { return static_cast<int>(positions.size() / 3); }
     int numFaces() const { return static_cast<int>(faceSizes.size()); }
 };
@@ -379,6 +401,14 @@ Mesh parseObj(const std::string& path) {
                 m.positions.push_back(d);
             }
             // Extra values (w, vertex colours) are ignored, as sscanf does in shape_utils.
+        } else if (kw == "vt") {
+            if (tok.size() < 2) failAt(path, lineNo, "texture coordinate line needs a value");
+            for (int k = 1; k <= 2; ++k) {
+                double d = 0.0;
+                if (k < static_cast<int>(tok.size()) && !parseDouble(tok[k], d))
+                    failAt(path, lineNo, "bad texture coordinate '" + tok[k] + "'");
+                m.uvs.push_back(d);
+            }
         } else if (kw == "f") {
             if (tok.size() < 4) failAt(path, lineNo, "face needs at least 3 vertices");
             const int nvSoFar = m.numVertices();
@@ -401,6 +431,16 @@ Mesh parseObj(const std::string& path) {
                     if (ok && !parts[1].empty()) ok = parseLong(parts[1], dummy);
                 }
                 if (!ok) failAt(path, lineNo, "bad face vertex '" + t + "'");
+                {
+                    long ti = 0;
+                    int uvIdx = -1;
+                    if (parts.size() >= 2 && !parts[1].empty() && parseLong(parts[1], ti) && ti != 0) {
+                        const int nuv = static_cast<int>(m.uvs.size() / 2);
+                        uvIdx = ti < 0 ? nuv + static_cast<int>(ti) : static_cast<int>(ti - 1);
+                        if (uvIdx < 0) failAt(path, lineNo, "texture index " + std::to_string(ti) + " out of range");
+                    }
+                    m.faceUVs.push_back(uvIdx);
+                }
                 int idx;
                 if (vi < 0) {
                     idx = nvSoFar + static_cast<int>(vi);
@@ -480,6 +520,7 @@ struct Overrides {
     Sdc::Options::CreasingMethod creasing = Sdc::Options::CREASE_UNIFORM;
     Sdc::Options::TriangleSubdivision triangles = Sdc::Options::TRI_SUB_CATMARK;
     bool validate = false;
+    int fvar = -1;  // --fvar 0..5, -1: the file's tag (or Sdc's default)
 };
 
 struct Setup {
@@ -547,6 +588,10 @@ void buildSetup(const std::string& path, const Mesh& m, const Overrides& ov, Set
                     failAt(path, t.line, "interpolateboundary must be 0, 1 or 2 (got " +
                                          std::to_string(t.ints[0]) + ")");
             }
+        } else if (t.name == "facevaryinginterpolateboundary") {
+            if (t.ints.size() != 1 || t.ints[0] < 0 || t.ints[0] > 5)
+                failAt(path, t.line, "facevaryinginterpolateboundary expects 1 integer 0..5");
+            s.sdc.SetFVarLinearInterpolation(static_cast<Sdc::Options::FVarLinearInterpolation>(t.ints[0]));
         } else if (t.name == "creasemethod") {
             if (t.strings.empty()) failAt(path, t.line, "creasemethod tag expects a string");
             if (t.strings[0] == "normal") s.sdc.SetCreasingMethod(Sdc::Options::CREASE_UNIFORM);
@@ -564,6 +609,7 @@ void buildSetup(const std::string& path, const Mesh& m, const Overrides& ov, Set
     if (ov.hasBoundary) s.sdc.SetVtxBoundaryInterpolation(ov.boundary);
     if (ov.hasCreasing) s.sdc.SetCreasingMethod(ov.creasing);
     if (ov.hasTriangles) s.sdc.SetTriangleSubdivision(ov.triangles);
+    if (ov.fvar >= 0) s.sdc.SetFVarLinearInterpolation(static_cast<Sdc::Options::FVarLinearInterpolation>(ov.fvar));
 
     Far::TopologyDescriptor& d = s.desc;
     d.numVertices = nv;
@@ -1306,6 +1352,186 @@ int modeLimit(const Args& a) {
     return 0;
 }
 
+struct PointD2 {
+    double p[2];
+    void Clear(void* = nullptr) { p[0] = p[1] = 0.0; }
+    void AddWithWeight(const PointD2& src, double w) {
+        p[0] += w * src.p[0];
+        p[1] += w * src.p[1];
+    }
+};
+
+// The UV channel of the mesh as a TopologyDescriptor face-varying channel.
+// Every face corner must have a texture index (else: error naming the face line).
+void attachUVChannel(const std::string& path, const Mesh& m, Setup& s, Far::TopologyDescriptor::FVarChannel& ch) {
+    const int nuv = static_cast<int>(m.uvs.size() / 2);
+    if (nuv == 0) fail(path + ":0: the file has no texture coordinates (vt)");
+    for (int f = 0, ofs = 0; f < m.numFaces(); ++f) {
+        for (int j = 0; j < m.faceSizes[f]; ++j, ++ofs) {
+            const int t = m.faceUVs[ofs];
+            if (t < 0) failAt(path, m.faceLines[f], "face corner without a texture index");
+            if (t >= nuv)
+                failAt(path, m.faceLines[f], "texture index " + std::to_string(t + 1) + " out of range (" +
+                                             std::to_string(nuv) + " vt)");
+        }
+    }
+    ch.numValues = nuv;
+    ch.valueIndices = m.faceUVs.data();
+    s.desc.numFVarChannels = 1;
+    s.desc.fvarChannels = &ch;
+}
+
+int modeFVar(const Args& a) {
+    Mesh m = parseObj(a.file);
+    Setup s;
+    buildSetup(a.file, m, a.ov, s);
+    Far::TopologyDescriptor::FVarChannel channel;
+    attachUVChannel(a.file, m, s, channel);
+    std::vector<std::string> notes;
+    const int iso = effectiveIsolation(a.isolation, notes);
+    const int nuv = channel.numValues;
+
+    ByteWriter w;
+    w.buf.reserve(1 << 20);
+    w.putArray("OSDF", 4);
+    w.put<int32_t>(1);
+    w.put<int32_t>(a.level);
+
+    // Uniform refinement of the channel.
+    std::unique_ptr<Far::TopologyRefiner> uniform(createRefiner(s, a.ov.validate));
+    if (!uniform) failCreate(a.file);
+    Far::PtexIndices ptex(*uniform);
+    const int numPtex = ptex.GetNumFaces();
+    const int N = a.grid;
+    w.put<int32_t>(numPtex);
+    w.put<int32_t>(N);
+    {
+        Far::TopologyRefiner::UniformOptions uo(a.level);
+        uniform->RefineUniform(uo);
+        std::vector<PointD2> src(nuv);
+        for (int i = 0; i < nuv; ++i) src[i] = PointD2{{m.uvs[2 * i], m.uvs[2 * i + 1]}};
+        Far::PrimvarRefinerReal<double> primvar(*uniform);
+        for (int l = 1; l <= a.level; ++l) {
+            const Far::TopologyLevel& L = uniform->GetLevel(l);
+            std::vector<PointD2> dst(L.GetNumFVarValues(0));
+            const PointD2* sp = src.data();
+            PointD2* dp = dst.data();
+            primvar.InterpolateFaceVarying(l, sp, dp, 0);
+            w.put<int32_t>(l);
+            w.put<int32_t>(L.GetNumFaceVertices());
+            for (int f = 0; f < L.GetNumFaces(); ++f) {
+                Far::ConstIndexArray fv = L.GetFaceFVarValues(f, 0);
+                for (int j = 0; j < fv.size(); ++j) {
+                    w.put<double>(dst[fv[j]].p[0]);
+                    w.put<double>(dst[fv[j]].p[1]);
+                }
+            }
+            src.swap(dst);
+        }
+    }
+
+    // Face-varying patches.
+    std::unique_ptr<Far::TopologyRefiner> refiner(createRefiner(s, a.ov.validate));
+    if (!refiner) failCreate(a.file);
+    Far::PatchTableFactory::Options po = limitPatchOptions(iso, false);
+    po.generateFVarTables = true;
+    po.generateFVarLegacyLinearPatches = false;
+    po.SetFVarPatchPrecision<double>();
+    Far::TopologyRefiner::AdaptiveOptions ao = limitAdaptiveOptions(po);
+    ao.considerFVarChannels = true;
+    refiner->RefineAdaptive(ao);
+    std::unique_ptr<const Far::PatchTable> table(Far::PatchTableFactory::Create(*refiner, po));
+    if (!table) failPatchTable(a.file, "OpenSubdiv could not create the patch table");
+    if (table->GetNumFVarChannels() != 1) failPatchTable(a.file, "patch table has no face-varying channel");
+
+    const int nRefined = refiner->GetNumFVarValuesTotal(0);
+    const int nLocal = table->GetNumLocalPointsFaceVarying(0);
+    std::vector<PointD2> values(static_cast<size_t>(nRefined) + static_cast<size_t>(nLocal));
+    for (int i = 0; i < nuv; ++i) values[i] = PointD2{{m.uvs[2 * i], m.uvs[2 * i + 1]}};
+    {
+        Far::PrimvarRefinerReal<double> primvar(*refiner);
+        PointD2* src = values.data();
+        for (int l = 1; l <= refiner->GetMaxLevel(); ++l) {
+            PointD2* dst = src + refiner->GetLevel(l - 1).GetNumFVarValues(0);
+            primvar.InterpolateFaceVarying(l, src, dst, 0);
+            src = dst;
+        }
+    }
+    if (nLocal > 0) {
+        const Far::StencilTableReal<double>* lp = table->GetLocalPointFaceVaryingStencilTable<double>(0);
+        if (!lp || lp->GetNumStencils() != nLocal)
+            failPatchTable(a.file, "patch table has " + std::to_string(nLocal) +
+                                   " face-varying local points but no matching double-precision stencil table");
+        lp->UpdateValues(values.data(), values.data() + nRefined);
+    }
+    const bool linear = table->GetFVarPatchDescriptor(0).GetType() == Far::PatchDescriptor::QUADS;
+    Far::PatchMap patchMap(*table);
+    const int64_t numSamples = static_cast<int64_t>(numPtex) * N * N;
+    if (static_cast<int64_t>(w.buf.size()) + numSamples * 17 > INT32_MAX)
+        fail(a.file + ":0: output would exceed 2 GiB; use a smaller --grid or --level");
+    std::vector<double> wP(64), wDu(64), wDv(64);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    int64_t byKind[4] = {0, 0, 0, 0};
+    for (int face = 0; face < numPtex; ++face) {
+        for (int j = 0; j < N; ++j) {
+            const double v = static_cast<double>(j) / (N - 1);
+            for (int i = 0; i < N; ++i) {
+                const double u = static_cast<double>(i) / (N - 1);
+                const Far::PatchMap::Handle* h = patchMap.FindPatch(face, u, v);
+                if (!h) {
+                    w.put<double>(nan);
+                    w.put<double>(nan);
+                    w.put<int8_t>(0);
+                    ++byKind[0];
+                    continue;
+                }
+                Far::ConstIndexArray cvs = table->GetPatchFVarValues(*h, 0);
+                if (cvs.size() > 64) failPatchTable(a.file, "face-varying patch with more than 64 points");
+                table->EvaluateBasisFaceVarying(*h, u, v, wP.data(), wDu.data(), wDv.data(), 0, 0, 0, 0);
+                double uv[2] = {0, 0};
+                for (int c = 0; c < cvs.size(); ++c) {
+                    uv[0] += wP[c] * values[cvs[c]].p[0];
+                    uv[1] += wP[c] * values[cvs[c]].p[1];
+                }
+                const int kind = linear ? 3 : table->GetPatchFVarPatchParam(*h, 0).IsRegular() ? 1 : 2;
+                w.put<double>(uv[0]);
+                w.put<double>(uv[1]);
+                w.put<int8_t>(static_cast<int8_t>(kind));
+                ++byKind[kind];
+            }
+        }
+    }
+    {
+        std::ofstream out(a.out, std::ios::binary | std::ios::trunc);
+        if (!out) fail(a.out + ":0: cannot open output file for writing: " + std::strerror(errno));
+        out.write(reinterpret_cast<const char*>(w.buf.data()), static_cast<std::streamsize>(w.buf.size()));
+        out.close();
+        if (!out) {
+            std::remove(a.out.c_str());
+            fail(a.out + ":0: error writing output file");
+        }
+    }
+    std::vector<std::string> warnings = g_osdMessages;
+    warnings.insert(warnings.end(), notes.begin(), notes.end());
+    std::string j = "{\"file\":" + jsonString(a.file);
+    j += ",\"levels\":" + std::to_string(a.level);
+    j += ",\"uvs\":" + std::to_string(nuv);
+    j += ",\"ptexFaces\":" + std::to_string(numPtex);
+    j += ",\"N\":" + std::to_string(N);
+    j += ",\"isolation\":" + std::to_string(iso);
+    j += ",\"fvarPatch\":" + jsonString(linear ? "linear" : "bspline");
+    j += ",\"samplesByKind\":{\"none\":" + std::to_string(byKind[0]) + ",\"regular\":" +
+         std::to_string(byKind[1]) + ",\"irregular\":" + std::to_string(byKind[2]) + ",\"linear\":" +
+         std::to_string(byKind[3]) + "}";
+    j += ",\"sdc\":" + sdcJson(refiner->GetSchemeOptions());
+    j += ",\"osdVersion\":" + std::to_string(OPENSUBDIV_VERSION_NUMBER);
+    j += ",\"warnings\":" + jsonStringArray(warnings);
+    j += ",\"ignoredTags\":" + jsonStringArray(s.ignoredTags);
+    j += "}";
+    std::printf("%s\n", j.c_str());
+    return 0;
+}
+
 int modePlanTime(const Args& a) {
     typedef std::chrono::steady_clock Clock;
     auto ms = [](Clock::time_point t0, Clock::time_point t1) {
@@ -1433,9 +1659,9 @@ Args parseArgs(int argc, char** argv) {
         std::exit(0);
     }
     if (a.mode != "refine" && a.mode != "time" && a.mode != "info" && a.mode != "limit" &&
-        a.mode != "plantime")
+        a.mode != "plantime" && a.mode != "fvar")
         fail("unknown mode '" + a.mode + "'", true);
-    const bool adaptiveMode = a.mode == "limit" || a.mode == "plantime";
+    const bool adaptiveMode = a.mode == "limit" || a.mode == "plantime" || a.mode == "fvar";
 
     for (int i = 2; i < argc; ++i) {
         std::string arg = argv[i];
@@ -1457,12 +1683,12 @@ Args parseArgs(int argc, char** argv) {
         if (arg == "-h" || arg == "--help") {
             std::fputs(kUsage, stdout);
             std::exit(0);
-        } else if (arg == "--level" && (a.mode == "refine" || a.mode == "time")) {
+        } else if (arg == "--level" && (a.mode == "refine" || a.mode == "time" || a.mode == "fvar")) {
             a.level = parseIntArg(arg, value(), 1, 15);
-        } else if ((arg == "-o" || arg == "--out") && (a.mode == "refine" || a.mode == "limit")) {
+        } else if ((arg == "-o" || arg == "--out") && (a.mode == "refine" || a.mode == "limit" || a.mode == "fvar")) {
             a.out = value();
             if (a.out.empty()) fail("-o needs a non-empty path", true);
-        } else if (arg == "--grid" && a.mode == "limit") {
+        } else if (arg == "--grid" && (a.mode == "limit" || a.mode == "fvar")) {
             a.grid = parseIntArg(arg, value(), 2, 1024);
         } else if (arg == "--isolation" && adaptiveMode) {
             a.isolation = parseIntArg(arg, value(), 0, 15);
@@ -1490,6 +1716,8 @@ Args parseArgs(int argc, char** argv) {
             if (v == "catmark") a.ov.triangles = Sdc::Options::TRI_SUB_CATMARK;
             else if (v == "smooth") a.ov.triangles = Sdc::Options::TRI_SUB_SMOOTH;
             else fail("--triangles expects catmark|smooth (got '" + v + "')", true);
+        } else if (arg == "--fvar" && a.mode == "fvar") {
+            a.ov.fvar = parseIntArg(arg, value(), 0, 5);
         } else if (arg == "--validate" && !hasInline) {
             a.ov.validate = true;
         } else if (!arg.empty() && arg[0] == '-' && arg != "-") {
@@ -1500,10 +1728,10 @@ Args parseArgs(int argc, char** argv) {
         }
     }
     if (a.file.empty()) fail("missing input FILE.obj", true);
-    if ((a.mode == "refine" || a.mode == "time") && a.level < 0)
+    if ((a.mode == "refine" || a.mode == "time" || a.mode == "fvar") && a.level < 0)
         fail("--level N is required for mode " + a.mode, true);
-    if (a.mode == "limit" && a.grid < 0) fail("--grid N is required for mode limit", true);
-    if ((a.mode == "refine" || a.mode == "limit") && a.out.empty())
+    if ((a.mode == "limit" || a.mode == "fvar") && a.grid < 0) fail("--grid N is required for mode " + a.mode, true);
+    if ((a.mode == "refine" || a.mode == "limit" || a.mode == "fvar") && a.out.empty())
         fail("-o OUT.bin is required for mode " + a.mode, true);
     return a;
 }
@@ -1520,6 +1748,7 @@ int main(int argc, char** argv) {
         if (a.mode == "time") return modeTime(a);
         if (a.mode == "limit") return modeLimit(a);
         if (a.mode == "plantime") return modePlanTime(a);
+        if (a.mode == "fvar") return modeFVar(a);
         return modeInfo(a);
     } catch (const HarnessError& e) {
         std::fprintf(stderr, "osd_harness: %s\n", e.message.c_str());
