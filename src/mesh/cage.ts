@@ -10,6 +10,14 @@ export type CreasingMethod = 'uniform' | 'chaikin';
 /** OpenSubdiv `Sdc::Options::TriangleSubdivision`: plain Catmull-Clark or the smooth-triangle edge rule. */
 export type TriangleSubdivision = 'catmark' | 'smooth';
 
+/**
+ * OpenSubdiv `Sdc::Options::FVarLinearInterpolation` of the UV channel, in its order (the OBJ tag
+ * `facevaryinginterpolateboundary` 0..5): smooth everywhere, sharp corners, plus junctions,
+ * plus darts and corner pairs, linear boundaries, bilinear everywhere.
+ */
+export const FACE_VARYING_MODES = ['none', 'corners-only', 'corners-plus1', 'corners-plus2', 'boundaries', 'all'] as const;
+export type FaceVaryingInterpolation = (typeof FACE_VARYING_MODES)[number];
+
 export interface SubdivisionOptions {
   boundary: BoundaryInterpolation;
   creasing: CreasingMethod;
@@ -33,6 +41,8 @@ export interface Cage {
   /** Optional texture coordinates (u, v per `vt`) and per-corner indices into them (same layout as faceVertices). */
   uvs?: Float64Array;
   faceUVs?: Uint32Array;
+  /** How the UVs are interpolated (absent: corners-plus1, USD's default; see refine/faceVarying.ts). */
+  faceVarying?: FaceVaryingInterpolation;
   /** Edge creases: pairs of vertex indices (2 per crease) and one sharpness each (0 smooth, ≥ 10 infinitely sharp). */
   creaseVertices: Uint32Array;
   creaseSharpness: Float32Array;
@@ -84,5 +94,6 @@ export function makeCage(
   };
   if (extra.uvs) cage.uvs = extra.uvs;
   if (extra.faceUVs) cage.faceUVs = extra.faceUVs;
+  if (extra.faceVarying) cage.faceVarying = extra.faceVarying;
   return cage;
 }

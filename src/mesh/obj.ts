@@ -12,6 +12,7 @@ import {
   type Cage,
   type CreasingMethod,
   DEFAULT_OPTIONS,
+  FACE_VARYING_MODES,
   type SubdivisionOptions,
   type TriangleSubdivision,
 } from './cage.js';
@@ -112,7 +113,9 @@ export function parseObj(text: string, options: ObjParseOptions = {}): ObjParseR
  * @throws CcError kind 'geometry' for a NaN or infinite position, 'option' for bad options.
  */
 export function writeObj(cage: Cage, options: ObjWriteOptions = {}): string {
-  const { precision, header, normals, faceVaryingInterpolation } = options;
+  const { precision, header, normals } = options;
+  const faceVaryingInterpolation =
+    options.faceVaryingInterpolation ?? (cage.faceVarying !== undefined ? FACE_VARYING_MODES.indexOf(cage.faceVarying) : undefined);
   if (precision !== undefined && !(Number.isInteger(precision) && precision >= 1 && precision <= 21)) {
     throw new CcError('option', `precision must be an integer from 1 to 21, got ${precision}`);
   }
@@ -911,7 +914,10 @@ class ObjReader {
     warnings.sort((a, b) => a.line - b.line);
 
     const result: ObjParseResult = { cage, warnings };
-    if (this.fvarInterpolation !== undefined) result.faceVaryingInterpolation = this.fvarInterpolation;
+    if (this.fvarInterpolation !== undefined) {
+      result.faceVaryingInterpolation = this.fvarInterpolation;
+      cage.faceVarying = FACE_VARYING_MODES[this.fvarInterpolation]!;
+    }
     return result;
   }
 

@@ -53,6 +53,13 @@ export interface PlanOptions {
   creasing?: SubdivisionOptions['creasing'];
   triangles?: SubdivisionOptions['triangles'];
   file?: string;
+  /**
+   * Bilinear surface (a face-varying channel in mode `all`, refine/faceVarying.ts): every ptex
+   * face is one patch over its four corners (level 0 for quads, level 1 for the sub-faces of
+   * other faces) with infinitely sharp lines on all four sides — exactly bilinear. The cage
+   * should have every edge and vertex infinitely sharp, so that its refinement is bilinear too.
+   */
+  bilinear?: boolean;
 }
 
 export interface Plan {
@@ -322,10 +329,41 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
     ptexRegionOffset.push(regionKind.length);
   };
 
+  const emitBilinear = (k: number, f: number): void => {
+    const lv = levels[k]!;
+    ptexDepth.push(0);
+    ptexRootLevel.push(k);
+    regionLevel.push(k);
+    if (lv.faceHole[f]) {
+      regionKind.push(RegionKind.None);
+      regionIndex.push(0);
+      regionLocalFace.push(0);
+    } else {
+      regionKind.push(RegionKind.Patch);
+      regionIndex.push(patchSharpness.length / 4);
+      regionLocalFace.push(0);
+      const o = lv.faceOffsets[f]!;
+      grid.fill(-1);
+      grid[5] = pointOf(k, lv.faceVertices[o]!);
+      grid[6] = pointOf(k, lv.faceVertices[o + 1]!);
+      grid[10] = pointOf(k, lv.faceVertices[o + 2]!);
+      grid[9] = pointOf(k, lv.faceVertices[o + 3]!);
+      for (let i = 0; i < 16; i++) patchPoints.push(grid[i]!);
+      patchSharpness.push(10, 10, 10, 10);
+    }
+    ptexRegionOffset.push(regionKind.length);
+  };
+
   for (let f = 0; f < nF; f++) {
     facePtexOffset[f] = ptexDepth.length;
     const o = l0.faceOffsets[f]!;
     const n = l0.faceOffsets[f + 1]! - o;
+    if (opts.bilinear) {
+      faceKind[f] = l0.faceHole[f] ? FaceKind.Hole : n === 4 ? FaceKind.Regular : n === 3 ? FaceKind.Triangle : FaceKind.Ngon;
+      if (n === 4) emitBilinear(0, f);
+      else for (let j = 0; j < n; j++) emitBilinear(1, o + j);
+      continue;
+    }
     if (n === 4) {
       let depth: number;
       if (l0.faceHole[f]) {

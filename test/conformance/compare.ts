@@ -4,11 +4,13 @@
  * OpenSubdiv's, through the harness (osd_harness.cpp).
  */
 import { LimitEvaluator } from '../../src/eval/limit.js';
-import type { BoundaryInterpolation, Cage } from '../../src/mesh/cage.js';
+import { type BoundaryInterpolation, type Cage, FACE_VARYING_MODES } from '../../src/mesh/cage.js';
+import { buildUVPlan } from '../../src/eval/uv.js';
+import { cornerUVs } from '../../src/refine/faceVarying.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { refineUniform } from '../../src/refine/uniform.js';
 import { bboxDiagonal } from '../helpers.js';
-import { runOsdLimit, runOsdRefine } from './osdResult.js';
+import { runOsdFVar, runOsdLimit, runOsdRefine } from './osdResult.js';
 
 export interface RefineRow {
   shape: string;
@@ -133,5 +135,105 @@ export function compareLimit(name: string, file: string, cage: Cage, N: number):
   if (!(maxNormalDeg <= 0.5)) problems.push(`max normal error ${maxNormalDeg.toFixed(3)}°`);
   const ms = performance.now() - t0;
   const row: LimitRow = { shape: name, samples: osd.ptexFaces * N * N, maxError, maxRegularError, maxNormalDeg, normalsChecked, ms, ok: !problems.length, ...(problems.length ? { problem: problems.join('; ') } : {}) };
+  return { row, problems };
+}
+
+export interface FVarRow {
+  shape: string;
+  mode: string;
+  levels: number;
+  samples: number;
+  /** Max |Δu|, |Δv| over the refined face corners of levels 1..levels. */
+  maxRefineError: number;
+  /** Max |Δu|, |Δv| over the limit samples, overall and where OpenSubdiv's patch is regular. */
+  maxLimitError: number;
+  maxRegularError: number;
+  ms: number;
+  ok: boolean;
+  problem?: string;
+}
+
+/**
+ * Face-varying UVs, ours (UV cage, refine/faceVarying.ts) vs OpenSubdiv's face-varying
+ * refinement and patches under linear-interpolation mode `mode` (0..5): every refined face
+ * corner of levels 1..levels within `refineBound`, the limit at an N×N grid per ptex face
+ * within `limitBound` overall and `regularBound` where OpenSubdiv's patch is regular (UV units).
+ */
+export function compareFVar(
+  name: string,
+  file: string,
+  cage: Cage,
+  mode: number,
+  levels: number,
+  N: number,
+  bounds = { refine: 1e-9, limit: 1e-4, regular: 1e-9 },
+): { row: FVarRow; problems: string[] } {
+  const { fvar: osd } = runOsdFVar(file, levels, N, mode);
+  const t0 = performance.now();
+  const modeName = FACE_VARYING_MODES[mode]!;
+  const { uv, plan } = buildUVPlan(cage, { mode: modeName });
+  const problems: string[] = [];
+  let maxRefineError = 0;
+  let worstRefine = '';
+  const r = refineUniform(uv.cage, levels);
+  for (let l = 1; l <= levels; l++) {
+    const ours = cornerUVs(r.levels[l]!, r.positions[l]!);
+    const theirs = osd.levels[l - 1]!;
+    if (ours.length !== theirs.length) {
+      problems.push(`level ${l}: ${ours.length / 2} face corners, OpenSubdiv ${theirs.length / 2}`);
+      break;
+    }
+    for (let k = 0; k < ours.length; k++) {
+      const e = Math.abs(ours[k]! - theirs[k]!);
+      if (e > maxRefineError) {
+        maxRefineError = e;
+        worstRefine = `level ${l} face ${Math.floor(k / 8)} corner ${(k >> 1) & 3}`;
+      }
+    }
+  }
+  const ev = new LimitEvaluator(plan, uv.cage.positions);
+  if (osd.ptexFaces !== ev.numPtexFaces) problems.push(`${ev.numPtexFaces} ptex faces, OpenSubdiv ${osd.ptexFaces}`);
+  const out = new Float64Array(12);
+  let maxLimitError = 0;
+  let maxRegularError = 0;
+  let worst = '';
+  let mismatch = 0;
+  for (let p = 0, k = 0; p < osd.ptexFaces && !problems.length; p++) {
+    for (let j = 0; j < N; j++) {
+      for (let i = 0; i < N; i++, k++) {
+        const u = i / (N - 1);
+        const v = j / (N - 1);
+        const ok = ev.evaluate(p, u, v, out);
+        if (ok !== (osd.kind[k] !== 0)) {
+          mismatch++;
+          continue;
+        }
+        if (!ok) continue;
+        const e = Math.max(Math.abs(out[0]! - osd.uv[2 * k]!), Math.abs(out[1]! - osd.uv[2 * k + 1]!));
+        if (e > maxLimitError) {
+          maxLimitError = e;
+          worst = `ptex ${p} (${u}, ${v}): ours (${out[0]}, ${out[1]}), OpenSubdiv (${osd.uv[2 * k]}, ${osd.uv[2 * k + 1]})`;
+        }
+        if (osd.kind[k] === 1 || osd.kind[k] === 3) maxRegularError = Math.max(maxRegularError, e);
+      }
+    }
+  }
+  if (mismatch) problems.push(`${mismatch} samples with a UV on one side only`);
+  if (!(maxRefineError <= bounds.refine)) problems.push(`max refined UV error ${maxRefineError.toExponential(2)} at ${worstRefine}`);
+  if (!(maxLimitError <= bounds.limit)) problems.push(`max limit UV error ${maxLimitError.toExponential(2)} at ${worst}`);
+  if (!(maxRegularError <= bounds.regular)) problems.push(`max limit UV error on regular patches ${maxRegularError.toExponential(2)}`);
+  const ms = performance.now() - t0;
+  const row: FVarRow = {
+    shape: name,
+    mode: modeName,
+    levels,
+    samples: osd.ptexFaces * N * N,
+    maxRefineError,
+    maxLimitError,
+    maxRegularError,
+    ms,
+    ok: !problems.length,
+    ...(problems.length ? { problem: problems.join('; ') } : {}),
+  };
   return { row, problems };
 }

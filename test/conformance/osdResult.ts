@@ -367,3 +367,66 @@ export function runOsdLimit(
     rmSync(dir, { recursive: true, force: true });
   }
 }
+
+/**
+ * `osd_harness fvar` (face-varying UVs): uniform refinement of the UV channel and its limit
+ * at a G×G grid per ptex face. Layout (little-endian, no padding):
+ *   char[4] "OSDF"; int32 version (=1); int32 numLevels; int32 numPtexFaces; int32 G
+ *   per level: int32 level, int32 numFaceVertexIndices, float64[2 * that] u, v per face corner
+ *   per sample: float64[2] u, v; int8 kind (0 none, 1 regular, 2 irregular, 3 linear)
+ */
+export interface OsdFVarResult {
+  /** levels[l-1]: u, v per face corner of level l. */
+  levels: Float64Array[];
+  ptexFaces: number;
+  N: number;
+  uv: Float64Array;
+  kind: Int8Array;
+}
+
+export function readOsdFVarResult(buf: Uint8Array): OsdFVarResult {
+  const view = new DataView(buf.buffer, buf.byteOffset, buf.byteLength);
+  const magic = String.fromCharCode(buf[0]!, buf[1]!, buf[2]!, buf[3]!);
+  if (magic !== "OSDF") throw new Error(`osd fvar result: bad magic '${magic}'`);
+  let o = 4;
+  const i32 = () => {
+    const v = view.getInt32(o, true);
+    o += 4;
+    return v;
+  };
+  if (i32() !== 1) throw new Error("osd fvar result: unsupported version");
+  const numLevels = i32();
+  const ptexFaces = i32();
+  const N = i32();
+  const levels: Float64Array[] = [];
+  for (let l = 1; l <= numLevels; l++) {
+    if (i32() !== l) throw new Error(`osd fvar result: level ${l} out of order`);
+    const n = i32();
+    const a = new Float64Array(2 * n);
+    for (let k = 0; k < 2 * n; k++, o += 8) a[k] = view.getFloat64(o, true);
+    levels.push(a);
+  }
+  const S = ptexFaces * N * N;
+  const uv = new Float64Array(2 * S);
+  const kind = new Int8Array(S);
+  for (let s = 0; s < S; s++) {
+    uv[2 * s] = view.getFloat64(o, true);
+    uv[2 * s + 1] = view.getFloat64(o + 8, true);
+    kind[s] = view.getInt8(o + 16);
+    o += 17;
+  }
+  if (o !== buf.byteLength) throw new Error(`osd fvar result: ${buf.byteLength - o} trailing bytes`);
+  return { levels, ptexFaces, N, uv, kind };
+}
+
+/** Runs `osd_harness fvar objPath --level L --grid N --fvar M [...extraArgs]`. */
+export function runOsdFVar(objPath: string, level: number, N: number, mode: number, extraArgs: string[] = []): { fvar: OsdFVarResult; summary: { sdc: { fvarLinear: string }; samplesByKind: Record<string, number>; warnings: string[] } } {
+  const dir = mkdtempSync(join(tmpdir(), "osd-harness-"));
+  try {
+    const out = join(dir, "fvar.bin");
+    const { stdout } = runOsdHarness(["fvar", objPath, "--level", String(level), "--grid", String(N), "--fvar", String(mode), "-o", out, ...extraArgs]);
+    return { fvar: readOsdFVarResult(new Uint8Array(readFileSync(out))), summary: JSON.parse(stdout) };
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+}
