@@ -40,6 +40,8 @@ import { type Cage, FACE_VARYING_MODES, type FaceVaryingInterpolation, type Subd
 import { CcError } from '../mesh/errors.js';
 import { SHARPNESS_INFINITE, isInfinite, isSemiSharp } from '../rules/crease.js';
 import { buildTopology } from '../topology/build.js';
+import { refineTopology } from './refineLevel.js';
+import { type UniformRefinement, refineUniform } from './uniform.js';
 import type { Level } from '../topology/level.js';
 
 export { FACE_VARYING_MODES, type FaceVaryingInterpolation };
@@ -339,6 +341,45 @@ function cornerValues(
     }
   }
   return sharpened;
+}
+
+/**
+ * Uniform refinement of a UV cage to `level` (float64; positions are (u, v, 0)). Mode `all` is
+ * bilinear subdivision — face points are centroids, edge points midpoints, vertices stay — as
+ * OpenSubdiv's linear face-varying rule (`PrimvarRefiner`, `isLinearFVar`) at every level.
+ */
+export function refineUV(uv: UVCage, level: number): UniformRefinement {
+  if (!uv.linear) return refineUniform(uv.cage, level);
+  const r = refineUniform(uv.cage, 0);
+  for (let k = 1; k <= level; k++) {
+    const parent = r.levels[k - 1]!;
+    const child = refineTopology(parent, r.options.creasing);
+    r.levels.push(child);
+    r.positions.push(bilinearStep(parent, r.positions[k - 1]!));
+  }
+  return r;
+}
+
+/** One bilinear subdivision step of (x, y, z) points: vertices, then face centroids, then edge midpoints. */
+function bilinearStep(parent: Level, src: Float64Array): Float64Array {
+  const nV = parent.numVertices;
+  const nF = parent.numFaces;
+  const dst = new Float64Array(3 * (nV + nF + parent.numEdges));
+  dst.set(src.subarray(0, 3 * nV));
+  for (let f = 0; f < nF; f++) {
+    const o = parent.faceOffsets[f]!;
+    const n = parent.faceOffsets[f + 1]! - o;
+    for (let i = 0; i < n; i++) {
+      const v = parent.faceVertices[o + i]!;
+      for (let c = 0; c < 3; c++) dst[3 * (nV + f) + c]! += src[3 * v + c]! / n;
+    }
+  }
+  for (let e = 0; e < parent.numEdges; e++) {
+    const a = parent.edgeVertices[2 * e]!;
+    const b = parent.edgeVertices[2 * e + 1]!;
+    for (let c = 0; c < 3; c++) dst[3 * (nV + nF + e) + c] = 0.5 * src[3 * a + c]! + 0.5 * src[3 * b + c]!;
+  }
+  return dst;
 }
 
 /** UVs (u, v per corner) of every face corner of a level's faces, from its UV-cage positions (3 per vertex). */

@@ -6,7 +6,7 @@
 import { LimitEvaluator } from '../../src/eval/limit.js';
 import { type BoundaryInterpolation, type Cage, FACE_VARYING_MODES } from '../../src/mesh/cage.js';
 import { buildUVPlan } from '../../src/eval/uv.js';
-import { cornerUVs } from '../../src/refine/faceVarying.js';
+import { cornerUVs, refineUV } from '../../src/refine/faceVarying.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { refineUniform } from '../../src/refine/uniform.js';
 import { bboxDiagonal } from '../helpers.js';
@@ -175,7 +175,7 @@ export function compareFVar(
   const problems: string[] = [];
   let maxRefineError = 0;
   let worstRefine = '';
-  const r = refineUniform(uv.cage, levels);
+  const r = refineUV(uv, levels);
   for (let l = 1; l <= levels; l++) {
     const ours = cornerUVs(r.levels[l]!, r.positions[l]!);
     const theirs = osd.levels[l - 1]!;
