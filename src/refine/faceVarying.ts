@@ -392,3 +392,22 @@ export function cornerUVs(level: Level, positions: Float64Array): Float64Array {
   }
   return out;
 }
+
+/**
+ * Bowtie UV values: UV-cage vertices whose faces do not form one fan although their mesh
+ * vertex's do (one uv index used in two separate fans around a vertex). They are corners here.
+ */
+export function bowtieUVs(uv: UVCage): number {
+  const u = buildTopology(uv.cage).level;
+  const meshNonManifold = new Set<number>();
+  for (let w = 0; w < u.numVertices; w++) if (u.vertexNonManifold[w]) meshNonManifold.add(w);
+  if (meshNonManifold.size === 0) return 0;
+  // A UV vertex is a bowtie when it is non-manifold but no mesh edge through it is.
+  let n = 0;
+  for (const w of meshNonManifold) {
+    let nonManifoldEdge = false;
+    for (let k = u.vertexEdgeOffsets[w]!; k < u.vertexEdgeOffsets[w + 1]!; k++) if (u.edgeNonManifold[u.vertexEdges[k]!]) nonManifoldEdge = true;
+    if (!nonManifoldEdge) n++;
+  }
+  return n;
+}

@@ -9,11 +9,13 @@ import { replaceSection } from '../../bench/doc.mjs';
 const root = fileURLToPath(new URL('../..', import.meta.url));
 const doc = join(root, 'docs', 'conformance.md');
 const refinePath = join(root, 'build', 'conformance', 'refine.json');
-if (!existsSync(refinePath)) {
-  console.error('write-doc: build/conformance/refine.json is missing; run the conformance tests first (make docs does)');
+const anyTable = ['refine', 'limit', 'fvar'].some((t) => existsSync(join(root, 'build', 'conformance', `${t}.json`)));
+if (!anyTable) {
+  console.error('write-doc: build/conformance/*.json are missing; run the conformance tests first (make docs does)');
   process.exit(1);
 }
-const rows = JSON.parse(readFileSync(refinePath, 'utf8'));
+const rows = existsSync(refinePath) ? JSON.parse(readFileSync(refinePath, 'utf8')) : null;
+if (rows) {
 const byShape = new Map();
 for (const r of rows) {
   const s = byShape.get(r.shape) ?? { modes: new Set(), levels: 0, maxRel: 0, faces: 0, fails: [] };
@@ -40,6 +42,7 @@ for (const [shape, s] of [...byShape].sort((a, b) => a[0].localeCompare(b[0]))) 
 }
 replaceSection(doc, 'Uniform refinement vs OpenSubdiv Far (table)', lines.join('\n'));
 console.log(`wrote ${doc}`);
+}
 
 const limitPath = join(root, 'build', 'conformance', 'limit.json');
 if (existsSync(limitPath)) {
@@ -55,4 +58,34 @@ if (existsSync(limitPath)) {
   ];
   replaceSection(doc, 'Limit surface vs OpenSubdiv PatchTable (table)', out.join('\n'));
   console.log(`wrote the limit table to ${doc}`);
+}
+
+const fvarPath = join(root, 'build', 'conformance', 'fvar.json');
+if (existsSync(fvarPath)) {
+  const frows = JSON.parse(readFileSync(fvarPath, 'utf8'));
+  const known = (r) => !r.ok && String(r.problem).startsWith('known');
+  const clean = frows.filter((r) => !known(r));
+  const worst = (k) => Math.max(...clean.map((r) => r[k] || 0));
+  const shapes = new Map();
+  for (const r of frows) {
+    const s = shapes.get(r.shape) ?? { modes: [], refine: 0, limit: 0, regular: 0, samples: r.samples, levels: r.levels, notes: [] };
+    s.modes.push(r.mode);
+    if (!known(r)) {
+      s.refine = Math.max(s.refine, r.maxRefineError);
+      s.limit = Math.max(s.limit, r.maxLimitError);
+      s.regular = Math.max(s.regular, r.maxRegularError);
+    }
+    if (!r.ok) s.notes.push(`${r.mode}: ${known(r) ? r.problem.split(';')[0] + ` (max ${r.maxLimitError.toExponential(1)})` : 'FAIL: ' + r.problem}`);
+    shapes.set(r.shape, s);
+  }
+  const out = [
+    `${shapes.size} shapes with UVs, ${frows.length} shape × mode runs, ${clean.filter((r) => !r.ok).length} failing, ${frows.length - clean.length} known differences (listed).`,
+    `Worst over all runs but the known differences (max |Δu|, |Δv|, UV units): refined ${worst('maxRefineError').toExponential(1)} (bound 1e-9), limit ${worst('maxLimitError').toExponential(1)} (bound 1e-4), on OpenSubdiv's regular and linear face-varying patches ${worst('maxRegularError').toExponential(1)} (bound 1e-9).`,
+    '',
+    '| shape | modes | levels | limit samples per mode | max refined error | max limit error | on regular patches | result |',
+    '| --- | --- | ---: | ---: | ---: | ---: | ---: | --- |',
+    ...[...shapes].map(([name, s]) => `| ${name} | ${s.modes.length === 6 ? 'all six' : s.modes.join(', ')} | 1–${s.levels} | ${s.samples} | ${s.refine.toExponential(1)} | ${s.limit.toExponential(1)} | ${s.regular.toExponential(1)} | ${s.notes.length ? s.notes.join('; ') : 'ok'} |`),
+  ];
+  replaceSection(doc, 'Face-varying UVs vs OpenSubdiv (table)', out.join('\n'));
+  console.log(`wrote the face-varying table to ${doc}`);
 }
