@@ -20,7 +20,10 @@ import { type Tessellation, tessLayout, tessellateUniform } from '../tess/unifor
 import { GpuSubdivision } from '../gpu/subdivision.js';
 import { type Camera, type Vec3, bounds, frameCamera, parseCamera, viewProjection } from '../gpu/camera.js';
 import { ADAPTIVE_DEFAULTS, adaptiveFactors } from '../tess/factors.js';
-import { tessellateAdaptive } from '../tess/adaptive.js';
+import { type AdaptiveFactors, tessellateAdaptive } from '../tess/adaptive.js';
+import { type UVTessellation, tessellateUVAdaptive, tessellateUVUniform } from '../tess/uv.js';
+import { buildUVPlan } from '../eval/uv.js';
+import { hasUVs, parseFaceVarying } from '../refine/faceVarying.js';
 import { type NodeDevice, requestNodeDevice } from '../node/gpu.js';
 import { parseSize, renderToPng } from '../node/renderPng.js';
 
@@ -43,11 +46,15 @@ commands:
                                        limit positions and normals, one line per sample:
                                        ptexFace u v x y z nx ny nz
   tessellate IN.obj (--segments K | --adaptive [--error-px E] [--camera …] [--size WxH])
-         -o OUT.obj [--backend gpu|cpu]
+         -o OUT.obj [--backend gpu|cpu] [--uv-interpolation MODE] [--no-uvs]
                                        the limit surface, K×K per ptex face (K/2 for the
                                        ptex faces of triangles and n-gons), shared vertices;
                                        on the GPU when WebGPU is available (the default);
-                                       --adaptive: factors from the camera, E px (0.5) error
+                                       --adaptive: factors from the camera, E px (0.5) error;
+                                       a cage with vt: limit UVs as vt, faces v/vt/vn (MODE:
+                                       none|corners-only|corners-plus1|corners-plus2|
+                                       boundaries|all or 0..5; default: the file's tag, else
+                                       corners-plus1)
   render IN.obj -o OUT.png [--size WxH] [--segments K | --adaptive [--error-px E]]
          [--wireframe] [--color shaded|regions|factors|normals]
          [--camera eye=x,y,z,target=x,y,z,fov=deg] [--force]
@@ -302,7 +309,7 @@ function adaptiveView(args: Args, box: { min: Vec3; max: Vec3 }) {
 }
 
 async function cmdTessellate(argv: string[]): Promise<void> {
-  const args = parseArgs(argv, ['segments', 'o', 'output', 'boundary', 'creasing', 'triangles', 'backend', 'error-px', 'camera', 'size'], ['force', 'adaptive']);
+  const args = parseArgs(argv, ['segments', 'o', 'output', 'boundary', 'creasing', 'triangles', 'backend', 'error-px', 'camera', 'size', 'uv-interpolation'], ['force', 'adaptive', 'no-uvs']);
   const input = oneInput(args, 'tessellate');
   const out = str(args, 'o') ?? str(args, 'output');
   if (out === undefined) throw new UsageError('tessellate needs an output file: -o OUT.obj (or -o - for standard output)');
@@ -315,6 +322,17 @@ async function cmdTessellate(argv: string[]): Promise<void> {
   if (K % 2 && plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon)) {
     throw new CcError('option', `segments must be even for a cage with triangles or n-gons (each of their ptex faces gets K/2), got ${K}`);
   }
+  const uvModeName = str(args, 'uv-interpolation');
+  const uvMode = uvModeName === undefined ? undefined : parseFaceVarying(uvModeName);
+  const wantUVs = hasUVs(cage) && !args.options.has('no-uvs');
+  if (!wantUVs && uvMode !== undefined) throw new UsageError(`--uv-interpolation needs a cage with texture coordinates (${input} has none)`);
+  const uvp = wantUVs ? buildUVPlan(cage, { ...(uvMode ? { mode: uvMode } : {}), file: input }) : null;
+  const uvBase = uvp ? buildTopology(uvp.uv.cage).level : null;
+  const uvLimit = uvp ? new LimitEvaluator(uvp.plan, uvp.uv.cage.positions) : null;
+  let uvOut: UVTessellation | null = null;
+  /** UVs on the CPU for the mesh's factors (adaptive) or segments. */
+  const cpuUVs = (factors: AdaptiveFactors | null, k: number, meshBase: ReturnType<typeof buildTopology>['level']) =>
+    factors ? tessellateUVAdaptive(uvp!.plan, uvBase!, uvLimit!, meshBase, factors) : tessellateUVUniform(uvp!.plan, uvBase!, uvLimit!, k);
   const nd = backend === 'cpu' ? null : await cliDevice(backend === 'gpu');
   const t0 = performance.now();
   let mesh: Tessellation;
@@ -336,6 +354,13 @@ async function cmdTessellate(argv: string[]): Promise<void> {
         if (stats.overflow) throw new CcError('limit', `the adaptive tessellation (${stats.triangles} triangles) does not fit the triangle budget; raise --error-px`);
         mesh = await r.gpu.readTessellation();
         what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
+        // UVs for the GPU's factors (the CPU mirror is index for index the same tessellation).
+        if (uvp) uvOut = cpuUVs(await r.gpu.readFactors(), segments, buildTopology(cage).level);
+      } else if (uvp) {
+        // The UV cage through the same GPU passes: a second GpuSubdivision over the UV plan.
+        const u = await gpuTessellation(nd.device, uvp.uv.cage, uvp.plan, segments);
+        u.gpu.destroy();
+        uvOut = { uvs: Float64Array.from({ length: (u.mesh.positions.length / 3) * 2 }, (_, i) => u.mesh.positions[3 * (i >> 1) + (i & 1)]!), uvTriangles: u.mesh.triangles };
       }
       r.gpu.destroy();
     } finally {
@@ -350,12 +375,17 @@ async function cmdTessellate(argv: string[]): Promise<void> {
       const factors = adaptiveFactors(plan, base, tessLayout(plan, base), evaluator, { viewProjection: view.viewProjection, eye: view.camera.eye, width: view.width, height: view.height, errorPx: view.errorPx });
       mesh = tessellateAdaptive(plan, base, evaluator, factors);
       what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
-    }
+      if (uvp) uvOut = cpuUVs(factors, K, base);
+    } else if (uvp) uvOut = cpuUVs(null, K, base);
+  }
+  if (uvOut && uvOut.uvTriangles.length !== mesh.triangles.length) {
+    throw new Error(`UV tessellation has ${uvOut.uvTriangles.length / 3} triangles, the surface ${mesh.triangles.length / 3}`);
   }
   const ms = performance.now() - t0;
   const faces: number[][] = [];
   for (let i = 0; i < mesh.triangles.length; i += 3) faces.push([mesh.triangles[i]!, mesh.triangles[i + 1]!, mesh.triangles[i + 2]!]);
-  const text = writeObj(makeCage(mesh.positions, faces), {
+  const outCage = makeCage(mesh.positions, faces, uvOut ? { uvs: uvOut.uvs, faceUVs: uvOut.uvTriangles } : {});
+  const text = writeObj(outCage, {
     normals: mesh.normals,
     header: `ccsubdiv ${VERSION}: limit surface of ${input}, ${what}`,
     // float32 from the GPU: the 9 digits that read back to the same float32.
@@ -364,7 +394,8 @@ async function cmdTessellate(argv: string[]): Promise<void> {
   if (out === '-') process.stdout.write(text);
   else {
     writeTextFile(out, text, { force: args.options.has('force'), protect: [input] });
-    console.log(`${out}: ${mesh.positions.length / 3} vertices, ${faces.length} triangles (${ms.toFixed(1)} ms)`);
+    const uvNote = uvOut ? `, ${uvOut.uvs.length / 2} UVs (${uvp!.uv.mode})` : '';
+    console.log(`${out}: ${mesh.positions.length / 3} vertices, ${faces.length} triangles${uvNote} (${ms.toFixed(1)} ms)`);
   }
 }
 

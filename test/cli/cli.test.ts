@@ -361,6 +361,39 @@ describe('tessellate', () => {
   it('without --segments: exit 2', () => {
     expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '-o', join(tmp, 'x-tess.obj')), 2)).toContain('--segments is required');
   });
+
+  it('a cage with vt: limit UVs as vt, faces v/vt/vn, split on seams only', () => {
+    const out = join(tmp, 'cube-uv4.obj');
+    const r = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', out, '--backend', 'cpu');
+    expect(r.status).toBe(0);
+    expect(r.stdout).toMatch(/98 vertices, 192 triangles, \d+ UVs \(corners-plus1\)/);
+    const text = readFileSync(out, 'utf8');
+    const { cage } = parseObj(text);
+    expect(cage.faceUVs).toBeDefined();
+    const nUV = cage.uvs!.length / 2;
+    expect(nUV).toBeGreaterThan(98);
+    expect(text).toMatch(/^f \d+\/\d+\/\d+ \d+\/\d+\/\d+ \d+\/\d+\/\d+$/m);
+    // Positions stay shared (closed manifold); a UV index is used with one position only.
+    const posOfUV = new Map<number, number>();
+    for (let k = 0; k < cage.faceVertices.length; k++) {
+      const w = cage.faceUVs![k]!;
+      expect(posOfUV.get(w) ?? cage.faceVertices[k]).toBe(cage.faceVertices[k]);
+      posOfUV.set(w, cage.faceVertices[k]!);
+    }
+    expect(cli('info', out).stdout).toContain('closed manifold      yes');
+    const all = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', join(tmp, 'cube-uv-all.obj'), '--backend', 'cpu', '--uv-interpolation', 'all');
+    expect(all.stdout).toContain('(all)');
+    const none = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', join(tmp, 'cube-nouv.obj'), '--backend', 'cpu', '--no-uvs');
+    expect(none.status).toBe(0);
+    expect(readFileSync(join(tmp, 'cube-nouv.obj'), 'utf8')).not.toMatch(/^vt /m);
+  });
+
+  it('--uv-interpolation: a bad mode, or a cage without vt, is one line', () => {
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', join(tmp, 'x-uv.obj'), '--backend', 'cpu', '--uv-interpolation', 'sometimes'), 1)).toContain('corners-plus1');
+    const noUV = join(tmp, 'no-uv.obj');
+    writeFileSync(noUV, writeObj(cubeCage()));
+    expect(expectOneLineFailure(cli('tessellate', noUV, '--segments', '2', '-o', join(tmp, 'x-uv2.obj'), '--backend', 'cpu', '--uv-interpolation', 'all'), 2)).toContain('texture coordinates');
+  });
 });
 
 describe('info: the plan', () => {
@@ -399,6 +432,11 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
     let max = 0;
     for (let i = 0; i < a.positions.length; i++) max = Math.max(max, Math.abs(a.positions[i]! - b.positions[i]!));
     expect(max).toBeLessThan(1e-5);
+    // UVs from the second GpuSubdivision (over the UV cage's plan): same indices, float32 UVs.
+    expect(Array.from(a.faceUVs!)).toEqual(Array.from(b.faceUVs!));
+    let maxUV = 0;
+    for (let i = 0; i < a.uvs!.length; i++) maxUV = Math.max(maxUV, Math.abs(a.uvs![i]! - b.uvs![i]!));
+    expect(maxUV).toBeLessThan(1e-6);
   });
   it.skipIf(skip)('render: a PNG of the asked size; never overwrites without --force; bad options are one-line errors', () => {
     const r = cli('render', CATMARK_CUBE, '-o', 'cube.png', '--size', '64x48', '--segments', '4', '--wireframe', '--color', 'regions');
