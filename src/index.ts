@@ -13,6 +13,9 @@ export { interpolateLevel } from './refine/interpolate.js';
 export { refineUniform, surfaceFaces, MAX_UNIFORM_LEVEL, type UniformRefinement, type RefineOptions } from './refine/uniform.js';
 export { buildPlan, planBytes, planStats, FaceKind, RegionKind, FACE_KIND_NAMES, DEFAULT_FINEST_LEVEL, type Plan, type PlanOptions } from './plan/plan.js';
 export { LimitEvaluator, evaluateLimit, type LimitSample } from './eval/limit.js';
+export { buildUVCage, refineUV, cornerUVs, hasUVs, validateUVs, bowtieUVs, parseFaceVarying, faceVaryingFromCode, DEFAULT_FACE_VARYING, type UVCage, type UVCageOptions } from './refine/faceVarying.js';
+export { UVEvaluator, buildUVPlan, type UVPlan } from './eval/uv.js';
+export { tessellateUVUniform, tessellateUVAdaptive, uvFactors, type UVTessellation } from './tess/uv.js';
 export { bsplineWeights, curveWeights } from './eval/bspline.js';
 export { tessellateUniform, tessLayout, faceInteriorCount, faceTriangleCount, faceBlockOffsets, type Tessellation, type TessLayout } from './tess/uniform.js';
 export {

@@ -61,6 +61,13 @@
  * each as (a, b, c), (a, c, d) with a = (i, j), b = (i+1, j), c = (i+1, j+1), d = (i, j+1);
  * other faces: sub-faces c = 0..n−1, each M×M cells the same way. 2K² triangles per quad,
  * 2nM² per other face.
+ *
+ * UVs (cages with `vt`; tess/uv.ts): this same layout applied to the UV cage
+ * (refine/faceVarying.ts: the mesh's faces, in order, over one vertex per (vertex, uv index))
+ * is the UV output — a second vertex array and a second index stream, triangle for triangle
+ * and corner for corner the same samples as the positions'. Its sharing follows the UV cage,
+ * so points on a UV seam are one position vertex (watertight by index, as above) and two or
+ * more UV vertices; nothing in the position layout changes.
  */
 import { CcError } from '../mesh/errors.js';
 import type { LimitEvaluator } from '../eval/limit.js';

@@ -1,0 +1,92 @@
+/**
+ * The UV cage (src/refine/faceVarying.ts): bad input names the file, line or face; the UV cage
+ * splits vertices on seams only; the mode tag reaches the cage; the modes sharpen the values
+ * OpenSubdiv's FVarLevel does on a small seam case; `all` is bilinear at every level.
+ */
+import { describe, expect, it } from 'vitest';
+import { UVEvaluator } from '../../src/eval/uv.js';
+import { makeCage } from '../../src/mesh/cage.js';
+import { parseObj } from '../../src/mesh/obj.js';
+import { buildUVCage, cornerUVs, faceVaryingFromCode, parseFaceVarying, refineUV } from '../../src/refine/faceVarying.js';
+import { thrown } from '../helpers.js';
+
+/** A 3×1 strip of quads; the middle quad's UVs are cut from the others' (two seams). */
+const STRIP = `
+v 0 0 0
+v 1 0 0
+v 2 0 0
+v 3 0 0
+v 0 1 0
+v 1 1 0
+v 2 1 0
+v 3 1 0
+vt 0 0
+vt 0.3 0
+vt 0.3 1
+vt 0 1
+vt 0.4 0
+vt 0.6 0
+vt 0.6 1
+vt 0.4 1
+vt 0.7 0
+vt 1 0
+vt 1 1
+vt 0.7 1
+f 1/1 2/2 6/3 5/4
+f 2/5 3/6 7/7 6/8
+f 3/9 4/10 8/11 7/12
+`;
+
+describe('bad input', () => {
+  it('the reader: a face with uv indices on some corners, a uv index out of range', () => {
+    expect(thrown(() => parseObj('v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3\n', { file: 'a.obj' })).message).toMatch(/a\.obj:5: .*texture indices on 2 of its 3 corners/);
+    expect(thrown(() => parseObj('v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/7\n', { file: 'b.obj' })).message).toMatch(/b\.obj:5: texture index 7 is out of range/);
+  });
+  it('buildUVCage: no UVs, a short index list, an index out of range name the face', () => {
+    const c = makeCage([0, 0, 0, 1, 0, 0, 0, 1, 0], [[0, 1, 2]]);
+    expect(thrown(() => buildUVCage(c)).message).toContain('no texture coordinates');
+    expect(thrown(() => buildUVCage({ ...c, uvs: new Float64Array(2), faceUVs: new Uint32Array(2) })).message).toContain('every corner needs one');
+    const e = thrown(() => buildUVCage({ ...c, uvs: new Float64Array(2), faceUVs: Uint32Array.from([0, 0, 3]) }, { file: 'c.obj' }));
+    expect(e.location).toMatchObject({ file: 'c.obj', face: 0 });
+    expect(e.message).toContain('texture index 3 is out of range');
+  });
+  it('modes by name and number', () => {
+    expect(parseFaceVarying('corners-plus2')).toBe('corners-plus2');
+    expect(parseFaceVarying('5')).toBe('all');
+    expect(faceVaryingFromCode(0)).toBe('none');
+    expect(thrown(() => parseFaceVarying('linear')).message).toContain('corners-plus1');
+  });
+});
+
+describe('the UV cage', () => {
+  const { cage } = parseObj(STRIP + 't facevaryinginterpolateboundary 1/0/0 4\n');
+  it('takes the mode from the tag, default corners-plus1', () => {
+    expect(cage.faceVarying).toBe('boundaries');
+    expect(buildUVCage(parseObj(STRIP).cage).mode).toBe('corners-plus1');
+  });
+  it('one vertex per (vertex, uv): seams split, the faces keep their order', () => {
+    const uv = buildUVCage(cage);
+    expect(uv.cage.positions.length / 3).toBe(12);
+    expect(Array.from(uv.cage.faceOffsets)).toEqual(Array.from(cage.faceOffsets));
+    expect(Array.from(uv.meshVertex)).toEqual([0, 1, 5, 4, 1, 2, 6, 5, 2, 3, 7, 6]);
+  });
+  it('boundaries: every UV border value is a corner; none: none is', () => {
+    expect(buildUVCage(cage, { mode: 'boundaries' }).sharpenedValues).toBe(12);
+    expect(buildUVCage(cage, { mode: 'none' }).sharpenedValues).toBe(0);
+    // corners-only: the values spanning one face (all twelve here).
+    expect(buildUVCage(cage, { mode: 'corners-only' }).sharpenedValues).toBe(12);
+  });
+  it('all: bilinear at every level, and on the limit', () => {
+    const uv = buildUVCage(cage, { mode: 'all' });
+    const r = refineUV(uv, 3);
+    const c = cornerUVs(r.levels[3]!, r.positions[3]!);
+    // Face 1 maps [0,1]² bilinearly onto [0.4, 0.6] × [0, 1]: every refined corner stays inside.
+    for (let k = 0; k < c.length; k += 2) expect(c[k + 1]!).toBeGreaterThanOrEqual(0);
+    const ev = new UVEvaluator(cage, { mode: 'all' });
+    const out = new Float64Array(6);
+    ev.evaluate(1, 0.25, 0.5, out);
+    expect(out[0]).toBeCloseTo(0.45, 14);
+    expect(out[1]).toBeCloseTo(0.5, 14);
+    expect(out[2]).toBeCloseTo(0.2, 14); // ∂u/∂s
+  });
+});
