@@ -1,0 +1,133 @@
+/**
+ * A small PNG decoder (Node only: node:zlib inflates) for `render --texture`: 8- and 16-bit
+ * grey, grey + alpha, RGB and RGBA, not interlaced, all five row filters; CRCs are checked.
+ * Anything else (palette images, other bit depths, Adam7 interlacing, a damaged file) is a
+ * `CcError` of kind 'parse' naming the file and what is wrong. Output: RGBA, 8 bits per
+ * channel (16-bit samples keep their high byte), row 0 at the top.
+ */
+import { inflateSync } from 'node:zlib';
+import { CcError } from '../mesh/errors.js';
+
+export interface DecodedImage {
+  width: number;
+  height: number;
+  /** 4 bytes per pixel (R, G, B, A), rows top to bottom. */
+  rgba: Uint8Array;
+}
+
+const SIGNATURE = [0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a];
+const CHANNELS: Record<number, number> = { 0: 1, 2: 3, 4: 2, 6: 4 };
+const COLOR_NAMES: Record<number, string> = { 0: 'grey', 2: 'RGB', 3: 'palette', 4: 'grey + alpha', 6: 'RGBA' };
+
+let crcTable: Uint32Array | undefined;
+function crc32(bytes: Uint8Array, start: number, end: number): number {
+  if (!crcTable) {
+    crcTable = new Uint32Array(256);
+    for (let n = 0; n < 256; n++) {
+      let c = n;
+      for (let k = 0; k < 8; k++) c = c & 1 ? 0xedb88320 ^ (c >>> 1) : c >>> 1;
+      crcTable[n] = c >>> 0;
+    }
+  }
+  let c = 0xffffffff;
+  for (let i = start; i < end; i++) c = crcTable[(c ^ bytes[i]!) & 0xff]! ^ (c >>> 8);
+  return (c ^ 0xffffffff) >>> 0;
+}
+
+export function decodePng(bytes: Uint8Array, file = 'image'): DecodedImage {
+  const fail = (what: string): never => {
+    throw new CcError('parse', `${what} (PNG decoding)`, { file });
+  };
+  if (bytes.length < 8 || SIGNATURE.some((b, i) => bytes[i] !== b)) fail('not a PNG file (bad signature)');
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  let p = 8;
+  let width = 0;
+  let height = 0;
+  let depth = 0;
+  let color = -1;
+  const idat: Uint8Array[] = [];
+  let ended = false;
+  while (p + 12 <= bytes.length && !ended) {
+    const len = view.getUint32(p);
+    const type = String.fromCharCode(bytes[p + 4]!, bytes[p + 5]!, bytes[p + 6]!, bytes[p + 7]!);
+    if (p + 12 + len > bytes.length) fail(`chunk ${type} is truncated`);
+    const data = bytes.subarray(p + 8, p + 8 + len);
+    if (crc32(bytes, p + 4, p + 8 + len) !== view.getUint32(p + 8 + len)) fail(`chunk ${type} has a bad CRC (damaged file)`);
+    if (type === 'IHDR') {
+      if (len !== 13) fail('IHDR chunk has the wrong size');
+      width = view.getUint32(p + 8);
+      height = view.getUint32(p + 12);
+      depth = data[8]!;
+      color = data[9]!;
+      if (data[10] !== 0 || data[11] !== 0) fail('unknown compression or filter method');
+      if (data[12] !== 0) fail('interlaced (Adam7) PNG is not supported; save it without interlacing');
+      if (CHANNELS[color] === undefined) fail(`${COLOR_NAMES[color] ?? `colour type ${color}`} PNG is not supported; use grey, grey + alpha, RGB or RGBA`);
+      if (depth !== 8 && depth !== 16) fail(`${depth}-bit samples are not supported; use 8 or 16 bits per channel`);
+      if (width < 1 || height < 1 || width > 16384 || height > 16384) fail(`image size ${width}×${height} is outside 1..16384 a side`);
+    } else if (type === 'IDAT') {
+      idat.push(data);
+    } else if (type === 'IEND') {
+      ended = true;
+    }
+    p += 12 + len;
+  }
+  if (color < 0) fail('no IHDR chunk');
+  if (!idat.length) fail('no image data (IDAT)');
+  let raw: Uint8Array;
+  try {
+    raw = inflateSync(Buffer.concat(idat));
+  } catch (e) {
+    return fail(`image data does not inflate: ${(e as Error).message}`);
+  }
+  const channels = CHANNELS[color]!;
+  const bpp = (channels * depth) / 8; // bytes per pixel
+  const stride = width * bpp;
+  if (raw.length < height * (stride + 1)) fail(`image data is short: ${raw.length} bytes for ${width}×${height}`);
+  const cur = new Uint8Array(stride);
+  const prev = new Uint8Array(stride);
+  const rgba = new Uint8Array(4 * width * height);
+  for (let y = 0; y < height; y++) {
+    const o = y * (stride + 1);
+    const filter = raw[o]!;
+    for (let i = 0; i < stride; i++) {
+      const x = raw[o + 1 + i]!;
+      const a = i >= bpp ? cur[i - bpp]! : 0;
+      const b = prev[i]!;
+      const c = i >= bpp ? prev[i - bpp]! : 0;
+      let v: number;
+      switch (filter) {
+        case 0: v = x; break;
+        case 1: v = x + a; break;
+        case 2: v = x + b; break;
+        case 3: v = x + ((a + b) >> 1); break;
+        case 4: {
+          const pa = Math.abs(b - c);
+          const pb = Math.abs(a - c);
+          const pc = Math.abs(a + b - 2 * c);
+          v = x + (pa <= pb && pa <= pc ? a : pb <= pc ? b : c);
+          break;
+        }
+        default:
+          return fail(`row ${y} has an unknown filter type ${filter}`);
+      }
+      cur[i] = v & 0xff;
+    }
+    const step = depth / 8; // high byte of 16-bit samples
+    for (let x = 0; x < width; x++) {
+      const s = x * bpp;
+      const sample = (k: number) => cur[s + k * step]!;
+      const d = 4 * (y * width + x);
+      if (channels === 1 || channels === 2) {
+        rgba[d] = rgba[d + 1] = rgba[d + 2] = sample(0);
+        rgba[d + 3] = channels === 2 ? sample(1) : 255;
+      } else {
+        rgba[d] = sample(0);
+        rgba[d + 1] = sample(1);
+        rgba[d + 2] = sample(2);
+        rgba[d + 3] = channels === 4 ? sample(3) : 255;
+      }
+    }
+    prev.set(cur);
+  }
+  return { width, height, rgba };
+}
