@@ -9,7 +9,9 @@ import { type Cage, type SubdivisionOptions, makeCage } from '../mesh/cage.js';
 import { BUILTIN_CAGES } from '../mesh/builtin.js';
 import { CcError } from '../mesh/errors.js';
 import { writeObj } from '../mesh/obj.js';
-import { readObjFile, readTextFile, writeTextFile } from '../node/files.js';
+import { readBinaryFile, readObjFile, readTextFile, writeTextFile } from '../node/files.js';
+import { decodePng } from '../node/pngDecode.js';
+import { uploadUVs } from '../gpu/surface.js';
 import { refineUniform } from '../refine/uniform.js';
 import { refinedCage } from '../refine/output.js';
 import { buildTopology } from '../topology/build.js';
@@ -56,10 +58,13 @@ commands:
                                        boundaries|all or 0..5; default: the file's tag, else
                                        corners-plus1)
   render IN.obj -o OUT.png [--size WxH] [--segments K | --adaptive [--error-px E]]
-         [--wireframe] [--color shaded|regions|factors|normals]
+         [--wireframe] [--color shaded|regions|factors|normals|uv|texture]
+         [--texture IMAGE.png] [--uv-interpolation MODE]
          [--camera eye=x,y,z,target=x,y,z,fov=deg] [--force]
                                        a picture of the limit surface (WebGPU); without a
-                                       camera it frames the model
+                                       camera it frames the model; uv: a checkerboard in
+                                       the cage's limit UVs, texture: IMAGE.png (8/16-bit
+                                       grey/RGB/RGBA) mapped by them
   demo [--out DIR] [--level N]         refine the built-in cages, tessellate their limit surfaces, report
   help                                 this text
   version                              the version
@@ -400,16 +405,24 @@ async function cmdTessellate(argv: string[]): Promise<void> {
 }
 
 async function cmdRender(argv: string[]): Promise<void> {
-  const args = parseArgs(argv, ['segments', 'o', 'output', 'size', 'color', 'camera', 'boundary', 'creasing', 'triangles', 'error-px'], ['force', 'wireframe', 'adaptive']);
+  const args = parseArgs(argv, ['segments', 'o', 'output', 'size', 'color', 'camera', 'boundary', 'creasing', 'triangles', 'error-px', 'texture', 'uv-interpolation'], ['force', 'wireframe', 'adaptive']);
   const input = oneInput(args, 'render');
   const out = str(args, 'o') ?? str(args, 'output');
   if (out === undefined) throw new UsageError('render needs an output file: -o OUT.png');
   if (!out.toLowerCase().endsWith('.png')) throw new UsageError(`render writes PNG: the output file must end in .png, got '${out}'`);
   const K = intOption(args, 'segments', 1, 1024, 8);
-  const colorMode = choice(args, 'color', { shaded: 'shaded', regions: 'regions', factors: 'factors', normals: 'normals' } as const) ?? 'shaded';
+  const textureFile = str(args, 'texture');
+  const colorMode = choice(args, 'color', { shaded: 'shaded', regions: 'regions', factors: 'factors', normals: 'normals', uv: 'uv', texture: 'texture' } as const) ?? (textureFile !== undefined ? 'texture' : 'shaded');
+  if (textureFile !== undefined && colorMode !== 'texture') throw new UsageError(`--texture draws the texture: it goes with --color texture (or no --color), not --color ${colorMode}`);
   const { width, height } = parseSize(str(args, 'size') ?? '1024x768');
   const camera: Partial<Camera> = str(args, 'camera') !== undefined ? parseCamera(str(args, 'camera')!) : {};
   const { cage, plan } = loadPlan(input, args);
+  const needUVs = colorMode === 'uv' || colorMode === 'texture';
+  if (needUVs && !hasUVs(cage)) throw new CcError('option', `--color ${colorMode} needs texture coordinates, and ${input} has no vt with per-corner indices`);
+  if (!needUVs && args.options.has('uv-interpolation')) throw new UsageError('--uv-interpolation needs --color uv or texture (or --texture)');
+  const uvModeName = str(args, 'uv-interpolation');
+  const uvp = needUVs ? buildUVPlan(cage, { ...(uvModeName !== undefined ? { mode: parseFaceVarying(uvModeName) } : {}), file: input }) : null;
+  const texture = textureFile !== undefined ? decodePng(readBinaryFile(textureFile), textureFile) : undefined;
   const hasNonQuads = plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon);
   const segments = hasNonQuads && K % 2 ? K + 1 : K;
   const nd = (await cliDevice(true))!;
@@ -432,7 +445,25 @@ async function cmdRender(argv: string[]): Promise<void> {
       if (stats.overflow) console.error(`ccsubdiv: warning: the adaptive tessellation (${stats.triangles} triangles) does not fit the triangle budget: nothing drawn; raise --error-px`);
       what = `adaptive, ${view.errorPx} px`;
     }
-    const png = await renderToPng(nd.device, { ...gpu.buffers, bounds: box }, { width, height, camera, wireframe: args.options.has('wireframe'), colorMode });
+    // UVs: a second GpuSubdivision over the UV cage's plan (fixed K), or the CPU's UV tessellation for the GPU's adaptive factors.
+    let uvBuffers: { uvs?: GPUBuffer; uvIndices?: GPUBuffer; uvStride?: number } = {};
+    let uvDestroy = () => {};
+    if (uvp) {
+      if (adaptive) {
+        const uvBase = buildTopology(uvp.uv.cage).level;
+        const t = tessellateUVAdaptive(uvp.plan, uvBase, new LimitEvaluator(uvp.plan, uvp.uv.cage.positions), buildTopology(cage).level, await gpu.readFactors());
+        const up = uploadUVs(nd.device, t.uvs, t.uvTriangles);
+        uvBuffers = up;
+        uvDestroy = () => up.destroy();
+      } else {
+        const u = await gpuTessellation(nd.device, uvp.uv.cage, uvp.plan, segments);
+        if (u.mesh.triangles.length !== mesh.triangles.length) throw new CcError('limit', `the UVs for ${segments} segments do not fit this device; use fewer --segments`);
+        uvBuffers = { uvs: u.gpu.buffers.vertices, uvIndices: u.gpu.buffers.indices, uvStride: 6 };
+        uvDestroy = () => u.gpu.destroy();
+      }
+    }
+    const png = await renderToPng(nd.device, { ...gpu.buffers, ...uvBuffers, bounds: box }, { width, height, camera, wireframe: args.options.has('wireframe'), colorMode, ...(texture ? { texture } : {}) });
+    uvDestroy();
     gpu.destroy();
     writeTextFile(out, png, { force: args.options.has('force'), protect: [input] });
     console.log(`${out}: ${width}×${height}, ${triangles} triangles (${what}, ${(performance.now() - t0).toFixed(0)} ms on ${nd.adapterName})`);

@@ -49,8 +49,8 @@ export const REGION_PALETTE: readonly (readonly [number, number, number])[] = Ob
 /** The shaded mode's surface colour (that of src/node/raster.ts). */
 export const DEFAULT_MATERIAL: readonly [number, number, number] = [0.8, 0.8, 0.82];
 
-export type ColorMode = 'shaded' | 'regions' | 'factors' | 'normals';
-const COLOR_MODES: readonly ColorMode[] = ['shaded', 'regions', 'factors', 'normals'];
+export type ColorMode = 'shaded' | 'regions' | 'factors' | 'normals' | 'uv' | 'texture';
+const COLOR_MODES: readonly ColorMode[] = ['shaded', 'regions', 'factors', 'normals', 'uv', 'texture'];
 
 /** What a draw reads; every buffer is the caller's (the renderer never destroys them). */
 export interface SurfaceBuffers {
@@ -64,6 +64,15 @@ export interface SurfaceBuffers {
   drawArgs: GPUBuffer;
   /** Byte offset of the four u32 in `drawArgs`, a multiple of 4 (default 0). */
   drawArgsOffset?: number;
+  /**
+   * UVs (for the 'uv' and 'texture' colour modes): STORAGE, `uvStride` f32 per UV vertex with u,
+   * v first — a UV GpuSubdivision's `buffers.vertices` (stride 6) or a CPU upload (stride 2).
+   */
+  uvs?: GPUBuffer;
+  /** STORAGE; 3 u32 per triangle: the UV vertex of each corner (src/tess/uv.ts). */
+  uvIndices?: GPUBuffer;
+  /** f32 per UV vertex in `uvs` (default 6). */
+  uvStride?: number;
 }
 
 /**
@@ -81,7 +90,7 @@ export interface RenderOptions {
    * size and `format`, RENDER_ATTACHMENT) instead of `colorTexture`. Default: `colorTexture`.
    */
   target?: GPUTextureView;
-  /** 'shaded' (default): the material colour; 'regions': the palette colour of each triangle's code; 'factors': a heat map of its tessellation factor (triangleInfo bits 8–15); 'normals': the unit normal as a colour. */
+  /** 'shaded' (default): the material colour; 'regions': the palette colour of each triangle's code; 'factors': a heat map of its tessellation factor (triangleInfo bits 8–15); 'normals': the unit normal as a colour; 'uv': a checkerboard in UV space; 'texture': the image of setTexture() (a checkerboard until one is set). The last two need `uvs` and `uvIndices`. */
   colorMode?: ColorMode;
 }
 
@@ -115,7 +124,11 @@ export class SurfaceRenderer {
   private readonly pipeline: GPURenderPipeline;
   private readonly layout: GPUBindGroupLayout;
   private readonly material: readonly [number, number, number];
-  private bindGroupCache: { key: GPUBuffer[]; group: GPUBindGroup } | undefined;
+  private bindGroupCache: { key: unknown[]; group: GPUBindGroup } | undefined;
+  /** Bound where a mesh has no UVs (never read then). */
+  private readonly dummy: GPUBuffer;
+  private texture: GPUTexture;
+  private readonly sampler: GPUSampler;
 
   constructor(
     readonly device: GPUDevice,
@@ -134,8 +147,18 @@ export class SurfaceRenderer {
         { binding: 1, visibility: GPUShaderStage.VERTEX, buffer: { type: 'read-only-storage' } },
         { binding: 2, visibility: GPUShaderStage.VERTEX, buffer: { type: 'read-only-storage' } },
         { binding: 3, visibility: GPUShaderStage.VERTEX, buffer: { type: 'read-only-storage' } },
+        { binding: 4, visibility: GPUShaderStage.VERTEX, buffer: { type: 'read-only-storage' } },
+        { binding: 5, visibility: GPUShaderStage.VERTEX, buffer: { type: 'read-only-storage' } },
+        { binding: 6, visibility: GPUShaderStage.FRAGMENT, texture: { sampleType: 'float' } },
+        { binding: 7, visibility: GPUShaderStage.FRAGMENT, sampler: { type: 'filtering' } },
       ],
     });
+    // Stand-in for the UV buffers of meshes without UVs.
+    this.dummy = device.createBuffer({ label: 'ccsubdiv render no uvs', size: 16, usage: GPUBufferUsage.STORAGE });
+    // The 'texture' mode's image: a 2×2 checkerboard until setTexture().
+    this.texture = this.makeTexture(Uint8Array.of(240, 236, 224, 255, 64, 90, 166, 255, 64, 90, 166, 255, 240, 236, 224, 255), 2, 2);
+    // Linear filtering, repeat (UVs outside [0, 1] tile).
+    this.sampler = device.createSampler({ label: 'ccsubdiv render texture sampler', magFilter: 'linear', minFilter: 'linear', addressModeU: 'repeat', addressModeV: 'repeat' });
     // Shader module: render.wgsl (vertex `vs`, fragment `fs`).
     const module = device.createShaderModule({ label: 'ccsubdiv render.wgsl', code: renderWgsl });
     // Pipeline: no vertex buffers, triangle list, no culling (two-sided), depth test less, 4× MSAA.
@@ -148,6 +171,25 @@ export class SurfaceRenderer {
       depthStencil: { format: SurfaceRenderer.depthFormat, depthWriteEnabled: true, depthCompare: 'less' },
       multisample: { count: SurfaceRenderer.sampleCount },
     });
+  }
+
+  /** The 'texture' mode's image: RGBA, 4 bytes per pixel, row 0 at the top (decodePng's output). */
+  setTexture(rgba: Uint8Array, width: number, height: number): void {
+    const max = this.device.limits.maxTextureDimension2D;
+    if (!Number.isInteger(width) || !Number.isInteger(height) || width < 1 || height < 1 || width > max || height > max) {
+      throw new CcError('option', `texture size must be whole pixels from 1 to ${max} on each side, got ${width}×${height}`);
+    }
+    if (rgba.length !== 4 * width * height) throw new CcError('option', `texture: ${rgba.length} bytes for ${width}×${height} RGBA pixels`);
+    this.texture.destroy();
+    this.texture = this.makeTexture(rgba, width, height);
+    this.bindGroupCache = undefined;
+  }
+
+  private makeTexture(rgba: Uint8Array, width: number, height: number): GPUTexture {
+    // Texture of the 'texture' colour mode (sampled in the fragment shader).
+    const t = this.device.createTexture({ label: 'ccsubdiv render texture', size: { width, height }, format: 'rgba8unorm', usage: GPUTextureUsage.TEXTURE_BINDING | GPUTextureUsage.COPY_DST });
+    this.device.queue.writeTexture({ texture: t }, rgba as Uint8Array<ArrayBuffer>, { bytesPerRow: 4 * width, rowsPerImage: height }, { width, height });
+    return t;
   }
 
   /** New target size (a canvas resized): recreates the colour, MSAA and depth textures. */
@@ -207,12 +249,20 @@ export class SurfaceRenderer {
     }
     const colorMode = options.colorMode ?? 'shaded';
     if (!COLOR_MODES.includes(colorMode)) throw new CcError('option', `colour mode must be one of ${COLOR_MODES.join(', ')}, got '${String(colorMode)}'`);
+    const hasUVs = buffers.uvs !== undefined && buffers.uvIndices !== undefined;
+    if ((colorMode === 'uv' || colorMode === 'texture') && !hasUVs) throw new CcError('option', `colour mode '${colorMode}' needs UVs (a cage with vt): uvs and uvIndices buffers`);
+    const uvStride = hasUVs ? (buffers.uvStride ?? 6) : 0;
+    if (hasUVs) {
+      checkBuffer(buffers.uvs!, 'uvs', GPUBufferUsage.STORAGE, 'STORAGE');
+      checkBuffer(buffers.uvIndices!, 'uvIndices', GPUBufferUsage.STORAGE, 'STORAGE');
+      if (!Number.isInteger(uvStride) || uvStride < 2) throw new CcError('option', `uvStride must be an integer ≥ 2, got ${uvStride}`);
+    }
     const data = new ArrayBuffer(UNIFORM_BYTES);
     const f = new Float32Array(data);
     const m = new Uint32Array(data);
     f.set(vp, 0);
     f.set(light, 16);
-    m.set([options.wireframe ? 1 : 0, COLOR_MODES.indexOf(colorMode), 0, 0], 20);
+    m.set([options.wireframe ? 1 : 0, COLOR_MODES.indexOf(colorMode), uvStride, 0], 20);
     f.set([...this.material, 1], 24);
     f.set([0.5, 0.35, 0, 0], 28); // line half-width 0.5 px, line colour 0.35 × surface (raster.ts)
     REGION_PALETTE.forEach((c, i) => f.set([...c, 1], 32 + 4 * i));
@@ -276,11 +326,15 @@ export class SurfaceRenderer {
     this.colorTexture.destroy();
     this.depthTexture.destroy();
     this.uniformBuffer.destroy();
+    this.dummy.destroy();
+    this.texture.destroy();
     this.bindGroupCache = undefined;
   }
 
   private bindGroup(b: SurfaceBuffers): GPUBindGroup {
-    const key = [b.vertices, b.indices, b.triangleInfo];
+    const uvs = b.uvs && b.uvIndices ? b.uvs : this.dummy;
+    const uvIndices = b.uvs && b.uvIndices ? b.uvIndices : this.dummy;
+    const key = [b.vertices, b.indices, b.triangleInfo, uvs, uvIndices, this.texture];
     const c = this.bindGroupCache;
     if (c && c.key.every((x, i) => x === key[i])) return c.group;
     // Bind group of this mesh's buffers (cached while the same buffers are drawn).
@@ -292,6 +346,10 @@ export class SurfaceRenderer {
         { binding: 1, resource: { buffer: b.vertices } },
         { binding: 2, resource: { buffer: b.indices } },
         { binding: 3, resource: { buffer: b.triangleInfo } },
+        { binding: 4, resource: { buffer: uvs } },
+        { binding: 5, resource: { buffer: uvIndices } },
+        { binding: 6, resource: this.texture.createView() },
+        { binding: 7, resource: this.sampler },
       ],
     });
     this.bindGroupCache = { key, group };

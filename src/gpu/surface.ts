@@ -23,9 +23,12 @@ export interface SurfaceMesh {
    * edge yet gets HIDE_EDGE_1 on the first and HIDE_EDGE_2 on the second.
    */
   hideQuadDiagonals?: boolean;
+  /** Optional UVs (u, v per UV vertex) and the UV vertex of every triangle corner (src/tess/uv.ts), for the 'uv' and 'texture' colour modes. */
+  uvs?: ArrayLike<number>;
+  uvTriangles?: ArrayLike<number>;
 }
 
-export interface UploadedSurface extends Required<SurfaceBuffers> {
+export interface UploadedSurface extends Required<Omit<SurfaceBuffers, 'uvs' | 'uvIndices' | 'uvStride'>>, Pick<SurfaceBuffers, 'uvs' | 'uvIndices' | 'uvStride'> {
   vertexCount: number;
   triangleCount: number;
   /** Bounding box of the positions (for camera framing). */
@@ -77,7 +80,14 @@ export function uploadSurface(device: GPUDevice, mesh: SurfaceMesh): UploadedSur
   const triangleInfo = make('ccsubdiv surface triangle info', infoData, GPUBufferUsage.STORAGE);
   // Indirect draw arguments: vertexCount, instanceCount, firstVertex, firstInstance.
   const drawArgs = make('ccsubdiv surface draw args', Uint32Array.of(3 * nt, 1, 0, 0), GPUBufferUsage.INDIRECT | GPUBufferUsage.STORAGE);
+  let uv: Pick<SurfaceBuffers, 'uvs' | 'uvIndices' | 'uvStride'> = {};
+  if (mesh.uvs !== undefined && mesh.uvTriangles !== undefined) {
+    if (mesh.uvTriangles.length !== 3 * nt) throw new CcError('option', `surface: ${mesh.uvTriangles.length} UV indices for ${nt} triangles`);
+    const { uvs, uvIndices, uvStride } = uploadUVs(device, mesh.uvs, mesh.uvTriangles);
+    uv = { uvs, uvIndices, uvStride };
+  }
   return {
+    ...uv,
     vertices,
     indices,
     triangleInfo,
@@ -91,8 +101,34 @@ export function uploadSurface(device: GPUDevice, mesh: SurfaceMesh): UploadedSur
       indices.destroy();
       triangleInfo.destroy();
       drawArgs.destroy();
+      uv.uvs?.destroy();
+      uv.uvIndices?.destroy();
     },
   };
+}
+
+/** UVs (u, v per UV vertex) and the UV vertex of every triangle corner as the renderer's `uvs` / `uvIndices` buffers (stride 2). */
+export function uploadUVs(device: GPUDevice, uvs: ArrayLike<number>, uvTriangles: ArrayLike<number>): { uvs: GPUBuffer; uvIndices: GPUBuffer; uvStride: number; destroy(): void } {
+  const nuv = uvs.length / 2;
+  if (!Number.isInteger(nuv) || uvTriangles.length % 3 !== 0) throw new CcError('option', `UVs: ${uvs.length} numbers (2 per UV vertex) and ${uvTriangles.length} indices (3 per triangle)`);
+  const idx = new Uint32Array(Math.max(3, uvTriangles.length));
+  for (let i = 0; i < uvTriangles.length; i++) {
+    const w = uvTriangles[i]!;
+    if (!(Number.isInteger(w) && w >= 0 && w < nuv)) throw new CcError('option', `UVs: triangle ${Math.floor(i / 3)} uses UV vertex ${w}, there are ${nuv}`);
+    idx[i] = w;
+  }
+  const data = new Float32Array(Math.max(2, 2 * nuv));
+  for (let i = 0; i < uvs.length; i++) data[i] = uvs[i]!;
+  const make = (label: string, d: Float32Array | Uint32Array): GPUBuffer => {
+    const b = device.createBuffer({ label, size: d.byteLength, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST, mappedAtCreation: true });
+    new Uint8Array(b.getMappedRange()).set(new Uint8Array(d.buffer, d.byteOffset, d.byteLength));
+    b.unmap();
+    return b;
+  };
+  // 2 f32 per UV vertex; 3 u32 (UV vertex per corner) per triangle.
+  const u = make('ccsubdiv uvs', data);
+  const i = make('ccsubdiv uv indices', idx);
+  return { uvs: u, uvIndices: i, uvStride: 2, destroy: () => (u.destroy(), i.destroy()) };
 }
 
 /** Sets the hidden-edge bits of (a,b,c), (a,c,d) pairs that have none; returns how many pairs. */

@@ -8,9 +8,20 @@ import { CcError } from '../mesh/errors.js';
 import { type ObjParseResult, parseObj } from '../mesh/obj.js';
 
 export function readTextFile(path: string): string {
+  return readFile(path, 'utf8');
+}
+
+/** The file's bytes (a PNG texture); errors as readTextFile's. */
+export function readBinaryFile(path: string): Uint8Array {
+  return readFile(path, null);
+}
+
+function readFile(path: string, encoding: 'utf8'): string;
+function readFile(path: string, encoding: null): Uint8Array;
+function readFile(path: string, encoding: 'utf8' | null): string | Uint8Array {
   try {
     if (statSync(path).isDirectory()) throw new CcError('io', 'is a directory, not a file', { file: path });
-    return readFileSync(path, 'utf8');
+    return encoding ? readFileSync(path, encoding) : new Uint8Array(readFileSync(path));
   } catch (e) {
     if (e instanceof CcError) throw e;
     const code = (e as NodeJS.ErrnoException).code;

@@ -15,6 +15,8 @@ export interface RenderPngOptions {
   camera?: Partial<Camera>;
   wireframe?: boolean;
   colorMode?: ColorMode;
+  /** The 'texture' mode's image (decodePng's output). */
+  texture?: { width: number; height: number; rgba: Uint8Array };
 }
 
 /** Buffers to draw plus the model's bounding box (an UploadedSurface from src/gpu/surface.ts is one). */
@@ -30,6 +32,7 @@ export async function renderToPng(device: GPUDevice, mesh: BoundedSurfaceBuffers
 export async function renderToRgb(device: GPUDevice, mesh: BoundedSurfaceBuffers, o: RenderPngOptions): Promise<Uint8Array> {
   const renderer = new SurfaceRenderer(device, { width: o.width, height: o.height });
   try {
+    if (o.texture) renderer.setTexture(o.texture.rgba, o.texture.width, o.texture.height);
     const camera = frameCamera(mesh.bounds.min, mesh.bounds.max, o.width, o.height, o.camera);
     renderer.render(mesh, { camera }, { wireframe: o.wireframe ?? false, colorMode: o.colorMode ?? 'shaded' });
     return await renderer.readPixels();

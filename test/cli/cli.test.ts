@@ -438,6 +438,18 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
     for (let i = 0; i < a.uvs!.length; i++) maxUV = Math.max(maxUV, Math.abs(a.uvs![i]! - b.uvs![i]!));
     expect(maxUV).toBeLessThan(1e-6);
   });
+  it.skipIf(skip)('render --color uv, --texture: textured pictures; clear errors without vt or with a clashing --color', () => {
+    const r = cli('render', CATMARK_CUBE, '-o', 'cube-uv.png', '--size', '48x48', '--segments', '2', '--color', 'uv');
+    expect(r.status).toBe(0);
+    const t = cli('render', CATMARK_CUBE, '-o', 'cube-tex.png', '--size', '48x48', '--segments', '2', '--texture', 'cube-uv.png');
+    expect(t.status).toBe(0);
+    expect(readFileSync(join(tmp, 'cube-tex.png')).subarray(1, 4).toString()).toBe('PNG');
+    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--texture', 'cube-uv.png', '--color', 'regions'), 2)).toContain('--texture');
+    writeFileSync(join(tmp, 'plain.obj'), writeObj(cubeCage()));
+    expect(expectOneLineFailure(cli('render', 'plain.obj', '-o', 'x.png', '--color', 'uv'), 1)).toContain('texture coordinates');
+    writeFileSync(join(tmp, 'not.png'), 'hello');
+    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--texture', 'not.png'), 1)).toContain('not a PNG');
+  });
   it.skipIf(skip)('render: a PNG of the asked size; never overwrites without --force; bad options are one-line errors', () => {
     const r = cli('render', CATMARK_CUBE, '-o', 'cube.png', '--size', '64x48', '--segments', '4', '--wireframe', '--color', 'regions');
     expect(r.status).toBe(0);

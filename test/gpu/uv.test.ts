@@ -14,6 +14,9 @@ import { parseObj } from '../../src/mesh/obj.js';
 import { tessellateUVUniform } from '../../src/tess/uv.js';
 import { buildTopology } from '../../src/topology/build.js';
 import { NO_GPU, testDevice } from './device.js';
+import { bounds } from '../../src/gpu/camera.js';
+import { renderToRgb } from '../../src/node/renderPng.js';
+import { buildPlan } from '../../src/plan/plan.js';
 
 let device: GPUDevice;
 beforeAll(async () => {
@@ -51,6 +54,44 @@ describe.skipIf(NO_GPU)('UV tessellation on the GPU', () => {
       expect(err).toBeLessThan(2e-6);
     } finally {
       gpu.destroy();
+    }
+  }, 120_000);
+});
+
+describe.skipIf(NO_GPU)('textured rendering', () => {
+  test('uv checkerboard and a texture, UVs from the UV GpuSubdivision', async () => {
+    const file = join(shapes, 'catmark_cube.obj');
+    const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
+    const mesh = new GpuSubdivision(device, buildPlan(cage), buildTopology(cage).level);
+    const { uv, plan } = buildUVPlan(cage);
+    const uvGpu = new GpuSubdivision(device, plan, buildTopology(uv.cage).level);
+    try {
+      mesh.setCage(cage.positions);
+      uvGpu.setCage(uv.cage.positions);
+      const enc = device.createCommandEncoder();
+      mesh.encode(enc, { segments: 6 });
+      uvGpu.encode(enc, { segments: 6 });
+      device.queue.submit([enc.finish()]);
+      const box = bounds((await mesh.readTessellation()).positions);
+      const buffers = { ...mesh.buffers, uvs: uvGpu.buffers.vertices, uvIndices: uvGpu.buffers.indices, uvStride: 6, bounds: box };
+      const camera = { eye: [2, 1.6, 2.6] as [number, number, number] };
+      const checker = await renderToRgb(device, buffers, { width: 64, height: 64, camera, colorMode: 'uv' });
+      // Both check colours appear: bluish (b > r + 40) and light (all channels > 150).
+      let blue = 0, light = 0;
+      for (let i = 0; i < checker.length; i += 3) {
+        if (checker[i + 2]! > checker[i]! + 40) blue++;
+        else if (checker[i]! > 150 && checker[i + 1]! > 150 && checker[i + 2]! > 150 && checker[i]! < 250) light++;
+      }
+      expect(blue).toBeGreaterThan(100);
+      expect(light).toBeGreaterThan(100);
+      const red = await renderToRgb(device, buffers, { width: 32, height: 32, camera, colorMode: 'texture', texture: { width: 1, height: 1, rgba: Uint8Array.of(255, 0, 0, 255) } });
+      const centre = 3 * (16 * 32 + 16);
+      expect(red[centre]!).toBeGreaterThan(100);
+      expect(red[centre + 1]!).toBeLessThan(60);
+      expect(red[centre + 2]!).toBeLessThan(60);
+    } finally {
+      mesh.destroy();
+      uvGpu.destroy();
     }
   }, 120_000);
 });

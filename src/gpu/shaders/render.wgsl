@@ -15,6 +15,14 @@
 //                         colour darkens by 12 % per level past the first, so the halving toward an
 //                         extraordinary vertex shows
 //               bits 20–31 free for the producer's own use (ignored here)
+//   4  storage  uvs:          UV vertices, `mode.z` f32 per vertex, u and v first (a UV
+//                             GpuSubdivision's vertex buffer has 6: u, v, 0, normal; a CPU
+//                             upload 2); read only when mode.z != 0
+//   5  storage  uvIndices:    3 u32 per triangle, the UV vertex of each corner (the second
+//                             index stream of src/tess/uv.ts: UV vertices split on seams)
+//   6  texture  image:        the 'texture' mode's picture (row 0 at the top; v = 0 is its
+//                             bottom row, as OBJ texture coordinates have it), repeat-wrapped
+//   7  sampler  imageSampler: linear, repeat
 //
 // Shading: a headlight — light from the eye along the view direction, as src/node/raster.ts
 // does it (a point light at the eye where no view direction is known) — with Blinn-Phong (light
@@ -39,7 +47,7 @@
 struct Uniforms {
   viewProjection: mat4x4<f32>,
   light: vec4<f32>,        // w = 1: xyz unit direction towards the light; w = 0: xyz the eye (point light)
-  mode: vec4<u32>,         // x: wireframe (0/1), y: colour mode (0 shaded, 1 regions, 2 factors, 3 normals), zw reserved
+  mode: vec4<u32>,         // x: wireframe (0/1), y: colour mode (0 shaded, 1 regions, 2 factors, 3 normals, 4 uv checkerboard, 5 texture), z: f32 per UV vertex (0: no UVs), w reserved
   material: vec4<f32>,     // rgb: the shaded mode's surface colour
   wire: vec4<f32>,         // x: line half-width in pixels, y: darkening factor on the line
   palette: array<vec4<f32>, 8>,
@@ -49,6 +57,10 @@ struct Uniforms {
 @group(0) @binding(1) var<storage, read> vertices: array<f32>;
 @group(0) @binding(2) var<storage, read> indices: array<u32>;
 @group(0) @binding(3) var<storage, read> triangleInfo: array<u32>;
+@group(0) @binding(4) var<storage, read> uvs: array<f32>;
+@group(0) @binding(5) var<storage, read> uvIndices: array<u32>;
+@group(0) @binding(6) var image: texture_2d<f32>;
+@group(0) @binding(7) var imageSampler: sampler;
 
 struct VertexOut {
   @builtin(position) clip: vec4<f32>,
@@ -56,6 +68,7 @@ struct VertexOut {
   @location(1) normal: vec3<f32>,
   @location(2) barycentric: vec3<f32>,
   @location(3) @interpolate(flat) info: u32,
+  @location(4) uv: vec2<f32>,
 }
 
 @vertex
@@ -70,6 +83,12 @@ fn vs(@builtin(vertex_index) vertexIndex: u32) -> VertexOut {
   out.normal = n;
   out.barycentric = vec3<f32>(f32(corner == 0u), f32(corner == 1u), f32(corner == 2u));
   out.info = triangleInfo[vertexIndex / 3u];
+  out.uv = vec2<f32>(0.0);
+  let stride = u.mode.z;
+  if (stride != 0u) {
+    let w = uvIndices[vertexIndex];
+    out.uv = vec2<f32>(uvs[stride * w], uvs[stride * w + 1u]);
+  }
   return out;
 }
 
@@ -82,6 +101,7 @@ fn heat(t: f32) -> vec3<f32> {
 fn fs(in: VertexOut) -> @location(0) vec4<f32> {
   // Derivatives first, in uniform control flow.
   let bw = fwidth(in.barycentric);
+  let texel = textureSample(image, imageSampler, vec2<f32>(in.uv.x, 1.0 - in.uv.y));
   let len = length(in.normal);
   var n = vec3<f32>(0.0, 0.0, 1.0);
   if (len > 0.0) {
@@ -104,6 +124,15 @@ fn fs(in: VertexOut) -> @location(0) vec4<f32> {
   if (u.mode.y == 2u) {
     // Heat map of the factor: log scale from 1 (dark blue) through 8 (green) to 64+ (red).
     base = heat(clamp(log2(max(f32((in.info >> 8u) & 255u), 1.0)) / 6.0, 0.0, 1.0));
+  }
+  if (u.mode.y == 4u) {
+    // Checkerboard, 8 × 8 checks per unit square of UV space: seams and stretch show.
+    let q = floor(in.uv * 8.0);
+    let odd = (i32(q.x) + i32(q.y)) & 1;
+    base = select(vec3<f32>(0.95, 0.93, 0.88), vec3<f32>(0.25, 0.35, 0.65), odd == 1);
+  }
+  if (u.mode.y == 5u) {
+    base = texel.rgb;
   }
   var c = base * (0.15 + 0.7 * lambert) + vec3<f32>(0.15 * spec);
   if (u.mode.y == 3u) {
