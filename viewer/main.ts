@@ -21,7 +21,9 @@ import {
   bounds,
   buildPlan,
   buildTopology,
+  buildUVPlan,
   compileDescent,
+  hasUVs,
   numFaces,
   numVertices,
   parseObj,
@@ -60,7 +62,7 @@ function readSettings(): Settings {
     mode: data.get('mode') === 'adaptive' ? 'adaptive' : 'fixed',
     segments: Number(segmentsInput.value),
     errorPx: Number(errorInput.value),
-    color: (['regions', 'factors', 'normals'] as const).find((c) => c === data.get('color')) ?? 'shaded',
+    color: (['regions', 'factors', 'normals', 'uv', 'texture'] as const).find((c) => c === data.get('color')) ?? 'shaded',
     wireframe: $<HTMLInputElement>('wireframe').checked,
     creases: $<HTMLInputElement>('creases').checked,
     animate: $<HTMLInputElement>('animate').checked,
@@ -97,6 +99,11 @@ const state = {
   timings: { subdivisionMs: null as number | null, tessellationMs: null as number | null, available: false },
   /** Frames whose GPU work finished. */
   frames: 0,
+  /** The model has UVs (the textured modes draw them); the texture image's size, if one was opened. */
+  uvs: false,
+  texture: null as { width: number; height: number } | null,
+  /** The colour mode of the last frame drawn (textured modes fall back to shaded without UVs or in adaptive mode). */
+  drawnColor: 'shaded' as ColorMode,
   error: '',
   /** Nothing left to draw or read back, no load running. */
   get idle(): boolean {
@@ -203,7 +210,9 @@ async function reload(): Promise<void> {
   progress('Recreating the GPU device…');
   try {
     gpu = await createGpu();
+    if (textureImage) gpu.renderer.setTexture(textureImage.rgba, textureImage.width, textureImage.height);
     subdivision = null;
+    uvSubdivision = null;
     if (model) installModel(model, await createSubdivision(model), false);
     lost = false;
     dirty = true;
@@ -226,19 +235,27 @@ interface Model {
   descent: Descent;
   base: Level;
   nonQuads: boolean;
+  /** The UV cage's plan (src/eval/uv.ts) where the cage has vt: drawn by a second GpuSubdivision. */
+  uv: { plan: Plan; base: Level; positions: Float64Array } | null;
   /** Bounds of the limit surface (what the CLI frames). */
   box: Box;
 }
 
 let model: Model | null = null;
 let subdivision: GpuSubdivision | null = null;
+/** The UV cage's passes (models with UVs): their output is the renderer's second index stream. */
+let uvSubdivision: GpuSubdivision | null = null;
+/** The texture image (kept for device loss). */
+let textureImage: { width: number; height: number; rgba: Uint8Array } | null = null;
 let loadSeq = 0;
 /** Opened local files by option value, so they can be picked again. */
 const opened = new Map<string, Cage>();
 
 /** A GpuSubdivision for the model, its cage set, and the limit surface's bounds from one 2×2 tessellation (as the CLI frames). */
-async function createSubdivision(m: Omit<Model, 'box'>): Promise<{ sub: GpuSubdivision; box: Box }> {
+async function createSubdivision(m: Omit<Model, 'box'>): Promise<{ sub: GpuSubdivision; uvSub: GpuSubdivision | null; box: Box }> {
   const device = gpu!.device;
+  const uvSub = m.uv ? new GpuSubdivision(device, m.uv.plan, m.uv.base) : null;
+  uvSub?.setCage(m.uv!.positions);
   const sub = new GpuSubdivision(device, m.plan, m.base, { descent: m.descent });
   sub.setCage(m.cage.positions);
   const enc = device.createCommandEncoder({ label: 'viewer bounds' });
@@ -246,7 +263,7 @@ async function createSubdivision(m: Omit<Model, 'box'>): Promise<{ sub: GpuSubdi
   device.queue.submit([enc.finish()]);
   const t = await sub.readTessellation();
   sub.setCage(m.cage.positions); // the first frame runs (and times) the subdivision pass
-  return { sub, box: t.positions.length ? bounds(t.positions) : bounds(m.cage.positions) };
+  return { sub, uvSub, box: t.positions.length ? bounds(t.positions) : bounds(m.cage.positions) };
 }
 
 /** Parses, plans and uploads a cage; on any error the model on screen stays and the error shows. */
@@ -272,10 +289,19 @@ async function load(name: string, key: string, read: () => Promise<Cage> | Cage)
     progress('Uploading to the GPU…');
     await paint();
     const nonQuads = plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon);
-    const m = { name, key, cage, plan, descent, base, nonQuads };
+    let uv: Model['uv'] = null;
+    if (hasUVs(cage)) {
+      progress('Building the UV plan…');
+      await paint();
+      const u = buildUVPlan(cage, { file: name });
+      uv = { plan: u.plan, base: buildTopology(u.uv.cage).level, positions: u.uv.cage.positions };
+      if (stale()) return false;
+    }
+    const m = { name, key, cage, plan, descent, base, nonQuads, uv };
     const made = await createSubdivision(m);
     if (stale() || lost) {
       made.sub.destroy();
+      made.uvSub?.destroy();
       return false;
     }
     installModel({ ...m, box: made.box }, made, true);
@@ -296,9 +322,17 @@ async function load(name: string, key: string, read: () => Promise<Cage> | Cage)
   }
 }
 
-function installModel(m: Model, made: { sub: GpuSubdivision }, frame: boolean): void {
+function installModel(m: Model, made: { sub: GpuSubdivision; uvSub: GpuSubdivision | null }, frame: boolean): void {
   subdivision?.destroy();
   subdivision = made.sub;
+  uvSubdivision?.destroy();
+  uvSubdivision = made.uvSub;
+  state.uvs = made.uvSub !== null;
+  for (const c of ['uv', 'texture']) {
+    const radio = form.querySelector<HTMLInputElement>(`input[name="color"][value="${c}"]`)!;
+    radio.disabled = !state.uvs;
+    radio.title = state.uvs ? '' : 'this model has no texture coordinates (vt)';
+  }
   model = m;
   state.model = m.name;
   state.stats = null;
@@ -457,8 +491,18 @@ function draw(now: number): void {
     subdivision.encodeAdaptive(encoder, { viewProjection: vp, eye: camera.eye, width, height, errorPx: settings.errorPx, timestampWrites });
     adaptiveUnread = { model: model.name, mode: 'adaptive', errorPx: settings.errorPx, vertices: 0, triangles: 0 };
   }
+  // Textured modes: the UV cage through its own passes at the same K (fixed K only: adaptive
+  // factors come from the positions' pass and are not shared with the UV pass on the GPU).
+  let buffers: Parameters<SurfaceRenderer['encode']>[1] = subdivision.buffers;
+  let colorMode = settings.color;
+  if (colorMode === 'uv' || colorMode === 'texture') {
+    const r = uvSubdivision && settings.mode === 'fixed' ? uvSubdivision.encode(encoder, { segments: settings.segments }) : null;
+    if (r && r.segments === state.stats?.segmentsUsed) buffers = { ...subdivision.buffers, uvs: uvSubdivision!.buffers.vertices, uvIndices: uvSubdivision!.buffers.indices, uvStride: 6 };
+    else colorMode = 'shaded';
+  }
+  state.drawnColor = colorMode;
   const view = gpu.context.getCurrentTexture().createView();
-  renderer.encode(encoder, subdivision.buffers, { camera }, { wireframe: settings.wireframe, colorMode: settings.color, target: view });
+  renderer.encode(encoder, buffers, { camera }, { wireframe: settings.wireframe, colorMode, target: view });
   if (settings.creases) creases.encode(encoder, view, vp);
   timer?.resolve(encoder);
   device.queue.submit([encoder.finish()]);
@@ -569,6 +613,13 @@ function wireUi(): void {
     e.stopPropagation();
     pick(picker.value);
   });
+  const textureInput = $<HTMLInputElement>('texture');
+  textureInput.addEventListener('change', (e) => {
+    e.stopPropagation();
+    const f = textureInput.files?.[0];
+    if (f) void openTexture(f);
+    textureInput.value = '';
+  });
   fileInput.addEventListener('change', (e) => {
     e.stopPropagation();
     const f = fileInput.files?.[0];
@@ -590,9 +641,33 @@ function wireUi(): void {
     e.preventDefault();
     document.body.classList.remove('dropping');
     const f = e.dataTransfer?.files[0];
-    if (f) void openFile(f);
+    if (f && f.type.startsWith('image/')) void openTexture(f);
+    else if (f) void openFile(f);
   });
   orbit.attach(canvas);
+}
+
+/** An image file (PNG, JPEG, … whatever the browser decodes) as the 'texture' mode's picture; selects that mode where the model has UVs. */
+async function openTexture(file: File): Promise<void> {
+  try {
+    const bitmap = await createImageBitmap(file, { imageOrientation: 'none', colorSpaceConversion: 'none' });
+    const max = gpu?.device.limits.maxTextureDimension2D ?? 8192;
+    const scale = Math.min(1, max / Math.max(bitmap.width, bitmap.height));
+    const width = Math.max(1, Math.round(bitmap.width * scale));
+    const height = Math.max(1, Math.round(bitmap.height * scale));
+    const ctx = new OffscreenCanvas(width, height).getContext('2d');
+    if (!ctx) throw new CcError('gpu', 'no 2D canvas to read the image');
+    ctx.drawImage(bitmap, 0, 0, width, height);
+    const rgba = new Uint8Array(ctx.getImageData(0, 0, width, height).data.buffer);
+    textureImage = { width, height, rgba };
+    gpu?.renderer.setTexture(rgba, width, height);
+    state.texture = { width, height };
+    if (state.uvs) form.querySelector<HTMLInputElement>('input[name="color"][value="texture"]')!.checked = true;
+    settingsChanged();
+    clearError();
+  } catch (e) {
+    showError(`Could not open the image ${file.name}: ${e instanceof CcError ? e.message : e instanceof Error ? e.message : String(e)}`);
+  }
 }
 
 async function main(): Promise<void> {

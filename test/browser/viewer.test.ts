@@ -20,6 +20,7 @@ import { GpuSubdivision } from '../../src/gpu/subdivision.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import { type NodeDevice, requestNodeDevice } from '../../src/node/gpu.js';
 import { renderToRgb } from '../../src/node/renderPng.js';
+import { encodePng } from '../../src/node/raster.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { buildTopology } from '../../src/topology/build.js';
 import { MESH_DIR, listMeshes } from '../../viewer/vite.config.js';
@@ -45,6 +46,9 @@ interface ViewerState {
   frames: number;
   idle: boolean;
   error: string;
+  uvs: boolean;
+  texture: { width: number; height: number } | null;
+  drawnColor: string;
 }
 declare global {
   interface Window {
@@ -370,6 +374,26 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
       await dev.close();
     }
   }, 90_000);
+
+  it('textured modes: a cage with vt draws a UV checkerboard and an opened image; without vt they are disabled', async () => {
+    const obj = ['v 0 0 0', 'v 1 0 0', 'v 1 1 0', 'v 0 1 0', 'v 2 0 0', 'v 2 1 0', 'vt 0 0', 'vt 1 0', 'vt 1 1', 'vt 0 1', 'vt 0 0', 'vt 1 0', 'vt 1 1', 'vt 0 1', 'f 1/1 2/2 3/3 4/4', 'f 2/5 5/6 6/7 3/8'].join('\n');
+    await page.locator('#file').setInputFiles({ name: 'uvstrip.obj', mimeType: 'text/plain', buffer: Buffer.from(obj) });
+    const opened = await settled(page, `s.model === 'uvstrip.obj'`);
+    expect(opened.uvs).toBe(true);
+    await page.locator('input[name="color"][value="uv"]').check();
+    const checker = await settled(page, `s.drawnColor === 'uv'`);
+    expect(checker.error).toBe('');
+    const red = encodePng(Uint8Array.of(255, 0, 0, 255, 0, 0, 255, 0, 0, 255, 0, 0), 2, 2);
+    await page.locator('#texture').setInputFiles({ name: 'red.png', mimeType: 'image/png', buffer: Buffer.from(red) });
+    const textured = await settled(page, `s.drawnColor === 'texture' && s.texture !== null`);
+    expect(textured.texture).toEqual({ width: 2, height: 2 });
+    expect(textured.error).toBe('');
+    await page.locator('input[name="color"][value="shaded"]').check();
+    await page.locator('#model').selectOption('builtin:creased-cube');
+    const plain = await settled(page, `s.model === 'creased-cube'`);
+    expect(plain.uvs).toBe(false);
+    expect(await page.locator('input[name="color"][value="uv"]').isDisabled()).toBe(true);
+  }, 60_000);
 
   it('logged no page errors', () => {
     expect(problems).toEqual([]);
