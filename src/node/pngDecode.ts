@@ -2,8 +2,9 @@
  * A small PNG decoder (Node only: node:zlib inflates) for `render --texture`: 8- and 16-bit
  * grey, grey + alpha, RGB and RGBA, not interlaced, all five row filters; CRCs are checked.
  * Anything else (palette images, other bit depths, Adam7 interlacing, a damaged file) is a
- * `CcError` of kind 'parse' naming the file and what is wrong. Output: RGBA, 8 bits per
- * channel (16-bit samples keep their high byte), row 0 at the top.
+ * `CcError` of kind 'parse' naming the file and what is wrong. `decodePng`: RGBA, 8 bits per
+ * channel, row 0 at the top (textures); `decodePngSamples`: every channel at full precision
+ * as floats in [0, 1] (16-bit displacement maps).
  */
 import { inflateSync } from 'node:zlib';
 import { CcError } from '../mesh/errors.js';
@@ -34,7 +35,38 @@ function crc32(bytes: Uint8Array, start: number, end: number): number {
   return (c ^ 0xffffffff) >>> 0;
 }
 
+/** Samples of a PNG at full precision: `channels` (1 grey, 2 grey + alpha, 3 RGB, 4 RGBA) values in [0, 1] per pixel, rows top to bottom. */
+export interface DecodedSamples {
+  width: number;
+  height: number;
+  channels: number;
+  /** Bits per sample in the file (8 or 16). */
+  depth: number;
+  data: Float32Array;
+}
+
 export function decodePng(bytes: Uint8Array, file = 'image'): DecodedImage {
+  const img = decodePngSamples(bytes, file);
+  const { width, height, channels, data } = img;
+  const rgba = new Uint8Array(4 * width * height);
+  const byte = (x: number) => Math.round(x * 255);
+  for (let p = 0; p < width * height; p++) {
+    const s = p * channels;
+    const d = 4 * p;
+    if (channels <= 2) {
+      rgba[d] = rgba[d + 1] = rgba[d + 2] = byte(data[s]!);
+      rgba[d + 3] = channels === 2 ? byte(data[s + 1]!) : 255;
+    } else {
+      rgba[d] = byte(data[s]!);
+      rgba[d + 1] = byte(data[s + 1]!);
+      rgba[d + 2] = byte(data[s + 2]!);
+      rgba[d + 3] = channels === 4 ? byte(data[s + 3]!) : 255;
+    }
+  }
+  return { width, height, rgba };
+}
+
+export function decodePngSamples(bytes: Uint8Array, file = 'image'): DecodedSamples {
   const fail = (what: string): never => {
     throw new CcError('parse', `${what} (PNG decoding)`, { file });
   };
@@ -85,7 +117,8 @@ export function decodePng(bytes: Uint8Array, file = 'image'): DecodedImage {
   if (raw.length < height * (stride + 1)) fail(`image data is short: ${raw.length} bytes for ${width}×${height}`);
   const cur = new Uint8Array(stride);
   const prev = new Uint8Array(stride);
-  const rgba = new Uint8Array(4 * width * height);
+  const data = new Float32Array(width * height * channels);
+  const maxValue = depth === 16 ? 65535 : 255;
   for (let y = 0; y < height; y++) {
     const o = y * (stride + 1);
     const filter = raw[o]!;
@@ -112,22 +145,10 @@ export function decodePng(bytes: Uint8Array, file = 'image'): DecodedImage {
       }
       cur[i] = v & 0xff;
     }
-    const step = depth / 8; // high byte of 16-bit samples
-    for (let x = 0; x < width; x++) {
-      const s = x * bpp;
-      const sample = (k: number) => cur[s + k * step]!;
-      const d = 4 * (y * width + x);
-      if (channels === 1 || channels === 2) {
-        rgba[d] = rgba[d + 1] = rgba[d + 2] = sample(0);
-        rgba[d + 3] = channels === 2 ? sample(1) : 255;
-      } else {
-        rgba[d] = sample(0);
-        rgba[d + 1] = sample(1);
-        rgba[d + 2] = sample(2);
-        rgba[d + 3] = channels === 4 ? sample(3) : 255;
-      }
+    for (let x = 0; x < width * channels; x++) {
+      data[y * width * channels + x] = (depth === 16 ? (cur[2 * x]! << 8) | cur[2 * x + 1]! : cur[x]!) / maxValue;
     }
     prev.set(cur);
   }
-  return { width, height, rgba };
+  return { width, height, channels, depth, data };
 }

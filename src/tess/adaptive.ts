@@ -196,7 +196,7 @@ export function adaptiveOutputSize(layout: TessLayout, base: Level, factors: Ada
   return { vertices: c.vertices, triangles: c.triangles };
 }
 
-export function tessellateAdaptive(plan: Plan, base: Level, evaluator: LimitEvaluator, factors: AdaptiveFactors): Tessellation {
+export function tessellateAdaptive(plan: Plan, base: Level, evaluator: Pick<LimitEvaluator, 'evaluate'>, factors: AdaptiveFactors): Tessellation {
   const layout = tessLayout(plan, base);
   validateAdaptiveFactors(layout, base, factors);
   const counts = adaptiveCounts(layout, base, factors);

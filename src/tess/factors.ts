@@ -87,7 +87,7 @@ function project(m: ArrayLike<number>, x: number, y: number, z: number, width: n
 }
 
 /** Factors (before the budget) for every edge and face: the CPU mirror of factors.wgsl's edgeFactors and faceFactors. */
-export function adaptiveFactors(plan: Plan, base: Level, layout: TessLayout, evaluator: LimitEvaluator, s: AdaptiveSettings): AdaptiveFactors {
+export function adaptiveFactors(plan: Plan, base: Level, layout: TessLayout, evaluator: Pick<LimitEvaluator, 'evaluate'>, s: AdaptiveSettings): AdaptiveFactors {
   const eps = s.errorPx ?? ADAPTIVE_DEFAULTS.errorPx;
   const maxSeg = s.maxSegmentPx ?? ADAPTIVE_DEFAULTS.maxSegmentPx;
   const maxFactor = s.maxFactor ?? ADAPTIVE_DEFAULTS.maxFactor;

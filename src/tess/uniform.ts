@@ -180,7 +180,7 @@ export function sampleWriter(evaluator: Pick<LimitEvaluator, 'evaluate'>, positi
   };
 }
 
-export function tessellateUniform(plan: Plan, base: Level, evaluator: LimitEvaluator, segments: number): Tessellation {
+export function tessellateUniform(plan: Plan, base: Level, evaluator: Pick<LimitEvaluator, 'evaluate'>, segments: number): Tessellation {
   const K = segments;
   if (!Number.isInteger(K) || K < 1 || K > 1024) throw new CcError('option', `segments must be an integer from 1 to 1024, got ${segments}`);
   const nF = base.numFaces;

@@ -6,7 +6,7 @@
 import { deflateSync } from 'node:zlib';
 import { describe, expect, it } from 'vitest';
 import { encodePng } from '../../src/node/raster.js';
-import { decodePng } from '../../src/node/pngDecode.js';
+import { decodePng, decodePngSamples } from '../../src/node/pngDecode.js';
 import { thrown } from '../helpers.js';
 
 function crc32(b: Uint8Array): number {
@@ -79,10 +79,14 @@ describe('decodePng', () => {
         for (let filter = 0; filter <= 4; filter++) {
           const img = decodePng(png(W, H, color, depth, samples, filter));
           for (let p = 0; p < W * H; p++) {
-            const s = (k: number) => (depth === 16 ? samples[p * ch + k]! >> 8 : samples[p * ch + k]!);
+            const s = (k: number) => (depth === 16 ? Math.round((samples[p * ch + k]! / 65535) * 255) : samples[p * ch + k]!);
             const want = ch === 1 ? [s(0), s(0), s(0), 255] : ch === 2 ? [s(0), s(0), s(0), s(1)] : ch === 3 ? [s(0), s(1), s(2), 255] : [s(0), s(1), s(2), s(3)];
             expect(Array.from(img.rgba.subarray(4 * p, 4 * p + 4))).toEqual(want);
           }
+          // Full precision: every sample / (2^depth − 1).
+          const full = decodePngSamples(png(W, H, color, depth, samples, filter));
+          expect(full.channels).toBe(ch);
+          expect(Array.from(full.data)).toEqual(samples.map((x) => Math.fround(x / max)));
         }
       });
     }
