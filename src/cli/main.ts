@@ -25,6 +25,8 @@ import { ADAPTIVE_DEFAULTS, adaptiveFactors } from '../tess/factors.js';
 import { type AdaptiveFactors, tessellateAdaptive } from '../tess/adaptive.js';
 import { type UVTessellation, tessellateUVAdaptive, tessellateUVUniform } from '../tess/uv.js';
 import { buildUVPlan } from '../eval/uv.js';
+import { DisplacedEvaluator } from '../eval/displacement.js';
+import { loadDisplacementMap } from '../node/displacementMap.js';
 import { hasUVs, parseFaceVarying } from '../refine/faceVarying.js';
 import { type NodeDevice, requestNodeDevice } from '../node/gpu.js';
 import { parseSize, renderToPng } from '../node/renderPng.js';
@@ -57,6 +59,11 @@ commands:
                                        none|corners-only|corners-plus1|corners-plus2|
                                        boundaries|all or 0..5; default: the file's tag, else
                                        corners-plus1)
+         [--displacement MAP.png|MAP.pfm [--displacement-scale S] [--vector]]
+                                       the limit surface displaced (CPU) by the map at the
+                                       limit UVs: along the normal, or --vector in the
+                                       tangent frame (RGB, 2v−1 for PNG); adaptive factors
+                                       see the displaced surface
   render IN.obj -o OUT.png [--size WxH] [--segments K | --adaptive [--error-px E]]
          [--wireframe] [--color shaded|regions|factors|normals|uv|texture]
          [--texture IMAGE.png] [--uv-interpolation MODE]
@@ -314,7 +321,7 @@ function adaptiveView(args: Args, box: { min: Vec3; max: Vec3 }) {
 }
 
 async function cmdTessellate(argv: string[]): Promise<void> {
-  const args = parseArgs(argv, ['segments', 'o', 'output', 'boundary', 'creasing', 'triangles', 'backend', 'error-px', 'camera', 'size', 'uv-interpolation'], ['force', 'adaptive', 'no-uvs']);
+  const args = parseArgs(argv, ['segments', 'o', 'output', 'boundary', 'creasing', 'triangles', 'backend', 'error-px', 'camera', 'size', 'uv-interpolation', 'displacement', 'displacement-scale'], ['force', 'adaptive', 'no-uvs', 'vector']);
   const input = oneInput(args, 'tessellate');
   const out = str(args, 'o') ?? str(args, 'output');
   if (out === undefined) throw new UsageError('tessellate needs an output file: -o OUT.obj (or -o - for standard output)');
@@ -329,8 +336,12 @@ async function cmdTessellate(argv: string[]): Promise<void> {
   }
   const uvModeName = str(args, 'uv-interpolation');
   const uvMode = uvModeName === undefined ? undefined : parseFaceVarying(uvModeName);
-  const wantUVs = hasUVs(cage) && !args.options.has('no-uvs');
-  if (!wantUVs && uvMode !== undefined) throw new UsageError(`--uv-interpolation needs a cage with texture coordinates (${input} has none)`);
+  const displacementFile = str(args, 'displacement');
+  if (displacementFile === undefined) for (const k of ['displacement-scale', 'vector']) if (args.options.has(k)) throw new UsageError(`--${k} needs --displacement MAP`);
+  if (displacementFile !== undefined && !hasUVs(cage)) throw new CcError('option', `--displacement needs texture coordinates, and ${input} has no vt with per-corner indices`);
+  if (displacementFile !== undefined && backend === 'gpu') throw new UsageError('--displacement runs on the CPU: leave out --backend gpu');
+  const wantUVs = hasUVs(cage) && (!args.options.has('no-uvs') || displacementFile !== undefined);
+  if (!hasUVs(cage) && uvMode !== undefined) throw new UsageError(`--uv-interpolation needs a cage with texture coordinates (${input} has none)`);
   const uvp = wantUVs ? buildUVPlan(cage, { ...(uvMode ? { mode: uvMode } : {}), file: input }) : null;
   const uvBase = uvp ? buildTopology(uvp.uv.cage).level : null;
   const uvLimit = uvp ? new LimitEvaluator(uvp.plan, uvp.uv.cage.positions) : null;
@@ -338,7 +349,22 @@ async function cmdTessellate(argv: string[]): Promise<void> {
   /** UVs on the CPU for the mesh's factors (adaptive) or segments. */
   const cpuUVs = (factors: AdaptiveFactors | null, k: number, meshBase: ReturnType<typeof buildTopology>['level']) =>
     factors ? tessellateUVAdaptive(uvp!.plan, uvBase!, uvLimit!, meshBase, factors) : tessellateUVUniform(uvp!.plan, uvBase!, uvLimit!, k);
-  const nd = backend === 'cpu' ? null : await cliDevice(backend === 'gpu');
+  // Displacement (CPU): the limit surface moved by the map at the limit UVs; the tessellators and the adaptive factors see the displaced surface.
+  let surface: Pick<LimitEvaluator, 'evaluate'> = evaluator;
+  let displacementNote = '';
+  if (displacementFile !== undefined) {
+    const vector = args.options.has('vector');
+    const sc = str(args, 'displacement-scale');
+    const scale = sc === undefined ? 1 : Number(sc);
+    if (!Number.isFinite(scale) || sc === '') throw new UsageError(`--displacement-scale must be a number, got '${sc}'`);
+    const map = loadDisplacementMap(displacementFile, vector);
+    const t = new Float64Array(12);
+    const uvSamples = { evaluate: (p: number, u: number, v: number, out: Float64Array) => { const ok = uvLimit!.evaluate(p, u, v, t); out[0] = t[0]!; out[1] = t[1]!; out[2] = t[3]!; out[3] = t[4]!; out[4] = t[6]!; out[5] = t[7]!; return ok; } };
+    surface = new DisplacedEvaluator(evaluator, uvSamples, map, { scale, vector });
+    displacementNote = `, displaced by ${displacementFile} (${vector ? 'vector' : 'scalar'}, scale ${scale})`;
+    if (backend === undefined) console.error('ccsubdiv: displacement: tessellating on the CPU');
+  }
+  const nd = backend === 'cpu' || displacementFile !== undefined ? null : await cliDevice(backend === 'gpu');
   const t0 = performance.now();
   let mesh: Tessellation;
   let segments = K;
@@ -372,13 +398,13 @@ async function cmdTessellate(argv: string[]): Promise<void> {
       nd.device.destroy();
     }
   } else {
-    if (backend === undefined) console.error('ccsubdiv: no WebGPU adapter: tessellating on the CPU');
+    if (backend === undefined && displacementFile === undefined) console.error('ccsubdiv: no WebGPU adapter: tessellating on the CPU');
     const base = buildTopology(cage).level;
-    mesh = tessellateUniform(plan, base, evaluator, K);
+    mesh = tessellateUniform(plan, base, surface, K);
     if (adaptive) {
       const view = adaptiveView(args, bounds(mesh.positions.length ? mesh.positions : cage.positions));
-      const factors = adaptiveFactors(plan, base, tessLayout(plan, base), evaluator, { viewProjection: view.viewProjection, eye: view.camera.eye, width: view.width, height: view.height, errorPx: view.errorPx });
-      mesh = tessellateAdaptive(plan, base, evaluator, factors);
+      const factors = adaptiveFactors(plan, base, tessLayout(plan, base), surface, { viewProjection: view.viewProjection, eye: view.camera.eye, width: view.width, height: view.height, errorPx: view.errorPx });
+      mesh = tessellateAdaptive(plan, base, surface, factors);
       what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
       if (uvp) uvOut = cpuUVs(factors, K, base);
     } else if (uvp) uvOut = cpuUVs(null, K, base);
@@ -389,6 +415,8 @@ async function cmdTessellate(argv: string[]): Promise<void> {
   const ms = performance.now() - t0;
   const faces: number[][] = [];
   for (let i = 0; i < mesh.triangles.length; i += 3) faces.push([mesh.triangles[i]!, mesh.triangles[i + 1]!, mesh.triangles[i + 2]!]);
+  if (args.options.has('no-uvs')) uvOut = null;
+  what += displacementNote;
   const outCage = makeCage(mesh.positions, faces, uvOut ? { uvs: uvOut.uvs, faceUVs: uvOut.uvTriangles } : {});
   const text = writeObj(outCage, {
     normals: mesh.normals,

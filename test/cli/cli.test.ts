@@ -388,6 +388,34 @@ describe('tessellate', () => {
     expect(readFileSync(join(tmp, 'cube-nouv.obj'), 'utf8')).not.toMatch(/^vt /m);
   });
 
+  it('--displacement: a displaced, still closed surface (CPU); adaptive sees the bumps; bad combinations are one line', async () => {
+    const { encodePfm } = await import('../../src/node/displacementMap.js');
+    const R = 32;
+    const data = new Float32Array(R * R).map((_, i) => 0.05 * Math.sin((2 * Math.PI * 4 * (i % R)) / R) * Math.sin((2 * Math.PI * 4 * Math.floor(i / R)) / R));
+    writeFileSync(join(tmp, 'bumps.pfm'), encodePfm({ width: R, height: R, channels: 1, data }));
+    const out = join(tmp, 'cube-disp.obj');
+    const r = cli('tessellate', CATMARK_CUBE, '--segments', '8', '-o', out, '--displacement', 'bumps.pfm', '--displacement-scale', '2');
+    expect(r.status).toBe(0);
+    expect(errLines(r)).toEqual(['ccsubdiv: displacement: tessellating on the CPU']);
+    const text = readFileSync(out, 'utf8');
+    expect(text.split('\n')[0]).toContain('displaced by bumps.pfm (scalar, scale 2)');
+    expect(cli('tessellate', CATMARK_CUBE, '--segments', '8', '-o', 'cube-flat8.obj', '--backend', 'cpu').status).toBe(0);
+    const flat = parseObj(readFileSync(join(tmp, 'cube-flat8.obj'), 'utf8')).cage;
+    const disp = parseObj(text).cage;
+    expect(Array.from(disp.faceVertices)).toEqual(Array.from(flat.faceVertices));
+    let moved = 0;
+    for (let i = 0; i < disp.positions.length; i++) moved = Math.max(moved, Math.abs(disp.positions[i]! - flat.positions[i]!));
+    expect(moved).toBeGreaterThan(0.05);
+    expect(cli('info', out).stdout).toContain('closed manifold      yes');
+    const count = (args: string[]) => Number(/(\d+) triangles/.exec(cli('tessellate', CATMARK_CUBE, '--adaptive', '--backend', 'cpu', '-o', join(tmp, 'a.obj'), '--force', ...args).stdout)![1]);
+    expect(count(['--displacement', 'bumps.pfm', '--displacement-scale', '2'])).toBeGreaterThan(count([]));
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--vector'), 2)).toContain('--displacement');
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--displacement', 'bumps.pfm', '--vector'), 1)).toContain('3 channels');
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--displacement', 'bumps.pfm', '--backend', 'gpu'), 2)).toContain('CPU');
+    writeFileSync(join(tmp, 'plain2.obj'), writeObj(cubeCage()));
+    expect(expectOneLineFailure(cli('tessellate', 'plain2.obj', '--segments', '2', '-o', 'x.obj', '--displacement', 'bumps.pfm'), 1)).toContain('texture coordinates');
+  });
+
   it('--uv-interpolation: a bad mode, or a cage without vt, is one line', () => {
     expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', join(tmp, 'x-uv.obj'), '--backend', 'cpu', '--uv-interpolation', 'sometimes'), 1)).toContain('corners-plus1');
     const noUV = join(tmp, 'no-uv.obj');
