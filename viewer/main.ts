@@ -21,8 +21,17 @@ import {
   bounds,
   buildPlan,
   buildTopology,
+  DisplacedEvaluator,
+  type DisplacementMap,
+  LimitEvaluator,
+  type UploadedSurface,
   buildUVPlan,
   compileDescent,
+  mapFromRgba,
+  parsePfm,
+  tessellateUVUniform,
+  tessellateUniform,
+  uploadSurface,
   hasUVs,
   numFaces,
   numVertices,
@@ -54,6 +63,10 @@ interface Settings {
   wireframe: boolean;
   creases: boolean;
   animate: boolean;
+  displace: boolean;
+  displaceVector: boolean;
+  /** 0..1 of a tenth of the model's bounding-box diagonal. */
+  displacementScale: number;
 }
 
 function readSettings(): Settings {
@@ -66,6 +79,9 @@ function readSettings(): Settings {
     wireframe: $<HTMLInputElement>('wireframe').checked,
     creases: $<HTMLInputElement>('creases').checked,
     animate: $<HTMLInputElement>('animate').checked,
+    displace: $<HTMLInputElement>('displace').checked,
+    displaceVector: $<HTMLInputElement>('displace-vector').checked,
+    displacementScale: Number($<HTMLInputElement>('displacement-scale').value),
   };
 }
 
@@ -104,6 +120,9 @@ const state = {
   texture: null as { width: number; height: number } | null,
   /** The colour mode of the last frame drawn (textured modes fall back to shaded without UVs or in adaptive mode). */
   drawnColor: 'shaded' as ColorMode,
+  /** The displacement map's size, if one was opened; whether the last frame drew the displaced surface. */
+  displacement: null as { width: number; height: number; channels: number } | null,
+  drawnDisplaced: false,
   error: '',
   /** Nothing left to draw or read back, no load running. */
   get idle(): boolean {
@@ -213,6 +232,7 @@ async function reload(): Promise<void> {
     if (textureImage) gpu.renderer.setTexture(textureImage.rgba, textureImage.width, textureImage.height);
     subdivision = null;
     uvSubdivision = null;
+    displaced = null; // its buffers belonged to the lost device
     if (model) installModel(model, await createSubdivision(model), false);
     lost = false;
     dirty = true;
@@ -245,6 +265,10 @@ let model: Model | null = null;
 let subdivision: GpuSubdivision | null = null;
 /** The UV cage's passes (models with UVs): their output is the renderer's second index stream. */
 let uvSubdivision: GpuSubdivision | null = null;
+/** The displacement map as opened: float values (PFM) or an 8-bit image. */
+let displacementSource: { pfm: DisplacementMap } | { rgba: Uint8Array; width: number; height: number } | null = null;
+/** The displaced surface of the current model, K, scale and map (CPU tessellation, uploaded). */
+let displaced: { key: string; surface: UploadedSurface } | null = null;
 /** The texture image (kept for device loss). */
 let textureImage: { width: number; height: number; rgba: Uint8Array } | null = null;
 let loadSeq = 0;
@@ -440,6 +464,7 @@ function settingsChanged(): void {
   if (model?.nonQuads && settings.segments % 2) settings.segments++;
   $('segments-value').textContent = String(settings.segments);
   $('error-px-value').textContent = settings.errorPx.toFixed(1);
+  $('displacement-scale-value').textContent = settings.displacementScale.toFixed(2);
   $('row-segments').hidden = settings.mode !== 'fixed';
   $('row-error').hidden = settings.mode !== 'adaptive';
   if (was.animate && !settings.animate && model && subdivision) {
@@ -490,6 +515,31 @@ function draw(now: number): void {
   } else {
     subdivision.encodeAdaptive(encoder, { viewProjection: vp, eye: camera.eye, width, height, errorPx: settings.errorPx, timestampWrites });
     adaptiveUnread = { model: model.name, mode: 'adaptive', errorPx: settings.errorPx, vertices: 0, triangles: 0 };
+  }
+  // Displacement (CPU, fixed K): the displaced surface tessellated on the CPU and drawn instead of the GPU's output.
+  const disp = settings.displace && settings.mode === 'fixed' && model.uv && displacementSource ? displacedSurface(model, settings) : null;
+  state.drawnDisplaced = disp !== null;
+  if (disp) {
+    const view = gpu.context.getCurrentTexture().createView();
+    const textured = settings.color === 'uv' || settings.color === 'texture';
+    const colorMode = textured || settings.color === 'normals' ? settings.color : 'shaded';
+    state.drawnColor = colorMode;
+    renderer.encode(encoder, disp, { camera }, { wireframe: settings.wireframe, colorMode, target: view });
+    if (settings.creases) creases.encode(encoder, view, vp);
+    timer?.resolve(encoder);
+    device.queue.submit([encoder.finish()]);
+    timer?.read(cageChanged, tessellated, () => (lastOverlay = -Infinity));
+    cageChanged = false;
+    inFlight = true;
+    const finished = () => {
+      inFlight = false;
+      state.frames++;
+    };
+    device.queue.onSubmittedWorkDone().then(finished, finished);
+    state.camera = camera;
+    state.width = width;
+    state.height = height;
+    return;
   }
   // Textured modes: the UV cage through its own passes at the same K (fixed K only: adaptive
   // factors come from the positions' pass and are not shared with the UV pass on the GPU).
@@ -613,6 +663,13 @@ function wireUi(): void {
     e.stopPropagation();
     pick(picker.value);
   });
+  const displacementInput = $<HTMLInputElement>('displacement');
+  displacementInput.addEventListener('change', (e) => {
+    e.stopPropagation();
+    const f = displacementInput.files?.[0];
+    if (f) void openDisplacement(f);
+    displacementInput.value = '';
+  });
   const textureInput = $<HTMLInputElement>('texture');
   textureInput.addEventListener('change', (e) => {
     e.stopPropagation();
@@ -641,10 +698,66 @@ function wireUi(): void {
     e.preventDefault();
     document.body.classList.remove('dropping');
     const f = e.dataTransfer?.files[0];
-    if (f && f.type.startsWith('image/')) void openTexture(f);
+    if (f && f.name.toLowerCase().endsWith('.pfm')) void openDisplacement(f);
+    else if (f && f.type.startsWith('image/')) void openTexture(f);
     else if (f) void openFile(f);
   });
   orbit.attach(canvas);
+}
+
+/** The model's displaced surface at the settings' K and scale (cached; recomputed when they change). */
+function displacedSurface(m: Model, s: Settings): UploadedSurface | null {
+  const src = displacementSource!;
+  const key = `${m.key}|${s.segments}|${s.displacementScale}|${s.displaceVector}`;
+  if (displaced?.key === key) return displaced.surface;
+  displaced?.surface.destroy();
+  displaced = null;
+  const map = 'pfm' in src ? src.pfm : mapFromRgba(src.rgba, src.width, src.height, s.displaceVector);
+  const diag = Math.hypot(m.box.max[0] - m.box.min[0], m.box.max[1] - m.box.min[1], m.box.max[2] - m.box.min[2]);
+  try {
+    const uvEval = new LimitEvaluator(m.uv!.plan, m.uv!.positions);
+    const t = new Float64Array(12);
+    const uvs = { evaluate: (p: number, u: number, v: number, out: Float64Array) => { const ok = uvEval.evaluate(p, u, v, t); out[0] = t[0]!; out[1] = t[1]!; out[2] = t[3]!; out[3] = t[4]!; out[4] = t[6]!; out[5] = t[7]!; return ok; } };
+    const ev = new DisplacedEvaluator(new LimitEvaluator(m.plan, m.cage.positions), uvs, map, { scale: 0.1 * diag * s.displacementScale, vector: s.displaceVector });
+    const mesh = tessellateUniform(m.plan, m.base, ev, s.segments);
+    const uvT = tessellateUVUniform(m.uv!.plan, m.uv!.base, uvEval, s.segments);
+    const surface = uploadSurface(gpu!.device, { positions: mesh.positions, normals: mesh.normals, triangles: mesh.triangles, uvs: uvT.uvs, uvTriangles: uvT.uvTriangles });
+    displaced = { key, surface };
+    state.stats = { model: m.name, mode: 'fixed', segments: s.segments, segmentsUsed: s.segments, vertices: mesh.positions.length / 3, triangles: mesh.triangles.length / 3 };
+    return surface;
+  } catch (e) {
+    showError(`Could not displace: ${describe(e)}`);
+    $<HTMLInputElement>('displace').checked = false;
+    settingsChanged();
+    return null;
+  }
+}
+
+/** A displacement map: a PFM (float32) or an image the browser decodes (8 bits). Turns displacement on. */
+async function openDisplacement(file: File): Promise<void> {
+  try {
+    if (file.name.toLowerCase().endsWith('.pfm')) {
+      const pfm = parsePfm(new Uint8Array(await file.arrayBuffer()), file.name);
+      displacementSource = { pfm };
+      state.displacement = { width: pfm.width, height: pfm.height, channels: pfm.channels };
+      $<HTMLInputElement>('displace-vector').checked = pfm.channels === 3;
+    } else {
+      const bitmap = await createImageBitmap(file, { imageOrientation: 'none', colorSpaceConversion: 'none' });
+      const ctx = new OffscreenCanvas(bitmap.width, bitmap.height).getContext('2d');
+      if (!ctx) throw new CcError('gpu', 'no 2D canvas to read the image');
+      ctx.drawImage(bitmap, 0, 0);
+      const rgba = new Uint8Array(ctx.getImageData(0, 0, bitmap.width, bitmap.height).data.buffer);
+      displacementSource = { rgba, width: bitmap.width, height: bitmap.height };
+      state.displacement = { width: bitmap.width, height: bitmap.height, channels: 4 };
+    }
+    displaced?.surface.destroy();
+    displaced = null;
+    $<HTMLInputElement>('displace').checked = true;
+    settingsChanged();
+    clearError();
+  } catch (e) {
+    showError(`Could not open the displacement map ${file.name}: ${describe(e)}`);
+  }
 }
 
 /** An image file (PNG, JPEG, … whatever the browser decodes) as the 'texture' mode's picture; selects that mode where the model has UVs. */

@@ -159,3 +159,67 @@ export class DisplacedEvaluator {
     return true;
   }
 }
+
+/** PFM (Portable Float Map: "Pf" one channel, "PF" three, float32, rows bottom to top, endianness from the scale's sign) as a map, rows top to bottom. */
+export function parsePfm(bytes: Uint8Array, file = 'map.pfm'): DisplacementMap {
+  const fail = (what: string): never => {
+    throw new CcError('parse', `${what} (PFM float map)`, { file });
+  };
+  // Header: three whitespace-separated tokens after the magic, then one whitespace byte.
+  let p = 0;
+  const token = (): string => {
+    while (p < bytes.length && /\s/.test(String.fromCharCode(bytes[p]!))) p++;
+    const s = p;
+    while (p < bytes.length && !/\s/.test(String.fromCharCode(bytes[p]!))) p++;
+    return String.fromCharCode(...bytes.subarray(s, p));
+  };
+  const magic = token();
+  if (magic !== 'PF' && magic !== 'Pf') fail(`not a PFM file (magic '${magic.slice(0, 8)}', expected PF or Pf)`);
+  const width = Number(token());
+  const height = Number(token());
+  const scale = Number(token());
+  p++; // the single whitespace byte before the data
+  if (!(Number.isInteger(width) && Number.isInteger(height) && width >= 1 && height >= 1 && width <= 16384 && height <= 16384)) fail(`bad size ${width}×${height}`);
+  if (!Number.isFinite(scale) || scale === 0) fail(`bad scale '${scale}'`);
+  const channels = magic === 'PF' ? 3 : 1;
+  const n = width * height * channels;
+  if (bytes.length - p < 4 * n) fail(`data is short: ${bytes.length - p} bytes for ${width}×${height}×${channels} floats`);
+  const view = new DataView(bytes.buffer, bytes.byteOffset + p, 4 * n);
+  const little = scale < 0;
+  const data = new Float32Array(n);
+  for (let y = 0; y < height; y++) {
+    const src = (height - 1 - y) * width * channels; // file rows run bottom to top
+    for (let i = 0; i < width * channels; i++) {
+      const v = view.getFloat32(4 * (src + i), little);
+      if (!Number.isFinite(v)) fail(`value ${v} at texel (${i / channels | 0}, ${height - 1 - y}) is not finite`);
+      data[y * width * channels + i] = v;
+    }
+  }
+  return { width, height, channels, data };
+}
+
+/** A PFM file's bytes for a map (rows written bottom to top, little-endian): for tests and tools. */
+export function encodePfm(map: DisplacementMap): Uint8Array {
+  if (map.channels !== 1 && map.channels !== 3) throw new CcError('option', `PFM holds 1 or 3 channels, not ${map.channels}`);
+  const head = new TextEncoder().encode(`${map.channels === 3 ? 'PF' : 'Pf'}\n${map.width} ${map.height}\n-1\n`);
+  const out = new Uint8Array(head.length + 4 * map.data.length);
+  out.set(head);
+  const view = new DataView(out.buffer, head.length);
+  const row = map.width * map.channels;
+  for (let y = 0; y < map.height; y++) {
+    for (let i = 0; i < row; i++) view.setFloat32(4 * ((map.height - 1 - y) * row + i), map.data[y * row + i]!, true);
+  }
+  return out;
+}
+
+
+/** An 8-bit RGBA image (a browser's decoded picture) as a map: scalar = red / 255; vector = 2·channel/255 − 1 (RGB). */
+export function mapFromRgba(rgba: Uint8Array | Uint8ClampedArray, width: number, height: number, vector: boolean): DisplacementMap {
+  if (rgba.length !== 4 * width * height) throw new CcError('option', `image: ${rgba.length} bytes for ${width}×${height} RGBA pixels`);
+  const channels = vector ? 3 : 1;
+  const data = new Float32Array(width * height * channels);
+  for (let p = 0; p < width * height; p++) {
+    for (let c = 0; c < channels; c++) data[p * channels + c] = vector ? (2 * rgba[4 * p + c]!) / 255 - 1 : rgba[4 * p]! / 255;
+  }
+  return { width, height, channels, data };
+}

@@ -21,6 +21,7 @@ import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import { type NodeDevice, requestNodeDevice } from '../../src/node/gpu.js';
 import { renderToRgb } from '../../src/node/renderPng.js';
 import { encodePng } from '../../src/node/raster.js';
+import { encodePfm } from '../../src/eval/displacement.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { buildTopology } from '../../src/topology/build.js';
 import { MESH_DIR, listMeshes } from '../../viewer/vite.config.js';
@@ -49,6 +50,8 @@ interface ViewerState {
   uvs: boolean;
   texture: { width: number; height: number } | null;
   drawnColor: string;
+  displacement: { width: number; height: number; channels: number } | null;
+  drawnDisplaced: boolean;
 }
 declare global {
   interface Window {
@@ -389,6 +392,20 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
     expect(textured.texture).toEqual({ width: 2, height: 2 });
     expect(textured.error).toBe('');
     await page.locator('input[name="color"][value="shaded"]').check();
+    // A PFM dropped on the window displaces the surface (CPU tessellation at the same K).
+    const R = 8;
+    const pfm = encodePfm({ width: R, height: R, channels: 1, data: new Float32Array(R * R).map((_, i) => (i % 3) / 3) });
+    await page.evaluate((bytes) => {
+      const dt = new DataTransfer();
+      dt.items.add(new File([new Uint8Array(bytes)], 'bumps.pfm', { type: 'application/octet-stream' }));
+      document.body.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }, Array.from(pfm));
+    const disp = await settled(page, `s.drawnDisplaced && s.displacement !== null`);
+    expect(disp.displacement).toEqual({ width: R, height: R, channels: 1 });
+    expect(disp.stats!.triangles).toBe(textured.stats!.triangles);
+    expect(disp.error).toBe('');
+    await page.locator('#displace').uncheck();
+    await settled(page, `!s.drawnDisplaced`);
     await page.locator('#model').selectOption('builtin:creased-cube');
     const plain = await settled(page, `s.model === 'creased-cube'`);
     expect(plain.uvs).toBe(false);
