@@ -27,7 +27,7 @@ import { type UVTessellation, tessellateUVAdaptive, tessellateUVUniform } from '
 import { buildUVPlan } from '../eval/uv.js';
 import { DisplacedEvaluator } from '../eval/displacement.js';
 import { loadDisplacementMap } from '../node/displacementMap.js';
-import { hasUVs, parseFaceVarying } from '../refine/faceVarying.js';
+import { buildUVCage, hasUVs, parseFaceVarying, refineUV } from '../refine/faceVarying.js';
 import { type NodeDevice, requestNodeDevice } from '../node/gpu.js';
 import { parseSize, renderToPng } from '../node/renderPng.js';
 
@@ -44,6 +44,8 @@ commands:
   refine IN.obj --level N -o OUT.obj   uniform Catmull-Clark refinement (OpenSubdiv-exact)
          [--boundary none|edge|edge-and-corner] [--creasing uniform|chaikin]
          [--triangles catmark|smooth] [--force]
+         [--uv-interpolation MODE] [--no-uvs]
+                                       a cage with vt: the refined UVs as vt, faces v/vt
   (refine, info, limit and tessellate take --boundary, --creasing, --triangles)
   info IN.obj [--json]                 what the cage is made of (and its patch plan)
   limit IN.obj (--grid N | --samples FILE) -o OUT.txt
@@ -164,7 +166,7 @@ function printWarnings(warnings: { line?: number; message: string }[], file: str
 }
 
 function cmdRefine(argv: string[]): void {
-  const args = parseArgs(argv, ['level', 'o', 'output', 'boundary', 'creasing', 'triangles'], ['force']);
+  const args = parseArgs(argv, ['level', 'o', 'output', 'boundary', 'creasing', 'triangles', 'uv-interpolation'], ['force', 'no-uvs']);
   const input = oneInput(args, 'refine');
   const level = intOption(args, 'level', 0, 8);
   const out = str(args, 'o') ?? str(args, 'output');
@@ -175,14 +177,19 @@ function cmdRefine(argv: string[]): void {
   const r = refineUniform(cage, level, { ...overrides(args), file: input });
   const ms = performance.now() - t0;
   printWarnings(r.warnings.map((message) => ({ message })), input);
-  const refined = refinedCage(r, level);
+  const uvName = str(args, 'uv-interpolation');
+  const withUVs = hasUVs(cage) && !args.options.has('no-uvs');
+  if (!hasUVs(cage) && uvName !== undefined) throw new UsageError(`--uv-interpolation needs a cage with texture coordinates (${input} has none)`);
+  const uvR = withUVs ? refineUV(buildUVCage({ ...cage, options: r.options }, { ...(uvName !== undefined ? { mode: parseFaceVarying(uvName) } : {}), file: input }), level) : undefined;
+  const refined = refinedCage(r, level, uvR);
   const text = writeObj(refined, {
     header: `ccsubdiv ${VERSION}: ${input} refined to level ${level} (boundary ${r.options.boundary}, creasing ${r.options.creasing}, triangles ${r.options.triangles})`,
   });
   if (out === '-') process.stdout.write(text);
   else writeTextFile(out, text, { force: args.options.has('force'), protect: [input] });
   const nF = refined.faceOffsets.length - 1;
-  if (out !== '-') console.log(`${out}: ${refined.positions.length / 3} vertices, ${nF} faces (level ${level}, ${ms.toFixed(1)} ms)`);
+  const uvNote = refined.uvs ? `, ${refined.uvs.length / 2} UVs` : '';
+  if (out !== '-') console.log(`${out}: ${refined.positions.length / 3} vertices, ${nF} faces${uvNote} (level ${level}, ${ms.toFixed(1)} ms)`);
 }
 
 function cmdInfo(argv: string[]): void {

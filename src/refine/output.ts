@@ -1,5 +1,6 @@
 /**
- * A refined level as a cage again (for writing OBJ files): the faces with a surface.
+ * A refined level as a cage again (for writing OBJ files): the faces with a surface, and their
+ * refined UVs when the UV cage's refinement (refine/faceVarying.ts `refineUV`) is given.
  */
 import { type Cage, makeCage } from '../mesh/cage.js';
 import { isSharp } from '../rules/crease.js';
@@ -12,7 +13,7 @@ import type { UniformRefinement } from './uniform.js';
  * the written file describes the same limit surface as the input. Where faces were dropped,
  * their edges become boundaries of the written mesh, so its surface differs near them.
  */
-export function refinedCage(r: UniformRefinement, level: number): Cage {
+export function refinedCage(r: UniformRefinement, level: number, uv?: UniformRefinement): Cage {
   const lv = r.levels[level]!;
   const P = r.positions[level]!;
   const remap = new Int32Array(lv.numVertices).fill(-1);
@@ -54,7 +55,29 @@ export function refinedCage(r: UniformRefinement, level: number): Cage {
       cornerSharpness.push(lv.vertexSharpness[v]!);
     }
   }
+  // Refined UVs (refineUV of the cage's UV cage, same faces): the UV-cage vertices the written faces use.
+  let uvExtra: { uvs?: Float64Array; faceUVs?: Uint32Array } = {};
+  if (uv) {
+    const ul = uv.levels[level]!;
+    const UP = uv.positions[level]!;
+    const uvRemap = new Int32Array(ul.numVertices).fill(-1);
+    const faceUVs: number[] = [];
+    const uvs: number[] = [];
+    for (let f = 0; f < lv.numFaces; f++) {
+      if (lv.faceHole[f]) continue;
+      for (let k = ul.faceOffsets[f]!; k < ul.faceOffsets[f + 1]!; k++) {
+        const w = ul.faceVertices[k]!;
+        if (uvRemap[w]! < 0) {
+          uvRemap[w] = uvs.length / 2;
+          uvs.push(UP[3 * w]!, UP[3 * w + 1]!);
+        }
+        faceUVs.push(uvRemap[w]!);
+      }
+    }
+    uvExtra = { uvs: Float64Array.from(uvs), faceUVs: Uint32Array.from(faceUVs) };
+  }
   return makeCage(positions, faces, {
+    ...uvExtra,
     creaseVertices: Uint32Array.from(creaseVertices),
     creaseSharpness: Float32Array.from(creaseSharpness),
     cornerVertices: Uint32Array.from(cornerVertices),

@@ -388,6 +388,24 @@ describe('tessellate', () => {
     expect(readFileSync(join(tmp, 'cube-nouv.obj'), 'utf8')).not.toMatch(/^vt /m);
   });
 
+  it('refine writes the refined UVs (vt, faces v/vt), equal to refineUV of the UV cage', async () => {
+    const { buildUVCage, refineUV, cornerUVs } = await import('../../src/refine/faceVarying.js');
+    const src = fileURLToPath(new URL('../../../shared/meshes/opensubdiv/catmark_fvar_bound1.obj', import.meta.url));
+    const out = join(tmp, 'fvar-r2.obj');
+    const r = cli('refine', src, '--level', '2', '-o', out, '--uv-interpolation', 'corners-plus2');
+    expect(r.status).toBe(0);
+    expect(r.stdout).toMatch(/\d+ UVs/);
+    const written = parseObj(readFileSync(out, 'utf8')).cage;
+    const { cage } = parseObj(readFileSync(src, 'utf8'));
+    const uvR = refineUV(buildUVCage(cage, { mode: 'corners-plus2' }), 2);
+    const want = cornerUVs(uvR.levels[2]!, uvR.positions[2]!);
+    expect(written.faceUVs!.length * 2).toBe(want.length);
+    for (let k = 0; k < written.faceUVs!.length; k++) {
+      const w = written.faceUVs![k]!;
+      expect(Math.abs(written.uvs![2 * w]! - want[2 * k]!) + Math.abs(written.uvs![2 * w + 1]! - want[2 * k + 1]!)).toBeLessThan(1e-15);
+    }
+  });
+
   it('--displacement: a displaced, still closed surface (CPU); adaptive sees the bumps; bad combinations are one line', async () => {
     const { encodePfm } = await import('../../src/node/displacementMap.js');
     const R = 32;
