@@ -21,7 +21,18 @@ import {
   bounds,
   buildPlan,
   buildTopology,
+  DisplacedEvaluator,
+  type DisplacementMap,
+  LimitEvaluator,
+  type UploadedSurface,
+  buildUVPlan,
   compileDescent,
+  mapFromRgba,
+  parsePfm,
+  tessellateUVUniform,
+  tessellateUniform,
+  uploadSurface,
+  hasUVs,
   numFaces,
   numVertices,
   parseObj,
@@ -52,6 +63,10 @@ interface Settings {
   wireframe: boolean;
   creases: boolean;
   animate: boolean;
+  displace: boolean;
+  displaceVector: boolean;
+  /** 0..1 of a tenth of the model's bounding-box diagonal. */
+  displacementScale: number;
 }
 
 function readSettings(): Settings {
@@ -60,10 +75,13 @@ function readSettings(): Settings {
     mode: data.get('mode') === 'adaptive' ? 'adaptive' : 'fixed',
     segments: Number(segmentsInput.value),
     errorPx: Number(errorInput.value),
-    color: (['regions', 'factors', 'normals'] as const).find((c) => c === data.get('color')) ?? 'shaded',
+    color: (['regions', 'factors', 'normals', 'uv', 'texture'] as const).find((c) => c === data.get('color')) ?? 'shaded',
     wireframe: $<HTMLInputElement>('wireframe').checked,
     creases: $<HTMLInputElement>('creases').checked,
     animate: $<HTMLInputElement>('animate').checked,
+    displace: $<HTMLInputElement>('displace').checked,
+    displaceVector: $<HTMLInputElement>('displace-vector').checked,
+    displacementScale: Number($<HTMLInputElement>('displacement-scale').value),
   };
 }
 
@@ -97,6 +115,14 @@ const state = {
   timings: { subdivisionMs: null as number | null, tessellationMs: null as number | null, available: false },
   /** Frames whose GPU work finished. */
   frames: 0,
+  /** The model has UVs (the textured modes draw them); the texture image's size, if one was opened. */
+  uvs: false,
+  texture: null as { width: number; height: number } | null,
+  /** The colour mode of the last frame drawn (textured modes fall back to shaded without UVs or in adaptive mode). */
+  drawnColor: 'shaded' as ColorMode,
+  /** The displacement map's size, if one was opened; whether the last frame drew the displaced surface. */
+  displacement: null as { width: number; height: number; channels: number } | null,
+  drawnDisplaced: false,
   error: '',
   /** Nothing left to draw or read back, no load running. */
   get idle(): boolean {
@@ -203,7 +229,10 @@ async function reload(): Promise<void> {
   progress('Recreating the GPU device…');
   try {
     gpu = await createGpu();
+    if (textureImage) gpu.renderer.setTexture(textureImage.rgba, textureImage.width, textureImage.height);
     subdivision = null;
+    uvSubdivision = null;
+    displaced = null; // its buffers belonged to the lost device
     if (model) installModel(model, await createSubdivision(model), false);
     lost = false;
     dirty = true;
@@ -226,19 +255,31 @@ interface Model {
   descent: Descent;
   base: Level;
   nonQuads: boolean;
+  /** The UV cage's plan (src/eval/uv.ts) where the cage has vt: drawn by a second GpuSubdivision. */
+  uv: { plan: Plan; base: Level; positions: Float64Array } | null;
   /** Bounds of the limit surface (what the CLI frames). */
   box: Box;
 }
 
 let model: Model | null = null;
 let subdivision: GpuSubdivision | null = null;
+/** The UV cage's passes (models with UVs): their output is the renderer's second index stream. */
+let uvSubdivision: GpuSubdivision | null = null;
+/** The displacement map as opened: float values (PFM) or an 8-bit image. */
+let displacementSource: { pfm: DisplacementMap } | { rgba: Uint8Array; width: number; height: number } | null = null;
+/** The displaced surface of the current model, K, scale and map (CPU tessellation, uploaded). */
+let displaced: { key: string; surface: UploadedSurface } | null = null;
+/** The texture image (kept for device loss). */
+let textureImage: { width: number; height: number; rgba: Uint8Array } | null = null;
 let loadSeq = 0;
 /** Opened local files by option value, so they can be picked again. */
 const opened = new Map<string, Cage>();
 
 /** A GpuSubdivision for the model, its cage set, and the limit surface's bounds from one 2×2 tessellation (as the CLI frames). */
-async function createSubdivision(m: Omit<Model, 'box'>): Promise<{ sub: GpuSubdivision; box: Box }> {
+async function createSubdivision(m: Omit<Model, 'box'>): Promise<{ sub: GpuSubdivision; uvSub: GpuSubdivision | null; box: Box }> {
   const device = gpu!.device;
+  const uvSub = m.uv ? new GpuSubdivision(device, m.uv.plan, m.uv.base) : null;
+  uvSub?.setCage(m.uv!.positions);
   const sub = new GpuSubdivision(device, m.plan, m.base, { descent: m.descent });
   sub.setCage(m.cage.positions);
   const enc = device.createCommandEncoder({ label: 'viewer bounds' });
@@ -246,7 +287,7 @@ async function createSubdivision(m: Omit<Model, 'box'>): Promise<{ sub: GpuSubdi
   device.queue.submit([enc.finish()]);
   const t = await sub.readTessellation();
   sub.setCage(m.cage.positions); // the first frame runs (and times) the subdivision pass
-  return { sub, box: t.positions.length ? bounds(t.positions) : bounds(m.cage.positions) };
+  return { sub, uvSub, box: t.positions.length ? bounds(t.positions) : bounds(m.cage.positions) };
 }
 
 /** Parses, plans and uploads a cage; on any error the model on screen stays and the error shows. */
@@ -272,10 +313,19 @@ async function load(name: string, key: string, read: () => Promise<Cage> | Cage)
     progress('Uploading to the GPU…');
     await paint();
     const nonQuads = plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon);
-    const m = { name, key, cage, plan, descent, base, nonQuads };
+    let uv: Model['uv'] = null;
+    if (hasUVs(cage)) {
+      progress('Building the UV plan…');
+      await paint();
+      const u = buildUVPlan(cage, { file: name });
+      uv = { plan: u.plan, base: buildTopology(u.uv.cage).level, positions: u.uv.cage.positions };
+      if (stale()) return false;
+    }
+    const m = { name, key, cage, plan, descent, base, nonQuads, uv };
     const made = await createSubdivision(m);
     if (stale() || lost) {
       made.sub.destroy();
+      made.uvSub?.destroy();
       return false;
     }
     installModel({ ...m, box: made.box }, made, true);
@@ -296,9 +346,17 @@ async function load(name: string, key: string, read: () => Promise<Cage> | Cage)
   }
 }
 
-function installModel(m: Model, made: { sub: GpuSubdivision }, frame: boolean): void {
+function installModel(m: Model, made: { sub: GpuSubdivision; uvSub: GpuSubdivision | null }, frame: boolean): void {
   subdivision?.destroy();
   subdivision = made.sub;
+  uvSubdivision?.destroy();
+  uvSubdivision = made.uvSub;
+  state.uvs = made.uvSub !== null;
+  for (const c of ['uv', 'texture']) {
+    const radio = form.querySelector<HTMLInputElement>(`input[name="color"][value="${c}"]`)!;
+    radio.disabled = !state.uvs;
+    radio.title = state.uvs ? '' : 'this model has no texture coordinates (vt)';
+  }
   model = m;
   state.model = m.name;
   state.stats = null;
@@ -406,6 +464,7 @@ function settingsChanged(): void {
   if (model?.nonQuads && settings.segments % 2) settings.segments++;
   $('segments-value').textContent = String(settings.segments);
   $('error-px-value').textContent = settings.errorPx.toFixed(1);
+  $('displacement-scale-value').textContent = settings.displacementScale.toFixed(2);
   $('row-segments').hidden = settings.mode !== 'fixed';
   $('row-error').hidden = settings.mode !== 'adaptive';
   if (was.animate && !settings.animate && model && subdivision) {
@@ -457,8 +516,43 @@ function draw(now: number): void {
     subdivision.encodeAdaptive(encoder, { viewProjection: vp, eye: camera.eye, width, height, errorPx: settings.errorPx, timestampWrites });
     adaptiveUnread = { model: model.name, mode: 'adaptive', errorPx: settings.errorPx, vertices: 0, triangles: 0 };
   }
+  // Displacement (CPU, fixed K): the displaced surface tessellated on the CPU and drawn instead of the GPU's output.
+  const disp = settings.displace && settings.mode === 'fixed' && model.uv && displacementSource ? displacedSurface(model, settings) : null;
+  state.drawnDisplaced = disp !== null;
+  if (disp) {
+    const view = gpu.context.getCurrentTexture().createView();
+    const textured = settings.color === 'uv' || settings.color === 'texture';
+    const colorMode = textured || settings.color === 'normals' ? settings.color : 'shaded';
+    state.drawnColor = colorMode;
+    renderer.encode(encoder, disp, { camera }, { wireframe: settings.wireframe, colorMode, target: view });
+    if (settings.creases) creases.encode(encoder, view, vp);
+    timer?.resolve(encoder);
+    device.queue.submit([encoder.finish()]);
+    timer?.read(cageChanged, tessellated, () => (lastOverlay = -Infinity));
+    cageChanged = false;
+    inFlight = true;
+    const finished = () => {
+      inFlight = false;
+      state.frames++;
+    };
+    device.queue.onSubmittedWorkDone().then(finished, finished);
+    state.camera = camera;
+    state.width = width;
+    state.height = height;
+    return;
+  }
+  // Textured modes: the UV cage through its own passes at the same K (fixed K only: adaptive
+  // factors come from the positions' pass and are not shared with the UV pass on the GPU).
+  let buffers: Parameters<SurfaceRenderer['encode']>[1] = subdivision.buffers;
+  let colorMode = settings.color;
+  if (colorMode === 'uv' || colorMode === 'texture') {
+    const r = uvSubdivision && settings.mode === 'fixed' ? uvSubdivision.encode(encoder, { segments: settings.segments }) : null;
+    if (r && r.segments === state.stats?.segmentsUsed) buffers = { ...subdivision.buffers, uvs: uvSubdivision!.buffers.vertices, uvIndices: uvSubdivision!.buffers.indices, uvStride: 6 };
+    else colorMode = 'shaded';
+  }
+  state.drawnColor = colorMode;
   const view = gpu.context.getCurrentTexture().createView();
-  renderer.encode(encoder, subdivision.buffers, { camera }, { wireframe: settings.wireframe, colorMode: settings.color, target: view });
+  renderer.encode(encoder, buffers, { camera }, { wireframe: settings.wireframe, colorMode, target: view });
   if (settings.creases) creases.encode(encoder, view, vp);
   timer?.resolve(encoder);
   device.queue.submit([encoder.finish()]);
@@ -569,6 +663,20 @@ function wireUi(): void {
     e.stopPropagation();
     pick(picker.value);
   });
+  const displacementInput = $<HTMLInputElement>('displacement');
+  displacementInput.addEventListener('change', (e) => {
+    e.stopPropagation();
+    const f = displacementInput.files?.[0];
+    if (f) void openDisplacement(f);
+    displacementInput.value = '';
+  });
+  const textureInput = $<HTMLInputElement>('texture');
+  textureInput.addEventListener('change', (e) => {
+    e.stopPropagation();
+    const f = textureInput.files?.[0];
+    if (f) void openTexture(f);
+    textureInput.value = '';
+  });
   fileInput.addEventListener('change', (e) => {
     e.stopPropagation();
     const f = fileInput.files?.[0];
@@ -590,9 +698,89 @@ function wireUi(): void {
     e.preventDefault();
     document.body.classList.remove('dropping');
     const f = e.dataTransfer?.files[0];
-    if (f) void openFile(f);
+    if (f && f.name.toLowerCase().endsWith('.pfm')) void openDisplacement(f);
+    else if (f && f.type.startsWith('image/')) void openTexture(f);
+    else if (f) void openFile(f);
   });
   orbit.attach(canvas);
+}
+
+/** The model's displaced surface at the settings' K and scale (cached; recomputed when they change). */
+function displacedSurface(m: Model, s: Settings): UploadedSurface | null {
+  const src = displacementSource!;
+  const key = `${m.key}|${s.segments}|${s.displacementScale}|${s.displaceVector}`;
+  if (displaced?.key === key) return displaced.surface;
+  displaced?.surface.destroy();
+  displaced = null;
+  const map = 'pfm' in src ? src.pfm : mapFromRgba(src.rgba, src.width, src.height, s.displaceVector);
+  const diag = Math.hypot(m.box.max[0] - m.box.min[0], m.box.max[1] - m.box.min[1], m.box.max[2] - m.box.min[2]);
+  try {
+    const uvEval = new LimitEvaluator(m.uv!.plan, m.uv!.positions);
+    const t = new Float64Array(12);
+    const uvs = { evaluate: (p: number, u: number, v: number, out: Float64Array) => { const ok = uvEval.evaluate(p, u, v, t); out[0] = t[0]!; out[1] = t[1]!; out[2] = t[3]!; out[3] = t[4]!; out[4] = t[6]!; out[5] = t[7]!; return ok; } };
+    const ev = new DisplacedEvaluator(new LimitEvaluator(m.plan, m.cage.positions), uvs, map, { scale: 0.1 * diag * s.displacementScale, vector: s.displaceVector });
+    const mesh = tessellateUniform(m.plan, m.base, ev, s.segments);
+    const uvT = tessellateUVUniform(m.uv!.plan, m.uv!.base, uvEval, s.segments);
+    const surface = uploadSurface(gpu!.device, { positions: mesh.positions, normals: mesh.normals, triangles: mesh.triangles, uvs: uvT.uvs, uvTriangles: uvT.uvTriangles });
+    displaced = { key, surface };
+    state.stats = { model: m.name, mode: 'fixed', segments: s.segments, segmentsUsed: s.segments, vertices: mesh.positions.length / 3, triangles: mesh.triangles.length / 3 };
+    return surface;
+  } catch (e) {
+    showError(`Could not displace: ${describe(e)}`);
+    $<HTMLInputElement>('displace').checked = false;
+    settingsChanged();
+    return null;
+  }
+}
+
+/** A displacement map: a PFM (float32) or an image the browser decodes (8 bits). Turns displacement on. */
+async function openDisplacement(file: File): Promise<void> {
+  try {
+    if (file.name.toLowerCase().endsWith('.pfm')) {
+      const pfm = parsePfm(new Uint8Array(await file.arrayBuffer()), file.name);
+      displacementSource = { pfm };
+      state.displacement = { width: pfm.width, height: pfm.height, channels: pfm.channels };
+      $<HTMLInputElement>('displace-vector').checked = pfm.channels === 3;
+    } else {
+      const bitmap = await createImageBitmap(file, { imageOrientation: 'none', colorSpaceConversion: 'none' });
+      const ctx = new OffscreenCanvas(bitmap.width, bitmap.height).getContext('2d');
+      if (!ctx) throw new CcError('gpu', 'no 2D canvas to read the image');
+      ctx.drawImage(bitmap, 0, 0);
+      const rgba = new Uint8Array(ctx.getImageData(0, 0, bitmap.width, bitmap.height).data.buffer);
+      displacementSource = { rgba, width: bitmap.width, height: bitmap.height };
+      state.displacement = { width: bitmap.width, height: bitmap.height, channels: 4 };
+    }
+    displaced?.surface.destroy();
+    displaced = null;
+    $<HTMLInputElement>('displace').checked = true;
+    settingsChanged();
+    clearError();
+  } catch (e) {
+    showError(`Could not open the displacement map ${file.name}: ${describe(e)}`);
+  }
+}
+
+/** An image file (PNG, JPEG, … whatever the browser decodes) as the 'texture' mode's picture; selects that mode where the model has UVs. */
+async function openTexture(file: File): Promise<void> {
+  try {
+    const bitmap = await createImageBitmap(file, { imageOrientation: 'none', colorSpaceConversion: 'none' });
+    const max = gpu?.device.limits.maxTextureDimension2D ?? 8192;
+    const scale = Math.min(1, max / Math.max(bitmap.width, bitmap.height));
+    const width = Math.max(1, Math.round(bitmap.width * scale));
+    const height = Math.max(1, Math.round(bitmap.height * scale));
+    const ctx = new OffscreenCanvas(width, height).getContext('2d');
+    if (!ctx) throw new CcError('gpu', 'no 2D canvas to read the image');
+    ctx.drawImage(bitmap, 0, 0, width, height);
+    const rgba = new Uint8Array(ctx.getImageData(0, 0, width, height).data.buffer);
+    textureImage = { width, height, rgba };
+    gpu?.renderer.setTexture(rgba, width, height);
+    state.texture = { width, height };
+    if (state.uvs) form.querySelector<HTMLInputElement>('input[name="color"][value="texture"]')!.checked = true;
+    settingsChanged();
+    clearError();
+  } catch (e) {
+    showError(`Could not open the image ${file.name}: ${e instanceof CcError ? e.message : e instanceof Error ? e.message : String(e)}`);
+  }
 }
 
 async function main(): Promise<void> {

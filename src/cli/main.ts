@@ -9,7 +9,9 @@ import { type Cage, type SubdivisionOptions, makeCage } from '../mesh/cage.js';
 import { BUILTIN_CAGES } from '../mesh/builtin.js';
 import { CcError } from '../mesh/errors.js';
 import { writeObj } from '../mesh/obj.js';
-import { readObjFile, readTextFile, writeTextFile } from '../node/files.js';
+import { readBinaryFile, readObjFile, readTextFile, writeTextFile } from '../node/files.js';
+import { decodePng } from '../node/pngDecode.js';
+import { uploadUVs } from '../gpu/surface.js';
 import { refineUniform } from '../refine/uniform.js';
 import { refinedCage } from '../refine/output.js';
 import { buildTopology } from '../topology/build.js';
@@ -20,7 +22,12 @@ import { type Tessellation, tessLayout, tessellateUniform } from '../tess/unifor
 import { GpuSubdivision } from '../gpu/subdivision.js';
 import { type Camera, type Vec3, bounds, frameCamera, parseCamera, viewProjection } from '../gpu/camera.js';
 import { ADAPTIVE_DEFAULTS, adaptiveFactors } from '../tess/factors.js';
-import { tessellateAdaptive } from '../tess/adaptive.js';
+import { type AdaptiveFactors, tessellateAdaptive } from '../tess/adaptive.js';
+import { type UVTessellation, tessellateUVAdaptive, tessellateUVUniform } from '../tess/uv.js';
+import { buildUVPlan } from '../eval/uv.js';
+import { DisplacedEvaluator } from '../eval/displacement.js';
+import { loadDisplacementMap } from '../node/displacementMap.js';
+import { buildUVCage, hasUVs, parseFaceVarying, refineUV } from '../refine/faceVarying.js';
 import { type NodeDevice, requestNodeDevice } from '../node/gpu.js';
 import { parseSize, renderToPng } from '../node/renderPng.js';
 
@@ -37,22 +44,36 @@ commands:
   refine IN.obj --level N -o OUT.obj   uniform Catmull-Clark refinement (OpenSubdiv-exact)
          [--boundary none|edge|edge-and-corner] [--creasing uniform|chaikin]
          [--triangles catmark|smooth] [--force]
+         [--uv-interpolation MODE] [--no-uvs]
+                                       a cage with vt: the refined UVs as vt, faces v/vt
   (refine, info, limit and tessellate take --boundary, --creasing, --triangles)
   info IN.obj [--json]                 what the cage is made of (and its patch plan)
   limit IN.obj (--grid N | --samples FILE) -o OUT.txt
                                        limit positions and normals, one line per sample:
                                        ptexFace u v x y z nx ny nz
   tessellate IN.obj (--segments K | --adaptive [--error-px E] [--camera …] [--size WxH])
-         -o OUT.obj [--backend gpu|cpu]
+         -o OUT.obj [--backend gpu|cpu] [--uv-interpolation MODE] [--no-uvs]
                                        the limit surface, K×K per ptex face (K/2 for the
                                        ptex faces of triangles and n-gons), shared vertices;
                                        on the GPU when WebGPU is available (the default);
-                                       --adaptive: factors from the camera, E px (0.5) error
+                                       --adaptive: factors from the camera, E px (0.5) error;
+                                       a cage with vt: limit UVs as vt, faces v/vt/vn (MODE:
+                                       none|corners-only|corners-plus1|corners-plus2|
+                                       boundaries|all or 0..5; default: the file's tag, else
+                                       corners-plus1)
+         [--displacement MAP.png|MAP.pfm [--displacement-scale S] [--vector]]
+                                       the limit surface displaced (CPU) by the map at the
+                                       limit UVs: along the normal, or --vector in the
+                                       tangent frame (RGB, 2v−1 for PNG); adaptive factors
+                                       see the displaced surface
   render IN.obj -o OUT.png [--size WxH] [--segments K | --adaptive [--error-px E]]
-         [--wireframe] [--color shaded|regions|factors|normals]
+         [--wireframe] [--color shaded|regions|factors|normals|uv|texture]
+         [--texture IMAGE.png] [--uv-interpolation MODE]
          [--camera eye=x,y,z,target=x,y,z,fov=deg] [--force]
                                        a picture of the limit surface (WebGPU); without a
-                                       camera it frames the model
+                                       camera it frames the model; uv: a checkerboard in
+                                       the cage's limit UVs, texture: IMAGE.png (8/16-bit
+                                       grey/RGB/RGBA) mapped by them
   demo [--out DIR] [--level N]         refine the built-in cages, tessellate their limit surfaces, report
   help                                 this text
   version                              the version
@@ -145,7 +166,7 @@ function printWarnings(warnings: { line?: number; message: string }[], file: str
 }
 
 function cmdRefine(argv: string[]): void {
-  const args = parseArgs(argv, ['level', 'o', 'output', 'boundary', 'creasing', 'triangles'], ['force']);
+  const args = parseArgs(argv, ['level', 'o', 'output', 'boundary', 'creasing', 'triangles', 'uv-interpolation'], ['force', 'no-uvs']);
   const input = oneInput(args, 'refine');
   const level = intOption(args, 'level', 0, 8);
   const out = str(args, 'o') ?? str(args, 'output');
@@ -156,14 +177,19 @@ function cmdRefine(argv: string[]): void {
   const r = refineUniform(cage, level, { ...overrides(args), file: input });
   const ms = performance.now() - t0;
   printWarnings(r.warnings.map((message) => ({ message })), input);
-  const refined = refinedCage(r, level);
+  const uvName = str(args, 'uv-interpolation');
+  const withUVs = hasUVs(cage) && !args.options.has('no-uvs');
+  if (!hasUVs(cage) && uvName !== undefined) throw new UsageError(`--uv-interpolation needs a cage with texture coordinates (${input} has none)`);
+  const uvR = withUVs ? refineUV(buildUVCage({ ...cage, options: r.options }, { ...(uvName !== undefined ? { mode: parseFaceVarying(uvName) } : {}), file: input }), level) : undefined;
+  const refined = refinedCage(r, level, uvR);
   const text = writeObj(refined, {
     header: `ccsubdiv ${VERSION}: ${input} refined to level ${level} (boundary ${r.options.boundary}, creasing ${r.options.creasing}, triangles ${r.options.triangles})`,
   });
   if (out === '-') process.stdout.write(text);
   else writeTextFile(out, text, { force: args.options.has('force'), protect: [input] });
   const nF = refined.faceOffsets.length - 1;
-  if (out !== '-') console.log(`${out}: ${refined.positions.length / 3} vertices, ${nF} faces (level ${level}, ${ms.toFixed(1)} ms)`);
+  const uvNote = refined.uvs ? `, ${refined.uvs.length / 2} UVs` : '';
+  if (out !== '-') console.log(`${out}: ${refined.positions.length / 3} vertices, ${nF} faces${uvNote} (level ${level}, ${ms.toFixed(1)} ms)`);
 }
 
 function cmdInfo(argv: string[]): void {
@@ -302,7 +328,7 @@ function adaptiveView(args: Args, box: { min: Vec3; max: Vec3 }) {
 }
 
 async function cmdTessellate(argv: string[]): Promise<void> {
-  const args = parseArgs(argv, ['segments', 'o', 'output', 'boundary', 'creasing', 'triangles', 'backend', 'error-px', 'camera', 'size'], ['force', 'adaptive']);
+  const args = parseArgs(argv, ['segments', 'o', 'output', 'boundary', 'creasing', 'triangles', 'backend', 'error-px', 'camera', 'size', 'uv-interpolation', 'displacement', 'displacement-scale'], ['force', 'adaptive', 'no-uvs', 'vector']);
   const input = oneInput(args, 'tessellate');
   const out = str(args, 'o') ?? str(args, 'output');
   if (out === undefined) throw new UsageError('tessellate needs an output file: -o OUT.obj (or -o - for standard output)');
@@ -315,7 +341,37 @@ async function cmdTessellate(argv: string[]): Promise<void> {
   if (K % 2 && plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon)) {
     throw new CcError('option', `segments must be even for a cage with triangles or n-gons (each of their ptex faces gets K/2), got ${K}`);
   }
-  const nd = backend === 'cpu' ? null : await cliDevice(backend === 'gpu');
+  const uvModeName = str(args, 'uv-interpolation');
+  const uvMode = uvModeName === undefined ? undefined : parseFaceVarying(uvModeName);
+  const displacementFile = str(args, 'displacement');
+  if (displacementFile === undefined) for (const k of ['displacement-scale', 'vector']) if (args.options.has(k)) throw new UsageError(`--${k} needs --displacement MAP`);
+  if (displacementFile !== undefined && !hasUVs(cage)) throw new CcError('option', `--displacement needs texture coordinates, and ${input} has no vt with per-corner indices`);
+  if (displacementFile !== undefined && backend === 'gpu') throw new UsageError('--displacement runs on the CPU: leave out --backend gpu');
+  const wantUVs = hasUVs(cage) && (!args.options.has('no-uvs') || displacementFile !== undefined);
+  if (!hasUVs(cage) && uvMode !== undefined) throw new UsageError(`--uv-interpolation needs a cage with texture coordinates (${input} has none)`);
+  const uvp = wantUVs ? buildUVPlan(cage, { ...(uvMode ? { mode: uvMode } : {}), file: input }) : null;
+  const uvBase = uvp ? buildTopology(uvp.uv.cage).level : null;
+  const uvLimit = uvp ? new LimitEvaluator(uvp.plan, uvp.uv.cage.positions) : null;
+  let uvOut: UVTessellation | null = null;
+  /** UVs on the CPU for the mesh's factors (adaptive) or segments. */
+  const cpuUVs = (factors: AdaptiveFactors | null, k: number, meshBase: ReturnType<typeof buildTopology>['level']) =>
+    factors ? tessellateUVAdaptive(uvp!.plan, uvBase!, uvLimit!, meshBase, factors) : tessellateUVUniform(uvp!.plan, uvBase!, uvLimit!, k);
+  // Displacement (CPU): the limit surface moved by the map at the limit UVs; the tessellators and the adaptive factors see the displaced surface.
+  let surface: Pick<LimitEvaluator, 'evaluate'> = evaluator;
+  let displacementNote = '';
+  if (displacementFile !== undefined) {
+    const vector = args.options.has('vector');
+    const sc = str(args, 'displacement-scale');
+    const scale = sc === undefined ? 1 : Number(sc);
+    if (!Number.isFinite(scale) || sc === '') throw new UsageError(`--displacement-scale must be a number, got '${sc}'`);
+    const map = loadDisplacementMap(displacementFile, vector);
+    const t = new Float64Array(12);
+    const uvSamples = { evaluate: (p: number, u: number, v: number, out: Float64Array) => { const ok = uvLimit!.evaluate(p, u, v, t); out[0] = t[0]!; out[1] = t[1]!; out[2] = t[3]!; out[3] = t[4]!; out[4] = t[6]!; out[5] = t[7]!; return ok; } };
+    surface = new DisplacedEvaluator(evaluator, uvSamples, map, { scale, vector });
+    displacementNote = `, displaced by ${displacementFile} (${vector ? 'vector' : 'scalar'}, scale ${scale})`;
+    if (backend === undefined) console.error('ccsubdiv: displacement: tessellating on the CPU');
+  }
+  const nd = backend === 'cpu' || displacementFile !== undefined ? null : await cliDevice(backend === 'gpu');
   const t0 = performance.now();
   let mesh: Tessellation;
   let segments = K;
@@ -336,26 +392,40 @@ async function cmdTessellate(argv: string[]): Promise<void> {
         if (stats.overflow) throw new CcError('limit', `the adaptive tessellation (${stats.triangles} triangles) does not fit the triangle budget; raise --error-px`);
         mesh = await r.gpu.readTessellation();
         what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
+        // UVs for the GPU's factors (the CPU mirror is index for index the same tessellation).
+        if (uvp) uvOut = cpuUVs(await r.gpu.readFactors(), segments, buildTopology(cage).level);
+      } else if (uvp) {
+        // The UV cage through the same GPU passes: a second GpuSubdivision over the UV plan.
+        const u = await gpuTessellation(nd.device, uvp.uv.cage, uvp.plan, segments);
+        u.gpu.destroy();
+        uvOut = { uvs: Float64Array.from({ length: (u.mesh.positions.length / 3) * 2 }, (_, i) => u.mesh.positions[3 * (i >> 1) + (i & 1)]!), uvTriangles: u.mesh.triangles };
       }
       r.gpu.destroy();
     } finally {
       nd.device.destroy();
     }
   } else {
-    if (backend === undefined) console.error('ccsubdiv: no WebGPU adapter: tessellating on the CPU');
+    if (backend === undefined && displacementFile === undefined) console.error('ccsubdiv: no WebGPU adapter: tessellating on the CPU');
     const base = buildTopology(cage).level;
-    mesh = tessellateUniform(plan, base, evaluator, K);
+    mesh = tessellateUniform(plan, base, surface, K);
     if (adaptive) {
       const view = adaptiveView(args, bounds(mesh.positions.length ? mesh.positions : cage.positions));
-      const factors = adaptiveFactors(plan, base, tessLayout(plan, base), evaluator, { viewProjection: view.viewProjection, eye: view.camera.eye, width: view.width, height: view.height, errorPx: view.errorPx });
-      mesh = tessellateAdaptive(plan, base, evaluator, factors);
+      const factors = adaptiveFactors(plan, base, tessLayout(plan, base), surface, { viewProjection: view.viewProjection, eye: view.camera.eye, width: view.width, height: view.height, errorPx: view.errorPx });
+      mesh = tessellateAdaptive(plan, base, surface, factors);
       what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
-    }
+      if (uvp) uvOut = cpuUVs(factors, K, base);
+    } else if (uvp) uvOut = cpuUVs(null, K, base);
+  }
+  if (uvOut && uvOut.uvTriangles.length !== mesh.triangles.length) {
+    throw new Error(`UV tessellation has ${uvOut.uvTriangles.length / 3} triangles, the surface ${mesh.triangles.length / 3}`);
   }
   const ms = performance.now() - t0;
   const faces: number[][] = [];
   for (let i = 0; i < mesh.triangles.length; i += 3) faces.push([mesh.triangles[i]!, mesh.triangles[i + 1]!, mesh.triangles[i + 2]!]);
-  const text = writeObj(makeCage(mesh.positions, faces), {
+  if (args.options.has('no-uvs')) uvOut = null;
+  what += displacementNote;
+  const outCage = makeCage(mesh.positions, faces, uvOut ? { uvs: uvOut.uvs, faceUVs: uvOut.uvTriangles } : {});
+  const text = writeObj(outCage, {
     normals: mesh.normals,
     header: `ccsubdiv ${VERSION}: limit surface of ${input}, ${what}`,
     // float32 from the GPU: the 9 digits that read back to the same float32.
@@ -364,21 +434,30 @@ async function cmdTessellate(argv: string[]): Promise<void> {
   if (out === '-') process.stdout.write(text);
   else {
     writeTextFile(out, text, { force: args.options.has('force'), protect: [input] });
-    console.log(`${out}: ${mesh.positions.length / 3} vertices, ${faces.length} triangles (${ms.toFixed(1)} ms)`);
+    const uvNote = uvOut ? `, ${uvOut.uvs.length / 2} UVs (${uvp!.uv.mode})` : '';
+    console.log(`${out}: ${mesh.positions.length / 3} vertices, ${faces.length} triangles${uvNote} (${ms.toFixed(1)} ms)`);
   }
 }
 
 async function cmdRender(argv: string[]): Promise<void> {
-  const args = parseArgs(argv, ['segments', 'o', 'output', 'size', 'color', 'camera', 'boundary', 'creasing', 'triangles', 'error-px'], ['force', 'wireframe', 'adaptive']);
+  const args = parseArgs(argv, ['segments', 'o', 'output', 'size', 'color', 'camera', 'boundary', 'creasing', 'triangles', 'error-px', 'texture', 'uv-interpolation'], ['force', 'wireframe', 'adaptive']);
   const input = oneInput(args, 'render');
   const out = str(args, 'o') ?? str(args, 'output');
   if (out === undefined) throw new UsageError('render needs an output file: -o OUT.png');
   if (!out.toLowerCase().endsWith('.png')) throw new UsageError(`render writes PNG: the output file must end in .png, got '${out}'`);
   const K = intOption(args, 'segments', 1, 1024, 8);
-  const colorMode = choice(args, 'color', { shaded: 'shaded', regions: 'regions', factors: 'factors', normals: 'normals' } as const) ?? 'shaded';
+  const textureFile = str(args, 'texture');
+  const colorMode = choice(args, 'color', { shaded: 'shaded', regions: 'regions', factors: 'factors', normals: 'normals', uv: 'uv', texture: 'texture' } as const) ?? (textureFile !== undefined ? 'texture' : 'shaded');
+  if (textureFile !== undefined && colorMode !== 'texture') throw new UsageError(`--texture draws the texture: it goes with --color texture (or no --color), not --color ${colorMode}`);
   const { width, height } = parseSize(str(args, 'size') ?? '1024x768');
   const camera: Partial<Camera> = str(args, 'camera') !== undefined ? parseCamera(str(args, 'camera')!) : {};
   const { cage, plan } = loadPlan(input, args);
+  const needUVs = colorMode === 'uv' || colorMode === 'texture';
+  if (needUVs && !hasUVs(cage)) throw new CcError('option', `--color ${colorMode} needs texture coordinates, and ${input} has no vt with per-corner indices`);
+  if (!needUVs && args.options.has('uv-interpolation')) throw new UsageError('--uv-interpolation needs --color uv or texture (or --texture)');
+  const uvModeName = str(args, 'uv-interpolation');
+  const uvp = needUVs ? buildUVPlan(cage, { ...(uvModeName !== undefined ? { mode: parseFaceVarying(uvModeName) } : {}), file: input }) : null;
+  const texture = textureFile !== undefined ? decodePng(readBinaryFile(textureFile), textureFile) : undefined;
   const hasNonQuads = plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon);
   const segments = hasNonQuads && K % 2 ? K + 1 : K;
   const nd = (await cliDevice(true))!;
@@ -401,7 +480,25 @@ async function cmdRender(argv: string[]): Promise<void> {
       if (stats.overflow) console.error(`ccsubdiv: warning: the adaptive tessellation (${stats.triangles} triangles) does not fit the triangle budget: nothing drawn; raise --error-px`);
       what = `adaptive, ${view.errorPx} px`;
     }
-    const png = await renderToPng(nd.device, { ...gpu.buffers, bounds: box }, { width, height, camera, wireframe: args.options.has('wireframe'), colorMode });
+    // UVs: a second GpuSubdivision over the UV cage's plan (fixed K), or the CPU's UV tessellation for the GPU's adaptive factors.
+    let uvBuffers: { uvs?: GPUBuffer; uvIndices?: GPUBuffer; uvStride?: number } = {};
+    let uvDestroy = () => {};
+    if (uvp) {
+      if (adaptive) {
+        const uvBase = buildTopology(uvp.uv.cage).level;
+        const t = tessellateUVAdaptive(uvp.plan, uvBase, new LimitEvaluator(uvp.plan, uvp.uv.cage.positions), buildTopology(cage).level, await gpu.readFactors());
+        const up = uploadUVs(nd.device, t.uvs, t.uvTriangles);
+        uvBuffers = up;
+        uvDestroy = () => up.destroy();
+      } else {
+        const u = await gpuTessellation(nd.device, uvp.uv.cage, uvp.plan, segments);
+        if (u.mesh.triangles.length !== mesh.triangles.length) throw new CcError('limit', `the UVs for ${segments} segments do not fit this device; use fewer --segments`);
+        uvBuffers = { uvs: u.gpu.buffers.vertices, uvIndices: u.gpu.buffers.indices, uvStride: 6 };
+        uvDestroy = () => u.gpu.destroy();
+      }
+    }
+    const png = await renderToPng(nd.device, { ...gpu.buffers, ...uvBuffers, bounds: box }, { width, height, camera, wireframe: args.options.has('wireframe'), colorMode, ...(texture ? { texture } : {}) });
+    uvDestroy();
     gpu.destroy();
     writeTextFile(out, png, { force: args.options.has('force'), protect: [input] });
     console.log(`${out}: ${width}×${height}, ${triangles} triangles (${what}, ${(performance.now() - t0).toFixed(0)} ms on ${nd.adapterName})`);

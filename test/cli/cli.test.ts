@@ -361,6 +361,85 @@ describe('tessellate', () => {
   it('without --segments: exit 2', () => {
     expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '-o', join(tmp, 'x-tess.obj')), 2)).toContain('--segments is required');
   });
+
+  it('a cage with vt: limit UVs as vt, faces v/vt/vn, split on seams only', () => {
+    const out = join(tmp, 'cube-uv4.obj');
+    const r = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', out, '--backend', 'cpu');
+    expect(r.status).toBe(0);
+    expect(r.stdout).toMatch(/98 vertices, 192 triangles, \d+ UVs \(corners-plus1\)/);
+    const text = readFileSync(out, 'utf8');
+    const { cage } = parseObj(text);
+    expect(cage.faceUVs).toBeDefined();
+    const nUV = cage.uvs!.length / 2;
+    expect(nUV).toBeGreaterThan(98);
+    expect(text).toMatch(/^f \d+\/\d+\/\d+ \d+\/\d+\/\d+ \d+\/\d+\/\d+$/m);
+    // Positions stay shared (closed manifold); a UV index is used with one position only.
+    const posOfUV = new Map<number, number>();
+    for (let k = 0; k < cage.faceVertices.length; k++) {
+      const w = cage.faceUVs![k]!;
+      expect(posOfUV.get(w) ?? cage.faceVertices[k]).toBe(cage.faceVertices[k]);
+      posOfUV.set(w, cage.faceVertices[k]!);
+    }
+    expect(cli('info', out).stdout).toContain('closed manifold      yes');
+    const all = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', join(tmp, 'cube-uv-all.obj'), '--backend', 'cpu', '--uv-interpolation', 'all');
+    expect(all.stdout).toContain('(all)');
+    const none = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', join(tmp, 'cube-nouv.obj'), '--backend', 'cpu', '--no-uvs');
+    expect(none.status).toBe(0);
+    expect(readFileSync(join(tmp, 'cube-nouv.obj'), 'utf8')).not.toMatch(/^vt /m);
+  });
+
+  it('refine writes the refined UVs (vt, faces v/vt), equal to refineUV of the UV cage', async () => {
+    const { buildUVCage, refineUV, cornerUVs } = await import('../../src/refine/faceVarying.js');
+    const src = fileURLToPath(new URL('../../../shared/meshes/opensubdiv/catmark_fvar_bound1.obj', import.meta.url));
+    const out = join(tmp, 'fvar-r2.obj');
+    const r = cli('refine', src, '--level', '2', '-o', out, '--uv-interpolation', 'corners-plus2');
+    expect(r.status).toBe(0);
+    expect(r.stdout).toMatch(/\d+ UVs/);
+    const written = parseObj(readFileSync(out, 'utf8')).cage;
+    const { cage } = parseObj(readFileSync(src, 'utf8'));
+    const uvR = refineUV(buildUVCage(cage, { mode: 'corners-plus2' }), 2);
+    const want = cornerUVs(uvR.levels[2]!, uvR.positions[2]!);
+    expect(written.faceUVs!.length * 2).toBe(want.length);
+    for (let k = 0; k < written.faceUVs!.length; k++) {
+      const w = written.faceUVs![k]!;
+      expect(Math.abs(written.uvs![2 * w]! - want[2 * k]!) + Math.abs(written.uvs![2 * w + 1]! - want[2 * k + 1]!)).toBeLessThan(1e-15);
+    }
+  });
+
+  it('--displacement: a displaced, still closed surface (CPU); adaptive sees the bumps; bad combinations are one line', async () => {
+    const { encodePfm } = await import('../../src/node/displacementMap.js');
+    const R = 32;
+    const data = new Float32Array(R * R).map((_, i) => 0.05 * Math.sin((2 * Math.PI * 4 * (i % R)) / R) * Math.sin((2 * Math.PI * 4 * Math.floor(i / R)) / R));
+    writeFileSync(join(tmp, 'bumps.pfm'), encodePfm({ width: R, height: R, channels: 1, data }));
+    const out = join(tmp, 'cube-disp.obj');
+    const r = cli('tessellate', CATMARK_CUBE, '--segments', '8', '-o', out, '--displacement', 'bumps.pfm', '--displacement-scale', '2');
+    expect(r.status).toBe(0);
+    expect(errLines(r)).toEqual(['ccsubdiv: displacement: tessellating on the CPU']);
+    const text = readFileSync(out, 'utf8');
+    expect(text.split('\n')[0]).toContain('displaced by bumps.pfm (scalar, scale 2)');
+    expect(cli('tessellate', CATMARK_CUBE, '--segments', '8', '-o', 'cube-flat8.obj', '--backend', 'cpu').status).toBe(0);
+    const flat = parseObj(readFileSync(join(tmp, 'cube-flat8.obj'), 'utf8')).cage;
+    const disp = parseObj(text).cage;
+    expect(Array.from(disp.faceVertices)).toEqual(Array.from(flat.faceVertices));
+    let moved = 0;
+    for (let i = 0; i < disp.positions.length; i++) moved = Math.max(moved, Math.abs(disp.positions[i]! - flat.positions[i]!));
+    expect(moved).toBeGreaterThan(0.05);
+    expect(cli('info', out).stdout).toContain('closed manifold      yes');
+    const count = (args: string[]) => Number(/(\d+) triangles/.exec(cli('tessellate', CATMARK_CUBE, '--adaptive', '--backend', 'cpu', '-o', join(tmp, 'a.obj'), '--force', ...args).stdout)![1]);
+    expect(count(['--displacement', 'bumps.pfm', '--displacement-scale', '2'])).toBeGreaterThan(count([]));
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--vector'), 2)).toContain('--displacement');
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--displacement', 'bumps.pfm', '--vector'), 1)).toContain('3 channels');
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--displacement', 'bumps.pfm', '--backend', 'gpu'), 2)).toContain('CPU');
+    writeFileSync(join(tmp, 'plain2.obj'), writeObj(cubeCage()));
+    expect(expectOneLineFailure(cli('tessellate', 'plain2.obj', '--segments', '2', '-o', 'x.obj', '--displacement', 'bumps.pfm'), 1)).toContain('texture coordinates');
+  });
+
+  it('--uv-interpolation: a bad mode, or a cage without vt, is one line', () => {
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', join(tmp, 'x-uv.obj'), '--backend', 'cpu', '--uv-interpolation', 'sometimes'), 1)).toContain('corners-plus1');
+    const noUV = join(tmp, 'no-uv.obj');
+    writeFileSync(noUV, writeObj(cubeCage()));
+    expect(expectOneLineFailure(cli('tessellate', noUV, '--segments', '2', '-o', join(tmp, 'x-uv2.obj'), '--backend', 'cpu', '--uv-interpolation', 'all'), 2)).toContain('texture coordinates');
+  });
 });
 
 describe('info: the plan', () => {
@@ -399,6 +478,23 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
     let max = 0;
     for (let i = 0; i < a.positions.length; i++) max = Math.max(max, Math.abs(a.positions[i]! - b.positions[i]!));
     expect(max).toBeLessThan(1e-5);
+    // UVs from the second GpuSubdivision (over the UV cage's plan): same indices, float32 UVs.
+    expect(Array.from(a.faceUVs!)).toEqual(Array.from(b.faceUVs!));
+    let maxUV = 0;
+    for (let i = 0; i < a.uvs!.length; i++) maxUV = Math.max(maxUV, Math.abs(a.uvs![i]! - b.uvs![i]!));
+    expect(maxUV).toBeLessThan(1e-6);
+  });
+  it.skipIf(skip)('render --color uv, --texture: textured pictures; clear errors without vt or with a clashing --color', () => {
+    const r = cli('render', CATMARK_CUBE, '-o', 'cube-uv.png', '--size', '48x48', '--segments', '2', '--color', 'uv');
+    expect(r.status).toBe(0);
+    const t = cli('render', CATMARK_CUBE, '-o', 'cube-tex.png', '--size', '48x48', '--segments', '2', '--texture', 'cube-uv.png');
+    expect(t.status).toBe(0);
+    expect(readFileSync(join(tmp, 'cube-tex.png')).subarray(1, 4).toString()).toBe('PNG');
+    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--texture', 'cube-uv.png', '--color', 'regions'), 2)).toContain('--texture');
+    writeFileSync(join(tmp, 'plain.obj'), writeObj(cubeCage()));
+    expect(expectOneLineFailure(cli('render', 'plain.obj', '-o', 'x.png', '--color', 'uv'), 1)).toContain('texture coordinates');
+    writeFileSync(join(tmp, 'not.png'), 'hello');
+    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--texture', 'not.png'), 1)).toContain('not a PNG');
   });
   it.skipIf(skip)('render: a PNG of the asked size; never overwrites without --force; bad options are one-line errors', () => {
     const r = cli('render', CATMARK_CUBE, '-o', 'cube.png', '--size', '64x48', '--segments', '4', '--wireframe', '--color', 'regions');
