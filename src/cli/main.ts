@@ -23,6 +23,9 @@ import { ADAPTIVE_DEFAULTS, adaptiveFactors } from '../tess/factors.js';
 import { tessellateAdaptive } from '../tess/adaptive.js';
 import { type NodeDevice, requestNodeDevice } from '../node/gpu.js';
 import { parseSize, renderToPng } from '../node/renderPng.js';
+import { type BenchMode, type BenchModel, benchMarkdown, runBench } from '../node/bench.js';
+import { spawnSync } from 'node:child_process';
+import { basename } from 'node:path';
 
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
@@ -53,6 +56,11 @@ commands:
          [--camera eye=x,y,z,target=x,y,z,fov=deg] [--force]
                                        a picture of the limit surface (WebGPU); without a
                                        camera it frames the model
+  bench [IN.obj ...] [--mesh NAME,...] [--models DIR] [--frames N] [--warmup N]
+         [--tris N | --segments K] [--mode fixed|adaptive|both] [--animated yes|no|both]
+         [--error-px E] [--size WxH] [--no-limit] [--no-peers] [--osd PATH] [--json]
+                                       the performance table: GPU pass times (timestamp
+                                       queries), the same-device write limit, CPU peers
   demo [--out DIR] [--level N]         refine the built-in cages, tessellate their limit surfaces, report
   help                                 this text
   version                              the version
@@ -410,6 +418,50 @@ async function cmdRender(argv: string[]): Promise<void> {
   }
 }
 
+/** The article's four models, from ../shared/meshes/models (or --models DIR). */
+const BENCH_MODELS = ['suzanne', 'bigguy', 'monsterfrog', 'imrod'];
+
+async function cmdBench(argv: string[]): Promise<void> {
+  const args = parseArgs(argv, ['mesh', 'models', 'frames', 'warmup', 'tris', 'segments', 'mode', 'animated', 'error-px', 'size', 'osd'], ['json', 'no-limit', 'no-peers']);
+  if (args.options.has('tris') && args.options.has('segments')) throw new UsageError('--tris and --segments exclude each other');
+  const dir = str(args, 'models') ?? join('..', 'shared', 'meshes', 'models');
+  const files = args.positional.length ? args.positional : (str(args, 'mesh')?.split(',') ?? BENCH_MODELS).map((n) => join(dir, `${n}.obj`));
+  const models: BenchModel[] = files.map((file) => ({ name: basename(file, '.obj'), cage: readObjFile(file).cage }));
+  const modeName = choice(args, 'mode', { fixed: 'fixed', adaptive: 'adaptive', both: 'both' } as const);
+  const mode: BenchMode[] | undefined = modeName === 'both' ? ['fixed', 'adaptive'] : modeName ? [modeName] : undefined;
+  const anim = choice(args, 'animated', { yes: 'yes', no: 'no', both: 'both' } as const);
+  const animated = anim === 'both' ? [true, false] : anim ? [anim === 'yes'] : undefined;
+  const e = str(args, 'error-px');
+  if (e !== undefined && !(Number(e) > 0)) throw new UsageError(`--error-px must be a positive number of pixels, got '${e}'`);
+  const size = str(args, 'size') !== undefined ? parseSize(str(args, 'size')!) : undefined;
+  const osd = str(args, 'osd') ?? join('build', 'osd_bench');
+  const git = spawnSync('git', ['rev-parse', '--short', 'HEAD'], { encoding: 'utf8' });
+  const nd = (await cliDevice(true))!;
+  try {
+    const json = args.options.has('json');
+    const report = await runBench(nd.device, models, {
+      adapterName: nd.adapterName,
+      ...(args.options.has('frames') ? { frames: intOption(args, 'frames', 1, 10000) } : {}),
+      ...(args.options.has('warmup') ? { warmup: intOption(args, 'warmup', 0, 10000) } : {}),
+      ...(args.options.has('tris') ? { targetTris: intOption(args, 'tris', 1, 2 ** 31) } : {}),
+      ...(args.options.has('segments') ? { segments: intOption(args, 'segments', 1, 1024) } : {}),
+      ...(mode ? { modes: mode } : {}),
+      ...(animated ? { animated } : {}),
+      ...(e !== undefined ? { errorPx: Number(e) } : {}),
+      ...(size ? { width: size.width, height: size.height } : {}),
+      limit: !args.options.has('no-limit'),
+      cpuPeer: !args.options.has('no-peers'),
+      ...(args.options.has('no-peers') ? {} : { osdBench: osd }),
+      commit: git.status === 0 ? git.stdout.trim() : 'unknown',
+      log: (line) => console.error(line),
+    });
+    if (json) console.log(JSON.stringify(report));
+    else console.log(benchMarkdown(report));
+  } finally {
+    nd.device.destroy();
+  }
+}
+
 function cmdDemo(argv: string[]): void {
   const args = parseArgs(argv, ['out', 'level'], []);
   if (args.positional.length) throw new UsageError('demo takes no input file');
@@ -478,6 +530,9 @@ export async function main(argv: string[]): Promise<number> {
         return 0;
       case 'render':
         await cmdRender(rest);
+        return 0;
+      case 'bench':
+        await cmdBench(rest);
         return 0;
       case 'demo':
         cmdDemo(rest);

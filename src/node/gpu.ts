@@ -47,7 +47,9 @@ function nodeGpu(): GPU {
   if (process.env.XDG_RUNTIME_DIR === undefined) process.env.XDG_RUNTIME_DIR = tmpdir();
   const g = globalThis as Record<string, unknown>;
   for (const [k, v] of Object.entries(globals)) if (g[k] === undefined) g[k] = v;
-  gpu = create([]);
+  // Dawn quantises timestamp queries to 2^16 ns unless told not to (the `timestamp_quantization`
+  // toggle, a browser's defence against timing attacks); the benchmarks want the real values.
+  gpu = create(['disable-dawn-features=timestamp_quantization']);
   return gpu;
 }
 
