@@ -51,10 +51,12 @@ viewer: $(NODE_DEPS)
 	node scripts/viewer.mjs
 
 bench: build harness
+	sh bench/build-osd.sh
 	node bench/refine.mjs
 	node bench/plan.mjs
 	node bench/scaling.mjs
 	node bench/adaptive.mjs
+	node bench/gpu.mjs
 
 clean:
 	rm -rf dist build viewer/dist

@@ -58,8 +58,9 @@ export interface BenchResult {
 export interface LimitResult {
   mesh: string;
   bytes: number;
-  /** A kernel writing `bytes` (one vec4<u32> per thread, 256 threads per workgroup). */
+  /** The faster of two kernels writing `bytes` (256 threads per workgroup; one vec4<u32> per thread, or 16 in a grid-stride loop). */
   writeMs: number;
+  writeKernel: string;
   /** copyBufferToBuffer of `bytes`. */
   copyMs: number;
   /** Which of the two is the limit (the faster). */
@@ -227,56 +228,71 @@ struct Params { count: u32, rowThreads: u32, pad0: u32, pad1: u32 };
 fn fill(@builtin(global_invocation_id) id: vec3u) {
   let i = id.x + id.y * params.rowThreads;
   if (i < params.count) { out[i] = vec4u(i, i ^ 0x9e3779b9u, i + 1u, i + 2u); }
+}
+// 16 per thread, consecutive threads on consecutive words (dispatched with 1/16 of the threads).
+@compute @workgroup_size(256)
+fn fillLoop(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let threads = groups.x * groups.y * 256u;
+  for (var i = id.x + id.y * groups.x * 256u; i < params.count; i += threads) {
+    out[i] = vec4u(i, i ^ 0x9e3779b9u, i + 1u, i + 2u);
+  }
 }`;
 
 /** The same-device limit for `bytes` of output: a trivial write kernel and a buffer copy, medians of `frames`. */
 export async function measureLimit(device: GPUDevice, mesh: string, bytes: number, frames: number, warmup: number): Promise<LimitResult> {
   const maxBinding = Math.min(device.limits.maxStorageBufferBindingSize, device.limits.maxBufferSize);
   const size = Math.min(Math.ceil(bytes / 16) * 16, Math.floor(maxBinding / 16) * 16);
-  const timer = new PassTimer(device, 2);
+  const timer = new PassTimer(device, 3);
   const dst = device.createBuffer({ label: 'bench write limit', size, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST | GPUBufferUsage.COPY_SRC });
   const src = device.createBuffer({ label: 'bench copy source', size, usage: GPUBufferUsage.COPY_SRC | GPUBufferUsage.COPY_DST });
   const uniform = device.createBuffer({ size: 16, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
   const count = size / 16;
   const groups = Math.ceil(count / 256);
   const gx = Math.min(groups, device.limits.maxComputeWorkgroupsPerDimension);
-  const gy = Math.ceil(groups / gx);
   device.queue.writeBuffer(uniform, 0, Uint32Array.of(count, gx * 256, 0, 0));
   const module = device.createShaderModule({ label: 'bench write limit', code: WRITE_WGSL });
-  const pipeline = device.createComputePipeline({ label: 'bench write limit', layout: 'auto', compute: { module, entryPoint: 'fill' } });
-  const bindGroup = device.createBindGroup({
-    layout: pipeline.getBindGroupLayout(0),
-    entries: [
-      { binding: 0, resource: { buffer: uniform } },
-      { binding: 1, resource: { buffer: dst } },
-    ],
+  const kernels = (['fill', 'fillLoop'] as const).map((entryPoint) => {
+    const pipeline = device.createComputePipeline({ label: `bench ${entryPoint}`, layout: 'auto', compute: { module, entryPoint } });
+    const bindGroup = device.createBindGroup({
+      layout: pipeline.getBindGroupLayout(0),
+      entries: [
+        { binding: 0, resource: { buffer: uniform } },
+        { binding: 1, resource: { buffer: dst } },
+      ],
+    });
+    const g = entryPoint === 'fill' ? groups : Math.ceil(groups / 16);
+    const x = Math.min(g, device.limits.maxComputeWorkgroupsPerDimension);
+    return { pipeline, bindGroup, x, y: Math.ceil(g / x) };
   });
-  const write: number[] = [];
+  const write: number[][] = [[], []];
   const copy: number[] = [];
   for (let f = 0; f < warmup + frames; f++) {
-    let enc = device.createCommandEncoder();
-    const pass = enc.beginComputePass(timer.kind === 'timestamp' ? { timestampWrites: timer.writes(0)! } : {});
-    pass.setPipeline(pipeline);
-    pass.setBindGroup(0, bindGroup);
-    pass.dispatchWorkgroups(gx, gy);
-    pass.end();
-    const w = await timer.submit(enc);
-    enc = device.createCommandEncoder();
+    for (let k = 0; k < 2; k++) {
+      const enc = device.createCommandEncoder();
+      const pass = enc.beginComputePass(timer.kind === 'timestamp' ? { timestampWrites: timer.writes(k)! } : {});
+      pass.setPipeline(kernels[k]!.pipeline);
+      pass.setBindGroup(0, kernels[k]!.bindGroup);
+      pass.dispatchWorkgroups(kernels[k]!.x, kernels[k]!.y);
+      pass.end();
+      const w = await timer.submit(enc);
+      if (f >= warmup) write[k]!.push(timer.kind === 'timestamp' ? w.pass[k]! : w.wallMs);
+    }
+    const enc = device.createCommandEncoder();
     // The copy is not a pass: two empty passes around it carry its timestamps.
-    if (timer.kind === 'timestamp') enc.beginComputePass({ timestampWrites: timer.mark(1, 'begin')! }).end();
+    if (timer.kind === 'timestamp') enc.beginComputePass({ timestampWrites: timer.mark(2, 'begin')! }).end();
     enc.copyBufferToBuffer(src, 0, dst, 0, size);
-    if (timer.kind === 'timestamp') enc.beginComputePass({ timestampWrites: timer.mark(1, 'end')! }).end();
+    if (timer.kind === 'timestamp') enc.beginComputePass({ timestampWrites: timer.mark(2, 'end')! }).end();
     const c = await timer.submit(enc);
-    if (f < warmup) continue;
-    write.push(timer.kind === 'timestamp' ? w.pass[0]! : w.wallMs);
-    copy.push(timer.kind === 'timestamp' ? c.pass[1]! : c.wallMs);
+    if (f >= warmup) copy.push(timer.kind === 'timestamp' ? c.pass[2]! : c.wallMs);
   }
   timer.destroy();
   for (const b of [dst, src, uniform]) b.destroy();
-  const writeMs = median(write);
+  const w0 = median(write[0]!);
+  const w1 = median(write[1]!);
+  const writeMs = Math.min(w0, w1);
   const copyMs = median(copy);
   const chosen = writeMs <= copyMs ? 'write' : 'copy';
-  return { mesh, bytes: size, writeMs, copyMs, chosen, limitBytesPerMs: size / Math.min(writeMs, copyMs), timing: timer.kind };
+  return { mesh, bytes: size, writeMs, writeKernel: w0 <= w1 ? 'one vec4<u32> per thread' : '16 vec4<u32> per thread', copyMs, chosen, limitBytesPerMs: size / Math.min(writeMs, copyMs), timing: timer.kind };
 }
 
 /** Fixed K whose output is nearest `target` triangles (even when the cage has non-quads), within the device's budget. */
@@ -599,11 +615,22 @@ export function benchMarkdown(r: BenchReport): string {
   }
   if (r.limits.length) {
     out.push('');
-    out.push('Same-device limit, for the bytes the fixed tessellation writes (24 per vertex, 16 per triangle): a trivial kernel writing them (one `vec4<u32>` per thread) and a `copyBufferToBuffer` of that size; the faster is the limit "of write limit" divides by.');
+    out.push('Same-device limit, for the bytes the fixed tessellation writes (24 per vertex, 16 per triangle): a trivial kernel writing them (the faster of one `vec4<u32>` per thread and 16 per thread in a grid-stride loop) and a `copyBufferToBuffer` of that size; the faster of kernel and copy is the limit "of write limit" divides by.');
     out.push('');
-    out.push('| mesh | MB | write kernel ms | GB/s | copy ms | GB/s | limit | timing |');
-    out.push('| --- | ---: | ---: | ---: | ---: | ---: | --- | --- |');
-    for (const l of r.limits) out.push(`| ${l.mesh} | ${(l.bytes / 1e6).toFixed(1)} | ${f(l.writeMs)} | ${f(l.bytes / l.writeMs / 1e6, 2)} | ${f(l.copyMs)} | ${f(l.bytes / l.copyMs / 1e6, 2)} | ${l.chosen} | ${l.timing} |`);
+    out.push('| mesh | MB | write kernel ms | GB/s | kernel | copy ms | GB/s | limit | timing |');
+    out.push('| --- | ---: | ---: | ---: | --- | ---: | ---: | --- | --- |');
+    for (const l of r.limits) out.push(`| ${l.mesh} | ${(l.bytes / 1e6).toFixed(1)} | ${f(l.writeMs)} | ${f(l.bytes / l.writeMs / 1e6, 2)} | ${l.writeKernel} | ${f(l.copyMs)} | ${f(l.bytes / l.copyMs / 1e6, 2)} | ${l.chosen} | ${l.timing} |`);
+    out.push('');
+    out.push('Our tessellation against the write kernel alone (not the copy):');
+    out.push('');
+    out.push('| mesh | mode | animated | tessellation GB/s | of write kernel |');
+    out.push('| --- | --- | --- | ---: | ---: |');
+    for (const x of r.results) {
+      const l = r.limits.find((y) => y.mesh === x.mesh);
+      if (!l) continue;
+      const rate = x.outputBytes / x.tessellationMs;
+      out.push(`| ${x.mesh} | ${x.mode} | ${x.animated ? 'yes' : 'no'} | ${f(rate / 1e6, 3)} | ${percent(rate / (l.bytes / l.writeMs))} |`);
+    }
   }
   if (r.peers.length) {
     out.push('');

@@ -169,6 +169,54 @@ fn writeTriangle(t: u32, a: u32, b: u32, c: u32, code: u32) {
   triangleInfo[t] = code;
 }
 
+
+// Grid point (i, j) of ptex sub-face c of face f (a quad has one, c = 0).
+fn gridPoint(f: u32, o: u32, n: u32, block: u32, c: u32, i: u32, j: u32) -> Point {
+  if (n == 4u) { return quadPoint(f, o, block, i, j); }
+  return subPoint(f, o, n, block, c, i, j);
+}
+
+// Boundary point r (0 ≤ r < 4S) of an (S+1)×(S+1) grid, counter-clockwise from (0, 0).
+fn ringPoint(S: u32, r: u32) -> vec2u {
+  let t = r % S;
+  switch (r / S) {
+    case 0u: { return vec2u(t, 0u); }
+    case 1u: { return vec2u(S, t); }
+    case 2u: { return vec2u(S - t, S); }
+    default: { return vec2u(0u, S - t); }
+  }
+}
+
+// Boundary cell r (0 ≤ r < max(1, 4(S−1))) of an S×S grid of cells.
+fn ringCell(S: u32, r: u32) -> vec2u {
+  if (S == 1u) { return vec2u(0u); }
+  let L = S - 1u;
+  let t = r % L;
+  switch (r / L) {
+    case 0u: { return vec2u(t, 0u); }
+    case 1u: { return vec2u(L, t); }
+    case 2u: { return vec2u(L - t, L); }
+    default: { return vec2u(0u, L - t); }
+  }
+}
+
+// Triangles of cell (i, j) of sub-face c (corner slots a, b, cc, d), at index 2·(c·S² + i + j·S).
+fn writeCell(kind: u32, ptex: u32, S: u32, first: u32, c: u32, i: u32, j: u32, a: u32, b: u32, cc: u32, d: u32, faceCode: u32) {
+  var code = faceCode;
+  if (code == 0xffffffffu) {
+    code = regionCode(kind, ptex, (f32(i) + 0.5) / f32(S), (f32(j) + 0.5) / f32(S)) | (min(S, 255u) << 8u);
+  }
+  let t = first + 2u * (c * S * S + i + j * S);
+  writeTriangle(t, a, b, cc, code | HIDE_EDGE_1);
+  writeTriangle(t + 1u, a, cc, d, code | HIDE_EDGE_2);
+}
+
+// One workgroup per face. Each ptex sub-face (the quad itself, or sub-face c of a triangle or
+// n-gon) is an S×S grid (S = K, or M = K/2): its interior points are a contiguous run of slots
+// that this face writes, in order, with no topology lookups; only the 4S points on the grid's
+// boundary go through gridPoint (corner and edge ownership). Likewise the interior cells take
+// their four slots by arithmetic and only the boundary cells look theirs up. The region code is
+// one value for the whole sub-face when its ptex face is a single patch region (depth 0).
 @compute @workgroup_size(64)
 fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index) lid: u32, @builtin(num_workgroups) groups: vec3u) {
   let f = wid.x + wid.y * groups.x;
@@ -180,49 +228,61 @@ fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index
   let p0 = faceWord(f, 2u);
   let K = tess.segments;
   let block = faceSection() + faceCounts[f].x;
-  let firstTriangle = faceCounts[f].y;
-  if (n == 4u) {
-    let side = K + 1u;
-    for (var idx = lid; idx < side * side; idx += 64u) {
-      let i = idx % side;
-      let j = idx / side;
-      let p = quadPoint(f, o, block, i, j);
-      if (p.write) { writeVertex(p.slot, p0, f32(i) / f32(K), f32(j) / f32(K)); }
-    }
-    for (var idx = lid; idx < K * K; idx += 64u) {
-      let i = idx % K;
-      let j = idx / K;
-      let a = quadPoint(f, o, block, i, j).slot;
-      let b = quadPoint(f, o, block, i + 1u, j).slot;
-      let c = quadPoint(f, o, block, i + 1u, j + 1u).slot;
-      let d = quadPoint(f, o, block, i, j + 1u).slot;
-      let code = regionCode(kind, p0, (f32(i) + 0.5) / f32(K), (f32(j) + 0.5) / f32(K)) | (min(K, 255u) << 8u);
-      writeTriangle(firstTriangle + 2u * idx, a, b, c, code | HIDE_EDGE_1);
-      writeTriangle(firstTriangle + 2u * idx + 1u, a, c, d, code | HIDE_EDGE_2);
-    }
-    return;
+  let first = faceCounts[f].y;
+  let quad = n == 4u;
+  let S = select(K / 2u, K, quad);
+  let subs = select(n, 1u, quad);
+  let inner = S - 1u;
+  // Slots of sub-face c's interior (i, j) ∈ [1, S−1]² start at interiorBase + c·(S−1)².
+  let interiorBase = select(block + 1u + n * inner, block, quad);
+  let fsf = f32(S);
+
+  // Interior points.
+  let nInner = inner * inner;
+  for (var idx = lid; idx < subs * nInner; idx += 64u) {
+    let c = idx / nInner;
+    let r = idx - c * nInner;
+    let i = r % inner + 1u;
+    let j = r / inner + 1u;
+    writeVertex(interiorBase + idx, p0 + c, f32(i) / fsf, f32(j) / fsf);
   }
-  let M = K / 2u;
-  let side = M + 1u;
-  for (var idx = lid; idx < n * side * side; idx += 64u) {
-    let c = idx / (side * side);
-    let r = idx % (side * side);
-    let i = r % side;
-    let j = r / side;
-    let p = subPoint(f, o, n, block, c, i, j);
-    if (p.write) { writeVertex(p.slot, p0 + c, f32(i) / f32(M), f32(j) / f32(M)); }
+  // Boundary points (cage corners, edge samples, spokes and the centre): written by their owner.
+  for (var idx = lid; idx < subs * 4u * S; idx += 64u) {
+    let c = idx / (4u * S);
+    let q = ringPoint(S, idx - c * 4u * S);
+    let p = gridPoint(f, o, n, block, c, q.x, q.y);
+    if (p.write) { writeVertex(p.slot, p0 + c, f32(q.x) / fsf, f32(q.y) / fsf); }
   }
-  for (var idx = lid; idx < n * M * M; idx += 64u) {
-    let c = idx / (M * M);
-    let r = idx % (M * M);
-    let i = r % M;
-    let j = r / M;
-    let a = subPoint(f, o, n, block, c, i, j).slot;
-    let b = subPoint(f, o, n, block, c, i + 1u, j).slot;
-    let cc = subPoint(f, o, n, block, c, i + 1u, j + 1u).slot;
-    let d = subPoint(f, o, n, block, c, i, j + 1u).slot;
-    let code = regionCode(kind, p0 + c, (f32(i) + 0.5) / f32(M), (f32(j) + 0.5) / f32(M)) | (min(M, 255u) << 8u);
-    writeTriangle(firstTriangle + 2u * idx, a, b, cc, code | HIDE_EDGE_1);
-    writeTriangle(firstTriangle + 2u * idx + 1u, a, cc, d, code | HIDE_EDGE_2);
+
+  // Interior cells: (i, j) ∈ [1, S−2]².
+  let cin = select(0u, S - 2u, S > 2u);
+  let nCin = cin * cin;
+  for (var idx = lid; idx < subs * nCin; idx += 64u) {
+    let c = idx / nCin;
+    let r = idx - c * nCin;
+    let i = r % cin + 1u;
+    let j = r / cin + 1u;
+    let a = interiorBase + c * nInner + (i - 1u) + (j - 1u) * inner;
+    writeCell(kind, p0 + c, S, first, c, i, j, a, a + 1u, a + 1u + inner, a + inner, constantCode(kind, p0 + c, S));
   }
+  // Boundary cells: their corners on the grid's boundary go through gridPoint.
+  let nRing = max(1u, 4u * inner);
+  for (var idx = lid; idx < subs * nRing; idx += 64u) {
+    let c = idx / nRing;
+    let q = ringCell(S, idx - c * nRing);
+    let a = gridPoint(f, o, n, block, c, q.x, q.y).slot;
+    let b = gridPoint(f, o, n, block, c, q.x + 1u, q.y).slot;
+    let cc = gridPoint(f, o, n, block, c, q.x + 1u, q.y + 1u).slot;
+    let d = gridPoint(f, o, n, block, c, q.x, q.y + 1u).slot;
+    writeCell(kind, p0 + c, S, first, c, q.x, q.y, a, b, cc, d, constantCode(kind, p0 + c, S));
+  }
+}
+
+// The region code of every cell of ptex face `ptex` when it is one (when the ptex face is a
+// single region that is not a ring or local region), else 0xffffffff.
+fn constantCode(faceKind: u32, ptex: u32, S: u32) -> u32 {
+  if (plan[plan[H_PTEX] + 2u * ptex] != 0u) { return 0xffffffffu; }
+  let k = plan[plan[H_REGION_KIND] + plan[plan[H_PTEX] + 2u * ptex + 1u]];
+  if (k == 2u || k == 3u) { return 0xffffffffu; }
+  return (faceKind - 1u) | (min(S, 255u) << 8u);
 }

@@ -1,0 +1,73 @@
+/**
+ * `ccsubdiv bench` smoke test: a tiny model, 2 frames, `--json` parses and has the fields the
+ * issue names, with a timing label. Benchmarks are never timed tests: nothing here checks a speed.
+ * Runs the built CLI (`make build` first) on the WebGPU adapter of this machine (SwiftShader in CI).
+ */
+import { spawnSync } from 'node:child_process';
+import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { cubeCage } from '../../src/mesh/builtin.js';
+import { writeObj } from '../../src/mesh/obj.js';
+import { benchMarkdown, osdTopologyText, type BenchReport } from '../../src/node/bench.js';
+import { NO_GPU } from '../gpu/device.js';
+
+const CLI = fileURLToPath(new URL('../../dist/cli/main.js', import.meta.url));
+let tmp = '';
+beforeAll(() => {
+  if (!existsSync(CLI)) throw new Error(`${CLI} is missing: run \`make build\` first`);
+  tmp = mkdtempSync(join(tmpdir(), 'ccsubdiv-bench-'));
+  writeFileSync(join(tmp, 'cube.obj'), writeObj(cubeCage()));
+});
+afterAll(() => {
+  if (tmp) rmSync(tmp, { recursive: true, force: true });
+});
+
+describe.skipIf(NO_GPU)('ccsubdiv bench', () => {
+  it('--json: device, date, commit and one result per mode × animated with every field and a timing label', () => {
+    const r = spawnSync(process.execPath, [CLI, 'bench', join(tmp, 'cube.obj'), '--frames', '2', '--warmup', '1', '--segments', '4', '--mode', 'both', '--json', '--osd', join(tmp, 'none')], {
+      encoding: 'utf8',
+      timeout: 120_000,
+    });
+    expect(r.status, r.stderr).toBe(0);
+    const report = JSON.parse(r.stdout) as BenchReport;
+    expect(typeof report.device).toBe('string');
+    expect(report.date).toMatch(/^\d{4}-\d{2}-\d{2}$/);
+    expect(typeof report.commit).toBe('string');
+    expect(report.results).toHaveLength(4);
+    for (const x of report.results) {
+      expect(x.mesh).toBe('cube');
+      expect(['fixed', 'adaptive']).toContain(x.mode);
+      expect(typeof x.animated).toBe('boolean');
+      expect(x.outputTris).toBeGreaterThan(0);
+      for (const k of ['subdivisionMs', 'tessellationMs', 'triPerMs', 'limitFraction'] as const) expect(typeof x[k]).toBe('number');
+      expect(['timestamp', 'wall']).toContain(x.timing);
+    }
+    const fixed = report.results.find((x) => x.mode === 'fixed' && x.animated)!;
+    expect(fixed.outputTris).toBe(6 * 2 * 4 * 4); // six quads, K = 4
+    expect(report.limits).toHaveLength(1);
+    // The OpenSubdiv binary is missing here (--osd points nowhere): said so; our CPU evaluator still runs.
+    expect(report.skipped.some((s) => s.includes('OpenSubdiv'))).toBe(true);
+    expect(report.peers.map((p) => p.peer)).toEqual(['ccsubdiv-cpu']);
+    const md = benchMarkdown(report);
+    expect(md).toContain('| cube | fixed K=4 | yes |');
+    expect(md).toContain(report.device);
+  });
+
+  it('bad usage is one line and exit 2', () => {
+    const r = spawnSync(process.execPath, [CLI, 'bench', join(tmp, 'cube.obj'), '--mode', 'sideways'], { encoding: 'utf8', timeout: 20_000 });
+    expect(r.status).toBe(2);
+    expect(r.stderr.trim().split('\n')).toHaveLength(1);
+  });
+});
+
+describe('the OpenSubdiv topology text', () => {
+  it('counts, positions, faces, then creases, corners, holes and options', () => {
+    const lines = osdTopologyText(cubeCage()).trim().split('\n');
+    expect(lines[0]).toBe('8 6');
+    expect(lines[9]!.split(' ')[0]).toBe('4');
+    expect(lines.at(-1)).toBe('edge-only uniform catmark');
+  });
+});
