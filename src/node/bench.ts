@@ -325,7 +325,9 @@ interface Prepared {
   plan: Plan;
   base: Level;
   gpu: GpuSubdivision;
+  /** Plan + descent + GPU upload, and the plan alone (the CPU evaluator's setup). */
   setupMs: number;
+  planMs: number;
 }
 
 /** Times one case (mode × animated) of a prepared model. */
@@ -491,7 +493,7 @@ function measurePeers(m: Prepared, K: number, size: { vertices: number; triangle
       tris: size.triangles,
       points: size.vertices,
       ms,
-      setupMs: m.setupMs,
+      setupMs: m.planMs,
       triPerMs: size.triangles / ms,
       oursOverPeer: ratio(size.triangles / ms),
     });
@@ -518,10 +520,11 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
   for (const model of models) {
     const t0 = performance.now();
     const plan = buildPlan(model.cage);
+    const planMs = performance.now() - t0;
     const base = buildTopology(model.cage).level;
     const descent = compileDescent(plan);
     const gpu = new GpuSubdivision(device, plan, base, { descent, maxTriangles: 2 ** 25, maxAdaptiveTriangles: swift ? 2 ** 22 : 2 ** 24 });
-    const m: Prepared = { name: model.name, cage: model.cage, plan, base, gpu, setupMs: performance.now() - t0 };
+    const m: Prepared = { name: model.name, cage: model.cage, plan, base, gpu, setupMs: performance.now() - t0, planMs };
     const target = typeof opts.targetTris === 'number' ? opts.targetTris : (opts.targetTris?.[model.name] ?? (swift ? SWIFTSHADER_TRIS : (ARTICLE_TRIS[model.name] ?? 12e6)));
     const K = opts.segments ? gpu.fittingSegments(opts.segments) : segmentsForTris(gpu, plan, target);
     if (K === 0) throw new CcError('limit', `${model.name}: no K fits this device`);
@@ -554,12 +557,16 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
       const frame = (e: GPUCommandEncoder, tw: { subdivision?: GPUComputePassTimestampWrites; tessellation?: GPUComputePassTimestampWrites }) => {
         gpu.encodeAdaptive(e, { ...settings, timestampWrites: tw });
       };
-      const staticTimes = await timeCase(device, m, timer, frame, false, frames, warmup);
+      // On SwiftShader the adaptive factors (25 limit samples per ptex face, 5 per edge, every
+      // frame) take seconds a frame (half a minute on imrod): one frame, no warm-up, there.
+      const aFrames = swift ? 1 : frames;
+      const aWarmup = swift ? 0 : warmup;
+      const staticTimes = await timeCase(device, m, timer, frame, false, aFrames, aWarmup);
       const stats = await gpu.readStats();
       if (stats.overflow) skipped.push(`adaptive on ${model.name}: ${stats.triangles} triangles overflow the budget`);
       const aSize = { vertices: stats.vertices, triangles: stats.triangles };
       for (const animated of animatedCases) {
-        const times = animated ? await timeCase(device, m, timer, frame, true, frames, warmup) : staticTimes;
+        const times = animated ? await timeCase(device, m, timer, frame, true, aFrames, aWarmup) : staticTimes;
         const r = row(m, 'adaptive', animated, aSize, times, median(staticTimes.wall), timer.kind, { segments: null, errorPx, view: `${W}×${H}, framed` });
         modelRows.push(r);
         log(`  adaptive ${animated ? 'animated' : 'static  '}: ${aSize.triangles} triangles, subdivision ${r.subdivisionMs.toFixed(3)} ms, tessellation ${r.tessellationMs.toFixed(3)} ms, ${Math.round(r.triPerMs)} tri/ms (${r.timing})`);
@@ -607,11 +614,11 @@ export function benchMarkdown(r: BenchReport): string {
   const emu = r.swiftshader ? ' — SwiftShader is CPU emulation (no GPU on this machine): these times say nothing about GPU speed' : '';
   out.push(`Device: ${r.device}${emu}. Date ${r.date}, commit ${r.commit}, CPU ${r.cpu}. Medians of ${r.frames} frames after ${r.warmup} warm-up; timing: ${[...new Set(r.results.map((x) => x.timing))].join(', ') || '–'} (timestamp = GPU timestamp queries, wall = submit to onSubmittedWorkDone).`);
   out.push('');
-  out.push('| mesh | mode | animated | output tris | subdivision ms | tessellation ms | sum ms | tri/ms | of write limit | timing |');
-  out.push('| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | --- |');
+  out.push('| mesh | mode | animated | output tris | subdivision ms | tessellation ms | sum ms | tri/ms | of write limit | timing | frames |');
+  out.push('| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: |');
   for (const x of r.results) {
     const mode = x.mode === 'fixed' ? `fixed K=${x.segments}` : `adaptive ${x.errorPx} px`;
-    out.push(`| ${x.mesh} | ${mode} | ${x.animated ? 'yes' : 'no'} | ${millions(x.outputTris)} | ${x.animated ? f(x.subdivisionMs) : '(once)'} | ${f(x.tessellationMs)} | ${f(x.subdivisionMs + x.tessellationMs)} | ${tpm(x.triPerMs)} | ${x.limitFraction === null ? '–' : percent(x.limitFraction)} | ${x.timing} |`);
+    out.push(`| ${x.mesh} | ${mode} | ${x.animated ? 'yes' : 'no'} | ${millions(x.outputTris)} | ${x.animated ? f(x.subdivisionMs) : '(once)'} | ${f(x.tessellationMs)} | ${f(x.subdivisionMs + x.tessellationMs)} | ${tpm(x.triPerMs)} | ${x.limitFraction === null ? '–' : percent(x.limitFraction)} | ${x.timing} | ${x.frames} |`);
   }
   if (r.limits.length) {
     out.push('');
@@ -638,7 +645,7 @@ export function benchMarkdown(r: BenchReport): string {
     out.push('');
     out.push('| mesh | peer | threads | tris | ms per frame | setup ms | tri/ms | ours / peer |');
     out.push('| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |');
-    for (const p of r.peers) out.push(`| ${p.mesh} | ${p.what} | ${p.threads} | ${millions(p.tris)} | ${f(p.ms, 2)} | ${f(p.setupMs, 0)} | ${tpm(p.triPerMs)} | ${f(p.oursOverPeer, 2)} |`);
+    for (const p of r.peers) out.push(`| ${p.mesh} | ${p.what} | ${p.threads} | ${millions(p.tris)} | ${f(p.ms, 2)} | ${f(p.setupMs, 0)} | ${tpm(p.triPerMs)} | ${p.oursOverPeer === null ? '–' : p.oursOverPeer.toPrecision(2)} |`);
   }
   if (r.skipped.length) {
     out.push('');
