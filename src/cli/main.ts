@@ -58,9 +58,10 @@ commands:
                                        camera it frames the model
   bench [IN.obj ...] [--mesh NAME,...] [--models DIR] [--frames N] [--warmup N]
          [--tris N | --segments K] [--mode fixed|adaptive|both] [--animated yes|no|both]
-         [--error-px E] [--size WxH] [--no-limit] [--no-peers] [--osd PATH] [--json]
+         [--error-px E] [--size WxH] [--no-limit] [--no-peers] [--osd PATH] [--wall] [--json]
                                        the performance table: GPU pass times (timestamp
-                                       queries), the same-device write limit, CPU peers
+                                       queries; --wall: the wall clock), the same-device
+                                       write limit, CPU peers
   demo [--out DIR] [--level N]         refine the built-in cages, tessellate their limit surfaces, report
   help                                 this text
   version                              the version
@@ -422,7 +423,7 @@ async function cmdRender(argv: string[]): Promise<void> {
 const BENCH_MODELS = ['suzanne', 'bigguy', 'monsterfrog', 'imrod'];
 
 async function cmdBench(argv: string[]): Promise<void> {
-  const args = parseArgs(argv, ['mesh', 'models', 'frames', 'warmup', 'tris', 'segments', 'mode', 'animated', 'error-px', 'size', 'osd'], ['json', 'no-limit', 'no-peers']);
+  const args = parseArgs(argv, ['mesh', 'models', 'frames', 'warmup', 'tris', 'segments', 'mode', 'animated', 'error-px', 'size', 'osd'], ['json', 'no-limit', 'no-peers', 'wall']);
   if (args.options.has('tris') && args.options.has('segments')) throw new UsageError('--tris and --segments exclude each other');
   const dir = str(args, 'models') ?? join('..', 'shared', 'meshes', 'models');
   const files = args.positional.length ? args.positional : (str(args, 'mesh')?.split(',') ?? BENCH_MODELS).map((n) => join(dir, `${n}.obj`));
@@ -450,6 +451,7 @@ async function cmdBench(argv: string[]): Promise<void> {
       ...(e !== undefined ? { errorPx: Number(e) } : {}),
       ...(size ? { width: size.width, height: size.height } : {}),
       limit: !args.options.has('no-limit'),
+      wall: args.options.has('wall'),
       cpuPeer: !args.options.has('no-peers'),
       ...(args.options.has('no-peers') ? {} : { osdBench: osd }),
       commit: git.status === 0 ? git.stdout.trim() : 'unknown',

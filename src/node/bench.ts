@@ -11,7 +11,7 @@
  */
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
-import { cpus, tmpdir } from 'node:os';
+import { cpus, loadavg, tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { performance } from 'node:perf_hooks';
 import type { Cage } from '../mesh/cage.js';
@@ -95,6 +95,8 @@ export interface BenchReport {
   date: string;
   commit: string;
   cpu: string;
+  /** The 1-minute load average of this machine at the start and the end of the run (other jobs skew emulated-GPU and CPU times). */
+  load: [number, number];
   frames: number;
   warmup: number;
   results: BenchResult[];
@@ -127,6 +129,8 @@ export interface BenchOptions {
   /** Path of build/osd_bench (OpenSubdiv peer), when it exists. */
   osdBench?: string;
   cpuPeer?: boolean;
+  /** Time by the wall clock even where the device has timestamp queries (tests the fallback). */
+  wall?: boolean;
   commit?: string;
   /** Progress lines (stderr in the CLI). */
   log?: (line: string) => void;
@@ -164,8 +168,9 @@ class PassTimer {
   constructor(
     private readonly device: GPUDevice,
     private readonly pairs = 4,
+    forceWall = false,
   ) {
-    this.kind = device.features.has('timestamp-query') ? 'timestamp' : 'wall';
+    this.kind = device.features.has('timestamp-query') && !forceWall ? 'timestamp' : 'wall';
     if (this.kind === 'timestamp') {
       this.querySet = device.createQuerySet({ type: 'timestamp', count: 2 * pairs });
       this.resolve = device.createBuffer({ size: 16 * pairs, usage: GPUBufferUsage.QUERY_RESOLVE | GPUBufferUsage.COPY_SRC | GPUBufferUsage.COPY_DST });
@@ -239,10 +244,10 @@ fn fillLoop(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) g
 }`;
 
 /** The same-device limit for `bytes` of output: a trivial write kernel and a buffer copy, medians of `frames`. */
-export async function measureLimit(device: GPUDevice, mesh: string, bytes: number, frames: number, warmup: number): Promise<LimitResult> {
+export async function measureLimit(device: GPUDevice, mesh: string, bytes: number, frames: number, warmup: number, wall = false): Promise<LimitResult> {
   const maxBinding = Math.min(device.limits.maxStorageBufferBindingSize, device.limits.maxBufferSize);
   const size = Math.min(Math.ceil(bytes / 16) * 16, Math.floor(maxBinding / 16) * 16);
-  const timer = new PassTimer(device, 3);
+  const timer = new PassTimer(device, 3, wall);
   const dst = device.createBuffer({ label: 'bench write limit', size, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST | GPUBufferUsage.COPY_SRC });
   const src = device.createBuffer({ label: 'bench copy source', size, usage: GPUBufferUsage.COPY_SRC | GPUBufferUsage.COPY_DST });
   const uniform = device.createBuffer({ size: 16, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
@@ -504,12 +509,13 @@ function measurePeers(m: Prepared, K: number, size: { vertices: number; triangle
 /** Runs the whole benchmark on `device` for `models`. */
 export async function runBench(device: GPUDevice, models: BenchModel[], opts: BenchOptions): Promise<BenchReport> {
   const log = opts.log ?? (() => {});
+  const loadStart = loadavg()[0]!;
   const swift = isSwiftShader(opts.adapterName);
   const frames = opts.frames ?? (swift ? 3 : 50);
   const warmup = opts.warmup ?? (swift ? 1 : 10);
   const modes = opts.modes ?? ['fixed', 'adaptive'];
   const animatedCases = opts.animated ?? [true, false];
-  const timer = new PassTimer(device, 2);
+  const timer = new PassTimer(device, 2, opts.wall);
   const results: BenchResult[] = [];
   const limits: LimitResult[] = [];
   const peers: PeerResult[] = [];
@@ -573,7 +579,7 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
       }
     }
     if (opts.limit !== false) {
-      const lim = await measureLimit(device, model.name, VERTEX_BYTES * size.vertices + TRIANGLE_BYTES * size.triangles, frames, warmup);
+      const lim = await measureLimit(device, model.name, VERTEX_BYTES * size.vertices + TRIANGLE_BYTES * size.triangles, frames, warmup, opts.wall);
       limits.push(lim);
       for (const r of modelRows) r.limitFraction = r.outputBytes / r.tessellationMs / lim.limitBytesPerMs;
       log(`  limit: write ${lim.writeMs.toFixed(3)} ms, copy ${lim.copyMs.toFixed(3)} ms for ${(lim.bytes / 1e6).toFixed(1)} MB (${lim.timing})`);
@@ -594,6 +600,7 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
     date: new Date().toISOString().slice(0, 10),
     commit: opts.commit ?? 'unknown',
     cpu: `${cpus()[0]?.model ?? 'unknown CPU'} × ${cpus().length}`,
+    load: [loadStart, loadavg()[0]!],
     frames,
     warmup,
     results,
@@ -612,7 +619,7 @@ const tpm = (n: number) => Math.round(n).toLocaleString('en-US');
 export function benchMarkdown(r: BenchReport): string {
   const out: string[] = [];
   const emu = r.swiftshader ? ' — SwiftShader is CPU emulation (no GPU on this machine): these times say nothing about GPU speed' : '';
-  out.push(`Device: ${r.device}${emu}. Date ${r.date}, commit ${r.commit}, CPU ${r.cpu}. Medians of ${r.frames} frames after ${r.warmup} warm-up; timing: ${[...new Set(r.results.map((x) => x.timing))].join(', ') || '–'} (timestamp = GPU timestamp queries, wall = submit to onSubmittedWorkDone).`);
+  out.push(`Device: ${r.device}${emu}. Date ${r.date}, commit ${r.commit}, CPU ${r.cpu}, load average ${r.load ? r.load.map((x) => x.toFixed(1)).join(' → ') : '–'} (other jobs on the machine slow every figure here). Medians of ${r.frames} frames after ${r.warmup} warm-up; timing: ${[...new Set(r.results.map((x) => x.timing))].join(', ') || '–'} (timestamp = GPU timestamp queries, wall = submit to onSubmittedWorkDone).`);
   out.push('');
   out.push('| mesh | mode | animated | output tris | subdivision ms | tessellation ms | sum ms | tri/ms | of write limit | timing | frames |');
   out.push('| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: |');

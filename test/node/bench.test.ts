@@ -56,6 +56,21 @@ describe.skipIf(NO_GPU)('ccsubdiv bench', () => {
     expect(md).toContain(report.device);
   });
 
+  it('--wall: the wall-clock fallback (devices without timestamp queries) is labelled so', () => {
+    const r = spawnSync(process.execPath, [CLI, 'bench', join(tmp, 'cube.obj'), '--frames', '2', '--warmup', '0', '--segments', '2', '--mode', 'fixed', '--wall', '--no-peers', '--json'], {
+      encoding: 'utf8',
+      timeout: 120_000,
+    });
+    expect(r.status, r.stderr).toBe(0);
+    const report = JSON.parse(r.stdout) as BenchReport;
+    expect(report.results.map((x) => [x.animated, x.timing])).toEqual([
+      [true, 'wall'],
+      [false, 'wall'],
+    ]);
+    expect(report.limits[0]!.timing).toBe('wall');
+    expect(report.peers).toEqual([]);
+  });
+
   it('bad usage is one line and exit 2', () => {
     const r = spawnSync(process.execPath, [CLI, 'bench', join(tmp, 'cube.obj'), '--mode', 'sideways'], { encoding: 'utf8', timeout: 20_000 });
     expect(r.status).toBe(2);
