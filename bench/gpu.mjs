@@ -40,7 +40,7 @@ console.error(`bench/gpu: ${((Date.now() - t0) / 1000).toFixed(0)} s; JSON in bu
 if (writeDoc) {
   const path = join(root, 'docs', 'benchmarks.md');
   const sizes = report.swiftshader
-    ? 'Output size: about 0.3 M triangles per model (SwiftShader runs at roughly a thousand triangles per ms; the article\'s 10–16 M would take minutes a frame). On a GPU the default is the article\'s own size per model.'
+    ? 'Output size: about 0.3 M triangles per model (SwiftShader manages a few hundred triangles per ms on this machine; the article\'s 10–16 M would take about a minute a frame). On a GPU the default is the article\'s own size per model.'
     : 'Output size: the article\'s (10–16 M triangles per model).';
   replaceSection(
     path,

@@ -138,7 +138,7 @@ export interface BenchOptions {
 
 /** The article's output sizes (its Performance table, RTX 3070). */
 export const ARTICLE_TRIS: Record<string, number> = { suzanne: 15.9e6, bigguy: 11.9e6, monsterfrog: 10.6e6, imrod: 14.2e6 };
-/** Output size on SwiftShader (CPU emulation, about 1 M triangles a second on 2 cores): a frame of about half a second. */
+/** Output size on SwiftShader (CPU emulation, a few hundred triangles per ms on 2 cores): frames of one to three seconds. */
 export const SWIFTSHADER_TRIS = 300_000;
 
 const VERTEX_BYTES = 24;
