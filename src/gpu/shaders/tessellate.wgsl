@@ -107,56 +107,6 @@ fn edgePoint(f: u32, o: u32, k: u32, tk: u32) -> Point {
   return p;
 }
 
-// Grid point (i, j) of a quad face (grid 0..K).
-fn quadPoint(f: u32, o: u32, block: u32, i: u32, j: u32) -> Point {
-  let K = tess.segments;
-  if (j == 0u && i == 0u) { return cornerPoint(f, o, 4u, 0u); }
-  if (j == 0u && i == K) { return cornerPoint(f, o, 4u, 1u); }
-  if (j == K && i == K) { return cornerPoint(f, o, 4u, 2u); }
-  if (j == K && i == 0u) { return cornerPoint(f, o, 4u, 3u); }
-  if (j == 0u) { return edgePoint(f, o, 0u, i); }
-  if (i == K) { return edgePoint(f, o, 1u, j); }
-  if (j == K) { return edgePoint(f, o, 2u, K - i); }
-  if (i == 0u) { return edgePoint(f, o, 3u, K - j); }
-  var p: Point;
-  p.slot = block + (i - 1u) + (j - 1u) * (K - 1u);
-  p.write = true;
-  return p;
-}
-
-// Grid point (i, j) of sub-face c of an n-corner face (grid 0..M).
-fn subPoint(f: u32, o: u32, n: u32, block: u32, c: u32, i: u32, j: u32) -> Point {
-  let K = tess.segments;
-  let M = K / 2u;
-  var p: Point;
-  if (i == M && j == M) { // the centre, written by sub-face 0
-    p.slot = block;
-    p.write = c == 0u;
-    return p;
-  }
-  if (i == 0u && j == 0u) { return cornerPoint(f, o, n, c); }
-  if (j == 0u) { return edgePoint(f, o, c, i); } // edge c from corner c, midpoint included
-  let prev = (c + n - 1u) % n;
-  if (i == 0u) { // edge c−1 from corner c: K − j steps from corner c−1
-    p = edgePoint(f, o, prev, K - j);
-    p.write = p.write && j < M; // its midpoint is sub-face c−1's (M, 0)
-    return p;
-  }
-  if (i == M) { // spoke c, sample j
-    p.slot = block + 1u + c * (M - 1u) + (j - 1u);
-    p.write = true;
-    return p;
-  }
-  if (j == M) { // spoke c−1, sample i (written by sub-face c−1)
-    p.slot = block + 1u + prev * (M - 1u) + (i - 1u);
-    p.write = false;
-    return p;
-  }
-  p.slot = block + 1u + n * (M - 1u) + c * (M - 1u) * (M - 1u) + (i - 1u) + (j - 1u) * (M - 1u);
-  p.write = true;
-  return p;
-}
-
 fn writeVertex(slot: u32, ptex: u32, u: f32, v: f32) {
   storeVertex(slot, tess.maxVertices, ptex, u, v);
 }
@@ -170,21 +120,57 @@ fn writeTriangle(t: u32, a: u32, b: u32, c: u32, code: u32) {
 }
 
 
-// Grid point (i, j) of ptex sub-face c of face f (a quad has one, c = 0).
-fn gridPoint(f: u32, o: u32, n: u32, block: u32, c: u32, i: u32, j: u32) -> Point {
-  if (n == 4u) { return quadPoint(f, o, block, i, j); }
-  return subPoint(f, o, n, block, c, i, j);
+// Boundary point t (0 ≤ t < S) along side s (0..3, counter-clockwise from (0, 0): row j = 0,
+// column i = S, row j = S, column i = 0) of sub-face c's grid: the slot and whether this face
+// writes it (tessLayout's grid points and "who evaluates", src/tess/uniform.ts), with the side
+// known first, so one lookup runs per point (an emulator runs every branch a SIMD group diverges
+// on; a per-point chain of cases costs all of them).
+fn ringSlot(f: u32, o: u32, n: u32, block: u32, c: u32, s: u32, t: u32) -> Point {
+  if (n == 4u) {
+    if (t == 0u) { return cornerPoint(f, o, 4u, s); }
+    return edgePoint(f, o, s, t);
+  }
+  let M = tess.segments / 2u;
+  let prev = (c + n - 1u) % n;
+  var p: Point;
+  switch (s) {
+    case 0u: { // (t, 0): corner c, then edge c from corner c
+      if (t == 0u) { return cornerPoint(f, o, n, c); }
+      return edgePoint(f, o, c, t);
+    }
+    case 1u: { // (M, t): edge c's midpoint, then spoke c
+      if (t == 0u) { return edgePoint(f, o, c, M); }
+      p.slot = block + 1u + c * (M - 1u) + (t - 1u);
+      p.write = true;
+      return p;
+    }
+    case 2u: { // (M − t, M): the centre (sub-face 0 writes it), then spoke c − 1 (sub-face c − 1's)
+      if (t == 0u) {
+        p.slot = block;
+        p.write = c == 0u;
+        return p;
+      }
+      p.slot = block + 1u + prev * (M - 1u) + (M - t - 1u);
+      p.write = false;
+      return p;
+    }
+    default: { // (0, M − t): edge c − 1, M + t steps from corner c − 1; its midpoint is sub-face c − 1's
+      p = edgePoint(f, o, prev, M + t);
+      p.write = p.write && t > 0u;
+      return p;
+    }
+  }
 }
 
-// Boundary point r (0 ≤ r < 4S) of an (S+1)×(S+1) grid, counter-clockwise from (0, 0).
-fn ringPoint(S: u32, r: u32) -> vec2u {
-  let t = r % S;
-  switch (r / S) {
-    case 0u: { return vec2u(t, 0u); }
-    case 1u: { return vec2u(S, t); }
-    case 2u: { return vec2u(S - t, S); }
-    default: { return vec2u(0u, S - t); }
-  }
+// The slot of grid point (i, j) of sub-face c (grid 0..S; its interior slots from `inner0`).
+fn slotAt(f: u32, o: u32, n: u32, block: u32, c: u32, S: u32, inner0: u32, i: u32, j: u32) -> u32 {
+  if (i > 0u && i < S && j > 0u && j < S) { return inner0 + (i - 1u) + (j - 1u) * (S - 1u); }
+  var s = 3u;
+  var t = S - j;
+  if (j == S && i > 0u) { s = 2u; t = S - i; }
+  if (i == S && j < S) { s = 1u; t = j; }
+  if (j == 0u && i < S) { s = 0u; t = i; }
+  return ringSlot(f, o, n, block, c, s, t).slot;
 }
 
 // Boundary cell r (0 ≤ r < max(1, 4(S−1))) of an S×S grid of cells.
@@ -214,7 +200,7 @@ fn writeCell(kind: u32, ptex: u32, S: u32, first: u32, c: u32, i: u32, j: u32, a
 // One workgroup per face. Each ptex sub-face (the quad itself, or sub-face c of a triangle or
 // n-gon) is an S×S grid (S = K, or M = K/2): its interior points are a contiguous run of slots
 // that this face writes, in order, with no topology lookups; only the 4S points on the grid's
-// boundary go through gridPoint (corner and edge ownership). Likewise the interior cells take
+// boundary go through ringSlot (corner and edge ownership). Likewise the interior cells take
 // their four slots by arithmetic and only the boundary cells look theirs up. The region code is
 // one value for the whole sub-face when its ptex face is a single patch region (depth 0).
 @compute @workgroup_size(64)
@@ -249,8 +235,14 @@ fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index
   // Boundary points (cage corners, edge samples, spokes and the centre): written by their owner.
   for (var idx = lid; idx < subs * 4u * S; idx += 64u) {
     let c = idx / (4u * S);
-    let q = ringPoint(S, idx - c * 4u * S);
-    let p = gridPoint(f, o, n, block, c, q.x, q.y);
+    let r = idx - c * 4u * S;
+    let side = r / S;
+    let t = r % S;
+    let p = ringSlot(f, o, n, block, c, side, t);
+    var q = vec2u(0u, S - t); // (i, j) of point t on that side
+    if (side == 0u) { q = vec2u(t, 0u); }
+    if (side == 1u) { q = vec2u(S, t); }
+    if (side == 2u) { q = vec2u(S - t, S); }
     if (p.write) { writeVertex(p.slot, p0 + c, f32(q.x) / fsf, f32(q.y) / fsf); }
   }
 
@@ -265,15 +257,16 @@ fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index
     let a = interiorBase + c * nInner + (i - 1u) + (j - 1u) * inner;
     writeCell(kind, p0 + c, S, first, c, i, j, a, a + 1u, a + 1u + inner, a + inner, constantCode(kind, p0 + c, S));
   }
-  // Boundary cells: their corners on the grid's boundary go through gridPoint.
+  // Boundary cells: their corners on the grid's boundary go through ringSlot.
   let nRing = max(1u, 4u * inner);
   for (var idx = lid; idx < subs * nRing; idx += 64u) {
     let c = idx / nRing;
     let q = ringCell(S, idx - c * nRing);
-    let a = gridPoint(f, o, n, block, c, q.x, q.y).slot;
-    let b = gridPoint(f, o, n, block, c, q.x + 1u, q.y).slot;
-    let cc = gridPoint(f, o, n, block, c, q.x + 1u, q.y + 1u).slot;
-    let d = gridPoint(f, o, n, block, c, q.x, q.y + 1u).slot;
+    let i0 = interiorBase + c * nInner;
+    let a = slotAt(f, o, n, block, c, S, i0, q.x, q.y);
+    let b = slotAt(f, o, n, block, c, S, i0, q.x + 1u, q.y);
+    let cc = slotAt(f, o, n, block, c, S, i0, q.x + 1u, q.y + 1u);
+    let d = slotAt(f, o, n, block, c, S, i0, q.x, q.y + 1u);
     writeCell(kind, p0 + c, S, first, c, q.x, q.y, a, b, cc, d, constantCode(kind, p0 + c, S));
   }
 }
