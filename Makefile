@@ -4,7 +4,7 @@ SHELL := /bin/bash
 NODE_DEPS := node_modules/.package-lock.json
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build test demo viewer bench deps apt-deps harness clean docs fuzz
+.PHONY: all build test demo viewer bench bench-full deps apt-deps harness clean docs fuzz
 
 all: build
 
@@ -50,13 +50,19 @@ demo: build
 viewer: $(NODE_DEPS)
 	node scripts/viewer.mjs
 
+# The benchmark tables (docs/benchmarks.md): about 10 minutes on SwiftShader. The scaling
+# bench's GPU column stops at 10 k faces here; `make bench-full` adds the 100 k-face GPU frame
+# and the adaptive-vs-fixed comparison (docs/adaptive.md), about 25 minutes more.
 bench: build harness
 	sh bench/build-osd.sh
 	node bench/refine.mjs
 	node bench/plan.mjs
+	node bench/scaling.mjs --gpu-max 11000
+	node bench/gpu.mjs
+
+bench-full: bench
 	node bench/scaling.mjs
 	node bench/adaptive.mjs
-	node bench/gpu.mjs
 
 clean:
 	rm -rf dist build viewer/dist
@@ -66,6 +72,7 @@ docs: build harness
 	npx vitest run test/conformance
 	node test/conformance/write-doc.mjs
 	node bench/figures.mjs
+	node scripts/model-pictures.mjs
 
 # A long fuzz run (the short one is part of `make test`): prints cases tried and outcomes.
 fuzz: build

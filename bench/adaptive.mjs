@@ -116,7 +116,7 @@ device.destroy();
 const f1 = (x) => (Number.isFinite(x) ? x.toFixed(1) : '∞');
 const f2 = (x) => x.toFixed(2);
 const lines = [];
-lines.push(`Measured ${new Date().toISOString().slice(0, 10)}, commit ${commitOf(root)}, on ${adapterName} (SwiftShader is CPU emulation: these are sizes and errors, no timings), ${W}×${H}, target ${TARGET} px; reference for PSNR: uniform ${REFERENCE} per ptex face. Written by \`bench/adaptive.mjs\` (\`make bench\`).`);
+lines.push(`Measured ${new Date().toISOString().slice(0, 10)}, commit ${commitOf(root)}, on ${adapterName} (SwiftShader is CPU emulation: these are sizes and errors, no timings), ${W}×${H}, target ${TARGET} px; reference for PSNR: uniform ${REFERENCE} per ptex face. Written by \`bench/adaptive.mjs\` (\`make bench-full\`).`);
 lines.push('');
 lines.push('| model, view | fixed K (same or more error) | verts | tris | max px | mean px | PSNR dB | adaptive verts | tris | max px | mean px | PSNR dB | adaptive / fixed tris |');
 lines.push('| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |');
