@@ -12,7 +12,7 @@ import { CELL_STRIDE, CellKind, type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMI
 import { RING_SECTOR_POINTS, ringBlockSize, ringSlotAround } from '../plan/sectorRing.js';
 import type { Plan } from '../plan/plan.js';
 import { applyStencilRows } from '../plan/stencils.js';
-import { curveWeights } from './bspline.js';
+import { bsplineWeights, curveWeights } from './bspline.js';
 
 export class DescentEvaluator {
   /** x, y, z per point: plan points, derived points, ring points (the GPU's point buffer minus the cage). */
@@ -291,8 +291,8 @@ export class DescentEvaluator {
       // A regular patch of block + 1: the 4×4 grid around quadrant (qx, qy) of the cell, whose
       // lattice (x, y) is [0, 2]² in the face's frame, in sector coordinates.
       const { wu, dwu, wv, dwv } = this;
-      curveWeights(s, 0, 0, wu, dwu);
-      curveWeights(t, 0, 0, wv, dwv);
+      bsplineWeights(s, wu, dwu);
+      bsplineWeights(t, wv, dwv);
       out.fill(0, 0, 9);
       for (let gj = 0; gj < 4; gj++) {
         for (let gi = 0; gi < 4; gi++) {

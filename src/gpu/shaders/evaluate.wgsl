@@ -94,14 +94,21 @@ fn curveWeights(t0: f32, s1: f32, s2: f32) -> Curve {
     }
     scale *= 2.0;
   }
-  // bsplineWeights(t)
+  let bw = bsplineWeights(t);
+  var out: Curve;
+  out.w = bw.w.x * m[0] + bw.w.y * m[1] + bw.w.z * m[2] + bw.w.w * m[3];
+  out.dw = scale * (bw.dw.x * m[0] + bw.dw.y * m[1] + bw.dw.z * m[2] + bw.dw.w * m[3]);
+  return out;
+}
+
+// Uniform cubic B-spline weights and derivatives at t (bspline.ts bsplineWeights): the curve
+// of a segment with no sharpness at either end.
+fn bsplineWeights(t: f32) -> Curve {
   let s = 1.0 - t;
   let t2 = t * t;
-  let bw = vec4f(s * s * s / 6.0, (3.0 * t2 * t - 6.0 * t2 + 4.0) / 6.0, (-3.0 * t2 * t + 3.0 * t2 + 3.0 * t + 1.0) / 6.0, t2 * t / 6.0);
-  let bd = vec4f(-s * s / 2.0, (3.0 * t2 - 4.0 * t) / 2.0, (-3.0 * t2 + 2.0 * t + 1.0) / 2.0, t2 / 2.0);
   var out: Curve;
-  out.w = bw.x * m[0] + bw.y * m[1] + bw.z * m[2] + bw.w * m[3];
-  out.dw = scale * (bd.x * m[0] + bd.y * m[1] + bd.z * m[2] + bd.w * m[3]);
+  out.w = vec4f(s * s * s / 6.0, (3.0 * t2 * t - 6.0 * t2 + 4.0) / 6.0, (-3.0 * t2 * t + 3.0 * t2 + 3.0 * t + 1.0) / 6.0, t2 * t / 6.0);
+  out.dw = vec4f(-s * s / 2.0, (3.0 * t2 - 4.0 * t) / 2.0, (-3.0 * t2 + 2.0 * t + 1.0) / 2.0, t2 / 2.0);
   return out;
 }
 
@@ -308,8 +315,8 @@ fn evalRing(c: i32, s0: f32, t0: f32, scale0: f32) -> Sample {
     if (quadrantCorner(qx, qy) == k0) { continue; }
     // A regular patch of block + 1: the 4×4 grid around quadrant (qx, qy) of the cell, whose
     // lattice (x, y) is [0, 2]² in the face's frame, in sector coordinates.
-    let cu = curveWeights(s, 0.0, 0.0);
-    let cv = curveWeights(t, 0.0, 0.0);
+    let cu = bsplineWeights(s);
+    let cv = bsplineWeights(t);
     out.position = vec3f(0.0);
     out.du = vec3f(0.0);
     out.dv = vec3f(0.0);
