@@ -21,6 +21,7 @@ export class DescentEvaluator {
   private readonly dwu = new Float64Array(4);
   private readonly wv = new Float64Array(4);
   private readonly dwv = new Float64Array(4);
+  private readonly grid = new Int32Array(16);
 
   constructor(
     readonly plan: Plan,
@@ -224,7 +225,7 @@ export class DescentEvaluator {
         break;
       }
       if (kind === CellKind.Inner) {
-        this.evalInner(base + 1, s, t, scale, out);
+        this.evalInner(d.cells[base + 1]!, d.cells[base + 2]!, d.cells[base + 3]!, d.cells[base + 4]!, s, t, scale, out);
         break;
       }
       if (kind === CellKind.Ring) {
@@ -290,27 +291,16 @@ export class DescentEvaluator {
       if (QUADRANT_CORNER[qy * 2 + qx] === k0) continue;
       // A regular patch of block + 1: the 4×4 grid around quadrant (qx, qy) of the cell, whose
       // lattice (x, y) is [0, 2]² in the face's frame, in sector coordinates.
-      const { wu, dwu, wv, dwv } = this;
-      bsplineWeights(s, wu, dwu);
-      bsplineWeights(t, wv, dwv);
-      out.fill(0, 0, 9);
+      bsplineWeights(s, this.wu, this.dwu);
+      bsplineWeights(t, this.wv, this.dwv);
       for (let gj = 0; gj < 4; gj++) {
         for (let gi = 0; gi < 4; gi++) {
           const x = qx - 1 + gi - 2 * ox;
           const y = qy - 1 + gj - 2 * oy;
-          const g = this.ringAt(w, block + 1, x * ax + y * ay, x * bx + y * by);
-          const wt = wv[gj]! * wu[gi]!;
-          const a = wv[gj]! * dwu[gi]!;
-          const b = dwv[gj]! * wu[gi]!;
-          for (let c = 0; c < 3; c++) {
-            const p = this.point(g, c);
-            out[c]! += wt * p;
-            out[3 + c]! += a * p;
-            out[6 + c]! += b * p;
-          }
+          this.grid[4 * gj + gi] = this.ringAt(w, block + 1, x * ax + y * ay, x * bx + y * by);
         }
       }
-      for (let i = 3; i < 9; i++) out[i]! *= scale;
+      this.patchSum(scale, out);
       return;
     }
   }
@@ -324,63 +314,37 @@ export class DescentEvaluator {
     return w.extra + RING_SECTOR_LIMITS + 4 * sector + 2 * last + (m === 2 ? 1 : 0);
   }
 
-  /** Innermost ring cell (the last block): bilinear between its corners' limit points (evalInner). */
+  /** Innermost ring cell (the last block): bilinear between its corners' limit points. */
   private ringInner(w: RingView, k0: number, s: number, t: number, scale: number, out: Float64Array): void {
-    const l0 = this.ringCornerLimit(w, k0, 0, 1);
-    const l1 = this.ringCornerLimit(w, k0, 1, 1);
-    const l2 = this.ringCornerLimit(w, k0, 2, 1);
-    const l3 = this.ringCornerLimit(w, k0, 3, 1);
-    for (let c = 0; c < 3; c++) {
-      const p0 = this.point(l0, c);
-      const p1 = this.point(l1, c);
-      const p2 = this.point(l2, c);
-      const p3 = this.point(l3, c);
-      out[c] = (1 - s) * (1 - t) * p0 + s * (1 - t) * p1 + s * t * p2 + (1 - s) * t * p3;
-      out[3 + c] = scale * ((1 - t) * (p1 - p0) + t * (p2 - p3));
-      out[6 + c] = scale * ((1 - s) * (p3 - p0) + s * (p2 - p1));
-    }
+    const l = [0, 1, 2, 3].map((k) => this.ringCornerLimit(w, k0, k, 1));
+    this.evalInner(l[0]!, l[1]!, l[2]!, l[3]!, s, t, scale, out);
   }
 
-  /** Exactly on the EV (corner k0) at the first block: as evalCorner, with the ring's stored limit points and normal. */
+  /** Exactly on the EV (corner k0) at the first block: the corner sample with the ring's stored limit points and normal. */
   private ringCorner(w: RingView, k0: number, scale: number, out: Float64Array): void {
-    const k = k0;
-    const lk = this.ringCornerLimit(w, k0, k, 0);
-    const ln = this.ringCornerLimit(w, k0, (k + 1) & 3, 0);
-    const lp = this.ringCornerLimit(w, k0, (k + 3) & 3, 0);
-    const du = [0, 0, 0];
-    const dv = [0, 0, 0];
-    for (let c = 0; c < 3; c++) {
-      const a = this.point(ln, c) - this.point(lk, c);
-      const b = this.point(lp, c) - this.point(lk, c);
-      du[c] = scale * (k === 0 ? a : k === 1 ? -b : k === 2 ? -a : b);
-      dv[c] = scale * (k === 0 ? b : k === 1 ? a : k === 2 ? -b : -a);
-      out[c] = this.point(lk, c);
-    }
-    let nrm = [this.point(w.extra + RING_NORMAL_SLOT, 0), this.point(w.extra + RING_NORMAL_SLOT, 1), this.point(w.extra + RING_NORMAL_SLOT, 2)];
-    if (nrm[0] !== 0 || nrm[1] !== 0 || nrm[2] !== 0) {
-      if (dot(cross(du, dv), nrm) < 0) nrm = nrm.map((x) => -x);
-      const pu = dot(du, nrm);
-      const pv = dot(dv, nrm);
-      for (let c = 0; c < 3; c++) {
-        du[c] = du[c]! - pu * nrm[c]!;
-        dv[c] = dv[c]! - pv * nrm[c]!;
-      }
-    }
-    for (let c = 0; c < 3; c++) {
-      out[3 + c] = du[c]!;
-      out[6 + c] = dv[c]!;
-    }
+    const lk = this.ringCornerLimit(w, k0, k0, 0);
+    const ln = this.ringCornerLimit(w, k0, (k0 + 1) & 3, 0);
+    const lp = this.ringCornerLimit(w, k0, (k0 + 3) & 3, 0);
+    const nrm = [0, 1, 2].map((c) => this.point(w.extra + RING_NORMAL_SLOT, c));
+    this.cornerSample(lk, ln, lp, k0, nrm, scale, out);
   }
 
   private evalPatch(patch: number, s: number, t: number, scale: number, out: Float64Array): void {
     const { wu, dwu, wv, dwv, descent: d } = this;
     curveWeights(s, d.patchSharpness[4 * patch]!, d.patchSharpness[4 * patch + 1]!, wu, dwu);
     curveWeights(t, d.patchSharpness[4 * patch + 2]!, d.patchSharpness[4 * patch + 3]!, wv, dwv);
+    for (let i = 0; i < 16; i++) this.grid[i] = d.patchPoints[16 * patch + i]!;
+    this.patchSum(scale, out);
+  }
+
+  /** Σ over the 4×4 grid of point ids in `grid` (−1: beyond an infinitely sharp line, weight zero) with the weights in wu, wv. */
+  private patchSum(scale: number, out: Float64Array): void {
+    const { wu, dwu, wv, dwv, grid } = this;
     out.fill(0, 0, 9);
     for (let j = 0; j < 4; j++) {
       for (let i = 0; i < 4; i++) {
-        const g = d.patchPoints[16 * patch + 4 * j + i]!;
-        if (g < 0) continue; // beyond an infinitely sharp line: its weights are zero
+        const g = grid[4 * j + i]!;
+        if (g < 0) continue;
         const w = wv[j]! * wu[i]!;
         const a = wv[j]! * dwu[i]!;
         const b = dwv[j]! * wu[i]!;
@@ -395,13 +359,8 @@ export class DescentEvaluator {
     for (let i = 3; i < 9; i++) out[i]! *= scale;
   }
 
-  /** Innermost cell: bilinear between the limit points of its four corners (cells[at..at+3]). */
-  private evalInner(at: number, s: number, t: number, scale: number, out: Float64Array): void {
-    const cells = this.descent.cells;
-    const l0 = cells[at]!;
-    const l1 = cells[at + 1]!;
-    const l2 = cells[at + 2]!;
-    const l3 = cells[at + 3]!;
+  /** Innermost cell: bilinear between the limit points l0..l3 of its four corners. */
+  private evalInner(l0: number, l1: number, l2: number, l3: number, s: number, t: number, scale: number, out: Float64Array): void {
     for (let c = 0; c < 3; c++) {
       const p0 = this.point(l0, c);
       const p1 = this.point(l1, c);
@@ -416,9 +375,23 @@ export class DescentEvaluator {
   /** Exactly on irregular corner k of a split cell: its limit point; chords to the neighbouring corners' limit points, projected onto the exact tangent plane. */
   private evalCorner(base: number, k: number, scale: number, out: Float64Array): void {
     const cells = this.descent.cells;
-    const lk = cells[base + 6 + k]!;
-    const ln = cells[base + 6 + ((k + 1) & 3)]!;
-    const lp = cells[base + 6 + ((k + 3) & 3)]!;
+    const t1 = cells[base + 10 + 2 * k]!;
+    const t2 = cells[base + 11 + 2 * k]!;
+    let nrm: number[] = [0, 0, 0];
+    if (t1 >= 0) {
+      nrm = cross([0, 1, 2].map((c) => this.point(t1, c)), [0, 1, 2].map((c) => this.point(t2, c)));
+      const len = Math.hypot(nrm[0]!, nrm[1]!, nrm[2]!);
+      nrm = len > 0 ? nrm.map((x) => x / len) : [0, 0, 0];
+    }
+    this.cornerSample(cells[base + 6 + k]!, cells[base + 6 + ((k + 1) & 3)]!, cells[base + 6 + ((k + 3) & 3)]!, k, nrm, scale, out);
+  }
+
+  /**
+   * A sample on corner k of a cell: limit point lk; du, dv the chords to the neighbouring
+   * corners' limit points ln (next) and lp (previous), projected onto the tangent plane of the
+   * unit normal nrm (none when it is zero).
+   */
+  private cornerSample(lk: number, ln: number, lp: number, k: number, nrm: number[], scale: number, out: Float64Array): void {
     const du = [0, 0, 0];
     const dv = [0, 0, 0];
     for (let c = 0; c < 3; c++) {
@@ -429,22 +402,13 @@ export class DescentEvaluator {
       dv[c] = scale * (k === 0 ? b : k === 1 ? a : k === 2 ? -b : -a);
       out[c] = this.point(lk, c);
     }
-    const t1 = cells[base + 10 + 2 * k]!;
-    const t2 = cells[base + 11 + 2 * k]!;
-    if (t1 >= 0) {
-      const a = [this.point(t1, 0), this.point(t1, 1), this.point(t1, 2)];
-      const b = [this.point(t2, 0), this.point(t2, 1), this.point(t2, 2)];
-      let n = cross(a, b);
-      const len = Math.hypot(n[0]!, n[1]!, n[2]!);
-      if (len > 0) {
-        n = n.map((x) => x / len);
-        if (dot(cross(du, dv), n) < 0) n = n.map((x) => -x);
-        const pu = dot(du, n);
-        const pv = dot(dv, n);
-        for (let c = 0; c < 3; c++) {
-          du[c] = du[c]! - pu * n[c]!;
-          dv[c] = dv[c]! - pv * n[c]!;
-        }
+    if (nrm[0] !== 0 || nrm[1] !== 0 || nrm[2] !== 0) {
+      if (dot(cross(du, dv), nrm) < 0) nrm = nrm.map((x) => -x);
+      const pu = dot(du, nrm);
+      const pv = dot(dv, nrm);
+      for (let c = 0; c < 3; c++) {
+        du[c] = du[c]! - pu * nrm[c]!;
+        dv[c] = dv[c]! - pv * nrm[c]!;
       }
     }
     for (let c = 0; c < 3; c++) {

@@ -116,15 +116,22 @@ fn evalPatch(pid: u32, s: f32, t: f32, scale: f32) -> Sample {
   let sh = plan[H_PATCH_SHARP] + 4u * pid;
   let cu = curveWeights(s, bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u]));
   let cv = curveWeights(t, bitcast<f32>(plan[sh + 2u]), bitcast<f32>(plan[sh + 3u]));
+  var grid: array<i32, 16>;
+  let base = plan[H_PATCH_POINTS] + 16u * pid;
+  for (var i = 0u; i < 16u; i++) { grid[i] = planI32(base + i); }
+  return patchSum(grid, cu, cv, scale);
+}
+
+// Σ over a 4×4 grid of point ids (−1: beyond an infinitely sharp line, weight zero).
+fn patchSum(grid: array<i32, 16>, cu: Curve, cv: Curve, scale: f32) -> Sample {
   var out: Sample;
   out.position = vec3f(0.0);
   out.du = vec3f(0.0);
   out.dv = vec3f(0.0);
-  let base = plan[H_PATCH_POINTS] + 16u * pid;
   for (var j = 0u; j < 4u; j++) {
     for (var i = 0u; i < 4u; i++) {
-      let g = planI32(base + 4u * j + i);
-      if (g < 0) { continue; } // beyond an infinitely sharp line: its weights are zero
+      let g = grid[4u * j + i];
+      if (g < 0) { continue; }
       let p = point(g);
       out.position += (cv.w[j] * cu.w[i]) * p;
       out.du += (cv.w[j] * cu.dw[i]) * p;
@@ -136,12 +143,8 @@ fn evalPatch(pid: u32, s: f32, t: f32, scale: f32) -> Sample {
   return out;
 }
 
-// Innermost cell: bilinear between the limit points of its four corners (cell words 1..4).
-fn evalInner(c: i32, s: f32, t: f32, scale: f32) -> Sample {
-  let p0 = point(cellWord(c, 1u));
-  let p1 = point(cellWord(c, 2u));
-  let p2 = point(cellWord(c, 3u));
-  let p3 = point(cellWord(c, 4u));
+// Innermost cell: bilinear between the limit points of its four corners.
+fn innerSample(p0: vec3f, p1: vec3f, p2: vec3f, p3: vec3f, s: f32, t: f32, scale: f32) -> Sample {
   var out: Sample;
   out.position = (1.0 - s) * (1.0 - t) * p0 + s * (1.0 - t) * p1 + s * t * p2 + (1.0 - s) * t * p3;
   out.du = scale * ((1.0 - t) * (p1 - p0) + t * (p2 - p3));
@@ -149,12 +152,17 @@ fn evalInner(c: i32, s: f32, t: f32, scale: f32) -> Sample {
   return out;
 }
 
-// Exactly on irregular corner k of a split cell: its limit point; chords to the neighbouring
-// corners' limit points, projected onto the exact tangent plane.
-fn evalCorner(c: i32, k: u32, scale: f32) -> Sample {
-  let lk = point(cellWord(c, 6u + k));
-  let a = point(cellWord(c, 6u + ((k + 1u) & 3u))) - lk;
-  let b = point(cellWord(c, 6u + ((k + 3u) & 3u))) - lk;
+// An inner cell (cell words 1..4: its corners' limit points).
+fn evalInner(c: i32, s: f32, t: f32, scale: f32) -> Sample {
+  return innerSample(point(cellWord(c, 1u)), point(cellWord(c, 2u)), point(cellWord(c, 3u)), point(cellWord(c, 4u)), s, t, scale);
+}
+
+// A sample on corner k of a cell: limit point lk; du, dv the chords to the neighbouring
+// corners' limit points ln (next) and lp (previous), projected onto the tangent plane of the
+// unit normal n (none when it is zero).
+fn cornerSample(lk: vec3f, ln: vec3f, lp: vec3f, k: u32, n0: vec3f, scale: f32) -> Sample {
+  let a = ln - lk;
+  let b = lp - lk;
   // Corner 0: next is +u, prev is +v; corner 1: next is +v, prev is −u; and so on around.
   var du = a;
   var dv = b;
@@ -163,23 +171,30 @@ fn evalCorner(c: i32, k: u32, scale: f32) -> Sample {
   if (k == 3u) { du = b; dv = -a; }
   du *= scale;
   dv *= scale;
-  let t1 = cellWord(c, 10u + 2u * k);
-  let t2 = cellWord(c, 11u + 2u * k);
-  if (t1 >= 0) {
-    var n = cross(point(t1), point(t2));
-    let len = length(n);
-    if (len > 0.0) {
-      n = n / len;
-      if (dot(cross(du, dv), n) < 0.0) { n = -n; }
-      du = du - dot(du, n) * n;
-      dv = dv - dot(dv, n) * n;
-    }
+  var n = n0;
+  if (any(n != vec3f(0.0))) {
+    if (dot(cross(du, dv), n) < 0.0) { n = -n; }
+    du = du - dot(du, n) * n;
+    dv = dv - dot(dv, n) * n;
   }
   var out: Sample;
   out.position = lk;
   out.du = du;
   out.dv = dv;
   return out;
+}
+
+// Exactly on irregular corner k of a split cell: the corner sample, its normal from the exact limit tangents (cell words 10 + 2k, 11 + 2k).
+fn evalCorner(c: i32, k: u32, scale: f32) -> Sample {
+  let t1 = cellWord(c, 10u + 2u * k);
+  let t2 = cellWord(c, 11u + 2u * k);
+  var n = vec3f(0.0);
+  if (t1 >= 0) {
+    let m = cross(point(t1), point(t2));
+    let len = length(m);
+    if (len > 0.0) { n = m / len; }
+  }
+  return cornerSample(point(cellWord(c, 6u + k)), point(cellWord(c, 6u + ((k + 1u) & 3u))), point(cellWord(c, 6u + ((k + 3u) & 3u))), k, n, scale);
 }
 
 // ---- Smooth irregular rings (plan/sectorRing.ts; DescentEvaluator.evalRing and helpers). ----
@@ -245,43 +260,17 @@ fn ringCornerLimit(w: RingView, k0: u32, k: u32, last: u32) -> i32 {
   return i32(w.extra + RING_SECTOR_LIMITS + 4u * sector + 2u * last + select(0u, 1u, m == 2u));
 }
 
-// Innermost ring cell (the last block): bilinear between its corners' limit points (evalInner).
+// Innermost ring cell (the last block): bilinear between its corners' limit points.
 fn ringInner(w: RingView, k0: u32, s: f32, t: f32, scale: f32) -> Sample {
-  let p0 = point(ringCornerLimit(w, k0, 0u, 1u));
-  let p1 = point(ringCornerLimit(w, k0, 1u, 1u));
-  let p2 = point(ringCornerLimit(w, k0, 2u, 1u));
-  let p3 = point(ringCornerLimit(w, k0, 3u, 1u));
-  var out: Sample;
-  out.position = (1.0 - s) * (1.0 - t) * p0 + s * (1.0 - t) * p1 + s * t * p2 + (1.0 - s) * t * p3;
-  out.du = scale * ((1.0 - t) * (p1 - p0) + t * (p2 - p3));
-  out.dv = scale * ((1.0 - s) * (p3 - p0) + s * (p2 - p1));
-  return out;
+  return innerSample(point(ringCornerLimit(w, k0, 0u, 1u)), point(ringCornerLimit(w, k0, 1u, 1u)), point(ringCornerLimit(w, k0, 2u, 1u)), point(ringCornerLimit(w, k0, 3u, 1u)), s, t, scale);
 }
 
-// Exactly on the EV (corner k0) at the first block: as evalCorner, with the ring's stored limit points and normal.
+// Exactly on the EV (corner k0) at the first block: the corner sample with the ring's stored limit points and normal.
 fn ringCorner(w: RingView, k0: u32, scale: f32) -> Sample {
-  let k = k0;
-  let lk = point(ringCornerLimit(w, k0, k, 0u));
-  let a = point(ringCornerLimit(w, k0, (k + 1u) & 3u, 0u)) - lk;
-  let b = point(ringCornerLimit(w, k0, (k + 3u) & 3u, 0u)) - lk;
-  var du = a;
-  var dv = b;
-  if (k == 1u) { du = -b; dv = a; }
-  if (k == 2u) { du = -a; dv = -b; }
-  if (k == 3u) { du = b; dv = -a; }
-  du *= scale;
-  dv *= scale;
-  var n = point(i32(w.extra) + RING_NORMAL_SLOT);
-  if (any(n != vec3f(0.0))) {
-    if (dot(cross(du, dv), n) < 0.0) { n = -n; }
-    du = du - dot(du, n) * n;
-    dv = dv - dot(dv, n) * n;
-  }
-  var out: Sample;
-  out.position = lk;
-  out.du = du;
-  out.dv = dv;
-  return out;
+  let lk = point(ringCornerLimit(w, k0, k0, 0u));
+  let ln = point(ringCornerLimit(w, k0, (k0 + 1u) & 3u, 0u));
+  let lp = point(ringCornerLimit(w, k0, (k0 + 3u) & 3u, 0u));
+  return cornerSample(lk, ln, lp, k0, point(i32(w.extra) + RING_NORMAL_SLOT), scale);
 }
 
 // A ring cell (DescentEvaluator.evalRing): halve toward the EV corner k0 until the sample
@@ -315,24 +304,15 @@ fn evalRing(c: i32, s0: f32, t0: f32, scale0: f32) -> Sample {
     if (quadrantCorner(qx, qy) == k0) { continue; }
     // A regular patch of block + 1: the 4×4 grid around quadrant (qx, qy) of the cell, whose
     // lattice (x, y) is [0, 2]² in the face's frame, in sector coordinates.
-    let cu = bsplineWeights(s);
-    let cv = bsplineWeights(t);
-    out.position = vec3f(0.0);
-    out.du = vec3f(0.0);
-    out.dv = vec3f(0.0);
+    var grid: array<i32, 16>;
     for (var gj = 0; gj < 4; gj++) {
       for (var gi = 0; gi < 4; gi++) {
         let x = i32(qx) - 1 + gi - 2 * ox;
         let y = i32(qy) - 1 + gj - 2 * oy;
-        let p = point(ringAt(w, block + 1u, x * ax + y * ay, x * bx + y * by));
-        out.position += (cv.w[gj] * cu.w[gi]) * p;
-        out.du += (cv.w[gj] * cu.dw[gi]) * p;
-        out.dv += (cv.dw[gj] * cu.w[gi]) * p;
+        grid[4 * gj + gi] = ringAt(w, block + 1u, x * ax + y * ay, x * bx + y * by);
       }
     }
-    out.du *= scale;
-    out.dv *= scale;
-    return out;
+    return patchSum(grid, bsplineWeights(s), bsplineWeights(t), scale);
   }
   return out;
 }
