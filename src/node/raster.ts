@@ -138,7 +138,8 @@ export function encodePng(rgb: Uint8Array, width: number, height: number): Uint8
 }
 
 let crcTable: Uint32Array | undefined;
-function crc32(bytes: Uint8Array): number {
+/** The CRC-32 of PNG chunks (ISO 3309) over bytes[start, end): the encoder here and the decoder (pngDecode.ts). */
+export function crc32(bytes: Uint8Array, start = 0, end = bytes.length): number {
   if (!crcTable) {
     crcTable = new Uint32Array(256);
     for (let n = 0; n < 256; n++) {
@@ -148,6 +149,6 @@ function crc32(bytes: Uint8Array): number {
     }
   }
   let c = 0xffffffff;
-  for (let i = 0; i < bytes.length; i++) c = crcTable[(c ^ bytes[i]!) & 0xff]! ^ (c >>> 8);
+  for (let i = start; i < end; i++) c = crcTable[(c ^ bytes[i]!) & 0xff]! ^ (c >>> 8);
   return (c ^ 0xffffffff) >>> 0;
 }
