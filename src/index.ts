@@ -49,5 +49,6 @@ export {
 export { uploadSurface, markQuadDiagonals, type SurfaceMesh, type UploadedSurface } from './gpu/surface.js';
 export { compileDescent, descentBytes, CellKind, CELL_STRIDE, MAX_MESH_POINTS, type Descent } from './plan/descent.js';
 export { DescentEvaluator } from './eval/descentEval.js';
+export { GpuDisplacement } from './gpu/displacement.js';
 export { GpuSubdivision, type GpuSubdivisionOptions, type PassTimestampWrites, type TessellationSettings, type EncodedTessellation, type AdaptiveTessellationSettings } from './gpu/subdivision.js';
 export { adaptiveFactors, scaleFactors, edgeSampleParam, ADAPTIVE_DEFAULTS, type AdaptiveSettings } from './tess/factors.js';

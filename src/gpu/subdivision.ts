@@ -561,6 +561,17 @@ export class GpuSubdivision {
     return out;
   }
 
+  /**
+   * What GpuDisplacement (displacement.ts) reads after an encode: the plan table, the points,
+   * the scanned per-face offsets, the output vertex buffer, and the last encode's mode, K and
+   * vertex count. Not for other use.
+   * @internal
+   */
+  displacementInputs(): { planTable: GPUBuffer; points: GPUBuffer; faceCounts: GPUBuffer; vertices: GPUBuffer; mode: 'uniform' | 'adaptive'; segments: number; numVertices: number } {
+    this.checkDevice();
+    return { planTable: this.planTable, points: this.points, faceCounts: this.faceCounts, vertices: this.buffers.vertices, mode: this.lastMode, segments: this.lastEncoded.segments, numVertices: this.lastEncoded.vertices };
+  }
+
   /** Frees every buffer. */
   destroy(): void {
     for (const b of [this.points, this.rowOffsets, this.rowSources, this.rowWeights, this.planTable, this.waveUniforms, this.ringUniforms, this.tessUniform, this.faceCounts]) b.destroy();

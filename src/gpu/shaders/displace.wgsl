@@ -1,0 +1,235 @@
+// GPU displacement, position side (src/gpu/displacement.ts; CPU reference: DisplacedEvaluator
+// in src/eval/displacement.ts). Prepended: evaluate.wgsl (bound to the positions' plan),
+// tess-common.wgsl. Two entry points around displace-uv.wgsl's `sampleMap`:
+//
+// 1. `sampleFaces` (one workgroup per face): the (ptex, u, v) at which the uniform
+//    tessellation evaluates each output vertex — the same "who evaluates" rule as
+//    tessellate.wgsl's writeFaces (layout contract: header of src/tess/uniform.ts), so on UV
+//    seams the owner face's sample (and so its UV) decides, as on the CPU.
+// 2. (displace-uv.wgsl `sampleMap` on the UV plan: the map at the UVs of the vertex and of its
+//    four normal-difference neighbours, plus the vector frame's UV coefficients.)
+// 3. `displaceVertices` (one thread per vertex): P' = P + D, D = s·h·N (scalar) or
+//    s·(d.x·T + d.y·B + d.z·N) (vector), and the displaced normal from the central
+//    differences of P' at (u ± h, v), (u, v ± h) (one-sided at ptex edges) as the CPU does; the
+//    smooth part of the difference by the trapezoid rule over the analytic ∂P (float32 keeps
+//    its precision that way; direct differences at ptex corners, where ∂P may be singular).
+
+struct Disp {
+  segments: u32,      // K of the uniform tessellation just encoded
+  numVertices: u32,   // its output vertices
+  vector: u32,        // 1: vector displacement
+  pad0: u32,
+  scale: f32,
+  step: f32,          // the difference step h (DisplacedEvaluator.STEP)
+  width: u32,         // map size (displace-uv.wgsl)
+  height: u32,
+  channels: u32,
+  pad1: u32,
+  pad2: u32,
+  pad3: u32,
+};
+
+@group(0) @binding(0) var<uniform> disp: Disp;
+@group(0) @binding(1) var<storage, read> plan: array<u32>;
+@group(0) @binding(2) var<storage, read> points: array<vec4f>;
+@group(0) @binding(3) var<storage, read> faceCounts: array<vec2u>;   // the tessellation's scanned offsets
+@group(0) @binding(4) var<storage, read_write> vertices: array<f32>; // the tessellation's output: position, normal
+@group(0) @binding(5) var<storage, read_write> samples: array<vec4u>; // per vertex: ptex, u, v (f32 bits)
+@group(0) @binding(6) var<storage, read> mapped: array<f32>;         // per vertex: MAPPED_STRIDE (displace-uv.wgsl)
+
+const MAPPED_STRIDE = 25u;
+
+// --- the uniform layout's "who evaluates" (tessellate.wgsl's cornerPoint … subPoint) ---
+
+struct DPoint {
+  slot: u32,
+  write: bool,
+};
+
+fn dEdgeSection() -> u32 {
+  return plan[H_NUM_USED_VERTICES];
+}
+
+fn dFaceSection() -> u32 {
+  return plan[H_NUM_USED_VERTICES] + plan[H_NUM_USED_EDGES] * (disp.segments - 1u);
+}
+
+fn dCornerPoint(f: u32, o: u32, k: u32) -> DPoint {
+  let v = plan[plan[H_FACE_VERTICES] + o + k];
+  var p: DPoint;
+  p.slot = u32(planI32(plan[H_VERTEX_SLOT] + v));
+  p.write = planI32(plan[H_VERTEX_OWNER] + v) == i32(f);
+  for (var q = 0u; q < k; q++) {
+    if (plan[plan[H_FACE_VERTICES] + o + q] == v) { p.write = false; }
+  }
+  return p;
+}
+
+fn dEdgePoint(f: u32, o: u32, k: u32, tk: u32) -> DPoint {
+  let K = disp.segments;
+  let e = plan[plan[H_FACE_EDGES] + o + k];
+  let corner = plan[plan[H_FACE_VERTICES] + o + k];
+  let s = select(K - tk, tk, plan[plan[H_EDGE_VERTICES] + 2u * e] == corner);
+  var p: DPoint;
+  p.slot = dEdgeSection() + u32(planI32(plan[H_EDGE_RANK] + e)) * (K - 1u) + s - 1u;
+  p.write = planI32(plan[H_EDGE_OWNER] + e) == i32(f);
+  return p;
+}
+
+fn dQuadPoint(f: u32, o: u32, block: u32, i: u32, j: u32) -> DPoint {
+  let K = disp.segments;
+  if (j == 0u && i == 0u) { return dCornerPoint(f, o, 0u); }
+  if (j == 0u && i == K) { return dCornerPoint(f, o, 1u); }
+  if (j == K && i == K) { return dCornerPoint(f, o, 2u); }
+  if (j == K && i == 0u) { return dCornerPoint(f, o, 3u); }
+  if (j == 0u) { return dEdgePoint(f, o, 0u, i); }
+  if (i == K) { return dEdgePoint(f, o, 1u, j); }
+  if (j == K) { return dEdgePoint(f, o, 2u, K - i); }
+  if (i == 0u) { return dEdgePoint(f, o, 3u, K - j); }
+  var p: DPoint;
+  p.slot = block + (i - 1u) + (j - 1u) * (K - 1u);
+  p.write = true;
+  return p;
+}
+
+fn dSubPoint(f: u32, o: u32, n: u32, block: u32, c: u32, i: u32, j: u32) -> DPoint {
+  let K = disp.segments;
+  let M = K / 2u;
+  var p: DPoint;
+  if (i == M && j == M) {
+    p.slot = block;
+    p.write = c == 0u;
+    return p;
+  }
+  if (i == 0u && j == 0u) { return dCornerPoint(f, o, c); }
+  if (j == 0u) { return dEdgePoint(f, o, c, i); }
+  let prev = (c + n - 1u) % n;
+  if (i == 0u) {
+    p = dEdgePoint(f, o, prev, K - j);
+    p.write = p.write && j < M;
+    return p;
+  }
+  if (i == M) {
+    p.slot = block + 1u + c * (M - 1u) + (j - 1u);
+    p.write = true;
+    return p;
+  }
+  if (j == M) {
+    p.slot = block + 1u + prev * (M - 1u) + (i - 1u);
+    p.write = false;
+    return p;
+  }
+  p.slot = block + 1u + n * (M - 1u) + c * (M - 1u) * (M - 1u) + (i - 1u) + (j - 1u) * (M - 1u);
+  p.write = true;
+  return p;
+}
+
+fn putSample(slot: u32, ptex: u32, u: f32, v: f32) {
+  if (slot >= disp.numVertices) { return; }
+  samples[slot] = vec4u(ptex, bitcast<u32>(u), bitcast<u32>(v), 0u);
+}
+
+@compute @workgroup_size(64)
+fn sampleFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index) lid: u32, @builtin(num_workgroups) groups: vec3u) {
+  let f = wid.x + wid.y * groups.x;
+  if (f >= plan[H_NUM_FACES]) { return; }
+  if (faceWord(f, 3u) == 0u) { return; }
+  let o = faceWord(f, 0u);
+  let n = faceWord(f, 1u);
+  let p0 = faceWord(f, 2u);
+  let K = disp.segments;
+  let block = dFaceSection() + faceCounts[f].x;
+  if (n == 4u) {
+    let side = K + 1u;
+    for (var idx = lid; idx < side * side; idx += 64u) {
+      let i = idx % side;
+      let j = idx / side;
+      let p = dQuadPoint(f, o, block, i, j);
+      if (p.write) { putSample(p.slot, p0, f32(i) / f32(K), f32(j) / f32(K)); }
+    }
+    return;
+  }
+  let M = K / 2u;
+  let side = M + 1u;
+  for (var idx = lid; idx < n * side * side; idx += 64u) {
+    let c = idx / (side * side);
+    let r = idx % (side * side);
+    let i = r % side;
+    let j = r / side;
+    let p = dSubPoint(f, o, n, block, c, i, j);
+    if (p.write) { putSample(p.slot, p0 + c, f32(i) / f32(M), f32(j) / f32(M)); }
+  }
+}
+
+// --- displacement ---
+
+// The displacement vector at a limit sample with map values m and frame coefficients ab
+// (T ∝ ab.x·∂P/∂u + ab.y·∂P/∂v, displace-uv.wgsl).
+fn displacement(s: Sample, m: vec3f, ab: vec2f) -> vec3f {
+  let n = s.normal;
+  if (disp.vector == 0u) {
+    return disp.scale * m.x * n;
+  }
+  var t = ab.x * s.du + ab.y * s.dv;
+  t = t - dot(t, n) * n;
+  let len = length(t);
+  t = select(t, t / len, len > 0.0);
+  let b = cross(n, t);
+  return disp.scale * (m.x * t + m.y * b + m.z * n);
+}
+
+fn mappedAt(i: u32, k: u32) -> vec3f {
+  let o = MAPPED_STRIDE * i + 5u * k;
+  return vec3f(mapped[o], mapped[o + 1u], mapped[o + 2u]);
+}
+
+fn frameAt(i: u32, k: u32) -> vec2f {
+  let o = MAPPED_STRIDE * i + 5u * k;
+  return vec2f(mapped[o + 3u], mapped[o + 4u]);
+}
+
+// P(b) − P(a) along one parameter through the centre c (a ≤ c ≤ b): the trapezoid rule over
+// the analytic derivatives (da, dc, db), or the direct difference at a ptex corner.
+fn smoothDelta(pa: Sample, pc: Sample, pb: Sample, da: vec3f, dc: vec3f, db: vec3f, ta: f32, tc: f32, tb: f32, corner: bool) -> vec3f {
+  if (corner) { return pb.position - pa.position; }
+  return 0.5 * (tc - ta) * (da + dc) + 0.5 * (tb - tc) * (dc + db);
+}
+
+@compute @workgroup_size(64)
+fn displaceVertices(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let i = id.x + id.y * groups.x * 64u;
+  if (i >= disp.numVertices) { return; }
+  let q = samples[i];
+  let ptex = q.x;
+  let u = bitcast<f32>(q.y);
+  let v = bitcast<f32>(q.z);
+  let h = disp.step;
+  let u0 = max(0.0, u - h);
+  let u1 = min(1.0, u + h);
+  let v0 = max(0.0, v - h);
+  let v1 = min(1.0, v + h);
+  let sc = evaluatePtex(ptex, u, v);
+  if (!sc.ok) { return; }
+  let su0 = evaluatePtex(ptex, u0, v);
+  let su1 = evaluatePtex(ptex, u1, v);
+  let sv0 = evaluatePtex(ptex, u, v0);
+  let sv1 = evaluatePtex(ptex, u, v1);
+  let corner = (u == 0.0 || u == 1.0) && (v == 0.0 || v == 1.0);
+  let dc = displacement(sc, mappedAt(i, 0u), frameAt(i, 0u));
+  let du0 = displacement(su0, mappedAt(i, 1u), frameAt(i, 1u));
+  let du1 = displacement(su1, mappedAt(i, 2u), frameAt(i, 2u));
+  let dv0 = displacement(sv0, mappedAt(i, 3u), frameAt(i, 3u));
+  let dv1 = displacement(sv1, mappedAt(i, 4u), frameAt(i, 4u));
+  let pu = (smoothDelta(su0, sc, su1, su0.du, sc.du, su1.du, u0, u, u1, corner) + (du1 - du0)) / (u1 - u0);
+  let pv = (smoothDelta(sv0, sc, sv1, sv0.dv, sc.dv, sv1.dv, v0, v, v1, corner) + (dv1 - dv0)) / (v1 - v0);
+  let p = sc.position + dc;
+  let nrm = cross(pu, pv);
+  let len = length(nrm);
+  let nn = select(vec3f(0.0), nrm / len, len > 0.0);
+  vertices[6u * i] = p.x;
+  vertices[6u * i + 1u] = p.y;
+  vertices[6u * i + 2u] = p.z;
+  vertices[6u * i + 3u] = nn.x;
+  vertices[6u * i + 4u] = nn.y;
+  vertices[6u * i + 5u] = nn.z;
+}

@@ -1,0 +1,110 @@
+/**
+ * Displacement on the GPU (src/gpu/displacement.ts): after the uniform tessellation, the
+ * displaced positions and normals equal DisplacedEvaluator's on the CPU index for index
+ * (scalar and vector maps; a cube with UV seams and valence-3 corners), positions within float32 rounding of the diagonal, normals within 0.05°
+ * away from ptex corners (there: one-sided differences in float32 where the limit's ptex
+ * derivatives vanish at extraordinary vertices; documented bound).
+ */
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { afterAll, beforeAll, describe, expect, test } from 'vitest';
+import { type DisplacementMap, DisplacedEvaluator } from '../../src/eval/displacement.js';
+import { LimitEvaluator } from '../../src/eval/limit.js';
+import { UVEvaluator, buildUVPlan } from '../../src/eval/uv.js';
+import { GpuDisplacement } from '../../src/gpu/displacement.js';
+import { GpuSubdivision } from '../../src/gpu/subdivision.js';
+import { parseObj } from '../../src/mesh/obj.js';
+import { buildPlan } from '../../src/plan/plan.js';
+import { tessellateUniform } from '../../src/tess/uniform.js';
+import { buildTopology } from '../../src/topology/build.js';
+import { NO_GPU, expectNoGpuErrors, testDevice } from './device.js';
+
+const shapes = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes', 'opensubdiv');
+const TAU = 2 * Math.PI;
+
+export function proceduralMap(R: number, channels: 1 | 3): DisplacementMap {
+  const data = new Float32Array(R * R * channels);
+  for (let y = 0; y < R; y++) {
+    for (let x = 0; x < R; x++) {
+      const U = (x + 0.5) / R;
+      const V = 1 - (y + 0.5) / R;
+      const h = 0.5 + 0.5 * Math.sin(3 * TAU * U) * Math.cos(2 * TAU * V);
+      data.set(channels === 1 ? [h] : [0.3 * Math.cos(TAU * V), 0.3 * Math.sin(2 * TAU * U), h], (y * R + x) * channels);
+    }
+  }
+  return { width: R, height: R, channels, data };
+}
+
+let device: GPUDevice;
+beforeAll(async () => {
+  if (NO_GPU) return;
+  device = (await testDevice()).device;
+});
+afterAll(() => device?.destroy());
+
+describe.skipIf(NO_GPU)('GPU displacement = DisplacedEvaluator', () => {
+  const cases: [string, number, boolean][] = [
+    ['catmark_cube.obj', 6, false],
+    ['catmark_cube.obj', 4, true],
+  ];
+  test.each(cases)('%s, K = %d, vector %s', async (name, K, vector) => {
+    const file = join(shapes, name);
+    const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
+    const plan = buildPlan(cage);
+    const base = buildTopology(cage).level;
+    const map = proceduralMap(64, vector ? 3 : 1);
+    const scale = process.env.SCALE ? Number(process.env.SCALE) : 0.15;
+    const t0 = performance.now();
+    const cpu = tessellateUniform(plan, base, new DisplacedEvaluator(new LimitEvaluator(plan, cage.positions), new UVEvaluator(cage), map, { scale, vector }), K);
+    const cpuMs = performance.now() - t0;
+    const { uv, plan: uvPlan } = buildUVPlan(cage);
+    const mesh = new GpuSubdivision(device, plan, base);
+    const uvGpu = new GpuSubdivision(device, uvPlan, buildTopology(uv.cage).level);
+    const disp = new GpuDisplacement(device, mesh, uvGpu, map, { scale, vector });
+    try {
+      const t = await expectNoGpuErrors(device, async () => {
+        mesh.setCage(cage.positions);
+        uvGpu.setCage(uv.cage.positions);
+        const enc = device.createCommandEncoder();
+        mesh.encode(enc, { segments: K });
+        uvGpu.encode(enc, { segments: K });
+        disp.encode(enc);
+        device.queue.submit([enc.finish()]);
+        return mesh.readTessellation();
+      });
+      expect(Array.from(t.triangles)).toEqual(Array.from(cpu.triangles));
+      expect(t.positions.length).toBe(cpu.positions.length);
+      let lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+      for (let i = 0; i < cpu.positions.length; i++) {
+        lo[i % 3] = Math.min(lo[i % 3]!, cpu.positions[i]!);
+        hi[i % 3] = Math.max(hi[i % 3]!, cpu.positions[i]!);
+      }
+      const diag = Math.hypot(hi[0]! - lo[0]!, hi[1]! - lo[1]!, hi[2]! - lo[2]!);
+      let perr = 0, nerr = 0, cornerErr = 0, moved = 0;
+      for (let i = 0; i < cpu.positions.length / 3; i++) {
+        let dot = 0;
+        for (let c = 0; c < 3; c++) {
+          perr = Math.max(perr, Math.abs(t.positions[3 * i + c]! - cpu.positions[3 * i + c]!));
+          dot += t.normals[3 * i + c]! * cpu.normals[3 * i + c]!;
+        }
+        const e = Math.acos(Math.min(1, dot)) * 180 / Math.PI;
+        // Samples on ptex corners (on quads: the cage vertices): one-sided differences where the
+        // limit's derivatives vanish (extraordinary vertices), float32 loses digits there.
+        if (i < mesh.layout.numUsedVertices) cornerErr = Math.max(cornerErr, e);
+        else nerr = Math.max(nerr, e);
+      }
+      // The displacement really moved the surface (vs the smooth one).
+      const smooth = tessellateUniform(plan, base, new LimitEvaluator(plan, cage.positions), K);
+      for (let i = 0; i < smooth.positions.length; i++) moved = Math.max(moved, Math.abs(smooth.positions[i]! - t.positions[i]!));
+      console.log(`${name} K=${K} ${vector ? 'vector' : 'scalar'}: ${cpu.positions.length / 3} vertices, position error ${(perr / diag).toExponential(2)} × diagonal, normal error ${nerr.toFixed(4)}° (at ptex corners ${cornerErr.toFixed(3)}°), moved ${moved.toFixed(3)} (CPU ${cpuMs.toFixed(0)} ms)`);
+      if (!process.env.SCALE) expect(moved).toBeGreaterThan(0.05);
+      expect(perr / diag).toBeLessThan(2e-6);
+      expect(nerr).toBeLessThan(0.05);
+      expect(cornerErr).toBeLessThan(vector ? 15 : 1.5);
+    } finally {
+      disp.destroy();
+      mesh.destroy();
+      uvGpu.destroy();
+    }
+  }, 120_000);
+});
