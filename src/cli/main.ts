@@ -24,8 +24,9 @@ import { type Camera, type Vec3, bounds, frameCamera, parseCamera, viewProjectio
 import { ADAPTIVE_DEFAULTS, adaptiveFactors } from '../tess/factors.js';
 import { type AdaptiveFactors, tessellateAdaptive } from '../tess/adaptive.js';
 import { type UVTessellation, tessellateUVAdaptive, tessellateUVUniform } from '../tess/uv.js';
-import { buildUVPlan } from '../eval/uv.js';
-import { DisplacedEvaluator } from '../eval/displacement.js';
+import { type UVPlan, buildUVPlan } from '../eval/uv.js';
+import { DisplacedEvaluator, type DisplacementMap, type DisplacementOptions } from '../eval/displacement.js';
+import { GpuDisplacement } from '../gpu/displacement.js';
 import { loadDisplacementMap } from '../node/displacementMap.js';
 import { buildUVCage, hasUVs, parseFaceVarying, refineUV } from '../refine/faceVarying.js';
 import { type NodeDevice, requestNodeDevice } from '../node/gpu.js';
@@ -62,18 +63,20 @@ commands:
                                        boundaries|all or 0..5; default: the file's tag, else
                                        corners-plus1)
          [--displacement MAP.png|MAP.pfm [--displacement-scale S] [--vector]]
-                                       the limit surface displaced (CPU) by the map at the
-                                       limit UVs: along the normal, or --vector in the
-                                       tangent frame (RGB, 2v−1 for PNG); adaptive factors
-                                       see the displaced surface
+                                       the limit surface displaced by the map at the limit
+                                       UVs (GPU for --segments, CPU for --adaptive): along
+                                       the normal, or --vector in the tangent frame (RGB,
+                                       2v−1 for PNG); adaptive factors see the displacement
   render IN.obj -o OUT.png [--size WxH] [--segments K | --adaptive [--error-px E]]
          [--wireframe] [--color shaded|regions|factors|normals|uv|texture]
          [--texture IMAGE.png] [--uv-interpolation MODE]
+         [--displacement MAP.png|MAP.pfm [--displacement-scale S] [--vector]]
          [--camera eye=x,y,z,target=x,y,z,fov=deg] [--force]
                                        a picture of the limit surface (WebGPU); without a
                                        camera it frames the model; uv: a checkerboard in
                                        the cage's limit UVs, texture: IMAGE.png (8/16-bit
-                                       grey/RGB/RGBA) mapped by them
+                                       grey/RGB/RGBA) mapped by them; --displacement: the
+                                       displaced surface (GPU, uniform K) and its normals
   demo [--out DIR] [--level N]         refine the built-in cages, tessellate their limit surfaces, report
   help                                 this text
   version                              the version
@@ -316,6 +319,31 @@ async function gpuTessellation(device: GPUDevice, cage: Cage, plan: Plan, K: num
   return { gpu, mesh: await gpu.readTessellation(), segments: r.segments };
 }
 
+/**
+ * Uniform tessellation displaced on the GPU: the positions' and the UV cage's GpuSubdivision
+ * (the UV one's output is the UV index stream), then GpuDisplacement, then the output read back.
+ */
+async function gpuDisplacedTessellation(device: GPUDevice, cage: Cage, plan: Plan, uvp: UVPlan, K: number, map: DisplacementMap, opts: DisplacementOptions) {
+  const gpu = new GpuSubdivision(device, plan, buildTopology(cage).level);
+  const uvGpu = new GpuSubdivision(device, uvp.plan, buildTopology(uvp.uv.cage).level);
+  const disp = new GpuDisplacement(device, gpu, uvGpu, map, opts);
+  gpu.setCage(cage.positions);
+  uvGpu.setCage(uvp.uv.cage.positions);
+  const enc = device.createCommandEncoder();
+  const r = gpu.encode(enc, { segments: K });
+  const ru = uvGpu.encode(enc, { segments: r.segments || K });
+  disp.encode(enc);
+  device.queue.submit([enc.finish()]);
+  if (r.segments !== K) console.error(`ccsubdiv: warning: the output for ${K} segments does not fit this device; used ${r.segments}`);
+  if (ru.segments !== r.segments) throw new CcError('limit', `the UVs for ${r.segments} segments do not fit this device; use fewer --segments`);
+  const destroy = () => {
+    disp.destroy();
+    uvGpu.destroy();
+    gpu.destroy();
+  };
+  return { gpu, uvGpu, mesh: await gpu.readTessellation(), uvMesh: await uvGpu.readTessellation(), segments: r.segments, destroy };
+}
+
 /** --adaptive's view: --size WxH (default 1024x768), --camera (framed from the limit surface's bounds), --error-px. */
 function adaptiveView(args: Args, box: { min: Vec3; max: Vec3 }) {
   const { width, height } = parseSize(str(args, 'size') ?? '1024x768');
@@ -346,7 +374,7 @@ async function cmdTessellate(argv: string[]): Promise<void> {
   const displacementFile = str(args, 'displacement');
   if (displacementFile === undefined) for (const k of ['displacement-scale', 'vector']) if (args.options.has(k)) throw new UsageError(`--${k} needs --displacement MAP`);
   if (displacementFile !== undefined && !hasUVs(cage)) throw new CcError('option', `--displacement needs texture coordinates, and ${input} has no vt with per-corner indices`);
-  if (displacementFile !== undefined && backend === 'gpu') throw new UsageError('--displacement runs on the CPU: leave out --backend gpu');
+  if (displacementFile !== undefined && backend === 'gpu' && adaptive) throw new UsageError('--adaptive with --displacement runs on the CPU: leave out --backend gpu');
   const wantUVs = hasUVs(cage) && (!args.options.has('no-uvs') || displacementFile !== undefined);
   if (!hasUVs(cage) && uvMode !== undefined) throw new UsageError(`--uv-interpolation needs a cage with texture coordinates (${input} has none)`);
   const uvp = wantUVs ? buildUVPlan(cage, { ...(uvMode ? { mode: uvMode } : {}), file: input }) : null;
@@ -359,6 +387,7 @@ async function cmdTessellate(argv: string[]): Promise<void> {
   // Displacement (CPU): the limit surface moved by the map at the limit UVs; the tessellators and the adaptive factors see the displaced surface.
   let surface: Pick<LimitEvaluator, 'evaluate'> = evaluator;
   let displacementNote = '';
+  let displaced: { map: DisplacementMap; opts: DisplacementOptions } | null = null;
   if (displacementFile !== undefined) {
     const vector = args.options.has('vector');
     const sc = str(args, 'displacement-scale');
@@ -368,10 +397,11 @@ async function cmdTessellate(argv: string[]): Promise<void> {
     const t = new Float64Array(12);
     const uvSamples = { evaluate: (p: number, u: number, v: number, out: Float64Array) => { const ok = uvLimit!.evaluate(p, u, v, t); out[0] = t[0]!; out[1] = t[1]!; out[2] = t[3]!; out[3] = t[4]!; out[4] = t[6]!; out[5] = t[7]!; return ok; } };
     surface = new DisplacedEvaluator(evaluator, uvSamples, map, { scale, vector });
+    displaced = { map, opts: { scale, vector } };
     displacementNote = `, displaced by ${displacementFile} (${vector ? 'vector' : 'scalar'}, scale ${scale})`;
-    if (backend === undefined) console.error('ccsubdiv: displacement: tessellating on the CPU');
+    if (backend === undefined && adaptive) console.error('ccsubdiv: adaptive displacement: tessellating on the CPU');
   }
-  const nd = backend === 'cpu' || displacementFile !== undefined ? null : await cliDevice(backend === 'gpu');
+  const nd = backend === 'cpu' || (displacementFile !== undefined && adaptive) ? null : await cliDevice(backend === 'gpu');
   const t0 = performance.now();
   let mesh: Tessellation;
   let segments = K;
@@ -379,28 +409,38 @@ async function cmdTessellate(argv: string[]): Promise<void> {
   if (nd) {
     console.error(`ccsubdiv: tessellating on the GPU: ${nd.adapterName}`);
     try {
-      const r = await gpuTessellation(nd.device, cage, plan, K);
-      mesh = r.mesh;
-      segments = r.segments;
-      what = `${segments} segments per ptex face`;
-      if (adaptive) {
-        const view = adaptiveView(args, bounds(mesh.positions.length ? mesh.positions : cage.positions));
-        const enc = nd.device.createCommandEncoder();
-        r.gpu.encodeAdaptive(enc, { viewProjection: view.viewProjection, eye: view.camera.eye, width: view.width, height: view.height, errorPx: view.errorPx });
-        nd.device.queue.submit([enc.finish()]);
-        const stats = await r.gpu.readStats();
-        if (stats.overflow) throw new CcError('limit', `the adaptive tessellation (${stats.triangles} triangles) does not fit the triangle budget; raise --error-px`);
-        mesh = await r.gpu.readTessellation();
-        what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
-        // UVs for the GPU's factors (the CPU mirror is index for index the same tessellation).
-        if (uvp) uvOut = cpuUVs(await r.gpu.readFactors(), segments, buildTopology(cage).level);
-      } else if (uvp) {
-        // The UV cage through the same GPU passes: a second GpuSubdivision over the UV plan.
-        const u = await gpuTessellation(nd.device, uvp.uv.cage, uvp.plan, segments);
-        u.gpu.destroy();
-        uvOut = { uvs: Float64Array.from({ length: (u.mesh.positions.length / 3) * 2 }, (_, i) => u.mesh.positions[3 * (i >> 1) + (i & 1)]!), uvTriangles: u.mesh.triangles };
+      if (displaced) {
+        // Displacement on the GPU (GpuDisplacement): the same OBJ as the CPU's DisplacedEvaluator.
+        const d = await gpuDisplacedTessellation(nd.device, cage, plan, uvp!, K, displaced.map, displaced.opts);
+        d.destroy();
+        mesh = d.mesh;
+        segments = d.segments;
+        what = `${segments} segments per ptex face`;
+        uvOut = { uvs: Float64Array.from({ length: (d.uvMesh.positions.length / 3) * 2 }, (_, i) => d.uvMesh.positions[3 * (i >> 1) + (i & 1)]!), uvTriangles: d.uvMesh.triangles };
+      } else {
+        const r = await gpuTessellation(nd.device, cage, plan, K);
+        mesh = r.mesh;
+        segments = r.segments;
+        what = `${segments} segments per ptex face`;
+        if (adaptive) {
+          const view = adaptiveView(args, bounds(mesh.positions.length ? mesh.positions : cage.positions));
+          const enc = nd.device.createCommandEncoder();
+          r.gpu.encodeAdaptive(enc, { viewProjection: view.viewProjection, eye: view.camera.eye, width: view.width, height: view.height, errorPx: view.errorPx });
+          nd.device.queue.submit([enc.finish()]);
+          const stats = await r.gpu.readStats();
+          if (stats.overflow) throw new CcError('limit', `the adaptive tessellation (${stats.triangles} triangles) does not fit the triangle budget; raise --error-px`);
+          mesh = await r.gpu.readTessellation();
+          what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
+          // UVs for the GPU's factors (the CPU mirror is index for index the same tessellation).
+          if (uvp) uvOut = cpuUVs(await r.gpu.readFactors(), segments, buildTopology(cage).level);
+        } else if (uvp) {
+          // The UV cage through the same GPU passes: a second GpuSubdivision over the UV plan.
+          const u = await gpuTessellation(nd.device, uvp.uv.cage, uvp.plan, segments);
+          u.gpu.destroy();
+          uvOut = { uvs: Float64Array.from({ length: (u.mesh.positions.length / 3) * 2 }, (_, i) => u.mesh.positions[3 * (i >> 1) + (i & 1)]!), uvTriangles: u.mesh.triangles };
+        }
+        r.gpu.destroy();
       }
-      r.gpu.destroy();
     } finally {
       nd.device.destroy();
     }
@@ -440,7 +480,7 @@ async function cmdTessellate(argv: string[]): Promise<void> {
 }
 
 async function cmdRender(argv: string[]): Promise<void> {
-  const args = parseArgs(argv, ['segments', 'o', 'output', 'size', 'color', 'camera', 'boundary', 'creasing', 'triangles', 'error-px', 'texture', 'uv-interpolation'], ['force', 'wireframe', 'adaptive']);
+  const args = parseArgs(argv, ['segments', 'o', 'output', 'size', 'color', 'camera', 'boundary', 'creasing', 'triangles', 'error-px', 'texture', 'uv-interpolation', 'displacement', 'displacement-scale'], ['force', 'wireframe', 'adaptive', 'vector']);
   const input = oneInput(args, 'render');
   const out = str(args, 'o') ?? str(args, 'output');
   if (out === undefined) throw new UsageError('render needs an output file: -o OUT.png');
@@ -452,7 +492,19 @@ async function cmdRender(argv: string[]): Promise<void> {
   const { width, height } = parseSize(str(args, 'size') ?? '1024x768');
   const camera: Partial<Camera> = str(args, 'camera') !== undefined ? parseCamera(str(args, 'camera')!) : {};
   const { cage, plan } = loadPlan(input, args);
-  const needUVs = colorMode === 'uv' || colorMode === 'texture';
+  const displacementFile = str(args, 'displacement');
+  if (displacementFile === undefined) for (const k of ['displacement-scale', 'vector']) if (args.options.has(k)) throw new UsageError(`--${k} needs --displacement MAP`);
+  if (displacementFile !== undefined && !hasUVs(cage)) throw new CcError('option', `--displacement needs texture coordinates, and ${input} has no vt with per-corner indices`);
+  if (displacementFile !== undefined && args.options.has('adaptive')) throw new UsageError('render: --displacement draws a uniform tessellation (--segments); --adaptive with displacement is `tessellate --adaptive` on the CPU');
+  let displaced: { map: DisplacementMap; opts: DisplacementOptions } | null = null;
+  if (displacementFile !== undefined) {
+    const sc = str(args, 'displacement-scale');
+    const scale = sc === undefined ? 1 : Number(sc);
+    if (!Number.isFinite(scale) || sc === '') throw new UsageError(`--displacement-scale must be a number, got '${sc}'`);
+    const vector = args.options.has('vector');
+    displaced = { map: loadDisplacementMap(displacementFile, vector), opts: { scale, vector } };
+  }
+  const needUVs = colorMode === 'uv' || colorMode === 'texture' || displaced !== null;
   if (needUVs && !hasUVs(cage)) throw new CcError('option', `--color ${colorMode} needs texture coordinates, and ${input} has no vt with per-corner indices`);
   if (!needUVs && args.options.has('uv-interpolation')) throw new UsageError('--uv-interpolation needs --color uv or texture (or --texture)');
   const uvModeName = str(args, 'uv-interpolation');
@@ -466,7 +518,8 @@ async function cmdRender(argv: string[]): Promise<void> {
     const adaptive = args.options.has('adaptive');
     if (adaptive && args.options.has('segments')) throw new UsageError('--segments and --adaptive exclude each other');
     if (!adaptive && args.options.has('error-px')) throw new UsageError('--error-px needs --adaptive');
-    const { gpu, mesh } = await gpuTessellation(nd.device, cage, plan, adaptive ? 2 : segments);
+    const dt = displaced ? await gpuDisplacedTessellation(nd.device, cage, plan, uvp!, segments, displaced.map, displaced.opts) : null;
+    const { gpu, mesh } = dt ?? (await gpuTessellation(nd.device, cage, plan, adaptive ? 2 : segments));
     const box = mesh.positions.length ? bounds(mesh.positions) : bounds(cage.positions);
     let triangles = mesh.triangles.length / 3;
     let what = `${segments} segments`;
@@ -483,7 +536,11 @@ async function cmdRender(argv: string[]): Promise<void> {
     // UVs: a second GpuSubdivision over the UV cage's plan (fixed K), or the CPU's UV tessellation for the GPU's adaptive factors.
     let uvBuffers: { uvs?: GPUBuffer; uvIndices?: GPUBuffer; uvStride?: number } = {};
     let uvDestroy = () => {};
-    if (uvp) {
+    if (dt) {
+      uvBuffers = { uvs: dt.uvGpu.buffers.vertices, uvIndices: dt.uvGpu.buffers.indices, uvStride: 6 };
+      uvDestroy = () => dt.destroy();
+      what += `, displaced by ${displacementFile} (${displaced!.opts.vector ? 'vector' : 'scalar'}, scale ${displaced!.opts.scale})`;
+    } else if (uvp) {
       if (adaptive) {
         const uvBase = buildTopology(uvp.uv.cage).level;
         const t = tessellateUVAdaptive(uvp.plan, uvBase, new LimitEvaluator(uvp.plan, uvp.uv.cage.positions), buildTopology(cage).level, await gpu.readFactors());
@@ -499,7 +556,7 @@ async function cmdRender(argv: string[]): Promise<void> {
     }
     const png = await renderToPng(nd.device, { ...gpu.buffers, ...uvBuffers, bounds: box }, { width, height, camera, wireframe: args.options.has('wireframe'), colorMode, ...(texture ? { texture } : {}) });
     uvDestroy();
-    gpu.destroy();
+    if (!dt) gpu.destroy();
     writeTextFile(out, png, { force: args.options.has('force'), protect: [input] });
     console.log(`${out}: ${width}×${height}, ${triangles} triangles (${what}, ${(performance.now() - t0).toFixed(0)} ms on ${nd.adapterName})`);
   } finally {

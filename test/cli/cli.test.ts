@@ -412,9 +412,9 @@ describe('tessellate', () => {
     const data = new Float32Array(R * R).map((_, i) => 0.05 * Math.sin((2 * Math.PI * 4 * (i % R)) / R) * Math.sin((2 * Math.PI * 4 * Math.floor(i / R)) / R));
     writeFileSync(join(tmp, 'bumps.pfm'), encodePfm({ width: R, height: R, channels: 1, data }));
     const out = join(tmp, 'cube-disp.obj');
-    const r = cli('tessellate', CATMARK_CUBE, '--segments', '8', '-o', out, '--displacement', 'bumps.pfm', '--displacement-scale', '2');
+    const r = cli('tessellate', CATMARK_CUBE, '--segments', '8', '-o', out, '--displacement', 'bumps.pfm', '--displacement-scale', '2', '--backend', 'cpu');
     expect(r.status).toBe(0);
-    expect(errLines(r)).toEqual(['ccsubdiv: displacement: tessellating on the CPU']);
+    expect(r.stderr).toBe('');
     const text = readFileSync(out, 'utf8');
     expect(text.split('\n')[0]).toContain('displaced by bumps.pfm (scalar, scale 2)');
     expect(cli('tessellate', CATMARK_CUBE, '--segments', '8', '-o', 'cube-flat8.obj', '--backend', 'cpu').status).toBe(0);
@@ -429,7 +429,8 @@ describe('tessellate', () => {
     expect(count(['--displacement', 'bumps.pfm', '--displacement-scale', '2'])).toBeGreaterThan(count([]));
     expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--vector'), 2)).toContain('--displacement');
     expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--displacement', 'bumps.pfm', '--vector'), 1)).toContain('3 channels');
-    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--displacement', 'bumps.pfm', '--backend', 'gpu'), 2)).toContain('CPU');
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--adaptive', '-o', 'x.obj', '--displacement', 'bumps.pfm', '--backend', 'gpu'), 2)).toContain('CPU');
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--backend', 'cpu', '--displacement', 'missing-map.pfm'), 1)).toContain('missing-map.pfm');
     writeFileSync(join(tmp, 'plain2.obj'), writeObj(cubeCage()));
     expect(expectOneLineFailure(cli('tessellate', 'plain2.obj', '--segments', '2', '-o', 'x.obj', '--displacement', 'bumps.pfm'), 1)).toContain('texture coordinates');
   });
@@ -483,6 +484,31 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
     let maxUV = 0;
     for (let i = 0; i < a.uvs!.length; i++) maxUV = Math.max(maxUV, Math.abs(a.uvs![i]! - b.uvs![i]!));
     expect(maxUV).toBeLessThan(1e-6);
+  });
+  it.skipIf(skip)('tessellate --displacement on the GPU: the same OBJ as --backend cpu (9 digits); render --displacement', async () => {
+    const { encodePfm } = await import('../../src/node/displacementMap.js');
+    const R = 32;
+    const data = new Float32Array(R * R).map((_, i) => 0.05 * Math.sin((2 * Math.PI * 4 * (i % R)) / R) * Math.sin((2 * Math.PI * 4 * Math.floor(i / R)) / R));
+    writeFileSync(join(tmp, 'bumps-gpu.pfm'), encodePfm({ width: R, height: R, channels: 1, data }));
+    const args = ['--segments', '4', '--displacement', 'bumps-gpu.pfm', '--displacement-scale', '2'];
+    const gpu = cli('tessellate', CATMARK_CUBE, '-o', 'cube-disp-gpu.obj', ...args);
+    expect(gpu.status).toBe(0);
+    expect(errLines(gpu)).toEqual([expect.stringMatching(/^ccsubdiv: tessellating on the GPU: \S/)]);
+    expect(cli('tessellate', CATMARK_CUBE, '-o', 'cube-disp-cpu.obj', '--backend', 'cpu', ...args).status).toBe(0);
+    const a = parseObj(readFileSync(join(tmp, 'cube-disp-gpu.obj'), 'utf8')).cage;
+    const b = parseObj(readFileSync(join(tmp, 'cube-disp-cpu.obj'), 'utf8')).cage;
+    expect(Array.from(a.faceVertices)).toEqual(Array.from(b.faceVertices));
+    expect(Array.from(a.faceUVs!)).toEqual(Array.from(b.faceUVs!));
+    let max = 0;
+    for (let i = 0; i < a.positions.length; i++) max = Math.max(max, Math.abs(a.positions[i]! - b.positions[i]!));
+    expect(max).toBeLessThan(1e-5);
+    const r = cli('render', CATMARK_CUBE, '-o', 'cube-disp.png', '--size', '48x48', ...args);
+    expect(r.status).toBe(0);
+    expect(r.stdout).toContain('displaced by bumps-gpu.pfm');
+    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--displacement', 'nowhere.png'), 1)).toContain('nowhere.png');
+    writeFileSync(join(tmp, 'plain3.obj'), writeObj(cubeCage()));
+    expect(expectOneLineFailure(cli('render', 'plain3.obj', '-o', 'x.png', '--displacement', 'bumps-gpu.pfm'), 1)).toContain('texture coordinates');
+    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--vector'), 2)).toContain('--displacement');
   });
   it.skipIf(skip)('render --color uv, --texture: textured pictures; clear errors without vt or with a clashing --color', () => {
     const r = cli('render', CATMARK_CUBE, '-o', 'cube-uv.png', '--size', '48x48', '--segments', '2', '--color', 'uv');
