@@ -108,3 +108,71 @@ describe.skipIf(NO_GPU)('GPU displacement = DisplacedEvaluator', () => {
     }
   }, 120_000);
 });
+
+/** Covered pixels of the CPU raster (every non-white pixel) and of the GPU's black-on-white 4× MSAA image (render.test.ts). */
+const cpuMask = (rgb: Uint8Array) => Float64Array.from({ length: rgb.length / 3 }, (_, i) => (Math.min(rgb[3 * i]!, rgb[3 * i + 1]!, rgb[3 * i + 2]!) < 255 ? 1 : 0));
+const gpuCoverage = (rgb: Uint8Array) =>
+  Float64Array.from({ length: rgb.length / 3 }, (_, i) => {
+    const v = Math.min(rgb[3 * i]!, rgb[3 * i + 1]!, rgb[3 * i + 2]!);
+    return v < 96 ? 1 : v < 160 ? 0.5 : 0;
+  });
+function iou(a: Float64Array, b: Float64Array): number {
+  let inter = 0, union = 0;
+  for (let i = 0; i < a.length; i++) {
+    inter += Math.min(a[i]!, b[i]!);
+    union += Math.max(a[i]!, b[i]!);
+  }
+  return inter / union;
+}
+
+describe.skipIf(NO_GPU)('displaced render vs a dense CPU reference render', () => {
+  test('catmark_cube, strong scalar bumps: GPU K = 8 vs CPU DisplacedEvaluator K = 24, same camera', async () => {
+    const { SurfaceRenderer } = await import('../../src/gpu/render.js');
+    const { frameCamera } = await import('../../src/gpu/camera.js');
+    const { rasterize } = await import('../../src/node/raster.js');
+    const { decodePng } = await import('./device.js');
+    const W = 96, H = 72;
+    const file = join(shapes, 'catmark_cube.obj');
+    const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
+    const plan = buildPlan(cage);
+    const base = buildTopology(cage).level;
+    const map = proceduralMap(64, 1);
+    const scale = 0.3;
+    const dense = tessellateUniform(plan, base, new DisplacedEvaluator(new LimitEvaluator(plan, cage.positions), new UVEvaluator(cage), map, { scale }), 24);
+    const { uv, plan: uvPlan } = buildUVPlan(cage);
+    const mesh = new GpuSubdivision(device, plan, base);
+    const uvGpu = new GpuSubdivision(device, uvPlan, buildTopology(uv.cage).level);
+    const disp = new GpuDisplacement(device, mesh, uvGpu, map, { scale });
+    const black = new SurfaceRenderer(device, { width: W, height: H, material: [0, 0, 0] });
+    try {
+      let lo = [Infinity, Infinity, Infinity] as [number, number, number], hi = [-Infinity, -Infinity, -Infinity] as [number, number, number];
+      for (let i = 0; i < dense.positions.length; i++) {
+        lo[i % 3] = Math.min(lo[i % 3]!, dense.positions[i]!);
+        hi[i % 3] = Math.max(hi[i % 3]!, dense.positions[i]!);
+      }
+      const camera = frameCamera(lo, hi, W, H, { eye: [2.2, 1.5, 2.8] });
+      const cpu = cpuMask(decodePng(rasterize(dense.positions, dense.normals, dense.triangles, { width: W, height: H, eye: camera.eye, target: camera.target, fovDeg: camera.fovDeg })).rgb);
+      const draw = async (displaced: boolean) => {
+        mesh.setCage(cage.positions);
+        uvGpu.setCage(uv.cage.positions);
+        const enc = device.createCommandEncoder();
+        mesh.encode(enc, { segments: 8 });
+        uvGpu.encode(enc, { segments: 8 });
+        if (displaced) disp.encode(enc);
+        device.queue.submit([enc.finish()]);
+        black.render({ ...mesh.buffers }, { camera }, {});
+        return gpuCoverage(await black.readPixels());
+      };
+      const withDisp = iou(await draw(true), cpu);
+      const without = iou(await draw(false), cpu);
+      console.log(`displaced render: coverage IoU ${withDisp.toFixed(4)} against the CPU reference (undisplaced GPU render: ${without.toFixed(4)})`);
+      expect(withDisp).toBeGreaterThan(0.95);
+      expect(without).toBeLessThan(withDisp - 0.03);
+    } finally {
+      black.destroy();
+      disp.destroy();
+      mesh.destroy();
+      uvGpu.destroy();
+    }
+  }, 120_000);
+});
