@@ -62,7 +62,7 @@ commands:
                                        none|corners-only|corners-plus1|corners-plus2|
                                        boundaries|all or 0..5; default: the file's tag, else
                                        corners-plus1)
-         [--displacement MAP.png|MAP.pfm [--displacement-scale S] [--vector]]
+         [--displacement MAP.png|MAP.pfm [--displacement-scale S] [--displacement-mid M] [--vector]]
                                        the limit surface displaced by the map at the limit
                                        UVs (GPU for --segments, CPU for --adaptive): along
                                        the normal, or --vector in the tangent frame (RGB,
@@ -70,7 +70,7 @@ commands:
   render IN.obj -o OUT.png [--size WxH] [--segments K | --adaptive [--error-px E]]
          [--wireframe] [--color shaded|regions|factors|normals|uv|texture]
          [--texture IMAGE.png] [--uv-interpolation MODE]
-         [--displacement MAP.png|MAP.pfm [--displacement-scale S] [--vector]]
+         [--displacement MAP.png|MAP.pfm [--displacement-scale S] [--displacement-mid M] [--vector]]
          [--camera eye=x,y,z,target=x,y,z,fov=deg] [--force]
                                        a picture of the limit surface (WebGPU); without a
                                        camera it frames the model; uv: a checkerboard in
@@ -298,6 +298,26 @@ function cmdLimit(argv: string[]): void {
   }
 }
 
+/** --displacement MAP [--displacement-scale S] [--displacement-mid M] [--vector]: the map and options, or null without --displacement. */
+function displacementArgs(args: Args): { file: string; map: DisplacementMap; opts: DisplacementOptions & { scale: number; vector: boolean } } | null {
+  const file = str(args, 'displacement');
+  if (file === undefined) {
+    for (const k of ['displacement-scale', 'displacement-mid', 'vector']) if (args.options.has(k)) throw new UsageError(`--${k} needs --displacement MAP`);
+    return null;
+  }
+  const number = (name: string, fallback: number) => {
+    const v = str(args, name);
+    const x = v === undefined ? fallback : Number(v);
+    if (!Number.isFinite(x) || v === '') throw new UsageError(`--${name} must be a number, got '${v}'`);
+    return x;
+  };
+  const scale = number('displacement-scale', 1);
+  const mid = number('displacement-mid', 0);
+  const vector = args.options.has('vector');
+  if (vector && args.options.has('displacement-mid')) throw new UsageError('--displacement-mid is for scalar maps (vector PNG maps are 2v − 1 already)');
+  return { file, map: loadDisplacementMap(file, vector), opts: { scale, vector, ...(mid !== 0 ? { mid } : {}) } };
+}
+
 /** A WebGPU device for the CLI, or null when there is none and the caller may fall back. */
 async function cliDevice(required: boolean): Promise<NodeDevice | null> {
   try {
@@ -356,7 +376,7 @@ function adaptiveView(args: Args, box: { min: Vec3; max: Vec3 }) {
 }
 
 async function cmdTessellate(argv: string[]): Promise<void> {
-  const args = parseArgs(argv, ['segments', 'o', 'output', 'boundary', 'creasing', 'triangles', 'backend', 'error-px', 'camera', 'size', 'uv-interpolation', 'displacement', 'displacement-scale'], ['force', 'adaptive', 'no-uvs', 'vector']);
+  const args = parseArgs(argv, ['segments', 'o', 'output', 'boundary', 'creasing', 'triangles', 'backend', 'error-px', 'camera', 'size', 'uv-interpolation', 'displacement', 'displacement-scale', 'displacement-mid'], ['force', 'adaptive', 'no-uvs', 'vector']);
   const input = oneInput(args, 'tessellate');
   const out = str(args, 'o') ?? str(args, 'output');
   if (out === undefined) throw new UsageError('tessellate needs an output file: -o OUT.obj (or -o - for standard output)');
@@ -372,7 +392,7 @@ async function cmdTessellate(argv: string[]): Promise<void> {
   const uvModeName = str(args, 'uv-interpolation');
   const uvMode = uvModeName === undefined ? undefined : parseFaceVarying(uvModeName);
   const displacementFile = str(args, 'displacement');
-  if (displacementFile === undefined) for (const k of ['displacement-scale', 'vector']) if (args.options.has(k)) throw new UsageError(`--${k} needs --displacement MAP`);
+  if (displacementFile === undefined) displacementArgs(args);
   if (displacementFile !== undefined && !hasUVs(cage)) throw new CcError('option', `--displacement needs texture coordinates, and ${input} has no vt with per-corner indices`);
   if (displacementFile !== undefined && backend === 'gpu' && adaptive) throw new UsageError('--adaptive with --displacement runs on the CPU: leave out --backend gpu');
   const wantUVs = hasUVs(cage) && (!args.options.has('no-uvs') || displacementFile !== undefined);
@@ -389,16 +409,13 @@ async function cmdTessellate(argv: string[]): Promise<void> {
   let displacementNote = '';
   let displaced: { map: DisplacementMap; opts: DisplacementOptions } | null = null;
   if (displacementFile !== undefined) {
-    const vector = args.options.has('vector');
-    const sc = str(args, 'displacement-scale');
-    const scale = sc === undefined ? 1 : Number(sc);
-    if (!Number.isFinite(scale) || sc === '') throw new UsageError(`--displacement-scale must be a number, got '${sc}'`);
-    const map = loadDisplacementMap(displacementFile, vector);
+    const { map, opts } = displacementArgs(args)!;
+    const { scale, vector } = opts;
     const t = new Float64Array(12);
     const uvSamples = { evaluate: (p: number, u: number, v: number, out: Float64Array) => { const ok = uvLimit!.evaluate(p, u, v, t); out[0] = t[0]!; out[1] = t[1]!; out[2] = t[3]!; out[3] = t[4]!; out[4] = t[6]!; out[5] = t[7]!; return ok; } };
-    surface = new DisplacedEvaluator(evaluator, uvSamples, map, { scale, vector });
-    displaced = { map, opts: { scale, vector } };
-    displacementNote = `, displaced by ${displacementFile} (${vector ? 'vector' : 'scalar'}, scale ${scale})`;
+    surface = new DisplacedEvaluator(evaluator, uvSamples, map, opts);
+    displaced = { map, opts };
+    displacementNote = `, displaced by ${displacementFile} (${vector ? 'vector' : 'scalar'}, scale ${scale}${opts.mid !== undefined ? `, mid ${opts.mid}` : ''})`;
     if (backend === undefined && adaptive) console.error('ccsubdiv: adaptive displacement: tessellating on the CPU');
   }
   const nd = backend === 'cpu' || (displacementFile !== undefined && adaptive) ? null : await cliDevice(backend === 'gpu');
@@ -480,7 +497,7 @@ async function cmdTessellate(argv: string[]): Promise<void> {
 }
 
 async function cmdRender(argv: string[]): Promise<void> {
-  const args = parseArgs(argv, ['segments', 'o', 'output', 'size', 'color', 'camera', 'boundary', 'creasing', 'triangles', 'error-px', 'texture', 'uv-interpolation', 'displacement', 'displacement-scale'], ['force', 'wireframe', 'adaptive', 'vector']);
+  const args = parseArgs(argv, ['segments', 'o', 'output', 'size', 'color', 'camera', 'boundary', 'creasing', 'triangles', 'error-px', 'texture', 'uv-interpolation', 'displacement', 'displacement-scale', 'displacement-mid'], ['force', 'wireframe', 'adaptive', 'vector']);
   const input = oneInput(args, 'render');
   const out = str(args, 'o') ?? str(args, 'output');
   if (out === undefined) throw new UsageError('render needs an output file: -o OUT.png');
@@ -493,17 +510,9 @@ async function cmdRender(argv: string[]): Promise<void> {
   const camera: Partial<Camera> = str(args, 'camera') !== undefined ? parseCamera(str(args, 'camera')!) : {};
   const { cage, plan } = loadPlan(input, args);
   const displacementFile = str(args, 'displacement');
-  if (displacementFile === undefined) for (const k of ['displacement-scale', 'vector']) if (args.options.has(k)) throw new UsageError(`--${k} needs --displacement MAP`);
   if (displacementFile !== undefined && !hasUVs(cage)) throw new CcError('option', `--displacement needs texture coordinates, and ${input} has no vt with per-corner indices`);
   if (displacementFile !== undefined && args.options.has('adaptive')) throw new UsageError('render: --displacement draws a uniform tessellation (--segments); --adaptive with displacement is `tessellate --adaptive` on the CPU');
-  let displaced: { map: DisplacementMap; opts: DisplacementOptions } | null = null;
-  if (displacementFile !== undefined) {
-    const sc = str(args, 'displacement-scale');
-    const scale = sc === undefined ? 1 : Number(sc);
-    if (!Number.isFinite(scale) || sc === '') throw new UsageError(`--displacement-scale must be a number, got '${sc}'`);
-    const vector = args.options.has('vector');
-    displaced = { map: loadDisplacementMap(displacementFile, vector), opts: { scale, vector } };
-  }
+  const displaced = displacementArgs(args);
   const needUVs = colorMode === 'uv' || colorMode === 'texture' || displaced !== null;
   if (needUVs && !hasUVs(cage)) throw new CcError('option', `--color ${colorMode} needs texture coordinates, and ${input} has no vt with per-corner indices`);
   if (!needUVs && args.options.has('uv-interpolation')) throw new UsageError('--uv-interpolation needs --color uv or texture (or --texture)');
@@ -539,7 +548,7 @@ async function cmdRender(argv: string[]): Promise<void> {
     if (dt) {
       uvBuffers = { uvs: dt.uvGpu.buffers.vertices, uvIndices: dt.uvGpu.buffers.indices, uvStride: 6 };
       uvDestroy = () => dt.destroy();
-      what += `, displaced by ${displacementFile} (${displaced!.opts.vector ? 'vector' : 'scalar'}, scale ${displaced!.opts.scale})`;
+      what += `, displaced by ${displacementFile} (${displaced!.opts.vector ? 'vector' : 'scalar'}, scale ${displaced!.opts.scale}${displaced!.opts.mid !== undefined ? `, mid ${displaced!.opts.mid}` : ''})`;
     } else if (uvp) {
       if (adaptive) {
         const uvBase = buildTopology(uvp.uv.cage).level;

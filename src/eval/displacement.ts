@@ -2,7 +2,7 @@
  * Displaced limit surfaces (issue 9, items 3–5; CPU): the limit surface moved by a map looked
  * up at the limit UVs (src/eval/uv.ts) —
  *
- * - scalar: P' = P + s·h(U, V)·N, N the unit limit normal;
+ * - scalar: P' = P + s·(h(U, V) − mid)·N, N the unit limit normal (mid 0 unless given);
  * - vector (tangent space): P' = P + s·(d.x·T + d.y·B + d.z·N), with T the unit tangent along
  *   the texture's U (∂P/∂U from the position and UV derivatives, made orthogonal to N) and
  *   B = N × T — the convention of tangent-space vector displacement maps.
@@ -33,6 +33,11 @@ export interface DisplacementOptions {
   scale?: number;
   /** Vector displacement in the tangent frame (3-channel map); default scalar along the normal. */
   vector?: boolean;
+  /**
+   * Scalar maps: the map value of no displacement, subtracted before scaling (default 0; 0.5
+   * for 8/16-bit exports with a mid-grey zero, such as ZBrush's Mid 0.5). Not used by vector maps.
+   */
+  mid?: number;
 }
 
 /** Bilinear sample of channel c..c+n of `map` at texture coordinates (U, V) into out[0..n). */
@@ -66,6 +71,7 @@ export function validateDisplacementMap(map: DisplacementMap, vector: boolean): 
 export class DisplacedEvaluator {
   readonly scale: number;
   readonly vector: boolean;
+  readonly mid: number;
   private readonly s = new Float64Array(12);
   private readonly t = new Float64Array(6);
   private readonly m = new Float64Array(4);
@@ -75,6 +81,12 @@ export class DisplacedEvaluator {
   private readonly d = new Float64Array(3);
   /** Step of the normal's central differences, in ptex units. */
   static readonly STEP = 1e-4;
+  /**
+   * The step at ptex corners (cage vertices, n-gon centres, edge midpoints of non-quads), where
+   * the differences are one-sided and the limit's derivatives may vanish (extraordinary
+   * vertices): larger, so float32 (the GPU's GpuDisplacement) keeps enough digits of them.
+   */
+  static readonly CORNER_STEP = 2e-3;
 
   constructor(
     readonly positions: Pick<LimitEvaluator, 'evaluate'>,
@@ -84,6 +96,8 @@ export class DisplacedEvaluator {
   ) {
     this.scale = opts.scale ?? 1;
     this.vector = opts.vector ?? false;
+    this.mid = opts.mid ?? 0;
+    if (!Number.isFinite(this.mid)) throw new CcError('option', `displacement mid-level must be a finite number, got ${this.mid}`);
     if (!Number.isFinite(this.scale)) throw new CcError('option', `displacement scale must be a finite number, got ${this.scale}`);
     validateDisplacementMap(map, this.vector);
   }
@@ -98,7 +112,7 @@ export class DisplacedEvaluator {
     sampleMap(this.map, T[0]!, T[1]!, m, this.vector ? 3 : 1);
     const nx = S[9]!, ny = S[10]!, nz = S[11]!;
     if (!this.vector) {
-      const h = this.scale * m[0]!;
+      const h = this.scale * (m[0]! - this.mid);
       p[0] = S[0]! + h * nx;
       p[1] = S[1]! + h * ny;
       p[2] = S[2]! + h * nz;
@@ -138,7 +152,7 @@ export class DisplacedEvaluator {
       out.fill(NaN);
       return false;
     }
-    const h = DisplacedEvaluator.STEP;
+    const h = (u === 0 || u === 1) && (v === 0 || v === 1) ? DisplacedEvaluator.CORNER_STEP : DisplacedEvaluator.STEP;
     const u0 = Math.max(0, u - h), u1 = Math.min(1, u + h);
     const v0 = Math.max(0, v - h), v1 = Math.min(1, v + h);
     this.point(ptex, u0, v, a);

@@ -34,6 +34,7 @@ function grid(groups: number): [number, number] {
 
 export class GpuDisplacement {
   readonly vector: boolean;
+  readonly mid: number;
   private scaleValue: number;
   private readonly mapBuffer: GPUBuffer;
   private readonly uniform: GPUBuffer;
@@ -60,6 +61,8 @@ export class GpuDisplacement {
   ) {
     this.vector = opts.vector ?? false;
     this.scaleValue = opts.scale ?? 1;
+    this.mid = opts.mid ?? 0;
+    if (!Number.isFinite(this.mid)) throw new CcError('option', `displacement mid-level must be a finite number, got ${this.mid}`);
     if (!Number.isFinite(this.scaleValue)) throw new CcError('option', `displacement scale must be a finite number, got ${this.scaleValue}`);
     validateDisplacementMap(map, this.vector);
     if (uv.plan.ptexDepth.length !== mesh.plan.ptexDepth.length) {
@@ -110,6 +113,8 @@ export class GpuDisplacement {
     f[4] = this.scaleValue;
     f[5] = DisplacedEvaluator.STEP;
     w.set([this.width, this.height, this.channels], 6);
+    f[9] = this.mid;
+    f[10] = DisplacedEvaluator.CORNER_STEP;
     this.device.queue.writeBuffer(this.uniform, 0, data);
     const bind = (pipeline: GPUComputePipeline, entries: [number, GPUBuffer][]) =>
       this.device.createBindGroup({ layout: pipeline.getBindGroupLayout(0), entries: entries.map(([binding, buffer]) => ({ binding, resource: { buffer } })) });

@@ -509,6 +509,10 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
     writeFileSync(join(tmp, 'plain3.obj'), writeObj(cubeCage()));
     expect(expectOneLineFailure(cli('render', 'plain3.obj', '-o', 'x.png', '--displacement', 'bumps-gpu.pfm'), 1)).toContain('texture coordinates');
     expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--vector'), 2)).toContain('--displacement');
+    const mid = cli('tessellate', CATMARK_CUBE, '-o', 'cube-disp-mid.obj', '--backend', 'cpu', ...args, '--displacement-mid', '0.5');
+    expect(mid.status).toBe(0);
+    expect(readFileSync(join(tmp, 'cube-disp-mid.obj'), 'utf8').split('\n')[0]).toContain('scale 2, mid 0.5');
+    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--displacement', 'bumps-gpu.pfm', '--displacement-mid', 'half'), 2)).toContain('--displacement-mid');
   });
   it.skipIf(skip)('render --color uv, --texture: textured pictures; clear errors without vt or with a clashing --color', () => {
     const r = cli('render', CATMARK_CUBE, '-o', 'cube-uv.png', '--size', '48x48', '--segments', '2', '--color', 'uv');

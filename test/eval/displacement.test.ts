@@ -56,7 +56,9 @@ describe('displacement vs the exact displaced surface', () => {
   const R = 256;
   const bound = (2 * (0.25 * TAU * TAU)) / (8 * R * R); // Δ²/8 · (|h_UU| + |h_VV|)
   const samples: [number, number, number][] = [];
-  for (let k = 0; k < 400; k++) samples.push([k % 16, ((k * 0.618034) % 1 + 1) % 1, ((k * 0.414214) % 1 + 1) % 1]);
+  // From k = 1: k = 0 is ptex 0's corner (0, 0), the grid's valence-2 boundary corner, where
+  // ∂P/∂u ∥ ∂P/∂v (a singular point of the limit surface): no normal to compare there.
+  for (let k = 1; k <= 400; k++) samples.push([k % 16, ((k * 0.618034) % 1 + 1) % 1, ((k * 0.414214) % 1 + 1) % 1]);
 
   it('the flat grid: limit UV = limit xy (so the exact surface is known)', () => {
     const P = new Float64Array(12);

@@ -1,9 +1,11 @@
 /**
  * Displacement on the GPU (src/gpu/displacement.ts): after the uniform tessellation, the
  * displaced positions and normals equal DisplacedEvaluator's on the CPU index for index
- * (scalar and vector maps; a cube with UV seams and valence-3 corners), positions within float32 rounding of the diagonal, normals within 0.05°
- * away from ptex corners (there: one-sided differences in float32 where the limit's ptex
- * derivatives vanish at extraordinary vertices; documented bound).
+ * (scalar with mid-level 0.5 and vector maps; a cube with UV seams and valence-3 corners):
+ * positions within float32 rounding of the diagonal, normals within 0.05° away from ptex
+ * corners and 0.5° on them (one-sided differences, step DisplacedEvaluator.CORNER_STEP, where
+ * the limit's ptex derivatives vanish at extraordinary vertices: float32 keeps fewer digits).
+ * And a displaced GPU render covers the pixels of a dense CPU reference render of the same view.
  */
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -43,11 +45,11 @@ beforeAll(async () => {
 afterAll(() => device?.destroy());
 
 describe.skipIf(NO_GPU)('GPU displacement = DisplacedEvaluator', () => {
-  const cases: [string, number, boolean][] = [
-    ['catmark_cube.obj', 6, false],
-    ['catmark_cube.obj', 4, true],
+  const cases: [string, number, boolean, number][] = [
+    ['catmark_cube.obj', 6, false, 0.5],
+    ['catmark_cube.obj', 4, true, 0],
   ];
-  test.each(cases)('%s, K = %d, vector %s', async (name, K, vector) => {
+  test.each(cases)('%s, K = %d, vector %s, mid %d', async (name, K, vector, mid) => {
     const file = join(shapes, name);
     const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
     const plan = buildPlan(cage);
@@ -55,12 +57,12 @@ describe.skipIf(NO_GPU)('GPU displacement = DisplacedEvaluator', () => {
     const map = proceduralMap(64, vector ? 3 : 1);
     const scale = process.env.SCALE ? Number(process.env.SCALE) : 0.15;
     const t0 = performance.now();
-    const cpu = tessellateUniform(plan, base, new DisplacedEvaluator(new LimitEvaluator(plan, cage.positions), new UVEvaluator(cage), map, { scale, vector }), K);
+    const cpu = tessellateUniform(plan, base, new DisplacedEvaluator(new LimitEvaluator(plan, cage.positions), new UVEvaluator(cage), map, { scale, vector, mid }), K);
     const cpuMs = performance.now() - t0;
     const { uv, plan: uvPlan } = buildUVPlan(cage);
     const mesh = new GpuSubdivision(device, plan, base);
     const uvGpu = new GpuSubdivision(device, uvPlan, buildTopology(uv.cage).level);
-    const disp = new GpuDisplacement(device, mesh, uvGpu, map, { scale, vector });
+    const disp = new GpuDisplacement(device, mesh, uvGpu, map, { scale, vector, mid });
     try {
       const t = await expectNoGpuErrors(device, async () => {
         mesh.setCage(cage.positions);
@@ -88,8 +90,8 @@ describe.skipIf(NO_GPU)('GPU displacement = DisplacedEvaluator', () => {
           dot += t.normals[3 * i + c]! * cpu.normals[3 * i + c]!;
         }
         const e = Math.acos(Math.min(1, dot)) * 180 / Math.PI;
-        // Samples on ptex corners (on quads: the cage vertices): one-sided differences where the
-        // limit's derivatives vanish (extraordinary vertices), float32 loses digits there.
+        // Samples on ptex corners (on quads: the cage vertices): one-sided differences, step
+        // DisplacedEvaluator.CORNER_STEP, where the limit's derivatives vanish (extraordinary vertices).
         if (i < mesh.layout.numUsedVertices) cornerErr = Math.max(cornerErr, e);
         else nerr = Math.max(nerr, e);
       }
@@ -100,7 +102,7 @@ describe.skipIf(NO_GPU)('GPU displacement = DisplacedEvaluator', () => {
       if (!process.env.SCALE) expect(moved).toBeGreaterThan(0.05);
       expect(perr / diag).toBeLessThan(2e-6);
       expect(nerr).toBeLessThan(0.05);
-      expect(cornerErr).toBeLessThan(vector ? 15 : 1.5);
+      expect(cornerErr).toBeLessThan(0.5);
     } finally {
       disp.destroy();
       mesh.destroy();

@@ -19,8 +19,8 @@ struct Disp {
   width: u32,
   height: u32,
   channels: u32,
-  pad1: u32,
-  pad2: u32,
+  mid: f32,            // scalar maps: the value of no displacement
+  cornerStep: f32,     // the step at ptex corners (DisplacedEvaluator.CORNER_STEP)
   pad3: u32,
 };
 
@@ -98,12 +98,12 @@ fn sampleMap(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) 
   let ptex = q.x;
   let u = bitcast<f32>(q.y);
   let v = bitcast<f32>(q.z);
-  let h = disp.step;
+  let corner = (u == 0.0 || u == 1.0) && (v == 0.0 || v == 1.0);
+  let h = select(disp.step, disp.cornerStep, corner);
   let u0 = max(0.0, u - h);
   let u1 = min(1.0, u + h);
   let v0 = max(0.0, v - h);
   let v1 = min(1.0, v + h);
-  let corner = (u == 0.0 || u == 1.0) && (v == 0.0 || v == 1.0);
   let sc = evaluatePtex(ptex, u, v);
   let su0 = evaluatePtex(ptex, u0, v);
   let su1 = evaluatePtex(ptex, u1, v);

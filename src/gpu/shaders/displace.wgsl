@@ -8,7 +8,7 @@
 //    seams the owner face's sample (and so its UV) decides, as on the CPU.
 // 2. (displace-uv.wgsl `sampleMap` on the UV plan: the map at the UVs of the vertex and of its
 //    four normal-difference neighbours, plus the vector frame's UV coefficients.)
-// 3. `displaceVertices` (one thread per vertex): P' = P + D, D = s·h·N (scalar) or
+// 3. `displaceVertices` (one thread per vertex): P' = P + D, D = s·(h − mid)·N (scalar) or
 //    s·(d.x·T + d.y·B + d.z·N) (vector), and the displaced normal from the central
 //    differences of P' at (u ± h, v), (u, v ± h) (one-sided at ptex edges) as the CPU does; the
 //    smooth part of the difference by the trapezoid rule over the analytic ∂P (float32 keeps
@@ -24,8 +24,8 @@ struct Disp {
   width: u32,         // map size (displace-uv.wgsl)
   height: u32,
   channels: u32,
-  pad1: u32,
-  pad2: u32,
+  mid: f32,            // scalar maps: the value of no displacement
+  cornerStep: f32,     // the step at ptex corners (DisplacedEvaluator.CORNER_STEP)
   pad3: u32,
 };
 
@@ -168,7 +168,7 @@ fn sampleFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_inde
 fn displacement(s: Sample, m: vec3f, ab: vec2f) -> vec3f {
   let n = s.normal;
   if (disp.vector == 0u) {
-    return disp.scale * m.x * n;
+    return disp.scale * (m.x - disp.mid) * n;
   }
   var t = ab.x * s.du + ab.y * s.dv;
   t = t - dot(t, n) * n;
@@ -203,7 +203,8 @@ fn displaceVertices(@builtin(global_invocation_id) id: vec3u, @builtin(num_workg
   let ptex = q.x;
   let u = bitcast<f32>(q.y);
   let v = bitcast<f32>(q.z);
-  let h = disp.step;
+  let corner = (u == 0.0 || u == 1.0) && (v == 0.0 || v == 1.0);
+  let h = select(disp.step, disp.cornerStep, corner);
   let u0 = max(0.0, u - h);
   let u1 = min(1.0, u + h);
   let v0 = max(0.0, v - h);
@@ -214,7 +215,6 @@ fn displaceVertices(@builtin(global_invocation_id) id: vec3u, @builtin(num_workg
   let su1 = evaluatePtex(ptex, u1, v);
   let sv0 = evaluatePtex(ptex, u, v0);
   let sv1 = evaluatePtex(ptex, u, v1);
-  let corner = (u == 0.0 || u == 1.0) && (v == 0.0 || v == 1.0);
   let dc = displacement(sc, mappedAt(i, 0u), frameAt(i, 0u));
   let du0 = displacement(su0, mappedAt(i, 1u), frameAt(i, 1u));
   let du1 = displacement(su1, mappedAt(i, 2u), frameAt(i, 2u));
