@@ -71,7 +71,7 @@ const plan = buildPlan(cage);
 const base = buildTopology(cage).level;
 const uvp = buildUVPlan(cage);
 const rows = [];
-const REPS = 7;
+const REPS = 9;
 for (const K of [4, 8]) {
   for (const vector of [false, true]) {
     const map = vector ? maps.swirl : maps.bumps;
@@ -119,5 +119,5 @@ const table = [
 ].join('\n');
 console.log(table);
 if (writeDoc) {
-  replaceSection(join(root, 'docs', 'benchmarks.md'), 'Displacement (bench/displacement.mjs)', `Big Guy (1 450 faces, bilinear UV mode of the file), 512² maps, on ${nd.adapterName} — CPU emulation of a GPU, so the GPU columns compare passes with each other, not with hardware; medians of ${REPS} frames (wall clock, submit to onSubmittedWorkDone), one run, commit ${commitOf(root)}. The CPU columns are one run of the float64 tessellator, smooth and displaced.\n\n${table}`);
+  replaceSection(join(root, 'docs', 'benchmarks.md'), 'Displacement (bench/displacement.mjs)', `Big Guy (1 450 faces; its UVs in the default face-varying mode), 512² maps, on ${nd.adapterName} — CPU emulation of a GPU, so the GPU columns compare passes with each other, not with hardware; medians of ${REPS} frames (wall clock, submit to onSubmittedWorkDone), one run, commit ${commitOf(root)}. The CPU columns are one run of the float64 tessellator, smooth and displaced.\n\n${table}`);
 }

@@ -86,7 +86,7 @@ export class DisplacedEvaluator {
    * the differences are one-sided and the limit's derivatives may vanish (extraordinary
    * vertices): larger, so float32 (the GPU's GpuDisplacement) keeps enough digits of them.
    */
-  static readonly CORNER_STEP = 2e-3;
+  static readonly CORNER_STEP = 1e-2;
 
   constructor(
     readonly positions: Pick<LimitEvaluator, 'evaluate'>,

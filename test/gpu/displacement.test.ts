@@ -3,7 +3,7 @@
  * displaced positions and normals equal DisplacedEvaluator's on the CPU index for index
  * (scalar with mid-level 0.5 and vector maps; a cube with UV seams and valence-3 corners):
  * positions within float32 rounding of the diagonal, normals within 0.05° away from ptex
- * corners and 0.5° on them (one-sided differences, step DisplacedEvaluator.CORNER_STEP, where
+ * corners and 0.1° on them (one-sided differences, step DisplacedEvaluator.CORNER_STEP, where
  * the limit's ptex derivatives vanish at extraordinary vertices: float32 keeps fewer digits).
  * And a displaced GPU render covers the pixels of a dense CPU reference render of the same view.
  */
@@ -102,7 +102,7 @@ describe.skipIf(NO_GPU)('GPU displacement = DisplacedEvaluator', () => {
       if (!process.env.SCALE) expect(moved).toBeGreaterThan(0.05);
       expect(perr / diag).toBeLessThan(2e-6);
       expect(nerr).toBeLessThan(0.05);
-      expect(cornerErr).toBeLessThan(0.5);
+      expect(cornerErr).toBeLessThan(0.1);
     } finally {
       disp.destroy();
       mesh.destroy();
