@@ -5,7 +5,9 @@
  * positions within float32 rounding of the diagonal, normals within 0.05° away from ptex
  * corners and 0.1° on them (one-sided differences, step DisplacedEvaluator.CORNER_STEP, where
  * the limit's ptex derivatives vanish at extraordinary vertices: float32 keeps fewer digits).
- * And a displaced GPU render covers the pixels of a dense CPU reference render of the same view.
+ * And a displaced GPU render covers the pixels of a dense CPU reference render of the same view;
+ * on a flat grid (exact displaced surface known) the GPU's vertices lie on it within the
+ * bilinear raster's bound, its normals within the raster's slope error.
  */
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -172,6 +174,74 @@ describe.skipIf(NO_GPU)('displaced render vs a dense CPU reference render', () =
       expect(without).toBeLessThan(withDisp - 0.03);
     } finally {
       black.destroy();
+      disp.destroy();
+      mesh.destroy();
+      uvGpu.destroy();
+    }
+  }, 120_000);
+});
+
+describe.skipIf(NO_GPU)('GPU displaced vertices on the exact displaced surface', () => {
+  test('flat grid (limit = plane z = 0, limit UV = xy), K = 8: P + s·h(U, V)·N and the height field normal', async () => {
+    const { makeCage } = await import('../../src/mesh/cage.js');
+    const n = 4;
+    const pos: number[] = [];
+    const uvs: number[] = [];
+    for (let j = 0; j <= n; j++) for (let i = 0; i <= n; i++) pos.push(i / n, j / n, 0), uvs.push(i / n, j / n);
+    const faces: number[][] = [];
+    for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) faces.push([j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i]);
+    const cage = makeCage(pos, faces, { faceVarying: 'none' });
+    cage.uvs = Float64Array.from(uvs);
+    cage.faceUVs = Uint32Array.from(faces.flat());
+    const h = (U: number, V: number) => 0.5 + 0.25 * Math.sin(TAU * U) * Math.cos(TAU * V);
+    const hU = (U: number, V: number) => 0.25 * TAU * Math.cos(TAU * U) * Math.cos(TAU * V);
+    const hV = (U: number, V: number) => -0.25 * TAU * Math.sin(TAU * U) * Math.sin(TAU * V);
+    const R = 256;
+    const data = new Float32Array(R * R);
+    for (let y = 0; y < R; y++) for (let x = 0; x < R; x++) data[y * R + x] = h((x + 0.5) / R, 1 - (y + 0.5) / R);
+    const s = 0.3;
+    const plan = buildPlan(cage);
+    const base = buildTopology(cage).level;
+    const { uv, plan: uvPlan } = buildUVPlan(cage);
+    const mesh = new GpuSubdivision(device, plan, base);
+    const uvGpu = new GpuSubdivision(device, uvPlan, buildTopology(uv.cage).level);
+    const disp = new GpuDisplacement(device, mesh, uvGpu, { width: R, height: R, channels: 1, data }, { scale: s });
+    try {
+      mesh.setCage(cage.positions);
+      uvGpu.setCage(uv.cage.positions);
+      const enc = device.createCommandEncoder();
+      mesh.encode(enc, { segments: 8 });
+      uvGpu.encode(enc, { segments: 8 });
+      disp.encode(enc);
+      device.queue.submit([enc.finish()]);
+      const t = await mesh.readTessellation();
+      const smooth = await (async () => {
+        const e = device.createCommandEncoder();
+        mesh.encode(e, { segments: 8 });
+        device.queue.submit([e.finish()]);
+        return mesh.readTessellation();
+      })();
+      // The grid's corner cage vertices (one face): ∂P/∂u ∥ ∂P/∂v there, no normal to compare.
+      const faceCount = new Map<number, number>();
+      for (const v of base.faceVertices) faceCount.set(v, (faceCount.get(v) ?? 0) + 1);
+      const singular = new Set<number>();
+      for (const [v, c] of faceCount) if (c === 1) singular.add(mesh.layout.vertexSlot[v]!);
+      const bound = (2 * (0.25 * TAU * TAU)) / (8 * R * R); // bilinear raster: Δ²/8 · (|h_UU| + |h_VV|)
+      let perr = 0, ndeg = 0;
+      for (let i = 0; i < t.positions.length / 3; i++) {
+        const X = smooth.positions[3 * i]!, Y = smooth.positions[3 * i + 1]!;
+        perr = Math.max(perr, Math.abs(t.positions[3 * i]! - X), Math.abs(t.positions[3 * i + 1]! - Y), Math.abs(t.positions[3 * i + 2]! - s * h(X, Y)));
+        if (singular.has(i)) continue;
+        const e = [-s * hU(X, Y), -s * hV(X, Y), 1];
+        const len = Math.hypot(e[0]!, e[1]!, e[2]!);
+        const dot = (t.normals[3 * i]! * e[0]! + t.normals[3 * i + 1]! * e[1]! + t.normals[3 * i + 2]! * e[2]!) / len;
+        ndeg = Math.max(ndeg, (Math.acos(Math.min(1, dot)) * 180) / Math.PI);
+      }
+      const slopeDeg = ((s * 0.25 * TAU * TAU) / R) * (180 / Math.PI);
+      console.log(`exact displaced surface: GPU position error ${perr.toExponential(2)} (raster bound ${(s * bound).toExponential(2)}), normal error ${ndeg.toFixed(3)}° (raster slope bound ${slopeDeg.toFixed(3)}°)`);
+      expect(perr).toBeLessThan(s * bound + 1e-6);
+      expect(ndeg).toBeLessThan(slopeDeg + 0.05);
+    } finally {
       disp.destroy();
       mesh.destroy();
       uvGpu.destroy();
