@@ -14,6 +14,7 @@ import {
   type ColorMode,
   type Descent,
   FaceKind,
+  GpuDisplacement,
   GpuSubdivision,
   type Level,
   type Plan,
@@ -21,17 +22,11 @@ import {
   bounds,
   buildPlan,
   buildTopology,
-  DisplacedEvaluator,
   type DisplacementMap,
-  LimitEvaluator,
-  type UploadedSurface,
   buildUVPlan,
   compileDescent,
   mapFromRgba,
   parsePfm,
-  tessellateUVUniform,
-  tessellateUniform,
-  uploadSurface,
   hasUVs,
   numFaces,
   numVertices,
@@ -232,7 +227,7 @@ async function reload(): Promise<void> {
     if (textureImage) gpu.renderer.setTexture(textureImage.rgba, textureImage.width, textureImage.height);
     subdivision = null;
     uvSubdivision = null;
-    displaced = null; // its buffers belonged to the lost device
+    gpuDisplacement = null; // its buffers belonged to the lost device
     if (model) installModel(model, await createSubdivision(model), false);
     lost = false;
     dirty = true;
@@ -267,8 +262,10 @@ let subdivision: GpuSubdivision | null = null;
 let uvSubdivision: GpuSubdivision | null = null;
 /** The displacement map as opened: float values (PFM) or an 8-bit image. */
 let displacementSource: { pfm: DisplacementMap } | { rgba: Uint8Array; width: number; height: number } | null = null;
-/** The displaced surface of the current model, K, scale and map (CPU tessellation, uploaded). */
-let displaced: { key: string; surface: UploadedSurface } | null = null;
+/** GPU displacement of the current model's tessellation (rebuilt when the model, map or vector mode changes). */
+let gpuDisplacement: { key: string; sub: GpuSubdivision; disp: GpuDisplacement } | null = null;
+/** Bumped whenever a new displacement map is opened. */
+let mapVersion = 0;
 /** The texture image (kept for device loss). */
 let textureImage: { width: number; height: number; rgba: Uint8Array } | null = null;
 let loadSeq = 0;
@@ -516,37 +513,21 @@ function draw(now: number): void {
     subdivision.encodeAdaptive(encoder, { viewProjection: vp, eye: camera.eye, width, height, errorPx: settings.errorPx, timestampWrites });
     adaptiveUnread = { model: model.name, mode: 'adaptive', errorPx: settings.errorPx, vertices: 0, triangles: 0 };
   }
-  // Displacement (CPU, fixed K): the displaced surface tessellated on the CPU and drawn instead of the GPU's output.
-  const disp = settings.displace && settings.mode === 'fixed' && model.uv && displacementSource ? displacedSurface(model, settings) : null;
-  state.drawnDisplaced = disp !== null;
-  if (disp) {
-    const view = gpu.context.getCurrentTexture().createView();
-    const textured = settings.color === 'uv' || settings.color === 'texture';
-    const colorMode = textured || settings.color === 'normals' ? settings.color : 'shaded';
-    state.drawnColor = colorMode;
-    renderer.encode(encoder, disp, { camera }, { wireframe: settings.wireframe, colorMode, target: view });
-    if (settings.creases) creases.encode(encoder, view, vp);
-    timer?.resolve(encoder);
-    device.queue.submit([encoder.finish()]);
-    timer?.read(cageChanged, tessellated, () => (lastOverlay = -Infinity));
-    cageChanged = false;
-    inFlight = true;
-    const finished = () => {
-      inFlight = false;
-      state.frames++;
-    };
-    device.queue.onSubmittedWorkDone().then(finished, finished);
-    state.camera = camera;
-    state.width = width;
-    state.height = height;
-    return;
+  // Displacement (GPU, fixed K): GpuDisplacement moves the tessellation's vertices and normals
+  // after the UV cage's pass at the same K (the map is looked up at the limit UVs).
+  const gd = settings.displace && settings.mode === 'fixed' && tessellated && uvSubdivision && displacementSource ? gpuDisplacementFor(model, settings) : null;
+  let uvEncoded: { segments: number } | null = null;
+  if (gd) {
+    uvEncoded = uvSubdivision!.encode(encoder, { segments: settings.segments });
+    if (uvEncoded.segments === state.stats?.segmentsUsed) gd.encode(encoder);
   }
+  state.drawnDisplaced = gd !== null && uvEncoded?.segments === state.stats?.segmentsUsed;
   // Textured modes: the UV cage through its own passes at the same K (fixed K only: adaptive
   // factors come from the positions' pass and are not shared with the UV pass on the GPU).
   let buffers: Parameters<SurfaceRenderer['encode']>[1] = subdivision.buffers;
   let colorMode = settings.color;
   if (colorMode === 'uv' || colorMode === 'texture') {
-    const r = uvSubdivision && settings.mode === 'fixed' ? uvSubdivision.encode(encoder, { segments: settings.segments }) : null;
+    const r = uvEncoded ?? (uvSubdivision && settings.mode === 'fixed' ? uvSubdivision.encode(encoder, { segments: settings.segments }) : null);
     if (r && r.segments === state.stats?.segmentsUsed) buffers = { ...subdivision.buffers, uvs: uvSubdivision!.buffers.vertices, uvIndices: uvSubdivision!.buffers.indices, uvStride: 6 };
     else colorMode = 'shaded';
   }
@@ -705,32 +686,29 @@ function wireUi(): void {
   orbit.attach(canvas);
 }
 
-/** The model's displaced surface at the settings' K and scale (cached; recomputed when they change). */
-function displacedSurface(m: Model, s: Settings): UploadedSurface | null {
-  const src = displacementSource!;
-  const key = `${m.key}|${s.segments}|${s.displacementScale}|${s.displaceVector}`;
-  if (displaced?.key === key) return displaced.surface;
-  displaced?.surface.destroy();
-  displaced = null;
-  const map = 'pfm' in src ? src.pfm : mapFromRgba(src.rgba, src.width, src.height, s.displaceVector);
-  const diag = Math.hypot(m.box.max[0] - m.box.min[0], m.box.max[1] - m.box.min[1], m.box.max[2] - m.box.min[2]);
-  try {
-    const uvEval = new LimitEvaluator(m.uv!.plan, m.uv!.positions);
-    const t = new Float64Array(12);
-    const uvs = { evaluate: (p: number, u: number, v: number, out: Float64Array) => { const ok = uvEval.evaluate(p, u, v, t); out[0] = t[0]!; out[1] = t[1]!; out[2] = t[3]!; out[3] = t[4]!; out[4] = t[6]!; out[5] = t[7]!; return ok; } };
-    const ev = new DisplacedEvaluator(new LimitEvaluator(m.plan, m.cage.positions), uvs, map, { scale: 0.1 * diag * s.displacementScale, vector: s.displaceVector });
-    const mesh = tessellateUniform(m.plan, m.base, ev, s.segments);
-    const uvT = tessellateUVUniform(m.uv!.plan, m.uv!.base, uvEval, s.segments);
-    const surface = uploadSurface(gpu!.device, { positions: mesh.positions, normals: mesh.normals, triangles: mesh.triangles, uvs: uvT.uvs, uvTriangles: uvT.uvTriangles });
-    displaced = { key, surface };
-    state.stats = { model: m.name, mode: 'fixed', segments: s.segments, segmentsUsed: s.segments, vertices: mesh.positions.length / 3, triangles: mesh.triangles.length / 3 };
-    return surface;
-  } catch (e) {
-    showError(`Could not displace: ${describe(e)}`);
-    $<HTMLInputElement>('displace').checked = false;
-    settingsChanged();
-    return null;
+/** The GpuDisplacement of the current model and map, its scale set from the settings; null (and an error shown) when the map does not fit. */
+function gpuDisplacementFor(m: Model, s: Settings): GpuDisplacement | null {
+  const key = `${m.key}|${s.displaceVector}|${mapVersion}`;
+  if (gpuDisplacement && (gpuDisplacement.key !== key || gpuDisplacement.sub !== subdivision)) {
+    gpuDisplacement.disp.destroy();
+    gpuDisplacement = null;
   }
+  const diag = Math.hypot(m.box.max[0] - m.box.min[0], m.box.max[1] - m.box.min[1], m.box.max[2] - m.box.min[2]);
+  const scale = 0.1 * diag * s.displacementScale;
+  if (!gpuDisplacement) {
+    const src = displacementSource!;
+    try {
+      const map = 'pfm' in src ? src.pfm : mapFromRgba(src.rgba, src.width, src.height, s.displaceVector);
+      gpuDisplacement = { key, sub: subdivision!, disp: new GpuDisplacement(gpu!.device, subdivision!, uvSubdivision!, map, { scale, vector: s.displaceVector }) };
+    } catch (e) {
+      showError(`Could not displace: ${describe(e)}`);
+      $<HTMLInputElement>('displace').checked = false;
+      settingsChanged();
+      return null;
+    }
+  }
+  gpuDisplacement.disp.setScale(scale);
+  return gpuDisplacement.disp;
 }
 
 /** A displacement map: a PFM (float32) or an image the browser decodes (8 bits). Turns displacement on. */
@@ -739,6 +717,7 @@ async function openDisplacement(file: File): Promise<void> {
     if (file.name.toLowerCase().endsWith('.pfm')) {
       const pfm = parsePfm(new Uint8Array(await file.arrayBuffer()), file.name);
       displacementSource = { pfm };
+      mapVersion++;
       state.displacement = { width: pfm.width, height: pfm.height, channels: pfm.channels };
       $<HTMLInputElement>('displace-vector').checked = pfm.channels === 3;
     } else {
@@ -748,10 +727,9 @@ async function openDisplacement(file: File): Promise<void> {
       ctx.drawImage(bitmap, 0, 0);
       const rgba = new Uint8Array(ctx.getImageData(0, 0, bitmap.width, bitmap.height).data.buffer);
       displacementSource = { rgba, width: bitmap.width, height: bitmap.height };
+      mapVersion++;
       state.displacement = { width: bitmap.width, height: bitmap.height, channels: 4 };
     }
-    displaced?.surface.destroy();
-    displaced = null;
     $<HTMLInputElement>('displace').checked = true;
     settingsChanged();
     clearError();

@@ -392,7 +392,7 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
     expect(textured.texture).toEqual({ width: 2, height: 2 });
     expect(textured.error).toBe('');
     await page.locator('input[name="color"][value="shaded"]').check();
-    // A PFM dropped on the window displaces the surface (CPU tessellation at the same K).
+    // A PFM dropped on the window displaces the surface (GpuDisplacement at the same K).
     const R = 8;
     const pfm = encodePfm({ width: R, height: R, channels: 1, data: new Float32Array(R * R).map((_, i) => (i % 3) / 3) });
     await page.evaluate((bytes) => {
