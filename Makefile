@@ -55,6 +55,7 @@ bench: build harness
 	node bench/plan.mjs
 	node bench/scaling.mjs
 	node bench/adaptive.mjs
+	node bench/displacement.mjs
 
 clean:
 	rm -rf dist build viewer/dist
