@@ -52,7 +52,8 @@ viewer: $(NODE_DEPS)
 
 # The benchmark tables (docs/benchmarks.md): about 10 minutes on SwiftShader. The scaling
 # bench's GPU column stops at 10 k faces here; `make bench-full` adds the 100 k-face GPU frame
-# and the adaptive-vs-fixed comparison (docs/adaptive.md), about 25 minutes more.
+# the adaptive-vs-fixed comparison (docs/adaptive.md) and the displacement pictures and
+# cost (docs/displacement.md), about 25 minutes more.
 bench: build harness
 	sh bench/build-osd.sh
 	node bench/refine.mjs
@@ -63,6 +64,7 @@ bench: build harness
 bench-full: bench
 	node bench/scaling.mjs
 	node bench/adaptive.mjs
+	node bench/displacement.mjs
 
 clean:
 	rm -rf dist build viewer/dist
