@@ -51,7 +51,7 @@ viewer: $(NODE_DEPS)
 	node scripts/viewer.mjs
 
 # The benchmark tables (docs/benchmarks.md): about 10 minutes on SwiftShader. The scaling
-# bench's GPU column stops at 10 k faces here; `make bench-full` adds the 100 k-face GPU frame
+# bench's GPU column stops at 10 k faces here; `make bench-full` adds the 100 k-face GPU frame,
 # the adaptive-vs-fixed comparison (docs/adaptive.md) and the displacement pictures and
 # cost (docs/displacement.md), about 25 minutes more.
 bench: build harness
