@@ -24,8 +24,10 @@ afterAll(() => {
   if (tmp) rmSync(tmp, { recursive: true, force: true });
 });
 
+// Each call in its own process; GPU commands start a SwiftShader device (seconds on a loaded
+// 2-core machine), so the per-call limit is generous and the GPU tests set their own.
 function cli(...args: string[]): SpawnSyncReturns<string> {
-  const r = spawnSync(process.execPath, [CLI, ...args], { encoding: 'utf8', cwd: tmp, timeout: 20_000 });
+  const r = spawnSync(process.execPath, [CLI, ...args], { encoding: 'utf8', cwd: tmp, timeout: 120_000 });
   if (r.error) throw r.error;
   return r;
 }
@@ -465,7 +467,7 @@ describe('info: the plan', () => {
 
 describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
   const skip = process.env.CCSUBDIV_NO_GPU === '1';
-  it.skipIf(skip)('tessellate: GPU by default (one notice naming the adapter), the same mesh as --backend cpu', () => {
+  it.skipIf(skip)('tessellate: GPU by default (one notice naming the adapter), the same mesh as --backend cpu', { timeout: 240_000 }, () => {
     const gpu = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', 'cube-gpu.obj');
     expect(gpu.status).toBe(0);
     expect(errLines(gpu)).toEqual([expect.stringMatching(/^ccsubdiv: tessellating on the GPU: \S/)]);
@@ -485,7 +487,7 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
     for (let i = 0; i < a.uvs!.length; i++) maxUV = Math.max(maxUV, Math.abs(a.uvs![i]! - b.uvs![i]!));
     expect(maxUV).toBeLessThan(1e-6);
   });
-  it.skipIf(skip)('tessellate --displacement on the GPU: the same OBJ as --backend cpu (9 digits); render --displacement', async () => {
+  it.skipIf(skip)('tessellate --displacement on the GPU: the same OBJ as --backend cpu (9 digits); render --displacement', { timeout: 240_000 }, async () => {
     const { encodePfm } = await import('../../src/node/displacementMap.js');
     const R = 32;
     const data = new Float32Array(R * R).map((_, i) => 0.05 * Math.sin((2 * Math.PI * 4 * (i % R)) / R) * Math.sin((2 * Math.PI * 4 * Math.floor(i / R)) / R));
@@ -514,7 +516,7 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
     expect(readFileSync(join(tmp, 'cube-disp-mid.obj'), 'utf8').split('\n')[0]).toContain('scale 2, mid 0.5');
     expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--displacement', 'bumps-gpu.pfm', '--displacement-mid', 'half'), 2)).toContain('--displacement-mid');
   });
-  it.skipIf(skip)('render --color uv, --texture: textured pictures; clear errors without vt or with a clashing --color', () => {
+  it.skipIf(skip)('render --color uv, --texture: textured pictures; clear errors without vt or with a clashing --color', { timeout: 240_000 }, () => {
     const r = cli('render', CATMARK_CUBE, '-o', 'cube-uv.png', '--size', '48x48', '--segments', '2', '--color', 'uv');
     expect(r.status).toBe(0);
     const t = cli('render', CATMARK_CUBE, '-o', 'cube-tex.png', '--size', '48x48', '--segments', '2', '--texture', 'cube-uv.png');
@@ -526,7 +528,7 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
     writeFileSync(join(tmp, 'not.png'), 'hello');
     expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--texture', 'not.png'), 1)).toContain('not a PNG');
   });
-  it.skipIf(skip)('render: a PNG of the asked size; never overwrites without --force; bad options are one-line errors', () => {
+  it.skipIf(skip)('render: a PNG of the asked size; never overwrites without --force; bad options are one-line errors', { timeout: 240_000 }, () => {
     const r = cli('render', CATMARK_CUBE, '-o', 'cube.png', '--size', '64x48', '--segments', '4', '--wireframe', '--color', 'regions');
     expect(r.status).toBe(0);
     expect(r.stdout).toMatch(/^cube\.png: 64×48, 192 triangles/);
@@ -547,7 +549,7 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
 
 describe('adaptive tessellation from the command line', () => {
   const skip = process.env.CCSUBDIV_NO_GPU === '1';
-  it.skipIf(skip)('tessellate --adaptive: GPU and CPU write the same kind of mesh; a finer --error-px gives more triangles', () => {
+  it.skipIf(skip)('tessellate --adaptive: GPU and CPU write the same kind of mesh; a finer --error-px gives more triangles', { timeout: 240_000 }, () => {
     const tris = (f: string) => faceCount(readFileSync(join(tmp, f), 'utf8'));
     const coarse = cli('tessellate', CATMARK_CUBE, '--adaptive', '--error-px', '4', '--size', '200x150', '-o', 'ad-coarse.obj');
     expect(coarse.status).toBe(0);
@@ -564,7 +566,7 @@ describe('adaptive tessellation from the command line', () => {
     expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--error-px', '1', '--segments', '4', '-o', 'x.obj', '--backend', 'cpu'), 2)).toMatch(/needs --adaptive/);
     expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--adaptive', '--error-px', '-1', '-o', 'x.obj', '--backend', 'cpu'), 2)).toMatch(/--error-px/);
   });
-  it.skipIf(skip)('render --adaptive draws fewer triangles than a fine fixed render of the same view', () => {
+  it.skipIf(skip)('render --adaptive draws fewer triangles than a fine fixed render of the same view', { timeout: 240_000 }, () => {
     const a = cli('render', CATMARK_CUBE, '--adaptive', '--size', '160x120', '-o', 'ad.png');
     expect(a.status).toBe(0);
     const f = cli('render', CATMARK_CUBE, '--segments', '32', '--size', '160x120', '-o', 'fx.png');
