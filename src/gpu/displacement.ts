@@ -19,7 +19,7 @@
  */
 import { DisplacedEvaluator, type DisplacementMap, type DisplacementOptions, validateDisplacementMap } from '../eval/displacement.js';
 import { CcError } from '../mesh/errors.js';
-import { displaceUvWgsl, displaceWgsl, evaluateWgsl, tessCommonWgsl } from './shaders/generated.js';
+import { displaceCommonWgsl, displaceUvWgsl, displaceWgsl, evaluateWgsl, tessCommonWgsl } from './shaders/generated.js';
 import type { GpuSubdivision } from './subdivision.js';
 
 const WORKGROUP = 64;
@@ -76,8 +76,8 @@ export class GpuDisplacement {
     this.mapBuffer = device.createBuffer({ label: 'ccsubdiv displacement map', size: Math.max(16, 4 * map.data.length), usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST });
     device.queue.writeBuffer(this.mapBuffer, 0, new Float32Array(map.data));
     this.uniform = device.createBuffer({ label: 'ccsubdiv displacement uniform', size: 48, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
-    const meshModule = device.createShaderModule({ label: 'ccsubdiv displace', code: [evaluateWgsl, tessCommonWgsl, displaceWgsl].join('\n') });
-    const uvModule = device.createShaderModule({ label: 'ccsubdiv displace uv', code: [evaluateWgsl, displaceUvWgsl].join('\n') });
+    const meshModule = device.createShaderModule({ label: 'ccsubdiv displace', code: [evaluateWgsl, tessCommonWgsl, displaceCommonWgsl, displaceWgsl].join('\n') });
+    const uvModule = device.createShaderModule({ label: 'ccsubdiv displace uv', code: [evaluateWgsl, displaceCommonWgsl, displaceUvWgsl].join('\n') });
     const pipe = (module: GPUShaderModule, entryPoint: string) => device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: 'auto', compute: { module, entryPoint } });
     this.samplePipeline = pipe(meshModule, 'sampleFaces');
     this.displacePipeline = pipe(meshModule, 'displaceVertices');

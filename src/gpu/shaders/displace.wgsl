@@ -14,20 +14,7 @@
 //    smooth part of the difference by the trapezoid rule over the analytic ∂P (float32 keeps
 //    its precision that way; direct differences at ptex corners, where ∂P may be singular).
 
-struct Disp {
-  segments: u32,      // K of the uniform tessellation just encoded
-  numVertices: u32,   // its output vertices
-  vector: u32,        // 1: vector displacement
-  pad0: u32,
-  scale: f32,
-  step: f32,          // the difference step h (DisplacedEvaluator.STEP)
-  width: u32,         // map size (displace-uv.wgsl)
-  height: u32,
-  channels: u32,
-  mid: f32,            // scalar maps: the value of no displacement
-  cornerStep: f32,     // the step at ptex corners (DisplacedEvaluator.CORNER_STEP)
-  pad3: u32,
-};
+// struct Disp and the difference stencil: displace-common.wgsl.
 
 @group(0) @binding(0) var<uniform> disp: Disp;
 @group(0) @binding(1) var<storage, read> plan: array<u32>;
@@ -199,16 +186,15 @@ fn smoothDelta(pa: Sample, pc: Sample, pb: Sample, da: vec3f, dc: vec3f, db: vec
 fn displaceVertices(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let i = id.x + id.y * groups.x * 64u;
   if (i >= disp.numVertices) { return; }
-  let q = samples[i];
-  let ptex = q.x;
-  let u = bitcast<f32>(q.y);
-  let v = bitcast<f32>(q.z);
-  let corner = (u == 0.0 || u == 1.0) && (v == 0.0 || v == 1.0);
-  let h = select(disp.step, disp.cornerStep, corner);
-  let u0 = max(0.0, u - h);
-  let u1 = min(1.0, u + h);
-  let v0 = max(0.0, v - h);
-  let v1 = min(1.0, v + h);
+  let st = stencilAt(samples[i]);
+  let ptex = st.ptex;
+  let u = st.u;
+  let v = st.v;
+  let corner = st.corner;
+  let u0 = st.u0;
+  let u1 = st.u1;
+  let v0 = st.v0;
+  let v1 = st.v1;
   let sc = evaluatePtex(ptex, u, v);
   if (!sc.ok) { return; }
   let su0 = evaluatePtex(ptex, u0, v);

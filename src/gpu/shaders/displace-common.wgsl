@@ -1,0 +1,45 @@
+// Shared by displace.wgsl and displace-uv.wgsl (src/gpu/displacement.ts prepends it to both):
+// the displacement uniform and a vertex's difference stencil.
+
+struct Disp {
+  segments: u32,      // K of the uniform tessellation just encoded
+  numVertices: u32,   // its output vertices
+  vector: u32,        // 1: vector displacement
+  pad0: u32,
+  scale: f32,
+  step: f32,          // the difference step h (DisplacedEvaluator.STEP)
+  width: u32,         // map size (displace-uv.wgsl)
+  height: u32,
+  channels: u32,
+  mid: f32,            // scalar maps: the value of no displacement
+  cornerStep: f32,     // the step at ptex corners (DisplacedEvaluator.CORNER_STEP)
+  pad3: u32,
+};
+
+// A vertex's difference stencil (DisplacedEvaluator): its (ptex, u, v) from `sampleFaces` and
+// the neighbours (u ± h, v), (u, v ± h) clamped to the face, h the step (a larger one at ptex
+// corners, where float32 loses digits at extraordinary vertices).
+struct Stencil {
+  ptex: u32,
+  u: f32,
+  v: f32,
+  u0: f32,
+  u1: f32,
+  v0: f32,
+  v1: f32,
+  corner: bool,
+};
+
+fn stencilAt(q: vec4u) -> Stencil {
+  var st: Stencil;
+  st.ptex = q.x;
+  st.u = bitcast<f32>(q.y);
+  st.v = bitcast<f32>(q.z);
+  st.corner = (st.u == 0.0 || st.u == 1.0) && (st.v == 0.0 || st.v == 1.0);
+  let h = select(disp.step, disp.cornerStep, st.corner);
+  st.u0 = max(0.0, st.u - h);
+  st.u1 = min(1.0, st.u + h);
+  st.v0 = max(0.0, st.v - h);
+  st.v1 = min(1.0, st.v + h);
+  return st;
+}
