@@ -43,3 +43,22 @@ fn stencilAt(q: vec4u) -> Stencil {
   st.v1 = min(1.0, st.v + h);
   return st;
 }
+
+// The five limit samples of a stencil, from the plan `evaluatePtex` is bound to.
+struct StencilSamples {
+  c: Sample,
+  u0: Sample,
+  u1: Sample,
+  v0: Sample,
+  v1: Sample,
+};
+
+fn stencilSamples(st: Stencil) -> StencilSamples {
+  var ss: StencilSamples;
+  ss.c = evaluatePtex(st.ptex, st.u, st.v);
+  ss.u0 = evaluatePtex(st.ptex, st.u0, st.v);
+  ss.u1 = evaluatePtex(st.ptex, st.u1, st.v);
+  ss.v0 = evaluatePtex(st.ptex, st.u, st.v0);
+  ss.v1 = evaluatePtex(st.ptex, st.u, st.v1);
+  return ss;
+}

@@ -317,22 +317,41 @@ fn evalRing(c: i32, s0: f32, t0: f32, scale0: f32) -> Sample {
   return out;
 }
 
-// The limit surface at ptex face `ptex`, (u, v) ∈ [0,1]² (DescentEvaluator.evaluate).
-fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
+// The root cell of the region of ptex face `ptex` that (u, v) falls in (−1: no surface),
+// (s, t) in that region and the scale from ∂/∂(s, t) to ∂/∂(u, v).
+struct RegionPoint {
+  cell: i32,
+  s: f32,
+  t: f32,
+  scale: f32,
+};
+
+fn regionPoint(ptex: u32, u: f32, v: f32) -> RegionPoint {
   let depth = plan[plan[H_PTEX] + 2u * ptex];
   let n = 1u << depth;
   let nf = f32(n);
   let x = min(n - 1u, u32(floor(u * nf)));
   let y = min(n - 1u, u32(floor(v * nf)));
-  var s = u * nf - f32(x);
-  var t = v * nf - f32(y);
-  var c = planI32(plan[H_REGION_CELL] + plan[plan[H_PTEX] + 2u * ptex + 1u] + y * n + x);
+  var rp: RegionPoint;
+  rp.s = u * nf - f32(x);
+  rp.t = v * nf - f32(y);
+  rp.cell = planI32(plan[H_REGION_CELL] + plan[plan[H_PTEX] + 2u * ptex + 1u] + y * n + x);
+  rp.scale = nf;
+  return rp;
+}
+
+// The limit surface at ptex face `ptex`, (u, v) ∈ [0,1]² (DescentEvaluator.evaluate).
+fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
+  let rp = regionPoint(ptex, u, v);
+  var s = rp.s;
+  var t = rp.t;
+  var c = rp.cell;
   var out: Sample;
   out.ok = false;
   if (c < 0) {
     return out;
   }
-  var scale = nf;
+  var scale = rp.scale;
   for (var level = 0; level < 32; level++) {
     let kind = cellWord(c, 0u);
     if (kind == CELL_PATCH) {

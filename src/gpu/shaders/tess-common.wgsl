@@ -43,14 +43,10 @@ fn regionCode(faceKind: u32, ptex: u32, u: f32, v: f32) -> u32 {
 // How many times the cell tree of (u, v)'s region halves before it reaches a patch or an inner
 // cell (0..15): the ring level, for the 'regions' colouring (triangleInfo bits 16–19).
 fn ringLevel(ptex: u32, u: f32, v: f32) -> u32 {
-  let depth = plan[plan[H_PTEX] + 2u * ptex];
-  let n = 1u << depth;
-  let nf = f32(n);
-  let x = min(n - 1u, u32(floor(u * nf)));
-  let y = min(n - 1u, u32(floor(v * nf)));
-  var s = u * nf - f32(x);
-  var t = v * nf - f32(y);
-  var c = planI32(plan[H_REGION_CELL] + plan[plan[H_PTEX] + 2u * ptex + 1u] + y * n + x);
+  let rp = regionPoint(ptex, u, v);
+  var s = rp.s;
+  var t = rp.t;
+  var c = rp.cell;
   var level = 0u;
   loop {
     if (c >= 0 && cellWord(c, 0u) == CELL_RING) {
