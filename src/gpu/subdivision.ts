@@ -34,6 +34,21 @@ export interface GpuSubdivisionOptions {
   maxAdaptiveTriangles?: number;
   /** Test hook: a smaller storage-buffer size limit than the device's, to exercise degrading. */
   maxBufferBytes?: number;
+  /** Threads per face of the per-face tessellation kernels (default: faceWorkgroupSize(device)). */
+  faceThreads?: number;
+}
+
+/**
+ * Threads per workgroup for the kernels that give each cage face one workgroup (tessellation,
+ * displacement): 64 on a GPU; 4 on a CPU emulator (SwiftShader, llvmpipe, WARP), which runs
+ * a workgroup's invocations one SIMD group of 4 after another, the idle ones too, so a face's
+ * few points would pay for 60 idle threads (1.7× on Big Guy at K = 10, 6.8× at K = 2; see
+ * docs/benchmarks.md). The adapter is known from `device.adapterInfo` where the browser has it.
+ */
+export function faceWorkgroupSize(device: GPUDevice): number {
+  const info = (device as GPUDevice & { adapterInfo?: GPUAdapterInfo }).adapterInfo;
+  const name = info ? `${info.vendor} ${info.architecture} ${info.device} ${info.description}` : '';
+  return /swiftshader|llvmpipe|lavapipe|microsoft basic render|warp/i.test(name) ? 4 : 64;
 }
 
 /**
@@ -170,6 +185,8 @@ export class GpuSubdivision {
   private readonly countPipeline: GPUComputePipeline;
   private readonly finishPipeline: GPUComputePipeline;
   private readonly writePipeline: GPUComputePipeline;
+  /** Threads per face of the per-face kernels (faceWorkgroupSize). */
+  readonly faceThreads: number;
   private tessBindGroup!: GPUBindGroup;
   private readonly scanBlocksPipeline: GPUComputePipeline;
   private readonly scanAddPipeline: GPUComputePipeline;
@@ -190,6 +207,10 @@ export class GpuSubdivision {
     this.maxBinding = Math.min(device.limits.maxStorageBufferBindingSize, device.limits.maxBufferSize, opts.maxBufferBytes ?? Infinity);
     this.maxTriangles = opts.maxTriangles ?? 2 ** 24;
     this.maxTrianglesAdaptive = opts.maxAdaptiveTriangles ?? 2 ** 22;
+    this.faceThreads = opts.faceThreads ?? faceWorkgroupSize(device);
+    if (!Number.isInteger(this.faceThreads) || this.faceThreads < 1 || this.faceThreads > device.limits.maxComputeInvocationsPerWorkgroup) {
+      throw new CcError('option', `faceThreads must be an integer from 1 to ${device.limits.maxComputeInvocationsPerWorkgroup}, got ${opts.faceThreads}`);
+    }
     this.numBase = plan.numBaseVertices;
     const numDerived = d.pointOffsets.length - 1;
     this.numRows = d.numPlanPoints + numDerived;
@@ -294,10 +315,10 @@ export class GpuSubdivision {
     });
     const tessModule = device.createShaderModule({ label: 'ccsubdiv tessellate', code: [evaluateWgsl, tessCommonWgsl, tessellateWgsl].join('\n') });
     const tessPipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [this.tessLayoutBG] });
-    const entry = (entryPoint: string) => device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: tessPipelineLayout, compute: { module: tessModule, entryPoint } });
+    const entry = (entryPoint: string, constants?: Record<string, number>) => device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: tessPipelineLayout, compute: { module: tessModule, entryPoint, constants } });
     this.countPipeline = entry('countFaces');
     this.finishPipeline = entry('finish');
-    this.writePipeline = entry('writeFaces');
+    this.writePipeline = entry('writeFaces', { FACE_THREADS: this.faceThreads });
 
     // Prefix sum: levels of block sums until one block holds everything.
     const scanModule = device.createShaderModule({ label: 'ccsubdiv scan', code: scanWgsl });

@@ -10,7 +10,7 @@ import { afterAll, beforeAll, describe, expect, test } from 'vitest';
 import { DescentEvaluator } from '../../src/eval/descentEval.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
 import { viewProjection } from '../../src/gpu/camera.js';
-import { GpuSubdivision } from '../../src/gpu/subdivision.js';
+import { GpuSubdivision, faceWorkgroupSize } from '../../src/gpu/subdivision.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import type { Cage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
@@ -104,6 +104,35 @@ describe.skipIf(skip)('GPU = CPU mirror', () => {
     expect(r.maxQ).toBeLessThan(5e-5);
     expect(r.maxP).toBeLessThan(5e-5);
     expect(r.maxNormalDeg).toBeLessThan(0.5); // float32: du × dv is ill-conditioned at a few degenerate corners
+  });
+});
+
+describe.skipIf(skip)('threads per face', () => {
+  test('SwiftShader gets 4 (one SIMD group); 64, 7 and 4 threads per face write the same output', async () => {
+    expect(faceWorkgroupSize(device)).toBe(4);
+    const cage = BUILTIN_CAGES.pyramid!(); // triangles, a quad and extraordinary vertices
+    const plan = buildPlan(cage);
+    const base = buildTopology(cage).level;
+    const descent = compileDescent(plan);
+    const outputs = [];
+    for (const faceThreads of [64, 7, 4]) {
+      const gpu = new GpuSubdivision(device, plan, base, { descent, faceThreads });
+      try {
+        expect(gpu.faceThreads).toBe(faceThreads);
+        gpu.setCage(cage.positions);
+        await run(gpu, 10);
+        outputs.push(await gpu.readTessellation());
+      } finally {
+        gpu.destroy();
+      }
+    }
+    expect(outputs[0]!.triangles.length).toBeGreaterThan(0);
+    for (const o of outputs.slice(1)) {
+      expect(o.triangles).toEqual(outputs[0]!.triangles);
+      expect(o.positions).toEqual(outputs[0]!.positions);
+      expect(o.normals).toEqual(outputs[0]!.normals);
+    }
+    expect(() => new GpuSubdivision(device, plan, base, { descent, faceThreads: 0 })).toThrow(/faceThreads must be an integer/);
   });
 });
 

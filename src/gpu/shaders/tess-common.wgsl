@@ -22,6 +22,12 @@ const H_NUM_EDGES = 19u;       // value
 const HIDE_EDGE_1 = 16u;
 const HIDE_EDGE_2 = 24u;
 
+// Threads of the one-workgroup-per-face entry points (GpuSubdivision sets it from the adapter:
+// 64 on a GPU; 4 — one SIMD group — on a CPU emulator such as SwiftShader, which runs every
+// invocation of a workgroup in turn, idle or not, so that a face's few points do not pay for
+// 60 idle threads: 1.7× on Big Guy at K = 10, 6.8× at K = 2, see docs/benchmarks.md).
+override FACE_THREADS: u32 = 64u;
+
 fn faceWord(f: u32, k: u32) -> u32 {
   return plan[plan[H_FACE_INFO] + 4u * f + k];
 }

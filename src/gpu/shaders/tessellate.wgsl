@@ -203,7 +203,7 @@ fn writeCell(kind: u32, ptex: u32, S: u32, first: u32, c: u32, i: u32, j: u32, a
 // boundary go through ringSlot (corner and edge ownership). Likewise the interior cells take
 // their four slots by arithmetic and only the boundary cells look theirs up. The region code is
 // one value for the whole sub-face when its ptex face is a single patch region (depth 0).
-@compute @workgroup_size(64)
+@compute @workgroup_size(FACE_THREADS)
 fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index) lid: u32, @builtin(num_workgroups) groups: vec3u) {
   let f = wid.x + wid.y * groups.x;
   if (f >= plan[H_NUM_FACES] || stats.overflow != 0u) { return; }
@@ -225,7 +225,7 @@ fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index
 
   // Interior points.
   let nInner = inner * inner;
-  for (var idx = lid; idx < subs * nInner; idx += 64u) {
+  for (var idx = lid; idx < subs * nInner; idx += FACE_THREADS) {
     let c = idx / nInner;
     let r = idx - c * nInner;
     let i = r % inner + 1u;
@@ -233,7 +233,7 @@ fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index
     writeVertex(interiorBase + idx, p0 + c, f32(i) / fsf, f32(j) / fsf);
   }
   // Boundary points (cage corners, edge samples, spokes and the centre): written by their owner.
-  for (var idx = lid; idx < subs * 4u * S; idx += 64u) {
+  for (var idx = lid; idx < subs * 4u * S; idx += FACE_THREADS) {
     let c = idx / (4u * S);
     let r = idx - c * 4u * S;
     let side = r / S;
@@ -249,7 +249,7 @@ fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index
   // Interior cells: (i, j) ∈ [1, S−2]².
   let cin = select(0u, S - 2u, S > 2u);
   let nCin = cin * cin;
-  for (var idx = lid; idx < subs * nCin; idx += 64u) {
+  for (var idx = lid; idx < subs * nCin; idx += FACE_THREADS) {
     let c = idx / nCin;
     let r = idx - c * nCin;
     let i = r % cin + 1u;
@@ -259,7 +259,7 @@ fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index
   }
   // Boundary cells: their corners on the grid's boundary go through ringSlot.
   let nRing = max(1u, 4u * inner);
-  for (var idx = lid; idx < subs * nRing; idx += 64u) {
+  for (var idx = lid; idx < subs * nRing; idx += FACE_THREADS) {
     let c = idx / nRing;
     let q = ringCell(S, idx - c * nRing);
     let i0 = interiorBase + c * nInner;
