@@ -201,10 +201,13 @@ export class DescentEvaluator {
 
   /**
    * The limit surface at ptex face `ptex`, (u, v) ∈ [0,1]² into `out` (position, ∂u, ∂v,
-   * normal); false (and NaNs) where the face has no surface. Mirrors `evaluatePtex` in WGSL.
+   * normal); false (and NaNs) where the face has no surface. Mirrors `evaluatePtex` in WGSL:
+   * down the cell tree to a patch, an inner cell, a ring cell or an irregular corner; a ring
+   * cell on toward its EV block by block; then one of three forms (Form) is evaluated.
    */
   evaluate(ptex: number, u: number, v: number, out: Float64Array): boolean {
     const { plan, descent: d } = this;
+    const cells = d.cells;
     const depth = plan.ptexDepth[ptex]!;
     const n = 1 << depth;
     const x = Math.min(n - 1, Math.floor(u * n));
@@ -217,36 +220,125 @@ export class DescentEvaluator {
       return false;
     }
     let scale = n;
-    for (;;) {
+    let form = Form.None;
+    let pid = -1; // Form.Patch: the stored patch, or −1: the ring block's patch around quadrant (qx, qy)
+    const ids = [-1, -1, -1, -1]; // Form.Inner: the corners' limit points; Form.Corner: lk, ln, lp
+    let k = 0; // Form.Corner: the corner
+    let nrm = [0, 0, 0]; // Form.Corner: the unit limit normal there (zero: none)
+    // 1. Down the cell tree to a patch, an inner cell, a ring cell or an irregular corner.
+    for (let level = 0; level < 32; level++) {
       const base = c * CELL_STRIDE;
-      const kind = d.cells[base]!;
+      const kind = cells[base]!;
       if (kind === CellKind.Patch) {
-        this.evalPatch(d.cells[base + 1]!, s, t, scale, out);
+        form = Form.Patch;
+        pid = cells[base + 1]!;
         break;
       }
       if (kind === CellKind.Inner) {
-        this.evalInner(d.cells[base + 1]!, d.cells[base + 2]!, d.cells[base + 3]!, d.cells[base + 4]!, s, t, scale, out);
+        form = Form.Inner;
+        for (let q = 0; q < 4; q++) ids[q] = cells[base + 1 + q]!;
         break;
       }
-      if (kind === CellKind.Ring) {
-        this.evalRing(base, s, t, scale, out);
-        break;
-      }
-      // Split: a sample exactly on an irregular corner with an exact limit takes the short cut.
-      const mask = d.cells[base + 5]!;
+      if (kind === CellKind.Ring) break;
+      // Split: a sample exactly on an irregular corner with an exact limit takes the short cut:
+      // its normal from the exact limit tangents (cell words 10 + 2k, 11 + 2k).
+      const mask = cells[base + 5]!;
       if (mask !== 0 && (s === 0 || s === 1) && (t === 0 || t === 1)) {
-        const k = s === 0 ? (t === 0 ? 0 : 3) : t === 0 ? 1 : 2;
+        k = s === 0 ? (t === 0 ? 0 : 3) : t === 0 ? 1 : 2;
         if ((mask >> k) & 1) {
-          this.evalCorner(base, k, scale, out);
+          form = Form.Corner;
+          ids[0] = cells[base + 6 + k]!;
+          ids[1] = cells[base + 6 + ((k + 1) & 3)]!;
+          ids[2] = cells[base + 6 + ((k + 3) & 3)]!;
+          const t1 = cells[base + 10 + 2 * k]!;
+          if (t1 >= 0) {
+            const m = cross(this.vec(t1), this.vec(cells[base + 11 + 2 * k]!));
+            const len = Math.hypot(m[0]!, m[1]!, m[2]!);
+            if (len > 0) nrm = m.map((e) => e / len);
+          }
           break;
         }
       }
       const qx = s < 0.5 ? 0 : 1;
       const qy = t < 0.5 ? 0 : 1;
-      c = d.cells[base + 1 + qy * 2 + qx]!;
+      c = cells[base + 1 + qy * 2 + qx]!;
       s = 2 * s - qx;
       t = 2 * t - qy;
       scale *= 2;
+    }
+    // 2. A ring cell (LimitEvaluator.evalNode on a smooth ring, decision for decision): halve
+    // toward the EV corner k0 until the sample leaves it — then the quadrant is a regular patch
+    // of the next block — or the finest block is reached (bilinear between its corners' limit
+    // points); a sample exactly on the EV takes the corner short cut at the first block (later
+    // blocks cannot see it first: halving maps the EV corner to itself).
+    let w: RingView | null = null;
+    let block = 0;
+    let qx = 0;
+    let qy = 0;
+    let k0 = 0;
+    if (form === Form.None && cells[c * CELL_STRIDE]! === CellKind.Ring) {
+      const base = c * CELL_STRIDE;
+      w = this.ringView(cells[base + 1]!, cells[base + 2]!);
+      k0 = cells[base + 3]!;
+      for (block = 0; block < w.blocks; block++) {
+        if (block === w.blocks - 1) {
+          form = Form.Inner;
+          for (let q = 0; q < 4; q++) ids[q] = this.ringCornerLimit(w, k0, q, 1);
+          break;
+        }
+        if (block === 0 && s === CORNER_X[k0] && t === CORNER_Y[k0]) {
+          form = Form.Corner;
+          k = k0;
+          ids[0] = this.ringCornerLimit(w, k0, k0, 0);
+          ids[1] = this.ringCornerLimit(w, k0, (k0 + 1) & 3, 0);
+          ids[2] = this.ringCornerLimit(w, k0, (k0 + 3) & 3, 0);
+          nrm = this.vec(w.extra + RING_NORMAL_SLOT);
+          break;
+        }
+        qx = s < 0.5 ? 0 : 1;
+        qy = t < 0.5 ? 0 : 1;
+        s = 2 * s - qx;
+        t = 2 * t - qy;
+        scale *= 2;
+        if (QUADRANT_CORNER[qy * 2 + qx] !== k0) {
+          form = Form.Patch;
+          break;
+        }
+      }
+    }
+    // 3. Evaluate the form.
+    if (form === Form.Patch) {
+      const { wu, dwu, wv, dwv, grid } = this;
+      if (pid >= 0) {
+        curveWeights(s, d.patchSharpness[4 * pid]!, d.patchSharpness[4 * pid + 1]!, wu, dwu);
+        curveWeights(t, d.patchSharpness[4 * pid + 2]!, d.patchSharpness[4 * pid + 3]!, wv, dwv);
+        for (let i = 0; i < 16; i++) grid[i] = d.patchPoints[16 * pid + i]!;
+      } else {
+        // Block + 1's 4×4 grid around quadrant (qx, qy) of the cell, whose lattice (x, y) is
+        // [0, 2]² in the face's frame, in sector coordinates: a toward corner k0 + 1, b toward k0 + 3.
+        bsplineWeights(s, wu, dwu);
+        bsplineWeights(t, wv, dwv);
+        const ox = CORNER_X[k0]!;
+        const oy = CORNER_Y[k0]!;
+        const ax = CORNER_X[(k0 + 1) & 3]! - ox;
+        const ay = CORNER_Y[(k0 + 1) & 3]! - oy;
+        const bx = CORNER_X[(k0 + 3) & 3]! - ox;
+        const by = CORNER_Y[(k0 + 3) & 3]! - oy;
+        for (let gj = 0; gj < 4; gj++) {
+          for (let gi = 0; gi < 4; gi++) {
+            const x = qx - 1 + gi - 2 * ox;
+            const y = qy - 1 + gj - 2 * oy;
+            grid[4 * gj + gi] = this.ringAt(w!, block + 1, x * ax + y * ay, x * bx + y * by);
+          }
+        }
+      }
+      this.patchSum(scale, out);
+    } else if (form === Form.Inner) {
+      this.innerSample(ids[0]!, ids[1]!, ids[2]!, ids[3]!, s, t, scale, out);
+    } else if (form === Form.Corner) {
+      this.cornerSample(ids[0]!, ids[1]!, ids[2]!, k, nrm, scale, out);
+    } else {
+      out.fill(0, 0, 9);
     }
     normalFromDerivatives(out);
     return true;
@@ -256,53 +348,8 @@ export class DescentEvaluator {
     return this.points[3 * p + c]!;
   }
 
-  /**
-   * A ring cell (LimitEvaluator.evalNode on a smooth ring, decision for decision): halve
-   * toward the EV corner k0 until the sample leaves it — then the quadrant is a regular patch
-   * of the next block — or the finest block is reached (bilinear between limit points); a
-   * sample exactly on the EV takes the corner short cut at the first block (later blocks
-   * cannot see it first: halving maps the EV corner to itself).
-   */
-  private evalRing(base: number, s: number, t: number, scale: number, out: Float64Array): void {
-    const cells = this.descent.cells;
-    const w = this.ringView(cells[base + 1]!, cells[base + 2]!);
-    const k0 = cells[base + 3]!;
-    // Sector axes in the face's frame: a toward corner k0 + 1, b toward corner k0 + 3.
-    const ox = CORNER_X[k0]!;
-    const oy = CORNER_Y[k0]!;
-    const ax = CORNER_X[(k0 + 1) & 3]! - ox;
-    const ay = CORNER_Y[(k0 + 1) & 3]! - oy;
-    const bx = CORNER_X[(k0 + 3) & 3]! - ox;
-    const by = CORNER_Y[(k0 + 3) & 3]! - oy;
-    for (let block = 0; block < w.blocks; block++) {
-      if (block === w.blocks - 1) {
-        this.ringInner(w, k0, s, t, scale, out);
-        return;
-      }
-      if (block === 0 && s === ox && t === oy) {
-        this.ringCorner(w, k0, scale, out);
-        return;
-      }
-      const qx = s < 0.5 ? 0 : 1;
-      const qy = t < 0.5 ? 0 : 1;
-      s = 2 * s - qx;
-      t = 2 * t - qy;
-      scale *= 2;
-      if (QUADRANT_CORNER[qy * 2 + qx] === k0) continue;
-      // A regular patch of block + 1: the 4×4 grid around quadrant (qx, qy) of the cell, whose
-      // lattice (x, y) is [0, 2]² in the face's frame, in sector coordinates.
-      bsplineWeights(s, this.wu, this.dwu);
-      bsplineWeights(t, this.wv, this.dwv);
-      for (let gj = 0; gj < 4; gj++) {
-        for (let gi = 0; gi < 4; gi++) {
-          const x = qx - 1 + gi - 2 * ox;
-          const y = qy - 1 + gj - 2 * oy;
-          this.grid[4 * gj + gi] = this.ringAt(w, block + 1, x * ax + y * ay, x * bx + y * by);
-        }
-      }
-      this.patchSum(scale, out);
-      return;
-    }
+  private vec(p: number): number[] {
+    return [this.point(p, 0), this.point(p, 1), this.point(p, 2)];
   }
 
   /** Point id of the limit point at face corner k of a ring cell (EV at k0), at the first or the last block. */
@@ -312,29 +359,6 @@ export class DescentEvaluator {
     // e_i, f_i of this sector; e_{i+1} is sector i + 1's e.
     const sector = m === 3 ? w.ip : w.i;
     return w.extra + RING_SECTOR_LIMITS + 4 * sector + 2 * last + (m === 2 ? 1 : 0);
-  }
-
-  /** Innermost ring cell (the last block): bilinear between its corners' limit points. */
-  private ringInner(w: RingView, k0: number, s: number, t: number, scale: number, out: Float64Array): void {
-    const l = [0, 1, 2, 3].map((k) => this.ringCornerLimit(w, k0, k, 1));
-    this.evalInner(l[0]!, l[1]!, l[2]!, l[3]!, s, t, scale, out);
-  }
-
-  /** Exactly on the EV (corner k0) at the first block: the corner sample with the ring's stored limit points and normal. */
-  private ringCorner(w: RingView, k0: number, scale: number, out: Float64Array): void {
-    const lk = this.ringCornerLimit(w, k0, k0, 0);
-    const ln = this.ringCornerLimit(w, k0, (k0 + 1) & 3, 0);
-    const lp = this.ringCornerLimit(w, k0, (k0 + 3) & 3, 0);
-    const nrm = [0, 1, 2].map((c) => this.point(w.extra + RING_NORMAL_SLOT, c));
-    this.cornerSample(lk, ln, lp, k0, nrm, scale, out);
-  }
-
-  private evalPatch(patch: number, s: number, t: number, scale: number, out: Float64Array): void {
-    const { wu, dwu, wv, dwv, descent: d } = this;
-    curveWeights(s, d.patchSharpness[4 * patch]!, d.patchSharpness[4 * patch + 1]!, wu, dwu);
-    curveWeights(t, d.patchSharpness[4 * patch + 2]!, d.patchSharpness[4 * patch + 3]!, wv, dwv);
-    for (let i = 0; i < 16; i++) this.grid[i] = d.patchPoints[16 * patch + i]!;
-    this.patchSum(scale, out);
   }
 
   /** Σ over the 4×4 grid of point ids in `grid` (−1: beyond an infinitely sharp line, weight zero) with the weights in wu, wv. */
@@ -359,8 +383,8 @@ export class DescentEvaluator {
     for (let i = 3; i < 9; i++) out[i]! *= scale;
   }
 
-  /** Innermost cell: bilinear between the limit points l0..l3 of its four corners. */
-  private evalInner(l0: number, l1: number, l2: number, l3: number, s: number, t: number, scale: number, out: Float64Array): void {
+  /** Bilinear between the limit points l0..l3 at a cell's four corners (an innermost cell). */
+  private innerSample(l0: number, l1: number, l2: number, l3: number, s: number, t: number, scale: number, out: Float64Array): void {
     for (let c = 0; c < 3; c++) {
       const p0 = this.point(l0, c);
       const p1 = this.point(l1, c);
@@ -370,20 +394,6 @@ export class DescentEvaluator {
       out[3 + c] = scale * ((1 - t) * (p1 - p0) + t * (p2 - p3));
       out[6 + c] = scale * ((1 - s) * (p3 - p0) + s * (p2 - p1));
     }
-  }
-
-  /** Exactly on irregular corner k of a split cell: its limit point; chords to the neighbouring corners' limit points, projected onto the exact tangent plane. */
-  private evalCorner(base: number, k: number, scale: number, out: Float64Array): void {
-    const cells = this.descent.cells;
-    const t1 = cells[base + 10 + 2 * k]!;
-    const t2 = cells[base + 11 + 2 * k]!;
-    let nrm: number[] = [0, 0, 0];
-    if (t1 >= 0) {
-      nrm = cross([0, 1, 2].map((c) => this.point(t1, c)), [0, 1, 2].map((c) => this.point(t2, c)));
-      const len = Math.hypot(nrm[0]!, nrm[1]!, nrm[2]!);
-      nrm = len > 0 ? nrm.map((x) => x / len) : [0, 0, 0];
-    }
-    this.cornerSample(cells[base + 6 + k]!, cells[base + 6 + ((k + 1) & 3)]!, cells[base + 6 + ((k + 3) & 3)]!, k, nrm, scale, out);
   }
 
   /**
@@ -429,6 +439,17 @@ interface RingView {
   im: number;
   ip: number;
   ip2: number;
+}
+
+/** How evaluate() evaluates a sample once it has found its cell (evaluate.wgsl's FORM_*). */
+const enum Form {
+  None = 0,
+  /** 16 points: a stored patch (curve weights with its sharpness) or a ring block's regular patch. */
+  Patch = 1,
+  /** Bilinear between four limit points. */
+  Inner = 2,
+  /** Exactly on a cell corner: its limit point and the chords to its neighbours'. */
+  Corner = 3,
 }
 
 /** Face corner k's position in its face's (u, v) frame. */

@@ -112,16 +112,6 @@ fn bsplineWeights(t: f32) -> Curve {
   return out;
 }
 
-fn evalPatch(pid: u32, s: f32, t: f32, scale: f32) -> Sample {
-  let sh = plan[H_PATCH_SHARP] + 4u * pid;
-  let cu = curveWeights(s, bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u]));
-  let cv = curveWeights(t, bitcast<f32>(plan[sh + 2u]), bitcast<f32>(plan[sh + 3u]));
-  var grid: array<i32, 16>;
-  let base = plan[H_PATCH_POINTS] + 16u * pid;
-  for (var i = 0u; i < 16u; i++) { grid[i] = planI32(base + i); }
-  return patchSum(grid, cu, cv, scale);
-}
-
 // Σ over a 4×4 grid of point ids (−1: beyond an infinitely sharp line, weight zero).
 fn patchSum(grid: array<i32, 16>, cu: Curve, cv: Curve, scale: f32) -> Sample {
   var out: Sample;
@@ -152,11 +142,6 @@ fn innerSample(p0: vec3f, p1: vec3f, p2: vec3f, p3: vec3f, s: f32, t: f32, scale
   return out;
 }
 
-// An inner cell (cell words 1..4: its corners' limit points).
-fn evalInner(c: i32, s: f32, t: f32, scale: f32) -> Sample {
-  return innerSample(point(cellWord(c, 1u)), point(cellWord(c, 2u)), point(cellWord(c, 3u)), point(cellWord(c, 4u)), s, t, scale);
-}
-
 // A sample on corner k of a cell: limit point lk; du, dv the chords to the neighbouring
 // corners' limit points ln (next) and lp (previous), projected onto the tangent plane of the
 // unit normal n (none when it is zero).
@@ -184,20 +169,7 @@ fn cornerSample(lk: vec3f, ln: vec3f, lp: vec3f, k: u32, n0: vec3f, scale: f32) 
   return out;
 }
 
-// Exactly on irregular corner k of a split cell: the corner sample, its normal from the exact limit tangents (cell words 10 + 2k, 11 + 2k).
-fn evalCorner(c: i32, k: u32, scale: f32) -> Sample {
-  let t1 = cellWord(c, 10u + 2u * k);
-  let t2 = cellWord(c, 11u + 2u * k);
-  var n = vec3f(0.0);
-  if (t1 >= 0) {
-    let m = cross(point(t1), point(t2));
-    let len = length(m);
-    if (len > 0.0) { n = m / len; }
-  }
-  return cornerSample(point(cellWord(c, 6u + k)), point(cellWord(c, 6u + ((k + 1u) & 3u))), point(cellWord(c, 6u + ((k + 3u) & 3u))), k, n, scale);
-}
-
-// ---- Smooth irregular rings (plan/sectorRing.ts; DescentEvaluator.evalRing and helpers). ----
+// ---- Smooth irregular rings (plan/sectorRing.ts; DescentEvaluator.ringView and helpers). ----
 
 fn ringWord(r: u32, k: u32) -> u32 {
   return plan[plan[H_RINGS] + RING_STRIDE * r + k];
@@ -260,63 +232,6 @@ fn ringCornerLimit(w: RingView, k0: u32, k: u32, last: u32) -> i32 {
   return i32(w.extra + RING_SECTOR_LIMITS + 4u * sector + 2u * last + select(0u, 1u, m == 2u));
 }
 
-// Innermost ring cell (the last block): bilinear between its corners' limit points.
-fn ringInner(w: RingView, k0: u32, s: f32, t: f32, scale: f32) -> Sample {
-  return innerSample(point(ringCornerLimit(w, k0, 0u, 1u)), point(ringCornerLimit(w, k0, 1u, 1u)), point(ringCornerLimit(w, k0, 2u, 1u)), point(ringCornerLimit(w, k0, 3u, 1u)), s, t, scale);
-}
-
-// Exactly on the EV (corner k0) at the first block: the corner sample with the ring's stored limit points and normal.
-fn ringCorner(w: RingView, k0: u32, scale: f32) -> Sample {
-  let lk = point(ringCornerLimit(w, k0, k0, 0u));
-  let ln = point(ringCornerLimit(w, k0, (k0 + 1u) & 3u, 0u));
-  let lp = point(ringCornerLimit(w, k0, (k0 + 3u) & 3u, 0u));
-  return cornerSample(lk, ln, lp, k0, point(i32(w.extra) + RING_NORMAL_SLOT), scale);
-}
-
-// A ring cell (DescentEvaluator.evalRing): halve toward the EV corner k0 until the sample
-// leaves it (a regular patch of the next block) or the finest block is reached.
-fn evalRing(c: i32, s0: f32, t0: f32, scale0: f32) -> Sample {
-  let w = ringView(u32(cellWord(c, 1u)), u32(cellWord(c, 2u)));
-  let k0 = u32(cellWord(c, 3u));
-  // Sector axes in the face's frame: a toward corner k0 + 1, b toward corner k0 + 3.
-  let ox = cornerX(k0);
-  let oy = cornerY(k0);
-  let ax = cornerX((k0 + 1u) & 3u) - ox;
-  let ay = cornerY((k0 + 1u) & 3u) - oy;
-  let bx = cornerX((k0 + 3u) & 3u) - ox;
-  let by = cornerY((k0 + 3u) & 3u) - oy;
-  var s = s0;
-  var t = t0;
-  var scale = scale0;
-  var out: Sample;
-  for (var block = 0u; block < w.blocks; block++) {
-    if (block == w.blocks - 1u) {
-      return ringInner(w, k0, s, t, scale);
-    }
-    if (block == 0u && s == f32(ox) && t == f32(oy)) {
-      return ringCorner(w, k0, scale);
-    }
-    let qx = select(1u, 0u, s < 0.5);
-    let qy = select(1u, 0u, t < 0.5);
-    s = 2.0 * s - f32(qx);
-    t = 2.0 * t - f32(qy);
-    scale *= 2.0;
-    if (quadrantCorner(qx, qy) == k0) { continue; }
-    // A regular patch of block + 1: the 4×4 grid around quadrant (qx, qy) of the cell, whose
-    // lattice (x, y) is [0, 2]² in the face's frame, in sector coordinates.
-    var grid: array<i32, 16>;
-    for (var gj = 0; gj < 4; gj++) {
-      for (var gi = 0; gi < 4; gi++) {
-        let x = i32(qx) - 1 + gi - 2 * ox;
-        let y = i32(qy) - 1 + gj - 2 * oy;
-        grid[4 * gj + gi] = ringAt(w, block + 1u, x * ax + y * ay, x * bx + y * by);
-      }
-    }
-    return patchSum(grid, bsplineWeights(s), bsplineWeights(t), scale);
-  }
-  return out;
-}
-
 // The root cell of the region of ptex face `ptex` that (u, v) falls in (−1: no surface),
 // (s, t) in that region and the scale from ∂/∂(s, t) to ∂/∂(u, v).
 struct RegionPoint {
@@ -340,6 +255,14 @@ fn regionPoint(ptex: u32, u: f32, v: f32) -> RegionPoint {
   return rp;
 }
 
+// How evaluatePtex evaluates the sample once it has found its cell: every cell kind ends in
+// one of three forms, each evaluated at one place (an emulator runs every branch a SIMD group
+// diverges on, and a GPU a wave: one call site per form instead of one per cell kind).
+const FORM_NONE = 0u;
+const FORM_PATCH = 1u;   // 16 points: a stored patch (curve weights with its sharpness) or a ring block's regular patch
+const FORM_INNER = 2u;   // bilinear between four limit points
+const FORM_CORNER = 3u;  // exactly on a cell corner: its limit point and the chords to its neighbours'
+
 // The limit surface at ptex face `ptex`, (u, v) ∈ [0,1]² (DescentEvaluator.evaluate).
 fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
   let rp = regionPoint(ptex, u, v);
@@ -352,31 +275,41 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
     return out;
   }
   var scale = rp.scale;
+  var form = FORM_NONE;
+  var pid = -1;            // FORM_PATCH: the stored patch, or −1: the ring block's patch around quadrant q
+  var ids = vec4i(-1);     // FORM_INNER: the corners' limit points; FORM_CORNER: lk, ln, lp
+  var k = 0u;              // FORM_CORNER: the corner
+  var nrm = vec3f(0.0);    // FORM_CORNER: the unit limit normal there (zero: none)
+  // 1. Down the cell tree to a patch, an inner cell, a ring cell or an irregular corner.
   for (var level = 0; level < 32; level++) {
     let kind = cellWord(c, 0u);
     if (kind == CELL_PATCH) {
-      out = evalPatch(u32(cellWord(c, 1u)), s, t, scale);
-      out.ok = true;
+      form = FORM_PATCH;
+      pid = cellWord(c, 1u);
       break;
     }
     if (kind == CELL_INNER) {
-      out = evalInner(c, s, t, scale);
-      out.ok = true;
+      form = FORM_INNER;
+      ids = vec4i(cellWord(c, 1u), cellWord(c, 2u), cellWord(c, 3u), cellWord(c, 4u));
       break;
     }
     if (kind == CELL_RING) {
-      out = evalRing(c, s, t, scale);
-      out.ok = true;
       break;
     }
-    // Split: a sample exactly on an irregular corner with an exact limit takes the short cut.
+    // Split: a sample exactly on an irregular corner with an exact limit takes the short cut:
+    // its normal from the exact limit tangents (cell words 10 + 2k, 11 + 2k).
     let mask = u32(cellWord(c, 5u));
     if (mask != 0u && (s == 0.0 || s == 1.0) && (t == 0.0 || t == 1.0)) {
-      var k = 0u;
       if (s == 0.0) { k = select(3u, 0u, t == 0.0); } else { k = select(2u, 1u, t == 0.0); }
       if (((mask >> k) & 1u) != 0u) {
-        out = evalCorner(c, k, scale);
-        out.ok = true;
+        form = FORM_CORNER;
+        ids = vec4i(cellWord(c, 6u + k), cellWord(c, 6u + ((k + 1u) & 3u)), cellWord(c, 6u + ((k + 3u) & 3u)), -1);
+        let t1 = cellWord(c, 10u + 2u * k);
+        if (t1 >= 0) {
+          let m = cross(point(t1), point(cellWord(c, 11u + 2u * k)));
+          let len = length(m);
+          if (len > 0.0) { nrm = m / len; }
+        }
         break;
       }
     }
@@ -387,9 +320,80 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
     t = 2.0 * t - f32(qy);
     scale *= 2.0;
   }
+  // 2. A ring cell (DescentEvaluator's ring walk): halve toward the EV corner k0 until the
+  // sample leaves it (a regular patch of the next block) or the finest block is reached
+  // (bilinear between its corners' limit points); exactly on the EV at the first block, the
+  // corner sample with the ring's stored limit points and normal.
+  var w: RingView;
+  var block = 0u;
+  var q = vec2u(0u);
+  var k0 = 0u;
+  if (form == FORM_NONE && cellWord(c, 0u) == CELL_RING) {
+    w = ringView(u32(cellWord(c, 1u)), u32(cellWord(c, 2u)));
+    k0 = u32(cellWord(c, 3u));
+    for (block = 0u; block < w.blocks; block++) {
+      if (block == w.blocks - 1u) {
+        form = FORM_INNER;
+        ids = vec4i(ringCornerLimit(w, k0, 0u, 1u), ringCornerLimit(w, k0, 1u, 1u), ringCornerLimit(w, k0, 2u, 1u), ringCornerLimit(w, k0, 3u, 1u));
+        break;
+      }
+      if (block == 0u && s == f32(cornerX(k0)) && t == f32(cornerY(k0))) {
+        form = FORM_CORNER;
+        k = k0;
+        ids = vec4i(ringCornerLimit(w, k0, k0, 0u), ringCornerLimit(w, k0, (k0 + 1u) & 3u, 0u), ringCornerLimit(w, k0, (k0 + 3u) & 3u, 0u), -1);
+        nrm = point(i32(w.extra) + RING_NORMAL_SLOT);
+        break;
+      }
+      q = vec2u(select(1u, 0u, s < 0.5), select(1u, 0u, t < 0.5));
+      s = 2.0 * s - f32(q.x);
+      t = 2.0 * t - f32(q.y);
+      scale *= 2.0;
+      if (quadrantCorner(q.x, q.y) != k0) {
+        form = FORM_PATCH;
+        break;
+      }
+    }
+  }
+  // 3. Evaluate the form.
+  if (form == FORM_PATCH) {
+    var grid: array<i32, 16>;
+    var cu: Curve;
+    var cv: Curve;
+    if (pid >= 0) {
+      let sh = plan[H_PATCH_SHARP] + 4u * u32(pid);
+      cu = curveWeights(s, bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u]));
+      cv = curveWeights(t, bitcast<f32>(plan[sh + 2u]), bitcast<f32>(plan[sh + 3u]));
+      let base = plan[H_PATCH_POINTS] + 16u * u32(pid);
+      for (var i = 0u; i < 16u; i++) { grid[i] = planI32(base + i); }
+    } else {
+      // Block + 1's 4×4 grid around quadrant q of the cell, whose lattice (x, y) is [0, 2]² in
+      // the face's frame, in sector coordinates: a toward corner k0 + 1, b toward corner k0 + 3.
+      cu = bsplineWeights(s);
+      cv = bsplineWeights(t);
+      let ox = cornerX(k0);
+      let oy = cornerY(k0);
+      let ax = cornerX((k0 + 1u) & 3u) - ox;
+      let ay = cornerY((k0 + 1u) & 3u) - oy;
+      let bx = cornerX((k0 + 3u) & 3u) - ox;
+      let by = cornerY((k0 + 3u) & 3u) - oy;
+      for (var gj = 0; gj < 4; gj++) {
+        for (var gi = 0; gi < 4; gi++) {
+          let x = i32(q.x) - 1 + gi - 2 * ox;
+          let y = i32(q.y) - 1 + gj - 2 * oy;
+          grid[4 * gj + gi] = ringAt(w, block + 1u, x * ax + y * ay, x * bx + y * by);
+        }
+      }
+    }
+    out = patchSum(grid, cu, cv, scale);
+  } else if (form == FORM_INNER) {
+    out = innerSample(point(ids.x), point(ids.y), point(ids.z), point(ids.w), s, t, scale);
+  } else if (form == FORM_CORNER) {
+    out = cornerSample(point(ids.x), point(ids.y), point(ids.z), k, nrm, scale);
+  }
+  out.ok = form != FORM_NONE;
   // normalFromDerivatives: du × dv normalised, zero where it vanishes.
-  let nrm = cross(out.du, out.dv);
-  let len = length(nrm);
-  out.normal = select(vec3f(0.0), nrm / len, len > 0.0);
+  let nrmOut = cross(out.du, out.dv);
+  let len = length(nrmOut);
+  out.normal = select(vec3f(0.0), nrmOut / len, len > 0.0);
   return out;
 }
