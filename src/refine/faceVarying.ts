@@ -11,9 +11,11 @@
  * We express the same rules as an ordinary cage and let the existing machinery (topology,
  * rules, refinement, plan, evaluator) do the rest:
  *
- * - a UV-cage vertex per distinct (mesh vertex, uv index) pair — a sibling value; the same faces
- *   in the same order over those vertices, so refined faces and ptex faces are numbered as the
- *   mesh's are, and a sample (ptex face, u, v) of the UV cage *is* the UV at that sample;
+ * - a UV-cage vertex per sibling value: per distinct (mesh vertex, uv index) pair, except that a
+ *   uv index in separate fans around a vertex may be two siblings, as OpenSubdiv 3.5 numbers
+ *   them (see `cornerSiblings`); the same faces in the same order over those vertices, so
+ *   refined faces and ptex faces are numbered as the mesh's are, and a sample (ptex face, u, v)
+ *   of the UV cage *is* the UV at that sample;
  * - UV seams become boundaries of the UV cage (two faces across a seam have different UV
  *   vertices there), so seam edges are infinitely sharp: midpoints on each side, and a value on
  *   a seam follows the crease rule with the two neighbours along the seam (OpenSubdiv's "crease
@@ -120,25 +122,24 @@ export function buildUVCage(cage: Cage, opts: UVCageOptions = {}): UVCage {
   const mesh = buildTopology({ ...cage, options }, opts.file !== undefined ? { file: opts.file } : {}).level;
   const faceUVs = cage.faceUVs!;
   const uvs = cage.uvs!;
-  const nUV = uvs.length / 2;
   const nV = numVertices(cage);
   const nCorners = cage.faceVertices.length;
 
-  // UV vertices: distinct (mesh vertex, uv index) pairs in order of first use.
+  // UV vertices: distinct (mesh vertex, sibling) pairs in order of first use.
+  const sibling = cornerSiblings(mesh, faceUVs);
   const pairId = new Map<number, number>();
   const cornerUV = new Uint32Array(nCorners);
   const meshVertex: number[] = [];
   const uvIndex: number[] = [];
   for (let k = 0; k < nCorners; k++) {
     const v = cage.faceVertices[k]!;
-    const t = faceUVs[k]!;
-    const key = v * nUV + t;
+    const key = v * nCorners + sibling[k]!;
     let id = pairId.get(key);
     if (id === undefined) {
       id = meshVertex.length;
       pairId.set(key, id);
       meshVertex.push(v);
-      uvIndex.push(t);
+      uvIndex.push(faceUVs[k]!);
     }
     cornerUV[k] = id;
   }
@@ -207,6 +208,68 @@ export function buildUVCage(cage: Cage, opts: UVCageOptions = {}): UVCage {
 }
 
 /**
+ * The sibling of every face corner: which of its vertex's face-varying values the corner uses,
+ * numbered as OpenSubdiv 3.5 numbers them (`FVarLevel::completeTopologyFromFaceValues`, the
+ * first pass), which is *not* always one sibling per distinct uv index.
+ *
+ * The faces around the vertex are walked in the mesh's vertex-face order (OpenSubdiv's; the
+ * first face's value is sibling 0). A face with the same uv index as the previous face keeps its
+ * sibling. Otherwise the uv index is looked up among the siblings found so far and a new sibling
+ * is made when it is not there — but while there are exactly two siblings the lookup only
+ * compares with sibling 0 (the previous face, whose index differs, is taken to be sibling 1).
+ * That holds when the previous face is sibling 1; when it is sibling 0, a return to sibling 1's
+ * uv index (indices a b a b around the vertex: a *bowtie* value b, in two fans separated by a's
+ * fans) makes a third sibling for the second fan of b. From then on the lookup is complete (the
+ * first match), so further fans of b join sibling 1.
+ *
+ * Each sibling is its own value from then on: refined, tagged (corner, crease with its own
+ * end values) and limited on its own, so the UV cage gets one vertex per sibling. A value left
+ * in several fans (a above, b's first and later fans) is a "disjoint" span: a corner.
+ *
+ * Not at a non-manifold mesh vertex: its faces are not in fan order, so two siblings of one uv
+ * index may share an edge that OpenSubdiv keeps continuous (it compares uv indices, not
+ * siblings, along edges), which the UV cage could only express as a seam. Every value there is
+ * a corner, so such siblings keep the same UV at every level: one UV-cage vertex per uv index
+ * (a complete lookup) gives the same values.
+ */
+function cornerSiblings(mesh: Level, faceUVs: Uint32Array): Uint16Array {
+  const sibling = new Uint16Array(faceUVs.length);
+  const unique: number[] = [];
+  for (let v = 0; v < mesh.numVertices; v++) {
+    const k0 = mesh.vertexFaceOffsets[v]!;
+    const k1 = mesh.vertexFaceOffsets[v + 1]!;
+    unique.length = 0;
+    const complete = mesh.vertexNonManifold[v] === 1;
+    let prevValue = -1;
+    let prevSibling = 0;
+    for (let k = k0; k < k1; k++) {
+      const corner = mesh.faceOffsets[mesh.vertexFaces[k]!]! + mesh.vertexFaceCorner[k]!;
+      const t = faceUVs[corner]!;
+      let s: number;
+      if (k === k0) {
+        unique.push(t);
+        s = 0;
+      } else if (t === prevValue) {
+        s = prevSibling;
+      } else if (!complete && (unique.length === 1 || (unique.length === 2 && t !== unique[0]))) {
+        s = unique.length;
+        unique.push(t);
+      } else {
+        s = unique.indexOf(t);
+        if (s < 0) {
+          s = unique.length;
+          unique.push(t);
+        }
+      }
+      sibling[corner] = s;
+      prevValue = t;
+      prevSibling = s;
+    }
+  }
+  return sibling;
+}
+
+/**
  * Marks the UV values the mode makes infinitely sharp corners (sets `vertexSharpness` to 10),
  * with the tests of OpenSubdiv's `FVarLevel::completeTopologyFromFaceValues` (3.5):
  *
@@ -223,9 +286,9 @@ export function buildUVCage(cage: Cage, opts: UVCageOptions = {}): UVCage {
  *   the mode is not `none`; else a crease (the UV cage's boundary rule does that by itself).
  *
  * "Disjoint" (a span broken by an infinitely sharp edge or a seam the value continues across,
- * or a value in two separate spans) is, in the UV cage, a non-manifold UV vertex or one with an
- * infinitely sharp interior edge — both already corners there, so only the two-value rule
- * needs it explicitly.
+ * or a sibling in two separate spans) is, in the UV cage, a non-manifold UV vertex or one with
+ * an infinitely sharp interior edge — both already corners there, so only the two-value rule
+ * needs it explicitly. The value count is OpenSubdiv's sibling count (`cornerSiblings`).
  */
 function cornerValues(
   mesh: Level,
@@ -395,7 +458,9 @@ export function cornerUVs(level: Level, positions: Float64Array): Float64Array {
 
 /**
  * Bowtie UV values: UV-cage vertices whose faces do not form one fan although their mesh
- * vertex's do (one uv index used in two separate fans around a vertex). They are corners here.
+ * vertex's do (a sibling left in two or more separate fans around a vertex). They are corners,
+ * as in OpenSubdiv. Fans that OpenSubdiv 3.5 numbers as values of their own (`cornerSiblings`)
+ * are separate UV-cage vertices and not counted.
  */
 export function bowtieUVs(uv: UVCage): number {
   const u = buildTopology(uv.cage).level;

@@ -12,17 +12,15 @@
  * Bounds (UV units): 1e-9 refined, 1e-9 on OpenSubdiv's regular and linear patches, 1e-4
  * overall (end caps). The table goes to build/conformance/fvar.json (docs via write-doc.mjs).
  *
- * Known difference, reported and not failed: mode `none` at a *bowtie* UV value (one uv index
- * used in two separate fans around a vertex). We make it a corner (it is a non-manifold vertex
- * of the UV cage, as OpenSubdiv's later sources tag it); OpenSubdiv 3.5 smooths it as a crease
- * whose end values do not come from the value's own faces.
+ * Bowtie UVs (one uv index used in two separate fans around a vertex: catmark_bishop,
+ * catmark_car) run in all six modes and are held to the same bounds: the UV cage numbers the
+ * values around a vertex as OpenSubdiv 3.5 does (`cornerSiblings` in src/refine/faceVarying.ts).
  */
 import { existsSync, mkdirSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { afterAll, describe, expect, test } from 'vitest';
 import { FACE_VARYING_MODES } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
-import { bowtieUVs, buildUVCage } from '../../src/refine/faceVarying.js';
 import { type FVarRow, compareFVar } from './compare.js';
 import { repoRoot } from './osdResult.js';
 
@@ -36,8 +34,8 @@ const withUV = files.filter((f) => /^vt\s/m.test(readFileSync(f, 'utf8')));
 
 /** Run in all six modes besides the shapes that carry the tag and the catmark_fvar_* ones. */
 const ALL_MODES = new Set([
-  'catmark_bishop', 'catmark_chaikin1', 'catmark_cube_creases1', 'catmark_cube_corner2', 'catmark_dart_edgeonly',
-  'catmark_edgecorner', 'catmark_edgenone', 'catmark_nonman_verts', 'catmark_pyramid_creases1', 'catmark_smoothtris1',
+  'catmark_bishop', 'catmark_car', 'catmark_chaikin1', 'catmark_cube_creases1', 'catmark_cube_corner2', 'catmark_dart_edgeonly',
+  'catmark_edgecorner', 'catmark_edgenone', 'catmark_nonman_edges', 'catmark_nonman_verts', 'catmark_pyramid_creases1', 'catmark_smoothtris1',
   'catmark_torus_creases0', 'catmark_val2_back2back',
 ]);
 
@@ -62,14 +60,6 @@ describe.each(withUV.map((f) => [f.split('/').slice(-2).join('/'), f] as const))
     const failures: string[] = [];
     for (const m of modes) {
       const { row, problems } = compareFVar(name, file, cage, m, levels, N);
-      if (problems.length && m === 0) {
-        const bowties = bowtieUVs(buildUVCage(cage, { mode: 'none' }));
-        if (bowties > 0) {
-          row.problem = `known: ${bowties} bowtie UV values (mode none; see the test's header); ${row.problem}`;
-          rows.push(row);
-          continue;
-        }
-      }
       rows.push(row);
       if (problems.length) failures.push(`${row.mode}: ${problems.join('; ')}`);
     }
@@ -86,5 +76,5 @@ afterAll(() => {
   for (const r of rows) {
     lines.push(`${r.shape} | ${r.mode} | ${r.maxRefineError.toExponential(1)} | ${r.maxLimitError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.ok ? 'ok' : r.problem}`);
   }
-  console.log(`\nFace-varying UVs vs OpenSubdiv: ${rows.length} shape × mode runs, ${rows.filter((r) => !r.ok && !r.problem?.startsWith('known')).length} failing\n` + lines.join('\n'));
+  console.log(`\nFace-varying UVs vs OpenSubdiv: ${rows.length} shape × mode runs, ${rows.filter((r) => !r.ok).length} failing\n` + lines.join('\n'));
 });

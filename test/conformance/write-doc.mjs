@@ -63,24 +63,20 @@ if (existsSync(limitPath)) {
 const fvarPath = join(root, 'build', 'conformance', 'fvar.json');
 if (existsSync(fvarPath)) {
   const frows = JSON.parse(readFileSync(fvarPath, 'utf8'));
-  const known = (r) => !r.ok && String(r.problem).startsWith('known');
-  const clean = frows.filter((r) => !known(r));
-  const worst = (k) => Math.max(...clean.map((r) => r[k] || 0));
+  const worst = (k) => Math.max(...frows.map((r) => r[k] || 0));
   const shapes = new Map();
   for (const r of frows) {
     const s = shapes.get(r.shape) ?? { modes: [], refine: 0, limit: 0, regular: 0, samples: r.samples, levels: r.levels, notes: [] };
     s.modes.push(r.mode);
-    if (!known(r)) {
-      s.refine = Math.max(s.refine, r.maxRefineError);
-      s.limit = Math.max(s.limit, r.maxLimitError);
-      s.regular = Math.max(s.regular, r.maxRegularError);
-    }
-    if (!r.ok) s.notes.push(`${r.mode}: ${known(r) ? r.problem.split(';')[0] + ` (max ${r.maxLimitError.toExponential(1)})` : 'FAIL: ' + r.problem}`);
+    s.refine = Math.max(s.refine, r.maxRefineError);
+    s.limit = Math.max(s.limit, r.maxLimitError);
+    s.regular = Math.max(s.regular, r.maxRegularError);
+    if (!r.ok) s.notes.push(`${r.mode}: FAIL: ${r.problem}`);
     shapes.set(r.shape, s);
   }
   const out = [
-    `${shapes.size} shapes with UVs, ${frows.length} shape × mode runs, ${clean.filter((r) => !r.ok).length} failing, ${frows.length - clean.length} known differences (listed).`,
-    `Worst over all runs but the known differences (max |Δu|, |Δv|, UV units): refined ${worst('maxRefineError').toExponential(1)} (bound 1e-9), limit ${worst('maxLimitError').toExponential(1)} (bound 1e-4), on OpenSubdiv's regular and linear face-varying patches ${worst('maxRegularError').toExponential(1)} (bound 1e-9).`,
+    `${shapes.size} shapes with UVs, ${frows.length} shape × mode runs, ${frows.filter((r) => !r.ok).length} failing.`,
+    `Worst over all runs (max |Δu|, |Δv|, UV units): refined ${worst('maxRefineError').toExponential(1)} (bound 1e-9), limit ${worst('maxLimitError').toExponential(1)} (bound 1e-4), on OpenSubdiv's regular and linear face-varying patches ${worst('maxRegularError').toExponential(1)} (bound 1e-9).`,
     '',
     '| shape | modes | levels | limit samples per mode | max refined error | max limit error | on regular patches | result |',
     '| --- | --- | ---: | ---: | ---: | ---: | ---: | --- |',

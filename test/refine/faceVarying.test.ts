@@ -1,13 +1,14 @@
 /**
  * The UV cage (src/refine/faceVarying.ts): bad input names the file, line or face; the UV cage
  * splits vertices on seams only; the mode tag reaches the cage; the modes sharpen the values
- * OpenSubdiv's FVarLevel does on a small seam case; `all` is bilinear at every level.
+ * OpenSubdiv's FVarLevel does on a small seam case; `all` is bilinear at every level; a bowtie
+ * uv index gets the values OpenSubdiv 3.5 numbers (one of them per fan in `abab` order).
  */
 import { describe, expect, it } from 'vitest';
 import { UVEvaluator } from '../../src/eval/uv.js';
 import { makeCage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
-import { buildUVCage, cornerUVs, faceVaryingFromCode, parseFaceVarying, refineUV } from '../../src/refine/faceVarying.js';
+import { bowtieUVs, buildUVCage, cornerUVs, faceVaryingFromCode, parseFaceVarying, refineUV } from '../../src/refine/faceVarying.js';
 import { thrown } from '../helpers.js';
 
 /** A 3×1 strip of quads; the middle quad's UVs are cut from the others' (two seams). */
@@ -88,5 +89,71 @@ describe('the UV cage', () => {
     expect(out[0]).toBeCloseTo(0.45, 14);
     expect(out[1]).toBeCloseTo(0.5, 14);
     expect(out[2]).toBeCloseTo(0.2, 14); // ∂u/∂s
+  });
+});
+
+/**
+ * A 2×2 grid of quads; the centre vertex (5) meets the faces in the order 0, 1, 3, 2, and its uv
+ * index there is a, b, a, b (vt 1, 2, 1, 2): b in two fans separated by a's. Every other corner
+ * has its own uv.
+ */
+const BOWTIE = `
+v 0 0 0
+v 1 0 0
+v 2 0 0
+v 0 1 0
+v 1 1 0
+v 2 1 0
+v 0 2 0
+v 1 2 0
+v 2 2 0
+vt 0.5 0.4
+vt 0.5 0.6
+vt 0 0
+vt 0.4 0
+vt 0 0.4
+vt 0.6 0
+vt 1 0
+vt 1 0.4
+vt 0 0.6
+vt 0.4 1
+vt 0 1
+vt 1 0.6
+vt 1 1
+vt 0.6 1
+f 1/3 2/4 5/1 4/5
+f 2/6 3/7 6/8 5/2
+f 4/9 5/2 8/10 7/11
+f 5/1 6/12 9/13 8/14
+`;
+
+describe('bowtie UVs: a uv index in two separate fans around a vertex (OpenSubdiv 3.5)', () => {
+  const { cage } = parseObj(BOWTIE);
+  const centre = (mode: 'none' | 'corners-only') => {
+    const uv = buildUVCage(cage, { mode });
+    const ws = [...uv.meshVertex.keys()].filter((w) => uv.meshVertex[w] === 4);
+    const r = refineUV(uv, 1);
+    const at = (w: number) => [r.positions[1]![3 * w]!, r.positions[1]![3 * w + 1]!];
+    return { uv, ws, at };
+  };
+  it('the centre has three values: a (in two fans), b in face 1, b in face 2', () => {
+    const { uv, ws } = centre('none');
+    expect(ws.map((w) => uv.uvIndex[w])).toEqual([0, 1, 1]);
+    // a is left in two fans: the one bowtie value of the UV cage.
+    expect(bowtieUVs(uv)).toBe(1);
+  });
+  it('none: a stays (a corner); each b is a crease with the end values of its own face', () => {
+    const { ws, at } = centre('none');
+    const [a, b1, b2] = ws as [number, number, number];
+    expect(at(a)).toEqual([0.5, 0.4]);
+    // 3/4 b + 1/8 of the two neighbours in the face: (0.6, 0) and (1, 0.4); (0, 0.6) and (0.4, 1).
+    expect(at(b1)[0]).toBeCloseTo(0.575, 15);
+    expect(at(b1)[1]).toBeCloseTo(0.5, 15);
+    expect(at(b2)[0]).toBeCloseTo(0.425, 15);
+    expect(at(b2)[1]).toBeCloseTo(0.65, 15);
+  });
+  it('corners-only: each b spans one face, a corner', () => {
+    const { ws, at } = centre('corners-only');
+    expect(ws.map(at)).toEqual([[0.5, 0.4], [0.5, 0.6], [0.5, 0.6]]);
   });
 });
