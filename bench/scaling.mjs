@@ -61,33 +61,42 @@ if (argv[0] === '--one') {
   const mesh = tessellateUniform(plan, topo.level, ev, 2);
   t.tessellate = performance.now() - t0;
   // GPU (WebGPU; SwiftShader here = CPU emulation, not GPU speed): the descent compiled on the
-  // CPU, then per frame the subdivision and tessellation passes at the same 2×2, wall clock to
-  // onSubmittedWorkDone, median of 5 after one warm-up frame.
+  // CPU, then per frame the subdivision and tessellation passes at the same 2×2, each timed by
+  // timestamp queries (wall clock to onSubmittedWorkDone where there are none), median of 5
+  // frames after one warm-up (3 from 500 k faces: a SwiftShader frame there takes a minute).
   const gpu = {};
   if (faces.length <= Number(argv[2] ?? 0)) {
     const { compileDescent, descentBytes } = await import('../dist/plan/descent.js');
     const { GpuSubdivision } = await import('../dist/gpu/subdivision.js');
     const { requestNodeDevice } = await import('../dist/node/gpu.js');
+    const { PassTimer } = await import('../dist/node/bench.js');
     const { device, adapterName } = await requestNodeDevice();
     t0 = performance.now();
     const descent = compileDescent(plan);
     gpu.descent = performance.now() - t0;
     gpu.descentBytes = descentBytes(descent);
-    const g = new GpuSubdivision(device, plan, topo.level, { descent });
+    const g = new GpuSubdivision(device, plan, topo.level, { descent, maxTriangles: 2 ** 26 });
+    const timer = new PassTimer(device, 2);
     const frame = async () => {
       g.setCage(cage.positions);
       const enc = device.createCommandEncoder();
-      g.encode(enc, { segments: 2 });
-      const s = performance.now();
-      device.queue.submit([enc.finish()]);
-      await device.queue.onSubmittedWorkDone();
-      return performance.now() - s;
+      const r = g.encode(enc, { segments: 2, timestampWrites: { subdivision: timer.writes(0), tessellation: timer.writes(1) } });
+      if (r.segments !== 2) throw new Error(`the GPU output at 2×2 does not fit (K = ${r.segments})`);
+      const { pass, wallMs } = await timer.submit(enc);
+      return timer.kind === 'timestamp' ? { subdivision: pass[0], tessellation: pass[1], frame: pass[0] + pass[1] } : { frame: wallMs };
     };
     await frame();
     const times = [];
-    for (let i = 0; i < 5; i++) times.push(await frame());
-    times.sort((a, b) => a - b);
-    gpu.frame = times[2];
+    const n = faces.length >= 500_000 ? 3 : 5;
+    for (let i = 0; i < n; i++) times.push(await frame());
+    const med = (k) => times.map((x) => x[k]).sort((a, b) => a - b)[n >> 1];
+    gpu.frame = med('frame');
+    if (timer.kind === 'timestamp') {
+      gpu.subdivision = med('subdivision');
+      gpu.tessellation = med('tessellation');
+    }
+    gpu.timing = timer.kind;
+    gpu.gpuBytes = g.bufferBytes();
     gpu.adapter = adapterName;
     g.destroy();
     device.destroy();
@@ -97,9 +106,10 @@ if (argv[0] === '--one') {
 }
 
 let max = 1_000_000;
-// The GPU column stops here: the descent tables take about 11 KB per face of these cages (see
-// docs/gpu.md), 100 k faces already ~1.2 GB.
-let gpuMax = 110_000;
+// The GPU columns stop here (`make bench` passes 11 000): about 2.5 KB of GPU buffers per face
+// of these cages (tables, ring points, output), and a million-face SwiftShader frame takes
+// about a minute.
+let gpuMax = 1_100_000;
 let writeDoc = true;
 for (let i = 0; i < argv.length; i++) {
   if (argv[i] === '--max') max = Number(argv[++i]);
@@ -116,25 +126,29 @@ for (const n of sizes) {
 }
 const us = (ms, f) => ((1000 * ms) / f).toFixed(2);
 const table = [
-  '| faces | parse µs/face | topology µs/face | plan µs/face | tessellate µs/face | plan bytes/face | descent µs/face | descent bytes/face | GPU frame µs/face (SwiftShader) | peak MB |',
-  '| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |',
+  '| faces | parse µs/face | topology µs/face | plan µs/face | tessellate µs/face | plan bytes/face | descent µs/face | GPU bytes/face | GPU subdivision µs/face | GPU tessellation µs/face | peak MB |',
+  '| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |',
   ...results.map((r) => {
     const g = r.gpu ?? {};
-    const gpuCols = g.frame !== undefined ? `${us(g.descent, r.faces)} | ${(g.descentBytes / r.faces).toFixed(0)} | ${us(g.frame, r.faces)}` : '– | – | –';
+    const pass = (k) => (g[k] !== undefined ? us(g[k], r.faces) : '–');
+    const gpuCols = g.frame !== undefined ? `${us(g.descent, r.faces)} | ${(g.gpuBytes / r.faces).toFixed(0)} | ${pass('subdivision')} | ${g.timing === 'timestamp' ? pass('tessellation') : `${us(g.frame, r.faces)} (frame, wall)`}` : '– | – | – | –';
     return `| ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${gpuCols} | ${r.peakMB.toFixed(0)} |`;
   }),
 ];
 const ref = results.find((r) => r.faces >= 9000 && r.faces <= 11000);
 const big = results[results.length - 1];
 const ratio = (k) => (ref && big && big !== ref ? (big[k] / big.faces / (ref[k] / ref.faces)).toFixed(2) : 'n/a');
-const summary = `Per-face cost at ${big.faces} faces relative to 10 k: parse ${ratio('parse')}×, topology ${ratio('topology')}×, plan ${ratio('plan')}×, tessellation ${ratio('tessellate')}× (target ≤ 1.5×).`;
+const bigGpu = [...results].reverse().find((r) => r.gpu?.frame !== undefined && r.faces > (ref?.faces ?? Infinity));
+const gpuRatio = (k) => (ref?.gpu?.[k] !== undefined && bigGpu?.gpu?.[k] !== undefined ? (bigGpu.gpu[k] / bigGpu.faces / (ref.gpu[k] / ref.faces)).toFixed(2) : 'n/a');
+const gpuSummary = bigGpu ? ` GPU (SwiftShader) at ${bigGpu.faces} faces relative to 10 k: subdivision pass ${gpuRatio('subdivision')}×, tessellation pass ${gpuRatio('tessellation')}×, buffers ${ref?.gpu?.gpuBytes ? (bigGpu.gpu.gpuBytes / bigGpu.faces / (ref.gpu.gpuBytes / ref.faces)).toFixed(2) : 'n/a'}× per face.` : '';
+const summary = `Per-face cost at ${big.faces} faces relative to 10 k: parse ${ratio('parse')}×, topology ${ratio('topology')}×, plan ${ratio('plan')}×, tessellation ${ratio('tessellate')}× (target ≤ 1.5×).${gpuSummary}`;
 const header = `Measured ${new Date().toISOString().slice(0, 10)}, commit ${commitOf(root)}, ${cpus()[0]?.model ?? 'CPU'} × ${cpus().length}, Node ${process.version}; one fresh process per size, peak = maximum resident set size of that process.`;
 console.log(`\nScaling (${header})\n\n${table.join('\n')}\n\n${summary}`);
 if (writeDoc) {
   replaceSection(
     join(root, 'docs', 'benchmarks.md'),
     'Scaling (CPU)',
-    [header, '', 'Closed torus grids of quads with one quad in 16 split into two triangles (valence-3 and -5 vertices). Stages: OBJ parse, level-0 topology, plan build, CPU limit tessellation at 2×2 per ptex face; for the GPU (up to ' + gpuMax + ' faces): the descent compiled on the CPU, and one frame of the subdivision + tessellation passes at 2×2 (wall clock to onSubmittedWorkDone, median of 5, on ' + (results.find((r) => r.gpu?.adapter)?.gpu.adapter ?? 'no adapter') + ' — SwiftShader is CPU emulation, not GPU speed). Written by `bench/scaling.mjs` (`make bench`).', '', ...table, '', summary].join('\n'),
+    [header, '', 'Closed torus grids of quads with one quad in 16 split into two triangles (valence-3 and -5 vertices). Stages: OBJ parse, level-0 topology, plan build, CPU limit tessellation at 2×2 per ptex face; for the GPU (up to ' + gpuMax + ' faces): the descent compiled on the CPU, the GPU buffers it holds (tables, ring points, output at 2×2), and the subdivision and tessellation passes at 2×2 (timestamp queries, median of 5 frames, 3 from 500 k faces, on ' + (results.find((r) => r.gpu?.adapter)?.gpu.adapter ?? 'no adapter') + ' — SwiftShader is CPU emulation, not GPU speed). Written by `bench/scaling.mjs` (`make bench`).', '', ...table, '', summary].join('\n'),
   );
   console.log('\nwrote docs/benchmarks.md');
 }

@@ -595,17 +595,22 @@ export class GpuSubdivision {
 
   /** Frees every buffer. */
   destroy(): void {
-    for (const b of [this.points, this.rowOffsets, this.rowSources, this.rowWeights, this.planTable, this.waveUniforms, this.ringUniforms, this.tessUniform, this.faceCounts]) b.destroy();
+    for (const b of this.allBuffers()) b.destroy();
+  }
+
+  /** Bytes of GPU memory this object holds now (its buffers; output buffers as sized so far). */
+  bufferBytes(): number {
+    return this.allBuffers().reduce((sum, b) => sum + b.size, 0);
+  }
+
+  private allBuffers(): GPUBuffer[] {
+    const out = [this.points, this.rowOffsets, this.rowSources, this.rowWeights, this.planTable, this.waveUniforms, this.ringUniforms, this.tessUniform, this.faceCounts];
     for (const chain of [this.faceScan, this.adaptive?.scan]) {
-      for (const l of chain?.levels ?? []) {
-        l.sums.destroy();
-        l.uniform.destroy();
-      }
+      for (const l of chain?.levels ?? []) out.push(l.sums, l.uniform);
     }
-    this.adaptive?.counts.destroy();
-    this.adaptive?.factors.destroy();
-    this.adaptive?.uniform.destroy();
-    for (const b of [this.buffers.vertices, this.buffers.indices, this.buffers.triangleInfo, this.buffers.drawArgs, this.buffers.stats]) b.destroy();
+    if (this.adaptive) out.push(this.adaptive.counts, this.adaptive.factors, this.adaptive.uniform);
+    out.push(this.buffers.vertices, this.buffers.indices, this.buffers.triangleInfo, this.buffers.drawArgs, this.buffers.stats);
+    return out;
   }
 
   private encodeSubdivision(encoder: GPUCommandEncoder, timestampWrites?: GPUComputePassTimestampWrites): void {

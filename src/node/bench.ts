@@ -159,7 +159,8 @@ function median(xs: number[]): number {
  * GPU times of up to `pairs` passes per submission: timestamp queries when the device has them,
  * else the wall clock from submit to onSubmittedWorkDone.
  */
-class PassTimer {
+/** Times passes with timestamp queries (wall clock to onSubmittedWorkDone where the device has none). */
+export class PassTimer {
   readonly kind: TimingKind;
   private readonly querySet?: GPUQuerySet;
   private readonly resolve?: GPUBuffer;

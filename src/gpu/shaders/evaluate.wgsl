@@ -112,15 +112,20 @@ fn bsplineWeights(t: f32) -> Curve {
   return out;
 }
 
-// Σ over a 4×4 grid of point ids (−1: beyond an infinitely sharp line, weight zero).
-fn patchSum(grid: array<i32, 16>, cu: Curve, cv: Curve, scale: f32) -> Sample {
+// The 4×4 grid of point ids patchSum sums over (DescentEvaluator.grid): one per invocation at
+// module scope, not an argument — an array argument is copied (10–24 % of the tessellation
+// pass on SwiftShader).
+var<private> patchGrid: array<i32, 16>;
+
+// Σ over patchGrid (−1: beyond an infinitely sharp line, weight zero).
+fn patchSum(cu: Curve, cv: Curve, scale: f32) -> Sample {
   var out: Sample;
   out.position = vec3f(0.0);
   out.du = vec3f(0.0);
   out.dv = vec3f(0.0);
   for (var j = 0u; j < 4u; j++) {
     for (var i = 0u; i < 4u; i++) {
-      let g = grid[4u * j + i];
+      let g = patchGrid[4u * j + i];
       if (g < 0) { continue; }
       let p = point(g);
       out.position += (cv.w[j] * cu.w[i]) * p;
@@ -356,7 +361,6 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
   }
   // 3. Evaluate the form.
   if (form == FORM_PATCH) {
-    var grid: array<i32, 16>;
     var cu: Curve;
     var cv: Curve;
     if (pid >= 0) {
@@ -364,7 +368,7 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
       cu = curveWeights(s, bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u]));
       cv = curveWeights(t, bitcast<f32>(plan[sh + 2u]), bitcast<f32>(plan[sh + 3u]));
       let base = plan[H_PATCH_POINTS] + 16u * u32(pid);
-      for (var i = 0u; i < 16u; i++) { grid[i] = planI32(base + i); }
+      for (var i = 0u; i < 16u; i++) { patchGrid[i] = planI32(base + i); }
     } else {
       // Block + 1's 4×4 grid around quadrant q of the cell, whose lattice (x, y) is [0, 2]² in
       // the face's frame, in sector coordinates: a toward corner k0 + 1, b toward corner k0 + 3.
@@ -380,11 +384,11 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
         for (var gi = 0; gi < 4; gi++) {
           let x = i32(q.x) - 1 + gi - 2 * ox;
           let y = i32(q.y) - 1 + gj - 2 * oy;
-          grid[4 * gj + gi] = ringAt(w, block + 1u, x * ax + y * ay, x * bx + y * by);
+          patchGrid[4 * gj + gi] = ringAt(w, block + 1u, x * ax + y * ay, x * bx + y * by);
         }
       }
     }
-    out = patchSum(grid, cu, cv, scale);
+    out = patchSum(cu, cv, scale);
   } else if (form == FORM_INNER) {
     out = innerSample(point(ids.x), point(ids.y), point(ids.z), point(ids.w), s, t, scale);
   } else if (form == FORM_CORNER) {
