@@ -68,10 +68,33 @@ export function validateDisplacementMap(map: DisplacementMap, vector: boolean): 
   if (vector && map.channels < 3) throw new CcError('option', `vector displacement needs a map with 3 channels (RGB), this one has ${map.channels}`);
 }
 
+/**
+ * The largest distance the map moves a point: |scale| × max |value − mid| over the texels
+ * (scalar), |scale| × the longest texel vector (vector; the tangent frame is orthonormal). The
+ * bilinear lookup never leaves the texels' range (or their vectors' convex hull), so this
+ * bounds every displacement exactly as sampled, not only at texel centres. The adaptive
+ * tessellation grows its culling bounds by it (tess/factors.ts, gpu/shaders/adaptive.wgsl).
+ */
+export function displacementBound(map: DisplacementMap, opts: DisplacementOptions = {}): number {
+  return Math.abs(opts.scale ?? 1) * maxDisplacementValue(map, opts.vector ?? false, opts.mid ?? 0);
+}
+
+/** max |value − mid| (scalar) or the longest vector (vector) over the map's texels: displacementBound before the scale. */
+export function maxDisplacementValue(map: DisplacementMap, vector: boolean, mid: number): number {
+  const { data, channels: C } = map;
+  let m = 0;
+  for (let i = 0; i < data.length; i += C) {
+    m = Math.max(m, vector ? Math.hypot(data[i]!, data[i + 1]!, data[i + 2]!) : Math.abs(data[i]! - mid));
+  }
+  return m;
+}
+
 export class DisplacedEvaluator {
   readonly scale: number;
   readonly vector: boolean;
   readonly mid: number;
+  /** displacementBound: no displaced point is farther than this from its limit point. */
+  readonly bound: number;
   private readonly s = new Float64Array(12);
   private readonly t = new Float64Array(6);
   private readonly m = new Float64Array(4);
@@ -100,6 +123,7 @@ export class DisplacedEvaluator {
     if (!Number.isFinite(this.mid)) throw new CcError('option', `displacement mid-level must be a finite number, got ${this.mid}`);
     if (!Number.isFinite(this.scale)) throw new CcError('option', `displacement scale must be a finite number, got ${this.scale}`);
     validateDisplacementMap(map, this.vector);
+    this.bound = Math.abs(this.scale) * maxDisplacementValue(map, this.vector, this.mid);
   }
 
   /** The displaced point at (ptex, u, v) into p[0..3); false where the face has no surface. */

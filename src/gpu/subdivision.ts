@@ -76,6 +76,21 @@ export interface AdaptiveTessellationSettings {
   timestampWrites?: PassTimestampWrites;
 }
 
+/**
+ * What GpuDisplacement.encodeAdaptive hands encodeAdaptive (adaptive.wgsl's header): the
+ * displaced surface at the factor samples, the map's bound for culling, and the displacement's
+ * vertex capacity (a second budget). Not for other use.
+ * @internal
+ */
+export interface AdaptiveDisplacementInputs {
+  /** 3 vec4f per factor sample (displace.wgsl displaceSamples): displaced position, displaced normal, smooth limit point. */
+  factorSurface: GPUBuffer;
+  /** The map's largest displacement (displacementBound). */
+  cullRadius: number;
+  /** Most output vertices the displacement pass can hold. */
+  maxVertices: number;
+}
+
 export interface EncodedTessellation {
   /** The K actually used (lower than asked when the output would not fit), or 0: nothing recorded. */
   segments: number;
@@ -123,9 +138,17 @@ export class GpuSubdivision {
   private readonly staticCounts: { quads: number; others: number; otherCorners: number; nonQuads: boolean };
   private cageDirty = false;
   private lastMode: 'uniform' | 'adaptive' = 'uniform';
+  /** Whether the last adaptive pass was GpuDisplacement's (its vertex buffer holds samples, not points, until displaced). */
+  private lastAdaptiveDisplaced = false;
   private adaptive?: {
     pipelines: Record<'edgeFactors' | 'faceFactors' | 'scaleFactors' | 'countAdaptive' | 'finishAdaptive' | 'writeAdaptive', GPUComputePipeline>;
     layout: GPUBindGroupLayout;
+    /** The factor pipelines' own layout (uniform, plan, points, factors, factor surface): the others' eight storage buffers leave no room for a ninth. */
+    factorLayout: GPUBindGroupLayout;
+    /** Stands in for the factor surface when no map drives the pass. */
+    noSurface: GPUBuffer;
+    /** The factor pipelines' bind groups (round 0 uniform), for the factor surface they were made with. */
+    factorBindGroup: { surface: GPUBuffer; group: GPUBindGroup } | null;
     /** Settings of the two rounds (first count, after the budget step), 256 bytes apart. */
     uniform: GPUBuffer;
     /** Per-face then per-edge (vertex, triangle) counts, scanned in place. */
@@ -423,13 +446,10 @@ export class GpuSubdivision {
    * the indirect arguments are written by the GPU). The buffers are sized for the triangle
    * budget (`maxTriangles`, default 2²², capped by the device's limits).
    */
-  encodeAdaptive(encoder: GPUCommandEncoder, settings: AdaptiveTessellationSettings): void {
+  encodeAdaptive(encoder: GPUCommandEncoder, settings: AdaptiveTessellationSettings, displacement?: AdaptiveDisplacementInputs): void {
     this.checkDevice();
     const A = this.ensureAdaptive();
-    if (this.cageDirty) {
-      this.encodeSubdivision(encoder, settings.timestampWrites?.subdivision);
-      this.cageDirty = false;
-    }
+    this.encodeSubdivisionPass(encoder, settings.timestampWrites?.subdivision);
     const data = new ArrayBuffer(512);
     for (const round of [0, 1]) {
       const f = new Float32Array(data, 256 * round, 64);
@@ -437,9 +457,13 @@ export class GpuSubdivision {
       f.set(Array.from(settings.viewProjection), 0);
       f.set([settings.eye[0]!, settings.eye[1]!, settings.eye[2]!, 1], 16);
       f.set([settings.width, settings.height, settings.errorPx ?? ADAPTIVE_DEFAULTS.errorPx, settings.maxSegmentPx ?? ADAPTIVE_DEFAULTS.maxSegmentPx], 20);
-      u.set([settings.maxFactor ?? ADAPTIVE_DEFAULTS.maxFactor, Math.min(this.capacity.triangles, this.maxTrianglesAdaptive), this.capacity.vertices, round], 24);
+      const maxVertices = displacement ? Math.min(this.capacity.vertices, displacement.maxVertices) : this.capacity.vertices;
+      u.set([settings.maxFactor ?? ADAPTIVE_DEFAULTS.maxFactor, Math.min(this.capacity.triangles, this.maxTrianglesAdaptive), maxVertices, round], 24);
       f.set([settings.cullMargin ?? ADAPTIVE_DEFAULTS.cullMargin, settings.backfaceCos ?? ADAPTIVE_DEFAULTS.backfaceCos], 28);
+      u[30] = displacement ? 1 : 0;
+      f[31] = displacement?.cullRadius ?? 0;
     }
+    if (displacement && !(displacement.cullRadius >= 0)) throw new CcError('option', `the displacement bound must be a non-negative number, got ${displacement.cullRadius}`);
     const eps = settings.errorPx ?? ADAPTIVE_DEFAULTS.errorPx;
     if (!(eps > 0)) throw new CcError('option', `errorPx must be a positive number of pixels, got ${eps}`);
     const mf = settings.maxFactor ?? ADAPTIVE_DEFAULTS.maxFactor;
@@ -450,7 +474,7 @@ export class GpuSubdivision {
     const threads = (n: number) => grid(Math.ceil(Math.max(1, n) / WORKGROUP));
     const pass = encoder.beginComputePass(passDescriptor('ccsubdiv adaptive tessellation', settings.timestampWrites?.tessellation));
     const P = A.pipelines;
-    pass.setBindGroup(0, A.bindGroups[0]);
+    pass.setBindGroup(0, this.factorBindGroup(A, displacement?.factorSurface ?? A.noSurface));
     pass.setPipeline(P.edgeFactors);
     pass.dispatchWorkgroups(...threads(nE));
     pass.setPipeline(P.faceFactors);
@@ -472,6 +496,33 @@ export class GpuSubdivision {
     pass.dispatchWorkgroups(...grid(Math.max(1, nF)));
     pass.end();
     this.lastMode = 'adaptive';
+    this.lastAdaptiveDisplaced = displacement !== undefined;
+  }
+
+  /** Records the subdivision pass alone, when the cage changed since the last encode (a UV cage's GpuSubdivision whose points a displacement reads). */
+  encodeSubdivisionPass(encoder: GPUCommandEncoder, timestampWrites?: GPUComputePassTimestampWrites): void {
+    this.checkDevice();
+    if (!this.cageDirty) return;
+    this.encodeSubdivision(encoder, timestampWrites);
+    this.cageDirty = false;
+  }
+
+  /** The factor pipelines' bind group for this factor surface (made again only when it changes). */
+  private factorBindGroup(A: NonNullable<GpuSubdivision['adaptive']>, surface: GPUBuffer): GPUBindGroup {
+    if (A.factorBindGroup?.surface === surface) return A.factorBindGroup.group;
+    const group = this.device.createBindGroup({
+      label: 'ccsubdiv adaptive factors',
+      layout: A.factorLayout,
+      entries: [
+        { binding: 0, resource: { buffer: A.uniform, offset: 0, size: 128 } },
+        { binding: 1, resource: { buffer: this.planTable } },
+        { binding: 2, resource: { buffer: this.points } },
+        { binding: 4, resource: { buffer: A.factors } },
+        { binding: 9, resource: { buffer: surface } },
+      ],
+    });
+    A.factorBindGroup = { surface, group };
+    return group;
   }
 
   private ensureAdaptive(): NonNullable<GpuSubdivision['adaptive']> {
@@ -484,10 +535,17 @@ export class GpuSubdivision {
       label: 'ccsubdiv adaptive',
       entries: [entry(0, 'uniform'), entry(1, 'read-only-storage'), entry(2, 'read-only-storage'), ...[3, 4, 5, 6, 7, 8].map((b) => entry(b, 'storage'))],
     });
+    const factorLayout = device.createBindGroupLayout({
+      label: 'ccsubdiv adaptive factors',
+      entries: [entry(0, 'uniform'), entry(1, 'read-only-storage'), entry(2, 'read-only-storage'), entry(4, 'storage'), entry(9, 'read-only-storage')],
+    });
     const module = device.createShaderModule({ label: 'ccsubdiv adaptive', code: [evaluateWgsl, tessCommonWgsl, adaptiveWgsl].join('\n') });
     const pipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [layout] });
+    const factorPipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [factorLayout] });
     const names = ['edgeFactors', 'faceFactors', 'scaleFactors', 'countAdaptive', 'finishAdaptive', 'writeAdaptive'] as const;
-    const pipelines = Object.fromEntries(names.map((n) => [n, device.createComputePipeline({ label: `ccsubdiv ${n}`, layout: pipelineLayout, compute: { module, entryPoint: n } })])) as NonNullable<GpuSubdivision['adaptive']>['pipelines'];
+    const layoutOf = (n: string) => (n === 'edgeFactors' || n === 'faceFactors' ? factorPipelineLayout : pipelineLayout);
+    const pipelines = Object.fromEntries(names.map((n) => [n, device.createComputePipeline({ label: `ccsubdiv ${n}`, layout: layoutOf(n), compute: { module, entryPoint: n } })])) as NonNullable<GpuSubdivision['adaptive']>['pipelines'];
+    const noSurface = this.createBuffer('no factor surface', 48, GPUBufferUsage.STORAGE);
     const uniform = this.createBuffer('adaptive uniforms', 512, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
     const counts = this.createBuffer('adaptive counts', 8 * Math.max(1, nF + nE), GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
     const factors = this.createBuffer('adaptive factors', 4 * (nE + nF + 4), GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
@@ -512,7 +570,7 @@ export class GpuSubdivision {
           { binding: 8, resource: { buffer: this.buffers.drawArgs } },
         ],
       });
-    this.adaptive = { pipelines, layout, uniform, counts, factors, scan, bindGroups: [bind(0), bind(1)], rebind: () => [bind(0), bind(1)] };
+    this.adaptive = { pipelines, layout, factorLayout, noSurface, factorBindGroup: null, uniform, counts, factors, scan, bindGroups: [bind(0), bind(1)], rebind: () => [bind(0), bind(1)] };
     return this.adaptive;
   }
 
@@ -567,9 +625,25 @@ export class GpuSubdivision {
    * vertex count. Not for other use.
    * @internal
    */
-  displacementInputs(): { planTable: GPUBuffer; points: GPUBuffer; faceCounts: GPUBuffer; vertices: GPUBuffer; mode: 'uniform' | 'adaptive'; segments: number; numVertices: number } {
+  displacementInputs(): { planTable: GPUBuffer; points: GPUBuffer; faceCounts: GPUBuffer; vertices: GPUBuffer; drawArgs: GPUBuffer; mode: 'uniform' | 'adaptive'; adaptiveDisplaced: boolean; segments: number; numVertices: number } {
     this.checkDevice();
-    return { planTable: this.planTable, points: this.points, faceCounts: this.faceCounts, vertices: this.buffers.vertices, mode: this.lastMode, segments: this.lastEncoded.segments, numVertices: this.lastEncoded.vertices };
+    return {
+      planTable: this.planTable,
+      points: this.points,
+      faceCounts: this.faceCounts,
+      vertices: this.buffers.vertices,
+      drawArgs: this.buffers.drawArgs,
+      mode: this.lastMode,
+      adaptiveDisplaced: this.lastMode === 'adaptive' && this.lastAdaptiveDisplaced,
+      segments: this.lastEncoded.segments,
+      numVertices: this.lastEncoded.vertices,
+    };
+  }
+
+  /** Output vertices the adaptive pass can hold (its buffers are sized for the triangle budget on first use). @internal */
+  adaptiveVertexCapacity(): number {
+    this.ensureAdaptive();
+    return this.capacity.vertices;
   }
 
   /** Frees every buffer. */
@@ -584,6 +658,7 @@ export class GpuSubdivision {
     this.adaptive?.counts.destroy();
     this.adaptive?.factors.destroy();
     this.adaptive?.uniform.destroy();
+    this.adaptive?.noSurface.destroy();
     for (const b of [this.buffers.vertices, this.buffers.indices, this.buffers.triangleInfo, this.buffers.drawArgs, this.buffers.stats]) b.destroy();
   }
 

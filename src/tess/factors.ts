@@ -20,6 +20,17 @@
  * eye by more than `backfaceCos`, emits nothing. These are tests on samples, not bounds: the
  * margins are what keeps silhouettes and bulges between samples.
  *
+ * Displaced surfaces (a `BoundedSurface`: DisplacedEvaluator, the limit surface moved by a map
+ * by at most `bound`): the metric above runs on the displaced samples (positions and normals
+ * from its evaluate), so displaced detail is diced where it shows on screen. The frustum test
+ * instead takes the smooth limit samples (`positions`), each grown to a ball of radius `bound`:
+ * a sample counts as outside a plane only when its whole ball is (the plane's clip function is
+ * Lipschitz with constant |row| + (1 + margin)·|row w| in world space, so the test subtracts
+ * bound × that), and a face is culled only when every ball is outside the same plane. So the
+ * displacement between the samples can never bring a culled face into view, whatever the
+ * map's frequency; with bound 0 it is the test above, bit for bit. Back faces keep the sample
+ * test, on the displaced normals (the facets actually drawn), with the same cosine margin.
+ *
  * Budget: when the total triangle count exceeds `maxTriangles`, every factor is scaled by
  * √(budget / total) (rounded down, at least 1 and 2) and counted again; if it still does not
  * fit, the output is empty (the GPU's overflow rule).
@@ -55,6 +66,34 @@ export interface AdaptiveSettings {
  * on-screen error was 1.9–6× the target (docs/adaptive.md). Δ is multiplied by this.
  */
 export const ERROR_SAFETY = 4;
+
+/**
+ * A surface within `bound` of a smooth base surface `positions` (DisplacedEvaluator): the
+ * factors measure the surface itself, frustum culling tests the base's samples grown by `bound`.
+ */
+export interface BoundedSurface {
+  evaluate(ptex: number, u: number, v: number, out: Float64Array): boolean;
+  readonly positions: Pick<LimitEvaluator, 'evaluate'>;
+  readonly bound: number;
+}
+
+function isBounded(e: Pick<LimitEvaluator, 'evaluate'>): e is BoundedSurface {
+  const b = e as Partial<BoundedSurface>;
+  return typeof b.bound === 'number' && typeof b.positions?.evaluate === 'function';
+}
+
+/**
+ * Lipschitz constants (world space) of the frustum test's six plane functions, for the balls
+ * of a BoundedSurface: |a_x| + k|a_w|, |a_y| + k|a_w| (left/right, bottom/top), |a_w| (behind
+ * the eye), |a_z| + k|a_w| (far), with a_r the xyz part of row r of the view-projection and
+ * k = 1 + margin. adaptive.wgsl's faceFactors computes the same.
+ */
+export function cullSlopes(m: ArrayLike<number>, margin: number): [number, number, number, number] {
+  const row = (r: number) => Math.hypot(m[r]!, m[4 + r]!, m[8 + r]!);
+  const k = 1 + margin;
+  const w = row(3);
+  return [row(0) + k * w, row(1) + k * w, w, row(2) + k * w];
+}
 
 /** Samples per side of the grid each ptex face of a face is sampled on for its interior factor. */
 export const FACE_GRID = 5;
@@ -135,6 +174,11 @@ export function adaptiveFactors(plan: Plan, base: Level, layout: TessLayout, eva
   const G = FACE_GRID;
   const grid = new Float64Array(2 * G * G);
   const toEye = [0, 0, 0];
+  // Displaced surfaces: frustum culling on the smooth samples grown by the bound (header).
+  const bounded = isBounded(evaluator) ? evaluator : null;
+  const R = bounded ? bounded.bound : 0;
+  const [lx, ly, lw, lz] = cullSlopes(m, margin);
+  const smooth = new Float64Array(12);
   for (let f = 0; f < base.numFaces; f++) {
     if (!layout.faceUsed[f]) continue;
     const o = base.faceOffsets[f]!;
@@ -153,18 +197,26 @@ export function adaptiveFactors(plan: Plan, base: Level, layout: TessLayout, eva
           const x = sample[0]!;
           const y = sample[1]!;
           const z = sample[2]!;
-          const cx = m[0]! * x + m[4]! * y + m[8]! * z + m[12]!;
-          const cy = m[1]! * x + m[5]! * y + m[9]! * z + m[13]!;
-          const cz = m[2]! * x + m[6]! * y + m[10]! * z + m[14]!;
-          const cw = m[3]! * x + m[7]! * y + m[11]! * z + m[15]!;
+          // The point the frustum test takes: the sample, or for a displaced surface its smooth limit point (a ball of radius R).
+          let bx = x, by = y, bz = z;
+          if (bounded) {
+            bounded.positions.evaluate(p0 + c, i / (G - 1), j / (G - 1), smooth);
+            bx = smooth[0]!;
+            by = smooth[1]!;
+            bz = smooth[2]!;
+          }
+          const cx = m[0]! * bx + m[4]! * by + m[8]! * bz + m[12]!;
+          const cy = m[1]! * bx + m[5]! * by + m[9]! * bz + m[13]!;
+          const cz = m[2]! * bx + m[6]! * by + m[10]! * bz + m[14]!;
+          const cw = m[3]! * bx + m[7]! * by + m[11]! * bz + m[15]!;
           const w = Math.abs(cw) * (1 + margin);
           let bits = 0;
-          if (cx < -w) bits |= 1;
-          if (cx > w) bits |= 2;
-          if (cy < -w) bits |= 4;
-          if (cy > w) bits |= 8;
-          if (cw <= 0) bits |= 16;
-          if (cz > w) bits |= 32;
+          if (cx < -w - R * lx) bits |= 1;
+          if (cx > w + R * lx) bits |= 2;
+          if (cy < -w - R * ly) bits |= 4;
+          if (cy > w + R * ly) bits |= 8;
+          if (cw <= -R * lw) bits |= 16;
+          if (cz > w + R * lz) bits |= 32;
           outside &= bits;
           toEye[0] = s.eye[0]! - x;
           toEye[1] = s.eye[1]! - y;

@@ -3,6 +3,15 @@
 // prefix sum (scan.wgsl, over faces then edges), and the writing of points and triangles in the
 // layout of tessellateAdaptive (src/tess/adaptive.ts, whose header is the contract).
 // Prepended: evaluate.wgsl, tess-common.wgsl.
+//
+// With a displacement map (GpuDisplacement.encodeAdaptive, src/gpu/displacement.ts; `ad.displaced`
+// = 1): the factors' samples are read from `factorSurface`, where displace.wgsl's
+// `displaceSamples` put the displaced surface (position and normal, DisplacedEvaluator's) and the
+// smooth limit point of every factor sample (slots: factorSlot); the metric runs on the displaced
+// points, the frustum test on the smooth ones grown to balls of radius `ad.cullRadius` (the map's
+// largest displacement; tess/factors.ts has the argument), the back-face test on the displaced
+// normals. And writeAdaptive stores each vertex's (ptex, u, v) instead of evaluating it (the
+// displacement pass evaluates and displaces it): (f32(ptex), u, v) in the position's place.
 
 struct Adaptive {
   viewProjection: mat4x4f,
@@ -16,8 +25,8 @@ struct Adaptive {
   round: u32,          // 0: first count (may scale); 1: after the budget step
   cullMargin: f32,
   backfaceCos: f32,
-  pad0: u32,
-  pad1: u32,
+  displaced: u32,      // 1: driven by GpuDisplacement (header)
+  cullRadius: f32,     // the map's largest displacement (displaced only)
 };
 
 @group(0) @binding(0) var<uniform> ad: Adaptive;
@@ -29,6 +38,9 @@ struct Adaptive {
 @group(0) @binding(6) var<storage, read_write> indices: array<u32>;
 @group(0) @binding(7) var<storage, read_write> triangleInfo: array<u32>;
 @group(0) @binding(8) var<storage, read_write> drawArgs: array<u32>;   // 4 draw words, then vertices, triangles, overflow
+// Displaced only (edgeFactors, faceFactors): per factor sample the displaced position, the
+// displaced normal and the smooth limit point (3 vec4f; displace.wgsl displaceSamples).
+@group(0) @binding(9) var<storage, read> factorSurface: array<vec4f>;
 
 // Samples per side of the grid a face's interior factor is estimated on (factors.ts FACE_GRID).
 const FACE_GRID = 5u;
@@ -66,6 +78,44 @@ fn edgeParam(f: u32, k: u32, t: f32) -> vec3f {
   return vec3f(p0 + f32((k + 1u) % n), 0.0, 2.0 * (1.0 - t));
 }
 
+// Factor sample slots (the order GpuDisplacement builds them in): the 5 samples of edge e at
+// 5e + i, the 5×5 grid of ptex face p at 5·numEdges + 25p + 5j + i.
+fn edgeSampleSlot(e: u32, i: u32) -> u32 { return 5u * e + i; }
+fn gridSampleSlot(p: u32, i: u32, j: u32) -> u32 { return 5u * numEdges() + 25u * p + FACE_GRID * j + i; }
+
+// A factor sample: the surface the factors measure (position, normal) and the point the
+// frustum test takes (the same, or with a map the smooth limit point).
+struct FactorSample {
+  position: vec3f,
+  normal: vec3f,
+  base: vec3f,
+};
+
+fn factorSample(slot: u32, ptex: u32, u: f32, v: f32) -> FactorSample {
+  var fs: FactorSample;
+  if (ad.displaced != 0u) {
+    fs.position = factorSurface[3u * slot].xyz;
+    fs.normal = factorSurface[3u * slot + 1u].xyz;
+    fs.base = factorSurface[3u * slot + 2u].xyz;
+    return fs;
+  }
+  let s = evaluatePtex(ptex, u, v);
+  fs.position = s.position;
+  fs.normal = s.normal;
+  fs.base = s.position;
+  return fs;
+}
+
+// Lipschitz constants of the frustum test's plane functions (tess/factors.ts cullSlopes):
+// left/right, bottom/top, behind the eye, far.
+fn cullSlopes() -> vec4f {
+  let m = ad.viewProjection;
+  let k = 1.0 + ad.cullMargin;
+  let rw = length(vec3f(m[0].w, m[1].w, m[2].w));
+  return vec4f(length(vec3f(m[0].x, m[1].x, m[2].x)) + k * rw, length(vec3f(m[0].y, m[1].y, m[2].y)) + k * rw, rw,
+               length(vec3f(m[0].z, m[1].z, m[2].z)) + k * rw);
+}
+
 fn inNonQuad(e: u32) -> bool {
   return plan[plan[H_EDGE_FLAGS] + e] != 0u;
 }
@@ -84,7 +134,7 @@ fn edgeFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   var behind = false;
   for (var i = 0u; i < 5u; i++) {
     let q = edgeParam(f, k, f32(i) / 4.0);
-    let s = evaluatePtex(u32(q.x), q.y, q.z);
+    let s = factorSample(edgeSampleSlot(e, i), u32(q.x), q.y, q.z);
     px[i] = project(s.position);
     if (px[i].z == 0.0) { behind = true; }
   }
@@ -118,19 +168,22 @@ fn faceFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   var allBack = true;
   var behind = false;
   var grid: array<vec3f, 25>;
+  // The frustum test's balls (displaced: radius the map's bound; else 0, the plain point test).
+  let R = select(0.0, ad.cullRadius, ad.displaced != 0u);
+  let L = R * cullSlopes();
   for (var c = 0u; c < domains; c++) {
     for (var j = 0u; j < FACE_GRID; j++) {
       for (var i = 0u; i < FACE_GRID; i++) {
-        let s = evaluatePtex(p0 + c, f32(i) / f32(FACE_GRID - 1u), f32(j) / f32(FACE_GRID - 1u));
-        let cl = ad.viewProjection * vec4f(s.position, 1.0);
+        let s = factorSample(gridSampleSlot(p0 + c, i, j), p0 + c, f32(i) / f32(FACE_GRID - 1u), f32(j) / f32(FACE_GRID - 1u));
+        let cl = ad.viewProjection * vec4f(s.base, 1.0);
         let w = abs(cl.w) * (1.0 + ad.cullMargin);
         var bits = 0u;
-        if (cl.x < -w) { bits |= 1u; }
-        if (cl.x > w) { bits |= 2u; }
-        if (cl.y < -w) { bits |= 4u; }
-        if (cl.y > w) { bits |= 8u; }
-        if (cl.w <= 0.0) { bits |= 16u; }
-        if (cl.z > w) { bits |= 32u; }
+        if (cl.x < -w - L.x) { bits |= 1u; }
+        if (cl.x > w + L.x) { bits |= 2u; }
+        if (cl.y < -w - L.y) { bits |= 4u; }
+        if (cl.y > w + L.y) { bits |= 8u; }
+        if (cl.w <= -L.z) { bits |= 16u; }
+        if (cl.z > w + L.w) { bits |= 32u; }
         outside &= bits;
         let toEye = ad.eye.xyz - s.position;
         let l = length(toEye);
@@ -245,6 +298,8 @@ fn finishAdaptive() {
   if (ad.round == 0u) {
     var scale = 1.0;
     if (nt > ad.maxTriangles) { scale = sqrt(f32(ad.maxTriangles) / f32(nt)); }
+    // The vertex capacity is a budget too (with a map it is the displacement's scratch, often the smaller).
+    if (nv > ad.maxVertices) { scale = min(scale, sqrt(f32(ad.maxVertices) / f32(nv))); }
     factors[nE + nF + C_SCALE] = bitcast<u32>(scale);
   }
   let overflow = nv > ad.maxVertices || nt > ad.maxTriangles;
@@ -323,6 +378,14 @@ fn innerSlot(f: u32, c: u32, k: u32, b: u32) -> u32 {
 }
 
 fn writeVertexAt(slot: u32, ptex: u32, u: f32, v: f32) {
+  if (ad.displaced != 0u) {
+    // The displacement pass evaluates it (header): the sample, ptex as a float (exact below 2^24).
+    if (slot >= ad.maxVertices) { return; }
+    vertices[6u * slot] = f32(ptex);
+    vertices[6u * slot + 1u] = u;
+    vertices[6u * slot + 2u] = v;
+    return;
+  }
   storeVertex(slot, ad.maxVertices, ptex, u, v);
 }
 

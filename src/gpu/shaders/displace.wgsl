@@ -13,6 +13,15 @@
 //    differences of P' at (u ± h, v), (u, v ± h) (one-sided at ptex edges) as the CPU does; the
 //    smooth part of the difference by the trapezoid rule over the analytic ∂P (float32 keeps
 //    its precision that way; direct differences at ptex corners, where ∂P may be singular).
+//
+// After an adaptive tessellation (GpuDisplacement.encodeAdaptive; adaptive.wgsl's header):
+// - `displaceSamples` (one thread per factor sample, before the adaptive pass): the same
+//   displaced point and normal at the factor samples into `surface`, with the smooth limit point
+//   (the frustum test's), for adaptive.wgsl's edgeFactors and faceFactors;
+// - `prepareAdaptive` (one thread, after it): the adaptive output's vertex count (0 on overflow)
+//   and the indirect dispatch grid of the passes below, from the draw arguments;
+// - `gatherSamples` (indirect): the (ptex, u, v) writeAdaptive left in each vertex's place into
+//   `samples`; then `sampleMap` and `displaceVertices` as for uniform, dispatched indirect.
 
 // struct Disp and the difference stencil: displace-common.wgsl.
 
@@ -23,6 +32,9 @@
 @group(0) @binding(4) var<storage, read_write> vertices: array<f32>; // the tessellation's output: position, normal
 @group(0) @binding(5) var<storage, read_write> samples: array<vec4u>; // per vertex: ptex, u, v (f32 bits)
 @group(0) @binding(6) var<storage, read> mapped: array<f32>;         // per vertex: MAPPED_STRIDE (displace-uv.wgsl)
+@group(0) @binding(7) var<storage, read_write> surface: array<vec4f>; // per factor sample: displaced position, normal, smooth point
+@group(0) @binding(8) var<storage, read> drawArgs: array<u32>;       // the adaptive pass's: 4 draw words, vertices, triangles, overflow
+@group(0) @binding(9) var<storage, read_write> dispatch: array<u32>; // indirect grid (x, y, z), then the vertex count
 
 const MAPPED_STRIDE = 25u;
 
@@ -182,13 +194,20 @@ fn smoothDelta(pa: Sample, pc: Sample, pb: Sample, da: vec3f, dc: vec3f, db: vec
   return 0.5 * (tc - ta) * (da + dc) + 0.5 * (tb - tc) * (dc + db);
 }
 
-@compute @workgroup_size(64)
-fn displaceVertices(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
-  let i = id.x + id.y * groups.x * 64u;
-  if (i >= disp.numVertices) { return; }
+// The displaced surface at sample i: position, normal from the differences, and the smooth limit point.
+struct Displaced {
+  ok: bool,
+  position: vec3f,
+  normal: vec3f,
+  base: vec3f,
+};
+
+fn displacedAt(i: u32) -> Displaced {
+  var out: Displaced;
   let st = stencilAt(samples[i]);
   let ss = stencilSamples(st);
-  if (!ss.c.ok) { return; }
+  out.ok = ss.c.ok;
+  if (!ss.c.ok) { return out; }
   let dc = displacement(ss.c, mappedAt(i, 0u), frameAt(i, 0u));
   let du0 = displacement(ss.u0, mappedAt(i, 1u), frameAt(i, 1u));
   let du1 = displacement(ss.u1, mappedAt(i, 2u), frameAt(i, 2u));
@@ -196,14 +215,61 @@ fn displaceVertices(@builtin(global_invocation_id) id: vec3u, @builtin(num_workg
   let dv1 = displacement(ss.v1, mappedAt(i, 4u), frameAt(i, 4u));
   let pu = (smoothDelta(ss.u0, ss.c, ss.u1, ss.u0.du, ss.c.du, ss.u1.du, st.u0, st.u, st.u1, st.corner) + (du1 - du0)) / (st.u1 - st.u0);
   let pv = (smoothDelta(ss.v0, ss.c, ss.v1, ss.v0.dv, ss.c.dv, ss.v1.dv, st.v0, st.v, st.v1, st.corner) + (dv1 - dv0)) / (st.v1 - st.v0);
-  let p = ss.c.position + dc;
   let nrm = cross(pu, pv);
   let len = length(nrm);
-  let nn = select(vec3f(0.0), nrm / len, len > 0.0);
+  out.position = ss.c.position + dc;
+  out.normal = select(vec3f(0.0), nrm / len, len > 0.0);
+  out.base = ss.c.position;
+  return out;
+}
+
+@compute @workgroup_size(64)
+fn displaceVertices(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let i = id.x + id.y * groups.x * 64u;
+  if (i >= disp.numVertices) { return; }
+  let d = displacedAt(i);
+  if (!d.ok) { return; }
+  let p = d.position;
+  let nn = d.normal;
   vertices[6u * i] = p.x;
   vertices[6u * i + 1u] = p.y;
   vertices[6u * i + 2u] = p.z;
   vertices[6u * i + 3u] = nn.x;
   vertices[6u * i + 4u] = nn.y;
   vertices[6u * i + 5u] = nn.z;
+}
+
+@compute @workgroup_size(64)
+fn displaceSamples(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let i = id.x + id.y * groups.x * 64u;
+  if (i >= disp.numVertices) { return; }
+  let d = displacedAt(i);
+  if (!d.ok) {
+    // A hole's ptex face or an unused edge: never read (edgeFactors and faceFactors skip them).
+    surface[3u * i] = vec4f(0.0);
+    surface[3u * i + 1u] = vec4f(0.0);
+    surface[3u * i + 2u] = vec4f(0.0);
+    return;
+  }
+  surface[3u * i] = vec4f(d.position, 1.0);
+  surface[3u * i + 1u] = vec4f(d.normal, 0.0);
+  surface[3u * i + 2u] = vec4f(d.base, 1.0);
+}
+
+@compute @workgroup_size(1)
+fn prepareAdaptive() {
+  let n = select(drawArgs[4], 0u, drawArgs[6] != 0u);
+  let groups = (n + 63u) / 64u;
+  let x = min(groups, 65535u);
+  dispatch[0] = x;
+  dispatch[1] = select(0u, (groups + x - 1u) / max(x, 1u), x > 0u);
+  dispatch[2] = 1u;
+  dispatch[3] = n;
+}
+
+@compute @workgroup_size(64)
+fn gatherSamples(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let i = id.x + id.y * groups.x * 64u;
+  if (i >= disp.numVertices) { return; }
+  samples[i] = vec4u(u32(vertices[6u * i]), bitcast<u32>(vertices[6u * i + 1u]), bitcast<u32>(vertices[6u * i + 2u]), 0u);
 }
