@@ -67,9 +67,10 @@ commands:
                                        corners-plus1)
          [--displacement MAP.png|MAP.pfm [--displacement-scale S] [--displacement-mid M] [--vector]]
                                        the limit surface displaced by the map at the limit
-                                       UVs (GPU for --segments, CPU for --adaptive): along
-                                       the normal, or --vector in the tangent frame (RGB,
-                                       2v−1 for PNG); adaptive factors see the displacement
+                                       UVs (on the GPU when available, --adaptive too):
+                                       along the normal, or --vector in the tangent frame
+                                       (RGB, 2v−1 for PNG); --adaptive: the factors measure
+                                       the displaced surface, culling allows for the map
   render IN.obj -o OUT.png [--size WxH] [--segments K | --adaptive [--error-px E]]
          [--wireframe] [--color shaded|regions|factors|normals|uv|texture]
          [--texture IMAGE.png] [--uv-interpolation MODE]
@@ -79,7 +80,8 @@ commands:
                                        camera it frames the model; uv: a checkerboard in
                                        the cage's limit UVs, texture: IMAGE.png (8/16-bit
                                        grey/RGB/RGBA) mapped by them; --displacement: the
-                                       displaced surface (GPU, uniform K) and its normals
+                                       displaced surface and its normals (--segments K or
+                                       --adaptive: factors measured on the displaced surface)
   bench [IN.obj ...] [--mesh NAME,...] [--models DIR] [--frames N] [--warmup N]
          [--tris N | --segments K] [--mode fixed|adaptive|both] [--animated yes|no|both]
          [--error-px E] [--size WxH] [--no-limit] [--no-peers] [--osd PATH] [--wall] [--json]
@@ -370,7 +372,7 @@ async function gpuDisplacedTessellation(device: GPUDevice, cage: Cage, plan: Pla
     uvGpu.destroy();
     gpu.destroy();
   };
-  return { gpu, uvGpu, mesh: await gpu.readTessellation(), uvMesh: await uvGpu.readTessellation(), segments: r.segments, destroy };
+  return { gpu, uvGpu, disp, mesh: await gpu.readTessellation(), uvMesh: await uvGpu.readTessellation(), segments: r.segments, destroy };
 }
 
 /** --adaptive's view: --size WxH (default 1024x768), --camera (framed from the limit surface's bounds), --error-px. */
@@ -403,7 +405,6 @@ async function cmdTessellate(argv: string[]): Promise<void> {
   const displacementFile = str(args, 'displacement');
   if (displacementFile === undefined) displacementArgs(args);
   if (displacementFile !== undefined && !hasUVs(cage)) throw new CcError('option', `--displacement needs texture coordinates, and ${input} has no vt with per-corner indices`);
-  if (displacementFile !== undefined && backend === 'gpu' && adaptive) throw new UsageError('--adaptive with --displacement runs on the CPU: leave out --backend gpu');
   const wantUVs = hasUVs(cage) && (!args.options.has('no-uvs') || displacementFile !== undefined);
   if (!hasUVs(cage) && uvMode !== undefined) throw new UsageError(`--uv-interpolation needs a cage with texture coordinates (${input} has none)`);
   const uvp = wantUVs ? buildUVPlan(cage, { ...(uvMode ? { mode: uvMode } : {}), file: input }) : null;
@@ -425,9 +426,8 @@ async function cmdTessellate(argv: string[]): Promise<void> {
     surface = new DisplacedEvaluator(evaluator, uvSamples, map, opts);
     displaced = { map, opts };
     displacementNote = `, displaced by ${displacementFile} (${vector ? 'vector' : 'scalar'}, scale ${scale}${opts.mid !== undefined ? `, mid ${opts.mid}` : ''})`;
-    if (backend === undefined && adaptive) console.error('ccsubdiv: adaptive displacement: tessellating on the CPU');
   }
-  const nd = backend === 'cpu' || (displacementFile !== undefined && adaptive) ? null : await cliDevice(backend === 'gpu');
+  const nd = backend === 'cpu' ? null : await cliDevice(backend === 'gpu');
   const t0 = performance.now();
   let mesh: Tessellation;
   let segments = K;
@@ -438,11 +438,26 @@ async function cmdTessellate(argv: string[]): Promise<void> {
       if (displaced) {
         // Displacement on the GPU (GpuDisplacement): the same OBJ as the CPU's DisplacedEvaluator.
         const d = await gpuDisplacedTessellation(nd.device, cage, plan, uvp!, K, displaced.map, displaced.opts);
-        d.destroy();
-        mesh = d.mesh;
-        segments = d.segments;
-        what = `${segments} segments per ptex face`;
-        uvOut = { uvs: Float64Array.from({ length: (d.uvMesh.positions.length / 3) * 2 }, (_, i) => d.uvMesh.positions[3 * (i >> 1) + (i & 1)]!), uvTriangles: d.uvMesh.triangles };
+        try {
+          mesh = d.mesh;
+          segments = d.segments;
+          what = `${segments} segments per ptex face`;
+          uvOut = { uvs: Float64Array.from({ length: (d.uvMesh.positions.length / 3) * 2 }, (_, i) => d.uvMesh.positions[3 * (i >> 1) + (i & 1)]!), uvTriangles: d.uvMesh.triangles };
+          if (adaptive) {
+            // Adaptive on the displaced surface (GpuDisplacement.encodeAdaptive), framed by the displaced K = 2 tessellation.
+            const view = adaptiveView(args, bounds(mesh.positions.length ? mesh.positions : cage.positions));
+            const enc = nd.device.createCommandEncoder();
+            d.disp.encodeAdaptive(enc, { viewProjection: view.viewProjection, eye: view.camera.eye, width: view.width, height: view.height, errorPx: view.errorPx });
+            nd.device.queue.submit([enc.finish()]);
+            const stats = await d.gpu.readStats();
+            if (stats.overflow) throw new CcError('limit', `the adaptive tessellation (${stats.triangles} triangles, ${stats.vertices} vertices) does not fit the triangle budget or the displacement's vertex capacity; raise --error-px`);
+            mesh = await d.gpu.readTessellation();
+            what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
+            uvOut = cpuUVs(await d.gpu.readFactors(), segments, buildTopology(cage).level);
+          }
+        } finally {
+          d.destroy();
+        }
       } else {
         const r = await gpuTessellation(nd.device, cage, plan, K);
         mesh = r.mesh;
@@ -471,7 +486,7 @@ async function cmdTessellate(argv: string[]): Promise<void> {
       nd.device.destroy();
     }
   } else {
-    if (backend === undefined && displacementFile === undefined) console.error('ccsubdiv: no WebGPU adapter: tessellating on the CPU');
+    if (backend === undefined) console.error('ccsubdiv: no WebGPU adapter: tessellating on the CPU');
     const base = buildTopology(cage).level;
     mesh = tessellateUniform(plan, base, surface, K);
     if (adaptive) {
@@ -520,7 +535,6 @@ async function cmdRender(argv: string[]): Promise<void> {
   const { cage, plan } = loadPlan(input, args);
   const displacementFile = str(args, 'displacement');
   if (displacementFile !== undefined && !hasUVs(cage)) throw new CcError('option', `--displacement needs texture coordinates, and ${input} has no vt with per-corner indices`);
-  if (displacementFile !== undefined && args.options.has('adaptive')) throw new UsageError('render: --displacement draws a uniform tessellation (--segments); --adaptive with displacement is `tessellate --adaptive` on the CPU');
   const displaced = displacementArgs(args);
   const needUVs = colorMode === 'uv' || colorMode === 'texture' || displaced !== null;
   if (needUVs && !hasUVs(cage)) throw new CcError('option', `--color ${colorMode} needs texture coordinates, and ${input} has no vt with per-corner indices`);
@@ -536,7 +550,7 @@ async function cmdRender(argv: string[]): Promise<void> {
     const adaptive = args.options.has('adaptive');
     if (adaptive && args.options.has('segments')) throw new UsageError('--segments and --adaptive exclude each other');
     if (!adaptive && args.options.has('error-px')) throw new UsageError('--error-px needs --adaptive');
-    const dt = displaced ? await gpuDisplacedTessellation(nd.device, cage, plan, uvp!, segments, displaced.map, displaced.opts) : null;
+    const dt = displaced ? await gpuDisplacedTessellation(nd.device, cage, plan, uvp!, adaptive ? 2 : segments, displaced.map, displaced.opts) : null;
     const { gpu, mesh } = dt ?? (await gpuTessellation(nd.device, cage, plan, adaptive ? 2 : segments));
     const box = mesh.positions.length ? bounds(mesh.positions) : bounds(cage.positions);
     let triangles = mesh.triangles.length / 3;
@@ -544,34 +558,43 @@ async function cmdRender(argv: string[]): Promise<void> {
     if (adaptive) {
       const view = adaptiveView(args, box);
       const enc = nd.device.createCommandEncoder();
-      gpu.encodeAdaptive(enc, { viewProjection: view.viewProjection, eye: view.camera.eye, width, height, errorPx: view.errorPx });
+      const settings = { viewProjection: view.viewProjection, eye: view.camera.eye, width, height, errorPx: view.errorPx };
+      // With a map: GpuDisplacement's adaptive pass (factors and culling on the displaced surface, its output displaced).
+      if (dt) dt.disp.encodeAdaptive(enc, settings);
+      else gpu.encodeAdaptive(enc, settings);
       nd.device.queue.submit([enc.finish()]);
       const stats = await gpu.readStats();
       triangles = stats.overflow ? 0 : stats.triangles;
-      if (stats.overflow) console.error(`ccsubdiv: warning: the adaptive tessellation (${stats.triangles} triangles) does not fit the triangle budget: nothing drawn; raise --error-px`);
+      if (stats.overflow) console.error(`ccsubdiv: warning: the adaptive tessellation (${stats.triangles} triangles) does not fit the triangle budget${dt ? " or the displacement's vertex capacity" : ''}: nothing drawn; raise --error-px`);
       what = `adaptive, ${view.errorPx} px`;
     }
     // UVs: a second GpuSubdivision over the UV cage's plan (fixed K), or the CPU's UV tessellation for the GPU's adaptive factors.
     let uvBuffers: { uvs?: GPUBuffer; uvIndices?: GPUBuffer; uvStride?: number } = {};
     let uvDestroy = () => {};
-    if (dt) {
+    const colorUVs = colorMode === 'uv' || colorMode === 'texture';
+    if (dt && !adaptive) {
       uvBuffers = { uvs: dt.uvGpu.buffers.vertices, uvIndices: dt.uvGpu.buffers.indices, uvStride: 6 };
       uvDestroy = () => dt.destroy();
-      what += `, displaced by ${displacementFile} (${displaced!.opts.vector ? 'vector' : 'scalar'}, scale ${displaced!.opts.scale}${displaced!.opts.mid !== undefined ? `, mid ${displaced!.opts.mid}` : ''})`;
-    } else if (uvp) {
+    } else if (uvp && (!dt || colorUVs)) {
+      // (Displaced adaptive: the UV cage's GpuSubdivision holds K = 2 UVs, not the adaptive ones.)
+      if (dt) uvDestroy = () => dt.destroy();
       if (adaptive) {
         const uvBase = buildTopology(uvp.uv.cage).level;
         const t = tessellateUVAdaptive(uvp.plan, uvBase, new LimitEvaluator(uvp.plan, uvp.uv.cage.positions), buildTopology(cage).level, await gpu.readFactors());
         const up = uploadUVs(nd.device, t.uvs, t.uvTriangles);
         uvBuffers = up;
-        uvDestroy = () => up.destroy();
+        const before = uvDestroy;
+        uvDestroy = () => (up.destroy(), before());
       } else {
         const u = await gpuTessellation(nd.device, uvp.uv.cage, uvp.plan, segments);
         if (u.mesh.triangles.length !== mesh.triangles.length) throw new CcError('limit', `the UVs for ${segments} segments do not fit this device; use fewer --segments`);
         uvBuffers = { uvs: u.gpu.buffers.vertices, uvIndices: u.gpu.buffers.indices, uvStride: 6 };
         uvDestroy = () => u.gpu.destroy();
       }
+    } else if (dt) {
+      uvDestroy = () => dt.destroy();
     }
+    if (dt) what += `, displaced by ${displacementFile} (${displaced!.opts.vector ? 'vector' : 'scalar'}, scale ${displaced!.opts.scale}${displaced!.opts.mid !== undefined ? `, mid ${displaced!.opts.mid}` : ''})`;
     const png = await renderToPng(nd.device, { ...gpu.buffers, ...uvBuffers, bounds: box }, { width, height, camera, wireframe: args.options.has('wireframe'), colorMode, ...(texture ? { texture } : {}) });
     uvDestroy();
     if (!dt) gpu.destroy();

@@ -431,7 +431,6 @@ describe('tessellate', () => {
     expect(count(['--displacement', 'bumps.pfm', '--displacement-scale', '2'])).toBeGreaterThan(count([]));
     expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--vector'), 2)).toContain('--displacement');
     expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--displacement', 'bumps.pfm', '--vector'), 1)).toContain('3 channels');
-    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--adaptive', '-o', 'x.obj', '--displacement', 'bumps.pfm', '--backend', 'gpu'), 2)).toContain('CPU');
     expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--backend', 'cpu', '--displacement', 'missing-map.pfm'), 1)).toContain('missing-map.pfm');
     writeFileSync(join(tmp, 'plain2.obj'), writeObj(cubeCage()));
     expect(expectOneLineFailure(cli('tessellate', 'plain2.obj', '--segments', '2', '-o', 'x.obj', '--displacement', 'bumps.pfm'), 1)).toContain('texture coordinates');
@@ -515,6 +514,31 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
     expect(mid.status).toBe(0);
     expect(readFileSync(join(tmp, 'cube-disp-mid.obj'), 'utf8').split('\n')[0]).toContain('scale 2, mid 0.5');
     expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--displacement', 'bumps-gpu.pfm', '--displacement-mid', 'half'), 2)).toContain('--displacement-mid');
+  });
+  it.skipIf(skip)('tessellate --adaptive --displacement on the GPU: the same OBJ as --backend cpu; render --adaptive --displacement', { timeout: 240_000 }, async () => {
+    const { encodePfm } = await import('../../src/node/displacementMap.js');
+    const R = 32;
+    const data = new Float32Array(R * R).map((_, i) => 0.05 * Math.sin((2 * Math.PI * 4 * (i % R)) / R) * Math.sin((2 * Math.PI * 4 * Math.floor(i / R)) / R));
+    writeFileSync(join(tmp, 'bumps-ad.pfm'), encodePfm({ width: R, height: R, channels: 1, data }));
+    const args = ['--adaptive', '--error-px', '1', '--size', '200x150', '--displacement', 'bumps-ad.pfm', '--displacement-scale', '2'];
+    const gpu = cli('tessellate', CATMARK_CUBE, '-o', 'cube-ad-disp-gpu.obj', ...args);
+    expect(gpu.status).toBe(0);
+    expect(errLines(gpu)).toEqual([expect.stringMatching(/^ccsubdiv: tessellating on the GPU: \S/)]);
+    expect(cli('tessellate', CATMARK_CUBE, '-o', 'cube-ad-disp-cpu.obj', '--backend', 'cpu', ...args).status).toBe(0);
+    const text = readFileSync(join(tmp, 'cube-ad-disp-gpu.obj'), 'utf8');
+    expect(text.split('\n')[0]).toContain('adaptive, 1 px at 200×150, displaced by bumps-ad.pfm');
+    const a = parseObj(text).cage;
+    const b = parseObj(readFileSync(join(tmp, 'cube-ad-disp-cpu.obj'), 'utf8')).cage;
+    expect(Array.from(a.faceVertices)).toEqual(Array.from(b.faceVertices));
+    expect(Array.from(a.faceUVs!)).toEqual(Array.from(b.faceUVs!));
+    let max = 0;
+    for (let i = 0; i < a.positions.length; i++) max = Math.max(max, Math.abs(a.positions[i]! - b.positions[i]!));
+    expect(max).toBeLessThan(1e-5);
+    const r = cli('render', CATMARK_CUBE, '-o', 'cube-ad-disp.png', '--size', '64x48', '--adaptive', '--displacement', 'bumps-ad.pfm', '--displacement-scale', '2');
+    expect(r.status).toBe(0);
+    expect(r.stdout).toMatch(/^cube-ad-disp\.png: 64×48, \d+ triangles \(adaptive, 0\.5 px, displaced by bumps-ad\.pfm/);
+    const t = cli('render', CATMARK_CUBE, '-o', 'cube-ad-disp-uv.png', '--size', '64x48', '--adaptive', '--color', 'uv', '--displacement', 'bumps-ad.pfm');
+    expect(t.status).toBe(0);
   });
   it.skipIf(skip)('render --color uv, --texture: textured pictures; clear errors without vt or with a clashing --color', { timeout: 240_000 }, () => {
     const r = cli('render', CATMARK_CUBE, '-o', 'cube-uv.png', '--size', '48x48', '--segments', '2', '--color', 'uv');
