@@ -510,7 +510,12 @@ function draw(now: number): void {
     adaptiveUnread = null;
     state.stats = { model: model.name, mode: 'fixed', segments: settings.segments, segmentsUsed: r.segments, vertices: r.vertices, triangles: r.triangles };
   } else {
-    subdivision.encodeAdaptive(encoder, { viewProjection: vp, eye: camera.eye, width, height, errorPx: settings.errorPx, timestampWrites });
+    // Adaptive with a map: GpuDisplacement's pass (factors and culling on the displaced surface, its output displaced in place).
+    const ga = settings.displace && uvSubdivision && displacementSource ? gpuDisplacementFor(model, settings) : null;
+    const adaptiveSettings = { viewProjection: vp, eye: camera.eye, width, height, errorPx: settings.errorPx, timestampWrites };
+    if (ga) ga.encodeAdaptive(encoder, adaptiveSettings);
+    else subdivision.encodeAdaptive(encoder, adaptiveSettings);
+    state.drawnDisplaced = ga !== null;
     adaptiveUnread = { model: model.name, mode: 'adaptive', errorPx: settings.errorPx, vertices: 0, triangles: 0 };
   }
   // Displacement (GPU, fixed K): GpuDisplacement moves the tessellation's vertices and normals
@@ -521,7 +526,7 @@ function draw(now: number): void {
     uvEncoded = uvSubdivision!.encode(encoder, { segments: settings.segments });
     if (uvEncoded.segments === state.stats?.segmentsUsed) gd.encode(encoder);
   }
-  state.drawnDisplaced = gd !== null && uvEncoded?.segments === state.stats?.segmentsUsed;
+  if (settings.mode === 'fixed') state.drawnDisplaced = gd !== null && uvEncoded?.segments === state.stats?.segmentsUsed;
   // Textured modes: the UV cage through its own passes at the same K (fixed K only: adaptive
   // factors come from the positions' pass and are not shared with the UV pass on the GPU).
   let buffers: Parameters<SurfaceRenderer['encode']>[1] = subdivision.buffers;

@@ -404,6 +404,12 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
     expect(disp.displacement).toEqual({ width: R, height: R, channels: 1 });
     expect(disp.stats!.triangles).toBe(textured.stats!.triangles);
     expect(disp.error).toBe('');
+    // Adaptive with the map: GpuDisplacement.encodeAdaptive (factors on the displaced surface).
+    await page.locator('input[name=mode][value=adaptive]').check();
+    const adaptive = await settled(page, `s.drawnDisplaced && s.stats && s.stats.mode === 'adaptive' && s.stats.triangles > 0`);
+    expect(adaptive.error).toBe('');
+    await page.locator('input[name=mode][value=fixed]').check();
+    await settled(page, `s.drawnDisplaced && s.stats && s.stats.mode === 'fixed'`);
     await page.locator('#displace').uncheck();
     await settled(page, `!s.drawnDisplaced`);
     await page.locator('#model').selectOption('builtin:creased-cube');
