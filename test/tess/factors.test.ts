@@ -14,7 +14,8 @@ import { compileDescent } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { adaptiveOutputSize } from '../../src/tess/adaptive.js';
 import { domainTriangles, screenError } from '../../src/tess/error.js';
-import { adaptiveFactors } from '../../src/tess/factors.js';
+import { type BoundedSurface, adaptiveFactors, cullSlopes } from '../../src/tess/factors.js';
+import { displacementBound } from '../../src/eval/displacement.js';
 import { tessLayout } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
 
@@ -81,5 +82,35 @@ describe('adaptive factors → on-screen error', () => {
     expect(culled).toBeLessThan(s.base.numFaces);
     const none = adaptiveFactors(s.plan, s.base, s.layout, s.ev, { viewProjection: viewProjection(cam, W, H), eye: cam.eye, width: W, height: H, cullMargin: -1, backfaceCos: 2 });
     expect(Array.from(none.face).every((m) => m >= 2)).toBe(true);
+  });
+
+  test('displaced surfaces: the frustum test grows the smooth samples by the bound (0: the plain test, bit for bit; culls less as it grows)', () => {
+    const s = setup(BUILTIN_CAGES.torus!());
+    const cam = camera(s.cage, 3);
+    // Looking past the torus: the faces near the edge of the view are culled by the frustum alone.
+    const t = cam.target;
+    const off: Camera = { ...cam, target: [t[0] + 0.9 * (t[0] - cam.eye[0]) + 1.2, t[1] + 0.6, t[2]], fovDeg: 30 };
+    const settings = { viewProjection: viewProjection(off, W, H), eye: off.eye, width: W, height: H, backfaceCos: 2 };
+    const bounded = (bound: number): BoundedSurface => ({ evaluate: (p, u, v, o) => s.ev.evaluate(p, u, v, o), positions: s.ev, bound });
+    const plain = adaptiveFactors(s.plan, s.base, s.layout, s.ev, settings);
+    const zero = adaptiveFactors(s.plan, s.base, s.layout, bounded(0), settings);
+    expect(Array.from(zero.face)).toEqual(Array.from(plain.face));
+    expect(Array.from(zero.edge)).toEqual(Array.from(plain.edge));
+    const culled = (F: { face: Uint32Array }) => Array.from(F.face).filter((m) => m === 0).length;
+    const counts = [0, 0.05, 0.2, 1, 100].map((b) => culled(adaptiveFactors(s.plan, s.base, s.layout, bounded(b), settings)));
+    expect(counts[0]).toBeGreaterThan(0);
+    for (let i = 1; i < counts.length; i++) expect(counts[i]).toBeLessThanOrEqual(counts[i - 1]!);
+    expect(counts.at(-1)).toBe(0); // a bound larger than the scene keeps everything
+    expect(counts[2]).toBeLessThan(counts[0]!);
+    // The plane functions' Lipschitz constants: the identity view-projection gives 1 + k·0 per plane.
+    expect(cullSlopes([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], 0.1)).toEqual([1, 1, 0, 1]);
+  });
+
+  test('displacementBound: |scale| × max |value − mid| (scalar), |scale| × the longest vector (vector)', () => {
+    const scalar = { width: 2, height: 2, channels: 1, data: Float32Array.of(0.25, 0.5, 1, 0.375) };
+    expect(displacementBound(scalar, { scale: -2, mid: 0.5 })).toBeCloseTo(1, 12);
+    expect(displacementBound(scalar, {})).toBeCloseTo(1, 12);
+    const vector = { width: 2, height: 1, channels: 3, data: Float32Array.of(0.3, 0.4, 0, 0, 0, -0.5) };
+    expect(displacementBound(vector, { vector: true, scale: 3 })).toBeCloseTo(1.5, 6);
   });
 });
