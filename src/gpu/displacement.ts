@@ -129,8 +129,8 @@ export class GpuDisplacement {
     this.countedUniform = device.createBuffer({ label: 'ccsubdiv displacement uniform (adaptive count)', size: 48, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
     const meshModule = device.createShaderModule({ label: 'ccsubdiv displace', code: [evaluateWgsl, tessCommonWgsl, displaceCommonWgsl, displaceWgsl].join('\n') });
     const uvModule = device.createShaderModule({ label: 'ccsubdiv displace uv', code: [evaluateWgsl, displaceCommonWgsl, displaceUvWgsl].join('\n') });
-    const pipe = (module: GPUShaderModule, entryPoint: string) => device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: 'auto', compute: { module, entryPoint } });
-    this.samplePipeline = pipe(meshModule, 'sampleFaces');
+    const pipe = (module: GPUShaderModule, entryPoint: string, constants?: Record<string, number>) => device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: 'auto', compute: { module, entryPoint, constants } });
+    this.samplePipeline = pipe(meshModule, 'sampleFaces', { FACE_THREADS: mesh.faceThreads });
     this.displacePipeline = pipe(meshModule, 'displaceVertices');
     this.mapPipeline = pipe(uvModule, 'sampleMap');
     this.displaceSamplesPipeline = pipe(meshModule, 'displaceSamples');

@@ -231,8 +231,9 @@ export class GpuSubdivision {
     this.maxTriangles = opts.maxTriangles ?? 2 ** 24;
     this.maxTrianglesAdaptive = opts.maxAdaptiveTriangles ?? 2 ** 22;
     this.faceThreads = opts.faceThreads ?? faceWorkgroupSize(device);
-    if (!Number.isInteger(this.faceThreads) || this.faceThreads < 1 || this.faceThreads > device.limits.maxComputeInvocationsPerWorkgroup) {
-      throw new CcError('option', `faceThreads must be an integer from 1 to ${device.limits.maxComputeInvocationsPerWorkgroup}, got ${opts.faceThreads}`);
+    // At least 4: the adaptive writer gives each of a domain's four strips its own thread.
+    if (!Number.isInteger(this.faceThreads) || this.faceThreads < 4 || this.faceThreads > device.limits.maxComputeInvocationsPerWorkgroup) {
+      throw new CcError('option', `faceThreads must be an integer from 4 to ${device.limits.maxComputeInvocationsPerWorkgroup}, got ${opts.faceThreads}`);
     }
     this.numBase = plan.numBaseVertices;
     const numDerived = d.pointOffsets.length - 1;
@@ -565,7 +566,7 @@ export class GpuSubdivision {
     const factorPipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [factorLayout] });
     const names = ['edgeFactors', 'faceFactors', 'scaleFactors', 'countAdaptive', 'finishAdaptive', 'writeAdaptive'] as const;
     const layoutOf = (n: string) => (n === 'edgeFactors' || n === 'faceFactors' ? factorPipelineLayout : pipelineLayout);
-    const pipelines = Object.fromEntries(names.map((n) => [n, device.createComputePipeline({ label: `ccsubdiv ${n}`, layout: layoutOf(n), compute: { module, entryPoint: n } })])) as NonNullable<GpuSubdivision['adaptive']>['pipelines'];
+    const pipelines = Object.fromEntries(names.map((n) => [n, device.createComputePipeline({ label: `ccsubdiv ${n}`, layout: layoutOf(n), compute: { module, entryPoint: n, constants: n === 'writeAdaptive' ? { FACE_THREADS: this.faceThreads } : undefined } })])) as NonNullable<GpuSubdivision['adaptive']>['pipelines'];
     const noSurface = this.createBuffer('no factor surface', 48, GPUBufferUsage.STORAGE);
     const uniform = this.createBuffer('adaptive uniforms', 512, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
     const counts = this.createBuffer('adaptive counts', 8 * Math.max(1, nF + nE), GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);

@@ -16,7 +16,7 @@ import type { Cage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
 import { requestNodeDevice } from '../../src/node/gpu.js';
 import { renderToRgb } from '../../src/node/renderPng.js';
-import { bounds } from '../../src/gpu/camera.js';
+import { bounds, frameCamera } from '../../src/gpu/camera.js';
 import { compileDescent } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { tessellateUniform } from '../../src/tess/uniform.js';
@@ -108,31 +108,41 @@ describe.skipIf(skip)('GPU = CPU mirror', () => {
 });
 
 describe.skipIf(skip)('threads per face', () => {
-  test('SwiftShader gets 4 (one SIMD group); 64, 7 and 4 threads per face write the same output', async () => {
+  test('SwiftShader gets 4 (one SIMD group); 64, 7 and 4 threads per face write the same output, uniform and adaptive', async () => {
     expect(faceWorkgroupSize(device)).toBe(4);
     const cage = BUILTIN_CAGES.pyramid!(); // triangles, a quad and extraordinary vertices
     const plan = buildPlan(cage);
     const base = buildTopology(cage).level;
     const descent = compileDescent(plan);
-    const outputs = [];
+    // The uniform and the adaptive writers (a close camera: factors from 2 to well past the threads).
+    const box = bounds(cage.positions);
+    const camera = frameCamera(box.min, box.max, 320, 240);
+    const outputs: { uniform: Awaited<ReturnType<GpuSubdivision['readTessellation']>>; adaptive: Awaited<ReturnType<GpuSubdivision['readTessellation']>> }[] = [];
     for (const faceThreads of [64, 7, 4]) {
       const gpu = new GpuSubdivision(device, plan, base, { descent, faceThreads });
       try {
         expect(gpu.faceThreads).toBe(faceThreads);
         gpu.setCage(cage.positions);
         await run(gpu, 10);
-        outputs.push(await gpu.readTessellation());
+        const uniform = await gpu.readTessellation();
+        const enc = device.createCommandEncoder();
+        gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, 320, 240), eye: camera.eye, width: 320, height: 240, errorPx: 0.2 });
+        device.queue.submit([enc.finish()]);
+        outputs.push({ uniform, adaptive: await gpu.readTessellation() });
       } finally {
         gpu.destroy();
       }
     }
-    expect(outputs[0]!.triangles.length).toBeGreaterThan(0);
-    for (const o of outputs.slice(1)) {
-      expect(o.triangles).toEqual(outputs[0]!.triangles);
-      expect(o.positions).toEqual(outputs[0]!.positions);
-      expect(o.normals).toEqual(outputs[0]!.normals);
+    for (const mode of ['uniform', 'adaptive'] as const) {
+      const first = outputs[0]![mode];
+      expect(first.triangles.length).toBeGreaterThan(mode === 'uniform' ? 0 : 2000);
+      for (const o of outputs.slice(1)) {
+        expect(o[mode].triangles).toEqual(first.triangles);
+        expect(o[mode].positions).toEqual(first.positions);
+        expect(o[mode].normals).toEqual(first.normals);
+      }
     }
-    expect(() => new GpuSubdivision(device, plan, base, { descent, faceThreads: 0 })).toThrow(/faceThreads must be an integer/);
+    expect(() => new GpuSubdivision(device, plan, base, { descent, faceThreads: 3 })).toThrow(/faceThreads must be an integer from 4/);
   });
 });
 

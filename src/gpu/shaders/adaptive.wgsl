@@ -401,7 +401,7 @@ fn ownsEdge(f: u32, e: u32) -> bool {
   return planI32(plan[H_EDGE_OWNER] + e) == i32(f);
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(FACE_THREADS)
 fn writeAdaptive(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index) lid: u32, @builtin(num_workgroups) groups: vec3u) {
   let f = wid.x + wid.y * groups.x;
   if (f >= numFaces() || drawArgs[6] != 0u) { return; }
@@ -418,7 +418,7 @@ fn writeAdaptive(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_in
   let mf = f32(m);
   let drawn = m > 0u;
   // Interior points of every domain.
-  for (var idx = lid; drawn && idx < domains * (m - 1u) * (m - 1u); idx += 64u) {
+  for (var idx = lid; drawn && idx < domains * (m - 1u) * (m - 1u); idx += FACE_THREADS) {
     let c = idx / ((m - 1u) * (m - 1u));
     let r = idx % ((m - 1u) * (m - 1u));
     let i = r % (m - 1u) + 1u;
@@ -427,7 +427,7 @@ fn writeAdaptive(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_in
   }
   // Non-quads: the centre (sub-face 0) and spoke c on sub-face c's column u = 1.
   if (!quad && drawn) {
-    for (var idx = lid; idx < 1u + n * (m - 1u); idx += 64u) {
+    for (var idx = lid; idx < 1u + n * (m - 1u); idx += FACE_THREADS) {
       if (idx == 0u) {
         writeVertexAt(faceBase(f), p0, 1.0, 1.0);
       } else {
@@ -440,7 +440,7 @@ fn writeAdaptive(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_in
   // Edge samples this face owns (each local edge: tk = 1 .. k_e − 1 from corner k).
   var total = 0u;
   for (var k = 0u; k < n; k++) { total += edgeCount(plan[plan[H_FACE_EDGES] + o + k]); }
-  for (var idx = lid; idx < total; idx += 64u) {
+  for (var idx = lid; idx < total; idx += FACE_THREADS) {
     var k = 0u;
     var rest = idx;
     loop {
@@ -470,7 +470,7 @@ fn writeAdaptive(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_in
     }
   }
   // Corners this face owns, at its lowest local corner holding the vertex.
-  for (var k = lid; k < n; k += 64u) {
+  for (var k = lid; k < n; k += FACE_THREADS) {
     let v = plan[plan[H_FACE_VERTICES] + o + k];
     var first = planI32(plan[H_VERTEX_OWNER] + v) == i32(f);
     for (var q = 0u; q < k; q++) {
@@ -491,7 +491,7 @@ fn writeAdaptive(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_in
     let sides = domainSides(f, c);
     let cells = (m - 2u) * (m - 2u);
     let code = regionCode(kind, p0 + c, 0.5, 0.5) | (min(m, 255u) << 8u);
-    for (var idx = lid; idx < cells; idx += 64u) {
+    for (var idx = lid; idx < cells; idx += FACE_THREADS) {
       let i = idx % (m - 2u) + 1u;
       let j = idx / (m - 2u) + 1u;
       let a = interiorSlot(f, c, i, j);

@@ -128,7 +128,7 @@ fn putSample(slot: u32, ptex: u32, u: f32, v: f32) {
   samples[slot] = vec4u(ptex, bitcast<u32>(u), bitcast<u32>(v), 0u);
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(FACE_THREADS)
 fn sampleFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index) lid: u32, @builtin(num_workgroups) groups: vec3u) {
   let f = wid.x + wid.y * groups.x;
   if (f >= plan[H_NUM_FACES]) { return; }
@@ -140,7 +140,7 @@ fn sampleFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_inde
   let block = dFaceSection() + faceCounts[f].x;
   if (n == 4u) {
     let side = K + 1u;
-    for (var idx = lid; idx < side * side; idx += 64u) {
+    for (var idx = lid; idx < side * side; idx += FACE_THREADS) {
       let i = idx % side;
       let j = idx / side;
       let p = dQuadPoint(f, o, block, i, j);
@@ -150,7 +150,7 @@ fn sampleFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_inde
   }
   let M = K / 2u;
   let side = M + 1u;
-  for (var idx = lid; idx < n * side * side; idx += 64u) {
+  for (var idx = lid; idx < n * side * side; idx += FACE_THREADS) {
     let c = idx / (side * side);
     let r = idx % (side * side);
     let i = r % side;
