@@ -75,7 +75,17 @@ if (argv[0] === '--one') {
     const descent = compileDescent(plan);
     gpu.descent = performance.now() - t0;
     gpu.descentBytes = descentBytes(descent);
-    const g = new GpuSubdivision(device, plan, topo.level, { descent, maxTriangles: 2 ** 26 });
+    let g;
+    try {
+      g = new GpuSubdivision(device, plan, topo.level, { descent, maxTriangles: 2 ** 26 });
+    } catch (e) {
+      // A cage whose tables exceed the device's buffer limits is a `gpu` CcError naming the buffer: a row, not a crash.
+      if (e?.kind !== 'gpu') throw e;
+      gpu.error = e.detail ?? e.message;
+      gpu.adapter = adapterName;
+      console.log(JSON.stringify({ faces: faces.length, ...t, gpu, planBytes: planBytes(plan), triangles: mesh.triangles.length / 3, peakMB: process.resourceUsage().maxRSS / 1024 }));
+      process.exit(0);
+    }
     const timer = new PassTimer(device, 2);
     const frame = async () => {
       g.setCage(cage.positions);
@@ -116,7 +126,7 @@ for (let i = 0; i < argv.length; i++) {
   else if (argv[i] === '--gpu-max') gpuMax = Number(argv[++i]);
   else if (argv[i] === '--no-doc') writeDoc = false;
 }
-const sizes = [1_000, 10_000, 100_000, 1_000_000].filter((n) => n <= max);
+const sizes = [1_000, 10_000, 100_000, 500_000, 1_000_000].filter((n) => n <= max);
 const results = [];
 for (const n of sizes) {
   const out = execFileSync(process.execPath, ['--max-old-space-size=16384', fileURLToPath(import.meta.url), '--one', String(n), String(gpuMax)], { encoding: 'utf8', maxBuffer: 1 << 20 });
@@ -131,6 +141,7 @@ const table = [
   ...results.map((r) => {
     const g = r.gpu ?? {};
     const pass = (k) => (g[k] !== undefined ? us(g[k], r.faces) : '–');
+    if (g.error) return `| ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${us(g.descent, r.faces)} | does not fit: ${g.error} ||| ${r.peakMB.toFixed(0)} |`;
     const gpuCols = g.frame !== undefined ? `${us(g.descent, r.faces)} | ${(g.gpuBytes / r.faces).toFixed(0)} | ${pass('subdivision')} | ${g.timing === 'timestamp' ? pass('tessellation') : `${us(g.frame, r.faces)} (frame, wall)`}` : '– | – | – | –';
     return `| ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${gpuCols} | ${r.peakMB.toFixed(0)} |`;
   }),
