@@ -51,9 +51,9 @@ viewer: $(NODE_DEPS)
 	node scripts/viewer.mjs
 
 # The benchmark tables (docs/benchmarks.md): about 10 minutes on SwiftShader. The scaling
-# bench's GPU column stops at 10 k faces here; `make bench-full` adds the 100 k-face GPU frame,
+# bench's GPU columns stop at 10 k faces here; `make bench-full` adds the GPU frames to 1 M faces,
 # the adaptive-vs-fixed comparison (docs/adaptive.md) and the displacement pictures and
-# cost (docs/displacement.md), about 25 minutes more.
+# cost (docs/displacement.md, docs/adaptive.md), about 35 minutes more on SwiftShader.
 bench: build harness
 	sh bench/build-osd.sh
 	node bench/refine.mjs
@@ -65,6 +65,7 @@ bench-full: bench
 	node bench/scaling.mjs
 	node bench/adaptive.mjs
 	node bench/displacement.mjs
+	node bench/displacement-adaptive.mjs
 
 clean:
 	rm -rf dist build viewer/dist

@@ -5,7 +5,7 @@
 // (adaptiveFactors and tessellateAdaptive given a DisplacedEvaluator), and the per-frame cost
 // against the smooth surface's adaptive pass (medians of wall-clock submit →
 // onSubmittedWorkDone, same run, same adapter — SwiftShader here: CPU emulation, not a GPU's
-// speed). The map is bench/displacement.mjs's procedural bumps (generated here into build/).
+// speed). The map is bench/maps.mjs's procedural bumps (generated here into build/).
 //
 // usage: node bench/displacement-adaptive.mjs [--no-doc] [--no-pictures]   (after `make build`)
 import { execFileSync } from 'node:child_process';
@@ -31,20 +31,11 @@ const { tessellateAdaptive } = await import('../dist/tess/adaptive.js');
 const { tessLayout, tessellateUniform } = await import('../dist/tess/uniform.js');
 const { requestNodeDevice } = await import('../dist/node/gpu.js');
 
-const TAU = 2 * Math.PI;
+const { bumps } = await import('./maps.mjs');
 const build = join(root, 'build', 'displacement');
 mkdirSync(build, { recursive: true });
 const img = join(root, 'docs', 'img');
 
-/** bench/displacement.mjs's scalar bumps in [0, 1]: ½ + ½ sin(48πU) sin(48πV), R×R texels. */
-function bumps(R) {
-  const data = new Float32Array(R * R);
-  for (let y = 0; y < R; y++) for (let x = 0; x < R; x++) {
-    const U = (x + 0.5) / R, V = 1 - (y + 0.5) / R;
-    data[y * R + x] = 0.5 + 0.5 * Math.sin(24 * TAU * U) * Math.sin(24 * TAU * V);
-  }
-  return { width: R, height: R, channels: 1, data };
-}
 const map = bumps(512);
 const mapFile = join(build, 'bumps.pfm');
 writeFileSync(mapFile, encodePfm(map));

@@ -27,28 +27,11 @@ const { GpuDisplacement } = await import('../dist/gpu/displacement.js');
 const { tessellateUniform } = await import('../dist/tess/uniform.js');
 const { requestNodeDevice } = await import('../dist/node/gpu.js');
 
-const TAU = 2 * Math.PI;
+const { bumps, swirl } = await import('./maps.mjs');
 const build = join(root, 'build', 'displacement');
 mkdirSync(build, { recursive: true });
 const img = join(root, 'docs', 'img');
 
-/** Scalar bumps in [0, 1] (mid-level 0.5) and a vector pattern, R×R texels, rows top to bottom. */
-function bumps(R) {
-  const data = new Float32Array(R * R);
-  for (let y = 0; y < R; y++) for (let x = 0; x < R; x++) {
-    const U = (x + 0.5) / R, V = 1 - (y + 0.5) / R;
-    data[y * R + x] = 0.5 + 0.5 * Math.sin(24 * TAU * U) * Math.sin(24 * TAU * V);
-  }
-  return { width: R, height: R, channels: 1, data };
-}
-function swirl(R) {
-  const data = new Float32Array(3 * R * R);
-  for (let y = 0; y < R; y++) for (let x = 0; x < R; x++) {
-    const U = (x + 0.5) / R, V = 1 - (y + 0.5) / R;
-    data.set([0.5 * Math.sin(16 * TAU * V), 0.5 * Math.sin(16 * TAU * U), 0.5 * Math.cos(16 * TAU * U) * Math.cos(16 * TAU * V)], 3 * (y * R + x));
-  }
-  return { width: R, height: R, channels: 3, data };
-}
 const maps = { bumps: bumps(512), swirl: swirl(512) };
 for (const [name, m] of Object.entries(maps)) writeFileSync(join(build, `${name}.pfm`), encodePfm(m));
 

@@ -684,7 +684,9 @@ function wireUi(): void {
     e.preventDefault();
     document.body.classList.remove('dropping');
     const f = e.dataTransfer?.files[0];
-    if (f && f.name.toLowerCase().endsWith('.pfm')) void openDisplacement(f);
+    // A map: any .pfm, or an image dropped on the displacement row (elsewhere an image is a texture).
+    const onMapRow = e.target instanceof Node && $('displacement-drop').contains(e.target);
+    if (f && (f.name.toLowerCase().endsWith('.pfm') || (onMapRow && f.type.startsWith('image/')))) void openDisplacement(f);
     else if (f && f.type.startsWith('image/')) void openTexture(f);
     else if (f) void openFile(f);
   });

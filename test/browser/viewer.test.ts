@@ -404,6 +404,25 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
     expect(disp.displacement).toEqual({ width: R, height: R, channels: 1 });
     expect(disp.stats!.triangles).toBe(textured.stats!.triangles);
     expect(disp.error).toBe('');
+    // An image dropped on the displacement row is a map; dropped elsewhere, a texture.
+    const drop = (bytes: number[], name: string, target: string) =>
+      page.evaluate(
+        ([b, n, t]) => {
+          const dt = new DataTransfer();
+          dt.items.add(new File([new Uint8Array(b as number[])], n as string, { type: 'image/png' }));
+          document.querySelector(t as string)!.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+        },
+        [bytes, name, target] as const,
+      );
+    const grey = (w: number, h: number) => Array.from(encodePng(new Uint8Array(4 * w * h).map((_, i) => (i % 4 === 3 ? 255 : 40 * (i % 5))), w, h));
+    await drop(grey(4, 2), 'height.png', '#displacement-drop label');
+    const pngMap = await settled(page, `s.drawnDisplaced && s.displacement !== null && s.displacement.width === 4`);
+    expect(pngMap.displacement).toEqual({ width: 4, height: 2, channels: 4 });
+    expect(pngMap.texture).toEqual({ width: 2, height: 2 });
+    await drop(grey(3, 5), 'paint.png', 'body');
+    const newTexture = await settled(page, `s.texture !== null && s.texture.width === 3`);
+    expect(newTexture.texture).toEqual({ width: 3, height: 5 });
+    expect(newTexture.displacement).toEqual({ width: 4, height: 2, channels: 4 });
     // Adaptive with the map: GpuDisplacement.encodeAdaptive (factors on the displaced surface).
     await page.locator('input[name=mode][value=adaptive]').check();
     const adaptive = await settled(page, `s.drawnDisplaced && s.stats && s.stats.mode === 'adaptive' && s.stats.triangles > 0`);
