@@ -15,7 +15,7 @@ export { buildPlan, planBytes, planStats, FaceKind, RegionKind, FACE_KIND_NAMES,
 export { LimitEvaluator, evaluateLimit, type LimitSample } from './eval/limit.js';
 export { buildUVCage, refineUV, cornerUVs, hasUVs, validateUVs, bowtieUVs, parseFaceVarying, faceVaryingFromCode, DEFAULT_FACE_VARYING, type UVCage, type UVCageOptions } from './refine/faceVarying.js';
 export { UVEvaluator, buildUVPlan, type UVPlan } from './eval/uv.js';
-export { DisplacedEvaluator, displacementBound, sampleMap, validateDisplacementMap, parsePfm, encodePfm, mapFromRgba, type DisplacementMap, type DisplacementOptions } from './eval/displacement.js';
+export { DisplacedEvaluator, displacementBound, sampleMap, validateDisplacementMap, parsePfm, encodePfm, mapFromRgba, mapFromSamples, type DisplacementMap, type DisplacementOptions } from './eval/displacement.js';
 export { tessellateUVUniform, tessellateUVAdaptive, uvFactors, type UVTessellation } from './tess/uv.js';
 export { bsplineWeights, curveWeights } from './eval/bspline.js';
 export { tessellateUniform, tessLayout, faceInteriorCount, faceTriangleCount, faceBlockOffsets, type Tessellation, type TessLayout } from './tess/uniform.js';
@@ -52,3 +52,4 @@ export { DescentEvaluator } from './eval/descentEval.js';
 export { GpuDisplacement, type GpuDisplacementOptions } from './gpu/displacement.js';
 export { GpuSubdivision, type GpuSubdivisionOptions, type PassTimestampWrites, type TessellationSettings, type EncodedTessellation, type AdaptiveTessellationSettings } from './gpu/subdivision.js';
 export { adaptiveFactors, scaleFactors, edgeSampleParam, cullSlopes, ADAPTIVE_DEFAULTS, type AdaptiveSettings, type BoundedSurface } from './tess/factors.js';
+export { readPngChunks, pngSamples, type DecodedSamples, type PngChunks } from './image/png.js';

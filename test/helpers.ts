@@ -1,4 +1,5 @@
 /** Shared test helpers (not a test file). */
+import { deflateSync } from 'node:zlib';
 import { expect } from 'vitest';
 import { CcError } from '../src/mesh/errors.js';
 import { type Level, faceSize } from '../src/topology/level.js';
@@ -75,4 +76,61 @@ export function bboxDiagonal(cage: { positions: Float64Array }): number {
     }
   }
   return Math.hypot(hi[0]! - lo[0]!, hi[1]! - lo[1]!, hi[2]! - lo[2]!);
+}
+
+// ---- PNG files of any colour type, depth and row filter (a tiny encoder for the decoder's tests). ----
+
+/** CRC-32 as PNG chunks use it (written here independently of src/image/png.ts). */
+export function pngCrc32(b: Uint8Array): number {
+  let c = 0xffffffff;
+  for (const x of b) {
+    c ^= x;
+    for (let k = 0; k < 8; k++) c = c & 1 ? 0xedb88320 ^ (c >>> 1) : c >>> 1;
+  }
+  return (c ^ 0xffffffff) >>> 0;
+}
+function pngChunk(type: string, data: Uint8Array): Buffer {
+  const out = Buffer.alloc(12 + data.length);
+  out.writeUInt32BE(data.length, 0);
+  out.write(type, 4, 'latin1');
+  Buffer.from(data).copy(out, 8);
+  out.writeUInt32BE(pngCrc32(out.subarray(4, 8 + data.length)), 8 + data.length);
+  return out;
+}
+/** A PNG of `samples` (channels × depth-bit values per pixel, row-major) with row filter `filter` on every row. */
+export function makePng(w: number, h: number, color: number, depth: number, samples: number[], filter: number, interlace = 0): Uint8Array {
+  const ch = { 0: 1, 2: 3, 3: 1, 4: 2, 6: 4 }[color]!;
+  const bpp = (ch * depth) / 8;
+  const stride = w * bpp;
+  const rows: number[][] = [];
+  for (let y = 0; y < h; y++) {
+    const r: number[] = [];
+    for (let i = 0; i < w * ch; i++) {
+      const s = samples[y * w * ch + i]!;
+      if (depth === 16) r.push(s >> 8, s & 255);
+      else r.push(s);
+    }
+    rows.push(r);
+  }
+  const raw: number[] = [];
+  for (let y = 0; y < h; y++) {
+    raw.push(filter);
+    const cur = rows[y]!;
+    const prev = y ? rows[y - 1]! : new Array<number>(stride).fill(0);
+    for (let i = 0; i < stride; i++) {
+      const a = i >= bpp ? cur[i - bpp]! : 0;
+      const b = prev[i]!;
+      const c = i >= bpp ? prev[i - bpp]! : 0;
+      const pa = Math.abs(b - c), pb = Math.abs(a - c), pc = Math.abs(a + b - 2 * c);
+      const pred = [0, a, b, (a + b) >> 1, pa <= pb && pa <= pc ? a : pb <= pc ? b : c][filter]!;
+      raw.push((cur[i]! - pred) & 255);
+    }
+  }
+  const ihdr = Buffer.alloc(13);
+  ihdr.writeUInt32BE(w, 0);
+  ihdr.writeUInt32BE(h, 4);
+  ihdr[8] = depth;
+  ihdr[9] = color;
+  ihdr[12] = interlace;
+  return Buffer.concat([Buffer.from([137, 80, 78, 71, 13, 10, 26, 10]), pngChunk('IHDR', ihdr), pngChunk('IDAT', deflateSync(Buffer.from(raw))), pngChunk('IEND', new Uint8Array(0))]);
 }

@@ -26,6 +26,10 @@ import {
   buildUVPlan,
   compileDescent,
   mapFromRgba,
+  mapFromSamples,
+  pngSamples,
+  readPngChunks,
+  type DecodedSamples,
   parsePfm,
   hasUVs,
   numFaces,
@@ -116,7 +120,7 @@ const state = {
   /** The colour mode of the last frame drawn (textured modes fall back to shaded without UVs or in adaptive mode). */
   drawnColor: 'shaded' as ColorMode,
   /** The displacement map's size, if one was opened; whether the last frame drew the displaced surface. */
-  displacement: null as { width: number; height: number; channels: number } | null,
+  displacement: null as { width: number; height: number; channels: number; depth: number } | null,
   drawnDisplaced: false,
   error: '',
   /** Nothing left to draw or read back, no load running. */
@@ -261,7 +265,7 @@ let subdivision: GpuSubdivision | null = null;
 /** The UV cage's passes (models with UVs): their output is the renderer's second index stream. */
 let uvSubdivision: GpuSubdivision | null = null;
 /** The displacement map as opened: float values (PFM) or an 8-bit image. */
-let displacementSource: { pfm: DisplacementMap } | { rgba: Uint8Array; width: number; height: number } | null = null;
+let displacementSource: { pfm: DisplacementMap } | { samples: DecodedSamples } | { rgba: Uint8Array; width: number; height: number } | null = null;
 /** GPU displacement of the current model's tessellation (rebuilt when the model, map or vector mode changes). */
 let gpuDisplacement: { key: string; sub: GpuSubdivision; disp: GpuDisplacement } | null = null;
 /** Bumped whenever a new displacement map is opened. */
@@ -705,7 +709,7 @@ function gpuDisplacementFor(m: Model, s: Settings): GpuDisplacement | null {
   if (!gpuDisplacement) {
     const src = displacementSource!;
     try {
-      const map = 'pfm' in src ? src.pfm : mapFromRgba(src.rgba, src.width, src.height, s.displaceVector);
+      const map = 'pfm' in src ? src.pfm : 'samples' in src ? mapFromSamples(src.samples, s.displaceVector) : mapFromRgba(src.rgba, src.width, src.height, s.displaceVector);
       gpuDisplacement = { key, sub: subdivision!, disp: new GpuDisplacement(gpu!.device, subdivision!, uvSubdivision!, map, { scale, vector: s.displaceVector }) };
     } catch (e) {
       showError(`Could not displace: ${describe(e)}`);
@@ -718,15 +722,36 @@ function gpuDisplacementFor(m: Model, s: Settings): GpuDisplacement | null {
   return gpuDisplacement.disp;
 }
 
-/** A displacement map: a PFM (float32) or an image the browser decodes (8 bits). Turns displacement on. */
+/** A PNG at full precision (16-bit maps stay 16-bit; a canvas would give 8): our decoder, the browser's inflate. */
+async function decodePngFile(bytes: Uint8Array, name: string): Promise<DecodedSamples> {
+  const png = readPngChunks(bytes, name);
+  let raw: Uint8Array;
+  try {
+    const stream = new Blob([new Uint8Array(png.compressed)]).stream().pipeThrough(new DecompressionStream('deflate'));
+    raw = new Uint8Array(await new Response(stream).arrayBuffer());
+  } catch (e) {
+    throw new CcError('parse', `image data does not inflate: ${describe(e)} (PNG decoding)`, { file: name });
+  }
+  return pngSamples(png, raw, name);
+}
+
+const PNG_SIGNATURE = [0x89, 0x50, 0x4e, 0x47];
+
+/** A displacement map: a PFM (float32), a PNG (8 or 16 bits, at full precision) or another image the browser decodes (8 bits). Turns displacement on. */
 async function openDisplacement(file: File): Promise<void> {
   try {
+    const bytes = new Uint8Array(await file.arrayBuffer());
     if (file.name.toLowerCase().endsWith('.pfm')) {
-      const pfm = parsePfm(new Uint8Array(await file.arrayBuffer()), file.name);
+      const pfm = parsePfm(bytes, file.name);
       displacementSource = { pfm };
       mapVersion++;
-      state.displacement = { width: pfm.width, height: pfm.height, channels: pfm.channels };
+      state.displacement = { width: pfm.width, height: pfm.height, channels: pfm.channels, depth: 32 };
       $<HTMLInputElement>('displace-vector').checked = pfm.channels === 3;
+    } else if (PNG_SIGNATURE.every((b, i) => bytes[i] === b)) {
+      const samples = await decodePngFile(bytes, file.name);
+      displacementSource = { samples };
+      mapVersion++;
+      state.displacement = { width: samples.width, height: samples.height, channels: samples.channels, depth: samples.depth };
     } else {
       const bitmap = await createImageBitmap(file, { imageOrientation: 'none', colorSpaceConversion: 'none' });
       const ctx = new OffscreenCanvas(bitmap.width, bitmap.height).getContext('2d');
@@ -735,7 +760,7 @@ async function openDisplacement(file: File): Promise<void> {
       const rgba = new Uint8Array(ctx.getImageData(0, 0, bitmap.width, bitmap.height).data.buffer);
       displacementSource = { rgba, width: bitmap.width, height: bitmap.height };
       mapVersion++;
-      state.displacement = { width: bitmap.width, height: bitmap.height, channels: 4 };
+      state.displacement = { width: bitmap.width, height: bitmap.height, channels: 4, depth: 8 };
     }
     $<HTMLInputElement>('displace').checked = true;
     settingsChanged();

@@ -251,6 +251,27 @@ export function encodePfm(map: DisplacementMap): Uint8Array {
 }
 
 
+/**
+ * A displacement map from decoded image samples in [0, 1] (a PNG at full precision: 8 or 16
+ * bits; `channels` values per pixel, rows top to bottom): scalar maps take the first channel as
+ * the height as it is (0 = no displacement unless a mid-level is given); vector maps (tangent
+ * space, RGB) take 2·value − 1 per channel, so mid-grey is no displacement — the convention of
+ * tangent-space maps. Alpha is ignored. `file` names the image in the error for a vector map
+ * without colour.
+ */
+export function mapFromSamples(img: { width: number; height: number; channels: number; data: Float32Array }, vector: boolean, file = 'image'): DisplacementMap {
+  const want = vector ? 3 : 1;
+  if (vector && img.channels < 3) throw new CcError('option', `vector displacement needs an RGB map; this image has ${img.channels === 1 ? 'grey' : 'grey + alpha'} samples`, { file });
+  const data = new Float32Array(img.width * img.height * want);
+  for (let p = 0; p < img.width * img.height; p++) {
+    for (let c = 0; c < want; c++) {
+      const v = img.data[p * img.channels + c]!;
+      data[p * want + c] = vector ? 2 * v - 1 : v;
+    }
+  }
+  return { width: img.width, height: img.height, channels: want, data };
+}
+
 /** An 8-bit RGBA image (a browser's decoded picture) as a map: scalar = red / 255; vector = 2·channel/255 − 1 (RGB). */
 export function mapFromRgba(rgba: Uint8Array | Uint8ClampedArray, width: number, height: number, vector: boolean): DisplacementMap {
   if (rgba.length !== 4 * width * height) throw new CcError('option', `image: ${rgba.length} bytes for ${width}×${height} RGBA pixels`);

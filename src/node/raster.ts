@@ -7,6 +7,7 @@
  * The real renderer is the WebGPU pipeline; this only makes the docs' figures reproducible.
  */
 import { deflateSync } from 'node:zlib';
+import { crc32 } from '../image/png.js';
 
 export interface RasterOptions {
   width: number;
@@ -137,18 +138,3 @@ export function encodePng(rgb: Uint8Array, width: number, height: number): Uint8
   return png;
 }
 
-let crcTable: Uint32Array | undefined;
-/** The CRC-32 of PNG chunks (ISO 3309) over bytes[start, end): the encoder here and the decoder (pngDecode.ts). */
-export function crc32(bytes: Uint8Array, start = 0, end = bytes.length): number {
-  if (!crcTable) {
-    crcTable = new Uint32Array(256);
-    for (let n = 0; n < 256; n++) {
-      let c = n;
-      for (let k = 0; k < 8; k++) c = c & 1 ? 0xedb88320 ^ (c >>> 1) : c >>> 1;
-      crcTable[n] = c >>> 0;
-    }
-  }
-  let c = 0xffffffff;
-  for (let i = start; i < end; i++) c = crcTable[(c ^ bytes[i]!) & 0xff]! ^ (c >>> 8);
-  return (c ^ 0xffffffff) >>> 0;
-}

@@ -21,6 +21,7 @@ import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import { type NodeDevice, requestNodeDevice } from '../../src/node/gpu.js';
 import { renderToRgb } from '../../src/node/renderPng.js';
 import { encodePng } from '../../src/node/raster.js';
+import { makePng } from '../helpers.js';
 import { encodePfm } from '../../src/eval/displacement.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { buildTopology } from '../../src/topology/build.js';
@@ -401,7 +402,7 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
       document.body.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
     }, Array.from(pfm));
     const disp = await settled(page, `s.drawnDisplaced && s.displacement !== null`);
-    expect(disp.displacement).toEqual({ width: R, height: R, channels: 1 });
+    expect(disp.displacement).toEqual({ width: R, height: R, channels: 1, depth: 32 });
     expect(disp.stats!.triangles).toBe(textured.stats!.triangles);
     expect(disp.error).toBe('');
     // An image dropped on the displacement row is a map; dropped elsewhere, a texture.
@@ -414,15 +415,17 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
         },
         [bytes, name, target] as const,
       );
-    const grey = (w: number, h: number) => Array.from(encodePng(new Uint8Array(4 * w * h).map((_, i) => (i % 4 === 3 ? 255 : 40 * (i % 5))), w, h));
-    await drop(grey(4, 2), 'height.png', '#displacement-drop label');
+    // A 16-bit grey map (the values differ below 8 bits): decoded at full precision, not through a canvas.
+    const grey16 = Array.from(makePng(4, 2, 0, 16, [0, 257, 300, 30000, 30100, 40000, 65000, 65535], 4));
+    await drop(grey16, 'height.png', '#displacement-drop label');
     const pngMap = await settled(page, `s.drawnDisplaced && s.displacement !== null && s.displacement.width === 4`);
-    expect(pngMap.displacement).toEqual({ width: 4, height: 2, channels: 4 });
+    expect(pngMap.displacement).toEqual({ width: 4, height: 2, channels: 1, depth: 16 });
     expect(pngMap.texture).toEqual({ width: 2, height: 2 });
-    await drop(grey(3, 5), 'paint.png', 'body');
+    expect(pngMap.error).toBe('');
+    await drop(Array.from(encodePng(new Uint8Array(3 * 3 * 5).fill(90), 3, 5)), 'paint.png', 'body');
     const newTexture = await settled(page, `s.texture !== null && s.texture.width === 3`);
     expect(newTexture.texture).toEqual({ width: 3, height: 5 });
-    expect(newTexture.displacement).toEqual({ width: 4, height: 2, channels: 4 });
+    expect(newTexture.displacement).toEqual({ width: 4, height: 2, channels: 1, depth: 16 });
     // Adaptive with the map: GpuDisplacement.encodeAdaptive (factors on the displaced surface).
     await page.locator('input[name=mode][value=adaptive]').check();
     const adaptive = await settled(page, `s.drawnDisplaced && s.stats && s.stats.mode === 'adaptive' && s.stats.triangles > 0`);
