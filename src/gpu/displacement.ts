@@ -43,7 +43,7 @@
 import { DisplacedEvaluator, type DisplacementMap, type DisplacementOptions, maxDisplacementValue, validateDisplacementMap } from '../eval/displacement.js';
 import { CcError } from '../mesh/errors.js';
 import { FACE_GRID, edgeSampleParam } from '../tess/factors.js';
-import { displaceCommonWgsl, displaceUvWgsl, displaceWgsl, evaluateWgsl, tessCommonWgsl } from './shaders/generated.js';
+import { displaceCommonWgsl, displaceUvWgsl, displaceWgsl, evaluateWgsl, facePointsWgsl, tessCommonWgsl } from './shaders/generated.js';
 import type { AdaptiveTessellationSettings, GpuSubdivision } from './subdivision.js';
 
 const WORKGROUP = 64;
@@ -127,7 +127,7 @@ export class GpuDisplacement {
     device.queue.writeBuffer(this.mapBuffer, 0, new Float32Array(map.data));
     this.uniform = device.createBuffer({ label: 'ccsubdiv displacement uniform', size: 48, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
     this.countedUniform = device.createBuffer({ label: 'ccsubdiv displacement uniform (adaptive count)', size: 48, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
-    const meshModule = device.createShaderModule({ label: 'ccsubdiv displace', code: [evaluateWgsl, tessCommonWgsl, displaceCommonWgsl, displaceWgsl].join('\n') });
+    const meshModule = device.createShaderModule({ label: 'ccsubdiv displace', code: [evaluateWgsl, tessCommonWgsl, facePointsWgsl, displaceCommonWgsl, displaceWgsl].join('\n') });
     const uvModule = device.createShaderModule({ label: 'ccsubdiv displace uv', code: [evaluateWgsl, displaceCommonWgsl, displaceUvWgsl].join('\n') });
     const pipe = (module: GPUShaderModule, entryPoint: string, constants?: Record<string, number>) => device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: 'auto', compute: { module, entryPoint, constants } });
     this.samplePipeline = pipe(meshModule, 'sampleFaces', { FACE_THREADS: mesh.faceThreads });

@@ -23,7 +23,7 @@ import type { Tessellation } from '../tess/uniform.js';
 import { ADAPTIVE_DEFAULTS } from '../tess/factors.js';
 import type { Level } from '../topology/level.js';
 import type { SurfaceBuffers } from './render.js';
-import { adaptiveWgsl, evaluateWgsl, ringWgsl, scanWgsl, subdivideWgsl, tessCommonWgsl, tessellateWgsl } from './shaders/generated.js';
+import { adaptiveWgsl, evaluateWgsl, facePointsWgsl, ringWgsl, scanWgsl, subdivideWgsl, tessCommonWgsl, tessellateWgsl } from './shaders/generated.js';
 
 export interface GpuSubdivisionOptions {
   /** The compiled descent of the plan (compiled here when absent). */
@@ -337,7 +337,7 @@ export class GpuSubdivision {
         storage(8, 'storage'),
       ],
     });
-    const tessModule = device.createShaderModule({ label: 'ccsubdiv tessellate', code: [evaluateWgsl, tessCommonWgsl, tessellateWgsl].join('\n') });
+    const tessModule = device.createShaderModule({ label: 'ccsubdiv tessellate', code: [evaluateWgsl, tessCommonWgsl, facePointsWgsl, tessellateWgsl].join('\n') });
     const tessPipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [this.tessLayoutBG] });
     const entry = (entryPoint: string, constants?: Record<string, number>) => device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: tessPipelineLayout, compute: { module: tessModule, entryPoint, constants } });
     this.countPipeline = entry('countFaces');

@@ -1,11 +1,11 @@
 // GPU displacement, position side (src/gpu/displacement.ts; CPU reference: DisplacedEvaluator
 // in src/eval/displacement.ts). Prepended: evaluate.wgsl (bound to the positions' plan),
-// tess-common.wgsl. Two entry points around displace-uv.wgsl's `sampleMap`:
+// tess-common.wgsl, face-points.wgsl. Two entry points around displace-uv.wgsl's `sampleMap`:
 //
 // 1. `sampleFaces` (one workgroup per face): the (ptex, u, v) at which the uniform
-//    tessellation evaluates each output vertex — the same "who evaluates" rule as
-//    tessellate.wgsl's writeFaces (layout contract: header of src/tess/uniform.ts), so on UV
-//    seams the owner face's sample (and so its UV) decides, as on the CPU.
+//    tessellation evaluates each output vertex — the same loop as tessellate.wgsl's writeFaces
+//    (face-points.wgsl's visitFacePoints; layout contract: header of src/tess/uniform.ts), so on
+//    UV seams the owner face's sample (and so its UV) decides, as on the CPU.
 // 2. (displace-uv.wgsl `sampleMap` on the UV plan: the map at the UVs of the vertex and of its
 //    four normal-difference neighbours, plus the vector frame's UV coefficients.)
 // 3. `displaceVertices` (one thread per vertex): P' = P + D, D = s·(h − mid)·N (scalar) or
@@ -38,92 +38,8 @@
 
 const MAPPED_STRIDE = 25u;
 
-// --- the uniform layout's "who evaluates" (tessellate.wgsl's cornerPoint … subPoint) ---
-
-struct DPoint {
-  slot: u32,
-  write: bool,
-};
-
-fn dEdgeSection() -> u32 {
-  return plan[H_NUM_USED_VERTICES];
-}
-
-fn dFaceSection() -> u32 {
-  return plan[H_NUM_USED_VERTICES] + plan[H_NUM_USED_EDGES] * (disp.segments - 1u);
-}
-
-fn dCornerPoint(f: u32, o: u32, k: u32) -> DPoint {
-  let v = plan[plan[H_FACE_VERTICES] + o + k];
-  var p: DPoint;
-  p.slot = u32(planI32(plan[H_VERTEX_SLOT] + v));
-  p.write = planI32(plan[H_VERTEX_OWNER] + v) == i32(f);
-  for (var q = 0u; q < k; q++) {
-    if (plan[plan[H_FACE_VERTICES] + o + q] == v) { p.write = false; }
-  }
-  return p;
-}
-
-fn dEdgePoint(f: u32, o: u32, k: u32, tk: u32) -> DPoint {
-  let K = disp.segments;
-  let e = plan[plan[H_FACE_EDGES] + o + k];
-  let corner = plan[plan[H_FACE_VERTICES] + o + k];
-  let s = select(K - tk, tk, plan[plan[H_EDGE_VERTICES] + 2u * e] == corner);
-  var p: DPoint;
-  p.slot = dEdgeSection() + u32(planI32(plan[H_EDGE_RANK] + e)) * (K - 1u) + s - 1u;
-  p.write = planI32(plan[H_EDGE_OWNER] + e) == i32(f);
-  return p;
-}
-
-fn dQuadPoint(f: u32, o: u32, block: u32, i: u32, j: u32) -> DPoint {
-  let K = disp.segments;
-  if (j == 0u && i == 0u) { return dCornerPoint(f, o, 0u); }
-  if (j == 0u && i == K) { return dCornerPoint(f, o, 1u); }
-  if (j == K && i == K) { return dCornerPoint(f, o, 2u); }
-  if (j == K && i == 0u) { return dCornerPoint(f, o, 3u); }
-  if (j == 0u) { return dEdgePoint(f, o, 0u, i); }
-  if (i == K) { return dEdgePoint(f, o, 1u, j); }
-  if (j == K) { return dEdgePoint(f, o, 2u, K - i); }
-  if (i == 0u) { return dEdgePoint(f, o, 3u, K - j); }
-  var p: DPoint;
-  p.slot = block + (i - 1u) + (j - 1u) * (K - 1u);
-  p.write = true;
-  return p;
-}
-
-fn dSubPoint(f: u32, o: u32, n: u32, block: u32, c: u32, i: u32, j: u32) -> DPoint {
-  let K = disp.segments;
-  let M = K / 2u;
-  var p: DPoint;
-  if (i == M && j == M) {
-    p.slot = block;
-    p.write = c == 0u;
-    return p;
-  }
-  if (i == 0u && j == 0u) { return dCornerPoint(f, o, c); }
-  if (j == 0u) { return dEdgePoint(f, o, c, i); }
-  let prev = (c + n - 1u) % n;
-  if (i == 0u) {
-    p = dEdgePoint(f, o, prev, K - j);
-    p.write = p.write && j < M;
-    return p;
-  }
-  if (i == M) {
-    p.slot = block + 1u + c * (M - 1u) + (j - 1u);
-    p.write = true;
-    return p;
-  }
-  if (j == M) {
-    p.slot = block + 1u + prev * (M - 1u) + (i - 1u);
-    p.write = false;
-    return p;
-  }
-  p.slot = block + 1u + n * (M - 1u) + c * (M - 1u) * (M - 1u) + (i - 1u) + (j - 1u) * (M - 1u);
-  p.write = true;
-  return p;
-}
-
-fn putSample(slot: u32, ptex: u32, u: f32, v: f32) {
+// face-points.wgsl's visitFacePoints calls it for every point a face evaluates.
+fn facePoint(slot: u32, ptex: u32, u: f32, v: f32) {
   if (slot >= disp.numVertices) { return; }
   samples[slot] = vec4u(ptex, bitcast<u32>(u), bitcast<u32>(v), 0u);
 }
@@ -133,31 +49,8 @@ fn sampleFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_inde
   let f = wid.x + wid.y * groups.x;
   if (f >= plan[H_NUM_FACES]) { return; }
   if (faceWord(f, 3u) == 0u) { return; }
-  let o = faceWord(f, 0u);
-  let n = faceWord(f, 1u);
-  let p0 = faceWord(f, 2u);
   let K = disp.segments;
-  let block = dFaceSection() + faceCounts[f].x;
-  if (n == 4u) {
-    let side = K + 1u;
-    for (var idx = lid; idx < side * side; idx += FACE_THREADS) {
-      let i = idx % side;
-      let j = idx / side;
-      let p = dQuadPoint(f, o, block, i, j);
-      if (p.write) { putSample(p.slot, p0, f32(i) / f32(K), f32(j) / f32(K)); }
-    }
-    return;
-  }
-  let M = K / 2u;
-  let side = M + 1u;
-  for (var idx = lid; idx < n * side * side; idx += FACE_THREADS) {
-    let c = idx / (side * side);
-    let r = idx % (side * side);
-    let i = r % side;
-    let j = r / side;
-    let p = dSubPoint(f, o, n, block, c, i, j);
-    if (p.write) { putSample(p.slot, p0 + c, f32(i) / f32(M), f32(j) / f32(M)); }
-  }
+  visitFacePoints(f, lid, K, faceSection(K) + faceCounts[f].x);
 }
 
 // --- displacement ---

@@ -3,7 +3,7 @@
 // (vertex block, triangle count); a prefix sum (scan.wgsl) turns them into offsets;
 // `finish` writes the totals and the indirect draw arguments; `writeFaces` (one workgroup per
 // face) evaluates every point the face owns and writes its triangles. Prepended: evaluate.wgsl,
-// tess-common.wgsl.
+// tess-common.wgsl, face-points.wgsl.
 
 struct Tess {
   segments: u32,        // K (even when the cage has non-quads)
@@ -51,14 +51,6 @@ fn countFaces(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups)
   }
 }
 
-fn edgeSection() -> u32 {
-  return plan[H_NUM_USED_VERTICES];
-}
-
-fn faceSection() -> u32 {
-  return plan[H_NUM_USED_VERTICES] + plan[H_NUM_USED_EDGES] * (tess.segments - 1u);
-}
-
 @compute @workgroup_size(1)
 fn finish() {
   let nF = plan[H_NUM_FACES];
@@ -66,7 +58,7 @@ fn finish() {
   if (nF > 0u) {
     total = faceCounts[nF - 1u] + faceCount(nF - 1u);
   }
-  let nv = faceSection() + total.x;
+  let nv = faceSection(tess.segments) + total.x;
   stats.vertices = nv;
   stats.triangles = total.y;
   let overflow = nv > tess.maxVertices || total.y > tess.maxTriangles;
@@ -77,37 +69,8 @@ fn finish() {
   drawArgs[3] = 0u;
 }
 
-struct Point {
-  slot: u32,
-  write: bool,   // this grid point is where the slot is evaluated (tessLayout's "who evaluates")
-};
-
-// Cage vertex at local corner k of face f (o = its first corner, n corners).
-fn cornerPoint(f: u32, o: u32, n: u32, k: u32) -> Point {
-  let v = plan[plan[H_FACE_VERTICES] + o + k];
-  var p: Point;
-  p.slot = u32(planI32(plan[H_VERTEX_SLOT] + v));
-  // The owner face writes it, at its lowest local corner holding v.
-  p.write = planI32(plan[H_VERTEX_OWNER] + v) == i32(f);
-  for (var q = 0u; q < k; q++) {
-    if (plan[plan[H_FACE_VERTICES] + o + q] == v) { p.write = false; }
-  }
-  return p;
-}
-
-// The point tk steps (0 < tk < K) along local edge k of face f, measured from corner k.
-fn edgePoint(f: u32, o: u32, k: u32, tk: u32) -> Point {
-  let K = tess.segments;
-  let e = plan[plan[H_FACE_EDGES] + o + k];
-  let corner = plan[plan[H_FACE_VERTICES] + o + k];
-  let s = select(K - tk, tk, plan[plan[H_EDGE_VERTICES] + 2u * e] == corner);
-  var p: Point;
-  p.slot = edgeSection() + u32(planI32(plan[H_EDGE_RANK] + e)) * (K - 1u) + s - 1u;
-  p.write = planI32(plan[H_EDGE_OWNER] + e) == i32(f);
-  return p;
-}
-
-fn writeVertex(slot: u32, ptex: u32, u: f32, v: f32) {
+// face-points.wgsl's visitFacePoints calls it for every point the face evaluates.
+fn facePoint(slot: u32, ptex: u32, u: f32, v: f32) {
   storeVertex(slot, tess.maxVertices, ptex, u, v);
 }
 
@@ -120,48 +83,6 @@ fn writeTriangle(t: u32, a: u32, b: u32, c: u32, code: u32) {
 }
 
 
-// Boundary point t (0 ≤ t < S) along side s (0..3, counter-clockwise from (0, 0): row j = 0,
-// column i = S, row j = S, column i = 0) of sub-face c's grid: the slot and whether this face
-// writes it (tessLayout's grid points and "who evaluates", src/tess/uniform.ts), with the side
-// known first, so one lookup runs per point (an emulator runs every branch a SIMD group diverges
-// on; a per-point chain of cases costs all of them).
-fn ringSlot(f: u32, o: u32, n: u32, block: u32, c: u32, s: u32, t: u32) -> Point {
-  if (n == 4u) {
-    if (t == 0u) { return cornerPoint(f, o, 4u, s); }
-    return edgePoint(f, o, s, t);
-  }
-  let M = tess.segments / 2u;
-  let prev = (c + n - 1u) % n;
-  var p: Point;
-  switch (s) {
-    case 0u: { // (t, 0): corner c, then edge c from corner c
-      if (t == 0u) { return cornerPoint(f, o, n, c); }
-      return edgePoint(f, o, c, t);
-    }
-    case 1u: { // (M, t): edge c's midpoint, then spoke c
-      if (t == 0u) { return edgePoint(f, o, c, M); }
-      p.slot = block + 1u + c * (M - 1u) + (t - 1u);
-      p.write = true;
-      return p;
-    }
-    case 2u: { // (M − t, M): the centre (sub-face 0 writes it), then spoke c − 1 (sub-face c − 1's)
-      if (t == 0u) {
-        p.slot = block;
-        p.write = c == 0u;
-        return p;
-      }
-      p.slot = block + 1u + prev * (M - 1u) + (M - t - 1u);
-      p.write = false;
-      return p;
-    }
-    default: { // (0, M − t): edge c − 1, M + t steps from corner c − 1; its midpoint is sub-face c − 1's
-      p = edgePoint(f, o, prev, M + t);
-      p.write = p.write && t > 0u;
-      return p;
-    }
-  }
-}
-
 // The slot of grid point (i, j) of sub-face c (grid 0..S; its interior slots from `inner0`).
 fn slotAt(f: u32, o: u32, n: u32, block: u32, c: u32, S: u32, inner0: u32, i: u32, j: u32) -> u32 {
   if (i > 0u && i < S && j > 0u && j < S) { return inner0 + (i - 1u) + (j - 1u) * (S - 1u); }
@@ -170,7 +91,7 @@ fn slotAt(f: u32, o: u32, n: u32, block: u32, c: u32, S: u32, inner0: u32, i: u3
   if (j == S && i > 0u) { s = 2u; t = S - i; }
   if (i == S && j < S) { s = 1u; t = j; }
   if (j == 0u && i < S) { s = 0u; t = i; }
-  return ringSlot(f, o, n, block, c, s, t).slot;
+  return ringSlot(f, o, n, block, c, s, t, tess.segments).slot;
 }
 
 // Boundary cell r (0 ≤ r < max(1, 4(S−1))) of an S×S grid of cells.
@@ -197,11 +118,9 @@ fn writeCell(kind: u32, ptex: u32, S: u32, first: u32, c: u32, i: u32, j: u32, a
   writeTriangle(t + 1u, a, cc, d, code | HIDE_EDGE_2);
 }
 
-// One workgroup per face. Each ptex sub-face (the quad itself, or sub-face c of a triangle or
-// n-gon) is an S×S grid (S = K, or M = K/2): its interior points are a contiguous run of slots
-// that this face writes, in order, with no topology lookups; only the 4S points on the grid's
-// boundary go through ringSlot (corner and edge ownership). Likewise the interior cells take
-// their four slots by arithmetic and only the boundary cells look theirs up. The region code is
+// One workgroup per face: its points (face-points.wgsl's visitFacePoints: interior points by
+// arithmetic, the grid boundary's through ringSlot), then its triangles: the interior cells
+// take their four slots by arithmetic and only the boundary cells look theirs up. The region code is
 // one value for the whole sub-face when its ptex face is a single patch region (depth 0).
 @compute @workgroup_size(FACE_THREADS)
 fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index) lid: u32, @builtin(num_workgroups) groups: vec3u) {
@@ -213,7 +132,7 @@ fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index
   let n = faceWord(f, 1u);
   let p0 = faceWord(f, 2u);
   let K = tess.segments;
-  let block = faceSection() + faceCounts[f].x;
+  let block = faceSection(K) + faceCounts[f].x;
   let first = faceCounts[f].y;
   let quad = n == 4u;
   let S = select(K / 2u, K, quad);
@@ -221,31 +140,9 @@ fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index
   let inner = S - 1u;
   // Slots of sub-face c's interior (i, j) ∈ [1, S−1]² start at interiorBase + c·(S−1)².
   let interiorBase = select(block + 1u + n * inner, block, quad);
-  let fsf = f32(S);
-
-  // Interior points.
   let nInner = inner * inner;
-  for (var idx = lid; idx < subs * nInner; idx += FACE_THREADS) {
-    let c = idx / nInner;
-    let r = idx - c * nInner;
-    let i = r % inner + 1u;
-    let j = r / inner + 1u;
-    writeVertex(interiorBase + idx, p0 + c, f32(i) / fsf, f32(j) / fsf);
-  }
-  // Boundary points (cage corners, edge samples, spokes and the centre): written by their owner.
-  for (var idx = lid; idx < subs * 4u * S; idx += FACE_THREADS) {
-    let c = idx / (4u * S);
-    let r = idx - c * 4u * S;
-    let side = r / S;
-    let t = r % S;
-    let p = ringSlot(f, o, n, block, c, side, t);
-    var q = vec2u(0u, S - t); // (i, j) of point t on that side
-    if (side == 0u) { q = vec2u(t, 0u); }
-    if (side == 1u) { q = vec2u(S, t); }
-    if (side == 2u) { q = vec2u(S - t, S); }
-    if (p.write) { writeVertex(p.slot, p0 + c, f32(q.x) / fsf, f32(q.y) / fsf); }
-  }
-
+  // Points (face-points.wgsl).
+  visitFacePoints(f, lid, K, block);
   // Interior cells: (i, j) ∈ [1, S−2]².
   let cin = select(0u, S - 2u, S > 2u);
   let nCin = cin * cin;

@@ -1,0 +1,128 @@
+// The uniform tessellation's layout on the GPU (mirror: tessLayout and tessellateUniform in
+// src/tess/uniform.ts, whose header comment is the contract): where each output point's slot
+// is and which face evaluates it ("who evaluates"), and the loop over one face's points.
+// Shared by tessellate.wgsl (writeFaces evaluates the points and writes the triangles) and
+// displace.wgsl (sampleFaces records where each point is evaluated): each defines
+// `facePoint(slot, ptex, u, v)`. Prepended: evaluate.wgsl, tess-common.wgsl.
+
+// Where the uniform layout's sections start: cage vertices, then K − 1 samples per edge, then the faces' blocks.
+fn edgeSection() -> u32 {
+  return plan[H_NUM_USED_VERTICES];
+}
+
+fn faceSection(K: u32) -> u32 {
+  return plan[H_NUM_USED_VERTICES] + plan[H_NUM_USED_EDGES] * (K - 1u);
+}
+
+struct Point {
+  slot: u32,
+  write: bool,   // this grid point is where the slot is evaluated (tessLayout's "who evaluates")
+};
+
+// Cage vertex at local corner k of face f (o = its first corner, n corners).
+fn cornerPoint(f: u32, o: u32, n: u32, k: u32) -> Point {
+  let v = plan[plan[H_FACE_VERTICES] + o + k];
+  var p: Point;
+  p.slot = u32(planI32(plan[H_VERTEX_SLOT] + v));
+  // The owner face writes it, at its lowest local corner holding v.
+  p.write = planI32(plan[H_VERTEX_OWNER] + v) == i32(f);
+  for (var q = 0u; q < k; q++) {
+    if (plan[plan[H_FACE_VERTICES] + o + q] == v) { p.write = false; }
+  }
+  return p;
+}
+
+// The point tk steps (0 < tk < K) along local edge k of face f, measured from corner k.
+fn edgePoint(f: u32, o: u32, k: u32, tk: u32, K: u32) -> Point {
+  let e = plan[plan[H_FACE_EDGES] + o + k];
+  let corner = plan[plan[H_FACE_VERTICES] + o + k];
+  let s = select(K - tk, tk, plan[plan[H_EDGE_VERTICES] + 2u * e] == corner);
+  var p: Point;
+  p.slot = edgeSection() + u32(planI32(plan[H_EDGE_RANK] + e)) * (K - 1u) + s - 1u;
+  p.write = planI32(plan[H_EDGE_OWNER] + e) == i32(f);
+  return p;
+}
+
+// Boundary point t (0 ≤ t < S) along side s (0..3, counter-clockwise from (0, 0): row j = 0,
+// column i = S, row j = S, column i = 0) of sub-face c's grid: the slot and whether this face
+// writes it (tessLayout's grid points and "who evaluates", src/tess/uniform.ts), with the side
+// known first, so one lookup runs per point (an emulator runs every branch a SIMD group diverges
+// on; a per-point chain of cases costs all of them).
+fn ringSlot(f: u32, o: u32, n: u32, block: u32, c: u32, s: u32, t: u32, K: u32) -> Point {
+  if (n == 4u) {
+    if (t == 0u) { return cornerPoint(f, o, 4u, s); }
+    return edgePoint(f, o, s, t, K);
+  }
+  let M = K / 2u;
+  let prev = (c + n - 1u) % n;
+  var p: Point;
+  switch (s) {
+    case 0u: { // (t, 0): corner c, then edge c from corner c
+      if (t == 0u) { return cornerPoint(f, o, n, c); }
+      return edgePoint(f, o, c, t, K);
+    }
+    case 1u: { // (M, t): edge c's midpoint, then spoke c
+      if (t == 0u) { return edgePoint(f, o, c, M, K); }
+      p.slot = block + 1u + c * (M - 1u) + (t - 1u);
+      p.write = true;
+      return p;
+    }
+    case 2u: { // (M − t, M): the centre (sub-face 0 writes it), then spoke c − 1 (sub-face c − 1's)
+      if (t == 0u) {
+        p.slot = block;
+        p.write = c == 0u;
+        return p;
+      }
+      p.slot = block + 1u + prev * (M - 1u) + (M - t - 1u);
+      p.write = false;
+      return p;
+    }
+    default: { // (0, M − t): edge c − 1, M + t steps from corner c − 1; its midpoint is sub-face c − 1's
+      p = edgePoint(f, o, prev, M + t, K);
+      p.write = p.write && t > 0u;
+      return p;
+    }
+  }
+}
+
+// Thread `lid` of FACE_THREADS's share of face f's output points at K (its vertex block at
+// `block`): each ptex sub-face (the quad itself, or sub-face c of a triangle or n-gon) is an S×S
+// grid (S = K, or M = K/2); its interior points are a contiguous run of slots this face writes,
+// in order, with no topology lookups; only the 4S points on the grid's boundary go through
+// ringSlot (corner and edge ownership). Calls `facePoint(slot, ptex, u, v)` for every point the
+// face evaluates — the including shader defines it (tessellate.wgsl evaluates the surface there,
+// displace.wgsl records the sample).
+fn visitFacePoints(f: u32, lid: u32, K: u32, block: u32) {
+  let o = faceWord(f, 0u);
+  let n = faceWord(f, 1u);
+  let p0 = faceWord(f, 2u);
+  let quad = n == 4u;
+  let S = select(K / 2u, K, quad);
+  let subs = select(n, 1u, quad);
+  let inner = S - 1u;
+  // Slots of sub-face c's interior (i, j) ∈ [1, S−1]² start at interiorBase + c·(S−1)².
+  let interiorBase = select(block + 1u + n * inner, block, quad);
+  let fsf = f32(S);
+  // Interior points.
+  let nInner = inner * inner;
+  for (var idx = lid; idx < subs * nInner; idx += FACE_THREADS) {
+    let c = idx / nInner;
+    let r = idx - c * nInner;
+    let i = r % inner + 1u;
+    let j = r / inner + 1u;
+    facePoint(interiorBase + idx, p0 + c, f32(i) / fsf, f32(j) / fsf);
+  }
+  // Boundary points (cage corners, edge samples, spokes and the centre): written by their owner.
+  for (var idx = lid; idx < subs * 4u * S; idx += FACE_THREADS) {
+    let c = idx / (4u * S);
+    let r = idx - c * 4u * S;
+    let side = r / S;
+    let t = r % S;
+    let p = ringSlot(f, o, n, block, c, side, t, K);
+    var q = vec2u(0u, S - t); // (i, j) of point t on that side
+    if (side == 0u) { q = vec2u(t, 0u); }
+    if (side == 1u) { q = vec2u(S, t); }
+    if (side == 2u) { q = vec2u(S - t, S); }
+    if (p.write) { facePoint(p.slot, p0 + c, f32(q.x) / fsf, f32(q.y) / fsf); }
+  }
+}
