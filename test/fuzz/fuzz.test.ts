@@ -9,7 +9,8 @@ import { fileURLToPath } from 'node:url';
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { LimitEvaluator } from '../../src/eval/limit.js';
-import { type Cage, makeCage } from '../../src/mesh/cage.js';
+import { UVEvaluator } from '../../src/eval/uv.js';
+import { type Cage, FACE_VARYING_MODES, makeCage } from '../../src/mesh/cage.js';
 import { CcError } from '../../src/mesh/errors.js';
 import { parseObj } from '../../src/mesh/obj.js';
 import { buildPlan } from '../../src/plan/plan.js';
@@ -109,6 +110,43 @@ describe('fuzz', () => {
         });
       });
     fc.assert(fc.property(cageArb, samplesArb, (cage, samples) => acceptsOrCcError(() => exercise(cage, samples))), { numRuns: RUNS });
+  });
+
+  it('random UV layouts (seams, bowtie fans, shared and unused uv values) in every face-varying mode give finite UVs', () => {
+    // Few uv values for many corners: indices repeat around vertices in every pattern (a b a b …).
+    const uvCageArb = fc
+      .record({
+        nv: fc.integer({ min: 3, max: 9 }),
+        faces: fc.array(fc.array(fc.nat(8), { minLength: 3, maxLength: 5 }), { minLength: 1, maxLength: 8 }),
+        nuv: fc.integer({ min: 1, max: 6 }),
+        cornerUV: fc.array(fc.nat(5), { minLength: 40, maxLength: 40 }),
+        uvs: fc.array(fc.double({ min: -2, max: 2, noNaN: true }), { minLength: 12, maxLength: 12 }),
+        mode: fc.constantFrom(...FACE_VARYING_MODES),
+        coords: fc.array(fc.double({ min: -10, max: 10, noNaN: true }), { minLength: 27, maxLength: 27 }),
+      })
+      .map((r) => {
+        const faces = r.faces.map((f) => f.map((v) => v % r.nv));
+        const corners = faces.reduce((n, f) => n + f.length, 0);
+        const cage = makeCage(r.coords.slice(0, 3 * r.nv), faces, {
+          uvs: Float64Array.from(r.uvs.slice(0, 2 * r.nuv)),
+          faceUVs: Uint32Array.from({ length: corners }, (_, k) => r.cornerUV[k % 40]! % r.nuv),
+        });
+        return { cage, mode: r.mode };
+      });
+    fc.assert(
+      fc.property(uvCageArb, samplesArb, ({ cage, mode }, samples) =>
+        acceptsOrCcError(() => {
+          const ev = new UVEvaluator(cage, { mode, finestLevel: 4 });
+          const out = new Float64Array(6);
+          for (const [p, u, v] of samples) {
+            if (ev.evaluate(p % ev.numPtexFaces, u, v, out)) {
+              for (let i = 0; i < 6; i++) if (!Number.isFinite(out[i]!)) throw new Error(`non-finite UV or UV derivative at ptex ${p} (${u}, ${v}), mode ${mode}`);
+            }
+          }
+        }),
+      ),
+      { numRuns: RUNS },
+    );
   });
 
   it('random grids with extraordinary vertices and creases evaluate to finite, continuous surfaces', () => {
