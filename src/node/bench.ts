@@ -138,7 +138,7 @@ export interface BenchOptions {
 
 /** The article's output sizes (its Performance table, RTX 3070). */
 export const ARTICLE_TRIS: Record<string, number> = { suzanne: 15.9e6, bigguy: 11.9e6, monsterfrog: 10.6e6, imrod: 14.2e6 };
-/** Output size on SwiftShader (CPU emulation, a few hundred triangles per ms on 2 cores): frames of one to three seconds. */
+/** Output size on SwiftShader (CPU emulation, about a thousand triangles per ms on 2 cores): frames of a quarter to half a second, a model in well under a minute with its peers. */
 export const SWIFTSHADER_TRIS = 300_000;
 
 const VERTEX_BYTES = 24;
