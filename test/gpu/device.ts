@@ -3,6 +3,7 @@
  * in CI — and are skipped only when CCSUBDIV_NO_GPU=1 says so; a machine without an adapter
  * and without that variable fails them, loudly, instead of passing by skipping.
  */
+import type { DisplacementMap } from '../../src/eval/displacement.js';
 import { inflateSync } from 'node:zlib';
 import { expect } from 'vitest';
 import { type NodeDevice, gpuAvailable, requestNodeDevice } from '../../src/node/gpu.js';
@@ -55,4 +56,19 @@ export function decodePng(png: Uint8Array): { width: number; height: number; rgb
     rgb.set(raw.subarray(y * (3 * width + 1) + 1, (y + 1) * (3 * width + 1)), 3 * width * y);
   }
   return { width, height, rgb };
+}
+
+/** The GPU displacement tests' map: bumps sin(3·2πU)·cos(2·2πV) around 0.5 (scalar), a swirl plus those bumps (vector); R×R texels, rows top to bottom. */
+export function proceduralMap(R: number, channels: 1 | 3): DisplacementMap {
+  const TAU = 2 * Math.PI;
+  const data = new Float32Array(R * R * channels);
+  for (let y = 0; y < R; y++) {
+    for (let x = 0; x < R; x++) {
+      const U = (x + 0.5) / R;
+      const V = 1 - (y + 0.5) / R;
+      const h = 0.5 + 0.5 * Math.sin(3 * TAU * U) * Math.cos(2 * TAU * V);
+      data.set(channels === 1 ? [h] : [0.3 * Math.cos(TAU * V), 0.3 * Math.sin(2 * TAU * U), h], (y * R + x) * channels);
+    }
+  }
+  return { width: R, height: R, channels, data };
 }

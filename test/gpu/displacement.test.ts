@@ -12,7 +12,7 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, test } from 'vitest';
-import { type DisplacementMap, DisplacedEvaluator } from '../../src/eval/displacement.js';
+import { DisplacedEvaluator } from '../../src/eval/displacement.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
 import { UVEvaluator, buildUVPlan } from '../../src/eval/uv.js';
 import { GpuDisplacement } from '../../src/gpu/displacement.js';
@@ -21,23 +21,11 @@ import { parseObj } from '../../src/mesh/obj.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { tessellateUniform } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
-import { NO_GPU, expectNoGpuErrors, testDevice } from './device.js';
+import { NO_GPU, expectNoGpuErrors, proceduralMap, testDevice } from './device.js';
 
 const shapes = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes', 'opensubdiv');
 const TAU = 2 * Math.PI;
 
-export function proceduralMap(R: number, channels: 1 | 3): DisplacementMap {
-  const data = new Float32Array(R * R * channels);
-  for (let y = 0; y < R; y++) {
-    for (let x = 0; x < R; x++) {
-      const U = (x + 0.5) / R;
-      const V = 1 - (y + 0.5) / R;
-      const h = 0.5 + 0.5 * Math.sin(3 * TAU * U) * Math.cos(2 * TAU * V);
-      data.set(channels === 1 ? [h] : [0.3 * Math.cos(TAU * V), 0.3 * Math.sin(2 * TAU * U), h], (y * R + x) * channels);
-    }
-  }
-  return { width: R, height: R, channels, data };
-}
 
 let device: GPUDevice;
 beforeAll(async () => {

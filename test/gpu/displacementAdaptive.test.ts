@@ -26,7 +26,7 @@ import { domainTriangles } from '../../src/tess/error.js';
 import { type AdaptiveSettings, adaptiveFactors } from '../../src/tess/factors.js';
 import { tessLayout } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
-import { NO_GPU, expectNoGpuErrors, testDevice } from './device.js';
+import { expectNoGpuErrors, NO_GPU, proceduralMap, testDevice } from './device.js';
 
 const shapes = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes', 'opensubdiv');
 const TAU = 2 * Math.PI;
@@ -34,19 +34,6 @@ const W = 320;
 const H = 240;
 const NO_CULL = { cullMargin: -1, backfaceCos: 2 };
 
-/** displacement.test.ts's map: bumps sin(3·2πU)·cos(2·2πV) around 0.5 (scalar), a swirl plus those bumps (vector). */
-function proceduralMap(R: number, channels: 1 | 3): DisplacementMap {
-  const data = new Float32Array(R * R * channels);
-  for (let y = 0; y < R; y++) {
-    for (let x = 0; x < R; x++) {
-      const U = (x + 0.5) / R;
-      const V = 1 - (y + 0.5) / R;
-      const h = 0.5 + 0.5 * Math.sin(3 * TAU * U) * Math.cos(2 * TAU * V);
-      data.set(channels === 1 ? [h] : [0.3 * Math.cos(TAU * V), 0.3 * Math.sin(2 * TAU * U), h], (y * R + x) * channels);
-    }
-  }
-  return { width: R, height: R, channels, data };
-}
 
 let device: GPUDevice;
 beforeAll(async () => {
