@@ -1,0 +1,25 @@
+/**
+ * faceWorkgroupSize (src/gpu/subdivision.ts): threads per face from the adapter — 4 on a CPU
+ * emulator (which runs idle invocations too), 64 on a GPU or when the device does not say.
+ * No device needed: only `adapterInfo` is read.
+ */
+import { describe, expect, it } from 'vitest';
+import { faceWorkgroupSize } from '../../src/gpu/subdivision.js';
+
+const withInfo = (info: Partial<GPUAdapterInfo> | undefined) =>
+  ({ adapterInfo: info === undefined ? undefined : { vendor: '', architecture: '', device: '', description: '', ...info } }) as unknown as GPUDevice;
+
+describe('faceWorkgroupSize', () => {
+  it('4 threads on CPU emulators, named anywhere in the adapter info', () => {
+    expect(faceWorkgroupSize(withInfo({ vendor: 'google', architecture: 'swiftshader' }))).toBe(4);
+    expect(faceWorkgroupSize(withInfo({ description: 'SwiftShader driver 5.0.0' }))).toBe(4);
+    expect(faceWorkgroupSize(withInfo({ description: 'llvmpipe (LLVM 15.0.6, 256 bits)' }))).toBe(4);
+    expect(faceWorkgroupSize(withInfo({ description: 'Microsoft Basic Render Driver' }))).toBe(4);
+  });
+  it('64 threads on GPUs and when the device does not say what it is', () => {
+    expect(faceWorkgroupSize(withInfo({ vendor: 'nvidia', architecture: 'hopper', description: 'NVIDIA H100 80GB HBM3' }))).toBe(64);
+    expect(faceWorkgroupSize(withInfo({ vendor: 'apple', architecture: 'metal-3' }))).toBe(64);
+    expect(faceWorkgroupSize(withInfo({}))).toBe(64);
+    expect(faceWorkgroupSize(withInfo(undefined))).toBe(64);
+  });
+});
