@@ -4,7 +4,7 @@ SHELL := /bin/bash
 NODE_DEPS := node_modules/.package-lock.json
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build test demo viewer bench bench-full deps apt-deps harness clean docs fuzz
+.PHONY: all build test demo viewer bench bench-full deps apt-deps harness clean docs fuzz device-pack
 
 all: build
 
@@ -66,6 +66,10 @@ bench-full: bench
 	node bench/adaptive.mjs
 	node bench/displacement.mjs
 	node bench/displacement-adaptive.mjs
+
+# What `ccsubdiv bench` needs on a lent accelerator machine, packed into .device/ (docs/gpu.md, "Speed").
+device-pack: $(NODE_DEPS)
+	sh bench/device-pack.sh
 
 clean:
 	rm -rf dist build viewer/dist
