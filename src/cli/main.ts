@@ -383,7 +383,28 @@ function adaptiveView(args: Args, box: { min: Vec3; max: Vec3 }) {
   const e = str(args, 'error-px');
   const errorPx = e === undefined ? ADAPTIVE_DEFAULTS.errorPx : Number(e);
   if (!(errorPx > 0 && errorPx <= 1000)) throw new UsageError(`--error-px must be a number of pixels in (0, 1000], got '${e}'`);
-  return { width, height, camera, errorPx, viewProjection: viewProjection(camera, width, height) };
+  const vp = viewProjection(camera, width, height);
+  return { width, height, camera, errorPx, viewProjection: vp, settings: { viewProjection: vp, eye: camera.eye, width, height, errorPx } };
+}
+
+/**
+ * One adaptive pass on the GPU — GpuDisplacement's when there is a map (factors and culling on
+ * the displaced surface, its output displaced) — read back; output past the buffers is a
+ * `limit` error.
+ */
+async function gpuAdaptive(device: GPUDevice, gpu: GpuSubdivision, disp: GpuDisplacement | null, view: ReturnType<typeof adaptiveView>): Promise<Tessellation> {
+  const enc = device.createCommandEncoder();
+  if (disp) disp.encodeAdaptive(enc, view.settings);
+  else gpu.encodeAdaptive(enc, view.settings);
+  device.queue.submit([enc.finish()]);
+  const stats = await gpu.readStats();
+  if (stats.overflow) throw new CcError('limit', `the adaptive tessellation (${stats.triangles} triangles, ${stats.vertices} vertices) does not fit the triangle budget${disp ? " or the displacement's vertex capacity" : ''}; raise --error-px`);
+  return gpu.readTessellation();
+}
+
+/** The UVs of a UV-cage tessellation (its positions' x, y) for writeObj's `vt`. */
+function uvChannel(uvMesh: Tessellation): { uvs: Float64Array; uvTriangles: Uint32Array } {
+  return { uvs: Float64Array.from({ length: (uvMesh.positions.length / 3) * 2 }, (_, i) => uvMesh.positions[3 * (i >> 1) + (i & 1)]!), uvTriangles: uvMesh.triangles };
 }
 
 async function cmdTessellate(argv: string[]): Promise<void> {
@@ -442,16 +463,11 @@ async function cmdTessellate(argv: string[]): Promise<void> {
           mesh = d.mesh;
           segments = d.segments;
           what = `${segments} segments per ptex face`;
-          uvOut = { uvs: Float64Array.from({ length: (d.uvMesh.positions.length / 3) * 2 }, (_, i) => d.uvMesh.positions[3 * (i >> 1) + (i & 1)]!), uvTriangles: d.uvMesh.triangles };
+          uvOut = uvChannel(d.uvMesh);
           if (adaptive) {
-            // Adaptive on the displaced surface (GpuDisplacement.encodeAdaptive), framed by the displaced K = 2 tessellation.
+            // Adaptive on the displaced surface, framed by the displaced K = 2 tessellation.
             const view = adaptiveView(args, bounds(mesh.positions.length ? mesh.positions : cage.positions));
-            const enc = nd.device.createCommandEncoder();
-            d.disp.encodeAdaptive(enc, { viewProjection: view.viewProjection, eye: view.camera.eye, width: view.width, height: view.height, errorPx: view.errorPx });
-            nd.device.queue.submit([enc.finish()]);
-            const stats = await d.gpu.readStats();
-            if (stats.overflow) throw new CcError('limit', `the adaptive tessellation (${stats.triangles} triangles, ${stats.vertices} vertices) does not fit the triangle budget or the displacement's vertex capacity; raise --error-px`);
-            mesh = await d.gpu.readTessellation();
+            mesh = await gpuAdaptive(nd.device, d.gpu, d.disp, view);
             what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
             uvOut = cpuUVs(await d.gpu.readFactors(), segments, buildTopology(cage).level);
           }
@@ -465,12 +481,7 @@ async function cmdTessellate(argv: string[]): Promise<void> {
         what = `${segments} segments per ptex face`;
         if (adaptive) {
           const view = adaptiveView(args, bounds(mesh.positions.length ? mesh.positions : cage.positions));
-          const enc = nd.device.createCommandEncoder();
-          r.gpu.encodeAdaptive(enc, { viewProjection: view.viewProjection, eye: view.camera.eye, width: view.width, height: view.height, errorPx: view.errorPx });
-          nd.device.queue.submit([enc.finish()]);
-          const stats = await r.gpu.readStats();
-          if (stats.overflow) throw new CcError('limit', `the adaptive tessellation (${stats.triangles} triangles) does not fit the triangle budget; raise --error-px`);
-          mesh = await r.gpu.readTessellation();
+          mesh = await gpuAdaptive(nd.device, r.gpu, null, view);
           what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
           // UVs for the GPU's factors (the CPU mirror is index for index the same tessellation).
           if (uvp) uvOut = cpuUVs(await r.gpu.readFactors(), segments, buildTopology(cage).level);
@@ -478,7 +489,7 @@ async function cmdTessellate(argv: string[]): Promise<void> {
           // The UV cage through the same GPU passes: a second GpuSubdivision over the UV plan.
           const u = await gpuTessellation(nd.device, uvp.uv.cage, uvp.plan, segments);
           u.gpu.destroy();
-          uvOut = { uvs: Float64Array.from({ length: (u.mesh.positions.length / 3) * 2 }, (_, i) => u.mesh.positions[3 * (i >> 1) + (i & 1)]!), uvTriangles: u.mesh.triangles };
+          uvOut = uvChannel(u.mesh);
         }
         r.gpu.destroy();
       }
@@ -558,10 +569,9 @@ async function cmdRender(argv: string[]): Promise<void> {
     if (adaptive) {
       const view = adaptiveView(args, box);
       const enc = nd.device.createCommandEncoder();
-      const settings = { viewProjection: view.viewProjection, eye: view.camera.eye, width, height, errorPx: view.errorPx };
       // With a map: GpuDisplacement's adaptive pass (factors and culling on the displaced surface, its output displaced).
-      if (dt) dt.disp.encodeAdaptive(enc, settings);
-      else gpu.encodeAdaptive(enc, settings);
+      if (dt) dt.disp.encodeAdaptive(enc, view.settings);
+      else gpu.encodeAdaptive(enc, view.settings);
       nd.device.queue.submit([enc.finish()]);
       const stats = await gpu.readStats();
       triangles = stats.overflow ? 0 : stats.triangles;
