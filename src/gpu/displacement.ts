@@ -43,6 +43,7 @@
 import { DisplacedEvaluator, type DisplacementMap, type DisplacementOptions, maxDisplacementValue, validateDisplacementMap } from '../eval/displacement.js';
 import { CcError } from '../mesh/errors.js';
 import { FACE_GRID, edgeSampleParam } from '../tess/factors.js';
+import { PointBuffers } from './points.js';
 import { displaceCommonWgsl, displaceUvWgsl, displaceWgsl, evaluateWgsl, facePointsWgsl, tessCommonWgsl } from './shaders/generated.js';
 import type { AdaptiveTessellationSettings, GpuSubdivision } from './subdivision.js';
 
@@ -127,8 +128,8 @@ export class GpuDisplacement {
     device.queue.writeBuffer(this.mapBuffer, 0, new Float32Array(map.data));
     this.uniform = device.createBuffer({ label: 'ccsubdiv displacement uniform', size: 48, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
     this.countedUniform = device.createBuffer({ label: 'ccsubdiv displacement uniform (adaptive count)', size: 48, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
-    const meshModule = device.createShaderModule({ label: 'ccsubdiv displace', code: [evaluateWgsl, tessCommonWgsl, facePointsWgsl, displaceCommonWgsl, displaceWgsl].join('\n') });
-    const uvModule = device.createShaderModule({ label: 'ccsubdiv displace uv', code: [evaluateWgsl, displaceCommonWgsl, displaceUvWgsl].join('\n') });
+    const meshModule = device.createShaderModule({ label: 'ccsubdiv displace', code: [evaluateWgsl, tessCommonWgsl, facePointsWgsl, displaceCommonWgsl, displaceWgsl, mesh.displacementInputs().points.wgsl(2, 'read')].join('\n') });
+    const uvModule = device.createShaderModule({ label: 'ccsubdiv displace uv', code: [evaluateWgsl, displaceCommonWgsl, displaceUvWgsl, uv.displacementInputs().points.wgsl(2, 'read')].join('\n') });
     const pipe = (module: GPUShaderModule, entryPoint: string, constants?: Record<string, number>) => device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: 'auto', compute: { module, entryPoint, constants } });
     this.samplePipeline = pipe(meshModule, 'sampleFaces', { FACE_THREADS: mesh.faceThreads });
     this.displacePipeline = pipe(meshModule, 'displaceVertices');
@@ -166,7 +167,7 @@ export class GpuDisplacement {
     if (m.segments === 0 || n === 0) return;
     this.ensureCapacity(n);
     this.device.queue.writeBuffer(this.uniform, 0, this.uniformData(m.segments, n));
-    const bind = (pipeline: GPUComputePipeline, entries: [number, GPUBuffer][]) => this.bind(pipeline, entries);
+    const bind = (pipeline: GPUComputePipeline, entries: [number, GPUBuffer | PointBuffers][]) => this.bind(pipeline, entries);
     const samples = this.samples!;
     const mapped = this.mapped!;
     const pass = encoder.beginComputePass(timestampWrites ? { label: 'ccsubdiv displacement', timestampWrites } : { label: 'ccsubdiv displacement' });
@@ -249,8 +250,9 @@ export class GpuDisplacement {
     return data;
   }
 
-  private bind(pipeline: GPUComputePipeline, entries: [number, GPUBuffer][]): GPUBindGroup {
-    return this.device.createBindGroup({ layout: pipeline.getBindGroupLayout(0), entries: entries.map(([binding, buffer]) => ({ binding, resource: { buffer } })) });
+  /** A bind group of (binding, buffer) pairs; the points (one binding or several) as PointBuffers. */
+  private bind(pipeline: GPUComputePipeline, entries: [number, GPUBuffer | PointBuffers][]): GPUBindGroup {
+    return this.device.createBindGroup({ layout: pipeline.getBindGroupLayout(0), entries: entries.flatMap(([binding, buffer]) => (buffer instanceof PointBuffers ? buffer.entries(binding) : [{ binding, resource: { buffer } }])) });
   }
 
   /**

@@ -22,6 +22,7 @@ import { type TessLayout, tessLayout } from '../tess/uniform.js';
 import type { Tessellation } from '../tess/uniform.js';
 import { ADAPTIVE_DEFAULTS } from '../tess/factors.js';
 import type { Level } from '../topology/level.js';
+import { POINT_BYTES, PointBuffers } from './points.js';
 import type { SurfaceBuffers } from './render.js';
 import { adaptiveWgsl, evaluateWgsl, facePointsWgsl, ringWgsl, scanWgsl, subdivideWgsl, tessCommonWgsl, tessellateWgsl } from './shaders/generated.js';
 
@@ -34,6 +35,8 @@ export interface GpuSubdivisionOptions {
   maxAdaptiveTriangles?: number;
   /** Test hook: a smaller storage-buffer size limit than the device's, to exercise degrading. */
   maxBufferBytes?: number;
+  /** Test hook: fewer points per storage binding than the device's limit allows, to exercise the split point buffer (src/gpu/points.ts). */
+  maxPointsPerBinding?: number;
   /** Threads per face of the per-face tessellation kernels (default: faceWorkgroupSize(device)). */
   faceThreads?: number;
 }
@@ -181,8 +184,8 @@ export class GpuSubdivision {
   private readonly cageScratch: Float32Array<ArrayBuffer>;
 
   // GPU resources (one-line intent each).
-  /** Cage, plan points, derived points and ring points, vec4<f32> each: written by setCage and the subdivision pass. */
-  private readonly points: GPUBuffer;
+  /** Cage, plan points, derived points and ring points, vec4<f32> each, in one storage binding or several: written by setCage and the subdivision pass. */
+  private readonly points: PointBuffers;
   /** CSR row offsets / sources / weights of every plan and derived point. */
   private readonly rowOffsets: GPUBuffer;
   private readonly rowSources: GPUBuffer;
@@ -257,7 +260,16 @@ export class GpuSubdivision {
 
     const STORAGE = GPUBufferUsage.STORAGE;
     const DST = GPUBufferUsage.COPY_DST;
-    this.points = this.createBuffer('points', 16 * (this.numBase + this.numPoints), STORAGE | DST | GPUBufferUsage.COPY_SRC);
+    // The points in as many bindings as the device's binding size needs (src/gpu/points.ts);
+    // each extra one is a storage buffer more in the kernels that already bind 8.
+    const totalPoints = this.numBase + this.numPoints;
+    const chunkPoints = opts.maxPointsPerBinding ?? Math.floor(this.maxBinding / POINT_BYTES);
+    const chunks = Math.ceil(totalPoints / chunkPoints);
+    const perStage = device.limits.maxStorageBuffersPerShaderStage;
+    if (chunks > 1 && 7 + chunks > perStage) {
+      throw new CcError('gpu', `the points buffer needs ${POINT_BYTES * totalPoints} bytes, ${chunks} storage bindings of at most ${POINT_BYTES * chunkPoints} bytes: with the tessellation's 7 other storage buffers that is more than this device allows per shader stage (${perStage}); the cage is too large for this device`);
+    }
+    this.points = new PointBuffers(totalPoints, chunkPoints, (label, bytes) => this.createBuffer(label, bytes, STORAGE | DST | GPUBufferUsage.COPY_SRC));
     this.rowOffsets = this.upload('stencil offsets', offsets);
     this.rowSources = this.upload('stencil sources', sources);
     this.rowWeights = this.upload('stencil weights', weights);
@@ -273,7 +285,7 @@ export class GpuSubdivision {
     const waveData = new Uint32Array(64 * this.waveRanges.length);
     this.waveRanges.forEach((r, w) => waveData.set([r.begin, r.end, this.numBase, 0], 64 * w));
     device.queue.writeBuffer(this.waveUniforms, 0, waveData);
-    const subdivideModule = device.createShaderModule({ label: 'ccsubdiv subdivide', code: subdivideWgsl });
+    const subdivideModule = device.createShaderModule({ label: 'ccsubdiv subdivide', code: [subdivideWgsl, this.points.wgsl(4, 'read_write')].join('\n') });
     this.subdividePipeline = device.createComputePipeline({ label: 'ccsubdiv subdivide', layout: 'auto', compute: { module: subdivideModule, entryPoint: 'applyRows' } });
     for (let w = 0; w < this.waveRanges.length; w++) {
       this.waveBindGroups.push(
@@ -284,7 +296,7 @@ export class GpuSubdivision {
             { binding: 1, resource: { buffer: this.rowOffsets } },
             { binding: 2, resource: { buffer: this.rowSources } },
             { binding: 3, resource: { buffer: this.rowWeights } },
-            { binding: 4, resource: { buffer: this.points } },
+            ...this.points.entries(4),
           ],
         }),
       );
@@ -298,7 +310,7 @@ export class GpuSubdivision {
     const ringData = new Uint32Array(64 * ringPasses.length);
     ringPasses.forEach(([, threads, step], k) => ringData.set([threads, step, 0, 0], 64 * k));
     device.queue.writeBuffer(this.ringUniforms, 0, ringData);
-    const ringModule = device.createShaderModule({ label: 'ccsubdiv ring', code: [evaluateWgsl, ringWgsl].join('\n') });
+    const ringModule = device.createShaderModule({ label: 'ccsubdiv ring', code: [evaluateWgsl, ringWgsl, this.points.wgsl(2, 'read_write')].join('\n') });
     const ringPipelines = new Map<string, GPUComputePipeline>();
     ringPasses.forEach(([entryPoint, threads], k) => {
       if (threads === 0) return;
@@ -312,7 +324,7 @@ export class GpuSubdivision {
         entries: [
           { binding: 0, resource: { buffer: this.ringUniforms, offset: 256 * k, size: 16 } },
           { binding: 1, resource: { buffer: this.planTable } },
-          { binding: 2, resource: { buffer: this.points } },
+          ...this.points.entries(2),
         ],
       });
       this.ringDispatches.push({ pipeline, bindGroup, threads });
@@ -328,7 +340,7 @@ export class GpuSubdivision {
       entries: [
         storage(0, 'uniform'),
         storage(1, 'read-only-storage'),
-        storage(2, 'read-only-storage'),
+        ...this.points.layoutEntries(2, 'read-only-storage'),
         storage(3, 'storage'),
         storage(4, 'storage'),
         storage(5, 'storage'),
@@ -337,7 +349,7 @@ export class GpuSubdivision {
         storage(8, 'storage'),
       ],
     });
-    const tessModule = device.createShaderModule({ label: 'ccsubdiv tessellate', code: [evaluateWgsl, tessCommonWgsl, facePointsWgsl, tessellateWgsl].join('\n') });
+    const tessModule = device.createShaderModule({ label: 'ccsubdiv tessellate', code: [evaluateWgsl, tessCommonWgsl, facePointsWgsl, tessellateWgsl, this.points.wgsl(2, 'read')].join('\n') });
     const tessPipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [this.tessLayoutBG] });
     const entry = (entryPoint: string, constants?: Record<string, number>) => device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: tessPipelineLayout, compute: { module: tessModule, entryPoint, constants } });
     this.countPipeline = entry('countFaces');
@@ -387,7 +399,7 @@ export class GpuSubdivision {
       s[4 * i + 2] = positions[3 * i + 2]!;
       s[4 * i + 3] = 1;
     }
-    this.device.queue.writeBuffer(this.points, 0, s);
+    this.points.write(this.device.queue, 0, s);
     this.cageDirty = true;
   }
 
@@ -538,7 +550,7 @@ export class GpuSubdivision {
       entries: [
         { binding: 0, resource: { buffer: A.uniform, offset: 0, size: 128 } },
         { binding: 1, resource: { buffer: this.planTable } },
-        { binding: 2, resource: { buffer: this.points } },
+        ...this.points.entries(2),
         { binding: 4, resource: { buffer: A.factors } },
         { binding: 9, resource: { buffer: surface } },
       ],
@@ -555,13 +567,13 @@ export class GpuSubdivision {
     const entry = (binding: number, type: GPUBufferBindingType): GPUBindGroupLayoutEntry => ({ binding, visibility: GPUShaderStage.COMPUTE, buffer: { type } });
     const layout = device.createBindGroupLayout({
       label: 'ccsubdiv adaptive',
-      entries: [entry(0, 'uniform'), entry(1, 'read-only-storage'), entry(2, 'read-only-storage'), ...[3, 4, 5, 6, 7, 8].map((b) => entry(b, 'storage'))],
+      entries: [entry(0, 'uniform'), entry(1, 'read-only-storage'), ...this.points.layoutEntries(2, 'read-only-storage'), ...[3, 4, 5, 6, 7, 8].map((b) => entry(b, 'storage'))],
     });
     const factorLayout = device.createBindGroupLayout({
       label: 'ccsubdiv adaptive factors',
-      entries: [entry(0, 'uniform'), entry(1, 'read-only-storage'), entry(2, 'read-only-storage'), entry(4, 'storage'), entry(9, 'read-only-storage')],
+      entries: [entry(0, 'uniform'), entry(1, 'read-only-storage'), ...this.points.layoutEntries(2, 'read-only-storage'), entry(4, 'storage'), entry(9, 'read-only-storage')],
     });
-    const module = device.createShaderModule({ label: 'ccsubdiv adaptive', code: [evaluateWgsl, tessCommonWgsl, adaptiveWgsl].join('\n') });
+    const module = device.createShaderModule({ label: 'ccsubdiv adaptive', code: [evaluateWgsl, tessCommonWgsl, adaptiveWgsl, this.points.wgsl(2, 'read')].join('\n') });
     const pipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [layout] });
     const factorPipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [factorLayout] });
     const names = ['edgeFactors', 'faceFactors', 'scaleFactors', 'countAdaptive', 'finishAdaptive', 'writeAdaptive'] as const;
@@ -583,7 +595,7 @@ export class GpuSubdivision {
         entries: [
           { binding: 0, resource: { buffer: uniform, offset: 256 * round, size: 128 } },
           { binding: 1, resource: { buffer: this.planTable } },
-          { binding: 2, resource: { buffer: this.points } },
+          ...this.points.entries(2),
           { binding: 3, resource: { buffer: counts } },
           { binding: 4, resource: { buffer: factors } },
           { binding: 5, resource: { buffer: this.buffers.vertices } },
@@ -635,7 +647,9 @@ export class GpuSubdivision {
 
   /** The points after the cage (plan points, derived points, ring points; x, y, z each) after the subdivision pass. */
   async readPoints(): Promise<Float32Array> {
-    const raw = new Float32Array(await this.read(this.points, 16 * (this.numBase + this.numPoints)));
+    const chunks = await Promise.all(this.points.buffers.map((b, k) => this.read(b, this.points.chunkBytes(k))));
+    const raw = new Float32Array(4 * (this.numBase + this.numPoints));
+    chunks.forEach((c, k) => raw.set(new Float32Array(c), 4 * k * this.points.chunkPoints));
     const out = new Float32Array(3 * this.numPoints);
     for (let i = 0; i < this.numPoints; i++) for (let c = 0; c < 3; c++) out[3 * i + c] = raw[4 * (this.numBase + i) + c]!;
     return out;
@@ -647,7 +661,7 @@ export class GpuSubdivision {
    * vertex count. Not for other use.
    * @internal
    */
-  displacementInputs(): { planTable: GPUBuffer; points: GPUBuffer; faceCounts: GPUBuffer; vertices: GPUBuffer; drawArgs: GPUBuffer; mode: 'uniform' | 'adaptive'; adaptiveDisplaced: boolean; segments: number; numVertices: number } {
+  displacementInputs(): { planTable: GPUBuffer; points: PointBuffers; faceCounts: GPUBuffer; vertices: GPUBuffer; drawArgs: GPUBuffer; mode: 'uniform' | 'adaptive'; adaptiveDisplaced: boolean; segments: number; numVertices: number } {
     this.checkDevice();
     return {
       planTable: this.planTable,
@@ -673,13 +687,18 @@ export class GpuSubdivision {
     for (const b of this.allBuffers()) b.destroy();
   }
 
+  /** Storage bindings the point buffer takes (1 unless it passes the device's binding size: src/gpu/points.ts). */
+  get pointBindings(): number {
+    return this.points.chunks;
+  }
+
   /** Bytes of GPU memory this object holds now (its buffers; output buffers as sized so far). */
   bufferBytes(): number {
     return this.allBuffers().reduce((sum, b) => sum + b.size, 0);
   }
 
   private allBuffers(): GPUBuffer[] {
-    const out = [this.points, this.rowOffsets, this.rowSources, this.rowWeights, this.planTable, this.waveUniforms, this.ringUniforms, this.tessUniform, this.faceCounts];
+    const out = [...this.points.buffers, this.rowOffsets, this.rowSources, this.rowWeights, this.planTable, this.waveUniforms, this.ringUniforms, this.tessUniform, this.faceCounts];
     for (const chain of [this.faceScan, this.adaptive?.scan]) {
       for (const l of chain?.levels ?? []) out.push(l.sums, l.uniform);
     }
@@ -770,7 +789,7 @@ export class GpuSubdivision {
       entries: [
         { binding: 0, resource: b(this.tessUniform) },
         { binding: 1, resource: b(this.planTable) },
-        { binding: 2, resource: b(this.points) },
+        ...this.points.entries(2),
         { binding: 3, resource: b(this.faceCounts) },
         { binding: 4, resource: b(this.buffers.vertices) },
         { binding: 5, resource: b(this.buffers.indices) },

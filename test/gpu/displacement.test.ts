@@ -18,6 +18,7 @@ import { UVEvaluator, buildUVPlan } from '../../src/eval/uv.js';
 import { GpuDisplacement } from '../../src/gpu/displacement.js';
 import { GpuSubdivision } from '../../src/gpu/subdivision.js';
 import { parseObj } from '../../src/mesh/obj.js';
+import { compileDescent } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { tessellateUniform } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
@@ -35,11 +36,13 @@ beforeAll(async () => {
 afterAll(() => device?.destroy());
 
 describe.skipIf(NO_GPU)('GPU displacement = DisplacedEvaluator', () => {
-  const cases: [string, number, boolean, number][] = [
-    ['catmark_cube.obj', 6, false, 0.5],
-    ['catmark_cube.obj', 4, true, 0],
+  // The last: both cages' points over two storage bindings each (src/gpu/points.ts).
+  const cases: [string, number, boolean, number, boolean][] = [
+    ['catmark_cube.obj', 6, false, 0.5, false],
+    ['catmark_cube.obj', 4, true, 0, false],
+    ['catmark_cube.obj', 4, false, 0.5, true],
   ];
-  test.each(cases)('%s, K = %d, vector %s, mid %d', async (name, K, vector, mid) => {
+  test.each(cases)('%s, K = %d, vector %s, mid %d, points split %s', async (name, K, vector, mid, split) => {
     const file = join(shapes, name);
     const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
     const plan = buildPlan(cage);
@@ -50,8 +53,13 @@ describe.skipIf(NO_GPU)('GPU displacement = DisplacedEvaluator', () => {
     const cpu = tessellateUniform(plan, base, new DisplacedEvaluator(new LimitEvaluator(plan, cage.positions), new UVEvaluator(cage), map, { scale, vector, mid }), K);
     const cpuMs = performance.now() - t0;
     const { uv, plan: uvPlan } = buildUVPlan(cage);
-    const mesh = new GpuSubdivision(device, plan, base);
-    const uvGpu = new GpuSubdivision(device, uvPlan, buildTopology(uv.cage).level);
+    const halves = (p: typeof plan) => {
+      const d = compileDescent(p);
+      return split ? { descent: d, maxPointsPerBinding: Math.ceil((p.numBaseVertices + d.ringPointBase + d.numRingPoints) / 2) + 1 } : { descent: d };
+    };
+    const mesh = new GpuSubdivision(device, plan, base, halves(plan));
+    const uvGpu = new GpuSubdivision(device, uvPlan, buildTopology(uv.cage).level, halves(uvPlan));
+    expect([mesh.pointBindings, uvGpu.pointBindings]).toEqual(split ? [2, 2] : [1, 1]);
     const disp = new GpuDisplacement(device, mesh, uvGpu, map, { scale, vector, mid });
     try {
       const t = await expectNoGpuErrors(device, async () => {

@@ -146,6 +146,57 @@ describe.skipIf(skip)('threads per face', () => {
   });
 });
 
+describe.skipIf(skip)('the point buffer over several storage bindings', () => {
+  test('points split into 3 chunks (boundaries inside the plan, derived and ring points) give the same points and output, uniform and adaptive', async () => {
+    for (const name of ['pyramid', 'creased-cube'] as const) {
+      const cage = BUILTIN_CAGES[name]!();
+      const plan = buildPlan(cage);
+      const base = buildTopology(cage).level;
+      const descent = compileDescent(plan);
+      const total = plan.numBaseVertices + descent.ringPointBase + descent.numRingPoints;
+      const box = bounds(cage.positions);
+      const camera = frameCamera(box.min, box.max, 320, 240);
+      const results: { points: Float32Array; uniform: Awaited<ReturnType<GpuSubdivision['readTessellation']>>; adaptive: Awaited<ReturnType<GpuSubdivision['readTessellation']>> }[] = [];
+      // One binding; then a third of the points per binding (plus one, so that no chunk ends at a section's end).
+      for (const maxPointsPerBinding of [undefined, Math.ceil(total / 3) + 1]) {
+        const gpu = new GpuSubdivision(device, plan, base, { descent, maxPointsPerBinding });
+        try {
+          gpu.setCage(cage.positions);
+          await run(gpu, 6);
+          const uniform = await gpu.readTessellation();
+          const points = await gpu.readPoints();
+          device.pushErrorScope('validation');
+          const enc = device.createCommandEncoder();
+          gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, 320, 240), eye: camera.eye, width: 320, height: 240, errorPx: 1 });
+          device.queue.submit([enc.finish()]);
+          expect((await device.popErrorScope())?.message ?? null).toBeNull();
+          results.push({ points, uniform, adaptive: await gpu.readTessellation() });
+          expect(gpu.pointBindings).toBe(maxPointsPerBinding ? 3 : 1);
+        } finally {
+          gpu.destroy();
+        }
+      }
+      const [one, split] = results as [(typeof results)[0], (typeof results)[0]];
+      expect(one.points.length).toBe(3 * (total - plan.numBaseVertices));
+      expect(split.points).toEqual(one.points);
+      for (const mode of ['uniform', 'adaptive'] as const) {
+        expect(one[mode].triangles.length, `${name} ${mode}`).toBeGreaterThan(0);
+        expect(split[mode].triangles).toEqual(one[mode].triangles);
+        expect(split[mode].positions).toEqual(one[mode].positions);
+        expect(split[mode].normals).toEqual(one[mode].normals);
+      }
+      // The split is real: ring points (pyramid) or derived points (creased cube) past the first chunk.
+      expect(descent.numRingPoints + descent.pointOffsets.length - 1, name).toBeGreaterThan(0);
+    }
+  });
+
+  test('more chunks than the device has storage bindings for is a clear gpu error', () => {
+    const cage = BUILTIN_CAGES.pyramid!();
+    const plan = buildPlan(cage);
+    expect(() => new GpuSubdivision(device, plan, buildTopology(cage).level, { maxPointsPerBinding: 2 })).toThrow(/points buffer needs \d+ bytes, \d+ storage bindings of at most 32 bytes: .* more than this device allows per shader stage/);
+  });
+});
+
 describe.skipIf(skip)('GPU budgets and animation', () => {
   const cage = () => BUILTIN_CAGES['creased-cube']!();
 

@@ -31,7 +31,7 @@ struct Adaptive {
 
 @group(0) @binding(0) var<uniform> ad: Adaptive;
 @group(0) @binding(1) var<storage, read> plan: array<u32>;
-@group(0) @binding(2) var<storage, read> points: array<vec4f>;
+// Binding 2: the points (src/gpu/points.ts declares them and pointAt).
 @group(0) @binding(3) var<storage, read_write> counts: array<vec2u>;   // faces, then edges
 @group(0) @binding(4) var<storage, read_write> factors: array<u32>;    // edges, faces, then CONTROL words
 @group(0) @binding(5) var<storage, read_write> vertices: array<f32>;

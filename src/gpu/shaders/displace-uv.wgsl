@@ -13,7 +13,7 @@
 
 @group(0) @binding(0) var<uniform> disp: Disp;
 @group(0) @binding(1) var<storage, read> plan: array<u32>;
-@group(0) @binding(2) var<storage, read> points: array<vec4f>;
+// Binding 2: the points (src/gpu/points.ts declares them and pointAt).
 @group(0) @binding(3) var<storage, read> samples: array<vec4u>;
 @group(0) @binding(4) var<storage, read> dmap: array<f32>;
 @group(0) @binding(5) var<storage, read_write> mapped: array<f32>;

@@ -27,7 +27,7 @@
 
 @group(0) @binding(0) var<uniform> disp: Disp;
 @group(0) @binding(1) var<storage, read> plan: array<u32>;
-@group(0) @binding(2) var<storage, read> points: array<vec4f>;
+// Binding 2: the points (src/gpu/points.ts declares them and pointAt).
 @group(0) @binding(3) var<storage, read> faceCounts: array<vec2u>;   // the tessellation's scanned offsets
 @group(0) @binding(4) var<storage, read_write> vertices: array<f32>; // the tessellation's output: position, normal
 @group(0) @binding(5) var<storage, read_write> samples: array<vec4u>; // per vertex: ptex, u, v (f32 bits)

@@ -1,7 +1,8 @@
 // Limit evaluation at (ptex, u, v): a line-by-line mirror of DescentEvaluator.evaluate and
 // its helpers (src/eval/descentEval.ts) and of curveWeights (src/eval/bspline.ts). Included
 // by shaders that bind `plan` (array<u32>: the header below, then the sections it points at)
-// and `points` (array<vec4f>: the cage, then the plan's points, then the derived points).
+// and the points (`pointAt(i)`, src/gpu/points.ts: the cage, then the plan's points, the derived
+// points and the ring points, vec4f each, in one storage binding or several).
 
 // Header words of `plan`: where each section starts (in u32 words).
 const H_PTEX = 0u;            // per ptex face: depth, first region
@@ -37,7 +38,7 @@ fn planI32(i: u32) -> i32 {
 
 // Plan point p (ids as in the plan and descent: the cage comes first in the buffer).
 fn point(p: i32) -> vec3f {
-  return points[u32(p) + plan[H_NUM_BASE]].xyz;
+  return pointAt(u32(p) + plan[H_NUM_BASE]).xyz;
 }
 
 fn cellWord(c: i32, k: u32) -> i32 {

@@ -14,10 +14,10 @@ struct RingPass {
 
 @group(0) @binding(0) var<uniform> pass_: RingPass;
 @group(0) @binding(1) var<storage, read> plan: array<u32>;
-@group(0) @binding(2) var<storage, read_write> points: array<vec4f>;
+// Binding 2: the points, read_write (src/gpu/points.ts declares them and pointAt / setPointAt).
 
 fn storePoint(p: i32, v: vec3f) {
-  points[u32(p) + plan[H_NUM_BASE]] = vec4f(v, 1.0);
+  setPointAt(u32(p) + plan[H_NUM_BASE], vec4f(v, 1.0));
 }
 
 fn threadIndex(id: vec3u, groups: vec3u) -> u32 {

@@ -4,7 +4,7 @@
 // wave after wave. One dispatch per wave; one thread per point.
 
 struct Rows {
-  // Rows [begin, end) of the table; row r writes points[dstBase + r].
+  // Rows [begin, end) of the table; row r writes point dstBase + r.
   begin: u32,
   end: u32,
   dstBase: u32,
@@ -15,7 +15,7 @@ struct Rows {
 @group(0) @binding(1) var<storage, read> rowOffsets: array<u32>;
 @group(0) @binding(2) var<storage, read> sources: array<u32>;
 @group(0) @binding(3) var<storage, read> weights: array<f32>;
-@group(0) @binding(4) var<storage, read_write> points: array<vec4f>;
+// Binding 4: the points, read_write (src/gpu/points.ts declares them and pointAt / setPointAt).
 
 @compute @workgroup_size(64)
 fn applyRows(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
@@ -25,7 +25,7 @@ fn applyRows(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) 
   }
   var p = vec3f(0.0);
   for (var k = rowOffsets[r]; k < rowOffsets[r + 1u]; k++) {
-    p += weights[k] * points[sources[k]].xyz;
+    p += weights[k] * pointAt(sources[k]).xyz;
   }
-  points[rows.dstBase + r] = vec4f(p, 1.0);
+  setPointAt(rows.dstBase + r, vec4f(p, 1.0));
 }

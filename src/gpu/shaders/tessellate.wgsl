@@ -21,7 +21,7 @@ struct Stats {
 
 @group(0) @binding(0) var<uniform> tess: Tess;
 @group(0) @binding(1) var<storage, read> plan: array<u32>;
-@group(0) @binding(2) var<storage, read> points: array<vec4f>;
+// Binding 2: the points (src/gpu/points.ts declares them and pointAt).
 @group(0) @binding(3) var<storage, read_write> faceCounts: array<vec2u>; // counts, then (scanned) offsets
 @group(0) @binding(4) var<storage, read_write> vertices: array<f32>;    // position, normal
 @group(0) @binding(5) var<storage, read_write> indices: array<u32>;
