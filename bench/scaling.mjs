@@ -78,6 +78,7 @@ if (argv[0] === '--one') {
     let g;
     try {
       g = new GpuSubdivision(device, plan, topo.level, { descent, maxTriangles: 2 ** 26 });
+      await g.ready(); // the device may refuse a buffer for lack of memory
     } catch (e) {
       // A cage whose tables exceed the device's buffer limits is a `gpu` CcError naming the buffer: a row, not a crash.
       if (e?.kind !== 'gpu') throw e;
@@ -107,6 +108,7 @@ if (argv[0] === '--one') {
     }
     gpu.timing = timer.kind;
     gpu.gpuBytes = g.bufferBytes();
+    gpu.pointBindings = g.pointBindings;
     gpu.adapter = adapterName;
     g.destroy();
     device.destroy();
@@ -142,7 +144,7 @@ const table = [
     const g = r.gpu ?? {};
     const pass = (k) => (g[k] !== undefined ? us(g[k], r.faces) : '–');
     if (g.error) return `| ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${us(g.descent, r.faces)} | does not fit: ${g.error} ||| ${r.peakMB.toFixed(0)} |`;
-    const gpuCols = g.frame !== undefined ? `${us(g.descent, r.faces)} | ${(g.gpuBytes / r.faces).toFixed(0)} | ${pass('subdivision')} | ${g.timing === 'timestamp' ? pass('tessellation') : `${us(g.frame, r.faces)} (frame, wall)`}` : '– | – | – | –';
+    const gpuCols = g.frame !== undefined ? `${us(g.descent, r.faces)} | ${(g.gpuBytes / r.faces).toFixed(0)}${g.pointBindings > 1 ? ` (points in ${g.pointBindings} bindings)` : ''} | ${pass('subdivision')} | ${g.timing === 'timestamp' ? pass('tessellation') : `${us(g.frame, r.faces)} (frame, wall)`}` : '– | – | – | –';
     return `| ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${gpuCols} | ${r.peakMB.toFixed(0)} |`;
   }),
 ];

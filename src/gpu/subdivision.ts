@@ -179,6 +179,10 @@ export class GpuSubdivision {
     rebind: () => [GPUBindGroup, GPUBindGroup];
   };
   private lost: string | null = null;
+  /** A buffer the device refused (out of memory), once the refusal's error scope resolved. */
+  private outOfMemory: string | null = null;
+  /** The out-of-memory scopes of the buffers made so far, until they resolve. */
+  private allocations: Promise<void>[] = [];
   private lastEncoded: EncodedTessellation = { segments: 0, vertices: 0, triangles: 0, degraded: false };
   private capacity = { vertices: 0, triangles: 0 };
   private readonly cageScratch: Float32Array<ArrayBuffer>;
@@ -263,7 +267,8 @@ export class GpuSubdivision {
     // The points in as many bindings as the device's binding size needs (src/gpu/points.ts);
     // each extra one is a storage buffer more in the kernels that already bind 8.
     const totalPoints = this.numBase + this.numPoints;
-    const chunkPoints = opts.maxPointsPerBinding ?? Math.floor(this.maxBinding / POINT_BYTES);
+    // A little under the limit: SwiftShader refuses a buffer of exactly its 1 GiB maxBufferSize (out of memory) but takes 16 bytes less.
+    const chunkPoints = opts.maxPointsPerBinding ?? Math.floor((this.maxBinding >= 1 << 24 ? this.maxBinding - 4096 : this.maxBinding) / POINT_BYTES);
     const chunks = Math.ceil(totalPoints / chunkPoints);
     const perStage = device.limits.maxStorageBuffersPerShaderStage;
     if (chunks > 1 && 7 + chunks > perStage) {
@@ -384,6 +389,23 @@ export class GpuSubdivision {
     if (this.lost !== null) {
       throw new CcError('gpu', `the GPU device was lost (${this.lost}): request a new device and build a new GpuSubdivision from the same plan`);
     }
+    if (this.outOfMemory !== null) {
+      throw new CcError('gpu', `the GPU is out of memory: ${this.outOfMemory}; the cage (or the output asked for) is too large for this device's memory`);
+    }
+  }
+
+  /**
+   * Resolves once the device has accepted every buffer made so far; throws the `gpu` CcError
+   * when it refused one for lack of memory (also thrown by every later call). Buffers are
+   * created synchronously and WebGPU reports running out of memory only through an error
+   * scope, so a caller that wants the failure at once awaits this after the constructor (the
+   * reads await it themselves).
+   */
+  async ready(): Promise<void> {
+    const pending = this.allocations;
+    this.allocations = [];
+    await Promise.all(pending);
+    this.checkDevice();
   }
 
   /** New base positions (x, y, z per cage vertex): the next `encode` reruns the subdivision pass. */
@@ -805,7 +827,18 @@ export class GpuSubdivision {
     if (bytes > this.maxBinding) {
       throw new CcError('gpu', `the ${label} buffer needs ${bytes} bytes, more than this device allows in one storage binding (${this.maxBinding}); the cage is too large for this device`);
     }
-    return this.device.createBuffer({ label: `ccsubdiv ${label}`, size: bytes, usage });
+    // Out of memory is an error scope, not an exception: its refusal is kept for checkDevice.
+    this.device.pushErrorScope('out-of-memory');
+    const buffer = this.device.createBuffer({ label: `ccsubdiv ${label}`, size: bytes, usage });
+    this.allocations.push(
+      this.device.popErrorScope().then(
+        (e) => {
+          if (e && this.outOfMemory === null) this.outOfMemory = `the device refused the ${label} buffer (${bytes} bytes)`;
+        },
+        () => {}, // a lost device is reported as lost
+      ),
+    );
+    return buffer;
   }
 
   private upload(label: string, data: Uint32Array<ArrayBuffer> | Float32Array<ArrayBuffer>): GPUBuffer {
@@ -815,6 +848,7 @@ export class GpuSubdivision {
   }
 
   private async read(buffer: GPUBuffer, bytes: number): Promise<ArrayBuffer> {
+    await this.ready();
     if (bytes === 0) return new ArrayBuffer(0);
     const size = Math.ceil(bytes / 4) * 4;
     const staging = this.device.createBuffer({ label: 'ccsubdiv readback', size, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST });

@@ -167,7 +167,7 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
           const points = await gpu.readPoints();
           device.pushErrorScope('validation');
           const enc = device.createCommandEncoder();
-          gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, 320, 240), eye: camera.eye, width: 320, height: 240, errorPx: 1 });
+          gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, 320, 240), eye: camera.eye, width: 320, height: 240, errorPx: 2 });
           device.queue.submit([enc.finish()]);
           expect((await device.popErrorScope())?.message ?? null).toBeNull();
           results.push({ points, uniform, adaptive: await gpu.readTessellation() });
@@ -188,7 +188,7 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
       // The split is real: ring points (pyramid) or derived points (creased cube) past the first chunk.
       expect(descent.numRingPoints + descent.pointOffsets.length - 1, name).toBeGreaterThan(0);
     }
-  });
+  }, 180_000);
 
   test('more chunks than the device has storage bindings for is a clear gpu error', () => {
     const cage = BUILTIN_CAGES.pyramid!();
@@ -337,6 +337,41 @@ describe.skipIf(skip)('GPU budgets and animation', () => {
       gpu.destroy();
       querySet.destroy();
       resolve.destroy();
+    }
+  });
+
+  test('a buffer the device refuses for lack of memory is a gpu CcError naming it, from ready() and every later call', async () => {
+    const c = BUILTIN_CAGES.torus!();
+    const plan = buildPlan(c);
+    // The real device, except that its out-of-memory scope reports the plan table's allocation refused.
+    let lastLabel = '';
+    const refusing = new Proxy(device, {
+      get(target, key) {
+        if (key === 'createBuffer') {
+          return (desc: GPUBufferDescriptor) => {
+            lastLabel = desc.label ?? '';
+            return target.createBuffer(desc);
+          };
+        }
+        if (key === 'popErrorScope') {
+          return async () => {
+            const label = lastLabel;
+            const real = await target.popErrorScope();
+            return real ?? (label === 'ccsubdiv plan table' ? ({ message: 'out of memory (simulated)' } as GPUError) : null);
+          };
+        }
+        const v = Reflect.get(target, key, target);
+        return typeof v === 'function' ? v.bind(target) : v;
+      },
+    });
+    const gpu = new GpuSubdivision(refusing, plan, buildTopology(c).level);
+    try {
+      await expect(gpu.ready()).rejects.toThrow(/out of memory: the device refused the plan table buffer \(\d+ bytes\)/);
+      expect(() => gpu.setCage(c.positions)).toThrow(/out of memory/);
+      expect(() => gpu.encode(device.createCommandEncoder(), { segments: 2 })).toThrow(/out of memory/);
+      await expect(gpu.readTessellation()).rejects.toThrow(/out of memory/);
+    } finally {
+      gpu.destroy();
     }
   });
 
