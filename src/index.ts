@@ -47,7 +47,7 @@ export {
   type SurfaceRendererOptions,
 } from './gpu/render.js';
 export { uploadSurface, markQuadDiagonals, type SurfaceMesh, type UploadedSurface } from './gpu/surface.js';
-export { compileDescent, descentBytes, CellKind, CELL_STRIDE, MAX_MESH_POINTS, type Descent } from './plan/descent.js';
+export { compileDescent, descentBytes, CellKind, cellSize, MAX_MESH_POINTS, type Descent } from './plan/descent.js';
 export { DescentEvaluator } from './eval/descentEval.js';
 export { GpuDisplacement, type GpuDisplacementOptions } from './gpu/displacement.js';
 export { GpuSubdivision, type GpuSubdivisionOptions, type PassTimestampWrites, type TessellationSettings, type EncodedTessellation, type AdaptiveTessellationSettings } from './gpu/subdivision.js';

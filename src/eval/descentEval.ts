@@ -8,7 +8,7 @@
  * itself held to OpenSubdiv) and test/gpu/ holds the WGSL to this mirror.
  */
 import { CcError } from '../mesh/errors.js';
-import { CELL_STRIDE, CellKind, type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE } from '../plan/descent.js';
+import { CellKind, type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE } from '../plan/descent.js';
 import { RING_SECTOR_POINTS, ringBlockSize, ringSlotAround } from '../plan/sectorRing.js';
 import type { Plan } from '../plan/plan.js';
 import { applyStencilRows } from '../plan/stencils.js';
@@ -227,7 +227,7 @@ export class DescentEvaluator {
     let nrm = [0, 0, 0]; // Form.Corner: the unit limit normal there (zero: none)
     // 1. Down the cell tree to a patch, an inner cell, a ring cell or an irregular corner.
     for (let level = 0; level < 32; level++) {
-      const base = c * CELL_STRIDE;
+      const base = c; // a cell id is its record's word offset
       const kind = cells[base]!;
       if (kind === CellKind.Patch) {
         form = Form.Patch;
@@ -276,8 +276,8 @@ export class DescentEvaluator {
     let qx = 0;
     let qy = 0;
     let k0 = 0;
-    if (form === Form.None && cells[c * CELL_STRIDE]! === CellKind.Ring) {
-      const base = c * CELL_STRIDE;
+    if (form === Form.None && cells[c]! === CellKind.Ring) {
+      const base = c;
       w = this.ringView(cells[base + 1]!, cells[base + 2]!);
       k0 = cells[base + 3]!;
       for (block = 0; block < w.blocks; block++) {

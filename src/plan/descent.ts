@@ -34,20 +34,37 @@ import { StencilBuilder } from './stencils.js';
 import { neighbourhoodCage, planLocalCage } from './localMesh.js';
 import { type SectorRing, ringBlockSize, sectorRing } from './sectorRing.js';
 
-/** Cell kinds (`Descent.cells[CELL_STRIDE·c]`). */
+/** Cell kinds: the first word of each cell record in `Descent.cells`. */
 export const CellKind = { Patch: 1, Split: 2, Inner: 3, Ring: 4 } as const;
 
 /**
- * Int32 words per cell:
- * - patch: [kind, patch id]
- * - inner: [kind, limit point of corner 0, 1, 2, 3]
- * - split: [kind, child of quadrant 0..3 (qy·2 + qx), corner mask (bit k: the exact short cut
- *   applies at corner k), limit point of corner 0..3 (when the mask is not 0), then per corner
- *   k the two limit tangent points (or −1, −1)].
- * - ring: [kind, ring id, sector, the EV's corner in the cell's face] — a sector of a smooth
+ * Cell records in `Descent.cells`, back to back, each only as long as its kind needs (int32
+ * words); a cell id is the word offset of its record (−1: no cell):
+ * - patch (2): [kind, patch id]
+ * - inner (5): [kind, limit point of corner 0, 1, 2, 3]
+ * - split (6, or 18 when the mask is not 0): [kind, child of quadrant 0..3 (qy·2 + qx), corner
+ *   mask (bit k: the exact short cut applies at corner k), then only when the mask is not 0 the
+ *   limit point of corner 0..3 and per corner k the two limit tangent points (or −1, −1)].
+ * - ring (4): [kind, ring id, sector, the EV's corner in the cell's face] — a sector of a smooth
  *   irregular ring (plan/sectorRing.ts), iterated in closed form, no tables below it.
+ *
+ * Words of a record of `kind` (for a split, with corner mask `mask`): walk `cells` record by
+ * record with `c += cellSize(cells[c], cells[c + 5])` (the second argument is read only for a split).
  */
-export const CELL_STRIDE = 18;
+export function cellSize(kind: number, mask = 0): number {
+  switch (kind) {
+    case CellKind.Patch:
+      return 2;
+    case CellKind.Inner:
+      return 5;
+    case CellKind.Ring:
+      return 4;
+    case CellKind.Split:
+      return mask === 0 ? 6 : 18;
+    default:
+      throw new Error(`cellSize: unknown cell kind ${kind}`);
+  }
+}
 
 /**
  * Words per ring (`Descent.rings`): valence n, level of its first block, blocks (levels
@@ -80,8 +97,9 @@ export interface Descent {
   /** All patches: the plan's first (same ids), then the descent's. 16 point ids (−1 where unused) and 4 line sharpnesses. */
   patchPoints: Int32Array;
   patchSharpness: Float32Array;
+  /** Cell records, variable-length (see cellSize); a cell id is its record's word offset. */
   cells: Int32Array;
-  /** Per region: its root cell, or −1 (no surface). */
+  /** Per region: its root cell (word offset in `cells`), or −1 (no surface). */
   regionCell: Int32Array;
   /** Smooth irregular rings, RING_STRIDE words each (see there). */
   rings: Uint32Array;
@@ -172,9 +190,10 @@ export function compileDescent(plan: Plan): Descent {
   for (let i = 0; i < plan.patchPoints.length; i++) patchPoints.push(plan.patchPoints[i]!);
   for (let i = 0; i < plan.patchSharpness.length; i++) patchSharpness.push(plan.patchSharpness[i]!);
   const cells = new Growable(Int32Array);
-  const newCell = (): number => {
-    const c = cells.length / CELL_STRIDE;
-    for (let i = 0; i < CELL_STRIDE; i++) cells.push(-1);
+  /** A new record of `size` words (all −1); its id is its word offset. */
+  const newCell = (size: number): number => {
+    const c = cells.length;
+    for (let i = 0; i < size; i++) cells.push(-1);
     return c;
   };
   const grid = new Int32Array(16);
@@ -239,9 +258,9 @@ export function compileDescent(plan: Plan): Descent {
     return patchSharpness.length / 4 - 1;
   };
   const patchCell = (lv: Level, f: number, pointOf: (v: number) => number): number => {
-    const c = newCell();
-    cells.set(c * CELL_STRIDE, CellKind.Patch);
-    cells.set(c * CELL_STRIDE + 1, newPatch(lv, f, pointOf));
+    const c = newCell(cellSize(CellKind.Patch));
+    cells.set(c, CellKind.Patch);
+    cells.set(c + 1, newPatch(lv, f, pointOf));
     return c;
   };
 
@@ -275,44 +294,47 @@ export function compileDescent(plan: Plan): Descent {
     const known = node.cells.get(face);
     if (known !== undefined) return known;
     const lv = node.level;
-    const c = newCell();
-    node.cells.set(face, c);
-    const at = c * CELL_STRIDE;
     const o = lv.faceOffsets[face]!;
     const ring = ringOf(node);
     const sector = ring?.sectorOf.get(face);
-    if (ring && sector !== undefined) {
-      cells.set(at, CellKind.Ring);
-      cells.set(at + 1, ring.id);
-      cells.set(at + 2, sector);
-      cells.set(at + 3, ring.layout.corners[sector]!);
-      return c;
-    }
-    if (isRegularPatch(lv, face)) {
-      cells.set(at, CellKind.Patch);
-      cells.set(at + 1, newPatch(lv, face, (v) => node.pts[v]!));
-      return c;
-    }
-    // Past the budget (the refinement has about 4× the node's vertices): stop refining here.
-    if (node.absLevel >= finest || meshPoints() + 4 * lv.numVertices > MAX_MESH_POINTS) {
-      if (node.absLevel < finest) meshTruncated = true;
-      cells.set(at, CellKind.Inner);
-      for (let k = 0; k < 4; k++) cells.set(at + 1 + k, limitOf(node, lv.faceVertices[o + k]!));
-      return c;
-    }
-    cells.set(at, CellKind.Split);
-    const irr = irregularCorners(lv, face);
+    // The kind (and a split's mask) first: they size the record.
+    let kind: number;
     let mask = 0;
-    for (const k of irr) if (limitIsExact(lv, lv.faceVertices[o + k]!)) mask |= 1 << k;
-    cells.set(at + 5, mask);
+    if (ring && sector !== undefined) kind = CellKind.Ring;
+    else if (isRegularPatch(lv, face)) kind = CellKind.Patch;
+    // Past the budget (the refinement has about 4× the node's vertices): stop refining here.
+    else if (node.absLevel >= finest || meshPoints() + 4 * lv.numVertices > MAX_MESH_POINTS) kind = CellKind.Inner;
+    else {
+      kind = CellKind.Split;
+      for (const k of irregularCorners(lv, face)) if (limitIsExact(lv, lv.faceVertices[o + k]!)) mask |= 1 << k;
+    }
+    const c = newCell(cellSize(kind, mask));
+    node.cells.set(face, c);
+    cells.set(c, kind);
+    if (kind === CellKind.Ring) {
+      cells.set(c + 1, ring!.id);
+      cells.set(c + 2, sector!);
+      cells.set(c + 3, ring!.layout.corners[sector!]!);
+      return c;
+    }
+    if (kind === CellKind.Patch) {
+      cells.set(c + 1, newPatch(lv, face, (v) => node.pts[v]!));
+      return c;
+    }
+    if (kind === CellKind.Inner) {
+      if (node.absLevel < finest) meshTruncated = true;
+      for (let k = 0; k < 4; k++) cells.set(c + 1 + k, limitOf(node, lv.faceVertices[o + k]!));
+      return c;
+    }
+    cells.set(c + 5, mask);
     if (mask) {
-      for (let k = 0; k < 4; k++) cells.set(at + 6 + k, limitOf(node, lv.faceVertices[o + k]!));
+      for (let k = 0; k < 4; k++) cells.set(c + 6 + k, limitOf(node, lv.faceVertices[o + k]!));
       for (let k = 0; k < 4; k++) {
         if (!(mask & (1 << k))) continue;
         const t = tangentsOf(node, lv.faceVertices[o + k]!);
         if (t) {
-          cells.set(at + 10 + 2 * k, t[0]);
-          cells.set(at + 11 + 2 * k, t[1]);
+          cells.set(c + 10 + 2 * k, t[0]);
+          cells.set(c + 11 + 2 * k, t[1]);
         }
       }
     }
@@ -326,7 +348,7 @@ export function compileDescent(plan: Plan): Descent {
       // A quadrant that is a patch in the refinement is the patch the evaluator finds in that
       // quadrant's 2-ring (which holds the one-rings of its corners): no need to extract it.
       if (isRegularPatch(R, cf)) {
-        cells.set(at + 1 + q, patchCell(R, cf, (v) => refinedPoint(node, v)));
+        cells.set(c + 1 + q, patchCell(R, cf, (v) => refinedPoint(node, v)));
         continue;
       }
       const ri = irregularCorners(R, cf);
@@ -342,7 +364,7 @@ export function compileDescent(plan: Plan): Descent {
         child = extract(node, faces, keepsAnchor ? node.anchor : -1, useRing ? ringVertex : -1);
         node.children.set(key, child);
       }
-      cells.set(at + 1 + q, compileCell(child.node, child.faceOf.get(cf)!));
+      cells.set(c + 1 + q, compileCell(child.node, child.faceOf.get(cf)!));
     }
     return c;
   };
@@ -361,9 +383,9 @@ export function compileDescent(plan: Plan): Descent {
   for (let r = 0; r < nR; r++) {
     const kind = plan.regionKind[r]!;
     if (kind === RegionKind.Patch) {
-      const c = newCell();
-      cells.set(c * CELL_STRIDE, CellKind.Patch);
-      cells.set(c * CELL_STRIDE + 1, plan.regionIndex[r]!);
+      const c = newCell(cellSize(CellKind.Patch));
+      cells.set(c, CellKind.Patch);
+      cells.set(c + 1, plan.regionIndex[r]!);
       regionCell[r] = c;
     } else if (kind === RegionKind.Ring || kind === RegionKind.Local) {
       const m = plan.regionIndex[r]!;
@@ -414,10 +436,13 @@ export function compileDescent(plan: Plan): Descent {
   const pp = patchPoints.toArray();
   for (let i = plan.patchPoints.length; i < pp.length; i++) if (pp[i]! >= 0) pp[i] = remap(pp[i]!);
   const cc = cells.toArray();
-  for (let c = 0; c < cc.length; c += CELL_STRIDE) {
+  // Point references: an inner cell's words 1..4, a split's 6..17 (present when its mask is not 0).
+  for (let c = 0; c < cc.length; ) {
     const kind = cc[c]!;
-    const refs = kind === CellKind.Inner ? [1, 2, 3, 4] : kind === CellKind.Split ? [6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17] : [];
-    for (const k of refs) if (cc[c + k]! >= 0) cc[c + k] = remap(cc[c + k]!);
+    const size = kind === CellKind.Split ? cellSize(kind, cc[c + 5]!) : cellSize(kind);
+    const first = kind === CellKind.Inner ? 1 : kind === CellKind.Split ? 6 : size;
+    for (let k = first; k < size; k++) if (cc[c + k]! >= 0) cc[c + k] = remap(cc[c + k]!);
+    c += size;
   }
   // Rings: sources remapped; sector threads ordered by blocks (most first).
   const rings = Uint32Array.from(ringRecords);

@@ -11,7 +11,7 @@ import { LimitEvaluator } from '../../src/eval/limit.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import type { Cage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
-import { compileDescent } from '../../src/plan/descent.js';
+import { CellKind, compileDescent } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { bboxDiagonal } from '../helpers.js';
 
@@ -131,9 +131,9 @@ describe('descent mirror = reference evaluator, toward the extraordinary vertice
       const n = 1 << d;
       for (let r = 0; r < n * n; r++) {
         const cell = descent.regionCell[plan.ptexRegionOffset[p]! + r]!;
-        if (cell < 0 || descent.cells[cell * 18] !== 4 || ringRegions >= 48) continue;
+        if (cell < 0 || descent.cells[cell] !== CellKind.Ring || ringRegions >= 48) continue;
         ringRegions++;
-        const k0 = descent.cells[cell * 18 + 3]!;
+        const k0 = descent.cells[cell + 3]!;
         const cx = k0 === 1 || k0 === 2 ? 1 : 0;
         const cy = k0 >= 2 ? 1 : 0;
         for (let k = 0; k <= 11; k++) {

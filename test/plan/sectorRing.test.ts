@@ -9,7 +9,7 @@ import { join } from 'node:path';
 import { describe, expect, test } from 'vitest';
 import { cubeCage, creasedCubeCage, gridCage } from '../../src/mesh/builtin.js';
 import { parseObj } from '../../src/mesh/obj.js';
-import { RING_STRIDE, compileDescent, descentBytes } from '../../src/plan/descent.js';
+import { CellKind, RING_STRIDE, cellSize, compileDescent, descentBytes } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { RING_SECTOR_POINTS, ringBlockSize, ringSlot, ringSlotAround, sectorRing } from '../../src/plan/sectorRing.js';
 import { planLocalCage } from '../../src/plan/localMesh.js';
@@ -105,7 +105,7 @@ describe('the descent of smooth rings', () => {
     expect(d.pointOffsets.length - 1).toBe(0);
     expect(d.rings.length / RING_STRIDE).toBeGreaterThan(100);
     let ringCells = 0;
-    for (let c = 0; c < d.cells.length; c += 18) if (d.cells[c] === 4) ringCells++;
+    for (let c = 0; c < d.cells.length; c += cellSize(d.cells[c]!, d.cells[c + 5])) if (d.cells[c] === CellKind.Ring) ringCells++;
     expect(ringCells).toBe(Array.from(plan.regionKind).filter((k) => k === 2).length);
     expect(descentBytes(d)).toBeLessThan(1_000_000);
     // Sector threads: one per sector of every ring, rings with more steps first.

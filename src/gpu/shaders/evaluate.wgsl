@@ -6,7 +6,7 @@
 // Header words of `plan`: where each section starts (in u32 words).
 const H_PTEX = 0u;            // per ptex face: depth, first region
 const H_REGION_CELL = 1u;     // per region: root cell (i32, −1 = no surface)
-const H_CELLS = 2u;           // CELL_STRIDE i32 per cell
+const H_CELLS = 2u;           // cell records (plan/descent.ts cellSize); a cell id is its word offset
 const H_PATCH_POINTS = 3u;    // 16 i32 per patch
 const H_PATCH_SHARP = 4u;     // 4 f32 per patch
 const H_NUM_BASE = 5u;        // the value: cage vertices at the front of `points`
@@ -14,7 +14,6 @@ const H_RINGS = 20u;          // RING_STRIDE u32 per smooth ring (plan/descent.t
 const H_RING_SOURCES = 21u;   // 6n + 1 point ids per ring
 const H_RING_THREADS = 22u;   // ring id per sector thread
 const H_RING_BASE = 23u;      // the value: point id of the first ring point
-const CELL_STRIDE = 18u;
 const CELL_PATCH = 1;
 const CELL_SPLIT = 2;
 const CELL_INNER = 3;
@@ -41,7 +40,7 @@ fn point(p: i32) -> vec3f {
 }
 
 fn cellWord(c: i32, k: u32) -> i32 {
-  return planI32(plan[H_CELLS] + u32(c) * CELL_STRIDE + k);
+  return planI32(plan[H_CELLS] + u32(c) + k);
 }
 
 fn decrementSharpness(s: f32) -> f32 {
