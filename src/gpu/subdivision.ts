@@ -16,13 +16,14 @@
  * that would not fit is never written and the draw is empty (`stats.overflow`).
  */
 import { CcError } from '../mesh/errors.js';
-import { type Descent, compileDescent } from '../plan/descent.js';
+import { type Descent, RING_STRIDE, compileDescent, ringExtraPoints } from '../plan/descent.js';
+import { ringBlockSize } from '../plan/sectorRing.js';
 import type { Plan } from '../plan/plan.js';
 import { type TessLayout, tessLayout } from '../tess/uniform.js';
 import type { Tessellation } from '../tess/uniform.js';
 import { ADAPTIVE_DEFAULTS } from '../tess/factors.js';
 import type { Level } from '../topology/level.js';
-import { POINT_BYTES, PointBuffers } from './points.js';
+import { POINT_BYTES, PointBuffers, type PointView, type RingLayout, ringLayout } from './points.js';
 import type { SurfaceBuffers } from './render.js';
 import { adaptiveWgsl, evaluateWgsl, facePointsWgsl, ringWgsl, scanWgsl, subdivideWgsl, tessCommonWgsl, tessellateWgsl } from './shaders/generated.js';
 
@@ -148,8 +149,10 @@ export class GpuSubdivision {
   readonly buffers: SurfaceBuffers & { stats: GPUBuffer };
   private readonly numBase: number;
   private readonly numRows: number;
-  /** Every point after the cage: plan points, derived points, ring points. */
+  /** Every point after the cage: plan points, derived points, ring points (the descent's numbering). */
   private readonly numPoints: number;
+  /** Where the ring points are in the point buffer (ring by ring in thread order, each within one chunk). */
+  private readonly rings: RingLayout;
   private readonly maxBinding: number;
   private readonly maxTriangles: number;
   private readonly maxTrianglesAdaptive: number;
@@ -258,22 +261,25 @@ export class GpuSubdivision {
     const weights = new Float32Array(sources.length);
     for (let i = 0; i < nPlanEntries; i++) weights[i] = plan.stencilWeights[i]!;
     for (let i = 0; i < d.pointWeights.length; i++) weights[nPlanEntries + i] = d.pointWeights[i]!;
+    // The points in as many bindings as the device's binding size needs (src/gpu/points.ts),
+    // the rings laid out so that none crosses a chunk boundary; each extra binding is a
+    // storage buffer more in the kernels that already bind 8.
+    // A little under the limit: SwiftShader refuses a buffer of exactly its 1 GiB maxBufferSize (out of memory) but takes 16 bytes less.
+    const chunkPoints = opts.maxPointsPerBinding ?? Math.floor((this.maxBinding >= 1 << 24 ? this.maxBinding - 4096 : this.maxBinding) / POINT_BYTES);
+    if (!(Number.isInteger(chunkPoints) && chunkPoints >= 1)) throw new CcError('option', `maxPointsPerBinding must be a positive integer, got ${chunkPoints}`);
+    this.rings = ringLayout(d, this.numBase, chunkPoints);
+    const totalPoints = this.rings.numPoints;
+    const chunks = Math.ceil(totalPoints / chunkPoints);
+    const perStage = device.limits.maxStorageBuffersPerShaderStage;
+    if (chunks > 1 && 7 + chunks > perStage) {
+      throw new CcError('gpu', `the points buffer needs ${POINT_BYTES * totalPoints} bytes, ${chunks} storage bindings of at most ${POINT_BYTES * chunkPoints} bytes: with the tessellation's 7 other storage buffers that is more than this device allows per shader stage (${perStage}); the cage is too large for this device`);
+    }
     const table = this.buildTable();
     const { quads, others, otherCorners } = this.countFaces();
     this.staticCounts = { quads, others, otherCorners, nonQuads: others > 0 };
 
     const STORAGE = GPUBufferUsage.STORAGE;
     const DST = GPUBufferUsage.COPY_DST;
-    // The points in as many bindings as the device's binding size needs (src/gpu/points.ts);
-    // each extra one is a storage buffer more in the kernels that already bind 8.
-    const totalPoints = this.numBase + this.numPoints;
-    // A little under the limit: SwiftShader refuses a buffer of exactly its 1 GiB maxBufferSize (out of memory) but takes 16 bytes less.
-    const chunkPoints = opts.maxPointsPerBinding ?? Math.floor((this.maxBinding >= 1 << 24 ? this.maxBinding - 4096 : this.maxBinding) / POINT_BYTES);
-    const chunks = Math.ceil(totalPoints / chunkPoints);
-    const perStage = device.limits.maxStorageBuffersPerShaderStage;
-    if (chunks > 1 && 7 + chunks > perStage) {
-      throw new CcError('gpu', `the points buffer needs ${POINT_BYTES * totalPoints} bytes, ${chunks} storage bindings of at most ${POINT_BYTES * chunkPoints} bytes: with the tessellation's 7 other storage buffers that is more than this device allows per shader stage (${perStage}); the cage is too large for this device`);
-    }
     this.points = new PointBuffers(totalPoints, chunkPoints, (label, bytes) => this.createBuffer(label, bytes, STORAGE | DST | GPUBufferUsage.COPY_SRC));
     this.rowOffsets = this.upload('stencil offsets', offsets);
     this.rowSources = this.upload('stencil sources', sources);
@@ -290,7 +296,10 @@ export class GpuSubdivision {
     const waveData = new Uint32Array(64 * this.waveRanges.length);
     this.waveRanges.forEach((r, w) => waveData.set([r.begin, r.end, this.numBase, 0], 64 * w));
     device.queue.writeBuffer(this.waveUniforms, 0, waveData);
-    const subdivideModule = device.createShaderModule({ label: 'ccsubdiv subdivide', code: [subdivideWgsl, this.points.wgsl(4, 'read_write')].join('\n') });
+    // The stencils read and write only the cage, plan and derived points: when those are all in
+    // chunk 0 (every cage whose points are not in the millions), their kernels reach it directly.
+    const stencilView: PointView = this.numBase + d.ringPointBase <= chunkPoints ? { pointChunk: 0 } : {};
+    const subdivideModule = device.createShaderModule({ label: 'ccsubdiv subdivide', code: [subdivideWgsl, this.points.wgsl(4, 'read_write', stencilView)].join('\n') });
     this.subdividePipeline = device.createComputePipeline({ label: 'ccsubdiv subdivide', layout: 'auto', compute: { module: subdivideModule, entryPoint: 'applyRows' } });
     for (let w = 0; w < this.waveRanges.length; w++) {
       this.waveBindGroups.push(
@@ -301,38 +310,56 @@ export class GpuSubdivision {
             { binding: 1, resource: { buffer: this.rowOffsets } },
             { binding: 2, resource: { buffer: this.rowSources } },
             { binding: 3, resource: { buffer: this.rowWeights } },
-            ...this.points.entries(4),
+            ...this.points.entries(4, stencilView),
           ],
         }),
       );
     }
 
-    // Ring iteration (after the waves: a ring's first block may be derived points): copy, steps, limits.
-    const ringPasses: [string, number, number][] = [['ringCopy', d.ringThreads.length, 0]];
-    d.ringStepThreads.forEach((threads, step) => ringPasses.push(['ringStep', threads, step]));
-    ringPasses.push(['ringLimits', d.ringThreads.length, 0]);
-    this.ringUniforms = this.createBuffer('ring uniforms', 256 * ringPasses.length, GPUBufferUsage.UNIFORM | DST);
-    const ringData = new Uint32Array(64 * ringPasses.length);
-    ringPasses.forEach(([, threads, step], k) => ringData.set([threads, step, 0, 0], 64 * k));
-    device.queue.writeBuffer(this.ringUniforms, 0, ringData);
-    const ringModule = device.createShaderModule({ label: 'ccsubdiv ring', code: [evaluateWgsl, ringWgsl, this.points.wgsl(2, 'read_write')].join('\n') });
-    const ringPipelines = new Map<string, GPUComputePipeline>();
-    ringPasses.forEach(([entryPoint, threads], k) => {
-      if (threads === 0) return;
-      let pipeline = ringPipelines.get(entryPoint);
-      if (!pipeline) {
-        pipeline = device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: 'auto', compute: { module: ringModule, entryPoint } });
-        ringPipelines.set(entryPoint, pipeline);
+    // Ring iteration (after the waves: a ring's first block may be derived points): copy, steps,
+    // limits, each one dispatch per chunk over that chunk's run of sector threads (a step runs
+    // the threads of rings with more blocks, a prefix: its run in each chunk is contiguous).
+    const ringPasses: { entryPoint: string; chunk: number; begin: number; end: number; step: number }[] = [];
+    const T = this.rings.threadBegin;
+    const inChunks = (entryPoint: string, threads: number, step: number) => {
+      for (let c = 0; c < this.points.chunks; c++) {
+        const end = Math.min(T[c + 1]!, threads);
+        if (end > T[c]!) ringPasses.push({ entryPoint, chunk: c, begin: T[c]!, end, step });
       }
+    };
+    inChunks('ringCopy', d.ringThreads.length, 0);
+    d.ringStepThreads.forEach((threads, step) => inChunks('ringStep', threads, step));
+    inChunks('ringLimits', d.ringThreads.length, 0);
+    this.ringUniforms = this.createBuffer('ring uniforms', 256 * Math.max(1, ringPasses.length), GPUBufferUsage.UNIFORM | DST);
+    const ringData = new Uint32Array(64 * Math.max(1, ringPasses.length));
+    ringPasses.forEach((p, k) => ringData.set([p.begin, p.end, p.step, 0], 64 * k));
+    device.queue.writeBuffer(this.ringUniforms, 0, ringData);
+    // One module per chunk with rings: its ringPointAt reaches that chunk's binding only.
+    const ringPipelines = new Map<string, GPUComputePipeline>();
+    const ringModules = new Map<number, GPUShaderModule>();
+    ringPasses.forEach((p, k) => {
+      let module = ringModules.get(p.chunk);
+      if (!module) {
+        module = device.createShaderModule({ label: `ccsubdiv ring (chunk ${p.chunk})`, code: [evaluateWgsl, ringWgsl, this.points.wgsl(2, 'read_write', { ...stencilView, ringChunk: p.chunk })].join('\n') });
+        ringModules.set(p.chunk, module);
+      }
+      const key = `${p.entryPoint} ${p.chunk}`;
+      let pipeline = ringPipelines.get(key);
+      if (!pipeline) {
+        pipeline = device.createComputePipeline({ label: `ccsubdiv ${p.entryPoint}`, layout: 'auto', compute: { module, entryPoint: p.entryPoint } });
+        ringPipelines.set(key, pipeline);
+      }
+      // ringCopy reads its sources (the stencils' points); the others their own chunk only.
+      const view = { ...stencilView, ringChunk: p.chunk };
       const bindGroup = device.createBindGroup({
         layout: pipeline.getBindGroupLayout(0),
         entries: [
           { binding: 0, resource: { buffer: this.ringUniforms, offset: 256 * k, size: 16 } },
           { binding: 1, resource: { buffer: this.planTable } },
-          ...this.points.entries(2),
+          ...this.points.entries(2, view, p.entryPoint === 'ringCopy' ? undefined : [p.chunk]),
         ],
       });
-      this.ringDispatches.push({ pipeline, bindGroup, threads });
+      this.ringDispatches.push({ pipeline, bindGroup, threads: p.end - p.begin });
     });
 
     // Tessellation pass: one explicit layout shared by its three entry points.
@@ -670,10 +697,20 @@ export class GpuSubdivision {
   /** The points after the cage (plan points, derived points, ring points; x, y, z each) after the subdivision pass. */
   async readPoints(): Promise<Float32Array> {
     const chunks = await Promise.all(this.points.buffers.map((b, k) => this.read(b, this.points.chunkBytes(k))));
-    const raw = new Float32Array(4 * (this.numBase + this.numPoints));
+    const raw = new Float32Array(4 * this.points.numPoints);
     chunks.forEach((c, k) => raw.set(new Float32Array(c), 4 * k * this.points.chunkPoints));
+    // Back to the descent's numbering: the rings' points from where ringLayout put them.
+    const d = this.descent;
     const out = new Float32Array(3 * this.numPoints);
-    for (let i = 0; i < this.numPoints; i++) for (let c = 0; c < 3; c++) out[3 * i + c] = raw[4 * (this.numBase + i) + c]!;
+    const copy = (to: number, from: number, n: number) => {
+      for (let i = 0; i < n; i++) for (let c = 0; c < 3; c++) out[3 * (to + i) + c] = raw[4 * (this.numBase + from + i) + c]!;
+    };
+    copy(0, 0, d.ringPointBase);
+    for (let r = 0; r < this.rings.first.length; r++) {
+      const n = d.rings[RING_STRIDE * r]!;
+      const size = d.rings[RING_STRIDE * r + 2]! * ringBlockSize(n) + ringExtraPoints(n);
+      copy(d.ringPointBase + d.rings[RING_STRIDE * r + 4]!, d.ringPointBase + this.rings.first[r]!, size);
+    }
     return out;
   }
 
@@ -907,6 +944,9 @@ export class GpuSubdivision {
       if (n !== 4 && L.faceUsed[f]) for (let k = b.faceOffsets[f]!; k < b.faceOffsets[f + 1]!; k++) edgeFlags[b.faceEdges[k]!] = 1;
     }
     const u32 = (a: Int32Array | Float32Array | Uint32Array) => new Uint32Array(a.buffer, a.byteOffset, a.length);
+    // The ring records with each ring's first point where ringLayout put it.
+    const rings = Uint32Array.from(d.rings);
+    for (let r = 0; r < this.rings.first.length; r++) rings[RING_STRIDE * r + 4] = this.rings.first[r]!;
     // Sections in header order (evaluate.wgsl H_*, tessellate.wgsl H_*); index 5 is a value.
     const sections: (Uint32Array | number)[] = [
       ptex,
@@ -929,7 +969,7 @@ export class GpuSubdivision {
       regionKind,
       edgeFlags,
       b.numEdges,
-      d.rings,
+      rings,
       d.ringSources,
       d.ringThreads,
       d.ringPointBase,

@@ -59,7 +59,11 @@ describe.skipIf(NO_GPU)('GPU displacement = DisplacedEvaluator', () => {
     };
     const mesh = new GpuSubdivision(device, plan, base, halves(plan));
     const uvGpu = new GpuSubdivision(device, uvPlan, buildTopology(uv.cage).level, halves(uvPlan));
-    expect([mesh.pointBindings, uvGpu.pointBindings]).toEqual(split ? [2, 2] : [1, 1]);
+    // Two halves of the points, or three bindings with the padding that keeps each ring in one.
+    for (const g of [mesh, uvGpu]) {
+      if (split) expect(g.pointBindings).toBeGreaterThanOrEqual(2);
+      else expect(g.pointBindings).toBe(1);
+    }
     const disp = new GpuDisplacement(device, mesh, uvGpu, map, { scale, vector, mid });
     try {
       const t = await expectNoGpuErrors(device, async () => {

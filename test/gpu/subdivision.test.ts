@@ -147,9 +147,9 @@ describe.skipIf(skip)('threads per face', () => {
 });
 
 describe.skipIf(skip)('the point buffer over several storage bindings', () => {
-  test('points split into 3 chunks (boundaries inside the plan, derived and ring points) give the same points and output, uniform and adaptive', async () => {
-    for (const name of ['pyramid', 'creased-cube'] as const) {
-      const cage = BUILTIN_CAGES[name]!();
+  test('points split into 3–4 chunks (rings kept whole; on the creased cube a boundary inside the derived points) give the same points and output, uniform and adaptive', async () => {
+    for (const name of ['pyramid', 'catmark_cube_creases1.obj']) {
+      const cage = name.endsWith('.obj') ? shared(name) : BUILTIN_CAGES[name]!();
       const plan = buildPlan(cage);
       const base = buildTopology(cage).level;
       const descent = compileDescent(plan);
@@ -171,7 +171,9 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
           device.queue.submit([enc.finish()]);
           expect((await device.popErrorScope())?.message ?? null).toBeNull();
           results.push({ points, uniform, adaptive: await gpu.readTessellation() });
-          expect(gpu.pointBindings).toBe(maxPointsPerBinding ? 3 : 1);
+          // 3 chunks' worth of points, or 4 with the padding that keeps each ring in one chunk.
+          if (maxPointsPerBinding) expect(gpu.pointBindings).toBeGreaterThanOrEqual(3);
+          else expect(gpu.pointBindings).toBe(1);
         } finally {
           gpu.destroy();
         }
@@ -185,15 +187,19 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
         expect(split[mode].positions).toEqual(one[mode].positions);
         expect(split[mode].normals).toEqual(one[mode].normals);
       }
-      // The split is real: ring points (pyramid) or derived points (creased cube) past the first chunk.
-      expect(descent.numRingPoints + descent.pointOffsets.length - 1, name).toBeGreaterThan(0);
+      // The split is real: rings in several chunks, and on the creased cube the first boundary among the derived points.
+      expect(descent.numRingPoints, name).toBeGreaterThan(Math.ceil(total / 3) + 1);
+      if (name.endsWith('.obj')) expect(plan.numBaseVertices + descent.numPlanPoints < Math.ceil(total / 3) + 1 && Math.ceil(total / 3) + 1 < plan.numBaseVertices + descent.ringPointBase).toBe(true);
     }
   }, 180_000);
 
-  test('more chunks than the device has storage bindings for is a clear gpu error', () => {
-    const cage = BUILTIN_CAGES.pyramid!();
+  test('more chunks than the device has storage bindings for, or a ring larger than one, is a clear gpu error', () => {
+    const cage = BUILTIN_CAGES.pyramid!(); // 2263 points, rings of 274
     const plan = buildPlan(cage);
-    expect(() => new GpuSubdivision(device, plan, buildTopology(cage).level, { maxPointsPerBinding: 2 })).toThrow(/points buffer needs \d+ bytes, \d+ storage bindings of at most 32 bytes: .* more than this device allows per shader stage/);
+    const base = buildTopology(cage).level;
+    expect(device.limits.maxStorageBuffersPerShaderStage).toBeLessThan(7 + 2263 / 300);
+    expect(() => new GpuSubdivision(device, plan, base, { maxPointsPerBinding: 300 })).toThrow(/points buffer needs \d+ bytes, \d+ storage bindings of at most 4800 bytes: .* more than this device allows per shader stage/);
+    expect(() => new GpuSubdivision(device, plan, base, { maxPointsPerBinding: 100 })).toThrow(/a ring of valence 3 needs 274 points, more than one storage binding of this device holds \(100\)/);
   });
 });
 

@@ -5,19 +5,27 @@
 // previous block). Included after evaluate.wgsl (header constants, ringPointId, point).
 
 struct RingPass {
-  // Threads (sector threads, or rings for ringLimits) this dispatch covers, and the step.
-  count: u32,
+  // Sector threads [begin, end) this dispatch covers (one chunk's: src/gpu/points.ts
+  // ringLayout), and the step.
+  begin: u32,
+  end: u32,
   step: u32,
-  pad0: u32,
-  pad1: u32,
+  pad: u32,
 };
 
 @group(0) @binding(0) var<uniform> pass_: RingPass;
 @group(0) @binding(1) var<storage, read> plan: array<u32>;
-// Binding 2: the points, read_write (src/gpu/points.ts declares them and pointAt / setPointAt).
+// Binding 2: the points, read_write (src/gpu/points.ts declares them, pointAt and, for the
+// chunk of this module's rings, ringPointAt / setRingPointAt: a ring's points are all in one
+// chunk, and each chunk's rings run in their own dispatch, so ring points need no chunk choice).
+
+// Ring point p (a plan point id, like evaluate.wgsl's point): read and written.
+fn ringPoint(p: i32) -> vec3f {
+  return ringPointAt(u32(p) + plan[H_NUM_BASE]).xyz;
+}
 
 fn storePoint(p: i32, v: vec3f) {
-  setPointAt(u32(p) + plan[H_NUM_BASE], vec4f(v, 1.0));
+  setRingPointAt(u32(p) + plan[H_NUM_BASE], vec4f(v, 1.0));
 }
 
 fn threadIndex(id: vec3u, groups: vec3u) -> u32 {
@@ -27,8 +35,8 @@ fn threadIndex(id: vec3u, groups: vec3u) -> u32 {
 // Block 0 of a sector: its six points (and the EV, sector 0) from the ring's sources.
 @compute @workgroup_size(64)
 fn ringCopy(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
-  let th = threadIndex(id, groups);
-  if (th >= pass_.count) { return; }
+  let th = pass_.begin + threadIndex(id, groups);
+  if (th >= pass_.end) { return; }
   let r = plan[plan[H_RING_THREADS] + th];
   let w = ringView(r, th - ringWord(r, 5u));
   let src = plan[H_RING_SOURCES] + ringWord(r, 3u) + 1u + 6u * w.i;
@@ -44,24 +52,24 @@ fn ringCopy(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) g
 // One Catmull-Clark step of a sector: block `step` → its 12 points (and the EV) of block step + 1.
 @compute @workgroup_size(64)
 fn ringStep(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
-  let th = threadIndex(id, groups);
-  if (th >= pass_.count) { return; }
+  let th = pass_.begin + threadIndex(id, groups);
+  if (th >= pass_.end) { return; }
   let r = plan[plan[H_RING_THREADS] + th];
   let w = ringView(r, th - ringWord(r, 5u));
   let n = w.n;
   let b = pass_.step;
-  let p00 = point(ringAt(w, b, 0, 0));
-  let p10 = point(ringAt(w, b, 1, 0));
-  let p20 = point(ringAt(w, b, 2, 0));
-  let p01 = point(ringAt(w, b, 0, 1));
-  let p11 = point(ringAt(w, b, 1, 1));
-  let p21 = point(ringAt(w, b, 2, 1));
-  let p02 = point(ringAt(w, b, 0, 2));
-  let p12 = point(ringAt(w, b, 1, 2));
-  let p22 = point(ringAt(w, b, 2, 2));
-  let p0m = point(ringAt(w, b, 0, -1));
-  let p1m = point(ringAt(w, b, 1, -1));
-  let p2m = point(ringAt(w, b, 2, -1));
+  let p00 = ringPoint(ringAt(w, b, 0, 0));
+  let p10 = ringPoint(ringAt(w, b, 1, 0));
+  let p20 = ringPoint(ringAt(w, b, 2, 0));
+  let p01 = ringPoint(ringAt(w, b, 0, 1));
+  let p11 = ringPoint(ringAt(w, b, 1, 1));
+  let p21 = ringPoint(ringAt(w, b, 2, 1));
+  let p02 = ringPoint(ringAt(w, b, 0, 2));
+  let p12 = ringPoint(ringAt(w, b, 1, 2));
+  let p22 = ringPoint(ringAt(w, b, 2, 2));
+  let p0m = ringPoint(ringAt(w, b, 0, -1));
+  let p1m = ringPoint(ringAt(w, b, 1, -1));
+  let p2m = ringPoint(ringAt(w, b, 2, -1));
   // Face points of the level's quads (0,0), (1,0), (0,1), (1,1), (0,−1), (1,−1).
   let f00 = (p00 + p10 + p11 + p01) / 4.0;
   let f10 = (p10 + p20 + p21 + p11) / 4.0;
@@ -90,8 +98,8 @@ fn ringStep(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) g
     var se = vec3f(0.0);
     var sf = vec3f(0.0);
     for (var j = 0u; j < n; j++) {
-      se += point(i32(w.first + b * w.size + 1u + 12u * j)) - p00;
-      sf += point(i32(w.first + b * w.size + 4u + 12u * j)) - p00;
+      se += ringPoint(i32(w.first + b * w.size + 1u + 12u * j)) - p00;
+      sf += ringPoint(i32(w.first + b * w.size + 4u + 12u * j)) - p00;
     }
     let nf = f32(n);
     storePoint(ringAt(w, o, 0, 0), p00 + (3.0 / (2.0 * nf * nf)) * se + (1.0 / (4.0 * nf * nf)) * sf);
@@ -100,9 +108,9 @@ fn ringStep(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) g
 
 // Regular limit mask (1/36 [1 4 1; 4 16 4; 1 4 1]) at lattice point (a, b) of a block.
 fn regularLimit(w: RingView, block: u32, a: i32, b: i32) -> vec3f {
-  let edges = point(ringAt(w, block, a - 1, b)) + point(ringAt(w, block, a + 1, b)) + point(ringAt(w, block, a, b - 1)) + point(ringAt(w, block, a, b + 1));
-  let diagonals = point(ringAt(w, block, a - 1, b - 1)) + point(ringAt(w, block, a + 1, b - 1)) + point(ringAt(w, block, a + 1, b + 1)) + point(ringAt(w, block, a - 1, b + 1));
-  return (16.0 * point(ringAt(w, block, a, b)) + 4.0 * edges + diagonals) / 36.0;
+  let edges = ringPoint(ringAt(w, block, a - 1, b)) + ringPoint(ringAt(w, block, a + 1, b)) + ringPoint(ringAt(w, block, a, b - 1)) + ringPoint(ringAt(w, block, a, b + 1));
+  let diagonals = ringPoint(ringAt(w, block, a - 1, b - 1)) + ringPoint(ringAt(w, block, a + 1, b - 1)) + ringPoint(ringAt(w, block, a + 1, b + 1)) + ringPoint(ringAt(w, block, a - 1, b + 1));
+  return (16.0 * ringPoint(ringAt(w, block, a, b)) + 4.0 * edges + diagonals) / 36.0;
 }
 
 // Limit points the ring cells read, one thread per sector (DescentEvaluator.ringLimits): its
@@ -111,8 +119,8 @@ fn regularLimit(w: RingView, block: u32, a: i32, b: i32) -> vec3f {
 // rotation from the ring's cos θ, sin θ).
 @compute @workgroup_size(64)
 fn ringLimits(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
-  let th = threadIndex(id, groups);
-  if (th >= pass_.count) { return; }
+  let th = pass_.begin + threadIndex(id, groups);
+  if (th >= pass_.end) { return; }
   let r = plan[plan[H_RING_THREADS] + th];
   let w = ringView(r, th - ringWord(r, 5u));
   let n = w.n;
@@ -127,12 +135,12 @@ fn ringLimits(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups)
   for (var last = 0u; last < 2u; last++) {
     let block = select(0u, w.blocks - 1u, last == 1u);
     // (n² v + 4 Σ e_j + Σ f_j) / (n (n + 5)), as v plus offsets from v.
-    let v0 = point(ringAt(w, block, 0, 0));
+    let v0 = ringPoint(ringAt(w, block, 0, 0));
     var se = vec3f(0.0);
     var sf = vec3f(0.0);
     for (var j = 0u; j < n; j++) {
-      se += point(i32(w.first + block * w.size + 1u + 12u * j)) - v0;
-      sf += point(i32(w.first + block * w.size + 4u + 12u * j)) - v0;
+      se += ringPoint(i32(w.first + block * w.size + 1u + 12u * j)) - v0;
+      sf += ringPoint(i32(w.first + block * w.size + 4u + 12u * j)) - v0;
     }
     storePoint(i32(w.extra + last), v0 + (4.0 * se + sf) / (nf * (nf + 5.0)));
   }
@@ -142,14 +150,14 @@ fn ringLimits(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups)
   var t1 = vec3f(0.0);
   var t2 = vec3f(0.0);
   // The masks sum to zero: applied to offsets from the EV (no cancellation of positions).
-  let v = point(ringAt(w, 0u, 0, 0));
+  let v = ringPoint(ringAt(w, 0u, 0, 0));
   var cj = 1.0;
   var sj = 0.0;
   for (var j = 0u; j < n; j++) {
     let cNext = cj * cosT - sj * sinT;
     let cPrev = cj * cosT + sj * sinT;
-    let e = point(i32(w.first + 1u + 12u * j)) - v;
-    let f = point(i32(w.first + 4u + 12u * j)) - v;
+    let e = ringPoint(i32(w.first + 1u + 12u * j)) - v;
+    let f = ringPoint(i32(w.first + 4u + 12u * j)) - v;
     t1 += 4.0 * cj * e + faceScale * (cj + cNext) * f;
     t2 += 4.0 * cPrev * e + faceScale * (cPrev + cj) * f;
     let sNext = sj * cosT + cj * sinT;
