@@ -447,6 +447,10 @@ export class GpuSubdivision {
       s[4 * i + 1] = positions[3 * i + 1]!;
       s[4 * i + 2] = positions[3 * i + 2]!;
       s[4 * i + 3] = 1;
+      // The GPU computes in float32: a coordinate past its range (±3.4e38) would be infinite there.
+      if (!(Number.isFinite(s[4 * i]!) && Number.isFinite(s[4 * i + 1]!) && Number.isFinite(s[4 * i + 2]!))) {
+        throw new CcError('geometry', `vertex ${i}'s position (${positions[3 * i]}, ${positions[3 * i + 1]}, ${positions[3 * i + 2]}) is not finite in float32, the GPU's precision`, { vertex: i });
+      }
     }
     this.points.write(this.device.queue, 0, s);
     this.cageDirty = true;

@@ -54,6 +54,14 @@ export interface Cage {
   options: SubdivisionOptions;
 }
 
+/**
+ * The largest coordinate magnitude accepted (positions and texture coordinates). Beyond it
+ * the evaluators' sums of weighted points, and the cross products of their derivatives,
+ * overflow double precision to infinities and NaNs (a fuzzed 1e308 did); real cages are far
+ * inside it. The GPU's float32 has its own, smaller range (GpuSubdivision.setCage).
+ */
+export const MAX_COORDINATE = 1e150;
+
 export function numVertices(cage: Cage): number {
   return cage.positions.length / 3;
 }

@@ -21,7 +21,7 @@
  * OpenSubdiv does).
  */
 import { CcError } from '../mesh/errors.js';
-import { type Cage, numFaces, numVertices } from '../mesh/cage.js';
+import { type Cage, MAX_COORDINATE, numFaces, numVertices } from '../mesh/cage.js';
 import { SHARPNESS_INFINITE, isInfinite, isSharp, vertexRule } from '../rules/crease.js';
 import { type Level, invertCorners, ownersOf } from './level.js';
 
@@ -397,6 +397,9 @@ export function validateCage(cage: Cage, file?: string): void {
   for (let v = 0; v < nV; v++) {
     if (!Number.isFinite(p[3 * v]!) || !Number.isFinite(p[3 * v + 1]!) || !Number.isFinite(p[3 * v + 2]!)) {
       throw new CcError('geometry', `position (${p[3 * v]}, ${p[3 * v + 1]}, ${p[3 * v + 2]}) is not finite`, at({ vertex: v }));
+    }
+    if (Math.max(Math.abs(p[3 * v]!), Math.abs(p[3 * v + 1]!), Math.abs(p[3 * v + 2]!)) > MAX_COORDINATE) {
+      throw new CcError('geometry', `position (${p[3 * v]}, ${p[3 * v + 1]}, ${p[3 * v + 2]}) is too large (beyond ±${MAX_COORDINATE} the limit surface's arithmetic overflows)`, at({ vertex: v }));
     }
   }
   for (let f = 0; f < nF; f++) {

@@ -8,15 +8,19 @@ import { readFileSync, readdirSync, existsSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
+import { DescentEvaluator } from '../../src/eval/descentEval.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
 import { UVEvaluator } from '../../src/eval/uv.js';
 import { type Cage, FACE_VARYING_MODES, makeCage } from '../../src/mesh/cage.js';
 import { CcError } from '../../src/mesh/errors.js';
 import { parseObj } from '../../src/mesh/obj.js';
+import { cellSize, compileDescent } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { refineUniform } from '../../src/refine/uniform.js';
 
 const RUNS = Number(process.env.FUZZ_RUNS ?? 150);
+/** Per property: a long run's cases take up to ~20 ms each (the descent compile of a random cage). */
+const TIMEOUT = Math.max(60_000, 40 * RUNS);
 // The short run in `make test` is deterministic (CI must not go red by chance); long runs
 // (`make fuzz`) take a fresh seed each time unless FUZZ_SEED is given. fast-check prints the
 // seed and the shrunk case of any failure.
@@ -48,7 +52,7 @@ function acceptsOrCcError(f: () => void): boolean {
   }
 }
 
-/** Build everything from a cage and sample its limit surface; checks finiteness. */
+/** Build everything from a cage (the GPU's descent too) and sample its limit surface with both evaluators; checks finiteness. */
 function exercise(cage: Cage, samples: [number, number, number][]): void {
   const r = refineUniform(cage, 2, { maxFaces: 1 << 16 });
   for (const P of r.positions) for (const x of P) if (!Number.isFinite(x)) throw new Error('non-finite refined position');
@@ -61,6 +65,20 @@ function exercise(cage: Cage, samples: [number, number, number][]): void {
     if (ev.evaluate(ptex, u, v, out)) {
       for (let i = 0; i < 12; i++) if (!Number.isFinite(out[i]!)) throw new Error(`non-finite limit sample at ptex ${ptex} (${u}, ${v})`);
     } else if (ev.lastSampleKind !== 0) throw new Error('no surface but a sample kind');
+  }
+  // The descent the GPU runs (its CPU mirror): compiles, its cell records walk to the end, and
+  // it has a surface exactly where the limit evaluator has one, finite there.
+  const descent = compileDescent(plan);
+  let c = 0;
+  while (c < descent.cells.length) c += cellSize(descent.cells[c]!, descent.cells[c + 5]);
+  if (c !== descent.cells.length) throw new Error('cell records overrun the cells');
+  const mirror = new DescentEvaluator(plan, descent, cage.positions);
+  const want = new Float64Array(12);
+  for (const [p, u, v] of samples) {
+    const ptex = p % nPtex;
+    const has = ev.evaluate(ptex, u, v, want);
+    if (mirror.evaluate(ptex, u, v, out) !== has) throw new Error(`the descent ${has ? 'has no' : 'has a'} surface at ptex ${ptex} (${u}, ${v}), the limit evaluator ${has ? 'has' : 'not'}`);
+    if (has) for (let i = 0; i < 12; i++) if (!Number.isFinite(out[i]!)) throw new Error(`non-finite descent sample at ptex ${ptex} (${u}, ${v})`);
   }
 }
 
@@ -83,7 +101,7 @@ describe('fuzz', () => {
       }),
       { numRuns: RUNS },
     );
-  });
+  }, TIMEOUT);
 
   it('random topologies (non-manifold, degenerate, repeated vertices) subdivide, plan and evaluate', () => {
     const cageArb = fc
@@ -110,7 +128,7 @@ describe('fuzz', () => {
         });
       });
     fc.assert(fc.property(cageArb, samplesArb, (cage, samples) => acceptsOrCcError(() => exercise(cage, samples))), { numRuns: RUNS });
-  });
+  }, TIMEOUT);
 
   it('random UV layouts (seams, bowtie fans, shared and unused uv values) in every face-varying mode give finite UVs', () => {
     // Few uv values for many corners: indices repeat around vertices in every pattern (a b a b …).
@@ -147,7 +165,7 @@ describe('fuzz', () => {
       ),
       { numRuns: RUNS },
     );
-  });
+  }, TIMEOUT);
 
   it('random grids with extraordinary vertices and creases evaluate to finite, continuous surfaces', () => {
     // A quad grid with a random subset of its vertices collapsed to neighbours and creases.
@@ -166,7 +184,7 @@ describe('fuzz', () => {
       }),
       { numRuns: Math.max(20, RUNS >> 2) },
     );
-  });
+  }, TIMEOUT);
 });
 
 it('fuzz outcomes: most cases get all the way through', () => {

@@ -381,6 +381,19 @@ describe.skipIf(skip)('GPU budgets and animation', () => {
     }
   });
 
+  test('a position past float32 range is a geometry error from setCage, naming the vertex', () => {
+    const c = BUILTIN_CAGES.torus!();
+    const plan = buildPlan(c);
+    const gpu = new GpuSubdivision(device, plan, buildTopology(c).level);
+    try {
+      const p = Float64Array.from(c.positions);
+      p[3 * 5 + 1] = 1e39; // fine in double precision (the CPU path), infinite in float32
+      expect(() => gpu.setCage(p)).toThrow(/vertex 5: vertex 5's position \(.*1e\+39.*\) is not finite in float32/);
+    } finally {
+      gpu.destroy();
+    }
+  });
+
   test('a cage bigger than the device allows is a clear error, not a validation error', () => {
     const c = BUILTIN_CAGES.torus!();
     const plan = buildPlan(c);

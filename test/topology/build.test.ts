@@ -354,6 +354,17 @@ describe('errors', () => {
     expect(thrown(() => buildTopology(makeCage(p, [[0, 1, 2, 3]]))).location).toEqual({ vertex: 3 });
   });
 
+  it('a position too large for the arithmetic (a fuzzed 1e308 overflowed the descent to NaN) names the vertex', () => {
+    const p = P4.slice();
+    p[4] = -1e308;
+    const e = thrown(() => buildTopology(makeCage(p, [[0, 1, 2, 3]])));
+    expect(e.kind).toBe('geometry');
+    expect(e.location).toEqual({ vertex: 1 });
+    expect(e.detail).toMatch(/too large \(beyond ±1e\+150/);
+    p[4] = 1e150; // the bound itself is accepted
+    expect(() => buildTopology(makeCage(p, [[0, 1, 2, 3]]))).not.toThrow();
+  });
+
   it('a face with fewer than 3 corners is rejected, naming it', () => {
     const e = thrown(() => buildTopology(makeCage(P4, [[0, 1, 2], [2, 3]])));
     expect(e.kind).toBe('topology');
