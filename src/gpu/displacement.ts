@@ -43,6 +43,7 @@
 import { DisplacedEvaluator, type DisplacementMap, type DisplacementOptions, maxDisplacementValue, validateDisplacementMap } from '../eval/displacement.js';
 import { CcError } from '../mesh/errors.js';
 import { FACE_GRID, edgeSampleParam } from '../tess/factors.js';
+import { Allocations } from './allocations.js';
 import { PointBuffers } from './points.js';
 import { displaceCommonWgsl, displaceUvWgsl, displaceWgsl, evaluateWgsl, facePointsWgsl, tessCommonWgsl } from './shaders/generated.js';
 import type { AdaptiveTessellationSettings, GpuSubdivision } from './subdivision.js';
@@ -85,6 +86,8 @@ export class GpuDisplacement {
   private capacity = 0;
   /** Adaptive only, made on first use: the factor samples' (ptex, u, v) (static), their mapped values, their displaced surface; the indirect grid. */
   private factor: { count: number; params: GPUBuffer; mapped: GPUBuffer; surface: GPUBuffer; dispatch: GPUBuffer; vertices: number } | null = null;
+  /** Every buffer this object makes, in out-of-memory error scopes (allocations.ts). */
+  private readonly allocations: Allocations;
   private readonly samplePipeline: GPUComputePipeline;
   private readonly displacePipeline: GPUComputePipeline;
   private readonly mapPipeline: GPUComputePipeline;
@@ -124,10 +127,11 @@ export class GpuDisplacement {
     this.width = map.width;
     this.height = map.height;
     this.channels = map.channels;
-    this.mapBuffer = device.createBuffer({ label: 'ccsubdiv displacement map', size: Math.max(16, 4 * map.data.length), usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST });
+    this.allocations = new Allocations(device);
+    this.mapBuffer = this.allocations.create({ label: 'ccsubdiv displacement map', size: Math.max(16, 4 * map.data.length), usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST });
     device.queue.writeBuffer(this.mapBuffer, 0, new Float32Array(map.data));
-    this.uniform = device.createBuffer({ label: 'ccsubdiv displacement uniform', size: 48, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
-    this.countedUniform = device.createBuffer({ label: 'ccsubdiv displacement uniform (adaptive count)', size: 48, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
+    this.uniform = this.allocations.create({ label: 'ccsubdiv displacement uniform', size: 48, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
+    this.countedUniform = this.allocations.create({ label: 'ccsubdiv displacement uniform (adaptive count)', size: 48, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
     const meshModule = device.createShaderModule({ label: 'ccsubdiv displace', code: [evaluateWgsl, tessCommonWgsl, facePointsWgsl, displaceCommonWgsl, displaceWgsl, mesh.displacementInputs().points.wgsl(2, 'read')].join('\n') });
     const uvModule = device.createShaderModule({ label: 'ccsubdiv displace uv', code: [evaluateWgsl, displaceCommonWgsl, displaceUvWgsl, uv.displacementInputs().points.wgsl(2, 'read')].join('\n') });
     const pipe = (module: GPUShaderModule, entryPoint: string, constants?: Record<string, number>) => device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: 'auto', compute: { module, entryPoint, constants } });
@@ -137,6 +141,20 @@ export class GpuDisplacement {
     this.displaceSamplesPipeline = pipe(meshModule, 'displaceSamples');
     this.preparePipeline = pipe(meshModule, 'prepareAdaptive');
     this.gatherPipeline = pipe(meshModule, 'gatherSamples');
+  }
+
+  /**
+   * Resolves once the device has accepted this object's buffers (the map, and the scratch of the
+   * encodes so far); throws the `gpu` CcError naming one it refused for lack of memory, as
+   * every later encode does.
+   */
+  async ready(): Promise<void> {
+    await this.allocations.settled();
+    this.checkMemory();
+  }
+
+  private checkMemory(): void {
+    if (this.allocations.refused !== null) throw new CcError('gpu', `the GPU is out of memory: ${this.allocations.refused}; lower the segments or the map's size`);
   }
 
   /** The largest distance the map moves a point at the current scale (displacementBound). */
@@ -160,6 +178,7 @@ export class GpuDisplacement {
    * its uniform with queue.writeBuffer: submit before encoding again with other settings.
    */
   encode(encoder: GPUCommandEncoder, timestampWrites?: GPUComputePassTimestampWrites): void {
+    this.checkMemory();
     const m = this.mesh.displacementInputs();
     const u = this.uv.displacementInputs();
     if (m.mode !== 'uniform') throw new CcError('option', 'GPU displacement of an adaptive tessellation is GpuDisplacement.encodeAdaptive (its factors see the map, its writer leaves the samples to displace), not encode after GpuSubdivision.encodeAdaptive');
@@ -193,6 +212,7 @@ export class GpuDisplacement {
    * with queue.writeBuffer: submit before encoding again with other settings.
    */
   encodeAdaptive(encoder: GPUCommandEncoder, settings: AdaptiveTessellationSettings): void {
+    this.checkMemory();
     const F = this.ensureAdaptive();
     const m = this.mesh.displacementInputs();
     const u = this.uv.displacementInputs();
@@ -288,7 +308,7 @@ export class GpuDisplacement {
     const vertices = Math.max(1, Math.min(this.maxAdaptiveVertices ?? DEFAULT_ADAPTIVE_VERTICES, this.mesh.adaptiveVertexCapacity(), Math.floor(limit / (4 * MAPPED_STRIDE))));
     this.ensureCapacity(vertices);
     const STORAGE = GPUBufferUsage.STORAGE;
-    const make = (label: string, size: number, usage: GPUBufferUsageFlags) => this.device.createBuffer({ label: `ccsubdiv ${label}`, size: Math.max(16, size), usage });
+    const make = (label: string, size: number, usage: GPUBufferUsageFlags) => this.allocations.create({ label: `ccsubdiv ${label}`, size: Math.max(16, size), usage });
     const paramBuffer = make('displacement factor samples', params.byteLength, STORAGE | GPUBufferUsage.COPY_DST);
     this.device.queue.writeBuffer(paramBuffer, 0, params);
     this.factor = {
@@ -308,8 +328,8 @@ export class GpuDisplacement {
     if (4 * MAPPED_STRIDE * n > limit) throw new CcError('gpu', `GPU displacement of ${n} vertices needs ${4 * MAPPED_STRIDE * n} bytes of scratch, more than this device allows in one storage binding (${limit}): lower the segments`);
     this.samples?.destroy();
     this.mapped?.destroy();
-    this.samples = this.device.createBuffer({ label: 'ccsubdiv displacement samples', size: 16 * n, usage: GPUBufferUsage.STORAGE });
-    this.mapped = this.device.createBuffer({ label: 'ccsubdiv displacement mapped', size: 4 * MAPPED_STRIDE * n, usage: GPUBufferUsage.STORAGE });
+    this.samples = this.allocations.create({ label: 'ccsubdiv displacement samples', size: 16 * n, usage: GPUBufferUsage.STORAGE });
+    this.mapped = this.allocations.create({ label: 'ccsubdiv displacement mapped', size: 4 * MAPPED_STRIDE * n, usage: GPUBufferUsage.STORAGE });
     this.capacity = n;
   }
 

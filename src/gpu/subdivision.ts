@@ -23,6 +23,7 @@ import { type TessLayout, tessLayout } from '../tess/uniform.js';
 import type { Tessellation } from '../tess/uniform.js';
 import { ADAPTIVE_DEFAULTS } from '../tess/factors.js';
 import type { Level } from '../topology/level.js';
+import { Allocations } from './allocations.js';
 import { POINT_BYTES, PointBuffers, type PointView, type RingLayout, ringLayout } from './points.js';
 import type { SurfaceBuffers } from './render.js';
 import { adaptiveWgsl, evaluateWgsl, facePointsWgsl, ringWgsl, scanWgsl, subdivideWgsl, tessCommonWgsl, tessellateWgsl } from './shaders/generated.js';
@@ -182,10 +183,8 @@ export class GpuSubdivision {
     rebind: () => [GPUBindGroup, GPUBindGroup];
   };
   private lost: string | null = null;
-  /** A buffer the device refused (out of memory), once the refusal's error scope resolved. */
-  private outOfMemory: string | null = null;
-  /** The out-of-memory scopes of the buffers made so far, until they resolve. */
-  private allocations: Promise<void>[] = [];
+  /** Every buffer this object makes, in out-of-memory error scopes (allocations.ts). */
+  private readonly allocations: Allocations;
   private lastEncoded: EncodedTessellation = { segments: 0, vertices: 0, triangles: 0, degraded: false };
   private capacity = { vertices: 0, triangles: 0 };
   private readonly cageScratch: Float32Array<ArrayBuffer>;
@@ -234,6 +233,7 @@ export class GpuSubdivision {
     void device.lost.then((info) => {
       this.lost = `${info.reason}${info.message ? `: ${info.message}` : ''}`;
     });
+    this.allocations = new Allocations(device);
     this.descent = opts.descent ?? compileDescent(plan);
     this.layout = tessLayout(plan, base);
     const d = this.descent;
@@ -416,8 +416,8 @@ export class GpuSubdivision {
     if (this.lost !== null) {
       throw new CcError('gpu', `the GPU device was lost (${this.lost}): request a new device and build a new GpuSubdivision from the same plan`);
     }
-    if (this.outOfMemory !== null) {
-      throw new CcError('gpu', `the GPU is out of memory: ${this.outOfMemory}; the cage (or the output asked for) is too large for this device's memory`);
+    if (this.allocations.refused !== null) {
+      throw new CcError('gpu', `the GPU is out of memory: ${this.allocations.refused}; the cage (or the output asked for) is too large for this device's memory`);
     }
   }
 
@@ -429,9 +429,7 @@ export class GpuSubdivision {
    * reads await it themselves).
    */
   async ready(): Promise<void> {
-    const pending = this.allocations;
-    this.allocations = [];
-    await Promise.all(pending);
+    await this.allocations.settled();
     this.checkDevice();
   }
 
@@ -869,17 +867,7 @@ export class GpuSubdivision {
       throw new CcError('gpu', `the ${label} buffer needs ${bytes} bytes, more than this device allows in one storage binding (${this.maxBinding}); the cage is too large for this device`);
     }
     // Out of memory is an error scope, not an exception: its refusal is kept for checkDevice.
-    this.device.pushErrorScope('out-of-memory');
-    const buffer = this.device.createBuffer({ label: `ccsubdiv ${label}`, size: bytes, usage });
-    this.allocations.push(
-      this.device.popErrorScope().then(
-        (e) => {
-          if (e && this.outOfMemory === null) this.outOfMemory = `the device refused the ${label} buffer (${bytes} bytes)`;
-        },
-        () => {}, // a lost device is reported as lost
-      ),
-    );
-    return buffer;
+    return this.allocations.create({ label: `ccsubdiv ${label}`, size: bytes, usage });
   }
 
   private upload(label: string, data: Uint32Array<ArrayBuffer> | Float32Array<ArrayBuffer>): GPUBuffer {

@@ -72,3 +72,31 @@ export function proceduralMap(R: number, channels: 1 | 3): DisplacementMap {
   }
   return { width: R, height: R, channels, data };
 }
+
+/**
+ * `device`, except that its out-of-memory error scope reports the allocation of the buffer
+ * labelled `label` refused (what a device out of memory does): for the refusal paths of
+ * src/gpu/allocations.ts, which no real allocation on SwiftShader reaches on demand.
+ */
+export function refusingDevice(device: GPUDevice, label: string): GPUDevice {
+  let lastLabel = '';
+  return new Proxy(device, {
+    get(target, key) {
+      if (key === 'createBuffer') {
+        return (desc: GPUBufferDescriptor) => {
+          lastLabel = desc.label ?? '';
+          return target.createBuffer(desc);
+        };
+      }
+      if (key === 'popErrorScope') {
+        return async () => {
+          const refused = lastLabel === label;
+          const real = await target.popErrorScope();
+          return real ?? (refused ? ({ message: 'out of memory (simulated)' } as GPUError) : null);
+        };
+      }
+      const v = Reflect.get(target, key, target);
+      return typeof v === 'function' ? v.bind(target) : v;
+    },
+  });
+}

@@ -22,7 +22,7 @@ import { compileDescent } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { tessellateUniform } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
-import { NO_GPU, expectNoGpuErrors, proceduralMap, testDevice } from './device.js';
+import { NO_GPU, expectNoGpuErrors, proceduralMap, refusingDevice, testDevice } from './device.js';
 
 const shapes = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes', 'opensubdiv');
 const TAU = 2 * Math.PI;
@@ -111,6 +111,33 @@ describe.skipIf(NO_GPU)('GPU displacement = DisplacedEvaluator', () => {
       uvGpu.destroy();
     }
   }, 120_000);
+});
+
+describe.skipIf(NO_GPU)('GPU displacement out of memory', () => {
+  test('a refused scratch buffer is a gpu CcError naming it, from ready() and the next encode', async () => {
+    const file = join(shapes, 'catmark_cube.obj');
+    const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
+    const plan = buildPlan(cage);
+    const { uv, plan: uvPlan } = buildUVPlan(cage);
+    const mesh = new GpuSubdivision(device, plan, buildTopology(cage).level);
+    const uvGpu = new GpuSubdivision(device, uvPlan, buildTopology(uv.cage).level);
+    const disp = new GpuDisplacement(refusingDevice(device, 'ccsubdiv displacement mapped'), mesh, uvGpu, proceduralMap(16, 1), { scale: 0.1 });
+    try {
+      await disp.ready(); // the map and uniforms were accepted
+      mesh.setCage(cage.positions);
+      uvGpu.setCage(uv.cage.positions);
+      const enc = device.createCommandEncoder();
+      mesh.encode(enc, { segments: 4 });
+      uvGpu.encode(enc, { segments: 4 });
+      disp.encode(enc); // makes the scratch, which the device refuses
+      await expect(disp.ready()).rejects.toThrow(/out of memory: the device refused the displacement mapped buffer \(\d+ bytes\)/);
+      expect(() => disp.encode(device.createCommandEncoder())).toThrow(/out of memory/);
+    } finally {
+      disp.destroy();
+      mesh.destroy();
+      uvGpu.destroy();
+    }
+  });
 });
 
 /** Covered pixels of the CPU raster (every non-white pixel) and of the GPU's black-on-white 4× MSAA image (render.test.ts). */

@@ -22,6 +22,7 @@ import { buildPlan } from '../../src/plan/plan.js';
 import { tessellateUniform } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
 import { bboxDiagonal } from '../helpers.js';
+import { refusingDevice } from './device.js';
 
 const skip = process.env.CCSUBDIV_NO_GPU === '1';
 let device: GPUDevice;
@@ -349,27 +350,7 @@ describe.skipIf(skip)('GPU budgets and animation', () => {
   test('a buffer the device refuses for lack of memory is a gpu CcError naming it, from ready() and every later call', async () => {
     const c = BUILTIN_CAGES.torus!();
     const plan = buildPlan(c);
-    // The real device, except that its out-of-memory scope reports the plan table's allocation refused.
-    let lastLabel = '';
-    const refusing = new Proxy(device, {
-      get(target, key) {
-        if (key === 'createBuffer') {
-          return (desc: GPUBufferDescriptor) => {
-            lastLabel = desc.label ?? '';
-            return target.createBuffer(desc);
-          };
-        }
-        if (key === 'popErrorScope') {
-          return async () => {
-            const label = lastLabel;
-            const real = await target.popErrorScope();
-            return real ?? (label === 'ccsubdiv plan table' ? ({ message: 'out of memory (simulated)' } as GPUError) : null);
-          };
-        }
-        const v = Reflect.get(target, key, target);
-        return typeof v === 'function' ? v.bind(target) : v;
-      },
-    });
+    const refusing = refusingDevice(device, 'ccsubdiv plan table');
     const gpu = new GpuSubdivision(refusing, plan, buildTopology(c).level);
     try {
       await expect(gpu.ready()).rejects.toThrow(/out of memory: the device refused the plan table buffer \(\d+ bytes\)/);
