@@ -365,6 +365,7 @@ async function gpuDisplacedTessellation(device: GPUDevice, cage: Cage, plan: Pla
   const ru = uvGpu.encode(enc, { segments: r.segments || K });
   disp.encode(enc);
   device.queue.submit([enc.finish()]);
+  await disp.ready(); // a scratch buffer the device refused is a gpu error here, not garbage
   if (r.segments !== K) console.error(`ccsubdiv: warning: the output for ${K} segments does not fit this device; used ${r.segments}`);
   if (ru.segments !== r.segments) throw new CcError('limit', `the UVs for ${r.segments} segments do not fit this device; use fewer --segments`);
   const destroy = () => {
@@ -397,6 +398,7 @@ async function gpuAdaptive(device: GPUDevice, gpu: GpuSubdivision, disp: GpuDisp
   if (disp) disp.encodeAdaptive(enc, view.settings);
   else gpu.encodeAdaptive(enc, view.settings);
   device.queue.submit([enc.finish()]);
+  await disp?.ready();
   const stats = await gpu.readStats();
   if (stats.overflow) throw new CcError('limit', `the adaptive tessellation (${stats.triangles} triangles, ${stats.vertices} vertices) does not fit the triangle budget${disp ? " or the displacement's vertex capacity" : ''}; raise --error-px`);
   return gpu.readTessellation();
@@ -573,6 +575,7 @@ async function cmdRender(argv: string[]): Promise<void> {
       if (dt) dt.disp.encodeAdaptive(enc, view.settings);
       else gpu.encodeAdaptive(enc, view.settings);
       nd.device.queue.submit([enc.finish()]);
+      await dt?.disp.ready();
       const stats = await gpu.readStats();
       triangles = stats.overflow ? 0 : stats.triangles;
       if (stats.overflow) console.error(`ccsubdiv: warning: the adaptive tessellation (${stats.triangles} triangles) does not fit the triangle budget${dt ? " or the displacement's vertex capacity" : ''}: nothing drawn; raise --error-px`);
