@@ -5,12 +5,14 @@
  * error scope, after the fact; an unchecked refusal shows up later as validation errors about
  * an invalid buffer. `Allocations.create` wraps each buffer in an `out-of-memory` scope and
  * keeps the first refusal (which buffer, how many bytes), so its owner can throw a `gpu`
- * CcError naming it: once the scope has resolved (`refused`), or on demand (`settled`).
+ * CcError naming it (`check`): once the scope has resolved, or after awaiting `settled`.
  * SwiftShader, for one, refuses a buffer of exactly its 1 GiB `maxBufferSize`.
  */
+import { CcError } from '../mesh/errors.js';
+
 export class Allocations {
   /** The first refusal, once its scope resolved: "the device refused the … buffer (N bytes)". */
-  refused: string | null = null;
+  private refused: string | null = null;
   private pending: Promise<void>[] = [];
 
   constructor(private readonly device: GPUDevice) {}
@@ -31,7 +33,12 @@ export class Allocations {
     return buffer;
   }
 
-  /** Resolves once every buffer made so far was accepted or refused (then `refused` says which). */
+  /** Throws the `gpu` CcError of the first refusal seen so far (naming the buffer), with what to do. */
+  check(whatToDo: string): void {
+    if (this.refused !== null) throw new CcError('gpu', `the GPU is out of memory: ${this.refused}; ${whatToDo}`);
+  }
+
+  /** Resolves once every buffer made so far was accepted or refused (then `check` reports it). */
   async settled(): Promise<void> {
     const pending = this.pending;
     this.pending = [];

@@ -154,7 +154,7 @@ export class GpuDisplacement {
   }
 
   private checkMemory(): void {
-    if (this.allocations.refused !== null) throw new CcError('gpu', `the GPU is out of memory: ${this.allocations.refused}; lower the segments or the map's size`);
+    this.allocations.check("lower the segments or the map's size");
   }
 
   /** The largest distance the map moves a point at the current scale (displacementBound). */
@@ -186,19 +186,18 @@ export class GpuDisplacement {
     if (m.segments === 0 || n === 0) return;
     this.ensureCapacity(n);
     this.device.queue.writeBuffer(this.uniform, 0, this.uniformData(m.segments, n));
-    const bind = (pipeline: GPUComputePipeline, entries: [number, GPUBuffer | PointBuffers][]) => this.bind(pipeline, entries);
     const samples = this.samples!;
     const mapped = this.mapped!;
     const pass = encoder.beginComputePass(timestampWrites ? { label: 'ccsubdiv displacement', timestampWrites } : { label: 'ccsubdiv displacement' });
     pass.setPipeline(this.samplePipeline);
-    pass.setBindGroup(0, bind(this.samplePipeline, [[0, this.uniform], [1, m.planTable], [3, m.faceCounts], [5, samples]]));
+    pass.setBindGroup(0, this.bind(this.samplePipeline, [[0, this.uniform], [1, m.planTable], [3, m.faceCounts], [5, samples]]));
     pass.dispatchWorkgroups(...grid(this.mesh.base.numFaces));
     const threads = grid(Math.ceil(n / WORKGROUP));
     pass.setPipeline(this.mapPipeline);
-    pass.setBindGroup(0, bind(this.mapPipeline, [[0, this.uniform], [1, u.planTable], [2, u.points], [3, samples], [4, this.mapBuffer], [5, mapped]]));
+    pass.setBindGroup(0, this.bind(this.mapPipeline, [[0, this.uniform], [1, u.planTable], [2, u.points], [3, samples], [4, this.mapBuffer], [5, mapped]]));
     pass.dispatchWorkgroups(...threads);
     pass.setPipeline(this.displacePipeline);
-    pass.setBindGroup(0, bind(this.displacePipeline, [[0, this.uniform], [1, m.planTable], [2, m.points], [4, m.vertices], [5, samples], [6, mapped]]));
+    pass.setBindGroup(0, this.bind(this.displacePipeline, [[0, this.uniform], [1, m.planTable], [2, m.points], [4, m.vertices], [5, samples], [6, mapped]]));
     pass.dispatchWorkgroups(...threads);
     pass.end();
   }

@@ -25,8 +25,7 @@
  * `maxStorageBuffersPerShaderStage`).
  */
 import { CcError } from '../mesh/errors.js';
-import { type Descent, RING_STRIDE, ringExtraPoints } from '../plan/descent.js';
-import { ringBlockSize } from '../plan/sectorRing.js';
+import { type Descent, RING_STRIDE, ringPointCount } from '../plan/descent.js';
 
 /** Binding of chunk 1 (chunk k at POINT_CHUNK_BINDING + k − 1); chunk 0 keeps the shader's binding. */
 export const POINT_CHUNK_BINDING = 32;
@@ -48,7 +47,7 @@ export class PointBuffers {
 
   /**
    * @param numPoints points in all
-   * @param chunkPoints the most points one binding holds
+   * @param chunkPoints the most points one binding holds (a positive integer)
    * @param create makes one chunk's buffer (label, bytes)
    */
   constructor(
@@ -56,7 +55,6 @@ export class PointBuffers {
     readonly chunkPoints: number,
     create: (label: string, bytes: number) => GPUBuffer,
   ) {
-    if (!(Number.isInteger(chunkPoints) && chunkPoints >= 1)) throw new CcError('option', `points per binding must be a positive integer, got ${chunkPoints}`);
     const chunks = Math.max(1, Math.ceil(numPoints / chunkPoints));
     for (let k = 0; k < chunks; k++) {
       const n = Math.min(chunkPoints, numPoints - k * chunkPoints);
@@ -145,10 +143,6 @@ export class PointBuffers {
   chunkBytes(k: number): number {
     return POINT_BYTES * Math.min(this.chunkPoints, this.numPoints - k * this.chunkPoints);
   }
-
-  destroy(): void {
-    for (const b of this.buffers) b.destroy();
-  }
 }
 
 /** Where the rings' points go in the point buffer (PointBuffers' header). */
@@ -176,7 +170,7 @@ export function ringLayout(d: Descent, numBase: number, chunkPoints: number): Ri
   for (let th = 0; th < d.ringThreads.length; ) {
     const r = d.ringThreads[th]!;
     const n = d.rings[RING_STRIDE * r]!;
-    const size = d.rings[RING_STRIDE * r + 2]! * ringBlockSize(n) + ringExtraPoints(n);
+    const size = ringPointCount(n, d.rings[RING_STRIDE * r + 2]!);
     if (size > chunkPoints) throw new CcError('gpu', `a ring of valence ${n} needs ${size} points, more than one storage binding of this device holds (${chunkPoints})`);
     const k = Math.floor(at / chunkPoints);
     if (Math.floor((at + size - 1) / chunkPoints) !== k) at = (k + 1) * chunkPoints;

@@ -16,8 +16,7 @@
  * that would not fit is never written and the draw is empty (`stats.overflow`).
  */
 import { CcError } from '../mesh/errors.js';
-import { type Descent, RING_STRIDE, compileDescent, ringExtraPoints } from '../plan/descent.js';
-import { ringBlockSize } from '../plan/sectorRing.js';
+import { type Descent, RING_STRIDE, compileDescent, ringPointCount } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
 import { type TessLayout, tessLayout } from '../tess/uniform.js';
 import type { Tessellation } from '../tess/uniform.js';
@@ -338,9 +337,10 @@ export class GpuSubdivision {
     const ringPipelines = new Map<string, GPUComputePipeline>();
     const ringModules = new Map<number, GPUShaderModule>();
     ringPasses.forEach((p, k) => {
+      const view: PointView = { ...stencilView, ringChunk: p.chunk };
       let module = ringModules.get(p.chunk);
       if (!module) {
-        module = device.createShaderModule({ label: `ccsubdiv ring (chunk ${p.chunk})`, code: [evaluateWgsl, ringWgsl, this.points.wgsl(2, 'read_write', { ...stencilView, ringChunk: p.chunk })].join('\n') });
+        module = device.createShaderModule({ label: `ccsubdiv ring (chunk ${p.chunk})`, code: [evaluateWgsl, ringWgsl, this.points.wgsl(2, 'read_write', view)].join('\n') });
         ringModules.set(p.chunk, module);
       }
       const key = `${p.entryPoint} ${p.chunk}`;
@@ -350,7 +350,6 @@ export class GpuSubdivision {
         ringPipelines.set(key, pipeline);
       }
       // ringCopy reads its sources (the stencils' points); the others their own chunk only.
-      const view = { ...stencilView, ringChunk: p.chunk };
       const bindGroup = device.createBindGroup({
         layout: pipeline.getBindGroupLayout(0),
         entries: [
@@ -416,9 +415,7 @@ export class GpuSubdivision {
     if (this.lost !== null) {
       throw new CcError('gpu', `the GPU device was lost (${this.lost}): request a new device and build a new GpuSubdivision from the same plan`);
     }
-    if (this.allocations.refused !== null) {
-      throw new CcError('gpu', `the GPU is out of memory: ${this.allocations.refused}; the cage (or the output asked for) is too large for this device's memory`);
-    }
+    this.allocations.check("the cage (or the output asked for) is too large for this device's memory");
   }
 
   /**
@@ -709,9 +706,7 @@ export class GpuSubdivision {
     };
     copy(0, 0, d.ringPointBase);
     for (let r = 0; r < this.rings.first.length; r++) {
-      const n = d.rings[RING_STRIDE * r]!;
-      const size = d.rings[RING_STRIDE * r + 2]! * ringBlockSize(n) + ringExtraPoints(n);
-      copy(d.ringPointBase + d.rings[RING_STRIDE * r + 4]!, d.ringPointBase + this.rings.first[r]!, size);
+      copy(d.ringPointBase + d.rings[RING_STRIDE * r + 4]!, d.ringPointBase + this.rings.first[r]!, ringPointCount(d.rings[RING_STRIDE * r]!, d.rings[RING_STRIDE * r + 2]!));
     }
     return out;
   }

@@ -79,7 +79,9 @@ export function cellSize(kind: number, mask = 0): number {
  */
 export const RING_STRIDE = 9;
 /** Extra points of a ring of valence n. */
-export const ringExtraPoints = (n: number): number => RING_SECTOR_LIMITS + 4 * n;
+const ringExtraPoints = (n: number): number => RING_SECTOR_LIMITS + 4 * n;
+/** Points of a ring of valence n with `blocks` blocks: the blocks, then its extra points. */
+export const ringPointCount = (n: number, blocks: number): number => blocks * ringBlockSize(n) + ringExtraPoints(n);
 /** Offset (from a ring's first extra point) of its unit limit normal: a direction, not a position. */
 export const RING_NORMAL_SLOT = 2;
 /** Offset of the per-sector limit points. */
@@ -283,7 +285,7 @@ export function compileDescent(plan: Plan): Descent {
     const trig = new Uint32Array(Float32Array.of(Math.cos(theta), Math.sin(theta), 1 / (4 * lambda - 1)).buffer);
     ringRecords.push(n, node.absLevel, blocks, ringSrc.length, ringPoints, 0, trig[0]!, trig[1]!, trig[2]!);
     for (let k = 0; k < layout.vertices.length; k++) ringSrc.push(node.pts[layout.vertices[k]!]!);
-    ringPoints += blocks * ringBlockSize(n) + ringExtraPoints(n);
+    ringPoints += ringPointCount(n, blocks);
     const sectorOf = new Map<number, number>();
     for (let i = 0; i < n; i++) sectorOf.set(layout.faces[i]!, i);
     node.ring = { layout, id, sectorOf };
