@@ -22,6 +22,9 @@ export class DescentEvaluator {
   private readonly wv = new Float64Array(4);
   private readonly dwv = new Float64Array(4);
   private readonly grid = new Int32Array(16);
+  /** patchLineReduce's result: 4 points along the line (x, y, z each), then 4 of the derivative across it. */
+  private readonly line = new Float64Array(24);
+  private lineColumn = false;
 
   constructor(
     readonly plan: Plan,
@@ -342,6 +345,62 @@ export class DescentEvaluator {
     }
     normalFromDerivatives(out);
     return true;
+  }
+
+  /** The stored patch that is all of ptex face `ptex` (depth 0, its region's root cell a patch), or −1 (WGSL singlePatch). */
+  singlePatch(ptex: number): number {
+    const { plan, descent: d } = this;
+    if (plan.ptexDepth[ptex]! !== 0) return -1;
+    const c = d.regionCell[plan.ptexRegionOffset[ptex]!]!;
+    if (c < 0 || d.cells[c]! !== CellKind.Patch) return -1;
+    return d.cells[c + 1]!;
+  }
+
+  /**
+   * Reduce stored patch `pid` across one of its lines (WGSL patchLineReduce): the row v = x
+   * (column false) or the column u = x (true), into 4 points of the curve along the line and 4
+   * of its derivative across it; patchLineSample then evaluates points of that line with a
+   * 4-term sum each. The same surface as evaluate() in another order of summation: the uniform
+   * tessellation's points on one patch go by rows and sides this way on the GPU.
+   */
+  patchLineReduce(pid: number, x: number, column: boolean): void {
+    const d = this.descent;
+    const sh = 4 * pid + (column ? 0 : 2);
+    curveWeights(x, d.patchSharpness[sh]!, d.patchSharpness[sh + 1]!, this.wv, this.dwv);
+    // Grid index of (along a, across b): a row's P(a, b) is 4b + a, a column's P(b, a) is 4a + b.
+    const da = column ? 4 : 1;
+    const db = column ? 1 : 4;
+    const q = this.line.fill(0);
+    for (let b = 0; b < 4; b++) {
+      for (let a = 0; a < 4; a++) {
+        const g = d.patchPoints[16 * pid + db * b + da * a]!;
+        if (g < 0) continue; // beyond an infinitely sharp line: weight zero
+        for (let c = 0; c < 3; c++) {
+          q[3 * a + c]! += this.wv[b]! * this.point(g, c);
+          q[12 + 3 * a + c]! += this.dwv[b]! * this.point(g, c);
+        }
+      }
+    }
+    this.lineColumn = column;
+  }
+
+  /** The point at y along the line patchLineReduce reduced (WGSL patchLineSample): position, ∂u, ∂v, normal into `out`. */
+  patchLineSample(pid: number, y: number, out: Float64Array): void {
+    const d = this.descent;
+    const sh = 4 * pid + (this.lineColumn ? 2 : 0);
+    curveWeights(y, d.patchSharpness[sh]!, d.patchSharpness[sh + 1]!, this.wu, this.dwu);
+    const q = this.line;
+    const along = this.lineColumn ? 6 : 3;
+    const across = this.lineColumn ? 3 : 6;
+    out.fill(0, 0, 9);
+    for (let a = 0; a < 4; a++) {
+      for (let c = 0; c < 3; c++) {
+        out[c]! += this.wu[a]! * q[3 * a + c]!;
+        out[along + c]! += this.dwu[a]! * q[3 * a + c]!;
+        out[across + c]! += this.wu[a]! * q[12 + 3 * a + c]!;
+      }
+    }
+    normalFromDerivatives(out);
   }
 
   private point(p: number, c: number): number {

@@ -40,6 +40,8 @@ export interface GpuSubdivisionOptions {
   maxPointsPerBinding?: number;
   /** Threads per face of the per-face tessellation kernels (default: faceWorkgroupSize(device)). */
   faceThreads?: number;
+  /** Interior points of one row per work item of the uniform writer (default: rowRunLength(device)). */
+  rowRun?: number;
 }
 
 /**
@@ -50,9 +52,24 @@ export interface GpuSubdivisionOptions {
  * docs/benchmarks.md). The adapter is known from `device.adapterInfo` where the browser has it.
  */
 export function faceWorkgroupSize(device: GPUDevice): number {
+  return isCpuEmulator(device) ? 4 : 64;
+}
+
+/**
+ * Interior points of one row that one thread of the uniform writer evaluates in turn (its
+ * work item; evaluateRowSample in evaluate.wgsl reduces a stored patch's row once for them):
+ * a whole row on a CPU emulator, whose 4 threads per face each take rows; 4 on a GPU, whose
+ * 64 threads per face would otherwise outnumber the rows (a guess: no GPU has measured it).
+ */
+export function rowRunLength(device: GPUDevice): number {
+  return isCpuEmulator(device) ? 1 << 16 : 4;
+}
+
+/** WebGPU on the CPU (SwiftShader, llvmpipe, WARP), from `device.adapterInfo` where the browser has it. */
+function isCpuEmulator(device: GPUDevice): boolean {
   const info = (device as GPUDevice & { adapterInfo?: GPUAdapterInfo }).adapterInfo;
   const name = info ? `${info.vendor} ${info.architecture} ${info.device} ${info.description}` : '';
-  return /swiftshader|llvmpipe|lavapipe|microsoft basic render|warp/i.test(name) ? 4 : 64;
+  return /swiftshader|llvmpipe|lavapipe|microsoft basic render|warp/i.test(name);
 }
 
 /**
@@ -218,6 +235,8 @@ export class GpuSubdivision {
   private readonly writePipeline: GPUComputePipeline;
   /** Threads per face of the per-face kernels (faceWorkgroupSize). */
   readonly faceThreads: number;
+  /** Interior points of one row per work item of the uniform writer. */
+  readonly rowRun: number;
   private tessBindGroup!: GPUBindGroup;
   private readonly scanBlocksPipeline: GPUComputePipeline;
   private readonly scanAddPipeline: GPUComputePipeline;
@@ -244,6 +263,8 @@ export class GpuSubdivision {
     if (!Number.isInteger(this.faceThreads) || this.faceThreads < 4 || this.faceThreads > device.limits.maxComputeInvocationsPerWorkgroup) {
       throw new CcError('option', `faceThreads must be an integer from 4 to ${device.limits.maxComputeInvocationsPerWorkgroup}, got ${opts.faceThreads}`);
     }
+    this.rowRun = opts.rowRun ?? rowRunLength(device);
+    if (!Number.isInteger(this.rowRun) || this.rowRun < 1) throw new CcError('option', `rowRun must be a positive integer, got ${opts.rowRun}`);
     this.numBase = plan.numBaseVertices;
     const numDerived = d.pointOffsets.length - 1;
     this.numRows = d.numPlanPoints + numDerived;
@@ -385,7 +406,7 @@ export class GpuSubdivision {
     const entry = (entryPoint: string, constants?: Record<string, number>) => device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: tessPipelineLayout, compute: { module: tessModule, entryPoint, constants } });
     this.countPipeline = entry('countFaces');
     this.finishPipeline = entry('finish');
-    this.writePipeline = entry('writeFaces', { FACE_THREADS: this.faceThreads });
+    this.writePipeline = entry('writeFaces', { FACE_THREADS: this.faceThreads, ROW_RUN: Math.min(this.rowRun, 1 << 16) });
 
     // Prefix sum: levels of block sums until one block holds everything.
     const scanModule = device.createShaderModule({ label: 'ccsubdiv scan', code: scanWgsl });

@@ -164,3 +164,49 @@ describe('descent mirror = reference evaluator, toward the extraordinary vertice
     expect(maxDeg).toBeLessThan(1e-4);
   });
 });
+
+/**
+ * The tensor form the uniform tessellation evaluates one-patch faces in (patchLineReduce /
+ * patchLineSample, mirrored line for line by evaluate.wgsl): rows and columns of every ptex
+ * face that is one stored patch, semisharp and infinitely sharp lines included, give the
+ * surface evaluate() gives, to float64 rounding.
+ */
+describe('patch lines = the descent walk', () => {
+  const named = files.filter((f) => !f.includes('quadpole360')).map((f) => [f.split('/').slice(-2).join('/'), f] as const);
+  test.each(named)('%s', (name, file) => {
+    const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
+    const plan = buildPlan(cage);
+    const mirror = new DescentEvaluator(plan, compileDescent(plan), cage.positions);
+    const diag = bboxDiagonal(cage);
+    const want = new Float64Array(12);
+    const got = new Float64Array(12);
+    let lines = 0;
+    let sharp = 0;
+    let maxP = 0;
+    let maxN = 0;
+    const nPtex = plan.ptexDepth.length;
+    for (let p = 0; p < nPtex; p += Math.max(1, Math.floor(nPtex / 300))) {
+      const pid = mirror.singlePatch(p);
+      if (pid < 0) continue;
+      if (mirror.descent.patchSharpness.subarray(4 * pid, 4 * pid + 4).some((x) => x > 0)) sharp++;
+      for (const column of [false, true]) {
+        for (const x of [0, 0.3, 1]) {
+          mirror.patchLineReduce(pid, x, column);
+          lines++;
+          for (const y of [0, 0.25, 0.7, 1]) {
+            mirror.patchLineSample(pid, y, got);
+            expect(mirror.evaluate(p, column ? x : y, column ? y : x, want)).toBe(true);
+            for (let k = 0; k < 9; k++) maxP = Math.max(maxP, Math.abs(got[k]! - want[k]!) / diag);
+            const dotN = got[9]! * want[9]! + got[10]! * want[10]! + got[11]! * want[11]!;
+            if (Math.hypot(want[9]!, want[10]!, want[11]!) > 0.5) maxN = Math.max(maxN, 1 - dotN);
+          }
+        }
+      }
+    }
+    // Faces that are one patch exist wherever the cage has regular quads; some with sharp lines.
+    if (name.startsWith('models/') && name !== 'models/suzanne_tri.obj') expect(lines, name).toBeGreaterThan(0);
+    if (/catmark_(edgecorner|single_crease|pawn|helmet)\.obj$/.test(name)) expect(sharp, `${name}: one-patch faces with sharp lines`).toBeGreaterThan(0);
+    expect(maxP, name).toBeLessThan(1e-11); // derivatives included: relative to the diagonal
+    expect(maxN, name).toBeLessThan(1e-10);
+  });
+});

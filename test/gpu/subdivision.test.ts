@@ -10,7 +10,7 @@ import { afterAll, beforeAll, describe, expect, test } from 'vitest';
 import { DescentEvaluator } from '../../src/eval/descentEval.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
 import { viewProjection } from '../../src/gpu/camera.js';
-import { GpuSubdivision, faceWorkgroupSize } from '../../src/gpu/subdivision.js';
+import { GpuSubdivision, faceWorkgroupSize, rowRunLength } from '../../src/gpu/subdivision.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import type { Cage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
@@ -144,6 +144,37 @@ describe.skipIf(skip)('threads per face', () => {
       }
     }
     expect(() => new GpuSubdivision(device, plan, base, { descent, faceThreads: 3 })).toThrow(/faceThreads must be an integer from 4/);
+  });
+});
+
+describe.skipIf(skip)('rows of one-patch faces', () => {
+  test('SwiftShader runs whole rows; runs of 1 and 3 points, with 4 and 64 threads, write the same output (one-patch faces with sharp lines)', async () => {
+    expect(rowRunLength(device)).toBe(1 << 16);
+    const cage = shared('catmark_edgecorner.obj');
+    const plan = buildPlan(cage);
+    const base = buildTopology(cage).level;
+    const descent = compileDescent(plan);
+    const mirror = new DescentEvaluator(plan, descent, cage.positions);
+    expect(plan.ptexDepth.some((_, p) => mirror.singlePatch(p) >= 0)).toBe(true);
+    const outputs: Awaited<ReturnType<GpuSubdivision['readTessellation']>>[] = [];
+    for (const [faceThreads, rowRun] of [[4, undefined], [4, 1], [4, 3], [64, 3], [64, undefined]] as const) {
+      const gpu = new GpuSubdivision(device, plan, base, { descent, faceThreads, rowRun });
+      try {
+        expect(gpu.rowRun).toBe(rowRun ?? 1 << 16);
+        gpu.setCage(cage.positions);
+        await run(gpu, 8);
+        outputs.push(await gpu.readTessellation());
+      } finally {
+        gpu.destroy();
+      }
+    }
+    expect(outputs[0]!.triangles.length).toBeGreaterThan(0);
+    for (const o of outputs.slice(1)) {
+      expect(o.triangles).toEqual(outputs[0]!.triangles);
+      expect(o.positions).toEqual(outputs[0]!.positions);
+      expect(o.normals).toEqual(outputs[0]!.normals);
+    }
+    expect(() => new GpuSubdivision(device, plan, base, { descent, rowRun: 0 })).toThrow(/rowRun must be a positive integer/);
   });
 });
 

@@ -4,7 +4,7 @@
 //
 // 1. `sampleFaces` (one workgroup per face): the (ptex, u, v) at which the uniform
 //    tessellation evaluates each output vertex — the same loop as tessellate.wgsl's writeFaces
-//    (face-points.wgsl's visitFacePoints; layout contract: header of src/tess/uniform.ts), so on
+//    (visitFacePoints below; layout contract: header of src/tess/uniform.ts), so on
 //    UV seams the owner face's sample (and so its UV) decides, as on the CPU.
 // 2. (displace-uv.wgsl `sampleMap` on the UV plan: the map at the UVs of the vertex and of its
 //    four normal-difference neighbours, plus the vector frame's UV coefficients.)
@@ -38,10 +38,48 @@
 
 const MAPPED_STRIDE = 25u;
 
-// face-points.wgsl's visitFacePoints calls it for every point a face evaluates.
+// visitFacePoints calls it for every point a face evaluates.
 fn facePoint(slot: u32, ptex: u32, u: f32, v: f32) {
   if (slot >= disp.numVertices) { return; }
   samples[slot] = vec4u(ptex, bitcast<u32>(u), bitcast<u32>(v), 0u);
+}
+
+// Thread `lid` of FACE_THREADS's share of face f's output points at K (its vertex block at
+// `block`): each ptex sub-face (the quad itself, or sub-face c of a triangle or n-gon) is an S×S
+// grid (S = K, or M = K/2); its interior points are a contiguous run of slots this face writes,
+// in order, with no topology lookups; only the 4S points on the grid's boundary go through
+// ringSlot (corner and edge ownership). Calls `facePoint(slot, ptex, u, v)` for every point the
+// face evaluates — facePoint records the sample.
+fn visitFacePoints(f: u32, lid: u32, K: u32, block: u32) {
+  let o = faceWord(f, 0u);
+  let n = faceWord(f, 1u);
+  let p0 = faceWord(f, 2u);
+  let quad = n == 4u;
+  let S = select(K / 2u, K, quad);
+  let subs = select(n, 1u, quad);
+  let inner = S - 1u;
+  // Slots of sub-face c's interior (i, j) ∈ [1, S−1]² start at interiorBase + c·(S−1)².
+  let interiorBase = select(block + 1u + n * inner, block, quad);
+  let fsf = f32(S);
+  // Interior points.
+  let nInner = inner * inner;
+  for (var idx = lid; idx < subs * nInner; idx += FACE_THREADS) {
+    let c = idx / nInner;
+    let r = idx - c * nInner;
+    let i = r % inner + 1u;
+    let j = r / inner + 1u;
+    facePoint(interiorBase + idx, p0 + c, f32(i) / fsf, f32(j) / fsf);
+  }
+  // Boundary points (cage corners, edge samples, spokes and the centre): written by their owner.
+  for (var idx = lid; idx < subs * 4u * S; idx += FACE_THREADS) {
+    let c = idx / (4u * S);
+    let r = idx - c * 4u * S;
+    let side = r / S;
+    let t = r % S;
+    let p = ringSlot(f, o, n, block, c, side, t, K);
+    let q = sidePoint(side, t, S);
+    if (p.write) { facePoint(p.slot, p0 + c, f32(q.x) / fsf, f32(q.y) / fsf); }
+  }
 }
 
 @compute @workgroup_size(FACE_THREADS)

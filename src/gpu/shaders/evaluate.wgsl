@@ -138,6 +138,75 @@ fn patchSum(cu: Curve, cv: Curve, scale: f32) -> Sample {
   return out;
 }
 
+// ---- Lines of a stored patch (DescentEvaluator.patchLine): patchSum in tensor form for samples
+// on one line of the patch, a row (v fixed) or a column (u fixed). Reduced once across the line,
+// the 4×4 points become 4 points of the curve along it and 4 of its cross derivative; each sample
+// on the line is then a 4-term sum (12 multiply-adds and no loads instead of 16 point loads and 48). ----
+
+// The reduced line (patchLineReduce): its 4 + 4 points as matrix columns.
+var<private> lineCurve: mat4x3f;
+var<private> lineCurveAcross: mat4x3f;
+var<private> lineColumn: bool;
+
+// Grid point of a stored patch (an id of −1, beyond an infinitely sharp line, weighs zero).
+fn patchPoint(word: u32) -> vec3f {
+  let g = planI32(word);
+  return select(vec3f(0.0), point(max(g, 0)), g >= 0);
+}
+
+// Reduce stored patch `pid` across a line: the row v = x (column: false), lineCurve's column i
+// = Σ_j w_j(x) P(i, j); or the column u = x (true), lineCurve's column j = Σ_i w_i(x) P(i, j).
+fn patchLineReduce(pid: i32, x: f32, column: bool) {
+  let sh = plan[H_PATCH_SHARP] + 4u * u32(pid) + select(2u, 0u, column);
+  let cw = curveWeights(x, bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u]));
+  let base = plan[H_PATCH_POINTS] + 16u * u32(pid);
+  // Grid word of (along a, across b): a row's P(a, b) is at 4b + a, a column's P(b, a) at 4a + b.
+  let da = select(1u, 4u, column);
+  let db = select(4u, 1u, column);
+  var q = mat4x3f();
+  var dq = mat4x3f();
+  for (var b = 0u; b < 4u; b++) {
+    let w = base + db * b;
+    let pts = mat4x3f(patchPoint(w), patchPoint(w + da), patchPoint(w + 2u * da), patchPoint(w + 3u * da));
+    q += pts * cw.w[b];
+    dq += pts * cw.dw[b];
+  }
+  lineCurve = q;
+  lineCurveAcross = dq;
+  lineColumn = column;
+}
+
+// The sample at y along the reduced line of patch `pid` (patchSum's result, summed in another order).
+fn patchLineSample(pid: i32, y: f32) -> Sample {
+  let sh = plan[H_PATCH_SHARP] + 4u * u32(pid) + select(0u, 2u, lineColumn);
+  let cw = curveWeights(y, bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u]));
+  let along = lineCurve * cw.dw;
+  let across = lineCurveAcross * cw.w;
+  var out: Sample;
+  out.position = lineCurve * cw.w;
+  out.du = select(along, across, lineColumn);
+  out.dv = select(across, along, lineColumn);
+  out.ok = true;
+  return withNormal(out);
+}
+
+// The stored patch that is all of ptex face `ptex` (depth 0, its region's root cell a patch), or −1.
+fn singlePatch(ptex: u32) -> i32 {
+  if (plan[plan[H_PTEX] + 2u * ptex] != 0u) { return -1; }
+  let c = planI32(plan[H_REGION_CELL] + plan[plan[H_PTEX] + 2u * ptex + 1u]);
+  if (c < 0 || cellWord(c, 0u) != CELL_PATCH) { return -1; }
+  return cellWord(c, 1u);
+}
+
+// normalFromDerivatives: du × dv normalised, zero where it vanishes.
+fn withNormal(s: Sample) -> Sample {
+  var out = s;
+  let m = cross(s.du, s.dv);
+  let len = length(m);
+  out.normal = select(vec3f(0.0), m / len, len > 0.0);
+  return out;
+}
+
 // Innermost cell: bilinear between the limit points of its four corners.
 fn innerSample(p0: vec3f, p1: vec3f, p2: vec3f, p3: vec3f, s: f32, t: f32, scale: f32) -> Sample {
   var out: Sample;
@@ -395,9 +464,5 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
     out = cornerSample(point(ids.x), point(ids.y), point(ids.z), k, nrm, scale);
   }
   out.ok = form != FORM_NONE;
-  // normalFromDerivatives: du × dv normalised, zero where it vanishes.
-  let nrmOut = cross(out.du, out.dv);
-  let len = length(nrmOut);
-  out.normal = select(vec3f(0.0), nrmOut / len, len > 0.0);
-  return out;
+  return withNormal(out);
 }

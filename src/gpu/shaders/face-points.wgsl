@@ -1,9 +1,9 @@
 // The uniform tessellation's layout on the GPU (mirror: tessLayout and tessellateUniform in
 // src/tess/uniform.ts, whose header comment is the contract): where each output point's slot
-// is and which face evaluates it ("who evaluates"), and the loop over one face's points.
+// is and which face evaluates it ("who evaluates"), and the (i, j) of a grid boundary's points.
 // Shared by tessellate.wgsl (writeFaces evaluates the points and writes the triangles) and
-// displace.wgsl (sampleFaces records where each point is evaluated): each defines
-// `facePoint(slot, ptex, u, v)`. Prepended: evaluate.wgsl, tess-common.wgsl.
+// displace.wgsl (sampleFaces records where each point is evaluated). Prepended: evaluate.wgsl,
+// tess-common.wgsl.
 
 // Where the uniform layout's sections start: cage vertices, then K − 1 samples per edge, then the faces' blocks.
 fn edgeSection() -> u32 {
@@ -85,44 +85,11 @@ fn ringSlot(f: u32, o: u32, n: u32, block: u32, c: u32, s: u32, t: u32, K: u32) 
   }
 }
 
-// Thread `lid` of FACE_THREADS's share of face f's output points at K (its vertex block at
-// `block`): each ptex sub-face (the quad itself, or sub-face c of a triangle or n-gon) is an S×S
-// grid (S = K, or M = K/2); its interior points are a contiguous run of slots this face writes,
-// in order, with no topology lookups; only the 4S points on the grid's boundary go through
-// ringSlot (corner and edge ownership). Calls `facePoint(slot, ptex, u, v)` for every point the
-// face evaluates — the including shader defines it (tessellate.wgsl evaluates the surface there,
-// displace.wgsl records the sample).
-fn visitFacePoints(f: u32, lid: u32, K: u32, block: u32) {
-  let o = faceWord(f, 0u);
-  let n = faceWord(f, 1u);
-  let p0 = faceWord(f, 2u);
-  let quad = n == 4u;
-  let S = select(K / 2u, K, quad);
-  let subs = select(n, 1u, quad);
-  let inner = S - 1u;
-  // Slots of sub-face c's interior (i, j) ∈ [1, S−1]² start at interiorBase + c·(S−1)².
-  let interiorBase = select(block + 1u + n * inner, block, quad);
-  let fsf = f32(S);
-  // Interior points.
-  let nInner = inner * inner;
-  for (var idx = lid; idx < subs * nInner; idx += FACE_THREADS) {
-    let c = idx / nInner;
-    let r = idx - c * nInner;
-    let i = r % inner + 1u;
-    let j = r / inner + 1u;
-    facePoint(interiorBase + idx, p0 + c, f32(i) / fsf, f32(j) / fsf);
-  }
-  // Boundary points (cage corners, edge samples, spokes and the centre): written by their owner.
-  for (var idx = lid; idx < subs * 4u * S; idx += FACE_THREADS) {
-    let c = idx / (4u * S);
-    let r = idx - c * 4u * S;
-    let side = r / S;
-    let t = r % S;
-    let p = ringSlot(f, o, n, block, c, side, t, K);
-    var q = vec2u(0u, S - t); // (i, j) of point t on that side
-    if (side == 0u) { q = vec2u(t, 0u); }
-    if (side == 1u) { q = vec2u(S, t); }
-    if (side == 2u) { q = vec2u(S - t, S); }
-    if (p.write) { facePoint(p.slot, p0 + c, f32(q.x) / fsf, f32(q.y) / fsf); }
-  }
+// (i, j) of boundary point t along side s of an S×S grid (ringSlot's numbering).
+fn sidePoint(s: u32, t: u32, S: u32) -> vec2u {
+  var q = vec2u(0u, S - t);
+  if (s == 0u) { q = vec2u(t, 0u); }
+  if (s == 1u) { q = vec2u(S, t); }
+  if (s == 2u) { q = vec2u(S - t, S); }
+  return q;
 }

@@ -85,7 +85,11 @@ fn ringLevel(ptex: u32, u: f32, v: f32) -> u32 {
 // Included by shaders that bind `vertices: array<f32>` (6 per vertex).
 fn storeVertex(slot: u32, capacity: u32, ptex: u32, u: f32, v: f32) {
   if (slot >= capacity) { return; }
-  let s = evaluatePtex(ptex, u, v);
+  storeSample(slot, evaluatePtex(ptex, u, v));
+}
+
+// Output vertex `slot` (the caller checked the capacity): sample s's position and normal.
+fn storeSample(slot: u32, s: Sample) {
   vertices[6u * slot] = s.position.x;
   vertices[6u * slot + 1u] = s.position.y;
   vertices[6u * slot + 2u] = s.position.z;

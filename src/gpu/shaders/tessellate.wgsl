@@ -29,6 +29,11 @@ struct Stats {
 @group(0) @binding(7) var<storage, read_write> stats: Stats;
 @group(0) @binding(8) var<storage, read_write> drawArgs: array<u32, 4>;
 
+// Interior points per work item of writeFaces: consecutive points of one row (GpuSubdivision
+// sets it: a whole row on a CPU emulator, where a row's reduction is reused by every sample;
+// a few on a GPU, whose many threads per face need more work items than rows).
+override ROW_RUN: u32 = 4u;
+
 // (vertex block size, triangles) of face f for K = tess.segments (tessLayout's faceInteriorCount).
 fn faceCount(f: u32) -> vec2u {
   let n = faceWord(f, 1u);
@@ -67,11 +72,6 @@ fn finish() {
   drawArgs[1] = 1u;
   drawArgs[2] = 0u;
   drawArgs[3] = 0u;
-}
-
-// face-points.wgsl's visitFacePoints calls it for every point the face evaluates.
-fn facePoint(slot: u32, ptex: u32, u: f32, v: f32) {
-  storeVertex(slot, tess.maxVertices, ptex, u, v);
 }
 
 fn writeTriangle(t: u32, a: u32, b: u32, c: u32, code: u32) {
@@ -141,8 +141,54 @@ fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index
   // Slots of sub-face c's interior (i, j) ∈ [1, S−1]² start at interiorBase + c·(S−1)².
   let interiorBase = select(block + 1u + n * inner, block, quad);
   let nInner = inner * inner;
-  // Points (face-points.wgsl).
-  visitFacePoints(f, lid, K, block);
+  // Its points. A quad that is one stored patch (singlePatch; a triangle's or n-gon's sub-faces
+  // never are: their centre corner is extraordinary) goes by lines of the patch: its interior
+  // by rows, a work item a run of up to ROW_RUN consecutive points of a row, and its four sides
+  // a work item each, the patch reduced once per item (patchLineReduce). Every other face goes
+  // point by point (evaluatePtex). Two sets of loops, each empty for the other kind of face,
+  // not one loop with a branch per point: an emulator runs both sides of every branch
+  // (SwiftShader runs each block under a lane mask, taken or not), a GPU every side its wave
+  // diverges on.
+  let pid = select(-1, singlePatch(p0), quad);
+  let onePatch = u32(pid >= 0);
+  let fsf = f32(S);
+  let runs = (inner + ROW_RUN - 1u) / ROW_RUN;
+  for (var idx = lid; idx < onePatch * inner * runs; idx += FACE_THREADS) {
+    let j = idx / runs + 1u;
+    let i0 = (idx % runs) * ROW_RUN + 1u;
+    let i1 = min(i0 + ROW_RUN, S);
+    patchLineReduce(pid, f32(j) / fsf, false);
+    let rowSlot = interiorBase + (j - 1u) * inner - 1u; // + i
+    for (var i = i0; i < i1; i++) {
+      let smp = patchLineSample(pid, f32(i) / fsf);
+      if (rowSlot + i < tess.maxVertices) { storeSample(rowSlot + i, smp); }
+    }
+  }
+  // The sides' points this face owns (face-points.wgsl's ringSlot). Side 0: row v = 0, 1: column
+  // u = 1, 2: row v = 1, 3: column u = 0; point t from the side's first corner (sidePoint).
+  for (var side = lid; side < onePatch * 4u; side += FACE_THREADS) {
+    patchLineReduce(pid, select(0.0, 1.0, side == 1u || side == 2u), side == 1u || side == 3u);
+    for (var t = 0u; t < S; t++) {
+      let p = ringSlot(f, o, n, block, 0u, side, t, K);
+      let smp = patchLineSample(pid, select(f32(t), f32(S - t), side >= 2u) / fsf);
+      if (p.write && p.slot < tess.maxVertices) { storeSample(p.slot, smp); }
+    }
+  }
+  // Point by point: each sub-face's interior, then its grid boundary's points this face owns.
+  for (var idx = lid; idx < (1u - onePatch) * subs * nInner; idx += FACE_THREADS) {
+    let c = idx / nInner;
+    let r = idx - c * nInner;
+    storeVertex(interiorBase + idx, tess.maxVertices, p0 + c, f32(r % inner + 1u) / fsf, f32(r / inner + 1u) / fsf);
+  }
+  for (var idx = lid; idx < (1u - onePatch) * subs * 4u * S; idx += FACE_THREADS) {
+    let c = idx / (4u * S);
+    let r = idx - c * 4u * S;
+    let side = r / S;
+    let t = r % S;
+    let p = ringSlot(f, o, n, block, c, side, t, K);
+    let q = sidePoint(side, t, S);
+    if (p.write) { storeVertex(p.slot, tess.maxVertices, p0 + c, f32(q.x) / fsf, f32(q.y) / fsf); }
+  }
   // Interior cells: (i, j) ∈ [1, S−2]².
   let cin = select(0u, S - 2u, S > 2u);
   let nCin = cin * cin;
