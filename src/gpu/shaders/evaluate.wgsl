@@ -176,24 +176,26 @@ fn patchLineReduce(pid: i32, x: f32, column: bool) {
   lineColumn = column;
 }
 
-// The sample at y along the reduced line of patch `pid` (patchSum's result, summed in another order).
-fn patchLineSample(pid: i32, y: f32) -> Sample {
+// The sample at y along the reduced line of patch `pid` (patchSum's result, summed in another
+// order), its derivatives times `scale` (∂/∂(s, t) to ∂/∂(u, v), as evaluatePtex's scale).
+fn patchLineSample(pid: i32, y: f32, scale: f32) -> Sample {
   let sh = plan[H_PATCH_SHARP] + 4u * u32(pid) + select(0u, 2u, lineColumn);
   let cw = curveWeights(y, bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u]));
   let along = lineCurve * cw.dw;
   let across = lineCurveAcross * cw.w;
   var out: Sample;
   out.position = lineCurve * cw.w;
-  out.du = select(along, across, lineColumn);
-  out.dv = select(across, along, lineColumn);
+  out.du = scale * select(along, across, lineColumn);
+  out.dv = scale * select(across, along, lineColumn);
   out.ok = true;
   return withNormal(out);
 }
 
-// The stored patch that is all of ptex face `ptex` (depth 0, its region's root cell a patch), or −1.
-fn singlePatch(ptex: u32) -> i32 {
-  if (plan[plan[H_PTEX] + 2u * ptex] != 0u) { return -1; }
-  let c = planI32(plan[H_REGION_CELL] + plan[plan[H_PTEX] + 2u * ptex + 1u]);
+// The stored patch that is region (x, y) of ptex face `ptex` at its depth (its root cell a
+// patch), or −1 (DescentEvaluator.regionPatch).
+fn regionPatch(ptex: u32, x: u32, y: u32) -> i32 {
+  let n = 1u << plan[plan[H_PTEX] + 2u * ptex];
+  let c = planI32(plan[H_REGION_CELL] + plan[plan[H_PTEX] + 2u * ptex + 1u] + y * n + x);
   if (c < 0 || cellWord(c, 0u) != CELL_PATCH) { return -1; }
   return cellWord(c, 1u);
 }

@@ -74,48 +74,23 @@ fn finish() {
   drawArgs[3] = 0u;
 }
 
-fn writeTriangle(t: u32, a: u32, b: u32, c: u32, code: u32) {
-  if (t >= tess.maxTriangles) { return; }
+
+
+// Triangles of cell (i, j) of sub-face c (corner slots a, b, cc, d), at index 2·(c·S² + i + j·S);
+// their region code too unless it is 0xffffffff (writeCellCodes writes it).
+fn writeCell(S: u32, first: u32, c: u32, i: u32, j: u32, a: u32, b: u32, cc: u32, d: u32, code: u32) {
+  let t = first + 2u * (c * S * S + i + j * S);
+  if (t + 1u >= tess.maxTriangles) { return; }
   indices[3u * t] = a;
   indices[3u * t + 1u] = b;
-  indices[3u * t + 2u] = c;
-  triangleInfo[t] = code;
-}
-
-
-// The slot of grid point (i, j) of sub-face c (grid 0..S; its interior slots from `inner0`).
-fn slotAt(f: u32, o: u32, n: u32, block: u32, c: u32, S: u32, inner0: u32, i: u32, j: u32) -> u32 {
-  if (i > 0u && i < S && j > 0u && j < S) { return inner0 + (i - 1u) + (j - 1u) * (S - 1u); }
-  var s = 3u;
-  var t = S - j;
-  if (j == S && i > 0u) { s = 2u; t = S - i; }
-  if (i == S && j < S) { s = 1u; t = j; }
-  if (j == 0u && i < S) { s = 0u; t = i; }
-  return ringSlot(f, o, n, block, c, s, t, tess.segments).slot;
-}
-
-// Boundary cell r (0 ≤ r < max(1, 4(S−1))) of an S×S grid of cells.
-fn ringCell(S: u32, r: u32) -> vec2u {
-  if (S == 1u) { return vec2u(0u); }
-  let L = S - 1u;
-  let t = r % L;
-  switch (r / L) {
-    case 0u: { return vec2u(t, 0u); }
-    case 1u: { return vec2u(L, t); }
-    case 2u: { return vec2u(L - t, L); }
-    default: { return vec2u(0u, L - t); }
+  indices[3u * t + 2u] = cc;
+  indices[3u * t + 3u] = a;
+  indices[3u * t + 4u] = cc;
+  indices[3u * t + 5u] = d;
+  if (code != 0xffffffffu) {
+    triangleInfo[t] = code | HIDE_EDGE_1;
+    triangleInfo[t + 1u] = code | HIDE_EDGE_2;
   }
-}
-
-// Triangles of cell (i, j) of sub-face c (corner slots a, b, cc, d), at index 2·(c·S² + i + j·S).
-fn writeCell(kind: u32, ptex: u32, S: u32, first: u32, c: u32, i: u32, j: u32, a: u32, b: u32, cc: u32, d: u32, faceCode: u32) {
-  var code = faceCode;
-  if (code == 0xffffffffu) {
-    code = regionCode(kind, ptex, (f32(i) + 0.5) / f32(S), (f32(j) + 0.5) / f32(S)) | (min(S, 255u) << 8u);
-  }
-  let t = first + 2u * (c * S * S + i + j * S);
-  writeTriangle(t, a, b, cc, code | HIDE_EDGE_1);
-  writeTriangle(t + 1u, a, cc, d, code | HIDE_EDGE_2);
 }
 
 // One workgroup per face: its points (face-points.wgsl's visitFacePoints: interior points by
@@ -141,77 +116,8 @@ fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index
   // Slots of sub-face c's interior (i, j) ∈ [1, S−1]² start at interiorBase + c·(S−1)².
   let interiorBase = select(block + 1u + n * inner, block, quad);
   let nInner = inner * inner;
-  // Its points. A quad that is one stored patch (singlePatch; a triangle's or n-gon's sub-faces
-  // never are: their centre corner is extraordinary) goes by lines of the patch: its interior
-  // by rows, a work item a run of up to ROW_RUN consecutive points of a row, and its four sides
-  // a work item each, the patch reduced once per item (patchLineReduce). Every other face goes
-  // point by point (evaluatePtex). Two sets of loops, each empty for the other kind of face,
-  // not one loop with a branch per point: an emulator runs both sides of every branch
-  // (SwiftShader runs each block under a lane mask, taken or not), a GPU every side its wave
-  // diverges on.
-  let pid = select(-1, singlePatch(p0), quad);
-  let onePatch = u32(pid >= 0);
-  let fsf = f32(S);
-  let runs = (inner + ROW_RUN - 1u) / ROW_RUN;
-  for (var idx = lid; idx < onePatch * inner * runs; idx += FACE_THREADS) {
-    let j = idx / runs + 1u;
-    let i0 = (idx % runs) * ROW_RUN + 1u;
-    let i1 = min(i0 + ROW_RUN, S);
-    patchLineReduce(pid, f32(j) / fsf, false);
-    let rowSlot = interiorBase + (j - 1u) * inner - 1u; // + i
-    for (var i = i0; i < i1; i++) {
-      let smp = patchLineSample(pid, f32(i) / fsf);
-      if (rowSlot + i < tess.maxVertices) { storeSample(rowSlot + i, smp); }
-    }
-  }
-  // The sides' points this face owns (face-points.wgsl's ringSlot). Side 0: row v = 0, 1: column
-  // u = 1, 2: row v = 1, 3: column u = 0; point t from the side's first corner (sidePoint).
-  for (var side = lid; side < onePatch * 4u; side += FACE_THREADS) {
-    patchLineReduce(pid, select(0.0, 1.0, side == 1u || side == 2u), side == 1u || side == 3u);
-    for (var t = 0u; t < S; t++) {
-      let p = ringSlot(f, o, n, block, 0u, side, t, K);
-      let smp = patchLineSample(pid, select(f32(t), f32(S - t), side >= 2u) / fsf);
-      if (p.write && p.slot < tess.maxVertices) { storeSample(p.slot, smp); }
-    }
-  }
-  // Point by point: each sub-face's interior, then its grid boundary's points this face owns.
-  for (var idx = lid; idx < (1u - onePatch) * subs * nInner; idx += FACE_THREADS) {
-    let c = idx / nInner;
-    let r = idx - c * nInner;
-    storeVertex(interiorBase + idx, tess.maxVertices, p0 + c, f32(r % inner + 1u) / fsf, f32(r / inner + 1u) / fsf);
-  }
-  for (var idx = lid; idx < (1u - onePatch) * subs * 4u * S; idx += FACE_THREADS) {
-    let c = idx / (4u * S);
-    let r = idx - c * 4u * S;
-    let side = r / S;
-    let t = r % S;
-    let p = ringSlot(f, o, n, block, c, side, t, K);
-    let q = sidePoint(side, t, S);
-    if (p.write) { storeVertex(p.slot, tess.maxVertices, p0 + c, f32(q.x) / fsf, f32(q.y) / fsf); }
-  }
-  // Interior cells: (i, j) ∈ [1, S−2]².
-  let cin = select(0u, S - 2u, S > 2u);
-  let nCin = cin * cin;
-  for (var idx = lid; idx < subs * nCin; idx += FACE_THREADS) {
-    let c = idx / nCin;
-    let r = idx - c * nCin;
-    let i = r % cin + 1u;
-    let j = r / cin + 1u;
-    let a = interiorBase + c * nInner + (i - 1u) + (j - 1u) * inner;
-    writeCell(kind, p0 + c, S, first, c, i, j, a, a + 1u, a + 1u + inner, a + inner, constantCode(kind, p0 + c, S));
-  }
-  // Boundary cells: their corners on the grid's boundary go through ringSlot.
-  let nRing = max(1u, 4u * inner);
-  for (var idx = lid; idx < subs * nRing; idx += FACE_THREADS) {
-    let c = idx / nRing;
-    let q = ringCell(S, idx - c * nRing);
-    let i0 = interiorBase + c * nInner;
-    let a = slotAt(f, o, n, block, c, S, i0, q.x, q.y);
-    let b = slotAt(f, o, n, block, c, S, i0, q.x + 1u, q.y);
-    let cc = slotAt(f, o, n, block, c, S, i0, q.x + 1u, q.y + 1u);
-    let d = slotAt(f, o, n, block, c, S, i0, q.x, q.y + 1u);
-    writeCell(kind, p0 + c, S, first, c, q.x, q.y, a, b, cc, d, constantCode(kind, p0 + c, S));
-  }
+  writeFacePoints(f, lid, o, n, p0, K, block);
+  writeFaceCells(f, lid, o, n, kind, p0, K, block, first);
 }
 
 // The region code of every cell of ptex face `ptex` when it is one (when the ptex face is a
@@ -221,4 +127,278 @@ fn constantCode(faceKind: u32, ptex: u32, S: u32) -> u32 {
   let k = plan[plan[H_REGION_KIND] + plan[plan[H_PTEX] + 2u * ptex + 1u]];
   if (k == 2u || k == 3u) { return 0xffffffffu; }
   return (faceKind - 1u) | (min(S, 255u) << 8u);
+}
+
+// ---- The triangles of one face (writeFaces): two per cell of each sub-face's S×S grid. ----
+//
+// Interior cells take their four slots by arithmetic. The boundary cells are walked side by side,
+// a work item per side: its S points looked up once each (ringSlot) and carried from one cell to
+// the next, plus the previous side's last point (4(S − 1) cells per sub-face, S = 1 one cell).
+// The region code is the face's one code when it has one (constantCode: a quad that is one patch
+// region); the other faces' codes, which vary (a ring walk per cell, regionCode), are written by
+// writeCellCodes in a loop of their own, so that only they pay for it (an emulator runs every
+// branch: see writeFacePoints).
+fn writeFaceCells(f: u32, lid: u32, o: u32, n: u32, kind: u32, p0: u32, K: u32, block: u32, first: u32) {
+  let quad = n == 4u;
+  let S = select(K / 2u, K, quad);
+  let subs = select(n, 1u, quad);
+  let inner = S - 1u;
+  let nInner = inner * inner;
+  let interiorBase = select(block + 1u + n * inner, block, quad);
+  let code = select(0xffffffffu, constantCode(kind, p0, S), quad);
+  // Interior cells: (i, j) ∈ [1, S−2]².
+  let cin = select(0u, S - 2u, S > 2u);
+  let nCin = cin * cin;
+  for (var idx = lid; idx < subs * nCin; idx += FACE_THREADS) {
+    let c = idx / nCin;
+    let r = idx - c * nCin;
+    let i = r % cin + 1u;
+    let j = r / cin + 1u;
+    let a = interiorBase + c * nInner + (i - 1u) + (j - 1u) * inner;
+    writeCell(S, first, c, i, j, a, a + 1u, a + 1u + inner, a + inner, code);
+  }
+  // Boundary cells, side by side. Side 0's cell t is (t, 0), side 1's (S−1, t), side 2's
+  // (S−1−t, S−1), side 3's (0, S−1−t), for t < S − 1: between the side's points t and t + 1,
+  // with one interior corner and one that is interior but for t = 0 (the previous side's last point).
+  for (var idx = lid; idx < select(subs * 4u, 0u, S == 1u); idx += FACE_THREADS) {
+    let c = idx / 4u;
+    let side = idx % 4u;
+    let i0 = interiorBase + c * nInner;
+    let last = ringSlot(f, o, n, block, c, (side + 3u) % 4u, S - 1u, K).slot;
+    var here = ringSlot(f, o, n, block, c, side, 0u, K).slot;
+    for (var t = 0u; t + 1u < S; t++) {
+      let next = ringSlot(f, o, n, block, c, side, t + 1u, K).slot;
+      // g: the cell (i, j); the always-interior corner and the other one (sidePoint's order: a, b, cc, d).
+      var g: vec2u;
+      var w: vec4u;
+      if (side == 0u) {
+        g = vec2u(t, 0u);
+        w = vec4u(here, next, i0 + t, select(i0 + t - 1u, last, t == 0u));                 // a, b, cc = (t+1, 1), d = (t, 1)
+      } else if (side == 1u) {
+        g = vec2u(S - 1u, t);
+        w = vec4u(select(i0 + (S - 2u) + (t - 1u) * inner, last, t == 0u), here, next, i0 + (S - 2u) + t * inner);
+      } else if (side == 2u) {
+        g = vec2u(S - 1u - t, S - 1u);
+        w = vec4u(i0 + (S - 2u - t) + (S - 2u) * inner, select(i0 + (S - 1u - t) + (S - 2u) * inner, last, t == 0u), here, next);
+      } else {
+        g = vec2u(0u, S - 1u - t);
+        w = vec4u(next, i0 + (S - 2u - t) * inner, select(i0 + (S - 1u - t) * inner, last, t == 0u), here);
+      }
+      writeCell(S, first, c, g.x, g.y, w.x, w.y, w.z, w.w, code);
+      here = next;
+    }
+  }
+  // S = 1: one cell per sub-face, all four corners on the boundary.
+  for (var c = lid; c < select(0u, subs, S == 1u); c += FACE_THREADS) {
+    writeCell(S, first, c, 0u, 0u, ringSlot(f, o, n, block, c, 0u, 0u, K).slot, ringSlot(f, o, n, block, c, 1u, 0u, K).slot,
+              ringSlot(f, o, n, block, c, 2u, 0u, K).slot, ringSlot(f, o, n, block, c, 3u, 0u, K).slot, code);
+  }
+  writeCellCodes(lid, kind, p0, S, subs, first, code);
+}
+
+// The region code of each cell of a face without one code (writeFaceCells; none for the others).
+fn writeCellCodes(lid: u32, kind: u32, p0: u32, S: u32, subs: u32, first: u32, code: u32) {
+  let cells = S * S;
+  for (var idx = lid; idx < select(0u, subs * cells, code == 0xffffffffu); idx += FACE_THREADS) {
+    let c = idx / cells;
+    let r = idx - c * cells;
+    let t = first + 2u * idx;
+    if (t + 1u >= tess.maxTriangles) { continue; }
+    let cellCode = regionCode(kind, p0 + c, (f32(r % S) + 0.5) / f32(S), (f32(r / S) + 0.5) / f32(S)) | (min(S, 255u) << 8u);
+    triangleInfo[t] = cellCode | HIDE_EDGE_1;
+    triangleInfo[t + 1u] = cellCode | HIDE_EDGE_2;
+  }
+}
+
+// ---- The points of one face (writeFaces). ----
+//
+// A quad's ptex face splits into regions (regionPoint's 2^depth × 2^depth; depth ≤ LINE_DEPTH).
+// A region that is one stored patch (regionPatch) goes by lines of the patch: its interior by
+// rows, a work item a run of up to ROW_RUN points of a row, and each stretch of the grid's
+// boundary in it a work item, the patch reduced once per item (patchLineReduce). Every other
+// point — in ring and local regions, deeper faces, the sub-faces of triangles and n-gons (never
+// one patch: their centre corner is extraordinary) — goes point by point (evaluatePtex). Each
+// kind has loops of its own over a flat list of its work (facePlan's counts, an item found by a
+// scan over at most 16 regions), not a branch per point or a loop per region: an emulator runs
+// both sides of every branch and every loop's body at least once (SwiftShader runs each block
+// under a lane mask, taken or not), a GPU every side its wave diverges on.
+
+// Deepest quad ptex faces whose regions are visited one by one (a deeper one, rare, goes point by point).
+const LINE_DEPTH = 2u;
+
+// The first grid index (of 0..S) in region x of n along one direction: regionPoint's
+// min(n − 1, floor(u·n)) at u = i/S, in integers (the same split: i·n/S is a dyadic rational
+// exactly where it is an integer, and at least 1/S from one elsewhere).
+fn regionFirst(x: u32, n: u32, S: u32) -> u32 {
+  return (x * S + n - 1u) / n;
+}
+
+// Interior grid indices [x, y) of region q of n along one direction.
+fn regionInterior(q: u32, n: u32, S: u32) -> vec2u {
+  let a = max(1u, regionFirst(q, n, S));
+  return vec2u(a, max(a, min(S, regionFirst(q + 1u, n, S))));
+}
+
+// Grid coordinates a ∈ [x, y) along side `side` in region q of n (sides 0 and 1 hold a = t of
+// [0, S), sides 2 and 3 a = S − t of (0, S]; sidePoint's numbering).
+fn sideStretch(side: u32, q: u32, n: u32, S: u32) -> vec2u {
+  let lo = max(select(0u, 1u, side >= 2u), regionFirst(q, n, S));
+  let hi = min(select(S, S + 1u, side >= 2u), select(regionFirst(q + 1u, n, S), S + 1u, q + 1u == n));
+  return vec2u(lo, max(lo, hi));
+}
+
+// Region (x, y) of side `side`'s stretch q: q along the side, the first or the last across it.
+fn sideRegion(side: u32, q: u32, n: u32) -> vec2u {
+  let across = select(0u, n - 1u, side == 1u || side == 2u);
+  return select(vec2u(q, across), vec2u(across, q), side == 1u || side == 3u);
+}
+
+// What writeFacePoints has to do for one face: the regions (n per side, 1 unless a quad), which
+// are one stored patch (bit r = y·n + x), and how many work items of each kind there are.
+struct FacePlan {
+  n: u32,
+  patches: u32,
+  rowItems: u32,     // runs of rows in patch regions
+  pointItems: u32,   // interior points elsewhere
+  sideItems: u32,    // boundary stretches in patch regions (quads: side·n + q)
+  sidePoints: u32,   // boundary points elsewhere
+};
+
+fn facePlan(quad: bool, subs: u32, p0: u32, S: u32) -> FacePlan {
+  let depth = plan[plan[H_PTEX] + 2u * p0];
+  let lines = quad && depth <= LINE_DEPTH;
+  var fp: FacePlan;
+  fp.n = select(1u, 1u << depth, lines);
+  fp.patches = 0u;
+  for (var r = 0u; r < select(0u, fp.n * fp.n, lines); r++) {
+    if (regionPatch(p0, r % fp.n, r / fp.n) >= 0) { fp.patches |= 1u << r; }
+  }
+  fp.rowItems = 0u;
+  fp.pointItems = 0u;
+  for (var r = 0u; r < fp.n * fp.n; r++) {
+    let ri = regionInterior(r % fp.n, fp.n, S);
+    let rj = regionInterior(r / fp.n, fp.n, S);
+    let cols = ri.y - ri.x;
+    if (((fp.patches >> r) & 1u) != 0u) {
+      fp.rowItems += (rj.y - rj.x) * ((cols + ROW_RUN - 1u) / ROW_RUN);
+    } else {
+      fp.pointItems += (rj.y - rj.x) * cols;
+    }
+  }
+  fp.pointItems *= subs;
+  fp.sideItems = 0u;
+  fp.sidePoints = 0u;
+  for (var u = 0u; u < 4u * fp.n; u++) {
+    let g = sideRegion(u / fp.n, u % fp.n, fp.n);
+    let st = sideStretch(u / fp.n, u % fp.n, fp.n, S);
+    if (((fp.patches >> (g.y * fp.n + g.x)) & 1u) != 0u) { fp.sideItems += 1u; } else { fp.sidePoints += st.y - st.x; }
+  }
+  fp.sidePoints *= subs;
+  return fp;
+}
+
+fn writeFacePoints(f: u32, lid: u32, o: u32, n: u32, p0: u32, K: u32, block: u32) {
+  let quad = n == 4u;
+  let S = select(K / 2u, K, quad);
+  let subs = select(n, 1u, quad);
+  let inner = S - 1u;
+  let nInner = inner * inner;
+  // Slots of sub-face c's interior (i, j) ∈ [1, S−1]² start at interiorBase + c·(S−1)².
+  let interiorBase = select(block + 1u + n * inner, block, quad);
+  let fsf = f32(S);
+  let fp = facePlan(quad, subs, p0, S);
+  let nr = fp.n;
+  let nrf = f32(nr);
+  // Rows of patch regions: item k's region r (a scan) and its run.
+  for (var idx = lid; idx < fp.rowItems; idx += FACE_THREADS) {
+    var k = idx;
+    var r = 0u;
+    var ri = vec2u(0u);
+    var rj = vec2u(0u);
+    var runs = 0u;
+    for (; r < nr * nr; r++) {
+      ri = regionInterior(r % nr, nr, S);
+      rj = regionInterior(r / nr, nr, S);
+      runs = (ri.y - ri.x + ROW_RUN - 1u) / ROW_RUN;
+      let count = select(0u, (rj.y - rj.x) * runs, ((fp.patches >> r) & 1u) != 0u);
+      if (k < count) { break; }
+      k -= count;
+    }
+    let rx = r % nr;
+    let ry = r / nr;
+    let pid = regionPatch(p0, rx, ry);
+    let j = rj.x + k / runs;
+    let i0 = ri.x + (k % runs) * ROW_RUN;
+    let i1 = min(i0 + ROW_RUN, ri.y);
+    patchLineReduce(pid, (f32(j) / fsf) * nrf - f32(ry), false);
+    let rowSlot = interiorBase + (j - 1u) * inner - 1u; // + i
+    for (var i = i0; i < i1; i++) {
+      let smp = patchLineSample(pid, (f32(i) / fsf) * nrf - f32(rx), nrf);
+      if (rowSlot + i < tess.maxVertices) { storeSample(rowSlot + i, smp); }
+    }
+  }
+  // Interior points elsewhere: sub-face c, then (for a quad) its non-patch region found by a scan.
+  for (var idx = lid; idx < fp.pointItems; idx += FACE_THREADS) {
+    let per = fp.pointItems / subs;
+    let c = idx / per;
+    var k = idx - c * per;
+    var ri = vec2u(0u);
+    var rj = vec2u(0u);
+    for (var r = 0u; r < nr * nr; r++) {
+      ri = regionInterior(r % nr, nr, S);
+      rj = regionInterior(r / nr, nr, S);
+      let count = select((rj.y - rj.x) * (ri.y - ri.x), 0u, ((fp.patches >> r) & 1u) != 0u);
+      if (k < count) { break; }
+      k -= count;
+    }
+    let cols = ri.y - ri.x;
+    let i = ri.x + k % cols;
+    let j = rj.x + k / cols;
+    storeVertex(interiorBase + c * nInner + (j - 1u) * inner + i - 1u, tess.maxVertices, p0 + c, f32(i) / fsf, f32(j) / fsf);
+  }
+  // Boundary stretches in patch regions: the ones this face owns (face-points.wgsl's ringSlot).
+  for (var idx = lid; idx < fp.sideItems; idx += FACE_THREADS) {
+    var k = idx;
+    var u = 0u;
+    for (; u < 4u * nr; u++) {
+      let g = sideRegion(u / nr, u % nr, nr);
+      if (((fp.patches >> (g.y * nr + g.x)) & 1u) != 0u) {
+        if (k == 0u) { break; }
+        k -= 1u;
+      }
+    }
+    let side = u / nr;
+    let q = u % nr;
+    let g = sideRegion(side, q, nr);
+    let pid = regionPatch(p0, g.x, g.y);
+    let st = sideStretch(side, q, nr, S);
+    let far = side == 1u || side == 2u; // on i = S or j = S
+    patchLineReduce(pid, select(0.0, 1.0, far), side == 1u || side == 3u);
+    for (var a = st.x; a < st.y; a++) {
+      let p = ringSlot(f, o, n, block, 0u, side, select(a, S - a, side >= 2u), K);
+      let smp = patchLineSample(pid, (f32(a) / fsf) * nrf - f32(q), nrf);
+      if (p.write && p.slot < tess.maxVertices) { storeSample(p.slot, smp); }
+    }
+  }
+  // Boundary points elsewhere: sub-face c, then its stretch found by a scan.
+  for (var idx = lid; idx < fp.sidePoints; idx += FACE_THREADS) {
+    let per = fp.sidePoints / subs;
+    let c = idx / per;
+    var k = idx - c * per;
+    var u = 0u;
+    var st = vec2u(0u);
+    for (; u < 4u * nr; u++) {
+      let g = sideRegion(u / nr, u % nr, nr);
+      st = sideStretch(u / nr, u % nr, nr, S);
+      let count = select(st.y - st.x, 0u, ((fp.patches >> (g.y * nr + g.x)) & 1u) != 0u);
+      if (k < count) { break; }
+      k -= count;
+    }
+    let side = u / nr;
+    let a = st.x + k;
+    let t = select(a, S - a, side >= 2u);
+    let p = ringSlot(f, o, n, block, c, side, t, K);
+    let g = sidePoint(side, t, S);
+    if (p.write) { storeVertex(p.slot, tess.maxVertices, p0 + c, f32(g.x) / fsf, f32(g.y) / fsf); }
+  }
 }
