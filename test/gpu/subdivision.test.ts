@@ -148,7 +148,7 @@ describe.skipIf(skip)('threads per face', () => {
 });
 
 describe.skipIf(skip)('rows of one-patch faces', () => {
-  test('SwiftShader runs whole rows; runs of 1 and 3 points, with 4 and 64 threads, write the same output (one-patch faces with sharp lines)', async () => {
+  test('SwiftShader runs whole rows; runs of 1 and 3 points, with 4 and 64 threads, write the same output, uniform and adaptive (one-patch faces with sharp lines)', async () => {
     expect(rowRunLength(device)).toBe(1 << 16);
     const cage = shared('catmark_edgecorner.obj');
     const plan = buildPlan(cage);
@@ -156,23 +156,32 @@ describe.skipIf(skip)('rows of one-patch faces', () => {
     const descent = compileDescent(plan);
     const mirror = new DescentEvaluator(plan, descent, cage.positions);
     expect(plan.ptexDepth.some((_, p) => mirror.singlePatch(p) >= 0)).toBe(true);
-    const outputs: Awaited<ReturnType<GpuSubdivision['readTessellation']>>[] = [];
+    const box = bounds(cage.positions);
+    const camera = frameCamera(box.min, box.max, 320, 240);
+    const outputs: Awaited<ReturnType<GpuSubdivision['readTessellation']>>[][] = [];
     for (const [faceThreads, rowRun] of [[4, undefined], [4, 1], [4, 3], [64, 3], [64, undefined]] as const) {
       const gpu = new GpuSubdivision(device, plan, base, { descent, faceThreads, rowRun });
       try {
         expect(gpu.rowRun).toBe(rowRun ?? 1 << 16);
         gpu.setCage(cage.positions);
         await run(gpu, 8);
-        outputs.push(await gpu.readTessellation());
+        const uniform = await gpu.readTessellation();
+        const enc = device.createCommandEncoder();
+        gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, 320, 240), eye: camera.eye, width: 320, height: 240, errorPx: 0.1 });
+        device.queue.submit([enc.finish()]);
+        outputs.push([uniform, await gpu.readTessellation()]);
       } finally {
         gpu.destroy();
       }
     }
-    expect(outputs[0]!.triangles.length).toBeGreaterThan(0);
-    for (const o of outputs.slice(1)) {
-      expect(o.triangles).toEqual(outputs[0]!.triangles);
-      expect(o.positions).toEqual(outputs[0]!.positions);
-      expect(o.normals).toEqual(outputs[0]!.normals);
+    for (const mode of [0, 1]) {
+      const first = outputs[0]![mode]!;
+      expect(first.triangles.length).toBeGreaterThan(mode === 0 ? 0 : 2000);
+      for (const o of outputs.slice(1)) {
+        expect(o[mode]!.triangles).toEqual(first.triangles);
+        expect(o[mode]!.positions).toEqual(first.positions);
+        expect(o[mode]!.normals).toEqual(first.normals);
+      }
     }
     expect(() => new GpuSubdivision(device, plan, base, { descent, rowRun: 0 })).toThrow(/rowRun must be a positive integer/);
   });

@@ -417,8 +417,12 @@ fn writeAdaptive(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_in
   let domains = select(n, 1u, quad);
   let mf = f32(m);
   let drawn = m > 0u;
-  // Interior points of every domain.
-  for (var idx = lid; drawn && idx < domains * (m - 1u) * (m - 1u); idx += FACE_THREADS) {
+  // Interior points of every domain: evaluated by lines of the patches where they are one
+  // (tess-common.wgsl's writeInteriorPoints); with a map only their samples are stored, below.
+  let evaluated = drawn && ad.displaced == 0u;
+  writeInteriorPoints(lid, faceRegions(quad && evaluated, p0), p0, select(0u, domains, evaluated), max(m, 1u),
+                      faceBase(f) + select(1u + n * (m - 1u), 0u, quad), ad.maxVertices);
+  for (var idx = lid; drawn && !evaluated && idx < domains * (m - 1u) * (m - 1u); idx += FACE_THREADS) {
     let c = idx / ((m - 1u) * (m - 1u));
     let r = idx % ((m - 1u) * (m - 1u));
     let i = r % (m - 1u) + 1u;

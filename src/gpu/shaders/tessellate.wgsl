@@ -29,11 +29,6 @@ struct Stats {
 @group(0) @binding(7) var<storage, read_write> stats: Stats;
 @group(0) @binding(8) var<storage, read_write> drawArgs: array<u32, 4>;
 
-// Interior points per work item of writeFaces: consecutive points of one row (GpuSubdivision
-// sets it: a whole row on a CPU emulator, where a row's reduction is reused by every sample;
-// a few on a GPU, whose many threads per face need more work items than rows).
-override ROW_RUN: u32 = 4u;
-
 // (vertex block size, triangles) of face f for K = tess.segments (tessLayout's faceInteriorCount).
 fn faceCount(f: u32) -> vec2u {
   let n = faceWord(f, 1u);
@@ -210,34 +205,10 @@ fn writeCellCodes(lid: u32, kind: u32, p0: u32, S: u32, subs: u32, first: u32, c
   }
 }
 
-// ---- The points of one face (writeFaces). ----
-//
-// A quad's ptex face splits into regions (regionPoint's 2^depth × 2^depth; depth ≤ LINE_DEPTH).
-// A region that is one stored patch (regionPatch) goes by lines of the patch: its interior by
-// rows, a work item a run of up to ROW_RUN points of a row, and each stretch of the grid's
-// boundary in it a work item, the patch reduced once per item (patchLineReduce). Every other
-// point — in ring and local regions, deeper faces, the sub-faces of triangles and n-gons (never
-// one patch: their centre corner is extraordinary) — goes point by point (evaluatePtex). Each
-// kind has loops of its own over a flat list of its work (facePlan's counts, an item found by a
-// scan over at most 16 regions), not a branch per point or a loop per region: an emulator runs
-// both sides of every branch and every loop's body at least once (SwiftShader runs each block
-// under a lane mask, taken or not), a GPU every side its wave diverges on.
-
-// Deepest quad ptex faces whose regions are visited one by one (a deeper one, rare, goes point by point).
-const LINE_DEPTH = 2u;
-
-// The first grid index (of 0..S) in region x of n along one direction: regionPoint's
-// min(n − 1, floor(u·n)) at u = i/S, in integers (the same split: i·n/S is a dyadic rational
-// exactly where it is an integer, and at least 1/S from one elsewhere).
-fn regionFirst(x: u32, n: u32, S: u32) -> u32 {
-  return (x * S + n - 1u) / n;
-}
-
-// Interior grid indices [x, y) of region q of n along one direction.
-fn regionInterior(q: u32, n: u32, S: u32) -> vec2u {
-  let a = max(1u, regionFirst(q, n, S));
-  return vec2u(a, max(a, min(S, regionFirst(q + 1u, n, S))));
-}
+// ---- The points of one face (writeFaces): the interior (tess-common.wgsl's
+// writeInteriorPoints), then the points on each sub-face's grid boundary this face owns: in a
+// quad's patch regions (see writeInteriorPoints) a work item per stretch of a side, the patch
+// reduced once for it; elsewhere point by point. ----
 
 // Grid coordinates a ∈ [x, y) along side `side` in region q of n (sides 0 and 1 hold a = t of
 // [0, S), sides 2 and 3 a = S − t of (0, S]; sidePoint's numbering).
@@ -253,48 +224,15 @@ fn sideRegion(side: u32, q: u32, n: u32) -> vec2u {
   return select(vec2u(q, across), vec2u(across, q), side == 1u || side == 3u);
 }
 
-// What writeFacePoints has to do for one face: the regions (n per side, 1 unless a quad), which
-// are one stored patch (bit r = y·n + x), and how many work items of each kind there are.
-struct FacePlan {
-  n: u32,
-  patches: u32,
-  rowItems: u32,     // runs of rows in patch regions
-  pointItems: u32,   // interior points elsewhere
-  sideItems: u32,    // boundary stretches in patch regions (quads: side·n + q)
-  sidePoints: u32,   // boundary points elsewhere
-};
-
-fn facePlan(quad: bool, subs: u32, p0: u32, S: u32) -> FacePlan {
-  let depth = plan[plan[H_PTEX] + 2u * p0];
-  let lines = quad && depth <= LINE_DEPTH;
-  var fp: FacePlan;
-  fp.n = select(1u, 1u << depth, lines);
-  fp.patches = 0u;
-  for (var r = 0u; r < select(0u, fp.n * fp.n, lines); r++) {
-    if (regionPatch(p0, r % fp.n, r / fp.n) >= 0) { fp.patches |= 1u << r; }
+// The boundary work of face f's grid: (stretches of sides in patch regions, side points elsewhere).
+fn sideWork(fr: FaceRegions, subs: u32, S: u32) -> vec2u {
+  var work = vec2u(0u);
+  for (var u = 0u; u < 4u * fr.n; u++) {
+    let g = sideRegion(u / fr.n, u % fr.n, fr.n);
+    let st = sideStretch(u / fr.n, u % fr.n, fr.n, S);
+    if (((fr.patches >> (g.y * fr.n + g.x)) & 1u) != 0u) { work.x += 1u; } else { work.y += st.y - st.x; }
   }
-  fp.rowItems = 0u;
-  fp.pointItems = 0u;
-  for (var r = 0u; r < fp.n * fp.n; r++) {
-    let ri = regionInterior(r % fp.n, fp.n, S);
-    let rj = regionInterior(r / fp.n, fp.n, S);
-    let cols = ri.y - ri.x;
-    if (((fp.patches >> r) & 1u) != 0u) {
-      fp.rowItems += (rj.y - rj.x) * ((cols + ROW_RUN - 1u) / ROW_RUN);
-    } else {
-      fp.pointItems += (rj.y - rj.x) * cols;
-    }
-  }
-  fp.pointItems *= subs;
-  fp.sideItems = 0u;
-  fp.sidePoints = 0u;
-  for (var u = 0u; u < 4u * fp.n; u++) {
-    let g = sideRegion(u / fp.n, u % fp.n, fp.n);
-    let st = sideStretch(u / fp.n, u % fp.n, fp.n, S);
-    if (((fp.patches >> (g.y * fp.n + g.x)) & 1u) != 0u) { fp.sideItems += 1u; } else { fp.sidePoints += st.y - st.x; }
-  }
-  fp.sidePoints *= subs;
-  return fp;
+  return vec2u(work.x, work.y * subs);
 }
 
 fn writeFacePoints(f: u32, lid: u32, o: u32, n: u32, p0: u32, K: u32, block: u32) {
@@ -302,67 +240,20 @@ fn writeFacePoints(f: u32, lid: u32, o: u32, n: u32, p0: u32, K: u32, block: u32
   let S = select(K / 2u, K, quad);
   let subs = select(n, 1u, quad);
   let inner = S - 1u;
-  let nInner = inner * inner;
-  // Slots of sub-face c's interior (i, j) ∈ [1, S−1]² start at interiorBase + c·(S−1)².
-  let interiorBase = select(block + 1u + n * inner, block, quad);
+  // Slots of sub-face c's interior (i, j) ∈ [1, S−1]² start at block (+ 1 + n(S−1)) + c·(S−1)².
+  let fr = faceRegions(quad, p0);
+  writeInteriorPoints(lid, fr, p0, subs, S, select(block + 1u + n * inner, block, quad), tess.maxVertices);
   let fsf = f32(S);
-  let fp = facePlan(quad, subs, p0, S);
-  let nr = fp.n;
+  let nr = fr.n;
   let nrf = f32(nr);
-  // Rows of patch regions: item k's region r (a scan) and its run.
-  for (var idx = lid; idx < fp.rowItems; idx += FACE_THREADS) {
-    var k = idx;
-    var r = 0u;
-    var ri = vec2u(0u);
-    var rj = vec2u(0u);
-    var runs = 0u;
-    for (; r < nr * nr; r++) {
-      ri = regionInterior(r % nr, nr, S);
-      rj = regionInterior(r / nr, nr, S);
-      runs = (ri.y - ri.x + ROW_RUN - 1u) / ROW_RUN;
-      let count = select(0u, (rj.y - rj.x) * runs, ((fp.patches >> r) & 1u) != 0u);
-      if (k < count) { break; }
-      k -= count;
-    }
-    let rx = r % nr;
-    let ry = r / nr;
-    let pid = regionPatch(p0, rx, ry);
-    let j = rj.x + k / runs;
-    let i0 = ri.x + (k % runs) * ROW_RUN;
-    let i1 = min(i0 + ROW_RUN, ri.y);
-    patchLineReduce(pid, (f32(j) / fsf) * nrf - f32(ry), false);
-    let rowSlot = interiorBase + (j - 1u) * inner - 1u; // + i
-    for (var i = i0; i < i1; i++) {
-      let smp = patchLineSample(pid, (f32(i) / fsf) * nrf - f32(rx), nrf);
-      if (rowSlot + i < tess.maxVertices) { storeSample(rowSlot + i, smp); }
-    }
-  }
-  // Interior points elsewhere: sub-face c, then (for a quad) its non-patch region found by a scan.
-  for (var idx = lid; idx < fp.pointItems; idx += FACE_THREADS) {
-    let per = fp.pointItems / subs;
-    let c = idx / per;
-    var k = idx - c * per;
-    var ri = vec2u(0u);
-    var rj = vec2u(0u);
-    for (var r = 0u; r < nr * nr; r++) {
-      ri = regionInterior(r % nr, nr, S);
-      rj = regionInterior(r / nr, nr, S);
-      let count = select((rj.y - rj.x) * (ri.y - ri.x), 0u, ((fp.patches >> r) & 1u) != 0u);
-      if (k < count) { break; }
-      k -= count;
-    }
-    let cols = ri.y - ri.x;
-    let i = ri.x + k % cols;
-    let j = rj.x + k / cols;
-    storeVertex(interiorBase + c * nInner + (j - 1u) * inner + i - 1u, tess.maxVertices, p0 + c, f32(i) / fsf, f32(j) / fsf);
-  }
+  let work = sideWork(fr, subs, S);
   // Boundary stretches in patch regions: the ones this face owns (face-points.wgsl's ringSlot).
-  for (var idx = lid; idx < fp.sideItems; idx += FACE_THREADS) {
+  for (var idx = lid; idx < work.x; idx += FACE_THREADS) {
     var k = idx;
     var u = 0u;
     for (; u < 4u * nr; u++) {
       let g = sideRegion(u / nr, u % nr, nr);
-      if (((fp.patches >> (g.y * nr + g.x)) & 1u) != 0u) {
+      if (((fr.patches >> (g.y * nr + g.x)) & 1u) != 0u) {
         if (k == 0u) { break; }
         k -= 1u;
       }
@@ -381,8 +272,8 @@ fn writeFacePoints(f: u32, lid: u32, o: u32, n: u32, p0: u32, K: u32, block: u32
     }
   }
   // Boundary points elsewhere: sub-face c, then its stretch found by a scan.
-  for (var idx = lid; idx < fp.sidePoints; idx += FACE_THREADS) {
-    let per = fp.sidePoints / subs;
+  for (var idx = lid; idx < work.y; idx += FACE_THREADS) {
+    let per = work.y / subs;
     let c = idx / per;
     var k = idx - c * per;
     var u = 0u;
@@ -390,7 +281,7 @@ fn writeFacePoints(f: u32, lid: u32, o: u32, n: u32, p0: u32, K: u32, block: u32
     for (; u < 4u * nr; u++) {
       let g = sideRegion(u / nr, u % nr, nr);
       st = sideStretch(u / nr, u % nr, nr, S);
-      let count = select(st.y - st.x, 0u, ((fp.patches >> (g.y * nr + g.x)) & 1u) != 0u);
+      let count = select(st.y - st.x, 0u, ((fr.patches >> (g.y * nr + g.x)) & 1u) != 0u);
       if (k < count) { break; }
       k -= count;
     }
