@@ -16,7 +16,7 @@
  * that would not fit is never written and the draw is empty (`stats.overflow`).
  */
 import { CcError } from '../mesh/errors.js';
-import { type Descent, RING_STRIDE, compileDescent, ringPointCount } from '../plan/descent.js';
+import { CellKind, type Descent, RING_STRIDE, compileDescent, ringPointCount } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
 import { type TessLayout, tessLayout } from '../tess/uniform.js';
 import type { Tessellation } from '../tess/uniform.js';
@@ -951,6 +951,19 @@ export class GpuSubdivision {
       const n = b.faceOffsets[f + 1]! - b.faceOffsets[f]!;
       if (n !== 4 && L.faceUsed[f]) for (let k = b.faceOffsets[f]!; k < b.faceOffsets[f + 1]!; k++) edgeFlags[b.faceEdges[k]!] = 1;
     }
+    // The adaptive factors' order (adaptive.wgsl edgeFactors, faceFactors): faces that are one
+    // stored patch first, then the others; edges of such a face (their owner's) first. Threads
+    // side by side then take the same path (an emulator runs every branch its SIMD group
+    // diverges on, a GPU every one its wave does).
+    const onePatch = (f: number) => {
+      if (b.faceOffsets[f + 1]! - b.faceOffsets[f]! !== 4) return false;
+      const p = plan.facePtexOffset[f]!;
+      if (plan.ptexDepth[p]! !== 0) return false;
+      const c = d.regionCell[plan.ptexRegionOffset[p]!]!;
+      return c >= 0 && d.cells[c] === CellKind.Patch;
+    };
+    const faceOrder = stableSplit(b.numFaces, onePatch);
+    const edgeOrder = stableSplit(b.numEdges, (e) => L.edgeOwner[e]! >= 0 && onePatch(L.edgeOwner[e]!));
     const u32 = (a: Int32Array | Float32Array | Uint32Array) => new Uint32Array(a.buffer, a.byteOffset, a.length);
     // The ring records with each ring's first point where ringLayout put it.
     const rings = Uint32Array.from(d.rings);
@@ -981,6 +994,8 @@ export class GpuSubdivision {
       d.ringSources,
       d.ringThreads,
       d.ringPointBase,
+      faceOrder,
+      edgeOrder,
     ];
     let size = HEADER;
     for (const s of sections) if (typeof s !== 'number') size += s.length;
@@ -997,4 +1012,13 @@ export class GpuSubdivision {
     });
     return table;
   }
+}
+
+/** 0 .. count − 1, those for which `first` holds first, each part in order. */
+function stableSplit(count: number, first: (i: number) => boolean): Uint32Array {
+  const out = new Uint32Array(count);
+  let a = 0;
+  for (let i = 0; i < count; i++) if (first(i)) out[a++] = i;
+  for (let i = 0; i < count; i++) if (!first(i)) out[a++] = i;
+  return out;
 }

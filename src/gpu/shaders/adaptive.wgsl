@@ -122,8 +122,9 @@ fn inNonQuad(e: u32) -> bool {
 
 @compute @workgroup_size(64)
 fn edgeFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
-  let e = id.x + id.y * groups.x * 64u;
-  if (e >= numEdges()) { return; }
+  let thread = id.x + id.y * groups.x * 64u;
+  if (thread >= numEdges()) { return; }
+  let e = plan[plan[H_EDGE_ORDER] + thread];
   let owner = planI32(plan[H_EDGE_OWNER] + e);
   if (owner < 0) { factors[e] = 0u; return; }
   let f = u32(owner);
@@ -132,7 +133,17 @@ fn edgeFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   while (k < faceWord(f, 1u) && plan[plan[H_FACE_EDGES] + o + k] != e) { k++; }
   var px: array<vec3f, 5>;
   var behind = false;
-  for (var i = 0u; i < 5u; i++) {
+  // On a quad that is one stored patch, the edge is a line of it (side k: 0 the row v = 0, 1 the
+  // column u = 1, 2 the row v = 1, 3 the column u = 0, run from corner k); elsewhere sample by sample.
+  let pid = select(-1, regionPatch(faceWord(f, 2u), 0u, 0u), faceWord(f, 1u) == 4u && plan[plan[H_PTEX] + 2u * faceWord(f, 2u)] == 0u && ad.displaced == 0u);
+  let line = u32(pid >= 0);
+  patchLineReduce(max(pid, 0), select(0.0, 1.0, k == 1u || k == 2u), k == 1u || k == 3u);
+  for (var i = 0u; i < 5u * line; i++) {
+    let t = f32(i) / 4.0;
+    px[i] = project(patchLineSample(pid, select(t, 1.0 - t, k >= 2u), 1.0).position);
+    if (px[i].z == 0.0) { behind = true; }
+  }
+  for (var i = 0u; i < 5u * (1u - line); i++) {
     let q = edgeParam(f, k, f32(i) / 4.0);
     let s = factorSample(edgeSampleSlot(e, i), u32(q.x), q.y, q.z);
     px[i] = project(s.position);
@@ -153,10 +164,14 @@ fn edgeFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   factors[e] = factor;
 }
 
+// faceFactors' grid of samples of one domain.
+var<private> gridSamples: array<FactorSample, 25>;
+
 @compute @workgroup_size(64)
 fn faceFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
-  let f = id.x + id.y * groups.x * 64u;
-  if (f >= numFaces()) { return; }
+  let thread = id.x + id.y * groups.x * 64u;
+  if (thread >= numFaces()) { return; }
+  let f = plan[plan[H_FACE_ORDER] + thread];
   let at = numEdges() + f;
   if (faceWord(f, 3u) == 0u) { factors[at] = 0u; return; }
   let o = faceWord(f, 0u);
@@ -171,10 +186,25 @@ fn faceFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   // The frustum test's balls (displaced: radius the map's bound; else 0, the plain point test).
   let R = select(0.0, ad.cullRadius, ad.displaced != 0u);
   let L = R * cullSlopes();
+  // A quad that is one stored patch samples its grid by rows of the patch, the others sample by
+  // sample (two loops, each empty for the other kind: see tess-common.wgsl's writeInteriorPoints).
+  let pid = select(-1, regionPatch(p0, 0u, 0u), n == 4u && plan[plan[H_PTEX] + 2u * p0] == 0u && ad.displaced == 0u);
+  let line = u32(pid >= 0);
   for (var c = 0u; c < domains; c++) {
+    // The grid's samples, then their tests.
+    for (var j = 0u; j < FACE_GRID * line; j++) {
+      patchLineReduce(pid, f32(j) / f32(FACE_GRID - 1u), false);
+      for (var i = 0u; i < FACE_GRID; i++) {
+        let ls = patchLineSample(pid, f32(i) / f32(FACE_GRID - 1u), 1.0);
+        gridSamples[FACE_GRID * j + i] = FactorSample(ls.position, ls.normal, ls.position);
+      }
+    }
+    for (var q = 0u; q < FACE_GRID * FACE_GRID * (1u - line); q++) {
+      gridSamples[q] = factorSample(gridSampleSlot(p0 + c, q % FACE_GRID, q / FACE_GRID), p0 + c, f32(q % FACE_GRID) / f32(FACE_GRID - 1u), f32(q / FACE_GRID) / f32(FACE_GRID - 1u));
+    }
     for (var j = 0u; j < FACE_GRID; j++) {
       for (var i = 0u; i < FACE_GRID; i++) {
-        let s = factorSample(gridSampleSlot(p0 + c, i, j), p0 + c, f32(i) / f32(FACE_GRID - 1u), f32(j) / f32(FACE_GRID - 1u));
+        let s = gridSamples[FACE_GRID * j + i];
         let cl = ad.viewProjection * vec4f(s.base, 1.0);
         let w = abs(cl.w) * (1.0 + ad.cullMargin);
         var bits = 0u;

@@ -43,16 +43,20 @@ fn edgePoint(f: u32, o: u32, k: u32, tk: u32, K: u32) -> Point {
   return p;
 }
 
+// ringSlot for a quad (side s is its local edge s, from corner s): no case of the other faces'
+// to run (an emulator runs every branch; see tessellate.wgsl's writeFacePoints).
+fn quadSlot(f: u32, o: u32, s: u32, t: u32, K: u32) -> Point {
+  if (t == 0u) { return cornerPoint(f, o, 4u, s); }
+  return edgePoint(f, o, s, t, K);
+}
+
 // Boundary point t (0 ≤ t < S) along side s (0..3, counter-clockwise from (0, 0): row j = 0,
 // column i = S, row j = S, column i = 0) of sub-face c's grid: the slot and whether this face
 // writes it (tessLayout's grid points and "who evaluates", src/tess/uniform.ts), with the side
 // known first, so one lookup runs per point (an emulator runs every branch a SIMD group diverges
 // on; a per-point chain of cases costs all of them).
 fn ringSlot(f: u32, o: u32, n: u32, block: u32, c: u32, s: u32, t: u32, K: u32) -> Point {
-  if (n == 4u) {
-    if (t == 0u) { return cornerPoint(f, o, 4u, s); }
-    return edgePoint(f, o, s, t, K);
-  }
+  if (n == 4u) { return quadSlot(f, o, s, t, K); }
   let M = K / 2u;
   let prev = (c + n - 1u) % n;
   var p: Point;

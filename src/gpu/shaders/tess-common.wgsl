@@ -17,6 +17,8 @@ const H_NUM_USED_EDGES = 16u;  // value
 const H_REGION_KIND = 17u;     // per region: RegionKind
 const H_EDGE_FLAGS = 18u;      // per edge: 1 when a non-hole triangle or n-gon has it (even factors)
 const H_NUM_EDGES = 19u;       // value
+const H_FACE_ORDER = 24u;      // faces in the order the adaptive factors take them (one-patch quads first)
+const H_EDGE_ORDER = 25u;      // edges likewise (those whose owner is a one-patch quad first)
 // triangleInfo bits 3–4 (render.ts TriangleInfo): the grid cell's diagonal a–c is not drawn in
 // the wireframe; it is opposite corner 1 of (a, b, c) and corner 2 of (a, c, d).
 const HIDE_EDGE_1 = 16u;

@@ -266,7 +266,7 @@ fn writeFacePoints(f: u32, lid: u32, o: u32, n: u32, p0: u32, K: u32, block: u32
     let far = side == 1u || side == 2u; // on i = S or j = S
     patchLineReduce(pid, select(0.0, 1.0, far), side == 1u || side == 3u);
     for (var a = st.x; a < st.y; a++) {
-      let p = ringSlot(f, o, n, block, 0u, side, select(a, S - a, side >= 2u), K);
+      let p = quadSlot(f, o, side, select(a, S - a, side >= 2u), K); // stretches in patch regions: quads only
       let smp = patchLineSample(pid, (f32(a) / fsf) * nrf - f32(q), nrf);
       if (p.write && p.slot < tess.maxVertices) { storeSample(p.slot, smp); }
     }
