@@ -647,7 +647,7 @@ export class GpuSubdivision {
     const factorPipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [factorLayout] });
     const names = ['edgeFactors', 'faceFactors', 'scaleFactors', 'countAdaptive', 'finishAdaptive', 'writeAdaptive'] as const;
     const layoutOf = (n: string) => (n === 'edgeFactors' || n === 'faceFactors' ? factorPipelineLayout : pipelineLayout);
-    const pipelines = Object.fromEntries(names.map((n) => [n, device.createComputePipeline({ label: `ccsubdiv ${n}`, layout: layoutOf(n), compute: { module, entryPoint: n, constants: n === 'writeAdaptive' ? { FACE_THREADS: this.faceThreads, ROW_RUN: Math.min(this.rowRun, 1 << 16) } : undefined } })])) as NonNullable<GpuSubdivision['adaptive']>['pipelines'];
+    const pipelines = Object.fromEntries(names.map((n) => [n, device.createComputePipeline({ label: `ccsubdiv ${n}`, layout: layoutOf(n), compute: { module, entryPoint: n, constants: n === 'writeAdaptive' ? { FACE_THREADS: this.faceThreads } : undefined } })])) as NonNullable<GpuSubdivision['adaptive']>['pipelines'];
     const noSurface = this.createBuffer('no factor surface', 48, GPUBufferUsage.STORAGE);
     const uniform = this.createBuffer('adaptive uniforms', 512, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
     const counts = this.createBuffer('adaptive counts', 8 * Math.max(1, nF + nE), GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);

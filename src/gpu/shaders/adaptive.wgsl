@@ -187,7 +187,7 @@ fn faceFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   let R = select(0.0, ad.cullRadius, ad.displaced != 0u);
   let L = R * cullSlopes();
   // A quad that is one stored patch samples its grid by rows of the patch, the others sample by
-  // sample (two loops, each empty for the other kind: see tess-common.wgsl's writeInteriorPoints).
+  // sample (two loops, each empty for the other kind: see tessellate.wgsl's writeInteriorPoints).
   let pid = select(-1, regionPatch(p0, 0u, 0u), n == 4u && plan[plan[H_PTEX] + 2u * p0] == 0u && ad.displaced == 0u);
   let line = u32(pid >= 0);
   for (var c = 0u; c < domains; c++) {
@@ -447,12 +447,10 @@ fn writeAdaptive(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_in
   let domains = select(n, 1u, quad);
   let mf = f32(m);
   let drawn = m > 0u;
-  // Interior points of every domain: evaluated by lines of the patches where they are one
-  // (tess-common.wgsl's writeInteriorPoints); with a map only their samples are stored, below.
-  let evaluated = drawn && ad.displaced == 0u;
-  writeInteriorPoints(lid, faceRegions(quad && evaluated, p0), p0, select(0u, domains, evaluated), max(m, 1u),
-                      faceBase(f) + select(1u + n * (m - 1u), 0u, quad), ad.maxVertices);
-  for (var idx = lid; drawn && !evaluated && idx < domains * (m - 1u) * (m - 1u); idx += FACE_THREADS) {
+  // Interior points of every domain. (Not by lines of the patches, as the uniform writer's: at
+  // the few interior points per face of 1 px, the extra loops cost more than they save on
+  // SwiftShader — Big Guy 1.2x slower — which runs every loop body at least once.)
+  for (var idx = lid; drawn && idx < domains * (m - 1u) * (m - 1u); idx += FACE_THREADS) {
     let c = idx / ((m - 1u) * (m - 1u));
     let r = idx % ((m - 1u) * (m - 1u));
     let i = r % (m - 1u) + 1u;

@@ -4,6 +4,11 @@
 // `finish` writes the totals and the indirect draw arguments; `writeFaces` (one workgroup per
 // face) evaluates every point the face owns and writes its triangles. Prepended: evaluate.wgsl,
 // tess-common.wgsl, face-points.wgsl.
+//
+// Written for an emulator as much as for a GPU: SwiftShader runs each block of a shader under a
+// lane mask whether any lane takes it or not (both sides of every branch, every loop body at
+// least once), so work of different kinds goes in loops of its own over flat work lists, each
+// empty for the faces that have none of it, rather than behind a branch per point.
 
 struct Tess {
   segments: u32,        // K (even when the cage has non-quads)
@@ -205,10 +210,136 @@ fn writeCellCodes(lid: u32, kind: u32, p0: u32, S: u32, subs: u32, first: u32, c
   }
 }
 
-// ---- The points of one face (writeFaces): the interior (tess-common.wgsl's
-// writeInteriorPoints), then the points on each sub-face's grid boundary this face owns: in a
-// quad's patch regions (see writeInteriorPoints) a work item per stretch of a side, the patch
-// reduced once for it; elsewhere point by point. ----
+// ---- Interior points of a face by lines of its patches (writeFacePoints, below). ----
+//
+// A quad's ptex face splits into regions (regionPoint's 2^depth × 2^depth; depth ≤ LINE_DEPTH).
+// A region that is one stored patch (regionPatch) goes by lines of the patch: its interior points
+// by rows, a work item a run of up to ROW_RUN points of a row, the patch reduced once per item
+// (patchLineReduce). Every other point — in ring and local regions, deeper faces, the sub-faces
+// of triangles and n-gons (never one patch: their centre corner is extraordinary) — goes point by
+// point (evaluatePtex). Each kind has a loop of its own over a flat list of its work (an item
+// found by a scan over at most 16 regions), not a branch per point or a loop per region: an
+// emulator runs both sides of every branch and every loop's body at least once (SwiftShader runs
+// each block under a lane mask, taken or not), a GPU every side its wave diverges on.
+
+// Interior points of one row per work item (GpuSubdivision sets it, rowRunLength: a whole row on a
+// CPU emulator, where a row's reduction serves every sample; a few on a GPU, whose many threads
+// per face need more work items than rows).
+override ROW_RUN: u32 = 4u;
+
+// Deepest quad ptex faces whose regions are visited one by one (a deeper one, rare, goes point by point).
+const LINE_DEPTH = 2u;
+
+// The first grid index (of 0..S) in region x of n along one direction: regionPoint's
+// min(n − 1, floor(u·n)) at u = i/S, in integers (the same split: i·n/S is a dyadic rational
+// exactly where it is an integer, and at least 1/S from one elsewhere).
+fn regionFirst(x: u32, n: u32, S: u32) -> u32 {
+  return (x * S + n - 1u) / n;
+}
+
+// Interior grid indices [x, y) of region q of n along one direction.
+fn regionInterior(q: u32, n: u32, S: u32) -> vec2u {
+  let a = max(1u, regionFirst(q, n, S));
+  return vec2u(a, max(a, min(S, regionFirst(q + 1u, n, S))));
+}
+
+// A face's regions: n per side (1 unless a quad no deeper than LINE_DEPTH) and which are one
+// stored patch (bit r = y·n + x).
+struct FaceRegions {
+  n: u32,
+  patches: u32,
+};
+
+fn faceRegions(quad: bool, p0: u32) -> FaceRegions {
+  let depth = plan[plan[H_PTEX] + 2u * p0];
+  let lines = quad && depth <= LINE_DEPTH;
+  var fr: FaceRegions;
+  fr.n = select(1u, 1u << depth, lines);
+  fr.patches = 0u;
+  for (var r = 0u; r < select(0u, fr.n * fr.n, lines); r++) {
+    if (regionPatch(p0, r % fr.n, r / fr.n) >= 0) { fr.patches |= 1u << r; }
+  }
+  return fr;
+}
+
+// Interior work of an S×S grid per sub-face: (runs of rows in patch regions, points elsewhere).
+fn interiorWork(fr: FaceRegions, subs: u32, S: u32) -> vec2u {
+  var work = vec2u(0u);
+  for (var r = 0u; r < fr.n * fr.n; r++) {
+    let ri = regionInterior(r % fr.n, fr.n, S);
+    let rj = regionInterior(r / fr.n, fr.n, S);
+    let cols = ri.y - ri.x;
+    if (((fr.patches >> r) & 1u) != 0u) {
+      work.x += (rj.y - rj.x) * ((cols + ROW_RUN - 1u) / ROW_RUN);
+    } else {
+      work.y += (rj.y - rj.x) * cols;
+    }
+  }
+  return vec2u(work.x, work.y * subs);
+}
+
+// Thread lid's share of the interior points (i, j) ∈ [1, S−1]² of the `subs` ptex faces p0 + c,
+// point (i, j) of sub-face c at slot base + c·(S−1)² + (i−1) + (j−1)(S−1), below `capacity`.
+fn writeInteriorPoints(lid: u32, fr: FaceRegions, p0: u32, subs: u32, S: u32, base: u32, capacity: u32) {
+  let inner = S - 1u;
+  let nInner = inner * inner;
+  let fsf = f32(S);
+  let nr = fr.n;
+  let nrf = f32(nr);
+  let work = interiorWork(fr, subs, S);
+  // Rows of patch regions: item k's region r (a scan) and its run.
+  for (var idx = lid; idx < work.x; idx += FACE_THREADS) {
+    var k = idx;
+    var r = 0u;
+    var ri = vec2u(0u);
+    var rj = vec2u(0u);
+    var runs = 0u;
+    for (; r < nr * nr; r++) {
+      ri = regionInterior(r % nr, nr, S);
+      rj = regionInterior(r / nr, nr, S);
+      runs = (ri.y - ri.x + ROW_RUN - 1u) / ROW_RUN;
+      let count = select(0u, (rj.y - rj.x) * runs, ((fr.patches >> r) & 1u) != 0u);
+      if (k < count) { break; }
+      k -= count;
+    }
+    let rx = r % nr;
+    let ry = r / nr;
+    let pid = regionPatch(p0, rx, ry);
+    let j = rj.x + k / runs;
+    let i0 = ri.x + (k % runs) * ROW_RUN;
+    let i1 = min(i0 + ROW_RUN, ri.y);
+    patchLineReduce(pid, (f32(j) / fsf) * nrf - f32(ry), false);
+    let rowSlot = base + (j - 1u) * inner - 1u; // + i
+    for (var i = i0; i < i1; i++) {
+      let smp = patchLineSample(pid, (f32(i) / fsf) * nrf - f32(rx), nrf);
+      if (rowSlot + i < capacity) { storeSample(rowSlot + i, smp); }
+    }
+  }
+  // Interior points elsewhere: sub-face c, then (for a quad) its non-patch region found by a scan.
+  for (var idx = lid; idx < work.y; idx += FACE_THREADS) {
+    let per = work.y / subs;
+    let c = idx / per;
+    var k = idx - c * per;
+    var ri = vec2u(0u);
+    var rj = vec2u(0u);
+    for (var r = 0u; r < nr * nr; r++) {
+      ri = regionInterior(r % nr, nr, S);
+      rj = regionInterior(r / nr, nr, S);
+      let count = select((rj.y - rj.x) * (ri.y - ri.x), 0u, ((fr.patches >> r) & 1u) != 0u);
+      if (k < count) { break; }
+      k -= count;
+    }
+    let cols = ri.y - ri.x;
+    let i = ri.x + k % cols;
+    let j = rj.x + k / cols;
+    storeVertex(base + c * nInner + (j - 1u) * inner + i - 1u, capacity, p0 + c, f32(i) / fsf, f32(j) / fsf);
+  }
+}
+
+// ---- The points of one face (writeFaces): the interior (writeInteriorPoints, above), then
+// the points on each sub-face's grid boundary this face owns: in a quad's patch regions (see
+// writeInteriorPoints) a work item per stretch of a side, the patch reduced once for it;
+// elsewhere point by point. ----
 
 // Grid coordinates a ∈ [x, y) along side `side` in region q of n (sides 0 and 1 hold a = t of
 // [0, S), sides 2 and 3 a = S − t of (0, S]; sidePoint's numbering).
