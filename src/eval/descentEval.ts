@@ -283,19 +283,14 @@ export class DescentEvaluator {
       const base = c;
       w = this.ringView(cells[base + 1]!, cells[base + 2]!);
       k0 = cells[base + 3]!;
+      // The walk decides only where it stops; the forms' ids are gathered after it.
       for (block = 0; block < w.blocks; block++) {
         if (block === w.blocks - 1) {
           form = Form.Inner;
-          for (let q = 0; q < 4; q++) ids[q] = this.ringCornerLimit(w, k0, q, 1);
           break;
         }
         if (block === 0 && s === CORNER_X[k0] && t === CORNER_Y[k0]) {
           form = Form.Corner;
-          k = k0;
-          ids[0] = this.ringCornerLimit(w, k0, k0, 0);
-          ids[1] = this.ringCornerLimit(w, k0, (k0 + 1) & 3, 0);
-          ids[2] = this.ringCornerLimit(w, k0, (k0 + 3) & 3, 0);
-          nrm = this.vec(w.extra + RING_NORMAL_SLOT);
           break;
         }
         qx = s < 0.5 ? 0 : 1;
@@ -307,6 +302,16 @@ export class DescentEvaluator {
           form = Form.Patch;
           break;
         }
+      }
+      if (form === Form.Inner) {
+        for (let q = 0; q < 4; q++) ids[q] = this.ringCornerLimit(w, k0, q, 1);
+      }
+      if (form === Form.Corner) {
+        k = k0;
+        ids[0] = this.ringCornerLimit(w, k0, k0, 0);
+        ids[1] = this.ringCornerLimit(w, k0, (k0 + 1) & 3, 0);
+        ids[2] = this.ringCornerLimit(w, k0, (k0 + 3) & 3, 0);
+        nrm = this.vec(w.extra + RING_NORMAL_SLOT);
       }
     }
     // 3. Evaluate the form.

@@ -407,17 +407,15 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
   if (form == FORM_NONE && cellWord(c, 0u) == CELL_RING) {
     w = ringView(u32(cellWord(c, 1u)), u32(cellWord(c, 2u)));
     k0 = u32(cellWord(c, 3u));
+    // The walk itself decides only where it stops (an emulator runs a loop's whole body on every
+    // pass of its slowest lane: the forms' ids are gathered once, after it).
     for (block = 0u; block < w.blocks; block++) {
       if (block == w.blocks - 1u) {
         form = FORM_INNER;
-        ids = vec4i(ringCornerLimit(w, k0, 0u, 1u), ringCornerLimit(w, k0, 1u, 1u), ringCornerLimit(w, k0, 2u, 1u), ringCornerLimit(w, k0, 3u, 1u));
         break;
       }
       if (block == 0u && s == f32(cornerX(k0)) && t == f32(cornerY(k0))) {
         form = FORM_CORNER;
-        k = k0;
-        ids = vec4i(ringCornerLimit(w, k0, k0, 0u), ringCornerLimit(w, k0, (k0 + 1u) & 3u, 0u), ringCornerLimit(w, k0, (k0 + 3u) & 3u, 0u), -1);
-        nrm = point(i32(w.extra) + RING_NORMAL_SLOT);
         break;
       }
       q = vec2u(select(1u, 0u, s < 0.5), select(1u, 0u, t < 0.5));
@@ -428,6 +426,14 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
         form = FORM_PATCH;
         break;
       }
+    }
+    if (form == FORM_INNER) {
+      ids = vec4i(ringCornerLimit(w, k0, 0u, 1u), ringCornerLimit(w, k0, 1u, 1u), ringCornerLimit(w, k0, 2u, 1u), ringCornerLimit(w, k0, 3u, 1u));
+    }
+    if (form == FORM_CORNER) {
+      k = k0;
+      ids = vec4i(ringCornerLimit(w, k0, k0, 0u), ringCornerLimit(w, k0, (k0 + 1u) & 3u, 0u), ringCornerLimit(w, k0, (k0 + 3u) & 3u, 0u), -1);
+      nrm = point(i32(w.extra) + RING_NORMAL_SLOT);
     }
   }
   // 3. Evaluate the form.
