@@ -533,28 +533,27 @@ fn writeAdaptive(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_in
       emit(t0 + 2u * idx, a, b, cc, code | HIDE_EDGE_1);
       emit(t0 + 2u * idx + 1u, a, cc, d, code | HIDE_EDGE_2);
     }
-    var ts = t0 + 2u * cells;
-    for (var k = 0u; k < 4u; k++) {
+    // The four strips side by side, a thread each (an emulator would run a strip per thread in
+    // turn, the others masked); strip k's triangles follow strips 0 .. k − 1's.
+    let ts = t0 + 2u * cells;
+    for (var k = lid; k < 4u; k += FACE_THREADS) {
+      var t = ts;
+      for (var q = 0u; q < k; q++) { t += sides[q] + m - 2u; }
       let sk = sides[k];
-      if (lid == k) {
-        var a = 0u;
-        var b = 0u;
-        var t = ts;
-        loop {
-          if (a >= sk && b >= m - 2u) { break; }
-          let outer = b == m - 2u || (a < sk && (a + 1u) * m <= (b + 2u) * sk);
-          if (outer) {
-            emit(t, outerSlot(f, c, k, a, sides), outerSlot(f, c, k, a + 1u, sides), innerSlot(f, c, k, b), code);
-            a++;
-          } else {
-            emit(t, outerSlot(f, c, k, a, sides), innerSlot(f, c, k, b + 1u), innerSlot(f, c, k, b), code);
-            b++;
-          }
-          t++;
-        }
+      var a = 0u;
+      var b = 0u;
+      loop {
+        if (a >= sk && b >= m - 2u) { break; }
+        // (outer a, outer a + 1, inner b) or (outer a, inner b + 1, inner b): one expression for
+        // both, not a branch whose sides would both run.
+        let outer = b == m - 2u || (a < sk && (a + 1u) * m <= (b + 2u) * sk);
+        let second = select(innerSlot(f, c, k, b + 1u), outerSlot(f, c, k, a + 1u, sides), outer);
+        emit(t, outerSlot(f, c, k, a, sides), second, innerSlot(f, c, k, b), code);
+        a += select(0u, 1u, outer);
+        b += select(1u, 0u, outer);
+        t++;
       }
-      ts += sk + m - 2u;
     }
-    t0 = ts;
+    t0 = ts + sides.x + sides.y + sides.z + sides.w + 4u * (m - 2u);
   }
 }
