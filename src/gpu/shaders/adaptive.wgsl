@@ -460,13 +460,9 @@ fn writeAdaptive(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_in
   // Non-quads: the centre (sub-face 0) and spoke c on sub-face c's column u = 1.
   if (!quad && drawn) {
     for (var idx = lid; idx < 1u + n * (m - 1u); idx += FACE_THREADS) {
-      if (idx == 0u) {
-        writeVertexAt(faceBase(f), p0, 1.0, 1.0);
-      } else {
-        let c = (idx - 1u) / (m - 1u);
-        let j = (idx - 1u) % (m - 1u) + 1u;
-        writeVertexAt(spokeSlot(f, c, j), p0 + c, 1.0, f32(j) / mf);
-      }
+      let c = select((idx - 1u) / (m - 1u), 0u, idx == 0u);
+      let j = select((idx - 1u) % (m - 1u) + 1u, m, idx == 0u); // the centre: sub-face 0's (1, 1)
+      writeVertexAt(select(spokeSlot(f, c, j), faceBase(f), idx == 0u), p0 + c, 1.0, f32(j) / mf);
     }
   }
   // Edge samples this face owns (each local edge: tk = 1 .. k_e − 1 from corner k).
@@ -485,21 +481,26 @@ fn writeAdaptive(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_in
     if (!ownsEdge(f, e)) { continue; }
     let ke = edgeFactor(e);
     let tk = rest + 1u;
-    let slot = edgePointSlot(f, k, tk);
+    // Where it is evaluated, chosen by selects and evaluated at one call (each branch holding a
+    // call would run every call on an emulator: see tessellate.wgsl's header).
+    var ptex = p0;
+    var uv: vec2f;
     if (quad) {
       // As tessellateAdaptive writes them: (k_e − t)/k_e on sides 2 and 3, not 1 − t/k_e.
       let a = f32(tk) / f32(ke);
       let b = f32(ke - tk) / f32(ke);
-      var uv = vec2f(a, 0.0);
+      uv = vec2f(a, 0.0);
       if (k == 1u) { uv = vec2f(1.0, a); }
       if (k == 2u) { uv = vec2f(b, 1.0); }
       if (k == 3u) { uv = vec2f(0.0, b); }
-      writeVertexAt(slot, p0, uv.x, uv.y);
     } else if (tk <= ke / 2u) {
-      writeVertexAt(slot, p0 + k, f32(tk) / f32(ke / 2u), 0.0);
+      ptex = p0 + k;
+      uv = vec2f(f32(tk) / f32(ke / 2u), 0.0);
     } else {
-      writeVertexAt(slot, p0 + (k + 1u) % n, 0.0, f32(ke - tk) / f32(ke / 2u));
+      ptex = p0 + (k + 1u) % n;
+      uv = vec2f(0.0, f32(ke - tk) / f32(ke / 2u));
     }
+    writeVertexAt(edgePointSlot(f, k, tk), ptex, uv.x, uv.y);
   }
   // Corners this face owns, at its lowest local corner holding the vertex.
   for (var k = lid; k < n; k += FACE_THREADS) {
@@ -509,12 +510,8 @@ fn writeAdaptive(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_in
       if (plan[plan[H_FACE_VERTICES] + o + q] == v) { first = false; }
     }
     if (!first) { continue; }
-    if (quad) {
-      let q = edgeParam(f, k, 0.0);
-      writeVertexAt(cornerSlot(f, k), u32(q.x), q.y, q.z);
-    } else {
-      writeVertexAt(cornerSlot(f, k), p0 + k, 0.0, 0.0);
-    }
+    let q = select(vec3f(f32(p0 + k), 0.0, 0.0), edgeParam(f, k, 0.0), quad);
+    writeVertexAt(cornerSlot(f, k), select(p0 + k, u32(q.x), quad), q.y, q.z);
   }
   if (!drawn) { return; }
   // Triangles: per domain its inner cells, then its four strips (one thread per strip).
