@@ -8,7 +8,7 @@
  * itself held to OpenSubdiv) and test/gpu/ holds the WGSL to this mirror.
  */
 import { CcError } from '../mesh/errors.js';
-import { CellKind, type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE } from '../plan/descent.js';
+import { CellKind, type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE, regionPatch } from '../plan/descent.js';
 import { RING_SECTOR_POINTS, ringBlockSize, ringSlotAround } from '../plan/sectorRing.js';
 import type { Plan } from '../plan/plan.js';
 import { applyStencilRows } from '../plan/stencils.js';
@@ -352,13 +352,9 @@ export class DescentEvaluator {
     return true;
   }
 
-  /** The stored patch that is all of ptex face `ptex` (depth 0, its region's root cell a patch), or −1 (WGSL singlePatch). */
-  singlePatch(ptex: number): number {
-    const { plan, descent: d } = this;
-    if (plan.ptexDepth[ptex]! !== 0) return -1;
-    const c = d.regionCell[plan.ptexRegionOffset[ptex]!]!;
-    if (c < 0 || d.cells[c]! !== CellKind.Patch) return -1;
-    return d.cells[c + 1]!;
+  /** The stored patch that is region (x, y) of ptex face `ptex`, or −1 (WGSL regionPatch). */
+  regionPatch(ptex: number, x: number, y: number): number {
+    return regionPatch(this.plan, this.descent, ptex, x, y);
   }
 
   /**
@@ -389,8 +385,11 @@ export class DescentEvaluator {
     this.lineColumn = column;
   }
 
-  /** The point at y along the line patchLineReduce reduced (WGSL patchLineSample): position, ∂u, ∂v, normal into `out`. */
-  patchLineSample(pid: number, y: number, out: Float64Array): void {
+  /**
+   * The point at y along the line patchLineReduce reduced (WGSL patchLineSample): position, ∂u,
+   * ∂v (times `scale`, ∂/∂(s, t) to ∂/∂(u, v)), normal into `out`.
+   */
+  patchLineSample(pid: number, y: number, scale: number, out: Float64Array): void {
     const d = this.descent;
     const sh = 4 * pid + (this.lineColumn ? 2 : 0);
     curveWeights(y, d.patchSharpness[sh]!, d.patchSharpness[sh + 1]!, this.wu, this.dwu);
@@ -405,6 +404,7 @@ export class DescentEvaluator {
         out[across + c]! += this.wu[a]! * q[12 + 3 * a + c]!;
       }
     }
+    for (let i = 3; i < 9; i++) out[i]! *= scale;
     normalFromDerivatives(out);
   }
 

@@ -16,7 +16,7 @@
  * that would not fit is never written and the draw is empty (`stats.overflow`).
  */
 import { CcError } from '../mesh/errors.js';
-import { CellKind, type Descent, RING_STRIDE, compileDescent, ringPointCount } from '../plan/descent.js';
+import { type Descent, RING_STRIDE, compileDescent, regionPatch, ringPointCount } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
 import { type TessLayout, tessLayout } from '../tess/uniform.js';
 import type { Tessellation } from '../tess/uniform.js';
@@ -956,11 +956,8 @@ export class GpuSubdivision {
     // side by side then take the same path (an emulator runs every branch its SIMD group
     // diverges on, a GPU every one its wave does).
     const onePatch = (f: number) => {
-      if (b.faceOffsets[f + 1]! - b.faceOffsets[f]! !== 4) return false;
       const p = plan.facePtexOffset[f]!;
-      if (plan.ptexDepth[p]! !== 0) return false;
-      const c = d.regionCell[plan.ptexRegionOffset[p]!]!;
-      return c >= 0 && d.cells[c] === CellKind.Patch;
+      return b.faceOffsets[f + 1]! - b.faceOffsets[f]! === 4 && plan.ptexDepth[p]! === 0 && regionPatch(plan, d, p, 0, 0) >= 0;
     };
     const faceOrder = stableSplit(b.numFaces, onePatch);
     const edgeOrder = stableSplit(b.numEdges, (e) => L.edgeOwner[e]! >= 0 && onePatch(L.edgeOwner[e]!));

@@ -125,6 +125,16 @@ export interface Descent {
 }
 
 /**
+ * The stored patch that is region (x, y) of ptex face `ptex` at its depth (its root cell a
+ * patch), or −1: where the GPU evaluates by lines of the patch (evaluate.wgsl regionPatch).
+ */
+export function regionPatch(plan: Plan, d: Descent, ptex: number, x: number, y: number): number {
+  const n = 1 << plan.ptexDepth[ptex]!;
+  const c = d.regionCell[plan.ptexRegionOffset[ptex]! + y * n + x]!;
+  return c >= 0 && d.cells[c] === CellKind.Patch ? d.cells[c + 1]! : -1;
+}
+
+/**
  * Most derived points one local mesh may add: a valence-n ring needs about 100·n over the
  * eight levels, so this covers rings past valence 300; past it, memory and compile time would
  * grow with the square of the fan (each level's neighbourhood holds the whole fan).

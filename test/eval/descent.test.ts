@@ -166,10 +166,11 @@ describe('descent mirror = reference evaluator, toward the extraordinary vertice
 });
 
 /**
- * The tensor form the uniform tessellation evaluates one-patch faces in (patchLineReduce /
- * patchLineSample, mirrored line for line by evaluate.wgsl): rows and columns of every ptex
- * face that is one stored patch, semisharp and infinitely sharp lines included, give the
- * surface evaluate() gives, to float64 rounding.
+ * The tensor form the uniform tessellation evaluates patch regions in (patchLineReduce /
+ * patchLineSample, mirrored line for line by evaluate.wgsl): rows and columns of every region of
+ * a ptex face (depth 0–2, as the GPU visits them) that is one stored patch, semisharp and
+ * infinitely sharp lines included, give the surface evaluate() gives at the same (u, v), to
+ * float64 rounding, derivatives scaled from the region to the ptex face.
  */
 describe('patch lines = the descent walk', () => {
   const named = files.filter((f) => !f.includes('quadpole360')).map((f) => [f.split('/').slice(-2).join('/'), f] as const);
@@ -181,31 +182,46 @@ describe('patch lines = the descent walk', () => {
     const want = new Float64Array(12);
     const got = new Float64Array(12);
     let lines = 0;
+    let deep = 0;
     let sharp = 0;
     let maxP = 0;
     let maxN = 0;
     const nPtex = plan.ptexDepth.length;
     for (let p = 0; p < nPtex; p += Math.max(1, Math.floor(nPtex / 300))) {
-      const pid = mirror.singlePatch(p);
-      if (pid < 0) continue;
-      if (mirror.descent.patchSharpness.subarray(4 * pid, 4 * pid + 4).some((x) => x > 0)) sharp++;
-      for (const column of [false, true]) {
-        for (const x of [0, 0.3, 1]) {
-          mirror.patchLineReduce(pid, x, column);
-          lines++;
-          for (const y of [0, 0.25, 0.7, 1]) {
-            mirror.patchLineSample(pid, y, got);
-            expect(mirror.evaluate(p, column ? x : y, column ? y : x, want)).toBe(true);
-            for (let k = 0; k < 9; k++) maxP = Math.max(maxP, Math.abs(got[k]! - want[k]!) / diag);
-            const dotN = got[9]! * want[9]! + got[10]! * want[10]! + got[11]! * want[11]!;
-            if (Math.hypot(want[9]!, want[10]!, want[11]!) > 0.5) maxN = Math.max(maxN, 1 - dotN);
+      const depth = plan.ptexDepth[p]!;
+      if (depth > 2) continue;
+      const n = 1 << depth;
+      for (let ry = 0; ry < n; ry++) {
+        for (let rx = 0; rx < n; rx++) {
+          const pid = mirror.regionPatch(p, rx, ry);
+          if (pid < 0) continue;
+          if (depth > 0) deep++;
+          if (mirror.descent.patchSharpness.subarray(4 * pid, 4 * pid + 4).some((x) => x > 0)) sharp++;
+          for (const column of [false, true]) {
+            for (const x of [0, 0.3, 1]) {
+              mirror.patchLineReduce(pid, x, column);
+              lines++;
+              for (const y of [0, 0.25, 0.7, 1]) {
+                mirror.patchLineSample(pid, y, n, got);
+                const [s, t] = column ? [x, y] : [y, x];
+                expect(mirror.evaluate(p, (rx + s) / n, (ry + t) / n, want)).toBe(true);
+                for (let k = 0; k < 9; k++) maxP = Math.max(maxP, Math.abs(got[k]! - want[k]!) / diag);
+                // Normals where du × dv is not degenerate (a vanishing derivative at val-2 and
+                // non-manifold corners leaves only rounding noise to normalise).
+                const cross = Math.hypot(want[4]! * want[8]! - want[5]! * want[7]!, want[5]! * want[6]! - want[3]! * want[8]!, want[3]! * want[7]! - want[4]! * want[6]!);
+                const dotN = got[9]! * want[9]! + got[10]! * want[10]! + got[11]! * want[11]!;
+                if (cross > 1e-9 * diag * diag) maxN = Math.max(maxN, 1 - dotN);
+              }
+            }
           }
         }
       }
     }
-    // Faces that are one patch exist wherever the cage has regular quads; some with sharp lines.
+    // Faces that are one patch exist wherever the cage has regular quads; some with sharp lines,
+    // and patch regions of split faces next to every extraordinary vertex of the models.
     if (name.startsWith('models/') && name !== 'models/suzanne_tri.obj') expect(lines, name).toBeGreaterThan(0);
-    if (/catmark_(edgecorner|single_crease|pawn|helmet)\.obj$/.test(name)) expect(sharp, `${name}: one-patch faces with sharp lines`).toBeGreaterThan(0);
+    if (name.startsWith('models/')) expect(deep, `${name}: patch regions of depth 1–2`).toBeGreaterThan(0);
+    if (/catmark_(edgecorner|single_crease|pawn|helmet)\.obj$/.test(name)) expect(sharp, `${name}: one-patch regions with sharp lines`).toBeGreaterThan(0);
     expect(maxP, name).toBeLessThan(1e-11); // derivatives included: relative to the diagonal
     expect(maxN, name).toBeLessThan(1e-10);
   });

@@ -155,7 +155,7 @@ describe.skipIf(skip)('rows of one-patch faces', () => {
     const base = buildTopology(cage).level;
     const descent = compileDescent(plan);
     const mirror = new DescentEvaluator(plan, descent, cage.positions);
-    expect(plan.ptexDepth.some((_, p) => mirror.singlePatch(p) >= 0)).toBe(true);
+    expect(plan.ptexDepth.some((d, p) => d === 0 && mirror.regionPatch(p, 0, 0) >= 0)).toBe(true);
     const box = bounds(cage.positions);
     const camera = frameCamera(box.min, box.max, 320, 240);
     const outputs: Awaited<ReturnType<GpuSubdivision['readTessellation']>>[][] = [];

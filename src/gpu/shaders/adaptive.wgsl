@@ -120,6 +120,13 @@ fn inNonQuad(e: u32) -> bool {
   return plan[plan[H_EDGE_FLAGS] + e] != 0u;
 }
 
+// The stored patch face f is when it is a quad that is one (depth 0; the faces plan table
+// section H_FACE_ORDER puts first), or −1; −1 with a map too (the samples are read, not evaluated).
+fn linePatch(f: u32) -> i32 {
+  let p0 = faceWord(f, 2u);
+  return select(-1, regionPatch(p0, 0u, 0u), faceWord(f, 1u) == 4u && plan[plan[H_PTEX] + 2u * p0] == 0u && ad.displaced == 0u);
+}
+
 @compute @workgroup_size(64)
 fn edgeFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let thread = id.x + id.y * groups.x * 64u;
@@ -135,8 +142,9 @@ fn edgeFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   var behind = false;
   // On a quad that is one stored patch, the edge is a line of it (side k: 0 the row v = 0, 1 the
   // column u = 1, 2 the row v = 1, 3 the column u = 0, run from corner k); elsewhere sample by sample.
-  let pid = select(-1, regionPatch(faceWord(f, 2u), 0u, 0u), faceWord(f, 1u) == 4u && plan[plan[H_PTEX] + 2u * faceWord(f, 2u)] == 0u && ad.displaced == 0u);
+  let pid = linePatch(f);
   let line = u32(pid >= 0);
+  // Reduced once, before the loops (for the other edges too: a loop would run it 5 times).
   patchLineReduce(max(pid, 0), select(0.0, 1.0, k == 1u || k == 2u), k == 1u || k == 3u);
   for (var i = 0u; i < 5u * line; i++) {
     let t = f32(i) / 4.0;
@@ -188,7 +196,7 @@ fn faceFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   let L = R * cullSlopes();
   // A quad that is one stored patch samples its grid by rows of the patch, the others sample by
   // sample (two loops, each empty for the other kind: see tessellate.wgsl's writeInteriorPoints).
-  let pid = select(-1, regionPatch(p0, 0u, 0u), n == 4u && plan[plan[H_PTEX] + 2u * p0] == 0u && ad.displaced == 0u);
+  let pid = linePatch(f);
   let line = u32(pid >= 0);
   for (var c = 0u; c < domains; c++) {
     // The grid's samples, then their tests.

@@ -138,10 +138,11 @@ fn patchSum(cu: Curve, cv: Curve, scale: f32) -> Sample {
   return out;
 }
 
-// ---- Lines of a stored patch (DescentEvaluator.patchLine): patchSum in tensor form for samples
-// on one line of the patch, a row (v fixed) or a column (u fixed). Reduced once across the line,
-// the 4×4 points become 4 points of the curve along it and 4 of its cross derivative; each sample
-// on the line is then a 4-term sum (12 multiply-adds and no loads instead of 16 point loads and 48). ----
+// ---- Lines of a stored patch (DescentEvaluator.patchLineReduce / patchLineSample): patchSum
+// in tensor form for samples on one line of the patch, a row (v fixed) or a column (u fixed).
+// Reduced once across the line, the 4×4 points become 4 points of the curve along it and 4 of its
+// cross derivative; each sample on the line is then a 4-term sum (12 multiply-adds and no loads
+// instead of 16 point loads and 48). ----
 
 // The reduced line (patchLineReduce): its 4 + 4 points as matrix columns.
 var<private> lineCurve: mat4x3f;

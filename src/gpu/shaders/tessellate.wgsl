@@ -74,8 +74,6 @@ fn finish() {
   drawArgs[3] = 0u;
 }
 
-
-
 // Triangles of cell (i, j) of sub-face c (corner slots a, b, cc, d), at index 2·(c·S² + i + j·S);
 // their region code too unless it is 0xffffffff (writeCellCodes writes it).
 fn writeCell(S: u32, first: u32, c: u32, i: u32, j: u32, a: u32, b: u32, cc: u32, d: u32, code: u32) {
@@ -93,10 +91,7 @@ fn writeCell(S: u32, first: u32, c: u32, i: u32, j: u32, a: u32, b: u32, cc: u32
   }
 }
 
-// One workgroup per face: its points (face-points.wgsl's visitFacePoints: interior points by
-// arithmetic, the grid boundary's through ringSlot), then its triangles: the interior cells
-// take their four slots by arithmetic and only the boundary cells look theirs up. The region code is
-// one value for the whole sub-face when its ptex face is a single patch region (depth 0).
+// One workgroup per face: its points (writeFacePoints), then its triangles (writeFaceCells).
 @compute @workgroup_size(FACE_THREADS)
 fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index) lid: u32, @builtin(num_workgroups) groups: vec3u) {
   let f = wid.x + wid.y * groups.x;
@@ -108,16 +103,8 @@ fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index
   let p0 = faceWord(f, 2u);
   let K = tess.segments;
   let block = faceSection(K) + faceCounts[f].x;
-  let first = faceCounts[f].y;
-  let quad = n == 4u;
-  let S = select(K / 2u, K, quad);
-  let subs = select(n, 1u, quad);
-  let inner = S - 1u;
-  // Slots of sub-face c's interior (i, j) ∈ [1, S−1]² start at interiorBase + c·(S−1)².
-  let interiorBase = select(block + 1u + n * inner, block, quad);
-  let nInner = inner * inner;
   writeFacePoints(f, lid, o, n, p0, K, block);
-  writeFaceCells(f, lid, o, n, kind, p0, K, block, first);
+  writeFaceCells(f, lid, o, n, kind, p0, K, block, faceCounts[f].y);
 }
 
 // The region code of every cell of ptex face `ptex` when it is one (when the ptex face is a
