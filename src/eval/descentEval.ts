@@ -25,6 +25,8 @@ export class DescentEvaluator {
   /** patchLineReduce's result: 4 points along the line (x, y, z each), then 4 of the derivative across it. */
   private readonly line = new Float64Array(24);
   private lineColumn = false;
+  /** Block steps of the ring iteration the last evaluate read (0 outside ring cells): what gridRingSteps bounds. */
+  ringStepsRead = 0;
 
   constructor(
     readonly plan: Plan,
@@ -210,6 +212,7 @@ export class DescentEvaluator {
    */
   evaluate(ptex: number, u: number, v: number, out: Float64Array): boolean {
     const { plan, descent: d } = this;
+    this.ringStepsRead = 0;
     const cells = d.cells;
     const depth = plan.ptexDepth[ptex]!;
     const n = 1 << depth;
@@ -303,6 +306,8 @@ export class DescentEvaluator {
           break;
         }
       }
+      // Blocks 0 … block + 1 read (a patch of the next block), or the last block's limits.
+      this.ringStepsRead = form === Form.Patch ? block + 1 : form === Form.Inner ? w.blocks - 1 : 0;
       if (form === Form.Inner) {
         for (let q = 0; q < 4; q++) ids[q] = this.ringCornerLimit(w, k0, q, 1);
       }

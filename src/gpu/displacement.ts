@@ -119,6 +119,9 @@ export class GpuDisplacement {
     const mav = opts.maxAdaptiveVertices;
     if (mav !== undefined && !(Number.isInteger(mav) && mav >= 1)) throw new CcError('option', `maxAdaptiveVertices must be a positive integer, got ${mav}`);
     this.maxAdaptiveVertices = mav;
+    // The displacement samples both surfaces between grid points: every ring block is read.
+    mesh.requireFullRings();
+    uv.requireFullRings();
     if (uv.plan.ptexDepth.length !== mesh.plan.ptexDepth.length) {
       throw new CcError('option', `the UV plan has ${uv.plan.ptexDepth.length} ptex faces, the mesh's ${mesh.plan.ptexDepth.length}: build it from the same cage (buildUVPlan)`);
     }
@@ -184,6 +187,9 @@ export class GpuDisplacement {
     if (m.mode !== 'uniform') throw new CcError('option', 'GPU displacement of an adaptive tessellation is GpuDisplacement.encodeAdaptive (its factors see the map, its writer leaves the samples to displace), not encode after GpuSubdivision.encodeAdaptive');
     const n = m.numVertices;
     if (m.segments === 0 || n === 0) return;
+    // Rings stepped short before this object existed (GpuSubdivision.requireFullRings) completed.
+    this.mesh.encodeSubdivisionPass(encoder);
+    this.uv.encodeSubdivisionPass(encoder);
     this.ensureCapacity(n);
     this.device.queue.writeBuffer(this.uniform, 0, this.uniformData(m.segments, n));
     const samples = this.samples!;

@@ -185,3 +185,44 @@ export function ringLayout(d: Descent, numBase: number, chunkPoints: number): Ri
   while (threadBegin.length <= chunks) threadBegin.push(d.ringThreads.length);
   return { first, numPoints, threadBegin: Uint32Array.from(threadBegin) };
 }
+
+/** The ring iteration's workgroups (ring.wgsl ringRefine), chunk by chunk. */
+export interface RingWorkgroups {
+  /** Per workgroup (4 words): its sector threads [begin, end) of ringThreads, whole rings only, and the most block steps any of its rings takes. */
+  groups: Uint32Array<ArrayBuffer>;
+  /** Per chunk k, its workgroups: [groupBegin[k], groupBegin[k + 1]). */
+  groupBegin: Uint32Array;
+  /** The most block steps of any ring (blocks − 1). */
+  maxSteps: number;
+}
+
+/**
+ * Rings packed into 64-thread workgroups in thread order, none split between two (its sectors
+ * step together between barriers), none across a chunk's run; a ring of valence over 64 gets
+ * a workgroup of its own, whose threads take its sectors in turn.
+ */
+export function ringWorkgroups(d: Descent, layout: RingLayout, threads = 64): RingWorkgroups {
+  const groups: number[] = [];
+  const groupBegin: number[] = [0];
+  let maxSteps = 0;
+  const T = layout.threadBegin;
+  for (let k = 0; k + 1 < T.length; k++) {
+    let begin = T[k]!;
+    let steps = 0;
+    for (let th = T[k]!; th < T[k + 1]!; ) {
+      const r = d.ringThreads[th]!;
+      const n = d.rings[RING_STRIDE * r]!;
+      if (th > begin && th + n - begin > threads) {
+        groups.push(begin, th, steps, 0);
+        begin = th;
+        steps = 0;
+      }
+      steps = Math.max(steps, d.rings[RING_STRIDE * r + 2]! - 1);
+      maxSteps = Math.max(maxSteps, steps);
+      th += n;
+    }
+    if (T[k + 1]! > begin) groups.push(begin, T[k + 1]!, steps, 0);
+    groupBegin.push(groups.length / 4);
+  }
+  return { groups: Uint32Array.from(groups), groupBegin: Uint32Array.from(groupBegin), maxSteps };
+}

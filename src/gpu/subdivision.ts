@@ -16,14 +16,14 @@
  * that would not fit is never written and the draw is empty (`stats.overflow`).
  */
 import { CcError } from '../mesh/errors.js';
-import { type Descent, RING_STRIDE, compileDescent, regionPatch, ringPointCount } from '../plan/descent.js';
+import { type Descent, RING_STRIDE, compileDescent, gridRingSteps, regionPatch, ringPointCount } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
 import { type TessLayout, tessLayout } from '../tess/uniform.js';
 import type { Tessellation } from '../tess/uniform.js';
 import { ADAPTIVE_DEFAULTS } from '../tess/factors.js';
 import type { Level } from '../topology/level.js';
 import { Allocations } from './allocations.js';
-import { POINT_BYTES, PointBuffers, type PointView, type RingLayout, ringLayout } from './points.js';
+import { POINT_BYTES, PointBuffers, type PointView, type RingLayout, ringLayout, ringWorkgroups } from './points.js';
 import type { SurfaceBuffers } from './render.js';
 import { adaptiveWgsl, evaluateWgsl, facePointsWgsl, ringWgsl, scanWgsl, subdivideWgsl, tessCommonWgsl, tessellateWgsl } from './shaders/generated.js';
 
@@ -42,6 +42,8 @@ export interface GpuSubdivisionOptions {
   faceThreads?: number;
   /** Interior points of one row per work item of the uniform writer (default: rowRunLength(device)). */
   rowRun?: number;
+  /** The ring iteration in one dispatch per chunk or a dispatch per block (default: ringDispatchMode(device)). */
+  ringDispatch?: 'one' | 'per-block';
 }
 
 /**
@@ -63,6 +65,17 @@ export function faceWorkgroupSize(device: GPUDevice): number {
  */
 export function rowRunLength(device: GPUDevice): number {
   return isCpuEmulator(device) ? 1 << 16 : 4;
+}
+
+/**
+ * How the subdivision pass runs the ring iteration (ring.wgsl): 'one' dispatch per chunk, its
+ * workgroups taking whole rings through every block with barriers between (a GPU: dispatches
+ * cost more than the work of a small mesh's rings — unmeasured, no GPU here), or a dispatch
+ * 'per-block' on a CPU emulator, whose barriers switch coroutines (SwiftShader: the one
+ * dispatch took 1.74× the CPU time on Big Guy).
+ */
+export function ringDispatchMode(device: GPUDevice): 'one' | 'per-block' {
+  return isCpuEmulator(device) ? 'per-block' : 'one';
 }
 
 /** WebGPU on the CPU (SwiftShader, llvmpipe, WARP), from `device.adapterInfo` where the browser has it. */
@@ -226,9 +239,23 @@ export class GpuSubdivision {
 
   private readonly subdividePipeline: GPUComputePipeline;
   private readonly waveBindGroups: GPUBindGroup[] = [];
-  /** Ring iteration: one 256-byte uniform slot per dispatch (copy, each step, limits): thread count and step. */
+  /** Ring iteration: one 256-byte uniform slot per dispatch (a chunk's): its workgroups and steps. */
   private readonly ringUniforms: GPUBuffer;
-  private readonly ringDispatches: { pipeline: GPUComputePipeline; bindGroup: GPUBindGroup; threads: number }[] = [];
+  /** Ring iteration: per workgroup, its sector threads and steps (points.ts ringWorkgroups). */
+  private readonly ringGroups: GPUBuffer;
+  /** Ring iteration dispatches: range, block (ring.wgsl RingPass) and workgroups. */
+  private readonly ringDispatches: { pipeline: GPUComputePipeline; bindGroup: GPUBindGroup; begin: number; end: number; step: number; workgroups: number }[] = [];
+  /** How the ring iteration is dispatched (ringDispatchMode). */
+  readonly ringDispatch: 'one' | 'per-block';
+  /** The most block steps of any ring (a full subdivision pass), and the steps the ring uniforms hold now. */
+  private readonly ringMaxSteps: number;
+  private ringStepsSet = -1;
+  /** Steps a uniform grid at K reads (gridRingSteps). */
+  private readonly gridSteps: (K: number) => number;
+  /** Block steps the points hold since the last setCage (ringStepsFor; −1: none yet). */
+  private ringStepsDone = -1;
+  /** Every subdivision pass steps the rings in full (a GpuDisplacement reads this surface between grid points). */
+  private fullRings = false;
   private readonly tessLayoutBG: GPUBindGroupLayout;
   private readonly countPipeline: GPUComputePipeline;
   private readonly finishPipeline: GPUComputePipeline;
@@ -336,28 +363,39 @@ export class GpuSubdivision {
       );
     }
 
-    // Ring iteration (after the waves: a ring's first block may be derived points): copy, steps,
-    // limits, each one dispatch per chunk over that chunk's run of sector threads (a step runs
-    // the threads of rings with more blocks, a prefix: its run in each chunk is contiguous).
-    const ringPasses: { entryPoint: string; chunk: number; begin: number; end: number; step: number }[] = [];
+    // Ring iteration (after the waves: a ring's first block may be derived points), in one
+    // dispatch per chunk with rings or in a dispatch per block (ring.wgsl; ringDispatchMode).
+    this.ringDispatch = opts.ringDispatch ?? ringDispatchMode(device);
+    if (this.ringDispatch !== 'one' && this.ringDispatch !== 'per-block') throw new CcError('option', `ringDispatch must be 'one' or 'per-block', got ${String(this.ringDispatch)}`);
+    const W = ringWorkgroups(d, this.rings);
+    this.ringMaxSteps = W.maxSteps;
+    this.gridSteps = gridRingSteps(plan, d);
+    // Per workgroup of ringRefine: its threads and steps (ringWorkgroups).
+    this.ringGroups = this.createBuffer('ring workgroups', Math.max(16, W.groups.byteLength), STORAGE | DST);
+    device.queue.writeBuffer(this.ringGroups, 0, W.groups);
+    // 'one': per chunk with rings, its workgroups; 'per-block': per chunk, the copy, each step (the
+    // threads of rings with more blocks, a prefix: its run in each chunk is contiguous), the limits.
     const T = this.rings.threadBegin;
-    const inChunks = (entryPoint: string, threads: number, step: number) => {
-      for (let c = 0; c < this.points.chunks; c++) {
-        const end = Math.min(T[c + 1]!, threads);
-        if (end > T[c]!) ringPasses.push({ entryPoint, chunk: c, begin: T[c]!, end, step });
+    const passes: { entryPoint: string; chunk: number; begin: number; end: number; step: number }[] = [];
+    for (let c = 0; c < this.points.chunks; c++) {
+      if (this.ringDispatch === 'one') {
+        if (W.groupBegin[c + 1]! > W.groupBegin[c]!) passes.push({ entryPoint: 'ringRefine', chunk: c, begin: W.groupBegin[c]!, end: W.groupBegin[c + 1]!, step: 0 });
+        continue;
       }
-    };
-    inChunks('ringCopy', d.ringThreads.length, 0);
-    d.ringStepThreads.forEach((threads, step) => inChunks('ringStep', threads, step));
-    inChunks('ringLimits', d.ringThreads.length, 0);
-    this.ringUniforms = this.createBuffer('ring uniforms', 256 * Math.max(1, ringPasses.length), GPUBufferUsage.UNIFORM | DST);
-    const ringData = new Uint32Array(64 * Math.max(1, ringPasses.length));
-    ringPasses.forEach((p, k) => ringData.set([p.begin, p.end, p.step, 0], 64 * k));
-    device.queue.writeBuffer(this.ringUniforms, 0, ringData);
-    // One module per chunk with rings: its ringPointAt reaches that chunk's binding only.
-    const ringPipelines = new Map<string, GPUComputePipeline>();
+      const inChunk = (entryPoint: string, threads: number, step: number) => {
+        const end = Math.min(T[c + 1]!, threads);
+        if (end > T[c]!) passes.push({ entryPoint, chunk: c, begin: T[c]!, end, step });
+      };
+      inChunk('ringCopyPass', d.ringThreads.length, 0);
+      d.ringStepThreads.forEach((threads, step) => inChunk('ringStepPass', threads, step));
+      inChunk('ringLimitsPass', d.ringThreads.length, 0);
+    }
+    // One 256-byte uniform slot per dispatch: its range, block and the pass's steps (setRingSteps).
+    this.ringUniforms = this.createBuffer('ring uniforms', 256 * Math.max(1, passes.length), GPUBufferUsage.UNIFORM | DST);
+    // One module per chunk with rings: it reads the ring sources anywhere (pointAt) and its chunk's rings directly (ringPointAt).
     const ringModules = new Map<number, GPUShaderModule>();
-    ringPasses.forEach((p, k) => {
+    const ringPipelines = new Map<string, GPUComputePipeline>();
+    passes.forEach((p, k) => {
       const view: PointView = { ...stencilView, ringChunk: p.chunk };
       let module = ringModules.get(p.chunk);
       if (!module) {
@@ -370,17 +408,20 @@ export class GpuSubdivision {
         pipeline = device.createComputePipeline({ label: `ccsubdiv ${p.entryPoint}`, layout: 'auto', compute: { module, entryPoint: p.entryPoint } });
         ringPipelines.set(key, pipeline);
       }
-      // ringCopy reads its sources (the stencils' points); the others their own chunk only.
+      // The copy reads its sources (the stencils' points, any chunk); the steps and limits their own chunk only.
+      const copies = p.entryPoint !== 'ringStepPass' && p.entryPoint !== 'ringLimitsPass';
       const bindGroup = device.createBindGroup({
         layout: pipeline.getBindGroupLayout(0),
         entries: [
           { binding: 0, resource: { buffer: this.ringUniforms, offset: 256 * k, size: 16 } },
           { binding: 1, resource: { buffer: this.planTable } },
-          ...this.points.entries(2, view, p.entryPoint === 'ringCopy' ? undefined : [p.chunk]),
+          ...this.points.entries(2, view, copies ? undefined : [p.chunk]),
+          ...(p.entryPoint === 'ringRefine' ? [{ binding: 3, resource: { buffer: this.ringGroups } }] : []),
         ],
       });
-      this.ringDispatches.push({ pipeline, bindGroup, threads: p.end - p.begin });
+      this.ringDispatches.push({ pipeline, bindGroup, begin: p.begin, end: p.end, step: p.step, workgroups: p.entryPoint === 'ringRefine' ? p.end - p.begin : Math.ceil((p.end - p.begin) / WORKGROUP) });
     });
+    this.setRingSteps(this.ringMaxSteps);
 
     // Tessellation pass: one explicit layout shared by its three entry points.
     const nF = base.numFaces;
@@ -470,6 +511,7 @@ export class GpuSubdivision {
     }
     this.points.write(this.device.queue, 0, s);
     this.cageDirty = true;
+    this.ringStepsDone = -1;
   }
 
   /** Output vertices and triangles of uniform tessellation with K segments (closed form of the layout). */
@@ -506,10 +548,7 @@ export class GpuSubdivision {
       throw new CcError('option', `segments must be even for a cage with triangles or n-gons (each of their ptex faces gets K/2), got ${K0}`);
     }
     const K = settings.noDegrade ? K0 : this.fittingSegments(K0);
-    if (this.cageDirty) {
-      this.encodeSubdivision(encoder, settings.timestampWrites?.subdivision);
-      this.cageDirty = false;
-    }
+    this.ensureSubdivided(encoder, this.fullRings ? this.ringMaxSteps : this.ringStepsFor(Math.max(1, K)), settings.timestampWrites?.subdivision);
     if (K === 0) {
       this.device.queue.writeBuffer(this.buffers.drawArgs, 0, Uint32Array.of(0, 1, 0, 0));
       this.lastEncoded = { segments: 0, vertices: 0, triangles: 0, degraded: true };
@@ -605,9 +644,42 @@ export class GpuSubdivision {
   /** Records the subdivision pass alone, when the cage changed since the last encode (a UV cage's GpuSubdivision whose points a displacement reads). */
   encodeSubdivisionPass(encoder: GPUCommandEncoder, timestampWrites?: GPUComputePassTimestampWrites): void {
     this.checkDevice();
-    if (!this.cageDirty) return;
-    this.encodeSubdivision(encoder, timestampWrites);
+    this.ensureSubdivided(encoder, this.ringMaxSteps, timestampWrites);
+  }
+
+  /**
+   * Block steps of the ring iteration that a uniform tessellation at K reads (gridRingSteps in
+   * plan/descent.ts): the subdivision pass of such a frame steps the rings no further; an
+   * adaptive frame, a displacement or readPoints has them stepped in full.
+   */
+  ringStepsFor(K: number): number {
+    return Math.min(this.ringMaxSteps, this.gridSteps(K));
+  }
+
+  /**
+   * From now on every subdivision pass steps the rings in full: for a reader of the surface
+   * between the grid points of a uniform tessellation (GpuDisplacement's offset samples), for
+   * which ringStepsFor's shortcut does not hold.
+   */
+  requireFullRings(): void {
+    this.fullRings = true;
+  }
+
+  /** The subdivision pass, when the cage changed or the points hold fewer ring steps than `steps`. */
+  private ensureSubdivided(encoder: GPUCommandEncoder, steps: number, timestampWrites?: GPUComputePassTimestampWrites): void {
+    if (!this.cageDirty && this.ringStepsDone >= steps) return;
+    this.encodeSubdivision(encoder, steps, timestampWrites);
     this.cageDirty = false;
+    this.ringStepsDone = steps;
+  }
+
+  /** The ring uniforms' step count (written only when it changes). */
+  private setRingSteps(steps: number): void {
+    if (steps === this.ringStepsSet || this.ringDispatches.length === 0) return;
+    const data = new Uint32Array(64 * this.ringDispatches.length);
+    this.ringDispatches.forEach((r, k) => data.set([r.begin, r.end, r.step, steps], 64 * k));
+    this.device.queue.writeBuffer(this.ringUniforms, 0, data);
+    this.ringStepsSet = steps;
   }
 
   /** The factor pipelines' bind group for this factor surface (made again only when it changes). */
@@ -716,6 +788,12 @@ export class GpuSubdivision {
 
   /** The points after the cage (plan points, derived points, ring points; x, y, z each) after the subdivision pass. */
   async readPoints(): Promise<Float32Array> {
+    if (!this.cageDirty && this.ringStepsDone >= 0 && this.ringStepsDone < this.ringMaxSteps) {
+      // The last pass stopped short of the rings' last blocks (ringStepsFor): complete them.
+      const encoder = this.device.createCommandEncoder();
+      this.ensureSubdivided(encoder, this.ringMaxSteps);
+      this.device.queue.submit([encoder.finish()]);
+    }
     const chunks = await Promise.all(this.points.buffers.map((b, k) => this.read(b, this.points.chunkBytes(k))));
     const raw = new Float32Array(4 * this.points.numPoints);
     chunks.forEach((c, k) => raw.set(new Float32Array(c), 4 * k * this.points.chunkPoints));
@@ -775,7 +853,7 @@ export class GpuSubdivision {
   }
 
   private allBuffers(): GPUBuffer[] {
-    const out = [...this.points.buffers, this.rowOffsets, this.rowSources, this.rowWeights, this.planTable, this.waveUniforms, this.ringUniforms, this.tessUniform, this.faceCounts];
+    const out = [...this.points.buffers, this.rowOffsets, this.rowSources, this.rowWeights, this.planTable, this.waveUniforms, this.ringUniforms, this.ringGroups, this.tessUniform, this.faceCounts];
     for (const chain of [this.faceScan, this.adaptive?.scan]) {
       for (const l of chain?.levels ?? []) out.push(l.sums, l.uniform);
     }
@@ -784,7 +862,8 @@ export class GpuSubdivision {
     return out;
   }
 
-  private encodeSubdivision(encoder: GPUCommandEncoder, timestampWrites?: GPUComputePassTimestampWrites): void {
+  private encodeSubdivision(encoder: GPUCommandEncoder, steps: number, timestampWrites?: GPUComputePassTimestampWrites): void {
+    this.setRingSteps(steps);
     const pass = encoder.beginComputePass(passDescriptor('ccsubdiv subdivision', timestampWrites));
     pass.setPipeline(this.subdividePipeline);
     this.waveRanges.forEach((r, w) => {
@@ -794,10 +873,11 @@ export class GpuSubdivision {
       pass.dispatchWorkgroups(x, y);
     });
     for (const r of this.ringDispatches) {
+      // 'per-block': the blocks past the pass's steps are not read this frame.
+      if (r.pipeline.label === 'ccsubdiv ringStepPass' && r.step >= steps) continue;
       pass.setPipeline(r.pipeline);
       pass.setBindGroup(0, r.bindGroup);
-      const [x, y] = grid(Math.ceil(r.threads / WORKGROUP));
-      pass.dispatchWorkgroups(x, y);
+      pass.dispatchWorkgroups(...grid(r.workgroups));
     }
     pass.end();
   }

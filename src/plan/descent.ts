@@ -135,6 +135,79 @@ export function regionPatch(plan: Plan, d: Descent, ptex: number, x: number, y: 
 }
 
 /**
+ * Block steps of the ring iteration that a uniform grid of K segments per face side reads (the
+ * ring walk of evaluatePtex / DescentEvaluator.evaluate), as a function of K: a coarse grid
+ * stops far from every EV, and the subdivision pass then steps the rings no deeper (Imrod at
+ * K = 6: 2 of 7). Ptex face p's samples are (i, j)/S, S = K >> ptexRootLevel[p] (a sub-face of
+ * a triangle or n-gon gets K/2).
+ *
+ * For each ring cell (depth dc in its ptex face, position (cx, cy) there, EV at cell corner
+ * k0): the nearest grid sample it holds that is not on the EV, at Chebyshev distance d (in
+ * cell units) from it. The walk doubles d per block and leaves at the first block b with
+ * 2^b·d past ½, reading block b + 1; at ½ exactly it may stay (the side depends on the corner),
+ * and float32's rounding of i/S is allowed for by a margin that grows with the depth. So the
+ * cell needs b + 1 steps, or all of its ring's (blocks − 1) if the walk would reach the last
+ * block first. The test "coarse grids step the rings no deeper than they read" runs each K
+ * with these steps (same bytes as the full pass) and with one fewer (different bytes).
+ */
+export function gridRingSteps(plan: Plan, d: Descent): (K: number) => number {
+  // The ring cells: ptex root level, depth, EV position at that depth (units 2^−depth) and the
+  // cell's columns/rows, and the ring's most steps.
+  const cells: number[] = [];
+  const visit = (c: number, p: number, depth: number, cx: number, cy: number) => {
+    if (c < 0) return;
+    const kind = d.cells[c];
+    if (kind === CellKind.Split) {
+      for (let q = 0; q < 4; q++) visit(d.cells[c + 1 + q]!, p, depth + 1, 2 * cx + (q & 1), 2 * cy + (q >> 1));
+    } else if (kind === CellKind.Ring) {
+      const k0 = d.cells[c + 3]!;
+      const steps = d.rings[RING_STRIDE * d.cells[c + 1]! + 2]! - 1;
+      cells.push(plan.ptexRootLevel[p]!, depth, cx, cy, k0 === 1 || k0 === 2 ? 1 : 0, k0 >= 2 ? 1 : 0, steps);
+    }
+  };
+  for (let p = 0; p < plan.ptexDepth.length; p++) {
+    const n = 1 << plan.ptexDepth[p]!;
+    for (let y = 0; y < n; y++) for (let x = 0; x < n; x++) visit(d.regionCell[plan.ptexRegionOffset[p]! + y * n + x]!, p, plan.ptexDepth[p]!, x, y);
+  }
+  // The two smallest distances (numerators over S, cell units) from edge e·2^−depth of the
+  // grid columns the cell [c, c + 1)·2^−depth holds (u = 1 with the last cell): none → [].
+  const nearest = (S: number, depth: number, c: number, atFar: number): number[] => {
+    const n = 2 ** depth;
+    const first = Math.ceil((c * S) / n);
+    let last = Math.ceil(((c + 1) * S) / n) - 1;
+    if (c === n - 1) last = S;
+    if (last < first) return [];
+    const e = c + atFar;
+    const dist = (i: number) => Math.abs(i * n - e * S);
+    const ends = atFar ? [last, last - 1] : [first, first + 1];
+    return ends.filter((i) => i >= first && i <= last).map(dist);
+  };
+  const memo = new Map<number, number>();
+  return (K: number) => {
+    let most = memo.get(K);
+    if (most !== undefined) return most;
+    most = 0;
+    for (let k = 0; k < cells.length; k += 7) {
+      const [root, depth, cx, cy, ex, ey, steps] = cells.slice(k, k + 7) as [number, number, number, number, number, number, number];
+      if (most >= steps) continue;
+      const S = K >> root;
+      const a = nearest(S, depth, cx, ex);
+      const b = nearest(S, depth, cy, ey);
+      if (a.length === 0 || b.length === 0) continue;
+      // The nearest sample not on the EV (max of the two offsets; on the EV's row or column the next one).
+      const dN = a[0]! > 0 || b[0]! > 0 ? Math.max(a[0]!, b[0]!) : Math.min(a[1] ?? Infinity, b[1] ?? Infinity);
+      if (!Number.isFinite(dN)) continue;
+      // First block b at which 2^b·d exceeds ½ by more than float32's error there (2^(depth + b)·2^−22).
+      let blk = 0;
+      while (blk < steps && ((2 ** (blk + 1)) * dN - S) / (2 * S) <= 2 ** (depth + blk - 22)) blk++;
+      most = Math.max(most, Math.min(steps, blk + 1));
+    }
+    memo.set(K, most);
+    return most;
+  };
+}
+
+/**
  * Most derived points one local mesh may add: a valence-n ring needs about 100·n over the
  * eight levels, so this covers rings past valence 300; past it, memory and compile time would
  * grow with the square of the fan (each level's neighbourhood holds the whole fan).

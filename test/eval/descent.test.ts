@@ -11,7 +11,7 @@ import { LimitEvaluator } from '../../src/eval/limit.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import type { Cage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
-import { CellKind, compileDescent } from '../../src/plan/descent.js';
+import { CellKind, compileDescent, gridRingSteps } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { bboxDiagonal } from '../helpers.js';
 
@@ -224,5 +224,40 @@ describe('patch lines = the descent walk', () => {
     if (/catmark_(edgecorner|single_crease|pawn|helmet)\.obj$/.test(name)) expect(sharp, `${name}: one-patch regions with sharp lines`).toBeGreaterThan(0);
     expect(maxP, name).toBeLessThan(1e-11); // derivatives included: relative to the diagonal
     expect(maxN, name).toBeLessThan(1e-10);
+  });
+});
+
+describe('ring steps a uniform grid reads', () => {
+  // Every sample of every ptex face at float32's (i/S) — the GPU's arithmetic: the walk's
+  // halvings are exact — against gridRingSteps, which the subdivision pass of such a frame runs.
+  const named = files.filter((f) => f.includes('/opensubdiv/') && !f.includes('quadpole360')).map((f) => [f.split('/').slice(-2).join('/'), f] as const);
+  test.each(named)('%s: gridRingSteps(K) is the most any sample reads (or one more)', (name, file) => {
+    const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
+    const plan = buildPlan(cage);
+    const descent = compileDescent(plan);
+    const mirror = new DescentEvaluator(plan, descent, cage.positions);
+    const steps = gridRingSteps(plan, descent);
+    const out = new Float64Array(12);
+    const nonQuads = plan.ptexRootLevel.some((r) => r > 0);
+    const Ks = [1, 2, 3, 4, 5, 6, 7, 8, 9, 16, 17].filter((k) => !nonQuads || k % 2 === 0);
+    let exact = 0;
+    for (const K of Ks) {
+      let most = 0;
+      for (let p = 0; p < plan.ptexDepth.length; p++) {
+        const S = K >> plan.ptexRootLevel[p]!;
+        for (let j = 0; j <= S; j++) {
+          for (let i = 0; i <= S; i++) {
+            mirror.evaluate(p, Math.fround(i / S), Math.fround(j / S), out);
+            most = Math.max(most, mirror.ringStepsRead);
+          }
+        }
+      }
+      // Never fewer (a sample would read a block the pass left unstepped); one more where the
+      // nearest sample takes a split cell's corner short cut before it reaches the ring cell.
+      expect(steps(K), `${name} K = ${K}`).toBeGreaterThanOrEqual(most);
+      expect(steps(K), `${name} K = ${K}`).toBeLessThanOrEqual(most + 1);
+      if (steps(K) === most) exact++;
+    }
+    expect(exact, name).toBeGreaterThan(Ks.length / 2);
   });
 });

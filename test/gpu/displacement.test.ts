@@ -36,13 +36,15 @@ beforeAll(async () => {
 afterAll(() => device?.destroy());
 
 describe.skipIf(NO_GPU)('GPU displacement = DisplacedEvaluator', () => {
-  // The last: both cages' points over two storage bindings each (src/gpu/points.ts).
-  const cases: [string, number, boolean, number, boolean][] = [
-    ['catmark_cube.obj', 6, false, 0.5, false],
-    ['catmark_cube.obj', 4, true, 0, false],
-    ['catmark_cube.obj', 4, false, 0.5, true],
+  // The third: both cages' points over two storage bindings each (src/gpu/points.ts). The
+  // second: the GpuDisplacement made after both cages' encodes, which stepped their rings only
+  // as deep as their own grid reads (GpuSubdivision.ringStepsFor): its encode completes them.
+  const cases: [string, number, boolean, number, boolean, boolean][] = [
+    ['catmark_cube.obj', 6, false, 0.5, false, false],
+    ['catmark_cube.obj', 4, true, 0, false, true],
+    ['catmark_cube.obj', 4, false, 0.5, true, false],
   ];
-  test.each(cases)('%s, K = %d, vector %s, mid %d, points split %s', async (name, K, vector, mid, split) => {
+  test.each(cases)('%s, K = %d, vector %s, mid %d, points split %s, made after the encodes %s', async (name, K, vector, mid, split, late) => {
     const file = join(shapes, name);
     const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
     const plan = buildPlan(cage);
@@ -64,7 +66,8 @@ describe.skipIf(NO_GPU)('GPU displacement = DisplacedEvaluator', () => {
       if (split) expect(g.pointBindings).toBeGreaterThanOrEqual(2);
       else expect(g.pointBindings).toBe(1);
     }
-    const disp = new GpuDisplacement(device, mesh, uvGpu, map, { scale, vector, mid });
+    const make = () => new GpuDisplacement(device, mesh, uvGpu, map, { scale, vector, mid });
+    let disp = late ? undefined : make();
     try {
       const t = await expectNoGpuErrors(device, async () => {
         mesh.setCage(cage.positions);
@@ -72,6 +75,7 @@ describe.skipIf(NO_GPU)('GPU displacement = DisplacedEvaluator', () => {
         const enc = device.createCommandEncoder();
         mesh.encode(enc, { segments: K });
         uvGpu.encode(enc, { segments: K });
+        disp ??= make();
         disp.encode(enc);
         device.queue.submit([enc.finish()]);
         return mesh.readTessellation();
@@ -106,7 +110,7 @@ describe.skipIf(NO_GPU)('GPU displacement = DisplacedEvaluator', () => {
       expect(nerr).toBeLessThan(0.05);
       expect(cornerErr).toBeLessThan(0.1);
     } finally {
-      disp.destroy();
+      disp?.destroy();
       mesh.destroy();
       uvGpu.destroy();
     }

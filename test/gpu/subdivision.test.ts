@@ -188,7 +188,7 @@ describe.skipIf(skip)('rows of one-patch faces', () => {
 });
 
 describe.skipIf(skip)('the point buffer over several storage bindings', () => {
-  test('points split into 3–4 chunks (rings kept whole; on the creased cube a boundary inside the derived points) give the same points and output, uniform and adaptive', async () => {
+  test('points split into 3–4 chunks (rings kept whole; on the creased cube a boundary inside the derived points) give the same points and output, uniform and adaptive, the rings in a dispatch per block or in one', async () => {
     for (const name of ['pyramid', 'catmark_cube_creases1.obj']) {
       const cage = name.endsWith('.obj') ? shared(name) : BUILTIN_CAGES[name]!();
       const plan = buildPlan(cage);
@@ -198,9 +198,13 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
       const box = bounds(cage.positions);
       const camera = frameCamera(box.min, box.max, 320, 240);
       const results: { points: Float32Array; uniform: Awaited<ReturnType<GpuSubdivision['readTessellation']>>; adaptive: Awaited<ReturnType<GpuSubdivision['readTessellation']>> }[] = [];
-      // One binding; then a third of the points per binding (plus one, so that no chunk ends at a section's end).
-      for (const maxPointsPerBinding of [undefined, Math.ceil(total / 3) + 1]) {
-        const gpu = new GpuSubdivision(device, plan, base, { descent, maxPointsPerBinding });
+      // One binding; then a third of the points per binding (plus one, so that no chunk ends at a
+      // section's end), the rings in a dispatch per block (SwiftShader's default) and in one.
+      const configs = [{}, { maxPointsPerBinding: Math.ceil(total / 3) + 1 }, { maxPointsPerBinding: Math.ceil(total / 3) + 1, ringDispatch: 'one' as const }];
+      for (const config of configs) {
+        const { maxPointsPerBinding } = config as { maxPointsPerBinding?: number };
+        const gpu = new GpuSubdivision(device, plan, base, { descent, ...config });
+        expect(gpu.ringDispatch).toBe((config as { ringDispatch?: string }).ringDispatch ?? 'per-block');
         try {
           gpu.setCage(cage.positions);
           await run(gpu, 6);
@@ -219,20 +223,22 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
           gpu.destroy();
         }
       }
-      const [one, split] = results as [(typeof results)[0], (typeof results)[0]];
+      const [one, ...others] = results as [(typeof results)[0], ...typeof results];
       expect(one.points.length).toBe(3 * (total - plan.numBaseVertices));
-      expect(split.points).toEqual(one.points);
-      for (const mode of ['uniform', 'adaptive'] as const) {
-        expect(one[mode].triangles.length, `${name} ${mode}`).toBeGreaterThan(0);
-        expect(split[mode].triangles).toEqual(one[mode].triangles);
-        expect(split[mode].positions).toEqual(one[mode].positions);
-        expect(split[mode].normals).toEqual(one[mode].normals);
+      for (const split of others) {
+        expect(split.points).toEqual(one.points);
+        for (const mode of ['uniform', 'adaptive'] as const) {
+          expect(one[mode].triangles.length, `${name} ${mode}`).toBeGreaterThan(0);
+          expect(split[mode].triangles).toEqual(one[mode].triangles);
+          expect(split[mode].positions).toEqual(one[mode].positions);
+          expect(split[mode].normals).toEqual(one[mode].normals);
+        }
       }
       // The split is real: rings in several chunks, and on the creased cube the first boundary among the derived points.
       expect(descent.numRingPoints, name).toBeGreaterThan(Math.ceil(total / 3) + 1);
       if (name.endsWith('.obj')) expect(plan.numBaseVertices + descent.numPlanPoints < Math.ceil(total / 3) + 1 && Math.ceil(total / 3) + 1 < plan.numBaseVertices + descent.ringPointBase).toBe(true);
     }
-  }, 180_000);
+  }, 240_000);
 
   test('more chunks than the device has storage bindings for, or a ring larger than one, is a clear gpu error', () => {
     const cage = BUILTIN_CAGES.pyramid!(); // 2263 points, rings of 274
@@ -241,6 +247,99 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
     expect(device.limits.maxStorageBuffersPerShaderStage).toBeLessThan(7 + 2263 / 300);
     expect(() => new GpuSubdivision(device, plan, base, { maxPointsPerBinding: 300 })).toThrow(/points buffer needs \d+ bytes, \d+ storage bindings of at most 4800 bytes: .* more than this device allows per shader stage/);
     expect(() => new GpuSubdivision(device, plan, base, { maxPointsPerBinding: 100 })).toThrow(/a ring of valence 3 needs 274 points, more than one storage binding of this device holds \(100\)/);
+  });
+});
+
+describe.skipIf(skip)('ring steps a frame needs', () => {
+  test('coarse grids step the rings no deeper than they read: each K around the powers of two gives the bytes of the full pass, and one step fewer does not (each run on a fresh buffer, whose unstepped blocks are zeros)', async () => {
+    // The cube's rings are cage vertices (regions of quads); the pyramid's also the centres of
+    // triangles (sub-faces, S = K/2); the creased cube's also rings deep in local meshes.
+    const cases = [['cube', [1, 2, 3, 4, 5, 7, 8, 9, 16, 17]], ['pyramid', [2, 4, 6, 8, 10, 16, 18]], ['creased-cube', [3, 4, 6, 9]]] as const;
+    for (const [name, Ks] of cases) {
+      const cage = BUILTIN_CAGES[name]!();
+      const plan = buildPlan(cage);
+      const base = buildTopology(cage).level;
+      const descent = compileDescent(plan);
+      const full = new GpuSubdivision(device, plan, base, { descent });
+      full.requireFullRings();
+      full.setCage(cage.positions);
+      const fullSteps = descent.ringStepThreads.length;
+      let short = 0;
+      let stepped = 0;
+      let tight = 0;
+      const fresh = async (K: number, fewer: number) => {
+        const gpu = new GpuSubdivision(device, plan, base, { descent });
+        try {
+          const steps = gpu.ringStepsFor(K);
+          // A test hook: this object's frames step `fewer` less than they need.
+          Object.assign(gpu, { ringStepsFor: () => steps - fewer });
+          gpu.setCage(cage.positions);
+          await run(gpu, K);
+          return { steps, out: await gpu.readTessellation() };
+        } finally {
+          gpu.destroy();
+        }
+      };
+      try {
+        for (const K of Ks) {
+          await run(full, K);
+          const want = await full.readTessellation();
+          const { steps, out: got } = await fresh(K, 0);
+          expect(got.triangles, `${name} K = ${K}`).toEqual(want.triangles);
+          expect(got.positions, `${name} K = ${K} (${steps} steps)`).toEqual(want.positions);
+          expect(got.normals, `${name} K = ${K}`).toEqual(want.normals);
+          if (steps < fullSteps) short++;
+          if (steps > 0) {
+            stepped++;
+            const less = (await fresh(K, 1)).out;
+            if (less.positions.some((x, i) => x !== want.positions[i])) tight++;
+          }
+        }
+      } finally {
+        full.destroy();
+      }
+      // The saving is real (coarse grids step less than the full pass), and the steps are no more than needed.
+      expect(short, name).toBeGreaterThan(Ks.length / 2);
+      expect(stepped, name).toBeGreaterThan(Ks.length / 2);
+      expect(tight, name).toBe(stepped);
+    }
+  }, 240_000);
+
+  test('points read after a short pass, and an adaptive frame after a uniform one, get every block (the pass runs again in full)', async () => {
+    const cage = BUILTIN_CAGES.cube!();
+    const plan = buildPlan(cage);
+    const base = buildTopology(cage).level;
+    const descent = compileDescent(plan);
+    const mirror = new DescentEvaluator(plan, descent, cage.positions);
+    const box = bounds(cage.positions);
+    const camera = frameCamera(box.min, box.max, 320, 240);
+    const adaptive = async (gpu: GpuSubdivision) => {
+      const enc = device.createCommandEncoder();
+      gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, 320, 240), eye: camera.eye, width: 320, height: 240, errorPx: 0.5 });
+      device.queue.submit([enc.finish()]);
+      return gpu.readTessellation();
+    };
+    const fresh = () => {
+      const gpu = new GpuSubdivision(device, plan, base, { descent });
+      gpu.setCage(cage.positions);
+      return gpu;
+    };
+    const [a, b, c] = [fresh(), fresh(), fresh()];
+    try {
+      await run(a, 2);
+      const pts = await a.readPoints();
+      let maxQ = 0;
+      for (let i = 0; i < pts.length; i++) maxQ = Math.max(maxQ, Math.abs(pts[i]! - mirror.points[i]!));
+      expect(maxQ).toBeLessThan(1e-5);
+      await run(b, 2);
+      const after = await adaptive(b);
+      const alone = await adaptive(c);
+      expect(alone.triangles.length).toBeGreaterThan(0);
+      expect(after.triangles).toEqual(alone.triangles);
+      expect(after.positions).toEqual(alone.positions);
+    } finally {
+      for (const g of [a, b, c]) g.destroy();
+    }
   });
 });
 

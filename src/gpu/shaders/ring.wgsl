@@ -1,16 +1,28 @@
 // The ring iteration of the subdivision pass (mirror: DescentEvaluator.ringCopy, ringStep and
 // ringLimits in src/eval/descentEval.ts): smooth irregular rings (plan/sectorRing.ts) refined
-// in closed form, one thread per sector, the sectors of many rings packed into each 64-thread
-// workgroup (a ring of valence > 64 simply spans workgroups: threads share nothing but the
-// previous block). Included after evaluate.wgsl (header constants, ringPointId, point).
+// in closed form, a sector per thread: block 0 copied from the ring's sources, each block
+// stepped to the next, then the limit points the ring cells read. Two ways to run it
+// (GpuSubdivision's ringDispatch):
+// - 'one' (a GPU): ringRefine, one dispatch per chunk. Each workgroup takes whole rings
+//   (GpuSubdivision's ringGroups: none spans two) through every step, a storage barrier
+//   between blocks (a sector's step reads its neighbours' previous block). One dispatch instead
+//   of one per block: on a GPU each costs microseconds of launch and drain, more than a small
+//   mesh's whole iteration.
+// - 'per-block' (a CPU emulator): ringCopyPass, ringStepPass per block, ringLimitsPass, a
+//   sector thread each. SwiftShader runs a workgroup's invocations as coroutines that switch at
+//   every barrier: the one dispatch was 1.7× slower there (Big Guy), so it keeps a dispatch per
+//   block, whose threads are those with that block to step (a prefix: rings with more blocks first).
+// Included after evaluate.wgsl (header constants, ringPointId, point).
 
 struct RingPass {
-  // Sector threads [begin, end) this dispatch covers (one chunk's: src/gpu/points.ts
-  // ringLayout), and the step.
+  // 'one': this chunk's workgroups, entries [begin, end) of ringGroups; 'per-block': the
+  // sector threads [begin, end) of this dispatch, and `step` its block.
   begin: u32,
   end: u32,
   step: u32,
-  pad: u32,
+  // Blocks stepped this pass: every ring's all (blocks − 1), or fewer where the frame reads no
+  // deeper (GpuSubdivision.ringStepsFor: a coarse uniform grid stops far from every EV).
+  steps: u32,
 };
 
 @group(0) @binding(0) var<uniform> pass_: RingPass;
@@ -18,6 +30,10 @@ struct RingPass {
 // Binding 2: the points, read_write (src/gpu/points.ts declares them, pointAt and, for the
 // chunk of this module's rings, ringPointAt / setRingPointAt: a ring's points are all in one
 // chunk, and each chunk's rings run in their own dispatch, so ring points need no chunk choice).
+// Per workgroup of ringRefine: its sector threads [x, y) of the plan's ring threads (whole
+// rings), and z, the most blocks any of its rings steps (rings are in order of blocks, so a
+// group's are alike).
+@group(0) @binding(3) var<storage, read> ringGroups: array<vec4u>;
 
 // Ring point p (a plan point id, like evaluate.wgsl's point): read and written.
 fn ringPoint(p: i32) -> vec3f {
@@ -28,15 +44,8 @@ fn storePoint(p: i32, v: vec3f) {
   setRingPointAt(u32(p) + plan[H_NUM_BASE], vec4f(v, 1.0));
 }
 
-fn threadIndex(id: vec3u, groups: vec3u) -> u32 {
-  return id.x + id.y * groups.x * 64u;
-}
-
-// Block 0 of a sector: its six points (and the EV, sector 0) from the ring's sources.
-@compute @workgroup_size(64)
-fn ringCopy(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
-  let th = pass_.begin + threadIndex(id, groups);
-  if (th >= pass_.end) { return; }
+// Block 0 of sector thread th: its six points (and the EV, sector 0) from the ring's sources.
+fn ringCopy(th: u32) {
   let r = plan[plan[H_RING_THREADS] + th];
   let w = ringView(r, th - ringWord(r, 5u));
   let src = plan[H_RING_SOURCES] + ringWord(r, 3u) + 1u + 6u * w.i;
@@ -49,15 +58,12 @@ fn ringCopy(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) g
   storePoint(ringAt(w, 0u, 2, 2), point(i32(plan[src + 5u])));
 }
 
-// One Catmull-Clark step of a sector: block `step` → its 12 points (and the EV) of block step + 1.
-@compute @workgroup_size(64)
-fn ringStep(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
-  let th = pass_.begin + threadIndex(id, groups);
-  if (th >= pass_.end) { return; }
+// One Catmull-Clark step of sector thread th: block b → its 12 points (and the EV) of block b + 1.
+fn ringStep(th: u32, b: u32) {
   let r = plan[plan[H_RING_THREADS] + th];
   let w = ringView(r, th - ringWord(r, 5u));
+  if (b + 1u >= w.blocks) { return; }
   let n = w.n;
-  let b = pass_.step;
   let p00 = ringPoint(ringAt(w, b, 0, 0));
   let p10 = ringPoint(ringAt(w, b, 1, 0));
   let p20 = ringPoint(ringAt(w, b, 2, 0));
@@ -113,18 +119,17 @@ fn regularLimit(w: RingView, block: u32, a: i32, b: i32) -> vec3f {
   return (16.0 * ringPoint(ringAt(w, block, a, b)) + 4.0 * edges + diagonals) / 36.0;
 }
 
-// Limit points the ring cells read, one thread per sector (DescentEvaluator.ringLimits): its
+// Limit points the ring cells read, for sector thread th (DescentEvaluator.ringLimits): its
 // sector's e_i and f_i at the first and last blocks, and (sector 0) the EV's limit point at
 // both and its unit limit normal at the first (tangent masks of limitMasks.ts; cos jθ by
-// rotation from the ring's cos θ, sin θ).
-@compute @workgroup_size(64)
-fn ringLimits(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
-  let th = pass_.begin + threadIndex(id, groups);
-  if (th >= pass_.end) { return; }
+// rotation from the ring's cos θ, sin θ). The last block's only where the pass reached it
+// (`steps`): short of it, samples that near the EV are not in the frame.
+fn ringLimits(th: u32, steps: u32) {
   let r = plan[plan[H_RING_THREADS] + th];
   let w = ringView(r, th - ringWord(r, 5u));
   let n = w.n;
-  for (var last = 0u; last < 2u; last++) {
+  let lasts = select(1u, 2u, w.blocks <= steps + 1u);
+  for (var last = 0u; last < lasts; last++) {
     let block = select(0u, w.blocks - 1u, last == 1u);
     let at = i32(w.extra + RING_SECTOR_LIMITS + 4u * w.i + 2u * last);
     storePoint(at, regularLimit(w, block, 1, 0));
@@ -132,7 +137,7 @@ fn ringLimits(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups)
   }
   if (w.i != 0u) { return; }
   let nf = f32(n);
-  for (var last = 0u; last < 2u; last++) {
+  for (var last = 0u; last < lasts; last++) {
     let block = select(0u, w.blocks - 1u, last == 1u);
     // (n² v + 4 Σ e_j + Σ f_j) / (n (n + 5)), as v plus offsets from v.
     let v0 = ringPoint(ringAt(w, block, 0, 0));
@@ -167,4 +172,44 @@ fn ringLimits(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups)
   let nrm = cross(t1, t2);
   let len = length(nrm);
   storePoint(i32(w.extra) + RING_NORMAL_SLOT, select(vec3f(0.0), nrm / len, len > 0.0));
+}
+
+// One workgroup's rings: block 0, the steps (a barrier before each: a sector reads its
+// neighbours' previous block, the EV every sector's), then the limits.
+@compute @workgroup_size(64)
+fn ringRefine(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index) lid: u32, @builtin(num_workgroups) groups: vec3u) {
+  let g = pass_.begin + wid.x + wid.y * groups.x;
+  if (g >= pass_.end) { return; }
+  let group = ringGroups[g];
+  for (var th = group.x + lid; th < group.y; th += 64u) { ringCopy(th); }
+  let steps = min(pass_.steps, group.z);
+  for (var b = 0u; b < steps; b++) {
+    storageBarrier();
+    for (var th = group.x + lid; th < group.y; th += 64u) { ringStep(th, b); }
+  }
+  storageBarrier();
+  for (var th = group.x + lid; th < group.y; th += 64u) { ringLimits(th, steps); }
+}
+
+// 'per-block': a sector thread each, over the dispatch's threads.
+fn passThread(id: vec3u, groups: vec3u) -> u32 {
+  return pass_.begin + id.x + id.y * groups.x * 64u;
+}
+
+@compute @workgroup_size(64)
+fn ringCopyPass(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let th = passThread(id, groups);
+  if (th < pass_.end) { ringCopy(th); }
+}
+
+@compute @workgroup_size(64)
+fn ringStepPass(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let th = passThread(id, groups);
+  if (th < pass_.end) { ringStep(th, pass_.step); }
+}
+
+@compute @workgroup_size(64)
+fn ringLimitsPass(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let th = passThread(id, groups);
+  if (th < pass_.end) { ringLimits(th, pass_.steps); }
 }
