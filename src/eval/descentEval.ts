@@ -8,7 +8,7 @@
  * itself held to OpenSubdiv) and test/gpu/ holds the WGSL to this mirror.
  */
 import { CcError } from '../mesh/errors.js';
-import { CellKind, type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE, regionPatch } from '../plan/descent.js';
+import { CellKind, type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE, linePatch, regionPatch } from '../plan/descent.js';
 import { RING_SECTOR_POINTS, ringBlockSize, ringSlotAround } from '../plan/sectorRing.js';
 import type { Plan } from '../plan/plan.js';
 import { applyStencilRows } from '../plan/stencils.js';
@@ -355,6 +355,11 @@ export class DescentEvaluator {
     }
     normalFromDerivatives(out);
     return true;
+  }
+
+  /** Line region (x, y) of ptex face `ptex`: [patch id, shift], or null (WGSL linePatch; plan/lineRegions.ts). */
+  linePatch(ptex: number, x: number, y: number): [number, number] | null {
+    return linePatch(this.descent, ptex, x, y);
   }
 
   /** The stored patch that is region (x, y) of ptex face `ptex`, or −1 (WGSL regionPatch). */

@@ -1042,15 +1042,21 @@ export class GpuSubdivision {
     const faceOrder = stableSplit(b.numFaces, onePatch);
     const edgeOrder = stableSplit(b.numEdges, (e) => L.edgeOwner[e]! >= 0 && onePatch(L.edgeOwner[e]!));
     const u32 = (a: Int32Array | Float32Array | Uint32Array) => new Uint32Array(a.buffer, a.byteOffset, a.length);
-    // The ring records with each ring's first point where ringLayout put it.
+    // The ring records with each ring's first point where ringLayout put it, and the rings'
+    // block patches (plan/lineRegions.ts) with their points moved likewise.
     const rings = Uint32Array.from(d.rings);
     for (let r = 0; r < this.rings.first.length; r++) rings[RING_STRIDE * r + 4] = this.rings.first[r]!;
+    const patchPoints = Int32Array.from(d.patchPoints);
+    d.ringPatchRing.forEach((r, k) => {
+      const move = this.rings.first[r]! - d.rings[RING_STRIDE * r + 4]!;
+      for (let i = 16 * (d.ringPatchFirst + k); i < 16 * (d.ringPatchFirst + k + 1); i++) patchPoints[i]! += move;
+    });
     // Sections in header order (evaluate.wgsl H_*, tessellate.wgsl H_*); index 5 is a value.
     const sections: (Uint32Array | number)[] = [
       ptex,
       u32(d.regionCell),
       u32(d.cells),
-      u32(d.patchPoints),
+      u32(patchPoints),
       u32(d.patchSharpness),
       this.plan.numBaseVertices,
       faceInfo,
@@ -1073,6 +1079,8 @@ export class GpuSubdivision {
       d.ringPointBase,
       faceOrder,
       edgeOrder,
+      d.lineRegions,
+      u32(d.lineEntries),
     ];
     let size = HEADER;
     for (const s of sections) if (typeof s !== 'number') size += s.length;

@@ -33,6 +33,7 @@ import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, i
 import { StencilBuilder } from './stencils.js';
 import { neighbourhoodCage, planLocalCage } from './localMesh.js';
 import { type SectorRing, ringBlockSize, sectorRing } from './sectorRing.js';
+import { NO_LINES, compileLineRegions } from './lineRegions.js';
 
 /** Cell kinds: the first word of each cell record in `Descent.cells`. */
 export const CellKind = { Patch: 1, Split: 2, Inner: 3, Ring: 4 } as const;
@@ -103,6 +104,12 @@ export interface Descent {
   cells: Int32Array;
   /** Per region: its root cell (word offset in `cells`), or −1 (no surface). */
   regionCell: Int32Array;
+  /** Per ptex face: line depth (NO_LINES: none) and first entry; per line region: (patch << 1) | shift, or −1 (lineRegions.ts). */
+  lineRegions: Uint32Array;
+  lineEntries: Int32Array;
+  /** Patches from ringPatchFirst on are rings' block patches (lineRegions.ts), of ring ringPatchRing[pid − ringPatchFirst]. */
+  ringPatchFirst: number;
+  ringPatchRing: Uint32Array;
   /** Smooth irregular rings, RING_STRIDE words each (see there). */
   rings: Uint32Array;
   ringSources: Uint32Array;
@@ -125,8 +132,19 @@ export interface Descent {
 }
 
 /**
+ * Line region (x, y) of ptex face `ptex` at its line depth (lineRegions.ts): [patch id, shift]
+ * (the patch spans 2^shift × 2^shift line regions), or null: point by point (tessellate.wgsl linePatch).
+ */
+export function linePatch(d: Descent, ptex: number, x: number, y: number): [number, number] | null {
+  const L = d.lineRegions[2 * ptex]!;
+  if (L === NO_LINES) return null;
+  const e = d.lineEntries[d.lineRegions[2 * ptex + 1]! + y * (1 << L) + x]!;
+  return e < 0 ? null : [e >> 1, e & 1];
+}
+
+/**
  * The stored patch that is region (x, y) of ptex face `ptex` at its depth (its root cell a
- * patch), or −1: where the GPU evaluates by lines of the patch (evaluate.wgsl regionPatch).
+ * patch), or −1 (evaluate.wgsl regionPatch: the adaptive writer's one-patch faces).
  */
 export function regionPatch(plan: Plan, d: Descent, ptex: number, x: number, y: number): number {
   const n = 1 << plan.ptexDepth[ptex]!;
@@ -547,6 +565,7 @@ export function compileDescent(plan: Plan): Descent {
     for (const r of order) if (rings[RING_STRIDE * r + 2]! - 1 > dStep) k += rings[RING_STRIDE * r]!;
     ringStepThreads[dStep] = k;
   }
+  const lines = compileLineRegions(plan, { cells: cc, regionCell, rings, ringPointBase: numPlanPoints + nD, patchPoints: pp, patchSharpness: patchSharpness.toArray() }, RING_STRIDE);
   return {
     numPlanPoints,
     rings,
@@ -559,10 +578,14 @@ export function compileDescent(plan: Plan): Descent {
     pointSources,
     pointWeights,
     waveOffsets,
-    patchPoints: pp,
-    patchSharpness: patchSharpness.toArray(),
+    patchPoints: lines.patchPoints,
+    patchSharpness: lines.patchSharpness,
     cells: cc,
     regionCell,
+    lineRegions: lines.lineRegions,
+    lineEntries: lines.entries,
+    ringPatchFirst: lines.ringPatchFirst,
+    ringPatchRing: lines.ringPatchRing,
     truncatedMeshes,
   };
 }

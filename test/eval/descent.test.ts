@@ -12,6 +12,7 @@ import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import type { Cage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
 import { CellKind, compileDescent, gridRingSteps } from '../../src/plan/descent.js';
+import { NO_LINES } from '../../src/plan/lineRegions.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { bboxDiagonal } from '../helpers.js';
 
@@ -172,7 +173,7 @@ describe('descent mirror = reference evaluator, toward the extraordinary vertice
  * infinitely sharp lines included, give the surface evaluate() gives at the same (u, v), to
  * float64 rounding, derivatives scaled from the region to the ptex face.
  */
-describe('patch lines = the descent walk', () => {
+describe('patch lines = the descent walk (line regions: stored patches, quarters of them, rings\' block patches)', () => {
   const named = files.filter((f) => !f.includes('quadpole360')).map((f) => [f.split('/').slice(-2).join('/'), f] as const);
   test.each(named)('%s', (name, file) => {
     const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
@@ -184,27 +185,38 @@ describe('patch lines = the descent walk', () => {
     let lines = 0;
     let deep = 0;
     let sharp = 0;
+    let ringLines = 0;
     let maxP = 0;
     let maxN = 0;
+    const d = mirror.descent;
     const nPtex = plan.ptexDepth.length;
     for (let p = 0; p < nPtex; p += Math.max(1, Math.floor(nPtex / 300))) {
-      const depth = plan.ptexDepth[p]!;
-      if (depth > 2) continue;
-      const n = 1 << depth;
-      for (let ry = 0; ry < n; ry++) {
-        for (let rx = 0; rx < n; rx++) {
-          const pid = mirror.regionPatch(p, rx, ry);
-          if (pid < 0) continue;
-          if (depth > 0) deep++;
-          if (mirror.descent.patchSharpness.subarray(4 * pid, 4 * pid + 4).some((x) => x > 0)) sharp++;
+      const L = d.lineRegions[2 * p]!;
+      if (L === NO_LINES) continue;
+      const m = 1 << L;
+      for (let ry = 0; ry < m; ry++) {
+        for (let rx = 0; rx < m; rx++) {
+          const lp = mirror.linePatch(p, rx, ry);
+          // Every line region that is not a patch is one the walk does not end in one patch (a ring cell's EV quarter, a local region).
+          if (!lp) continue;
+          const [pid, shift] = lp;
+          // The patch's domain: 2^pd per side, at (rx, ry) >> shift; the line region a 2^−shift part of it.
+          const pd = L - shift;
+          const part = 1 << shift;
+          if (pd > 0 || shift > 0) deep++;
+          if (pid >= d.ringPatchFirst) ringLines++;
+          if (d.patchSharpness.subarray(4 * pid, 4 * pid + 4).some((x) => x > 0)) sharp++;
           for (const column of [false, true]) {
             for (const x of [0, 0.3, 1]) {
-              mirror.patchLineReduce(pid, x, column);
+              // A row v = const (column false) or a column u = const, in the patch's coordinates.
+              const xp = (((column ? rx : ry) % part) + x) / part;
+              mirror.patchLineReduce(pid, xp, column);
               lines++;
               for (const y of [0, 0.25, 0.7, 1]) {
-                mirror.patchLineSample(pid, y, n, got);
-                const [s, t] = column ? [x, y] : [y, x];
-                expect(mirror.evaluate(p, (rx + s) / n, (ry + t) / n, want)).toBe(true);
+                const yp = (((column ? ry : rx) % part) + y) / part;
+                mirror.patchLineSample(pid, yp, 1 << pd, got);
+                const [s, t] = column ? [xp, yp] : [yp, xp];
+                expect(mirror.evaluate(p, ((rx >> shift) + s) / (1 << pd), ((ry >> shift) + t) / (1 << pd), want)).toBe(true);
                 for (let k = 0; k < 9; k++) maxP = Math.max(maxP, Math.abs(got[k]! - want[k]!) / diag);
                 // Normals where du × dv is not degenerate (a vanishing derivative at val-2 and
                 // non-manifold corners leaves only rounding noise to normalise).
@@ -220,8 +232,10 @@ describe('patch lines = the descent walk', () => {
     // Faces that are one patch exist wherever the cage has regular quads; some with sharp lines,
     // and patch regions of split faces next to every extraordinary vertex of the models.
     if (name.startsWith('models/') && name !== 'models/suzanne_tri.obj') expect(lines, name).toBeGreaterThan(0);
-    if (name.startsWith('models/')) expect(deep, `${name}: patch regions of depth 1–2`).toBeGreaterThan(0);
+    if (name.startsWith('models/') && name !== 'models/suzanne_tri.obj') expect(deep, `${name}: patch regions of depth 1–2`).toBeGreaterThan(0);
     if (/catmark_(edgecorner|single_crease|pawn|helmet)\.obj$/.test(name)) expect(sharp, `${name}: one-patch regions with sharp lines`).toBeGreaterThan(0);
+    // The three quarters of ring cells away from their EV (lineRegions.ts), on the models of quads.
+    if (/models\/(bigguy|suzanne|monsterfrog)\.obj$/.test(name)) expect(ringLines, `${name}: rings' block patches`).toBeGreaterThan(0);
     expect(maxP, name).toBeLessThan(1e-11); // derivatives included: relative to the diagonal
     expect(maxN, name).toBeLessThan(1e-10);
   });

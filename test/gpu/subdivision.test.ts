@@ -148,14 +148,15 @@ describe.skipIf(skip)('threads per face', () => {
 });
 
 describe.skipIf(skip)('rows of one-patch faces', () => {
-  test('SwiftShader runs whole rows; runs of 1 and 3 points, with 4 and 64 threads, write the same output, uniform and adaptive (one-patch faces with sharp lines)', async () => {
+  test.each(['catmark_edgecorner.obj', 'cube'])('SwiftShader runs whole rows; runs of 1 and 3 points, with 4 and 64 threads, write the same output, uniform and adaptive (%s: one-patch faces with sharp lines; quarters of ring cells, K = 8)', async (name) => {
     expect(rowRunLength(device)).toBe(1 << 16);
-    const cage = shared('catmark_edgecorner.obj');
+    const cage = name.endsWith('.obj') ? shared(name) : BUILTIN_CAGES[name]!();
     const plan = buildPlan(cage);
     const base = buildTopology(cage).level;
     const descent = compileDescent(plan);
     const mirror = new DescentEvaluator(plan, descent, cage.positions);
-    expect(plan.ptexDepth.some((d, p) => d === 0 && mirror.regionPatch(p, 0, 0) >= 0)).toBe(true);
+    if (name === 'cube') expect(descent.ringPatchFirst).toBeLessThan(descent.patchPoints.length / 16);
+    else expect(plan.ptexDepth.some((d, p) => d === 0 && mirror.regionPatch(p, 0, 0) >= 0)).toBe(true);
     const box = bounds(cage.positions);
     const camera = frameCamera(box.min, box.max, 320, 240);
     const outputs: Awaited<ReturnType<GpuSubdivision['readTessellation']>>[][] = [];
@@ -188,8 +189,9 @@ describe.skipIf(skip)('rows of one-patch faces', () => {
 });
 
 describe.skipIf(skip)('the point buffer over several storage bindings', () => {
-  test('points split into 3–4 chunks (rings kept whole; on the creased cube a boundary inside the derived points) give the same points and output, uniform and adaptive, the rings in a dispatch per block or in one', async () => {
-    for (const name of ['pyramid', 'catmark_cube_creases1.obj']) {
+  test('points split into 3–4 chunks (rings kept whole; on the creased cube a boundary inside the derived points; on the cube rings whose block patches are line regions) give the same points and output, uniform and adaptive, the rings in a dispatch per block or in one', async () => {
+    // The cube: its rings' block patches (line regions, plan/lineRegions.ts) read ring points that the split moves.
+    for (const name of ['pyramid', 'catmark_cube_creases1.obj', 'cube']) {
       const cage = name.endsWith('.obj') ? shared(name) : BUILTIN_CAGES[name]!();
       const plan = buildPlan(cage);
       const base = buildTopology(cage).level;
@@ -207,7 +209,8 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
         expect(gpu.ringDispatch).toBe((config as { ringDispatch?: string }).ringDispatch ?? 'per-block');
         try {
           gpu.setCage(cage.positions);
-          await run(gpu, 6);
+          // K = 8: the quarters of ring cells go by lines (their patches' ring points moved with the rings).
+          await run(gpu, 8);
           const uniform = await gpu.readTessellation();
           const points = await gpu.readPoints();
           device.pushErrorScope('validation');
@@ -236,6 +239,7 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
       }
       // The split is real: rings in several chunks, and on the creased cube the first boundary among the derived points.
       expect(descent.numRingPoints, name).toBeGreaterThan(Math.ceil(total / 3) + 1);
+      if (name === 'cube') expect(descent.ringPatchRing.length).toBeGreaterThan(0);
       if (name.endsWith('.obj')) expect(plan.numBaseVertices + descent.numPlanPoints < Math.ceil(total / 3) + 1 && Math.ceil(total / 3) + 1 < plan.numBaseVertices + descent.ringPointBase).toBe(true);
     }
   }, 240_000);

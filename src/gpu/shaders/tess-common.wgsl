@@ -19,6 +19,8 @@ const H_EDGE_FLAGS = 18u;      // per edge: 1 when a non-hole triangle or n-gon 
 const H_NUM_EDGES = 19u;       // value
 const H_FACE_ORDER = 24u;      // faces in the order the adaptive factors take them (one-patch quads first)
 const H_EDGE_ORDER = 25u;      // edges likewise (those whose owner is a one-patch quad first)
+const H_LINE_REGIONS = 26u;    // per ptex face: line depth (NO_LINES: none), first entry (plan/lineRegions.ts)
+const H_LINE_ENTRIES = 27u;    // per line region: (patch id << 1) | shift, or −1
 // triangleInfo bits 3–4 (render.ts TriangleInfo): the grid cell's diagonal a–c is not drawn in
 // the wireframe; it is opposite corner 1 of (a, b, c) and corner 2 of (a, c, d).
 const HIDE_EDGE_1 = 16u;

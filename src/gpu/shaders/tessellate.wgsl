@@ -199,8 +199,10 @@ fn writeCellCodes(lid: u32, kind: u32, p0: u32, S: u32, subs: u32, first: u32, c
 
 // ---- Interior points of a face by lines of its patches (writeFacePoints, below). ----
 //
-// A quad's ptex face splits into regions (regionPoint's 2^depth × 2^depth; depth ≤ LINE_DEPTH).
-// A region that is one stored patch (regionPatch) goes by lines of the patch: its interior points
+// A quad's ptex face splits into line regions (plan/lineRegions.ts: 2^L × 2^L, L ≤ LINE_DEPTH,
+// its regions or, next to a ring cell, their quarters). A line region that is one stored patch
+// or part of one (lineRegionPatch; a ring cell's quarters away from the EV are the ring's block
+// patches) goes by lines of the patch: its interior points
 // by rows, a work item a run of up to ROW_RUN points of a row, the patch reduced once per item
 // (patchLineReduce). Every other point — in ring and local regions, deeper faces, the sub-faces
 // of triangles and n-gons (never one patch: their centre corner is extraordinary) — goes point by
@@ -214,8 +216,21 @@ fn writeCellCodes(lid: u32, kind: u32, p0: u32, S: u32, subs: u32, first: u32, c
 // per face need more work items than rows).
 override ROW_RUN: u32 = 4u;
 
-// Deepest quad ptex faces whose regions are visited one by one (a deeper one, rare, goes point by point).
+// Deepest line regions (a face with deeper regions, rare, goes point by point; lineRegions.ts LINE_DEPTH).
 const LINE_DEPTH = 2u;
+const NO_LINES = 255u;
+
+fn lineDepth(ptex: u32) -> u32 {
+  return plan[plan[H_LINE_REGIONS] + 2u * ptex];
+}
+
+// Line region (x, y) of ptex face `ptex` (DescentEvaluator.linePatch): its patch id (−1: none)
+// and shift (the patch spans 2^shift × 2^shift line regions: its domain is 2^(L − shift) per side).
+fn lineRegionPatch(ptex: u32, x: u32, y: u32) -> vec2i {
+  let n = 1u << lineDepth(ptex);
+  let e = planI32(plan[H_LINE_ENTRIES] + plan[plan[H_LINE_REGIONS] + 2u * ptex + 1u] + y * n + x);
+  return select(vec2i(e >> 1u, e & 1), vec2i(-1, 0), e < 0);
+}
 
 // The first grid index (of 0..S) in region x of n along one direction: regionPoint's
 // min(n − 1, floor(u·n)) at u = i/S, in integers (the same split: i·n/S is a dyadic rational
@@ -230,23 +245,37 @@ fn regionInterior(q: u32, n: u32, S: u32) -> vec2u {
   return vec2u(a, max(a, min(S, regionFirst(q + 1u, n, S))));
 }
 
-// A face's regions: n per side (1 unless a quad no deeper than LINE_DEPTH) and which are one
-// stored patch (bit r = y·n + x).
+// A face's regions: n per side (1 unless a quad no deeper than LINE_DEPTH), which are one stored
+// patch or part of one (bit r = y·n + x), and whether they are the line regions' parents (coarse).
 struct FaceRegions {
   n: u32,
   patches: u32,
+  coarse: u32,
 };
 
-fn faceRegions(quad: bool, p0: u32) -> FaceRegions {
-  let depth = plan[plan[H_PTEX] + 2u * p0];
+// Below this many samples per side, a ring cell's quarters are not line regions of their own:
+// each would hold too few points to pay for its reduction (SwiftShader, Monster Frog at K = 6:
+// 1.27× the time; Big Guy at K = 10: 0.78×). The face's regions are then the line regions' parents.
+const FINE_LINES_S = 8u;
+
+fn faceRegions(quad: bool, p0: u32, S: u32) -> FaceRegions {
+  let depth = lineDepth(p0);
   let lines = quad && depth <= LINE_DEPTH;
   var fr: FaceRegions;
-  fr.n = select(1u, 1u << depth, lines);
+  fr.coarse = select(0u, depth - plan[plan[H_PTEX] + 2u * p0], lines && S < FINE_LINES_S);
+  fr.n = select(1u, 1u << (min(depth, LINE_DEPTH) - fr.coarse), lines);
   fr.patches = 0u;
   for (var r = 0u; r < select(0u, fr.n * fr.n, lines); r++) {
-    if (regionPatch(p0, r % fr.n, r / fr.n) >= 0) { fr.patches |= 1u << r; }
+    if (regionLinePatch(fr, p0, r % fr.n, r / fr.n).x >= 0) { fr.patches |= 1u << r; }
   }
   return fr;
+}
+
+// Region (x, y) of the face's regions: its patch (−1: none) and shift (the patch spans
+// 2^shift × 2^shift of these regions: its domain is n >> shift per side).
+fn regionLinePatch(fr: FaceRegions, p0: u32, x: u32, y: u32) -> vec2i {
+  let e = lineRegionPatch(p0, x << fr.coarse, y << fr.coarse);
+  return select(vec2i(-1, 0), vec2i(e.x, e.y - i32(fr.coarse)), e.x >= 0 && e.y >= i32(fr.coarse));
 }
 
 // Interior work of an S×S grid per sub-face: (runs of rows in patch regions, points elsewhere).
@@ -272,7 +301,6 @@ fn writeInteriorPoints(lid: u32, fr: FaceRegions, p0: u32, subs: u32, S: u32, ba
   let nInner = inner * inner;
   let fsf = f32(S);
   let nr = fr.n;
-  let nrf = f32(nr);
   let work = interiorWork(fr, subs, S);
   // Rows of patch regions: item k's region r (a scan) and its run.
   for (var idx = lid; idx < work.x; idx += FACE_THREADS) {
@@ -291,14 +319,17 @@ fn writeInteriorPoints(lid: u32, fr: FaceRegions, p0: u32, subs: u32, S: u32, ba
     }
     let rx = r % nr;
     let ry = r / nr;
-    let pid = regionPatch(p0, rx, ry);
+    // The patch's coordinates: its domain is 2^(L − shift) per side, at (rx, ry) >> shift.
+    let lp = regionLinePatch(fr, p0, rx, ry);
+    let pid = lp.x;
+    let pn = f32(nr >> u32(lp.y));
     let j = rj.x + k / runs;
     let i0 = ri.x + (k % runs) * ROW_RUN;
     let i1 = min(i0 + ROW_RUN, ri.y);
-    patchLineReduce(pid, (f32(j) / fsf) * nrf - f32(ry), false);
+    patchLineReduce(pid, (f32(j) / fsf) * pn - f32(ry >> u32(lp.y)), false);
     let rowSlot = base + (j - 1u) * inner - 1u; // + i
     for (var i = i0; i < i1; i++) {
-      let smp = patchLineSample(pid, (f32(i) / fsf) * nrf - f32(rx), nrf);
+      let smp = patchLineSample(pid, (f32(i) / fsf) * pn - f32(rx >> u32(lp.y)), pn);
       if (rowSlot + i < capacity) { storeSample(rowSlot + i, smp); }
     }
   }
@@ -359,11 +390,10 @@ fn writeFacePoints(f: u32, lid: u32, o: u32, n: u32, p0: u32, K: u32, block: u32
   let subs = select(n, 1u, quad);
   let inner = S - 1u;
   // Slots of sub-face c's interior (i, j) ∈ [1, S−1]² start at block (+ 1 + n(S−1)) + c·(S−1)².
-  let fr = faceRegions(quad, p0);
+  let fr = faceRegions(quad, p0, S);
   writeInteriorPoints(lid, fr, p0, subs, S, select(block + 1u + n * inner, block, quad), tess.maxVertices);
   let fsf = f32(S);
   let nr = fr.n;
-  let nrf = f32(nr);
   let work = sideWork(fr, subs, S);
   // Boundary stretches in patch regions: the ones this face owns (face-points.wgsl's ringSlot).
   for (var idx = lid; idx < work.x; idx += FACE_THREADS) {
@@ -379,13 +409,15 @@ fn writeFacePoints(f: u32, lid: u32, o: u32, n: u32, p0: u32, K: u32, block: u32
     let side = u / nr;
     let q = u % nr;
     let g = sideRegion(side, q, nr);
-    let pid = regionPatch(p0, g.x, g.y);
+    let lp = regionLinePatch(fr, p0, g.x, g.y);
+    let pid = lp.x;
+    let pn = f32(nr >> u32(lp.y));
     let st = sideStretch(side, q, nr, S);
-    let far = side == 1u || side == 2u; // on i = S or j = S
+    let far = side == 1u || side == 2u; // on i = S or j = S (the patch's far edge too: it ends where the face does)
     patchLineReduce(pid, select(0.0, 1.0, far), side == 1u || side == 3u);
     for (var a = st.x; a < st.y; a++) {
       let p = quadSlot(f, o, side, select(a, S - a, side >= 2u), K); // stretches in patch regions: quads only
-      let smp = patchLineSample(pid, (f32(a) / fsf) * nrf - f32(q), nrf);
+      let smp = patchLineSample(pid, (f32(a) / fsf) * pn - f32(q >> u32(lp.y)), pn);
       if (p.write && p.slot < tess.maxVertices) { storeSample(p.slot, smp); }
     }
   }

@@ -1,0 +1,120 @@
+/**
+ * Line regions: where the GPU's uniform writer evaluates a quad's ptex face by lines of a
+ * patch (tessellate.wgsl writeInteriorPoints; DescentEvaluator.patchLineReduce) rather than
+ * sample by sample down the cell tree.
+ *
+ * A quad ptex face of region depth D ≤ 2 splits into 2^L × 2^L line regions. Each is a stored
+ * patch or none (point by point). L = D, and line region (x, y) is region (x, y) when that
+ * region's root cell is a patch — unless one of its regions is a ring cell and D ≤ 1: then
+ * L = D + 1, each region's four quarters are line regions, a patch region's quarters are that
+ * patch (a quarter of its domain: `shift` 1), and a ring cell's three quarters away from its EV
+ * are the regular patches of the ring's block 1 there — the patches the ring walk
+ * (evaluatePtex) evaluates in them — stored here as patches of their own (16 ring point ids,
+ * no sharpness). The quarter at the EV stays point by point. On Big Guy, Suzanne and Monster
+ * Frog that takes three quarters of the ring sections (13–21 % of the ptex area) from the ring
+ * walk to lines.
+ */
+import type { Descent } from './descent.js';
+import type { Plan } from './plan.js';
+import { ringBlockSize, ringSlotAround } from './sectorRing.js';
+
+/** Line depth of a ptex face without line regions (a deep face, or a sub-face of a triangle or n-gon). */
+export const NO_LINES = 255;
+
+export interface LineRegions {
+  /** Per ptex face: its line depth L (NO_LINES: none) and the first of its 4^L entries in `entries`. */
+  lineRegions: Uint32Array;
+  /** Per line region: (patch id << 1) | shift, shift 1 when the patch spans the region's parent (2 × 2 of them); −1: none. */
+  entries: Int32Array;
+  /** The patches, the descent's followed by the rings' block patches. */
+  patchPoints: Int32Array;
+  patchSharpness: Float32Array;
+  /** Patch id of the first ring block patch; per ring block patch, its ring (the GPU moves each ring's points: points.ts ringLayout). */
+  ringPatchFirst: number;
+  ringPatchRing: Uint32Array;
+}
+
+/** Face corner k's position in its face's (u, v) frame (evaluate.wgsl cornerX / cornerY). */
+const CORNER_X = [0, 1, 1, 0];
+const CORNER_Y = [0, 0, 1, 1];
+/** The corner of quadrant qy·2 + qx (evaluate.wgsl quadrantCorner). */
+const QUADRANT_CORNER = [0, 1, 3, 2];
+
+/** Deepest line depth (tessellate.wgsl LINE_DEPTH). */
+export const LINE_DEPTH = 2;
+
+/**
+ * The line regions of every ptex face, from the descent's cells (kinds as in descent.ts:
+ * patch 1, ring 4) and rings (words as RING_STRIDE there).
+ */
+export function compileLineRegions(plan: Plan, d: Pick<Descent, 'cells' | 'regionCell' | 'rings' | 'ringPointBase' | 'patchPoints' | 'patchSharpness'>, ringStride: number): LineRegions {
+  const nPtex = plan.ptexDepth.length;
+  const lineRegions = new Uint32Array(2 * nPtex);
+  const entries: number[] = [];
+  const ringPatches: number[] = [];
+  const ringPatchRing: number[] = [];
+  const ringPatchFirst = d.patchPoints.length / 16;
+  const PATCH = 1;
+  const RING = 4;
+  for (let p = 0; p < nPtex; p++) {
+    const D = plan.ptexDepth[p]!;
+    lineRegions[2 * p + 1] = entries.length;
+    if (plan.ptexRootLevel[p] !== 0 || D > LINE_DEPTH) {
+      lineRegions[2 * p] = NO_LINES;
+      continue;
+    }
+    const n = 1 << D;
+    const root = (x: number, y: number) => d.regionCell[plan.ptexRegionOffset[p]! + y * n + x]!;
+    let rings = false;
+    for (let r = 0; r < n * n; r++) if (root(r % n, (r / n) | 0) >= 0 && d.cells[root(r % n, (r / n) | 0)] === RING) rings = true;
+    const L = rings && D < LINE_DEPTH ? D + 1 : D;
+    lineRegions[2 * p] = L;
+    const m = 1 << L;
+    const shift = L - D;
+    for (let y = 0; y < m; y++) {
+      for (let x = 0; x < m; x++) {
+        const c = root(x >> shift, y >> shift);
+        let entry = -1;
+        if (c >= 0 && d.cells[c] === PATCH) entry = (d.cells[c + 1]! << 1) | shift;
+        else if (c >= 0 && d.cells[c] === RING && shift === 1) {
+          const qx = x & 1;
+          const qy = y & 1;
+          const k0 = d.cells[c + 3]!;
+          const R = ringStride * d.cells[c + 1]!;
+          const ringN = d.rings[R]!;
+          // Block 1 exists (the walk reaches it) and the quarter is not the EV's.
+          if (QUADRANT_CORNER[qy * 2 + qx] !== k0 && d.rings[R + 2]! > 1) {
+            const i = d.cells[c + 2]!;
+            const im = i === 0 ? ringN - 1 : i - 1;
+            const ip = i + 1 === ringN ? 0 : i + 1;
+            const ip2 = ip + 1 === ringN ? 0 : ip + 1;
+            const first = d.ringPointBase + d.rings[R + 4]! + ringBlockSize(ringN);
+            // Block 1's 4×4 grid around quadrant (qx, qy), in the face's frame (evaluatePtex's FORM_PATCH of a ring cell).
+            const ox = CORNER_X[k0]!;
+            const oy = CORNER_Y[k0]!;
+            const ax = CORNER_X[(k0 + 1) & 3]! - ox;
+            const ay = CORNER_Y[(k0 + 1) & 3]! - oy;
+            const bx = CORNER_X[(k0 + 3) & 3]! - ox;
+            const by = CORNER_Y[(k0 + 3) & 3]! - oy;
+            for (let gj = 0; gj < 4; gj++) {
+              for (let gi = 0; gi < 4; gi++) {
+                const gx = qx - 1 + gi - 2 * ox;
+                const gy = qy - 1 + gj - 2 * oy;
+                ringPatches.push(first + ringSlotAround(i, im, ip, ip2, gx * ax + gy * ay, gx * bx + gy * by));
+              }
+            }
+            ringPatchRing.push(d.cells[c + 1]!);
+            entry = (ringPatchFirst + ringPatchRing.length - 1) << 1;
+          }
+        }
+        entries.push(entry);
+      }
+    }
+  }
+  const patchPoints = new Int32Array(d.patchPoints.length + ringPatches.length);
+  patchPoints.set(d.patchPoints);
+  patchPoints.set(ringPatches, d.patchPoints.length);
+  const patchSharpness = new Float32Array(d.patchSharpness.length + 4 * ringPatchRing.length);
+  patchSharpness.set(d.patchSharpness);
+  return { lineRegions, entries: Int32Array.from(entries), patchPoints, patchSharpness, ringPatchFirst, ringPatchRing: Uint32Array.from(ringPatchRing) };
+}
