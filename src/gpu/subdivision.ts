@@ -1032,14 +1032,16 @@ export class GpuSubdivision {
       if (n !== 4 && L.faceUsed[f]) for (let k = b.faceOffsets[f]!; k < b.faceOffsets[f + 1]!; k++) edgeFlags[b.faceEdges[k]!] = 1;
     }
     // The adaptive factors' order (adaptive.wgsl edgeFactors, faceFactors): faces that are one
-    // stored patch first, then the others; edges of such a face (their owner's) first. Threads
-    // side by side then take the same path (an emulator runs every branch its SIMD group
-    // diverges on, a GPU every one its wave does).
+    // stored patch first, then the other quads, then triangles, then n-gons by n (faceFactors
+    // samples each of a face's n sub-faces in turn); edges of a one-patch face (their owner's)
+    // first. Threads side by side then take the same path and run as many sub-faces (an emulator
+    // runs every branch and loop pass its SIMD group diverges on, a GPU every one its wave does).
     const onePatch = (f: number) => {
       const p = plan.facePtexOffset[f]!;
       return b.faceOffsets[f + 1]! - b.faceOffsets[f]! === 4 && plan.ptexDepth[p]! === 0 && regionPatch(plan, d, p, 0, 0) >= 0;
     };
-    const faceOrder = stableSplit(b.numFaces, onePatch);
+    const faceKey = (f: number) => (onePatch(f) ? 0 : b.faceOffsets[f + 1]! - b.faceOffsets[f]! === 4 ? 1 : 1 + b.faceOffsets[f + 1]! - b.faceOffsets[f]!);
+    const faceOrder = Uint32Array.from({ length: b.numFaces }, (_, f) => f).sort((x, y) => faceKey(x) - faceKey(y) || x - y);
     const edgeOrder = stableSplit(b.numEdges, (e) => L.edgeOwner[e]! >= 0 && onePatch(L.edgeOwner[e]!));
     const u32 = (a: Int32Array | Float32Array | Uint32Array) => new Uint32Array(a.buffer, a.byteOffset, a.length);
     // The ring records with each ring's first point where ringLayout put it, and the rings'
