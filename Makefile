@@ -60,6 +60,7 @@ bench: build harness
 	node bench/plan.mjs
 	node bench/scaling.mjs --gpu-max 11000
 	node bench/gpu.mjs
+	node bench/tuning.mjs
 
 bench-full: bench
 	node bench/scaling.mjs
