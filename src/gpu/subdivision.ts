@@ -167,6 +167,9 @@ function passDescriptor(label: string, timestampWrites?: GPUComputePassTimestamp
 }
 
 /** A 2D dispatch grid for `groups` workgroups (x ≤ 65535). */
+/** Samples per side from which a sub-face's regions go by lines (tessellate.wgsl FINE_LINES_S). */
+const SUB_FACE_LINES_S = 8;
+
 function grid(groups: number): [number, number] {
   const x = Math.max(1, Math.min(groups, MAX_GROUPS_X));
   return [x, Math.max(1, Math.ceil(groups / x))];
@@ -260,6 +263,7 @@ export class GpuSubdivision {
   private readonly countPipeline: GPUComputePipeline;
   private readonly finishPipeline: GPUComputePipeline;
   private readonly writePipeline: GPUComputePipeline;
+  private readonly writeSubLinesPipeline: GPUComputePipeline;
   /** Threads per face of the per-face kernels (faceWorkgroupSize). */
   readonly faceThreads: number;
   /** Interior points of one row per work item of the uniform writer. */
@@ -447,7 +451,9 @@ export class GpuSubdivision {
     const entry = (entryPoint: string, constants?: Record<string, number>) => device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: tessPipelineLayout, compute: { module: tessModule, entryPoint, constants } });
     this.countPipeline = entry('countFaces');
     this.finishPipeline = entry('finish');
-    this.writePipeline = entry('writeFaces', { FACE_THREADS: this.faceThreads, ROW_RUN: Math.min(this.rowRun, 1 << 16) });
+    // The writer without sub-face lines, and (for a cage with triangles or n-gons) with them, for K/2 ≥ 8 (tessellate.wgsl SUB_FACE_LINES).
+    this.writePipeline = entry('writeFaces', { FACE_THREADS: this.faceThreads, ROW_RUN: Math.min(this.rowRun, 1 << 16), SUB_FACE_LINES: 0 });
+    this.writeSubLinesPipeline = this.staticCounts.nonQuads ? entry('writeFaces', { FACE_THREADS: this.faceThreads, ROW_RUN: Math.min(this.rowRun, 1 << 16), SUB_FACE_LINES: 1 }) : this.writePipeline;
 
     // Prefix sum: levels of block sums until one block holds everything.
     const scanModule = device.createShaderModule({ label: 'ccsubdiv scan', code: scanWgsl });
@@ -572,7 +578,7 @@ export class GpuSubdivision {
     pass.setPipeline(this.finishPipeline);
     pass.dispatchWorkgroups(1);
     if (nF > 0) {
-      pass.setPipeline(this.writePipeline);
+      pass.setPipeline(K / 2 >= SUB_FACE_LINES_S ? this.writeSubLinesPipeline : this.writePipeline);
       pass.dispatchWorkgroups(gx, gy);
     }
     pass.end();

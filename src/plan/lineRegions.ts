@@ -13,6 +13,11 @@
  * no sharpness). The quarter at the EV stays point by point. On Big Guy, Suzanne and Monster
  * Frog that takes three quarters of the ring sections (13–21 % of the ptex area) from the ring
  * walk to lines.
+ *
+ * The sub-faces of a triangle or n-gon (up to 8 sides) share one line depth, their deepest
+ * region depth when that is at most 1 (a shallower sub-face's region spans 2 × 2 line regions):
+ * the writer marks a face's line regions in one 32-bit mask, sub-faces × 4^L of them. Their
+ * ring cells stay point by point.
  */
 import type { Descent } from './descent.js';
 import type { Plan } from './plan.js';
@@ -56,60 +61,80 @@ export function compileLineRegions(plan: Plan, d: Pick<Descent, 'cells' | 'regio
   const ringPatchFirst = d.patchPoints.length / 16;
   const PATCH = 1;
   const RING = 4;
-  for (let p = 0; p < nPtex; p++) {
-    const D = plan.ptexDepth[p]!;
-    lineRegions[2 * p + 1] = entries.length;
-    if (plan.ptexRootLevel[p] !== 0 || D > LINE_DEPTH) {
-      lineRegions[2 * p] = NO_LINES;
-      continue;
-    }
-    const n = 1 << D;
-    const root = (x: number, y: number) => d.regionCell[plan.ptexRegionOffset[p]! + y * n + x]!;
-    let rings = false;
-    for (let r = 0; r < n * n; r++) if (root(r % n, (r / n) | 0) >= 0 && d.cells[root(r % n, (r / n) | 0)] === RING) rings = true;
-    const L = rings && D < LINE_DEPTH ? D + 1 : D;
-    lineRegions[2 * p] = L;
-    const m = 1 << L;
-    const shift = L - D;
-    for (let y = 0; y < m; y++) {
-      for (let x = 0; x < m; x++) {
-        const c = root(x >> shift, y >> shift);
-        let entry = -1;
-        if (c >= 0 && d.cells[c] === PATCH) entry = (d.cells[c + 1]! << 1) | shift;
-        else if (c >= 0 && d.cells[c] === RING && shift === 1) {
-          const qx = x & 1;
-          const qy = y & 1;
-          const k0 = d.cells[c + 3]!;
-          const R = ringStride * d.cells[c + 1]!;
-          const ringN = d.rings[R]!;
-          // Block 1 exists (the walk reaches it) and the quarter is not the EV's.
-          if (QUADRANT_CORNER[qy * 2 + qx] !== k0 && d.rings[R + 2]! > 1) {
-            const i = d.cells[c + 2]!;
-            const im = i === 0 ? ringN - 1 : i - 1;
-            const ip = i + 1 === ringN ? 0 : i + 1;
-            const ip2 = ip + 1 === ringN ? 0 : ip + 1;
-            const first = d.ringPointBase + d.rings[R + 4]! + ringBlockSize(ringN);
-            // Block 1's 4×4 grid around quadrant (qx, qy), in the face's frame (evaluatePtex's FORM_PATCH of a ring cell).
-            const ox = CORNER_X[k0]!;
-            const oy = CORNER_Y[k0]!;
-            const ax = CORNER_X[(k0 + 1) & 3]! - ox;
-            const ay = CORNER_Y[(k0 + 1) & 3]! - oy;
-            const bx = CORNER_X[(k0 + 3) & 3]! - ox;
-            const by = CORNER_Y[(k0 + 3) & 3]! - oy;
-            for (let gj = 0; gj < 4; gj++) {
-              for (let gi = 0; gi < 4; gi++) {
-                const gx = qx - 1 + gi - 2 * ox;
-                const gy = qy - 1 + gj - 2 * oy;
-                ringPatches.push(first + ringSlotAround(i, im, ip, ip2, gx * ax + gy * ay, gx * bx + gy * by));
-              }
-            }
-            ringPatchRing.push(d.cells[c + 1]!);
-            entry = (ringPatchFirst + ringPatchRing.length - 1) << 1;
-          }
+  const nFaces = plan.facePtexOffset.length - 1;
+  for (let f = 0; f < nFaces; f++) {
+    const p0 = plan.facePtexOffset[f]!;
+    const subs = plan.facePtexOffset[f + 1]! - p0;
+    const quad = subs === 1 && plan.ptexRootLevel[p0] === 0;
+    // The face's line depth: a quad's region depth, one more next to a ring cell (its quarters);
+    // the sub-faces' deepest depth. NO_LINES past LINE_DEPTH (a quad), 1 or 8 sub-faces (the rest).
+    let L = 0;
+    for (let c = 0; c < subs; c++) L = Math.max(L, plan.ptexDepth[p0 + c]!);
+    if (quad && L < LINE_DEPTH) {
+      const n = 1 << L;
+      for (let r = 0; r < n * n; r++) {
+        const c = rootOf(p0, r % n, (r / n) | 0);
+        if (c >= 0 && d.cells[c] === RING) {
+          L++;
+          break;
         }
-        entries.push(entry);
       }
     }
+    const lines = quad ? L <= LINE_DEPTH : subs > 1 && subs <= 8 && L <= 1;
+    for (let k = 0; k < subs; k++) {
+      const p = p0 + k;
+      lineRegions[2 * p + 1] = entries.length;
+      lineRegions[2 * p] = lines ? L : NO_LINES;
+      if (!lines) continue;
+      const m = 1 << L;
+      const shift = L - plan.ptexDepth[p]!;
+      for (let y = 0; y < m; y++) {
+        for (let x = 0; x < m; x++) {
+          entries.push(lineEntry(p, x, y, shift, quad));
+        }
+      }
+    }
+  }
+  /** Line region (x, y) of ptex face p, `shift` levels below its regions. */
+  function lineEntry(p: number, x: number, y: number, shift: number, quad: boolean): number {
+    const c = rootOf(p, x >> shift, y >> shift);
+    let entry = -1;
+    if (c >= 0 && d.cells[c] === PATCH) entry = (d.cells[c + 1]! << 1) | shift;
+    else if (c >= 0 && d.cells[c] === RING && shift === 1 && quad) {
+      const qx = x & 1;
+      const qy = y & 1;
+      const k0 = d.cells[c + 3]!;
+      const R = ringStride * d.cells[c + 1]!;
+      const ringN = d.rings[R]!;
+      // Block 1 exists (the walk reaches it) and the quarter is not the EV's.
+      if (QUADRANT_CORNER[qy * 2 + qx] !== k0 && d.rings[R + 2]! > 1) {
+        const i = d.cells[c + 2]!;
+        const im = i === 0 ? ringN - 1 : i - 1;
+        const ip = i + 1 === ringN ? 0 : i + 1;
+        const ip2 = ip + 1 === ringN ? 0 : ip + 1;
+        const first = d.ringPointBase + d.rings[R + 4]! + ringBlockSize(ringN);
+        // Block 1's 4×4 grid around quadrant (qx, qy), in the face's frame (evaluatePtex's FORM_PATCH of a ring cell).
+        const ox = CORNER_X[k0]!;
+        const oy = CORNER_Y[k0]!;
+        const ax = CORNER_X[(k0 + 1) & 3]! - ox;
+        const ay = CORNER_Y[(k0 + 1) & 3]! - oy;
+        const bx = CORNER_X[(k0 + 3) & 3]! - ox;
+        const by = CORNER_Y[(k0 + 3) & 3]! - oy;
+        for (let gj = 0; gj < 4; gj++) {
+          for (let gi = 0; gi < 4; gi++) {
+            const gx = qx - 1 + gi - 2 * ox;
+            const gy = qy - 1 + gj - 2 * oy;
+            ringPatches.push(first + ringSlotAround(i, im, ip, ip2, gx * ax + gy * ay, gx * bx + gy * by));
+          }
+        }
+        ringPatchRing.push(d.cells[c + 1]!);
+        entry = (ringPatchFirst + ringPatchRing.length - 1) << 1;
+      }
+    }
+    return entry;
+  }
+  function rootOf(p: number, x: number, y: number): number {
+    return d.regionCell[plan.ptexRegionOffset[p]! + y * (1 << plan.ptexDepth[p]!) + x]!;
   }
   const patchPoints = new Int32Array(d.patchPoints.length + ringPatches.length);
   patchPoints.set(d.patchPoints);

@@ -232,7 +232,7 @@ describe('patch lines = the descent walk (line regions: stored patches, quarters
     // Faces that are one patch exist wherever the cage has regular quads; some with sharp lines,
     // and patch regions of split faces next to every extraordinary vertex of the models.
     if (name.startsWith('models/') && name !== 'models/suzanne_tri.obj') expect(lines, name).toBeGreaterThan(0);
-    if (name.startsWith('models/') && name !== 'models/suzanne_tri.obj') expect(deep, `${name}: patch regions of depth 1–2`).toBeGreaterThan(0);
+    if (name.startsWith('models/')) expect(deep, `${name}: patch regions of depth 1–2`).toBeGreaterThan(0);
     if (/catmark_(edgecorner|single_crease|pawn|helmet)\.obj$/.test(name)) expect(sharp, `${name}: one-patch regions with sharp lines`).toBeGreaterThan(0);
     // The three quarters of ring cells away from their EV (lineRegions.ts), on the models of quads.
     if (/models\/(bigguy|suzanne|monsterfrog)\.obj$/.test(name)) expect(ringLines, `${name}: rings' block patches`).toBeGreaterThan(0);

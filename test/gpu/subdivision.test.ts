@@ -18,6 +18,7 @@ import { requestNodeDevice } from '../../src/node/gpu.js';
 import { renderToRgb } from '../../src/node/renderPng.js';
 import { bounds, frameCamera } from '../../src/gpu/camera.js';
 import { compileDescent } from '../../src/plan/descent.js';
+import { NO_LINES } from '../../src/plan/lineRegions.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { tessellateUniform } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
@@ -148,7 +149,7 @@ describe.skipIf(skip)('threads per face', () => {
 });
 
 describe.skipIf(skip)('rows of one-patch faces', () => {
-  test.each(['catmark_edgecorner.obj', 'cube'])('SwiftShader runs whole rows; runs of 1 and 3 points, with 4 and 64 threads, write the same output, uniform and adaptive (%s: one-patch faces with sharp lines; quarters of ring cells, K = 8)', async (name) => {
+  test.each(['catmark_edgecorner.obj', 'cube', 'pyramid'])('SwiftShader runs whole rows; runs of 1 and 3 points, with 4 and 64 threads, write the same output, uniform and adaptive (%s: one-patch faces with sharp lines; quarters of ring cells, K = 8; sub-faces of triangles, K = 16)', async (name) => {
     expect(rowRunLength(device)).toBe(1 << 16);
     const cage = name.endsWith('.obj') ? shared(name) : BUILTIN_CAGES[name]!();
     const plan = buildPlan(cage);
@@ -156,6 +157,7 @@ describe.skipIf(skip)('rows of one-patch faces', () => {
     const descent = compileDescent(plan);
     const mirror = new DescentEvaluator(plan, descent, cage.positions);
     if (name === 'cube') expect(descent.ringPatchFirst).toBeLessThan(descent.patchPoints.length / 16);
+    else if (name === 'pyramid') expect(plan.ptexRootLevel.some((r, p) => r === 1 && descent.lineRegions[2 * p] !== NO_LINES)).toBe(true);
     else expect(plan.ptexDepth.some((d, p) => d === 0 && mirror.regionPatch(p, 0, 0) >= 0)).toBe(true);
     const box = bounds(cage.positions);
     const camera = frameCamera(box.min, box.max, 320, 240);
@@ -165,7 +167,7 @@ describe.skipIf(skip)('rows of one-patch faces', () => {
       try {
         expect(gpu.rowRun).toBe(rowRun ?? 1 << 16);
         gpu.setCage(cage.positions);
-        await run(gpu, 8);
+        await run(gpu, name === 'pyramid' ? 16 : 8);
         const uniform = await gpu.readTessellation();
         const enc = device.createCommandEncoder();
         gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, 320, 240), eye: camera.eye, width: 320, height: 240, errorPx: 0.1 });

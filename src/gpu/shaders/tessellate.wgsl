@@ -199,17 +199,17 @@ fn writeCellCodes(lid: u32, kind: u32, p0: u32, S: u32, subs: u32, first: u32, c
 
 // ---- Interior points of a face by lines of its patches (writeFacePoints, below). ----
 //
-// A quad's ptex face splits into line regions (plan/lineRegions.ts: 2^L × 2^L, L ≤ LINE_DEPTH,
-// its regions or, next to a ring cell, their quarters). A line region that is one stored patch
-// or part of one (lineRegionPatch; a ring cell's quarters away from the EV are the ring's block
-// patches) goes by lines of the patch: its interior points
-// by rows, a work item a run of up to ROW_RUN points of a row, the patch reduced once per item
-// (patchLineReduce). Every other point — in ring and local regions, deeper faces, the sub-faces
-// of triangles and n-gons (never one patch: their centre corner is extraordinary) — goes point by
-// point (evaluatePtex). Each kind has a loop of its own over a flat list of its work (an item
-// found by a scan over at most 16 regions), not a branch per point or a loop per region: an
-// emulator runs both sides of every branch and every loop's body at least once (SwiftShader runs
-// each block under a lane mask, taken or not), a GPU every side its wave diverges on.
+// A ptex face splits into line regions (plan/lineRegions.ts: 2^L × 2^L, L ≤ LINE_DEPTH: a
+// quad's regions or, next to a ring cell, their quarters; a sub-face's, L ≤ 1). A line region
+// that is one stored patch or part of one (lineRegionPatch; a ring cell's quarters away from
+// the EV are the ring's block patches) goes by lines of the patch: its interior points by rows,
+// a work item a run of up to ROW_RUN points of a row, the patch reduced once per item
+// (patchLineReduce). Every other point — at EVs, in local regions, deeper faces, sub-faces on
+// coarse grids — goes point by point (evaluatePtex). Each kind has a loop of its own over a flat
+// list of its work (an item found by a scan over at most 32 sub-face regions), not a branch per
+// point or a loop per region: an emulator runs both sides of every branch and every loop's body
+// at least once (SwiftShader runs each block under a lane mask, taken or not), a GPU every side
+// its wave diverges on.
 
 // Interior points of one row per work item (GpuSubdivision sets it, rowRunLength: a whole row on a
 // CPU emulator, where a row's reduction serves every sample; a few on a GPU, whose many threads
@@ -245,108 +245,134 @@ fn regionInterior(q: u32, n: u32, S: u32) -> vec2u {
   return vec2u(a, max(a, min(S, regionFirst(q + 1u, n, S))));
 }
 
-// A face's regions: n per side (1 unless a quad no deeper than LINE_DEPTH), which are one stored
-// patch or part of one (bit r = y·n + x), and whether they are the line regions' parents (coarse).
+// A face's line regions: n per side of each of its `subs` sub-faces (1 where it has none), which
+// are one stored patch or part of one (bit c·n² + y·n + x for sub-face c: a quad's 16 at most, a
+// sub-face's 4 at most, 8 sub-faces at most: lineRegions.ts), and whether they are the line
+// regions' parents (coarse).
 struct FaceRegions {
   n: u32,
+  subs: u32,
   patches: u32,
   coarse: u32,
 };
 
-// Below this many samples per side, a ring cell's quarters are not line regions of their own:
-// each would hold too few points to pay for its reduction (SwiftShader, Monster Frog at K = 6:
-// 1.27× the time; Big Guy at K = 10: 0.78×). The face's regions are then the line regions' parents.
+// Below this many samples per side a line region of a quarter of a region — a quad's next to a
+// ring cell, any of a sub-face's at n = 2 — holds too few points to pay for its reduction
+// (SwiftShader, Monster Frog at K = 6: 1.27× the time; Big Guy at K = 10: 0.78×): a quad then
+// takes its coarse regions (the line regions' parents), a sub-face goes point by point.
 const FINE_LINES_S = 8u;
 
-fn faceRegions(quad: bool, p0: u32, S: u32) -> FaceRegions {
+// Whether sub-faces of triangles and n-gons have line regions in this pipeline (GpuSubdivision
+// makes one with and one without and takes this one where K/2 ≥ FINE_LINES_S). Without, every
+// sub-face of a face has the same work and the scans below start at its own (a constant the
+// shader compiler folds: SwiftShader runs spirv-opt, whose dead-branch pass drops the rest; the
+// scans over all sub-faces cost Imrod 1.4× the time at K = 6, where no sub-face has lines).
+override SUB_FACE_LINES: bool = true;
+
+fn faceRegions(quad: bool, p0: u32, subs: u32, S: u32) -> FaceRegions {
   let depth = lineDepth(p0);
-  let lines = quad && depth <= LINE_DEPTH;
+  let lines = depth <= LINE_DEPTH && (quad || (SUB_FACE_LINES && S >= FINE_LINES_S));
   var fr: FaceRegions;
-  fr.coarse = select(0u, depth - plan[plan[H_PTEX] + 2u * p0], lines && S < FINE_LINES_S);
+  fr.subs = subs;
+  fr.coarse = select(0u, depth - plan[plan[H_PTEX] + 2u * p0], quad && lines && S < FINE_LINES_S);
   fr.n = select(1u, 1u << (min(depth, LINE_DEPTH) - fr.coarse), lines);
   fr.patches = 0u;
-  for (var r = 0u; r < select(0u, fr.n * fr.n, lines); r++) {
-    if (regionLinePatch(fr, p0, r % fr.n, r / fr.n).x >= 0) { fr.patches |= 1u << r; }
+  let per = fr.n * fr.n;
+  for (var cr = 0u; cr < select(0u, subs * per, lines); cr++) {
+    let r = cr % per;
+    if (regionLinePatch(fr, p0 + cr / per, r % fr.n, r / fr.n).x >= 0) { fr.patches |= 1u << cr; }
   }
   return fr;
 }
 
-// Region (x, y) of the face's regions: its patch (−1: none) and shift (the patch spans
+// Region (x, y) of ptex face p's regions: its patch (−1: none) and shift (the patch spans
 // 2^shift × 2^shift of these regions: its domain is n >> shift per side).
-fn regionLinePatch(fr: FaceRegions, p0: u32, x: u32, y: u32) -> vec2i {
-  let e = lineRegionPatch(p0, x << fr.coarse, y << fr.coarse);
+fn regionLinePatch(fr: FaceRegions, p: u32, x: u32, y: u32) -> vec2i {
+  let e = lineRegionPatch(p, x << fr.coarse, y << fr.coarse);
   return select(vec2i(-1, 0), vec2i(e.x, e.y - i32(fr.coarse)), e.x >= 0 && e.y >= i32(fr.coarse));
 }
 
-// Interior work of an S×S grid per sub-face: (runs of rows in patch regions, points elsewhere).
-fn interiorWork(fr: FaceRegions, subs: u32, S: u32) -> vec2u {
+fn isLineRegion(fr: FaceRegions, cr: u32) -> bool {
+  return ((fr.patches >> cr) & 1u) != 0u;
+}
+
+// Interior work of the face's S×S grids: (runs of rows in patch regions, points elsewhere).
+fn interiorWork(fr: FaceRegions, S: u32) -> vec2u {
   var work = vec2u(0u);
-  for (var r = 0u; r < fr.n * fr.n; r++) {
+  let per = fr.n * fr.n;
+  for (var cr = 0u; cr < fr.subs * per; cr++) {
+    let r = cr % per;
     let ri = regionInterior(r % fr.n, fr.n, S);
     let rj = regionInterior(r / fr.n, fr.n, S);
     let cols = ri.y - ri.x;
-    if (((fr.patches >> r) & 1u) != 0u) {
+    if (isLineRegion(fr, cr)) {
       work.x += (rj.y - rj.x) * ((cols + ROW_RUN - 1u) / ROW_RUN);
     } else {
       work.y += (rj.y - rj.x) * cols;
     }
   }
-  return vec2u(work.x, work.y * subs);
+  return work;
 }
 
-// Thread lid's share of the interior points (i, j) ∈ [1, S−1]² of the `subs` ptex faces p0 + c,
+// Thread lid's share of the interior points (i, j) ∈ [1, S−1]² of the face's sub-faces p0 + c,
 // point (i, j) of sub-face c at slot base + c·(S−1)² + (i−1) + (j−1)(S−1), below `capacity`.
-fn writeInteriorPoints(lid: u32, fr: FaceRegions, p0: u32, subs: u32, S: u32, base: u32, capacity: u32) {
+fn writeInteriorPoints(lid: u32, fr: FaceRegions, p0: u32, S: u32, base: u32, capacity: u32) {
   let inner = S - 1u;
   let nInner = inner * inner;
   let fsf = f32(S);
   let nr = fr.n;
-  let work = interiorWork(fr, subs, S);
-  // Rows of patch regions: item k's region r (a scan) and its run.
+  let per = nr * nr;
+  let work = interiorWork(fr, S);
+  // Rows of patch regions: item k's sub-face and region cr (a scan) and its run.
   for (var idx = lid; idx < work.x; idx += FACE_THREADS) {
     var k = idx;
-    var r = 0u;
+    var cr = 0u;
     var ri = vec2u(0u);
     var rj = vec2u(0u);
     var runs = 0u;
-    for (; r < nr * nr; r++) {
+    for (; cr < fr.subs * per; cr++) {
+      let r = cr % per;
       ri = regionInterior(r % nr, nr, S);
       rj = regionInterior(r / nr, nr, S);
       runs = (ri.y - ri.x + ROW_RUN - 1u) / ROW_RUN;
-      let count = select(0u, (rj.y - rj.x) * runs, ((fr.patches >> r) & 1u) != 0u);
+      let count = select(0u, (rj.y - rj.x) * runs, isLineRegion(fr, cr));
       if (k < count) { break; }
       k -= count;
     }
-    let rx = r % nr;
-    let ry = r / nr;
-    // The patch's coordinates: its domain is 2^(L − shift) per side, at (rx, ry) >> shift.
-    let lp = regionLinePatch(fr, p0, rx, ry);
+    let c = cr / per;
+    let rx = (cr % per) % nr;
+    let ry = (cr % per) / nr;
+    // The patch's coordinates: its domain is n >> shift per side, at (rx, ry) >> shift.
+    let lp = regionLinePatch(fr, p0 + c, rx, ry);
     let pid = lp.x;
     let pn = f32(nr >> u32(lp.y));
     let j = rj.x + k / runs;
     let i0 = ri.x + (k % runs) * ROW_RUN;
     let i1 = min(i0 + ROW_RUN, ri.y);
     patchLineReduce(pid, (f32(j) / fsf) * pn - f32(ry >> u32(lp.y)), false);
-    let rowSlot = base + (j - 1u) * inner - 1u; // + i
+    let rowSlot = base + c * nInner + (j - 1u) * inner - 1u; // + i
     for (var i = i0; i < i1; i++) {
       let smp = patchLineSample(pid, (f32(i) / fsf) * pn - f32(rx >> u32(lp.y)), pn);
       if (rowSlot + i < capacity) { storeSample(rowSlot + i, smp); }
     }
   }
-  // Interior points elsewhere: sub-face c, then (for a quad) its non-patch region found by a scan.
+  // Interior points elsewhere: the sub-face and region found by a scan (without sub-face lines,
+  // the sub-face by a division: each has the same points).
   for (var idx = lid; idx < work.y; idx += FACE_THREADS) {
-    let per = work.y / subs;
-    let c = idx / per;
-    var k = idx - c * per;
+    let each = select(idx / (work.y / fr.subs), 0u, SUB_FACE_LINES);
+    var k = idx - each * (work.y / fr.subs);
+    var cr = each * per;
     var ri = vec2u(0u);
     var rj = vec2u(0u);
-    for (var r = 0u; r < nr * nr; r++) {
+    for (; cr < select(each + 1u, fr.subs, SUB_FACE_LINES) * per; cr++) {
+      let r = cr % per;
       ri = regionInterior(r % nr, nr, S);
       rj = regionInterior(r / nr, nr, S);
-      let count = select((rj.y - rj.x) * (ri.y - ri.x), 0u, ((fr.patches >> r) & 1u) != 0u);
+      let count = select((rj.y - rj.x) * (ri.y - ri.x), 0u, isLineRegion(fr, cr));
       if (k < count) { break; }
       k -= count;
     }
+    let c = cr / per;
     let cols = ri.y - ri.x;
     let i = ri.x + k % cols;
     let j = rj.x + k / cols;
@@ -373,15 +399,17 @@ fn sideRegion(side: u32, q: u32, n: u32) -> vec2u {
   return select(vec2u(q, across), vec2u(across, q), side == 1u || side == 3u);
 }
 
-// The boundary work of face f's grid: (stretches of sides in patch regions, side points elsewhere).
-fn sideWork(fr: FaceRegions, subs: u32, S: u32) -> vec2u {
+// The boundary work of the face's grids: (stretches of sides in patch regions, side points elsewhere).
+fn sideWork(fr: FaceRegions, S: u32) -> vec2u {
   var work = vec2u(0u);
-  for (var u = 0u; u < 4u * fr.n; u++) {
-    let g = sideRegion(u / fr.n, u % fr.n, fr.n);
-    let st = sideStretch(u / fr.n, u % fr.n, fr.n, S);
-    if (((fr.patches >> (g.y * fr.n + g.x)) & 1u) != 0u) { work.x += 1u; } else { work.y += st.y - st.x; }
+  let n = fr.n;
+  for (var cu = 0u; cu < fr.subs * 4u * n; cu++) {
+    let u = cu % (4u * n);
+    let g = sideRegion(u / n, u % n, n);
+    let st = sideStretch(u / n, u % n, n, S);
+    if (isLineRegion(fr, (cu / (4u * n)) * n * n + g.y * n + g.x)) { work.x += 1u; } else { work.y += st.y - st.x; }
   }
-  return vec2u(work.x, work.y * subs);
+  return work;
 }
 
 fn writeFacePoints(f: u32, lid: u32, o: u32, n: u32, p0: u32, K: u32, block: u32) {
@@ -390,52 +418,59 @@ fn writeFacePoints(f: u32, lid: u32, o: u32, n: u32, p0: u32, K: u32, block: u32
   let subs = select(n, 1u, quad);
   let inner = S - 1u;
   // Slots of sub-face c's interior (i, j) ∈ [1, S−1]² start at block (+ 1 + n(S−1)) + c·(S−1)².
-  let fr = faceRegions(quad, p0, S);
-  writeInteriorPoints(lid, fr, p0, subs, S, select(block + 1u + n * inner, block, quad), tess.maxVertices);
+  let fr = faceRegions(quad, p0, subs, S);
+  writeInteriorPoints(lid, fr, p0, S, select(block + 1u + n * inner, block, quad), tess.maxVertices);
   let fsf = f32(S);
   let nr = fr.n;
-  let work = sideWork(fr, subs, S);
-  // Boundary stretches in patch regions: the ones this face owns (face-points.wgsl's ringSlot).
+  let work = sideWork(fr, S);
+  // Boundary stretches in patch regions, sub-face c's side `side`, stretch q: the points this
+  // face owns (face-points.wgsl's ringSlot).
   for (var idx = lid; idx < work.x; idx += FACE_THREADS) {
     var k = idx;
-    var u = 0u;
-    for (; u < 4u * nr; u++) {
+    var cu = 0u;
+    for (; cu < subs * 4u * nr; cu++) {
+      let u = cu % (4u * nr);
       let g = sideRegion(u / nr, u % nr, nr);
-      if (((fr.patches >> (g.y * nr + g.x)) & 1u) != 0u) {
+      if (isLineRegion(fr, (cu / (4u * nr)) * nr * nr + g.y * nr + g.x)) {
         if (k == 0u) { break; }
         k -= 1u;
       }
     }
-    let side = u / nr;
-    let q = u % nr;
+    let c = cu / (4u * nr);
+    let side = (cu % (4u * nr)) / nr;
+    let q = cu % nr;
     let g = sideRegion(side, q, nr);
-    let lp = regionLinePatch(fr, p0, g.x, g.y);
+    let lp = regionLinePatch(fr, p0 + c, g.x, g.y);
     let pid = lp.x;
     let pn = f32(nr >> u32(lp.y));
     let st = sideStretch(side, q, nr, S);
     let far = side == 1u || side == 2u; // on i = S or j = S (the patch's far edge too: it ends where the face does)
     patchLineReduce(pid, select(0.0, 1.0, far), side == 1u || side == 3u);
     for (var a = st.x; a < st.y; a++) {
-      let p = quadSlot(f, o, side, select(a, S - a, side >= 2u), K); // stretches in patch regions: quads only
+      // Without sub-face lines only quads have these stretches (quadSlot: ringSlot without the n-gon cases).
+      var p = quadSlot(f, o, side, select(a, S - a, side >= 2u), K);
+      if (SUB_FACE_LINES) { p = ringSlot(f, o, n, block, c, side, select(a, S - a, side >= 2u), K); }
       let smp = patchLineSample(pid, (f32(a) / fsf) * pn - f32(q >> u32(lp.y)), pn);
       if (p.write && p.slot < tess.maxVertices) { storeSample(p.slot, smp); }
     }
   }
-  // Boundary points elsewhere: sub-face c, then its stretch found by a scan.
+  // Boundary points elsewhere: sub-face c and its stretch found by a scan (without sub-face
+  // lines, the sub-face by a division).
   for (var idx = lid; idx < work.y; idx += FACE_THREADS) {
-    let per = work.y / subs;
-    let c = idx / per;
-    var k = idx - c * per;
-    var u = 0u;
+    let each = select(idx / (work.y / subs), 0u, SUB_FACE_LINES);
+    var k = idx - each * (work.y / subs);
+    var cu = each * 4u * nr;
     var st = vec2u(0u);
-    for (; u < 4u * nr; u++) {
+    for (; cu < select(each + 1u, subs, SUB_FACE_LINES) * 4u * nr; cu++) {
+      let u = cu % (4u * nr);
       let g = sideRegion(u / nr, u % nr, nr);
       st = sideStretch(u / nr, u % nr, nr, S);
-      let count = select(st.y - st.x, 0u, ((fr.patches >> (g.y * nr + g.x)) & 1u) != 0u);
+      let count = select(st.y - st.x, 0u, isLineRegion(fr, (cu / (4u * nr)) * nr * nr + g.y * nr + g.x));
       if (k < count) { break; }
       k -= count;
     }
-    let side = u / nr;
+    let c = cu / (4u * nr);
+    let side = (cu % (4u * nr)) / nr;
     let a = st.x + k;
     let t = select(a, S - a, side >= 2u);
     let p = ringSlot(f, o, n, block, c, side, t, K);
