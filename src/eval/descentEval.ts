@@ -9,7 +9,7 @@
  */
 import { CcError } from '../mesh/errors.js';
 import { CellKind, type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE, linePatch, regionPatch } from '../plan/descent.js';
-import { RING_SECTOR_POINTS, ringBlockSize, ringSlotAround } from '../plan/sectorRing.js';
+import { CORNER_X, CORNER_Y, QUADRANT_CORNER, RING_SECTOR_POINTS, ringBlockSize, ringPatchLattice, ringSlotAround } from '../plan/sectorRing.js';
 import type { Plan } from '../plan/plan.js';
 import { applyStencilRows } from '../plan/stencils.js';
 import { bsplineWeights, curveWeights } from './bspline.js';
@@ -22,6 +22,7 @@ export class DescentEvaluator {
   private readonly wv = new Float64Array(4);
   private readonly dwv = new Float64Array(4);
   private readonly grid = new Int32Array(16);
+  private readonly lattice = new Int32Array(32);
   /** patchLineReduce's result: 4 points along the line (x, y, z each), then 4 of the derivative across it. */
   private readonly line = new Float64Array(24);
   private lineColumn = false;
@@ -327,23 +328,12 @@ export class DescentEvaluator {
         curveWeights(t, d.patchSharpness[4 * pid + 2]!, d.patchSharpness[4 * pid + 3]!, wv, dwv);
         for (let i = 0; i < 16; i++) grid[i] = d.patchPoints[16 * pid + i]!;
       } else {
-        // Block + 1's 4×4 grid around quadrant (qx, qy) of the cell, whose lattice (x, y) is
-        // [0, 2]² in the face's frame, in sector coordinates: a toward corner k0 + 1, b toward k0 + 3.
+        // Block + 1's 4×4 grid around quadrant (qx, qy) of the cell (ringPatchLattice).
         bsplineWeights(s, wu, dwu);
         bsplineWeights(t, wv, dwv);
-        const ox = CORNER_X[k0]!;
-        const oy = CORNER_Y[k0]!;
-        const ax = CORNER_X[(k0 + 1) & 3]! - ox;
-        const ay = CORNER_Y[(k0 + 1) & 3]! - oy;
-        const bx = CORNER_X[(k0 + 3) & 3]! - ox;
-        const by = CORNER_Y[(k0 + 3) & 3]! - oy;
-        for (let gj = 0; gj < 4; gj++) {
-          for (let gi = 0; gi < 4; gi++) {
-            const x = qx - 1 + gi - 2 * ox;
-            const y = qy - 1 + gj - 2 * oy;
-            grid[4 * gj + gi] = this.ringAt(w!, block + 1, x * ax + y * ay, x * bx + y * by);
-          }
-        }
+        const L = this.lattice;
+        ringPatchLattice(k0, qx, qy, L);
+        for (let g = 0; g < 16; g++) grid[g] = this.ringAt(w!, block + 1, L[2 * g]!, L[2 * g + 1]!);
       }
       this.patchSum(scale, out);
     } else if (form === Form.Inner) {
@@ -527,9 +517,6 @@ const enum Form {
 }
 
 /** Face corner k's position in its face's (u, v) frame. */
-const CORNER_X = [0, 1, 1, 0];
-const CORNER_Y = [0, 0, 1, 1];
-const QUADRANT_CORNER = [0, 1, 3, 2];
 
 function cross(a: number[], b: number[]): number[] {
   return [a[1]! * b[2]! - a[2]! * b[1]!, a[2]! * b[0]! - a[0]! * b[2]!, a[0]! * b[1]! - a[1]! * b[0]!];

@@ -32,7 +32,7 @@ import { type Plan, RegionKind } from './plan.js';
 import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, ringIsClean } from './regular.js';
 import { StencilBuilder } from './stencils.js';
 import { neighbourhoodCage, planLocalCage } from './localMesh.js';
-import { type SectorRing, ringBlockSize, sectorRing } from './sectorRing.js';
+import { QUADRANT_CORNER, type SectorRing, ringBlockSize, sectorRing } from './sectorRing.js';
 import { NO_LINES, compileLineRegions } from './lineRegions.js';
 
 /** Cell kinds: the first word of each cell record in `Descent.cells`. */
@@ -250,8 +250,6 @@ interface Node {
   limits: Map<number, number>;
   tangents: Map<number, [number, number] | null>;
 }
-
-const QUADRANT_CORNER = [0, 1, 3, 2];
 
 /** Compiles the descent of every ring and local region of a plan (see the file comment). */
 export function compileDescent(plan: Plan): Descent {

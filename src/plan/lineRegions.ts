@@ -21,7 +21,7 @@
  */
 import type { Descent } from './descent.js';
 import type { Plan } from './plan.js';
-import { ringBlockSize, ringSlotAround } from './sectorRing.js';
+import { QUADRANT_CORNER, ringBlockSize, ringPatchLattice, ringSlotAround } from './sectorRing.js';
 
 /** Line depth of a ptex face without line regions (a deep face, or a sub-face of a triangle or n-gon). */
 export const NO_LINES = 255;
@@ -39,11 +39,6 @@ export interface LineRegions {
   ringPatchRing: Uint32Array;
 }
 
-/** Face corner k's position in its face's (u, v) frame (evaluate.wgsl cornerX / cornerY). */
-const CORNER_X = [0, 1, 1, 0];
-const CORNER_Y = [0, 0, 1, 1];
-/** The corner of quadrant qy·2 + qx (evaluate.wgsl quadrantCorner). */
-const QUADRANT_CORNER = [0, 1, 3, 2];
 
 /** Deepest line depth (tessellate.wgsl LINE_DEPTH). */
 export const LINE_DEPTH = 2;
@@ -59,6 +54,7 @@ export function compileLineRegions(plan: Plan, d: Pick<Descent, 'cells' | 'regio
   const ringPatches: number[] = [];
   const ringPatchRing: number[] = [];
   const ringPatchFirst = d.patchPoints.length / 16;
+  const lattice = new Int32Array(32);
   const PATCH = 1;
   const RING = 4;
   const nFaces = plan.facePtexOffset.length - 1;
@@ -113,20 +109,8 @@ export function compileLineRegions(plan: Plan, d: Pick<Descent, 'cells' | 'regio
         const ip = i + 1 === ringN ? 0 : i + 1;
         const ip2 = ip + 1 === ringN ? 0 : ip + 1;
         const first = d.ringPointBase + d.rings[R + 4]! + ringBlockSize(ringN);
-        // Block 1's 4×4 grid around quadrant (qx, qy), in the face's frame (evaluatePtex's FORM_PATCH of a ring cell).
-        const ox = CORNER_X[k0]!;
-        const oy = CORNER_Y[k0]!;
-        const ax = CORNER_X[(k0 + 1) & 3]! - ox;
-        const ay = CORNER_Y[(k0 + 1) & 3]! - oy;
-        const bx = CORNER_X[(k0 + 3) & 3]! - ox;
-        const by = CORNER_Y[(k0 + 3) & 3]! - oy;
-        for (let gj = 0; gj < 4; gj++) {
-          for (let gi = 0; gi < 4; gi++) {
-            const gx = qx - 1 + gi - 2 * ox;
-            const gy = qy - 1 + gj - 2 * oy;
-            ringPatches.push(first + ringSlotAround(i, im, ip, ip2, gx * ax + gy * ay, gx * bx + gy * by));
-          }
-        }
+        ringPatchLattice(k0, qx, qy, lattice);
+        for (let g = 0; g < 16; g++) ringPatches.push(first + ringSlotAround(i, im, ip, ip2, lattice[2 * g]!, lattice[2 * g + 1]!));
         ringPatchRing.push(d.cells[c + 1]!);
         entry = (ringPatchFirst + ringPatchRing.length - 1) << 1;
       }

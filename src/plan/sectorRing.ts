@@ -77,6 +77,36 @@ export function ringSlotAround(i: number, im: number, ip: number, ip2: number, a
   return 1 + 12 * i + 3 * b + a - 1;
 }
 
+/** Face corner k's position in its face's (u, v) frame (evaluate.wgsl cornerX / cornerY). */
+export const CORNER_X = [0, 1, 1, 0];
+export const CORNER_Y = [0, 0, 1, 1];
+/** The corner of quadrant qy·2 + qx (evaluate.wgsl quadrantCorner). */
+export const QUADRANT_CORNER = [0, 1, 3, 2];
+
+/**
+ * The 4×4 grid of the next block's regular patch around quadrant (qx, qy) of a ring cell
+ * whose EV is its corner k0 (the cell's lattice is [0, 2]² in the face's frame), as lattice
+ * points (a, b) of the cell's sector — a toward corner k0 + 1, b toward k0 + 3 — grid point
+ * 4·gj + gi at out[2g], out[2g + 1] (evaluatePtex's FORM_PATCH of a ring cell; ringSlotAround
+ * then names them).
+ */
+export function ringPatchLattice(k0: number, qx: number, qy: number, out: Int32Array): void {
+  const ox = CORNER_X[k0]!;
+  const oy = CORNER_Y[k0]!;
+  const ax = CORNER_X[(k0 + 1) & 3]! - ox;
+  const ay = CORNER_Y[(k0 + 1) & 3]! - oy;
+  const bx = CORNER_X[(k0 + 3) & 3]! - ox;
+  const by = CORNER_Y[(k0 + 3) & 3]! - oy;
+  for (let gj = 0; gj < 4; gj++) {
+    for (let gi = 0; gi < 4; gi++) {
+      const x = qx - 1 + gi - 2 * ox;
+      const y = qy - 1 + gj - 2 * oy;
+      out[2 * (4 * gj + gi)] = x * ax + y * ay;
+      out[2 * (4 * gj + gi) + 1] = x * bx + y * by;
+    }
+  }
+}
+
 /** Whether v is a smooth interior vertex with quads only and no sharpness on it or its edges. */
 function smoothQuadVertex(lv: Level, v: number): boolean {
   if (lv.vertexNonManifold[v] || lv.vertexRule[v] !== 1 || lv.vertexSharpness[v] !== 0) return false;
