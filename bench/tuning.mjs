@@ -64,13 +64,15 @@ for (const name of ['suzanne', 'bigguy', 'monsterfrog', 'imrod']) {
     g.setCage(cage.positions);
     return g;
   };
-  const probe = make({});
-  const K = segmentsForTris(probe, plan, swift ? SWIFTSHADER_TRIS : (ARTICLE_TRIS[name] ?? 12e6));
-  const frameSteps = probe.ringStepsFor(K);
-  probe.destroy();
+  let K = 0;
+  let frameSteps = 0;
   // Subdivision pass: both ring dispatch modes, every level (adaptive frames) and the frame's (uniform at K).
   for (const ringDispatch of ['per-block', 'one']) {
     const g = make({ ringDispatch });
+    if (K === 0) {
+      K = segmentsForTris(g, plan, swift ? SWIFTSHADER_TRIS : (ARTICLE_TRIS[name] ?? 12e6));
+      frameSteps = g.ringStepsFor(K);
+    }
     const full = await time(() => g.setCage(cage.positions), (enc, tw) => g.encodeSubdivisionPass(enc, tw));
     const frame = await time(() => g.setCage(cage.positions), (enc, tw) => g.encode(enc, { segments: K, timestampWrites: { subdivision: tw } }));
     rows.push({ name, what: 'subdivision pass', variant: `ring iteration ${ringDispatch === 'one' ? 'in one dispatch' : 'a dispatch per level'}`, chosen: ringDispatch === ringDispatchMode(device), full, frame, K, frameSteps, maxSteps: descent.ringStepThreads.length });

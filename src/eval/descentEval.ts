@@ -347,7 +347,7 @@ export class DescentEvaluator {
     return true;
   }
 
-  /** Line region (x, y) of ptex face `ptex`: [patch id, shift], or null (WGSL linePatch; plan/lineRegions.ts). */
+  /** Line region (x, y) of ptex face `ptex`: [patch id, shift], or null (WGSL lineRegionPatch; plan/lineRegions.ts). */
   linePatch(ptex: number, x: number, y: number): [number, number] | null {
     return linePatch(this.descent, ptex, x, y);
   }
@@ -515,8 +515,6 @@ const enum Form {
   /** Exactly on a cell corner: its limit point and the chords to its neighbours'. */
   Corner = 3,
 }
-
-/** Face corner k's position in its face's (u, v) frame. */
 
 function cross(a: number[], b: number[]): number[] {
   return [a[1]! * b[2]! - a[2]! * b[1]!, a[2]! * b[0]! - a[0]! * b[2]!, a[0]! * b[1]! - a[1]! * b[0]!];

@@ -166,10 +166,10 @@ function passDescriptor(label: string, timestampWrites?: GPUComputePassTimestamp
   return timestampWrites ? { label, timestampWrites } : { label };
 }
 
-/** A 2D dispatch grid for `groups` workgroups (x ≤ 65535). */
-/** Samples per side from which a sub-face's regions go by lines (tessellate.wgsl FINE_LINES_S). */
-const SUB_FACE_LINES_S = 8;
+/** Samples per side from which quarters of regions (a quad's next to a ring cell, a sub-face's) go by lines (tessellate.wgsl FINE_LINES_S). */
+const FINE_LINES_S = 8;
 
+/** A 2D dispatch grid for `groups` workgroups (x ≤ 65535). */
 function grid(groups: number): [number, number] {
   const x = Math.max(1, Math.min(groups, MAX_GROUPS_X));
   return [x, Math.max(1, Math.ceil(groups / x))];
@@ -247,7 +247,7 @@ export class GpuSubdivision {
   /** Ring iteration: per workgroup, its sector threads and steps (points.ts ringWorkgroups). */
   private readonly ringGroups: GPUBuffer;
   /** Ring iteration dispatches: range, block (ring.wgsl RingPass) and workgroups. */
-  private readonly ringDispatches: { pipeline: GPUComputePipeline; bindGroup: GPUBindGroup; begin: number; end: number; step: number; workgroups: number }[] = [];
+  private readonly ringDispatches: { pipeline: GPUComputePipeline; bindGroup: GPUBindGroup; begin: number; end: number; step: number; stepsBlock: boolean; workgroups: number }[] = [];
   /** How the ring iteration is dispatched (ringDispatchMode). */
   readonly ringDispatch: 'one' | 'per-block';
   /** The most block steps of any ring (a full subdivision pass), and the steps the ring uniforms hold now. */
@@ -423,7 +423,7 @@ export class GpuSubdivision {
           ...(p.entryPoint === 'ringRefine' ? [{ binding: 3, resource: { buffer: this.ringGroups } }] : []),
         ],
       });
-      this.ringDispatches.push({ pipeline, bindGroup, begin: p.begin, end: p.end, step: p.step, workgroups: p.entryPoint === 'ringRefine' ? p.end - p.begin : Math.ceil((p.end - p.begin) / WORKGROUP) });
+      this.ringDispatches.push({ pipeline, bindGroup, begin: p.begin, end: p.end, step: p.step, stepsBlock: p.entryPoint === 'ringStepPass', workgroups: p.entryPoint === 'ringRefine' ? p.end - p.begin : Math.ceil((p.end - p.begin) / WORKGROUP) });
     });
     this.setRingSteps(this.ringMaxSteps);
 
@@ -452,8 +452,9 @@ export class GpuSubdivision {
     this.countPipeline = entry('countFaces');
     this.finishPipeline = entry('finish');
     // The writer without sub-face lines, and (for a cage with triangles or n-gons) with them, for K/2 ≥ 8 (tessellate.wgsl SUB_FACE_LINES).
-    this.writePipeline = entry('writeFaces', { FACE_THREADS: this.faceThreads, ROW_RUN: Math.min(this.rowRun, 1 << 16), SUB_FACE_LINES: 0 });
-    this.writeSubLinesPipeline = this.staticCounts.nonQuads ? entry('writeFaces', { FACE_THREADS: this.faceThreads, ROW_RUN: Math.min(this.rowRun, 1 << 16), SUB_FACE_LINES: 1 }) : this.writePipeline;
+    const writer = { FACE_THREADS: this.faceThreads, ROW_RUN: Math.min(this.rowRun, 1 << 16), FINE_LINES_S };
+    this.writePipeline = entry('writeFaces', { ...writer, SUB_FACE_LINES: 0 });
+    this.writeSubLinesPipeline = this.staticCounts.nonQuads ? entry('writeFaces', { ...writer, SUB_FACE_LINES: 1 }) : this.writePipeline;
 
     // Prefix sum: levels of block sums until one block holds everything.
     const scanModule = device.createShaderModule({ label: 'ccsubdiv scan', code: scanWgsl });
@@ -578,7 +579,7 @@ export class GpuSubdivision {
     pass.setPipeline(this.finishPipeline);
     pass.dispatchWorkgroups(1);
     if (nF > 0) {
-      pass.setPipeline(K / 2 >= SUB_FACE_LINES_S ? this.writeSubLinesPipeline : this.writePipeline);
+      pass.setPipeline(K / 2 >= FINE_LINES_S ? this.writeSubLinesPipeline : this.writePipeline);
       pass.dispatchWorkgroups(gx, gy);
     }
     pass.end();
@@ -880,7 +881,7 @@ export class GpuSubdivision {
     });
     for (const r of this.ringDispatches) {
       // 'per-block': the blocks past the pass's steps are not read this frame.
-      if (r.pipeline.label === 'ccsubdiv ringStepPass' && r.step >= steps) continue;
+      if (r.stepsBlock && r.step >= steps) continue;
       pass.setPipeline(r.pipeline);
       pass.setBindGroup(0, r.bindGroup);
       pass.dispatchWorkgroups(...grid(r.workgroups));
@@ -1046,9 +1047,9 @@ export class GpuSubdivision {
       const p = plan.facePtexOffset[f]!;
       return b.faceOffsets[f + 1]! - b.faceOffsets[f]! === 4 && plan.ptexDepth[p]! === 0 && regionPatch(plan, d, p, 0, 0) >= 0;
     };
-    const faceKey = (f: number) => (onePatch(f) ? 0 : b.faceOffsets[f + 1]! - b.faceOffsets[f]! === 4 ? 1 : 1 + b.faceOffsets[f + 1]! - b.faceOffsets[f]!);
-    const faceOrder = Uint32Array.from({ length: b.numFaces }, (_, f) => f).sort((x, y) => faceKey(x) - faceKey(y) || x - y);
-    const edgeOrder = stableSplit(b.numEdges, (e) => L.edgeOwner[e]! >= 0 && onePatch(L.edgeOwner[e]!));
+    const faceKey = Uint32Array.from({ length: b.numFaces }, (_, f) => (onePatch(f) ? 0 : b.faceOffsets[f + 1]! - b.faceOffsets[f]! === 4 ? 1 : 1 + b.faceOffsets[f + 1]! - b.faceOffsets[f]!));
+    const faceOrder = Uint32Array.from({ length: b.numFaces }, (_, f) => f).sort((x, y) => faceKey[x]! - faceKey[y]! || x - y);
+    const edgeOrder = stableSplit(b.numEdges, (e) => L.edgeOwner[e]! >= 0 && faceKey[L.edgeOwner[e]!] === 0);
     const u32 = (a: Int32Array | Float32Array | Uint32Array) => new Uint32Array(a.buffer, a.byteOffset, a.length);
     // The ring records with each ring's first point where ringLayout put it, and the rings'
     // block patches (plan/lineRegions.ts) with their points moved likewise.

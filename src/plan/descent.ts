@@ -32,7 +32,7 @@ import { type Plan, RegionKind } from './plan.js';
 import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, ringIsClean } from './regular.js';
 import { StencilBuilder } from './stencils.js';
 import { neighbourhoodCage, planLocalCage } from './localMesh.js';
-import { QUADRANT_CORNER, type SectorRing, ringBlockSize, sectorRing } from './sectorRing.js';
+import { CORNER_X, CORNER_Y, QUADRANT_CORNER, type SectorRing, ringBlockSize, sectorRing } from './sectorRing.js';
 import { NO_LINES, compileLineRegions } from './lineRegions.js';
 
 /** Cell kinds: the first word of each cell record in `Descent.cells`. */
@@ -133,7 +133,7 @@ export interface Descent {
 
 /**
  * Line region (x, y) of ptex face `ptex` at its line depth (lineRegions.ts): [patch id, shift]
- * (the patch spans 2^shift × 2^shift line regions), or null: point by point (tessellate.wgsl linePatch).
+ * (the patch spans 2^shift × 2^shift line regions), or null: point by point (tessellate.wgsl lineRegionPatch).
  */
 export function linePatch(d: Descent, ptex: number, x: number, y: number): [number, number] | null {
   const L = d.lineRegions[2 * ptex]!;
@@ -180,7 +180,7 @@ export function gridRingSteps(plan: Plan, d: Descent): (K: number) => number {
     } else if (kind === CellKind.Ring) {
       const k0 = d.cells[c + 3]!;
       const steps = d.rings[RING_STRIDE * d.cells[c + 1]! + 2]! - 1;
-      cells.push(plan.ptexRootLevel[p]!, depth, cx, cy, k0 === 1 || k0 === 2 ? 1 : 0, k0 >= 2 ? 1 : 0, steps);
+      cells.push(plan.ptexRootLevel[p]!, depth, cx, cy, CORNER_X[k0]!, CORNER_Y[k0]!, steps);
     }
   };
   for (let p = 0; p < plan.ptexDepth.length; p++) {
@@ -206,11 +206,12 @@ export function gridRingSteps(plan: Plan, d: Descent): (K: number) => number {
     if (most !== undefined) return most;
     most = 0;
     for (let k = 0; k < cells.length; k += 7) {
-      const [root, depth, cx, cy, ex, ey, steps] = cells.slice(k, k + 7) as [number, number, number, number, number, number, number];
+      const depth = cells[k + 1]!;
+      const steps = cells[k + 6]!;
       if (most >= steps) continue;
-      const S = K >> root;
-      const a = nearest(S, depth, cx, ex);
-      const b = nearest(S, depth, cy, ey);
+      const S = K >> cells[k]!;
+      const a = nearest(S, depth, cells[k + 2]!, cells[k + 4]!);
+      const b = nearest(S, depth, cells[k + 3]!, cells[k + 5]!);
       if (a.length === 0 || b.length === 0) continue;
       // The nearest sample not on the EV (max of the two offsets; on the EV's row or column the next one).
       const dN = a[0]! > 0 || b[0]! > 0 ? Math.max(a[0]!, b[0]!) : Math.min(a[1] ?? Infinity, b[1] ?? Infinity);

@@ -260,7 +260,7 @@ struct FaceRegions {
 // ring cell, any of a sub-face's at n = 2 — holds too few points to pay for its reduction
 // (SwiftShader, Monster Frog at K = 6: 1.27× the time; Big Guy at K = 10: 0.78×): a quad then
 // takes its coarse regions (the line regions' parents), a sub-face goes point by point.
-const FINE_LINES_S = 8u;
+override FINE_LINES_S: u32 = 8u; // GpuSubdivision's FINE_LINES_S
 
 // Whether sub-faces of triangles and n-gons have line regions in this pipeline (GpuSubdivision
 // makes one with and one without and takes this one where K/2 ≥ FINE_LINES_S). Without, every
