@@ -8,7 +8,7 @@
  * itself held to OpenSubdiv) and test/gpu/ holds the WGSL to this mirror.
  */
 import { CcError } from '../mesh/errors.js';
-import { CellKind, type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE, linePatch, regionPatch } from '../plan/descent.js';
+import { CellKind, type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE, linePatch, regionPatch, ringSectorNormal } from '../plan/descent.js';
 import { CORNER_X, CORNER_Y, QUADRANT_CORNER, RING_SECTOR_POINTS, ringBlockSize, ringPatchLattice, ringSlotAround } from '../plan/sectorRing.js';
 import type { Plan } from '../plan/plan.js';
 import { applyStencilRows } from '../plan/stencils.js';
@@ -25,6 +25,9 @@ export class DescentEvaluator {
   private readonly lattice = new Int32Array(32);
   /** patchLineReduce's result: 4 points along the line (x, y, z each), then 4 of the derivative across it. */
   private readonly line = new Float64Array(24);
+  /** Unit normals at a cell's four corners (Form.Inner), or the corner's (Form.Corner) first. */
+  private readonly cornerNormals = new Float64Array(12);
+  private readonly tangentPair = new Float64Array(6);
   private lineColumn = false;
   /** Block steps of the ring iteration the last evaluate read (0 outside ring cells): what gridRingSteps bounds. */
   ringStepsRead = 0;
@@ -162,6 +165,18 @@ export class DescentEvaluator {
         }
       }
     }
+    // The unit limit normals of e_i and f_i at the last block (the innermost cells' corners):
+    // the B-spline tangents along a and b of a regular vertex, (1, 4, 1)-weighted differences.
+    const block = w.blocks - 1;
+    for (const [slot, a, b] of [[0, 1, 0], [1, 1, 1]] as const) {
+      const T = [0, 0, 0, 0, 0, 0];
+      for (let c = 0; c < 3; c++) {
+        const p = (x: number, y: number) => P[3 * this.ringAt(w, block, x, y) + c]!;
+        T[c] = p(a + 1, b - 1) - p(a - 1, b - 1) + 4 * (p(a + 1, b) - p(a - 1, b)) + p(a + 1, b + 1) - p(a - 1, b + 1);
+        T[3 + c] = p(a - 1, b + 1) - p(a - 1, b - 1) + 4 * (p(a, b + 1) - p(a, b - 1)) + p(a + 1, b + 1) - p(a + 1, b - 1);
+      }
+      unitCross(T, P, 3 * (w.extra + ringSectorNormal(n, w.i, slot)));
+    }
     if (w.i !== 0) return;
     for (let last = 0; last < 2; last++) {
       const block = last ? w.blocks - 1 : 0;
@@ -232,6 +247,7 @@ export class DescentEvaluator {
     const ids = [-1, -1, -1, -1]; // Form.Inner: the corners' limit points; Form.Corner: lk, ln, lp
     let k = 0; // Form.Corner: the corner
     let nrm = [0, 0, 0]; // Form.Corner: the unit limit normal there (zero: none)
+    const N = this.cornerNormals.fill(0); // Form.Inner: the corners' unit one-sided limit normals (zero: none)
     // 1. Down the cell tree to a patch, an inner cell, a ring cell or an irregular corner.
     for (let level = 0; level < 32; level++) {
       const base = c; // a cell id is its record's word offset
@@ -243,12 +259,15 @@ export class DescentEvaluator {
       }
       if (kind === CellKind.Inner) {
         form = Form.Inner;
-        for (let q = 0; q < 4; q++) ids[q] = cells[base + 1 + q]!;
+        for (let q = 0; q < 4; q++) {
+          ids[q] = cells[base + 1 + q]!;
+          this.tangentNormal(cells[base + 5 + 2 * q]!, cells[base + 6 + 2 * q]!, N, 3 * q);
+        }
         break;
       }
       if (kind === CellKind.Ring) break;
       // Split: a sample exactly on an irregular corner with an exact limit takes the short cut:
-      // its normal from the exact limit tangents (cell words 10 + 2k, 11 + 2k).
+      // its normal from the exact one-sided limit tangents (cell words 10 + 2k, 11 + 2k).
       const mask = cells[base + 5]!;
       if (mask !== 0 && (s === 0 || s === 1) && (t === 0 || t === 1)) {
         k = s === 0 ? (t === 0 ? 0 : 3) : t === 0 ? 1 : 2;
@@ -257,12 +276,8 @@ export class DescentEvaluator {
           ids[0] = cells[base + 6 + k]!;
           ids[1] = cells[base + 6 + ((k + 1) & 3)]!;
           ids[2] = cells[base + 6 + ((k + 3) & 3)]!;
-          const t1 = cells[base + 10 + 2 * k]!;
-          if (t1 >= 0) {
-            const m = cross(this.vec(t1), this.vec(cells[base + 11 + 2 * k]!));
-            const len = Math.hypot(m[0]!, m[1]!, m[2]!);
-            if (len > 0) nrm = m.map((e) => e / len);
-          }
+          this.tangentNormal(cells[base + 10 + 2 * k]!, cells[base + 11 + 2 * k]!, N, 0);
+          nrm = [N[0]!, N[1]!, N[2]!];
           break;
         }
       }
@@ -310,7 +325,11 @@ export class DescentEvaluator {
       // Blocks 0 … block + 1 read (a patch of the next block), or the last block's limits.
       this.ringStepsRead = form === Form.Patch ? block + 1 : form === Form.Inner ? w.blocks - 1 : 0;
       if (form === Form.Inner) {
-        for (let q = 0; q < 4; q++) ids[q] = this.ringCornerLimit(w, k0, q, 1);
+        for (let q = 0; q < 4; q++) {
+          ids[q] = this.ringCornerLimit(w, k0, q, 1);
+          const m = this.ringCornerNormal(w, k0, q);
+          for (let c = 0; c < 3; c++) N[3 * q + c] = this.point(m, c);
+        }
       }
       if (form === Form.Corner) {
         k = k0;
@@ -336,14 +355,15 @@ export class DescentEvaluator {
         for (let g = 0; g < 16; g++) grid[g] = this.ringAt(w!, block + 1, L[2 * g]!, L[2 * g + 1]!);
       }
       this.patchSum(scale, out);
+      normalFromDerivatives(out);
     } else if (form === Form.Inner) {
-      this.innerSample(ids[0]!, ids[1]!, ids[2]!, ids[3]!, s, t, scale, out);
+      this.innerSample(ids[0]!, ids[1]!, ids[2]!, ids[3]!, s, t, scale, N, out);
     } else if (form === Form.Corner) {
       this.cornerSample(ids[0]!, ids[1]!, ids[2]!, k, nrm, scale, out);
     } else {
       out.fill(0, 0, 9);
+      normalFromDerivatives(out);
     }
-    normalFromDerivatives(out);
     return true;
   }
 
@@ -416,6 +436,25 @@ export class DescentEvaluator {
     return [this.point(p, 0), this.point(p, 1), this.point(p, 2)];
   }
 
+  /** Unit normal of the tangent points tn, tp (toward the next and the previous corner) into N[at..] (zero: none, or tn < 0). */
+  private tangentNormal(tn: number, tp: number, N: Float64Array, at: number): void {
+    N[at] = N[at + 1] = N[at + 2] = 0;
+    if (tn < 0) return;
+    const T = this.tangentPair;
+    for (let c = 0; c < 3; c++) {
+      T[c] = this.point(tn, c);
+      T[3 + c] = this.point(tp, c);
+    }
+    unitCross(T, N, at);
+  }
+
+  /** Point id of the unit limit normal at face corner k of a ring cell (EV at k0) at the last block (ringSectorNormal). */
+  private ringCornerNormal(w: RingView, k0: number, k: number): number {
+    const m = (k - k0) & 3;
+    if (m === 0) return w.extra + RING_NORMAL_SLOT;
+    return w.extra + ringSectorNormal(w.n, m === 3 ? w.ip : w.i, m === 2 ? 1 : 0);
+  }
+
   /** Point id of the limit point at face corner k of a ring cell (EV at k0), at the first or the last block. */
   private ringCornerLimit(w: RingView, k0: number, k: number, last: number): number {
     const m = (k - k0) & 3;
@@ -447,8 +486,11 @@ export class DescentEvaluator {
     for (let i = 3; i < 9; i++) out[i]! *= scale;
   }
 
-  /** Bilinear between the limit points l0..l3 at a cell's four corners (an innermost cell). */
-  private innerSample(l0: number, l1: number, l2: number, l3: number, s: number, t: number, scale: number, out: Float64Array): void {
+  /**
+   * An innermost cell: bilinear between the limit points l0..l3 at its four corners; the normal
+   * the normalised bilinear blend of the corners' unit normals N (blendNormals).
+   */
+  private innerSample(l0: number, l1: number, l2: number, l3: number, s: number, t: number, scale: number, N: Float64Array, out: Float64Array): void {
     for (let c = 0; c < 3; c++) {
       const p0 = this.point(l0, c);
       const p1 = this.point(l1, c);
@@ -458,37 +500,26 @@ export class DescentEvaluator {
       out[3 + c] = scale * ((1 - t) * (p1 - p0) + t * (p2 - p3));
       out[6 + c] = scale * ((1 - s) * (p3 - p0) + s * (p2 - p1));
     }
+    blendNormals(N, [(1 - s) * (1 - t), s * (1 - t), s * t, (1 - s) * t], out);
   }
 
   /**
-   * A sample on corner k of a cell: limit point lk; du, dv the chords to the neighbouring
-   * corners' limit points ln (next) and lp (previous), projected onto the tangent plane of the
-   * unit normal nrm (none when it is zero).
+   * A sample on corner k of a cell: limit point lk; the normal nrm (the corner's unit
+   * one-sided limit normal), du, dv the chords to the neighbouring corners' limit points ln
+   * (next) and lp (previous) projected onto its tangent plane; where nrm is zero, du × dv.
    */
   private cornerSample(lk: number, ln: number, lp: number, k: number, nrm: number[], scale: number, out: Float64Array): void {
-    const du = [0, 0, 0];
-    const dv = [0, 0, 0];
     for (let c = 0; c < 3; c++) {
       const a = this.point(ln, c) - this.point(lk, c);
       const b = this.point(lp, c) - this.point(lk, c);
       // Corner 0: next is +u, prev is +v; corner 1: next is +v, prev is −u; and so on around.
-      du[c] = scale * (k === 0 ? a : k === 1 ? -b : k === 2 ? -a : b);
-      dv[c] = scale * (k === 0 ? b : k === 1 ? a : k === 2 ? -b : -a);
+      out[3 + c] = scale * (k === 0 ? a : k === 1 ? -b : k === 2 ? -a : b);
+      out[6 + c] = scale * (k === 0 ? b : k === 1 ? a : k === 2 ? -b : -a);
       out[c] = this.point(lk, c);
     }
-    if (nrm[0] !== 0 || nrm[1] !== 0 || nrm[2] !== 0) {
-      if (dot(cross(du, dv), nrm) < 0) nrm = nrm.map((x) => -x);
-      const pu = dot(du, nrm);
-      const pv = dot(dv, nrm);
-      for (let c = 0; c < 3; c++) {
-        du[c] = du[c]! - pu * nrm[c]!;
-        dv[c] = dv[c]! - pv * nrm[c]!;
-      }
-    }
-    for (let c = 0; c < 3; c++) {
-      out[3 + c] = du[c]!;
-      out[6 + c] = dv[c]!;
-    }
+    const N = this.cornerNormals.fill(0);
+    for (let c = 0; c < 3; c++) N[c] = nrm[c]!;
+    blendNormals(N, [1, 0, 0, 0], out);
   }
 }
 
@@ -520,9 +551,6 @@ function cross(a: number[], b: number[]): number[] {
   return [a[1]! * b[2]! - a[2]! * b[1]!, a[2]! * b[0]! - a[0]! * b[2]!, a[0]! * b[1]! - a[1]! * b[0]!];
 }
 
-function dot(a: number[], b: number[]): number {
-  return a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]!;
-}
 
 /** Unit normal du × dv into out[9..11] (zero where it vanishes). */
 export function normalFromDerivatives(out: Float64Array): void {
@@ -538,3 +566,62 @@ export function normalFromDerivatives(out: Float64Array): void {
     out[9] = out[10] = out[11] = 0;
   }
 }
+
+/**
+ * Unit cross product of the tangents T[0..2] and T[3..5] into N[at..at+2]; zero where they are
+ * degenerate: one shorter than TANGENT_RATIO times the other (a tangent that vanishes, as
+ * OpenSubdiv's do at interior valence-2 vertices, is rounding noise — in float32 on the GPU
+ * about 1e-7 of the positions), or parallel to within the sine TANGENT_SIN (the harness zeroes
+ * OpenSubdiv's normal there).
+ */
+export function unitCross(T: ArrayLike<number>, N: Float64Array, at: number): void {
+  const x = T[1]! * T[5]! - T[2]! * T[4]!;
+  const y = T[2]! * T[3]! - T[0]! * T[5]!;
+  const z = T[0]! * T[4]! - T[1]! * T[3]!;
+  const len = Math.hypot(x, y, z);
+  const la = Math.hypot(T[0]!, T[1]!, T[2]!);
+  const lb = Math.hypot(T[3]!, T[4]!, T[5]!);
+  const ok = len > TANGENT_SIN * la * lb && Math.min(la, lb) > TANGENT_RATIO * Math.max(la, lb);
+  N[at] = ok ? x / len : 0;
+  N[at + 1] = ok ? y / len : 0;
+  N[at + 2] = ok ? z / len : 0;
+}
+
+/** Tangents closer to parallel than this sine give no corner normal (evaluate.wgsl TANGENT_SIN). */
+export const TANGENT_SIN = 1e-5;
+/** A tangent shorter than this times the other gives no corner normal (evaluate.wgsl TANGENT_RATIO). */
+export const TANGENT_RATIO = 1e-3;
+
+/**
+ * out's normal (9..11) = the normalised blend Σ w_k N_k of the corner normals in N (zero ones
+ * are left out), and du (3..5), dv (6..8) projected onto its tangent plane; where the blend
+ * vanishes, du × dv as it is (evaluate.wgsl's blendNormals step for step).
+ */
+export function blendNormals(N: Float64Array, w: ArrayLike<number>, out: Float64Array): void {
+  let x = 0;
+  let y = 0;
+  let z = 0;
+  for (let k = 0; k < 4; k++) {
+    x += w[k]! * N[3 * k]!;
+    y += w[k]! * N[3 * k + 1]!;
+    z += w[k]! * N[3 * k + 2]!;
+  }
+  const len = Math.hypot(x, y, z);
+  if (!(len > 0)) {
+    normalFromDerivatives(out);
+    return;
+  }
+  x /= len;
+  y /= len;
+  z /= len;
+  for (const d of [3, 6]) {
+    const p = out[d]! * x + out[d + 1]! * y + out[d + 2]! * z;
+    out[d] = out[d]! - p * x;
+    out[d + 1] = out[d + 1]! - p * y;
+    out[d + 2] = out[d + 2]! - p * z;
+  }
+  out[9] = x;
+  out[10] = y;
+  out[11] = z;
+}
+

@@ -20,11 +20,11 @@ import { interpolateLevel } from '../refine/interpolate.js';
 import { neighbourhoodCage, planLocalCage } from '../plan/localMesh.js';
 import { applyStencilRows } from '../plan/stencils.js';
 import { refineTopology } from '../refine/refineLevel.js';
-import { applyWeights, limitIsExact, limitPositionWeights, limitTangentWeights } from '../plan/limitMasks.js';
+import { applyWeights, chordStepsAt, cornerIsExact, limitPositionWeights, oneSidedTangentWeights } from '../plan/limitMasks.js';
 import { buildTopology } from '../topology/build.js';
 import type { Level } from '../topology/level.js';
 import { curveWeights } from './bspline.js';
-import { normalFromDerivatives } from './descentEval.js';
+import { blendNormals, normalFromDerivatives, unitCross } from './descentEval.js';
 
 /** One limit sample: position, derivatives in ptex (u, v), unit normal (du × dv normalised; zero where du × dv vanishes, as on faces that repeat a vertex). */
 export interface LimitSample {
@@ -50,10 +50,16 @@ const QUADRANT_CORNER = [0, 1, 3, 2];
 export class LimitEvaluator {
   /**
    * How the last sample was evaluated: 1 on a patch (exact), 2 at an irregular corner's limit
-   * point (exact position and normal), 3 in an innermost cell (interpolated between exact
-   * corner limit points), 0 no surface.
+   * point (exact position and normal), 3 in an innermost cell (position interpolated between
+   * exact corner limit points, normal between their exact one-sided limit normals), 0 no surface.
    */
   lastSampleKind = 0;
+  /**
+   * Whether the last sample's innermost cell (or corner) has a corner without a one-sided limit
+   * normal — interior valence 2, a smooth boundary corner, degenerate non-manifold corners:
+   * where OpenSubdiv's own du × dv vanishes at the vertex (oneSidedTangentWeights).
+   */
+  lastSampleNearDegenerate = false;
   /** Plan points (x, y, z each): the stencils applied to the cage positions. */
   readonly points: Float64Array;
   private readonly roots = new Map<number, MiniNode>();
@@ -115,6 +121,7 @@ export class LimitEvaluator {
     const kind = plan.regionKind[r]!;
     let ok = true;
     this.lastSampleKind = 1;
+    this.lastSampleNearDegenerate = false;
     if (kind === RegionKind.Patch) {
       const p = plan.regionIndex[r]!;
       for (let i = 0; i < 16; i++) this.grid[i] = plan.patchPoints[16 * p + i]!;
@@ -128,7 +135,7 @@ export class LimitEvaluator {
       ok = false;
       this.lastSampleKind = 0;
     }
-    if (ok) normalFromDerivatives(out);
+    if (ok && this.lastSampleKind === 1) normalFromDerivatives(out);
     return ok;
   }
 
@@ -206,7 +213,7 @@ export class LimitEvaluator {
     // point, so no further subdivision is needed (and a 9×9 grid never recurses deeply).
     if ((s === 0 || s === 1) && (t === 0 || t === 1)) {
       const k = s === 0 ? (t === 0 ? 0 : 3) : t === 0 ? 1 : 2;
-      if (irregularCorners(lv, face).includes(k) && limitIsExact(lv, lv.faceVertices[lv.faceOffsets[face]! + k]!)) {
+      if (irregularCorners(lv, face).includes(k) && cornerIsExact(lv, face, k)) {
         this.evalCorner(node, face, k, scale, out);
         return;
       }
@@ -246,7 +253,13 @@ export class LimitEvaluator {
     return { node: this.node(cage, absLevel, anchor >= 0 ? localOf.get(anchor)! : -1), faceOf };
   }
 
-  /** Innermost cell: bilinear between the exact limit points of its four corners. */
+  /**
+   * Innermost cell: the position bilinear between the exact limit points of its four corners;
+   * the normal the normalised bilinear blend of the corners' exact one-sided limit normals
+   * (cornerNormals; corners without one — OpenSubdiv's du × dv vanishes there — are left out),
+   * so exact at the corners and continuous into the cell; du and dv the cell's chords
+   * projected onto the tangent plane of that normal.
+   */
   private evalInnermost(node: MiniNode, face: number, s: number, t: number, scale: number, out: Float64Array): void {
     this.lastSampleKind = 3;
     const lv = node.level;
@@ -259,12 +272,21 @@ export class LimitEvaluator {
       out[3 + c] = scale * ((1 - t) * (L[3 + c]! - L[c]!) + t * (L[6 + c]! - L[9 + c]!));
       out[6 + c] = scale * ((1 - s) * (L[9 + c]! - L[c]!) + s * (L[6 + c]! - L[3 + c]!));
     }
+    const N = CORNER_NORMALS;
+    this.cornerNormals(lv, node.positions, face, N, node.absLevel);
+    for (let k = 0; k < 4; k++) if (N[3 * k] === 0 && N[3 * k + 1] === 0 && N[3 * k + 2] === 0) this.lastSampleNearDegenerate = true;
+    blendNormals(N, w, out);
+  }
+
+  /** The unit one-sided limit normal of each corner of a quad face of a local level into N (zero where none). */
+  private cornerNormals(lv: Level, P: Float64Array, face: number, N: Float64Array, absLevel: number): void {
+    for (let k = 0; k < 4; k++) oneSidedNormal(lv, P, face, k, N, 3 * k, chordStepsAt(absLevel));
   }
 
   /**
-   * At corner k of a cell whose vertex is irregular: the exact limit point; the tangents are
-   * the cell's edge chords to its neighbouring corners' limit points, projected onto the exact
-   * limit tangent plane where the vertex is smooth and ordered (elsewhere used as they are).
+   * At corner k of a cell whose vertex is irregular: the exact limit point, the exact
+   * one-sided limit normal (oneSidedTangentWeights), and as du, dv the cell's edge chords to
+   * its neighbouring corners' limit points projected onto that normal's tangent plane.
    */
   private evalCorner(node: MiniNode, face: number, k: number, scale: number, out: Float64Array): void {
     this.lastSampleKind = 2;
@@ -275,46 +297,22 @@ export class LimitEvaluator {
     // Chords along the cell's u and v edges at corner k, pointing toward +u and +v.
     const next = (k + 1) & 3;
     const prev = (k + 3) & 3;
-    const du = [0, 0, 0];
-    const dv = [0, 0, 0];
     for (let c = 0; c < 3; c++) {
       const a = L[3 * next + c]! - L[3 * k + c]!;
       const b = L[3 * prev + c]! - L[3 * k + c]!;
       // Corner 0: next is +u, prev is +v; corner 1: next is +v, prev is −u; and so on around.
       const [uc, vc] = k === 0 ? [a, b] : k === 1 ? [-b, a] : k === 2 ? [-a, -b] : [b, -a];
-      du[c] = scale * uc;
-      dv[c] = scale * vc;
+      out[3 + c] = scale * uc;
+      out[6 + c] = scale * vc;
       out[c] = L[3 * k + c]!;
     }
-    const v = lv.faceVertices[o + k]!;
-    const n = this.smoothLimitNormal(lv, node.positions, v);
-    if (n) {
-      const cross = [du[1]! * dv[2]! - du[2]! * dv[1]!, du[2]! * dv[0]! - du[0]! * dv[2]!, du[0]! * dv[1]! - du[1]! * dv[0]!];
-      if (cross[0]! * n[0]! + cross[1]! * n[1]! + cross[2]! * n[2]! < 0) for (let c = 0; c < 3; c++) n[c] = -n[c]!;
-      for (const d of [du, dv]) {
-        const dot = d[0]! * n[0]! + d[1]! * n[1]! + d[2]! * n[2]!;
-        for (let c = 0; c < 3; c++) d[c] = d[c]! - dot * n[c]!;
-      }
-    }
-    for (let c = 0; c < 3; c++) {
-      out[3 + c] = du[c]!;
-      out[6 + c] = dv[c]!;
-    }
-  }
-
-  /** Unit limit normal of a smooth, rotationally ordered vertex (limit tangent masks), or null. */
-  private smoothLimitNormal(lv: Level, P: Float64Array, v: number): number[] | null {
-    const masks = limitTangentWeights(lv, v);
-    if (!masks) return null;
-    const t1 = [0, 0, 0];
-    const t2 = [0, 0, 0];
-    applyWeights(masks[0], P, t1, 0);
-    applyWeights(masks[1], P, t2, 0);
-    const nx = t1[1]! * t2[2]! - t1[2]! * t2[1]!;
-    const ny = t1[2]! * t2[0]! - t1[0]! * t2[2]!;
-    const nz = t1[0]! * t2[1]! - t1[1]! * t2[0]!;
-    const len = Math.hypot(nx, ny, nz);
-    return len > 0 ? [nx / len, ny / len, nz / len] : null;
+    const N = CORNER_NORMALS;
+    N.fill(0);
+    oneSidedNormal(lv, node.positions, face, k, N, 3 * k, chordStepsAt(node.absLevel));
+    if (N[3 * k] === 0 && N[3 * k + 1] === 0 && N[3 * k + 2] === 0) this.lastSampleNearDegenerate = true;
+    const w = [0, 0, 0, 0];
+    w[k] = 1;
+    blendNormals(N, w, out);
   }
 
   /** Limit position of vertex v of a local level (exact, by its rule's limit mask). */
@@ -324,7 +322,20 @@ export class LimitEvaluator {
 }
 
 const INNER = new Float64Array(12);
+
+const CORNER_NORMALS = new Float64Array(12);
+const TANGENTS = new Float64Array(6);
 const MAX_CACHED_NODES = 2048;
+
+/** The unit one-sided limit normal of corner k of a face of a level into N[at..at+2] (zero where there is none). */
+function oneSidedNormal(lv: Level, P: Float64Array, face: number, k: number, N: Float64Array, at: number, chordSteps: number): void {
+  N[at] = N[at + 1] = N[at + 2] = 0;
+  const m = oneSidedTangentWeights(lv, face, k, chordSteps);
+  if (!m) return;
+  applyWeights(m[0], P, TANGENTS, 0);
+  applyWeights(m[1], P, TANGENTS, 3);
+  unitCross(TANGENTS, N, at);
+}
 
 const evaluators = new WeakMap<Plan, WeakMap<Float64Array, LimitEvaluator>>();
 

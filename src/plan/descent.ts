@@ -27,7 +27,7 @@ import { refineTopology } from '../refine/refineLevel.js';
 import { buildTopology } from '../topology/build.js';
 import type { Level } from '../topology/level.js';
 import { Growable } from './growable.js';
-import { type VertexWeights, limitIsExact, limitPositionWeights, limitTangentWeights } from './limitMasks.js';
+import { type VertexWeights, chordStepsAt, cornerIsExact, limitPositionWeights, oneSidedTangentWeights } from './limitMasks.js';
 import { type Plan, RegionKind } from './plan.js';
 import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, ringIsClean } from './regular.js';
 import { StencilBuilder } from './stencils.js';
@@ -42,10 +42,11 @@ export const CellKind = { Patch: 1, Split: 2, Inner: 3, Ring: 4 } as const;
  * Cell records in `Descent.cells`, back to back, each only as long as its kind needs (int32
  * words); a cell id is the word offset of its record (−1: no cell):
  * - patch (2): [kind, patch id]
- * - inner (5): [kind, limit point of corner 0, 1, 2, 3]
+ * - inner (13): [kind, limit point of corner 0, 1, 2, 3, then per corner k its two one-sided
+ *   limit tangent points (toward corner k + 1, toward k − 1; −1, −1 where it has none)]
  * - split (6, or 18 when the mask is not 0): [kind, child of quadrant 0..3 (qy·2 + qx), corner
  *   mask (bit k: the exact short cut applies at corner k), then only when the mask is not 0 the
- *   limit point of corner 0..3 and per corner k the two limit tangent points (or −1, −1)].
+ *   limit point of corner 0..3 and per corner k its two one-sided limit tangent points (or −1, −1)].
  * - ring (4): [kind, ring id, sector, the EV's corner in the cell's face] — a sector of a smooth
  *   irregular ring (plan/sectorRing.ts), iterated in closed form, no tables below it.
  *
@@ -57,7 +58,7 @@ export function cellSize(kind: number, mask = 0): number {
     case CellKind.Patch:
       return 2;
     case CellKind.Inner:
-      return 5;
+      return 13;
     case CellKind.Ring:
       return 4;
     case CellKind.Split:
@@ -76,17 +77,20 @@ export function cellSize(kind: number, mask = 0): number {
  * to 2⁻¹¹). A ring's points: per block 12n + 1 (plan/sectorRing.ts `ringSlot`), then the
  * extra points the cells read: the EV's limit point at the first and at the last block, its
  * unit limit normal at the first, then per sector the limit points of e_i = (1,0) and
- * f_i = (1,1) at the first block and at the last (4n).
+ * f_i = (1,1) at the first block and at the last (4n), then per sector the unit limit normals
+ * of e_i and f_i at the last block (2n: the innermost cells' corner normals).
  */
 export const RING_STRIDE = 9;
 /** Extra points of a ring of valence n. */
-const ringExtraPoints = (n: number): number => RING_SECTOR_LIMITS + 4 * n;
+const ringExtraPoints = (n: number): number => RING_SECTOR_LIMITS + 6 * n;
 /** Points of a ring of valence n with `blocks` blocks: the blocks, then its extra points. */
 export const ringPointCount = (n: number, blocks: number): number => blocks * ringBlockSize(n) + ringExtraPoints(n);
 /** Offset (from a ring's first extra point) of its unit limit normal: a direction, not a position. */
 export const RING_NORMAL_SLOT = 2;
-/** Offset of the per-sector limit points. */
+/** Offset of the per-sector limit points (4 per sector); the per-sector normals follow them (ringSectorNormal). */
 export const RING_SECTOR_LIMITS = 3;
+/** Offset (from a ring's first extra point) of the unit limit normal of sector i's e_i (slot 0) or f_i (slot 1) at the last block. */
+export const ringSectorNormal = (n: number, i: number, slot: number): number => RING_SECTOR_LIMITS + 4 * n + 2 * i + slot;
 
 export interface Descent {
   /** Points [0, numPlanPoints) are the plan's points (stencils over the cage). */
@@ -249,6 +253,7 @@ interface Node {
   children: Map<string, { node: Node; faceOf: Map<number, number> }>;
   cells: Map<number, number>;
   limits: Map<number, number>;
+  /** One-sided tangent point pairs by face · 4 + corner. */
   tangents: Map<number, [number, number] | null>;
 }
 
@@ -306,12 +311,12 @@ export function compileDescent(plan: Plan): Descent {
     if (id === undefined) node.limits.set(v, (id = derive(node.depth + 1, node, limitPositionWeights(node.level, v))));
     return id;
   };
-  const tangentsOf = (node: Node, v: number): [number, number] | null => {
-    let t = node.tangents.get(v);
+  const tangentsOf = (node: Node, face: number, k: number): [number, number] | null => {
+    let t = node.tangents.get(4 * face + k);
     if (t === undefined) {
-      const m = limitTangentWeights(node.level, v);
+      const m = oneSidedTangentWeights(node.level, face, k, chordStepsAt(node.absLevel));
       t = m ? [derive(node.depth + 1, node, m[0]), derive(node.depth + 1, node, m[1])] : null;
-      node.tangents.set(v, t);
+      node.tangents.set(4 * face + k, t);
     }
     return t;
   };
@@ -408,7 +413,7 @@ export function compileDescent(plan: Plan): Descent {
     else if (node.absLevel >= finest || meshPoints() + 4 * lv.numVertices > MAX_MESH_POINTS) kind = CellKind.Inner;
     else {
       kind = CellKind.Split;
-      for (const k of irregularCorners(lv, face)) if (limitIsExact(lv, lv.faceVertices[o + k]!)) mask |= 1 << k;
+      for (const k of irregularCorners(lv, face)) if (cornerIsExact(lv, face, k)) mask |= 1 << k;
     }
     const c = newCell(cellSize(kind, mask));
     node.cells.set(face, c);
@@ -426,6 +431,13 @@ export function compileDescent(plan: Plan): Descent {
     if (kind === CellKind.Inner) {
       if (node.absLevel < finest) meshTruncated = true;
       for (let k = 0; k < 4; k++) cells.set(c + 1 + k, limitOf(node, lv.faceVertices[o + k]!));
+      for (let k = 0; k < 4; k++) {
+        const t = tangentsOf(node, face, k);
+        if (t) {
+          cells.set(c + 5 + 2 * k, t[0]);
+          cells.set(c + 6 + 2 * k, t[1]);
+        }
+      }
       return c;
     }
     cells.set(c + 5, mask);
@@ -433,7 +445,7 @@ export function compileDescent(plan: Plan): Descent {
       for (let k = 0; k < 4; k++) cells.set(c + 6 + k, limitOf(node, lv.faceVertices[o + k]!));
       for (let k = 0; k < 4; k++) {
         if (!(mask & (1 << k))) continue;
-        const t = tangentsOf(node, lv.faceVertices[o + k]!);
+        const t = tangentsOf(node, face, k);
         if (t) {
           cells.set(c + 10 + 2 * k, t[0]);
           cells.set(c + 11 + 2 * k, t[1]);
@@ -538,7 +550,7 @@ export function compileDescent(plan: Plan): Descent {
   const pp = patchPoints.toArray();
   for (let i = plan.patchPoints.length; i < pp.length; i++) if (pp[i]! >= 0) pp[i] = remap(pp[i]!);
   const cc = cells.toArray();
-  // Point references: an inner cell's words 1..4, a split's 6..17 (present when its mask is not 0).
+  // Point references: an inner cell's words 1..12, a split's 6..17 (present when its mask is not 0).
   for (let c = 0; c < cc.length; ) {
     const kind = cc[c]!;
     const size = kind === CellKind.Split ? cellSize(kind, cc[c + 5]!) : cellSize(kind);

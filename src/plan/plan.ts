@@ -47,7 +47,7 @@ export const RegionKind = { None: 0, Patch: 1, Ring: 2, Local: 3 } as const;
 export type RegionKind = (typeof RegionKind)[keyof typeof RegionKind];
 
 export interface PlanOptions {
-  /** Finest level of the ring iteration (absolute level); default 8. */
+  /** Finest level of the ring iteration (absolute level); default 10, OpenSubdiv's isolation level (the innermost cells are its end-cap cells). */
   finestLevel?: number;
   boundary?: SubdivisionOptions['boundary'];
   creasing?: SubdivisionOptions['creasing'];
@@ -112,7 +112,7 @@ export interface Plan {
   localAnchor: Int32Array;
 }
 
-export const DEFAULT_FINEST_LEVEL = 8;
+export const DEFAULT_FINEST_LEVEL = 10;
 
 /** Byte size of the plan's typed arrays. */
 export function planBytes(plan: Plan): number {

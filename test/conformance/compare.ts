@@ -28,9 +28,22 @@ export interface LimitRow {
   shape: string;
   samples: number;
   maxError: number;
+  /** Max position error / diagonal of the samples toward the corners (2^-1 … 2^-12), innermost cells against end caps. */
+  maxCornerError: number;
   maxRegularError: number;
   maxNormalDeg: number;
+  /** 99.9th percentile of the normal errors (degrees). */
+  p999NormalDeg: number;
   normalsChecked: number;
+  /** Samples where OpenSubdiv's du × dv vanishes (its normal is zero): not compared. */
+  zeroNormals: number;
+  /** Samples in OpenSubdiv's end caps whose vertex has no normal (its du × dv vanishes there: interior valence 2 …), and their max normal error: reported, not bounded. */
+  degenerateCapSamples: number;
+  maxDegenerateCapDeg: number;
+  /** Max |Δdu|, |Δdv| / |(du, dv)| where both evaluate a regular patch. */
+  maxDerivativeError: number;
+  /** Per "our sample kind / OpenSubdiv's patch kind" (LimitEvaluator.lastSampleKind / 1 regular, 2 Gregory end cap, 3 other): samples and max normal error. */
+  normalsByKind: Record<string, { n: number; maxDeg: number }>;
   ms: number;
   ok: boolean;
   problem?: string;
@@ -79,63 +92,141 @@ export function compareRefine(name: string, file: string, cage: Cage, maxLevel: 
   return { problems, rows };
 }
 
+/** Samples toward each ptex face corner, (d, d) from it for d = 2^-1 … 2^-CORNER_SAMPLES: where the innermost cells are. */
+export const CORNER_SAMPLES = 12;
+
 /**
- * The limit surface at an N×N grid per ptex face, ours vs OpenSubdiv's PatchTable: same
- * samples with surface, position within 1e-4 × diagonal (1e-6 on OpenSubdiv's regular
- * patches), normals within 0.5° where both evaluate regular patches and the normal is defined.
+ * The (u, v) of sample `i` of a ptex face in the harness's order: the N×N grid (v-major),
+ * then toward corners (0,0), (1,0), (1,1), (0,1) in turn, (d, d) from each, d = 2^-1 … 2^-C.
  */
-export function compareLimit(name: string, file: string, cage: Cage, N: number): { row: LimitRow; problems: string[] } {
-  const { limit: osd } = runOsdLimit(file, N);
+export function limitSampleUV(i: number, N: number, C: number): [number, number] {
+  if (i < N * N) return [(i % N) / (N - 1), Math.floor(i / N) / (N - 1)];
+  const j = i - N * N;
+  const corner = Math.floor(j / C);
+  const d = 2 ** -((j % C) + 1);
+  return [corner === 1 || corner === 2 ? 1 - d : d, corner >= 2 ? 1 - d : d];
+}
+
+/** Angle in degrees between unit vectors a[i..] and b[j..]. */
+function angleDeg(a: ArrayLike<number>, i: number, b: ArrayLike<number>, j: number): number {
+  const dot = a[i]! * b[j]! + a[i + 1]! * b[j + 1]! + a[i + 2]! * b[j + 2]!;
+  return (Math.acos(Math.min(1, Math.max(-1, dot))) * 180) / Math.PI;
+}
+
+/** The q-quantile (0..1) of the values (sorted in place). */
+export function quantile(values: Float64Array, q: number): number {
+  if (!values.length) return 0;
+  values.sort();
+  return values[Math.min(values.length - 1, Math.floor(q * values.length))]!;
+}
+
+/**
+ * The limit surface at an N×N grid per ptex face and CORNER_SAMPLES toward each of its
+ * corners, ours vs OpenSubdiv's PatchTable: same samples with surface; positions within 1e-4 ×
+ * diagonal on the grid, 1e-3 toward the corners (innermost cells against end caps), 1e-6 where
+ * both evaluate a regular patch; normals at every sample where OpenSubdiv's du × dv does not
+ * vanish, max ≤ 2° (the p99.9 ≤ 0.5° bound is over all shapes: limit.test.ts; the errors are
+ * returned); du and dv within 1e-6 (relative) where both evaluate a regular patch.
+ */
+export function compareLimit(name: string, file: string, cage: Cage, N: number): { row: LimitRow; problems: string[]; normalErrors: Float64Array } {
+  const C = CORNER_SAMPLES;
+  const { limit: osd } = runOsdLimit(file, N, ['--corner-samples', String(C)]);
   const t0 = performance.now();
   const ev = new LimitEvaluator(buildPlan(cage), cage.positions);
   const diag = bboxDiagonal(cage);
   const out = new Float64Array(12);
   const problems: string[] = [];
   if (osd.ptexFaces !== ev.numPtexFaces) problems.push(`${ev.numPtexFaces} ptex faces, OpenSubdiv ${osd.ptexFaces}`);
+  const perFace = N * N + 4 * C;
   let maxError = 0;
+  let maxCornerError = 0;
   let maxRegularError = 0;
-  let maxNormalDeg = 0;
-  let normalsChecked = 0;
+  let maxDerivativeError = 0;
   let worst = '';
+  let worstNormal = '';
+  let worstNormalDeg = 0;
   let mismatch = 0;
+  let zeroNormals = 0;
+  let degenerateCapSamples = 0;
+  let maxDegenerateCapDeg = 0;
+  const normalErrors = new Float64Array(osd.ptexFaces * perFace);
+  let normalsChecked = 0;
+  const byKind = new Map<string, { n: number; max: number }>();
   for (let p = 0, k = 0; p < osd.ptexFaces && !problems.length; p++) {
-    for (let j = 0; j < N; j++) {
-      for (let i = 0; i < N; i++, k++) {
-        const u = i / (N - 1);
-        const v = j / (N - 1);
-        const ok = ev.evaluate(p, u, v, out);
-        if (ok !== (osd.found[k] === 1)) {
-          mismatch++;
-          continue;
-        }
-        if (!ok) continue;
-        const e = Math.hypot(out[0]! - osd.P[3 * k]!, out[1]! - osd.P[3 * k + 1]!, out[2]! - osd.P[3 * k + 2]!) / diag;
-        if (e > maxError) {
-          maxError = e;
-          worst = `ptex ${p} (${u}, ${v})`;
-        }
-        const regular = osd.kind[k] === 1;
-        if (regular) maxRegularError = Math.max(maxRegularError, e);
-        // Normals: where both evaluate a regular patch and du × dv is defined on OpenSubdiv's side.
-        const du = Math.hypot(osd.du[3 * k]!, osd.du[3 * k + 1]!, osd.du[3 * k + 2]!);
-        const dv = Math.hypot(osd.dv[3 * k]!, osd.dv[3 * k + 1]!, osd.dv[3 * k + 2]!);
-        const nOsd = Math.hypot(osd.normal[3 * k]!, osd.normal[3 * k + 1]!, osd.normal[3 * k + 2]!);
-        const degenerate = nOsd === 0 || Math.min(du, dv) <= 1e-9 * Math.max(du, dv) || Math.max(du, dv) <= 1e-12 * diag;
-        if (regular && ev.lastSampleKind === 1 && !degenerate) {
-          const dot = out[9]! * osd.normal[3 * k]! + out[10]! * osd.normal[3 * k + 1]! + out[11]! * osd.normal[3 * k + 2]!;
-          maxNormalDeg = Math.max(maxNormalDeg, (Math.acos(Math.min(1, Math.max(-1, dot))) * 180) / Math.PI);
-          normalsChecked++;
+    for (let i = 0; i < perFace; i++, k++) {
+      const [u, v] = limitSampleUV(i, N, C);
+      const ok = ev.evaluate(p, u, v, out);
+      if (ok !== (osd.found[k] === 1)) {
+        mismatch++;
+        continue;
+      }
+      if (!ok) continue;
+      const e = Math.hypot(out[0]! - osd.P[3 * k]!, out[1]! - osd.P[3 * k + 1]!, out[2]! - osd.P[3 * k + 2]!) / diag;
+      if (i >= N * N) {
+        // Toward the corners: inside the innermost cells (ours) and end caps (OpenSubdiv's), both approximate.
+        maxCornerError = Math.max(maxCornerError, e);
+      } else if (e > maxError) {
+        maxError = e;
+        worst = `ptex ${p} (${u}, ${v})`;
+      }
+      const regular = osd.kind[k] === 1;
+      if (regular && ev.lastSampleKind === 1) maxRegularError = Math.max(maxRegularError, e);
+      // Normals everywhere OpenSubdiv's du × dv does not vanish (its normal is then zero).
+      const nOsd = Math.hypot(osd.normal[3 * k]!, osd.normal[3 * k + 1]!, osd.normal[3 * k + 2]!);
+      const du = Math.hypot(osd.du[3 * k]!, osd.du[3 * k + 1]!, osd.du[3 * k + 2]!);
+      const dv = Math.hypot(osd.dv[3 * k]!, osd.dv[3 * k + 1]!, osd.dv[3 * k + 2]!);
+      // du × dv vanishes: parallel (the harness zeroes the normal), or one of them zero (to rounding).
+      if (nOsd === 0 || Math.min(du, dv) <= 1e-9 * Math.max(du, dv) || Math.max(du, dv) <= 1e-12 * diag) {
+        zeroNormals++;
+        continue;
+      }
+      const deg = angleDeg(out, 9, osd.normal, 3 * k);
+      // An end cap at a vertex where OpenSubdiv's du × dv vanishes (interior valence 2: a
+      // surface folding over itself, whose du × dv changes sign inside the cap): reported apart.
+      if (osd.kind[k] === 2 && ev.lastSampleNearDegenerate) {
+        degenerateCapSamples++;
+        maxDegenerateCapDeg = Math.max(maxDegenerateCapDeg, deg);
+        continue;
+      }
+      if (deg > worstNormalDeg) {
+        worstNormalDeg = deg;
+        worstNormal = `ptex ${p} (${u}, ${v}) our kind ${ev.lastSampleKind}, OpenSubdiv kind ${osd.kind[k]}`;
+      }
+      normalErrors[normalsChecked++] = deg;
+      const key = `${ev.lastSampleKind}/${osd.kind[k]}`;
+      const kk = byKind.get(key) ?? { n: 0, max: 0 };
+      kk.n++;
+      kk.max = Math.max(kk.max, deg);
+      byKind.set(key, kk);
+      if (regular && ev.lastSampleKind === 1) {
+        for (const d of [3, 6]) {
+          const len = Math.hypot(osd.du[3 * k]!, osd.du[3 * k + 1]!, osd.du[3 * k + 2]!, osd.dv[3 * k]!, osd.dv[3 * k + 1]!, osd.dv[3 * k + 2]!);
+          const ref = d === 3 ? osd.du : osd.dv;
+          const de = Math.hypot(out[d]! - ref[3 * k]!, out[d + 1]! - ref[3 * k + 1]!, out[d + 2]! - ref[3 * k + 2]!) / len;
+          maxDerivativeError = Math.max(maxDerivativeError, de);
         }
       }
     }
   }
+  const errors = normalErrors.slice(0, normalsChecked);
+  const maxNormalDeg = maxOf(errors, errors.length);
+  const p999NormalDeg = quantile(errors.slice(), 0.999);
   if (mismatch) problems.push(`${mismatch} samples with surface on one side only`);
   if (!(maxError <= 1e-4)) problems.push(`max position error ${maxError.toExponential(2)} × diagonal at ${worst}`);
   if (!(maxRegularError <= 1e-6)) problems.push(`max error on regular patches ${maxRegularError.toExponential(2)} × diagonal`);
-  if (!(maxNormalDeg <= 0.5)) problems.push(`max normal error ${maxNormalDeg.toFixed(3)}°`);
+  if (!(maxCornerError <= 1e-3)) problems.push(`max position error toward the corners ${maxCornerError.toExponential(2)} × diagonal`);
+  if (!(maxNormalDeg <= 2)) problems.push(`max normal error ${maxNormalDeg.toFixed(3)}° at ${worstNormal}`);
+  if (!(maxDerivativeError <= 1e-6)) problems.push(`max du/dv error on regular patches ${maxDerivativeError.toExponential(2)} (relative)`);
   const ms = performance.now() - t0;
-  const row: LimitRow = { shape: name, samples: osd.ptexFaces * N * N, maxError, maxRegularError, maxNormalDeg, normalsChecked, ms, ok: !problems.length, ...(problems.length ? { problem: problems.join('; ') } : {}) };
-  return { row, problems };
+  const kinds = Object.fromEntries([...byKind].map(([key, x]) => [key, { n: x.n, maxDeg: x.max }]));
+  const row: LimitRow = { shape: name, samples: osd.ptexFaces * perFace, maxError, maxCornerError, maxRegularError, maxNormalDeg, p999NormalDeg, normalsChecked, zeroNormals, degenerateCapSamples, maxDegenerateCapDeg, maxDerivativeError, normalsByKind: kinds, ms, ok: !problems.length, ...(problems.length ? { problem: problems.join('; ') } : {}) };
+  return { row, problems, normalErrors: errors };
+}
+
+function maxOf(a: Float64Array, n: number): number {
+  let m = 0;
+  for (let i = 0; i < n; i++) if (a[i]! > m) m = a[i]!;
+  return m;
 }
 
 export interface FVarRow {

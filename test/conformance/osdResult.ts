@@ -170,7 +170,9 @@ export const OsdPatchKind = {
 export interface OsdLimitResult {
   ptexFaces: number;
   N: number;
-  /** x,y,z per sample; NaN where found is 0. Sample s = (face*N + j)*N + i, u = i/(N-1), v = j/(N-1). */
+  /** Samples toward each ptex corner (--corner-samples C): per face after its grid, corner by corner, (d, d) from it for d = 2^-1 .. 2^-C. */
+  cornerSamples: number;
+  /** x,y,z per sample; NaN where found is 0. Sample s = face*(N² + 4C) + j*N + i (u = i/(N-1), v = j/(N-1)), then the corner samples. */
   P: Float64Array;
   /** dP/du w.r.t. the ptex face's u, 3 per sample. */
   du: Float64Array;
@@ -189,7 +191,7 @@ export interface OsdLimitResult {
 }
 
 const LIMIT_MAGIC = "OSDL";
-const LIMIT_VERSION = 1;
+const LIMIT_VERSION = 2;
 const LIMIT_SAMPLE_BYTES = 12 * 8 + 4;
 
 /** Parses the file written by `osd_harness limit`; throws on any malformed input. */
@@ -206,11 +208,12 @@ export function readOsdLimitResult(buf: Uint8Array): OsdLimitResult {
   const ptexFaces = c.count("numPtexFaces");
   const N = c.count("N");
   if (N < 2) throw new Error(`osd limit result: grid size N=${N} (expected >= 2)`);
-  const S = ptexFaces * N * N;
+  const cornerSamples = c.count("C");
+  const S = ptexFaces * (N * N + 4 * cornerSamples);
   if (c.remaining !== S * LIMIT_SAMPLE_BYTES) {
     throw new Error(
       `osd limit result: ${c.remaining} bytes of samples, expected ${S * LIMIT_SAMPLE_BYTES} ` +
-        `(${ptexFaces} ptex faces x ${N}x${N} samples x ${LIMIT_SAMPLE_BYTES} bytes)`,
+        `(${ptexFaces} ptex faces x (${N}x${N} + 4x${cornerSamples}) samples x ${LIMIT_SAMPLE_BYTES} bytes)`,
     );
   }
   const raw = c.bytes(S * LIMIT_SAMPLE_BYTES, "samples");
@@ -238,7 +241,7 @@ export function readOsdLimitResult(buf: Uint8Array): OsdLimitResult {
     boundary[s] = view.getUint8(o + 3);
     o += 4;
   }
-  return { ptexFaces, N, P, du, dv, normal, found, depth, kind, boundary };
+  return { ptexFaces, N, cornerSamples, P, du, dv, normal, found, depth, kind, boundary };
 }
 
 /** Repository root, derived from this file's location (test/conformance/). */

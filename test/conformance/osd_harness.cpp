@@ -16,10 +16,11 @@
 //       RefineUniform and float PrimvarRefiner interpolation; one JSON line.
 //   osd_harness info FILE.obj [overrides]
 //       level-0 topology counts and the Sdc options in use; one JSON line.
-//   osd_harness limit FILE.obj --grid N -o OUT.bin [--isolation L] [limit options] [overrides]
+//   osd_harness limit FILE.obj --grid N -o OUT.bin [--corner-samples C] [--isolation L] [limit options] [overrides]
 //       the limit surface by Far::PatchTable (adaptive refinement to isolation
 //       level L, Gregory-basis end caps, double precision) sampled on an N x N
-//       grid of every ptex face; writes OUT.bin (layout below) and one JSON line.
+//       grid of every ptex face and, with C > 0, at (d, d) from each of its four
+//       corners for d = 2^-1 .. 2^-C; writes OUT.bin (layout below) and one JSON line.
 //   osd_harness fvar FILE.obj --level N --grid G -o OUT.bin [--fvar M] [--isolation L] [overrides]
 //       the face-varying UV channel (OBJ `vt` and per-corner indices): uniform
 //       refinement to level N with PrimvarRefinerReal<double>::InterpolateFaceVarying
@@ -115,8 +116,10 @@
 //     float32[numVertices]        vertex sharpness (TopologyLevel::GetVertexSharpness)
 //
 // Binary layout of the `limit` OUT.bin (little-endian, no padding):
-//   char[4] "OSDL"; int32 version (=1); int32 numPtexFaces; int32 N
-//   per sample (numPtexFaces*N*N, ptex face by ptex face, v-major grid):
+//   char[4] "OSDL"; int32 version (=2); int32 numPtexFaces; int32 N; int32 C
+//   per sample (numPtexFaces*(N*N + 4*C), ptex face by ptex face: the v-major
+//   N x N grid, then with --corner-samples C, toward each corner (0,0), (1,0),
+//   (1,1), (0,1) in turn the samples at (d, d) from it, d = 2^-1 .. 2^-C):
 //     float64[3] P, float64[3] dP/du, float64[3] dP/dv, float64[3] unit normal
 //     int8 found     1 if PatchMap::FindPatch found a patch, else 0 (holes,
 //                    faces without a limit surface such as boundary faces with
@@ -201,7 +204,7 @@ const char* kUsage =
     "  osd_harness refine FILE.obj --level N -o OUT.bin [overrides]\n"
     "  osd_harness time   FILE.obj --level N [--reps R] [overrides]\n"
     "  osd_harness info   FILE.obj [overrides]\n"
-    "  osd_harness limit  FILE.obj --grid N -o OUT.bin [--isolation L] [limit options] [overrides]\n"
+    "  osd_harness limit  FILE.obj --grid N -o OUT.bin [--corner-samples C] [--isolation L] [limit options] [overrides]\n"
     "  osd_harness plantime FILE.obj [--isolation L] [--reps R] [limit options] [overrides]\n"
     "  osd_harness fvar   FILE.obj --level N --grid G -o OUT.bin [--fvar 0..5] [--isolation L] [overrides]\n"
     "overrides:\n"
@@ -738,6 +741,7 @@ struct Args {
     int reps = 7;
     bool hasReps = false;
     int grid = -1;
+    int cornerSamples = 0;
     int isolation = 10;
     bool legacySharpCorners = false;
     Overrides ov;
@@ -1201,7 +1205,7 @@ int modeLimit(const Args& a) {
     const int numPtex = ptex.GetNumFaces();
     Far::PatchMap patchMap(*table);
     const int N = a.grid;
-    const int64_t numSamples = static_cast<int64_t>(numPtex) * N * N;
+    const int64_t numSamples = static_cast<int64_t>(numPtex) * (N * N + 4 * a.cornerSamples);
     // Node's readFileSync (osdResult.ts) reads at most 2 GiB.
     const int64_t outBytes = 16 + numSamples * 100;
     if (outBytes > INT32_MAX)
@@ -1223,84 +1227,99 @@ int modeLimit(const Args& a) {
         w.buf.clear();
     };
     w.putArray("OSDL", 4);
-    w.put<int32_t>(1);
+    w.put<int32_t>(2);
     w.put<int32_t>(numPtex);
     w.put<int32_t>(N);
+    w.put<int32_t>(a.cornerSamples);
 
     const double nan = std::numeric_limits<double>::quiet_NaN();
     int64_t found = 0, written = 0;
     int64_t byKind[4] = {0, 0, 0, 0};
     int64_t zeroNormals = 0;
     int maxDepth = -1, facesWithoutSurface = 0, facesPartial = 0;
+    auto sample = [&](int face, double u, double v, int& faceFound) {
+        const Far::PatchMap::Handle* h = patchMap.FindPatch(face, u, v);
+        if (!h) {
+            for (int k = 0; k < 12; ++k) w.put<double>(nan);
+            w.put<int8_t>(0);
+            w.put<int8_t>(-1);
+            w.put<int8_t>(KIND_NONE);
+            w.put<int8_t>(0);
+            ++byKind[KIND_NONE];
+        } else {
+            const Far::PatchParam param = table->GetPatchParam(*h);
+            const Far::PatchDescriptor::Type type =
+                table->GetPatchArrayDescriptor(h->arrayIndex).GetType();
+            Far::ConstIndexArray cvs = table->GetPatchVertices(*h);
+            table->EvaluateBasis(*h, u, v, wP.data(), wDu.data(), wDv.data());
+            // EvaluateBasis scales derivatives by 2^depth; a non-quad
+            // face's sub-face spans its ptex face at depth 1, so the
+            // factor is one power of two too large there.
+            const double dScale = param.NonQuadRoot() ? 0.5 : 1.0;
+            double P[3] = {0, 0, 0}, du[3] = {0, 0, 0}, dv[3] = {0, 0, 0};
+            for (int c = 0; c < cvs.size(); ++c) {
+                const PointD& q = verts[cvs[c]];
+                for (int k = 0; k < 3; ++k) {
+                    P[k] += wP[c] * q.p[k];
+                    du[k] += wDu[c] * q.p[k];
+                    dv[k] += wDv[c] * q.p[k];
+                }
+            }
+            for (int k = 0; k < 3; ++k) {
+                du[k] *= dScale;
+                dv[k] *= dScale;
+            }
+            double n[3] = {du[1] * dv[2] - du[2] * dv[1], du[2] * dv[0] - du[0] * dv[2],
+                           du[0] * dv[1] - du[1] * dv[0]};
+            const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            const double lu = std::sqrt(du[0] * du[0] + du[1] * du[1] + du[2] * du[2]);
+            const double lv = std::sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]);
+            if (len > 0.0 && len > kNormalSinEps * lu * lv && std::isfinite(len)) {
+                for (int k = 0; k < 3; ++k) n[k] /= len;
+            } else {
+                n[0] = n[1] = n[2] = 0.0;
+                ++zeroNormals;
+            }
+            for (int k = 0; k < 3; ++k) w.put<double>(P[k]);
+            for (int k = 0; k < 3; ++k) w.put<double>(du[k]);
+            for (int k = 0; k < 3; ++k) w.put<double>(dv[k]);
+            for (int k = 0; k < 3; ++k) w.put<double>(n[k]);
+            const int depth = param.GetDepth();
+            const int kind = sampleKind(type);
+            w.put<int8_t>(1);
+            w.put<int8_t>(static_cast<int8_t>(depth));
+            w.put<int8_t>(static_cast<int8_t>(kind));
+            w.put<int8_t>(static_cast<int8_t>(param.GetBoundary()));
+            ++found;
+            ++faceFound;
+            ++byKind[kind];
+            maxDepth = std::max(maxDepth, depth);
+        }
+    };
     for (int face = 0; face < numPtex; ++face) {
         int faceFound = 0;
         for (int j = 0; j < N; ++j) {
             const double v = static_cast<double>(j) / (N - 1);
             for (int i = 0; i < N; ++i, ++written) {
                 const double u = static_cast<double>(i) / (N - 1);
-                const Far::PatchMap::Handle* h = patchMap.FindPatch(face, u, v);
-                if (!h) {
-                    for (int k = 0; k < 12; ++k) w.put<double>(nan);
-                    w.put<int8_t>(0);
-                    w.put<int8_t>(-1);
-                    w.put<int8_t>(KIND_NONE);
-                    w.put<int8_t>(0);
-                    ++byKind[KIND_NONE];
-                } else {
-                    const Far::PatchParam param = table->GetPatchParam(*h);
-                    const Far::PatchDescriptor::Type type =
-                        table->GetPatchArrayDescriptor(h->arrayIndex).GetType();
-                    Far::ConstIndexArray cvs = table->GetPatchVertices(*h);
-                    table->EvaluateBasis(*h, u, v, wP.data(), wDu.data(), wDv.data());
-                    // EvaluateBasis scales derivatives by 2^depth; a non-quad
-                    // face's sub-face spans its ptex face at depth 1, so the
-                    // factor is one power of two too large there.
-                    const double dScale = param.NonQuadRoot() ? 0.5 : 1.0;
-                    double P[3] = {0, 0, 0}, du[3] = {0, 0, 0}, dv[3] = {0, 0, 0};
-                    for (int c = 0; c < cvs.size(); ++c) {
-                        const PointD& q = verts[cvs[c]];
-                        for (int k = 0; k < 3; ++k) {
-                            P[k] += wP[c] * q.p[k];
-                            du[k] += wDu[c] * q.p[k];
-                            dv[k] += wDv[c] * q.p[k];
-                        }
-                    }
-                    for (int k = 0; k < 3; ++k) {
-                        du[k] *= dScale;
-                        dv[k] *= dScale;
-                    }
-                    double n[3] = {du[1] * dv[2] - du[2] * dv[1], du[2] * dv[0] - du[0] * dv[2],
-                                   du[0] * dv[1] - du[1] * dv[0]};
-                    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-                    const double lu = std::sqrt(du[0] * du[0] + du[1] * du[1] + du[2] * du[2]);
-                    const double lv = std::sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]);
-                    if (len > 0.0 && len > kNormalSinEps * lu * lv && std::isfinite(len)) {
-                        for (int k = 0; k < 3; ++k) n[k] /= len;
-                    } else {
-                        n[0] = n[1] = n[2] = 0.0;
-                        ++zeroNormals;
-                    }
-                    for (int k = 0; k < 3; ++k) w.put<double>(P[k]);
-                    for (int k = 0; k < 3; ++k) w.put<double>(du[k]);
-                    for (int k = 0; k < 3; ++k) w.put<double>(dv[k]);
-                    for (int k = 0; k < 3; ++k) w.put<double>(n[k]);
-                    const int depth = param.GetDepth();
-                    const int kind = sampleKind(type);
-                    w.put<int8_t>(1);
-                    w.put<int8_t>(static_cast<int8_t>(depth));
-                    w.put<int8_t>(static_cast<int8_t>(kind));
-                    w.put<int8_t>(static_cast<int8_t>(param.GetBoundary()));
-                    ++found;
-                    ++faceFound;
-                    ++byKind[kind];
-                    maxDepth = std::max(maxDepth, depth);
-                }
+                sample(face, u, v, faceFound);
                 if (w.buf.size() >= (1u << 20)) {
                     flush();
                     if (!out) break;
                 }
             }
         }
+        // Toward each corner (0,0), (1,0), (1,1), (0,1): (d, d) from it, d = 2^-1 .. 2^-C.
+        for (int corner = 0; corner < 4 && out; ++corner) {
+            for (int k = 1; k <= a.cornerSamples; ++k, ++written) {
+                const double d = std::ldexp(1.0, -k);
+                const double u = (corner == 1 || corner == 2) ? 1.0 - d : d;
+                const double v = (corner >= 2) ? 1.0 - d : d;
+                int ignored = 0;
+                sample(face, u, v, ignored);
+            }
+        }
+        if (w.buf.size() >= (1u << 20)) flush();
         if (faceFound == 0) ++facesWithoutSurface;
         else if (faceFound < N * N) ++facesPartial;
         if (!out) break;
@@ -1466,7 +1485,7 @@ int modeFVar(const Args& a) {
     }
     const bool linear = table->GetFVarPatchDescriptor(0).GetType() == Far::PatchDescriptor::QUADS;
     Far::PatchMap patchMap(*table);
-    const int64_t numSamples = static_cast<int64_t>(numPtex) * N * N;
+    const int64_t numSamples = static_cast<int64_t>(numPtex) * (N * N + 4 * a.cornerSamples);
     if (static_cast<int64_t>(w.buf.size()) + numSamples * 17 > INT32_MAX)
         fail(a.file + ":0: output would exceed 2 GiB; use a smaller --grid or --level");
     std::vector<double> wP(64), wDu(64), wDv(64);
@@ -1690,6 +1709,8 @@ Args parseArgs(int argc, char** argv) {
             if (a.out.empty()) fail("-o needs a non-empty path", true);
         } else if (arg == "--grid" && (a.mode == "limit" || a.mode == "fvar")) {
             a.grid = parseIntArg(arg, value(), 2, 1024);
+        } else if (arg == "--corner-samples" && a.mode == "limit") {
+            a.cornerSamples = parseIntArg(arg, value(), 0, 30);
         } else if (arg == "--isolation" && adaptiveMode) {
             a.isolation = parseIntArg(arg, value(), 0, 15);
         } else if (arg == "--legacy-sharp-corners" && adaptiveMode && !hasInline) {

@@ -114,7 +114,7 @@ describe('descent mirror = reference evaluator, toward the extraordinary vertice
     const file = join(sharedMeshes, 'opensubdiv', name);
     if (existsSync(file)) cages.push([name, () => parseObj(readFileSync(file, 'utf8'), { file }).cage]);
   }
-  test.each(cages.flatMap(([name, make]) => [8, 3].map((finestLevel) => [name, finestLevel, make] as const)))('%s, finest level %i', (_name, finestLevel, make) => {
+  test.each(cages.flatMap(([name, make]) => [10, 3].map((finestLevel) => [name, finestLevel, make] as const)))('%s, finest level %i', (_name, finestLevel, make) => {
     const cage = make();
     const plan = buildPlan(cage, { finestLevel });
     const descent = compileDescent(plan);
@@ -161,6 +161,57 @@ describe('descent mirror = reference evaluator, toward the extraordinary vertice
     expect(ringRegions).toBeGreaterThan(0);
     // Patches, the corner short cut and innermost cells were all sampled.
     expect([...kinds].sort()).toEqual([1, 2, 3]);
+    expect(maxP).toBeLessThan(1e-12);
+    expect(maxDeg).toBeLessThan(1e-4);
+  });
+});
+
+/**
+ * Innermost cells and corner short cuts at every kind of irregular and feature vertex (local
+ * regions: creases, corners, darts, valence 2, non-manifold; rings): samples toward every ptex
+ * face corner at (d, d), (d, 0) and (0, d) for d = 2^-1 … 2^-12 and on the corner, where the
+ * normal is the blend of the cells' one-sided corner normals (innermost cells) or the corner's
+ * own (short cuts): the mirror gives the reference's surface, position and normal.
+ */
+describe('descent mirror = reference evaluator, toward every feature corner', () => {
+  const cages: [string, () => Cage][] = [['built-in creased-cube', BUILTIN_CAGES['creased-cube']!]];
+  for (const name of ['catmark_cube_corner4.obj', 'catmark_inf_crease0.obj', 'catmark_single_crease.obj', 'catmark_val2_back2back.obj', 'catmark_chaikin1.obj', 'catmark_dart_edgeonly.obj', 'catmark_nonman_verts.obj', 'catmark_edgeonly.obj', 'catmark_pole8.obj']) {
+    const file = join(sharedMeshes, 'opensubdiv', name);
+    if (existsSync(file)) cages.push([name, () => parseObj(readFileSync(file, 'utf8'), { file }).cage]);
+  }
+  test.each(cages.flatMap(([name, make]) => [10, 3].map((finestLevel) => [name, finestLevel, make] as const)))('%s, finest level %i', { timeout: 300_000 }, (_name, finestLevel, make) => {
+    const cage = make();
+    const plan = buildPlan(cage, { finestLevel });
+    const ref = new LimitEvaluator(plan, cage.positions);
+    const mirror = new DescentEvaluator(plan, compileDescent(plan), cage.positions);
+    const diag = bboxDiagonal(cage);
+    const a = new Float64Array(12);
+    const b = new Float64Array(12);
+    const kinds = new Set<number>();
+    let maxP = 0;
+    let maxDeg = 0;
+    for (let p = 0; p < plan.ptexDepth.length; p++) {
+      for (const [cx, cy] of [[0, 0], [1, 0], [1, 1], [0, 1]]) {
+        for (let k = 0; k <= 12; k++) {
+          const d = k === 0 ? 0 : 2 ** -k;
+          for (const [x, y] of [[1, 1], [1, 0], [0, 1]]) {
+            const u = cx ? 1 - x! * d : x! * d;
+            const v = cy ? 1 - y! * d : y! * d;
+            const okA = ref.evaluate(p, u, v, a);
+            expect(mirror.evaluate(p, u, v, b)).toBe(okA);
+            if (!okA) continue;
+            kinds.add(ref.lastSampleKind);
+            maxP = Math.max(maxP, Math.hypot(a[0]! - b[0]!, a[1]! - b[1]!, a[2]! - b[2]!) / diag);
+            const la = Math.hypot(a[9]!, a[10]!, a[11]!);
+            if (la > 0 && (ref.lastSampleKind !== 1 || wellDefined(a, diag))) {
+              const c = Math.min(1, a[9]! * b[9]! + a[10]! * b[10]! + a[11]! * b[11]!);
+              maxDeg = Math.max(maxDeg, (Math.acos(c) * 180) / Math.PI);
+            }
+          }
+        }
+      }
+    }
+    expect([...kinds].sort()).toContain(3);
     expect(maxP).toBeLessThan(1e-12);
     expect(maxDeg).toBeLessThan(1e-4);
   });

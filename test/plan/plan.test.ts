@@ -302,7 +302,7 @@ describe('creases, corners, holes, options', () => {
   it('an invalid finest level is an option error', () => {
     for (const l of [1, 17, 2.5, NaN]) expect(thrown(() => buildPlan(cubeCage(), { finestLevel: l })).kind).toBe('option');
     expect(buildPlan(cubeCage(), { finestLevel: 2 }).finestLevel).toBe(2);
-    expect(buildPlan(cubeCage()).finestLevel).toBe(8);
+    expect(buildPlan(cubeCage()).finestLevel).toBe(10);
   });
 });
 

@@ -21,7 +21,9 @@ const CELL_INNER = 3;
 const CELL_RING = 4;
 const RING_STRIDE = 9u;
 const RING_NORMAL_SLOT = 2;      // extra point: the EV's unit limit normal
-const RING_SECTOR_LIMITS = 3u;   // extra points: per sector, limits of e_i, f_i at the first and last blocks
+const RING_SECTOR_LIMITS = 3u;   // extra points: per sector, limits of e_i, f_i at the first and last blocks; then per sector their unit normals at the last (ringSectorNormal)
+const TANGENT_SIN = 1e-5;        // tangents closer to parallel than this sine give no corner normal (descentEval.ts TANGENT_SIN)
+const TANGENT_RATIO = 1e-3;      // nor does a tangent shorter than this times the other (TANGENT_RATIO)
 
 struct Sample {
   position: vec3f,
@@ -210,18 +212,54 @@ fn withNormal(s: Sample) -> Sample {
   return out;
 }
 
-// Innermost cell: bilinear between the limit points of its four corners.
+// Unit cross product of two tangents; zero where one is shorter than TANGENT_RATIO times the
+// other or they are parallel to within TANGENT_SIN (descentEval.ts unitCross).
+fn unitCross(a: vec3f, b: vec3f) -> vec3f {
+  let m = cross(a, b);
+  let len = length(m);
+  let la = length(a);
+  let lb = length(b);
+  return select(vec3f(0.0), m / len, len > TANGENT_SIN * la * lb && min(la, lb) > TANGENT_RATIO * max(la, lb));
+}
+
+// The unit normal of the one-sided tangent points tn, tp (toward the next and the previous
+// corner; tn < 0: none, zero) (DescentEvaluator.tangentNormal).
+fn tangentNormal(tn: i32, tp: i32) -> vec3f {
+  if (tn < 0) { return vec3f(0.0); }
+  return unitCross(point(tn), point(tp));
+}
+
+// The unit normals at the four corners of the sample's cell (zero: none), for blendNormals:
+// at module scope, not an argument (an array argument is copied).
+var<private> cornerNormals: array<vec3f, 4>;
+
+// The normal: the normalised blend Σ w_k cornerNormals[k], du and dv projected onto its tangent
+// plane; where the blend vanishes, du × dv (descentEval.ts blendNormals).
+fn blendNormals(s: Sample, w: vec4f) -> Sample {
+  let m = w.x * cornerNormals[0] + w.y * cornerNormals[1] + w.z * cornerNormals[2] + w.w * cornerNormals[3];
+  let len = length(m);
+  if (!(len > 0.0)) { return withNormal(s); }
+  let n = m / len;
+  var out = s;
+  out.du = s.du - dot(s.du, n) * n;
+  out.dv = s.dv - dot(s.dv, n) * n;
+  out.normal = n;
+  return out;
+}
+
+// Innermost cell: the position bilinear between the limit points of its four corners, the
+// normal the blend of their unit normals (cornerNormals).
 fn innerSample(p0: vec3f, p1: vec3f, p2: vec3f, p3: vec3f, s: f32, t: f32, scale: f32) -> Sample {
   var out: Sample;
   out.position = (1.0 - s) * (1.0 - t) * p0 + s * (1.0 - t) * p1 + s * t * p2 + (1.0 - s) * t * p3;
   out.du = scale * ((1.0 - t) * (p1 - p0) + t * (p2 - p3));
   out.dv = scale * ((1.0 - s) * (p3 - p0) + s * (p2 - p1));
-  return out;
+  return blendNormals(out, vec4f((1.0 - s) * (1.0 - t), s * (1.0 - t), s * t, (1.0 - s) * t));
 }
 
-// A sample on corner k of a cell: limit point lk; du, dv the chords to the neighbouring
-// corners' limit points ln (next) and lp (previous), projected onto the tangent plane of the
-// unit normal n (none when it is zero).
+// A sample on corner k of a cell: limit point lk; the normal n0 (the corner's unit one-sided
+// limit normal), du, dv the chords to the neighbouring corners' limit points ln (next) and lp
+// (previous) projected onto its tangent plane; where n0 is zero, du × dv.
 fn cornerSample(lk: vec3f, ln: vec3f, lp: vec3f, k: u32, n0: vec3f, scale: f32) -> Sample {
   let a = ln - lk;
   let b = lp - lk;
@@ -231,19 +269,12 @@ fn cornerSample(lk: vec3f, ln: vec3f, lp: vec3f, k: u32, n0: vec3f, scale: f32) 
   if (k == 1u) { du = -b; dv = a; }
   if (k == 2u) { du = -a; dv = -b; }
   if (k == 3u) { du = b; dv = -a; }
-  du *= scale;
-  dv *= scale;
-  var n = n0;
-  if (any(n != vec3f(0.0))) {
-    if (dot(cross(du, dv), n) < 0.0) { n = -n; }
-    du = du - dot(du, n) * n;
-    dv = dv - dot(dv, n) * n;
-  }
   var out: Sample;
   out.position = lk;
-  out.du = du;
-  out.dv = dv;
-  return out;
+  out.du = scale * du;
+  out.dv = scale * dv;
+  cornerNormals = array<vec3f, 4>(n0, vec3f(0.0), vec3f(0.0), vec3f(0.0));
+  return blendNormals(out, vec4f(1.0, 0.0, 0.0, 0.0));
 }
 
 // ---- Smooth irregular rings (plan/sectorRing.ts; DescentEvaluator.ringView and helpers). ----
@@ -299,6 +330,18 @@ fn ringAt(w: RingView, block: u32, a: i32, b: i32) -> i32 {
 fn cornerX(k: u32) -> i32 { return select(0, 1, k == 1u || k == 2u); }
 fn cornerY(k: u32) -> i32 { return select(0, 1, k >= 2u); }
 fn quadrantCorner(qx: u32, qy: u32) -> u32 { return select(qx, 3u - qx, qy == 1u); }
+
+// Point id of the unit limit normal of sector i's e_i (slot 0) or f_i (slot 1) at the last block (descent.ts ringSectorNormal).
+fn ringSectorNormal(w: RingView, i: u32, slot: u32) -> i32 {
+  return i32(w.extra + RING_SECTOR_LIMITS + 4u * w.n + 2u * i + slot);
+}
+
+// Point id of the unit limit normal at face corner k of a ring cell (EV at k0) at the last block.
+fn ringCornerNormal(w: RingView, k0: u32, k: u32) -> i32 {
+  let m = (k + 4u - k0) & 3u;
+  if (m == 0u) { return i32(w.extra) + RING_NORMAL_SLOT; }
+  return ringSectorNormal(w, select(w.i, w.ip, m == 3u), select(0u, 1u, m == 2u));
+}
 
 // Point id of the limit point at face corner k of a ring cell (EV at k0), at the first or the last block.
 fn ringCornerLimit(w: RingView, k0: u32, k: u32, last: u32) -> i32 {
@@ -368,25 +411,21 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
     if (kind == CELL_INNER) {
       form = FORM_INNER;
       ids = vec4i(cellWord(c, 1u), cellWord(c, 2u), cellWord(c, 3u), cellWord(c, 4u));
+      for (var q = 0u; q < 4u; q++) { cornerNormals[q] = tangentNormal(cellWord(c, 5u + 2u * q), cellWord(c, 6u + 2u * q)); }
       break;
     }
     if (kind == CELL_RING) {
       break;
     }
     // Split: a sample exactly on an irregular corner with an exact limit takes the short cut:
-    // its normal from the exact limit tangents (cell words 10 + 2k, 11 + 2k).
+    // its normal from the exact one-sided limit tangents (cell words 10 + 2k, 11 + 2k).
     let mask = u32(cellWord(c, 5u));
     if (mask != 0u && (s == 0.0 || s == 1.0) && (t == 0.0 || t == 1.0)) {
       if (s == 0.0) { k = select(3u, 0u, t == 0.0); } else { k = select(2u, 1u, t == 0.0); }
       if (((mask >> k) & 1u) != 0u) {
         form = FORM_CORNER;
         ids = vec4i(cellWord(c, 6u + k), cellWord(c, 6u + ((k + 1u) & 3u)), cellWord(c, 6u + ((k + 3u) & 3u)), -1);
-        let t1 = cellWord(c, 10u + 2u * k);
-        if (t1 >= 0) {
-          let m = cross(point(t1), point(cellWord(c, 11u + 2u * k)));
-          let len = length(m);
-          if (len > 0.0) { nrm = m / len; }
-        }
+        nrm = tangentNormal(cellWord(c, 10u + 2u * k), cellWord(c, 11u + 2u * k));
         break;
       }
     }
@@ -430,6 +469,7 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
     }
     if (form == FORM_INNER) {
       ids = vec4i(ringCornerLimit(w, k0, 0u, 1u), ringCornerLimit(w, k0, 1u, 1u), ringCornerLimit(w, k0, 2u, 1u), ringCornerLimit(w, k0, 3u, 1u));
+      for (var q = 0u; q < 4u; q++) { cornerNormals[q] = point(ringCornerNormal(w, k0, q)); }
     }
     if (form == FORM_CORNER) {
       k = k0;
@@ -466,12 +506,12 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
         }
       }
     }
-    out = patchSum(cu, cv, scale);
+    out = withNormal(patchSum(cu, cv, scale));
   } else if (form == FORM_INNER) {
     out = innerSample(point(ids.x), point(ids.y), point(ids.z), point(ids.w), s, t, scale);
   } else if (form == FORM_CORNER) {
     out = cornerSample(point(ids.x), point(ids.y), point(ids.z), k, nrm, scale);
   }
   out.ok = form != FORM_NONE;
-  return withNormal(out);
+  return out;
 }

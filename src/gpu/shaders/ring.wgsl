@@ -119,8 +119,17 @@ fn regularLimit(w: RingView, block: u32, a: i32, b: i32) -> vec3f {
   return (16.0 * ringPoint(ringAt(w, block, a, b)) + 4.0 * edges + diagonals) / 36.0;
 }
 
+// Unit limit normal of the regular vertex at lattice point (a, b) of a block: the B-spline
+// tangents along a and b, (1, 4, 1)-weighted differences (DescentEvaluator.ringLimits).
+fn regularNormal(w: RingView, block: u32, a: i32, b: i32) -> vec3f {
+  let ta = ringPoint(ringAt(w, block, a + 1, b - 1)) - ringPoint(ringAt(w, block, a - 1, b - 1)) + 4.0 * (ringPoint(ringAt(w, block, a + 1, b)) - ringPoint(ringAt(w, block, a - 1, b))) + ringPoint(ringAt(w, block, a + 1, b + 1)) - ringPoint(ringAt(w, block, a - 1, b + 1));
+  let tb = ringPoint(ringAt(w, block, a - 1, b + 1)) - ringPoint(ringAt(w, block, a - 1, b - 1)) + 4.0 * (ringPoint(ringAt(w, block, a, b + 1)) - ringPoint(ringAt(w, block, a, b - 1))) + ringPoint(ringAt(w, block, a + 1, b + 1)) - ringPoint(ringAt(w, block, a + 1, b - 1));
+  return unitCross(ta, tb);
+}
+
 // Limit points the ring cells read, for sector thread th (DescentEvaluator.ringLimits): its
-// sector's e_i and f_i at the first and last blocks, and (sector 0) the EV's limit point at
+// sector's e_i and f_i at the first and last blocks (and their unit normals at the last: the
+// innermost cells' corner normals), and (sector 0) the EV's limit point at
 // both and its unit limit normal at the first (tangent masks of limitMasks.ts; cos jθ by
 // rotation from the ring's cos θ, sin θ). The last block's only where the pass reached it
 // (`steps`): short of it, samples that near the EV are not in the frame.
@@ -134,6 +143,10 @@ fn ringLimits(th: u32, steps: u32) {
     let at = i32(w.extra + RING_SECTOR_LIMITS + 4u * w.i + 2u * last);
     storePoint(at, regularLimit(w, block, 1, 0));
     storePoint(at + 1, regularLimit(w, block, 1, 1));
+    if (last == 1u) {
+      storePoint(ringSectorNormal(w, w.i, 0u), regularNormal(w, block, 1, 0));
+      storePoint(ringSectorNormal(w, w.i, 1u), regularNormal(w, block, 1, 1));
+    }
   }
   if (w.i != 0u) { return; }
   let nf = f32(n);
