@@ -22,6 +22,11 @@ export interface RasterOptions {
 }
 
 export function rasterize(positions: Float64Array, normals: Float64Array, triangles: Uint32Array, o: RasterOptions): Uint8Array {
+  return encodePng(rasterizeRgb(positions, normals, triangles, o), o.width, o.height);
+}
+
+/** The picture rasterize encodes, as 8-bit RGB rows (row 0 at the top): for comparing pictures pixel by pixel. */
+export function rasterizeRgb(positions: Float64Array, normals: Float64Array, triangles: Uint32Array, o: RasterOptions): Uint8Array {
   const W = o.width;
   const H = o.height;
   const fov = ((o.fovDeg ?? 45) * Math.PI) / 180;
@@ -96,7 +101,7 @@ export function rasterize(positions: Float64Array, normals: Float64Array, triang
       }
     }
   }
-  return encodePng(rgb, W, H);
+  return rgb;
 }
 
 function dist(a: number, b: number, sx: Float64Array, sy: Float64Array): number {

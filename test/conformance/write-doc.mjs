@@ -46,15 +46,17 @@ console.log(`wrote ${doc}`);
 
 const limitPath = join(root, 'build', 'conformance', 'limit.json');
 if (existsSync(limitPath)) {
-  const lrows = JSON.parse(readFileSync(limitPath, 'utf8'));
+  const { summary, rows: lrows } = JSON.parse(readFileSync(limitPath, 'utf8'));
   const worst = (k) => Math.max(...lrows.map((r) => r[k] || 0));
+  const sum = (k) => lrows.reduce((s, r) => s + (r[k] || 0), 0);
   const out = [
-    `${lrows.length} shapes, ${lrows.reduce((s, r) => s + r.samples, 0)} samples (9×9 per ptex face), ${lrows.filter((r) => !r.ok).length} failing.`,
-    `Worst over all shapes: position ${worst('maxError').toExponential(1)} × diagonal overall (bound 1e-4), ${worst('maxRegularError').toExponential(1)} on OpenSubdiv's regular patches (bound 1e-6), normals ${worst('maxNormalDeg').toFixed(3)}° where both sides evaluate regular patches (bound 0.5°).`,
+    `${lrows.length} shapes, ${sum('samples')} samples (9×9 per ptex face and 4 × 12 toward its corners), ${lrows.filter((r) => !r.ok).length} failing.`,
+    `Worst over all shapes: position ${worst('maxError').toExponential(1)} × diagonal on the grid (bound 1e-4), ${worst('maxCornerError').toExponential(1)} toward the corners (bound 1e-3), ${worst('maxRegularError').toExponential(1)} where both evaluate regular patches (bound 1e-6); du, dv there ${worst('maxDerivativeError').toExponential(1)} (relative, bound 1e-6).`,
+    summary ? `Normals at all ${summary.normals} samples where OpenSubdiv's du × dv does not vanish: p99 ${summary.p99Deg.toFixed(3)}°, p99.9 ${summary.p999Deg.toFixed(3)}° (bound 0.5°), max ${summary.maxDeg.toFixed(3)}° (bound 2° per shape); ${sum('zeroNormals')} samples where it vanishes, ${sum('degenerateCapSamples')} in end caps at such vertices (max ${worst('maxDegenerateCapDeg').toFixed(1)}°, not bounded).` : '',
     '',
-    '| shape | samples | max error / diag | on regular patches | normals checked | max normal error ° | result |',
-    '| --- | ---: | ---: | ---: | ---: | ---: | --- |',
-    ...lrows.map((r) => `| ${r.shape} | ${r.samples} | ${r.maxError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.normalsChecked} | ${r.maxNormalDeg.toFixed(3)} | ${r.ok ? 'ok' : 'FAIL: ' + r.problem} |`),
+    '| shape | samples | max error / diag (grid) | toward corners | on regular patches | normals compared | normal p99.9 ° | max ° | du × dv = 0 | result |',
+    '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |',
+    ...lrows.map((r) => `| ${r.shape} | ${r.samples} | ${r.maxError.toExponential(1)} | ${r.maxCornerError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.normalsChecked} | ${r.p999NormalDeg.toFixed(3)} | ${r.maxNormalDeg.toFixed(3)} | ${r.zeroNormals + r.degenerateCapSamples} | ${r.ok ? 'ok' : 'FAIL: ' + r.problem} |`),
   ];
   replaceSection(doc, 'Limit surface vs OpenSubdiv PatchTable (table)', out.join('\n'));
   console.log(`wrote the limit table to ${doc}`);

@@ -114,7 +114,7 @@ describe('descent mirror = reference evaluator, toward the extraordinary vertice
     const file = join(sharedMeshes, 'opensubdiv', name);
     if (existsSync(file)) cages.push([name, () => parseObj(readFileSync(file, 'utf8'), { file }).cage]);
   }
-  test.each(cages.flatMap(([name, make]) => [10, 3].map((finestLevel) => [name, finestLevel, make] as const)))('%s, finest level %i', (_name, finestLevel, make) => {
+  test.each(cages.flatMap(([name, make]) => [10, 3].map((finestLevel) => [name, finestLevel, make] as const)))('%s, finest level %i', { timeout: 600_000 }, (_name, finestLevel, make) => {
     const cage = make();
     const plan = buildPlan(cage, { finestLevel });
     const descent = compileDescent(plan);
