@@ -571,8 +571,9 @@ export function normalFromDerivatives(out: Float64Array): void {
  * Unit cross product of the tangents T[0..2] and T[3..5] into N[at..at+2]; zero where they are
  * degenerate: one shorter than TANGENT_RATIO times the other (a tangent that vanishes, as
  * OpenSubdiv's do at interior valence-2 vertices, is rounding noise — in float32 on the GPU
- * about 1e-7 of the positions), or parallel to within the sine TANGENT_SIN (the harness zeroes
- * OpenSubdiv's normal there).
+ * about 1e-7 of the positions, 1e-3 of a level-10 tangent), or parallel to within the sine
+ * TANGENT_SIN (OpenSubdiv's normal is degenerate there too). Genuine tangent pairs are far from
+ * both: the two edges of one face at one vertex.
  */
 export function unitCross(T: ArrayLike<number>, N: Float64Array, at: number): void {
   const x = T[1]! * T[5]! - T[2]! * T[4]!;
@@ -588,9 +589,9 @@ export function unitCross(T: ArrayLike<number>, N: Float64Array, at: number): vo
 }
 
 /** Tangents closer to parallel than this sine give no corner normal (evaluate.wgsl TANGENT_SIN). */
-export const TANGENT_SIN = 1e-5;
+export const TANGENT_SIN = 1e-3;
 /** A tangent shorter than this times the other gives no corner normal (evaluate.wgsl TANGENT_RATIO). */
-export const TANGENT_RATIO = 1e-3;
+export const TANGENT_RATIO = 1e-2;
 
 /**
  * out's normal (9..11) = the normalised blend Σ w_k N_k of the corner normals in N (zero ones

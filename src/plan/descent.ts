@@ -231,9 +231,10 @@ export function gridRingSteps(plan: Plan, d: Descent): (K: number) => number {
 }
 
 /**
- * Most derived points one local mesh may add: a valence-n ring needs about 100·n over the
- * eight levels, so this covers rings past valence 300; past it, memory and compile time would
- * grow with the square of the fan (each level's neighbourhood holds the whole fan).
+ * Most derived points one local mesh may add: a valence-n ring needs about 100·n over eight
+ * levels (125·n over the default ten), so this covers rings past valence 300; past it, memory
+ * and compile time would grow with the square of the fan (each level's neighbourhood holds the
+ * whole fan). At finest level 10 catmark_val2_nonman's fans reach it (10 meshes stop early).
  */
 export const MAX_MESH_POINTS = 40_000;
 

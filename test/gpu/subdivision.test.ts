@@ -17,7 +17,7 @@ import { parseObj } from '../../src/mesh/obj.js';
 import { requestNodeDevice } from '../../src/node/gpu.js';
 import { renderToRgb } from '../../src/node/renderPng.js';
 import { bounds, frameCamera } from '../../src/gpu/camera.js';
-import { compileDescent } from '../../src/plan/descent.js';
+import { type Descent, RING_NORMAL_SLOT, RING_STRIDE, compileDescent, ringPointCount, ringSectorNormal } from '../../src/plan/descent.js';
 import { NO_LINES } from '../../src/plan/lineRegions.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { tessellateUniform } from '../../src/tess/uniform.js';
@@ -38,6 +38,20 @@ const shapes = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes', '
 function shared(name: string): Cage {
   const file = join(shapes, name);
   return parseObj(readFileSync(file, 'utf8'), { file }).cage;
+}
+
+/** 1 for the point ids that hold a ring's unit normals (the EV's, and per sector e_i's and f_i's at the last block). */
+function ringNormalSlots(d: Descent): Uint8Array {
+  const slot = new Uint8Array(d.ringPointBase + d.numRingPoints);
+  for (let r = 0; r < d.rings.length / RING_STRIDE; r++) {
+    const n = d.rings[RING_STRIDE * r]!;
+    const blocks = d.rings[RING_STRIDE * r + 2]!;
+    const extra = d.ringPointBase + d.rings[RING_STRIDE * r + 4]! + blocks * (12 * n + 1);
+    expect(extra - (d.ringPointBase + d.rings[RING_STRIDE * r + 4]!)).toBeLessThan(ringPointCount(n, blocks));
+    slot[extra + RING_NORMAL_SLOT] = 1;
+    for (let i = 0; i < n; i++) for (const k of [0, 1]) slot[extra + ringSectorNormal(n, i, k)] = 1;
+  }
+  return slot;
 }
 
 async function run(gpu: GpuSubdivision, K: number, extra: { noDegrade?: boolean } = {}) {
@@ -77,8 +91,18 @@ async function compare(cage: Cage, K: number, finestLevel?: number) {
     const mirror = new DescentEvaluator(plan, descent, cage.positions);
     const pts = await gpu.readPoints();
     let maxQ = 0;
-    for (let i = 0; i < pts.length; i++) maxQ = Math.max(maxQ, Math.abs(pts[i]! - mirror.points[i]!));
-    return { maxP: maxP / diag, maxQ: maxQ / diag, maxNormalDeg: (Math.acos(1 - maxN) * 180) / Math.PI, vertices: r.vertices, triangles: r.triangles };
+    let maxSlotDeg = 0;
+    const normalSlot = ringNormalSlots(descent);
+    for (let q = 0; q < pts.length / 3; q++) {
+      if (normalSlot[q]) {
+        // Unit normals (the rings' limit normals), not positions: compared as angles.
+        const dotN = pts[3 * q]! * mirror.points[3 * q]! + pts[3 * q + 1]! * mirror.points[3 * q + 1]! + pts[3 * q + 2]! * mirror.points[3 * q + 2]!;
+        if (Math.hypot(mirror.points[3 * q]!, mirror.points[3 * q + 1]!, mirror.points[3 * q + 2]!) > 0.5) maxSlotDeg = Math.max(maxSlotDeg, (Math.acos(Math.min(1, dotN)) * 180) / Math.PI);
+        continue;
+      }
+      for (let c = 0; c < 3; c++) maxQ = Math.max(maxQ, Math.abs(pts[3 * q + c]! - mirror.points[3 * q + c]!) / diag);
+    }
+    return { maxP: maxP / diag, maxQ, maxSlotDeg, maxNormalDeg: (Math.acos(1 - maxN) * 180) / Math.PI, vertices: r.vertices, triangles: r.triangles };
   } finally {
     gpu.destroy();
   }
@@ -101,9 +125,12 @@ describe.skipIf(skip)('GPU = CPU mirror', () => {
   const sample = ['catmark_pole360.obj', 'catmark_fan.obj', 'catmark_chaikin1.obj', 'catmark_nonman_bareverts.obj', 'catmark_hole_test2.obj', 'catmark_gregory_test8.obj', 'catmark_edgecorner.obj'];
   test.each(sample.filter((f) => existsSync(join(shapes, f))))('%s, K = 4', async (name) => {
     const r = await compare(shared(name), 4);
-    console.log(`${name}: points ${r.maxQ.toExponential(1)}, positions ${r.maxP.toExponential(1)} × diagonal, normals ${r.maxNormalDeg.toFixed(3)}°`);
-    // float32 sums: valence 360 means 721-term stencils, compounded over seven waves.
+    console.log(`${name}: points ${r.maxQ.toExponential(1)}, positions ${r.maxP.toExponential(1)} × diagonal, normals ${r.maxNormalDeg.toFixed(3)}°, ring normals ${r.maxSlotDeg.toFixed(3)}°`);
+    // float32 sums: valence 360 means 721-term stencils, compounded over nine waves.
     expect(r.maxQ).toBeLessThan(5e-5);
+    // The ring normals from float32 differences of the last block's points (1/1024 of a face;
+    // valence 360 makes its sectors 1° wide).
+    expect(r.maxSlotDeg).toBeLessThan(3);
     expect(r.maxP).toBeLessThan(5e-5);
     expect(r.maxNormalDeg).toBeLessThan(0.5); // float32: du × dv is ill-conditioned at a few degenerate corners
   });

@@ -22,8 +22,8 @@ const CELL_RING = 4;
 const RING_STRIDE = 9u;
 const RING_NORMAL_SLOT = 2;      // extra point: the EV's unit limit normal
 const RING_SECTOR_LIMITS = 3u;   // extra points: per sector, limits of e_i, f_i at the first and last blocks; then per sector their unit normals at the last (ringSectorNormal)
-const TANGENT_SIN = 1e-5;        // tangents closer to parallel than this sine give no corner normal (descentEval.ts TANGENT_SIN)
-const TANGENT_RATIO = 1e-3;      // nor does a tangent shorter than this times the other (TANGENT_RATIO)
+const TANGENT_SIN = 1e-3;        // tangents closer to parallel than this sine give no corner normal (descentEval.ts TANGENT_SIN)
+const TANGENT_RATIO = 1e-2;      // nor does a tangent shorter than this times the other (TANGENT_RATIO)
 
 struct Sample {
   position: vec3f,
