@@ -596,7 +596,7 @@ export const TANGENT_RATIO = 1e-2;
 /**
  * out's normal (9..11) = the normalised blend Σ w_k N_k of the corner normals in N (zero ones
  * are left out), and du (3..5), dv (6..8) projected onto its tangent plane; where the blend
- * vanishes, du × dv as it is (evaluate.wgsl's blendNormals step for step).
+ * vanishes, Σ N_k; where that does too, du × dv as it is (evaluate.wgsl's blendNormals step for step).
  */
 export function blendNormals(N: Float64Array, w: ArrayLike<number>, out: Float64Array): void {
   let x = 0;
@@ -607,7 +607,17 @@ export function blendNormals(N: Float64Array, w: ArrayLike<number>, out: Float64
     y += w[k]! * N[3 * k + 1]!;
     z += w[k]! * N[3 * k + 2]!;
   }
-  const len = Math.hypot(x, y, z);
+  let len = Math.hypot(x, y, z);
+  if (!(len > 0)) {
+    // On a corner without a normal (weight 1 there, 0 elsewhere): the mean of the cell's other
+    // corners' normals, the surface's from inside the cell (its chords are near parallel there).
+    for (let k = 0; k < 4; k++) {
+      x += N[3 * k]!;
+      y += N[3 * k + 1]!;
+      z += N[3 * k + 2]!;
+    }
+    len = Math.hypot(x, y, z);
+  }
   if (!(len > 0)) {
     normalFromDerivatives(out);
     return;

@@ -234,10 +234,16 @@ fn tangentNormal(tn: i32, tp: i32) -> vec3f {
 var<private> cornerNormals: array<vec3f, 4>;
 
 // The normal: the normalised blend Σ w_k cornerNormals[k], du and dv projected onto its tangent
-// plane; where the blend vanishes, du × dv (descentEval.ts blendNormals).
+// plane; where the blend vanishes, Σ cornerNormals[k]; where that does too, du × dv
+// (descentEval.ts blendNormals).
 fn blendNormals(s: Sample, w: vec4f) -> Sample {
-  let m = w.x * cornerNormals[0] + w.y * cornerNormals[1] + w.z * cornerNormals[2] + w.w * cornerNormals[3];
-  let len = length(m);
+  var m = w.x * cornerNormals[0] + w.y * cornerNormals[1] + w.z * cornerNormals[2] + w.w * cornerNormals[3];
+  var len = length(m);
+  if (!(len > 0.0)) {
+    // On a corner without a normal: the mean of the other corners' (its chords are near parallel).
+    m = cornerNormals[0] + cornerNormals[1] + cornerNormals[2] + cornerNormals[3];
+    len = length(m);
+  }
   if (!(len > 0.0)) { return withNormal(s); }
   let n = m / len;
   var out = s;
