@@ -53,3 +53,17 @@ export { GpuDisplacement, type GpuDisplacementOptions } from './gpu/displacement
 export { GpuSubdivision, type GpuSubdivisionOptions, type PassTimestampWrites, type TessellationSettings, type EncodedTessellation, type AdaptiveTessellationSettings } from './gpu/subdivision.js';
 export { adaptiveFactors, scaleFactors, edgeSampleParam, cullSlopes, ADAPTIVE_DEFAULTS, type AdaptiveSettings, type BoundedSurface } from './tess/factors.js';
 export { readPngChunks, pngSamples, type DecodedSamples, type PngChunks } from './image/png.js';
+export {
+  GpuSurface,
+  prepareSurface,
+  planSurface,
+  type SurfacePlan,
+  type SurfacePlanOptions,
+  type GpuSurfaceOptions,
+  type PrepareSurfaceOptions,
+  type SurfaceDisplacement,
+  type SurfaceTessellationSettings,
+  type EncodedSurface,
+  type FramedView,
+  type Box,
+} from './gpu/gpuSurface.js';

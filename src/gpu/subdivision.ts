@@ -275,7 +275,7 @@ export class GpuSubdivision {
   constructor(
     readonly device: GPUDevice,
     readonly plan: Plan,
-    readonly base: Level,
+    readonly base: Level = plan.base,
     opts: GpuSubdivisionOptions = {},
   ) {
     // Device loss (driver reset, GPU removed, destroy()): reported by every later call.

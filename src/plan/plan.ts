@@ -66,6 +66,12 @@ export interface Plan {
   options: SubdivisionOptions;
   finestLevel: number;
   numBaseVertices: number;
+  /**
+   * The cage's level-0 topology, as this plan built it (with the plan's options): what
+   * GpuSubdivision and the CPU tessellators take beside the plan, so no caller rebuilds it.
+   * Not plan payload: `planBytes` counts the tables only.
+   */
+  base: Level;
 
   /** Per base face: `FaceKind`, and its first ptex face. */
   faceKind: Uint8Array;
@@ -114,7 +120,7 @@ export interface Plan {
 
 export const DEFAULT_FINEST_LEVEL = 8;
 
-/** Byte size of the plan's typed arrays. */
+/** Byte size of the plan's typed arrays (the tables; not `base`, the cage's topology kept beside them). */
 export function planBytes(plan: Plan): number {
   let n = 0;
   for (const v of Object.values(plan)) if (ArrayBuffer.isView(v)) n += v.byteLength;
@@ -400,6 +406,7 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
     options,
     finestLevel,
     numBaseVertices: l0.numVertices,
+    base: l0,
     faceKind,
     facePtexOffset,
     ptexDepth: Uint8Array.from(ptexDepth),

@@ -3,6 +3,7 @@
  * (RegionKind), the stencils of its points, and the counts `planStats` reports — on the
  * built-in cages, where every number can be worked out by hand, and on a few shared shapes.
  */
+import { buildTopology } from '../../src/topology/build.js';
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
@@ -354,6 +355,11 @@ describe.each(SHAPES)('%s', (_name, make) => {
     const total = TYPED_FIELDS.reduce((s, k) => s + (plan[k] as ArrayBufferView).byteLength, 0);
     expect(planBytes(plan)).toBe(total);
     expect(planStats(plan).bytes).toBe(total);
+  });
+
+  it('keeps the level-0 topology it built (plan.base), not counted as plan bytes', () => {
+    expect(plan.base).toEqual(buildTopology(cage).level);
+    expect(plan.base.numVertices).toBe(plan.numBaseVertices);
   });
 
   it('every stencil is affine: its weights sum to 1', () => {

@@ -1,0 +1,361 @@
+/// <reference types="@webgpu/types" />
+/**
+ * One surface façade: a cage's limit surface on the GPU with everything that goes with it —
+ * the plan and its descent, the mesh's GpuSubdivision, the UV cage's plan and GpuSubdivision
+ * where the cage has UVs, an optional GpuDisplacement, the framing (bounds, a default camera)
+ * and the read-back as the CLI writes it. The CLI, the viewer, the benchmarks and the tests
+ * wire these through here instead of by hand.
+ *
+ * Two halves: `planSurface` is the CPU work (no device; keep it to rebuild the GPU half after a
+ * device loss), `new GpuSurface(device, plan)` uploads it. `prepareSurface` does both.
+ */
+import type { DisplacementMap } from '../eval/displacement.js';
+import { LimitEvaluator } from '../eval/limit.js';
+import { type UVPlan, buildUVPlan } from '../eval/uv.js';
+import type { Cage } from '../mesh/cage.js';
+import { CcError } from '../mesh/errors.js';
+import { type Descent, compileDescent } from '../plan/descent.js';
+import { FaceKind, type Plan, type PlanOptions, buildPlan } from '../plan/plan.js';
+import { type UVCageOptions, hasUVs } from '../refine/faceVarying.js';
+import type { Tessellation } from '../tess/uniform.js';
+import { type UVTessellation, tessellateUVAdaptive } from '../tess/uv.js';
+import { type Camera, type Vec3, bounds, frameCamera, viewProjection } from './camera.js';
+import { GpuDisplacement, type GpuDisplacementOptions } from './displacement.js';
+import type { SurfaceBuffers } from './render.js';
+import { GpuSubdivision, type AdaptiveTessellationSettings, type EncodedTessellation, type GpuSubdivisionOptions, type TessellationSettings } from './subdivision.js';
+import { uploadUVs } from './surface.js';
+
+export type Box = { min: Vec3; max: Vec3 };
+
+export interface SurfacePlanOptions extends PlanOptions {
+  /**
+   * The UV channel: true (the default where the cage has vt), false (none), or the UV cage's
+   * options (its face-varying interpolation `mode`). Ignored for a cage without UVs, except that
+   * asking for a mode there is an error.
+   */
+  uvs?: boolean | Omit<UVCageOptions, 'file' | 'boundary' | 'creasing' | 'triangles'>;
+}
+
+/** The CPU half of a surface: what `planSurface` builds, reusable for any number of devices. */
+export interface SurfacePlan {
+  /** The cage with the plan's options (overrides applied). */
+  cage: Cage;
+  plan: Plan;
+  descent: Descent;
+  /** The UV cage, its plan and descent; null without UVs. */
+  uv: (UVPlan & { descent: Descent }) | null;
+  /** The cage has triangles or n-gons: their ptex faces get K/2, so K must be even. */
+  nonQuads: boolean;
+  /** Milliseconds spent on each step (for reports; the descent is compiled on first use). */
+  ms: { plan: number; descent: number; uv: number };
+}
+
+const now = () => (typeof performance !== 'undefined' ? performance.now() : Date.now());
+
+/** Plans a cage's surface (and its UV channel): the CPU work, no device. Errors are `CcError`s naming `opts.file`. */
+export function planSurface(cage: Cage, opts: SurfacePlanOptions = {}): SurfacePlan {
+  const { uvs, ...planOpts } = opts;
+  let t = now();
+  const plan = buildPlan(cage, planOpts);
+  const ms = { plan: now() - t, descent: 0, uv: 0 };
+  const withOptions = { ...cage, options: plan.options };
+  if (typeof uvs === 'object' && uvs.mode !== undefined && !hasUVs(cage)) {
+    throw new CcError('option', 'a UV interpolation mode needs a cage with texture coordinates (vt with per-corner indices)', opts.file !== undefined ? { file: opts.file } : {});
+  }
+  let uv: SurfacePlan['uv'] = null;
+  if (uvs !== false && hasUVs(cage)) {
+    t = now();
+    const u = buildUVPlan(withOptions, {
+      ...(typeof uvs === 'object' ? uvs : {}),
+      ...(opts.finestLevel !== undefined ? { finestLevel: opts.finestLevel } : {}),
+      ...(opts.file !== undefined ? { file: opts.file } : {}),
+    });
+    ms.uv = now() - t;
+    let uvDescent: Descent | undefined;
+    uv = {
+      ...u,
+      get descent() {
+        return (uvDescent ??= compileDescent(u.plan));
+      },
+    };
+  }
+  const nonQuads = plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon);
+  // The descent (the GPU's tables) only when a GpuSurface asks: the CPU tessellators need none.
+  let descent: Descent | undefined;
+  return {
+    cage: withOptions,
+    plan,
+    get descent() {
+      if (!descent) {
+        const t0 = now();
+        descent = compileDescent(plan);
+        ms.descent = now() - t0;
+      }
+      return descent;
+    },
+    uv,
+    nonQuads,
+    ms,
+  };
+}
+
+/** A displacement map and its options (scale, mid, vector, adaptive capacity). */
+export interface SurfaceDisplacement extends GpuDisplacementOptions {
+  map: DisplacementMap;
+}
+
+export interface GpuSurfaceOptions {
+  /** Options of the mesh's GpuSubdivision (budgets, test hooks); its descent is the plan's. */
+  gpu?: Omit<GpuSubdivisionOptions, 'descent'>;
+  /** Displace the surface by this map from the start (see setDisplacement). */
+  displacement?: SurfaceDisplacement;
+}
+
+export type PrepareSurfaceOptions = SurfacePlanOptions & GpuSurfaceOptions;
+
+export interface SurfaceTessellationSettings extends TessellationSettings {
+  /** Run the UV cage's pass at the same K (default true where the surface has UVs). */
+  uvs?: boolean;
+  /** Displace the output (default true where a map is set; needs and runs the UV pass). */
+  displace?: boolean;
+}
+
+export interface EncodedSurface extends EncodedTessellation {
+  /** The UV output matches the mesh's (the UV pass ran at the K used). */
+  uvs: boolean;
+  /** The displacement pass ran. */
+  displaced: boolean;
+}
+
+/** Where a frame is seen from: the camera, its matrix, and the adaptive pass's settings at `errorPx`. */
+export interface FramedView {
+  camera: Camera;
+  viewProjection: Float32Array;
+  width: number;
+  height: number;
+  settings: AdaptiveTessellationSettings;
+}
+
+type LastEncode = { mode: 'uniform'; encoded: EncodedSurface } | { mode: 'adaptive'; displaced: boolean };
+
+/** Plans `cage` and uploads it to `device`: `new GpuSurface(device, planSurface(cage, opts), opts)`. */
+export function prepareSurface(device: GPUDevice, cage: Cage, opts: PrepareSurfaceOptions = {}): GpuSurface {
+  return new GpuSurface(device, planSurface(cage, opts), opts);
+}
+
+export class GpuSurface {
+  /** The positions' passes. */
+  readonly mesh: GpuSubdivision;
+  /** The UV cage's passes (its output vertices are the UVs, x and y), or null without UVs. */
+  readonly uv: GpuSubdivision | null;
+  private disp: GpuDisplacement | null = null;
+  private last: LastEncode | null = null;
+  private box: Box | null = null;
+  private uvEvaluator: LimitEvaluator | null = null;
+  private uploaded: { uvs: GPUBuffer; uvIndices: GPUBuffer; uvStride: number; destroy(): void } | null = null;
+
+  constructor(
+    readonly device: GPUDevice,
+    readonly prepared: SurfacePlan,
+    opts: GpuSurfaceOptions = {},
+  ) {
+    this.mesh = new GpuSubdivision(device, prepared.plan, prepared.plan.base, { ...opts.gpu, descent: prepared.descent });
+    try {
+      this.uv = prepared.uv ? new GpuSubdivision(device, prepared.uv.plan, prepared.uv.plan.base, { descent: prepared.uv.descent }) : null;
+      this.mesh.setCage(prepared.cage.positions);
+      this.uv?.setCage(prepared.uv!.uv.cage.positions);
+      if (opts.displacement) this.setDisplacement(opts.displacement);
+    } catch (e) {
+      this.destroy();
+      throw e;
+    }
+  }
+
+  get plan(): Plan {
+    return this.prepared.plan;
+  }
+
+  get cage(): Cage {
+    return this.prepared.cage;
+  }
+
+  get uvPlan(): UVPlan | null {
+    return this.prepared.uv;
+  }
+
+  get nonQuads(): boolean {
+    return this.prepared.nonQuads;
+  }
+
+  /** The GpuDisplacement, or null without a map. */
+  get displacement(): GpuDisplacement | null {
+    return this.disp;
+  }
+
+  /** Sets (or with null removes) the displacement map; the old GpuDisplacement is freed. Needs UVs. */
+  setDisplacement(d: SurfaceDisplacement | null): GpuDisplacement | null {
+    this.disp?.destroy();
+    this.disp = null;
+    if (d === null) return null;
+    if (!this.uv) throw new CcError('option', 'displacement needs texture coordinates (vt with per-corner indices), and this surface has none');
+    const { map, ...opts } = d;
+    this.disp = new GpuDisplacement(this.device, this.mesh, this.uv, map, opts);
+    return this.disp;
+  }
+
+  /** New cage positions (animation): the next encode runs the subdivision pass again. The UVs stay. */
+  setCage(positions: ArrayLike<number>): void {
+    this.mesh.setCage(positions);
+  }
+
+  /** K as the surface takes it: rounded up to even where the cage has triangles or n-gons. */
+  evenSegments(K: number): number {
+    return this.nonQuads && K % 2 ? K + 1 : K;
+  }
+
+  /** The largest K ≤ `K` whose uniform output fits (GpuSubdivision.fittingSegments). */
+  fittingSegments(K: number): number {
+    return this.mesh.fittingSegments(K);
+  }
+
+  outputSize(K: number): { vertices: number; triangles: number } {
+    return this.mesh.outputSize(K);
+  }
+
+  /** Uniform tessellation at K: the mesh's passes, then the UV cage's at the K used, then the displacement. */
+  encode(encoder: GPUCommandEncoder, settings: SurfaceTessellationSettings): EncodedSurface {
+    const { uvs, displace, ...rest } = settings;
+    const r = this.mesh.encode(encoder, rest);
+    const disp = displace !== false ? this.disp : null;
+    let uvMatch = false;
+    if (this.uv && (uvs !== false || disp) && r.segments > 0) uvMatch = this.uv.encode(encoder, { segments: r.segments }).segments === r.segments;
+    if (disp && uvMatch) disp.encode(encoder);
+    const encoded = { ...r, uvs: uvMatch, displaced: disp !== null && uvMatch };
+    this.last = { mode: 'uniform', encoded };
+    return encoded;
+  }
+
+  /** Adaptive tessellation from a camera: GpuDisplacement's pass where a map is set (factors and culling on the displaced surface). */
+  encodeAdaptive(encoder: GPUCommandEncoder, settings: AdaptiveTessellationSettings, opts: { displace?: boolean } = {}): { displaced: boolean } {
+    const disp = opts.displace !== false ? this.disp : null;
+    if (disp) disp.encodeAdaptive(encoder, settings);
+    else this.mesh.encodeAdaptive(encoder, settings);
+    this.last = { mode: 'adaptive', displaced: disp !== null };
+    return { displaced: disp !== null };
+  }
+
+  /** The last uniform encode's result (null before one, or after an adaptive encode). */
+  get encoded(): EncodedSurface | null {
+    return this.last?.mode === 'uniform' ? this.last.encoded : null;
+  }
+
+  /** Resolves once the device accepted every buffer; throws the `gpu` CcError of a refused one. */
+  async ready(): Promise<void> {
+    await this.mesh.ready();
+    await this.uv?.ready();
+    await this.disp?.ready();
+  }
+
+  /** The GPU's totals of the last tessellation (vertices, triangles, overflow). */
+  readStats(): Promise<{ vertices: number; triangles: number; overflow: boolean }> {
+    return this.mesh.readStats();
+  }
+
+  /**
+   * The last encode's output, read back (after its submit). An adaptive output past the budget
+   * is a `limit` CcError (`hint` says what to change: a CLI option, a setting).
+   */
+  async readTessellation(hint = 'raise the target error (errorPx)'): Promise<Tessellation> {
+    await this.disp?.ready(); // a scratch buffer the device refused is a gpu error here, not garbage
+    if (this.last?.mode === 'adaptive') {
+      const stats = await this.mesh.readStats();
+      if (stats.overflow) {
+        throw new CcError('limit', `the adaptive tessellation (${stats.triangles} triangles, ${stats.vertices} vertices) does not fit the triangle budget${this.last.displaced ? " or the displacement's vertex capacity" : ''}; ${hint}`);
+      }
+    }
+    return this.mesh.readTessellation();
+  }
+
+  /**
+   * The UVs of the last encode, triangle for triangle the mesh's: uniform, the UV pass's output
+   * (null when it did not run at the mesh's K); adaptive, the CPU's UV tessellation for the
+   * GPU's factors (the CPU mirror is index for index the GPU's tessellation). Null without UVs.
+   */
+  async readUVs(): Promise<UVTessellation | null> {
+    if (!this.uv || !this.prepared.uv || !this.last) return null;
+    if (this.last.mode === 'uniform') {
+      if (!this.last.encoded.uvs) return null;
+      const t = await this.uv.readTessellation();
+      return { uvs: Float64Array.from({ length: (t.positions.length / 3) * 2 }, (_, i) => t.positions[3 * (i >> 1) + (i & 1)]!), uvTriangles: t.triangles };
+    }
+    const u = this.prepared.uv;
+    this.uvEvaluator ??= new LimitEvaluator(u.plan, u.uv.cage.positions);
+    return tessellateUVAdaptive(u.plan, u.plan.base, this.uvEvaluator, this.plan.base, await this.mesh.readFactors());
+  }
+
+  /** The last encode's tessellation and UVs, as `writeObj` takes them (see readTessellation, readUVs). */
+  async read(hint?: string): Promise<{ mesh: Tessellation; uvs: UVTessellation | null }> {
+    const mesh = await this.readTessellation(hint);
+    const uvs = await this.readUVs();
+    if (uvs && uvs.uvTriangles.length !== mesh.triangles.length) throw new Error(`UV tessellation has ${uvs.uvTriangles.length / 3} triangles, the surface ${mesh.triangles.length / 3}`);
+    return { mesh, uvs };
+  }
+
+  /**
+   * The bounds of the limit surface (displaced where a map is set) from a uniform tessellation
+   * at K (2 by default, as the CLI and the viewer frame), read back; the cage's where nothing
+   * fits. Leaves that tessellation encoded (with the UV pass where `uvs`, and always where
+   * a map displaces it).
+   */
+  async measureBounds(segments = 2, opts: { uvs?: boolean } = {}): Promise<Box> {
+    const enc = this.device.createCommandEncoder({ label: 'ccsubdiv bounds' });
+    this.encode(enc, { segments, uvs: opts.uvs ?? false });
+    this.device.queue.submit([enc.finish()]);
+    const t = await this.readTessellation();
+    this.box = t.positions.length ? bounds(t.positions) : bounds(this.cage.positions);
+    return this.box;
+  }
+
+  /** The last measured bounds (measureBounds), else the cage's. */
+  get bounds(): Box {
+    return this.box ?? bounds(this.cage.positions);
+  }
+
+  /** A view of the surface: the camera framing `bounds` (fields of `camera` override), and the adaptive settings at `errorPx`. */
+  view(width: number, height: number, opts: { camera?: Partial<Camera>; errorPx?: number } = {}): FramedView {
+    const b = this.bounds;
+    const camera = frameCamera(b.min, b.max, width, height, opts.camera ?? {});
+    const vp = viewProjection(camera, width, height);
+    return { camera, viewProjection: vp, width, height, settings: { viewProjection: vp, eye: camera.eye, width, height, ...(opts.errorPx !== undefined ? { errorPx: opts.errorPx } : {}) } };
+  }
+
+  /** The renderer's buffers for the last encode: the mesh's, with the UV pass's where it ran at the mesh's K. */
+  get buffers(): SurfaceBuffers {
+    const e = this.encoded;
+    if (e?.uvs && this.uv) return { ...this.mesh.buffers, uvs: this.uv.buffers.vertices, uvIndices: this.uv.buffers.indices, uvStride: 6 };
+    return this.mesh.buffers;
+  }
+
+  /**
+   * The renderer's buffers with UVs for the last encode, adaptive too (the CPU's UVs for the
+   * GPU's factors, uploaded; freed by the next call or destroy). Without UVs: the mesh's.
+   */
+  async renderBuffers(): Promise<SurfaceBuffers> {
+    if (this.last?.mode !== 'adaptive' || !this.uv) return this.buffers;
+    const t = await this.readUVs();
+    this.uploaded?.destroy();
+    this.uploaded = t ? uploadUVs(this.device, t.uvs, t.uvTriangles) : null;
+    const { destroy: _, ...uv } = this.uploaded ?? { destroy: 0 };
+    return { ...this.mesh.buffers, ...uv };
+  }
+
+  /** Frees every GPU buffer (the SurfacePlan stays usable for another GpuSurface). */
+  destroy(): void {
+    this.disp?.destroy();
+    this.disp = null;
+    this.uploaded?.destroy();
+    this.uploaded = null;
+    this.uv?.destroy();
+    this.mesh.destroy();
+  }
+}
