@@ -17,13 +17,10 @@ import { commitOf, median, replaceSection } from './doc.mjs';
 const root = fileURLToPath(new URL('..', import.meta.url));
 const writeDoc = !process.argv.includes('--no-doc');
 const { parseObj } = await import('../dist/mesh/obj.js');
-const { buildPlan } = await import('../dist/plan/plan.js');
-const { buildTopology } = await import('../dist/topology/build.js');
 const { LimitEvaluator } = await import('../dist/eval/limit.js');
-const { UVEvaluator, buildUVPlan } = await import('../dist/eval/uv.js');
+const { UVEvaluator } = await import('../dist/eval/uv.js');
 const { DisplacedEvaluator, encodePfm } = await import('../dist/eval/displacement.js');
-const { GpuSubdivision } = await import('../dist/gpu/subdivision.js');
-const { GpuDisplacement } = await import('../dist/gpu/displacement.js');
+const { GpuSurface, planSurface } = await import('../dist/gpu/gpuSurface.js');
 const { tessellateUniform } = await import('../dist/tess/uniform.js');
 const { requestNodeDevice } = await import('../dist/node/gpu.js');
 
@@ -50,19 +47,17 @@ for (const [file, args] of pictures) console.log(cliRun('render', model, '-o', j
 const nd = await requestNodeDevice();
 const device = nd.device;
 const { cage } = parseObj(readFileSync(model, 'utf8'), { file: model });
-const plan = buildPlan(cage);
-const base = buildTopology(cage).level;
-const uvp = buildUVPlan(cage);
+const prepared = planSurface(cage);
+const { plan } = prepared;
+const base = plan.base;
 const rows = [];
 const REPS = 9;
 for (const K of [4, 8]) {
   for (const vector of [false, true]) {
     const map = vector ? maps.swirl : maps.bumps;
-    const mesh = new GpuSubdivision(device, plan, base);
-    const uv = new GpuSubdivision(device, uvp.plan, buildTopology(uvp.uv.cage).level);
-    const disp = new GpuDisplacement(device, mesh, uv, map, { scale: 0.25, vector });
-    mesh.setCage(cage.positions);
-    uv.setCage(uvp.uv.cage.positions);
+    // The surface's passes timed one by one: the mesh's, the UV cage's, the displacement.
+    const surface = new GpuSurface(device, prepared, { displacement: { map, scale: 0.25, vector } });
+    const { mesh, uv, displacement: disp } = surface;
     const frame = async (what) => {
       const enc = device.createCommandEncoder();
       const t0 = performance.now();
@@ -88,9 +83,7 @@ for (const K of [4, 8]) {
     tessellateUniform(plan, base, new LimitEvaluator(plan, cage.positions), K);
     const flatMs = performance.now() - flatT0;
     rows.push({ K, vector, vertices: cpu.positions.length / 3, tess: median(tess), uv: median(uvt), disp: median(dsp), cpu: cpuMs, flat: flatMs });
-    disp.destroy();
-    mesh.destroy();
-    uv.destroy();
+    surface.destroy();
   }
 }
 device.destroy();

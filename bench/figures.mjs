@@ -50,7 +50,6 @@ console.log('wrote docs/img/ptex-pyramid.svg');
 // Shaded pictures of limit surfaces, rendered on the CPU from the uniform tessellation.
 import { rasterize } from '../dist/node/raster.js';
 import { tessellateUniform } from '../dist/tess/uniform.js';
-import { buildTopology } from '../dist/topology/build.js';
 import { creasedCubeCage, cubeCage, torusCage } from '../dist/mesh/builtin.js';
 import { parseObj } from '../dist/mesh/obj.js';
 import { existsSync, readFileSync } from 'node:fs';
@@ -66,7 +65,7 @@ const KIND_COLOURS = [
 
 function picture(name, cage, K, opts = {}) {
   const plan = buildPlan(cage);
-  const base = buildTopology(cage).level;
+  const base = plan.base;
   const mesh = tessellateUniform(plan, base, new LimitEvaluator(plan, cage.positions), K);
   let colours;
   if (opts.regions) {
@@ -100,21 +99,15 @@ for (const [file, K] of [['bigguy.obj', 4], ['imrod.obj', 2]]) {
 
 // The same surfaces drawn by the WebGPU pipeline (GpuSubdivision + SurfaceRenderer, the code
 // path of `ccsubdiv render`), on whatever adapter this machine has (SwiftShader in CI).
-import { GpuSubdivision } from '../dist/gpu/subdivision.js';
-import { bounds as boundsOf } from '../dist/gpu/camera.js';
+import { prepareSurface } from '../dist/gpu/gpuSurface.js';
 import { requestNodeDevice } from '../dist/node/gpu.js';
 import { renderToPng } from '../dist/node/renderPng.js';
 
 async function gpuPicture(name, cage, K, opts) {
   const { device } = await requestNodeDevice();
-  const plan = buildPlan(cage);
-  const gpu = new GpuSubdivision(device, plan, buildTopology(cage).level);
-  gpu.setCage(cage.positions);
-  const enc = device.createCommandEncoder();
-  gpu.encode(enc, { segments: K });
-  device.queue.submit([enc.finish()]);
-  const mesh = await gpu.readTessellation();
-  const png = await renderToPng(device, { ...gpu.buffers, bounds: boundsOf(mesh.positions) }, { width: 640, height: 480, ...opts });
+  const gpu = prepareSurface(device, cage, { uvs: false });
+  const bounds = await gpu.measureBounds(K); // leaves K encoded: the picture's tessellation
+  const png = await renderToPng(device, { ...gpu.buffers, bounds }, { width: 640, height: 480, ...opts });
   writeFileSync(join(root, 'docs', 'img', name), png);
   console.log(`wrote docs/img/${name}`);
   gpu.destroy();

@@ -51,14 +51,14 @@ if (argv[0] === '--one') {
   const { cage } = parseObj(text);
   t.parse = performance.now() - t0;
   t0 = performance.now();
-  const topo = buildTopology(cage);
+  buildTopology(cage); // timed on its own (the plan builds and keeps its own: plan.base)
   t.topology = performance.now() - t0;
   t0 = performance.now();
   const plan = buildPlan(cage);
   t.plan = performance.now() - t0;
   t0 = performance.now();
   const ev = new LimitEvaluator(plan, cage.positions);
-  const mesh = tessellateUniform(plan, topo.level, ev, 2);
+  const mesh = tessellateUniform(plan, plan.base, ev, 2);
   t.tessellate = performance.now() - t0;
   // GPU (WebGPU; SwiftShader here = CPU emulation, not GPU speed): the descent compiled on the
   // CPU, then per frame the subdivision and tessellation passes at the same 2×2, each timed by
@@ -77,7 +77,7 @@ if (argv[0] === '--one') {
     gpu.descentBytes = descentBytes(descent);
     let g;
     try {
-      g = new GpuSubdivision(device, plan, topo.level, { descent, maxTriangles: 2 ** 26 });
+      g = new GpuSubdivision(device, plan, plan.base, { descent, maxTriangles: 2 ** 26 });
       await g.ready(); // the device may refuse a buffer for lack of memory
     } catch (e) {
       // A cage whose tables exceed the device's buffer limits is a `gpu` CcError naming the buffer: a row, not a crash.

@@ -24,7 +24,6 @@ const { GpuSubdivision, faceWorkgroupSize, ringDispatchMode, rowRunLength } = aw
 const { PassTimer, segmentsForTris, isSwiftShader, SWIFTSHADER_TRIS, ARTICLE_TRIS } = await import('../dist/node/bench.js');
 const { buildPlan } = await import('../dist/plan/plan.js');
 const { compileDescent } = await import('../dist/plan/descent.js');
-const { buildTopology } = await import('../dist/topology/build.js');
 
 const models = opt('--models', join(root, '..', 'shared', 'meshes', 'models'));
 const nd = await requestNodeDevice();
@@ -57,7 +56,7 @@ for (const name of ['suzanne', 'bigguy', 'monsterfrog', 'imrod']) {
   }
   const cage = readObjFile(file).cage;
   const plan = buildPlan(cage);
-  const base = buildTopology(cage).level;
+  const base = plan.base;
   const descent = compileDescent(plan);
   const make = (o) => {
     const g = new GpuSubdivision(device, plan, base, { descent, maxTriangles: 2 ** 25, ...o });

@@ -12,26 +12,17 @@ import {
   type Camera,
   CcError,
   type ColorMode,
-  type Descent,
-  FaceKind,
-  GpuDisplacement,
-  GpuSubdivision,
-  type Level,
-  type Plan,
+  GpuSurface,
+  type SurfacePlan,
   SurfaceRenderer,
-  bounds,
-  buildPlan,
-  buildTopology,
   type DisplacementMap,
-  buildUVPlan,
-  compileDescent,
+  planSurface,
   mapFromRgba,
   mapFromSamples,
   pngSamples,
   readPngChunks,
   type DecodedSamples,
   parsePfm,
-  hasUVs,
   numFaces,
   numVertices,
   parseObj,
@@ -222,17 +213,15 @@ async function createGpu(): Promise<Gpu> {
   return { device, context, format, renderer: new SurfaceRenderer(device, { ...size, format }), creases: new CreaseLines(device, format), timer: PassTimer.create(device) };
 }
 
-/** After device loss: a new device, renderer and GpuSubdivision for the same model (its plan and descent are reused). */
+/** After device loss: a new device, renderer and GpuSurface for the same model (its SurfacePlan, with the plan and descent, is reused). */
 async function reload(): Promise<void> {
   clearError();
   progress('Recreating the GPU device…');
   try {
     gpu = await createGpu();
     if (textureImage) gpu.renderer.setTexture(textureImage.rgba, textureImage.width, textureImage.height);
-    subdivision = null;
-    uvSubdivision = null;
-    gpuDisplacement = null; // its buffers belonged to the lost device
-    if (model) installModel(model, await createSubdivision(model), false);
+    surface = null; // its buffers belonged to the lost device
+    if (model) installModel(model, await createSurface(model.prepared), false);
     lost = false;
     dirty = true;
     progress('');
@@ -250,24 +239,19 @@ interface Model {
   /** The picker's option value. */
   key: string;
   cage: Cage;
-  plan: Plan;
-  descent: Descent;
-  base: Level;
-  nonQuads: boolean;
-  /** The UV cage's plan (src/eval/uv.ts) where the cage has vt: drawn by a second GpuSubdivision. */
-  uv: { plan: Plan; base: Level; positions: Float64Array } | null;
+  /** The CPU half of the surface (plan, descent, the UV cage's plan where the cage has vt). */
+  prepared: SurfacePlan;
   /** Bounds of the limit surface (what the CLI frames). */
   box: Box;
 }
 
 let model: Model | null = null;
-let subdivision: GpuSubdivision | null = null;
-/** The UV cage's passes (models with UVs): their output is the renderer's second index stream. */
-let uvSubdivision: GpuSubdivision | null = null;
+/** The model on the GPU (mesh, UV cage and displacement passes): src/gpu/gpuSurface.ts. */
+let surface: GpuSurface | null = null;
+/** The map and vector mode the surface's displacement was made for. */
+let displacementKey = '';
 /** The displacement map as opened: float values (PFM) or an 8-bit image. */
 let displacementSource: { pfm: DisplacementMap } | { samples: DecodedSamples } | { rgba: Uint8Array; width: number; height: number } | null = null;
-/** GPU displacement of the current model's tessellation (rebuilt when the model, map or vector mode changes). */
-let gpuDisplacement: { key: string; sub: GpuSubdivision; disp: GpuDisplacement } | null = null;
 /** Bumped whenever a new displacement map is opened. */
 let mapVersion = 0;
 /** The texture image (kept for device loss). */
@@ -276,19 +260,12 @@ let loadSeq = 0;
 /** Opened local files by option value, so they can be picked again. */
 const opened = new Map<string, Cage>();
 
-/** A GpuSubdivision for the model, its cage set, and the limit surface's bounds from one 2×2 tessellation (as the CLI frames). */
-async function createSubdivision(m: Omit<Model, 'box'>): Promise<{ sub: GpuSubdivision; uvSub: GpuSubdivision | null; box: Box }> {
-  const device = gpu!.device;
-  const uvSub = m.uv ? new GpuSubdivision(device, m.uv.plan, m.uv.base) : null;
-  uvSub?.setCage(m.uv!.positions);
-  const sub = new GpuSubdivision(device, m.plan, m.base, { descent: m.descent });
-  sub.setCage(m.cage.positions);
-  const enc = device.createCommandEncoder({ label: 'viewer bounds' });
-  sub.encode(enc, { segments: 2 });
-  device.queue.submit([enc.finish()]);
-  const t = await sub.readTessellation();
-  sub.setCage(m.cage.positions); // the first frame runs (and times) the subdivision pass
-  return { sub, uvSub, box: t.positions.length ? bounds(t.positions) : bounds(m.cage.positions) };
+/** The model's GpuSurface and the limit surface's bounds from one 2×2 tessellation (as the CLI frames). */
+async function createSurface(prepared: SurfacePlan): Promise<{ surface: GpuSurface; box: Box }> {
+  const made = new GpuSurface(gpu!.device, prepared);
+  const box = await made.measureBounds(2);
+  made.setCage(prepared.cage.positions); // the first frame runs (and times) the subdivision pass
+  return { surface: made, box };
 }
 
 /** Parses, plans and uploads a cage; on any error the model on screen stays and the error shows. */
@@ -304,32 +281,21 @@ async function load(name: string, key: string, read: () => Promise<Cage> | Cage)
     if (stale()) return false;
     progress(`Building the patch plan (${numFaces(cage)} faces, ${numVertices(cage)} vertices)…`);
     await paint();
-    const base = buildTopology(cage, { file: name }).level;
-    const plan = buildPlan(cage);
+    const prepared = planSurface(cage, { file: name });
     if (stale()) return false;
-    progress(`Compiling the subdivision tables of ${plan.faceKind.length} faces…`);
+    progress(`Compiling the subdivision tables of ${prepared.plan.faceKind.length} faces…`);
     await paint();
-    const descent = compileDescent(plan);
+    void prepared.descent; // compiled here (the status line says so), not inside the upload
+    void prepared.uv?.descent;
     if (stale()) return false;
     progress('Uploading to the GPU…');
     await paint();
-    const nonQuads = plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon);
-    let uv: Model['uv'] = null;
-    if (hasUVs(cage)) {
-      progress('Building the UV plan…');
-      await paint();
-      const u = buildUVPlan(cage, { file: name });
-      uv = { plan: u.plan, base: buildTopology(u.uv.cage).level, positions: u.uv.cage.positions };
-      if (stale()) return false;
-    }
-    const m = { name, key, cage, plan, descent, base, nonQuads, uv };
-    const made = await createSubdivision(m);
+    const made = await createSurface(prepared);
     if (stale() || lost) {
-      made.sub.destroy();
-      made.uvSub?.destroy();
+      made.surface.destroy();
       return false;
     }
-    installModel({ ...m, box: made.box }, made, true);
+    installModel({ name, key, cage, prepared, box: made.box }, made, true);
     clearError();
     state.loads++;
     return true;
@@ -347,12 +313,11 @@ async function load(name: string, key: string, read: () => Promise<Cage> | Cage)
   }
 }
 
-function installModel(m: Model, made: { sub: GpuSubdivision; uvSub: GpuSubdivision | null }, frame: boolean): void {
-  subdivision?.destroy();
-  subdivision = made.sub;
-  uvSubdivision?.destroy();
-  uvSubdivision = made.uvSub;
-  state.uvs = made.uvSub !== null;
+function installModel(m: Model, made: { surface: GpuSurface }, frame: boolean): void {
+  surface?.destroy();
+  surface = made.surface;
+  displacementKey = '';
+  state.uvs = made.surface.uv !== null;
   for (const c of ['uv', 'texture']) {
     const radio = form.querySelector<HTMLInputElement>(`input[name="color"][value="${c}"]`)!;
     radio.disabled = !state.uvs;
@@ -368,9 +333,9 @@ function installModel(m: Model, made: { sub: GpuSubdivision; uvSub: GpuSubdivisi
   gpu!.creases.setCage(m.cage);
   gpu!.timer?.reset();
   // K must be even on cages with triangles or n-gons (their ptex faces get K/2).
-  segmentsInput.min = m.nonQuads ? '2' : '1';
-  segmentsInput.step = m.nonQuads ? '2' : '1';
-  if (m.nonQuads && Number(segmentsInput.value) % 2) segmentsInput.value = String(Number(segmentsInput.value) + 1);
+  segmentsInput.min = m.prepared.nonQuads ? '2' : '1';
+  segmentsInput.step = m.prepared.nonQuads ? '2' : '1';
+  if (m.prepared.nonQuads && Number(segmentsInput.value) % 2) segmentsInput.value = String(Number(segmentsInput.value) + 1);
   settingsChanged();
   if (frame) orbit.frame(m.box, canvasSize().width, canvasSize().height);
   $('stat-cage').textContent = `${numVertices(m.cage)} vertices, ${numFaces(m.cage)} faces`;
@@ -462,14 +427,14 @@ function canvasSize(): { width: number; height: number } {
 function settingsChanged(): void {
   const was = settings;
   settings = state.settings = readSettings();
-  if (model?.nonQuads && settings.segments % 2) settings.segments++;
+  if (model?.prepared.nonQuads && settings.segments % 2) settings.segments++;
   $('segments-value').textContent = String(settings.segments);
   $('error-px-value').textContent = settings.errorPx.toFixed(1);
   $('displacement-scale-value').textContent = settings.displacementScale.toFixed(2);
   $('row-segments').hidden = settings.mode !== 'fixed';
   $('row-error').hidden = settings.mode !== 'adaptive';
-  if (was.animate && !settings.animate && model && subdivision) {
-    subdivision.setCage(model.cage.positions); // back to the cage at rest
+  if (was.animate && !settings.animate && model && surface) {
+    surface.setCage(model.cage.positions); // back to the cage at rest
     gpu?.creases.update(model.cage.positions);
     cageChanged = true;
   }
@@ -486,7 +451,7 @@ function wobble(m: Model, now: number): Float64Array {
 }
 
 function draw(now: number): void {
-  if (!gpu || !subdivision || !model || lost || inFlight || !(dirty || settings.animate)) return;
+  if (!gpu || !surface || !model || lost || inFlight || !(dirty || settings.animate)) return;
   const { device, renderer, creases, timer } = gpu;
   if (pendingSize) {
     canvas.width = pendingSize.width;
@@ -499,7 +464,7 @@ function draw(now: number): void {
   const height = canvas.height;
   if (settings.animate) {
     const p = wobble(model, now);
-    subdivision.setCage(p);
+    surface.setCage(p);
     creases.update(p);
     cageChanged = true;
   }
@@ -508,38 +473,25 @@ function draw(now: number): void {
   const encoder = device.createCommandEncoder({ label: 'viewer frame' });
   const timestampWrites = timer?.begin(now);
   let tessellated = true;
+  // Displacement (GPU): the surface's GpuDisplacement moves the output after the UV cage's pass at
+  // the same K (fixed), or measures factors and culls on the displaced surface (adaptive).
+  const displace = settings.displace && surface.uv !== null && displacementSource !== null && displacementFor(model, settings);
+  const textured = settings.color === 'uv' || settings.color === 'texture';
   if (settings.mode === 'fixed') {
-    const r = subdivision.encode(encoder, { segments: settings.segments, timestampWrites });
+    // Textured modes: the UV cage through its own passes at the same K.
+    const r = surface.encode(encoder, { segments: settings.segments, timestampWrites, uvs: textured, displace });
     tessellated = r.segments > 0;
     adaptiveUnread = null;
     state.stats = { model: model.name, mode: 'fixed', segments: settings.segments, segmentsUsed: r.segments, vertices: r.vertices, triangles: r.triangles };
+    state.drawnDisplaced = r.displaced;
   } else {
-    // Adaptive with a map: GpuDisplacement's pass (factors and culling on the displaced surface, its output displaced in place).
-    const ga = settings.displace && uvSubdivision && displacementSource ? gpuDisplacementFor(model, settings) : null;
     const adaptiveSettings = { viewProjection: vp, eye: camera.eye, width, height, errorPx: settings.errorPx, timestampWrites };
-    if (ga) ga.encodeAdaptive(encoder, adaptiveSettings);
-    else subdivision.encodeAdaptive(encoder, adaptiveSettings);
-    state.drawnDisplaced = ga !== null;
+    state.drawnDisplaced = surface.encodeAdaptive(encoder, adaptiveSettings, { displace }).displaced;
     adaptiveUnread = { model: model.name, mode: 'adaptive', errorPx: settings.errorPx, vertices: 0, triangles: 0 };
   }
-  // Displacement (GPU, fixed K): GpuDisplacement moves the tessellation's vertices and normals
-  // after the UV cage's pass at the same K (the map is looked up at the limit UVs).
-  const gd = settings.displace && settings.mode === 'fixed' && tessellated && uvSubdivision && displacementSource ? gpuDisplacementFor(model, settings) : null;
-  let uvEncoded: { segments: number } | null = null;
-  if (gd) {
-    uvEncoded = uvSubdivision!.encode(encoder, { segments: settings.segments });
-    if (uvEncoded.segments === state.stats?.segmentsUsed) gd.encode(encoder);
-  }
-  if (settings.mode === 'fixed') state.drawnDisplaced = gd !== null && uvEncoded?.segments === state.stats?.segmentsUsed;
-  // Textured modes: the UV cage through its own passes at the same K (fixed K only: adaptive
-  // factors come from the positions' pass and are not shared with the UV pass on the GPU).
-  let buffers: Parameters<SurfaceRenderer['encode']>[1] = subdivision.buffers;
-  let colorMode = settings.color;
-  if (colorMode === 'uv' || colorMode === 'texture') {
-    const r = uvEncoded ?? (uvSubdivision && settings.mode === 'fixed' ? uvSubdivision.encode(encoder, { segments: settings.segments }) : null);
-    if (r && r.segments === state.stats?.segmentsUsed) buffers = { ...subdivision.buffers, uvs: uvSubdivision!.buffers.vertices, uvIndices: uvSubdivision!.buffers.indices, uvStride: 6 };
-    else colorMode = 'shaded';
-  }
+  // Adaptive: no UVs on the GPU (the factors come from the positions' pass), so textured modes draw shaded.
+  const buffers = surface.buffers;
+  const colorMode = textured && !buffers.uvs ? 'shaded' : settings.color;
   state.drawnColor = colorMode;
   const view = gpu.context.getCurrentTexture().createView();
   renderer.encode(encoder, buffers, { camera }, { wireframe: settings.wireframe, colorMode, target: view });
@@ -563,9 +515,9 @@ function draw(now: number): void {
 
 /** Adaptive output sizes are known only on the GPU: read back at most 4 times a second, never waited on. */
 function readAdaptiveStats(now: number): void {
-  if (!adaptiveUnread || statsReading || lost || !subdivision || now - lastStatsRead < 250) return;
+  if (!adaptiveUnread || statsReading || lost || !surface || now - lastStatsRead < 250) return;
   const info = adaptiveUnread;
-  const sub = subdivision;
+  const sub = surface;
   adaptiveUnread = null;
   statsReading = true;
   lastStatsRead = now;
@@ -573,7 +525,7 @@ function readAdaptiveStats(now: number): void {
   sub.readStats().then(
     (s) => {
       statsReading = false;
-      if (sub === subdivision) state.stats = { ...info, vertices: s.vertices, triangles: s.overflow ? 0 : s.triangles, overflow: s.overflow };
+      if (sub === surface) state.stats = { ...info, vertices: s.vertices, triangles: s.overflow ? 0 : s.triangles, overflow: s.overflow };
     },
     () => (statsReading = false),
   );
@@ -697,29 +649,27 @@ function wireUi(): void {
   orbit.attach(canvas);
 }
 
-/** The GpuDisplacement of the current model and map, its scale set from the settings; null (and an error shown) when the map does not fit. */
-function gpuDisplacementFor(m: Model, s: Settings): GpuDisplacement | null {
-  const key = `${m.key}|${s.displaceVector}|${mapVersion}`;
-  if (gpuDisplacement && (gpuDisplacement.key !== key || gpuDisplacement.sub !== subdivision)) {
-    gpuDisplacement.disp.destroy();
-    gpuDisplacement = null;
-  }
+/** Gives the surface the displacement of the current map and vector mode, its scale from the settings; false (and an error shown) when the map does not fit. */
+function displacementFor(m: Model, s: Settings): boolean {
+  const key = `${s.displaceVector}|${mapVersion}`;
   const diag = Math.hypot(m.box.max[0] - m.box.min[0], m.box.max[1] - m.box.min[1], m.box.max[2] - m.box.min[2]);
   const scale = 0.1 * diag * s.displacementScale;
-  if (!gpuDisplacement) {
+  if (!surface!.displacement || displacementKey !== key) {
     const src = displacementSource!;
     try {
       const map = 'pfm' in src ? src.pfm : 'samples' in src ? mapFromSamples(src.samples, s.displaceVector) : mapFromRgba(src.rgba, src.width, src.height, s.displaceVector);
-      gpuDisplacement = { key, sub: subdivision!, disp: new GpuDisplacement(gpu!.device, subdivision!, uvSubdivision!, map, { scale, vector: s.displaceVector }) };
+      surface!.setDisplacement({ map, scale, vector: s.displaceVector });
+      displacementKey = key;
     } catch (e) {
+      displacementKey = '';
       showError(`Could not displace: ${describe(e)}`);
       $<HTMLInputElement>('displace').checked = false;
       settingsChanged();
-      return null;
+      return false;
     }
   }
-  gpuDisplacement.disp.setScale(scale);
-  return gpuDisplacement.disp;
+  surface!.displacement!.setScale(scale);
+  return true;
 }
 
 /** A PNG at full precision (16-bit maps stay 16-bit; a canvas would give 8): our decoder, the browser's inflate. */

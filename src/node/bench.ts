@@ -16,14 +16,11 @@ import { join } from 'node:path';
 import { performance } from 'node:perf_hooks';
 import type { Cage } from '../mesh/cage.js';
 import { CcError } from '../mesh/errors.js';
-import { type Plan, FaceKind, buildPlan } from '../plan/plan.js';
-import { compileDescent } from '../plan/descent.js';
-import { buildTopology } from '../topology/build.js';
-import type { Level } from '../topology/level.js';
+import { type Plan, FaceKind } from '../plan/plan.js';
 import { LimitEvaluator } from '../eval/limit.js';
 import { tessellateUniform } from '../tess/uniform.js';
-import { GpuSubdivision } from '../gpu/subdivision.js';
-import { bounds, frameCamera, viewProjection } from '../gpu/camera.js';
+import type { GpuSubdivision } from '../gpu/subdivision.js';
+import { GpuSurface, planSurface } from '../gpu/gpuSurface.js';
 
 export type TimingKind = 'timestamp' | 'wall';
 export type BenchMode = 'fixed' | 'adaptive';
@@ -329,8 +326,7 @@ interface Prepared {
   name: string;
   cage: Cage;
   plan: Plan;
-  base: Level;
-  gpu: GpuSubdivision;
+  surface: GpuSurface;
   /** Plan + descent + GPU upload, and the plan alone (the CPU evaluator's setup). */
   setupMs: number;
   planMs: number;
@@ -351,14 +347,14 @@ async function timeCase(
   const wall: number[] = [];
   const moved = new Float64Array(m.cage.positions.length);
   // Static: the subdivision pass once, before the measured frames.
-  m.gpu.setCage(m.cage.positions);
+  m.surface.setCage(m.cage.positions);
   if (!animated) {
     const enc = device.createCommandEncoder();
     encodeFrame(enc, {});
     await timer.submit(enc);
   }
   for (let f = 0; f < warmup + frames; f++) {
-    if (animated) m.gpu.setCage(wobble(m.cage.positions, f, moved));
+    if (animated) m.surface.setCage(wobble(m.cage.positions, f, moved));
     const enc = device.createCommandEncoder();
     encodeFrame(enc, { subdivision: timer.writes(0), tessellation: timer.writes(1) });
     const r = await timer.submit(enc);
@@ -487,7 +483,7 @@ function measurePeers(m: Prepared, K: number, size: { vertices: number; triangle
     for (let r = 0; r < cpuReps; r++) {
       const t0 = performance.now();
       const ev = new LimitEvaluator(m.plan, m.cage.positions);
-      tessellateUniform(m.plan, m.base, ev, K);
+      tessellateUniform(m.plan, m.plan.base, ev, K);
       times.push(performance.now() - t0);
     }
     const ms = median(times);
@@ -526,12 +522,12 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
   const errorPx = opts.errorPx ?? (swift ? 1 : 0.5);
   for (const model of models) {
     const t0 = performance.now();
-    const plan = buildPlan(model.cage);
-    const planMs = performance.now() - t0;
-    const base = buildTopology(model.cage).level;
-    const descent = compileDescent(plan);
-    const gpu = new GpuSubdivision(device, plan, base, { descent, maxTriangles: 2 ** 25, maxAdaptiveTriangles: swift ? 2 ** 22 : 2 ** 24 });
-    const m: Prepared = { name: model.name, cage: model.cage, plan, base, gpu, setupMs: performance.now() - t0, planMs };
+    const prepared = planSurface(model.cage, { uvs: false });
+    const planMs = prepared.ms.plan;
+    const plan = prepared.plan;
+    const surface = new GpuSurface(device, prepared, { gpu: { maxTriangles: 2 ** 25, maxAdaptiveTriangles: swift ? 2 ** 22 : 2 ** 24 } });
+    const gpu = surface.mesh;
+    const m: Prepared = { name: model.name, cage: model.cage, plan, surface, setupMs: performance.now() - t0, planMs };
     const target = typeof opts.targetTris === 'number' ? opts.targetTris : (opts.targetTris?.[model.name] ?? (swift ? SWIFTSHADER_TRIS : (ARTICLE_TRIS[model.name] ?? 12e6)));
     const K = opts.segments ? gpu.fittingSegments(opts.segments) : segmentsForTris(gpu, plan, target);
     if (K === 0) throw new CcError('limit', `${model.name}: no K fits this device`);
@@ -540,7 +536,7 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
     const modelRows: BenchResult[] = [];
     if (modes.includes('fixed')) {
       const frame = (enc: GPUCommandEncoder, tw: { subdivision?: GPUComputePassTimestampWrites; tessellation?: GPUComputePassTimestampWrites }) => {
-        gpu.encode(enc, { segments: K, timestampWrites: tw });
+        surface.encode(enc, { segments: K, timestampWrites: tw });
       };
       const staticTimes = animatedCases.includes(false) || timer.kind === 'wall' ? await timeCase(device, m, timer, frame, false, frames, warmup) : null;
       const staticWall = staticTimes ? median(staticTimes.wall) : null;
@@ -553,23 +549,18 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
     }
     if (modes.includes('adaptive')) {
       // The camera frames the limit surface (a coarse uniform pass), as `ccsubdiv render` does.
-      gpu.setCage(model.cage.positions);
-      const enc = device.createCommandEncoder();
-      gpu.encode(enc, { segments: plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon) ? 2 : 1 });
-      device.queue.submit([enc.finish()]);
-      const box = bounds((await gpu.readTessellation()).positions);
-      const camera = frameCamera(box.min, box.max, W, H, {});
-      const vp = viewProjection(camera, W, H);
-      const settings = { viewProjection: vp, eye: camera.eye, width: W, height: H, errorPx };
+      surface.setCage(model.cage.positions);
+      await surface.measureBounds(prepared.nonQuads ? 2 : 1);
+      const { settings } = surface.view(W, H, { errorPx });
       const frame = (e: GPUCommandEncoder, tw: { subdivision?: GPUComputePassTimestampWrites; tessellation?: GPUComputePassTimestampWrites }) => {
-        gpu.encodeAdaptive(e, { ...settings, timestampWrites: tw });
+        surface.encodeAdaptive(e, { ...settings, timestampWrites: tw });
       };
       // On SwiftShader the adaptive factors (25 limit samples per ptex face, 5 per edge, every
       // frame) take seconds a frame (half a minute on imrod): one frame, no warm-up, there.
       const aFrames = swift ? 1 : frames;
       const aWarmup = swift ? 0 : warmup;
       const staticTimes = await timeCase(device, m, timer, frame, false, aFrames, aWarmup);
-      const stats = await gpu.readStats();
+      const stats = await surface.readStats();
       if (stats.overflow) skipped.push(`adaptive on ${model.name}: ${stats.triangles} triangles overflow the budget`);
       const aSize = { vertices: stats.vertices, triangles: stats.triangles };
       for (const animated of animatedCases) {
@@ -592,7 +583,7 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
       for (const x of p) log(`  peer ${x.peer}: ${x.ms.toFixed(2)} ms, ${Math.round(x.triPerMs)} tri/ms (${x.threads} thread${x.threads > 1 ? 's' : ''})`);
       peers.push(...p);
     }
-    gpu.destroy();
+    surface.destroy();
   }
   timer.destroy();
   return {

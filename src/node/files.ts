@@ -7,6 +7,12 @@ import { basename, dirname, join, resolve } from 'node:path';
 import { CcError } from '../mesh/errors.js';
 import { type ObjParseResult, parseObj } from '../mesh/obj.js';
 
+/** The name messages give an input path: `-` is standard input. */
+export function inputName(path: string): string {
+  return path === '-' ? '<stdin>' : path;
+}
+
+/** The file's text; `-` reads standard input. */
 export function readTextFile(path: string): string {
   return readFile(path, 'utf8');
 }
@@ -20,19 +26,20 @@ function readFile(path: string, encoding: 'utf8'): string;
 function readFile(path: string, encoding: null): Uint8Array;
 function readFile(path: string, encoding: 'utf8' | null): string | Uint8Array {
   try {
+    if (path === '-') return encoding ? readFileSync(0, encoding) : new Uint8Array(readFileSync(0));
     if (statSync(path).isDirectory()) throw new CcError('io', 'is a directory, not a file', { file: path });
     return encoding ? readFileSync(path, encoding) : new Uint8Array(readFileSync(path));
   } catch (e) {
     if (e instanceof CcError) throw e;
     const code = (e as NodeJS.ErrnoException).code;
     const why = code === 'ENOENT' ? 'no such file' : code === 'EACCES' ? 'permission denied' : (e as Error).message;
-    throw new CcError('io', why, { file: path });
+    throw new CcError('io', why, { file: inputName(path) });
   }
 }
 
-/** Reads and parses an OBJ file; errors name the file and line. */
+/** Reads and parses an OBJ file (`-`: standard input); errors name the file and line. */
 export function readObjFile(path: string): ObjParseResult {
-  return parseObj(readTextFile(path), { file: path });
+  return parseObj(readTextFile(path), { file: inputName(path) });
 }
 
 export interface WriteOptions {

@@ -15,16 +15,14 @@ import { join } from 'node:path';
 import type { BrowserContext, Page } from 'playwright-core';
 import { type PreviewServer, type ViteDevServer, build, createServer, preview } from 'vite';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { type Camera, bounds, frameCamera } from '../../src/gpu/camera.js';
-import { GpuSubdivision } from '../../src/gpu/subdivision.js';
+import { type Camera, frameCamera } from '../../src/gpu/camera.js';
+import { prepareSurface } from '../../src/gpu/gpuSurface.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import { type NodeDevice, requestNodeDevice } from '../../src/node/gpu.js';
 import { renderToRgb } from '../../src/node/renderPng.js';
 import { encodePng } from '../../src/node/raster.js';
 import { makePng } from '../helpers.js';
 import { encodePfm } from '../../src/eval/displacement.js';
-import { buildPlan } from '../../src/plan/plan.js';
-import { buildTopology } from '../../src/topology/build.js';
 import { MESH_DIR, listMeshes } from '../../viewer/vite.config.js';
 import { CHROMIUM, launchChromium } from '../../scripts/chromium.mjs';
 
@@ -145,16 +143,10 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
     if (outDir) rmSync(outDir, { recursive: true, force: true });
   });
 
-  /** The creased cube as the Node side sees it: its GpuSubdivision and limit-surface bounds (a 2×2 tessellation, as the CLI frames). */
+  /** The creased cube as the Node side sees it: its GpuSurface and limit-surface bounds (a 2×2 tessellation, as the CLI frames). */
   async function nodeCube() {
-    const cage = BUILTIN_CAGES['creased-cube']!();
-    const gpu = new GpuSubdivision(node.device, buildPlan(cage), buildTopology(cage).level);
-    gpu.setCage(cage.positions);
-    const enc = node.device.createCommandEncoder();
-    gpu.encode(enc, { segments: 2 });
-    node.device.queue.submit([enc.finish()]);
-    const t = await gpu.readTessellation();
-    return { gpu, box: bounds(t.positions) };
+    const gpu = prepareSurface(node.device, BUILTIN_CAGES['creased-cube']!());
+    return { gpu, box: await gpu.measureBounds(2) };
   }
 
   /** The library's render in Node of the creased cube at K with this camera vs the page's pixels. */

@@ -103,6 +103,81 @@ describe('usage', () => {
   });
 });
 
+describe('commands: per-command help, standard input and output', () => {
+  const COMMANDS = ['refine', 'info', 'limit', 'tessellate', 'render', 'bench', 'demo', 'help', 'version'];
+
+  it.each(COMMANDS)('%s --help, -h and help %s: that command\'s usage on stdout, exit 0', (c) => {
+    const long = cli(c, '--help');
+    expect(long.status).toBe(0);
+    expect(long.stderr).toBe('');
+    expect(long.stdout).toMatch(new RegExp(`^usage: ccsubdiv ${c}\\b`));
+    expect(cli(c, '-h').stdout).toBe(long.stdout);
+    expect(cli('help', c).stdout).toBe(long.stdout);
+  });
+
+  it('--help wins over other arguments, even bad ones; after -- it is an argument', () => {
+    const r = cli('refine', 'missing.obj', '--bogus', '--help');
+    expect(r.status).toBe(0);
+    expect(r.stdout).toMatch(/^usage: ccsubdiv refine /);
+    expect(r.stdout).toContain('--level N');
+    expect(expectOneLineFailure(cli('info', '--', '--help'), 1)).toContain('--help');
+  });
+
+  it('help lists every command; help of an unknown command: exit 2, one line', () => {
+    const r = cli('help');
+    for (const c of COMMANDS) expect(r.stdout).toMatch(new RegExp(`^  ${c}\\b`, 'm'));
+    expect(expectOneLineFailure(cli('help', 'frobnicate'), 2)).toContain("unknown command 'frobnicate'");
+  });
+
+  it("a usage error points at the command's help", () => {
+    expect(expectOneLineFailure(cli('refine'), 2)).toContain("(see 'ccsubdiv refine --help')");
+    expect(expectOneLineFailure(cli('frobnicate'), 2)).toContain("(see 'ccsubdiv help')");
+  });
+
+  const withInput = (input: string, ...args: string[]) => {
+    const r = spawnSync(process.execPath, [CLI, ...args], { encoding: 'utf8', cwd: tmp, timeout: 120_000, input });
+    if (r.error) throw r.error;
+    return r;
+  };
+
+  it('- reads the cage from standard input: refine, info, limit, tessellate (stdout round trip)', () => {
+    const cube = writeObj(cubeCage());
+    const refined = withInput(cube, 'refine', '-', '--level', '1', '-o', '-');
+    expect(refined.status).toBe(0);
+    expect(refined.stderr).toBe('');
+    expect(faceCount(refined.stdout)).toBe(24);
+    // The refined cage piped back in: refine again, the same as level 2 at once.
+    const again = withInput(refined.stdout, 'refine', '-', '--level', '1', '-o', '-');
+    expect(faceCount(again.stdout)).toBe(96);
+    const info = withInput(cube, 'info', '-');
+    expect(info.status).toBe(0);
+    expect(info.stdout).toMatch(/^file {17}<stdin>$/m);
+    const limit = withInput(cube, 'limit', '-', '--grid', '2', '-o', '-');
+    expect(limit.status).toBe(0);
+    expect(limit.stderr).toBe('');
+    expect(limit.stdout.trim().split('\n')).toHaveLength(6 * 4);
+    const tess = withInput(cube, 'tessellate', '-', '--segments', '2', '--backend', 'cpu', '-o', '-');
+    expect(tess.status).toBe(0);
+    expect(tess.stderr).toBe('');
+    expect(tess.stdout).toContain('limit surface of <stdin>');
+    expect(faceCount(tess.stdout)).toBe(6 * 8);
+  });
+
+  it('limit --samples - reads the samples from standard input; not both from it', () => {
+    const input = file('samples-cube.obj', writeObj(cubeCage()));
+    const r = withInput('0 0.5 0.5\n# a comment\n3 0 1\n', 'limit', input, '--samples', '-', '-o', '-');
+    expect(r.status).toBe(0);
+    expect(r.stdout.trim().split('\n').map((l) => l.split(' ').slice(0, 3).join(' '))).toEqual(['0 0.5 0.5', '3 0 1']);
+    expect(expectOneLineFailure(withInput('', 'limit', '-', '--samples', '-', '-o', '-'), 2)).toContain('standard input');
+  });
+
+  it('errors in standard input name <stdin> and the line', () => {
+    const r = withInput('v 0 0 0\nv 1 0 0\nf 1 2 9\n', 'refine', '-', '--level', '1', '-o', '-');
+    expect(expectOneLineFailure(r, 1)).toMatch(/<stdin>:3/);
+    expect(r.stdout).toBe('');
+  });
+});
+
 describe('refine: bad input', () => {
   it('a missing file: exit 1, one line naming the file', () => {
     const missing = join(tmp, 'does-not-exist.obj');
@@ -551,6 +626,14 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
     expect(expectOneLineFailure(cli('render', 'plain.obj', '-o', 'x.png', '--color', 'uv'), 1)).toContain('texture coordinates');
     writeFileSync(join(tmp, 'not.png'), 'hello');
     expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--texture', 'not.png'), 1)).toContain('not a PNG');
+  });
+  it.skipIf(skip)('render -o -: the PNG on standard output, the cage from standard input, no status line', { timeout: 240_000 }, () => {
+    const r = spawnSync(process.execPath, [CLI, 'render', '-', '-o', '-', '--size', '40x30', '--segments', '2'], { cwd: tmp, timeout: 120_000, input: readFileSync(CATMARK_CUBE) });
+    expect(r.status).toBe(0);
+    expect(r.stdout.subarray(0, 8)).toEqual(Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]));
+    expect(r.stdout.readUInt32BE(16)).toBe(40);
+    expect(r.stdout.readUInt32BE(20)).toBe(30);
+    expect(r.stderr.toString()).toBe('');
   });
   it.skipIf(skip)('render: a PNG of the asked size; never overwrites without --force; bad options are one-line errors', { timeout: 240_000 }, () => {
     const r = cli('render', CATMARK_CUBE, '-o', 'cube.png', '--size', '64x48', '--segments', '4', '--wireframe', '--color', 'regions');

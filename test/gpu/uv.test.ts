@@ -14,9 +14,8 @@ import { parseObj } from '../../src/mesh/obj.js';
 import { tessellateUVUniform } from '../../src/tess/uv.js';
 import { buildTopology } from '../../src/topology/build.js';
 import { NO_GPU, testDevice } from './device.js';
-import { bounds } from '../../src/gpu/camera.js';
+import { prepareSurface } from '../../src/gpu/gpuSurface.js';
 import { renderToRgb } from '../../src/node/renderPng.js';
-import { buildPlan } from '../../src/plan/plan.js';
 
 let device: GPUDevice;
 beforeAll(async () => {
@@ -59,21 +58,14 @@ describe.skipIf(NO_GPU)('UV tessellation on the GPU', () => {
 });
 
 describe.skipIf(NO_GPU)('textured rendering', () => {
-  test('uv checkerboard and a texture, UVs from the UV GpuSubdivision', async () => {
+  test('uv checkerboard and a texture, UVs from the UV GpuSubdivision (through the surface façade)', async () => {
     const file = join(shapes, 'catmark_cube.obj');
     const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
-    const mesh = new GpuSubdivision(device, buildPlan(cage), buildTopology(cage).level);
-    const { uv, plan } = buildUVPlan(cage);
-    const uvGpu = new GpuSubdivision(device, plan, buildTopology(uv.cage).level);
+    const surface = prepareSurface(device, cage);
     try {
-      mesh.setCage(cage.positions);
-      uvGpu.setCage(uv.cage.positions);
-      const enc = device.createCommandEncoder();
-      mesh.encode(enc, { segments: 6 });
-      uvGpu.encode(enc, { segments: 6 });
-      device.queue.submit([enc.finish()]);
-      const box = bounds((await mesh.readTessellation()).positions);
-      const buffers = { ...mesh.buffers, uvs: uvGpu.buffers.vertices, uvIndices: uvGpu.buffers.indices, uvStride: 6, bounds: box };
+      const box = await surface.measureBounds(6, { uvs: true });
+      expect(surface.buffers.uvStride).toBe(6);
+      const buffers = { ...surface.buffers, bounds: box };
       const camera = { eye: [2, 1.6, 2.6] as [number, number, number] };
       const checker = await renderToRgb(device, buffers, { width: 64, height: 64, camera, colorMode: 'uv' });
       // Both check colours appear: bluish (b > r + 40) and light (all channels > 150).
@@ -90,8 +82,7 @@ describe.skipIf(NO_GPU)('textured rendering', () => {
       expect(red[centre + 1]!).toBeLessThan(60);
       expect(red[centre + 2]!).toBeLessThan(60);
     } finally {
-      mesh.destroy();
-      uvGpu.destroy();
+      surface.destroy();
     }
   }, 120_000);
 });

@@ -1,0 +1,169 @@
+import { performance } from 'node:perf_hooks';
+import { DisplacedEvaluator } from '../../eval/displacement.js';
+import { LimitEvaluator } from '../../eval/limit.js';
+import { bounds } from '../../gpu/camera.js';
+import { GpuSurface, type SurfacePlan, planSurface } from '../../gpu/gpuSurface.js';
+import { makeCage } from '../../mesh/cage.js';
+import { CcError } from '../../mesh/errors.js';
+import { hasUVs, parseFaceVarying } from '../../refine/faceVarying.js';
+import { tessellateAdaptive } from '../../tess/adaptive.js';
+import { adaptiveFactors } from '../../tess/factors.js';
+import { type Tessellation, tessLayout, tessellateUniform } from '../../tess/uniform.js';
+import { type UVTessellation, tessellateUVAdaptive, tessellateUVUniform } from '../../tess/uv.js';
+import { frameCamera, viewProjection } from '../../gpu/camera.js';
+import { type Command, SUBDIVISION_HELP, SUBDIVISION_OPTIONS, UsageError, choice, intOption, oneInput, outputOption, overrides, parseArgs, str } from '../args.js';
+import { VERSION, cliDevice, loadCage, printWarnings, writeMesh } from '../io.js';
+import { DISPLACEMENT_HELP, DISPLACEMENT_OPTIONS, type DisplacementArgs, displacementArgs, displacementNote, viewArgs } from '../surfaceArgs.js';
+
+type View = ReturnType<typeof viewArgs>;
+
+/** On the GPU through the surface façade: uniform at K, or adaptive framed by the K = 2 surface. */
+async function onGpu(device: GPUDevice, sp: SurfacePlan, K: number, view: View | null, displaced: DisplacementArgs | null) {
+  const surface = new GpuSurface(device, sp, displaced ? { displacement: { map: displaced.map, ...displaced.opts } } : {});
+  try {
+    if (view) {
+      await surface.measureBounds(2);
+      const v = surface.view(view.width, view.height, { camera: view.camera, errorPx: view.errorPx });
+      const enc = device.createCommandEncoder();
+      surface.encodeAdaptive(enc, v.settings);
+      device.queue.submit([enc.finish()]);
+      return { ...(await surface.read('raise --error-px')), what: `adaptive, ${view.errorPx} px at ${view.width}×${view.height}` };
+    }
+    const enc = device.createCommandEncoder();
+    const r = surface.encode(enc, { segments: K });
+    device.queue.submit([enc.finish()]);
+    if (r.segments !== K) console.error(`ccsubdiv: warning: the output for ${K} segments does not fit this device; used ${r.segments}`);
+    if (surface.uv && !r.uvs && r.segments > 0) throw new CcError('limit', `the UVs for ${r.segments} segments do not fit this device; use fewer --segments`);
+    return { ...(await surface.read()), what: `${r.segments} segments per ptex face` };
+  } finally {
+    surface.destroy();
+  }
+}
+
+/** On the CPU (float64): the tessellators over the plan and the limit (or displaced) evaluator. */
+function onCpu(sp: SurfacePlan, K: number, view: View | null, displaced: DisplacementArgs | null) {
+  const { plan, cage } = sp;
+  const base = plan.base;
+  const uvLimit = sp.uv ? new LimitEvaluator(sp.uv.plan, sp.uv.uv.cage.positions) : null;
+  let surface: Pick<LimitEvaluator, 'evaluate'> = new LimitEvaluator(plan, cage.positions);
+  if (displaced) {
+    // The limit surface moved by the map at the limit UVs; the tessellators and the adaptive factors see the displaced surface.
+    const t = new Float64Array(12);
+    const uvSamples = {
+      evaluate: (p: number, u: number, v: number, out: Float64Array) => {
+        const ok = uvLimit!.evaluate(p, u, v, t);
+        out[0] = t[0]!;
+        out[1] = t[1]!;
+        out[2] = t[3]!;
+        out[3] = t[4]!;
+        out[4] = t[6]!;
+        out[5] = t[7]!;
+        return ok;
+      },
+    };
+    surface = new DisplacedEvaluator(surface as LimitEvaluator, uvSamples, displaced.map, displaced.opts);
+  }
+  let mesh: Tessellation = tessellateUniform(plan, base, surface, K);
+  let uvs: UVTessellation | null = null;
+  let what = `${K} segments per ptex face`;
+  if (view) {
+    const box = bounds(mesh.positions.length ? mesh.positions : cage.positions);
+    const camera = frameCamera(box.min, box.max, view.width, view.height, view.camera);
+    const vp = viewProjection(camera, view.width, view.height);
+    const factors = adaptiveFactors(plan, base, tessLayout(plan, base), surface, { viewProjection: vp, eye: camera.eye, width: view.width, height: view.height, errorPx: view.errorPx });
+    mesh = tessellateAdaptive(plan, base, surface, factors);
+    what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
+    if (sp.uv) uvs = tessellateUVAdaptive(sp.uv.plan, sp.uv.plan.base, uvLimit!, base, factors);
+  } else if (sp.uv) uvs = tessellateUVUniform(sp.uv.plan, sp.uv.plan.base, uvLimit!, K);
+  return { mesh, uvs, what };
+}
+
+export const tessellate: Command = {
+  name: 'tessellate',
+  synopsis: `  tessellate IN.obj (--segments K | --adaptive [--error-px E] [--camera …] [--size WxH])
+         -o OUT.obj [--backend gpu|cpu] [--uv-interpolation MODE] [--no-uvs]
+                                       the limit surface, K×K per ptex face (K/2 for the
+                                       ptex faces of triangles and n-gons), shared vertices;
+                                       on the GPU when WebGPU is available (the default);
+                                       --adaptive: factors from the camera, E px (0.5) error;
+                                       a cage with vt: limit UVs as vt, faces v/vt/vn (MODE:
+                                       none|corners-only|corners-plus1|corners-plus2|
+                                       boundaries|all or 0..5; default: the file's tag, else
+                                       corners-plus1)
+         [--displacement MAP.png|MAP.pfm [--displacement-scale S] [--displacement-mid M] [--vector]]
+                                       the limit surface displaced by the map at the limit
+                                       UVs (on the GPU when available, --adaptive too):
+                                       along the normal, or --vector in the tangent frame
+                                       (RGB, 2v−1 for PNG); --adaptive: the factors measure
+                                       the displaced surface, culling allows for the map`,
+  help: `options:
+  IN.obj                  the cage (- reads standard input)
+  --segments K            K×K triangles' grid per quad ptex face (1 to 1024; even with triangles or n-gons)
+  --adaptive              factors from the camera instead (on-screen error)
+  --error-px E            adaptive: the target error in pixels (default 0.5)
+  --camera eye=x,y,z,target=x,y,z,fov=deg   adaptive: the camera (default: framing the model)
+  --size WxH              adaptive: the view size (default 1024x768)
+  -o, --output OUT.obj    the tessellation (- writes standard output)
+  --force                 replace OUT.obj if it exists
+  --backend gpu|cpu       WebGPU (default where available) or the CPU evaluator
+  --uv-interpolation MODE face-varying rule for the UVs; --no-uvs leaves them out
+${DISPLACEMENT_HELP}
+${SUBDIVISION_HELP}`,
+  async run(argv) {
+    const args = parseArgs(argv, ['segments', 'o', 'output', ...SUBDIVISION_OPTIONS, 'backend', 'error-px', 'camera', 'size', 'uv-interpolation', ...DISPLACEMENT_OPTIONS], ['force', 'adaptive', 'no-uvs', 'vector']);
+    const input = oneInput(args, 'tessellate');
+    const out = outputOption(args, 'tessellate', 'OUT.obj');
+    const adaptive = args.options.has('adaptive');
+    if (!adaptive) for (const k of ['error-px', 'camera', 'size']) if (args.options.has(k)) throw new UsageError(`--${k} needs --adaptive`);
+    if (adaptive && args.options.has('segments')) throw new UsageError('--segments and --adaptive exclude each other');
+    const K = adaptive ? 2 : intOption(args, 'segments', 1, 1024);
+    const backend = choice(args, 'backend', { gpu: 'gpu', cpu: 'cpu' } as const);
+    const { cage, warnings, name } = loadCage(input);
+    printWarnings(warnings, name);
+    const options = { ...cage.options, ...overrides(args) };
+    const uvModeName = str(args, 'uv-interpolation');
+    const uvMode = uvModeName === undefined ? undefined : parseFaceVarying(uvModeName);
+    const displacementFile = str(args, 'displacement');
+    if (displacementFile === undefined) displacementArgs(args);
+    if (displacementFile !== undefined && !hasUVs(cage)) throw new CcError('option', `--displacement needs texture coordinates, and ${name} has no vt with per-corner indices`);
+    if (!hasUVs(cage) && uvMode !== undefined) throw new UsageError(`--uv-interpolation needs a cage with texture coordinates (${name} has none)`);
+    const wantUVs = hasUVs(cage) && (!args.options.has('no-uvs') || displacementFile !== undefined);
+    const sp = planSurface(cage, { ...options, file: name, uvs: wantUVs && (uvMode ? { mode: uvMode } : true) });
+    if (K % 2 && sp.nonQuads) throw new CcError('option', `segments must be even for a cage with triangles or n-gons (each of their ptex faces gets K/2), got ${K}`);
+    const displaced = displacementFile !== undefined ? displacementArgs(args) : null;
+    const view = adaptive ? viewArgs(args) : null;
+    const nd = backend === 'cpu' ? null : await cliDevice(backend === 'gpu');
+    const t0 = performance.now();
+    let result: { mesh: Tessellation; uvs: UVTessellation | null; what: string };
+    if (nd) {
+      console.error(`ccsubdiv: tessellating on the GPU: ${nd.adapterName}`);
+      try {
+        result = await onGpu(nd.device, sp, K, view, displaced);
+      } finally {
+        nd.device.destroy();
+      }
+    } else {
+      if (backend === undefined) console.error('ccsubdiv: no WebGPU adapter: tessellating on the CPU');
+      result = onCpu(sp, K, view, displaced);
+    }
+    const { mesh } = result;
+    const uvOut = args.options.has('no-uvs') ? null : result.uvs;
+    if (uvOut && uvOut.uvTriangles.length !== mesh.triangles.length) {
+      throw new Error(`UV tessellation has ${uvOut.uvTriangles.length / 3} triangles, the surface ${mesh.triangles.length / 3}`);
+    }
+    const ms = performance.now() - t0;
+    const faces: number[][] = [];
+    for (let i = 0; i < mesh.triangles.length; i += 3) faces.push([mesh.triangles[i]!, mesh.triangles[i + 1]!, mesh.triangles[i + 2]!]);
+    const what = result.what + (displaced ? displacementNote(displaced) : '');
+    const outCage = makeCage(mesh.positions, faces, uvOut ? { uvs: uvOut.uvs, faceUVs: uvOut.uvTriangles } : {});
+    const format = {
+      normals: mesh.normals,
+      header: `ccsubdiv ${VERSION}: limit surface of ${name}, ${what}`,
+      // float32 from the GPU: the 9 digits that read back to the same float32.
+      ...(nd ? { precision: 9 } : {}),
+    };
+    if (writeMesh(out, outCage, format, { force: args.options.has('force'), protect: [input] })) return;
+    const uvNote = uvOut ? `, ${uvOut.uvs.length / 2} UVs (${sp.uv!.uv.mode})` : '';
+    console.log(`${out}: ${mesh.positions.length / 3} vertices, ${faces.length} triangles${uvNote} (${ms.toFixed(1)} ms)`);
+  },
+};
