@@ -1,5 +1,5 @@
 /** Options tessellate and render share: the displacement map and the adaptive view. */
-import type { DisplacementMap, DisplacementOptions } from '../eval/displacement.js';
+import { type DisplacementMap, type DisplacementOptions, validateDisplacementMap } from '../eval/displacement.js';
 import { type Camera, parseCamera } from '../gpu/camera.js';
 import { loadDisplacementMap } from '../node/displacementMap.js';
 import { parseSize } from '../node/renderPng.js';
@@ -32,7 +32,9 @@ export function displacementArgs(args: Args): DisplacementArgs | null {
   const mid = number('displacement-mid', 0);
   const vector = args.options.has('vector');
   if (vector && args.options.has('displacement-mid')) throw new UsageError('--displacement-mid is for scalar maps (vector PNG maps are 2v − 1 already)');
-  return { file, map: loadDisplacementMap(file, vector), opts: { scale, vector, ...(mid !== 0 ? { mid } : {}) } };
+  const map = loadDisplacementMap(file, vector);
+  validateDisplacementMap(map, vector); // before any device starts: a wrong map is the first error
+  return { file, map, opts: { scale, vector, ...(mid !== 0 ? { mid } : {}) } };
 }
 
 /** How the output names a displacement: `, displaced by FILE (scalar, scale S[, mid M])`. */

@@ -345,8 +345,8 @@ export class GpuSurface {
     const t = await this.readUVs();
     this.uploaded?.destroy();
     this.uploaded = t ? uploadUVs(this.device, t.uvs, t.uvTriangles) : null;
-    const { destroy: _, ...uv } = this.uploaded ?? { destroy: 0 };
-    return { ...this.mesh.buffers, ...uv };
+    if (!this.uploaded) return this.mesh.buffers;
+    return { ...this.mesh.buffers, uvs: this.uploaded.uvs, uvIndices: this.uploaded.uvIndices, uvStride: this.uploaded.uvStride };
   }
 
   /** Frees every GPU buffer (the SurfacePlan stays usable for another GpuSurface). */
