@@ -317,7 +317,7 @@ function installModel(m: Model, made: { surface: GpuSurface }, frame: boolean): 
   surface?.destroy();
   surface = made.surface;
   displacementKey = '';
-  state.uvs = made.surface.uv !== null;
+  state.uvs = made.surface.hasUVs;
   for (const c of ['uv', 'texture']) {
     const radio = form.querySelector<HTMLInputElement>(`input[name="color"][value="${c}"]`)!;
     radio.disabled = !state.uvs;
@@ -475,7 +475,7 @@ function draw(now: number): void {
   let tessellated = true;
   // Displacement (GPU): the surface's GpuDisplacement moves the output after the UV cage's pass at
   // the same K (fixed), or measures factors and culls on the displaced surface (adaptive).
-  const displace = settings.displace && surface.uv !== null && displacementSource !== null && displacementFor(model, settings);
+  const displace = settings.displace && surface.hasUVs && displacementSource !== null && displacementFor(model, settings);
   const textured = settings.color === 'uv' || settings.color === 'texture';
   if (settings.mode === 'fixed') {
     // Textured modes: the UV cage through its own passes at the same K.

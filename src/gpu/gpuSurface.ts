@@ -146,8 +146,7 @@ export function prepareSurface(device: GPUDevice, cage: Cage, opts: PrepareSurfa
 export class GpuSurface {
   /** The positions' passes. */
   readonly mesh: GpuSubdivision;
-  /** The UV cage's passes (its output vertices are the UVs, x and y), or null without UVs. */
-  readonly uv: GpuSubdivision | null;
+  private uvPasses: GpuSubdivision | null = null;
   private disp: GpuDisplacement | null = null;
   private last: LastEncode | null = null;
   private box: Box | null = null;
@@ -161,14 +160,29 @@ export class GpuSurface {
   ) {
     this.mesh = new GpuSubdivision(device, prepared.plan, prepared.plan.base, { ...opts.gpu, descent: prepared.descent });
     try {
-      this.uv = prepared.uv ? new GpuSubdivision(device, prepared.uv.plan, prepared.uv.plan.base, { descent: prepared.uv.descent }) : null;
       this.mesh.setCage(prepared.cage.positions);
-      this.uv?.setCage(prepared.uv!.uv.cage.positions);
       if (opts.displacement) this.setDisplacement(opts.displacement);
     } catch (e) {
       this.destroy();
       throw e;
     }
+  }
+
+  /** Whether the surface has a UV channel (the cage's vt, unless planSurface left it out). */
+  get hasUVs(): boolean {
+    return this.prepared.uv !== null;
+  }
+
+  /**
+   * The UV cage's passes (its output vertices are the UVs, x and y), or null without UVs. Made
+   * on first use (a UV pass, a displacement): adaptive UVs come from the CPU and need none.
+   */
+  get uv(): GpuSubdivision | null {
+    const u = this.prepared.uv;
+    if (!u || this.uvPasses) return this.uvPasses;
+    this.uvPasses = new GpuSubdivision(this.device, u.plan, u.plan.base, { descent: u.descent });
+    this.uvPasses.setCage(u.uv.cage.positions);
+    return this.uvPasses;
   }
 
   get plan(): Plan {
@@ -197,9 +211,9 @@ export class GpuSurface {
     this.disp?.destroy();
     this.disp = null;
     if (d === null) return null;
-    if (!this.uv) throw new CcError('option', 'displacement needs texture coordinates (vt with per-corner indices), and this surface has none');
+    if (!this.hasUVs) throw new CcError('option', 'displacement needs texture coordinates (vt with per-corner indices), and this surface has none');
     const { map, ...opts } = d;
-    this.disp = new GpuDisplacement(this.device, this.mesh, this.uv, map, opts);
+    this.disp = new GpuDisplacement(this.device, this.mesh, this.uv!, map, opts);
     return this.disp;
   }
 
@@ -228,7 +242,7 @@ export class GpuSurface {
     const r = this.mesh.encode(encoder, rest);
     const disp = displace !== false ? this.disp : null;
     let uvMatch = false;
-    if (this.uv && (uvs !== false || disp) && r.segments > 0) uvMatch = this.uv.encode(encoder, { segments: r.segments }).segments === r.segments;
+    if (this.hasUVs && (uvs !== false || disp) && r.segments > 0) uvMatch = this.uv!.encode(encoder, { segments: r.segments }).segments === r.segments;
     if (disp && uvMatch) disp.encode(encoder);
     const encoded = { ...r, uvs: uvMatch, displaced: disp !== null && uvMatch };
     this.last = { mode: 'uniform', encoded };
@@ -252,7 +266,7 @@ export class GpuSurface {
   /** Resolves once the device accepted every buffer; throws the `gpu` CcError of a refused one. */
   async ready(): Promise<void> {
     await this.mesh.ready();
-    await this.uv?.ready();
+    await this.uvPasses?.ready();
     await this.disp?.ready();
   }
 
@@ -282,10 +296,10 @@ export class GpuSurface {
    * GPU's factors (the CPU mirror is index for index the GPU's tessellation). Null without UVs.
    */
   async readUVs(): Promise<UVTessellation | null> {
-    if (!this.uv || !this.prepared.uv || !this.last) return null;
+    if (!this.prepared.uv || !this.last) return null;
     if (this.last.mode === 'uniform') {
       if (!this.last.encoded.uvs) return null;
-      const t = await this.uv.readTessellation();
+      const t = await this.uv!.readTessellation();
       return { uvs: Float64Array.from({ length: (t.positions.length / 3) * 2 }, (_, i) => t.positions[3 * (i >> 1) + (i & 1)]!), uvTriangles: t.triangles };
     }
     const u = this.prepared.uv;
@@ -332,7 +346,7 @@ export class GpuSurface {
   /** The renderer's buffers for the last encode: the mesh's, with the UV pass's where it ran at the mesh's K. */
   get buffers(): SurfaceBuffers {
     const e = this.encoded;
-    if (e?.uvs && this.uv) return { ...this.mesh.buffers, uvs: this.uv.buffers.vertices, uvIndices: this.uv.buffers.indices, uvStride: 6 };
+    if (e?.uvs && this.uvPasses) return { ...this.mesh.buffers, uvs: this.uvPasses.buffers.vertices, uvIndices: this.uvPasses.buffers.indices, uvStride: 6 };
     return this.mesh.buffers;
   }
 
@@ -341,7 +355,7 @@ export class GpuSurface {
    * GPU's factors, uploaded; freed by the next call or destroy). Without UVs: the mesh's.
    */
   async renderBuffers(): Promise<SurfaceBuffers> {
-    if (this.last?.mode !== 'adaptive' || !this.uv) return this.buffers;
+    if (this.last?.mode !== 'adaptive' || !this.hasUVs) return this.buffers;
     const t = await this.readUVs();
     this.uploaded?.destroy();
     this.uploaded = t ? uploadUVs(this.device, t.uvs, t.uvTriangles) : null;
@@ -355,7 +369,8 @@ export class GpuSurface {
     this.disp = null;
     this.uploaded?.destroy();
     this.uploaded = null;
-    this.uv?.destroy();
+    this.uvPasses?.destroy();
+    this.uvPasses = null;
     this.mesh.destroy();
   }
 }

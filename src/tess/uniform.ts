@@ -104,7 +104,8 @@ function isHole(plan: Plan, f: number): boolean {
   return plan.regionKind[plan.ptexRegionOffset[plan.facePtexOffset[f]!]!] === 0;
 }
 
-export function tessLayout(plan: Plan, base: Level): TessLayout {
+/** Where each base face's output goes (the layout every tessellator shares); `base` defaults to the plan's own level 0. */
+export function tessLayout(plan: Plan, base: Level = plan.base): TessLayout {
   const nF = base.numFaces;
   const nV = base.numVertices;
   const nE = base.numEdges;

@@ -33,7 +33,7 @@ async function onGpu(device: GPUDevice, sp: SurfacePlan, K: number, view: View |
     const r = surface.encode(enc, { segments: K });
     device.queue.submit([enc.finish()]);
     if (r.segments !== K) console.error(`ccsubdiv: warning: the output for ${K} segments does not fit this device; used ${r.segments}`);
-    if (surface.uv && !r.uvs && r.segments > 0) throw new CcError('limit', `the UVs for ${r.segments} segments do not fit this device; use fewer --segments`);
+    if (surface.hasUVs && !r.uvs && r.segments > 0) throw new CcError('limit', `the UVs for ${r.segments} segments do not fit this device; use fewer --segments`);
     return { ...(await surface.read()), what: `${r.segments} segments per ptex face` };
   } finally {
     surface.destroy();
