@@ -106,7 +106,7 @@ describe('usage', () => {
 describe('commands: per-command help, standard input and output', () => {
   const COMMANDS = ['refine', 'info', 'limit', 'tessellate', 'render', 'bench', 'demo', 'help', 'version'];
 
-  it.each(COMMANDS)('%s --help, -h and help %s: that command\'s usage on stdout, exit 0', (c) => {
+  it.each(COMMANDS)('%s: --help, -h and help COMMAND print its usage on stdout, exit 0', (c) => {
     const long = cli(c, '--help');
     expect(long.status).toBe(0);
     expect(long.stderr).toBe('');
