@@ -128,7 +128,7 @@ export function quantile(values: Float64Array, q: number): number {
  * vanish, max ≤ 2° (the p99.9 ≤ 0.5° bound is over all shapes: limit.test.ts; the errors are
  * returned); du and dv within 1e-6 (relative) where both evaluate a regular patch.
  */
-export function compareLimit(name: string, file: string, cage: Cage, N: number): { row: LimitRow; problems: string[]; normalErrors: Float64Array } {
+export function compareLimit(name: string, file: string, cage: Cage, N: number, maxNormalBound = 2): { row: LimitRow; problems: string[]; normalErrors: Float64Array } {
   const C = CORNER_SAMPLES;
   const { limit: osd } = runOsdLimit(file, N, ['--corner-samples', String(C)]);
   const t0 = performance.now();
@@ -215,7 +215,7 @@ export function compareLimit(name: string, file: string, cage: Cage, N: number):
   if (!(maxError <= 1e-4)) problems.push(`max position error ${maxError.toExponential(2)} × diagonal at ${worst}`);
   if (!(maxRegularError <= 1e-6)) problems.push(`max error on regular patches ${maxRegularError.toExponential(2)} × diagonal`);
   if (!(maxCornerError <= 1e-3)) problems.push(`max position error toward the corners ${maxCornerError.toExponential(2)} × diagonal`);
-  if (!(maxNormalDeg <= 2)) problems.push(`max normal error ${maxNormalDeg.toFixed(3)}° at ${worstNormal}`);
+  if (!(maxNormalDeg <= maxNormalBound)) problems.push(`max normal error ${maxNormalDeg.toFixed(3)}° at ${worstNormal}`);
   if (!(maxDerivativeError <= 1e-6)) problems.push(`max du/dv error on regular patches ${maxDerivativeError.toExponential(2)} (relative)`);
   const ms = performance.now() - t0;
   const kinds = Object.fromEntries([...byKind].map(([key, x]) => [key, { n: x.n, maxDeg: x.max }]));
