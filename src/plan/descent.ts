@@ -29,107 +29,27 @@ import type { Level } from '../topology/level.js';
 import { Growable } from './growable.js';
 import { type VertexWeights, limitIsExact, limitPositionWeights, limitTangentWeights } from './limitMasks.js';
 import { type Plan, RegionKind } from './plan.js';
-import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, ringIsClean } from './regular.js';
+import {
+  anchorNeighbourhood,
+  faceNeighbourhood,
+  gatherGrid,
+  irregularCorners,
+  isRegularPatch,
+  lineSharpness,
+  ringIsClean,
+} from './regular.js';
 import { StencilBuilder } from './stencils.js';
 import { neighbourhoodCage, planLocalCage } from './localMesh.js';
 import { CORNER_X, CORNER_Y, QUADRANT_CORNER, type SectorRing, ringBlockSize, sectorRing } from './sectorRing.js';
-import { NO_LINES, compileLineRegions } from './lineRegions.js';
+import { compileLineRegions } from './lineRegions.js';
+import { CellKind, type Descent, NO_LINES, RING_SECTOR_LIMITS, RING_STRIDE, cellSize } from './records.js';
 
-/** Cell kinds: the first word of each cell record in `Descent.cells`. */
-export const CellKind = { Patch: 1, Split: 2, Inner: 3, Ring: 4 } as const;
+export { CellKind, cellSize, type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE } from './records.js';
 
-/**
- * Cell records in `Descent.cells`, back to back, each only as long as its kind needs (int32
- * words); a cell id is the word offset of its record (−1: no cell):
- * - patch (2): [kind, patch id]
- * - inner (5): [kind, limit point of corner 0, 1, 2, 3]
- * - split (6, or 18 when the mask is not 0): [kind, child of quadrant 0..3 (qy·2 + qx), corner
- *   mask (bit k: the exact short cut applies at corner k), then only when the mask is not 0 the
- *   limit point of corner 0..3 and per corner k the two limit tangent points (or −1, −1)].
- * - ring (4): [kind, ring id, sector, the EV's corner in the cell's face] — a sector of a smooth
- *   irregular ring (plan/sectorRing.ts), iterated in closed form, no tables below it.
- *
- * Words of a record of `kind` (for a split, with corner mask `mask`): walk `cells` record by
- * record with `c += cellSize(cells[c], cells[c + 5])` (the second argument is read only for a split).
- */
-export function cellSize(kind: number, mask = 0): number {
-  switch (kind) {
-    case CellKind.Patch:
-      return 2;
-    case CellKind.Inner:
-      return 5;
-    case CellKind.Ring:
-      return 4;
-    case CellKind.Split:
-      return mask === 0 ? 6 : 18;
-    default:
-      throw new Error(`cellSize: unknown cell kind ${kind}`);
-  }
-}
-
-/**
- * Words per ring (`Descent.rings`): valence n, level of its first block, blocks (levels
- * first..finest; 1 when the first is the finest), first source (`ringSources`: 6n + 1 point
- * ids in sector order), first point (relative to `ringPointBase`), first thread
- * (`ringThreads`), then as float32 bits cos θ, sin θ (θ = 2π/n) and the tangent masks' face
- * scale (plan/limitMasks.ts), so that no shader needs trigonometry (WGSL's cos is only good
- * to 2⁻¹¹). A ring's points: per block 12n + 1 (plan/sectorRing.ts `ringSlot`), then the
- * extra points the cells read: the EV's limit point at the first and at the last block, its
- * unit limit normal at the first, then per sector the limit points of e_i = (1,0) and
- * f_i = (1,1) at the first block and at the last (4n).
- */
-export const RING_STRIDE = 9;
 /** Extra points of a ring of valence n. */
 const ringExtraPoints = (n: number): number => RING_SECTOR_LIMITS + 4 * n;
 /** Points of a ring of valence n with `blocks` blocks: the blocks, then its extra points. */
 export const ringPointCount = (n: number, blocks: number): number => blocks * ringBlockSize(n) + ringExtraPoints(n);
-/** Offset (from a ring's first extra point) of its unit limit normal: a direction, not a position. */
-export const RING_NORMAL_SLOT = 2;
-/** Offset of the per-sector limit points. */
-export const RING_SECTOR_LIMITS = 3;
-
-export interface Descent {
-  /** Points [0, numPlanPoints) are the plan's points (stencils over the cage). */
-  numPlanPoints: number;
-  /** Derived point numPlanPoints + i = Σ pointWeights · points[pointSources] over its CSR range. */
-  pointOffsets: Uint32Array;
-  pointSources: Uint32Array;
-  pointWeights: Float64Array;
-  /** Derived point ranges per wave (relative to numPlanPoints): wave w reads only earlier waves. */
-  waveOffsets: Uint32Array;
-  /** All patches: the plan's first (same ids), then the descent's. 16 point ids (−1 where unused) and 4 line sharpnesses. */
-  patchPoints: Int32Array;
-  patchSharpness: Float32Array;
-  /** Cell records, variable-length (see cellSize); a cell id is its record's word offset. */
-  cells: Int32Array;
-  /** Per region: its root cell (word offset in `cells`), or −1 (no surface). */
-  regionCell: Int32Array;
-  /** Per ptex face: line depth (NO_LINES: none) and first entry; per line region: (patch << 1) | shift, or −1 (lineRegions.ts). */
-  lineRegions: Uint32Array;
-  lineEntries: Int32Array;
-  /** Patches from ringPatchFirst on are rings' block patches (lineRegions.ts), of ring ringPatchRing[pid − ringPatchFirst]. */
-  ringPatchFirst: number;
-  ringPatchRing: Uint32Array;
-  /** Smooth irregular rings, RING_STRIDE words each (see there). */
-  rings: Uint32Array;
-  ringSources: Uint32Array;
-  /**
-   * One entry (ring id) per sector thread, rings with more blocks first, so that step d of
-   * the ring iteration (block d → d + 1) runs threads [0, ringStepThreads[d]).
-   */
-  ringThreads: Uint32Array;
-  ringStepThreads: Uint32Array;
-  /** Point id of the first ring point: numPlanPoints + derived points. */
-  ringPointBase: number;
-  numRingPoints: number;
-  /**
-   * Local meshes whose descent hit MAX_MESH_POINTS: below that point their cells are inner
-   * cells at the level reached, so there the surface is the bilinear interpolation of exact
-   * limit points at a coarser level than the evaluator's (only pathological neighbourhoods —
-   * non-manifold fans of hundreds of faces — get there).
-   */
-  truncatedMeshes: number;
-}
 
 /**
  * Line region (x, y) of ptex face `ptex` at its line depth (lineRegions.ts): [patch id, shift]
@@ -185,7 +105,9 @@ export function gridRingSteps(plan: Plan, d: Descent): (K: number) => number {
   };
   for (let p = 0; p < plan.ptexDepth.length; p++) {
     const n = 1 << plan.ptexDepth[p]!;
-    for (let y = 0; y < n; y++) for (let x = 0; x < n; x++) visit(d.regionCell[plan.ptexRegionOffset[p]! + y * n + x]!, p, plan.ptexDepth[p]!, x, y);
+    for (let y = 0; y < n; y++) {
+      for (let x = 0; x < n; x++) visit(d.regionCell[plan.ptexRegionOffset[p]! + y * n + x]!, p, plan.ptexDepth[p]!, x, y);
+    }
   }
   // The two smallest distances (numerators over S, cell units) from edge e·2^−depth of the
   // grid columns the cell [c, c + 1)·2^−depth holds (u = 1 with the last cell): none → [].
@@ -475,7 +397,8 @@ export function compileDescent(plan: Plan): Descent {
   const rootOf = (mesh: number, absLevel: number): Node => {
     const v0 = plan.localVertexOffsets[mesh]!;
     const pts = Int32Array.from(plan.localVertexPoints.subarray(v0, plan.localVertexOffsets[mesh + 1]!));
-    return makeNode(buildTopology(planLocalCage(plan, mesh, null, miniOptions)).level, pts, absLevel, 0, plan.localAnchor[mesh]!, plan.localCenter[mesh]!);
+    const level = buildTopology(planLocalCage(plan, mesh, null, miniOptions)).level;
+    return makeNode(level, pts, absLevel, 0, plan.localAnchor[mesh]!, plan.localCenter[mesh]!);
   };
 
   const nR = plan.regionKind.length;
@@ -550,7 +473,8 @@ export function compileDescent(plan: Plan): Descent {
   const rings = Uint32Array.from(ringRecords);
   const numRings = rings.length / RING_STRIDE;
   const ringSources = Uint32Array.from(ringSrc.toArray(), remap);
-  const order = Array.from({ length: numRings }, (_, r) => r).sort((a, b) => rings[RING_STRIDE * b + 2]! - rings[RING_STRIDE * a + 2]! || a - b);
+  const order = Array.from({ length: numRings }, (_, r) => r)
+    .sort((a, b) => rings[RING_STRIDE * b + 2]! - rings[RING_STRIDE * a + 2]! || a - b);
   const threads: number[] = [];
   let maxSteps = 0;
   for (const r of order) {
@@ -564,7 +488,14 @@ export function compileDescent(plan: Plan): Descent {
     for (const r of order) if (rings[RING_STRIDE * r + 2]! - 1 > dStep) k += rings[RING_STRIDE * r]!;
     ringStepThreads[dStep] = k;
   }
-  const lines = compileLineRegions(plan, { cells: cc, regionCell, rings, ringPointBase: numPlanPoints + nD, patchPoints: pp, patchSharpness: patchSharpness.toArray() }, RING_STRIDE);
+  const lines = compileLineRegions(plan, {
+    cells: cc,
+    regionCell,
+    rings,
+    ringPointBase: numPlanPoints + nD,
+    patchPoints: pp,
+    patchSharpness: patchSharpness.toArray(),
+  });
   return {
     numPlanPoints,
     rings,

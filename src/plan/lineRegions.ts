@@ -19,12 +19,11 @@
  * the writer marks a face's line regions in one 32-bit mask, sub-faces × 4^L of them. Their
  * ring cells stay point by point.
  */
-import type { Descent } from './descent.js';
 import type { Plan } from './plan.js';
+import { CellKind, type Descent, LINE_DEPTH, NO_LINES, RING_STRIDE } from './records.js';
 import { QUADRANT_CORNER, ringBlockSize, ringPatchLattice, ringSlotAround } from './sectorRing.js';
 
-/** Line depth of a ptex face without line regions (a deep face, or a sub-face of a triangle or n-gon). */
-export const NO_LINES = 255;
+export { LINE_DEPTH, NO_LINES };
 
 export interface LineRegions {
   /** Per ptex face: its line depth L (NO_LINES: none) and the first of its 4^L entries in `entries`. */
@@ -39,15 +38,13 @@ export interface LineRegions {
   ringPatchRing: Uint32Array;
 }
 
-
-/** Deepest line depth (tessellate.wgsl LINE_DEPTH). */
-export const LINE_DEPTH = 2;
-
 /**
- * The line regions of every ptex face, from the descent's cells (kinds as in descent.ts:
- * patch 1, ring 4) and rings (words as RING_STRIDE there).
+ * The line regions of every ptex face, from the descent's cells and rings (records.ts).
  */
-export function compileLineRegions(plan: Plan, d: Pick<Descent, 'cells' | 'regionCell' | 'rings' | 'ringPointBase' | 'patchPoints' | 'patchSharpness'>, ringStride: number): LineRegions {
+export function compileLineRegions(
+  plan: Plan,
+  d: Pick<Descent, 'cells' | 'regionCell' | 'rings' | 'ringPointBase' | 'patchPoints' | 'patchSharpness'>,
+): LineRegions {
   const nPtex = plan.ptexDepth.length;
   const lineRegions = new Uint32Array(2 * nPtex);
   const entries: number[] = [];
@@ -55,8 +52,6 @@ export function compileLineRegions(plan: Plan, d: Pick<Descent, 'cells' | 'regio
   const ringPatchRing: number[] = [];
   const ringPatchFirst = d.patchPoints.length / 16;
   const lattice = new Int32Array(32);
-  const PATCH = 1;
-  const RING = 4;
   const nFaces = plan.facePtexOffset.length - 1;
   for (let f = 0; f < nFaces; f++) {
     const p0 = plan.facePtexOffset[f]!;
@@ -70,7 +65,7 @@ export function compileLineRegions(plan: Plan, d: Pick<Descent, 'cells' | 'regio
       const n = 1 << L;
       for (let r = 0; r < n * n; r++) {
         const c = rootOf(p0, r % n, (r / n) | 0);
-        if (c >= 0 && d.cells[c] === RING) {
+        if (c >= 0 && d.cells[c] === CellKind.Ring) {
           L++;
           break;
         }
@@ -95,12 +90,12 @@ export function compileLineRegions(plan: Plan, d: Pick<Descent, 'cells' | 'regio
   function lineEntry(p: number, x: number, y: number, shift: number, quad: boolean): number {
     const c = rootOf(p, x >> shift, y >> shift);
     let entry = -1;
-    if (c >= 0 && d.cells[c] === PATCH) entry = (d.cells[c + 1]! << 1) | shift;
-    else if (c >= 0 && d.cells[c] === RING && shift === 1 && quad) {
+    if (c >= 0 && d.cells[c] === CellKind.Patch) entry = (d.cells[c + 1]! << 1) | shift;
+    else if (c >= 0 && d.cells[c] === CellKind.Ring && shift === 1 && quad) {
       const qx = x & 1;
       const qy = y & 1;
       const k0 = d.cells[c + 3]!;
-      const R = ringStride * d.cells[c + 1]!;
+      const R = RING_STRIDE * d.cells[c + 1]!;
       const ringN = d.rings[R]!;
       // Block 1 exists (the walk reaches it) and the quarter is not the EV's.
       if (QUADRANT_CORNER[qy * 2 + qx] !== k0 && d.rings[R + 2]! > 1) {
@@ -125,5 +120,12 @@ export function compileLineRegions(plan: Plan, d: Pick<Descent, 'cells' | 'regio
   patchPoints.set(ringPatches, d.patchPoints.length);
   const patchSharpness = new Float32Array(d.patchSharpness.length + 4 * ringPatchRing.length);
   patchSharpness.set(d.patchSharpness);
-  return { lineRegions, entries: Int32Array.from(entries), patchPoints, patchSharpness, ringPatchFirst, ringPatchRing: Uint32Array.from(ringPatchRing) };
+  return {
+    lineRegions,
+    entries: Int32Array.from(entries),
+    patchPoints,
+    patchSharpness,
+    ringPatchFirst,
+    ringPatchRing: Uint32Array.from(ringPatchRing),
+  };
 }

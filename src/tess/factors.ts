@@ -40,6 +40,7 @@ import type { Plan } from '../plan/plan.js';
 import type { Level } from '../topology/level.js';
 import type { AdaptiveFactors } from './adaptive.js';
 import type { TessLayout } from './uniform.js';
+import { ERROR_SAFETY, FACE_GRID } from './factorConstants.js';
 
 export interface AdaptiveSettings {
   /** Column-major 4×4 view-projection (WebGPU clip space, z ∈ [0, 1]). */
@@ -60,12 +61,8 @@ export interface AdaptiveSettings {
 }
 
 
-/**
- * The sampled second differences underestimate the deviation where curvature is concentrated
- * (semisharp creases, extraordinary vertices, silhouettes): measured without it, the largest
- * on-screen error was 1.9–6× the target (docs/adaptive.md). Δ is multiplied by this.
- */
-export const ERROR_SAFETY = 4;
+// ERROR_SAFETY and FACE_GRID live in factorConstants.ts (a leaf the shader generator reads).
+export { ERROR_SAFETY, FACE_GRID };
 
 /**
  * A surface within `bound` of a smooth base surface `positions` (DisplacedEvaluator): the
@@ -95,8 +92,6 @@ export function cullSlopes(m: ArrayLike<number>, margin: number): [number, numbe
   return [row(0) + k * w, row(1) + k * w, w, row(2) + k * w];
 }
 
-/** Samples per side of the grid each ptex face of a face is sampled on for its interior factor. */
-export const FACE_GRID = 5;
 
 export const ADAPTIVE_DEFAULTS = { errorPx: 0.5, maxSegmentPx: 64, maxFactor: 64, cullMargin: 0.1, backfaceCos: 0.2 } as const;
 
