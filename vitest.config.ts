@@ -1,7 +1,7 @@
 import { defineConfig } from 'vitest/config';
 // WGSL → src/gpu/shaders/generated.ts (see the script): before any test imports it, and again
-// when a shader changes in watch mode.
-import { SHADER_DIR, generateWgsl } from './scripts/wgsl.mjs';
+// when a shader or the layout (src/gpu/layout.ts and its leaves) changes in watch mode.
+import { LAYOUT_MODULES, SHADER_DIR, generateWgsl } from './scripts/wgsl.mjs';
 
 generateWgsl();
 
@@ -10,9 +10,9 @@ export default defineConfig({
     {
       name: 'ccsubdiv-wgsl',
       configureServer(server) {
-        server.watcher.add(`${SHADER_DIR}/*.wgsl`);
+        server.watcher.add([`${SHADER_DIR}/*.wgsl`, ...LAYOUT_MODULES]);
         server.watcher.on('all', (_event, file) => {
-          if (file.endsWith('.wgsl')) generateWgsl();
+          if (file.endsWith('.wgsl') || LAYOUT_MODULES.includes(file)) generateWgsl();
         });
       },
     },

@@ -44,25 +44,18 @@ import { DisplacedEvaluator, type DisplacementMap, type DisplacementOptions, max
 import { CcError } from '../mesh/errors.js';
 import { FACE_GRID, edgeSampleParam } from '../tess/factors.js';
 import { Allocations } from './allocations.js';
+import { WORKGROUP, grid } from './dispatch.js';
+import { DISP_UNIFORM, MAPPED_STRIDE, packStruct } from './layout.js';
 import { PointBuffers } from './points.js';
-import { displaceCommonWgsl, displaceUvWgsl, displaceWgsl, evaluateWgsl, facePointsWgsl, tessCommonWgsl } from './shaders/generated.js';
+import { displaceUvWgsl, displaceWgsl } from './shaders/generated.js';
 import type { AdaptiveTessellationSettings, GpuSubdivision } from './subdivision.js';
 
-const WORKGROUP = 64;
-const MAX_GROUPS_X = 65535;
-/** Floats per vertex of the mapped buffer (5 samples × (3 map values, 2 frame coefficients)). */
-const MAPPED_STRIDE = 25;
 /** Default vertex capacity of the adaptive displacement's scratch. */
 const DEFAULT_ADAPTIVE_VERTICES = 1 << 20;
 
 export interface GpuDisplacementOptions extends DisplacementOptions {
   /** Most vertices an adaptive tessellation may have to be displaced (default 2^20; its scratch is 116 bytes each). */
   maxAdaptiveVertices?: number;
-}
-
-function grid(groups: number): [number, number] {
-  const x = Math.max(1, Math.min(groups, MAX_GROUPS_X));
-  return [x, Math.max(1, Math.ceil(groups / x))];
 }
 
 export class GpuDisplacement {
@@ -133,10 +126,10 @@ export class GpuDisplacement {
     this.allocations = new Allocations(device);
     this.mapBuffer = this.allocations.create({ label: 'ccsubdiv displacement map', size: Math.max(16, 4 * map.data.length), usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST });
     device.queue.writeBuffer(this.mapBuffer, 0, new Float32Array(map.data));
-    this.uniform = this.allocations.create({ label: 'ccsubdiv displacement uniform', size: 48, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
-    this.countedUniform = this.allocations.create({ label: 'ccsubdiv displacement uniform (adaptive count)', size: 48, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
-    const meshModule = device.createShaderModule({ label: 'ccsubdiv displace', code: [evaluateWgsl, tessCommonWgsl, facePointsWgsl, displaceCommonWgsl, displaceWgsl, mesh.displacementInputs().points.wgsl(2, 'read')].join('\n') });
-    const uvModule = device.createShaderModule({ label: 'ccsubdiv displace uv', code: [evaluateWgsl, displaceCommonWgsl, displaceUvWgsl, uv.displacementInputs().points.wgsl(2, 'read')].join('\n') });
+    this.uniform = this.allocations.create({ label: 'ccsubdiv displacement uniform', size: DISP_UNIFORM.size, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
+    this.countedUniform = this.allocations.create({ label: 'ccsubdiv displacement uniform (adaptive count)', size: DISP_UNIFORM.size, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
+    const meshModule = device.createShaderModule({ label: 'ccsubdiv displace', code: [displaceWgsl, mesh.displacementInputs().points.wgsl(2, 'read')].join('\n') });
+    const uvModule = device.createShaderModule({ label: 'ccsubdiv displace uv', code: [displaceUvWgsl, uv.displacementInputs().points.wgsl(2, 'read')].join('\n') });
     const pipe = (module: GPUShaderModule, entryPoint: string, constants?: Record<string, number>) => device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: 'auto', compute: { module, entryPoint, constants } });
     this.samplePipeline = pipe(meshModule, 'sampleFaces', { FACE_THREADS: mesh.faceThreads });
     this.displacePipeline = pipe(meshModule, 'displaceVertices');
@@ -263,15 +256,23 @@ export class GpuDisplacement {
 
   /** The Disp uniform's bytes for K segments (0: adaptive) and n samples. */
   private uniformData(segments: number, n: number): ArrayBuffer {
-    const data = new ArrayBuffer(48);
-    const w = new Uint32Array(data);
-    const f = new Float32Array(data);
-    w.set([segments, n, this.vector ? 1 : 0, 0]);
-    f[4] = this.scaleValue;
-    f[5] = DisplacedEvaluator.STEP;
-    w.set([this.width, this.height, this.channels], 6);
-    f[9] = this.mid;
-    f[10] = DisplacedEvaluator.CORNER_STEP;
+    const data = new ArrayBuffer(DISP_UNIFORM.size);
+    packStruct(
+      DISP_UNIFORM,
+      {
+        segments,
+        numVertices: n,
+        vector: this.vector ? 1 : 0,
+        scale: this.scaleValue,
+        step: DisplacedEvaluator.STEP,
+        width: this.width,
+        height: this.height,
+        channels: this.channels,
+        mid: this.mid,
+        cornerStep: DisplacedEvaluator.CORNER_STEP,
+      },
+      data,
+    );
     return data;
   }
 

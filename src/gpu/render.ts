@@ -11,20 +11,8 @@ import { CcError } from '../mesh/errors.js';
 import { type Camera, cameraBasis, viewProjection } from './camera.js';
 import { renderWgsl } from './shaders/generated.js';
 
-/**
- * `triangleInfo` layout, one u32 per triangle: bits 0–2 region code; bits 3–4 the wireframe's
- * hidden edge (0 none, k = 1..3 the edge opposite corner k − 1, i.e. a quad's diagonal); bits
- * 5–31 unused by the renderer. A quad split as (a,b,c), (a,c,d) has its diagonal a–c opposite
- * corner 1 of the first triangle and corner 2 of the second: HIDE_EDGE_1 and HIDE_EDGE_2.
- */
-export const TriangleInfo = {
-  REGION_MASK: 0x7,
-  HIDDEN_EDGE_SHIFT: 3,
-  /** Hide the edge opposite corner 0 / 1 / 2. */
-  HIDE_EDGE_0: 1 << 3,
-  HIDE_EDGE_1: 2 << 3,
-  HIDE_EDGE_2: 3 << 3,
-} as const;
+// `triangleInfo`'s bits: TriangleInfo in layout.ts (the shaders read them from there too).
+export { TriangleInfo } from './layout.js';
 
 /** Region codes of `triangleInfo` (its low 3 bits). */
 export const RegionCode = { RegularPatch: 0, Subdiv1: 1, Subdiv2: 2, Triangle: 3, Ngon: 4, Ring: 5, Local: 6, Other: 7 } as const;

@@ -2,7 +2,6 @@
 // adaptiveFactors in src/tess/factors.ts), the budget step (scaleFactors), the counts, their
 // prefix sum (scan.wgsl, over faces then edges), and the writing of points and triangles in the
 // layout of tessellateAdaptive (src/tess/adaptive.ts, whose header is the contract).
-// Prepended: evaluate.wgsl, tess-common.wgsl.
 //
 // With a displacement map (GpuDisplacement.encodeAdaptive, src/gpu/displacement.ts; `ad.displaced`
 // = 1): the factors' samples are read from `factorSurface`, where displace.wgsl's
@@ -13,21 +12,9 @@
 // normals. And writeAdaptive stores each vertex's (ptex, u, v) instead of evaluating it (the
 // displacement pass evaluates and displaces it): (f32(ptex), u, v) in the position's place.
 
-struct Adaptive {
-  viewProjection: mat4x4f,
-  eye: vec4f,
-  viewport: vec2f,
-  errorPx: f32,
-  maxSegmentPx: f32,
-  maxFactor: u32,
-  maxTriangles: u32,   // the budget and the capacity of `indices`
-  maxVertices: u32,    // the capacity of `vertices`
-  round: u32,          // 0: first count (may scale); 1: after the budget step
-  cullMargin: f32,
-  backfaceCos: f32,
-  displaced: u32,      // 1: driven by GpuDisplacement (header)
-  cullRadius: f32,     // the map's largest displacement (displaced only)
-};
+// #include "evaluate.wgsl"
+// #include "tess-common.wgsl"
+// struct Adaptive: src/gpu/layout.ts (ADAPTIVE_UNIFORM).
 
 @group(0) @binding(0) var<uniform> ad: Adaptive;
 @group(0) @binding(1) var<storage, read> plan: array<u32>;
@@ -42,10 +29,8 @@ struct Adaptive {
 // displaced normal and the smooth limit point (3 vec4f; displace.wgsl displaceSamples).
 @group(0) @binding(9) var<storage, read> factorSurface: array<vec4f>;
 
-// Samples per side of the grid a face's interior factor is estimated on (factors.ts FACE_GRID).
-const FACE_GRID = 5u;
-// factors.ts ERROR_SAFETY: the sampled second differences are multiplied by it.
-const ERROR_SAFETY = 4.0;
+// FACE_GRID (samples per side of the grid a face's interior factor is estimated on) and
+// ERROR_SAFETY (the sampled second differences are multiplied by it): tess/factorConstants.ts.
 
 // Control words after the factors: the budget scale (f32 bits), the edge-section size.
 const C_SCALE = 0u;

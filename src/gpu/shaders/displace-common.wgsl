@@ -1,20 +1,9 @@
-// Shared by displace.wgsl and displace-uv.wgsl (src/gpu/displacement.ts prepends it to both):
-// the displacement uniform and a vertex's difference stencil.
+// Shared by displace.wgsl and displace-uv.wgsl (both include it): the displacement uniform's
+// binding and a vertex's difference stencil.
 
-struct Disp {
-  segments: u32,      // K of the uniform tessellation just encoded
-  numVertices: u32,   // its output vertices
-  vector: u32,        // 1: vector displacement
-  pad0: u32,
-  scale: f32,
-  step: f32,          // the difference step h (DisplacedEvaluator.STEP)
-  width: u32,         // map size (displace-uv.wgsl)
-  height: u32,
-  channels: u32,
-  mid: f32,            // scalar maps: the value of no displacement
-  cornerStep: f32,     // the step at ptex corners (DisplacedEvaluator.CORNER_STEP)
-  pad3: u32,
-};
+// #include "evaluate.wgsl"
+
+// struct Disp: src/gpu/layout.ts (DISP_UNIFORM).
 
 // A vertex's difference stencil (DisplacedEvaluator): its (ptex, u, v) from `sampleFaces` and
 // the neighbours (u ± h, v), (u, v ± h) clamped to the face, h the step (a larger one at ptex

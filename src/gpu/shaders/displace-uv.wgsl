@@ -1,5 +1,5 @@
 // GPU displacement, UV side (src/gpu/displacement.ts): `sampleMap`, one thread per output
-// vertex, evaluates the UV plan (prepended: evaluate.wgsl, bound to the UV cage's plan and
+// vertex, evaluates the UV plan (evaluate.wgsl, bound to the UV cage's plan and
 // points — its ptex faces are the mesh's) at the vertex's (ptex, u, v) from displace.wgsl's
 // `sampleFaces` and at its four difference neighbours (u ± h, v), (u, v ± h), and writes per
 // sample the map's value there (bilinear, texel centres, repeat wrapping, V = 0 the bottom row:
@@ -9,6 +9,8 @@
 // map is sampled relative to the centre's texel, so the small differences keep float32's
 // precision.
 
+// #include "evaluate.wgsl"
+// #include "displace-common.wgsl"
 // struct Disp and the difference stencil: displace-common.wgsl.
 
 @group(0) @binding(0) var<uniform> disp: Disp;
@@ -18,7 +20,6 @@
 @group(0) @binding(4) var<storage, read> dmap: array<f32>;
 @group(0) @binding(5) var<storage, read_write> mapped: array<f32>;
 
-const MAPPED_STRIDE = 25u;
 
 fn wrapIndex(i: i32, m: i32) -> i32 {
   return ((i % m) + m) % m;

@@ -1,5 +1,5 @@
 // GPU displacement, position side (src/gpu/displacement.ts; CPU reference: DisplacedEvaluator
-// in src/eval/displacement.ts). Prepended: evaluate.wgsl (bound to the positions' plan),
+// in src/eval/displacement.ts). Includes evaluate.wgsl (bound to the positions' plan),
 // tess-common.wgsl, face-points.wgsl. Two entry points around displace-uv.wgsl's `sampleMap`:
 //
 // 1. `sampleFaces` (one workgroup per face): the (ptex, u, v) at which the uniform
@@ -23,6 +23,10 @@
 // - `gatherSamples` (indirect): the (ptex, u, v) writeAdaptive left in each vertex's place into
 //   `samples`; then `sampleMap` and `displaceVertices` as for uniform, dispatched indirect.
 
+// #include "evaluate.wgsl"
+// #include "tess-common.wgsl"
+// #include "face-points.wgsl"
+// #include "displace-common.wgsl"
 // struct Disp and the difference stencil: displace-common.wgsl.
 
 @group(0) @binding(0) var<uniform> disp: Disp;
@@ -36,7 +40,6 @@
 @group(0) @binding(8) var<storage, read> drawArgs: array<u32>;       // the adaptive pass's: 4 draw words, vertices, triangles, overflow
 @group(0) @binding(9) var<storage, read_write> dispatch: array<u32>; // indirect grid (x, y, z), then the vertex count
 
-const MAPPED_STRIDE = 25u;
 
 // visitFacePoints calls it for every point a face evaluates.
 fn facePoint(slot: u32, ptex: u32, u: f32, v: f32) {

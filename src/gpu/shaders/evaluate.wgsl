@@ -4,24 +4,9 @@
 // and the points (`pointAt(i)`, src/gpu/points.ts: the cage, then the plan's points, the derived
 // points and the ring points, vec4f each, in one storage binding or several).
 
-// Header words of `plan`: where each section starts (in u32 words).
-const H_PTEX = 0u;            // per ptex face: depth, first region
-const H_REGION_CELL = 1u;     // per region: root cell (i32, −1 = no surface)
-const H_CELLS = 2u;           // cell records (plan/descent.ts cellSize); a cell id is its word offset
-const H_PATCH_POINTS = 3u;    // 16 i32 per patch
-const H_PATCH_SHARP = 4u;     // 4 f32 per patch
-const H_NUM_BASE = 5u;        // the value: cage vertices at the front of `points`
-const H_RINGS = 20u;          // RING_STRIDE u32 per smooth ring (plan/descent.ts)
-const H_RING_SOURCES = 21u;   // 6n + 1 point ids per ring
-const H_RING_THREADS = 22u;   // ring id per sector thread
-const H_RING_BASE = 23u;      // the value: point id of the first ring point
-const CELL_PATCH = 1;
-const CELL_SPLIT = 2;
-const CELL_INNER = 3;
-const CELL_RING = 4;
-const RING_STRIDE = 9u;
-const RING_NORMAL_SLOT = 2;      // extra point: the EV's unit limit normal
-const RING_SECTOR_LIMITS = 3u;   // extra points: per sector, limits of e_i, f_i at the first and last blocks
+// The plan table's header words (H_*), the cell kinds and the ring record (CELL_*, RING_*):
+// src/gpu/layout.ts.
+// #include "layout.wgsl"
 
 struct Sample {
   position: vec3f,

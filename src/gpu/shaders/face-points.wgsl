@@ -2,8 +2,9 @@
 // src/tess/uniform.ts, whose header comment is the contract): where each output point's slot
 // is and which face evaluates it ("who evaluates"), and the (i, j) of a grid boundary's points.
 // Shared by tessellate.wgsl (writeFaces evaluates the points and writes the triangles) and
-// displace.wgsl (sampleFaces records where each point is evaluated). Prepended: evaluate.wgsl,
-// tess-common.wgsl.
+// displace.wgsl (sampleFaces records where each point is evaluated).
+
+// #include "tess-common.wgsl"
 
 // Where the uniform layout's sections start: cage vertices, then K − 1 samples per edge, then the faces' blocks.
 fn edgeSection() -> u32 {

@@ -12,18 +12,9 @@
 //   sector thread each. SwiftShader runs a workgroup's invocations as coroutines that switch at
 //   every barrier: the one dispatch was 1.7× slower there (Big Guy), so it keeps a dispatch per
 //   block, whose threads are those with that block to step (a prefix: rings with more blocks first).
-// Included after evaluate.wgsl (header constants, ringPointId, point).
 
-struct RingPass {
-  // 'one': this chunk's workgroups, entries [begin, end) of ringGroups; 'per-block': the
-  // sector threads [begin, end) of this dispatch, and `step` its block.
-  begin: u32,
-  end: u32,
-  step: u32,
-  // Blocks stepped this pass: every ring's all (blocks − 1), or fewer where the frame reads no
-  // deeper (GpuSubdivision.ringStepsFor: a coarse uniform grid stops far from every EV).
-  steps: u32,
-};
+// #include "evaluate.wgsl"
+// struct RingPass: src/gpu/layout.ts (RING_PASS).
 
 @group(0) @binding(0) var<uniform> pass_: RingPass;
 @group(0) @binding(1) var<storage, read> plan: array<u32>;

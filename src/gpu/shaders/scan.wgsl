@@ -3,10 +3,8 @@
 // `blockSums`; the sums are scanned the same way (recursively, by the caller); `addBlockSums`
 // adds each block's scanned total back. Hillis–Steele over 256 threads × 4 elements.
 
-struct Scan {
-  count: u32,   // elements in `data`
-  pad: u32,
-};
+// #include "layout.wgsl"
+// struct Scan: src/gpu/layout.ts (SCAN_UNIFORM).
 
 @group(0) @binding(0) var<uniform> scan: Scan;
 @group(0) @binding(1) var<storage, read_write> data: array<vec2u>;

@@ -3,13 +3,8 @@
 // the cage, which sits at the front of the same buffer) and then the descent's derived points,
 // wave after wave. One dispatch per wave; one thread per point.
 
-struct Rows {
-  // Rows [begin, end) of the table; row r writes point dstBase + r.
-  begin: u32,
-  end: u32,
-  dstBase: u32,
-  pad: u32,
-};
+// #include "layout.wgsl"
+// struct Rows (rows [begin, end) of the table; row r writes point dstBase + r): src/gpu/layout.ts WAVE_ROWS.
 
 @group(0) @binding(0) var<uniform> rows: Rows;
 @group(0) @binding(1) var<storage, read> rowOffsets: array<u32>;

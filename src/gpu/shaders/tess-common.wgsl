@@ -1,30 +1,11 @@
 // What the uniform and adaptive tessellation passes share: the plan table's tessellation
 // sections (after evaluate.wgsl's header words), face records and the region colour codes.
-// Included after evaluate.wgsl by shaders that bind `plan`.
+// Included by shaders that bind `plan`.
 
-// Further header words of `plan` (after evaluate.wgsl's).
-const H_FACE_INFO = 6u;        // per face: first corner, size n, first ptex, face kind (0 = hole)
-const H_FACE_VERTICES = 7u;
-const H_FACE_EDGES = 8u;
-const H_EDGE_VERTICES = 9u;    // 2 per edge
-const H_VERTEX_OWNER = 10u;    // i32 per vertex
-const H_VERTEX_SLOT = 11u;     // i32 per vertex
-const H_EDGE_OWNER = 12u;      // i32 per edge
-const H_EDGE_RANK = 13u;       // i32 per edge
-const H_NUM_FACES = 14u;       // value
-const H_NUM_USED_VERTICES = 15u; // value
-const H_NUM_USED_EDGES = 16u;  // value
-const H_REGION_KIND = 17u;     // per region: RegionKind
-const H_EDGE_FLAGS = 18u;      // per edge: 1 when a non-hole triangle or n-gon has it (even factors)
-const H_NUM_EDGES = 19u;       // value
-const H_FACE_ORDER = 24u;      // faces in the order the adaptive factors take them (one-patch quads, quads, triangles, n-gons by n)
-const H_EDGE_ORDER = 25u;      // edges likewise (those whose owner is a one-patch quad first)
-const H_LINE_REGIONS = 26u;    // per ptex face: line depth (NO_LINES: none), first entry (plan/lineRegions.ts)
-const H_LINE_ENTRIES = 27u;    // per line region: (patch id << 1) | shift, or −1
-// triangleInfo bits 3–4 (render.ts TriangleInfo): the grid cell's diagonal a–c is not drawn in
-// the wireframe; it is opposite corner 1 of (a, b, c) and corner 2 of (a, c, d).
-const HIDE_EDGE_1 = 16u;
-const HIDE_EDGE_2 = 24u;
+// #include "evaluate.wgsl"
+
+// The tessellation sections' header words (H_FACE_INFO …) and triangleInfo's HIDE_EDGE_1, HIDE_EDGE_2
+// (opposite corner 1 of (a, b, c) and corner 2 of (a, c, d): a grid cell's diagonal): src/gpu/layout.ts.
 
 // Threads of the one-workgroup-per-face entry points (GpuSubdivision sets it from the adapter:
 // 64 on a GPU; 4 — one SIMD group — on a CPU emulator such as SwiftShader, which runs every

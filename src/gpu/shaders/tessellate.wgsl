@@ -2,27 +2,17 @@
 // header comment is the layout contract). Three steps: `countFaces` writes each face's
 // (vertex block, triangle count); a prefix sum (scan.wgsl) turns them into offsets;
 // `finish` writes the totals and the indirect draw arguments; `writeFaces` (one workgroup per
-// face) evaluates every point the face owns and writes its triangles. Prepended: evaluate.wgsl,
-// tess-common.wgsl, face-points.wgsl.
+// face) evaluates every point the face owns and writes its triangles.
 //
 // Written for an emulator as much as for a GPU: SwiftShader runs each block of a shader under a
 // lane mask whether any lane takes it or not (both sides of every branch, every loop body at
 // least once), so work of different kinds goes in loops of its own over flat work lists, each
 // empty for the faces that have none of it, rather than behind a branch per point.
 
-struct Tess {
-  segments: u32,        // K (even when the cage has non-quads)
-  maxVertices: u32,     // capacity of `vertices` (in vertices)
-  maxTriangles: u32,    // capacity of `indices` (in triangles)
-  pad: u32,
-};
-
-struct Stats {
-  vertices: u32,        // the output's size for these settings …
-  triangles: u32,
-  overflow: u32,        // 1: it would not fit the buffers, nothing is written or drawn
-  pad: u32,
-};
+// #include "evaluate.wgsl"
+// #include "tess-common.wgsl"
+// #include "face-points.wgsl"
+// struct Tess, struct Stats: src/gpu/layout.ts (TESS_UNIFORM, TESS_STATS).
 
 @group(0) @binding(0) var<uniform> tess: Tess;
 @group(0) @binding(1) var<storage, read> plan: array<u32>;
@@ -216,9 +206,8 @@ fn writeCellCodes(lid: u32, kind: u32, p0: u32, S: u32, subs: u32, first: u32, c
 // per face need more work items than rows).
 override ROW_RUN: u32 = 4u;
 
-// Deepest line regions (a face with deeper regions, rare, goes point by point; lineRegions.ts LINE_DEPTH).
-const LINE_DEPTH = 2u;
-const NO_LINES = 255u;
+// Deepest line regions (a face with deeper regions, rare, goes point by point): LINE_DEPTH and
+// NO_LINES, plan/records.ts.
 
 fn lineDepth(ptex: u32) -> u32 {
   return plan[plan[H_LINE_REGIONS] + 2u * ptex];
@@ -260,7 +249,7 @@ struct FaceRegions {
 // ring cell, any of a sub-face's at n = 2 — holds too few points to pay for its reduction
 // (SwiftShader, Monster Frog at K = 6: 1.27× the time; Big Guy at K = 10: 0.78×): a quad then
 // takes its coarse regions (the line regions' parents), a sub-face goes point by point.
-override FINE_LINES_S: u32 = 8u; // GpuSubdivision's FINE_LINES_S
+// FINE_LINES_S: src/gpu/layout.ts.
 
 // Whether sub-faces of triangles and n-gons have line regions in this pipeline (GpuSubdivision
 // makes one with and one without and takes this one where K/2 ≥ FINE_LINES_S). Without, every

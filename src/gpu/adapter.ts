@@ -1,0 +1,43 @@
+/**
+ * Adapter heuristics: the defaults GpuSubdivision takes for its kernels' shapes from the
+ * adapter (a GPU, or a CPU emulator such as SwiftShader), each overridable by an option.
+ */
+
+/**
+ * Threads per workgroup for the kernels that give each cage face one workgroup (tessellation,
+ * displacement): 64 on a GPU; 4 on a CPU emulator (SwiftShader, llvmpipe, WARP), which runs
+ * a workgroup's invocations one SIMD group of 4 after another, the idle ones too, so a face's
+ * few points would pay for 60 idle threads (1.7× on Big Guy at K = 10, 6.8× at K = 2; see
+ * docs/benchmarks.md). The adapter is known from `device.adapterInfo` where the browser has it.
+ */
+export function faceWorkgroupSize(device: GPUDevice): number {
+  return isCpuEmulator(device) ? 4 : 64;
+}
+
+/**
+ * Interior points of one row that one thread of the uniform writer evaluates in turn (its
+ * work item; evaluateRowSample in evaluate.wgsl reduces a stored patch's row once for them):
+ * a whole row on a CPU emulator, whose 4 threads per face each take rows; 4 on a GPU, whose
+ * 64 threads per face would otherwise outnumber the rows (a guess: no GPU has measured it).
+ */
+export function rowRunLength(device: GPUDevice): number {
+  return isCpuEmulator(device) ? 1 << 16 : 4;
+}
+
+/**
+ * How the subdivision pass runs the ring iteration (ring.wgsl): 'one' dispatch per chunk, its
+ * workgroups taking whole rings through every block with barriers between (a GPU: dispatches
+ * cost more than the work of a small mesh's rings — unmeasured, no GPU here), or a dispatch
+ * 'per-block' on a CPU emulator, whose barriers switch coroutines (SwiftShader: the one
+ * dispatch took 1.74× the CPU time on Big Guy).
+ */
+export function ringDispatchMode(device: GPUDevice): 'one' | 'per-block' {
+  return isCpuEmulator(device) ? 'per-block' : 'one';
+}
+
+/** WebGPU on the CPU (SwiftShader, llvmpipe, WARP), from `device.adapterInfo` where the browser has it. */
+export function isCpuEmulator(device: GPUDevice): boolean {
+  const info = (device as GPUDevice & { adapterInfo?: GPUAdapterInfo }).adapterInfo;
+  const name = info ? `${info.vendor} ${info.architecture} ${info.device} ${info.description}` : '';
+  return /swiftshader|llvmpipe|lavapipe|microsoft basic render|warp/i.test(name);
+}

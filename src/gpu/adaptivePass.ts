@@ -1,0 +1,256 @@
+/**
+ * The adaptive tessellation pass (shaders/adaptive.wgsl), made on first use: edge and face
+ * factors from the camera, the budget step, counts, prefix sum, points and triangles, all on the
+ * GPU in two rounds (first count; after the budget step). The output's size is known only there.
+ */
+import { CcError } from '../mesh/errors.js';
+import { ADAPTIVE_DEFAULTS } from '../tess/factors.js';
+import type { TessLayout } from '../tess/uniform.js';
+import type { Level } from '../topology/level.js';
+import { type GpuResources, type PassTimestampWrites, bufferLayoutEntry, grid, passDescriptor, threadGrid } from './dispatch.js';
+import { ADAPTIVE_UNIFORM, packStruct } from './layout.js';
+import { INDEX_BYTES, type OutputBuffers, VERTEX_BYTES } from './output.js';
+import type { PointBuffers } from './points.js';
+import type { PrefixSum, ScanChain } from './scan.js';
+import { adaptiveWgsl } from './shaders/generated.js';
+
+/** Adaptive tessellation from a camera (tess/factors.ts has the metric). */
+export interface AdaptiveTessellationSettings {
+  /** Column-major view-projection (camera.ts viewProjection) and the eye. */
+  viewProjection: ArrayLike<number>;
+  eye: ArrayLike<number>;
+  width: number;
+  height: number;
+  /** Target on-screen error in pixels (default 0.5). */
+  errorPx?: number;
+  maxSegmentPx?: number;
+  maxFactor?: number;
+  cullMargin?: number;
+  backfaceCos?: number;
+  /** Optional GPU timestamps of the passes. */
+  timestampWrites?: PassTimestampWrites;
+}
+
+/**
+ * What GpuDisplacement.encodeAdaptive hands encodeAdaptive (adaptive.wgsl's header): the
+ * displaced surface at the factor samples, the map's bound for culling, and the displacement's
+ * vertex capacity (a second budget). Not for other use.
+ * @internal
+ */
+export interface AdaptiveDisplacementInputs {
+  /** 3 vec4f per factor sample (displace.wgsl displaceSamples): displaced position, displaced normal, smooth limit point. */
+  factorSurface: GPUBuffer;
+  /** The map's largest displacement (displacementBound). */
+  cullRadius: number;
+  /** Most output vertices the displacement pass can hold. */
+  maxVertices: number;
+}
+
+/** Bytes between the two rounds' uniforms. */
+const ROUND_STRIDE = 256;
+const ENTRY_POINTS = ['edgeFactors', 'faceFactors', 'scaleFactors', 'countAdaptive', 'finishAdaptive', 'writeAdaptive'] as const;
+/** Control words after the factors (adaptive.wgsl C_SCALE, C_EDGE_TOTAL, two spare). */
+const CONTROL_WORDS = 4;
+
+export class AdaptivePass {
+  private readonly pipelines: Record<(typeof ENTRY_POINTS)[number], GPUComputePipeline>;
+  private readonly layout: GPUBindGroupLayout;
+  /**
+   * The factor pipelines' own layout (uniform, plan, points, factors, factor surface): the
+   * others' eight storage buffers leave no room for a ninth.
+   */
+  private readonly factorLayout: GPUBindGroupLayout;
+  /** Stands in for the factor surface when no map drives the pass. */
+  private readonly noSurface: GPUBuffer;
+  /** The factor pipelines' bind group (round 0 uniform), for the factor surface it was made with. */
+  private factorGroup: { surface: GPUBuffer; group: GPUBindGroup } | null = null;
+  /** Settings of the two rounds (first count, after the budget step), 256 bytes apart. */
+  private readonly uniform: GPUBuffer;
+  /** Per-face then per-edge (vertex, triangle) counts, scanned in place. */
+  private readonly counts: GPUBuffer;
+  /** Edge factors, face factors, then control words (budget scale, edge-section size). */
+  readonly factors: GPUBuffer;
+  private readonly scanChain: ScanChain;
+  private bindGroups: [GPUBindGroup, GPUBindGroup];
+
+  constructor(
+    private readonly res: GpuResources,
+    private readonly base: Level,
+    layout: TessLayout,
+    private readonly planTable: GPUBuffer,
+    private readonly points: PointBuffers,
+    private readonly output: OutputBuffers,
+    private readonly scan: PrefixSum,
+    faceThreads: number,
+    /** The triangle budget (default 2²²). */
+    private readonly maxTriangles: number,
+  ) {
+    const device = res.device;
+    const nF = base.numFaces;
+    const nE = base.numEdges;
+    const entry = bufferLayoutEntry;
+    this.layout = device.createBindGroupLayout({
+      label: 'ccsubdiv adaptive',
+      entries: [
+        entry(0, 'uniform'),
+        entry(1, 'read-only-storage'),
+        ...points.layoutEntries(2, 'read-only-storage'),
+        ...[3, 4, 5, 6, 7, 8].map((b) => entry(b, 'storage')),
+      ],
+    });
+    this.factorLayout = device.createBindGroupLayout({
+      label: 'ccsubdiv adaptive factors',
+      entries: [
+        entry(0, 'uniform'),
+        entry(1, 'read-only-storage'),
+        ...points.layoutEntries(2, 'read-only-storage'),
+        entry(4, 'storage'),
+        entry(9, 'read-only-storage'),
+      ],
+    });
+    const module = device.createShaderModule({ label: 'ccsubdiv adaptive', code: [adaptiveWgsl, points.wgsl(2, 'read')].join('\n') });
+    const pipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [this.layout] });
+    const factorPipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [this.factorLayout] });
+    const layoutOf = (n: string) => (n === 'edgeFactors' || n === 'faceFactors' ? factorPipelineLayout : pipelineLayout);
+    const pipeline = (n: (typeof ENTRY_POINTS)[number]) =>
+      device.createComputePipeline({
+        label: `ccsubdiv ${n}`,
+        layout: layoutOf(n),
+        compute: { module, entryPoint: n, constants: n === 'writeAdaptive' ? { FACE_THREADS: faceThreads } : undefined },
+      });
+    this.pipelines = Object.fromEntries(ENTRY_POINTS.map((n) => [n, pipeline(n)])) as AdaptivePass['pipelines'];
+    this.noSurface = res.createBuffer('no factor surface', 48, GPUBufferUsage.STORAGE);
+    this.uniform = res.createBuffer('adaptive uniforms', 2 * ROUND_STRIDE, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
+    this.counts = res.createBuffer('adaptive counts', 8 * Math.max(1, nF + nE), GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
+    this.factors = res.createBuffer('adaptive factors', 4 * (nE + nF + CONTROL_WORDS), GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
+    this.scanChain = scan.chain(this.counts, Math.max(1, nF + nE));
+    // Output sized for the budget: T triangles need about T/2 vertices on a closed surface; edge
+    // samples of culled faces come on top (at most maxFactor − 1 per edge, bounded here by 4).
+    const maxBinding = res.maxBinding;
+    const triangles = Math.min(maxTriangles, Math.floor(maxBinding / INDEX_BYTES));
+    const vertices = Math.min(Math.floor(maxBinding / VERTEX_BYTES), triangles + layout.numUsedVertices + 4 * nE);
+    output.ensure(vertices, triangles);
+    this.bindGroups = this.makeBindGroups();
+    output.onRealloc(() => {
+      this.bindGroups = this.makeBindGroups();
+    });
+  }
+
+  /** Records the pass (after the subdivision pass). */
+  encode(encoder: GPUCommandEncoder, settings: AdaptiveTessellationSettings, displacement?: AdaptiveDisplacementInputs): void {
+    const data = new ArrayBuffer(2 * ROUND_STRIDE);
+    const capacity = this.output.capacity;
+    for (const round of [0, 1]) {
+      packStruct(
+        ADAPTIVE_UNIFORM,
+        {
+          viewProjection: Array.from(settings.viewProjection),
+          eye: [settings.eye[0]!, settings.eye[1]!, settings.eye[2]!, 1],
+          viewport: [settings.width, settings.height],
+          errorPx: settings.errorPx ?? ADAPTIVE_DEFAULTS.errorPx,
+          maxSegmentPx: settings.maxSegmentPx ?? ADAPTIVE_DEFAULTS.maxSegmentPx,
+          maxFactor: settings.maxFactor ?? ADAPTIVE_DEFAULTS.maxFactor,
+          maxTriangles: Math.min(capacity.triangles, this.maxTriangles),
+          maxVertices: displacement ? Math.min(capacity.vertices, displacement.maxVertices) : capacity.vertices,
+          round,
+          cullMargin: settings.cullMargin ?? ADAPTIVE_DEFAULTS.cullMargin,
+          backfaceCos: settings.backfaceCos ?? ADAPTIVE_DEFAULTS.backfaceCos,
+          displaced: displacement ? 1 : 0,
+          cullRadius: displacement?.cullRadius ?? 0,
+        },
+        data,
+        ROUND_STRIDE * round,
+      );
+    }
+    if (displacement && !(displacement.cullRadius >= 0)) {
+      throw new CcError('option', `the displacement bound must be a non-negative number, got ${displacement.cullRadius}`);
+    }
+    const eps = settings.errorPx ?? ADAPTIVE_DEFAULTS.errorPx;
+    if (!(eps > 0)) throw new CcError('option', `errorPx must be a positive number of pixels, got ${eps}`);
+    const mf = settings.maxFactor ?? ADAPTIVE_DEFAULTS.maxFactor;
+    if (!Number.isInteger(mf) || mf < 2 || mf > 4096) throw new CcError('option', `maxFactor must be an integer from 2 to 4096, got ${mf}`);
+    this.res.device.queue.writeBuffer(this.uniform, 0, data);
+    const nF = this.base.numFaces;
+    const nE = this.base.numEdges;
+    const pass = encoder.beginComputePass(passDescriptor('ccsubdiv adaptive tessellation', settings.timestampWrites?.tessellation));
+    const P = this.pipelines;
+    pass.setBindGroup(0, this.factorBindGroup(displacement?.factorSurface ?? this.noSurface));
+    pass.setPipeline(P.edgeFactors);
+    pass.dispatchWorkgroups(...threadGrid(nE));
+    pass.setPipeline(P.faceFactors);
+    pass.dispatchWorkgroups(...threadGrid(nF));
+    for (const round of [0, 1] as const) {
+      pass.setBindGroup(0, this.bindGroups[round]);
+      if (round === 1) {
+        pass.setPipeline(P.scaleFactors);
+        pass.dispatchWorkgroups(...threadGrid(nE + nF));
+      }
+      pass.setPipeline(P.countAdaptive);
+      pass.dispatchWorkgroups(...threadGrid(nE + nF));
+      this.scan.encode(pass, this.scanChain);
+      pass.setBindGroup(0, this.bindGroups[round]);
+      pass.setPipeline(P.finishAdaptive);
+      pass.dispatchWorkgroups(1);
+    }
+    pass.setPipeline(P.writeAdaptive);
+    pass.dispatchWorkgroups(...grid(Math.max(1, nF)));
+    pass.end();
+  }
+
+  /** The GPU's totals of the last pass (vertices, triangles, overflow flag), after the draw words. */
+  async readStats(): Promise<{ vertices: number; triangles: number; overflow: boolean }> {
+    const d = new Uint32Array(await this.res.read(this.output.buffers.drawArgs, 32));
+    return { vertices: d[4]!, triangles: d[5]!, overflow: d[6] !== 0 };
+  }
+
+  /** The factors of the last pass (edge, face), read back. */
+  async readFactors(): Promise<{ edge: Uint32Array; face: Uint32Array }> {
+    const nE = this.base.numEdges;
+    const w = new Uint32Array(await this.res.read(this.factors, 4 * (nE + this.base.numFaces)));
+    return { edge: w.slice(0, nE), face: w.slice(nE) };
+  }
+
+  /** Every buffer the pass made. */
+  buffers(): GPUBuffer[] {
+    return [...this.scanChain.levels.flatMap((l) => [l.sums, l.uniform]), this.counts, this.factors, this.uniform, this.noSurface];
+  }
+
+  /** The factor pipelines' bind group for this factor surface (made again only when it changes). */
+  private factorBindGroup(surface: GPUBuffer): GPUBindGroup {
+    if (this.factorGroup?.surface === surface) return this.factorGroup.group;
+    const group = this.res.device.createBindGroup({
+      label: 'ccsubdiv adaptive factors',
+      layout: this.factorLayout,
+      entries: [
+        { binding: 0, resource: { buffer: this.uniform, offset: 0, size: ADAPTIVE_UNIFORM.size } },
+        { binding: 1, resource: { buffer: this.planTable } },
+        ...this.points.entries(2),
+        { binding: 4, resource: { buffer: this.factors } },
+        { binding: 9, resource: { buffer: surface } },
+      ],
+    });
+    this.factorGroup = { surface, group };
+    return group;
+  }
+
+  /** Both rounds' bind groups (again after the output buffers were reallocated). */
+  private makeBindGroups(): [GPUBindGroup, GPUBindGroup] {
+    const out = this.output.buffers;
+    const bind = (round: number) =>
+      this.res.device.createBindGroup({
+        layout: this.layout,
+        entries: [
+          { binding: 0, resource: { buffer: this.uniform, offset: ROUND_STRIDE * round, size: ADAPTIVE_UNIFORM.size } },
+          { binding: 1, resource: { buffer: this.planTable } },
+          ...this.points.entries(2),
+          { binding: 3, resource: { buffer: this.counts } },
+          { binding: 4, resource: { buffer: this.factors } },
+          { binding: 5, resource: { buffer: out.vertices } },
+          { binding: 6, resource: { buffer: out.indices } },
+          { binding: 7, resource: { buffer: out.triangleInfo } },
+          { binding: 8, resource: { buffer: out.drawArgs } },
+        ],
+      });
+    return [bind(0), bind(1)];
+  }
+}
