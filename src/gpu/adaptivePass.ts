@@ -8,7 +8,7 @@ import { ADAPTIVE_DEFAULTS } from '../tess/factors.js';
 import type { TessLayout } from '../tess/uniform.js';
 import type { Level } from '../topology/level.js';
 import { type GpuResources, type PassTimestampWrites, bufferLayoutEntry, grid, passDescriptor, threadGrid } from './dispatch.js';
-import { ADAPTIVE_UNIFORM, packStruct } from './layout.js';
+import { ADAPTIVE_CONTROL, ADAPTIVE_UNIFORM, packStruct } from './layout.js';
 import { INDEX_BYTES, type OutputBuffers, VERTEX_BYTES } from './output.js';
 import type { PointBuffers } from './points.js';
 import type { PrefixSum, ScanChain } from './scan.js';
@@ -49,8 +49,6 @@ export interface AdaptiveDisplacementInputs {
 /** Bytes between the two rounds' uniforms. */
 const ROUND_STRIDE = 256;
 const ENTRY_POINTS = ['edgeFactors', 'faceFactors', 'scaleFactors', 'countAdaptive', 'finishAdaptive', 'writeAdaptive'] as const;
-/** Control words after the factors (adaptive.wgsl C_SCALE, C_EDGE_TOTAL, two spare). */
-const CONTROL_WORDS = 4;
 
 export class AdaptivePass {
   private readonly pipelines: Record<(typeof ENTRY_POINTS)[number], GPUComputePipeline>;
@@ -122,7 +120,8 @@ export class AdaptivePass {
     this.noSurface = res.createBuffer('no factor surface', 48, GPUBufferUsage.STORAGE);
     this.uniform = res.createBuffer('adaptive uniforms', 2 * ROUND_STRIDE, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
     this.counts = res.createBuffer('adaptive counts', 8 * Math.max(1, nF + nE), GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
-    this.factors = res.createBuffer('adaptive factors', 4 * (nE + nF + CONTROL_WORDS), GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
+    const factorWords = nE + nF + ADAPTIVE_CONTROL.WORDS;
+    this.factors = res.createBuffer('adaptive factors', 4 * factorWords, GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
     this.scanChain = scan.chain(this.counts, Math.max(1, nF + nE));
     // Output sized for the budget: T triangles need about T/2 vertices on a closed surface; edge
     // samples of culled faces come on top (at most maxFactor − 1 per edge, bounded here by 4).

@@ -94,6 +94,12 @@ export const TriangleInfo = {
  */
 export const FINE_LINES_S = 8;
 
+/**
+ * The adaptive pass's control words after the factors in its `factors` buffer (edges, faces,
+ * then these): the budget step's scale (f32 bits) and the edge section's size; 4 words in all.
+ */
+export const ADAPTIVE_CONTROL = { SCALE: 0, EDGE_TOTAL: 1, WORDS: 4 } as const;
+
 /** Floats per vertex of displacement's mapped buffer (5 samples × (3 map values, 2 frame coefficients)). */
 export const MAPPED_STRIDE = 25;
 
@@ -123,6 +129,8 @@ export const WGSL_CONSTANTS: readonly { name: string; type: WgslScalar; value: n
   { name: 'ERROR_SAFETY', type: 'float', value: ERROR_SAFETY, doc: 'the sampled second differences are multiplied by it' },
   { name: 'FINE_LINES_S', type: 'u32', value: FINE_LINES_S, doc: 'samples per side from which quarters go by lines' },
   { name: 'MAPPED_STRIDE', type: 'u32', value: MAPPED_STRIDE, doc: 'floats per vertex of the mapped buffer' },
+  { name: 'C_SCALE', type: 'u32', value: ADAPTIVE_CONTROL.SCALE, doc: "adaptive control words: the budget step's scale" },
+  { name: 'C_EDGE_TOTAL', type: 'u32', value: ADAPTIVE_CONTROL.EDGE_TOTAL, doc: "the edge section's size" },
   { name: 'HIDE_EDGE_1', type: 'u32', value: TriangleInfo.HIDE_EDGE_1, doc: 'triangleInfo bits 3–4 (TriangleInfo)' },
   { name: 'HIDE_EDGE_2', type: 'u32', value: TriangleInfo.HIDE_EDGE_2, doc: '' },
 ];
