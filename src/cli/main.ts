@@ -9,7 +9,9 @@ import { type Cage, type SubdivisionOptions, makeCage } from '../mesh/cage.js';
 import { BUILTIN_CAGES } from '../mesh/builtin.js';
 import { CcError } from '../mesh/errors.js';
 import { writeObj } from '../mesh/obj.js';
-import { readBinaryFile, readObjFile, readTextFile, writeTextFile } from '../node/files.js';
+import { meshOutputFormat, readBinaryFile, readCageFile, readObjFile, readTextFile, writeMeshFile, writeTextFile } from '../node/files.js';
+import { extensionOf } from '../mesh/formats.js';
+import { writeUsda } from '../mesh/usdaWrite.js';
 import { decodePng } from '../node/pngDecode.js';
 import { uploadUVs } from '../gpu/surface.js';
 import { refineUniform } from '../refine/uniform.js';
@@ -56,7 +58,7 @@ commands:
                                        limit positions and normals, one line per sample:
                                        ptexFace u v x y z nx ny nz
   tessellate IN.obj (--segments K | --adaptive [--error-px E] [--camera …] [--size WxH])
-         -o OUT.obj [--backend gpu|cpu] [--uv-interpolation MODE] [--no-uvs]
+         -o OUT.obj|OUT.gltf|OUT.glb [--backend gpu|cpu] [--uv-interpolation MODE] [--no-uvs]
                                        the limit surface, K×K per ptex face (K/2 for the
                                        ptex faces of triangles and n-gons), shared vertices;
                                        on the GPU when WebGPU is available (the default);
@@ -91,6 +93,12 @@ commands:
   demo [--out DIR] [--level N]         refine the built-in cages, tessellate their limit surfaces, report
   help                                 this text
   version                              the version
+
+Inputs (IN.obj above): OBJ with OpenSubdiv's tags, USD text (.usda, .usd) or a .usdz whose
+root layer is text (docs/formats.md); binary .usdc is refused with the usdcat command that
+converts it. USD: every Mesh prim by default, --prim /PATH for the meshes at or below one
+prim, --time T for time-sampled attributes. refine writes .obj or .usda; tessellate writes
+.obj, .gltf (+ .bin beside it) or .glb (one glTF mesh per Mesh prim).
 
 Options given on the command line override the cage's own tags.`;
 
@@ -179,14 +187,36 @@ function printWarnings(warnings: { line?: number; message: string }[], file: str
   for (const w of warnings) console.error(`ccsubdiv: warning: ${file}${w.line !== undefined ? `:${w.line}` : ''}: ${w.message}`);
 }
 
+/** Options every command that reads a cage takes: USD's --time T and --prim /path. */
+const INPUT_OPTIONS = ['time', 'prim'];
+
+/**
+ * The one input function: the cage file in any format (src/mesh/formats.ts, by extension),
+ * its warnings printed; for USD the stage's units and the meshes read, on stderr.
+ */
+function loadCage(input: string, args: Args) {
+  const t = str(args, 'time');
+  if (t !== undefined && !(t.trim() !== '' && Number.isFinite(Number(t)))) throw new UsageError(`--time must be a number (a time code), got '${t}'`);
+  const prim = str(args, 'prim');
+  const loaded = readCageFile(input, { ...(t !== undefined ? { time: Number(t) } : {}), ...(prim !== undefined ? { prim } : {}) });
+  printWarnings(loaded.warnings, input);
+  if (loaded.stage) {
+    const st = loaded.stage;
+    const fallback = (authored: boolean) => (authored ? '' : " (not authored: USD's fallback)");
+    console.error(`ccsubdiv: ${input}: USD stage, upAxis ${st.upAxis}${fallback(st.upAxisAuthored)}, metersPerUnit ${st.metersPerUnit}${fallback(st.metersPerUnitAuthored)}; ${loaded.parts.length} mesh${loaded.parts.length === 1 ? '' : 'es'}: ${loaded.parts.map((p) => p.path).join(', ')}`);
+  }
+  return loaded;
+}
+
 function cmdRefine(argv: string[]): void {
-  const args = parseArgs(argv, ['level', 'o', 'output', 'boundary', 'creasing', 'triangles', 'uv-interpolation'], ['force', 'no-uvs']);
+  const args = parseArgs(argv, ['level', 'o', 'output', 'boundary', 'creasing', 'triangles', 'uv-interpolation', ...INPUT_OPTIONS], ['force', 'no-uvs']);
   const input = oneInput(args, 'refine');
   const level = intOption(args, 'level', 0, 8);
   const out = str(args, 'o') ?? str(args, 'output');
   if (out === undefined) throw new UsageError('refine needs an output file: -o OUT.obj (or -o - for standard output)');
-  const { cage, warnings } = readObjFile(input);
-  printWarnings(warnings, input);
+  const outExt = out === '-' ? '.obj' : extensionOf(out);
+  if (outExt !== '.obj' && outExt !== '.usda') throw new CcError('option', `refine writes a cage: the output must end in .obj or .usda, got '${out}'`);
+  const { cage } = loadCage(input, args);
   const t0 = performance.now();
   const r = refineUniform(cage, level, { ...overrides(args), file: input });
   const ms = performance.now() - t0;
@@ -196,9 +226,8 @@ function cmdRefine(argv: string[]): void {
   if (!hasUVs(cage) && uvName !== undefined) throw new UsageError(`--uv-interpolation needs a cage with texture coordinates (${input} has none)`);
   const uvR = withUVs ? refineUV(buildUVCage({ ...cage, options: r.options }, { ...(uvName !== undefined ? { mode: parseFaceVarying(uvName) } : {}), file: input }), level) : undefined;
   const refined = refinedCage(r, level, uvR);
-  const text = writeObj(refined, {
-    header: `ccsubdiv ${VERSION}: ${input} refined to level ${level} (boundary ${r.options.boundary}, creasing ${r.options.creasing}, triangles ${r.options.triangles})`,
-  });
+  const note = `ccsubdiv ${VERSION}: ${input} refined to level ${level} (boundary ${r.options.boundary}, creasing ${r.options.creasing}, triangles ${r.options.triangles})`;
+  const text = outExt === '.usda' ? writeUsda(refined, { doc: note }) : writeObj(refined, { header: note });
   if (out === '-') process.stdout.write(text);
   else writeTextFile(out, text, { force: args.options.has('force'), protect: [input] });
   const nF = refined.faceOffsets.length - 1;
@@ -207,9 +236,9 @@ function cmdRefine(argv: string[]): void {
 }
 
 function cmdInfo(argv: string[]): void {
-  const args = parseArgs(argv, ['boundary', 'creasing', 'triangles'], ['json']);
+  const args = parseArgs(argv, ['boundary', 'creasing', 'triangles', ...INPUT_OPTIONS], ['json']);
   const input = oneInput(args, 'info');
-  const { cage, warnings } = readObjFile(input);
+  const { cage, warnings, parts, stage } = loadCage(input, args);
   const options = { ...cage.options, ...overrides(args) };
   const topo = buildTopology({ ...cage, options }, { file: input });
   const s = topologyStats(topo.level, cage);
@@ -218,7 +247,7 @@ function cmdInfo(argv: string[]): void {
   const planMs = performance.now() - t0;
   const allWarnings = [...warnings.map((w) => `${input}:${w.line}: ${w.message}`), ...topo.warnings.map((w) => `${input}: ${w}`)];
   if (args.options.has('json')) {
-    console.log(JSON.stringify({ file: input, options, ...s, plan: { ...plan, buildMs: planMs }, warnings: allWarnings }));
+    console.log(JSON.stringify({ file: input, options, ...s, plan: { ...plan, buildMs: planMs }, ...(stage ? { stage, meshes: parts } : {}), warnings: allWarnings }));
     return;
   }
   const hist = (h: Record<string, number>) =>
@@ -250,16 +279,17 @@ function cmdInfo(argv: string[]): void {
     `  rings              ${plan.rings} irregular rings, ${plan.localMeshes} local meshes`,
     `  points             ${plan.points} (${plan.stencilEntries} stencil entries)`,
   ];
+  if (stage) lines.splice(1, 0, `meshes               ${parts.map((p) => `${p.path} (${p.numVertices} vertices, ${p.numFaces} faces)`).join(', ')}`);
   console.log(lines.join('\n'));
-  for (const w of allWarnings) console.error(`ccsubdiv: warning: ${w}`);
+  // (The reader's warnings were printed by loadCage.)
+  for (const w of topo.warnings) console.error(`ccsubdiv: warning: ${input}: ${w}`);
 }
 
 function loadPlan(input: string, args: Args) {
-  const { cage, warnings } = readObjFile(input);
-  printWarnings(warnings, input);
+  const { cage, parts } = loadCage(input, args);
   const options = { ...cage.options, ...overrides(args) };
   const plan = buildPlan(cage, { ...options, file: input });
-  return { cage: { ...cage, options }, plan, evaluator: new LimitEvaluator(plan, cage.positions) };
+  return { cage: { ...cage, options }, parts, plan, evaluator: new LimitEvaluator(plan, cage.positions) };
 }
 
 function num(x: number): string {
@@ -267,7 +297,7 @@ function num(x: number): string {
 }
 
 function cmdLimit(argv: string[]): void {
-  const args = parseArgs(argv, ['grid', 'samples', 'o', 'output', 'boundary', 'creasing', 'triangles'], ['force']);
+  const args = parseArgs(argv, ['grid', 'samples', 'o', 'output', 'boundary', 'creasing', 'triangles', ...INPUT_OPTIONS], ['force']);
   const input = oneInput(args, 'limit');
   const out = str(args, 'o') ?? str(args, 'output');
   if (out === undefined) throw new UsageError('limit needs an output file: -o OUT.txt (or -o - for standard output)');
@@ -410,16 +440,17 @@ function uvChannel(uvMesh: Tessellation): { uvs: Float64Array; uvTriangles: Uint
 }
 
 async function cmdTessellate(argv: string[]): Promise<void> {
-  const args = parseArgs(argv, ['segments', 'o', 'output', 'boundary', 'creasing', 'triangles', 'backend', 'error-px', 'camera', 'size', 'uv-interpolation', 'displacement', 'displacement-scale', 'displacement-mid'], ['force', 'adaptive', 'no-uvs', 'vector']);
+  const args = parseArgs(argv, ['segments', 'o', 'output', 'boundary', 'creasing', 'triangles', 'backend', 'error-px', 'camera', 'size', 'uv-interpolation', 'displacement', 'displacement-scale', 'displacement-mid', ...INPUT_OPTIONS], ['force', 'adaptive', 'no-uvs', 'vector']);
   const input = oneInput(args, 'tessellate');
   const out = str(args, 'o') ?? str(args, 'output');
-  if (out === undefined) throw new UsageError('tessellate needs an output file: -o OUT.obj (or -o - for standard output)');
+  if (out === undefined) throw new UsageError('tessellate needs an output file: -o OUT.obj|OUT.gltf|OUT.glb (or -o - for OBJ on standard output)');
+  meshOutputFormat(out); // an unknown extension fails before the work
   const adaptive = args.options.has('adaptive');
   if (!adaptive) for (const k of ['error-px', 'camera', 'size']) if (args.options.has(k)) throw new UsageError(`--${k} needs --adaptive`);
   if (adaptive && args.options.has('segments')) throw new UsageError('--segments and --adaptive exclude each other');
   const K = adaptive ? 2 : intOption(args, 'segments', 1, 1024);
   const backend = choice(args, 'backend', { gpu: 'gpu', cpu: 'cpu' } as const);
-  const { cage, plan, evaluator } = loadPlan(input, args);
+  const { cage, parts, plan, evaluator } = loadPlan(input, args);
   if (K % 2 && plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon)) {
     throw new CcError('option', `segments must be even for a cage with triangles or n-gons (each of their ptex faces gets K/2), got ${K}`);
   }
@@ -514,27 +545,29 @@ async function cmdTessellate(argv: string[]): Promise<void> {
     throw new Error(`UV tessellation has ${uvOut.uvTriangles.length / 3} triangles, the surface ${mesh.triangles.length / 3}`);
   }
   const ms = performance.now() - t0;
-  const faces: number[][] = [];
-  for (let i = 0; i < mesh.triangles.length; i += 3) faces.push([mesh.triangles[i]!, mesh.triangles[i + 1]!, mesh.triangles[i + 2]!]);
   if (args.options.has('no-uvs')) uvOut = null;
   what += displacementNote;
-  const outCage = makeCage(mesh.positions, faces, uvOut ? { uvs: uvOut.uvs, faceUVs: uvOut.uvTriangles } : {});
-  const text = writeObj(outCage, {
-    normals: mesh.normals,
+  // The one output function: OBJ, glTF or GLB by the extension (node/files.ts).
+  const written = await writeMeshFile(out, {
+    cage,
+    parts,
+    mesh,
+    uv: uvOut,
     header: `ccsubdiv ${VERSION}: limit surface of ${input}, ${what}`,
     // float32 from the GPU: the 9 digits that read back to the same float32.
     ...(nd ? { precision: 9 } : {}),
-  });
-  if (out === '-') process.stdout.write(text);
-  else {
-    writeTextFile(out, text, { force: args.options.has('force'), protect: [input] });
+    generator: `ccsubdiv ${VERSION}`,
+  }, { force: args.options.has('force'), protect: [input] });
+  if (out !== '-') {
+    if (written.repairedNormals) console.error(`ccsubdiv: warning: ${written.repairedNormals} vertices at degenerate limit points had no normal: their triangles' average normal was written`);
     const uvNote = uvOut ? `, ${uvOut.uvs.length / 2} UVs (${uvp!.uv.mode})` : '';
-    console.log(`${out}: ${mesh.positions.length / 3} vertices, ${faces.length} triangles${uvNote} (${ms.toFixed(1)} ms)`);
+    const meshNote = meshOutputFormat(out) === 'obj' ? '' : `, ${parts.length} mesh${parts.length === 1 ? '' : 'es'}, ${written.vertices} glTF vertices`;
+    console.log(`${written.files.join(' + ')}: ${mesh.positions.length / 3} vertices, ${mesh.triangles.length / 3} triangles${uvNote}${meshNote} (${ms.toFixed(1)} ms)`);
   }
 }
 
 async function cmdRender(argv: string[]): Promise<void> {
-  const args = parseArgs(argv, ['segments', 'o', 'output', 'size', 'color', 'camera', 'boundary', 'creasing', 'triangles', 'error-px', 'texture', 'uv-interpolation', 'displacement', 'displacement-scale', 'displacement-mid'], ['force', 'wireframe', 'adaptive', 'vector']);
+  const args = parseArgs(argv, ['segments', 'o', 'output', 'size', 'color', 'camera', 'boundary', 'creasing', 'triangles', 'error-px', 'texture', 'uv-interpolation', 'displacement', 'displacement-scale', 'displacement-mid', ...INPUT_OPTIONS], ['force', 'wireframe', 'adaptive', 'vector']);
   const input = oneInput(args, 'render');
   const out = str(args, 'o') ?? str(args, 'output');
   if (out === undefined) throw new UsageError('render needs an output file: -o OUT.png');

@@ -5,7 +5,10 @@
 import { existsSync, readFileSync, realpathSync, renameSync, statSync, writeFileSync } from 'node:fs';
 import { basename, dirname, join, resolve } from 'node:path';
 import { CcError } from '../mesh/errors.js';
-import { type ObjParseResult, parseObj } from '../mesh/obj.js';
+import { type ObjParseResult, parseObj, writeObj } from '../mesh/obj.js';
+import { type LoadedCage, type ReadCageOptions, extensionOf, readCage } from '../mesh/formats.js';
+import { type PartRange, type TessellationLike, type UVTessellationLike, splitTessellation, writeGlb, writeGltf } from '../mesh/gltf.js';
+import { type Cage, makeCage } from '../mesh/cage.js';
 
 export function readTextFile(path: string): string {
   return readFile(path, 'utf8');
@@ -33,6 +36,74 @@ function readFile(path: string, encoding: 'utf8' | null): string | Uint8Array {
 /** Reads and parses an OBJ file; errors name the file and line. */
 export function readObjFile(path: string): ObjParseResult {
   return parseObj(readTextFile(path), { file: path });
+}
+
+/**
+ * Reads a cage in any format `readCage` knows (OBJ, USD text, usdz with a text root layer),
+ * chosen by the extension; errors name the file and line (and prim, for USD).
+ */
+export function readCageFile(path: string, options: ReadCageOptions = {}): LoadedCage {
+  return readCage(path, readBinaryFile(path), options);
+}
+
+/** Output formats of `writeMeshFile`, by extension. */
+export const MESH_OUTPUT_EXTENSIONS = ['.obj', '.gltf', '.glb'] as const;
+
+/** The output format for `path` ('-' is OBJ on standard output); a CcError for any other extension. */
+export function meshOutputFormat(path: string): 'obj' | 'gltf' | 'glb' {
+  if (path === '-') return 'obj';
+  const ext = extensionOf(path);
+  if (ext === '.obj' || ext === '.gltf' || ext === '.glb') return ext.slice(1) as 'obj' | 'gltf' | 'glb';
+  throw new CcError('option', `unknown output format '${ext || '(no extension)'}': write ${MESH_OUTPUT_EXTENSIONS.join(', ')} (or - for OBJ on standard output)`, { file: path });
+}
+
+export interface MeshOutput {
+  /** The cage the tessellation came from and its parts (one glTF mesh each). */
+  cage: Cage;
+  parts: PartRange[];
+  mesh: TessellationLike;
+  uv?: UVTessellationLike | null;
+  /** OBJ: the header comment, and significant digits (9 for float32 GPU output). */
+  header?: string;
+  precision?: number;
+  generator?: string;
+}
+
+/**
+ * Writes a tessellation as OBJ (`v`, `vt`, `vn`, `f v/vt/vn`), glTF (`.gltf` + `.bin` beside
+ * it) or GLB, by the extension of `path` ('-': OBJ to standard output). Returns what was
+ * written, for the CLI's report.
+ */
+export async function writeMeshFile(path: string, out: MeshOutput, opts: WriteOptions = {}): Promise<{ files: string[]; vertices: number; repairedNormals: number }> {
+  const format = meshOutputFormat(path);
+  const { mesh } = out;
+  if (format === 'obj') {
+    const faces: number[][] = [];
+    for (let i = 0; i < mesh.triangles.length; i += 3) faces.push([mesh.triangles[i]!, mesh.triangles[i + 1]!, mesh.triangles[i + 2]!]);
+    const uv = out.uv ?? null;
+    const outCage = makeCage(mesh.positions, faces, uv ? { uvs: Float64Array.from(uv.uvs), faceUVs: uv.uvTriangles } : {});
+    const text = writeObj(outCage, {
+      normals: Float64Array.from(mesh.normals),
+      ...(out.header !== undefined ? { header: out.header } : {}),
+      ...(out.precision !== undefined ? { precision: out.precision } : {}),
+    });
+    if (path === '-') process.stdout.write(text);
+    else writeTextFile(path, text, opts);
+    return { files: path === '-' ? [] : [path], vertices: mesh.positions.length / 3, repairedNormals: 0 };
+  }
+  const split = splitTessellation(out.cage, out.parts, mesh, out.uv ?? undefined);
+  const vertices = split.meshes.reduce((s, m) => s + m.positions.length / 3, 0);
+  const generator = out.generator ?? 'ccsubdiv';
+  if (format === 'glb') {
+    writeTextFile(path, await writeGlb(split.meshes, { generator }), opts);
+    return { files: [path], vertices, repairedNormals: split.repairedNormals };
+  }
+  const binPath = path.replace(/\.gltf$/i, '.bin');
+  const { json, bin } = await writeGltf(split.meshes, basename(binPath), { generator });
+  const protect = opts.protect ?? [];
+  writeTextFile(binPath, bin, { ...opts, protect });
+  writeTextFile(path, json, opts);
+  return { files: [path, binPath], vertices, repairedNormals: split.repairedNormals };
 }
 
 export interface WriteOptions {
