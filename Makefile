@@ -4,7 +4,7 @@ SHELL := /bin/bash
 NODE_DEPS := node_modules/.package-lock.json
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build test demo viewer bench bench-full deps apt-deps harness clean docs fuzz device-pack
+.PHONY: all build test demo viewer bench bench-full deps apt-deps usd-deps harness clean docs fuzz device-pack
 
 all: build
 
@@ -27,6 +27,17 @@ apt-deps:
 	  $(SUDO) apt-get update -qq && $(SUDO) DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
 	fi
 
+# Pixar's usd-core (Python module pxr), installed when missing: the USD conformance test
+# (test/conformance/usd-core.test.ts) has it write stages that our reader must read. Installed
+# into the python3 the tests run; Debian's externally managed Python needs
+# --break-system-packages, which older pips do not know (then the plain install).
+usd-deps:
+	@python3 -c 'import pxr' 2>/dev/null || { \
+	  echo "installing Python package: usd-core"; \
+	  python3 -m pip --version >/dev/null 2>&1 || { $(SUDO) apt-get update -qq && $(SUDO) DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-pip; }; \
+	  python3 -m pip install -q --break-system-packages usd-core 2>/dev/null || python3 -m pip install -q usd-core; \
+	  python3 -c 'import pxr'; }
+
 deps: $(NODE_DEPS)
 
 build: $(NODE_DEPS)
@@ -35,7 +46,7 @@ build: $(NODE_DEPS)
 harness: apt-deps
 	sh test/conformance/build.sh
 
-test: build harness
+test: build harness usd-deps
 	npm run --silent typecheck
 	npx vitest run
 

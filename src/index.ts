@@ -31,6 +31,11 @@ export {
   type AdaptiveFactors,
   type AdaptiveCounts,
 } from './tess/adaptive.js';
+export { parseUsda, isUsdCrate, type UsdaParseOptions, type UsdaParseResult, type UsdaWarning, type UsdStageInfo, type CagePart } from './mesh/usda.js';
+export { writeUsda, type UsdaWriteOptions } from './mesh/usdaWrite.js';
+export { usdzRootLayer, writeUsdz, type UsdzEntry } from './mesh/usdz.js';
+export { readCage, isCageFile, extensionOf, CAGE_EXTENSIONS, type LoadedCage, type ReadCageOptions } from './mesh/formats.js';
+export { splitTessellation, gltfDocument, writeGlb, writeGltf, type GltfMeshData, type GltfSplit, type PartRange } from './mesh/gltf.js';
 export { parseObj, writeObj, type ObjParseResult, type ObjWarning, type ObjParseOptions, type ObjWriteOptions } from './mesh/obj.js';
 export { BUILTIN_CAGES, cubeCage, creasedCubeCage, torusCage, pyramidCage, gridCage } from './mesh/builtin.js';
 export { type Camera, type Vec3, DEFAULT_FOV_DEG, parseCamera, frameCamera, viewProjection, cameraBasis, transformPoint, bounds } from './gpu/camera.js';

@@ -35,6 +35,10 @@ import {
   numFaces,
   numVertices,
   parseObj,
+  readCage,
+  splitTessellation,
+  writeGlb,
+  type CagePart,
   viewProjection,
 } from 'ccsubdiv';
 import { CreaseLines } from './creases.js';
@@ -122,6 +126,8 @@ const state = {
   /** The displacement map's size, if one was opened; whether the last frame drew the displaced surface. */
   displacement: null as { width: number; height: number; channels: number; depth: number } | null,
   drawnDisplaced: false,
+  /** The last GLB saved (Save .glb). */
+  saved: null as { name: string; bytes: number; meshes: number; triangles: number } | null,
   error: '',
   /** Nothing left to draw or read back, no load running. */
   get idle(): boolean {
@@ -424,16 +430,62 @@ function pick(key: string): void {
 let openedGroup: HTMLOptGroupElement | null = null;
 let openedCount = 0;
 
-/** A local OBJ (file dialog or drop): on success it joins the picker under "Opened". */
+/** Mesh prims of cages read from USD (for the GLB's one mesh per prim). */
+const cageParts = new WeakMap<Cage, CagePart[]>();
+
+/** A local OBJ or USD file (file dialog or drop; readCage picks the format): on success it joins the picker under "Opened". */
 async function openFile(file: File): Promise<void> {
   const key = `local:${++openedCount}`;
   const read: { cage?: Cage } = {};
-  const ok = await load(file.name, key, async () => (read.cage = parseObj(await file.text(), { file: file.name }).cage));
+  const ok = await load(file.name, key, async () => {
+    const r = readCage(file.name, new Uint8Array(await file.arrayBuffer()));
+    cageParts.set(r.cage, r.parts);
+    return (read.cage = r.cage);
+  });
   if (!ok || !read.cage) return;
   opened.set(key, read.cage);
   openedGroup ??= optGroup('Opened');
   addOption(openedGroup, key, file.name);
   picker.value = key;
+}
+
+/**
+ * Saves the tessellation on screen as GLB (one mesh per USD Mesh prim): the GPU's current
+ * output read back; with K fixed and UVs, the UV cage's passes at the same K give TEXCOORD_0.
+ */
+async function saveGlb(): Promise<void> {
+  if (!model || !subdivision || !gpu) return;
+  try {
+    const s = readSettings();
+    const m = model;
+    let uv: { uvs: Float64Array; uvTriangles: Uint32Array } | undefined;
+    if (s.mode === 'fixed') {
+      const enc = gpu.device.createCommandEncoder({ label: 'viewer save' });
+      const r = subdivision.encode(enc, { segments: s.segments });
+      const ru = uvSubdivision?.encode(enc, { segments: r.segments });
+      gpu.device.queue.submit([enc.finish()]);
+      if (uvSubdivision && ru && ru.segments === r.segments) {
+        const t = await uvSubdivision.readTessellation();
+        const uvs = new Float64Array((t.positions.length / 3) * 2);
+        for (let i = 0; i < uvs.length / 2; i++) {
+          uvs[2 * i] = t.positions[3 * i]!;
+          uvs[2 * i + 1] = t.positions[3 * i + 1]!;
+        }
+        uv = { uvs, uvTriangles: t.triangles };
+      }
+    }
+    const mesh = await subdivision.readTessellation();
+    const parts = cageParts.get(m.cage) ?? [{ path: m.name, firstVertex: 0, numVertices: numVertices(m.cage) }];
+    const glb = await writeGlb(splitTessellation(m.cage, parts, mesh, uv).meshes, { generator: 'ccsubdiv viewer' });
+    const a = document.createElement('a');
+    a.href = URL.createObjectURL(new Blob([glb as Uint8Array<ArrayBuffer>], { type: 'model/gltf-binary' }));
+    a.download = `${m.name.replace(/\.[^.]*$/, '')}.glb`;
+    a.click();
+    setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
+    state.saved = { name: a.download, bytes: glb.length, meshes: parts.length, triangles: mesh.triangles.length / 3 };
+  } catch (e) {
+    showError(`Could not save the GLB: ${describe(e)}`);
+  }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -674,6 +726,7 @@ function wireUi(): void {
     fileInput.value = '';
   });
   $('reset').addEventListener('click', () => model && orbit.frame(model.box, canvasSize().width, canvasSize().height));
+  $('save-glb').addEventListener('click', () => void saveGlb());
   // Drop an OBJ anywhere on the window.
   const hasFiles = (e: DragEvent) => e.dataTransfer?.types.includes('Files') ?? false;
   window.addEventListener('dragover', (e) => {
