@@ -2,14 +2,17 @@
  * The viewer (viewer/) end to end in Debian's Chromium, driven by playwright-core, WebGPU on
  * SwiftShader: built with Vite's JS API and served as the static folder it is; the page's
  * pixels against the library's own render in Node of the same cage and camera (coverage IoU);
- * the triangle counts as K and the mode change; a bad OBJ's error with its line; the panel by
+ * the triangle counts as K and the mode change; a bad OBJ's error with its line; a dropped
+ * .usda and the Save .glb download; the panel by
  * keyboard; the no-WebGPU page; device loss and Reload; and the dev server's shared meshes.
  *
  * Never downloads a browser: /usr/bin/chromium (Debian's `chromium`, flags in
  * scripts/chromium.mjs) or a clear failure; skipped only when CCSUBDIV_NO_GPU=1 says so, like
  * the other GPU tests.
  */
-import { existsSync, mkdtempSync, rmSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { WebIO } from '@gltf-transform/core';
+import { writeUsda } from '../../src/mesh/usdaWrite.js';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { BrowserContext, Page } from 'playwright-core';
@@ -270,6 +273,30 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
     await page.locator('#model').selectOption('builtin:creased-cube');
     await settled(page, `s.model === 'creased-cube'`);
   }, 60_000);
+
+  it('opens a dropped .usda (two Mesh prims) like an OBJ, and Save .glb downloads the tessellation on screen, one mesh per prim', async () => {
+    const before = await snapshot(page);
+    const body = (t: string, name: string) => t.slice(t.indexOf(`def Mesh "${name}"`));
+    const cube = BUILTIN_CAGES['cube']!();
+    const stage = `#usda 1.0\ndef Xform "World"\n{\n${body(writeUsda(cube, { name: 'A' }), 'A')}\n${body(writeUsda(cube, { name: 'B' }), 'B').replace('{\n', '{\n    double3 xformOp:translate = (3, 0, 0)\n    uniform token[] xformOpOrder = ["xformOp:translate"]\n')}\n}\n`;
+    await page.evaluate((text) => {
+      const dt = new DataTransfer();
+      dt.items.add(new File([text], 'two.usda', { type: '' }));
+      document.body.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }, stage);
+    const opened = await settled(page, `s.model === 'two.usda' && s.loads === ${before.loads + 1}`);
+    expect(opened.error).toBe('');
+    expect(opened.stats!.triangles).toBe(2 * 2 * 6 * 64);
+    const [download] = await Promise.all([page.waitForEvent('download', { timeout: 60_000 }), page.locator('#save-glb').click()]);
+    expect(download.suggestedFilename()).toBe('two.glb');
+    const glb = new Uint8Array(readFileSync(await download.path()));
+    const doc = await new WebIO().readBinary(glb);
+    expect(doc.getRoot().listNodes().map((n) => n.getName())).toEqual(['/World/A', '/World/B']);
+    const tris = doc.getRoot().listMeshes().map((m) => m.listPrimitives()[0]!.getIndices()!.getCount() / 3);
+    expect(tris).toEqual([opened.stats!.triangles / 2, opened.stats!.triangles / 2]);
+    await page.locator('#model').selectOption('builtin:creased-cube');
+    await settled(page, `s.model === 'creased-cube'`);
+  }, 120_000);
 
   it('the panel works by keyboard: Tab reaches the mode control (focus visible), an arrow key switches to adaptive, the count changes', async () => {
     const fixed = await settled(page, `s.stats && s.stats.mode === 'fixed'`);
