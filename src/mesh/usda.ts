@@ -193,7 +193,7 @@ function isDigit(c: number): boolean {
   return c >= 48 && c <= 57;
 }
 
-/** Attribute type names of the USD value types we accept (others are read and kept as-is). */
+/** Metadata that would bring in other layers or prims: not followed (an error on a read prim). */
 const COMPOSITION_KEYS = new Set(['references', 'payload', 'inherits', 'specializes', 'subLayers']);
 const LIST_OPS = new Set(['prepend', 'append', 'add', 'delete', 'reorder']);
 const NUMBER_WORDS: Record<string, number> = { inf: Infinity, '-inf': -Infinity, nan: NaN };
@@ -570,17 +570,12 @@ class Parser {
       listOp = true;
       word = this.needIdent('a property after the list operation');
     }
-    let custom = false;
-    if (word === 'custom') {
-      custom = true;
-      word = this.needIdent('a property type after custom');
-    }
+    if (word === 'custom') word = this.needIdent('a property type after custom');
     let uniform = false;
     if (word === 'uniform' || word === 'varying' || word === 'config') {
       uniform = word === 'uniform';
       word = this.needIdent('a property type');
     }
-    void custom;
     if (word === 'rel') {
       const name = this.needIdent('the relationship name');
       let value: Value | undefined;
@@ -1248,21 +1243,19 @@ class StageReader {
         const idx = this.numbers(prim, `${stName}:indices`, { types: 'int' });
         const elements = interp === 'faceVarying' ? nc : interp === 'uniform' ? nf : interp === 'constant' ? 1 : nv;
         const what = interp === 'faceVarying' ? 'face-vertex' : interp === 'uniform' ? 'face' : interp === 'constant' ? 'constant value' : 'point';
-        let elementValue: ArrayLike<number>;
         if (idx) {
           if (idx.values.length !== elements) this.fail(`'${stName}:indices' has ${idx.values.length} entries, expected one per ${what} (${elements}) for interpolation "${interp}"`, idx.line, path);
           idx.values.forEach((v, i) => {
             if (v < 0 || v >= nValues) this.fail(`'${stName}:indices' element ${i} is ${v}, out of range (${nValues} values)`, idx.line, path);
           });
-          elementValue = idx.values;
         } else {
           if (nValues !== elements) {
             const hint = !sp.metadata.has('interpolation') ? ' (no interpolation metadata: USD reads it as "constant")' : '';
             this.fail(`'${stName}' has ${nValues} values, expected one per ${what} (${elements}) for interpolation "${interp}"${hint}`, st.line, path);
           }
-          elementValue = { length: elements } as ArrayLike<number>;
         }
-        const valueOf = (e: number) => (idx ? elementValue[e]! : e);
+        // Element e (a face-vertex, face, point or the one constant) → its value.
+        const valueOf = (e: number) => (idx ? idx.values[e]! : e);
         faceUVs = new Uint32Array(nc);
         for (let f = 0; f < nf; f++) {
           for (let k = faceOffsets[f]!; k < faceOffsets[f + 1]!; k++) {
@@ -1294,7 +1287,6 @@ class StageReader {
       holes,
       options,
       faceVarying,
-      faceVaryingAuthored: fvl !== undefined || (uvs !== undefined && faceVarying !== 'corners-plus1'),
       ...(uvs && faceUVs ? { uvs, faceUVs } : {}),
     };
   }
@@ -1397,7 +1389,6 @@ interface MeshData {
   holes: number[];
   options: SubdivisionOptions;
   faceVarying: FaceVaryingInterpolation;
-  faceVaryingAuthored: boolean;
   uvs?: Float64Array;
   faceUVs?: Uint32Array;
 }
