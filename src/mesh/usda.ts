@@ -123,9 +123,24 @@ export function crateError(file: string | undefined, what = 'binary USD (usdc cr
 // Values
 
 /** A parsed value: numbers, strings/tokens, arrays and tuples (JS arrays), dictionaries, None. */
-type Value = number | string | boolean | null | Value[] | Tuple | Dict | Ref;
+type Value = number | string | boolean | null | Value[] | Tuple | Dict | Ref | NumArray;
 
 /** A parenthesised tuple `(a, b, c)`: an array tagged so arrays and tuples stay apart. */
+/**
+ * A list of numbers or of equal-size tuples of numbers (`[1, 2]`, `[(0, 1, 2), ...]`), the bulk
+ * of a mesh: parsed straight into a typed array instead of one object per element.
+ */
+class NumArray {
+  constructor(
+    readonly values: Float64Array,
+    /** 0 for a list of numbers, else the tuple size. */
+    readonly arity: number,
+  ) {}
+  get count(): number {
+    return this.arity === 0 ? this.values.length : this.values.length / this.arity;
+  }
+}
+
 class Tuple {
   constructor(readonly items: Value[]) {}
 }
@@ -347,10 +362,77 @@ class Parser {
 
   // ---- values
 
+  /**
+   * `[...]` of numbers or of equal-size number tuples into a NumArray; null (position
+   * restored) when the list holds anything else, for the general parser.
+   */
+  private numArray(): NumArray | null {
+    const s = this.s;
+    const p0 = this.p, line0 = this.line;
+    this.p++; // [
+    let buf = new Float64Array(64);
+    let n = 0;
+    let arity = -1;
+    const push = (x: number) => {
+      if (n === buf.length) {
+        const b = new Float64Array(buf.length * 2);
+        b.set(buf);
+        buf = b;
+      }
+      buf[n++] = x;
+    };
+    // A number starts here: a digit, sign or point, or the words inf / nan.
+    const isNum = (c: number) => isDigit(c) || c === 45 || c === 43 || c === 46 || ((c === 105 || c === 110) && (s.startsWith('inf', this.p) || s.startsWith('nan', this.p)));
+    const giveUp = (): null => {
+      this.p = p0;
+      this.line = line0;
+      return null;
+    };
+    for (;;) {
+      let c = this.peek();
+      if (c === 93 /* ] */) {
+        this.p++;
+        break;
+      }
+      if (c === 40 /* ( */) {
+        this.p++;
+        let k = 0;
+        for (;;) {
+          c = this.peek();
+          if (!isNum(c)) return giveUp();
+          push(this.number());
+          k++;
+          c = this.peek();
+          if (c === 44) this.p++;
+          else if (c === 41) {
+            this.p++;
+            break;
+          } else return giveUp();
+          if (this.peek() === 41) {
+            this.p++;
+            break;
+          }
+        }
+        if (arity === -1) arity = k;
+        else if (arity !== k) return giveUp(); // mixed sizes: the general parser reports them
+      } else if (isNum(c)) {
+        if (arity > 0) return giveUp();
+        arity = 0;
+        push(this.number());
+      } else return giveUp();
+      c = this.peek();
+      if (c === 44) this.p++;
+      else if (c !== 93) return giveUp();
+    }
+    return new NumArray(buf.slice(0, n), Math.max(arity, 0));
+  }
+
   value(): Value {
     const c = this.peek();
     const s = this.s;
     if (c === 91 /* [ */) {
+      const fast = this.numArray();
+      if (fast) return fast;
       this.p++;
       const items: Value[] = [];
       while (!this.eat(']')) {
@@ -966,10 +1048,22 @@ class StageReader {
       if (!(x instanceof Tuple) || x.items.length !== k) bad(`${at} is ${show(x)}, expected a tuple of ${k} numbers`);
       for (const y of x.items) values.push(scalar(y, at));
     };
-    if (array) {
-      if (!Array.isArray(r.value)) bad(`expected a list [...], got ${show(r.value)}`);
-      r.value.forEach((x, i) => element(x, `element ${i}`));
-    } else element(r.value, 'the value');
+    const v = r.value;
+    if (array && v instanceof NumArray && p.type !== 'matrix4d') {
+      const width = v.arity === 0 ? 1 : v.arity;
+      if (v.count > 0 && width !== k) {
+        bad(`element 0 is ${v.arity === 0 ? String(v.values[0]) : `a tuple of ${v.arity}`}, expected ${k === 1 ? 'a number' : `a tuple of ${k} numbers`}`);
+      }
+      const f = FLOAT_TYPES.has(p.type);
+      for (let i = 0; i < v.values.length; i++) {
+        const x = v.values[i]!;
+        if (isInt && !Number.isInteger(x)) bad(`element ${Math.floor(i / width)} is ${x}, expected an integer`);
+        values.push(f ? Math.fround(x) : x);
+      }
+    } else if (array) {
+      if (!Array.isArray(v)) bad(`expected a list [...], got ${show(v)}`);
+      v.forEach((x, i) => element(x, `element ${i}`));
+    } else element(v, 'the value');
     return { values, line: r.line, prop: p };
   }
 
@@ -1000,6 +1094,7 @@ class StageReader {
     if (orderProp.type !== 'token' || !orderProp.isArray) this.fail(`'xformOpOrder' has type ${orderProp.type}${orderProp.isArray ? '[]' : ''}, expected token[]`, orderProp.line, prim.path);
     const r = this.resolve(prim, orderProp);
     if (!r) return parent;
+    if (r.value instanceof NumArray && r.value.count === 0) return parent; // []
     if (!Array.isArray(r.value)) this.fail(`'xformOpOrder' must be a list of tokens, got ${show(r.value)}`, r.line, prim.path);
     let local = identity();
     let reset = false;
@@ -1413,6 +1508,10 @@ function flattenNumbers(v: Value): number[] | null {
       out.push(x);
       return true;
     }
+    if (x instanceof NumArray) {
+      for (const y of x.values) out.push(y);
+      return true;
+    }
     if (Array.isArray(x)) return x.every(walk);
     if (x instanceof Tuple) return x.items.every(walk);
     return false;
@@ -1425,6 +1524,11 @@ function rebuild(template: Value, numbers: number[]): Value {
   let i = 0;
   const walk = (x: Value): Value => {
     if (typeof x === 'number') return numbers[i++]!;
+    if (x instanceof NumArray) {
+      const out = new NumArray(Float64Array.from(numbers.slice(i, i + x.values.length)), x.arity);
+      i += x.values.length;
+      return out;
+    }
     if (Array.isArray(x)) return x.map(walk);
     if (x instanceof Tuple) return new Tuple(x.items.map(walk));
     return x;
@@ -1458,6 +1562,7 @@ function show(v: Value | undefined): string {
   if (typeof v === 'string') return JSON.stringify(v);
   if (typeof v === 'number' || typeof v === 'boolean') return String(v);
   if (Array.isArray(v)) return `a list of ${v.length}`;
+  if (v instanceof NumArray) return `a list of ${v.count}`;
   if (v instanceof Tuple) return `a tuple of ${v.items.length}`;
   if (v instanceof Dict) return 'a dictionary';
   return v.kind === 'word' ? v.text : v.kind === 'path' ? `<${v.text}>` : `@${v.text}@`;
