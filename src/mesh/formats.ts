@@ -20,6 +20,8 @@ export interface ReadCageOptions {
   time?: number;
   /** USD: only the meshes at or below this prim path. */
   prim?: string;
+  /** Read as this format whatever the name says (standard input has no extension). */
+  format?: 'obj' | 'usda';
 }
 
 export interface LoadedCage {
@@ -49,7 +51,7 @@ export function isCageFile(name: string): boolean {
  * errors name it). `time` and `prim` are for USD, and an error with OBJ.
  */
 export function readCage(name: string, bytes: Uint8Array, options: ReadCageOptions = {}): LoadedCage {
-  const ext = extensionOf(name);
+  const ext = options.format !== undefined ? `.${options.format}` : extensionOf(name);
   const where = { file: name };
   if (ext === '.obj') {
     if (options.time !== undefined || options.prim !== undefined) {
@@ -81,7 +83,7 @@ export function readCage(name: string, bytes: Uint8Array, options: ReadCageOptio
   } else {
     throw new CcError('option', `unknown cage format '${ext || '(no extension)'}': ccsubdiv reads ${CAGE_EXTENSIONS.join(', ')}`, where);
   }
-  const r = parseUsda(text, { file: label, ...options });
+  const r = parseUsda(text, { file: label, ...(options.time !== undefined ? { time: options.time } : {}), ...(options.prim !== undefined ? { prim: options.prim } : {}) });
   return { cage: r.cage, warnings: r.warnings, parts: r.parts, stage: r.stage, format: 'usda' };
 }
 

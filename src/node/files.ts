@@ -10,6 +10,12 @@ import { type LoadedCage, type ReadCageOptions, extensionOf, readCage } from '..
 import { type PartRange, type TessellationLike, type UVTessellationLike, splitTessellation, writeGlb, writeGltf } from '../mesh/gltf.js';
 import { type Cage, makeCage } from '../mesh/cage.js';
 
+/** The name messages give an input path: `-` is standard input. */
+export function inputName(path: string): string {
+  return path === '-' ? '<stdin>' : path;
+}
+
+/** The file's text; `-` reads standard input. */
 export function readTextFile(path: string): string {
   return readFile(path, 'utf8');
 }
@@ -23,19 +29,20 @@ function readFile(path: string, encoding: 'utf8'): string;
 function readFile(path: string, encoding: null): Uint8Array;
 function readFile(path: string, encoding: 'utf8' | null): string | Uint8Array {
   try {
+    if (path === '-') return encoding ? readFileSync(0, encoding) : new Uint8Array(readFileSync(0));
     if (statSync(path).isDirectory()) throw new CcError('io', 'is a directory, not a file', { file: path });
     return encoding ? readFileSync(path, encoding) : new Uint8Array(readFileSync(path));
   } catch (e) {
     if (e instanceof CcError) throw e;
     const code = (e as NodeJS.ErrnoException).code;
     const why = code === 'ENOENT' ? 'no such file' : code === 'EACCES' ? 'permission denied' : (e as Error).message;
-    throw new CcError('io', why, { file: path });
+    throw new CcError('io', why, { file: inputName(path) });
   }
 }
 
-/** Reads and parses an OBJ file; errors name the file and line. */
+/** Reads and parses an OBJ file (`-`: standard input); errors name the file and line. */
 export function readObjFile(path: string): ObjParseResult {
-  return parseObj(readTextFile(path), { file: path });
+  return parseObj(readTextFile(path), { file: inputName(path) });
 }
 
 /**
@@ -43,7 +50,11 @@ export function readObjFile(path: string): ObjParseResult {
  * chosen by the extension; errors name the file and line (and prim, for USD).
  */
 export function readCageFile(path: string, options: ReadCageOptions = {}): LoadedCage {
-  return readCage(path, readBinaryFile(path), options);
+  const bytes = readBinaryFile(path);
+  if (path !== '-') return readCage(path, bytes, options);
+  // Standard input has no extension: USD text by its header, else OBJ.
+  const usda = new TextDecoder().decode(bytes.subarray(0, 16)).replace(/^\uFEFF/, '').startsWith('#usda');
+  return readCage(inputName(path), bytes, { ...options, format: options.format ?? (usda ? 'usda' : 'obj') });
 }
 
 /** Output formats of `writeMeshFile`, by extension. */
