@@ -71,7 +71,7 @@ describe('USD in', () => {
     expect(strip(readFileSync(join(tmp, 'b.obj'), 'utf8'))).toBe(strip(readFileSync(join(tmp, 'a.obj'), 'utf8')));
     expect(cli('refine', usda, '--level', '1', '-o', 'c.usda').status).toBe(0);
     expect(parseUsda(readFileSync(join(tmp, 'c.usda'), 'utf8')).cage.faceOffsets.length - 1).toBe(24);
-    expect(oneLineFailure(cli('refine', usda, '--level', '1', '-o', 'c.glb'))).toMatch(/refine writes a cage: the output must end in \.obj or \.usda/);
+    expect(oneLineFailure(cli('refine', usda, '--level', '1', '-o', 'c.glb'))).toMatch(/c\.glb: unknown output format '\.glb' for a cage: write \.obj or \.usda/);
   });
   it('errors: malformed stage (file:line: prim), binary USD (usdcat), --time on OBJ, a bad --time', () => {
     const bad = join(tmp, 'bad.usda');
