@@ -26,6 +26,10 @@ import {
   numFaces,
   numVertices,
   parseObj,
+  readCage,
+  splitTessellation,
+  writeGlb,
+  type CagePart,
   viewProjection,
 } from 'ccsubdiv';
 import { CreaseLines } from './creases.js';
@@ -113,6 +117,8 @@ const state = {
   /** The displacement map's size, if one was opened; whether the last frame drew the displaced surface. */
   displacement: null as { width: number; height: number; channels: number; depth: number } | null,
   drawnDisplaced: false,
+  /** The last GLB saved (Save .glb). */
+  saved: null as { name: string; bytes: number; meshes: number; triangles: number } | null,
   error: '',
   /** Nothing left to draw or read back, no load running. */
   get idle(): boolean {
@@ -389,16 +395,52 @@ function pick(key: string): void {
 let openedGroup: HTMLOptGroupElement | null = null;
 let openedCount = 0;
 
-/** A local OBJ (file dialog or drop): on success it joins the picker under "Opened". */
+/** Mesh prims of cages read from USD (for the GLB's one mesh per prim). */
+const cageParts = new WeakMap<Cage, CagePart[]>();
+
+/** A local OBJ or USD file (file dialog or drop; readCage picks the format): on success it joins the picker under "Opened". */
 async function openFile(file: File): Promise<void> {
   const key = `local:${++openedCount}`;
   const read: { cage?: Cage } = {};
-  const ok = await load(file.name, key, async () => (read.cage = parseObj(await file.text(), { file: file.name }).cage));
+  const ok = await load(file.name, key, async () => {
+    const r = readCage(file.name, new Uint8Array(await file.arrayBuffer()));
+    cageParts.set(r.cage, r.parts);
+    return (read.cage = r.cage);
+  });
   if (!ok || !read.cage) return;
   opened.set(key, read.cage);
   openedGroup ??= optGroup('Opened');
   addOption(openedGroup, key, file.name);
   picker.value = key;
+}
+
+/**
+ * Saves the tessellation on screen as GLB (one mesh per USD Mesh prim) through the surface
+ * façade: fixed K is encoded once more with its UVs (the frame may have skipped the UV pass);
+ * adaptive reads the last frame's output, its UVs from the CPU mirror for the GPU's factors.
+ */
+async function saveGlb(): Promise<void> {
+  if (!model || !surface || !gpu) return;
+  try {
+    const s = readSettings();
+    const m = model;
+    if (s.mode === 'fixed') {
+      const enc = gpu.device.createCommandEncoder({ label: 'viewer save' });
+      surface.encode(enc, { segments: s.segments, uvs: true, displace: state.drawnDisplaced });
+      gpu.device.queue.submit([enc.finish()]);
+    }
+    const { mesh, uvs } = await surface.read();
+    const parts = cageParts.get(m.cage) ?? [{ path: m.name, firstVertex: 0, numVertices: numVertices(m.cage) }];
+    const glb = await writeGlb(splitTessellation(m.cage, parts, mesh, uvs ?? undefined).meshes, { generator: 'ccsubdiv viewer' });
+    const a = document.createElement('a');
+    a.href = URL.createObjectURL(new Blob([glb as Uint8Array<ArrayBuffer>], { type: 'model/gltf-binary' }));
+    a.download = `${m.name.replace(/\.[^.]*$/, '')}.glb`;
+    a.click();
+    setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
+    state.saved = { name: a.download, bytes: glb.length, meshes: parts.length, triangles: mesh.triangles.length / 3 };
+  } catch (e) {
+    showError(`Could not save the GLB: ${describe(e)}`);
+  }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -626,6 +668,7 @@ function wireUi(): void {
     fileInput.value = '';
   });
   $('reset').addEventListener('click', () => model && orbit.frame(model.box, canvasSize().width, canvasSize().height));
+  $('save-glb').addEventListener('click', () => void saveGlb());
   // Drop an OBJ anywhere on the window.
   const hasFiles = (e: DragEvent) => e.dataTransfer?.types.includes('Files') ?? false;
   window.addEventListener('dragover', (e) => {

@@ -29,7 +29,7 @@ ${SUBDIVISION_HELP}`,
     if ((samplesFile === undefined) === (str(args, 'grid') === undefined)) throw new UsageError('limit needs exactly one of --grid N and --samples FILE');
     if (samplesFile === '-' && input === '-') throw new UsageError('the cage and --samples cannot both read standard input');
     const grid = samplesFile === undefined ? intOption(args, 'grid', 2, 1025) : 0;
-    const { cage, warnings, name } = loadCage(input);
+    const { cage, warnings, name } = loadCage(input, args);
     printWarnings(warnings, name);
     const options = { ...cage.options, ...overrides(args) };
     const plan = buildPlan(cage, { ...options, file: name });
