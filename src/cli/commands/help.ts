@@ -43,6 +43,11 @@ ${ALL.map((c) => c.synopsis).join('\n')}
 
 refine, info, limit, tessellate and render take --boundary, --creasing, --triangles;
 IN.obj - reads standard input and -o - writes standard output.
+Inputs (IN.obj above): OBJ with OpenSubdiv's tags, USD text (.usda, .usd) or a .usdz whose
+root layer is text (docs/formats.md); binary .usdc is refused with the usdcat command that
+converts it. USD: every Mesh prim by default, --prim /PATH for the meshes at or below one
+prim, --time T for time-sampled attributes. refine writes .obj or .usda; tessellate writes
+.obj, .gltf (+ .bin beside it) or .glb (one glTF mesh per Mesh prim).
 'ccsubdiv <command> --help' lists that command's options.
 Options given on the command line override the cage's own tags.`;
 }

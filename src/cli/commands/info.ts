@@ -15,7 +15,7 @@ ${SUBDIVISION_HELP}`,
   run(argv) {
     const args = parseArgs(argv, SUBDIVISION_OPTIONS, ['json']);
     const input = oneInput(args, 'info');
-    const { cage, warnings, name } = loadCage(input);
+    const { cage, warnings, name, parts, stage } = loadCage(input, args);
     const options = { ...cage.options, ...overrides(args) };
     // The topology on its own (its stats and warnings), then the plan (timed alone).
     const topo = buildTopology({ ...cage, options }, { file: name });
@@ -26,7 +26,7 @@ ${SUBDIVISION_HELP}`,
     const topoWarnings = topo.warnings;
     const allWarnings = [...warnings.map((w) => `${name}:${w.line}: ${w.message}`), ...topoWarnings.map((w) => `${name}: ${w}`)];
     if (args.options.has('json')) {
-      console.log(JSON.stringify({ file: name, options, ...s, plan: { ...plan, buildMs: planMs }, warnings: allWarnings }));
+      console.log(JSON.stringify({ file: name, options, ...s, plan: { ...plan, buildMs: planMs }, ...(stage ? { stage, meshes: parts } : {}), warnings: allWarnings }));
       return;
     }
     const hist = (h: Record<string, number>) =>
@@ -58,6 +58,7 @@ ${SUBDIVISION_HELP}`,
       `  rings              ${plan.rings} irregular rings, ${plan.localMeshes} local meshes`,
       `  points             ${plan.points} (${plan.stencilEntries} stencil entries)`,
     ];
+    if (stage) lines.splice(1, 0, `meshes               ${parts.map((p) => `${p.path} (${p.numVertices} vertices, ${p.numFaces} faces)`).join(', ')}`);
     console.log(lines.join('\n'));
     printWarnings(warnings, name);
     printWarnings(topoWarnings.map((message) => ({ message })), name);

@@ -3,7 +3,7 @@ import { buildUVCage, hasUVs, parseFaceVarying, refineUV } from '../../refine/fa
 import { refinedCage } from '../../refine/output.js';
 import { refineUniform } from '../../refine/uniform.js';
 import { type Command, SUBDIVISION_HELP, SUBDIVISION_OPTIONS, UsageError, intOption, oneInput, outputOption, overrides, parseArgs, str } from '../args.js';
-import { VERSION, loadCage, printWarnings, writeMesh } from '../io.js';
+import { VERSION, cageOutputFormat, loadCage, printWarnings, writeMesh } from '../io.js';
 
 export const refine: Command = {
   name: 'refine',
@@ -26,7 +26,8 @@ ${SUBDIVISION_HELP}`,
     const input = oneInput(args, 'refine');
     const level = intOption(args, 'level', 0, 8);
     const out = outputOption(args, 'refine', 'OUT.obj');
-    const { cage, warnings, name } = loadCage(input);
+    cageOutputFormat(out); // .obj or .usda: an unknown extension fails before the work
+    const { cage, warnings, name } = loadCage(input, args);
     printWarnings(warnings, name);
     const t0 = performance.now();
     const r = refineUniform(cage, level, { ...overrides(args), file: name });

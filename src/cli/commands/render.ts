@@ -50,7 +50,7 @@ ${SUBDIVISION_HELP}`,
     if (textureFile !== undefined && colorMode !== 'texture') throw new UsageError(`--texture draws the texture: it goes with --color texture (or no --color), not --color ${colorMode}`);
     const { width, height } = parseSize(str(args, 'size') ?? '1024x768');
     const camera: Partial<Camera> = str(args, 'camera') !== undefined ? parseCamera(str(args, 'camera')!) : {};
-    const { cage, warnings, name } = loadCage(input);
+    const { cage, warnings, name } = loadCage(input, args);
     printWarnings(warnings, name);
     const options = { ...cage.options, ...overrides(args) };
     const displacementFile = str(args, 'displacement');
