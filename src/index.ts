@@ -32,7 +32,7 @@ export {
   type AdaptiveCounts,
 } from './tess/adaptive.js';
 export { parseObj, writeObj, type ObjParseResult, type ObjWarning, type ObjParseOptions, type ObjWriteOptions } from './mesh/obj.js';
-export { BUILTIN_CAGES, cubeCage, creasedCubeCage, torusCage, pyramidCage, gridCage } from './mesh/builtin.js';
+export { BUILTIN_CAGES, cubeCage, creasedCubeCage, torusCage, pyramidCage, gridCage, poleCage } from './mesh/builtin.js';
 export { type Camera, type Vec3, DEFAULT_FOV_DEG, parseCamera, frameCamera, viewProjection, cameraBasis, transformPoint, bounds } from './gpu/camera.js';
 export {
   SurfaceRenderer,

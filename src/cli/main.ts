@@ -7,6 +7,7 @@
 import { performance } from 'node:perf_hooks';
 import { type Cage, type SubdivisionOptions, makeCage } from '../mesh/cage.js';
 import { BUILTIN_CAGES } from '../mesh/builtin.js';
+import { capWarnings } from '../mesh/fileKind.js';
 import { CcError } from '../mesh/errors.js';
 import { writeObj } from '../mesh/obj.js';
 import { readBinaryFile, readObjFile, readTextFile, writeTextFile } from '../node/files.js';
@@ -175,8 +176,11 @@ function oneInput(args: Args, command: string): string {
   return args.positional[0]!;
 }
 
+/** At most 5 lines per file, then "and N more"; messages escaped (mesh/fileKind.ts capWarnings). */
 function printWarnings(warnings: { line?: number; message: string }[], file: string): void {
-  for (const w of warnings) console.error(`ccsubdiv: warning: ${file}${w.line !== undefined ? `:${w.line}` : ''}: ${w.message}`);
+  const { shown, more } = capWarnings(warnings);
+  for (const w of shown) console.error(`ccsubdiv: warning: ${file}${w.line !== undefined ? `:${w.line}` : ''}: ${w.message}`);
+  if (more > 0) console.error(`ccsubdiv: warning: ${file}: and ${more} more warning${more === 1 ? '' : 's'}`);
 }
 
 function cmdRefine(argv: string[]): void {

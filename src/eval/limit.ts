@@ -15,7 +15,7 @@
 import type { Cage, SubdivisionOptions } from '../mesh/cage.js';
 import { CcError } from '../mesh/errors.js';
 import { type Plan, RegionKind } from '../plan/plan.js';
-import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, ringIsClean } from '../plan/regular.js';
+import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, poleNear, poleNeighbourhood, ringIsClean } from '../plan/regular.js';
 import { interpolateLevel } from '../refine/interpolate.js';
 import { neighbourhoodCage, planLocalCage } from '../plan/localMesh.js';
 import { applyStencilRows } from '../plan/stencils.js';
@@ -57,8 +57,15 @@ export class LimitEvaluator {
   /** Plan points (x, y, z each): the stencils applied to the cage positions. */
   readonly points: Float64Array;
   private readonly roots = new Map<number, MiniNode>();
-  /** Refined local meshes since the cache was last dropped (bounds memory: samples come in ptex order). */
-  private nodesBuilt = 0;
+  /**
+   * Vertices of the local meshes built since the cache was last dropped (bounds memory: samples
+   * come in ptex order), and the largest one built. The cache holds at least 16 times the
+   * largest, so that a high-valence pole's meshes (each O(valence)) are rebuilt a bounded number
+   * of times however many small meshes its faces' cells add: a count of meshes instead made the
+   * pole's rebuilds, and so the whole tessellation, quadratic in its valence.
+   */
+  private verticesBuilt = 0;
+  private largestBuilt = 0;
   private readonly miniOptions: SubdivisionOptions;
   private readonly grid = new Int32Array(16);
   private readonly sharp = new Float32Array(4);
@@ -89,7 +96,7 @@ export class LimitEvaluator {
     // The subdivision pass of the CPU mirror: every plan point from its stencil.
     applyStencilRows(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, cagePositions, this.points);
     this.roots.clear();
-    this.nodesBuilt = 0;
+    this.verticesBuilt = 0;
   }
 
   get numPtexFaces(): number {
@@ -165,9 +172,9 @@ export class LimitEvaluator {
   private root(mesh: number, absLevel: number): MiniNode {
     let node = this.roots.get(mesh);
     if (node) return node;
-    if (this.nodesBuilt > MAX_CACHED_NODES) {
+    if (this.verticesBuilt > Math.max(MAX_CACHED_VERTICES, 16 * this.largestBuilt)) {
       this.roots.clear();
-      this.nodesBuilt = 0;
+      this.verticesBuilt = 0;
     }
     const plan = this.plan;
     const v0 = plan.localVertexOffsets[mesh]!;
@@ -186,8 +193,10 @@ export class LimitEvaluator {
   }
 
   private node(cage: Cage, absLevel: number, anchor = -1): MiniNode {
-    this.nodesBuilt++;
-    return { level: buildTopology(cage).level, positions: cage.positions, absLevel, anchor, children: new Map() };
+    const level = buildTopology(cage).level;
+    this.verticesBuilt += level.numVertices;
+    this.largestBuilt = Math.max(this.largestBuilt, level.numVertices);
+    return { level, positions: cage.positions, absLevel, anchor, children: new Map() };
   }
 
   private evalNode(node: MiniNode, face: number, s: number, t: number, scale: number, out: Float64Array): void {
@@ -228,12 +237,16 @@ export class LimitEvaluator {
     const keepsAnchor = node.anchor >= 0 && irr.some((k) => cornerVertices[k] === node.anchor);
     const ringVertex = !keepsAnchor && irr.length === 1 ? cornerVertices[irr[0]!]! : -1;
     const useRing = ringVertex >= 0 && ringIsClean(R.level, ringVertex);
-    const key = keepsAnchor ? 'a' : useRing ? `r${ringVertex}` : `f${c}`;
+    // Otherwise c's own 2-ring — or, near a pole, the pole's wider neighbourhood that every cell near it shares.
+    const pole = keepsAnchor || useRing ? -1 : poleNear(R.level, cornerVertices);
+    const key = keepsAnchor ? 'a' : useRing ? `r${ringVertex}` : pole >= 0 ? `p${pole}` : `f${c}`;
     let child = node.children.get(key);
     if (!child) {
       const faces = keepsAnchor
         ? anchorNeighbourhood(R.level, node.anchor)
-        : faceNeighbourhood(R.level, useRing ? [ringVertex] : cornerVertices);
+        : pole >= 0
+          ? poleNeighbourhood(R.level, pole)
+          : faceNeighbourhood(R.level, useRing ? [ringVertex] : cornerVertices);
       child = this.extract(R.level, R.positions, faces, node.absLevel + 1, keepsAnchor ? node.anchor : -1);
       node.children.set(key, child);
     }
@@ -324,7 +337,8 @@ export class LimitEvaluator {
 }
 
 const INNER = new Float64Array(12);
-const MAX_CACHED_NODES = 2048;
+/** The local-mesh cache's budget in vertices (about 2048 meshes of a typical cage). */
+const MAX_CACHED_VERTICES = 1 << 17;
 
 const evaluators = new WeakMap<Plan, WeakMap<Float64Array, LimitEvaluator>>();
 

@@ -78,6 +78,37 @@ export function gridCage(n = 4): Cage {
   return makeCage(p, faces);
 }
 
+/**
+ * A pole: one vertex of valence `valence` at the centre of a fan of `valence` quads (an open
+ * disk, domed so it is not flat), the extreme-valence cage of the robustness tests and benches.
+ * With `rows > 0`, a closed spindle instead: two such poles joined by `rows` rings of
+ * `2 × valence` quads, `2 × valence × (rows + 1)` faces in all.
+ */
+export function poleCage(valence: number, rows = 0): Cage {
+  const n = valence, m = 2 * n;
+  const p: number[] = [0, 0, 1];
+  const ring = (k: number, j: number): number => 1 + k * m + (j % m);
+  const rings = rows > 0 ? rows + 1 : 1;
+  for (let k = 0; k < rings; k++) {
+    const z = rows > 0 ? 0.5 - k / rows : 0.5, r = rows > 0 ? 1 : 1 + 0.1 * k;
+    for (let j = 0; j < m; j++) {
+      const a = (2 * Math.PI * j) / m, s = j % 2 ? 1.05 : 1; // the odd rim vertices pushed out a little
+      p.push(r * s * Math.cos(a), r * s * Math.sin(a), z);
+    }
+  }
+  const faces: number[][] = [];
+  for (let i = 0; i < n; i++) faces.push([0, ring(0, 2 * i), ring(0, 2 * i + 1), ring(0, 2 * i + 2)]);
+  if (rows > 0) {
+    for (let k = 0; k < rows; k++) {
+      for (let j = 0; j < m; j++) faces.push([ring(k, j + 1), ring(k, j), ring(k + 1, j), ring(k + 1, j + 1)]);
+    }
+    const bottom = p.length / 3;
+    p.push(0, 0, -1);
+    for (let i = 0; i < n; i++) faces.push([bottom, ring(rows, 2 * i + 2), ring(rows, 2 * i + 1), ring(rows, 2 * i)]);
+  }
+  return makeCage(p, faces);
+}
+
 /** Every built-in cage by name. */
 export const BUILTIN_CAGES: Readonly<Record<string, () => Cage>> = Object.freeze({
   cube: cubeCage,

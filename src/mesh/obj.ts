@@ -17,6 +17,7 @@ import {
   type TriangleSubdivision,
 } from './cage.js';
 import { CcError } from './errors.js';
+import { describeEmpty, printable } from './fileKind.js';
 
 /** Character codes. */
 const SPACE = 32, TAB = 9, CR = 13, VTAB = 11, FF = 12, LF = 10;
@@ -81,6 +82,12 @@ export interface ObjWriteOptions {
  * face line without them: geometry stays usable, and a partial UV layout cannot be subdivided.
  * `cage.uvs` is set whenever the file has `vt` lines (and UVs were not dropped).
  *
+ * Tags that name nothing get one located warning each and are ignored, as OpenSubdiv's factory
+ * ignores them: a crease on a vertex pair that is not an edge of the faces, a corner on a vertex
+ * that does not exist, a crease, corner or hole tag without indices. Where OpenSubdiv's
+ * regression harness refuses a tag (a crease or hole index out of range, value counts that do not
+ * add up, an odd number of crease indices), so does this reader, naming the line.
+ *
  * Tags as OpenSubdiv's regression harness reads them: `crease` (0-based vertex pairs, one
  * sharpness per pair or one for all), `corner` (0-based vertices, one sharpness each or one for
  * all), `hole` (0-based faces), `interpolateboundary` (0 none, 1 edge-and-corner, 2 edge-only),
@@ -92,10 +99,14 @@ export interface ObjWriteOptions {
  * Faces repeating a vertex and non-manifold configurations are accepted: topology checks are
  * not the reader's job.
  *
- * @throws CcError kind 'parse' (malformed text, with file and line) or 'geometry' (NaN or
- *   infinite coordinate).
+ * Messages quote the file's text with NUL and control characters escaped (`\0`, `\x1b`).
+ *
+ * @throws CcError kind 'parse' (malformed text, with file and line; an empty or whitespace-only
+ *   text) or 'geometry' (NaN or infinite coordinate).
  */
 export function parseObj(text: string, options: ObjParseOptions = {}): ObjParseResult {
+  const empty = describeEmpty(text);
+  if (empty !== null) throw new CcError('parse', `empty OBJ file: ${empty}`, options.file !== undefined ? { file: options.file } : {});
   const reader = new ObjReader(text, options.file);
   reader.run();
   return reader.finish();
@@ -384,8 +395,13 @@ class ObjReader {
 
   private creaseVertices: number[] = [];
   private creaseSharpness: number[] = [];
+  /** Line of each crease pair's and corner's tag (for the warnings of those that name nothing). */
+  private creaseLines: number[] = [];
   private cornerVertices: number[] = [];
   private cornerSharpness: number[] = [];
+  private cornerLines: number[] = [];
+  /** Located warnings of tags that name nothing (OpenSubdiv warns and ignores them). */
+  private tagWarnings: ObjWarning[] = [];
   private holes: number[] = [];
   private rangeChecks: RangeCheck[] = [];
   private options: SubdivisionOptions = { ...DEFAULT_OPTIONS };
@@ -399,7 +415,8 @@ class ObjReader {
   }
 
   private fail(detail: string, line = this.line, kind: 'parse' | 'geometry' = 'parse'): never {
-    throw new CcError(kind, detail, this.file !== undefined ? { file: this.file, line } : { line });
+    // Tokens quoted in messages may hold any byte of the file: NUL and control bytes escaped.
+    throw new CcError(kind, printable(detail, 400), this.file !== undefined ? { file: this.file, line } : { line });
   }
 
   run(): void {
@@ -467,7 +484,7 @@ class ObjReader {
       }
     }
     const keyword = s.slice(k0, p);
-    if (!SILENT.has(keyword)) this.ignore(`'${keyword}' statement`, 'statement');
+    if (!SILENT.has(keyword)) this.ignore(`'${printable(keyword, 40)}' statement`, 'statement');
   }
 
   private ignore(key: string, kind: Ignored['kind']): void {
@@ -769,25 +786,30 @@ class ObjReader {
         if (nf !== 1 && nf !== pairs) {
           this.fail(`tag 'crease': expected 1 sharpness or one per edge (${pairs}), got ${nf}`);
         }
+        if (pairs === 0) return this.namesNothing(name, 'vertex pairs');
         this.checkIndices(name, 'vertex', ints);
         for (let i = 0; i < pairs; i++) {
           this.creaseVertices.push(ints[2 * i]!, ints[2 * i + 1]!);
           this.creaseSharpness.push(sharpness(floats[nf === 1 ? 0 : i]!));
+          this.creaseLines.push(this.line);
         }
         return;
       }
       case 'corner': {
         this.expectCounts(name, ns === 0, 't corner n/(1 or n)/0 v... sharpness...');
+        if (ni === 0) return this.namesNothing(name, 'vertices');
         if (nf !== 1 && nf !== ni) this.fail(`tag 'corner': expected 1 sharpness or one per vertex (${ni}), got ${nf}`);
-        this.checkIndices(name, 'vertex', ints);
+        // Range checked at the end: OpenSubdiv's factory warns about a corner that names no vertex and ignores it.
         for (let i = 0; i < ni; i++) {
           this.cornerVertices.push(ints[i]!);
           this.cornerSharpness.push(sharpness(floats[nf === 1 ? 0 : i]!));
+          this.cornerLines.push(this.line);
         }
         return;
       }
       case 'hole':
         this.expectCounts(name, nf === 0 && ns === 0, 't hole n/0/0 face...');
+        if (ni === 0) return this.namesNothing(name, 'faces');
         this.checkIndices(name, 'face', ints);
         for (const f of ints) this.holes.push(f);
         return;
@@ -815,6 +837,10 @@ class ObjReader {
         if (EDIT_TAGS.has(name)) this.ignore(name, 'edit');
         else this.ignore(name, 'tag');
     }
+  }
+
+  private namesNothing(name: string, what: string): void {
+    this.tagWarnings.push({ line: this.line, message: `tag '${name}' names no ${what}; ignored` });
   }
 
   private expectCounts(name: string, ok: boolean, syntax: string): void {
@@ -878,7 +904,9 @@ class ObjReader {
       }
     }
 
-    const warnings: ObjWarning[] = [];
+    const warnings: ObjWarning[] = [...this.tagWarnings];
+    const corners = this.cornersThatExist(nVerts, warnings);
+    const creases = this.creasesOnEdges(nVerts, faceVertices, faceOffsets, warnings);
     for (const [key, w] of this.ignored) {
       const times = w.count > 1 ? ` (${w.count} times)` : '';
       const what =
@@ -894,10 +922,10 @@ class ObjReader {
       positions: this.pos.slice(0, this.nPos),
       faceOffsets,
       faceVertices,
-      creaseVertices: Uint32Array.from(this.creaseVertices),
-      creaseSharpness: Float32Array.from(this.creaseSharpness),
-      cornerVertices: Uint32Array.from(this.cornerVertices),
-      cornerSharpness: Float32Array.from(this.cornerSharpness),
+      creaseVertices: Uint32Array.from(creases.vertices),
+      creaseSharpness: Float32Array.from(creases.sharpness),
+      cornerVertices: Uint32Array.from(corners.vertices),
+      cornerSharpness: Float32Array.from(corners.sharpness),
       holes: Uint32Array.from(this.holes),
       options: this.options,
     };
@@ -911,6 +939,7 @@ class ObjReader {
       cage.uvs = this.uv.slice(0, this.nUv);
       if (this.ft && nFaces > 0) cage.faceUVs = this.ft.slice(0, this.nCorners);
     }
+    for (const w of warnings) w.message = printable(w.message, 300);
     warnings.sort((a, b) => a.line - b.line);
 
     const result: ObjParseResult = { cage, warnings };
@@ -921,6 +950,71 @@ class ObjReader {
     return result;
   }
 
+  /**
+   * The corner tags' vertices that exist; one warning per tag line for those that do not (as
+   * OpenSubdiv's factory: "Vertex 9 specified to be sharp does not exist", ignored).
+   */
+  private cornersThatExist(nVerts: number, warnings: ObjWarning[]): { vertices: number[]; sharpness: number[] } {
+    const cv = this.cornerVertices, cs = this.cornerSharpness, lines = this.cornerLines;
+    const vertices: number[] = [], sharpness: number[] = [];
+    const missing = new Map<number, number[]>();
+    for (let i = 0; i < cv.length; i++) {
+      const v = cv[i]!;
+      if (v >= 0 && v < nVerts) {
+        vertices.push(v);
+        sharpness.push(cs[i]!);
+      } else {
+        const list = missing.get(lines[i]!);
+        if (list) list.push(v);
+        else missing.set(lines[i]!, [v]);
+      }
+    }
+    for (const [line, vs] of missing) {
+      const what = vs.length === 1 ? `vertex ${vs[0]} does not exist` : `vertices ${listed(vs)} do not exist`;
+      warnings.push({ line, message: `tag 'corner': ${what} (the file has ${plural(nVerts, 'vertex', 'vertices')}; tag indices are 0-based); ignored` });
+    }
+    return { vertices, sharpness };
+  }
+
+  /**
+   * The crease tags' vertex pairs that are edges of the faces; one warning per tag line for those
+   * that are not (as OpenSubdiv's factory: "Edge 0 specified to be sharp does not exist", ignored).
+   * Linear: only face edges between vertices that some crease names are hashed.
+   */
+  private creasesOnEdges(nVerts: number, fv: Uint32Array, off: Uint32Array, warnings: ObjWarning[]): { vertices: number[]; sharpness: number[] } {
+    const cv = this.creaseVertices, cs = this.creaseSharpness, lines = this.creaseLines;
+    if (cs.length === 0) return { vertices: cv, sharpness: cs };
+    const named = new Uint8Array(nVerts);
+    for (const v of cv) named[v] = 1;
+    const edges = new Set<string>();
+    const nf = off.length - 1;
+    for (let f = 0; f < nf; f++) {
+      const a0 = off[f]!, a1 = off[f + 1]!;
+      for (let k = a0; k < a1; k++) {
+        const a = fv[k]!, b = fv[k + 1 < a1 ? k + 1 : a0]!;
+        if (named[a] && named[b]) edges.add(a < b ? `${a} ${b}` : `${b} ${a}`);
+      }
+    }
+    const vertices: number[] = [], sharpness: number[] = [];
+    const missing = new Map<number, string[]>();
+    for (let i = 0; i < cs.length; i++) {
+      const a = cv[2 * i]!, b = cv[2 * i + 1]!;
+      if (a !== b && edges.has(a < b ? `${a} ${b}` : `${b} ${a}`)) {
+        vertices.push(a, b);
+        sharpness.push(cs[i]!);
+      } else {
+        const list = missing.get(lines[i]!);
+        if (list) list.push(`${a} ${b}`);
+        else missing.set(lines[i]!, [`${a} ${b}`]);
+      }
+    }
+    for (const [line, pairs] of missing) {
+      const what = pairs.length === 1 ? `vertices ${pairs[0]!.replace(' ', ' and ')} share no edge` : `${pairs.length} vertex pairs share no edge (${listed(pairs)})`;
+      warnings.push({ line, message: `tag 'crease': ${what}; ignored` });
+    }
+    return { vertices, sharpness };
+  }
+
   /** Reports the first face (in file order) with an index `>= count` (there is one). */
   private outOfRange(idx: Uint32Array, off: Uint32Array, count: number, what: string, things: string): never {
     let k = 0;
@@ -929,6 +1023,12 @@ class ObjReader {
     while (off[f + 1]! <= k) f++;
     this.fail(`${what} index ${idx[k]! + 1} is out of range (the file has ${count} ${things})`, this.fLine[f]!);
   }
+}
+
+/** Up to 4 items, then "and N more". */
+function listed(items: readonly (number | string)[]): string {
+  const head = items.slice(0, 4).join(', ');
+  return items.length > 4 ? `${head} and ${items.length - 4} more` : head;
 }
 
 /** Tag sharpness as OpenSubdiv stores it: float32, negative clamped to 0. */

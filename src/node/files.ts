@@ -5,6 +5,7 @@
 import { existsSync, readFileSync, realpathSync, renameSync, statSync, writeFileSync } from 'node:fs';
 import { basename, dirname, join, resolve } from 'node:path';
 import { CcError } from '../mesh/errors.js';
+import { decodeObjBytes } from '../mesh/fileKind.js';
 import { type ObjParseResult, parseObj } from '../mesh/obj.js';
 
 export function readTextFile(path: string): string {
@@ -30,9 +31,18 @@ function readFile(path: string, encoding: 'utf8' | null): string | Uint8Array {
   }
 }
 
-/** Reads and parses an OBJ file; errors name the file and line. */
+/**
+ * Reads and parses an OBJ file; errors name the file and line. The bytes are checked before they
+ * are decoded (mesh/fileKind.ts): a compressed, UTF-16/32, binary or empty file is one error
+ * naming what it is.
+ */
 export function readObjFile(path: string): ObjParseResult {
-  return parseObj(readTextFile(path), { file: path });
+  return parseObj(readObjText(path), { file: path });
+}
+
+/** An OBJ file's text, checked as `readObjFile` checks it (for commands that parse it themselves). */
+export function readObjText(path: string): string {
+  return decodeObjBytes(readBinaryFile(path), path);
 }
 
 export interface WriteOptions {

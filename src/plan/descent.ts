@@ -29,7 +29,7 @@ import type { Level } from '../topology/level.js';
 import { Growable } from './growable.js';
 import { type VertexWeights, limitIsExact, limitPositionWeights, limitTangentWeights } from './limitMasks.js';
 import { type Plan, RegionKind } from './plan.js';
-import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, ringIsClean } from './regular.js';
+import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, poleNear, poleNeighbourhood, ringIsClean } from './regular.js';
 import { StencilBuilder } from './stencils.js';
 import { neighbourhoodCage, planLocalCage } from './localMesh.js';
 import { CORNER_X, CORNER_Y, QUADRANT_CORNER, type SectorRing, ringBlockSize, sectorRing } from './sectorRing.js';
@@ -459,10 +459,12 @@ export function compileDescent(plan: Plan): Descent {
       const keepsAnchor = node.anchor >= 0 && ri.some((k) => cornerVertices[k] === node.anchor);
       const ringVertex = !keepsAnchor && ri.length === 1 ? cornerVertices[ri[0]!]! : -1;
       const useRing = ringVertex >= 0 && ringIsClean(R, ringVertex);
-      const key = keepsAnchor ? 'a' : useRing ? `r${ringVertex}` : `f${cf}`;
+      // As the CPU evaluator: near a pole, the pole's neighbourhood shared by every cell near it.
+      const pole = keepsAnchor || useRing ? -1 : poleNear(R, cornerVertices);
+      const key = keepsAnchor ? 'a' : useRing ? `r${ringVertex}` : pole >= 0 ? `p${pole}` : `f${cf}`;
       let child = node.children.get(key);
       if (!child) {
-        const faces = keepsAnchor ? anchorNeighbourhood(R, node.anchor) : faceNeighbourhood(R, useRing ? [ringVertex] : cornerVertices);
+        const faces = keepsAnchor ? anchorNeighbourhood(R, node.anchor) : pole >= 0 ? poleNeighbourhood(R, pole) : faceNeighbourhood(R, useRing ? [ringVertex] : cornerVertices);
         child = extract(node, faces, keepsAnchor ? node.anchor : -1, useRing ? ringVertex : -1);
         node.children.set(key, child);
       }

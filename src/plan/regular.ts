@@ -21,6 +21,7 @@ export function isRegularVertex(level: Level, v: number): boolean {
   const fCount = level.vertexFaceOffsets[v + 1]! - f0;
   const e0 = level.vertexEdgeOffsets[v]!;
   const eCount = level.vertexEdgeOffsets[v + 1]! - e0;
+  if (fCount > 4) return false; // before the loop over its faces: O(1) at a pole
   for (let k = f0; k < f0 + fCount; k++) {
     const f = level.vertexFaces[k]!;
     if (level.faceOffsets[f + 1]! - level.faceOffsets[f]! !== 4) return false;
@@ -174,6 +175,21 @@ export function ringIsClean(level: Level, v: number): boolean {
   const f0 = level.vertexFaceOffsets[v]!;
   const f1 = level.vertexFaceOffsets[v + 1]!;
   if (f1 === f0) return false;
+  // A pole's answer is kept (levels do not change once built): every cell at it asks, and the
+  // walk is O(valence), which made the plan build quadratic in valence.
+  if (f1 - f0 > POLE_VALENCE) {
+    let known = cleanPoles.get(level);
+    if (!known) cleanPoles.set(level, (known = new Map()));
+    let clean = known.get(v);
+    if (clean === undefined) known.set(v, (clean = ringFacesClean(level, v, f0, f1)));
+    return clean;
+  }
+  return ringFacesClean(level, v, f0, f1);
+}
+
+const cleanPoles = new WeakMap<Level, Map<number, boolean>>();
+
+function ringFacesClean(level: Level, v: number, f0: number, f1: number): boolean {
   for (let k = f0; k < f1; k++) {
     const f = level.vertexFaces[k]!;
     const o = level.faceOffsets[f]!;
@@ -216,4 +232,53 @@ export function anchorNeighbourhood(level: Level, v: number): number[] {
   }
   if (!around.size) around.add(v);
   return faceNeighbourhood(level, [...around]);
+}
+
+/**
+ * Valence above which a vertex is a *pole* for the choice of local meshes: a neighbourhood that
+ * holds one has O(valence) faces, so the cells near it must share one (`poleNear`) rather than
+ * each extract its own — which made the evaluators and the descent compile quadratic in valence.
+ */
+export const POLE_VALENCE = 16;
+
+/**
+ * A pole (vertex of valence above `POLE_VALENCE`) that the 2-ring of the cell with these corners
+ * would hold whole — one sharing a face with a corner, or a corner itself — or −1. Its
+ * `poleNeighbourhood` then holds that 2-ring, so every such cell can use that one local mesh.
+ * Cost O(corners' valences), never O(the pole's).
+ */
+export function poleNear(level: Level, corners: ArrayLike<number>): number {
+  const off = level.vertexFaceOffsets;
+  for (let i = 0; i < corners.length; i++) {
+    const x = corners[i]!;
+    if (off[x + 1]! - off[x]! > POLE_VALENCE) return x;
+  }
+  for (let i = 0; i < corners.length; i++) {
+    const x = corners[i]!;
+    for (let k = off[x]!; k < off[x + 1]!; k++) {
+      const f = level.vertexFaces[k]!;
+      for (let q = level.faceOffsets[f]!; q < level.faceOffsets[f + 1]!; q++) {
+        const y = level.faceVertices[q]!;
+        if (off[y + 1]! - off[y]! > POLE_VALENCE) return y;
+      }
+    }
+  }
+  return -1;
+}
+
+/**
+ * Faces within two vertex-rings of every vertex within two face-steps of pole w: it holds the
+ * 2-ring (`faceNeighbourhood`) of every cell whose corners include w or share a face with it.
+ */
+export function poleNeighbourhood(level: Level, w: number): number[] {
+  const near = new Set<number>([w]);
+  for (let step = 0; step < 2; step++) {
+    for (const v of [...near]) {
+      for (let k = level.vertexFaceOffsets[v]!; k < level.vertexFaceOffsets[v + 1]!; k++) {
+        const f = level.vertexFaces[k]!;
+        for (let q = level.faceOffsets[f]!; q < level.faceOffsets[f + 1]!; q++) near.add(level.faceVertices[q]!);
+      }
+    }
+  }
+  return faceNeighbourhood(level, [...near]);
 }
