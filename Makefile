@@ -82,6 +82,7 @@ docs: build harness
 	node bench/figures.mjs
 	node scripts/model-pictures.mjs
 
-# A long fuzz run (the short one is part of `make test`): prints cases tried and outcomes.
+# A long fuzz run (the short one is part of `make test`) with a fresh seed: prints cases tried
+# and outcomes and appends its tally (seed, cases, crashes, hangs, time) to docs/robustness.md.
 fuzz: build
-	FUZZ_RUNS=$${FUZZ_RUNS:-20000} npx vitest run test/fuzz
+	node scripts/fuzz.mjs --runs $${FUZZ_RUNS:-20000}

@@ -7,7 +7,12 @@
 // within 1.5× of that at 10 k). Prints a table and rewrites the "Scaling (CPU)" section of
 // docs/benchmarks.md.
 //
-// usage: node bench/scaling.mjs [--max FACES] [--no-doc]
+// With --valence, the same stages over closed spindles instead (mesh/builtin.ts poleCage(n, 4):
+// two poles of valence n joined by 4 rings of 2n quads, 10n faces) for n = 8 … 10,000, into the
+// "Scaling with valence" section: the cost per face must not grow with the valence.
+//
+// usage: node bench/scaling.mjs [--max FACES] [--gpu-max FACES] [--no-doc]
+//        node bench/scaling.mjs --valence [--max VALENCE] [--gpu-max FACES] [--no-doc]
 import { execFileSync } from 'node:child_process';
 import { cpus } from 'node:os';
 import { join } from 'node:path';
@@ -26,26 +31,35 @@ if (argv[0] === '--one') {
   const { LimitEvaluator } = await import('../dist/eval/limit.js');
   const { tessellateUniform } = await import('../dist/tess/uniform.js');
   const target = Number(argv[1]);
-  const rows = Math.max(4, Math.round(Math.sqrt(target / 2)));
-  const cols = Math.max(4, Math.round(target / rows));
-  const p = [];
-  for (let i = 0; i < rows; i++) {
-    const a = (2 * Math.PI * i) / rows;
-    for (let j = 0; j < cols; j++) {
-      const b = (2 * Math.PI * j) / cols;
-      p.push((3 + Math.cos(a)) * Math.cos(b), Math.sin(a), (3 + Math.cos(a)) * Math.sin(b));
+  const valence = argv[3] === 'valence';
+  let generated;
+  if (valence) {
+    const { poleCage } = await import('../dist/mesh/builtin.js');
+    generated = poleCage(target, 4);
+  } else {
+    const rows = Math.max(4, Math.round(Math.sqrt(target / 2)));
+    const cols = Math.max(4, Math.round(target / rows));
+    const p = [];
+    for (let i = 0; i < rows; i++) {
+      const a = (2 * Math.PI * i) / rows;
+      for (let j = 0; j < cols; j++) {
+        const b = (2 * Math.PI * j) / cols;
+        p.push((3 + Math.cos(a)) * Math.cos(b), Math.sin(a), (3 + Math.cos(a)) * Math.sin(b));
+      }
     }
-  }
-  const faces = [];
-  const at = (i, j) => (i % rows) * cols + (j % cols);
-  for (let i = 0; i < rows; i++) {
-    for (let j = 0; j < cols; j++) {
-      const q = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)];
-      if ((i * 7 + j * 3) % 16 === 0) faces.push([q[0], q[1], q[2]], [q[0], q[2], q[3]]);
-      else faces.push(q);
+    const faces = [];
+    const at = (i, j) => (i % rows) * cols + (j % cols);
+    for (let i = 0; i < rows; i++) {
+      for (let j = 0; j < cols; j++) {
+        const q = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)];
+        if ((i * 7 + j * 3) % 16 === 0) faces.push([q[0], q[1], q[2]], [q[0], q[2], q[3]]);
+        else faces.push(q);
+      }
     }
+    generated = makeCage(p, faces);
   }
-  const text = writeObj(makeCage(p, faces));
+  const faces = { length: generated.faceOffsets.length - 1 };
+  const text = writeObj(generated);
   const t = {};
   let t0 = performance.now();
   const { cage } = parseObj(text);
@@ -113,7 +127,12 @@ if (argv[0] === '--one') {
     g.destroy();
     device.destroy();
   }
-  console.log(JSON.stringify({ faces: faces.length, ...t, gpu, planBytes: planBytes(plan), triangles: mesh.triangles.length / 3, peakMB: process.resourceUsage().maxRSS / 1024 }));
+  console.log(JSON.stringify({ faces: faces.length, ...(valence ? { valence: target } : {}), ...t, gpu, planBytes: planBytes(plan), triangles: mesh.triangles.length / 3, peakMB: process.resourceUsage().maxRSS / 1024 }));
+  process.exit(0);
+}
+
+if (argv.includes('--valence')) {
+  await valenceTable();
   process.exit(0);
 }
 
@@ -129,6 +148,7 @@ for (let i = 0; i < argv.length; i++) {
   else if (argv[i] === '--no-doc') writeDoc = false;
 }
 const sizes = [1_000, 10_000, 100_000, 500_000, 1_000_000].filter((n) => n <= max);
+
 const results = [];
 for (const n of sizes) {
   const out = execFileSync(process.execPath, ['--max-old-space-size=16384', fileURLToPath(import.meta.url), '--one', String(n), String(gpuMax)], { encoding: 'utf8', maxBuffer: 1 << 20 });
@@ -164,4 +184,49 @@ if (writeDoc) {
     [header, '', 'Closed torus grids of quads with one quad in 16 split into two triangles (valence-3 and -5 vertices). Stages: OBJ parse, level-0 topology, plan build, CPU limit tessellation at 2×2 per ptex face; for the GPU (up to ' + gpuMax + ' faces): the descent compiled on the CPU, the GPU buffers it holds (tables, ring points, output at 2×2), and the subdivision and tessellation passes at 2×2 (timestamp queries, median of 5 frames, 3 from 500 k faces, on ' + (results.find((r) => r.gpu?.adapter)?.gpu.adapter ?? 'no adapter') + ' — SwiftShader is CPU emulation, not GPU speed). Written by `bench/scaling.mjs` (`make bench`).', '', ...table, '', summary].join('\n'),
   );
   console.log('\nwrote docs/benchmarks.md');
+}
+
+/** The valence table: closed spindles poleCage(n, 4), n = 8 … 10,000 (80 … 100,000 faces), a fresh process each. */
+async function valenceTable() {
+  let maxValence = 10_000;
+  let gpuMaxFaces = 10_000;
+  let doc = true;
+  for (let i = 0; i < argv.length; i++) {
+    if (argv[i] === '--max') maxValence = Number(argv[++i]);
+    else if (argv[i] === '--gpu-max') gpuMaxFaces = Number(argv[++i]);
+    else if (argv[i] === '--no-doc') doc = false;
+  }
+  const valences = [8, 64, 500, 1_000, 5_000, 10_000].filter((n) => n <= maxValence);
+  const results = [];
+  for (const n of valences) {
+    const out = execFileSync(process.execPath, ['--max-old-space-size=16384', fileURLToPath(import.meta.url), '--one', String(n), String(gpuMaxFaces), 'valence'], { encoding: 'utf8', maxBuffer: 1 << 20 });
+    const r = JSON.parse(out.trim().split('\n').pop());
+    results.push(r);
+    console.error(`  valence ${n} (${r.faces} faces): plan ${r.plan.toFixed(0)} ms, tessellate ${r.tessellate.toFixed(0)} ms${r.gpu?.descent !== undefined ? `, descent ${r.gpu.descent.toFixed(0)} ms` : ''}, peak ${r.peakMB.toFixed(0)} MB`);
+  }
+  const us = (ms, f) => ((1000 * ms) / f).toFixed(2);
+  const gpuCols = (r) => {
+    const g = r.gpu ?? {};
+    if (g.frame === undefined) return '– | – | –';
+    return `${us(g.descent, r.faces)} | ${g.subdivision !== undefined ? us(g.subdivision, r.faces) : '–'} | ${g.tessellation !== undefined ? us(g.tessellation, r.faces) : `${us(g.frame, r.faces)} (frame, wall)`}`;
+  };
+  const table = [
+    '| valence | faces | parse µs/face | topology µs/face | plan µs/face | tessellate µs/face | plan bytes/face | descent µs/face | GPU subdivision µs/face | GPU tessellation µs/face | peak MB |',
+    '| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |',
+    ...results.map((r) => `| ${r.valence} | ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${gpuCols(r)} | ${r.peakMB.toFixed(0)} |`),
+  ];
+  const ref = results.find((r) => r.valence === 500) ?? results[0];
+  const big = results[results.length - 1];
+  const ratio = (k) => (ref && big && ref !== big ? (big[k] / big.faces / (ref[k] / ref.faces)).toFixed(2) : 'n/a');
+  const summary = `Per-face cost at valence ${big.valence} relative to valence ${ref.valence}: plan ${ratio('plan')}×, tessellation ${ratio('tessellate')}× (linear in valence: within 1.5×).`;
+  const header = `Measured ${new Date().toISOString().slice(0, 10)}, commit ${commitOf(root)}, ${cpus()[0]?.model ?? 'CPU'} × ${cpus().length}, Node ${process.version}; one fresh process per valence, peak = maximum resident set size of that process.`;
+  console.log(`\nScaling with valence (${header})\n\n${table.join('\n')}\n\n${summary}`);
+  if (doc) {
+    replaceSection(
+      join(root, 'docs', 'benchmarks.md'),
+      'Scaling with valence',
+      [header, '', 'Closed spindles (`poleCage(n, 4)`, src/mesh/builtin.ts): two poles of valence n joined by 4 rings of 2n quads, 10n faces, with 2n valence-3 vertices where the rings meet the caps (a closed quad mesh with a valence-n pole needs about n of them). Stages as in [Scaling (CPU)](#scaling-cpu): OBJ parse, topology, plan build, CPU limit tessellation at 2×2 per ptex face; up to ' + gpuMaxFaces + ' faces the descent compile and the GPU passes at 2×2 (' + (results.find((r) => r.gpu?.adapter)?.gpu.adapter ?? 'no adapter') + ' — SwiftShader is CPU emulation, not GPU speed). OpenSubdiv refuses valences above its limit (`Far::VALENCE_LIMIT` = `Vtr::VALENCE_LIMIT` = 2^16 − 1 = 65,535, opensubdiv/vtr/types.h); ours is the same 65,535 corners per face and no limit on vertex valence below the 2^25-face refinement budget (docs/robustness.md). Written by `bench/scaling.mjs --valence` (`make bench`).', '', ...table, '', summary].join('\n'),
+    );
+    console.log('\nwrote docs/benchmarks.md');
+  }
 }

@@ -17,7 +17,7 @@ import {
   type TriangleSubdivision,
 } from './cage.js';
 import { CcError } from './errors.js';
-import { describeEmpty, printable } from './fileKind.js';
+import { printable } from './fileKind.js';
 
 /** Character codes. */
 const SPACE = 32, TAB = 9, CR = 13, VTAB = 11, FF = 12, LF = 10;
@@ -101,12 +101,13 @@ export interface ObjWriteOptions {
  *
  * Messages quote the file's text with NUL and control characters escaped (`\0`, `\x1b`).
  *
- * @throws CcError kind 'parse' (malformed text, with file and line; an empty or whitespace-only
- *   text) or 'geometry' (NaN or infinite coordinate).
+ * Empty text is an empty cage; a file's bytes are checked first by `decodeObjBytes`
+ * (fileKind.ts), which names an empty, binary, compressed or UTF-16 file.
+ *
+ * @throws CcError kind 'parse' (malformed text, with file and line) or 'geometry' (NaN or
+ *   infinite coordinate).
  */
 export function parseObj(text: string, options: ObjParseOptions = {}): ObjParseResult {
-  const empty = describeEmpty(text);
-  if (empty !== null) throw new CcError('parse', `empty OBJ file: ${empty}`, options.file !== undefined ? { file: options.file } : {});
   const reader = new ObjReader(text, options.file);
   reader.run();
   return reader.finish();

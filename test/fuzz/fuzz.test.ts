@@ -4,23 +4,29 @@
  * never NaN from finite input (except where a face has no surface). Runs are sized for
  * `make test`; `make fuzz` runs many more (FUZZ_RUNS).
  */
-import { readFileSync, readdirSync, existsSync } from 'node:fs';
+import { readFileSync, readdirSync, existsSync, writeFileSync } from 'node:fs';
+import { gzipSync } from 'node:zlib';
 import { fileURLToPath } from 'node:url';
 import fc from 'fast-check';
-import { describe, expect, it } from 'vitest';
+import { afterAll, describe, expect, it } from 'vitest';
 import { DescentEvaluator } from '../../src/eval/descentEval.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
 import { UVEvaluator } from '../../src/eval/uv.js';
 import { type Cage, FACE_VARYING_MODES, makeCage } from '../../src/mesh/cage.js';
+import { poleCage } from '../../src/mesh/builtin.js';
 import { CcError } from '../../src/mesh/errors.js';
-import { parseObj } from '../../src/mesh/obj.js';
+import { decodeObjBytes } from '../../src/mesh/fileKind.js';
+import { parseObj, writeObj } from '../../src/mesh/obj.js';
 import { cellSize, compileDescent } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { refineUniform } from '../../src/refine/uniform.js';
 
 const RUNS = Number(process.env.FUZZ_RUNS ?? 150);
-/** Per property: a long run's cases take up to ~20 ms each (the descent compile of a random cage). */
-const TIMEOUT = Math.max(60_000, 40 * RUNS);
+/**
+ * Per property: a long run's cases take ~20 ms each (the descent compile of a random cage), far
+ * more on a loaded machine; a case that hangs is caught per case (HANG_MS), so the limit is loose.
+ */
+const TIMEOUT = Math.max(60_000, 1000 * RUNS);
 // The short run in `make test` is deterministic (CI must not go red by chance); long runs
 // (`make fuzz`) take a fresh seed each time unless FUZZ_SEED is given. fast-check prints the
 // seed and the shrunk case of any failure.
@@ -36,9 +42,18 @@ const seeds = existsSync(shapesDir)
 
 /** Outcomes so far: cases that succeeded, and those that ended in each CcError kind. */
 const outcomes: Record<string, number> = {};
+/** Cases per property, the slowest case, and the cases slower than HANG_MS (counted as hangs). */
+const casesBy: Record<string, number> = {};
+let slowestMs = 0;
+let hangs = 0;
+const HANG_MS = Number(process.env.FUZZ_HANG_MS ?? 10_000);
+const started = Date.now();
+let property = '';
 
 /** Runs `f`; a CcError is an accepted outcome, anything else fails the property. */
 function acceptsOrCcError(f: () => void): boolean {
+  const t0 = performance.now();
+  casesBy[property] = (casesBy[property] ?? 0) + 1;
   try {
     f();
     outcomes.ok = (outcomes.ok ?? 0) + 1;
@@ -48,9 +63,21 @@ function acceptsOrCcError(f: () => void): boolean {
       outcomes[e.kind] = (outcomes[e.kind] ?? 0) + 1;
       return true;
     }
+    outcomes.crash = (outcomes.crash ?? 0) + 1;
     throw e;
+  } finally {
+    const ms = performance.now() - t0;
+    slowestMs = Math.max(slowestMs, ms);
+    if (ms > HANG_MS) hangs++;
   }
 }
+
+// `make fuzz` (scripts/fuzz.mjs) reads this tally and appends it to docs/robustness.md.
+afterAll(() => {
+  if (!process.env.FUZZ_TALLY) return;
+  const cases = Object.values(casesBy).reduce((a, b) => a + b, 0);
+  writeFileSync(process.env.FUZZ_TALLY, JSON.stringify({ seed: SEED, cases, crashes: outcomes.crash ?? 0, hangs, slowestMs: Math.round(slowestMs), ms: Date.now() - started, casesBy, outcomes }));
+});
 
 /** Build everything from a cage (the GPU's descent too) and sample its limit surface with both evaluators; checks finiteness. */
 function exercise(cage: Cage, samples: [number, number, number][]): void {
@@ -86,6 +113,7 @@ const samplesArb = fc.array(fc.tuple(fc.nat(1000), fc.double({ min: 0, max: 1, n
 
 describe('fuzz', () => {
   it('OBJ reader: mutated shared shapes parse or fail with a CcError', () => {
+    property = 'mutated';
     const tokens = ['f', 'v', 't', '/', '//', '-1', '0', '1e309', 'nan', '#', '\\', '\n', ' ', 'crease', '2/1/0', 'hole', '9999999999', '-', '.'];
     fc.assert(
       fc.property(fc.nat(seeds.length - 1), fc.array(fc.tuple(fc.nat(), fc.nat(), fc.constantFrom(...tokens)), { maxLength: 8 }), (si, edits) => {
@@ -104,6 +132,7 @@ describe('fuzz', () => {
   }, TIMEOUT);
 
   it('random topologies (non-manifold, degenerate, repeated vertices) subdivide, plan and evaluate', () => {
+    property = 'topologies';
     const cageArb = fc
       .record({
         nv: fc.integer({ min: 1, max: 10 }),
@@ -131,6 +160,7 @@ describe('fuzz', () => {
   }, TIMEOUT);
 
   it('random UV layouts (seams, bowtie fans, shared and unused uv values) in every face-varying mode give finite UVs', () => {
+    property = 'uvs';
     // Few uv values for many corners: indices repeat around vertices in every pattern (a b a b …).
     const uvCageArb = fc
       .record({
@@ -168,6 +198,7 @@ describe('fuzz', () => {
   }, TIMEOUT);
 
   it('random grids with extraordinary vertices and creases evaluate to finite, continuous surfaces', () => {
+    property = 'grids';
     // A quad grid with a random subset of its vertices collapsed to neighbours and creases.
     fc.assert(
       fc.property(fc.integer({ min: 2, max: 4 }), fc.array(fc.double({ min: 0, max: 11, noNaN: true }), { minLength: 4, maxLength: 4 }), samplesArb, (n, sharp, samples) => {
@@ -183,6 +214,104 @@ describe('fuzz', () => {
         return acceptsOrCcError(() => exercise(cage, samples));
       }),
       { numRuns: Math.max(20, RUNS >> 2) },
+    );
+  }, TIMEOUT);
+});
+
+/** Largest pole valence and n-gon the odd-file cases build (the short run in `make test` stays small). */
+const MAX_POLE = process.env.FUZZ_RUNS ? 300 : 60;
+const MAX_NGON = process.env.FUZZ_RUNS ? 400 : 60;
+
+/** Text of a small valid OBJ (a shared shape) in one of the odd forms users send. */
+const oddFileArb = fc.oneof(
+  // random bytes, and random bytes behind a text header
+  fc.uint8Array({ minLength: 0, maxLength: 3000 }).map((b) => ({ kind: 'binary', bytes: b })),
+  fc.tuple(fc.nat(seeds.length - 1), fc.uint8Array({ minLength: 1, maxLength: 2000 })).map(([si, b]) => ({ kind: 'text+binary', bytes: concat(new TextEncoder().encode(seeds[si]!.slice(0, 400)), b) })),
+  // the text in UTF-16 / UTF-32, with or without a byte order mark, perhaps cut short
+  fc.tuple(fc.nat(seeds.length - 1), fc.constantFrom('utf16le', 'utf16be', 'utf32le', 'utf32be'), fc.boolean(), fc.nat()).map(([si, enc, bom, cut]) => {
+    const b = encode(seeds[si]!, enc, bom);
+    return { kind: 'encoding', bytes: b.subarray(0, cut % 3 === 0 ? b.length : cut % (b.length + 1)) };
+  }),
+  // compressed (gzip, and zip / bzip2 / xz / zstd magic numbers before data)
+  fc.tuple(fc.nat(seeds.length - 1), fc.nat()).map(([si, cut]) => {
+    const z = gzipSync(seeds[si]!);
+    return { kind: 'gzip', bytes: z.subarray(0, cut % 2 ? z.length : cut % (z.length + 1)) };
+  }),
+  fc.tuple(fc.constantFrom([0x50, 0x4b, 3, 4], [0x42, 0x5a, 0x68], [0xfd, 0x37, 0x7a, 0x58, 0x5a, 0], [0x28, 0xb5, 0x2f, 0xfd]), fc.uint8Array({ maxLength: 200 })).map(([m, b]) => ({ kind: 'archive', bytes: concat(Uint8Array.from(m), b) })),
+  // NUL and control bytes (and invalid UTF-8) dropped into the text
+  fc.tuple(fc.nat(seeds.length - 1), fc.array(fc.tuple(fc.nat(), fc.constantFrom(0, 1, 7, 8, 27, 127, 0x80, 0xc3, 0xff, 0xfe)), { minLength: 1, maxLength: 6 })).map(([si, edits]) => {
+    const b = Array.from(new TextEncoder().encode(seeds[si]!));
+    for (const [at, c] of edits) b.splice(at % (b.length + 1), 0, c);
+    return { kind: 'nul-control', bytes: Uint8Array.from(b) };
+  }),
+  // empty and whitespace-only
+  fc.array(fc.constantFrom(' ', '\t', '\n', '\r\n', '\f', '\ufeff'), { maxLength: 20 }).map((ws) => ({ kind: 'empty', bytes: new TextEncoder().encode(ws.join('')) })),
+  // a pole of high valence (a fan of quads, or closed), perhaps tagged
+  fc.tuple(fc.integer({ min: 17, max: MAX_POLE }), fc.constantFrom(0, 1), fc.option(fc.tuple(fc.nat(), fc.double({ min: 0, max: 10, noNaN: true })))).map(([n, rows, crease]) => {
+    let text = writeObj(poleCage(n, rows));
+    if (crease) text += `t crease 2/1/0 0 ${1 + (crease[0] % (2 * n))} ${crease[1]}\n`;
+    return { kind: 'pole', bytes: new TextEncoder().encode(text) };
+  }),
+  // a huge n-gon, and an n-gon fan sharing a vertex
+  fc.tuple(fc.integer({ min: 3, max: MAX_NGON }), fc.boolean()).map(([n, fan]) => {
+    const lines: string[] = [];
+    for (let i = 0; i < n; i++) lines.push(`v ${Math.cos((2 * Math.PI * i) / n)} ${Math.sin((2 * Math.PI * i) / n)} ${i % 2 ? 0.1 : 0}`);
+    lines.push('v 0 0 1');
+    lines.push('f ' + Array.from({ length: n }, (_, i) => i + 1).join(' '));
+    if (fan) for (let i = 0; i < n; i++) lines.push(`f ${n + 1} ${((i + 1) % n) + 1} ${i + 1}`);
+    return { kind: 'ngon', bytes: new TextEncoder().encode(lines.join('\n') + '\n') };
+  }),
+);
+
+function concat(a: Uint8Array, b: Uint8Array): Uint8Array {
+  const out = new Uint8Array(a.length + b.length);
+  out.set(a);
+  out.set(b, a.length);
+  return out;
+}
+
+function encode(text: string, enc: string, bom: boolean): Uint8Array {
+  const s = (bom ? '\ufeff' : '') + text;
+  const wide = enc.startsWith('utf32') ? 4 : 2;
+  const out = new Uint8Array(s.length * wide);
+  for (let i = 0; i < s.length; i++) {
+    const c = s.charCodeAt(i);
+    const big = enc.endsWith('be');
+    for (let k = 0; k < wide; k++) out[i * wide + (big ? wide - 1 - k : k)] = k < 2 ? (c >> (8 * k)) & 255 : 0;
+  }
+  return out;
+}
+
+describe('fuzz: odd files', () => {
+  it('binary data, other encodings, compressed files, NUL bytes, empty files, poles and huge n-gons: named, or read', () => {
+    property = 'odd files';
+    fc.assert(
+      fc.property(oddFileArb, ({ kind, bytes }) =>
+        acceptsOrCcError(() => {
+          let text: string;
+          try {
+            text = decodeObjBytes(bytes, 'odd.obj');
+          } catch (e) {
+            // Every binary, foreign-encoded, compressed or empty file is a one-line parse error naming it.
+            if (e instanceof CcError && e.kind === 'parse' && !/[\x00-\x08\x0e-\x1f]/.test(e.message)) throw e;
+            throw new Error(`decodeObjBytes: ${String(e)}`);
+          }
+          if (kind === 'gzip' || kind === 'archive' || kind === 'empty' || kind === 'encoding') {
+            if (bytes.length > 16 || kind === 'empty') throw new Error(`a ${kind} file of ${bytes.length} bytes was read as text`);
+          }
+          const { cage, warnings } = parseObj(text, { file: 'odd.obj' });
+          for (const w of warnings) if (/[\x00-\x08\x0e-\x1f\x7f]/.test(w.message)) throw new Error(`raw control byte in a warning: ${JSON.stringify(w.message)}`);
+          const nf = cage.faceOffsets.length - 1;
+          if (kind === 'pole' || kind === 'ngon') {
+            // Plan and a few limit samples (linear in valence and face size: must not take long).
+            const plan = buildPlan(cage, { finestLevel: 4 });
+            const ev = new LimitEvaluator(plan, cage.positions);
+            const out = new Float64Array(12);
+            for (let p = 0; p < Math.min(8, ev.numPtexFaces); p++) if (ev.evaluate(p, 0.3, 0.6, out)) for (let i = 0; i < 12; i++) if (!Number.isFinite(out[i]!)) throw new Error('non-finite sample');
+          } else if (nf <= 64 && cage.positions.length / 3 <= 200) exercise(cage, [[0, 0.5, 0.5], [1, 0, 0]]);
+        }),
+      ),
+      { numRuns: RUNS },
     );
   }, TIMEOUT);
 });

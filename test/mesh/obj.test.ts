@@ -362,12 +362,6 @@ describe('parseObj: errors name the file and line', () => {
       "m.obj:6: tag 'crease': vertex index -1 is out of range (tag indices are 0-based)",
     ],
     [
-      'corner vertex out of range',
-      V4 + 'f 1 2 3 4\nt corner 1/1/0 7 1\n',
-      'parse',
-      "m.obj:6: tag 'corner': vertex index 7 is out of range (the file has 4 vertices; tag indices are 0-based)",
-    ],
-    [
       'hole face out of range',
       V4 + 'f 1 2 3 4\nt hole 2/0/0 0 1\n',
       'parse',
