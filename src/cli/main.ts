@@ -255,7 +255,7 @@ function cmdInfo(argv: string[]): void {
     `  points             ${plan.points} (${plan.stencilEntries} stencil entries)`,
   ];
   console.log(lines.join('\n'));
-  for (const w of allWarnings) console.error(`ccsubdiv: warning: ${w}`);
+  printWarnings([...warnings, ...topo.warnings.map((message) => ({ message }))], input);
 }
 
 function loadPlan(input: string, args: Args) {

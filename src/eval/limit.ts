@@ -66,6 +66,8 @@ export class LimitEvaluator {
    */
   private verticesBuilt = 0;
   private largestBuilt = 0;
+  /** Vertices of all the local meshes built so far (its work: linear in the samples, and in valence). */
+  localVerticesBuilt = 0;
   private readonly miniOptions: SubdivisionOptions;
   private readonly grid = new Int32Array(16);
   private readonly sharp = new Float32Array(4);
@@ -195,6 +197,7 @@ export class LimitEvaluator {
   private node(cage: Cage, absLevel: number, anchor = -1): MiniNode {
     const level = buildTopology(cage).level;
     this.verticesBuilt += level.numVertices;
+    this.localVerticesBuilt += level.numVertices;
     this.largestBuilt = Math.max(this.largestBuilt, level.numVertices);
     return { level, positions: cage.positions, absLevel, anchor, children: new Map() };
   }

@@ -129,6 +129,8 @@ export interface Descent {
    * non-manifold fans of hundreds of faces — get there).
    */
   truncatedMeshes: number;
+  /** Faces of the local meshes the compile extracted: its work, linear in the cage (and in valence). */
+  extractedFaces: number;
 }
 
 /**
@@ -342,7 +344,9 @@ export function compileDescent(plan: Plan): Descent {
   };
 
   /** The child neighbourhood of node's refinement, as in LimitEvaluator.extract. */
+  let extractedFaces = 0;
   const extract = (node: Node, faces: number[], anchor: number, center: number): { node: Node; faceOf: Map<number, number> } => {
+    extractedFaces += faces.length;
     const { cage, localOf, faceOf } = neighbourhoodCage(node.refined!.level, faces, null, miniOptions);
     const pts = new Int32Array(localOf.size);
     for (const [v, i] of localOf) pts[i] = refinedPoint(node, v);
@@ -588,6 +592,7 @@ export function compileDescent(plan: Plan): Descent {
     ringPatchFirst: lines.ringPatchFirst,
     ringPatchRing: lines.ringPatchRing,
     truncatedMeshes,
+    extractedFaces,
   };
 }
 

@@ -9,7 +9,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { BUILTIN_CAGES, cubeCage, pyramidCage } from '../../src/mesh/builtin.js';
+import { BUILTIN_CAGES, cubeCage, poleCage, pyramidCage } from '../../src/mesh/builtin.js';
 import { parseObj, writeObj } from '../../src/mesh/obj.js';
 
 const CLI = fileURLToPath(new URL('../../dist/cli/main.js', import.meta.url));
@@ -232,7 +232,96 @@ describe('info', () => {
     const input = file('warn.obj', 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\nt crease 2/1/0 0 2 1.5\n');
     const r = cli('info', input);
     expect(r.status).toBe(0);
-    expect(errLines(r)).toEqual([`ccsubdiv: warning: ${input}: crease 0: vertices 0 and 2 do not share an edge; ignored`]);
+    expect(errLines(r)).toEqual([`ccsubdiv: warning: ${input}:6: tag 'crease': vertices 0 and 2 share no edge; ignored`]);
+  });
+});
+
+// Issue 25's table: files a new user tries that are not OBJ text, or tags that name nothing.
+describe('hostile input: every odd file named for what it is, in one line', () => {
+  const QUAD = 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n';
+  const bytesFile = (name: string, bytes: Uint8Array) => {
+    const p = join(tmp, name);
+    writeFileSync(p, bytes);
+    return p;
+  };
+  const noRawBytes = (r: SpawnSyncReturns<string>) => expect(r.stderr + r.stdout).not.toMatch(/[\x00-\x08\x0e-\x1f\x7f]/);
+
+  it('a UTF-16 text file: "not a text OBJ file: UTF-16LE text", exit 1', () => {
+    const input = bytesFile('utf16.obj', Uint8Array.from(Buffer.from('\ufeff' + QUAD, 'utf16le')));
+    const line = expectOneLineFailure(cli('tessellate', input, '--segments', '4', '--backend', 'cpu', '-o', 'u.obj'), 1);
+    expect(line).toBe(`ccsubdiv: ${input}: not a text OBJ file: UTF-16LE text (byte order mark); save it as UTF-8`);
+  });
+
+  it('a gzip-compressed OBJ: "a gzip-compressed file; decompress it first", exit 1', async () => {
+    const { gzipSync } = await import('node:zlib');
+    const input = bytesFile('cube.obj.gz', gzipSync(readFileSync(CATMARK_CUBE)));
+    const line = expectOneLineFailure(cli('info', input), 1);
+    expect(line).toBe(`ccsubdiv: ${input}: not a text OBJ file: a gzip-compressed file; decompress it first (gunzip)`);
+  });
+
+  it('a NUL byte inside a number: the error shows it as \\0 and names the line', () => {
+    const input = file('nul.obj', 'v 0 0 0\nv 1 0\u00005 0\nv 1 1 0\nf 1 2 3\n');
+    const r = cli('tessellate', input, '--segments', '4', '--backend', 'cpu', '-o', 'n.obj');
+    const line = expectOneLineFailure(r, 1);
+    expect(line).toBe(`ccsubdiv: ${input}:2: expected a number, got '0\\05' in 'v x y z [w]'`);
+    noRawBytes(r);
+  });
+
+  it('a binary file: one line, no raw bytes on the terminal', () => {
+    const b = new Uint8Array(20000);
+    for (let i = 0, x = 12345; i < b.length; i++) b[i] = (x = (x * 1103515245 + 12345) >>> 0) >>> 24;
+    const input = bytesFile('binary.obj', b);
+    const r = cli('tessellate', input, '--segments', '4', '--backend', 'cpu', '-o', 'b.obj');
+    expect(expectOneLineFailure(r, 1)).toMatch(new RegExp(`^ccsubdiv: ${input}: not a text OBJ file: binary data: \\d+% of the first 20000 bytes are NUL or control bytes$`));
+    noRawBytes(r);
+  });
+
+  it('an empty and a whitespace-only file: named, exit 1', () => {
+    expect(expectOneLineFailure(cli('info', file('empty.obj', '')), 1)).toMatch(/empty OBJ file: an empty file \(no vertices, no faces\)$/);
+    expect(expectOneLineFailure(cli('info', file('blank.obj', '  \n\t\n')), 1)).toMatch(/empty OBJ file: only whitespace/);
+  });
+
+  it('warnings are capped per file: 5 lines, then "and N more", control bytes escaped', () => {
+    // (A control byte on every line would make it binary data: one here, among text.)
+    const junk = Array.from({ length: 12 }, (_, i) => `junk${i}${i === 0 ? '\u001b[31m' : ''} 1 2\n`).join('');
+    const input = file('junk.obj', QUAD + junk);
+    const r = cli('info', input);
+    expect(r.status).toBe(0);
+    const lines = errLines(r);
+    expect(lines).toHaveLength(6);
+    expect(lines[0]).toBe(`ccsubdiv: warning: ${input}:6: unsupported 'junk0\\x1b[31m' statement ignored`);
+    expect(lines[5]).toBe(`ccsubdiv: warning: ${input}: and 7 more warnings`);
+    noRawBytes(r);
+  });
+});
+
+describe('hostile input: a high-valence pole tessellates in seconds, CPU and GPU', () => {
+  const skipGpu = process.env.CCSUBDIV_NO_GPU === '1';
+  // A fan of 1000 quads (issue 25 tried 5000: the CPU ran past 120 s, then quadratic; now about a
+  // second per thousand faces here). Sized for CI; the bench's valence table goes to 10,000.
+  const pole = () => {
+    const p = join(tmp, 'pole1000.obj');
+    if (!existsSync(p)) writeFileSync(p, writeObj(poleCage(1000)));
+    return p;
+  };
+  it('--backend cpu', { timeout: 240_000 }, () => {
+    const t0 = performance.now();
+    const r = cli('tessellate', pole(), '--segments', '4', '--backend', 'cpu', '-o', 'pole-cpu.obj');
+    const s = (performance.now() - t0) / 1000;
+    expect(r.status).toBe(0);
+    expect(r.stdout).toMatch(/pole-cpu\.obj: 20001 vertices, 32000 triangles/);
+    expect(s).toBeLessThan(90); // about 3 s on an idle core; quadratic was minutes
+  });
+  it.skipIf(skipGpu)('--backend gpu: the CPU\'s mesh', { timeout: 300_000 }, () => {
+    const r = cli('tessellate', pole(), '--segments', '4', '--backend', 'gpu', '-o', 'pole-gpu.obj');
+    expect(r.status).toBe(0);
+    const a = parseObj(readFileSync(join(tmp, 'pole-gpu.obj'), 'utf8')).cage;
+    if (!existsSync(join(tmp, 'pole-cpu.obj'))) expect(cli('tessellate', pole(), '--segments', '4', '--backend', 'cpu', '-o', 'pole-cpu.obj').status).toBe(0);
+    const b = parseObj(readFileSync(join(tmp, 'pole-cpu.obj'), 'utf8')).cage;
+    expect(Array.from(a.faceVertices)).toEqual(Array.from(b.faceVertices));
+    let max = 0;
+    for (let i = 0; i < a.positions.length; i++) max = Math.max(max, Math.abs(a.positions[i]! - b.positions[i]!));
+    expect(max).toBeLessThan(1e-4); // float32 sums over a 1000-sector ring
   });
 });
 
