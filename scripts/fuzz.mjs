@@ -22,8 +22,9 @@ for (let i = 0; i < argv.length; i++) {
 }
 const seed = process.env.FUZZ_SEED ?? String(((Date.now() ^ (process.pid << 10)) >>> 0) % 2 ** 31);
 const tallyFile = join(tmpdir(), `ccsubdiv-fuzz-${process.pid}.json`);
-// Wall-clock limit: generous (a loaded machine), so that only a real hang reaches it.
-const limitMs = Math.max(600_000, 60 * runs);
+// Wall-clock limit: generous (a loaded machine: 2,000 runs per property took 10 min at load 12
+// on 2 cores), so that only a real hang reaches it; FUZZ_WALL_MS overrides it.
+const limitMs = Number(process.env.FUZZ_WALL_MS ?? Math.max(6 * 3600_000, 60 * runs));
 const t0 = Date.now();
 const r = spawnSync('npx', ['vitest', 'run', 'test/fuzz'], {
   cwd: root,

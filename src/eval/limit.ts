@@ -231,6 +231,15 @@ export class LimitEvaluator {
     }
     const R = node.refined;
     const c = lv.faceOffsets[face]! + QUADRANT_CORNER[qy * 2 + qx]!;
+    // A quadrant that is a patch in the refinement is the patch its own 2-ring would give (it
+    // holds the one-rings of its corners, all exact in R): evaluated here, nothing extracted —
+    // as the descent compile does. Extracting it cost a local mesh per sample cell near every EV.
+    if (isRegularPatch(R.level, c)) {
+      gatherGrid(R.level, c, this.grid);
+      lineSharpness(R.level, c, this.sharp);
+      this.evalPatch(R.positions, this.grid, this.sharp, 2 * s - qx, 2 * t - qy, 2 * scale, out);
+      return;
+    }
     const irr = irregularCorners(R.level, c);
     const o = R.level.faceOffsets[c]!;
     // Which neighbourhood of c to carry down (each lies inside the exactly refined part of R):

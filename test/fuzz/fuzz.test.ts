@@ -49,6 +49,7 @@ let hangs = 0;
 const HANG_MS = Number(process.env.FUZZ_HANG_MS ?? 10_000);
 const started = Date.now();
 let property = '';
+let casesSinceTally = 0;
 
 /** Runs `f`; a CcError is an accepted outcome, anything else fails the property. */
 function acceptsOrCcError(f: () => void): boolean {
@@ -69,15 +70,21 @@ function acceptsOrCcError(f: () => void): boolean {
     const ms = performance.now() - t0;
     slowestMs = Math.max(slowestMs, ms);
     if (ms > HANG_MS) hangs++;
+    if (++casesSinceTally === 500) {
+      casesSinceTally = 0;
+      writeTally();
+    }
   }
 }
 
-// `make fuzz` (scripts/fuzz.mjs) reads this tally and appends it to docs/robustness.md.
-afterAll(() => {
+// `make fuzz` (scripts/fuzz.mjs) reads this tally and appends it to docs/robustness.md; it is
+// also written every 500 cases, so that a run killed at its wall-clock limit still has its count.
+function writeTally(): void {
   if (!process.env.FUZZ_TALLY) return;
   const cases = Object.values(casesBy).reduce((a, b) => a + b, 0);
   writeFileSync(process.env.FUZZ_TALLY, JSON.stringify({ seed: SEED, cases, crashes: outcomes.crash ?? 0, hangs, slowestMs: Math.round(slowestMs), ms: Date.now() - started, casesBy, outcomes }));
-});
+}
+afterAll(writeTally);
 
 /** Build everything from a cage (the GPU's descent too) and sample its limit surface with both evaluators; checks finiteness. */
 function exercise(cage: Cage, samples: [number, number, number][]): void {
