@@ -8,6 +8,12 @@ import { CcError } from '../mesh/errors.js';
 import { decodeObjBytes } from '../mesh/fileKind.js';
 import { type ObjParseResult, parseObj } from '../mesh/obj.js';
 
+/** The name messages give an input path: `-` is standard input. */
+export function inputName(path: string): string {
+  return path === '-' ? '<stdin>' : path;
+}
+
+/** The file's text; `-` reads standard input. */
 export function readTextFile(path: string): string {
   return readFile(path, 'utf8');
 }
@@ -21,28 +27,29 @@ function readFile(path: string, encoding: 'utf8'): string;
 function readFile(path: string, encoding: null): Uint8Array;
 function readFile(path: string, encoding: 'utf8' | null): string | Uint8Array {
   try {
+    if (path === '-') return encoding ? readFileSync(0, encoding) : new Uint8Array(readFileSync(0));
     if (statSync(path).isDirectory()) throw new CcError('io', 'is a directory, not a file', { file: path });
     return encoding ? readFileSync(path, encoding) : new Uint8Array(readFileSync(path));
   } catch (e) {
     if (e instanceof CcError) throw e;
     const code = (e as NodeJS.ErrnoException).code;
     const why = code === 'ENOENT' ? 'no such file' : code === 'EACCES' ? 'permission denied' : (e as Error).message;
-    throw new CcError('io', why, { file: path });
+    throw new CcError('io', why, { file: inputName(path) });
   }
 }
 
 /**
- * Reads and parses an OBJ file; errors name the file and line. The bytes are checked before they
- * are decoded (mesh/fileKind.ts): a compressed, UTF-16/32, binary or empty file is one error
- * naming what it is.
+ * Reads and parses an OBJ file (`-`: standard input); errors name the file and line. The bytes
+ * are checked before they are decoded (mesh/fileKind.ts): a compressed, UTF-16/32, binary or
+ * empty file is one error naming what it is.
  */
 export function readObjFile(path: string): ObjParseResult {
-  return parseObj(readObjText(path), { file: path });
+  return parseObj(readObjText(path), { file: inputName(path) });
 }
 
 /** An OBJ file's text, checked as `readObjFile` checks it (for commands that parse it themselves). */
 export function readObjText(path: string): string {
-  return decodeObjBytes(readBinaryFile(path), path);
+  return decodeObjBytes(readBinaryFile(path), inputName(path));
 }
 
 export interface WriteOptions {
