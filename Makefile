@@ -59,6 +59,7 @@ bench: build harness
 	node bench/refine.mjs
 	node bench/plan.mjs
 	node bench/scaling.mjs --gpu-max 11000
+	node bench/scaling.mjs --valence --gpu-max 11000
 	node bench/gpu.mjs
 	node bench/tuning.mjs
 
