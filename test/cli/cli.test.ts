@@ -329,7 +329,7 @@ describe('hostile input: every odd file named for what it is, in one line', () =
 
   it('a gzip-compressed OBJ: "a gzip-compressed file; decompress it first", exit 1', async () => {
     const { gzipSync } = await import('node:zlib');
-    const input = bytesFile('cube.obj.gz', gzipSync(readFileSync(CATMARK_CUBE)));
+    const input = bytesFile('cube-gzipped.obj', gzipSync(readFileSync(CATMARK_CUBE)));
     const line = expectOneLineFailure(cli('info', input), 1);
     expect(line).toBe(`ccsubdiv: ${input}: not a text OBJ file: a gzip-compressed file; decompress it first (gunzip)`);
   });

@@ -3,7 +3,6 @@ import { DisplacedEvaluator } from '../../eval/displacement.js';
 import { LimitEvaluator } from '../../eval/limit.js';
 import { bounds } from '../../gpu/camera.js';
 import { GpuSurface, type SurfacePlan, planSurface } from '../../gpu/gpuSurface.js';
-import { makeCage } from '../../mesh/cage.js';
 import { CcError } from '../../mesh/errors.js';
 import { hasUVs, parseFaceVarying } from '../../refine/faceVarying.js';
 import { tessellateAdaptive } from '../../tess/adaptive.js';
@@ -12,7 +11,8 @@ import { type Tessellation, tessLayout, tessellateUniform } from '../../tess/uni
 import { type UVTessellation, tessellateUVAdaptive, tessellateUVUniform } from '../../tess/uv.js';
 import { frameCamera, viewProjection } from '../../gpu/camera.js';
 import { type Command, SUBDIVISION_HELP, SUBDIVISION_OPTIONS, UsageError, choice, intOption, oneInput, outputOption, overrides, parseArgs, str } from '../args.js';
-import { VERSION, cliDevice, loadCage, printWarnings, writeMesh } from '../io.js';
+import { VERSION, cliDevice, loadCage, printWarnings, writeSurface } from '../io.js';
+import { meshOutputFormat } from '../../node/files.js';
 import { DISPLACEMENT_HELP, DISPLACEMENT_OPTIONS, type DisplacementArgs, displacementArgs, displacementNote, viewArgs } from '../surfaceArgs.js';
 
 type View = ReturnType<typeof viewArgs>;
@@ -81,7 +81,7 @@ function onCpu(sp: SurfacePlan, K: number, view: View | null, displaced: Displac
 export const tessellate: Command = {
   name: 'tessellate',
   synopsis: `  tessellate IN.obj (--segments K | --adaptive [--error-px E] [--camera …] [--size WxH])
-         -o OUT.obj [--backend gpu|cpu] [--uv-interpolation MODE] [--no-uvs]
+         -o OUT.obj|OUT.gltf|OUT.glb [--backend gpu|cpu] [--uv-interpolation MODE] [--no-uvs]
                                        the limit surface, K×K per ptex face (K/2 for the
                                        ptex faces of triangles and n-gons), shared vertices;
                                        on the GPU when WebGPU is available (the default);
@@ -103,7 +103,8 @@ export const tessellate: Command = {
   --error-px E            adaptive: the target error in pixels (default 0.5)
   --camera eye=x,y,z,target=x,y,z,fov=deg   adaptive: the camera (default: framing the model)
   --size WxH              adaptive: the view size (default 1024x768)
-  -o, --output OUT.obj    the tessellation (- writes standard output)
+  -o, --output OUT        the tessellation: .obj, .gltf (+ .bin beside it) or .glb (one
+                          mesh per USD Mesh prim); - writes OBJ to standard output
   --force                 replace OUT.obj if it exists
   --backend gpu|cpu       WebGPU (default where available) or the CPU evaluator
   --uv-interpolation MODE face-varying rule for the UVs; --no-uvs leaves them out
@@ -112,13 +113,14 @@ ${SUBDIVISION_HELP}`,
   async run(argv) {
     const args = parseArgs(argv, ['segments', 'o', 'output', ...SUBDIVISION_OPTIONS, 'backend', 'error-px', 'camera', 'size', 'uv-interpolation', ...DISPLACEMENT_OPTIONS], ['force', 'adaptive', 'no-uvs', 'vector']);
     const input = oneInput(args, 'tessellate');
-    const out = outputOption(args, 'tessellate', 'OUT.obj');
+    const out = outputOption(args, 'tessellate', 'OUT.obj|OUT.gltf|OUT.glb');
+    meshOutputFormat(out); // .obj, .gltf or .glb: an unknown extension fails before the work
     const adaptive = args.options.has('adaptive');
     if (!adaptive) for (const k of ['error-px', 'camera', 'size']) if (args.options.has(k)) throw new UsageError(`--${k} needs --adaptive`);
     if (adaptive && args.options.has('segments')) throw new UsageError('--segments and --adaptive exclude each other');
     const K = adaptive ? 2 : intOption(args, 'segments', 1, 1024);
     const backend = choice(args, 'backend', { gpu: 'gpu', cpu: 'cpu' } as const);
-    const { cage, warnings, name } = loadCage(input);
+    const { cage, warnings, name, parts } = loadCage(input, args);
     printWarnings(warnings, name);
     const options = { ...cage.options, ...overrides(args) };
     const uvModeName = str(args, 'uv-interpolation');
@@ -152,18 +154,22 @@ ${SUBDIVISION_HELP}`,
       throw new Error(`UV tessellation has ${uvOut.uvTriangles.length / 3} triangles, the surface ${mesh.triangles.length / 3}`);
     }
     const ms = performance.now() - t0;
-    const faces: number[][] = [];
-    for (let i = 0; i < mesh.triangles.length; i += 3) faces.push([mesh.triangles[i]!, mesh.triangles[i + 1]!, mesh.triangles[i + 2]!]);
     const what = result.what + (displaced ? displacementNote(displaced) : '');
-    const outCage = makeCage(mesh.positions, faces, uvOut ? { uvs: uvOut.uvs, faceUVs: uvOut.uvTriangles } : {});
-    const format = {
-      normals: mesh.normals,
+    // The one output function: OBJ, glTF or GLB by the extension (cli/io.ts writeSurface).
+    const written = await writeSurface(out, {
+      cage,
+      parts,
+      mesh,
+      uv: uvOut,
       header: `ccsubdiv ${VERSION}: limit surface of ${name}, ${what}`,
       // float32 from the GPU: the 9 digits that read back to the same float32.
       ...(nd ? { precision: 9 } : {}),
-    };
-    if (writeMesh(out, outCage, format, { force: args.options.has('force'), protect: [input] })) return;
+      generator: `ccsubdiv ${VERSION}`,
+    }, { force: args.options.has('force'), protect: [input] });
+    if (written.stdout) return;
+    if (written.repairedNormals) console.error(`ccsubdiv: warning: ${written.repairedNormals} vertices at degenerate limit points had no normal: their triangles' average normal was written`);
     const uvNote = uvOut ? `, ${uvOut.uvs.length / 2} UVs (${sp.uv!.uv.mode})` : '';
-    console.log(`${out}: ${mesh.positions.length / 3} vertices, ${faces.length} triangles${uvNote} (${ms.toFixed(1)} ms)`);
+    const meshNote = meshOutputFormat(out) === 'obj' ? '' : `, ${parts.length} mesh${parts.length === 1 ? '' : 'es'}, ${written.vertices} glTF vertices`;
+    console.log(`${written.files.join(' + ')}: ${mesh.positions.length / 3} vertices, ${mesh.triangles.length / 3} triangles${uvNote}${meshNote} (${ms.toFixed(1)} ms)`);
   },
 };
