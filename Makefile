@@ -70,6 +70,7 @@ bench: build harness
 	node bench/refine.mjs
 	node bench/plan.mjs
 	node bench/scaling.mjs --gpu-max 11000
+	node bench/scaling.mjs --valence --gpu-max 11000
 	node bench/gpu.mjs
 	node bench/tuning.mjs
 
@@ -93,6 +94,7 @@ docs: build harness
 	node bench/figures.mjs
 	node scripts/model-pictures.mjs
 
-# A long fuzz run (the short one is part of `make test`): prints cases tried and outcomes.
+# A long fuzz run (the short one is part of `make test`) with a fresh seed: prints cases tried
+# and outcomes and appends its tally (seed, cases, crashes, hangs, time) to docs/robustness.md.
 fuzz: build
-	FUZZ_RUNS=$${FUZZ_RUNS:-20000} npx vitest run test/fuzz
+	node scripts/fuzz.mjs --runs $${FUZZ_RUNS:-20000}

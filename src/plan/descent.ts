@@ -29,15 +29,7 @@ import type { Level } from '../topology/level.js';
 import { Growable } from './growable.js';
 import { type VertexWeights, limitIsExact, limitPositionWeights, limitTangentWeights } from './limitMasks.js';
 import { type Plan, RegionKind } from './plan.js';
-import {
-  anchorNeighbourhood,
-  faceNeighbourhood,
-  gatherGrid,
-  irregularCorners,
-  isRegularPatch,
-  lineSharpness,
-  ringIsClean,
-} from './regular.js';
+import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, poleNear, poleNeighbourhood, ringIsClean } from './regular.js';
 import { StencilBuilder } from './stencils.js';
 import { neighbourhoodCage, planLocalCage } from './localMesh.js';
 import { CORNER_X, CORNER_Y, QUADRANT_CORNER, type SectorRing, ringBlockSize, sectorRing } from './sectorRing.js';
@@ -264,7 +256,9 @@ export function compileDescent(plan: Plan): Descent {
   };
 
   /** The child neighbourhood of node's refinement, as in LimitEvaluator.extract. */
+  let extractedFaces = 0;
   const extract = (node: Node, faces: number[], anchor: number, center: number): { node: Node; faceOf: Map<number, number> } => {
+    extractedFaces += faces.length;
     const { cage, localOf, faceOf } = neighbourhoodCage(node.refined!.level, faces, null, miniOptions);
     const pts = new Int32Array(localOf.size);
     for (const [v, i] of localOf) pts[i] = refinedPoint(node, v);
@@ -381,10 +375,12 @@ export function compileDescent(plan: Plan): Descent {
       const keepsAnchor = node.anchor >= 0 && ri.some((k) => cornerVertices[k] === node.anchor);
       const ringVertex = !keepsAnchor && ri.length === 1 ? cornerVertices[ri[0]!]! : -1;
       const useRing = ringVertex >= 0 && ringIsClean(R, ringVertex);
-      const key = keepsAnchor ? 'a' : useRing ? `r${ringVertex}` : `f${cf}`;
+      // As the CPU evaluator: near a pole, the pole's neighbourhood shared by every cell near it.
+      const pole = keepsAnchor || useRing ? -1 : poleNear(R, cornerVertices);
+      const key = keepsAnchor ? 'a' : useRing ? `r${ringVertex}` : pole >= 0 ? `p${pole}` : `f${cf}`;
       let child = node.children.get(key);
       if (!child) {
-        const faces = keepsAnchor ? anchorNeighbourhood(R, node.anchor) : faceNeighbourhood(R, useRing ? [ringVertex] : cornerVertices);
+        const faces = keepsAnchor ? anchorNeighbourhood(R, node.anchor) : pole >= 0 ? poleNeighbourhood(R, pole) : faceNeighbourhood(R, useRing ? [ringVertex] : cornerVertices);
         child = extract(node, faces, keepsAnchor ? node.anchor : -1, useRing ? ringVertex : -1);
         node.children.set(key, child);
       }
@@ -517,6 +513,7 @@ export function compileDescent(plan: Plan): Descent {
     ringPatchFirst: lines.ringPatchFirst,
     ringPatchRing: lines.ringPatchRing,
     truncatedMeshes,
+    extractedFaces,
   };
 }
 

@@ -60,7 +60,6 @@ ${SUBDIVISION_HELP}`,
     ];
     if (stage) lines.splice(1, 0, `meshes               ${parts.map((p) => `${p.path} (${p.numVertices} vertices, ${p.numFaces} faces)`).join(', ')}`);
     console.log(lines.join('\n'));
-    printWarnings(warnings, name);
-    printWarnings(topoWarnings.map((message) => ({ message })), name);
+    printWarnings([...warnings, ...topoWarnings.map((message) => ({ message }))], name);
   },
 };
