@@ -6,6 +6,7 @@
  */
 import type { Cage } from './cage.js';
 import { CcError } from './errors.js';
+import { decodeObjBytes } from './fileKind.js';
 import { parseObj } from './obj.js';
 import { type CagePart, type UsdStageInfo, crateError, isUsdCrate, parseUsda } from './usda.js';
 import { usdzRootLayer } from './usdz.js';
@@ -57,7 +58,8 @@ export function readCage(name: string, bytes: Uint8Array, options: ReadCageOptio
     if (options.time !== undefined || options.prim !== undefined) {
       throw new CcError('option', `${options.time !== undefined ? '--time' : '--prim'} is for USD stages; ${name} is OBJ`, where);
     }
-    const r = parseObj(decode(bytes), { file: name });
+    // The bytes checked first: a compressed, UTF-16/32, binary or empty file is named (fileKind.ts).
+    const r = parseObj(decodeObjBytes(bytes, name), { file: name });
     const nf = r.cage.faceOffsets.length - 1;
     return {
       cage: r.cage,

@@ -5,6 +5,7 @@
 import { existsSync, readFileSync, realpathSync, renameSync, statSync, writeFileSync } from 'node:fs';
 import { basename, dirname, join, resolve } from 'node:path';
 import { CcError } from '../mesh/errors.js';
+import { decodeObjBytes } from '../mesh/fileKind.js';
 import { type ObjParseResult, parseObj, writeObj } from '../mesh/obj.js';
 import { type LoadedCage, type ReadCageOptions, extensionOf, readCage } from '../mesh/formats.js';
 import { type PartRange, type TessellationLike, type UVTessellationLike, splitTessellation, writeGlb, writeGltf } from '../mesh/gltf.js';
@@ -42,7 +43,8 @@ function readFile(path: string, encoding: 'utf8' | null): string | Uint8Array {
 
 /** Reads and parses an OBJ file (`-`: standard input); errors name the file and line. */
 export function readObjFile(path: string): ObjParseResult {
-  return parseObj(readTextFile(path), { file: inputName(path) });
+  // The bytes checked first (mesh/fileKind.ts): a compressed, UTF-16/32, binary or empty file is named.
+  return parseObj(decodeObjBytes(readBinaryFile(path), inputName(path)), { file: inputName(path) });
 }
 
 /**

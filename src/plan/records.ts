@@ -117,4 +117,6 @@ export interface Descent {
    * non-manifold fans of hundreds of faces — get there).
    */
   truncatedMeshes: number;
+  /** Faces of the local meshes the compile extracted: its work, linear in the cage (and in valence). */
+  extractedFaces: number;
 }
