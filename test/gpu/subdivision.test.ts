@@ -143,7 +143,8 @@ describe.skipIf(skip)('threads per face', () => {
   test('SwiftShader gets 4 (one SIMD group); 64, 7 and 4 threads per face write the same output, uniform and adaptive', async () => {
     expect(faceWorkgroupSize(device)).toBe(4);
     const cage = BUILTIN_CAGES.pyramid!(); // triangles, a quad and extraordinary vertices
-    const plan = buildPlan(cage);
+    // Machinery, not depth: finest level 8 keeps the descent (and the test's time) small.
+    const plan = buildPlan(cage, { finestLevel: 8 });
     const base = buildTopology(cage).level;
     const descent = compileDescent(plan);
     // The uniform and the adaptive writers (a close camera: factors from 2 to well past the threads).
@@ -182,7 +183,8 @@ describe.skipIf(skip)('rows of one-patch faces', () => {
   test.each(['catmark_edgecorner.obj', 'cube', 'pyramid'])('SwiftShader runs whole rows; runs of 1 and 3 points, with 4 and 64 threads, write the same output, uniform and adaptive (%s: one-patch faces with sharp lines; quarters of ring cells, K = 8; sub-faces of triangles, K = 16)', async (name) => {
     expect(rowRunLength(device)).toBe(1 << 16);
     const cage = name.endsWith('.obj') ? shared(name) : BUILTIN_CAGES[name]!();
-    const plan = buildPlan(cage);
+    // Machinery, not depth: finest level 8 keeps the descent (and the test's time) small.
+    const plan = buildPlan(cage, { finestLevel: 8 });
     const base = buildTopology(cage).level;
     const descent = compileDescent(plan);
     const mirror = new DescentEvaluator(plan, descent, cage.positions);
@@ -225,7 +227,8 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
     // The cube: its rings' block patches (line regions, plan/lineRegions.ts) read ring points that the split moves.
     for (const name of ['pyramid', 'catmark_cube_creases1.obj', 'cube']) {
       const cage = name.endsWith('.obj') ? shared(name) : BUILTIN_CAGES[name]!();
-      const plan = buildPlan(cage);
+      // Machinery, not depth: finest level 8 keeps the rings (and the test's time) small.
+      const plan = buildPlan(cage, { finestLevel: 8 });
       const base = buildTopology(cage).level;
       const descent = compileDescent(plan);
       const total = plan.numBaseVertices + descent.ringPointBase + descent.numRingPoints;
@@ -277,12 +280,21 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
   }, 240_000);
 
   test('more chunks than the device has storage bindings for, or a ring larger than one, is a clear gpu error', () => {
-    const cage = BUILTIN_CAGES.pyramid!(); // 2263 points, rings of 274
-    const plan = buildPlan(cage);
+    // Finest level 8: rings small enough that 300 points per binding fit each one.
+    const cage = BUILTIN_CAGES.pyramid!();
+    const plan = buildPlan(cage, { finestLevel: 8 });
     const base = buildTopology(cage).level;
-    expect(device.limits.maxStorageBuffersPerShaderStage).toBeLessThan(7 + 2263 / 300);
+    const descent = compileDescent(plan);
+    const total = plan.numBaseVertices + descent.ringPointBase + descent.numRingPoints;
+    // The first ring laid out (a valence-3 one) and its size, as the layout counts it.
+    const firstRing = descent.ringThreads[0]!;
+    const firstRingPoints = ringPointCount(descent.rings[RING_STRIDE * firstRing]!, descent.rings[RING_STRIDE * firstRing + 2]!);
+    expect(descent.rings[RING_STRIDE * firstRing]).toBe(3);
+    expect(firstRingPoints).toBeGreaterThan(100);
+    expect(firstRingPoints).toBeLessThan(300);
+    expect(device.limits.maxStorageBuffersPerShaderStage).toBeLessThan(7 + total / 300);
     expect(() => new GpuSubdivision(device, plan, base, { maxPointsPerBinding: 300 })).toThrow(/points buffer needs \d+ bytes, \d+ storage bindings of at most 4800 bytes: .* more than this device allows per shader stage/);
-    expect(() => new GpuSubdivision(device, plan, base, { maxPointsPerBinding: 100 })).toThrow(/a ring of valence 3 needs 274 points, more than one storage binding of this device holds \(100\)/);
+    expect(() => new GpuSubdivision(device, plan, base, { maxPointsPerBinding: 100 })).toThrow(`a ring of valence 3 needs ${firstRingPoints} points, more than one storage binding of this device holds (100)`);
   });
 });
 
@@ -364,9 +376,22 @@ describe.skipIf(skip)('ring steps a frame needs', () => {
     try {
       await run(a, 2);
       const pts = await a.readPoints();
+      // Points as positions; the rings' normal slots (unit vectors) as angles, as in compare().
+      const normalSlot = ringNormalSlots(descent);
       let maxQ = 0;
-      for (let i = 0; i < pts.length; i++) maxQ = Math.max(maxQ, Math.abs(pts[i]! - mirror.points[i]!));
-      expect(maxQ).toBeLessThan(1e-5);
+      let maxSlotDeg = 0;
+      for (let q = 0; q < pts.length / 3; q++) {
+        if (normalSlot[q]) {
+          const dotN = pts[3 * q]! * mirror.points[3 * q]! + pts[3 * q + 1]! * mirror.points[3 * q + 1]! + pts[3 * q + 2]! * mirror.points[3 * q + 2]!;
+          maxSlotDeg = Math.max(maxSlotDeg, (Math.acos(Math.min(1, dotN)) * 180) / Math.PI);
+          continue;
+        }
+        for (let c = 0; c < 3; c++) maxQ = Math.max(maxQ, Math.abs(pts[3 * q + c]! - mirror.points[3 * q + c]!));
+      }
+      console.log(`points after a short pass: ${maxQ.toExponential(1)}, ring normals ${maxSlotDeg.toFixed(4)}°`);
+      expect(maxQ).toBeLessThan(1e-5); // 7e-8 measured
+      // float32 differences of points 2^-10 apart at finest level 10: 0.02° measured (4.5e-5 as components).
+      expect(maxSlotDeg).toBeLessThan(0.1);
       await run(b, 2);
       const after = await adaptive(b);
       const alone = await adaptive(c);
