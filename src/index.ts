@@ -1,39 +1,29 @@
+/// <reference types="@webgpu/types" />
 /**
  * ccsubdiv: Catmull-Clark subdivision surfaces — exact, with semisharp creases — for WebGPU.
- * The library (everything exported here) runs unchanged in browsers and Node.
+ * The library (everything exported here) runs unchanged in browsers and Node; the Node-only
+ * helpers (a Dawn device, PNG files) are `ccsubdiv/node`, the building blocks below this API
+ * (refinement rules, descent cells, tessellation layouts) `ccsubdiv/internal`, which may change
+ * in any release. Integration with three.js, Babylon.js and raw WebGPU: docs/integration.md.
+ * @packageDocumentation
  */
+
+// Cages: parse, build, validate.
 export * from './mesh/cage.js';
 export * from './mesh/errors.js';
-export { buildTopology, validateCage, findEdge, type Topology, type TopologyOptions } from './topology/build.js';
-export type { Level } from './topology/level.js';
-export * as crease from './rules/crease.js';
-export * as catmark from './rules/catmark.js';
-export { refineTopology } from './refine/refineLevel.js';
-export { interpolateLevel } from './refine/interpolate.js';
-export { refineUniform, surfaceFaces, MAX_UNIFORM_LEVEL, type UniformRefinement, type RefineOptions } from './refine/uniform.js';
-export { buildPlan, planBytes, planStats, FaceKind, RegionKind, FACE_KIND_NAMES, DEFAULT_FINEST_LEVEL, type Plan, type PlanOptions } from './plan/plan.js';
-export { LimitEvaluator, evaluateLimit, type LimitSample } from './eval/limit.js';
-export { buildUVCage, refineUV, cornerUVs, hasUVs, validateUVs, bowtieUVs, parseFaceVarying, faceVaryingFromCode, DEFAULT_FACE_VARYING, type UVCage, type UVCageOptions } from './refine/faceVarying.js';
-export { UVEvaluator, buildUVPlan, type UVPlan } from './eval/uv.js';
-export { DisplacedEvaluator, displacementBound, sampleMap, validateDisplacementMap, parsePfm, encodePfm, mapFromRgba, mapFromSamples, type DisplacementMap, type DisplacementOptions } from './eval/displacement.js';
-export { tessellateUVUniform, tessellateUVAdaptive, uvFactors, type UVTessellation } from './tess/uv.js';
-export { bsplineWeights, curveWeights } from './eval/bspline.js';
-export { tessellateUniform, tessLayout, faceInteriorCount, faceTriangleCount, faceBlockOffsets, type Tessellation, type TessLayout } from './tess/uniform.js';
-export {
-  tessellateAdaptive,
-  validateAdaptiveFactors,
-  adaptiveCounts,
-  adaptiveOutputSize,
-  adaptiveFaceInteriorCount,
-  adaptiveFaceTriangleCount,
-  domainTriangleCount,
-  MAX_ADAPTIVE_FACTOR,
-  type AdaptiveFactors,
-  type AdaptiveCounts,
-} from './tess/adaptive.js';
 export { parseObj, writeObj, type ObjParseResult, type ObjWarning, type ObjParseOptions, type ObjWriteOptions } from './mesh/obj.js';
 export { BUILTIN_CAGES, cubeCage, creasedCubeCage, torusCage, pyramidCage, gridCage } from './mesh/builtin.js';
-export { type Camera, type Vec3, DEFAULT_FOV_DEG, parseCamera, frameCamera, viewProjection, cameraBasis, transformPoint, bounds } from './gpu/camera.js';
+export { buildTopology, validateCage, type Topology, type TopologyOptions } from './topology/build.js';
+export type { Level } from './topology/level.js';
+
+// The plan (built once per cage topology), baked plans, the compiled descent GpuSubdivision uploads.
+export { buildPlan, planBytes, planStats, FaceKind, RegionKind, FACE_KIND_NAMES, DEFAULT_FINEST_LEVEL, type Plan, type PlanOptions } from './plan/plan.js';
+export { serializePlan, loadPlan, bakePlan, PLAN_FORMAT_VERSION, type BakedPlan, type LoadPlanOptions } from './plan/planFile.js';
+export { compileDescent, type Descent } from './plan/descent.js';
+
+// The GPU runtime: subdivision and tessellation per frame, displacement, drawing.
+export { GpuSubdivision, type GpuSubdivisionOptions, type PassTimestampWrites, type TessellationSettings, type EncodedTessellation, type AdaptiveTessellationSettings } from './gpu/subdivision.js';
+export { GpuDisplacement, type GpuDisplacementOptions } from './gpu/displacement.js';
 export {
   SurfaceRenderer,
   REGION_PALETTE,
@@ -46,10 +36,20 @@ export {
   type RenderOptions,
   type SurfaceRendererOptions,
 } from './gpu/render.js';
-export { uploadSurface, markQuadDiagonals, type SurfaceMesh, type UploadedSurface } from './gpu/surface.js';
-export { compileDescent, descentBytes, CellKind, cellSize, MAX_MESH_POINTS, type Descent } from './plan/descent.js';
-export { DescentEvaluator } from './eval/descentEval.js';
-export { GpuDisplacement, type GpuDisplacementOptions } from './gpu/displacement.js';
-export { GpuSubdivision, type GpuSubdivisionOptions, type PassTimestampWrites, type TessellationSettings, type EncodedTessellation, type AdaptiveTessellationSettings } from './gpu/subdivision.js';
-export { adaptiveFactors, scaleFactors, edgeSampleParam, cullSlopes, ADAPTIVE_DEFAULTS, type AdaptiveSettings, type BoundedSurface } from './tess/factors.js';
+export { uploadSurface, type SurfaceMesh, type UploadedSurface } from './gpu/surface.js';
+export { type Camera, type Vec3, DEFAULT_FOV_DEG, parseCamera, frameCamera, viewProjection, cameraBasis, transformPoint, bounds } from './gpu/camera.js';
+export { ADAPTIVE_DEFAULTS, type AdaptiveSettings } from './tess/factors.js';
+
+// The CPU reference: refinement, limit evaluation, tessellation (float64).
+export { refineUniform, MAX_UNIFORM_LEVEL, type UniformRefinement, type RefineOptions } from './refine/uniform.js';
+export { LimitEvaluator, evaluateLimit, type LimitSample } from './eval/limit.js';
+export { tessellateUniform, type Tessellation } from './tess/uniform.js';
+export { tessellateAdaptive, adaptiveCounts, MAX_ADAPTIVE_FACTOR, type AdaptiveFactors, type AdaptiveCounts } from './tess/adaptive.js';
+export { adaptiveFactors, type BoundedSurface } from './tess/factors.js';
+
+// UVs (face-varying) and displacement maps.
+export { buildUVCage, hasUVs, DEFAULT_FACE_VARYING, type UVCage, type UVCageOptions } from './refine/faceVarying.js';
+export { UVEvaluator, buildUVPlan, type UVPlan } from './eval/uv.js';
+export { tessellateUVUniform, tessellateUVAdaptive, type UVTessellation } from './tess/uv.js';
+export { DisplacedEvaluator, displacementBound, sampleMap, validateDisplacementMap, parsePfm, encodePfm, mapFromRgba, mapFromSamples, type DisplacementMap, type DisplacementOptions } from './eval/displacement.js';
 export { readPngChunks, pngSamples, type DecodedSamples, type PngChunks } from './image/png.js';

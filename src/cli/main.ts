@@ -35,10 +35,12 @@ import { type BenchMode, type BenchModel, benchMarkdown, runBench } from '../nod
 import { spawnSync } from 'node:child_process';
 import { basename } from 'node:path';
 
-import { mkdirSync } from 'node:fs';
+import { mkdirSync, readFileSync } from 'node:fs';
+import { PLAN_USAGE, cmdPlan } from './commands/plan.js';
 import { join } from 'node:path';
 
-const VERSION = '0.1.0';
+/** The package's version (package.json, two levels up from src/cli and from dist/cli alike). */
+const VERSION = (JSON.parse(readFileSync(new URL('../../package.json', import.meta.url), 'utf8')) as { version: string }).version;
 
 class UsageError extends Error {}
 
@@ -88,6 +90,7 @@ commands:
                                        the performance table: GPU pass times (timestamp
                                        queries; --wall: the wall clock), the same-device
                                        write limit, CPU peers
+${PLAN_USAGE}
   demo [--out DIR] [--level N]         refine the built-in cages, tessellate their limit surfaces, report
   help                                 this text
   version                              the version
@@ -734,6 +737,9 @@ export async function main(argv: string[]): Promise<number> {
         return 0;
       case 'bench':
         await cmdBench(rest);
+        return 0;
+      case 'plan':
+        cmdPlan(rest, VERSION);
         return 0;
       case 'demo':
         cmdDemo(rest);

@@ -3,7 +3,8 @@
  * Surface renderer: draws indexed triangles (positions + normals, a region code per triangle)
  * into a 4× multisampled target with a depth24plus buffer and resolves it — offscreen into its
  * own rgba8unorm image that readPixels reads back, or into a view the caller passes (a canvas's
- * current texture, in the canvas's format). Drawing is by vertex pulling from storage buffers and
+ * current texture, in the canvas's format) — or, with encodeDraw, into the caller's own render
+ * pass (an engine's, with its depth buffer and sample count) under a model matrix. Drawing is by vertex pulling from storage buffers and
  * `drawIndirect`, so the triangle count can come from a compute pass without a CPU round trip.
  * Shader and buffer layouts: src/gpu/shaders/render.wgsl. Takes a GPUDevice, never creates one.
  */
@@ -65,6 +66,11 @@ export interface SurfaceBuffers {
   /** Byte offset of the four u32 in `drawArgs`, a multiple of 4 (default 0). */
   drawArgsOffset?: number;
   /**
+   * Where `drawArgs` also holds drawIndexedIndirect's five u32 [3 × triangles, 1, 0, 0, 0] (for
+   * an engine drawing `vertices` / `indices` as vertex and index buffers), when it does.
+   */
+  indexedDrawArgsOffset?: number;
+  /**
    * UVs (for the 'uv' and 'texture' colour modes): STORAGE, `uvStride` f32 per UV vertex with u,
    * v first — a UV GpuSubdivision's `buffers.vertices` (stride 6) or a CPU upload (stride 2).
    */
@@ -90,6 +96,11 @@ export interface RenderOptions {
    * size and `format`, RENDER_ATTACHMENT) instead of `colorTexture`. Default: `colorTexture`.
    */
   target?: GPUTextureView;
+  /**
+   * Object-to-world transform, column-major 4×4 (default identity): positions are drawn at
+   * model × p, normals by its inverse transpose. For encodeDraw into an engine's scene.
+   */
+  model?: ArrayLike<number>;
   /** 'shaded' (default): the material colour; 'regions': the palette colour of each triangle's code; 'factors': a heat map of its tessellation factor (triangleInfo bits 8–15); 'normals': the unit normal as a colour; 'uv': a checkerboard in UV space; 'texture': the image of setTexture() (a checkerboard until one is set). The last two need `uvs` and `uvIndices`. */
   colorMode?: ColorMode;
 }
@@ -101,10 +112,15 @@ export interface SurfaceRendererOptions {
   material?: readonly [number, number, number];
   /** Colour format of the target (default 'rgba8unorm'); for a canvas, its configured format (`navigator.gpu.getPreferredCanvasFormat()`). */
   format?: GPUTextureFormat;
+  /** Depth format of the pipeline (default 'depth24plus'): for encodeDraw, that of the caller's pass's depth attachment. */
+  depthFormat?: GPUTextureFormat;
+  /** Samples per pixel (default 4): for encodeDraw, the caller's pass's (1 for a plain canvas pass). */
+  sampleCount?: number;
 }
 
-/** Bytes of the `Uniforms` struct of render.wgsl: mat4 + 4 vec4 + 8 vec4 palette. */
-const UNIFORM_BYTES = 64 + 4 * 16 + 8 * 16;
+/** Bytes of the `Uniforms` struct of render.wgsl: mat4 + 4 vec4 + 8 vec4 palette + model mat4 + normal mat3 (3 vec4). */
+const UNIFORM_BYTES = 64 + 4 * 16 + 8 * 16 + 64 + 3 * 16;
+const IDENTITY = Float32Array.of(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1);
 
 export class SurfaceRenderer {
   static readonly format: GPUTextureFormat = 'rgba8unorm';
@@ -116,6 +132,9 @@ export class SurfaceRenderer {
   height = 0;
   /** Colour format of the targets and the pipeline. */
   readonly format: GPUTextureFormat;
+  /** Depth format and sample count of the pipeline (and of the renderer's own targets). */
+  readonly depthFormat: GPUTextureFormat;
+  readonly sampleCount: number;
   /** The resolved single-sample image (RENDER_ATTACHMENT | COPY_SRC | TEXTURE_BINDING), for callers that want the texture; replaced by resize(). */
   colorTexture!: GPUTexture;
   private msaaTexture!: GPUTexture;
@@ -135,6 +154,9 @@ export class SurfaceRenderer {
     opts: SurfaceRendererOptions,
   ) {
     this.format = opts.format ?? SurfaceRenderer.format;
+    this.depthFormat = opts.depthFormat ?? SurfaceRenderer.depthFormat;
+    this.sampleCount = opts.sampleCount ?? SurfaceRenderer.sampleCount;
+    if (this.sampleCount !== 1 && this.sampleCount !== 4) throw new CcError('option', `sampleCount must be 1 or 4 (WebGPU's), got ${opts.sampleCount}`);
     this.material = opts.material ?? DEFAULT_MATERIAL;
     this.resize(opts.width, opts.height);
     // Camera, mode flags, material and palette (render.wgsl `Uniforms`), written by encode().
@@ -161,15 +183,15 @@ export class SurfaceRenderer {
     this.sampler = device.createSampler({ label: 'ccsubdiv render texture sampler', magFilter: 'linear', minFilter: 'linear', addressModeU: 'repeat', addressModeV: 'repeat' });
     // Shader module: render.wgsl (vertex `vs`, fragment `fs`).
     const module = device.createShaderModule({ label: 'ccsubdiv render.wgsl', code: renderWgsl });
-    // Pipeline: no vertex buffers, triangle list, no culling (two-sided), depth test less, 4× MSAA.
+    // Pipeline: no vertex buffers, triangle list, no culling (two-sided), depth test less, 4× MSAA (or the caller's).
     this.pipeline = device.createRenderPipeline({
       label: 'ccsubdiv render pipeline',
       layout: device.createPipelineLayout({ bindGroupLayouts: [this.layout] }),
       vertex: { module, entryPoint: 'vs' },
       fragment: { module, entryPoint: 'fs', targets: [{ format: this.format }] },
       primitive: { topology: 'triangle-list', frontFace: 'ccw', cullMode: 'none' },
-      depthStencil: { format: SurfaceRenderer.depthFormat, depthWriteEnabled: true, depthCompare: 'less' },
-      multisample: { count: SurfaceRenderer.sampleCount },
+      depthStencil: { format: this.depthFormat, depthWriteEnabled: true, depthCompare: 'less' },
+      multisample: { count: this.sampleCount },
     });
   }
 
@@ -206,8 +228,8 @@ export class SurfaceRenderer {
     this.height = height;
     const { device, format } = this;
     const size = { width, height };
-    // Multisampled colour target the pass draws into (resolved, then discarded).
-    this.msaaTexture = device.createTexture({ label: 'ccsubdiv render msaa colour', size, format, sampleCount: SurfaceRenderer.sampleCount, usage: GPUTextureUsage.RENDER_ATTACHMENT });
+    // Multisampled colour target the pass draws into (resolved, then discarded); with one sample, drawn into directly.
+    this.msaaTexture = device.createTexture({ label: 'ccsubdiv render msaa colour', size, format, sampleCount: this.sampleCount, usage: GPUTextureUsage.RENDER_ATTACHMENT });
     // Resolved image: what readPixels copies out (unless encode() resolves into a caller's view).
     this.colorTexture = device.createTexture({
       label: 'ccsubdiv render colour',
@@ -216,7 +238,7 @@ export class SurfaceRenderer {
       usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC | GPUTextureUsage.TEXTURE_BINDING,
     });
     // Multisampled depth buffer, cleared every pass.
-    this.depthTexture = device.createTexture({ label: 'ccsubdiv render depth', size, format: SurfaceRenderer.depthFormat, sampleCount: SurfaceRenderer.sampleCount, usage: GPUTextureUsage.RENDER_ATTACHMENT });
+    this.depthTexture = device.createTexture({ label: 'ccsubdiv render depth', size, format: this.depthFormat, sampleCount: this.sampleCount, usage: GPUTextureUsage.RENDER_ATTACHMENT });
   }
 
   /**
@@ -225,6 +247,42 @@ export class SurfaceRenderer {
    * the same renderer (two encodes in one submission would both see the second's camera).
    */
   encode(encoder: GPUCommandEncoder, buffers: SurfaceBuffers, view: SurfaceView, options: RenderOptions = {}): void {
+    this.writeUniforms(buffers, view, options, this.width, this.height);
+    const resolve = options.target ?? this.colorTexture.createView();
+    const multisampled = this.sampleCount > 1;
+    const pass = encoder.beginRenderPass({
+      label: 'ccsubdiv surface',
+      colorAttachments: [
+        multisampled
+          ? { view: this.msaaTexture.createView(), resolveTarget: resolve, clearValue: { r: 1, g: 1, b: 1, a: 1 }, loadOp: 'clear', storeOp: 'discard' }
+          : { view: resolve, clearValue: { r: 1, g: 1, b: 1, a: 1 }, loadOp: 'clear', storeOp: 'store' },
+      ],
+      depthStencilAttachment: { view: this.depthTexture.createView(), depthClearValue: 1, depthLoadOp: 'clear', depthStoreOp: 'discard' },
+    });
+    this.draw(pass, buffers);
+    pass.end();
+  }
+
+  /**
+   * Records the draw into the caller's render pass — an engine's, or a raw WebGPU app's —
+   * which must have this renderer's `format`, `depthFormat` and `sampleCount`; nothing is
+   * cleared, the caller's depth buffer is tested and written. `width` and `height` are the
+   * pass's target size (the aspect of a `camera` view; default the renderer's size). The
+   * uniforms are written now with `queue.writeBuffer`: one draw per renderer per submission
+   * (use one renderer per surface drawn in a frame).
+   */
+  encodeDraw(pass: GPURenderPassEncoder | GPURenderBundleEncoder, buffers: SurfaceBuffers, view: SurfaceView, options: Omit<RenderOptions, 'target'> & { width?: number; height?: number } = {}): void {
+    this.writeUniforms(buffers, view, options, options.width ?? this.width, options.height ?? this.height);
+    this.draw(pass, buffers);
+  }
+
+  private draw(pass: GPURenderPassEncoder | GPURenderBundleEncoder, buffers: SurfaceBuffers): void {
+    pass.setPipeline(this.pipeline);
+    pass.setBindGroup(0, this.bindGroup(buffers));
+    pass.drawIndirect(buffers.drawArgs, buffers.drawArgsOffset ?? 0);
+  }
+
+  private writeUniforms(buffers: SurfaceBuffers, view: SurfaceView, options: RenderOptions, width: number, height: number): void {
     const offset = buffers.drawArgsOffset ?? 0;
     checkBuffer(buffers.vertices, 'vertices', GPUBufferUsage.STORAGE, 'STORAGE');
     checkBuffer(buffers.indices, 'indices', GPUBufferUsage.STORAGE, 'STORAGE');
@@ -236,7 +294,7 @@ export class SurfaceRenderer {
     let vp: Float32Array;
     let light: number[];
     if ('camera' in view) {
-      vp = viewProjection(view.camera, this.width, this.height);
+      vp = viewProjection(view.camera, width, height);
       const f = cameraBasis(view.camera).forward;
       light = [-f[0], -f[1], -f[2], 1];
     } else {
@@ -266,17 +324,13 @@ export class SurfaceRenderer {
     f.set([...this.material, 1], 24);
     f.set([0.5, 0.35, 0, 0], 28); // line half-width 0.5 px, line colour 0.35 × surface (raster.ts)
     REGION_PALETTE.forEach((c, i) => f.set([...c, 1], 32 + 4 * i));
+    const model = options.model ?? IDENTITY;
+    if (model.length !== 16 || !Array.from(model).every(Number.isFinite)) throw new CcError('option', `model must be 16 finite numbers (a column-major 4×4 matrix), got ${model.length}`);
+    f.set(Array.from(model), 64);
+    const normal = normalMatrix(model);
+    if (!normal) throw new CcError('option', 'model matrix is singular (its 3×3 part has no inverse)');
+    for (let c = 0; c < 3; c++) f.set([normal[3 * c]!, normal[3 * c + 1]!, normal[3 * c + 2]!, 0], 80 + 4 * c);
     this.device.queue.writeBuffer(this.uniformBuffer, 0, data);
-
-    const pass = encoder.beginRenderPass({
-      label: 'ccsubdiv surface',
-      colorAttachments: [{ view: this.msaaTexture.createView(), resolveTarget: options.target ?? this.colorTexture.createView(), clearValue: { r: 1, g: 1, b: 1, a: 1 }, loadOp: 'clear', storeOp: 'discard' }],
-      depthStencilAttachment: { view: this.depthTexture.createView(), depthClearValue: 1, depthLoadOp: 'clear', depthStoreOp: 'discard' },
-    });
-    pass.setPipeline(this.pipeline);
-    pass.setBindGroup(0, this.bindGroup(buffers));
-    pass.drawIndirect(buffers.drawArgs, offset);
-    pass.end();
   }
 
   /** encode() into a fresh encoder and submit it. */
@@ -355,6 +409,21 @@ export class SurfaceRenderer {
     this.bindGroupCache = { key, group };
     return group;
   }
+}
+
+/** Inverse transpose of the upper 3×3 of a column-major 4×4, column-major 3×3; null when singular. */
+function normalMatrix(m: ArrayLike<number>): number[] | null {
+  const a = m[0]!, b = m[1]!, c = m[2]!; // column 0
+  const d = m[4]!, e = m[5]!, f = m[6]!; // column 1
+  const g = m[8]!, h = m[9]!, i = m[10]!; // column 2
+  // Cofactor matrix C of A (= det · inverse transpose): C's columns are the cross products of A's columns.
+  const c0 = [e * i - f * h, f * g - d * i, d * h - e * g];
+  const c1 = [h * c - i * b, i * a - g * c, g * b - h * a];
+  const c2 = [b * f - c * e, c * d - a * f, a * e - b * d];
+  const det = a * c0[0]! + b * c0[1]! + c * c0[2]!;
+  if (!(Math.abs(det) > 0)) return null;
+  // Normals are normalised in the shader, so the cofactor matrix would do; the 1/det keeps the sign and scale sane.
+  return [...c0, ...c1, ...c2].map((x) => x / det);
 }
 
 function checkBuffer(b: GPUBuffer, name: string, usage: number, usageName: string): void {

@@ -155,6 +155,10 @@ const MAX_GROUPS_X = 65535;
 /** Bytes per output vertex (position, normal as f32) and per triangle (3 indices + 1 info word). */
 const VERTEX_BYTES = 24;
 const INDEX_BYTES = 12;
+/** The output buffers double as an engine's vertex and index buffers (zero-copy interop, docs/integration.md). */
+/** (Functions: in Node, WebGPU's globals exist only once a device was requested.) */
+const outputVertexUsage = (): GPUBufferUsageFlags => GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC | GPUBufferUsage.VERTEX;
+const outputIndexUsage = (): GPUBufferUsageFlags => GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC | GPUBufferUsage.INDEX;
 
 interface ScanChain {
   levels: { count: number; sums: GPUBuffer; uniform: GPUBuffer }[];
@@ -178,8 +182,15 @@ function grid(groups: number): [number, number] {
 export class GpuSubdivision {
   readonly descent: Descent;
   readonly layout: TessLayout;
-  /** The output buffers (SurfaceRenderer's input); reallocated when a larger output is encoded. */
-  readonly buffers: SurfaceBuffers & { stats: GPUBuffer };
+  /**
+   * The output buffers (SurfaceRenderer's input, and an engine's vertex and index buffers:
+   * `vertices` has VERTEX usage, `indices` INDEX; layout in docs/integration.md); reallocated
+   * when a larger output is encoded — `outputVersion` counts the reallocations.
+   */
+  readonly buffers: SurfaceBuffers & { stats: GPUBuffer; indexedDrawArgsOffset: number };
+  /** Byte offset in `buffers.drawArgs` of the GPU-written drawIndexedIndirect arguments [indexCount, 1, 0, 0, 0]. */
+  static readonly INDEXED_DRAW_ARGS_OFFSET = 32;
+  private outputReallocations = 0;
   private readonly numBase: number;
   private readonly numRows: number;
   /** Every point after the cage: plan points, derived points, ring points (the descent's numbering). */
@@ -463,16 +474,26 @@ export class GpuSubdivision {
     this.faceScan = this.makeScan(this.faceCounts, Math.max(1, nF));
 
     this.buffers = {
-      vertices: this.createBuffer('output vertices', VERTEX_BYTES, STORAGE | GPUBufferUsage.COPY_SRC),
-      indices: this.createBuffer('output indices', INDEX_BYTES, STORAGE | GPUBufferUsage.COPY_SRC),
+      vertices: this.createBuffer('output vertices', VERTEX_BYTES, outputVertexUsage()),
+      indices: this.createBuffer('output indices', INDEX_BYTES, outputIndexUsage()),
       triangleInfo: this.createBuffer('output triangle info', 4, STORAGE | GPUBufferUsage.COPY_SRC),
-      // 4 draw words, then (adaptive) the GPU's totals: vertices, triangles, overflow.
-      drawArgs: this.createBuffer('indirect draw arguments', 32, STORAGE | GPUBufferUsage.INDIRECT | GPUBufferUsage.COPY_SRC | DST),
+      // 4 draw words, then (adaptive) the GPU's totals: vertices, triangles, overflow; at word 8 the 5 indexed draw words.
+      drawArgs: this.createBuffer('indirect draw arguments', 64, STORAGE | GPUBufferUsage.INDIRECT | GPUBufferUsage.COPY_SRC | DST),
       drawArgsOffset: 0,
+      indexedDrawArgsOffset: GpuSubdivision.INDEXED_DRAW_ARGS_OFFSET,
       stats: this.createBuffer('tessellation totals', 16, STORAGE | GPUBufferUsage.COPY_SRC | DST),
     };
     this.capacity = { vertices: 1, triangles: 1 };
     this.makeTessBindGroup();
+  }
+
+  /**
+   * How many times the output buffers (`buffers.vertices`, `indices`, `triangleInfo`) were
+   * replaced by larger ones: a caller that wrapped them (an engine's vertex buffer, a bind
+   * group) wraps them again when this changed since it last looked. Starts at 0.
+   */
+  get outputVersion(): number {
+    return this.outputReallocations;
   }
 
   /** Why the device was lost, once it was (then every call throws a CcError of kind 'gpu'). */
@@ -557,7 +578,7 @@ export class GpuSubdivision {
     const K = settings.noDegrade ? K0 : this.fittingSegments(K0);
     this.ensureSubdivided(encoder, this.fullRings ? this.ringMaxSteps : this.ringStepsFor(Math.max(1, K)), settings.timestampWrites?.subdivision);
     if (K === 0) {
-      this.device.queue.writeBuffer(this.buffers.drawArgs, 0, Uint32Array.of(0, 1, 0, 0));
+      this.device.queue.writeBuffer(this.buffers.drawArgs, 0, Uint32Array.of(0, 1, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0));
       this.lastEncoded = { segments: 0, vertices: 0, triangles: 0, degraded: true };
       this.lastMode = 'uniform';
       return this.lastEncoded;
@@ -938,10 +959,11 @@ export class GpuSubdivision {
     this.buffers.vertices.destroy();
     this.buffers.indices.destroy();
     this.buffers.triangleInfo.destroy();
-    this.buffers.vertices = this.createBuffer('output vertices', VERTEX_BYTES * v, STORAGE);
-    this.buffers.indices = this.createBuffer('output indices', INDEX_BYTES * t, STORAGE);
+    this.buffers.vertices = this.createBuffer('output vertices', VERTEX_BYTES * v, outputVertexUsage());
+    this.buffers.indices = this.createBuffer('output indices', INDEX_BYTES * t, outputIndexUsage());
     this.buffers.triangleInfo = this.createBuffer('output triangle info', 4 * t, STORAGE);
     this.capacity = { vertices: v, triangles: t };
+    this.outputReallocations++;
     this.makeTessBindGroup();
     if (this.adaptive) this.adaptive.bindGroups = this.adaptive.rebind();
   }

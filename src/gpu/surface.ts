@@ -73,13 +73,14 @@ export function uploadSurface(device: GPUDevice, mesh: SurfaceMesh): UploadedSur
     return buffer;
   };
   // Interleaved position + normal, 6 f32 per vertex (vertex pulling).
-  const vertices = make('ccsubdiv surface vertices', vertexData, GPUBufferUsage.STORAGE);
-  // Triangle corners, 3 u32 per triangle.
-  const indices = make('ccsubdiv surface indices', indexData, GPUBufferUsage.STORAGE);
+  const vertices = make('ccsubdiv surface vertices', vertexData, GPUBufferUsage.STORAGE | GPUBufferUsage.VERTEX);
+  // Triangle corners, 3 u32 per triangle (an index buffer too).
+  const indices = make('ccsubdiv surface indices', indexData, GPUBufferUsage.STORAGE | GPUBufferUsage.INDEX);
   // Region code per triangle.
   const triangleInfo = make('ccsubdiv surface triangle info', infoData, GPUBufferUsage.STORAGE);
-  // Indirect draw arguments: vertexCount, instanceCount, firstVertex, firstInstance.
-  const drawArgs = make('ccsubdiv surface draw args', Uint32Array.of(3 * nt, 1, 0, 0), GPUBufferUsage.INDIRECT | GPUBufferUsage.STORAGE);
+  // Indirect draw arguments: vertexCount, instanceCount, firstVertex, firstInstance; then the
+  // indexed draw's indexCount, instanceCount, firstIndex, baseVertex, firstInstance (at byte 16).
+  const drawArgs = make('ccsubdiv surface draw args', Uint32Array.of(3 * nt, 1, 0, 0, 3 * nt, 1, 0, 0, 0), GPUBufferUsage.INDIRECT | GPUBufferUsage.STORAGE);
   let uv: Pick<SurfaceBuffers, 'uvs' | 'uvIndices' | 'uvStride'> = {};
   if (mesh.uvs !== undefined && mesh.uvTriangles !== undefined) {
     if (mesh.uvTriangles.length !== 3 * nt) throw new CcError('option', `surface: ${mesh.uvTriangles.length} UV indices for ${nt} triangles`);
@@ -93,6 +94,7 @@ export function uploadSurface(device: GPUDevice, mesh: SurfaceMesh): UploadedSur
     triangleInfo,
     drawArgs,
     drawArgsOffset: 0,
+    indexedDrawArgsOffset: 16,
     vertexCount: nv,
     triangleCount: nt,
     bounds: bounds(mesh.positions),

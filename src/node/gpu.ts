@@ -12,7 +12,6 @@
  */
 import { existsSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { create, globals } from 'webgpu';
 import { CcError } from '../mesh/errors.js';
 
 export const SWIFTSHADER_ICD = '/usr/lib/chromium/vk_swiftshader_icd.json';
@@ -36,11 +35,32 @@ const RAISED_LIMITS = ['maxStorageBufferBindingSize', 'maxBufferSize', 'maxStora
 const UNAVAILABLE =
   'WebGPU is unavailable: no GPU adapter found (Node uses Dawn over Vulkan; on Debian install the packages chromium, for the SwiftShader driver, and libvulkan1)';
 
-let gpu: GPU | undefined;
+let gpu: Promise<GPU> | undefined;
+
+/**
+ * The `webgpu` package (Dawn), loaded on first use: it is an optional peer dependency of
+ * ccsubdiv, so the rest of `ccsubdiv/node` (files, PNG) and the CLI's CPU commands work without it.
+ */
+async function loadDawn(): Promise<{ create: (flags: string[]) => GPU; globals: object }> {
+  try {
+    return (await import('webgpu')) as unknown as { create: (flags: string[]) => GPU; globals: object };
+  } catch (e) {
+    const code = (e as NodeJS.ErrnoException).code;
+    if (code === 'ERR_MODULE_NOT_FOUND' || code === 'MODULE_NOT_FOUND') {
+      throw new CcError('gpu', "WebGPU in Node needs the 'webgpu' package (Dawn), an optional peer dependency of ccsubdiv: npm install webgpu");
+    }
+    throw new CcError('gpu', `the 'webgpu' package (Dawn) failed to load: ${e instanceof Error ? e.message.split('\n')[0] : String(e)}`);
+  }
+}
 
 /** The navigator.gpu of this process (created once), WebGPU's globals (GPUBufferUsage, …) installed. */
-function nodeGpu(): GPU {
-  if (gpu) return gpu;
+function nodeGpu(): Promise<GPU> {
+  gpu ??= createNodeGpu();
+  return gpu;
+}
+
+async function createNodeGpu(): Promise<GPU> {
+  const { create, globals } = await loadDawn();
   if (process.env.VK_ICD_FILENAMES === undefined && existsSync(SWIFTSHADER_ICD)) process.env.VK_ICD_FILENAMES = SWIFTSHADER_ICD;
   // Without it the Vulkan loader prints "XDG_RUNTIME_DIR is invalid" twice on stderr (it
   // probes for a display we never use): harmless, but it would break one-line CLI errors.
@@ -49,8 +69,7 @@ function nodeGpu(): GPU {
   for (const [k, v] of Object.entries(globals)) if (g[k] === undefined) g[k] = v;
   // Dawn quantises timestamp queries to 2^16 ns unless told not to (the `timestamp_quantization`
   // toggle, a browser's defence against timing attacks); the benchmarks want the real values.
-  gpu = create(['disable-dawn-features=timestamp_quantization']);
-  return gpu;
+  return create(['disable-dawn-features=timestamp_quantization']);
 }
 
 /** Adapter name from its info: vendor, architecture, then device or description in brackets. */
@@ -67,7 +86,7 @@ export function describeAdapter(adapter: GPUAdapter): string {
  * no adapter or the device request fails.
  */
 export async function requestNodeDevice(opts: NodeDeviceOptions = {}): Promise<NodeDevice> {
-  const adapter = await nodeGpu().requestAdapter(opts.powerPreference ? { powerPreference: opts.powerPreference } : undefined);
+  const adapter = await (await nodeGpu()).requestAdapter(opts.powerPreference ? { powerPreference: opts.powerPreference } : undefined);
   if (!adapter) throw new CcError('gpu', UNAVAILABLE);
   const requiredFeatures: GPUFeatureName[] = adapter.features.has('timestamp-query') ? ['timestamp-query'] : [];
   const requiredLimits: Record<string, number> = {};
@@ -91,7 +110,7 @@ let available: Promise<boolean> | undefined;
  */
 export function gpuAvailable(): Promise<boolean> {
   available ??= nodeGpu()
-    .requestAdapter()
+    .then((g) => g.requestAdapter())
     .then((a) => a !== null)
     .catch(() => false);
   return available;

@@ -37,7 +37,7 @@ struct Adaptive {
 @group(0) @binding(5) var<storage, read_write> vertices: array<f32>;
 @group(0) @binding(6) var<storage, read_write> indices: array<u32>;
 @group(0) @binding(7) var<storage, read_write> triangleInfo: array<u32>;
-@group(0) @binding(8) var<storage, read_write> drawArgs: array<u32>;   // 4 draw words, then vertices, triangles, overflow
+@group(0) @binding(8) var<storage, read_write> drawArgs: array<u32>;   // 4 draw words, then vertices, triangles, overflow; [8..12] the indexed draw's 5 words
 // Displaced only (edgeFactors, faceFactors): per factor sample the displaced position, the
 // displaced normal and the smooth limit point (3 vec4f; displace.wgsl displaceSamples).
 @group(0) @binding(9) var<storage, read> factorSurface: array<vec4f>;
@@ -348,6 +348,11 @@ fn finishAdaptive() {
   drawArgs[4] = nv;
   drawArgs[5] = nt;
   drawArgs[6] = select(0u, 1u, overflow);
+  drawArgs[8] = drawArgs[0];
+  drawArgs[9] = 1u;
+  drawArgs[10] = 0u;
+  drawArgs[11] = 0u;
+  drawArgs[12] = 0u;
 }
 
 // ---- writing ----

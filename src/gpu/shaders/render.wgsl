@@ -51,6 +51,8 @@ struct Uniforms {
   material: vec4<f32>,     // rgb: the shaded mode's surface colour
   wire: vec4<f32>,         // x: line half-width in pixels, y: darkening factor on the line
   palette: array<vec4<f32>, 8>,
+  model: mat4x4<f32>,      // object to world (RenderOptions.model; identity by default)
+  normalMatrix: mat3x3<f32>, // the inverse transpose of model's 3×3
 }
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
@@ -78,9 +80,10 @@ fn vs(@builtin(vertex_index) vertexIndex: u32) -> VertexOut {
   let n = vec3<f32>(vertices[6u * v + 3u], vertices[6u * v + 4u], vertices[6u * v + 5u]);
   let corner = vertexIndex % 3u;
   var out: VertexOut;
-  out.clip = u.viewProjection * vec4<f32>(p, 1.0);
-  out.world = p;
-  out.normal = n;
+  let world = (u.model * vec4<f32>(p, 1.0)).xyz;
+  out.clip = u.viewProjection * vec4<f32>(world, 1.0);
+  out.world = world;
+  out.normal = u.normalMatrix * n;
   out.barycentric = vec3<f32>(f32(corner == 0u), f32(corner == 1u), f32(corner == 2u));
   out.info = triangleInfo[vertexIndex / 3u];
   out.uv = vec2<f32>(0.0);

@@ -32,7 +32,7 @@ struct Stats {
 @group(0) @binding(5) var<storage, read_write> indices: array<u32>;
 @group(0) @binding(6) var<storage, read_write> triangleInfo: array<u32>;
 @group(0) @binding(7) var<storage, read_write> stats: Stats;
-@group(0) @binding(8) var<storage, read_write> drawArgs: array<u32, 4>;
+@group(0) @binding(8) var<storage, read_write> drawArgs: array<u32, 13>; // [0..3] drawIndirect; [8..12] drawIndexedIndirect (GpuSubdivision.INDEXED_DRAW_ARGS_OFFSET)
 
 // (vertex block size, triangles) of face f for K = tess.segments (tessLayout's faceInteriorCount).
 fn faceCount(f: u32) -> vec2u {
@@ -72,6 +72,12 @@ fn finish() {
   drawArgs[1] = 1u;
   drawArgs[2] = 0u;
   drawArgs[3] = 0u;
+  // Indexed: indexCount, instanceCount, firstIndex, baseVertex, firstInstance (an engine's index buffer draw).
+  drawArgs[8] = drawArgs[0];
+  drawArgs[9] = 1u;
+  drawArgs[10] = 0u;
+  drawArgs[11] = 0u;
+  drawArgs[12] = 0u;
 }
 
 // Triangles of cell (i, j) of sub-face c (corner slots a, b, cc, d), at index 2·(c·S² + i + j·S);
