@@ -4,7 +4,7 @@ SHELL := /bin/bash
 NODE_DEPS := node_modules/.package-lock.json
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build test demo viewer bench bench-full deps apt-deps harness clean docs fuzz device-pack
+.PHONY: all build test demo viewer bench bench-full deps apt-deps harness clean docs docs-api fuzz device-pack
 
 all: build
 
@@ -35,8 +35,12 @@ build: $(NODE_DEPS)
 harness: apt-deps
 	sh test/conformance/build.sh
 
+# The API reference (TypeDoc, build/api) is built with warnings as errors, so a public name
+# without docs reachable from it, or a broken {@link}, fails here; test/package packs the
+# tarball and runs publint and arethetypeswrong on it.
 test: build harness
 	npm run --silent typecheck
+	npm run --silent docs:api
 	npx vitest run
 
 # The CLI demo, then the viewer on Vite's dev server until Ctrl-C (from a terminal; elsewhere,
@@ -81,6 +85,10 @@ docs: build harness
 	node test/conformance/write-doc.mjs
 	node bench/figures.mjs
 	node scripts/model-pictures.mjs
+
+# The API reference from the TSDoc comments: build/api/index.html.
+docs-api: $(NODE_DEPS)
+	npm run --silent docs:api
 
 # A long fuzz run (the short one is part of `make test`): prints cases tried and outcomes.
 fuzz: build

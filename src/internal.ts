@@ -1,3 +1,4 @@
+/// <reference types="@webgpu/types" preserve="true" />
 /**
  * `ccsubdiv/internal`: the building blocks below the public API — refinement rules, the
  * descent's cell records, tessellation layouts and factors, UV refinement details. For tools
@@ -13,7 +14,7 @@ export { surfaceFaces } from './refine/uniform.js';
 export { descentBytes, CellKind, cellSize, MAX_MESH_POINTS } from './plan/descent.js';
 export { DescentEvaluator } from './eval/descentEval.js';
 export { bsplineWeights, curveWeights } from './eval/bspline.js';
-export { tessLayout, faceInteriorCount, faceTriangleCount, faceBlockOffsets, type TessLayout } from './tess/uniform.js';
+export { tessLayout, faceInteriorCount, faceTriangleCount, faceBlockOffsets } from './tess/uniform.js';
 export { validateAdaptiveFactors, adaptiveOutputSize, adaptiveFaceInteriorCount, adaptiveFaceTriangleCount, domainTriangleCount } from './tess/adaptive.js';
 export { scaleFactors, edgeSampleParam, cullSlopes } from './tess/factors.js';
 export { uvFactors } from './tess/uv.js';

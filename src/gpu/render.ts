@@ -1,4 +1,4 @@
-/// <reference types="@webgpu/types" />
+/// <reference types="@webgpu/types" preserve="true" />
 /**
  * Surface renderer: draws indexed triangles (positions + normals, a region code per triangle)
  * into a 4× multisampled target with a depth24plus buffer and resolves it — offscreen into its

@@ -1,4 +1,4 @@
-/// <reference types="@webgpu/types" />
+/// <reference types="@webgpu/types" preserve="true" />
 /**
  * A GPUDevice in Node, from the `webgpu` package (Dawn). The library (src/gpu) takes a device
  * and never creates one; this is where the CLI, the tests and the benchmarks get theirs.

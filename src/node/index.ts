@@ -1,5 +1,4 @@
-/// <reference types="@webgpu/types" />
-/// <reference types="node" />
+/// <reference types="@webgpu/types" preserve="true" />
 /**
  * `ccsubdiv/node`: the Node-only helpers — a GPUDevice from Dawn (the `webgpu` package, an
  * optional peer dependency, loaded only when a device is requested), PNG pictures of a surface,
