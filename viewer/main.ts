@@ -36,6 +36,8 @@ import {
   numVertices,
   parseObj,
   viewProjection,
+  type BakedPlan,
+  loadPlan,
 } from 'ccsubdiv';
 import { CreaseLines } from './creases.js';
 import { PassTimer } from './gpuTimer.js';
@@ -104,6 +106,8 @@ const state = {
   /** Name of the model on screen; `loads` counts finished loads. */
   model: '',
   loads: 0,
+  /** Whether the model on screen came from a baked .ccplan file (no plan build, no descent compile). */
+  baked: false,
   loading: false,
   settings: readSettings(),
   /** The camera and canvas size of the last frame drawn. */
@@ -274,7 +278,7 @@ let mapVersion = 0;
 let textureImage: { width: number; height: number; rgba: Uint8Array } | null = null;
 let loadSeq = 0;
 /** Opened local files by option value, so they can be picked again. */
-const opened = new Map<string, Cage>();
+const opened = new Map<string, Cage | BakedPlan>();
 
 /** A GpuSubdivision for the model, its cage set, and the limit surface's bounds from one 2×2 tessellation (as the CLI frames). */
 async function createSubdivision(m: Omit<Model, 'box'>): Promise<{ sub: GpuSubdivision; uvSub: GpuSubdivision | null; box: Box }> {
@@ -292,24 +296,27 @@ async function createSubdivision(m: Omit<Model, 'box'>): Promise<{ sub: GpuSubdi
 }
 
 /** Parses, plans and uploads a cage; on any error the model on screen stays and the error shows. */
-async function load(name: string, key: string, read: () => Promise<Cage> | Cage): Promise<boolean> {
+async function load(name: string, key: string, read: () => Promise<Cage | BakedPlan> | Cage | BakedPlan): Promise<boolean> {
   const seq = ++loadSeq;
   const stale = () => seq !== loadSeq;
   state.loading = true;
   try {
     progress(`Opening ${name}…`);
     await paint();
-    const cage = await read();
+    const got = await read();
+    // A baked plan (.ccplan) brings its plan and descent: only the topology is built here.
+    const baked = 'plan' in got ? got : null;
+    const cage = baked ? baked.cage : (got as Cage);
     if (numFaces(cage) === 0) throw new CcError('parse', 'no faces: nothing to subdivide', { file: name });
     if (stale()) return false;
-    progress(`Building the patch plan (${numFaces(cage)} faces, ${numVertices(cage)} vertices)…`);
+    if (!baked) progress(`Building the patch plan (${numFaces(cage)} faces, ${numVertices(cage)} vertices)…`);
     await paint();
     const base = buildTopology(cage, { file: name }).level;
-    const plan = buildPlan(cage);
+    const plan = baked ? baked.plan : buildPlan(cage);
     if (stale()) return false;
-    progress(`Compiling the subdivision tables of ${plan.faceKind.length} faces…`);
-    await paint();
-    const descent = compileDescent(plan);
+    if (!baked) progress(`Compiling the subdivision tables of ${plan.faceKind.length} faces…`);
+    if (!baked) await paint();
+    const descent = baked ? baked.descent : compileDescent(plan);
     if (stale()) return false;
     progress('Uploading to the GPU…');
     await paint();
@@ -331,6 +338,7 @@ async function load(name: string, key: string, read: () => Promise<Cage> | Cage)
     }
     installModel({ ...m, box: made.box }, made, true);
     clearError();
+    state.baked = baked !== null;
     state.loads++;
     return true;
   } catch (e) {
@@ -424,11 +432,13 @@ function pick(key: string): void {
 let openedGroup: HTMLOptGroupElement | null = null;
 let openedCount = 0;
 
-/** A local OBJ (file dialog or drop): on success it joins the picker under "Opened". */
+/** A local OBJ or baked .ccplan (file dialog or drop): on success it joins the picker under "Opened". */
 async function openFile(file: File): Promise<void> {
   const key = `local:${++openedCount}`;
-  const read: { cage?: Cage } = {};
-  const ok = await load(file.name, key, async () => (read.cage = parseObj(await file.text(), { file: file.name }).cage));
+  const read: { cage?: Cage | BakedPlan } = {};
+  const parse = async (): Promise<Cage | BakedPlan> =>
+    file.name.toLowerCase().endsWith('.ccplan') ? loadPlan(new Uint8Array(await file.arrayBuffer()), { file: file.name }) : parseObj(await file.text(), { file: file.name }).cage;
+  const ok = await load(file.name, key, async () => (read.cage = await parse()));
   if (!ok || !read.cage) return;
   opened.set(key, read.cage);
   openedGroup ??= optGroup('Opened');

@@ -24,6 +24,8 @@ import { encodePng } from '../../src/node/raster.js';
 import { makePng } from '../helpers.js';
 import { encodePfm } from '../../src/eval/displacement.js';
 import { buildPlan } from '../../src/plan/plan.js';
+import { bakePlan, serializePlan } from '../../src/plan/planFile.js';
+import { writeObj } from '../../src/mesh/obj.js';
 import { buildTopology } from '../../src/topology/build.js';
 import { MESH_DIR, listMeshes } from '../../viewer/vite.config.js';
 import { CHROMIUM, launchChromium } from '../../scripts/chromium.mjs';
@@ -40,6 +42,7 @@ interface ViewerState {
   device: GPUDevice | null;
   model: string;
   loads: number;
+  baked: boolean;
   camera: Camera | null;
   width: number;
   height: number;
@@ -378,6 +381,27 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
       await dev.close();
     }
   }, 90_000);
+
+  it('opens a baked .ccplan (ccsubdiv plan) without building the plan: the same picture as the OBJ; a damaged one is a clear error', async () => {
+    const cage = BUILTIN_CAGES.torus!();
+    const bytes = serializePlan(bakePlan(cage));
+    const before = await snapshot(page);
+    await page.locator('#file').setInputFiles({ name: 'torus.ccplan', mimeType: 'application/octet-stream', buffer: Buffer.from(bytes) });
+    const opened = await settled(page, `s.model === 'torus.ccplan' && s.loads === ${before.loads + 1}`);
+    expect(opened.error).toBe('');
+    expect(opened.baked).toBe(true);
+    expect(opened.stats!.triangles).toBe(2 * cage.faceVertices.length / 4 * 64);
+    const fromPlan = await canvasPixels(page);
+    await page.locator('#file').setInputFiles({ name: 'torus.obj', mimeType: 'text/plain', buffer: Buffer.from(writeObj(cage)) });
+    const obj = await settled(page, `s.model === 'torus.obj'`);
+    expect(obj.baked).toBe(false);
+    expect(Buffer.from(await canvasPixels(page)).equals(Buffer.from(fromPlan))).toBe(true);
+    const damaged = bytes.slice(0, bytes.length - 64);
+    await page.locator('#file').setInputFiles({ name: 'cut.ccplan', mimeType: 'application/octet-stream', buffer: Buffer.from(damaged) });
+    const bad = await settled(page, `s.error !== ''`);
+    expect(bad.error).toMatch(/cut\.ccplan: truncated plan file/);
+    expect(bad.model).toBe('torus.obj');
+  });
 
   it('textured modes: a cage with vt draws a UV checkerboard and an opened image; without vt they are disabled', async () => {
     const obj = ['v 0 0 0', 'v 1 0 0', 'v 1 1 0', 'v 0 1 0', 'v 2 0 0', 'v 2 1 0', 'vt 0 0', 'vt 1 0', 'vt 1 1', 'vt 0 1', 'vt 0 0', 'vt 1 0', 'vt 1 1', 'vt 0 1', 'f 1/1 2/2 3/3 4/4', 'f 2/5 5/6 6/7 3/8'].join('\n');
