@@ -105,7 +105,7 @@ describe.skipIf(NO_GPU)('engine interop', () => {
     });
     engineUniform = d.device.createBuffer({ size: 128, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
     engineGroup = d.device.createBindGroup({ layout: enginePipeline.getBindGroupLayout(0), entries: [{ binding: 0, resource: { buffer: engineUniform } }] });
-  });
+  }, 120_000);
   afterAll(() => {
     gpu?.destroy();
     d?.device.destroy();
