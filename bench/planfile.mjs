@@ -59,7 +59,7 @@ for (const file of files) {
 }
 if (writeDoc) {
   const body = [
-    `\`node bench/planfile.mjs\` at ${commitOf(root)}, Node ${process.version}, ${cpus()[0]?.model ?? 'unknown CPU'} (a shared machine: CPU times, no GPU involved). Build: parse the OBJ, build the topology, the plan and the descent (what opening an OBJ costs before the GPU upload); load: \`loadPlan\` of the \`.ccplan\` bytes and the topology build GpuSubdivision still needs. Medians of ${reps}. In a browser the build is slower still (Imrod about 12 s in the viewer). The file is the typed arrays as they are (float64 stencil weights, so the CPU evaluators work from a loaded plan too, and the GPU output is bit-identical); it compresses about 4× with gzip, which a web server applies on the way.`,
+    `\`node bench/planfile.mjs\` at ${commitOf(root)}, Node ${process.version}, ${cpus()[0]?.model ?? 'unknown CPU'} (a shared machine: CPU times, no GPU involved). Build: parse the OBJ, build the topology, the plan and the descent (what opening an OBJ costs before the GPU upload); load: \`loadPlan\` of the \`.ccplan\` bytes and the topology build GpuSubdivision still needs. Medians of ${reps}. In a browser the build is slower still (Imrod about 12 s in the viewer). The file is the typed arrays as they are (float64 stencil weights, so the CPU evaluators work from a loaded plan too, and the GPU output is bit-identical); it compresses 4–7× with gzip, which a web server applies on the way.`,
     '',
     '| model | faces | OBJ KiB | .ccplan KiB | gzipped KiB | build ms | load ms | build / load |',
     '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |',

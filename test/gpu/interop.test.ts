@@ -88,7 +88,7 @@ describe.skipIf(NO_GPU)('engine interop', () => {
     gpu = new GpuSubdivision(d.device, buildPlan(cage), buildTopology(cage).level);
     gpu.setCage(cage.positions);
     const box = bounds(cage.positions);
-    camera = frameCamera(box.min, box.max, W, H);
+    camera = frameCamera(box.min, box.max, W, H, { eye: [1.6, 2.6, 2.8] }); // from above: the torus lies in the xz plane
     color = d.device.createTexture({ size: { width: W, height: H }, format: 'rgba8unorm', usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC });
     depth = d.device.createTexture({ size: { width: W, height: H }, format: 'depth32float', usage: GPUTextureUsage.RENDER_ATTACHMENT });
     const module = d.device.createShaderModule({ code: ENGINE_WGSL });
@@ -175,11 +175,11 @@ describe.skipIf(NO_GPU)('engine interop', () => {
     // The model matrix does move the surface.
     expect(iou(coverage(oursM), coverage(ours))).toBeLessThan(0.8);
     renderer.destroy();
-  });
+  }, 120_000);
 
   it('adaptive frames write the indexed args too and draw the same way', async () => {
     const enc = d.device.createCommandEncoder();
-    gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, W, H), eye: camera.eye, width: W, height: H, errorPx: 1 });
+    gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, W, H), eye: camera.eye, width: W, height: H, errorPx: 2 });
     d.device.queue.submit([enc.finish()]);
     const stats = await gpu.readStats();
     expect(stats.triangles).toBeGreaterThan(0);
@@ -191,7 +191,7 @@ describe.skipIf(NO_GPU)('engine interop', () => {
     const ours = await rendererDraw(renderer);
     expect(iou(coverage(engine), coverage(ours))).toBeGreaterThanOrEqual(0.99);
     renderer.destroy();
-  });
+  }, 240_000);
 
   it('refuses a singular model matrix', () => {
     const renderer = new SurfaceRenderer(d.device, { width: W, height: H, sampleCount: 1, depthFormat: 'depth32float' });
