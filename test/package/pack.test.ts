@@ -7,7 +7,8 @@
  *    tessellation of a built-in cage, `ccsubdiv --version` from the installed bin;
  *  - a browser project (optional dependencies omitted: no `webgpu` installed): a consumer file
  *    type-checks (bundler resolution) and Vite builds it; the bundle has no Node built-ins and
- *    its size is reported.
+ *    its size is reported; there the CLI still runs and `ccsubdiv/node`'s device request names
+ *    the missing peer.
  * Needs `npm run build` first (as `make test` does) and the npm cache of `npm ci`; an offline
  * install that misses a package says which and how to fill the cache.
  */
@@ -170,6 +171,10 @@ device.destroy();
     run('npm', ['install', '--offline', '--omit=optional', '--omit=peer', '--ignore-scripts', '--no-audit', '--no-fund'], dir, 'npm install (browser project)');
     expect(existsSync(join(dir, 'node_modules', 'webgpu'))).toBe(false);
     expect(existsSync(join(dir, 'node_modules', '@webgpu', 'types'))).toBe(true);
+    // Without the optional peer: the CLI's CPU commands run, and a Node device request says what is missing.
+    expect(run(join(dir, 'node_modules', '.bin', 'ccsubdiv'), ['--version'], dir, 'ccsubdiv --version (no webgpu)').trim()).toBe(pkg.version);
+    const missing = run(process.execPath, ['--input-type=module', '-e', "import('ccsubdiv/node').then((m) => m.requestNodeDevice()).then(() => console.log('got a device'), (e) => console.log(e.message))"], dir, 'ccsubdiv/node without webgpu');
+    expect(missing.trim()).toBe("WebGPU in Node needs the 'webgpu' package (Dawn), an optional peer dependency of ccsubdiv: npm install webgpu");
     writeFileSync(
       join(dir, 'main.ts'),
       `import { GpuSubdivision, SurfaceRenderer, buildPlan, buildTopology, parseObj, torusCage, loadPlan, serializePlan, bakePlan } from 'ccsubdiv';
