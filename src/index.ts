@@ -53,3 +53,17 @@ export { UVEvaluator, buildUVPlan, type UVPlan } from './eval/uv.js';
 export { tessellateUVUniform, tessellateUVAdaptive, type UVTessellation } from './tess/uv.js';
 export { DisplacedEvaluator, displacementBound, sampleMap, validateDisplacementMap, parsePfm, encodePfm, mapFromRgba, mapFromSamples, type DisplacementMap, type DisplacementOptions } from './eval/displacement.js';
 export { readPngChunks, pngSamples, type DecodedSamples, type PngChunks } from './image/png.js';
+export {
+  GpuSurface,
+  prepareSurface,
+  planSurface,
+  type SurfacePlan,
+  type SurfacePlanOptions,
+  type GpuSurfaceOptions,
+  type PrepareSurfaceOptions,
+  type SurfaceDisplacement,
+  type SurfaceTessellationSettings,
+  type EncodedSurface,
+  type FramedView,
+  type Box,
+} from './gpu/gpuSurface.js';

@@ -11,7 +11,8 @@
  *   12  u32      byte length of the header JSON
  *   16  u32      byte length of the whole file
  *   20  u32      CRC-32 of bytes [24, end)
- *   24  header   JSON, UTF-8: { library, parts: { cage, plan, descent } }, each part a record
+ *   24  header   JSON, UTF-8: { library, parts: { cage, plan, base, descent } } (base: the
+ *                plan's level-0 topology, `plan.base`), each part a record
  *                of fields: { a: typed-array name, o: byte offset, n: elements } or { v: value }
  *   …   arrays   each at an 8-byte aligned offset
  * A truncated, damaged or other-version file is a CcError of kind 'parse' naming the file.
@@ -79,7 +80,8 @@ export function serializePlan(baked: BakedPlan, library = 'ccsubdiv'): Uint8Arra
     }
     return out;
   };
-  const header = { library, parts: { cage: part(baked.cage, 'cage'), plan: part(baked.plan, 'plan'), descent: part(baked.descent, 'descent') } };
+  const { base, ...planTables } = baked.plan;
+  const header = { library, parts: { cage: part(baked.cage, 'cage'), plan: part(planTables, 'plan'), base: part(base, 'base'), descent: part(baked.descent, 'descent') } };
   const json = new TextEncoder().encode(JSON.stringify(header));
   const start = align8(HEAD + json.length);
   const total = start + payload;
@@ -154,5 +156,6 @@ export function loadPlan(bytes: Uint8Array, opts: LoadPlanOptions = {}): BakedPl
     }
     return out;
   };
-  return { cage: read('cage') as unknown as Cage, plan: read('plan') as unknown as Plan, descent: read('descent') as unknown as Descent };
+  const plan = { ...read('plan'), base: read('base') } as unknown as Plan;
+  return { cage: read('cage') as unknown as Cage, plan, descent: read('descent') as unknown as Descent };
 }

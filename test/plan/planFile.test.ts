@@ -93,7 +93,7 @@ describe('plan files', () => {
     // Never over an existing file without --force.
     expect(await main(['plan', obj, '-o', out])).toBe(1);
     expect(await main(['plan', obj, '-o', out, '--force'])).toBe(0);
-    expect(await main(['plan', obj])).toBe(1);
+    expect(await main(['plan', obj])).toBe(2); // no -o: a usage error
     const missing = errorOf(() => readPlanFile(join(dir, 'nope.ccplan')));
     expect(missing.message).toMatch(/nope\.ccplan: no such file/);
   });

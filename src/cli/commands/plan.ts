@@ -4,75 +4,36 @@
  * without building either again.
  */
 import { performance } from 'node:perf_hooks';
-import type { SubdivisionOptions } from '../../mesh/cage.js';
-import { CcError } from '../../mesh/errors.js';
 import { bakePlan, serializePlan } from '../../plan/planFile.js';
-import { readObjFile, writeTextFile } from '../../node/files.js';
 import { buildTopology } from '../../topology/build.js';
+import { type Command, SUBDIVISION_HELP, SUBDIVISION_OPTIONS, intOption, oneInput, outputOption, overrides, parseArgs } from '../args.js';
+import { VERSION, loadCage, printWarnings, writeOutput } from '../io.js';
 
-export const PLAN_USAGE = `  plan IN.obj -o OUT.ccplan [--boundary …] [--creasing …] [--triangles …]
-         [--finest-level N] [--force]
+export const plan: Command = {
+  name: 'plan',
+  synopsis: `  plan IN.obj -o OUT.ccplan [--finest-level N] [--force]
                                        bake the cage's plan and GPU tables into a .ccplan
-                                       file (loadPlan, the viewer: no plan build on load)`;
-
-const VALUED = ['o', 'out', 'boundary', 'creasing', 'triangles', 'finest-level'];
-/** The other commands' spellings (main.ts `overrides`). */
-const CHOICES: Record<string, Record<string, string>> = {
-  boundary: { none: 'none', edge: 'edge-only', 'edge-only': 'edge-only', 'edge-and-corner': 'edge-and-corner' },
-  creasing: { uniform: 'uniform', normal: 'uniform', chaikin: 'chaikin' },
-  triangles: { catmark: 'catmark', smooth: 'smooth' },
+                                       file (loadPlan, the viewer: no plan build on load)`,
+  help: `options:
+  IN.obj                  the cage (- reads standard input)
+  -o OUT.ccplan           the baked plan (versioned, checksummed binary; - for standard output)
+  --finest-level N        finest level of the ring iteration, 1 to 16 (default 8)
+  --force                 replace an existing output file
+${SUBDIVISION_HELP}`,
+  run(argv) {
+    const args = parseArgs(argv, ['o', 'output', 'finest-level', ...SUBDIVISION_OPTIONS], ['force']);
+    const input = oneInput(args, 'plan');
+    const out = outputOption(args, 'plan', 'OUT.ccplan');
+    const finestLevel = args.options.has('finest-level') ? intOption(args, 'finest-level', 1, 16) : undefined;
+    const { cage: read, warnings, name } = loadCage(input);
+    printWarnings(warnings, name);
+    const cage = { ...read, options: { ...read.options, ...overrides(args) } };
+    printWarnings(buildTopology(cage, { file: name }).warnings.map((message) => ({ message })), name);
+    const t0 = performance.now();
+    const baked = bakePlan(cage, { file: name, ...(finestLevel !== undefined ? { finestLevel } : {}) });
+    const bakeMs = performance.now() - t0;
+    const bytes = serializePlan(baked, `ccsubdiv ${VERSION}`);
+    const toStdout = writeOutput(out, bytes, { force: args.options.has('force'), protect: [input] });
+    if (!toStdout) console.log(`${out}: ${bytes.length} bytes (plan and descent of ${name}, built in ${bakeMs.toFixed(0)} ms)`);
+  },
 };
-
-/** Runs the command; returns the summary line it printed. Errors are CcErrors (kind 'option' for bad arguments). */
-export function cmdPlan(argv: string[], version: string): string {
-  const positional: string[] = [];
-  const opts = new Map<string, string | true>();
-  for (let i = 0; i < argv.length; i++) {
-    const a = argv[i]!;
-    if (a === '--force') {
-      opts.set('force', true);
-      continue;
-    }
-    if (!a.startsWith('-') || a === '-') {
-      positional.push(a);
-      continue;
-    }
-    let key = a.replace(/^--?/, '');
-    let value: string | undefined;
-    const eq = key.indexOf('=');
-    if (eq >= 0) [key, value] = [key.slice(0, eq), key.slice(eq + 1)];
-    if (!VALUED.includes(key)) throw new CcError('option', `plan: unknown option ${a} (see 'ccsubdiv help')`);
-    value ??= argv[++i];
-    if (value === undefined) throw new CcError('option', `plan: ${a} needs a value`);
-    opts.set(key === 'out' ? 'o' : key, value);
-  }
-  if (positional.length !== 1) throw new CcError('option', `plan: give one input OBJ file (got ${positional.length}); usage: ccsubdiv plan IN.obj -o OUT.ccplan`);
-  const input = positional[0]!;
-  const output = opts.get('o');
-  if (typeof output !== 'string') throw new CcError('option', 'plan: -o OUT.ccplan is required');
-  const overrides: Partial<SubdivisionOptions> = {};
-  for (const [key, allowed] of Object.entries(CHOICES)) {
-    const v = opts.get(key);
-    if (v === undefined) continue;
-    if (typeof v !== 'string' || !Object.hasOwn(allowed, v)) throw new CcError('option', `plan: --${key} must be one of ${Object.keys(allowed).join(', ')}, got '${String(v)}'`);
-    (overrides as Record<string, string>)[key] = allowed[v]!;
-  }
-  let finestLevel: number | undefined;
-  const fl = opts.get('finest-level');
-  if (fl !== undefined) {
-    finestLevel = Number(fl);
-    if (!Number.isInteger(finestLevel) || finestLevel < 1 || finestLevel > 16) throw new CcError('option', `plan: --finest-level must be an integer from 1 to 16, got '${String(fl)}'`);
-  }
-  const { cage: read, warnings } = readObjFile(input);
-  for (const w of warnings) console.error(`ccsubdiv: ${input}:${w.line}: warning: ${w.message}`);
-  const cage = { ...read, options: { ...read.options, ...overrides } };
-  buildTopology(cage, { file: input }); // validates the cage, errors naming the file
-  const t0 = performance.now();
-  const baked = bakePlan(cage, { file: input, ...(finestLevel !== undefined ? { finestLevel } : {}) });
-  const bakeMs = performance.now() - t0;
-  const bytes = serializePlan(baked, `ccsubdiv ${version}`);
-  writeTextFile(output, bytes, { force: opts.get('force') === true, protect: [input] });
-  const line = `${output}: ${bytes.length} bytes (plan and descent of ${input}, built in ${bakeMs.toFixed(0)} ms)`;
-  console.log(line);
-  return line;
-}
