@@ -11,6 +11,13 @@
 // Cages: parse, build, validate.
 export * from './mesh/cage.js';
 export * from './mesh/errors.js';
+
+// Other mesh formats: USD text in, glTF out.
+export { parseUsda, isUsdCrate, type UsdaParseOptions, type UsdaParseResult, type UsdaWarning, type UsdStageInfo, type CagePart } from './mesh/usda.js';
+export { writeUsda, type UsdaWriteOptions } from './mesh/usdaWrite.js';
+export { usdzRootLayer, writeUsdz, type UsdzEntry } from './mesh/usdz.js';
+export { readCage, isCageFile, extensionOf, CAGE_EXTENSIONS, type LoadedCage, type ReadCageOptions } from './mesh/formats.js';
+export { splitTessellation, gltfDocument, writeGlb, writeGltf, type GltfMeshData, type GltfSplit, type PartRange } from './mesh/gltf.js';
 export { parseObj, writeObj, type ObjParseResult, type ObjWarning, type ObjParseOptions, type ObjWriteOptions } from './mesh/obj.js';
 export { BUILTIN_CAGES, cubeCage, creasedCubeCage, torusCage, pyramidCage, gridCage } from './mesh/builtin.js';
 export { buildTopology, validateCage, type Topology, type TopologyOptions } from './topology/build.js';

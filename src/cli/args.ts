@@ -89,8 +89,19 @@ export function choice<T extends string>(args: Args, key: string, map: Record<st
   return r;
 }
 
-/** The options every cage-reading command takes: --boundary, --creasing, --triangles. */
-export const SUBDIVISION_OPTIONS = ['boundary', 'creasing', 'triangles'];
+/** USD inputs: --time T (time-sampled attributes), --prim /PATH (the meshes at or below one prim). */
+export const INPUT_OPTIONS = ['time', 'prim'];
+
+/** The options every cage-reading command takes: --boundary, --creasing, --triangles, and USD's --time, --prim. */
+export const SUBDIVISION_OPTIONS = ['boundary', 'creasing', 'triangles', ...INPUT_OPTIONS];
+
+/** --time and --prim as readCage takes them. */
+export function inputOptions(args: Args): { time?: number; prim?: string } {
+  const t = str(args, 'time');
+  if (t !== undefined && !(t.trim() !== '' && Number.isFinite(Number(t)))) throw new UsageError(`--time must be a number (a time code), got '${t}'`);
+  const prim = str(args, 'prim');
+  return { ...(t !== undefined ? { time: Number(t) } : {}), ...(prim !== undefined ? { prim } : {}) };
+}
 
 /** --boundary, --creasing, --triangles: they override the cage's own tags. */
 export function overrides(args: Args): Partial<SubdivisionOptions> {
@@ -119,4 +130,6 @@ export function outputOption(args: Args, command: string, what: string): string 
 /** The lines every command's help ends with. */
 export const SUBDIVISION_HELP = `  --boundary none|edge|edge-and-corner   boundary interpolation (overrides the cage's tag)
   --creasing uniform|chaikin             crease rule
-  --triangles catmark|smooth             triangle subdivision rule`;
+  --triangles catmark|smooth             triangle subdivision rule
+  --time T                               USD: read time-sampled attributes at time code T
+  --prim /PATH                           USD: only the Mesh prims at or below /PATH`;
