@@ -17,7 +17,7 @@ export { parseUsda, isUsdCrate, type UsdaParseOptions, type UsdaParseResult, typ
 export { writeUsda, type UsdaWriteOptions } from './mesh/usdaWrite.js';
 export { usdzRootLayer, writeUsdz, type UsdzEntry } from './mesh/usdz.js';
 export { readCage, isCageFile, extensionOf, CAGE_EXTENSIONS, type LoadedCage, type ReadCageOptions } from './mesh/formats.js';
-export { splitTessellation, gltfDocument, writeGlb, writeGltf, type GltfMeshData, type GltfSplit, type PartRange } from './mesh/gltf.js';
+export { splitTessellation, gltfDocument, writeGlb, writeGltf, type GltfMeshData, type GltfSplit, type PartRange, type GltfOptions, type TessellationLike, type UVTessellationLike } from './mesh/gltf.js';
 export { parseObj, writeObj, type ObjParseResult, type ObjWarning, type ObjParseOptions, type ObjWriteOptions } from './mesh/obj.js';
 export { BUILTIN_CAGES, cubeCage, creasedCubeCage, torusCage, pyramidCage, gridCage } from './mesh/builtin.js';
 export { buildTopology, validateCage, type Topology, type TopologyOptions } from './topology/build.js';
