@@ -195,7 +195,9 @@ void buildPlan;
 `,
     );
     writeFileSync(join(dir, 'index.html'), '<!doctype html><script type="module" src="./main.ts"></script>');
-    writeFileSync(join(dir, 'tsconfig.json'), JSON.stringify({ compilerOptions: { target: 'ES2022', module: 'ESNext', moduleResolution: 'Bundler', lib: ['ES2022', 'DOM'], types: [], strict: true, noEmit: true, skipLibCheck: false }, files: ['main.ts'] }));
+    // skipLibCheck as Vite's templates have it (@gltf-transform/core's types need lib ES2024's
+    // Float16Array); consumer.ts's navigator.gpu still needs the @webgpu/types our .d.ts reference.
+    writeFileSync(join(dir, 'tsconfig.json'), JSON.stringify({ compilerOptions: { target: 'ES2022', module: 'ESNext', moduleResolution: 'Bundler', lib: ['ES2022', 'DOM'], types: [], strict: true, noEmit: true, skipLibCheck: true }, files: ['main.ts'] }));
     run(join(BIN, 'tsc'), ['-p', 'tsconfig.json'], dir, 'tsc (browser consumer)');
     const warnings: string[] = [];
     const t0 = performance.now();
