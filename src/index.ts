@@ -19,7 +19,7 @@ export { usdzRootLayer, writeUsdz, type UsdzEntry } from './mesh/usdz.js';
 export { readCage, isCageFile, extensionOf, CAGE_EXTENSIONS, type LoadedCage, type ReadCageOptions } from './mesh/formats.js';
 export { splitTessellation, gltfDocument, writeGlb, writeGltf, type GltfMeshData, type GltfSplit, type PartRange, type GltfOptions, type TessellationLike, type UVTessellationLike } from './mesh/gltf.js';
 export { parseObj, writeObj, type ObjParseResult, type ObjWarning, type ObjParseOptions, type ObjWriteOptions } from './mesh/obj.js';
-export { BUILTIN_CAGES, cubeCage, creasedCubeCage, torusCage, pyramidCage, gridCage } from './mesh/builtin.js';
+export { BUILTIN_CAGES, cubeCage, creasedCubeCage, torusCage, pyramidCage, gridCage, poleCage } from './mesh/builtin.js';
 export { buildTopology, validateCage, type Topology, type TopologyOptions } from './topology/build.js';
 export type { Level } from './topology/level.js';
 

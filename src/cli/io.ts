@@ -6,6 +6,7 @@
 import { readFileSync } from 'node:fs';
 import { type Cage, makeCage } from '../mesh/cage.js';
 import { CcError } from '../mesh/errors.js';
+import { capWarnings } from '../mesh/fileKind.js';
 import { type CagePart, type UsdStageInfo, extensionOf } from '../mesh/formats.js';
 import { type ObjWriteOptions, writeObj } from '../mesh/obj.js';
 import { writeUsda } from '../mesh/usdaWrite.js';
@@ -18,7 +19,10 @@ export const VERSION = (JSON.parse(readFileSync(new URL('../../package.json', im
 
 /** Prints parse and topology warnings, one line each, naming the file (and line). */
 export function printWarnings(warnings: { line?: number; message: string }[], file: string): void {
-  for (const w of warnings) console.error(`ccsubdiv: warning: ${file}${w.line !== undefined ? `:${w.line}` : ''}: ${w.message}`);
+  // At most 5 per file, then "and N more"; messages escaped (mesh/fileKind.ts capWarnings).
+  const { shown, more } = capWarnings(warnings);
+  for (const w of shown) console.error(`ccsubdiv: warning: ${file}${w.line !== undefined ? `:${w.line}` : ''}: ${w.message}`);
+  if (more > 0) console.error(`ccsubdiv: warning: ${file}: and ${more} more warning${more === 1 ? '' : 's'}`);
 }
 
 export interface LoadedCage {
