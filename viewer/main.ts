@@ -31,6 +31,12 @@ import {
   writeGlb,
   type CagePart,
   viewProjection,
+  type BakedPlan,
+  loadPlan,
+  hasUVs,
+  buildUVPlan,
+  compileDescent,
+  FaceKind,
 } from 'ccsubdiv';
 import { CreaseLines } from './creases.js';
 import { PassTimer } from './gpuTimer.js';
@@ -99,6 +105,8 @@ const state = {
   /** Name of the model on screen; `loads` counts finished loads. */
   model: '',
   loads: 0,
+  /** Whether the model on screen came from a baked .ccplan file (no plan build, no descent compile). */
+  baked: false,
   loading: false,
   settings: readSettings(),
   /** The camera and canvas size of the last frame drawn. */
@@ -264,7 +272,7 @@ let mapVersion = 0;
 let textureImage: { width: number; height: number; rgba: Uint8Array } | null = null;
 let loadSeq = 0;
 /** Opened local files by option value, so they can be picked again. */
-const opened = new Map<string, Cage>();
+const opened = new Map<string, Cage | BakedPlan>();
 
 /** The model's GpuSurface and the limit surface's bounds from one 2×2 tessellation (as the CLI frames). */
 async function createSurface(prepared: SurfacePlan): Promise<{ surface: GpuSurface; box: Box }> {
@@ -274,22 +282,43 @@ async function createSurface(prepared: SurfacePlan): Promise<{ surface: GpuSurfa
   return { surface: made, box };
 }
 
+/** A baked plan as the SurfacePlan a GpuSurface takes: its plan and descent as loaded (only a UV channel, where the cage has one, is planned here). */
+function bakedSurface(baked: BakedPlan, file: string): SurfacePlan {
+  const cage = { ...baked.cage, options: baked.plan.options };
+  let uv: SurfacePlan['uv'] = null;
+  if (hasUVs(cage)) {
+    const u = buildUVPlan(cage, { file });
+    let descent: ReturnType<typeof compileDescent> | undefined;
+    uv = {
+      ...u,
+      get descent() {
+        return (descent ??= compileDescent(u.plan));
+      },
+    };
+  }
+  const nonQuads = baked.plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon);
+  return { cage, plan: baked.plan, descent: baked.descent, uv, nonQuads, ms: { plan: 0, descent: 0, uv: 0 } };
+}
+
 /** Parses, plans and uploads a cage; on any error the model on screen stays and the error shows. */
-async function load(name: string, key: string, read: () => Promise<Cage> | Cage): Promise<boolean> {
+async function load(name: string, key: string, read: () => Promise<Cage | BakedPlan> | Cage | BakedPlan): Promise<boolean> {
   const seq = ++loadSeq;
   const stale = () => seq !== loadSeq;
   state.loading = true;
   try {
     progress(`Opening ${name}…`);
     await paint();
-    const cage = await read();
+    const got = await read();
+    // A baked plan (.ccplan) brings its plan and descent: only the topology is built here.
+    const baked = 'plan' in got ? got : null;
+    const cage = baked ? baked.cage : (got as Cage);
     if (numFaces(cage) === 0) throw new CcError('parse', 'no faces: nothing to subdivide', { file: name });
     if (stale()) return false;
-    progress(`Building the patch plan (${numFaces(cage)} faces, ${numVertices(cage)} vertices)…`);
+    if (!baked) progress(`Building the patch plan (${numFaces(cage)} faces, ${numVertices(cage)} vertices)…`);
     await paint();
-    const prepared = planSurface(cage, { file: name });
+    const prepared = baked ? bakedSurface(baked, name) : planSurface(cage, { file: name });
     if (stale()) return false;
-    progress(`Compiling the subdivision tables of ${prepared.plan.faceKind.length} faces…`);
+    if (!baked) progress(`Compiling the subdivision tables of ${prepared.plan.faceKind.length} faces…`);
     await paint();
     void prepared.descent; // compiled here (the status line says so), not inside the upload
     void prepared.uv?.descent;
@@ -303,6 +332,7 @@ async function load(name: string, key: string, read: () => Promise<Cage> | Cage)
     }
     installModel({ name, key, cage, prepared, box: made.box }, made, true);
     clearError();
+    state.baked = baked !== null;
     state.loads++;
     return true;
   } catch (e) {
@@ -398,12 +428,14 @@ let openedCount = 0;
 /** Mesh prims of cages read from USD (for the GLB's one mesh per prim). */
 const cageParts = new WeakMap<Cage, CagePart[]>();
 
-/** A local OBJ or USD file (file dialog or drop; readCage picks the format): on success it joins the picker under "Opened". */
+/** A local OBJ or USD file (readCage picks the format), or a baked .ccplan (file dialog or drop): on success it joins the picker under "Opened". */
 async function openFile(file: File): Promise<void> {
   const key = `local:${++openedCount}`;
-  const read: { cage?: Cage } = {};
+  const read: { cage?: Cage | BakedPlan } = {};
   const ok = await load(file.name, key, async () => {
-    const r = readCage(file.name, new Uint8Array(await file.arrayBuffer()));
+    const bytes = new Uint8Array(await file.arrayBuffer());
+    if (file.name.toLowerCase().endsWith('.ccplan')) return (read.cage = loadPlan(bytes, { file: file.name }));
+    const r = readCage(file.name, bytes);
     cageParts.set(r.cage, r.parts);
     return (read.cage = r.cage);
   });

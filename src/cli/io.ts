@@ -3,6 +3,7 @@
  * writes every output mesh, `writeOutput` every other output; `-` is standard input or output.
  * A new mesh format (by file extension) is a change to these two functions only.
  */
+import { readFileSync } from 'node:fs';
 import { type Cage, makeCage } from '../mesh/cage.js';
 import { CcError } from '../mesh/errors.js';
 import { capWarnings } from '../mesh/fileKind.js';
@@ -13,7 +14,8 @@ import { type MeshOutput, inputName, meshOutputFormat, readCageFile, writeMeshFi
 import { type NodeDevice, requestNodeDevice } from '../node/gpu.js';
 import { type Args, inputOptions } from './args.js';
 
-export const VERSION = '0.1.0';
+/** The package's version: package.json, two levels up from src/cli and from dist/cli alike. */
+export const VERSION = (JSON.parse(readFileSync(new URL('../../package.json', import.meta.url), 'utf8')) as { version: string }).version;
 
 /** Prints parse and topology warnings, one line each, naming the file (and line). */
 export function printWarnings(warnings: { line?: number; message: string }[], file: string): void {

@@ -134,7 +134,7 @@ export class UniformPass {
   ): { vertices: number; triangles: number } {
     const device = this.res.device;
     if (K === 0) {
-      device.queue.writeBuffer(this.output.buffers.drawArgs, 0, Uint32Array.of(0, 1, 0, 0));
+      device.queue.writeBuffer(this.output.buffers.drawArgs, 0, Uint32Array.of(0, 1, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0));
       return { vertices: 0, triangles: 0 };
     }
     const size = this.outputSize(K);
