@@ -47,7 +47,7 @@ if (writeDoc) {
     'GPU passes (`ccsubdiv bench`)',
     `${tables}
 
-${sizes} Fixed mode picks the K whose output is nearest the target (\`--tris\`, or \`--segments K\`); adaptive mode frames the model (DESIGN.md's camera) at the view size and error shown. "animated" = the subdivision pass runs every frame (the cage moves); "no" = it ran once and each frame is the tessellation pass alone. tri/ms = output triangles / (subdivision + tessellation). "of write limit" = our tessellation's bytes per ms over the faster of the two same-device limits below. Written by \`bench/gpu.mjs\` (\`make bench\`; \`ccsubdiv bench --json\` for machines, saved as build/bench.json).`,
+${sizes} Fixed mode picks the K whose output is nearest the target (\`--tris\`, or \`--segments K\`); adaptive mode frames the model (docs/architecture.md's camera) at the view size and error shown. "animated" = the subdivision pass runs every frame (the cage moves); "no" = it ran once and each frame is the tessellation pass alone. tri/ms = output triangles / (subdivision + tessellation). "of write limit" = our tessellation's bytes per ms over the faster of the two same-device limits below. Written by \`bench/gpu.mjs\` (\`make bench\`; \`ccsubdiv bench --json\` for machines, saved as build/bench.json).`,
   );
   replaceSection(
     path,

@@ -1,5 +1,5 @@
 /**
- * The viewer's camera: an orbit around a target (yaw, pitch, distance) on DESIGN.md's camera
+ * The viewer's camera: an orbit around a target (yaw, pitch, distance) on docs/architecture.md's camera
  * convention. `frame()` starts from the library's framing (frameCamera: eye on +Z of the
  * bounding-box centre, bounding sphere + 10 % in view), so the first view is the CLI's; orbit by
  * left drag or one finger, pan by right or shift drag (two fingers move the midpoint), zoom by

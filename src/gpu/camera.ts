@@ -1,5 +1,5 @@
 /**
- * The camera convention of DESIGN.md, as pure math (no GPU): right-handed, +Y up, `fovDeg` the
+ * The camera convention of docs/architecture.md, as pure math (no GPU): right-handed, +Y up, `fovDeg` the
  * vertical field of view, perspective with square pixels, image row 0 at the top. Without an
  * eye the model is framed: target = bounding-box centre, eye on +Z from the target at the
  * distance where the bounding sphere (+10 %) fits the view. The rule is the one of
@@ -93,7 +93,7 @@ export function bounds(positions: ArrayLike<number>): { min: Vec3; max: Vec3 } {
 
 /**
  * The full camera for a model with the given bounds, filling in what `partial` leaves out
- * (DESIGN.md's framing, exactly as src/node/raster.ts does it): target = bounding-box centre,
+ * (docs/architecture.md's framing, exactly as src/node/raster.ts does it): target = bounding-box centre,
  * eye = target + (0, 0, r / sin(fit / 2)) with r = 1.1 × half the box diagonal and fit the
  * smaller of the vertical and horizontal field of view. Near and far enclose the bounding
  * sphere (+10 %) as seen from the eye, so nothing of the model is clipped.

@@ -1,6 +1,6 @@
 /**
  * The cage: what an artist authored, before any connectivity is derived.
- * Plain typed arrays (DESIGN.md: typed arrays over object graphs), float64 positions.
+ * Plain typed arrays (docs/architecture.md: typed arrays over object graphs), float64 positions.
  */
 
 /** OpenSubdiv `Sdc::Options::VtxBoundaryInterpolation`. */

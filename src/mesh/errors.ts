@@ -1,5 +1,5 @@
 /**
- * Errors are values with a kind, a message and a location (DESIGN.md, Conventions).
+ * Errors are values with a kind, a message and a location (docs/architecture.md, Conventions).
  * Every failure the library reports on user input is a `CcError`; anything else
  * escaping the library is a bug.
  */

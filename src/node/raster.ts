@@ -1,7 +1,7 @@
 /**
  * A small CPU rasteriser for documentation pictures (Node only): indexed triangles with
  * per-vertex normals, z-buffered, headlight Blinn-Phong, optional per-triangle colours and
- * wireframe, written as PNG. The camera follows DESIGN.md: +Y up, vertical fov in degrees,
+ * wireframe, written as PNG. The camera follows docs/architecture.md: +Y up, vertical fov in degrees,
  * row 0 at the top; without an eye it frames the model (target = bounding-box centre, eye on
  * +Z at the distance where the bounding sphere + 10 % fits the view).
  * The real renderer is the WebGPU pipeline; this only makes the docs' figures reproducible.

@@ -1,6 +1,6 @@
 /**
  * One PNG from GPU surface buffers (Node only): what `ccsubdiv render` needs, in one call.
- * Frames the model from its bounds unless the camera says otherwise (DESIGN.md's convention,
+ * Frames the model from its bounds unless the camera says otherwise (docs/architecture.md's convention,
  * the same as src/node/raster.ts).
  */
 import { type Camera, type Vec3, frameCamera } from '../gpu/camera.js';

@@ -1,7 +1,7 @@
 /**
  * The plan: import-time analysis of a cage into regions of the limit surface, as plain typed
  * arrays (ready to upload and to serialise). The article's algorithm (../shared/seed/,
- * DESIGN.md "The algorithm in our words"):
+ * docs/architecture.md "The algorithm in our words"):
  *
  * - Every ptex face is split into 4^d regions (cells) at depth d ∈ {0, 1, 2}: a quad that is
  *   a regular patch as it is → 1 region (*regular*); a quad whose four level-1 cells can all

@@ -1,6 +1,6 @@
 /**
  * Stencils: each point of a refined level as a weighted sum of cage vertices, computed once
- * per topology so that deforming the cage costs one sparse product per frame (DESIGN.md).
+ * per topology so that deforming the cage costs one sparse product per frame (docs/architecture.md).
  * Built lazily, level by level, from the same masks as the reference refiner, into one
  * growing CSR store (no object per stencil: meshes have millions of them).
  */

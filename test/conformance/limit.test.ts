@@ -1,5 +1,5 @@
 /**
- * CPU limit evaluation vs OpenSubdiv's Far::PatchTable (DESIGN.md, Testing 2): adaptive
+ * CPU limit evaluation vs OpenSubdiv's Far::PatchTable (docs/architecture.md, Testing 2): adaptive
  * refinement at isolation level 10, Gregory-basis end caps, double precision — at the same
  * (ptex face, u, v) samples, a 9×9 grid per ptex face including edges and corners, for every
  * shape in ../shared/meshes/opensubdiv/ and every model in ../shared/meshes/models/

@@ -1,5 +1,5 @@
 /**
- * Reference refiner vs OpenSubdiv's Far::TopologyRefiner + PrimvarRefiner (DESIGN.md,
+ * Reference refiner vs OpenSubdiv's Far::TopologyRefiner + PrimvarRefiner (docs/architecture.md,
  * Testing 1). Every shape in ../shared/meshes/opensubdiv/ and every model in
  * ../shared/meshes/models/ is discovered (never listed by hand), refined to levels 1–3
  * (and 4 under 1,000 faces) under its own tags and once more with its boundary mode

@@ -1,6 +1,6 @@
 /**
  * Camera math (src/gpu/camera.ts, no GPU): the --camera syntax and its errors, framing as
- * DESIGN.md and src/node/raster.ts define it, and a view-projection that puts points on the
+ * docs/architecture.md and src/node/raster.ts define it, and a view-projection that puts points on the
  * pixels the CPU raster puts them on, with depth in [0, 1] over the whole bounding sphere.
  */
 import { describe, expect, it } from 'vitest';

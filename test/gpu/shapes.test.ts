@@ -1,5 +1,5 @@
 /**
- * DESIGN.md, Testing 3: the GPU against its CPU mirror on every shared shape and model
+ * docs/architecture.md, Testing 3: the GPU against its CPU mirror on every shared shape and model
  * (SwiftShader in CI). Uniform tessellation at K = 2: the same triangles index for index and
  * positions within float32 rounding of the CPU's; adaptive tessellation at the framed camera:
  * the GPU's output equals tessellateAdaptive run with the GPU's own factors.
