@@ -4,7 +4,7 @@ SHELL := /bin/bash
 NODE_DEPS := node_modules/.package-lock.json
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build test demo viewer bench bench-full deps apt-deps usd-deps harness clean docs docs-api fuzz device-pack
+.PHONY: all build lint test demo viewer bench bench-full deps apt-deps usd-deps harness clean docs docs-api fuzz device-pack
 
 all: build
 
@@ -49,7 +49,12 @@ harness: apt-deps
 # The API reference (TypeDoc, build/api) is built with warnings as errors, so a public name
 # without docs reachable from it, or a broken {@link}, fails here; test/package packs the
 # tarball and runs publint and arethetypeswrong on it.
-test: build harness usd-deps
+# Biome (biome.jsonc): formatting and lint rules over src/, test/, viewer/, bench/, scripts/ and
+# examples/; `npm run format` applies its fixes.
+lint: $(NODE_DEPS)
+	npm run --silent lint
+
+test: build harness usd-deps lint
 	npm run --silent typecheck
 	npm run --silent docs:api
 	npx vitest run

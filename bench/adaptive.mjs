@@ -86,7 +86,11 @@ for (const v of views) {
     const err = screenError(ev, domainTriangles(plan, base, { segments: K }), { viewProjection: vp, width: W, height: H });
     const img = await draw(gpu, camera);
     fixed.push({ K, vertices: r.vertices, triangles: r.triangles, max: err.max, mean: err.mean, psnr: psnr(img, reference) });
-    if (K === 8) writeFileSync(join(root, 'docs', 'img', `adaptive-${v.model}-${rows.length}-fixed.png`), encodePng(await draw(gpu, camera, true), W, H));
+    if (K === 8)
+      writeFileSync(
+        join(root, 'docs', 'img', `adaptive-${v.model}-${rows.length}-fixed.png`),
+        encodePng(await draw(gpu, camera, true), W, H),
+      );
   }
   enc = device.createCommandEncoder();
   gpu.encodeAdaptive(enc, { viewProjection: vp, eye: camera.eye, width: W, height: H, errorPx: TARGET });
@@ -95,12 +99,17 @@ for (const v of views) {
   const factors = await gpu.mesh.readFactors();
   const aerr = screenError(ev, domainTriangles(plan, base, { factors }), { viewProjection: vp, width: W, height: H });
   const aimg = await draw(gpu, camera);
-  writeFileSync(join(root, 'docs', 'img', `adaptive-${v.model}-${rows.length}-adaptive.png`), encodePng(await draw(gpu, camera, true), W, H));
+  writeFileSync(
+    join(root, 'docs', 'img', `adaptive-${v.model}-${rows.length}-adaptive.png`),
+    encodePng(await draw(gpu, camera, true), W, H),
+  );
   const adaptive = { vertices: stats.vertices, triangles: stats.triangles, max: aerr.max, mean: aerr.mean, psnr: psnr(aimg, reference) };
   // The finest fixed K whose error is still at least adaptive's: "at the same or lower error".
   const match = [...fixed].reverse().find((f) => f.max >= adaptive.max) ?? null;
   rows.push({ ...v, fixed, adaptive, match });
-  console.error(`${v.model} (${v.view}): adaptive ${adaptive.triangles} tris, max ${adaptive.max.toFixed(2)} px, PSNR ${adaptive.psnr.toFixed(1)} dB; fixed K=${match?.K ?? '–'} ${match?.triangles ?? '–'} tris, max ${match?.max.toFixed(2) ?? '–'} px`);
+  console.error(
+    `${v.model} (${v.view}): adaptive ${adaptive.triangles} tris, max ${adaptive.max.toFixed(2)} px, PSNR ${adaptive.psnr.toFixed(1)} dB; fixed K=${match?.K ?? '–'} ${match?.triangles ?? '–'} tris, max ${match?.max.toFixed(2) ?? '–'} px`,
+  );
   gpu.destroy();
 }
 renderer.destroy();
@@ -109,25 +118,35 @@ device.destroy();
 const f1 = (x) => (Number.isFinite(x) ? x.toFixed(1) : '∞');
 const f2 = (x) => x.toFixed(2);
 const lines = [];
-lines.push(`Measured ${new Date().toISOString().slice(0, 10)}, commit ${commitOf(root)}, on ${adapterName} (SwiftShader is CPU emulation: these are sizes and errors, no timings), ${W}×${H}, target ${TARGET} px; reference for PSNR: uniform ${REFERENCE} per ptex face. Written by \`bench/adaptive.mjs\` (\`make bench-full\`).`);
+lines.push(
+  `Measured ${new Date().toISOString().slice(0, 10)}, commit ${commitOf(root)}, on ${adapterName} (SwiftShader is CPU emulation: these are sizes and errors, no timings), ${W}×${H}, target ${TARGET} px; reference for PSNR: uniform ${REFERENCE} per ptex face. Written by \`bench/adaptive.mjs\` (\`make bench-full\`).`,
+);
 lines.push('');
-lines.push('| model, view | fixed K (same or more error) | verts | tris | max px | mean px | PSNR dB | adaptive verts | tris | max px | mean px | PSNR dB | adaptive / fixed tris |');
+lines.push(
+  '| model, view | fixed K (same or more error) | verts | tris | max px | mean px | PSNR dB | adaptive verts | tris | max px | mean px | PSNR dB | adaptive / fixed tris |',
+);
 lines.push('| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |');
 for (const r of rows) {
   const m = r.match;
   const a = r.adaptive;
-  lines.push(`| ${r.model}, ${r.view} | ${m ? m.K : '–'} | ${m ? m.vertices : '–'} | ${m ? m.triangles : '–'} | ${m ? f2(m.max) : '–'} | ${m ? f2(m.mean) : '–'} | ${m ? f1(m.psnr) : '–'} | ${a.vertices} | ${a.triangles} | ${f2(a.max)} | ${f2(a.mean)} | ${f1(a.psnr)} | ${m ? ((100 * a.triangles) / m.triangles).toFixed(0) + ' %' : '–'} |`);
+  lines.push(
+    `| ${r.model}, ${r.view} | ${m ? m.K : '–'} | ${m ? m.vertices : '–'} | ${m ? m.triangles : '–'} | ${m ? f2(m.max) : '–'} | ${m ? f2(m.mean) : '–'} | ${m ? f1(m.psnr) : '–'} | ${a.vertices} | ${a.triangles} | ${f2(a.max)} | ${f2(a.mean)} | ${f1(a.psnr)} | ${m ? `${((100 * a.triangles) / m.triangles).toFixed(0)} %` : '–'} |`,
+  );
 }
 lines.push('');
 lines.push('Every fixed K measured (max / mean on-screen error in px, PSNR in dB):');
 lines.push('');
-lines.push('| model, view | ' + FIXED.map((K) => `K = ${K}`).join(' | ') + ' |');
-lines.push('| --- |' + FIXED.map(() => ' ---: |').join(''));
+lines.push(`| model, view | ${FIXED.map((K) => `K = ${K}`).join(' | ')} |`);
+lines.push(`| --- |${FIXED.map(() => ' ---: |').join('')}`);
 for (const r of rows) {
-  lines.push(`| ${r.model}, ${r.view} | ` + FIXED.map((K) => {
-    const f = r.fixed.find((x) => x.K === K);
-    return f ? `${f.triangles} tris, ${f2(f.max)} / ${f2(f.mean)}, ${f1(f.psnr)}` : '–';
-  }).join(' | ') + ' |');
+  lines.push(
+    `| ${r.model}, ${r.view} | ` +
+      FIXED.map((K) => {
+        const f = r.fixed.find((x) => x.K === K);
+        return f ? `${f.triangles} tris, ${f2(f.max)} / ${f2(f.mean)}, ${f1(f.psnr)}` : '–';
+      }).join(' | ') +
+      ' |',
+  );
 }
 const table = lines.join('\n');
 console.log(table);
@@ -137,6 +156,6 @@ if (writeDoc) {
   const start = text.indexOf('<!-- bench:adaptive -->');
   const end = text.indexOf('<!-- /bench:adaptive -->');
   if (start < 0 || end < 0) throw new Error('docs/adaptive.md lacks the bench:adaptive markers');
-  writeFileSync(path, text.slice(0, start) + '<!-- bench:adaptive -->\n' + table + '\n' + text.slice(end));
+  writeFileSync(path, `${text.slice(0, start)}<!-- bench:adaptive -->\n${table}\n${text.slice(end)}`);
   console.error('wrote docs/adaptive.md');
 }

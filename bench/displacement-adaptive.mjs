@@ -40,15 +40,29 @@ const SCALE = 0.25;
 const model = join(root, '..', 'shared', 'meshes', 'models', 'bigguy.obj');
 
 // Pictures, by the CLI: the factors colouring, smooth and displaced (same view, 0.5 px).
-const cliRun = (...args) => execFileSync(process.execPath, [join(root, 'dist', 'cli', 'main.js'), ...args], { cwd: root, encoding: 'utf8' }).trim();
+const cliRun = (...args) =>
+  execFileSync(process.execPath, [join(root, 'dist', 'cli', 'main.js'), ...args], { cwd: root, encoding: 'utf8' }).trim();
 if (pictures) {
   const view = ['--size', '480x480', '--adaptive', '--color', 'factors', '--force'];
   console.log(cliRun('render', model, '-o', join(img, 'adaptive-bigguy-smooth-factors.png'), ...view));
-  console.log(cliRun('render', model, '-o', join(img, 'adaptive-bigguy-displaced-factors.png'), ...view, '--displacement', mapFile, '--displacement-scale', String(SCALE)));
+  console.log(
+    cliRun(
+      'render',
+      model,
+      '-o',
+      join(img, 'adaptive-bigguy-displaced-factors.png'),
+      ...view,
+      '--displacement',
+      mapFile,
+      '--displacement-scale',
+      String(SCALE),
+    ),
+  );
 }
 
 // Agreement and cost, Big Guy at 1024×768 framed as the CLI frames it (0.5 px).
-const W = 1024, H = 768;
+const W = 1024,
+  H = 768;
 const nd = await requestNodeDevice();
 const device = nd.device;
 const { cage } = parseObj(readFileSync(model, 'utf8'), { file: model });
@@ -73,7 +87,8 @@ const frame = async (displaced) => {
 await frame(true); // subdivision passes, pipelines: warm-up
 await frame(false);
 const REPS = 5;
-const smoothMs = [], dispMs = [];
+const smoothMs = [],
+  dispMs = [];
 let smoothStats, dispStats;
 for (let r = 0; r < REPS; r++) {
   smoothMs.push(await frame(false));
@@ -91,18 +106,23 @@ const cpuFactorMs = performance.now() - t0;
 t0 = performance.now();
 const want = tessellateAdaptive(plan, base, dispEval, gpuFactors);
 const cpuTessMs = performance.now() - t0;
-let differ = 0, maxOff = 0, cullDiffer = 0;
+let differ = 0,
+  maxOff = 0,
+  cullDiffer = 0;
 const nE = gpuFactors.edge.length;
 const all = (f) => [...f.edge, ...f.face];
-const g = all(gpuFactors), c = all(cpuFactors);
+const g = all(gpuFactors),
+  c = all(cpuFactors);
 for (let i = 0; i < g.length; i++) {
   if (g[i] !== c[i]) differ++;
   if (i >= nE && (g[i] === 0) !== (c[i] === 0)) cullDiffer++;
   else maxOff = Math.max(maxOff, Math.abs(g[i] - c[i]));
 }
 const sameTris = want.triangles.length === gpuTess.triangles.length && want.triangles.every((x, i) => x === gpuTess.triangles[i]);
-let perr = 0, diag = Math.hypot(box.max[0] - box.min[0], box.max[1] - box.min[1], box.max[2] - box.min[2]);
-let over1 = 0, maxDeg = 0;
+let perr = 0,
+  diag = Math.hypot(box.max[0] - box.min[0], box.max[1] - box.min[1], box.max[2] - box.min[2]);
+let over1 = 0,
+  maxDeg = 0;
 for (let i = 0; i < want.positions.length / 3; i++) {
   let dot = 0;
   for (let k = 0; k < 3; k++) {

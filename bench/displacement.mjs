@@ -34,7 +34,8 @@ for (const [name, m] of Object.entries(maps)) writeFileSync(join(build, `${name}
 
 // Pictures, by the CLI.
 const model = join(root, '..', 'shared', 'meshes', 'models', 'bigguy.obj');
-const cliRun = (...args) => execFileSync(process.execPath, [join(root, 'dist', 'cli', 'main.js'), ...args], { cwd: root, encoding: 'utf8' }).trim();
+const cliRun = (...args) =>
+  execFileSync(process.execPath, [join(root, 'dist', 'cli', 'main.js'), ...args], { cwd: root, encoding: 'utf8' }).trim();
 const view = ['--size', '480x480', '--segments', '8', '--force'];
 const pictures = [
   ['displacement-bigguy-smooth.png', []],
@@ -70,19 +71,35 @@ for (const K of [4, 8]) {
     };
     await frame('uv'); // subdivision passes, warm-up
     await frame('disp');
-    const tess = [], uvt = [], dsp = [];
+    const tess = [],
+      uvt = [],
+      dsp = [];
     for (let r = 0; r < REPS; r++) {
       tess.push(await frame('tess'));
       uvt.push((await frame('uv')) - tess.at(-1));
       dsp.push(await frame('disp'));
     }
     const t0 = performance.now();
-    const cpu = tessellateUniform(plan, base, new DisplacedEvaluator(new LimitEvaluator(plan, cage.positions), new UVEvaluator(cage), map, { scale: 0.25, vector }), K);
+    const cpu = tessellateUniform(
+      plan,
+      base,
+      new DisplacedEvaluator(new LimitEvaluator(plan, cage.positions), new UVEvaluator(cage), map, { scale: 0.25, vector }),
+      K,
+    );
     const cpuMs = performance.now() - t0;
     const flatT0 = performance.now();
     tessellateUniform(plan, base, new LimitEvaluator(plan, cage.positions), K);
     const flatMs = performance.now() - flatT0;
-    rows.push({ K, vector, vertices: cpu.positions.length / 3, tess: median(tess), uv: median(uvt), disp: median(dsp), cpu: cpuMs, flat: flatMs });
+    rows.push({
+      K,
+      vector,
+      vertices: cpu.positions.length / 3,
+      tess: median(tess),
+      uv: median(uvt),
+      disp: median(dsp),
+      cpu: cpuMs,
+      flat: flatMs,
+    });
     surface.destroy();
   }
 }
@@ -91,9 +108,16 @@ const fmt = (x) => x.toFixed(1);
 const table = [
   '| K | map | vertices | tessellation pass | + UV tessellation | displacement pass | CPU tessellation | CPU displaced |',
   '| ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |',
-  ...rows.map((r) => `| ${r.K} | ${r.vector ? 'vector' : 'scalar'} | ${r.vertices.toLocaleString('en')} | ${fmt(r.tess)} ms | ${fmt(r.uv)} ms | ${fmt(r.disp)} ms | ${fmt(r.flat)} ms | ${fmt(r.cpu)} ms |`),
+  ...rows.map(
+    (r) =>
+      `| ${r.K} | ${r.vector ? 'vector' : 'scalar'} | ${r.vertices.toLocaleString('en')} | ${fmt(r.tess)} ms | ${fmt(r.uv)} ms | ${fmt(r.disp)} ms | ${fmt(r.flat)} ms | ${fmt(r.cpu)} ms |`,
+  ),
 ].join('\n');
 console.log(table);
 if (writeDoc) {
-  replaceSection(join(root, 'docs', 'benchmarks.md'), 'Displacement (bench/displacement.mjs)', `Big Guy (1 450 faces; its UVs in the default face-varying mode), 512² maps, on ${nd.adapterName} — CPU emulation of a GPU, so the GPU columns compare passes with each other, not with hardware; medians of ${REPS} frames (wall clock, submit to onSubmittedWorkDone), one run, commit ${commitOf(root)}. The CPU columns are one run of the float64 tessellator, smooth and displaced.\n\n${table}`);
+  replaceSection(
+    join(root, 'docs', 'benchmarks.md'),
+    'Displacement (bench/displacement.mjs)',
+    `Big Guy (1 450 faces; its UVs in the default face-varying mode), 512² maps, on ${nd.adapterName} — CPU emulation of a GPU, so the GPU columns compare passes with each other, not with hardware; medians of ${REPS} frames (wall clock, submit to onSubmittedWorkDone), one run, commit ${commitOf(root)}. The CPU columns are one run of the float64 tessellator, smooth and displaced.\n\n${table}`,
+  );
 }

@@ -29,14 +29,18 @@ for (let p = 0; p < ev.numPtexFaces; p++) {
   for (let i = 16; i >= 0; i--) pts.push(at(p, i / 16, 1));
   for (let i = 16; i >= 0; i--) pts.push(at(p, 0, i / 16));
   const fill = p === 0 ? '#f3e7c9' : ['#dbe9f6', '#e2f2dc', '#f6dde0'][p % 3];
-  parts.push(`<polygon points="${pts.map(([x, y]) => `${x.toFixed(1)},${y.toFixed(1)}`).join(' ')}" fill="${fill}" stroke="#333" stroke-width="1"/>`);
+  parts.push(
+    `<polygon points="${pts.map(([x, y]) => `${x.toFixed(1)},${y.toFixed(1)}`).join(' ')}" fill="${fill}" stroke="#333" stroke-width="1"/>`,
+  );
   const [ox, oy] = at(p, 0.12, 0.12);
   const [ux, uy] = at(p, 0.45, 0.12);
   const [vx, vy] = at(p, 0.12, 0.45);
   parts.push(`<line x1="${ox}" y1="${oy}" x2="${ux}" y2="${uy}" stroke="#c0392b" stroke-width="2.5" marker-end="url(#a)"/>`);
   parts.push(`<line x1="${ox}" y1="${oy}" x2="${vx}" y2="${vy}" stroke="#2166ac" stroke-width="2.5" marker-end="url(#a)"/>`);
   const [cx, cy] = at(p, 0.55, 0.55);
-  parts.push(`<text x="${cx}" y="${cy}" font-family="sans-serif" font-size="15" text-anchor="middle" dominant-baseline="middle">${p}</text>`);
+  parts.push(
+    `<text x="${cx}" y="${cy}" font-family="sans-serif" font-size="15" text-anchor="middle" dominant-baseline="middle">${p}</text>`,
+  );
 }
 const svg = `<svg xmlns="http://www.w3.org/2000/svg" width="${2.1 * S}" height="${2.1 * S}" viewBox="0 0 ${2.1 * S} ${2.1 * S}">
 <defs><marker id="a" markerWidth="8" markerHeight="8" refX="6" refY="3" orient="auto"><path d="M0,0 L6,3 L0,6 z" fill="#333"/></marker></defs>
@@ -80,7 +84,13 @@ function picture(name, cage, K, opts = {}) {
       for (let i = 0; i < count; i++, t++) colours.set(col, 3 * t);
     }
   }
-  const png = rasterize(mesh.positions, mesh.normals, mesh.triangles, { width: opts.size ?? 360, height: opts.size ?? 360, eye: opts.eye, triangleColors: colours, wireframe: opts.wireframe });
+  const png = rasterize(mesh.positions, mesh.normals, mesh.triangles, {
+    width: opts.size ?? 360,
+    height: opts.size ?? 360,
+    eye: opts.eye,
+    triangleColors: colours,
+    wireframe: opts.wireframe,
+  });
   writeFileSync(join(root, 'docs', 'img', `${name}.png`), png);
   console.log(`wrote docs/img/${name}.png (${mesh.triangles.length / 3} triangles)`);
 }
@@ -91,7 +101,10 @@ picture('limit-creased-cube-sharp', creasedCubeCage(10), 8, { eye: [1.2, 1.0, 1.
 picture('limit-torus', torusCage(), 8, { eye: [0, 2.2, 2.6] });
 picture('regions-pyramid', pyramidCage(), 8, { eye: [1.1, 1.5, 1.9], regions: true, wireframe: true });
 const models = join(root, '..', 'shared', 'meshes', 'models');
-for (const [file, K] of [['bigguy.obj', 4], ['imrod.obj', 2]]) {
+for (const [file, K] of [
+  ['bigguy.obj', 4],
+  ['imrod.obj', 2],
+]) {
   if (!existsSync(join(models, file))) continue;
   const { cage } = parseObj(readFileSync(join(models, file), 'utf8'));
   picture(`regions-${file.replace('.obj', '')}`, cage, K, { regions: true, size: 480 });
@@ -118,7 +131,11 @@ const bigguyFile = join(root, '..', 'shared', 'meshes', 'models', 'bigguy.obj');
 if (existsSync(bigguyFile)) {
   const bigguy = parseObj(readFileSync(bigguyFile, 'utf8'), { file: bigguyFile }).cage;
   await gpuPicture('gpu-bigguy.png', bigguy, 6, {});
-  await gpuPicture('gpu-bigguy-regions.png', bigguy, 4, { wireframe: true, colorMode: 'regions', camera: { eye: [7, 12, 18], target: [0, 7, 0], fovDeg: 30 } });
+  await gpuPicture('gpu-bigguy-regions.png', bigguy, 4, {
+    wireframe: true,
+    colorMode: 'regions',
+    camera: { eye: [7, 12, 18], target: [0, 7, 0], fovDeg: 30 },
+  });
 }
 
 // The adaptive pattern of one quad domain (src/tess/adaptive.ts): sides of 3, 6, 2 and 5
@@ -135,11 +152,17 @@ import { domainTriangles } from '../dist/tess/error.js';
   const cells = 2 * (m - 2) * (m - 2);
   for (let t = 0; t < tris.length / 9; t++) {
     const fill = t < cells ? '#dbe9f6' : ['#f6dde0', '#e2f2dc', '#f3e7c9', '#e6defa'][0];
-    parts.push(`<polygon points="${[0, 1, 2].map((k) => P(tris[9 * t + 3 * k + 1], tris[9 * t + 3 * k + 2])).join(' ')}" fill="${fill}" stroke="#333" stroke-width="1.2"/>`);
+    parts.push(
+      `<polygon points="${[0, 1, 2].map((k) => P(tris[9 * t + 3 * k + 1], tris[9 * t + 3 * k + 2])).join(' ')}" fill="${fill}" stroke="#333" stroke-width="1.2"/>`,
+    );
   }
   const label = (x, y, s) => `<text x="${x}" y="${y}" font-family="sans-serif" font-size="14" text-anchor="middle">${s}</text>`;
   parts.push(label(30 + S / 2, 30 + S + 22, 'side 0: 3 segments'), label(30 + S / 2, 20, 'side 2: 2 segments'));
-  parts.push(`<text x="${30 + S + 12}" y="${30 + S / 2}" font-family="sans-serif" font-size="14">side 1: 6</text>`, `<text x="2" y="${30 + S / 2 - 12}" font-family="sans-serif" font-size="14">side 3:</text>`, `<text x="2" y="${30 + S / 2 + 6}" font-family="sans-serif" font-size="14">5</text>`);
+  parts.push(
+    `<text x="${30 + S + 12}" y="${30 + S / 2}" font-family="sans-serif" font-size="14">side 1: 6</text>`,
+    `<text x="2" y="${30 + S / 2 - 12}" font-family="sans-serif" font-size="14">side 3:</text>`,
+    `<text x="2" y="${30 + S / 2 + 6}" font-family="sans-serif" font-size="14">5</text>`,
+  );
   const svg = `<svg xmlns="http://www.w3.org/2000/svg" width="${S + 110}" height="${S + 70}" viewBox="0 0 ${S + 110} ${S + 70}"><rect width="100%" height="100%" fill="white"/>${parts.join('\n')}</svg>`;
   writeFileSync(join(root, 'docs', 'img', 'adaptive-pattern.svg'), svg);
   console.log('wrote docs/img/adaptive-pattern.svg');

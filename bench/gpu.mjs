@@ -32,7 +32,7 @@ if (r.status !== 0) {
 }
 const report = JSON.parse(r.stdout);
 mkdirSync(join(root, 'build'), { recursive: true });
-writeFileSync(join(root, 'build', 'bench.json'), JSON.stringify(report, null, 1) + '\n');
+writeFileSync(join(root, 'build', 'bench.json'), `${JSON.stringify(report, null, 1)}\n`);
 const tables = benchMarkdown(report);
 console.log(tables);
 console.error(`bench/gpu: ${((Date.now() - t0) / 1000).toFixed(0)} s; JSON in build/bench.json`);
@@ -40,8 +40,8 @@ console.error(`bench/gpu: ${((Date.now() - t0) / 1000).toFixed(0)} s; JSON in bu
 if (writeDoc) {
   const path = join(root, 'docs', 'benchmarks.md');
   const sizes = report.swiftshader
-    ? 'Output size: about 0.3 M triangles per model (SwiftShader manages a few hundred triangles per ms on this machine; the article\'s 10–16 M would take about a minute a frame). On a GPU the default is the article\'s own size per model.'
-    : 'Output size: the article\'s (10–16 M triangles per model).';
+    ? "Output size: about 0.3 M triangles per model (SwiftShader manages a few hundred triangles per ms on this machine; the article's 10–16 M would take about a minute a frame). On a GPU the default is the article's own size per model."
+    : "Output size: the article's (10–16 M triangles per model).";
   replaceSection(
     path,
     'GPU passes (`ccsubdiv bench`)',

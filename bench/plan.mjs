@@ -58,7 +58,10 @@ const header = `Measured ${new Date().toISOString().slice(0, 10)}, commit ${comm
 const table = [
   '| mesh | cage faces | ccsubdiv plan ms | OpenSubdiv ms | time ratio | ccsubdiv MB | OpenSubdiv MB | size ratio |',
   '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |',
-  ...rows.map((r) => `| ${r.mesh} | ${r.faces} | ${r.ours.toFixed(1)} | ${r.osdMs.toFixed(1)} | ${(r.ours / r.osdMs).toFixed(2)} | ${mb(r.bytes)} | ${mb(r.osdBytes)} | ${(r.bytes / r.osdBytes).toFixed(3)} |`),
+  ...rows.map(
+    (r) =>
+      `| ${r.mesh} | ${r.faces} | ${r.ours.toFixed(1)} | ${r.osdMs.toFixed(1)} | ${(r.ours / r.osdMs).toFixed(2)} | ${mb(r.bytes)} | ${mb(r.osdBytes)} | ${(r.bytes / r.osdBytes).toFixed(3)} |`,
+  ),
 ];
 console.log(`\nPatch plan build (${header})\n\n${table.join('\n')}`);
 if (writeDoc) {

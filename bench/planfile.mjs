@@ -28,7 +28,10 @@ for (let i = 0; i < argv.length; i++) {
 }
 if (!files.length) {
   const dir = join(root, '..', 'shared', 'meshes', 'models');
-  for (const f of readdirSync(dir).filter((f) => f.endsWith('.obj')).sort()) files.push(join(dir, f));
+  for (const f of readdirSync(dir)
+    .filter((f) => f.endsWith('.obj'))
+    .sort())
+    files.push(join(dir, f));
 }
 
 const time = (fn) => {
@@ -53,9 +56,19 @@ for (const file of files) {
     const [l] = time(() => buildTopology(loadPlan(bytes).cage));
     load.push(l);
   }
-  const row = { model: basename(file, '.obj'), faces: parseObj(text).cage.faceOffsets.length - 1, objKiB: text.length / 1024, planKiB: bytes.length / 1024, gzipKiB: gzipSync(bytes).length / 1024, buildMs: median(build), loadMs: median(load) };
+  const row = {
+    model: basename(file, '.obj'),
+    faces: parseObj(text).cage.faceOffsets.length - 1,
+    objKiB: text.length / 1024,
+    planKiB: bytes.length / 1024,
+    gzipKiB: gzipSync(bytes).length / 1024,
+    buildMs: median(build),
+    loadMs: median(load),
+  };
   rows.push(row);
-  console.log(`${row.model.padEnd(12)} ${String(row.faces).padStart(6)} faces  OBJ ${row.objKiB.toFixed(0).padStart(6)} KiB  .ccplan ${row.planKiB.toFixed(0).padStart(7)} KiB (gzip ${row.gzipKiB.toFixed(0).padStart(6)})  build ${row.buildMs.toFixed(0).padStart(6)} ms  load ${row.loadMs.toFixed(1).padStart(6)} ms  ×${(row.buildMs / row.loadMs).toFixed(0)}`);
+  console.log(
+    `${row.model.padEnd(12)} ${String(row.faces).padStart(6)} faces  OBJ ${row.objKiB.toFixed(0).padStart(6)} KiB  .ccplan ${row.planKiB.toFixed(0).padStart(7)} KiB (gzip ${row.gzipKiB.toFixed(0).padStart(6)})  build ${row.buildMs.toFixed(0).padStart(6)} ms  load ${row.loadMs.toFixed(1).padStart(6)} ms  ×${(row.buildMs / row.loadMs).toFixed(0)}`,
+  );
 }
 if (writeDoc) {
   const body = [
@@ -63,7 +76,10 @@ if (writeDoc) {
     '',
     '| model | faces | OBJ KiB | .ccplan KiB | gzipped KiB | build ms | load ms | build / load |',
     '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |',
-    ...rows.map((r) => `| ${r.model} | ${r.faces} | ${r.objKiB.toFixed(0)} | ${r.planKiB.toFixed(0)} | ${r.gzipKiB.toFixed(0)} | ${r.buildMs.toFixed(0)} | ${r.loadMs.toFixed(1)} | ${(r.buildMs / r.loadMs).toFixed(0)}× |`),
+    ...rows.map(
+      (r) =>
+        `| ${r.model} | ${r.faces} | ${r.objKiB.toFixed(0)} | ${r.planKiB.toFixed(0)} | ${r.gzipKiB.toFixed(0)} | ${r.buildMs.toFixed(0)} | ${r.loadMs.toFixed(1)} | ${(r.buildMs / r.loadMs).toFixed(0)}× |`,
+    ),
   ].join('\n');
   replaceSection(join(root, 'docs', 'benchmarks.md'), 'Baked plans (bench/planfile.mjs)', body);
 }

@@ -7,7 +7,7 @@
 //
 // usage: node bench/refine.mjs [--levels 1-4] [--reps N] [--no-doc] [MODEL.obj ...]
 import { execFileSync } from 'node:child_process';
-import { existsSync, readFileSync, readdirSync } from "node:fs";
+import { existsSync, readFileSync, readdirSync } from 'node:fs';
 import { cpus } from 'node:os';
 import { basename, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -45,7 +45,6 @@ if (!existsSync(harness)) {
   console.error('bench/refine: build/osd_harness is missing; run `make bench` (it builds it)');
   process.exit(1);
 }
-
 
 const rows = [];
 for (const file of files) {
@@ -89,7 +88,7 @@ if (writeDoc) {
     header,
     '',
     'Both sides: build the topology from the parsed cage, refine uniformly to the level, and',
-    'interpolate positions through every level (ours in float64, OpenSubdiv\'s `PrimvarRefiner`',
+    "interpolate positions through every level (ours in float64, OpenSubdiv's `PrimvarRefiner`",
     'in float, full topology in the last level). Medians of repeated runs after a warm-up, both',
     'measured in this same run. Written by `make bench` (`bench/refine.mjs`).',
     '',

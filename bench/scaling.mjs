@@ -98,7 +98,16 @@ if (argv[0] === '--one') {
       if (e?.kind !== 'gpu') throw e;
       gpu.error = e.detail ?? e.message;
       gpu.adapter = adapterName;
-      console.log(JSON.stringify({ faces: faces.length, ...t, gpu, planBytes: planBytes(plan), triangles: mesh.triangles.length / 3, peakMB: process.resourceUsage().maxRSS / 1024 }));
+      console.log(
+        JSON.stringify({
+          faces: faces.length,
+          ...t,
+          gpu,
+          planBytes: planBytes(plan),
+          triangles: mesh.triangles.length / 3,
+          peakMB: process.resourceUsage().maxRSS / 1024,
+        }),
+      );
       process.exit(0);
     }
     const timer = new PassTimer(device, 2);
@@ -127,7 +136,17 @@ if (argv[0] === '--one') {
     g.destroy();
     device.destroy();
   }
-  console.log(JSON.stringify({ faces: faces.length, ...(valence ? { valence: target } : {}), ...t, gpu, planBytes: planBytes(plan), triangles: mesh.triangles.length / 3, peakMB: process.resourceUsage().maxRSS / 1024 }));
+  console.log(
+    JSON.stringify({
+      faces: faces.length,
+      ...(valence ? { valence: target } : {}),
+      ...t,
+      gpu,
+      planBytes: planBytes(plan),
+      triangles: mesh.triangles.length / 3,
+      peakMB: process.resourceUsage().maxRSS / 1024,
+    }),
+  );
   process.exit(0);
 }
 
@@ -151,10 +170,16 @@ const sizes = [1_000, 10_000, 100_000, 500_000, 1_000_000].filter((n) => n <= ma
 
 const results = [];
 for (const n of sizes) {
-  const out = execFileSync(process.execPath, ['--max-old-space-size=16384', fileURLToPath(import.meta.url), '--one', String(n), String(gpuMax)], { encoding: 'utf8', maxBuffer: 1 << 20 });
+  const out = execFileSync(
+    process.execPath,
+    ['--max-old-space-size=16384', fileURLToPath(import.meta.url), '--one', String(n), String(gpuMax)],
+    { encoding: 'utf8', maxBuffer: 1 << 20 },
+  );
   const r = JSON.parse(out.trim().split('\n').pop());
   results.push(r);
-  console.error(`  ${r.faces} faces: parse ${r.parse.toFixed(0)} ms, topology ${r.topology.toFixed(0)} ms, plan ${r.plan.toFixed(0)} ms, tessellate ${r.tessellate.toFixed(0)} ms, peak ${r.peakMB.toFixed(0)} MB`);
+  console.error(
+    `  ${r.faces} faces: parse ${r.parse.toFixed(0)} ms, topology ${r.topology.toFixed(0)} ms, plan ${r.plan.toFixed(0)} ms, tessellate ${r.tessellate.toFixed(0)} ms, peak ${r.peakMB.toFixed(0)} MB`,
+  );
 }
 const us = (ms, f) => ((1000 * ms) / f).toFixed(2);
 const table = [
@@ -163,8 +188,12 @@ const table = [
   ...results.map((r) => {
     const g = r.gpu ?? {};
     const pass = (k) => (g[k] !== undefined ? us(g[k], r.faces) : '–');
-    if (g.error) return `| ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${us(g.descent, r.faces)} | does not fit: ${g.error} ||| ${r.peakMB.toFixed(0)} |`;
-    const gpuCols = g.frame !== undefined ? `${us(g.descent, r.faces)} | ${(g.gpuBytes / r.faces).toFixed(0)}${g.pointBindings > 1 ? ` (points in ${g.pointBindings} bindings)` : ''} | ${pass('subdivision')} | ${g.timing === 'timestamp' ? pass('tessellation') : `${us(g.frame, r.faces)} (frame, wall)`}` : '– | – | – | –';
+    if (g.error)
+      return `| ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${us(g.descent, r.faces)} | does not fit: ${g.error} ||| ${r.peakMB.toFixed(0)} |`;
+    const gpuCols =
+      g.frame !== undefined
+        ? `${us(g.descent, r.faces)} | ${(g.gpuBytes / r.faces).toFixed(0)}${g.pointBindings > 1 ? ` (points in ${g.pointBindings} bindings)` : ''} | ${pass('subdivision')} | ${g.timing === 'timestamp' ? pass('tessellation') : `${us(g.frame, r.faces)} (frame, wall)`}`
+        : '– | – | – | –';
     return `| ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${gpuCols} | ${r.peakMB.toFixed(0)} |`;
   }),
 ];
@@ -172,8 +201,13 @@ const ref = results.find((r) => r.faces >= 9000 && r.faces <= 11000);
 const big = results[results.length - 1];
 const ratio = (k) => (ref && big && big !== ref ? (big[k] / big.faces / (ref[k] / ref.faces)).toFixed(2) : 'n/a');
 const bigGpu = [...results].reverse().find((r) => r.gpu?.frame !== undefined && r.faces > (ref?.faces ?? Infinity));
-const gpuRatio = (k) => (ref?.gpu?.[k] !== undefined && bigGpu?.gpu?.[k] !== undefined ? (bigGpu.gpu[k] / bigGpu.faces / (ref.gpu[k] / ref.faces)).toFixed(2) : 'n/a');
-const gpuSummary = bigGpu ? ` GPU (SwiftShader) at ${bigGpu.faces} faces relative to 10 k: subdivision pass ${gpuRatio('subdivision')}×, tessellation pass ${gpuRatio('tessellation')}×, buffers ${ref?.gpu?.gpuBytes ? (bigGpu.gpu.gpuBytes / bigGpu.faces / (ref.gpu.gpuBytes / ref.faces)).toFixed(2) : 'n/a'}× per face.` : '';
+const gpuRatio = (k) =>
+  ref?.gpu?.[k] !== undefined && bigGpu?.gpu?.[k] !== undefined
+    ? (bigGpu.gpu[k] / bigGpu.faces / (ref.gpu[k] / ref.faces)).toFixed(2)
+    : 'n/a';
+const gpuSummary = bigGpu
+  ? ` GPU (SwiftShader) at ${bigGpu.faces} faces relative to 10 k: subdivision pass ${gpuRatio('subdivision')}×, tessellation pass ${gpuRatio('tessellation')}×, buffers ${ref?.gpu?.gpuBytes ? (bigGpu.gpu.gpuBytes / bigGpu.faces / (ref.gpu.gpuBytes / ref.faces)).toFixed(2) : 'n/a'}× per face.`
+  : '';
 const summary = `Per-face cost at ${big.faces} faces relative to 10 k: parse ${ratio('parse')}×, topology ${ratio('topology')}×, plan ${ratio('plan')}×, tessellation ${ratio('tessellate')}× (target ≤ 1.5×).${gpuSummary}`;
 const header = `Measured ${new Date().toISOString().slice(0, 10)}, commit ${commitOf(root)}, ${cpus()[0]?.model ?? 'CPU'} × ${cpus().length}, Node ${process.version}; one fresh process per size, peak = maximum resident set size of that process.`;
 console.log(`\nScaling (${header})\n\n${table.join('\n')}\n\n${summary}`);
@@ -181,7 +215,19 @@ if (writeDoc) {
   replaceSection(
     join(root, 'docs', 'benchmarks.md'),
     'Scaling (CPU)',
-    [header, '', 'Closed torus grids of quads with one quad in 16 split into two triangles (valence-3 and -5 vertices). Stages: OBJ parse, level-0 topology, plan build, CPU limit tessellation at 2×2 per ptex face; for the GPU (up to ' + gpuMax + ' faces): the descent compiled on the CPU, the GPU buffers it holds (tables, ring points, output at 2×2), and the subdivision and tessellation passes at 2×2 (timestamp queries, median of 5 frames, 3 from 500 k faces, on ' + (results.find((r) => r.gpu?.adapter)?.gpu.adapter ?? 'no adapter') + ' — SwiftShader is CPU emulation, not GPU speed). Written by `bench/scaling.mjs` (`make bench`).', '', ...table, '', summary].join('\n'),
+    [
+      header,
+      '',
+      'Closed torus grids of quads with one quad in 16 split into two triangles (valence-3 and -5 vertices). Stages: OBJ parse, level-0 topology, plan build, CPU limit tessellation at 2×2 per ptex face; for the GPU (up to ' +
+        gpuMax +
+        ' faces): the descent compiled on the CPU, the GPU buffers it holds (tables, ring points, output at 2×2), and the subdivision and tessellation passes at 2×2 (timestamp queries, median of 5 frames, 3 from 500 k faces, on ' +
+        (results.find((r) => r.gpu?.adapter)?.gpu.adapter ?? 'no adapter') +
+        ' — SwiftShader is CPU emulation, not GPU speed). Written by `bench/scaling.mjs` (`make bench`).',
+      '',
+      ...table,
+      '',
+      summary,
+    ].join('\n'),
   );
   console.log('\nwrote docs/benchmarks.md');
 }
@@ -199,10 +245,16 @@ async function valenceTable() {
   const valences = [8, 64, 500, 1_000, 5_000, 10_000].filter((n) => n <= maxValence);
   const results = [];
   for (const n of valences) {
-    const out = execFileSync(process.execPath, ['--max-old-space-size=16384', fileURLToPath(import.meta.url), '--one', String(n), String(gpuMaxFaces), 'valence'], { encoding: 'utf8', maxBuffer: 1 << 20 });
+    const out = execFileSync(
+      process.execPath,
+      ['--max-old-space-size=16384', fileURLToPath(import.meta.url), '--one', String(n), String(gpuMaxFaces), 'valence'],
+      { encoding: 'utf8', maxBuffer: 1 << 20 },
+    );
     const r = JSON.parse(out.trim().split('\n').pop());
     results.push(r);
-    console.error(`  valence ${n} (${r.faces} faces): plan ${r.plan.toFixed(0)} ms, tessellate ${r.tessellate.toFixed(0)} ms${r.gpu?.descent !== undefined ? `, descent ${r.gpu.descent.toFixed(0)} ms` : ''}, peak ${r.peakMB.toFixed(0)} MB`);
+    console.error(
+      `  valence ${n} (${r.faces} faces): plan ${r.plan.toFixed(0)} ms, tessellate ${r.tessellate.toFixed(0)} ms${r.gpu?.descent !== undefined ? `, descent ${r.gpu.descent.toFixed(0)} ms` : ''}, peak ${r.peakMB.toFixed(0)} MB`,
+    );
   }
   const us = (ms, f) => ((1000 * ms) / f).toFixed(2);
   const gpuCols = (r) => {
@@ -213,7 +265,10 @@ async function valenceTable() {
   const table = [
     '| valence | faces | parse µs/face | topology µs/face | plan µs/face | tessellate µs/face | plan bytes/face | descent µs/face | GPU subdivision µs/face | GPU tessellation µs/face | peak MB |',
     '| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |',
-    ...results.map((r) => `| ${r.valence} | ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${gpuCols(r)} | ${r.peakMB.toFixed(0)} |`),
+    ...results.map(
+      (r) =>
+        `| ${r.valence} | ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${gpuCols(r)} | ${r.peakMB.toFixed(0)} |`,
+    ),
   ];
   const ref = results.find((r) => r.valence === 500) ?? results[0];
   const big = results[results.length - 1];
@@ -225,7 +280,19 @@ async function valenceTable() {
     replaceSection(
       join(root, 'docs', 'benchmarks.md'),
       'Scaling with valence',
-      [header, '', 'Closed spindles (`poleCage(n, 4)`, src/mesh/builtin.ts): two poles of valence n joined by 4 rings of 2n quads, 10n faces, with 2n valence-3 vertices where the rings meet the caps (a closed quad mesh with a valence-n pole needs about n of them). Stages as in [Scaling (CPU)](#scaling-cpu): OBJ parse, topology, plan build, CPU limit tessellation at 2×2 per ptex face; up to ' + gpuMaxFaces + ' faces the descent compile and the GPU passes at 2×2 (' + (results.find((r) => r.gpu?.adapter)?.gpu.adapter ?? 'no adapter') + ' — SwiftShader is CPU emulation, not GPU speed). OpenSubdiv refuses valences above its limit (`Far::VALENCE_LIMIT` = `Vtr::VALENCE_LIMIT` = 2^16 − 1 = 65,535, opensubdiv/vtr/types.h); ours is the same 65,535 corners per face and no limit on vertex valence below the 2^25-face refinement budget (docs/robustness.md). Written by `bench/scaling.mjs --valence` (`make bench`).', '', ...table, '', summary].join('\n'),
+      [
+        header,
+        '',
+        'Closed spindles (`poleCage(n, 4)`, src/mesh/builtin.ts): two poles of valence n joined by 4 rings of 2n quads, 10n faces, with 2n valence-3 vertices where the rings meet the caps (a closed quad mesh with a valence-n pole needs about n of them). Stages as in [Scaling (CPU)](#scaling-cpu): OBJ parse, topology, plan build, CPU limit tessellation at 2×2 per ptex face; up to ' +
+          gpuMaxFaces +
+          ' faces the descent compile and the GPU passes at 2×2 (' +
+          (results.find((r) => r.gpu?.adapter)?.gpu.adapter ?? 'no adapter') +
+          ' — SwiftShader is CPU emulation, not GPU speed). OpenSubdiv refuses valences above its limit (`Far::VALENCE_LIMIT` = `Vtr::VALENCE_LIMIT` = 2^16 − 1 = 65,535, opensubdiv/vtr/types.h); ours is the same 65,535 corners per face and no limit on vertex valence below the 2^25-face refinement budget (docs/robustness.md). Written by `bench/scaling.mjs --valence` (`make bench`).',
+        '',
+        ...table,
+        '',
+        summary,
+      ].join('\n'),
     );
     console.log('\nwrote docs/benchmarks.md');
   }

@@ -72,9 +72,25 @@ for (const name of ['suzanne', 'bigguy', 'monsterfrog', 'imrod']) {
       K = segmentsForTris(g, plan, swift ? SWIFTSHADER_TRIS : (ARTICLE_TRIS[name] ?? 12e6));
       frameSteps = g.ringStepsFor(K);
     }
-    const full = await time(() => g.setCage(cage.positions), (enc, tw) => g.encodeSubdivisionPass(enc, tw));
-    const frame = await time(() => g.setCage(cage.positions), (enc, tw) => g.encode(enc, { segments: K, timestampWrites: { subdivision: tw } }));
-    rows.push({ name, what: 'subdivision pass', variant: `ring iteration ${ringDispatch === 'one' ? 'in one dispatch' : 'a dispatch per level'}`, chosen: ringDispatch === ringDispatchMode(device), full, frame, K, frameSteps, maxSteps: descent.ringStepThreads.length });
+    const full = await time(
+      () => g.setCage(cage.positions),
+      (enc, tw) => g.encodeSubdivisionPass(enc, tw),
+    );
+    const frame = await time(
+      () => g.setCage(cage.positions),
+      (enc, tw) => g.encode(enc, { segments: K, timestampWrites: { subdivision: tw } }),
+    );
+    rows.push({
+      name,
+      what: 'subdivision pass',
+      variant: `ring iteration ${ringDispatch === 'one' ? 'in one dispatch' : 'a dispatch per level'}`,
+      chosen: ringDispatch === ringDispatchMode(device),
+      full,
+      frame,
+      K,
+      frameSteps,
+      maxSteps: descent.ringStepThreads.length,
+    });
     g.destroy();
   }
   // Uniform tessellation pass: threads per face × points per row work item.
@@ -85,7 +101,15 @@ for (const name of ['suzanne', 'bigguy', 'monsterfrog', 'imrod']) {
       g.encode(enc0, { segments: K });
       device.queue.submit([enc0.finish()]);
       const ms = await time(null, (enc, tw) => g.encode(enc, { segments: K, timestampWrites: { tessellation: tw } }));
-      rows.push({ name, what: 'tessellation pass', variant: `${faceThreads} threads per face, rows in runs of ${rowRun === 1 << 16 ? 'a whole row' : rowRun}`, chosen: faceThreads === faceWorkgroupSize(device) && rowRun === rowRunLength(device), ms, K, triangles: g.outputSize(K).triangles });
+      rows.push({
+        name,
+        what: 'tessellation pass',
+        variant: `${faceThreads} threads per face, rows in runs of ${rowRun === 1 << 16 ? 'a whole row' : rowRun}`,
+        chosen: faceThreads === faceWorkgroupSize(device) && rowRun === rowRunLength(device),
+        ms,
+        K,
+        triangles: g.outputSize(K).triangles,
+      });
       g.destroy();
     }
   }
@@ -94,15 +118,23 @@ for (const name of ['suzanne', 'bigguy', 'monsterfrog', 'imrod']) {
 
 const f3 = (x) => x.toFixed(3);
 const lines = [];
-lines.push(`Device: ${adapterName}${swift ? ' — SwiftShader is CPU emulation (no GPU on this machine): these times say nothing about GPU speed' : ''}. Date ${new Date().toISOString().slice(0, 10)}, commit ${commitOf(root)}, CPU ${cpus()[0]?.model ?? '?'} × ${cpus().length}, load average ${load0.toFixed(1)} → ${loadavg()[0].toFixed(1)}. Medians of ${frames} frames after ${warmup} warm-up; timing: ${timer.kind}${timer.kind === 'wall' ? ' (submit to onSubmittedWorkDone: the device has no timestamp queries)' : ' (GPU timestamp queries)'}. "chosen": what GpuSubdivision picks on this adapter (ringDispatchMode, faceWorkgroupSize, rowRunLength). Written by \`bench/tuning.mjs\`.`);
+lines.push(
+  `Device: ${adapterName}${swift ? ' — SwiftShader is CPU emulation (no GPU on this machine): these times say nothing about GPU speed' : ''}. Date ${new Date().toISOString().slice(0, 10)}, commit ${commitOf(root)}, CPU ${cpus()[0]?.model ?? '?'} × ${cpus().length}, load average ${load0.toFixed(1)} → ${loadavg()[0].toFixed(1)}. Medians of ${frames} frames after ${warmup} warm-up; timing: ${timer.kind}${timer.kind === 'wall' ? ' (submit to onSubmittedWorkDone: the device has no timestamp queries)' : ' (GPU timestamp queries)'}. "chosen": what GpuSubdivision picks on this adapter (ringDispatchMode, faceWorkgroupSize, rowRunLength). Written by \`bench/tuning.mjs\`.`,
+);
 lines.push('');
 lines.push('| mesh | ring iteration | chosen | subdivision ms, every level | subdivision ms, uniform frame at K (levels) |');
 lines.push('| --- | --- | --- | ---: | ---: |');
-for (const r of rows.filter((x) => x.what === 'subdivision pass')) lines.push(`| ${r.name} | ${r.variant.replace('ring iteration ', '')} | ${r.chosen ? 'yes' : ''} | ${f3(r.full)} (${r.maxSteps}) | ${f3(r.frame)} (K = ${r.K}: ${r.frameSteps}) |`);
+for (const r of rows.filter((x) => x.what === 'subdivision pass'))
+  lines.push(
+    `| ${r.name} | ${r.variant.replace('ring iteration ', '')} | ${r.chosen ? 'yes' : ''} | ${f3(r.full)} (${r.maxSteps}) | ${f3(r.frame)} (K = ${r.K}: ${r.frameSteps}) |`,
+  );
 lines.push('');
 lines.push('| mesh | K | triangles | uniform writer | chosen | tessellation ms | tri/ms |');
 lines.push('| --- | ---: | ---: | --- | --- | ---: | ---: |');
-for (const r of rows.filter((x) => x.what === 'tessellation pass')) lines.push(`| ${r.name} | ${r.K} | ${r.triangles} | ${r.variant} | ${r.chosen ? 'yes' : ''} | ${f3(r.ms)} | ${Math.round(r.triangles / r.ms).toLocaleString('en-US')} |`);
+for (const r of rows.filter((x) => x.what === 'tessellation pass'))
+  lines.push(
+    `| ${r.name} | ${r.K} | ${r.triangles} | ${r.variant} | ${r.chosen ? 'yes' : ''} | ${f3(r.ms)} | ${Math.round(r.triangles / r.ms).toLocaleString('en-US')} |`,
+  );
 const table = lines.join('\n');
 console.log(table);
 if (!argv.includes('--no-doc')) replaceSection(join(root, 'docs', 'benchmarks.md'), 'Tuning choices (`bench/tuning.mjs`)', table);

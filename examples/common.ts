@@ -47,7 +47,16 @@ export function loop(frame: (t: number) => Promise<void> | void, engine: string)
     void (async () => {
       try {
         await frame(t);
-        (window as unknown as { __example: unknown }).__example = { engine, ready: true, t, segments: SEGMENTS, positions: Array.from(deform(t)), camera: camera(innerWidth, innerHeight), width: innerWidth, height: innerHeight };
+        (window as unknown as { __example: unknown }).__example = {
+          engine,
+          ready: true,
+          t,
+          segments: SEGMENTS,
+          positions: Array.from(deform(t)),
+          camera: camera(innerWidth, innerHeight),
+          width: innerWidth,
+          height: innerHeight,
+        };
       } catch (e) {
         (window as unknown as { __example: unknown }).__example = { engine, ready: true, error: String(e) };
       }

@@ -38,7 +38,13 @@ export const CHROMIUM_ARGS = [
 export async function launchChromium(options = {}) {
   if (!existsSync(CHROMIUM)) throw new Error(`${CHROMIUM} is missing: install Debian's chromium package (make apt-deps does)`);
   const profile = mkdtempSync(join(tmpdir(), 'ccsubdiv-chromium-'));
-  const context = await chromium.launchPersistentContext(profile, { executablePath: CHROMIUM, headless: true, args: CHROMIUM_ARGS, deviceScaleFactor: 1, ...options });
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: CHROMIUM,
+    headless: true,
+    args: CHROMIUM_ARGS,
+    deviceScaleFactor: 1,
+    ...options,
+  });
   const close = async () => {
     await context.close();
     rmSync(profile, { recursive: true, force: true });

@@ -49,13 +49,21 @@ const crashes = tally ? tally.crashes : r.status !== 0 && !killed ? 1 : 0;
 const hangs = (tally?.hangs ?? 0) + (killed ? 1 : 0);
 // Anything else that failed the run (a test's own time limit, a failed expectation) is noted in the row.
 const otherFailure = r.status !== 0 && !killed && crashes === 0 && hangs === 0;
-const min = Math.floor(wallMs / 60000), sec = Math.round((wallMs % 60000) / 1000);
-const perProperty = (tally ? Object.entries(tally.casesBy).map(([k, v]) => `${k} ${v}`).join(', ') : 'no tally (run killed)') + (otherFailure ? '; the run failed otherwise, see its log' : '');
-console.log(`fuzz: seed ${seed}, ${cases} cases, ${crashes} crashes, ${hangs} hangs, ${min} min ${sec} s (slowest case ${tally?.slowestMs ?? '?'} ms)`);
+const min = Math.floor(wallMs / 60000),
+  sec = Math.round((wallMs % 60000) / 1000);
+const perProperty =
+  (tally
+    ? Object.entries(tally.casesBy)
+        .map(([k, v]) => `${k} ${v}`)
+        .join(', ')
+    : 'no tally (run killed)') + (otherFailure ? '; the run failed otherwise, see its log' : '');
+console.log(
+  `fuzz: seed ${seed}, ${cases} cases, ${crashes} crashes, ${hangs} hangs, ${min} min ${sec} s (slowest case ${tally?.slowestMs ?? '?'} ms)`,
+);
 
 if (writeDoc) {
   const doc = join(root, 'docs', 'robustness.md');
-  let text = readFileSync(doc, 'utf8');
+  const text = readFileSync(doc, 'utf8');
   const head = '| date (UTC) | seed | cases | crashes | hangs | time | slowest case | cases by property | cumulative cases |';
   if (!text.includes(head)) throw new Error('docs/robustness.md has no fuzz tally table');
   // The cumulative count: the last row's, plus this run's.

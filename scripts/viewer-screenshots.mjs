@@ -10,17 +10,28 @@ import { createServer } from 'vite';
 import { launchChromium } from './chromium.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
-const server = await createServer({ configFile: join(root, 'viewer', 'vite.config.ts'), logLevel: 'warn', server: { host: '127.0.0.1', port: 0 } });
+const server = await createServer({
+  configFile: join(root, 'viewer', 'vite.config.ts'),
+  logLevel: 'warn',
+  server: { host: '127.0.0.1', port: 0 },
+});
 await server.listen();
 const browser = await launchChromium({ viewport: { width: 1100, height: 700 } });
 const { page } = browser;
 page.on('console', (m) => m.type() === 'error' && console.error('page:', m.text()));
 
 /** Waits until the viewer is idle and `ready` (an expression over its state `s`) holds. */
-const settled = (ready = 'true') => page.waitForFunction(`(() => { const s = window.__ccsubdiv; return !!s && s.idle && (${ready}); })()`, null, { timeout: 120_000, polling: 100 });
+const settled = (ready = 'true') =>
+  page.waitForFunction(`(() => { const s = window.__ccsubdiv; return !!s && s.idle && (${ready}); })()`, null, {
+    timeout: 120_000,
+    polling: 100,
+  });
 const statuses = new Set();
 const watchStatus = setInterval(async () => {
-  const t = await page.locator('#status').textContent().catch(() => '');
+  const t = await page
+    .locator('#status')
+    .textContent()
+    .catch(() => '');
   if (t) statuses.add(t);
 }, 50);
 

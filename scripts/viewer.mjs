@@ -15,4 +15,6 @@ const server = await createServer({
   server: { host: process.env.HOST ?? '127.0.0.1', port: Number(process.env.PORT ?? 5173) },
 });
 await server.listen();
-console.log(`\nccsubdiv viewer: ${server.resolvedUrls.local[0] ?? server.resolvedUrls.network[0]}  (WebGPU: Chrome/Edge 113+, Safari 26+, Firefox 141+ on Windows; Ctrl-C stops the server)\n`);
+console.log(
+  `\nccsubdiv viewer: ${server.resolvedUrls.local[0] ?? server.resolvedUrls.network[0]}  (WebGPU: Chrome/Edge 113+, Safari 26+, Firefox 141+ on Windows; Ctrl-C stops the server)\n`,
+);

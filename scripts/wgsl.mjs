@@ -51,10 +51,13 @@ export const LAYOUT_INCLUDE = 'layout.wgsl';
 
 /** `tess-eval` → `tessEvalWgsl`. */
 export function constName(file) {
-  const parts = file.replace(/\.wgsl$/, '').split(/[-_.]+/).filter(Boolean);
+  const parts = file
+    .replace(/\.wgsl$/, '')
+    .split(/[-_.]+/)
+    .filter(Boolean);
   const camel = parts.map((p, i) => (i === 0 ? p[0].toLowerCase() + p.slice(1) : p[0].toUpperCase() + p.slice(1))).join('');
   if (!/^[A-Za-z_$][\w$]*$/.test(camel)) throw new Error(`wgsl.mjs: cannot make an identifier from ${file}`);
-  return camel + 'Wgsl';
+  return `${camel}Wgsl`;
 }
 
 /**
@@ -115,7 +118,7 @@ export function layoutWgsl(layout = loadTsModule(LAYOUT_SOURCE)) {
     for (const f of s.fields) lines.push(`  ${f.name}: ${f.type}, // offset ${f.offset}${f.doc ? `: ${f.doc}` : ''}`);
     lines.push('};');
   }
-  return lines.join('\n') + '\n';
+  return `${lines.join('\n')}\n`;
 }
 
 /**
@@ -148,7 +151,9 @@ export function resolveIncludes(file, sources, layout, seen = new Set()) {
 
 /** Every src/gpu/shaders/*.wgsl file: name → text, sorted by name. */
 export function shaderSources() {
-  const files = readdirSync(SHADER_DIR).filter((f) => f.endsWith('.wgsl')).sort();
+  const files = readdirSync(SHADER_DIR)
+    .filter((f) => f.endsWith('.wgsl'))
+    .sort();
   return new Map(files.map((f) => [f, readFileSync(join(SHADER_DIR, f), 'utf8')]));
 }
 

@@ -13,23 +13,59 @@ export * from './mesh/cage.js';
 export * from './mesh/errors.js';
 
 // Other mesh formats: USD text in, glTF out.
-export { parseUsda, isUsdCrate, type UsdaParseOptions, type UsdaParseResult, type UsdaWarning, type UsdStageInfo, type CagePart } from './mesh/usda.js';
+export {
+  parseUsda,
+  isUsdCrate,
+  type UsdaParseOptions,
+  type UsdaParseResult,
+  type UsdaWarning,
+  type UsdStageInfo,
+  type CagePart,
+} from './mesh/usda.js';
 export { writeUsda, type UsdaWriteOptions } from './mesh/usdaWrite.js';
 export { usdzRootLayer, writeUsdz, type UsdzEntry } from './mesh/usdz.js';
 export { readCage, isCageFile, extensionOf, CAGE_EXTENSIONS, type LoadedCage, type ReadCageOptions } from './mesh/formats.js';
-export { splitTessellation, gltfDocument, writeGlb, writeGltf, type GltfMeshData, type GltfSplit, type PartRange, type GltfOptions, type TessellationLike, type UVTessellationLike } from './mesh/gltf.js';
+export {
+  splitTessellation,
+  gltfDocument,
+  writeGlb,
+  writeGltf,
+  type GltfMeshData,
+  type GltfSplit,
+  type PartRange,
+  type GltfOptions,
+  type TessellationLike,
+  type UVTessellationLike,
+} from './mesh/gltf.js';
 export { parseObj, writeObj, type ObjParseResult, type ObjWarning, type ObjParseOptions, type ObjWriteOptions } from './mesh/obj.js';
 export { BUILTIN_CAGES, cubeCage, creasedCubeCage, torusCage, pyramidCage, gridCage, poleCage } from './mesh/builtin.js';
 export { buildTopology, validateCage, type Topology, type TopologyOptions } from './topology/build.js';
 export type { Level } from './topology/level.js';
 
 // The plan (built once per cage topology), baked plans, the compiled descent GpuSubdivision uploads.
-export { buildPlan, planBytes, planStats, FaceKind, RegionKind, FACE_KIND_NAMES, DEFAULT_FINEST_LEVEL, type Plan, type PlanOptions } from './plan/plan.js';
+export {
+  buildPlan,
+  planBytes,
+  planStats,
+  FaceKind,
+  RegionKind,
+  FACE_KIND_NAMES,
+  DEFAULT_FINEST_LEVEL,
+  type Plan,
+  type PlanOptions,
+} from './plan/plan.js';
 export { serializePlan, loadPlan, bakePlan, PLAN_FORMAT_VERSION, type BakedPlan, type LoadPlanOptions } from './plan/planFile.js';
 export { compileDescent, type Descent } from './plan/descent.js';
 
 // The GPU runtime: subdivision and tessellation per frame, displacement, drawing.
-export { GpuSubdivision, type GpuSubdivisionOptions, type PassTimestampWrites, type TessellationSettings, type EncodedTessellation, type AdaptiveTessellationSettings } from './gpu/subdivision.js';
+export {
+  GpuSubdivision,
+  type GpuSubdivisionOptions,
+  type PassTimestampWrites,
+  type TessellationSettings,
+  type EncodedTessellation,
+  type AdaptiveTessellationSettings,
+} from './gpu/subdivision.js';
 export { GpuDisplacement, type GpuDisplacementOptions } from './gpu/displacement.js';
 export {
   SurfaceRenderer,
@@ -44,7 +80,17 @@ export {
   type SurfaceRendererOptions,
 } from './gpu/render.js';
 export { uploadSurface, type SurfaceMesh, type UploadedSurface } from './gpu/surface.js';
-export { type Camera, type Vec3, DEFAULT_FOV_DEG, parseCamera, frameCamera, viewProjection, cameraBasis, transformPoint, bounds } from './gpu/camera.js';
+export {
+  type Camera,
+  type Vec3,
+  DEFAULT_FOV_DEG,
+  parseCamera,
+  frameCamera,
+  viewProjection,
+  cameraBasis,
+  transformPoint,
+  bounds,
+} from './gpu/camera.js';
 export { ADAPTIVE_DEFAULTS, type AdaptiveSettings } from './tess/factors.js';
 
 // The CPU reference: refinement, limit evaluation, tessellation (float64).
@@ -58,7 +104,18 @@ export { adaptiveFactors, type BoundedSurface } from './tess/factors.js';
 export { buildUVCage, hasUVs, DEFAULT_FACE_VARYING, type UVCage, type UVCageOptions } from './refine/faceVarying.js';
 export { UVEvaluator, buildUVPlan, type UVPlan } from './eval/uv.js';
 export { tessellateUVUniform, tessellateUVAdaptive, type UVTessellation } from './tess/uv.js';
-export { DisplacedEvaluator, displacementBound, sampleMap, validateDisplacementMap, parsePfm, encodePfm, mapFromRgba, mapFromSamples, type DisplacementMap, type DisplacementOptions } from './eval/displacement.js';
+export {
+  DisplacedEvaluator,
+  displacementBound,
+  sampleMap,
+  validateDisplacementMap,
+  parsePfm,
+  encodePfm,
+  mapFromRgba,
+  mapFromSamples,
+  type DisplacementMap,
+  type DisplacementOptions,
+} from './eval/displacement.js';
 export { readPngChunks, pngSamples, type DecodedSamples, type PngChunks } from './image/png.js';
 export {
   GpuSurface,

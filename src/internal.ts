@@ -15,7 +15,13 @@ export { descentBytes, CellKind, cellSize, MAX_MESH_POINTS } from './plan/descen
 export { DescentEvaluator } from './eval/descentEval.js';
 export { bsplineWeights, curveWeights } from './eval/bspline.js';
 export { tessLayout, faceInteriorCount, faceTriangleCount, faceBlockOffsets } from './tess/uniform.js';
-export { validateAdaptiveFactors, adaptiveOutputSize, adaptiveFaceInteriorCount, adaptiveFaceTriangleCount, domainTriangleCount } from './tess/adaptive.js';
+export {
+  validateAdaptiveFactors,
+  adaptiveOutputSize,
+  adaptiveFaceInteriorCount,
+  adaptiveFaceTriangleCount,
+  domainTriangleCount,
+} from './tess/adaptive.js';
 export { scaleFactors, edgeSampleParam, cullSlopes } from './tess/factors.js';
 export { uvFactors } from './tess/uv.js';
 export { refineUV, cornerUVs, validateUVs, bowtieUVs, parseFaceVarying, faceVaryingFromCode } from './refine/faceVarying.js';

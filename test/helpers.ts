@@ -121,7 +121,9 @@ export function makePng(w: number, h: number, color: number, depth: number, samp
       const a = i >= bpp ? cur[i - bpp]! : 0;
       const b = prev[i]!;
       const c = i >= bpp ? prev[i - bpp]! : 0;
-      const pa = Math.abs(b - c), pb = Math.abs(a - c), pc = Math.abs(a + b - 2 * c);
+      const pa = Math.abs(b - c),
+        pb = Math.abs(a - c),
+        pc = Math.abs(a + b - 2 * c);
       const pred = [0, a, b, (a + b) >> 1, pa <= pb && pa <= pc ? a : pb <= pc ? b : c][filter]!;
       raw.push((cur[i]! - pred) & 255);
     }
@@ -132,5 +134,10 @@ export function makePng(w: number, h: number, color: number, depth: number, samp
   ihdr[8] = depth;
   ihdr[9] = color;
   ihdr[12] = interlace;
-  return Buffer.concat([Buffer.from([137, 80, 78, 71, 13, 10, 26, 10]), pngChunk('IHDR', ihdr), pngChunk('IDAT', deflateSync(Buffer.from(raw))), pngChunk('IEND', new Uint8Array(0))]);
+  return Buffer.concat([
+    Buffer.from([137, 80, 78, 71, 13, 10, 26, 10]),
+    pngChunk('IHDR', ihdr),
+    pngChunk('IDAT', deflateSync(Buffer.from(raw))),
+    pngChunk('IEND', new Uint8Array(0)),
+  ]);
 }

@@ -44,14 +44,29 @@ export class CreaseLines {
       vertex: {
         module,
         entryPoint: 'vs',
-        buffers: [{ arrayStride: 4 * STRIDE, attributes: [{ shaderLocation: 0, offset: 0, format: 'float32x3' }, { shaderLocation: 1, offset: 12, format: 'float32' }] }],
+        buffers: [
+          {
+            arrayStride: 4 * STRIDE,
+            attributes: [
+              { shaderLocation: 0, offset: 0, format: 'float32x3' },
+              { shaderLocation: 1, offset: 12, format: 'float32' },
+            ],
+          },
+        ],
       },
       fragment: { module, entryPoint: 'fs', targets: [{ format }] },
       primitive: { topology: 'line-list' },
     });
     // The view-projection matrix, written every draw.
-    this.uniform = device.createBuffer({ label: 'viewer creases uniform', size: 64, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
-    this.bindGroup = device.createBindGroup({ layout: this.pipeline.getBindGroupLayout(0), entries: [{ binding: 0, resource: { buffer: this.uniform } }] });
+    this.uniform = device.createBuffer({
+      label: 'viewer creases uniform',
+      size: 64,
+      usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST,
+    });
+    this.bindGroup = device.createBindGroup({
+      layout: this.pipeline.getBindGroupLayout(0),
+      entries: [{ binding: 0, resource: { buffer: this.uniform } }],
+    });
   }
 
   /** Number of crease edges drawn (sharpness > 0). */
@@ -73,7 +88,13 @@ export class CreaseLines {
     sharp.forEach((s, k) => (this.data[STRIDE * k + 3] = s));
     this.vertexBuffer?.destroy();
     // Line vertices (position, sharpness), rewritten when the cage moves.
-    this.vertexBuffer = ends.length ? this.device.createBuffer({ label: 'viewer crease lines', size: this.data.byteLength, usage: GPUBufferUsage.VERTEX | GPUBufferUsage.COPY_DST }) : null;
+    this.vertexBuffer = ends.length
+      ? this.device.createBuffer({
+          label: 'viewer crease lines',
+          size: this.data.byteLength,
+          usage: GPUBufferUsage.VERTEX | GPUBufferUsage.COPY_DST,
+        })
+      : null;
     this.update(cage.positions);
   }
 

@@ -28,9 +28,17 @@ export class PassTimer {
     // Four timestamps: subdivision begin, end, tessellation begin, end.
     this.querySet = device.createQuerySet({ label: 'viewer pass timestamps', type: 'timestamp', count: 4 });
     // Where resolveQuerySet writes them (a query-resolve buffer cannot be mapped).
-    this.resolveBuffer = device.createBuffer({ label: 'viewer timestamps resolved', size: 32, usage: GPUBufferUsage.QUERY_RESOLVE | GPUBufferUsage.COPY_SRC });
+    this.resolveBuffer = device.createBuffer({
+      label: 'viewer timestamps resolved',
+      size: 32,
+      usage: GPUBufferUsage.QUERY_RESOLVE | GPUBufferUsage.COPY_SRC,
+    });
     // Mappable copy for the read-back.
-    this.readBuffer = device.createBuffer({ label: 'viewer timestamps read-back', size: 32, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST });
+    this.readBuffer = device.createBuffer({
+      label: 'viewer timestamps read-back',
+      size: 32,
+      usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST,
+    });
   }
 
   /** Forget the last numbers (new model): the next frame is sampled. */
@@ -46,7 +54,10 @@ export class PassTimer {
     if (!this.sampling) return undefined;
     this.last = now;
     const q = this.querySet;
-    return { subdivision: { querySet: q, beginningOfPassWriteIndex: 0, endOfPassWriteIndex: 1 }, tessellation: { querySet: q, beginningOfPassWriteIndex: 2, endOfPassWriteIndex: 3 } };
+    return {
+      subdivision: { querySet: q, beginningOfPassWriteIndex: 0, endOfPassWriteIndex: 1 },
+      tessellation: { querySet: q, beginningOfPassWriteIndex: 2, endOfPassWriteIndex: 3 },
+    };
   }
 
   /** After the passes, in the same encoder: resolve and copy for the read-back. */

@@ -209,11 +209,18 @@ async function createGpu(): Promise<Gpu> {
   // Timestamps only when offered; storage limits raised to the adapter's (big models need them).
   const requiredFeatures: GPUFeatureName[] = adapter.features.has('timestamp-query') ? ['timestamp-query'] : [];
   const { maxStorageBufferBindingSize, maxBufferSize, maxStorageBuffersPerShaderStage } = adapter.limits;
-  const device = await adapter.requestDevice({ label: 'ccsubdiv viewer', requiredFeatures, requiredLimits: { maxStorageBufferBindingSize, maxBufferSize, maxStorageBuffersPerShaderStage } });
+  const device = await adapter.requestDevice({
+    label: 'ccsubdiv viewer',
+    requiredFeatures,
+    requiredLimits: { maxStorageBufferBindingSize, maxBufferSize, maxStorageBuffersPerShaderStage },
+  });
   void device.lost.then((info) => {
     if (gpu?.device !== device) return;
     lost = true;
-    showError(`The GPU device was lost (${info.reason}${info.message ? `: ${info.message}` : ''}). Reload recreates the device and the model.`, { label: 'Reload', run: () => void reload() });
+    showError(
+      `The GPU device was lost (${info.reason}${info.message ? `: ${info.message}` : ''}). Reload recreates the device and the model.`,
+      { label: 'Reload', run: () => void reload() },
+    );
   });
   device.onuncapturederror = (e) => showError(`GPU error: ${e.error.message}`);
   const context = canvas.getContext('webgpu');
@@ -224,7 +231,14 @@ async function createGpu(): Promise<Gpu> {
   state.adapter = adapterName(adapter);
   state.device = device;
   state.timings.available = requiredFeatures.length > 0;
-  return { device, context, format, renderer: new SurfaceRenderer(device, { ...size, format }), creases: new CreaseLines(device, format), timer: PassTimer.create(device) };
+  return {
+    device,
+    context,
+    format,
+    renderer: new SurfaceRenderer(device, { ...size, format }),
+    creases: new CreaseLines(device, format),
+    timer: PassTimer.create(device),
+  };
 }
 
 /** After device loss: a new device, renderer and GpuSurface for the same model (its SurfacePlan, with the plan and descent, is reused). */
@@ -265,7 +279,11 @@ let surface: GpuSurface | null = null;
 /** The map and vector mode the surface's displacement was made for. */
 let displacementKey = '';
 /** The displacement map as opened: float values (PFM) or an 8-bit image. */
-let displacementSource: { pfm: DisplacementMap } | { samples: DecodedSamples } | { rgba: Uint8Array; width: number; height: number } | null = null;
+let displacementSource:
+  | { pfm: DisplacementMap }
+  | { samples: DecodedSamples }
+  | { rgba: Uint8Array; width: number; height: number }
+  | null = null;
 /** Bumped whenever a new displacement map is opened. */
 let mapVersion = 0;
 /** The texture image (kept for device loss). */
@@ -403,7 +421,8 @@ async function listSharedMeshes(): Promise<void> {
   const groups = new Map<string, HTMLOptGroupElement>();
   for (const f of files) {
     const folder = f.includes('/') ? f.slice(0, f.lastIndexOf('/')) : '';
-    if (!groups.has(folder)) groups.set(folder, optGroup(folder === 'models' ? 'Models' : folder === 'opensubdiv' ? 'OpenSubdiv shapes' : folder || 'Meshes'));
+    if (!groups.has(folder))
+      groups.set(folder, optGroup(folder === 'models' ? 'Models' : folder === 'opensubdiv' ? 'OpenSubdiv shapes' : folder || 'Meshes'));
     addOption(groups.get(folder)!, `mesh:${f}`, f.slice(f.lastIndexOf('/') + 1).replace(/\.obj$/, ''));
   }
   if (model) picker.value = model.key;
@@ -418,7 +437,8 @@ async function fetchCage(path: string, name: string): Promise<Cage> {
 function pick(key: string): void {
   const label = picker.selectedOptions[0]?.textContent ?? key;
   if (key.startsWith('builtin:')) void load(key.slice(8), key, () => BUILTIN_CAGES[key.slice(8)]!());
-  else if (key.startsWith('mesh:')) void load(key.slice(5).split('/').pop()!, key, () => fetchCage(key.slice(5), key.slice(5).split('/').pop()!));
+  else if (key.startsWith('mesh:'))
+    void load(key.slice(5).split('/').pop()!, key, () => fetchCage(key.slice(5), key.slice(5).split('/').pop()!));
   else if (opened.has(key)) void load(label, key, () => opened.get(key)!);
 }
 
@@ -556,7 +576,14 @@ function draw(now: number): void {
     const r = surface.encode(encoder, { segments: settings.segments, timestampWrites, uvs: textured, displace });
     tessellated = r.segments > 0;
     adaptiveUnread = null;
-    state.stats = { model: model.name, mode: 'fixed', segments: settings.segments, segmentsUsed: r.segments, vertices: r.vertices, triangles: r.triangles };
+    state.stats = {
+      model: model.name,
+      mode: 'fixed',
+      segments: settings.segments,
+      segmentsUsed: r.segments,
+      vertices: r.vertices,
+      triangles: r.triangles,
+    };
     state.drawnDisplaced = r.displaced;
   } else {
     const adaptiveSettings = { viewProjection: vp, eye: camera.eye, width, height, errorPx: settings.errorPx, timestampWrites };
@@ -620,11 +647,14 @@ function updateOverlay(now: number): void {
     ? '—'
     : s.overflow
       ? 'over the triangle budget: nothing drawn'
-      : `${fmt(s.vertices)} vertices, ${fmt(s.triangles)} triangles` + (s.segmentsUsed !== undefined && s.segmentsUsed !== s.segments ? ` (K lowered to ${s.segmentsUsed} to fit)` : '');
+      : `${fmt(s.vertices)} vertices, ${fmt(s.triangles)} triangles` +
+        (s.segmentsUsed !== undefined && s.segmentsUsed !== s.segments ? ` (K lowered to ${s.segmentsUsed} to fit)` : '');
   const timer = gpu?.timer;
   state.timings.subdivisionMs = timer?.subdivisionMs ?? null;
   state.timings.tessellationMs = timer?.tessellationMs ?? null;
-  $('stat-subdivision').textContent = !timer ? 'n/a (no timestamp-query)' : formatMs(timer.subdivisionMs) + (timer.subdivisionMs !== null && !settings.animate ? ' (last run)' : '');
+  $('stat-subdivision').textContent = !timer
+    ? 'n/a (no timestamp-query)'
+    : formatMs(timer.subdivisionMs) + (timer.subdivisionMs !== null && !settings.animate ? ' (last run)' : '');
   $('stat-tessellation').textContent = !timer ? 'n/a (no timestamp-query)' : formatMs(timer.tessellationMs);
   const recent = now - lastDrawn < 1000;
   $('stat-frame').textContent = recent && frameMs !== null ? `${frameMs.toFixed(1)} ms (${(1000 / frameMs).toFixed(0)} fps)` : 'idle';
@@ -718,7 +748,7 @@ function wireUi(): void {
     // A map: any .pfm, or an image dropped on the displacement row (elsewhere an image is a texture).
     const onMapRow = e.target instanceof Node && $('displacement-drop').contains(e.target);
     if (f && (f.name.toLowerCase().endsWith('.pfm') || (onMapRow && f.type.startsWith('image/')))) void openDisplacement(f);
-    else if (f && f.type.startsWith('image/')) void openTexture(f);
+    else if (f?.type.startsWith('image/')) void openTexture(f);
     else if (f) void openFile(f);
   });
   orbit.attach(canvas);
@@ -732,7 +762,12 @@ function displacementFor(m: Model, s: Settings): boolean {
   if (!surface!.displacement || displacementKey !== key) {
     const src = displacementSource!;
     try {
-      const map = 'pfm' in src ? src.pfm : 'samples' in src ? mapFromSamples(src.samples, s.displaceVector) : mapFromRgba(src.rgba, src.width, src.height, s.displaceVector);
+      const map =
+        'pfm' in src
+          ? src.pfm
+          : 'samples' in src
+            ? mapFromSamples(src.samples, s.displaceVector)
+            : mapFromRgba(src.rgba, src.width, src.height, s.displaceVector);
       surface!.setDisplacement({ map, scale, vector: s.displaceVector });
       displacementKey = key;
     } catch (e) {

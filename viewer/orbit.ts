@@ -121,7 +121,10 @@ export class Orbit {
 
   /** Distance × factor, kept between 1/100 and 100 times the model's size. */
   zoom(factor: number): void {
-    const size = Math.max(1e-9, Math.hypot(this.box.max[0] - this.box.min[0], this.box.max[1] - this.box.min[1], this.box.max[2] - this.box.min[2]));
+    const size = Math.max(
+      1e-9,
+      Math.hypot(this.box.max[0] - this.box.min[0], this.box.max[1] - this.box.min[1], this.box.max[2] - this.box.min[2]),
+    );
     this.distance = Math.max(size * 0.01, Math.min(size * 100, this.distance * factor));
     this.changed();
   }

@@ -57,7 +57,15 @@ function shareBuffers(triangles: number): void {
   if (wrapped !== subdivision.outputVersion) {
     const data = new WebGPUDataBuffer(vertices, vertices.size);
     // Strides and offsets in floats: 6 per vertex, position at 0, normal at 3.
-    const attribute = (kind: string, offset: number) => new VertexBuffer(engine, data, kind, { updatable: false, stride: 6, offset, size: 3, type: VertexBuffer.FLOAT, takeBufferOwnership: false });
+    const attribute = (kind: string, offset: number) =>
+      new VertexBuffer(engine, data, kind, {
+        updatable: false,
+        stride: 6,
+        offset,
+        size: 3,
+        type: VertexBuffer.FLOAT,
+        takeBufferOwnership: false,
+      });
     mesh.setVerticesBuffer(attribute(VertexBuffer.PositionKind, 0), false, vertices.size / 24);
     mesh.setVerticesBuffer(attribute(VertexBuffer.NormalKind, 3), false, vertices.size / 24);
     mesh.setIndexBuffer(new WebGPUDataBuffer(indices, indices.size), vertices.size / 24, 3 * triangles, true);

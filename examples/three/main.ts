@@ -10,7 +10,19 @@
  * ours before the first render, and again whenever ccsubdiv reallocates (outputVersion).
  */
 import { GpuSubdivision, buildPlan, buildTopology } from 'ccsubdiv';
-import { BufferAttribute, BufferGeometry, Color, DirectionalLight, HemisphereLight, InterleavedBuffer, InterleavedBufferAttribute, Mesh, MeshLambertMaterial, PerspectiveCamera, Scene } from 'three';
+import {
+  BufferAttribute,
+  BufferGeometry,
+  Color,
+  DirectionalLight,
+  HemisphereLight,
+  InterleavedBuffer,
+  InterleavedBufferAttribute,
+  Mesh,
+  MeshLambertMaterial,
+  PerspectiveCamera,
+  Scene,
+} from 'three';
 import { IndirectStorageBufferAttribute, WebGPURenderer } from 'three/webgpu';
 import { SEGMENTS, cage, cameraMatrix, deform, loop } from '../common.js';
 

@@ -58,7 +58,10 @@ const pipeline = device.createRenderPipeline({
   multisample: { count: 4 },
 });
 const uniforms = device.createBuffer({ size: 128, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
-const bindGroup = device.createBindGroup({ layout: pipeline.getBindGroupLayout(0), entries: [{ binding: 0, resource: { buffer: uniforms } }] });
+const bindGroup = device.createBindGroup({
+  layout: pipeline.getBindGroupLayout(0),
+  entries: [{ binding: 0, resource: { buffer: uniforms } }],
+});
 const size = { width: canvas.width, height: canvas.height };
 const msaa = device.createTexture({ size, format, sampleCount: 4, usage: GPUTextureUsage.RENDER_ATTACHMENT });
 const depth = device.createTexture({ size, format: 'depth24plus', sampleCount: 4, usage: GPUTextureUsage.RENDER_ATTACHMENT });
@@ -76,7 +79,15 @@ async function frame(t: number): Promise<void> {
   device.queue.writeBuffer(uniforms, 0, cameraMatrix(canvas.width, canvas.height));
   device.queue.writeBuffer(uniforms, 64, identity);
   const pass = encoder.beginRenderPass({
-    colorAttachments: [{ view: msaa.createView(), resolveTarget: context.getCurrentTexture().createView(), clearValue: { r: 1, g: 1, b: 1, a: 1 }, loadOp: 'clear', storeOp: 'discard' }],
+    colorAttachments: [
+      {
+        view: msaa.createView(),
+        resolveTarget: context.getCurrentTexture().createView(),
+        clearValue: { r: 1, g: 1, b: 1, a: 1 },
+        loadOp: 'clear',
+        storeOp: 'discard',
+      },
+    ],
     depthStencilAttachment: { view: depth.createView(), depthClearValue: 1, depthLoadOp: 'clear', depthStoreOp: 'discard' },
   });
   pass.setPipeline(pipeline);

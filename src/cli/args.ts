@@ -98,7 +98,8 @@ export const SUBDIVISION_OPTIONS = ['boundary', 'creasing', 'triangles', ...INPU
 /** --time and --prim as readCage takes them. */
 export function inputOptions(args: Args): { time?: number; prim?: string } {
   const t = str(args, 'time');
-  if (t !== undefined && !(t.trim() !== '' && Number.isFinite(Number(t)))) throw new UsageError(`--time must be a number (a time code), got '${t}'`);
+  if (t !== undefined && !(t.trim() !== '' && Number.isFinite(Number(t))))
+    throw new UsageError(`--time must be a number (a time code), got '${t}'`);
   const prim = str(args, 'prim');
   return { ...(t !== undefined ? { time: Number(t) } : {}), ...(prim !== undefined ? { prim } : {}) };
 }
@@ -106,7 +107,12 @@ export function inputOptions(args: Args): { time?: number; prim?: string } {
 /** --boundary, --creasing, --triangles: they override the cage's own tags. */
 export function overrides(args: Args): Partial<SubdivisionOptions> {
   const o: Partial<SubdivisionOptions> = {};
-  const b = choice(args, 'boundary', { none: 'none', edge: 'edge-only', 'edge-only': 'edge-only', 'edge-and-corner': 'edge-and-corner' } as const);
+  const b = choice(args, 'boundary', {
+    none: 'none',
+    edge: 'edge-only',
+    'edge-only': 'edge-only',
+    'edge-and-corner': 'edge-and-corner',
+  } as const);
   const c = choice(args, 'creasing', { uniform: 'uniform', normal: 'uniform', chaikin: 'chaikin' } as const);
   const t = choice(args, 'triangles', { catmark: 'catmark', smooth: 'smooth' } as const);
   if (b) o.boundary = b;

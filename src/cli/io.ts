@@ -50,7 +50,9 @@ export function loadCage(path: string, args?: Args): LoadedCage {
     const st = r.stage;
     const fallback = (authored: boolean) => (authored ? '' : " (not authored: USD's fallback)");
     const n = r.parts.length;
-    console.error(`ccsubdiv: ${name}: USD stage, upAxis ${st.upAxis}${fallback(st.upAxisAuthored)}, metersPerUnit ${st.metersPerUnit}${fallback(st.metersPerUnitAuthored)}; ${n} mesh${n === 1 ? '' : 'es'}: ${r.parts.map((p) => p.path).join(', ')}`);
+    console.error(
+      `ccsubdiv: ${name}: USD stage, upAxis ${st.upAxis}${fallback(st.upAxisAuthored)}, metersPerUnit ${st.metersPerUnit}${fallback(st.metersPerUnitAuthored)}; ${n} mesh${n === 1 ? '' : 'es'}: ${r.parts.map((p) => p.path).join(', ')}`,
+    );
   }
   return { cage: r.cage, warnings: r.warnings, name, parts: r.parts, ...(r.stage ? { stage: r.stage } : {}) };
 }
@@ -75,12 +77,17 @@ export function writeOutput(out: string, content: string | Uint8Array, opts: Out
 export function cageOutputFormat(out: string): 'obj' | 'usda' {
   const ext = out === '-' ? '.obj' : extensionOf(out);
   if (ext === '.obj' || ext === '.usda') return ext === '.obj' ? 'obj' : 'usda';
-  throw new CcError('option', `unknown output format '${ext || '(no extension)'}' for a cage: write .obj or .usda (or - for OBJ on standard output)`, { file: out });
+  throw new CcError(
+    'option',
+    `unknown output format '${ext || '(no extension)'}' for a cage: write .obj or .usda (or - for OBJ on standard output)`,
+    { file: out },
+  );
 }
 
 /** Writes an output mesh (a cage: OBJ, or USD text for .usda) to `out` (`-`: standard output); see writeOutput. */
 export function writeMesh(out: string, cage: Cage, format: ObjWriteOptions, opts: OutputOptions = {}): boolean {
-  const text = cageOutputFormat(out) === 'usda' ? writeUsda(cage, format.header !== undefined ? { doc: format.header } : {}) : writeObj(cage, format);
+  const text =
+    cageOutputFormat(out) === 'usda' ? writeUsda(cage, format.header !== undefined ? { doc: format.header } : {}) : writeObj(cage, format);
   return writeOutput(out, text, opts);
 }
 
@@ -89,7 +96,11 @@ export function writeMesh(out: string, cage: Cage, format: ObjWriteOptions, opts
  * `-`: standard output) through writeMesh, glTF (`.gltf` + `.bin`) or `.glb` with one mesh per
  * cage part (node/files.ts writeMeshFile). Check `meshOutputFormat(out)` before the work.
  */
-export async function writeSurface(out: string, surface: MeshOutput, opts: OutputOptions = {}): Promise<{ stdout: boolean; files: string[]; vertices: number; repairedNormals: number }> {
+export async function writeSurface(
+  out: string,
+  surface: MeshOutput,
+  opts: OutputOptions = {},
+): Promise<{ stdout: boolean; files: string[]; vertices: number; repairedNormals: number }> {
   const { mesh } = surface;
   if (meshOutputFormat(out) === 'obj') {
     const faces: number[][] = [];

@@ -19,7 +19,8 @@ export type DisplacementArgs = { file: string; map: DisplacementMap; opts: Displ
 export function displacementArgs(args: Args): DisplacementArgs | null {
   const file = str(args, 'displacement');
   if (file === undefined) {
-    for (const k of ['displacement-scale', 'displacement-mid', 'vector']) if (args.options.has(k)) throw new UsageError(`--${k} needs --displacement MAP`);
+    for (const k of ['displacement-scale', 'displacement-mid', 'vector'])
+      if (args.options.has(k)) throw new UsageError(`--${k} needs --displacement MAP`);
     return null;
   }
   const number = (name: string, fallback: number) => {
@@ -31,7 +32,8 @@ export function displacementArgs(args: Args): DisplacementArgs | null {
   const scale = number('displacement-scale', 1);
   const mid = number('displacement-mid', 0);
   const vector = args.options.has('vector');
-  if (vector && args.options.has('displacement-mid')) throw new UsageError('--displacement-mid is for scalar maps (vector PNG maps are 2v − 1 already)');
+  if (vector && args.options.has('displacement-mid'))
+    throw new UsageError('--displacement-mid is for scalar maps (vector PNG maps are 2v − 1 already)');
   const map = loadDisplacementMap(file, vector);
   validateDisplacementMap(map, vector); // before any device starts: a wrong map is the first error
   return { file, map, opts: { scale, vector, ...(mid !== 0 ? { mid } : {}) } };

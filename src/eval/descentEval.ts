@@ -9,7 +9,15 @@
  */
 import { CcError } from '../mesh/errors.js';
 import { CellKind, type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE, linePatch, regionPatch } from '../plan/descent.js';
-import { CORNER_X, CORNER_Y, QUADRANT_CORNER, RING_SECTOR_POINTS, ringBlockSize, ringPatchLattice, ringSlotAround } from '../plan/sectorRing.js';
+import {
+  CORNER_X,
+  CORNER_Y,
+  QUADRANT_CORNER,
+  RING_SECTOR_POINTS,
+  ringBlockSize,
+  ringPatchLattice,
+  ringSlotAround,
+} from '../plan/sectorRing.js';
 import type { Plan } from '../plan/plan.js';
 import { applyStencilRows } from '../plan/stencils.js';
 import { bsplineWeights, curveWeights } from './bspline.js';
@@ -123,8 +131,10 @@ export class DescentEvaluator {
       P[out(3, 2) + c] = (p(1, 1) + p(2, 1) + f10 + f11) / 4;
       P[out(2, 3) + c] = (p(1, 1) + p(1, 2) + f01 + f11) / 4;
       // Vertex points of the two valence-4 vertices e_i = (1,0) and f_i = (1,1).
-      P[out(2, 0) + c] = (9 / 16) * p(1, 0) + (3 / 32) * (p(0, 0) + p(2, 0) + p(1, 1) + p(1, -1)) + (1 / 64) * (p(0, 1) + p(2, 1) + p(2, -1) + p(0, -1));
-      P[out(2, 2) + c] = (9 / 16) * p(1, 1) + (3 / 32) * (p(1, 0) + p(0, 1) + p(2, 1) + p(1, 2)) + (1 / 64) * (p(0, 0) + p(2, 0) + p(2, 2) + p(0, 2));
+      P[out(2, 0) + c] =
+        (9 / 16) * p(1, 0) + (3 / 32) * (p(0, 0) + p(2, 0) + p(1, 1) + p(1, -1)) + (1 / 64) * (p(0, 1) + p(2, 1) + p(2, -1) + p(0, -1));
+      P[out(2, 2) + c] =
+        (9 / 16) * p(1, 1) + (3 / 32) * (p(1, 0) + p(0, 1) + p(2, 1) + p(1, 2)) + (1 / 64) * (p(0, 0) + p(2, 0) + p(2, 2) + p(0, 2));
       if (w.i === 0) {
         // The EV: (1 − 7/(4n)) v + 3/(2n²) Σ e_j + 1/(4n²) Σ f_j, as v plus sums of offsets
         // from v (the weights sum to one: no cancellation of large positions in float32).
@@ -153,7 +163,10 @@ export class DescentEvaluator {
     const P = this.points;
     for (let last = 0; last < 2; last++) {
       const block = last ? w.blocks - 1 : 0;
-      for (const [slot, a, b] of [[0, 1, 0], [1, 1, 1]] as const) {
+      for (const [slot, a, b] of [
+        [0, 1, 0],
+        [1, 1, 1],
+      ] as const) {
         for (let c = 0; c < 3; c++) {
           const p = (x: number, y: number) => P[3 * this.ringAt(w, block, x, y) + c]!;
           const edges = p(a - 1, b) + p(a + 1, b) + p(a, b - 1) + p(a, b + 1);
@@ -506,7 +519,7 @@ interface RingView {
 }
 
 /** How evaluate() evaluates a sample once it has found its cell (evaluate.wgsl's FORM_*). */
-const enum Form {
+enum Form {
   None = 0,
   /** 16 points: a stored patch (curve weights with its sharpness) or a ring block's regular patch. */
   Patch = 1,

@@ -50,7 +50,10 @@ export function sampleMap(map: DisplacementMap, U: number, V: number, out: Float
   const fx = x - x0;
   const fy = y - y0;
   const wrap = (i: number, m: number) => ((i % m) + m) % m;
-  const xa = wrap(x0, W), xb = wrap(x0 + 1, W), ya = wrap(y0, H), yb = wrap(y0 + 1, H);
+  const xa = wrap(x0, W),
+    xb = wrap(x0 + 1, W),
+    ya = wrap(y0, H),
+    yb = wrap(y0 + 1, H);
   for (let c = 0; c < n; c++) {
     const a = data[(ya * W + xa) * C + c]!;
     const b = data[(ya * W + xb) * C + c]!;
@@ -64,8 +67,10 @@ export function validateDisplacementMap(map: DisplacementMap, vector: boolean): 
   if (!(Number.isInteger(map.width) && Number.isInteger(map.height) && map.width >= 1 && map.height >= 1)) {
     throw new CcError('option', `displacement map size must be whole texels, got ${map.width}×${map.height}`);
   }
-  if (map.data.length !== map.width * map.height * map.channels) throw new CcError('option', `displacement map: ${map.data.length} values for ${map.width}×${map.height}×${map.channels}`);
-  if (vector && map.channels < 3) throw new CcError('option', `vector displacement needs a map with 3 channels (RGB), this one has ${map.channels}`);
+  if (map.data.length !== map.width * map.height * map.channels)
+    throw new CcError('option', `displacement map: ${map.data.length} values for ${map.width}×${map.height}×${map.channels}`);
+  if (vector && map.channels < 3)
+    throw new CcError('option', `vector displacement needs a map with 3 channels (RGB), this one has ${map.channels}`);
 }
 
 /**
@@ -134,7 +139,9 @@ export class DisplacedEvaluator {
     this.uvs.evaluate(ptex, u, v, T);
     const m = this.m;
     sampleMap(this.map, T[0]!, T[1]!, m, this.vector ? 3 : 1);
-    const nx = S[9]!, ny = S[10]!, nz = S[11]!;
+    const nx = S[9]!,
+      ny = S[10]!,
+      nz = S[11]!;
     if (!this.vector) {
       const h = this.scale * (m[0]! - this.mid);
       p[0] = S[0]! + h * nx;
@@ -143,7 +150,10 @@ export class DisplacedEvaluator {
       return true;
     }
     // ∂P/∂U = (P_u·V_v − P_v·V_u) / det, det = U_u·V_v − U_v·V_u (chain rule through the UV map).
-    const Uu = T[2]!, Vu = T[3]!, Uv = T[4]!, Vv = T[5]!;
+    const Uu = T[2]!,
+      Vu = T[3]!,
+      Uv = T[4]!,
+      Vv = T[5]!;
     const det = Uu * Vv - Uv * Vu;
     let tx = S[3]! * Vv - S[6]! * Vu;
     let ty = S[4]! * Vv - S[7]! * Vu;
@@ -177,8 +187,10 @@ export class DisplacedEvaluator {
       return false;
     }
     const h = (u === 0 || u === 1) && (v === 0 || v === 1) ? DisplacedEvaluator.CORNER_STEP : DisplacedEvaluator.STEP;
-    const u0 = Math.max(0, u - h), u1 = Math.min(1, u + h);
-    const v0 = Math.max(0, v - h), v1 = Math.min(1, v + h);
+    const u0 = Math.max(0, u - h),
+      u1 = Math.min(1, u + h);
+    const v0 = Math.max(0, v - h),
+      v1 = Math.min(1, v + h);
     this.point(ptex, u0, v, a);
     this.point(ptex, u1, v, b);
     this.point(ptex, u, v0, c);
@@ -217,7 +229,8 @@ export function parsePfm(bytes: Uint8Array, file = 'map.pfm'): DisplacementMap {
   const height = Number(token());
   const scale = Number(token());
   p++; // the single whitespace byte before the data
-  if (!(Number.isInteger(width) && Number.isInteger(height) && width >= 1 && height >= 1 && width <= 16384 && height <= 16384)) fail(`bad size ${width}×${height}`);
+  if (!(Number.isInteger(width) && Number.isInteger(height) && width >= 1 && height >= 1 && width <= 16384 && height <= 16384))
+    fail(`bad size ${width}×${height}`);
   if (!Number.isFinite(scale) || scale === 0) fail(`bad scale '${scale}'`);
   const channels = magic === 'PF' ? 3 : 1;
   const n = width * height * channels;
@@ -229,7 +242,7 @@ export function parsePfm(bytes: Uint8Array, file = 'map.pfm'): DisplacementMap {
     const src = (height - 1 - y) * width * channels; // file rows run bottom to top
     for (let i = 0; i < width * channels; i++) {
       const v = view.getFloat32(4 * (src + i), little);
-      if (!Number.isFinite(v)) fail(`value ${v} at texel (${i / channels | 0}, ${height - 1 - y}) is not finite`);
+      if (!Number.isFinite(v)) fail(`value ${v} at texel (${(i / channels) | 0}, ${height - 1 - y}) is not finite`);
       data[y * width * channels + i] = v;
     }
   }
@@ -250,7 +263,6 @@ export function encodePfm(map: DisplacementMap): Uint8Array {
   return out;
 }
 
-
 /**
  * A displacement map from decoded image samples in [0, 1] (a PNG at full precision: 8 or 16
  * bits; `channels` values per pixel, rows top to bottom): scalar maps take the first channel as
@@ -259,9 +271,18 @@ export function encodePfm(map: DisplacementMap): Uint8Array {
  * tangent-space maps. Alpha is ignored. `file` names the image in the error for a vector map
  * without colour.
  */
-export function mapFromSamples(img: { width: number; height: number; channels: number; data: Float32Array }, vector: boolean, file = 'image'): DisplacementMap {
+export function mapFromSamples(
+  img: { width: number; height: number; channels: number; data: Float32Array },
+  vector: boolean,
+  file = 'image',
+): DisplacementMap {
   const want = vector ? 3 : 1;
-  if (vector && img.channels < 3) throw new CcError('option', `vector displacement needs an RGB map; this image has ${img.channels === 1 ? 'grey' : 'grey + alpha'} samples`, { file });
+  if (vector && img.channels < 3)
+    throw new CcError(
+      'option',
+      `vector displacement needs an RGB map; this image has ${img.channels === 1 ? 'grey' : 'grey + alpha'} samples`,
+      { file },
+    );
   const data = new Float32Array(img.width * img.height * want);
   for (let p = 0; p < img.width * img.height; p++) {
     for (let c = 0; c < want; c++) {

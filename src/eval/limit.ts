@@ -15,7 +15,17 @@
 import type { Cage, SubdivisionOptions } from '../mesh/cage.js';
 import { CcError } from '../mesh/errors.js';
 import { type Plan, RegionKind } from '../plan/plan.js';
-import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, poleNear, poleNeighbourhood, ringIsClean } from '../plan/regular.js';
+import {
+  anchorNeighbourhood,
+  faceNeighbourhood,
+  gatherGrid,
+  irregularCorners,
+  isRegularPatch,
+  lineSharpness,
+  poleNear,
+  poleNeighbourhood,
+  ringIsClean,
+} from '../plan/regular.js';
 import { interpolateLevel } from '../refine/interpolate.js';
 import { neighbourhoodCage, planLocalCage } from '../plan/localMesh.js';
 import { applyStencilRows } from '../plan/stencils.js';
@@ -266,7 +276,13 @@ export class LimitEvaluator {
   }
 
   /** A local mesh of the given faces of a level, with that level's sharpness as tags. */
-  private extract(lv: Level, P: Float64Array, faces: number[], absLevel: number, anchor: number): { node: MiniNode; faceOf: Map<number, number> } {
+  private extract(
+    lv: Level,
+    P: Float64Array,
+    faces: number[],
+    absLevel: number,
+    anchor: number,
+  ): { node: MiniNode; faceOf: Map<number, number> } {
     const { cage, localOf, faceOf } = neighbourhoodCage(lv, faces, P, this.miniOptions);
     return { node: this.node(cage, absLevel, anchor >= 0 ? localOf.get(anchor)! : -1), faceOf };
   }
@@ -373,5 +389,3 @@ export function evaluateLimit(plan: Plan, points: Float64Array, ptexFace: number
     normal: [out[9]!, out[10]!, out[11]!],
   };
 }
-
-

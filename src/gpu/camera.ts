@@ -55,7 +55,10 @@ export function parseCamera(spec: string): Partial<Camera> {
     const v = values.get(key)!;
     const want = KEYS[key];
     if (v.length !== want) {
-      throw new CcError('option', `--camera: ${key} needs ${want === 1 ? 'one number' : `${want} numbers`}, got ${v.length} ('${key}=${v.join(',')}')`);
+      throw new CcError(
+        'option',
+        `--camera: ${key} needs ${want === 1 ? 'one number' : `${want} numbers`}, got ${v.length} ('${key}=${v.join(',')}')`,
+      );
     }
     return v.map((s) => {
       const x = s === '' ? NaN : Number(s);
@@ -98,7 +101,13 @@ export function bounds(positions: ArrayLike<number>): { min: Vec3; max: Vec3 } {
  * smaller of the vertical and horizontal field of view. Near and far enclose the bounding
  * sphere (+10 %) as seen from the eye, so nothing of the model is clipped.
  */
-export function frameCamera(bboxMin: ArrayLike<number>, bboxMax: ArrayLike<number>, width: number, height: number, partial: Partial<Camera> = {}): Camera {
+export function frameCamera(
+  bboxMin: ArrayLike<number>,
+  bboxMax: ArrayLike<number>,
+  width: number,
+  height: number,
+  partial: Partial<Camera> = {},
+): Camera {
   const fovDeg = partial.fovDeg ?? DEFAULT_FOV_DEG;
   const fov = (fovDeg * Math.PI) / 180;
   const lo = [bboxMin[0]!, bboxMin[1]!, bboxMin[2]!];

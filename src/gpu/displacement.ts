@@ -40,7 +40,13 @@
  * (default 2^20, within the device's binding size); the adaptive pass treats it as a second
  * budget (the factors are scaled down to fit, else the draw is empty: readStats().overflow).
  */
-import { DisplacedEvaluator, type DisplacementMap, type DisplacementOptions, maxDisplacementValue, validateDisplacementMap } from '../eval/displacement.js';
+import {
+  DisplacedEvaluator,
+  type DisplacementMap,
+  type DisplacementOptions,
+  maxDisplacementValue,
+  validateDisplacementMap,
+} from '../eval/displacement.js';
 import { CcError } from '../mesh/errors.js';
 import { FACE_GRID, edgeSampleParam } from '../tess/factors.js';
 import { Allocations } from './allocations.js';
@@ -78,7 +84,14 @@ export class GpuDisplacement {
   private mapped: GPUBuffer | null = null;
   private capacity = 0;
   /** Adaptive only, made on first use: the factor samples' (ptex, u, v) (static), their mapped values, their displaced surface; the indirect grid. */
-  private factor: { count: number; params: GPUBuffer; mapped: GPUBuffer; surface: GPUBuffer; dispatch: GPUBuffer; vertices: number } | null = null;
+  private factor: {
+    count: number;
+    params: GPUBuffer;
+    mapped: GPUBuffer;
+    surface: GPUBuffer;
+    dispatch: GPUBuffer;
+    vertices: number;
+  } | null = null;
   /** Every buffer this object makes, in out-of-memory error scopes (allocations.ts). */
   private readonly allocations: Allocations;
   private readonly samplePipeline: GPUComputePipeline;
@@ -106,31 +119,59 @@ export class GpuDisplacement {
     this.scaleValue = opts.scale ?? 1;
     this.mid = opts.mid ?? 0;
     if (!Number.isFinite(this.mid)) throw new CcError('option', `displacement mid-level must be a finite number, got ${this.mid}`);
-    if (!Number.isFinite(this.scaleValue)) throw new CcError('option', `displacement scale must be a finite number, got ${this.scaleValue}`);
+    if (!Number.isFinite(this.scaleValue))
+      throw new CcError('option', `displacement scale must be a finite number, got ${this.scaleValue}`);
     validateDisplacementMap(map, this.vector);
     this.maxValue = maxDisplacementValue(map, this.vector, this.mid);
     const mav = opts.maxAdaptiveVertices;
-    if (mav !== undefined && !(Number.isInteger(mav) && mav >= 1)) throw new CcError('option', `maxAdaptiveVertices must be a positive integer, got ${mav}`);
+    if (mav !== undefined && !(Number.isInteger(mav) && mav >= 1))
+      throw new CcError('option', `maxAdaptiveVertices must be a positive integer, got ${mav}`);
     this.maxAdaptiveVertices = mav;
     // The displacement samples both surfaces between grid points: every ring block is read.
     mesh.requireFullRings();
     uv.requireFullRings();
     if (uv.plan.ptexDepth.length !== mesh.plan.ptexDepth.length) {
-      throw new CcError('option', `the UV plan has ${uv.plan.ptexDepth.length} ptex faces, the mesh's ${mesh.plan.ptexDepth.length}: build it from the same cage (buildUVPlan)`);
+      throw new CcError(
+        'option',
+        `the UV plan has ${uv.plan.ptexDepth.length} ptex faces, the mesh's ${mesh.plan.ptexDepth.length}: build it from the same cage (buildUVPlan)`,
+      );
     }
     const limit = Math.min(device.limits.maxStorageBufferBindingSize, device.limits.maxBufferSize);
-    if (4 * map.data.length > limit) throw new CcError('gpu', `the displacement map (${map.width}×${map.height}×${map.channels}) needs ${4 * map.data.length} bytes, more than this device allows in one storage binding (${limit})`);
+    if (4 * map.data.length > limit)
+      throw new CcError(
+        'gpu',
+        `the displacement map (${map.width}×${map.height}×${map.channels}) needs ${4 * map.data.length} bytes, more than this device allows in one storage binding (${limit})`,
+      );
     this.width = map.width;
     this.height = map.height;
     this.channels = map.channels;
     this.allocations = new Allocations(device);
-    this.mapBuffer = this.allocations.create({ label: 'ccsubdiv displacement map', size: Math.max(16, 4 * map.data.length), usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST });
+    this.mapBuffer = this.allocations.create({
+      label: 'ccsubdiv displacement map',
+      size: Math.max(16, 4 * map.data.length),
+      usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST,
+    });
     device.queue.writeBuffer(this.mapBuffer, 0, new Float32Array(map.data));
-    this.uniform = this.allocations.create({ label: 'ccsubdiv displacement uniform', size: DISP_UNIFORM.size, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
-    this.countedUniform = this.allocations.create({ label: 'ccsubdiv displacement uniform (adaptive count)', size: DISP_UNIFORM.size, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
-    const meshModule = device.createShaderModule({ label: 'ccsubdiv displace', code: [displaceWgsl, mesh.displacementInputs().points.wgsl(2, 'read')].join('\n') });
-    const uvModule = device.createShaderModule({ label: 'ccsubdiv displace uv', code: [displaceUvWgsl, uv.displacementInputs().points.wgsl(2, 'read')].join('\n') });
-    const pipe = (module: GPUShaderModule, entryPoint: string, constants?: Record<string, number>) => device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: 'auto', compute: { module, entryPoint, constants } });
+    this.uniform = this.allocations.create({
+      label: 'ccsubdiv displacement uniform',
+      size: DISP_UNIFORM.size,
+      usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST,
+    });
+    this.countedUniform = this.allocations.create({
+      label: 'ccsubdiv displacement uniform (adaptive count)',
+      size: DISP_UNIFORM.size,
+      usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST,
+    });
+    const meshModule = device.createShaderModule({
+      label: 'ccsubdiv displace',
+      code: [displaceWgsl, mesh.displacementInputs().points.wgsl(2, 'read')].join('\n'),
+    });
+    const uvModule = device.createShaderModule({
+      label: 'ccsubdiv displace uv',
+      code: [displaceUvWgsl, uv.displacementInputs().points.wgsl(2, 'read')].join('\n'),
+    });
+    const pipe = (module: GPUShaderModule, entryPoint: string, constants?: Record<string, number>) =>
+      device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: 'auto', compute: { module, entryPoint, constants } });
     this.samplePipeline = pipe(meshModule, 'sampleFaces', { FACE_THREADS: mesh.faceThreads });
     this.displacePipeline = pipe(meshModule, 'displaceVertices');
     this.mapPipeline = pipe(uvModule, 'sampleMap');
@@ -177,7 +218,11 @@ export class GpuDisplacement {
     this.checkMemory();
     const m = this.mesh.displacementInputs();
     const u = this.uv.displacementInputs();
-    if (m.mode !== 'uniform') throw new CcError('option', 'GPU displacement of an adaptive tessellation is GpuDisplacement.encodeAdaptive (its factors see the map, its writer leaves the samples to displace), not encode after GpuSubdivision.encodeAdaptive');
+    if (m.mode !== 'uniform')
+      throw new CcError(
+        'option',
+        'GPU displacement of an adaptive tessellation is GpuDisplacement.encodeAdaptive (its factors see the map, its writer leaves the samples to displace), not encode after GpuSubdivision.encodeAdaptive',
+      );
     const n = m.numVertices;
     if (m.segments === 0 || n === 0) return;
     // Rings stepped short before this object existed (GpuSubdivision.requireFullRings) completed.
@@ -187,16 +232,46 @@ export class GpuDisplacement {
     this.device.queue.writeBuffer(this.uniform, 0, this.uniformData(m.segments, n));
     const samples = this.samples!;
     const mapped = this.mapped!;
-    const pass = encoder.beginComputePass(timestampWrites ? { label: 'ccsubdiv displacement', timestampWrites } : { label: 'ccsubdiv displacement' });
+    const pass = encoder.beginComputePass(
+      timestampWrites ? { label: 'ccsubdiv displacement', timestampWrites } : { label: 'ccsubdiv displacement' },
+    );
     pass.setPipeline(this.samplePipeline);
-    pass.setBindGroup(0, this.bind(this.samplePipeline, [[0, this.uniform], [1, m.planTable], [3, m.faceCounts], [5, samples]]));
+    pass.setBindGroup(
+      0,
+      this.bind(this.samplePipeline, [
+        [0, this.uniform],
+        [1, m.planTable],
+        [3, m.faceCounts],
+        [5, samples],
+      ]),
+    );
     pass.dispatchWorkgroups(...grid(this.mesh.base.numFaces));
     const threads = grid(Math.ceil(n / WORKGROUP));
     pass.setPipeline(this.mapPipeline);
-    pass.setBindGroup(0, this.bind(this.mapPipeline, [[0, this.uniform], [1, u.planTable], [2, u.points], [3, samples], [4, this.mapBuffer], [5, mapped]]));
+    pass.setBindGroup(
+      0,
+      this.bind(this.mapPipeline, [
+        [0, this.uniform],
+        [1, u.planTable],
+        [2, u.points],
+        [3, samples],
+        [4, this.mapBuffer],
+        [5, mapped],
+      ]),
+    );
     pass.dispatchWorkgroups(...threads);
     pass.setPipeline(this.displacePipeline);
-    pass.setBindGroup(0, this.bind(this.displacePipeline, [[0, this.uniform], [1, m.planTable], [2, m.points], [4, m.vertices], [5, samples], [6, mapped]]));
+    pass.setBindGroup(
+      0,
+      this.bind(this.displacePipeline, [
+        [0, this.uniform],
+        [1, m.planTable],
+        [2, m.points],
+        [4, m.vertices],
+        [5, samples],
+        [6, mapped],
+      ]),
+    );
     pass.dispatchWorkgroups(...threads);
     pass.end();
   }
@@ -222,34 +297,91 @@ export class GpuDisplacement {
     const pass = encoder.beginComputePass({ label: 'ccsubdiv displacement factor samples' });
     const groups = grid(Math.ceil(F.count / WORKGROUP));
     pass.setPipeline(this.mapPipeline);
-    pass.setBindGroup(0, this.bind(this.mapPipeline, [[0, this.uniform], [1, u.planTable], [2, u.points], [3, F.params], [4, this.mapBuffer], [5, F.mapped]]));
+    pass.setBindGroup(
+      0,
+      this.bind(this.mapPipeline, [
+        [0, this.uniform],
+        [1, u.planTable],
+        [2, u.points],
+        [3, F.params],
+        [4, this.mapBuffer],
+        [5, F.mapped],
+      ]),
+    );
     pass.dispatchWorkgroups(...groups);
     pass.setPipeline(this.displaceSamplesPipeline);
-    pass.setBindGroup(0, this.bind(this.displaceSamplesPipeline, [[0, this.uniform], [1, m.planTable], [2, m.points], [5, F.params], [6, F.mapped], [7, F.surface]]));
+    pass.setBindGroup(
+      0,
+      this.bind(this.displaceSamplesPipeline, [
+        [0, this.uniform],
+        [1, m.planTable],
+        [2, m.points],
+        [5, F.params],
+        [6, F.mapped],
+        [7, F.surface],
+      ]),
+    );
     pass.dispatchWorkgroups(...groups);
     pass.end();
     // 2. The adaptive pass, its factors on the displaced surface, its writer leaving samples.
     const { timestampWrites, ...rest } = settings;
-    this.mesh.encodeAdaptive(encoder, { ...rest, ...(timestampWrites?.tessellation ? { timestampWrites: { tessellation: timestampWrites.tessellation } } : {}) }, { factorSurface: F.surface, cullRadius: this.bound, maxVertices: F.vertices });
+    this.mesh.encodeAdaptive(
+      encoder,
+      { ...rest, ...(timestampWrites?.tessellation ? { timestampWrites: { tessellation: timestampWrites.tessellation } } : {}) },
+      { factorSurface: F.surface, cullRadius: this.bound, maxVertices: F.vertices },
+    );
     // 3. The output's vertex count into the indirect grid and the counted uniform, then the vertices displaced in place.
     const out = this.mesh.displacementInputs();
     const samples = this.samples!;
     const mapped = this.mapped!;
     const prep = encoder.beginComputePass({ label: 'ccsubdiv displacement count' });
     prep.setPipeline(this.preparePipeline);
-    prep.setBindGroup(0, this.bind(this.preparePipeline, [[8, out.drawArgs], [9, F.dispatch]]));
+    prep.setBindGroup(
+      0,
+      this.bind(this.preparePipeline, [
+        [8, out.drawArgs],
+        [9, F.dispatch],
+      ]),
+    );
     prep.dispatchWorkgroups(1);
     prep.end();
     encoder.copyBufferToBuffer(F.dispatch, 12, this.countedUniform, 4, 4);
     const dp = encoder.beginComputePass({ label: 'ccsubdiv displacement' });
     dp.setPipeline(this.gatherPipeline);
-    dp.setBindGroup(0, this.bind(this.gatherPipeline, [[0, this.countedUniform], [4, out.vertices], [5, samples]]));
+    dp.setBindGroup(
+      0,
+      this.bind(this.gatherPipeline, [
+        [0, this.countedUniform],
+        [4, out.vertices],
+        [5, samples],
+      ]),
+    );
     dp.dispatchWorkgroupsIndirect(F.dispatch, 0);
     dp.setPipeline(this.mapPipeline);
-    dp.setBindGroup(0, this.bind(this.mapPipeline, [[0, this.countedUniform], [1, u.planTable], [2, u.points], [3, samples], [4, this.mapBuffer], [5, mapped]]));
+    dp.setBindGroup(
+      0,
+      this.bind(this.mapPipeline, [
+        [0, this.countedUniform],
+        [1, u.planTable],
+        [2, u.points],
+        [3, samples],
+        [4, this.mapBuffer],
+        [5, mapped],
+      ]),
+    );
     dp.dispatchWorkgroupsIndirect(F.dispatch, 0);
     dp.setPipeline(this.displacePipeline);
-    dp.setBindGroup(0, this.bind(this.displacePipeline, [[0, this.countedUniform], [1, out.planTable], [2, out.points], [4, out.vertices], [5, samples], [6, mapped]]));
+    dp.setBindGroup(
+      0,
+      this.bind(this.displacePipeline, [
+        [0, this.countedUniform],
+        [1, out.planTable],
+        [2, out.points],
+        [4, out.vertices],
+        [5, samples],
+        [6, mapped],
+      ]),
+    );
     dp.dispatchWorkgroupsIndirect(F.dispatch, 0);
     dp.end();
   }
@@ -278,7 +410,12 @@ export class GpuDisplacement {
 
   /** A bind group of (binding, buffer) pairs; the points (one binding or several) as PointBuffers. */
   private bind(pipeline: GPUComputePipeline, entries: [number, GPUBuffer | PointBuffers][]): GPUBindGroup {
-    return this.device.createBindGroup({ layout: pipeline.getBindGroupLayout(0), entries: entries.flatMap(([binding, buffer]) => (buffer instanceof PointBuffers ? buffer.entries(binding) : [{ binding, resource: { buffer } }])) });
+    return this.device.createBindGroup({
+      layout: pipeline.getBindGroupLayout(0),
+      entries: entries.flatMap(([binding, buffer]) =>
+        buffer instanceof PointBuffers ? buffer.entries(binding) : [{ binding, resource: { buffer } }],
+      ),
+    });
   }
 
   /**
@@ -308,13 +445,26 @@ export class GpuDisplacement {
       while (base.faceEdges[o + k] !== e) k++;
       for (let i = 0; i < 5; i++) put(5 * e + i, ...edgeSampleParam(plan, base, f, k, i / 4));
     }
-    for (let p = 0; p < nP; p++) for (let j = 0; j < G; j++) for (let i = 0; i < G; i++) put(5 * nE + G * G * p + G * j + i, p, i / (G - 1), j / (G - 1));
+    for (let p = 0; p < nP; p++)
+      for (let j = 0; j < G; j++) for (let i = 0; i < G; i++) put(5 * nE + G * G * p + G * j + i, p, i / (G - 1), j / (G - 1));
     const limit = Math.min(this.device.limits.maxStorageBufferBindingSize, this.device.limits.maxBufferSize);
-    if (4 * MAPPED_STRIDE * count > limit) throw new CcError('gpu', `the adaptive displacement's ${count} factor samples need ${4 * MAPPED_STRIDE * count} bytes of scratch, more than this device allows in one storage binding (${limit})`);
-    const vertices = Math.max(1, Math.min(this.maxAdaptiveVertices ?? DEFAULT_ADAPTIVE_VERTICES, this.mesh.adaptiveVertexCapacity(), Math.floor(limit / (4 * MAPPED_STRIDE))));
+    if (4 * MAPPED_STRIDE * count > limit)
+      throw new CcError(
+        'gpu',
+        `the adaptive displacement's ${count} factor samples need ${4 * MAPPED_STRIDE * count} bytes of scratch, more than this device allows in one storage binding (${limit})`,
+      );
+    const vertices = Math.max(
+      1,
+      Math.min(
+        this.maxAdaptiveVertices ?? DEFAULT_ADAPTIVE_VERTICES,
+        this.mesh.adaptiveVertexCapacity(),
+        Math.floor(limit / (4 * MAPPED_STRIDE)),
+      ),
+    );
     this.ensureCapacity(vertices);
     const STORAGE = GPUBufferUsage.STORAGE;
-    const make = (label: string, size: number, usage: GPUBufferUsageFlags) => this.allocations.create({ label: `ccsubdiv ${label}`, size: Math.max(16, size), usage });
+    const make = (label: string, size: number, usage: GPUBufferUsageFlags) =>
+      this.allocations.create({ label: `ccsubdiv ${label}`, size: Math.max(16, size), usage });
     const paramBuffer = make('displacement factor samples', params.byteLength, STORAGE | GPUBufferUsage.COPY_DST);
     this.device.queue.writeBuffer(paramBuffer, 0, params);
     this.factor = {
@@ -331,11 +481,19 @@ export class GpuDisplacement {
   private ensureCapacity(n: number): void {
     if (n <= this.capacity) return;
     const limit = Math.min(this.device.limits.maxStorageBufferBindingSize, this.device.limits.maxBufferSize);
-    if (4 * MAPPED_STRIDE * n > limit) throw new CcError('gpu', `GPU displacement of ${n} vertices needs ${4 * MAPPED_STRIDE * n} bytes of scratch, more than this device allows in one storage binding (${limit}): lower the segments`);
+    if (4 * MAPPED_STRIDE * n > limit)
+      throw new CcError(
+        'gpu',
+        `GPU displacement of ${n} vertices needs ${4 * MAPPED_STRIDE * n} bytes of scratch, more than this device allows in one storage binding (${limit}): lower the segments`,
+      );
     this.samples?.destroy();
     this.mapped?.destroy();
     this.samples = this.allocations.create({ label: 'ccsubdiv displacement samples', size: 16 * n, usage: GPUBufferUsage.STORAGE });
-    this.mapped = this.allocations.create({ label: 'ccsubdiv displacement mapped', size: 4 * MAPPED_STRIDE * n, usage: GPUBufferUsage.STORAGE });
+    this.mapped = this.allocations.create({
+      label: 'ccsubdiv displacement mapped',
+      size: 4 * MAPPED_STRIDE * n,
+      usage: GPUBufferUsage.STORAGE,
+    });
     this.capacity = n;
   }
 

@@ -22,7 +22,13 @@ import { type UVTessellation, tessellateUVAdaptive } from '../tess/uv.js';
 import { type Camera, type Vec3, bounds, frameCamera, viewProjection } from './camera.js';
 import { GpuDisplacement, type GpuDisplacementOptions } from './displacement.js';
 import type { SurfaceBuffers } from './render.js';
-import { GpuSubdivision, type AdaptiveTessellationSettings, type EncodedTessellation, type GpuSubdivisionOptions, type TessellationSettings } from './subdivision.js';
+import {
+  GpuSubdivision,
+  type AdaptiveTessellationSettings,
+  type EncodedTessellation,
+  type GpuSubdivisionOptions,
+  type TessellationSettings,
+} from './subdivision.js';
 import { uploadUVs } from './surface.js';
 
 export type Box = { min: Vec3; max: Vec3 };
@@ -60,7 +66,11 @@ export function planSurface(cage: Cage, opts: SurfacePlanOptions = {}): SurfaceP
   const ms = { plan: now() - t, descent: 0, uv: 0 };
   const withOptions = { ...cage, options: plan.options };
   if (typeof uvs === 'object' && uvs.mode !== undefined && !hasUVs(cage)) {
-    throw new CcError('option', 'a UV interpolation mode needs a cage with texture coordinates (vt with per-corner indices)', opts.file !== undefined ? { file: opts.file } : {});
+    throw new CcError(
+      'option',
+      'a UV interpolation mode needs a cage with texture coordinates (vt with per-corner indices)',
+      opts.file !== undefined ? { file: opts.file } : {},
+    );
   }
   let uv: SurfacePlan['uv'] = null;
   if (uvs !== false && hasUVs(cage)) {
@@ -211,7 +221,8 @@ export class GpuSurface {
     this.disp?.destroy();
     this.disp = null;
     if (d === null) return null;
-    if (!this.hasUVs) throw new CcError('option', 'displacement needs texture coordinates (vt with per-corner indices), and this surface has none');
+    if (!this.hasUVs)
+      throw new CcError('option', 'displacement needs texture coordinates (vt with per-corner indices), and this surface has none');
     const { map, ...opts } = d;
     this.disp = new GpuDisplacement(this.device, this.mesh, this.uv!, map, opts);
     return this.disp;
@@ -242,7 +253,8 @@ export class GpuSurface {
     const r = this.mesh.encode(encoder, rest);
     const disp = displace !== false ? this.disp : null;
     let uvMatch = false;
-    if (this.hasUVs && (uvs !== false || disp) && r.segments > 0) uvMatch = this.uv!.encode(encoder, { segments: r.segments }).segments === r.segments;
+    if (this.hasUVs && (uvs !== false || disp) && r.segments > 0)
+      uvMatch = this.uv!.encode(encoder, { segments: r.segments }).segments === r.segments;
     if (disp && uvMatch) disp.encode(encoder);
     const encoded = { ...r, uvs: uvMatch, displaced: disp !== null && uvMatch };
     this.last = { mode: 'uniform', encoded };
@@ -250,7 +262,11 @@ export class GpuSurface {
   }
 
   /** Adaptive tessellation from a camera: GpuDisplacement's pass where a map is set (factors and culling on the displaced surface). */
-  encodeAdaptive(encoder: GPUCommandEncoder, settings: AdaptiveTessellationSettings, opts: { displace?: boolean } = {}): { displaced: boolean } {
+  encodeAdaptive(
+    encoder: GPUCommandEncoder,
+    settings: AdaptiveTessellationSettings,
+    opts: { displace?: boolean } = {},
+  ): { displaced: boolean } {
     const disp = opts.displace !== false ? this.disp : null;
     if (disp) disp.encodeAdaptive(encoder, settings);
     else this.mesh.encodeAdaptive(encoder, settings);
@@ -284,7 +300,10 @@ export class GpuSurface {
     if (this.last?.mode === 'adaptive') {
       const stats = await this.mesh.readStats();
       if (stats.overflow) {
-        throw new CcError('limit', `the adaptive tessellation (${stats.triangles} triangles, ${stats.vertices} vertices) does not fit the triangle budget${this.last.displaced ? " or the displacement's vertex capacity" : ''}; ${hint}`);
+        throw new CcError(
+          'limit',
+          `the adaptive tessellation (${stats.triangles} triangles, ${stats.vertices} vertices) does not fit the triangle budget${this.last.displaced ? " or the displacement's vertex capacity" : ''}; ${hint}`,
+        );
       }
     }
     return this.mesh.readTessellation();
@@ -300,7 +319,10 @@ export class GpuSurface {
     if (this.last.mode === 'uniform') {
       if (!this.last.encoded.uvs) return null;
       const t = await this.uv!.readTessellation();
-      return { uvs: Float64Array.from({ length: (t.positions.length / 3) * 2 }, (_, i) => t.positions[3 * (i >> 1) + (i & 1)]!), uvTriangles: t.triangles };
+      return {
+        uvs: Float64Array.from({ length: (t.positions.length / 3) * 2 }, (_, i) => t.positions[3 * (i >> 1) + (i & 1)]!),
+        uvTriangles: t.triangles,
+      };
     }
     const u = this.prepared.uv;
     this.uvEvaluator ??= new LimitEvaluator(u.plan, u.uv.cage.positions);
@@ -311,7 +333,8 @@ export class GpuSurface {
   async read(hint?: string): Promise<{ mesh: Tessellation; uvs: UVTessellation | null }> {
     const mesh = await this.readTessellation(hint);
     const uvs = await this.readUVs();
-    if (uvs && uvs.uvTriangles.length !== mesh.triangles.length) throw new Error(`UV tessellation has ${uvs.uvTriangles.length / 3} triangles, the surface ${mesh.triangles.length / 3}`);
+    if (uvs && uvs.uvTriangles.length !== mesh.triangles.length)
+      throw new Error(`UV tessellation has ${uvs.uvTriangles.length / 3} triangles, the surface ${mesh.triangles.length / 3}`);
     return { mesh, uvs };
   }
 
@@ -340,13 +363,20 @@ export class GpuSurface {
     const b = this.bounds;
     const camera = frameCamera(b.min, b.max, width, height, opts.camera ?? {});
     const vp = viewProjection(camera, width, height);
-    return { camera, viewProjection: vp, width, height, settings: { viewProjection: vp, eye: camera.eye, width, height, ...(opts.errorPx !== undefined ? { errorPx: opts.errorPx } : {}) } };
+    return {
+      camera,
+      viewProjection: vp,
+      width,
+      height,
+      settings: { viewProjection: vp, eye: camera.eye, width, height, ...(opts.errorPx !== undefined ? { errorPx: opts.errorPx } : {}) },
+    };
   }
 
   /** The renderer's buffers for the last encode: the mesh's, with the UV pass's where it ran at the mesh's K. */
   get buffers(): SurfaceBuffers {
     const e = this.encoded;
-    if (e?.uvs && this.uvPasses) return { ...this.mesh.buffers, uvs: this.uvPasses.buffers.vertices, uvIndices: this.uvPasses.buffers.indices, uvStride: 6 };
+    if (e?.uvs && this.uvPasses)
+      return { ...this.mesh.buffers, uvs: this.uvPasses.buffers.vertices, uvIndices: this.uvPasses.buffers.indices, uvStride: 6 };
     return this.mesh.buffers;
   }
 

@@ -82,8 +82,11 @@ export class PointBuffers {
     const C = this.chunks;
     const name = (k: number) => (k === 0 ? 'points' : `points${k}`);
     const index = (k: number) => (k === 0 ? 'i' : `i - ${k * this.chunkPoints}u`);
-    const lines = [`// The point buffer in ${C} storage binding${C > 1 ? 's' : ''} of up to ${this.chunkPoints} points (src/gpu/points.ts).`];
-    for (const k of this.chunksOf(view)) lines.push(`@group(0) @binding(${PointBuffers.bindingOf(binding, k)}) var<storage, ${access}> ${name(k)}: array<vec4f>;`);
+    const lines = [
+      `// The point buffer in ${C} storage binding${C > 1 ? 's' : ''} of up to ${this.chunkPoints} points (src/gpu/points.ts).`,
+    ];
+    for (const k of this.chunksOf(view))
+      lines.push(`@group(0) @binding(${PointBuffers.bindingOf(binding, k)}) var<storage, ${access}> ${name(k)}: array<vec4f>;`);
     if (view.pointChunk !== undefined) {
       const k = view.pointChunk;
       lines.push(`fn pointAt(i: u32) -> vec4f { return ${name(k)}[${index(k)}]; }`);
@@ -96,7 +99,12 @@ export class PointBuffers {
         return out;
       };
       lines.push('fn pointAt(i: u32) -> vec4f {', ...select((k) => `return ${name(k)}[${index(k)}];`), '}');
-      if (access === 'read_write') lines.push('fn setPointAt(i: u32, v: vec4f) {', ...select((k) => `${name(k)}[${index(k)}] = v;${k < C - 1 ? ' return;' : ''}`), '}');
+      if (access === 'read_write')
+        lines.push(
+          'fn setPointAt(i: u32, v: vec4f) {',
+          ...select((k) => `${name(k)}[${index(k)}] = v;${k < C - 1 ? ' return;' : ''}`),
+          '}',
+        );
     }
     if (view.ringChunk !== undefined) {
       const k = view.ringChunk;
@@ -104,7 +112,7 @@ export class PointBuffers {
       lines.push(`fn ringPointAt(i: u32) -> vec4f { return ${name(k)}[${index(k)}]; }`);
       lines.push(`fn setRingPointAt(i: u32, v: vec4f) { ${name(k)}[${index(k)}] = v; }`);
     }
-    return lines.join('\n') + '\n';
+    return `${lines.join('\n')}\n`;
   }
 
   /** The chunks a view declares: every chunk, or those it names. */
@@ -124,7 +132,11 @@ export class PointBuffers {
 
   /** Bind group layout entries of the chunks (compute stage), chunk 0 at `binding`. */
   layoutEntries(binding: number, type: GPUBufferBindingType): GPUBindGroupLayoutEntry[] {
-    return this.buffers.map((_, k) => ({ binding: PointBuffers.bindingOf(binding, k), visibility: GPUShaderStage.COMPUTE, buffer: { type } }));
+    return this.buffers.map((_, k) => ({
+      binding: PointBuffers.bindingOf(binding, k),
+      visibility: GPUShaderStage.COMPUTE,
+      buffer: { type },
+    }));
   }
 
   /** Writes vec4 points (4 floats each) from point `first` on, across chunks. */
@@ -171,7 +183,11 @@ export function ringLayout(d: Descent, numBase: number, chunkPoints: number): Ri
     const r = d.ringThreads[th]!;
     const n = d.rings[RING_STRIDE * r]!;
     const size = ringPointCount(n, d.rings[RING_STRIDE * r + 2]!);
-    if (size > chunkPoints) throw new CcError('gpu', `a ring of valence ${n} needs ${size} points, more than one storage binding of this device holds (${chunkPoints})`);
+    if (size > chunkPoints)
+      throw new CcError(
+        'gpu',
+        `a ring of valence ${n} needs ${size} points, more than one storage binding of this device holds (${chunkPoints})`,
+      );
     const k = Math.floor(at / chunkPoints);
     if (Math.floor((at + size - 1) / chunkPoints) !== k) at = (k + 1) * chunkPoints;
     // Threads of chunks that this ring passed over (no ring of theirs) begin here too.

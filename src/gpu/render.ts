@@ -144,16 +144,25 @@ export class SurfaceRenderer {
     this.format = opts.format ?? SurfaceRenderer.format;
     this.depthFormat = opts.depthFormat ?? SurfaceRenderer.depthFormat;
     this.sampleCount = opts.sampleCount ?? SurfaceRenderer.sampleCount;
-    if (this.sampleCount !== 1 && this.sampleCount !== 4) throw new CcError('option', `sampleCount must be 1 or 4 (WebGPU's), got ${opts.sampleCount}`);
+    if (this.sampleCount !== 1 && this.sampleCount !== 4)
+      throw new CcError('option', `sampleCount must be 1 or 4 (WebGPU's), got ${opts.sampleCount}`);
     this.material = opts.material ?? DEFAULT_MATERIAL;
     this.resize(opts.width, opts.height);
     // Camera, mode flags, material and palette (render.wgsl `Uniforms`), written by encode().
-    this.uniformBuffer = device.createBuffer({ label: 'ccsubdiv render uniforms', size: UNIFORM_BYTES, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
+    this.uniformBuffer = device.createBuffer({
+      label: 'ccsubdiv render uniforms',
+      size: UNIFORM_BYTES,
+      usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST,
+    });
     // Bind group layout: the uniform and the three read-only storage buffers of vertex pulling.
     this.layout = device.createBindGroupLayout({
       label: 'ccsubdiv render bindings',
       entries: [
-        { binding: 0, visibility: GPUShaderStage.VERTEX | GPUShaderStage.FRAGMENT, buffer: { type: 'uniform', minBindingSize: UNIFORM_BYTES } },
+        {
+          binding: 0,
+          visibility: GPUShaderStage.VERTEX | GPUShaderStage.FRAGMENT,
+          buffer: { type: 'uniform', minBindingSize: UNIFORM_BYTES },
+        },
         { binding: 1, visibility: GPUShaderStage.VERTEX, buffer: { type: 'read-only-storage' } },
         { binding: 2, visibility: GPUShaderStage.VERTEX, buffer: { type: 'read-only-storage' } },
         { binding: 3, visibility: GPUShaderStage.VERTEX, buffer: { type: 'read-only-storage' } },
@@ -168,7 +177,13 @@ export class SurfaceRenderer {
     // The 'texture' mode's image: a 2×2 checkerboard until setTexture().
     this.texture = this.makeTexture(Uint8Array.of(240, 236, 224, 255, 64, 90, 166, 255, 64, 90, 166, 255, 240, 236, 224, 255), 2, 2);
     // Linear filtering, repeat (UVs outside [0, 1] tile).
-    this.sampler = device.createSampler({ label: 'ccsubdiv render texture sampler', magFilter: 'linear', minFilter: 'linear', addressModeU: 'repeat', addressModeV: 'repeat' });
+    this.sampler = device.createSampler({
+      label: 'ccsubdiv render texture sampler',
+      magFilter: 'linear',
+      minFilter: 'linear',
+      addressModeU: 'repeat',
+      addressModeV: 'repeat',
+    });
     // Shader module: render.wgsl (vertex `vs`, fragment `fs`).
     const module = device.createShaderModule({ label: 'ccsubdiv render.wgsl', code: renderWgsl });
     // Pipeline: no vertex buffers, triangle list, no culling (two-sided), depth test less, 4× MSAA (or the caller's).
@@ -197,8 +212,18 @@ export class SurfaceRenderer {
 
   private makeTexture(rgba: Uint8Array, width: number, height: number): GPUTexture {
     // Texture of the 'texture' colour mode (sampled in the fragment shader).
-    const t = this.device.createTexture({ label: 'ccsubdiv render texture', size: { width, height }, format: 'rgba8unorm', usage: GPUTextureUsage.TEXTURE_BINDING | GPUTextureUsage.COPY_DST });
-    this.device.queue.writeTexture({ texture: t }, rgba as Uint8Array<ArrayBuffer>, { bytesPerRow: 4 * width, rowsPerImage: height }, { width, height });
+    const t = this.device.createTexture({
+      label: 'ccsubdiv render texture',
+      size: { width, height },
+      format: 'rgba8unorm',
+      usage: GPUTextureUsage.TEXTURE_BINDING | GPUTextureUsage.COPY_DST,
+    });
+    this.device.queue.writeTexture(
+      { texture: t },
+      rgba as Uint8Array<ArrayBuffer>,
+      { bytesPerRow: 4 * width, rowsPerImage: height },
+      { width, height },
+    );
     return t;
   }
 
@@ -217,7 +242,13 @@ export class SurfaceRenderer {
     const { device, format } = this;
     const size = { width, height };
     // Multisampled colour target the pass draws into (resolved, then discarded); with one sample, drawn into directly.
-    this.msaaTexture = device.createTexture({ label: 'ccsubdiv render msaa colour', size, format, sampleCount: this.sampleCount, usage: GPUTextureUsage.RENDER_ATTACHMENT });
+    this.msaaTexture = device.createTexture({
+      label: 'ccsubdiv render msaa colour',
+      size,
+      format,
+      sampleCount: this.sampleCount,
+      usage: GPUTextureUsage.RENDER_ATTACHMENT,
+    });
     // Resolved image: what readPixels copies out (unless encode() resolves into a caller's view).
     this.colorTexture = device.createTexture({
       label: 'ccsubdiv render colour',
@@ -226,7 +257,13 @@ export class SurfaceRenderer {
       usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC | GPUTextureUsage.TEXTURE_BINDING,
     });
     // Multisampled depth buffer, cleared every pass.
-    this.depthTexture = device.createTexture({ label: 'ccsubdiv render depth', size, format: this.depthFormat, sampleCount: this.sampleCount, usage: GPUTextureUsage.RENDER_ATTACHMENT });
+    this.depthTexture = device.createTexture({
+      label: 'ccsubdiv render depth',
+      size,
+      format: this.depthFormat,
+      sampleCount: this.sampleCount,
+      usage: GPUTextureUsage.RENDER_ATTACHMENT,
+    });
   }
 
   /**
@@ -242,7 +279,13 @@ export class SurfaceRenderer {
       label: 'ccsubdiv surface',
       colorAttachments: [
         multisampled
-          ? { view: this.msaaTexture.createView(), resolveTarget: resolve, clearValue: { r: 1, g: 1, b: 1, a: 1 }, loadOp: 'clear', storeOp: 'discard' }
+          ? {
+              view: this.msaaTexture.createView(),
+              resolveTarget: resolve,
+              clearValue: { r: 1, g: 1, b: 1, a: 1 },
+              loadOp: 'clear',
+              storeOp: 'discard',
+            }
           : { view: resolve, clearValue: { r: 1, g: 1, b: 1, a: 1 }, loadOp: 'clear', storeOp: 'store' },
       ],
       depthStencilAttachment: { view: this.depthTexture.createView(), depthClearValue: 1, depthLoadOp: 'clear', depthStoreOp: 'discard' },
@@ -259,7 +302,12 @@ export class SurfaceRenderer {
    * uniforms are written now with `queue.writeBuffer`: one draw per renderer per submission
    * (use one renderer per surface drawn in a frame).
    */
-  encodeDraw(pass: GPURenderPassEncoder | GPURenderBundleEncoder, buffers: SurfaceBuffers, view: SurfaceView, options: Omit<RenderOptions, 'target'> & { width?: number; height?: number } = {}): void {
+  encodeDraw(
+    pass: GPURenderPassEncoder | GPURenderBundleEncoder,
+    buffers: SurfaceBuffers,
+    view: SurfaceView,
+    options: Omit<RenderOptions, 'target'> & { width?: number; height?: number } = {},
+  ): void {
     this.writeUniforms(buffers, view, options, options.width ?? this.width, options.height ?? this.height);
     this.draw(pass, buffers);
   }
@@ -277,7 +325,10 @@ export class SurfaceRenderer {
     checkBuffer(buffers.triangleInfo, 'triangleInfo', GPUBufferUsage.STORAGE, 'STORAGE');
     checkBuffer(buffers.drawArgs, 'drawArgs', GPUBufferUsage.INDIRECT, 'INDIRECT');
     if (!Number.isInteger(offset) || offset < 0 || offset % 4 !== 0 || offset + 16 > buffers.drawArgs.size) {
-      throw new CcError('gpu', `drawArgsOffset must be a multiple of 4 with 16 bytes after it in drawArgs (${buffers.drawArgs.size} bytes), got ${offset}`);
+      throw new CcError(
+        'gpu',
+        `drawArgsOffset must be a multiple of 4 with 16 bytes after it in drawArgs (${buffers.drawArgs.size} bytes), got ${offset}`,
+      );
     }
     let vp: Float32Array;
     let light: number[];
@@ -286,7 +337,8 @@ export class SurfaceRenderer {
       const f = cameraBasis(view.camera).forward;
       light = [-f[0], -f[1], -f[2], 1];
     } else {
-      if (view.viewProjection.length !== 16) throw new CcError('option', `viewProjection must have 16 numbers, got ${view.viewProjection.length}`);
+      if (view.viewProjection.length !== 16)
+        throw new CcError('option', `viewProjection must have 16 numbers, got ${view.viewProjection.length}`);
       vp = view.viewProjection;
       // w_clip = forward · (p − eye) for a perspective matrix: its w row holds the view direction.
       const f = [vp[3]!, vp[7]!, vp[11]!];
@@ -294,9 +346,11 @@ export class SurfaceRenderer {
       light = len > 0 ? [-f[0]! / len, -f[1]! / len, -f[2]! / len, 1] : [view.eye[0]!, view.eye[1]!, view.eye[2]!, 0];
     }
     const colorMode = options.colorMode ?? 'shaded';
-    if (!COLOR_MODES.includes(colorMode)) throw new CcError('option', `colour mode must be one of ${COLOR_MODES.join(', ')}, got '${String(colorMode)}'`);
+    if (!COLOR_MODES.includes(colorMode))
+      throw new CcError('option', `colour mode must be one of ${COLOR_MODES.join(', ')}, got '${String(colorMode)}'`);
     const hasUVs = buffers.uvs !== undefined && buffers.uvIndices !== undefined;
-    if ((colorMode === 'uv' || colorMode === 'texture') && !hasUVs) throw new CcError('option', `colour mode '${colorMode}' needs UVs (a cage with vt): uvs and uvIndices buffers`);
+    if ((colorMode === 'uv' || colorMode === 'texture') && !hasUVs)
+      throw new CcError('option', `colour mode '${colorMode}' needs UVs (a cage with vt): uvs and uvIndices buffers`);
     const uvStride = hasUVs ? (buffers.uvStride ?? 6) : 0;
     if (hasUVs) {
       checkBuffer(buffers.uvs!, 'uvs', GPUBufferUsage.STORAGE, 'STORAGE');
@@ -313,7 +367,8 @@ export class SurfaceRenderer {
     f.set([0.5, 0.35, 0, 0], 28); // line half-width 0.5 px, line colour 0.35 × surface (raster.ts)
     REGION_PALETTE.forEach((c, i) => f.set([...c, 1], 32 + 4 * i));
     const model = options.model ?? IDENTITY;
-    if (model.length !== 16 || !Array.from(model).every(Number.isFinite)) throw new CcError('option', `model must be 16 finite numbers (a column-major 4×4 matrix), got ${model.length}`);
+    if (model.length !== 16 || !Array.from(model).every(Number.isFinite))
+      throw new CcError('option', `model must be 16 finite numbers (a column-major 4×4 matrix), got ${model.length}`);
     f.set(Array.from(model), 64);
     const normal = normalMatrix(model);
     if (!normal) throw new CcError('option', 'model matrix is singular (its 3×3 part has no inverse)');
@@ -337,10 +392,18 @@ export class SurfaceRenderer {
     const { width: W, height: H, device } = this;
     const bytesPerRow = Math.ceil((4 * W) / 256) * 256; // copyTextureToBuffer needs 256-byte rows
     // Staging buffer for one read-back, destroyed after it.
-    const staging = device.createBuffer({ label: 'ccsubdiv render read-back', size: bytesPerRow * H, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST });
+    const staging = device.createBuffer({
+      label: 'ccsubdiv render read-back',
+      size: bytesPerRow * H,
+      usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST,
+    });
     try {
       const encoder = device.createCommandEncoder({ label: 'ccsubdiv read-back' });
-      encoder.copyTextureToBuffer({ texture: this.colorTexture }, { buffer: staging, bytesPerRow, rowsPerImage: H }, { width: W, height: H });
+      encoder.copyTextureToBuffer(
+        { texture: this.colorTexture },
+        { buffer: staging, bytesPerRow, rowsPerImage: H },
+        { width: W, height: H },
+      );
       device.queue.submit([encoder.finish()]);
       await staging.mapAsync(GPUMapMode.READ);
       const src = new Uint8Array(staging.getMappedRange()); // once: a second call on Dawn throws
@@ -378,7 +441,7 @@ export class SurfaceRenderer {
     const uvIndices = b.uvs && b.uvIndices ? b.uvIndices : this.dummy;
     const key = [b.vertices, b.indices, b.triangleInfo, uvs, uvIndices, this.texture];
     const c = this.bindGroupCache;
-    if (c && c.key.every((x, i) => x === key[i])) return c.group;
+    if (c?.key.every((x, i) => x === key[i])) return c.group;
     // Bind group of this mesh's buffers (cached while the same buffers are drawn).
     const group = this.device.createBindGroup({
       label: 'ccsubdiv render mesh',
@@ -401,9 +464,15 @@ export class SurfaceRenderer {
 
 /** Inverse transpose of the upper 3×3 of a column-major 4×4, column-major 3×3; null when singular. */
 function normalMatrix(m: ArrayLike<number>): number[] | null {
-  const a = m[0]!, b = m[1]!, c = m[2]!; // column 0
-  const d = m[4]!, e = m[5]!, f = m[6]!; // column 1
-  const g = m[8]!, h = m[9]!, i = m[10]!; // column 2
+  const a = m[0]!,
+    b = m[1]!,
+    c = m[2]!; // column 0
+  const d = m[4]!,
+    e = m[5]!,
+    f = m[6]!; // column 1
+  const g = m[8]!,
+    h = m[9]!,
+    i = m[10]!; // column 2
   // Cofactor matrix C of A (= det · inverse transpose): C's columns are the cross products of A's columns.
   const c0 = [e * i - f * h, f * g - d * i, d * h - e * g];
   const c1 = [h * c - i * b, i * a - g * c, g * b - h * a];

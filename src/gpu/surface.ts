@@ -28,7 +28,9 @@ export interface SurfaceMesh {
   uvTriangles?: ArrayLike<number>;
 }
 
-export interface UploadedSurface extends Required<Omit<SurfaceBuffers, 'uvs' | 'uvIndices' | 'uvStride'>>, Pick<SurfaceBuffers, 'uvs' | 'uvIndices' | 'uvStride'> {
+export interface UploadedSurface
+  extends Required<Omit<SurfaceBuffers, 'uvs' | 'uvIndices' | 'uvStride'>>,
+    Pick<SurfaceBuffers, 'uvs' | 'uvIndices' | 'uvStride'> {
   vertexCount: number;
   triangleCount: number;
   /** Bounding box of the positions (for camera framing). */
@@ -42,11 +44,15 @@ export function uploadSurface(device: GPUDevice, mesh: SurfaceMesh): UploadedSur
   const nv = mesh.positions.length / 3;
   const nt = mesh.triangles.length / 3;
   if (!Number.isInteger(nv) || mesh.normals.length !== mesh.positions.length) {
-    throw new CcError('option', `surface: positions (${mesh.positions.length}) and normals (${mesh.normals.length}) must be the same multiple of 3`);
+    throw new CcError(
+      'option',
+      `surface: positions (${mesh.positions.length}) and normals (${mesh.normals.length}) must be the same multiple of 3`,
+    );
   }
   if (!Number.isInteger(nt)) throw new CcError('option', `surface: triangle indices (${mesh.triangles.length}) must be a multiple of 3`);
   const info = mesh.triangleInfo ?? RegionCode.Other;
-  if (typeof info !== 'number' && info.length !== nt) throw new CcError('option', `surface: ${info.length} triangle codes for ${nt} triangles`);
+  if (typeof info !== 'number' && info.length !== nt)
+    throw new CcError('option', `surface: ${info.length} triangle codes for ${nt} triangles`);
 
   const vertexData = new Float32Array(Math.max(6, 6 * nv));
   for (let i = 0; i < nv; i++) {
@@ -58,7 +64,8 @@ export function uploadSurface(device: GPUDevice, mesh: SurfaceMesh): UploadedSur
   const indexData = new Uint32Array(Math.max(3, 3 * nt));
   for (let i = 0; i < 3 * nt; i++) {
     const v = mesh.triangles[i]!;
-    if (!(Number.isInteger(v) && v >= 0 && v < nv)) throw new CcError('option', `surface: triangle ${Math.floor(i / 3)} uses vertex ${v}, the mesh has ${nv}`);
+    if (!(Number.isInteger(v) && v >= 0 && v < nv))
+      throw new CcError('option', `surface: triangle ${Math.floor(i / 3)} uses vertex ${v}, the mesh has ${nv}`);
     indexData[i] = v;
   }
   const infoData = new Uint32Array(Math.max(1, nt));
@@ -80,10 +87,15 @@ export function uploadSurface(device: GPUDevice, mesh: SurfaceMesh): UploadedSur
   const triangleInfo = make('ccsubdiv surface triangle info', infoData, GPUBufferUsage.STORAGE);
   // Indirect draw arguments: vertexCount, instanceCount, firstVertex, firstInstance; then the
   // indexed draw's indexCount, instanceCount, firstIndex, baseVertex, firstInstance (at byte 16).
-  const drawArgs = make('ccsubdiv surface draw args', Uint32Array.of(3 * nt, 1, 0, 0, 3 * nt, 1, 0, 0, 0), GPUBufferUsage.INDIRECT | GPUBufferUsage.STORAGE);
+  const drawArgs = make(
+    'ccsubdiv surface draw args',
+    Uint32Array.of(3 * nt, 1, 0, 0, 3 * nt, 1, 0, 0, 0),
+    GPUBufferUsage.INDIRECT | GPUBufferUsage.STORAGE,
+  );
   let uv: Pick<SurfaceBuffers, 'uvs' | 'uvIndices' | 'uvStride'> = {};
   if (mesh.uvs !== undefined && mesh.uvTriangles !== undefined) {
-    if (mesh.uvTriangles.length !== 3 * nt) throw new CcError('option', `surface: ${mesh.uvTriangles.length} UV indices for ${nt} triangles`);
+    if (mesh.uvTriangles.length !== 3 * nt)
+      throw new CcError('option', `surface: ${mesh.uvTriangles.length} UV indices for ${nt} triangles`);
     const { uvs, uvIndices, uvStride } = uploadUVs(device, mesh.uvs, mesh.uvTriangles);
     uv = { uvs, uvIndices, uvStride };
   }
@@ -110,19 +122,30 @@ export function uploadSurface(device: GPUDevice, mesh: SurfaceMesh): UploadedSur
 }
 
 /** UVs (u, v per UV vertex) and the UV vertex of every triangle corner as the renderer's `uvs` / `uvIndices` buffers (stride 2). */
-export function uploadUVs(device: GPUDevice, uvs: ArrayLike<number>, uvTriangles: ArrayLike<number>): { uvs: GPUBuffer; uvIndices: GPUBuffer; uvStride: number; destroy(): void } {
+export function uploadUVs(
+  device: GPUDevice,
+  uvs: ArrayLike<number>,
+  uvTriangles: ArrayLike<number>,
+): { uvs: GPUBuffer; uvIndices: GPUBuffer; uvStride: number; destroy(): void } {
   const nuv = uvs.length / 2;
-  if (!Number.isInteger(nuv) || uvTriangles.length % 3 !== 0) throw new CcError('option', `UVs: ${uvs.length} numbers (2 per UV vertex) and ${uvTriangles.length} indices (3 per triangle)`);
+  if (!Number.isInteger(nuv) || uvTriangles.length % 3 !== 0)
+    throw new CcError('option', `UVs: ${uvs.length} numbers (2 per UV vertex) and ${uvTriangles.length} indices (3 per triangle)`);
   const idx = new Uint32Array(Math.max(3, uvTriangles.length));
   for (let i = 0; i < uvTriangles.length; i++) {
     const w = uvTriangles[i]!;
-    if (!(Number.isInteger(w) && w >= 0 && w < nuv)) throw new CcError('option', `UVs: triangle ${Math.floor(i / 3)} uses UV vertex ${w}, there are ${nuv}`);
+    if (!(Number.isInteger(w) && w >= 0 && w < nuv))
+      throw new CcError('option', `UVs: triangle ${Math.floor(i / 3)} uses UV vertex ${w}, there are ${nuv}`);
     idx[i] = w;
   }
   const data = new Float32Array(Math.max(2, 2 * nuv));
   for (let i = 0; i < uvs.length; i++) data[i] = uvs[i]!;
   const make = (label: string, d: Float32Array | Uint32Array): GPUBuffer => {
-    const b = device.createBuffer({ label, size: d.byteLength, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST, mappedAtCreation: true });
+    const b = device.createBuffer({
+      label,
+      size: d.byteLength,
+      usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST,
+      mappedAtCreation: true,
+    });
     new Uint8Array(b.getMappedRange()).set(new Uint8Array(d.buffer, d.byteOffset, d.byteLength));
     b.unmap();
     return b;

@@ -65,7 +65,8 @@ export function readPngChunks(bytes: Uint8Array, file = 'image'): PngChunks {
       color = data[9]!;
       if (data[10] !== 0 || data[11] !== 0) fail('unknown compression or filter method');
       if (data[12] !== 0) fail('interlaced (Adam7) PNG is not supported; save it without interlacing');
-      if (CHANNELS[color] === undefined) fail(`${COLOR_NAMES[color] ?? `colour type ${color}`} PNG is not supported; use grey, grey + alpha, RGB or RGBA`);
+      if (CHANNELS[color] === undefined)
+        fail(`${COLOR_NAMES[color] ?? `colour type ${color}`} PNG is not supported; use grey, grey + alpha, RGB or RGBA`);
       if (depth !== 8 && depth !== 16) fail(`${depth}-bit samples are not supported; use 8 or 16 bits per channel`);
       if (width < 1 || height < 1 || width > 16384 || height > 16384) fail(`image size ${width}×${height} is outside 1..16384 a side`);
     } else if (type === 'IDAT') {
@@ -107,10 +108,18 @@ export function pngSamples(png: PngChunks, raw: Uint8Array, file = 'image'): Dec
       const c = i >= bpp ? prev[i - bpp]! : 0;
       let v: number;
       switch (filter) {
-        case 0: v = x; break;
-        case 1: v = x + a; break;
-        case 2: v = x + b; break;
-        case 3: v = x + ((a + b) >> 1); break;
+        case 0:
+          v = x;
+          break;
+        case 1:
+          v = x + a;
+          break;
+        case 2:
+          v = x + b;
+          break;
+        case 3:
+          v = x + ((a + b) >> 1);
+          break;
         case 4: {
           const pa = Math.abs(b - c);
           const pb = Math.abs(a - c);

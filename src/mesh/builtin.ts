@@ -85,14 +85,17 @@ export function gridCage(n = 4): Cage {
  * `2 × valence` quads, `2 × valence × (rows + 1)` faces in all.
  */
 export function poleCage(valence: number, rows = 0): Cage {
-  const n = valence, m = 2 * n;
+  const n = valence,
+    m = 2 * n;
   const p: number[] = [0, 0, 1];
   const ring = (k: number, j: number): number => 1 + k * m + (j % m);
   const rings = rows > 0 ? rows + 1 : 1;
   for (let k = 0; k < rings; k++) {
-    const z = rows > 0 ? 0.5 - k / rows : 0.5, r = rows > 0 ? 1 : 1 + 0.1 * k;
+    const z = rows > 0 ? 0.5 - k / rows : 0.5,
+      r = rows > 0 ? 1 : 1 + 0.1 * k;
     for (let j = 0; j < m; j++) {
-      const a = (2 * Math.PI * j) / m, s = j % 2 ? 1.05 : 1; // the odd rim vertices pushed out a little
+      const a = (2 * Math.PI * j) / m,
+        s = j % 2 ? 1.05 : 1; // the odd rim vertices pushed out a little
       p.push(r * s * Math.cos(a), r * s * Math.sin(a), z);
     }
   }

@@ -49,7 +49,7 @@ export function formatLocation(loc: CcLocation): string {
   if (loc.face !== undefined) parts.push(`face ${loc.face}`);
   if (loc.vertex !== undefined) parts.push(`vertex ${loc.vertex}`);
   if (loc.edge !== undefined) parts.push(`edge ${loc.edge}`);
-  return parts.length ? parts.join(': ') + ': ' : '';
+  return parts.length ? `${parts.join(': ')}: ` : '';
 }
 
 export function isCcError(e: unknown): e is CcError {

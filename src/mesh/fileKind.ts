@@ -58,9 +58,12 @@ export function describeBinary(bytes: Uint8Array): string | null {
   const nul = nulAt[0]! + nulAt[1]! + nulAt[2]! + nulAt[3]!;
   const quarter = n / 4;
   if (n >= 8) {
-    if (nulAt[1]! + nulAt[2]! + nulAt[3]! > 0.9 * 3 * quarter && nulAt[0]! < 0.1 * quarter) return 'UTF-32LE text (no byte order mark: NUL bytes in 3 of every 4); save it as UTF-8';
-    if (nulAt[0]! + nulAt[1]! + nulAt[2]! > 0.9 * 3 * quarter && nulAt[3]! < 0.1 * quarter) return 'UTF-32BE text (no byte order mark: NUL bytes in 3 of every 4); save it as UTF-8';
-    const odd = nulAt[1]! + nulAt[3]!, even = nulAt[0]! + nulAt[2]!;
+    if (nulAt[1]! + nulAt[2]! + nulAt[3]! > 0.9 * 3 * quarter && nulAt[0]! < 0.1 * quarter)
+      return 'UTF-32LE text (no byte order mark: NUL bytes in 3 of every 4); save it as UTF-8';
+    if (nulAt[0]! + nulAt[1]! + nulAt[2]! > 0.9 * 3 * quarter && nulAt[3]! < 0.1 * quarter)
+      return 'UTF-32BE text (no byte order mark: NUL bytes in 3 of every 4); save it as UTF-8';
+    const odd = nulAt[1]! + nulAt[3]!,
+      even = nulAt[0]! + nulAt[2]!;
     if (odd > 0.8 * (n / 2) && even < 0.1 * (n / 2)) return 'UTF-16LE text (no byte order mark: NUL in every other byte); save it as UTF-8';
     if (even > 0.8 * (n / 2) && odd < 0.1 * (n / 2)) return 'UTF-16BE text (no byte order mark: NUL in every other byte); save it as UTF-8';
   }
@@ -105,14 +108,20 @@ export function decodeObjBytes(bytes: Uint8Array, file?: string): string {
 export function printable(s: string, max = 60): string {
   let out = '';
   for (const ch of s) {
-    if (out.length >= max) return out + '...';
+    if (out.length >= max) return `${out}...`;
     const c = ch.codePointAt(0)!;
     if (c === 0) out += '\\0';
     else if (c === 9) out += '\\t';
     else if (c === 10) out += '\\n';
     else if (c === 13) out += '\\r';
     else if (c < 32 || (c >= 0x7f && c < 0xa0)) out += `\\x${c.toString(16).padStart(2, '0')}`;
-    else if ((c >= 0x200b && c <= 0x200f) || (c >= 0x2028 && c <= 0x202e) || (c >= 0x2060 && c <= 0x206f) || c === 0xfeff || (c >= 0xfff9 && c <= 0xfffb)) {
+    else if (
+      (c >= 0x200b && c <= 0x200f) ||
+      (c >= 0x2028 && c <= 0x202e) ||
+      (c >= 0x2060 && c <= 0x206f) ||
+      c === 0xfeff ||
+      (c >= 0xfff9 && c <= 0xfffb)
+    ) {
       out += `\\u${c.toString(16).padStart(4, '0')}`;
     } else out += ch;
   }

@@ -64,7 +64,17 @@ export function readCage(name: string, bytes: Uint8Array, options: ReadCageOptio
     return {
       cage: r.cage,
       warnings: r.warnings,
-      parts: [{ path: baseName(name), line: 1, firstVertex: 0, numVertices: r.cage.positions.length / 3, firstFace: 0, numFaces: nf, hasUVs: r.cage.uvs !== undefined }],
+      parts: [
+        {
+          path: baseName(name),
+          line: 1,
+          firstVertex: 0,
+          numVertices: r.cage.positions.length / 3,
+          firstFace: 0,
+          numFaces: nf,
+          hasUVs: r.cage.uvs !== undefined,
+        },
+      ],
       format: 'obj',
     };
   }
@@ -85,7 +95,11 @@ export function readCage(name: string, bytes: Uint8Array, options: ReadCageOptio
   } else {
     throw new CcError('option', `unknown cage format '${ext || '(no extension)'}': ccsubdiv reads ${CAGE_EXTENSIONS.join(', ')}`, where);
   }
-  const r = parseUsda(text, { file: label, ...(options.time !== undefined ? { time: options.time } : {}), ...(options.prim !== undefined ? { prim: options.prim } : {}) });
+  const r = parseUsda(text, {
+    file: label,
+    ...(options.time !== undefined ? { time: options.time } : {}),
+    ...(options.prim !== undefined ? { prim: options.prim } : {}),
+  });
   return { cage: r.cage, warnings: r.warnings, parts: r.parts, stage: r.stage, format: 'usda' };
 }
 

@@ -120,13 +120,22 @@ export function splitTessellation(cage: Cage, parts: PartRange[], mesh: Tessella
   return { meshes, repairedNormals };
 }
 
-function buildPart(name: string, part: number, partOfTriangle: Uint32Array, mesh: TessellationLike, uv: UVTessellationLike | undefined): { data: GltfMeshData; repaired: number } | null {
-  const T = mesh.triangles, U = uv?.uvTriangles;
+function buildPart(
+  name: string,
+  part: number,
+  partOfTriangle: Uint32Array,
+  mesh: TessellationLike,
+  uv: UVTessellationLike | undefined,
+): { data: GltfMeshData; repaired: number } | null {
+  const T = mesh.triangles,
+    U = uv?.uvTriangles;
   const nT = T.length / 3;
   const nOut = mesh.positions.length / 3;
   // Weld: per position vertex a short chain of (uv index → glTF vertex) entries.
   const head = new Int32Array(nOut).fill(-1);
-  let next = new Int32Array(1024), keyUV = new Uint32Array(1024), keyPos = new Uint32Array(1024);
+  let next = new Int32Array(1024),
+    keyUV = new Uint32Array(1024),
+    keyPos = new Uint32Array(1024);
   let n = 0;
   let triCount = 0;
   for (let t = 0; t < nT; t++) if (partOfTriangle[t] === part) triCount++;
@@ -160,7 +169,8 @@ function buildPart(name: string, part: number, partOfTriangle: Uint32Array, mesh
       indices[w++] = e;
     }
   }
-  const P = mesh.positions, N = mesh.normals;
+  const P = mesh.positions,
+    N = mesh.normals;
   const positions = new Float32Array(3 * n);
   const normals = new Float32Array(3 * n);
   const uvs = uv ? new Float32Array(2 * n) : undefined;
@@ -168,7 +178,9 @@ function buildPart(name: string, part: number, partOfTriangle: Uint32Array, mesh
   for (let e = 0; e < n; e++) {
     const p = keyPos[e]!;
     for (let k = 0; k < 3; k++) positions[3 * e + k] = P[3 * p + k]!;
-    const nx = N[3 * p]!, ny = N[3 * p + 1]!, nz = N[3 * p + 2]!;
+    const nx = N[3 * p]!,
+      ny = N[3 * p + 1]!,
+      nz = N[3 * p + 2]!;
     const len = Math.hypot(nx, ny, nz);
     if (!(len > 1e-12) || !Number.isFinite(len)) (bad ??= []).push(e);
     else {
@@ -183,7 +195,10 @@ function buildPart(name: string, part: number, partOfTriangle: Uint32Array, mesh
     }
   }
   const repaired = bad ? repairNormals(bad, positions, normals, indices) : 0;
-  return { data: { name, positions, normals, ...(uvs ? { uvs } : {}), indices: n <= 65535 ? Uint16Array.from(indices) : indices }, repaired };
+  return {
+    data: { name, positions, normals, ...(uvs ? { uvs } : {}), indices: n <= 65535 ? Uint16Array.from(indices) : indices },
+    repaired,
+  };
 }
 
 /** Undefined normals (degenerate limit points) become the area-weighted average of their triangles' normals. */
@@ -192,11 +207,19 @@ function repairNormals(bad: number[], positions: Float32Array, normals: Float32A
   for (const e of bad) isBad[e] = 1;
   const acc = new Float64Array(positions.length);
   for (let t = 0; t < indices.length; t += 3) {
-    const a = indices[t]!, b = indices[t + 1]!, c = indices[t + 2]!;
+    const a = indices[t]!,
+      b = indices[t + 1]!,
+      c = indices[t + 2]!;
     if (!(isBad[a] || isBad[b] || isBad[c])) continue;
-    const ux = positions[3 * b]! - positions[3 * a]!, uy = positions[3 * b + 1]! - positions[3 * a + 1]!, uz = positions[3 * b + 2]! - positions[3 * a + 2]!;
-    const vx = positions[3 * c]! - positions[3 * a]!, vy = positions[3 * c + 1]! - positions[3 * a + 1]!, vz = positions[3 * c + 2]! - positions[3 * a + 2]!;
-    const nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+    const ux = positions[3 * b]! - positions[3 * a]!,
+      uy = positions[3 * b + 1]! - positions[3 * a + 1]!,
+      uz = positions[3 * b + 2]! - positions[3 * a + 2]!;
+    const vx = positions[3 * c]! - positions[3 * a]!,
+      vy = positions[3 * c + 1]! - positions[3 * a + 1]!,
+      vz = positions[3 * c + 2]! - positions[3 * a + 2]!;
+    const nx = uy * vz - uz * vy,
+      ny = uz * vx - ux * vz,
+      nz = ux * vy - uy * vx;
     for (const v of [a, b, c]) {
       acc[3 * v] += nx;
       acc[3 * v + 1] += ny;
@@ -204,7 +227,9 @@ function repairNormals(bad: number[], positions: Float32Array, normals: Float32A
     }
   }
   for (const e of bad) {
-    let x = acc[3 * e]!, y = acc[3 * e + 1]!, z = acc[3 * e + 2]!;
+    let x = acc[3 * e]!,
+      y = acc[3 * e + 1]!,
+      z = acc[3 * e + 2]!;
     let len = Math.hypot(x, y, z);
     if (!(len > 0)) {
       // No area around it either: any unit vector keeps the file valid; +z.
@@ -252,7 +277,11 @@ export async function writeGlb(meshes: GltfMeshData[], options: GltfOptions = {}
  * A `.gltf` file's JSON text and its one binary buffer, which the JSON names `binName` (a
  * file name beside it).
  */
-export async function writeGltf(meshes: GltfMeshData[], binName: string, options: GltfOptions = {}): Promise<{ json: string; bin: Uint8Array }> {
+export async function writeGltf(
+  meshes: GltfMeshData[],
+  binName: string,
+  options: GltfOptions = {},
+): Promise<{ json: string; bin: Uint8Array }> {
   const doc = gltfDocument(meshes, options);
   doc.getRoot().listBuffers()[0]!.setURI(binName);
   const { json, resources } = await new WebIO().writeJSON(doc);

@@ -20,9 +20,24 @@ import { CcError } from './errors.js';
 import { printable } from './fileKind.js';
 
 /** Character codes. */
-const SPACE = 32, TAB = 9, CR = 13, VTAB = 11, FF = 12, LF = 10;
-const HASH = 35, SLASH = 47, MINUS = 45, PLUS = 43, DOT = 46, BACKSLASH = 92;
-const LOWER_E = 101, UPPER_E = 69, LOWER_V = 118, LOWER_F = 102, LOWER_T = 116, LOWER_N = 110;
+const SPACE = 32,
+  TAB = 9,
+  CR = 13,
+  VTAB = 11,
+  FF = 12,
+  LF = 10;
+const HASH = 35,
+  SLASH = 47,
+  MINUS = 45,
+  PLUS = 43,
+  DOT = 46,
+  BACKSLASH = 92;
+const LOWER_E = 101,
+  UPPER_E = 69,
+  LOWER_V = 118,
+  LOWER_F = 102,
+  LOWER_T = 116,
+  LOWER_N = 110;
 
 // ---------------------------------------------------------------------------------------
 // Public API
@@ -133,10 +148,7 @@ export function writeObj(cage: Cage, options: ObjWriteOptions = {}): string {
   }
   const nv = cage.positions.length / 3;
   if (normals !== undefined && normals.length !== cage.positions.length) {
-    throw new CcError(
-      'option',
-      `normals must hold 3 values per vertex (${cage.positions.length}), got ${normals.length}`,
-    );
+    throw new CcError('option', `normals must hold 3 values per vertex (${cage.positions.length}), got ${normals.length}`);
   }
   if (
     faceVaryingInterpolation !== undefined &&
@@ -174,10 +186,7 @@ export function writeObj(cage: Cage, options: ObjWriteOptions = {}): string {
   const uvs = cage.uvs;
   const faceUVs = uvs !== undefined ? cage.faceUVs : undefined;
   if (faceUVs !== undefined && faceUVs.length !== cage.faceVertices.length) {
-    throw new CcError(
-      'option',
-      `cage.faceUVs has ${faceUVs.length} entries but cage.faceVertices has ${cage.faceVertices.length}`,
-    );
+    throw new CcError('option', `cage.faceUVs has ${faceUVs.length} entries but cage.faceVertices has ${cage.faceVertices.length}`);
   }
   if (uvs !== undefined) {
     for (let i = 0; i + 1 < uvs.length; i += 2) {
@@ -192,7 +201,8 @@ export function writeObj(cage: Cage, options: ObjWriteOptions = {}): string {
     }
   }
 
-  const off = cage.faceOffsets, fv = cage.faceVertices;
+  const off = cage.faceOffsets,
+    fv = cage.faceVertices;
   const nf = off.length - 1;
   for (let f = 0; f < nf; f++) {
     w.byte(LOWER_F);
@@ -216,11 +226,13 @@ export function writeObj(cage: Cage, options: ObjWriteOptions = {}): string {
     w.byte(LF);
   }
 
-  const cv = cage.creaseVertices, cs = cage.creaseSharpness;
+  const cv = cage.creaseVertices,
+    cs = cage.creaseSharpness;
   for (let i = 0; i < cs.length; i++) {
     w.ascii(`t crease 2/1/0 ${cv[2 * i]} ${cv[2 * i + 1]} ${formatFloat32(cs[i]!)}\n`);
   }
-  const kv = cage.cornerVertices, ks = cage.cornerSharpness;
+  const kv = cage.cornerVertices,
+    ks = cage.cornerSharpness;
   for (let i = 0; i < ks.length; i++) w.ascii(`t corner 1/1/0 ${kv[i]} ${formatFloat32(ks[i]!)}\n`);
   if (cage.holes.length > 0) w.ascii(`t hole ${cage.holes.length}/0/0 ${cage.holes.join(' ')}\n`);
 
@@ -310,7 +322,9 @@ function formatFloat32(x: number): string {
 const NO_UV = 0xffffffff;
 
 /** Result of `ObjReader.num()`. */
-const END = 0, OK = 1, BAD = 2;
+const END = 0,
+  OK = 1,
+  BAD = 2;
 
 /** Exact powers of ten: m * 10^k and m / 10^k are correctly rounded for m < 2^53, k <= 22. */
 const POW10 = Array.from({ length: 23 }, (_, i) => Number(`1e${i}`));
@@ -441,14 +455,14 @@ class ObjReader {
       }
       // Continued line: join the pieces (backslash replaced by a space) and parse the copy.
       const first = lineNo;
-      let joined = text.slice(p, bs) + ' ';
+      let joined = `${text.slice(p, bs)} `;
       p = nl + 1;
       while (p < n) {
         lineNo++;
         nl = text.indexOf('\n', p);
         if (nl < 0) nl = n;
         const b = continuation(text, p, nl);
-        joined += b < 0 ? text.slice(p, nl) : text.slice(p, b) + ' ';
+        joined += b < 0 ? text.slice(p, nl) : `${text.slice(p, b)} `;
         p = nl + 1;
         if (b < 0) break;
       }
@@ -462,7 +476,8 @@ class ObjReader {
   }
 
   private statement(): void {
-    const s = this.s, e = this.e;
+    const s = this.s,
+      e = this.e;
     let p = this.p;
     while (p < e && isSpace(s.charCodeAt(p))) p++;
     if (p >= e) return;
@@ -501,7 +516,8 @@ class ObjReader {
    * (≤ 15 significant digits, |exponent| ≤ 22); otherwise `Number()` of the token.
    */
   private num(): number {
-    const s = this.s, e = this.e;
+    const s = this.s,
+      e = this.e;
     let p = this.p;
     let c = 0;
     while (p < e && isSpace((c = s.charCodeAt(p)))) p++;
@@ -516,7 +532,11 @@ class ObjReader {
       neg = true;
       p++;
     } else if (c === PLUS) p++;
-    let m = 0, sig = 0, exp = 0, digits = 0, d = 0;
+    let m = 0,
+      sig = 0,
+      exp = 0,
+      digits = 0,
+      d = 0;
     while (p < e && (d = s.charCodeAt(p) - 48) >= 0 && d <= 9) {
       if (m !== 0 || d !== 0) sig++;
       m = m * 10 + d;
@@ -542,7 +562,8 @@ class ObjReader {
         eneg = true;
         p++;
       } else if (p < e && c === PLUS) p++;
-      let x = 0, xd = 0;
+      let x = 0,
+        xd = 0;
       while (p < e && (d = s.charCodeAt(p) - 48) >= 0 && d <= 9) {
         x = x * 10 + d;
         xd++;
@@ -572,10 +593,11 @@ class ObjReader {
   /** The token started at `this.ts`, for messages. */
   private token(): string {
     let p = this.ts;
-    const s = this.s, e = this.e;
+    const s = this.s,
+      e = this.e;
     while (p < e && !isSpace(s.charCodeAt(p))) p++;
     const t = s.slice(this.ts, p);
-    return t.length > 40 ? t.slice(0, 37) + '...' : t;
+    return t.length > 40 ? `${t.slice(0, 37)}...` : t;
   }
 
   /** Reads up to `max` numbers of a `v` / `vt` statement into `out`; returns how many. */
@@ -604,7 +626,8 @@ class ObjReader {
     const k = this.coordinates(c, 7, 'v x y z [w]');
     if (k < 3) this.fail(`expected 3 coordinates in 'v x y z [w]', found ${k}`);
     if (this.nPos + 3 > this.pos.length) this.pos = growF64(this.pos, this.nPos + 3);
-    const P = this.pos, i = this.nPos;
+    const P = this.pos,
+      i = this.nPos;
     P[i] = c[0]!;
     P[i + 1] = c[1]!;
     P[i + 2] = c[2]!;
@@ -623,7 +646,8 @@ class ObjReader {
 
   /** Signed decimal integer at `this.p`, stopping at the first non-digit; NaN without digits. */
   private int(): number {
-    const s = this.s, e = this.e;
+    const s = this.s,
+      e = this.e;
     let p = this.p;
     let neg = false;
     let c = p < e ? s.charCodeAt(p) : 0;
@@ -662,9 +686,12 @@ class ObjReader {
   }
 
   private face(): void {
-    const s = this.s, e = this.e;
-    const nVerts = this.nPos / 3, nUvs = this.nUv / 2;
-    let n = 0, withUV = 0;
+    const s = this.s,
+      e = this.e;
+    const nVerts = this.nPos / 3,
+      nUvs = this.nUv / 2;
+    let n = 0,
+      withUV = 0;
     let c = 0;
     for (;;) {
       let p = this.p;
@@ -674,20 +701,20 @@ class ObjReader {
       this.p = p;
       // v | v/t | v//n | v/t/n
       const vi = this.int();
-      if (vi !== vi) this.badCorner(start);
+      if (Number.isNaN(vi)) this.badCorner(start);
       let ti = NaN;
       if (this.p < e && s.charCodeAt(this.p) === SLASH) {
         this.p++;
         let withNormal = this.p < e && s.charCodeAt(this.p) === SLASH;
         if (!withNormal) {
           ti = this.int();
-          if (ti !== ti) this.badCorner(start);
+          if (Number.isNaN(ti)) this.badCorner(start);
           withNormal = this.p < e && s.charCodeAt(this.p) === SLASH;
         }
         if (withNormal) {
           this.p++;
           const ni = this.int();
-          if (ni !== ni) this.badCorner(start);
+          if (Number.isNaN(ni)) this.badCorner(start);
           this.normalIndex(ni);
         }
       }
@@ -700,7 +727,7 @@ class ObjReader {
       }
       if (vi > this.maxV) this.maxV = vi;
       this.fv[k] = this.resolve(vi, nVerts, 'vertex');
-      if (ti === ti) {
+      if (!Number.isNaN(ti)) {
         if (!this.ft) this.ft = new Uint32Array(this.fv.length).fill(NO_UV, 0, k);
         if (ti > this.maxT) this.maxT = ti;
         this.ft[k] = this.resolve(ti, nUvs, 'texture');
@@ -737,7 +764,8 @@ class ObjReader {
 
   /** Remaining tokens of the statement (tags are rare enough for strings). */
   private tokens(): string[] {
-    const s = this.s, e = this.e;
+    const s = this.s,
+      e = this.e;
     const out: string[] = [];
     let p = this.p;
     for (;;) {
@@ -760,12 +788,15 @@ class ObjReader {
     if (!counts) {
       this.fail(`tag '${name}': expected counts 'nints/nfloats/nstrings' after the name, got '${tok[1] ?? ''}'`);
     }
-    const ni = Number(counts[1]), nf = Number(counts[2]), ns = Number(counts[3]);
+    const ni = Number(counts[1]),
+      nf = Number(counts[2]),
+      ns = Number(counts[3]);
     const nvals = tok.length - 2;
     if (nvals !== ni + nf + ns) {
       this.fail(`tag '${name}': counts ${tok[1]} announce ${ni + nf + ns} values, found ${nvals}`);
     }
-    const ints: number[] = [], floats: number[] = [];
+    const ints: number[] = [],
+      floats: number[] = [];
     for (let i = 0; i < ni; i++) {
       const t = tok[2 + i]!;
       if (!INT_RE.test(t)) this.fail(`tag '${name}': expected an integer, got '${t}'`);
@@ -855,22 +886,18 @@ class ObjReader {
     if (values.length > 0) this.rangeChecks.push({ line: this.line, tag, what, values });
   }
 
-  private optionInt(
-    name: string, ni: number, nf: number, ns: number, ints: number[], max: number, expected: string,
-  ): number {
+  private optionInt(name: string, ni: number, nf: number, ns: number, ints: number[], max: number, expected: string): number {
     if (ni !== 1 || nf !== 0 || ns !== 0) this.fail(`tag '${name}': expected 't ${name} 1/0/0 K'`);
     const k = ints[0]!;
     if (k < 0 || k > max) this.fail(`tag '${name}': value ${k} is invalid, expected ${expected}`);
     return k;
   }
 
-  private optionString<T>(
-    name: string, ni: number, nf: number, ns: number, strings: string[], values: Record<string, T>,
-  ): T {
+  private optionString<T>(name: string, ni: number, nf: number, ns: number, strings: string[], values: Record<string, T>): T {
     const names = Object.keys(values).join(' or ');
     if (ni !== 0 || nf !== 0 || ns !== 1) this.fail(`tag '${name}': expected 't ${name} 0/0/1 ${names}'`);
     const v = strings[0]!;
-    if (!Object.prototype.hasOwnProperty.call(values, v)) {
+    if (!Object.hasOwn(values, v)) {
       this.fail(`tag '${name}': value '${v}' is invalid, expected ${names}`);
     }
     return values[v]!;
@@ -879,7 +906,9 @@ class ObjReader {
   // ---- end of file
 
   finish(): ObjParseResult {
-    const nVerts = this.nPos / 3, nUvs = this.nUv / 2, nFaces = this.nFaces;
+    const nVerts = this.nPos / 3,
+      nUvs = this.nUv / 2,
+      nFaces = this.nFaces;
     const faceVertices = this.fv.slice(0, this.nCorners);
     const faceOffsets = this.fOff.slice(0, nFaces + 1);
 
@@ -956,8 +985,11 @@ class ObjReader {
    * OpenSubdiv's factory: "Vertex 9 specified to be sharp does not exist", ignored).
    */
   private cornersThatExist(nVerts: number, warnings: ObjWarning[]): { vertices: number[]; sharpness: number[] } {
-    const cv = this.cornerVertices, cs = this.cornerSharpness, lines = this.cornerLines;
-    const vertices: number[] = [], sharpness: number[] = [];
+    const cv = this.cornerVertices,
+      cs = this.cornerSharpness,
+      lines = this.cornerLines;
+    const vertices: number[] = [],
+      sharpness: number[] = [];
     const missing = new Map<number, number[]>();
     for (let i = 0; i < cv.length; i++) {
       const v = cv[i]!;
@@ -972,7 +1004,10 @@ class ObjReader {
     }
     for (const [line, vs] of missing) {
       const what = vs.length === 1 ? `vertex ${vs[0]} does not exist` : `vertices ${listed(vs)} do not exist`;
-      warnings.push({ line, message: `tag 'corner': ${what} (the file has ${plural(nVerts, 'vertex', 'vertices')}; tag indices are 0-based); ignored` });
+      warnings.push({
+        line,
+        message: `tag 'corner': ${what} (the file has ${plural(nVerts, 'vertex', 'vertices')}; tag indices are 0-based); ignored`,
+      });
     }
     return { vertices, sharpness };
   }
@@ -982,24 +1017,35 @@ class ObjReader {
    * that are not (as OpenSubdiv's factory: "Edge 0 specified to be sharp does not exist", ignored).
    * Linear: only face edges between vertices that some crease names are hashed.
    */
-  private creasesOnEdges(nVerts: number, fv: Uint32Array, off: Uint32Array, warnings: ObjWarning[]): { vertices: number[]; sharpness: number[] } {
-    const cv = this.creaseVertices, cs = this.creaseSharpness, lines = this.creaseLines;
+  private creasesOnEdges(
+    nVerts: number,
+    fv: Uint32Array,
+    off: Uint32Array,
+    warnings: ObjWarning[],
+  ): { vertices: number[]; sharpness: number[] } {
+    const cv = this.creaseVertices,
+      cs = this.creaseSharpness,
+      lines = this.creaseLines;
     if (cs.length === 0) return { vertices: cv, sharpness: cs };
     const named = new Uint8Array(nVerts);
     for (const v of cv) named[v] = 1;
     const edges = new Set<string>();
     const nf = off.length - 1;
     for (let f = 0; f < nf; f++) {
-      const a0 = off[f]!, a1 = off[f + 1]!;
+      const a0 = off[f]!,
+        a1 = off[f + 1]!;
       for (let k = a0; k < a1; k++) {
-        const a = fv[k]!, b = fv[k + 1 < a1 ? k + 1 : a0]!;
+        const a = fv[k]!,
+          b = fv[k + 1 < a1 ? k + 1 : a0]!;
         if (named[a] && named[b]) edges.add(a < b ? `${a} ${b}` : `${b} ${a}`);
       }
     }
-    const vertices: number[] = [], sharpness: number[] = [];
+    const vertices: number[] = [],
+      sharpness: number[] = [];
     const missing = new Map<number, string[]>();
     for (let i = 0; i < cs.length; i++) {
-      const a = cv[2 * i]!, b = cv[2 * i + 1]!;
+      const a = cv[2 * i]!,
+        b = cv[2 * i + 1]!;
       if (a !== b && edges.has(a < b ? `${a} ${b}` : `${b} ${a}`)) {
         vertices.push(a, b);
         sharpness.push(cs[i]!);
@@ -1010,7 +1056,10 @@ class ObjReader {
       }
     }
     for (const [line, pairs] of missing) {
-      const what = pairs.length === 1 ? `vertices ${pairs[0]!.replace(' ', ' and ')} share no edge` : `${pairs.length} vertex pairs share no edge (${listed(pairs)})`;
+      const what =
+        pairs.length === 1
+          ? `vertices ${pairs[0]!.replace(' ', ' and ')} share no edge`
+          : `${pairs.length} vertex pairs share no edge (${listed(pairs)})`;
       warnings.push({ line, message: `tag 'crease': ${what}; ignored` });
     }
     return { vertices, sharpness };

@@ -111,7 +111,7 @@ export function isUsdCrate(bytes: Uint8Array): boolean {
 /** The error for binary USD: we read text only, and say how to convert. */
 export function crateError(file: string | undefined, what = 'binary USD (usdc crate)'): CcError {
   const name = file ?? 'in.usdc';
-  const out = name.replace(/\.(usdc|usdz|usd)$/i, '') + '.usda';
+  const out = `${name.replace(/\.(usdc|usdz|usd)$/i, '')}.usda`;
   return new CcError(
     'parse',
     `${what} is not read by ccsubdiv (it reads USD text); convert it first: usdcat ${name} -o ${out}`,
@@ -149,7 +149,10 @@ class Dict {
 }
 /** `</path>`, `@asset@`, or a bare identifier (a token written without quotes). */
 class Ref {
-  constructor(readonly kind: 'path' | 'asset' | 'word', readonly text: string) {}
+  constructor(
+    readonly kind: 'path' | 'asset' | 'word',
+    readonly text: string,
+  ) {}
 }
 
 interface TimeSample {
@@ -196,7 +199,11 @@ interface Layer {
 // ---------------------------------------------------------------------------------------
 // Parser
 
-const LF = 10, CR = 13, SPACE = 32, TAB = 9, HASH = 35;
+const LF = 10,
+  CR = 13,
+  SPACE = 32,
+  TAB = 9,
+  HASH = 35;
 
 function isIdentStart(c: number): boolean {
   return (c >= 65 && c <= 90) || (c >= 97 && c <= 122) || c === 95;
@@ -217,7 +224,10 @@ class Parser {
   private p = 0;
   private line = 1;
 
-  constructor(private readonly s: string, private readonly file: string | undefined) {
+  constructor(
+    private readonly s: string,
+    private readonly file: string | undefined,
+  ) {
     if (s.charCodeAt(0) === 0xfeff) this.p = 1;
   }
 
@@ -277,7 +287,8 @@ class Parser {
     for (;;) {
       const c = s.charCodeAt(p);
       if (isIdentChar(c)) p++;
-      else if (c === 58 && isIdentStart(s.charCodeAt(p + 1))) p += 2; // ':' followed by a name
+      else if (c === 58 && isIdentStart(s.charCodeAt(p + 1)))
+        p += 2; // ':' followed by a name
       else break;
     }
     this.p = p;
@@ -285,7 +296,8 @@ class Parser {
   }
 
   private peekIdent(): string | null {
-    const p = this.p, line = this.line;
+    const p = this.p,
+      line = this.line;
     const id = this.ident();
     this.p = p;
     this.line = line;
@@ -368,7 +380,8 @@ class Parser {
    */
   private numArray(): NumArray | null {
     const s = this.s;
-    const p0 = this.p, line0 = this.line;
+    const p0 = this.p,
+      line0 = this.line;
     this.p++; // [
     let buf = new Float64Array(64);
     let n = 0;
@@ -382,7 +395,12 @@ class Parser {
       buf[n++] = x;
     };
     // A number starts here: a digit, sign or point, or the words inf / nan.
-    const isNum = (c: number) => isDigit(c) || c === 45 || c === 43 || c === 46 || ((c === 105 || c === 110) && (s.startsWith('inf', this.p) || s.startsWith('nan', this.p)));
+    const isNum = (c: number) =>
+      isDigit(c) ||
+      c === 45 ||
+      c === 43 ||
+      c === 46 ||
+      ((c === 105 || c === 110) && (s.startsWith('inf', this.p) || s.startsWith('nan', this.p)));
     const giveUp = (): null => {
       this.p = p0;
       this.line = line0;
@@ -667,7 +685,16 @@ class Parser {
       }
       if (this.eat('=')) value = this.value();
       const metadata = this.metadata();
-      prim.properties.set(name, { name, line, type: 'rel', isArray: false, uniform, ...(value !== undefined ? { value } : {}), valueLine: line, metadata });
+      prim.properties.set(name, {
+        name,
+        line,
+        type: 'rel',
+        isArray: false,
+        uniform,
+        ...(value !== undefined ? { value } : {}),
+        valueLine: line,
+        metadata,
+      });
       return;
     }
     if (listOp) this.fail(`list operation '${word}' on an attribute: only relationships and metadata take list operations`);
@@ -690,7 +717,9 @@ class Parser {
     const existing = prim.properties.get(name);
     const prop: Property = existing ?? { name, line, type, isArray, uniform, valueLine: line, metadata: new Map() };
     if (existing && (existing.type !== type || existing.isArray !== isArray)) {
-      this.fail(`attribute '${name}' of prim ${prim.path} declared again with another type (line ${existing.line}: ${existing.type}${existing.isArray ? '[]' : ''})`);
+      this.fail(
+        `attribute '${name}' of prim ${prim.path} declared again with another type (line ${existing.line}: ${existing.type}${existing.isArray ? '[]' : ''})`,
+      );
     }
     if (field === 'timeSamples') {
       this.expect('=', `after '${name}.timeSamples'`);
@@ -698,9 +727,11 @@ class Parser {
     } else if (field === 'connect' || field === 'spline') {
       this.expect('=', `after '${name}.${field}'`);
       this.value();
-      if (field === 'spline') this.fail(`attribute '${name}' of prim ${prim.path}: splines are not supported (bake them to time samples)`, line);
+      if (field === 'spline')
+        this.fail(`attribute '${name}' of prim ${prim.path}: splines are not supported (bake them to time samples)`, line);
     } else if (this.eat('=')) {
-      if (existing?.value !== undefined) this.fail(`attribute '${name}' of prim ${prim.path} has two default values (line ${existing.valueLine})`);
+      if (existing?.value !== undefined)
+        this.fail(`attribute '${name}' of prim ${prim.path} has two default values (line ${existing.valueLine})`);
       prop.valueLine = this.line;
       prop.value = this.value();
     }
@@ -714,7 +745,8 @@ class Parser {
     while (!this.eat('}')) {
       const line = this.line;
       const c = this.peek();
-      if (!(isDigit(c) || c === 45 || c === 43 || c === 46)) this.fail(`expected a time code in the time samples of '${name}', found ${this.describeNext()}`);
+      if (!(isDigit(c) || c === 45 || c === 43 || c === 46))
+        this.fail(`expected a time code in the time samples of '${name}', found ${this.describeNext()}`);
       const time = this.number();
       if (!Number.isFinite(time)) this.fail(`time code ${time} of '${name}' is not finite`);
       this.expect(':', 'after the time code');
@@ -806,19 +838,17 @@ function invert(m: Mat4): Mat4 | null {
 }
 
 function det3(m: Mat4): number {
-  return (
-    m[0]! * (m[5]! * m[10]! - m[6]! * m[9]!) -
-    m[1]! * (m[4]! * m[10]! - m[6]! * m[8]!) +
-    m[2]! * (m[4]! * m[9]! - m[5]! * m[8]!)
-  );
+  return m[0]! * (m[5]! * m[10]! - m[6]! * m[9]!) - m[1]! * (m[4]! * m[10]! - m[6]! * m[8]!) + m[2]! * (m[4]! * m[9]! - m[5]! * m[8]!);
 }
 
 /** Rotation about one axis by `deg` degrees, row-vector form (counter-clockwise, right-handed). */
 function rotation(axis: 0 | 1 | 2, deg: number): Mat4 {
   const m = identity();
   const r = (deg * Math.PI) / 180;
-  const c = Math.cos(r), s = Math.sin(r);
-  const i = (axis + 1) % 3, j = (axis + 2) % 3;
+  const c = Math.cos(r),
+    s = Math.sin(r);
+  const i = (axis + 1) % 3,
+    j = (axis + 2) % 3;
   // Column form: R[i][i] = c, R[i][j] = -s, R[j][i] = s, R[j][j] = c; row form is its transpose.
   m[4 * i + i] = c;
   m[4 * i + j] = s;
@@ -858,8 +888,41 @@ const EULER_ORDERS: Record<string, [0 | 1 | 2, 0 | 1 | 2, 0 | 1 | 2]> = {
   rotateZYX: [2, 1, 0],
 };
 
-const FLOAT_TYPES = new Set(['float', 'half', 'point3f', 'vector3f', 'normal3f', 'color3f', 'float2', 'float3', 'float4', 'texCoord2f', 'texCoord2h', 'quatf', 'quath', 'half2', 'half3', 'point3h', 'vector3h', 'normal3h', 'color3h']);
-const DOUBLE_TYPES = new Set(['double', 'point3d', 'vector3d', 'normal3d', 'color3d', 'double2', 'double3', 'double4', 'texCoord2d', 'quatd', 'matrix4d', 'timecode']);
+const FLOAT_TYPES = new Set([
+  'float',
+  'half',
+  'point3f',
+  'vector3f',
+  'normal3f',
+  'color3f',
+  'float2',
+  'float3',
+  'float4',
+  'texCoord2f',
+  'texCoord2h',
+  'quatf',
+  'quath',
+  'half2',
+  'half3',
+  'point3h',
+  'vector3h',
+  'normal3h',
+  'color3h',
+]);
+const DOUBLE_TYPES = new Set([
+  'double',
+  'point3d',
+  'vector3d',
+  'normal3d',
+  'color3d',
+  'double2',
+  'double3',
+  'double4',
+  'texCoord2d',
+  'quatd',
+  'matrix4d',
+  'timecode',
+]);
 const INT_TYPES = new Set(['int', 'uint', 'int64', 'uint64', 'uchar']);
 const STRING_TYPES = new Set(['token', 'string']);
 
@@ -877,7 +940,11 @@ class StageReader {
   private readonly warned = new Set<string>();
   private readonly time: number | undefined;
 
-  constructor(private readonly layer: Layer, private readonly file: string | undefined, private readonly options: UsdaParseOptions) {
+  constructor(
+    private readonly layer: Layer,
+    private readonly file: string | undefined,
+    private readonly options: UsdaParseOptions,
+  ) {
     this.time = options.time;
   }
 
@@ -899,19 +966,32 @@ class StageReader {
     let selectedFound = this.options.prim === undefined;
     const want = this.options.prim;
     if (want !== undefined && !/^\/[A-Za-z_][A-Za-z0-9_]*(\/[A-Za-z_][A-Za-z0-9_]*)*$/.test(want)) {
-      throw new CcError('option', `--prim must be an absolute prim path like /World/Mesh, got '${want}'`, this.file !== undefined ? { file: this.file } : {});
+      throw new CcError(
+        'option',
+        `--prim must be an absolute prim path like /World/Mesh, got '${want}'`,
+        this.file !== undefined ? { file: this.file } : {},
+      );
     }
     const visit = (prim: PrimSpec, parent: Mat4, defined: boolean, selected: boolean): void => {
       const active = prim.metadata.get('active') !== false;
       const isDefined = defined && prim.specifier === 'def' && active;
-      if (prim.specifier === 'def' && defined && !active) this.warn(`inactive${prim.path}`, prim.line, `prim ${prim.path} is inactive (active = false): skipped with its children`);
+      if (prim.specifier === 'def' && defined && !active)
+        this.warn(`inactive${prim.path}`, prim.line, `prim ${prim.path} is inactive (active = false): skipped with its children`);
       for (const arc of prim.arcs) {
         if (COMPOSITION_KEYS.has(arc.key) && isDefined) {
-          this.fail(`composition arc '${arc.key}' is not supported (ccsubdiv reads one self-contained layer; flatten the stage first: usdcat --flatten in.usd -o out.usda)`, arc.line, prim.path);
+          this.fail(
+            `composition arc '${arc.key}' is not supported (ccsubdiv reads one self-contained layer; flatten the stage first: usdcat --flatten in.usd -o out.usda)`,
+            arc.line,
+            prim.path,
+          );
         }
       }
       if (prim.variantLine && isDefined) {
-        this.warn(`variant${prim.path}`, prim.variantLine, `prim ${prim.path}: variant sets are not applied (flatten the stage first: usdcat --flatten in.usd -o out.usda)`);
+        this.warn(
+          `variant${prim.path}`,
+          prim.variantLine,
+          `prim ${prim.path}: variant sets are not applied (flatten the stage first: usdcat --flatten in.usd -o out.usda)`,
+        );
       }
       const here = selected || prim.path === want;
       if (prim.path === want) selectedFound = true;
@@ -924,11 +1004,19 @@ class StageReader {
     };
     for (const p of this.layer.prims) visit(p, identity(), true, want === undefined);
     if (!selectedFound) {
-      throw new CcError('option', `no prim ${want} in the stage (its meshes: ${all.length ? all.join(', ') : 'none'})`, this.file !== undefined ? { file: this.file } : {});
+      throw new CcError(
+        'option',
+        `no prim ${want} in the stage (its meshes: ${all.length ? all.join(', ') : 'none'})`,
+        this.file !== undefined ? { file: this.file } : {},
+      );
     }
     if (meshes.length === 0) {
       const where = want !== undefined ? ` at or below ${want}` : '';
-      throw new CcError('parse', `no defined Mesh prim${where} in the stage${want !== undefined && all.length ? ` (its meshes: ${all.join(', ')})` : ''}`, this.file !== undefined ? { file: this.file } : {});
+      throw new CcError(
+        'parse',
+        `no defined Mesh prim${where} in the stage${want !== undefined && all.length ? ` (its meshes: ${all.join(', ')})` : ''}`,
+        this.file !== undefined ? { file: this.file } : {},
+      );
     }
     const parts = meshes.map((m) => this.mesh(m.prim, m.world));
     return this.merge(parts, stage);
@@ -961,7 +1049,10 @@ class StageReader {
     const et = md.get('endTimeCode');
     if (typeof et === 'number') info.endTimeCode = et;
     if (md.has('subLayers')) {
-      this.fail('subLayers are not supported (ccsubdiv reads one self-contained layer; flatten the stage first: usdcat --flatten in.usd -o out.usda)', line('subLayers'));
+      this.fail(
+        'subLayers are not supported (ccsubdiv reads one self-contained layer; flatten the stage first: usdcat --flatten in.usd -o out.usda)',
+        line('subLayers'),
+      );
     }
     return info;
   }
@@ -986,7 +1077,11 @@ class StageReader {
       if (prop.value !== undefined && prop.value !== null) return { value: prop.value, line: prop.valueLine };
       const start = this.layer.metadata.get('startTimeCode');
       t = typeof start === 'number' ? start : samples[0]!.time;
-      this.warn(`time${prim.path}.${prop.name}`, prop.line, `prim ${prim.path}: '${prop.name}' has time samples and no default value: read at time ${t} (${typeof start === 'number' ? "the stage's startTimeCode" : 'its first sample'}); pass a time to choose another`);
+      this.warn(
+        `time${prim.path}.${prop.name}`,
+        prop.line,
+        `prim ${prim.path}: '${prop.name}' has time samples and no default value: read at time ${t} (${typeof start === 'number' ? "the stage's startTimeCode" : 'its first sample'}); pass a time to choose another`,
+      );
     }
     let i = 0;
     while (i < samples.length && samples[i]!.time <= t) i++;
@@ -998,7 +1093,8 @@ class StageReader {
     const lerpable = FLOAT_TYPES.has(prop.type) || DOUBLE_TYPES.has(prop.type);
     if (!lerpable || a.value === null || b.value === null) return sampleValue(a);
     const w = (t - a.time) / (b.time - a.time);
-    const va = flattenNumbers(a.value), vb = flattenNumbers(b.value);
+    const va = flattenNumbers(a.value),
+      vb = flattenNumbers(b.value);
     if (va === null || vb === null || va.length !== vb.length) return sampleValue(a);
     if (prop.type.startsWith('quat') && va.length === 4) return { value: new Tuple(slerp(va, vb, w)), line: a.line };
     const out: number[] = new Array(va.length);
@@ -1013,14 +1109,22 @@ class StageReader {
   }
 
   /** A typed array attribute's flat numbers, checked: type family, arity, element count. */
-  private numbers(prim: PrimSpec, name: string, want: { types: Set<string> | 'int'; arity?: number; array?: boolean }): { values: number[]; line: number; prop: Property } | undefined {
+  private numbers(
+    prim: PrimSpec,
+    name: string,
+    want: { types: Set<string> | 'int'; arity?: number; array?: boolean },
+  ): { values: number[]; line: number; prop: Property } | undefined {
     const p = this.prop(prim, name);
     if (!p) return undefined;
     const isInt = want.types === 'int';
     const typeOk = isInt ? INT_TYPES.has(p.type) : (want.types as Set<string>).has(p.type);
     const array = want.array ?? true;
     if (!typeOk || p.isArray !== array || (want.arity !== undefined && arity(p.type) !== want.arity)) {
-      this.fail(`'${name}' has type ${p.type}${p.isArray ? '[]' : ''}, expected ${describeTypes(want.types, want.arity, array)}`, p.line, prim.path);
+      this.fail(
+        `'${name}' has type ${p.type}${p.isArray ? '[]' : ''}, expected ${describeTypes(want.types, want.arity, array)}`,
+        p.line,
+        prim.path,
+      );
     }
     const r = this.resolve(prim, p);
     if (!r) return undefined;
@@ -1052,7 +1156,9 @@ class StageReader {
     if (array && v instanceof NumArray && p.type !== 'matrix4d') {
       const width = v.arity === 0 ? 1 : v.arity;
       if (v.count > 0 && width !== k) {
-        bad(`element 0 is ${v.arity === 0 ? String(v.values[0]) : `a tuple of ${v.arity}`}, expected ${k === 1 ? 'a number' : `a tuple of ${k} numbers`}`);
+        bad(
+          `element 0 is ${v.arity === 0 ? String(v.values[0]) : `a tuple of ${v.arity}`}, expected ${k === 1 ? 'a number' : `a tuple of ${k} numbers`}`,
+        );
       }
       const f = FLOAT_TYPES.has(p.type);
       for (let i = 0; i < v.values.length; i++) {
@@ -1070,12 +1176,14 @@ class StageReader {
   private token(prim: PrimSpec, name: string, allowed: readonly string[]): { value: string; line: number } | undefined {
     const p = this.prop(prim, name);
     if (!p) return undefined;
-    if (!STRING_TYPES.has(p.type) || p.isArray) this.fail(`'${name}' has type ${p.type}${p.isArray ? '[]' : ''}, expected token`, p.line, prim.path);
+    if (!STRING_TYPES.has(p.type) || p.isArray)
+      this.fail(`'${name}' has type ${p.type}${p.isArray ? '[]' : ''}, expected token`, p.line, prim.path);
     const r = this.resolve(prim, p);
     if (!r) return undefined;
     const v = r.value;
     if (typeof v !== 'string') this.fail(`'${name}' is ${show(v)}, expected a quoted token`, r.line, prim.path);
-    if (!allowed.includes(v)) this.fail(`'${name}' is "${v}", expected one of ${allowed.map((a) => `"${a}"`).join(', ')}`, r.line, prim.path);
+    if (!allowed.includes(v))
+      this.fail(`'${name}' is "${v}", expected one of ${allowed.map((a) => `"${a}"`).join(', ')}`, r.line, prim.path);
     return { value: v, line: r.line };
   }
 
@@ -1086,12 +1194,17 @@ class StageReader {
     const orderProp = prim.properties.get('xformOpOrder');
     for (const name of prim.properties.keys()) {
       if (name.startsWith('xformOp:') && !orderProp) {
-        this.warn(`xform${prim.path}`, prim.properties.get(name)!.line, `prim ${prim.path}: '${name}' is not listed in an xformOpOrder: not applied (as USD does)`);
+        this.warn(
+          `xform${prim.path}`,
+          prim.properties.get(name)!.line,
+          `prim ${prim.path}: '${name}' is not listed in an xformOpOrder: not applied (as USD does)`,
+        );
         break;
       }
     }
     if (!orderProp) return parent;
-    if (orderProp.type !== 'token' || !orderProp.isArray) this.fail(`'xformOpOrder' has type ${orderProp.type}${orderProp.isArray ? '[]' : ''}, expected token[]`, orderProp.line, prim.path);
+    if (orderProp.type !== 'token' || !orderProp.isArray)
+      this.fail(`'xformOpOrder' has type ${orderProp.type}${orderProp.isArray ? '[]' : ''}, expected token[]`, orderProp.line, prim.path);
     const r = this.resolve(prim, orderProp);
     if (!r) return parent;
     if (r.value instanceof NumArray && r.value.count === 0) return parent; // []
@@ -1168,7 +1281,11 @@ class StageReader {
       const v = get(new Set(['matrix4d']), 16);
       return Float64Array.from(v);
     }
-    return this.fail(`xformOp type '${kind}' is not supported (translate, scale, rotateX/Y/Z, rotateXYZ and the other orders, orient, transform are)`, prim.properties.get(name)!.line, prim.path);
+    return this.fail(
+      `xformOp type '${kind}' is not supported (translate, scale, rotateX/Y/Z, rotateXYZ and the other orders, orient, transform are)`,
+      prim.properties.get(name)!.line,
+      prim.path,
+    );
   }
 
   // ---- mesh
@@ -1212,9 +1329,15 @@ class StageReader {
     const M = world;
     const identityXf = isIdentity(M);
     for (let i = 0; i < nv; i++) {
-      const x = pts.values[3 * i]!, y = pts.values[3 * i + 1]!, z = pts.values[3 * i + 2]!;
+      const x = pts.values[3 * i]!,
+        y = pts.values[3 * i + 1]!,
+        z = pts.values[3 * i + 2]!;
       if (!(Math.abs(x) <= MAX_COORDINATE && Math.abs(y) <= MAX_COORDINATE && Math.abs(z) <= MAX_COORDINATE)) {
-        throw new CcError('geometry', `prim ${path}: 'points' element ${i} is (${x}, ${y}, ${z}): not finite or beyond ±${MAX_COORDINATE}`, this.file !== undefined ? { file: this.file, line: pts.line, vertex: i } : { line: pts.line, vertex: i });
+        throw new CcError(
+          'geometry',
+          `prim ${path}: 'points' element ${i} is (${x}, ${y}, ${z}): not finite or beyond ±${MAX_COORDINATE}`,
+          this.file !== undefined ? { file: this.file, line: pts.line, vertex: i } : { line: pts.line, vertex: i },
+        );
       }
       if (identityXf) {
         positions[3 * i] = x;
@@ -1228,10 +1351,15 @@ class StageReader {
     }
     if (!identityXf) {
       const w = M[3]! !== 0 || M[7]! !== 0 || M[11]! !== 0 || M[15]! !== 1;
-      if (w) this.fail(`the prim's transform is projective (its last column is not (0, 0, 0, 1)): not supported`, lineOf('xformOpOrder'), path);
+      if (w)
+        this.fail(`the prim's transform is projective (its last column is not (0, 0, 0, 1)): not supported`, lineOf('xformOpOrder'), path);
       for (let i = 0; i < positions.length; i++) {
         if (!(Math.abs(positions[i]!) <= MAX_COORDINATE)) {
-          throw new CcError('geometry', `prim ${path}: point ${Math.floor(i / 3)} is not finite after the prim's transform`, this.file !== undefined ? { file: this.file, line: prim.line, vertex: Math.floor(i / 3) } : { line: prim.line });
+          throw new CcError(
+            'geometry',
+            `prim ${path}: point ${Math.floor(i / 3)} is not finite after the prim's transform`,
+            this.file !== undefined ? { file: this.file, line: prim.line, vertex: Math.floor(i / 3) } : { line: prim.line },
+          );
         }
       }
     }
@@ -1241,7 +1369,8 @@ class StageReader {
     const flip = leftHanded !== mirrored;
     const reorder = (per: Uint32Array): void => {
       for (let f = 0; f < nf; f++) {
-        const o = faceOffsets[f]!, n = faceOffsets[f + 1]! - o;
+        const o = faceOffsets[f]!,
+          n = faceOffsets[f + 1]! - o;
         for (let a = 1, b = n - 1; a < b; a++, b--) {
           const t = per[o + a]!;
           per[o + a] = per[o + b]!;
@@ -1262,7 +1391,11 @@ class StageReader {
     const fvl = this.token(prim, 'faceVaryingLinearInterpolation', Object.keys(FVAR));
     let faceVarying: FaceVaryingInterpolation = fvl ? FVAR[fvl.value]! : 'corners-plus1';
     if (prim.properties.has('faceVaryingInterpolateBoundary')) {
-      this.warn(`fvib${path}`, lineOf('faceVaryingInterpolateBoundary'), `prim ${path}: 'faceVaryingInterpolateBoundary' is deprecated and ignored (use faceVaryingLinearInterpolation)`);
+      this.warn(
+        `fvib${path}`,
+        lineOf('faceVaryingInterpolateBoundary'),
+        `prim ${path}: 'faceVaryingInterpolateBoundary' is deprecated and ignored (use faceVaryingLinearInterpolation)`,
+      );
     }
 
     // Creases: chains of creaseLengths[i] vertices, consecutive pairs are edges.
@@ -1277,19 +1410,26 @@ class StageReader {
         const missing = [!ci && 'creaseIndices', !cl && 'creaseLengths', !cs && 'creaseSharpnesses'].filter(Boolean).join(', ');
         this.fail(`creases need creaseIndices, creaseLengths and creaseSharpnesses together; missing ${missing}`, line, path);
       }
-      let total = 0, edges = 0;
+      let total = 0,
+        edges = 0;
       cl.values.forEach((n, i) => {
         if (n < 2) this.fail(`'creaseLengths' element ${i} is ${n}: a crease chain needs at least 2 vertices`, cl.line, path);
         total += n;
         edges += n - 1;
       });
-      if (total !== ci.values.length) this.fail(`'creaseIndices' has ${ci.values.length} entries but 'creaseLengths' adds up to ${total}`, ci.line, path);
+      if (total !== ci.values.length)
+        this.fail(`'creaseIndices' has ${ci.values.length} entries but 'creaseLengths' adds up to ${total}`, ci.line, path);
       const perEdge = cs.values.length === edges && cs.values.length !== cl.values.length;
       if (cs.values.length !== cl.values.length && cs.values.length !== edges) {
-        this.fail(`'creaseSharpnesses' has ${cs.values.length} values: expected one per crease (${cl.values.length}) or one per crease edge (${edges})`, cs.line, path);
+        this.fail(
+          `'creaseSharpnesses' has ${cs.values.length} values: expected one per crease (${cl.values.length}) or one per crease edge (${edges})`,
+          cs.line,
+          path,
+        );
       }
       for (const v of ci.values) if (v < 0 || v >= nv) this.fail(`'creaseIndices' holds ${v}, out of range (${nv} points)`, ci.line, path);
-      let k = 0, e = 0;
+      let k = 0,
+        e = 0;
       cl.values.forEach((n, chain) => {
         for (let j = 0; j + 1 < n; j++, e++) {
           creaseVertices.push(ci.values[k + j]!, ci.values[k + j + 1]!);
@@ -1304,7 +1444,8 @@ class StageReader {
     const ks = this.numbers(prim, 'cornerSharpnesses', { types: new Set(['float', 'double', 'half']), arity: 1 });
     if (ki || ks) {
       if (!ki || !ks) this.fail(`corners need cornerIndices and cornerSharpnesses together`, (ki ?? ks)!.line, path);
-      if (ki.values.length !== ks.values.length) this.fail(`'cornerSharpnesses' has ${ks.values.length} values for ${ki.values.length} cornerIndices (one each)`, ks.line, path);
+      if (ki.values.length !== ks.values.length)
+        this.fail(`'cornerSharpnesses' has ${ks.values.length} values for ${ki.values.length} cornerIndices (one each)`, ks.line, path);
       ki.values.forEach((v, i) => {
         if (v < 0 || v >= nv) this.fail(`'cornerIndices' element ${i} is ${v}, out of range (${nv} points)`, ki.line, path);
         cornerVertices.push(v);
@@ -1325,37 +1466,55 @@ class StageReader {
     let faceUVs: Uint32Array | undefined;
     const stName = prim.properties.has('primvars:st') ? 'primvars:st' : prim.properties.has('st') ? 'st' : null;
     if (stName) {
-      const st = this.numbers(prim, stName, { types: new Set(['texCoord2f', 'texCoord2d', 'texCoord2h', 'float2', 'double2', 'half2']), arity: 2 });
+      const st = this.numbers(prim, stName, {
+        types: new Set(['texCoord2f', 'texCoord2d', 'texCoord2h', 'float2', 'double2', 'half2']),
+        arity: 2,
+      });
       if (st) {
         const sp = st.prop;
         const interp = sp.metadata.get('interpolation') ?? 'constant';
         if (typeof interp !== 'string' || !['constant', 'uniform', 'varying', 'vertex', 'faceVarying'].includes(interp)) {
-          this.fail(`'${stName}' has interpolation ${show(interp)}, expected "constant", "uniform", "varying", "vertex" or "faceVarying"`, sp.line, path);
+          this.fail(
+            `'${stName}' has interpolation ${show(interp)}, expected "constant", "uniform", "varying", "vertex" or "faceVarying"`,
+            sp.line,
+            path,
+          );
         }
         const es = sp.metadata.get('elementSize');
         if (es !== undefined && es !== 1) this.fail(`'${stName}' has elementSize ${show(es)}: only 1 is supported`, sp.line, path);
         const nValues = st.values.length / 2;
         const idx = this.numbers(prim, `${stName}:indices`, { types: 'int' });
         const elements = interp === 'faceVarying' ? nc : interp === 'uniform' ? nf : interp === 'constant' ? 1 : nv;
-        const what = interp === 'faceVarying' ? 'face-vertex' : interp === 'uniform' ? 'face' : interp === 'constant' ? 'constant value' : 'point';
+        const what =
+          interp === 'faceVarying' ? 'face-vertex' : interp === 'uniform' ? 'face' : interp === 'constant' ? 'constant value' : 'point';
         if (idx) {
-          if (idx.values.length !== elements) this.fail(`'${stName}:indices' has ${idx.values.length} entries, expected one per ${what} (${elements}) for interpolation "${interp}"`, idx.line, path);
+          if (idx.values.length !== elements)
+            this.fail(
+              `'${stName}:indices' has ${idx.values.length} entries, expected one per ${what} (${elements}) for interpolation "${interp}"`,
+              idx.line,
+              path,
+            );
           idx.values.forEach((v, i) => {
-            if (v < 0 || v >= nValues) this.fail(`'${stName}:indices' element ${i} is ${v}, out of range (${nValues} values)`, idx.line, path);
+            if (v < 0 || v >= nValues)
+              this.fail(`'${stName}:indices' element ${i} is ${v}, out of range (${nValues} values)`, idx.line, path);
           });
         } else {
           if (nValues !== elements) {
             const hint = !sp.metadata.has('interpolation') ? ' (no interpolation metadata: USD reads it as "constant")' : '';
-            this.fail(`'${stName}' has ${nValues} values, expected one per ${what} (${elements}) for interpolation "${interp}"${hint}`, st.line, path);
+            this.fail(
+              `'${stName}' has ${nValues} values, expected one per ${what} (${elements}) for interpolation "${interp}"${hint}`,
+              st.line,
+              path,
+            );
           }
         }
         // Element e (a face-vertex, face, point or the one constant) → its value.
-        const valueOf = (e: number) => (idx ? idx.values[e]! : e);
+        const valueAt = (e: number) => (idx ? idx.values[e]! : e);
         faceUVs = new Uint32Array(nc);
         for (let f = 0; f < nf; f++) {
           for (let k = faceOffsets[f]!; k < faceOffsets[f + 1]!; k++) {
             const e = interp === 'faceVarying' ? k : interp === 'uniform' ? f : interp === 'constant' ? 0 : indices.values[k]!;
-            faceUVs[k] = valueOf(e);
+            faceUVs[k] = valueAt(e);
           }
         }
         if (interp === 'faceVarying' && flip) reorder(faceUVs);
@@ -1405,16 +1564,29 @@ class StageReader {
     const keepUVs = withUV.length === meshes.length;
     if (withUV.length > 0 && !keepUVs) {
       const without = meshes.find((m) => !m.uvs)!;
-      this.warnings.push({ line: without.line, message: `prim ${without.path} has no texture coordinates while ${withUV.map((m) => m.path).join(', ')} do: texture coordinates dropped (pick one prim with --prim)` });
+      this.warnings.push({
+        line: without.line,
+        message: `prim ${without.path} has no texture coordinates while ${withUV.map((m) => m.path).join(', ')} do: texture coordinates dropped (pick one prim with --prim)`,
+      });
     }
     if (keepUVs) {
       for (const m of meshes) {
         if (m.faceVarying !== first.faceVarying) {
-          throw new CcError('option', `prims ${first.path} and ${m.path} interpolate their texture coordinates differently (${first.faceVarying} vs ${m.faceVarying}); pick one prim with --prim`, this.file !== undefined ? { file: this.file, line: m.line } : { line: m.line });
+          throw new CcError(
+            'option',
+            `prims ${first.path} and ${m.path} interpolate their texture coordinates differently (${first.faceVarying} vs ${m.faceVarying}); pick one prim with --prim`,
+            this.file !== undefined ? { file: this.file, line: m.line } : { line: m.line },
+          );
         }
       }
     }
-    let nv = 0, nf = 0, nc = 0, nuv = 0, ncr = 0, nco = 0, nh = 0;
+    let nv = 0,
+      nf = 0,
+      nc = 0,
+      nuv = 0,
+      ncr = 0,
+      nco = 0,
+      nh = 0;
     for (const m of meshes) {
       nv += m.positions.length / 3;
       nf += m.faceOffsets.length - 1;
@@ -1442,9 +1614,16 @@ class StageReader {
       if (first.faceVarying !== 'corners-plus1') cage.faceVarying = first.faceVarying;
     }
     const parts: CagePart[] = [];
-    let v0 = 0, f0 = 0, c0 = 0, u0 = 0, cr0 = 0, co0 = 0, h0 = 0;
+    let v0 = 0,
+      f0 = 0,
+      c0 = 0,
+      u0 = 0,
+      cr0 = 0,
+      co0 = 0,
+      h0 = 0;
     for (const m of meshes) {
-      const mv = m.positions.length / 3, mf = m.faceOffsets.length - 1;
+      const mv = m.positions.length / 3,
+        mf = m.faceOffsets.length - 1;
       cage.positions.set(m.positions, 3 * v0);
       for (let f = 1; f <= mf; f++) cage.faceOffsets[f0 + f] = c0 + m.faceOffsets[f]!;
       for (let k = 0; k < m.faceVertices.length; k++) cage.faceVertices[c0 + k] = v0 + m.faceVertices[k]!;
@@ -1458,7 +1637,15 @@ class StageReader {
         for (let k = 0; k < m.faceUVs!.length; k++) cage.faceUVs![c0 + k] = u0 + m.faceUVs![k]!;
         u0 += m.uvs!.length / 2;
       }
-      parts.push({ path: m.path, line: m.line, firstVertex: v0, numVertices: mv, firstFace: f0, numFaces: mf, hasUVs: m.uvs !== undefined });
+      parts.push({
+        path: m.path,
+        line: m.line,
+        firstVertex: v0,
+        numVertices: mv,
+        firstFace: f0,
+        numFaces: mf,
+        hasUVs: m.uvs !== undefined,
+      });
       v0 += mv;
       f0 += mf;
       c0 += m.faceVertices.length;
@@ -1542,7 +1729,8 @@ function slerp(a: number[], b: number[], t: number): number[] {
   dot = Math.abs(dot);
   if (dot > 0.9995) return a.map((x, i) => x + (bb[i]! - x) * t);
   const th = Math.acos(Math.min(1, dot));
-  const sa = Math.sin((1 - t) * th) / Math.sin(th), sb = Math.sin(t * th) / Math.sin(th);
+  const sa = Math.sin((1 - t) * th) / Math.sin(th),
+    sb = Math.sin(t * th) / Math.sin(th);
   return a.map((x, i) => sa * x + sb * bb[i]!);
 }
 

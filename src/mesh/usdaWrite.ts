@@ -94,7 +94,9 @@ export function writeUsda(cage: Cage, options: UsdaWriteOptions = {}): string {
   }
   if (cage.holes.length) out.push(`    int[] holeIndices = ${list(cage.holes)}\n`);
   if (cage.uvs && cage.faceUVs) {
-    out.push(`    ${options.float32 ? 'texCoord2f' : 'texCoord2d'}[] primvars:st = ${tuples(cage.uvs, 2, options.float32 ? f32 : num)} (\n        interpolation = "faceVarying"\n    )\n`);
+    out.push(
+      `    ${options.float32 ? 'texCoord2f' : 'texCoord2d'}[] primvars:st = ${tuples(cage.uvs, 2, options.float32 ? f32 : num)} (\n        interpolation = "faceVarying"\n    )\n`,
+    );
     out.push(`    int[] primvars:st:indices = ${list(cage.faceUVs)}\n`);
   }
   out.push('}\n');

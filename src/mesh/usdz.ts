@@ -11,7 +11,9 @@ export interface UsdzEntry {
   data: Uint8Array;
 }
 
-const EOCD = 0x06054b50, CENTRAL = 0x02014b50, LOCAL = 0x04034b50;
+const EOCD = 0x06054b50,
+  CENTRAL = 0x02014b50,
+  LOCAL = 0x04034b50;
 
 /** The package's root layer (its first entry), as bytes and its name inside the archive. */
 export function usdzRootLayer(bytes: Uint8Array, file?: string): UsdzEntry {
@@ -40,7 +42,9 @@ export function usdzRootLayer(bytes: Uint8Array, file?: string): UsdzEntry {
     if (u32(at) !== CENTRAL) bad(`central directory entry ${i} is damaged`);
     const method = u16(at + 10);
     const size = u32(at + 20);
-    const nameLen = u16(at + 28), extraLen = u16(at + 30), commentLen = u16(at + 32);
+    const nameLen = u16(at + 28),
+      extraLen = u16(at + 30),
+      commentLen = u16(at + 32);
     const local = u32(at + 42);
     if (at + 46 + nameLen > bytes.length) bad('truncated');
     const name = new TextDecoder().decode(bytes.subarray(at + 46, at + 46 + nameLen));

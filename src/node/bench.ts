@@ -171,7 +171,10 @@ export class PassTimer {
     this.kind = device.features.has('timestamp-query') && !forceWall ? 'timestamp' : 'wall';
     if (this.kind === 'timestamp') {
       this.querySet = device.createQuerySet({ type: 'timestamp', count: 2 * pairs });
-      this.resolve = device.createBuffer({ size: 16 * pairs, usage: GPUBufferUsage.QUERY_RESOLVE | GPUBufferUsage.COPY_SRC | GPUBufferUsage.COPY_DST });
+      this.resolve = device.createBuffer({
+        size: 16 * pairs,
+        usage: GPUBufferUsage.QUERY_RESOLVE | GPUBufferUsage.COPY_SRC | GPUBufferUsage.COPY_DST,
+      });
     }
   }
 
@@ -184,7 +187,9 @@ export class PassTimer {
   /** The start (i, 'begin') or end of a time span across several passes. */
   mark(i: number, at: 'begin' | 'end'): GPUComputePassTimestampWrites | undefined {
     if (!this.querySet) return undefined;
-    return at === 'begin' ? { querySet: this.querySet, beginningOfPassWriteIndex: 2 * i } : { querySet: this.querySet, endOfPassWriteIndex: 2 * i + 1 };
+    return at === 'begin'
+      ? { querySet: this.querySet, beginningOfPassWriteIndex: 2 * i }
+      : { querySet: this.querySet, endOfPassWriteIndex: 2 * i + 1 };
   }
 
   /** Submits `enc`; returns each pair's ms (timestamps; 0 for pairs not written) and the wall-clock ms. */
@@ -192,7 +197,9 @@ export class PassTimer {
     let staging: GPUBuffer | undefined;
     if (this.querySet && this.resolve) {
       enc.resolveQuerySet(this.querySet, 0, 2 * this.pairs, this.resolve, 0);
-      staging = this.readback.pop() ?? this.device.createBuffer({ size: 16 * this.pairs, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST });
+      staging =
+        this.readback.pop() ??
+        this.device.createBuffer({ size: 16 * this.pairs, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST });
       enc.copyBufferToBuffer(this.resolve, 0, staging, 0, 16 * this.pairs);
     }
     const t0 = performance.now();
@@ -205,7 +212,8 @@ export class PassTimer {
       const t = new BigUint64Array(staging.getMappedRange().slice(0));
       staging.unmap();
       this.readback.push(staging);
-      for (let i = 0; i < this.pairs; i++) pass.push(t[2 * i + 1]! > t[2 * i]! && t[2 * i]! > 0n ? Number(t[2 * i + 1]! - t[2 * i]!) / 1e6 : 0);
+      for (let i = 0; i < this.pairs; i++)
+        pass.push(t[2 * i + 1]! > t[2 * i]! && t[2 * i]! > 0n ? Number(t[2 * i + 1]! - t[2 * i]!) / 1e6 : 0);
     }
     // Clear the queries so an unwritten pair reads 0 next time.
     if (this.querySet && this.resolve) {
@@ -242,11 +250,22 @@ fn fillLoop(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) g
 }`;
 
 /** The same-device limit for `bytes` of output: a trivial write kernel and a buffer copy, medians of `frames`. */
-export async function measureLimit(device: GPUDevice, mesh: string, bytes: number, frames: number, warmup: number, wall = false): Promise<LimitResult> {
+export async function measureLimit(
+  device: GPUDevice,
+  mesh: string,
+  bytes: number,
+  frames: number,
+  warmup: number,
+  wall = false,
+): Promise<LimitResult> {
   const maxBinding = Math.min(device.limits.maxStorageBufferBindingSize, device.limits.maxBufferSize);
   const size = Math.min(Math.ceil(bytes / 16) * 16, Math.floor(maxBinding / 16) * 16);
   const timer = new PassTimer(device, 3, wall);
-  const dst = device.createBuffer({ label: 'bench write limit', size, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST | GPUBufferUsage.COPY_SRC });
+  const dst = device.createBuffer({
+    label: 'bench write limit',
+    size,
+    usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST | GPUBufferUsage.COPY_SRC,
+  });
   const src = device.createBuffer({ label: 'bench copy source', size, usage: GPUBufferUsage.COPY_SRC | GPUBufferUsage.COPY_DST });
   const uniform = device.createBuffer({ size: 16, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
   const count = size / 16;
@@ -295,7 +314,16 @@ export async function measureLimit(device: GPUDevice, mesh: string, bytes: numbe
   const writeMs = Math.min(w0, w1);
   const copyMs = median(copy);
   const chosen = writeMs <= copyMs ? 'write' : 'copy';
-  return { mesh, bytes: size, writeMs, writeKernel: w0 <= w1 ? 'one vec4<u32> per thread' : '16 vec4<u32> per thread', copyMs, chosen, limitBytesPerMs: size / Math.min(writeMs, copyMs), timing: timer.kind };
+  return {
+    mesh,
+    bytes: size,
+    writeMs,
+    writeKernel: w0 <= w1 ? 'one vec4<u32> per thread' : '16 vec4<u32> per thread',
+    copyMs,
+    chosen,
+    limitBytesPerMs: size / Math.min(writeMs, copyMs),
+    timing: timer.kind,
+  };
 }
 
 /** Fixed K whose output is nearest `target` triangles (even when the cage has non-quads), within the device's budget. */
@@ -337,7 +365,10 @@ async function timeCase(
   device: GPUDevice,
   m: Prepared,
   timer: PassTimer,
-  encodeFrame: (enc: GPUCommandEncoder, tw: { subdivision?: GPUComputePassTimestampWrites; tessellation?: GPUComputePassTimestampWrites }) => void,
+  encodeFrame: (
+    enc: GPUCommandEncoder,
+    tw: { subdivision?: GPUComputePassTimestampWrites; tessellation?: GPUComputePassTimestampWrites },
+  ) => void,
   animated: boolean,
   frames: number,
   warmup: number,
@@ -413,15 +444,21 @@ export function osdTopologyText(cage: Cage): string {
   const nf = cage.faceOffsets.length - 1;
   const out: string[] = [`${nv} ${nf}`];
   for (let v = 0; v < nv; v++) out.push(`${cage.positions[3 * v]} ${cage.positions[3 * v + 1]} ${cage.positions[3 * v + 2]}`);
-  for (let f = 0; f < nf; f++) out.push([cage.faceOffsets[f + 1]! - cage.faceOffsets[f]!, ...cage.faceVertices.subarray(cage.faceOffsets[f]!, cage.faceOffsets[f + 1]!)].join(' '));
+  for (let f = 0; f < nf; f++)
+    out.push(
+      [cage.faceOffsets[f + 1]! - cage.faceOffsets[f]!, ...cage.faceVertices.subarray(cage.faceOffsets[f]!, cage.faceOffsets[f + 1]!)].join(
+        ' ',
+      ),
+    );
   out.push(String(cage.creaseSharpness.length));
-  for (let i = 0; i < cage.creaseSharpness.length; i++) out.push(`${cage.creaseVertices[2 * i]} ${cage.creaseVertices[2 * i + 1]} ${cage.creaseSharpness[i]}`);
+  for (let i = 0; i < cage.creaseSharpness.length; i++)
+    out.push(`${cage.creaseVertices[2 * i]} ${cage.creaseVertices[2 * i + 1]} ${cage.creaseSharpness[i]}`);
   out.push(String(cage.cornerSharpness.length));
   for (let i = 0; i < cage.cornerSharpness.length; i++) out.push(`${cage.cornerVertices[i]} ${cage.cornerSharpness[i]}`);
   out.push(String(cage.holes.length));
   if (cage.holes.length) out.push(Array.from(cage.holes).join(' '));
   out.push(`${cage.options.boundary} ${cage.options.creasing} ${cage.options.triangles}`);
-  return out.join('\n') + '\n';
+  return `${out.join('\n')}\n`;
 }
 
 function runOsd(bin: string, args: string[]): Record<string, number> {
@@ -431,7 +468,14 @@ function runOsd(bin: string, args: string[]): Record<string, number> {
 }
 
 /** The CPU peers of one model at the fixed output size `K` (our `fixed`, animated row for the ratio). */
-function measurePeers(m: Prepared, K: number, size: { vertices: number; triangles: number }, ours: BenchResult | undefined, opts: BenchOptions, skipped: string[]): PeerResult[] {
+function measurePeers(
+  m: Prepared,
+  K: number,
+  size: { vertices: number; triangles: number },
+  ours: BenchResult | undefined,
+  opts: BenchOptions,
+  skipped: string[],
+): PeerResult[] {
   const peers: PeerResult[] = [];
   const ratio = (tpm: number) => (ours ? ours.triPerMs / tpm : null);
   const reps = size.triangles > 2e6 ? 3 : 5;
@@ -475,7 +519,8 @@ function measurePeers(m: Prepared, K: number, size: { vertices: number; triangle
       rmSync(dir, { recursive: true, force: true });
     }
   } else {
-    if (!skipped.some((s) => s.startsWith('OpenSubdiv:'))) skipped.push(`OpenSubdiv: ${opts.osdBench ?? 'build/osd_bench'} is missing (make bench builds it; needs g++ and libosd-dev)`);
+    if (!skipped.some((s) => s.startsWith('OpenSubdiv:')))
+      skipped.push(`OpenSubdiv: ${opts.osdBench ?? 'build/osd_bench'} is missing (make bench builds it; needs g++ and libosd-dev)`);
   }
   if (opts.cpuPeer !== false) {
     const times: number[] = [];
@@ -528,23 +573,32 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
     const surface = new GpuSurface(device, prepared, { gpu: { maxTriangles: 2 ** 25, maxAdaptiveTriangles: swift ? 2 ** 22 : 2 ** 24 } });
     const gpu = surface.mesh;
     const m: Prepared = { name: model.name, cage: model.cage, plan, surface, setupMs: performance.now() - t0, planMs };
-    const target = typeof opts.targetTris === 'number' ? opts.targetTris : (opts.targetTris?.[model.name] ?? (swift ? SWIFTSHADER_TRIS : (ARTICLE_TRIS[model.name] ?? 12e6)));
+    const target =
+      typeof opts.targetTris === 'number'
+        ? opts.targetTris
+        : (opts.targetTris?.[model.name] ?? (swift ? SWIFTSHADER_TRIS : (ARTICLE_TRIS[model.name] ?? 12e6)));
     const K = opts.segments ? gpu.fittingSegments(opts.segments) : segmentsForTris(gpu, plan, target);
     if (K === 0) throw new CcError('limit', `${model.name}: no K fits this device`);
     const size = gpu.outputSize(K);
     log(`${model.name}: plan + descent + upload ${m.setupMs.toFixed(0)} ms; fixed K = ${K}: ${size.triangles} triangles`);
     const modelRows: BenchResult[] = [];
     if (modes.includes('fixed')) {
-      const frame = (enc: GPUCommandEncoder, tw: { subdivision?: GPUComputePassTimestampWrites; tessellation?: GPUComputePassTimestampWrites }) => {
+      const frame = (
+        enc: GPUCommandEncoder,
+        tw: { subdivision?: GPUComputePassTimestampWrites; tessellation?: GPUComputePassTimestampWrites },
+      ) => {
         surface.encode(enc, { segments: K, timestampWrites: tw });
       };
-      const staticTimes = animatedCases.includes(false) || timer.kind === 'wall' ? await timeCase(device, m, timer, frame, false, frames, warmup) : null;
+      const staticTimes =
+        animatedCases.includes(false) || timer.kind === 'wall' ? await timeCase(device, m, timer, frame, false, frames, warmup) : null;
       const staticWall = staticTimes ? median(staticTimes.wall) : null;
       for (const animated of animatedCases) {
         const times = animated ? await timeCase(device, m, timer, frame, true, frames, warmup) : staticTimes!;
         const r = row(m, 'fixed', animated, size, times, staticWall, timer.kind, { segments: K, errorPx: null, view: null });
         modelRows.push(r);
-        log(`  fixed ${animated ? 'animated' : 'static  '}: subdivision ${r.subdivisionMs.toFixed(3)} ms, tessellation ${r.tessellationMs.toFixed(3)} ms, ${Math.round(r.triPerMs)} tri/ms (${r.timing})`);
+        log(
+          `  fixed ${animated ? 'animated' : 'static  '}: subdivision ${r.subdivisionMs.toFixed(3)} ms, tessellation ${r.tessellationMs.toFixed(3)} ms, ${Math.round(r.triPerMs)} tri/ms (${r.timing})`,
+        );
       }
     }
     if (modes.includes('adaptive')) {
@@ -552,7 +606,10 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
       surface.setCage(model.cage.positions);
       await surface.measureBounds(prepared.nonQuads ? 2 : 1);
       const { settings } = surface.view(W, H, { errorPx });
-      const frame = (e: GPUCommandEncoder, tw: { subdivision?: GPUComputePassTimestampWrites; tessellation?: GPUComputePassTimestampWrites }) => {
+      const frame = (
+        e: GPUCommandEncoder,
+        tw: { subdivision?: GPUComputePassTimestampWrites; tessellation?: GPUComputePassTimestampWrites },
+      ) => {
         surface.encodeAdaptive(e, { ...settings, timestampWrites: tw });
       };
       // On SwiftShader the adaptive factors (25 limit samples per ptex face, 5 per edge, every
@@ -565,22 +622,38 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
       const aSize = { vertices: stats.vertices, triangles: stats.triangles };
       for (const animated of animatedCases) {
         const times = animated ? await timeCase(device, m, timer, frame, true, aFrames, aWarmup) : staticTimes;
-        const r = row(m, 'adaptive', animated, aSize, times, median(staticTimes.wall), timer.kind, { segments: null, errorPx, view: `${W}×${H}, framed` });
+        const r = row(m, 'adaptive', animated, aSize, times, median(staticTimes.wall), timer.kind, {
+          segments: null,
+          errorPx,
+          view: `${W}×${H}, framed`,
+        });
         modelRows.push(r);
-        log(`  adaptive ${animated ? 'animated' : 'static  '}: ${aSize.triangles} triangles, subdivision ${r.subdivisionMs.toFixed(3)} ms, tessellation ${r.tessellationMs.toFixed(3)} ms, ${Math.round(r.triPerMs)} tri/ms (${r.timing})`);
+        log(
+          `  adaptive ${animated ? 'animated' : 'static  '}: ${aSize.triangles} triangles, subdivision ${r.subdivisionMs.toFixed(3)} ms, tessellation ${r.tessellationMs.toFixed(3)} ms, ${Math.round(r.triPerMs)} tri/ms (${r.timing})`,
+        );
       }
     }
     if (opts.limit !== false) {
-      const lim = await measureLimit(device, model.name, VERTEX_BYTES * size.vertices + TRIANGLE_BYTES * size.triangles, frames, warmup, opts.wall);
+      const lim = await measureLimit(
+        device,
+        model.name,
+        VERTEX_BYTES * size.vertices + TRIANGLE_BYTES * size.triangles,
+        frames,
+        warmup,
+        opts.wall,
+      );
       limits.push(lim);
       for (const r of modelRows) r.limitFraction = r.outputBytes / r.tessellationMs / lim.limitBytesPerMs;
-      log(`  limit: write ${lim.writeMs.toFixed(3)} ms, copy ${lim.copyMs.toFixed(3)} ms for ${(lim.bytes / 1e6).toFixed(1)} MB (${lim.timing})`);
+      log(
+        `  limit: write ${lim.writeMs.toFixed(3)} ms, copy ${lim.copyMs.toFixed(3)} ms for ${(lim.bytes / 1e6).toFixed(1)} MB (${lim.timing})`,
+      );
     }
     results.push(...modelRows);
     const ours = modelRows.find((r) => r.mode === 'fixed' && r.animated) ?? modelRows.find((r) => r.mode === 'fixed');
     if (opts.osdBench !== undefined || opts.cpuPeer !== false) {
       const p = measurePeers(m, K, size, ours, opts, skipped);
-      for (const x of p) log(`  peer ${x.peer}: ${x.ms.toFixed(2)} ms, ${Math.round(x.triPerMs)} tri/ms (${x.threads} thread${x.threads > 1 ? 's' : ''})`);
+      for (const x of p)
+        log(`  peer ${x.peer}: ${x.ms.toFixed(2)} ms, ${Math.round(x.triPerMs)} tri/ms (${x.threads} thread${x.threads > 1 ? 's' : ''})`);
       peers.push(...p);
     }
     surface.destroy();
@@ -611,21 +684,32 @@ const tpm = (n: number) => Math.round(n).toLocaleString('en-US');
 export function benchMarkdown(r: BenchReport): string {
   const out: string[] = [];
   const emu = r.swiftshader ? ' — SwiftShader is CPU emulation (no GPU on this machine): these times say nothing about GPU speed' : '';
-  out.push(`Device: ${r.device}${emu}. Date ${r.date}, commit ${r.commit}, CPU ${r.cpu}, load average ${r.load ? r.load.map((x) => x.toFixed(1)).join(' → ') : '–'} (other jobs on the machine slow every figure here). Medians of ${r.frames} frames after ${r.warmup} warm-up; timing: ${[...new Set(r.results.map((x) => x.timing))].join(', ') || '–'} (timestamp = GPU timestamp queries, wall = submit to onSubmittedWorkDone).`);
+  out.push(
+    `Device: ${r.device}${emu}. Date ${r.date}, commit ${r.commit}, CPU ${r.cpu}, load average ${r.load ? r.load.map((x) => x.toFixed(1)).join(' → ') : '–'} (other jobs on the machine slow every figure here). Medians of ${r.frames} frames after ${r.warmup} warm-up; timing: ${[...new Set(r.results.map((x) => x.timing))].join(', ') || '–'} (timestamp = GPU timestamp queries, wall = submit to onSubmittedWorkDone).`,
+  );
   out.push('');
-  out.push('| mesh | mode | animated | output tris | subdivision ms | tessellation ms | sum ms | tri/ms | of write limit | timing | frames |');
+  out.push(
+    '| mesh | mode | animated | output tris | subdivision ms | tessellation ms | sum ms | tri/ms | of write limit | timing | frames |',
+  );
   out.push('| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: |');
   for (const x of r.results) {
     const mode = x.mode === 'fixed' ? `fixed K=${x.segments}` : `adaptive ${x.errorPx} px`;
-    out.push(`| ${x.mesh} | ${mode} | ${x.animated ? 'yes' : 'no'} | ${millions(x.outputTris)} | ${x.animated ? f(x.subdivisionMs) : '(once)'} | ${f(x.tessellationMs)} | ${f(x.subdivisionMs + x.tessellationMs)} | ${tpm(x.triPerMs)} | ${x.limitFraction === null ? '–' : percent(x.limitFraction)} | ${x.timing} | ${x.frames} |`);
+    out.push(
+      `| ${x.mesh} | ${mode} | ${x.animated ? 'yes' : 'no'} | ${millions(x.outputTris)} | ${x.animated ? f(x.subdivisionMs) : '(once)'} | ${f(x.tessellationMs)} | ${f(x.subdivisionMs + x.tessellationMs)} | ${tpm(x.triPerMs)} | ${x.limitFraction === null ? '–' : percent(x.limitFraction)} | ${x.timing} | ${x.frames} |`,
+    );
   }
   if (r.limits.length) {
     out.push('');
-    out.push('Same-device limit, for the bytes the fixed tessellation writes (24 per vertex, 16 per triangle): a trivial kernel writing them (the faster of one `vec4<u32>` per thread and 16 per thread in a grid-stride loop) and a `copyBufferToBuffer` of that size; the faster of kernel and copy is the limit "of write limit" divides by.');
+    out.push(
+      'Same-device limit, for the bytes the fixed tessellation writes (24 per vertex, 16 per triangle): a trivial kernel writing them (the faster of one `vec4<u32>` per thread and 16 per thread in a grid-stride loop) and a `copyBufferToBuffer` of that size; the faster of kernel and copy is the limit "of write limit" divides by.',
+    );
     out.push('');
     out.push('| mesh | MB | write kernel ms | GB/s | kernel | copy ms | GB/s | limit | timing |');
     out.push('| --- | ---: | ---: | ---: | --- | ---: | ---: | --- | --- |');
-    for (const l of r.limits) out.push(`| ${l.mesh} | ${(l.bytes / 1e6).toFixed(1)} | ${f(l.writeMs)} | ${f(l.bytes / l.writeMs / 1e6, 2)} | ${l.writeKernel} | ${f(l.copyMs)} | ${f(l.bytes / l.copyMs / 1e6, 2)} | ${l.chosen} | ${l.timing} |`);
+    for (const l of r.limits)
+      out.push(
+        `| ${l.mesh} | ${(l.bytes / 1e6).toFixed(1)} | ${f(l.writeMs)} | ${f(l.bytes / l.writeMs / 1e6, 2)} | ${l.writeKernel} | ${f(l.copyMs)} | ${f(l.bytes / l.copyMs / 1e6, 2)} | ${l.chosen} | ${l.timing} |`,
+      );
     out.push('');
     out.push('Our tessellation against the write kernel alone (not the copy):');
     out.push('');
@@ -640,11 +724,16 @@ export function benchMarkdown(r: BenchReport): string {
   }
   if (r.peers.length) {
     out.push('');
-    out.push(`CPU peers at the same output size, this machine (${r.cpu}), same run; "ours / peer" divides our GPU tri/ms (fixed, animated) by the peer's${r.swiftshader ? ' — our GPU figure is SwiftShader, i.e. also the CPU' : ''}.`);
+    out.push(
+      `CPU peers at the same output size, this machine (${r.cpu}), same run; "ours / peer" divides our GPU tri/ms (fixed, animated) by the peer's${r.swiftshader ? ' — our GPU figure is SwiftShader, i.e. also the CPU' : ''}.`,
+    );
     out.push('');
     out.push('| mesh | peer | threads | tris | ms per frame | setup ms | tri/ms | ours / peer |');
     out.push('| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |');
-    for (const p of r.peers) out.push(`| ${p.mesh} | ${p.what} | ${p.threads} | ${millions(p.tris)} | ${f(p.ms, 2)} | ${f(p.setupMs, 0)} | ${tpm(p.triPerMs)} | ${p.oursOverPeer === null ? '–' : p.oursOverPeer.toPrecision(2)} |`);
+    for (const p of r.peers)
+      out.push(
+        `| ${p.mesh} | ${p.what} | ${p.threads} | ${millions(p.tris)} | ${f(p.ms, 2)} | ${f(p.setupMs, 0)} | ${tpm(p.triPerMs)} | ${p.oursOverPeer === null ? '–' : p.oursOverPeer.toPrecision(2)} |`,
+      );
   }
   if (r.skipped.length) {
     out.push('');

@@ -55,7 +55,10 @@ export function readCageFile(path: string, options: ReadCageOptions = {}): Loade
   const bytes = readBinaryFile(path);
   if (path !== '-') return readCage(path, bytes, options);
   // Standard input has no extension: USD text by its header, else OBJ.
-  const usda = new TextDecoder().decode(bytes.subarray(0, 16)).replace(/^\uFEFF/, '').startsWith('#usda');
+  const usda = new TextDecoder()
+    .decode(bytes.subarray(0, 16))
+    .replace(/^\uFEFF/, '')
+    .startsWith('#usda');
   return readCage(inputName(path), bytes, { ...options, format: options.format ?? (usda ? 'usda' : 'obj') });
 }
 
@@ -67,7 +70,11 @@ export function meshOutputFormat(path: string): 'obj' | 'gltf' | 'glb' {
   if (path === '-') return 'obj';
   const ext = extensionOf(path);
   if (ext === '.obj' || ext === '.gltf' || ext === '.glb') return ext.slice(1) as 'obj' | 'gltf' | 'glb';
-  throw new CcError('option', `unknown output format '${ext || '(no extension)'}': write ${MESH_OUTPUT_EXTENSIONS.join(', ')} (or - for OBJ on standard output)`, { file: path });
+  throw new CcError(
+    'option',
+    `unknown output format '${ext || '(no extension)'}': write ${MESH_OUTPUT_EXTENSIONS.join(', ')} (or - for OBJ on standard output)`,
+    { file: path },
+  );
 }
 
 export interface MeshOutput {
@@ -87,7 +94,11 @@ export interface MeshOutput {
  * it) or GLB, by the extension of `path` ('-': OBJ to standard output). Returns what was
  * written, for the CLI's report.
  */
-export async function writeMeshFile(path: string, out: MeshOutput, opts: WriteOptions = {}): Promise<{ files: string[]; vertices: number; repairedNormals: number }> {
+export async function writeMeshFile(
+  path: string,
+  out: MeshOutput,
+  opts: WriteOptions = {},
+): Promise<{ files: string[]; vertices: number; repairedNormals: number }> {
   const format = meshOutputFormat(path);
   const { mesh } = out;
   if (format === 'obj') {

@@ -47,7 +47,10 @@ async function loadDawn(): Promise<{ create: (flags: string[]) => GPU; globals: 
   } catch (e) {
     const code = (e as NodeJS.ErrnoException).code;
     if (code === 'ERR_MODULE_NOT_FOUND' || code === 'MODULE_NOT_FOUND') {
-      throw new CcError('gpu', "WebGPU in Node needs the 'webgpu' package (Dawn), an optional peer dependency of ccsubdiv: npm install webgpu");
+      throw new CcError(
+        'gpu',
+        "WebGPU in Node needs the 'webgpu' package (Dawn), an optional peer dependency of ccsubdiv: npm install webgpu",
+      );
     }
     throw new CcError('gpu', `the 'webgpu' package (Dawn) failed to load: ${e instanceof Error ? e.message.split('\n')[0] : String(e)}`);
   }

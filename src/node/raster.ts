@@ -67,7 +67,9 @@ export function rasterize(positions: Float64Array, normals: Float64Array, triang
     if (sz[a]! <= 0 || sz[b]! <= 0 || sz[c]! <= 0) continue;
     const area = (sx[b]! - sx[a]!) * (sy[c]! - sy[a]!) - (sx[c]! - sx[a]!) * (sy[b]! - sy[a]!);
     if (area === 0) continue;
-    const col = o.triangleColors ? [o.triangleColors[3 * t]!, o.triangleColors[3 * t + 1]!, o.triangleColors[3 * t + 2]!] : [0.8, 0.8, 0.82];
+    const col = o.triangleColors
+      ? [o.triangleColors[3 * t]!, o.triangleColors[3 * t + 1]!, o.triangleColors[3 * t + 2]!]
+      : [0.8, 0.8, 0.82];
     const x0 = Math.max(0, Math.floor(Math.min(sx[a]!, sx[b]!, sx[c]!)));
     const x1 = Math.min(W - 1, Math.ceil(Math.max(sx[a]!, sx[b]!, sx[c]!)));
     const y0 = Math.max(0, Math.floor(Math.min(sy[a]!, sy[b]!, sy[c]!)));
@@ -84,10 +86,14 @@ export function rasterize(positions: Float64Array, normals: Float64Array, triang
         const k = y * W + x;
         if (z >= depth[k]!) continue;
         depth[k] = z;
-        const nn = norm([0, 1, 2].map((q) => w0 * normals[3 * a + q]! + w1 * normals[3 * b + q]! + w2 * normals[3 * c + q]!) as [number, number, number]);
+        const nn = norm(
+          [0, 1, 2].map((q) => w0 * normals[3 * a + q]! + w1 * normals[3 * b + q]! + w2 * normals[3 * c + q]!) as [number, number, number],
+        );
         const lambert = Math.abs(dot(nn, light)); // two-sided: back faces of open meshes show too
-        const spec = Math.pow(lambert, 40);
-        const edge = o.wireframe && Math.min(w0, w1, w2) * Math.abs(area) / Math.max(...[dist(a, b, sx, sy), dist(b, c, sx, sy), dist(c, a, sx, sy)]) < 0.6;
+        const spec = lambert ** 40;
+        const edge =
+          o.wireframe &&
+          (Math.min(w0, w1, w2) * Math.abs(area)) / Math.max(...[dist(a, b, sx, sy), dist(b, c, sx, sy), dist(c, a, sx, sy)]) < 0.6;
         for (let q = 0; q < 3; q++) {
           let v = col[q]! * (0.15 + 0.7 * lambert) + 0.15 * spec;
           if (edge) v *= 0.35;
@@ -103,7 +109,11 @@ function dist(a: number, b: number, sx: Float64Array, sy: Float64Array): number 
   return Math.hypot(sx[a]! - sx[b]!, sy[a]! - sy[b]!);
 }
 const dot = (a: number[], b: number[]) => a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]!;
-const cross = (a: number[], b: number[]): [number, number, number] => [a[1]! * b[2]! - a[2]! * b[1]!, a[2]! * b[0]! - a[0]! * b[2]!, a[0]! * b[1]! - a[1]! * b[0]!];
+const cross = (a: number[], b: number[]): [number, number, number] => [
+  a[1]! * b[2]! - a[2]! * b[1]!,
+  a[2]! * b[0]! - a[0]! * b[2]!,
+  a[0]! * b[1]! - a[1]! * b[0]!,
+];
 function norm(v: number[]): [number, number, number] {
   const l = Math.hypot(v[0]!, v[1]!, v[2]!) || 1;
   return [v[0]! / l, v[1]! / l, v[2]! / l];
@@ -128,7 +138,12 @@ export function encodePng(rgb: Uint8Array, width: number, height: number): Uint8
   dv.setUint32(4, height);
   ihdr[8] = 8; // bit depth
   ihdr[9] = 2; // RGB
-  const parts = [Uint8Array.of(137, 80, 78, 71, 13, 10, 26, 10), chunk('IHDR', ihdr), chunk('IDAT', new Uint8Array(deflateSync(raw))), chunk('IEND', new Uint8Array(0))];
+  const parts = [
+    Uint8Array.of(137, 80, 78, 71, 13, 10, 26, 10),
+    chunk('IHDR', ihdr),
+    chunk('IDAT', new Uint8Array(deflateSync(raw))),
+    chunk('IEND', new Uint8Array(0)),
+  ];
   const png = new Uint8Array(parts.reduce((s, p) => s + p.length, 0));
   let o = 0;
   for (const p of parts) {
@@ -137,4 +152,3 @@ export function encodePng(rgb: Uint8Array, width: number, height: number): Uint8
   }
   return png;
 }
-

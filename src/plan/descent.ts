@@ -29,7 +29,17 @@ import type { Level } from '../topology/level.js';
 import { Growable } from './growable.js';
 import { type VertexWeights, limitIsExact, limitPositionWeights, limitTangentWeights } from './limitMasks.js';
 import { type Plan, RegionKind } from './plan.js';
-import { anchorNeighbourhood, faceNeighbourhood, gatherGrid, irregularCorners, isRegularPatch, lineSharpness, poleNear, poleNeighbourhood, ringIsClean } from './regular.js';
+import {
+  anchorNeighbourhood,
+  faceNeighbourhood,
+  gatherGrid,
+  irregularCorners,
+  isRegularPatch,
+  lineSharpness,
+  poleNear,
+  poleNeighbourhood,
+  ringIsClean,
+} from './regular.js';
 import { StencilBuilder } from './stencils.js';
 import { neighbourhoodCage, planLocalCage } from './localMesh.js';
 import { CORNER_X, CORNER_Y, QUADRANT_CORNER, type SectorRing, ringBlockSize, sectorRing } from './sectorRing.js';
@@ -132,7 +142,7 @@ export function gridRingSteps(plan: Plan, d: Descent): (K: number) => number {
       if (!Number.isFinite(dN)) continue;
       // First block b at which 2^b·d exceeds ½ by more than float32's error there (2^(depth + b)·2^−22).
       let blk = 0;
-      while (blk < steps && ((2 ** (blk + 1)) * dN - S) / (2 * S) <= 2 ** (depth + blk - 22)) blk++;
+      while (blk < steps && (2 ** (blk + 1) * dN - S) / (2 * S) <= 2 ** (depth + blk - 22)) blk++;
       most = Math.max(most, Math.min(steps, blk + 1));
     }
     memo.set(K, most);
@@ -336,7 +346,10 @@ export function compileDescent(plan: Plan): Descent {
       return c;
     }
     if (kind === CellKind.Patch) {
-      cells.set(c + 1, newPatch(lv, face, (v) => node.pts[v]!));
+      cells.set(
+        c + 1,
+        newPatch(lv, face, (v) => node.pts[v]!),
+      );
       return c;
     }
     if (kind === CellKind.Inner) {
@@ -366,7 +379,10 @@ export function compileDescent(plan: Plan): Descent {
       // A quadrant that is a patch in the refinement is the patch the evaluator finds in that
       // quadrant's 2-ring (which holds the one-rings of its corners): no need to extract it.
       if (isRegularPatch(R, cf)) {
-        cells.set(c + 1 + q, patchCell(R, cf, (v) => refinedPoint(node, v)));
+        cells.set(
+          c + 1 + q,
+          patchCell(R, cf, (v) => refinedPoint(node, v)),
+        );
         continue;
       }
       const ri = irregularCorners(R, cf);
@@ -380,7 +396,11 @@ export function compileDescent(plan: Plan): Descent {
       const key = keepsAnchor ? 'a' : useRing ? `r${ringVertex}` : pole >= 0 ? `p${pole}` : `f${cf}`;
       let child = node.children.get(key);
       if (!child) {
-        const faces = keepsAnchor ? anchorNeighbourhood(R, node.anchor) : pole >= 0 ? poleNeighbourhood(R, pole) : faceNeighbourhood(R, useRing ? [ringVertex] : cornerVertices);
+        const faces = keepsAnchor
+          ? anchorNeighbourhood(R, node.anchor)
+          : pole >= 0
+            ? poleNeighbourhood(R, pole)
+            : faceNeighbourhood(R, useRing ? [ringVertex] : cornerVertices);
         child = extract(node, faces, keepsAnchor ? node.anchor : -1, useRing ? ringVertex : -1);
         node.children.set(key, child);
       }
@@ -469,8 +489,9 @@ export function compileDescent(plan: Plan): Descent {
   const rings = Uint32Array.from(ringRecords);
   const numRings = rings.length / RING_STRIDE;
   const ringSources = Uint32Array.from(ringSrc.toArray(), remap);
-  const order = Array.from({ length: numRings }, (_, r) => r)
-    .sort((a, b) => rings[RING_STRIDE * b + 2]! - rings[RING_STRIDE * a + 2]! || a - b);
+  const order = Array.from({ length: numRings }, (_, r) => r).sort(
+    (a, b) => rings[RING_STRIDE * b + 2]! - rings[RING_STRIDE * a + 2]! || a - b,
+  );
   const threads: number[] = [];
   let maxSteps = 0;
   for (const r of order) {

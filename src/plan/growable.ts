@@ -8,7 +8,10 @@ export class Growable<C extends TypedCtor> {
   private data: InstanceType<C>;
   length = 0;
 
-  constructor(private readonly ctor: C, capacity = 1024) {
+  constructor(
+    private readonly ctor: C,
+    capacity = 1024,
+  ) {
     this.data = new ctor(capacity) as InstanceType<C>;
   }
 

@@ -67,11 +67,16 @@ export function serializePlan(baked: BakedPlan, library = 'ccsubdiv'): Uint8Arra
       if (value === undefined) continue;
       if (ArrayBuffer.isView(value)) {
         const type = value.constructor.name as ArrayName;
-        if (!(type in ARRAY_TYPES)) throw new CcError('option', `serializePlan: ${name}.${key} is a ${type}, which the format does not store`);
+        if (!(type in ARRAY_TYPES))
+          throw new CcError('option', `serializePlan: ${name}.${key} is a ${type}, which the format does not store`);
         out[key] = { a: type, o: payload, n: (value as Uint8Array).length };
         arrays.push({ data: value, at: payload });
         payload = align8(payload + value.byteLength);
-      } else if (value === null || ['number', 'string', 'boolean'].includes(typeof value) || (typeof value === 'object' && isPlain(value))) {
+      } else if (
+        value === null ||
+        ['number', 'string', 'boolean'].includes(typeof value) ||
+        (typeof value === 'object' && isPlain(value))
+      ) {
         if (typeof value === 'number' && !Number.isFinite(value)) throw new CcError('option', `serializePlan: ${name}.${key} is ${value}`);
         out[key] = { v: value };
       } else {
@@ -81,7 +86,15 @@ export function serializePlan(baked: BakedPlan, library = 'ccsubdiv'): Uint8Arra
     return out;
   };
   const { base, ...planTables } = baked.plan;
-  const header = { library, parts: { cage: part(baked.cage, 'cage'), plan: part(planTables, 'plan'), base: part(base, 'base'), descent: part(baked.descent, 'descent') } };
+  const header = {
+    library,
+    parts: {
+      cage: part(baked.cage, 'cage'),
+      plan: part(planTables, 'plan'),
+      base: part(base, 'base'),
+      descent: part(baked.descent, 'descent'),
+    },
+  };
   const json = new TextEncoder().encode(JSON.stringify(header));
   const start = align8(HEAD + json.length);
   const total = start + payload;
@@ -101,7 +114,9 @@ export function serializePlan(baked: BakedPlan, library = 'ccsubdiv'): Uint8Arra
 function isPlain(v: object): boolean {
   if (Array.isArray(v)) return v.every((x) => x === null || typeof x !== 'object' || isPlain(x));
   if (Object.getPrototypeOf(v) !== Object.prototype) return false;
-  return Object.values(v).every((x) => x === null || ['number', 'string', 'boolean'].includes(typeof x) || (typeof x === 'object' && isPlain(x)));
+  return Object.values(v).every(
+    (x) => x === null || ['number', 'string', 'boolean'].includes(typeof x) || (typeof x === 'object' && isPlain(x)),
+  );
 }
 
 export interface LoadPlanOptions {
@@ -121,7 +136,10 @@ export function loadPlan(bytes: Uint8Array, opts: LoadPlanOptions = {}): BakedPl
   if (bytes.length < HEAD || MAGIC.some((b, i) => bytes[i] !== b)) fail('not a ccsubdiv plan file (.ccplan: no CCPLAN signature)');
   const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
   const version = view.getUint32(8, true);
-  if (version !== PLAN_FORMAT_VERSION) fail(`plan file format version ${version}, this ccsubdiv reads version ${PLAN_FORMAT_VERSION}: bake it again with this version (ccsubdiv plan)`);
+  if (version !== PLAN_FORMAT_VERSION)
+    fail(
+      `plan file format version ${version}, this ccsubdiv reads version ${PLAN_FORMAT_VERSION}: bake it again with this version (ccsubdiv plan)`,
+    );
   const jsonLength = view.getUint32(12, true);
   const total = view.getUint32(16, true);
   if (bytes.length < total) fail(`truncated plan file: ${bytes.length} bytes of ${total}`);
@@ -145,7 +163,8 @@ export function loadPlan(bytes: Uint8Array, opts: LoadPlanOptions = {}): BakedPl
         continue;
       }
       const Type = ARRAY_TYPES[f.a];
-      if (!Type || !Number.isInteger(f.o) || !Number.isInteger(f.n) || f.o < 0 || f.n < 0) return fail(`damaged plan file: bad entry ${name}.${key}`);
+      if (!Type || !Number.isInteger(f.o) || !Number.isInteger(f.n) || f.o < 0 || f.n < 0)
+        return fail(`damaged plan file: bad entry ${name}.${key}`);
       const begin = start + f.o;
       const end = begin + f.n * Type.BYTES_PER_ELEMENT;
       if (end > total) return fail(`damaged plan file: ${name}.${key} runs past the end`);

@@ -163,7 +163,8 @@ export function sectorRing(lv: Level, v: number): SectorRing | null {
     const fi = at(f, c + 2);
     const eNext = at(f, c + 3);
     if (!smoothQuadVertex(lv, e) || !smoothQuadVertex(lv, fi)) return null;
-    if (lv.vertexFaceOffsets[e + 1]! - lv.vertexFaceOffsets[e]! !== 4 || lv.vertexFaceOffsets[fi + 1]! - lv.vertexFaceOffsets[fi]! !== 4) return null;
+    if (lv.vertexFaceOffsets[e + 1]! - lv.vertexFaceOffsets[e]! !== 4 || lv.vertexFaceOffsets[fi + 1]! - lv.vertexFaceOffsets[fi]! !== 4)
+      return null;
     // Quad (1,0): f_i → e_i → (2,0) → (2,1); quad (0,1): e_{i+1} → f_i → (1,2) → (0,2);
     // quad (1,1): f_i → (2,1) → (2,2) → (1,2).
     const q10 = faceWithEdge(lv, fi, e);

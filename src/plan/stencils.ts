@@ -82,8 +82,10 @@ export class StencilBuilder {
       const e0 = parent.vertexEdgeOffsets[v]!;
       const f0 = parent.vertexFaceOffsets[v]!;
       term(k - 1, v, m.vertex);
-      if (m.hasEdgeWeights) for (let i = 0; i < parent.vertexEdgeOffsets[v + 1]! - e0; i++) term(k - 1, farEnd(parent, v, e0 + i), m.edge[i]!);
-      if (m.hasFaceWeights) for (let i = 0; i < parent.vertexFaceOffsets[v + 1]! - f0; i++) term(k, nV + parent.vertexFaces[f0 + i]!, m.face[i]!);
+      if (m.hasEdgeWeights)
+        for (let i = 0; i < parent.vertexEdgeOffsets[v + 1]! - e0; i++) term(k - 1, farEnd(parent, v, e0 + i), m.edge[i]!);
+      if (m.hasFaceWeights)
+        for (let i = 0; i < parent.vertexFaceOffsets[v + 1]! - f0; i++) term(k, nV + parent.vertexFaces[f0 + i]!, m.face[i]!);
     } else if (v < nV + nF) {
       const f = v - nV;
       const o = parent.faceOffsets[f]!;

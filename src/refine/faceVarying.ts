@@ -38,7 +38,14 @@
  * the largest semisharp edge sharpness of the other span, which is the same weight for a
  * single semisharp edge under uniform creasing.
  */
-import { type Cage, FACE_VARYING_MODES, type FaceVaryingInterpolation, type SubdivisionOptions, numFaces, numVertices } from '../mesh/cage.js';
+import {
+  type Cage,
+  FACE_VARYING_MODES,
+  type FaceVaryingInterpolation,
+  type SubdivisionOptions,
+  numFaces,
+  numVertices,
+} from '../mesh/cage.js';
 import { CcError } from '../mesh/errors.js';
 import { SHARPNESS_INFINITE, isInfinite, isSemiSharp } from '../rules/crease.js';
 import { buildTopology } from '../topology/build.js';
@@ -95,14 +102,24 @@ export function validateUVs(cage: Cage, file?: string): void {
   const at = (extra: { face?: number }) => (file !== undefined ? { file, ...extra } : extra);
   const { uvs, faceUVs } = cage;
   if (!uvs || !faceUVs) throw new CcError('topology', 'the cage has no texture coordinates (vt with per-corner indices)', at({}));
-  if (uvs.length % 2 !== 0) throw new CcError('topology', `cage.uvs has ${uvs.length} numbers; 2 per texture coordinate are needed`, at({}));
+  if (uvs.length % 2 !== 0)
+    throw new CcError('topology', `cage.uvs has ${uvs.length} numbers; 2 per texture coordinate are needed`, at({}));
   if (faceUVs.length !== cage.faceVertices.length) {
-    throw new CcError('topology', `${faceUVs.length} texture indices for ${cage.faceVertices.length} face corners; every corner needs one`, at({}));
+    throw new CcError(
+      'topology',
+      `${faceUVs.length} texture indices for ${cage.faceVertices.length} face corners; every corner needs one`,
+      at({}),
+    );
   }
   const nUV = uvs.length / 2;
   for (let f = 0; f < numFaces(cage); f++) {
     for (let k = cage.faceOffsets[f]!; k < cage.faceOffsets[f + 1]!; k++) {
-      if (faceUVs[k]! >= nUV) throw new CcError('topology', `texture index ${faceUVs[k]} is out of range (the cage has ${nUV} texture coordinates)`, at({ face: f }));
+      if (faceUVs[k]! >= nUV)
+        throw new CcError(
+          'topology',
+          `texture index ${faceUVs[k]} is out of range (the cage has ${nUV} texture coordinates)`,
+          at({ face: f }),
+        );
     }
   }
   for (let i = 0; i < uvs.length; i++) {
@@ -392,7 +409,7 @@ function cornerValues(
       const sb = span(b);
       allSharp = sa.disjoint || sb.disjoint;
       if (sharpenBothIfOneCorner) allSharp ||= faceCount(uv, a) === 1 || faceCount(uv, b) === 1;
-      if (!allSharp && (sa.semiSharp > 0) !== (sb.semiSharp > 0)) {
+      if (!allSharp && sa.semiSharp > 0 !== sb.semiSharp > 0) {
         // Dependent sharpness: the plain value follows the other one's decay (see the file comment).
         const [plain, s] = sa.semiSharp > 0 ? [b, sa.semiSharp] : [a, sb.semiSharp];
         vertexSharpness[plain] = Math.max(vertexSharpness[plain]!, s);
@@ -471,7 +488,8 @@ export function bowtieUVs(uv: UVCage): number {
   let n = 0;
   for (const w of meshNonManifold) {
     let nonManifoldEdge = false;
-    for (let k = u.vertexEdgeOffsets[w]!; k < u.vertexEdgeOffsets[w + 1]!; k++) if (u.edgeNonManifold[u.vertexEdges[k]!]) nonManifoldEdge = true;
+    for (let k = u.vertexEdgeOffsets[w]!; k < u.vertexEdgeOffsets[w + 1]!; k++)
+      if (u.edgeNonManifold[u.vertexEdges[k]!]) nonManifoldEdge = true;
     if (!nonManifoldEdge) n++;
   }
   return n;

@@ -85,4 +85,3 @@ export function refinedCage(r: UniformRefinement, level: number, uv?: UniformRef
     options: r.options,
   });
 }
-

@@ -52,11 +52,7 @@ export function vertexRule(vertexSharpness: number, sharpEdgeCount: number): Rul
  * sharpness plus 1/4 of the average of the other semisharp edges there, minus one.
  * `incident` holds the sharpness of all edges at that vertex (the edge itself included).
  */
-export function chaikinEdgeSharpnessAtVertex(
-  edgeSharpness: number,
-  incident: ArrayLike<number>,
-  incidentCount: number,
-): number {
+export function chaikinEdgeSharpnessAtVertex(edgeSharpness: number, incident: ArrayLike<number>, incidentCount: number): number {
   if (incidentCount < 2) return decrementSharpness(edgeSharpness);
   if (isSmooth(edgeSharpness)) return SHARPNESS_SMOOTH;
   if (isInfinite(edgeSharpness)) return SHARPNESS_INFINITE;
@@ -85,9 +81,7 @@ export function subdivideEdgeSharpnessAtVertex(
   incident: ArrayLike<number>,
   incidentCount: number,
 ): number {
-  return chaikin
-    ? chaikinEdgeSharpnessAtVertex(edgeSharpness, incident, incidentCount)
-    : decrementSharpness(edgeSharpness);
+  return chaikin ? chaikinEdgeSharpnessAtVertex(edgeSharpness, incident, incidentCount) : decrementSharpness(edgeSharpness);
 }
 
 /**
@@ -119,7 +113,7 @@ export function fractionalWeightAtVertex(
   }
   if (count === 0) return 0;
   const w = f32(sum / count);
-  return w > 1 ? 1 : w;
+  return Math.min(1, w);
 }
 
 /** Indices (into an incident-edge list) of the first and last sharp edge: the two edges of a crease. */

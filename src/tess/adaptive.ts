@@ -101,10 +101,16 @@ const MAX_INDEX = 0xffffffff;
 export function validateAdaptiveFactors(layout: TessLayout, base: Level, factors: AdaptiveFactors): void {
   const { edge, face } = factors;
   if (!(edge instanceof Uint32Array) || edge.length !== base.numEdges) {
-    throw new CcError('option', `edge factors must be a Uint32Array with one entry per edge (${base.numEdges}), got ${describeLength(edge)}`);
+    throw new CcError(
+      'option',
+      `edge factors must be a Uint32Array with one entry per edge (${base.numEdges}), got ${describeLength(edge)}`,
+    );
   }
   if (!(face instanceof Uint32Array) || face.length !== base.numFaces) {
-    throw new CcError('option', `face factors must be a Uint32Array with one entry per face (${base.numFaces}), got ${describeLength(face)}`);
+    throw new CcError(
+      'option',
+      `face factors must be a Uint32Array with one entry per face (${base.numFaces}), got ${describeLength(face)}`,
+    );
   }
   const fo = base.faceOffsets;
   const fe = base.faceEdges;
@@ -122,7 +128,11 @@ export function validateAdaptiveFactors(layout: TessLayout, base: Level, factors
         throw new CcError('option', `edge factor must be from 1 to ${MAX_ADAPTIVE_FACTOR}, got ${s}`, { edge: e });
       }
       if (n !== 4 && s % 2 !== 0) {
-        throw new CcError('option', `edge factor must be even on an edge of a triangle or n-gon (face ${f}: its midpoint is a sample), got ${s}`, { edge: e, face: f });
+        throw new CcError(
+          'option',
+          `edge factor must be even on an edge of a triangle or n-gon (face ${f}: its midpoint is a sample), got ${s}`,
+          { edge: e, face: f },
+        );
       }
     }
   }
@@ -130,7 +140,7 @@ export function validateAdaptiveFactors(layout: TessLayout, base: Level, factors
 
 function describeLength(x: unknown): string {
   if (x instanceof Uint32Array) return `${x.length} entries`;
-  return x === null || x === undefined ? String(x) : (x as object).constructor?.name ?? typeof x;
+  return x === null || x === undefined ? String(x) : ((x as object).constructor?.name ?? typeof x);
 }
 
 /** Size of a non-hole face's block for face factor m: (m−1)² for a quad, 1 + n(m−1) + n(m−1)² otherwise. */
@@ -196,7 +206,12 @@ export function adaptiveOutputSize(layout: TessLayout, base: Level, factors: Ada
   return { vertices: c.vertices, triangles: c.triangles };
 }
 
-export function tessellateAdaptive(plan: Plan, base: Level, evaluator: Pick<LimitEvaluator, 'evaluate'>, factors: AdaptiveFactors): Tessellation {
+export function tessellateAdaptive(
+  plan: Plan,
+  base: Level,
+  evaluator: Pick<LimitEvaluator, 'evaluate'>,
+  factors: AdaptiveFactors,
+): Tessellation {
   const layout = tessLayout(plan, base);
   validateAdaptiveFactors(layout, base, factors);
   const counts = adaptiveCounts(layout, base, factors);
@@ -262,8 +277,7 @@ export function tessellateAdaptive(plan: Plan, base: Level, evaluator: Pick<Limi
     for (let k = 0; k < 4; k++) {
       const O = outer[k]!;
       const s = sides[k]!;
-      const inner = (b: number): number =>
-        k === 0 ? at(b + 1, 1) : k === 1 ? at(m1, b + 1) : k === 2 ? at(m1 - b, m1) : at(1, m1 - b);
+      const inner = (b: number): number => (k === 0 ? at(b + 1, 1) : k === 1 ? at(m1, b + 1) : k === 2 ? at(m1 - b, m1) : at(1, m1 - b));
       let a = 0;
       let b = 0;
       while (a < s || b < last) {

@@ -37,7 +37,14 @@ export function domainTriangles(plan: Plan, base: Level, tess: { factors: Adapti
     }
     for (let k = 0; k < 4; k++) {
       const sk = sides[k]!;
-      const O = (a: number) => (k === 0 ? push(ptex, a / sk, 0) : k === 1 ? push(ptex, 1, a / sk) : k === 2 ? push(ptex, (sk - a) / sk, 1) : push(ptex, 0, (sk - a) / sk));
+      const O = (a: number) =>
+        k === 0
+          ? push(ptex, a / sk, 0)
+          : k === 1
+            ? push(ptex, 1, a / sk)
+            : k === 2
+              ? push(ptex, (sk - a) / sk, 1)
+              : push(ptex, 0, (sk - a) / sk);
       const I = (b: number) => (k === 0 ? P(b + 1, 1) : k === 1 ? P(m - 1, b + 1) : k === 2 ? P(m - 1 - b, m - 1) : P(1, m - 1 - b));
       let a = 0;
       let b = 0;
@@ -84,7 +91,11 @@ export interface ScreenErrorOptions {
  * triangles (domainTriangles), at each triangle's centroid and edge midpoints; samples behind
  * the eye or outside the image (with a 10 % margin) are skipped.
  */
-export function screenError(evaluator: SurfaceEvaluator, triangles: Float64Array, o: ScreenErrorOptions): { max: number; mean: number; samples: number } {
+export function screenError(
+  evaluator: SurfaceEvaluator,
+  triangles: Float64Array,
+  o: ScreenErrorOptions,
+): { max: number; mean: number; samples: number } {
   const m = o.viewProjection;
   const s = new Float64Array(12);
   const corner = [new Float64Array(3), new Float64Array(3), new Float64Array(3)];
@@ -93,7 +104,7 @@ export function screenError(evaluator: SurfaceEvaluator, triangles: Float64Array
     const cy = m[1]! * x + m[5]! * y + m[9]! * z + m[13]!;
     const cw = m[3]! * x + m[7]! * y + m[11]! * z + m[15]!;
     if (!(cw > 1e-9) || Math.abs(cx) > 1.1 * cw || Math.abs(cy) > 1.1 * cw) return null;
-    return [(cx / cw * 0.5 + 0.5) * o.width, (0.5 - (cy / cw) * 0.5) * o.height];
+    return [((cx / cw) * 0.5 + 0.5) * o.width, (0.5 - (cy / cw) * 0.5) * o.height];
   };
   let max = 0;
   let sum = 0;

@@ -60,7 +60,6 @@ export interface AdaptiveSettings {
   backfaceCos?: number;
 }
 
-
 // ERROR_SAFETY and FACE_GRID live in factorConstants.ts (a leaf the shader generator reads).
 export { ERROR_SAFETY, FACE_GRID };
 
@@ -92,7 +91,6 @@ export function cullSlopes(m: ArrayLike<number>, margin: number): [number, numbe
   return [row(0) + k * w, row(1) + k * w, w, row(2) + k * w];
 }
 
-
 export const ADAPTIVE_DEFAULTS = { errorPx: 0.5, maxSegmentPx: 64, maxFactor: 64, cullMargin: 0.1, backfaceCos: 0.2 } as const;
 
 /** Where the point at t ∈ [0, 1] along local edge k (from corner k) of face f lies: ptex face and (u, v). */
@@ -110,18 +108,33 @@ export function edgeSampleParam(plan: Plan, base: Level, f: number, k: number, t
 }
 
 /** Pixel position of a world point, or null behind the eye (w ≤ 0). */
-function project(m: ArrayLike<number>, x: number, y: number, z: number, width: number, height: number, out: Float64Array, at: number): boolean {
+function project(
+  m: ArrayLike<number>,
+  x: number,
+  y: number,
+  z: number,
+  width: number,
+  height: number,
+  out: Float64Array,
+  at: number,
+): boolean {
   const cx = m[0]! * x + m[4]! * y + m[8]! * z + m[12]!;
   const cy = m[1]! * x + m[5]! * y + m[9]! * z + m[13]!;
   const cw = m[3]! * x + m[7]! * y + m[11]! * z + m[15]!;
   if (!(cw > 1e-9)) return false;
-  out[at] = (cx / cw * 0.5 + 0.5) * width;
+  out[at] = ((cx / cw) * 0.5 + 0.5) * width;
   out[at + 1] = (0.5 - (cy / cw) * 0.5) * height;
   return true;
 }
 
 /** Factors (before the budget) for every edge and face: the CPU mirror of factors.wgsl's edgeFactors and faceFactors. */
-export function adaptiveFactors(plan: Plan, base: Level, layout: TessLayout, evaluator: Pick<LimitEvaluator, 'evaluate'>, s: AdaptiveSettings): AdaptiveFactors {
+export function adaptiveFactors(
+  plan: Plan,
+  base: Level,
+  layout: TessLayout,
+  evaluator: Pick<LimitEvaluator, 'evaluate'>,
+  s: AdaptiveSettings,
+): AdaptiveFactors {
   const eps = s.errorPx ?? ADAPTIVE_DEFAULTS.errorPx;
   const maxSeg = s.maxSegmentPx ?? ADAPTIVE_DEFAULTS.maxSegmentPx;
   const maxFactor = s.maxFactor ?? ADAPTIVE_DEFAULTS.maxFactor;
@@ -156,7 +169,8 @@ export function adaptiveFactors(plan: Plan, base: Level, layout: TessLayout, eva
     if (!behind) {
       let d = 0;
       let len = 0;
-      for (let i = 1; i < 4; i++) d = Math.max(d, Math.hypot(px[2 * i - 2]! - 2 * px[2 * i]! + px[2 * i + 2]!, px[2 * i - 1]! - 2 * px[2 * i + 1]! + px[2 * i + 3]!));
+      for (let i = 1; i < 4; i++)
+        d = Math.max(d, Math.hypot(px[2 * i - 2]! - 2 * px[2 * i]! + px[2 * i + 2]!, px[2 * i - 1]! - 2 * px[2 * i + 1]! + px[2 * i + 3]!));
       for (let i = 0; i < 4; i++) len += Math.hypot(px[2 * i + 2]! - px[2 * i]!, px[2 * i + 3]! - px[2 * i + 1]!);
       factor = Math.max(1, Math.ceil(Math.sqrt((2 * ERROR_SAFETY * d) / eps)), maxSeg > 0 ? Math.ceil(len / maxSeg) : 1);
       factor = Math.min(factor, maxFactor);
@@ -193,7 +207,9 @@ export function adaptiveFactors(plan: Plan, base: Level, layout: TessLayout, eva
           const y = sample[1]!;
           const z = sample[2]!;
           // The point the frustum test takes: the sample, or for a displaced surface its smooth limit point (a ball of radius R).
-          let bx = x, by = y, bz = z;
+          let bx = x,
+            by = y,
+            bz = z;
           if (bounded) {
             bounded.positions.evaluate(p0 + c, i / (G - 1), j / (G - 1), smooth);
             bx = smooth[0]!;
@@ -229,7 +245,13 @@ export function adaptiveFactors(plan: Plan, base: Level, layout: TessLayout, eva
             const a = 2 * (G * r + q);
             d = Math.max(d, Math.hypot(grid[a - 2]! - 2 * grid[a]! + grid[a + 2]!, grid[a - 1]! - 2 * grid[a + 1]! + grid[a + 3]!));
             const b = 2 * (G * q + r);
-            d = Math.max(d, Math.hypot(grid[b - 2 * G]! - 2 * grid[b]! + grid[b + 2 * G]!, grid[b - 2 * G + 1]! - 2 * grid[b + 1]! + grid[b + 2 * G + 1]!));
+            d = Math.max(
+              d,
+              Math.hypot(
+                grid[b - 2 * G]! - 2 * grid[b]! + grid[b + 2 * G]!,
+                grid[b - 2 * G + 1]! - 2 * grid[b + 1]! + grid[b + 2 * G + 1]!,
+              ),
+            );
           }
         }
       }

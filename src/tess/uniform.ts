@@ -167,7 +167,11 @@ export function faceBlockOffsets(layout: TessLayout, base: Level, K: number): Ui
 }
 
 /** put(index, ptex, u, v): the limit position and normal at (ptex, u, v) into output vertex `index`. */
-export function sampleWriter(evaluator: Pick<LimitEvaluator, 'evaluate'>, positions: Float64Array, normals: Float64Array): (index: number, ptex: number, u: number, v: number) => void {
+export function sampleWriter(
+  evaluator: Pick<LimitEvaluator, 'evaluate'>,
+  positions: Float64Array,
+  normals: Float64Array,
+): (index: number, ptex: number, u: number, v: number) => void {
   const sample = new Float64Array(12);
   return (index, ptex, u, v) => {
     evaluator.evaluate(ptex, u, v, sample);
@@ -209,8 +213,7 @@ export function tessellateUniform(plan: Plan, base: Level, evaluator: Pick<Limit
   const put = sampleWriter(evaluator, positions, normals);
   const edgeBase = layout.numUsedVertices - 1; // + rank·(K−1) + s
   /** Output index of the point t ∈ [1, K−1] steps along edge e = edge(k) measured from corner(k) = `from`. */
-  const edgePoint = (e: number, from: number, t: number): number =>
-    edgeBase + edgeRank[e]! * (K - 1) + (ev[2 * e] === from ? t : K - t);
+  const edgePoint = (e: number, from: number, t: number): number => edgeBase + edgeRank[e]! * (K - 1) + (ev[2 * e] === from ? t : K - t);
   /** Whether local corner k (or local edge k) is the face's first occurrence of that vertex (edge). */
   const firstOf = (arr: Uint32Array, o: number, k: number): boolean => {
     const x = arr[o + k]!;

@@ -53,6 +53,12 @@ export function uvFactors(meshBase: Level, uvBase: Level, factors: AdaptiveFacto
 }
 
 /** UVs of `tessellateAdaptive(plan, meshBase, …, factors)`. */
-export function tessellateUVAdaptive(uvPlan: Plan, uvBase: Level, uvEvaluator: LimitEvaluator, meshBase: Level, factors: AdaptiveFactors): UVTessellation {
+export function tessellateUVAdaptive(
+  uvPlan: Plan,
+  uvBase: Level,
+  uvEvaluator: LimitEvaluator,
+  meshBase: Level,
+  factors: AdaptiveFactors,
+): UVTessellation {
   return toUV(tessellateAdaptive(uvPlan, uvBase, uvEvaluator, uvFactors(meshBase, uvBase, factors)));
 }

@@ -399,7 +399,11 @@ export function validateCage(cage: Cage, file?: string): void {
       throw new CcError('geometry', `position (${p[3 * v]}, ${p[3 * v + 1]}, ${p[3 * v + 2]}) is not finite`, at({ vertex: v }));
     }
     if (Math.max(Math.abs(p[3 * v]!), Math.abs(p[3 * v + 1]!), Math.abs(p[3 * v + 2]!)) > MAX_COORDINATE) {
-      throw new CcError('geometry', `position (${p[3 * v]}, ${p[3 * v + 1]}, ${p[3 * v + 2]}) is too large (beyond ±${MAX_COORDINATE} the limit surface's arithmetic overflows)`, at({ vertex: v }));
+      throw new CcError(
+        'geometry',
+        `position (${p[3 * v]}, ${p[3 * v + 1]}, ${p[3 * v + 2]}) is too large (beyond ±${MAX_COORDINATE} the limit surface's arithmetic overflows)`,
+        at({ vertex: v }),
+      );
     }
   }
   for (let f = 0; f < nF; f++) {

@@ -78,12 +78,20 @@ describe.skipIf(NO_GPU)('the integration examples in Chromium', () => {
   let url: string;
 
   beforeAll(async () => {
-    if (!existsSync(CHROMIUM)) throw new Error(`${CHROMIUM} is missing: the browser tests use Debian's chromium package (make apt-deps installs it); set CCSUBDIV_NO_GPU=1 to skip them`);
+    if (!existsSync(CHROMIUM))
+      throw new Error(
+        `${CHROMIUM} is missing: the browser tests use Debian's chromium package (make apt-deps installs it); set CCSUBDIV_NO_GPU=1 to skip them`,
+      );
     node = await requestNodeDevice();
     outDir = mkdtempSync(join(tmpdir(), 'ccsubdiv-examples-'));
     const t0 = performance.now();
     await build({ configFile: CONFIG, logLevel: 'warn', build: { outDir, emptyOutDir: true } });
-    server = await preview({ configFile: CONFIG, logLevel: 'warn', build: { outDir }, preview: { host: '127.0.0.1', port: 0, strictPort: false } });
+    server = await preview({
+      configFile: CONFIG,
+      logLevel: 'warn',
+      build: { outDir },
+      preview: { host: '127.0.0.1', port: 0, strictPort: false },
+    });
     url = server.resolvedUrls!.local[0]!;
     browser = await launchChromium({ viewport: { width: W, height: H } });
     console.log(`examples built and served in ${(performance.now() - t0).toFixed(0)} ms at ${url}`);
@@ -105,7 +113,11 @@ describe.skipIf(NO_GPU)('the integration examples in Chromium', () => {
       const enc = node.device.createCommandEncoder();
       gpu.encode(enc, { segments: s.segments });
       node.device.queue.submit([enc.finish()]);
-      return await renderToRgb(node.device, { ...gpu.buffers, bounds: { min: [-2, -1, -2], max: [2, 1, 2] } }, { width: s.width, height: s.height, camera: s.camera });
+      return await renderToRgb(
+        node.device,
+        { ...gpu.buffers, bounds: { min: [-2, -1, -2], max: [2, 1, 2] } },
+        { width: s.width, height: s.height, camera: s.camera },
+      );
     } finally {
       gpu.destroy();
     }

@@ -74,7 +74,10 @@ const snapshot = (page: Page): Promise<Snapshot> =>
 
 /** Waits until the viewer is idle (drawn, read back, nothing loading) and `ready(state)` holds. */
 async function settled(page: Page, ready: string = 'true'): Promise<Snapshot> {
-  await page.waitForFunction(`(() => { const s = window.__ccsubdiv; return !!s && s.idle && (${ready}); })()`, null, { timeout: 60_000, polling: 50 });
+  await page.waitForFunction(`(() => { const s = window.__ccsubdiv; return !!s && s.idle && (${ready}); })()`, null, {
+    timeout: 60_000,
+    polling: 50,
+  });
   return snapshot(page);
 }
 
@@ -125,13 +128,20 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
 
   beforeAll(async () => {
     if (!existsSync(CHROMIUM)) {
-      throw new Error(`${CHROMIUM} is missing: the browser tests use Debian's chromium package (make apt-deps installs it); set CCSUBDIV_NO_GPU=1 to skip them`);
+      throw new Error(
+        `${CHROMIUM} is missing: the browser tests use Debian's chromium package (make apt-deps installs it); set CCSUBDIV_NO_GPU=1 to skip them`,
+      );
     }
     node = await requestNodeDevice();
     outDir = mkdtempSync(join(tmpdir(), 'ccsubdiv-viewer-'));
     const t0 = performance.now();
     await build({ configFile: CONFIG, logLevel: 'warn', build: { outDir, emptyOutDir: true } });
-    server = await preview({ configFile: CONFIG, logLevel: 'warn', build: { outDir }, preview: { host: '127.0.0.1', port: 0, strictPort: false } });
+    server = await preview({
+      configFile: CONFIG,
+      logLevel: 'warn',
+      build: { outDir },
+      preview: { host: '127.0.0.1', port: 0, strictPort: false },
+    });
     url = server.resolvedUrls!.local[0]!;
     browser = await launchChromium({ viewport: { width: W, height: H } });
     ({ context, page } = browser);
@@ -183,7 +193,9 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
     gpu.destroy();
     const framed = frameCamera(box.min, box.max, W, H);
     for (const k of ['eye', 'target'] as const) for (let c = 0; c < 3; c++) expect(s.camera![k][c]).toBeCloseTo(framed[k][c]!, 5);
-    expect([s.camera!.fovDeg, s.camera!.near, s.camera!.far].map((x) => x!.toFixed(5))).toEqual([framed.fovDeg, framed.near, framed.far].map((x) => x!.toFixed(5)));
+    expect([s.camera!.fovDeg, s.camera!.near, s.camera!.far].map((x) => x!.toFixed(5))).toEqual(
+      [framed.fovDeg, framed.near, framed.far].map((x) => x!.toFixed(5)),
+    );
     const framedIou = await compareWithNode(s, 8);
     // Orbit (left drag) and zoom (wheel): the camera moves, and the pixels still match the library's at the reported camera.
     // (Right of the panel, above the stats.)
@@ -198,7 +210,9 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
     const d = (c: Camera) => Math.hypot(...c.eye.map((x, i) => x - c.target[i]!));
     expect(d(moved.camera!)).toBeGreaterThan(d(s.camera!)); // wheel down: farther
     const movedIou = await compareWithNode(moved, 8);
-    console.log(`coverage IoU, page vs the library in Node: framed ${framedIou.iou.toFixed(4)} (${framedIou.covered} px), orbited ${movedIou.iou.toFixed(4)} (${movedIou.covered} px)`);
+    console.log(
+      `coverage IoU, page vs the library in Node: framed ${framedIou.iou.toFixed(4)} (${framedIou.covered} px), orbited ${movedIou.iou.toFixed(4)} (${movedIou.covered} px)`,
+    );
     // A resized window: the canvas and the renderer follow.
     await page.setViewportSize({ width: 600, height: 450 });
     const resized = await settled(page, 's.width === 600 && s.height === 450');
@@ -242,7 +256,21 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
   }, 60_000);
 
   it('opens a local OBJ from the file dialog; a malformed one dropped on the window shows the error with its line and keeps the model', async () => {
-    const grid = ['v 0 0 0', 'v 1 0 0', 'v 2 0 0', 'v 0 1 0', 'v 1 1 0.5', 'v 2 1 0', 'v 0 2 0', 'v 1 2 0', 'v 2 2 0', 'f 1 2 5 4', 'f 2 3 6 5', 'f 4 5 8 7', 'f 5 6 9 8'].join('\n');
+    const grid = [
+      'v 0 0 0',
+      'v 1 0 0',
+      'v 2 0 0',
+      'v 0 1 0',
+      'v 1 1 0.5',
+      'v 2 1 0',
+      'v 0 2 0',
+      'v 1 2 0',
+      'v 2 2 0',
+      'f 1 2 5 4',
+      'f 2 3 6 5',
+      'f 4 5 8 7',
+      'f 5 6 9 8',
+    ].join('\n');
     const before = await snapshot(page);
     await page.locator('#file').setInputFiles({ name: 'grid.obj', mimeType: 'text/plain', buffer: Buffer.from(grid) });
     const opened = await settled(page, `s.model === 'grid.obj' && s.loads === ${before.loads + 1}`);
@@ -272,7 +300,7 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
   it('opens a dropped .usda (two Mesh prims) like an OBJ, and Save .glb downloads the tessellation on screen, one mesh per prim', async () => {
     const before = await snapshot(page);
     const body = (t: string, name: string) => t.slice(t.indexOf(`def Mesh "${name}"`));
-    const cube = BUILTIN_CAGES['cube']!();
+    const cube = BUILTIN_CAGES.cube!();
     const stage = `#usda 1.0\ndef Xform "World"\n{\n${body(writeUsda(cube, { name: 'A' }), 'A')}\n${body(writeUsda(cube, { name: 'B' }), 'B').replace('{\n', '{\n    double3 xformOp:translate = (3, 0, 0)\n    uniform token[] xformOpOrder = ["xformOp:translate"]\n')}\n}\n`;
     await page.evaluate((text) => {
       const dt = new DataTransfer();
@@ -286,8 +314,16 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
     expect(download.suggestedFilename()).toBe('two.glb');
     const glb = new Uint8Array(readFileSync(await download.path()));
     const doc = await new WebIO().readBinary(glb);
-    expect(doc.getRoot().listNodes().map((n) => n.getName())).toEqual(['/World/A', '/World/B']);
-    const tris = doc.getRoot().listMeshes().map((m) => m.listPrimitives()[0]!.getIndices()!.getCount() / 3);
+    expect(
+      doc
+        .getRoot()
+        .listNodes()
+        .map((n) => n.getName()),
+    ).toEqual(['/World/A', '/World/B']);
+    const tris = doc
+      .getRoot()
+      .listMeshes()
+      .map((m) => m.listPrimitives()[0]!.getIndices()!.getCount() / 3);
     expect(tris).toEqual([opened.stats!.triangles / 2, opened.stats!.triangles / 2]);
     await page.locator('#model').selectOption('builtin:creased-cube');
     await settled(page, `s.model === 'creased-cube'`);
@@ -341,7 +377,9 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
     await page.locator('#creases').uncheck();
     const rest = await settled(page, `!s.settings.animate`);
     expect(rest.stats).toEqual(s.stats);
-    console.log(`creases: ${lines} orange pixels; animating: ${a.frames - f0} frames, subdivision pass ${a.timings.subdivisionMs} ms, tessellation ${a.timings.tessellationMs} ms (SwiftShader)`);
+    console.log(
+      `creases: ${lines} orange pixels; animating: ${a.frames - f0} frames, subdivision pass ${a.timings.subdivisionMs} ms, tessellation ${a.timings.tessellationMs} ms (SwiftShader)`,
+    );
   }, 60_000);
 
   it('device loss shows a message in the alert and Reload recreates the device and the model', async () => {
@@ -370,13 +408,22 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
   }, 30_000);
 
   it('the dev server serves ../shared/meshes read-only with a listing, and the picker offers them', async () => {
-    const dev: ViteDevServer = await createServer({ configFile: CONFIG, logLevel: 'warn', server: { host: '127.0.0.1', port: 0, strictPort: false } });
+    const dev: ViteDevServer = await createServer({
+      configFile: CONFIG,
+      logLevel: 'warn',
+      server: { host: '127.0.0.1', port: 0, strictPort: false },
+    });
     await dev.listen();
     const base = dev.resolvedUrls!.local[0]!;
     try {
       const listing = (await (await fetch(`${base}meshes/index.json`)).json()) as { meshes: string[] };
       expect(listing.meshes).toEqual(listMeshes(MESH_DIR));
-      for (const bad of ['meshes/..%2F..%2Fpackage.json', 'meshes/models%2F..%2F..%2FDESIGN.md', 'meshes/models/SOURCES.md', 'meshes/nothing.obj']) {
+      for (const bad of [
+        'meshes/..%2F..%2Fpackage.json',
+        'meshes/models%2F..%2F..%2FDESIGN.md',
+        'meshes/models/SOURCES.md',
+        'meshes/nothing.obj',
+      ]) {
         expect((await fetch(base + bad)).status, bad).toBe(404);
       }
       expect((await fetch(`${base}meshes/index.json`, { method: 'POST' })).status).not.toBe(200);
@@ -409,7 +456,7 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
     const opened = await settled(page, `s.model === 'torus.ccplan' && s.loads === ${before.loads + 1}`);
     expect(opened.error).toBe('');
     expect(opened.baked).toBe(true);
-    expect(opened.stats!.triangles).toBe(2 * cage.faceVertices.length / 4 * 64);
+    expect(opened.stats!.triangles).toBe(((2 * cage.faceVertices.length) / 4) * 64);
     const fromPlan = await canvasPixels(page);
     await page.locator('#file').setInputFiles({ name: 'torus.obj', mimeType: 'text/plain', buffer: Buffer.from(writeObj(cage)) });
     const obj = await settled(page, `s.model === 'torus.obj'`);
@@ -423,7 +470,24 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
   });
 
   it('textured modes: a cage with vt draws a UV checkerboard and an opened image; without vt they are disabled', async () => {
-    const obj = ['v 0 0 0', 'v 1 0 0', 'v 1 1 0', 'v 0 1 0', 'v 2 0 0', 'v 2 1 0', 'vt 0 0', 'vt 1 0', 'vt 1 1', 'vt 0 1', 'vt 0 0', 'vt 1 0', 'vt 1 1', 'vt 0 1', 'f 1/1 2/2 3/3 4/4', 'f 2/5 5/6 6/7 3/8'].join('\n');
+    const obj = [
+      'v 0 0 0',
+      'v 1 0 0',
+      'v 1 1 0',
+      'v 0 1 0',
+      'v 2 0 0',
+      'v 2 1 0',
+      'vt 0 0',
+      'vt 1 0',
+      'vt 1 1',
+      'vt 0 1',
+      'vt 0 0',
+      'vt 1 0',
+      'vt 1 1',
+      'vt 0 1',
+      'f 1/1 2/2 3/3 4/4',
+      'f 2/5 5/6 6/7 3/8',
+    ].join('\n');
     await page.locator('#file').setInputFiles({ name: 'uvstrip.obj', mimeType: 'text/plain', buffer: Buffer.from(obj) });
     const opened = await settled(page, `s.model === 'uvstrip.obj'`);
     expect(opened.uvs).toBe(true);

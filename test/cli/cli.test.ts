@@ -99,7 +99,9 @@ describe('usage', () => {
 
   it('a bad --boundary value: exit 2', () => {
     const input = file('bnd.obj', writeObj(cubeCage()));
-    expect(expectOneLineFailure(cli('refine', input, '--level', '1', '-o', '-', '--boundary', 'sideways'), 2)).toContain('--boundary must be one of');
+    expect(expectOneLineFailure(cli('refine', input, '--level', '1', '-o', '-', '--boundary', 'sideways'), 2)).toContain(
+      '--boundary must be one of',
+    );
   });
 });
 
@@ -167,7 +169,12 @@ describe('commands: per-command help, standard input and output', () => {
     const input = file('samples-cube.obj', writeObj(cubeCage()));
     const r = withInput('0 0.5 0.5\n# a comment\n3 0 1\n', 'limit', input, '--samples', '-', '-o', '-');
     expect(r.status).toBe(0);
-    expect(r.stdout.trim().split('\n').map((l) => l.split(' ').slice(0, 3).join(' '))).toEqual(['0 0.5 0.5', '3 0 1']);
+    expect(
+      r.stdout
+        .trim()
+        .split('\n')
+        .map((l) => l.split(' ').slice(0, 3).join(' ')),
+    ).toEqual(['0 0.5 0.5', '3 0 1']);
     expect(expectOneLineFailure(withInput('', 'limit', '-', '--samples', '-', '-o', '-'), 2)).toContain('standard input');
   });
 
@@ -322,7 +329,7 @@ describe('hostile input: every odd file named for what it is, in one line', () =
   const noRawBytes = (r: SpawnSyncReturns<string>) => expect(r.stderr + r.stdout).not.toMatch(/[\x00-\x08\x0e-\x1f\x7f]/);
 
   it('a UTF-16 text file: "not a text OBJ file: UTF-16LE text", exit 1', () => {
-    const input = bytesFile('utf16.obj', Uint8Array.from(Buffer.from('\ufeff' + QUAD, 'utf16le')));
+    const input = bytesFile('utf16.obj', Uint8Array.from(Buffer.from(`\ufeff${QUAD}`, 'utf16le')));
     const line = expectOneLineFailure(cli('tessellate', input, '--segments', '4', '--backend', 'cpu', '-o', 'u.obj'), 1);
     expect(line).toBe(`ccsubdiv: ${input}: not a text OBJ file: UTF-16LE text (byte order mark); save it as UTF-8`);
   });
@@ -347,7 +354,9 @@ describe('hostile input: every odd file named for what it is, in one line', () =
     for (let i = 0, x = 12345; i < b.length; i++) b[i] = (x = (x * 1103515245 + 12345) >>> 0) >>> 24;
     const input = bytesFile('binary.obj', b);
     const r = cli('tessellate', input, '--segments', '4', '--backend', 'cpu', '-o', 'b.obj');
-    expect(expectOneLineFailure(r, 1)).toMatch(new RegExp(`^ccsubdiv: ${input}: not a text OBJ file: binary data: \\d+% of the first 20000 bytes are NUL or control bytes$`));
+    expect(expectOneLineFailure(r, 1)).toMatch(
+      new RegExp(`^ccsubdiv: ${input}: not a text OBJ file: binary data: \\d+% of the first 20000 bytes are NUL or control bytes$`),
+    );
     noRawBytes(r);
   });
 
@@ -387,11 +396,12 @@ describe('hostile input: a high-valence pole tessellates in seconds, CPU and GPU
     expect(r.stdout).toMatch(/pole-cpu\.obj: 20001 vertices, 32000 triangles/);
     expect(s).toBeLessThan(90); // about 3 s on an idle core; quadratic was minutes
   });
-  it.skipIf(skipGpu)('--backend gpu: the CPU\'s mesh', { timeout: 300_000 }, () => {
+  it.skipIf(skipGpu)("--backend gpu: the CPU's mesh", { timeout: 300_000 }, () => {
     const r = cli('tessellate', pole(), '--segments', '4', '--backend', 'gpu', '-o', 'pole-gpu.obj');
     expect(r.status).toBe(0);
     const a = parseObj(readFileSync(join(tmp, 'pole-gpu.obj'), 'utf8')).cage;
-    if (!existsSync(join(tmp, 'pole-cpu.obj'))) expect(cli('tessellate', pole(), '--segments', '4', '--backend', 'cpu', '-o', 'pole-cpu.obj').status).toBe(0);
+    if (!existsSync(join(tmp, 'pole-cpu.obj')))
+      expect(cli('tessellate', pole(), '--segments', '4', '--backend', 'cpu', '-o', 'pole-cpu.obj').status).toBe(0);
     const b = parseObj(readFileSync(join(tmp, 'pole-cpu.obj'), 'utf8')).cage;
     expect(Array.from(a.faceVertices)).toEqual(Array.from(b.faceVertices));
     let max = 0;
@@ -458,7 +468,12 @@ describe('limit', () => {
       expect(l[3]! * l[6]! + l[4]! * l[7]! + l[5]! * l[8]!).toBeGreaterThan(0);
     });
     // The (u, v) of the first lines spelled as the CLI spells them.
-    expect(text.split('\n').slice(0, 4).map((l) => l.split(' ').slice(0, 3).join(' '))).toEqual(['0 0 0', '0 0.5 0', '0 1 0', '0 0 0.5']);
+    expect(
+      text
+        .split('\n')
+        .slice(0, 4)
+        .map((l) => l.split(' ').slice(0, 3).join(' ')),
+    ).toEqual(['0 0 0', '0 0.5 0', '0 1 0', '0 0 0.5']);
   });
 
   it('--samples FILE: one line per valid sample, equal to the grid lines', () => {
@@ -469,7 +484,9 @@ describe('limit', () => {
     const out = join(tmp, 'cube-samples.txt');
     const r = cli('limit', CATMARK_CUBE, '--samples', samples, '-o', out);
     expect(r.status).toBe(0);
-    const lines = readFileSync(out, 'utf8').split('\n').filter((l) => l !== '');
+    const lines = readFileSync(out, 'utf8')
+      .split('\n')
+      .filter((l) => l !== '');
     expect(lines).toEqual([gridLines[2 * 9 + 0 * 3 + 1], gridLines[5 * 9 + 1 * 3 + 2]]);
   });
 
@@ -490,7 +507,9 @@ describe('limit', () => {
   it('both or neither of --grid and --samples: exit 2', () => {
     const samples = file('ok-samples.txt', '0 0 0\n');
     const out = join(tmp, 'never-limit.txt');
-    expect(expectOneLineFailure(cli('limit', CATMARK_CUBE, '--grid', '3', '--samples', samples, '-o', out), 2)).toContain('exactly one of --grid N and --samples FILE');
+    expect(expectOneLineFailure(cli('limit', CATMARK_CUBE, '--grid', '3', '--samples', samples, '-o', out), 2)).toContain(
+      'exactly one of --grid N and --samples FILE',
+    );
     expect(expectOneLineFailure(cli('limit', CATMARK_CUBE, '-o', out), 2)).toContain('exactly one of --grid N and --samples FILE');
     expect(expectOneLineFailure(cli('limit', CATMARK_CUBE, '--grid', '1', '-o', out), 2)).toContain('--grid must be an integer from 2');
     expect(existsSync(out)).toBe(false);
@@ -547,7 +566,18 @@ describe('tessellate', () => {
       posOfUV.set(w, cage.faceVertices[k]!);
     }
     expect(cli('info', out).stdout).toContain('closed manifold      yes');
-    const all = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', join(tmp, 'cube-uv-all.obj'), '--backend', 'cpu', '--uv-interpolation', 'all');
+    const all = cli(
+      'tessellate',
+      CATMARK_CUBE,
+      '--segments',
+      '4',
+      '-o',
+      join(tmp, 'cube-uv-all.obj'),
+      '--backend',
+      'cpu',
+      '--uv-interpolation',
+      'all',
+    );
     expect(all.stdout).toContain('(all)');
     const none = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', join(tmp, 'cube-nouv.obj'), '--backend', 'cpu', '--no-uvs');
     expect(none.status).toBe(0);
@@ -575,10 +605,25 @@ describe('tessellate', () => {
   it('--displacement: a displaced, still closed surface (CPU); adaptive sees the bumps; bad combinations are one line', async () => {
     const { encodePfm } = await import('../../src/node/displacementMap.js');
     const R = 32;
-    const data = new Float32Array(R * R).map((_, i) => 0.05 * Math.sin((2 * Math.PI * 4 * (i % R)) / R) * Math.sin((2 * Math.PI * 4 * Math.floor(i / R)) / R));
+    const data = new Float32Array(R * R).map(
+      (_, i) => 0.05 * Math.sin((2 * Math.PI * 4 * (i % R)) / R) * Math.sin((2 * Math.PI * 4 * Math.floor(i / R)) / R),
+    );
     writeFileSync(join(tmp, 'bumps.pfm'), encodePfm({ width: R, height: R, channels: 1, data }));
     const out = join(tmp, 'cube-disp.obj');
-    const r = cli('tessellate', CATMARK_CUBE, '--segments', '8', '-o', out, '--displacement', 'bumps.pfm', '--displacement-scale', '2', '--backend', 'cpu');
+    const r = cli(
+      'tessellate',
+      CATMARK_CUBE,
+      '--segments',
+      '8',
+      '-o',
+      out,
+      '--displacement',
+      'bumps.pfm',
+      '--displacement-scale',
+      '2',
+      '--backend',
+      'cpu',
+    );
     expect(r.status).toBe(0);
     expect(r.stderr).toBe('');
     const text = readFileSync(out, 'utf8');
@@ -591,20 +636,57 @@ describe('tessellate', () => {
     for (let i = 0; i < disp.positions.length; i++) moved = Math.max(moved, Math.abs(disp.positions[i]! - flat.positions[i]!));
     expect(moved).toBeGreaterThan(0.05);
     expect(cli('info', out).stdout).toContain('closed manifold      yes');
-    const count = (args: string[]) => Number(/(\d+) triangles/.exec(cli('tessellate', CATMARK_CUBE, '--adaptive', '--backend', 'cpu', '-o', join(tmp, 'a.obj'), '--force', ...args).stdout)![1]);
+    const count = (args: string[]) =>
+      Number(
+        /(\d+) triangles/.exec(
+          cli('tessellate', CATMARK_CUBE, '--adaptive', '--backend', 'cpu', '-o', join(tmp, 'a.obj'), '--force', ...args).stdout,
+        )![1],
+      );
     expect(count(['--displacement', 'bumps.pfm', '--displacement-scale', '2'])).toBeGreaterThan(count([]));
-    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--vector'), 2)).toContain('--displacement');
-    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--displacement', 'bumps.pfm', '--vector'), 1)).toContain('3 channels');
-    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--backend', 'cpu', '--displacement', 'missing-map.pfm'), 1)).toContain('missing-map.pfm');
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--vector'), 2)).toContain(
+      '--displacement',
+    );
+    expect(
+      expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--displacement', 'bumps.pfm', '--vector'), 1),
+    ).toContain('3 channels');
+    expect(
+      expectOneLineFailure(
+        cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--backend', 'cpu', '--displacement', 'missing-map.pfm'),
+        1,
+      ),
+    ).toContain('missing-map.pfm');
     writeFileSync(join(tmp, 'plain2.obj'), writeObj(cubeCage()));
-    expect(expectOneLineFailure(cli('tessellate', 'plain2.obj', '--segments', '2', '-o', 'x.obj', '--displacement', 'bumps.pfm'), 1)).toContain('texture coordinates');
+    expect(
+      expectOneLineFailure(cli('tessellate', 'plain2.obj', '--segments', '2', '-o', 'x.obj', '--displacement', 'bumps.pfm'), 1),
+    ).toContain('texture coordinates');
   });
 
   it('--uv-interpolation: a bad mode, or a cage without vt, is one line', () => {
-    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', join(tmp, 'x-uv.obj'), '--backend', 'cpu', '--uv-interpolation', 'sometimes'), 1)).toContain('corners-plus1');
+    expect(
+      expectOneLineFailure(
+        cli(
+          'tessellate',
+          CATMARK_CUBE,
+          '--segments',
+          '2',
+          '-o',
+          join(tmp, 'x-uv.obj'),
+          '--backend',
+          'cpu',
+          '--uv-interpolation',
+          'sometimes',
+        ),
+        1,
+      ),
+    ).toContain('corners-plus1');
     const noUV = join(tmp, 'no-uv.obj');
     writeFileSync(noUV, writeObj(cubeCage()));
-    expect(expectOneLineFailure(cli('tessellate', noUV, '--segments', '2', '-o', join(tmp, 'x-uv2.obj'), '--backend', 'cpu', '--uv-interpolation', 'all'), 2)).toContain('texture coordinates');
+    expect(
+      expectOneLineFailure(
+        cli('tessellate', noUV, '--segments', '2', '-o', join(tmp, 'x-uv2.obj'), '--backend', 'cpu', '--uv-interpolation', 'all'),
+        2,
+      ),
+    ).toContain('texture coordinates');
   });
 });
 
@@ -630,137 +712,224 @@ describe('info: the plan', () => {
 
 describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
   const skip = process.env.CCSUBDIV_NO_GPU === '1';
-  it.skipIf(skip)('tessellate: GPU by default (one notice naming the adapter), the same mesh as --backend cpu', { timeout: 240_000 }, () => {
-    const gpu = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', 'cube-gpu.obj');
-    expect(gpu.status).toBe(0);
-    expect(errLines(gpu)).toEqual([expect.stringMatching(/^ccsubdiv: tessellating on the GPU: \S/)]);
-    const cpu = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', 'cube-cpu.obj', '--backend', 'cpu');
-    expect(cpu.status).toBe(0);
-    expect(cpu.stderr).toBe('');
-    const a = parseObj(readFileSync(join(tmp, 'cube-gpu.obj'), 'utf8')).cage;
-    const b = parseObj(readFileSync(join(tmp, 'cube-cpu.obj'), 'utf8')).cage;
-    expect(Array.from(a.faceVertices)).toEqual(Array.from(b.faceVertices));
-    expect(a.positions.length).toBe(b.positions.length);
-    let max = 0;
-    for (let i = 0; i < a.positions.length; i++) max = Math.max(max, Math.abs(a.positions[i]! - b.positions[i]!));
-    expect(max).toBeLessThan(1e-5);
-    // UVs from the second GpuSubdivision (over the UV cage's plan): same indices, float32 UVs.
-    expect(Array.from(a.faceUVs!)).toEqual(Array.from(b.faceUVs!));
-    let maxUV = 0;
-    for (let i = 0; i < a.uvs!.length; i++) maxUV = Math.max(maxUV, Math.abs(a.uvs![i]! - b.uvs![i]!));
-    expect(maxUV).toBeLessThan(1e-6);
-  });
-  it.skipIf(skip)('tessellate --displacement on the GPU: the same OBJ as --backend cpu (9 digits); render --displacement', { timeout: 240_000 }, async () => {
-    const { encodePfm } = await import('../../src/node/displacementMap.js');
-    const R = 32;
-    const data = new Float32Array(R * R).map((_, i) => 0.05 * Math.sin((2 * Math.PI * 4 * (i % R)) / R) * Math.sin((2 * Math.PI * 4 * Math.floor(i / R)) / R));
-    writeFileSync(join(tmp, 'bumps-gpu.pfm'), encodePfm({ width: R, height: R, channels: 1, data }));
-    const args = ['--segments', '4', '--displacement', 'bumps-gpu.pfm', '--displacement-scale', '2'];
-    const gpu = cli('tessellate', CATMARK_CUBE, '-o', 'cube-disp-gpu.obj', ...args);
-    expect(gpu.status).toBe(0);
-    expect(errLines(gpu)).toEqual([expect.stringMatching(/^ccsubdiv: tessellating on the GPU: \S/)]);
-    expect(cli('tessellate', CATMARK_CUBE, '-o', 'cube-disp-cpu.obj', '--backend', 'cpu', ...args).status).toBe(0);
-    const a = parseObj(readFileSync(join(tmp, 'cube-disp-gpu.obj'), 'utf8')).cage;
-    const b = parseObj(readFileSync(join(tmp, 'cube-disp-cpu.obj'), 'utf8')).cage;
-    expect(Array.from(a.faceVertices)).toEqual(Array.from(b.faceVertices));
-    expect(Array.from(a.faceUVs!)).toEqual(Array.from(b.faceUVs!));
-    let max = 0;
-    for (let i = 0; i < a.positions.length; i++) max = Math.max(max, Math.abs(a.positions[i]! - b.positions[i]!));
-    expect(max).toBeLessThan(1e-5);
-    const r = cli('render', CATMARK_CUBE, '-o', 'cube-disp.png', '--size', '48x48', ...args);
-    expect(r.status).toBe(0);
-    expect(r.stdout).toContain('displaced by bumps-gpu.pfm');
-    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--displacement', 'nowhere.png'), 1)).toContain('nowhere.png');
-    writeFileSync(join(tmp, 'plain3.obj'), writeObj(cubeCage()));
-    expect(expectOneLineFailure(cli('render', 'plain3.obj', '-o', 'x.png', '--displacement', 'bumps-gpu.pfm'), 1)).toContain('texture coordinates');
-    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--vector'), 2)).toContain('--displacement');
-    const mid = cli('tessellate', CATMARK_CUBE, '-o', 'cube-disp-mid.obj', '--backend', 'cpu', ...args, '--displacement-mid', '0.5');
-    expect(mid.status).toBe(0);
-    expect(readFileSync(join(tmp, 'cube-disp-mid.obj'), 'utf8').split('\n')[0]).toContain('scale 2, mid 0.5');
-    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--displacement', 'bumps-gpu.pfm', '--displacement-mid', 'half'), 2)).toContain('--displacement-mid');
-  });
-  it.skipIf(skip)('tessellate --adaptive --displacement on the GPU: the same OBJ as --backend cpu; render --adaptive --displacement', { timeout: 240_000 }, async () => {
-    const { encodePfm } = await import('../../src/node/displacementMap.js');
-    const R = 32;
-    const data = new Float32Array(R * R).map((_, i) => 0.05 * Math.sin((2 * Math.PI * 4 * (i % R)) / R) * Math.sin((2 * Math.PI * 4 * Math.floor(i / R)) / R));
-    writeFileSync(join(tmp, 'bumps-ad.pfm'), encodePfm({ width: R, height: R, channels: 1, data }));
-    const args = ['--adaptive', '--error-px', '1', '--size', '200x150', '--displacement', 'bumps-ad.pfm', '--displacement-scale', '2'];
-    const gpu = cli('tessellate', CATMARK_CUBE, '-o', 'cube-ad-disp-gpu.obj', ...args);
-    expect(gpu.status).toBe(0);
-    expect(errLines(gpu)).toEqual([expect.stringMatching(/^ccsubdiv: tessellating on the GPU: \S/)]);
-    expect(cli('tessellate', CATMARK_CUBE, '-o', 'cube-ad-disp-cpu.obj', '--backend', 'cpu', ...args).status).toBe(0);
-    const text = readFileSync(join(tmp, 'cube-ad-disp-gpu.obj'), 'utf8');
-    expect(text.split('\n')[0]).toContain('adaptive, 1 px at 200×150, displaced by bumps-ad.pfm');
-    const a = parseObj(text).cage;
-    const b = parseObj(readFileSync(join(tmp, 'cube-ad-disp-cpu.obj'), 'utf8')).cage;
-    expect(Array.from(a.faceVertices)).toEqual(Array.from(b.faceVertices));
-    expect(Array.from(a.faceUVs!)).toEqual(Array.from(b.faceUVs!));
-    let max = 0;
-    for (let i = 0; i < a.positions.length; i++) max = Math.max(max, Math.abs(a.positions[i]! - b.positions[i]!));
-    expect(max).toBeLessThan(1e-5);
-    const r = cli('render', CATMARK_CUBE, '-o', 'cube-ad-disp.png', '--size', '64x48', '--adaptive', '--displacement', 'bumps-ad.pfm', '--displacement-scale', '2');
-    expect(r.status).toBe(0);
-    expect(r.stdout).toMatch(/^cube-ad-disp\.png: 64×48, \d+ triangles \(adaptive, 0\.5 px, displaced by bumps-ad\.pfm/);
-    const t = cli('render', CATMARK_CUBE, '-o', 'cube-ad-disp-uv.png', '--size', '64x48', '--adaptive', '--color', 'uv', '--displacement', 'bumps-ad.pfm');
-    expect(t.status).toBe(0);
-  });
-  it.skipIf(skip)('render --color uv, --texture: textured pictures; clear errors without vt or with a clashing --color', { timeout: 240_000 }, () => {
-    const r = cli('render', CATMARK_CUBE, '-o', 'cube-uv.png', '--size', '48x48', '--segments', '2', '--color', 'uv');
-    expect(r.status).toBe(0);
-    const t = cli('render', CATMARK_CUBE, '-o', 'cube-tex.png', '--size', '48x48', '--segments', '2', '--texture', 'cube-uv.png');
-    expect(t.status).toBe(0);
-    expect(readFileSync(join(tmp, 'cube-tex.png')).subarray(1, 4).toString()).toBe('PNG');
-    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--texture', 'cube-uv.png', '--color', 'regions'), 2)).toContain('--texture');
-    writeFileSync(join(tmp, 'plain.obj'), writeObj(cubeCage()));
-    expect(expectOneLineFailure(cli('render', 'plain.obj', '-o', 'x.png', '--color', 'uv'), 1)).toContain('texture coordinates');
-    writeFileSync(join(tmp, 'not.png'), 'hello');
-    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--texture', 'not.png'), 1)).toContain('not a PNG');
-  });
+  it.skipIf(skip)(
+    'tessellate: GPU by default (one notice naming the adapter), the same mesh as --backend cpu',
+    { timeout: 240_000 },
+    () => {
+      const gpu = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', 'cube-gpu.obj');
+      expect(gpu.status).toBe(0);
+      expect(errLines(gpu)).toEqual([expect.stringMatching(/^ccsubdiv: tessellating on the GPU: \S/)]);
+      const cpu = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', 'cube-cpu.obj', '--backend', 'cpu');
+      expect(cpu.status).toBe(0);
+      expect(cpu.stderr).toBe('');
+      const a = parseObj(readFileSync(join(tmp, 'cube-gpu.obj'), 'utf8')).cage;
+      const b = parseObj(readFileSync(join(tmp, 'cube-cpu.obj'), 'utf8')).cage;
+      expect(Array.from(a.faceVertices)).toEqual(Array.from(b.faceVertices));
+      expect(a.positions.length).toBe(b.positions.length);
+      let max = 0;
+      for (let i = 0; i < a.positions.length; i++) max = Math.max(max, Math.abs(a.positions[i]! - b.positions[i]!));
+      expect(max).toBeLessThan(1e-5);
+      // UVs from the second GpuSubdivision (over the UV cage's plan): same indices, float32 UVs.
+      expect(Array.from(a.faceUVs!)).toEqual(Array.from(b.faceUVs!));
+      let maxUV = 0;
+      for (let i = 0; i < a.uvs!.length; i++) maxUV = Math.max(maxUV, Math.abs(a.uvs![i]! - b.uvs![i]!));
+      expect(maxUV).toBeLessThan(1e-6);
+    },
+  );
+  it.skipIf(skip)(
+    'tessellate --displacement on the GPU: the same OBJ as --backend cpu (9 digits); render --displacement',
+    { timeout: 240_000 },
+    async () => {
+      const { encodePfm } = await import('../../src/node/displacementMap.js');
+      const R = 32;
+      const data = new Float32Array(R * R).map(
+        (_, i) => 0.05 * Math.sin((2 * Math.PI * 4 * (i % R)) / R) * Math.sin((2 * Math.PI * 4 * Math.floor(i / R)) / R),
+      );
+      writeFileSync(join(tmp, 'bumps-gpu.pfm'), encodePfm({ width: R, height: R, channels: 1, data }));
+      const args = ['--segments', '4', '--displacement', 'bumps-gpu.pfm', '--displacement-scale', '2'];
+      const gpu = cli('tessellate', CATMARK_CUBE, '-o', 'cube-disp-gpu.obj', ...args);
+      expect(gpu.status).toBe(0);
+      expect(errLines(gpu)).toEqual([expect.stringMatching(/^ccsubdiv: tessellating on the GPU: \S/)]);
+      expect(cli('tessellate', CATMARK_CUBE, '-o', 'cube-disp-cpu.obj', '--backend', 'cpu', ...args).status).toBe(0);
+      const a = parseObj(readFileSync(join(tmp, 'cube-disp-gpu.obj'), 'utf8')).cage;
+      const b = parseObj(readFileSync(join(tmp, 'cube-disp-cpu.obj'), 'utf8')).cage;
+      expect(Array.from(a.faceVertices)).toEqual(Array.from(b.faceVertices));
+      expect(Array.from(a.faceUVs!)).toEqual(Array.from(b.faceUVs!));
+      let max = 0;
+      for (let i = 0; i < a.positions.length; i++) max = Math.max(max, Math.abs(a.positions[i]! - b.positions[i]!));
+      expect(max).toBeLessThan(1e-5);
+      const r = cli('render', CATMARK_CUBE, '-o', 'cube-disp.png', '--size', '48x48', ...args);
+      expect(r.status).toBe(0);
+      expect(r.stdout).toContain('displaced by bumps-gpu.pfm');
+      expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--displacement', 'nowhere.png'), 1)).toContain('nowhere.png');
+      writeFileSync(join(tmp, 'plain3.obj'), writeObj(cubeCage()));
+      expect(expectOneLineFailure(cli('render', 'plain3.obj', '-o', 'x.png', '--displacement', 'bumps-gpu.pfm'), 1)).toContain(
+        'texture coordinates',
+      );
+      expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--vector'), 2)).toContain('--displacement');
+      const mid = cli('tessellate', CATMARK_CUBE, '-o', 'cube-disp-mid.obj', '--backend', 'cpu', ...args, '--displacement-mid', '0.5');
+      expect(mid.status).toBe(0);
+      expect(readFileSync(join(tmp, 'cube-disp-mid.obj'), 'utf8').split('\n')[0]).toContain('scale 2, mid 0.5');
+      expect(
+        expectOneLineFailure(
+          cli('render', CATMARK_CUBE, '-o', 'x.png', '--displacement', 'bumps-gpu.pfm', '--displacement-mid', 'half'),
+          2,
+        ),
+      ).toContain('--displacement-mid');
+    },
+  );
+  it.skipIf(skip)(
+    'tessellate --adaptive --displacement on the GPU: the same OBJ as --backend cpu; render --adaptive --displacement',
+    { timeout: 240_000 },
+    async () => {
+      const { encodePfm } = await import('../../src/node/displacementMap.js');
+      const R = 32;
+      const data = new Float32Array(R * R).map(
+        (_, i) => 0.05 * Math.sin((2 * Math.PI * 4 * (i % R)) / R) * Math.sin((2 * Math.PI * 4 * Math.floor(i / R)) / R),
+      );
+      writeFileSync(join(tmp, 'bumps-ad.pfm'), encodePfm({ width: R, height: R, channels: 1, data }));
+      const args = ['--adaptive', '--error-px', '1', '--size', '200x150', '--displacement', 'bumps-ad.pfm', '--displacement-scale', '2'];
+      const gpu = cli('tessellate', CATMARK_CUBE, '-o', 'cube-ad-disp-gpu.obj', ...args);
+      expect(gpu.status).toBe(0);
+      expect(errLines(gpu)).toEqual([expect.stringMatching(/^ccsubdiv: tessellating on the GPU: \S/)]);
+      expect(cli('tessellate', CATMARK_CUBE, '-o', 'cube-ad-disp-cpu.obj', '--backend', 'cpu', ...args).status).toBe(0);
+      const text = readFileSync(join(tmp, 'cube-ad-disp-gpu.obj'), 'utf8');
+      expect(text.split('\n')[0]).toContain('adaptive, 1 px at 200×150, displaced by bumps-ad.pfm');
+      const a = parseObj(text).cage;
+      const b = parseObj(readFileSync(join(tmp, 'cube-ad-disp-cpu.obj'), 'utf8')).cage;
+      expect(Array.from(a.faceVertices)).toEqual(Array.from(b.faceVertices));
+      expect(Array.from(a.faceUVs!)).toEqual(Array.from(b.faceUVs!));
+      let max = 0;
+      for (let i = 0; i < a.positions.length; i++) max = Math.max(max, Math.abs(a.positions[i]! - b.positions[i]!));
+      expect(max).toBeLessThan(1e-5);
+      const r = cli(
+        'render',
+        CATMARK_CUBE,
+        '-o',
+        'cube-ad-disp.png',
+        '--size',
+        '64x48',
+        '--adaptive',
+        '--displacement',
+        'bumps-ad.pfm',
+        '--displacement-scale',
+        '2',
+      );
+      expect(r.status).toBe(0);
+      expect(r.stdout).toMatch(/^cube-ad-disp\.png: 64×48, \d+ triangles \(adaptive, 0\.5 px, displaced by bumps-ad\.pfm/);
+      const t = cli(
+        'render',
+        CATMARK_CUBE,
+        '-o',
+        'cube-ad-disp-uv.png',
+        '--size',
+        '64x48',
+        '--adaptive',
+        '--color',
+        'uv',
+        '--displacement',
+        'bumps-ad.pfm',
+      );
+      expect(t.status).toBe(0);
+    },
+  );
+  it.skipIf(skip)(
+    'render --color uv, --texture: textured pictures; clear errors without vt or with a clashing --color',
+    { timeout: 240_000 },
+    () => {
+      const r = cli('render', CATMARK_CUBE, '-o', 'cube-uv.png', '--size', '48x48', '--segments', '2', '--color', 'uv');
+      expect(r.status).toBe(0);
+      const t = cli('render', CATMARK_CUBE, '-o', 'cube-tex.png', '--size', '48x48', '--segments', '2', '--texture', 'cube-uv.png');
+      expect(t.status).toBe(0);
+      expect(readFileSync(join(tmp, 'cube-tex.png')).subarray(1, 4).toString()).toBe('PNG');
+      expect(
+        expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--texture', 'cube-uv.png', '--color', 'regions'), 2),
+      ).toContain('--texture');
+      writeFileSync(join(tmp, 'plain.obj'), writeObj(cubeCage()));
+      expect(expectOneLineFailure(cli('render', 'plain.obj', '-o', 'x.png', '--color', 'uv'), 1)).toContain('texture coordinates');
+      writeFileSync(join(tmp, 'not.png'), 'hello');
+      expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--texture', 'not.png'), 1)).toContain('not a PNG');
+    },
+  );
   it.skipIf(skip)('render -o -: the PNG on standard output, the cage from standard input, no status line', { timeout: 240_000 }, () => {
-    const r = spawnSync(process.execPath, [CLI, 'render', '-', '-o', '-', '--size', '40x30', '--segments', '2'], { cwd: tmp, timeout: 120_000, input: readFileSync(CATMARK_CUBE) });
+    const r = spawnSync(process.execPath, [CLI, 'render', '-', '-o', '-', '--size', '40x30', '--segments', '2'], {
+      cwd: tmp,
+      timeout: 120_000,
+      input: readFileSync(CATMARK_CUBE),
+    });
     expect(r.status).toBe(0);
     expect(r.stdout.subarray(0, 8)).toEqual(Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]));
     expect(r.stdout.readUInt32BE(16)).toBe(40);
     expect(r.stdout.readUInt32BE(20)).toBe(30);
     expect(r.stderr.toString()).toBe('');
   });
-  it.skipIf(skip)('render: a PNG of the asked size; never overwrites without --force; bad options are one-line errors', { timeout: 240_000 }, () => {
-    const r = cli('render', CATMARK_CUBE, '-o', 'cube.png', '--size', '64x48', '--segments', '4', '--wireframe', '--color', 'regions');
-    expect(r.status).toBe(0);
-    expect(r.stdout).toMatch(/^cube\.png: 64×48, 192 triangles/);
-    const png = readFileSync(join(tmp, 'cube.png'));
-    expect(png.subarray(1, 4).toString()).toBe('PNG');
-    expect([png.readUInt32BE(16), png.readUInt32BE(20)]).toEqual([64, 48]);
-    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'cube.png', '--size', '64x48'), 1)).toMatch(/already exists; pass --force/);
-    expect(cli('render', CATMARK_CUBE, '-o', 'cube.png', '--size', '64x48', '--force').status).toBe(0);
-    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--size', '64by48'), 1)).toMatch(/--size/);
-    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--camera', 'eye=1,2'), 1)).toMatch(/eye/);
-    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.txt'), 2)).toMatch(/PNG/);
-    expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--color', 'rainbow'), 2)).toMatch(/--color/);
-  });
+  it.skipIf(skip)(
+    'render: a PNG of the asked size; never overwrites without --force; bad options are one-line errors',
+    { timeout: 240_000 },
+    () => {
+      const r = cli('render', CATMARK_CUBE, '-o', 'cube.png', '--size', '64x48', '--segments', '4', '--wireframe', '--color', 'regions');
+      expect(r.status).toBe(0);
+      expect(r.stdout).toMatch(/^cube\.png: 64×48, 192 triangles/);
+      const png = readFileSync(join(tmp, 'cube.png'));
+      expect(png.subarray(1, 4).toString()).toBe('PNG');
+      expect([png.readUInt32BE(16), png.readUInt32BE(20)]).toEqual([64, 48]);
+      expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'cube.png', '--size', '64x48'), 1)).toMatch(
+        /already exists; pass --force/,
+      );
+      expect(cli('render', CATMARK_CUBE, '-o', 'cube.png', '--size', '64x48', '--force').status).toBe(0);
+      expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--size', '64by48'), 1)).toMatch(/--size/);
+      expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--camera', 'eye=1,2'), 1)).toMatch(/eye/);
+      expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.txt'), 2)).toMatch(/PNG/);
+      expect(expectOneLineFailure(cli('render', CATMARK_CUBE, '-o', 'x.png', '--color', 'rainbow'), 2)).toMatch(/--color/);
+    },
+  );
   it('tessellate --backend cpu never touches WebGPU; --backend must be gpu or cpu', () => {
-    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'b.obj', '--backend', 'tpu'), 2)).toMatch(/--backend/);
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'b.obj', '--backend', 'tpu'), 2)).toMatch(
+      /--backend/,
+    );
   });
 });
 
 describe('adaptive tessellation from the command line', () => {
   const skip = process.env.CCSUBDIV_NO_GPU === '1';
-  it.skipIf(skip)('tessellate --adaptive: GPU and CPU write the same kind of mesh; a finer --error-px gives more triangles', { timeout: 240_000 }, () => {
-    const tris = (f: string) => faceCount(readFileSync(join(tmp, f), 'utf8'));
-    const coarse = cli('tessellate', CATMARK_CUBE, '--adaptive', '--error-px', '4', '--size', '200x150', '-o', 'ad-coarse.obj');
-    expect(coarse.status).toBe(0);
-    const fine = cli('tessellate', CATMARK_CUBE, '--adaptive', '--error-px', '0.25', '--size', '200x150', '-o', 'ad-fine.obj');
-    expect(fine.status).toBe(0);
-    expect(tris('ad-fine.obj')).toBeGreaterThan(tris('ad-coarse.obj'));
-    const cpu = cli('tessellate', CATMARK_CUBE, '--adaptive', '--error-px', '0.25', '--size', '200x150', '-o', 'ad-cpu.obj', '--backend', 'cpu');
-    expect(cpu.status).toBe(0);
-    // float32 vs float64 factors may round one edge differently: the counts agree closely.
-    expect(Math.abs(tris('ad-cpu.obj') - tris('ad-fine.obj'))).toBeLessThanOrEqual(0.05 * tris('ad-fine.obj'));
-  });
+  it.skipIf(skip)(
+    'tessellate --adaptive: GPU and CPU write the same kind of mesh; a finer --error-px gives more triangles',
+    { timeout: 240_000 },
+    () => {
+      const tris = (f: string) => faceCount(readFileSync(join(tmp, f), 'utf8'));
+      const coarse = cli('tessellate', CATMARK_CUBE, '--adaptive', '--error-px', '4', '--size', '200x150', '-o', 'ad-coarse.obj');
+      expect(coarse.status).toBe(0);
+      const fine = cli('tessellate', CATMARK_CUBE, '--adaptive', '--error-px', '0.25', '--size', '200x150', '-o', 'ad-fine.obj');
+      expect(fine.status).toBe(0);
+      expect(tris('ad-fine.obj')).toBeGreaterThan(tris('ad-coarse.obj'));
+      const cpu = cli(
+        'tessellate',
+        CATMARK_CUBE,
+        '--adaptive',
+        '--error-px',
+        '0.25',
+        '--size',
+        '200x150',
+        '-o',
+        'ad-cpu.obj',
+        '--backend',
+        'cpu',
+      );
+      expect(cpu.status).toBe(0);
+      // float32 vs float64 factors may round one edge differently: the counts agree closely.
+      expect(Math.abs(tris('ad-cpu.obj') - tris('ad-fine.obj'))).toBeLessThanOrEqual(0.05 * tris('ad-fine.obj'));
+    },
+  );
   it('--adaptive options are checked', () => {
-    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--adaptive', '--segments', '4', '-o', 'x.obj', '--backend', 'cpu'), 2)).toMatch(/exclude/);
-    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--error-px', '1', '--segments', '4', '-o', 'x.obj', '--backend', 'cpu'), 2)).toMatch(/needs --adaptive/);
-    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--adaptive', '--error-px', '-1', '-o', 'x.obj', '--backend', 'cpu'), 2)).toMatch(/--error-px/);
+    expect(
+      expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--adaptive', '--segments', '4', '-o', 'x.obj', '--backend', 'cpu'), 2),
+    ).toMatch(/exclude/);
+    expect(
+      expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--error-px', '1', '--segments', '4', '-o', 'x.obj', '--backend', 'cpu'), 2),
+    ).toMatch(/needs --adaptive/);
+    expect(
+      expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--adaptive', '--error-px', '-1', '-o', 'x.obj', '--backend', 'cpu'), 2),
+    ).toMatch(/--error-px/);
   });
   it.skipIf(skip)('render --adaptive draws fewer triangles than a fine fixed render of the same view', { timeout: 240_000 }, () => {
     const a = cli('render', CATMARK_CUBE, '--adaptive', '--size', '160x120', '-o', 'ad.png');

@@ -43,7 +43,10 @@ function oneLineFailure(r: SpawnSyncReturns<string>): string {
 /** Two prims under /World: the cube (translated) and the pyramid. */
 function twoPrimStage(): string {
   const body = (t: string, name: string) => t.slice(t.indexOf(`def Mesh "${name}"`));
-  const cube = body(writeUsda(cubeCage(), { name: 'Cube' }), 'Cube').replace('{\n', '{\n    double3 xformOp:translate = (5, 0, 0)\n    uniform token[] xformOpOrder = ["xformOp:translate"]\n');
+  const cube = body(writeUsda(cubeCage(), { name: 'Cube' }), 'Cube').replace(
+    '{\n',
+    '{\n    double3 xformOp:translate = (5, 0, 0)\n    uniform token[] xformOpOrder = ["xformOp:translate"]\n',
+  );
   const pyramid = body(writeUsda({ ...pyramidCage(), options: cubeCage().options }, { name: 'Pyramid' }), 'Pyramid');
   return `#usda 1.0\n(\n    upAxis = "Z"\n    metersPerUnit = 0.01\n)\ndef Xform "World"\n{\n${cube}\n${pyramid}\n}\n`;
 }
@@ -71,12 +74,19 @@ describe('USD in', () => {
     expect(strip(readFileSync(join(tmp, 'b.obj'), 'utf8'))).toBe(strip(readFileSync(join(tmp, 'a.obj'), 'utf8')));
     expect(cli('refine', usda, '--level', '1', '-o', 'c.usda').status).toBe(0);
     expect(parseUsda(readFileSync(join(tmp, 'c.usda'), 'utf8')).cage.faceOffsets.length - 1).toBe(24);
-    expect(oneLineFailure(cli('refine', usda, '--level', '1', '-o', 'c.glb'))).toMatch(/c\.glb: unknown output format '\.glb' for a cage: write \.obj or \.usda/);
+    expect(oneLineFailure(cli('refine', usda, '--level', '1', '-o', 'c.glb'))).toMatch(
+      /c\.glb: unknown output format '\.glb' for a cage: write \.obj or \.usda/,
+    );
   });
   it('errors: malformed stage (file:line: prim), binary USD (usdcat), --time on OBJ, a bad --time', () => {
     const bad = join(tmp, 'bad.usda');
-    writeFileSync(bad, twoPrimStage().replace('uniform token subdivisionScheme = "catmullClark"', 'uniform token subdivisionScheme = "loop"'));
-    expect(oneLineFailure(cli('info', bad))).toMatch(/^ccsubdiv: .*bad\.usda:\d+: prim \/World\/Cube: subdivisionScheme "loop" \(loop subdivision\) is not supported/);
+    writeFileSync(
+      bad,
+      twoPrimStage().replace('uniform token subdivisionScheme = "catmullClark"', 'uniform token subdivisionScheme = "loop"'),
+    );
+    expect(oneLineFailure(cli('info', bad))).toMatch(
+      /^ccsubdiv: .*bad\.usda:\d+: prim \/World\/Cube: subdivisionScheme "loop" \(loop subdivision\) is not supported/,
+    );
     const crate = join(tmp, 'in.usdc');
     writeFileSync(crate, 'PXR-USDC\0\0\0\0');
     expect(oneLineFailure(cli('info', crate))).toContain(`usdcat ${crate} -o ${join(tmp, 'in.usda')}`);
@@ -96,7 +106,12 @@ describe('glTF out', () => {
     expect(r.status, r.stderr).toBe(0);
     expect(r.stdout).toMatch(/out\.glb: \d+ vertices, \d+ triangles, 2 meshes/);
     const doc = await new WebIO().readBinary(new Uint8Array(readFileSync(join(tmp, 'out.glb'))));
-    expect(doc.getRoot().listNodes().map((n) => n.getName())).toEqual(['/World/Cube', '/World/Pyramid']);
+    expect(
+      doc
+        .getRoot()
+        .listNodes()
+        .map((n) => n.getName()),
+    ).toEqual(['/World/Cube', '/World/Pyramid']);
     const cubeTris = doc.getRoot().listMeshes()[0]!.listPrimitives()[0]!.getIndices()!.getCount() / 3;
     expect(cubeTris).toBe(6 * 2 * 16);
     // The cube is translated by x = 5: all its vertices are at x > 4.
@@ -110,7 +125,9 @@ describe('glTF out', () => {
   it('an unknown -o extension is an error, before any work', () => {
     const obj = join(tmp, 'c.obj');
     writeFileSync(obj, writeObj(cubeCage()));
-    expect(oneLineFailure(cli('tessellate', obj, '--segments', '2', '--backend', 'cpu', '-o', 'out.ply'))).toMatch(/out\.ply: unknown output format '\.ply': write \.obj, \.gltf, \.glb/);
+    expect(oneLineFailure(cli('tessellate', obj, '--segments', '2', '--backend', 'cpu', '-o', 'out.ply'))).toMatch(
+      /out\.ply: unknown output format '\.ply': write \.obj, \.gltf, \.glb/,
+    );
     expect(existsSync(join(tmp, 'out.ply'))).toBe(false);
   });
 });

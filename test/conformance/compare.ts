@@ -49,7 +49,14 @@ const harnessBoundary = (b: BoundaryInterpolation) => (b === 'edge-only' ? 'edge
  * `boundary`, ours vs OpenSubdiv's: counts, faces and edges index for index, hole flags,
  * sharpness, and positions within 1e-6 × diagonal.
  */
-export function compareRefine(name: string, file: string, cage: Cage, maxLevel: number, boundary: BoundaryInterpolation, diag = bboxDiagonal(cage)): { problems: string[]; rows: RefineRow[] } {
+export function compareRefine(
+  name: string,
+  file: string,
+  cage: Cage,
+  maxLevel: number,
+  boundary: BoundaryInterpolation,
+  diag = bboxDiagonal(cage),
+): { problems: string[]; rows: RefineRow[] } {
   const osd = runOsdRefine(file, maxLevel, ['--boundary', harnessBoundary(boundary)]);
   const ours = refineUniform(cage, maxLevel, { boundary });
   const problems: string[] = [];
@@ -73,7 +80,17 @@ export function compareRefine(name: string, file: string, cage: Cage, maxLevel: 
     if (!problem) for (let i = 0; i < P.length; i++) maxError = Math.max(maxError, Math.abs(P[i]! - b.positions[i]!));
     const relError = diag > 0 ? maxError / diag : maxError;
     if (!problem && !(relError <= 1e-6)) problem = `max position error ${relError.toExponential(2)} × diagonal`;
-    rows.push({ shape: name, boundary, level: l, vertices: a.numVertices, faces: a.numFaces, maxError, relError, ok: !problem, ...(problem ? { problem } : {}) });
+    rows.push({
+      shape: name,
+      boundary,
+      level: l,
+      vertices: a.numVertices,
+      faces: a.numFaces,
+      maxError,
+      relError,
+      ok: !problem,
+      ...(problem ? { problem } : {}),
+    });
     if (problem) problems.push(`level ${l}: ${problem}`);
   }
   return { problems, rows };
@@ -134,7 +151,17 @@ export function compareLimit(name: string, file: string, cage: Cage, N: number):
   if (!(maxRegularError <= 1e-6)) problems.push(`max error on regular patches ${maxRegularError.toExponential(2)} × diagonal`);
   if (!(maxNormalDeg <= 0.5)) problems.push(`max normal error ${maxNormalDeg.toFixed(3)}°`);
   const ms = performance.now() - t0;
-  const row: LimitRow = { shape: name, samples: osd.ptexFaces * N * N, maxError, maxRegularError, maxNormalDeg, normalsChecked, ms, ok: !problems.length, ...(problems.length ? { problem: problems.join('; ') } : {}) };
+  const row: LimitRow = {
+    shape: name,
+    samples: osd.ptexFaces * N * N,
+    maxError,
+    maxRegularError,
+    maxNormalDeg,
+    normalsChecked,
+    ms,
+    ok: !problems.length,
+    ...(problems.length ? { problem: problems.join('; ') } : {}),
+  };
   return { row, problems };
 }
 

@@ -53,7 +53,8 @@ function coincident(): Cage {
   const positions = [...a.positions, ...Array.from(a.positions).map((x, i) => (i % 3 === 0 ? x + 1 : x))];
   const faces: number[][] = [];
   for (let half = 0; half < 2; half++) {
-    for (let f = 0; f < a.faceOffsets.length - 1; f++) faces.push(Array.from(a.faceVertices.subarray(a.faceOffsets[f]!, a.faceOffsets[f + 1]!)).map((v) => v + half * nV));
+    for (let f = 0; f < a.faceOffsets.length - 1; f++)
+      faces.push(Array.from(a.faceVertices.subarray(a.faceOffsets[f]!, a.faceOffsets[f + 1]!)).map((v) => v + half * nV));
   }
   return makeCage(positions, faces);
 }
@@ -73,8 +74,42 @@ function manyPieces(n: number): Cage {
 /** The dodecahedron, as the dual of an icosahedron: 12 pentagons, nothing else. */
 function dodecahedron(): Cage {
   const t = (1 + Math.sqrt(5)) / 2;
-  const v = [[-1, t, 0], [1, t, 0], [-1, -t, 0], [1, -t, 0], [0, -1, t], [0, 1, t], [0, -1, -t], [0, 1, -t], [t, 0, -1], [t, 0, 1], [-t, 0, -1], [-t, 0, 1]];
-  const tris = [[0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1]];
+  const v = [
+    [-1, t, 0],
+    [1, t, 0],
+    [-1, -t, 0],
+    [1, -t, 0],
+    [0, -1, t],
+    [0, 1, t],
+    [0, -1, -t],
+    [0, 1, -t],
+    [t, 0, -1],
+    [t, 0, 1],
+    [-t, 0, -1],
+    [-t, 0, 1],
+  ];
+  const tris = [
+    [0, 11, 5],
+    [0, 5, 1],
+    [0, 1, 7],
+    [0, 7, 10],
+    [0, 10, 11],
+    [1, 5, 9],
+    [5, 11, 4],
+    [11, 10, 2],
+    [10, 7, 6],
+    [7, 1, 8],
+    [3, 9, 4],
+    [3, 4, 2],
+    [3, 2, 6],
+    [3, 6, 8],
+    [3, 8, 9],
+    [4, 9, 5],
+    [2, 4, 11],
+    [6, 2, 10],
+    [8, 6, 7],
+    [9, 8, 1],
+  ];
   const ico = makeCage(v.flat(), tris);
   const lv = buildTopology(ico).level;
   const centres: number[] = [];

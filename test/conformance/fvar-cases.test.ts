@@ -39,11 +39,16 @@ function seamGrid(creases: string[], seamTo = 4): string {
   for (let y = 0; y < 4; y++) {
     for (let x = 0; x < 4; x++) {
       const right = x >= 2 && y < seamTo;
-      const c = [[x, y], [x + 1, y], [x + 1, y + 1], [x, y + 1]].map(([a, b]) => `${b! * 5 + a! + 1}/${uvOf(a!, b!, right || (x >= 2 && a! > 2))}`);
+      const c = [
+        [x, y],
+        [x + 1, y],
+        [x + 1, y + 1],
+        [x, y + 1],
+      ].map(([a, b]) => `${b! * 5 + a! + 1}/${uvOf(a!, b!, right || (x >= 2 && a! > 2))}`);
       faces.push(`f ${c.join(' ')}`);
     }
   }
-  return [...lines, ...uvLines, ...faces, ...creases].join('\n') + '\n';
+  return `${[...lines, ...uvLines, ...faces, ...creases].join('\n')}\n`;
 }
 
 /**
@@ -79,7 +84,7 @@ function uvFan(pattern: string, closed: boolean): string {
     }
     faces.push(`f ${c.join(' ')}`);
   }
-  return [...lines, ...faces].join('\n') + '\n';
+  return `${[...lines, ...faces].join('\n')}\n`;
 }
 
 const CASES: Record<string, string> = {
@@ -111,7 +116,8 @@ describe.each(Object.keys(CASES))('%s', (name) => {
     // corners-plus1 gives the other value the dependent vertex sharpness.
     const uv = buildUVCage(cage, { mode: 'corners-plus1' });
     expect(uv.cage.positions.length / 3).toBeGreaterThan(name.startsWith('bowtie') ? cage.positions.length / 3 : 25);
-    if (name.startsWith('seam-semisharp')) expect(Array.from(uv.cage.cornerSharpness).filter((x) => x > 0 && x < 10).length).toBeGreaterThan(0);
+    if (name.startsWith('seam-semisharp'))
+      expect(Array.from(uv.cage.cornerSharpness).filter((x) => x > 0 && x < 10).length).toBeGreaterThan(0);
     const failures: string[] = [];
     for (let m = 0; m < 6; m++) {
       const { row, problems } = compareFVar(name, file, cage, m, 3, 9);

@@ -34,9 +34,20 @@ const withUV = files.filter((f) => /^vt\s/m.test(readFileSync(f, 'utf8')));
 
 /** Run in all six modes besides the shapes that carry the tag and the catmark_fvar_* ones. */
 const ALL_MODES = new Set([
-  'catmark_bishop', 'catmark_car', 'catmark_chaikin1', 'catmark_cube_creases1', 'catmark_cube_corner2', 'catmark_dart_edgeonly',
-  'catmark_edgecorner', 'catmark_edgenone', 'catmark_nonman_edges', 'catmark_nonman_verts', 'catmark_pyramid_creases1', 'catmark_smoothtris1',
-  'catmark_torus_creases0', 'catmark_val2_back2back',
+  'catmark_bishop',
+  'catmark_car',
+  'catmark_chaikin1',
+  'catmark_cube_creases1',
+  'catmark_cube_corner2',
+  'catmark_dart_edgeonly',
+  'catmark_edgecorner',
+  'catmark_edgenone',
+  'catmark_nonman_edges',
+  'catmark_nonman_verts',
+  'catmark_pyramid_creases1',
+  'catmark_smoothtris1',
+  'catmark_torus_creases0',
+  'catmark_val2_back2back',
 ]);
 
 const rows: FVarRow[] = [];
@@ -74,7 +85,11 @@ afterAll(() => {
   writeFileSync(join(dir, 'fvar.json'), JSON.stringify(rows, null, 1));
   const lines = ['shape | mode | refined | limit | regular | result', '--- | --- | ---: | ---: | ---: | ---'];
   for (const r of rows) {
-    lines.push(`${r.shape} | ${r.mode} | ${r.maxRefineError.toExponential(1)} | ${r.maxLimitError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.ok ? 'ok' : r.problem}`);
+    lines.push(
+      `${r.shape} | ${r.mode} | ${r.maxRefineError.toExponential(1)} | ${r.maxLimitError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.ok ? 'ok' : r.problem}`,
+    );
   }
-  console.log(`\nFace-varying UVs vs OpenSubdiv: ${rows.length} shape × mode runs, ${rows.filter((r) => !r.ok).length} failing\n` + lines.join('\n'));
+  console.log(
+    `\nFace-varying UVs vs OpenSubdiv: ${rows.length} shape × mode runs, ${rows.filter((r) => !r.ok).length} failing\n${lines.join('\n')}`,
+  );
 });

@@ -32,7 +32,6 @@ const UNSUPPORTED: Record<string, string> = {};
 
 const rows: LimitRow[] = [];
 
-
 test('the shared shapes are there', () => {
   expect(files.length, `no OBJ files under ${sharedMeshes}`).toBeGreaterThan(0);
 });
@@ -40,7 +39,17 @@ test('the shared shapes are there', () => {
 describe.each(files.map((f) => [f.split('/').slice(-2).join('/'), f] as const))('%s', (name, file) => {
   test(`limit surface, ${N}×${N} per ptex face`, { timeout: 600_000 }, () => {
     if (UNSUPPORTED[name]) {
-      rows.push({ shape: name, samples: 0, maxError: NaN, maxRegularError: NaN, maxNormalDeg: NaN, normalsChecked: 0, ms: 0, ok: false, problem: UNSUPPORTED[name] });
+      rows.push({
+        shape: name,
+        samples: 0,
+        maxError: NaN,
+        maxRegularError: NaN,
+        maxNormalDeg: NaN,
+        normalsChecked: 0,
+        ms: 0,
+        ok: false,
+        problem: UNSUPPORTED[name],
+      });
       return;
     }
     const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
@@ -57,7 +66,12 @@ afterAll(() => {
   writeFileSync(join(dir, 'limit.json'), JSON.stringify(rows, null, 1));
   const lines = ['shape | samples | max |Δp|/diag | on regular patches | max normal ° | result', '--- | ---: | ---: | ---: | ---: | ---'];
   for (const r of rows) {
-    lines.push(`${r.shape} | ${r.samples} | ${r.maxError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.maxNormalDeg.toFixed(3)} | ${r.ok ? 'ok' : 'FAIL: ' + r.problem}`);
+    lines.push(
+      `${r.shape} | ${r.samples} | ${r.maxError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.maxNormalDeg.toFixed(3)} | ${r.ok ? 'ok' : `FAIL: ${r.problem}`}`,
+    );
   }
-  console.log(`\nLimit surface conformance vs OpenSubdiv PatchTable: ${rows.length} shapes, ${rows.filter((r) => !r.ok).length} failing\n` + lines.join('\n'));
+  console.log(
+    `\nLimit surface conformance vs OpenSubdiv PatchTable: ${rows.length} shapes, ${rows.filter((r) => !r.ok).length} failing\n` +
+      lines.join('\n'),
+  );
 });

@@ -21,11 +21,11 @@
 //     float64[3] P, float64[3] du, float64[3] dv, float64[3] normal
 //     int8 found, int8 depth, int8 kind, int8 boundary    (100 bytes per sample)
 
-import { execFileSync } from "node:child_process";
-import { mkdtempSync, readFileSync, rmSync } from "node:fs";
-import { tmpdir } from "node:os";
-import { join } from "node:path";
-import { fileURLToPath } from "node:url";
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
 
 export interface OsdLevel {
   level: number;
@@ -41,7 +41,7 @@ export interface OsdLevel {
   vertexSharpness: Float32Array;
 }
 
-const MAGIC = "OSDR";
+const MAGIC = 'OSDR';
 const VERSION = 1;
 
 const hostIsLittleEndian = new Uint8Array(new Uint32Array([1]).buffer)[0] === 1;
@@ -122,26 +122,26 @@ const i32 = (v: DataView, o: number) => v.getInt32(o, true);
 /** Parses the file written by `osd_harness refine`; throws on any malformed input. */
 export function readOsdRefineResult(buf: Uint8Array): OsdLevel[] {
   const c = new Cursor(buf);
-  const magic = String.fromCharCode(...c.bytes(4, "magic"));
+  const magic = String.fromCharCode(...c.bytes(4, 'magic'));
   if (magic !== MAGIC) throw new Error(`osd result: bad magic ${JSON.stringify(magic)} (expected "${MAGIC}")`);
-  const version = c.int32("version");
+  const version = c.int32('version');
   if (version !== VERSION) throw new Error(`osd result: unsupported version ${version} (expected ${VERSION})`);
-  const numLevels = c.count("numLevels");
+  const numLevels = c.count('numLevels');
 
   const levels: OsdLevel[] = [];
   for (let l = 0; l < numLevels; l++) {
-    const level = c.int32("level");
-    const nv = c.count("numVertices");
-    const nf = c.count("numFaces");
-    const nfv = c.count("numFaceVertexIndices");
-    const positions = c.array(Float64Array, nv * 3, "positions", f64);
-    const faceSizes = c.array(Int32Array, nf, "faceSizes", i32);
-    const faceVertices = c.array(Int32Array, nfv, "faceVertices", i32);
-    const holes = c.bytes(nf, "holes");
-    const ne = c.count("numEdges");
-    const edgeVertices = c.array(Int32Array, ne * 2, "edgeVertices", i32);
-    const edgeSharpness = c.array(Float32Array, ne, "edgeSharpness", f32);
-    const vertexSharpness = c.array(Float32Array, nv, "vertexSharpness", f32);
+    const level = c.int32('level');
+    const nv = c.count('numVertices');
+    const nf = c.count('numFaces');
+    const nfv = c.count('numFaceVertexIndices');
+    const positions = c.array(Float64Array, nv * 3, 'positions', f64);
+    const faceSizes = c.array(Int32Array, nf, 'faceSizes', i32);
+    const faceVertices = c.array(Int32Array, nfv, 'faceVertices', i32);
+    const holes = c.bytes(nf, 'holes');
+    const ne = c.count('numEdges');
+    const edgeVertices = c.array(Int32Array, ne * 2, 'edgeVertices', i32);
+    const edgeSharpness = c.array(Float32Array, ne, 'edgeSharpness', f32);
+    const vertexSharpness = c.array(Float32Array, nv, 'vertexSharpness', f32);
 
     let sum = 0;
     for (let i = 0; i < nf; i++) sum += faceSizes[i]!;
@@ -188,23 +188,23 @@ export interface OsdLimitResult {
   boundary: Uint8Array;
 }
 
-const LIMIT_MAGIC = "OSDL";
+const LIMIT_MAGIC = 'OSDL';
 const LIMIT_VERSION = 1;
 const LIMIT_SAMPLE_BYTES = 12 * 8 + 4;
 
 /** Parses the file written by `osd_harness limit`; throws on any malformed input. */
 export function readOsdLimitResult(buf: Uint8Array): OsdLimitResult {
   const c = new Cursor(buf);
-  const magic = String.fromCharCode(...c.bytes(4, "magic"));
+  const magic = String.fromCharCode(...c.bytes(4, 'magic'));
   if (magic !== LIMIT_MAGIC) {
     throw new Error(`osd limit result: bad magic ${JSON.stringify(magic)} (expected "${LIMIT_MAGIC}")`);
   }
-  const version = c.int32("version");
+  const version = c.int32('version');
   if (version !== LIMIT_VERSION) {
     throw new Error(`osd limit result: unsupported version ${version} (expected ${LIMIT_VERSION})`);
   }
-  const ptexFaces = c.count("numPtexFaces");
-  const N = c.count("N");
+  const ptexFaces = c.count('numPtexFaces');
+  const N = c.count('N');
   if (N < 2) throw new Error(`osd limit result: grid size N=${N} (expected >= 2)`);
   const S = ptexFaces * N * N;
   if (c.remaining !== S * LIMIT_SAMPLE_BYTES) {
@@ -213,7 +213,7 @@ export function readOsdLimitResult(buf: Uint8Array): OsdLimitResult {
         `(${ptexFaces} ptex faces x ${N}x${N} samples x ${LIMIT_SAMPLE_BYTES} bytes)`,
     );
   }
-  const raw = c.bytes(S * LIMIT_SAMPLE_BYTES, "samples");
+  const raw = c.bytes(S * LIMIT_SAMPLE_BYTES, 'samples');
   const view = new DataView(raw.buffer, raw.byteOffset, raw.byteLength);
   const P = new Float64Array(3 * S);
   const du = new Float64Array(3 * S);
@@ -242,15 +242,15 @@ export function readOsdLimitResult(buf: Uint8Array): OsdLimitResult {
 }
 
 /** Repository root, derived from this file's location (test/conformance/). */
-export const repoRoot: string = fileURLToPath(new URL("../../", import.meta.url));
-export const osdHarnessBinary: string = join(repoRoot, "build", "osd_harness");
-const buildScript = join(repoRoot, "test", "conformance", "build.sh");
+export const repoRoot: string = fileURLToPath(new URL('../../', import.meta.url));
+export const osdHarnessBinary: string = join(repoRoot, 'build', 'osd_harness');
+const buildScript = join(repoRoot, 'test', 'conformance', 'build.sh');
 
 let built = false;
 
 function errorText(e: unknown): string {
   const err = e as { stderr?: Buffer | string; status?: number | null; message?: string };
-  const stderr = err.stderr ? err.stderr.toString().trim() : "";
+  const stderr = err.stderr ? err.stderr.toString().trim() : '';
   return stderr || err.message || String(e);
 }
 
@@ -258,7 +258,7 @@ function errorText(e: unknown): string {
 export function ensureOsdHarness(): string {
   if (!built) {
     try {
-      execFileSync("sh", [buildScript], { cwd: repoRoot, stdio: ["ignore", "pipe", "pipe"] });
+      execFileSync('sh', [buildScript], { cwd: repoRoot, stdio: ['ignore', 'pipe', 'pipe'] });
     } catch (e) {
       throw new Error(`osd_harness build failed: ${errorText(e)}`);
     }
@@ -273,14 +273,14 @@ export function runOsdHarness(args: string[]): { stdout: string } {
   try {
     const stdout = execFileSync(bin, args, {
       cwd: repoRoot,
-      encoding: "utf8",
-      stdio: ["ignore", "pipe", "pipe"],
+      encoding: 'utf8',
+      stdio: ['ignore', 'pipe', 'pipe'],
       maxBuffer: 64 * 1024 * 1024,
     });
     return { stdout };
   } catch (e) {
     const status = (e as { status?: number | null }).status;
-    throw new Error(`osd_harness ${args.join(" ")} failed (exit ${status ?? "?"}): ${errorText(e)}`);
+    throw new Error(`osd_harness ${args.join(' ')} failed (exit ${status ?? '?'}): ${errorText(e)}`);
   }
 }
 
@@ -300,15 +300,11 @@ export interface OsdRefineSummary {
  * Runs `osd_harness refine objPath --level level [...extraArgs]` into a temporary
  * file and returns the parsed levels 1..level plus the JSON summary.
  */
-export function runOsdRefine(
-  objPath: string,
-  level: number,
-  extraArgs: string[] = [],
-): { levels: OsdLevel[]; summary: OsdRefineSummary } {
-  const dir = mkdtempSync(join(tmpdir(), "osd-harness-"));
+export function runOsdRefine(objPath: string, level: number, extraArgs: string[] = []): { levels: OsdLevel[]; summary: OsdRefineSummary } {
+  const dir = mkdtempSync(join(tmpdir(), 'osd-harness-'));
   try {
-    const out = join(dir, "refine.bin");
-    const { stdout } = runOsdHarness(["refine", objPath, "--level", String(level), "-o", out, ...extraArgs]);
+    const out = join(dir, 'refine.bin');
+    const { stdout } = runOsdHarness(['refine', objPath, '--level', String(level), '-o', out, ...extraArgs]);
     const summary = JSON.parse(stdout) as OsdRefineSummary;
     return { levels: readOsdRefineResult(new Uint8Array(readFileSync(out))), summary };
   } finally {
@@ -352,15 +348,11 @@ export interface OsdLimitSummary {
  * Runs `osd_harness limit objPath --grid N [...extraArgs]` (e.g. `--isolation 6`,
  * `--boundary none`) into a temporary file and returns the samples plus the JSON summary.
  */
-export function runOsdLimit(
-  objPath: string,
-  N: number,
-  extraArgs: string[] = [],
-): { limit: OsdLimitResult; summary: OsdLimitSummary } {
-  const dir = mkdtempSync(join(tmpdir(), "osd-harness-"));
+export function runOsdLimit(objPath: string, N: number, extraArgs: string[] = []): { limit: OsdLimitResult; summary: OsdLimitSummary } {
+  const dir = mkdtempSync(join(tmpdir(), 'osd-harness-'));
   try {
-    const out = join(dir, "limit.bin");
-    const { stdout } = runOsdHarness(["limit", objPath, "--grid", String(N), "-o", out, ...extraArgs]);
+    const out = join(dir, 'limit.bin');
+    const { stdout } = runOsdHarness(['limit', objPath, '--grid', String(N), '-o', out, ...extraArgs]);
     const summary = JSON.parse(stdout) as OsdLimitSummary;
     return { limit: readOsdLimitResult(new Uint8Array(readFileSync(out))), summary };
   } finally {
@@ -387,14 +379,14 @@ export interface OsdFVarResult {
 export function readOsdFVarResult(buf: Uint8Array): OsdFVarResult {
   const view = new DataView(buf.buffer, buf.byteOffset, buf.byteLength);
   const magic = String.fromCharCode(buf[0]!, buf[1]!, buf[2]!, buf[3]!);
-  if (magic !== "OSDF") throw new Error(`osd fvar result: bad magic '${magic}'`);
+  if (magic !== 'OSDF') throw new Error(`osd fvar result: bad magic '${magic}'`);
   let o = 4;
   const i32 = () => {
     const v = view.getInt32(o, true);
     o += 4;
     return v;
   };
-  if (i32() !== 1) throw new Error("osd fvar result: unsupported version");
+  if (i32() !== 1) throw new Error('osd fvar result: unsupported version');
   const numLevels = i32();
   const ptexFaces = i32();
   const N = i32();
@@ -420,11 +412,29 @@ export function readOsdFVarResult(buf: Uint8Array): OsdFVarResult {
 }
 
 /** Runs `osd_harness fvar objPath --level L --grid N --fvar M [...extraArgs]`. */
-export function runOsdFVar(objPath: string, level: number, N: number, mode: number, extraArgs: string[] = []): { fvar: OsdFVarResult; summary: { sdc: { fvarLinear: string }; samplesByKind: Record<string, number>; warnings: string[] } } {
-  const dir = mkdtempSync(join(tmpdir(), "osd-harness-"));
+export function runOsdFVar(
+  objPath: string,
+  level: number,
+  N: number,
+  mode: number,
+  extraArgs: string[] = [],
+): { fvar: OsdFVarResult; summary: { sdc: { fvarLinear: string }; samplesByKind: Record<string, number>; warnings: string[] } } {
+  const dir = mkdtempSync(join(tmpdir(), 'osd-harness-'));
   try {
-    const out = join(dir, "fvar.bin");
-    const { stdout } = runOsdHarness(["fvar", objPath, "--level", String(level), "--grid", String(N), "--fvar", String(mode), "-o", out, ...extraArgs]);
+    const out = join(dir, 'fvar.bin');
+    const { stdout } = runOsdHarness([
+      'fvar',
+      objPath,
+      '--level',
+      String(level),
+      '--grid',
+      String(N),
+      '--fvar',
+      String(mode),
+      '-o',
+      out,
+      ...extraArgs,
+    ]);
     return { fvar: readOsdFVarResult(new Uint8Array(readFileSync(out))), summary: JSON.parse(stdout) };
   } finally {
     rmSync(dir, { recursive: true, force: true });

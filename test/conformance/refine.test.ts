@@ -35,7 +35,6 @@ function discover(): string[] {
   return files;
 }
 
-
 const switched = (b: BoundaryInterpolation): BoundaryInterpolation => (b === 'edge-only' ? 'edge-and-corner' : 'edge-only');
 
 const files = discover();
@@ -52,7 +51,17 @@ describe.each(files.map((f) => [f.split('/').slice(-2).join('/'), f] as const))(
 
   test.each(modes)(`boundary %s, levels 1–${maxLevel}`, { timeout: 600_000 }, (boundary) => {
     if (UNSUPPORTED[name]) {
-      rows.push({ shape: name, boundary, level: 0, vertices: 0, faces: 0, maxError: NaN, relError: NaN, ok: false, problem: UNSUPPORTED[name] });
+      rows.push({
+        shape: name,
+        boundary,
+        level: 0,
+        vertices: 0,
+        faces: 0,
+        maxError: NaN,
+        relError: NaN,
+        ok: false,
+        problem: UNSUPPORTED[name],
+      });
       return;
     }
     const { problems, rows: levelRows } = compareRefine(name, file, cage, maxLevel, boundary, diag);
@@ -68,8 +77,12 @@ afterAll(() => {
   writeFileSync(join(out, 'refine.json'), JSON.stringify(rows, null, 1));
   const lines = ['shape | boundary | level | verts | faces | max |Δp| / diag | result', '--- | --- | ---: | ---: | ---: | ---: | ---'];
   for (const r of rows) {
-    lines.push(`${r.shape} | ${r.boundary} | ${r.level} | ${r.vertices} | ${r.faces} | ${r.relError.toExponential(1)} | ${r.ok ? 'ok' : 'FAIL: ' + r.problem}`);
+    lines.push(
+      `${r.shape} | ${r.boundary} | ${r.level} | ${r.vertices} | ${r.faces} | ${r.relError.toExponential(1)} | ${r.ok ? 'ok' : `FAIL: ${r.problem}`}`,
+    );
   }
   const failed = rows.filter((r) => !r.ok).length;
-  console.log(`\nRefinement conformance vs OpenSubdiv: ${rows.length} shape × boundary × level rows, ${failed} failing\n` + lines.join('\n'));
+  console.log(
+    `\nRefinement conformance vs OpenSubdiv: ${rows.length} shape × boundary × level rows, ${failed} failing\n${lines.join('\n')}`,
+  );
 });

@@ -29,17 +29,42 @@ function fileWith(name: string, tags: string): string {
 }
 
 const warned: [string, string, RegExp, { creases: number; corners: number }][] = [
-  ['crease on two vertices that share no edge', 't crease 2/1/0 0 2 3\n', /^tag 'crease': vertices 0 and 2 share no edge; ignored$/, { creases: 0, corners: 0 }],
-  ['crease on a vertex and itself', 't crease 2/1/0 1 1 3\n', /^tag 'crease': vertices 1 and 1 share no edge; ignored$/, { creases: 0, corners: 0 }],
-  ['crease tag with one real edge and two that are none', 't crease 6/1/0 1 2 0 6 3 4 4\n', /^tag 'crease': 2 vertex pairs share no edge \(0 6, 3 4\); ignored$/, { creases: 1, corners: 0 }],
-  ['corner on a vertex past the last', 't corner 1/1/0 8 3\n', /^tag 'corner': vertex 8 does not exist \(the file has 8 vertices; tag indices are 0-based\); ignored$/, { creases: 0, corners: 0 }],
-  ['corner on a negative vertex, beside a real one', 't corner 2/1/0 -1 5 3\n', /^tag 'corner': vertex -1 does not exist/, { creases: 0, corners: 1 }],
+  [
+    'crease on two vertices that share no edge',
+    't crease 2/1/0 0 2 3\n',
+    /^tag 'crease': vertices 0 and 2 share no edge; ignored$/,
+    { creases: 0, corners: 0 },
+  ],
+  [
+    'crease on a vertex and itself',
+    't crease 2/1/0 1 1 3\n',
+    /^tag 'crease': vertices 1 and 1 share no edge; ignored$/,
+    { creases: 0, corners: 0 },
+  ],
+  [
+    'crease tag with one real edge and two that are none',
+    't crease 6/1/0 1 2 0 6 3 4 4\n',
+    /^tag 'crease': 2 vertex pairs share no edge \(0 6, 3 4\); ignored$/,
+    { creases: 1, corners: 0 },
+  ],
+  [
+    'corner on a vertex past the last',
+    't corner 1/1/0 8 3\n',
+    /^tag 'corner': vertex 8 does not exist \(the file has 8 vertices; tag indices are 0-based\); ignored$/,
+    { creases: 0, corners: 0 },
+  ],
+  [
+    'corner on a negative vertex, beside a real one',
+    't corner 2/1/0 -1 5 3\n',
+    /^tag 'corner': vertex -1 does not exist/,
+    { creases: 0, corners: 1 },
+  ],
   ['crease tag without vertex pairs', 't crease 0/1/0 3\n', /^tag 'crease' names no vertex pairs; ignored$/, { creases: 0, corners: 0 }],
   ['corner tag without vertices', 't corner 0/1/0 3\n', /^tag 'corner' names no vertices; ignored$/, { creases: 0, corners: 0 }],
   ['hole tag without faces', 't hole 0/0/0\n', /^tag 'hole' names no faces; ignored$/, { creases: 0, corners: 0 }],
 ];
 
-describe('tags that name nothing: one located warning, and OpenSubdiv\'s result', () => {
+describe("tags that name nothing: one located warning, and OpenSubdiv's result", () => {
   test.each(warned)('%s', (name, tags, message, kept) => {
     const file = fileWith(`${name.replace(/\W+/g, '-')}.obj`, tags);
     const { cage, warnings } = parseObj(STRIP + tags, { file });
@@ -64,7 +89,7 @@ const refused: [string, string, RegExp][] = [
   ['corner with two sharpness values for three vertices', 't corner 3/2/0 0 1 2 3 4\n', /expected 1 sharpness or one per vertex/],
 ];
 
-describe('tags OpenSubdiv\'s harness refuses: an error naming the line', () => {
+describe("tags OpenSubdiv's harness refuses: an error naming the line", () => {
   test.each(refused)('%s', (name, tags, message) => {
     const file = fileWith(`refused-${name.replace(/\W+/g, '-')}.obj`, tags);
     const e = (() => {

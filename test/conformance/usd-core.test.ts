@@ -25,12 +25,18 @@ import { repoRoot } from './osdResult.js';
 
 const shapesDir = join(repoRoot, '..', 'shared', 'meshes', 'opensubdiv');
 const outDir = join(repoRoot, 'build', 'usd-core');
-const names = existsSync(shapesDir) ? readdirSync(shapesDir).filter((f) => f.endsWith('.obj')).sort().map((f) => f.slice(0, -4)) : [];
+const names = existsSync(shapesDir)
+  ? readdirSync(shapesDir)
+      .filter((f) => f.endsWith('.obj'))
+      .sort()
+      .map((f) => f.slice(0, -4))
+  : [];
 const objCages = new Map<string, Cage>();
 
 beforeAll(() => {
   const probe = spawnSync('python3', ['-c', 'import pxr'], { encoding: 'utf8' });
-  if (probe.status !== 0) throw new Error("Pixar's usd-core Python package is missing (import pxr failed): run `make usd-deps` (or `pip install usd-core`)");
+  if (probe.status !== 0)
+    throw new Error("Pixar's usd-core Python package is missing (import pxr failed): run `make usd-deps` (or `pip install usd-core`)");
   mkdirSync(outDir, { recursive: true });
   const shapes = names.map((name) => {
     const c = parseObj(readFileSync(join(shapesDir, `${name}.obj`), 'utf8'), { file: name }).cage;
@@ -54,7 +60,9 @@ beforeAll(() => {
     };
   });
   writeFileSync(join(outDir, 'shapes.json'), JSON.stringify({ shapes }));
-  const r = spawnSync('python3', [join(repoRoot, 'test', 'conformance', 'usd_core_stages.py'), join(outDir, 'shapes.json'), outDir], { encoding: 'utf8' });
+  const r = spawnSync('python3', [join(repoRoot, 'test', 'conformance', 'usd_core_stages.py'), join(outDir, 'shapes.json'), outDir], {
+    encoding: 'utf8',
+  });
   if (r.status !== 0) throw new Error(`usd_core_stages.py failed: ${r.stderr}`);
   console.log(r.stdout.trim());
 }, 300_000);
@@ -73,7 +81,20 @@ describe.each(names)('%s', (name) => {
     expect(r.parts.map((p) => p.path)).toEqual(['/Shape']);
     expect(r.stage).toMatchObject({ upAxis: 'Y', metersPerUnit: 1, upAxisAuthored: true, metersPerUnitAuthored: true });
     const c = r.cage;
-    for (const k of ['positions', 'faceOffsets', 'faceVertices', 'creaseVertices', 'creaseSharpness', 'cornerVertices', 'cornerSharpness', 'holes', 'options', 'uvs', 'faceUVs', 'faceVarying'] as const) {
+    for (const k of [
+      'positions',
+      'faceOffsets',
+      'faceVertices',
+      'creaseVertices',
+      'creaseSharpness',
+      'cornerVertices',
+      'cornerSharpness',
+      'holes',
+      'options',
+      'uvs',
+      'faceUVs',
+      'faceVarying',
+    ] as const) {
       expect(c[k], k).toEqual(ref[k]);
     }
     expect(writeObj(refinedCage(refineUniform(c, 2), 2))).toBe(writeObj(refinedCage(refineUniform(ref, 2), 2)));
@@ -92,7 +113,13 @@ describe.each(names)('%s', (name) => {
 });
 
 describe('features stage (hierarchy, ops, time samples, crease chains)', () => {
-  const expected = () => JSON.parse(readFileSync(join(outDir, 'features.json'), 'utf8')) as { upAxis: string; metersPerUnit: number; times: Record<string, Record<string, number[]>>; creases: Record<string, number[][]> };
+  const expected = () =>
+    JSON.parse(readFileSync(join(outDir, 'features.json'), 'utf8')) as {
+      upAxis: string;
+      metersPerUnit: number;
+      times: Record<string, Record<string, number[]>>;
+      creases: Record<string, number[][]>;
+    };
   test.each(['default', '0', '2.5', '10'])('time %s: world-space points as USD computes them', (label) => {
     const want = expected();
     const r = readCageFile(join(outDir, 'features.usda'), label === 'default' ? {} : { time: Number(label) });
@@ -112,7 +139,8 @@ describe('features stage (hierarchy, ops, time samples, crease chains)', () => {
     const want = expected();
     const r = readCageFile(join(outDir, 'features.usda'));
     const edges: number[][] = [];
-    for (let i = 0; i < r.cage.creaseSharpness.length; i++) edges.push([r.cage.creaseVertices[2 * i]!, r.cage.creaseVertices[2 * i + 1]!, r.cage.creaseSharpness[i]!]);
+    for (let i = 0; i < r.cage.creaseSharpness.length; i++)
+      edges.push([r.cage.creaseVertices[2 * i]!, r.cage.creaseVertices[2 * i + 1]!, r.cage.creaseSharpness[i]!]);
     const arm = r.parts[1]!.firstVertex;
     expect(edges).toEqual([...want.creases['/World/Body']!, ...want.creases['/World/Arm']!.map(([a, b, s]) => [a! + arm, b! + arm, s!])]);
     expect(Array.from(r.cage.cornerVertices)).toEqual([arm]);

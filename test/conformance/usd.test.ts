@@ -22,7 +22,11 @@ import { LimitEvaluator } from '../../src/eval/limit.js';
 import { repoRoot } from './osdResult.js';
 
 const dir = join(repoRoot, '..', 'shared', 'meshes', 'opensubdiv');
-const files = existsSync(dir) ? readdirSync(dir).filter((f) => f.endsWith('.obj')).sort() : [];
+const files = existsSync(dir)
+  ? readdirSync(dir)
+      .filter((f) => f.endsWith('.obj'))
+      .sort()
+  : [];
 
 /** The refinement as text (positions exact, faces, UVs): one string to compare. */
 function refinedText(cage: Cage, level: number): string {

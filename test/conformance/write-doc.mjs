@@ -16,32 +16,34 @@ if (!anyTable) {
 }
 const rows = existsSync(refinePath) ? JSON.parse(readFileSync(refinePath, 'utf8')) : null;
 if (rows) {
-const byShape = new Map();
-for (const r of rows) {
-  const s = byShape.get(r.shape) ?? { modes: new Set(), levels: 0, maxRel: 0, faces: 0, fails: [] };
-  s.modes.add(r.boundary);
-  s.levels = Math.max(s.levels, r.level);
-  s.maxRel = Math.max(s.maxRel, r.relError || 0);
-  s.faces = Math.max(s.faces, r.faces);
-  if (!r.ok) s.fails.push(`${r.boundary} L${r.level}: ${r.problem}`);
-  byShape.set(r.shape, s);
-}
-const failing = [...byShape.values()].filter((s) => s.fails.length).length;
-const lines = [
-  `${byShape.size} shapes, ${rows.length} shape × boundary × level comparisons, ${failing} shapes failing.`,
-  'Each row: the shape under its own tags and with its boundary mode switched, levels 1 to the',
-  'last level listed; "same topology" means identical vertex, face and edge counts, identical',
-  'face-vertex and edge-vertex lists (index for index), identical hole flags and identical',
-  'float32 edge and vertex sharpness at every level. Error: max |Δ coordinate| / bbox diagonal.',
-  '',
-  '| shape | boundary modes | levels | faces at last level | max error / diag | result |',
-  '| --- | --- | ---: | ---: | ---: | --- |',
-];
-for (const [shape, s] of [...byShape].sort((a, b) => a[0].localeCompare(b[0]))) {
-  lines.push(`| ${shape} | ${[...s.modes].join(', ')} | 1–${s.levels} | ${s.faces} | ${s.maxRel.toExponential(1)} | ${s.fails.length ? 'FAIL: ' + s.fails.join('; ') : 'same topology, ok'} |`);
-}
-replaceSection(doc, 'Uniform refinement vs OpenSubdiv Far (table)', lines.join('\n'));
-console.log(`wrote ${doc}`);
+  const byShape = new Map();
+  for (const r of rows) {
+    const s = byShape.get(r.shape) ?? { modes: new Set(), levels: 0, maxRel: 0, faces: 0, fails: [] };
+    s.modes.add(r.boundary);
+    s.levels = Math.max(s.levels, r.level);
+    s.maxRel = Math.max(s.maxRel, r.relError || 0);
+    s.faces = Math.max(s.faces, r.faces);
+    if (!r.ok) s.fails.push(`${r.boundary} L${r.level}: ${r.problem}`);
+    byShape.set(r.shape, s);
+  }
+  const failing = [...byShape.values()].filter((s) => s.fails.length).length;
+  const lines = [
+    `${byShape.size} shapes, ${rows.length} shape × boundary × level comparisons, ${failing} shapes failing.`,
+    'Each row: the shape under its own tags and with its boundary mode switched, levels 1 to the',
+    'last level listed; "same topology" means identical vertex, face and edge counts, identical',
+    'face-vertex and edge-vertex lists (index for index), identical hole flags and identical',
+    'float32 edge and vertex sharpness at every level. Error: max |Δ coordinate| / bbox diagonal.',
+    '',
+    '| shape | boundary modes | levels | faces at last level | max error / diag | result |',
+    '| --- | --- | ---: | ---: | ---: | --- |',
+  ];
+  for (const [shape, s] of [...byShape].sort((a, b) => a[0].localeCompare(b[0]))) {
+    lines.push(
+      `| ${shape} | ${[...s.modes].join(', ')} | 1–${s.levels} | ${s.faces} | ${s.maxRel.toExponential(1)} | ${s.fails.length ? `FAIL: ${s.fails.join('; ')}` : 'same topology, ok'} |`,
+    );
+  }
+  replaceSection(doc, 'Uniform refinement vs OpenSubdiv Far (table)', lines.join('\n'));
+  console.log(`wrote ${doc}`);
 }
 
 const limitPath = join(root, 'build', 'conformance', 'limit.json');
@@ -54,7 +56,10 @@ if (existsSync(limitPath)) {
     '',
     '| shape | samples | max error / diag | on regular patches | normals checked | max normal error ° | result |',
     '| --- | ---: | ---: | ---: | ---: | ---: | --- |',
-    ...lrows.map((r) => `| ${r.shape} | ${r.samples} | ${r.maxError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.normalsChecked} | ${r.maxNormalDeg.toFixed(3)} | ${r.ok ? 'ok' : 'FAIL: ' + r.problem} |`),
+    ...lrows.map(
+      (r) =>
+        `| ${r.shape} | ${r.samples} | ${r.maxError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.normalsChecked} | ${r.maxNormalDeg.toFixed(3)} | ${r.ok ? 'ok' : `FAIL: ${r.problem}`} |`,
+    ),
   ];
   replaceSection(doc, 'Limit surface vs OpenSubdiv PatchTable (table)', out.join('\n'));
   console.log(`wrote the limit table to ${doc}`);
@@ -80,7 +85,10 @@ if (existsSync(fvarPath)) {
     '',
     '| shape | modes | levels | limit samples per mode | max refined error | max limit error | on regular patches | result |',
     '| --- | --- | ---: | ---: | ---: | ---: | ---: | --- |',
-    ...[...shapes].map(([name, s]) => `| ${name} | ${s.modes.length === 6 ? 'all six' : s.modes.join(', ')} | 1–${s.levels} | ${s.samples} | ${s.refine.toExponential(1)} | ${s.limit.toExponential(1)} | ${s.regular.toExponential(1)} | ${s.notes.length ? s.notes.join('; ') : 'ok'} |`),
+    ...[...shapes].map(
+      ([name, s]) =>
+        `| ${name} | ${s.modes.length === 6 ? 'all six' : s.modes.join(', ')} | 1–${s.levels} | ${s.samples} | ${s.refine.toExponential(1)} | ${s.limit.toExponential(1)} | ${s.regular.toExponential(1)} | ${s.notes.length ? s.notes.join('; ') : 'ok'} |`,
+    ),
   ];
   replaceSection(doc, 'Face-varying UVs vs OpenSubdiv (table)', out.join('\n'));
   console.log(`wrote the face-varying table to ${doc}`);

@@ -69,7 +69,13 @@ describe('curveWeights: smooth and infinitely sharp ends', () => {
   });
 
   it.each(sweep)('t = %s: s1 = 10 puts no weight on P0 (s2 = 10: none on P3); weights sum to 1', (t) => {
-    for (const [s1, s2] of [[10, 0], [0, 10], [10, 10], [10, 2.5], [1.5, 10]] as const) {
+    for (const [s1, s2] of [
+      [10, 0],
+      [0, 10],
+      [10, 10],
+      [10, 2.5],
+      [1.5, 10],
+    ] as const) {
       const { w, dw } = weights(t, s1, s2);
       if (s1 >= 10) {
         expect(w[0]).toBe(0);
@@ -111,7 +117,12 @@ describe('curveWeights: smooth and infinitely sharp ends', () => {
   });
 
   it('is symmetric: curveWeights(1 − t, b, a) is curveWeights(t, a, b) reversed (derivatives negated)', () => {
-    for (const [a, b] of [[0.3, 0], [2.7, 0], [1, 4], [10, 1.5]] as const) {
+    for (const [a, b] of [
+      [0.3, 0],
+      [2.7, 0],
+      [1, 4],
+      [10, 1.5],
+    ] as const) {
       for (const t of [0, 0.1, 0.3, 0.49, 0.7, 0.9, 1]) {
         const p = weights(t, a, b);
         const q = weights(1 - t, b, a);

@@ -114,56 +114,67 @@ describe('descent mirror = reference evaluator, toward the extraordinary vertice
     const file = join(sharedMeshes, 'opensubdiv', name);
     if (existsSync(file)) cages.push([name, () => parseObj(readFileSync(file, 'utf8'), { file }).cage]);
   }
-  test.each(cages.flatMap(([name, make]) => [8, 3].map((finestLevel) => [name, finestLevel, make] as const)))('%s, finest level %i', (_name, finestLevel, make) => {
-    const cage = make();
-    const plan = buildPlan(cage, { finestLevel });
-    const descent = compileDescent(plan);
-    const ref = new LimitEvaluator(plan, cage.positions);
-    const mirror = new DescentEvaluator(plan, descent, cage.positions);
-    const diag = bboxDiagonal(cage);
-    const a = new Float64Array(12);
-    const b = new Float64Array(12);
-    const kinds = new Set<number>();
-    let maxP = 0;
-    let maxDeg = 0;
-    let ringRegions = 0;
-    for (let p = 0; p < plan.ptexDepth.length; p++) {
-      const d = plan.ptexDepth[p]!;
-      const n = 1 << d;
-      for (let r = 0; r < n * n; r++) {
-        const cell = descent.regionCell[plan.ptexRegionOffset[p]! + r]!;
-        if (cell < 0 || descent.cells[cell] !== CellKind.Ring || ringRegions >= 48) continue;
-        ringRegions++;
-        const k0 = descent.cells[cell + 3]!;
-        const cx = k0 === 1 || k0 === 2 ? 1 : 0;
-        const cy = k0 >= 2 ? 1 : 0;
-        for (let k = 0; k <= 11; k++) {
-          for (const [x, y] of [[0, 0], [1, 0], [0, 1], [1, 1], [3, 1], [1, 3], [0.5, 0.25]]) {
-            const h = 2 ** -k;
-            // Toward the EV corner (cx, cy) of region r of the ptex face.
-            const s = cx ? 1 - x! * h : x! * h;
-            const t = cy ? 1 - y! * h : y! * h;
-            if (s < 0 || s > 1 || t < 0 || t > 1) continue;
-            const u = ((r % n) + s) / n;
-            const v = (Math.floor(r / n) + t) / n;
-            ref.evaluate(p, u, v, a);
-            mirror.evaluate(p, u, v, b);
-            kinds.add(ref.lastSampleKind);
-            maxP = Math.max(maxP, Math.hypot(a[0]! - b[0]!, a[1]! - b[1]!, a[2]! - b[2]!) / diag);
-            if (wellDefined(a, diag)) {
-              const c = Math.min(1, a[9]! * b[9]! + a[10]! * b[10]! + a[11]! * b[11]!);
-              maxDeg = Math.max(maxDeg, (Math.acos(c) * 180) / Math.PI);
+  test.each(cages.flatMap(([name, make]) => [8, 3].map((finestLevel) => [name, finestLevel, make] as const)))(
+    '%s, finest level %i',
+    (_name, finestLevel, make) => {
+      const cage = make();
+      const plan = buildPlan(cage, { finestLevel });
+      const descent = compileDescent(plan);
+      const ref = new LimitEvaluator(plan, cage.positions);
+      const mirror = new DescentEvaluator(plan, descent, cage.positions);
+      const diag = bboxDiagonal(cage);
+      const a = new Float64Array(12);
+      const b = new Float64Array(12);
+      const kinds = new Set<number>();
+      let maxP = 0;
+      let maxDeg = 0;
+      let ringRegions = 0;
+      for (let p = 0; p < plan.ptexDepth.length; p++) {
+        const d = plan.ptexDepth[p]!;
+        const n = 1 << d;
+        for (let r = 0; r < n * n; r++) {
+          const cell = descent.regionCell[plan.ptexRegionOffset[p]! + r]!;
+          if (cell < 0 || descent.cells[cell] !== CellKind.Ring || ringRegions >= 48) continue;
+          ringRegions++;
+          const k0 = descent.cells[cell + 3]!;
+          const cx = k0 === 1 || k0 === 2 ? 1 : 0;
+          const cy = k0 >= 2 ? 1 : 0;
+          for (let k = 0; k <= 11; k++) {
+            for (const [x, y] of [
+              [0, 0],
+              [1, 0],
+              [0, 1],
+              [1, 1],
+              [3, 1],
+              [1, 3],
+              [0.5, 0.25],
+            ]) {
+              const h = 2 ** -k;
+              // Toward the EV corner (cx, cy) of region r of the ptex face.
+              const s = cx ? 1 - x! * h : x! * h;
+              const t = cy ? 1 - y! * h : y! * h;
+              if (s < 0 || s > 1 || t < 0 || t > 1) continue;
+              const u = ((r % n) + s) / n;
+              const v = (Math.floor(r / n) + t) / n;
+              ref.evaluate(p, u, v, a);
+              mirror.evaluate(p, u, v, b);
+              kinds.add(ref.lastSampleKind);
+              maxP = Math.max(maxP, Math.hypot(a[0]! - b[0]!, a[1]! - b[1]!, a[2]! - b[2]!) / diag);
+              if (wellDefined(a, diag)) {
+                const c = Math.min(1, a[9]! * b[9]! + a[10]! * b[10]! + a[11]! * b[11]!);
+                maxDeg = Math.max(maxDeg, (Math.acos(c) * 180) / Math.PI);
+              }
             }
           }
         }
       }
-    }
-    expect(ringRegions).toBeGreaterThan(0);
-    // Patches, the corner short cut and innermost cells were all sampled.
-    expect([...kinds].sort()).toEqual([1, 2, 3]);
-    expect(maxP).toBeLessThan(1e-12);
-    expect(maxDeg).toBeLessThan(1e-4);
-  });
+      expect(ringRegions).toBeGreaterThan(0);
+      // Patches, the corner short cut and innermost cells were all sampled.
+      expect([...kinds].sort()).toEqual([1, 2, 3]);
+      expect(maxP).toBeLessThan(1e-12);
+      expect(maxDeg).toBeLessThan(1e-4);
+    },
+  );
 });
 
 /**
@@ -173,7 +184,7 @@ describe('descent mirror = reference evaluator, toward the extraordinary vertice
  * infinitely sharp lines included, give the surface evaluate() gives at the same (u, v), to
  * float64 rounding, derivatives scaled from the region to the ptex face.
  */
-describe('patch lines = the descent walk (line regions: stored patches, quarters of them, rings\' block patches)', () => {
+describe("patch lines = the descent walk (line regions: stored patches, quarters of them, rings' block patches)", () => {
   const named = files.filter((f) => !f.includes('quadpole360')).map((f) => [f.split('/').slice(-2).join('/'), f] as const);
   test.each(named)('%s', (name, file) => {
     const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
@@ -220,7 +231,11 @@ describe('patch lines = the descent walk (line regions: stored patches, quarters
                 for (let k = 0; k < 9; k++) maxP = Math.max(maxP, Math.abs(got[k]! - want[k]!) / diag);
                 // Normals where du × dv is not degenerate (a vanishing derivative at val-2 and
                 // non-manifold corners leaves only rounding noise to normalise).
-                const cross = Math.hypot(want[4]! * want[8]! - want[5]! * want[7]!, want[5]! * want[6]! - want[3]! * want[8]!, want[3]! * want[7]! - want[4]! * want[6]!);
+                const cross = Math.hypot(
+                  want[4]! * want[8]! - want[5]! * want[7]!,
+                  want[5]! * want[6]! - want[3]! * want[8]!,
+                  want[3]! * want[7]! - want[4]! * want[6]!,
+                );
                 const dotN = got[9]! * want[9]! + got[10]! * want[10]! + got[11]! * want[11]!;
                 if (cross > 1e-9 * diag * diag) maxN = Math.max(maxN, 1 - dotN);
               }
@@ -233,7 +248,8 @@ describe('patch lines = the descent walk (line regions: stored patches, quarters
     // and patch regions of split faces next to every extraordinary vertex of the models.
     if (name.startsWith('models/') && name !== 'models/suzanne_tri.obj') expect(lines, name).toBeGreaterThan(0);
     if (name.startsWith('models/')) expect(deep, `${name}: patch regions of depth 1–2`).toBeGreaterThan(0);
-    if (/catmark_(edgecorner|single_crease|pawn|helmet)\.obj$/.test(name)) expect(sharp, `${name}: one-patch regions with sharp lines`).toBeGreaterThan(0);
+    if (/catmark_(edgecorner|single_crease|pawn|helmet)\.obj$/.test(name))
+      expect(sharp, `${name}: one-patch regions with sharp lines`).toBeGreaterThan(0);
     // The three quarters of ring cells away from their EV (lineRegions.ts), on the models of quads.
     if (/models\/(bigguy|suzanne|monsterfrog)\.obj$/.test(name)) expect(ringLines, `${name}: rings' block patches`).toBeGreaterThan(0);
     expect(maxP, name).toBeLessThan(1e-11); // derivatives included: relative to the diagonal
@@ -244,7 +260,9 @@ describe('patch lines = the descent walk (line regions: stored patches, quarters
 describe('ring steps a uniform grid reads', () => {
   // Every sample of every ptex face at float32's (i/S) — the GPU's arithmetic: the walk's
   // halvings are exact — against gridRingSteps, which the subdivision pass of such a frame runs.
-  const named = files.filter((f) => f.includes('/opensubdiv/') && !f.includes('quadpole360')).map((f) => [f.split('/').slice(-2).join('/'), f] as const);
+  const named = files
+    .filter((f) => f.includes('/opensubdiv/') && !f.includes('quadpole360'))
+    .map((f) => [f.split('/').slice(-2).join('/'), f] as const);
   test.each(named)('%s: gridRingSteps(K) is the most any sample reads (or one more)', (name, file) => {
     const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
     const plan = buildPlan(cage);

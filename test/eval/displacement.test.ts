@@ -41,7 +41,8 @@ function grid(n: number) {
   const uv: number[] = [];
   for (let j = 0; j <= n; j++) for (let i = 0; i <= n; i++) pos.push(i / n, j / n, 0), uv.push(i / n, j / n);
   const faces: number[][] = [];
-  for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) faces.push([j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i]);
+  for (let j = 0; j < n; j++)
+    for (let i = 0; i < n; i++) faces.push([j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i]);
   const cage = makeCage(pos, faces, { faceVarying: 'none' });
   cage.uvs = Float64Array.from(uv);
   cage.faceUVs = Uint32Array.from(faces.flat());
@@ -58,7 +59,7 @@ describe('displacement vs the exact displaced surface', () => {
   const samples: [number, number, number][] = [];
   // From k = 1: k = 0 is ptex 0's corner (0, 0), the grid's valence-2 boundary corner, where
   // ∂P/∂u ∥ ∂P/∂v (a singular point of the limit surface): no normal to compare there.
-  for (let k = 1; k <= 400; k++) samples.push([k % 16, ((k * 0.618034) % 1 + 1) % 1, ((k * 0.414214) % 1 + 1) % 1]);
+  for (let k = 1; k <= 400; k++) samples.push([k % 16, (((k * 0.618034) % 1) + 1) % 1, (((k * 0.414214) % 1) + 1) % 1]);
 
   it('the flat grid: limit UV = limit xy (so the exact surface is known)', () => {
     const P = new Float64Array(12);
@@ -73,7 +74,12 @@ describe('displacement vs the exact displaced surface', () => {
 
   it('scalar: P + s·h·N within the raster bound; the normal of the height field', () => {
     const s = 0.3;
-    const ev = new DisplacedEvaluator(pos, uvs, raster(R, 1, (U, V) => [h(U, V)]), { scale: s });
+    const ev = new DisplacedEvaluator(
+      pos,
+      uvs,
+      raster(R, 1, (U, V) => [h(U, V)]),
+      { scale: s },
+    );
     const out = new Float64Array(12);
     const P = new Float64Array(12);
     let maxErr = 0;
@@ -111,7 +117,12 @@ describe('displacement vs the exact displaced surface', () => {
   it('the tessellators take it: same triangles, displaced vertices', () => {
     const base = buildTopology(cage).level;
     const flat = tessellateUniform(plan, base, pos, 4);
-    const ev = new DisplacedEvaluator(pos, uvs, raster(64, 1, (U, V) => [h(U, V)]), { scale: 0.2 });
+    const ev = new DisplacedEvaluator(
+      pos,
+      uvs,
+      raster(64, 1, (U, V) => [h(U, V)]),
+      { scale: 0.2 },
+    );
     const up = tessellateUniform(plan, base, ev, 4);
     expect(Array.from(up.triangles)).toEqual(Array.from(flat.triangles));
     let minZ = Infinity;
@@ -120,9 +131,31 @@ describe('displacement vs the exact displaced surface', () => {
   });
 
   it('bad maps: a scalar map for vector displacement, a wrong size, a non-finite scale', () => {
-    expect(thrown(() => new DisplacedEvaluator(pos, uvs, raster(4, 1, () => [0]), { vector: true })).message).toContain('3 channels');
-    expect(thrown(() => new DisplacedEvaluator(pos, uvs, { width: 2, height: 2, channels: 1, data: new Float32Array(3) })).message).toContain('3 values');
-    expect(thrown(() => new DisplacedEvaluator(pos, uvs, raster(4, 1, () => [0]), { scale: NaN })).message).toContain('finite');
+    expect(
+      thrown(
+        () =>
+          new DisplacedEvaluator(
+            pos,
+            uvs,
+            raster(4, 1, () => [0]),
+            { vector: true },
+          ),
+      ).message,
+    ).toContain('3 channels');
+    expect(
+      thrown(() => new DisplacedEvaluator(pos, uvs, { width: 2, height: 2, channels: 1, data: new Float32Array(3) })).message,
+    ).toContain('3 values');
+    expect(
+      thrown(
+        () =>
+          new DisplacedEvaluator(
+            pos,
+            uvs,
+            raster(4, 1, () => [0]),
+            { scale: NaN },
+          ),
+      ).message,
+    ).toContain('finite');
   });
 });
 
@@ -171,7 +204,12 @@ describe('maps from files', () => {
       ihdr.writeUInt32BE(1, 4);
       ihdr[8] = depth;
       ihdr[9] = color;
-      return Buffer.concat([Buffer.from([137, 80, 78, 71, 13, 10, 26, 10]), chunk('IHDR', ihdr), chunk('IDAT', deflateSync(Buffer.from([0, ...raw]))), chunk('IEND', new Uint8Array(0))]);
+      return Buffer.concat([
+        Buffer.from([137, 80, 78, 71, 13, 10, 26, 10]),
+        chunk('IHDR', ihdr),
+        chunk('IDAT', deflateSync(Buffer.from([0, ...raw]))),
+        chunk('IEND', new Uint8Array(0)),
+      ]);
     };
     writeFileSync(join(dir, 'h16.png'), png(0, 16, [0x12, 0x34]));
     const m = loadDisplacementMap(join(dir, 'h16.png'), false);

@@ -60,8 +60,20 @@ describe('regular torus: ptex corners are vertex limit points', () => {
       for (let c = 0; c < 3; c++) out[c]! += w * p[c]!;
     };
     add(4 / 9, i, j);
-    for (const [a, b] of [[1, 0], [-1, 0], [0, 1], [0, -1]]) add(1 / 9, i + a!, j + b!);
-    for (const [a, b] of [[1, 1], [1, -1], [-1, 1], [-1, -1]]) add(1 / 36, i + a!, j + b!);
+    for (const [a, b] of [
+      [1, 0],
+      [-1, 0],
+      [0, 1],
+      [0, -1],
+    ])
+      add(1 / 9, i + a!, j + b!);
+    for (const [a, b] of [
+      [1, 1],
+      [1, -1],
+      [-1, 1],
+      [-1, -1],
+    ])
+      add(1 / 36, i + a!, j + b!);
     return out;
   };
 
@@ -91,7 +103,11 @@ describe('regular torus: ptex corners are vertex limit points', () => {
       const i = Math.floor(f / segs);
       const j = f % segs;
       const du: V3 = [0, 0, 0];
-      for (const [di, w] of [[-1, 1 / 12], [0, 4 / 12], [1, 1 / 12]] as const) {
+      for (const [di, w] of [
+        [-1, 1 / 12],
+        [0, 4 / 12],
+        [1, 1 / 12],
+      ] as const) {
         const d = sub(vec(cage.positions, idx(i + di, j + 1)), vec(cage.positions, idx(i + di, j - 1)));
         for (let c = 0; c < 3; c++) du[c]! += w * d[c]!;
       }
@@ -120,13 +136,23 @@ describe('the cube: corners at the limit mask, sample kinds', () => {
         expect(dist(s, want)).toBeLessThan(1e-14);
         expect(ev.lastSampleKind).toBe(2); // an irregular corner's exact limit point
         // The normal at a corner of the cube points along the diagonal.
-        expect(dist(s.subarray(9, 12), want.map((x) => x / norm(want)))).toBeLessThan(1e-12);
+        expect(
+          dist(
+            s.subarray(9, 12),
+            want.map((x) => x / norm(want)),
+          ),
+        ).toBeLessThan(1e-12);
       }
     }
   });
 
   it('away from the corners the samples land on patches (kind 1)', () => {
-    for (const [u, v] of [[0.5, 0], [0.5, 0.5], [0.25, 0.75], [0.01, 0.02]]) {
+    for (const [u, v] of [
+      [0.5, 0],
+      [0.5, 0.5],
+      [0.25, 0.75],
+      [0.01, 0.02],
+    ]) {
       sample(ev, 2, u!, v!);
       expect(ev.lastSampleKind).toBe(1);
     }
@@ -260,7 +286,11 @@ describe('derivatives are d/du and d/dv of the position', () => {
           const s = sample(ev, p, u, v);
           const fdu = sub(sample(ev, p, u + h, v), sample(ev, p, u - h, v)).map((x) => x / (2 * h));
           const fdv = sub(sample(ev, p, u, v + h), sample(ev, p, u, v - h)).map((x) => x / (2 * h));
-          worst = Math.max(worst, dist(fdu, s.subarray(3, 6)) / norm(s.subarray(3, 6)), dist(fdv, s.subarray(6, 9)) / norm(s.subarray(6, 9)));
+          worst = Math.max(
+            worst,
+            dist(fdu, s.subarray(3, 6)) / norm(s.subarray(3, 6)),
+            dist(fdv, s.subarray(6, 9)) / norm(s.subarray(6, 9)),
+          );
         }
       }
     }
@@ -284,7 +314,13 @@ describe('normals', () => {
           const dv = s.subarray(6, 9);
           const cr = [du[1]! * dv[2]! - du[2]! * dv[1]!, du[2]! * dv[0]! - du[0]! * dv[2]!, du[0]! * dv[1]! - du[1]! * dv[0]!];
           const l = norm(cr);
-          if (ev.lastSampleKind === 1) expect(dist(cr.map((x) => x / l), s.subarray(9, 12))).toBeLessThan(1e-12);
+          if (ev.lastSampleKind === 1)
+            expect(
+              dist(
+                cr.map((x) => x / l),
+                s.subarray(9, 12),
+              ),
+            ).toBeLessThan(1e-12);
         }
       }
     }
@@ -342,7 +378,11 @@ describe('holes', () => {
     cage.holes = Uint32Array.of(1);
     const ev = evaluator(cage);
     const out = new Float64Array(12);
-    for (const [u, v] of [[0.5, 0.5], [0, 0], [1, 0.3]]) {
+    for (const [u, v] of [
+      [0.5, 0.5],
+      [0, 0],
+      [1, 0.3],
+    ]) {
       expect(ev.evaluate(0, 0.5, 0.5, out)).toBe(true);
       expect(ev.lastSampleKind).not.toBe(0);
       expect(ev.evaluate(1, u!, v!, out)).toBe(false);
@@ -400,7 +440,12 @@ describe('evaluateLimit', () => {
     const ev = new LimitEvaluator(plan, cage.positions);
     const out = new Float64Array(12);
     for (let p = 0; p < ev.numPtexFaces; p++) {
-      for (const [u, v] of [[0, 0], [0.3, 0.7], [1, 0.5], [0.5, 0.5]]) {
+      for (const [u, v] of [
+        [0, 0],
+        [0.3, 0.7],
+        [1, 0.5],
+        [0.5, 0.5],
+      ]) {
         const r = evaluateLimit(plan, cage.positions, p, u!, v!);
         if (!ev.evaluate(p, u!, v!, out)) {
           expect(r).toBeNull();

@@ -32,14 +32,18 @@ const H = 240;
 /** A seeded camera around the cage: random direction, distance 1.5–4 bounding radii. */
 function randomCamera(cage: Cage, seed: number): Camera {
   let x = seed * 2654435761 + 1;
-  const rnd = () => ((x = (x * 1103515245 + 12345) >>> 0) / 2 ** 32);
+  const rnd = () => (x = (x * 1103515245 + 12345) >>> 0) / 2 ** 32;
   const box = bounds(cage.positions);
   const c = [0, 1, 2].map((i) => (box.min[i]! + box.max[i]!) / 2) as [number, number, number];
   const r = 0.5 * Math.hypot(box.max[0] - box.min[0], box.max[1] - box.min[1], box.max[2] - box.min[2]);
   const th = 2 * Math.PI * rnd();
   const ph = Math.acos(2 * rnd() - 1);
   const d = r * (1.5 + 2.5 * rnd());
-  const eye: [number, number, number] = [c[0] + d * Math.sin(ph) * Math.cos(th), c[1] + d * Math.cos(ph), c[2] + d * Math.sin(ph) * Math.sin(th)];
+  const eye: [number, number, number] = [
+    c[0] + d * Math.sin(ph) * Math.cos(th),
+    c[1] + d * Math.cos(ph),
+    c[2] + d * Math.sin(ph) * Math.sin(th),
+  ];
   return frameCamera(box.min, box.max, W, H, { eye, target: c, fovDeg: 40 });
 }
 
@@ -74,40 +78,49 @@ function closedManifold(tris: Uint32Array): number {
 const NO_CULL = { cullMargin: -1, backfaceCos: 2 };
 
 describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
-  test.each(['cube', 'creased-cube', 'torus', 'pyramid'])('%s: GPU = CPU (factors, layout, positions) at seeded cameras; closed', async (name) => {
-    const cage = BUILTIN_CAGES[name]!();
-    const plan = buildPlan(cage);
-    const base = buildTopology(cage).level;
-    const gpu = new GpuSubdivision(device, plan, base, { maxAdaptiveTriangles: 1 << 18 });
-    const ev = new LimitEvaluator(plan, cage.positions);
-    const layout = tessLayout(plan, base);
-    try {
-      gpu.setCage(cage.positions);
-      for (let seed = 1; seed <= 3; seed++) {
-        const camera = randomCamera(cage, seed + name.length * 7);
-        const stats = await runAdaptive(gpu, camera, { ...NO_CULL, errorPx: 0.5 });
-        expect(stats.overflow).toBe(false);
-        const got = await gpu.readTessellation();
-        const factors = await gpu.readFactors();
-        // Factors: the CPU metric in float64 — equal up to rounding at an integer boundary.
-        const cpu = adaptiveFactors(plan, base, layout, ev, { viewProjection: viewProjection(camera, W, H), eye: camera.eye, width: W, height: H, ...NO_CULL });
-        let off = 0;
-        for (let e = 0; e < factors.edge.length; e++) off = Math.max(off, Math.abs(factors.edge[e]! - cpu.edge[e]!));
-        for (let f = 0; f < factors.face.length; f++) off = Math.max(off, Math.abs(factors.face[f]! - cpu.face[f]!));
-        expect(off).toBeLessThanOrEqual(2);
-        // Output: index for index the CPU's with the GPU's factors.
-        const want = tessellateAdaptive(plan, base, ev, factors);
-        expect(got.triangles).toEqual(want.triangles);
-        let maxP = 0;
-        for (let i = 0; i < want.positions.length; i++) maxP = Math.max(maxP, Math.abs(got.positions[i]! - want.positions[i]!));
-        expect(maxP).toBeLessThan(1e-4);
-        expect(closedManifold(got.triangles)).toBe(0);
-        expect(stats.triangles).toBe(got.triangles.length / 3);
+  test.each(['cube', 'creased-cube', 'torus', 'pyramid'])(
+    '%s: GPU = CPU (factors, layout, positions) at seeded cameras; closed',
+    async (name) => {
+      const cage = BUILTIN_CAGES[name]!();
+      const plan = buildPlan(cage);
+      const base = buildTopology(cage).level;
+      const gpu = new GpuSubdivision(device, plan, base, { maxAdaptiveTriangles: 1 << 18 });
+      const ev = new LimitEvaluator(plan, cage.positions);
+      const layout = tessLayout(plan, base);
+      try {
+        gpu.setCage(cage.positions);
+        for (let seed = 1; seed <= 3; seed++) {
+          const camera = randomCamera(cage, seed + name.length * 7);
+          const stats = await runAdaptive(gpu, camera, { ...NO_CULL, errorPx: 0.5 });
+          expect(stats.overflow).toBe(false);
+          const got = await gpu.readTessellation();
+          const factors = await gpu.readFactors();
+          // Factors: the CPU metric in float64 — equal up to rounding at an integer boundary.
+          const cpu = adaptiveFactors(plan, base, layout, ev, {
+            viewProjection: viewProjection(camera, W, H),
+            eye: camera.eye,
+            width: W,
+            height: H,
+            ...NO_CULL,
+          });
+          let off = 0;
+          for (let e = 0; e < factors.edge.length; e++) off = Math.max(off, Math.abs(factors.edge[e]! - cpu.edge[e]!));
+          for (let f = 0; f < factors.face.length; f++) off = Math.max(off, Math.abs(factors.face[f]! - cpu.face[f]!));
+          expect(off).toBeLessThanOrEqual(2);
+          // Output: index for index the CPU's with the GPU's factors.
+          const want = tessellateAdaptive(plan, base, ev, factors);
+          expect(got.triangles).toEqual(want.triangles);
+          let maxP = 0;
+          for (let i = 0; i < want.positions.length; i++) maxP = Math.max(maxP, Math.abs(got.positions[i]! - want.positions[i]!));
+          expect(maxP).toBeLessThan(1e-4);
+          expect(closedManifold(got.triangles)).toBe(0);
+          expect(stats.triangles).toBe(got.triangles.length / 3);
+        }
+      } finally {
+        gpu.destroy();
       }
-    } finally {
-      gpu.destroy();
-    }
-  });
+    },
+  );
 
   test('a finer error target gives more triangles; faces behind the camera or off screen emit nothing', async () => {
     const cage = BUILTIN_CAGES.torus!();
@@ -119,7 +132,10 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
       const coarse = await runAdaptive(gpu, camera, { errorPx: 2 });
       const fine = await runAdaptive(gpu, camera, { errorPx: 0.25 });
       expect(fine.triangles).toBeGreaterThan(coarse.triangles);
-      const away: Camera = { ...camera, target: [2 * camera.eye[0] - camera.target[0], 2 * camera.eye[1] - camera.target[1], 2 * camera.eye[2] - camera.target[2]] };
+      const away: Camera = {
+        ...camera,
+        target: [2 * camera.eye[0] - camera.target[0], 2 * camera.eye[1] - camera.target[1], 2 * camera.eye[2] - camera.target[2]],
+      };
       const none = await runAdaptive(gpu, away, {});
       expect(none.triangles).toBe(0);
     } finally {

@@ -12,7 +12,8 @@ export const NO_GPU = process.env.CCSUBDIV_NO_GPU === '1';
 
 /** A fresh device; throws (failing the suite) when there is no adapter. `uncaptured` collects errors no scope caught. */
 export async function testDevice(): Promise<NodeDevice & { uncaptured: string[] }> {
-  if (!(await gpuAvailable())) throw new Error('no WebGPU adapter (install chromium and libvulkan1, or set CCSUBDIV_NO_GPU=1 to skip the GPU tests)');
+  if (!(await gpuAvailable()))
+    throw new Error('no WebGPU adapter (install chromium and libvulkan1, or set CCSUBDIV_NO_GPU=1 to skip the GPU tests)');
   const d = await requestNodeDevice();
   const uncaptured: string[] = [];
   d.device.onuncapturederror = (e) => uncaptured.push(e.error.message);

@@ -34,7 +34,6 @@ const W = 320;
 const H = 240;
 const NO_CULL = { cullMargin: -1, backfaceCos: 2 };
 
-
 let device: GPUDevice;
 beforeAll(async () => {
   if (NO_GPU) return;
@@ -86,10 +85,11 @@ function view(camera: Camera, extra: Partial<AdaptiveSettings> = {}): AdaptiveSe
 
 function closedManifoldErrors(tris: Uint32Array): number {
   const directed = new Map<string, number>();
-  for (let t = 0; t < tris.length; t += 3) for (let k = 0; k < 3; k++) {
-    const key = `${tris[t + k]},${tris[t + ((k + 1) % 3)]}`;
-    directed.set(key, (directed.get(key) ?? 0) + 1);
-  }
+  for (let t = 0; t < tris.length; t += 3)
+    for (let k = 0; k < 3; k++) {
+      const key = `${tris[t + k]},${tris[t + ((k + 1) % 3)]}`;
+      directed.set(key, (directed.get(key) ?? 0) + 1);
+    }
   let bad = 0;
   for (const [key, n] of directed) {
     const [a, b] = key.split(',');
@@ -116,9 +116,13 @@ describe.skipIf(NO_GPU)('GPU adaptive tessellation of a displaced surface = CPU'
       const layout = tessLayout(s.plan, s.base);
       const cpu = adaptiveFactors(s.plan, s.base, layout, s.cpu, settings);
       const smooth = adaptiveFactors(s.plan, s.base, layout, s.smooth, settings);
-      let off = 0, differ = 0, fromSmooth = 0;
+      let off = 0,
+        differ = 0,
+        fromSmooth = 0;
       const all = (f: { edge: Uint32Array; face: Uint32Array }) => [...f.edge, ...f.face];
-      const g = all(got.factors), c = all(cpu), sm = all(smooth);
+      const g = all(got.factors),
+        c = all(cpu),
+        sm = all(smooth);
       for (let i = 0; i < g.length; i++) {
         off = Math.max(off, Math.abs(g[i]! - c[i]!));
         if (g[i] !== c[i]) differ++;
@@ -128,7 +132,8 @@ describe.skipIf(NO_GPU)('GPU adaptive tessellation of a displaced surface = CPU'
       const want = tessellateAdaptive(s.plan, s.base, s.cpu, got.factors);
       expect(Array.from(got.tess.triangles)).toEqual(Array.from(want.triangles));
       expect(got.tess.positions.length).toBe(want.positions.length);
-      const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+      const lo = [Infinity, Infinity, Infinity],
+        hi = [-Infinity, -Infinity, -Infinity];
       for (let i = 0; i < want.positions.length; i++) {
         lo[i % 3] = Math.min(lo[i % 3]!, want.positions[i]!);
         hi[i % 3] = Math.max(hi[i % 3]!, want.positions[i]!);
@@ -139,7 +144,11 @@ describe.skipIf(NO_GPU)('GPU adaptive tessellation of a displaced surface = CPU'
       const dt = domainTriangles(s.plan, s.base, { factors: got.factors });
       const param = new Float64Array(want.positions.length);
       for (let t = 0; t < want.triangles.length; t++) param.set(dt.subarray(3 * t, 3 * t + 3), 3 * want.triangles[t]!);
-      let perr = 0, nerr = 0, nearErr = 0, cornerErr = 0, moved = 0;
+      let perr = 0,
+        nerr = 0,
+        nearErr = 0,
+        cornerErr = 0,
+        moved = 0;
       for (let i = 0; i < want.positions.length / 3; i++) {
         let dot = 0;
         for (let k = 0; k < 3; k++) {
@@ -152,15 +161,21 @@ describe.skipIf(NO_GPU)('GPU adaptive tessellation of a displaced surface = CPU'
         // in u and v): at the cube's valence-3 vertices the limit's derivatives vanish, so the
         // float32 differences (step 1e-4) keep fewer digits there; the vector frame (∂P/∂U)
         // more so than the normal.
-        const u = param[3 * i + 1]!, v = param[3 * i + 2]!;
-        const du = Math.min(u, 1 - u), dv = Math.min(v, 1 - v);
+        const u = param[3 * i + 1]!,
+          v = param[3 * i + 2]!;
+        const du = Math.min(u, 1 - u),
+          dv = Math.min(v, 1 - v);
         if (du === 0 && dv === 0) cornerErr = Math.max(cornerErr, e);
         else if (du < 0.1 && dv < 0.1) nearErr = Math.max(nearErr, e);
         else nerr = Math.max(nerr, e);
       }
       console.log(
         `adaptive displaced catmark_cube (${_label}): ${g.length} factors, ${differ} differ from the CPU's (max ${off}), ${fromSmooth} from the smooth surface's; ` +
-          `${want.positions.length / 3} vertices, ${want.triangles.length / 3} triangles (smooth factors: ${(() => { let t = 0; for (const f of smooth.face) t += f; return t; })()} Σm); ` +
+          `${want.positions.length / 3} vertices, ${want.triangles.length / 3} triangles (smooth factors: ${(() => {
+            let t = 0;
+            for (const f of smooth.face) t += f;
+            return t;
+          })()} Σm); ` +
           `position error ${(perr / diag).toExponential(2)} × diagonal, normal error ${nerr.toFixed(4)}° (within 0.1 of a ptex corner ${nearErr.toFixed(3)}°, on one ${cornerErr.toFixed(3)}°), moved ${moved.toFixed(3)}; GPU ${got.ms.toFixed(0)} ms`,
       );
       // Factors: the CPU's on the displaced surface (float32 vs float64 at an integer boundary), not the smooth surface's.
@@ -181,7 +196,9 @@ describe.skipIf(NO_GPU)('GPU adaptive tessellation of a displaced surface = CPU'
 });
 
 describe.skipIf(NO_GPU)('culling bounds grown by the map', () => {
-  test('flat grid below the view, lifted into it by the map: kept with the map (CPU = GPU), culled without', { timeout: 240_000 }, async () => {
+  test('flat grid below the view, lifted into it by the map: kept with the map (CPU = GPU), culled without', {
+    timeout: 240_000,
+  }, async () => {
     // A 4×12 grid on z = 0 (limit UV = xy), displaced up by 0.5·h, h ∈ [0.25, 0.75]: the
     // displaced surface lies in z ∈ [0.125, 0.375]; the camera looks along +x at z = 0.3, y = 0.5
     // with a 6° field of view, so the smooth surface is below the frustum (with its margin).
@@ -191,13 +208,15 @@ describe.skipIf(NO_GPU)('culling bounds grown by the map', () => {
     const uvs: number[] = [];
     for (let j = 0; j <= rows; j++) for (let i = 0; i <= n; i++) pos.push(i / n, j / n, 0), uvs.push(i / n, j / n);
     const faces: number[][] = [];
-    for (let j = 0; j < rows; j++) for (let i = 0; i < n; i++) faces.push([j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i]);
+    for (let j = 0; j < rows; j++)
+      for (let i = 0; i < n; i++) faces.push([j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i]);
     const cage = makeCage(pos, faces, { faceVarying: 'none' });
     cage.uvs = Float64Array.from(uvs);
     cage.faceUVs = Uint32Array.from(faces.flat());
     const R = 64;
     const data = new Float32Array(R * R);
-    for (let y = 0; y < R; y++) for (let x = 0; x < R; x++) data[y * R + x] = 0.5 + 0.25 * Math.sin(TAU * ((x + 0.5) / R)) * Math.cos(TAU * (1 - (y + 0.5) / R));
+    for (let y = 0; y < R; y++)
+      for (let x = 0; x < R; x++) data[y * R + x] = 0.5 + 0.25 * Math.sin(TAU * ((x + 0.5) / R)) * Math.cos(TAU * (1 - (y + 0.5) / R));
     const map = { width: R, height: R, channels: 1, data };
     const scale = 0.5;
     const s = setup(cage, map, { scale });
@@ -217,17 +236,20 @@ describe.skipIf(NO_GPU)('culling bounds grown by the map', () => {
       const visible: number[] = [];
       for (let f = 0; f < faces.length; f++) {
         let seen = false;
-        for (let j = 0; j <= 8 && !seen; j++) for (let i = 0; i <= 8 && !seen; i++) {
-          s.cpu.evaluate(f, i / 8, j / 8, out);
-          const [x, y, z] = [out[0]!, out[1]!, out[2]!];
-          const cw = vp[3]! * x + vp[7]! * y + vp[11]! * z + vp[15]!;
-          const cx = (vp[0]! * x + vp[4]! * y + vp[8]! * z + vp[12]!) / cw;
-          const cy = (vp[1]! * x + vp[5]! * y + vp[9]! * z + vp[13]!) / cw;
-          seen = cw > 0 && Math.abs(cx) <= 1 && Math.abs(cy) <= 1;
-        }
+        for (let j = 0; j <= 8 && !seen; j++)
+          for (let i = 0; i <= 8 && !seen; i++) {
+            s.cpu.evaluate(f, i / 8, j / 8, out);
+            const [x, y, z] = [out[0]!, out[1]!, out[2]!];
+            const cw = vp[3]! * x + vp[7]! * y + vp[11]! * z + vp[15]!;
+            const cx = (vp[0]! * x + vp[4]! * y + vp[8]! * z + vp[12]!) / cw;
+            const cy = (vp[1]! * x + vp[5]! * y + vp[9]! * z + vp[13]!) / cw;
+            seen = cw > 0 && Math.abs(cx) <= 1 && Math.abs(cy) <= 1;
+          }
         if (seen) visible.push(f);
       }
-      console.log(`culling with the map's bound ${s.cpu.bound.toFixed(3)}: smooth surface keeps ${kept(smooth.face).length}/${faces.length} faces, displaced CPU ${kept(cpu.face).length}, GPU ${kept(got.factors.face).length}; ${visible.length} faces have displaced samples on screen; GPU ${got.stats.triangles} triangles`);
+      console.log(
+        `culling with the map's bound ${s.cpu.bound.toFixed(3)}: smooth surface keeps ${kept(smooth.face).length}/${faces.length} faces, displaced CPU ${kept(cpu.face).length}, GPU ${kept(got.factors.face).length}; ${visible.length} faces have displaced samples on screen; GPU ${got.stats.triangles} triangles`,
+      );
       expect(kept(smooth.face)).toEqual([]);
       expect(visible.length).toBeGreaterThan(0);
       for (const f of visible) expect(got.factors.face[f]).toBeGreaterThan(0);

@@ -52,7 +52,10 @@ function direct(cage: Cage, map?: ReturnType<typeof proceduralMap>) {
 
 const bytes = (t: Tessellation) => [Array.from(t.positions), Array.from(t.normals), Array.from(t.triangles)];
 const uvBytes = (u: UVTessellation | null) => (u ? [Array.from(u.uvs), Array.from(u.uvTriangles)] : null);
-const uvOf = (t: Tessellation): UVTessellation => ({ uvs: Float64Array.from({ length: (t.positions.length / 3) * 2 }, (_, i) => t.positions[3 * (i >> 1) + (i & 1)]!), uvTriangles: t.triangles });
+const uvOf = (t: Tessellation): UVTessellation => ({
+  uvs: Float64Array.from({ length: (t.positions.length / 3) * 2 }, (_, i) => t.positions[3 * (i >> 1) + (i & 1)]!),
+  uvTriangles: t.triangles,
+});
 
 function adaptiveSettings(box: ReturnType<typeof bounds>) {
   const camera = frameCamera(box.min, box.max, W, H, {});
@@ -128,7 +131,13 @@ describe.skipIf(NO_GPU)('GpuSurface equals the passes wired by hand', () => {
       const want = await d.mesh.readTessellation();
       expect(want.triangles.length).toBeGreaterThan(0);
       expect(bytes(got.mesh)).toEqual(bytes(want));
-      const uvWant = tessellateUVAdaptive(d.uvp.plan, buildTopology(d.uvp.uv.cage).level, new LimitEvaluator(d.uvp.plan, d.uvp.uv.cage.positions), buildTopology(cage).level, await d.mesh.readFactors());
+      const uvWant = tessellateUVAdaptive(
+        d.uvp.plan,
+        buildTopology(d.uvp.uv.cage).level,
+        new LimitEvaluator(d.uvp.plan, d.uvp.uv.cage.positions),
+        buildTopology(cage).level,
+        await d.mesh.readFactors(),
+      );
       expect(uvBytes(got.uvs)).toEqual(uvBytes(uvWant));
       // The renderer's adaptive buffers carry the uploaded UVs (stride 2).
       expect((await s.renderBuffers()).uvStride).toBe(2);

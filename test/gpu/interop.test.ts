@@ -54,7 +54,8 @@ async function readTexture(device: GPUDevice, texture: GPUTexture): Promise<Uint
   await staging.mapAsync(GPUMapMode.READ);
   const src = new Uint8Array(staging.getMappedRange());
   const rgb = new Uint8Array(3 * W * H);
-  for (let y = 0; y < H; y++) for (let x = 0; x < W; x++) for (let c = 0; c < 3; c++) rgb[3 * (y * W + x) + c] = src[y * bytesPerRow + 4 * x + c]!;
+  for (let y = 0; y < H; y++)
+    for (let x = 0; x < W; x++) for (let c = 0; c < 3; c++) rgb[3 * (y * W + x) + c] = src[y * bytesPerRow + 4 * x + c]!;
   staging.unmap();
   staging.destroy();
   return rgb;
@@ -89,7 +90,11 @@ describe.skipIf(NO_GPU)('engine interop', () => {
     gpu.setCage(cage.positions);
     const box = bounds(cage.positions);
     camera = frameCamera(box.min, box.max, W, H, { eye: [1.6, 2.6, 2.8] }); // from above: the torus lies in the xz plane
-    color = d.device.createTexture({ size: { width: W, height: H }, format: 'rgba8unorm', usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC });
+    color = d.device.createTexture({
+      size: { width: W, height: H },
+      format: 'rgba8unorm',
+      usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC,
+    });
     depth = d.device.createTexture({ size: { width: W, height: H }, format: 'depth32float', usage: GPUTextureUsage.RENDER_ATTACHMENT });
     const module = d.device.createShaderModule({ code: ENGINE_WGSL });
     enginePipeline = d.device.createRenderPipeline({
@@ -97,14 +102,25 @@ describe.skipIf(NO_GPU)('engine interop', () => {
       vertex: {
         module,
         entryPoint: 'vs',
-        buffers: [{ arrayStride: 24, attributes: [{ shaderLocation: 0, offset: 0, format: 'float32x3' }, { shaderLocation: 1, offset: 12, format: 'float32x3' }] }],
+        buffers: [
+          {
+            arrayStride: 24,
+            attributes: [
+              { shaderLocation: 0, offset: 0, format: 'float32x3' },
+              { shaderLocation: 1, offset: 12, format: 'float32x3' },
+            ],
+          },
+        ],
       },
       fragment: { module, entryPoint: 'fs', targets: [{ format: 'rgba8unorm' }] },
       primitive: { topology: 'triangle-list' },
       depthStencil: { format: 'depth32float', depthWriteEnabled: true, depthCompare: 'less' },
     });
     engineUniform = d.device.createBuffer({ size: 128, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
-    engineGroup = d.device.createBindGroup({ layout: enginePipeline.getBindGroupLayout(0), entries: [{ binding: 0, resource: { buffer: engineUniform } }] });
+    engineGroup = d.device.createBindGroup({
+      layout: enginePipeline.getBindGroupLayout(0),
+      entries: [{ binding: 0, resource: { buffer: engineUniform } }],
+    });
   }, 120_000);
   afterAll(() => {
     gpu?.destroy();
@@ -162,7 +178,13 @@ describe.skipIf(NO_GPU)('engine interop', () => {
   });
 
   it('an engine pipeline drawing the buffers zero-copy covers what SurfaceRenderer.encodeDraw does, with a model matrix', async () => {
-    const renderer = new SurfaceRenderer(d.device, { width: W, height: H, sampleCount: 1, depthFormat: 'depth32float', material: [0, 0, 0] });
+    const renderer = new SurfaceRenderer(d.device, {
+      width: W,
+      height: H,
+      sampleCount: 1,
+      depthFormat: 'depth32float',
+      material: [0, 0, 0],
+    });
     const identity = Float32Array.of(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1);
     // Scaled by 0.6 about the origin and moved right by 0.4.
     const model = Float32Array.of(0.6, 0, 0, 0, 0, 0.6, 0, 0, 0, 0, 0.6, 0, 0.4, 0, 0, 1);
@@ -185,7 +207,13 @@ describe.skipIf(NO_GPU)('engine interop', () => {
     expect(stats.triangles).toBeGreaterThan(0);
     const words = await readWords(d.device, gpu.buffers.drawArgs, 13);
     expect(Array.from(words.subarray(8, 13))).toEqual([3 * stats.triangles, 1, 0, 0, 0]);
-    const renderer = new SurfaceRenderer(d.device, { width: W, height: H, sampleCount: 1, depthFormat: 'depth32float', material: [0, 0, 0] });
+    const renderer = new SurfaceRenderer(d.device, {
+      width: W,
+      height: H,
+      sampleCount: 1,
+      depthFormat: 'depth32float',
+      material: [0, 0, 0],
+    });
     const identity = Float32Array.of(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1);
     const engine = await engineDraw(identity);
     const ours = await rendererDraw(renderer);

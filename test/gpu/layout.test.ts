@@ -82,17 +82,29 @@ describe('the shaders and the layout', () => {
     it(`${file}: uses only layout names TypeScript defines, and defines none itself`, () => {
       const own = declared(text);
       // No shader declares a layout name (it would be a second definition, or a redeclaration error).
-      expect(own.filter((n) => layoutNames.has(n)), 'declared in the shader and in src/gpu/layout.ts').toEqual([]);
+      expect(
+        own.filter((n) => layoutNames.has(n)),
+        'declared in the shader and in src/gpu/layout.ts',
+      ).toEqual([]);
       // Every header word it reads is a table section.
       const headerWords = [...constantsUsed(text)].filter((n) => n.startsWith('H_'));
-      expect(headerWords.filter((n) => !sectionNames.has(n)), 'H_* names with no section in TABLE_SECTIONS').toEqual([]);
+      expect(
+        headerWords.filter((n) => !sectionNames.has(n)),
+        'H_* names with no section in TABLE_SECTIONS',
+      ).toEqual([]);
       // Every constant and struct type the resolved module uses is declared in it: by the layout
       // (TypeScript) or by one of its own files.
       const resolved = resolveIncludes(file, sources, layout);
       const known = new Set(declared(resolved));
       const builtins = /^(?:vec|mat|array|atomic|ptr|texture|sampler)/;
-      expect([...constantsUsed(resolved)].filter((n) => !known.has(n)), 'constants used but not declared').toEqual([]);
-      expect([...typesUsed(resolved)].filter((n) => !known.has(n) && !builtins.test(n)), 'struct types used but not declared').toEqual([]);
+      expect(
+        [...constantsUsed(resolved)].filter((n) => !known.has(n)),
+        'constants used but not declared',
+      ).toEqual([]);
+      expect(
+        [...typesUsed(resolved)].filter((n) => !known.has(n) && !builtins.test(n)),
+        'struct types used but not declared',
+      ).toEqual([]);
       // A shader that reads the layout names the include (directly or through another shader).
       const usesLayout = [...constantsUsed(text)].some((n) => layoutNames.has(n)) || [...typesUsed(text)].some((n) => layoutNames.has(n));
       if (usesLayout) expect(resolved).toContain(`---- ${LAYOUT_INCLUDE} (included by`);

@@ -106,12 +106,20 @@ describe.skipIf(NO_GPU)('SurfaceRenderer', () => {
     ['creased-cube', 6, undefined],
     ['torus', 4, [1.6, 2.2, 2.6]],
   ] as const) {
-    it(`covers the pixels the CPU rasteriser covers: ${name}, ${eye ? 'eye ' + eye.join(',') : 'framed'}`, async () => {
+    it(`covers the pixels the CPU rasteriser covers: ${name}, ${eye ? `eye ${eye.join(',')}` : 'framed'}`, async () => {
       const t = tessellate(name, K);
       const s = upload(t);
       const camera = frameCamera(s.bounds.min, s.bounds.max, W, H, eye ? { eye: [...eye] } : {});
       const gpuRgb = await draw(s, camera, {}, black);
-      const cpuRgb = decodePng(rasterize(t.positions, t.normals, t.triangles, { width: W, height: H, eye: camera.eye, target: camera.target, fovDeg: camera.fovDeg })).rgb;
+      const cpuRgb = decodePng(
+        rasterize(t.positions, t.normals, t.triangles, {
+          width: W,
+          height: H,
+          eye: camera.eye,
+          target: camera.target,
+          fovDeg: camera.fovDeg,
+        }),
+      ).rgb;
       const cpu = cpuMask(cpuRgb);
       const value = iou(gpuCoverage(gpuRgb), cpu);
       console.log(`${name}: coverage IoU ${value.toFixed(4)} (${covered(cpu)} px covered by the CPU raster)`);
@@ -124,7 +132,12 @@ describe.skipIf(NO_GPU)('SurfaceRenderer', () => {
         for (let x = 0; x < W; x++) {
           const c = cpu[y * W + x]!;
           if (g[y * W + x] === 0.5 || g[y * W + x] === c) continue;
-          const near = [[1, 0], [-1, 0], [0, 1], [0, -1]].some(([dx, dy]) => cpu[(y + dy!) * W + x + dx!] === 1 - c);
+          const near = [
+            [1, 0],
+            [-1, 0],
+            [0, 1],
+            [0, -1],
+          ].some(([dx, dy]) => cpu[(y + dy!) * W + x + dx!] === 1 - c);
           if (!near) far.push(`${x},${y}`);
         }
       }
@@ -139,18 +152,31 @@ describe.skipIf(NO_GPU)('SurfaceRenderer', () => {
     const s = upload(t);
     const camera = frameCamera(s.bounds.min, s.bounds.max, W, H, { eye: [1.6, 2.2, 2.6] });
     const gpuRgb = await draw(s, camera);
-    const cpuRgb = decodePng(rasterize(t.positions, t.normals, t.triangles, { width: W, height: H, eye: camera.eye, target: camera.target })).rgb;
+    const cpuRgb = decodePng(
+      rasterize(t.positions, t.normals, t.triangles, { width: W, height: H, eye: camera.eye, target: camera.target }),
+    ).rgb;
     // Pixels inside the CPU silhouette (all four neighbours covered too) away from occlusion edges.
     const diffs: number[] = [];
     for (let y = 1; y < H - 1; y++) {
       for (let x = 1; x < W - 1; x++) {
-        if ([[0, 0], [1, 0], [-1, 0], [0, 1], [0, -1]].some(([dx, dy]) => px(cpuRgb, x + dx!, y + dy!)[0] === 255)) continue;
+        if (
+          [
+            [0, 0],
+            [1, 0],
+            [-1, 0],
+            [0, 1],
+            [0, -1],
+          ].some(([dx, dy]) => px(cpuRgb, x + dx!, y + dy!)[0] === 255)
+        )
+          continue;
         for (let c = 0; c < 3; c++) diffs.push(Math.abs(px(gpuRgb, x, y)[c]! - px(cpuRgb, x, y)[c]!));
       }
     }
     diffs.sort((a, b) => a - b);
     const mean = diffs.reduce((a, b) => a + b, 0) / diffs.length;
-    console.log(`torus shading vs CPU raster: mean |Δ| ${mean.toFixed(2)}, median ${diffs[diffs.length >> 1]}, 95th percentile ${diffs[Math.floor(0.95 * diffs.length)]} (of 255)`);
+    console.log(
+      `torus shading vs CPU raster: mean |Δ| ${mean.toFixed(2)}, median ${diffs[diffs.length >> 1]}, 95th percentile ${diffs[Math.floor(0.95 * diffs.length)]} (of 255)`,
+    );
     expect(mean).toBeLessThan(2);
     expect(diffs[Math.floor(0.95 * diffs.length)]!).toBeLessThanOrEqual(4);
 
@@ -247,18 +273,24 @@ describe.skipIf(NO_GPU)('SurfaceRenderer', () => {
     args.destroy();
   });
 
-  it('renders into a caller\'s view in another format (a canvas texture, bgra8unorm) the same image; resize keeps working', async () => {
+  it("renders into a caller's view in another format (a canvas texture, bgra8unorm) the same image; resize keeps working", async () => {
     const t = tessellate('torus', 4);
     const s = upload(t);
     const camera = frameCamera(s.bounds.min, s.bounds.max, W, H, { eye: [1.6, 2.2, 2.6] });
     const want = await draw(s, camera, { wireframe: true, colorMode: 'regions' });
     const bgra = await expectNoGpuErrors(gpu.device, () => new SurfaceRenderer(gpu.device, { width: 8, height: 8, format: 'bgra8unorm' }));
     // Stands in for a canvas's current texture: the caller's, in the caller's format.
-    const target = gpu.device.createTexture({ size: { width: W, height: H }, format: 'bgra8unorm', usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC });
+    const target = gpu.device.createTexture({
+      size: { width: W, height: H },
+      format: 'bgra8unorm',
+      usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC,
+    });
     try {
       bgra.resize(W, H);
       expect([bgra.width, bgra.height, bgra.colorTexture.width]).toEqual([W, H, W]);
-      await expectNoGpuErrors(gpu.device, () => bgra.render(s, { camera }, { wireframe: true, colorMode: 'regions', target: target.createView() }));
+      await expectNoGpuErrors(gpu.device, () =>
+        bgra.render(s, { camera }, { wireframe: true, colorMode: 'regions', target: target.createView() }),
+      );
       const bytesPerRow = Math.ceil((4 * W) / 256) * 256;
       const staging = gpu.device.createBuffer({ size: bytesPerRow * H, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST });
       const enc = gpu.device.createCommandEncoder();
@@ -269,7 +301,12 @@ describe.skipIf(NO_GPU)('SurfaceRenderer', () => {
       let maxDiff = 0;
       for (let y = 0; y < H; y++) {
         for (let x = 0; x < W; x++) {
-          for (const [c, b] of [[0, 2], [1, 1], [2, 0]]) maxDiff = Math.max(maxDiff, Math.abs(want[3 * (y * W + x) + c!]! - src[y * bytesPerRow + 4 * x + b!]!));
+          for (const [c, b] of [
+            [0, 2],
+            [1, 1],
+            [2, 0],
+          ])
+            maxDiff = Math.max(maxDiff, Math.abs(want[3 * (y * W + x) + c!]! - src[y * bytesPerRow + 4 * x + b!]!));
         }
       }
       staging.destroy();
@@ -287,7 +324,9 @@ describe.skipIf(NO_GPU)('SurfaceRenderer', () => {
 
   it('renderToPng returns a PNG of the requested size', async () => {
     const s = upload(tessellate('pyramid', 4));
-    const png = await expectNoGpuErrors(gpu.device, () => renderToPng(gpu.device, s, { width: 40, height: 30, wireframe: true, colorMode: 'regions' }));
+    const png = await expectNoGpuErrors(gpu.device, () =>
+      renderToPng(gpu.device, s, { width: 40, height: 30, wireframe: true, colorMode: 'regions' }),
+    );
     const img = decodePng(png);
     expect([img.width, img.height]).toEqual([40, 30]);
     expect(img.rgb.some((v) => v < 200)).toBe(true);

@@ -71,9 +71,18 @@ describe('the mirror table (src/gpu/shaders/README.md)', () => {
       const fns = functions(wgsl);
       const rows = tables.get(file) ?? [];
       const listed = new Map(rows.map((r) => [r.fn, r]));
-      expect([...fns.keys()].filter((f) => !listed.has(f)), 'fn not in the table').toEqual([]);
-      expect(rows.filter((r) => !fns.has(r.fn)).map((r) => `${r.fn} (README.md:${r.line})`), 'in the table, not in the shader').toEqual([]);
-      expect(rows.filter((r) => fns.has(r.fn) && fns.get(r.fn) !== r.kind).map((r) => `${r.fn}: ${r.kind}`), 'wrong kind').toEqual([]);
+      expect(
+        [...fns.keys()].filter((f) => !listed.has(f)),
+        'fn not in the table',
+      ).toEqual([]);
+      expect(
+        rows.filter((r) => !fns.has(r.fn)).map((r) => `${r.fn} (README.md:${r.line})`),
+        'in the table, not in the shader',
+      ).toEqual([]);
+      expect(
+        rows.filter((r) => fns.has(r.fn) && fns.get(r.fn) !== r.kind).map((r) => `${r.fn}: ${r.kind}`),
+        'wrong kind',
+      ).toEqual([]);
       expect(rows.length, 'a function listed twice').toBe(listed.size);
     });
 

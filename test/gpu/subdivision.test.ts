@@ -69,8 +69,16 @@ async function compare(cage: Cage, K: number, finestLevel?: number) {
     let maxP = 0;
     let maxN = 0;
     for (let i = 0; i < want.positions.length; i += 3) {
-      maxP = Math.max(maxP, Math.hypot(got.positions[i]! - want.positions[i]!, got.positions[i + 1]! - want.positions[i + 1]!, got.positions[i + 2]! - want.positions[i + 2]!));
-      const dotN = got.normals[i]! * want.normals[i]! + got.normals[i + 1]! * want.normals[i + 1]! + got.normals[i + 2]! * want.normals[i + 2]!;
+      maxP = Math.max(
+        maxP,
+        Math.hypot(
+          got.positions[i]! - want.positions[i]!,
+          got.positions[i + 1]! - want.positions[i + 1]!,
+          got.positions[i + 2]! - want.positions[i + 2]!,
+        ),
+      );
+      const dotN =
+        got.normals[i]! * want.normals[i]! + got.normals[i + 1]! * want.normals[i + 1]! + got.normals[i + 2]! * want.normals[i + 2]!;
       if (Math.hypot(want.normals[i]!, want.normals[i + 1]!, want.normals[i + 2]!) > 0.5) maxN = Math.max(maxN, 1 - dotN);
     }
     // Subdivision pass vs its mirror.
@@ -78,7 +86,13 @@ async function compare(cage: Cage, K: number, finestLevel?: number) {
     const pts = await gpu.readPoints();
     let maxQ = 0;
     for (let i = 0; i < pts.length; i++) maxQ = Math.max(maxQ, Math.abs(pts[i]! - mirror.points[i]!));
-    return { maxP: maxP / diag, maxQ: maxQ / diag, maxNormalDeg: (Math.acos(1 - maxN) * 180) / Math.PI, vertices: r.vertices, triangles: r.triangles };
+    return {
+      maxP: maxP / diag,
+      maxQ: maxQ / diag,
+      maxNormalDeg: (Math.acos(1 - maxN) * 180) / Math.PI,
+      vertices: r.vertices,
+      triangles: r.triangles,
+    };
   } finally {
     gpu.destroy();
   }
@@ -98,10 +112,20 @@ describe.skipIf(skip)('GPU = CPU mirror', () => {
     expect(r.maxP).toBeLessThan(1e-5);
     expect(r.maxNormalDeg).toBeLessThan(0.5);
   });
-  const sample = ['catmark_pole360.obj', 'catmark_fan.obj', 'catmark_chaikin1.obj', 'catmark_nonman_bareverts.obj', 'catmark_hole_test2.obj', 'catmark_gregory_test8.obj', 'catmark_edgecorner.obj'];
+  const sample = [
+    'catmark_pole360.obj',
+    'catmark_fan.obj',
+    'catmark_chaikin1.obj',
+    'catmark_nonman_bareverts.obj',
+    'catmark_hole_test2.obj',
+    'catmark_gregory_test8.obj',
+    'catmark_edgecorner.obj',
+  ];
   test.each(sample.filter((f) => existsSync(join(shapes, f))))('%s, K = 4', async (name) => {
     const r = await compare(shared(name), 4);
-    console.log(`${name}: points ${r.maxQ.toExponential(1)}, positions ${r.maxP.toExponential(1)} × diagonal, normals ${r.maxNormalDeg.toFixed(3)}°`);
+    console.log(
+      `${name}: points ${r.maxQ.toExponential(1)}, positions ${r.maxP.toExponential(1)} × diagonal, normals ${r.maxNormalDeg.toFixed(3)}°`,
+    );
     // float32 sums: valence 360 means 721-term stencils, compounded over seven waves.
     expect(r.maxQ).toBeLessThan(5e-5);
     expect(r.maxP).toBeLessThan(5e-5);
@@ -119,7 +143,10 @@ describe.skipIf(skip)('threads per face', () => {
     // The uniform and the adaptive writers (a close camera: factors from 2 to well past the threads).
     const box = bounds(cage.positions);
     const camera = frameCamera(box.min, box.max, 320, 240);
-    const outputs: { uniform: Awaited<ReturnType<GpuSubdivision['readTessellation']>>; adaptive: Awaited<ReturnType<GpuSubdivision['readTessellation']>> }[] = [];
+    const outputs: {
+      uniform: Awaited<ReturnType<GpuSubdivision['readTessellation']>>;
+      adaptive: Awaited<ReturnType<GpuSubdivision['readTessellation']>>;
+    }[] = [];
     for (const faceThreads of [64, 7, 4]) {
       const gpu = new GpuSubdivision(device, plan, base, { descent, faceThreads });
       try {
@@ -128,7 +155,13 @@ describe.skipIf(skip)('threads per face', () => {
         await run(gpu, 10);
         const uniform = await gpu.readTessellation();
         const enc = device.createCommandEncoder();
-        gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, 320, 240), eye: camera.eye, width: 320, height: 240, errorPx: 0.2 });
+        gpu.encodeAdaptive(enc, {
+          viewProjection: viewProjection(camera, 320, 240),
+          eye: camera.eye,
+          width: 320,
+          height: 240,
+          errorPx: 0.2,
+        });
         device.queue.submit([enc.finish()]);
         outputs.push({ uniform, adaptive: await gpu.readTessellation() });
       } finally {
@@ -149,45 +182,60 @@ describe.skipIf(skip)('threads per face', () => {
 });
 
 describe.skipIf(skip)('rows of one-patch faces', () => {
-  test.each(['catmark_edgecorner.obj', 'cube', 'pyramid'])('SwiftShader runs whole rows; runs of 1 and 3 points, with 4 and 64 threads, write the same output, uniform and adaptive (%s: one-patch faces with sharp lines; quarters of ring cells, K = 8; sub-faces of triangles, K = 16)', async (name) => {
-    expect(rowRunLength(device)).toBe(1 << 16);
-    const cage = name.endsWith('.obj') ? shared(name) : BUILTIN_CAGES[name]!();
-    const plan = buildPlan(cage);
-    const base = buildTopology(cage).level;
-    const descent = compileDescent(plan);
-    const mirror = new DescentEvaluator(plan, descent, cage.positions);
-    if (name === 'cube') expect(descent.ringPatchFirst).toBeLessThan(descent.patchPoints.length / 16);
-    else if (name === 'pyramid') expect(plan.ptexRootLevel.some((r, p) => r === 1 && descent.lineRegions[2 * p] !== NO_LINES)).toBe(true);
-    else expect(plan.ptexDepth.some((d, p) => d === 0 && mirror.regionPatch(p, 0, 0) >= 0)).toBe(true);
-    const box = bounds(cage.positions);
-    const camera = frameCamera(box.min, box.max, 320, 240);
-    const outputs: Awaited<ReturnType<GpuSubdivision['readTessellation']>>[][] = [];
-    for (const [faceThreads, rowRun] of [[4, undefined], [4, 1], [4, 3], [64, 3], [64, undefined]] as const) {
-      const gpu = new GpuSubdivision(device, plan, base, { descent, faceThreads, rowRun });
-      try {
-        expect(gpu.rowRun).toBe(rowRun ?? 1 << 16);
-        gpu.setCage(cage.positions);
-        await run(gpu, name === 'pyramid' ? 16 : 8);
-        const uniform = await gpu.readTessellation();
-        const enc = device.createCommandEncoder();
-        gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, 320, 240), eye: camera.eye, width: 320, height: 240, errorPx: 0.1 });
-        device.queue.submit([enc.finish()]);
-        outputs.push([uniform, await gpu.readTessellation()]);
-      } finally {
-        gpu.destroy();
+  test.each(['catmark_edgecorner.obj', 'cube', 'pyramid'])(
+    'SwiftShader runs whole rows; runs of 1 and 3 points, with 4 and 64 threads, write the same output, uniform and adaptive (%s: one-patch faces with sharp lines; quarters of ring cells, K = 8; sub-faces of triangles, K = 16)',
+    async (name) => {
+      expect(rowRunLength(device)).toBe(1 << 16);
+      const cage = name.endsWith('.obj') ? shared(name) : BUILTIN_CAGES[name]!();
+      const plan = buildPlan(cage);
+      const base = buildTopology(cage).level;
+      const descent = compileDescent(plan);
+      const mirror = new DescentEvaluator(plan, descent, cage.positions);
+      if (name === 'cube') expect(descent.ringPatchFirst).toBeLessThan(descent.patchPoints.length / 16);
+      else if (name === 'pyramid') expect(plan.ptexRootLevel.some((r, p) => r === 1 && descent.lineRegions[2 * p] !== NO_LINES)).toBe(true);
+      else expect(plan.ptexDepth.some((d, p) => d === 0 && mirror.regionPatch(p, 0, 0) >= 0)).toBe(true);
+      const box = bounds(cage.positions);
+      const camera = frameCamera(box.min, box.max, 320, 240);
+      const outputs: Awaited<ReturnType<GpuSubdivision['readTessellation']>>[][] = [];
+      for (const [faceThreads, rowRun] of [
+        [4, undefined],
+        [4, 1],
+        [4, 3],
+        [64, 3],
+        [64, undefined],
+      ] as const) {
+        const gpu = new GpuSubdivision(device, plan, base, { descent, faceThreads, rowRun });
+        try {
+          expect(gpu.rowRun).toBe(rowRun ?? 1 << 16);
+          gpu.setCage(cage.positions);
+          await run(gpu, name === 'pyramid' ? 16 : 8);
+          const uniform = await gpu.readTessellation();
+          const enc = device.createCommandEncoder();
+          gpu.encodeAdaptive(enc, {
+            viewProjection: viewProjection(camera, 320, 240),
+            eye: camera.eye,
+            width: 320,
+            height: 240,
+            errorPx: 0.1,
+          });
+          device.queue.submit([enc.finish()]);
+          outputs.push([uniform, await gpu.readTessellation()]);
+        } finally {
+          gpu.destroy();
+        }
       }
-    }
-    for (const mode of [0, 1]) {
-      const first = outputs[0]![mode]!;
-      expect(first.triangles.length).toBeGreaterThan(mode === 0 ? 0 : 2000);
-      for (const o of outputs.slice(1)) {
-        expect(o[mode]!.triangles).toEqual(first.triangles);
-        expect(o[mode]!.positions).toEqual(first.positions);
-        expect(o[mode]!.normals).toEqual(first.normals);
+      for (const mode of [0, 1]) {
+        const first = outputs[0]![mode]!;
+        expect(first.triangles.length).toBeGreaterThan(mode === 0 ? 0 : 2000);
+        for (const o of outputs.slice(1)) {
+          expect(o[mode]!.triangles).toEqual(first.triangles);
+          expect(o[mode]!.positions).toEqual(first.positions);
+          expect(o[mode]!.normals).toEqual(first.normals);
+        }
       }
-    }
-    expect(() => new GpuSubdivision(device, plan, base, { descent, rowRun: 0 })).toThrow(/rowRun must be a positive integer/);
-  });
+      expect(() => new GpuSubdivision(device, plan, base, { descent, rowRun: 0 })).toThrow(/rowRun must be a positive integer/);
+    },
+  );
 });
 
 describe.skipIf(skip)('the point buffer over several storage bindings', () => {
@@ -201,10 +249,18 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
       const total = plan.numBaseVertices + descent.ringPointBase + descent.numRingPoints;
       const box = bounds(cage.positions);
       const camera = frameCamera(box.min, box.max, 320, 240);
-      const results: { points: Float32Array; uniform: Awaited<ReturnType<GpuSubdivision['readTessellation']>>; adaptive: Awaited<ReturnType<GpuSubdivision['readTessellation']>> }[] = [];
+      const results: {
+        points: Float32Array;
+        uniform: Awaited<ReturnType<GpuSubdivision['readTessellation']>>;
+        adaptive: Awaited<ReturnType<GpuSubdivision['readTessellation']>>;
+      }[] = [];
       // One binding; then a third of the points per binding (plus one, so that no chunk ends at a
       // section's end), the rings in a dispatch per block (SwiftShader's default) and in one.
-      const configs = [{}, { maxPointsPerBinding: Math.ceil(total / 3) + 1 }, { maxPointsPerBinding: Math.ceil(total / 3) + 1, ringDispatch: 'one' as const }];
+      const configs = [
+        {},
+        { maxPointsPerBinding: Math.ceil(total / 3) + 1 },
+        { maxPointsPerBinding: Math.ceil(total / 3) + 1, ringDispatch: 'one' as const },
+      ];
       for (const config of configs) {
         const { maxPointsPerBinding } = config as { maxPointsPerBinding?: number };
         const gpu = new GpuSubdivision(device, plan, base, { descent, ...config });
@@ -217,7 +273,13 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
           const points = await gpu.readPoints();
           device.pushErrorScope('validation');
           const enc = device.createCommandEncoder();
-          gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, 320, 240), eye: camera.eye, width: 320, height: 240, errorPx: 2 });
+          gpu.encodeAdaptive(enc, {
+            viewProjection: viewProjection(camera, 320, 240),
+            eye: camera.eye,
+            width: 320,
+            height: 240,
+            errorPx: 2,
+          });
           device.queue.submit([enc.finish()]);
           expect((await device.popErrorScope())?.message ?? null).toBeNull();
           results.push({ points, uniform, adaptive: await gpu.readTessellation() });
@@ -242,7 +304,11 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
       // The split is real: rings in several chunks, and on the creased cube the first boundary among the derived points.
       expect(descent.numRingPoints, name).toBeGreaterThan(Math.ceil(total / 3) + 1);
       if (name === 'cube') expect(descent.ringPatchRing.length).toBeGreaterThan(0);
-      if (name.endsWith('.obj')) expect(plan.numBaseVertices + descent.numPlanPoints < Math.ceil(total / 3) + 1 && Math.ceil(total / 3) + 1 < plan.numBaseVertices + descent.ringPointBase).toBe(true);
+      if (name.endsWith('.obj'))
+        expect(
+          plan.numBaseVertices + descent.numPlanPoints < Math.ceil(total / 3) + 1 &&
+            Math.ceil(total / 3) + 1 < plan.numBaseVertices + descent.ringPointBase,
+        ).toBe(true);
     }
   }, 240_000);
 
@@ -251,8 +317,12 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
     const plan = buildPlan(cage);
     const base = buildTopology(cage).level;
     expect(device.limits.maxStorageBuffersPerShaderStage).toBeLessThan(7 + 2263 / 300);
-    expect(() => new GpuSubdivision(device, plan, base, { maxPointsPerBinding: 300 })).toThrow(/points buffer needs \d+ bytes, \d+ storage bindings of at most 4800 bytes: .* more than this device allows per shader stage/);
-    expect(() => new GpuSubdivision(device, plan, base, { maxPointsPerBinding: 100 })).toThrow(/a ring of valence 3 needs 274 points, more than one storage binding of this device holds \(100\)/);
+    expect(() => new GpuSubdivision(device, plan, base, { maxPointsPerBinding: 300 })).toThrow(
+      /points buffer needs \d+ bytes, \d+ storage bindings of at most 4800 bytes: .* more than this device allows per shader stage/,
+    );
+    expect(() => new GpuSubdivision(device, plan, base, { maxPointsPerBinding: 100 })).toThrow(
+      /a ring of valence 3 needs 274 points, more than one storage binding of this device holds \(100\)/,
+    );
   });
 });
 
@@ -260,7 +330,11 @@ describe.skipIf(skip)('ring steps a frame needs', () => {
   test('coarse grids step the rings no deeper than they read: each K around the powers of two gives the bytes of the full pass, and one step fewer does not (each run on a fresh buffer, whose unstepped blocks are zeros)', async () => {
     // The cube's rings are cage vertices (regions of quads); the pyramid's also the centres of
     // triangles (sub-faces, S = K/2); the creased cube's also rings deep in local meshes.
-    const cases = [['cube', [1, 2, 3, 4, 5, 7, 8, 9, 16, 17]], ['pyramid', [2, 4, 6, 8, 10, 16, 18]], ['creased-cube', [3, 4, 6, 9]]] as const;
+    const cases = [
+      ['cube', [1, 2, 3, 4, 5, 7, 8, 9, 16, 17]],
+      ['pyramid', [2, 4, 6, 8, 10, 16, 18]],
+      ['creased-cube', [3, 4, 6, 9]],
+    ] as const;
     for (const [name, Ks] of cases) {
       const cage = BUILTIN_CAGES[name]!();
       const plan = buildPlan(cage);
@@ -455,7 +529,10 @@ describe.skipIf(skip)('GPU budgets and animation', () => {
     const base = buildTopology(c).level;
     const gpu = new GpuSubdivision(device, plan, base);
     const querySet = device.createQuerySet({ type: 'timestamp', count: 4 });
-    const resolve = device.createBuffer({ size: 32, usage: GPUBufferUsage.QUERY_RESOLVE | GPUBufferUsage.COPY_SRC | GPUBufferUsage.COPY_DST });
+    const resolve = device.createBuffer({
+      size: 32,
+      usage: GPUBufferUsage.QUERY_RESOLVE | GPUBufferUsage.COPY_SRC | GPUBufferUsage.COPY_DST,
+    });
     const writes = (querySet: GPUQuerySet) => ({
       subdivision: { querySet, beginningOfPassWriteIndex: 0, endOfPassWriteIndex: 1 },
       tessellation: { querySet, beginningOfPassWriteIndex: 2, endOfPassWriteIndex: 3 },
@@ -477,7 +554,15 @@ describe.skipIf(skip)('GPU budgets and animation', () => {
       expect(t[1]! >= t[0]! && t[3]! >= t[2]! && t[2]! > 0n).toBe(true);
       gpu.setCage(c.positions);
       const eye = [0, 0, 4];
-      const a = await frame((enc) => gpu.encodeAdaptive(enc, { viewProjection: viewProjection({ eye: [0, 0, 4], target: [0, 0, 0], fovDeg: 45 }, 64, 64), eye, width: 64, height: 64, timestampWrites }));
+      const a = await frame((enc) =>
+        gpu.encodeAdaptive(enc, {
+          viewProjection: viewProjection({ eye: [0, 0, 4], target: [0, 0, 0], fovDeg: 45 }, 64, 64),
+          eye,
+          width: 64,
+          height: 64,
+          timestampWrites,
+        }),
+      );
       expect(a[1]! >= a[0]! && a[3]! >= a[2]! && a[2]! > 0n).toBe(true);
       expect((await gpu.readStats()).triangles).toBeGreaterThan(0);
       // The cage did not change: no subdivision pass, so a fresh query set's first two stay unwritten (0).

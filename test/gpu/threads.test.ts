@@ -7,7 +7,9 @@ import { describe, expect, it } from 'vitest';
 import { faceWorkgroupSize } from '../../src/gpu/subdivision.js';
 
 const withInfo = (info: Partial<GPUAdapterInfo> | undefined) =>
-  ({ adapterInfo: info === undefined ? undefined : { vendor: '', architecture: '', device: '', description: '', ...info } }) as unknown as GPUDevice;
+  ({
+    adapterInfo: info === undefined ? undefined : { vendor: '', architecture: '', device: '', description: '', ...info },
+  }) as unknown as GPUDevice;
 
 describe('faceWorkgroupSize', () => {
   it('4 threads on CPU emulators, named anywhere in the adapter info', () => {

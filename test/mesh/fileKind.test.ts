@@ -48,8 +48,8 @@ describe('describeBinary', () => {
   it('text is text: ASCII, UTF-8 with a byte order mark, a Latin-1 comment, one stray NUL', () => {
     expect(describeBinary(ascii(OBJ))).toBeNull();
     expect(describeBinary(Uint8Array.from([0xef, 0xbb, 0xbf, ...ascii(OBJ)]))).toBeNull();
-    expect(describeBinary(Uint8Array.from([...ascii('# caf'), 0xe9, ...ascii('\n' + OBJ)]))).toBeNull();
-    expect(describeBinary(ascii('v 1 2\u00003\n' + OBJ))).toBeNull(); // left to the parser, which locates it
+    expect(describeBinary(Uint8Array.from([...ascii('# caf'), 0xe9, ...ascii(`\n${OBJ}`)]))).toBeNull();
+    expect(describeBinary(ascii(`v 1 2\u00003\n${OBJ}`))).toBeNull(); // left to the parser, which locates it
     expect(describeBinary(new Uint8Array(0))).toBeNull(); // describeEmpty's
   });
 
@@ -87,7 +87,11 @@ describe('describeBinary', () => {
 describe('decodeObjBytes: one error naming the file for what it is', () => {
   const cases: [string, Uint8Array, RegExp][] = [
     ['gzip', gzipSync(OBJ), /^m\.obj: not a text OBJ file: a gzip-compressed file; decompress it first \(gunzip\)$/],
-    ['UTF-16LE with a byte order mark', utf16(OBJ, false, true), /^m\.obj: not a text OBJ file: UTF-16LE text \(byte order mark\); save it as UTF-8$/],
+    [
+      'UTF-16LE with a byte order mark',
+      utf16(OBJ, false, true),
+      /^m\.obj: not a text OBJ file: UTF-16LE text \(byte order mark\); save it as UTF-8$/,
+    ],
     ['UTF-16BE without', utf16(OBJ, true, false), /^m\.obj: not a text OBJ file: UTF-16BE text/],
     ['UTF-32LE without', utf32(OBJ, false, false), /^m\.obj: not a text OBJ file: UTF-32LE text/],
     ['binary', noise(3000), /^m\.obj: not a text OBJ file: binary data/],
@@ -116,7 +120,7 @@ describe('NUL and control bytes in messages: escaped, never raw', () => {
     expect(printable('a\tb\u001b[31mc\u007f')).toBe('a\\tb\\x1b[31mc\\x7f');
     expect(printable('x\u200by\ufeffz')).toBe('x\\u200by\\ufeffz');
     expect(printable('é ✓')).toBe('é ✓');
-    expect(printable('a'.repeat(100), 10)).toBe('a'.repeat(10) + '...');
+    expect(printable('a'.repeat(100), 10)).toBe(`${'a'.repeat(10)}...`);
   });
 
   it('a NUL byte inside a number is shown as \\0 in the error', () => {
@@ -125,7 +129,7 @@ describe('NUL and control bytes in messages: escaped, never raw', () => {
   });
 
   it('an unknown statement of control bytes: escaped in its warning', () => {
-    const r = parseObj('\u0001\u001b[2J junk\n' + OBJ);
+    const r = parseObj(`\u0001\u001b[2J junk\n${OBJ}`);
     expect(r.warnings).toHaveLength(1);
     expect(r.warnings[0]!.message).toBe("unsupported '\\x01\\x1b[2J' statement ignored");
   });

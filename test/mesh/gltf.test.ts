@@ -26,16 +26,26 @@ import { hasUVs } from '../../src/refine/faceVarying.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 
 const modelsDir = join(__dirname, '..', '..', '..', 'shared', 'meshes', 'models');
-const models = existsSync(modelsDir) ? readdirSync(modelsDir).filter((f) => f.endsWith('.obj')).sort() : [];
+const models = existsSync(modelsDir)
+  ? readdirSync(modelsDir)
+      .filter((f) => f.endsWith('.obj'))
+      .sort()
+  : [];
 
 interface Report {
-  issues: { numErrors: number; numWarnings: number; numInfos: number; messages: { code: string; message: string; severity: number; pointer?: string }[] };
+  issues: {
+    numErrors: number;
+    numWarnings: number;
+    numInfos: number;
+    messages: { code: string; message: string; severity: number; pointer?: string }[];
+  };
 }
 
 async function validate(bytes: Uint8Array, resources: Record<string, Uint8Array> = {}): Promise<Report> {
   return validator.validateBytes(bytes, {
     maxIssues: 50,
-    externalResourceFunction: (uri: string) => (resources[uri] ? Promise.resolve(resources[uri]) : Promise.reject(new Error(`no resource ${uri}`))),
+    externalResourceFunction: (uri: string) =>
+      resources[uri] ? Promise.resolve(resources[uri]) : Promise.reject(new Error(`no resource ${uri}`)),
   });
 }
 
@@ -47,6 +57,7 @@ function tessellate(cage: Cage, K: number) {
   const plan = buildPlan(cage);
   const base = buildTopology(cage).level;
   const mesh = tessellateUniform(plan, base, new LimitEvaluator(plan, cage.positions), K);
+  // biome-ignore lint/suspicious/noImplicitAnyLet: typed by its one assignment below (tsc control flow)
   let uv;
   if (hasUVs(cage)) {
     const uvp = buildUVPlan(cage);
@@ -104,7 +115,10 @@ test('indices: u16 up to 65535 vertices, u32 past (65535 is primitive restart)',
     for (let t = 0; t < n - 2; t++) indices.set([t, t + 1, t + 2], 3 * t);
     return { name: 'strip', positions, normals, indices: n <= 65535 ? Uint16Array.from(indices) : indices };
   };
-  for (const [n, type] of [[65535, 5123], [65536, 5125]] as const) {
+  for (const [n, type] of [
+    [65535, 5123],
+    [65536, 5125],
+  ] as const) {
     const glb = await writeGlb([make(n)]);
     const doc = await new WebIO().readBinary(glb);
     const acc = doc.getRoot().listMeshes()[0]!.listPrimitives()[0]!.getIndices()!;
@@ -132,7 +146,8 @@ test('several prims: one glTF mesh each, named by prim path, each its own tessel
     const m = split.meshes[i]!;
     expect(m.indices.length).toBe(own.triangles.length);
     // The same triangles (as position triples, in order).
-    const tri = (P: ArrayLike<number>, I: ArrayLike<number>, t: number) => [0, 1, 2].map((c) => [0, 1, 2].map((k) => Math.fround(P[3 * I[3 * t + c]! + k]!)).join(',')).join(' ');
+    const tri = (P: ArrayLike<number>, I: ArrayLike<number>, t: number) =>
+      [0, 1, 2].map((c) => [0, 1, 2].map((k) => Math.fround(P[3 * I[3 * t + c]! + k]!)).join(',')).join(' ');
     for (let t = 0; t < own.triangles.length / 3; t += 7) expect(tri(m.positions, m.indices, t)).toBe(tri(own.positions, own.triangles, t));
   }
 });

@@ -33,7 +33,6 @@ function faces(c: Cage, indices: Uint32Array = c.faceVertices): number[][] {
   return out;
 }
 
-
 const V4 = 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n';
 const VT4 = 'vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n';
 const VN1 = 'vn 0 0 1\n';
@@ -53,9 +52,23 @@ describe('parseObj: geometry', () => {
 
   it('parses numbers like Number() does, digits beyond the fast path included', () => {
     const values = [
-      '0', '-0.0', '+1.5', '.5', '5.', '1e5', '1E-5', '1.5e+3', '123456789012345678901234',
-      '0.1234567890123456789', '-9007199254740993', '4.9e-324', '1.7976931348623157e308',
-      '2.2250738585072014e-308', '0.000001', '1e-7', '0.999999999999999944488848768742172978818416595458984375',
+      '0',
+      '-0.0',
+      '+1.5',
+      '.5',
+      '5.',
+      '1e5',
+      '1E-5',
+      '1.5e+3',
+      '123456789012345678901234',
+      '0.1234567890123456789',
+      '-9007199254740993',
+      '4.9e-324',
+      '1.7976931348623157e308',
+      '2.2250738585072014e-308',
+      '0.000001',
+      '1e-7',
+      '0.999999999999999944488848768742172978818416595458984375',
     ];
     const text = values.map((x) => `v ${x} 0 0`).join('\n');
     const c = cage(text);
@@ -68,15 +81,15 @@ describe('parseObj: geometry', () => {
   });
 
   it('reads vt with 1, 2 or 3 values (v defaults to 0)', () => {
-    const c = cage(V4 + 'vt 0.25\nvt 0.5 0.75\nvt 1 1 1\nf 1/1 2/2 3/3\n');
+    const c = cage(`${V4}vt 0.25\nvt 0.5 0.75\nvt 1 1 1\nf 1/1 2/2 3/3\n`);
     expect(Array.from(c.uvs!)).toEqual([0.25, 0, 0.5, 0.75, 1, 1]);
   });
 
   it('accepts every corner form', () => {
-    const plain = cage(V4 + 'f 1 2 3 4\n');
-    const withUV = cage(V4 + VT4 + 'f 1/4 2/3 3/2 4/1\n');
-    const withN = cage(V4 + VN1 + 'f 1//1 2//1 3//1 4//1\n');
-    const full = cage(V4 + VT4 + VN1 + 'f 1/4/1 2/3/1 3/2/1 4/1/1\n');
+    const plain = cage(`${V4}f 1 2 3 4\n`);
+    const withUV = cage(`${V4 + VT4}f 1/4 2/3 3/2 4/1\n`);
+    const withN = cage(`${V4 + VN1}f 1//1 2//1 3//1 4//1\n`);
+    const full = cage(`${V4 + VT4 + VN1}f 1/4/1 2/3/1 3/2/1 4/1/1\n`);
     for (const c of [plain, withUV, withN, full]) expect(faces(c)).toEqual([[0, 1, 2, 3]]);
     expect(plain.faceUVs).toBeUndefined();
     expect(withN.faceUVs).toBeUndefined();
@@ -113,7 +126,7 @@ describe('parseObj: geometry', () => {
   });
 
   it('keeps faces that repeat a vertex (OpenSubdiv accepts them)', () => {
-    const c = cage(V4 + 'f 1 2 1 3\nf 1 2 3\nf 3 2 1\nf 1 2 3\n');
+    const c = cage(`${V4}f 1 2 1 3\nf 1 2 3\nf 3 2 1\nf 1 2 3\n`);
     expect(faces(c)[0]).toEqual([0, 1, 0, 2]);
     expect(c.faceOffsets.length).toBe(5);
   });
@@ -163,7 +176,7 @@ describe('parseObj: geometry', () => {
 
 describe('parseObj: UVs', () => {
   it('drops UVs with one warning when only some faces have texture indices', () => {
-    const r = parseObj(V4 + VT4 + 'f 1/1 2/2 3/3\nf 1 3 4\nf 2 3 4\nf 1/1 3/3 4/4\n');
+    const r = parseObj(`${V4 + VT4}f 1/1 2/2 3/3\nf 1 3 4\nf 2 3 4\nf 1/1 3/3 4/4\n`);
     expect(r.cage.uvs).toBeUndefined();
     expect(r.cage.faceUVs).toBeUndefined();
     expect(faces(r.cage)).toEqual([
@@ -178,7 +191,7 @@ describe('parseObj: UVs', () => {
   });
 
   it('keeps vt values when no face references them', () => {
-    const c = cage(V4 + VT4 + 'f 1 2 3 4\n');
+    const c = cage(`${V4 + VT4}f 1 2 3 4\n`);
     expect(Array.from(c.uvs!)).toEqual([0, 0, 1, 0, 1, 1, 0, 1]);
     expect(c.faceUVs).toBeUndefined();
   });
@@ -198,20 +211,20 @@ describe('parseObj: OpenSubdiv tags', () => {
   });
 
   it('reads crease tags: one sharpness for all pairs, one per pair, float32, clamped at 0', () => {
-    const c = cage(base + 't crease 4/1/0 0 1 1 2 2.5\nt crease 6/3/0 2 3 3 0 1 4 0.1 -1 10\n');
+    const c = cage(`${base}t crease 4/1/0 0 1 1 2 2.5\nt crease 6/3/0 2 3 3 0 1 4 0.1 -1 10\n`);
     expect(Array.from(c.creaseVertices)).toEqual([0, 1, 1, 2, 2, 3, 3, 0, 1, 4]);
     expect(c.creaseSharpness).toBeInstanceOf(Float32Array);
     expect(Array.from(c.creaseSharpness)).toEqual([2.5, 2.5, Math.fround(0.1), 0, 10]);
   });
 
   it('reads corner tags: one sharpness for all or one each', () => {
-    const c = cage(base + 't corner 2/1/0 0 4 3\nt corner 2/2/0 1 5 0.7 -2\n');
+    const c = cage(`${base}t corner 2/1/0 0 4 3\nt corner 2/2/0 1 5 0.7 -2\n`);
     expect(Array.from(c.cornerVertices)).toEqual([0, 4, 1, 5]);
     expect(Array.from(c.cornerSharpness)).toEqual([3, 3, Math.fround(0.7), 0]);
   });
 
   it('reads hole tags (0-based face indices, accumulated)', () => {
-    const c = cage(base + 't hole 1/0/0 1\nt hole 2/0/0 0 1\n');
+    const c = cage(`${base}t hole 1/0/0 1\nt hole 2/0/0 0 1\n`);
     expect(Array.from(c.holes)).toEqual([1, 0, 1]);
   });
 
@@ -220,31 +233,31 @@ describe('parseObj: OpenSubdiv tags', () => {
     [1, 'edge-and-corner'],
     [2, 'edge-only'],
   ] as const)('reads interpolateboundary %i as %s', (k, boundary) => {
-    expect(cage(base + `t interpolateboundary 1/0/0 ${k}\n`).options.boundary).toBe(boundary);
+    expect(cage(`${base}t interpolateboundary 1/0/0 ${k}\n`).options.boundary).toBe(boundary);
   });
 
   it('reads creasemethod and smoothtriangles', () => {
-    expect(cage(base + 't creasemethod 0/0/1 chaikin\n').options.creasing).toBe('chaikin');
-    expect(cage(base + 't creasemethod 0/0/1 normal\n').options.creasing).toBe('uniform');
-    expect(cage(base + 't smoothtriangles 0/0/1 smooth\n').options.triangles).toBe('smooth');
-    expect(cage(base + 't smoothtriangles 0/0/1 catmark\n').options.triangles).toBe('catmark');
+    expect(cage(`${base}t creasemethod 0/0/1 chaikin\n`).options.creasing).toBe('chaikin');
+    expect(cage(`${base}t creasemethod 0/0/1 normal\n`).options.creasing).toBe('uniform');
+    expect(cage(`${base}t smoothtriangles 0/0/1 smooth\n`).options.triangles).toBe('smooth');
+    expect(cage(`${base}t smoothtriangles 0/0/1 catmark\n`).options.triangles).toBe('catmark');
   });
 
   it('lets a repeated option tag override the earlier one', () => {
-    const c = cage(base + 't interpolateboundary 1/0/0 0\nt interpolateboundary 1/0/0 1\n');
+    const c = cage(`${base}t interpolateboundary 1/0/0 0\nt interpolateboundary 1/0/0 1\n`);
     expect(c.options.boundary).toBe('edge-and-corner');
   });
 
   it('returns facevaryinginterpolateboundary without a warning', () => {
     for (let k = 0; k <= 5; k++) {
-      const r = parseObj(base + `t facevaryinginterpolateboundary 1/0/0 ${k}\n`);
+      const r = parseObj(`${base}t facevaryinginterpolateboundary 1/0/0 ${k}\n`);
       expect(r.faceVaryingInterpolation).toBe(k);
       expect(r.warnings).toEqual([]);
     }
   });
 
   it('accepts tags before the vertices and faces they name', () => {
-    const c = cage('t crease 2/1/0 0 1 1\nt hole 1/0/0 1\n' + base);
+    const c = cage(`t crease 2/1/0 0 1 1\nt hole 1/0/0 1\n${base}`);
     expect(Array.from(c.creaseVertices)).toEqual([0, 1]);
     expect(Array.from(c.holes)).toEqual([1]);
   });
@@ -254,13 +267,13 @@ describe('parseObj: OpenSubdiv tags', () => {
 
 describe('parseObj: warnings', () => {
   it('ignores vn, s, g, o, usemtl, mtllib and comments silently', () => {
-    const r = parseObj('# hi\nmtllib a.mtl\no thing\ng group\nusemtl red\ns 1\ns off\n' + V4 + VN1 + 'f 1//1 2//1 3//1\n');
+    const r = parseObj(`# hi\nmtllib a.mtl\no thing\ng group\nusemtl red\ns 1\ns off\n${V4}${VN1}f 1//1 2//1 3//1\n`);
     expect(r.warnings).toEqual([]);
     expect(r.cage.faceOffsets.length).toBe(2);
   });
 
   it('reports each unknown statement once, with its first line and count', () => {
-    const r = parseObj(V4 + 'l 1 2\nvp 0.5\nl 2 3\ncstype bspline\nl 3 4\nf 1 2 3\n');
+    const r = parseObj(`${V4}l 1 2\nvp 0.5\nl 2 3\ncstype bspline\nl 3 4\nf 1 2 3\n`);
     expect(r.warnings).toEqual([
       { line: 5, message: "unsupported 'l' statement ignored (3 times)" },
       { line: 6, message: "unsupported 'vp' statement ignored" },
@@ -293,23 +306,23 @@ describe('parseObj: warnings', () => {
 describe('parseObj: errors name the file and line', () => {
   const cases: [string, string, 'parse' | 'geometry', string][] = [
     // geometry statements
-    ['bad number', V4 + 'v 1 2 abc\n', 'parse', "m.obj:5: expected a number, got 'abc' in 'v x y z [w]'"],
+    ['bad number', `${V4}v 1 2 abc\n`, 'parse', "m.obj:5: expected a number, got 'abc' in 'v x y z [w]'"],
     ['hex is not a number', 'v 0x10 0 0\n', 'parse', "m.obj:1: expected a number, got '0x10' in 'v x y z [w]'"],
     ['number with junk', 'v 1.5.2 0 0\n', 'parse', "m.obj:1: expected a number, got '1.5.2' in 'v x y z [w]'"],
     ['exponent without digits', 'v 1e 0 0\n', 'parse', "m.obj:1: expected a number, got '1e' in 'v x y z [w]'"],
     ['too few coordinates', 'v 1 2\n', 'parse', "m.obj:1: expected 3 coordinates in 'v x y z [w]', found 2"],
     ['too many coordinates', 'v 1 2 3 4 5 6 7 8\n', 'parse', "m.obj:1: too many values in 'v x y z [w]'"],
-    ['NaN coordinate', V4 + 'v nan 0 0\n', 'geometry', "m.obj:5: coordinate 'nan' is not a finite number"],
+    ['NaN coordinate', `${V4}v nan 0 0\n`, 'geometry', "m.obj:5: coordinate 'nan' is not a finite number"],
     ['infinite coordinate', 'v 0 -inf 0\n', 'geometry', "m.obj:1: coordinate '-inf' is not a finite number"],
     ['overflowing coordinate', 'v 0 0 1e999\n', 'geometry', "m.obj:1: coordinate '1e999' is not a finite number"],
     ['NaN texture coordinate', 'vt NaN 0\n', 'geometry', "m.obj:1: coordinate 'NaN' is not a finite number"],
     ['empty vt', 'vt\n', 'parse', "m.obj:1: expected at least 1 coordinate in 'vt u [v [w]]', found none"],
     ['bad vt', 'vt 0 q\n', 'parse', "m.obj:1: expected a number, got 'q' in 'vt u [v [w]]'"],
     // faces
-    ['face with 2 corners', V4 + 'f 1 2\n', 'parse', 'm.obj:5: face has 2 corners; a face needs at least 3'],
-    ['empty face', V4 + 'f\n', 'parse', 'm.obj:5: face has 0 corners; a face needs at least 3'],
-    ['index 0', V4 + 'f 1 0 2\n', 'parse', 'm.obj:5: vertex index 0 is invalid (OBJ indices start at 1)'],
-    ['texture index 0', V4 + VT4 + 'f 1/1 2/0 3/1\n', 'parse', 'm.obj:9: texture index 0 is invalid (OBJ indices start at 1)'],
+    ['face with 2 corners', `${V4}f 1 2\n`, 'parse', 'm.obj:5: face has 2 corners; a face needs at least 3'],
+    ['empty face', `${V4}f\n`, 'parse', 'm.obj:5: face has 0 corners; a face needs at least 3'],
+    ['index 0', `${V4}f 1 0 2\n`, 'parse', 'm.obj:5: vertex index 0 is invalid (OBJ indices start at 1)'],
+    ['texture index 0', `${V4 + VT4}f 1/1 2/0 3/1\n`, 'parse', 'm.obj:9: texture index 0 is invalid (OBJ indices start at 1)'],
     [
       'index out of range',
       'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n\n\nf 1 2 3 4\nf 5 6 7 9\nf 1 2 10\n',
@@ -322,68 +335,133 @@ describe('parseObj: errors name the file and line', () => {
       'parse',
       'm.obj:3: relative vertex index -3 reaches before the first element (2 defined so far)',
     ],
-    ['huge index', V4 + 'f 1 2 99999999999\n', 'parse', 'm.obj:5: vertex index 99999999999 is out of range'],
-    ['texture index out of range', V4 + 'vt 0 0\nf 1/1 2/1 3/2\n', 'parse', 'm.obj:6: texture index 2 is out of range (the file has 1 texture coordinate)'],
-    ['normal index out of range', V4 + VN1 + 'f 1//1 2//1 3//4\n', 'parse', 'm.obj:6: normal index 4 is out of range (the file has 1 normal)'],
-    ['corner with trailing slash', V4 + 'f 1/ 2 3\n', 'parse', "m.obj:5: malformed face corner '1/' (expected v, v/vt, v//vn or v/vt/vn)"],
-    ['corner with empty normal', V4 + 'f 1// 2 3\n', 'parse', "m.obj:5: malformed face corner '1//' (expected v, v/vt, v//vn or v/vt/vn)"],
-    ['corner with 4 parts', V4 + VT4 + VN1 + 'f 1/1/1/1 2 3\n', 'parse', "m.obj:10: malformed face corner '1/1/1/1' (expected v, v/vt, v//vn or v/vt/vn)"],
-    ['corner not a number', V4 + 'f 1 two 3\n', 'parse', "m.obj:5: malformed face corner 'two' (expected v, v/vt, v//vn or v/vt/vn)"],
-    ['corner with junk', V4 + 'f 1 2x 3\n', 'parse', "m.obj:5: malformed face corner '2x' (expected v, v/vt, v//vn or v/vt/vn)"],
+    ['huge index', `${V4}f 1 2 99999999999\n`, 'parse', 'm.obj:5: vertex index 99999999999 is out of range'],
+    [
+      'texture index out of range',
+      `${V4}vt 0 0\nf 1/1 2/1 3/2\n`,
+      'parse',
+      'm.obj:6: texture index 2 is out of range (the file has 1 texture coordinate)',
+    ],
+    [
+      'normal index out of range',
+      `${V4 + VN1}f 1//1 2//1 3//4\n`,
+      'parse',
+      'm.obj:6: normal index 4 is out of range (the file has 1 normal)',
+    ],
+    ['corner with trailing slash', `${V4}f 1/ 2 3\n`, 'parse', "m.obj:5: malformed face corner '1/' (expected v, v/vt, v//vn or v/vt/vn)"],
+    ['corner with empty normal', `${V4}f 1// 2 3\n`, 'parse', "m.obj:5: malformed face corner '1//' (expected v, v/vt, v//vn or v/vt/vn)"],
+    [
+      'corner with 4 parts',
+      `${V4 + VT4 + VN1}f 1/1/1/1 2 3\n`,
+      'parse',
+      "m.obj:10: malformed face corner '1/1/1/1' (expected v, v/vt, v//vn or v/vt/vn)",
+    ],
+    ['corner not a number', `${V4}f 1 two 3\n`, 'parse', "m.obj:5: malformed face corner 'two' (expected v, v/vt, v//vn or v/vt/vn)"],
+    ['corner with junk', `${V4}f 1 2x 3\n`, 'parse', "m.obj:5: malformed face corner '2x' (expected v, v/vt, v//vn or v/vt/vn)"],
     [
       'texture indices on some corners',
-      V4 + VT4 + 'f 1/1 2 3/3\n',
+      `${V4 + VT4}f 1/1 2 3/3\n`,
       'parse',
       'm.obj:9: face has texture indices on 2 of its 3 corners; give them on all corners or none',
     ],
     // tags
     ['tag without name', 't\n', 'parse', "m.obj:1: expected 't NAME nints/nfloats/nstrings values...'"],
     ['tag without counts', 't crease\n', 'parse', "m.obj:1: tag 'crease': expected counts 'nints/nfloats/nstrings' after the name, got ''"],
-    ['tag with bad counts', 't crease 2/1 0 1 2\n', 'parse', "m.obj:1: tag 'crease': expected counts 'nints/nfloats/nstrings' after the name, got '2/1'"],
-    ['too few tag values', V4 + 't crease 2/1/0 0 1\n', 'parse', "m.obj:5: tag 'crease': counts 2/1/0 announce 3 values, found 2"],
-    ['too many tag values', V4 + 't crease 2/1/0 0 1 2 3\n', 'parse', "m.obj:5: tag 'crease': counts 2/1/0 announce 3 values, found 4"],
-    ['non-integer tag index', V4 + 't crease 2/1/0 0 1.5 2\n', 'parse', "m.obj:5: tag 'crease': expected an integer, got '1.5'"],
-    ['non-numeric sharpness', V4 + 't crease 2/1/0 0 1 sharp\n', 'parse', "m.obj:5: tag 'crease': expected a finite number, got 'sharp'"],
-    ['infinite sharpness', V4 + 't corner 1/1/0 0 inf\n', 'parse', "m.obj:5: tag 'corner': expected a finite number, got 'inf'"],
-    ['odd crease index count', V4 + 't crease 3/1/0 0 1 2 5\n', 'parse', "m.obj:5: tag 'crease': expected pairs of vertex indices, got 3 indices (odd)"],
-    ['crease sharpness count', V4 + 't crease 6/2/0 0 1 1 2 2 3 1 2\n', 'parse', "m.obj:5: tag 'crease': expected 1 sharpness or one per edge (3), got 2"],
-    ['crease with strings', V4 + 't crease 2/1/1 0 1 2 x\n', 'parse', "m.obj:5: tag 'crease': unexpected value counts, expected 't crease 2n/(1 or n)/0 v0 v1 ... sharpness...'"],
-    ['corner sharpness count', V4 + 't corner 3/2/0 0 1 2 1 2\n', 'parse', "m.obj:5: tag 'corner': expected 1 sharpness or one per vertex (3), got 2"],
+    [
+      'tag with bad counts',
+      't crease 2/1 0 1 2\n',
+      'parse',
+      "m.obj:1: tag 'crease': expected counts 'nints/nfloats/nstrings' after the name, got '2/1'",
+    ],
+    ['too few tag values', `${V4}t crease 2/1/0 0 1\n`, 'parse', "m.obj:5: tag 'crease': counts 2/1/0 announce 3 values, found 2"],
+    ['too many tag values', `${V4}t crease 2/1/0 0 1 2 3\n`, 'parse', "m.obj:5: tag 'crease': counts 2/1/0 announce 3 values, found 4"],
+    ['non-integer tag index', `${V4}t crease 2/1/0 0 1.5 2\n`, 'parse', "m.obj:5: tag 'crease': expected an integer, got '1.5'"],
+    ['non-numeric sharpness', `${V4}t crease 2/1/0 0 1 sharp\n`, 'parse', "m.obj:5: tag 'crease': expected a finite number, got 'sharp'"],
+    ['infinite sharpness', `${V4}t corner 1/1/0 0 inf\n`, 'parse', "m.obj:5: tag 'corner': expected a finite number, got 'inf'"],
+    [
+      'odd crease index count',
+      `${V4}t crease 3/1/0 0 1 2 5\n`,
+      'parse',
+      "m.obj:5: tag 'crease': expected pairs of vertex indices, got 3 indices (odd)",
+    ],
+    [
+      'crease sharpness count',
+      `${V4}t crease 6/2/0 0 1 1 2 2 3 1 2\n`,
+      'parse',
+      "m.obj:5: tag 'crease': expected 1 sharpness or one per edge (3), got 2",
+    ],
+    [
+      'crease with strings',
+      `${V4}t crease 2/1/1 0 1 2 x\n`,
+      'parse',
+      "m.obj:5: tag 'crease': unexpected value counts, expected 't crease 2n/(1 or n)/0 v0 v1 ... sharpness...'",
+    ],
+    [
+      'corner sharpness count',
+      `${V4}t corner 3/2/0 0 1 2 1 2\n`,
+      'parse',
+      "m.obj:5: tag 'corner': expected 1 sharpness or one per vertex (3), got 2",
+    ],
     [
       'crease vertex out of range',
-      V4 + 'f 1 2 3 4\nt crease 2/1/0 3 4 1\n',
+      `${V4}f 1 2 3 4\nt crease 2/1/0 3 4 1\n`,
       'parse',
       "m.obj:6: tag 'crease': vertex index 4 is out of range (the file has 4 vertices; tag indices are 0-based)",
     ],
     [
       'negative crease vertex',
-      V4 + 'f 1 2 3 4\nt crease 2/1/0 -1 0 1\n',
+      `${V4}f 1 2 3 4\nt crease 2/1/0 -1 0 1\n`,
       'parse',
       "m.obj:6: tag 'crease': vertex index -1 is out of range (tag indices are 0-based)",
     ],
     [
       'hole face out of range',
-      V4 + 'f 1 2 3 4\nt hole 2/0/0 0 1\n',
+      `${V4}f 1 2 3 4\nt hole 2/0/0 0 1\n`,
       'parse',
       "m.obj:6: tag 'hole': face index 1 is out of range (the file has 1 face; tag indices are 0-based)",
     ],
-    ['hole with floats', V4 + 'f 1 2 3 4\nt hole 1/1/0 0 1\n', 'parse', "m.obj:6: tag 'hole': unexpected value counts, expected 't hole n/0/0 face...'"],
+    [
+      'hole with floats',
+      `${V4}f 1 2 3 4\nt hole 1/1/0 0 1\n`,
+      'parse',
+      "m.obj:6: tag 'hole': unexpected value counts, expected 't hole n/0/0 face...'",
+    ],
     [
       'interpolateboundary value',
       't interpolateboundary 1/0/0 3\n',
       'parse',
       "m.obj:1: tag 'interpolateboundary': value 3 is invalid, expected 0 (none), 1 (edge-and-corner) or 2 (edge-only)",
     ],
-    ['interpolateboundary counts', 't interpolateboundary 2/0/0 1 1\n', 'parse', "m.obj:1: tag 'interpolateboundary': expected 't interpolateboundary 1/0/0 K'"],
+    [
+      'interpolateboundary counts',
+      't interpolateboundary 2/0/0 1 1\n',
+      'parse',
+      "m.obj:1: tag 'interpolateboundary': expected 't interpolateboundary 1/0/0 K'",
+    ],
     [
       'facevaryinginterpolateboundary value',
       't facevaryinginterpolateboundary 1/0/0 6\n',
       'parse',
       "m.obj:1: tag 'facevaryinginterpolateboundary': value 6 is invalid, expected an integer from 0 to 5",
     ],
-    ['creasemethod value', 't creasemethod 0/0/1 sharp\n', 'parse', "m.obj:1: tag 'creasemethod': value 'sharp' is invalid, expected normal or chaikin"],
-    ['creasemethod counts', 't creasemethod 1/0/0 1\n', 'parse', "m.obj:1: tag 'creasemethod': expected 't creasemethod 0/0/1 normal or chaikin'"],
-    ['smoothtriangles value', 't smoothtriangles 0/0/1 loop\n', 'parse', "m.obj:1: tag 'smoothtriangles': value 'loop' is invalid, expected catmark or smooth"],
+    [
+      'creasemethod value',
+      't creasemethod 0/0/1 sharp\n',
+      'parse',
+      "m.obj:1: tag 'creasemethod': value 'sharp' is invalid, expected normal or chaikin",
+    ],
+    [
+      'creasemethod counts',
+      't creasemethod 1/0/0 1\n',
+      'parse',
+      "m.obj:1: tag 'creasemethod': expected 't creasemethod 0/0/1 normal or chaikin'",
+    ],
+    [
+      'smoothtriangles value',
+      't smoothtriangles 0/0/1 loop\n',
+      'parse',
+      "m.obj:1: tag 'smoothtriangles': value 'loop' is invalid, expected catmark or smooth",
+    ],
     ['malformed unknown tag', 't mytag 1/0/0\n', 'parse', "m.obj:1: tag 'mytag': counts 1/0/0 announce 1 values, found 0"],
     // CRLF does not shift line numbers
     ['error after CRLF lines', 'v 0 0 0\r\nv 1 0 0\r\n\r\nv 1 x 0\r\n', 'parse', "m.obj:4: expected a number, got 'x' in 'v x y z [w]'"],
@@ -406,7 +484,7 @@ describe('parseObj: errors name the file and line', () => {
   });
 
   it('reports the first face that is out of range, not the largest index', () => {
-    const e = thrown(() => parseObj(V4 + 'f 1 2 5\nf 1 2 9\nv 0 0 1\nf 1 2 6\n', { file: 'm.obj' }));
+    const e = thrown(() => parseObj(`${V4}f 1 2 5\nf 1 2 9\nv 0 0 1\nf 1 2 6\n`, { file: 'm.obj' }));
     expect(e.message).toBe('m.obj:6: face index 9 is out of range (the file has 5 vertices)');
   });
 });
@@ -588,7 +666,10 @@ function documentedStats(): Map<string, string[]> {
     if (!existsSync(doc)) continue;
     for (const line of readFileSync(doc, 'utf8').split('\n')) {
       if (!line.startsWith('| ')) continue;
-      const cells = line.split('|').slice(1, -1).map((s) => s.trim());
+      const cells = line
+        .split('|')
+        .slice(1, -1)
+        .map((s) => s.trim());
       const name = cells[0]!.replace(/`/g, '').replace(/\.obj$/, '');
       if (/^\d+$/.test(cells[1] ?? '')) rows.set(name, cells);
     }
@@ -652,6 +733,7 @@ describe('shared meshes', () => {
     expect(c.faceOffsets.length - 1).toBe(6);
     expect(c.uvs!.length / 2).toBe(14);
     expect(faces(c)[0]).toEqual([0, 1, 3, 2]);
+    // biome-ignore lint/suspicious/noApproximativeNumericConstant: the value the file spells out, not √2
     expect(Array.from(c.positions.subarray(0, 3))).toEqual([0, -1.414214, 1]);
   });
 

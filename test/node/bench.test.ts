@@ -27,10 +27,29 @@ afterAll(() => {
 
 describe.skipIf(NO_GPU)('ccsubdiv bench', () => {
   it('--json: device, date, commit and one result per mode × animated with every field and a timing label', () => {
-    const r = spawnSync(process.execPath, [CLI, 'bench', join(tmp, 'cube.obj'), '--frames', '2', '--warmup', '1', '--segments', '4', '--mode', 'both', '--json', '--osd', join(tmp, 'none')], {
-      encoding: 'utf8',
-      timeout: 120_000,
-    });
+    const r = spawnSync(
+      process.execPath,
+      [
+        CLI,
+        'bench',
+        join(tmp, 'cube.obj'),
+        '--frames',
+        '2',
+        '--warmup',
+        '1',
+        '--segments',
+        '4',
+        '--mode',
+        'both',
+        '--json',
+        '--osd',
+        join(tmp, 'none'),
+      ],
+      {
+        encoding: 'utf8',
+        timeout: 120_000,
+      },
+    );
     expect(r.status, r.stderr).toBe(0);
     const report = JSON.parse(r.stdout) as BenchReport;
     expect(typeof report.device).toBe('string');
@@ -57,10 +76,29 @@ describe.skipIf(NO_GPU)('ccsubdiv bench', () => {
   });
 
   it('--wall: the wall-clock fallback (devices without timestamp queries) is labelled so', () => {
-    const r = spawnSync(process.execPath, [CLI, 'bench', join(tmp, 'cube.obj'), '--frames', '2', '--warmup', '0', '--segments', '2', '--mode', 'fixed', '--wall', '--no-peers', '--json'], {
-      encoding: 'utf8',
-      timeout: 120_000,
-    });
+    const r = spawnSync(
+      process.execPath,
+      [
+        CLI,
+        'bench',
+        join(tmp, 'cube.obj'),
+        '--frames',
+        '2',
+        '--warmup',
+        '0',
+        '--segments',
+        '2',
+        '--mode',
+        'fixed',
+        '--wall',
+        '--no-peers',
+        '--json',
+      ],
+      {
+        encoding: 'utf8',
+        timeout: 120_000,
+      },
+    );
     expect(r.status, r.stderr).toBe(0);
     const report = JSON.parse(r.stdout) as BenchReport;
     expect(report.results.map((x) => [x.animated, x.timing])).toEqual([
@@ -72,7 +110,10 @@ describe.skipIf(NO_GPU)('ccsubdiv bench', () => {
   });
 
   it('bad usage is one line and exit 2', () => {
-    const r = spawnSync(process.execPath, [CLI, 'bench', join(tmp, 'cube.obj'), '--mode', 'sideways'], { encoding: 'utf8', timeout: 20_000 });
+    const r = spawnSync(process.execPath, [CLI, 'bench', join(tmp, 'cube.obj'), '--mode', 'sideways'], {
+      encoding: 'utf8',
+      timeout: 20_000,
+    });
     expect(r.status).toBe(2);
     expect(r.stderr.trim().split('\n')).toHaveLength(1);
   });

@@ -15,10 +15,22 @@ describe('decodePng', () => {
     const rgb = Uint8Array.from({ length: 3 * 5 * 3 }, (_, i) => (i * 37) & 255);
     const img = decodePng(encodePng(rgb, 5, 3));
     expect([img.width, img.height]).toEqual([5, 3]);
-    for (let i = 0; i < 15; i++) expect([img.rgba[4 * i], img.rgba[4 * i + 1], img.rgba[4 * i + 2], img.rgba[4 * i + 3]]).toEqual([rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2], 255]);
+    for (let i = 0; i < 15; i++)
+      expect([img.rgba[4 * i], img.rgba[4 * i + 1], img.rgba[4 * i + 2], img.rgba[4 * i + 3]]).toEqual([
+        rgb[3 * i],
+        rgb[3 * i + 1],
+        rgb[3 * i + 2],
+        255,
+      ]);
   });
-  const W = 4, H = 3;
-  for (const [color, ch] of [[0, 1], [4, 2], [2, 3], [6, 4]] as const) {
+  const W = 4,
+    H = 3;
+  for (const [color, ch] of [
+    [0, 1],
+    [4, 2],
+    [2, 3],
+    [6, 4],
+  ] as const) {
     for (const depth of [8, 16]) {
       it(`colour type ${color}, ${depth} bits, every filter`, () => {
         const max = depth === 16 ? 65535 : 255;
@@ -27,7 +39,14 @@ describe('decodePng', () => {
           const img = decodePng(png(W, H, color, depth, samples, filter));
           for (let p = 0; p < W * H; p++) {
             const s = (k: number) => (depth === 16 ? Math.round((samples[p * ch + k]! / 65535) * 255) : samples[p * ch + k]!);
-            const want = ch === 1 ? [s(0), s(0), s(0), 255] : ch === 2 ? [s(0), s(0), s(0), s(1)] : ch === 3 ? [s(0), s(1), s(2), 255] : [s(0), s(1), s(2), s(3)];
+            const want =
+              ch === 1
+                ? [s(0), s(0), s(0), 255]
+                : ch === 2
+                  ? [s(0), s(0), s(0), s(1)]
+                  : ch === 3
+                    ? [s(0), s(1), s(2), 255]
+                    : [s(0), s(1), s(2), s(3)];
             expect(Array.from(img.rgba.subarray(4 * p, 4 * p + 4))).toEqual(want);
           }
           // Full precision: every sample / (2^depth − 1).

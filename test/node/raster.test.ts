@@ -28,7 +28,9 @@ describe('encodePng', () => {
     const raw = inflateSync(c[1]![1]);
     for (let y = 0; y < h; y++) {
       expect(raw[y * (3 * w + 1)]).toBe(0); // filter type none
-      expect(Array.from(raw.subarray(y * (3 * w + 1) + 1, (y + 1) * (3 * w + 1)))).toEqual(Array.from(rgb.subarray(3 * w * y, 3 * w * (y + 1))));
+      expect(Array.from(raw.subarray(y * (3 * w + 1) + 1, (y + 1) * (3 * w + 1)))).toEqual(
+        Array.from(rgb.subarray(3 * w * y, 3 * w * (y + 1))),
+      );
     }
   });
 });

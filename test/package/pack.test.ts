@@ -23,14 +23,23 @@ import { NO_GPU } from '../gpu/device.js';
 
 const ROOT = join(import.meta.dirname, '..', '..');
 const BIN = join(ROOT, 'node_modules', '.bin');
-const pkg = JSON.parse(readFileSync(join(ROOT, 'package.json'), 'utf8')) as { name: string; version: string; devDependencies: Record<string, string> };
+const pkg = JSON.parse(readFileSync(join(ROOT, 'package.json'), 'utf8')) as {
+  name: string;
+  version: string;
+  devDependencies: Record<string, string>;
+};
 const work = mkdtempSync(join(tmpdir(), 'ccsubdiv-pack-'));
 let tarball = '';
 const timings: Record<string, number> = {};
 
 function run(cmd: string, args: string[], cwd: string, what: string): string {
   const t0 = performance.now();
-  const r = spawnSync(cmd, args, { cwd, encoding: 'utf8', timeout: 120_000, env: { ...process.env, npm_config_update_notifier: 'false', npm_config_fund: 'false', npm_config_audit: 'false' } });
+  const r = spawnSync(cmd, args, {
+    cwd,
+    encoding: 'utf8',
+    timeout: 120_000,
+    env: { ...process.env, npm_config_update_notifier: 'false', npm_config_fund: 'false', npm_config_audit: 'false' },
+  });
   timings[what] = performance.now() - t0;
   const out = `${r.stdout ?? ''}${r.stderr ?? ''}`;
   if (r.status !== 0) {
@@ -51,7 +60,14 @@ function newest(dir: string, keep: (f: string) => boolean): number {
   return t;
 }
 
-type LockEntry = { version?: string; resolved?: string; integrity?: string; dependencies?: Record<string, string>; optionalDependencies?: Record<string, string>; [k: string]: unknown };
+type LockEntry = {
+  version?: string;
+  resolved?: string;
+  integrity?: string;
+  dependencies?: Record<string, string>;
+  optionalDependencies?: Record<string, string>;
+  [k: string]: unknown;
+};
 const rootLock = (JSON.parse(readFileSync(join(ROOT, 'package-lock.json'), 'utf8')) as { packages: Record<string, LockEntry> }).packages;
 
 /**
@@ -64,7 +80,13 @@ function project(name: string, registryDeps: string[]): string {
   const dir = join(work, name);
   mkdirSync(dir);
   const tarSpec = `file:../${tarball.split('/').at(-1)}`;
-  const own = JSON.parse(readFileSync(join(ROOT, 'package.json'), 'utf8')) as LockEntry & { peerDependencies?: object; peerDependenciesMeta?: object; bin?: object; license?: string; engines?: object };
+  const own = JSON.parse(readFileSync(join(ROOT, 'package.json'), 'utf8')) as LockEntry & {
+    peerDependencies?: object;
+    peerDependenciesMeta?: object;
+    bin?: object;
+    license?: string;
+    engines?: object;
+  };
   const deps: Record<string, string> = { ccsubdiv: tarSpec };
   const packages: Record<string, LockEntry> = {};
   const queue: [string, string][] = [];
@@ -99,7 +121,20 @@ function project(name: string, registryDeps: string[]): string {
   }
   const manifest = { name, version: '0.0.0', private: true, type: 'module', dependencies: deps };
   writeFileSync(join(dir, 'package.json'), JSON.stringify(manifest, null, 2));
-  writeFileSync(join(dir, 'package-lock.json'), JSON.stringify({ name, version: '0.0.0', lockfileVersion: 3, requires: true, packages: { '': { name, version: '0.0.0', dependencies: deps }, ...packages } }, null, 2));
+  writeFileSync(
+    join(dir, 'package-lock.json'),
+    JSON.stringify(
+      {
+        name,
+        version: '0.0.0',
+        lockfileVersion: 3,
+        requires: true,
+        packages: { '': { name, version: '0.0.0', dependencies: deps }, ...packages },
+      },
+      null,
+      2,
+    ),
+  );
   return dir;
 }
 
@@ -110,10 +145,18 @@ beforeAll(() => {
   }
   // --ignore-scripts: pack the dist/ just built instead of building again (prepack).
   const out = run('npm', ['pack', '--ignore-scripts', '--json', '--pack-destination', work], ROOT, 'npm pack');
-  const info = JSON.parse(out.slice(out.indexOf('['))) as { filename: string; size: number; unpackedSize: number; entryCount: number; files: { path: string }[] }[];
+  const info = JSON.parse(out.slice(out.indexOf('['))) as {
+    filename: string;
+    size: number;
+    unpackedSize: number;
+    entryCount: number;
+    files: { path: string }[];
+  }[];
   tarball = join(work, info[0]!.filename);
   const files = info[0]!.files.map((f) => f.path);
-  console.log(`tarball ${info[0]!.filename}: ${(info[0]!.size / 1024).toFixed(0)} KiB packed, ${(info[0]!.unpackedSize / 1024).toFixed(0)} KiB unpacked, ${info[0]!.entryCount} files`);
+  console.log(
+    `tarball ${info[0]!.filename}: ${(info[0]!.size / 1024).toFixed(0)} KiB packed, ${(info[0]!.unpackedSize / 1024).toFixed(0)} KiB unpacked, ${info[0]!.entryCount} files`,
+  );
   expect(files).toContain('LICENSE');
   expect(files).toContain('dist/node/index.js');
   expect(files).toContain('dist/cli/main.js');
@@ -121,7 +164,11 @@ beforeAll(() => {
 }, 120_000);
 
 afterAll(() => {
-  console.log(`times: ${Object.entries(timings).map(([k, v]) => `${k} ${(v / 1000).toFixed(1)} s`).join(', ')}`);
+  console.log(
+    `times: ${Object.entries(timings)
+      .map(([k, v]) => `${k} ${(v / 1000).toFixed(1)} s`)
+      .join(', ')}`,
+  );
   rmSync(work, { recursive: true, force: true });
 });
 
@@ -154,7 +201,21 @@ console.log(JSON.stringify({ adapterName, triangles: out.triangles, gpuTriangles
 device.destroy();
 `,
     );
-    writeFileSync(join(dir, 'tsconfig.json'), JSON.stringify({ compilerOptions: { target: 'ES2022', module: 'NodeNext', moduleResolution: 'NodeNext', strict: true, noEmit: true, skipLibCheck: true, types: ['node'] }, files: ['consumer.ts'] }));
+    writeFileSync(
+      join(dir, 'tsconfig.json'),
+      JSON.stringify({
+        compilerOptions: {
+          target: 'ES2022',
+          module: 'NodeNext',
+          moduleResolution: 'NodeNext',
+          strict: true,
+          noEmit: true,
+          skipLibCheck: true,
+          types: ['node'],
+        },
+        files: ['consumer.ts'],
+      }),
+    );
     run(join(BIN, 'tsc'), ['-p', 'tsconfig.json'], dir, 'tsc (Node consumer)');
     const version = run(join(dir, 'node_modules', '.bin', 'ccsubdiv'), ['--version'], dir, 'ccsubdiv --version');
     expect(version.trim()).toBe(pkg.version);
@@ -168,13 +229,31 @@ device.destroy();
 
   it('installs offline into a browser project without webgpu, type-checks, and bundles with no Node built-ins', async () => {
     const dir = project('browser-consumer', []);
-    run('npm', ['install', '--offline', '--omit=optional', '--omit=peer', '--ignore-scripts', '--no-audit', '--no-fund'], dir, 'npm install (browser project)');
+    run(
+      'npm',
+      ['install', '--offline', '--omit=optional', '--omit=peer', '--ignore-scripts', '--no-audit', '--no-fund'],
+      dir,
+      'npm install (browser project)',
+    );
     expect(existsSync(join(dir, 'node_modules', 'webgpu'))).toBe(false);
     expect(existsSync(join(dir, 'node_modules', '@webgpu', 'types'))).toBe(true);
     // Without the optional peer: the CLI's CPU commands run, and a Node device request says what is missing.
-    expect(run(join(dir, 'node_modules', '.bin', 'ccsubdiv'), ['--version'], dir, 'ccsubdiv --version (no webgpu)').trim()).toBe(pkg.version);
-    const missing = run(process.execPath, ['--input-type=module', '-e', "import('ccsubdiv/node').then((m) => m.requestNodeDevice()).then(() => console.log('got a device'), (e) => console.log(e.message))"], dir, 'ccsubdiv/node without webgpu');
-    expect(missing.trim()).toBe("WebGPU in Node needs the 'webgpu' package (Dawn), an optional peer dependency of ccsubdiv: npm install webgpu");
+    expect(run(join(dir, 'node_modules', '.bin', 'ccsubdiv'), ['--version'], dir, 'ccsubdiv --version (no webgpu)').trim()).toBe(
+      pkg.version,
+    );
+    const missing = run(
+      process.execPath,
+      [
+        '--input-type=module',
+        '-e',
+        "import('ccsubdiv/node').then((m) => m.requestNodeDevice()).then(() => console.log('got a device'), (e) => console.log(e.message))",
+      ],
+      dir,
+      'ccsubdiv/node without webgpu',
+    );
+    expect(missing.trim()).toBe(
+      "WebGPU in Node needs the 'webgpu' package (Dawn), an optional peer dependency of ccsubdiv: npm install webgpu",
+    );
     writeFileSync(
       join(dir, 'main.ts'),
       `import { GpuSubdivision, SurfaceRenderer, buildPlan, buildTopology, parseObj, torusCage, loadPlan, serializePlan, bakePlan } from 'ccsubdiv';
@@ -197,7 +276,22 @@ void buildPlan;
     writeFileSync(join(dir, 'index.html'), '<!doctype html><script type="module" src="./main.ts"></script>');
     // skipLibCheck as Vite's templates have it (@gltf-transform/core's types need lib ES2024's
     // Float16Array); consumer.ts's navigator.gpu still needs the @webgpu/types our .d.ts reference.
-    writeFileSync(join(dir, 'tsconfig.json'), JSON.stringify({ compilerOptions: { target: 'ES2022', module: 'ESNext', moduleResolution: 'Bundler', lib: ['ES2022', 'DOM'], types: [], strict: true, noEmit: true, skipLibCheck: true }, files: ['main.ts'] }));
+    writeFileSync(
+      join(dir, 'tsconfig.json'),
+      JSON.stringify({
+        compilerOptions: {
+          target: 'ES2022',
+          module: 'ESNext',
+          moduleResolution: 'Bundler',
+          lib: ['ES2022', 'DOM'],
+          types: [],
+          strict: true,
+          noEmit: true,
+          skipLibCheck: true,
+        },
+        files: ['main.ts'],
+      }),
+    );
     run(join(BIN, 'tsc'), ['-p', 'tsconfig.json'], dir, 'tsc (browser consumer)');
     const warnings: string[] = [];
     const t0 = performance.now();
@@ -206,7 +300,15 @@ void buildPlan;
       configFile: false,
       logLevel: 'silent',
       build: { outDir: join(dir, 'dist'), target: 'es2022', minify: true },
-      customLogger: { info() {}, warn: (m: string) => warnings.push(m), warnOnce: (m: string) => warnings.push(m), error: (m: string) => warnings.push(m), clearScreen() {}, hasErrorLogged: () => false, hasWarned: false },
+      customLogger: {
+        info() {},
+        warn: (m: string) => warnings.push(m),
+        warnOnce: (m: string) => warnings.push(m),
+        error: (m: string) => warnings.push(m),
+        clearScreen() {},
+        hasErrorLogged: () => false,
+        hasWarned: false,
+      },
     });
     timings['vite build'] = performance.now() - t0;
     const assets = readdirSync(join(dir, 'dist', 'assets')).filter((f) => f.endsWith('.js'));

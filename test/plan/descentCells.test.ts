@@ -126,10 +126,14 @@ test('the shared shapes are there', () => {
 });
 
 describe('descent cells: variable-length records walked by cellSize', () => {
-  test.each(cages.flatMap(([name, make]) => [8, 3].map((finestLevel) => [name, finestLevel, make] as const)))('%s, finest level %i', { timeout: 120_000 }, (_name, finestLevel, make) => {
-    const d = compileDescent(buildPlan(make(), { finestLevel }));
-    expect(walkCells(d).problems).toEqual([]);
-  });
+  test.each(cages.flatMap(([name, make]) => [8, 3].map((finestLevel) => [name, finestLevel, make] as const)))(
+    '%s, finest level %i',
+    { timeout: 120_000 },
+    (_name, finestLevel, make) => {
+      const d = compileDescent(buildPlan(make(), { finestLevel }));
+      expect(walkCells(d).problems).toEqual([]);
+    },
+  );
 
   const infsharp = join(sharedMeshes, 'opensubdiv', 'catmark_cubes_infsharp.obj');
   test.skipIf(!existsSync(infsharp))('every kind and size is there, and a size function that disagrees is caught', () => {

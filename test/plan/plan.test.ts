@@ -84,7 +84,14 @@ describe('torus: every face regular', () => {
     expect(Array.from(plan.ptexDepth).every((d) => d === 0)).toBe(true);
     expect(Array.from(plan.regionKind).every((k) => k === RegionKind.Patch)).toBe(true);
     expect(Array.from(plan.regionLevel).every((l) => l === 0)).toBe(true);
-    expect(stats).toMatchObject({ faces: { regular: 48 }, ptexFaces: 48, regions: { patch: 48, ring: 0, local: 0, none: 0 }, patches: 48, rings: 0, localMeshes: 0 });
+    expect(stats).toMatchObject({
+      faces: { regular: 48 },
+      ptexFaces: 48,
+      regions: { patch: 48, ring: 0, local: 0, none: 0 },
+      patches: 48,
+      rings: 0,
+      localMeshes: 0,
+    });
     // Smooth, closed: no patch runs off a boundary, no crease lines.
     expect(Array.from(plan.patchPoints).every((g) => g >= 0)).toBe(true);
     expect(Array.from(plan.patchSharpness).every((s) => s === 0)).toBe(true);
@@ -131,11 +138,18 @@ describe('cube: every vertex extraordinary (valence 3)', () => {
     expectWellFormed(plan, cage);
     expect(Array.from(plan.faceKind)).toEqual(new Array(6).fill(FaceKind.Subdiv1));
     expect(Array.from(plan.ptexDepth)).toEqual(new Array(6).fill(1));
-    expect(stats).toMatchObject({ faces: { 'subdiv-1': 6 }, ptexFaces: 6, regions: { patch: 0, ring: 24, local: 0, none: 0 }, patches: 0, rings: 8, localMeshes: 0 });
+    expect(stats).toMatchObject({
+      faces: { 'subdiv-1': 6 },
+      ptexFaces: 6,
+      regions: { patch: 0, ring: 24, local: 0, none: 0 },
+      patches: 0,
+      rings: 8,
+      localMeshes: 0,
+    });
     expect(Array.from(plan.regionLevel).every((l) => l === 1)).toBe(true);
   });
 
-  it('each ring is shared by its vertex\'s 3 cells; its size is 6n + 1 = 19 vertices over 12 faces', () => {
+  it("each ring is shared by its vertex's 3 cells; its size is 6n + 1 = 19 vertices over 12 faces", () => {
     const users = new Array<number>(8).fill(0);
     for (let r = 0; r < 24; r++) users[plan.regionIndex[r]!]!++;
     expect(users).toEqual(new Array(8).fill(3));
@@ -178,7 +192,13 @@ describe('pyramid: triangles and a quad with a valence-4 apex', () => {
 
   it('4 Triangle faces of 3 ptex faces × 4 regions; the quad Subdiv-2 with 16 regions', () => {
     expectWellFormed(plan, cage);
-    expect(Array.from(plan.faceKind)).toEqual([FaceKind.Subdiv2, FaceKind.Triangle, FaceKind.Triangle, FaceKind.Triangle, FaceKind.Triangle]);
+    expect(Array.from(plan.faceKind)).toEqual([
+      FaceKind.Subdiv2,
+      FaceKind.Triangle,
+      FaceKind.Triangle,
+      FaceKind.Triangle,
+      FaceKind.Triangle,
+    ]);
     expect(Array.from(plan.facePtexOffset)).toEqual([0, 1, 4, 7, 10, 13]);
     expect(Array.from(plan.ptexDepth)).toEqual([2, ...new Array(12).fill(1)]);
     expect(Array.from(plan.ptexRootLevel)).toEqual([0, ...new Array(12).fill(1)]);
@@ -229,7 +249,12 @@ describe('open grid: boundaries and corners', () => {
     const plan = buildPlan(cage);
     expectWellFormed(plan, cage);
     const stats = planStats(plan);
-    expect(stats).toMatchObject({ faces: { regular: 12, 'subdiv-1': 4 }, ptexFaces: 16, regions: { patch: 12 + 4 * 3, ring: 4, local: 0, none: 0 }, rings: 4 });
+    expect(stats).toMatchObject({
+      faces: { regular: 12, 'subdiv-1': 4 },
+      ptexFaces: 16,
+      regions: { patch: 12 + 4 * 3, ring: 4, local: 0, none: 0 },
+      rings: 4,
+    });
     const corners = [0, 3, 12, 15];
     for (let f = 0; f < 16; f++) expect(plan.faceKind[f]).toBe(corners.includes(f) ? FaceKind.Subdiv1 : FaceKind.Regular);
     // Boundary patches have an infinitely sharp grid line and −1 beyond it.
@@ -243,7 +268,8 @@ describe('open grid: boundaries and corners', () => {
       const grid = Array.from(plan.patchPoints.subarray(16 * p, 16 * p + 16));
       for (let j = 0; j < 4; j++) {
         for (let i = 0; i < 4; i++) {
-          const beyond = (i === 0 && sharp[0]! >= 10) || (i === 3 && sharp[1]! >= 10) || (j === 0 && sharp[2]! >= 10) || (j === 3 && sharp[3]! >= 10);
+          const beyond =
+            (i === 0 && sharp[0]! >= 10) || (i === 3 && sharp[1]! >= 10) || (j === 0 && sharp[2]! >= 10) || (j === 3 && sharp[3]! >= 10);
           if (!beyond) expect(grid[4 * j + i]).toBeGreaterThanOrEqual(0);
         }
       }
@@ -255,7 +281,13 @@ describe('open grid: boundaries and corners', () => {
     cage.options.boundary = 'edge-and-corner';
     const plan = buildPlan(cage);
     expectWellFormed(plan, cage);
-    expect(planStats(plan)).toMatchObject({ faces: { regular: 16 }, ptexFaces: 16, regions: { patch: 16, ring: 0, local: 0, none: 0 }, rings: 0, points: 25 });
+    expect(planStats(plan)).toMatchObject({
+      faces: { regular: 16 },
+      ptexFaces: 16,
+      regions: { patch: 16, ring: 0, local: 0, none: 0 },
+      rings: 0,
+      points: 25,
+    });
     // The same through the plan option, overriding the cage.
     expect(planStats(buildPlan(gridCage(4), { boundary: 'edge-and-corner' })).regions.patch).toBe(16);
     // A corner face's patch: two infinitely sharp lines, and the outer row and column absent.
@@ -297,7 +329,8 @@ describe('creases, corners, holes, options', () => {
     pyr.holes = Uint32Array.of(2);
     const pp = buildPlan(pyr);
     expect(pp.faceKind[2]).toBe(FaceKind.Hole);
-    for (let p = pp.facePtexOffset[2]!; p < pp.facePtexOffset[3]!; p++) expect(regionsOf(pp, p)).toEqual(new Array(4).fill(RegionKind.None));
+    for (let p = pp.facePtexOffset[2]!; p < pp.facePtexOffset[3]!; p++)
+      expect(regionsOf(pp, p)).toEqual(new Array(4).fill(RegionKind.None));
   });
 
   it('an invalid finest level is an option error', () => {
@@ -349,8 +382,10 @@ describe.each(SHAPES)('%s', (_name, make) => {
 
   it('is well formed', () => expectWellFormed(plan, cage));
 
-  it('planStats bytes: the sum of the typed arrays\' byte lengths', () => {
-    const views = Object.entries(plan).filter(([, v]) => ArrayBuffer.isView(v)).map(([k]) => k);
+  it("planStats bytes: the sum of the typed arrays' byte lengths", () => {
+    const views = Object.entries(plan)
+      .filter(([, v]) => ArrayBuffer.isView(v))
+      .map(([k]) => k);
     expect(views.sort()).toEqual([...TYPED_FIELDS].sort());
     const total = TYPED_FIELDS.reduce((s, k) => s + (plan[k] as ArrayBufferView).byteLength, 0);
     expect(planBytes(plan)).toBe(total);

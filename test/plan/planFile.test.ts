@@ -23,18 +23,28 @@ import { NO_GPU, testDevice } from '../gpu/device.js';
 const SHARED = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes');
 const CLI = fileURLToPath(new URL('../../dist/cli/main.js', import.meta.url));
 /** The built CLI (`npm run build` first, as `make test` does), its exit status. */
-const main = async (args: string[]): Promise<number> => spawnSync(process.execPath, [CLI, ...args], { encoding: 'utf8', timeout: 60_000 }).status ?? -1;
+const main = async (args: string[]): Promise<number> =>
+  spawnSync(process.execPath, [CLI, ...args], { encoding: 'utf8', timeout: 60_000 }).status ?? -1;
 const dir = mkdtempSync(join(tmpdir(), 'ccsubdiv-planfile-'));
 afterAll(() => rmSync(dir, { recursive: true, force: true }));
 
 function expectSameRecord(a: object, b: object): void {
-  expect(Object.keys(b).sort()).toEqual(Object.keys(a).filter((k) => (a as Record<string, unknown>)[k] !== undefined).sort());
+  expect(Object.keys(b).sort()).toEqual(
+    Object.keys(a)
+      .filter((k) => (a as Record<string, unknown>)[k] !== undefined)
+      .sort(),
+  );
   for (const [k, v] of Object.entries(a)) {
     if (v === undefined) continue;
     const w = (b as Record<string, unknown>)[k];
     if (ArrayBuffer.isView(v)) {
       expect(w?.constructor, k).toBe(v.constructor);
-      expect(Buffer.from((w as Uint8Array).buffer, (w as Uint8Array).byteOffset, (w as Uint8Array).byteLength).equals(Buffer.from(v.buffer, v.byteOffset, v.byteLength)), k).toBe(true);
+      expect(
+        Buffer.from((w as Uint8Array).buffer, (w as Uint8Array).byteOffset, (w as Uint8Array).byteLength).equals(
+          Buffer.from(v.buffer, v.byteOffset, v.byteLength),
+        ),
+        k,
+      ).toBe(true);
     } else {
       expect(w, k).toEqual(v);
     }
@@ -75,11 +85,15 @@ describe('plan files', () => {
     expect(errorOf(() => loadPlan(damaged, file)).message).toBe('model.ccplan: damaged plan file: checksum mismatch');
     const other = bytes.slice();
     new DataView(other.buffer).setUint32(8, PLAN_FORMAT_VERSION + 1, true);
-    expect(errorOf(() => loadPlan(other, file)).message).toMatch(new RegExp(`format version ${PLAN_FORMAT_VERSION + 1}, this ccsubdiv reads version ${PLAN_FORMAT_VERSION}`));
+    expect(errorOf(() => loadPlan(other, file)).message).toMatch(
+      new RegExp(`format version ${PLAN_FORMAT_VERSION + 1}, this ccsubdiv reads version ${PLAN_FORMAT_VERSION}`),
+    );
     const longer = new Uint8Array(bytes.length + 4);
     longer.set(bytes);
     expect(errorOf(() => loadPlan(longer, file)).message).toMatch(/4 bytes after its end/);
-    expect(errorOf(() => loadPlan(new TextEncoder().encode('v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n'), file)).message).toMatch(/not a ccsubdiv plan file/);
+    expect(errorOf(() => loadPlan(new TextEncoder().encode('v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n'), file)).message).toMatch(
+      /not a ccsubdiv plan file/,
+    );
   });
 
   it('ccsubdiv plan writes a file that readPlanFile loads', async () => {

@@ -36,7 +36,9 @@ describe('ringSlot', () => {
     // The shaders' form, with the neighbouring sectors given: the same slot for every point used.
     for (let i = 0; i < n; i++) {
       const [im, ip, ip2] = [(i + n - 1) % n, (i + 1) % n, (i + 2) % n];
-      for (let a = -1; a <= 3; a++) for (let b = -1; b <= 3; b++) if (a >= 0 || b >= 0) expect(ringSlotAround(i, im, ip, ip2, a, b), `${i} (${a},${b})`).toBe(ringSlot(n, i, a, b));
+      for (let a = -1; a <= 3; a++)
+        for (let b = -1; b <= 3; b++)
+          if (a >= 0 || b >= 0) expect(ringSlotAround(i, im, ip, ip2, a, b), `${i} (${a},${b})`).toBe(ringSlot(n, i, a, b));
     }
     expect(Math.max(...seen)).toBe(ringBlockSize(n) - 1);
   });
@@ -76,8 +78,10 @@ describe('sectorRing', () => {
         expect([0, 1, 2, 3].map((k) => lv.faceVertices[o + ((c + k) & 3)])).toEqual([at(i, 0, 0), at(i, 1, 0), at(i, 1, 1), at(i, 0, 1)]);
         for (let a = 0; a <= 2; a++) {
           for (let b = 0; b <= 2; b++) {
-            if (a < 2) expect(findEdge(lv, at(i, a, b), at(i, a + 1, b)), `sector ${i} (${a},${b})→(${a + 1},${b})`).toBeGreaterThanOrEqual(0);
-            if (b < 2) expect(findEdge(lv, at(i, a, b), at(i, a, b + 1)), `sector ${i} (${a},${b})→(${a},${b + 1})`).toBeGreaterThanOrEqual(0);
+            if (a < 2)
+              expect(findEdge(lv, at(i, a, b), at(i, a + 1, b)), `sector ${i} (${a},${b})→(${a + 1},${b})`).toBeGreaterThanOrEqual(0);
+            if (b < 2)
+              expect(findEdge(lv, at(i, a, b), at(i, a, b + 1)), `sector ${i} (${a},${b})→(${a},${b + 1})`).toBeGreaterThanOrEqual(0);
           }
         }
       }

@@ -34,12 +34,17 @@ function costs(cage: Cage): { descent: number; evaluator: number; ms: number } {
 }
 
 describe('cost linear in valence', () => {
-  for (const [name, rows] of [['an open fan of quads', 0], ['a closed spindle (two poles, 4 rings)', 4]] as const) {
+  for (const [name, rows] of [
+    ['an open fan of quads', 0],
+    ['a closed spindle (two poles, 4 rings)', 4],
+  ] as const) {
     it(`${name}: per face, valence 384 costs what valence 48 does`, { timeout: 300_000 }, () => {
       costs(poleCage(16, rows)); // warm-up (JIT)
       const small = costs(poleCage(48, rows));
       const large = costs(poleCage(384, rows));
-      console.log(`${name}, per face: descent compile ${small.descent.toFixed(0)} → ${large.descent.toFixed(0)} faces extracted, CPU evaluator ${small.evaluator.toFixed(0)} → ${large.evaluator.toFixed(0)} local vertices, plan + tessellation ${(1000 * small.ms).toFixed(0)} → ${(1000 * large.ms).toFixed(0)} µs`);
+      console.log(
+        `${name}, per face: descent compile ${small.descent.toFixed(0)} → ${large.descent.toFixed(0)} faces extracted, CPU evaluator ${small.evaluator.toFixed(0)} → ${large.evaluator.toFixed(0)} local vertices, plan + tessellation ${(1000 * small.ms).toFixed(0)} → ${(1000 * large.ms).toFixed(0)} µs`,
+      );
       // Counted work, deterministic (quadratic grows 8× from 48 to 384).
       expect((large.descent + 1) / (small.descent + 1)).toBeLessThan(1.5); // + 1: a spindle's rings extract none
       expect(large.evaluator / small.evaluator).toBeLessThan(1.5);

@@ -40,13 +40,19 @@ f 3/9 4/10 8/11 7/12
 
 describe('bad input', () => {
   it('the reader: a face with uv indices on some corners, a uv index out of range', () => {
-    expect(thrown(() => parseObj('v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3\n', { file: 'a.obj' })).message).toMatch(/a\.obj:5: .*texture indices on 2 of its 3 corners/);
-    expect(thrown(() => parseObj('v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/7\n', { file: 'b.obj' })).message).toMatch(/b\.obj:5: texture index 7 is out of range/);
+    expect(thrown(() => parseObj('v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3\n', { file: 'a.obj' })).message).toMatch(
+      /a\.obj:5: .*texture indices on 2 of its 3 corners/,
+    );
+    expect(thrown(() => parseObj('v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/7\n', { file: 'b.obj' })).message).toMatch(
+      /b\.obj:5: texture index 7 is out of range/,
+    );
   });
   it('buildUVCage: no UVs, a short index list, an index out of range name the face', () => {
     const c = makeCage([0, 0, 0, 1, 0, 0, 0, 1, 0], [[0, 1, 2]]);
     expect(thrown(() => buildUVCage(c)).message).toContain('no texture coordinates');
-    expect(thrown(() => buildUVCage({ ...c, uvs: new Float64Array(2), faceUVs: new Uint32Array(2) })).message).toContain('every corner needs one');
+    expect(thrown(() => buildUVCage({ ...c, uvs: new Float64Array(2), faceUVs: new Uint32Array(2) })).message).toContain(
+      'every corner needs one',
+    );
     const e = thrown(() => buildUVCage({ ...c, uvs: new Float64Array(2), faceUVs: Uint32Array.from([0, 0, 3]) }, { file: 'c.obj' }));
     expect(e.location).toMatchObject({ file: 'c.obj', face: 0 });
     expect(e.message).toContain('texture index 3 is out of range');
@@ -60,7 +66,7 @@ describe('bad input', () => {
 });
 
 describe('the UV cage', () => {
-  const { cage } = parseObj(STRIP + 't facevaryinginterpolateboundary 1/0/0 4\n');
+  const { cage } = parseObj(`${STRIP}t facevaryinginterpolateboundary 1/0/0 4\n`);
   it('takes the mode from the tag, default corners-plus1', () => {
     expect(cage.faceVarying).toBe('boundaries');
     expect(buildUVCage(parseObj(STRIP).cage).mode).toBe('corners-plus1');
@@ -154,6 +160,10 @@ describe('bowtie UVs: a uv index in two separate fans around a vertex (OpenSubdi
   });
   it('corners-only: each b spans one face, a corner', () => {
     const { ws, at } = centre('corners-only');
-    expect(ws.map(at)).toEqual([[0.5, 0.4], [0.5, 0.6], [0.5, 0.6]]);
+    expect(ws.map(at)).toEqual([
+      [0.5, 0.4],
+      [0.5, 0.6],
+      [0.5, 0.6],
+    ]);
   });
 });

@@ -121,11 +121,14 @@ describe('refined topology', () => {
 
   it('a non-manifold edge stays tagged: its halves are non-manifold and infinitely sharp', () => {
     const P = Array.from({ length: 24 }, (_, i) => (i * 7) % 5);
-    const r = refineUniform(makeCage(P, [
-      [0, 1, 2, 3],
-      [1, 0, 4, 5],
-      [1, 0, 6, 7],
-    ]), 2);
+    const r = refineUniform(
+      makeCage(P, [
+        [0, 1, 2, 3],
+        [1, 0, 4, 5],
+        [1, 0, 6, 7],
+      ]),
+      2,
+    );
     for (const l of r.levels.slice(1)) {
       expectConsistent(l);
       const nm = Array.from(l.edgeNonManifold).flatMap((x, e) => (x ? [e] : []));
@@ -265,7 +268,10 @@ describe('chaikin: an edge that turns smooth at one end only', () => {
     ['uniform', f32(0.2)],
   ] as const)('%s: vertex 5 at level 1 is w·crease + (1 − w)·smooth, w = %f', (creasing, w) => {
     const r = refineUniform(mk(), 1, { creasing });
-    expectPoint(pos(r.positions[1]!, 5), [0, 1, 2].map((k) => w * C[k]! + (1 - w) * S[k]!));
+    expectPoint(
+      pos(r.positions[1]!, 5),
+      [0, 1, 2].map((k) => w * C[k]! + (1 - w) * S[k]!),
+    );
   });
 });
 

@@ -180,7 +180,19 @@ describe('vertexVertexMask: rules and transitions', () => {
     chaikin = false,
   ) => {
     const m = new VertexMask();
-    vertexVertexMask(m, new VertexMaskScratch(), edges, faces, pRule, cRule, pVertex, cVertex, Float32Array.from(pEdges), Float32Array.from(cEdges), chaikin);
+    vertexVertexMask(
+      m,
+      new VertexMaskScratch(),
+      edges,
+      faces,
+      pRule,
+      cRule,
+      pVertex,
+      cVertex,
+      Float32Array.from(pEdges),
+      Float32Array.from(cEdges),
+      chaikin,
+    );
     return m;
   };
 

@@ -30,7 +30,7 @@ const PRISM = (() => {
     const b = ((k + 1) % 5) + 1;
     lines.push(`f ${a} ${b} ${b + 5} ${a + 5}`);
   }
-  return lines.join('\n') + '\n';
+  return `${lines.join('\n')}\n`;
 })();
 
 /** Mixed and open: quads, triangles and a pentagon, one quad tagged as a hole. */
@@ -59,7 +59,7 @@ t hole 1/0/0 2
 
 function cageOf(name: string): Cage {
   if (name === 'prism') return parseObj(PRISM).cage;
-  if (name === 'prism-holed') return parseObj(PRISM + 't hole 2/0/0 1 4\n').cage;
+  if (name === 'prism-holed') return parseObj(`${PRISM}t hole 2/0/0 1 4\n`).cage;
   if (name === 'mixed') return parseObj(MIXED).cage;
   if (name === 'cube-holed') {
     const c = cubeCage();
@@ -165,10 +165,12 @@ function expectedTriangles(s: Setup, F: AdaptiveFactors): { tris: Uvp[][]; perFa
   const perFace: number[] = [];
   const domain = (ptex: number, m: number, sides: number[]) => {
     const P = (i: number, j: number): Uvp => [ptex, i / m, j / m];
-    for (let j = 1; j <= m - 2; j++) for (let i = 1; i <= m - 2; i++) tris.push([P(i, j), P(i + 1, j), P(i + 1, j + 1)], [P(i, j), P(i + 1, j + 1), P(i, j + 1)]);
+    for (let j = 1; j <= m - 2; j++)
+      for (let i = 1; i <= m - 2; i++) tris.push([P(i, j), P(i + 1, j), P(i + 1, j + 1)], [P(i, j), P(i + 1, j + 1), P(i, j + 1)]);
     for (let k = 0; k < 4; k++) {
       const sk = sides[k]!;
-      const O = (a: number): Uvp => (k === 0 ? [ptex, a / sk, 0] : k === 1 ? [ptex, 1, a / sk] : k === 2 ? [ptex, (sk - a) / sk, 1] : [ptex, 0, (sk - a) / sk]);
+      const O = (a: number): Uvp =>
+        k === 0 ? [ptex, a / sk, 0] : k === 1 ? [ptex, 1, a / sk] : k === 2 ? [ptex, (sk - a) / sk, 1] : [ptex, 0, (sk - a) / sk];
       const I = (b: number): Uvp => (k === 0 ? P(b + 1, 1) : k === 1 ? P(m - 1, b + 1) : k === 2 ? P(m - 1 - b, m - 1) : P(1, m - 1 - b));
       let a = 0;
       let b = 0;
@@ -185,7 +187,12 @@ function expectedTriangles(s: Setup, F: AdaptiveFactors): { tris: Uvp[][]; perFa
     const n = es.length;
     const m = F.face[f]!;
     const p0 = s.plan.facePtexOffset[f]!;
-    if (n === 4) domain(p0, m, es.map((e) => F.edge[e]!));
+    if (n === 4)
+      domain(
+        p0,
+        m,
+        es.map((e) => F.edge[e]!),
+      );
     else for (let c = 0; c < n; c++) domain(p0 + c, m, [F.edge[es[c]!]! / 2, m, m, F.edge[es[(c + n - 1) % n]!]! / 2]);
     perFace.push(tris.length - before);
   }
@@ -206,7 +213,10 @@ function expectedCounts(s: Setup, F: AdaptiveFactors): { vertices: number; trian
     const m = F.face[f]!;
     if (n === 4) {
       vertices += (m - 1) ** 2;
-      triangles += dom(m, es.map((e) => F.edge[e]!));
+      triangles += dom(
+        m,
+        es.map((e) => F.edge[e]!),
+      );
     } else {
       vertices += 1 + n * (m - 1) + n * (m - 1) ** 2;
       for (let c = 0; c < n; c++) triangles += dom(m, [F.edge[es[c]!]! / 2, m, m, F.edge[es[(c + n - 1) % n]!]! / 2]);
@@ -235,7 +245,12 @@ function manifold(t: Tessellation): Manifold {
     const [a, b, c] = [T[i]!, T[i + 1]!, T[i + 2]!];
     if (a === b || b === c || a === c) degenerate++;
     used[a] = used[b] = used[c] = 1;
-    for (const [p, q] of [[a, b], [b, c], [c, a]] as const) directed.set(p * V + q, (directed.get(p * V + q) ?? 0) + 1);
+    for (const [p, q] of [
+      [a, b],
+      [b, c],
+      [c, a],
+    ] as const)
+      directed.set(p * V + q, (directed.get(p * V + q) ?? 0) + 1);
   }
   let boundary = 0;
   let bad = 0;
@@ -320,7 +335,13 @@ describe.each(ALL)('%s: random factors', (name) => {
         for (let sm = 1; sm < K; sm++) {
           const tk = base.edgeVertices[2 * e] === cs[k] ? sm : K - sm;
           let want: number[];
-          if (n === 4) want = [[p0, tk / K, 0], [p0, 1, tk / K], [p0, (K - tk) / K, 1], [p0, 0, (K - tk) / K]][k]!;
+          if (n === 4)
+            want = [
+              [p0, tk / K, 0],
+              [p0, 1, tk / K],
+              [p0, (K - tk) / K, 1],
+              [p0, 0, (K - tk) / K],
+            ][k]!;
           else if (tk <= h) want = [p0 + k, tk / h, 0];
           else want = [p0 + ((k + 1) % n), 0, (K - tk) / h];
           check(B + offset + sm - 1, want, `edge ${e} sample ${sm}`);
@@ -335,14 +356,16 @@ describe.each(ALL)('%s: random factors', (name) => {
         const m = F.face[f]!;
         const m1 = m - 1;
         if (n === 4) {
-          for (let j = 1; j < m; j++) for (let i = 1; i < m; i++) check(block + (i - 1) + (j - 1) * m1, [p0, i / m, j / m], `face ${f} (${i}, ${j})`);
+          for (let j = 1; j < m; j++)
+            for (let i = 1; i < m; i++) check(block + (i - 1) + (j - 1) * m1, [p0, i / m, j / m], `face ${f} (${i}, ${j})`);
           block += m1 * m1;
         } else {
           check(block, [p0, 1, 1], `face ${f} centre`);
           for (let c = 0; c < n; c++) {
             for (let j = 1; j < m; j++) check(block + 1 + c * m1 + (j - 1), [p0 + c, 1, j / m], `face ${f} spoke ${c}`);
             for (let j = 1; j < m; j++) {
-              for (let i = 1; i < m; i++) check(block + 1 + n * m1 + c * m1 * m1 + (i - 1) + (j - 1) * m1, [p0 + c, i / m, j / m], `face ${f}.${c} (${i}, ${j})`);
+              for (let i = 1; i < m; i++)
+                check(block + 1 + n * m1 + c * m1 * m1 + (i - 1) + (j - 1) * m1, [p0 + c, i / m, j / m], `face ${f}.${c} (${i}, ${j})`);
             }
           }
           block += 1 + n * m1 + n * m1 * m1;

@@ -25,19 +25,30 @@ const H = 300;
 function setup(cage: Cage) {
   const plan = buildPlan(cage);
   const base = buildTopology(cage).level;
-  return { cage, plan, base, layout: tessLayout(plan, base), ev: new LimitEvaluator(plan, cage.positions), de: new DescentEvaluator(plan, compileDescent(plan), cage.positions) };
+  return {
+    cage,
+    plan,
+    base,
+    layout: tessLayout(plan, base),
+    ev: new LimitEvaluator(plan, cage.positions),
+    de: new DescentEvaluator(plan, compileDescent(plan), cage.positions),
+  };
 }
 
 function camera(cage: Cage, seed: number): Camera {
   let x = seed * 7919 + 13;
-  const rnd = () => ((x = (x * 1103515245 + 12345) >>> 0) / 2 ** 32);
+  const rnd = () => (x = (x * 1103515245 + 12345) >>> 0) / 2 ** 32;
   const b = bounds(cage.positions);
-  const c = [0, 1, 2].map((i) => (b.min[i]! + b.max[i]! ) / 2) as [number, number, number];
+  const c = [0, 1, 2].map((i) => (b.min[i]! + b.max[i]!) / 2) as [number, number, number];
   const r = 0.5 * Math.hypot(b.max[0] - b.min[0], b.max[1] - b.min[1], b.max[2] - b.min[2]);
   const th = 2 * Math.PI * rnd();
   const ph = Math.acos(2 * rnd() - 1);
   const d = r * (1.6 + 2 * rnd());
-  return frameCamera(b.min, b.max, W, H, { eye: [c[0] + d * Math.sin(ph) * Math.cos(th), c[1] + d * Math.cos(ph), c[2] + d * Math.sin(ph) * Math.sin(th)], target: c, fovDeg: 45 });
+  return frameCamera(b.min, b.max, W, H, {
+    eye: [c[0] + d * Math.sin(ph) * Math.cos(th), c[1] + d * Math.cos(ph), c[2] + d * Math.sin(ph) * Math.sin(th)],
+    target: c,
+    fovDeg: 45,
+  });
 }
 
 describe('adaptive factors → on-screen error', () => {
@@ -64,7 +75,8 @@ describe('adaptive factors → on-screen error', () => {
         // One factor per edge, even on edges of triangles and n-gons.
         for (let f = 0; f < s.base.numFaces; f++) {
           const n = s.base.faceOffsets[f + 1]! - s.base.faceOffsets[f]!;
-          if (n !== 4) for (let k = s.base.faceOffsets[f]!; k < s.base.faceOffsets[f + 1]!; k++) expect(F.edge[s.base.faceEdges[k]!]! % 2).toBe(0);
+          if (n !== 4)
+            for (let k = s.base.faceOffsets[f]!; k < s.base.faceOffsets[f + 1]!; k++) expect(F.edge[s.base.faceEdges[k]!]! % 2).toBe(0);
         }
       }
     }
@@ -73,14 +85,34 @@ describe('adaptive factors → on-screen error', () => {
   test('a camera looking away culls every face; a camera inside the torus hole culls some', () => {
     const s = setup(BUILTIN_CAGES.torus!());
     const cam = camera(s.cage, 3);
-    const away: Camera = { ...cam, target: [2 * cam.eye[0] - cam.target[0], 2 * cam.eye[1] - cam.target[1], 2 * cam.eye[2] - cam.target[2]] };
-    const F = adaptiveFactors(s.plan, s.base, s.layout, s.ev, { viewProjection: viewProjection(away, W, H), eye: away.eye, width: W, height: H });
+    const away: Camera = {
+      ...cam,
+      target: [2 * cam.eye[0] - cam.target[0], 2 * cam.eye[1] - cam.target[1], 2 * cam.eye[2] - cam.target[2]],
+    };
+    const F = adaptiveFactors(s.plan, s.base, s.layout, s.ev, {
+      viewProjection: viewProjection(away, W, H),
+      eye: away.eye,
+      width: W,
+      height: H,
+    });
     expect(Array.from(F.face).every((m) => m === 0)).toBe(true);
-    const G = adaptiveFactors(s.plan, s.base, s.layout, s.ev, { viewProjection: viewProjection(cam, W, H), eye: cam.eye, width: W, height: H });
+    const G = adaptiveFactors(s.plan, s.base, s.layout, s.ev, {
+      viewProjection: viewProjection(cam, W, H),
+      eye: cam.eye,
+      width: W,
+      height: H,
+    });
     const culled = Array.from(G.face).filter((m) => m === 0).length;
     expect(culled).toBeGreaterThan(0); // the far side faces away
     expect(culled).toBeLessThan(s.base.numFaces);
-    const none = adaptiveFactors(s.plan, s.base, s.layout, s.ev, { viewProjection: viewProjection(cam, W, H), eye: cam.eye, width: W, height: H, cullMargin: -1, backfaceCos: 2 });
+    const none = adaptiveFactors(s.plan, s.base, s.layout, s.ev, {
+      viewProjection: viewProjection(cam, W, H),
+      eye: cam.eye,
+      width: W,
+      height: H,
+      cullMargin: -1,
+      backfaceCos: 2,
+    });
     expect(Array.from(none.face).every((m) => m >= 2)).toBe(true);
   });
 

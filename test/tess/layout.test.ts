@@ -27,7 +27,7 @@ const PRISM = (() => {
     const b = ((k + 1) % 5) + 1;
     lines.push(`f ${a} ${b} ${b + 5} ${a + 5}`);
   }
-  return lines.join('\n') + '\n';
+  return `${lines.join('\n')}\n`;
 })();
 
 /** Mixed and open: quads, triangles and a pentagon, one quad tagged as a hole. */
@@ -69,8 +69,8 @@ const REPEATS: Record<string, string> = {
 function cageOf(name: string): Cage {
   if (REPEATS[name]) return parseObj(REPEATS[name]).cage;
   if (name === 'prism') return parseObj(PRISM).cage;
-  if (name === 'prism-holed') return parseObj(PRISM + 't hole 2/0/0 1 4\n').cage;
-  if (name === 'pyramid-holed') return parseObj(pyramidCageObj() + 't hole 1/0/0 2\n').cage;
+  if (name === 'prism-holed') return parseObj(`${PRISM}t hole 2/0/0 1 4\n`).cage;
+  if (name === 'pyramid-holed') return parseObj(`${pyramidCageObj()}t hole 1/0/0 2\n`).cage;
   if (name === 'mixed') return parseObj(MIXED).cage;
   if (name === 'torus') return torusCage(4, 3);
   return BUILTIN_CAGES[name]!();
@@ -81,9 +81,9 @@ function pyramidCageObj(): string {
   const lines: string[] = [];
   for (let i = 0; i < c.positions.length; i += 3) lines.push(`v ${c.positions[i]} ${c.positions[i + 1]} ${c.positions[i + 2]}`);
   for (let f = 0; f + 1 < c.faceOffsets.length; f++) {
-    lines.push('f ' + [...c.faceVertices.subarray(c.faceOffsets[f]!, c.faceOffsets[f + 1]!)].map((v) => v + 1).join(' '));
+    lines.push(`f ${[...c.faceVertices.subarray(c.faceOffsets[f]!, c.faceOffsets[f + 1]!)].map((v) => v + 1).join(' ')}`);
   }
-  return lines.join('\n') + '\n';
+  return `${lines.join('\n')}\n`;
 }
 
 interface Setup {
@@ -118,7 +118,20 @@ function stubEvaluator() {
   return stub;
 }
 
-const NAMES = ['cube', 'creased-cube', 'torus', 'pyramid', 'grid', 'prism', 'prism-holed', 'pyramid-holed', 'mixed', 'repeat-quad', 'repeat-pentagon', 'degenerate-pentagon'] as const;
+const NAMES = [
+  'cube',
+  'creased-cube',
+  'torus',
+  'pyramid',
+  'grid',
+  'prism',
+  'prism-holed',
+  'pyramid-holed',
+  'mixed',
+  'repeat-quad',
+  'repeat-pentagon',
+  'degenerate-pentagon',
+] as const;
 
 describe.each(NAMES)('%s: static layout', (name) => {
   const s = setup(name);
@@ -198,7 +211,13 @@ describe.each(NAMES)('%s: which (ptex, u, v) fills each output index', (name) =>
         for (let sm = 1; sm < K; sm++) {
           const tk = base.edgeVertices[2 * e] === cs[k] ? sm : K - sm; // steps from corner k
           let want: number[];
-          if (n === 4) want = [[p0, tk / K, 0], [p0, 1, tk / K], [p0, (K - tk) / K, 1], [p0, 0, (K - tk) / K]][k]!;
+          if (n === 4)
+            want = [
+              [p0, tk / K, 0],
+              [p0, 1, tk / K],
+              [p0, (K - tk) / K, 1],
+              [p0, 0, (K - tk) / K],
+            ][k]!;
           else if (tk <= M) want = [p0 + k, tk / M, 0];
           else want = [p0 + ((k + 1) % n), 0, (K - tk) / M];
           expect(at(B + L.edgeRank[e]! * (K - 1) + sm - 1)).toEqual(want);
@@ -216,7 +235,8 @@ describe.each(NAMES)('%s: which (ptex, u, v) fills each output index', (name) =>
         const block = next;
         next += faceInteriorCount(n, K);
         if (n === 4) {
-          for (let j = 1; j < K; j++) for (let i = 1; i < K; i++) expect(at(block + (i - 1) + (j - 1) * (K - 1))).toEqual([p0, i / K, j / K]);
+          for (let j = 1; j < K; j++)
+            for (let i = 1; i < K; i++) expect(at(block + (i - 1) + (j - 1) * (K - 1))).toEqual([p0, i / K, j / K]);
         } else {
           expect(at(block)).toEqual([p0, 1, 1]);
           for (let c = 0; c < n; c++) {
@@ -271,7 +291,10 @@ describe.each(NAMES)('%s: geometry of the output', (name) => {
       const cs = corners(s, f);
       const p0 = s.plan.facePtexOffset[f]!;
       cs.forEach((v, k) => {
-        const r = cs.length === 4 ? evaluateLimit(s.plan, s.cage.positions, p0, k === 1 || k === 2 ? 1 : 0, k >= 2 ? 1 : 0) : evaluateLimit(s.plan, s.cage.positions, p0 + k, 0, 0);
+        const r =
+          cs.length === 4
+            ? evaluateLimit(s.plan, s.cage.positions, p0, k === 1 || k === 2 ? 1 : 0, k >= 2 ? 1 : 0)
+            : evaluateLimit(s.plan, s.cage.positions, p0 + k, 0, 0);
         const slot = L.vertexSlot[v]!;
         for (let c = 0; c < 3; c++) expect(Math.abs(t.positions[3 * slot + c]! - r!.position[c]!)).toBeLessThan(tol);
       });
@@ -339,7 +362,12 @@ describe.each(['cube', 'creased-cube', 'torus', 'pyramid', 'prism'] as const)('%
         const [a, b, c] = [T[i]!, T[i + 1]!, T[i + 2]!];
         expect(a !== b && b !== c && a !== c).toBe(true);
         used[a] = used[b] = used[c] = 1;
-        for (const [p, q] of [[a, b], [b, c], [c, a]] as const) directed.set(p * V + q, (directed.get(p * V + q) ?? 0) + 1);
+        for (const [p, q] of [
+          [a, b],
+          [b, c],
+          [c, a],
+        ] as const)
+          directed.set(p * V + q, (directed.get(p * V + q) ?? 0) + 1);
       }
       expect(used.every((u) => u === 1)).toBe(true);
       let bad = 0;

@@ -16,6 +16,7 @@ import { tessellateUVAdaptive, tessellateUVUniform } from '../../src/tess/uv.js'
 import { buildTopology } from '../../src/topology/build.js';
 
 /** A unit cube with the usual cross-shaped UV layout (14 vt, seams on 7 edges). */
+// biome-ignore lint/suspicious/noExportsInTest: the cube is shared with the other UV tests
 export const UV_CUBE = `
 v -0.5 -0.5 0.5
 v 0.5 -0.5 0.5
@@ -66,7 +67,14 @@ describe('UV tessellation', () => {
       for (let f = 0; f < 6; f++) {
         for (let j = 0; j < K; j++) {
           for (let i = 0; i < K; i++) {
-            const cell = [[i, j], [i + 1, j], [i + 1, j + 1], [i, j], [i + 1, j + 1], [i, j + 1]];
+            const cell = [
+              [i, j],
+              [i + 1, j],
+              [i + 1, j + 1],
+              [i, j],
+              [i + 1, j + 1],
+              [i, j + 1],
+            ];
             for (let c = 0; c < 6; c++) {
               const [a, b] = cell[c]!;
               uvEv.evaluate(f, a! / K, b! / K, out);
@@ -96,7 +104,9 @@ describe('UV tessellation', () => {
       split++;
       const w = [...s];
       for (let i = 1; i < w.length; i++) {
-        expect(Math.abs(t.uvs[2 * w[i]!]! - t.uvs[2 * w[0]!]!) + Math.abs(t.uvs[2 * w[i]! + 1]! - t.uvs[2 * w[0]! + 1]!)).toBeGreaterThan(1e-6);
+        expect(Math.abs(t.uvs[2 * w[i]!]! - t.uvs[2 * w[0]!]!) + Math.abs(t.uvs[2 * w[i]! + 1]! - t.uvs[2 * w[0]! + 1]!)).toBeGreaterThan(
+          1e-6,
+        );
       }
     }
     // 7 seam edges of K − 1 samples each, and the 6 cube corners with more than one uv (3 and 4 have one).

@@ -135,11 +135,13 @@ describe('a cube', () => {
 describe('a fan of three quads around a boundary vertex', () => {
   // Centre 0; ring 1..7 counter-clockwise. The faces are listed out of rotational order.
   const P = [0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, -1, 1, 0, -1, 0, 0, -1, -1, 0, 0, -1, 0];
-  const l = buildTopology(makeCage(P, [
-    [0, 5, 6, 7],
-    [0, 1, 2, 3],
-    [0, 3, 4, 5],
-  ])).level;
+  const l = buildTopology(
+    makeCage(P, [
+      [0, 5, 6, 7],
+      [0, 1, 2, 3],
+      [0, 3, 4, 5],
+    ]),
+  ).level;
 
   it('starts at the leading boundary edge and walks counter-clockwise', () => {
     const e01 = findEdge(l, 0, 1);
@@ -168,11 +170,13 @@ describe('a fan of three quads around a boundary vertex', () => {
 
 describe('non-manifold input is handled, not rejected', () => {
   it('three quads on one edge: the edge and its vertices are made infinitely sharp', () => {
-    const { level: l } = buildTopology(makeCage(pts(8), [
-      [0, 1, 2, 3],
-      [1, 0, 4, 5],
-      [1, 0, 6, 7],
-    ]));
+    const { level: l } = buildTopology(
+      makeCage(pts(8), [
+        [0, 1, 2, 3],
+        [1, 0, 4, 5],
+        [1, 0, 6, 7],
+      ]),
+    );
     const e = findEdge(l, 0, 1);
     expect(edgeFaceCount(l, e)).toBe(3);
     expect(l.edgeNonManifold[e]).toBe(1);
@@ -189,10 +193,12 @@ describe('non-manifold input is handled, not rejected', () => {
   });
 
   it('two faces with the same direction on a shared edge (opposite windings)', () => {
-    const { level: l } = buildTopology(makeCage(pts(6), [
-      [0, 1, 2, 3],
-      [0, 1, 4, 5],
-    ]));
+    const { level: l } = buildTopology(
+      makeCage(pts(6), [
+        [0, 1, 2, 3],
+        [0, 1, 4, 5],
+      ]),
+    );
     const e = findEdge(l, 0, 1);
     expect(l.numEdges).toBe(7); // the shared edge is one edge with two faces
     expect(edgeFaceCount(l, e)).toBe(2);
@@ -219,10 +225,12 @@ describe('non-manifold input is handled, not rejected', () => {
   });
 
   it('a bowtie (two triangles sharing only a vertex): the vertex is a non-manifold corner', () => {
-    const { level: l } = buildTopology(makeCage(pts(5), [
-      [0, 1, 2],
-      [0, 3, 4],
-    ]));
+    const { level: l } = buildTopology(
+      makeCage(pts(5), [
+        [0, 1, 2],
+        [0, 3, 4],
+      ]),
+    );
     expect(l.numEdges).toBe(6);
     expect(l.edgeNonManifold.every((x) => x === 0)).toBe(true);
     expect(vertexValence(l, 0)).toBe(4);
@@ -330,14 +338,29 @@ describe('errors', () => {
   const P4 = [0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0];
 
   it('a face index out of range names the face', () => {
-    const e = thrown(() => buildTopology(makeCage(P4, [[0, 1, 2], [0, 2, 4]])));
+    const e = thrown(() =>
+      buildTopology(
+        makeCage(P4, [
+          [0, 1, 2],
+          [0, 2, 4],
+        ]),
+      ),
+    );
     expect(e.kind).toBe('topology');
     expect(e.location).toEqual({ face: 1 });
     expect(e.message).toBe('face 1: vertex index 4 is out of range (the mesh has 4 vertices)');
   });
 
   it('errors carry the file when given', () => {
-    const e = thrown(() => buildTopology(makeCage(P4, [[0, 1, 2], [0, 2, 7]]), { file: 'in.obj' }));
+    const e = thrown(() =>
+      buildTopology(
+        makeCage(P4, [
+          [0, 1, 2],
+          [0, 2, 7],
+        ]),
+        { file: 'in.obj' },
+      ),
+    );
     expect(e.location).toEqual({ file: 'in.obj', face: 1 });
     expect(e.message.startsWith('in.obj: face 1: ')).toBe(true);
   });
@@ -366,7 +389,14 @@ describe('errors', () => {
   });
 
   it('a face with fewer than 3 corners is rejected, naming it', () => {
-    const e = thrown(() => buildTopology(makeCage(P4, [[0, 1, 2], [2, 3]])));
+    const e = thrown(() =>
+      buildTopology(
+        makeCage(P4, [
+          [0, 1, 2],
+          [2, 3],
+        ]),
+      ),
+    );
     expect(e.kind).toBe('topology');
     expect(e.location).toEqual({ face: 1 });
     expect(e.detail).toBe('face has 2 corners; at least 3 are needed');

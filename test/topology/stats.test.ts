@@ -75,10 +75,12 @@ describe('topologyStats on built-in cages', () => {
 describe('topologyStats on hand-made cages', () => {
   it('two separate quads: two components, two boundary loops; an unused vertex is counted apart', () => {
     const P = [0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 5, 0, 0, 6, 0, 0, 6, 1, 0, 5, 1, 0, 9, 9, 9];
-    const s = stats(makeCage(P, [
-      [0, 1, 2, 3],
-      [4, 5, 6, 7],
-    ]));
+    const s = stats(
+      makeCage(P, [
+        [0, 1, 2, 3],
+        [4, 5, 6, 7],
+      ]),
+    );
     expect(s.components).toBe(2);
     expect(s.boundaryLoops).toBe(2);
     expect(s.boundaryEdges).toBe(8);
@@ -88,11 +90,13 @@ describe('topologyStats on hand-made cages', () => {
 
   it('three quads on one edge: 1 non-manifold edge, 2 non-manifold vertices, not closed', () => {
     const P = Array.from({ length: 24 }, (_, i) => i);
-    const s = stats(makeCage(P, [
-      [0, 1, 2, 3],
-      [1, 0, 4, 5],
-      [1, 0, 6, 7],
-    ]));
+    const s = stats(
+      makeCage(P, [
+        [0, 1, 2, 3],
+        [1, 0, 4, 5],
+        [1, 0, 6, 7],
+      ]),
+    );
     expect(s.nonManifoldEdges).toBe(1);
     expect(s.nonManifoldVertices).toBe(2);
     expect(s.closedManifold).toBe(false);

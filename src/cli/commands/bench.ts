@@ -29,10 +29,16 @@ export const bench: Command = {
   --wall                  time by the wall clock even where timestamps exist
   --json                  the report as JSON (progress lines go to standard error)`,
   async run(argv) {
-    const args = parseArgs(argv, ['mesh', 'models', 'frames', 'warmup', 'tris', 'segments', 'mode', 'animated', 'error-px', 'size', 'osd'], ['json', 'no-limit', 'no-peers', 'wall']);
+    const args = parseArgs(
+      argv,
+      ['mesh', 'models', 'frames', 'warmup', 'tris', 'segments', 'mode', 'animated', 'error-px', 'size', 'osd'],
+      ['json', 'no-limit', 'no-peers', 'wall'],
+    );
     if (args.options.has('tris') && args.options.has('segments')) throw new UsageError('--tris and --segments exclude each other');
     const dir = str(args, 'models') ?? join('..', 'shared', 'meshes', 'models');
-    const files = args.positional.length ? args.positional : (str(args, 'mesh')?.split(',') ?? BENCH_MODELS).map((n) => join(dir, `${n}.obj`));
+    const files = args.positional.length
+      ? args.positional
+      : (str(args, 'mesh')?.split(',') ?? BENCH_MODELS).map((n) => join(dir, `${n}.obj`));
     const models: BenchModel[] = files.map((file) => ({ name: basename(file, '.obj'), cage: loadCage(file).cage }));
     const modeName = choice(args, 'mode', { fixed: 'fixed', adaptive: 'adaptive', both: 'both' } as const);
     const mode: BenchMode[] | undefined = modeName === 'both' ? ['fixed', 'adaptive'] : modeName ? [modeName] : undefined;

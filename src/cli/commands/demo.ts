@@ -25,7 +25,7 @@ export const demo: Command = {
     mkdirSync(dir, { recursive: true });
     console.log(`ccsubdiv ${VERSION} demo: the built-in cages, refined to level ${level} (float64 reference refiner)`);
     console.log('and their exact limit surfaces from the patch plan (8×8 per ptex face, watertight)\n');
-    console.log('cage          cage V cage F | level-' + level + ' F  ms | plan: patches rings bytes   ms | limit tris   ms  files');
+    console.log(`cage          cage V cage F | level-${level} F  ms | plan: patches rings bytes   ms | limit tris   ms  files`);
     for (const [name, make] of Object.entries(BUILTIN_CAGES)) {
       const cage = make();
       let t0 = performance.now();
@@ -44,7 +44,12 @@ export const demo: Command = {
       const tris: number[][] = [];
       for (let i = 0; i < mesh.triangles.length; i += 3) tris.push([mesh.triangles[i]!, mesh.triangles[i + 1]!, mesh.triangles[i + 2]!]);
       const limitFile = join(dir, `${name}-limit.obj`);
-      writeMesh(limitFile, makeCage(mesh.positions, tris), { normals: mesh.normals, header: `ccsubdiv demo: limit surface of built-in cage '${name}'` }, { force: true });
+      writeMesh(
+        limitFile,
+        makeCage(mesh.positions, tris),
+        { normals: mesh.normals, header: `ccsubdiv demo: limit surface of built-in cage '${name}'` },
+        { force: true },
+      );
       const cols = [
         name.padEnd(13),
         String(cage.positions.length / 3).padStart(6),
@@ -64,6 +69,6 @@ export const demo: Command = {
       ];
       console.log(cols.join(' '));
     }
-    console.log(`\nNext: ccsubdiv info ${join(dir, 'creased-cube-level' + level + '.obj')}, or open the *-limit.obj files in any viewer.`);
+    console.log(`\nNext: ccsubdiv info ${join(dir, `creased-cube-level${level}.obj`)}, or open the *-limit.obj files in any viewer.`);
   },
 };

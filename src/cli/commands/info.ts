@@ -26,7 +26,16 @@ ${SUBDIVISION_HELP}`,
     const topoWarnings = topo.warnings;
     const allWarnings = [...warnings.map((w) => `${name}:${w.line}: ${w.message}`), ...topoWarnings.map((w) => `${name}: ${w}`)];
     if (args.options.has('json')) {
-      console.log(JSON.stringify({ file: name, options, ...s, plan: { ...plan, buildMs: planMs }, ...(stage ? { stage, meshes: parts } : {}), warnings: allWarnings }));
+      console.log(
+        JSON.stringify({
+          file: name,
+          options,
+          ...s,
+          plan: { ...plan, buildMs: planMs },
+          ...(stage ? { stage, meshes: parts } : {}),
+          warnings: allWarnings,
+        }),
+      );
       return;
     }
     const hist = (h: Record<string, number>) =>
@@ -58,7 +67,12 @@ ${SUBDIVISION_HELP}`,
       `  rings              ${plan.rings} irregular rings, ${plan.localMeshes} local meshes`,
       `  points             ${plan.points} (${plan.stencilEntries} stencil entries)`,
     ];
-    if (stage) lines.splice(1, 0, `meshes               ${parts.map((p) => `${p.path} (${p.numVertices} vertices, ${p.numFaces} faces)`).join(', ')}`);
+    if (stage)
+      lines.splice(
+        1,
+        0,
+        `meshes               ${parts.map((p) => `${p.path} (${p.numVertices} vertices, ${p.numFaces} faces)`).join(', ')}`,
+      );
     console.log(lines.join('\n'));
     printWarnings([...warnings, ...topoWarnings.map((message) => ({ message }))], name);
   },

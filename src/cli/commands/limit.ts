@@ -2,7 +2,18 @@ import { LimitEvaluator } from '../../eval/limit.js';
 import { CcError } from '../../mesh/errors.js';
 import { inputName, readTextFile } from '../../node/files.js';
 import { buildPlan } from '../../plan/plan.js';
-import { type Command, SUBDIVISION_HELP, SUBDIVISION_OPTIONS, UsageError, intOption, oneInput, outputOption, overrides, parseArgs, str } from '../args.js';
+import {
+  type Command,
+  SUBDIVISION_HELP,
+  SUBDIVISION_OPTIONS,
+  UsageError,
+  intOption,
+  oneInput,
+  outputOption,
+  overrides,
+  parseArgs,
+  str,
+} from '../args.js';
 import { loadCage, printWarnings, writeOutput } from '../io.js';
 
 function num(x: number): string {
@@ -26,7 +37,8 @@ ${SUBDIVISION_HELP}`,
     const input = oneInput(args, 'limit');
     const out = outputOption(args, 'limit', 'OUT.txt');
     const samplesFile = str(args, 'samples');
-    if ((samplesFile === undefined) === (str(args, 'grid') === undefined)) throw new UsageError('limit needs exactly one of --grid N and --samples FILE');
+    if ((samplesFile === undefined) === (str(args, 'grid') === undefined))
+      throw new UsageError('limit needs exactly one of --grid N and --samples FILE');
     if (samplesFile === '-' && input === '-') throw new UsageError('the cage and --samples cannot both read standard input');
     const grid = samplesFile === undefined ? intOption(args, 'grid', 2, 1025) : 0;
     const { cage, warnings, name } = loadCage(input, args);
@@ -50,8 +62,19 @@ ${SUBDIVISION_HELP}`,
         const p = Number(parts[0]);
         const u = Number(parts[1]);
         const v = Number(parts[2]);
-        if (parts.length !== 3 || !Number.isInteger(p) || p < 0 || p >= evaluator.numPtexFaces || !(u >= 0 && u <= 1) || !(v >= 0 && v <= 1)) {
-          throw new CcError('parse', `expected 'ptexFace u v' with 0 <= ptexFace < ${evaluator.numPtexFaces} and u, v in [0, 1], got '${t}'`, { file: inputName(samplesFile), line: i + 1 });
+        if (
+          parts.length !== 3 ||
+          !Number.isInteger(p) ||
+          p < 0 ||
+          p >= evaluator.numPtexFaces ||
+          !(u >= 0 && u <= 1) ||
+          !(v >= 0 && v <= 1)
+        ) {
+          throw new CcError(
+            'parse',
+            `expected 'ptexFace u v' with 0 <= ptexFace < ${evaluator.numPtexFaces} and u, v in [0, 1], got '${t}'`,
+            { file: inputName(samplesFile), line: i + 1 },
+          );
         }
         emit(p, u, v);
       });

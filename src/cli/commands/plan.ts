@@ -28,7 +28,10 @@ ${SUBDIVISION_HELP}`,
     const { cage: read, warnings, name } = loadCage(input);
     printWarnings(warnings, name);
     const cage = { ...read, options: { ...read.options, ...overrides(args) } };
-    printWarnings(buildTopology(cage, { file: name }).warnings.map((message) => ({ message })), name);
+    printWarnings(
+      buildTopology(cage, { file: name }).warnings.map((message) => ({ message })),
+      name,
+    );
     const t0 = performance.now();
     const baked = bakePlan(cage, { file: name, ...(finestLevel !== undefined ? { finestLevel } : {}) });
     const bakeMs = performance.now() - t0;

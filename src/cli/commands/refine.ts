@@ -2,7 +2,18 @@ import { performance } from 'node:perf_hooks';
 import { buildUVCage, hasUVs, parseFaceVarying, refineUV } from '../../refine/faceVarying.js';
 import { refinedCage } from '../../refine/output.js';
 import { refineUniform } from '../../refine/uniform.js';
-import { type Command, SUBDIVISION_HELP, SUBDIVISION_OPTIONS, UsageError, intOption, oneInput, outputOption, overrides, parseArgs, str } from '../args.js';
+import {
+  type Command,
+  SUBDIVISION_HELP,
+  SUBDIVISION_OPTIONS,
+  UsageError,
+  intOption,
+  oneInput,
+  outputOption,
+  overrides,
+  parseArgs,
+  str,
+} from '../args.js';
 import { VERSION, cageOutputFormat, loadCage, printWarnings, writeMesh } from '../io.js';
 
 export const refine: Command = {
@@ -32,11 +43,20 @@ ${SUBDIVISION_HELP}`,
     const t0 = performance.now();
     const r = refineUniform(cage, level, { ...overrides(args), file: name });
     const ms = performance.now() - t0;
-    printWarnings(r.warnings.map((message) => ({ message })), name);
+    printWarnings(
+      r.warnings.map((message) => ({ message })),
+      name,
+    );
     const uvName = str(args, 'uv-interpolation');
     const withUVs = hasUVs(cage) && !args.options.has('no-uvs');
-    if (!hasUVs(cage) && uvName !== undefined) throw new UsageError(`--uv-interpolation needs a cage with texture coordinates (${name} has none)`);
-    const uvR = withUVs ? refineUV(buildUVCage({ ...cage, options: r.options }, { ...(uvName !== undefined ? { mode: parseFaceVarying(uvName) } : {}), file: name }), level) : undefined;
+    if (!hasUVs(cage) && uvName !== undefined)
+      throw new UsageError(`--uv-interpolation needs a cage with texture coordinates (${name} has none)`);
+    const uvR = withUVs
+      ? refineUV(
+          buildUVCage({ ...cage, options: r.options }, { ...(uvName !== undefined ? { mode: parseFaceVarying(uvName) } : {}), file: name }),
+          level,
+        )
+      : undefined;
     const refined = refinedCage(r, level, uvR);
     const header = `ccsubdiv ${VERSION}: ${name} refined to level ${level} (boundary ${r.options.boundary}, creasing ${r.options.creasing}, triangles ${r.options.triangles})`;
     if (writeMesh(out, refined, { header }, { force: args.options.has('force'), protect: [input] })) return;

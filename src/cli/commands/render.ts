@@ -7,7 +7,18 @@ import { readBinaryFile } from '../../node/files.js';
 import { decodePng } from '../../node/pngDecode.js';
 import { parseSize, renderToPng } from '../../node/renderPng.js';
 import { hasUVs, parseFaceVarying } from '../../refine/faceVarying.js';
-import { type Command, SUBDIVISION_HELP, SUBDIVISION_OPTIONS, UsageError, choice, intOption, oneInput, overrides, parseArgs, str } from '../args.js';
+import {
+  type Command,
+  SUBDIVISION_HELP,
+  SUBDIVISION_OPTIONS,
+  UsageError,
+  choice,
+  intOption,
+  oneInput,
+  overrides,
+  parseArgs,
+  str,
+} from '../args.js';
 import { cliDevice, loadCage, printWarnings, writeOutput } from '../io.js';
 import { DISPLACEMENT_HELP, DISPLACEMENT_OPTIONS, displacementArgs, displacementNote, viewArgs } from '../surfaceArgs.js';
 
@@ -39,29 +50,62 @@ export const render: Command = {
 ${DISPLACEMENT_HELP}
 ${SUBDIVISION_HELP}`,
   async run(argv) {
-    const args = parseArgs(argv, ['segments', 'o', 'output', 'size', 'color', 'camera', ...SUBDIVISION_OPTIONS, 'error-px', 'texture', 'uv-interpolation', ...DISPLACEMENT_OPTIONS], ['force', 'wireframe', 'adaptive', 'vector']);
+    const args = parseArgs(
+      argv,
+      [
+        'segments',
+        'o',
+        'output',
+        'size',
+        'color',
+        'camera',
+        ...SUBDIVISION_OPTIONS,
+        'error-px',
+        'texture',
+        'uv-interpolation',
+        ...DISPLACEMENT_OPTIONS,
+      ],
+      ['force', 'wireframe', 'adaptive', 'vector'],
+    );
     const input = oneInput(args, 'render');
     const out = str(args, 'o') ?? str(args, 'output');
     if (out === undefined) throw new UsageError('render needs an output file: -o OUT.png (or -o - for standard output)');
-    if (out !== '-' && !out.toLowerCase().endsWith('.png')) throw new UsageError(`render writes PNG: the output file must end in .png, got '${out}'`);
+    if (out !== '-' && !out.toLowerCase().endsWith('.png'))
+      throw new UsageError(`render writes PNG: the output file must end in .png, got '${out}'`);
     const K = intOption(args, 'segments', 1, 1024, 8);
     const textureFile = str(args, 'texture');
-    const colorMode = choice(args, 'color', { shaded: 'shaded', regions: 'regions', factors: 'factors', normals: 'normals', uv: 'uv', texture: 'texture' } as const) ?? (textureFile !== undefined ? 'texture' : 'shaded');
-    if (textureFile !== undefined && colorMode !== 'texture') throw new UsageError(`--texture draws the texture: it goes with --color texture (or no --color), not --color ${colorMode}`);
+    const colorMode =
+      choice(args, 'color', {
+        shaded: 'shaded',
+        regions: 'regions',
+        factors: 'factors',
+        normals: 'normals',
+        uv: 'uv',
+        texture: 'texture',
+      } as const) ?? (textureFile !== undefined ? 'texture' : 'shaded');
+    if (textureFile !== undefined && colorMode !== 'texture')
+      throw new UsageError(`--texture draws the texture: it goes with --color texture (or no --color), not --color ${colorMode}`);
     const { width, height } = parseSize(str(args, 'size') ?? '1024x768');
     const camera: Partial<Camera> = str(args, 'camera') !== undefined ? parseCamera(str(args, 'camera')!) : {};
     const { cage, warnings, name } = loadCage(input, args);
     printWarnings(warnings, name);
     const options = { ...cage.options, ...overrides(args) };
     const displacementFile = str(args, 'displacement');
-    if (displacementFile !== undefined && !hasUVs(cage)) throw new CcError('option', `--displacement needs texture coordinates, and ${name} has no vt with per-corner indices`);
+    if (displacementFile !== undefined && !hasUVs(cage))
+      throw new CcError('option', `--displacement needs texture coordinates, and ${name} has no vt with per-corner indices`);
     const displaced = displacementArgs(args);
     const colorUVs = colorMode === 'uv' || colorMode === 'texture';
     const needUVs = colorUVs || displaced !== null;
-    if (needUVs && !hasUVs(cage)) throw new CcError('option', `--color ${colorMode} needs texture coordinates, and ${name} has no vt with per-corner indices`);
-    if (!needUVs && args.options.has('uv-interpolation')) throw new UsageError('--uv-interpolation needs --color uv or texture (or --texture)');
+    if (needUVs && !hasUVs(cage))
+      throw new CcError('option', `--color ${colorMode} needs texture coordinates, and ${name} has no vt with per-corner indices`);
+    if (!needUVs && args.options.has('uv-interpolation'))
+      throw new UsageError('--uv-interpolation needs --color uv or texture (or --texture)');
     const uvModeName = str(args, 'uv-interpolation');
-    const sp = planSurface(cage, { ...options, file: name, uvs: needUVs && (uvModeName !== undefined ? { mode: parseFaceVarying(uvModeName) } : true) });
+    const sp = planSurface(cage, {
+      ...options,
+      file: name,
+      uvs: needUVs && (uvModeName !== undefined ? { mode: parseFaceVarying(uvModeName) } : true),
+    });
     const texture = textureFile !== undefined ? decodePng(readBinaryFile(textureFile), textureFile) : undefined;
     const adaptive = args.options.has('adaptive');
     if (adaptive && args.options.has('segments')) throw new UsageError('--segments and --adaptive exclude each other');
@@ -76,7 +120,8 @@ ${SUBDIVISION_HELP}`,
         // Framed by the surface itself: the K it draws (fixed), or K = 2 (adaptive); displaced where there is a map.
         const box = await surface.measureBounds(adaptive ? 2 : segments, { uvs: !adaptive && needUVs });
         const fixed = surface.encoded!;
-        if (!adaptive && fixed.segments !== segments) console.error(`ccsubdiv: warning: the output for ${segments} segments does not fit this device; used ${fixed.segments}`);
+        if (!adaptive && fixed.segments !== segments)
+          console.error(`ccsubdiv: warning: the output for ${segments} segments does not fit this device; used ${fixed.segments}`);
         let triangles = fixed.triangles;
         let what = `${segments} segments`;
         if (adaptive) {
@@ -88,7 +133,10 @@ ${SUBDIVISION_HELP}`,
           await surface.ready();
           const stats = await surface.readStats();
           triangles = stats.overflow ? 0 : stats.triangles;
-          if (stats.overflow) console.error(`ccsubdiv: warning: the adaptive tessellation (${stats.triangles} triangles) does not fit the triangle budget${displaced ? " or the displacement's vertex capacity" : ''}: nothing drawn; raise --error-px`);
+          if (stats.overflow)
+            console.error(
+              `ccsubdiv: warning: the adaptive tessellation (${stats.triangles} triangles) does not fit the triangle budget${displaced ? " or the displacement's vertex capacity" : ''}: nothing drawn; raise --error-px`,
+            );
           what = `adaptive, ${errorPx} px`;
         } else if (needUVs && !fixed.uvs) {
           throw new CcError('limit', `the UVs for ${segments} segments do not fit this device; use fewer --segments`);
@@ -96,9 +144,15 @@ ${SUBDIVISION_HELP}`,
         if (displaced) what += displacementNote(displaced);
         // UVs: the UV cage's pass at the same K (fixed), or the CPU's UVs for the GPU's factors (adaptive).
         const buffers = colorUVs ? await surface.renderBuffers() : surface.buffers;
-        const png = await renderToPng(nd.device, { ...buffers, bounds: box }, { width, height, camera, wireframe: args.options.has('wireframe'), colorMode, ...(texture ? { texture } : {}) });
+        const png = await renderToPng(
+          nd.device,
+          { ...buffers, bounds: box },
+          { width, height, camera, wireframe: args.options.has('wireframe'), colorMode, ...(texture ? { texture } : {}) },
+        );
         if (writeOutput(out, png, { force: args.options.has('force'), protect: [input] })) return;
-        console.log(`${out}: ${width}×${height}, ${triangles} triangles (${what}, ${(performance.now() - t0).toFixed(0)} ms on ${nd.adapterName})`);
+        console.log(
+          `${out}: ${width}×${height}, ${triangles} triangles (${what}, ${(performance.now() - t0).toFixed(0)} ms on ${nd.adapterName})`,
+        );
       } finally {
         surface.destroy();
       }

@@ -10,10 +10,29 @@ import { adaptiveFactors } from '../../tess/factors.js';
 import { type Tessellation, tessLayout, tessellateUniform } from '../../tess/uniform.js';
 import { type UVTessellation, tessellateUVAdaptive, tessellateUVUniform } from '../../tess/uv.js';
 import { frameCamera, viewProjection } from '../../gpu/camera.js';
-import { type Command, SUBDIVISION_HELP, SUBDIVISION_OPTIONS, UsageError, choice, intOption, oneInput, outputOption, overrides, parseArgs, str } from '../args.js';
+import {
+  type Command,
+  SUBDIVISION_HELP,
+  SUBDIVISION_OPTIONS,
+  UsageError,
+  choice,
+  intOption,
+  oneInput,
+  outputOption,
+  overrides,
+  parseArgs,
+  str,
+} from '../args.js';
 import { VERSION, cliDevice, loadCage, printWarnings, writeSurface } from '../io.js';
 import { meshOutputFormat } from '../../node/files.js';
-import { DISPLACEMENT_HELP, DISPLACEMENT_OPTIONS, type DisplacementArgs, displacementArgs, displacementNote, viewArgs } from '../surfaceArgs.js';
+import {
+  DISPLACEMENT_HELP,
+  DISPLACEMENT_OPTIONS,
+  type DisplacementArgs,
+  displacementArgs,
+  displacementNote,
+  viewArgs,
+} from '../surfaceArgs.js';
 
 type View = ReturnType<typeof viewArgs>;
 
@@ -33,7 +52,8 @@ async function onGpu(device: GPUDevice, sp: SurfacePlan, K: number, view: View |
     const r = surface.encode(enc, { segments: K });
     device.queue.submit([enc.finish()]);
     if (r.segments !== K) console.error(`ccsubdiv: warning: the output for ${K} segments does not fit this device; used ${r.segments}`);
-    if (surface.hasUVs && !r.uvs && r.segments > 0) throw new CcError('limit', `the UVs for ${r.segments} segments do not fit this device; use fewer --segments`);
+    if (surface.hasUVs && !r.uvs && r.segments > 0)
+      throw new CcError('limit', `the UVs for ${r.segments} segments do not fit this device; use fewer --segments`);
     return { ...(await surface.read()), what: `${r.segments} segments per ptex face` };
   } finally {
     surface.destroy();
@@ -70,7 +90,13 @@ function onCpu(sp: SurfacePlan, K: number, view: View | null, displaced: Displac
     const box = bounds(mesh.positions.length ? mesh.positions : cage.positions);
     const camera = frameCamera(box.min, box.max, view.width, view.height, view.camera);
     const vp = viewProjection(camera, view.width, view.height);
-    const factors = adaptiveFactors(plan, base, tessLayout(plan, base), surface, { viewProjection: vp, eye: camera.eye, width: view.width, height: view.height, errorPx: view.errorPx });
+    const factors = adaptiveFactors(plan, base, tessLayout(plan, base), surface, {
+      viewProjection: vp,
+      eye: camera.eye,
+      width: view.width,
+      height: view.height,
+      errorPx: view.errorPx,
+    });
     mesh = tessellateAdaptive(plan, base, surface, factors);
     what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
     if (sp.uv) uvs = tessellateUVAdaptive(sp.uv.plan, sp.uv.plan.base, uvLimit!, base, factors);
@@ -111,7 +137,22 @@ export const tessellate: Command = {
 ${DISPLACEMENT_HELP}
 ${SUBDIVISION_HELP}`,
   async run(argv) {
-    const args = parseArgs(argv, ['segments', 'o', 'output', ...SUBDIVISION_OPTIONS, 'backend', 'error-px', 'camera', 'size', 'uv-interpolation', ...DISPLACEMENT_OPTIONS], ['force', 'adaptive', 'no-uvs', 'vector']);
+    const args = parseArgs(
+      argv,
+      [
+        'segments',
+        'o',
+        'output',
+        ...SUBDIVISION_OPTIONS,
+        'backend',
+        'error-px',
+        'camera',
+        'size',
+        'uv-interpolation',
+        ...DISPLACEMENT_OPTIONS,
+      ],
+      ['force', 'adaptive', 'no-uvs', 'vector'],
+    );
     const input = oneInput(args, 'tessellate');
     const out = outputOption(args, 'tessellate', 'OUT.obj|OUT.gltf|OUT.glb');
     meshOutputFormat(out); // .obj, .gltf or .glb: an unknown extension fails before the work
@@ -127,11 +168,17 @@ ${SUBDIVISION_HELP}`,
     const uvMode = uvModeName === undefined ? undefined : parseFaceVarying(uvModeName);
     const displacementFile = str(args, 'displacement');
     if (displacementFile === undefined) displacementArgs(args);
-    if (displacementFile !== undefined && !hasUVs(cage)) throw new CcError('option', `--displacement needs texture coordinates, and ${name} has no vt with per-corner indices`);
-    if (!hasUVs(cage) && uvMode !== undefined) throw new UsageError(`--uv-interpolation needs a cage with texture coordinates (${name} has none)`);
+    if (displacementFile !== undefined && !hasUVs(cage))
+      throw new CcError('option', `--displacement needs texture coordinates, and ${name} has no vt with per-corner indices`);
+    if (!hasUVs(cage) && uvMode !== undefined)
+      throw new UsageError(`--uv-interpolation needs a cage with texture coordinates (${name} has none)`);
     const wantUVs = hasUVs(cage) && (!args.options.has('no-uvs') || displacementFile !== undefined);
     const sp = planSurface(cage, { ...options, file: name, uvs: wantUVs && (uvMode ? { mode: uvMode } : true) });
-    if (K % 2 && sp.nonQuads) throw new CcError('option', `segments must be even for a cage with triangles or n-gons (each of their ptex faces gets K/2), got ${K}`);
+    if (K % 2 && sp.nonQuads)
+      throw new CcError(
+        'option',
+        `segments must be even for a cage with triangles or n-gons (each of their ptex faces gets K/2), got ${K}`,
+      );
     const displaced = displacementFile !== undefined ? displacementArgs(args) : null;
     const view = adaptive ? viewArgs(args) : null;
     const nd = backend === 'cpu' ? null : await cliDevice(backend === 'gpu');
@@ -156,20 +203,30 @@ ${SUBDIVISION_HELP}`,
     const ms = performance.now() - t0;
     const what = result.what + (displaced ? displacementNote(displaced) : '');
     // The one output function: OBJ, glTF or GLB by the extension (cli/io.ts writeSurface).
-    const written = await writeSurface(out, {
-      cage,
-      parts,
-      mesh,
-      uv: uvOut,
-      header: `ccsubdiv ${VERSION}: limit surface of ${name}, ${what}`,
-      // float32 from the GPU: the 9 digits that read back to the same float32.
-      ...(nd ? { precision: 9 } : {}),
-      generator: `ccsubdiv ${VERSION}`,
-    }, { force: args.options.has('force'), protect: [input] });
+    const written = await writeSurface(
+      out,
+      {
+        cage,
+        parts,
+        mesh,
+        uv: uvOut,
+        header: `ccsubdiv ${VERSION}: limit surface of ${name}, ${what}`,
+        // float32 from the GPU: the 9 digits that read back to the same float32.
+        ...(nd ? { precision: 9 } : {}),
+        generator: `ccsubdiv ${VERSION}`,
+      },
+      { force: args.options.has('force'), protect: [input] },
+    );
     if (written.stdout) return;
-    if (written.repairedNormals) console.error(`ccsubdiv: warning: ${written.repairedNormals} vertices at degenerate limit points had no normal: their triangles' average normal was written`);
+    if (written.repairedNormals)
+      console.error(
+        `ccsubdiv: warning: ${written.repairedNormals} vertices at degenerate limit points had no normal: their triangles' average normal was written`,
+      );
     const uvNote = uvOut ? `, ${uvOut.uvs.length / 2} UVs (${sp.uv!.uv.mode})` : '';
-    const meshNote = meshOutputFormat(out) === 'obj' ? '' : `, ${parts.length} mesh${parts.length === 1 ? '' : 'es'}, ${written.vertices} glTF vertices`;
-    console.log(`${written.files.join(' + ')}: ${mesh.positions.length / 3} vertices, ${mesh.triangles.length / 3} triangles${uvNote}${meshNote} (${ms.toFixed(1)} ms)`);
+    const meshNote =
+      meshOutputFormat(out) === 'obj' ? '' : `, ${parts.length} mesh${parts.length === 1 ? '' : 'es'}, ${written.vertices} glTF vertices`;
+    console.log(
+      `${written.files.join(' + ')}: ${mesh.positions.length / 3} vertices, ${mesh.triangles.length / 3} triangles${uvNote}${meshNote} (${ms.toFixed(1)} ms)`,
+    );
   },
 };
