@@ -31,6 +31,12 @@ import {
   writeGlb,
   type CagePart,
   viewProjection,
+  type BakedPlan,
+  loadPlan,
+  hasUVs,
+  buildUVPlan,
+  compileDescent,
+  FaceKind,
 } from 'ccsubdiv';
 import { CreaseLines } from './creases.js';
 import { PassTimer } from './gpuTimer.js';
@@ -99,6 +105,8 @@ const state = {
   /** Name of the model on screen; `loads` counts finished loads. */
   model: '',
   loads: 0,
+  /** Whether the model on screen came from a baked .ccplan file (no plan build, no descent compile). */
+  baked: false,
   loading: false,
   settings: readSettings(),
   /** The camera and canvas size of the last frame drawn. */
@@ -201,11 +209,18 @@ async function createGpu(): Promise<Gpu> {
   // Timestamps only when offered; storage limits raised to the adapter's (big models need them).
   const requiredFeatures: GPUFeatureName[] = adapter.features.has('timestamp-query') ? ['timestamp-query'] : [];
   const { maxStorageBufferBindingSize, maxBufferSize, maxStorageBuffersPerShaderStage } = adapter.limits;
-  const device = await adapter.requestDevice({ label: 'ccsubdiv viewer', requiredFeatures, requiredLimits: { maxStorageBufferBindingSize, maxBufferSize, maxStorageBuffersPerShaderStage } });
+  const device = await adapter.requestDevice({
+    label: 'ccsubdiv viewer',
+    requiredFeatures,
+    requiredLimits: { maxStorageBufferBindingSize, maxBufferSize, maxStorageBuffersPerShaderStage },
+  });
   void device.lost.then((info) => {
     if (gpu?.device !== device) return;
     lost = true;
-    showError(`The GPU device was lost (${info.reason}${info.message ? `: ${info.message}` : ''}). Reload recreates the device and the model.`, { label: 'Reload', run: () => void reload() });
+    showError(
+      `The GPU device was lost (${info.reason}${info.message ? `: ${info.message}` : ''}). Reload recreates the device and the model.`,
+      { label: 'Reload', run: () => void reload() },
+    );
   });
   device.onuncapturederror = (e) => showError(`GPU error: ${e.error.message}`);
   const context = canvas.getContext('webgpu');
@@ -216,7 +231,14 @@ async function createGpu(): Promise<Gpu> {
   state.adapter = adapterName(adapter);
   state.device = device;
   state.timings.available = requiredFeatures.length > 0;
-  return { device, context, format, renderer: new SurfaceRenderer(device, { ...size, format }), creases: new CreaseLines(device, format), timer: PassTimer.create(device) };
+  return {
+    device,
+    context,
+    format,
+    renderer: new SurfaceRenderer(device, { ...size, format }),
+    creases: new CreaseLines(device, format),
+    timer: PassTimer.create(device),
+  };
 }
 
 /** After device loss: a new device, renderer and GpuSurface for the same model (its SurfacePlan, with the plan and descent, is reused). */
@@ -257,14 +279,18 @@ let surface: GpuSurface | null = null;
 /** The map and vector mode the surface's displacement was made for. */
 let displacementKey = '';
 /** The displacement map as opened: float values (PFM) or an 8-bit image. */
-let displacementSource: { pfm: DisplacementMap } | { samples: DecodedSamples } | { rgba: Uint8Array; width: number; height: number } | null = null;
+let displacementSource:
+  | { pfm: DisplacementMap }
+  | { samples: DecodedSamples }
+  | { rgba: Uint8Array; width: number; height: number }
+  | null = null;
 /** Bumped whenever a new displacement map is opened. */
 let mapVersion = 0;
 /** The texture image (kept for device loss). */
 let textureImage: { width: number; height: number; rgba: Uint8Array } | null = null;
 let loadSeq = 0;
 /** Opened local files by option value, so they can be picked again. */
-const opened = new Map<string, Cage>();
+const opened = new Map<string, Cage | BakedPlan>();
 
 /** The model's GpuSurface and the limit surface's bounds from one 2×2 tessellation (as the CLI frames). */
 async function createSurface(prepared: SurfacePlan): Promise<{ surface: GpuSurface; box: Box }> {
@@ -274,22 +300,43 @@ async function createSurface(prepared: SurfacePlan): Promise<{ surface: GpuSurfa
   return { surface: made, box };
 }
 
+/** A baked plan as the SurfacePlan a GpuSurface takes: its plan and descent as loaded (only a UV channel, where the cage has one, is planned here). */
+function bakedSurface(baked: BakedPlan, file: string): SurfacePlan {
+  const cage = { ...baked.cage, options: baked.plan.options };
+  let uv: SurfacePlan['uv'] = null;
+  if (hasUVs(cage)) {
+    const u = buildUVPlan(cage, { file });
+    let descent: ReturnType<typeof compileDescent> | undefined;
+    uv = {
+      ...u,
+      get descent() {
+        return (descent ??= compileDescent(u.plan));
+      },
+    };
+  }
+  const nonQuads = baked.plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon);
+  return { cage, plan: baked.plan, descent: baked.descent, uv, nonQuads, ms: { plan: 0, descent: 0, uv: 0 } };
+}
+
 /** Parses, plans and uploads a cage; on any error the model on screen stays and the error shows. */
-async function load(name: string, key: string, read: () => Promise<Cage> | Cage): Promise<boolean> {
+async function load(name: string, key: string, read: () => Promise<Cage | BakedPlan> | Cage | BakedPlan): Promise<boolean> {
   const seq = ++loadSeq;
   const stale = () => seq !== loadSeq;
   state.loading = true;
   try {
     progress(`Opening ${name}…`);
     await paint();
-    const cage = await read();
+    const got = await read();
+    // A baked plan (.ccplan) brings its plan and descent: only the topology is built here.
+    const baked = 'plan' in got ? got : null;
+    const cage = baked ? baked.cage : (got as Cage);
     if (numFaces(cage) === 0) throw new CcError('parse', 'no faces: nothing to subdivide', { file: name });
     if (stale()) return false;
-    progress(`Building the patch plan (${numFaces(cage)} faces, ${numVertices(cage)} vertices)…`);
+    if (!baked) progress(`Building the patch plan (${numFaces(cage)} faces, ${numVertices(cage)} vertices)…`);
     await paint();
-    const prepared = planSurface(cage, { file: name });
+    const prepared = baked ? bakedSurface(baked, name) : planSurface(cage, { file: name });
     if (stale()) return false;
-    progress(`Compiling the subdivision tables of ${prepared.plan.faceKind.length} faces…`);
+    if (!baked) progress(`Compiling the subdivision tables of ${prepared.plan.faceKind.length} faces…`);
     await paint();
     void prepared.descent; // compiled here (the status line says so), not inside the upload
     void prepared.uv?.descent;
@@ -303,6 +350,7 @@ async function load(name: string, key: string, read: () => Promise<Cage> | Cage)
     }
     installModel({ name, key, cage, prepared, box: made.box }, made, true);
     clearError();
+    state.baked = baked !== null;
     state.loads++;
     return true;
   } catch (e) {
@@ -373,7 +421,8 @@ async function listSharedMeshes(): Promise<void> {
   const groups = new Map<string, HTMLOptGroupElement>();
   for (const f of files) {
     const folder = f.includes('/') ? f.slice(0, f.lastIndexOf('/')) : '';
-    if (!groups.has(folder)) groups.set(folder, optGroup(folder === 'models' ? 'Models' : folder === 'opensubdiv' ? 'OpenSubdiv shapes' : folder || 'Meshes'));
+    if (!groups.has(folder))
+      groups.set(folder, optGroup(folder === 'models' ? 'Models' : folder === 'opensubdiv' ? 'OpenSubdiv shapes' : folder || 'Meshes'));
     addOption(groups.get(folder)!, `mesh:${f}`, f.slice(f.lastIndexOf('/') + 1).replace(/\.obj$/, ''));
   }
   if (model) picker.value = model.key;
@@ -388,7 +437,8 @@ async function fetchCage(path: string, name: string): Promise<Cage> {
 function pick(key: string): void {
   const label = picker.selectedOptions[0]?.textContent ?? key;
   if (key.startsWith('builtin:')) void load(key.slice(8), key, () => BUILTIN_CAGES[key.slice(8)]!());
-  else if (key.startsWith('mesh:')) void load(key.slice(5).split('/').pop()!, key, () => fetchCage(key.slice(5), key.slice(5).split('/').pop()!));
+  else if (key.startsWith('mesh:'))
+    void load(key.slice(5).split('/').pop()!, key, () => fetchCage(key.slice(5), key.slice(5).split('/').pop()!));
   else if (opened.has(key)) void load(label, key, () => opened.get(key)!);
 }
 
@@ -398,12 +448,14 @@ let openedCount = 0;
 /** Mesh prims of cages read from USD (for the GLB's one mesh per prim). */
 const cageParts = new WeakMap<Cage, CagePart[]>();
 
-/** A local OBJ or USD file (file dialog or drop; readCage picks the format): on success it joins the picker under "Opened". */
+/** A local OBJ or USD file (readCage picks the format), or a baked .ccplan (file dialog or drop): on success it joins the picker under "Opened". */
 async function openFile(file: File): Promise<void> {
   const key = `local:${++openedCount}`;
-  const read: { cage?: Cage } = {};
+  const read: { cage?: Cage | BakedPlan } = {};
   const ok = await load(file.name, key, async () => {
-    const r = readCage(file.name, new Uint8Array(await file.arrayBuffer()));
+    const bytes = new Uint8Array(await file.arrayBuffer());
+    if (file.name.toLowerCase().endsWith('.ccplan')) return (read.cage = loadPlan(bytes, { file: file.name }));
+    const r = readCage(file.name, bytes);
     cageParts.set(r.cage, r.parts);
     return (read.cage = r.cage);
   });
@@ -524,7 +576,14 @@ function draw(now: number): void {
     const r = surface.encode(encoder, { segments: settings.segments, timestampWrites, uvs: textured, displace });
     tessellated = r.segments > 0;
     adaptiveUnread = null;
-    state.stats = { model: model.name, mode: 'fixed', segments: settings.segments, segmentsUsed: r.segments, vertices: r.vertices, triangles: r.triangles };
+    state.stats = {
+      model: model.name,
+      mode: 'fixed',
+      segments: settings.segments,
+      segmentsUsed: r.segments,
+      vertices: r.vertices,
+      triangles: r.triangles,
+    };
     state.drawnDisplaced = r.displaced;
   } else {
     const adaptiveSettings = { viewProjection: vp, eye: camera.eye, width, height, errorPx: settings.errorPx, timestampWrites };
@@ -588,11 +647,14 @@ function updateOverlay(now: number): void {
     ? '—'
     : s.overflow
       ? 'over the triangle budget: nothing drawn'
-      : `${fmt(s.vertices)} vertices, ${fmt(s.triangles)} triangles` + (s.segmentsUsed !== undefined && s.segmentsUsed !== s.segments ? ` (K lowered to ${s.segmentsUsed} to fit)` : '');
+      : `${fmt(s.vertices)} vertices, ${fmt(s.triangles)} triangles` +
+        (s.segmentsUsed !== undefined && s.segmentsUsed !== s.segments ? ` (K lowered to ${s.segmentsUsed} to fit)` : '');
   const timer = gpu?.timer;
   state.timings.subdivisionMs = timer?.subdivisionMs ?? null;
   state.timings.tessellationMs = timer?.tessellationMs ?? null;
-  $('stat-subdivision').textContent = !timer ? 'n/a (no timestamp-query)' : formatMs(timer.subdivisionMs) + (timer.subdivisionMs !== null && !settings.animate ? ' (last run)' : '');
+  $('stat-subdivision').textContent = !timer
+    ? 'n/a (no timestamp-query)'
+    : formatMs(timer.subdivisionMs) + (timer.subdivisionMs !== null && !settings.animate ? ' (last run)' : '');
   $('stat-tessellation').textContent = !timer ? 'n/a (no timestamp-query)' : formatMs(timer.tessellationMs);
   const recent = now - lastDrawn < 1000;
   $('stat-frame').textContent = recent && frameMs !== null ? `${frameMs.toFixed(1)} ms (${(1000 / frameMs).toFixed(0)} fps)` : 'idle';
@@ -686,7 +748,7 @@ function wireUi(): void {
     // A map: any .pfm, or an image dropped on the displacement row (elsewhere an image is a texture).
     const onMapRow = e.target instanceof Node && $('displacement-drop').contains(e.target);
     if (f && (f.name.toLowerCase().endsWith('.pfm') || (onMapRow && f.type.startsWith('image/')))) void openDisplacement(f);
-    else if (f && f.type.startsWith('image/')) void openTexture(f);
+    else if (f?.type.startsWith('image/')) void openTexture(f);
     else if (f) void openFile(f);
   });
   orbit.attach(canvas);
@@ -700,7 +762,12 @@ function displacementFor(m: Model, s: Settings): boolean {
   if (!surface!.displacement || displacementKey !== key) {
     const src = displacementSource!;
     try {
-      const map = 'pfm' in src ? src.pfm : 'samples' in src ? mapFromSamples(src.samples, s.displaceVector) : mapFromRgba(src.rgba, src.width, src.height, s.displaceVector);
+      const map =
+        'pfm' in src
+          ? src.pfm
+          : 'samples' in src
+            ? mapFromSamples(src.samples, s.displaceVector)
+            : mapFromRgba(src.rgba, src.width, src.height, s.displaceVector);
       surface!.setDisplacement({ map, scale, vector: s.displaceVector });
       displacementKey = key;
     } catch (e) {

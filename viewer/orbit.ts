@@ -1,5 +1,5 @@
 /**
- * The viewer's camera: an orbit around a target (yaw, pitch, distance) on DESIGN.md's camera
+ * The viewer's camera: an orbit around a target (yaw, pitch, distance) on docs/architecture.md's camera
  * convention. `frame()` starts from the library's framing (frameCamera: eye on +Z of the
  * bounding-box centre, bounding sphere + 10 % in view), so the first view is the CLI's; orbit by
  * left drag or one finger, pan by right or shift drag (two fingers move the midpoint), zoom by
@@ -121,7 +121,10 @@ export class Orbit {
 
   /** Distance × factor, kept between 1/100 and 100 times the model's size. */
   zoom(factor: number): void {
-    const size = Math.max(1e-9, Math.hypot(this.box.max[0] - this.box.min[0], this.box.max[1] - this.box.min[1], this.box.max[2] - this.box.min[2]));
+    const size = Math.max(
+      1e-9,
+      Math.hypot(this.box.max[0] - this.box.min[0], this.box.max[1] - this.box.min[1], this.box.max[2] - this.box.min[2]),
+    );
     this.distance = Math.max(size * 0.01, Math.min(size * 100, this.distance * factor));
     this.changed();
   }

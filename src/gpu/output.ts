@@ -9,13 +9,20 @@ import type { SurfaceBuffers } from './render.js';
 /** Bytes per output vertex (position, normal as f32) and per triangle (3 indices; its info word is 4 more). */
 export const VERTEX_BYTES = 24;
 export const INDEX_BYTES = 12;
-/** Bytes of `drawArgs`: 4 draw words, then (adaptive) the GPU's totals: vertices, triangles, overflow. */
-const DRAW_ARGS_BYTES = 32;
+/** Bytes of `drawArgs`: 4 draw words, then (adaptive) the GPU's totals: vertices, triangles, overflow; at byte 32 the 5 words of drawIndexedIndirect. */
+const DRAW_ARGS_BYTES = 64;
+/** Byte offset in `drawArgs` of the GPU-written drawIndexedIndirect arguments [indexCount, 1, 0, 0, 0]. */
+export const INDEXED_DRAW_ARGS_OFFSET = 32;
+/** The output buffers double as an engine's vertex and index buffers (zero-copy interop, docs/integration.md). */
+const VERTEX_USAGE = () => GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC | GPUBufferUsage.VERTEX;
+const INDEX_USAGE = () => GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC | GPUBufferUsage.INDEX;
 
 export class OutputBuffers {
   /** One object for the buffers' lifetime: reallocation replaces its fields (callers keep it). */
-  readonly buffers: SurfaceBuffers & { stats: GPUBuffer };
+  readonly buffers: SurfaceBuffers & { stats: GPUBuffer; indexedDrawArgsOffset: number };
   capacity = { vertices: 1, triangles: 1 };
+  /** How many times the vertex, index and info buffers were replaced (GpuSubdivision.outputVersion). */
+  reallocations = 0;
   /** Called after the vertex, index and info buffers were replaced (bind groups that hold them). */
   private readonly rebinds: (() => void)[] = [];
 
@@ -24,11 +31,12 @@ export class OutputBuffers {
     const SRC = GPUBufferUsage.COPY_SRC;
     const DST = GPUBufferUsage.COPY_DST;
     this.buffers = {
-      vertices: res.createBuffer('output vertices', VERTEX_BYTES, STORAGE | SRC),
-      indices: res.createBuffer('output indices', INDEX_BYTES, STORAGE | SRC),
+      vertices: res.createBuffer('output vertices', VERTEX_BYTES, VERTEX_USAGE()),
+      indices: res.createBuffer('output indices', INDEX_BYTES, INDEX_USAGE()),
       triangleInfo: res.createBuffer('output triangle info', 4, STORAGE | SRC),
       drawArgs: res.createBuffer('indirect draw arguments', DRAW_ARGS_BYTES, STORAGE | GPUBufferUsage.INDIRECT | SRC | DST),
       drawArgsOffset: 0,
+      indexedDrawArgsOffset: INDEXED_DRAW_ARGS_OFFSET,
       stats: res.createBuffer('tessellation totals', 16, STORAGE | SRC | DST),
     };
   }
@@ -48,10 +56,11 @@ export class OutputBuffers {
     b.vertices.destroy();
     b.indices.destroy();
     b.triangleInfo.destroy();
-    b.vertices = this.res.createBuffer('output vertices', VERTEX_BYTES * v, usage);
-    b.indices = this.res.createBuffer('output indices', INDEX_BYTES * t, usage);
+    b.vertices = this.res.createBuffer('output vertices', VERTEX_BYTES * v, VERTEX_USAGE());
+    b.indices = this.res.createBuffer('output indices', INDEX_BYTES * t, INDEX_USAGE());
     b.triangleInfo = this.res.createBuffer('output triangle info', 4 * t, usage);
     this.capacity = { vertices: v, triangles: t };
+    this.reallocations++;
     for (const rebind of this.rebinds) rebind();
   }
 

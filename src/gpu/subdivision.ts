@@ -26,7 +26,7 @@ import type { Level } from '../topology/level.js';
 import { faceWorkgroupSize, ringDispatchMode, rowRunLength } from './adapter.js';
 import { type AdaptiveDisplacementInputs, AdaptivePass, type AdaptiveTessellationSettings } from './adaptivePass.js';
 import { GpuResources, type PassTimestampWrites } from './dispatch.js';
-import { OutputBuffers } from './output.js';
+import { INDEXED_DRAW_ARGS_OFFSET, OutputBuffers } from './output.js';
 import { buildPlanTable } from './planTable.js';
 import { POINT_BYTES, PointBuffers, type RingLayout, ringLayout, ringWorkgroups } from './points.js';
 import type { SurfaceBuffers } from './render.js';
@@ -81,8 +81,14 @@ export interface EncodedTessellation {
 export class GpuSubdivision {
   readonly descent: Descent;
   readonly layout: TessLayout;
-  /** The output buffers (SurfaceRenderer's input); reallocated when a larger output is encoded. */
-  readonly buffers: SurfaceBuffers & { stats: GPUBuffer };
+  /**
+   * The output buffers (SurfaceRenderer's input, and an engine's vertex and index buffers:
+   * `vertices` has VERTEX usage, `indices` INDEX; layout in docs/integration.md); reallocated
+   * when a larger output is encoded — `outputVersion` counts the reallocations.
+   */
+  readonly buffers: SurfaceBuffers & { stats: GPUBuffer; indexedDrawArgsOffset: number };
+  /** Byte offset in `buffers.drawArgs` of the GPU-written drawIndexedIndirect arguments [indexCount, 1, 0, 0, 0]. */
+  static readonly INDEXED_DRAW_ARGS_OFFSET = INDEXED_DRAW_ARGS_OFFSET;
   /** How the ring iteration is dispatched (ringDispatchMode). */
   readonly ringDispatch: 'one' | 'per-block';
   /** Threads per face of the per-face kernels (faceWorkgroupSize). */
@@ -204,6 +210,15 @@ export class GpuSubdivision {
       maxBinding,
       maxTriangles: opts.maxTriangles ?? 2 ** 24,
     });
+  }
+
+  /**
+   * How many times the output buffers (`buffers.vertices`, `indices`, `triangleInfo`) were
+   * replaced by larger ones: a caller that wrapped them (an engine's vertex buffer, a bind
+   * group) wraps them again when this changed since it last looked. Starts at 0.
+   */
+  get outputVersion(): number {
+    return this.output.reallocations;
   }
 
   /** Why the device was lost, once it was (then every call throws a CcError of kind 'gpu'). */

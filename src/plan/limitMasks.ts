@@ -206,7 +206,15 @@ export function oneSidedTangentWeights(lv: Level, face: number, k: number, chord
   const theta = Math.PI / kf;
   const c = Math.cos(theta);
   const div = 1 / (3 * kf + c);
-  const interior: VertexWeights = { vertices: [v, edge(0), edge(kf), sectorFace(0)], weights: [(-4 * Math.sin(theta) * div) / 3, (-((1 + 2 * c) * Math.sqrt(1 + c)) * div) / Math.sqrt(1 - c) / 3, (-((1 + 2 * c) * Math.sqrt(1 + c)) * div) / Math.sqrt(1 - c) / 3, (Math.sin(theta) * div) / 3] };
+  const interior: VertexWeights = {
+    vertices: [v, edge(0), edge(kf), sectorFace(0)],
+    weights: [
+      (-4 * Math.sin(theta) * div) / 3,
+      (-((1 + 2 * c) * Math.sqrt(1 + c)) * div) / Math.sqrt(1 - c) / 3,
+      (-((1 + 2 * c) * Math.sqrt(1 + c)) * div) / Math.sqrt(1 - c) / 3,
+      (Math.sin(theta) * div) / 3,
+    ],
+  };
   for (let j = 1; j < kf; j++) {
     interior.vertices.push(edge(j), sectorFace(j));
     interior.weights.push((4 * Math.sin(theta * j) * div) / 3, ((Math.sin(theta * j) + Math.sin(theta * (j + 1))) * div) / 3);
@@ -214,10 +222,11 @@ export function oneSidedTangentWeights(lv: Level, face: number, k: number, chord
   const along = (j: number): VertexWeights => {
     const w: VertexWeights = { vertices: [edge(0), edge(kf)], weights: [Math.cos(j * theta) / 6, -Math.cos(j * theta) / 6] };
     const sj = Math.sin(j * theta);
-    if (sj !== 0) for (let q = 0; q < interior.vertices.length; q++) {
-      w.vertices.push(interior.vertices[q]!);
-      w.weights.push(sj * interior.weights[q]!);
-    }
+    if (sj !== 0)
+      for (let q = 0; q < interior.vertices.length; q++) {
+        w.vertices.push(interior.vertices[q]!);
+        w.weights.push(sj * interior.weights[q]!);
+      }
     return w;
   };
   const ja = (ea - s + m) % m;

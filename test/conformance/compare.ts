@@ -62,7 +62,14 @@ const harnessBoundary = (b: BoundaryInterpolation) => (b === 'edge-only' ? 'edge
  * `boundary`, ours vs OpenSubdiv's: counts, faces and edges index for index, hole flags,
  * sharpness, and positions within 1e-6 × diagonal.
  */
-export function compareRefine(name: string, file: string, cage: Cage, maxLevel: number, boundary: BoundaryInterpolation, diag = bboxDiagonal(cage)): { problems: string[]; rows: RefineRow[] } {
+export function compareRefine(
+  name: string,
+  file: string,
+  cage: Cage,
+  maxLevel: number,
+  boundary: BoundaryInterpolation,
+  diag = bboxDiagonal(cage),
+): { problems: string[]; rows: RefineRow[] } {
   const osd = runOsdRefine(file, maxLevel, ['--boundary', harnessBoundary(boundary)]);
   const ours = refineUniform(cage, maxLevel, { boundary });
   const problems: string[] = [];
@@ -86,7 +93,17 @@ export function compareRefine(name: string, file: string, cage: Cage, maxLevel: 
     if (!problem) for (let i = 0; i < P.length; i++) maxError = Math.max(maxError, Math.abs(P[i]! - b.positions[i]!));
     const relError = diag > 0 ? maxError / diag : maxError;
     if (!problem && !(relError <= 1e-6)) problem = `max position error ${relError.toExponential(2)} × diagonal`;
-    rows.push({ shape: name, boundary, level: l, vertices: a.numVertices, faces: a.numFaces, maxError, relError, ok: !problem, ...(problem ? { problem } : {}) });
+    rows.push({
+      shape: name,
+      boundary,
+      level: l,
+      vertices: a.numVertices,
+      faces: a.numFaces,
+      maxError,
+      relError,
+      ok: !problem,
+      ...(problem ? { problem } : {}),
+    });
     if (problem) problems.push(`level ${l}: ${problem}`);
   }
   return { problems, rows };
@@ -128,7 +145,13 @@ export function quantile(values: Float64Array, q: number): number {
  * vanish, max ≤ 2° (the p99.9 ≤ 0.5° bound is over all shapes: limit.test.ts; the errors are
  * returned); du and dv within 1e-6 (relative) where both evaluate a regular patch.
  */
-export function compareLimit(name: string, file: string, cage: Cage, N: number, maxNormalBound = 2): { row: LimitRow; problems: string[]; normalErrors: Float64Array } {
+export function compareLimit(
+  name: string,
+  file: string,
+  cage: Cage,
+  N: number,
+  maxNormalBound = 2,
+): { row: LimitRow; problems: string[]; normalErrors: Float64Array } {
   const C = CORNER_SAMPLES;
   const { limit: osd } = runOsdLimit(file, N, ['--corner-samples', String(C)]);
   const t0 = performance.now();
@@ -200,7 +223,14 @@ export function compareLimit(name: string, file: string, cage: Cage, N: number, 
       byKind.set(key, kk);
       if (regular && ev.lastSampleKind === 1) {
         for (const d of [3, 6]) {
-          const len = Math.hypot(osd.du[3 * k]!, osd.du[3 * k + 1]!, osd.du[3 * k + 2]!, osd.dv[3 * k]!, osd.dv[3 * k + 1]!, osd.dv[3 * k + 2]!);
+          const len = Math.hypot(
+            osd.du[3 * k]!,
+            osd.du[3 * k + 1]!,
+            osd.du[3 * k + 2]!,
+            osd.dv[3 * k]!,
+            osd.dv[3 * k + 1]!,
+            osd.dv[3 * k + 2]!,
+          );
           const ref = d === 3 ? osd.du : osd.dv;
           const de = Math.hypot(out[d]! - ref[3 * k]!, out[d + 1]! - ref[3 * k + 1]!, out[d + 2]! - ref[3 * k + 2]!) / len;
           maxDerivativeError = Math.max(maxDerivativeError, de);
@@ -219,7 +249,24 @@ export function compareLimit(name: string, file: string, cage: Cage, N: number, 
   if (!(maxDerivativeError <= 1e-6)) problems.push(`max du/dv error on regular patches ${maxDerivativeError.toExponential(2)} (relative)`);
   const ms = performance.now() - t0;
   const kinds = Object.fromEntries([...byKind].map(([key, x]) => [key, { n: x.n, maxDeg: x.max }]));
-  const row: LimitRow = { shape: name, samples: osd.ptexFaces * perFace, maxError, maxCornerError, maxRegularError, maxNormalDeg, p999NormalDeg, normalsChecked, zeroNormals, degenerateCapSamples, maxDegenerateCapDeg, maxDerivativeError, normalsByKind: kinds, ms, ok: !problems.length, ...(problems.length ? { problem: problems.join('; ') } : {}) };
+  const row: LimitRow = {
+    shape: name,
+    samples: osd.ptexFaces * perFace,
+    maxError,
+    maxCornerError,
+    maxRegularError,
+    maxNormalDeg,
+    p999NormalDeg,
+    normalsChecked,
+    zeroNormals,
+    degenerateCapSamples,
+    maxDegenerateCapDeg,
+    maxDerivativeError,
+    normalsByKind: kinds,
+    ms,
+    ok: !problems.length,
+    ...(problems.length ? { problem: problems.join('; ') } : {}),
+  };
   return { row, problems, normalErrors: errors };
 }
 

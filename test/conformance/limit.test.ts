@@ -1,5 +1,5 @@
 /**
- * CPU limit evaluation vs OpenSubdiv's Far::PatchTable (DESIGN.md, Testing 2): adaptive
+ * CPU limit evaluation vs OpenSubdiv's Far::PatchTable (docs/architecture.md, Testing 2): adaptive
  * refinement at isolation level 10, Gregory-basis end caps, double precision — at the same
  * (ptex face, u, v) samples, a 9×9 grid per ptex face including edges and corners, for every
  * shape in ../shared/meshes/opensubdiv/ and every model in ../shared/meshes/models/
@@ -54,7 +54,6 @@ const NORMAL_GAPS: Record<string, number> = {
 const rows: LimitRow[] = [];
 const normalErrors: Float64Array[] = [];
 
-
 test('the shared shapes are there', () => {
   expect(files.length, `no OBJ files under ${sharedMeshes}`).toBeGreaterThan(0);
 });
@@ -62,7 +61,24 @@ test('the shared shapes are there', () => {
 describe.each(files.map((f) => [f.split('/').slice(-2).join('/'), f] as const))('%s', (name, file) => {
   test(`limit surface, ${N}×${N} per ptex face`, { timeout: 600_000 }, () => {
     if (UNSUPPORTED[name]) {
-      rows.push({ shape: name, samples: 0, maxError: NaN, maxCornerError: NaN, maxRegularError: NaN, maxNormalDeg: NaN, p999NormalDeg: NaN, normalsChecked: 0, zeroNormals: 0, degenerateCapSamples: 0, maxDegenerateCapDeg: NaN, maxDerivativeError: NaN, normalsByKind: {}, ms: 0, ok: false, problem: UNSUPPORTED[name] });
+      rows.push({
+        shape: name,
+        samples: 0,
+        maxError: NaN,
+        maxCornerError: NaN,
+        maxRegularError: NaN,
+        maxNormalDeg: NaN,
+        p999NormalDeg: NaN,
+        normalsChecked: 0,
+        zeroNormals: 0,
+        degenerateCapSamples: 0,
+        maxDegenerateCapDeg: NaN,
+        maxDerivativeError: NaN,
+        normalsByKind: {},
+        ms: 0,
+        ok: false,
+        problem: UNSUPPORTED[name],
+      });
       return;
     }
     const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
@@ -93,9 +109,17 @@ afterAll(() => {
   const dir = join(repoRoot, 'build', 'conformance');
   mkdirSync(dir, { recursive: true });
   writeFileSync(join(dir, 'limit.json'), JSON.stringify({ summary, rows }, null, 1));
-  const lines = ['shape | samples | max |Δp|/diag grid | toward corners | on regular patches | normal ° p99.9 | max | zero du×dv | result', '--- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---'];
+  const lines = [
+    'shape | samples | max |Δp|/diag grid | toward corners | on regular patches | normal ° p99.9 | max | zero du×dv | result',
+    '--- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---',
+  ];
   for (const r of rows) {
-    lines.push(`${r.shape} | ${r.samples} | ${r.maxError.toExponential(1)} | ${r.maxCornerError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.p999NormalDeg.toFixed(3)} | ${r.maxNormalDeg.toFixed(3)} | ${r.zeroNormals} | ${r.ok ? 'ok' : 'FAIL: ' + r.problem}`);
+    lines.push(
+      `${r.shape} | ${r.samples} | ${r.maxError.toExponential(1)} | ${r.maxCornerError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.p999NormalDeg.toFixed(3)} | ${r.maxNormalDeg.toFixed(3)} | ${r.zeroNormals} | ${r.ok ? 'ok' : `FAIL: ${r.problem}`}`,
+    );
   }
-  console.log(`\nLimit surface conformance vs OpenSubdiv PatchTable: ${rows.length} shapes, ${rows.filter((r) => !r.ok).length} failing; ${JSON.stringify(summary)}\n` + lines.join('\n'));
+  console.log(
+    `\nLimit surface conformance vs OpenSubdiv PatchTable: ${rows.length} shapes, ${rows.filter((r) => !r.ok).length} failing; ${JSON.stringify(summary)}\n` +
+      lines.join('\n'),
+  );
 });

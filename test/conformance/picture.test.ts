@@ -86,7 +86,9 @@ test('creased cube: library normals vs OpenSubdiv normals, pixel for pixel', { t
   mkdirSync(outDir, { recursive: true });
   writeFileSync(join(outDir, 'normals-ours.png'), encodePng(a, W, W));
   writeFileSync(join(outDir, 'normals-opensubdiv.png'), encodePng(b, W, W));
-  console.log(`creased cube ${W}×${W}: ${covered} pixels covered, ${zero} samples without an OpenSubdiv normal, max per-pixel shading difference ${maxDiff}/255`);
+  console.log(
+    `creased cube ${W}×${W}: ${covered} pixels covered, ${zero} samples without an OpenSubdiv normal, max per-pixel shading difference ${maxDiff}/255`,
+  );
   expect(covered).toBeGreaterThan(W * W * 0.15);
   expect(maxDiff).toBeLessThanOrEqual(4);
 });
