@@ -44,10 +44,22 @@ export interface LimitSample {
   normal: [number, number, number];
 }
 
+/** Options of LimitEvaluator. */
+export interface LimitOptions {
+  /**
+   * The finest level of each local mesh (Descent.meshFinestLevel): the descent compiles a mesh
+   * past its budget of derived points to a shallower level, and this evaluator, given the
+   * levels, stops there too. Default: the plan's finest level everywhere.
+   */
+  meshFinestLevel?: Uint8Array;
+}
+
 interface MiniNode {
   level: Level;
   positions: Float64Array;
   absLevel: number;
+  /** Its local mesh's finest level: cells at it are innermost cells. */
+  finest: number;
   /** Local index of the irregular vertex this mesh is the 3-ring of, or −1. */
   anchor: number;
   refined?: { level: Level; positions: Float64Array };
@@ -92,10 +104,20 @@ export class LimitEvaluator {
   private readonly wv = new Float64Array(4);
   private readonly dwv = new Float64Array(4);
 
+  private readonly meshFinestLevel: Uint8Array | undefined;
+
   constructor(
     readonly plan: Plan,
     cagePositions: Float64Array,
+    opts: LimitOptions = {},
   ) {
+    this.meshFinestLevel = opts.meshFinestLevel;
+    if (this.meshFinestLevel && this.meshFinestLevel.length !== plan.localVertexOffsets.length - 1) {
+      throw new CcError(
+        'option',
+        `meshFinestLevel has ${this.meshFinestLevel.length} entries, the plan ${plan.localVertexOffsets.length - 1} local meshes`,
+      );
+    }
     if (cagePositions.length !== plan.numBaseVertices * 3) {
       throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cagePositions.length / 3}`);
     }
@@ -206,17 +228,17 @@ export class LimitEvaluator {
       positions[3 * i + 2] = this.points[3 * p + 2]!;
     }
     const cage = planLocalCage(plan, mesh, positions, this.miniOptions);
-    node = this.node(cage, absLevel, plan.localAnchor[mesh]!);
+    node = this.node(cage, absLevel, this.meshFinestLevel?.[mesh] ?? plan.finestLevel, plan.localAnchor[mesh]!);
     this.roots.set(mesh, node);
     return node;
   }
 
-  private node(cage: Cage, absLevel: number, anchor = -1): MiniNode {
+  private node(cage: Cage, absLevel: number, finest: number, anchor = -1): MiniNode {
     const level = buildTopology(cage).level;
     this.verticesBuilt += level.numVertices;
     this.localVerticesBuilt += level.numVertices;
     this.largestBuilt = Math.max(this.largestBuilt, level.numVertices);
-    return { level, positions: cage.positions, absLevel, anchor, children: new Map() };
+    return { level, positions: cage.positions, absLevel, finest, anchor, children: new Map() };
   }
 
   private evalNode(node: MiniNode, face: number, s: number, t: number, scale: number, out: Float64Array): void {
@@ -227,7 +249,7 @@ export class LimitEvaluator {
       this.evalPatch(node.positions, this.grid, this.sharp, s, t, scale, out);
       return;
     }
-    if (node.absLevel >= this.plan.finestLevel) {
+    if (node.absLevel >= node.finest) {
       this.evalInnermost(node, face, s, t, scale, out);
       return;
     }
@@ -276,7 +298,7 @@ export class LimitEvaluator {
         : pole >= 0
           ? poleNeighbourhood(R.level, pole)
           : faceNeighbourhood(R.level, useRing ? [ringVertex] : cornerVertices);
-      child = this.extract(R.level, R.positions, faces, node.absLevel + 1, keepsAnchor ? node.anchor : -1);
+      child = this.extract(R.level, R.positions, faces, node.absLevel + 1, node.finest, keepsAnchor ? node.anchor : -1);
       node.children.set(key, child);
     }
     this.evalNode(child.node, child.faceOf.get(c)!, 2 * s - qx, 2 * t - qy, 2 * scale, out);
@@ -288,10 +310,11 @@ export class LimitEvaluator {
     P: Float64Array,
     faces: number[],
     absLevel: number,
+    finest: number,
     anchor: number,
   ): { node: MiniNode; faceOf: Map<number, number> } {
     const { cage, localOf, faceOf } = neighbourhoodCage(lv, faces, P, this.miniOptions);
-    return { node: this.node(cage, absLevel, anchor >= 0 ? localOf.get(anchor)! : -1), faceOf };
+    return { node: this.node(cage, absLevel, finest, anchor >= 0 ? localOf.get(anchor)! : -1), faceOf };
   }
 
   /**

@@ -151,12 +151,21 @@ export function gridRingSteps(plan: Plan, d: Descent): (K: number) => number {
 }
 
 /**
- * Most derived points one local mesh may add: a valence-n ring needs about 100·n over eight
- * levels (125·n over the default ten), so this covers rings past valence 300; past it, memory
- * and compile time would grow with the square of the fan (each level's neighbourhood holds the
- * whole fan). At finest level 10 catmark_val2_nonman's fans reach it (10 meshes stop early).
+ * Most derived points one local mesh may add (the default of DescentOptions.maxMeshPoints): a
+ * valence-n ring needs about 125·n over the default ten levels, a neighbourhood that is no
+ * clean ring (a non-manifold or crease vertex, two irregular vertices close together) about
+ * 100 per vertex of its root mesh per level — Suzanne's triangulated poles 82,000, catmark_fan's
+ * non-manifold fans 51,000 at level 10. Past it, memory and compile time would grow with the
+ * square of the fan (each level's neighbourhood holds the whole fan), so such a mesh is
+ * compiled to a shallower finest level of its own (Descent.meshFinestLevel).
  */
-export const MAX_MESH_POINTS = 40_000;
+export const MAX_MESH_POINTS = 1 << 17;
+
+/** Options of compileDescent. */
+export interface DescentOptions {
+  /** Budget of derived points per local mesh (default MAX_MESH_POINTS); see Descent.meshFinestLevel. */
+  maxMeshPoints?: number;
+}
 
 interface Node {
   level: Level;
@@ -179,10 +188,14 @@ interface Node {
 }
 
 /** Compiles the descent of every ring and local region of a plan (see the file comment). */
-export function compileDescent(plan: Plan): Descent {
+export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
   const numPlanPoints = plan.stencilOffsets.length - 1;
   const miniOptions: SubdivisionOptions = { boundary: 'edge-only', creasing: plan.options.creasing, triangles: plan.options.triangles };
-  const finest = plan.finestLevel;
+  const maxMeshPoints = opts.maxMeshPoints ?? MAX_MESH_POINTS;
+  // The finest level of the local mesh being compiled: the plan's, or lower where the mesh's
+  // descent would pass the budget (then the whole mesh is compiled again one level shallower,
+  // so that its cells depend on the mesh alone, and LimitEvaluator, told the level, agrees).
+  let finest = plan.finestLevel;
 
   // Derived points in creation order, with their wave; renumbered by wave at the end.
   const dWave = new Growable(Uint8Array);
@@ -208,10 +221,10 @@ export function compileDescent(plan: Plan): Descent {
     return numPlanPoints + dWave.length - 1;
   };
 
-  // Derived points of the local mesh being compiled (its budget, MAX_MESH_POINTS).
+  // Derived points of the local mesh being compiled (its budget, maxMeshPoints).
   let meshStart = 0;
   const meshPoints = (): number => dWave.length - meshStart;
-  let meshTruncated = false;
+  let overBudget = false;
 
   const patchPoints = new Growable(Int32Array);
   const patchSharpness = new Growable(Float32Array);
@@ -332,9 +345,13 @@ export function compileDescent(plan: Plan): Descent {
     let mask = 0;
     if (ring && sector !== undefined) kind = CellKind.Ring;
     else if (isRegularPatch(lv, face)) kind = CellKind.Patch;
-    // Past the budget (the refinement has about 4× the node's vertices): stop refining here.
-    else if (node.absLevel >= finest || meshPoints() + 4 * lv.numVertices > MAX_MESH_POINTS) kind = CellKind.Inner;
-    else {
+    else if (node.absLevel >= finest) kind = CellKind.Inner;
+    // Past the budget (the refinement has about 4× the node's vertices): this compile of the
+    // mesh is given up (finished cheaply, as inner cells, then rolled back).
+    else if (overBudget || meshPoints() + 4 * lv.numVertices > maxMeshPoints) {
+      overBudget = true;
+      kind = CellKind.Inner;
+    } else {
       kind = CellKind.Split;
       for (const k of irregularCorners(lv, face)) if (cornerIsExact(lv, face, k)) mask |= 1 << k;
     }
@@ -355,7 +372,6 @@ export function compileDescent(plan: Plan): Descent {
       return c;
     }
     if (kind === CellKind.Inner) {
-      if (node.absLevel < finest) meshTruncated = true;
       for (let k = 0; k < 4; k++) cells.set(c + 1 + k, limitOf(node, lv.faceVertices[o + k]!));
       for (let k = 0; k < 4; k++) {
         const t = tangentsOf(node, face, k);
@@ -445,12 +461,25 @@ export function compileDescent(plan: Plan): Descent {
     }
   }
   let truncatedMeshes = 0;
+  const numMeshes = plan.localVertexOffsets.length - 1;
+  const meshFinestLevel = new Uint8Array(numMeshes).fill(plan.finestLevel);
   for (const [mesh, regions] of byMesh) {
+    const rootLevel = plan.regionLevel[regions[0]!]!;
+    // What a compile of this mesh appends, to roll back to.
+    const mark = [dWave, dOffsets, dSources, dWeights, patchPoints, patchSharpness, cells, ringSrc].map((g) => g.length);
+    const marks = { rings: ringRecords.length, ringPoints };
     meshStart = dWave.length;
-    meshTruncated = false;
-    const root = rootOf(mesh, plan.regionLevel[regions[0]!]!);
-    for (const r of regions) regionCell[r] = compileCell(root, plan.regionLocalFace[r]!);
-    if (meshTruncated) truncatedMeshes++;
+    for (finest = plan.finestLevel; ; finest--) {
+      overBudget = false;
+      const root = rootOf(mesh, rootLevel);
+      for (const r of regions) regionCell[r] = compileCell(root, plan.regionLocalFace[r]!);
+      if (!overBudget || finest <= rootLevel) break;
+      [dWave, dOffsets, dSources, dWeights, patchPoints, patchSharpness, cells, ringSrc].forEach((g, i) => g.truncate(mark[i]!));
+      ringRecords.length = marks.rings;
+      ringPoints = marks.ringPoints;
+    }
+    meshFinestLevel[mesh] = finest;
+    if (finest < plan.finestLevel) truncatedMeshes++;
   }
 
   // Renumber derived points by wave (stable), and every reference to them.
@@ -543,6 +572,7 @@ export function compileDescent(plan: Plan): Descent {
     ringPatchFirst: lines.ringPatchFirst,
     ringPatchRing: lines.ringPatchRing,
     truncatedMeshes,
+    meshFinestLevel,
     extractedFaces,
   };
 }

@@ -29,6 +29,11 @@ export class Growable<C extends TypedCtor> {
     this.data[i] = value;
   }
 
+  /** Drops the entries from n on (n ≤ length): a compile step rolled back. */
+  truncate(n: number): void {
+    this.length = Math.min(this.length, n);
+  }
+
   /** The filled part, as a typed array of exactly `length` (copied). */
   toArray(): InstanceType<C> {
     return this.data.slice(0, this.length) as InstanceType<C>;

@@ -111,12 +111,16 @@ export interface Descent {
   ringPointBase: number;
   numRingPoints: number;
   /**
-   * Local meshes whose descent hit MAX_MESH_POINTS: below that point their cells are inner
-   * cells at the level reached, so there the surface is the bilinear interpolation of exact
-   * limit points at a coarser level than the evaluator's (only pathological neighbourhoods —
-   * non-manifold fans of hundreds of faces — get there).
+   * Local meshes whose descent would pass the budget of derived points (MAX_MESH_POINTS) at the
+   * plan's finest level: each is compiled whole to the finest level that fits (only
+   * pathological neighbourhoods — non-manifold fans of hundreds of faces — get there).
    */
   truncatedMeshes: number;
+  /**
+   * The finest level of each local mesh (plan.finestLevel, or lower for a truncated mesh):
+   * LimitEvaluator given it (LimitOptions.meshFinestLevel) evaluates the descent's surface.
+   */
+  meshFinestLevel: Uint8Array;
   /** Faces of the local meshes the compile extracted: its work, linear in the cage (and in valence). */
   extractedFaces: number;
 }

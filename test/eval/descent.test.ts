@@ -24,10 +24,11 @@ for (const d of ['opensubdiv', 'models']) {
 }
 
 /** Max position difference / diagonal and max normal angle (degrees) over an N×N grid per sampled ptex face. */
-function compare(cage: Cage, N: number, maxPtex = Infinity) {
+function compare(cage: Cage, N: number, maxPtex = Infinity, opts: { maxMeshPoints?: number; toldLevels?: boolean } = {}) {
   const plan = buildPlan(cage);
-  const descent = compileDescent(plan);
-  const ref = new LimitEvaluator(plan, cage.positions);
+  const descent = compileDescent(plan, opts.maxMeshPoints !== undefined ? { maxMeshPoints: opts.maxMeshPoints } : {});
+  // The reference is told the levels the compile gave meshes past their budget (none on the shared shapes).
+  const ref = new LimitEvaluator(plan, cage.positions, opts.toldLevels === false ? {} : { meshFinestLevel: descent.meshFinestLevel });
   const mirror = new DescentEvaluator(plan, descent, cage.positions);
   const a = new Float64Array(12);
   const b = new Float64Array(12);
@@ -59,7 +60,7 @@ function compare(cage: Cage, N: number, maxPtex = Infinity) {
       }
     }
   }
-  return { maxP, maxDeg, samples };
+  return { maxP, maxDeg, samples, truncatedMeshes: descent.truncatedMeshes };
 }
 
 /**
@@ -95,8 +96,28 @@ describe('descent mirror = reference evaluator', () => {
     expect(r.samples).toBeGreaterThan(0);
     expect(r.maxP, name).toBeLessThan(1e-12);
     expect(r.maxDeg, name).toBeLessThan(1e-4);
+    // At the default budget every mesh reaches the finest level (the conformance test's surface).
+    expect(r.truncatedMeshes, name).toBe(0);
   });
   test.skipIf(full).each(named.filter(([name]) => SLOW.has(name)))('%s (slow to compile: CCSUBDIV_FULL=1)', () => {});
+
+  // A mesh past its budget of derived points is compiled whole to a shallower finest level;
+  // the reference told that level evaluates the same surface, and not told, another one
+  // (the budget once cut meshes short mid-compile, and the two disagreed at finest level 10).
+  const fan = join(sharedMeshes, 'opensubdiv', 'catmark_fan.obj');
+  test.skipIf(!existsSync(fan))(
+    'catmark_fan with a small budget: meshes compiled shallower, the same surface',
+    { timeout: 600_000 },
+    () => {
+      const { cage } = parseObj(readFileSync(fan, 'utf8'), { file: fan });
+      const told = compare(cage, 7, Infinity, { maxMeshPoints: 8000 });
+      expect(told.truncatedMeshes).toBeGreaterThan(0);
+      expect(told.maxP).toBeLessThan(1e-12);
+      expect(told.maxDeg).toBeLessThan(1e-4);
+      const notTold = compare(cage, 7, Infinity, { maxMeshPoints: 8000, toldLevels: false });
+      expect(notTold.maxP).toBeGreaterThan(1e-9);
+    },
+  );
 });
 
 /**

@@ -113,7 +113,7 @@ function walkCells(d: Descent, size: (kind: number, mask: number) => number = ce
 
 test('cellSize: the words each kind needs', () => {
   expect(cellSize(CellKind.Patch)).toBe(2);
-  expect(cellSize(CellKind.Inner)).toBe(5);
+  expect(cellSize(CellKind.Inner)).toBe(13);
   expect(cellSize(CellKind.Ring)).toBe(4);
   expect(cellSize(CellKind.Split, 0)).toBe(6);
   for (let mask = 1; mask < 16; mask++) expect(cellSize(CellKind.Split, mask)).toBe(18);
@@ -135,9 +135,11 @@ describe('descent cells: variable-length records walked by cellSize', () => {
     },
   );
 
-  const infsharp = join(sharedMeshes, 'opensubdiv', 'catmark_cubes_infsharp.obj');
-  test.skipIf(!existsSync(infsharp))('every kind and size is there, and a size function that disagrees is caught', () => {
-    const cage = parseObj(readFileSync(infsharp, 'utf8'), { file: infsharp }).cage;
+  // A shape with every kind of record at finest level 3, splits with short cuts included (a
+  // smooth EV next to another irregular vertex: no clean ring).
+  const allKinds = join(sharedMeshes, 'opensubdiv', 'catmark_gregory_test4.obj');
+  test.skipIf(!existsSync(allKinds))('every kind and size is there, and a size function that disagrees is caught', () => {
+    const cage = parseObj(readFileSync(allKinds, 'utf8'), { file: allKinds }).cage;
     const d = compileDescent(buildPlan(cage, { finestLevel: 3 }));
     const { problems, census } = walkCells(d);
     expect(problems).toEqual([]);
