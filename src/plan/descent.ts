@@ -469,14 +469,32 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
     const mark = [dWave, dOffsets, dSources, dWeights, patchPoints, patchSharpness, cells, ringSrc].map((g) => g.length);
     const marks = { rings: ringRecords.length, ringPoints };
     meshStart = dWave.length;
-    for (finest = plan.finestLevel; ; finest--) {
+    const compileMesh = (level: number): boolean => {
+      finest = level;
       overBudget = false;
       const root = rootOf(mesh, rootLevel);
       for (const r of regions) regionCell[r] = compileCell(root, plan.regionLocalFace[r]!);
-      if (!overBudget || finest <= rootLevel) break;
+      return !overBudget || level <= rootLevel;
+    };
+    const rollBack = () => {
       [dWave, dOffsets, dSources, dWeights, patchPoints, patchSharpness, cells, ringSrc].forEach((g, i) => g.truncate(mark[i]!));
       ringRecords.length = marks.rings;
       ringPoints = marks.ringPoints;
+    };
+    if (!compileMesh(plan.finestLevel)) {
+      // Past the budget: the deepest level that fits, by bisection (each try costs at most
+      // the budget); the root level always fits (its cells are inner cells at once).
+      rollBack();
+      let fits = rootLevel;
+      let fails = plan.finestLevel;
+      while (fails - fits > 1) {
+        const mid = (fits + fails) >> 1;
+        const ok = compileMesh(mid);
+        rollBack();
+        if (ok) fits = mid;
+        else fails = mid;
+      }
+      compileMesh(fits);
     }
     meshFinestLevel[mesh] = finest;
     if (finest < plan.finestLevel) truncatedMeshes++;

@@ -42,6 +42,19 @@ export interface LimitRow {
   maxDegenerateCapDeg: number;
   /** Max |Δdu|, |Δdv| / |(du, dv)| where both evaluate a regular patch. */
   maxDerivativeError: number;
+  /**
+   * Samples strictly inside an innermost cell (toward a corner, closer than the plan's finest
+   * level: d < 2^-(finest − ptex root level)), where neither side is the limit surface (our
+   * cell's blend, OpenSubdiv's end cap): normals compared with OpenSubdiv's (p99.9, max,
+   * bounded apart: INNER_CELL_NORMAL_BOUND) and, where they differ by more than 2°, both with
+   * the exact limit (our evaluator at finest level 16, the sample on a regular patch there).
+   */
+  innerNormalsChecked: number;
+  innerP999NormalDeg: number;
+  innerMaxNormalDeg: number;
+  innerTriaged: number;
+  innerOursVsExactDeg: number;
+  innerOsdVsExactDeg: number;
   /** Per "our sample kind / OpenSubdiv's patch kind" (LimitEvaluator.lastSampleKind / 1 regular, 2 Gregory end cap, 3 other): samples and max normal error. */
   normalsByKind: Record<string, { n: number; maxDeg: number }>;
   ms: number;
@@ -138,6 +151,14 @@ export function quantile(values: Float64Array, q: number): number {
 }
 
 /**
+ * Bound on the normal difference with OpenSubdiv strictly inside the innermost cells (see
+ * LimitRow.innerNormalsChecked): there both sides interpolate between the exact normals at the
+ * cell's corners, differently (measured against the exact limit: docs/conformance.md); no
+ * tessellation of at most 2^finest segments per ptex face side puts a sample there.
+ */
+export const INNER_CELL_NORMAL_BOUND = 30;
+
+/**
  * The limit surface at an N×N grid per ptex face and CORNER_SAMPLES toward each of its
  * corners, ours vs OpenSubdiv's PatchTable: same samples with surface; positions within 1e-4 ×
  * diagonal on the grid, 1e-3 toward the corners (innermost cells against end caps), 1e-6 where
@@ -150,12 +171,22 @@ export function compareLimit(
   file: string,
   cage: Cage,
   N: number,
-  maxNormalBound = 2,
-): { row: LimitRow; problems: string[]; normalErrors: Float64Array } {
+): { row: LimitRow; problems: string[]; normalErrors: Float64Array; innerNormalErrors: Float64Array } {
   const C = CORNER_SAMPLES;
   const { limit: osd } = runOsdLimit(file, N, ['--corner-samples', String(C)]);
   const t0 = performance.now();
-  const ev = new LimitEvaluator(buildPlan(cage), cage.positions);
+  const plan = buildPlan(cage);
+  const ev = new LimitEvaluator(plan, cage.positions);
+  // The exact limit inside the innermost cells (made on first use): ten levels deeper there.
+  let exactEv: LimitEvaluator | null = null;
+  const exact = new Float64Array(12);
+  const innerErrors = new Float64Array(osd.ptexFaces * 4 * C);
+  let innerChecked = 0;
+  let innerTriaged = 0;
+  let innerOursVsExactDeg = 0;
+  let innerOsdVsExactDeg = 0;
+  let worstInner = '';
+  let worstInnerDeg = 0;
   const diag = bboxDiagonal(cage);
   const out = new Float64Array(12);
   const problems: string[] = [];
@@ -211,6 +242,24 @@ export function compareLimit(
         maxDegenerateCapDeg = Math.max(maxDegenerateCapDeg, deg);
         continue;
       }
+      // Strictly inside an innermost cell (see LimitRow.innerNormalsChecked).
+      if (i >= N * N && 2 ** -(((i - N * N) % C) + 1) < 2 ** -(plan.finestLevel - plan.ptexRootLevel[p]!)) {
+        innerErrors[innerChecked++] = deg;
+        if (deg > worstInnerDeg) {
+          worstInnerDeg = deg;
+          worstInner = `ptex ${p} (${u}, ${v})`;
+        }
+        if (deg > 2) {
+          exactEv ??= new LimitEvaluator(buildPlan(cage, { finestLevel: 16 }), cage.positions);
+          exactEv.evaluate(p, u, v, exact);
+          if (exactEv.lastSampleKind === 1 || exactEv.lastSampleKind === 2) {
+            innerTriaged++;
+            innerOursVsExactDeg = Math.max(innerOursVsExactDeg, angleDeg(out, 9, exact, 9));
+            innerOsdVsExactDeg = Math.max(innerOsdVsExactDeg, angleDeg(osd.normal, 3 * k, exact, 9));
+          }
+        }
+        continue;
+      }
       if (deg > worstNormalDeg) {
         worstNormalDeg = deg;
         worstNormal = `ptex ${p} (${u}, ${v}) our kind ${ev.lastSampleKind}, OpenSubdiv kind ${osd.kind[k]}`;
@@ -238,6 +287,11 @@ export function compareLimit(
       }
     }
   }
+  const inner = innerErrors.slice(0, innerChecked);
+  const innerMaxNormalDeg = maxOf(inner, inner.length);
+  if (!(innerMaxNormalDeg <= INNER_CELL_NORMAL_BOUND)) {
+    problems.push(`max normal error inside an innermost cell ${innerMaxNormalDeg.toFixed(3)}° at ${worstInner}`);
+  }
   const errors = normalErrors.slice(0, normalsChecked);
   const maxNormalDeg = maxOf(errors, errors.length);
   const p999NormalDeg = quantile(errors.slice(), 0.999);
@@ -245,7 +299,7 @@ export function compareLimit(
   if (!(maxError <= 1e-4)) problems.push(`max position error ${maxError.toExponential(2)} × diagonal at ${worst}`);
   if (!(maxRegularError <= 1e-6)) problems.push(`max error on regular patches ${maxRegularError.toExponential(2)} × diagonal`);
   if (!(maxCornerError <= 1e-3)) problems.push(`max position error toward the corners ${maxCornerError.toExponential(2)} × diagonal`);
-  if (!(maxNormalDeg <= maxNormalBound)) problems.push(`max normal error ${maxNormalDeg.toFixed(3)}° at ${worstNormal}`);
+  if (!(maxNormalDeg <= 2)) problems.push(`max normal error ${maxNormalDeg.toFixed(3)}° at ${worstNormal}`);
   if (!(maxDerivativeError <= 1e-6)) problems.push(`max du/dv error on regular patches ${maxDerivativeError.toExponential(2)} (relative)`);
   const ms = performance.now() - t0;
   const kinds = Object.fromEntries([...byKind].map(([key, x]) => [key, { n: x.n, maxDeg: x.max }]));
@@ -262,12 +316,18 @@ export function compareLimit(
     degenerateCapSamples,
     maxDegenerateCapDeg,
     maxDerivativeError,
+    innerNormalsChecked: innerChecked,
+    innerP999NormalDeg: quantile(inner.slice(), 0.999),
+    innerMaxNormalDeg,
+    innerTriaged,
+    innerOursVsExactDeg,
+    innerOsdVsExactDeg,
     normalsByKind: kinds,
     ms,
     ok: !problems.length,
     ...(problems.length ? { problem: problems.join('; ') } : {}),
   };
-  return { row, problems, normalErrors: errors };
+  return { row, problems, normalErrors: errors, innerNormalErrors: inner };
 }
 
 function maxOf(a: Float64Array, n: number): number {

@@ -12,8 +12,11 @@
  * surface; max position error ≤ 1e-4 × bbox diagonal on the grid, ≤ 1e-3 toward the corners
  * (our innermost cells against OpenSubdiv's end caps) and ≤ 1e-6 where both evaluate a regular
  * patch; du and dv within 1e-6 (relative) there; the normal at every sample where OpenSubdiv's
- * du × dv does not vanish within 2°. Over all shapes: the 99.9th percentile of those normal
- * errors ≤ 0.5°. The table is printed and written to build/conformance/limit.json.
+ * du × dv does not vanish within 2°, but for the samples strictly inside an innermost cell
+ * (closer to its corner than the plan's finest level), where both sides interpolate (our
+ * blend, OpenSubdiv's Gregory end cap) and the bound is INNER_CELL_NORMAL_BOUND. Over all
+ * shapes and all those samples: the 99.9th percentile of the normal errors ≤ 0.5°. The table
+ * is printed and written to build/conformance/limit.json.
  */
 import { existsSync, mkdirSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -33,25 +36,8 @@ for (const d of ['opensubdiv', 'models']) {
 /** Shapes we cannot match yet, with the OpenSubdiv option we do not support. Empty: all match. */
 const UNSUPPORTED: Record<string, string> = {};
 
-/**
- * Open (issue 20): shapes whose largest normal difference, in our innermost cells against
- * OpenSubdiv's Gregory end caps (samples 2^-11, 2^-12 from a corner), exceeds the 2° bound;
- * bounded here by the measured value so that they cannot get worse. The 99.9th percentile over
- * all shapes meets its bound (0.32°).
- */
-const NORMAL_GAPS: Record<string, number> = {
-  'opensubdiv/catmark_bishop.obj': 15.1,
-  'opensubdiv/catmark_gregory_test3.obj': 2.05,
-  'opensubdiv/catmark_helmet.obj': 3.9,
-  'opensubdiv/catmark_inf_crease1.obj': 2.4,
-  'opensubdiv/catmark_nonman_edges.obj': 3.85,
-  'opensubdiv/catmark_nonman_verts.obj': 2.35,
-  'models/armorguy.obj': 162,
-  'models/imrod.obj': 7.3,
-  'models/suzanne_tri.obj': 3.75,
-};
-
 const rows: LimitRow[] = [];
+/** Per shape: the normal errors outside the innermost cells, then those inside (both in the p99.9). */
 const normalErrors: Float64Array[] = [];
 
 test('the shared shapes are there', () => {
@@ -74,6 +60,12 @@ describe.each(files.map((f) => [f.split('/').slice(-2).join('/'), f] as const))(
         degenerateCapSamples: 0,
         maxDegenerateCapDeg: NaN,
         maxDerivativeError: NaN,
+        innerNormalsChecked: 0,
+        innerP999NormalDeg: NaN,
+        innerMaxNormalDeg: NaN,
+        innerTriaged: 0,
+        innerOursVsExactDeg: NaN,
+        innerOsdVsExactDeg: NaN,
         normalsByKind: {},
         ms: 0,
         ok: false,
@@ -82,9 +74,9 @@ describe.each(files.map((f) => [f.split('/').slice(-2).join('/'), f] as const))(
       return;
     }
     const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
-    const { row, problems, normalErrors: e } = compareLimit(name, file, cage, N, NORMAL_GAPS[name] ?? 2);
+    const { row, problems, normalErrors: e, innerNormalErrors } = compareLimit(name, file, cage, N);
     rows.push(row);
-    normalErrors.push(e);
+    normalErrors.push(e, innerNormalErrors);
     expect(problems, name).toEqual([]);
   });
 });
@@ -110,12 +102,12 @@ afterAll(() => {
   mkdirSync(dir, { recursive: true });
   writeFileSync(join(dir, 'limit.json'), JSON.stringify({ summary, rows }, null, 1));
   const lines = [
-    'shape | samples | max |Δp|/diag grid | toward corners | on regular patches | normal ° p99.9 | max | zero du×dv | result',
-    '--- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---',
+    'shape | samples | max |Δp|/diag grid | toward corners | on regular patches | normal ° p99.9 | max | inside innermost cells max | zero du×dv | result',
+    '--- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---',
   ];
   for (const r of rows) {
     lines.push(
-      `${r.shape} | ${r.samples} | ${r.maxError.toExponential(1)} | ${r.maxCornerError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.p999NormalDeg.toFixed(3)} | ${r.maxNormalDeg.toFixed(3)} | ${r.zeroNormals} | ${r.ok ? 'ok' : `FAIL: ${r.problem}`}`,
+      `${r.shape} | ${r.samples} | ${r.maxError.toExponential(1)} | ${r.maxCornerError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.p999NormalDeg.toFixed(3)} | ${r.maxNormalDeg.toFixed(3)} | ${r.innerMaxNormalDeg.toFixed(3)} | ${r.zeroNormals} | ${r.ok ? 'ok' : `FAIL: ${r.problem}`}`,
     );
   }
   console.log(

@@ -46,6 +46,22 @@ if (rows) {
   console.log(`wrote ${doc}`);
 }
 
+/** Kinds of feature, by the OpenSubdiv regression shapes named for them. */
+const FEATURE_KINDS = [
+  ['infinitely sharp creases', /inf_crease|infsharp/],
+  ['semisharp creases', /creases\d|crease[^s]|bishop|helmet|car/],
+  ['Chaikin creases', /chaikin/],
+  ['darts', /dart/],
+  ['corners', /corner/],
+  ['boundaries (edge-only, edge-and-corner, none)', /edgeonly|edgecorner|edgenone|hole|flap|tent|quadstrips/],
+  ['interior valence 2', /val2/],
+  ['non-manifold', /nonman|fan/],
+  [
+    'smooth extraordinary vertices, poles',
+    /gregory|pole|torus|pyramid|cube\.|lefthanded|righthanded|rook|square|splines|single|bigguy|imrod|suzanne|armorguy/,
+  ],
+];
+
 const limitPath = join(root, 'build', 'conformance', 'limit.json');
 if (existsSync(limitPath)) {
   const { summary, rows: lrows } = JSON.parse(readFileSync(limitPath, 'utf8'));
@@ -55,14 +71,26 @@ if (existsSync(limitPath)) {
     `${lrows.length} shapes, ${sum('samples')} samples (9×9 per ptex face and 4 × 12 toward its corners), ${lrows.filter((r) => !r.ok).length} failing.`,
     `Worst over all shapes: position ${worst('maxError').toExponential(1)} × diagonal on the grid (bound 1e-4), ${worst('maxCornerError').toExponential(1)} toward the corners (bound 1e-3), ${worst('maxRegularError').toExponential(1)} where both evaluate regular patches (bound 1e-6); du, dv there ${worst('maxDerivativeError').toExponential(1)} (relative, bound 1e-6).`,
     summary
-      ? `Normals at all ${summary.normals} samples where OpenSubdiv's du × dv does not vanish: p99 ${summary.p99Deg.toFixed(3)}°, p99.9 ${summary.p999Deg.toFixed(3)}° (bound 0.5°), max ${summary.maxDeg.toFixed(3)}° (bound 2° per shape); ${sum('zeroNormals')} samples where it vanishes, ${sum('degenerateCapSamples')} in end caps at such vertices (max ${worst('maxDegenerateCapDeg').toFixed(1)}°, not bounded).`
+      ? `Normals at all ${summary.normals} samples where OpenSubdiv's du × dv does not vanish: p99 ${summary.p99Deg.toFixed(3)}°, p99.9 ${summary.p999Deg.toFixed(3)}° (bound 0.5°); max ${worst('maxNormalDeg').toFixed(3)}° outside the innermost cells (bound 2° per shape), ${worst('innerMaxNormalDeg').toFixed(3)}° strictly inside them (${sum('innerNormalsChecked')} samples, bound 30°; there, at the ${sum('innerTriaged')} samples over 2°, against the exact limit: ours ≤ ${worst('innerOursVsExactDeg').toFixed(1)}°, OpenSubdiv's end caps ≤ ${worst('innerOsdVsExactDeg').toFixed(1)}°); ${sum('zeroNormals')} samples where du × dv vanishes, ${sum('degenerateCapSamples')} in end caps at such vertices (max ${worst('maxDegenerateCapDeg').toFixed(1)}°, not bounded).`
       : '',
     '',
-    '| shape | samples | max error / diag (grid) | toward corners | on regular patches | normals compared | normal p99.9 ° | max ° | du × dv = 0 | result |',
-    '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |',
+    'By kind of feature (the shapes named for it; all shapes at the end):',
+    '',
+    '| kind | shapes | normals compared | p99.9 ° (all) | max ° outside innermost cells | max ° inside |',
+    '| --- | ---: | ---: | ---: | ---: | ---: |',
+    ...FEATURE_KINDS.map(([kind, re]) => {
+      const rs = lrows.filter((r) => re.test(r.shape));
+      const n = rs.reduce((s, r) => s + r.normalsChecked + r.innerNormalsChecked, 0);
+      const m = (k) => Math.max(...rs.map((r) => r[k] || 0));
+      // p99.9 of the kind: the largest of its shapes' own (a bound, the samples are not kept).
+      return `| ${kind} | ${rs.length} | ${n} | ≤ ${Math.max(m('p999NormalDeg'), m('innerP999NormalDeg')).toFixed(3)} | ${m('maxNormalDeg').toFixed(3)} | ${m('innerMaxNormalDeg').toFixed(3)} |`;
+    }),
+    '',
+    '| shape | samples | max error / diag (grid) | toward corners | on regular patches | normals compared | normal p99.9 ° | max ° | inside innermost cells: samples, max ° | du × dv = 0 | result |',
+    '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |',
     ...lrows.map(
       (r) =>
-        `| ${r.shape} | ${r.samples} | ${r.maxError.toExponential(1)} | ${r.maxCornerError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.normalsChecked} | ${r.p999NormalDeg.toFixed(3)} | ${r.maxNormalDeg.toFixed(3)} | ${r.zeroNormals + r.degenerateCapSamples} | ${r.ok ? 'ok' : `FAIL: ${r.problem}`} |`,
+        `| ${r.shape} | ${r.samples} | ${r.maxError.toExponential(1)} | ${r.maxCornerError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.normalsChecked} | ${r.p999NormalDeg.toFixed(3)} | ${r.maxNormalDeg.toFixed(3)} | ${r.innerNormalsChecked}, ${r.innerMaxNormalDeg.toFixed(3)} | ${r.zeroNormals + r.degenerateCapSamples} | ${r.ok ? 'ok' : `FAIL: ${r.problem}`} |`,
     ),
   ];
   replaceSection(doc, 'Limit surface vs OpenSubdiv PatchTable (table)', out.join('\n'));

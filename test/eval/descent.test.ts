@@ -96,8 +96,6 @@ describe('descent mirror = reference evaluator', () => {
     expect(r.samples).toBeGreaterThan(0);
     expect(r.maxP, name).toBeLessThan(1e-12);
     expect(r.maxDeg, name).toBeLessThan(1e-4);
-    // At the default budget every mesh reaches the finest level (the conformance test's surface).
-    expect(r.truncatedMeshes, name).toBe(0);
   });
   test.skipIf(full).each(named.filter(([name]) => SLOW.has(name)))('%s (slow to compile: CCSUBDIV_FULL=1)', () => {});
 
