@@ -23,8 +23,8 @@ import { CcError } from '../mesh/errors.js';
 import { type Descent, compileDescent } from './descent.js';
 import { type Plan, type PlanOptions, buildPlan } from './plan.js';
 
-/** The format version this library writes and reads; files of any other are refused. */
-export const PLAN_FORMAT_VERSION = 1;
+/** The format version this library writes and reads; files of any other are refused (2: inner cells of 13 words, Descent.meshFinestLevel). */
+export const PLAN_FORMAT_VERSION = 2;
 const MAGIC = [0x43, 0x43, 0x50, 0x4c, 0x41, 0x4e, 0x0d, 0x0a]; // "CCPLAN\r\n"
 const HEAD = 24;
 
