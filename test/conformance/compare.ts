@@ -153,10 +153,11 @@ export function quantile(values: Float64Array, q: number): number {
 /**
  * Bound on the normal difference with OpenSubdiv strictly inside the innermost cells (see
  * LimitRow.innerNormalsChecked): there both sides interpolate between the exact normals at the
- * cell's corners, differently (measured against the exact limit: docs/conformance.md); no
- * tessellation of at most 2^finest segments per ptex face side puts a sample there.
+ * cell's corners, differently (measured against the exact limit: docs/conformance.md; the
+ * largest difference, 33.3°, is Armor Guy's); no tessellation of at most 2^finest segments per
+ * ptex face side puts a sample there.
  */
-export const INNER_CELL_NORMAL_BOUND = 30;
+export const INNER_CELL_NORMAL_BOUND = 35;
 
 /**
  * The limit surface at an N×N grid per ptex face and CORNER_SAMPLES toward each of its

@@ -49,16 +49,19 @@ if (rows) {
 /** Kinds of feature, by the OpenSubdiv regression shapes named for them. */
 const FEATURE_KINDS = [
   ['infinitely sharp creases', /inf_crease|infsharp/],
-  ['semisharp creases', /creases\d|crease[^s]|bishop|helmet|car/],
+  ['semisharp creases', /_creases\d|single_crease|bishop|helmet|car\b|pawn/],
   ['Chaikin creases', /chaikin/],
   ['darts', /dart/],
-  ['corners', /corner/],
-  ['boundaries (edge-only, edge-and-corner, none)', /edgeonly|edgecorner|edgenone|hole|flap|tent|quadstrips/],
+  ['corners', /corner\d/],
+  [
+    'boundaries (edge-only, edge-and-corner, none; holes, face-varying test shapes)',
+    /_edge(only|corner|none)|hole|flap|tent\b|quadstrips|fvar|xord_boundary|hedit/,
+  ],
   ['interior valence 2', /val2/],
   ['non-manifold', /nonman|fan/],
   [
-    'smooth extraordinary vertices, poles',
-    /gregory|pole|torus|pyramid|cube\.|lefthanded|righthanded|rook|square|splines|single|bigguy|imrod|suzanne|armorguy/,
+    'smooth extraordinary vertices, poles, triangles (models included)',
+    /gregory|pole\d|cube\b|pyramid\b|handed|smoothtris|toroidal|torus\b|xord_interior|models\//,
   ],
 ];
 
@@ -71,19 +74,19 @@ if (existsSync(limitPath)) {
     `${lrows.length} shapes, ${sum('samples')} samples (9×9 per ptex face and 4 × 12 toward its corners), ${lrows.filter((r) => !r.ok).length} failing.`,
     `Worst over all shapes: position ${worst('maxError').toExponential(1)} × diagonal on the grid (bound 1e-4), ${worst('maxCornerError').toExponential(1)} toward the corners (bound 1e-3), ${worst('maxRegularError').toExponential(1)} where both evaluate regular patches (bound 1e-6); du, dv there ${worst('maxDerivativeError').toExponential(1)} (relative, bound 1e-6).`,
     summary
-      ? `Normals at all ${summary.normals} samples where OpenSubdiv's du × dv does not vanish: p99 ${summary.p99Deg.toFixed(3)}°, p99.9 ${summary.p999Deg.toFixed(3)}° (bound 0.5°); max ${worst('maxNormalDeg').toFixed(3)}° outside the innermost cells (bound 2° per shape), ${worst('innerMaxNormalDeg').toFixed(3)}° strictly inside them (${sum('innerNormalsChecked')} samples, bound 30°; there, at the ${sum('innerTriaged')} samples over 2°, against the exact limit: ours ≤ ${worst('innerOursVsExactDeg').toFixed(1)}°, OpenSubdiv's end caps ≤ ${worst('innerOsdVsExactDeg').toFixed(1)}°); ${sum('zeroNormals')} samples where du × dv vanishes, ${sum('degenerateCapSamples')} in end caps at such vertices (max ${worst('maxDegenerateCapDeg').toFixed(1)}°, not bounded).`
+      ? `Normals at all ${summary.normals} samples where OpenSubdiv's du × dv does not vanish: p99 ${summary.p99Deg.toFixed(3)}°, p99.9 ${summary.p999Deg.toFixed(3)}° (bound 0.5°); max ${worst('maxNormalDeg').toFixed(3)}° outside the innermost cells (bound 2° per shape), ${worst('innerMaxNormalDeg').toFixed(3)}° strictly inside them (${sum('innerNormalsChecked')} samples, bound 35°; there, at the ${sum('innerTriaged')} samples over 2°, against the exact limit: ours ≤ ${worst('innerOursVsExactDeg').toFixed(1)}°, OpenSubdiv's end caps ≤ ${worst('innerOsdVsExactDeg').toFixed(1)}°); ${sum('zeroNormals')} samples where du × dv vanishes, ${sum('degenerateCapSamples')} in end caps at such vertices (max ${worst('maxDegenerateCapDeg').toFixed(1)}°, not bounded).`
       : '',
     '',
-    'By kind of feature (the shapes named for it; all shapes at the end):',
+    'By kind of feature (the shapes named for it, a shape with two kinds in both; all shapes at the end):',
     '',
-    '| kind | shapes | normals compared | p99.9 ° (all) | max ° outside innermost cells | max ° inside |',
+    '| kind | shapes | normals compared | largest shape p99.9 ° outside innermost cells | max ° outside | max ° inside innermost cells |',
     '| --- | ---: | ---: | ---: | ---: | ---: |',
     ...FEATURE_KINDS.map(([kind, re]) => {
       const rs = lrows.filter((r) => re.test(r.shape));
       const n = rs.reduce((s, r) => s + r.normalsChecked + r.innerNormalsChecked, 0);
       const m = (k) => Math.max(...rs.map((r) => r[k] || 0));
-      // p99.9 of the kind: the largest of its shapes' own (a bound, the samples are not kept).
-      return `| ${kind} | ${rs.length} | ${n} | ≤ ${Math.max(m('p999NormalDeg'), m('innerP999NormalDeg')).toFixed(3)} | ${m('maxNormalDeg').toFixed(3)} | ${m('innerMaxNormalDeg').toFixed(3)} |`;
+      // The samples are not kept: the kind's p99.9 as the largest of its shapes' own.
+      return `| ${kind} | ${rs.length} | ${n} | ${m('p999NormalDeg').toFixed(3)} | ${m('maxNormalDeg').toFixed(3)} | ${m('innerMaxNormalDeg').toFixed(3)} |`;
     }),
     '',
     '| shape | samples | max error / diag (grid) | toward corners | on regular patches | normals compared | normal p99.9 ° | max ° | inside innermost cells: samples, max ° | du × dv = 0 | result |',
