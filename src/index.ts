@@ -104,6 +104,7 @@ export { adaptiveFactors, type BoundedSurface } from './tess/factors.js';
 export { buildUVCage, hasUVs, DEFAULT_FACE_VARYING, type UVCage, type UVCageOptions } from './refine/faceVarying.js';
 export { UVEvaluator, buildUVPlan, type UVPlan } from './eval/uv.js';
 export { tessellateUVUniform, tessellateUVAdaptive, type UVTessellation } from './tess/uv.js';
+export { weldUVs, TEXTURED_VERTEX_FLOATS, type TexturedTessellation } from './tess/uvWeld.js';
 export {
   DisplacedEvaluator,
   displacementBound,
@@ -131,3 +132,4 @@ export {
   type FramedView,
   type Box,
 } from './gpu/gpuSurface.js';
+export { TEXTURED_VERTEX_BYTES, type TexturedBuffers } from './gpu/texturedOutput.js';

@@ -141,3 +141,35 @@ export function makePng(w: number, h: number, color: number, depth: number, samp
     pngChunk('IEND', new Uint8Array(0)),
   ]);
 }
+
+/** A unit cube with the usual cross-shaped UV layout (14 vt, seams on 7 edges). */
+export const UV_CUBE = `
+v -0.5 -0.5 0.5
+v 0.5 -0.5 0.5
+v -0.5 0.5 0.5
+v 0.5 0.5 0.5
+v -0.5 0.5 -0.5
+v 0.5 0.5 -0.5
+v -0.5 -0.5 -0.5
+v 0.5 -0.5 -0.5
+vt 0.375 0
+vt 0.625 0
+vt 0.375 0.25
+vt 0.625 0.25
+vt 0.375 0.5
+vt 0.625 0.5
+vt 0.375 0.75
+vt 0.625 0.75
+vt 0.375 1
+vt 0.625 1
+vt 0.875 0
+vt 0.875 0.25
+vt 0.125 0
+vt 0.125 0.25
+f 1/1 2/2 4/4 3/3
+f 3/3 4/4 6/6 5/5
+f 5/5 6/6 8/8 7/7
+f 7/7 8/8 2/10 1/9
+f 2/2 8/11 6/12 4/4
+f 7/13 1/1 3/3 5/14
+`;

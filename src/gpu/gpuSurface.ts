@@ -19,7 +19,9 @@ import { FaceKind, type Plan, type PlanOptions, buildPlan } from '../plan/plan.j
 import { type UVCageOptions, hasUVs } from '../refine/faceVarying.js';
 import type { Tessellation } from '../tess/uniform.js';
 import { type UVTessellation, tessellateUVAdaptive } from '../tess/uv.js';
+import { uvWeldable } from '../tess/uvWeld.js';
 import { type Camera, type Vec3, bounds, frameCamera, viewProjection } from './camera.js';
+import { GpuResources } from './dispatch.js';
 import { GpuDisplacement, type GpuDisplacementOptions } from './displacement.js';
 import type { SurfaceBuffers } from './render.js';
 import {
@@ -30,6 +32,7 @@ import {
   type TessellationSettings,
 } from './subdivision.js';
 import { uploadUVs } from './surface.js';
+import { type TexturedBuffers, TexturedOutput } from './texturedOutput.js';
 
 export type Box = { min: Vec3; max: Vec3 };
 
@@ -128,6 +131,11 @@ export interface SurfaceTessellationSettings extends TessellationSettings {
   uvs?: boolean;
   /** Displace the output (default true where a map is set; needs and runs the UV pass). */
   displace?: boolean;
+  /**
+   * Also weld the mesh's output and its UVs into the textured output (`texturedBuffers`: one
+   * vertex per UV vertex with position, normal and uv; default false). Needs the UV pass.
+   */
+  textured?: boolean;
 }
 
 export interface EncodedSurface extends EncodedTessellation {
@@ -135,6 +143,8 @@ export interface EncodedSurface extends EncodedTessellation {
   uvs: boolean;
   /** The displacement pass ran. */
   displaced: boolean;
+  /** The textured output was welded (`texturedBuffers`). */
+  textured: boolean;
 }
 
 /** Where a frame is seen from: the camera, its matrix, and the adaptive pass's settings at `errorPx`. */
@@ -162,6 +172,10 @@ export class GpuSurface {
   private box: Box | null = null;
   private uvEvaluator: LimitEvaluator | null = null;
   private uploaded: { uvs: GPUBuffer; uvIndices: GPUBuffer; uvStride: number; destroy(): void } | null = null;
+  /** Made on first use (a textured encode or weldAdaptiveUVs). */
+  private texturedOutput: TexturedOutput | null = null;
+  /** Whether the last encode's output is in `texturedOutput`. */
+  private texturedCurrent = false;
 
   constructor(
     readonly device: GPUDevice,
@@ -249,14 +263,35 @@ export class GpuSurface {
 
   /** Uniform tessellation at K: the mesh's passes, then the UV cage's at the K used, then the displacement. */
   encode(encoder: GPUCommandEncoder, settings: SurfaceTessellationSettings): EncodedSurface {
-    const { uvs, displace, ...rest } = settings;
+    const { uvs, displace, textured, ...rest } = settings;
+    const weld = textured ? this.textured() : null; // refuses before anything is recorded
     const r = this.mesh.encode(encoder, rest);
     const disp = displace !== false ? this.disp : null;
     let uvMatch = false;
-    if (this.hasUVs && (uvs !== false || disp) && r.segments > 0)
-      uvMatch = this.uv!.encode(encoder, { segments: r.segments }).segments === r.segments;
+    let uvVertices = 0;
+    if (this.hasUVs && (uvs !== false || disp || textured) && r.segments > 0) {
+      const u = this.uv!.encode(encoder, { segments: r.segments });
+      uvMatch = u.segments === r.segments;
+      uvVertices = u.vertices;
+    }
     if (disp && uvMatch) disp.encode(encoder);
-    const encoded = { ...r, uvs: uvMatch, displaced: disp !== null && uvMatch };
+    const welded = weld !== null && uvMatch;
+    if (welded) {
+      const m = this.mesh.buffers;
+      const u = this.uv!.buffers;
+      weld.encode(encoder, {
+        meshVertices: m.vertices,
+        meshIndices: m.indices,
+        meshVertexCount: r.vertices,
+        uvs: u.vertices,
+        uvIndices: u.indices,
+        uvStride: 6,
+        uvVertexCount: uvVertices,
+        triangles: r.triangles,
+      });
+    }
+    this.texturedCurrent = welded;
+    const encoded = { ...r, uvs: uvMatch, displaced: disp !== null && uvMatch, textured: welded };
     this.last = { mode: 'uniform', encoded };
     return encoded;
   }
@@ -270,6 +305,7 @@ export class GpuSurface {
     const disp = opts.displace !== false ? this.disp : null;
     if (disp) disp.encodeAdaptive(encoder, settings);
     else this.mesh.encodeAdaptive(encoder, settings);
+    this.texturedCurrent = false;
     this.last = { mode: 'adaptive', displaced: disp !== null };
     return { displaced: disp !== null };
   }
@@ -284,6 +320,7 @@ export class GpuSurface {
     await this.mesh.ready();
     await this.uvPasses?.ready();
     await this.disp?.ready();
+    await this.texturedOutput?.ready();
   }
 
   /** The GPU's totals of the last tessellation (vertices, triangles, overflow). */
@@ -393,8 +430,78 @@ export class GpuSurface {
     return { ...this.mesh.buffers, uvs: this.uploaded.uvs, uvIndices: this.uploaded.uvIndices, uvStride: this.uploaded.uvStride };
   }
 
+  private textured(): TexturedOutput {
+    if (!this.texturedOutput) {
+      if (!this.prepared.uv) throw new CcError('option', 'a textured output needs a surface with UVs (vt with per-corner indices)');
+      const weldable = uvWeldable(this.prepared.plan.base, this.prepared.uv!.plan.base);
+      if (!weldable.ok) {
+        throw new CcError(
+          'option',
+          `no textured output for this surface: ${weldable.reason}; draw \`buffers\` with its UV index stream (uvs, uvIndices) instead`,
+        );
+      }
+      const limits = this.device.limits;
+      this.texturedOutput = new TexturedOutput(
+        new GpuResources(this.device, Math.min(limits.maxStorageBufferBindingSize, limits.maxBufferSize)),
+      );
+    }
+    return this.texturedOutput;
+  }
+
+  /**
+   * The textured output of the last encode — one vertex per UV vertex (position float32x3 at 0,
+   * normal float32x3 at 12, uv float32x2 at 24; stride 32), welded where the UVs agree and split
+   * along seams (bit-identical positions), uint32 indices drawn by the mesh's
+   * `buffers.drawArgs` — or null: the last encode was not `textured` (uniform) and
+   * `weldAdaptiveUVs` did not follow it (adaptive), or the surface has no UVs.
+   */
+  get texturedBuffers(): TexturedBuffers | null {
+    return this.texturedCurrent && this.texturedOutput ? this.texturedOutput.buffers : null;
+  }
+
+  /**
+   * The textured output of the last adaptive frame (after its submit): the UVs are the CPU's UV
+   * tessellation for the GPU's factors (readUVs: the factors and totals are read back, not the
+   * vertices), uploaded and welded with the mesh's output on the GPU. Null without UVs.
+   */
+  async weldAdaptiveUVs(): Promise<TexturedBuffers | null> {
+    if (this.last?.mode !== 'adaptive' || !this.hasUVs) return null;
+    const [uv, stats] = await Promise.all([this.readUVs(), this.mesh.readStats()]);
+    if (!uv) return null;
+    this.uploaded?.destroy();
+    this.uploaded = uploadUVs(this.device, uv.uvs, uv.uvTriangles);
+    const encoder = this.device.createCommandEncoder({ label: 'ccsubdiv weld adaptive UVs' });
+    const m = this.mesh.buffers;
+    const triangles = uv.uvTriangles.length / 3;
+    if (stats.overflow || triangles !== stats.triangles)
+      throw new Error(`adaptive UVs: ${triangles} triangles, the GPU's frame ${stats.triangles}${stats.overflow ? ' (over budget)' : ''}`);
+    this.textured().encode(encoder, {
+      meshVertices: m.vertices,
+      meshIndices: m.indices,
+      meshVertexCount: stats.vertices,
+      uvs: this.uploaded.uvs,
+      uvIndices: this.uploaded.uvIndices,
+      uvStride: this.uploaded.uvStride,
+      uvVertexCount: uv.uvs.length / 2,
+      triangles,
+    });
+    this.device.queue.submit([encoder.finish()]);
+    this.texturedCurrent = true;
+    return this.texturedOutput!.buffers;
+  }
+
+  /** The textured output, read back (after the submit of its encode): weldUVs's arrays. Null when there is none. */
+  async readTextured(): Promise<{ vertices: Float32Array; indices: Uint32Array } | null> {
+    if (!this.texturedBuffers) return null;
+    await this.texturedOutput!.ready();
+    return this.texturedOutput!.read();
+  }
+
   /** Frees every GPU buffer (the SurfacePlan stays usable for another GpuSurface). */
   destroy(): void {
+    this.texturedOutput?.destroy();
+    this.texturedOutput = null;
+    this.texturedCurrent = false;
     this.disp?.destroy();
     this.disp = null;
     this.uploaded?.destroy();

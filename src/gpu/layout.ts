@@ -292,6 +292,14 @@ export const DISP_UNIFORM = wgslStruct('Disp', 'displacement settings (displace-
   pad3: ['u32', ''],
 });
 
+/** The textured output's weld (textured.wgsl `weld`). */
+export const TEXTURED_UNIFORM = wgslStruct('Textured', 'the UV weld of the textured output (textured.wgsl)', {
+  corners: ['u32', 'triangle corners to weld (3 per triangle)'],
+  meshVertices: ['u32', "vertices of the mesh's output"],
+  uvVertices: ['u32', 'vertices of the UV output (and of the textured output)'],
+  uvStride: ['u32', 'floats per UV vertex in `uvVertices` (u, v first)'],
+});
+
 /** Every struct the shaders see (declared by the generated layout.wgsl). */
 export const WGSL_STRUCTS: readonly StructLayout[] = [
   TESS_UNIFORM,
@@ -301,4 +309,5 @@ export const WGSL_STRUCTS: readonly StructLayout[] = [
   WAVE_ROWS,
   SCAN_UNIFORM,
   DISP_UNIFORM,
+  TEXTURED_UNIFORM,
 ];

@@ -1,0 +1,32 @@
+// The textured output: the mesh's vertices and its UV tessellation welded into one vertex per
+// UV vertex (position, normal, uv: 8 floats), indexed by the UV stream. A line-by-line mirror of
+// weldUVs (src/tess/uvWeld.ts): every UV vertex lies on one mesh vertex, so the threads that
+// meet at a UV vertex write the same values and the result does not depend on their order.
+
+// #include "layout.wgsl"
+// struct Textured: src/gpu/layout.ts (TEXTURED_UNIFORM).
+
+@group(0) @binding(0) var<uniform> weld: Textured;
+@group(0) @binding(1) var<storage, read> meshVertices: array<f32>;
+@group(0) @binding(2) var<storage, read> meshIndices: array<u32>;
+@group(0) @binding(3) var<storage, read> uvVertices: array<f32>;
+@group(0) @binding(4) var<storage, read> uvIndices: array<u32>;
+@group(0) @binding(5) var<storage, read_write> vertices: array<f32>;
+@group(0) @binding(6) var<storage, read_write> indices: array<u32>;
+
+// One thread per triangle corner: corner c's UV vertex takes its mesh vertex's position and
+// normal and its own u, v; the index stream is the UV one.
+@compute @workgroup_size(64)
+fn weldUVs(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let c = id.x + id.y * groups.x * 64u;
+  if (c >= weld.corners) { return; }
+  let m = meshIndices[c];
+  let t = uvIndices[c];
+  if (m >= weld.meshVertices || t >= weld.uvVertices) { return; } // out of range: weldUVs throws, the GPU skips
+  for (var k = 0u; k < 6u; k++) {
+    vertices[8u * t + k] = meshVertices[6u * m + k];
+  }
+  vertices[8u * t + 6u] = uvVertices[weld.uvStride * t];
+  vertices[8u * t + 7u] = uvVertices[weld.uvStride * t + 1u];
+  indices[c] = t;
+}

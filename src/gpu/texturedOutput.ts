@@ -1,0 +1,151 @@
+/**
+ * The textured output (shaders/textured.wgsl, mirror tess/uvWeld.ts `weldUVs`): the mesh's
+ * output vertices and its UV output welded into one vertex per UV vertex — position, normal,
+ * uv; 32 bytes — with one index per corner, for engines that bind one vertex buffer and one
+ * index buffer (docs/integration.md, "Textured output"). Its buffers grow on demand like the
+ * mesh's (`version` counts the replacements); the triangle count is the mesh's, so the mesh's
+ * GPU-written draw arguments draw it.
+ */
+import { TEXTURED_VERTEX_FLOATS } from '../tess/uvWeld.js';
+import { type GpuResources, bufferLayoutEntry, threadGrid } from './dispatch.js';
+import { TEXTURED_UNIFORM, packStruct } from './layout.js';
+import { texturedWgsl } from './shaders/generated.js';
+
+/** Bytes per textured vertex: position float32x3 at 0, normal float32x3 at 12, uv float32x2 at 24. */
+export const TEXTURED_VERTEX_BYTES = 4 * TEXTURED_VERTEX_FLOATS;
+
+/** The inputs of one weld: the mesh's output and a UV output that is triangle for triangle the mesh's. */
+export interface WeldSource {
+  meshVertices: GPUBuffer;
+  meshIndices: GPUBuffer;
+  /** Vertices of the mesh's output. */
+  meshVertexCount: number;
+  uvs: GPUBuffer;
+  uvIndices: GPUBuffer;
+  /** Floats per UV vertex in `uvs`, u and v first (6 for a UV pass's output, 2 uploaded). */
+  uvStride: number;
+  uvVertexCount: number;
+  triangles: number;
+}
+
+/** What an engine binds: `vertices` (VERTEX), `indices` (INDEX, uint32), `vertexCount` of them written. */
+export interface TexturedBuffers {
+  vertices: GPUBuffer;
+  indices: GPUBuffer;
+  vertexCount: number;
+  triangleCount: number;
+  /** How many times `vertices` and `indices` were replaced by larger ones. */
+  version: number;
+}
+
+export class TexturedOutput {
+  private readonly pipeline: GPUComputePipeline;
+  private readonly layout: GPUBindGroupLayout;
+  private readonly uniform: GPUBuffer;
+  private vertices: GPUBuffer;
+  private indices: GPUBuffer;
+  private capacity = { vertices: 1, triangles: 1 };
+  private version = 0;
+  private written = { vertices: 0, triangles: 0 };
+
+  constructor(readonly res: GpuResources) {
+    const device = res.device;
+    this.layout = device.createBindGroupLayout({
+      label: 'ccsubdiv textured output',
+      entries: [
+        bufferLayoutEntry(0, 'uniform'),
+        ...[1, 2, 3, 4].map((b) => bufferLayoutEntry(b, 'read-only-storage')),
+        bufferLayoutEntry(5, 'storage'),
+        bufferLayoutEntry(6, 'storage'),
+      ],
+    });
+    this.pipeline = device.createComputePipeline({
+      label: 'ccsubdiv weld UVs',
+      layout: device.createPipelineLayout({ bindGroupLayouts: [this.layout] }),
+      compute: { module: device.createShaderModule({ label: 'ccsubdiv textured', code: texturedWgsl }), entryPoint: 'weldUVs' },
+    });
+    this.uniform = res.createBuffer('textured uniform', 16, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
+    this.vertices = this.makeVertices(1);
+    this.indices = this.makeIndices(1);
+  }
+
+  private makeVertices(n: number): GPUBuffer {
+    const usage = GPUBufferUsage.STORAGE | GPUBufferUsage.VERTEX | GPUBufferUsage.COPY_SRC;
+    return this.res.createBuffer('textured vertices', TEXTURED_VERTEX_BYTES * n, usage);
+  }
+
+  private makeIndices(n: number): GPUBuffer {
+    const usage = GPUBufferUsage.STORAGE | GPUBufferUsage.INDEX | GPUBufferUsage.COPY_SRC;
+    return this.res.createBuffer('textured indices', 12 * n, usage);
+  }
+
+  /** Records the weld of `src` into `encoder` (after the passes that wrote `src`). */
+  encode(encoder: GPUCommandEncoder, src: WeldSource): void {
+    if (src.uvVertexCount > this.capacity.vertices || src.triangles > this.capacity.triangles) {
+      const v = Math.max(src.uvVertexCount, this.capacity.vertices);
+      const t = Math.max(src.triangles, this.capacity.triangles);
+      this.vertices.destroy();
+      this.indices.destroy();
+      this.vertices = this.makeVertices(v);
+      this.indices = this.makeIndices(t);
+      this.capacity = { vertices: v, triangles: t };
+      this.version++;
+    }
+    const settings = new ArrayBuffer(16);
+    const corners = 3 * src.triangles;
+    packStruct(
+      TEXTURED_UNIFORM,
+      { corners, meshVertices: src.meshVertexCount, uvVertices: src.uvVertexCount, uvStride: src.uvStride },
+      settings,
+    );
+    this.res.device.queue.writeBuffer(this.uniform, 0, settings);
+    this.written = { vertices: src.uvVertexCount, triangles: src.triangles };
+    if (corners === 0) return;
+    const buffer = (b: GPUBuffer) => ({ buffer: b });
+    const group = this.res.device.createBindGroup({
+      label: 'ccsubdiv textured output',
+      layout: this.layout,
+      entries: [this.uniform, src.meshVertices, src.meshIndices, src.uvs, src.uvIndices, this.vertices, this.indices].map((b, binding) => ({
+        binding,
+        resource: buffer(b),
+      })),
+    });
+    const pass = encoder.beginComputePass({ label: 'ccsubdiv weld UVs' });
+    pass.setPipeline(this.pipeline);
+    pass.setBindGroup(0, group);
+    pass.dispatchWorkgroups(...threadGrid(corners));
+    pass.end();
+  }
+
+  /** The buffers as the last encode left them. */
+  get buffers(): TexturedBuffers {
+    return {
+      vertices: this.vertices,
+      indices: this.indices,
+      vertexCount: this.written.vertices,
+      triangleCount: this.written.triangles,
+      version: this.version,
+    };
+  }
+
+  /** The last weld, read back (after its submit): `weldUVs`'s arrays. */
+  async read(): Promise<{ vertices: Float32Array; indices: Uint32Array }> {
+    const [v, i] = await Promise.all([
+      this.res.read(this.vertices, TEXTURED_VERTEX_BYTES * this.written.vertices),
+      this.res.read(this.indices, 12 * this.written.triangles),
+    ]);
+    return { vertices: new Float32Array(v), indices: new Uint32Array(i) };
+  }
+
+  /** Resolves once the device accepted the buffers; throws the `gpu` CcError of a refused one. */
+  async ready(): Promise<void> {
+    await this.res.allocations.settled();
+    this.res.allocations.check("the textured output is too large for this device's memory");
+  }
+
+  destroy(): void {
+    this.vertices.destroy();
+    this.indices.destroy();
+    this.uniform.destroy();
+  }
+}
