@@ -16,7 +16,7 @@
  * WebGPU globals at load time.
  */
 import { CellKind, LINE_DEPTH, NO_LINES, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE } from '../plan/records.js';
-import { ERROR_SAFETY, FACE_GRID } from '../tess/factorConstants.js';
+import { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, MAX_CELL_LEAVES } from '../tess/factorConstants.js';
 
 // ---------------------------------------------------------------------------------------------
 // The plan table: a header of TABLE_HEADER_WORDS u32, word i the offset of section i (an array
@@ -62,6 +62,8 @@ export const TABLE_SECTIONS = [
   { name: 'EDGE_ORDER', kind: 'array', doc: 'edges likewise (those whose owner is a one-patch quad first)' },
   { name: 'LINE_REGIONS', kind: 'array', doc: 'per ptex face: line depth (NO_LINES: none), first entry (plan/lineRegions.ts)' },
   { name: 'LINE_ENTRIES', kind: 'array', doc: 'per line region: (patch id << 1) | shift, or −1' },
+  { name: 'EDGE_FACE_OFFSETS', kind: 'array', doc: 'per edge: first entry of EDGE_FACE_SIDES (numEdges + 1)' },
+  { name: 'EDGE_FACE_SIDES', kind: 'array', doc: "per edge's face: the face and which of its edges it is (2 words)" },
 ] as const satisfies readonly { name: string; kind: 'array' | 'value'; doc: string }[];
 
 export type TableSection = (typeof TABLE_SECTIONS)[number]['name'];
@@ -127,6 +129,9 @@ export const WGSL_CONSTANTS: readonly { name: string; type: WgslScalar; value: n
   { name: 'LINE_DEPTH', type: 'u32', value: LINE_DEPTH, doc: 'deepest line depth (plan/lineRegions.ts)' },
   { name: 'FACE_GRID', type: 'u32', value: FACE_GRID, doc: "samples per side of a face's interior factor grid" },
   { name: 'ERROR_SAFETY', type: 'float', value: ERROR_SAFETY, doc: 'the sampled second differences are multiplied by it' },
+  { name: 'CELL_SAFETY', type: 'float', value: CELL_SAFETY, doc: "the bound path's sampled cells: their second differences times it" },
+  { name: 'CELL_LEVELS', type: 'u32', value: CELL_LEVELS, doc: 'levels a valence-3 ring sector is estimated on' },
+  { name: 'MAX_CELL_LEAVES', type: 'u32', value: MAX_CELL_LEAVES, doc: "leaf cells of one region's cell tree (cellLeaves)" },
   { name: 'FINE_LINES_S', type: 'u32', value: FINE_LINES_S, doc: 'samples per side from which quarters go by lines' },
   { name: 'MAPPED_STRIDE', type: 'u32', value: MAPPED_STRIDE, doc: 'floats per vertex of the mapped buffer' },
   { name: 'C_SCALE', type: 'u32', value: ADAPTIVE_CONTROL.SCALE, doc: "adaptive control words: the budget step's scale" },

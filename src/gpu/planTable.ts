@@ -105,6 +105,10 @@ function planTableSections(plan: Plan, d: Descent, b: Level, L: TessLayout, ring
     EDGE_ORDER: edgeOrder,
     LINE_REGIONS: d.lineRegions,
     LINE_ENTRIES: u32(d.lineEntries),
+    EDGE_FACE_OFFSETS: Uint32Array.from(b.edgeFaceOffsets),
+    EDGE_FACE_SIDES: Uint32Array.from({ length: 2 * b.edgeFaces.length }, (_, i) =>
+      i % 2 ? b.edgeFaceEdge[i >> 1]! : b.edgeFaces[i >> 1]!,
+    ),
   };
 }
 

@@ -14,3 +14,23 @@ export const ERROR_SAFETY = 4;
 
 /** Samples per side of the grid each ptex face of a face is sampled on for its interior factor. */
 export const FACE_GRID = 5;
+
+/**
+ * Factors from bounds (tess/factors.ts boundedFactors): the cells that are no stored patch (at
+ * an extraordinary vertex: ring sectors, inner cells) are estimated from a 3 × 3 grid of samples,
+ * whose second differences are multiplied by this. Measured (docs/adaptive.md): 1 leaves the
+ * cube at 1.5–2.6× the target, 1.5 keeps every shape and model within 1.2×.
+ */
+export const CELL_SAFETY = 1.5;
+
+/**
+ * A ring sector of valence 3 is also estimated on the 1/2 and 1/4 of it at its extraordinary
+ * vertex (levels 0 … CELL_LEVELS − 1): there the curvature of Catmull-Clark's limit surface grows
+ * without bound (its subsubdominant eigenvalue exceeds the square of the subdominant one), so one
+ * grid over the whole sector underestimates it; at valence 5 and more it tends to zero and one
+ * grid is enough.
+ */
+export const CELL_LEVELS = 3;
+
+/** Most leaf cells one region's cell tree gives the factor bound (factors.ts cellLeaves, its stack too). */
+export const MAX_CELL_LEAVES = 48;

@@ -35,12 +35,16 @@
  * √(budget / total) (rounded down, at least 1 and 2) and counted again; if it still does not
  * fit, the output is empty (the GPU's overflow rule).
  */
+import { curveWeights } from '../eval/bspline.js';
 import type { LimitEvaluator } from '../eval/limit.js';
+import { CellKind, type Descent, RING_STRIDE } from '../plan/records.js';
+import { CORNER_X, CORNER_Y } from '../plan/sectorRing.js';
+import { decrementSharpness, isInfinite, isSemiSharp } from '../rules/crease.js';
 import type { Plan } from '../plan/plan.js';
 import type { Level } from '../topology/level.js';
 import type { AdaptiveFactors } from './adaptive.js';
 import type { TessLayout } from './uniform.js';
-import { ERROR_SAFETY, FACE_GRID } from './factorConstants.js';
+import { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, MAX_CELL_LEAVES } from './factorConstants.js';
 
 export interface AdaptiveSettings {
   /** Column-major 4×4 view-projection (WebGPU clip space, z ∈ [0, 1]). */
@@ -61,7 +65,7 @@ export interface AdaptiveSettings {
 }
 
 // ERROR_SAFETY and FACE_GRID live in factorConstants.ts (a leaf the shader generator reads).
-export { ERROR_SAFETY, FACE_GRID };
+export { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, MAX_CELL_LEAVES };
 
 /**
  * A surface within `bound` of a smooth base surface `positions` (DisplacedEvaluator): the
@@ -127,8 +131,26 @@ function project(
   return true;
 }
 
-/** Factors (before the budget) for every edge and face: the CPU mirror of factors.wgsl's edgeFactors and faceFactors. */
+/**
+ * Factors (before the budget) for every edge and face: the CPU mirror of adaptive-factors.wgsl's
+ * edgeFactors and faceFactors. A DescentEvaluator (the GPU's own surface: stored patches and
+ * their control points) gets the factors from bounds on the control nets (`boundedFactors`,
+ * the GPU's path without a displacement map); any other evaluator — a displaced surface, or one
+ * without control nets — gets them from samples (`sampledFactors`, the GPU's path with a map).
+ */
 export function adaptiveFactors(
+  plan: Plan,
+  base: Level,
+  layout: TessLayout,
+  evaluator: Pick<LimitEvaluator, 'evaluate'>,
+  s: AdaptiveSettings,
+): AdaptiveFactors {
+  if (!isBounded(evaluator) && hasNets(evaluator)) return boundedFactors(plan, base, layout, evaluator, s);
+  return sampledFactors(plan, base, layout, evaluator, s);
+}
+
+/** Factors from samples of the surface (5 per edge, 5×5 per ptex face): the path for displaced surfaces. */
+export function sampledFactors(
   plan: Plan,
   base: Level,
   layout: TessLayout,
@@ -287,5 +309,635 @@ export function scaleFactors(base: Level, layout: TessLayout, factors: AdaptiveF
     edge[e] = k;
   }
   for (let f = 0; f < face.length; f++) if (face[f] !== 0) face[f] = Math.max(2, Math.floor(face[f]! * scale));
+  return { edge, face };
+}
+
+// ---- Factors from bounds on the control nets (boundedFactors; adaptive-factors.wgsl's bound path). ----
+
+/**
+ * What the bound path reads (DescentEvaluator): the plan's stored patches (16 point ids and 4
+ * line sharpnesses each, `Descent.patchPoints` / `patchSharpness`), the points they index
+ * (`points`, x y z per plan point) and the surface itself, for the regions that are no patch.
+ */
+export interface ControlNets {
+  evaluate(ptex: number, u: number, v: number, out: Float64Array): boolean;
+  regionPatch(ptex: number, x: number, y: number): number;
+  readonly descent: Descent;
+  readonly points: Float64Array;
+}
+
+function hasNets(e: Pick<LimitEvaluator, 'evaluate'>): e is ControlNets {
+  const n = e as Partial<ControlNets>;
+  return n.descent !== undefined && n.points instanceof Float64Array && typeof n.regionPatch === 'function';
+}
+
+/** loadNet's result: stored patch's 4×4 control points (x y z, index 4j + i, i along u) with phantoms. */
+const NET = new Float64Array(48);
+/** projectNet's result: NET in pixels (x y per point). */
+const NET_PX = new Float64Array(32);
+const CURVE = new Float64Array(8);
+const LINE = new Float64Array(8);
+const HALF_LEFT = new Float64Array(8);
+const HALF_RIGHT = new Float64Array(8);
+const CHAIN = new Float64Array(8);
+const CW = new Float64Array(4);
+const CDW = new Float64Array(4);
+
+/** P[to] = 2 P[a] − P[b] (xyz, in NET): curveWeights' phantom point beyond an infinitely sharp line. */
+function phantom(to: number, a: number, b: number): void {
+  for (let c = 0; c < 3; c++) NET[3 * to + c] = 2 * NET[3 * a + c]! - NET[3 * b + c]!;
+}
+
+/**
+ * Stored patch `pid`'s control net in world space (WGSL loadNet): its 16 points, and where a
+ * line end is infinitely sharp the phantom points curveWeights puts there (2·P1 − P2, columns 0
+ * and 3 along u, rows 0 and 3 along v; the ids there are −1). The patch is then exactly the
+ * uniform bicubic B-spline of this net for smooth and infinitely sharp lines.
+ */
+function loadNet(nets: ControlNets, pid: number): void {
+  const d = nets.descent;
+  for (let g = 0; g < 16; g++) {
+    const id = d.patchPoints[16 * pid + g]!;
+    for (let c = 0; c < 3; c++) NET[3 * g + c] = id >= 0 ? nets.points[3 * id + c]! : 0;
+  }
+  const sh = 4 * pid;
+  for (let j = 0; j < 4; j++) {
+    if (isInfinite(d.patchSharpness[sh]!)) phantom(4 * j, 4 * j + 1, 4 * j + 2);
+    if (isInfinite(d.patchSharpness[sh + 1]!)) phantom(4 * j + 3, 4 * j + 2, 4 * j + 1);
+  }
+  for (let i = 0; i < 4; i++) {
+    if (isInfinite(d.patchSharpness[sh + 2]!)) phantom(i, 4 + i, 8 + i);
+    if (isInfinite(d.patchSharpness[sh + 3]!)) phantom(12 + i, 8 + i, 4 + i);
+  }
+}
+
+/** NET in pixels (WGSL projectNet): false when a point is behind the eye. */
+function projectNet(m: ArrayLike<number>, width: number, height: number): boolean {
+  let front = true;
+  for (let g = 0; g < 16; g++) if (!project(m, NET[3 * g]!, NET[3 * g + 1]!, NET[3 * g + 2]!, width, height, NET_PX, 2 * g)) front = false;
+  return front;
+}
+
+/** Largest second difference of a control polygon of 4 pixel points (x y each; WGSL secondDifference). */
+function secondDifference(q: Float64Array): number {
+  return Math.max(
+    Math.hypot(q[0]! - 2 * q[2]! + q[4]!, q[1]! - 2 * q[3]! + q[5]!),
+    Math.hypot(q[2]! - 2 * q[4]! + q[6]!, q[3]! - 2 * q[5]! + q[7]!),
+  );
+}
+
+/** One halving of the segment Q1–Q2 by the 1D crease rules (curveWeights' step, WGSL halveCurve): its left and right halves. */
+function halveCurve(q: Float64Array, a: number, b: number, left: Float64Array, right: Float64Array): void {
+  const wa = Math.min(a, 1);
+  const wb = Math.min(b, 1);
+  for (let c = 0; c < 2; c++) {
+    const q0 = q[c]!;
+    const q1 = q[2 + c]!;
+    const q2 = q[4 + c]!;
+    const q3 = q[6 + c]!;
+    const e12 = 0.5 * (q1 + q2);
+    const v1 = wa * q1 + (1 - wa) * ((q0 + 6 * q1 + q2) / 8);
+    const v2 = wb * q2 + (1 - wb) * ((q1 + 6 * q2 + q3) / 8);
+    left[c] = 0.5 * (q0 + q1);
+    left[2 + c] = v1;
+    left[4 + c] = e12;
+    left[6 + c] = v2;
+    right[c] = v1;
+    right[2 + c] = e12;
+    right[4 + c] = v2;
+    right[6 + c] = 0.5 * (q2 + q3);
+  }
+}
+
+/** Phantom ends of a pixel polygon (2·Q1 − Q2 at an infinitely sharp end), as curveWeights puts them. */
+function curvePhantoms(q: Float64Array, a: number, b: number): void {
+  for (let c = 0; c < 2; c++) {
+    if (isInfinite(a)) q[c] = 2 * q[2 + c]! - q[4 + c]!;
+    if (isInfinite(b)) q[6 + c] = 2 * q[4 + c]! - q[2 + c]!;
+  }
+}
+
+/**
+ * sup |C''| over the segment Q1–Q2 of a curve with sharpness a at Q1 and b at Q2, at most one
+ * of them semisharp (WGSL sharpChain). A smooth or infinitely sharp segment is one uniform cubic
+ * B-spline piece, whose second derivative is the linear B-spline of its polygon's second
+ * differences: |C''| ≤ max |Δ²Q|. A semisharp end is halved toward, as curveWeights does until
+ * the sharpness has decayed; each half left behind is such a piece over 2^−level of the
+ * parameter, so it bounds |C''| by 4^level · max |Δ²|.
+ */
+function sharpChain(q: Float64Array, a0: number, b0: number): number {
+  const c = CHAIN;
+  c.set(q);
+  let a = a0;
+  let b = b0;
+  let best = 0;
+  let scale = 1;
+  for (let step = 0; step < 32; step++) {
+    curvePhantoms(c, a, b);
+    if (!isSemiSharp(a) && !isSemiSharp(b)) {
+      best = Math.max(best, scale * secondDifference(c));
+      break;
+    }
+    halveCurve(c, a, b, HALF_LEFT, HALF_RIGHT);
+    if (isSemiSharp(a)) {
+      curvePhantoms(HALF_RIGHT, 0, decrementSharpness(b));
+      best = Math.max(best, 4 * scale * secondDifference(HALF_RIGHT));
+      c.set(HALF_LEFT);
+      a = decrementSharpness(a);
+      b = 0;
+    } else {
+      curvePhantoms(HALF_LEFT, decrementSharpness(a), 0);
+      best = Math.max(best, 4 * scale * secondDifference(HALF_LEFT));
+      c.set(HALF_RIGHT);
+      b = decrementSharpness(b);
+      a = 0;
+    }
+    scale *= 4;
+  }
+  return best;
+}
+
+/** sup |C''| of a crease curve segment (sharpChain), both ends semisharp: one halving first (WGSL curveBound). */
+export function curveBound(q: Float64Array, a: number, b: number): number {
+  if (isSemiSharp(a) && isSemiSharp(b)) {
+    halveCurve(q, a, b, HALF_LEFT, HALF_RIGHT);
+    const left = Float64Array.from(HALF_LEFT);
+    const right = Float64Array.from(HALF_RIGHT);
+    return 4 * Math.max(sharpChain(left, decrementSharpness(a), 0), sharpChain(right, 0, decrementSharpness(b)));
+  }
+  return sharpChain(q, a, b);
+}
+
+/**
+ * M_uu + 2 M_uv + M_vv of the projected net (WGSL netFaceBound): bounds on |S_uu|, |S_uv|,
+ * |S_vv| in pixels per unit² of the patch's parameter. Along u and v the crease curves of its
+ * rows and columns (curveBound: S_uu is a convex combination of the rows' C''); across, the
+ * largest twist difference of the net (S_uv is the biquadratic B-spline of the twists; exact for
+ * smooth and infinitely sharp lines, an estimate beside a semisharp one). Filip, Magedson and
+ * Markot, "Surface algorithms using bounds on derivatives" (CAGD 1986): a grid of spacing h
+ * triangulated by diagonals is within h²/8 · (M_uu + 2 M_uv + M_vv) of the surface.
+ */
+function netFaceBound(sh: ArrayLike<number>): number {
+  const su0 = sh[0]!;
+  const su1 = sh[1]!;
+  const sv0 = sh[2]!;
+  const sv1 = sh[3]!;
+  let muu = 0;
+  let mvv = 0;
+  let muv = 0;
+  for (let r = 0; r < 4; r++) {
+    for (let i = 0; i < 4; i++) {
+      CURVE[2 * i] = NET_PX[2 * (4 * r + i)]!;
+      CURVE[2 * i + 1] = NET_PX[2 * (4 * r + i) + 1]!;
+    }
+    muu = Math.max(muu, curveBound(CURVE, su0, su1));
+    for (let j = 0; j < 4; j++) {
+      CURVE[2 * j] = NET_PX[2 * (4 * j + r)]!;
+      CURVE[2 * j + 1] = NET_PX[2 * (4 * j + r) + 1]!;
+    }
+    mvv = Math.max(mvv, curveBound(CURVE, sv0, sv1));
+  }
+  for (let j = 0; j < 3; j++) {
+    for (let i = 0; i < 3; i++) {
+      const a = 2 * (4 * j + i);
+      const tx = NET_PX[a + 10]! - NET_PX[a + 8]! - NET_PX[a + 2]! + NET_PX[a]!;
+      const ty = NET_PX[a + 11]! - NET_PX[a + 9]! - NET_PX[a + 3]! + NET_PX[a + 1]!;
+      muv = Math.max(muv, Math.hypot(tx, ty));
+    }
+  }
+  return muu + 2 * muv + mvv;
+}
+
+/**
+ * Along local side k of the projected net (0: v = 0, 1: u = 1, 2: v = 1, 3: u = 0): sup |C''| over
+ * the net's 4 lines in the side's direction (curveBound; S_uu or S_vv over the whole patch, a
+ * convex combination of them), and the chord length in pixels of the side's boundary curve (its
+ * 4 control points: the lines weighted by curveWeights across the side; WGSL netSideBound).
+ */
+function netSideBound(k: number, sh: ArrayLike<number>, out: Float64Array): void {
+  const alongU = k === 0 || k === 2;
+  // Across the side: weights of the other direction at its end (0 or 1).
+  curveWeights(k === 1 || k === 2 ? 1 : 0, alongU ? sh[2]! : sh[0]!, alongU ? sh[3]! : sh[1]!, CW, CDW);
+  for (let a = 0; a < 4; a++) {
+    let x = 0;
+    let y = 0;
+    for (let b = 0; b < 4; b++) {
+      const g = alongU ? 4 * b + a : 4 * a + b;
+      x += CW[b]! * NET_PX[2 * g]!;
+      y += CW[b]! * NET_PX[2 * g + 1]!;
+    }
+    CURVE[2 * a] = x;
+    CURVE[2 * a + 1] = y;
+  }
+  const sa = alongU ? sh[0]! : sh[2]!;
+  const sb = alongU ? sh[1]! : sh[3]!;
+  // The bound: every line of the net along the side, not its boundary curve alone — the strip of
+  // triangles along the side spans 1/k of it into the patch, where the curve may bend more (a
+  // straight crease line beside a curved surface).
+  let M = 0;
+  for (let b = 0; b < 4; b++) {
+    for (let a = 0; a < 4; a++) {
+      const g = alongU ? 4 * b + a : 4 * a + b;
+      LINE[2 * a] = NET_PX[2 * g]!;
+      LINE[2 * a + 1] = NET_PX[2 * g + 1]!;
+    }
+    M = Math.max(M, curveBound(LINE, sa, sb));
+  }
+  // And the twist: a strip triangle spans 1/k along the side and 1/m across, its error has the
+  // term 2 M_uv / (8 k m) ≤ 2 M_uv / (8 k²) where m ≥ k.
+  let muv = 0;
+  for (let j = 0; j < 3; j++) {
+    for (let i = 0; i < 3; i++) {
+      const g = 2 * (4 * j + i);
+      muv = Math.max(
+        muv,
+        Math.hypot(
+          NET_PX[g + 10]! - NET_PX[g + 8]! - NET_PX[g + 2]! + NET_PX[g]!,
+          NET_PX[g + 11]! - NET_PX[g + 9]! - NET_PX[g + 3]! + NET_PX[g + 1]!,
+        ),
+      );
+    }
+  }
+  out[0] = M + 2 * muv;
+  // The side's end points: the curve at 0 and 1.
+  let x0 = 0;
+  let y0 = 0;
+  curveWeights(0, sa, sb, CW, CDW);
+  for (let a = 0; a < 4; a++) (x0 += CW[a]! * CURVE[2 * a]!), (y0 += CW[a]! * CURVE[2 * a + 1]!);
+  let x1 = 0;
+  let y1 = 0;
+  curveWeights(1, sa, sb, CW, CDW);
+  for (let a = 0; a < 4; a++) (x1 += CW[a]! * CURVE[2 * a]!), (y1 += CW[a]! * CURVE[2 * a + 1]!);
+  out[1] = Math.hypot(x1 - x0, y1 - y0);
+}
+
+/** (u, v) of local (s, t) in cell (x, y) of N × N of a ptex face (WGSL cellParam). */
+function cellParam(N: number, x: number, y: number, s: number, t: number): [number, number] {
+  return [(x + s) / N, (y + t) / N];
+}
+
+/** Region (x, y) of the r-th region along local side k of a ptex face with N × N regions (WGSL sideRegionOf). */
+function sideRegionOf(N: number, k: number, r: number): [number, number] {
+  if (k === 0) return [r, 0];
+  if (k === 1) return [N - 1, r];
+  if (k === 2) return [r, N - 1];
+  return [0, r];
+}
+
+/** Local (s, t) of the point at t along side k of a cell, from its corner k (WGSL cellSideParam). */
+function cellSideParam(k: number, t: number): [number, number] {
+  if (k === 0) return [t, 0];
+  if (k === 1) return [1, t];
+  if (k === 2) return [1 - t, 1];
+  return [0, 1 - t];
+}
+
+/**
+ * The leaf cells (patch, inner, ring) of the cell tree at `root`, cell (x, y) of N × N in its
+ * ptex face, down its split cells (quadrant q = 2·qy + qx halves both ways); with `side` ≥ 0
+ * only those touching that local side (WGSL cellLeaves). Into `out`, four words a leaf: cell id,
+ * N, x, y (the leaf is cell (x, y) of N × N of the ptex face); returns the count.
+ */
+export function cellLeaves(d: Descent, root: number, N: number, x: number, y: number, side: number, out: Int32Array): number {
+  const stack = CELL_STACK;
+  let count = 0;
+  stack.set([root, N, x, y], 0);
+  let top = 1;
+  while (top > 0 && count < MAX_CELL_LEAVES) {
+    top--;
+    const c = stack[4 * top]!;
+    const n = stack[4 * top + 1]!;
+    const cx = stack[4 * top + 2]!;
+    const cy = stack[4 * top + 3]!;
+    if (c < 0) continue;
+    if (d.cells[c] !== CellKind.Split) {
+      out.set([c, n, cx, cy], 4 * count);
+      count++;
+      continue;
+    }
+    for (let q = 0; q < 4; q++) {
+      const qx = q & 1;
+      const qy = q >> 1;
+      const off = (side === 0 && qy !== 0) || (side === 1 && qx !== 1) || (side === 2 && qy !== 1) || (side === 3 && qx !== 0);
+      if (off || top >= MAX_CELL_LEAVES) continue;
+      stack.set([d.cells[c + 1 + q]!, 2 * n, 2 * cx + qx, 2 * cy + qy], 4 * top);
+      top++;
+    }
+  }
+  return count;
+}
+const CELL_STACK = new Int32Array(4 * MAX_CELL_LEAVES);
+const LEAVES = new Int32Array(4 * MAX_CELL_LEAVES);
+
+/** Levels a leaf cell is estimated on (WGSL cellLevels): CELL_LEVELS for a ring sector of valence 3, else 1. */
+function cellLevels(d: Descent, cell: number): number {
+  return d.cells[cell] === CellKind.Ring && d.rings[RING_STRIDE * d.cells[cell + 1]!] === 3 ? CELL_LEVELS : 1;
+}
+
+/** The frustum and back-face tests of a face, point by point (WGSL's cullOutside, cullAllBack). */
+interface CullState {
+  outside: number;
+  allBack: boolean;
+}
+
+/** A point's frustum bits into the face's (all its points beyond one plane: culled; WGSL cullPoint). */
+function cullPoint(st: CullState, m: ArrayLike<number>, margin: number, x: number, y: number, z: number): void {
+  const cx = m[0]! * x + m[4]! * y + m[8]! * z + m[12]!;
+  const cy = m[1]! * x + m[5]! * y + m[9]! * z + m[13]!;
+  const cz = m[2]! * x + m[6]! * y + m[10]! * z + m[14]!;
+  const cw = m[3]! * x + m[7]! * y + m[11]! * z + m[15]!;
+  const w = Math.abs(cw) * (1 + margin);
+  let bits = 0;
+  if (cx < -w) bits |= 1;
+  if (cx > w) bits |= 2;
+  if (cy < -w) bits |= 4;
+  if (cy > w) bits |= 8;
+  if (cw <= 0) bits |= 16;
+  if (cz > w) bits |= 32;
+  st.outside &= bits;
+}
+
+/** A normal (any length) at a point: not facing away from the eye by more than backCos → the face is not back-facing (WGSL cullNormal). */
+function cullNormal(
+  st: CullState,
+  eye: ArrayLike<number>,
+  backCos: number,
+  x: number,
+  y: number,
+  z: number,
+  nx: number,
+  ny: number,
+  nz: number,
+): void {
+  const tx = eye[0]! - x;
+  const ty = eye[1]! - y;
+  const tz = eye[2]! - z;
+  const l = Math.hypot(tx, ty, tz) * Math.hypot(nx, ny, nz);
+  const dn = l > 0 ? (nx * tx + ny * ty + nz * tz) / l : 0;
+  if (!(dn < -backCos)) st.allBack = false;
+}
+
+/**
+ * The culling tests on NET (WGSL netCull): its 16 points (the patch lies in their convex hull, so
+ * a net beyond one plane is a patch beyond it) and its 9 facets' normals (the cross product of a
+ * facet's diagonals, twice its mean du × dv) at their centres.
+ */
+function netCull(st: CullState, s: AdaptiveSettings, margin: number, backCos: number): void {
+  for (let g = 0; g < 16; g++) cullPoint(st, s.viewProjection, margin, NET[3 * g]!, NET[3 * g + 1]!, NET[3 * g + 2]!);
+  for (let j = 0; j < 3; j++) {
+    for (let i = 0; i < 3; i++) {
+      const a = 3 * (4 * j + i);
+      const d1x = NET[a + 15]! - NET[a]!;
+      const d1y = NET[a + 16]! - NET[a + 1]!;
+      const d1z = NET[a + 17]! - NET[a + 2]!;
+      const d2x = NET[a + 12]! - NET[a + 3]!;
+      const d2y = NET[a + 13]! - NET[a + 4]!;
+      const d2z = NET[a + 14]! - NET[a + 5]!;
+      cullNormal(
+        st,
+        s.eye,
+        backCos,
+        0.25 * (NET[a]! + NET[a + 3]! + NET[a + 12]! + NET[a + 15]!),
+        0.25 * (NET[a + 1]! + NET[a + 4]! + NET[a + 13]! + NET[a + 16]!),
+        0.25 * (NET[a + 2]! + NET[a + 5]! + NET[a + 14]! + NET[a + 17]!),
+        d1y * d2z - d1z * d2y,
+        d1z * d2x - d1x * d2z,
+        d1x * d2y - d1y * d2x,
+      );
+    }
+  }
+}
+
+/**
+ * Estimated sup |C''| along local side k of a leaf cell that is no patch, in the cell's units, and
+ * the side's chord length in pixels (WGSL cellSideEstimate): 3 samples (spacing ½: |C''| ≈ 4 Δ²,
+ * times CELL_SAFETY); on a valence-3 ring sector whose vertex is on this side, also on the ½ and
+ * ¼ of the side next to it (cellLevels). [M, length, 1 or 0: a sample behind the eye].
+ */
+function cellSideEstimate(nets: ControlNets, s: AdaptiveSettings, p: number, leaf: number, k: number): [number, number, number] {
+  const d = nets.descent;
+  const cell = LEAVES[4 * leaf]!;
+  const k0 = d.cells[cell] === CellKind.Ring ? d.cells[cell + 3]! : 0;
+  const ox = CORNER_X[k0]!;
+  const oy = CORNER_Y[k0]!;
+  // Where the vertex is along the side (t), and whether it is on it.
+  const tv = k === 0 ? ox : k === 1 ? oy : k === 2 ? 1 - ox : 1 - oy;
+  const on = k === 0 ? oy === 0 : k === 1 ? ox === 1 : k === 2 ? oy === 1 : ox === 0;
+  const levels = on ? cellLevels(d, cell) : 1;
+  let M = 0;
+  let len = 0;
+  let behind = 0;
+  for (let level = 0; level < levels; level++) {
+    const z = 1 / (1 << level);
+    for (let i = 0; i < 3; i++) {
+      const [a, b] = cellSideParam(k, tv * (1 - z) + (z * i) / 2);
+      const [u, v] = cellParam(LEAVES[4 * leaf + 1]!, LEAVES[4 * leaf + 2]!, LEAVES[4 * leaf + 3]!, a, b);
+      nets.evaluate(p, u, v, SAMPLE);
+      if (!project(s.viewProjection, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!, s.width, s.height, PX, 2 * i)) behind = 1;
+    }
+    M = Math.max(M, (4 * CELL_SAFETY * Math.hypot(PX[0]! - 2 * PX[2]! + PX[4]!, PX[1]! - 2 * PX[3]! + PX[5]!)) / (z * z));
+    if (level === 0) len = Math.hypot(PX[2]! - PX[0]!, PX[3]! - PX[1]!) + Math.hypot(PX[4]! - PX[2]!, PX[5]! - PX[3]!);
+  }
+  return [M, len, behind];
+}
+
+/**
+ * Estimated M_uu + 2 M_uv + M_vv of a leaf cell that is no patch, in the cell's units (WGSL
+ * cellFaceEstimate): a 3 × 3 grid of samples (spacing ½: |S_uu| ≈ 4 Δ², |S_uv| ≈ the corners'
+ * twist), times CELL_SAFETY; on a valence-3 ring sector also the ½ × ½ and ¼ × ¼ of it at its
+ * vertex. Every sample goes through the culling tests. [B, 1 or 0: a sample behind the eye].
+ */
+function cellFaceEstimate(
+  nets: ControlNets,
+  s: AdaptiveSettings,
+  st: CullState,
+  margin: number,
+  backCos: number,
+  p: number,
+  leaf: number,
+): [number, number] {
+  const d = nets.descent;
+  const cell = LEAVES[4 * leaf]!;
+  const k0 = d.cells[cell] === CellKind.Ring ? d.cells[cell + 3]! : 0;
+  const levels = cellLevels(d, cell);
+  let B = 0;
+  let behind = 0;
+  for (let level = 0; level < levels; level++) {
+    const z = 1 / (1 << level);
+    const s0 = CORNER_X[k0]! * (1 - z);
+    const t0 = CORNER_Y[k0]! * (1 - z);
+    for (let q = 0; q < 9; q++) {
+      const [u, v] = cellParam(
+        LEAVES[4 * leaf + 1]!,
+        LEAVES[4 * leaf + 2]!,
+        LEAVES[4 * leaf + 3]!,
+        s0 + (z * (q % 3)) / 2,
+        t0 + (z * Math.floor(q / 3)) / 2,
+      );
+      nets.evaluate(p, u, v, SAMPLE);
+      cullPoint(st, s.viewProjection, margin, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!);
+      cullNormal(st, s.eye, backCos, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!, SAMPLE[9]!, SAMPLE[10]!, SAMPLE[11]!);
+      if (!project(s.viewProjection, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!, s.width, s.height, PX, 2 * q)) behind = 1;
+    }
+    let muu = 0;
+    let mvv = 0;
+    for (let r = 0; r < 3; r++) {
+      const a = 6 * r;
+      muu = Math.max(muu, Math.hypot(PX[a]! - 2 * PX[a + 2]! + PX[a + 4]!, PX[a + 1]! - 2 * PX[a + 3]! + PX[a + 5]!));
+      const b = 2 * r;
+      mvv = Math.max(mvv, Math.hypot(PX[b]! - 2 * PX[b + 6]! + PX[b + 12]!, PX[b + 1]! - 2 * PX[b + 7]! + PX[b + 13]!));
+    }
+    const muv = Math.hypot(PX[16]! - PX[12]! - PX[4]! + PX[0]!, PX[17]! - PX[13]! - PX[5]! + PX[1]!);
+    B = Math.max(B, (CELL_SAFETY * (4 * muu + 2 * muv + 4 * mvv)) / (z * z));
+  }
+  return [B, behind];
+}
+const SAMPLE = new Float64Array(12);
+const PX = new Float64Array(18);
+const SIDE = new Float64Array(2);
+
+/**
+ * Side k of face f (WGSL faceSideBound): N²·M over the leaf cells along it (in the ptex face's
+ * units: a chord over 1/k of the side deviates by at most that / 8k²; a half edge of a triangle
+ * or n-gon is half the edge, ×4), the side's length in pixels, and 1 when a point is behind the
+ * eye. A quad's side k is side k of its ptex face; a triangle's or n-gon's, side 0 of sub-face k
+ * and side 3 of the next.
+ */
+function faceSideBound(plan: Plan, base: Level, nets: ControlNets, s: AdaptiveSettings, f: number, k: number): [number, number, number] {
+  const d = nets.descent;
+  const n = base.faceOffsets[f + 1]! - base.faceOffsets[f]!;
+  const p0 = plan.facePtexOffset[f]!;
+  let behind = 0;
+  let bound = 0;
+  let len = 0;
+  for (let h = 0; h < (n === 4 ? 1 : 2); h++) {
+    const p = n === 4 ? p0 : h === 0 ? p0 + k : p0 + ((k + 1) % n);
+    const sk = n === 4 ? k : h === 0 ? 0 : 3;
+    const c = n === 4 ? 1 : 2;
+    const N = 1 << plan.ptexDepth[p]!;
+    for (let r = 0; r < N; r++) {
+      const [x, y] = sideRegionOf(N, sk, r);
+      const leaves = cellLeaves(d, d.regionCell[plan.ptexRegionOffset[p]! + y * N + x]!, N, x, y, sk, LEAVES);
+      for (let l = 0; l < leaves; l++) {
+        const cell = LEAVES[4 * l]!;
+        const Nc = LEAVES[4 * l + 1]!;
+        let M = 0;
+        if (d.cells[cell] === CellKind.Patch) {
+          const pid = d.cells[cell + 1]!;
+          loadNet(nets, pid);
+          if (!projectNet(s.viewProjection, s.width, s.height)) behind = 1;
+          netSideBound(sk, d.patchSharpness.subarray(4 * pid, 4 * pid + 4), SIDE);
+          M = SIDE[0]!;
+          len += SIDE[1]!;
+        } else {
+          const [Ms, ls, b] = cellSideEstimate(nets, s, p, l, sk);
+          if (b) behind = 1;
+          M = Ms;
+          len += ls;
+        }
+        bound = Math.max(bound, c * c * Nc * Nc * M);
+      }
+    }
+  }
+  return [bound, len, behind];
+}
+
+/**
+ * Factors from bounds (no displacement map; the GPU's path with `displaced` 0). Every ptex face
+ * is walked region by region (its 2^depth × 2^depth regions, plan.ptexDepth) and each region down
+ * its cell tree (cellLeaves):
+ * - a leaf that is a stored patch (every one away from the extraordinary vertices) is measured on
+ *   its control net, projected to pixels: netFaceBound for a face, netSideBound for an edge. A
+ *   leaf of parameter size 1/N, over which a chord spans 1/k of the ptex face, deviates by at
+ *   most N² M / (8 k²) (M in the leaf's own units), so k = ⌈√(N² M / 8ε)⌉; a half edge of a
+ *   triangle or n-gon spans half the edge (×4 under the root). The net's hull holds the patch, so
+ *   the frustum test on the net is exact; the back-face test takes the net's 9 facets.
+ * - a leaf that is no patch (at an extraordinary vertex: a ring sector, an inner cell) is
+ *   estimated from samples (cellFaceEstimate, cellSideEstimate) and culled on them.
+ * The cost per face is fixed by its cells, not by any sampling density.
+ */
+export function boundedFactors(plan: Plan, base: Level, layout: TessLayout, nets: ControlNets, s: AdaptiveSettings): AdaptiveFactors {
+  const eps = s.errorPx ?? ADAPTIVE_DEFAULTS.errorPx;
+  const maxSeg = s.maxSegmentPx ?? ADAPTIVE_DEFAULTS.maxSegmentPx;
+  const maxFactor = s.maxFactor ?? ADAPTIVE_DEFAULTS.maxFactor;
+  const margin = s.cullMargin ?? ADAPTIVE_DEFAULTS.cullMargin;
+  const backCos = s.backfaceCos ?? ADAPTIVE_DEFAULTS.backfaceCos;
+  const d = nets.descent;
+  const edge = new Uint32Array(base.numEdges);
+  const face = new Uint32Array(base.numFaces);
+  const inNonQuad = new Uint8Array(base.numEdges);
+  for (let f = 0; f < base.numFaces; f++) {
+    if (!layout.faceUsed[f]) continue;
+    const o = base.faceOffsets[f]!;
+    const n = base.faceOffsets[f + 1]! - o;
+    if (n !== 4) for (let k = 0; k < n; k++) inNonQuad[base.faceEdges[o + k]!] = 1;
+  }
+  for (let e = 0; e < base.numEdges; e++) {
+    const owner = layout.edgeOwner[e]!;
+    if (owner < 0) continue;
+    // Every face on the edge bounds it (each has its own strip of triangles along it; across a
+    // crease the surfaces differ), the owner gives its length.
+    let behind = false;
+    let bound = 0;
+    let len = 0;
+    for (let i = base.edgeFaceOffsets[e]!; i < base.edgeFaceOffsets[e + 1]!; i++) {
+      const f = base.edgeFaces[i]!;
+      if (!layout.faceUsed[f]) continue;
+      const [b, l, back] = faceSideBound(plan, base, nets, s, f, base.edgeFaceEdge[i]!);
+      bound = Math.max(bound, b);
+      if (f === owner) len = l;
+      if (back) behind = true;
+    }
+    let factor = maxFactor;
+    if (!behind) {
+      factor = Math.max(1, Math.ceil(Math.sqrt(bound / (8 * eps))), maxSeg > 0 ? Math.ceil(len / maxSeg) : 1);
+      factor = Math.min(factor, maxFactor);
+    }
+    if (inNonQuad[e] && factor % 2) factor = factor + 1 > maxFactor ? factor - 1 : factor + 1;
+    if (inNonQuad[e] && factor < 2) factor = 2;
+    edge[e] = factor;
+  }
+  for (let f = 0; f < base.numFaces; f++) {
+    if (!layout.faceUsed[f]) continue;
+    const o = base.faceOffsets[f]!;
+    const n = base.faceOffsets[f + 1]! - o;
+    const p0 = plan.facePtexOffset[f]!;
+    const domains = n === 4 ? 1 : n;
+    const st: CullState = { outside: 0b111111, allBack: true };
+    let bound = 0;
+    let behind = false;
+    for (let c = 0; c < domains; c++) {
+      const p = p0 + c;
+      const N = 1 << plan.ptexDepth[p]!;
+      for (let r = 0; r < N * N; r++) {
+        const leaves = cellLeaves(d, d.regionCell[plan.ptexRegionOffset[p]! + r]!, N, r % N, Math.floor(r / N), -1, LEAVES);
+        for (let l = 0; l < leaves; l++) {
+          const cell = LEAVES[4 * l]!;
+          const Nc = LEAVES[4 * l + 1]!;
+          let B = 0;
+          if (d.cells[cell] === CellKind.Patch) {
+            const pid = d.cells[cell + 1]!;
+            loadNet(nets, pid);
+            netCull(st, s, margin, backCos);
+            if (!projectNet(s.viewProjection, s.width, s.height)) behind = true;
+            B = netFaceBound(d.patchSharpness.subarray(4 * pid, 4 * pid + 4));
+          } else {
+            const [Bs, b] = cellFaceEstimate(nets, s, st, margin, backCos, p, l);
+            if (b) behind = true;
+            B = Bs;
+          }
+          bound = Math.max(bound, Nc * Nc * B);
+        }
+      }
+    }
+    const culled = (margin >= 0 && st.outside !== 0) || (backCos < 1 && st.allBack);
+    if (culled) continue;
+    let sides = 0;
+    for (let k = 0; k < n; k++) sides += edge[base.faceEdges[o + k]!]!;
+    const mean = n === 4 ? sides / 4 : sides / (2 * n);
+    let mf = behind ? maxFactor : Math.max(Math.ceil(Math.sqrt(bound / (8 * eps))), Math.ceil(mean));
+    mf = Math.min(Math.max(mf, 2), maxFactor);
+    face[f] = mf;
+  }
   return { edge, face };
 }

@@ -6,7 +6,9 @@
  * nothing, the triangle budget is never exceeded.
  */
 import { afterAll, beforeAll, describe, expect, test } from 'vitest';
+import { DescentEvaluator } from '../../src/eval/descentEval.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
+import { compileDescent } from '../../src/plan/descent.js';
 import { frameCamera, viewProjection, bounds, type Camera } from '../../src/gpu/camera.js';
 import { GpuSubdivision } from '../../src/gpu/subdivision.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
@@ -86,6 +88,8 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
       const base = buildTopology(cage).level;
       const gpu = new GpuSubdivision(device, plan, base, { maxAdaptiveTriangles: 1 << 18 });
       const ev = new LimitEvaluator(plan, cage.positions);
+      // The GPU's own surface: its factors come from bounds on these control nets (boundedFactors).
+      const nets = new DescentEvaluator(plan, compileDescent(plan), cage.positions);
       const layout = tessLayout(plan, base);
       try {
         gpu.setCage(cage.positions);
@@ -96,7 +100,7 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
           const got = await gpu.readTessellation();
           const factors = await gpu.readFactors();
           // Factors: the CPU metric in float64 — equal up to rounding at an integer boundary.
-          const cpu = adaptiveFactors(plan, base, layout, ev, {
+          const cpu = adaptiveFactors(plan, base, layout, nets, {
             viewProjection: viewProjection(camera, W, H),
             eye: camera.eye,
             width: W,
@@ -120,6 +124,7 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
         gpu.destroy();
       }
     },
+    180_000,
   );
 
   test('a finer error target gives more triangles; faces behind the camera or off screen emit nothing', async () => {

@@ -1,6 +1,8 @@
 // The adaptive pass's factors (mirror: adaptiveFactors and scaleFactors in src/tess/factors.ts):
-// `edgeFactors` and `faceFactors` from the camera (or, displaced, from the surface GpuDisplacement
-// left in `factorSurface`), then the budget step `scaleFactors`. Included by adaptive.wgsl, whose
+// `edgeFactors` and `faceFactors` from the camera — from bounds on the stored patches' control
+// nets (boundEdgeFactor, boundFaceFactor: boundedFactors), or, displaced, from the samples of the
+// surface GpuDisplacement left in `factorSurface` (sampledEdgeFactor, sampledFaceFactor:
+// sampledFactors) — then the budget step `scaleFactors`. Included by adaptive.wgsl, whose
 // bindings (`ad`, `plan`, `factors`, `factorSurface`) and accessors (numEdges, control, …) it uses.
 
 // #include "evaluate.wgsl"
@@ -69,13 +71,6 @@ fn inNonQuad(e: u32) -> bool {
   return plan[plan[H_EDGE_FLAGS] + e] != 0u;
 }
 
-// The stored patch face f is when it is a quad that is one (depth 0; the faces plan table
-// section H_FACE_ORDER puts first), or −1; −1 with a map too (the samples are read, not evaluated).
-fn linePatch(f: u32) -> i32 {
-  let p0 = faceWord(f, 2u);
-  return select(-1, regionPatch(p0, 0u, 0u), faceWord(f, 1u) == 4u && plan[plan[H_PTEX] + 2u * p0] == 0u && ad.displaced == 0u);
-}
-
 @compute @workgroup_size(64)
 fn edgeFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let thread = id.x + id.y * groups.x * 64u;
@@ -87,20 +82,28 @@ fn edgeFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   let o = faceWord(f, 0u);
   var k = 0u;
   while (k < faceWord(f, 1u) && plan[plan[H_FACE_EDGES] + o + k] != e) { k++; }
+  var factor = 0u;
+  if (ad.displaced != 0u) { factor = sampledEdgeFactor(e, f, k); } else { factor = boundEdgeFactor(e, f); }
+  if (inNonQuad(e) && (factor % 2u) != 0u) { factor = select(factor + 1u, factor - 1u, factor + 1u > ad.maxFactor); }
+  if (inNonQuad(e) && factor < 2u) { factor = 2u; }
+  factors[e] = factor;
+}
+
+@compute @workgroup_size(64)
+fn faceFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let thread = id.x + id.y * groups.x * 64u;
+  if (thread >= numFaces()) { return; }
+  let f = plan[plan[H_FACE_ORDER] + thread];
+  let at = numEdges() + f;
+  if (faceWord(f, 3u) == 0u) { factors[at] = 0u; return; }
+  if (ad.displaced != 0u) { factors[at] = sampledFaceFactor(f); } else { factors[at] = boundFaceFactor(f); }
+}
+
+// The factor of local edge k of face f from its 5 samples (sampledFactors; before the even rule).
+fn sampledEdgeFactor(e: u32, f: u32, k: u32) -> u32 {
   var px: array<vec3f, 5>;
   var behind = false;
-  // On a quad that is one stored patch, the edge is a line of it (side k: 0 the row v = 0, 1 the
-  // column u = 1, 2 the row v = 1, 3 the column u = 0, run from corner k); elsewhere sample by sample.
-  let pid = linePatch(f);
-  let line = u32(pid >= 0);
-  // Reduced once, before the loops (for the other edges too: a loop would run it 5 times).
-  patchLineReduce(max(pid, 0), select(0.0, 1.0, k == 1u || k == 2u), k == 1u || k == 3u);
-  for (var i = 0u; i < 5u * line; i++) {
-    let t = f32(i) / 4.0;
-    px[i] = project(patchLineSample(pid, select(t, 1.0 - t, k >= 2u), 1.0).position);
-    if (px[i].z == 0.0) { behind = true; }
-  }
-  for (var i = 0u; i < 5u * (1u - line); i++) {
+  for (var i = 0u; i < 5u; i++) {
     let q = edgeParam(f, k, f32(i) / 4.0);
     let s = factorSample(edgeSampleSlot(e, i), u32(q.x), q.y, q.z);
     px[i] = project(s.position);
@@ -116,21 +119,14 @@ fn edgeFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
     if (ad.maxSegmentPx > 0.0) { fk = max(fk, ceil(len / ad.maxSegmentPx)); }
     factor = u32(min(fk, f32(ad.maxFactor)));
   }
-  if (inNonQuad(e) && (factor % 2u) != 0u) { factor = select(factor + 1u, factor - 1u, factor + 1u > ad.maxFactor); }
-  if (inNonQuad(e) && factor < 2u) { factor = 2u; }
-  factors[e] = factor;
+  return factor;
 }
 
-// faceFactors' grid of samples of one domain.
+// sampledFaceFactor's grid of samples of one domain.
 var<private> gridSamples: array<FactorSample, 25>;
 
-@compute @workgroup_size(64)
-fn faceFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
-  let thread = id.x + id.y * groups.x * 64u;
-  if (thread >= numFaces()) { return; }
-  let f = plan[plan[H_FACE_ORDER] + thread];
-  let at = numEdges() + f;
-  if (faceWord(f, 3u) == 0u) { factors[at] = 0u; return; }
+// The interior factor of face f from 5×5 samples per domain, or 0 when culled (sampledFactors).
+fn sampledFaceFactor(f: u32) -> u32 {
   let o = faceWord(f, 0u);
   let n = faceWord(f, 1u);
   let p0 = faceWord(f, 2u);
@@ -143,20 +139,8 @@ fn faceFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   // The frustum test's balls (displaced: radius the map's bound; else 0, the plain point test).
   let R = select(0.0, ad.cullRadius, ad.displaced != 0u);
   let L = R * cullSlopes();
-  // A quad that is one stored patch samples its grid by rows of the patch, the others sample by
-  // sample (two loops, each empty for the other kind: see tessellate.wgsl's writeInteriorPoints).
-  let pid = linePatch(f);
-  let line = u32(pid >= 0);
   for (var c = 0u; c < domains; c++) {
-    // The grid's samples, then their tests.
-    for (var j = 0u; j < FACE_GRID * line; j++) {
-      patchLineReduce(pid, f32(j) / f32(FACE_GRID - 1u), false);
-      for (var i = 0u; i < FACE_GRID; i++) {
-        let ls = patchLineSample(pid, f32(i) / f32(FACE_GRID - 1u), 1.0);
-        gridSamples[FACE_GRID * j + i] = FactorSample(ls.position, ls.normal, ls.position);
-      }
-    }
-    for (var q = 0u; q < FACE_GRID * FACE_GRID * (1u - line); q++) {
+    for (var q = 0u; q < FACE_GRID * FACE_GRID; q++) {
       let slot = gridSampleSlot(p0 + c, q % FACE_GRID, q / FACE_GRID);
       gridSamples[q] = factorSample(slot, p0 + c, f32(q % FACE_GRID) / f32(FACE_GRID - 1u), f32(q / FACE_GRID) / f32(FACE_GRID - 1u));
     }
@@ -195,7 +179,7 @@ fn faceFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
     }
   }
   let culled = (ad.cullMargin >= 0.0 && outside != 0u) || (ad.backfaceCos < 1.0 && allBack);
-  if (culled) { factors[at] = 0u; return; }
+  if (culled) { return 0u; }
   var sides = 0u;
   for (var k = 0u; k < n; k++) { sides += edgeFactor(plan[plan[H_FACE_EDGES] + o + k]); }
   var mean = f32(sides) / 4.0;
@@ -204,7 +188,444 @@ fn faceFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   // Spacing h = 1/(G−1): |P''| ≈ Δ/h², a chord over 1/m deviates |P''|/(8m²).
   let h2 = f32((FACE_GRID - 1u) * (FACE_GRID - 1u));
   if (!behind) { mf = max(ceil(sqrt(ERROR_SAFETY * h2 * d / (8.0 * ad.errorPx))), ceil(mean)); }
-  factors[at] = u32(min(max(mf, 2.0), f32(ad.maxFactor)));
+  return u32(min(max(mf, 2.0), f32(ad.maxFactor)));
+}
+
+// ---- Factors from bounds on the control nets (boundedFactors in tess/factors.ts, whose comments
+// give the argument): each region of a ptex face down its cell tree; a stored patch measured on
+// its projected control net, any other leaf cell (at an extraordinary vertex) estimated from a
+// few samples of its own. ----
+
+// loadNet's 4×4 control net (index 4j + i, i along u), projectNet's pixels, cellLeaves' leaves
+// (cell id, N, x, y) and its stack, and the culling state of the face being measured.
+var<private> net: array<vec3f, 16>;
+var<private> netPx: array<vec2f, 16>;
+var<private> leaves: array<vec4i, MAX_CELL_LEAVES>;
+var<private> cellStack: array<vec4i, MAX_CELL_LEAVES>;
+var<private> cullOutside: u32;
+var<private> cullAllBack: bool;
+
+fn patchSharp(pid: i32) -> vec4f {
+  let sh = plan[H_PATCH_SHARP] + 4u * u32(pid);
+  return vec4f(bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u]), bitcast<f32>(plan[sh + 2u]), bitcast<f32>(plan[sh + 3u]));
+}
+
+fn isInfiniteSharp(s: f32) -> bool { return s >= 10.0; }
+fn isSemiSharp(s: f32) -> bool { return s > 0.0 && s < 10.0; }
+
+// Stored patch pid's net in world space, with the phantom points (2·P1 − P2) of its infinitely sharp line ends.
+fn loadNet(pid: i32) {
+  let base = plan[H_PATCH_POINTS] + 16u * u32(pid);
+  for (var g = 0u; g < 16u; g++) { net[g] = patchPoint(base + g); }
+  let sh = patchSharp(pid);
+  for (var j = 0u; j < 4u; j++) {
+    if (isInfiniteSharp(sh.x)) { net[4u * j] = 2.0 * net[4u * j + 1u] - net[4u * j + 2u]; }
+    if (isInfiniteSharp(sh.y)) { net[4u * j + 3u] = 2.0 * net[4u * j + 2u] - net[4u * j + 1u]; }
+  }
+  for (var i = 0u; i < 4u; i++) {
+    if (isInfiniteSharp(sh.z)) { net[i] = 2.0 * net[4u + i] - net[8u + i]; }
+    if (isInfiniteSharp(sh.w)) { net[12u + i] = 2.0 * net[8u + i] - net[4u + i]; }
+  }
+}
+
+// The net in pixels; false when a point is behind the eye.
+fn projectNet() -> bool {
+  var front = true;
+  for (var g = 0u; g < 16u; g++) {
+    let q = project(net[g]);
+    netPx[g] = q.xy;
+    if (q.z == 0.0) { front = false; }
+  }
+  return front;
+}
+
+fn secondDifference(q: array<vec2f, 4>) -> f32 {
+  return max(length(q[0] - 2.0 * q[1] + q[2]), length(q[1] - 2.0 * q[2] + q[3]));
+}
+
+struct CurveHalves {
+  left: array<vec2f, 4>,
+  right: array<vec2f, 4>,
+};
+
+// One halving of the segment Q1–Q2 by the 1D crease rules (curveWeights' step).
+fn halveCurve(q: array<vec2f, 4>, a: f32, b: f32) -> CurveHalves {
+  let wa = min(a, 1.0);
+  let wb = min(b, 1.0);
+  let e12 = 0.5 * (q[1] + q[2]);
+  let v1 = wa * q[1] + (1.0 - wa) * ((q[0] + 6.0 * q[1] + q[2]) / 8.0);
+  let v2 = wb * q[2] + (1.0 - wb) * ((q[1] + 6.0 * q[2] + q[3]) / 8.0);
+  var h: CurveHalves;
+  h.left = array<vec2f, 4>(0.5 * (q[0] + q[1]), v1, e12, v2);
+  h.right = array<vec2f, 4>(v1, e12, v2, 0.5 * (q[2] + q[3]));
+  return h;
+}
+
+fn curvePhantoms(q: array<vec2f, 4>, a: f32, b: f32) -> array<vec2f, 4> {
+  var out = q;
+  if (isInfiniteSharp(a)) { out[0] = 2.0 * q[1] - q[2]; }
+  if (isInfiniteSharp(b)) { out[3] = 2.0 * q[2] - q[1]; }
+  return out;
+}
+
+// sup |C''| of a crease curve segment, at most one end semisharp: halved toward it, each half
+// left behind bounding 4^level · max |Δ²|.
+fn sharpChain(q0: array<vec2f, 4>, a0: f32, b0: f32) -> f32 {
+  var c = q0;
+  var a = a0;
+  var b = b0;
+  var best = 0.0;
+  var scale = 1.0;
+  for (var step = 0; step < 32; step++) {
+    c = curvePhantoms(c, a, b);
+    if (!isSemiSharp(a) && !isSemiSharp(b)) {
+      best = max(best, scale * secondDifference(c));
+      break;
+    }
+    let h = halveCurve(c, a, b);
+    if (isSemiSharp(a)) {
+      best = max(best, 4.0 * scale * secondDifference(curvePhantoms(h.right, 0.0, decrementSharpness(b))));
+      c = h.left;
+      a = decrementSharpness(a);
+      b = 0.0;
+    } else {
+      best = max(best, 4.0 * scale * secondDifference(curvePhantoms(h.left, decrementSharpness(a), 0.0)));
+      c = h.right;
+      b = decrementSharpness(b);
+      a = 0.0;
+    }
+    scale *= 4.0;
+  }
+  return best;
+}
+
+fn curveBound(q: array<vec2f, 4>, a: f32, b: f32) -> f32 {
+  if (isSemiSharp(a) && isSemiSharp(b)) {
+    let h = halveCurve(q, a, b);
+    return 4.0 * max(sharpChain(h.left, decrementSharpness(a), 0.0), sharpChain(h.right, 0.0, decrementSharpness(b)));
+  }
+  return sharpChain(q, a, b);
+}
+
+// M_uu + 2 M_uv + M_vv of the projected net (Filip, Magedson, Markot 1986).
+fn netFaceBound(sh: vec4f) -> f32 {
+  var muu = 0.0;
+  var mvv = 0.0;
+  var muv = 0.0;
+  for (var r = 0u; r < 4u; r++) {
+    muu = max(muu, curveBound(array<vec2f, 4>(netPx[4u * r], netPx[4u * r + 1u], netPx[4u * r + 2u], netPx[4u * r + 3u]), sh.x, sh.y));
+    mvv = max(mvv, curveBound(array<vec2f, 4>(netPx[r], netPx[4u + r], netPx[8u + r], netPx[12u + r]), sh.z, sh.w));
+  }
+  for (var j = 0u; j < 3u; j++) {
+    for (var i = 0u; i < 3u; i++) {
+      let a = 4u * j + i;
+      muv = max(muv, length(netPx[a + 5u] - netPx[a + 4u] - netPx[a + 1u] + netPx[a]));
+    }
+  }
+  return muu + 2.0 * muv + mvv;
+}
+
+// The projected net's boundary curve on local side k: (sup |C''|, its chord length in pixels).
+fn netSideBound(k: u32, sh: vec4f) -> vec2f {
+  let alongU = k == 0u || k == 2u;
+  let across = curveWeights(select(0.0, 1.0, k == 1u || k == 2u), select(sh.x, sh.z, alongU), select(sh.y, sh.w, alongU));
+  var q: array<vec2f, 4>;
+  for (var a = 0u; a < 4u; a++) {
+    var p = vec2f(0.0);
+    for (var b = 0u; b < 4u; b++) { p += across.w[b] * netPx[select(4u * a + b, 4u * b + a, alongU)]; }
+    q[a] = p;
+  }
+  let sa = select(sh.z, sh.x, alongU);
+  let sb = select(sh.w, sh.y, alongU);
+  let w0 = curveWeights(0.0, sa, sb).w;
+  let w1 = curveWeights(1.0, sa, sb).w;
+  let p0 = w0.x * q[0] + w0.y * q[1] + w0.z * q[2] + w0.w * q[3];
+  let p1 = w1.x * q[0] + w1.y * q[1] + w1.z * q[2] + w1.w * q[3];
+  // The bound: every line of the net along the side (the strip along it reaches into the patch), and the twist.
+  var m = 0.0;
+  for (var b = 0u; b < 4u; b++) {
+    var line: array<vec2f, 4>;
+    for (var a = 0u; a < 4u; a++) { line[a] = netPx[select(4u * a + b, 4u * b + a, alongU)]; }
+    m = max(m, curveBound(line, sa, sb));
+  }
+  var muv = 0.0;
+  for (var j = 0u; j < 3u; j++) {
+    for (var i = 0u; i < 3u; i++) {
+      let g = 4u * j + i;
+      muv = max(muv, length(netPx[g + 5u] - netPx[g + 4u] - netPx[g + 1u] + netPx[g]));
+    }
+  }
+  return vec2f(m + 2.0 * muv, length(p1 - p0));
+}
+
+// (u, v) of local (s, t) in cell (x, y) of N × N of a ptex face.
+fn cellParam(n: i32, x: i32, y: i32, s: f32, t: f32) -> vec2f {
+  return vec2f((f32(x) + s) / f32(n), (f32(y) + t) / f32(n));
+}
+
+// Region (x, y) of the r-th region along local side k of a ptex face with N × N regions.
+fn sideRegionOf(n: u32, k: u32, r: u32) -> vec2u {
+  if (k == 0u) { return vec2u(r, 0u); }
+  if (k == 1u) { return vec2u(n - 1u, r); }
+  if (k == 2u) { return vec2u(r, n - 1u); }
+  return vec2u(0u, r);
+}
+
+// Local (s, t) of the point at t along side k of a cell, from its corner k.
+fn cellSideParam(k: u32, t: f32) -> vec2f {
+  if (k == 0u) { return vec2f(t, 0.0); }
+  if (k == 1u) { return vec2f(1.0, t); }
+  if (k == 2u) { return vec2f(1.0 - t, 1.0); }
+  return vec2f(0.0, 1.0 - t);
+}
+
+// The leaf cells under `root` (cell (x, y) of N × N), down its split cells; with side ≥ 0 only
+// those touching that local side. Into `leaves`; returns the count.
+fn cellLeaves(root: i32, n0: i32, x: i32, y: i32, side: i32) -> u32 {
+  var count = 0u;
+  cellStack[0] = vec4i(root, n0, x, y);
+  var top = 1u;
+  while (top > 0u && count < MAX_CELL_LEAVES) {
+    top--;
+    let e = cellStack[top];
+    if (e.x < 0) { continue; }
+    if (cellWord(e.x, 0u) != CELL_SPLIT) {
+      leaves[count] = e;
+      count++;
+      continue;
+    }
+    for (var q = 0u; q < 4u; q++) {
+      let qx = i32(q & 1u);
+      let qy = i32(q >> 1u);
+      let off = (side == 0 && qy != 0) || (side == 1 && qx != 1) || (side == 2 && qy != 1) || (side == 3 && qx != 0);
+      if (off || top >= MAX_CELL_LEAVES) { continue; }
+      cellStack[top] = vec4i(cellWord(e.x, 1u + q), 2 * e.y, 2 * e.z + qx, 2 * e.w + qy);
+      top++;
+    }
+  }
+  return count;
+}
+
+// Levels a leaf cell is estimated on: CELL_LEVELS for a ring sector of valence 3, else 1.
+fn cellLevels(cell: i32) -> u32 {
+  return select(1u, CELL_LEVELS, cellWord(cell, 0u) == CELL_RING && ringWord(u32(cellWord(cell, 1u)), 0u) == 3u);
+}
+
+// A point's frustum bits into cullOutside (all beyond one plane: culled).
+fn cullPoint(p: vec3f) {
+  let c = ad.viewProjection * vec4f(p, 1.0);
+  let w = abs(c.w) * (1.0 + ad.cullMargin);
+  var bits = 0u;
+  if (c.x < -w) { bits |= 1u; }
+  if (c.x > w) { bits |= 2u; }
+  if (c.y < -w) { bits |= 4u; }
+  if (c.y > w) { bits |= 8u; }
+  if (c.w <= 0.0) { bits |= 16u; }
+  if (c.z > w) { bits |= 32u; }
+  cullOutside &= bits;
+}
+
+// A normal (any length) at p not facing away by more than backfaceCos: the face is not back-facing.
+fn cullNormal(p: vec3f, n: vec3f) {
+  let toEye = ad.eye.xyz - p;
+  let l = length(toEye) * length(n);
+  var dn = 0.0;
+  if (l > 0.0) { dn = dot(n, toEye) / l; }
+  if (!(dn < -ad.backfaceCos)) { cullAllBack = false; }
+}
+
+// The culling tests on the net: its 16 points (the patch is in their hull), its 9 facets' normals.
+fn netCull() {
+  for (var g = 0u; g < 16u; g++) { cullPoint(net[g]); }
+  for (var j = 0u; j < 3u; j++) {
+    for (var i = 0u; i < 3u; i++) {
+      let a = 4u * j + i;
+      cullNormal(0.25 * (net[a] + net[a + 1u] + net[a + 4u] + net[a + 5u]), cross(net[a + 5u] - net[a], net[a + 4u] - net[a + 1u]));
+    }
+  }
+}
+
+// Estimated (sup |C''|, chord length, 1: a sample behind the eye) along side k of leaf `leaf`, no patch.
+fn cellSideEstimate(p: u32, leaf: u32, k: u32) -> vec3f {
+  let cell = leaves[leaf];
+  var k0 = 0u;
+  if (cellWord(cell.x, 0u) == CELL_RING) { k0 = u32(cellWord(cell.x, 3u)); }
+  let ox = f32(cornerX(k0));
+  let oy = f32(cornerY(k0));
+  var tv = 1.0 - oy;
+  if (k == 0u) { tv = ox; }
+  if (k == 1u) { tv = oy; }
+  if (k == 2u) { tv = 1.0 - ox; }
+  let on = (k == 0u && oy == 0.0) || (k == 1u && ox == 1.0) || (k == 2u && oy == 1.0) || (k == 3u && ox == 0.0);
+  var levels = 1u;
+  if (on) { levels = cellLevels(cell.x); }
+  var m = 0.0;
+  var len = 0.0;
+  var behind = 0.0;
+  var px: array<vec2f, 3>;
+  for (var level = 0u; level < levels; level++) {
+    let z = 1.0 / f32(1u << level);
+    for (var i = 0u; i < 3u; i++) {
+      let st = cellSideParam(k, tv * (1.0 - z) + z * f32(i) / 2.0);
+      let uv = cellParam(cell.y, cell.z, cell.w, st.x, st.y);
+      let q = project(evaluatePtex(p, uv.x, uv.y).position);
+      px[i] = q.xy;
+      if (q.z == 0.0) { behind = 1.0; }
+    }
+    m = max(m, 4.0 * CELL_SAFETY * length(px[0] - 2.0 * px[1] + px[2]) / (z * z));
+    if (level == 0u) { len = length(px[1] - px[0]) + length(px[2] - px[1]); }
+  }
+  return vec3f(m, len, behind);
+}
+
+// Estimated (M_uu + 2 M_uv + M_vv, 1: a sample behind the eye) of leaf `leaf`, no patch; its samples culled.
+fn cellFaceEstimate(p: u32, leaf: u32) -> vec2f {
+  let cell = leaves[leaf];
+  var k0 = 0u;
+  if (cellWord(cell.x, 0u) == CELL_RING) { k0 = u32(cellWord(cell.x, 3u)); }
+  let levels = cellLevels(cell.x);
+  var b = 0.0;
+  var behind = 0.0;
+  var px: array<vec2f, 9>;
+  for (var level = 0u; level < levels; level++) {
+    let z = 1.0 / f32(1u << level);
+    let s0 = f32(cornerX(k0)) * (1.0 - z);
+    let t0 = f32(cornerY(k0)) * (1.0 - z);
+    for (var q = 0u; q < 9u; q++) {
+      let uv = cellParam(cell.y, cell.z, cell.w, s0 + z * f32(q % 3u) / 2.0, t0 + z * f32(q / 3u) / 2.0);
+      let s = evaluatePtex(p, uv.x, uv.y);
+      cullPoint(s.position);
+      cullNormal(s.position, s.normal);
+      let pr = project(s.position);
+      px[q] = pr.xy;
+      if (pr.z == 0.0) { behind = 1.0; }
+    }
+    var muu = 0.0;
+    var mvv = 0.0;
+    for (var r = 0u; r < 3u; r++) {
+      muu = max(muu, length(px[3u * r] - 2.0 * px[3u * r + 1u] + px[3u * r + 2u]));
+      mvv = max(mvv, length(px[r] - 2.0 * px[r + 3u] + px[r + 6u]));
+    }
+    let muv = length(px[8] - px[6] - px[2] + px[0]);
+    b = max(b, CELL_SAFETY * (4.0 * muu + 2.0 * muv + 4.0 * mvv) / (z * z));
+  }
+  return vec2f(b, behind);
+}
+
+// Side k of face f: (N²·M over the leaf cells along it, its length in pixels, 1: a point behind the eye).
+fn faceSideBound(f: u32, k: u32) -> vec3f {
+  let n = faceWord(f, 1u);
+  let p0 = faceWord(f, 2u);
+  var behind = 0.0;
+  var bound = 0.0;
+  var len = 0.0;
+  // A quad's side k is side k of its ptex face; a triangle's or n-gon's, side 0 of sub-face k and side 3 of the next.
+  let halves = select(2u, 1u, n == 4u);
+  for (var h = 0u; h < halves; h++) {
+    var p = p0;
+    var sk = k;
+    var c = 1.0;
+    if (n != 4u) {
+      c = 2.0;
+      p = select(p0 + (k + 1u) % n, p0 + k, h == 0u);
+      sk = select(3u, 0u, h == 0u);
+    }
+    let N = 1u << plan[plan[H_PTEX] + 2u * p];
+    let first = plan[H_REGION_CELL] + plan[plan[H_PTEX] + 2u * p + 1u];
+    for (var r = 0u; r < N; r++) {
+      let xy = sideRegionOf(N, sk, r);
+      let count = cellLeaves(planI32(first + xy.y * N + xy.x), i32(N), i32(xy.x), i32(xy.y), i32(sk));
+      for (var l = 0u; l < count; l++) {
+        let cell = leaves[l];
+        var m = 0.0;
+        if (cellWord(cell.x, 0u) == CELL_PATCH) {
+          let pid = cellWord(cell.x, 1u);
+          loadNet(pid);
+          if (!projectNet()) { behind = 1.0; }
+          let sb = netSideBound(sk, patchSharp(pid));
+          m = sb.x;
+          len += sb.y;
+        } else {
+          let es = cellSideEstimate(p, l, sk);
+          if (es.z != 0.0) { behind = 1.0; }
+          m = es.x;
+          len += es.y;
+        }
+        let nc = f32(cell.y);
+        bound = max(bound, c * c * nc * nc * m);
+      }
+    }
+  }
+  return vec3f(bound, len, behind);
+}
+
+// The factor of edge e (owner face `owner`) from bounds: every face on it bounds it, the owner
+// gives its length (boundedFactors; before the even rule).
+fn boundEdgeFactor(e: u32, owner: u32) -> u32 {
+  var behind = false;
+  var bound = 0.0;
+  var len = 0.0;
+  for (var i = plan[plan[H_EDGE_FACE_OFFSETS] + e]; i < plan[plan[H_EDGE_FACE_OFFSETS] + e + 1u]; i++) {
+    let f = plan[plan[H_EDGE_FACE_SIDES] + 2u * i];
+    if (faceWord(f, 3u) == 0u) { continue; }
+    let sb = faceSideBound(f, plan[plan[H_EDGE_FACE_SIDES] + 2u * i + 1u]);
+    bound = max(bound, sb.x);
+    if (f == owner) { len = sb.y; }
+    if (sb.z != 0.0) { behind = true; }
+  }
+  var factor = ad.maxFactor;
+  if (!behind) {
+    var fk = max(1.0, ceil(sqrt(bound / (8.0 * ad.errorPx))));
+    if (ad.maxSegmentPx > 0.0) { fk = max(fk, ceil(len / ad.maxSegmentPx)); }
+    factor = u32(min(fk, f32(ad.maxFactor)));
+  }
+  return factor;
+}
+
+// The interior factor of face f from bounds, or 0 when culled (boundedFactors).
+fn boundFaceFactor(f: u32) -> u32 {
+  let o = faceWord(f, 0u);
+  let n = faceWord(f, 1u);
+  let p0 = faceWord(f, 2u);
+  let domains = select(n, 1u, n == 4u);
+  cullOutside = 63u;
+  cullAllBack = true;
+  var bound = 0.0;
+  var behind = false;
+  for (var c = 0u; c < domains; c++) {
+    let p = p0 + c;
+    let N = 1u << plan[plan[H_PTEX] + 2u * p];
+    let first = plan[H_REGION_CELL] + plan[plan[H_PTEX] + 2u * p + 1u];
+    for (var r = 0u; r < N * N; r++) {
+      let count = cellLeaves(planI32(first + r), i32(N), i32(r % N), i32(r / N), -1);
+      for (var l = 0u; l < count; l++) {
+        let cell = leaves[l];
+        var b = 0.0;
+        if (cellWord(cell.x, 0u) == CELL_PATCH) {
+          let pid = cellWord(cell.x, 1u);
+          loadNet(pid);
+          netCull();
+          if (!projectNet()) { behind = true; }
+          b = netFaceBound(patchSharp(pid));
+        } else {
+          let es = cellFaceEstimate(p, l);
+          if (es.y != 0.0) { behind = true; }
+          b = es.x;
+        }
+        let nc = f32(cell.y);
+        bound = max(bound, nc * nc * b);
+      }
+    }
+  }
+  let culled = (ad.cullMargin >= 0.0 && cullOutside != 0u) || (ad.backfaceCos < 1.0 && cullAllBack);
+  if (culled) { return 0u; }
+  var sides = 0u;
+  for (var k = 0u; k < n; k++) { sides += edgeFactor(plan[plan[H_FACE_EDGES] + o + k]); }
+  var mean = f32(sides) / 4.0;
+  if (n != 4u) { mean = f32(sides) / (2.0 * f32(n)); }
+  var mf = f32(ad.maxFactor);
+  if (!behind) { mf = max(ceil(sqrt(bound / (8.0 * ad.errorPx))), ceil(mean)); }
+  return u32(min(max(mf, 2.0), f32(ad.maxFactor)));
 }
 
 // The budget step (scaleFactors): every factor times the scale finish() wrote, rounded down.
