@@ -18,6 +18,8 @@ import type { Cage } from '../mesh/cage.js';
 import { CcError } from '../mesh/errors.js';
 import { type Plan, FaceKind } from '../plan/plan.js';
 import { LimitEvaluator } from '../eval/limit.js';
+import { DescentEvaluator } from '../eval/descentEval.js';
+import { domainTriangles, screenError } from '../tess/error.js';
 import { tessellateUniform } from '../tess/uniform.js';
 import type { GpuSubdivision } from '../gpu/subdivision.js';
 import { GpuSurface, planSurface } from '../gpu/gpuSurface.js';
@@ -49,6 +51,29 @@ export interface BenchResult {
   limitFraction: number | null;
   timing: TimingKind;
   frames: number;
+}
+
+/**
+ * Adaptive against fixed at the same accuracy (`--mode both`): the smallest K whose largest
+ * on-screen error (src/tess/error.ts, on the adaptive view) is at most the adaptive output's,
+ * and both frames timed in the same run.
+ */
+export interface MatchResult {
+  mesh: string;
+  animated: boolean;
+  errorPx: number;
+  view: string;
+  adaptiveTris: number;
+  adaptiveMaxPx: number;
+  /** The smallest K at least as accurate (null: none up to 64). */
+  segments: number | null;
+  fixedTris: number;
+  fixedMaxPx: number;
+  /** Frame times (subdivision + tessellation), ms. */
+  adaptiveMs: number;
+  fixedMs: number;
+  /** adaptiveMs / fixedMs. */
+  ratio: number;
 }
 
 /** The same-device write limit for one model's output size. */
@@ -97,6 +122,8 @@ export interface BenchReport {
   frames: number;
   warmup: number;
   results: BenchResult[];
+  /** `--mode both`: adaptive against the fixed K at the same accuracy. */
+  matches: MatchResult[];
   limits: LimitResult[];
   peers: PeerResult[];
   /** Peers that did not run, and why. */
@@ -559,6 +586,7 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
   const animatedCases = opts.animated ?? [true, false];
   const timer = new PassTimer(device, 2, opts.wall);
   const results: BenchResult[] = [];
+  const matches: MatchResult[] = [];
   const limits: LimitResult[] = [];
   const peers: PeerResult[] = [];
   const skipped: string[] = [];
@@ -612,10 +640,11 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
       ) => {
         surface.encodeAdaptive(e, { ...settings, timestampWrites: tw });
       };
-      // On SwiftShader the adaptive factors (25 limit samples per ptex face, 5 per edge, every
-      // frame) take seconds a frame (half a minute on imrod): one frame, no warm-up, there.
-      const aFrames = swift ? 1 : frames;
-      const aWarmup = swift ? 0 : warmup;
+      // The factors come from bounds on the control nets (a fixed cost per cell, no limit
+      // samples on the patches), so the adaptive frame is timed like the fixed one: frames after
+      // a warm-up (the first dispatch also compiles the pipelines on SwiftShader).
+      const aFrames = frames;
+      const aWarmup = warmup;
       const staticTimes = await timeCase(device, m, timer, frame, false, aFrames, aWarmup);
       const stats = await surface.readStats();
       if (stats.overflow) skipped.push(`adaptive on ${model.name}: ${stats.triangles} triangles overflow the budget`);
@@ -631,6 +660,67 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
         log(
           `  adaptive ${animated ? 'animated' : 'static  '}: ${aSize.triangles} triangles, subdivision ${r.subdivisionMs.toFixed(3)} ms, tessellation ${r.tessellationMs.toFixed(3)} ms, ${Math.round(r.triPerMs)} tri/ms (${r.timing})`,
         );
+      }
+      if (modes.includes('fixed') && !stats.overflow) {
+        // The fixed K at the same accuracy: the smallest whose largest on-screen error (same view)
+        // is at most the adaptive output's — doubling, then halving the interval (the error falls
+        // with K) — and both frames timed here.
+        const nets = new DescentEvaluator(plan, prepared.descent, model.cage.positions);
+        const view = { viewProjection: settings.viewProjection, width: W, height: H };
+        const factors = await surface.mesh.readFactors();
+        const adaptiveMax = screenError(nets, domainTriangles(plan, plan.base, { factors }), view).max;
+        const step = prepared.nonQuads ? 2 : 1;
+        const errors = new Map<number, number>();
+        const fixedMax = (k: number) => {
+          if (!errors.has(k)) errors.set(k, screenError(nets, domainTriangles(plan, plan.base, { segments: k }), view).max);
+          return errors.get(k)!;
+        };
+        let hi = step;
+        while (hi < 64 && fixedMax(hi) > adaptiveMax) hi *= 2;
+        let lo = hi / 2;
+        if (fixedMax(hi) <= adaptiveMax) {
+          while (hi - lo > step) {
+            const mid = lo + step * Math.floor((hi - lo) / (2 * step));
+            if (fixedMax(mid) <= adaptiveMax) hi = mid;
+            else lo = mid;
+          }
+        }
+        const matchK = fixedMax(hi) <= adaptiveMax ? hi : null;
+        log(
+          `  same accuracy: adaptive ${adaptiveMax.toFixed(2)} px, fixed K = ${matchK ?? '> 64'} (${matchK ? fixedMax(matchK).toFixed(2) : '–'} px)`,
+        );
+        if (matchK !== null) {
+          const kFit = gpu.fittingSegments(matchK);
+          const fixedFrame = (
+            enc: GPUCommandEncoder,
+            tw: { subdivision?: GPUComputePassTimestampWrites; tessellation?: GPUComputePassTimestampWrites },
+          ) => surface.encode(enc, { segments: kFit, timestampWrites: tw });
+          const kSize = gpu.outputSize(kFit);
+          for (const animated of animatedCases) {
+            const a = modelRows.find((r) => r.mode === 'adaptive' && r.animated === animated)!;
+            const t = await timeCase(device, m, timer, fixedFrame, animated, frames, warmup);
+            const fr = row(m, 'fixed', animated, kSize, t, median(t.wall), timer.kind, { segments: kFit, errorPx: null, view: null });
+            const adaptiveMs = (animated ? a.subdivisionMs : 0) + a.tessellationMs;
+            const fixedMs = (animated ? fr.subdivisionMs : 0) + fr.tessellationMs;
+            matches.push({
+              mesh: model.name,
+              animated,
+              errorPx,
+              view: `${W}×${H}`,
+              adaptiveTris: aSize.triangles,
+              adaptiveMaxPx: adaptiveMax,
+              segments: kFit,
+              fixedTris: kSize.triangles,
+              fixedMaxPx: fixedMax(matchK),
+              adaptiveMs,
+              fixedMs,
+              ratio: adaptiveMs / fixedMs,
+            });
+            log(
+              `  adaptive / fixed K = ${kFit} (${animated ? 'animated' : 'static'}): ${adaptiveMs.toFixed(3)} / ${fixedMs.toFixed(3)} ms = ${(adaptiveMs / fixedMs).toFixed(2)}`,
+            );
+          }
+        } else skipped.push(`adaptive against fixed on ${model.name}: no K up to 64 reaches the adaptive error`);
       }
     }
     if (opts.limit !== false) {
@@ -669,6 +759,7 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
     frames,
     warmup,
     results,
+    matches,
     limits,
     peers,
     skipped,
@@ -697,6 +788,19 @@ export function benchMarkdown(r: BenchReport): string {
     out.push(
       `| ${x.mesh} | ${mode} | ${x.animated ? 'yes' : 'no'} | ${millions(x.outputTris)} | ${x.animated ? f(x.subdivisionMs) : '(once)'} | ${f(x.tessellationMs)} | ${f(x.subdivisionMs + x.tessellationMs)} | ${tpm(x.triPerMs)} | ${x.limitFraction === null ? '–' : percent(x.limitFraction)} | ${x.timing} | ${x.frames} |`,
     );
+  }
+  if (r.matches?.length) {
+    out.push('');
+    out.push(
+      "Adaptive against fixed at the same accuracy: the smallest K whose largest on-screen error (src/tess/error.ts, same view) is at most the adaptive output's; frame = subdivision (animated) + tessellation, both measured in this run.",
+    );
+    out.push('');
+    out.push('| mesh | view | animated | adaptive tris | max px | fixed K | tris | max px | adaptive ms | fixed ms | adaptive / fixed |');
+    out.push('| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |');
+    for (const x of r.matches)
+      out.push(
+        `| ${x.mesh} | ${x.view}, ${x.errorPx} px | ${x.animated ? 'yes' : 'no'} | ${millions(x.adaptiveTris)} | ${f(x.adaptiveMaxPx, 2)} | ${x.segments} | ${millions(x.fixedTris)} | ${f(x.fixedMaxPx, 2)} | ${f(x.adaptiveMs)} | ${f(x.fixedMs)} | ${f(x.ratio, 2)} |`,
+      );
   }
   if (r.limits.length) {
     out.push('');

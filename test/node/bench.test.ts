@@ -70,8 +70,17 @@ describe.skipIf(NO_GPU)('ccsubdiv bench', () => {
     // The OpenSubdiv binary is missing here (--osd points nowhere): said so; our CPU evaluator still runs.
     expect(report.skipped.some((s) => s.includes('OpenSubdiv'))).toBe(true);
     expect(report.peers.map((p) => p.peer)).toEqual(['ccsubdiv-cpu']);
+    // --mode both: adaptive against the smallest K at least as accurate, timed in the same run.
+    expect(report.matches.map((x) => x.animated).sort()).toEqual([false, true]);
+    for (const x of report.matches) {
+      expect(x.segments).toBeGreaterThan(0);
+      expect(x.fixedMaxPx).toBeLessThanOrEqual(x.adaptiveMaxPx);
+      expect(x.fixedTris).toBe(6 * 2 * x.segments! * x.segments!);
+      expect(x.ratio).toBeCloseTo(x.adaptiveMs / x.fixedMs, 9);
+    }
     const md = benchMarkdown(report);
     expect(md).toContain('| cube | fixed K=4 | yes |');
+    expect(md).toContain('| adaptive / fixed |');
     expect(md).toContain(report.device);
   });
 

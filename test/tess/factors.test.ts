@@ -4,17 +4,21 @@
  * target and the mean under it; a finer target never gives fewer triangles; faces off screen or
  * facing away are culled.
  */
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
 import { describe, expect, test } from 'vitest';
+import { curveWeights } from '../../src/eval/bspline.js';
 import { DescentEvaluator } from '../../src/eval/descentEval.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
 import { type Camera, bounds, frameCamera, viewProjection } from '../../src/gpu/camera.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import type { Cage } from '../../src/mesh/cage.js';
+import { parseObj } from '../../src/mesh/obj.js';
 import { compileDescent } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { adaptiveOutputSize } from '../../src/tess/adaptive.js';
 import { domainTriangles, screenError } from '../../src/tess/error.js';
-import { type BoundedSurface, adaptiveFactors, cullSlopes } from '../../src/tess/factors.js';
+import { type BoundedSurface, adaptiveFactors, cullSlopes, curveBound } from '../../src/tess/factors.js';
 import { displacementBound } from '../../src/eval/displacement.js';
 import { tessLayout } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
@@ -52,22 +56,20 @@ function camera(cage: Cage, seed: number): Camera {
 }
 
 describe('adaptive factors → on-screen error', () => {
-  // The bound is an estimate from samples (times ERROR_SAFETY): the largest error measured on
-  // smooth shapes is within 3× the target; on the creased cube up to 5.3× (at its valence-3
-  // corners next to the semisharp creases, where the curvature sits in a band narrower than the
-  // samples: the worst triangle is the one at the corner), so 6× there; the mean below the
-  // target everywhere.
-  const within: Record<string, number> = { torus: 3, cube: 3, 'creased-cube': 6, pyramid: 3 };
-  test.each(Object.keys(within))('%s at five seeded cameras', (name) => {
+  // Factors from bounds on the control nets (boundedFactors: a DescentEvaluator has them), the
+  // cells at extraordinary vertices estimated from their own samples: the largest error measured
+  // stays within 1.5× the target (1.2× at most today: the bound is exact for the nets'
+  // projections, perspective and the estimated cells are not), the mean below it.
+  test.each(['torus', 'cube', 'creased-cube', 'pyramid', 'grid'])('%s at five seeded cameras: largest error ≤ 1.5× the target', (name) => {
     const s = setup(BUILTIN_CAGES[name]!());
     for (let seed = 1; seed <= 5; seed++) {
       const cam = camera(s.cage, seed);
       const vp = viewProjection(cam, W, H);
       let last = 0;
       for (const errorPx of [2, 0.5]) {
-        const F = adaptiveFactors(s.plan, s.base, s.layout, s.ev, { viewProjection: vp, eye: cam.eye, width: W, height: H, errorPx });
+        const F = adaptiveFactors(s.plan, s.base, s.layout, s.de, { viewProjection: vp, eye: cam.eye, width: W, height: H, errorPx });
         const e = screenError(s.de, domainTriangles(s.plan, s.base, { factors: F }), { viewProjection: vp, width: W, height: H });
-        expect(e.max, `${name} seed ${seed} target ${errorPx}`).toBeLessThanOrEqual(within[name]! * errorPx);
+        expect(e.max, `${name} seed ${seed} target ${errorPx}`).toBeLessThanOrEqual(1.5 * errorPx);
         expect(e.mean).toBeLessThanOrEqual(errorPx);
         const tris = adaptiveOutputSize(s.layout, s.base, F).triangles;
         expect(tris).toBeGreaterThanOrEqual(last);
@@ -89,14 +91,14 @@ describe('adaptive factors → on-screen error', () => {
       ...cam,
       target: [2 * cam.eye[0] - cam.target[0], 2 * cam.eye[1] - cam.target[1], 2 * cam.eye[2] - cam.target[2]],
     };
-    const F = adaptiveFactors(s.plan, s.base, s.layout, s.ev, {
+    const F = adaptiveFactors(s.plan, s.base, s.layout, s.de, {
       viewProjection: viewProjection(away, W, H),
       eye: away.eye,
       width: W,
       height: H,
     });
     expect(Array.from(F.face).every((m) => m === 0)).toBe(true);
-    const G = adaptiveFactors(s.plan, s.base, s.layout, s.ev, {
+    const G = adaptiveFactors(s.plan, s.base, s.layout, s.de, {
       viewProjection: viewProjection(cam, W, H),
       eye: cam.eye,
       width: W,
@@ -105,7 +107,7 @@ describe('adaptive factors → on-screen error', () => {
     const culled = Array.from(G.face).filter((m) => m === 0).length;
     expect(culled).toBeGreaterThan(0); // the far side faces away
     expect(culled).toBeLessThan(s.base.numFaces);
-    const none = adaptiveFactors(s.plan, s.base, s.layout, s.ev, {
+    const none = adaptiveFactors(s.plan, s.base, s.layout, s.de, {
       viewProjection: viewProjection(cam, W, H),
       eye: cam.eye,
       width: W,
@@ -144,5 +146,79 @@ describe('adaptive factors → on-screen error', () => {
     expect(displacementBound(scalar, {})).toBeCloseTo(1, 12);
     const vector = { width: 2, height: 1, channels: 3, data: Float32Array.of(0.3, 0.4, 0, 0, 0, -0.5) };
     expect(displacementBound(vector, { vector: true, scale: 3 })).toBeCloseTo(1.5, 6);
+  });
+});
+
+describe('factors from bounds: models and shared shapes', () => {
+  const shared = (path: string) => fileURLToPath(new URL(`../../../shared/meshes/${path}`, import.meta.url));
+  // The models (their patches bounded, their ring sectors estimated) and shared shapes with
+  // infinitely sharp creases, semisharp corners and boundaries, at two seeded cameras each.
+  test.each([
+    'models/bigguy.obj',
+    'models/suzanne.obj',
+    'opensubdiv/catmark_inf_crease0.obj',
+    'opensubdiv/catmark_cube_creases2.obj',
+    'opensubdiv/catmark_edgeonly.obj',
+    'opensubdiv/catmark_dart_edgecorner.obj',
+  ])(
+    '%s: largest on-screen error ≤ 1.5× the target',
+    (path) => {
+      const s = setup(parseObj(readFileSync(shared(path), 'utf8')).cage);
+      for (let seed = 1; seed <= 2; seed++) {
+        const cam = camera(s.cage, seed);
+        const vp = viewProjection(cam, W, H);
+        const F = adaptiveFactors(s.plan, s.base, s.layout, s.de, { viewProjection: vp, eye: cam.eye, width: W, height: H, errorPx: 0.5 });
+        const e = screenError(s.de, domainTriangles(s.plan, s.base, { factors: F }), { viewProjection: vp, width: W, height: H });
+        expect(e.max, `${path} seed ${seed}`).toBeLessThanOrEqual(0.75);
+        expect(e.samples).toBeGreaterThan(0);
+      }
+    },
+    120_000,
+  );
+
+  test('curveBound bounds |C″| of crease curves: the polygon’s second difference when smooth, above the sampled |C″| when semisharp', () => {
+    let x = 7;
+    const rnd = () => (x = (x * 1103515245 + 12345) >>> 0) / 2 ** 32 - 0.5;
+    const w = new Float64Array(4);
+    const dw = new Float64Array(4);
+    for (const [a, b] of [
+      [0, 0],
+      [10, 0],
+      [0, 10],
+      [2.5, 0],
+      [0, 1.5],
+      [0.5, 3],
+      [4, 10],
+      [10, 10],
+    ] as const) {
+      for (let trial = 0; trial < 20; trial++) {
+        const q = Float64Array.from({ length: 8 }, rnd);
+        const bound = curveBound(q, a, b);
+        // |C″| sampled by second differences of the curve (curveWeights), step 2^−12.
+        const h = 1 / 4096;
+        const at = (t: number): [number, number] => {
+          curveWeights(t, a, b, w, dw);
+          let cx = 0;
+          let cy = 0;
+          for (let i = 0; i < 4; i++) (cx += w[i]! * q[2 * i]!), (cy += w[i]! * q[2 * i + 1]!);
+          return [cx, cy];
+        };
+        let sampled = 0;
+        for (let i = 1; i < 4096; i++) {
+          const [x0, y0] = at((i - 1) * h);
+          const [x1, y1] = at(i * h);
+          const [x2, y2] = at((i + 1) * h);
+          sampled = Math.max(sampled, Math.hypot(x0 - 2 * x1 + x2, y0 - 2 * y1 + y2) / (h * h));
+        }
+        expect(bound, `sharpness ${a}, ${b}`).toBeGreaterThanOrEqual(sampled * (1 - 1e-3) - 1e-6);
+        if (a === 0 && b === 0) {
+          const d2 = Math.max(
+            Math.hypot(q[0]! - 2 * q[2]! + q[4]!, q[1]! - 2 * q[3]! + q[5]!),
+            Math.hypot(q[2]! - 2 * q[4]! + q[6]!, q[3]! - 2 * q[5]! + q[7]!),
+          );
+          expect(bound).toBeCloseTo(d2, 12);
+        }
+      }
+    }
   });
 });
