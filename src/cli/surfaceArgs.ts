@@ -44,12 +44,12 @@ export function displacementNote(d: DisplacementArgs): string {
   return `, displaced by ${d.file} (${d.opts.vector ? 'vector' : 'scalar'}, scale ${d.opts.scale}${d.opts.mid !== undefined ? `, mid ${d.opts.mid}` : ''})`;
 }
 
-/** --size WxH (default 1024x768), --camera (fields over the framing camera), --error-px (adaptive). */
-export function viewArgs(args: Args): { width: number; height: number; camera: Partial<Camera>; errorPx: number } {
+/** --size WxH (default 1024x768), --camera (fields over the framing camera), --error-px, --no-cull (adaptive). */
+export function viewArgs(args: Args): { width: number; height: number; camera: Partial<Camera>; errorPx: number; cull: boolean } {
   const { width, height } = parseSize(str(args, 'size') ?? '1024x768');
   const camera: Partial<Camera> = str(args, 'camera') !== undefined ? parseCamera(str(args, 'camera')!) : {};
   const e = str(args, 'error-px');
   const errorPx = e === undefined ? ADAPTIVE_DEFAULTS.errorPx : Number(e);
   if (!(errorPx > 0 && errorPx <= 1000)) throw new UsageError(`--error-px must be a number of pixels in (0, 1000], got '${e}'`);
-  return { width, height, camera, errorPx };
+  return { width, height, camera, errorPx, cull: !args.options.has('no-cull') };
 }

@@ -27,6 +27,8 @@ export interface AdaptiveTessellationSettings {
   maxFactor?: number;
   cullMargin?: number;
   backfaceCos?: number;
+  /** false: no frustum or back-face culling (cullMargin and backfaceCos ignored): the whole surface, closed for a closed cage. */
+  cull?: boolean;
   /** Optional GPU timestamps of the passes. */
   timestampWrites?: PassTimestampWrites;
 }
@@ -152,8 +154,8 @@ export class AdaptivePass {
           maxTriangles: Math.min(capacity.triangles, this.maxTriangles),
           maxVertices: displacement ? Math.min(capacity.vertices, displacement.maxVertices) : capacity.vertices,
           round,
-          cullMargin: settings.cullMargin ?? ADAPTIVE_DEFAULTS.cullMargin,
-          backfaceCos: settings.backfaceCos ?? ADAPTIVE_DEFAULTS.backfaceCos,
+          cullMargin: settings.cull === false ? -1 : (settings.cullMargin ?? ADAPTIVE_DEFAULTS.cullMargin),
+          backfaceCos: settings.cull === false ? 2 : (settings.backfaceCos ?? ADAPTIVE_DEFAULTS.backfaceCos),
           displaced: displacement ? 1 : 0,
           cullRadius: displacement?.cullRadius ?? 0,
         },

@@ -62,6 +62,8 @@ export interface AdaptiveSettings {
   cullMargin?: number;
   /** Back-face culling: cull when every sampled normal has dot(n, toEye) < −backfaceCos (default 0.2; ≥ 1: never). */
   backfaceCos?: number;
+  /** false: no culling at all (cullMargin and backfaceCos ignored): the whole surface, closed for a closed cage. */
+  cull?: boolean;
 }
 
 // ERROR_SAFETY and FACE_GRID live in factorConstants.ts (a leaf the shader generator reads).
@@ -160,8 +162,8 @@ export function sampledFactors(
   const eps = s.errorPx ?? ADAPTIVE_DEFAULTS.errorPx;
   const maxSeg = s.maxSegmentPx ?? ADAPTIVE_DEFAULTS.maxSegmentPx;
   const maxFactor = s.maxFactor ?? ADAPTIVE_DEFAULTS.maxFactor;
-  const margin = s.cullMargin ?? ADAPTIVE_DEFAULTS.cullMargin;
-  const backCos = s.backfaceCos ?? ADAPTIVE_DEFAULTS.backfaceCos;
+  const margin = s.cull === false ? -1 : (s.cullMargin ?? ADAPTIVE_DEFAULTS.cullMargin);
+  const backCos = s.cull === false ? 2 : (s.backfaceCos ?? ADAPTIVE_DEFAULTS.backfaceCos);
   const m = s.viewProjection;
   const sample = new Float64Array(12);
   const px = new Float64Array(10);
@@ -860,8 +862,8 @@ export function boundedFactors(plan: Plan, base: Level, layout: TessLayout, nets
   const eps = s.errorPx ?? ADAPTIVE_DEFAULTS.errorPx;
   const maxSeg = s.maxSegmentPx ?? ADAPTIVE_DEFAULTS.maxSegmentPx;
   const maxFactor = s.maxFactor ?? ADAPTIVE_DEFAULTS.maxFactor;
-  const margin = s.cullMargin ?? ADAPTIVE_DEFAULTS.cullMargin;
-  const backCos = s.backfaceCos ?? ADAPTIVE_DEFAULTS.backfaceCos;
+  const margin = s.cull === false ? -1 : (s.cullMargin ?? ADAPTIVE_DEFAULTS.cullMargin);
+  const backCos = s.cull === false ? 2 : (s.backfaceCos ?? ADAPTIVE_DEFAULTS.backfaceCos);
   const d = nets.descent;
   const edge = new Uint32Array(base.numEdges);
   const face = new Uint32Array(base.numFaces);

@@ -920,6 +920,54 @@ describe('adaptive tessellation from the command line', () => {
       expect(Math.abs(tris('ad-cpu.obj') - tris('ad-fine.obj'))).toBeLessThanOrEqual(0.05 * tris('ad-fine.obj'));
     },
   );
+  it('--no-cull: the whole surface, a closed mesh, where the view culls the far side', () => {
+    const run = (o: string, ...extra: string[]) => {
+      const r = cli(
+        'tessellate',
+        CATMARK_CUBE,
+        '--adaptive',
+        '--size',
+        '200x150',
+        '--camera',
+        'eye=0,0,4,target=0,0,0,fov=30',
+        '--backend',
+        'cpu',
+        '-o',
+        o,
+        '--force',
+        ...extra,
+      );
+      expect(r.status, r.stderr).toBe(0);
+      return readFileSync(join(tmp, o), 'utf8');
+    };
+    // Directed edges of the faces (OBJ f lines, vertex indices): closed when each has its reverse once.
+    const open = (text: string) => {
+      const directed = new Map<string, number>();
+      for (const line of text.split('\n')) {
+        if (!line.startsWith('f ')) continue;
+        const v = line
+          .slice(2)
+          .trim()
+          .split(/\s+/)
+          .map((t) => t.split('/')[0]!);
+        for (let k = 0; k < v.length; k++) {
+          const key = `${v[k]} ${v[(k + 1) % v.length]}`;
+          directed.set(key, (directed.get(key) ?? 0) + 1);
+        }
+      }
+      let bad = 0;
+      for (const [key, n] of directed) if (n !== 1 || directed.get(key.split(' ').reverse().join(' ')) !== 1) bad++;
+      return bad;
+    };
+    const culled = run('nc-culled.obj');
+    const whole = run('nc-whole.obj', '--no-cull');
+    expect(faceCount(whole)).toBeGreaterThan(faceCount(culled));
+    expect(open(culled)).toBeGreaterThan(0); // the far side culled: a hole
+    expect(open(whole)).toBe(0);
+    expect(
+      expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--no-cull', '--segments', '4', '-o', 'x.obj', '--backend', 'cpu'), 2),
+    ).toMatch(/needs --adaptive/);
+  });
   it('--adaptive options are checked', () => {
     expect(
       expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--adaptive', '--segments', '4', '-o', 'x.obj', '--backend', 'cpu'), 2),

@@ -49,7 +49,7 @@ function randomCamera(cage: Cage, seed: number): Camera {
   return frameCamera(box.min, box.max, W, H, { eye, target: c, fovDeg: 40 });
 }
 
-async function runAdaptive(gpu: GpuSubdivision, camera: Camera, extra: Record<string, number> = {}) {
+async function runAdaptive(gpu: GpuSubdivision, camera: Camera, extra: Record<string, number | boolean> = {}) {
   device.pushErrorScope('validation');
   const enc = device.createCommandEncoder();
   gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, W, H), eye: camera.eye, width: W, height: H, ...extra });
@@ -95,7 +95,8 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
         gpu.setCage(cage.positions);
         for (let seed = 1; seed <= 3; seed++) {
           const camera = randomCamera(cage, seed + name.length * 7);
-          const stats = await runAdaptive(gpu, camera, { ...NO_CULL, errorPx: 0.5 });
+          // `cull: false` (the library's --no-cull) is NO_CULL on the GPU: the CPU's factors below take NO_CULL.
+          const stats = await runAdaptive(gpu, camera, { cull: false, errorPx: 0.5 });
           expect(stats.overflow).toBe(false);
           const got = await gpu.readTessellation();
           const factors = await gpu.readFactors();

@@ -24,7 +24,7 @@ import { DISPLACEMENT_HELP, DISPLACEMENT_OPTIONS, displacementArgs, displacement
 
 export const render: Command = {
   name: 'render',
-  synopsis: `  render IN.obj -o OUT.png [--size WxH] [--segments K | --adaptive [--error-px E]]
+  synopsis: `  render IN.obj -o OUT.png [--size WxH] [--segments K | --adaptive [--error-px E] [--no-cull]]
          [--wireframe] [--color shaded|regions|factors|normals|uv|texture]
          [--texture IMAGE.png] [--uv-interpolation MODE]
          [--displacement MAP.png|MAP.pfm [--displacement-scale S] [--displacement-mid M] [--vector]]
@@ -42,6 +42,7 @@ export const render: Command = {
   --size WxH              picture size (default 1024x768)
   --segments K            K per quad ptex face (default 8; even with triangles or n-gons)
   --adaptive              factors from the camera instead; --error-px E: target error (0.5)
+  --no-cull               adaptive: no frustum or back-face culling (the whole surface)
   --wireframe             draw the triangles' edges
   --color MODE            shaded (default), regions, factors, normals, uv, texture
   --texture IMAGE.png     the picture for --color texture (8/16-bit grey/RGB/RGBA)
@@ -65,7 +66,7 @@ ${SUBDIVISION_HELP}`,
         'uv-interpolation',
         ...DISPLACEMENT_OPTIONS,
       ],
-      ['force', 'wireframe', 'adaptive', 'vector'],
+      ['force', 'wireframe', 'adaptive', 'vector', 'no-cull'],
     );
     const input = oneInput(args, 'render');
     const out = str(args, 'o') ?? str(args, 'output');
@@ -110,7 +111,9 @@ ${SUBDIVISION_HELP}`,
     const adaptive = args.options.has('adaptive');
     if (adaptive && args.options.has('segments')) throw new UsageError('--segments and --adaptive exclude each other');
     if (!adaptive && args.options.has('error-px')) throw new UsageError('--error-px needs --adaptive');
+    if (!adaptive && args.options.has('no-cull')) throw new UsageError('--no-cull needs --adaptive');
     const errorPx = adaptive ? viewArgs(args).errorPx : 0;
+    const cull = adaptive ? viewArgs(args).cull : true;
     const segments = sp.nonQuads && K % 2 ? K + 1 : K;
     const nd = (await cliDevice(true))!;
     try {
@@ -128,7 +131,7 @@ ${SUBDIVISION_HELP}`,
           const view = surface.view(width, height, { camera, errorPx });
           const enc = nd.device.createCommandEncoder();
           // With a map: GpuDisplacement's adaptive pass (factors and culling on the displaced surface, its output displaced).
-          surface.encodeAdaptive(enc, view.settings);
+          surface.encodeAdaptive(enc, { ...view.settings, cull });
           nd.device.queue.submit([enc.finish()]);
           await surface.ready();
           const stats = await surface.readStats();

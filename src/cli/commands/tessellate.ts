@@ -1,4 +1,5 @@
 import { performance } from 'node:perf_hooks';
+import { DescentEvaluator } from '../../eval/descentEval.js';
 import { DisplacedEvaluator } from '../../eval/displacement.js';
 import { LimitEvaluator } from '../../eval/limit.js';
 import { bounds } from '../../gpu/camera.js';
@@ -44,7 +45,7 @@ async function onGpu(device: GPUDevice, sp: SurfacePlan, K: number, view: View |
       await surface.measureBounds(2);
       const v = surface.view(view.width, view.height, { camera: view.camera, errorPx: view.errorPx });
       const enc = device.createCommandEncoder();
-      surface.encodeAdaptive(enc, v.settings);
+      surface.encodeAdaptive(enc, { ...v.settings, cull: view.cull });
       device.queue.submit([enc.finish()]);
       return { ...(await surface.read('raise --error-px')), what: `adaptive, ${view.errorPx} px at ${view.width}×${view.height}` };
     }
@@ -90,12 +91,15 @@ function onCpu(sp: SurfacePlan, K: number, view: View | null, displaced: Displac
     const box = bounds(mesh.positions.length ? mesh.positions : cage.positions);
     const camera = frameCamera(box.min, box.max, view.width, view.height, view.camera);
     const vp = viewProjection(camera, view.width, view.height);
-    const factors = adaptiveFactors(plan, base, tessLayout(plan, base), surface, {
+    // Without a map: the factors from bounds on the control nets, as on the GPU (the descent's patches).
+    const measured = displaced ? surface : new DescentEvaluator(plan, sp.descent, cage.positions);
+    const factors = adaptiveFactors(plan, base, tessLayout(plan, base), measured, {
       viewProjection: vp,
       eye: camera.eye,
       width: view.width,
       height: view.height,
       errorPx: view.errorPx,
+      cull: view.cull,
     });
     mesh = tessellateAdaptive(plan, base, surface, factors);
     what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
@@ -106,7 +110,7 @@ function onCpu(sp: SurfacePlan, K: number, view: View | null, displaced: Displac
 
 export const tessellate: Command = {
   name: 'tessellate',
-  synopsis: `  tessellate IN.obj (--segments K | --adaptive [--error-px E] [--camera …] [--size WxH])
+  synopsis: `  tessellate IN.obj (--segments K | --adaptive [--error-px E] [--camera …] [--size WxH] [--no-cull])
          -o OUT.obj|OUT.gltf|OUT.glb [--backend gpu|cpu] [--uv-interpolation MODE] [--no-uvs]
                                        the limit surface, K×K per ptex face (K/2 for the
                                        ptex faces of triangles and n-gons), shared vertices;
@@ -129,6 +133,8 @@ export const tessellate: Command = {
   --error-px E            adaptive: the target error in pixels (default 0.5)
   --camera eye=x,y,z,target=x,y,z,fov=deg   adaptive: the camera (default: framing the model)
   --size WxH              adaptive: the view size (default 1024x768)
+  --no-cull               adaptive: no frustum or back-face culling (the whole surface, closed
+                          for a closed cage: the view's level of detail, for export)
   -o, --output OUT        the tessellation: .obj, .gltf (+ .bin beside it) or .glb (one
                           mesh per USD Mesh prim); - writes OBJ to standard output
   --force                 replace OUT.obj if it exists
@@ -151,13 +157,14 @@ ${SUBDIVISION_HELP}`,
         'uv-interpolation',
         ...DISPLACEMENT_OPTIONS,
       ],
-      ['force', 'adaptive', 'no-uvs', 'vector'],
+      ['force', 'adaptive', 'no-uvs', 'vector', 'no-cull'],
     );
     const input = oneInput(args, 'tessellate');
     const out = outputOption(args, 'tessellate', 'OUT.obj|OUT.gltf|OUT.glb');
     meshOutputFormat(out); // .obj, .gltf or .glb: an unknown extension fails before the work
     const adaptive = args.options.has('adaptive');
-    if (!adaptive) for (const k of ['error-px', 'camera', 'size']) if (args.options.has(k)) throw new UsageError(`--${k} needs --adaptive`);
+    if (!adaptive)
+      for (const k of ['error-px', 'camera', 'size', 'no-cull']) if (args.options.has(k)) throw new UsageError(`--${k} needs --adaptive`);
     if (adaptive && args.options.has('segments')) throw new UsageError('--segments and --adaptive exclude each other');
     const K = adaptive ? 2 : intOption(args, 'segments', 1, 1024);
     const backend = choice(args, 'backend', { gpu: 'gpu', cpu: 'cpu' } as const);
