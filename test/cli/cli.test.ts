@@ -642,7 +642,11 @@ describe('tessellate', () => {
           cli('tessellate', CATMARK_CUBE, '--adaptive', '--backend', 'cpu', '-o', join(tmp, 'a.obj'), '--force', ...args).stdout,
         )![1],
       );
-    expect(count(['--displacement', 'bumps.pfm', '--displacement-scale', '2'])).toBeGreaterThan(count([]));
+    // Against the same map at scale 0 (the smooth surface through the same sampled metric; without a
+    // map the factors come from bounds on the control nets, another metric).
+    expect(count(['--displacement', 'bumps.pfm', '--displacement-scale', '2'])).toBeGreaterThan(
+      count(['--displacement', 'bumps.pfm', '--displacement-scale', '0']),
+    );
     expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--vector'), 2)).toContain(
       '--displacement',
     );
