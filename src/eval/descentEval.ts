@@ -37,13 +37,18 @@ export class DescentEvaluator {
   /** Block steps of the ring iteration the last evaluate read (0 outside ring cells): what gridRingSteps bounds. */
   ringStepsRead = 0;
 
+  /**
+   * `points`: adopt these (a subdivision pass already run into them, e.g. shared between the
+   * CPU tessellator's worker threads: src/cpu/) instead of running setCage on `cagePositions`.
+   */
   constructor(
     readonly plan: Plan,
     readonly descent: Descent,
-    cagePositions: Float64Array,
+    cagePositions: Float64Array | null,
+    points?: Float64Array,
   ) {
-    this.points = new Float64Array(3 * (descent.ringPointBase + descent.numRingPoints));
-    this.setCage(cagePositions);
+    this.points = points ?? new Float64Array(3 * (descent.ringPointBase + descent.numRingPoints));
+    if (cagePositions) this.setCage(cagePositions);
   }
 
   /** The subdivision pass: every plan point from its stencil over the cage, then wave after wave of derived points. */

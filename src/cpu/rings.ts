@@ -1,0 +1,241 @@
+/**
+ * The ring iteration of the subdivision pass (ring.wgsl; DescentEvaluator's ringCopy, ringStep
+ * and ringLimits are its line-for-line mirror) with the lattice lookups done once per topology:
+ * each sector thread's 12 input slots (lattice points a ∈ [0, 2], b ∈ [−1, 2] of its sector,
+ * `ringSlotAround`) and its 12 own slots are tabled, so a step is plain array arithmetic — the
+ * mirror resolves each slot through closures per coordinate, about 40 ms a frame on Big Guy
+ * against well under one here. Same formulas, same order of sums as the mirror.
+ */
+import { CcError } from '../mesh/errors.js';
+import { type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE } from '../plan/descent.js';
+import { RING_SECTOR_POINTS, ringBlockSize, ringSlotAround } from '../plan/sectorRing.js';
+
+/** Input lattice point (a, b), a ∈ [0, 2], b ∈ [−1, 2], at table index 3(b + 1) + a. */
+const IN = (a: number, b: number): number => 3 * (b + 1) + a;
+// A sector's own slot of (a, b), a ∈ [1, 3], b ∈ [0, 3], is 1 + 12i + 3b + a − 1 (ringSlotAround for the sector itself).
+
+export class FastRings {
+  /** Per sector thread: its ring's valence, blocks, first point id, block size, first extra point, sector. */
+  private readonly thread: Int32Array;
+  /** Per sector thread: 12 input slots (relative to the block's first point). */
+  private readonly slots: Int32Array;
+  /** Block 0's copies: (destination point, source point) pairs. */
+  private readonly copies: Int32Array;
+  private readonly cosSin: Float32Array;
+
+  constructor(private readonly d: Descent) {
+    const T = d.ringThreads.length;
+    this.thread = new Int32Array(7 * T);
+    this.slots = new Int32Array(12 * T);
+    this.cosSin = new Float32Array(3 * T);
+    const copies: number[] = [];
+    const f32 = new Float32Array(d.rings.buffer, d.rings.byteOffset, d.rings.length);
+    for (let th = 0; th < T; th++) {
+      const r = d.ringThreads[th]!;
+      const R = RING_STRIDE * r;
+      const n = d.rings[R]!;
+      const blocks = d.rings[R + 2]!;
+      const first = d.ringPointBase + d.rings[R + 4]!;
+      const size = ringBlockSize(n);
+      const i = th - d.rings[R + 5]!;
+      const im = i === 0 ? n - 1 : i - 1;
+      const ip = i + 1 === n ? 0 : i + 1;
+      const ip2 = ip + 1 === n ? 0 : ip + 1;
+      this.thread.set([n, blocks, first, size, first + blocks * size, i, ip], 7 * th);
+      for (let b = -1; b <= 2; b++) for (let a = 0; a <= 2; a++) this.slots[12 * th + IN(a, b)] = ringSlotAround(i, im, ip, ip2, a, b);
+      for (let k = 0; k < 3; k++) this.cosSin[3 * th + k] = f32[R + 6 + k]!;
+      const src = d.rings[R + 3]!;
+      if (i === 0) copies.push(first, d.ringSources[src]!);
+      for (let k = 0; k < 6; k++) {
+        const [a, b] = RING_SECTOR_POINTS[k]!;
+        copies.push(first + ringSlotAround(i, im, ip, ip2, a, b), d.ringSources[src + 1 + 6 * i + k]!);
+      }
+    }
+    this.copies = Int32Array.from(copies);
+  }
+
+  /** Every ring's blocks and limit points into P (x, y, z per point id), from its sources already in P. */
+  run(P: Float64Array): void {
+    const d = this.d;
+    if (P.length < 3 * (d.ringPointBase + d.numRingPoints)) throw new CcError('option', 'FastRings: the point buffer is too short');
+    const c = this.copies;
+    for (let k = 0; k < c.length; k += 2) {
+      const to = 3 * c[k]!;
+      const from = 3 * c[k + 1]!;
+      P[to] = P[from]!;
+      P[to + 1] = P[from + 1]!;
+      P[to + 2] = P[from + 2]!;
+    }
+    for (let step = 0; step < d.ringStepThreads.length; step++) {
+      for (let th = 0; th < d.ringStepThreads[step]!; th++) this.step(P, th, step);
+    }
+    for (let th = 0; th < d.ringThreads.length; th++) this.limits(P, th);
+  }
+
+  /** One Catmull-Clark step of a sector: block `step` → block step + 1 (ringStep). */
+  private step(P: Float64Array, th: number, step: number): void {
+    const t = this.thread;
+    const n = t[7 * th]!;
+    const size = t[7 * th + 3]!;
+    const i = t[7 * th + 5]!;
+    const from = t[7 * th + 2]! + step * size;
+    const to = from + size;
+    const s = this.slots;
+    const at = 12 * th;
+    // Input slots: 3(b + 1) + a (IN), as point offsets ×3 from the block's first point.
+    const q00 = 3 * (from + s[at + 3]!);
+    const q10 = 3 * (from + s[at + 4]!);
+    const q20 = 3 * (from + s[at + 5]!);
+    const q01 = 3 * (from + s[at + 6]!);
+    const q11 = 3 * (from + s[at + 7]!);
+    const q21 = 3 * (from + s[at + 8]!);
+    const q02 = 3 * (from + s[at + 9]!);
+    const q12 = 3 * (from + s[at + 10]!);
+    const q22 = 3 * (from + s[at + 11]!);
+    const q0m = 3 * (from + s[at]!);
+    const q1m = 3 * (from + s[at + 1]!);
+    const q2m = 3 * (from + s[at + 2]!);
+    // Own slots of block step + 1: OWN(i, a, b) = 12i + 3b + a.
+    const o = 3 * (to + 12 * i);
+    for (let c = 0; c < 3; c++) {
+      const p00 = P[q00 + c]!;
+      const p10 = P[q10 + c]!;
+      const p20 = P[q20 + c]!;
+      const p01 = P[q01 + c]!;
+      const p11 = P[q11 + c]!;
+      const p21 = P[q21 + c]!;
+      const p02 = P[q02 + c]!;
+      const p12 = P[q12 + c]!;
+      const p22 = P[q22 + c]!;
+      const p0m = P[q0m + c]!;
+      const p1m = P[q1m + c]!;
+      const p2m = P[q2m + c]!;
+      const f00 = (p00 + p10 + p11 + p01) / 4;
+      const f10 = (p10 + p20 + p21 + p11) / 4;
+      const f01 = (p01 + p11 + p12 + p02) / 4;
+      const f11 = (p11 + p21 + p22 + p12) / 4;
+      const f0m = (p00 + p10 + p1m + p0m) / 4;
+      const f1m = (p10 + p20 + p2m + p1m) / 4;
+      // (a, b) at o + 3(3b + a) + c.
+      P[o + 3 * 4 + c] = f00; // (1, 1)
+      P[o + 3 * 6 + c] = f10; // (3, 1)
+      P[o + 3 * 10 + c] = f01; // (1, 3)
+      P[o + 3 * 12 + c] = f11; // (3, 3)
+      P[o + 3 * 1 + c] = (p00 + p10 + f00 + f0m) / 4; // (1, 0)
+      P[o + 3 * 3 + c] = (p10 + p20 + f10 + f1m) / 4; // (3, 0)
+      P[o + 3 * 5 + c] = (p10 + p11 + f00 + f10) / 4; // (2, 1)
+      P[o + 3 * 7 + c] = (p01 + p11 + f00 + f01) / 4; // (1, 2)
+      P[o + 3 * 9 + c] = (p11 + p21 + f10 + f11) / 4; // (3, 2)
+      P[o + 3 * 11 + c] = (p11 + p12 + f01 + f11) / 4; // (2, 3)
+      P[o + 3 * 2 + c] = (9 / 16) * p10 + (3 / 32) * (p00 + p20 + p11 + p1m) + (1 / 64) * (p01 + p21 + p2m + p0m); // (2, 0)
+      P[o + 3 * 8 + c] = (9 / 16) * p11 + (3 / 32) * (p10 + p01 + p21 + p12) + (1 / 64) * (p00 + p20 + p22 + p02); // (2, 2)
+      if (i === 0) {
+        // The EV: v plus the sums of offsets from v (ringStep's form).
+        let se = 0;
+        let sf = 0;
+        for (let j = 0; j < n; j++) {
+          se += P[3 * (from + 1 + 12 * j) + c]! - p00;
+          sf += P[3 * (from + 1 + 12 * j + 3) + c]! - p00;
+        }
+        P[3 * to + c] = p00 + (3 / (2 * n * n)) * se + (1 / (4 * n * n)) * sf;
+      }
+    }
+  }
+
+  /** The limit points (and, sector 0, the EV's limit points and unit normal) a ring's cells read (ringLimits). */
+  private limits(P: Float64Array, th: number): void {
+    const t = this.thread;
+    const n = t[7 * th]!;
+    const blocks = t[7 * th + 1]!;
+    const first = t[7 * th + 2]!;
+    const size = t[7 * th + 3]!;
+    const extra = t[7 * th + 4]!;
+    const i = t[7 * th + 5]!;
+    const s = this.slots;
+    const at = 12 * th;
+    for (let last = 0; last < 2; last++) {
+      const from = first + (last ? blocks - 1 : 0) * size;
+      for (let b = 0; b < 2; b++) {
+        // The regular limit mask at (1, b), b = 0: e_i, b = 1: f_i; its 3 × 3 lattice at 3(y + 1) + x.
+        const r = at + 3 * b; // row y = b − 1 of the lattice
+        const qc = 3 * (from + s[r + 4]!);
+        const e0 = 3 * (from + s[r + 3]!);
+        const e1 = 3 * (from + s[r + 5]!);
+        const e2 = 3 * (from + s[r + 1]!);
+        const e3 = 3 * (from + s[r + 7]!);
+        const d0 = 3 * (from + s[r]!);
+        const d1 = 3 * (from + s[r + 2]!);
+        const d2 = 3 * (from + s[r + 8]!);
+        const d3 = 3 * (from + s[r + 6]!);
+        const o = 3 * (extra + RING_SECTOR_LIMITS + 4 * i + 2 * last + b);
+        for (let c = 0; c < 3; c++) {
+          const edges = P[e0 + c]! + P[e1 + c]! + P[e2 + c]! + P[e3 + c]!;
+          const diagonals = P[d0 + c]! + P[d1 + c]! + P[d2 + c]! + P[d3 + c]!;
+          P[o + c] = (16 * P[qc + c]! + 4 * edges + diagonals) / 36;
+        }
+      }
+    }
+    if (i !== 0) return;
+    for (let last = 0; last < 2; last++) {
+      const from = first + (last ? blocks - 1 : 0) * size;
+      for (let c = 0; c < 3; c++) {
+        const v0 = P[3 * from + c]!;
+        let se = 0;
+        let sf = 0;
+        for (let j = 0; j < n; j++) {
+          se += P[3 * (from + 1 + 12 * j) + c]! - v0;
+          sf += P[3 * (from + 1 + 12 * j + 3) + c]! - v0;
+        }
+        P[3 * (extra + last) + c] = v0 + (4 * se + sf) / (n * (n + 5));
+      }
+    }
+    // The EV's unit limit normal at the first block: the tangent masks (limitMasks.ts) on offsets from the EV.
+    const cosT = this.cosSin[3 * th]!;
+    const sinT = this.cosSin[3 * th + 1]!;
+    const faceScale = this.cosSin[3 * th + 2]!;
+    let t1x = 0;
+    let t1y = 0;
+    let t1z = 0;
+    let t2x = 0;
+    let t2y = 0;
+    let t2z = 0;
+    const vx = P[3 * first]!;
+    const vy = P[3 * first + 1]!;
+    const vz = P[3 * first + 2]!;
+    let cj = 1;
+    let sj = 0;
+    for (let j = 0; j < n; j++) {
+      const cNext = cj * cosT - sj * sinT;
+      const cPrev = cj * cosT + sj * sinT;
+      const e = 3 * (first + 1 + 12 * j);
+      const f = e + 9;
+      const a1 = 4 * cj;
+      const b1 = faceScale * (cj + cNext);
+      const a2 = 4 * cPrev;
+      const b2 = faceScale * (cPrev + cj);
+      const ex = P[e]! - vx;
+      const ey = P[e + 1]! - vy;
+      const ez = P[e + 2]! - vz;
+      const fx = P[f]! - vx;
+      const fy = P[f + 1]! - vy;
+      const fz = P[f + 2]! - vz;
+      t1x += a1 * ex + b1 * fx;
+      t1y += a1 * ey + b1 * fy;
+      t1z += a1 * ez + b1 * fz;
+      t2x += a2 * ex + b2 * fx;
+      t2y += a2 * ey + b2 * fy;
+      t2z += a2 * ez + b2 * fz;
+      const sNext = sj * cosT + cj * sinT;
+      cj = cNext;
+      sj = sNext;
+    }
+    const nx = t1y * t2z - t1z * t2y;
+    const ny = t1z * t2x - t1x * t2z;
+    const nz = t1x * t2y - t1y * t2x;
+    const len = Math.hypot(nx, ny, nz);
+    const o = 3 * (extra + RING_NORMAL_SLOT);
+    P[o] = len > 0 ? nx / len : 0;
+    P[o + 1] = len > 0 ? ny / len : 0;
+    P[o + 2] = len > 0 ? nz / len : 0;
+  }
+}

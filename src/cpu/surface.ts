@@ -1,0 +1,350 @@
+/**
+ * The fast CPU evaluator: the limit surface through the compiled plan the GPU uses
+ * (plan/descent.ts), evaluated a block of grid points at a time. Where a ptex face's line
+ * region is a stored patch (plan/lineRegions.ts: the plan's regular patches, the descent's, the
+ * rings' block patches — what tessellate.wgsl evaluates by lines), its points go by rows: the
+ * patch is reduced once per row with the row's v weights into 4 points along the row and 4 of
+ * ∂v (`patchLineReduce` in evaluate.wgsl and DescentEvaluator), and each point of the row is
+ * then a 4-term sum with its column's u weights. The u weights of a column are the same for
+ * every patch without sharpness at the same K and the same place in its ptex face, so they are
+ * computed once per (grid size, region) and kept (`smoothColumns`); a sharp patch computes its
+ * own per block. Every other point (at an extraordinary vertex, in local regions, in faces
+ * deeper than the line regions) is one DescentEvaluator.evaluate, the mirror of evaluatePtex.
+ *
+ * Same surface as the GPU (float32) to float32 rounding, in float64; the points (the
+ * subdivision pass, DescentEvaluator.setCage) are computed once per cage and may live in a
+ * SharedArrayBuffer that several threads read (src/cpu/threads.ts). Normals come from
+ * normalFromDerivatives, the evaluator's own.
+ */
+import { bsplineWeights, curveWeights } from '../eval/bspline.js';
+import { DescentEvaluator, normalFromDerivatives } from '../eval/descentEval.js';
+import type { Descent } from '../plan/descent.js';
+import type { Plan } from '../plan/plan.js';
+import { CellKind, NO_LINES } from '../plan/records.js';
+import { applyStencilRows } from '../plan/stencils.js';
+import { CcError } from '../mesh/errors.js';
+import { FastRings } from './rings.js';
+
+/** Where a block of grid points goes: positions and normals (x, y, z per vertex). */
+export interface VertexOutput {
+  positions: Float64Array;
+  normals: Float64Array;
+}
+
+/** Point count of a descent's point buffer (plan points, derived points, ring points): 3 floats each. */
+export function descentPointCount(d: Descent): number {
+  return d.ringPointBase + d.numRingPoints;
+}
+
+export class FastSurface {
+  /** The mirror, for the points that go one by one (and the subdivision pass). */
+  readonly mirror: DescentEvaluator;
+  readonly points: Float64Array;
+  private readonly rings: FastRings;
+  private readonly sample = new Float64Array(12);
+  /** The 16 control points of the current patch (x, y, z each; zero beyond an infinitely sharp line). */
+  private readonly cps = new Float64Array(48);
+  /** One row reduced: 4 points along it, then 4 of ∂v (x, y, z each). */
+  private readonly line = new Float64Array(24);
+  private readonly wv = new Float64Array(4);
+  private readonly dwv = new Float64Array(4);
+  private readonly wu = new Float64Array(4);
+  private readonly dwu = new Float64Array(4);
+  /** u weights (4) and their derivatives (4) per column of a block, for a sharp patch. */
+  private sharpColumns = new Float64Array(8 * 65);
+  /** Smooth u weights per (S, region count, region): 8 per column i ∈ [0, S]. */
+  private readonly smoothColumns = new Map<number, Float64Array>();
+
+  /**
+   * `points`: the subdivision pass already run (shared between threads); otherwise it runs
+   * here on `cagePositions`.
+   */
+  constructor(
+    readonly plan: Plan,
+    readonly descent: Descent,
+    cagePositions: Float64Array | null,
+    points?: Float64Array,
+  ) {
+    this.mirror = new DescentEvaluator(plan, descent, null, points);
+    this.points = this.mirror.points;
+    this.rings = new FastRings(descent);
+    if (cagePositions) this.setCage(cagePositions);
+  }
+
+  /**
+   * The subdivision pass for new cage positions, as the mirror's setCage: every plan point from
+   * its stencil over the cage, the descent's waves in order, then the ring iteration (FastRings).
+   */
+  setCage(cagePositions: Float64Array): void {
+    const { plan, descent: d, points: P } = this;
+    if (cagePositions.length !== plan.numBaseVertices * 3) {
+      throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cagePositions.length / 3}`);
+    }
+    applyStencilRows(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, cagePositions, P);
+    applyStencilRows(d.pointOffsets, d.pointSources, d.pointWeights, P, P, d.numPlanPoints);
+    this.rings.run(P);
+  }
+
+  /**
+   * The limit surface at (ptex, u, v) into out (position, ∂u, ∂v, normal), as
+   * DescentEvaluator.evaluate: false where the face has no surface. For the adaptive factor
+   * pass and other scattered samples; grids go through `block`.
+   */
+  evaluate(ptex: number, u: number, v: number, out: Float64Array): boolean {
+    const d = this.descent;
+    const L = d.lineRegions[2 * ptex]!;
+    const lines = L !== NO_LINES;
+    const depth = lines ? L : this.plan.ptexDepth[ptex]!;
+    const n = 1 << depth;
+    const x = Math.min(n - 1, Math.floor(u * n));
+    const y = Math.min(n - 1, Math.floor(v * n));
+    const e = this.regionPatchEntry(ptex, lines, depth, x, y);
+    if (e < 0) return this.mirror.evaluate(ptex, u, v, out);
+    const pid = e >> 1;
+    const nd = n >> (e & 1);
+    const sh = d.patchSharpness;
+    curveWeights(u * nd - (x >> (e & 1)), sh[4 * pid]!, sh[4 * pid + 1]!, this.wu, this.dwu);
+    curveWeights(v * nd - (y >> (e & 1)), sh[4 * pid + 2]!, sh[4 * pid + 3]!, this.wv, this.dwv);
+    this.loadPatch(pid);
+    this.reduceRow(this.wv, this.dwv);
+    this.lineSample(this.wu, 0, this.dwu, 0, nd, out);
+    return true;
+  }
+
+  /**
+   * Grid points (i/S, j/S) of ptex face `ptex` for i ∈ [i0, i1], j ∈ [j0, j1] (inclusive; empty
+   * ranges write nothing) into output vertex base + di·i + dj·j.
+   */
+  block(
+    ptex: number,
+    S: number,
+    i0: number,
+    i1: number,
+    j0: number,
+    j1: number,
+    base: number,
+    di: number,
+    dj: number,
+    out: VertexOutput,
+  ): void {
+    if (i0 > i1 || j0 > j1) return;
+    const d = this.descent;
+    const L = d.lineRegions[2 * ptex]!;
+    const lines = L !== NO_LINES;
+    const depth = lines ? L : this.plan.ptexDepth[ptex]!;
+    const n = 1 << depth;
+    for (let y = 0; y < n; y++) {
+      // Rows of region y: the first index ⌈y·S/n⌉ (regionFirst in tessellate.wgsl) to the next's − 1, S in the last.
+      const ja = Math.max(j0, regionFirst(y, n, S));
+      const jb = Math.min(j1, y === n - 1 ? S : regionFirst(y + 1, n, S) - 1);
+      if (ja > jb) continue;
+      for (let x = 0; x < n; x++) {
+        const ia = Math.max(i0, regionFirst(x, n, S));
+        const ib = Math.min(i1, x === n - 1 ? S : regionFirst(x + 1, n, S) - 1);
+        if (ia > ib) continue;
+        const e = this.regionPatchEntry(ptex, lines, depth, x, y);
+        if (e >= 0) this.patchBlock(e >> 1, n >> (e & 1), x >> (e & 1), y >> (e & 1), S, ia, ib, ja, jb, base, di, dj, out);
+        else this.pointBlock(ptex, S, ia, ib, ja, jb, base, di, dj, out);
+      }
+    }
+  }
+
+  /** The stored patch of region (x, y) at `depth` as a line entry ((pid << 1) | shift), or −1: point by point. */
+  private regionPatchEntry(ptex: number, lines: boolean, depth: number, x: number, y: number): number {
+    const d = this.descent;
+    if (lines) return d.lineEntries[d.lineRegions[2 * ptex + 1]! + y * (1 << depth) + x]!;
+    const c = d.regionCell[this.plan.ptexRegionOffset[ptex]! + y * (1 << depth) + x]!;
+    return c >= 0 && d.cells[c] === CellKind.Patch ? d.cells[c + 1]! << 1 : -1;
+  }
+
+  private pointBlock(
+    ptex: number,
+    S: number,
+    ia: number,
+    ib: number,
+    ja: number,
+    jb: number,
+    base: number,
+    di: number,
+    dj: number,
+    out: VertexOutput,
+  ): void {
+    const s = this.sample;
+    const { positions: P, normals: N } = out;
+    for (let j = ja; j <= jb; j++) {
+      for (let i = ia; i <= ib; i++) {
+        this.mirror.evaluate(ptex, i / S, j / S, s);
+        const o = 3 * (base + di * i + dj * j);
+        P[o] = s[0]!;
+        P[o + 1] = s[1]!;
+        P[o + 2] = s[2]!;
+        N[o] = s[9]!;
+        N[o + 1] = s[10]!;
+        N[o + 2] = s[11]!;
+      }
+    }
+  }
+
+  /** Patch pid's control points into `cps` (zero where the id is −1). */
+  private loadPatch(pid: number): void {
+    const ids = this.descent.patchPoints;
+    const P = this.points;
+    const q = this.cps;
+    for (let g = 0; g < 16; g++) {
+      const p = ids[16 * pid + g]!;
+      if (p < 0) {
+        q[3 * g] = q[3 * g + 1] = q[3 * g + 2] = 0;
+      } else {
+        q[3 * g] = P[3 * p]!;
+        q[3 * g + 1] = P[3 * p + 1]!;
+        q[3 * g + 2] = P[3 * p + 2]!;
+      }
+    }
+  }
+
+  /** The loaded patch reduced across its rows with weights wv, dwv: `line` = 4 points along u, then 4 of ∂/∂t. */
+  private reduceRow(wv: Float64Array, dwv: Float64Array): void {
+    const q = this.cps;
+    const l = this.line;
+    const w0 = wv[0]!;
+    const w1 = wv[1]!;
+    const w2 = wv[2]!;
+    const w3 = wv[3]!;
+    const d0 = dwv[0]!;
+    const d1 = dwv[1]!;
+    const d2 = dwv[2]!;
+    const d3 = dwv[3]!;
+    for (let k = 0; k < 12; k++) {
+      // k = 3a + c: point a of the row, coordinate c; grid row b at 12b + k.
+      const p0 = q[k]!;
+      const p1 = q[12 + k]!;
+      const p2 = q[24 + k]!;
+      const p3 = q[36 + k]!;
+      l[k] = w0 * p0 + w1 * p1 + w2 * p2 + w3 * p3;
+      l[12 + k] = d0 * p0 + d1 * p1 + d2 * p2 + d3 * p3;
+    }
+  }
+
+  /** One point of the reduced row: column weights w[at..at+3], dw[dAt..dAt+3]; derivatives times `scale`. */
+  private lineSample(w: Float64Array, at: number, dw: Float64Array, dAt: number, scale: number, s: Float64Array): void {
+    const l = this.line;
+    const a0 = w[at]!;
+    const a1 = w[at + 1]!;
+    const a2 = w[at + 2]!;
+    const a3 = w[at + 3]!;
+    const b0 = dw[dAt]!;
+    const b1 = dw[dAt + 1]!;
+    const b2 = dw[dAt + 2]!;
+    const b3 = dw[dAt + 3]!;
+    for (let c = 0; c < 3; c++) {
+      const q0 = l[c]!;
+      const q1 = l[3 + c]!;
+      const q2 = l[6 + c]!;
+      const q3 = l[9 + c]!;
+      s[c] = a0 * q0 + a1 * q1 + a2 * q2 + a3 * q3;
+      s[3 + c] = scale * (b0 * q0 + b1 * q1 + b2 * q2 + b3 * q3);
+      s[6 + c] = scale * (a0 * l[12 + c]! + a1 * l[15 + c]! + a2 * l[18 + c]! + a3 * l[21 + c]!);
+    }
+    // The unit normal du × dv / |du × dv|; where it vanishes, the evaluator's own rule (normalFromDerivatives).
+    const nx = s[4]! * s[8]! - s[5]! * s[7]!;
+    const ny = s[5]! * s[6]! - s[3]! * s[8]!;
+    const nz = s[3]! * s[7]! - s[4]! * s[6]!;
+    const len2 = nx * nx + ny * ny + nz * nz;
+    if (len2 > 1e-200) {
+      const k = 1 / Math.sqrt(len2);
+      s[9] = nx * k;
+      s[10] = ny * k;
+      s[11] = nz * k;
+    } else normalFromDerivatives(s);
+  }
+
+  /**
+   * The points of columns [ia, ib] × rows [ja, jb] (grid size S) on patch pid, whose domain is
+   * region (X, Y) of nd × nd in the ptex face.
+   */
+  private patchBlock(
+    pid: number,
+    nd: number,
+    X: number,
+    Y: number,
+    S: number,
+    ia: number,
+    ib: number,
+    ja: number,
+    jb: number,
+    base: number,
+    di: number,
+    dj: number,
+    out: VertexOutput,
+  ): void {
+    const sh = this.descent.patchSharpness;
+    const su0 = sh[4 * pid]!;
+    const su1 = sh[4 * pid + 1]!;
+    const sv0 = sh[4 * pid + 2]!;
+    const sv1 = sh[4 * pid + 3]!;
+    // Column weights: 8 per column (4 of B, 4 of B'), at 8i (smooth, shared) or 8(i − ia) (sharp).
+    let cols: Float64Array;
+    let first: number;
+    if (su0 === 0 && su1 === 0) {
+      cols = this.smoothTable(S, nd, X);
+      first = 0;
+    } else {
+      if (this.sharpColumns.length < 8 * (ib - ia + 1)) this.sharpColumns = new Float64Array(8 * (ib - ia + 1));
+      cols = this.sharpColumns;
+      first = ia;
+      for (let i = ia; i <= ib; i++) {
+        curveWeights((i / S) * nd - X, su0, su1, this.wu, this.dwu);
+        for (let k = 0; k < 4; k++) {
+          cols[8 * (i - ia) + k] = this.wu[k]!;
+          cols[8 * (i - ia) + 4 + k] = this.dwu[k]!;
+        }
+      }
+    }
+    this.loadPatch(pid);
+    const s = this.sample;
+    const { positions: P, normals: N } = out;
+    for (let j = ja; j <= jb; j++) {
+      const t = (j / S) * nd - Y;
+      if (sv0 === 0 && sv1 === 0) bsplineWeights(t, this.wv, this.dwv);
+      else curveWeights(t, sv0, sv1, this.wv, this.dwv);
+      this.reduceRow(this.wv, this.dwv);
+      for (let i = ia; i <= ib; i++) {
+        const at = 8 * (i - first);
+        this.lineSample(cols, at, cols, at + 4, nd, s);
+        const o = 3 * (base + di * i + dj * j);
+        P[o] = s[0]!;
+        P[o + 1] = s[1]!;
+        P[o + 2] = s[2]!;
+        N[o] = s[9]!;
+        N[o + 1] = s[10]!;
+        N[o + 2] = s[11]!;
+      }
+    }
+  }
+
+  /** Smooth B-spline weights of the columns i ∈ [0, S] that fall in region X of nd (others unset): 8 per column. */
+  private smoothTable(S: number, nd: number, X: number): Float64Array {
+    const key = S * 32 + nd * 4 + X; // nd ∈ {1, 2, 4}, X < nd: nd·4 + X is unique below 32
+    let t = this.smoothColumns.get(key);
+    if (!t) {
+      t = new Float64Array(8 * (S + 1));
+      const first = regionFirst(X, nd, S);
+      const last = X === nd - 1 ? S : regionFirst(X + 1, nd, S) - 1;
+      // The columns of region X of nd are those of its line regions (2X, 2X + 1 of 2nd when the patch spans two).
+      for (let i = first; i <= last; i++) {
+        bsplineWeights((i / S) * nd - X, this.wu, this.dwu);
+        for (let k = 0; k < 4; k++) {
+          t[8 * i + k] = this.wu[k]!;
+          t[8 * i + 4 + k] = this.dwu[k]!;
+        }
+      }
+      this.smoothColumns.set(key, t);
+    }
+    return t;
+  }
+}
+
+/** The first grid index (of 0..S) in region x of n along one direction: ⌈x·S/n⌉ (tessellate.wgsl regionFirst). */
+function regionFirst(x: number, n: number, S: number): number {
+  return Math.floor((x * S + n - 1) / n);
+}

@@ -1,0 +1,76 @@
+/**
+ * The fast CPU tessellator on one thread (browsers and Node alike): a cage's limit surface
+ * through the compiled plan the GPU uses (FastSurface), uniform or adaptive, as the layout of
+ * tess/uniform.ts and tess/adaptive.ts — the same indices as the GPU's output and the CPU
+ * mirrors', positions and normals in float64 (the GPU's to float32 rounding). Design and
+ * figures: docs/cpu.md. On every core in Node: `CpuThreads` (ccsubdiv/node, src/node/cpuThreads.ts).
+ */
+import { type Descent, compileDescent } from '../plan/descent.js';
+import type { Plan } from '../plan/plan.js';
+import type { AdaptiveFactors } from '../tess/adaptive.js';
+import { type AdaptiveSettings, adaptiveFactors } from '../tess/factors.js';
+import { type TessLayout, type Tessellation, tessLayout } from '../tess/uniform.js';
+import { FastSurface } from './surface.js';
+import { type TessJob, adaptiveJob, allocateOutput, faceChunks, uniformJob, writeFaces } from './tessellate.js';
+
+/** Long work reports where it is: a stage name and the fraction of it done (0 to 1). */
+export type ProgressCallback = (stage: string, fraction: number) => void;
+
+export interface CpuTessellateOptions {
+  /** Called as the faces are written ('tessellate', 0 … 1). */
+  onProgress?: ProgressCallback;
+}
+
+export class CpuTessellator {
+  readonly surface: FastSurface;
+  readonly layout: TessLayout;
+
+  /**
+   * `descent`: the plan's compiled descent (compiled here when left out — once per topology;
+   * a GpuSurface's SurfacePlan has one). `cagePositions`: x, y, z per cage vertex.
+   */
+  constructor(
+    readonly plan: Plan,
+    cagePositions: Float64Array,
+    descent?: Descent,
+  ) {
+    this.surface = new FastSurface(plan, descent ?? compileDescent(plan), cagePositions);
+    this.layout = tessLayout(plan, plan.base);
+  }
+
+  get descent(): Descent {
+    return this.surface.descent;
+  }
+
+  /** New cage positions (same topology): the subdivision pass once, in float64. */
+  setCage(cagePositions: Float64Array): void {
+    this.surface.setCage(cagePositions);
+  }
+
+  /** K × K per quad ptex face (K/2 for the ptex faces of triangles and n-gons): tessellateUniform's output. */
+  uniform(segments: number, opts: CpuTessellateOptions = {}): Tessellation {
+    return this.run(uniformJob(this.plan.base, this.layout, segments), opts);
+  }
+
+  /** The adaptive factor pass (tess/factors.ts adaptiveFactors) over this surface. */
+  factors(settings: AdaptiveSettings): AdaptiveFactors {
+    return adaptiveFactors(this.plan, this.plan.base, this.layout, this.surface, settings);
+  }
+
+  /** Adaptive output for these factors: tessellateAdaptive's output. */
+  adaptive(factors: AdaptiveFactors, opts: CpuTessellateOptions = {}): Tessellation {
+    return this.run(adaptiveJob(this.plan.base, this.layout, factors), opts);
+  }
+
+  private run(job: TessJob, opts: CpuTessellateOptions): Tessellation {
+    const out = allocateOutput(job);
+    const nF = this.plan.base.numFaces;
+    // Chunks only to report progress between them (the bytes do not depend on them).
+    const bounds = opts.onProgress ? faceChunks(job, nF, 20) : [0, nF];
+    for (let c = 0; c + 1 < bounds.length; c++) {
+      writeFaces(this.surface, this.plan, this.plan.base, this.layout, job, bounds[c]!, bounds[c + 1]!, out);
+      opts.onProgress?.('tessellate', bounds[c + 1]! / nF);
+    }
+    return out;
+  }
+}

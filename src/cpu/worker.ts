@@ -1,0 +1,49 @@
+/**
+ * What a worker thread of the fast CPU tessellator does, whatever the thread API (Node's
+ * worker_threads: src/node/cpuWorker.ts; a browser's Web Worker would post the same messages):
+ * `init` brings the plan, its descent and the shared point buffer (the subdivision pass runs
+ * once, on the caller's thread, into a SharedArrayBuffer); `job` the offsets of one output and
+ * its shared output arrays; `faces` a range of faces to write. Every face writes only its own
+ * output, so the bytes do not depend on which thread wrote which range.
+ */
+import type { Descent } from '../plan/descent.js';
+import type { Plan } from '../plan/plan.js';
+import { type TessLayout, tessLayout } from '../tess/uniform.js';
+import { FastSurface } from './surface.js';
+import { type TessJob, type TessOutput, writeFaces } from './tessellate.js';
+
+export type WorkerRequest =
+  | { kind: 'init'; plan: Plan; descent: Descent; points: Float64Array }
+  | { kind: 'job'; job: TessJob; out: TessOutput }
+  | { kind: 'faces'; id: number; start: number; end: number };
+
+export type WorkerReply = { kind: 'done'; id: number } | { kind: 'error'; id: number; message: string };
+
+/** A worker's state and its message handler (the reply for `faces` messages, none for the others). */
+export function workerHandler(): (m: WorkerRequest) => WorkerReply | null {
+  let surface: FastSurface | null = null;
+  let plan: Plan | null = null;
+  let layout: TessLayout | null = null;
+  let job: TessJob | null = null;
+  let out: TessOutput | null = null;
+  return (m) => {
+    if (m.kind === 'init') {
+      plan = m.plan;
+      surface = new FastSurface(m.plan, m.descent, null, m.points);
+      layout = tessLayout(m.plan, m.plan.base);
+      return null;
+    }
+    if (m.kind === 'job') {
+      job = m.job;
+      out = m.out;
+      return null;
+    }
+    try {
+      if (!surface || !plan || !layout || !job || !out) throw new Error('worker: faces before init and job');
+      writeFaces(surface, plan, plan.base, layout, job, m.start, m.end, out);
+      return { kind: 'done', id: m.id };
+    } catch (e) {
+      return { kind: 'error', id: m.id, message: e instanceof Error ? e.message : String(e) };
+    }
+  };
+}

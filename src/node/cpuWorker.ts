@@ -1,0 +1,12 @@
+/**
+ * A worker thread of CpuThreads (src/node/cpuThreads.ts): the messages of src/cpu/worker.ts
+ * over Node's worker_threads.
+ */
+import { parentPort } from 'node:worker_threads';
+import { type WorkerRequest, workerHandler } from '../cpu/worker.js';
+
+const handle = workerHandler();
+parentPort!.on('message', (m: WorkerRequest) => {
+  const reply = handle(m);
+  if (reply) parentPort!.postMessage(reply);
+});

@@ -1,0 +1,75 @@
+/**
+ * The fast CPU tessellator on several threads (src/node/cpuThreads.ts): the same bytes with 1,
+ * 2 and 3 threads — positions, normals and triangles, uniform and adaptive — and the same bytes
+ * as the single-thread CpuTessellator; a new cage (setCage) reaches the workers.
+ */
+import { existsSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { afterAll, describe, expect, test } from 'vitest';
+import { CpuTessellator } from '../../src/cpu/tessellator.js';
+import { bounds, frameCamera, viewProjection } from '../../src/gpu/camera.js';
+import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
+import type { Cage } from '../../src/mesh/cage.js';
+import { parseObj } from '../../src/mesh/obj.js';
+import { compileDescent } from '../../src/plan/descent.js';
+import { buildPlan } from '../../src/plan/plan.js';
+import { CpuThreads } from '../../src/node/cpuThreads.js';
+import type { Tessellation } from '../../src/tess/uniform.js';
+
+const shared = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes');
+const open: CpuThreads[] = [];
+afterAll(async () => {
+  for (const t of open) await t.close();
+});
+
+const bytes = (t: Tessellation) => [
+  Buffer.from(t.positions.buffer, t.positions.byteOffset, t.positions.byteLength),
+  Buffer.from(t.normals.buffer, t.normals.byteOffset, t.normals.byteLength),
+  Buffer.from(t.triangles.buffer, t.triangles.byteOffset, t.triangles.byteLength),
+];
+function expectSameBytes(a: Tessellation, b: Tessellation, what: string) {
+  const [pa, na, ta] = bytes(a);
+  const [pb, nb, tb] = bytes(b);
+  expect(pa!.equals(pb!), `${what}: positions`).toBe(true);
+  expect(na!.equals(nb!), `${what}: normals`).toBe(true);
+  expect(ta!.equals(tb!), `${what}: triangles`).toBe(true);
+}
+
+const cases: [string, () => Cage][] = [['built-in pyramid', BUILTIN_CAGES.pyramid!]];
+const suzanne = join(shared, 'models', 'suzanne.obj');
+if (existsSync(suzanne)) cases.push(['suzanne', () => parseObj(readFileSync(suzanne, 'utf8')).cage]);
+
+describe('CPU threads: the same bytes whatever the thread count', () => {
+  test.each(cases)('%s', { timeout: 300_000 }, async (_name, make) => {
+    const cage = make();
+    const plan = buildPlan(cage);
+    const descent = compileDescent(plan);
+    const single = new CpuTessellator(plan, cage.positions, descent);
+    const pools = [1, 2, 3].map((threads) => new CpuThreads(plan, cage.positions, { descent, threads, minWorkPerThread: 0 }));
+    open.push(...pools);
+    const box = bounds(cage.positions);
+    const camera = frameCamera(box.min, box.max, 400, 300);
+    const factors = single.factors({
+      viewProjection: viewProjection(camera, 400, 300),
+      eye: camera.eye,
+      width: 400,
+      height: 300,
+      errorPx: 0.5,
+    });
+    const want = single.uniform(6);
+    const wantAdaptive = single.adaptive(factors);
+    for (const pool of pools) {
+      const got = await pool.uniform(6);
+      expect(got.threads).toBe(pool.threads);
+      expectSameBytes(got, want, `uniform, ${pool.threads} threads`);
+      expectSameBytes(await pool.adaptive(factors), wantAdaptive, `adaptive, ${pool.threads} threads`);
+    }
+    // A moved cage: the workers read the new points.
+    const moved = cage.positions.map((x, i) => x + 0.01 * Math.sin(i));
+    single.setCage(moved);
+    for (const pool of pools) pool.setCage(moved);
+    const after = single.uniform(4);
+    expect(Buffer.from(after.positions.buffer).equals(Buffer.from(single.uniform(4).positions.buffer))).toBe(true);
+    for (const pool of pools) expectSameBytes(await pool.uniform(4), after, `moved, ${pool.threads} threads`);
+  });
+});
