@@ -103,8 +103,8 @@ export class FastSurface {
     const pid = e >> 1;
     const nd = n >> (e & 1);
     const sh = d.patchSharpness;
-    curveWeights(u * nd - (x >> (e & 1)), sh[4 * pid]!, sh[4 * pid + 1]!, this.wu, this.dwu);
-    curveWeights(v * nd - (y >> (e & 1)), sh[4 * pid + 2]!, sh[4 * pid + 3]!, this.wv, this.dwv);
+    weights(u * nd - (x >> (e & 1)), sh[4 * pid]!, sh[4 * pid + 1]!, this.wu, this.dwu);
+    weights(v * nd - (y >> (e & 1)), sh[4 * pid + 2]!, sh[4 * pid + 3]!, this.wv, this.dwv);
     this.loadPatch(pid);
     this.reduceRow(this.wv, this.dwv);
     this.lineSample(this.wu, 0, this.dwu, 0, nd, out);
@@ -305,8 +305,7 @@ export class FastSurface {
     const { positions: P, normals: N } = out;
     for (let j = ja; j <= jb; j++) {
       const t = (j / S) * nd - Y;
-      if (sv0 === 0 && sv1 === 0) bsplineWeights(t, this.wv, this.dwv);
-      else curveWeights(t, sv0, sv1, this.wv, this.dwv);
+      weights(t, sv0, sv1, this.wv, this.dwv);
       this.reduceRow(this.wv, this.dwv);
       for (let i = ia; i <= ib; i++) {
         const at = 8 * (i - first);
@@ -347,4 +346,10 @@ export class FastSurface {
 /** The first grid index (of 0..S) in region x of n along one direction: ⌈x·S/n⌉ (tessellate.wgsl regionFirst). */
 function regionFirst(x: number, n: number, S: number): number {
   return Math.floor((x * S + n - 1) / n);
+}
+
+/** A curve's weights: the uniform B-spline's where both ends are smooth (what curveWeights reduces to there), else curveWeights. */
+function weights(t: number, s1: number, s2: number, w: Float64Array, dw: Float64Array): void {
+  if (s1 === 0 && s2 === 0) bsplineWeights(t, w, dw);
+  else curveWeights(t, s1, s2, w, dw);
 }

@@ -38,6 +38,11 @@ export function ringDispatchMode(device: GPUDevice): 'one' | 'per-block' {
 /** WebGPU on the CPU (SwiftShader, llvmpipe, WARP), from `device.adapterInfo` where the browser has it. */
 export function isCpuEmulator(device: GPUDevice): boolean {
   const info = (device as GPUDevice & { adapterInfo?: GPUAdapterInfo }).adapterInfo;
-  const name = info ? `${info.vendor} ${info.architecture} ${info.device} ${info.description}` : '';
+  return info ? isCpuEmulatorInfo(info) : false;
+}
+
+/** The same test on an adapter's info (`GPUAdapter.info`): what the CLI asks before it picks the CPU tessellator. */
+export function isCpuEmulatorInfo(info: Pick<GPUAdapterInfo, 'vendor' | 'architecture' | 'device' | 'description'>): boolean {
+  const name = `${info.vendor} ${info.architecture} ${info.device} ${info.description}`;
   return /swiftshader|llvmpipe|lavapipe|microsoft basic render|warp/i.test(name);
 }

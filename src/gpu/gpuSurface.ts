@@ -98,7 +98,7 @@ export function planSurface(cage: Cage, opts: SurfacePlanOptions = {}): SurfaceP
     get descent() {
       if (!descent) {
         const t0 = now();
-        descent = compileDescent(plan);
+        descent = compileDescent(plan, opts.onProgress ? { onProgress: opts.onProgress } : {});
         ms.descent = now() - t0;
       }
       return descent;

@@ -176,8 +176,13 @@ interface Node {
   tangents: Map<number, [number, number] | null>;
 }
 
+export interface DescentOptions {
+  /** Long work says where it is: stage 'descent', the fraction of the local meshes compiled (0 to 1). */
+  onProgress?: (stage: string, fraction: number) => void;
+}
+
 /** Compiles the descent of every ring and local region of a plan (see the file comment). */
-export function compileDescent(plan: Plan): Descent {
+export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
   const numPlanPoints = plan.stencilOffsets.length - 1;
   const miniOptions: SubdivisionOptions = { boundary: 'edge-only', creasing: plan.options.creasing, triangles: plan.options.triangles };
   const finest = plan.finestLevel;
@@ -436,7 +441,9 @@ export function compileDescent(plan: Plan): Descent {
     }
   }
   let truncatedMeshes = 0;
+  let meshesDone = 0;
   for (const [mesh, regions] of byMesh) {
+    if (opts.onProgress && (meshesDone++ & 255) === 0) opts.onProgress('descent', meshesDone / byMesh.size);
     meshStart = dWave.length;
     meshTruncated = false;
     const root = rootOf(mesh, plan.regionLevel[regions[0]!]!);
@@ -513,6 +520,7 @@ export function compileDescent(plan: Plan): Descent {
     patchPoints: pp,
     patchSharpness: patchSharpness.toArray(),
   });
+  opts.onProgress?.('descent', 1);
   return {
     numPlanPoints,
     rings,

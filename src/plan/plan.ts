@@ -60,6 +60,11 @@ export interface PlanOptions {
    * should have every edge and vertex infinitely sharp, so that its refinement is bilinear too.
    */
   bilinear?: boolean;
+  /**
+   * Long work says where it is: called with stage 'plan' and the fraction done (0 to 1) as the
+   * faces are classified and their stencils built (the CLI prints it past a second).
+   */
+  onProgress?: (stage: string, fraction: number) => void;
 }
 
 export interface Plan {
@@ -360,7 +365,10 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
     ptexRegionOffset.push(regionKind.length);
   };
 
+  const progress = opts.onProgress;
+  progress?.('plan', 0.1); // the cage refined twice
   for (let f = 0; f < nF; f++) {
+    if (progress && (f & 1023) === 0) progress('plan', 0.1 + (0.7 * f) / nF);
     facePtexOffset[f] = ptexDepth.length;
     const o = l0.faceOffsets[f]!;
     const n = l0.faceOffsets[f + 1]! - o;
@@ -398,9 +406,11 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
   const sv = new Growable(Uint32Array);
   const sw = new Growable(Float64Array);
   pointKeys.forEach((key, i) => {
+    if (progress && (i & 4095) === 0) progress('plan', 0.8 + (0.2 * i) / pointKeys.length);
     stencils.appendTo(Math.floor(key / 0x10000000), key % 0x10000000, sv, sw);
     stencilOffsets[i + 1] = sv.length;
   });
+  progress?.('plan', 1);
 
   return {
     options,

@@ -712,30 +712,26 @@ describe('info: the plan', () => {
 
 describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
   const skip = process.env.CCSUBDIV_NO_GPU === '1';
-  it.skipIf(skip)(
-    'tessellate: GPU by default (one notice naming the adapter), the same mesh as --backend cpu',
-    { timeout: 240_000 },
-    () => {
-      const gpu = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', 'cube-gpu.obj');
-      expect(gpu.status).toBe(0);
-      expect(errLines(gpu)).toEqual([expect.stringMatching(/^ccsubdiv: tessellating on the GPU: \S/)]);
-      const cpu = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', 'cube-cpu.obj', '--backend', 'cpu');
-      expect(cpu.status).toBe(0);
-      expect(cpu.stderr).toBe('');
-      const a = parseObj(readFileSync(join(tmp, 'cube-gpu.obj'), 'utf8')).cage;
-      const b = parseObj(readFileSync(join(tmp, 'cube-cpu.obj'), 'utf8')).cage;
-      expect(Array.from(a.faceVertices)).toEqual(Array.from(b.faceVertices));
-      expect(a.positions.length).toBe(b.positions.length);
-      let max = 0;
-      for (let i = 0; i < a.positions.length; i++) max = Math.max(max, Math.abs(a.positions[i]! - b.positions[i]!));
-      expect(max).toBeLessThan(1e-5);
-      // UVs from the second GpuSubdivision (over the UV cage's plan): same indices, float32 UVs.
-      expect(Array.from(a.faceUVs!)).toEqual(Array.from(b.faceUVs!));
-      let maxUV = 0;
-      for (let i = 0; i < a.uvs!.length; i++) maxUV = Math.max(maxUV, Math.abs(a.uvs![i]! - b.uvs![i]!));
-      expect(maxUV).toBeLessThan(1e-6);
-    },
-  );
+  it.skipIf(skip)('tessellate --backend gpu (one notice naming the adapter), the same mesh as --backend cpu', { timeout: 240_000 }, () => {
+    const gpu = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', 'cube-gpu.obj', '--backend', 'gpu');
+    expect(gpu.status).toBe(0);
+    expect(errLines(gpu)).toEqual([expect.stringMatching(/^ccsubdiv: tessellating on the GPU: \S/)]);
+    const cpu = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', 'cube-cpu.obj', '--backend', 'cpu');
+    expect(cpu.status).toBe(0);
+    expect(cpu.stderr).toBe('');
+    const a = parseObj(readFileSync(join(tmp, 'cube-gpu.obj'), 'utf8')).cage;
+    const b = parseObj(readFileSync(join(tmp, 'cube-cpu.obj'), 'utf8')).cage;
+    expect(Array.from(a.faceVertices)).toEqual(Array.from(b.faceVertices));
+    expect(a.positions.length).toBe(b.positions.length);
+    let max = 0;
+    for (let i = 0; i < a.positions.length; i++) max = Math.max(max, Math.abs(a.positions[i]! - b.positions[i]!));
+    expect(max).toBeLessThan(1e-5);
+    // UVs from the second GpuSubdivision (over the UV cage's plan): same indices, float32 UVs.
+    expect(Array.from(a.faceUVs!)).toEqual(Array.from(b.faceUVs!));
+    let maxUV = 0;
+    for (let i = 0; i < a.uvs!.length; i++) maxUV = Math.max(maxUV, Math.abs(a.uvs![i]! - b.uvs![i]!));
+    expect(maxUV).toBeLessThan(1e-6);
+  });
   it.skipIf(skip)(
     'tessellate --displacement on the GPU: the same OBJ as --backend cpu (9 digits); render --displacement',
     { timeout: 240_000 },
@@ -747,7 +743,7 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
       );
       writeFileSync(join(tmp, 'bumps-gpu.pfm'), encodePfm({ width: R, height: R, channels: 1, data }));
       const args = ['--segments', '4', '--displacement', 'bumps-gpu.pfm', '--displacement-scale', '2'];
-      const gpu = cli('tessellate', CATMARK_CUBE, '-o', 'cube-disp-gpu.obj', ...args);
+      const gpu = cli('tessellate', CATMARK_CUBE, '-o', 'cube-disp-gpu.obj', '--backend', 'gpu', ...args);
       expect(gpu.status).toBe(0);
       expect(errLines(gpu)).toEqual([expect.stringMatching(/^ccsubdiv: tessellating on the GPU: \S/)]);
       expect(cli('tessellate', CATMARK_CUBE, '-o', 'cube-disp-cpu.obj', '--backend', 'cpu', ...args).status).toBe(0);
@@ -789,7 +785,7 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
       );
       writeFileSync(join(tmp, 'bumps-ad.pfm'), encodePfm({ width: R, height: R, channels: 1, data }));
       const args = ['--adaptive', '--error-px', '1', '--size', '200x150', '--displacement', 'bumps-ad.pfm', '--displacement-scale', '2'];
-      const gpu = cli('tessellate', CATMARK_CUBE, '-o', 'cube-ad-disp-gpu.obj', ...args);
+      const gpu = cli('tessellate', CATMARK_CUBE, '-o', 'cube-ad-disp-gpu.obj', '--backend', 'gpu', ...args);
       expect(gpu.status).toBe(0);
       expect(errLines(gpu)).toEqual([expect.stringMatching(/^ccsubdiv: tessellating on the GPU: \S/)]);
       expect(cli('tessellate', CATMARK_CUBE, '-o', 'cube-ad-disp-cpu.obj', '--backend', 'cpu', ...args).status).toBe(0);
@@ -888,6 +884,56 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
       /--backend/,
     );
   });
+  it.skipIf(skip)(
+    'tessellate picks the CPU when the only adapter is a CPU emulator (SwiftShader here): one notice',
+    { timeout: 240_000 },
+    () => {
+      const r = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', 'cube-default.obj');
+      expect(r.status).toBe(0);
+      expect(errLines(r)).toEqual([
+        expect.stringMatching(
+          /^ccsubdiv: the only WebGPU adapter is a CPU emulator \(.*swiftshader.*\): tessellating on the CPU \(\d+ threads?; --backend gpu to use it\)$/i,
+        ),
+      ]);
+      expect(readFileSync(join(tmp, 'cube-default.obj'), 'utf8')).toBe(
+        (cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', 'cube-explicit.obj', '--backend', 'cpu'),
+        readFileSync(join(tmp, 'cube-explicit.obj'), 'utf8')),
+      );
+    },
+  );
+  it('tessellate without any adapter: the CPU, one notice naming the threads', () => {
+    const r = spawnSync(
+      process.execPath,
+      [CLI, 'tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'cube-noadapter.obj', '--threads', '1'],
+      {
+        encoding: 'utf8',
+        cwd: tmp,
+        timeout: 120_000,
+        env: { ...process.env, VK_ICD_FILENAMES: join(tmp, 'no-such-icd.json') },
+      },
+    );
+    expect(r.status).toBe(0);
+    // (The Vulkan loader may warn on its own about the missing driver: only ccsubdiv's lines are ours.)
+    expect(errLines(r).filter((l) => l.startsWith('ccsubdiv:'))).toEqual([
+      'ccsubdiv: no WebGPU adapter: tessellating on the CPU (1 thread)',
+    ]);
+  });
+  it('tessellate --threads N: the same file for 1 and 2 threads; N is checked', { timeout: 240_000 }, () => {
+    // 6 × 128² quads: enough work for two threads (CpuThreads runs fewer below 50 000 vertices + triangles each).
+    const one = cli('tessellate', CATMARK_CUBE, '--segments', '128', '--no-uvs', '-o', 't1.obj', '--backend', 'cpu', '--threads', '1');
+    const two = cli('tessellate', CATMARK_CUBE, '--segments', '128', '--no-uvs', '-o', 't2.obj', '--backend', 'cpu', '--threads', '2');
+    expect(one.status).toBe(0);
+    expect(two.status).toBe(0);
+    expect(one.stdout).toMatch(/, 1 CPU thread\)/);
+    expect(two.stdout).toMatch(/, 2 CPU threads\)/);
+    expect(readFileSync(join(tmp, 't1.obj'), 'utf8') === readFileSync(join(tmp, 't2.obj'), 'utf8')).toBe(true);
+    expect(expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--threads', '0'), 2)).toMatch(
+      /--threads/,
+    );
+    expect(
+      expectOneLineFailure(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'x.obj', '--backend', 'gpu', '--threads', '2'), 2),
+    ).toMatch(/--threads/);
+  });
 });
 
 describe('adaptive tessellation from the command line', () => {
@@ -897,9 +943,33 @@ describe('adaptive tessellation from the command line', () => {
     { timeout: 240_000 },
     () => {
       const tris = (f: string) => faceCount(readFileSync(join(tmp, f), 'utf8'));
-      const coarse = cli('tessellate', CATMARK_CUBE, '--adaptive', '--error-px', '4', '--size', '200x150', '-o', 'ad-coarse.obj');
+      const coarse = cli(
+        'tessellate',
+        CATMARK_CUBE,
+        '--adaptive',
+        '--error-px',
+        '4',
+        '--size',
+        '200x150',
+        '-o',
+        'ad-coarse.obj',
+        '--backend',
+        'gpu',
+      );
       expect(coarse.status).toBe(0);
-      const fine = cli('tessellate', CATMARK_CUBE, '--adaptive', '--error-px', '0.25', '--size', '200x150', '-o', 'ad-fine.obj');
+      const fine = cli(
+        'tessellate',
+        CATMARK_CUBE,
+        '--adaptive',
+        '--error-px',
+        '0.25',
+        '--size',
+        '200x150',
+        '-o',
+        'ad-fine.obj',
+        '--backend',
+        'gpu',
+      );
       expect(fine.status).toBe(0);
       expect(tris('ad-fine.obj')).toBeGreaterThan(tris('ad-coarse.obj'));
       const cpu = cli(

@@ -1,14 +1,18 @@
+import { availableParallelism } from 'node:os';
 import { performance } from 'node:perf_hooks';
 import { DisplacedEvaluator } from '../../eval/displacement.js';
-import { LimitEvaluator } from '../../eval/limit.js';
+import type { LimitEvaluator } from '../../eval/limit.js';
+import { isCpuEmulatorInfo } from '../../gpu/adapter.js';
+import { CpuThreads } from '../../node/cpuThreads.js';
+import { type ProgressLine, progressLine } from '../progress.js';
 import { bounds } from '../../gpu/camera.js';
 import { GpuSurface, type SurfacePlan, planSurface } from '../../gpu/gpuSurface.js';
 import { CcError } from '../../mesh/errors.js';
 import { hasUVs, parseFaceVarying } from '../../refine/faceVarying.js';
 import { tessellateAdaptive } from '../../tess/adaptive.js';
 import { adaptiveFactors } from '../../tess/factors.js';
-import { type Tessellation, tessLayout, tessellateUniform } from '../../tess/uniform.js';
-import { type UVTessellation, tessellateUVAdaptive, tessellateUVUniform } from '../../tess/uv.js';
+import { type Tessellation, tessellateUniform } from '../../tess/uniform.js';
+import { type UVTessellation, uvFactors } from '../../tess/uv.js';
 import { frameCamera, viewProjection } from '../../gpu/camera.js';
 import {
   type Command,
@@ -60,57 +64,87 @@ async function onGpu(device: GPUDevice, sp: SurfacePlan, K: number, view: View |
   }
 }
 
-/** On the CPU (float64): the tessellators over the plan and the limit (or displaced) evaluator. */
-function onCpu(sp: SurfacePlan, K: number, view: View | null, displaced: DisplacementArgs | null) {
+/**
+ * On the CPU: the fast tessellator (src/cpu/: the GPU's compiled plan, float64, on `threads`
+ * worker threads), positions and UVs alike; with a displacement map the reference tessellators
+ * over the displaced fast surface (one thread).
+ */
+async function onCpu(
+  sp: SurfacePlan,
+  K: number,
+  view: View | null,
+  displaced: DisplacementArgs | null,
+  threads: number,
+  progress: ProgressLine,
+) {
   const { plan, cage } = sp;
   const base = plan.base;
-  const uvLimit = sp.uv ? new LimitEvaluator(sp.uv.plan, sp.uv.uv.cage.positions) : null;
-  let surface: Pick<LimitEvaluator, 'evaluate'> = new LimitEvaluator(plan, cage.positions);
-  if (displaced) {
-    // The limit surface moved by the map at the limit UVs; the tessellators and the adaptive factors see the displaced surface.
-    const t = new Float64Array(12);
-    const uvSamples = {
-      evaluate: (p: number, u: number, v: number, out: Float64Array) => {
-        const ok = uvLimit!.evaluate(p, u, v, t);
-        out[0] = t[0]!;
-        out[1] = t[1]!;
-        out[2] = t[3]!;
-        out[3] = t[4]!;
-        out[4] = t[6]!;
-        out[5] = t[7]!;
-        return ok;
-      },
-    };
-    surface = new DisplacedEvaluator(surface as LimitEvaluator, uvSamples, displaced.map, displaced.opts);
+  const pool = new CpuThreads(plan, cage.positions, { descent: sp.descent, threads });
+  const uvPool = sp.uv ? new CpuThreads(sp.uv.plan, sp.uv.uv.cage.positions, { descent: sp.uv.descent, threads }) : null;
+  const toUV = (t: Tessellation): UVTessellation => {
+    const uvs = new Float64Array((2 * t.positions.length) / 3);
+    for (let i = 0; i < uvs.length / 2; i++) {
+      uvs[2 * i] = t.positions[3 * i]!;
+      uvs[2 * i + 1] = t.positions[3 * i + 1]!;
+    }
+    return { uvs, uvTriangles: t.triangles };
+  };
+  try {
+    const report = { onProgress: progress.report };
+    let surface: Pick<LimitEvaluator, 'evaluate'> = pool.surface;
+    if (displaced) {
+      // The limit surface moved by the map at the limit UVs; the tessellators and the adaptive factors see the displaced surface.
+      const t = new Float64Array(12);
+      const uvSurface = uvPool!.surface;
+      const uvSamples = {
+        evaluate: (p: number, u: number, v: number, out: Float64Array) => {
+          const ok = uvSurface.evaluate(p, u, v, t);
+          out[0] = t[0]!;
+          out[1] = t[1]!;
+          out[2] = t[3]!;
+          out[3] = t[4]!;
+          out[4] = t[6]!;
+          out[5] = t[7]!;
+          return ok;
+        },
+      };
+      surface = new DisplacedEvaluator(surface as LimitEvaluator, uvSamples, displaced.map, displaced.opts);
+    }
+    let mesh: Tessellation & { threads?: number } = displaced ? tessellateUniform(plan, base, surface, K) : await pool.uniform(K, report);
+    let uvs: UVTessellation | null = null;
+    let what = `${K} segments per ptex face`;
+    if (view) {
+      const box = bounds(mesh.positions.length ? mesh.positions : cage.positions);
+      const camera = frameCamera(box.min, box.max, view.width, view.height, view.camera);
+      const vp = viewProjection(camera, view.width, view.height);
+      const factors = adaptiveFactors(plan, base, pool.layout, surface, {
+        viewProjection: vp,
+        eye: camera.eye,
+        width: view.width,
+        height: view.height,
+        errorPx: view.errorPx,
+      });
+      mesh = displaced ? tessellateAdaptive(plan, base, surface, factors) : await pool.adaptive(factors, report);
+      what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
+      if (uvPool) uvs = toUV(await uvPool.adaptive(uvFactors(base, sp.uv!.plan.base, factors), report));
+    } else if (uvPool) uvs = toUV(await uvPool.uniform(K, report));
+    return { mesh, uvs, what, threads: mesh.threads ?? 1 };
+  } finally {
+    progress.done();
+    await pool.close();
+    await uvPool?.close();
   }
-  let mesh: Tessellation = tessellateUniform(plan, base, surface, K);
-  let uvs: UVTessellation | null = null;
-  let what = `${K} segments per ptex face`;
-  if (view) {
-    const box = bounds(mesh.positions.length ? mesh.positions : cage.positions);
-    const camera = frameCamera(box.min, box.max, view.width, view.height, view.camera);
-    const vp = viewProjection(camera, view.width, view.height);
-    const factors = adaptiveFactors(plan, base, tessLayout(plan, base), surface, {
-      viewProjection: vp,
-      eye: camera.eye,
-      width: view.width,
-      height: view.height,
-      errorPx: view.errorPx,
-    });
-    mesh = tessellateAdaptive(plan, base, surface, factors);
-    what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
-    if (sp.uv) uvs = tessellateUVAdaptive(sp.uv.plan, sp.uv.plan.base, uvLimit!, base, factors);
-  } else if (sp.uv) uvs = tessellateUVUniform(sp.uv.plan, sp.uv.plan.base, uvLimit!, K);
-  return { mesh, uvs, what };
 }
 
 export const tessellate: Command = {
   name: 'tessellate',
   synopsis: `  tessellate IN.obj (--segments K | --adaptive [--error-px E] [--camera …] [--size WxH])
-         -o OUT.obj|OUT.gltf|OUT.glb [--backend gpu|cpu] [--uv-interpolation MODE] [--no-uvs]
+         -o OUT.obj|OUT.gltf|OUT.glb [--backend gpu|cpu] [--threads N] [--uv-interpolation MODE] [--no-uvs]
                                        the limit surface, K×K per ptex face (K/2 for the
                                        ptex faces of triangles and n-gons), shared vertices;
-                                       on the GPU when WebGPU is available (the default);
+                                       on the GPU when one is available, else on every
+                                       CPU core (also when the only WebGPU adapter is a
+                                       CPU emulator such as SwiftShader);
                                        --adaptive: factors from the camera, E px (0.5) error;
                                        a cage with vt: limit UVs as vt, faces v/vt/vn (MODE:
                                        none|corners-only|corners-plus1|corners-plus2|
@@ -132,7 +166,9 @@ export const tessellate: Command = {
   -o, --output OUT        the tessellation: .obj, .gltf (+ .bin beside it) or .glb (one
                           mesh per USD Mesh prim); - writes OBJ to standard output
   --force                 replace OUT.obj if it exists
-  --backend gpu|cpu       WebGPU (default where available) or the CPU evaluator
+  --backend gpu|cpu       WebGPU (default where a GPU is available) or the fast CPU tessellator
+                          (default without one, or when the only adapter is a CPU emulator)
+  --threads N             the CPU tessellator's threads at most (default: every core)
   --uv-interpolation MODE face-varying rule for the UVs; --no-uvs leaves them out
 ${DISPLACEMENT_HELP}
 ${SUBDIVISION_HELP}`,
@@ -145,6 +181,7 @@ ${SUBDIVISION_HELP}`,
         'output',
         ...SUBDIVISION_OPTIONS,
         'backend',
+        'threads',
         'error-px',
         'camera',
         'size',
@@ -173,7 +210,13 @@ ${SUBDIVISION_HELP}`,
     if (!hasUVs(cage) && uvMode !== undefined)
       throw new UsageError(`--uv-interpolation needs a cage with texture coordinates (${name} has none)`);
     const wantUVs = hasUVs(cage) && (!args.options.has('no-uvs') || displacementFile !== undefined);
-    const sp = planSurface(cage, { ...options, file: name, uvs: wantUVs && (uvMode ? { mode: uvMode } : true) });
+    const planProgress = progressLine();
+    const sp = planSurface(cage, {
+      ...options,
+      file: name,
+      uvs: wantUVs && (uvMode ? { mode: uvMode } : true),
+      onProgress: planProgress.report,
+    });
     if (K % 2 && sp.nonQuads)
       throw new CcError(
         'option',
@@ -181,9 +224,22 @@ ${SUBDIVISION_HELP}`,
       );
     const displaced = displacementFile !== undefined ? displacementArgs(args) : null;
     const view = adaptive ? viewArgs(args) : null;
-    const nd = backend === 'cpu' ? null : await cliDevice(backend === 'gpu');
+    const threads = args.options.has('threads') ? intOption(args, 'threads', 1, 1024) : availableParallelism();
+    if (backend === 'gpu' && args.options.has('threads')) throw new UsageError('--threads is for the CPU tessellator (--backend cpu)');
+    // The descent (the CPU tessellator and the GPU both need it): the plan's progress line goes on.
+    void sp.descent;
+    planProgress.done();
+    const progress = progressLine();
+    let nd = backend === 'cpu' ? null : await cliDevice(backend === 'gpu');
+    let emulator: string | null = null;
+    if (nd && backend === undefined && isCpuEmulatorInfo(nd.adapter.info)) {
+      // A CPU emulator runs the GPU passes on the CPU, slower than the CPU tessellator (pipeline creation alone takes seconds).
+      emulator = nd.adapterName;
+      nd.device.destroy();
+      nd = null;
+    }
     const t0 = performance.now();
-    let result: { mesh: Tessellation; uvs: UVTessellation | null; what: string };
+    let result: { mesh: Tessellation; uvs: UVTessellation | null; what: string; threads?: number };
     if (nd) {
       console.error(`ccsubdiv: tessellating on the GPU: ${nd.adapterName}`);
       try {
@@ -192,8 +248,14 @@ ${SUBDIVISION_HELP}`,
         nd.device.destroy();
       }
     } else {
-      if (backend === undefined) console.error('ccsubdiv: no WebGPU adapter: tessellating on the CPU');
-      result = onCpu(sp, K, view, displaced);
+      const cpu = await onCpu(sp, K, view, displaced, threads, progress);
+      const threadNote = `${cpu.threads} thread${cpu.threads === 1 ? '' : 's'}`;
+      if (emulator)
+        console.error(
+          `ccsubdiv: the only WebGPU adapter is a CPU emulator (${emulator}): tessellating on the CPU (${threadNote}; --backend gpu to use it)`,
+        );
+      else if (backend === undefined) console.error(`ccsubdiv: no WebGPU adapter: tessellating on the CPU (${threadNote})`);
+      result = cpu;
     }
     const { mesh } = result;
     const uvOut = args.options.has('no-uvs') ? null : result.uvs;
@@ -226,7 +288,7 @@ ${SUBDIVISION_HELP}`,
     const meshNote =
       meshOutputFormat(out) === 'obj' ? '' : `, ${parts.length} mesh${parts.length === 1 ? '' : 'es'}, ${written.vertices} glTF vertices`;
     console.log(
-      `${written.files.join(' + ')}: ${mesh.positions.length / 3} vertices, ${mesh.triangles.length / 3} triangles${uvNote}${meshNote} (${ms.toFixed(1)} ms)`,
+      `${written.files.join(' + ')}: ${mesh.positions.length / 3} vertices, ${mesh.triangles.length / 3} triangles${uvNote}${meshNote} (${ms.toFixed(1)} ms${result.threads ? `, ${result.threads} CPU thread${result.threads === 1 ? '' : 's'}` : ''})`,
     );
   },
 };

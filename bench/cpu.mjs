@@ -1,0 +1,161 @@
+#!/usr/bin/env node
+// The fast CPU tessellator (src/cpu/, src/node/cpuThreads.ts) beside OpenSubdiv's
+// PatchTable::EvaluateBasis (bench/osd_bench.cpp) at the same thread count and the same number
+// of (ptex, u, v) points: uniform at the bench's K and adaptive at 0.5 px (1024×768, framed as
+// the CLI frames it). A frame is the subdivision pass (setCage) plus the tessellation; the
+// adaptive row also gives the factor pass (tess/factors.ts, one thread) on its own. OpenSubdiv's
+// frame is its stencils plus EvaluateBasis at our output vertex count (no triangles, no layout).
+// One model per run (results kept in build/cpu-bench.json; the table shows every model kept).
+//
+// usage: node bench/cpu.mjs [--model suzanne|bigguy|monsterfrog|imrod] [--threads N] [--reps R] [--no-doc]
+import { spawnSync } from 'node:child_process';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { cpus, loadavg, tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { commitOf, median, replaceSection } from './doc.mjs';
+
+const root = fileURLToPath(new URL('..', import.meta.url));
+const argv = process.argv.slice(2);
+const opt = (k, d) => {
+  const i = argv.indexOf(`--${k}`);
+  return i >= 0 ? argv[i + 1] : d;
+};
+const K_OF = { suzanne: 18, bigguy: 10, monsterfrog: 11, imrod: 6 };
+const models = opt('model') ? [opt('model')] : Object.keys(K_OF);
+const threads = Number(opt('threads', String(cpus().length)));
+const reps = Number(opt('reps', '7'));
+const writeDoc = !argv.includes('--no-doc');
+
+const { parseObj } = await import('../dist/mesh/obj.js');
+const { buildPlan } = await import('../dist/plan/plan.js');
+const { compileDescent } = await import('../dist/plan/descent.js');
+const { CpuThreads } = await import('../dist/node/cpuThreads.js');
+const { bounds, frameCamera, viewProjection } = await import('../dist/gpu/camera.js');
+const { osdTopologyText } = await import('../dist/node/bench.js');
+
+const osdBin = join(root, 'build', 'osd_bench');
+const store = join(root, 'build', 'cpu-bench.json');
+const kept = existsSync(store) ? JSON.parse(readFileSync(store, 'utf8')) : {};
+const load0 = loadavg()[0];
+
+function osd(cage, points) {
+  if (!existsSync(osdBin)) return null;
+  const dir = mkdtempSync(join(tmpdir(), 'ccsubdiv-cpu-bench-'));
+  try {
+    const topo = join(dir, 'm.topo');
+    writeFileSync(topo, osdTopologyText(cage));
+    const r = spawnSync(osdBin, ['evaluate', topo, '--points', String(points), '--threads', String(threads), '--reps', String(reps)], {
+      encoding: 'utf8',
+      timeout: 600_000,
+    });
+    if (r.status !== 0) throw new Error(`osd_bench failed: ${r.stderr}`);
+    const j = JSON.parse(r.stdout);
+    return { ms: j.stencilMs + j.evaluateMs, stencilMs: j.stencilMs, evaluateMs: j.evaluateMs, threads: j.threads, points: j.points };
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+}
+
+for (const name of models) {
+  const K = K_OF[name];
+  if (!K) throw new Error(`unknown model ${name}`);
+  const file = join(root, '..', 'shared', 'meshes', 'models', `${name}.obj`);
+  const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
+  const t = performance.now();
+  const plan = buildPlan(cage);
+  const descent = compileDescent(plan);
+  const setupMs = performance.now() - t;
+  const pool = new CpuThreads(plan, cage.positions, { descent, threads, minWorkPerThread: 0 });
+  const frames = async (fn) => {
+    await fn(); // warm-up: worker start, JIT
+    const ms = [];
+    for (let r = 0; r < reps; r++) {
+      const t0 = performance.now();
+      await fn();
+      ms.push(performance.now() - t0);
+    }
+    return median(ms);
+  };
+  // Uniform.
+  let out;
+  const uniformMs = await frames(async () => {
+    pool.setCage(cage.positions);
+    out = await pool.uniform(K);
+  });
+  const uniform = { K, vertices: out.positions.length / 3, triangles: out.triangles.length / 3, threads: out.threads, ms: uniformMs };
+  // Adaptive: framed by the K = 2 surface, as `ccsubdiv tessellate --adaptive`.
+  const box = bounds((await pool.uniform(2)).positions);
+  const camera = frameCamera(box.min, box.max, 1024, 768);
+  const settings = { viewProjection: viewProjection(camera, 1024, 768), eye: camera.eye, width: 1024, height: 768, errorPx: 0.5 };
+  let factors;
+  const factorMs = await frames(async () => {
+    factors = pool.factors(settings);
+  });
+  const tessMs = await frames(async () => {
+    pool.setCage(cage.positions);
+    out = await pool.adaptive(factors);
+  });
+  const adaptive = {
+    vertices: out.positions.length / 3,
+    triangles: out.triangles.length / 3,
+    threads: out.threads,
+    ms: tessMs,
+    factorMs,
+  };
+  await pool.close();
+  const osdUniform = osd(cage, uniform.vertices);
+  const osdAdaptive = osd(cage, adaptive.vertices);
+  kept[name] = {
+    setupMs,
+    uniform: { ...uniform, osd: osdUniform },
+    adaptive: { ...adaptive, osd: osdAdaptive },
+    date: new Date().toISOString().slice(0, 10),
+    commit: commitOf(root),
+    load: [load0, loadavg()[0]],
+    threadsAsked: threads,
+  };
+  console.error(
+    `bench/cpu: ${name}: uniform ${uniformMs.toFixed(2)} ms, adaptive ${tessMs.toFixed(2)} + factors ${factorMs.toFixed(2)} ms`,
+  );
+}
+mkdirSync(join(root, 'build'), { recursive: true });
+writeFileSync(store, `${JSON.stringify(kept, null, 1)}\n`);
+
+const f = (x, d = 2) => (x === null || x === undefined ? '—' : x.toFixed(d));
+const n = (x) => Math.round(x).toLocaleString('en-US');
+const rows = [];
+for (const [name, r] of Object.entries(kept)) {
+  for (const mode of ['uniform', 'adaptive']) {
+    const m = r[mode];
+    const o = m.osd;
+    const ours = m.triangles / m.ms;
+    const peer = o ? m.triangles / o.ms : null;
+    const what = mode === 'uniform' ? `uniform K = ${m.K}` : 'adaptive 0.5 px';
+    rows.push(
+      `| ${name} | ${what} | ${n(m.triangles)} | ${n(m.vertices)} | ${m.threads} | ${f(m.ms)} | ${f((m.ms * 1e6) / m.vertices, 0)} | ${n(ours)} | ${o ? `${f(o.ms)} (${f(o.stencilMs)} + ${f(o.evaluateMs)})` : '—'} | ${o ? f((o.ms * 1e6) / m.vertices, 0) : '—'} | ${peer ? n(peer) : '—'} | ${peer ? f(ours / peer) : '—'} |`,
+    );
+    if (mode === 'adaptive') {
+      const all = m.ms + m.factorMs;
+      rows.push(
+        `| ${name} | adaptive 0.5 px, with the factor pass (${f(m.factorMs)} ms, 1 thread) | ${n(m.triangles)} | ${n(m.vertices)} | ${m.threads} | ${f(all)} | ${f((all * 1e6) / m.vertices, 0)} | ${n(m.triangles / all)} | ${o ? f(o.ms) : '—'} | ${o ? f((o.ms * 1e6) / m.vertices, 0) : '—'} | ${peer ? n(peer) : '—'} | ${peer ? f(m.triangles / all / peer) : '—'} |`,
+      );
+    }
+  }
+}
+const first = Object.values(kept)[0];
+const table = `Measured ${first?.date ?? ''}, commit ${first?.commit ?? ''}, ${cpus()[0]?.model ?? 'CPU'} × ${cpus().length}, Node ${process.version}, OpenSubdiv 3.5; load average ${Object.values(
+  kept,
+)
+  .map((r) => `${r.load[0].toFixed(1)} → ${r.load[1].toFixed(1)}`)
+  .join(
+    ', ',
+  )} (other jobs on the machine slow both sides alike; ratios are from the same run of each model). Both sides at the same thread count; medians of ${reps} frames after a warm-up.
+
+| mesh | mode | tris | vertices | threads | ours ms / frame | ours ns / vertex | ours tri/ms | OpenSubdiv ms (stencils + EvaluateBasis) | OpenSubdiv ns / vertex | OpenSubdiv tri/ms | ours / OpenSubdiv |
+| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |
+${rows.join('\n')}
+
+Ours: \`CpuThreads\` (src/node/cpuThreads.ts, docs/cpu.md) — a frame is the subdivision pass (setCage: plan stencils, descent waves, ring iteration, float64, one thread) and the tessellation (every output vertex's position and normal and every triangle, float64, on the threads shown); the adaptive rows reuse the factors of the framed view (1024×768, 0.5 px), and the second adaptive row adds the factor pass (tess/factors.ts, one thread). OpenSubdiv: bench/osd_bench.cpp \`evaluate\` at our output vertex count — stencils (Far::StencilTable::UpdateValues) + PatchMap::FindPatch and PatchTable::EvaluateBasis with position, derivatives and normal per point (float), no triangles, on the same threads. Written by \`bench/cpu.mjs\` (one model per run: \`node bench/cpu.mjs --model bigguy\`).`;
+console.log(table);
+if (writeDoc) replaceSection(join(root, 'docs', 'benchmarks.md'), 'CPU tessellator vs OpenSubdiv (`bench/cpu.mjs`)', table);
