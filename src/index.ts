@@ -55,7 +55,7 @@ export {
   type PlanOptions,
 } from './plan/plan.js';
 export { serializePlan, loadPlan, bakePlan, PLAN_FORMAT_VERSION, type BakedPlan, type LoadPlanOptions } from './plan/planFile.js';
-export { compileDescent, type Descent } from './plan/descent.js';
+export { compileDescent, type Descent, type DescentOptions } from './plan/descent.js';
 
 // The GPU runtime: subdivision and tessellation per frame, displacement, drawing.
 export {
@@ -99,6 +99,10 @@ export { LimitEvaluator, evaluateLimit, type LimitSample } from './eval/limit.js
 export { tessellateUniform, type Tessellation, type TessLayout } from './tess/uniform.js';
 export { tessellateAdaptive, adaptiveCounts, MAX_ADAPTIVE_FACTOR, type AdaptiveFactors, type AdaptiveCounts } from './tess/adaptive.js';
 export { adaptiveFactors, type BoundedSurface } from './tess/factors.js';
+
+// The fast CPU tessellator: the GPU's compiled plan on the CPU (float64), where there is no GPU (docs/cpu.md); every core in Node: CpuThreads (ccsubdiv/node).
+export { CpuTessellator, type CpuTessellateOptions, type ProgressCallback } from './cpu/tessellator.js';
+export { FastSurface, type VertexOutput } from './cpu/surface.js';
 
 // UVs (face-varying) and displacement maps.
 export { buildUVCage, hasUVs, DEFAULT_FACE_VARYING, type UVCage, type UVCageOptions } from './refine/faceVarying.js';

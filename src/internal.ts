@@ -13,6 +13,9 @@ export { interpolateLevel } from './refine/interpolate.js';
 export { surfaceFaces } from './refine/uniform.js';
 export { descentBytes, CellKind, cellSize, MAX_MESH_POINTS } from './plan/descent.js';
 export { DescentEvaluator } from './eval/descentEval.js';
+export { FastRings } from './cpu/rings.js';
+export { uniformJob, adaptiveJob, allocateOutput, writeFaces, faceChunks, type TessJob, type TessOutput } from './cpu/tessellate.js';
+export { workerHandler, type WorkerRequest, type WorkerReply } from './cpu/worker.js';
 export { bsplineWeights, curveWeights } from './eval/bspline.js';
 export { tessLayout, faceInteriorCount, faceTriangleCount, faceBlockOffsets } from './tess/uniform.js';
 export {

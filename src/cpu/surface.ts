@@ -38,7 +38,7 @@ export function descentPointCount(d: Descent): number {
 
 export class FastSurface {
   /** The mirror, for the points that go one by one (and the subdivision pass). */
-  readonly mirror: DescentEvaluator;
+  private readonly mirror: DescentEvaluator;
   readonly points: Float64Array;
   private readonly rings: FastRings;
   private readonly sample = new Float64Array(12);

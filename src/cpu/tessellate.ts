@@ -267,40 +267,49 @@ function writeAdaptiveFaces(
   const outer = [0, 1, 2, 3].map(() => new Uint32Array(maxFactor + 1));
   const sides = new Int32Array(4);
   let tri = 0;
-  const emit = (a: number, b: number, c: number): void => {
-    triangles[tri] = a;
-    triangles[tri + 1] = b;
-    triangles[tri + 2] = c;
-    tri += 3;
-  };
+  /** Triangles of a domain with factor m, interior block at `ib`, outer polylines in `outer`/`sides` (tessellateAdaptive's emitDomain, without closures: it runs per triangle). */
   const emitDomain = (m: number, ib: number): void => {
     const m1 = m - 1;
-    const at = (i: number, j: number): number => ib + (i - 1) + (j - 1) * m1;
+    let t = tri;
+    // Inner point (i, j) is ib + (i − 1) + (j − 1)(m − 1).
     for (let j = 1; j < m1; j++) {
       for (let i = 1; i < m1; i++) {
-        const a = at(i, j);
-        const c = at(i + 1, j + 1);
-        emit(a, a + 1, c);
-        emit(a, c, c - 1);
+        const a = ib + (i - 1) + (j - 1) * m1;
+        const c = a + 1 + m1;
+        triangles[t] = a;
+        triangles[t + 1] = a + 1;
+        triangles[t + 2] = c;
+        triangles[t + 3] = a;
+        triangles[t + 4] = c;
+        triangles[t + 5] = c - 1;
+        t += 6;
       }
     }
     const last = m - 2;
     for (let k = 0; k < 4; k++) {
       const O = outer[k]!;
       const s = sides[k]!;
-      const inner = (b: number): number => (k === 0 ? at(b + 1, 1) : k === 1 ? at(m1, b + 1) : k === 2 ? at(m1 - b, m1) : at(1, m1 - b));
+      // I_k[b] = first + step·b: I_0 = (b + 1, 1), I_1 = (m − 1, b + 1), I_2 = (m − 1 − b, m − 1), I_3 = (1, m − 1 − b).
+      const first = k === 0 ? ib : k === 1 ? ib + (m1 - 1) : k === 2 ? ib + (m1 - 1) + (m1 - 1) * m1 : ib + (m1 - 1) * m1;
+      const step = k === 0 ? 1 : k === 1 ? m1 : k === 2 ? -1 : -m1;
       let a = 0;
       let b = 0;
       while (a < s || b < last) {
         if (b === last || (a < s && (a + 1) * m <= (b + 2) * s)) {
-          emit(O[a]!, O[a + 1]!, inner(b));
+          triangles[t] = O[a]!;
+          triangles[t + 1] = O[a + 1]!;
+          triangles[t + 2] = first + step * b;
           a++;
         } else {
-          emit(O[a]!, inner(b + 1), inner(b));
+          triangles[t] = O[a]!;
+          triangles[t + 1] = first + step * (b + 1);
+          triangles[t + 2] = first + step * b;
           b++;
         }
+        t += 3;
       }
     }
+    tri = t;
   };
   for (let f = f0; f < f1; f++) {
     if (!faceUsed[f]) continue;

@@ -12,3 +12,4 @@ export { decodePng, decodePngSamples, type DecodedImage, type DecodedSamples } f
 export { loadDisplacementMap } from './displacementMap.js';
 export { readTextFile, readBinaryFile, readObjFile, writeTextFile, type WriteOptions } from './files.js';
 export { readPlanFile, writePlanFile } from './planFile.js';
+export { CpuThreads, type CpuThreadsOptions } from './cpuThreads.js';
