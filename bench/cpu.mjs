@@ -13,7 +13,7 @@ import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync
 import { cpus, loadavg, tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { commitOf, median, replaceSection } from './doc.mjs';
+import { commitOf, replaceSection } from './doc.mjs';
 
 const root = fileURLToPath(new URL('..', import.meta.url));
 const argv = process.argv.slice(2);
@@ -45,13 +45,25 @@ function osd(cage, points) {
   try {
     const topo = join(dir, 'm.topo');
     writeFileSync(topo, osdTopologyText(cage));
-    const r = spawnSync(osdBin, ['evaluate', topo, '--points', String(points), '--threads', String(threads), '--reps', String(reps)], {
-      encoding: 'utf8',
-      timeout: 600_000,
-    });
-    if (r.status !== 0) throw new Error(`osd_bench failed: ${r.stderr}`);
-    const j = JSON.parse(r.stdout);
-    return { ms: j.stencilMs + j.evaluateMs, stencilMs: j.stencilMs, evaluateMs: j.evaluateMs, threads: j.threads, points: j.points };
+    // One frame per run (after its own warm-up frame), best of `reps` runs: the same statistic as ours.
+    let best = null;
+    for (let k = 0; k < reps; k++) {
+      const r = spawnSync(osdBin, ['evaluate', topo, '--points', String(points), '--threads', String(threads), '--reps', '1'], {
+        encoding: 'utf8',
+        timeout: 600_000,
+      });
+      if (r.status !== 0) throw new Error(`osd_bench failed: ${r.stderr}`);
+      const j = JSON.parse(r.stdout);
+      const frame = {
+        ms: j.stencilMs + j.evaluateMs,
+        stencilMs: j.stencilMs,
+        evaluateMs: j.evaluateMs,
+        threads: j.threads,
+        points: j.points,
+      };
+      if (!best || frame.ms < best.ms) best = frame;
+    }
+    return best;
   } finally {
     rmSync(dir, { recursive: true, force: true });
   }
@@ -75,7 +87,7 @@ for (const name of models) {
       await fn();
       ms.push(performance.now() - t0);
     }
-    return median(ms);
+    return Math.min(...ms);
   };
   // Uniform.
   let out;
@@ -150,7 +162,7 @@ const table = `Measured ${first?.date ?? ''}, commit ${first?.commit ?? ''}, ${c
   .map((r) => `${r.load[0].toFixed(1)} → ${r.load[1].toFixed(1)}`)
   .join(
     ', ',
-  )} (other jobs on the machine slow both sides alike; ratios are from the same run of each model). Both sides at the same thread count; medians of ${reps} frames after a warm-up.
+  )} (other jobs on the machine slow both sides alike; ratios are from the same run of each model). Both sides at the same thread count; the best of ${reps} frames after a warm-up on both sides (on a machine this loaded a median moves by ±50 % from run to run; the best frame is the least disturbed one).
 
 | mesh | mode | tris | vertices | threads | ours ms / frame | ours ns / vertex | ours tri/ms | OpenSubdiv ms (stencils + EvaluateBasis) | OpenSubdiv ns / vertex | OpenSubdiv tri/ms | ours / OpenSubdiv |
 | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |

@@ -20,7 +20,8 @@ import { bsplineWeights, curveWeights } from '../eval/bspline.js';
 import { DescentEvaluator, normalFromDerivatives } from '../eval/descentEval.js';
 import type { Descent } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
-import { CellKind, NO_LINES } from '../plan/records.js';
+import { CellKind, NO_LINES, RING_STRIDE } from '../plan/records.js';
+import { CORNER_X, CORNER_Y, QUADRANT_CORNER, ringBlockSize, ringPatchLattice, ringSlotAround } from '../plan/sectorRing.js';
 import { applyStencilRows } from '../plan/stencils.js';
 import { CcError } from '../mesh/errors.js';
 import { FastRings } from './rings.js';
@@ -54,6 +55,8 @@ export class FastSurface {
   private sharpColumns = new Float64Array(8 * 65);
   /** Smooth u weights per (S, region count, region): 8 per column i ∈ [0, S]. */
   private readonly smoothColumns = new Map<number, Float64Array>();
+  /** Ring block patches' point ids by (ring cell, block, quadrant) (ringPoint). */
+  private readonly ringPatches = new Map<number, Int32Array>();
 
   /**
    * `points`: the subdivision pass already run (shared between threads); otherwise it runs
@@ -173,7 +176,7 @@ export class FastSurface {
     const { positions: P, normals: N } = out;
     for (let j = ja; j <= jb; j++) {
       for (let i = ia; i <= ib; i++) {
-        this.mirror.evaluate(ptex, i / S, j / S, s);
+        if (!this.ringPoint(ptex, i / S, j / S, s)) this.mirror.evaluate(ptex, i / S, j / S, s);
         const o = 3 * (base + di * i + dj * j);
         P[o] = s[0]!;
         P[o + 1] = s[1]!;
@@ -185,13 +188,74 @@ export class FastSurface {
     }
   }
 
+  /**
+   * A point of a region whose root cell is a ring cell, where the ring walk (evaluatePtex,
+   * DescentEvaluator.evaluate: halve toward the EV until the sample leaves its quadrant) ends on
+   * a regular patch of a ring block: that patch, its 16 point ids kept per (cell, block,
+   * quadrant). False — the mirror takes it — on the EV itself (the corner short cut) and in the
+   * last block (bilinear between limit points), or for any other cell.
+   */
+  private ringPoint(ptex: number, u: number, v: number, out: Float64Array): boolean {
+    const { plan, descent: d } = this;
+    const depth = plan.ptexDepth[ptex]!;
+    const n = 1 << depth;
+    const x = Math.min(n - 1, Math.floor(u * n));
+    const y = Math.min(n - 1, Math.floor(v * n));
+    const c = d.regionCell[plan.ptexRegionOffset[ptex]! + y * n + x]!;
+    if (c < 0 || d.cells[c] !== CellKind.Ring) return false;
+    let s = u * n - x;
+    let t = v * n - y;
+    const k0 = d.cells[c + 3]!;
+    const R = RING_STRIDE * d.cells[c + 1]!;
+    const blocks = d.rings[R + 2]!;
+    if (s === CORNER_X[k0] && t === CORNER_Y[k0]) return false;
+    let scale = n;
+    let block = 0;
+    let q = 0;
+    for (; ; block++) {
+      if (block === blocks - 1) return false;
+      const qx = s < 0.5 ? 0 : 1;
+      const qy = t < 0.5 ? 0 : 1;
+      s = 2 * s - qx;
+      t = 2 * t - qy;
+      scale *= 2;
+      q = qy * 2 + qx;
+      if (QUADRANT_CORNER[q] !== k0) break;
+    }
+    const key = c * 64 + block * 4 + q;
+    let ids = this.ringPatches.get(key);
+    if (!ids) {
+      const ringN = d.rings[R]!;
+      const i = d.cells[c + 2]!;
+      const im = i === 0 ? ringN - 1 : i - 1;
+      const ip = i + 1 === ringN ? 0 : i + 1;
+      const ip2 = ip + 1 === ringN ? 0 : ip + 1;
+      const first = d.ringPointBase + d.rings[R + 4]! + (block + 1) * ringBlockSize(ringN);
+      const L = new Int32Array(32);
+      ringPatchLattice(k0, q & 1, q >> 1, L);
+      ids = new Int32Array(16);
+      for (let g = 0; g < 16; g++) ids[g] = first + ringSlotAround(i, im, ip, ip2, L[2 * g]!, L[2 * g + 1]!);
+      this.ringPatches.set(key, ids);
+    }
+    bsplineWeights(s, this.wu, this.dwu);
+    bsplineWeights(t, this.wv, this.dwv);
+    this.loadPoints(ids, 0);
+    this.reduceRow(this.wv, this.dwv);
+    this.lineSample(this.wu, 0, this.dwu, 0, scale, out);
+    return true;
+  }
+
   /** Patch pid's control points into `cps` (zero where the id is −1). */
   private loadPatch(pid: number): void {
-    const ids = this.descent.patchPoints;
+    this.loadPoints(this.descent.patchPoints, 16 * pid);
+  }
+
+  /** 16 point ids ids[at..at+15] into `cps` (zero where the id is −1). */
+  private loadPoints(ids: Int32Array, at: number): void {
     const P = this.points;
     const q = this.cps;
     for (let g = 0; g < 16; g++) {
-      const p = ids[16 * pid + g]!;
+      const p = ids[at + g]!;
       if (p < 0) {
         q[3 * g] = q[3 * g + 1] = q[3 * g + 2] = 0;
       } else {
