@@ -66,10 +66,18 @@ export class FastRings {
       P[to + 1] = P[from + 1]!;
       P[to + 2] = P[from + 2]!;
     }
-    for (let step = 0; step < d.ringStepThreads.length; step++) {
-      for (let th = 0; th < d.ringStepThreads[step]!; th++) this.step(P, th, step);
+    // Ring by ring (its sectors' threads are contiguous): every step of one ring while its blocks
+    // are in cache — the GPU's order (step by step over all rings) streams every ring's points
+    // once per step (Imrod: 6000 rings, 56 MB). A ring's steps read only its own points.
+    const T = d.ringThreads.length;
+    for (let first = 0; first < T; ) {
+      const R = RING_STRIDE * d.ringThreads[first]!;
+      const n = d.rings[R]!;
+      const steps = d.rings[R + 2]! - 1;
+      for (let step = 0; step < steps; step++) for (let th = first; th < first + n; th++) this.step(P, th, step);
+      for (let th = first; th < first + n; th++) this.limits(P, th);
+      first += n;
     }
-    for (let th = 0; th < d.ringThreads.length; th++) this.limits(P, th);
   }
 
   /** One Catmull-Clark step of a sector: block `step` → block step + 1 (ringStep). */

@@ -57,6 +57,8 @@ export class FastSurface {
   private readonly smoothColumns = new Map<number, Float64Array>();
   /** Ring block patches' point ids by (ring cell, block, quadrant) (ringPoint). */
   private readonly ringPatches = new Map<number, Int32Array>();
+  /** The stored patch whose points `cps` holds (−1: none, or the points changed since). */
+  private loadedPatch = -1;
 
   /**
    * `points`: the subdivision pass already run (shared between threads); otherwise it runs
@@ -83,9 +85,15 @@ export class FastSurface {
     if (cagePositions.length !== plan.numBaseVertices * 3) {
       throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cagePositions.length / 3}`);
     }
+    this.loadedPatch = -1;
     applyStencilRows(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, cagePositions, P);
     applyStencilRows(d.pointOffsets, d.pointSources, d.pointWeights, P, P, d.numPlanPoints);
     this.rings.run(P);
+  }
+
+  /** The shared points changed under this evaluator (another thread ran setCage): forget what it loaded from them. */
+  pointsChanged(): void {
+    this.loadedPatch = -1;
   }
 
   /**
@@ -247,11 +255,15 @@ export class FastSurface {
 
   /** Patch pid's control points into `cps` (zero where the id is −1). */
   private loadPatch(pid: number): void {
+    // Neighbouring blocks often read the same patch (a patch spans 2 × 2 line regions next to a ring cell).
+    if (pid === this.loadedPatch) return;
     this.loadPoints(this.descent.patchPoints, 16 * pid);
+    this.loadedPatch = pid;
   }
 
   /** 16 point ids ids[at..at+15] into `cps` (zero where the id is −1). */
   private loadPoints(ids: Int32Array, at: number): void {
+    this.loadedPatch = -1;
     const P = this.points;
     const q = this.cps;
     for (let g = 0; g < 16; g++) {

@@ -36,6 +36,7 @@ export function workerHandler(): (m: WorkerRequest) => WorkerReply | null {
     if (m.kind === 'job') {
       job = m.job;
       out = m.out;
+      surface?.pointsChanged(); // a new frame: the caller may have run setCage on the shared points
       return null;
     }
     try {

@@ -36,6 +36,8 @@ export interface CpuThreadsOptions {
 
 /** Chunks per thread: small enough to balance faces of unequal cost, large enough that messages cost nothing. */
 const CHUNKS_PER_THREAD = 8;
+/** Output vertices + triangles below which a chunk is not split further. */
+const MIN_CHUNK_WORK = 40_000;
 
 /**
  * A new worker: the compiled cpuWorker.js beside this file, or — running from the TypeScript
@@ -125,7 +127,9 @@ export class CpuThreads {
     // Referenced while they work (an unreferenced worker would let the process exit under the await).
     for (const w of workers) w.ref();
     for (const w of workers) w.postMessage({ kind: 'job', job, out } satisfies WorkerRequest);
-    const bounds = faceChunks(job, nF, threads * CHUNKS_PER_THREAD);
+    // Each chunk costs a message round trip (a millisecond or more on a loaded machine): no more than the work needs.
+    const work = job.vertices + job.triangles;
+    const bounds = faceChunks(job, nF, Math.max(threads, Math.min(threads * CHUNKS_PER_THREAD, Math.ceil(work / MIN_CHUNK_WORK))));
     const chunks = bounds.length - 1;
     await new Promise<void>((resolve, reject) => {
       let next = 0;
