@@ -108,6 +108,7 @@ export { FastSurface, type VertexOutput } from './cpu/surface.js';
 export { buildUVCage, hasUVs, DEFAULT_FACE_VARYING, type UVCage, type UVCageOptions } from './refine/faceVarying.js';
 export { UVEvaluator, buildUVPlan, type UVPlan } from './eval/uv.js';
 export { tessellateUVUniform, tessellateUVAdaptive, type UVTessellation } from './tess/uv.js';
+export { weldUVs, TEXTURED_VERTEX_FLOATS, type TexturedTessellation } from './tess/uvWeld.js';
 export {
   DisplacedEvaluator,
   displacementBound,
@@ -135,3 +136,4 @@ export {
   type FramedView,
   type Box,
 } from './gpu/gpuSurface.js';
+export { TEXTURED_VERTEX_BYTES, type TexturedBuffers } from './gpu/texturedOutput.js';
