@@ -82,6 +82,7 @@ bench: build harness
 	node bench/scaling.mjs --valence --gpu-max 11000
 	node bench/gpu.mjs
 	node bench/tuning.mjs
+	for m in suzanne bigguy monsterfrog imrod; do node bench/cpu.mjs --model $$m || exit 1; done
 
 bench-full: bench
 	node bench/scaling.mjs

@@ -18,6 +18,7 @@ import type { Cage } from '../mesh/cage.js';
 import { CcError } from '../mesh/errors.js';
 import { type Plan, FaceKind } from '../plan/plan.js';
 import { LimitEvaluator } from '../eval/limit.js';
+import { CpuThreads } from './cpuThreads.js';
 import { tessellateUniform } from '../tess/uniform.js';
 import type { GpuSubdivision } from '../gpu/subdivision.js';
 import { GpuSurface, planSurface } from '../gpu/gpuSurface.js';
@@ -69,7 +70,7 @@ export interface LimitResult {
 /** A CPU peer at the same output size, on this machine. */
 export interface PeerResult {
   mesh: string;
-  peer: 'osd-far-uniform' | 'osd-patch-evaluate' | 'ccsubdiv-cpu';
+  peer: 'osd-far-uniform' | 'osd-patch-evaluate' | 'ccsubdiv-cpu' | 'ccsubdiv-fast-cpu';
   /** What it computed, in words. */
   what: string;
   threads: number;
@@ -468,14 +469,14 @@ function runOsd(bin: string, args: string[]): Record<string, number> {
 }
 
 /** The CPU peers of one model at the fixed output size `K` (our `fixed`, animated row for the ratio). */
-function measurePeers(
+async function measurePeers(
   m: Prepared,
   K: number,
   size: { vertices: number; triangles: number },
   ours: BenchResult | undefined,
   opts: BenchOptions,
   skipped: string[],
-): PeerResult[] {
+): Promise<PeerResult[]> {
   const peers: PeerResult[] = [];
   const ratio = (tpm: number) => (ours ? ours.triPerMs / tpm : null);
   const reps = size.triangles > 2e6 ? 3 : 5;
@@ -544,6 +545,33 @@ function measurePeers(
       triPerMs: size.triangles / ms,
       oursOverPeer: ratio(size.triangles / ms),
     });
+    // The fast CPU tessellator (src/cpu/, docs/cpu.md) on every core: a frame is the subdivision pass and the tessellation.
+    const pool = new CpuThreads(m.plan, m.cage.positions, { minWorkPerThread: 0 });
+    try {
+      let threads = 1;
+      const fast: number[] = [];
+      for (let r = 0; r < cpuReps + 1; r++) {
+        const t0 = performance.now();
+        pool.setCage(m.cage.positions);
+        threads = (await pool.uniform(K)).threads;
+        if (r > 0) fast.push(performance.now() - t0); // the first: worker start and warm-up
+      }
+      const fastMs = median(fast);
+      peers.push({
+        mesh: m.name,
+        peer: 'ccsubdiv-fast-cpu',
+        what: `this project's fast CPU tessellator (src/cpu/: the descent, by rows of patches; float64), K = ${K}, ${Math.round((fastMs * 1e6) / size.vertices)} ns per vertex`,
+        threads,
+        tris: size.triangles,
+        points: size.vertices,
+        ms: fastMs,
+        setupMs: m.planMs,
+        triPerMs: size.triangles / fastMs,
+        oursOverPeer: ratio(size.triangles / fastMs),
+      });
+    } finally {
+      await pool.close();
+    }
   }
   return peers;
 }
@@ -651,7 +679,7 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
     results.push(...modelRows);
     const ours = modelRows.find((r) => r.mode === 'fixed' && r.animated) ?? modelRows.find((r) => r.mode === 'fixed');
     if (opts.osdBench !== undefined || opts.cpuPeer !== false) {
-      const p = measurePeers(m, K, size, ours, opts, skipped);
+      const p = await measurePeers(m, K, size, ours, opts, skipped);
       for (const x of p)
         log(`  peer ${x.peer}: ${x.ms.toFixed(2)} ms, ${Math.round(x.triPerMs)} tri/ms (${x.threads} thread${x.threads > 1 ? 's' : ''})`);
       peers.push(...p);

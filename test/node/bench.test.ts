@@ -69,7 +69,7 @@ describe.skipIf(NO_GPU)('ccsubdiv bench', () => {
     expect(report.limits).toHaveLength(1);
     // The OpenSubdiv binary is missing here (--osd points nowhere): said so; our CPU evaluator still runs.
     expect(report.skipped.some((s) => s.includes('OpenSubdiv'))).toBe(true);
-    expect(report.peers.map((p) => p.peer)).toEqual(['ccsubdiv-cpu']);
+    expect(report.peers.map((p) => p.peer)).toEqual(['ccsubdiv-cpu', 'ccsubdiv-fast-cpu']);
     const md = benchMarkdown(report);
     expect(md).toContain('| cube | fixed K=4 | yes |');
     expect(md).toContain(report.device);
