@@ -7,6 +7,9 @@
 // frame is its stencils plus EvaluateBasis at our output vertex count (no triangles, no layout).
 // One model per run (results kept in build/cpu-bench.json; the table shows every model kept).
 //
+// Threads: at most --threads (default every core), as many as CpuThreads picks for the output
+// (fewer for small ones), and OpenSubdiv on the same number.
+//
 // usage: node bench/cpu.mjs [--model suzanne|bigguy|monsterfrog|imrod] [--threads N] [--reps R] [--no-doc]
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
@@ -39,7 +42,7 @@ const store = join(root, 'build', 'cpu-bench.json');
 const kept = existsSync(store) ? JSON.parse(readFileSync(store, 'utf8')) : {};
 const load0 = loadavg()[0];
 
-function osd(cage, points) {
+function osd(cage, points, threads) {
   if (!existsSync(osdBin)) return null;
   const dir = mkdtempSync(join(tmpdir(), 'ccsubdiv-cpu-bench-'));
   try {
@@ -78,7 +81,8 @@ for (const name of models) {
   const plan = buildPlan(cage);
   const descent = compileDescent(plan);
   const setupMs = performance.now() - t;
-  const pool = new CpuThreads(plan, cage.positions, { descent, threads, minWorkPerThread: 0 });
+  // The library's own choice of threads (at most `threads`; fewer for small outputs, where a worker's messages cost more than its work), OpenSubdiv then on as many.
+  const pool = new CpuThreads(plan, cage.positions, { descent, threads });
   const frames = async (fn) => {
     await fn(); // warm-up: worker start, JIT
     const ms = [];
@@ -116,8 +120,8 @@ for (const name of models) {
     factorMs,
   };
   await pool.close();
-  const osdUniform = osd(cage, uniform.vertices);
-  const osdAdaptive = osd(cage, adaptive.vertices);
+  const osdUniform = osd(cage, uniform.vertices, uniform.threads);
+  const osdAdaptive = osd(cage, adaptive.vertices, adaptive.threads);
   kept[name] = {
     setupMs,
     uniform: { ...uniform, osd: osdUniform },
@@ -162,7 +166,7 @@ const table = `Measured ${first?.date ?? ''}, commit ${first?.commit ?? ''}, ${c
   .map((r) => `${r.load[0].toFixed(1)} → ${r.load[1].toFixed(1)}`)
   .join(
     ', ',
-  )} (other jobs on the machine slow both sides alike; ratios are from the same run of each model). Both sides at the same thread count; the best of ${reps} frames after a warm-up on both sides (on a machine this loaded a median moves by ±50 % from run to run; the best frame is the least disturbed one).
+  )} (other jobs on the machine slow both sides alike; ratios are from the same run of each model). Both sides on the same threads (the threads column: at most ${threads}; the CPU tessellator's own choice, fewer for outputs under 50 000 vertices + triangles per thread, and OpenSubdiv on as many); the best of ${reps} frames after a warm-up on both sides (on a machine this loaded a median moves by ±50 % from run to run; the best frame is the least disturbed one).
 
 | mesh | mode | tris | vertices | threads | ours ms / frame | ours ns / vertex | ours tri/ms | OpenSubdiv ms (stencils + EvaluateBasis) | OpenSubdiv ns / vertex | OpenSubdiv tri/ms | ours / OpenSubdiv |
 | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |
