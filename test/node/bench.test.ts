@@ -69,7 +69,7 @@ describe.skipIf(NO_GPU)('ccsubdiv bench', () => {
     expect(report.limits).toHaveLength(1);
     // The OpenSubdiv binary is missing here (--osd points nowhere): said so; our CPU evaluator still runs.
     expect(report.skipped.some((s) => s.includes('OpenSubdiv'))).toBe(true);
-    expect(report.peers.map((p) => p.peer)).toEqual(['ccsubdiv-cpu']);
+    expect(report.peers.map((p) => p.peer)).toEqual(['ccsubdiv-cpu', 'ccsubdiv-fast-cpu']);
     // --mode both: adaptive against the smallest K at least as accurate, timed in the same run.
     expect(report.matches.map((x) => x.animated).sort()).toEqual([false, true]);
     for (const x of report.matches) {
