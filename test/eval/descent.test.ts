@@ -89,14 +89,20 @@ describe('descent mirror = reference evaluator', () => {
     expect(r.maxDeg).toBeLessThan(1e-4);
   });
   const named = files.map((f) => [f.split('/').slice(-2).join('/'), f] as const);
-  test.each(named.filter(([name]) => full || !SLOW.has(name)))('%s', { timeout: 600_000 }, (name, file) => {
+  const mirrorsReference = (name: string, file: string) => {
     const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
     const r = compare(cage, name.startsWith('models/') ? 3 : 7, name.startsWith('models/') ? 400 : Infinity);
     expect(r.samples).toBeGreaterThan(0);
     expect(r.maxP, name).toBeLessThan(1e-12);
     expect(r.maxDeg, name).toBeLessThan(1e-4);
-  });
-  test.skipIf(full).each(named.filter(([name]) => SLOW.has(name)))('%s (slow to compile: CCSUBDIV_FULL=1)', () => {});
+  };
+  test.each(named.filter(([name]) => !SLOW.has(name)))('%s', { timeout: 600_000 }, mirrorsReference);
+  // Reported as skipped, not as passed, unless CCSUBDIV_FULL=1 runs them.
+  test.skipIf(!full).each(named.filter(([name]) => SLOW.has(name)))(
+    '%s (slow to compile: CCSUBDIV_FULL=1)',
+    { timeout: 600_000 },
+    mirrorsReference,
+  );
 });
 
 /**

@@ -38,48 +38,49 @@ afterAll(() => device?.destroy());
 
 test('the shared shapes are there', () => expect(files.length).toBeGreaterThan(0));
 
-describe.skipIf(skip).each(files.map((f) => [f.split('/').slice(-2).join('/'), f] as const).filter(([n]) => full || !SLOW.has(n)))(
-  '%s',
-  (name, file) => {
-    test('GPU = CPU, uniform K = 2 and adaptive', { timeout: 600_000 }, async () => {
-      const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
-      const plan = buildPlan(cage);
-      const base = buildTopology(cage).level;
-      const gpu = new GpuSubdivision(device, plan, base, { descent: compileDescent(plan), maxAdaptiveTriangles: 1 << 20 });
-      const ev = new LimitEvaluator(plan, cage.positions);
-      const diag = bboxDiagonal(cage);
-      try {
-        gpu.setCage(cage.positions);
-        device.pushErrorScope('validation');
-        const K = 2;
-        let enc = device.createCommandEncoder();
-        gpu.encode(enc, { segments: K });
-        device.queue.submit([enc.finish()]);
-        const got = await gpu.readTessellation();
-        const want = tessellateUniform(plan, base, ev, K);
-        expect(got.triangles).toEqual(want.triangles);
-        let maxP = 0;
-        for (let i = 0; i < want.positions.length; i++) maxP = Math.max(maxP, Math.abs(got.positions[i]! - want.positions[i]!));
-        expect(maxP / diag, `${name}: uniform positions`).toBeLessThan(5e-5);
+const named = files.map((f) => [f.split('/').slice(-2).join('/'), f] as const);
+const shapeTests = (name: string, file: string) => {
+  test('GPU = CPU, uniform K = 2 and adaptive', { timeout: 600_000 }, async () => {
+    const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
+    const plan = buildPlan(cage);
+    const base = buildTopology(cage).level;
+    const gpu = new GpuSubdivision(device, plan, base, { descent: compileDescent(plan), maxAdaptiveTriangles: 1 << 20 });
+    const ev = new LimitEvaluator(plan, cage.positions);
+    const diag = bboxDiagonal(cage);
+    try {
+      gpu.setCage(cage.positions);
+      device.pushErrorScope('validation');
+      const K = 2;
+      let enc = device.createCommandEncoder();
+      gpu.encode(enc, { segments: K });
+      device.queue.submit([enc.finish()]);
+      const got = await gpu.readTessellation();
+      const want = tessellateUniform(plan, base, ev, K);
+      expect(got.triangles).toEqual(want.triangles);
+      let maxP = 0;
+      for (let i = 0; i < want.positions.length; i++) maxP = Math.max(maxP, Math.abs(got.positions[i]! - want.positions[i]!));
+      expect(maxP / diag, `${name}: uniform positions`).toBeLessThan(5e-5);
 
-        const box = bounds(want.positions.length ? want.positions : cage.positions);
-        const camera = frameCamera(box.min, box.max, 320, 240);
-        enc = device.createCommandEncoder();
-        gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, 320, 240), eye: camera.eye, width: 320, height: 240, errorPx: 1 });
-        device.queue.submit([enc.finish()]);
-        const stats = await gpu.readStats();
-        expect(stats.overflow).toBe(false);
-        const adaptive = await gpu.readTessellation();
-        const cpu = tessellateAdaptive(plan, base, ev, await gpu.readFactors());
-        expect(adaptive.triangles).toEqual(cpu.triangles);
-        let maxA = 0;
-        // Only vertices the triangles use: a culled face's unreferenced edge samples are still written, equally.
-        for (let i = 0; i < cpu.positions.length; i++) maxA = Math.max(maxA, Math.abs(adaptive.positions[i]! - cpu.positions[i]!));
-        expect(maxA / diag, `${name}: adaptive positions`).toBeLessThan(5e-5);
-        expect((await device.popErrorScope())?.message ?? null).toBeNull();
-      } finally {
-        gpu.destroy();
-      }
-    });
-  },
-);
+      const box = bounds(want.positions.length ? want.positions : cage.positions);
+      const camera = frameCamera(box.min, box.max, 320, 240);
+      enc = device.createCommandEncoder();
+      gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, 320, 240), eye: camera.eye, width: 320, height: 240, errorPx: 1 });
+      device.queue.submit([enc.finish()]);
+      const stats = await gpu.readStats();
+      expect(stats.overflow).toBe(false);
+      const adaptive = await gpu.readTessellation();
+      const cpu = tessellateAdaptive(plan, base, ev, await gpu.readFactors());
+      expect(adaptive.triangles).toEqual(cpu.triangles);
+      let maxA = 0;
+      // Only vertices the triangles use: a culled face's unreferenced edge samples are still written, equally.
+      for (let i = 0; i < cpu.positions.length; i++) maxA = Math.max(maxA, Math.abs(adaptive.positions[i]! - cpu.positions[i]!));
+      expect(maxA / diag, `${name}: adaptive positions`).toBeLessThan(5e-5);
+      expect((await device.popErrorScope())?.message ?? null).toBeNull();
+    } finally {
+      gpu.destroy();
+    }
+  });
+};
+describe.skipIf(skip).each(named.filter(([n]) => !SLOW.has(n)))('%s', shapeTests);
+// Reported as skipped, not left out, unless CCSUBDIV_FULL=1 runs them.
+describe.skipIf(skip || !full).each(named.filter(([n]) => SLOW.has(n)))('%s (slow to compile: CCSUBDIV_FULL=1)', shapeTests);

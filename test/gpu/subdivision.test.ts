@@ -522,8 +522,8 @@ describe.skipIf(skip)('GPU budgets and animation', () => {
     }
   });
 
-  test('timestampWrites: the passes write GPU timestamps when asked (subdivision only when the cage changed)', async () => {
-    if (!device.features.has('timestamp-query')) return; // the adapter has no timestamps: nothing to test
+  test('timestampWrites: the passes write GPU timestamps when asked (subdivision only when the cage changed)', async (ctx) => {
+    if (!device.features.has('timestamp-query')) ctx.skip(); // the adapter has no timestamps: reported as skipped
     const c = cage();
     const plan = buildPlan(c);
     const base = buildTopology(c).level;

@@ -708,6 +708,7 @@ describe('shared meshes', () => {
 
   it.each(files.filter(([d]) => d === 'opensubdiv'))('%s/%s matches the manifest tags and UVs', (dir, file) => {
     const row = stats.get(file.replace(/\.obj$/, ''));
+    expect(row, `${file} has a row in MANIFEST.md`).toBeDefined();
     if (!row) return;
     const c = cage(readShape(dir, file));
     const count = (cell: string) => (cell === '–' ? 0 : Number(/^\d+/.exec(cell)![0]));

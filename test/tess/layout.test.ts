@@ -159,8 +159,7 @@ describe.each(NAMES)('%s: static layout', (name) => {
     expect(L.edgeRank).toBeInstanceOf(Int32Array);
   });
 
-  it('holed cages really leave things unused', () => {
-    if (!name.includes('holed') && name !== 'mixed') return;
+  it.skipIf(!name.includes('holed') && name !== 'mixed')('holed cages really leave things unused', () => {
     expect(L.faceUsed.some((u) => u === 0)).toBe(true);
   });
 });
