@@ -18,6 +18,9 @@ import type { Cage } from '../mesh/cage.js';
 import { CcError } from '../mesh/errors.js';
 import { type Plan, FaceKind } from '../plan/plan.js';
 import { LimitEvaluator } from '../eval/limit.js';
+import { DescentEvaluator } from '../eval/descentEval.js';
+import { domainTriangles, screenError } from '../tess/error.js';
+import { CpuThreads } from './cpuThreads.js';
 import { tessellateUniform } from '../tess/uniform.js';
 import type { GpuSubdivision } from '../gpu/subdivision.js';
 import { GpuSurface, planSurface } from '../gpu/gpuSurface.js';
@@ -51,6 +54,29 @@ export interface BenchResult {
   frames: number;
 }
 
+/**
+ * Adaptive against fixed at the same accuracy (`--mode both`): the smallest K whose largest
+ * on-screen error (src/tess/error.ts, on the adaptive view) is at most the adaptive output's,
+ * and both frames timed in the same run.
+ */
+export interface MatchResult {
+  mesh: string;
+  animated: boolean;
+  errorPx: number;
+  view: string;
+  adaptiveTris: number;
+  adaptiveMaxPx: number;
+  /** The smallest K at least as accurate (null: none up to 64). */
+  segments: number | null;
+  fixedTris: number;
+  fixedMaxPx: number;
+  /** Frame times (subdivision + tessellation), ms. */
+  adaptiveMs: number;
+  fixedMs: number;
+  /** adaptiveMs / fixedMs. */
+  ratio: number;
+}
+
 /** The same-device write limit for one model's output size. */
 export interface LimitResult {
   mesh: string;
@@ -69,7 +95,7 @@ export interface LimitResult {
 /** A CPU peer at the same output size, on this machine. */
 export interface PeerResult {
   mesh: string;
-  peer: 'osd-far-uniform' | 'osd-patch-evaluate' | 'ccsubdiv-cpu';
+  peer: 'osd-far-uniform' | 'osd-patch-evaluate' | 'ccsubdiv-cpu' | 'ccsubdiv-fast-cpu';
   /** What it computed, in words. */
   what: string;
   threads: number;
@@ -97,6 +123,8 @@ export interface BenchReport {
   frames: number;
   warmup: number;
   results: BenchResult[];
+  /** `--mode both`: adaptive against the fixed K at the same accuracy. */
+  matches: MatchResult[];
   limits: LimitResult[];
   peers: PeerResult[];
   /** Peers that did not run, and why. */
@@ -468,14 +496,14 @@ function runOsd(bin: string, args: string[]): Record<string, number> {
 }
 
 /** The CPU peers of one model at the fixed output size `K` (our `fixed`, animated row for the ratio). */
-function measurePeers(
+async function measurePeers(
   m: Prepared,
   K: number,
   size: { vertices: number; triangles: number },
   ours: BenchResult | undefined,
   opts: BenchOptions,
   skipped: string[],
-): PeerResult[] {
+): Promise<PeerResult[]> {
   const peers: PeerResult[] = [];
   const ratio = (tpm: number) => (ours ? ours.triPerMs / tpm : null);
   const reps = size.triangles > 2e6 ? 3 : 5;
@@ -544,6 +572,33 @@ function measurePeers(
       triPerMs: size.triangles / ms,
       oursOverPeer: ratio(size.triangles / ms),
     });
+    // The fast CPU tessellator (src/cpu/, docs/cpu.md) on every core: a frame is the subdivision pass and the tessellation.
+    const pool = new CpuThreads(m.plan, m.cage.positions, { minWorkPerThread: 0 });
+    try {
+      let threads = 1;
+      const fast: number[] = [];
+      for (let r = 0; r < cpuReps + 1; r++) {
+        const t0 = performance.now();
+        pool.setCage(m.cage.positions);
+        threads = (await pool.uniform(K)).threads;
+        if (r > 0) fast.push(performance.now() - t0); // the first: worker start and warm-up
+      }
+      const fastMs = median(fast);
+      peers.push({
+        mesh: m.name,
+        peer: 'ccsubdiv-fast-cpu',
+        what: `this project's fast CPU tessellator (src/cpu/: the descent, by rows of patches; float64), K = ${K}, ${Math.round((fastMs * 1e6) / size.vertices)} ns per vertex`,
+        threads,
+        tris: size.triangles,
+        points: size.vertices,
+        ms: fastMs,
+        setupMs: m.planMs,
+        triPerMs: size.triangles / fastMs,
+        oursOverPeer: ratio(size.triangles / fastMs),
+      });
+    } finally {
+      await pool.close();
+    }
   }
   return peers;
 }
@@ -559,6 +614,7 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
   const animatedCases = opts.animated ?? [true, false];
   const timer = new PassTimer(device, 2, opts.wall);
   const results: BenchResult[] = [];
+  const matches: MatchResult[] = [];
   const limits: LimitResult[] = [];
   const peers: PeerResult[] = [];
   const skipped: string[] = [];
@@ -612,10 +668,11 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
       ) => {
         surface.encodeAdaptive(e, { ...settings, timestampWrites: tw });
       };
-      // On SwiftShader the adaptive factors (25 limit samples per ptex face, 5 per edge, every
-      // frame) take seconds a frame (half a minute on imrod): one frame, no warm-up, there.
-      const aFrames = swift ? 1 : frames;
-      const aWarmup = swift ? 0 : warmup;
+      // The factors come from bounds on the control nets (a fixed cost per cell, no limit
+      // samples on the patches), so the adaptive frame is timed like the fixed one: frames after
+      // a warm-up (the first dispatch also compiles the pipelines on SwiftShader).
+      const aFrames = frames;
+      const aWarmup = warmup;
       const staticTimes = await timeCase(device, m, timer, frame, false, aFrames, aWarmup);
       const stats = await surface.readStats();
       if (stats.overflow) skipped.push(`adaptive on ${model.name}: ${stats.triangles} triangles overflow the budget`);
@@ -631,6 +688,67 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
         log(
           `  adaptive ${animated ? 'animated' : 'static  '}: ${aSize.triangles} triangles, subdivision ${r.subdivisionMs.toFixed(3)} ms, tessellation ${r.tessellationMs.toFixed(3)} ms, ${Math.round(r.triPerMs)} tri/ms (${r.timing})`,
         );
+      }
+      if (modes.includes('fixed') && !stats.overflow) {
+        // The fixed K at the same accuracy: the smallest whose largest on-screen error (same view)
+        // is at most the adaptive output's — doubling, then halving the interval (the error falls
+        // with K) — and both frames timed here.
+        const nets = new DescentEvaluator(plan, prepared.descent, model.cage.positions);
+        const view = { viewProjection: settings.viewProjection, width: W, height: H };
+        const factors = await surface.mesh.readFactors();
+        const adaptiveMax = screenError(nets, domainTriangles(plan, plan.base, { factors }), view).max;
+        const step = prepared.nonQuads ? 2 : 1;
+        const errors = new Map<number, number>();
+        const fixedMax = (k: number) => {
+          if (!errors.has(k)) errors.set(k, screenError(nets, domainTriangles(plan, plan.base, { segments: k }), view).max);
+          return errors.get(k)!;
+        };
+        let hi = step;
+        while (hi < 64 && fixedMax(hi) > adaptiveMax) hi *= 2;
+        let lo = hi / 2;
+        if (fixedMax(hi) <= adaptiveMax) {
+          while (hi - lo > step) {
+            const mid = lo + step * Math.floor((hi - lo) / (2 * step));
+            if (fixedMax(mid) <= adaptiveMax) hi = mid;
+            else lo = mid;
+          }
+        }
+        const matchK = fixedMax(hi) <= adaptiveMax ? hi : null;
+        log(
+          `  same accuracy: adaptive ${adaptiveMax.toFixed(2)} px, fixed K = ${matchK ?? '> 64'} (${matchK ? fixedMax(matchK).toFixed(2) : '–'} px)`,
+        );
+        if (matchK !== null) {
+          const kFit = gpu.fittingSegments(matchK);
+          const fixedFrame = (
+            enc: GPUCommandEncoder,
+            tw: { subdivision?: GPUComputePassTimestampWrites; tessellation?: GPUComputePassTimestampWrites },
+          ) => surface.encode(enc, { segments: kFit, timestampWrites: tw });
+          const kSize = gpu.outputSize(kFit);
+          for (const animated of animatedCases) {
+            const a = modelRows.find((r) => r.mode === 'adaptive' && r.animated === animated)!;
+            const t = await timeCase(device, m, timer, fixedFrame, animated, frames, warmup);
+            const fr = row(m, 'fixed', animated, kSize, t, median(t.wall), timer.kind, { segments: kFit, errorPx: null, view: null });
+            const adaptiveMs = (animated ? a.subdivisionMs : 0) + a.tessellationMs;
+            const fixedMs = (animated ? fr.subdivisionMs : 0) + fr.tessellationMs;
+            matches.push({
+              mesh: model.name,
+              animated,
+              errorPx,
+              view: `${W}×${H}`,
+              adaptiveTris: aSize.triangles,
+              adaptiveMaxPx: adaptiveMax,
+              segments: kFit,
+              fixedTris: kSize.triangles,
+              fixedMaxPx: fixedMax(matchK),
+              adaptiveMs,
+              fixedMs,
+              ratio: adaptiveMs / fixedMs,
+            });
+            log(
+              `  adaptive / fixed K = ${kFit} (${animated ? 'animated' : 'static'}): ${adaptiveMs.toFixed(3)} / ${fixedMs.toFixed(3)} ms = ${(adaptiveMs / fixedMs).toFixed(2)}`,
+            );
+          }
+        } else skipped.push(`adaptive against fixed on ${model.name}: no K up to 64 reaches the adaptive error`);
       }
     }
     if (opts.limit !== false) {
@@ -651,7 +769,7 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
     results.push(...modelRows);
     const ours = modelRows.find((r) => r.mode === 'fixed' && r.animated) ?? modelRows.find((r) => r.mode === 'fixed');
     if (opts.osdBench !== undefined || opts.cpuPeer !== false) {
-      const p = measurePeers(m, K, size, ours, opts, skipped);
+      const p = await measurePeers(m, K, size, ours, opts, skipped);
       for (const x of p)
         log(`  peer ${x.peer}: ${x.ms.toFixed(2)} ms, ${Math.round(x.triPerMs)} tri/ms (${x.threads} thread${x.threads > 1 ? 's' : ''})`);
       peers.push(...p);
@@ -669,6 +787,7 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
     frames,
     warmup,
     results,
+    matches,
     limits,
     peers,
     skipped,
@@ -697,6 +816,19 @@ export function benchMarkdown(r: BenchReport): string {
     out.push(
       `| ${x.mesh} | ${mode} | ${x.animated ? 'yes' : 'no'} | ${millions(x.outputTris)} | ${x.animated ? f(x.subdivisionMs) : '(once)'} | ${f(x.tessellationMs)} | ${f(x.subdivisionMs + x.tessellationMs)} | ${tpm(x.triPerMs)} | ${x.limitFraction === null ? '–' : percent(x.limitFraction)} | ${x.timing} | ${x.frames} |`,
     );
+  }
+  if (r.matches?.length) {
+    out.push('');
+    out.push(
+      "Adaptive against fixed at the same accuracy: the smallest K whose largest on-screen error (src/tess/error.ts, same view) is at most the adaptive output's; frame = subdivision (animated) + tessellation, both measured in this run.",
+    );
+    out.push('');
+    out.push('| mesh | view | animated | adaptive tris | max px | fixed K | tris | max px | adaptive ms | fixed ms | adaptive / fixed |');
+    out.push('| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |');
+    for (const x of r.matches)
+      out.push(
+        `| ${x.mesh} | ${x.view}, ${x.errorPx} px | ${x.animated ? 'yes' : 'no'} | ${millions(x.adaptiveTris)} | ${f(x.adaptiveMaxPx, 2)} | ${x.segments} | ${millions(x.fixedTris)} | ${f(x.fixedMaxPx, 2)} | ${f(x.adaptiveMs)} | ${f(x.fixedMs)} | ${f(x.ratio, 2)} |`,
+      );
   }
   if (r.limits.length) {
     out.push('');

@@ -161,12 +161,6 @@ export function gridRingSteps(plan: Plan, d: Descent): (K: number) => number {
  */
 export const MAX_MESH_POINTS = 1 << 17;
 
-/** Options of compileDescent. */
-export interface DescentOptions {
-  /** Budget of derived points per local mesh (default MAX_MESH_POINTS); see Descent.meshFinestLevel. */
-  maxMeshPoints?: number;
-}
-
 interface Node {
   level: Level;
   /** Point id (temporary numbering) of each local vertex. */
@@ -185,6 +179,14 @@ interface Node {
   limits: Map<number, number>;
   /** One-sided tangent point pairs by face · 4 + corner. */
   tangents: Map<number, [number, number] | null>;
+}
+
+/** Options of compileDescent. */
+export interface DescentOptions {
+  /** Long work says where it is: stage 'descent', the fraction of the local meshes compiled (0 to 1). */
+  onProgress?: (stage: string, fraction: number) => void;
+  /** Budget of derived points per local mesh (default MAX_MESH_POINTS); see Descent.meshFinestLevel. */
+  maxMeshPoints?: number;
 }
 
 /** Compiles the descent of every ring and local region of a plan (see the file comment). */
@@ -463,7 +465,9 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
   let truncatedMeshes = 0;
   const numMeshes = plan.localVertexOffsets.length - 1;
   const meshFinestLevel = new Uint8Array(numMeshes).fill(plan.finestLevel);
+  let meshesDone = 0;
   for (const [mesh, regions] of byMesh) {
+    if (opts.onProgress && (meshesDone++ & 255) === 0) opts.onProgress('descent', meshesDone / byMesh.size);
     const rootLevel = plan.regionLevel[regions[0]!]!;
     // What a compile of this mesh appends, to roll back to.
     const mark = [dWave, dOffsets, dSources, dWeights, patchPoints, patchSharpness, cells, ringSrc].map((g) => g.length);
@@ -569,6 +573,7 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
     patchPoints: pp,
     patchSharpness: patchSharpness.toArray(),
   });
+  opts.onProgress?.('descent', 1);
   return {
     numPlanPoints,
     rings,
