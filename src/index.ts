@@ -53,14 +53,18 @@ export {
   DEFAULT_FINEST_LEVEL,
   type Plan,
   type PlanOptions,
+  type ProgressCallback,
 } from './plan/plan.js';
 export { serializePlan, loadPlan, bakePlan, PLAN_FORMAT_VERSION, type BakedPlan, type LoadPlanOptions } from './plan/planFile.js';
-export { compileDescent, type Descent } from './plan/descent.js';
+export { compileDescent, type Descent, type DescentOptions } from './plan/descent.js';
 
 // The GPU runtime: subdivision and tessellation per frame, displacement, drawing.
 export {
   GpuSubdivision,
   type GpuSubdivisionOptions,
+  gpuTables,
+  pointsPerBinding,
+  type GpuTables,
   type PassTimestampWrites,
   type TessellationSettings,
   type EncodedTessellation,

@@ -7,11 +7,22 @@
 import type { PassTimestampWrites } from 'ccsubdiv';
 
 const INTERVAL_MS = 250;
+/** How far back the rolling plot's samples go. */
+export const HISTORY_MS = 10_000;
+
+/** One read-back: when it arrived (performance.now()) and the passes' GPU milliseconds (null: that pass did not run). */
+export interface PassSample {
+  t: number;
+  subdivisionMs: number | null;
+  tessellationMs: number | null;
+}
 
 export class PassTimer {
   /** Last measured GPU milliseconds (null: not measured yet). */
   subdivisionMs: number | null = null;
   tessellationMs: number | null = null;
+  /** The samples of the last HISTORY_MS, oldest first (the stats' rolling plot). */
+  readonly history: PassSample[] = [];
   private readonly querySet: GPUQuerySet;
   private readonly resolveBuffer: GPUBuffer;
   private readonly readBuffer: GPUBuffer;
@@ -46,6 +57,7 @@ export class PassTimer {
     this.subdivisionMs = null;
     this.tessellationMs = null;
     this.last = -Infinity;
+    this.history.length = 0;
   }
 
   /** This frame's timestampWrites, or undefined when no sample is due. */
@@ -80,6 +92,9 @@ export class PassTimer {
         const ms = (a: bigint, b: bigint) => (b >= a ? Number(b - a) / 1e6 : null);
         if (subdivided) this.subdivisionMs = ms(t[0]!, t[1]!);
         if (tessellated) this.tessellationMs = ms(t[2]!, t[3]!);
+        const at = performance.now();
+        this.history.push({ t: at, subdivisionMs: subdivided ? ms(t[0]!, t[1]!) : null, tessellationMs: tessellated ? ms(t[2]!, t[3]!) : null });
+        while (this.history.length && this.history[0]!.t < at - HISTORY_MS) this.history.shift();
         done();
       },
       () => {

@@ -1,8 +1,9 @@
 /**
  * The ccsubdiv viewer: a cage's limit surface tessellated and drawn by the library's WebGPU
  * passes every frame, into a full-window canvas. Uses the library's public API only
- * (`ccsubdiv` is src/index.ts); the viewer's own GPU work is the crease lines (creases.ts) and
- * the pass timestamps (gpuTimer.ts).
+ * (`ccsubdiv` is src/index.ts); the viewer's own GPU work is the frame's pass with its panes
+ * (one, or three in the split view), the cage lines (cage.ts) and the pass timestamps
+ * (gpuTimer.ts). Files are parsed, planned and compiled in a worker (loader.ts), never here.
  *
  * `window.__ccsubdiv` is the page's state (camera, size, stats, ...) for tests and the console.
  */
@@ -16,7 +17,6 @@ import {
   type SurfacePlan,
   SurfaceRenderer,
   type DisplacementMap,
-  planSurface,
   mapFromRgba,
   mapFromSamples,
   pngSamples,
@@ -25,21 +25,16 @@ import {
   parsePfm,
   numFaces,
   numVertices,
-  parseObj,
-  readCage,
   splitTessellation,
   writeGlb,
   type CagePart,
+  type GpuTables,
+  pointsPerBinding,
   viewProjection,
-  type BakedPlan,
-  loadPlan,
-  hasUVs,
-  buildUVPlan,
-  compileDescent,
-  FaceKind,
 } from 'ccsubdiv';
-import { CreaseLines } from './creases.js';
-import { PassTimer } from './gpuTimer.js';
+import { CageLines } from './cage.js';
+import { HISTORY_MS, PassTimer } from './gpuTimer.js';
+import { LoadCancelled, type LoadSource, type RunningLoad, STAGES, overall, startLoad } from './loader.js';
 import { type Box, Orbit } from './orbit.js';
 
 // ---------------------------------------------------------------------------------------
@@ -61,7 +56,10 @@ interface Settings {
   errorPx: number;
   color: ColorMode;
   wireframe: boolean;
-  creases: boolean;
+  /** The cage's edges over the surface, creases coloured by sharpness. */
+  cage: boolean;
+  /** Three panes: fixed K and adaptive with their wireframes, and the surface shaded. */
+  split: boolean;
   animate: boolean;
   displace: boolean;
   displaceVector: boolean;
@@ -77,12 +75,23 @@ function readSettings(): Settings {
     errorPx: Number(errorInput.value),
     color: (['regions', 'factors', 'normals', 'uv', 'texture'] as const).find((c) => c === data.get('color')) ?? 'shaded',
     wireframe: $<HTMLInputElement>('wireframe').checked,
-    creases: $<HTMLInputElement>('creases').checked,
+    cage: $<HTMLInputElement>('cage').checked,
+    split: $<HTMLInputElement>('split').checked,
     animate: $<HTMLInputElement>('animate').checked,
     displace: $<HTMLInputElement>('displace').checked,
     displaceVector: $<HTMLInputElement>('displace-vector').checked,
     displacementScale: Number($<HTMLInputElement>('displacement-scale').value),
   };
+}
+
+/** One pane of the split view (left to right). */
+interface PaneState {
+  kind: 'fixed' | 'adaptive' | 'shaded';
+  x: number;
+  width: number;
+  triangles: number | null;
+  subdivisionMs: number | null;
+  tessellationMs: number | null;
 }
 
 /** Output size the overlay shows, with the settings that produced it. */
@@ -108,6 +117,10 @@ const state = {
   /** Whether the model on screen came from a baked .ccplan file (no plan build, no descent compile). */
   baked: false,
   loading: false,
+  /** The load in progress: its stage, the fraction of that stage, and of the whole load. */
+  progress: null as { model: string; stage: string; fraction: number; overall: number } | null,
+  /** Loads cancelled (the Cancel button, or a new load started while one ran). */
+  cancelled: 0,
   settings: readSettings(),
   /** The camera and canvas size of the last frame drawn. */
   camera: null as Camera | null,
@@ -115,6 +128,12 @@ const state = {
   height: 0,
   stats: null as Stats | null,
   timings: { subdivisionMs: null as number | null, tessellationMs: null as number | null, available: false },
+  /** The split view's panes as last drawn: what each shows, its output size and GPU times. */
+  panes: [] as PaneState[],
+  /** Bytes of GPU memory the viewer holds: the surfaces' buffers, the frame's targets, the cage lines. */
+  gpuBytes: 0,
+  /** Samples in the rolling plot of pass times. */
+  plotSamples: 0,
   /** Frames whose GPU work finished. */
   frames: 0,
   /** The model has UVs (the textured modes draw them); the texture image's size, if one was opened. */
@@ -162,7 +181,11 @@ function clearError(): void {
   alertBox.replaceChildren();
 }
 
-const describe = (e: unknown) => (e instanceof CcError ? e.message : `internal error: ${e instanceof Error ? e.message : String(e)}`);
+/** A library error (here or from the loader worker) is its message; anything else an internal error. */
+const describe = (e: unknown) =>
+  e instanceof CcError || (e instanceof Error && (e as { ccError?: boolean }).ccError)
+    ? (e as Error).message
+    : `internal error: ${e instanceof Error ? e.message : String(e)}`;
 
 /** Resolves after the browser has had a chance to paint (so progress text shows during long steps). */
 const paint = () => new Promise<void>((r) => requestAnimationFrame(() => setTimeout(r, 0)));
@@ -174,10 +197,14 @@ interface Gpu {
   device: GPUDevice;
   context: GPUCanvasContext;
   format: GPUTextureFormat;
-  renderer: SurfaceRenderer;
-  creases: CreaseLines;
-  /** null: the adapter has no 'timestamp-query'. */
+  /** One renderer per pane (each draw writes its renderer's uniforms). */
+  renderers: SurfaceRenderer[];
+  cage: CageLines;
+  /** The frame's multisampled colour and depth targets (canvas size). */
+  targets: { msaa: GPUTexture; depth: GPUTexture } | null;
+  /** null: the adapter has no 'timestamp-query'. One per surface (the split view's adaptive one second). */
   timer: PassTimer | null;
+  splitTimer: PassTimer | null;
 }
 
 let gpu: Gpu | null = null;
@@ -227,17 +254,20 @@ async function createGpu(): Promise<Gpu> {
   if (!context) throw new CcError('gpu', 'the canvas has no WebGPU context');
   const format = navigator.gpu.getPreferredCanvasFormat();
   context.configure({ device, format, alphaMode: 'opaque' });
-  const size = canvasSize();
   state.adapter = adapterName(adapter);
   state.device = device;
   state.timings.available = requiredFeatures.length > 0;
+  // Drawn with encodeDraw into the frame's own pass: the renderers' own targets stay 1×1.
+  const renderer = () => new SurfaceRenderer(device, { width: 1, height: 1, format });
   return {
     device,
     context,
     format,
-    renderer: new SurfaceRenderer(device, { ...size, format }),
-    creases: new CreaseLines(device, format),
+    renderers: [renderer(), renderer(), renderer()],
+    cage: new CageLines(device, format, SurfaceRenderer.depthFormat, SurfaceRenderer.sampleCount),
+    targets: null,
     timer: PassTimer.create(device),
+    splitTimer: PassTimer.create(device),
   };
 }
 
@@ -247,9 +277,10 @@ async function reload(): Promise<void> {
   progress('Recreating the GPU device…');
   try {
     gpu = await createGpu();
-    if (textureImage) gpu.renderer.setTexture(textureImage.rgba, textureImage.width, textureImage.height);
+    if (textureImage) for (const r of gpu.renderers) r.setTexture(textureImage.rgba, textureImage.width, textureImage.height);
     surface = null; // its buffers belonged to the lost device
-    if (model) installModel(model, await createSurface(model.prepared), false);
+    splitSurface = null;
+    if (model) installModel(model, await createSurface(model.prepared, model.tables), false);
     lost = false;
     dirty = true;
     progress('');
@@ -269,6 +300,8 @@ interface Model {
   cage: Cage;
   /** The CPU half of the surface (plan, descent, the UV cage's plan where the cage has vt). */
   prepared: SurfacePlan;
+  /** The mesh's GPU tables as the worker built them (for the split view's surface and after device loss). */
+  tables: GpuTables;
   /** Bounds of the limit surface (what the CLI frames). */
   box: Box;
 }
@@ -276,6 +309,8 @@ interface Model {
 let model: Model | null = null;
 /** The model on the GPU (mesh, UV cage and displacement passes): src/gpu/gpuSurface.ts. */
 let surface: GpuSurface | null = null;
+/** The split view's second surface (same plan): adaptive beside the first's fixed K. Made when the split view first draws. */
+let splitSurface: GpuSurface | null = null;
 /** The map and vector mode the surface's displacement was made for. */
 let displacementKey = '';
 /** The displacement map as opened: float values (PFM) or an 8-bit image. */
@@ -290,70 +325,117 @@ let mapVersion = 0;
 let textureImage: { width: number; height: number; rgba: Uint8Array } | null = null;
 let loadSeq = 0;
 /** Opened local files by option value, so they can be picked again. */
-const opened = new Map<string, Cage | BakedPlan>();
+const opened = new Map<string, File>();
+/** The worker running the current load. */
+let running: RunningLoad | null = null;
 
-/** The model's GpuSurface and the limit surface's bounds from one 2×2 tessellation (as the CLI frames). */
-async function createSurface(prepared: SurfacePlan): Promise<{ surface: GpuSurface; box: Box }> {
-  const made = new GpuSurface(gpu!.device, prepared);
+/** Resolves in a later task (the browser may paint and handle input in between). */
+const nextTask = () => new Promise<void>((r) => setTimeout(r, 0));
+
+/**
+ * The model's GpuSurface (its tables built ahead by the worker: this only uploads) and the
+ * limit surface's bounds from one 2×2 tessellation (as the CLI frames), in separate tasks.
+ */
+async function createSurface(prepared: SurfacePlan, tables: GpuTables): Promise<{ surface: GpuSurface; box: Box }> {
+  const made = new GpuSurface(gpu!.device, prepared, { gpu: { tables } });
+  // Wait (without blocking) until the GPU side has taken the uploads and made the pipelines: a
+  // slow shader compiler (SwiftShader) would otherwise hold the next commands, and this thread, up.
+  await nextTask();
+  await gpu!.device.queue.onSubmittedWorkDone();
   const box = await made.measureBounds(2);
   made.setCage(prepared.cage.positions); // the first frame runs (and times) the subdivision pass
   return { surface: made, box };
 }
 
-/** A baked plan as the SurfacePlan a GpuSurface takes: its plan and descent as loaded (only a UV channel, where the cage has one, is planned here). */
-function bakedSurface(baked: BakedPlan, file: string): SurfacePlan {
-  const cage = { ...baked.cage, options: baked.plan.options };
-  let uv: SurfacePlan['uv'] = null;
-  if (hasUVs(cage)) {
-    const u = buildUVPlan(cage, { file });
-    let descent: ReturnType<typeof compileDescent> | undefined;
-    uv = {
-      ...u,
-      get descent() {
-        return (descent ??= compileDescent(u.plan));
-      },
-    };
+const loadingBox = $<HTMLDivElement>('loading');
+const loadingBar = $<HTMLProgressElement>('loading-bar');
+
+/** The progress bar's state is set at once; the page shows it at the next animation frame (reports can come faster than frames). */
+let progressShown = true;
+
+/** The progress bar: the stage's name and its percentage, the bar at the whole load's fraction; null hides it. */
+function showProgress(p: { model: string; stage: string; fraction: number } | null): void {
+  state.progress = p && { ...p, overall: overall(p.stage, p.fraction) };
+  if (progressShown) {
+    progressShown = false;
+    requestAnimationFrame(paintProgress);
   }
-  const nonQuads = baked.plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon);
-  return { cage, plan: baked.plan, descent: baked.descent, uv, nonQuads, ms: { plan: 0, descent: 0, uv: 0 } };
 }
 
-/** Parses, plans and uploads a cage; on any error the model on screen stays and the error shows. */
-async function load(name: string, key: string, read: () => Promise<Cage | BakedPlan> | Cage | BakedPlan): Promise<boolean> {
+function paintProgress(): void {
+  progressShown = true;
+  const p = state.progress;
+  loadingBox.hidden = p === null;
+  if (!p) return;
+  $('loading-stage').textContent = `${p.model}: ${STAGES[p.stage]?.label ?? p.stage}`;
+  $('loading-percent').textContent = `${Math.round(100 * p.fraction)} %`;
+  loadingBar.value = p.overall;
+}
+
+/** Stops the load in progress (its worker is terminated); the model on screen stays. */
+function cancelLoad(): void {
+  if (!state.loading) return;
+  loadSeq++;
+  running?.cancel();
+  running = null;
+  state.loading = false;
+  state.cancelled++;
+  showProgress(null);
+  progress('Loading cancelled: the model on screen stays.');
+  if (model) picker.value = model.key;
+}
+
+/**
+ * Opens a model: the bytes (or cage) go to a loader worker, which parses, plans and compiles
+ * the descent with progress reports; the result is uploaded here. A load started while one
+ * runs cancels it. On any error the model on screen stays and the error shows.
+ */
+async function load(name: string, key: string, read: () => Promise<LoadSource> | LoadSource): Promise<boolean> {
+  if (state.loading) {
+    running?.cancel();
+    running = null;
+    state.cancelled++;
+  }
   const seq = ++loadSeq;
   const stale = () => seq !== loadSeq;
   state.loading = true;
+  progress('');
+  showProgress({ model: name, stage: 'parse', fraction: 0 });
   try {
-    progress(`Opening ${name}…`);
-    await paint();
-    const got = await read();
-    // A baked plan (.ccplan) brings its plan and descent: only the topology is built here.
-    const baked = 'plan' in got ? got : null;
-    const cage = baked ? baked.cage : (got as Cage);
-    if (numFaces(cage) === 0) throw new CcError('parse', 'no faces: nothing to subdivide', { file: name });
+    const source = await read();
     if (stale()) return false;
-    if (!baked) progress(`Building the patch plan (${numFaces(cage)} faces, ${numVertices(cage)} vertices)…`);
-    await paint();
-    const prepared = baked ? bakedSurface(baked, name) : planSurface(cage, { file: name });
+    const chunkPoints = pointsPerBinding(gpu!.device.limits);
+    const job = startLoad({ name, source, chunkPoints }, (stage, fraction) => {
+      if (!stale()) showProgress({ model: name, stage, fraction });
+    });
+    running = job;
+    const got = await job.done;
     if (stale()) return false;
-    if (!baked) progress(`Compiling the subdivision tables of ${prepared.plan.faceKind.length} faces…`);
+    running = null;
+    showProgress({ model: name, stage: 'upload', fraction: 0 });
     await paint();
-    void prepared.descent; // compiled here (the status line says so), not inside the upload
-    void prepared.uv?.descent;
     if (stale()) return false;
-    progress('Uploading to the GPU…');
-    await paint();
-    const made = await createSurface(prepared);
+    const prepared: SurfacePlan = {
+      cage: got.cage,
+      plan: got.plan,
+      descent: got.descent,
+      uv: got.uv,
+      nonQuads: got.nonQuads,
+      ms: { plan: got.ms.plan ?? 0, descent: got.ms.descent ?? 0, uv: (got.ms.uv ?? 0) + (got.ms['uv descent'] ?? 0) },
+    };
+    if (got.parts) cageParts.set(got.cage, got.parts);
+    const made = await createSurface(prepared, got.tables);
     if (stale() || lost) {
       made.surface.destroy();
       return false;
     }
-    installModel({ name, key, cage, prepared, box: made.box }, made, true);
+    installModel({ name, key, cage: got.cage, prepared, tables: got.tables, box: made.box }, made, true);
     clearError();
-    state.baked = baked !== null;
+    state.baked = got.baked;
     state.loads++;
     return true;
   } catch (e) {
+    if (e instanceof LoadCancelled) return false;
     if (!stale() && !lost) {
       showError(`Could not open ${name}: ${describe(e)}`);
       if (model) picker.value = model.key;
@@ -362,7 +444,8 @@ async function load(name: string, key: string, read: () => Promise<Cage | BakedP
   } finally {
     if (!stale()) {
       state.loading = false;
-      progress('');
+      running = null;
+      showProgress(null);
     }
   }
 }
@@ -370,6 +453,8 @@ async function load(name: string, key: string, read: () => Promise<Cage | BakedP
 function installModel(m: Model, made: { surface: GpuSurface }, frame: boolean): void {
   surface?.destroy();
   surface = made.surface;
+  splitSurface?.destroy();
+  splitSurface = null;
   displacementKey = '';
   state.uvs = made.surface.hasUVs;
   for (const c of ['uv', 'texture']) {
@@ -384,14 +469,15 @@ function installModel(m: Model, made: { surface: GpuSurface }, frame: boolean): 
   picker.value = m.key;
   animated = new Float64Array(m.cage.positions.length);
   cageChanged = true;
-  gpu!.creases.setCage(m.cage);
+  gpu!.cage.setCage(m.cage);
   gpu!.timer?.reset();
+  gpu!.splitTimer?.reset();
   // K must be even on cages with triangles or n-gons (their ptex faces get K/2).
   segmentsInput.min = m.prepared.nonQuads ? '2' : '1';
   segmentsInput.step = m.prepared.nonQuads ? '2' : '1';
   if (m.prepared.nonQuads && Number(segmentsInput.value) % 2) segmentsInput.value = String(Number(segmentsInput.value) + 1);
   settingsChanged();
-  if (frame) orbit.frame(m.box, canvasSize().width, canvasSize().height);
+  if (frame) frameModel();
   $('stat-cage').textContent = `${numVertices(m.cage)} vertices, ${numFaces(m.cage)} faces`;
 }
 
@@ -428,18 +514,22 @@ async function listSharedMeshes(): Promise<void> {
   if (model) picker.value = model.key;
 }
 
-async function fetchCage(path: string, name: string): Promise<Cage> {
+async function fetchMesh(path: string, name: string): Promise<LoadSource> {
   const r = await fetch(new URL(`meshes/${path}`, document.baseURI));
   if (!r.ok) throw new CcError('io', `HTTP ${r.status} ${r.statusText}`, { file: name });
-  return parseObj(await r.text(), { file: name }).cage;
+  return { bytes: await r.arrayBuffer() };
 }
 
 function pick(key: string): void {
   const label = picker.selectedOptions[0]?.textContent ?? key;
-  if (key.startsWith('builtin:')) void load(key.slice(8), key, () => BUILTIN_CAGES[key.slice(8)]!());
-  else if (key.startsWith('mesh:'))
-    void load(key.slice(5).split('/').pop()!, key, () => fetchCage(key.slice(5), key.slice(5).split('/').pop()!));
-  else if (opened.has(key)) void load(label, key, () => opened.get(key)!);
+  if (key.startsWith('builtin:')) void load(key.slice(8), key, () => ({ cage: BUILTIN_CAGES[key.slice(8)]!() }));
+  else if (key.startsWith('mesh:')) {
+    const name = key.slice(5).split('/').pop()!;
+    void load(name, key, () => fetchMesh(key.slice(5), name));
+  } else if (opened.has(key)) {
+    const file = opened.get(key)!;
+    void load(label, key, async () => ({ bytes: await file.arrayBuffer() }));
+  }
 }
 
 let openedGroup: HTMLOptGroupElement | null = null;
@@ -448,19 +538,12 @@ let openedCount = 0;
 /** Mesh prims of cages read from USD (for the GLB's one mesh per prim). */
 const cageParts = new WeakMap<Cage, CagePart[]>();
 
-/** A local OBJ or USD file (readCage picks the format), or a baked .ccplan (file dialog or drop): on success it joins the picker under "Opened". */
+/** A local OBJ or USD file, or a baked .ccplan (file dialog or drop): on success it joins the picker under "Opened". */
 async function openFile(file: File): Promise<void> {
   const key = `local:${++openedCount}`;
-  const read: { cage?: Cage | BakedPlan } = {};
-  const ok = await load(file.name, key, async () => {
-    const bytes = new Uint8Array(await file.arrayBuffer());
-    if (file.name.toLowerCase().endsWith('.ccplan')) return (read.cage = loadPlan(bytes, { file: file.name }));
-    const r = readCage(file.name, bytes);
-    cageParts.set(r.cage, r.parts);
-    return (read.cage = r.cage);
-  });
-  if (!ok || !read.cage) return;
-  opened.set(key, read.cage);
+  const ok = await load(file.name, key, async () => ({ bytes: await file.arrayBuffer() }));
+  if (!ok) return;
+  opened.set(key, file);
   openedGroup ??= optGroup('Opened');
   addOption(openedGroup, key, file.name);
   picker.value = key;
@@ -504,12 +587,14 @@ let dirty = true;
 let inFlight = false;
 /** setCage was called since the last encode: the next encode runs the subdivision pass. */
 let cageChanged = false;
+/** The same for the split view's second surface. */
+let splitCageChanged = false;
 let animated = new Float64Array(0);
 let pendingSize: { width: number; height: number } | null = null;
 let lastDrawn = 0;
 let frameMs: number | null = null;
-/** Adaptive: the settings of the last encode whose triangle count is not read back yet. */
-let adaptiveUnread: Stats | null = null;
+/** Adaptive: the settings of the last encode whose triangle count is not read back yet, and the surface (and split pane) it was drawn on. */
+let adaptiveUnread: (Stats & { from: GpuSurface; pane: number | null }) | null = null;
 let statsReading = false;
 let lastStatsRead = -Infinity;
 let lastOverlay = -Infinity;
@@ -529,10 +614,72 @@ function settingsChanged(): void {
   $('row-error').hidden = settings.mode !== 'adaptive';
   if (was.animate && !settings.animate && model && surface) {
     surface.setCage(model.cage.positions); // back to the cage at rest
-    gpu?.creases.update(model.cage.positions);
+    splitSurface?.setCage(model.cage.positions);
+    gpu?.cage.update(model.cage.positions);
     cageChanged = true;
+    splitCageChanged = true;
+  }
+  document.body.classList.toggle('split', settings.split);
+  if (was.split !== settings.split) {
+    state.panes = [];
+    frameModel(); // the panes' aspect differs from the whole canvas's
   }
   dirty = true;
+}
+
+/** Canvas pixels left of the split view's panes: the open panel's column on a wide window (none on a narrow one). */
+function splitInset(width: number): number {
+  if (!$<HTMLDetailsElement>('panel-details').open || innerWidth < 900) return 0;
+  const right = $('panel').getBoundingClientRect().right + 12;
+  return Math.min(Math.round(right * (width / Math.max(1, canvas.clientWidth))), Math.floor(width / 2));
+}
+
+/** The panes of a frame in canvas pixels: the whole canvas, or three equal ones side by side right of the panel (stacked on a tall canvas). */
+function paneRects(width: number, height: number, split: boolean): { x: number; y: number; w: number; h: number }[] {
+  if (!split) return [{ x: 0, y: 0, w: width, h: height }];
+  const inset = splitInset(width);
+  if (width - inset >= height) {
+    const w = Math.max(1, Math.floor((width - inset) / 3));
+    return [0, 1, 2].map((i) => ({ x: inset + i * w, y: 0, w, h: height }));
+  }
+  const h = Math.max(1, Math.floor(height / 3));
+  return [0, 1, 2].map((i) => ({ x: 0, y: i * h, w: width, h }));
+}
+
+/** Frames the model for the pane size (Reset view, f, a new model, the split view toggled). */
+function frameModel(): void {
+  if (!model) return;
+  const { width, height } = canvasSize();
+  const r = paneRects(width, height, settings.split)[0]!;
+  orbit.frame(model.box, r.w, r.h);
+}
+
+/** The frame's multisampled colour and depth targets at the canvas size (remade when it changes). */
+function frameTargets(g: Gpu, width: number, height: number): { msaa: GPUTexture; depth: GPUTexture } {
+  const t = g.targets;
+  if (t && t.msaa.width === width && t.msaa.height === height) return t;
+  t?.msaa.destroy();
+  t?.depth.destroy();
+  const size = { width, height };
+  const sampleCount = SurfaceRenderer.sampleCount;
+  g.targets = {
+    msaa: g.device.createTexture({ label: 'viewer msaa colour', size, format: g.format, sampleCount, usage: GPUTextureUsage.RENDER_ATTACHMENT }),
+    depth: g.device.createTexture({
+      label: 'viewer depth',
+      size,
+      format: SurfaceRenderer.depthFormat,
+      sampleCount,
+      usage: GPUTextureUsage.RENDER_ATTACHMENT,
+    }),
+  };
+  return g.targets;
+}
+
+/** Bytes of GPU memory held: the surfaces' buffers, the frame's targets (4 samples of colour and depth), the cage lines. */
+function gpuBytes(): number {
+  const t = gpu?.targets;
+  const targets = t ? 2 * 4 * SurfaceRenderer.sampleCount * t.msaa.width * t.msaa.height : 0;
+  return (surface?.mesh.bufferBytes() ?? 0) + (splitSurface?.mesh.bufferBytes() ?? 0) + targets + (gpu?.cage.bufferBytes ?? 0);
 }
 
 /** A gentle per-vertex sine wobble of the cage (1.5 % of its size), every frame while animating. */
@@ -546,36 +693,48 @@ function wobble(m: Model, now: number): Float64Array {
 
 function draw(now: number): void {
   if (!gpu || !surface || !model || lost || inFlight || !(dirty || settings.animate)) return;
-  const { device, renderer, creases, timer } = gpu;
+  const { device, renderers, cage, timer, splitTimer } = gpu;
   if (pendingSize) {
     canvas.width = pendingSize.width;
     canvas.height = pendingSize.height;
-    renderer.resize(pendingSize.width, pendingSize.height);
     pendingSize = null;
   }
   dirty = false;
   const width = canvas.width;
   const height = canvas.height;
+  const split = settings.split;
+  if (split && !splitSurface) {
+    splitSurface = new GpuSurface(device, model.prepared, { gpu: { tables: model.tables } });
+    splitCageChanged = true;
+  }
   if (settings.animate) {
     const p = wobble(model, now);
     surface.setCage(p);
-    creases.update(p);
+    splitSurface?.setCage(p);
+    cage.update(p);
     cageChanged = true;
+    splitCageChanged = true;
   }
-  const camera = orbit.camera(width, height);
-  const vp = viewProjection(camera, width, height);
+  const rects = paneRects(width, height, split);
+  // Every pane has the same size: one camera and one matrix for all.
+  const pw = rects[0]!.w;
+  const ph = rects[0]!.h;
+  const camera = orbit.camera(pw, ph);
+  const vp = viewProjection(camera, pw, ph);
   const encoder = device.createCommandEncoder({ label: 'viewer frame' });
-  const timestampWrites = timer?.begin(now);
-  let tessellated = true;
   // Displacement (GPU): the surface's GpuDisplacement moves the output after the UV cage's pass at
   // the same K (fixed), or measures factors and culls on the displaced surface (adaptive).
   const displace = settings.displace && surface.hasUVs && displacementSource !== null && displacementFor(model, settings);
   const textured = settings.color === 'uv' || settings.color === 'texture';
-  if (settings.mode === 'fixed') {
+  const fixed = split || settings.mode === 'fixed';
+  // The first surface: fixed K (or adaptive in the single view); the split view's adaptive pane is the second.
+  const timestampWrites = timer?.begin(now);
+  let tessellated = true;
+  if (fixed) {
     // Textured modes: the UV cage through its own passes at the same K.
     const r = surface.encode(encoder, { segments: settings.segments, timestampWrites, uvs: textured, displace });
     tessellated = r.segments > 0;
-    adaptiveUnread = null;
+    if (!split) adaptiveUnread = null;
     state.stats = {
       model: model.name,
       mode: 'fixed',
@@ -586,21 +745,62 @@ function draw(now: number): void {
     };
     state.drawnDisplaced = r.displaced;
   } else {
-    const adaptiveSettings = { viewProjection: vp, eye: camera.eye, width, height, errorPx: settings.errorPx, timestampWrites };
+    const adaptiveSettings = { viewProjection: vp, eye: camera.eye, width: pw, height: ph, errorPx: settings.errorPx, timestampWrites };
     state.drawnDisplaced = surface.encodeAdaptive(encoder, adaptiveSettings, { displace }).displaced;
-    adaptiveUnread = { model: model.name, mode: 'adaptive', errorPx: settings.errorPx, vertices: 0, triangles: 0 };
+    const info = { model: model.name, mode: 'adaptive' as const, errorPx: settings.errorPx, vertices: 0, triangles: 0 };
+    adaptiveUnread = { ...info, from: surface, pane: null };
+  }
+  let splitStamps: ReturnType<PassTimer['begin']>;
+  if (split && splitSurface) {
+    // The same camera and target error as the single adaptive view; no displacement here.
+    splitStamps = splitTimer?.begin(now);
+    const adaptiveSettings = { viewProjection: vp, eye: camera.eye, width: pw, height: ph, errorPx: settings.errorPx, timestampWrites: splitStamps };
+    splitSurface.encodeAdaptive(encoder, adaptiveSettings, { displace: false });
+    const info = { model: model.name, mode: 'adaptive' as const, errorPx: settings.errorPx, vertices: 0, triangles: 0 };
+    adaptiveUnread = { ...info, from: splitSurface, pane: 1 };
   }
   // Adaptive: no UVs on the GPU (the factors come from the positions' pass), so textured modes draw shaded.
-  const buffers = surface.buffers;
-  const colorMode = textured && !buffers.uvs ? 'shaded' : settings.color;
-  state.drawnColor = colorMode;
-  const view = gpu.context.getCurrentTexture().createView();
-  renderer.encode(encoder, buffers, { camera }, { wireframe: settings.wireframe, colorMode, target: view });
-  if (settings.creases) creases.encode(encoder, view, vp);
+  const colorOf = (b: { uvs?: GPUBuffer }): ColorMode => (textured && !b.uvs ? 'shaded' : settings.color);
+  const first = surface.buffers;
+  const draws: { buffers: typeof first; wireframe: boolean; colorMode: ColorMode }[] = split
+    ? [
+        { buffers: first, wireframe: true, colorMode: colorOf(first) },
+        { buffers: splitSurface!.buffers, wireframe: true, colorMode: colorOf(splitSurface!.buffers) },
+        { buffers: splitSurface!.buffers, wireframe: false, colorMode: colorOf(splitSurface!.buffers) },
+      ]
+    : [{ buffers: first, wireframe: settings.wireframe, colorMode: colorOf(first) }];
+  state.drawnColor = draws[draws.length - 1]!.colorMode;
+  // One multisampled pass over the canvas, a viewport per pane; the cage tested against each pane's depth.
+  const targets = frameTargets(gpu, width, height);
+  const pass = encoder.beginRenderPass({
+    label: 'viewer frame',
+    colorAttachments: [
+      {
+        view: targets.msaa.createView(),
+        resolveTarget: gpu.context.getCurrentTexture().createView(),
+        clearValue: { r: 1, g: 1, b: 1, a: 1 },
+        loadOp: 'clear',
+        storeOp: 'discard',
+      },
+    ],
+    depthStencilAttachment: { view: targets.depth.createView(), depthClearValue: 1, depthLoadOp: 'clear', depthStoreOp: 'discard' },
+  });
+  draws.forEach((d, i) => {
+    const r = rects[i]!;
+    pass.setViewport(r.x, r.y, r.w, r.h, 0, 1);
+    pass.setScissorRect(r.x, r.y, r.w, r.h);
+    renderers[i]!.encodeDraw(pass, d.buffers, { camera }, { wireframe: d.wireframe, colorMode: d.colorMode, width: pw, height: ph });
+    if (settings.cage) cage.draw(pass, vp);
+  });
+  pass.end();
   timer?.resolve(encoder);
+  if (split) splitTimer?.resolve(encoder);
   device.queue.submit([encoder.finish()]);
-  timer?.read(cageChanged, tessellated, () => (lastOverlay = -Infinity));
+  const redraw = () => (lastOverlay = -Infinity);
+  timer?.read(cageChanged, tessellated, redraw);
+  if (split) splitTimer?.read(splitCageChanged, true, redraw);
   cageChanged = false;
+  if (split) splitCageChanged = false;
   inFlight = true;
   const done = () => {
     inFlight = false;
@@ -610,15 +810,29 @@ function draw(now: number): void {
   frameMs = lastDrawn && now - lastDrawn < 1000 ? (frameMs ?? now - lastDrawn) * 0.8 + (now - lastDrawn) * 0.2 : frameMs;
   lastDrawn = now;
   state.camera = camera;
-  state.width = width;
-  state.height = height;
+  state.width = pw;
+  state.height = ph;
+  const paneOf = (kind: PaneState['kind'], i: number, t: PassTimer | null | undefined, triangles: number | null): PaneState => ({
+    kind,
+    x: rects[i]!.x,
+    width: rects[i]!.w,
+    triangles,
+    subdivisionMs: t?.subdivisionMs ?? null,
+    tessellationMs: t?.tessellationMs ?? null,
+  });
+  state.panes = split
+    ? [
+        paneOf('fixed', 0, timer, state.stats?.triangles ?? null),
+        paneOf('adaptive', 1, splitTimer, state.panes[1]?.triangles ?? null),
+        paneOf('shaded', 2, splitTimer, state.panes[1]?.triangles ?? null),
+      ]
+    : [];
 }
 
 /** Adaptive output sizes are known only on the GPU: read back at most 4 times a second, never waited on. */
 function readAdaptiveStats(now: number): void {
   if (!adaptiveUnread || statsReading || lost || !surface || now - lastStatsRead < 250) return;
-  const info = adaptiveUnread;
-  const sub = surface;
+  const { from: sub, pane, ...info } = adaptiveUnread;
   adaptiveUnread = null;
   statsReading = true;
   lastStatsRead = now;
@@ -626,7 +840,11 @@ function readAdaptiveStats(now: number): void {
   sub.readStats().then(
     (s) => {
       statsReading = false;
-      if (sub === surface) state.stats = { ...info, vertices: s.vertices, triangles: s.overflow ? 0 : s.triangles, overflow: s.overflow };
+      const triangles = s.overflow ? 0 : s.triangles;
+      if (pane !== null) {
+        if (sub === splitSurface && state.panes.length === 3) for (const p of [1, 2]) state.panes[p]!.triangles = triangles;
+        lastOverlay = -Infinity;
+      } else if (sub === surface) state.stats = { ...info, vertices: s.vertices, triangles, overflow: s.overflow };
     },
     () => (statsReading = false),
   );
@@ -658,6 +876,101 @@ function updateOverlay(now: number): void {
   $('stat-tessellation').textContent = !timer ? 'n/a (no timestamp-query)' : formatMs(timer.tessellationMs);
   const recent = now - lastDrawn < 1000;
   $('stat-frame').textContent = recent && frameMs !== null ? `${frameMs.toFixed(1)} ms (${(1000 / frameMs).toFixed(0)} fps)` : 'idle';
+  // Triangles the tessellation pass writes per GPU millisecond (the last sample's).
+  const tess = timer?.tessellationMs ?? null;
+  $('stat-rate').textContent = !timer
+    ? 'n/a (no timestamp-query)'
+    : s && !s.overflow && tess !== null && tess > 0
+      ? `${fmt(Math.round(s.triangles / tess))}`
+      : '—';
+  state.gpuBytes = gpuBytes();
+  $('stat-memory').textContent = `${(state.gpuBytes / 2 ** 20).toFixed(1)} MiB`;
+  drawPlot(now);
+  updatePaneLabels();
+}
+
+let plotContext: CanvasRenderingContext2D | null = null;
+
+/** The rolling plot: each pass's GPU times over the last HISTORY_MS (the first surface's, or both in the split view), scaled to the largest. */
+function drawPlot(now: number): void {
+  const plot = $<HTMLCanvasElement>('plot');
+  // A CPU-backed canvas: drawing it never waits on the GPU process (busy with the surface's work).
+  plotContext ??= plot.getContext('2d', { willReadFrequently: true });
+  const g = plotContext;
+  const timers = [gpu?.timer, settings.split ? gpu?.splitTimer : null].filter((t): t is PassTimer => !!t);
+  if (!g) return;
+  const { width: W, height: H } = plot;
+  g.clearRect(0, 0, W, H);
+  g.fillStyle = '#f3f5f8';
+  g.fillRect(0, 0, W, H);
+  let max = 0;
+  let samples = 0;
+  for (const t of timers) {
+    for (const h of t.history) {
+      if (h.t < now - HISTORY_MS) continue;
+      samples++;
+      max = Math.max(max, h.subdivisionMs ?? 0, h.tessellationMs ?? 0);
+    }
+  }
+  state.plotSamples = samples;
+  $('plot-scale').textContent = timers.length === 0 ? 'n/a (no timestamp-query)' : samples ? `top ${formatMs(max)}` : 'no samples yet';
+  if (!samples || max <= 0) return;
+  const x = (t: number) => W - ((now - t) / HISTORY_MS) * W;
+  const y = (ms: number) => H - 2 - (ms / max) * (H - 6);
+  timers.forEach((t, k) => {
+    for (const [key, colour] of [
+      ['subdivisionMs', '#d9731a'],
+      ['tessellationMs', '#1a5fd6'],
+    ] as const) {
+      g.strokeStyle = colour;
+      g.fillStyle = colour;
+      g.setLineDash(k ? [3, 2] : []);
+      g.beginPath();
+      let started = false;
+      for (const h of t.history) {
+        const v = h[key];
+        if (v === null || h.t < now - HISTORY_MS) continue;
+        if (started) g.lineTo(x(h.t), y(v));
+        else g.moveTo(x(h.t), y(v));
+        started = true;
+        g.fillRect(x(h.t) - 1, y(v) - 1, 2, 2);
+      }
+      g.stroke();
+    }
+  });
+}
+
+/** The split view's labels over each pane: what it is, its triangles and its passes' GPU times. */
+function updatePaneLabels(): void {
+  const box = $('panes');
+  const timers = [gpu?.timer, gpu?.splitTimer, gpu?.splitTimer];
+  if (!settings.split || state.panes.length !== 3) {
+    box.replaceChildren();
+    return;
+  }
+  const scale = canvas.clientWidth / Math.max(1, canvas.width);
+  const fmt = (n: number | null) => (n === null ? '…' : n.toLocaleString('en-US'));
+  const labels = state.panes.map((p, i) => {
+    const t = timers[i];
+    p.subdivisionMs = t?.subdivisionMs ?? null;
+    p.tessellationMs = t?.tessellationMs ?? null;
+    const what =
+      p.kind === 'fixed'
+        ? `Fixed K = ${state.stats?.segmentsUsed ?? settings.segments}`
+        : p.kind === 'adaptive'
+          ? `Adaptive ${settings.errorPx.toFixed(1)} px`
+          : `${settings.color === 'shaded' ? 'Shaded' : settings.color} (adaptive)`;
+    const times = !t ? 'no GPU times' : `subdiv ${formatMs(p.subdivisionMs)} · tess ${formatMs(p.tessellationMs)}`;
+    const div = document.createElement('div');
+    div.className = `pane-label ${p.kind}`;
+    div.style.left = `${p.x * scale}px`;
+    div.style.width = `${p.width * scale}px`;
+    const head = document.createElement('strong');
+    head.textContent = what;
+    div.append(head, ` ${fmt(p.triangles)} triangles`, document.createElement('br'), times);
+    return div;
+  });
+  box.replaceChildren(...labels);
 }
 
 function tick(now: number): void {
@@ -699,7 +1012,13 @@ function watchSize(): void {
 
 function wireUi(): void {
   // Small screens start with the panel folded (its summary opens it).
-  if (matchMedia('(max-width: 560px)').matches) document.querySelector('details')!.open = false;
+  const details = $<HTMLDetailsElement>('panel-details');
+  if (matchMedia('(max-width: 560px)').matches) details.open = false;
+  // The split view's panes start right of the open panel.
+  details.addEventListener('toggle', () => {
+    if (settings.split) frameModel();
+    dirty = true;
+  });
   const builtin = $<HTMLOptGroupElement>('group-builtin');
   for (const name of Object.keys(BUILTIN_CAGES)) addOption(builtin, `builtin:${name}`, name);
   form.addEventListener('input', settingsChanged);
@@ -729,7 +1048,11 @@ function wireUi(): void {
     if (f) void openFile(f);
     fileInput.value = '';
   });
-  $('reset').addEventListener('click', () => model && orbit.frame(model.box, canvasSize().width, canvasSize().height));
+  $('reset').addEventListener('click', frameModel);
+  $('cancel').addEventListener('click', cancelLoad);
+  $('help-open').addEventListener('click', () => toggleHelp(true));
+  $('help-close').addEventListener('click', () => toggleHelp(false));
+  window.addEventListener('keydown', shortcut);
   $('save-glb').addEventListener('click', () => void saveGlb());
   // Drop an OBJ anywhere on the window.
   const hasFiles = (e: DragEvent) => e.dataTransfer?.types.includes('Files') ?? false;
@@ -752,6 +1075,60 @@ function wireUi(): void {
     else if (f) void openFile(f);
   });
   orbit.attach(canvas);
+}
+
+/** Shows or hides the keyboard help (focus goes to its Close button, and back to the canvas). */
+function toggleHelp(show = $('help').hidden): void {
+  const help = $('help');
+  help.hidden = !show;
+  if (show) $('help-close').focus();
+  else canvas.focus();
+}
+
+/**
+ * Keys for the common toggles: w wireframe, a adaptive / fixed, c cage, s split view, f frame,
+ * ? help, Esc closes the help. Not while typing into a field or with a modifier held.
+ */
+function shortcut(e: KeyboardEvent): void {
+  if (e.ctrlKey || e.metaKey || e.altKey || e.defaultPrevented) return;
+  const t = e.target;
+  if (t instanceof HTMLSelectElement || (t instanceof HTMLInputElement && !['checkbox', 'radio', 'range', 'button', 'file'].includes(t.type)))
+    return;
+  const toggle = (id: string) => {
+    const box = $<HTMLInputElement>(id);
+    box.checked = !box.checked;
+    settingsChanged();
+  };
+  switch (e.key) {
+    case 'w':
+      toggle('wireframe');
+      break;
+    case 'c':
+      toggle('cage');
+      break;
+    case 's':
+      toggle('split');
+      break;
+    case 'a': {
+      const next = settings.mode === 'adaptive' ? 'fixed' : 'adaptive';
+      form.querySelector<HTMLInputElement>(`input[name="mode"][value="${next}"]`)!.checked = true;
+      settingsChanged();
+      break;
+    }
+    case 'f':
+      frameModel();
+      break;
+    case '?':
+      toggleHelp();
+      break;
+    case 'Escape':
+      if (!$('help').hidden) toggleHelp(false);
+      else return;
+      break;
+    default:
+      return;
+  }
+  e.preventDefault();
 }
 
 /** Gives the surface the displacement of the current map and vector mode, its scale from the settings; false (and an error shown) when the map does not fit. */
@@ -823,6 +1200,7 @@ async function openDisplacement(file: File): Promise<void> {
       state.displacement = { width: bitmap.width, height: bitmap.height, channels: 4, depth: 8 };
     }
     $<HTMLInputElement>('displace').checked = true;
+    $<HTMLDetailsElement>('maps').open = true;
     settingsChanged();
     clearError();
   } catch (e) {
@@ -843,7 +1221,7 @@ async function openTexture(file: File): Promise<void> {
     ctx.drawImage(bitmap, 0, 0, width, height);
     const rgba = new Uint8Array(ctx.getImageData(0, 0, width, height).data.buffer);
     textureImage = { width, height, rgba };
-    gpu?.renderer.setTexture(rgba, width, height);
+    for (const r of gpu?.renderers ?? []) r.setTexture(rgba, width, height);
     state.texture = { width, height };
     if (state.uvs) form.querySelector<HTMLInputElement>('input[name="color"][value="texture"]')!.checked = true;
     settingsChanged();
@@ -868,7 +1246,7 @@ async function main(): Promise<void> {
   wireUi();
   requestAnimationFrame(tick);
   void listSharedMeshes();
-  await load('creased-cube', 'builtin:creased-cube', () => BUILTIN_CAGES['creased-cube']!());
+  await load('creased-cube', 'builtin:creased-cube', () => ({ cage: BUILTIN_CAGES['creased-cube']!() }));
 }
 
 void main();

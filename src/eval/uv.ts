@@ -15,9 +15,11 @@ export interface UVPlan {
 }
 
 /** The UV cage and its plan (same finest level as the positions' plan when given). */
-export function buildUVPlan(cage: Cage, opts: UVCageOptions & Pick<PlanOptions, 'finestLevel'> = {}): UVPlan {
-  const uv = buildUVCage(cage, opts);
+export function buildUVPlan(cage: Cage, opts: UVCageOptions & Pick<PlanOptions, 'finestLevel' | 'onProgress'> = {}): UVPlan {
+  const { onProgress, ...cageOpts } = opts;
+  const uv = buildUVCage(cage, cageOpts);
   const planOpts: PlanOptions = { bilinear: uv.linear };
+  if (onProgress) planOpts.onProgress = onProgress;
   if (opts.finestLevel !== undefined) planOpts.finestLevel = opts.finestLevel;
   if (opts.file !== undefined) planOpts.file = opts.file;
   return { uv, plan: buildPlan(uv.cage, planOpts) };

@@ -79,6 +79,7 @@ export function planSurface(cage: Cage, opts: SurfacePlanOptions = {}): SurfaceP
       ...(typeof uvs === 'object' ? uvs : {}),
       ...(opts.finestLevel !== undefined ? { finestLevel: opts.finestLevel } : {}),
       ...(opts.file !== undefined ? { file: opts.file } : {}),
+      ...(opts.onProgress ? { onProgress: (stage: string, f: number) => opts.onProgress!(`uv ${stage}`, f) } : {}),
     });
     ms.uv = now() - t;
     let uvDescent: Descent | undefined;

@@ -55,6 +55,36 @@ export interface GpuSubdivisionOptions {
   rowRun?: number;
   /** The ring iteration in one dispatch per chunk or a dispatch per block (default: ringDispatchMode(device)). */
   ringDispatch?: 'one' | 'per-block';
+  /**
+   * The plan table and stencil rows built ahead by `gpuTables` (e.g. in a worker, so that the
+   * constructor only uploads them): used when laid out for this device's points per binding,
+   * else built here as without them.
+   */
+  tables?: GpuTables;
+}
+
+/** The CPU-built tables a GpuSubdivision uploads, built ahead by `gpuTables` (plain typed arrays: transferable). */
+export interface GpuTables {
+  /** Points per storage binding they were laid out for (`pointsPerBinding`). */
+  chunkPoints: number;
+  planTable: Uint32Array<ArrayBuffer>;
+  stencils: { offsets: Uint32Array<ArrayBuffer>; sources: Uint32Array<ArrayBuffer>; weights: Float32Array<ArrayBuffer> };
+}
+
+/**
+ * Points per storage binding of a device with these limits (what GpuSubdivision lays the
+ * points out for). A little under the limit: SwiftShader refuses a buffer of exactly its 1 GiB
+ * maxBufferSize (out of memory) but takes 16 bytes less.
+ */
+export function pointsPerBinding(limits: { maxStorageBufferBindingSize: number; maxBufferSize: number }, maxBufferBytes = Infinity): number {
+  const maxBinding = Math.min(limits.maxStorageBufferBindingSize, limits.maxBufferSize, maxBufferBytes);
+  return Math.floor((maxBinding >= 1 << 24 ? maxBinding - 4096 : maxBinding) / POINT_BYTES);
+}
+
+/** The plan table and stencil rows of a plan and its descent for `chunkPoints` per binding: GpuSubdivisionOptions.tables. */
+export function gpuTables(plan: Plan, descent: Descent, chunkPoints: number, base: Level = plan.base): GpuTables {
+  const rings = ringLayout(descent, plan.numBaseVertices, chunkPoints);
+  return { chunkPoints, planTable: buildPlanTable(plan, descent, base, tessLayout(plan, base), rings), stencils: stencilTable(plan, descent) };
 }
 
 export interface TessellationSettings {
@@ -123,7 +153,8 @@ export class GpuSubdivision {
   /** The most block steps of any ring (a full subdivision pass). */
   private readonly ringMaxSteps: number;
   /** Steps a uniform grid at K reads (gridRingSteps). */
-  private readonly gridSteps: (K: number) => number;
+  /** gridRingSteps of the plan, made on the first uniform encode (not in the constructor: it walks every cell). */
+  private gridStepsOf: ((K: number) => number) | null = null;
   /** Block steps the points hold since the last setCage (ringStepsFor; −1: none yet). */
   private ringStepsDone = -1;
   /** Every subdivision pass steps the rings in full (a GpuDisplacement reads this surface between grid points). */
@@ -163,9 +194,8 @@ export class GpuSubdivision {
 
     // The points in as many bindings as the device's binding size needs (src/gpu/points.ts),
     // the rings laid out so that none crosses a chunk boundary; each extra binding is a
-    // storage buffer more in the kernels that already bind 8. A little under the limit:
-    // SwiftShader refuses a buffer of exactly its 1 GiB maxBufferSize (out of memory) but takes 16 bytes less.
-    const chunkPoints = opts.maxPointsPerBinding ?? Math.floor((maxBinding >= 1 << 24 ? maxBinding - 4096 : maxBinding) / POINT_BYTES);
+    // storage buffer more in the kernels that already bind 8.
+    const chunkPoints = opts.maxPointsPerBinding ?? pointsPerBinding(device.limits, opts.maxBufferBytes);
     if (!(Number.isInteger(chunkPoints) && chunkPoints >= 1)) {
       throw new CcError('option', `maxPointsPerBinding must be a positive integer, got ${chunkPoints}`);
     }
@@ -184,17 +214,18 @@ export class GpuSubdivision {
     }
     const usage = GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST | GPUBufferUsage.COPY_SRC;
     this.points = new PointBuffers(totalPoints, chunkPoints, (label, bytes) => res.createBuffer(label, bytes, usage));
-    this.planTable = res.upload('plan table', buildPlanTable(plan, d, base, this.layout, this.rings));
+    // Tables built ahead are used only where they match this layout (same points per binding, the plan's own base).
+    const ahead = opts.tables && opts.tables.chunkPoints === chunkPoints && base === plan.base ? opts.tables : null;
+    this.planTable = res.upload('plan table', ahead?.planTable ?? buildPlanTable(plan, d, base, this.layout, this.rings));
     this.cageScratch = new Float32Array(4 * this.numBase);
 
     const workgroups = ringWorkgroups(d, this.rings);
     this.ringMaxSteps = workgroups.maxSteps;
-    this.gridSteps = gridRingSteps(plan, d);
     this.subdivision = new SubdivisionPass(
       res,
       d,
       this.numBase,
-      stencilTable(plan, d),
+      ahead?.stencils ?? stencilTable(plan, d),
       this.points,
       this.planTable,
       this.rings,
@@ -329,7 +360,8 @@ export class GpuSubdivision {
    * adaptive frame, a displacement or readPoints has them stepped in full.
    */
   ringStepsFor(K: number): number {
-    return Math.min(this.ringMaxSteps, this.gridSteps(K));
+    this.gridStepsOf ??= gridRingSteps(this.plan, this.descent);
+    return Math.min(this.ringMaxSteps, this.gridStepsOf(K));
   }
 
   /**
@@ -475,7 +507,7 @@ export interface DisplacementInputs {
 }
 
 /** The CSR table of every plan and derived point (rows: offsets; entries: sources as point-buffer indices, weights). */
-function stencilTable(plan: Plan, d: Descent) {
+function stencilTable(plan: Plan, d: Descent): GpuTables['stencils'] {
   const numBase = plan.numBaseVertices;
   const numDerived = d.pointOffsets.length - 1;
   const nPlanEntries = plan.stencilVertices.length;

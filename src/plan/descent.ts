@@ -28,7 +28,7 @@ import { buildTopology } from '../topology/build.js';
 import type { Level } from '../topology/level.js';
 import { Growable } from './growable.js';
 import { type VertexWeights, limitIsExact, limitPositionWeights, limitTangentWeights } from './limitMasks.js';
-import { type Plan, RegionKind } from './plan.js';
+import { type Plan, type ProgressCallback, RegionKind } from './plan.js';
 import {
   anchorNeighbourhood,
   faceNeighbourhood,
@@ -176,8 +176,14 @@ interface Node {
   tangents: Map<number, [number, number] | null>;
 }
 
+/** Options of compileDescent. */
+export interface DescentOptions {
+  /** Called now and then: stage 'descent', `fraction` of the local meshes compiled (0 to 1). For progress bars. */
+  onProgress?: ProgressCallback;
+}
+
 /** Compiles the descent of every ring and local region of a plan (see the file comment). */
-export function compileDescent(plan: Plan): Descent {
+export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
   const numPlanPoints = plan.stencilOffsets.length - 1;
   const miniOptions: SubdivisionOptions = { boundary: 'edge-only', creasing: plan.options.creasing, triangles: plan.options.triangles };
   const finest = plan.finestLevel;
@@ -436,13 +442,18 @@ export function compileDescent(plan: Plan): Descent {
     }
   }
   let truncatedMeshes = 0;
+  const { onProgress } = opts;
+  const meshStride = Math.max(1, Math.ceil(byMesh.size / 64)); // about 64 calls
+  let meshesDone = 0;
   for (const [mesh, regions] of byMesh) {
+    if (onProgress && meshesDone++ % meshStride === 0) onProgress('descent', (meshesDone - 1) / byMesh.size);
     meshStart = dWave.length;
     meshTruncated = false;
     const root = rootOf(mesh, plan.regionLevel[regions[0]!]!);
     for (const r of regions) regionCell[r] = compileCell(root, plan.regionLocalFace[r]!);
     if (meshTruncated) truncatedMeshes++;
   }
+  onProgress?.('descent', 1);
 
   // Renumber derived points by wave (stable), and every reference to them.
   const nD = dWave.length;

@@ -60,7 +60,18 @@ export interface PlanOptions {
    * should have every edge and vertex infinitely sharp, so that its refinement is bilinear too.
    */
   bilinear?: boolean;
+  /**
+   * Called now and then while the plan is built: `stage` 'plan' (the faces) then 'stencils',
+   * `fraction` from 0 to 1 within it. For progress bars (the viewer's loader worker); not stored.
+   */
+  onProgress?: ProgressCallback;
 }
+
+/** A long build's progress: its stage and the fraction of it done (0 to 1). */
+export type ProgressCallback = (stage: string, fraction: number) => void;
+
+/** Calls to a ProgressCallback per stage: about this many, plus the last (cheap next to the work). */
+const PROGRESS_STEPS = 64;
 
 export interface Plan {
   options: SubdivisionOptions;
@@ -360,7 +371,10 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
     ptexRegionOffset.push(regionKind.length);
   };
 
+  const onProgress = opts.onProgress;
+  const faceStride = Math.max(1, Math.ceil(nF / PROGRESS_STEPS));
   for (let f = 0; f < nF; f++) {
+    if (onProgress && f % faceStride === 0) onProgress('plan', f / nF);
     facePtexOffset[f] = ptexDepth.length;
     const o = l0.faceOffsets[f]!;
     const n = l0.faceOffsets[f + 1]! - o;
@@ -397,10 +411,14 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
   const stencilOffsets = new Uint32Array(pointKeys.length + 1);
   const sv = new Growable(Uint32Array);
   const sw = new Growable(Float64Array);
+  onProgress?.('plan', 1);
+  const pointStride = Math.max(1, Math.ceil(pointKeys.length / PROGRESS_STEPS));
   pointKeys.forEach((key, i) => {
+    if (onProgress && i % pointStride === 0) onProgress('stencils', i / pointKeys.length);
     stencils.appendTo(Math.floor(key / 0x10000000), key % 0x10000000, sv, sw);
     stencilOffsets[i + 1] = sv.length;
   });
+  onProgress?.('stencils', 1);
 
   return {
     options,
