@@ -52,9 +52,12 @@ for (const file of models) {
   const name = basename(file);
   // The file is made in the page first, then dropped on the window (as a user would; handing
   // it over through the file input would time Playwright's transfer too).
-  await page.evaluate(([text, n]) => {
-    /** @type {any} */ (window).__file = new File([text], n, { type: 'text/plain' });
-  }, [readFileSync(file, 'utf8'), name]);
+  await page.evaluate(
+    ([text, n]) => {
+      /** @type {any} */ (window).__file = new File([text], n, { type: 'text/plain' });
+    },
+    [readFileSync(file, 'utf8'), name],
+  );
   await page.waitForTimeout(500);
   const before = await page.evaluate(() => {
     const w = /** @type {any} */ (window);
@@ -76,6 +79,8 @@ for (const file of models) {
       longTasks: tasks.length,
       longestFrameGapMs: w.__gap.max,
       error: w.__ccsubdiv.error,
+      // The viewer's own breakdown, where it has one (the worker's stages, the main thread's steps).
+      loadMs: w.__ccsubdiv.loadMs ?? null,
     };
   });
   rows.push({ model: name, ...r });
@@ -87,6 +92,8 @@ for (const r of rows) {
     `| ${r.model} | ${r.longestTaskMs.toFixed(0)} ms | ${r.longTasks} | ${r.longestFrameGapMs.toFixed(0)} ms | ${(r.firstFrameMs / 1000).toFixed(2)} s |${r.error ? ` error: ${r.error}` : ''}`,
   );
 }
+for (const r of rows)
+  if (r.loadMs) console.log(`${r.model}: ${JSON.stringify(r.loadMs, (_k, v) => (typeof v === 'number' ? Math.round(v) : v))}`);
 await browser.close();
 await server.close();
 rmSync(outDir, { recursive: true, force: true });

@@ -85,7 +85,8 @@ export class CageLines {
     const nV = cage.positions.length / 3;
     const key = (a: number, b: number) => Math.min(a, b) * nV + Math.max(a, b);
     for (let i = 0; i < cage.creaseSharpness.length; i++) {
-      if (cage.creaseSharpness[i]! > 0) sharpness.set(key(cage.creaseVertices[2 * i]!, cage.creaseVertices[2 * i + 1]!), cage.creaseSharpness[i]!);
+      if (cage.creaseSharpness[i]! > 0)
+        sharpness.set(key(cage.creaseVertices[2 * i]!, cage.creaseVertices[2 * i + 1]!), cage.creaseSharpness[i]!);
     }
     const smooth: number[] = [];
     const creases: number[] = [];
@@ -115,7 +116,11 @@ export class CageLines {
     this.vertexBuffer?.destroy();
     // Line vertices (position, sharpness), rewritten when the cage moves.
     this.vertexBuffer = this.ends.length
-      ? this.device.createBuffer({ label: 'viewer cage lines', size: this.data.byteLength, usage: GPUBufferUsage.VERTEX | GPUBufferUsage.COPY_DST })
+      ? this.device.createBuffer({
+          label: 'viewer cage lines',
+          size: this.data.byteLength,
+          usage: GPUBufferUsage.VERTEX | GPUBufferUsage.COPY_DST,
+        })
       : null;
     this.update(cage.positions);
   }

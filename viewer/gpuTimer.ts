@@ -93,7 +93,11 @@ export class PassTimer {
         if (subdivided) this.subdivisionMs = ms(t[0]!, t[1]!);
         if (tessellated) this.tessellationMs = ms(t[2]!, t[3]!);
         const at = performance.now();
-        this.history.push({ t: at, subdivisionMs: subdivided ? ms(t[0]!, t[1]!) : null, tessellationMs: tessellated ? ms(t[2]!, t[3]!) : null });
+        this.history.push({
+          t: at,
+          subdivisionMs: subdivided ? ms(t[0]!, t[1]!) : null,
+          tessellationMs: tessellated ? ms(t[2]!, t[3]!) : null,
+        });
         while (this.history.length && this.history[0]!.t < at - HISTORY_MS) this.history.shift();
         done();
       },

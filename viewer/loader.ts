@@ -2,8 +2,8 @@
  * What the loader worker (loader.worker.ts) is asked and answers, and the main thread's side of
  * it: `startLoad` runs one load in a fresh module worker and settles with the prepared model,
  * its typed arrays transferred (not copied) back; `cancel()` terminates the worker at once.
- * Vite bundles the worker and inlines it (`?worker&inline`: a Blob URL), so the same code runs
- * from the static site and from the single-file build opened from disk.
+ * Vite bundles the worker (one classic script) and inlines it (`?worker&inline`: a Blob URL),
+ * so the same code runs from the static site and from the single-file build opened from disk.
  */
 import type { Cage, CagePart, Descent, GpuTables, Plan, SurfacePlan } from 'ccsubdiv';
 import LoaderWorker from './loader.worker.ts?worker&inline';
@@ -47,10 +47,10 @@ export const STAGES: Record<string, { at: number; share: number; label: string }
     ['parse', 0.05, 'Reading the file'],
     ['plan', 0.15, 'Building the patch plan'],
     ['stencils', 0.1, 'Building the stencils'],
-    ['descent', 0.28, 'Compiling the subdivision tables'],
-    ['tables', 0.02, 'Laying out the GPU tables'],
-    ['uv plan', 0.1, 'Planning the UV layout'],
-    ['uv stencils', 0.05, 'Building the UV stencils'],
+    ['uv plan', 0.08, 'Planning the UV layout'],
+    ['uv stencils', 0.04, 'Building the UV stencils'],
+    ['descent', 0.3, 'Compiling the subdivision tables'],
+    ['tables', 0.03, 'Laying out the GPU tables'],
     ['uv descent', 0.15, 'Compiling the UV tables'],
     ['upload', 0.1, 'Uploading to the GPU'],
   ] as const

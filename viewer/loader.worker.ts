@@ -48,7 +48,10 @@ function prepare({ name, source, chunkPoints }: LoadRequest): PreparedModel {
   lap('parse');
   progress('parse', 1);
   if (baked) {
-    // A baked plan brings its plan and descent: only a UV channel is planned here.
+    // A baked plan brings its plan and descent: only the GPU tables and a UV channel are made here.
+    progress('tables', 0);
+    const tables = gpuTables(baked.plan, baked.descent, chunkPoints);
+    lap('tables');
     let uv: PreparedModel['uv'] = null;
     if (hasUVs(cage)) {
       const u = buildUVPlan(cage, { file: name, onProgress: (s, f) => progress(`uv ${s}`, f) });
@@ -56,9 +59,6 @@ function prepare({ name, source, chunkPoints }: LoadRequest): PreparedModel {
       lap('uv');
     }
     const nonQuads = baked.plan.faceKind.some((k) => k === FaceKind.Triangle || k === FaceKind.Ngon);
-    progress('tables', 0);
-    const tables = gpuTables(baked.plan, baked.descent, chunkPoints);
-    lap('tables');
     return { cage, plan: baked.plan, descent: baked.descent, tables, uv, nonQuads, baked: true, parts, ms };
   }
   const prepared = planSurface(cage, { file: name, onProgress: progress });

@@ -119,6 +119,8 @@ const state = {
   loading: false,
   /** The load in progress: its stage, the fraction of that stage, and of the whole load. */
   progress: null as { model: string; stage: string; fraction: number; overall: number } | null,
+  /** The last load's milliseconds: the worker's stages, and the main thread's synchronous steps (the GPU surface made, the bounds pass encoded, the model installed). */
+  loadMs: null as { worker: Record<string, number>; surface: number; bounds: number; install: number } | null,
   /** Loads cancelled (the Cancel button, or a new load started while one ran). */
   cancelled: 0,
   settings: readSettings(),
@@ -336,13 +338,23 @@ const nextTask = () => new Promise<void>((r) => setTimeout(r, 0));
  * The model's GpuSurface (its tables built ahead by the worker: this only uploads) and the
  * limit surface's bounds from one 2×2 tessellation (as the CLI frames), in separate tasks.
  */
-async function createSurface(prepared: SurfacePlan, tables: GpuTables): Promise<{ surface: GpuSurface; box: Box }> {
+async function createSurface(
+  prepared: SurfacePlan,
+  tables: GpuTables,
+  ms: { surface: number; bounds: number } = { surface: 0, bounds: 0 },
+): Promise<{ surface: GpuSurface; box: Box }> {
+  await gpu!.device.queue.onSubmittedWorkDone(); // the GPU side idle first (its queue drained)
+  let t = performance.now();
   const made = new GpuSurface(gpu!.device, prepared, { gpu: { tables } });
+  ms.surface = performance.now() - t;
   // Wait (without blocking) until the GPU side has taken the uploads and made the pipelines: a
   // slow shader compiler (SwiftShader) would otherwise hold the next commands, and this thread, up.
   await nextTask();
   await gpu!.device.queue.onSubmittedWorkDone();
-  const box = await made.measureBounds(2);
+  t = performance.now();
+  const measured = made.measureBounds(2);
+  ms.bounds = performance.now() - t;
+  const box = await measured;
   made.setCage(prepared.cage.positions); // the first frame runs (and times) the subdivision pass
   return { surface: made, box };
 }
@@ -355,7 +367,9 @@ let progressShown = true;
 
 /** The progress bar: the stage's name and its percentage, the bar at the whole load's fraction; null hides it. */
 function showProgress(p: { model: string; stage: string; fraction: number } | null): void {
-  state.progress = p && { ...p, overall: overall(p.stage, p.fraction) };
+  // The bar never goes back within a load (a baked plan's stages come in another order).
+  const was = state.progress && p && state.progress.model === p.model ? state.progress.overall : 0;
+  state.progress = p && { ...p, overall: Math.max(was, overall(p.stage, p.fraction)) };
   if (progressShown) {
     progressShown = false;
     requestAnimationFrame(paintProgress);
@@ -424,12 +438,16 @@ async function load(name: string, key: string, read: () => Promise<LoadSource> |
       ms: { plan: got.ms.plan ?? 0, descent: got.ms.descent ?? 0, uv: (got.ms.uv ?? 0) + (got.ms['uv descent'] ?? 0) },
     };
     if (got.parts) cageParts.set(got.cage, got.parts);
-    const made = await createSurface(prepared, got.tables);
+    const ms = { worker: got.ms, surface: 0, bounds: 0, install: 0 };
+    const made = await createSurface(prepared, got.tables, ms);
     if (stale() || lost) {
       made.surface.destroy();
       return false;
     }
+    const t = performance.now();
     installModel({ name, key, cage: got.cage, prepared, tables: got.tables, box: made.box }, made, true);
+    ms.install = performance.now() - t;
+    state.loadMs = ms;
     clearError();
     state.baked = got.baked;
     state.loads++;
@@ -497,6 +515,7 @@ function optGroup(label: string): HTMLOptGroupElement {
 
 /** The dev server lists ../shared/meshes at meshes/index.json; a static build has none (built-ins only). */
 async function listSharedMeshes(): Promise<void> {
+  if (location.protocol === 'file:') return; // opened from disk (the single-file build): nothing to list
   let files: string[] = [];
   try {
     const r = await fetch(new URL('meshes/index.json', document.baseURI));
@@ -663,7 +682,13 @@ function frameTargets(g: Gpu, width: number, height: number): { msaa: GPUTexture
   const size = { width, height };
   const sampleCount = SurfaceRenderer.sampleCount;
   g.targets = {
-    msaa: g.device.createTexture({ label: 'viewer msaa colour', size, format: g.format, sampleCount, usage: GPUTextureUsage.RENDER_ATTACHMENT }),
+    msaa: g.device.createTexture({
+      label: 'viewer msaa colour',
+      size,
+      format: g.format,
+      sampleCount,
+      usage: GPUTextureUsage.RENDER_ATTACHMENT,
+    }),
     depth: g.device.createTexture({
       label: 'viewer depth',
       size,
@@ -754,7 +779,14 @@ function draw(now: number): void {
   if (split && splitSurface) {
     // The same camera and target error as the single adaptive view; no displacement here.
     splitStamps = splitTimer?.begin(now);
-    const adaptiveSettings = { viewProjection: vp, eye: camera.eye, width: pw, height: ph, errorPx: settings.errorPx, timestampWrites: splitStamps };
+    const adaptiveSettings = {
+      viewProjection: vp,
+      eye: camera.eye,
+      width: pw,
+      height: ph,
+      errorPx: settings.errorPx,
+      timestampWrites: splitStamps,
+    };
     splitSurface.encodeAdaptive(encoder, adaptiveSettings, { displace: false });
     const info = { model: model.name, mode: 'adaptive' as const, errorPx: settings.errorPx, vertices: 0, triangles: 0 };
     adaptiveUnread = { ...info, from: splitSurface, pane: 1 };
@@ -1092,7 +1124,10 @@ function toggleHelp(show = $('help').hidden): void {
 function shortcut(e: KeyboardEvent): void {
   if (e.ctrlKey || e.metaKey || e.altKey || e.defaultPrevented) return;
   const t = e.target;
-  if (t instanceof HTMLSelectElement || (t instanceof HTMLInputElement && !['checkbox', 'radio', 'range', 'button', 'file'].includes(t.type)))
+  if (
+    t instanceof HTMLSelectElement ||
+    (t instanceof HTMLInputElement && !['checkbox', 'radio', 'range', 'button', 'file'].includes(t.type))
+  )
     return;
   const toggle = (id: string) => {
     const box = $<HTMLInputElement>(id);

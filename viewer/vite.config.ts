@@ -86,7 +86,7 @@ const singleFile: Plugin = {
   enforce: 'post',
   generateBundle(_options, bundle) {
     const html = bundle['index.html'];
-    if (!html || html.type !== 'asset') this.error('no index.html in the bundle');
+    if (html?.type !== 'asset') this.error('no index.html in the bundle');
     let page = String(html.source);
     const chunks = Object.values(bundle).filter((b) => b.type === 'chunk');
     if (chunks.length !== 1) this.error(`the single-file build needs one script chunk, got ${chunks.map((c) => c.fileName).join(', ')}`);
@@ -94,12 +94,12 @@ const singleFile: Plugin = {
     const inline = (code: string) => code.replace(/<\/(script)/gi, '<\\/$1');
     page = page.replace(/<script type="module" crossorigin src="\.\/([^"]+)"><\/script>/g, (_tag, file: string) => {
       const chunk = bundle[file];
-      if (!chunk || chunk.type !== 'chunk') this.error(`index.html names ${file}, which is not a script chunk`);
+      if (chunk?.type !== 'chunk') this.error(`index.html names ${file}, which is not a script chunk`);
       return `<script type="module">${inline(chunk.code)}</script>`;
     });
     page = page.replace(/<link rel="stylesheet" crossorigin href="\.\/([^"]+)">/g, (_tag, file: string) => {
       const css = bundle[file];
-      if (!css || css.type !== 'asset') this.error(`index.html names ${file}, which is not a stylesheet`);
+      if (css?.type !== 'asset') this.error(`index.html names ${file}, which is not a stylesheet`);
       return `<style>${String(css.source).replace(/<\/(style)/gi, '<\\/$1')}</style>`;
     });
     if (/(src|href)="\.\/assets\//.test(page)) this.error('the single-file page still refers to a file in assets/');
@@ -131,7 +131,9 @@ export default defineConfig({
   base: './',
   resolve: { alias: { ccsubdiv: resolve(here, '..', 'src', 'index.ts') } },
   plugins: [sharedMeshes(MESH_DIR), emptyListing, singleFile, siteZip()],
-  // The loader is a module worker (loader.worker.ts).
-  worker: { format: 'es' },
+  // The loader worker (loader.worker.ts) is bundled as a classic script and inlined as a Blob
+  // URL: Chromium refuses a module worker from a Blob URL on a page opened from disk (origin
+  // "null"), and takes a classic one.
+  worker: { format: 'iife' },
   build: { outDir: 'dist', emptyOutDir: true, target: 'es2022', chunkSizeWarningLimit: 4096 },
 });

@@ -76,7 +76,10 @@ export interface GpuTables {
  * points out for). A little under the limit: SwiftShader refuses a buffer of exactly its 1 GiB
  * maxBufferSize (out of memory) but takes 16 bytes less.
  */
-export function pointsPerBinding(limits: { maxStorageBufferBindingSize: number; maxBufferSize: number }, maxBufferBytes = Infinity): number {
+export function pointsPerBinding(
+  limits: { maxStorageBufferBindingSize: number; maxBufferSize: number },
+  maxBufferBytes = Infinity,
+): number {
   const maxBinding = Math.min(limits.maxStorageBufferBindingSize, limits.maxBufferSize, maxBufferBytes);
   return Math.floor((maxBinding >= 1 << 24 ? maxBinding - 4096 : maxBinding) / POINT_BYTES);
 }
@@ -84,7 +87,11 @@ export function pointsPerBinding(limits: { maxStorageBufferBindingSize: number; 
 /** The plan table and stencil rows of a plan and its descent for `chunkPoints` per binding: GpuSubdivisionOptions.tables. */
 export function gpuTables(plan: Plan, descent: Descent, chunkPoints: number, base: Level = plan.base): GpuTables {
   const rings = ringLayout(descent, plan.numBaseVertices, chunkPoints);
-  return { chunkPoints, planTable: buildPlanTable(plan, descent, base, tessLayout(plan, base), rings), stencils: stencilTable(plan, descent) };
+  return {
+    chunkPoints,
+    planTable: buildPlanTable(plan, descent, base, tessLayout(plan, base), rings),
+    stencils: stencilTable(plan, descent),
+  };
 }
 
 export interface TessellationSettings {

@@ -361,7 +361,7 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
     await page.locator('#reset').click();
     await settled(page);
     expect(orange(await canvasPixels(page))).toBe(0);
-    await page.locator('#creases').check();
+    await page.locator('#cage').check();
     const s = await settled(page, `s.settings.creases`);
     const lines = orange(await canvasPixels(page));
     expect(lines).toBeGreaterThan(50); // the creased cube's top edges (sharpness 2.5): orange lines
@@ -374,7 +374,7 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
     await expect.poll(() => page.locator('#stat-subdivision').textContent(), { timeout: 10_000 }).toMatch(/^[\d.]+ (ms|µs)$/); // no "(last run)": it runs every frame
     await expect.poll(() => page.locator('#stat-frame').textContent()).toMatch(/ms \(\d+ fps\)/);
     await page.locator('#animate').uncheck();
-    await page.locator('#creases').uncheck();
+    await page.locator('#cage').uncheck();
     const rest = await settled(page, `!s.settings.animate`);
     expect(rest.stats).toEqual(s.stats);
     console.log(
