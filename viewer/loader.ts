@@ -1,7 +1,8 @@
 /**
  * What the loader worker (loader.worker.ts) is asked and answers, and the main thread's side of
- * it: `startLoad` runs one load in a fresh module worker and settles with the prepared model,
- * its typed arrays transferred (not copied) back; `cancel()` terminates the worker at once.
+ * it: `startLoad` runs one load in a worker and settles with the prepared model, its typed
+ * arrays transferred (not copied) back; `cancel()` terminates the worker at once (the next
+ * load starts a new one; a finished load leaves its worker for the next).
  * Vite bundles the worker (one classic script) and inlines it (`?worker&inline`: a Blob URL),
  * so the same code runs from the static site and from the single-file build opened from disk.
  */
@@ -87,14 +88,22 @@ export interface RunningLoad {
   cancel(): void;
 }
 
-/** Starts one load in a new worker; `onProgress` hears its stages. */
+/** A worker whose last load finished: the next load reuses it (its compiled code is warm). */
+let idle: Worker | null = null;
+
+/** Starts one load in a worker (the idle one, else a new one); `onProgress` hears its stages. */
 export function startLoad(request: LoadRequest, onProgress: (stage: string, fraction: number) => void): RunningLoad {
-  const worker = new LoaderWorker();
+  const worker = idle ?? new LoaderWorker();
+  idle = null;
   let settle: { resolve: (m: PreparedModel) => void; reject: (e: unknown) => void } | null = null;
   const done = new Promise<PreparedModel>((resolve, reject) => (settle = { resolve, reject }));
-  const finish = () => {
-    worker.terminate();
+  /** Done with this load: the worker goes back to idle (a finished load) or is terminated (cancelled, failed). */
+  const finish = (keep: boolean) => {
     settle = null;
+    worker.onmessage = null;
+    worker.onerror = null;
+    if (keep && !idle) idle = worker;
+    else worker.terminate();
   };
   worker.onmessage = (e: MessageEvent<LoadReply>) => {
     const m = e.data;
@@ -102,24 +111,25 @@ export function startLoad(request: LoadRequest, onProgress: (stage: string, frac
     if (m.type === 'progress') onProgress(m.stage, m.fraction);
     else if (m.type === 'done') {
       settle.resolve(m.model);
-      finish();
+      finish(true);
     } else {
       settle.reject(Object.assign(new Error(m.message), { ccError: m.ccError }));
-      finish();
+      finish(true); // a bad file: the worker itself is fine
     }
   };
   worker.onerror = (e) => {
     e.preventDefault();
     settle?.reject(new Error(`the loader worker failed: ${e.message || 'it could not start'}`));
-    finish();
+    finish(false);
   };
   const transfer = 'bytes' in request.source ? [request.source.bytes] : [];
   worker.postMessage(request, transfer);
   return {
     done,
     cancel() {
-      settle?.reject(new LoadCancelled());
-      finish();
+      if (!settle) return;
+      settle.reject(new LoadCancelled());
+      finish(false); // terminated at once, mid-work
     },
   };
 }

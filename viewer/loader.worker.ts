@@ -1,8 +1,8 @@
 /**
  * The viewer's loader: parses a file (OBJ, USD, or a baked .ccplan), builds the patch plan and
  * compiles the descent (and the UV channel's) off the main thread, reporting each stage's
- * progress, then posts the result back with its typed arrays transferred. One load per worker:
- * the page terminates it to cancel. See loader.ts for the messages.
+ * progress, then posts the result back with its typed arrays transferred. One load at a time:
+ * the page terminates the worker to cancel. See loader.ts for the messages.
  */
 import {
   type Cage,

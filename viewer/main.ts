@@ -641,6 +641,7 @@ function settingsChanged(): void {
   document.body.classList.toggle('split', settings.split);
   if (was.split !== settings.split) {
     state.panes = [];
+    lastOverlay = -Infinity; // the pane labels now
     frameModel(); // the panes' aspect differs from the whole canvas's
   }
   dirty = true;

@@ -391,7 +391,7 @@ describe.skipIf(NO_GPU)('the viewer as a product', () => {
     await page.locator('#split').uncheck();
     const back = await settled(page, `!s.settings.split`);
     expect(back.panes).toEqual([]);
-    expect(await page.locator('#panes .pane-label').count()).toBe(0);
+    await expect.poll(() => page.locator('#panes .pane-label').count()).toBe(0);
   }, 90_000);
 
   it('the cage: every control edge over the surface, creases coloured by sharpness, hidden where the surface is in front', async () => {
