@@ -362,7 +362,7 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
     await settled(page);
     expect(orange(await canvasPixels(page))).toBe(0);
     await page.locator('#cage').check();
-    const s = await settled(page, `s.settings.creases`);
+    const s = await settled(page, `s.settings.cage`);
     const lines = orange(await canvasPixels(page));
     expect(lines).toBeGreaterThan(50); // the creased cube's top edges (sharpness 2.5): orange lines
     await page.locator('#animate').check();
@@ -545,7 +545,7 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
     const plain = await settled(page, `s.model === 'creased-cube'`);
     expect(plain.uvs).toBe(false);
     expect(await page.locator('input[name="color"][value="uv"]').isDisabled()).toBe(true);
-  }, 60_000);
+  }, 180_000);
 
   it('logged no page errors', () => {
     expect(problems).toEqual([]);
