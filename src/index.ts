@@ -53,6 +53,7 @@ export {
   DEFAULT_FINEST_LEVEL,
   type Plan,
   type PlanOptions,
+  type ProgressCallback,
 } from './plan/plan.js';
 export { serializePlan, loadPlan, bakePlan, PLAN_FORMAT_VERSION, type BakedPlan, type LoadPlanOptions } from './plan/planFile.js';
 export { compileDescent, type Descent, type DescentOptions } from './plan/descent.js';
@@ -61,6 +62,9 @@ export { compileDescent, type Descent, type DescentOptions } from './plan/descen
 export {
   GpuSubdivision,
   type GpuSubdivisionOptions,
+  gpuTables,
+  pointsPerBinding,
+  type GpuTables,
   type PassTimestampWrites,
   type TessellationSettings,
   type EncodedTessellation,
@@ -101,7 +105,7 @@ export { tessellateAdaptive, adaptiveCounts, MAX_ADAPTIVE_FACTOR, type AdaptiveF
 export { adaptiveFactors, type BoundedSurface } from './tess/factors.js';
 
 // The fast CPU tessellator: the GPU's compiled plan on the CPU (float64), where there is no GPU (docs/cpu.md); every core in Node: CpuThreads (ccsubdiv/node).
-export { CpuTessellator, type CpuTessellateOptions, type ProgressCallback } from './cpu/tessellator.js';
+export { CpuTessellator, type CpuTessellateOptions } from './cpu/tessellator.js';
 export { FastSurface, type VertexOutput } from './cpu/surface.js';
 
 // UVs (face-varying) and displacement maps.
