@@ -29,11 +29,12 @@ describe('library progress callbacks', () => {
     const r = recorder();
     const plan = buildPlan(cage, { onProgress: r.onProgress });
     expectRising(r.calls, 'plan');
+    expectRising(r.calls, 'stencils');
     compileDescent(plan, { onProgress: r.onProgress });
     expectRising(r.calls, 'descent');
     new CpuTessellator(plan, cage.positions).uniform(4, { onProgress: r.onProgress });
     expectRising(r.calls, 'tessellate');
-    expect(new Set(r.calls.map(([s]) => s))).toEqual(new Set(['plan', 'descent', 'tessellate']));
+    expect(new Set(r.calls.map(([s]) => s))).toEqual(new Set(['plan', 'stencils', 'descent', 'tessellate']));
   });
 });
 
