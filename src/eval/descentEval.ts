@@ -19,7 +19,7 @@ import {
   ringSlotAround,
 } from '../plan/sectorRing.js';
 import type { Plan } from '../plan/plan.js';
-import { applyStencilRows } from '../plan/stencils.js';
+import { applyPlanStencils, applyStencilRows } from '../plan/stencils.js';
 import { bsplineWeights, curveWeights } from './bspline.js';
 
 export class DescentEvaluator {
@@ -52,7 +52,7 @@ export class DescentEvaluator {
     if (cage.length !== plan.numBaseVertices * 3) {
       throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cage.length / 3}`);
     }
-    applyStencilRows(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, cage, P);
+    applyPlanStencils(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, plan.numBaseVertices, cage, P);
     // Waves in order (each reads only earlier ones; within a wave the order is free).
     applyStencilRows(d.pointOffsets, d.pointSources, d.pointWeights, P, P, d.numPlanPoints);
     // The ring iteration (shaders/ring.wgsl): one thread per sector; a dispatch per step.

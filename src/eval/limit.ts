@@ -28,7 +28,7 @@ import {
 } from '../plan/regular.js';
 import { interpolateLevel } from '../refine/interpolate.js';
 import { neighbourhoodCage, planLocalCage } from '../plan/localMesh.js';
-import { applyStencilRows } from '../plan/stencils.js';
+import { applyPlanStencils } from '../plan/stencils.js';
 import { refineTopology } from '../refine/refineLevel.js';
 import { applyWeights, limitIsExact, limitPositionWeights, limitTangentWeights } from '../plan/limitMasks.js';
 import { buildTopology } from '../topology/build.js';
@@ -106,7 +106,7 @@ export class LimitEvaluator {
       throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cagePositions.length / 3}`);
     }
     // The subdivision pass of the CPU mirror: every plan point from its stencil.
-    applyStencilRows(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, cagePositions, this.points);
+    applyPlanStencils(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, plan.numBaseVertices, cagePositions, this.points);
     this.roots.clear();
     this.verticesBuilt = 0;
   }

@@ -63,8 +63,9 @@ export class SubdivisionPass {
     this.rowSources = res.upload('stencil sources', stencils.sources);
     this.rowWeights = res.upload('stencil weights', stencils.weights);
 
-    // One uniform slot and bind group per wave (wave 0: the plan's points).
-    this.waveRanges.push({ begin: 0, end: d.numPlanPoints });
+    // One uniform slot and bind group per wave: the plan's (one, unless it has shared rows), then the derived points'.
+    for (let w = 0; w + 1 < d.planWaveOffsets.length; w++)
+      this.waveRanges.push({ begin: d.planWaveOffsets[w]!, end: d.planWaveOffsets[w + 1]! });
     for (let w = 1; w < d.waveOffsets.length; w++) {
       this.waveRanges.push({ begin: d.numPlanPoints + d.waveOffsets[w - 1]!, end: d.numPlanPoints + d.waveOffsets[w]! });
     }

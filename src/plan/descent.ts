@@ -515,6 +515,7 @@ export function compileDescent(plan: Plan): Descent {
   });
   return {
     numPlanPoints,
+    planWaveOffsets: plan.pointWaveOffsets.slice(),
     rings,
     ringSources,
     ringThreads: Uint32Array.from(threads),

@@ -15,13 +15,16 @@ export class Growable<C extends TypedCtor> {
     this.data = new ctor(capacity) as InstanceType<C>;
   }
 
-  push(...values: number[]): void {
-    if (this.length + values.length > this.data.length) {
-      const bigger = new this.ctor(Math.max(this.length + values.length, this.data.length * 2)) as InstanceType<C>;
-      bigger.set(this.data as never);
-      this.data = bigger;
-    }
-    for (const v of values) this.data[this.length++] = v;
+  /** Appends one value (the hot path: no rest-argument array). */
+  push(value: number): void {
+    if (this.length === this.data.length) this.grow(this.length + 1);
+    this.data[this.length++] = value;
+  }
+
+  private grow(need: number): void {
+    const bigger = new this.ctor(Math.max(need, this.data.length * 2)) as InstanceType<C>;
+    bigger.set(this.data as never);
+    this.data = bigger;
   }
 
   /** Overwrites entry i (< length). */

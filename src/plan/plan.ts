@@ -18,7 +18,8 @@
  *   within two rings of the anchor's one-ring, shared by every cell at that vertex), refined
  *   the same way.
  *
- * Every control point is a stencil (weights over cage vertices) of a level-0, -1 or -2 point.
+ * Every control point is a stencil (weights over cage vertices, and over shared points for
+ * large faces and valences: Plan.stencilVertices) of a level-0, -1 or -2 point.
  */
 import { type Cage, type SubdivisionOptions, numFaces } from '../mesh/cage.js';
 import { CcError } from '../mesh/errors.js';
@@ -60,6 +61,11 @@ export interface PlanOptions {
    * should have every edge and vertex infinitely sharp, so that its refinement is bilinear too.
    */
   bilinear?: boolean;
+  /**
+   * Stencils of more entries than this are shared rows (default SHARED_STENCIL_SIZE; Infinity:
+   * every stencil over cage vertices, quadratic near large faces — for tests and measurements).
+   */
+  stencilShareAbove?: number;
 }
 
 export interface Plan {
@@ -92,10 +98,19 @@ export interface Plan {
   patchPoints: Int32Array;
   patchSharpness: Float32Array;
 
-  /** Points: stencils over cage vertices (CSR). Weights are float64 here; the GPU upload narrows them. */
+  /**
+   * Points: stencils (CSR) over cage vertices — a source s < numBaseVertices — and over points
+   * of earlier waves — s ≥ numBaseVertices names point s − numBaseVertices, the numbering of
+   * the GPU's point buffer (cage vertices, then points). Weights are float64 here; the GPU
+   * upload narrows them. A stencil of more than SHARED_STENCIL_SIZE entries is not copied into
+   * the stencils that use it but named by them (stencils.ts: what keeps an n-gon's or a pole's
+   * stencils linear); cages without such stencils have one wave, every source a cage vertex.
+   */
   stencilOffsets: Uint32Array;
   stencilVertices: Uint32Array;
   stencilWeights: Float64Array;
+  /** Points per wave: wave w is points [pointWaveOffsets[w], pointWaveOffsets[w + 1]) and names only points of waves before it. */
+  pointWaveOffsets: Uint32Array;
 
   /**
    * Local meshes (rings and local regions), each a small cage over points: vertices (point
@@ -119,6 +134,13 @@ export interface Plan {
 }
 
 export const DEFAULT_FINEST_LEVEL = 8;
+
+/**
+ * Stencils of more entries than this are shared rows, named by the stencils that use them
+ * (stencils.ts). Above every stencil of the shared OpenSubdiv shapes but catmark_pole360's (the
+ * largest there: 29 entries), so ordinary cages keep one wave of stencils over cage vertices.
+ */
+export const SHARED_STENCIL_SIZE = 64;
 
 /** Byte size of the plan's typed arrays (the tables; not `base`, the cage's topology kept beside them). */
 export function planBytes(plan: Plan): number {
@@ -186,7 +208,7 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
   const l1 = refineTopology(l0, options.creasing);
   const l2 = refineTopology(l1, options.creasing);
   const levels = [l0, l1, l2];
-  const stencils = new StencilBuilder(levels, options);
+  const stencils = new StencilBuilder(levels, options, { shareAbove: opts.stencilShareAbove ?? SHARED_STENCIL_SIZE });
 
   const nF = numFaces(cage);
   const faceKind = new Uint8Array(nF);
@@ -299,7 +321,7 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
       regionIndex.push(patchSharpness.length / 4);
       regionLocalFace.push(0);
       for (let i = 0; i < 16; i++) patchPoints.push(grid[i]! >= 0 ? pointOf(k, grid[i]!) : -1);
-      patchSharpness.push(sharp[0]!, sharp[1]!, sharp[2]!, sharp[3]!);
+      for (let i = 0; i < 4; i++) patchSharpness.push(sharp[i]!);
       return;
     }
     const irr = irregularCorners(lv, f);
@@ -355,7 +377,7 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
       grid[10] = pointOf(k, lv.faceVertices[o + 2]!);
       grid[9] = pointOf(k, lv.faceVertices[o + 3]!);
       for (let i = 0; i < 16; i++) patchPoints.push(grid[i]!);
-      patchSharpness.push(10, 10, 10, 10);
+      for (let i = 0; i < 4; i++) patchSharpness.push(10);
     }
     ptexRegionOffset.push(regionKind.length);
   };
@@ -393,14 +415,67 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
   }
   facePtexOffset[nF] = ptexDepth.length;
 
-  // Stencils of all points.
-  const stencilOffsets = new Uint32Array(pointKeys.length + 1);
+  // Stencils of all points, and of the shared rows they name (points too, appended as they
+  // are first named; a shared row names only rows before it, so the loop meets each once).
+  const n0 = l0.numVertices;
+  const rowV: number[] = [];
+  const rowW: number[] = [];
+  const tmpOffsets = new Growable(Uint32Array);
+  tmpOffsets.push(0);
   const sv = new Growable(Uint32Array);
   const sw = new Growable(Float64Array);
-  pointKeys.forEach((key, i) => {
-    stencils.appendTo(Math.floor(key / 0x10000000), key % 0x10000000, sv, sw);
-    stencilOffsets[i + 1] = sv.length;
-  });
+  for (let i = 0; i < pointKeys.length; i++) {
+    const key = pointKeys[i]!;
+    rowV.length = 0;
+    rowW.length = 0;
+    stencils.appendTo(Math.floor(key / 0x10000000), key % 0x10000000, rowV, rowW);
+    for (let q = 0; q < rowV.length; q++) {
+      const b = rowV[q]!;
+      if (b < n0) sv.push(b);
+      else {
+        const [k, v] = stencils.sharedKey(b - n0);
+        sv.push(n0 + pointOf(k, v));
+      }
+      sw.push(rowW[q]!);
+    }
+    tmpOffsets.push(sv.length);
+  }
+  // Points in wave order (stable; one wave, the identity, when nothing is shared), and every
+  // point id renumbered: patches, local meshes, the shared rows' sources.
+  const numPoints = pointKeys.length;
+  const pointWave = new Uint8Array(numPoints);
+  let numWaves = 1;
+  for (let i = 0; i < numPoints; i++) {
+    const key = pointKeys[i]!;
+    pointWave[i] = stencils.wave(Math.floor(key / 0x10000000), key % 0x10000000);
+    numWaves = Math.max(numWaves, pointWave[i]! + 1);
+  }
+  const pointWaveOffsets = new Uint32Array(numWaves + 1);
+  for (let i = 0; i < numPoints; i++) pointWaveOffsets[pointWave[i]! + 1]!++;
+  for (let w = 0; w < numWaves; w++) pointWaveOffsets[w + 1]! += pointWaveOffsets[w]!;
+  const nextInWave = pointWaveOffsets.slice(0, numWaves);
+  const newId = new Uint32Array(numPoints);
+  for (let i = 0; i < numPoints; i++) newId[i] = nextInWave[pointWave[i]!]!++;
+  const oldOffsets = tmpOffsets.toArray();
+  const oldV = sv.toArray();
+  const oldW = sw.toArray();
+  const stencilOffsets = new Uint32Array(numPoints + 1);
+  for (let i = 0; i < numPoints; i++) stencilOffsets[newId[i]! + 1] = oldOffsets[i + 1]! - oldOffsets[i]!;
+  for (let i = 0; i < numPoints; i++) stencilOffsets[i + 1]! += stencilOffsets[i]!;
+  const stencilVertices = new Uint32Array(oldV.length);
+  const stencilWeights = new Float64Array(oldV.length);
+  for (let i = 0; i < numPoints; i++) {
+    let at = stencilOffsets[newId[i]!]!;
+    for (let q = oldOffsets[i]!; q < oldOffsets[i + 1]!; q++) {
+      const b = oldV[q]!;
+      stencilVertices[at] = b < n0 ? b : n0 + newId[b - n0]!;
+      stencilWeights[at++] = oldW[q]!;
+    }
+  }
+  const patchPointIds = patchPoints.toArray();
+  for (let i = 0; i < patchPointIds.length; i++) if (patchPointIds[i]! >= 0) patchPointIds[i] = newId[patchPointIds[i]!]!;
+  const localVertexPoints = local.vertexPoints.toArray();
+  for (let i = 0; i < localVertexPoints.length; i++) localVertexPoints[i] = newId[localVertexPoints[i]!]!;
 
   return {
     options,
@@ -416,13 +491,14 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
     regionLevel: regionLevel.toArray(),
     regionIndex: regionIndex.toArray(),
     regionLocalFace: regionLocalFace.toArray(),
-    patchPoints: patchPoints.toArray(),
+    patchPoints: patchPointIds,
     patchSharpness: patchSharpness.toArray(),
     stencilOffsets,
-    stencilVertices: sv.toArray(),
-    stencilWeights: sw.toArray(),
+    stencilVertices,
+    stencilWeights,
+    pointWaveOffsets,
     localVertexOffsets: Uint32Array.from(local.vertexOffsets),
-    localVertexPoints: local.vertexPoints.toArray(),
+    localVertexPoints,
     localFaceOffsets: Uint32Array.from(local.faceOffsets),
     localFaceVertexOffsets: local.faceVertexOffsets.toArray(),
     localFaceVertices: local.faceVertices.toArray(),

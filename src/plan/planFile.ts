@@ -24,7 +24,7 @@ import { type Descent, compileDescent } from './descent.js';
 import { type Plan, type PlanOptions, buildPlan } from './plan.js';
 
 /** The format version this library writes and reads; files of any other are refused. */
-export const PLAN_FORMAT_VERSION = 1;
+export const PLAN_FORMAT_VERSION = 2; // 2: plan stencils may name earlier points (shared rows), Plan.pointWaveOffsets
 const MAGIC = [0x43, 0x43, 0x50, 0x4c, 0x41, 0x4e, 0x0d, 0x0a]; // "CCPLAN\r\n"
 const HEAD = 24;
 

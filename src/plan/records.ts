@@ -64,8 +64,10 @@ export const NO_LINES = 255;
 export const LINE_DEPTH = 2;
 
 export interface Descent {
-  /** Points [0, numPlanPoints) are the plan's points (stencils over the cage). */
+  /** Points [0, numPlanPoints) are the plan's points (stencils over the cage and earlier plan points). */
   numPlanPoints: number;
+  /** The plan's waves (Plan.pointWaveOffsets): the GPU's first dispatches, before the derived points' waves. */
+  planWaveOffsets: Uint32Array;
   /** Derived point numPlanPoints + i = Σ pointWeights · points[pointSources] over its CSR range. */
   pointOffsets: Uint32Array;
   pointSources: Uint32Array;

@@ -3,6 +3,17 @@
  * per topology so that deforming the cage costs one sparse product per frame (docs/architecture.md).
  * Built lazily, level by level, from the same masks as the reference refiner, into one
  * growing CSR store (no object per stencil: meshes have millions of them).
+ *
+ * Shared rows (`shareAbove`): expanded over cage vertices, the stencils near an n-gon are
+ * quadratic — the n-gon's face point has n weights, and each of the O(n) level-1 and level-2
+ * points around it holds all of them (a 1,000-gon: 10⁶ weights, 14 s to plan). With
+ * `shareAbove`, a stencil of more entries than that is not copied into the stencils that use
+ * it: they name it as one entry instead (source `numBase + i`, shared row i, `sharedKey`), and
+ * it is evaluated once, in an earlier wave (`wave`). Each stencil then holds at most
+ * `shareAbove` entries per term of its mask, so the table is linear in face size and valence;
+ * smaller stencils are copied as before (cages without large faces or valences are unchanged).
+ * This is the factorization of OpenSubdiv's Far::StencilTable into per-level tables
+ * (Far::StencilTableFactory's intermediate levels), applied only where it pays.
  */
 import type { SubdivisionOptions } from '../mesh/cage.js';
 import { StepMasks, farEnd } from '../refine/masks.js';
@@ -13,7 +24,7 @@ export interface Stencil {
   weights: Float64Array;
 }
 
-/** Stencils of the vertices of `levels[k]` over the vertices of `levels[0]`. */
+/** Stencils of the vertices of `levels[k]` over the vertices of `levels[0]` (and over shared rows, see the file comment). */
 export class StencilBuilder {
   /** Per level ≥ 1: stencil id + 1 of each vertex (0 = not built yet). */
   private readonly ids: Int32Array[];
@@ -21,21 +32,48 @@ export class StencilBuilder {
   private offsets = new Uint32Array(1024);
   private vertices = new Uint32Array(8192);
   private weights = new Float64Array(8192);
+  /** Per stencil: its wave (0: cage vertices only; w: shared rows of waves below w), and its shared-row index + 1 (0: none yet). */
+  private waves = new Uint8Array(1024);
+  private sharedIndex = new Int32Array(1024);
+  /** Per shared row: its stencil's (level, vertex). */
+  private sharedLevel: number[] = [];
+  private sharedVertex: number[] = [];
   private count = 0;
-  private readonly acc: Float64Array;
-  private readonly touched: Uint32Array;
-  private readonly mark: Uint8Array;
+  private acc: Float64Array;
+  private touched: Uint32Array;
+  private mark: Uint8Array;
+  private readonly numBase: number;
+  /** Stencils of more entries than this are shared rows (Infinity: none, every stencil over cage vertices). */
+  private readonly shareAbove: number;
 
   constructor(
     private readonly levels: Level[],
     options: Pick<SubdivisionOptions, 'creasing' | 'triangles'>,
+    { shareAbove = Number.POSITIVE_INFINITY }: { shareAbove?: number } = {},
   ) {
     this.ids = levels.map((l, k) => (k === 0 ? new Int32Array(0) : new Int32Array(l.numVertices)));
     this.masks = levels.slice(1).map((child, i) => new StepMasks(levels[i]!, child, options));
     const n = levels[0]!.numVertices;
-    this.acc = new Float64Array(n);
-    this.touched = new Uint32Array(n);
-    this.mark = new Uint8Array(n);
+    this.numBase = n;
+    this.shareAbove = shareAbove;
+    this.acc = new Float64Array(n + 16);
+    this.touched = new Uint32Array(n + 16);
+    this.mark = new Uint8Array(n + 16);
+  }
+
+  /** Shared rows named so far (sources numBase + i); a shared row names only rows before it. */
+  get numShared(): number {
+    return this.sharedLevel.length;
+  }
+
+  /** The (level, vertex) of shared row i. */
+  sharedKey(i: number): [number, number] {
+    return [this.sharedLevel[i]!, this.sharedVertex[i]!];
+  }
+
+  /** The wave of (k, v)'s stencil: 0 when it names no shared row, else one past the highest wave it names. */
+  wave(k: number, v: number): number {
+    return k === 0 ? 0 : this.waves[this.id(k, v)]!;
   }
 
   /** The stencil of vertex `v` of level `k` (a fresh copy). */
@@ -101,23 +139,31 @@ export class StencilBuilder {
     }
     // Resolve the terms' own stencils first: they may need building, and the accumulator is shared.
     const ids = tk.map((level, i) => (level === 0 ? -1 - tv[i]! : this.id(level, tv[i]!)));
-    const { acc, touched, mark } = this;
     let n = 0;
+    let wave = 0;
     const add = (b: number, w: number) => {
-      if (!mark[b]) {
-        mark[b] = 1;
-        touched[n++] = b;
+      if (!this.mark[b]) {
+        this.mark[b] = 1;
+        this.touched[n++] = b;
       }
-      acc[b]! += w;
+      this.acc[b]! += w;
     };
     ids.forEach((sid, i) => {
       const w = tw[i]!;
       if (sid < 0) add(-1 - sid, w);
-      else for (let q = this.offsets[sid]!; q < this.offsets[sid + 1]!; q++) add(this.vertices[q]!, w * this.weights[q]!);
+      else if (this.offsets[sid + 1]! - this.offsets[sid]! > this.shareAbove) {
+        add(this.numBase + this.share(sid, tk[i]!, tv[i]!), w);
+        wave = Math.max(wave, this.waves[sid]! + 1);
+      } else {
+        for (let q = this.offsets[sid]!; q < this.offsets[sid + 1]!; q++) add(this.vertices[q]!, w * this.weights[q]!);
+        wave = Math.max(wave, this.waves[sid]!);
+      }
     });
+    const { acc, touched, mark } = this;
     const idx = touched.slice(0, n).sort();
     const id = this.count++;
     this.reserve(n);
+    this.waves[id] = wave;
     let at = this.offsets[id]!;
     for (let i = 0; i < n; i++) {
       const b = idx[i]!;
@@ -131,11 +177,41 @@ export class StencilBuilder {
     return id;
   }
 
+  /** The shared-row index of stencil `sid` (of (k, v)), named on first use; the accumulator grows with the rows. */
+  private share(sid: number, k: number, v: number): number {
+    const known = this.sharedIndex[sid]!;
+    if (known) return known - 1;
+    const i = this.sharedLevel.length;
+    this.sharedLevel.push(k);
+    this.sharedVertex.push(v);
+    this.sharedIndex[sid] = i + 1;
+    const need = this.numBase + i + 1;
+    if (need > this.acc.length) {
+      const size = Math.max(need, 2 * this.acc.length);
+      const acc = new Float64Array(size);
+      acc.set(this.acc);
+      this.acc = acc;
+      const touched = new Uint32Array(size);
+      touched.set(this.touched);
+      this.touched = touched;
+      const mark = new Uint8Array(size);
+      mark.set(this.mark);
+      this.mark = mark;
+    }
+    return i;
+  }
+
   private reserve(entries: number): void {
     if (this.count + 1 >= this.offsets.length) {
       const o = new Uint32Array(this.offsets.length * 2);
       o.set(this.offsets);
       this.offsets = o;
+      const w = new Uint8Array(this.offsets.length);
+      w.set(this.waves);
+      this.waves = w;
+      const si = new Int32Array(this.offsets.length);
+      si.set(this.sharedIndex);
+      this.sharedIndex = si;
     }
     const need = this.offsets[this.count - 1 + 0]! + entries;
     if (need > this.vertices.length) {
@@ -177,5 +253,38 @@ export function applyStencilRows(
     dst[o] = x;
     dst[o + 1] = y;
     dst[o + 2] = z;
+  }
+}
+
+/**
+ * The plan's points from the cage (the CPU's subdivision pass): row i writes
+ * points[3i ..] = Σ weight · (source < numBase ? cage[3·source ..] : points[3·(source − numBase) ..]).
+ * Rows are in wave order (a row names only points of earlier waves, Plan.pointWaveOffsets), so
+ * one pass in row order sees every point it names already written.
+ */
+export function applyPlanStencils(
+  offsets: ArrayLike<number>,
+  sources: ArrayLike<number>,
+  weights: ArrayLike<number>,
+  numBase: number,
+  cage: Float64Array,
+  points: Float64Array,
+): void {
+  for (let i = 0; i < offsets.length - 1; i++) {
+    let x = 0;
+    let y = 0;
+    let z = 0;
+    for (let k = offsets[i]!; k < offsets[i + 1]!; k++) {
+      const w = weights[k]!;
+      const s = sources[k]!;
+      const src = s < numBase ? cage : points;
+      const b = 3 * (s < numBase ? s : s - numBase);
+      x += w * src[b]!;
+      y += w * src[b + 1]!;
+      z += w * src[b + 2]!;
+    }
+    points[3 * i] = x;
+    points[3 * i + 1] = y;
+    points[3 * i + 2] = z;
   }
 }

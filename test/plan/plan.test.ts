@@ -59,7 +59,15 @@ function expectWellFormed(plan: Plan, cage: Cage): void {
   }
   for (const p of plan.localVertexPoints) expect(p).toBeLessThan(nPoints);
   expect(plan.stencilVertices.length).toBe(plan.stencilWeights.length);
-  for (const v of plan.stencilVertices) expect(v).toBeLessThan(plan.numBaseVertices);
+  // Sources: cage vertices, or points of an earlier wave (shared rows); the waves cover the points.
+  const waves = plan.pointWaveOffsets;
+  expect([waves[0], waves[waves.length - 1]]).toEqual([0, nPoints]);
+  for (let w = 0; w + 1 < waves.length; w++) {
+    for (let k = plan.stencilOffsets[waves[w]!]!; k < plan.stencilOffsets[waves[w + 1]!]!; k++) {
+      const v = plan.stencilVertices[k]!;
+      if (v >= plan.numBaseVertices) expect(v - plan.numBaseVertices).toBeLessThan(waves[w]!);
+    }
+  }
 }
 
 /** The largest |Σ weights − 1| over all stencils. */
@@ -341,6 +349,7 @@ describe('creases, corners, holes, options', () => {
 });
 
 const TYPED_FIELDS = [
+  'pointWaveOffsets',
   'faceKind',
   'facePtexOffset',
   'ptexDepth',
