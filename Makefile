@@ -109,5 +109,6 @@ docs-api: $(NODE_DEPS)
 
 # A long fuzz run (the short one is part of `make test`) with a fresh seed: prints cases tried
 # and outcomes and appends its tally (seed, cases, crashes, hangs, time) to docs/robustness.md.
-fuzz: build
-	node scripts/fuzz.mjs --runs $${FUZZ_RUNS:-20000}
+# One worker thread unless FUZZ_WORKERS says more (for an otherwise idle machine).
+fuzz: $(NODE_DEPS)
+	node scripts/fuzz.mjs --runs $${FUZZ_RUNS:-20000} --workers $${FUZZ_WORKERS:-1}

@@ -9,10 +9,12 @@
 //
 // With --valence, the same stages over closed spindles instead (mesh/builtin.ts poleCage(n, 4):
 // two poles of valence n joined by 4 rings of 2n quads, 10n faces) for n = 8 … 10,000, into the
-// "Scaling with valence" section: the cost per face must not grow with the valence.
+// "Scaling with valence" section: the cost per face must not grow with the valence; then n-gons
+// of 4 … 65,535 corners in a fan of triangles (and 100,000: refused) into "Scaling with face
+// size": the cost per ptex face must not grow with the face size.
 //
 // usage: node bench/scaling.mjs [--max FACES] [--gpu-max FACES] [--no-doc]
-//        node bench/scaling.mjs --valence [--max VALENCE] [--gpu-max FACES] [--no-doc]
+//        node bench/scaling.mjs --valence [--max VALENCE] [--max-ngon N] [--gpu-max FACES] [--no-ngon] [--no-doc]
 import { execFileSync } from 'node:child_process';
 import { cpus } from 'node:os';
 import { join } from 'node:path';
@@ -32,10 +34,20 @@ if (argv[0] === '--one') {
   const { tessellateUniform } = await import('../dist/tess/uniform.js');
   const target = Number(argv[1]);
   const valence = argv[3] === 'valence';
+  const ngon = argv[3] === 'ngon';
   let generated;
   if (valence) {
     const { poleCage } = await import('../dist/mesh/builtin.js');
     generated = poleCage(target, 4);
+  } else if (ngon) {
+    // An n-gon (a circle, alternately raised) in a fan of n triangles to a far vertex: the
+    // n-gon's face point and the far vertex are valence-n vertices of level 1 and 0.
+    const p = [];
+    for (let i = 0; i < target; i++) p.push(Math.cos((2 * Math.PI * i) / target), Math.sin((2 * Math.PI * i) / target), i % 2 ? 0.1 : 0);
+    p.push(0, 0, 1);
+    const faces = [Array.from({ length: target }, (_, i) => i)];
+    for (let i = 0; i < target; i++) faces.push([target, (i + 1) % target, i]);
+    generated = makeCage(p, faces);
   } else {
     const rows = Math.max(4, Math.round(Math.sqrt(target / 2)));
     const cols = Math.max(4, Math.round(target / rows));
@@ -68,7 +80,15 @@ if (argv[0] === '--one') {
   buildTopology(cage); // timed on its own (the plan builds and keeps its own: plan.base)
   t.topology = performance.now() - t0;
   t0 = performance.now();
-  const plan = buildPlan(cage);
+  let plan;
+  try {
+    plan = buildPlan(cage);
+  } catch (e) {
+    // Past the largest face (MAX_FACE_SIZE, OpenSubdiv's Bfr::Limits::MaxFaceSize): a `limit` CcError, a row.
+    if (e?.kind !== 'limit') throw e;
+    console.log(JSON.stringify({ faces: faces.length, ngon: target, refused: e.message }));
+    process.exit(0);
+  }
   t.plan = performance.now() - t0;
   t0 = performance.now();
   const ev = new LimitEvaluator(plan, cage.positions);
@@ -140,6 +160,7 @@ if (argv[0] === '--one') {
     JSON.stringify({
       faces: faces.length,
       ...(valence ? { valence: target } : {}),
+      ...(ngon ? { ngon: target, ptexFaces: plan.ptexDepth.length, stencilEntries: plan.stencilVertices.length } : {}),
       ...t,
       gpu,
       planBytes: planBytes(plan),
@@ -152,6 +173,7 @@ if (argv[0] === '--one') {
 
 if (argv.includes('--valence')) {
   await valenceTable();
+  if (!argv.includes('--no-ngon')) await faceSizeTable();
   process.exit(0);
 }
 
@@ -288,6 +310,76 @@ async function valenceTable() {
           ' faces the descent compile and the GPU passes at 2×2 (' +
           (results.find((r) => r.gpu?.adapter)?.gpu.adapter ?? 'no adapter') +
           ' — SwiftShader is CPU emulation, not GPU speed). OpenSubdiv refuses valences above its limit (`Far::VALENCE_LIMIT` = `Vtr::VALENCE_LIMIT` = 2^16 − 1 = 65,535, opensubdiv/vtr/types.h); ours is the same 65,535 corners per face and no limit on vertex valence below the 2^25-face refinement budget (docs/robustness.md). Written by `bench/scaling.mjs --valence` (`make bench`).',
+        '',
+        ...table,
+        '',
+        summary,
+      ].join('\n'),
+    );
+    console.log('\nwrote docs/benchmarks.md');
+  }
+}
+
+/** The face-size table: an n-gon in a fan of n triangles, n = 4 … 65,535 (and 100,000, past the limit), a fresh process each. */
+async function faceSizeTable() {
+  let maxNgon = 100_000;
+  let gpuMaxFaces = 10_000;
+  let doc = true;
+  for (let i = 0; i < argv.length; i++) {
+    if (argv[i] === '--max-ngon') maxNgon = Number(argv[++i]);
+    else if (argv[i] === '--gpu-max') gpuMaxFaces = Number(argv[++i]);
+    else if (argv[i] === '--no-doc') doc = false;
+  }
+  const sizes = [4, 64, 1_000, 10_000, 65_535, 100_000].filter((n) => n <= maxNgon);
+  const results = [];
+  for (const n of sizes) {
+    const out = execFileSync(
+      process.execPath,
+      ['--max-old-space-size=16384', fileURLToPath(import.meta.url), '--one', String(n), String(gpuMaxFaces), 'ngon'],
+      { encoding: 'utf8', maxBuffer: 1 << 20 },
+    );
+    const r = JSON.parse(out.trim().split('\n').pop());
+    results.push(r);
+    console.error(
+      r.refused
+        ? `  ${n}-gon: refused (${r.refused})`
+        : `  ${n}-gon (${r.ptexFaces} ptex faces): plan ${r.plan.toFixed(0)} ms, tessellate ${r.tessellate.toFixed(0)} ms, ${r.stencilEntries} stencil entries, peak ${r.peakMB.toFixed(0)} MB`,
+    );
+  }
+  const us = (ms, f) => ((1000 * ms) / f).toFixed(2);
+  const gpuCols = (r) => {
+    const g = r.gpu ?? {};
+    if (g.frame === undefined) return '– | – | –';
+    return `${us(g.descent, r.ptexFaces)} | ${g.subdivision !== undefined ? us(g.subdivision, r.ptexFaces) : '–'} | ${g.tessellation !== undefined ? us(g.tessellation, r.ptexFaces) : `${us(g.frame, r.ptexFaces)} (frame, wall)`}`;
+  };
+  const table = [
+    '| n-gon | faces | ptex faces | parse µs/ptex | topology µs/ptex | plan µs/ptex | tessellate µs/ptex | stencil entries/ptex | plan bytes/ptex | descent µs/ptex | GPU subdivision µs/ptex | GPU tessellation µs/ptex | peak MB |',
+    '| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |',
+    ...results.map((r) =>
+      r.refused
+        ? `| ${r.ngon} | ${r.faces} | – | refused: ${r.refused.replace(/\|/g, '/')} |||||||||`
+        : `| ${r.ngon} | ${r.faces} | ${r.ptexFaces} | ${us(r.parse, r.ptexFaces)} | ${us(r.topology, r.ptexFaces)} | ${us(r.plan, r.ptexFaces)} | ${us(r.tessellate, r.ptexFaces)} | ${(r.stencilEntries / r.ptexFaces).toFixed(1)} | ${(r.planBytes / r.ptexFaces).toFixed(0)} | ${gpuCols(r)} | ${r.peakMB.toFixed(0)} |`,
+    ),
+  ];
+  const done = results.filter((r) => !r.refused);
+  const ref = done.find((r) => r.ngon === 1_000) ?? done[0];
+  const big = done[done.length - 1];
+  const ratio = (k) => (ref && big && ref !== big ? (big[k] / big.ptexFaces / (ref[k] / ref.ptexFaces)).toFixed(2) : 'n/a');
+  const summary = `Per ptex face, the ${big.ngon}-gon relative to the ${ref.ngon}-gon: plan ${ratio('plan')}×, tessellation ${ratio('tessellate')}×, stencil entries ${ratio('stencilEntries')}× (linear in face size: within 1.5×).`;
+  const header = `Measured ${new Date().toISOString().slice(0, 10)}, commit ${commitOf(root)}, ${cpus()[0]?.model ?? 'CPU'} × ${cpus().length}, Node ${process.version}; one fresh process per size, peak = maximum resident set size of that process.`;
+  console.log(`\nScaling with face size (${header})\n\n${table.join('\n')}\n\n${summary}`);
+  if (doc) {
+    replaceSection(
+      join(root, 'docs', 'benchmarks.md'),
+      'Scaling with face size',
+      [
+        header,
+        '',
+        "One n-gon (a circle of n corners, alternately raised) in a fan of n triangles to a far vertex: n + 1 faces, 4n ptex faces, two valence-n vertices (the n-gon's level-1 face point and the far vertex) and n valence-3 corners. Stages as in [Scaling (CPU)](#scaling-cpu), per ptex face; up to " +
+          gpuMaxFaces +
+          ' faces the descent compile and the GPU passes at 2×2 (' +
+          (results.find((r) => r.gpu?.adapter)?.gpu.adapter ?? 'no adapter') +
+          " — SwiftShader is CPU emulation, not GPU speed). The largest face is 65,535 corners (`MAX_FACE_SIZE`), OpenSubdiv's own (`Bfr::Limits::MaxFaceSize()` = `Far::VALENCE_LIMIT` = 2^16 − 1, opensubdiv/bfr/limits.h); a larger one is a `limit` error. The plan's stencils near an n-gon are shared rows (src/plan/stencils.ts): without them, every point near the n-gon held all n of its corners (quadratic). Written by `bench/scaling.mjs --valence` (`make bench`).",
         '',
         ...table,
         '',

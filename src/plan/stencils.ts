@@ -12,8 +12,9 @@
  * it is evaluated once, in an earlier wave (`wave`). Each stencil then holds at most
  * `shareAbove` entries per term of its mask, so the table is linear in face size and valence;
  * smaller stencils are copied as before (cages without large faces or valences are unchanged).
- * This is the factorization of OpenSubdiv's Far::StencilTable into per-level tables
- * (Far::StencilTableFactory's intermediate levels), applied only where it pays.
+ * (OpenSubdiv's Far::StencilTable expands every stencil over the control vertices, quadratic
+ * here too; the per-level subdivision tables of Nießner et al. 2012, which the descent's waves
+ * follow, factor every step; this factors only the stencils where it pays.)
  */
 import type { SubdivisionOptions } from '../mesh/cage.js';
 import { StepMasks, farEnd } from '../refine/masks.js';
@@ -29,12 +30,14 @@ export class StencilBuilder {
   /** Per level ≥ 1: stencil id + 1 of each vertex (0 = not built yet). */
   private readonly ids: Int32Array[];
   private readonly masks: StepMasks[];
-  private offsets = new Uint32Array(1024);
-  private vertices = new Uint32Array(8192);
-  private weights = new Float64Array(8192);
+  // Sized for a small mesh and doubled as needed: the descent makes one builder per local mesh
+  // it refines, most of a few dozen vertices (fixed 100 KB buffers were most of its allocations).
+  private offsets = new Uint32Array(64);
+  private vertices = new Uint32Array(512);
+  private weights = new Float64Array(512);
   /** Per stencil: its wave (0: cage vertices only; w: shared rows of waves below w), and its shared-row index + 1 (0: none yet). */
-  private waves = new Uint8Array(1024);
-  private sharedIndex = new Int32Array(1024);
+  private waves = new Uint8Array(64);
+  private sharedIndex = new Int32Array(64);
   /** Per shared row: its stencil's (level, vertex). */
   private sharedLevel: number[] = [];
   private sharedVertex: number[] = [];

@@ -12,7 +12,7 @@ import { LimitEvaluator } from '../../src/eval/limit.js';
 import { viewProjection } from '../../src/gpu/camera.js';
 import { GpuSubdivision, faceWorkgroupSize, rowRunLength } from '../../src/gpu/subdivision.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
-import type { Cage } from '../../src/mesh/cage.js';
+import { type Cage, makeCage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
 import { requestNodeDevice } from '../../src/node/gpu.js';
 import { renderToRgb } from '../../src/node/renderPng.js';
@@ -130,6 +130,23 @@ describe.skipIf(skip)('GPU = CPU mirror', () => {
     expect(r.maxQ).toBeLessThan(5e-5);
     expect(r.maxP).toBeLessThan(5e-5);
     expect(r.maxNormalDeg).toBeLessThan(0.5); // float32: du × dv is ill-conditioned at a few degenerate corners
+  });
+});
+
+describe.skipIf(skip)('shared stencil rows (plan waves)', () => {
+  test('a 200-gon in a fan of triangles: the plan waves before the derived points, GPU = CPU', async () => {
+    const n = 200;
+    const p: number[] = [];
+    for (let i = 0; i < n; i++) p.push(Math.cos((2 * Math.PI * i) / n), Math.sin((2 * Math.PI * i) / n), i % 2 ? 0.1 : 0);
+    p.push(0, 0, 1);
+    const faces: number[][] = [Array.from({ length: n }, (_, i) => i)];
+    for (let i = 0; i < n; i++) faces.push([n, (i + 1) % n, i]);
+    const cage = makeCage(p, faces);
+    // Shared rows (the n-gon's face point): stencils that name earlier plan points.
+    expect(buildPlan(cage).pointWaveOffsets.length).toBeGreaterThan(2);
+    const r = await compare(cage, 4);
+    expect(r.maxQ).toBeLessThan(1e-5);
+    expect(r.maxP).toBeLessThan(1e-5);
   });
 });
 
