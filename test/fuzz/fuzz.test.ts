@@ -14,7 +14,8 @@ const tally = new Tally();
 
 describe('fuzz', () => {
   for (const p of PROPERTIES) {
-    it(`${p.name}: every case succeeds or ends in a CcError`, () => {
+    // A loaded machine: the random topologies take 20 s here at load 20 (each case compiles a descent).
+    it(`${p.name}: every case succeeds or ends in a CcError`, { timeout: 300_000 }, () => {
       tally.property = p.name;
       fc.assert(p.make(tally, false), { numRuns: Math.max(20, Math.round(RUNS * p.share)), seed: SEED });
       expect(tally.casesBy[p.name]).toBeGreaterThan(0);

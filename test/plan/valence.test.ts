@@ -28,17 +28,25 @@ function ngonCage(n: number): Cage {
 
 /**
  * Per ptex face: the work of the plan build (stencil entries, a sum of weights per frame on the
- * GPU and the CPU), of the descent compile (faces of the local meshes it extracts) and of the CPU
- * tessellation at 4×4 (vertices of the local meshes the evaluator builds), all counted.
+ * GPU and the CPU), of the descent compile (faces of the local meshes it extracts), of the CPU
+ * tessellation at 4×4 (vertices of the local meshes the evaluator builds) and of the GPU's
+ * subdivision pass per frame (stencil entries of plan and derived points, ring points), all counted.
  */
-function costs(cage: Cage, opts: PlanOptions = {}): { stencil: number; descent: number; evaluator: number } {
+function costs(cage: Cage, opts: PlanOptions = {}): { stencil: number; descent: number; evaluator: number; gpu: number } {
   const plan = buildPlan(cage, opts);
   const ev = new LimitEvaluator(plan, cage.positions);
   tessellateUniform(plan, buildTopology(cage).level, ev, 4);
   const descent = compileDescent(plan);
   expect(descentBytes(descent)).toBeGreaterThan(0);
   const n = plan.ptexDepth.length;
-  return { stencil: plan.stencilVertices.length / n, descent: descent.extractedFaces / n, evaluator: ev.localVerticesBuilt / n };
+  // The GPU's subdivision pass: plan and derived stencil entries, plus the ring points it iterates.
+  const gpu = plan.stencilVertices.length + descent.pointSources.length + descent.numRingPoints;
+  return {
+    stencil: plan.stencilVertices.length / n,
+    descent: descent.extractedFaces / n,
+    evaluator: ev.localVerticesBuilt / n,
+    gpu: gpu / n,
+  };
 }
 
 describe('cost linear in valence', () => {
@@ -50,12 +58,13 @@ describe('cost linear in valence', () => {
       const small = costs(poleCage(48, rows));
       const large = costs(poleCage(384, rows));
       console.log(
-        `${name}, per face: stencil entries ${small.stencil.toFixed(1)} → ${large.stencil.toFixed(1)}, descent compile ${small.descent.toFixed(0)} → ${large.descent.toFixed(0)} faces extracted, CPU evaluator ${small.evaluator.toFixed(0)} → ${large.evaluator.toFixed(0)} local vertices`,
+        `${name}, per face: stencil entries ${small.stencil.toFixed(1)} → ${large.stencil.toFixed(1)}, descent compile ${small.descent.toFixed(0)} → ${large.descent.toFixed(0)} faces extracted, CPU evaluator ${small.evaluator.toFixed(0)} → ${large.evaluator.toFixed(0)} local vertices, GPU subdivision ${small.gpu.toFixed(0)} → ${large.gpu.toFixed(0)} entries and ring points`,
       );
       // Counted work, deterministic (quadratic grows 8× from 48 to 384).
       expect(large.stencil / small.stencil).toBeLessThan(1.5);
       expect((large.descent + 1) / (small.descent + 1)).toBeLessThan(1.5); // + 1: a spindle's rings extract none
       expect(large.evaluator / small.evaluator).toBeLessThan(1.5);
+      expect(large.gpu / small.gpu).toBeLessThan(1.5);
     });
   }
 });
@@ -65,12 +74,13 @@ describe('cost linear in face size', () => {
     const small = costs(ngonCage(50));
     const large = costs(ngonCage(800));
     console.log(
-      `n-gon, per ptex face: stencil entries ${small.stencil.toFixed(1)} → ${large.stencil.toFixed(1)}, descent compile ${small.descent.toFixed(1)} → ${large.descent.toFixed(1)} faces extracted, CPU evaluator ${small.evaluator.toFixed(1)} → ${large.evaluator.toFixed(1)} local vertices`,
+      `n-gon, per ptex face: stencil entries ${small.stencil.toFixed(1)} → ${large.stencil.toFixed(1)}, descent compile ${small.descent.toFixed(1)} → ${large.descent.toFixed(1)} faces extracted, CPU evaluator ${small.evaluator.toFixed(1)} → ${large.evaluator.toFixed(1)} local vertices, GPU subdivision ${small.gpu.toFixed(0)} → ${large.gpu.toFixed(0)} entries and ring points`,
     );
     // Quadratic grows 16× from 50 to 800 (the stencils did: every stencil near the n-gon held its n corners).
     expect(large.stencil / small.stencil).toBeLessThan(1.5);
     expect((large.descent + 1) / (small.descent + 1)).toBeLessThan(1.5);
     expect((large.evaluator + 1) / (small.evaluator + 1)).toBeLessThan(1.5);
+    expect(large.gpu / small.gpu).toBeLessThan(1.5);
     // Without shared rows, the stencils are the quadratic table they were.
     const expanded = costs(ngonCage(800), { stencilShareAbove: Number.POSITIVE_INFINITY });
     expect(expanded.stencil / large.stencil).toBeGreaterThan(20);
