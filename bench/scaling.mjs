@@ -14,7 +14,7 @@
 // size": the cost per ptex face must not grow with the face size.
 //
 // usage: node bench/scaling.mjs [--max FACES] [--gpu-max FACES] [--no-doc]
-//        node bench/scaling.mjs --valence [--max VALENCE] [--max-ngon N] [--gpu-max FACES] [--no-ngon] [--no-doc]
+//        node bench/scaling.mjs --valence [--max VALENCE] [--max-ngon N] [--ngons N,N,…] [--gpu-max FACES] [--no-ngon | --ngon-only] [--no-doc]
 import { execFileSync } from 'node:child_process';
 import { cpus } from 'node:os';
 import { join } from 'node:path';
@@ -76,20 +76,20 @@ if (argv[0] === '--one') {
   let t0 = performance.now();
   const { cage } = parseObj(text);
   t.parse = performance.now() - t0;
-  t0 = performance.now();
-  buildTopology(cage); // timed on its own (the plan builds and keeps its own: plan.base)
-  t.topology = performance.now() - t0;
-  t0 = performance.now();
   let plan;
   try {
+    t0 = performance.now();
+    buildTopology(cage); // timed on its own (the plan builds and keeps its own: plan.base)
+    t.topology = performance.now() - t0;
+    t0 = performance.now();
     plan = buildPlan(cage);
+    t.plan = performance.now() - t0;
   } catch (e) {
     // Past the largest face (MAX_FACE_SIZE, OpenSubdiv's Bfr::Limits::MaxFaceSize): a `limit` CcError, a row.
     if (e?.kind !== 'limit') throw e;
     console.log(JSON.stringify({ faces: faces.length, ngon: target, refused: e.message }));
     process.exit(0);
   }
-  t.plan = performance.now() - t0;
   t0 = performance.now();
   const ev = new LimitEvaluator(plan, cage.positions);
   const mesh = tessellateUniform(plan, plan.base, ev, 2);
@@ -172,7 +172,7 @@ if (argv[0] === '--one') {
 }
 
 if (argv.includes('--valence')) {
-  await valenceTable();
+  if (!argv.includes('--ngon-only')) await valenceTable();
   if (!argv.includes('--no-ngon')) await faceSizeTable();
   process.exit(0);
 }
@@ -330,7 +330,10 @@ async function faceSizeTable() {
     else if (argv[i] === '--gpu-max') gpuMaxFaces = Number(argv[++i]);
     else if (argv[i] === '--no-doc') doc = false;
   }
-  const sizes = [4, 64, 1_000, 10_000, 65_535, 100_000].filter((n) => n <= maxNgon);
+  let sizes = [4, 64, 1_000, 10_000, 65_535, 100_000];
+  const list = argv.indexOf('--ngons');
+  if (list >= 0) sizes = argv[list + 1].split(',').map(Number);
+  sizes = sizes.filter((n) => n <= maxNgon);
   const results = [];
   for (const n of sizes) {
     const out = execFileSync(
