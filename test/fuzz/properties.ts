@@ -50,10 +50,11 @@ export class Tally {
   property = '';
   /** Called before every case with the property's case count (the runner's watchdog). */
   onCase: ((index: number) => void) | null = null;
-  /** Called every `every` cases (progress for the runner's tally). */
+  /** Called every `every` cases or 5 s (progress for the runner's tally). */
   onProgress: (() => void) | null = null;
   every = 500;
   private sinceProgress = 0;
+  private lastProgress = performance.now();
 
   get cases(): number {
     return Object.values(this.casesBy).reduce((a, b) => a + b, 0);
@@ -83,8 +84,11 @@ export class Tally {
         this.slowest = `${this.property} #${index}`;
       }
       if (ms > this.hangMs) this.hangs++;
-      if (++this.sinceProgress >= this.every) {
+      // Every `every` cases or 5 s, whichever first (a run stopped by a signal keeps its tally).
+      const now = performance.now();
+      if (++this.sinceProgress >= this.every || now - this.lastProgress > 5000) {
         this.sinceProgress = 0;
+        this.lastProgress = now;
         this.onProgress?.();
       }
     }
