@@ -153,6 +153,7 @@ const notes = [
 const perProperty = `${Object.entries(casesBy)
   .map(([k, v]) => `${k} ${v}`)
   .join(', ')} (${notes.join('; ')})`;
+console.log(`fuzz: cases by property: ${perProperty}`);
 console.log(
   `fuzz: ms per case by property: ${Object.entries(msBy)
     .map(([k, v]) => `${k} ${(v / casesBy[k]).toFixed(2)}`)
