@@ -79,7 +79,7 @@ export class StencilBuilder {
     return k === 0 ? 0 : this.waves[this.id(k, v)]!;
   }
 
-  /** The stencil of vertex `v` of level `k` (a fresh copy). */
+  /** The stencil of vertex `v` of level `k` (a fresh copy; a source ≥ numBase is shared row source − numBase). */
   get(k: number, v: number): Stencil {
     if (k === 0) return { vertices: Uint32Array.of(v), weights: Float64Array.of(1) };
     const id = this.id(k, v);
@@ -88,7 +88,7 @@ export class StencilBuilder {
     return { vertices: this.vertices.slice(a, b), weights: this.weights.slice(a, b) };
   }
 
-  /** Appends the stencil of (k, v) to `outV`/`outW` (plain arrays, for the plan). */
+  /** Appends the stencil of (k, v) to `outV`/`outW` (plain arrays, for the plan; sources as in `get`). */
   appendTo(k: number, v: number, outV: { push(x: number): void }, outW: { push(x: number): void }): void {
     if (k === 0) {
       outV.push(v);
