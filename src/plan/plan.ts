@@ -66,6 +66,11 @@ export interface PlanOptions {
    * every stencil over cage vertices, quadratic near large faces — for tests and measurements).
    */
   stencilShareAbove?: number;
+  /**
+   * Long work says where it is: called with stage 'plan' and the fraction done (0 to 1) as the
+   * faces are classified and their stencils built (the CLI prints it past a second).
+   */
+  onProgress?: (stage: string, fraction: number) => void;
 }
 
 export interface Plan {
@@ -382,7 +387,10 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
     ptexRegionOffset.push(regionKind.length);
   };
 
+  const progress = opts.onProgress;
+  progress?.('plan', 0.1); // the cage refined twice
   for (let f = 0; f < nF; f++) {
+    if (progress && (f & 1023) === 0) progress('plan', 0.1 + (0.7 * f) / nF);
     facePtexOffset[f] = ptexDepth.length;
     const o = l0.faceOffsets[f]!;
     const n = l0.faceOffsets[f + 1]! - o;
@@ -425,6 +433,7 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
   const sv = new Growable(Uint32Array);
   const sw = new Growable(Float64Array);
   for (let i = 0; i < pointKeys.length; i++) {
+    if (progress && (i & 4095) === 0) progress('plan', 0.8 + (0.2 * i) / pointKeys.length);
     const key = pointKeys[i]!;
     rowV.length = 0;
     rowW.length = 0;
@@ -476,6 +485,7 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
   for (let i = 0; i < patchPointIds.length; i++) if (patchPointIds[i]! >= 0) patchPointIds[i] = newId[patchPointIds[i]!]!;
   const localVertexPoints = local.vertexPoints.toArray();
   for (let i = 0; i < localVertexPoints.length; i++) localVertexPoints[i] = newId[localVertexPoints[i]!]!;
+  progress?.('plan', 1);
 
   return {
     options,
