@@ -22,7 +22,7 @@ import { type Descent, regionPatch } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
 import { CellKind, NO_LINES, RING_STRIDE } from '../plan/records.js';
 import { CORNER_X, CORNER_Y, QUADRANT_CORNER, ringBlockSize, ringPatchLattice, ringSlotAround } from '../plan/sectorRing.js';
-import { applyStencilRows } from '../plan/stencils.js';
+import { applyPlanStencils, applyStencilRows } from '../plan/stencils.js';
 import { CcError } from '../mesh/errors.js';
 import { FastRings } from './rings.js';
 
@@ -95,7 +95,7 @@ export class FastSurface {
       throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cagePositions.length / 3}`);
     }
     this.loadedPatch = -1;
-    applyStencilRows(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, cagePositions, P);
+    applyPlanStencils(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, plan.numBaseVertices, cagePositions, P);
     applyStencilRows(d.pointOffsets, d.pointSources, d.pointWeights, P, P, d.numPlanPoints);
     this.rings.run(P);
   }

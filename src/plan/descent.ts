@@ -527,6 +527,7 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
   opts.onProgress?.('descent', 1);
   return {
     numPlanPoints,
+    planWaveOffsets: plan.pointWaveOffsets.slice(),
     rings,
     ringSources,
     ringThreads: Uint32Array.from(threads),
