@@ -3,7 +3,7 @@
  * second — "ccsubdiv: plan 40 %" — rewritten in place on a terminal, one line a second
  * elsewhere (logs, CI), nothing at all for work under a second.
  */
-import type { ProgressCallback } from '../cpu/tessellator.js';
+import type { ProgressCallback } from '../plan/plan.js';
 
 const DELAY_MS = 1000;
 

@@ -6,15 +6,12 @@
  * figures: docs/cpu.md. On every core in Node: `CpuThreads` (ccsubdiv/node, src/node/cpuThreads.ts).
  */
 import { type Descent, compileDescent } from '../plan/descent.js';
-import type { Plan } from '../plan/plan.js';
+import type { Plan, ProgressCallback } from '../plan/plan.js';
 import type { AdaptiveFactors } from '../tess/adaptive.js';
 import { type AdaptiveSettings, adaptiveFactors } from '../tess/factors.js';
 import { type TessLayout, type Tessellation, tessLayout } from '../tess/uniform.js';
 import { FastSurface } from './surface.js';
 import { type TessJob, adaptiveJob, allocateOutput, faceChunks, uniformJob, writeFaces } from './tessellate.js';
-
-/** Long work reports where it is: a stage name and the fraction of it done (0 to 1). */
-export type ProgressCallback = (stage: string, fraction: number) => void;
 
 export interface CpuTessellateOptions {
   /** Called as the faces are written ('tessellate', 0 … 1). */

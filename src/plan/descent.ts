@@ -28,7 +28,7 @@ import { buildTopology } from '../topology/build.js';
 import type { Level } from '../topology/level.js';
 import { Growable } from './growable.js';
 import { type VertexWeights, chordStepsAt, cornerIsExact, limitPositionWeights, oneSidedTangentWeights } from './limitMasks.js';
-import { type Plan, RegionKind } from './plan.js';
+import { type Plan, type ProgressCallback, RegionKind } from './plan.js';
 import {
   anchorNeighbourhood,
   faceNeighbourhood,
@@ -183,8 +183,8 @@ interface Node {
 
 /** Options of compileDescent. */
 export interface DescentOptions {
-  /** Long work says where it is: stage 'descent', the fraction of the local meshes compiled (0 to 1). */
-  onProgress?: (stage: string, fraction: number) => void;
+  /** Called now and then: stage 'descent', `fraction` of the local meshes compiled (0 to 1). For progress bars. */
+  onProgress?: ProgressCallback;
   /** Budget of derived points per local mesh (default MAX_MESH_POINTS); see Descent.meshFinestLevel. */
   maxMeshPoints?: number;
 }
@@ -465,9 +465,11 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
   let truncatedMeshes = 0;
   const numMeshes = plan.localVertexOffsets.length - 1;
   const meshFinestLevel = new Uint8Array(numMeshes).fill(plan.finestLevel);
+  const { onProgress } = opts;
+  const meshStride = Math.max(1, Math.ceil(byMesh.size / 64)); // about 64 calls
   let meshesDone = 0;
   for (const [mesh, regions] of byMesh) {
-    if (opts.onProgress && (meshesDone++ & 255) === 0) opts.onProgress('descent', meshesDone / byMesh.size);
+    if (onProgress && meshesDone++ % meshStride === 0) onProgress('descent', (meshesDone - 1) / byMesh.size);
     const rootLevel = plan.regionLevel[regions[0]!]!;
     // What a compile of this mesh appends, to roll back to.
     const mark = [dWave, dOffsets, dSources, dWeights, patchPoints, patchSharpness, cells, ringSrc].map((g) => g.length);
@@ -503,6 +505,7 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
     meshFinestLevel[mesh] = finest;
     if (finest < plan.finestLevel) truncatedMeshes++;
   }
+  onProgress?.('descent', 1);
 
   // Renumber derived points by wave (stable), and every reference to them.
   const nD = dWave.length;
@@ -576,6 +579,7 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
   opts.onProgress?.('descent', 1);
   return {
     numPlanPoints,
+    planWaveOffsets: plan.pointWaveOffsets.slice(),
     rings,
     ringSources,
     ringThreads: Uint32Array.from(threads),

@@ -13,7 +13,7 @@ import { CpuTessellator } from '../../src/cpu/tessellator.js';
 import { DescentEvaluator } from '../../src/eval/descentEval.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
-import type { Cage } from '../../src/mesh/cage.js';
+import { type Cage, makeCage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
 import { compileDescent } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
@@ -42,6 +42,19 @@ function cages(): [string, () => Cage][] {
     const file = join(shared, name);
     if (existsSync(file)) out.push([name, () => parseObj(readFileSync(file, 'utf8'), { file }).cage]);
   }
+  // Stencils that name earlier plan points (shared rows, src/plan/stencils.ts): the plan's waves.
+  out.push([
+    'a 200-gon in a fan of triangles (shared stencil rows)',
+    () => {
+      const n = 200;
+      const p: number[] = [];
+      for (let i = 0; i < n; i++) p.push(Math.cos((2 * Math.PI * i) / n), Math.sin((2 * Math.PI * i) / n), i % 2 ? 0.1 : 0);
+      p.push(0, 0, 1);
+      const faces: number[][] = [Array.from({ length: n }, (_, i) => i)];
+      for (let i = 0; i < n; i++) faces.push([n, (i + 1) % n, i]);
+      return makeCage(p, faces);
+    },
+  ]);
   return out;
 }
 
