@@ -4,7 +4,7 @@ SHELL := /bin/bash
 NODE_DEPS := node_modules/.package-lock.json
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build lint test demo viewer bench bench-full deps apt-deps usd-deps harness clean docs docs-api fuzz device-pack
+.PHONY: all build lint test demo viewer bench bench-full deps apt-deps usd-deps harness clean docs docs-api fuzz mutation device-pack
 
 all: build
 
@@ -109,5 +109,10 @@ docs-api: $(NODE_DEPS)
 
 # A long fuzz run (the short one is part of `make test`) with a fresh seed: prints cases tried
 # and outcomes and appends its tally (seed, cases, crashes, hangs, time) to docs/robustness.md.
+# Mutation testing of the CPU core (issue 26; not in `make test`): MUTATE=rules,refine,... picks
+# modules (default all five); scores in build/mutation/*.json, summary in docs/robustness.md.
+mutation: build harness
+	nice -n 19 npx stryker run stryker.config.mjs
+
 fuzz: build
 	node scripts/fuzz.mjs --runs $${FUZZ_RUNS:-20000}
