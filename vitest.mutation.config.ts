@@ -1,22 +1,19 @@
-// The tests `make mutation` runs against the mutants (stryker.config.mjs): the CPU tests of the
-// mutated layers and the conformance tests that compare them with OpenSubdiv — no GPU, browser,
-// CLI or package tests (they add minutes per mutant and see these modules only through them).
+// The tests `make mutation` runs against the mutants (stryker.config.mjs): for each mutated
+// module, its own CPU tests and the OpenSubdiv conformance tests that check it — no GPU,
+// browser, CLI or package tests (they add minutes per mutant and see these modules only
+// through the ones listed). MUTATE (as stryker.config.mjs reads it) picks the modules.
 import { defineConfig } from 'vitest/config';
 import base from './vitest.config.js';
 
+const TESTS: Record<string, string[]> = {
+  rules: ['test/rules', 'test/refine/refine.test.ts', 'test/conformance/refine.test.ts', 'test/conformance/tags.test.ts'],
+  refine: ['test/refine', 'test/conformance/{refine,tags,fvar,fvar-cases}.test.ts'],
+  plan: ['test/plan', 'test/eval/{limit,descent}.test.ts', 'test/conformance/{limit,extreme}.test.ts'],
+  eval: ['test/eval', 'test/conformance/{limit,extreme}.test.ts'],
+  tess: ['test/tess'],
+};
+const modules = (process.env.MUTATE ?? Object.keys(TESTS).join(',')).split(',').filter(Boolean);
+const include = [...new Set(modules.flatMap((m) => TESTS[m] ?? []))].map((t) => (t.endsWith('.ts') ? t : `${t}/**/*.test.ts`));
+
 // Not mergeConfig: it would append this include list to the base's instead of replacing it.
-export default defineConfig({
-  ...base,
-  test: {
-    ...base.test,
-    include: [
-      'test/rules/**/*.test.ts',
-      'test/topology/**/*.test.ts',
-      'test/refine/**/*.test.ts',
-      'test/plan/**/*.test.ts',
-      'test/eval/**/*.test.ts',
-      'test/tess/**/*.test.ts',
-      'test/conformance/{refine,limit,tags,fvar,fvar-cases,extreme}.test.ts',
-    ],
-  },
-});
+export default defineConfig({ ...base, test: { ...base.test, include } });
