@@ -82,6 +82,7 @@ bench: build harness
 	node bench/scaling.mjs --valence --gpu-max 11000
 	node bench/gpu.mjs
 	node bench/tuning.mjs
+	for m in suzanne bigguy monsterfrog imrod; do node bench/cpu.mjs --model $$m || exit 1; done
 
 bench-full: bench
 	node bench/scaling.mjs
@@ -107,12 +108,13 @@ docs: build harness
 docs-api: $(NODE_DEPS)
 	npm run --silent docs:api
 
-# A long fuzz run (the short one is part of `make test`) with a fresh seed: prints cases tried
-# and outcomes and appends its tally (seed, cases, crashes, hangs, time) to docs/robustness.md.
 # Mutation testing of the CPU core (issue 26; not in `make test`): MUTATE=rules,refine,... picks
 # modules (default all five); scores in build/mutation/*.json, summary in docs/robustness.md.
 mutation: build harness
 	nice -n 19 npx stryker run stryker.config.mjs
 
-fuzz: build
-	node scripts/fuzz.mjs --runs $${FUZZ_RUNS:-20000}
+# A long fuzz run (the short one is part of `make test`) with a fresh seed: prints cases tried
+# and outcomes and appends its tally (seed, cases, crashes, hangs, time) to docs/robustness.md.
+# One worker thread unless FUZZ_WORKERS says more (for an otherwise idle machine).
+fuzz: $(NODE_DEPS)
+	node scripts/fuzz.mjs --runs $${FUZZ_RUNS:-20000} --workers $${FUZZ_WORKERS:-1}

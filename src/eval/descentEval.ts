@@ -19,7 +19,7 @@ import {
   ringSlotAround,
 } from '../plan/sectorRing.js';
 import type { Plan } from '../plan/plan.js';
-import { applyStencilRows } from '../plan/stencils.js';
+import { applyPlanStencils, applyStencilRows } from '../plan/stencils.js';
 import { bsplineWeights, curveWeights } from './bspline.js';
 
 export class DescentEvaluator {
@@ -37,13 +37,18 @@ export class DescentEvaluator {
   /** Block steps of the ring iteration the last evaluate read (0 outside ring cells): what gridRingSteps bounds. */
   ringStepsRead = 0;
 
+  /**
+   * `points`: adopt these (a subdivision pass already run into them, e.g. shared between the
+   * CPU tessellator's worker threads: src/cpu/) instead of running setCage on `cagePositions`.
+   */
   constructor(
     readonly plan: Plan,
     readonly descent: Descent,
-    cagePositions: Float64Array,
+    cagePositions: Float64Array | null,
+    points?: Float64Array,
   ) {
-    this.points = new Float64Array(3 * (descent.ringPointBase + descent.numRingPoints));
-    this.setCage(cagePositions);
+    this.points = points ?? new Float64Array(3 * (descent.ringPointBase + descent.numRingPoints));
+    if (cagePositions) this.setCage(cagePositions);
   }
 
   /** The subdivision pass: every plan point from its stencil over the cage, then wave after wave of derived points. */
@@ -52,7 +57,7 @@ export class DescentEvaluator {
     if (cage.length !== plan.numBaseVertices * 3) {
       throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cage.length / 3}`);
     }
-    applyStencilRows(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, cage, P);
+    applyPlanStencils(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, plan.numBaseVertices, cage, P);
     // Waves in order (each reads only earlier ones; within a wave the order is free).
     applyStencilRows(d.pointOffsets, d.pointSources, d.pointWeights, P, P, d.numPlanPoints);
     // The ring iteration (shaders/ring.wgsl): one thread per sector; a dispatch per step.

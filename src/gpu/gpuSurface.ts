@@ -82,6 +82,7 @@ export function planSurface(cage: Cage, opts: SurfacePlanOptions = {}): SurfaceP
       ...(typeof uvs === 'object' ? uvs : {}),
       ...(opts.finestLevel !== undefined ? { finestLevel: opts.finestLevel } : {}),
       ...(opts.file !== undefined ? { file: opts.file } : {}),
+      ...(opts.onProgress ? { onProgress: (stage: string, f: number) => opts.onProgress!(`uv ${stage}`, f) } : {}),
     });
     ms.uv = now() - t;
     let uvDescent: Descent | undefined;
@@ -101,7 +102,7 @@ export function planSurface(cage: Cage, opts: SurfacePlanOptions = {}): SurfaceP
     get descent() {
       if (!descent) {
         const t0 = now();
-        descent = compileDescent(plan);
+        descent = compileDescent(plan, opts.onProgress ? { onProgress: opts.onProgress } : {});
         ms.descent = now() - t0;
       }
       return descent;

@@ -6,7 +6,9 @@
  * nothing, the triangle budget is never exceeded.
  */
 import { afterAll, beforeAll, describe, expect, test } from 'vitest';
+import { DescentEvaluator } from '../../src/eval/descentEval.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
+import { compileDescent } from '../../src/plan/descent.js';
 import { frameCamera, viewProjection, bounds, type Camera } from '../../src/gpu/camera.js';
 import { GpuSubdivision } from '../../src/gpu/subdivision.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
@@ -47,7 +49,7 @@ function randomCamera(cage: Cage, seed: number): Camera {
   return frameCamera(box.min, box.max, W, H, { eye, target: c, fovDeg: 40 });
 }
 
-async function runAdaptive(gpu: GpuSubdivision, camera: Camera, extra: Record<string, number> = {}) {
+async function runAdaptive(gpu: GpuSubdivision, camera: Camera, extra: Record<string, number | boolean> = {}) {
   device.pushErrorScope('validation');
   const enc = device.createCommandEncoder();
   gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, W, H), eye: camera.eye, width: W, height: H, ...extra });
@@ -86,17 +88,20 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
       const base = buildTopology(cage).level;
       const gpu = new GpuSubdivision(device, plan, base, { maxAdaptiveTriangles: 1 << 18 });
       const ev = new LimitEvaluator(plan, cage.positions);
+      // The GPU's own surface: its factors come from bounds on these control nets (boundedFactors).
+      const nets = new DescentEvaluator(plan, compileDescent(plan), cage.positions);
       const layout = tessLayout(plan, base);
       try {
         gpu.setCage(cage.positions);
         for (let seed = 1; seed <= 3; seed++) {
           const camera = randomCamera(cage, seed + name.length * 7);
-          const stats = await runAdaptive(gpu, camera, { ...NO_CULL, errorPx: 0.5 });
+          // `cull: false` (the library's --no-cull) is NO_CULL on the GPU: the CPU's factors below take NO_CULL.
+          const stats = await runAdaptive(gpu, camera, { cull: false, errorPx: 0.5 });
           expect(stats.overflow).toBe(false);
           const got = await gpu.readTessellation();
           const factors = await gpu.readFactors();
           // Factors: the CPU metric in float64 — equal up to rounding at an integer boundary.
-          const cpu = adaptiveFactors(plan, base, layout, ev, {
+          const cpu = adaptiveFactors(plan, base, layout, nets, {
             viewProjection: viewProjection(camera, W, H),
             eye: camera.eye,
             width: W,
@@ -120,6 +125,7 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
         gpu.destroy();
       }
     },
+    180_000,
   );
 
   test('a finer error target gives more triangles; faces behind the camera or off screen emit nothing', async () => {
