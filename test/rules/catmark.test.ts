@@ -11,6 +11,7 @@ import {
   creaseVertexMask,
   edgeVertexMask,
   faceVertexWeight,
+  limitVertexMask,
   smoothVertexMask,
   vertexVertexMask,
 } from '../../src/rules/catmark.js';
@@ -277,5 +278,71 @@ describe('vertexVertexMask: rules and transitions', () => {
       expect(Math.abs(vertexSum(run(n, n, Rule.Crease, Rule.Smooth, 0, 0, p, c), n, n) - 1)).toBeLessThan(EPS);
       expect(Math.abs(vertexSum(run(n, n, Rule.Corner, Rule.Smooth, 0.9, 0, p, c), n, n) - 1)).toBeLessThan(EPS);
     }
+  });
+});
+
+describe('limit position masks (limitVertexMask)', () => {
+  const ends = new Int32Array(2);
+  const limit = (rule: Rule, edges: number, faces: number, sharp: number[] = []) => {
+    const m = new VertexMask();
+    m.edge.fill(NaN);
+    m.face.fill(NaN);
+    limitVertexMask(
+      m,
+      rule,
+      edges,
+      faces,
+      Float64Array.from({ length: edges }, (_, i) => sharp[i] ?? 0),
+      ends,
+    );
+    return m;
+  };
+
+  it.each([3, 5, 6, 9])('smooth valence %i: Halstead et al. n/(n+5), 4/(n(n+5)) per edge, 1/(n(n+5)) per face', (n) => {
+    for (const rule of [Rule.Smooth, Rule.Dart]) {
+      const m = limit(rule, n, n);
+      expect(m.vertex).toBeCloseTo(n / (n + 5), 15);
+      expect(m.hasEdgeWeights && m.hasFaceWeights).toBe(true);
+      for (let i = 0; i < n; i++) {
+        expect(m.edge[i]).toBeCloseTo(4 / (n * (n + 5)), 15);
+        expect(m.face[i]).toBeCloseTo(1 / (n * (n + 5)), 15);
+      }
+      expect(vertexSum(m, n, n)).toBeCloseTo(1, 14);
+      expect(Number.isNaN(m.edge[n] ?? 0)).toBe(m.edge.length > n); // nothing written past the valence
+    }
+  });
+
+  it('smooth valence 4: exactly 4/9, 1/9 and 1/36', () => {
+    const m = limit(Rule.Smooth, 4, 4);
+    expect([m.vertex, ...m.edge.subarray(0, 4), ...m.face.subarray(0, 4)]).toEqual([
+      4 / 9,
+      ...Array(4).fill(1 / 9),
+      ...Array(4).fill(1 / 36),
+    ]);
+  });
+
+  it('smooth valence 2: the vertex itself, as OpenSubdiv treats it (a corner)', () => {
+    const m = limit(Rule.Smooth, 2, 2);
+    expect(m.vertex).toBe(1);
+    expect(m.hasEdgeWeights || m.hasFaceWeights).toBe(false);
+  });
+
+  it.each([
+    [4, [1, 0, 1, 0], [0, 2]],
+    [5, [0, 3, 0, 0, 2.5], [1, 4]],
+    [3, [2, 2, 0], [0, 1]],
+  ])('crease at valence %i: 2/3 on the vertex, 1/6 on each crease end, nothing on faces', (n, sharp, crease) => {
+    const m = limit(Rule.Crease, n, n, sharp);
+    expect(m.vertex).toBe(2 / 3);
+    expect(m.hasEdgeWeights).toBe(true);
+    expect(m.hasFaceWeights).toBe(false);
+    for (let i = 0; i < n; i++) expect(m.edge[i]).toBe(crease.includes(i) ? 1 / 6 : 0);
+    expect(vertexSum(m, n, n)).toBeCloseTo(1, 15);
+  });
+
+  it('corner: the vertex itself', () => {
+    const m = limit(Rule.Corner, 4, 4, [1, 1, 1, 1]);
+    expect(m.vertex).toBe(1);
+    expect(m.hasEdgeWeights || m.hasFaceWeights).toBe(false);
   });
 });
