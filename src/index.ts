@@ -99,7 +99,7 @@ export { ADAPTIVE_DEFAULTS, type AdaptiveSettings } from './tess/factors.js';
 
 // The CPU reference: refinement, limit evaluation, tessellation (float64).
 export { refineUniform, MAX_UNIFORM_LEVEL, type UniformRefinement, type RefineOptions } from './refine/uniform.js';
-export { LimitEvaluator, evaluateLimit, type LimitSample } from './eval/limit.js';
+export { LimitEvaluator, evaluateLimit, type LimitOptions, type LimitSample } from './eval/limit.js';
 export { tessellateUniform, type Tessellation, type TessLayout } from './tess/uniform.js';
 export { tessellateAdaptive, adaptiveCounts, MAX_ADAPTIVE_FACTOR, type AdaptiveFactors, type AdaptiveCounts } from './tess/adaptive.js';
 export { adaptiveFactors, type BoundedSurface } from './tess/factors.js';
