@@ -185,7 +185,7 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
     await page.goto(url);
     const s = await settled(page, 's.loads >= 1');
     expect(s.error).toBe('');
-    expect(s.adapter).toMatch(/swiftshader/i);
+    expect(s.adapter).not.toBe(''); // the adapter's name, whatever it is (SwiftShader in CI)
     expect([s.model, s.width, s.height]).toEqual(['creased-cube', W, H]);
     expect(s.stats).toMatchObject({ mode: 'fixed', segments: 8, triangles: 2 * 6 * 8 * 8 });
     // The first view: frameCamera on the limit surface's bounds at the canvas size.

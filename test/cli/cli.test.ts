@@ -11,6 +11,7 @@ import { fileURLToPath } from 'node:url';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { BUILTIN_CAGES, cubeCage, poleCage, pyramidCage } from '../../src/mesh/builtin.js';
 import { parseObj, writeObj } from '../../src/mesh/obj.js';
+import { isCpuEmulatorInfo } from '../../src/gpu/adapter.js';
 
 const CLI = fileURLToPath(new URL('../../dist/cli/main.js', import.meta.url));
 const CATMARK_CUBE = fileURLToPath(new URL('../../../shared/meshes/opensubdiv/catmark_cube.obj', import.meta.url));
@@ -889,14 +890,25 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
     );
   });
   it.skipIf(skip)(
-    'tessellate picks the CPU when the only adapter is a CPU emulator (SwiftShader here): one notice',
+    'tessellate picks the CPU when the only adapter is a CPU emulator, else the GPU: one notice',
     { timeout: 240_000 },
     () => {
+      // Which adapter this machine has, by the name the GPU backend's notice gives, asked of the
+      // same test the CLI uses (isCpuEmulatorInfo): SwiftShader in CI, a GPU on a lent machine.
+      const named = /^ccsubdiv: tessellating on the GPU: (.*)$/.exec(
+        errLines(cli('tessellate', CATMARK_CUBE, '--segments', '2', '-o', 'cube-probe.obj', '--backend', 'gpu'))[0] ?? '',
+      );
+      expect(named).not.toBeNull();
+      const emulator = isCpuEmulatorInfo({ vendor: '', architecture: '', device: '', description: named![1]! });
       const r = cli('tessellate', CATMARK_CUBE, '--segments', '4', '-o', 'cube-default.obj');
       expect(r.status).toBe(0);
+      if (!emulator) {
+        expect(errLines(r)).toEqual([`ccsubdiv: tessellating on the GPU: ${named![1]}`]);
+        return;
+      }
       expect(errLines(r)).toEqual([
         expect.stringMatching(
-          /^ccsubdiv: the only WebGPU adapter is a CPU emulator \(.*swiftshader.*\): tessellating on the CPU \(\d+ threads?; --backend gpu to use it\)$/i,
+          /^ccsubdiv: the only WebGPU adapter is a CPU emulator \(.*\): tessellating on the CPU \(\d+ threads?; --backend gpu to use it\)$/,
         ),
       ]);
       expect(readFileSync(join(tmp, 'cube-default.obj'), 'utf8')).toBe(

@@ -10,7 +10,7 @@ import { afterAll, beforeAll, describe, expect, test } from 'vitest';
 import { DescentEvaluator } from '../../src/eval/descentEval.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
 import { viewProjection } from '../../src/gpu/camera.js';
-import { GpuSubdivision, faceWorkgroupSize, rowRunLength } from '../../src/gpu/subdivision.js';
+import { GpuSubdivision, faceWorkgroupSize, ringDispatchMode, rowRunLength } from '../../src/gpu/subdivision.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import { type Cage, makeCage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
@@ -184,8 +184,7 @@ describe.skipIf(skip)('shared stencil rows (plan waves)', () => {
 });
 
 describe.skipIf(skip)('threads per face', () => {
-  test('SwiftShader gets 4 (one SIMD group); 64, 7 and 4 threads per face write the same output, uniform and adaptive', async () => {
-    expect(faceWorkgroupSize(device)).toBe(4);
+  test("the adapter's own choice, 64, 7 and 4 threads per face write the same output, uniform and adaptive", async () => {
     const cage = BUILTIN_CAGES.pyramid!(); // triangles, a quad and extraordinary vertices
     // Machinery, not depth: finest level 8 keeps the descent (and the test's time) small.
     const plan = buildPlan(cage, { finestLevel: 8 });
@@ -198,7 +197,8 @@ describe.skipIf(skip)('threads per face', () => {
       uniform: Awaited<ReturnType<GpuSubdivision['readTessellation']>>;
       adaptive: Awaited<ReturnType<GpuSubdivision['readTessellation']>>;
     }[] = [];
-    for (const faceThreads of [64, 7, 4]) {
+    // The adapter's default first (faceWorkgroupSize: 4 on an emulator, 64 on a GPU), then the rest.
+    for (const faceThreads of [...new Set([faceWorkgroupSize(device), 64, 7, 4])]) {
       const gpu = new GpuSubdivision(device, plan, base, { descent, faceThreads });
       try {
         expect(gpu.faceThreads).toBe(faceThreads);
@@ -234,9 +234,8 @@ describe.skipIf(skip)('threads per face', () => {
 
 describe.skipIf(skip)('rows of one-patch faces', () => {
   test.each(['catmark_edgecorner.obj', 'cube', 'pyramid'])(
-    'SwiftShader runs whole rows; runs of 1 and 3 points, with 4 and 64 threads, write the same output, uniform and adaptive (%s: one-patch faces with sharp lines; quarters of ring cells, K = 8; sub-faces of triangles, K = 16)',
+    "the adapter's row run (rowRunLength), runs of 1 and 3 points and whole rows, with 4 and 64 threads, write the same output, uniform and adaptive (%s: one-patch faces with sharp lines; quarters of ring cells, K = 8; sub-faces of triangles, K = 16)",
     async (name) => {
-      expect(rowRunLength(device)).toBe(1 << 16);
       const cage = name.endsWith('.obj') ? shared(name) : BUILTIN_CAGES[name]!();
       // Machinery, not depth: finest level 8 keeps the descent (and the test's time) small.
       const plan = buildPlan(cage, { finestLevel: 8 });
@@ -254,11 +253,11 @@ describe.skipIf(skip)('rows of one-patch faces', () => {
         [4, 1],
         [4, 3],
         [64, 3],
-        [64, undefined],
+        [64, 1 << 16],
       ] as const) {
         const gpu = new GpuSubdivision(device, plan, base, { descent, faceThreads, rowRun });
         try {
-          expect(gpu.rowRun).toBe(rowRun ?? 1 << 16);
+          expect(gpu.rowRun).toBe(rowRun ?? rowRunLength(device));
           gpu.setCage(cage.positions);
           await run(gpu, name === 'pyramid' ? 16 : 8);
           const uniform = await gpu.readTessellation();
@@ -308,16 +307,19 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
         adaptive: Awaited<ReturnType<GpuSubdivision['readTessellation']>>;
       }[] = [];
       // One binding; then a third of the points per binding (plus one, so that no chunk ends at a
-      // section's end), the rings in a dispatch per block (SwiftShader's default) and in one.
+      // section's end), the rings by the adapter's default (ringDispatchMode) and in one dispatch.
       const configs = [
         {},
         { maxPointsPerBinding: Math.ceil(total / 3) + 1 },
-        { maxPointsPerBinding: Math.ceil(total / 3) + 1, ringDispatch: 'one' as const },
+        {
+          maxPointsPerBinding: Math.ceil(total / 3) + 1,
+          ringDispatch: ringDispatchMode(device) === 'one' ? ('per-block' as const) : ('one' as const),
+        },
       ];
       for (const config of configs) {
         const { maxPointsPerBinding } = config as { maxPointsPerBinding?: number };
         const gpu = new GpuSubdivision(device, plan, base, { descent, ...config });
-        expect(gpu.ringDispatch).toBe((config as { ringDispatch?: string }).ringDispatch ?? 'per-block');
+        expect(gpu.ringDispatch).toBe((config as { ringDispatch?: string }).ringDispatch ?? ringDispatchMode(device));
         try {
           gpu.setCage(cage.positions);
           // K = 8: the quarters of ring cells go by lines (their patches' ring points moved with the rings).
