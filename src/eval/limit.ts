@@ -53,6 +53,14 @@ export interface LimitOptions {
    * levels, stops there too. Default: the plan's finest level everywhere.
    */
   meshFinestLevel?: Uint8Array;
+  /**
+   * How the innermost cells are evaluated: 'gregory', OpenSubdiv's Gregory end cap of the cell
+   * (eval/gregory.ts; the reference's surface there to rounding, what the conformance test
+   * compares), or 'interpolate' (the default), bilinear between the corners' exact limit points
+   * with the normal blended from their exact one-sided limit normals — what the descent, the
+   * CPU tessellator and the GPU evaluate today (DescentEvaluator.innerSample).
+   */
+  innerCells?: 'gregory' | 'interpolate';
 }
 
 interface MiniNode {
@@ -106,6 +114,7 @@ export class LimitEvaluator {
   private readonly dwv = new Float64Array(4);
 
   private readonly meshFinestLevel: Uint8Array | undefined;
+  private readonly gregory: boolean;
 
   constructor(
     readonly plan: Plan,
@@ -113,6 +122,10 @@ export class LimitEvaluator {
     opts: LimitOptions = {},
   ) {
     this.meshFinestLevel = opts.meshFinestLevel;
+    if (opts.innerCells !== undefined && opts.innerCells !== 'gregory' && opts.innerCells !== 'interpolate') {
+      throw new CcError('option', `innerCells must be 'gregory' or 'interpolate', got ${JSON.stringify(opts.innerCells)}`);
+    }
+    this.gregory = opts.innerCells === 'gregory';
     if (this.meshFinestLevel && this.meshFinestLevel.length !== plan.localVertexOffsets.length - 1) {
       throw new CcError(
         'option',
@@ -319,12 +332,14 @@ export class LimitEvaluator {
   }
 
   /**
-   * Innermost cell: OpenSubdiv's Gregory end cap of the cell (eval/gregory.ts: the 20-point
-   * patch GregoryConverter builds from the corners' 1-rings at this level, and its basis), so
-   * position, du, dv and normal are the reference's surface there. Where the patch cannot be
-   * built (a non-manifold corner), the old interpolation: the position bilinear between the
-   * exact limit points of its four corners, the normal the normalised bilinear blend of the
-   * corners' exact one-sided limit normals, du and dv the chords projected onto its tangent plane.
+   * Innermost cell (LimitOptions.innerCells): with 'gregory', OpenSubdiv's Gregory end cap of
+   * the cell (eval/gregory.ts: the 20-point patch GregoryConverter builds from the corners'
+   * 1-rings at this level, and its basis), so position, du, dv and normal are the reference's
+   * surface there. Otherwise — or where the patch cannot be built (a corner whose faces are not
+   * all quads) — interpolated: the position bilinear between the exact limit points of its four
+   * corners, the normal the normalised bilinear blend of the corners' exact one-sided limit
+   * normals (corners without one, where OpenSubdiv's du × dv vanishes, are left out), du and dv
+   * the cell's chords projected onto the tangent plane of that normal.
    */
   private evalInnermost(node: MiniNode, face: number, s: number, t: number, scale: number, out: Float64Array): void {
     this.lastSampleKind = 3;
@@ -332,7 +347,7 @@ export class LimitEvaluator {
     const N = CORNER_NORMALS;
     this.cornerNormals(lv, node.positions, face, N, node.absLevel);
     for (let k = 0; k < 4; k++) if (N[3 * k] === 0 && N[3 * k + 1] === 0 && N[3 * k + 2] === 0) this.lastSampleNearDegenerate = true;
-    if (gregoryPatchPoints(lv, node.positions, face, GREGORY)) {
+    if (this.gregory && gregoryPatchPoints(lv, node.positions, face, GREGORY)) {
       evaluateGregory(GREGORY, s, t, scale, out);
       normalFromDerivatives(out);
       return;
