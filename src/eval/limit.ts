@@ -6,7 +6,7 @@
  * - Ring and local regions: Catmull-Clark iterated on the small local mesh alone, with the
  *   same rules as everything else (refine/), halving toward (u, v) until the cell holding
  *   it is a patch (exact), down to the plan's finest level; there the innermost cell is
- *   interpolated between the exact limit points of its corners (limit masks).
+ *   OpenSubdiv's Gregory end cap of the cell (eval/gregory.ts), as at isolation level 10.
  *
  * The level a ring sample lands on is ⌊−log2(max(u, v))⌋ below the region's level, as in
  * the article; refined local meshes are cached per region, so many samples cost little more
@@ -53,14 +53,6 @@ export interface LimitOptions {
    * levels, stops there too. Default: the plan's finest level everywhere.
    */
   meshFinestLevel?: Uint8Array;
-  /**
-   * How the innermost cells are evaluated: 'gregory', OpenSubdiv's Gregory end cap of the cell
-   * (eval/gregory.ts; the reference's surface there to rounding, what the conformance test
-   * compares), or 'interpolate' (the default), bilinear between the corners' exact limit points
-   * with the normal blended from their exact one-sided limit normals — what the descent, the
-   * CPU tessellator and the GPU evaluate today (DescentEvaluator.innerSample).
-   */
-  innerCells?: 'gregory' | 'interpolate';
 }
 
 interface MiniNode {
@@ -114,7 +106,6 @@ export class LimitEvaluator {
   private readonly dwv = new Float64Array(4);
 
   private readonly meshFinestLevel: Uint8Array | undefined;
-  private readonly gregory: boolean;
 
   constructor(
     readonly plan: Plan,
@@ -122,10 +113,6 @@ export class LimitEvaluator {
     opts: LimitOptions = {},
   ) {
     this.meshFinestLevel = opts.meshFinestLevel;
-    if (opts.innerCells !== undefined && opts.innerCells !== 'gregory' && opts.innerCells !== 'interpolate') {
-      throw new CcError('option', `innerCells must be 'gregory' or 'interpolate', got ${JSON.stringify(opts.innerCells)}`);
-    }
-    this.gregory = opts.innerCells === 'gregory';
     if (this.meshFinestLevel && this.meshFinestLevel.length !== plan.localVertexOffsets.length - 1) {
       throw new CcError(
         'option',
@@ -332,14 +319,14 @@ export class LimitEvaluator {
   }
 
   /**
-   * Innermost cell (LimitOptions.innerCells): with 'gregory', OpenSubdiv's Gregory end cap of
-   * the cell (eval/gregory.ts: the 20-point patch GregoryConverter builds from the corners'
-   * 1-rings at this level, and its basis), so position, du, dv and normal are the reference's
-   * surface there. Otherwise — or where the patch cannot be built (a corner whose faces are not
-   * all quads) — interpolated: the position bilinear between the exact limit points of its four
-   * corners, the normal the normalised bilinear blend of the corners' exact one-sided limit
-   * normals (corners without one, where OpenSubdiv's du × dv vanishes, are left out), du and dv
-   * the cell's chords projected onto the tangent plane of that normal.
+   * Innermost cell: OpenSubdiv's Gregory end cap of the cell (eval/gregory.ts: the 20-point
+   * patch GregoryConverter builds from the corners' 1-rings at this level, and its basis), so
+   * position, du, dv and normal are the reference's surface there. Where the patch cannot be
+   * built (a corner whose faces are not all quads: a local mesh compiled to its root level 0),
+   * interpolated: the position bilinear between the exact limit points of its four corners, the
+   * normal the normalised bilinear blend of the corners' exact one-sided limit normals (corners
+   * without one, where OpenSubdiv's du × dv vanishes, are left out), du and dv the cell's chords
+   * projected onto the tangent plane of that normal.
    */
   private evalInnermost(node: MiniNode, face: number, s: number, t: number, scale: number, out: Float64Array): void {
     this.lastSampleKind = 3;
@@ -347,7 +334,7 @@ export class LimitEvaluator {
     const N = CORNER_NORMALS;
     this.cornerNormals(lv, node.positions, face, N, node.absLevel);
     for (let k = 0; k < 4; k++) if (N[3 * k] === 0 && N[3 * k + 1] === 0 && N[3 * k + 2] === 0) this.lastSampleNearDegenerate = true;
-    if (this.gregory && gregoryPatchPoints(lv, node.positions, face, GREGORY)) {
+    if (gregoryPatchPoints(lv, node.positions, face, GREGORY)) {
       evaluateGregory(GREGORY, s, t, scale, out);
       normalFromDerivatives(out);
       return;

@@ -47,8 +47,7 @@ export interface LimitRow {
   /**
    * Samples strictly inside an innermost cell (toward a corner, closer than the plan's finest
    * level: d < 2^-(finest − ptex root level)), where neither side is the limit surface: both
-   * evaluate OpenSubdiv's Gregory end cap of the cell (our LimitEvaluator with innerCells
-   * 'gregory'). Their normals are in the shape's p99.9 and max like every other sample, and
+   * evaluate OpenSubdiv's Gregory end cap of the cell (eval/gregory.ts). Their normals are in the shape's p99.9 and max like every other sample, and
    * counted here apart too (p99.9, max); where they differ by more than 2°, both are compared
    * with the exact limit (our evaluator at finest level 16, the sample on a regular patch there).
    */
@@ -189,8 +188,7 @@ export function compareLimit(
   const { limit: osd } = runOsdLimit(file, N, ['--corner-samples', String(C)]);
   const t0 = performance.now();
   const plan = buildPlan(cage);
-  // Innermost cells as OpenSubdiv's Gregory end caps (eval/gregory.ts), the surface compared.
-  const ev = new LimitEvaluator(plan, cage.positions, { innerCells: 'gregory' });
+  const ev = new LimitEvaluator(plan, cage.positions);
   // The exact limit inside the innermost cells (made on first use): ten levels deeper there.
   let exactEv: LimitEvaluator | null = null;
   const exact = new Float64Array(12);

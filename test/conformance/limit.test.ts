@@ -10,8 +10,8 @@
  *
  * Asserted per shape (compareLimit): the same ptex faces and the same samples with and without
  * surface; max position error ≤ 1e-4 × bbox diagonal on the grid, ≤ CORNER_POSITION_BOUND
- * (1e-6) toward the corners (our innermost cells, evaluated as OpenSubdiv's Gregory end caps:
- * LimitEvaluator innerCells 'gregory', against its end caps) and ≤ 1e-6 where both evaluate a
+ * (1e-6) toward the corners (our innermost cells, evaluated as OpenSubdiv's Gregory end caps,
+ * against its end caps) and ≤ 1e-6 where both evaluate a
  * regular patch; du and dv within 1e-6 (relative) there; the normal at every sample where
  * OpenSubdiv's du × dv does not vanish within 2° — innermost cells included, no exclusions.
  * Over all shapes and all those samples: the 99.9th percentile of the normal errors ≤ 0.5°.
