@@ -728,14 +728,9 @@ export function sectorGregory(
   const theta = (2 * Math.PI) / n;
   const cos0 = Math.cos(theta);
   const tc = (tangentCoefficient(n) * 0.5) / (n + 5);
-  // The EV's tangent weights toward e_j (edge m, face m), as offsets from the EV.
-  const we = new Float64Array(2 * n);
-  for (let q = 0; q < 2; q++) {
-    for (let m = 0; m < n; m++) {
-      const cm = (k: number) => Math.cos(theta * (m + k - j - q));
-      we[2 * m + q] = tc * (2 * cm(-1) + 4 * cm(0) + 2 * cm(1));
-    }
-  }
+  // The EV's tangent toward e_j: edge m weighs tc (2c(m−j−1) + 4c(m−j) + 2c(m−j+1)) =
+  // 4 tc (1 + cos θ) c(m−j), face m tc (c(m−j) + c(m−j+1)), c(k) = cos kθ.
+  const edgeScale = 4 * tc * (1 + cos0);
   for (let c = 0; c < 3; c++) {
     const X = (at: (a: number, b: number) => number) => (a: number, b: number) => P[3 * at(a, b) + c]!;
     const pv = X(V);
@@ -778,9 +773,11 @@ export function sectorGregory(
       const fm = f(m);
       se += em;
       sf += fm;
-      // Face m weighs (c(m−j) + c(m+1−j))·tc: the edge weights' neighbours' halves.
-      tp += we[2 * m]! * em + tc * (Math.cos(theta * (m - j)) + Math.cos(theta * (m + 1 - j))) * fm;
-      tm += we[2 * m + 1]! * em + tc * (Math.cos(theta * (m - j - 1)) + Math.cos(theta * (m - j))) * fm;
+      const ca = Math.cos(theta * (m - j));
+      const cn = Math.cos(theta * (m - j + 1));
+      const cp = Math.cos(theta * (m - j - 1));
+      tp += edgeScale * ca * em + tc * (ca + cn) * fm;
+      tm += edgeScale * cp * em + tc * (cp + ca) * fm;
     }
     const p0 = v0 + (4 * se + sf) / (n * (n + 5));
     const ep0 = p0 + tp;
