@@ -118,8 +118,27 @@ describe('descent mirror = reference evaluator', () => {
       expect(told.truncatedMeshes).toBeGreaterThan(0);
       expect(told.maxP).toBeLessThan(1e-12);
       expect(told.maxDeg).toBeLessThan(1e-4);
-      const notTold = compare(cage, 7, Infinity, { maxMeshPoints: 8000, toldLevels: false });
-      expect(notTold.maxP).toBeGreaterThan(1e-9);
+      // Not told, the reference evaluates finer cells where the compile stopped (level 7): the two
+      // differ inside the truncated meshes' innermost cells (Gregory patches of different levels),
+      // which only samples near the corners reach (a grid's are on exact patches of both).
+      const plan = buildPlan(cage);
+      const descent = compileDescent(plan, { maxMeshPoints: 8000 });
+      const ref = new LimitEvaluator(plan, cage.positions);
+      const mirror = new DescentEvaluator(plan, descent, cage.positions);
+      const a = new Float64Array(12);
+      const b = new Float64Array(12);
+      let notTold = 0;
+      for (let p = 0; p < plan.ptexDepth.length; p++) {
+        for (let corner = 0; corner < 4; corner++) {
+          for (let k = 6; k <= 10; k++) {
+            const u = corner === 1 || corner === 2 ? 1 - 2 ** -k : 2 ** -k;
+            const v = corner >= 2 ? 1 - 2 ** -k : 2 ** -k;
+            if (!ref.evaluate(p, u, v, a) || !mirror.evaluate(p, u, v, b)) continue;
+            notTold = Math.max(notTold, Math.hypot(a[0]! - b[0]!, a[1]! - b[1]!, a[2]! - b[2]!) / bboxDiagonal(cage));
+          }
+        }
+      }
+      expect(notTold).toBeGreaterThan(1e-9);
     },
   );
 });
