@@ -319,6 +319,7 @@ export class DescentEvaluator {
         if (cells[base + 13]! >= 0) {
           form = Form.Gregory;
           ids[0] = cells[base + 13]!;
+          k = 0; // stored in the cell's own corner order (a split above may have set k)
           break;
         }
         form = Form.Inner;
@@ -424,7 +425,6 @@ export class DescentEvaluator {
         for (let i = 0; i < 15; i++) G[15 * q + i] = this.points[3 * first + i]!;
       }
       evaluateGregory(G, s, t, scale, out);
-      normalFromDerivatives(out);
     } else if (form === Form.Inner) {
       this.innerSample(ids[0]!, ids[1]!, ids[2]!, ids[3]!, s, t, scale, N, out);
     } else if (form === Form.Corner) {

@@ -336,7 +336,6 @@ export class LimitEvaluator {
     for (let k = 0; k < 4; k++) if (N[3 * k] === 0 && N[3 * k + 1] === 0 && N[3 * k + 2] === 0) this.lastSampleNearDegenerate = true;
     if (gregoryPatchPoints(lv, node.positions, face, GREGORY)) {
       evaluateGregory(GREGORY, s, t, scale, out);
-      normalFromDerivatives(out);
       return;
     }
     const o = lv.faceOffsets[face]!;

@@ -247,11 +247,11 @@ fn bezierWeights(x: f32) -> Curve {
   return c;
 }
 
-// An innermost cell's Gregory patch (OpenSubdiv's end cap; eval/gregory.ts evaluateGregory):
-// 20 points from point id `first`, 5 per patch corner m (P, Ep, Em, Fp, Fm), corner m at the
-// cell's corner (m + k0) & 3. The face-point pairs blend rationally (Fp·s/(s + t) at corner 0
-// and so on around); du, dv are the derivatives of the Bézier patch with those blends.
-fn gregorySample(first: i32, k0: u32, s: f32, t: f32, scale: f32) -> Sample {
+// Position, ∂s, ∂t of an innermost cell's Gregory patch (OpenSubdiv's end cap; eval/gregory.ts
+// gregorySum): 20 points from point id `first`, 5 per patch corner m (P, Ep, Em, Fp, Fm), corner
+// m at the cell's corner (m + k0) & 3. The face-point pairs blend rationally (Fp·s/(s + t) at
+// corner 0 and so on around); du, dv are the derivatives of the Bézier patch with those blends.
+fn gregorySum(first: i32, k0: u32, s: f32, t: f32) -> Sample {
   let bu = bezierWeights(s);
   let bv = bezierWeights(t);
   let sc = 1.0 - s;
@@ -278,9 +278,24 @@ fn gregorySample(first: i32, k0: u32, s: f32, t: f32, scale: f32) -> Sample {
     out.du += (g * bu.dw[col] * bv.w[row]) * p;
     out.dv += (g * bu.w[col] * bv.dw[row]) * p;
   }
+  return out;
+}
+
+// The Gregory patch at (s, t) (eval/gregory.ts evaluateGregory): position, du, dv times `scale`,
+// normal du × dv, or where that vanishes (|du × dv| ≤ 1e-6 |du| |dv|: a valence-2 or smooth
+// boundary corner) the normal 1/16 of the way toward the cell's centre.
+fn gregorySample(first: i32, k0: u32, s: f32, t: f32, scale: f32) -> Sample {
+  var out = gregorySum(first, k0, s, t);
+  var m = cross(out.du, out.dv);
+  if (!(length(m) > 1e-6 * length(out.du) * length(out.dv))) {
+    let o = gregorySum(first, k0, s + (0.5 - s) / 16.0, t + (0.5 - t) / 16.0);
+    m = cross(o.du, o.dv);
+  }
+  let len = length(m);
+  out.normal = select(vec3f(0.0), m / len, len > 0.0);
   out.du *= scale;
   out.dv *= scale;
-  return withNormal(out);
+  return out;
 }
 
 // Innermost cell without a Gregory patch: the position bilinear between the limit points of
@@ -446,6 +461,7 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
     if (kind == CELL_INNER && cellWord(c, 13u) >= 0) {
       form = FORM_GREGORY;
       ids.x = cellWord(c, 13u);
+      k = 0u; // stored in the cell's own corner order (a split above may have set k)
       break;
     }
     if (kind == CELL_INNER) {
