@@ -104,8 +104,11 @@ export { tessellateUniform, type Tessellation, type TessLayout } from './tess/un
 export { tessellateAdaptive, adaptiveCounts, MAX_ADAPTIVE_FACTOR, type AdaptiveFactors, type AdaptiveCounts } from './tess/adaptive.js';
 export { adaptiveFactors, type BoundedSurface } from './tess/factors.js';
 
-// The fast CPU tessellator: the GPU's compiled plan on the CPU (float64), where there is no GPU (docs/cpu.md); every core in Node: CpuThreads (ccsubdiv/node).
+// The fast CPU tessellator: the GPU's compiled plan on the CPU (float64), where there is no GPU (docs/cpu.md);
+// every core of a browser: CpuWorkers (Web Workers running ccsubdiv/cpu-worker); in Node: CpuThreads (ccsubdiv/node).
 export { CpuTessellator, type CpuTessellateOptions } from './cpu/tessellator.js';
+export { CpuWorkers, type CpuWorkersOptions, type WebWorker } from './cpu/webWorkers.js';
+export { CpuPool, canShareMemory, type CpuPoolOptions, type PoolWorker } from './cpu/pool.js';
 export { FastSurface, type VertexOutput } from './cpu/surface.js';
 
 // UVs (face-varying) and displacement maps.

@@ -256,7 +256,7 @@ device.destroy();
     );
     writeFileSync(
       join(dir, 'main.ts'),
-      `import { GpuSubdivision, SurfaceRenderer, buildPlan, buildTopology, parseObj, torusCage, loadPlan, serializePlan, bakePlan } from 'ccsubdiv';
+      `import { CpuWorkers, GpuSubdivision, SurfaceRenderer, buildPlan, buildTopology, parseObj, torusCage, loadPlan, serializePlan, bakePlan } from 'ccsubdiv';
 
 const adapter = await navigator.gpu.requestAdapter();
 const device = await adapter!.requestDevice();
@@ -271,6 +271,9 @@ gpu.encode(encoder, { segments: 8 });
 renderer.encode(encoder, gpu.buffers, { camera: { eye: [0, 0, 3], target: [0, 0, 0], fovDeg: 40 } });
 device.queue.submit([encoder.finish()]);
 void buildPlan;
+// Without an adapter: the CPU tessellator on Web Workers (its default worker factory, which the bundler follows).
+const cpu = new CpuWorkers(baked.plan, cage.positions, { descent: baked.descent });
+void cpu.uniform(4).then(() => cpu.close());
 `,
     );
     writeFileSync(join(dir, 'index.html'), '<!doctype html><script type="module" src="./main.ts"></script>');
@@ -319,6 +322,10 @@ void buildPlan;
     expect(js).not.toMatch(/\bnode:(fs|path|os|url|child_process|zlib|perf_hooks|process)\b/);
     expect(js).not.toMatch(/require\(["'](fs|path|os|webgpu)["']\)|from ?["']webgpu["']/);
     expect(js).toMatch(/ccsubdiv surface/); // the library is in there (a label of SurfaceRenderer's pass)
+    // CpuWorkers' worker (ccsubdiv/cpu-worker) was followed from its new URL(…, import.meta.url) and bundled.
+    const workerAssets = assets.filter((f) => /webWorker/.test(f));
+    expect(workerAssets).toHaveLength(1);
+    expect(readFileSync(join(dir, 'dist', 'assets', workerAssets[0]!), 'utf8')).toMatch(/faces before init and job/);
     expect(kib).toBeLessThan(1024);
   }, 180_000);
 });

@@ -1,0 +1,189 @@
+/**
+ * The fast CPU tessellator on several threads, whatever the thread API: the subdivision pass
+ * once on the caller's thread into a SharedArrayBuffer that every worker reads, the output in
+ * SharedArrayBuffers that the workers write, the faces split into ranges of about equal work
+ * handed to whichever worker is free. Every face writes only its own vertices and triangles at
+ * offsets fixed beforehand, so the output is byte for byte the same whatever the thread count
+ * and whichever thread took which range (test/cpu/threads.test.ts; in a browser
+ * test/browser/cpuWorkers.test.ts).
+ *
+ * The thread API is a `PoolWorker`: Node's worker_threads (CpuThreads, src/node/cpuThreads.ts)
+ * or a browser's Web Workers (CpuWorkers, src/cpu/webWorkers.ts). Both post the messages of
+ * src/cpu/worker.ts. Design: docs/cpu.md.
+ */
+import { CcError } from '../mesh/errors.js';
+import { type Descent, compileDescent } from '../plan/descent.js';
+import type { Plan } from '../plan/plan.js';
+import type { AdaptiveFactors } from '../tess/adaptive.js';
+import { type AdaptiveSettings, adaptiveFactors } from '../tess/factors.js';
+import { type TessLayout, type Tessellation, tessLayout } from '../tess/uniform.js';
+import { FastSurface, descentPointCount } from './surface.js';
+import { type TessJob, adaptiveJob, allocateOutput, faceChunks, uniformJob, writeFaces } from './tessellate.js';
+import type { CpuTessellateOptions } from './tessellator.js';
+import type { WorkerReply, WorkerRequest } from './worker.js';
+
+/** One worker thread as the pool drives it (an adapter over worker_threads or a Web Worker). */
+export interface PoolWorker {
+  post(m: WorkerRequest): void;
+  /** Replaces the reply and error listeners. */
+  listen(onReply: (r: WorkerReply) => void, onError: (message: string) => void): void;
+  /** Drops the listeners (between jobs). */
+  unlisten(): void;
+  /** Keeps the process alive while a job runs (Node); a no-op where threads do not hold it. */
+  hold(): void;
+  /** Lets the process exit while the worker idles. */
+  release(): void;
+  terminate(): Promise<unknown> | undefined;
+}
+
+export interface CpuPoolOptions {
+  /** Most threads (default: the platform's core count). */
+  threads?: number;
+  /** The plan's descent (compiled here when left out). */
+  descent?: Descent;
+  /**
+   * Output vertices + triangles per thread below which fewer threads run (a worker costs a few
+   * ms to start and to feed): default 50 000; 0 always uses every thread.
+   */
+  minWorkPerThread?: number;
+}
+
+/** Chunks per thread: small enough to balance faces of unequal cost, large enough that messages cost nothing. */
+const CHUNKS_PER_THREAD = 8;
+/** Output vertices + triangles below which a chunk is not split further. */
+const MIN_CHUNK_WORK = 40_000;
+
+/** Whether this thread can share memory with workers (Node; a cross-origin isolated page). */
+export function canShareMemory(): boolean {
+  if (typeof SharedArrayBuffer === 'undefined') return false;
+  const isolated = (globalThis as { crossOriginIsolated?: boolean }).crossOriginIsolated;
+  return isolated !== false;
+}
+
+export class CpuPool {
+  /** Threads the tessellator may use. */
+  readonly threads: number;
+  readonly surface: FastSurface;
+  readonly layout: TessLayout;
+  private readonly minWork: number;
+  private workers: PoolWorker[] = [];
+
+  constructor(
+    readonly plan: Plan,
+    cagePositions: Float64Array,
+    opts: CpuPoolOptions,
+    defaultThreads: number,
+    private readonly createWorker: () => PoolWorker,
+  ) {
+    const cap = opts.threads ?? defaultThreads;
+    if (!Number.isInteger(cap) || cap < 1 || cap > 1024)
+      throw new CcError('option', `threads must be an integer from 1 to 1024, got ${opts.threads}`);
+    // Without shared memory the workers could not read the points or write the output: one thread.
+    this.threads = canShareMemory() ? cap : 1;
+    this.minWork = opts.minWorkPerThread ?? 50_000;
+    const descent = opts.descent ?? compileDescent(plan);
+    const n = 3 * descentPointCount(descent);
+    const points = this.threads > 1 ? new Float64Array(new SharedArrayBuffer(8 * n)) : new Float64Array(n);
+    this.surface = new FastSurface(plan, descent, cagePositions, points);
+    this.layout = tessLayout(plan, plan.base);
+  }
+
+  /** New cage positions (same topology): the subdivision pass, on this thread, into the shared points. */
+  setCage(cagePositions: Float64Array): void {
+    this.surface.setCage(cagePositions);
+  }
+
+  /** The adaptive factor pass over the fast surface (tess/factors.ts adaptiveFactors), on this thread. */
+  factors(settings: AdaptiveSettings): AdaptiveFactors {
+    return adaptiveFactors(this.plan, this.plan.base, this.layout, this.surface, settings);
+  }
+
+  uniform(segments: number, opts: CpuTessellateOptions = {}): Promise<Tessellation & { threads: number }> {
+    return this.run(uniformJob(this.plan.base, this.layout, segments), opts);
+  }
+
+  adaptive(factors: AdaptiveFactors, opts: CpuTessellateOptions = {}): Promise<Tessellation & { threads: number }> {
+    return this.run(adaptiveJob(this.plan.base, this.layout, factors), opts);
+  }
+
+  /** Threads a job of this many output vertices + triangles runs on. */
+  threadsFor(work: number): number {
+    return Math.max(1, Math.min(this.threads, this.minWork > 0 ? Math.floor(work / this.minWork) : this.threads));
+  }
+
+  /** Ends the worker threads (they are started again when needed). */
+  async close(): Promise<void> {
+    const ws = this.workers;
+    this.workers = [];
+    await Promise.all(ws.map((w) => w.terminate()));
+  }
+
+  private async run(job: TessJob, opts: CpuTessellateOptions): Promise<Tessellation & { threads: number }> {
+    const nF = this.plan.base.numFaces;
+    const threads = this.threadsFor(job.vertices + job.triangles);
+    if (threads === 1) {
+      const out = allocateOutput(job);
+      const bounds = opts.onProgress ? faceChunks(job, nF, 20) : [0, nF];
+      for (let c = 0; c + 1 < bounds.length; c++) {
+        writeFaces(this.surface, this.plan, this.plan.base, this.layout, job, bounds[c]!, bounds[c + 1]!, out);
+        opts.onProgress?.('tessellate', bounds[c + 1]! / nF);
+      }
+      return { ...out, threads };
+    }
+    const out = allocateOutput(job, true);
+    const workers = this.startWorkers(threads);
+    // Held while they work (in Node an unreferenced worker would let the process exit under the await).
+    for (const w of workers) w.hold();
+    for (const w of workers) w.post({ kind: 'job', job, out });
+    // Each chunk costs a message round trip (a millisecond or more on a loaded machine): no more than the work needs.
+    const work = job.vertices + job.triangles;
+    const bounds = faceChunks(job, nF, Math.max(threads, Math.min(threads * CHUNKS_PER_THREAD, Math.ceil(work / MIN_CHUNK_WORK))));
+    const chunks = bounds.length - 1;
+    await new Promise<void>((resolve, reject) => {
+      let next = 0;
+      let done = 0;
+      let failed = false;
+      const give = (w: PoolWorker) => {
+        if (next >= chunks) return;
+        const id = next++;
+        w.post({ kind: 'faces', id, start: bounds[id]!, end: bounds[id + 1]! });
+      };
+      const cleanup = () => {
+        for (const w of workers) {
+          w.unlisten();
+          w.release();
+        }
+      };
+      const fail = (message: string) => {
+        if (failed) return;
+        failed = true;
+        cleanup();
+        reject(new CcError('limit', `CPU tessellation thread failed: ${message}`));
+      };
+      for (const w of workers) {
+        w.listen((r) => {
+          if (failed) return;
+          if (r.kind === 'error') return fail(r.message);
+          done++;
+          opts.onProgress?.('tessellate', done / chunks);
+          if (done === chunks) {
+            cleanup();
+            resolve();
+          } else give(w);
+        }, fail);
+        give(w);
+      }
+    });
+    return { ...out, threads };
+  }
+
+  private startWorkers(n: number): PoolWorker[] {
+    while (this.workers.length < n) {
+      const w = this.createWorker();
+      w.release();
+      w.post({ kind: 'init', plan: this.plan, descent: this.surface.descent, points: this.surface.points });
+      this.workers.push(w);
+    }
+    return this.workers.slice(0, n);
+  }
+}

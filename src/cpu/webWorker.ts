@@ -1,0 +1,15 @@
+/**
+ * A Web Worker of CpuWorkers (src/cpu/webWorkers.ts): the messages of src/cpu/worker.ts over
+ * the worker's global postMessage. Published as `ccsubdiv/cpu-worker`.
+ */
+import { type WorkerRequest, workerHandler } from './worker.js';
+
+const handle = workerHandler();
+const scope = globalThis as unknown as {
+  onmessage: ((e: { data: WorkerRequest }) => void) | null;
+  postMessage(m: unknown): void;
+};
+scope.onmessage = (e) => {
+  const reply = handle(e.data);
+  if (reply) scope.postMessage(reply);
+};
