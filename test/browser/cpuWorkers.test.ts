@@ -13,17 +13,10 @@ import { type InlineConfig, type PreviewServer, build, preview } from 'vite';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { CHROMIUM, launchChromium } from '../../scripts/chromium.mjs';
 import { generateWgsl } from '../../scripts/wgsl.mjs';
+import type { PageResult } from './cpu-workers/main.js';
 
 const ROOT = join(import.meta.dirname, '..', '..');
 const PAGE = join(import.meta.dirname, 'cpu-workers');
-
-interface PageResult {
-  done: boolean;
-  error?: string;
-  isolated: boolean;
-  threads: number;
-  outputs: [string, string, string, number][];
-}
 
 describe('CPU tessellation on Web Workers in Chromium', () => {
   let outDir: string;

@@ -16,7 +16,7 @@ import {
   viewProjection,
 } from 'ccsubdiv';
 
-interface PageResult {
+export interface PageResult {
   done: boolean;
   error?: string;
   isolated: boolean;
