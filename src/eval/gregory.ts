@@ -82,37 +82,18 @@ function gregorySum(G: Float64Array, s: number, t: number, out: Float64Array): v
   }
 }
 
-const offset = new Float64Array(12);
-
-/** Where du × dv is this small against |du| |dv| the normal is taken a little way into the cell (as OpenSubdiv's harness zeroes it there). */
-export const GREGORY_DEGENERATE = 1e-6;
-/** How far toward the cell's centre (a fraction of the way) a degenerate sample's normal is taken. */
-export const GREGORY_NORMAL_STEP = 1 / 16;
-
 /**
  * The Gregory patch G at (s, t): position, ∂u, ∂v (times `scale`: ∂/∂(s, t) to ∂/∂(u, v)),
- * unit normal into out[0..11]. The interior pairs blend rationally, Fp·s/(s + t) + Fm·t/(s + t)
- * at corner 0 and so on around; the derivatives are the Bézier patch's with those blended
- * points; the normal is du × dv, or where that vanishes (|du × dv| ≤ GREGORY_DEGENERATE |du|
- * |dv|: an interior valence-2 or smooth boundary corner, whose OpenSubdiv normal is zero) the
- * normal a GREGORY_NORMAL_STEP of the way toward the cell's centre — the surface's direction
- * next to the corner instead of rounding noise (evaluate.wgsl gregorySample does the same).
+ * unit normal du × dv (zero where it vanishes) into out[0..11]. The interior pairs blend
+ * rationally, Fp·s/(s + t) + Fm·t/(s + t) at corner 0 and so on around; the derivatives are the
+ * Bézier patch's with those blended points (evaluate.wgsl gregorySample).
  */
 export function evaluateGregory(G: Float64Array, s: number, t: number, scale: number, out: Float64Array): void {
   gregorySum(G, s, t, out);
+  for (let i = 3; i < 9; i++) out[i]! *= scale;
   crossInto(out, out);
-  if (
-    !(
-      Math.hypot(out[9]!, out[10]!, out[11]!) >
-      GREGORY_DEGENERATE * Math.hypot(out[3]!, out[4]!, out[5]!) * Math.hypot(out[6]!, out[7]!, out[8]!)
-    )
-  ) {
-    gregorySum(G, s + (0.5 - s) * GREGORY_NORMAL_STEP, t + (0.5 - t) * GREGORY_NORMAL_STEP, offset);
-    crossInto(offset, out);
-  }
   const len = Math.hypot(out[9]!, out[10]!, out[11]!);
   for (let i = 9; i < 12; i++) out[i] = len > 0 ? out[i]! / len : 0;
-  for (let i = 3; i < 9; i++) out[i]! *= scale;
 }
 
 /** ∂s × ∂t of `from` into out[9..11]. */

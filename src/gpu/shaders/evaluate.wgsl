@@ -281,21 +281,13 @@ fn gregorySum(first: i32, k0: u32, s: f32, t: f32) -> Sample {
   return out;
 }
 
-// The Gregory patch at (s, t) (eval/gregory.ts evaluateGregory): position, du, dv times `scale`,
-// normal du × dv, or where that vanishes (|du × dv| ≤ 1e-6 |du| |dv|: a valence-2 or smooth
-// boundary corner) the normal 1/16 of the way toward the cell's centre.
+// The Gregory patch at (s, t) (eval/gregory.ts evaluateGregory): position, du, dv times
+// `scale`, normal du × dv.
 fn gregorySample(first: i32, k0: u32, s: f32, t: f32, scale: f32) -> Sample {
   var out = gregorySum(first, k0, s, t);
-  var m = cross(out.du, out.dv);
-  if (!(length(m) > 1e-6 * length(out.du) * length(out.dv))) {
-    let o = gregorySum(first, k0, s + (0.5 - s) / 16.0, t + (0.5 - t) / 16.0);
-    m = cross(o.du, o.dv);
-  }
-  let len = length(m);
-  out.normal = select(vec3f(0.0), m / len, len > 0.0);
   out.du *= scale;
   out.dv *= scale;
-  return out;
+  return withNormal(out);
 }
 
 // Innermost cell without a Gregory patch: the position bilinear between the limit points of
