@@ -10,7 +10,7 @@ import { capWarnings } from '../mesh/fileKind.js';
 import { type CagePart, type UsdStageInfo, extensionOf } from '../mesh/formats.js';
 import { type ObjWriteOptions, writeObj } from '../mesh/obj.js';
 import { writeUsda } from '../mesh/usdaWrite.js';
-import { type MeshOutput, inputName, meshOutputFormat, readCageFile, writeMeshFile, writeTextFile } from '../node/files.js';
+import { type MeshOutput, inputName, meshOutputFormat, objNormals, readCageFile, writeMeshFile, writeTextFile } from '../node/files.js';
 import { type NodeDevice, requestNodeDevice } from '../node/gpu.js';
 import { type Args, inputOptions } from './args.js';
 
@@ -108,7 +108,7 @@ export async function writeSurface(
     const uv = surface.uv ?? null;
     const outCage = makeCage(mesh.positions, faces, uv ? { uvs: Float64Array.from(uv.uvs), faceUVs: uv.uvTriangles } : {});
     const format: ObjWriteOptions = {
-      normals: Float64Array.from(mesh.normals),
+      ...objNormals(surface),
       ...(surface.header !== undefined ? { header: surface.header } : {}),
       ...(surface.precision !== undefined ? { precision: surface.precision } : {}),
     };

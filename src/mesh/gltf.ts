@@ -27,6 +27,12 @@ export interface UVTessellationLike {
   uvTriangles: Uint32Array;
 }
 
+/** Split normals (tess/hardEdges.ts): their own vertices (x, y, z) and a third index stream, triangle for triangle. */
+export interface NormalTessellationLike {
+  normals: ArrayLike<number>;
+  normalTriangles: Uint32Array;
+}
+
 /** A part of the cage: its vertex range (and name), as `CagePart` from the readers. */
 export interface PartRange {
   path: string;
@@ -61,11 +67,20 @@ export interface GltfSplit {
  * are found from the cage vertices they reach: parts share no vertices, and every connected
  * piece of a tessellated face contains the face's corners.
  */
-export function splitTessellation(cage: Cage, parts: PartRange[], mesh: TessellationLike, uv?: UVTessellationLike): GltfSplit {
+export function splitTessellation(
+  cage: Cage,
+  parts: PartRange[],
+  mesh: TessellationLike,
+  uv?: UVTessellationLike,
+  split?: NormalTessellationLike,
+): GltfSplit {
   const nT = mesh.triangles.length / 3;
   const nOut = mesh.positions.length / 3;
   if (uv && uv.uvTriangles.length !== mesh.triangles.length) {
     throw new CcError('option', `the UV tessellation has ${uv.uvTriangles.length / 3} triangles, the surface ${nT}`);
+  }
+  if (split && split.normalTriangles.length !== mesh.triangles.length) {
+    throw new CcError('option', `the split normals have ${split.normalTriangles.length / 3} triangles, the surface ${nT}`);
   }
   const partOfTriangle = new Uint32Array(nT);
   if (parts.length > 1) {
@@ -112,7 +127,7 @@ export function splitTessellation(cage: Cage, parts: PartRange[], mesh: Tessella
   const meshes: GltfMeshData[] = [];
   let repairedNormals = 0;
   for (let part = 0; part < parts.length; part++) {
-    const r = buildPart(parts[part]!.path, part, partOfTriangle, mesh, uv);
+    const r = buildPart(parts[part]!.path, part, partOfTriangle, mesh, uv, split);
     if (!r) continue;
     repairedNormals += r.repaired;
     meshes.push(r.data);
@@ -126,15 +141,18 @@ function buildPart(
   partOfTriangle: Uint32Array,
   mesh: TessellationLike,
   uv: UVTessellationLike | undefined,
+  split: NormalTessellationLike | undefined,
 ): { data: GltfMeshData; repaired: number } | null {
   const T = mesh.triangles,
-    U = uv?.uvTriangles;
+    U = uv?.uvTriangles,
+    S = split?.normalTriangles;
   const nT = T.length / 3;
   const nOut = mesh.positions.length / 3;
-  // Weld: per position vertex a short chain of (uv index → glTF vertex) entries.
+  // Weld: per position vertex a short chain of (uv index, normal index → glTF vertex) entries.
   const head = new Int32Array(nOut).fill(-1);
   let next = new Int32Array(1024),
     keyUV = new Uint32Array(1024),
+    keyNormal = new Uint32Array(1024),
     keyPos = new Uint32Array(1024);
   let n = 0;
   let triCount = 0;
@@ -147,8 +165,9 @@ function buildPart(
     for (let c = 0; c < 3; c++) {
       const p = T[3 * t + c]!;
       const q = U ? U[3 * t + c]! : 0;
+      const r = S ? S[3 * t + c]! : p;
       let e = head[p]!;
-      while (e >= 0 && keyUV[e] !== q) e = next[e]!;
+      while (e >= 0 && (keyUV[e] !== q || keyNormal[e] !== r)) e = next[e]!;
       if (e < 0) {
         if (n === next.length) {
           const grow = <A extends Int32Array | Uint32Array>(a: A): A => {
@@ -158,10 +177,12 @@ function buildPart(
           };
           next = grow(next);
           keyUV = grow(keyUV);
+          keyNormal = grow(keyNormal);
           keyPos = grow(keyPos);
         }
         e = n++;
         keyUV[e] = q;
+        keyNormal[e] = r;
         keyPos[e] = p;
         next[e] = head[p]!;
         head[p] = e;
@@ -170,7 +191,7 @@ function buildPart(
     }
   }
   const P = mesh.positions,
-    N = mesh.normals;
+    N = split ? split.normals : mesh.normals;
   const positions = new Float32Array(3 * n);
   const normals = new Float32Array(3 * n);
   const uvs = uv ? new Float32Array(2 * n) : undefined;
@@ -178,9 +199,10 @@ function buildPart(
   for (let e = 0; e < n; e++) {
     const p = keyPos[e]!;
     for (let k = 0; k < 3; k++) positions[3 * e + k] = P[3 * p + k]!;
-    const nx = N[3 * p]!,
-      ny = N[3 * p + 1]!,
-      nz = N[3 * p + 2]!;
+    const r = keyNormal[e]!;
+    const nx = N[3 * r]!,
+      ny = N[3 * r + 1]!,
+      nz = N[3 * r + 2]!;
     const len = Math.hypot(nx, ny, nz);
     if (!(len > 1e-12) || !Number.isFinite(len)) (bad ??= []).push(e);
     else {

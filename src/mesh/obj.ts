@@ -70,8 +70,16 @@ export interface ObjWriteOptions {
   precision?: number;
   /** Comment written at the top, one `# ` line per line of text. */
   header?: string;
-  /** One normal (x, y, z) per vertex: written as `vn` lines and referenced as `v//n` / `v/t/n`. */
+  /**
+   * Normals (x, y, z), written as `vn` lines and referenced as `v//n` / `v/t/n`: one per vertex,
+   * or any number with `faceNormals`.
+   */
   normals?: Float64Array;
+  /**
+   * Per face corner (parallel to `cage.faceVertices`): the 0-based index of its normal in
+   * `normals` — split normals, such as hard edges (tess/hardEdges.ts), on shared positions.
+   */
+  faceNormals?: Uint32Array;
   /** Written as a `facevaryinginterpolateboundary` tag when given (0..5). */
   faceVaryingInterpolation?: number;
 }
@@ -140,14 +148,24 @@ export function parseObj(text: string, options: ObjParseOptions = {}): ObjParseR
  * @throws CcError kind 'geometry' for a NaN or infinite position, 'option' for bad options.
  */
 export function writeObj(cage: Cage, options: ObjWriteOptions = {}): string {
-  const { precision, header, normals } = options;
+  const { precision, header, normals, faceNormals } = options;
   const faceVaryingInterpolation =
     options.faceVaryingInterpolation ?? (cage.faceVarying !== undefined ? FACE_VARYING_MODES.indexOf(cage.faceVarying) : undefined);
   if (precision !== undefined && !(Number.isInteger(precision) && precision >= 1 && precision <= 21)) {
     throw new CcError('option', `precision must be an integer from 1 to 21, got ${precision}`);
   }
   const nv = cage.positions.length / 3;
-  if (normals !== undefined && normals.length !== cage.positions.length) {
+  if (faceNormals !== undefined) {
+    if (normals === undefined || normals.length % 3 !== 0)
+      throw new CcError('option', `faceNormals needs normals with 3 values each, got ${normals?.length ?? 'none'}`);
+    if (faceNormals.length !== cage.faceVertices.length)
+      throw new CcError('option', `faceNormals has ${faceNormals.length} entries but cage.faceVertices has ${cage.faceVertices.length}`);
+    const numNormals = normals.length / 3;
+    for (let k = 0; k < faceNormals.length; k++) {
+      if (faceNormals[k]! >= numNormals)
+        throw new CcError('option', `faceNormals[${k}] is ${faceNormals[k]}, past the ${numNormals} normals`);
+    }
+  } else if (normals !== undefined && normals.length !== cage.positions.length) {
     throw new CcError('option', `normals must hold 3 values per vertex (${cage.positions.length}), got ${normals.length}`);
   }
   if (
@@ -195,7 +213,7 @@ export function writeObj(cage: Cage, options: ObjWriteOptions = {}): string {
     }
   }
   if (normals !== undefined) {
-    for (let i = 0; i < nv; i++) {
+    for (let i = 0, nn = normals.length / 3; i < nn; i++) {
       w.ascii('vn');
       numbers(normals, 3 * i, 3, 'normal', i);
     }
@@ -208,6 +226,7 @@ export function writeObj(cage: Cage, options: ObjWriteOptions = {}): string {
     w.byte(LOWER_F);
     for (let k = off[f]!, end = off[f + 1]!; k < end; k++) {
       const v = fv[k]! + 1;
+      const n = faceNormals !== undefined ? faceNormals[k]! + 1 : v;
       w.byte(SPACE);
       w.uint(v);
       if (faceUVs !== undefined) {
@@ -215,12 +234,12 @@ export function writeObj(cage: Cage, options: ObjWriteOptions = {}): string {
         w.uint(faceUVs[k]! + 1);
         if (normals) {
           w.byte(SLASH);
-          w.uint(v);
+          w.uint(n);
         }
       } else if (normals) {
         w.byte(SLASH);
         w.byte(SLASH);
-        w.uint(v);
+        w.uint(n);
       }
     }
     w.byte(LF);

@@ -8,7 +8,15 @@ import { CcError } from '../mesh/errors.js';
 import { decodeObjBytes } from '../mesh/fileKind.js';
 import { type ObjParseResult, parseObj, writeObj } from '../mesh/obj.js';
 import { type LoadedCage, type ReadCageOptions, extensionOf, readCage } from '../mesh/formats.js';
-import { type PartRange, type TessellationLike, type UVTessellationLike, splitTessellation, writeGlb, writeGltf } from '../mesh/gltf.js';
+import {
+  type NormalTessellationLike,
+  type PartRange,
+  type TessellationLike,
+  type UVTessellationLike,
+  splitTessellation,
+  writeGlb,
+  writeGltf,
+} from '../mesh/gltf.js';
 import { type Cage, makeCage } from '../mesh/cage.js';
 
 /** The name messages give an input path: `-` is standard input. */
@@ -83,6 +91,8 @@ export interface MeshOutput {
   parts: PartRange[];
   mesh: TessellationLike;
   uv?: UVTessellationLike | null;
+  /** Normals split along hard edges (tess/hardEdges.ts), written instead of the mesh's shared ones. */
+  normals?: NormalTessellationLike | null;
   /** OBJ: the header comment, and significant digits (9 for float32 GPU output). */
   header?: string;
   precision?: number;
@@ -107,7 +117,7 @@ export async function writeMeshFile(
     const uv = out.uv ?? null;
     const outCage = makeCage(mesh.positions, faces, uv ? { uvs: Float64Array.from(uv.uvs), faceUVs: uv.uvTriangles } : {});
     const text = writeObj(outCage, {
-      normals: Float64Array.from(mesh.normals),
+      ...objNormals(out),
       ...(out.header !== undefined ? { header: out.header } : {}),
       ...(out.precision !== undefined ? { precision: out.precision } : {}),
     });
@@ -115,7 +125,7 @@ export async function writeMeshFile(
     else writeTextFile(path, text, opts);
     return { files: path === '-' ? [] : [path], vertices: mesh.positions.length / 3, repairedNormals: 0 };
   }
-  const split = splitTessellation(out.cage, out.parts, mesh, out.uv ?? undefined);
+  const split = splitTessellation(out.cage, out.parts, mesh, out.uv ?? undefined, out.normals ?? undefined);
   const vertices = split.meshes.reduce((s, m) => s + m.positions.length / 3, 0);
   const generator = out.generator ?? 'ccsubdiv';
   if (format === 'glb') {
@@ -128,6 +138,18 @@ export async function writeMeshFile(
   writeTextFile(binPath, bin, { ...opts, protect });
   writeTextFile(path, json, opts);
   return { files: [path, binPath], vertices, repairedNormals: split.repairedNormals };
+}
+
+/** The `vn` of a tessellation's OBJ: the split normals with a normal index per corner, else one per vertex. */
+export function objNormals(out: Pick<MeshOutput, 'mesh' | 'normals'>): { normals: Float64Array; faceNormals?: Uint32Array } {
+  const split = out.normals;
+  if (!split) return { normals: Float64Array.from(out.mesh.normals) };
+  if (split.normalTriangles.length !== out.mesh.triangles.length)
+    throw new CcError(
+      'option',
+      `the split normals have ${split.normalTriangles.length / 3} triangles, the surface ${out.mesh.triangles.length / 3}`,
+    );
+  return { normals: Float64Array.from(split.normals), faceNormals: split.normalTriangles };
 }
 
 export interface WriteOptions {

@@ -1,0 +1,242 @@
+/**
+ * Hard edges (src/tess/hardEdges.ts): the normal cage splits a cage vertex into its sides and
+ * the crease edges per face; the mesh's layout on it, evaluated by the mesh's evaluator, is a
+ * normal index stream triangle for triangle the mesh's. Checked: (a) each triangle corner's
+ * normal is the one-sided limit normal of that triangle's ptex face at that corner's sample
+ * (LimitEvaluator) — where the shared normal of the position mesh is not (the test would see a
+ * soft hard edge); (b) the positions stay one closed indexed mesh and the welded vertices copy
+ * them bit for bit; (c) semisharp creases and corners keep one normal; adaptive output carries
+ * the mesh's factors; OBJ and glTF write the split normals.
+ */
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import { LimitEvaluator } from '../../src/eval/limit.js';
+import { cubeCage, creasedCubeCage } from '../../src/mesh/builtin.js';
+import { type Cage, makeCage } from '../../src/mesh/cage.js';
+import { splitTessellation } from '../../src/mesh/gltf.js';
+import { parseObj, writeObj } from '../../src/mesh/obj.js';
+import { buildPlan } from '../../src/plan/plan.js';
+import { type AdaptiveFactors, tessellateAdaptive } from '../../src/tess/adaptive.js';
+import {
+  type NormalTessellation,
+  normalCage,
+  tessellateNormalsAdaptive,
+  tessellateNormalsUniform,
+  weldNormals,
+} from '../../src/tess/hardEdges.js';
+import { type Tessellation, tessellateUniform } from '../../src/tess/uniform.js';
+import { buildTopology } from '../../src/topology/build.js';
+
+const SHARED = '../shared/meshes/opensubdiv';
+
+/** The cube with every edge infinitely sharp: every cage vertex a corner of three sides. */
+function sharpCube(): Cage {
+  const c = cubeCage();
+  const { level } = buildTopology(c);
+  c.creaseVertices = level.edgeVertices.slice();
+  c.creaseSharpness = new Float32Array(level.numEdges).fill(10);
+  return c;
+}
+
+function shared(name: string): Cage {
+  return parseObj(readFileSync(`${SHARED}/${name}.obj`, 'utf8')).cage;
+}
+
+/** (ptex, u, v) of every triangle corner of a uniform tessellation of an all-quad cage without holes. */
+function cornerSamples(numFaces: number, K: number): Float64Array {
+  const out = new Float64Array(3 * 6 * K * K * numFaces);
+  let w = 0;
+  for (let f = 0; f < numFaces; f++) {
+    for (let j = 0; j < K; j++) {
+      for (let i = 0; i < K; i++) {
+        const a = [i, j];
+        const b = [i + 1, j];
+        const c = [i + 1, j + 1];
+        const d = [i, j + 1];
+        for (const p of [a, b, c, a, c, d]) {
+          out[w++] = f;
+          out[w++] = p[0]! / K;
+          out[w++] = p[1]! / K;
+        }
+      }
+    }
+  }
+  return out;
+}
+
+const angle = (a: ArrayLike<number>, i: number, b: ArrayLike<number>, j: number): number => {
+  const [ax, ay, az] = [a[i]!, a[i + 1]!, a[i + 2]!];
+  const [bx, by, bz] = [b[j]!, b[j + 1]!, b[j + 2]!];
+  const d = ax * bx + ay * by + az * bz;
+  return Math.atan2(Math.hypot(ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx), d);
+};
+
+/** Largest angle between each corner's normal (split, or the mesh's shared one) and its own face's limit normal there. */
+function cornerErrors(
+  cage: Cage,
+  K: number,
+): { split: number; shared: number; mesh: Tessellation; normals: NormalTessellation; ev: LimitEvaluator } {
+  const plan = buildPlan(cage);
+  const ev = new LimitEvaluator(plan, cage.positions);
+  const mesh = tessellateUniform(plan, plan.base, ev, K);
+  const normals = tessellateNormalsUniform(plan, normalCage(plan.base), ev, K);
+  const samples = cornerSamples(plan.base.numFaces, K);
+  const s = new Float64Array(12);
+  let split = 0;
+  let sharedErr = 0;
+  for (let c = 0; c < mesh.triangles.length; c++) {
+    ev.evaluate(samples[3 * c]!, samples[3 * c + 1]!, samples[3 * c + 2]!, s);
+    split = Math.max(split, angle(normals.normals, 3 * normals.normalTriangles[c]!, s, 9));
+    sharedErr = Math.max(sharedErr, angle(mesh.normals, 3 * mesh.triangles[c]!, s, 9));
+  }
+  return { split, shared: sharedErr, mesh, normals, ev };
+}
+
+/** Every undirected edge of the triangles used exactly twice, in opposite directions: closed as indexed. */
+function expectClosed(triangles: Uint32Array): void {
+  const seen = new Map<string, number>();
+  for (let t = 0; t < triangles.length; t += 3) {
+    for (let c = 0; c < 3; c++) {
+      const a = triangles[t + c]!;
+      const b = triangles[t + ((c + 1) % 3)]!;
+      const key = `${a},${b}`;
+      seen.set(key, (seen.get(key) ?? 0) + 1);
+    }
+  }
+  let bad = 0;
+  for (const [key, n] of seen) {
+    const [a, b] = key.split(',');
+    if (n !== 1 || seen.get(`${b},${a}`) !== 1) bad++;
+  }
+  expect(bad).toBe(0);
+}
+
+describe('normal cage', () => {
+  it('splits every corner of the sharp cube into its three faces and every edge in two', () => {
+    const base = buildTopology(sharpCube()).level;
+    const n = normalCage(base);
+    expect(n.split).toBe(true);
+    expect(n.level.numVertices).toBe(24);
+    expect(n.level.numEdges).toBe(24);
+    for (let s = 0; s < n.level.numVertices; s++) expect(n.level.vertexFaceOffsets[s + 1]! - n.level.vertexFaceOffsets[s]!).toBe(1);
+  });
+
+  it('keeps semisharp creases and finite corners whole', () => {
+    for (const cage of [creasedCubeCage(2.5), creasedCubeCage(9.9), shared('catmark_cube_corner2')]) {
+      const base = buildTopology(cage).level;
+      const n = normalCage(base);
+      expect(n.split).toBe(false);
+      expect(n.level.faceVertices).toEqual(base.faceVertices);
+      expect(n.level.faceEdges).toEqual(base.faceEdges);
+    }
+  });
+
+  it('splits an infinitely sharp crease line into its two sides, a corner into its faces', () => {
+    // catmark_cube_creases2: 11 edges at 10 and edge 3–5 at 0.1; vertices 3 and 5 are crease
+    // vertices (two sides), the other six corners (three sharp edges: one side per face).
+    const base = buildTopology(shared('catmark_cube_creases2')).level;
+    const n = normalCage(base);
+    const sides = new Uint32Array(base.numVertices);
+    for (const v of n.meshVertex) sides[v]!++;
+    expect(Array.from(sides)).toEqual([3, 3, 3, 2, 3, 2, 3, 3]);
+    // The semisharp edge 3–5 is one normal-cage edge (both its faces on one side at each end).
+    const e35 = Array.from({ length: base.numEdges }, (_, e) => e).find((e) => {
+      const a = base.edgeVertices[2 * e]!;
+      const b = base.edgeVertices[2 * e + 1]!;
+      return (a === 3 && b === 5) || (a === 5 && b === 3);
+    })!;
+    expect(Array.from(n.meshEdge).filter((e) => e === e35).length).toBe(1);
+    // A corner vertex of valence 3: catmark_cube_corner4 (vertex 0 at 10).
+    const c4 = normalCage(buildTopology(shared('catmark_cube_corner4')).level);
+    expect(c4.level.numVertices).toBe(8 + 2);
+  });
+});
+
+describe('split normals', () => {
+  for (const [name, cage] of [
+    ['the sharp cube', sharpCube()],
+    ['catmark_cube_creases2', shared('catmark_cube_creases2')],
+    ['catmark_cube_corner4', shared('catmark_cube_corner4')],
+  ] as const) {
+    it(`${name}: every corner has its own face's one-sided limit normal; positions shared and closed`, () => {
+      const K = 4;
+      const r = cornerErrors(cage, K);
+      expect(r.split).toBeLessThan(1e-9);
+      // The shared normal of the position mesh is one side's only: off by a right angle-ish on the other.
+      expect(r.shared).toBeGreaterThan(0.3);
+      expectClosed(r.mesh.triangles);
+      const welded = weldNormals(r.mesh, r.normals);
+      expect(welded.indices).toEqual(r.normals.normalTriangles);
+      // Split vertices: several normal vertices on one mesh vertex, positions bit-identical copies.
+      const perMesh = new Map<number, Set<number>>();
+      for (let c = 0; c < r.mesh.triangles.length; c++) {
+        const m = r.mesh.triangles[c]!;
+        const t = r.normals.normalTriangles[c]!;
+        if (!perMesh.has(m)) perMesh.set(m, new Set());
+        perMesh.get(m)!.add(t);
+        for (let k = 0; k < 3; k++) expect(welded.vertices[6 * t + k]).toBe(Math.fround(r.mesh.positions[3 * m + k]!));
+      }
+      expect([...perMesh.values()].some((s) => s.size >= 2)).toBe(true);
+    });
+  }
+
+  it('semisharp: the normal stream is the mesh’s own (one normal per position)', () => {
+    const cage = creasedCubeCage(2.5);
+    const plan = buildPlan(cage);
+    const ev = new LimitEvaluator(plan, cage.positions);
+    const mesh = tessellateUniform(plan, plan.base, ev, 6);
+    const n = tessellateNormalsUniform(plan, normalCage(plan.base), ev, 6);
+    expect(n.normalTriangles).toEqual(mesh.triangles);
+    expect(n.normals).toEqual(mesh.normals);
+  });
+
+  it('adaptive: the mesh’s factors on the normal cage; at uniform factors the uniform normals', () => {
+    const cage = shared('catmark_cube_creases2');
+    const plan = buildPlan(cage);
+    const ev = new LimitEvaluator(plan, cage.positions);
+    const nc = normalCage(plan.base);
+    const K = 4;
+    const uniformFactors: AdaptiveFactors = {
+      edge: new Uint32Array(plan.base.numEdges).fill(K),
+      face: new Uint32Array(plan.base.numFaces).fill(K),
+    };
+    const a = tessellateNormalsAdaptive(plan, nc, ev, uniformFactors);
+    const u = tessellateNormalsUniform(plan, nc, ev, K);
+    expect(a.normals).toEqual(u.normals); // the vertices are uniform's bit for bit (adaptive.ts header); the strips differ
+    // Uneven factors: the weld holds (every normal vertex on one mesh vertex) and the split positions agree.
+    const factors: AdaptiveFactors = {
+      edge: Uint32Array.from({ length: plan.base.numEdges }, (_, e) => 1 + (e % 5)),
+      face: Uint32Array.from({ length: plan.base.numFaces }, (_, f) => 2 + (f % 4)),
+    };
+    const mesh = tessellateAdaptive(plan, plan.base, ev, factors);
+    const n = tessellateNormalsAdaptive(plan, nc, ev, factors);
+    expect(n.normalTriangles.length).toBe(mesh.triangles.length);
+    const w = weldNormals(mesh, n);
+    expect(w.vertices.length / 6).toBe(n.normals.length / 3);
+    expect(n.normals.length).toBeGreaterThan(mesh.normals.length);
+    expectClosed(mesh.triangles);
+  });
+
+  it('OBJ writes v//vn with a normal index per corner, glTF one vertex per (position, normal)', () => {
+    const cage = sharpCube();
+    const plan = buildPlan(cage);
+    const ev = new LimitEvaluator(plan, cage.positions);
+    const mesh = tessellateUniform(plan, plan.base, ev, 1);
+    const n = tessellateNormalsUniform(plan, normalCage(plan.base), ev, 1);
+    const faces: number[][] = [];
+    for (let t = 0; t < mesh.triangles.length; t += 3) faces.push([mesh.triangles[t]!, mesh.triangles[t + 1]!, mesh.triangles[t + 2]!]);
+    const text = writeObj(makeCage(mesh.positions, faces), { normals: n.normals, faceNormals: n.normalTriangles });
+    const lines = text.split('\n');
+    expect(lines.filter((l) => l.startsWith('v ')).length).toBe(8);
+    expect(lines.filter((l) => l.startsWith('vn ')).length).toBe(24);
+    const f0 = lines.find((l) => l.startsWith('f '))!;
+    const [, ...corners] = f0.split(' ');
+    expect(corners.map((c) => c.split('//').map(Number))).toEqual(
+      [0, 1, 2].map((c) => [mesh.triangles[c]! + 1, n.normalTriangles[c]! + 1]),
+    );
+    const parts = [{ path: '/cube', firstVertex: 0, numVertices: 8 }];
+    const g = splitTessellation(cage, parts, mesh, undefined, n);
+    expect(g.meshes[0]!.positions.length / 3).toBe(24);
+    expect(splitTessellation(cage, parts, mesh).meshes[0]!.positions.length / 3).toBe(8);
+  });
+});
