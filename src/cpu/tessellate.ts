@@ -15,6 +15,7 @@
 import { CcError } from '../mesh/errors.js';
 import type { Plan } from '../plan/plan.js';
 import { type AdaptiveCounts, type AdaptiveFactors, adaptiveCounts, validateAdaptiveFactors } from '../tess/adaptive.js';
+import { type NormalCage, type NormalTessellation, normalFactors } from '../tess/hardEdges.js';
 import { type TessLayout, faceBlockOffsets, faceTriangleCount } from '../tess/uniform.js';
 import type { Level } from '../topology/level.js';
 import type { FastSurface, VertexOutput } from './surface.js';
@@ -412,4 +413,24 @@ export function faceChunks(job: TessJob, numFaces: number, chunks: number): numb
   }
   if (bounds[bounds.length - 1] !== numFaces) bounds.push(numFaces);
   return bounds;
+}
+
+/**
+ * Split normals (tess/hardEdges.ts) through the fast surface, on one thread: the normal cage's
+ * layout with the mesh's factors (`factors`: adaptive; else uniform with `segments`) —
+ * tessellateNormalsUniform / tessellateNormalsAdaptive's output.
+ */
+export function writeNormals(
+  surface: FastSurface,
+  plan: Plan,
+  normals: NormalCage,
+  layout: TessLayout,
+  job: { segments: number } | { factors: AdaptiveFactors },
+): NormalTessellation {
+  const base = normals.level;
+  const j =
+    'factors' in job ? adaptiveJob(base, layout, normalFactors(plan.base, normals, job.factors)) : uniformJob(base, layout, job.segments);
+  const out = allocateOutput(j);
+  writeFaces(surface, plan, base, layout, j, 0, base.numFaces, out);
+  return { normals: out.normals, normalTriangles: out.triangles };
 }

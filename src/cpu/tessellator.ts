@@ -9,9 +9,10 @@ import { type Descent, compileDescent } from '../plan/descent.js';
 import type { Plan, ProgressCallback } from '../plan/plan.js';
 import type { AdaptiveFactors } from '../tess/adaptive.js';
 import { type AdaptiveSettings, adaptiveFactors } from '../tess/factors.js';
+import { type NormalCage, type NormalTessellation, normalCage } from '../tess/hardEdges.js';
 import { type TessLayout, type Tessellation, tessLayout } from '../tess/uniform.js';
 import { FastSurface } from './surface.js';
-import { type TessJob, adaptiveJob, allocateOutput, faceChunks, uniformJob, writeFaces } from './tessellate.js';
+import { type TessJob, adaptiveJob, allocateOutput, faceChunks, uniformJob, writeFaces, writeNormals } from './tessellate.js';
 
 export interface CpuTessellateOptions {
   /** Called as the faces are written ('tessellate', 0 … 1). */
@@ -21,6 +22,8 @@ export interface CpuTessellateOptions {
 export class CpuTessellator {
   readonly surface: FastSurface;
   readonly layout: TessLayout;
+  private normalCage: NormalCage | undefined;
+  private normalLayout: TessLayout | undefined;
 
   /**
    * `descent`: the plan's compiled descent (compiled here when left out — once per topology;
@@ -52,6 +55,17 @@ export class CpuTessellator {
   /** The adaptive factor pass (tess/factors.ts adaptiveFactors) over this surface. */
   factors(settings: AdaptiveSettings): AdaptiveFactors {
     return adaptiveFactors(this.plan, this.plan.base, this.layout, this.surface, settings);
+  }
+
+  /**
+   * The normals of `uniform(segments)` (`{ segments }`) or `adaptive(factors)` (`{ factors }`)
+   * split along hard edges (tess/hardEdges.ts: the normal cage's layout over this surface, on
+   * this thread): a normal index per triangle corner.
+   */
+  splitNormals(job: { segments: number } | { factors: AdaptiveFactors }): NormalTessellation {
+    this.normalCage ??= normalCage(this.plan.base);
+    this.normalLayout ??= tessLayout(this.plan, this.normalCage.level);
+    return writeNormals(this.surface, this.plan, this.normalCage, this.normalLayout, job);
   }
 
   /** Adaptive output for these factors: tessellateAdaptive's output. */

@@ -17,6 +17,7 @@ import { CcError } from '../mesh/errors.js';
 import { type Descent, compileDescent } from '../plan/descent.js';
 import { FaceKind, type Plan, type PlanOptions, buildPlan } from '../plan/plan.js';
 import { type UVCageOptions, hasUVs } from '../refine/faceVarying.js';
+import { type NormalCage, type NormalTessellation, normalCage, tessellateNormalsAdaptive } from '../tess/hardEdges.js';
 import type { Tessellation } from '../tess/uniform.js';
 import { type UVTessellation, tessellateUVAdaptive } from '../tess/uv.js';
 import { uvWeldable } from '../tess/uvWeld.js';
@@ -137,6 +138,12 @@ export interface SurfaceTessellationSettings extends TessellationSettings {
    * vertex per UV vertex with position, normal and uv; default false). Needs the UV pass.
    */
   textured?: boolean;
+  /**
+   * Also make the hard-edged output (`hardEdgeBuffers`: one vertex per (position, normal side),
+   * the normal split along infinitely sharp creases and at corners; default false): the normal
+   * cage's passes at the K used and the normal weld. Not with a displacement.
+   */
+  hardEdges?: boolean;
 }
 
 export interface EncodedSurface extends EncodedTessellation {
@@ -146,6 +153,8 @@ export interface EncodedSurface extends EncodedTessellation {
   displaced: boolean;
   /** The textured output was welded (`texturedBuffers`). */
   textured: boolean;
+  /** The hard-edged output is current (`hardEdgeBuffers`). */
+  hardEdges: boolean;
 }
 
 /** Where a frame is seen from: the camera, its matrix, and the adaptive pass's settings at `errorPx`. */
@@ -177,12 +186,22 @@ export class GpuSurface {
   private texturedOutput: TexturedOutput | null = null;
   /** Whether the last encode's output is in `texturedOutput`. */
   private texturedCurrent = false;
+  private normals: NormalCage | null = null;
+  /** The normal cage's passes (the mesh's plan over the normal cage's layout): made on first use. */
+  private normalPasses: GpuSubdivision | null = null;
+  private shadedOutput: TexturedOutput | null = null;
+  /** Whether the last encode's hard-edged output is current, and where (the mesh's own buffers when nothing splits). */
+  private hardEdgesCurrent: 'welded' | 'mesh' | null = null;
+  private cagePositions: Float64Array;
+  private readonly gpuOptions: Omit<GpuSubdivisionOptions, 'descent'>;
 
   constructor(
     readonly device: GPUDevice,
     readonly prepared: SurfacePlan,
     opts: GpuSurfaceOptions = {},
   ) {
+    this.gpuOptions = opts.gpu ?? {};
+    this.cagePositions = Float64Array.from(prepared.cage.positions);
     this.mesh = new GpuSubdivision(device, prepared.plan, prepared.plan.base, { ...opts.gpu, descent: prepared.descent });
     try {
       this.mesh.setCage(prepared.cage.positions);
@@ -246,6 +265,38 @@ export class GpuSurface {
   /** New cage positions (animation): the next encode runs the subdivision pass again. The UVs stay. */
   setCage(positions: ArrayLike<number>): void {
     this.mesh.setCage(positions);
+    this.normalPasses?.setCage(positions);
+    this.cagePositions = Float64Array.from(positions);
+  }
+
+  /** The normal cage of the surface (tess/hardEdges.ts): where the hard-edged output splits the normals. */
+  get normalCage(): NormalCage {
+    this.normals ??= normalCage(this.plan.base);
+    return this.normals;
+  }
+
+  /** The normal cage's passes (null where nothing splits): the mesh's plan and cage over the normal cage's layout. */
+  private get hardEdgePasses(): GpuSubdivision | null {
+    if (!this.normalCage.split) return null;
+    if (!this.normalPasses) {
+      this.normalPasses = new GpuSubdivision(this.device, this.plan, this.normalCage.level, {
+        ...this.gpuOptions,
+        descent: this.prepared.descent,
+      });
+      this.normalPasses.setCage(this.cagePositions);
+    }
+    return this.normalPasses;
+  }
+
+  private shaded(): TexturedOutput {
+    if (!this.shadedOutput) {
+      const limits = this.device.limits;
+      this.shadedOutput = new TexturedOutput(
+        new GpuResources(this.device, Math.min(limits.maxStorageBufferBindingSize, limits.maxBufferSize)),
+        'hardEdges',
+      );
+    }
+    return this.shadedOutput;
   }
 
   /** K as the surface takes it: rounded up to even where the cage has triangles or n-gons. */
@@ -264,8 +315,10 @@ export class GpuSurface {
 
   /** Uniform tessellation at K: the mesh's passes, then the UV cage's at the K used, then the displacement. */
   encode(encoder: GPUCommandEncoder, settings: SurfaceTessellationSettings): EncodedSurface {
-    const { uvs, displace, textured, ...rest } = settings;
+    const { uvs, displace, textured, hardEdges, ...rest } = settings;
     const weld = textured ? this.textured() : null; // refuses before anything is recorded
+    if (hardEdges && displace !== false && this.disp)
+      throw new CcError('option', 'the hard-edged output is for the undisplaced surface: encode it with displace: false');
     const r = this.mesh.encode(encoder, rest);
     const disp = displace !== false ? this.disp : null;
     let uvMatch = false;
@@ -292,7 +345,35 @@ export class GpuSurface {
       });
     }
     this.texturedCurrent = welded;
-    const encoded = { ...r, uvs: uvMatch, displaced: disp !== null && uvMatch, textured: welded };
+    this.hardEdgesCurrent = null;
+    if (hardEdges && r.segments > 0) {
+      const passes = this.hardEdgePasses;
+      if (!passes) this.hardEdgesCurrent = 'mesh';
+      else {
+        const n = passes.encode(encoder, { segments: r.segments });
+        if (n.segments === r.segments) {
+          const m = this.mesh.buffers;
+          this.shaded().encode(encoder, {
+            meshVertices: m.vertices,
+            meshIndices: m.indices,
+            meshVertexCount: r.vertices,
+            uvs: passes.buffers.vertices,
+            uvIndices: passes.buffers.indices,
+            uvStride: 6,
+            uvVertexCount: n.vertices,
+            triangles: r.triangles,
+          });
+          this.hardEdgesCurrent = 'welded';
+        }
+      }
+    }
+    const encoded = {
+      ...r,
+      uvs: uvMatch,
+      displaced: disp !== null && uvMatch,
+      textured: welded,
+      hardEdges: this.hardEdgesCurrent !== null,
+    };
     this.last = { mode: 'uniform', encoded };
     return encoded;
   }
@@ -307,6 +388,7 @@ export class GpuSurface {
     if (disp) disp.encodeAdaptive(encoder, settings);
     else this.mesh.encodeAdaptive(encoder, settings);
     this.texturedCurrent = false;
+    this.hardEdgesCurrent = null;
     this.last = { mode: 'adaptive', displaced: disp !== null };
     return { displaced: disp !== null };
   }
@@ -322,6 +404,8 @@ export class GpuSurface {
     await this.uvPasses?.ready();
     await this.disp?.ready();
     await this.texturedOutput?.ready();
+    await this.normalPasses?.ready();
+    await this.shadedOutput?.ready();
   }
 
   /** The GPU's totals of the last tessellation (vertices, triangles, overflow). */
@@ -367,13 +451,40 @@ export class GpuSurface {
     return tessellateUVAdaptive(u.plan, u.plan.base, this.uvEvaluator, this.plan.base, await this.mesh.readFactors());
   }
 
-  /** The last encode's tessellation and UVs, as `writeObj` takes them (see readTessellation, readUVs). */
-  async read(hint?: string): Promise<{ mesh: Tessellation; uvs: UVTessellation | null }> {
+  /**
+   * The normals of the last encode split along hard edges, triangle for triangle the mesh's:
+   * uniform, the normal cage's passes (null unless the encode asked for `hardEdges`); adaptive,
+   * the CPU's normal tessellation for the GPU's factors (tess/hardEdges.ts, as readUVs). Null
+   * where nothing splits (the mesh's own normals are the split ones) or displaced.
+   */
+  async readNormals(): Promise<NormalTessellation | null> {
+    if (!this.last || !this.normalCage.split) return null;
+    if (this.last.mode === 'uniform') {
+      if (this.hardEdgesCurrent !== 'welded') return null;
+      const t = await this.normalPasses!.readTessellation();
+      return { normals: t.normals, normalTriangles: t.triangles };
+    }
+    if (this.last.displaced) return null;
+    const evaluator = new LimitEvaluator(this.plan, this.cagePositions);
+    return tessellateNormalsAdaptive(this.plan, this.normalCage, evaluator, await this.mesh.readFactors());
+  }
+
+  /**
+   * The last encode's tessellation and UVs, as `writeObj` takes them (see readTessellation,
+   * readUVs), and with `{ hardEdges: true }` its split normals (readNormals; adaptive on the CPU).
+   */
+  async read(
+    hint?: string,
+    opts: { hardEdges?: boolean } = {},
+  ): Promise<{ mesh: Tessellation; uvs: UVTessellation | null; normals: NormalTessellation | null }> {
     const mesh = await this.readTessellation(hint);
     const uvs = await this.readUVs();
     if (uvs && uvs.uvTriangles.length !== mesh.triangles.length)
       throw new Error(`UV tessellation has ${uvs.uvTriangles.length / 3} triangles, the surface ${mesh.triangles.length / 3}`);
-    return { mesh, uvs };
+    const normals = opts.hardEdges ? await this.readNormals() : null;
+    if (normals && normals.normalTriangles.length !== mesh.triangles.length)
+      throw new Error(`split normals have ${normals.normalTriangles.length / 3} triangles, the surface ${mesh.triangles.length / 3}`);
+    return { mesh, uvs, normals };
   }
 
   /**
@@ -491,6 +602,49 @@ export class GpuSurface {
     return this.texturedOutput!.buffers;
   }
 
+  /**
+   * The hard-edged output of the last uniform encode with `hardEdges` — one vertex per
+   * (position, normal side): position float32x3 at 0, normal float32x3 at 12, stride 24; the
+   * normal split along infinitely sharp creases and at corners, positions bit-identical copies
+   * of the mesh's; uint32 indices drawn by the mesh's `buffers.drawArgs` — or null. Where the
+   * surface has no hard edge it is the mesh's own output buffers (`buffers`).
+   */
+  get hardEdgeBuffers(): TexturedBuffers | null {
+    const e = this.encoded;
+    if (!e || this.hardEdgesCurrent === null) return null;
+    if (this.hardEdgesCurrent === 'mesh') {
+      const m = this.mesh.buffers;
+      return {
+        vertices: m.vertices,
+        indices: m.indices,
+        vertexCount: e.vertices,
+        triangleCount: e.triangles,
+        version: this.mesh.outputVersion,
+      };
+    }
+    return this.shadedOutput!.buffers;
+  }
+
+  /** The hard-edged output, read back (after the submit of its encode): weldNormals's arrays. Null when there is none. */
+  async readHardEdges(): Promise<{ vertices: Float32Array; indices: Uint32Array } | null> {
+    if (this.hardEdgesCurrent === 'welded') {
+      await this.shadedOutput!.ready();
+      return this.shadedOutput!.read();
+    }
+    if (this.hardEdgesCurrent === 'mesh') {
+      const t = await this.mesh.readTessellation();
+      const vertices = new Float32Array(2 * t.positions.length);
+      for (let i = 0; i < t.positions.length / 3; i++) {
+        for (let k = 0; k < 3; k++) {
+          vertices[6 * i + k] = t.positions[3 * i + k]!;
+          vertices[6 * i + 3 + k] = t.normals[3 * i + k]!;
+        }
+      }
+      return { vertices, indices: t.triangles };
+    }
+    return null;
+  }
+
   /** The textured output, read back (after the submit of its encode): weldUVs's arrays. Null when there is none. */
   async readTextured(): Promise<{ vertices: Float32Array; indices: Uint32Array } | null> {
     if (!this.texturedBuffers) return null;
@@ -503,6 +657,11 @@ export class GpuSurface {
     this.texturedOutput?.destroy();
     this.texturedOutput = null;
     this.texturedCurrent = false;
+    this.shadedOutput?.destroy();
+    this.shadedOutput = null;
+    this.normalPasses?.destroy();
+    this.normalPasses = null;
+    this.hardEdgesCurrent = null;
     this.disp?.destroy();
     this.disp = null;
     this.uploaded?.destroy();

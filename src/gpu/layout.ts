@@ -298,12 +298,16 @@ export const DISP_UNIFORM = wgslStruct('Disp', 'displacement settings (displace-
 });
 
 /** The textured output's weld (textured.wgsl `weld`). */
-export const TEXTURED_UNIFORM = wgslStruct('Textured', 'the UV weld of the textured output (textured.wgsl)', {
-  corners: ['u32', 'triangle corners to weld (3 per triangle)'],
-  meshVertices: ['u32', "vertices of the mesh's output"],
-  uvVertices: ['u32', 'vertices of the UV output (and of the textured output)'],
-  uvStride: ['u32', 'floats per UV vertex in `uvVertices` (u, v first)'],
-});
+export const TEXTURED_UNIFORM = wgslStruct(
+  'Textured',
+  'the UV weld of the textured output, the normal weld of the hard-edged one (textured.wgsl)',
+  {
+    corners: ['u32', 'triangle corners to weld (3 per triangle)'],
+    meshVertices: ['u32', "vertices of the mesh's output"],
+    uvVertices: ['u32', 'vertices of the UV (normal) output, and of the welded output'],
+    uvStride: ['u32', 'floats per UV (normal) vertex in `uvVertices` (u, v first; the normal at 3)'],
+  },
+);
 
 /** Every struct the shaders see (declared by the generated layout.wgsl). */
 export const WGSL_STRUCTS: readonly StructLayout[] = [

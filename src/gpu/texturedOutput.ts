@@ -5,7 +5,13 @@
  * index buffer (docs/integration.md, "Textured output"). Its buffers grow on demand like the
  * mesh's (`version` counts the replacements); the triangle count is the mesh's, so the mesh's
  * GPU-written draw arguments draw it.
+ *
+ * The same class makes the hard-edged output (`kind: 'hardEdges'`, entry point weldNormals,
+ * mirror tess/hardEdges.ts `weldNormals`): the mesh's vertices and the normal cage's output
+ * welded into one vertex per normal vertex — position, normal; 24 bytes — the normal split
+ * along hard edges, the positions bit-identical copies.
  */
+import { SHADED_VERTEX_FLOATS } from '../tess/hardEdges.js';
 import { TEXTURED_VERTEX_FLOATS } from '../tess/uvWeld.js';
 import { type GpuResources, bufferLayoutEntry, threadGrid } from './dispatch.js';
 import { TEXTURED_UNIFORM, packStruct } from './layout.js';
@@ -14,7 +20,16 @@ import { texturedWgsl } from './shaders/generated.js';
 /** Bytes per textured vertex: position float32x3 at 0, normal float32x3 at 12, uv float32x2 at 24. */
 export const TEXTURED_VERTEX_BYTES = 4 * TEXTURED_VERTEX_FLOATS;
 
-/** The inputs of one weld: the mesh's output and a UV output that is triangle for triangle the mesh's. */
+/** Bytes per hard-edged vertex: position float32x3 at 0, normal float32x3 at 12. */
+export const SHADED_VERTEX_BYTES = 4 * SHADED_VERTEX_FLOATS;
+
+/** Which weld: UVs (the textured output) or split normals (the hard-edged output). */
+export type WeldKind = 'textured' | 'hardEdges';
+
+/**
+ * The inputs of one weld: the mesh's output and a UV output that is triangle for triangle the
+ * mesh's (for the hard-edged output: the normal cage's output in `uvs`, `uvIndices`).
+ */
 export interface WeldSource {
   meshVertices: GPUBuffer;
   meshIndices: GPUBuffer;
@@ -47,8 +62,14 @@ export class TexturedOutput {
   private capacity = { vertices: 1, triangles: 1 };
   private version = 0;
   private written = { vertices: 0, triangles: 0 };
+  /** Bytes per welded vertex. */
+  readonly vertexBytes: number;
 
-  constructor(readonly res: GpuResources) {
+  constructor(
+    readonly res: GpuResources,
+    readonly kind: WeldKind = 'textured',
+  ) {
+    this.vertexBytes = kind === 'textured' ? TEXTURED_VERTEX_BYTES : SHADED_VERTEX_BYTES;
     const device = res.device;
     this.layout = device.createBindGroupLayout({
       label: 'ccsubdiv textured output',
@@ -60,9 +81,12 @@ export class TexturedOutput {
       ],
     });
     this.pipeline = device.createComputePipeline({
-      label: 'ccsubdiv weld UVs',
+      label: `ccsubdiv ${kind === 'textured' ? 'weld UVs' : 'weld normals'}`,
       layout: device.createPipelineLayout({ bindGroupLayouts: [this.layout] }),
-      compute: { module: device.createShaderModule({ label: 'ccsubdiv textured', code: texturedWgsl }), entryPoint: 'weldUVs' },
+      compute: {
+        module: device.createShaderModule({ label: 'ccsubdiv textured', code: texturedWgsl }),
+        entryPoint: kind === 'textured' ? 'weldUVs' : 'weldNormals',
+      },
     });
     this.uniform = res.createBuffer('textured uniform', 16, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
     this.vertices = this.makeVertices(1);
@@ -71,12 +95,12 @@ export class TexturedOutput {
 
   private makeVertices(n: number): GPUBuffer {
     const usage = GPUBufferUsage.STORAGE | GPUBufferUsage.VERTEX | GPUBufferUsage.COPY_SRC;
-    return this.res.createBuffer('textured vertices', TEXTURED_VERTEX_BYTES * n, usage);
+    return this.res.createBuffer(`${this.kind} vertices`, this.vertexBytes * n, usage);
   }
 
   private makeIndices(n: number): GPUBuffer {
     const usage = GPUBufferUsage.STORAGE | GPUBufferUsage.INDEX | GPUBufferUsage.COPY_SRC;
-    return this.res.createBuffer('textured indices', 12 * n, usage);
+    return this.res.createBuffer(`${this.kind} indices`, 12 * n, usage);
   }
 
   /** Records the weld of `src` into `encoder` (after the passes that wrote `src`). */
@@ -110,7 +134,7 @@ export class TexturedOutput {
         resource: buffer(b),
       })),
     });
-    const pass = encoder.beginComputePass({ label: 'ccsubdiv weld UVs' });
+    const pass = encoder.beginComputePass({ label: `ccsubdiv ${this.kind === 'textured' ? 'weld UVs' : 'weld normals'}` });
     pass.setPipeline(this.pipeline);
     pass.setBindGroup(0, group);
     pass.dispatchWorkgroups(...threadGrid(corners));
@@ -128,10 +152,10 @@ export class TexturedOutput {
     };
   }
 
-  /** The last weld, read back (after its submit): `weldUVs`'s arrays. */
+  /** The last weld, read back (after its submit): `weldUVs`'s (`weldNormals`'s) arrays. */
   async read(): Promise<{ vertices: Float32Array; indices: Uint32Array }> {
     const [v, i] = await Promise.all([
-      this.res.read(this.vertices, TEXTURED_VERTEX_BYTES * this.written.vertices),
+      this.res.read(this.vertices, this.vertexBytes * this.written.vertices),
       this.res.read(this.indices, 12 * this.written.triangles),
     ]);
     return { vertices: new Float32Array(v), indices: new Uint32Array(i) };
@@ -140,7 +164,7 @@ export class TexturedOutput {
   /** Resolves once the device accepted the buffers; throws the `gpu` CcError of a refused one. */
   async ready(): Promise<void> {
     await this.res.allocations.settled();
-    this.res.allocations.check("the textured output is too large for this device's memory");
+    this.res.allocations.check(`the ${this.kind === 'textured' ? 'textured' : 'hard-edged'} output is too large for this device's memory`);
   }
 
   destroy(): void {

@@ -12,7 +12,7 @@ import { availableParallelism } from 'node:os';
 import { pathToFileURL } from 'node:url';
 import { Worker } from 'node:worker_threads';
 import { FastSurface, descentPointCount } from '../cpu/surface.js';
-import { type TessJob, adaptiveJob, allocateOutput, faceChunks, uniformJob, writeFaces } from '../cpu/tessellate.js';
+import { type TessJob, adaptiveJob, allocateOutput, faceChunks, uniformJob, writeFaces, writeNormals } from '../cpu/tessellate.js';
 import type { CpuTessellateOptions } from '../cpu/tessellator.js';
 import type { WorkerReply, WorkerRequest } from '../cpu/worker.js';
 import { CcError } from '../mesh/errors.js';
@@ -20,6 +20,7 @@ import { type Descent, compileDescent } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
 import type { AdaptiveFactors } from '../tess/adaptive.js';
 import { type AdaptiveSettings, adaptiveFactors } from '../tess/factors.js';
+import { type NormalCage, type NormalTessellation, normalCage } from '../tess/hardEdges.js';
 import { type TessLayout, type Tessellation, tessLayout } from '../tess/uniform.js';
 
 export interface CpuThreadsOptions {
@@ -61,6 +62,8 @@ export class CpuThreads {
   readonly threads: number;
   readonly surface: FastSurface;
   readonly layout: TessLayout;
+  private normalCage: NormalCage | undefined;
+  private normalLayout: TessLayout | undefined;
   private readonly minWork: number;
   private workers: Worker[] = [];
 
@@ -96,6 +99,17 @@ export class CpuThreads {
 
   adaptive(factors: AdaptiveFactors, opts: CpuTessellateOptions = {}): Promise<Tessellation & { threads: number }> {
     return this.run(adaptiveJob(this.plan.base, this.layout, factors), opts);
+  }
+
+  /**
+   * The normals of `uniform(segments)` (`{ segments }`) or `adaptive(factors)` (`{ factors }`)
+   * split along hard edges (tess/hardEdges.ts: the normal cage's layout over this surface, on
+   * this thread): a normal index per triangle corner.
+   */
+  splitNormals(job: { segments: number } | { factors: AdaptiveFactors }): NormalTessellation {
+    this.normalCage ??= normalCage(this.plan.base);
+    this.normalLayout ??= tessLayout(this.plan, this.normalCage.level);
+    return writeNormals(this.surface, this.plan, this.normalCage, this.normalLayout, job);
   }
 
   /** Threads a job of this many output vertices + triangles runs on. */

@@ -30,3 +30,22 @@ fn weldUVs(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) gr
   vertices[8u * t + 7u] = uvVertices[weld.uvStride * t + 1u];
   indices[c] = t;
 }
+
+// The hard-edged output: the mesh's vertices and its split normals (the normal cage's output,
+// src/tess/hardEdges.ts) welded into one vertex per normal vertex (position, normal: 6 floats),
+// indexed by the normal stream. A line-by-line mirror of weldNormals (src/tess/hardEdges.ts):
+// the position is the mesh vertex's (bit-identical across a hard edge), the normal its side's.
+// `weld.uvVertices` counts the normal vertices, `weld.uvStride` the floats per one (normal at 3).
+@compute @workgroup_size(64)
+fn weldNormals(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let c = id.x + id.y * groups.x * 64u;
+  if (c >= weld.corners) { return; }
+  let m = meshIndices[c];
+  let t = uvIndices[c];
+  if (m >= weld.meshVertices || t >= weld.uvVertices) { return; } // out of range: weldNormals throws, the GPU skips
+  for (var k = 0u; k < 3u; k++) {
+    vertices[6u * t + k] = meshVertices[6u * m + k];
+    vertices[6u * t + 3u + k] = uvVertices[weld.uvStride * t + 3u + k];
+  }
+  indices[c] = t;
+}

@@ -1,0 +1,124 @@
+/**
+ * The hard-edged output on the GPU (GpuSurface `hardEdges`, textured.wgsl weldNormals): the
+ * normal cage's passes give, index for index, the CPU's split normals (tessellateNormalsUniform)
+ * to float32 rounding; the welded vertex buffer is weldNormals of the GPU's own read backs bit
+ * for bit (positions copied from the mesh's output: bit-identical across a hard edge); a
+ * surface without hard edges hands out the mesh's own buffers; adaptive reads the CPU's split
+ * normals for the GPU's factors.
+ */
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { afterAll, beforeAll, describe, expect, test } from 'vitest';
+import { LimitEvaluator } from '../../src/eval/limit.js';
+import { prepareSurface } from '../../src/gpu/gpuSurface.js';
+import { cubeCage, creasedCubeCage } from '../../src/mesh/builtin.js';
+import { parseObj } from '../../src/mesh/obj.js';
+import { tessellateNormalsUniform, weldNormals } from '../../src/tess/hardEdges.js';
+import { tessellateUniform } from '../../src/tess/uniform.js';
+import { buildTopology } from '../../src/topology/build.js';
+import { NO_GPU, expectNoGpuErrors, testDevice } from './device.js';
+
+let device: GPUDevice;
+beforeAll(async () => {
+  device = (await testDevice()).device;
+});
+afterAll(() => device?.destroy());
+
+const shapes = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes', 'opensubdiv');
+
+function sharpCube() {
+  const c = cubeCage();
+  const { level } = buildTopology(c);
+  c.creaseVertices = level.edgeVertices.slice();
+  c.creaseSharpness = new Float32Array(level.numEdges).fill(10);
+  return c;
+}
+
+describe.skipIf(NO_GPU)('hard-edged output on the GPU', () => {
+  for (const [name, cage] of [
+    ['the sharp cube', sharpCube()],
+    ['catmark_cube_creases2', parseObj(readFileSync(join(shapes, 'catmark_cube_creases2.obj'), 'utf8')).cage],
+  ] as const) {
+    test(`${name}: GPU = CPU index for index, weld bit for bit`, async () => {
+      const surface = prepareSurface(device, cage);
+      try {
+        const K = 4;
+        await expectNoGpuErrors(device, async () => {
+          const enc = device.createCommandEncoder();
+          expect(surface.encode(enc, { segments: K, hardEdges: true }).hardEdges).toBe(true);
+          device.queue.submit([enc.finish()]);
+          await surface.ready();
+        });
+        const { mesh, normals } = await surface.read(undefined, { hardEdges: true });
+        expect(normals).not.toBeNull();
+        const ev = new LimitEvaluator(surface.plan, cage.positions);
+        const cpuMesh = tessellateUniform(surface.plan, surface.plan.base, ev, K);
+        const cpu = tessellateNormalsUniform(surface.plan, surface.normalCage, ev, K);
+        expect(mesh.triangles).toEqual(cpuMesh.triangles);
+        expect(normals!.normalTriangles).toEqual(cpu.normalTriangles);
+        // float32 against float64: the same bound as the mesh's normals (test/gpu/subdivision.test.ts), in degrees.
+        let worstDeg = 0;
+        const g = normals!.normals;
+        const c = cpu.normals;
+        for (let i = 0; i < c.length; i += 3) {
+          const dot = g[i]! * c[i]! + g[i + 1]! * c[i + 1]! + g[i + 2]! * c[i + 2]!;
+          worstDeg = Math.max(worstDeg, (Math.acos(Math.min(1, dot)) * 180) / Math.PI);
+        }
+        expect(worstDeg).toBeLessThan(0.5);
+        expect(cpu.normals.length).toBeGreaterThan(cpuMesh.normals.length);
+        const got = (await surface.readHardEdges())!;
+        const want = weldNormals(mesh, normals!);
+        expect(got.indices).toEqual(want.indices);
+        expect(got.vertices).toEqual(want.vertices);
+        const b = surface.hardEdgeBuffers!;
+        expect(b.vertexCount).toBe(cpu.normals.length / 3);
+        expect(b.vertices.usage & GPUBufferUsage.VERTEX).toBeTruthy();
+        expect(b.indices.usage & GPUBufferUsage.INDEX).toBeTruthy();
+        // Positions at split vertices: bit-identical copies of one mesh vertex.
+        for (let c = 0; c < mesh.triangles.length; c++) {
+          const m = mesh.triangles[c]!;
+          const t = normals!.normalTriangles[c]!;
+          for (let k = 0; k < 3; k++) expect(got.vertices[6 * t + k]).toBe(Math.fround(mesh.positions[3 * m + k]!));
+        }
+        // An encode without `hardEdges` leaves none.
+        const enc = device.createCommandEncoder();
+        surface.encode(enc, { segments: K });
+        device.queue.submit([enc.finish()]);
+        expect(surface.hardEdgeBuffers).toBeNull();
+      } finally {
+        surface.destroy();
+      }
+    });
+  }
+
+  test('no hard edge (semisharp creases): the mesh’s own buffers', async () => {
+    const surface = prepareSurface(device, creasedCubeCage(2.5));
+    try {
+      const enc = device.createCommandEncoder();
+      surface.encode(enc, { segments: 3, hardEdges: true });
+      device.queue.submit([enc.finish()]);
+      expect(surface.normalCage.split).toBe(false);
+      expect(surface.hardEdgeBuffers!.vertices).toBe(surface.buffers.vertices);
+      expect((await surface.read(undefined, { hardEdges: true })).normals).toBeNull();
+    } finally {
+      surface.destroy();
+    }
+  });
+
+  test('adaptive: split normals for the GPU’s factors, triangle for triangle', async () => {
+    const surface = prepareSurface(device, sharpCube());
+    try {
+      await surface.measureBounds(2);
+      const v = surface.view(64, 48, { errorPx: 2 });
+      const enc = device.createCommandEncoder();
+      surface.encodeAdaptive(enc, { ...v.settings, cull: false });
+      device.queue.submit([enc.finish()]);
+      const { mesh, normals } = await surface.read(undefined, { hardEdges: true });
+      expect(normals!.normalTriangles.length).toBe(mesh.triangles.length);
+      const w = weldNormals(mesh, normals!);
+      expect(w.vertices.length / 6).toBeGreaterThan(mesh.positions.length / 3);
+    } finally {
+      surface.destroy();
+    }
+  });
+});
