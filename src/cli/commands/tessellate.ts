@@ -13,6 +13,7 @@ import { tessellateAdaptive } from '../../tess/adaptive.js';
 import { adaptiveFactors } from '../../tess/factors.js';
 import { type Tessellation, tessellateUniform } from '../../tess/uniform.js';
 import { type UVTessellation, uvFactors } from '../../tess/uv.js';
+import { type NormalTessellation, normalCage } from '../../tess/hardEdges.js';
 import { frameCamera, viewProjection } from '../../gpu/camera.js';
 import {
   type Command,
@@ -41,7 +42,14 @@ import {
 type View = ReturnType<typeof viewArgs>;
 
 /** On the GPU through the surface façade: uniform at K, or adaptive framed by the K = 2 surface. */
-async function onGpu(device: GPUDevice, sp: SurfacePlan, K: number, view: View | null, displaced: DisplacementArgs | null) {
+async function onGpu(
+  device: GPUDevice,
+  sp: SurfacePlan,
+  K: number,
+  view: View | null,
+  displaced: DisplacementArgs | null,
+  hardEdges: boolean,
+) {
   const surface = new GpuSurface(device, sp, displaced ? { displacement: { map: displaced.map, ...displaced.opts } } : {});
   try {
     if (view) {
@@ -50,15 +58,18 @@ async function onGpu(device: GPUDevice, sp: SurfacePlan, K: number, view: View |
       const enc = device.createCommandEncoder();
       surface.encodeAdaptive(enc, { ...v.settings, cull: view.cull });
       device.queue.submit([enc.finish()]);
-      return { ...(await surface.read('raise --error-px')), what: `adaptive, ${view.errorPx} px at ${view.width}×${view.height}` };
+      return {
+        ...(await surface.read('raise --error-px', { hardEdges })),
+        what: `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`,
+      };
     }
     const enc = device.createCommandEncoder();
-    const r = surface.encode(enc, { segments: K });
+    const r = surface.encode(enc, { segments: K, hardEdges });
     device.queue.submit([enc.finish()]);
     if (r.segments !== K) console.error(`ccsubdiv: warning: the output for ${K} segments does not fit this device; used ${r.segments}`);
     if (surface.hasUVs && !r.uvs && r.segments > 0)
       throw new CcError('limit', `the UVs for ${r.segments} segments do not fit this device; use fewer --segments`);
-    return { ...(await surface.read()), what: `${r.segments} segments per ptex face` };
+    return { ...(await surface.read(undefined, { hardEdges })), what: `${r.segments} segments per ptex face` };
   } finally {
     surface.destroy();
   }
@@ -76,6 +87,7 @@ async function onCpu(
   displaced: DisplacementArgs | null,
   threads: number,
   progress: ProgressLine,
+  hardEdges: boolean,
 ) {
   const { plan, cage } = sp;
   const base = plan.base;
@@ -112,6 +124,7 @@ async function onCpu(
     }
     let mesh: Tessellation & { threads?: number } = displaced ? tessellateUniform(plan, base, surface, K) : await pool.uniform(K, report);
     let uvs: UVTessellation | null = null;
+    let normals: NormalTessellation | null = null;
     let what = `${K} segments per ptex face`;
     if (view) {
       const box = bounds(mesh.positions.length ? mesh.positions : cage.positions);
@@ -128,8 +141,12 @@ async function onCpu(
       mesh = displaced ? tessellateAdaptive(plan, base, surface, factors) : await pool.adaptive(factors, report);
       what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
       if (uvPool) uvs = toUV(await uvPool.adaptive(uvFactors(base, sp.uv!.plan.base, factors), report));
-    } else if (uvPool) uvs = toUV(await uvPool.uniform(K, report));
-    return { mesh, uvs, what, threads: mesh.threads ?? 1 };
+      if (hardEdges) normals = pool.splitNormals({ factors });
+    } else {
+      if (uvPool) uvs = toUV(await uvPool.uniform(K, report));
+      if (hardEdges) normals = pool.splitNormals({ segments: K });
+    }
+    return { mesh, uvs, normals, what, threads: mesh.threads ?? 1 };
   } finally {
     progress.done();
     await pool.close();
@@ -141,8 +158,10 @@ export const tessellate: Command = {
   name: 'tessellate',
   synopsis: `  tessellate IN.obj (--segments K | --adaptive [--error-px E] [--camera …] [--size WxH] [--no-cull])
          -o OUT.obj|OUT.gltf|OUT.glb [--backend gpu|cpu] [--threads N] [--uv-interpolation MODE] [--no-uvs]
+         [--shared-normals]
                                        the limit surface, K×K per ptex face (K/2 for the
-                                       ptex faces of triangles and n-gons), shared vertices;
+                                       ptex faces of triangles and n-gons), shared vertices,
+                                       normals split along hard edges (f v//vn);
                                        on the GPU when one is available, else on every
                                        CPU core (also when the only WebGPU adapter is a
                                        CPU emulator such as SwiftShader);
@@ -173,6 +192,10 @@ export const tessellate: Command = {
                           (default without one, or when the only adapter is a CPU emulator)
   --threads N             the CPU tessellator's threads at most (default: every core)
   --uv-interpolation MODE face-varying rule for the UVs; --no-uvs leaves them out
+  --shared-normals        one normal per position, also on infinitely sharp creases and corners
+                          (default: each side of a hard edge its own one-sided normal, positions
+                          shared: OBJ f v//vn with a normal index per corner; not with
+                          --displacement, whose normals stay shared)
 ${DISPLACEMENT_HELP}
 ${SUBDIVISION_HELP}`,
   async run(argv) {
@@ -191,7 +214,7 @@ ${SUBDIVISION_HELP}`,
         'uv-interpolation',
         ...DISPLACEMENT_OPTIONS,
       ],
-      ['force', 'adaptive', 'no-uvs', 'vector', 'no-cull'],
+      ['force', 'adaptive', 'no-uvs', 'vector', 'no-cull', 'shared-normals'],
     );
     const input = oneInput(args, 'tessellate');
     const out = outputOption(args, 'tessellate', 'OUT.obj|OUT.gltf|OUT.glb');
@@ -243,16 +266,18 @@ ${SUBDIVISION_HELP}`,
       nd = null;
     }
     const t0 = performance.now();
-    let result: { mesh: Tessellation; uvs: UVTessellation | null; what: string; threads?: number };
+    // Split normals where the cage has hard edges (and the surface is not displaced).
+    const hardEdges = !args.options.has('shared-normals') && !displaced && normalCage(sp.plan.base).split;
+    let result: { mesh: Tessellation; uvs: UVTessellation | null; normals: NormalTessellation | null; what: string; threads?: number };
     if (nd) {
       console.error(`ccsubdiv: tessellating on the GPU: ${nd.adapterName}`);
       try {
-        result = await onGpu(nd.device, sp, K, view, displaced);
+        result = await onGpu(nd.device, sp, K, view, displaced, hardEdges);
       } finally {
         nd.device.destroy();
       }
     } else {
-      const cpu = await onCpu(sp, K, view, displaced, threads, progress);
+      const cpu = await onCpu(sp, K, view, displaced, threads, progress, hardEdges);
       const threadNote = `${cpu.threads} thread${cpu.threads === 1 ? '' : 's'}`;
       if (emulator)
         console.error(
@@ -276,6 +301,7 @@ ${SUBDIVISION_HELP}`,
         parts,
         mesh,
         uv: uvOut,
+        normals: result.normals,
         header: `ccsubdiv ${VERSION}: limit surface of ${name}, ${what}`,
         // float32 from the GPU: the 9 digits that read back to the same float32.
         ...(nd ? { precision: 9 } : {}),
@@ -289,10 +315,11 @@ ${SUBDIVISION_HELP}`,
         `ccsubdiv: warning: ${written.repairedNormals} vertices at degenerate limit points had no normal: their triangles' average normal was written`,
       );
     const uvNote = uvOut ? `, ${uvOut.uvs.length / 2} UVs (${sp.uv!.uv.mode})` : '';
+    const normalNote = result.normals ? `, ${result.normals.normals.length / 3} normals (split along hard edges)` : '';
     const meshNote =
       meshOutputFormat(out) === 'obj' ? '' : `, ${parts.length} mesh${parts.length === 1 ? '' : 'es'}, ${written.vertices} glTF vertices`;
     console.log(
-      `${written.files.join(' + ')}: ${mesh.positions.length / 3} vertices, ${mesh.triangles.length / 3} triangles${uvNote}${meshNote} (${ms.toFixed(1)} ms${result.threads ? `, ${result.threads} CPU thread${result.threads === 1 ? '' : 's'}` : ''})`,
+      `${written.files.join(' + ')}: ${mesh.positions.length / 3} vertices, ${mesh.triangles.length / 3} triangles${uvNote}${normalNote}${meshNote} (${ms.toFixed(1)} ms${result.threads ? `, ${result.threads} CPU thread${result.threads === 1 ? '' : 's'}` : ''})`,
     );
   },
 };

@@ -1,0 +1,73 @@
+/**
+ * `ccsubdiv tessellate` on a hard-edged cage (catmark_cube_creases2: infinitely sharp edges, one
+ * semisharp): the OBJ keeps one `v` per position (the closed indexed mesh of the layout) and
+ * writes `vn` split along the hard edges, `f v/vt/vn` with a normal index per corner that is a
+ * different normal on the two sides of a sharp edge; `--shared-normals` writes the old one
+ * normal per position. Needs `npm run build` (dist/cli/main.js), as test/cli/cli.test.ts.
+ */
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { afterAll, describe, expect, it } from 'vitest';
+import { parseObj } from '../../src/mesh/obj.js';
+
+const CLI = fileURLToPath(new URL('../../dist/cli/main.js', import.meta.url));
+const CREASES2 = fileURLToPath(new URL('../../../shared/meshes/opensubdiv/catmark_cube_creases2.obj', import.meta.url));
+const tmp = mkdtempSync(join(tmpdir(), 'ccsubdiv-hard-'));
+afterAll(() => rmSync(tmp, { recursive: true, force: true }));
+
+function tessellate(out: string, ...extra: string[]): { text: string; stdout: string } {
+  const r = spawnSync(process.execPath, [CLI, 'tessellate', CREASES2, '--segments', '4', '-o', out, '--backend', 'cpu', ...extra], {
+    encoding: 'utf8',
+    timeout: 120_000,
+  });
+  expect(r.status, r.stderr).toBe(0);
+  return { text: readFileSync(out, 'utf8'), stdout: r.stdout };
+}
+
+/** Per face corner: the 1-based normal index of each `f` line's corners, and the vn lines. */
+function normalIndices(text: string): { corners: number[][]; vn: number[][] } {
+  const corners: number[][] = [];
+  const vn: number[][] = [];
+  for (const l of text.split('\n')) {
+    if (l.startsWith('vn ')) vn.push(l.slice(3).split(' ').map(Number));
+    if (l.startsWith('f '))
+      corners.push(
+        l
+          .slice(2)
+          .split(' ')
+          .flatMap((c) => [Number(c.split('/')[0]), Number(c.split('/')[2])]),
+      );
+  }
+  return { corners, vn };
+}
+
+describe('tessellate: hard edges', () => {
+  it('split vn on shared positions; --shared-normals one per position', () => {
+    const split = tessellate(join(tmp, 'split.obj'));
+    const shared = tessellate(join(tmp, 'shared.obj'), '--shared-normals');
+    const a = parseObj(split.text).cage;
+    const b = parseObj(shared.text).cage;
+    // Same positions and triangles: only the normals differ.
+    expect(a.positions).toEqual(b.positions);
+    expect(a.faceVertices).toEqual(b.faceVertices);
+    const s = normalIndices(split.text);
+    const o = normalIndices(shared.text);
+    expect(o.vn.length).toBe(a.positions.length / 3);
+    expect(s.vn.length).toBeGreaterThan(o.vn.length);
+    expect(split.stdout).toContain(`${s.vn.length} normals (split along hard edges)`);
+    // Some position carries two normals at a right angle-ish (the two sides of a sharp edge).
+    const normalsAt = new Map<number, Set<number>>();
+    for (const f of s.corners)
+      for (let k = 0; k < f.length; k += 2) (normalsAt.get(f[k]!) ?? normalsAt.set(f[k]!, new Set()).get(f[k]!)!).add(f[k + 1]!);
+    let widest = 0;
+    for (const set of normalsAt.values()) {
+      const ns = [...set].map((i) => s.vn[i - 1]!);
+      for (const p of ns)
+        for (const q of ns) widest = Math.max(widest, Math.acos(Math.min(1, p[0]! * q[0]! + p[1]! * q[1]! + p[2]! * q[2]!)));
+    }
+    expect(widest).toBeGreaterThan(0.5);
+  });
+});
