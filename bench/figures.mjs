@@ -127,6 +127,37 @@ async function gpuPicture(name, cage, K, opts) {
   device.destroy();
 }
 await gpuPicture('gpu-creased-cube.png', creasedCubeCage(), 8, { wireframe: true, camera: { eye: [1.25, 1.0, 1.7] } });
+
+// Hard edges (docs/limit.md): a shape with infinitely sharp creases and corners drawn by the
+// WebGPU renderer from the mesh's own buffers (one normal per position: hard edges shaded soft)
+// and from the hard-edged output (GpuSurface hardEdges: the normal split along them), as
+// `ccsubdiv render --shared-normals` and `ccsubdiv render` draw it.
+async function hardEdgePictures(name, cage, K, opts) {
+  const { device } = await requestNodeDevice();
+  const gpu = prepareSurface(device, cage, { uvs: false });
+  const bounds = await gpu.measureBounds(K);
+  const enc = device.createCommandEncoder();
+  gpu.encode(enc, { segments: K, hardEdges: true });
+  device.queue.submit([enc.finish()]);
+  await gpu.ready();
+  const split = gpu.hardEdgeBuffers;
+  for (const [suffix, buffers] of [
+    ['shared', gpu.buffers],
+    ['split', { ...gpu.buffers, vertices: split.vertices, indices: split.indices }],
+  ]) {
+    const png = await renderToPng(device, { ...buffers, bounds }, { width: 400, height: 320, ...opts });
+    writeFileSync(join(root, 'docs', 'img', `${name}-${suffix}.png`), png);
+    console.log(`wrote docs/img/${name}-${suffix}.png`);
+  }
+  gpu.destroy();
+  device.destroy();
+}
+const creases2File = join(root, '..', 'shared', 'meshes', 'opensubdiv', 'catmark_cube_creases2.obj');
+if (existsSync(creases2File)) {
+  const creases2 = parseObj(readFileSync(creases2File, 'utf8'), { file: creases2File }).cage;
+  await hardEdgePictures('hard-edges-cube-creases2', creases2, 8, { camera: { eye: [2.6, -2.2, 3.0], target: [0, 0, 0] } });
+}
+await hardEdgePictures('hard-edges-creased-cube', creasedCubeCage(10), 8, { camera: { eye: [1.25, 1.0, 1.7] } });
 const bigguyFile = join(root, '..', 'shared', 'meshes', 'models', 'bigguy.obj');
 if (existsSync(bigguyFile)) {
   const bigguy = parseObj(readFileSync(bigguyFile, 'utf8'), { file: bigguyFile }).cage;

@@ -21,11 +21,13 @@
  *   or a semisharp crease (smooth in the limit) has one side, an infinitely sharp crease
  *   through v (or a boundary vertex with no sharp interior edge) one per sector between the
  *   sharp edges.
- * Edges: corner k of face f has the normal-cage edge from its side of corner k to its side of
- * corner k+1; an infinitely sharp (or non-manifold) edge gets one normal-cage edge per face
- * corner, any other edge one per distinct pair of ends (one, except where an end is a corner:
- * then its samples are evaluated from each face and agree to rounding, as the surface is smooth
- * across such an edge away from its end).
+ * Edges: an infinitely sharp (or non-manifold) edge gets one normal-cage edge per face corner,
+ * from that face's side of its start to its side of its end; any other edge stays one edge
+ * (the surface is smooth across its interior), recorded from its first face corner's ends.
+ * Where an end of such an edge is split (a corner), the other face's side of that end is not
+ * the recorded one — harmless: the layout only asks whether a face's corner k is the edge's
+ * recorded start (uniform.ts, "t steps along edge(k) from corner k"), and a face that runs a
+ * manifold edge the other way starts at the other end, which is not the recorded start either.
  *
  * Every normal-cage vertex lies on one mesh vertex and every normal-cage edge on one mesh edge,
  * so every normal output vertex lies on one mesh output vertex (the weld of tess/uvWeld.ts):
@@ -43,7 +45,12 @@ import { uvFactors } from './uv.js';
 
 /** The mesh's level 0 split into sides (header comment): a Level whose topology the tessellation layout reads. */
 export interface NormalCage {
-  /** The normal cage: the mesh's faces in order over one vertex per (vertex, side). */
+  /**
+   * The normal cage: the mesh's faces in order over one vertex per (vertex, side). Its
+   * connectivity is what the tessellation layout reads (faces, face edges, edge ends and faces);
+   * a soft edge at a split end keeps one recorded end (header comment), and the sharpness and
+   * rule arrays are copied from the mesh vertex and edge under each.
+   */
   level: Level;
   /** The mesh vertex of each normal-cage vertex. */
   meshVertex: Uint32Array;
@@ -133,27 +140,20 @@ export function normalCage(base: Level): NormalCage {
     return fo[f]! + ((k - fo[f]! + 1) % (fo[f + 1]! - fo[f]!));
   };
 
-  // Edges in order of first corner: a hard edge one per corner, a soft one per pair of ends.
+  // Edges in order of first corner: a hard edge one per corner, a soft one whole.
   const faceEdges = new Uint32Array(nC).fill(0xffffffff);
   const edgeVerticesList: number[] = [];
   const meshEdgeList: number[] = [];
   for (let k = 0; k < nC; k++) {
     if (faceEdges[k] !== 0xffffffff) continue;
     const e = fe[k]!;
-    const a = faceVertices[k]!;
-    const b = faceVertices[next(k)]!;
     const id = meshEdgeList.length;
     faceEdges[k] = id;
-    edgeVerticesList.push(a, b);
+    edgeVerticesList.push(faceVertices[k]!, faceVertices[next(k)]!);
     meshEdgeList.push(e);
     if (isHardEdge(base, e)) continue;
-    for (let q = base.edgeFaceOffsets[e]!; q < base.edgeFaceOffsets[e + 1]!; q++) {
-      const c = fo[base.edgeFaces[q]!]! + base.edgeFaceEdge[q]!;
-      if (c === k || faceEdges[c] !== 0xffffffff) continue;
-      const ca = faceVertices[c]!;
-      const cb = faceVertices[next(c)]!;
-      if ((ca === a && cb === b) || (ca === b && cb === a)) faceEdges[c] = id;
-    }
+    for (let q = base.edgeFaceOffsets[e]!; q < base.edgeFaceOffsets[e + 1]!; q++)
+      faceEdges[fo[base.edgeFaces[q]!]! + base.edgeFaceEdge[q]!] = id;
   }
   const numEdges = meshEdgeList.length;
   const edgeVertices = Uint32Array.from(edgeVerticesList);

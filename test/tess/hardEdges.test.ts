@@ -149,6 +149,8 @@ describe('normal cage', () => {
     // A corner vertex of valence 3: catmark_cube_corner4 (vertex 0 at 10).
     const c4 = normalCage(buildTopology(shared('catmark_cube_corner4')).level);
     expect(c4.level.numVertices).toBe(8 + 2);
+    // Its three edges are smooth: each stays one edge (one normal along its interior samples).
+    expect(c4.level.numEdges).toBe(12);
   });
 });
 

@@ -28,7 +28,7 @@ export const render: Command = {
          [--wireframe] [--color shaded|regions|factors|normals|uv|texture]
          [--texture IMAGE.png] [--uv-interpolation MODE]
          [--displacement MAP.png|MAP.pfm [--displacement-scale S] [--displacement-mid M] [--vector]]
-         [--camera eye=x,y,z,target=x,y,z,fov=deg] [--force]
+         [--camera eye=x,y,z,target=x,y,z,fov=deg] [--shared-normals] [--force]
                                        a picture of the limit surface (WebGPU); without a
                                        camera it frames the model; uv: a checkerboard in
                                        the cage's limit UVs, texture: IMAGE.png (8/16-bit
@@ -48,6 +48,8 @@ export const render: Command = {
   --texture IMAGE.png     the picture for --color texture (8/16-bit grey/RGB/RGBA)
   --uv-interpolation MODE face-varying rule of the UVs (uv and texture colours)
   --camera eye=x,y,z,target=x,y,z,fov=deg   the camera (default: framing the model)
+  --shared-normals        one normal per position: hard edges (infinitely sharp creases, corners)
+                          shaded soft (default: split normals, --segments K without a map)
 ${DISPLACEMENT_HELP}
 ${SUBDIVISION_HELP}`,
   async run(argv) {
@@ -66,7 +68,7 @@ ${SUBDIVISION_HELP}`,
         'uv-interpolation',
         ...DISPLACEMENT_OPTIONS,
       ],
-      ['force', 'wireframe', 'adaptive', 'vector', 'no-cull'],
+      ['force', 'wireframe', 'adaptive', 'vector', 'no-cull', 'shared-normals'],
     );
     const input = oneInput(args, 'render');
     const out = str(args, 'o') ?? str(args, 'output');
@@ -145,8 +147,19 @@ ${SUBDIVISION_HELP}`,
           throw new CcError('limit', `the UVs for ${segments} segments do not fit this device; use fewer --segments`);
         }
         if (displaced) what += displacementNote(displaced);
+        // Hard edges (uniform, undisplaced): the K encoded again with the hard-edged output, whose
+        // vertices (one per position and normal side, the same 24-byte layout) and indices are drawn.
+        const hardEdges = !adaptive && !displaced && !args.options.has('shared-normals') && surface.normalCage.split;
+        if (hardEdges) {
+          const enc = nd.device.createCommandEncoder();
+          surface.encode(enc, { segments: fixed.segments, uvs: needUVs, hardEdges: true });
+          nd.device.queue.submit([enc.finish()]);
+          await surface.ready();
+        }
         // UVs: the UV cage's pass at the same K (fixed), or the CPU's UVs for the GPU's factors (adaptive).
-        const buffers = colorUVs ? await surface.renderBuffers() : surface.buffers;
+        let buffers = colorUVs ? await surface.renderBuffers() : surface.buffers;
+        const split = hardEdges ? surface.hardEdgeBuffers : null;
+        if (split) buffers = { ...buffers, vertices: split.vertices, indices: split.indices };
         const png = await renderToPng(
           nd.device,
           { ...buffers, bounds: box },
