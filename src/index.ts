@@ -114,6 +114,16 @@ export { UVEvaluator, buildUVPlan, type UVPlan } from './eval/uv.js';
 export { tessellateUVUniform, tessellateUVAdaptive, type UVTessellation } from './tess/uv.js';
 export { weldUVs, TEXTURED_VERTEX_FLOATS, type TexturedTessellation } from './tess/uvWeld.js';
 export {
+  normalCage,
+  tessellateNormalsUniform,
+  tessellateNormalsAdaptive,
+  weldNormals,
+  SHADED_VERTEX_FLOATS,
+  type NormalCage,
+  type NormalTessellation,
+  type ShadedTessellation,
+} from './tess/hardEdges.js';
+export {
   DisplacedEvaluator,
   displacementBound,
   sampleMap,
