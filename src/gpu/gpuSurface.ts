@@ -192,6 +192,9 @@ export class GpuSurface {
   private shadedOutput: TexturedOutput | null = null;
   /** Whether the last encode's hard-edged output is current, and where (the mesh's own buffers when nothing splits). */
   private hardEdgesCurrent: 'welded' | 'mesh' | null = null;
+  private uploadedNormals: { destroy(): void } | null = null;
+  /** The adaptive frame's totals, for hardEdgeBuffers where it is the mesh's own. */
+  private shadedCounts = { vertices: 0, triangles: 0 };
   private cagePositions: Float64Array;
   private readonly gpuOptions: Omit<GpuSubdivisionOptions, 'descent'>;
 
@@ -603,25 +606,92 @@ export class GpuSurface {
   }
 
   /**
-   * The hard-edged output of the last uniform encode with `hardEdges` — one vertex per
+   * The hard-edged output of the last uniform encode with `hardEdges` (or of weldAdaptiveNormals) — one vertex per
    * (position, normal side): position float32x3 at 0, normal float32x3 at 12, stride 24; the
    * normal split along infinitely sharp creases and at corners, positions bit-identical copies
    * of the mesh's; uint32 indices drawn by the mesh's `buffers.drawArgs` — or null. Where the
-   * surface has no hard edge it is the mesh's own output buffers (`buffers`).
+   * surface has no hard edge it is the mesh's own output buffers (`buffers`). After an adaptive
+   * frame: what `weldAdaptiveNormals` made.
    */
   get hardEdgeBuffers(): TexturedBuffers | null {
-    const e = this.encoded;
-    if (!e || this.hardEdgesCurrent === null) return null;
+    if (this.hardEdgesCurrent === null) return null;
     if (this.hardEdgesCurrent === 'mesh') {
+      const m = this.mesh.buffers;
+      const e = this.encoded;
+      return {
+        vertices: m.vertices,
+        indices: m.indices,
+        vertexCount: e?.vertices ?? this.shadedCounts.vertices,
+        triangleCount: e?.triangles ?? this.shadedCounts.triangles,
+        version: this.mesh.outputVersion,
+      };
+    }
+    return this.shadedOutput!.buffers;
+  }
+
+  /**
+   * The hard-edged output of the last adaptive frame (after its submit): the split normals are
+   * the CPU's for the GPU's factors (readNormals: the factors and totals are read back, not the
+   * vertices), uploaded and welded with the mesh's output on the GPU, as weldAdaptiveUVs. The
+   * mesh's own buffers where nothing splits; null before an undisplaced adaptive frame.
+   */
+  async weldAdaptiveNormals(): Promise<TexturedBuffers | null> {
+    if (this.last?.mode !== 'adaptive' || this.last.displaced) return null;
+    const stats = await this.mesh.readStats();
+    if (stats.overflow) throw new Error(`adaptive normals: the GPU's frame is over budget (${stats.triangles} triangles)`);
+    if (!this.normalCage.split) {
+      this.hardEdgesCurrent = 'mesh';
+      this.shadedCounts = { vertices: stats.vertices, triangles: stats.triangles };
       const m = this.mesh.buffers;
       return {
         vertices: m.vertices,
         indices: m.indices,
-        vertexCount: e.vertices,
-        triangleCount: e.triangles,
+        vertexCount: stats.vertices,
+        triangleCount: stats.triangles,
         version: this.mesh.outputVersion,
       };
     }
+    const n = (await this.readNormals())!;
+    const triangles = n.normalTriangles.length / 3;
+    if (triangles !== stats.triangles) throw new Error(`adaptive normals: ${triangles} triangles, the GPU's frame ${stats.triangles}`);
+    // Uploaded as the normal cage's passes write them: 6 floats per vertex, the normal at 3.
+    const count = n.normals.length / 3;
+    const records = new Float32Array(6 * Math.max(1, count));
+    for (let i = 0; i < count; i++) for (let k = 0; k < 3; k++) records[6 * i + 3 + k] = n.normals[3 * i + k]!;
+    this.uploadedNormals?.destroy();
+    const make = (label: string, d: Float32Array | Uint32Array): GPUBuffer => {
+      const b = this.device.createBuffer({
+        label,
+        size: Math.max(16, d.byteLength),
+        usage: GPUBufferUsage.STORAGE,
+        mappedAtCreation: true,
+      });
+      new Uint8Array(b.getMappedRange(0, d.byteLength)).set(new Uint8Array(d.buffer, d.byteOffset, d.byteLength));
+      b.unmap();
+      return b;
+    };
+    const vertices = make('ccsubdiv adaptive split normals', records);
+    const indices = make('ccsubdiv adaptive normal indices', n.normalTriangles.length ? n.normalTriangles : new Uint32Array(3));
+    this.uploadedNormals = {
+      destroy() {
+        vertices.destroy();
+        indices.destroy();
+      },
+    };
+    const encoder = this.device.createCommandEncoder({ label: 'ccsubdiv weld adaptive normals' });
+    const m = this.mesh.buffers;
+    this.shaded().encode(encoder, {
+      meshVertices: m.vertices,
+      meshIndices: m.indices,
+      meshVertexCount: stats.vertices,
+      uvs: vertices,
+      uvIndices: indices,
+      uvStride: 6,
+      uvVertexCount: count,
+      triangles,
+    });
+    this.device.queue.submit([encoder.finish()]);
+    this.hardEdgesCurrent = 'welded';
     return this.shadedOutput!.buffers;
   }
 
@@ -662,6 +732,8 @@ export class GpuSurface {
     this.normalPasses?.destroy();
     this.normalPasses = null;
     this.hardEdgesCurrent = null;
+    this.uploadedNormals?.destroy();
+    this.uploadedNormals = null;
     this.disp?.destroy();
     this.disp = null;
     this.uploaded?.destroy();

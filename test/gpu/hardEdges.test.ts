@@ -105,7 +105,7 @@ describe.skipIf(NO_GPU)('hard-edged output on the GPU', () => {
     }
   });
 
-  test('adaptive: split normals for the GPU’s factors, triangle for triangle', async () => {
+  test('adaptive: split normals for the GPU’s factors, triangle for triangle; their GPU weld', async () => {
     const surface = prepareSurface(device, sharpCube());
     try {
       await surface.measureBounds(2);
@@ -115,8 +115,18 @@ describe.skipIf(NO_GPU)('hard-edged output on the GPU', () => {
       device.queue.submit([enc.finish()]);
       const { mesh, normals } = await surface.read(undefined, { hardEdges: true });
       expect(normals!.normalTriangles.length).toBe(mesh.triangles.length);
-      const w = weldNormals(mesh, normals!);
-      expect(w.vertices.length / 6).toBeGreaterThan(mesh.positions.length / 3);
+      const want = weldNormals(mesh, normals!);
+      expect(want.vertices.length / 6).toBeGreaterThan(mesh.positions.length / 3);
+      // The GPU weld of the uploaded normals: weldNormals bit for bit on every vertex a triangle uses.
+      const b = (await surface.weldAdaptiveNormals())!;
+      expect(b.triangleCount).toBe(mesh.triangles.length / 3);
+      const got = (await surface.readHardEdges())!;
+      expect(got.indices).toEqual(want.indices);
+      let differing = -1;
+      for (const t of want.indices) {
+        for (let k = 0; k < 6; k++) if (got.vertices[6 * t + k] !== want.vertices[6 * t + k]) differing = 6 * t + k;
+      }
+      expect(differing).toBe(-1);
     } finally {
       surface.destroy();
     }
