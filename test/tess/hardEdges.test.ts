@@ -11,7 +11,7 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { LimitEvaluator } from '../../src/eval/limit.js';
-import { cubeCage, creasedCubeCage } from '../../src/mesh/builtin.js';
+import { creasedCubeCage, cubeCage, torusCage } from '../../src/mesh/builtin.js';
 import { type Cage, makeCage } from '../../src/mesh/cage.js';
 import { splitTessellation } from '../../src/mesh/gltf.js';
 import { parseObj, writeObj } from '../../src/mesh/obj.js';
@@ -181,6 +181,21 @@ describe('split normals', () => {
       expect([...perMesh.values()].some((s) => s.size >= 2)).toBe(true);
     });
   }
+
+  it('a corner whose sector has two faces (three sharp edges of four): each face its own normal', () => {
+    // The torus is curved at every vertex: at a corner the one-sided normals of two faces
+    // joined by a soft edge differ (chord tangents), so the corner splits per face, not per sector.
+    const cage = torusCage();
+    const { level } = buildTopology(cage);
+    const k0 = level.vertexEdgeOffsets[0]!;
+    const sharp = [0, 1, 2].map((i) => level.vertexEdges[k0 + i]!);
+    cage.creaseVertices = Uint32Array.from(sharp.flatMap((e) => [level.edgeVertices[2 * e]!, level.edgeVertices[2 * e + 1]!]));
+    cage.creaseSharpness = new Float32Array(3).fill(10);
+    const n = normalCage(buildTopology(cage).level);
+    expect(Array.from(n.meshVertex).filter((v) => v === 0).length).toBe(4);
+    const r = cornerErrors(cage, 2);
+    expect(r.split).toBeLessThan(1e-9);
+  });
 
   it('semisharp: the normal stream is the mesh’s own (one normal per position)', () => {
     const cage = creasedCubeCage(2.5);
