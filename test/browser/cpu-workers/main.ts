@@ -14,7 +14,7 @@ import {
   creasedCubeCage,
   frameCamera,
   viewProjection,
-} from 'ccsubdiv';
+} from '../../../src/index.js';
 
 export interface PageResult {
   done: boolean;
