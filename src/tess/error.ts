@@ -140,3 +140,196 @@ export function screenError(
   }
   return { max, mean: count ? sum / count : 0, samples: count };
 }
+
+/** A tessellation's output with the (ptex, u, v) each vertex was evaluated at (−1: none recorded). */
+export interface LocatedMesh {
+  positions: Float64Array;
+  triangles: Uint32Array;
+  ptex: Int32Array;
+  uv: Float64Array;
+}
+
+/**
+ * Runs a tessellator with an evaluator that records every (ptex, u, v) it is asked for, and
+ * gives each output vertex the parameters whose limit point it holds (matched by position, bit
+ * for bit: the writers store the evaluator's doubles). Nothing of the tessellator's pattern is
+ * used — only what it evaluated and what it wrote; a vertex the writer did not take from the
+ * evaluator keeps ptex −1 and is located by `meshScreenError` from its triangle's other corners.
+ */
+export function locatedTessellation<T extends { positions: Float64Array; triangles: Uint32Array }>(
+  evaluator: SurfaceEvaluator,
+  run: (recording: SurfaceEvaluator) => T,
+): { tess: T; mesh: LocatedMesh } {
+  const calls = new Map<string, [number, number, number]>();
+  const tess = run({
+    evaluate(ptex, u, v, out) {
+      const ok = evaluator.evaluate(ptex, u, v, out);
+      if (ok) calls.set(`${out[0]},${out[1]},${out[2]}`, [ptex, u, v]);
+      return ok;
+    },
+  });
+  const n = tess.positions.length / 3;
+  const ptex = new Int32Array(n).fill(-1);
+  const uv = new Float64Array(2 * n);
+  const P = tess.positions;
+  for (let i = 0; i < n; i++) {
+    const c = calls.get(`${P[3 * i]},${P[3 * i + 1]},${P[3 * i + 2]}`);
+    if (c) (ptex[i] = c[0]), (uv[2 * i] = c[1]), (uv[2 * i + 1] = c[2]);
+  }
+  return { tess, mesh: { positions: tess.positions, triangles: tess.triangles, ptex, uv } };
+}
+
+/** Gauss-Newton for the (u, v) ∈ [0,1]² of ptex face p whose limit point is nearest x, from (u0, v0); returns |S(u, v) − x|. */
+function invert(ev: SurfaceEvaluator, p: number, x: ArrayLike<number>, u0: number, v0: number, at: Float64Array, s: Float64Array): number {
+  let u = u0;
+  let v = v0;
+  let best = Number.POSITIVE_INFINITY;
+  for (let it = 0; it < 40; it++) {
+    if (!ev.evaluate(p, u, v, s)) return Number.POSITIVE_INFINITY;
+    const r0 = s[0]! - x[0]!;
+    const r1 = s[1]! - x[1]!;
+    const r2 = s[2]! - x[2]!;
+    const d = Math.hypot(r0, r1, r2);
+    if (d < best) (best = d), (at[0] = u), (at[1] = v);
+    else if (it > 0) break; // not improving: keep the best
+    const a = s[3]! * s[3]! + s[4]! * s[4]! + s[5]! * s[5]!;
+    const b = s[3]! * s[6]! + s[4]! * s[7]! + s[5]! * s[8]!;
+    const c = s[6]! * s[6]! + s[7]! * s[7]! + s[8]! * s[8]!;
+    const gu = r0 * s[3]! + r1 * s[4]! + r2 * s[5]!;
+    const gv = r0 * s[6]! + r1 * s[7]! + r2 * s[8]!;
+    const damp = 1e-12 * (a + c) + 1e-300;
+    const det = (a + damp) * (c + damp) - b * b;
+    if (!(det > 0)) break;
+    const du = -((c + damp) * gu - b * gv) / det;
+    const dv = -((a + damp) * gv - b * gu) / det;
+    const nu = Math.min(1, Math.max(0, u + du));
+    const nv = Math.min(1, Math.max(0, v + dv));
+    if (Math.abs(nu - u) + Math.abs(nv - v) < 1e-15) break;
+    (u = nu), (v = nv);
+  }
+  return best;
+}
+
+/** Barycentric sites per triangle: corners, edge midpoints, centroid, and the three (4, 1, 1)/6 points. */
+const SITES = [
+  [1, 0, 0],
+  [0, 1, 0],
+  [0, 0, 1],
+  [0.5, 0.5, 0],
+  [0, 0.5, 0.5],
+  [0.5, 0, 0.5],
+  [1 / 3, 1 / 3, 1 / 3],
+  [4 / 6, 1 / 6, 1 / 6],
+  [1 / 6, 4 / 6, 1 / 6],
+  [1 / 6, 1 / 6, 4 / 6],
+] as const;
+
+/**
+ * On-screen error of a tessellation's actual output against a reference evaluator of the limit
+ * surface (issue 26 item 3: independent of `domainTriangles` and of the tessellator's pattern).
+ * Every output triangle is put in one ptex face's (u, v): the face of one of its corners whose
+ * limit surface holds all three (a corner recorded on another face — a neighbour's edge sample,
+ * an n-gon's centre — is found on it by Gauss-Newton from the other corners and the domain's
+ * corners). At ten barycentric sites (corners, edge midpoints, centroid, (4, 1, 1)/6) the
+ * triangle's point and the reference surface at the same barycentric (u, v) are projected, and
+ * their distance in pixels is the error there — at the corners it is how far the written
+ * vertex is off the surface. `unlocated` counts triangles none of whose corners was recorded.
+ */
+export function meshScreenError(
+  reference: SurfaceEvaluator,
+  mesh: LocatedMesh,
+  o: ScreenErrorOptions,
+): { max: number; mean: number; samples: number; unlocated: number; worst: number } {
+  const m = o.viewProjection;
+  const pix = (x: number, y: number, z: number, out: Float64Array): boolean => {
+    const cx = m[0]! * x + m[4]! * y + m[8]! * z + m[12]!;
+    const cy = m[1]! * x + m[5]! * y + m[9]! * z + m[13]!;
+    const cw = m[3]! * x + m[7]! * y + m[11]! * z + m[15]!;
+    if (!(cw > 1e-9) || Math.abs(cx) > 1.1 * cw || Math.abs(cy) > 1.1 * cw) return false;
+    out[0] = ((cx / cw) * 0.5 + 0.5) * o.width;
+    out[1] = (0.5 - (cy / cw) * 0.5) * o.height;
+    return true;
+  };
+  const { positions: X, triangles: T, ptex, uv } = mesh;
+  const s = new Float64Array(12);
+  const at = new Float64Array(2);
+  const cu = new Float64Array(3);
+  const cv = new Float64Array(3);
+  const best = new Float64Array(6);
+  const ps = new Float64Array(2);
+  const pl = new Float64Array(2);
+  const x = new Float64Array(3);
+  let max = 0;
+  let sum = 0;
+  let count = 0;
+  let unlocated = 0;
+  let worst = -1;
+  /** (vertex, ptex face) → (u, v, residual) found by Gauss-Newton. */
+  const located = new Map<number, [number, number, number]>();
+  const cornersDone = new Set<number>();
+  for (let t = 0; t < T.length; t += 3) {
+    // The ptex face: among the corners' own faces, the one that holds all three corners best.
+    let face = -1;
+    let faceResidual = Number.POSITIVE_INFINITY;
+    for (let k = 0; k < 3; k++) {
+      const p = ptex[T[t + k]!]!;
+      if (p < 0 || (k > 0 && p === ptex[T[t]!]) || (k > 1 && p === ptex[T[t + 1]!])) continue;
+      let residual = 0;
+      for (let q = 0; q < 3; q++) {
+        const vq = T[t + q]!;
+        if (ptex[vq] === p) {
+          (cu[q] = uv[2 * vq]!), (cv[q] = uv[2 * vq + 1]!);
+          continue;
+        }
+        const key = vq * 0x100000000 + p;
+        const known = located.get(key);
+        if (known) {
+          (cu[q] = known[0]), (cv[q] = known[1]), (residual = Math.max(residual, known[2]));
+          continue;
+        }
+        // Start from each corner recorded on p and from the domain's corners; keep the nearest.
+        let r = Number.POSITIVE_INFINITY;
+        const xq = X.subarray(3 * vq, 3 * vq + 3);
+        const starts: number[] = [];
+        for (let w = 0; w < 3; w++) if (ptex[T[t + w]!] === p) starts.push(uv[2 * T[t + w]!]!, uv[2 * T[t + w]! + 1]!);
+        starts.push(0, 0, 1, 0, 1, 1, 0, 1, 0.5, 0.5);
+        const tol = 1e-9 * (1 + Math.hypot(xq[0]!, xq[1]!, xq[2]!));
+        for (let i = 0; i < starts.length && r > tol; i += 2) {
+          const d = invert(reference, p, xq, starts[i]!, starts[i + 1]!, at, s);
+          if (d < r) (r = d), (cu[q] = at[0]!), (cv[q] = at[1]!);
+        }
+        residual = Math.max(residual, r);
+        located.set(key, [cu[q]!, cv[q]!, r]);
+      }
+      if (residual < faceResidual) {
+        faceResidual = residual;
+        face = p;
+        best.set([cu[0]!, cu[1]!, cu[2]!, cv[0]!, cv[1]!, cv[2]!]);
+      }
+      if (faceResidual === 0) break;
+    }
+    if (face < 0) {
+      unlocated++;
+      continue;
+    }
+    for (let site = 0; site < SITES.length; site++) {
+      const [a, b, c] = SITES[site]!;
+      if (site < 3) {
+        // A corner: how far the written vertex is off the surface, once per vertex and face.
+        const key = T[t + site]! * 0x100000000 + face;
+        if (cornersDone.has(key)) continue;
+        cornersDone.add(key);
+      }
+      const u = a * best[0]! + b * best[1]! + c * best[2]!;
+      const v = a * best[3]! + b * best[4]! + c * best[5]!;
+      if (!reference.evaluate(face, Math.min(1, Math.max(0, u)), Math.min(1, Math.max(0, v)), s)) continue;
+      for (let q = 0; q < 3; q++) x[q] = a * X[3 * T[t]! + q]! + b * X[3 * T[t + 1]! + q]! + c * X[3 * T[t + 2]! + q]!;
+      if (!pix(s[0]!, s[1]!, s[2]!, ps) || !pix(x[0]!, x[1]!, x[2]!, pl)) continue;
+      const d = Math.hypot(ps[0]! - pl[0]!, ps[1]! - pl[1]!);
+      if (d > max) (max = d), (worst = t / 3);
+      sum += d;
+      count++;
+    }
+  }
+  return { max, mean: count ? sum / count : 0, samples: count, unlocated, worst };
+}

@@ -44,7 +44,7 @@ import type { Plan } from '../plan/plan.js';
 import type { Level } from '../topology/level.js';
 import type { AdaptiveFactors } from './adaptive.js';
 import type { TessLayout } from './uniform.js';
-import { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, MAX_CELL_LEAVES } from './factorConstants.js';
+import { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, MAX_CELL_LEAVES, RING_LEVELS } from './factorConstants.js';
 
 export interface AdaptiveSettings {
   /** Column-major 4×4 view-projection (WebGPU clip space, z ∈ [0, 1]). */
@@ -67,7 +67,7 @@ export interface AdaptiveSettings {
 }
 
 // ERROR_SAFETY and FACE_GRID live in factorConstants.ts (a leaf the shader generator reads).
-export { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, MAX_CELL_LEAVES };
+export { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, MAX_CELL_LEAVES, RING_LEVELS };
 
 /**
  * A surface within `bound` of a smooth base surface `positions` (DisplacedEvaluator): the
@@ -631,9 +631,10 @@ export function cellLeaves(d: Descent, root: number, N: number, x: number, y: nu
 const CELL_STACK = new Int32Array(4 * MAX_CELL_LEAVES);
 const LEAVES = new Int32Array(4 * MAX_CELL_LEAVES);
 
-/** Levels a leaf cell is estimated on (WGSL cellLevels): CELL_LEVELS for a ring sector of valence 3, else 1. */
+/** Levels a leaf cell is estimated on (WGSL cellLevels): a ring sector CELL_LEVELS at valence 3, else RING_LEVELS; an inner cell 1. */
 function cellLevels(d: Descent, cell: number): number {
-  return d.cells[cell] === CellKind.Ring && d.rings[RING_STRIDE * d.cells[cell + 1]!] === 3 ? CELL_LEVELS : 1;
+  if (d.cells[cell] !== CellKind.Ring) return 1;
+  return d.rings[RING_STRIDE * d.cells[cell + 1]!] === 3 ? CELL_LEVELS : RING_LEVELS;
 }
 
 /** The frustum and back-face tests of a face, point by point (WGSL's cullOutside, cullAllBack). */
@@ -711,10 +712,14 @@ function netCull(st: CullState, s: AdaptiveSettings, margin: number, backCos: nu
 }
 
 /**
- * Estimated sup |C''| along local side k of a leaf cell that is no patch, in the cell's units, and
- * the side's chord length in pixels (WGSL cellSideEstimate): 3 samples (spacing ½: |C''| ≈ 4 Δ²,
- * times CELL_SAFETY); on a valence-3 ring sector whose vertex is on this side, also on the ½ and
- * ¼ of the side next to it (cellLevels). [M, length, 1 or 0: a sample behind the eye].
+ * Estimated sup |C''| + 2 |S_uv| along local side k of a leaf cell that is no patch, in the cell's
+ * units, and the side's chord length in pixels (WGSL cellSideEstimate): 3 samples on the side and
+ * 3 on the line half the cell inside it (spacing ½ along: |C''| ≈ 4 Δ² on either line; the twist
+ * of the two lines' ends, ½ across: |S_uv| ≈ 2 Δ_uv), times CELL_SAFETY — as netSideBound does
+ * for a patch, since the strip of triangles along the side reaches into the cell (the side's own
+ * curve alone left `catmark_fan` at 3.2× the target beside a side of factor 1); on a ring sector
+ * whose vertex is on this side, also on the ½ (and at valence 3 the ¼) of the side next to it
+ * (cellLevels). [M, length, 1 or 0: a sample behind the eye].
  */
 function cellSideEstimate(nets: ControlNets, s: AdaptiveSettings, p: number, leaf: number, k: number): [number, number, number] {
   const d = nets.descent;
@@ -729,15 +734,24 @@ function cellSideEstimate(nets: ControlNets, s: AdaptiveSettings, p: number, lea
   let M = 0;
   let len = 0;
   let behind = 0;
+  // Inward across the side (local s, t): the strip along it reaches into the cell.
+  const ix = k === 1 ? -1 : k === 3 ? 1 : 0;
+  const iy = k === 0 ? 1 : k === 2 ? -1 : 0;
   for (let level = 0; level < levels; level++) {
     const z = 1 / (1 << level);
-    for (let i = 0; i < 3; i++) {
-      const [a, b] = cellSideParam(k, tv * (1 - z) + (z * i) / 2);
-      const [u, v] = cellParam(LEAVES[4 * leaf + 1]!, LEAVES[4 * leaf + 2]!, LEAVES[4 * leaf + 3]!, a, b);
+    // Three samples on the side, three on the line half the (sub)cell inside it.
+    for (let i = 0; i < 6; i++) {
+      const [a, b] = cellSideParam(k, tv * (1 - z) + (z * (i % 3)) / 2);
+      const w = i < 3 ? 0 : z / 2;
+      const [u, v] = cellParam(LEAVES[4 * leaf + 1]!, LEAVES[4 * leaf + 2]!, LEAVES[4 * leaf + 3]!, a + w * ix, b + w * iy);
       nets.evaluate(p, u, v, SAMPLE);
       if (!project(s.viewProjection, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!, s.width, s.height, PX, 2 * i)) behind = 1;
     }
-    M = Math.max(M, (4 * CELL_SAFETY * Math.hypot(PX[0]! - 2 * PX[2]! + PX[4]!, PX[1]! - 2 * PX[3]! + PX[5]!)) / (z * z));
+    // |C''| ≈ 4 Δ² on either line (spacing ½), |S_uv| ≈ 2 Δ_uv (spacing 1 along, ½ across): as netSideBound, C'' plus twice the twist.
+    const side = Math.hypot(PX[0]! - 2 * PX[2]! + PX[4]!, PX[1]! - 2 * PX[3]! + PX[5]!);
+    const inner = Math.hypot(PX[6]! - 2 * PX[8]! + PX[10]!, PX[7]! - 2 * PX[9]! + PX[11]!);
+    const twist = Math.hypot(PX[10]! - PX[6]! - PX[4]! + PX[0]!, PX[11]! - PX[7]! - PX[5]! + PX[1]!);
+    M = Math.max(M, (CELL_SAFETY * (4 * Math.max(side, inner) + 4 * twist)) / (z * z));
     if (level === 0) len = Math.hypot(PX[2]! - PX[0]!, PX[3]! - PX[1]!) + Math.hypot(PX[4]! - PX[2]!, PX[5]! - PX[3]!);
   }
   return [M, len, behind];

@@ -100,7 +100,7 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
           expect(stats.overflow).toBe(false);
           const got = await gpu.readTessellation();
           const factors = await gpu.readFactors();
-          // Factors: the CPU metric in float64 — equal up to rounding at an integer boundary.
+          // Factors: the CPU metric in float64, the GPU's in float32 — identical here (issue 26 item 1).
           const cpu = adaptiveFactors(plan, base, layout, nets, {
             viewProjection: viewProjection(camera, W, H),
             eye: camera.eye,
@@ -108,10 +108,8 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
             height: H,
             ...NO_CULL,
           });
-          let off = 0;
-          for (let e = 0; e < factors.edge.length; e++) off = Math.max(off, Math.abs(factors.edge[e]! - cpu.edge[e]!));
-          for (let f = 0; f < factors.face.length; f++) off = Math.max(off, Math.abs(factors.face[f]! - cpu.face[f]!));
-          expect(off).toBeLessThanOrEqual(2);
+          expect(Array.from(factors.edge)).toEqual(Array.from(cpu.edge));
+          expect(Array.from(factors.face)).toEqual(Array.from(cpu.face));
           // Output: index for index the CPU's with the GPU's factors.
           const want = tessellateAdaptive(plan, base, ev, factors);
           expect(got.triangles).toEqual(want.triangles);

@@ -406,9 +406,10 @@ fn cellLeaves(root: i32, n0: i32, x: i32, y: i32, side: i32) -> u32 {
   return count;
 }
 
-// Levels a leaf cell is estimated on: CELL_LEVELS for a ring sector of valence 3, else 1.
+// Levels a leaf cell is estimated on: a ring sector CELL_LEVELS at valence 3, else RING_LEVELS; an inner cell 1.
 fn cellLevels(cell: i32) -> u32 {
-  return select(1u, CELL_LEVELS, cellWord(cell, 0u) == CELL_RING && ringWord(u32(cellWord(cell, 1u)), 0u) == 3u);
+  if (cellWord(cell, 0u) != CELL_RING) { return 1u; }
+  return select(RING_LEVELS, CELL_LEVELS, ringWord(u32(cellWord(cell, 1u)), 0u) == 3u);
 }
 
 // A point's frustum bits into cullOutside (all beyond one plane: culled).
@@ -462,17 +463,27 @@ fn cellSideEstimate(p: u32, leaf: u32, k: u32) -> vec3f {
   var m = 0.0;
   var len = 0.0;
   var behind = 0.0;
-  var px: array<vec2f, 3>;
+  var px: array<vec2f, 6>;
+  // Inward across the side (local s, t): the strip along it reaches into the cell.
+  var inward = vec2f(0.0, 1.0);
+  if (k == 1u) { inward = vec2f(-1.0, 0.0); }
+  if (k == 2u) { inward = vec2f(0.0, -1.0); }
+  if (k == 3u) { inward = vec2f(1.0, 0.0); }
   for (var level = 0u; level < levels; level++) {
     let z = 1.0 / f32(1u << level);
-    for (var i = 0u; i < 3u; i++) {
-      let st = cellSideParam(k, tv * (1.0 - z) + z * f32(i) / 2.0);
+    // Three samples on the side, three on the line half the (sub)cell inside it.
+    for (var i = 0u; i < 6u; i++) {
+      let st = cellSideParam(k, tv * (1.0 - z) + z * f32(i % 3u) / 2.0) + select(0.0, z / 2.0, i >= 3u) * inward;
       let uv = cellParam(cell.y, cell.z, cell.w, st.x, st.y);
       let q = project(evaluatePtex(p, uv.x, uv.y).position);
       px[i] = q.xy;
       if (q.z == 0.0) { behind = 1.0; }
     }
-    m = max(m, 4.0 * CELL_SAFETY * length(px[0] - 2.0 * px[1] + px[2]) / (z * z));
+    // |C''| ≈ 4 Δ² on either line (spacing ½), |S_uv| ≈ 2 Δ_uv: as netSideBound, C'' plus twice the twist.
+    let side = length(px[0] - 2.0 * px[1] + px[2]);
+    let inner = length(px[3] - 2.0 * px[4] + px[5]);
+    let twist = length(px[5] - px[3] - px[2] + px[0]);
+    m = max(m, CELL_SAFETY * (4.0 * max(side, inner) + 4.0 * twist) / (z * z));
     if (level == 0u) { len = length(px[1] - px[0]) + length(px[2] - px[1]); }
   }
   return vec3f(m, len, behind);

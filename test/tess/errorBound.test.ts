@@ -1,0 +1,142 @@
+/**
+ * The adaptive error bound held by a measure that shares no code with the tessellator's pattern
+ * (issue 26 item 3): `meshScreenError` takes the triangles `tessellateAdaptive` actually wrote,
+ * puts each in the (u, v) of one ptex face from the parameters its corners were evaluated at
+ * (Gauss-Newton where a corner was evaluated on a neighbour), and compares the triangle with the
+ * limit surface at ten barycentric sites, in pixels. Every shared shape and model, one seeded
+ * camera each, 320 × 240 at a 2 px target (coarse, to keep the file's time fit for CI): the largest error ≤ 1.5× the target. The measure is
+ * shown to see a pattern bug (a corner swapped for another vertex, a vertex moved off the
+ * surface) and factors made for a looser target; and the triangle saving docs/adaptive.md quotes
+ * is measured here on Suzanne (adaptive against the coarsest fixed K at least as accurate).
+ */
+import { readFileSync, readdirSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { describe, expect, test } from 'vitest';
+import { DescentEvaluator } from '../../src/eval/descentEval.js';
+import { type Camera, bounds, frameCamera, viewProjection } from '../../src/gpu/camera.js';
+import type { Cage } from '../../src/mesh/cage.js';
+import { parseObj } from '../../src/mesh/obj.js';
+import { compileDescent } from '../../src/plan/descent.js';
+import { buildPlan } from '../../src/plan/plan.js';
+import { tessellateAdaptive } from '../../src/tess/adaptive.js';
+import { locatedTessellation, meshScreenError } from '../../src/tess/error.js';
+import { adaptiveFactors } from '../../src/tess/factors.js';
+import { tessLayout, tessellateUniform } from '../../src/tess/uniform.js';
+import { buildTopology } from '../../src/topology/build.js';
+
+const W = 320;
+const H = 240;
+const TARGET = 2;
+/** The saving is measured at a finer target: at 2 px the coarsest fixed K is already close. */
+const SAVING_TARGET = 0.5;
+const meshes = fileURLToPath(new URL('../../../shared/meshes/', import.meta.url));
+const SHAPES = [
+  ...readdirSync(`${meshes}opensubdiv`)
+    .filter((f) => f.endsWith('.obj'))
+    .sort()
+    .map((f) => `opensubdiv/${f}`),
+  'models/suzanne.obj',
+  'models/bigguy.obj',
+  'models/monsterfrog.obj',
+  'models/imrod.obj',
+];
+
+/** Compile-time pathological (a valence-360 non-manifold pole; test/gpu/shapes.test.ts): CCSUBDIV_FULL=1. */
+const SLOW = new Set(['opensubdiv/catmark_nonman_quadpole360.obj']);
+const full = process.env.CCSUBDIV_FULL === '1';
+
+function setup(path: string) {
+  const cage = parseObj(readFileSync(meshes + path, 'utf8')).cage;
+  const plan = buildPlan(cage);
+  const base = buildTopology(cage).level;
+  return { cage, plan, base, layout: tessLayout(plan, base), de: new DescentEvaluator(plan, compileDescent(plan), cage.positions) };
+}
+
+/** The seeded orbit of test/tess/factors.test.ts, at this file's size. */
+function camera(cage: Cage, seed: number): Camera {
+  let x = seed * 7919 + 13;
+  const rnd = () => (x = (x * 1103515245 + 12345) >>> 0) / 2 ** 32;
+  const b = bounds(cage.positions);
+  const c = [0, 1, 2].map((i) => (b.min[i]! + b.max[i]!) / 2) as [number, number, number];
+  const r = 0.5 * Math.hypot(b.max[0] - b.min[0], b.max[1] - b.min[1], b.max[2] - b.min[2]);
+  const th = 2 * Math.PI * rnd();
+  const ph = Math.acos(2 * rnd() - 1);
+  const d = r * (1.6 + 2 * rnd());
+  return frameCamera(b.min, b.max, W, H, {
+    eye: [c[0] + d * Math.sin(ph) * Math.cos(th), c[1] + d * Math.cos(ph), c[2] + d * Math.sin(ph) * Math.sin(th)],
+    target: c,
+    fovDeg: 45,
+  });
+}
+
+/** Adaptive factors for `factorTarget`, the mesh tessellateAdaptive writes, and its error measured independently. */
+function adaptiveError(s: ReturnType<typeof setup>, factorTarget: number) {
+  const cam = camera(s.cage, 1);
+  const vp = viewProjection(cam, W, H);
+  const F = adaptiveFactors(s.plan, s.base, s.layout, s.de, {
+    viewProjection: vp,
+    eye: cam.eye,
+    width: W,
+    height: H,
+    errorPx: factorTarget,
+  });
+  const { tess, mesh } = locatedTessellation(s.de, (recording) => tessellateAdaptive(s.plan, s.base, recording, F));
+  return { vp, tess, mesh, error: meshScreenError(s.de, mesh, { viewProjection: vp, width: W, height: H }) };
+}
+
+function holdsTheBound(path: string): void {
+  const { tess, error } = adaptiveError(setup(path), TARGET);
+  expect(error.unlocated).toBe(0);
+  if (tess.triangles.length) expect(error.samples).toBeGreaterThan(0);
+  expect(error.max, `${path}: ${tess.triangles.length / 3} triangles`).toBeLessThanOrEqual(1.5 * TARGET);
+}
+
+describe('the adaptive error bound, measured on the written triangles', () => {
+  test.each(SHAPES.filter((p) => !SLOW.has(p)))('%s: largest on-screen error ≤ 1.5× the target', holdsTheBound, 300_000);
+  // Reported as skipped, not left out, unless CCSUBDIV_FULL=1 runs them.
+  test.skipIf(!full).each(SHAPES.filter((p) => SLOW.has(p)))('%s (slow to compile: CCSUBDIV_FULL=1)', holdsTheBound, 600_000);
+
+  test('the measure sees weakened factors: made for 4× the target, they exceed 1.5× it', () => {
+    // Factors for 4ε are about half those for ε (k ∝ 1/√ε): what a bound loose by 4 gives.
+    for (const path of ['models/suzanne.obj', 'opensubdiv/catmark_torus.obj', 'opensubdiv/catmark_cube_creases1.obj']) {
+      const s = setup(path);
+      expect(adaptiveError(s, TARGET).error.max, path).toBeLessThanOrEqual(1.5 * TARGET);
+      expect(adaptiveError(s, 4 * TARGET).error.max, path).toBeGreaterThan(1.5 * TARGET);
+    }
+  }, 120_000);
+
+  test('the measure sees a pattern bug: a corner swapped for a vertex of another face, a vertex off the surface', () => {
+    const s = setup('models/suzanne.obj');
+    const { vp, mesh, error } = adaptiveError(s, TARGET);
+    const opts = { viewProjection: vp, width: W, height: H };
+    // A triangle whose third corner is some vertex far along the output (another face's).
+    const swapped = { ...mesh, triangles: mesh.triangles.slice() };
+    const t = 3 * Math.floor(mesh.triangles.length / 6);
+    swapped.triangles[t + 2] = mesh.triangles[(t + mesh.triangles.length / 2 + 2) % mesh.triangles.length]!;
+    expect(meshScreenError(s.de, swapped, opts).max).toBeGreaterThan(10 * error.max);
+    // One vertex written 2 % of the model's size off the surface.
+    const moved = { ...mesh, positions: mesh.positions.slice() };
+    const v = mesh.triangles[t]!;
+    const b = bounds(s.cage.positions);
+    moved.positions[3 * v]! += 0.02 * (b.max[0] - b.min[0]);
+    expect(meshScreenError(s.de, moved, opts).max).toBeGreaterThan(1.5 * TARGET);
+  }, 60_000);
+
+  test('the triangle saving docs/adaptive.md quotes: Suzanne, adaptive ≤ 40 % of the coarsest fixed K at least as accurate', () => {
+    const s = setup('models/suzanne.obj');
+    const { vp, tess, error } = adaptiveError(s, SAVING_TARGET);
+    const opts = { viewProjection: vp, width: W, height: H };
+    let matching = 0;
+    let fixedTriangles = 0;
+    for (let K = 2; K <= 32 && !matching; K += 2) {
+      const fixed = locatedTessellation(s.de, (recording) => tessellateUniform(s.plan, s.base, recording, K));
+      if (meshScreenError(s.de, fixed.mesh, opts).max <= error.max) (matching = K), (fixedTriangles = fixed.tess.triangles.length / 3);
+    }
+    expect(matching).toBeGreaterThan(0);
+    const ratio = tess.triangles.length / 3 / fixedTriangles;
+    console.log(
+      `suzanne ${W}×${H}, ${SAVING_TARGET} px: adaptive ${tess.triangles.length / 3} triangles at ${error.max.toFixed(2)} px; fixed K = ${matching} ${fixedTriangles} (${(100 * ratio).toFixed(0)} %)`,
+    );
+    expect(ratio).toBeLessThanOrEqual(0.4);
+  }, 120_000);
+});
