@@ -268,12 +268,26 @@ export function meshScreenError(
   const located = new Map<number, [number, number, number]>();
   const cornersDone = new Set<number>();
   for (let t = 0; t < T.length; t += 3) {
-    // The ptex face: among the corners' own faces, the one that holds all three corners best.
+    // The ptex face: among the corners' own faces, the one that holds all three corners best,
+    // the face of two corners first (a triangle lies in one face: it holds them to rounding).
     let face = -1;
     let faceResidual = Number.POSITIVE_INFINITY;
-    for (let k = 0; k < 3; k++) {
-      const p = ptex[T[t + k]!]!;
-      if (p < 0 || (k > 0 && p === ptex[T[t]!]) || (k > 1 && p === ptex[T[t + 1]!])) continue;
+    const p0 = ptex[T[t]!]!;
+    const p1 = ptex[T[t + 1]!]!;
+    const p2 = ptex[T[t + 2]!]!;
+    // Distinct candidates, the majority first.
+    const order =
+      p1 === p2 && p1 !== p0
+        ? [p1, p0]
+        : p0 === p1 || p0 === p2
+          ? p0 === p1 && p1 === p2
+            ? [p0]
+            : [p0, p0 === p1 ? p2 : p1]
+          : [p0, p1, p2];
+    const tol = 1e-9 * (1 + Math.hypot(X[3 * T[t]!]!, X[3 * T[t]! + 1]!, X[3 * T[t]! + 2]!));
+    for (let j = 0; j < order.length && faceResidual > tol; j++) {
+      const p = order[j]!;
+      if (p < 0) continue;
       let residual = 0;
       for (let q = 0; q < 3; q++) {
         const vq = T[t + q]!;
@@ -283,7 +297,10 @@ export function meshScreenError(
         }
         const key = vq * 0x100000000 + p;
         const known = located.get(key);
-        if (known) {
+        // Reused only near this triangle: a face that repeats a vertex has it at two corners.
+        let near = -1;
+        for (let w = 0; w < 3 && near < 0; w++) if (ptex[T[t + w]!] === p) near = T[t + w]!;
+        if (known && Math.max(Math.abs(known[0] - uv[2 * near]!), Math.abs(known[1] - uv[2 * near + 1]!)) <= 0.25) {
           (cu[q] = known[0]), (cv[q] = known[1]), (residual = Math.max(residual, known[2]));
           continue;
         }
@@ -306,7 +323,6 @@ export function meshScreenError(
         face = p;
         best.set([cu[0]!, cu[1]!, cu[2]!, cv[0]!, cv[1]!, cv[2]!]);
       }
-      if (faceResidual === 0) break;
     }
     if (face < 0) {
       unlocated++;

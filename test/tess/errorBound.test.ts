@@ -97,11 +97,11 @@ describe('the adaptive error bound, measured on the written triangles', () => {
   test.skipIf(!full).each(SHAPES.filter((p) => SLOW.has(p)))('%s (slow to compile: CCSUBDIV_FULL=1)', holdsTheBound, 600_000);
 
   test('the measure sees weakened factors: made for 4× the target, they exceed 1.5× it', () => {
-    // Factors for 4ε are about half those for ε (k ∝ 1/√ε): what a bound loose by 4 gives.
-    for (const path of ['models/suzanne.obj', 'opensubdiv/catmark_torus.obj', 'opensubdiv/catmark_cube_creases1.obj']) {
+    // Factors for 4ε are about half those for ε (k ∝ 1/√ε): what a bound loose by 4 gives. At
+    // the fine target: at 2 px the smallest factors (2, and the 64 px segment length) hide it.
+    for (const path of ['models/suzanne.obj', 'opensubdiv/catmark_dart_edgecorner.obj']) {
       const s = setup(path);
-      expect(adaptiveError(s, TARGET).error.max, path).toBeLessThanOrEqual(1.5 * TARGET);
-      expect(adaptiveError(s, 4 * TARGET).error.max, path).toBeGreaterThan(1.5 * TARGET);
+      expect(adaptiveError(s, 4 * SAVING_TARGET).error.max, path).toBeGreaterThan(1.5 * SAVING_TARGET);
     }
   }, 120_000);
 
@@ -132,6 +132,7 @@ describe('the adaptive error bound, measured on the written triangles', () => {
       const fixed = locatedTessellation(s.de, (recording) => tessellateUniform(s.plan, s.base, recording, K));
       if (meshScreenError(s.de, fixed.mesh, opts).max <= error.max) (matching = K), (fixedTriangles = fixed.tess.triangles.length / 3);
     }
+    expect(error.max).toBeLessThanOrEqual(1.5 * SAVING_TARGET);
     expect(matching).toBeGreaterThan(0);
     const ratio = tess.triangles.length / 3 / fixedTriangles;
     console.log(
