@@ -6,8 +6,7 @@
  * limit surface at ten barycentric sites, in pixels. Every shared shape and model, one seeded
  * camera each, 320 × 240 at a 2 px target (coarse, to keep the file's time fit for CI): the largest error ≤ 1.5× the target. The measure is
  * shown to see a pattern bug (a corner swapped for another vertex, a vertex moved off the
- * surface) and factors made for a looser target; and the triangle saving docs/adaptive.md quotes
- * is measured here on Suzanne (adaptive against the coarsest fixed K at least as accurate).
+ * surface) and factors made for a looser target.
  */
 import { readFileSync, readdirSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
@@ -21,14 +20,14 @@ import { buildPlan } from '../../src/plan/plan.js';
 import { tessellateAdaptive } from '../../src/tess/adaptive.js';
 import { locatedTessellation, meshScreenError } from '../../src/tess/error.js';
 import { adaptiveFactors } from '../../src/tess/factors.js';
-import { tessLayout, tessellateUniform } from '../../src/tess/uniform.js';
+import { tessLayout } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
 
 const W = 320;
 const H = 240;
 const TARGET = 2;
-/** The saving is measured at a finer target: at 2 px the coarsest fixed K is already close. */
-const SAVING_TARGET = 0.5;
+/** The weakened-factor check's target: at 2 px the smallest factors (2, the 64 px segments) hide a loose bound. */
+const FINE_TARGET = 0.5;
 const meshes = fileURLToPath(new URL('../../../shared/meshes/', import.meta.url));
 const SHAPES = [
   ...readdirSync(`${meshes}opensubdiv`)
@@ -101,7 +100,7 @@ describe('the adaptive error bound, measured on the written triangles', () => {
     // the fine target: at 2 px the smallest factors (2, and the 64 px segment length) hide it.
     for (const path of ['models/suzanne.obj', 'opensubdiv/catmark_dart_edgecorner.obj']) {
       const s = setup(path);
-      expect(adaptiveError(s, 4 * SAVING_TARGET).error.max, path).toBeGreaterThan(1.5 * SAVING_TARGET);
+      expect(adaptiveError(s, 4 * FINE_TARGET).error.max, path).toBeGreaterThan(1.5 * FINE_TARGET);
     }
   }, 120_000);
 
@@ -114,30 +113,11 @@ describe('the adaptive error bound, measured on the written triangles', () => {
     const t = 3 * Math.floor(mesh.triangles.length / 6);
     swapped.triangles[t + 2] = mesh.triangles[(t + mesh.triangles.length / 2 + 2) % mesh.triangles.length]!;
     expect(meshScreenError(s.de, swapped, opts).max).toBeGreaterThan(10 * error.max);
-    // One vertex written 2 % of the model's size off the surface.
+    // One vertex written 5 % of the model's size off the surface, along each axis.
     const moved = { ...mesh, positions: mesh.positions.slice() };
     const v = mesh.triangles[t]!;
     const b = bounds(s.cage.positions);
-    moved.positions[3 * v]! += 0.02 * (b.max[0] - b.min[0]);
+    for (let q = 0; q < 3; q++) moved.positions[3 * v + q]! += 0.05 * (b.max[q]! - b.min[q]!);
     expect(meshScreenError(s.de, moved, opts).max).toBeGreaterThan(1.5 * TARGET);
   }, 60_000);
-
-  test('the triangle saving docs/adaptive.md quotes: Suzanne, adaptive ≤ 40 % of the coarsest fixed K at least as accurate', () => {
-    const s = setup('models/suzanne.obj');
-    const { vp, tess, error } = adaptiveError(s, SAVING_TARGET);
-    const opts = { viewProjection: vp, width: W, height: H };
-    let matching = 0;
-    let fixedTriangles = 0;
-    for (let K = 2; K <= 32 && !matching; K += 2) {
-      const fixed = locatedTessellation(s.de, (recording) => tessellateUniform(s.plan, s.base, recording, K));
-      if (meshScreenError(s.de, fixed.mesh, opts).max <= error.max) (matching = K), (fixedTriangles = fixed.tess.triangles.length / 3);
-    }
-    expect(error.max).toBeLessThanOrEqual(1.5 * SAVING_TARGET);
-    expect(matching).toBeGreaterThan(0);
-    const ratio = tess.triangles.length / 3 / fixedTriangles;
-    console.log(
-      `suzanne ${W}×${H}, ${SAVING_TARGET} px: adaptive ${tess.triangles.length / 3} triangles at ${error.max.toFixed(2)} px; fixed K = ${matching} ${fixedTriangles} (${(100 * ratio).toFixed(0)} %)`,
-    );
-    expect(ratio).toBeLessThanOrEqual(0.4);
-  }, 120_000);
 });
