@@ -71,9 +71,15 @@ function firstDifference(a: ArrayLike<number>, b: ArrayLike<number>): number {
 const harnessBoundary = (b: BoundaryInterpolation) => (b === 'edge-only' ? 'edge' : b);
 
 /**
+ * Bound on refined positions, |Δ coordinate| / bbox diagonal: both sides apply the same masks
+ * in float64, so only rounding differs (measured at most 1.3e-15, catmark_flap: docs/conformance.md).
+ */
+export const REFINE_POSITION_BOUND = 1e-14;
+
+/**
  * Uniform refinement of `file` (whose parsed cage is `cage`) to levels 1..maxLevel under
  * `boundary`, ours vs OpenSubdiv's: counts, faces and edges index for index, hole flags,
- * sharpness, and positions within 1e-6 × diagonal.
+ * sharpness, and positions within REFINE_POSITION_BOUND × diagonal.
  */
 export function compareRefine(
   name: string,
@@ -105,7 +111,7 @@ export function compareRefine(
     let maxError = 0;
     if (!problem) for (let i = 0; i < P.length; i++) maxError = Math.max(maxError, Math.abs(P[i]! - b.positions[i]!));
     const relError = diag > 0 ? maxError / diag : maxError;
-    if (!problem && !(relError <= 1e-6)) problem = `max position error ${relError.toExponential(2)} × diagonal`;
+    if (!problem && !(relError <= REFINE_POSITION_BOUND)) problem = `max position error ${relError.toExponential(2)} × diagonal`;
     rows.push({
       shape: name,
       boundary,

@@ -5,7 +5,8 @@
  * (and 4 under 1,000 faces) under its own tags and once more with its boundary mode
  * switched, and compared level by level: vertex, face and edge counts, the faces and edges
  * themselves (our numbering is OpenSubdiv's, so they compare index for index), hole flags,
- * edge and vertex sharpness, and positions within 1e-6 × the cage's bounding-box diagonal.
+ * edge and vertex sharpness, and positions within 1e-14 × the cage's bounding-box diagonal
+ * (REFINE_POSITION_BOUND: float64 rounding only).
  * The table is printed and written to build/conformance/refine.json.
  */
 import { mkdirSync, readFileSync, readdirSync, writeFileSync, existsSync } from 'node:fs';
