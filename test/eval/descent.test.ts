@@ -11,9 +11,9 @@ import { LimitEvaluator } from '../../src/eval/limit.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import type { Cage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
-import { CellKind, compileDescent, gridRingSteps } from '../../src/plan/descent.js';
+import { CellKind, type Descent, compileDescent, gridRingSteps } from '../../src/plan/descent.js';
 import { NO_LINES } from '../../src/plan/lineRegions.js';
-import { buildPlan } from '../../src/plan/plan.js';
+import { type Plan, buildPlan } from '../../src/plan/plan.js';
 import { bboxDiagonal } from '../helpers.js';
 
 const sharedMeshes = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes');
@@ -23,10 +23,33 @@ for (const d of ['opensubdiv', 'models']) {
   if (existsSync(dir)) for (const f of readdirSync(dir).sort()) if (f.endsWith('.obj')) files.push(join(dir, f));
 }
 
+/**
+ * A shared file's cage, plan and descent under the default options, compiled once per file:
+ * three describes below walk the same descent (compiling the models' descents is most of this
+ * file's time). Neither the evaluators nor the tests write to them.
+ */
+const compiled = new Map<string, { cage: Cage; plan: Plan; descent: Descent }>();
+function compiledShape(file: string) {
+  let c = compiled.get(file);
+  if (!c) {
+    const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
+    const plan = buildPlan(cage);
+    c = { cage, plan, descent: compileDescent(plan) };
+    compiled.set(file, c);
+  }
+  return c;
+}
+
 /** Max position difference / diagonal and max normal angle (degrees) over an N×N grid per sampled ptex face. */
-function compare(cage: Cage, N: number, maxPtex = Infinity, opts: { maxMeshPoints?: number; toldLevels?: boolean } = {}) {
-  const plan = buildPlan(cage);
-  const descent = compileDescent(plan, opts.maxMeshPoints !== undefined ? { maxMeshPoints: opts.maxMeshPoints } : {});
+function compare(
+  cage: Cage,
+  N: number,
+  maxPtex = Infinity,
+  opts: { maxMeshPoints?: number; toldLevels?: boolean } = {},
+  built?: { plan: Plan; descent: Descent },
+) {
+  const plan = built?.plan ?? buildPlan(cage);
+  const descent = built?.descent ?? compileDescent(plan, opts.maxMeshPoints !== undefined ? { maxMeshPoints: opts.maxMeshPoints } : {});
   // The reference is told the levels the compile gave meshes past their budget (none on the shared shapes).
   const ref = new LimitEvaluator(plan, cage.positions, opts.toldLevels === false ? {} : { meshFinestLevel: descent.meshFinestLevel });
   const mirror = new DescentEvaluator(plan, descent, cage.positions);
@@ -91,8 +114,8 @@ describe('descent mirror = reference evaluator', () => {
   });
   const named = files.map((f) => [f.split('/').slice(-2).join('/'), f] as const);
   const mirrorsReference = (name: string, file: string) => {
-    const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
-    const r = compare(cage, name.startsWith('models/') ? 3 : 7, name.startsWith('models/') ? 400 : Infinity);
+    const { cage, plan, descent } = compiledShape(file);
+    const r = compare(cage, name.startsWith('models/') ? 3 : 7, name.startsWith('models/') ? 400 : Infinity, {}, { plan, descent });
     expect(r.samples).toBeGreaterThan(0);
     expect(r.maxP, name).toBeLessThan(1e-12);
     expect(r.maxDeg, name).toBeLessThan(1e-4);
@@ -287,9 +310,8 @@ describe('descent mirror = reference evaluator, toward every feature corner', ()
 describe("patch lines = the descent walk (line regions: stored patches, quarters of them, rings' block patches)", () => {
   const named = files.filter((f) => !f.includes('quadpole360')).map((f) => [f.split('/').slice(-2).join('/'), f] as const);
   test.each(named)('%s', (name, file) => {
-    const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
-    const plan = buildPlan(cage);
-    const mirror = new DescentEvaluator(plan, compileDescent(plan), cage.positions);
+    const { cage, plan, descent } = compiledShape(file);
+    const mirror = new DescentEvaluator(plan, descent, cage.positions);
     const diag = bboxDiagonal(cage);
     const want = new Float64Array(12);
     const got = new Float64Array(12);
@@ -364,9 +386,7 @@ describe('ring steps a uniform grid reads', () => {
     .filter((f) => f.includes('/opensubdiv/') && !f.includes('quadpole360'))
     .map((f) => [f.split('/').slice(-2).join('/'), f] as const);
   test.each(named)('%s: gridRingSteps(K) is the most any sample reads (or one more)', (name, file) => {
-    const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
-    const plan = buildPlan(cage);
-    const descent = compileDescent(plan);
+    const { cage, plan, descent } = compiledShape(file);
     const mirror = new DescentEvaluator(plan, descent, cage.positions);
     const steps = gridRingSteps(plan, descent);
     const out = new Float64Array(12);
