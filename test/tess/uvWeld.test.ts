@@ -96,7 +96,8 @@ describe('weldUVs on every shared shape with UVs (uniform K = 4)', () => {
     return hasUVs(cage);
   });
   it('has shapes to weld', () => expect(withUVs.length).toBeGreaterThan(20));
-  it.each(withUVs)('%s', (f) => {
+  // Its own limit, as the conformance tests set theirs: catmark_car takes 32 s alone at load 9, more beside another file.
+  it.each(withUVs)('%s', { timeout: 300_000 }, (f) => {
     const { cage } = parseObj(readFileSync(join(shapes, f), 'utf8'), { file: f });
     const plan = buildPlan(cage);
     const mesh = tessellateUniform(plan, plan.base, new LimitEvaluator(plan, cage.positions), 4);
