@@ -22,9 +22,17 @@ import { type Cage, FACE_VARYING_MODES, makeCage } from '../../src/mesh/cage.js'
 import { CcError } from '../../src/mesh/errors.js';
 import { decodeObjBytes } from '../../src/mesh/fileKind.js';
 import { parseObj, writeObj } from '../../src/mesh/obj.js';
+import { CpuTessellator } from '../../src/cpu/tessellator.js';
+import { frameCamera, viewProjection } from '../../src/gpu/camera.js';
+import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import { cellSize, compileDescent } from '../../src/plan/descent.js';
-import { buildPlan } from '../../src/plan/plan.js';
+import { type Plan, buildPlan } from '../../src/plan/plan.js';
 import { refineUniform } from '../../src/refine/uniform.js';
+import { tessellateAdaptive } from '../../src/tess/adaptive.js';
+import type { AdaptiveSettings } from '../../src/tess/factors.js';
+import { type Tessellation, tessellateUniform } from '../../src/tess/uniform.js';
+import { buildTopology } from '../../src/topology/build.js';
+import { topologyStats } from '../../src/topology/stats.js';
 
 const shapesDir = fileURLToPath(new URL('../../../shared/meshes/opensubdiv/', import.meta.url));
 const seeds = existsSync(shapesDir)
@@ -132,6 +140,160 @@ function exercise(cage: Cage, samples: [number, number, number][], finestLevel: 
   });
 }
 
+/** Every position and normal finite (finite cage in, finite surface out). */
+function expectFinite(t: Tessellation, what: string): void {
+  for (const a of [t.positions, t.normals])
+    for (let i = 0; i < a.length; i++)
+      if (!Number.isFinite(a[i]!)) throw new Error(`${what}: non-finite output at vertex ${Math.floor(i / 3)}`);
+}
+
+/** Every undirected edge in exactly two triangles, once each way: closed as indexed (no cracks, no T-junctions). */
+function expectClosed(tris: Uint32Array, what: string): void {
+  const directed = new Map<number, number>();
+  const key = (a: number, b: number) => a * 0x100000 + b;
+  for (let t = 0; t < tris.length; t += 3)
+    for (let k = 0; k < 3; k++) {
+      const e = key(tris[t + k]!, tris[t + ((k + 1) % 3)]!);
+      directed.set(e, (directed.get(e) ?? 0) + 1);
+    }
+  for (const [e, n] of directed) {
+    const a = Math.floor(e / 0x100000);
+    const b = e % 0x100000;
+    if (n !== 1 || directed.get(key(b, a)) !== 1) throw new Error(`${what}: edge ${a}–${b} not shared by exactly two triangles`);
+  }
+}
+
+/** The fast CPU tessellator (src/cpu/) against the reference tessellators (src/tess/) over the descent mirror: same triangles, positions to 1e-12 × the cage's scale. */
+function expectSame(fast: Tessellation, ref: Tessellation, scale: number, what: string): void {
+  if (fast.triangles.length !== ref.triangles.length || fast.triangles.some((x, i) => x !== ref.triangles[i]))
+    throw new Error(`${what}: the fast CPU tessellator's triangles differ from the reference's`);
+  if (fast.positions.length !== ref.positions.length)
+    throw new Error(`${what}: ${fast.positions.length / 3} vertices, reference ${ref.positions.length / 3}`);
+  for (let i = 0; i < ref.positions.length; i++)
+    if (!(Math.abs(fast.positions[i]! - ref.positions[i]!) <= 1e-12 * scale))
+      throw new Error(`${what}: vertex ${Math.floor(i / 3)} at ${fast.positions[i]}, reference ${ref.positions[i]}`);
+}
+
+/** A random camera around the cage: direction, distance (in bounding radii), picture size, error target, culling. */
+export interface FuzzCamera {
+  azimuth: number;
+  elevation: number;
+  distance: number;
+  width: number;
+  height: number;
+  errorPx: number;
+  cull: boolean;
+}
+export const cameraArb: fc.Arbitrary<FuzzCamera> = fc.record({
+  azimuth: fc.double({ min: 0, max: 2 * Math.PI, noNaN: true }),
+  elevation: fc.double({ min: -1.5, max: 1.5, noNaN: true }),
+  distance: fc.double({ min: 1.2, max: 6, noNaN: true }),
+  width: fc.integer({ min: 16, max: 640 }),
+  height: fc.integer({ min: 16, max: 480 }),
+  errorPx: fc.double({ min: 0.25, max: 8, noNaN: true }),
+  cull: fc.boolean(),
+});
+
+/** The adaptive settings of a fuzz camera over a cage's bounding box. */
+export function cameraSettings(positions: Float64Array, c: FuzzCamera): AdaptiveSettings {
+  const lo = [Infinity, Infinity, Infinity];
+  const hi = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < positions.length; i++) {
+    lo[i % 3] = Math.min(lo[i % 3]!, positions[i]!);
+    hi[i % 3] = Math.max(hi[i % 3]!, positions[i]!);
+  }
+  const centre = [0, 1, 2].map((k) => (lo[k]! + hi[k]!) / 2) as [number, number, number];
+  const r = Math.max(1e-3, 0.5 * Math.hypot(hi[0]! - lo[0]!, hi[1]! - lo[1]!, hi[2]! - lo[2]!));
+  const d = c.distance * r;
+  const eye: [number, number, number] = [
+    centre[0] + d * Math.cos(c.elevation) * Math.cos(c.azimuth),
+    centre[1] + d * Math.sin(c.elevation),
+    centre[2] + d * Math.cos(c.elevation) * Math.sin(c.azimuth),
+  ];
+  const camera = frameCamera(lo, hi, c.width, c.height, { eye, target: centre });
+  return {
+    viewProjection: viewProjection(camera, c.width, c.height),
+    eye,
+    width: c.width,
+    height: c.height,
+    errorPx: c.errorPx,
+    cull: c.cull,
+  };
+}
+
+/**
+ * Closed as the tessellators index it: a closed manifold cage without holes whose faces name
+ * each vertex once (a face repeating a vertex is degenerate: its triangles may collapse an edge).
+ */
+export function isClosedCage(cage: Cage): boolean {
+  const level = buildTopology(cage).level;
+  if (level.faceHole.some((h) => h !== 0)) return false;
+  for (let f = 0; f + 1 < cage.faceOffsets.length; f++) {
+    const vs = cage.faceVertices.subarray(cage.faceOffsets[f]!, cage.faceOffsets[f + 1]!);
+    if (new Set(vs).size !== vs.length) return false;
+  }
+  return topologyStats(level, cage).closedManifold;
+}
+
+/** Uniform K per quad ptex face (made even where the cage has non-quads: tessellateUniform's rule). */
+export function uniformSegments(plan: Plan, k: number): number {
+  const quads = plan.ptexRootLevel.every((r) => r === 0);
+  return quads ? k : 2 * Math.ceil(k / 2);
+}
+
+/**
+ * The CPU tessellators on a cage: uniform at K and adaptive at a camera, by the reference
+ * tessellators (src/tess/) and the fast one (src/cpu/); finite output, the fast one equal to
+ * the reference, and closed as indexed where the cage is closed (adaptive only without culling).
+ */
+function tessellateAll(cage: Cage, finestLevel: number, k: number, cam: FuzzCamera): void {
+  const plan = buildPlan(cage, { finestLevel });
+  const descent = compileDescent(plan);
+  const mirror = new DescentEvaluator(plan, descent, cage.positions);
+  const fast = new CpuTessellator(plan, cage.positions, descent);
+  const diag = Math.hypot(
+    ...[0, 1, 2].map((c) => {
+      let lo = Infinity;
+      let hi = -Infinity;
+      for (let i = c; i < cage.positions.length; i += 3) {
+        lo = Math.min(lo, cage.positions[i]!);
+        hi = Math.max(hi, cage.positions[i]!);
+      }
+      return hi - lo;
+    }),
+  );
+  // The bound's scale: the diagonal, but never below the coordinates' magnitude (a flat cage) nor
+  // the subnormal range, where float64 rounding is absolute, not relative.
+  let scale = Math.max(diag, 1e-290);
+  for (const x of cage.positions) scale = Math.max(scale, Math.abs(x));
+  const closed = isClosedCage(cage);
+  const K = uniformSegments(plan, k);
+  const refU = tessellateUniform(plan, plan.base, mirror, K);
+  expectFinite(refU, `uniform K = ${K}`);
+  const fastU = fast.uniform(K);
+  expectFinite(fastU, `fast uniform K = ${K}`);
+  expectSame(fastU, refU, scale, `uniform K = ${K}`);
+  if (closed) expectClosed(refU.triangles, `uniform K = ${K}`);
+  const settings = cameraSettings(cage.positions, cam);
+  const factors = fast.factors(settings);
+  const refA = tessellateAdaptive(plan, plan.base, mirror, factors);
+  expectFinite(refA, 'adaptive');
+  const fastA = fast.adaptive(factors);
+  expectFinite(fastA, 'fast adaptive');
+  expectSame(fastA, refA, scale, 'adaptive');
+  if (closed && !cam.cull) expectClosed(refA.triangles, 'adaptive, not culled');
+}
+
+/** Small closed cages (the built-ins and the small closed shared shapes), jittered, and random open topologies. */
+export const closedSeeds = seeds.filter((t) => {
+  try {
+    const { cage } = parseObj(t);
+    return cage.faceOffsets.length - 1 <= 48 && isClosedCage(cage);
+  } catch {
+    return false;
+  }
+});
+
 const samplesArb = fc.array(
   fc.tuple(fc.nat(1000), fc.double({ min: 0, max: 1, noNaN: true }), fc.double({ min: 0, max: 1, noNaN: true })),
   { minLength: 1, maxLength: 12 },
@@ -202,6 +364,45 @@ const tokens = [
   '.',
 ];
 
+/** Random topologies: up to 10 vertices, 8 faces of 3–6 corners, creases, corners, a hole, every option. */
+const randomTopologyArb: fc.Arbitrary<Cage> = fc
+  .record({
+    nv: fc.integer({ min: 1, max: 10 }),
+    faces: fc.array(fc.array(fc.nat(9), { minLength: 3, maxLength: 6 }), { minLength: 1, maxLength: 8 }),
+    creases: fc.array(fc.tuple(fc.nat(9), fc.nat(9), fc.double({ min: 0, max: 12, noNaN: true })), { maxLength: 4 }),
+    corners: fc.array(fc.tuple(fc.nat(9), fc.double({ min: 0, max: 12, noNaN: true })), { maxLength: 2 }),
+    hole: fc.option(fc.nat(7)),
+    boundary: fc.constantFrom('none', 'edge-only', 'edge-and-corner' as const),
+    creasing: fc.constantFrom('uniform', 'chaikin' as const),
+    triangles: fc.constantFrom('catmark', 'smooth' as const),
+    coords: fc.array(fc.double({ min: -10, max: 10, noNaN: true }), { minLength: 30, maxLength: 30 }),
+  })
+  .map((r) => {
+    const faces = r.faces.map((f) => f.map((v) => v % r.nv));
+    return makeCage(r.coords.slice(0, 3 * r.nv), faces, {
+      creaseVertices: Uint32Array.from(r.creases.flatMap(([a, b]) => [a % r.nv, b % r.nv])),
+      creaseSharpness: Float32Array.from(r.creases.map(([, , s]) => s)),
+      cornerVertices: Uint32Array.from(r.corners.map(([v]) => v % r.nv)),
+      cornerSharpness: Float32Array.from(r.corners.map(([, s]) => s)),
+      holes: r.hole === null ? new Uint32Array(0) : Uint32Array.of(r.hole % faces.length),
+      options: { boundary: r.boundary, creasing: r.creasing, triangles: r.triangles },
+    });
+  });
+
+/** A cage for the tessellators: a built-in or small closed shared shape with jittered corners. */
+export const tessCageArb: fc.Arbitrary<Cage> = fc
+  .record({
+    which: fc.nat(Object.keys(BUILTIN_CAGES).length + closedSeeds.length - 1),
+    jitter: fc.array(fc.double({ min: -0.2, max: 0.2, noNaN: true }), { minLength: 16, maxLength: 16 }),
+  })
+  .map(({ which, jitter }) => {
+    const names = Object.keys(BUILTIN_CAGES);
+    const cage = which < names.length ? BUILTIN_CAGES[names[which]!]!() : parseObj(closedSeeds[which - names.length]!).cage;
+    const positions = cage.positions.slice();
+    for (let i = 0; i < positions.length; i++) positions[i]! += jitter[i % 16]! * (1 + (i % 3));
+    return { ...cage, positions };
+  });
+
 export const PROPERTIES: FuzzProperty[] = [
   {
     name: 'mutated',
@@ -235,32 +436,8 @@ export const PROPERTIES: FuzzProperty[] = [
   {
     name: 'topologies',
     share: 1,
-    make: (tally) => {
-      const cageArb = fc
-        .record({
-          nv: fc.integer({ min: 1, max: 10 }),
-          faces: fc.array(fc.array(fc.nat(9), { minLength: 3, maxLength: 6 }), { minLength: 1, maxLength: 8 }),
-          creases: fc.array(fc.tuple(fc.nat(9), fc.nat(9), fc.double({ min: 0, max: 12, noNaN: true })), { maxLength: 4 }),
-          corners: fc.array(fc.tuple(fc.nat(9), fc.double({ min: 0, max: 12, noNaN: true })), { maxLength: 2 }),
-          hole: fc.option(fc.nat(7)),
-          boundary: fc.constantFrom('none', 'edge-only', 'edge-and-corner' as const),
-          creasing: fc.constantFrom('uniform', 'chaikin' as const),
-          triangles: fc.constantFrom('catmark', 'smooth' as const),
-          coords: fc.array(fc.double({ min: -10, max: 10, noNaN: true }), { minLength: 30, maxLength: 30 }),
-        })
-        .map((r) => {
-          const faces = r.faces.map((f) => f.map((v) => v % r.nv));
-          return makeCage(r.coords.slice(0, 3 * r.nv), faces, {
-            creaseVertices: Uint32Array.from(r.creases.flatMap(([a, b]) => [a % r.nv, b % r.nv])),
-            creaseSharpness: Float32Array.from(r.creases.map(([, , s]) => s)),
-            cornerVertices: Uint32Array.from(r.corners.map(([v]) => v % r.nv)),
-            cornerSharpness: Float32Array.from(r.corners.map(([, s]) => s)),
-            holes: r.hole === null ? new Uint32Array(0) : Uint32Array.of(r.hole % faces.length),
-            options: { boundary: r.boundary, creasing: r.creasing, triangles: r.triangles },
-          });
-        });
-      return fc.property(cageArb, samplesArb, finestArb, (cage, samples, finest) => tally.run(() => exercise(cage, samples, finest)));
-    },
+    make: (tally) =>
+      fc.property(randomTopologyArb, samplesArb, finestArb, (cage, samples, finest) => tally.run(() => exercise(cage, samples, finest))),
   },
   {
     name: 'uvs',
@@ -435,5 +612,19 @@ export const PROPERTIES: FuzzProperty[] = [
         }),
       );
     },
+  },
+  {
+    name: 'tessellators',
+    share: 0.5,
+    // The CPU tessellators, uniform (random K) and adaptive (random camera), reference and fast,
+    // on jittered closed cages (closed-as-indexed output) and random topologies.
+    make: (tally) =>
+      fc.property(
+        fc.oneof({ arbitrary: tessCageArb, weight: 2 }, { arbitrary: randomTopologyArb, weight: 1 }),
+        fc.integer({ min: 1, max: 8 }),
+        cameraArb,
+        fc.constantFrom(2, 3),
+        (cage, k, cam, finest) => tally.run(() => tessellateAll(cage, finest, k, cam)),
+      ),
   },
 ];

@@ -13,7 +13,7 @@ it('scripts/fuzz.mjs runs every property in a worker and reports seed, cases, cr
     env: { ...process.env, FUZZ_SEED: '1234' },
     encoding: 'utf8',
   });
-  // 8 cases per property (grids: a quarter), all counted by property.
-  expect(out).toMatch(/fuzz: seed 1234, 34 cases, 0 crashes, 0 hangs/);
-  expect(out).toMatch(/mutated 8, topologies 8, uvs 8, grids 2, odd files 8/);
+  // 8 cases per property (grids: a quarter, tessellators: a half), all counted by property.
+  expect(out).toMatch(/fuzz: seed 1234, 38 cases, 0 crashes, 0 hangs/);
+  expect(out).toMatch(/mutated 8, topologies 8, uvs 8, grids 2, odd files 8, tessellators 4/);
 });
