@@ -128,6 +128,13 @@ export function compareRefine(
   return { problems, rows };
 }
 
+/**
+ * compareLimit's position and derivative bounds, each at most 10× the worst measured over all
+ * shapes (docs/conformance.md): on the grid (× diagonal; measured 2.0e-7), where both evaluate a
+ * regular patch (× diagonal; 1.5e-14: float64 rounding) and du, dv there (relative; 5.3e-10).
+ */
+export const LIMIT_BOUNDS = { grid: 2e-6, regular: 1e-13, derivatives: 5e-9 } as const;
+
 /** Samples toward each ptex face corner, (d, d) from it for d = 2^-1 … 2^-CORNER_SAMPLES: where the innermost cells are. */
 export const CORNER_SAMPLES = 12;
 
@@ -167,11 +174,12 @@ export const INNER_CELL_NORMAL_BOUND = 35;
 
 /**
  * The limit surface at an N×N grid per ptex face and CORNER_SAMPLES toward each of its
- * corners, ours vs OpenSubdiv's PatchTable: same samples with surface; positions within 1e-4 ×
- * diagonal on the grid, 1e-3 toward the corners (innermost cells against end caps), 1e-6 where
- * both evaluate a regular patch; normals at every sample where OpenSubdiv's du × dv does not
- * vanish, max ≤ 2° (the p99.9 ≤ 0.5° bound is over all shapes: limit.test.ts; the errors are
- * returned); du and dv within 1e-6 (relative) where both evaluate a regular patch.
+ * corners, ours vs OpenSubdiv's PatchTable: same samples with surface; positions within
+ * LIMIT_BOUNDS.grid × diagonal on the grid, 1e-3 toward the corners (innermost cells against end
+ * caps), LIMIT_BOUNDS.regular where both evaluate a regular patch; normals at every sample where
+ * OpenSubdiv's du × dv does not vanish, max ≤ 2° (the p99.9 ≤ 0.5° bound is over all shapes:
+ * limit.test.ts; the errors are returned); du and dv within LIMIT_BOUNDS.derivatives (relative)
+ * where both evaluate a regular patch.
  */
 export function compareLimit(
   name: string,
@@ -303,11 +311,13 @@ export function compareLimit(
   const maxNormalDeg = maxOf(errors, errors.length);
   const p999NormalDeg = quantile(errors.slice(), 0.999);
   if (mismatch) problems.push(`${mismatch} samples with surface on one side only`);
-  if (!(maxError <= 1e-4)) problems.push(`max position error ${maxError.toExponential(2)} × diagonal at ${worst}`);
-  if (!(maxRegularError <= 1e-6)) problems.push(`max error on regular patches ${maxRegularError.toExponential(2)} × diagonal`);
+  if (!(maxError <= LIMIT_BOUNDS.grid)) problems.push(`max position error ${maxError.toExponential(2)} × diagonal at ${worst}`);
+  if (!(maxRegularError <= LIMIT_BOUNDS.regular))
+    problems.push(`max error on regular patches ${maxRegularError.toExponential(2)} × diagonal`);
   if (!(maxCornerError <= 1e-3)) problems.push(`max position error toward the corners ${maxCornerError.toExponential(2)} × diagonal`);
   if (!(maxNormalDeg <= 2)) problems.push(`max normal error ${maxNormalDeg.toFixed(3)}° at ${worstNormal}`);
-  if (!(maxDerivativeError <= 1e-6)) problems.push(`max du/dv error on regular patches ${maxDerivativeError.toExponential(2)} (relative)`);
+  if (!(maxDerivativeError <= LIMIT_BOUNDS.derivatives))
+    problems.push(`max du/dv error on regular patches ${maxDerivativeError.toExponential(2)} (relative)`);
   const ms = performance.now() - t0;
   const kinds = Object.fromEntries([...byKind].map(([key, x]) => [key, { n: x.n, maxDeg: x.max }]));
   const row: LimitRow = {
@@ -371,7 +381,9 @@ export function compareFVar(
   mode: number,
   levels: number,
   N: number,
-  bounds = { refine: 1e-9, limit: 1e-4, regular: 1e-9 },
+  // At most 10× the worst measured (docs/conformance.md): 4.4e-16 refined, 8.1e-6 next to
+  // extraordinary UV values, 1.2e-15 on regular and linear patches.
+  bounds = { refine: 4e-15, limit: 8e-5, regular: 1e-14 },
 ): { row: FVarRow; problems: string[] } {
   const { fvar: osd } = runOsdFVar(file, levels, N, mode);
   const t0 = performance.now();

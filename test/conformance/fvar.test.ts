@@ -9,8 +9,8 @@
  * 1..3 (1..2 over 1,000 faces) against `PrimvarRefiner::InterpolateFaceVarying`, and the limit
  * UV at a 9×9 grid per ptex face (5×5 over 5,000 faces) against face-varying patches
  * (`EvaluateBasisFaceVarying`, isolation 10, Gregory-basis end caps, non-legacy fvar patches).
- * Bounds (UV units): 1e-9 refined, 1e-9 on OpenSubdiv's regular and linear patches, 1e-4
- * overall (end caps). The table goes to build/conformance/fvar.json (docs via write-doc.mjs).
+ * Bounds (UV units, compareFVar: 10× the worst measured or less): 4e-15 refined, 1e-14 on
+ * OpenSubdiv's regular and linear patches, 8e-5 overall (end caps). The table goes to build/conformance/fvar.json (docs via write-doc.mjs).
  *
  * Bowtie UVs (one uv index used in two separate fans around a vertex: catmark_bishop,
  * catmark_car) run in all six modes and are held to the same bounds: the UV cage numbers the

@@ -9,9 +9,9 @@
  * 2^-12: into the innermost cells at extraordinary and feature vertices (compare.ts).
  *
  * Asserted per shape (compareLimit): the same ptex faces and the same samples with and without
- * surface; max position error ≤ 1e-4 × bbox diagonal on the grid, ≤ 1e-3 toward the corners
- * (our innermost cells against OpenSubdiv's end caps) and ≤ 1e-6 where both evaluate a regular
- * patch; du and dv within 1e-6 (relative) there; the normal at every sample where OpenSubdiv's
+ * surface; max position error ≤ 2e-6 × bbox diagonal on the grid, ≤ 1e-3 toward the corners
+ * (our innermost cells against OpenSubdiv's end caps) and ≤ 1e-13 where both evaluate a regular
+ * patch; du and dv within 5e-9 (relative) there (LIMIT_BOUNDS); the normal at every sample where OpenSubdiv's
  * du × dv does not vanish within 2°, but for the samples strictly inside an innermost cell
  * (closer to its corner than the plan's finest level), where both sides interpolate (our
  * blend, OpenSubdiv's Gregory end cap) and the bound is INNER_CELL_NORMAL_BOUND. Over all

@@ -72,7 +72,7 @@ if (existsSync(limitPath)) {
   const sum = (k) => lrows.reduce((s, r) => s + (r[k] || 0), 0);
   const out = [
     `${lrows.length} shapes, ${sum('samples')} samples (9×9 per ptex face and 4 × 12 toward its corners), ${lrows.filter((r) => !r.ok).length} failing.`,
-    `Worst over all shapes: position ${worst('maxError').toExponential(1)} × diagonal on the grid (bound 1e-4), ${worst('maxCornerError').toExponential(1)} toward the corners (bound 1e-3), ${worst('maxRegularError').toExponential(1)} where both evaluate regular patches (bound 1e-6); du, dv there ${worst('maxDerivativeError').toExponential(1)} (relative, bound 1e-6).`,
+    `Worst over all shapes: position ${worst('maxError').toExponential(1)} × diagonal on the grid (bound 2e-6), ${worst('maxCornerError').toExponential(1)} toward the corners (bound 1e-3), ${worst('maxRegularError').toExponential(1)} where both evaluate regular patches (bound 1e-13); du, dv there ${worst('maxDerivativeError').toExponential(1)} (relative, bound 5e-9).`,
     summary
       ? `Normals at all ${summary.normals} samples where OpenSubdiv's du × dv does not vanish: p99 ${summary.p99Deg.toFixed(3)}°, p99.9 ${summary.p999Deg.toFixed(3)}° (bound 0.5°); max ${worst('maxNormalDeg').toFixed(3)}° outside the innermost cells (bound 2° per shape), ${worst('innerMaxNormalDeg').toFixed(3)}° strictly inside them (${sum('innerNormalsChecked')} samples, bound 35°; there, at the ${sum('innerTriaged')} samples over 2°, against the exact limit: ours ≤ ${worst('innerOursVsExactDeg').toFixed(1)}°, OpenSubdiv's end caps ≤ ${worst('innerOsdVsExactDeg').toFixed(1)}°); ${sum('zeroNormals')} samples where du × dv vanishes, ${sum('degenerateCapSamples')} in end caps at such vertices (max ${worst('maxDegenerateCapDeg').toFixed(1)}°, not bounded).`
       : '',
@@ -116,7 +116,7 @@ if (existsSync(fvarPath)) {
   }
   const out = [
     `${shapes.size} shapes with UVs, ${frows.length} shape × mode runs, ${frows.filter((r) => !r.ok).length} failing.`,
-    `Worst over all runs (max |Δu|, |Δv|, UV units): refined ${worst('maxRefineError').toExponential(1)} (bound 1e-9), limit ${worst('maxLimitError').toExponential(1)} (bound 1e-4), on OpenSubdiv's regular and linear face-varying patches ${worst('maxRegularError').toExponential(1)} (bound 1e-9).`,
+    `Worst over all runs (max |Δu|, |Δv|, UV units): refined ${worst('maxRefineError').toExponential(1)} (bound 4e-15), limit ${worst('maxLimitError').toExponential(1)} (bound 8e-5), on OpenSubdiv's regular and linear face-varying patches ${worst('maxRegularError').toExponential(1)} (bound 1e-14).`,
     '',
     '| shape | modes | levels | limit samples per mode | max refined error | max limit error | on regular patches | result |',
     '| --- | --- | ---: | ---: | ---: | ---: | ---: | --- |',
