@@ -73,9 +73,15 @@ function firstDifference(a: ArrayLike<number>, b: ArrayLike<number>): number {
 const harnessBoundary = (b: BoundaryInterpolation) => (b === 'edge-only' ? 'edge' : b);
 
 /**
+ * Bound on refined positions, |Δ coordinate| / bbox diagonal: both sides apply the same masks
+ * in float64, so only rounding differs (measured at most 1.3e-15, catmark_flap: docs/conformance.md).
+ */
+export const REFINE_POSITION_BOUND = 1e-14;
+
+/**
  * Uniform refinement of `file` (whose parsed cage is `cage`) to levels 1..maxLevel under
  * `boundary`, ours vs OpenSubdiv's: counts, faces and edges index for index, hole flags,
- * sharpness, and positions within 1e-6 × diagonal.
+ * sharpness, and positions within REFINE_POSITION_BOUND × diagonal.
  */
 export function compareRefine(
   name: string,
@@ -107,7 +113,7 @@ export function compareRefine(
     let maxError = 0;
     if (!problem) for (let i = 0; i < P.length; i++) maxError = Math.max(maxError, Math.abs(P[i]! - b.positions[i]!));
     const relError = diag > 0 ? maxError / diag : maxError;
-    if (!problem && !(relError <= 1e-6)) problem = `max position error ${relError.toExponential(2)} × diagonal`;
+    if (!problem && !(relError <= REFINE_POSITION_BOUND)) problem = `max position error ${relError.toExponential(2)} × diagonal`;
     rows.push({
       shape: name,
       boundary,
@@ -123,6 +129,13 @@ export function compareRefine(
   }
   return { problems, rows };
 }
+
+/**
+ * compareLimit's position and derivative bounds, each at most 10× the worst measured over all
+ * shapes (docs/conformance.md): on the grid (× diagonal; measured 2.0e-7), where both evaluate a
+ * regular patch (× diagonal; 1.5e-14: float64 rounding) and du, dv there (relative; 5.3e-10).
+ */
+export const LIMIT_BOUNDS = { grid: 2e-6, regular: 1e-13, derivatives: 5e-9 } as const;
 
 /** Samples toward each ptex face corner, (d, d) from it for d = 2^-1 … 2^-CORNER_SAMPLES: where the innermost cells are. */
 export const CORNER_SAMPLES = 12;
@@ -170,13 +183,14 @@ export const CORNER_POSITION_BOUND = 1e-6;
 
 /**
  * The limit surface at an N×N grid per ptex face and CORNER_SAMPLES toward each of its
- * corners, ours vs OpenSubdiv's PatchTable: same samples with surface; positions within 1e-4 ×
- * diagonal on the grid, CORNER_POSITION_BOUND toward the corners (our innermost cells'
- * Gregory patches against OpenSubdiv's end caps), 1e-6 where both evaluate a regular patch;
- * normals at every sample where OpenSubdiv's du × dv does not vanish, innermost cells and end
- * caps at valence-2 vertices included, max ≤ 2° (the p99.9 ≤ 0.5° bound is over all shapes:
- * limit.test.ts; the errors are returned); du and dv within 1e-6 (relative) where both evaluate
- * a regular patch, and reported (maxInnerDerivativeError) where both evaluate the end cap.
+ * corners, ours vs OpenSubdiv's PatchTable: same samples with surface; positions within
+ * LIMIT_BOUNDS.grid × diagonal on the grid, CORNER_POSITION_BOUND toward the corners (our
+ * innermost cells' Gregory patches against OpenSubdiv's end caps), LIMIT_BOUNDS.regular where
+ * both evaluate a regular patch; normals at every sample where OpenSubdiv's du × dv does not
+ * vanish, innermost cells and end caps at valence-2 vertices included, max ≤ 2° (the p99.9 ≤
+ * 0.5° bound is over all shapes: limit.test.ts; the errors are returned); du and dv within
+ * LIMIT_BOUNDS.derivatives (relative) where both evaluate a regular patch, and reported
+ * (maxInnerDerivativeError) where both evaluate the end cap.
  */
 export function compareLimit(
   name: string,
@@ -309,12 +323,14 @@ export function compareLimit(
   const maxNormalDeg = maxOf(errors, errors.length);
   const p999NormalDeg = quantile(errors.slice(), 0.999);
   if (mismatch) problems.push(`${mismatch} samples with surface on one side only`);
-  if (!(maxError <= 1e-4)) problems.push(`max position error ${maxError.toExponential(2)} × diagonal at ${worst}`);
-  if (!(maxRegularError <= 1e-6)) problems.push(`max error on regular patches ${maxRegularError.toExponential(2)} × diagonal`);
+  if (!(maxError <= LIMIT_BOUNDS.grid)) problems.push(`max position error ${maxError.toExponential(2)} × diagonal at ${worst}`);
+  if (!(maxRegularError <= LIMIT_BOUNDS.regular))
+    problems.push(`max error on regular patches ${maxRegularError.toExponential(2)} × diagonal`);
   if (!(maxCornerError <= CORNER_POSITION_BOUND))
     problems.push(`max position error toward the corners ${maxCornerError.toExponential(2)} × diagonal`);
   if (!(maxNormalDeg <= 2)) problems.push(`max normal error ${maxNormalDeg.toFixed(3)}° at ${worstNormal}`);
-  if (!(maxDerivativeError <= 1e-6)) problems.push(`max du/dv error on regular patches ${maxDerivativeError.toExponential(2)} (relative)`);
+  if (!(maxDerivativeError <= LIMIT_BOUNDS.derivatives))
+    problems.push(`max du/dv error on regular patches ${maxDerivativeError.toExponential(2)} (relative)`);
   const ms = performance.now() - t0;
   const kinds = Object.fromEntries([...byKind].map(([key, x]) => [key, { n: x.n, maxDeg: x.max }]));
   const row: LimitRow = {
@@ -379,7 +395,9 @@ export function compareFVar(
   mode: number,
   levels: number,
   N: number,
-  bounds = { refine: 1e-9, limit: 1e-4, regular: 1e-9 },
+  // At most 10× the worst measured (docs/conformance.md): 4.4e-16 refined, 8.1e-6 next to
+  // extraordinary UV values, 1.2e-15 on regular and linear patches.
+  bounds = { refine: 4e-15, limit: 8e-5, regular: 1e-14 },
 ): { row: FVarRow; problems: string[] } {
   const { fvar: osd } = runOsdFVar(file, levels, N, mode);
   const t0 = performance.now();

@@ -9,13 +9,13 @@
  * 2^-12: into the innermost cells at extraordinary and feature vertices (compare.ts).
  *
  * Asserted per shape (compareLimit): the same ptex faces and the same samples with and without
- * surface; max position error ≤ 1e-4 × bbox diagonal on the grid, ≤ CORNER_POSITION_BOUND
+ * surface; max position error ≤ 2e-6 × bbox diagonal on the grid, ≤ CORNER_POSITION_BOUND
  * (1e-6) toward the corners (our innermost cells, evaluated as OpenSubdiv's Gregory end caps,
- * against its end caps) and ≤ 1e-6 where both evaluate a
- * regular patch; du and dv within 1e-6 (relative) there; the normal at every sample where
- * OpenSubdiv's du × dv does not vanish within 2° — innermost cells included, no exclusions.
- * Over all shapes and all those samples: the 99.9th percentile of the normal errors ≤ 0.5°.
- * The table is printed and written to build/conformance/limit.json.
+ * against its end caps) and ≤ 1e-13 where both evaluate a regular patch; du and dv within 5e-9
+ * (relative) there (LIMIT_BOUNDS); the normal at every sample where OpenSubdiv's du × dv does
+ * not vanish within 2° — innermost cells included, no exclusions. Over all shapes and all
+ * those samples: the 99.9th percentile of the normal errors ≤ 0.5°. The table is printed and
+ * written to build/conformance/limit.json.
  */
 import { existsSync, mkdirSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';

@@ -72,7 +72,7 @@ if (existsSync(limitPath)) {
   const sum = (k) => lrows.reduce((s, r) => s + (r[k] || 0), 0);
   const out = [
     `${lrows.length} shapes, ${sum('samples')} samples (9×9 per ptex face and 4 × 12 toward its corners), ${lrows.filter((r) => !r.ok).length} failing.`,
-    `Worst over all shapes: position ${worst('maxError').toExponential(1)} × diagonal on the grid (bound 1e-4), ${worst('maxCornerError').toExponential(1)} toward the corners (our innermost cells' Gregory patches against OpenSubdiv's end caps, bound 1e-6), ${worst('maxRegularError').toExponential(1)} where both evaluate regular patches (bound 1e-6); du, dv there ${worst('maxDerivativeError').toExponential(1)} (relative, bound 1e-6), ${worst('maxInnerDerivativeError').toExponential(1)} where both evaluate the Gregory end cap (relative, reported).`,
+    `Worst over all shapes: position ${worst('maxError').toExponential(1)} × diagonal on the grid (bound 2e-6), ${worst('maxCornerError').toExponential(1)} toward the corners (our innermost cells' Gregory patches against OpenSubdiv's end caps, bound 1e-6), ${worst('maxRegularError').toExponential(1)} where both evaluate regular patches (bound 1e-13); du, dv there ${worst('maxDerivativeError').toExponential(1)} (relative, bound 5e-9), ${worst('maxInnerDerivativeError').toExponential(1)} where both evaluate the Gregory end cap (relative, reported).`,
     summary
       ? `Normals at all ${summary.normals} samples where OpenSubdiv's du × dv does not vanish: p99 ${summary.p99Deg.toFixed(3)}°, p99.9 ${summary.p999Deg.toFixed(3)}° (bound 0.5°); max ${worst('maxNormalDeg').toFixed(3)}° (bound 2° per shape, no sample excluded but those), of which ${sum('innerNormalsChecked')} strictly inside the innermost cells (max ${worst('innerMaxNormalDeg').toFixed(4)}°; ${sum('innerTriaged')} over 2°) and ${sum('degenerateCapSamples')} in end caps at vertices without a normal (interior valence 2; max ${worst('maxDegenerateCapDeg').toFixed(4)}°); ${sum('zeroNormals')} samples where OpenSubdiv's du × dv vanishes (not compared).`
       : '',
@@ -116,7 +116,7 @@ if (existsSync(fvarPath)) {
   }
   const out = [
     `${shapes.size} shapes with UVs, ${frows.length} shape × mode runs, ${frows.filter((r) => !r.ok).length} failing.`,
-    `Worst over all runs (max |Δu|, |Δv|, UV units): refined ${worst('maxRefineError').toExponential(1)} (bound 1e-9), limit ${worst('maxLimitError').toExponential(1)} (bound 1e-4), on OpenSubdiv's regular and linear face-varying patches ${worst('maxRegularError').toExponential(1)} (bound 1e-9).`,
+    `Worst over all runs (max |Δu|, |Δv|, UV units): refined ${worst('maxRefineError').toExponential(1)} (bound 4e-15), limit ${worst('maxLimitError').toExponential(1)} (bound 8e-5), on OpenSubdiv's regular and linear face-varying patches ${worst('maxRegularError').toExponential(1)} (bound 1e-14).`,
     '',
     '| shape | modes | levels | limit samples per mode | max refined error | max limit error | on regular patches | result |',
     '| --- | --- | ---: | ---: | ---: | ---: | ---: | --- |',
