@@ -40,8 +40,20 @@ const SHAPES = [
   'models/imrod.obj',
 ];
 
-/** Compile-time pathological (a valence-360 non-manifold pole; test/gpu/shapes.test.ts): CCSUBDIV_FULL=1. */
-const SLOW = new Set(['opensubdiv/catmark_nonman_quadpole360.obj']);
+/**
+ * CCSUBDIV_FULL=1: the compile-time pathological (a valence-360 non-manifold pole, as in
+ * test/gpu/shapes.test.ts) and the five whose descent compile alone is 30–100 s on a loaded
+ * 2-core machine (non-manifold edges irregular along their whole length, Imrod's 6 000 rings);
+ * the other shared shapes and three models run in `make test`.
+ */
+const SLOW = new Set([
+  'opensubdiv/catmark_nonman_quadpole360.obj',
+  'opensubdiv/catmark_nonman_edges.obj',
+  'opensubdiv/catmark_nonman_edge100.obj',
+  'opensubdiv/catmark_val2_nonman.obj',
+  'opensubdiv/catmark_nonman_quadpole64.obj',
+  'models/imrod.obj',
+]);
 const full = process.env.CCSUBDIV_FULL === '1';
 
 function setup(path: string) {
