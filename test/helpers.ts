@@ -1,6 +1,8 @@
 /** Shared test helpers (not a test file). */
 import { deflateSync } from 'node:zlib';
 import { expect } from 'vitest';
+import { type Camera, bounds, frameCamera } from '../src/gpu/camera.js';
+import type { Cage } from '../src/mesh/cage.js';
 import { CcError } from '../src/mesh/errors.js';
 import { type Level, faceSize } from '../src/topology/level.js';
 
@@ -173,3 +175,24 @@ f 7/7 8/8 2/10 1/9
 f 2/2 8/11 6/12 4/4
 f 7/13 1/1 3/3 5/14
 `;
+
+/**
+ * A seeded camera on an orbit around the cage (the adaptive tests' "seeded cameras"): a
+ * direction drawn uniformly on the sphere and a distance of 1.6–3.6 bounding radii, looking at
+ * the box's centre, 45° field of view, framed for w × h.
+ */
+export function seededCamera(cage: Cage, seed: number, w: number, h: number): Camera {
+  let x = seed * 7919 + 13;
+  const rnd = () => (x = (x * 1103515245 + 12345) >>> 0) / 2 ** 32;
+  const b = bounds(cage.positions);
+  const c = [0, 1, 2].map((i) => (b.min[i]! + b.max[i]!) / 2) as [number, number, number];
+  const r = 0.5 * Math.hypot(b.max[0] - b.min[0], b.max[1] - b.min[1], b.max[2] - b.min[2]);
+  const th = 2 * Math.PI * rnd();
+  const ph = Math.acos(2 * rnd() - 1);
+  const d = r * (1.6 + 2 * rnd());
+  return frameCamera(b.min, b.max, w, h, {
+    eye: [c[0] + d * Math.sin(ph) * Math.cos(th), c[1] + d * Math.cos(ph), c[2] + d * Math.sin(ph) * Math.sin(th)],
+    target: c,
+    fovDeg: 45,
+  });
+}

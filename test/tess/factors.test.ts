@@ -10,7 +10,7 @@ import { describe, expect, test } from 'vitest';
 import { curveWeights } from '../../src/eval/bspline.js';
 import { DescentEvaluator } from '../../src/eval/descentEval.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
-import { type Camera, bounds, frameCamera, viewProjection } from '../../src/gpu/camera.js';
+import { type Camera, viewProjection } from '../../src/gpu/camera.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import type { Cage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
@@ -22,6 +22,7 @@ import { type BoundedSurface, adaptiveFactors, cullSlopes, curveBound } from '..
 import { displacementBound } from '../../src/eval/displacement.js';
 import { tessLayout } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
+import { seededCamera } from '../helpers.js';
 
 const W = 400;
 const H = 300;
@@ -40,19 +41,7 @@ function setup(cage: Cage) {
 }
 
 function camera(cage: Cage, seed: number): Camera {
-  let x = seed * 7919 + 13;
-  const rnd = () => (x = (x * 1103515245 + 12345) >>> 0) / 2 ** 32;
-  const b = bounds(cage.positions);
-  const c = [0, 1, 2].map((i) => (b.min[i]! + b.max[i]!) / 2) as [number, number, number];
-  const r = 0.5 * Math.hypot(b.max[0] - b.min[0], b.max[1] - b.min[1], b.max[2] - b.min[2]);
-  const th = 2 * Math.PI * rnd();
-  const ph = Math.acos(2 * rnd() - 1);
-  const d = r * (1.6 + 2 * rnd());
-  return frameCamera(b.min, b.max, W, H, {
-    eye: [c[0] + d * Math.sin(ph) * Math.cos(th), c[1] + d * Math.cos(ph), c[2] + d * Math.sin(ph) * Math.sin(th)],
-    target: c,
-    fovDeg: 45,
-  });
+  return seededCamera(cage, seed, W, H);
 }
 
 describe('adaptive factors → on-screen error', () => {
