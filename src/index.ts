@@ -36,6 +36,7 @@ export {
   type GltfOptions,
   type TessellationLike,
   type UVTessellationLike,
+  type NormalTessellationLike,
 } from './mesh/gltf.js';
 export { parseObj, writeObj, type ObjParseResult, type ObjWarning, type ObjParseOptions, type ObjWriteOptions } from './mesh/obj.js';
 export { BUILTIN_CAGES, cubeCage, creasedCubeCage, torusCage, pyramidCage, gridCage, poleCage } from './mesh/builtin.js';
@@ -109,6 +110,8 @@ export { adaptiveFactors, type BoundedSurface } from './tess/factors.js';
 export { CpuTessellator, type CpuTessellateOptions } from './cpu/tessellator.js';
 export { CpuWorkers, type CpuWorkersOptions, type WebWorker } from './cpu/webWorkers.js';
 export { CpuPool, canShareMemory, type CpuPoolOptions, type PoolWorker } from './cpu/pool.js';
+export type { WorkerRequest, WorkerReply } from './cpu/worker.js';
+export type { TessJob, TessOutput } from './cpu/tessellate.js';
 export { FastSurface, type VertexOutput } from './cpu/surface.js';
 
 // UVs (face-varying) and displacement maps.
