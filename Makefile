@@ -57,7 +57,9 @@ lint: $(NODE_DEPS)
 test: build harness usd-deps lint
 	npm run --silent typecheck
 	npm run --silent docs:api
-	npx vitest run
+	npx vitest run --exclude 'test/browser/**'
+	@# The browser tests time the page's main thread (the viewer's longest task): alone, one file at a time.
+	npx vitest run test/browser --maxWorkers 1
 
 # The CLI demo, then the viewer on Vite's dev server until Ctrl-C (from a terminal; elsewhere,
 # e.g. CI, it says how to start it instead of serving forever).
