@@ -77,36 +77,11 @@ async function compare(cage: Cage, K: number, finestLevel?: number) {
     const stats = await gpu.readStats();
     expect(stats).toEqual({ vertices: r.vertices, triangles: r.triangles, overflow: false });
     const got = await gpu.readTessellation();
-    // The reference, noting the samples at a corner without a one-sided limit normal (interior
-    // valence 2, smooth boundary corners: OpenSubdiv's du × dv vanishes there too), where the
-    // normal is du × dv of vanishing vectors — rounding noise in float32 and float64 alike.
-    const ref = new LimitEvaluator(plan, cage.positions);
-    const degenerate = new Set<string>();
-    const want = tessellateUniform(
-      plan,
-      base,
-      {
-        evaluate(ptex, u, v, out) {
-          const ok = ref.evaluate(ptex, u, v, out);
-          if (ok && ref.lastSampleNearDegenerate && Math.hypot(out[3]!, out[4]!, out[5]!) * Math.hypot(out[6]!, out[7]!, out[8]!) > 0) {
-            const m = Math.hypot(
-              out[4]! * out[8]! - out[5]! * out[7]!,
-              out[5]! * out[6]! - out[3]! * out[8]!,
-              out[3]! * out[7]! - out[4]! * out[6]!,
-            );
-            if (m <= 1e-3 * Math.hypot(out[3]!, out[4]!, out[5]!) * Math.hypot(out[6]!, out[7]!, out[8]!))
-              degenerate.add(`${out[0]},${out[1]},${out[2]}`);
-          }
-          return ok;
-        },
-      },
-      K,
-    );
+    const want = tessellateUniform(plan, base, new LimitEvaluator(plan, cage.positions), K);
     expect(got.triangles).toEqual(want.triangles);
     const diag = bboxDiagonal(cage);
     let maxP = 0;
     let maxN = 0;
-    let degenerateNormals = 0;
     for (let i = 0; i < want.positions.length; i += 3) {
       maxP = Math.max(
         maxP,
@@ -118,14 +93,8 @@ async function compare(cage: Cage, K: number, finestLevel?: number) {
       );
       const dotN =
         got.normals[i]! * want.normals[i]! + got.normals[i + 1]! * want.normals[i + 1]! + got.normals[i + 2]! * want.normals[i + 2]!;
-      if (degenerate.has(`${want.positions[i]},${want.positions[i + 1]},${want.positions[i + 2]}`)) {
-        degenerateNormals++;
-        continue;
-      }
       if (Math.hypot(want.normals[i]!, want.normals[i + 1]!, want.normals[i + 2]!) > 0.5) maxN = Math.max(maxN, 1 - dotN);
     }
-    // At most one such sample per cage vertex (each is a cage vertex's limit point).
-    expect(degenerateNormals).toBeLessThanOrEqual(cage.positions.length / 3);
     // Subdivision pass vs its mirror.
     const mirror = new DescentEvaluator(plan, descent, cage.positions);
     const pts = await gpu.readPoints();
@@ -148,7 +117,6 @@ async function compare(cage: Cage, K: number, finestLevel?: number) {
       maxQ,
       maxSlotDeg,
       maxNormalDeg: (Math.acos(1 - maxN) * 180) / Math.PI,
-      degenerateNormals,
       vertices: r.vertices,
       triangles: r.triangles,
     };
@@ -183,7 +151,7 @@ describe.skipIf(skip)('GPU = CPU mirror', () => {
   test.each(sample.filter((f) => existsSync(join(shapes, f))))('%s, K = 4', async (name) => {
     const r = await compare(shared(name), 4);
     console.log(
-      `${name}: points ${r.maxQ.toExponential(1)}, positions ${r.maxP.toExponential(1)} × diagonal, normals ${r.maxNormalDeg.toFixed(3)}° (${r.degenerateNormals} at a corner where du × dv vanishes not compared), ring normals ${r.maxSlotDeg.toFixed(3)}°`,
+      `${name}: points ${r.maxQ.toExponential(1)}, positions ${r.maxP.toExponential(1)} × diagonal, normals ${r.maxNormalDeg.toFixed(3)}°, ring normals ${r.maxSlotDeg.toFixed(3)}°`,
     );
     // float32 sums: valence 360 means 721-term stencils, compounded over nine waves.
     expect(r.maxQ).toBeLessThan(5e-5);
