@@ -20,7 +20,6 @@ export interface WebWorker {
   terminate(): void;
 }
 declare const Worker: new (url: URL, options: { type: 'module' }) => WebWorker;
-declare const navigator: { hardwareConcurrency?: number } | undefined;
 
 export interface CpuWorkersOptions extends CpuPoolOptions {
   /**
@@ -68,7 +67,7 @@ function poolWorker(make: () => WebWorker): PoolWorker {
 export class CpuWorkers extends CpuPool {
   /** `threads` defaults to navigator.hardwareConcurrency; 1 where the page cannot share memory. */
   constructor(plan: Plan, cagePositions: Float64Array, opts: CpuWorkersOptions = {}) {
-    const cores = typeof navigator !== 'undefined' && (navigator?.hardwareConcurrency ?? 0) > 0 ? navigator!.hardwareConcurrency! : 1;
+    const cores = (globalThis as { navigator?: { hardwareConcurrency?: number } }).navigator?.hardwareConcurrency || 1;
     const make = opts.createWorker ?? defaultWorker;
     super(plan, cagePositions, opts, Math.min(cores, 1024), () => poolWorker(make));
   }

@@ -32,7 +32,7 @@ import {
   type GpuSubdivisionOptions,
   type TessellationSettings,
 } from './subdivision.js';
-import { uploadUVs } from './surface.js';
+import { bufferWithData, uploadUVs } from './surface.js';
 import { type TexturedBuffers, TexturedOutput } from './texturedOutput.js';
 
 export type Box = { min: Vec3; max: Vec3 };
@@ -659,17 +659,7 @@ export class GpuSurface {
     const records = new Float32Array(6 * Math.max(1, count));
     for (let i = 0; i < count; i++) for (let k = 0; k < 3; k++) records[6 * i + 3 + k] = n.normals[3 * i + k]!;
     this.uploadedNormals?.destroy();
-    const make = (label: string, d: Float32Array | Uint32Array): GPUBuffer => {
-      const b = this.device.createBuffer({
-        label,
-        size: Math.max(16, d.byteLength),
-        usage: GPUBufferUsage.STORAGE,
-        mappedAtCreation: true,
-      });
-      new Uint8Array(b.getMappedRange(0, d.byteLength)).set(new Uint8Array(d.buffer, d.byteOffset, d.byteLength));
-      b.unmap();
-      return b;
-    };
+    const make = (label: string, d: Float32Array | Uint32Array): GPUBuffer => bufferWithData(this.device, label, d, GPUBufferUsage.STORAGE);
     const vertices = make('ccsubdiv adaptive split normals', records);
     const indices = make('ccsubdiv adaptive normal indices', n.normalTriangles.length ? n.normalTriangles : new Uint32Array(3));
     this.uploadedNormals = {

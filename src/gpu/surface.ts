@@ -73,12 +73,7 @@ export function uploadSurface(device: GPUDevice, mesh: SurfaceMesh): UploadedSur
   else infoData.set(Array.from(info));
   if (mesh.hideQuadDiagonals ?? true) markQuadDiagonals(indexData, infoData, nt);
 
-  const make = (label: string, data: ArrayBufferView & { byteLength: number }, usage: number): GPUBuffer => {
-    const buffer = device.createBuffer({ label, size: data.byteLength, usage: usage | GPUBufferUsage.COPY_DST, mappedAtCreation: true });
-    new Uint8Array(buffer.getMappedRange()).set(new Uint8Array(data.buffer, data.byteOffset, data.byteLength));
-    buffer.unmap();
-    return buffer;
-  };
+  const make = (label: string, data: ArrayBufferView, usage: number): GPUBuffer => bufferWithData(device, label, data, usage);
   // Interleaved position + normal, 6 f32 per vertex (vertex pulling).
   const vertices = make('ccsubdiv surface vertices', vertexData, GPUBufferUsage.STORAGE | GPUBufferUsage.VERTEX);
   // Triangle corners, 3 u32 per triangle (an index buffer too).
@@ -121,6 +116,18 @@ export function uploadSurface(device: GPUDevice, mesh: SurfaceMesh): UploadedSur
   };
 }
 
+/**
+ * A buffer holding `data` from creation (mapped at creation, so no queue write): `usage` plus
+ * COPY_DST; its size is the data's, rounded up to WebGPU's multiple of 4.
+ */
+export function bufferWithData(device: GPUDevice, label: string, data: ArrayBufferView, usage: number): GPUBuffer {
+  const size = Math.max(4, Math.ceil(data.byteLength / 4) * 4);
+  const buffer = device.createBuffer({ label, size, usage: usage | GPUBufferUsage.COPY_DST, mappedAtCreation: true });
+  new Uint8Array(buffer.getMappedRange(0, size)).set(new Uint8Array(data.buffer, data.byteOffset, data.byteLength));
+  buffer.unmap();
+  return buffer;
+}
+
 /** UVs (u, v per UV vertex) and the UV vertex of every triangle corner as the renderer's `uvs` / `uvIndices` buffers (stride 2). */
 export function uploadUVs(
   device: GPUDevice,
@@ -139,17 +146,7 @@ export function uploadUVs(
   }
   const data = new Float32Array(Math.max(2, 2 * nuv));
   for (let i = 0; i < uvs.length; i++) data[i] = uvs[i]!;
-  const make = (label: string, d: Float32Array | Uint32Array): GPUBuffer => {
-    const b = device.createBuffer({
-      label,
-      size: d.byteLength,
-      usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST,
-      mappedAtCreation: true,
-    });
-    new Uint8Array(b.getMappedRange()).set(new Uint8Array(d.buffer, d.byteOffset, d.byteLength));
-    b.unmap();
-    return b;
-  };
+  const make = (label: string, d: Float32Array | Uint32Array): GPUBuffer => bufferWithData(device, label, d, GPUBufferUsage.STORAGE);
   // 2 f32 per UV vertex; 3 u32 (UV vertex per corner) per triangle.
   const u = make('ccsubdiv uvs', data);
   const i = make('ccsubdiv uv indices', idx);
