@@ -6,6 +6,7 @@ import { describe, expect, it } from 'vitest';
 import { creasedCubeCage, cubeCage, gridCage, pyramidCage, torusCage } from '../../src/mesh/builtin.js';
 import { type Cage, makeCage } from '../../src/mesh/cage.js';
 import { interpolateLevel } from '../../src/refine/interpolate.js';
+import { buildUVCage, refineUV } from '../../src/refine/faceVarying.js';
 import { refinedCage } from '../../src/refine/output.js';
 import { MAX_UNIFORM_LEVEL, refineUniform, surfaceFaces } from '../../src/refine/uniform.js';
 import { Rule } from '../../src/rules/crease.js';
@@ -325,6 +326,14 @@ describe('refineUniform: levels, options and limits', () => {
     expect(e.location).toEqual({ file: 'c.obj' });
     expect(e.detail).toContain('384 faces');
     expect(thrown(() => refineUniform(cubeCage(), 0, { maxFaces: 5 })).kind).toBe('limit');
+    // Level 0 counts faces, not corners / 4 (the pyramid: 5 faces, 16 corners).
+    expect(refineUniform(pyramidCage(), 0, { maxFaces: 5 }).levels).toHaveLength(1);
+    expect(thrown(() => refineUniform(pyramidCage(), 0, { maxFaces: 4 })).detail).toContain(
+      'level 0 would make 5 faces, more than the limit of 4',
+    );
+    // Level 1: one quad per corner (16); level 2: 64.
+    expect(thrown(() => refineUniform(pyramidCage(), 2, { maxFaces: 63 })).detail).toContain('level 2 would make 64 faces');
+    expect(thrown(() => refineUniform(pyramidCage(), 0, { maxFaces: 4 })).location).toEqual({});
     // The default limit (2^25) refuses level 12 of a cube (~10^8 faces) at once.
     const t0 = performance.now();
     expect(thrown(() => refineUniform(cubeCage(), MAX_UNIFORM_LEVEL)).kind).toBe('limit');
@@ -356,6 +365,11 @@ describe('refineUniform: levels, options and limits', () => {
     const expected = [0, 1, 2].map((k) => 0.03 * (v(0)[k]! + v(4)[k]!) + 0.47 * (f1[k]! + f4[k]!));
     const got = pos(p1.positions[1]!, ep);
     for (let k = 0; k < 3; k++) expect(got[k]).toBeCloseTo(expected[k]!, 14);
+    // Edge 0–1 between the base quad (0 1 2 3) and the triangle (1 0 4): face weights ½(0.47 + ¼)
+    // = 0.36 each, 0.14 on each end; the quad's point is the origin.
+    const mixed = pos(p1.positions[1]!, 5 + 5 + findEdge(L0, 0, 1));
+    const f0 = fp(1, 0, 4);
+    for (let k = 0; k < 3; k++) expect(mixed[k]).toBeCloseTo(0.14 * (v(0)[k]! + v(1)[k]!) + 0.36 * f0[k]!, 14);
     // The cage's own option does the same as the override.
     const tagged = pyramidCage();
     tagged.options.triangles = 'smooth';
@@ -411,6 +425,41 @@ describe('refinedCage', () => {
     expect(out.faceOffsets.length - 1).toBe(20);
     expect(out.positions.length / 3).toBe(25); // the face point of the hole is gone
     expect(out.holes.length).toBe(0);
+  });
+
+  it('writes the refined UVs of the faces it keeps, each UV-cage vertex once in order of first use', () => {
+    // Three quads in a row, the middle one cut off in UV (two seams) and the last one a hole.
+    const P = [0, 0, 0, 1, 0, 0, 2, 0, 0, 3, 0, 0, 0, 1, 0, 1, 1, 0, 2, 1, 0, 3, 1, 0];
+    const faces = [
+      [0, 1, 5, 4],
+      [1, 2, 6, 5],
+      [2, 3, 7, 6],
+    ];
+    const uvs = Float64Array.from([0, 0, 0.3, 0, 0.3, 1, 0, 1, 0.4, 0, 0.6, 0, 0.6, 1, 0.4, 1]);
+    const faceUVs = Uint32Array.from([0, 1, 2, 3, 4, 5, 6, 7, 1, 4, 7, 2]);
+    const cage = makeCage(P, faces, { uvs, faceUVs, holes: Uint32Array.of(2) });
+    const r = refineUniform(cage, 1);
+    const uvR = refineUV(buildUVCage(cage, { mode: 'all' }), 1);
+    const out = refinedCage(r, 1, uvR);
+    const ul = uvR.levels[1]!;
+    const UP = uvR.positions[1]!;
+    // 8 written quads; per face, the UV cage's 9 refined vertices: 18 in all (no UV shared across the seam).
+    expect(out.faceOffsets.length - 1).toBe(8);
+    expect(out.faceUVs!.length).toBe(32);
+    expect(out.uvs!.length).toBe(2 * 18);
+    const seen: number[] = [];
+    for (let k = 0; k < 32; k++) {
+      const w = ul.faceVertices[k]!; // the written faces are the first 8 (the hole's children come last)
+      if (!seen.includes(w)) seen.push(w);
+      expect(out.faceUVs![k]).toBe(seen.indexOf(w));
+      expect([out.uvs![2 * out.faceUVs![k]!], out.uvs![2 * out.faceUVs![k]! + 1]]).toEqual([UP[3 * w], UP[3 * w + 1]]);
+    }
+    // Bilinear: face 1's centre is the middle of its UV rectangle.
+    const fp1 = uvR.levels[0]!.numVertices + 1;
+    expect([UP[3 * fp1], UP[3 * fp1 + 1]]).toEqual([0.5, 0.5]);
+    expect(out.uvs).toBeInstanceOf(Float64Array);
+    expect(out.faceUVs).toBeInstanceOf(Uint32Array);
+    expect(refinedCage(r, 1).uvs).toBeUndefined();
   });
 
   it('drops unused vertices and does not write boundary sharpness as tags', () => {
