@@ -8,7 +8,15 @@ import { describe, expect, it } from 'vitest';
 import { UVEvaluator } from '../../src/eval/uv.js';
 import { makeCage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
-import { bowtieUVs, buildUVCage, cornerUVs, faceVaryingFromCode, parseFaceVarying, refineUV } from '../../src/refine/faceVarying.js';
+import {
+  bowtieUVs,
+  buildUVCage,
+  cornerUVs,
+  faceVaryingFromCode,
+  hasUVs,
+  parseFaceVarying,
+  refineUV,
+} from '../../src/refine/faceVarying.js';
 import { thrown } from '../helpers.js';
 
 /** A 3×1 strip of quads; the middle quad's UVs are cut from the others' (two seams). */
@@ -56,6 +64,54 @@ describe('bad input', () => {
     const e = thrown(() => buildUVCage({ ...c, uvs: new Float64Array(2), faceUVs: Uint32Array.from([0, 0, 3]) }, { file: 'c.obj' }));
     expect(e.location).toMatchObject({ file: 'c.obj', face: 0 });
     expect(e.message).toContain('texture index 3 is out of range');
+  });
+  it('buildUVCage: an odd uv count, a non-finite uv; locations carry the file only when given', () => {
+    const c = makeCage([0, 0, 0, 1, 0, 0, 0, 1, 0], [[0, 1, 2]]);
+    const odd = thrown(() => buildUVCage({ ...c, uvs: new Float64Array(3), faceUVs: new Uint32Array(3) }, { file: 'd.obj' }));
+    expect([odd.kind, odd.detail, odd.location]).toEqual([
+      'topology',
+      'cage.uvs has 3 numbers; 2 per texture coordinate are needed',
+      { file: 'd.obj' },
+    ]);
+    const nan = thrown(() => buildUVCage({ ...c, uvs: Float64Array.of(0, 0, 1, Number.NaN), faceUVs: Uint32Array.of(0, 1, 0) }));
+    expect([nan.kind, nan.detail, nan.location]).toEqual(['geometry', 'texture coordinate 1 is not finite', {}]);
+    const none = thrown(() => buildUVCage(c, { file: 'e.obj' }));
+    expect([none.kind, none.location]).toEqual(['topology', { file: 'e.obj' }]);
+    expect(none.detail).toBe('the cage has no texture coordinates (vt with per-corner indices)');
+    const short = thrown(() => buildUVCage({ ...c, uvs: new Float64Array(2), faceUVs: new Uint32Array(2) }));
+    expect(short.detail).toBe('2 texture indices for 3 face corners; every corner needs one');
+    const range = thrown(() => buildUVCage({ ...c, uvs: new Float64Array(2), faceUVs: Uint32Array.from([0, 1, 0]) }));
+    expect([range.detail, range.location]).toEqual(['texture index 1 is out of range (the cage has 1 texture coordinates)', { face: 0 }]);
+    // The last index in range is accepted.
+    expect(buildUVCage({ ...c, uvs: new Float64Array(4), faceUVs: Uint32Array.from([0, 1, 0]) }).cage.positions.length).toBe(9);
+  });
+  it('hasUVs: a complete layout with at least one uv', () => {
+    const c = makeCage([0, 0, 0, 1, 0, 0, 0, 1, 0], [[0, 1, 2]]);
+    expect(hasUVs(c)).toBe(false);
+    expect(hasUVs({ ...c, uvs: new Float64Array(2) })).toBe(false);
+    expect(hasUVs({ ...c, faceUVs: new Uint32Array(3) })).toBe(false);
+    expect(hasUVs({ ...c, uvs: new Float64Array(0), faceUVs: new Uint32Array(3) })).toBe(false);
+    expect(hasUVs({ ...c, uvs: new Float64Array(2), faceUVs: new Uint32Array(3) })).toBe(true);
+  });
+  it('modes by number: 0..5 only, integers only', () => {
+    expect([0, 1, 2, 3, 4, 5].map(faceVaryingFromCode)).toEqual([
+      'none',
+      'corners-only',
+      'corners-plus1',
+      'corners-plus2',
+      'boundaries',
+      'all',
+    ]);
+    for (const bad of [-1, 6, 1.5]) {
+      const e = thrown(() => faceVaryingFromCode(bad));
+      expect([e.kind, e.detail]).toEqual(['option', `face-varying interpolation must be an integer from 0 to 5, got ${bad}`]);
+    }
+    expect(parseFaceVarying('0')).toBe('none');
+    for (const bad of ['6', '01', ' 1', 'all ']) {
+      expect(thrown(() => parseFaceVarying(bad)).detail).toBe(
+        `face-varying interpolation must be one of none, corners-only, corners-plus1, corners-plus2, boundaries, all (or 0..5), got '${bad}'`,
+      );
+    }
   });
   it('modes by name and number', () => {
     expect(parseFaceVarying('corners-plus2')).toBe('corners-plus2');

@@ -252,6 +252,26 @@ describe('creases', () => {
   });
 });
 
+describe('a crease vertex right after vertices blending crease and smooth', () => {
+  // Top loop 4–5 (0.5), 5–6, 6–7, 7–4 (2): vertices 4 and 5 turn from crease to dart (their
+  // masks carry face weights), 6 and 7 stay creases, whose masks have none: ¾·v + ⅛·(neighbours).
+  it('gets the plain crease mask', () => {
+    const c = withCrease(cubeCage(), [4, 5, 5, 6, 6, 7, 7, 4], [0.5, 2, 2, 2]);
+    const r = refineUniform(c, 1);
+    expect(r.levels[0]!.vertexRule[5]).toBe(Rule.Crease);
+    expect(r.levels[1]!.vertexRule[5]).toBe(Rule.Dart);
+    const v = (i: number) => pos(c.positions, i);
+    expectPoint(
+      pos(r.positions[1]!, 6),
+      [0, 1, 2].map((k) => 0.75 * v(6)[k]! + 0.125 * (v(5)[k]! + v(7)[k]!)),
+    );
+    expectPoint(
+      pos(r.positions[1]!, 7),
+      [0, 1, 2].map((k) => 0.75 * v(7)[k]! + 0.125 * (v(6)[k]! + v(4)[k]!)),
+    );
+  });
+});
+
 describe('chaikin: an edge that turns smooth at one end only', () => {
   // Edge 4–5 (1.2) meets edge 5–6 (0.2) at vertex 5 = (½,−½,½). Chaikin: the half of 4–5 at
   // vertex 5 gets 0.75·1.2 + 0.25·0.2 − 1 < 0 → smooth, the half at vertex 4 (no other
