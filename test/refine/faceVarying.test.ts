@@ -223,3 +223,73 @@ describe('bowtie UVs: a uv index in two separate fans around a vertex (OpenSubdi
     ]);
   });
 });
+
+describe('the UV cage of two quads without a seam, field by field', () => {
+  // 3 — 4 — 5
+  // |   |   |    faces (0 1 4 3) and (1 2 5 4); uv index = vertex index, UV = position / 2;
+  // 0 — 1 — 2    crease 1–4 (2.5), corner 0 (3), face 1 a hole.
+  const cage = makeCage(
+    [0, 0, 0, 1, 0, 0, 2, 0, 0, 0, 1, 0, 1, 1, 0, 2, 1, 0],
+    [
+      [0, 1, 4, 3],
+      [1, 2, 5, 4],
+    ],
+    {
+      uvs: Float64Array.from([0, 0, 0.5, 0, 1, 0, 0, 0.5, 0.5, 0.5, 1, 0.5]),
+      faceUVs: Uint32Array.from([0, 1, 4, 3, 1, 2, 5, 4]),
+      creaseVertices: Uint32Array.of(1, 4),
+      creaseSharpness: Float32Array.of(2.5),
+      cornerVertices: Uint32Array.of(0),
+      cornerSharpness: Float32Array.of(3),
+      holes: Uint32Array.of(1),
+    },
+  );
+
+  it('none: one UV vertex per vertex in order of first use; the mesh sharpness on every face-corner edge', () => {
+    const uv = buildUVCage(cage, { mode: 'none' });
+    expect([uv.mode, uv.linear, uv.sharpenedValues]).toEqual(['none', false, 0]);
+    expect(Array.from(uv.meshVertex)).toEqual([0, 1, 4, 3, 2, 5]);
+    expect(Array.from(uv.uvIndex)).toEqual([0, 1, 4, 3, 2, 5]);
+    const c = uv.cage;
+    expect(Array.from(c.faceVertices)).toEqual([0, 1, 2, 3, 1, 4, 5, 2]);
+    expect(Array.from(c.faceOffsets)).toEqual([0, 4, 8]);
+    expect(Array.from(c.positions)).toEqual([0, 0, 0, 0.5, 0, 0, 0.5, 0.5, 0, 0, 0.5, 0, 1, 0, 0, 1, 0.5, 0]);
+    // Face 0's edges 0–1, 1–4, 4–3, 3–0, then face 1's 1–2, 2–5, 5–4, 4–1 (as UV vertices).
+    expect(Array.from(c.creaseVertices)).toEqual([0, 1, 1, 2, 2, 3, 3, 0, 1, 4, 4, 5, 5, 2, 2, 1]);
+    expect(Array.from(c.creaseSharpness)).toEqual([10, 2.5, 10, 10, 10, 10, 10, 2.5]);
+    expect(Array.from(c.cornerVertices)).toEqual([0]);
+    expect(Array.from(c.cornerSharpness)).toEqual([3]);
+    expect(Array.from(c.holes)).toEqual([1]);
+    expect(c.options).toEqual({ boundary: 'edge-only', creasing: 'uniform', triangles: 'catmark' });
+  });
+
+  it("the options: overrides reach the mesh (edge-and-corner sharpens its corners) and the UV cage's rules", () => {
+    const uv = buildUVCage(cage, { mode: 'none', boundary: 'edge-and-corner', creasing: 'chaikin', triangles: 'smooth' });
+    expect(uv.cage.options).toEqual({ boundary: 'edge-only', creasing: 'chaikin', triangles: 'smooth' });
+    // Mesh corners 0, 3, 2, 5 (one face each) are UV vertices 0, 3, 4, 5.
+    expect(Array.from(uv.cage.cornerVertices)).toEqual([0, 3, 4, 5]);
+    const own = { ...cage, options: { boundary: 'edge-and-corner', creasing: 'chaikin', triangles: 'smooth' } as const };
+    expect(buildUVCage(own, { mode: 'none' }).cage).toEqual(uv.cage);
+  });
+
+  it('corners-only: the four one-face values become corners (10)', () => {
+    const uv = buildUVCage(cage, { mode: 'corners-only' });
+    expect(uv.sharpenedValues).toBe(4); // 0 was a corner (3): made infinitely sharp, so counted too
+    expect(Array.from(uv.cage.cornerVertices)).toEqual([0, 3, 4, 5]);
+    expect(Array.from(uv.cage.cornerSharpness)).toEqual([10, 10, 10, 10]);
+  });
+
+  it('all: every edge and value infinitely sharp, nothing counted as sharpened', () => {
+    const uv = buildUVCage(cage, { mode: 'all' });
+    expect([uv.linear, uv.sharpenedValues]).toEqual([true, 0]);
+    expect(Array.from(uv.cage.creaseSharpness)).toEqual(new Array(8).fill(10));
+    expect(Array.from(uv.cage.cornerVertices)).toEqual([0, 1, 2, 3, 4, 5]);
+    expect(Array.from(uv.cage.cornerSharpness)).toEqual(new Array(6).fill(10));
+  });
+
+  it('errors in the mesh name the file given', () => {
+    const bad = { ...cage, faceVertices: Uint32Array.from([0, 1, 4, 3, 1, 2, 9, 4]) };
+    expect(thrown(() => buildUVCage(bad, { file: 'f.obj' })).location).toMatchObject({ file: 'f.obj' });
+    expect(thrown(() => buildUVCage(bad)).location).not.toHaveProperty('file');
+  });
+});

@@ -219,6 +219,16 @@ describe('creases', () => {
     expect(maxDiff(smooth, sharp)).toBeGreaterThan(0.01); // the test is not vacuous
   });
 
+  it('a corner of sharpness 0.5 turns smooth with weight 0.5: halfway between the corner and the smooth point', () => {
+    const c = cubeCage();
+    c.cornerVertices = Uint32Array.of(6);
+    c.cornerSharpness = Float32Array.of(0.5);
+    const r = refineUniform(c, 1);
+    expect([r.levels[0]!.vertexRule[6], r.levels[1]!.vertexRule[6]]).toEqual([Rule.Corner, Rule.Smooth]);
+    // ½·½ + ½·5/18 = 7/18 in each coordinate.
+    expectPoint(pos(r.positions[1]!, 6), [7 / 18, 7 / 18, 7 / 18]);
+  });
+
   it('a sharp corner stays put while sharp, then moves', () => {
     const c = cubeCage();
     c.cornerVertices = Uint32Array.of(6);
@@ -308,7 +318,7 @@ describe('holes', () => {
     expect(Array.from(r.levels[1]!.faceHole).flatMap((h, f) => (h ? [f] : []))).toEqual([0, 1, 2, 3]);
     expect(Array.from(r.levels[2]!.faceHole).flatMap((h, f) => (h ? [f] : []))).toEqual(Array.from({ length: 16 }, (_, i) => i));
     expect(surfaceFaces(r.levels[2]!).length).toBe(96 - 16);
-    expect(surfaceFaces(r.levels[2]!)[0]).toBe(16);
+    expect(Array.from(surfaceFaces(r.levels[2]!))).toEqual(Array.from({ length: 80 }, (_, i) => 16 + i));
   });
 
   it('do not change positions: a hole only removes faces', () => {
@@ -353,7 +363,7 @@ describe('refineUniform: levels, options and limits', () => {
     );
     // Level 1: one quad per corner (16); level 2: 64.
     expect(thrown(() => refineUniform(pyramidCage(), 2, { maxFaces: 63 })).detail).toContain('level 2 would make 64 faces');
-    expect(thrown(() => refineUniform(pyramidCage(), 0, { maxFaces: 4 })).location).toEqual({});
+    expect(thrown(() => refineUniform(pyramidCage(), 0, { maxFaces: 4 })).location).toStrictEqual({});
     // The default limit (2^25) refuses level 12 of a cube (~10^8 faces) at once.
     const t0 = performance.now();
     expect(thrown(() => refineUniform(cubeCage(), MAX_UNIFORM_LEVEL)).kind).toBe('limit');
@@ -363,6 +373,8 @@ describe('refineUniform: levels, options and limits', () => {
   it('topology errors name the file given', () => {
     const e = thrown(() => refineUniform(makeCage([0, 0, 0], [[0, 0]]), 1, { file: 'bad.obj' }));
     expect(e.location).toEqual({ file: 'bad.obj', face: 0 });
+    // Without a file, no file key at all (not one set to undefined).
+    expect(thrown(() => refineUniform(makeCage([0, 0, 0], [[0, 0]]), 1)).location).toStrictEqual({ face: 0 });
   });
 
   it('smooth triangles change a mesh with triangles, not an all-quad mesh', () => {
@@ -480,6 +492,36 @@ describe('refinedCage', () => {
     expect(out.uvs).toBeInstanceOf(Float64Array);
     expect(out.faceUVs).toBeInstanceOf(Uint32Array);
     expect(refinedCage(r, 1).uvs).toBeUndefined();
+  });
+
+  it('writes a crease or corner only where its vertices are kept (vertex 0 is kept as 0)', () => {
+    const c = withCrease(cubeCage(), [0, 1, 0, 3], [1.5, 2]);
+    const back = refinedCage(refineUniform(c, 0), 0);
+    // Face 0 (0 3 2 1) renumbers 0 3 2 1 → 0 1 2 3; edge 0–3 comes first (as 0→3), then 1→0.
+    expect(Array.from(back.creaseVertices)).toEqual([0, 1, 3, 0]);
+    expect(Array.from(back.creaseSharpness)).toEqual([2, 1.5]);
+    // Two holes sharing the crease 1–5: vertex 1 is in no kept face, 5 is (the triangle).
+    const P = [0, 0, 0, 1, 0, 0, 2, 0, 0, 3, 0, 0, 0, 1, 0, 1, 1, 0, 2, 1, 0, 3, 1, 0, 0.5, 2, 0];
+    const holed = makeCage(
+      P,
+      [
+        [0, 1, 5, 4],
+        [1, 2, 6, 5],
+        [4, 5, 8],
+      ],
+      {
+        holes: Uint32Array.of(0, 1),
+        creaseVertices: Uint32Array.of(1, 5),
+        creaseSharpness: Float32Array.of(3),
+        cornerVertices: Uint32Array.of(0, 8),
+        cornerSharpness: Float32Array.of(2, 4),
+      },
+    );
+    const out = refinedCage(refineUniform(holed, 0), 0);
+    expect(out.positions.length / 3).toBe(3);
+    expect(Array.from(out.creaseVertices)).toEqual([]);
+    expect(Array.from(out.cornerVertices)).toEqual([2]);
+    expect(Array.from(out.cornerSharpness)).toEqual([4]);
   });
 
   it('drops unused vertices and does not write boundary sharpness as tags', () => {

@@ -9,6 +9,7 @@
 import { describe, expect, it } from 'vitest';
 import { creasedCubeCage, cubeCage, gridCage, poleCage, pyramidCage } from '../../src/mesh/builtin.js';
 import { type Cage, makeCage } from '../../src/mesh/cage.js';
+import { farEnd } from '../../src/refine/masks.js';
 import { refineTopology } from '../../src/refine/refineLevel.js';
 import { refineUniform } from '../../src/refine/uniform.js';
 import { Rule } from '../../src/rules/crease.js';
@@ -197,6 +198,8 @@ describe('a crease through a pole of valence 20 (more edges than the 16 the scra
     // 0.75·2.5 + 0.25·1.5 − 1 = 1.25 and 0.75·1.5 + 0.25·2.5 − 1 = 0.75; the rim ends have no other semisharp edge.
     expect([half(ea, 0), half(eb, 0), half(ea, spoke(17)), half(eb, spoke(18))]).toEqual([1.25, 0.75, 1.5, 0.5]);
     expect(child.vertexRule[0]).toBe(Rule.Crease);
+    // No other edge picks up sharpness: the four halves are the only semisharp child edges.
+    expect(Array.from(child.edgeSharpness).filter((s) => s > 0 && s < 10)).toHaveLength(4);
   });
 
   it.each(['uniform', 'chaikin'] as const)('%s: the centre moves by the crease rule, ¾·v + ⅛·(both crease neighbours)', (creasing) => {
@@ -229,5 +232,31 @@ describe('a crease through a pole of valence 20 (more edges than the 16 the scra
     const w = f32(f32(f32(1.2) + f32(0.2)) / 2);
     expect(r.levels[1]!.vertexRule[0]).toBe(Rule.Smooth);
     for (let k = 0; k < 3; k++) expect(r.positions[1]![k]).toBeCloseTo(w * crease[k]! + (1 - w) * smooth[k]!, 14);
+  });
+});
+
+describe('sharp-edge counts saturate', () => {
+  it('a vertex with 256 infinitely sharp edges stays a corner (the count does not wrap around)', () => {
+    const c = poleCage(256);
+    const pairs: number[] = [];
+    for (let i = 0; i < 256; i++) pairs.push(0, 1 + 2 * i);
+    c.creaseVertices = Uint32Array.from(pairs);
+    c.creaseSharpness = new Float32Array(256).fill(10);
+    const child = refineTopology(buildTopology(c).level, 'uniform');
+    expect(child.vertexRule[0]).toBe(Rule.Corner);
+  });
+});
+
+describe('farEnd', () => {
+  it('is the other vertex of the k-th vertex-edge entry, from either end', () => {
+    const l = buildTopology(cubeCage()).level;
+    for (let v = 0; v < l.numVertices; v++) {
+      for (let k = l.vertexEdgeOffsets[v]!; k < l.vertexEdgeOffsets[v + 1]!; k++) {
+        const e = l.vertexEdges[k]!;
+        const other = l.edgeVertices[2 * e + 1 - l.vertexEdgeEnd[k]!]!;
+        expect(farEnd(l, v, k)).toBe(other);
+        expect(other).not.toBe(v);
+      }
+    }
   });
 });
