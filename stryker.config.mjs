@@ -16,7 +16,9 @@ export default {
   mutate: modules.map((m) => `src/${m}/**/*.ts`),
   coverageAnalysis: 'perTest',
   concurrency: Number(process.env.MUTATION_CONCURRENCY ?? 1),
-  timeoutMS: 60_000,
+  // A mutant's limit is 3× its tests' own time plus this. An endless loop counts as detected
+  // either way; at 60 s the ~100 loop mutants of src/refine alone cost over an hour and a half.
+  timeoutMS: 5_000,
   dryRunTimeoutMinutes: 90,
   timeoutFactor: 3,
   reporters: ['clear-text', 'progress', 'json', 'html'],

@@ -1,13 +1,17 @@
 // The tests `make mutation` runs against the mutants (stryker.config.mjs): for each mutated
-// module, its own CPU tests and the OpenSubdiv conformance tests that check it — no GPU,
-// browser, CLI or package tests (they add minutes per mutant and see these modules only
-// through the ones listed). MUTATE (as stryker.config.mjs reads it) picks the modules.
+// module, its own CPU tests and the OpenSubdiv conformance tests that check it (refine: its
+// own tests only, see below) — no GPU, browser, CLI or package tests (they add minutes per
+// mutant and see these modules only through the ones listed). MUTATE (as stryker.config.mjs
+// reads it) picks the modules.
 import { defineConfig } from 'vitest/config';
 import base from './vitest.config.js';
 
 const TESTS: Record<string, string[]> = {
   rules: ['test/rules', 'test/refine/refine.test.ts', 'test/conformance/refine.test.ts', 'test/conformance/tags.test.ts'],
-  refine: ['test/refine', 'test/conformance/{refine,tags,fvar,fvar-cases}.test.ts'],
+  // Its own tests only: with the conformance files (refine, tags, fvar, fvar-cases) every
+  // surviving mutant of refineLevel.ts costs ~90 s of OpenSubdiv runs and the module over 3 h
+  // here (docs/robustness.md); the unit tests hold refine's exact values themselves.
+  refine: ['test/refine'],
   plan: ['test/plan', 'test/eval/{limit,descent}.test.ts', 'test/conformance/{limit,extreme}.test.ts'],
   eval: ['test/eval', 'test/conformance/{limit,extreme}.test.ts'],
   tess: ['test/tess'],
