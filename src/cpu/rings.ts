@@ -7,8 +7,8 @@
  * against well under one here. Same formulas, same order of sums as the mirror.
  */
 import { CcError } from '../mesh/errors.js';
-import { unitCross } from '../eval/descentEval.js';
-import { type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE, ringSectorNormal } from '../plan/descent.js';
+import { sectorGregory, unitCross } from '../eval/descentEval.js';
+import { type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE, ringSectorGregory, ringSectorNormal } from '../plan/descent.js';
 import { RING_SECTOR_POINTS, ringBlockSize, ringSlotAround } from '../plan/sectorRing.js';
 
 /** Input lattice point (a, b), a ∈ [0, 2], b ∈ [−1, 2], at table index 3(b + 1) + a. */
@@ -200,6 +200,20 @@ export class FastRings {
       }
       unitCross(T, P, 3 * (extra + ringSectorNormal(n, i, b)));
     }
+    // The innermost cell's Gregory patch (DescentEvaluator.ringGregory), sectors i and i + 1 seen from each.
+    const ip = t[7 * th + 6]!;
+    const im = i === 0 ? n - 1 : i - 1;
+    const ip2 = ip + 1 === n ? 0 : ip + 1;
+    const ip3 = ip2 + 1 === n ? 0 : ip2 + 1;
+    sectorGregory(
+      P,
+      n,
+      i,
+      (a, b) => lastFrom + ringSlotAround(i, im, ip, ip2, a, b),
+      (a, b) => lastFrom + ringSlotAround(ip, i, ip2, ip3, a, b),
+      lastFrom + 1,
+      extra + ringSectorGregory(n, i),
+    );
     if (i !== 0) return;
     for (let last = 0; last < 2; last++) {
       const from = first + (last ? blocks - 1 : 0) * size;

@@ -16,8 +16,10 @@ import {
   RING_STRIDE,
   linePatch,
   regionPatch,
+  ringSectorGregory,
   ringSectorNormal,
 } from '../plan/descent.js';
+import { tangentCoefficient } from '../plan/gregoryMasks.js';
 import {
   CORNER_X,
   CORNER_Y,
@@ -30,6 +32,7 @@ import {
 import type { Plan } from '../plan/plan.js';
 import { applyPlanStencils, applyStencilRows } from '../plan/stencils.js';
 import { bsplineWeights, curveWeights } from './bspline.js';
+import { evaluateGregory } from './gregory.js';
 
 export class DescentEvaluator {
   /** x, y, z per point: plan points, derived points, ring points (the GPU's point buffer minus the cage). */
@@ -45,6 +48,8 @@ export class DescentEvaluator {
   /** Unit normals at a cell's four corners (Form.Inner), or the corner's (Form.Corner) first. */
   private readonly cornerNormals = new Float64Array(12);
   private readonly tangentPair = new Float64Array(6);
+  /** Form.Gregory: the cell's 20 Gregory points (x, y, z each) by cell corner. */
+  private readonly gregory = new Float64Array(60);
   private lineColumn = false;
   /** Block steps of the ring iteration the last evaluate read (0 outside ring cells): what gridRingSteps bounds. */
   ringStepsRead = 0;
@@ -207,6 +212,7 @@ export class DescentEvaluator {
       }
       unitCross(T, P, 3 * (w.extra + ringSectorNormal(n, w.i, slot)));
     }
+    this.ringGregory(r, w);
     if (w.i !== 0) return;
     for (let last = 0; last < 2; last++) {
       const block = last ? w.blocks - 1 : 0;
@@ -251,6 +257,28 @@ export class DescentEvaluator {
   }
 
   /**
+   * The Gregory patch of sector w.i's innermost cell (ring.wgsl `ringGregory`): OpenSubdiv's end
+   * cap of the quad EV, e_i, f_i, e_{i+1} at the last block, as plan/gregoryMasks.ts builds it
+   * for a smooth ring — the EV's P, Ep, Em from its whole ring (CatmarkLimits' interior
+   * weights), the three regular corners' from their lattice neighbours, the face points beside
+   * the EV rational (computeIrregularFacePoint), the others Bézier — into ringSectorGregory.
+   * e_{i+1}'s neighbourhood is read in sector i + 1's frame, where it is (1, 0).
+   */
+  private ringGregory(r: number, w: RingView): void {
+    const block = w.blocks - 1;
+    const wp = this.ringView(r, w.ip);
+    sectorGregory(
+      this.points,
+      w.n,
+      w.i,
+      (a, b) => this.ringAt(w, block, a, b),
+      (a, b) => this.ringAt(wp, block, a, b),
+      w.first + block * w.size + 1,
+      w.extra + ringSectorGregory(w.n, w.i),
+    );
+  }
+
+  /**
    * The limit surface at ptex face `ptex`, (u, v) ∈ [0,1]² into `out` (position, ∂u, ∂v,
    * normal); false (and NaNs) where the face has no surface. Mirrors `evaluatePtex` in WGSL:
    * down the cell tree to a patch, an inner cell, a ring cell or an irregular corner; a ring
@@ -288,6 +316,12 @@ export class DescentEvaluator {
         break;
       }
       if (kind === CellKind.Inner) {
+        if (cells[base + 13]! >= 0) {
+          form = Form.Gregory;
+          ids[0] = cells[base + 13]!;
+          k = 0; // stored in the cell's own corner order (a split above may have set k)
+          break;
+        }
         form = Form.Inner;
         for (let q = 0; q < 4; q++) {
           ids[q] = cells[base + 1 + q]!;
@@ -335,7 +369,7 @@ export class DescentEvaluator {
       // The walk decides only where it stops; the forms' ids are gathered after it.
       for (block = 0; block < w.blocks; block++) {
         if (block === w.blocks - 1) {
-          form = Form.Inner;
+          form = Form.Gregory;
           break;
         }
         if (block === 0 && s === CORNER_X[k0] && t === CORNER_Y[k0]) {
@@ -353,13 +387,10 @@ export class DescentEvaluator {
         }
       }
       // Blocks 0 … block + 1 read (a patch of the next block), or the last block's limits.
-      this.ringStepsRead = form === Form.Patch ? block + 1 : form === Form.Inner ? w.blocks - 1 : 0;
-      if (form === Form.Inner) {
-        for (let q = 0; q < 4; q++) {
-          ids[q] = this.ringCornerLimit(w, k0, q, 1);
-          const m = this.ringCornerNormal(w, k0, q);
-          for (let c = 0; c < 3; c++) N[3 * q + c] = this.point(m, c);
-        }
+      this.ringStepsRead = form === Form.Patch ? block + 1 : form === Form.Gregory ? w.blocks - 1 : 0;
+      if (form === Form.Gregory) {
+        ids[0] = w.extra + ringSectorGregory(w.n, w.i);
+        k = k0;
       }
       if (form === Form.Corner) {
         k = k0;
@@ -386,6 +417,14 @@ export class DescentEvaluator {
       }
       this.patchSum(scale, out);
       normalFromDerivatives(out);
+    } else if (form === Form.Gregory) {
+      // The cell's corner q is the patch's corner (q − k) & 3 (k: the EV's corner of a ring cell; 0 stored).
+      const G = this.gregory;
+      for (let q = 0; q < 4; q++) {
+        const first = ids[0]! + 5 * ((q - k) & 3);
+        for (let i = 0; i < 15; i++) G[15 * q + i] = this.points[3 * first + i]!;
+      }
+      evaluateGregory(G, s, t, scale, out);
     } else if (form === Form.Inner) {
       this.innerSample(ids[0]!, ids[1]!, ids[2]!, ids[3]!, s, t, scale, N, out);
     } else if (form === Form.Corner) {
@@ -476,13 +515,6 @@ export class DescentEvaluator {
       T[3 + c] = this.point(tp, c);
     }
     unitCross(T, N, at);
-  }
-
-  /** Point id of the unit limit normal at face corner k of a ring cell (EV at k0) at the last block (ringSectorNormal). */
-  private ringCornerNormal(w: RingView, k0: number, k: number): number {
-    const m = (k - k0) & 3;
-    if (m === 0) return w.extra + RING_NORMAL_SLOT;
-    return w.extra + ringSectorNormal(w.n, m === 3 ? w.ip : w.i, m === 2 ? 1 : 0);
   }
 
   /** Point id of the limit point at face corner k of a ring cell (EV at k0), at the first or the last block. */
@@ -581,10 +613,12 @@ enum Form {
   None = 0,
   /** 16 points: a stored patch (curve weights with its sharpness) or a ring block's regular patch. */
   Patch = 1,
-  /** Bilinear between four limit points. */
+  /** Bilinear between four limit points (an inner cell without a Gregory patch). */
   Inner = 2,
   /** Exactly on a cell corner: its limit point and the chords to its neighbours'. */
   Corner = 3,
+  /** 20 points: the innermost cell's Gregory patch (OpenSubdiv's end cap; eval/gregory.ts). */
+  Gregory = 4,
 }
 
 function cross(a: number[], b: number[]): number[] {
@@ -673,4 +707,114 @@ export function blendNormals(N: Float64Array, w: ArrayLike<number>, out: Float64
   out[9] = x;
   out[10] = y;
   out[11] = z;
+}
+
+/**
+ * The Gregory patch of sector j's innermost cell of a smooth ring of valence n (see
+ * DescentEvaluator.ringGregory; ring.wgsl `ringGregory`, and the CPU ring pass, src/cpu/rings.ts,
+ * call it too): V(a, b) and U(a, b) are the point ids of lattice point (a, b) of sector j and of
+ * sector j + 1 at the last block, `ring` the id of e_0 there (e_m at ring + 12m, f_m at + 3); the
+ * 20 points into P from point id `first` on (5 per corner from the EV: P, Ep, Em, Fp, Fm).
+ */
+export function sectorGregory(
+  P: Float64Array,
+  n: number,
+  j: number,
+  V: (a: number, b: number) => number,
+  U: (a: number, b: number) => number,
+  ring: number,
+  first: number,
+): void {
+  const theta = (2 * Math.PI) / n;
+  const cos0 = Math.cos(theta);
+  const tc = (tangentCoefficient(n) * 0.5) / (n + 5);
+  // The EV's tangent toward e_j: edge m weighs tc (2c(m−j−1) + 4c(m−j) + 2c(m−j+1)) =
+  // 4 tc (1 + cos θ) c(m−j), face m tc (c(m−j) + c(m−j+1)), c(k) = cos kθ.
+  const edgeScale = 4 * tc * (1 + cos0);
+  for (let c = 0; c < 3; c++) {
+    const X = (at: (a: number, b: number) => number) => (a: number, b: number) => P[3 * at(a, b) + c]!;
+    const pv = X(V);
+    const pu = X(U);
+    // A regular corner at (a, b) of a view x, toward its next corner d1, its previous d2:
+    // [P, Ep, Em, R for Fp, R for Fm] (GregoryConverter's regular points; R as in its face points).
+    const regular = (
+      x0f: (a: number, b: number) => number,
+      a: number,
+      b: number,
+      ux: number,
+      uy: number,
+      vx: number,
+      vy: number,
+    ): number[] => {
+      const x = (dx: number, dy: number) => x0f(a + dx, b + dy);
+      const x0 = x(0, 0);
+      const p = (16 * x0 + 4 * (x(1, 0) + x(-1, 0) + x(0, 1) + x(0, -1)) + x(1, 1) + x(-1, 1) + x(1, -1) + x(-1, -1)) / 36;
+      const ep =
+        (4 / 9) * x0 + (2 / 9) * x(ux, uy) + (1 / 9) * (x(vx, vy) + x(-vx, -vy)) + (1 / 18) * (x(ux + vx, uy + vy) + x(ux - vx, uy - vy));
+      const em =
+        (4 / 9) * x0 + (2 / 9) * x(vx, vy) + (1 / 9) * (x(ux, uy) + x(-ux, -uy)) + (1 / 18) * (x(ux + vx, uy + vy) + x(vx - ux, vy - uy));
+      const rp = (1 / 9) * (x(vx, vy) - x(-vx, -vy)) + (1 / 18) * (x(ux + vx, uy + vy) - x(ux - vx, uy - vy));
+      const rm = (1 / 9) * (x(-ux, -uy) - x(ux, uy)) + (1 / 18) * (x(vx - ux, vy - uy) - x(ux + vx, uy + vy));
+      return [p, ep, em, rp, rm];
+    };
+    const c1 = regular(pv, 1, 0, 0, 1, -1, 0);
+    const c2 = regular(pv, 1, 1, -1, 0, 0, -1);
+    const c3 = regular(pu, 1, 0, -1, 0, 0, -1);
+    // The EV: its limit point, and Ep, Em = P + the tangent weights on offsets from v.
+    const v0 = pv(0, 0);
+    const e = (m: number) => P[3 * (ring + 12 * (((m % n) + n) % n)) + c]! - v0;
+    const f = (m: number) => P[3 * (ring + 12 * (((m % n) + n) % n) + 3) + c]! - v0;
+    let se = 0;
+    let sf = 0;
+    let tp = 0;
+    let tm = 0;
+    for (let m = 0; m < n; m++) {
+      const em = e(m);
+      const fm = f(m);
+      se += em;
+      sf += fm;
+      const ca = Math.cos(theta * (m - j));
+      const cn = Math.cos(theta * (m - j + 1));
+      const cp = Math.cos(theta * (m - j - 1));
+      tp += edgeScale * ca * em + tc * (ca + cn) * fm;
+      tm += edgeScale * cp * em + tc * (cp + ca) * fm;
+    }
+    const p0 = v0 + (4 * se + sf) / (n * (n + 5));
+    const ep0 = p0 + tp;
+    const em0 = p0 + tm;
+    const x1 = pv(1, 0);
+    const x2 = pv(1, 1);
+    const x3 = pv(0, 1);
+    // Face points: beside the EV rational (cos0 = cos 2π/n, a regular corner's 0), else Bézier.
+    const fp0 = ((3 - 2 * cos0) / 3) * ep0 + ((2 * cos0) / 3) * c1[2]! + (1 / 9) * (e(j + 1) - e(j - 1)) + (1 / 18) * (f(j) - f(j - 1));
+    const fm0 = ((3 - 2 * cos0) / 3) * em0 + ((2 * cos0) / 3) * c3[1]! - ((1 / 9) * (e(j + 2) - e(j)) + (1 / 18) * (f(j + 1) - f(j)));
+    const fp1 = (4 / 9) * x1 + (2 / 9) * (v0 + x2) + (1 / 9) * x3;
+    const fm1 = (cos0 / 3) * c1[0]! + ((3 - cos0) / 3) * c1[2]! - c1[4]!;
+    const f2 = (4 / 9) * x2 + (2 / 9) * (x1 + x3) + (1 / 9) * v0;
+    const fp3 = (cos0 / 3) * c3[0]! + ((3 - cos0) / 3) * c3[1]! + c3[3]!;
+    const fm3 = (4 / 9) * x3 + (2 / 9) * (x2 + v0) + (1 / 9) * x1;
+    const pts = [
+      p0,
+      ep0,
+      em0,
+      fp0,
+      fm0,
+      c1[0]!,
+      c1[1]!,
+      c1[2]!,
+      fp1,
+      fm1,
+      c2[0]!,
+      c2[1]!,
+      c2[2]!,
+      f2,
+      f2,
+      c3[0]!,
+      c3[1]!,
+      c3[2]!,
+      fp3,
+      fm3,
+    ];
+    for (let k = 0; k < 20; k++) P[3 * (first + k) + c] = pts[k]!;
+  }
 }

@@ -6,7 +6,7 @@
  * - Ring and local regions: Catmull-Clark iterated on the small local mesh alone, with the
  *   same rules as everything else (refine/), halving toward (u, v) until the cell holding
  *   it is a patch (exact), down to the plan's finest level; there the innermost cell is
- *   interpolated between the exact limit points of its corners (limit masks).
+ *   OpenSubdiv's Gregory end cap of the cell (eval/gregory.ts), as at isolation level 10.
  *
  * The level a ring sample lands on is ⌊−log2(max(u, v))⌋ below the region's level, as in
  * the article; refined local meshes are cached per region, so many samples cost little more
@@ -34,6 +34,7 @@ import { applyWeights, chordStepsAt, cornerIsExact, limitPositionWeights, oneSid
 import { buildTopology } from '../topology/build.js';
 import type { Level } from '../topology/level.js';
 import { curveWeights } from './bspline.js';
+import { evaluateGregory, gregoryPatchPoints } from './gregory.js';
 import { blendNormals, normalFromDerivatives, unitCross } from './descentEval.js';
 
 /** One limit sample: position, derivatives in ptex (u, v), unit normal (du × dv normalised; zero where du × dv vanishes, as on faces that repeat a vertex). */
@@ -318,15 +319,25 @@ export class LimitEvaluator {
   }
 
   /**
-   * Innermost cell: the position bilinear between the exact limit points of its four corners;
-   * the normal the normalised bilinear blend of the corners' exact one-sided limit normals
-   * (cornerNormals; corners without one — OpenSubdiv's du × dv vanishes there — are left out),
-   * so exact at the corners and continuous into the cell; du and dv the cell's chords
+   * Innermost cell: OpenSubdiv's Gregory end cap of the cell (eval/gregory.ts: the 20-point
+   * patch GregoryConverter builds from the corners' 1-rings at this level, and its basis), so
+   * position, du, dv and normal are the reference's surface there. Where the patch cannot be
+   * built (a corner whose faces are not all quads: a local mesh compiled to its root level 0),
+   * interpolated: the position bilinear between the exact limit points of its four corners, the
+   * normal the normalised bilinear blend of the corners' exact one-sided limit normals (corners
+   * without one, where OpenSubdiv's du × dv vanishes, are left out), du and dv the cell's chords
    * projected onto the tangent plane of that normal.
    */
   private evalInnermost(node: MiniNode, face: number, s: number, t: number, scale: number, out: Float64Array): void {
     this.lastSampleKind = 3;
     const lv = node.level;
+    const N = CORNER_NORMALS;
+    this.cornerNormals(lv, node.positions, face, N, node.absLevel);
+    for (let k = 0; k < 4; k++) if (N[3 * k] === 0 && N[3 * k + 1] === 0 && N[3 * k + 2] === 0) this.lastSampleNearDegenerate = true;
+    if (gregoryPatchPoints(lv, node.positions, face, GREGORY)) {
+      evaluateGregory(GREGORY, s, t, scale, out);
+      return;
+    }
     const o = lv.faceOffsets[face]!;
     const L = INNER;
     for (let k = 0; k < 4; k++) this.limitPoint(lv, node.positions, lv.faceVertices[o + k]!, L, 3 * k);
@@ -336,9 +347,6 @@ export class LimitEvaluator {
       out[3 + c] = scale * ((1 - t) * (L[3 + c]! - L[c]!) + t * (L[6 + c]! - L[9 + c]!));
       out[6 + c] = scale * ((1 - s) * (L[9 + c]! - L[c]!) + s * (L[6 + c]! - L[3 + c]!));
     }
-    const N = CORNER_NORMALS;
-    this.cornerNormals(lv, node.positions, face, N, node.absLevel);
-    for (let k = 0; k < 4; k++) if (N[3 * k] === 0 && N[3 * k + 1] === 0 && N[3 * k + 2] === 0) this.lastSampleNearDegenerate = true;
     blendNormals(N, w, out);
   }
 
@@ -386,6 +394,7 @@ export class LimitEvaluator {
 }
 
 const INNER = new Float64Array(12);
+const GREGORY = new Float64Array(60);
 const CORNER_NORMALS = new Float64Array(12);
 const TANGENTS = new Float64Array(6);
 /** The local-mesh cache's budget in vertices (about 2048 meshes of a typical cage). */

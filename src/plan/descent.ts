@@ -28,6 +28,7 @@ import { buildTopology } from '../topology/build.js';
 import type { Level } from '../topology/level.js';
 import { Growable } from './growable.js';
 import { type VertexWeights, chordStepsAt, cornerIsExact, limitPositionWeights, oneSidedTangentWeights } from './limitMasks.js';
+import { gregoryPatchWeights } from './gregoryMasks.js';
 import { type Plan, type ProgressCallback, RegionKind } from './plan.js';
 import {
   anchorNeighbourhood,
@@ -46,10 +47,19 @@ import { CORNER_X, CORNER_Y, QUADRANT_CORNER, type SectorRing, ringBlockSize, se
 import { compileLineRegions } from './lineRegions.js';
 import { CellKind, type Descent, NO_LINES, RING_SECTOR_LIMITS, RING_STRIDE, cellSize } from './records.js';
 
-export { CellKind, cellSize, type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE, ringSectorNormal } from './records.js';
+export {
+  CellKind,
+  cellSize,
+  type Descent,
+  RING_NORMAL_SLOT,
+  RING_SECTOR_LIMITS,
+  RING_STRIDE,
+  ringSectorGregory,
+  ringSectorNormal,
+} from './records.js';
 
 /** Extra points of a ring of valence n. */
-const ringExtraPoints = (n: number): number => RING_SECTOR_LIMITS + 6 * n;
+const ringExtraPoints = (n: number): number => RING_SECTOR_LIMITS + 26 * n;
 /** Points of a ring of valence n with `blocks` blocks: the blocks, then its extra points. */
 export const ringPointCount = (n: number, blocks: number): number => blocks * ringBlockSize(n) + ringExtraPoints(n);
 
@@ -374,6 +384,15 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
       return c;
     }
     if (kind === CellKind.Inner) {
+      // OpenSubdiv's Gregory end cap of the cell: 20 points derived one after the other in one
+      // wave, so consecutive after the renumbering by wave (which keeps their order).
+      const gregory = gregoryPatchWeights(lv, face);
+      if (gregory) {
+        const first = derive(node.depth + 1, node, gregory[0]!);
+        for (let i = 1; i < 20; i++) derive(node.depth + 1, node, gregory[i]!);
+        cells.set(c + 13, first);
+        return c;
+      }
       for (let k = 0; k < 4; k++) cells.set(c + 1 + k, limitOf(node, lv.faceVertices[o + k]!));
       for (let k = 0; k < 4; k++) {
         const t = tangentsOf(node, face, k);
@@ -540,7 +559,7 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
   const pp = patchPoints.toArray();
   for (let i = plan.patchPoints.length; i < pp.length; i++) if (pp[i]! >= 0) pp[i] = remap(pp[i]!);
   const cc = cells.toArray();
-  // Point references: an inner cell's words 1..12, a split's 6..17 (present when its mask is not 0).
+  // Point references: an inner cell's words 1..13, a split's 6..17 (present when its mask is not 0).
   for (let c = 0; c < cc.length; ) {
     const kind = cc[c]!;
     const size = kind === CellKind.Split ? cellSize(kind, cc[c + 5]!) : cellSize(kind);

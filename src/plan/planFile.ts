@@ -26,9 +26,10 @@ import { type Plan, type PlanOptions, buildPlan } from './plan.js';
 /**
  * The format version this library writes and reads; files of any other are refused. 2: plan
  * stencils may name earlier points (shared rows), Plan.pointWaveOffsets; 3: inner cells of 13
- * words, Descent.meshFinestLevel.
+ * words, Descent.meshFinestLevel; 4: inner cells of 14 words (the Gregory patch's first point)
+ * and 26n extra points per ring (the sectors' Gregory patches).
  */
-export const PLAN_FORMAT_VERSION = 3;
+export const PLAN_FORMAT_VERSION = 4;
 const MAGIC = [0x43, 0x43, 0x50, 0x4c, 0x41, 0x4e, 0x0d, 0x0a]; // "CCPLAN\r\n"
 const HEAD = 24;
 

@@ -15,8 +15,11 @@ export const CellKind = { Patch: 1, Split: 2, Inner: 3, Ring: 4 } as const;
  * Cell records in `Descent.cells`, back to back, each only as long as its kind needs (int32
  * words); a cell id is the word offset of its record (−1: no cell):
  * - patch (2): [kind, patch id]
- * - inner (13): [kind, limit point of corner 0, 1, 2, 3, then per corner k its two one-sided
- *   limit tangent points (toward corner k + 1, toward k − 1; −1, −1 where it has none)]
+ * - inner (14): [kind, limit point of corner 0, 1, 2, 3, then per corner k its two one-sided
+ *   limit tangent points (toward corner k + 1, toward k − 1; −1, −1 where it has none), then
+ *   the first of the 20 consecutive points of the cell's Gregory patch (plan/gregoryMasks.ts;
+ *   words 1..12 are then −1), or −1 where it has none (a corner whose faces are not all quads:
+ *   then bilinear between the limit points)]
  * - split (6, or 18 when the mask is not 0): [kind, child of quadrant 0..3 (qy·2 + qx), corner
  *   mask (bit k: the exact short cut applies at corner k), then only when the mask is not 0 the
  *   limit point of corner 0..3 and per corner k its two one-sided limit tangent points (or −1, −1)].
@@ -32,7 +35,7 @@ export function cellSize(kind: number, mask = 0): number {
     case CellKind.Patch:
       return 2;
     case CellKind.Inner:
-      return 13;
+      return 14;
     case CellKind.Ring:
       return 4;
     case CellKind.Split:
@@ -52,7 +55,8 @@ export function cellSize(kind: number, mask = 0): number {
  * extra points the cells read: the EV's limit point at the first and at the last block, its
  * unit limit normal at the first, then per sector the limit points of e_i = (1,0) and
  * f_i = (1,1) at the first block and at the last (4n), then per sector the unit limit normals
- * of e_i and f_i at the last block (2n: the innermost cells' corner normals).
+ * of e_i and f_i at the last block (2n), then per sector the 20 points of its innermost
+ * cell's Gregory patch (20n: ringSectorGregory), the cell's corners from the EV on.
  */
 export const RING_STRIDE = 9;
 /** Offset (from a ring's first extra point) of its unit limit normal: a direction, not a position. */
@@ -61,6 +65,12 @@ export const RING_NORMAL_SLOT = 2;
 export const RING_SECTOR_LIMITS = 3;
 /** Offset (from a ring's first extra point) of the unit limit normal of sector i's e_i (slot 0) or f_i (slot 1) at the last block. */
 export const ringSectorNormal = (n: number, i: number, slot: number): number => RING_SECTOR_LIMITS + 4 * n + 2 * i + slot;
+/**
+ * Offset (from a ring's first extra point) of sector i's innermost cell's Gregory patch at the
+ * last block: 20 points, 5 per cell corner (P, Ep, Em, Fp, Fm), corner m the EV's m-th after it
+ * (m = 0 the EV, 1 e_i, 2 f_i, 3 e_{i+1}).
+ */
+export const ringSectorGregory = (n: number, i: number): number => RING_SECTOR_LIMITS + 6 * n + 20 * i;
 
 /** Line depth of a ptex face without line regions (a deep face, or a sub-face of a triangle or n-gon). */
 export const NO_LINES = 255;

@@ -37,17 +37,19 @@ export interface LimitRow {
   normalsChecked: number;
   /** Samples where OpenSubdiv's du × dv vanishes (its normal is zero): not compared. */
   zeroNormals: number;
-  /** Samples in OpenSubdiv's end caps whose vertex has no normal (its du × dv vanishes there: interior valence 2 …), and their max normal error: reported, not bounded. */
+  /** Samples in OpenSubdiv's end caps whose vertex has no normal (its du × dv vanishes there: interior valence 2 …), and their max normal error: counted apart, bounded as all others. */
   degenerateCapSamples: number;
   maxDegenerateCapDeg: number;
   /** Max |Δdu|, |Δdv| / |(du, dv)| where both evaluate a regular patch. */
   maxDerivativeError: number;
+  /** The same where ours is an innermost cell and OpenSubdiv's an end cap (both the Gregory patch of the cell). */
+  maxInnerDerivativeError: number;
   /**
    * Samples strictly inside an innermost cell (toward a corner, closer than the plan's finest
-   * level: d < 2^-(finest − ptex root level)), where neither side is the limit surface (our
-   * cell's blend, OpenSubdiv's end cap): normals compared with OpenSubdiv's (p99.9, max,
-   * bounded apart: INNER_CELL_NORMAL_BOUND) and, where they differ by more than 2°, both with
-   * the exact limit (our evaluator at finest level 16, the sample on a regular patch there).
+   * level: d < 2^-(finest − ptex root level)), where neither side is the limit surface: both
+   * evaluate OpenSubdiv's Gregory end cap of the cell (eval/gregory.ts). Their normals are in the shape's p99.9 and max like every other sample, and
+   * counted here apart too (p99.9, max); where they differ by more than 2°, both are compared
+   * with the exact limit (our evaluator at finest level 16, the sample on a regular patch there).
    */
   innerNormalsChecked: number;
   innerP999NormalDeg: number;
@@ -164,22 +166,31 @@ export function quantile(values: Float64Array, q: number): number {
 }
 
 /**
- * Bound on the normal difference with OpenSubdiv strictly inside the innermost cells (see
+ * Bound on the normal difference with OpenSubdiv strictly inside the innermost cells, the same
+ * as everywhere since both evaluate the Gregory end cap there (see
  * LimitRow.innerNormalsChecked): there both sides interpolate between the exact normals at the
  * cell's corners, differently (measured against the exact limit: docs/conformance.md; the
  * largest difference, 33.3°, is Armor Guy's); no tessellation of at most 2^finest segments per
  * ptex face side puts a sample there.
  */
-export const INNER_CELL_NORMAL_BOUND = 35;
+export const INNER_CELL_NORMAL_BOUND = 2;
+/**
+ * Bound on the position error / diagonal toward the corners (in the innermost cells, against
+ * the end caps): our Gregory patch is OpenSubdiv's, to rounding (1e-16) on all but the
+ * non-manifold shapes (catmark_nonman_edges 3e-7, see docs/conformance.md).
+ */
+export const CORNER_POSITION_BOUND = 1e-6;
 
 /**
  * The limit surface at an N×N grid per ptex face and CORNER_SAMPLES toward each of its
  * corners, ours vs OpenSubdiv's PatchTable: same samples with surface; positions within
- * LIMIT_BOUNDS.grid × diagonal on the grid, 1e-3 toward the corners (innermost cells against end
- * caps), LIMIT_BOUNDS.regular where both evaluate a regular patch; normals at every sample where
- * OpenSubdiv's du × dv does not vanish, max ≤ 2° (the p99.9 ≤ 0.5° bound is over all shapes:
- * limit.test.ts; the errors are returned); du and dv within LIMIT_BOUNDS.derivatives (relative)
- * where both evaluate a regular patch.
+ * LIMIT_BOUNDS.grid × diagonal on the grid, CORNER_POSITION_BOUND toward the corners (our
+ * innermost cells' Gregory patches against OpenSubdiv's end caps), LIMIT_BOUNDS.regular where
+ * both evaluate a regular patch; normals at every sample where OpenSubdiv's du × dv does not
+ * vanish, innermost cells and end caps at valence-2 vertices included, max ≤ 2° (the p99.9 ≤
+ * 0.5° bound is over all shapes: limit.test.ts; the errors are returned); du and dv within
+ * LIMIT_BOUNDS.derivatives (relative) where both evaluate a regular patch, and reported
+ * (maxInnerDerivativeError) where both evaluate the end cap.
  */
 export function compareLimit(
   name: string,
@@ -211,6 +222,7 @@ export function compareLimit(
   let maxCornerError = 0;
   let maxRegularError = 0;
   let maxDerivativeError = 0;
+  let maxInnerDerivativeError = 0;
   let worst = '';
   let worstNormal = '';
   let worstNormalDeg = 0;
@@ -251,11 +263,10 @@ export function compareLimit(
       }
       const deg = angleDeg(out, 9, osd.normal, 3 * k);
       // An end cap at a vertex where OpenSubdiv's du × dv vanishes (interior valence 2: a
-      // surface folding over itself, whose du × dv changes sign inside the cap): reported apart.
+      // surface folding over itself, whose du × dv changes sign inside the cap): counted apart.
       if (osd.kind[k] === 2 && ev.lastSampleNearDegenerate) {
         degenerateCapSamples++;
         maxDegenerateCapDeg = Math.max(maxDegenerateCapDeg, deg);
-        continue;
       }
       // Strictly inside an innermost cell (see LimitRow.innerNormalsChecked).
       if (i >= N * N && 2 ** -(((i - N * N) % C) + 1) < 2 ** -(plan.finestLevel - plan.ptexRootLevel[p]!)) {
@@ -273,7 +284,6 @@ export function compareLimit(
             innerOsdVsExactDeg = Math.max(innerOsdVsExactDeg, angleDeg(osd.normal, 3 * k, exact, 9));
           }
         }
-        continue;
       }
       if (deg > worstNormalDeg) {
         worstNormalDeg = deg;
@@ -285,7 +295,8 @@ export function compareLimit(
       kk.n++;
       kk.max = Math.max(kk.max, deg);
       byKind.set(key, kk);
-      if (regular && ev.lastSampleKind === 1) {
+      const cap = osd.kind[k] === 2 && ev.lastSampleKind === 3;
+      if ((regular && ev.lastSampleKind === 1) || cap) {
         for (const d of [3, 6]) {
           const len = Math.hypot(
             osd.du[3 * k]!,
@@ -297,7 +308,8 @@ export function compareLimit(
           );
           const ref = d === 3 ? osd.du : osd.dv;
           const de = Math.hypot(out[d]! - ref[3 * k]!, out[d + 1]! - ref[3 * k + 1]!, out[d + 2]! - ref[3 * k + 2]!) / len;
-          maxDerivativeError = Math.max(maxDerivativeError, de);
+          if (cap) maxInnerDerivativeError = Math.max(maxInnerDerivativeError, de);
+          else maxDerivativeError = Math.max(maxDerivativeError, de);
         }
       }
     }
@@ -314,7 +326,8 @@ export function compareLimit(
   if (!(maxError <= LIMIT_BOUNDS.grid)) problems.push(`max position error ${maxError.toExponential(2)} × diagonal at ${worst}`);
   if (!(maxRegularError <= LIMIT_BOUNDS.regular))
     problems.push(`max error on regular patches ${maxRegularError.toExponential(2)} × diagonal`);
-  if (!(maxCornerError <= 1e-3)) problems.push(`max position error toward the corners ${maxCornerError.toExponential(2)} × diagonal`);
+  if (!(maxCornerError <= CORNER_POSITION_BOUND))
+    problems.push(`max position error toward the corners ${maxCornerError.toExponential(2)} × diagonal`);
   if (!(maxNormalDeg <= 2)) problems.push(`max normal error ${maxNormalDeg.toFixed(3)}° at ${worstNormal}`);
   if (!(maxDerivativeError <= LIMIT_BOUNDS.derivatives))
     problems.push(`max du/dv error on regular patches ${maxDerivativeError.toExponential(2)} (relative)`);
@@ -333,6 +346,7 @@ export function compareLimit(
     degenerateCapSamples,
     maxDegenerateCapDeg,
     maxDerivativeError,
+    maxInnerDerivativeError,
     innerNormalsChecked: innerChecked,
     innerP999NormalDeg: quantile(inner.slice(), 0.999),
     innerMaxNormalDeg,

@@ -9,14 +9,13 @@
  * 2^-12: into the innermost cells at extraordinary and feature vertices (compare.ts).
  *
  * Asserted per shape (compareLimit): the same ptex faces and the same samples with and without
- * surface; max position error ≤ 2e-6 × bbox diagonal on the grid, ≤ 1e-3 toward the corners
- * (our innermost cells against OpenSubdiv's end caps) and ≤ 1e-13 where both evaluate a regular
- * patch; du and dv within 5e-9 (relative) there (LIMIT_BOUNDS); the normal at every sample where OpenSubdiv's
- * du × dv does not vanish within 2°, but for the samples strictly inside an innermost cell
- * (closer to its corner than the plan's finest level), where both sides interpolate (our
- * blend, OpenSubdiv's Gregory end cap) and the bound is INNER_CELL_NORMAL_BOUND. Over all
- * shapes and all those samples: the 99.9th percentile of the normal errors ≤ 0.5°. The table
- * is printed and written to build/conformance/limit.json.
+ * surface; max position error ≤ 2e-6 × bbox diagonal on the grid, ≤ CORNER_POSITION_BOUND
+ * (1e-6) toward the corners (our innermost cells, evaluated as OpenSubdiv's Gregory end caps,
+ * against its end caps) and ≤ 1e-13 where both evaluate a regular patch; du and dv within 5e-9
+ * (relative) there (LIMIT_BOUNDS); the normal at every sample where OpenSubdiv's du × dv does
+ * not vanish within 2° — innermost cells included, no exclusions. Over all shapes and all
+ * those samples: the 99.9th percentile of the normal errors ≤ 0.5°. The table is printed and
+ * written to build/conformance/limit.json.
  */
 import { existsSync, mkdirSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -37,7 +36,7 @@ for (const d of ['opensubdiv', 'models']) {
 const UNSUPPORTED: Record<string, string> = {};
 
 const rows: LimitRow[] = [];
-/** Per shape: the normal errors outside the innermost cells, then those inside (both in the p99.9). */
+/** Per shape: the normal errors of all its samples compared (innermost cells included). */
 const normalErrors: Float64Array[] = [];
 
 test('the shared shapes are there', () => {
@@ -60,6 +59,7 @@ describe.each(files.map((f) => [f.split('/').slice(-2).join('/'), f] as const))(
         degenerateCapSamples: 0,
         maxDegenerateCapDeg: NaN,
         maxDerivativeError: NaN,
+        maxInnerDerivativeError: NaN,
         innerNormalsChecked: 0,
         innerP999NormalDeg: NaN,
         innerMaxNormalDeg: NaN,
@@ -74,9 +74,9 @@ describe.each(files.map((f) => [f.split('/').slice(-2).join('/'), f] as const))(
       return;
     }
     const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
-    const { row, problems, normalErrors: e, innerNormalErrors } = compareLimit(name, file, cage, N);
+    const { row, problems, normalErrors: e } = compareLimit(name, file, cage, N);
     rows.push(row);
-    normalErrors.push(e, innerNormalErrors);
+    normalErrors.push(e);
     expect(problems, name).toEqual([]);
   });
 });

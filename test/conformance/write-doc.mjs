@@ -72,18 +72,18 @@ if (existsSync(limitPath)) {
   const sum = (k) => lrows.reduce((s, r) => s + (r[k] || 0), 0);
   const out = [
     `${lrows.length} shapes, ${sum('samples')} samples (9×9 per ptex face and 4 × 12 toward its corners), ${lrows.filter((r) => !r.ok).length} failing.`,
-    `Worst over all shapes: position ${worst('maxError').toExponential(1)} × diagonal on the grid (bound 2e-6), ${worst('maxCornerError').toExponential(1)} toward the corners (bound 1e-3), ${worst('maxRegularError').toExponential(1)} where both evaluate regular patches (bound 1e-13); du, dv there ${worst('maxDerivativeError').toExponential(1)} (relative, bound 5e-9).`,
+    `Worst over all shapes: position ${worst('maxError').toExponential(1)} × diagonal on the grid (bound 2e-6), ${worst('maxCornerError').toExponential(1)} toward the corners (our innermost cells' Gregory patches against OpenSubdiv's end caps, bound 1e-6), ${worst('maxRegularError').toExponential(1)} where both evaluate regular patches (bound 1e-13); du, dv there ${worst('maxDerivativeError').toExponential(1)} (relative, bound 5e-9), ${worst('maxInnerDerivativeError').toExponential(1)} where both evaluate the Gregory end cap (relative, reported).`,
     summary
-      ? `Normals at all ${summary.normals} samples where OpenSubdiv's du × dv does not vanish: p99 ${summary.p99Deg.toFixed(3)}°, p99.9 ${summary.p999Deg.toFixed(3)}° (bound 0.5°); max ${worst('maxNormalDeg').toFixed(3)}° outside the innermost cells (bound 2° per shape), ${worst('innerMaxNormalDeg').toFixed(3)}° strictly inside them (${sum('innerNormalsChecked')} samples, bound 35°; there, at the ${sum('innerTriaged')} samples over 2°, against the exact limit: ours ≤ ${worst('innerOursVsExactDeg').toFixed(1)}°, OpenSubdiv's end caps ≤ ${worst('innerOsdVsExactDeg').toFixed(1)}°); ${sum('zeroNormals')} samples where du × dv vanishes, ${sum('degenerateCapSamples')} in end caps at such vertices (max ${worst('maxDegenerateCapDeg').toFixed(1)}°, not bounded).`
+      ? `Normals at all ${summary.normals} samples where OpenSubdiv's du × dv does not vanish: p99 ${summary.p99Deg.toFixed(3)}°, p99.9 ${summary.p999Deg.toFixed(3)}° (bound 0.5°); max ${worst('maxNormalDeg').toFixed(3)}° (bound 2° per shape, no sample excluded but those), of which ${sum('innerNormalsChecked')} strictly inside the innermost cells (max ${worst('innerMaxNormalDeg').toFixed(4)}°; ${sum('innerTriaged')} over 2°) and ${sum('degenerateCapSamples')} in end caps at vertices without a normal (interior valence 2; max ${worst('maxDegenerateCapDeg').toFixed(4)}°); ${sum('zeroNormals')} samples where OpenSubdiv's du × dv vanishes (not compared).`
       : '',
     '',
     'By kind of feature (the shapes named for it, a shape with two kinds in both; all shapes at the end):',
     '',
-    '| kind | shapes | normals compared | largest shape p99.9 ° outside innermost cells | max ° outside | max ° inside innermost cells |',
+    '| kind | shapes | normals compared | largest shape p99.9 ° | max ° | of which inside innermost cells: max ° |',
     '| --- | ---: | ---: | ---: | ---: | ---: |',
     ...FEATURE_KINDS.map(([kind, re]) => {
       const rs = lrows.filter((r) => re.test(r.shape));
-      const n = rs.reduce((s, r) => s + r.normalsChecked + r.innerNormalsChecked, 0);
+      const n = rs.reduce((s, r) => s + r.normalsChecked, 0);
       const m = (k) => Math.max(...rs.map((r) => r[k] || 0));
       // The samples are not kept: the kind's p99.9 as the largest of its shapes' own.
       return `| ${kind} | ${rs.length} | ${n} | ${m('p999NormalDeg').toFixed(3)} | ${m('maxNormalDeg').toFixed(3)} | ${m('innerMaxNormalDeg').toFixed(3)} |`;
@@ -93,7 +93,7 @@ if (existsSync(limitPath)) {
     '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |',
     ...lrows.map(
       (r) =>
-        `| ${r.shape} | ${r.samples} | ${r.maxError.toExponential(1)} | ${r.maxCornerError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.normalsChecked} | ${r.p999NormalDeg.toFixed(3)} | ${r.maxNormalDeg.toFixed(3)} | ${r.innerNormalsChecked}, ${r.innerMaxNormalDeg.toFixed(3)} | ${r.zeroNormals + r.degenerateCapSamples} | ${r.ok ? 'ok' : `FAIL: ${r.problem}`} |`,
+        `| ${r.shape} | ${r.samples} | ${r.maxError.toExponential(1)} | ${r.maxCornerError.toExponential(1)} | ${r.maxRegularError.toExponential(1)} | ${r.normalsChecked} | ${r.p999NormalDeg.toFixed(3)} | ${r.maxNormalDeg.toFixed(3)} | ${r.innerNormalsChecked}, ${r.innerMaxNormalDeg.toFixed(3)} | ${r.zeroNormals} | ${r.ok ? 'ok' : `FAIL: ${r.problem}`} |`,
     ),
   ];
   replaceSection(doc, 'Limit surface vs OpenSubdiv PatchTable (table)', out.join('\n'));

@@ -141,15 +141,34 @@ describe('descent mirror = reference evaluator', () => {
       expect(told.truncatedMeshes).toBeGreaterThan(0);
       expect(told.maxP).toBeLessThan(1e-12);
       expect(told.maxDeg).toBeLessThan(1e-4);
-      const notTold = compare(cage, 7, Infinity, { maxMeshPoints: 8000, toldLevels: false });
-      expect(notTold.maxP).toBeGreaterThan(1e-9);
+      // Not told, the reference evaluates finer cells where the compile stopped (level 7): the two
+      // differ inside the truncated meshes' innermost cells (Gregory patches of different levels),
+      // which only samples near the corners reach (a grid's are on exact patches of both).
+      const plan = buildPlan(cage);
+      const descent = compileDescent(plan, { maxMeshPoints: 8000 });
+      const ref = new LimitEvaluator(plan, cage.positions);
+      const mirror = new DescentEvaluator(plan, descent, cage.positions);
+      const a = new Float64Array(12);
+      const b = new Float64Array(12);
+      let notTold = 0;
+      for (let p = 0; p < plan.ptexDepth.length; p++) {
+        for (let corner = 0; corner < 4; corner++) {
+          for (let k = 6; k <= 10; k++) {
+            const u = corner === 1 || corner === 2 ? 1 - 2 ** -k : 2 ** -k;
+            const v = corner >= 2 ? 1 - 2 ** -k : 2 ** -k;
+            if (!ref.evaluate(p, u, v, a) || !mirror.evaluate(p, u, v, b)) continue;
+            notTold = Math.max(notTold, Math.hypot(a[0]! - b[0]!, a[1]! - b[1]!, a[2]! - b[2]!) / bboxDiagonal(cage));
+          }
+        }
+      }
+      expect(notTold).toBeGreaterThan(1e-9);
     },
   );
 });
 
 /**
  * Ring cells (smooth irregular rings iterated in closed form) near their EV: samples at
- * 2^-k of the cell toward the EV corner reach every block down to the innermost (bilinear)
+ * 2^-k of the cell toward the EV corner reach every block down to the innermost (Gregory)
  * cell and the corner short cut, which the grids above never sample.
  */
 describe('descent mirror = reference evaluator, toward the extraordinary vertices', () => {
@@ -230,8 +249,8 @@ describe('descent mirror = reference evaluator, toward the extraordinary vertice
  * Innermost cells and corner short cuts at every kind of irregular and feature vertex (local
  * regions: creases, corners, darts, valence 2, non-manifold; rings): samples toward every ptex
  * face corner at (d, d), (d, 0) and (0, d) for d = 2^-1 … 2^-12 and on the corner, where the
- * normal is the blend of the cells' one-sided corner normals (innermost cells) or the corner's
- * own (short cuts): the mirror gives the reference's surface, position and normal.
+ * surface is the cells' Gregory patches (innermost cells) or the corner's exact limit point and
+ * normal (short cuts): the mirror gives the reference's surface, position and normal.
  */
 describe('descent mirror = reference evaluator, toward every feature corner', () => {
   const cages: [string, () => Cage][] = [['built-in creased-cube', BUILTIN_CAGES['creased-cube']!]];
@@ -285,7 +304,9 @@ describe('descent mirror = reference evaluator, toward every feature corner', ()
               kinds.add(ref.lastSampleKind);
               maxP = Math.max(maxP, Math.hypot(a[0]! - b[0]!, a[1]! - b[1]!, a[2]! - b[2]!) / diag);
               const la = Math.hypot(a[9]!, a[10]!, a[11]!);
-              if (la > 0 && (ref.lastSampleKind !== 1 || wellDefined(a, diag))) {
+              // The normal of the corner short cut (kind 2) comes from the exact one-sided tangents;
+              // elsewhere it is du × dv (patches, Gregory patches), noise where that vanishes.
+              if (la > 0 && (ref.lastSampleKind === 2 || wellDefined(a, diag))) {
                 const c = Math.min(1, a[9]! * b[9]! + a[10]! * b[10]! + a[11]! * b[11]!);
                 maxDeg = Math.max(maxDeg, (Math.acos(c) * 180) / Math.PI);
               }

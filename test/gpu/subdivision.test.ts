@@ -368,7 +368,7 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
   }, 240_000);
 
   test('more chunks than the device has storage bindings for, or a ring larger than one, is a clear gpu error', () => {
-    // Finest level 8: rings small enough that 300 points per binding fit each one.
+    // Finest level 8: rings small enough that 400 points per binding (a valence-3 ring with its Gregory cells: 340) fit each one.
     const cage = BUILTIN_CAGES.pyramid!();
     const plan = buildPlan(cage, { finestLevel: 8 });
     const base = buildTopology(cage).level;
@@ -379,10 +379,10 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
     const firstRingPoints = ringPointCount(descent.rings[RING_STRIDE * firstRing]!, descent.rings[RING_STRIDE * firstRing + 2]!);
     expect(descent.rings[RING_STRIDE * firstRing]).toBe(3);
     expect(firstRingPoints).toBeGreaterThan(100);
-    expect(firstRingPoints).toBeLessThan(300);
-    expect(device.limits.maxStorageBuffersPerShaderStage).toBeLessThan(7 + total / 300);
-    expect(() => new GpuSubdivision(device, plan, base, { maxPointsPerBinding: 300 })).toThrow(
-      /points buffer needs \d+ bytes, \d+ storage bindings of at most 4800 bytes: .* more than this device allows per shader stage/,
+    expect(firstRingPoints).toBeLessThan(400);
+    expect(device.limits.maxStorageBuffersPerShaderStage).toBeLessThan(7 + total / 400);
+    expect(() => new GpuSubdivision(device, plan, base, { maxPointsPerBinding: 400 })).toThrow(
+      /points buffer needs \d+ bytes, \d+ storage bindings of at most 6400 bytes: .* more than this device allows per shader stage/,
     );
     expect(() => new GpuSubdivision(device, plan, base, { maxPointsPerBinding: 100 })).toThrow(
       `a ring of valence 3 needs ${firstRingPoints} points, more than one storage binding of this device holds (100)`,

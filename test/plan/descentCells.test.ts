@@ -70,7 +70,11 @@ function walkCells(d: Descent, size: (kind: number, mask: number) => number = ce
       if (!(w(1) >= 0 && w(1) < numPatches)) fail(`patch cell ${c}: patch ${w(1)}`);
     } else if (kind === CellKind.Inner) {
       census.inner++;
-      for (let k = 1; k <= 4; k++) if (!isPoint(w(k))) fail(`inner cell ${c}: corner point ${w(k)}`);
+      // A Gregory patch's 20 consecutive points (word 13), or else the corners' limit points.
+      if (w(13) >= 0) {
+        if (!isPoint(w(13)) || !isPoint(w(13) + 19)) fail(`inner cell ${c}: Gregory points ${w(13)}..+19`);
+        for (let k = 1; k <= 12; k++) if (w(k) !== -1) fail(`inner cell ${c}: word ${k} is ${w(k)} beside a Gregory patch`);
+      } else for (let k = 1; k <= 4; k++) if (!isPoint(w(k))) fail(`inner cell ${c}: corner point ${w(k)}`);
     } else if (kind === CellKind.Ring) {
       census.ring++;
       const ring = w(1);
@@ -113,7 +117,7 @@ function walkCells(d: Descent, size: (kind: number, mask: number) => number = ce
 
 test('cellSize: the words each kind needs', () => {
   expect(cellSize(CellKind.Patch)).toBe(2);
-  expect(cellSize(CellKind.Inner)).toBe(13);
+  expect(cellSize(CellKind.Inner)).toBe(14);
   expect(cellSize(CellKind.Ring)).toBe(4);
   expect(cellSize(CellKind.Split, 0)).toBe(6);
   for (let mask = 1; mask < 16; mask++) expect(cellSize(CellKind.Split, mask)).toBe(18);

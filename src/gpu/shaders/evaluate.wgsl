@@ -238,8 +238,60 @@ fn blendNormals(s: Sample, w: vec4f) -> Sample {
   return out;
 }
 
-// Innermost cell: the position bilinear between the limit points of its four corners, the
-// normal the blend of their unit normals (cornerNormals).
+// Cubic Bézier weights and their derivatives at x (eval/gregory.ts bezier).
+fn bezierWeights(x: f32) -> Curve {
+  let y = 1.0 - x;
+  var c: Curve;
+  c.w = vec4f(y * y * y, 3.0 * x * y * y, 3.0 * x * x * y, x * x * x);
+  c.dw = vec4f(-3.0 * y * y, 3.0 * y * y - 6.0 * x * y, 6.0 * x * y - 3.0 * x * x, 3.0 * x * x);
+  return c;
+}
+
+// Position, ∂s, ∂t of an innermost cell's Gregory patch (OpenSubdiv's end cap; eval/gregory.ts
+// gregorySum): 20 points from point id `first`, 5 per patch corner m (P, Ep, Em, Fp, Fm), corner
+// m at the cell's corner (m + k0) & 3. The face-point pairs blend rationally (Fp·s/(s + t) at
+// corner 0 and so on around); du, dv are the derivatives of the Bézier patch with those blends.
+fn gregorySum(first: i32, k0: u32, s: f32, t: f32) -> Sample {
+  let bu = bezierWeights(s);
+  let bv = bezierWeights(t);
+  let sc = 1.0 - s;
+  let tc = 1.0 - t;
+  let d = vec4f(s + t, sc + t, sc + tc, s + tc);
+  let gp = vec4f(s, t, sc, tc) * select(1.0 / d, vec4f(1.0), d <= vec4f(0.0));
+  // Bézier column and row of point 5q + r (EvalBasisGregory's layout).
+  var cols = array<u32, 20>(0u, 1u, 0u, 1u, 1u, 3u, 3u, 2u, 2u, 2u, 3u, 2u, 3u, 2u, 2u, 0u, 0u, 1u, 1u, 1u);
+  var rows = array<u32, 20>(0u, 0u, 1u, 1u, 1u, 0u, 1u, 0u, 1u, 1u, 3u, 3u, 2u, 2u, 2u, 3u, 2u, 3u, 2u, 2u);
+  var out: Sample;
+  out.position = vec3f(0.0);
+  out.du = vec3f(0.0);
+  out.dv = vec3f(0.0);
+  for (var i = 0u; i < 20u; i++) {
+    let q = i / 5u;
+    let r = i % 5u;
+    var g = 1.0;
+    if (r == 3u) { g = gp[q]; }
+    if (r == 4u) { g = 1.0 - gp[q]; }
+    let p = point(first + i32(5u * ((q + 4u - k0) & 3u) + r));
+    let col = cols[i];
+    let row = rows[i];
+    out.position += (g * bu.w[col] * bv.w[row]) * p;
+    out.du += (g * bu.dw[col] * bv.w[row]) * p;
+    out.dv += (g * bu.w[col] * bv.dw[row]) * p;
+  }
+  return out;
+}
+
+// The Gregory patch at (s, t) (eval/gregory.ts evaluateGregory): position, du, dv times
+// `scale`, normal du × dv.
+fn gregorySample(first: i32, k0: u32, s: f32, t: f32, scale: f32) -> Sample {
+  var out = gregorySum(first, k0, s, t);
+  out.du *= scale;
+  out.dv *= scale;
+  return withNormal(out);
+}
+
+// Innermost cell without a Gregory patch: the position bilinear between the limit points of
+// its four corners, the normal the blend of their unit normals (cornerNormals).
 fn innerSample(p0: vec3f, p1: vec3f, p2: vec3f, p3: vec3f, s: f32, t: f32, scale: f32) -> Sample {
   var out: Sample;
   out.position = (1.0 - s) * (1.0 - t) * p0 + s * (1.0 - t) * p1 + s * t * p2 + (1.0 - s) * t * p3;
@@ -327,11 +379,9 @@ fn ringSectorNormal(w: RingView, i: u32, slot: u32) -> i32 {
   return i32(w.extra + RING_SECTOR_LIMITS + 4u * w.n + 2u * i + slot);
 }
 
-// Point id of the unit limit normal at face corner k of a ring cell (EV at k0) at the last block.
-fn ringCornerNormal(w: RingView, k0: u32, k: u32) -> i32 {
-  let m = (k + 4u - k0) & 3u;
-  if (m == 0u) { return i32(w.extra) + RING_NORMAL_SLOT; }
-  return ringSectorNormal(w, select(w.i, w.ip, m == 3u), select(0u, 1u, m == 2u));
+// Point id of the first of sector i's innermost cell's 20 Gregory points (descent.ts ringSectorGregory).
+fn ringSectorGregory(w: RingView, i: u32) -> i32 {
+  return i32(w.extra + RING_SECTOR_LIMITS + 6u * w.n + 20u * i);
 }
 
 // Point id of the limit point at face corner k of a ring cell (EV at k0), at the first or the last block.
@@ -371,8 +421,9 @@ fn regionPoint(ptex: u32, u: f32, v: f32) -> RegionPoint {
 // diverges on, and a GPU a wave: one call site per form instead of one per cell kind).
 const FORM_NONE = 0u;
 const FORM_PATCH = 1u;   // 16 points: a stored patch (curve weights with its sharpness) or a ring block's regular patch
-const FORM_INNER = 2u;   // bilinear between four limit points
+const FORM_INNER = 2u;   // bilinear between four limit points (an inner cell without a Gregory patch)
 const FORM_CORNER = 3u;  // exactly on a cell corner: its limit point and the chords to its neighbours'
+const FORM_GREGORY = 4u; // 20 points: the innermost cell's Gregory patch (OpenSubdiv's end cap)
 
 // The limit surface at ptex face `ptex`, (u, v) ∈ [0,1]² (DescentEvaluator.evaluate).
 fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
@@ -388,8 +439,8 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
   var scale = rp.scale;
   var form = FORM_NONE;
   var pid = -1;            // FORM_PATCH: the stored patch, or −1: the ring block's patch around quadrant q
-  var ids = vec4i(-1);     // FORM_INNER: the corners' limit points; FORM_CORNER: lk, ln, lp
-  var k = 0u;              // FORM_CORNER: the corner
+  var ids = vec4i(-1);     // FORM_INNER: the corners' limit points; FORM_CORNER: lk, ln, lp; FORM_GREGORY: its first point
+  var k = 0u;              // FORM_CORNER: the corner; FORM_GREGORY: the cell corner of the patch's corner 0
   var nrm = vec3f(0.0);    // FORM_CORNER: the unit limit normal there (zero: none)
   // 1. Down the cell tree to a patch, an inner cell, a ring cell or an irregular corner.
   for (var level = 0; level < 32; level++) {
@@ -397,6 +448,12 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
     if (kind == CELL_PATCH) {
       form = FORM_PATCH;
       pid = cellWord(c, 1u);
+      break;
+    }
+    if (kind == CELL_INNER && cellWord(c, 13u) >= 0) {
+      form = FORM_GREGORY;
+      ids.x = cellWord(c, 13u);
+      k = 0u; // stored in the cell's own corner order (a split above may have set k)
       break;
     }
     if (kind == CELL_INNER) {
@@ -429,7 +486,7 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
   }
   // 2. A ring cell (DescentEvaluator's ring walk): halve toward the EV corner k0 until the
   // sample leaves it (a regular patch of the next block) or the finest block is reached
-  // (bilinear between its corners' limit points); exactly on the EV at the first block, the
+  // (its innermost cell's Gregory patch); exactly on the EV at the first block, the
   // corner sample with the ring's stored limit points and normal.
   var w: RingView;
   var block = 0u;
@@ -442,7 +499,7 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
     // pass of its slowest lane: the forms' ids are gathered once, after it).
     for (block = 0u; block < w.blocks; block++) {
       if (block == w.blocks - 1u) {
-        form = FORM_INNER;
+        form = FORM_GREGORY;
         break;
       }
       if (block == 0u && s == f32(cornerX(k0)) && t == f32(cornerY(k0))) {
@@ -458,9 +515,9 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
         break;
       }
     }
-    if (form == FORM_INNER) {
-      ids = vec4i(ringCornerLimit(w, k0, 0u, 1u), ringCornerLimit(w, k0, 1u, 1u), ringCornerLimit(w, k0, 2u, 1u), ringCornerLimit(w, k0, 3u, 1u));
-      for (var q = 0u; q < 4u; q++) { cornerNormals[q] = point(ringCornerNormal(w, k0, q)); }
+    if (form == FORM_GREGORY) {
+      ids.x = ringSectorGregory(w, w.i);
+      k = k0;
     }
     if (form == FORM_CORNER) {
       k = k0;
@@ -498,6 +555,8 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
       }
     }
     out = withNormal(patchSum(cu, cv, scale));
+  } else if (form == FORM_GREGORY) {
+    out = gregorySample(ids.x, k, s, t, scale);
   } else if (form == FORM_INNER) {
     out = innerSample(point(ids.x), point(ids.y), point(ids.z), point(ids.w), s, t, scale);
   } else if (form == FORM_CORNER) {

@@ -118,9 +118,124 @@ fn regularNormal(w: RingView, block: u32, a: i32, b: i32) -> vec3f {
   return unitCross(ta, tb);
 }
 
+// A regular corner's Gregory points at lattice point (a, b) of view w: P, Ep, Em and the R terms
+// of its face points Fp, Fm, toward its next corner d1 and its previous d2 (sectorGregory's `regular`).
+struct GregoryCorner {
+  p: vec3f,
+  ep: vec3f,
+  em: vec3f,
+  rp: vec3f,
+  rm: vec3f,
+};
+
+fn gregoryRegular(w: RingView, block: u32, a: i32, b: i32, d1: vec2i, d2: vec2i) -> GregoryCorner {
+  let x0 = ringPoint(ringAt(w, block, a, b));
+  let xu = ringPoint(ringAt(w, block, a + d1.x, b + d1.y));
+  let xmu = ringPoint(ringAt(w, block, a - d1.x, b - d1.y));
+  let xv = ringPoint(ringAt(w, block, a + d2.x, b + d2.y));
+  let xmv = ringPoint(ringAt(w, block, a - d2.x, b - d2.y));
+  let xuv = ringPoint(ringAt(w, block, a + d1.x + d2.x, b + d1.y + d2.y));
+  let xumv = ringPoint(ringAt(w, block, a + d1.x - d2.x, b + d1.y - d2.y));
+  let xvmu = ringPoint(ringAt(w, block, a + d2.x - d1.x, b + d2.y - d1.y));
+  let xmumv = ringPoint(ringAt(w, block, a - d1.x - d2.x, b - d1.y - d2.y));
+  var g: GregoryCorner;
+  g.p = (16.0 * x0 + 4.0 * (xu + xmu + xv + xmv) + xuv + xumv + xvmu + xmumv) / 36.0;
+  g.ep = (4.0 / 9.0) * x0 + (2.0 / 9.0) * xu + (1.0 / 9.0) * (xv + xmv) + (1.0 / 18.0) * (xuv + xumv);
+  g.em = (4.0 / 9.0) * x0 + (2.0 / 9.0) * xv + (1.0 / 9.0) * (xu + xmu) + (1.0 / 18.0) * (xuv + xvmu);
+  g.rp = (1.0 / 9.0) * (xv - xmv) + (1.0 / 18.0) * (xuv - xumv);
+  g.rm = (1.0 / 9.0) * (xmu - xu) + (1.0 / 18.0) * (xvmu - xuv);
+  return g;
+}
+
+// The Gregory patch of sector w.i's innermost cell at the last block (DescentEvaluator.ringGregory,
+// sectorGregory): OpenSubdiv's end cap of the quad EV, e_i, f_i, e_{i+1}; e_{i+1}'s neighbourhood
+// in sector i + 1's frame. cos jθ by rotation from the ring's cos θ, sin θ.
+fn ringGregory(r: u32, w: RingView) {
+  let n = w.n;
+  let nf = f32(n);
+  let block = w.blocks - 1u;
+  let wp = ringView(r, w.ip);
+  let cosT = bitcast<f32>(ringWord(r, 6u));
+  let sinT = bitcast<f32>(ringWord(r, 7u));
+  // CatmarkLimits' tangent scale: 16 / (n (c + 5 + √((c + 9)(c + 1)))) · ½ / (n + 5), c = cos θ.
+  let tc = 8.0 / (nf * (cosT + 5.0 + sqrt((cosT + 9.0) * (cosT + 1.0)))) / (nf + 5.0);
+  let edgeScale = 4.0 * tc * (1.0 + cosT);
+  let c1 = gregoryRegular(w, block, 1, 0, vec2i(0, 1), vec2i(-1, 0));
+  let c2 = gregoryRegular(w, block, 1, 1, vec2i(-1, 0), vec2i(0, -1));
+  let c3 = gregoryRegular(wp, block, 1, 0, vec2i(-1, 0), vec2i(0, -1));
+  let ring = w.first + block * w.size + 1u;
+  let v0 = ringPoint(ringAt(w, block, 0, 0));
+  // cos((m − j)θ), sin((m − j)θ) from m = 0: j rotations back by θ.
+  var ca = 1.0;
+  var sa = 0.0;
+  for (var q = 0u; q < w.i; q++) {
+    let c = ca * cosT + sa * sinT;
+    sa = sa * cosT - ca * sinT;
+    ca = c;
+  }
+  var se = vec3f(0.0);
+  var sf = vec3f(0.0);
+  var tp = vec3f(0.0);
+  var tm = vec3f(0.0);
+  for (var m = 0u; m < n; m++) {
+    let e = ringPoint(i32(ring + 12u * m)) - v0;
+    let f = ringPoint(i32(ring + 12u * m + 3u)) - v0;
+    let cn = ca * cosT - sa * sinT;
+    let cp = ca * cosT + sa * sinT;
+    se += e;
+    sf += f;
+    tp += edgeScale * ca * e + tc * (ca + cn) * f;
+    tm += edgeScale * cp * e + tc * (cp + ca) * f;
+    sa = sa * cosT + ca * sinT;
+    ca = cn;
+  }
+  let p0 = v0 + (4.0 * se + sf) / (nf * (nf + 5.0));
+  let ep0 = p0 + tp;
+  let em0 = p0 + tm;
+  let e = ringPoint(i32(ring + 12u * w.i)) - v0;
+  let ePrev = ringPoint(i32(ring + 12u * w.im)) - v0;
+  let eNext = ringPoint(i32(ring + 12u * w.ip)) - v0;
+  let eNext2 = ringPoint(i32(ring + 12u * w.ip2)) - v0;
+  let f = ringPoint(i32(ring + 12u * w.i + 3u)) - v0;
+  let fPrev = ringPoint(i32(ring + 12u * w.im + 3u)) - v0;
+  let fNext = ringPoint(i32(ring + 12u * w.ip + 3u)) - v0;
+  let x1 = ringPoint(ringAt(w, block, 1, 0));
+  let x2 = ringPoint(ringAt(w, block, 1, 1));
+  let x3 = ringPoint(ringAt(w, block, 0, 1));
+  // Face points: beside the EV rational (cos θ; a regular corner's is 0), else Bézier.
+  let fp0 = ((3.0 - 2.0 * cosT) / 3.0) * ep0 + ((2.0 * cosT) / 3.0) * c1.em + (1.0 / 9.0) * (eNext - ePrev) + (1.0 / 18.0) * (f - fPrev);
+  let fm0 = ((3.0 - 2.0 * cosT) / 3.0) * em0 + ((2.0 * cosT) / 3.0) * c3.ep - ((1.0 / 9.0) * (eNext2 - e) + (1.0 / 18.0) * (fNext - f));
+  let fp1 = (4.0 / 9.0) * x1 + (2.0 / 9.0) * (v0 + x2) + (1.0 / 9.0) * x3;
+  let fm1 = (cosT / 3.0) * c1.p + ((3.0 - cosT) / 3.0) * c1.em - c1.rm;
+  let f2 = (4.0 / 9.0) * x2 + (2.0 / 9.0) * (x1 + x3) + (1.0 / 9.0) * v0;
+  let fp3 = (cosT / 3.0) * c3.p + ((3.0 - cosT) / 3.0) * c3.ep + c3.rp;
+  let fm3 = (4.0 / 9.0) * x3 + (2.0 / 9.0) * (x2 + v0) + (1.0 / 9.0) * x1;
+  let first = ringSectorGregory(w, w.i);
+  storePoint(first, p0);
+  storePoint(first + 1, ep0);
+  storePoint(first + 2, em0);
+  storePoint(first + 3, fp0);
+  storePoint(first + 4, fm0);
+  storePoint(first + 5, c1.p);
+  storePoint(first + 6, c1.ep);
+  storePoint(first + 7, c1.em);
+  storePoint(first + 8, fp1);
+  storePoint(first + 9, fm1);
+  storePoint(first + 10, c2.p);
+  storePoint(first + 11, c2.ep);
+  storePoint(first + 12, c2.em);
+  storePoint(first + 13, f2);
+  storePoint(first + 14, f2);
+  storePoint(first + 15, c3.p);
+  storePoint(first + 16, c3.ep);
+  storePoint(first + 17, c3.em);
+  storePoint(first + 18, fp3);
+  storePoint(first + 19, fm3);
+}
+
 // Limit points the ring cells read, for sector thread th (DescentEvaluator.ringLimits): its
-// sector's e_i and f_i at the first and last blocks (and their unit normals at the last: the
-// innermost cells' corner normals), and (sector 0) the EV's limit point at
+// sector's e_i and f_i at the first and last blocks (and their unit normals and its innermost
+// cell's Gregory patch at the last), and (sector 0) the EV's limit point at
 // both and its unit limit normal at the first (tangent masks of limitMasks.ts; cos jθ by
 // rotation from the ring's cos θ, sin θ). The last block's only where the pass reached it
 // (`steps`): short of it, samples that near the EV are not in the frame.
@@ -137,6 +252,7 @@ fn ringLimits(th: u32, steps: u32) {
     if (last == 1u) {
       storePoint(ringSectorNormal(w, w.i, 0u), regularNormal(w, block, 1, 0));
       storePoint(ringSectorNormal(w, w.i, 1u), regularNormal(w, block, 1, 1));
+      ringGregory(r, w);
     }
   }
   if (w.i != 0u) { return; }
