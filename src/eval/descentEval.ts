@@ -305,6 +305,7 @@ export class DescentEvaluator {
     const ids = [-1, -1, -1, -1]; // Form.Inner: the corners' limit points; Form.Corner: lk, ln, lp
     let k = 0; // Form.Corner: the corner
     let nrm = [0, 0, 0]; // Form.Corner: the unit limit normal there (zero: none)
+    let vanishing = 0; // Form.Gregory: the cell's corners whose tangents vanish (bits)
     const N = this.cornerNormals.fill(0); // Form.Inner: the corners' unit one-sided limit normals (zero: none)
     // 1. Down the cell tree to a patch, an inner cell, a ring cell or an irregular corner.
     for (let level = 0; level < 32; level++) {
@@ -319,6 +320,7 @@ export class DescentEvaluator {
         if (cells[base + 13]! >= 0) {
           form = Form.Gregory;
           ids[0] = cells[base + 13]!;
+          vanishing = cells[base + 1]!;
           k = 0; // stored in the cell's own corner order (a split above may have set k)
           break;
         }
@@ -424,7 +426,7 @@ export class DescentEvaluator {
         const first = ids[0]! + 5 * ((q - k) & 3);
         for (let i = 0; i < 15; i++) G[15 * q + i] = this.points[3 * first + i]!;
       }
-      evaluateGregory(G, s, t, scale, out);
+      evaluateGregory(G, s, t, scale, out, vanishing);
     } else if (form === Form.Inner) {
       this.innerSample(ids[0]!, ids[1]!, ids[2]!, ids[3]!, s, t, scale, N, out);
     } else if (form === Form.Corner) {

@@ -55,13 +55,10 @@ function gregorySum(G: Float64Array, s: number, t: number, out: Float64Array): v
   bezier(t, bt, dbt);
   const sc = 1 - s;
   const tc = 1 - t;
-  const inv = (d: number) => (d <= 0 ? 1 : 1 / d);
-  const d0 = inv(s + t);
-  const d1 = inv(sc + t);
-  const d2 = inv(sc + tc);
-  const d3 = inv(s + tc);
-  // The weight of Fp at each corner (Fm's is one minus it).
-  const gp = [s * d0, t * d1, sc * d2, tc * d3];
+  // The weight of Fp at each corner (Fm's is one minus it): a quotient, not a product with the
+  // reciprocal, which overflows beside a corner (s + t subnormal); 0 on the corner itself.
+  const ratio = (n: number, d: number) => (d > 0 ? n / d : 0);
+  const gp = [ratio(s, s + t), ratio(t, sc + t), ratio(sc, sc + tc), ratio(tc, s + tc)];
   out.fill(0, 0, 9);
   for (let i = 0; i < 20; i++) {
     const c = (i / 5) | 0;
@@ -84,16 +81,55 @@ function gregorySum(G: Float64Array, s: number, t: number, out: Float64Array): v
 
 /**
  * The Gregory patch G at (s, t): position, ∂u, ∂v (times `scale`: ∂/∂(s, t) to ∂/∂(u, v)),
- * unit normal du × dv (zero where it vanishes) into out[0..11]. The interior pairs blend
- * rationally, Fp·s/(s + t) + Fm·t/(s + t) at corner 0 and so on around; the derivatives are the
- * Bézier patch's with those blended points (evaluate.wgsl gregorySample).
+ * unit normal du × dv into out[0..11]. The interior pairs blend rationally, Fp·s/(s + t) +
+ * Fm·t/(s + t) at corner 0 and so on around; the derivatives are the Bézier patch's with those
+ * blended points (evaluate.wgsl gregorySample).
+ *
+ * `vanishing` (bit q: cell corner q, plan/gregoryMasks.ts vanishingCorners) marks the corners
+ * whose one-sided limit tangents are parallel — an interior valence-2 vertex, a smooth
+ * boundary corner with one face — where du × dv is zero (OpenSubdiv's too) and in float32
+ * only rounding noise. A sample exactly on such a corner takes as its normal the mean of the
+ * patch's unit normals at its other corners, the surface's direction from inside the cell. The
+ * choice is by topology, never by the size of du × dv, so the GPU and the CPU take it alike.
  */
-export function evaluateGregory(G: Float64Array, s: number, t: number, scale: number, out: Float64Array): void {
+export function evaluateGregory(G: Float64Array, s: number, t: number, scale: number, out: Float64Array, vanishing = 0): void {
   gregorySum(G, s, t, out);
   for (let i = 3; i < 9; i++) out[i]! *= scale;
   crossInto(out, out);
+  const q = vanishing !== 0 ? cornerAt(s, t) : -1;
+  if (q >= 0 && (vanishing >> q) & 1) {
+    let x = 0;
+    let y = 0;
+    let z = 0;
+    for (let c = 0; c < 4; c++) {
+      if (c === q) continue;
+      gregorySum(G, CORNER_S[c]!, CORNER_T[c]!, other);
+      crossInto(other, other);
+      const len = Math.hypot(other[9]!, other[10]!, other[11]!);
+      if (!(len > 0)) continue;
+      x += other[9]! / len;
+      y += other[10]! / len;
+      z += other[11]! / len;
+    }
+    if (Math.hypot(x, y, z) > 0) {
+      out[9] = x;
+      out[10] = y;
+      out[11] = z;
+    }
+  }
   const len = Math.hypot(out[9]!, out[10]!, out[11]!);
   for (let i = 9; i < 12; i++) out[i] = len > 0 ? out[i]! / len : 0;
+}
+
+/** (s, t) of cell corner q (0 at (0, 0), counter-clockwise). */
+const CORNER_S = [0, 1, 1, 0];
+const CORNER_T = [0, 0, 1, 1];
+const other = new Float64Array(12);
+
+/** The cell corner (s, t) is exactly on, or −1. */
+export function cornerAt(s: number, t: number): number {
+  if (!((s === 0 || s === 1) && (t === 0 || t === 1))) return -1;
+  return s === 0 ? (t === 0 ? 0 : 3) : t === 0 ? 1 : 2;
 }
 
 /** ∂s × ∂t of `from` into out[9..11]. */

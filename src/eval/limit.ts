@@ -31,10 +31,11 @@ import { neighbourhoodCage, planLocalCage } from '../plan/localMesh.js';
 import { applyPlanStencils } from '../plan/stencils.js';
 import { refineTopology } from '../refine/refineLevel.js';
 import { applyWeights, chordStepsAt, cornerIsExact, limitPositionWeights, oneSidedTangentWeights } from '../plan/limitMasks.js';
+import { vanishingCorners } from '../plan/gregoryMasks.js';
 import { buildTopology } from '../topology/build.js';
 import type { Level } from '../topology/level.js';
 import { curveWeights } from './bspline.js';
-import { evaluateGregory, gregoryPatchPoints } from './gregory.js';
+import { cornerAt, evaluateGregory, gregoryPatchPoints } from './gregory.js';
 import { blendNormals, normalFromDerivatives, unitCross } from './descentEval.js';
 
 /** One limit sample: position, derivatives in ptex (u, v), unit normal (du × dv normalised; zero where du × dv vanishes, as on faces that repeat a vertex). */
@@ -335,7 +336,7 @@ export class LimitEvaluator {
     this.cornerNormals(lv, node.positions, face, N, node.absLevel);
     for (let k = 0; k < 4; k++) if (N[3 * k] === 0 && N[3 * k + 1] === 0 && N[3 * k + 2] === 0) this.lastSampleNearDegenerate = true;
     if (gregoryPatchPoints(lv, node.positions, face, GREGORY)) {
-      evaluateGregory(GREGORY, s, t, scale, out);
+      evaluateGregory(GREGORY, s, t, scale, out, cornerAt(s, t) >= 0 ? vanishingCorners(lv, face) : 0);
       return;
     }
     const o = lv.faceOffsets[face]!;

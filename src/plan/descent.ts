@@ -28,7 +28,7 @@ import { buildTopology } from '../topology/build.js';
 import type { Level } from '../topology/level.js';
 import { Growable } from './growable.js';
 import { type VertexWeights, chordStepsAt, cornerIsExact, limitPositionWeights, oneSidedTangentWeights } from './limitMasks.js';
-import { gregoryPatchWeights } from './gregoryMasks.js';
+import { gregoryPatchWeights, vanishingCorners } from './gregoryMasks.js';
 import { type Plan, type ProgressCallback, RegionKind } from './plan.js';
 import {
   anchorNeighbourhood,
@@ -390,6 +390,7 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
       if (gregory) {
         const first = derive(node.depth + 1, node, gregory[0]!);
         for (let i = 1; i < 20; i++) derive(node.depth + 1, node, gregory[i]!);
+        cells.set(c + 1, vanishingCorners(lv, face));
         cells.set(c + 13, first);
         return c;
       }
@@ -559,11 +560,12 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
   const pp = patchPoints.toArray();
   for (let i = plan.patchPoints.length; i < pp.length; i++) if (pp[i]! >= 0) pp[i] = remap(pp[i]!);
   const cc = cells.toArray();
-  // Point references: an inner cell's words 1..13, a split's 6..17 (present when its mask is not 0).
+  // Point references: an inner cell's words 1..12, or 13 alone where it has a Gregory patch (word
+  // 1 is then its corner bits), a split's 6..17 (present when its mask is not 0).
   for (let c = 0; c < cc.length; ) {
     const kind = cc[c]!;
     const size = kind === CellKind.Split ? cellSize(kind, cc[c + 5]!) : cellSize(kind);
-    const first = kind === CellKind.Inner ? 1 : kind === CellKind.Split ? 6 : size;
+    const first = kind === CellKind.Inner ? (cc[c + 13]! >= 0 ? 13 : 1) : kind === CellKind.Split ? 6 : size;
     for (let k = first; k < size; k++) if (cc[c + k]! >= 0) cc[c + k] = remap(cc[c + k]!);
     c += size;
   }

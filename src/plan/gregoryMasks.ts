@@ -14,7 +14,7 @@
  */
 import { isInfinite } from '../rules/crease.js';
 import type { Level } from '../topology/level.js';
-import type { VertexWeights } from './limitMasks.js';
+import { type VertexWeights, oneSidedTangentWeights } from './limitMasks.js';
 
 /** Per-corner data of the cell (GregoryConverter's CornerTopology). */
 interface GregoryCorner {
@@ -293,4 +293,17 @@ export function gregoryPatchRows(lv: Level, face: number): Map<number, number>[]
 export function gregoryPatchWeights(lv: Level, face: number): VertexWeights[] | null {
   const rows = gregoryPatchRows(lv, face);
   return rows ? rows.map((r) => ({ vertices: [...r.keys()], weights: [...r.values()] })) : null;
+}
+
+/**
+ * The corners of quad `face` whose one-sided limit tangents are parallel or zero, as bits
+ * (bit k: corner k): an interior valence-2 vertex, a smooth boundary corner with one face —
+ * where OpenSubdiv's du × dv vanishes too (oneSidedTangentWeights is null there). A sample
+ * exactly on such a corner takes its normal from the patch's other corners (eval/gregory.ts
+ * evaluateGregory); the plan stores the bits so that the GPU decides by topology alike.
+ */
+export function vanishingCorners(lv: Level, face: number): number {
+  let bits = 0;
+  for (let k = 0; k < 4; k++) if (!oneSidedTangentWeights(lv, face, k)) bits |= 1 << k;
+  return bits;
 }

@@ -18,7 +18,8 @@ export const CellKind = { Patch: 1, Split: 2, Inner: 3, Ring: 4 } as const;
  * - inner (14): [kind, limit point of corner 0, 1, 2, 3, then per corner k its two one-sided
  *   limit tangent points (toward corner k + 1, toward k − 1; −1, −1 where it has none), then
  *   the first of the 20 consecutive points of the cell's Gregory patch (plan/gregoryMasks.ts;
- *   words 1..12 are then −1), or −1 where it has none (a corner whose faces are not all quads:
+ *   word 1 is then the bits of its corners whose tangents vanish, gregoryMasks.ts
+ *   vanishingCorners, and words 2..12 are −1), or −1 where it has none (a corner whose faces are not all quads:
  *   then bilinear between the limit points)]
  * - split (6, or 18 when the mask is not 0): [kind, child of quadrant 0..3 (qy·2 + qx), corner
  *   mask (bit k: the exact short cut applies at corner k), then only when the mask is not 0 the

@@ -70,10 +70,12 @@ function walkCells(d: Descent, size: (kind: number, mask: number) => number = ce
       if (!(w(1) >= 0 && w(1) < numPatches)) fail(`patch cell ${c}: patch ${w(1)}`);
     } else if (kind === CellKind.Inner) {
       census.inner++;
-      // A Gregory patch's 20 consecutive points (word 13), or else the corners' limit points.
+      // A Gregory patch's 20 consecutive points (word 13) and its corner bits (word 1), or else
+      // the corners' limit points.
       if (w(13) >= 0) {
         if (!isPoint(w(13)) || !isPoint(w(13) + 19)) fail(`inner cell ${c}: Gregory points ${w(13)}..+19`);
-        for (let k = 1; k <= 12; k++) if (w(k) !== -1) fail(`inner cell ${c}: word ${k} is ${w(k)} beside a Gregory patch`);
+        if (!(w(1) >= 0 && w(1) < 16)) fail(`inner cell ${c}: vanishing-corner bits ${w(1)}`);
+        for (let k = 2; k <= 12; k++) if (w(k) !== -1) fail(`inner cell ${c}: word ${k} is ${w(k)} beside a Gregory patch`);
       } else for (let k = 1; k <= 4; k++) if (!isPoint(w(k))) fail(`inner cell ${c}: corner point ${w(k)}`);
     } else if (kind === CellKind.Ring) {
       census.ring++;

@@ -257,7 +257,8 @@ fn gregorySum(first: i32, k0: u32, s: f32, t: f32) -> Sample {
   let sc = 1.0 - s;
   let tc = 1.0 - t;
   let d = vec4f(s + t, sc + t, sc + tc, s + tc);
-  let gp = vec4f(s, t, sc, tc) * select(1.0 / d, vec4f(1.0), d <= vec4f(0.0));
+  // A quotient, not a product with the reciprocal (which overflows beside a corner); 0 on it.
+  let gp = select(vec4f(s, t, sc, tc) / d, vec4f(0.0), d <= vec4f(0.0));
   // Bézier column and row of point 5q + r (EvalBasisGregory's layout).
   var cols = array<u32, 20>(0u, 1u, 0u, 1u, 1u, 3u, 3u, 2u, 2u, 2u, 3u, 2u, 3u, 2u, 2u, 0u, 0u, 1u, 1u, 1u);
   var rows = array<u32, 20>(0u, 0u, 1u, 1u, 1u, 0u, 1u, 0u, 1u, 1u, 3u, 3u, 2u, 2u, 2u, 3u, 2u, 3u, 2u, 2u);
@@ -282,12 +283,32 @@ fn gregorySum(first: i32, k0: u32, s: f32, t: f32) -> Sample {
 }
 
 // The Gregory patch at (s, t) (eval/gregory.ts evaluateGregory): position, du, dv times
-// `scale`, normal du × dv.
-fn gregorySample(first: i32, k0: u32, s: f32, t: f32, scale: f32) -> Sample {
+// `scale`, normal du × dv — exactly on a cell corner whose tangents vanish (bit q of
+// `vanishing`: an interior valence-2 vertex, a smooth boundary corner with one face; chosen by
+// topology, as on the CPU), the mean of the patch's unit normals at its other corners.
+fn gregorySample(first: i32, k0: u32, s: f32, t: f32, scale: f32, vanishing: u32) -> Sample {
   var out = gregorySum(first, k0, s, t);
   out.du *= scale;
   out.dv *= scale;
-  return withNormal(out);
+  out = withNormal(out);
+  let q = cornerAt(s, t);
+  if (q >= 0 && ((vanishing >> u32(q)) & 1u) != 0u) {
+    var m = vec3f(0.0);
+    for (var c = 0u; c < 4u; c++) {
+      if (c == u32(q)) { continue; }
+      let o = withNormal(gregorySum(first, k0, f32(cornerX(c)), f32(cornerY(c))));
+      m += o.normal;
+    }
+    let len = length(m);
+    if (len > 0.0) { out.normal = m / len; }
+  }
+  return out;
+}
+
+// The cell corner (s, t) is exactly on (0 at (0, 0), counter-clockwise), or −1 (eval/gregory.ts cornerAt).
+fn cornerAt(s: f32, t: f32) -> i32 {
+  if (!((s == 0.0 || s == 1.0) && (t == 0.0 || t == 1.0))) { return -1; }
+  return select(select(1, 2, t != 0.0), select(0, 3, t != 0.0), s == 0.0);
 }
 
 // Innermost cell without a Gregory patch: the position bilinear between the limit points of
@@ -442,6 +463,7 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
   var ids = vec4i(-1);     // FORM_INNER: the corners' limit points; FORM_CORNER: lk, ln, lp; FORM_GREGORY: its first point
   var k = 0u;              // FORM_CORNER: the corner; FORM_GREGORY: the cell corner of the patch's corner 0
   var nrm = vec3f(0.0);    // FORM_CORNER: the unit limit normal there (zero: none)
+  var vanishing = 0u;      // FORM_GREGORY: the cell's corners whose tangents vanish (bits)
   // 1. Down the cell tree to a patch, an inner cell, a ring cell or an irregular corner.
   for (var level = 0; level < 32; level++) {
     let kind = cellWord(c, 0u);
@@ -453,6 +475,7 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
     if (kind == CELL_INNER && cellWord(c, 13u) >= 0) {
       form = FORM_GREGORY;
       ids.x = cellWord(c, 13u);
+      vanishing = u32(cellWord(c, 1u));
       k = 0u; // stored in the cell's own corner order (a split above may have set k)
       break;
     }
@@ -556,7 +579,7 @@ fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
     }
     out = withNormal(patchSum(cu, cv, scale));
   } else if (form == FORM_GREGORY) {
-    out = gregorySample(ids.x, k, s, t, scale);
+    out = gregorySample(ids.x, k, s, t, scale, vanishing);
   } else if (form == FORM_INNER) {
     out = innerSample(point(ids.x), point(ids.y), point(ids.z), point(ids.w), s, t, scale);
   } else if (form == FORM_CORNER) {
