@@ -48,6 +48,9 @@ export class DescentEvaluator {
   /** Unit normals at a cell's four corners (Form.Inner), or the corner's (Form.Corner) first. */
   private readonly cornerNormals = new Float64Array(12);
   private readonly tangentPair = new Float64Array(6);
+  /** Whether the last evaluateCells was exactly on a corner whose tangents vanish. */
+  private lastVanishing = false;
+  private readonly inside = new Float64Array(12);
   /** Form.Gregory: the cell's 20 Gregory points (x, y, z each) by cell corner. */
   private readonly gregory = new Float64Array(60);
   private lineColumn = false;
@@ -285,6 +288,20 @@ export class DescentEvaluator {
    * cell on toward its EV block by block; then one of three forms (Form) is evaluated.
    */
   evaluate(ptex: number, u: number, v: number, out: Float64Array): boolean {
+    // On a corner whose tangents vanish (evaluateGregory's result), the normal from a second
+    // pass VANISHING_STEP into the face (evaluatePtex's loop; position, du and dv stay).
+    const ok = this.evaluateCells(ptex, u, v, out);
+    if (!ok || !this.lastVanishing) return ok;
+    const inside = this.inside;
+    this.evaluateCells(ptex, u + (0.5 - u) * VANISHING_STEP, v + (0.5 - v) * VANISHING_STEP, inside);
+    for (let i = 9; i < 12; i++) out[i] = inside[i]!;
+    this.lastVanishing = false;
+    return true;
+  }
+
+  /** The descent of evaluate (WGSL evaluateCells); sets lastVanishing. */
+  private evaluateCells(ptex: number, u: number, v: number, out: Float64Array): boolean {
+    this.lastVanishing = false;
     const { plan, descent: d } = this;
     this.ringStepsRead = 0;
     const cells = d.cells;
@@ -426,7 +443,7 @@ export class DescentEvaluator {
         const first = ids[0]! + 5 * ((q - k) & 3);
         for (let i = 0; i < 15; i++) G[15 * q + i] = this.points[3 * first + i]!;
       }
-      evaluateGregory(G, s, t, scale, out, vanishing);
+      this.lastVanishing = evaluateGregory(G, s, t, scale, out, vanishing);
     } else if (form === Form.Inner) {
       this.innerSample(ids[0]!, ids[1]!, ids[2]!, ids[3]!, s, t, scale, N, out);
     } else if (form === Form.Corner) {
@@ -665,6 +682,14 @@ export function unitCross(T: ArrayLike<number>, N: Float64Array, at: number): vo
 
 /** Tangents closer to parallel than this sine give no corner normal (evaluate.wgsl TANGENT_SIN). */
 export const TANGENT_SIN = 1e-3;
+/**
+ * How far toward the ptex face's centre (a fraction of the way) the normal of a corner whose
+ * tangents vanish is taken (evaluate.wgsl VANISHING_STEP): 1/64 of the face from the corner, at
+ * a level whose float32 points resolve the tangents — a level-10 cell's do not, beside a
+ * vanishing derivative (2.8° between GPU and CPU on catmark_gregory_test8 with the cell's other
+ * corners' normals instead).
+ */
+export const VANISHING_STEP = 1 / 32;
 /** A tangent shorter than this times the other gives no corner normal (evaluate.wgsl TANGENT_RATIO). */
 export const TANGENT_RATIO = 1e-2;
 

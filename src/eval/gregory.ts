@@ -85,48 +85,24 @@ function gregorySum(G: Float64Array, s: number, t: number, out: Float64Array): v
  * Fm·t/(s + t) at corner 0 and so on around; the derivatives are the Bézier patch's with those
  * blended points (evaluate.wgsl gregorySample).
  *
- * `vanishing` (bit q: cell corner q, plan/gregoryMasks.ts vanishingCorners) marks the corners
- * whose one-sided limit tangents are parallel — an interior valence-2 vertex, a smooth
- * boundary corner with one face — where du × dv is zero (OpenSubdiv's too) and in float32
- * only rounding noise. A sample exactly on such a corner takes as its normal the mean of the
- * patch's unit normals at its other corners, the surface's direction from inside the cell. The
- * choice is by topology, never by the size of du × dv, so the GPU and the CPU take it alike.
+ * Returns whether (s, t) is exactly on a corner of `vanishing` (bit q: cell corner q,
+ * plan/gregoryMasks.ts vanishingCorners): one whose one-sided limit tangents are parallel —
+ * an interior valence-2 vertex, a smooth boundary corner with one face — where du × dv is zero
+ * (OpenSubdiv's too) and in float32 only rounding noise. The evaluators then take that
+ * sample's normal from inside the face (DescentEvaluator.evaluate, VANISHING_STEP). The choice
+ * is by topology, never by the size of du × dv, so the GPU and the CPU take it alike.
  */
-export function evaluateGregory(G: Float64Array, s: number, t: number, scale: number, out: Float64Array, vanishing = 0): void {
+export function evaluateGregory(G: Float64Array, s: number, t: number, scale: number, out: Float64Array, vanishing = 0): boolean {
   gregorySum(G, s, t, out);
   for (let i = 3; i < 9; i++) out[i]! *= scale;
   crossInto(out, out);
-  const q = vanishing !== 0 ? cornerAt(s, t) : -1;
-  if (q >= 0 && (vanishing >> q) & 1) {
-    let x = 0;
-    let y = 0;
-    let z = 0;
-    for (let c = 0; c < 4; c++) {
-      if (c === q) continue;
-      gregorySum(G, CORNER_S[c]!, CORNER_T[c]!, other);
-      crossInto(other, other);
-      const len = Math.hypot(other[9]!, other[10]!, other[11]!);
-      if (!(len > 0)) continue;
-      x += other[9]! / len;
-      y += other[10]! / len;
-      z += other[11]! / len;
-    }
-    if (Math.hypot(x, y, z) > 0) {
-      out[9] = x;
-      out[10] = y;
-      out[11] = z;
-    }
-  }
   const len = Math.hypot(out[9]!, out[10]!, out[11]!);
   for (let i = 9; i < 12; i++) out[i] = len > 0 ? out[i]! / len : 0;
+  const q = cornerAt(s, t);
+  return q >= 0 && ((vanishing >> q) & 1) !== 0;
 }
 
-/** (s, t) of cell corner q (0 at (0, 0), counter-clockwise). */
-const CORNER_S = [0, 1, 1, 0];
-const CORNER_T = [0, 0, 1, 1];
-const other = new Float64Array(12);
-
-/** The cell corner (s, t) is exactly on, or −1. */
+/** The cell corner (s, t) is exactly on (0 at (0, 0), counter-clockwise), or −1. */
 export function cornerAt(s: number, t: number): number {
   if (!((s === 0 || s === 1) && (t === 0 || t === 1))) return -1;
   return s === 0 ? (t === 0 ? 0 : 3) : t === 0 ? 1 : 2;

@@ -36,7 +36,7 @@ import { buildTopology } from '../topology/build.js';
 import type { Level } from '../topology/level.js';
 import { curveWeights } from './bspline.js';
 import { cornerAt, evaluateGregory, gregoryPatchPoints } from './gregory.js';
-import { blendNormals, normalFromDerivatives, unitCross } from './descentEval.js';
+import { VANISHING_STEP, blendNormals, normalFromDerivatives, unitCross } from './descentEval.js';
 
 /** One limit sample: position, derivatives in ptex (u, v), unit normal (du × dv normalised; zero where du × dv vanishes, as on faces that repeat a vertex). */
 export interface LimitSample {
@@ -84,6 +84,9 @@ export class LimitEvaluator {
    * where OpenSubdiv's own du × dv vanishes at the vertex (oneSidedTangentWeights).
    */
   lastSampleNearDegenerate = false;
+  /** Whether the last innermost-cell sample was exactly on a corner whose tangents vanish (evaluateGregory). */
+  private lastVanishing = false;
+  private readonly inside = new Float64Array(12);
   /** Plan points (x, y, z each): the stencils applied to the cage positions. */
   readonly points: Float64Array;
   private readonly roots = new Map<number, MiniNode>();
@@ -165,6 +168,7 @@ export class LimitEvaluator {
     let ok = true;
     this.lastSampleKind = 1;
     this.lastSampleNearDegenerate = false;
+    this.lastVanishing = false;
     if (kind === RegionKind.Patch) {
       const p = plan.regionIndex[r]!;
       for (let i = 0; i < 16; i++) this.grid[i] = plan.patchPoints[16 * p + i]!;
@@ -179,6 +183,17 @@ export class LimitEvaluator {
       this.lastSampleKind = 0;
     }
     if (ok && this.lastSampleKind === 1) normalFromDerivatives(out);
+    if (ok && this.lastVanishing) {
+      // Exactly on a corner whose tangents vanish (evaluateGregory): the normal VANISHING_STEP
+      // into the face, as DescentEvaluator and the GPU take it. Kind and flags stay this sample's.
+      const kind = this.lastSampleKind;
+      const near = this.lastSampleNearDegenerate;
+      this.lastVanishing = false;
+      this.evaluate(ptex, u + (0.5 - u) * VANISHING_STEP, v + (0.5 - v) * VANISHING_STEP, this.inside);
+      for (let i = 9; i < 12; i++) out[i] = this.inside[i]!;
+      this.lastSampleKind = kind;
+      this.lastSampleNearDegenerate = near;
+    }
     return ok;
   }
 
@@ -336,7 +351,7 @@ export class LimitEvaluator {
     this.cornerNormals(lv, node.positions, face, N, node.absLevel);
     for (let k = 0; k < 4; k++) if (N[3 * k] === 0 && N[3 * k + 1] === 0 && N[3 * k + 2] === 0) this.lastSampleNearDegenerate = true;
     if (gregoryPatchPoints(lv, node.positions, face, GREGORY)) {
-      evaluateGregory(GREGORY, s, t, scale, out, cornerAt(s, t) >= 0 ? vanishingCorners(lv, face) : 0);
+      this.lastVanishing = evaluateGregory(GREGORY, s, t, scale, out, cornerAt(s, t) >= 0 ? vanishingCorners(lv, face) : 0);
       return;
     }
     const o = lv.faceOffsets[face]!;

@@ -159,10 +159,10 @@ describe.skipIf(skip)('GPU = CPU mirror', () => {
     // apart: valence 360 makes its sectors 1° wide, 4° measured there, 0.01° elsewhere.
     expect(r.maxSlotDeg).toBeLessThan(name === 'catmark_pole360.obj' ? 6 : 0.5);
     expect(r.maxP).toBeLessThan(5e-5);
-    // float32: du × dv is ill-conditioned at a few degenerate corners, and where the surface has
-    // no normal (smooth boundary corners, valence 2) the inner cell's mean of its other corners'
-    // normals can take a near-degenerate one on one side only (0.82° on catmark_gregory_test8).
-    expect(r.maxNormalDeg).toBeLessThan(1);
+    // Corners without a normal of their own (smooth boundary corners, valence 2) take it 1/64
+    // inside on both sides (VANISHING_STEP): 0.024° measured (catmark_nonman_bareverts), where
+    // the Gregory patch's own du × dv there was float32 noise (180°).
+    expect(r.maxNormalDeg).toBeLessThan(0.5);
   });
 });
 

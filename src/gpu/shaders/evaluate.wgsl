@@ -16,6 +16,7 @@ struct Sample {
   dv: vec3f,
   normal: vec3f,
   ok: bool,
+  vanishing: bool, // on a corner without a normal of its own (gregorySample): evaluatePtex looks inside
 };
 
 fn planI32(i: u32) -> i32 {
@@ -283,25 +284,16 @@ fn gregorySum(first: i32, k0: u32, s: f32, t: f32) -> Sample {
 }
 
 // The Gregory patch at (s, t) (eval/gregory.ts evaluateGregory): position, du, dv times
-// `scale`, normal du × dv — exactly on a cell corner whose tangents vanish (bit q of
-// `vanishing`: an interior valence-2 vertex, a smooth boundary corner with one face; chosen by
-// topology, as on the CPU), the mean of the patch's unit normals at its other corners.
+// `scale`, normal du × dv; `vanishing` set exactly on a cell corner whose tangents vanish (bit q
+// of `vanishing`: an interior valence-2 vertex, a smooth boundary corner with one face), whose
+// normal evaluatePtex then takes from inside the face.
 fn gregorySample(first: i32, k0: u32, s: f32, t: f32, scale: f32, vanishing: u32) -> Sample {
   var out = gregorySum(first, k0, s, t);
   out.du *= scale;
   out.dv *= scale;
   out = withNormal(out);
   let q = cornerAt(s, t);
-  if (q >= 0 && ((vanishing >> u32(q)) & 1u) != 0u) {
-    var m = vec3f(0.0);
-    for (var c = 0u; c < 4u; c++) {
-      if (c == u32(q)) { continue; }
-      let o = withNormal(gregorySum(first, k0, f32(cornerX(c)), f32(cornerY(c))));
-      m += o.normal;
-    }
-    let len = length(m);
-    if (len > 0.0) { out.normal = m / len; }
-  }
+  out.vanishing = q >= 0 && ((vanishing >> u32(q)) & 1u) != 0u;
   return out;
 }
 
@@ -446,8 +438,35 @@ const FORM_INNER = 2u;   // bilinear between four limit points (an inner cell wi
 const FORM_CORNER = 3u;  // exactly on a cell corner: its limit point and the chords to its neighbours'
 const FORM_GREGORY = 4u; // 20 points: the innermost cell's Gregory patch (OpenSubdiv's end cap)
 
-// The limit surface at ptex face `ptex`, (u, v) ∈ [0,1]² (DescentEvaluator.evaluate).
+// How far toward the ptex face's centre (a fraction of the way) the normal of a corner without
+// one of its own is taken (eval/descentEval.ts VANISHING_STEP): 1/64 of the face from the corner,
+// at a level whose float32 points resolve the tangents (a level-10 cell's do not, beside a
+// vanishing derivative).
+const VANISHING_STEP = 0.03125;
+
+// The limit surface at ptex face `ptex`, (u, v) ∈ [0,1]² (DescentEvaluator.evaluate): the
+// descent below, and on a corner whose tangents vanish (an interior valence-2 vertex, a smooth
+// boundary corner with one face: OpenSubdiv's du × dv is zero there) the normal from a second
+// pass VANISHING_STEP into the face. One call site in a loop: the descent is compiled once.
 fn evaluatePtex(ptex: u32, u: f32, v: f32) -> Sample {
+  var out: Sample;
+  var at = vec2f(u, v);
+  for (var attempt = 0u; attempt < 2u; attempt++) {
+    let smp = evaluateCells(ptex, at.x, at.y);
+    if (attempt == 0u) {
+      out = smp;
+    } else {
+      out.normal = smp.normal;
+    }
+    if (!smp.vanishing) { break; }
+    at = vec2f(u, v) + (vec2f(0.5) - vec2f(u, v)) * VANISHING_STEP;
+  }
+  out.vanishing = false;
+  return out;
+}
+
+// The descent of evaluatePtex (DescentEvaluator.evaluateCells).
+fn evaluateCells(ptex: u32, u: f32, v: f32) -> Sample {
   let rp = regionPoint(ptex, u, v);
   var s = rp.s;
   var t = rp.t;
