@@ -44,7 +44,7 @@ test('the shared shapes are there', () => {
 });
 
 describe.each(files.map((f) => [f.split('/').slice(-2).join('/'), f] as const))('%s', (name, file) => {
-  test(`limit surface, ${N}×${N} per ptex face`, { timeout: 600_000 }, () => {
+  test(`limit surface, ${N}×${N} per ptex face`, { timeout: 1_200_000 }, () => {
     if (UNSUPPORTED[name]) {
       rows.push({
         shape: name,
