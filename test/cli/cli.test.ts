@@ -955,7 +955,7 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
 describe('adaptive tessellation from the command line', () => {
   const skip = process.env.CCSUBDIV_NO_GPU === '1';
   it.skipIf(skip)(
-    'tessellate --adaptive: GPU and CPU write the same kind of mesh; a finer --error-px gives more triangles',
+    'tessellate --adaptive: GPU and CPU write the same mesh, face for face; a finer --error-px gives more triangles',
     { timeout: 240_000 },
     () => {
       const tris = (f: string) => faceCount(readFileSync(join(tmp, f), 'utf8'));
@@ -1002,8 +1002,14 @@ describe('adaptive tessellation from the command line', () => {
         'cpu',
       );
       expect(cpu.status).toBe(0);
-      // float32 vs float64 factors may round one edge differently: the counts agree closely.
-      expect(Math.abs(tris('ad-cpu.obj') - tris('ad-fine.obj'))).toBeLessThanOrEqual(0.05 * tris('ad-fine.obj'));
+      // The same factors on both backends (test/gpu/adaptive.test.ts), so the same mesh: every
+      // face line (its position, UV and normal indices) identical, only the numbers' digits differ.
+      const faces = (name: string) =>
+        readFileSync(join(tmp, name), 'utf8')
+          .split('\n')
+          .filter((l) => l.startsWith('f '));
+      expect(faces('ad-cpu.obj').length).toBe(tris('ad-fine.obj'));
+      expect(faces('ad-cpu.obj')).toEqual(faces('ad-fine.obj'));
     },
   );
   it('--no-cull: the whole surface, a closed mesh, where the view culls the far side', () => {

@@ -105,7 +105,8 @@ describe.skipIf(NO_GPU)('hard-edged output on the GPU', () => {
     }
   });
 
-  test('adaptive: split normals for the GPU’s factors, triangle for triangle; their GPU weld', async () => {
+  // Two subdivisions (the mesh and its normal cage) and their adaptive pipelines: 65 s under load.
+  test('adaptive: split normals for the GPU’s factors, triangle for triangle; their GPU weld', { timeout: 240_000 }, async () => {
     const surface = prepareSurface(device, sharpCube());
     try {
       await surface.measureBounds(2);
