@@ -42,7 +42,11 @@ export interface LimitRow {
   maxDegenerateCapDeg: number;
   /** Max |Δdu|, |Δdv| / |(du, dv)| where both evaluate a regular patch. */
   maxDerivativeError: number;
-  /** The same where ours is an innermost cell and OpenSubdiv's an end cap (both the Gregory patch of the cell). */
+  /**
+   * The same at every other sample (ours an innermost cell, OpenSubdiv's an end cap or a patch
+   * beside one) but those exactly on an irregular corner above the finest level (our kind 2,
+   * the corner short cut: du, dv there are chords, not OpenSubdiv's end-cap derivatives).
+   */
   maxInnerDerivativeError: number;
   /**
    * Samples strictly inside an innermost cell (toward a corner, closer than the plan's finest
@@ -133,9 +137,19 @@ export function compareRefine(
 /**
  * compareLimit's position and derivative bounds, each at most 10× the worst measured over all
  * shapes (docs/conformance.md): on the grid (× diagonal; measured 2.0e-7), where both evaluate a
- * regular patch (× diagonal; 1.5e-14: float64 rounding) and du, dv there (relative; 5.3e-10).
+ * regular patch (× diagonal; 1.5e-14: float64 rounding) and du, dv there (relative; 5.3e-10),
+ * and du, dv at every other sample but the exact corners (innerDerivatives, relative; 3.0e-7,
+ * catmark_val2_nonman; INNER_DERIVATIVE_EXCEPTIONS apart).
  */
-export const LIMIT_BOUNDS = { grid: 2e-6, regular: 1e-13, derivatives: 5e-9 } as const;
+export const LIMIT_BOUNDS = { grid: 2e-6, regular: 1e-13, derivatives: 5e-9, innerDerivatives: 1e-6 } as const;
+
+/**
+ * Shapes whose du, dv beside an irregular vertex are held to a bound of their own, with the
+ * reason: catmark_nonman_edges has one non-manifold crease corner whose span or sharpness we
+ * classify unlike OpenSubdiv's identifyNonManifoldCornerSpan (docs/conformance.md), its end cap
+ * differs (5e-3 measured, positions 3.9e-7 × diagonal, normals 0.27°).
+ */
+export const INNER_DERIVATIVE_EXCEPTIONS: Record<string, number> = { 'opensubdiv/catmark_nonman_edges.obj': 5e-2 };
 
 /** Samples toward each ptex face corner, (d, d) from it for d = 2^-1 … 2^-CORNER_SAMPLES: where the innermost cells are. */
 export const CORNER_SAMPLES = 12;
@@ -295,8 +309,8 @@ export function compareLimit(
       kk.n++;
       kk.max = Math.max(kk.max, deg);
       byKind.set(key, kk);
-      const cap = osd.kind[k] === 2 && ev.lastSampleKind === 3;
-      if ((regular && ev.lastSampleKind === 1) || cap) {
+      const bothRegular = regular && ev.lastSampleKind === 1;
+      if (ev.lastSampleKind !== 2) {
         for (const d of [3, 6]) {
           const len = Math.hypot(
             osd.du[3 * k]!,
@@ -308,8 +322,8 @@ export function compareLimit(
           );
           const ref = d === 3 ? osd.du : osd.dv;
           const de = Math.hypot(out[d]! - ref[3 * k]!, out[d + 1]! - ref[3 * k + 1]!, out[d + 2]! - ref[3 * k + 2]!) / len;
-          if (cap) maxInnerDerivativeError = Math.max(maxInnerDerivativeError, de);
-          else maxDerivativeError = Math.max(maxDerivativeError, de);
+          if (bothRegular) maxDerivativeError = Math.max(maxDerivativeError, de);
+          else maxInnerDerivativeError = Math.max(maxInnerDerivativeError, de);
         }
       }
     }
@@ -331,6 +345,11 @@ export function compareLimit(
   if (!(maxNormalDeg <= 2)) problems.push(`max normal error ${maxNormalDeg.toFixed(3)}° at ${worstNormal}`);
   if (!(maxDerivativeError <= LIMIT_BOUNDS.derivatives))
     problems.push(`max du/dv error on regular patches ${maxDerivativeError.toExponential(2)} (relative)`);
+  const innerBound = INNER_DERIVATIVE_EXCEPTIONS[name] ?? LIMIT_BOUNDS.innerDerivatives;
+  if (!(maxInnerDerivativeError <= innerBound))
+    problems.push(
+      `max du/dv error beside the irregular vertices ${maxInnerDerivativeError.toExponential(2)} (relative, bound ${innerBound})`,
+    );
   const ms = performance.now() - t0;
   const kinds = Object.fromEntries([...byKind].map(([key, x]) => [key, { n: x.n, maxDeg: x.max }]));
   const row: LimitRow = {
