@@ -3,7 +3,7 @@
 // PatchTable::EvaluateBasis (bench/osd_bench.cpp) at the same thread count and the same number
 // of (ptex, u, v) points: uniform at the bench's K and adaptive at 0.5 px (1024×768, framed as
 // the CLI frames it). A frame is the subdivision pass (setCage) plus the tessellation; the
-// adaptive row also gives the factor pass (tess/factors.ts, one thread) on its own. OpenSubdiv's
+// adaptive row also gives the factor pass (tess/factors.ts on the pool's threads) on its own. OpenSubdiv's
 // frame is its stencils plus EvaluateBasis at our output vertex count (no triangles, no layout).
 // One model per run (results kept in build/cpu-bench.json; the table shows every model kept).
 //
@@ -106,7 +106,7 @@ for (const name of models) {
   const settings = { viewProjection: viewProjection(camera, 1024, 768), eye: camera.eye, width: 1024, height: 768, errorPx: 0.5 };
   let factors;
   const factorMs = await frames(async () => {
-    factors = pool.factors(settings);
+    factors = await pool.factors(settings);
   });
   const tessMs = await frames(async () => {
     pool.setCage(cage.positions);
@@ -118,14 +118,18 @@ for (const name of models) {
     threads: out.threads,
     ms: tessMs,
     factorMs,
+    factorThreads: factors.threads,
   };
   await pool.close();
   const osdUniform = osd(cage, uniform.vertices, uniform.threads);
   const osdAdaptive = osd(cage, adaptive.vertices, adaptive.threads);
+  // The row with the factor pass: OpenSubdiv on as many threads as the more of our two stages used.
+  const allThreads = Math.max(adaptive.threads, adaptive.factorThreads);
+  const osdAdaptiveAll = allThreads === adaptive.threads ? osdAdaptive : osd(cage, adaptive.vertices, allThreads);
   kept[name] = {
     setupMs,
     uniform: { ...uniform, osd: osdUniform },
-    adaptive: { ...adaptive, osd: osdAdaptive },
+    adaptive: { ...adaptive, osd: osdAdaptive, osdAll: osdAdaptiveAll },
     date: new Date().toISOString().slice(0, 10),
     commit: commitOf(root),
     load: [load0, loadavg()[0]],
@@ -153,8 +157,11 @@ for (const [name, r] of Object.entries(kept)) {
     );
     if (mode === 'adaptive') {
       const all = m.ms + m.factorMs;
+      const ft = m.factorThreads ?? 1;
+      const oa = m.osdAll ?? o;
+      const peerAll = oa ? m.triangles / oa.ms : null;
       rows.push(
-        `| ${name} | adaptive 0.5 px, with the factor pass (${f(m.factorMs)} ms, 1 thread) | ${n(m.triangles)} | ${n(m.vertices)} | ${m.threads} | ${f(all)} | ${f((all * 1e6) / m.vertices, 0)} | ${n(m.triangles / all)} | ${o ? f(o.ms) : '—'} | ${o ? f((o.ms * 1e6) / m.vertices, 0) : '—'} | ${peer ? n(peer) : '—'} | ${peer ? f(m.triangles / all / peer) : '—'} |`,
+        `| ${name} | adaptive 0.5 px, with the factor pass (${f(m.factorMs)} ms, ${ft} thread${ft > 1 ? 's' : ''}) | ${n(m.triangles)} | ${n(m.vertices)} | ${Math.max(m.threads, ft)} | ${f(all)} | ${f((all * 1e6) / m.vertices, 0)} | ${n(m.triangles / all)} | ${oa ? f(oa.ms) : '—'} | ${oa ? f((oa.ms * 1e6) / m.vertices, 0) : '—'} | ${peerAll ? n(peerAll) : '—'} | ${peerAll ? f(m.triangles / all / peerAll) : '—'} |`,
       );
     }
   }
@@ -172,6 +179,6 @@ const table = `Measured ${first?.date ?? ''}, commit ${first?.commit ?? ''}, ${c
 | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |
 ${rows.join('\n')}
 
-Ours: \`CpuThreads\` (src/node/cpuThreads.ts, docs/cpu.md) — a frame is the subdivision pass (setCage: plan stencils, descent waves, ring iteration, float64, one thread) and the tessellation (every output vertex's position and normal and every triangle, float64, on the threads shown); the adaptive rows reuse the factors of the framed view (1024×768, 0.5 px), and the second adaptive row adds the factor pass (tess/factors.ts, one thread). OpenSubdiv: bench/osd_bench.cpp \`evaluate\` at our output vertex count — stencils (Far::StencilTable::UpdateValues) + PatchMap::FindPatch and PatchTable::EvaluateBasis with position, derivatives and normal per point (float), no triangles, on the same threads. Written by \`bench/cpu.mjs\` (one model per run: \`node bench/cpu.mjs --model bigguy\`).`;
+Ours: \`CpuThreads\` (src/node/cpuThreads.ts, docs/cpu.md) — a frame is the subdivision pass (setCage: plan stencils, descent waves, ring iteration, float64, one thread) and the tessellation (every output vertex's position and normal and every triangle, float64, on the threads shown); the adaptive rows reuse the factors of the framed view (1024×768, 0.5 px), and the second adaptive row adds the factor pass (tess/factors.ts boundFaces on the threads shown in its label, the factors combined on one; its threads column and OpenSubdiv's threads: the more of the two stages'). OpenSubdiv: bench/osd_bench.cpp \`evaluate\` at our output vertex count — stencils (Far::StencilTable::UpdateValues) + PatchMap::FindPatch and PatchTable::EvaluateBasis with position, derivatives and normal per point (float), no triangles, on the same threads. Written by \`bench/cpu.mjs\` (one model per run: \`node bench/cpu.mjs --model bigguy\`).`;
 console.log(table);
 if (writeDoc) replaceSection(join(root, 'docs', 'benchmarks.md'), 'CPU tessellator vs OpenSubdiv (`bench/cpu.mjs`)', table);

@@ -15,11 +15,11 @@ import { CcError } from '../mesh/errors.js';
 import { type Descent, compileDescent } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
 import type { AdaptiveFactors } from '../tess/adaptive.js';
-import { type AdaptiveSettings, adaptiveFactors } from '../tess/factors.js';
+import { type AdaptiveSettings, allocateFaceBounds, boundFaces, boundWork, factorsFromBounds } from '../tess/factors.js';
 import { type NormalCage, type NormalTessellation, normalCage } from '../tess/hardEdges.js';
 import { type TessLayout, type Tessellation, tessLayout } from '../tess/uniform.js';
 import { FastSurface, descentPointCount } from './surface.js';
-import { type TessJob, adaptiveJob, allocateOutput, faceChunks, uniformJob, writeFaces, writeNormals } from './tessellate.js';
+import { type TessJob, adaptiveJob, allocateOutput, faceChunks, uniformJob, workChunks, writeFaces, writeNormals } from './tessellate.js';
 import type { CpuTessellateOptions } from './tessellator.js';
 import type { WorkerReply, WorkerRequest } from './worker.js';
 
@@ -53,6 +53,12 @@ export interface CpuPoolOptions {
 const CHUNKS_PER_THREAD = 8;
 /** Output vertices + triangles below which a chunk is not split further. */
 const MIN_CHUNK_WORK = 40_000;
+/**
+ * The factor pass's work per unit of boundWork (half a region walked), in output vertices +
+ * triangles of the same time (a unit costs about 50× an output vertex or triangle: a region's
+ * patch is loaded, projected and bounded; measured on Suzanne, Big Guy and Monster Frog).
+ */
+const FACTOR_WORK_PER_UNIT = 50;
 
 /** Whether this thread can share memory with workers (Node; a cross-origin isolated page). */
 export function canShareMemory(): boolean {
@@ -96,9 +102,28 @@ export class CpuPool {
     this.surface.setCage(cagePositions);
   }
 
-  /** The adaptive factor pass over the fast surface (tess/factors.ts adaptiveFactors), on this thread. */
-  factors(settings: AdaptiveSettings): AdaptiveFactors {
-    return adaptiveFactors(this.plan, this.plan.base, this.layout, this.surface, settings);
+  /**
+   * The adaptive factor pass over the fast surface (tess/factors.ts adaptiveFactors' bound path):
+   * the faces measured on the threads (boundFaces, each face independent), the factors combined
+   * from them on this thread (factorsFromBounds) — the same factors whatever the thread count.
+   */
+  async factors(settings: AdaptiveSettings, opts: CpuTessellateOptions = {}): Promise<AdaptiveFactors & { threads: number }> {
+    const { plan, layout } = this;
+    const base = plan.base;
+    const nF = base.numFaces;
+    const work = boundWork(plan, base);
+    const threads = this.threadsFor(FACTOR_WORK_PER_UNIT * work[nF]!);
+    const out = allocateFaceBounds(base, threads > 1);
+    if (threads === 1) boundFaces(plan, base, layout, this.surface, settings, 0, nF, out);
+    else {
+      const chunks = Math.max(
+        threads,
+        Math.min(threads * CHUNKS_PER_THREAD, Math.ceil((FACTOR_WORK_PER_UNIT * work[nF]!) / MIN_CHUNK_WORK)),
+      );
+      const bounds = workChunks((f) => work[f]!, nF, chunks);
+      await this.dispatch(threads, { kind: 'bounds', settings: plainSettings(settings), out }, bounds, opts);
+    }
+    return { ...factorsFromBounds(base, layout, settings, out), threads };
   }
 
   uniform(segments: number, opts: CpuTessellateOptions = {}): Promise<Tessellation & { threads: number }> {
@@ -145,14 +170,21 @@ export class CpuPool {
       return { ...out, threads };
     }
     const out = allocateOutput(job, true);
-    const workers = this.startWorkers(threads);
-    // Held while they work (in Node an unreferenced worker would let the process exit under the await).
-    for (const w of workers) w.hold();
-    for (const w of workers) w.post({ kind: 'job', job, out });
     // Each chunk costs a message round trip (a millisecond or more on a loaded machine): no more than the work needs.
     const work = job.vertices + job.triangles;
     const bounds = faceChunks(job, nF, Math.max(threads, Math.min(threads * CHUNKS_PER_THREAD, Math.ceil(work / MIN_CHUNK_WORK))));
+    await this.dispatch(threads, { kind: 'job', job, out }, bounds, opts);
+    return { ...out, threads };
+  }
+
+  /** The face ranges [bounds[i], bounds[i + 1]) of one job (`setup`) handed to whichever of `threads` workers is free. */
+  private async dispatch(threads: number, setup: WorkerRequest, bounds: number[], opts: CpuTessellateOptions): Promise<void> {
+    const workers = this.startWorkers(threads);
+    // Held while they work (in Node an unreferenced worker would let the process exit under the await).
+    for (const w of workers) w.hold();
+    for (const w of workers) w.post(setup);
     const chunks = bounds.length - 1;
+    const stage = setup.kind === 'bounds' ? 'factors' : 'tessellate';
     await new Promise<void>((resolve, reject) => {
       let next = 0;
       let done = 0;
@@ -172,14 +204,14 @@ export class CpuPool {
         if (failed) return;
         failed = true;
         cleanup();
-        reject(new CcError('limit', `CPU tessellation thread failed: ${message}`));
+        reject(new CcError('limit', `CPU ${stage === 'factors' ? 'factor' : 'tessellation'} thread failed: ${message}`));
       };
       for (const w of workers) {
         w.listen((r) => {
           if (failed) return;
           if (r.kind === 'error') return fail(r.message);
           done++;
-          opts.onProgress?.('tessellate', done / chunks);
+          if (stage === 'tessellate') opts.onProgress?.('tessellate', done / chunks);
           if (done === chunks) {
             cleanup();
             resolve();
@@ -188,7 +220,6 @@ export class CpuPool {
         give(w);
       }
     });
-    return { ...out, threads };
   }
 
   private startWorkers(n: number): PoolWorker[] {
@@ -200,4 +231,9 @@ export class CpuPool {
     }
     return this.workers.slice(0, n);
   }
+}
+
+/** The settings as plain numbers and arrays (what a worker message carries). */
+function plainSettings(s: AdaptiveSettings): AdaptiveSettings {
+  return { ...s, viewProjection: Array.from(s.viewProjection), eye: Array.from(s.eye) };
 }

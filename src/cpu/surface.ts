@@ -59,6 +59,9 @@ export class FastSurface {
   private readonly ringPatches = new Map<number, Int32Array>();
   /** The stored patch whose points `cps` holds (−1: none, or the points changed since). */
   private loadedPatch = -1;
+  /** The ring block patch (ringPoint's key) whose points `cps` holds (−1: none), and the t `line` was reduced at for it (NaN: none). */
+  private loadedRing = -1;
+  private ringLineT = Number.NaN;
 
   /**
    * `points`: the subdivision pass already run (shared between threads); otherwise it runs
@@ -95,6 +98,7 @@ export class FastSurface {
       throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cagePositions.length / 3}`);
     }
     this.loadedPatch = -1;
+    this.loadedRing = -1;
     applyPlanStencils(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, plan.numBaseVertices, cagePositions, P);
     applyStencilRows(d.pointOffsets, d.pointSources, d.pointWeights, P, P, d.numPlanPoints);
     this.rings.run(P);
@@ -103,6 +107,7 @@ export class FastSurface {
   /** The shared points changed under this evaluator (another thread ran setCage): forget what it loaded from them. */
   pointsChanged(): void {
     this.loadedPatch = -1;
+    this.loadedRing = -1;
   }
 
   /**
@@ -119,7 +124,8 @@ export class FastSurface {
     const x = Math.min(n - 1, Math.floor(u * n));
     const y = Math.min(n - 1, Math.floor(v * n));
     const e = this.regionPatchEntry(ptex, lines, depth, x, y);
-    if (e < 0) return this.mirror.evaluate(ptex, u, v, out);
+    // No stored patch: a ring cell's regular patches as the tessellation evaluates them (pointBlock), else the mirror.
+    if (e < 0) return this.ringPoint(ptex, u, v, out) || this.mirror.evaluate(ptex, u, v, out);
     const pid = e >> 1;
     const nd = n >> (e & 1);
     const sh = d.patchSharpness;
@@ -240,6 +246,21 @@ export class FastSurface {
       if (QUADRANT_CORNER[q] !== k0) break;
     }
     const key = c * 64 + block * 4 + q;
+    // The points of a row that end on the same block patch share its points and, at the same t, its reduced row.
+    if (key !== this.loadedRing) this.loadRing(key, c, block, q, k0, R);
+    bsplineWeights(s, this.wu, this.dwu);
+    if (t !== this.ringLineT) {
+      bsplineWeights(t, this.wv, this.dwv);
+      this.reduceRow(this.wv, this.dwv);
+      this.ringLineT = t;
+    }
+    this.lineSample(this.wu, 0, this.dwu, 0, scale, out);
+    return true;
+  }
+
+  /** Ring block patch `key` (cell c, block, quadrant q) into `cps`: its 16 point ids, kept per key. */
+  private loadRing(key: number, c: number, block: number, q: number, k0: number, R: number): void {
+    const d = this.descent;
     let ids = this.ringPatches.get(key);
     if (!ids) {
       const ringN = d.rings[R]!;
@@ -254,12 +275,8 @@ export class FastSurface {
       for (let g = 0; g < 16; g++) ids[g] = first + ringSlotAround(i, im, ip, ip2, L[2 * g]!, L[2 * g + 1]!);
       this.ringPatches.set(key, ids);
     }
-    bsplineWeights(s, this.wu, this.dwu);
-    bsplineWeights(t, this.wv, this.dwv);
     this.loadPoints(ids, 0);
-    this.reduceRow(this.wv, this.dwv);
-    this.lineSample(this.wu, 0, this.dwu, 0, scale, out);
-    return true;
+    this.loadedRing = key;
   }
 
   /** Patch pid's control points into `cps` (zero where the id is −1). */
@@ -273,6 +290,8 @@ export class FastSurface {
   /** 16 point ids ids[at..at+15] into `cps` (zero where the id is −1). */
   private loadPoints(ids: Int32Array, at: number): void {
     this.loadedPatch = -1;
+    this.loadedRing = -1;
+    this.ringLineT = Number.NaN;
     const P = this.points;
     const q = this.cps;
     for (let g = 0; g < 16; g++) {
@@ -289,6 +308,7 @@ export class FastSurface {
 
   /** The loaded patch reduced across its rows with weights wv, dwv: `line` = 4 points along u, then 4 of ∂/∂t. */
   private reduceRow(wv: Float64Array, dwv: Float64Array): void {
+    this.ringLineT = Number.NaN;
     const q = this.cps;
     const l = this.line;
     const w0 = wv[0]!;

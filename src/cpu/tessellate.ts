@@ -401,14 +401,22 @@ function writeAdaptiveFaces(
  */
 export function faceChunks(job: TessJob, numFaces: number, chunks: number): number[] {
   const blocks = job.kind === 'uniform' ? job.blocks : job.faceBlocks;
-  const total = job.vertices + job.triangles;
+  return workChunks((f) => blocks[f]! + job.faceTriangles[f]!, numFaces, chunks);
+}
+
+/**
+ * Face ranges [start, end) of about equal work, at most `chunks` of them; `done(f)`: the work of
+ * faces [0, f) (a prefix sum, done(numFaces) the total).
+ */
+export function workChunks(done: (f: number) => number, numFaces: number, chunks: number): number[] {
+  const total = done(numFaces);
   const bounds = [0];
   let next = 1;
   for (let f = 0; f < numFaces && next < chunks; f++) {
-    const done = blocks[f + 1]! + job.faceTriangles[f + 1]!;
-    if (done >= (total * next) / chunks) {
+    const d = done(f + 1);
+    if (d >= (total * next) / chunks) {
       bounds.push(f + 1);
-      while (next < chunks && done >= (total * next) / chunks) next++;
+      while (next < chunks && d >= (total * next) / chunks) next++;
     }
   }
   if (bounds[bounds.length - 1] !== numFaces) bounds.push(numFaces);

@@ -3,11 +3,14 @@
  * worker_threads: src/node/cpuWorker.ts; a browser's Web Worker would post the same messages):
  * `init` brings the plan, its descent and the shared point buffer (the subdivision pass runs
  * once, on the caller's thread, into a SharedArrayBuffer); `job` the offsets of one output and
- * its shared output arrays; `faces` a range of faces to write. Every face writes only its own
- * output, so the bytes do not depend on which thread wrote which range.
+ * its shared output arrays, or `bounds` the settings of an adaptive factor pass and its shared
+ * per-face measurements (tess/factors.ts boundFaces); `faces` a range of faces to write or to
+ * measure. Every face writes only its own output, so the bytes do not depend on which thread
+ * wrote which range.
  */
 import type { Descent } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
+import { type AdaptiveSettings, type FaceBounds, boundFaces } from '../tess/factors.js';
 import { type TessLayout, tessLayout } from '../tess/uniform.js';
 import { FastSurface } from './surface.js';
 import { type TessJob, type TessOutput, writeFaces } from './tessellate.js';
@@ -15,6 +18,7 @@ import { type TessJob, type TessOutput, writeFaces } from './tessellate.js';
 export type WorkerRequest =
   | { kind: 'init'; plan: Plan; descent: Descent; points: Float64Array }
   | { kind: 'job'; job: TessJob; out: TessOutput }
+  | { kind: 'bounds'; settings: AdaptiveSettings; out: FaceBounds }
   | { kind: 'faces'; id: number; start: number; end: number };
 
 export type WorkerReply = { kind: 'done'; id: number } | { kind: 'error'; id: number; message: string };
@@ -26,6 +30,7 @@ export function workerHandler(): (m: WorkerRequest) => WorkerReply | null {
   let layout: TessLayout | null = null;
   let job: TessJob | null = null;
   let out: TessOutput | null = null;
+  let bounds: { settings: AdaptiveSettings; out: FaceBounds } | null = null;
   return (m) => {
     if (m.kind === 'init') {
       plan = m.plan;
@@ -33,15 +38,17 @@ export function workerHandler(): (m: WorkerRequest) => WorkerReply | null {
       layout = tessLayout(m.plan, m.plan.base);
       return null;
     }
-    if (m.kind === 'job') {
-      job = m.job;
-      out = m.out;
+    if (m.kind === 'job' || m.kind === 'bounds') {
+      job = m.kind === 'job' ? m.job : null;
+      out = m.kind === 'job' ? m.out : null;
+      bounds = m.kind === 'bounds' ? { settings: m.settings, out: m.out } : null;
       surface?.pointsChanged(); // a new frame: the caller may have run setCage on the shared points
       return null;
     }
     try {
-      if (!surface || !plan || !layout || !job || !out) throw new Error('worker: faces before init and job');
-      writeFaces(surface, plan, plan.base, layout, job, m.start, m.end, out);
+      if (!surface || !plan || !layout || !((job && out) || bounds)) throw new Error('worker: faces before init and job');
+      if (bounds) boundFaces(plan, plan.base, layout, surface, bounds.settings, m.start, m.end, bounds.out);
+      else writeFaces(surface, plan, plan.base, layout, job!, m.start, m.end, out!);
       return { kind: 'done', id: m.id };
     } catch (e) {
       return { kind: 'error', id: m.id, message: e instanceof Error ? e.message : String(e) };

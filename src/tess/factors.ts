@@ -338,10 +338,11 @@ const NET = new Float64Array(48);
 /** projectNet's result: NET in pixels (x y per point). */
 const NET_PX = new Float64Array(32);
 const CURVE = new Float64Array(8);
-const LINE = new Float64Array(8);
 const HALF_LEFT = new Float64Array(8);
 const HALF_RIGHT = new Float64Array(8);
 const CHAIN = new Float64Array(8);
+const BOTH_LEFT = new Float64Array(8);
+const BOTH_RIGHT = new Float64Array(8);
 const CW = new Float64Array(4);
 const CDW = new Float64Array(4);
 
@@ -463,9 +464,10 @@ function sharpChain(q: Float64Array, a0: number, b0: number): number {
 export function curveBound(q: Float64Array, a: number, b: number): number {
   if (isSemiSharp(a) && isSemiSharp(b)) {
     halveCurve(q, a, b, HALF_LEFT, HALF_RIGHT);
-    const left = Float64Array.from(HALF_LEFT);
-    const right = Float64Array.from(HALF_RIGHT);
-    return 4 * Math.max(sharpChain(left, decrementSharpness(a), 0), sharpChain(right, 0, decrementSharpness(b)));
+    // Copies: sharpChain halves into HALF_LEFT / HALF_RIGHT itself.
+    BOTH_LEFT.set(HALF_LEFT);
+    BOTH_RIGHT.set(HALF_RIGHT);
+    return 4 * Math.max(sharpChain(BOTH_LEFT, decrementSharpness(a), 0), sharpChain(BOTH_RIGHT, 0, decrementSharpness(b)));
   }
   return sharpChain(q, a, b);
 }
@@ -478,12 +480,26 @@ export function curveBound(q: Float64Array, a: number, b: number): number {
  * smooth and infinitely sharp lines, an estimate beside a semisharp one). Filip, Magedson and
  * Markot, "Surface algorithms using bounds on derivatives" (CAGD 1986): a grid of spacing h
  * triangulated by diagonals is within h²/8 · (M_uu + 2 M_uv + M_vv) of the surface.
+ * From NET_BOUNDS (netLineBounds of the same net).
  */
-function netFaceBound(sh: ArrayLike<number>): number {
-  const su0 = sh[0]!;
-  const su1 = sh[1]!;
-  const sv0 = sh[2]!;
-  const sv1 = sh[3]!;
+function netFaceBound(): number {
+  return NET_BOUNDS[0]! + 2 * NET_BOUNDS[2]! + NET_BOUNDS[1]!;
+}
+
+/** netLineBounds' result: M_uu, M_vv, M_uv of the projected net. */
+const NET_BOUNDS = new Float64Array(3);
+
+/**
+ * The three bounds of the projected net that netFaceBound sums and netSideBound reads (M_uu for
+ * sides 0 and 2, M_vv for 1 and 3, M_uv for all: the side's lines are the face's rows or
+ * columns, the same curveBound calls), computed once per net into NET_BOUNDS. Sharpnesses:
+ * sh[at..at+3] (u0, u1, v0, v1).
+ */
+function netLineBounds(sh: ArrayLike<number>, at: number): void {
+  const su0 = sh[at]!;
+  const su1 = sh[at + 1]!;
+  const sv0 = sh[at + 2]!;
+  const sv1 = sh[at + 3]!;
   let muu = 0;
   let mvv = 0;
   let muv = 0;
@@ -507,7 +523,9 @@ function netFaceBound(sh: ArrayLike<number>): number {
       muv = Math.max(muv, Math.hypot(tx, ty));
     }
   }
-  return muu + 2 * muv + mvv;
+  NET_BOUNDS[0] = muu;
+  NET_BOUNDS[1] = mvv;
+  NET_BOUNDS[2] = muv;
 }
 
 /**
@@ -516,10 +534,10 @@ function netFaceBound(sh: ArrayLike<number>): number {
  * convex combination of them), and the chord length in pixels of the side's boundary curve (its
  * 4 control points: the lines weighted by curveWeights across the side; WGSL netSideBound).
  */
-function netSideBound(k: number, sh: ArrayLike<number>, out: Float64Array): void {
+function netSideBound(k: number, sh: ArrayLike<number>, at: number, out: Float64Array): void {
   const alongU = k === 0 || k === 2;
   // Across the side: weights of the other direction at its end (0 or 1).
-  curveWeights(k === 1 || k === 2 ? 1 : 0, alongU ? sh[2]! : sh[0]!, alongU ? sh[3]! : sh[1]!, CW, CDW);
+  endWeights(k === 1 || k === 2 ? 1 : 0, alongU ? sh[at + 2]! : sh[at]!, alongU ? sh[at + 3]! : sh[at + 1]!);
   for (let a = 0; a < 4; a++) {
     let x = 0;
     let y = 0;
@@ -531,68 +549,56 @@ function netSideBound(k: number, sh: ArrayLike<number>, out: Float64Array): void
     CURVE[2 * a] = x;
     CURVE[2 * a + 1] = y;
   }
-  const sa = alongU ? sh[0]! : sh[2]!;
-  const sb = alongU ? sh[1]! : sh[3]!;
+  const sa = alongU ? sh[at]! : sh[at + 2]!;
+  const sb = alongU ? sh[at + 1]! : sh[at + 3]!;
   // The bound: every line of the net along the side, not its boundary curve alone — the strip of
   // triangles along the side spans 1/k of it into the patch, where the curve may bend more (a
-  // straight crease line beside a curved surface).
-  let M = 0;
-  for (let b = 0; b < 4; b++) {
-    for (let a = 0; a < 4; a++) {
-      const g = alongU ? 4 * b + a : 4 * a + b;
-      LINE[2 * a] = NET_PX[2 * g]!;
-      LINE[2 * a + 1] = NET_PX[2 * g + 1]!;
-    }
-    M = Math.max(M, curveBound(LINE, sa, sb));
-  }
-  // And the twist: a strip triangle spans 1/k along the side and 1/m across, its error has the
-  // term 2 M_uv / (8 k m) ≤ 2 M_uv / (8 k²) where m ≥ k.
-  let muv = 0;
-  for (let j = 0; j < 3; j++) {
-    for (let i = 0; i < 3; i++) {
-      const g = 2 * (4 * j + i);
-      muv = Math.max(
-        muv,
-        Math.hypot(
-          NET_PX[g + 10]! - NET_PX[g + 8]! - NET_PX[g + 2]! + NET_PX[g]!,
-          NET_PX[g + 11]! - NET_PX[g + 9]! - NET_PX[g + 3]! + NET_PX[g + 1]!,
-        ),
-      );
-    }
-  }
-  out[0] = M + 2 * muv;
+  // straight crease line beside a curved surface): the rows' M_uu or the columns' M_vv. And the
+  // twist: a strip triangle spans 1/k along the side and 1/m across, its error has the term
+  // 2 M_uv / (8 k m) ≤ 2 M_uv / (8 k²) where m ≥ k. Both from netLineBounds.
+  out[0] = (alongU ? NET_BOUNDS[0]! : NET_BOUNDS[1]!) + 2 * NET_BOUNDS[2]!;
   // The side's end points: the curve at 0 and 1.
   let x0 = 0;
   let y0 = 0;
-  curveWeights(0, sa, sb, CW, CDW);
+  endWeights(0, sa, sb);
   for (let a = 0; a < 4; a++) (x0 += CW[a]! * CURVE[2 * a]!), (y0 += CW[a]! * CURVE[2 * a + 1]!);
   let x1 = 0;
   let y1 = 0;
-  curveWeights(1, sa, sb, CW, CDW);
+  endWeights(1, sa, sb);
   for (let a = 0; a < 4; a++) (x1 += CW[a]! * CURVE[2 * a]!), (y1 += CW[a]! * CURVE[2 * a + 1]!);
   out[1] = Math.hypot(x1 - x0, y1 - y0);
 }
 
-/** (u, v) of local (s, t) in cell (x, y) of N × N of a ptex face (WGSL cellParam). */
-function cellParam(N: number, x: number, y: number, s: number, t: number): [number, number] {
-  return [(x + s) / N, (y + t) / N];
+/** curveWeights(t, a, b) into CW for t = 0 or 1; a smooth line's (a = b = 0) kept from one call (the same numbers). */
+function endWeights(t: number, a: number, b: number): void {
+  if (a === 0 && b === 0) CW.set(t === 0 ? SMOOTH_AT_0 : SMOOTH_AT_1);
+  else curveWeights(t, a, b, CW, CDW);
 }
+const SMOOTH_AT_0 = new Float64Array(4);
+const SMOOTH_AT_1 = new Float64Array(4);
+curveWeights(0, 0, 0, SMOOTH_AT_0, new Float64Array(4));
+curveWeights(1, 0, 0, SMOOTH_AT_1, new Float64Array(4));
 
-/** Region (x, y) of the r-th region along local side k of a ptex face with N × N regions (WGSL sideRegionOf). */
-function sideRegionOf(N: number, k: number, r: number): [number, number] {
-  if (k === 0) return [r, 0];
-  if (k === 1) return [N - 1, r];
-  if (k === 2) return [r, N - 1];
-  return [0, r];
+/** (u, v) of local (s, t) in cell (x, y) of N × N of a ptex face into UV (WGSL cellParam). */
+function cellParam(N: number, x: number, y: number, s: number, t: number): void {
+  UV[0] = (x + s) / N;
+  UV[1] = (y + t) / N;
 }
+const UV = new Float64Array(2);
 
-/** Local (s, t) of the point at t along side k of a cell, from its corner k (WGSL cellSideParam). */
-function cellSideParam(k: number, t: number): [number, number] {
-  if (k === 0) return [t, 0];
-  if (k === 1) return [1, t];
-  if (k === 2) return [1 - t, 1];
-  return [0, 1 - t];
+/** Region (x, y) of the r-th region along local side k of a ptex face with N × N regions into REGION (WGSL sideRegionOf). */
+function sideRegionOf(N: number, k: number, r: number): void {
+  REGION[0] = k === 0 || k === 2 ? r : k === 1 ? N - 1 : 0;
+  REGION[1] = k === 1 || k === 3 ? r : k === 0 ? 0 : N - 1;
 }
+const REGION = new Int32Array(2);
+
+/** Local (s, t) of the point at t along side k of a cell, from its corner k, into ST (WGSL cellSideParam). */
+function cellSideParam(k: number, t: number): void {
+  ST[0] = k === 0 ? t : k === 1 ? 1 : k === 2 ? 1 - t : 0;
+  ST[1] = k === 0 ? 0 : k === 1 ? t : k === 2 ? 1 : 1 - t;
+}
+const ST = new Float64Array(2);
 
 /**
  * The leaf cells (patch, inner, ring) of the cell tree at `root`, cell (x, y) of N × N in its
@@ -603,7 +609,10 @@ function cellSideParam(k: number, t: number): [number, number] {
 export function cellLeaves(d: Descent, root: number, N: number, x: number, y: number, side: number, out: Int32Array): number {
   const stack = CELL_STACK;
   let count = 0;
-  stack.set([root, N, x, y], 0);
+  stack[0] = root;
+  stack[1] = N;
+  stack[2] = x;
+  stack[3] = y;
   let top = 1;
   while (top > 0 && count < MAX_CELL_LEAVES) {
     top--;
@@ -613,7 +622,10 @@ export function cellLeaves(d: Descent, root: number, N: number, x: number, y: nu
     const cy = stack[4 * top + 3]!;
     if (c < 0) continue;
     if (d.cells[c] !== CellKind.Split) {
-      out.set([c, n, cx, cy], 4 * count);
+      out[4 * count] = c;
+      out[4 * count + 1] = n;
+      out[4 * count + 2] = cx;
+      out[4 * count + 3] = cy;
       count++;
       continue;
     }
@@ -622,7 +634,10 @@ export function cellLeaves(d: Descent, root: number, N: number, x: number, y: nu
       const qy = q >> 1;
       const off = (side === 0 && qy !== 0) || (side === 1 && qx !== 1) || (side === 2 && qy !== 1) || (side === 3 && qx !== 0);
       if (off || top >= MAX_CELL_LEAVES) continue;
-      stack.set([d.cells[c + 1 + q]!, 2 * n, 2 * cx + qx, 2 * cy + qy], 4 * top);
+      stack[4 * top] = d.cells[c + 1 + q]!;
+      stack[4 * top + 1] = 2 * n;
+      stack[4 * top + 2] = 2 * cx + qx;
+      stack[4 * top + 3] = 2 * cy + qy;
       top++;
     }
   }
@@ -645,6 +660,7 @@ interface CullState {
 
 /** A point's frustum bits into the face's (all its points beyond one plane: culled; WGSL cullPoint). */
 function cullPoint(st: CullState, m: ArrayLike<number>, margin: number, x: number, y: number, z: number): void {
+  if (st.outside === 0) return; // in front of every plane already: no point can change that
   const cx = m[0]! * x + m[4]! * y + m[8]! * z + m[12]!;
   const cy = m[1]! * x + m[5]! * y + m[9]! * z + m[13]!;
   const cz = m[2]! * x + m[6]! * y + m[10]! * z + m[14]!;
@@ -672,6 +688,7 @@ function cullNormal(
   ny: number,
   nz: number,
 ): void {
+  if (!st.allBack) return; // a normal faced the eye already: no other can change that
   const tx = eye[0]! - x;
   const ty = eye[1]! - y;
   const tz = eye[2]! - z;
@@ -686,8 +703,8 @@ function cullNormal(
  * facet's diagonals, twice its mean du × dv) at their centres.
  */
 function netCull(st: CullState, s: AdaptiveSettings, margin: number, backCos: number): void {
-  for (let g = 0; g < 16; g++) cullPoint(st, s.viewProjection, margin, NET[3 * g]!, NET[3 * g + 1]!, NET[3 * g + 2]!);
-  for (let j = 0; j < 3; j++) {
+  for (let g = 0; g < 16 && st.outside !== 0; g++) cullPoint(st, s.viewProjection, margin, NET[3 * g]!, NET[3 * g + 1]!, NET[3 * g + 2]!);
+  for (let j = 0; j < 3 && st.allBack; j++) {
     for (let i = 0; i < 3; i++) {
       const a = 3 * (4 * j + i);
       const d1x = NET[a + 15]! - NET[a]!;
@@ -719,9 +736,9 @@ function netCull(st: CullState, s: AdaptiveSettings, margin: number, backCos: nu
  * for a patch, since the strip of triangles along the side reaches into the cell (the side's own
  * curve alone left `catmark_fan` at 3.2× the target beside a side of factor 1); on a ring sector
  * whose vertex is on this side, also on the ½ (and at valence 3 the ¼) of the side next to it
- * (cellLevels). [M, length, 1 or 0: a sample behind the eye].
+ * (cellLevels). Into ESTIMATE: M, the length, 1 or 0 (a sample behind the eye).
  */
-function cellSideEstimate(nets: ControlNets, s: AdaptiveSettings, p: number, leaf: number, k: number): [number, number, number] {
+function cellSideEstimate(nets: ControlNets, s: AdaptiveSettings, p: number, leaf: number, k: number): void {
   const d = nets.descent;
   const cell = LEAVES[4 * leaf]!;
   const k0 = d.cells[cell] === CellKind.Ring ? d.cells[cell + 3]! : 0;
@@ -741,10 +758,10 @@ function cellSideEstimate(nets: ControlNets, s: AdaptiveSettings, p: number, lea
     const z = 1 / (1 << level);
     // Three samples on the side, three on the line half the (sub)cell inside it.
     for (let i = 0; i < 6; i++) {
-      const [a, b] = cellSideParam(k, tv * (1 - z) + (z * (i % 3)) / 2);
+      cellSideParam(k, tv * (1 - z) + (z * (i % 3)) / 2);
       const w = i < 3 ? 0 : z / 2;
-      const [u, v] = cellParam(LEAVES[4 * leaf + 1]!, LEAVES[4 * leaf + 2]!, LEAVES[4 * leaf + 3]!, a + w * ix, b + w * iy);
-      nets.evaluate(p, u, v, SAMPLE);
+      cellParam(LEAVES[4 * leaf + 1]!, LEAVES[4 * leaf + 2]!, LEAVES[4 * leaf + 3]!, ST[0]! + w * ix, ST[1]! + w * iy);
+      sampleAt(nets, p, UV[0]!, UV[1]!);
       if (!project(s.viewProjection, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!, s.width, s.height, PX, 2 * i)) behind = 1;
     }
     // |C''| ≈ 4 Δ² on either line (spacing ½), |S_uv| ≈ 2 Δ_uv (spacing 1 along, ½ across): as netSideBound, C'' plus twice the twist.
@@ -754,14 +771,16 @@ function cellSideEstimate(nets: ControlNets, s: AdaptiveSettings, p: number, lea
     M = Math.max(M, (CELL_SAFETY * (4 * Math.max(side, inner) + 4 * twist)) / (z * z));
     if (level === 0) len = Math.hypot(PX[2]! - PX[0]!, PX[3]! - PX[1]!) + Math.hypot(PX[4]! - PX[2]!, PX[5]! - PX[3]!);
   }
-  return [M, len, behind];
+  ESTIMATE[0] = M;
+  ESTIMATE[1] = len;
+  ESTIMATE[2] = behind;
 }
 
 /**
  * Estimated M_uu + 2 M_uv + M_vv of a leaf cell that is no patch, in the cell's units (WGSL
  * cellFaceEstimate): a 3 × 3 grid of samples (spacing ½: |S_uu| ≈ 4 Δ², |S_uv| ≈ the corners'
  * twist), times CELL_SAFETY; on a valence-3 ring sector also the ½ × ½ and ¼ × ¼ of it at its
- * vertex. Every sample goes through the culling tests. [B, 1 or 0: a sample behind the eye].
+ * vertex. Every sample goes through the culling tests. Into ESTIMATE: B, 1 or 0 (a sample behind the eye).
  */
 function cellFaceEstimate(
   nets: ControlNets,
@@ -771,7 +790,7 @@ function cellFaceEstimate(
   backCos: number,
   p: number,
   leaf: number,
-): [number, number] {
+): void {
   const d = nets.descent;
   const cell = LEAVES[4 * leaf]!;
   const k0 = d.cells[cell] === CellKind.Ring ? d.cells[cell + 3]! : 0;
@@ -783,14 +802,14 @@ function cellFaceEstimate(
     const s0 = CORNER_X[k0]! * (1 - z);
     const t0 = CORNER_Y[k0]! * (1 - z);
     for (let q = 0; q < 9; q++) {
-      const [u, v] = cellParam(
+      cellParam(
         LEAVES[4 * leaf + 1]!,
         LEAVES[4 * leaf + 2]!,
         LEAVES[4 * leaf + 3]!,
         s0 + (z * (q % 3)) / 2,
         t0 + (z * Math.floor(q / 3)) / 2,
       );
-      nets.evaluate(p, u, v, SAMPLE);
+      sampleAt(nets, p, UV[0]!, UV[1]!);
       cullPoint(st, s.viewProjection, margin, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!);
       cullNormal(st, s.eye, backCos, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!, SAMPLE[9]!, SAMPLE[10]!, SAMPLE[11]!);
       if (!project(s.viewProjection, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!, s.width, s.height, PX, 2 * q)) behind = 1;
@@ -806,21 +825,100 @@ function cellFaceEstimate(
     const muv = Math.hypot(PX[16]! - PX[12]! - PX[4]! + PX[0]!, PX[17]! - PX[13]! - PX[5]! + PX[1]!);
     B = Math.max(B, (CELL_SAFETY * (4 * muu + 2 * muv + 4 * mvv)) / (z * z));
   }
-  return [B, behind];
+  ESTIMATE[0] = B;
+  ESTIMATE[1] = behind;
 }
 const SAMPLE = new Float64Array(12);
 const PX = new Float64Array(18);
 const SIDE = new Float64Array(2);
+/** cellSideEstimate's and cellFaceEstimate's results. */
+const ESTIMATE = new Float64Array(3);
+
+/**
+ * The samples of one face's cells that are no patch, by (ptex, u, v): a side's samples are
+ * mostly its cell's face samples again (the 3 × 3 grid's border and middle lines), so each is
+ * evaluated once per face (`newFaceSamples` forgets them). Open addressing; a slot is live when
+ * its stamp is the current face's.
+ */
+const MEMO_SLOTS = 1024;
+const MEMO = {
+  face: 0,
+  stamp: new Int32Array(MEMO_SLOTS),
+  ptex: new Int32Array(MEMO_SLOTS),
+  uv: new Float64Array(2 * MEMO_SLOTS),
+  sample: new Float64Array(12 * MEMO_SLOTS),
+  used: 0,
+};
+
+function newFaceSamples(): void {
+  MEMO.face++;
+  MEMO.used = 0;
+}
+
+/** nets.evaluate(p, u, v) into SAMPLE, once per face and point (the same numbers: evaluate is a function of its arguments). */
+function sampleAt(nets: ControlNets, p: number, u: number, v: number): void {
+  const m = MEMO;
+  let h =
+    (Math.imul(p, 0x9e3779b1) ^ Math.imul(Math.floor(u * 4096), 0x85ebca6b) ^ Math.imul(Math.floor(v * 4096), 0xc2b2ae35)) &
+    (MEMO_SLOTS - 1);
+  for (; m.stamp[h] === m.face; h = (h + 1) & (MEMO_SLOTS - 1)) {
+    if (m.ptex[h] === p && m.uv[2 * h] === u && m.uv[2 * h + 1] === v) {
+      for (let c = 0; c < 12; c++) SAMPLE[c] = m.sample[12 * h + c]!;
+      return;
+    }
+  }
+  // A point without surface leaves SAMPLE as it was (as a direct call would) and is not kept.
+  if (!nets.evaluate(p, u, v, SAMPLE) || m.used >= MEMO_SLOTS / 2) return;
+  m.stamp[h] = m.face;
+  m.ptex[h] = p;
+  m.uv[2 * h] = u;
+  m.uv[2 * h + 1] = v;
+  for (let c = 0; c < 12; c++) m.sample[12 * h + c] = SAMPLE[c]!;
+  m.used++;
+}
+
+/**
+ * What a face's walk measured on its stored patches, for the walks of its sides (one thread's
+ * state): a patch lies on its face's walk and on the walks of up to 4 of its sides, which read
+ * its net's bounds (netLineBounds), its side lengths (netSideBound) and whether it reaches behind
+ * the eye from here instead of loading and projecting the net again — the same calls on the same
+ * net, so the same numbers. By patch id; `stamp` marks the entries of the current `pass`.
+ */
+const NET_CACHE = {
+  pass: 0,
+  stamp: new Int32Array(0),
+  /** M_uu, M_vv, M_uv per patch. */
+  bounds: new Float64Array(0),
+  /** The length of side k (netSideBound) per patch, 4 each. */
+  len: new Float64Array(0),
+  /** Bit k: side k's length is kept; bit 4: a point of the net is behind the eye. */
+  flags: new Uint8Array(0),
+};
+
+/** A new pass over the net cache (sized for `patches`): every entry of an earlier pass is stale. */
+function newNetPass(patches: number): void {
+  const c = NET_CACHE;
+  if (c.stamp.length < patches) {
+    c.stamp = new Int32Array(patches);
+    c.bounds = new Float64Array(3 * patches);
+    c.len = new Float64Array(4 * patches);
+    c.flags = new Uint8Array(patches);
+    c.pass = 0;
+  }
+  c.pass++;
+}
 
 /**
  * Side k of face f (WGSL faceSideBound): N²·M over the leaf cells along it (in the ptex face's
  * units: a chord over 1/k of the side deviates by at most that / 8k²; a half edge of a triangle
  * or n-gon is half the edge, ×4), the side's length in pixels, and 1 when a point is behind the
- * eye. A quad's side k is side k of its ptex face; a triangle's or n-gon's, side 0 of sub-face k
- * and side 3 of the next.
+ * eye, into SIDE_BOUND. A quad's side k is side k of its ptex face; a triangle's or n-gon's, side
+ * 0 of sub-face k and side 3 of the next. A patch the face's walk measured comes from NET_CACHE.
  */
-function faceSideBound(plan: Plan, base: Level, nets: ControlNets, s: AdaptiveSettings, f: number, k: number): [number, number, number] {
+function faceSideBound(plan: Plan, base: Level, nets: ControlNets, s: AdaptiveSettings, f: number, k: number): void {
   const d = nets.descent;
+  const sh = d.patchSharpness;
+  const cache = NET_CACHE;
   const n = base.faceOffsets[f + 1]! - base.faceOffsets[f]!;
   const p0 = plan.facePtexOffset[f]!;
   let behind = 0;
@@ -832,7 +930,9 @@ function faceSideBound(plan: Plan, base: Level, nets: ControlNets, s: AdaptiveSe
     const c = n === 4 ? 1 : 2;
     const N = 1 << plan.ptexDepth[p]!;
     for (let r = 0; r < N; r++) {
-      const [x, y] = sideRegionOf(N, sk, r);
+      sideRegionOf(N, sk, r);
+      const x = REGION[0]!;
+      const y = REGION[1]!;
       const leaves = cellLeaves(d, d.regionCell[plan.ptexRegionOffset[p]! + y * N + x]!, N, x, y, sk, LEAVES);
       for (let l = 0; l < leaves; l++) {
         const cell = LEAVES[4 * l]!;
@@ -840,86 +940,114 @@ function faceSideBound(plan: Plan, base: Level, nets: ControlNets, s: AdaptiveSe
         let M = 0;
         if (d.cells[cell] === CellKind.Patch) {
           const pid = d.cells[cell + 1]!;
-          loadNet(nets, pid);
-          if (!projectNet(s.viewProjection, s.width, s.height)) behind = 1;
-          netSideBound(sk, d.patchSharpness.subarray(4 * pid, 4 * pid + 4), SIDE);
-          M = SIDE[0]!;
-          len += SIDE[1]!;
+          if (cache.stamp[pid] === cache.pass && cache.flags[pid]! & (1 << sk)) {
+            if (cache.flags[pid]! & 16) behind = 1;
+            M = (sk === 0 || sk === 2 ? cache.bounds[3 * pid]! : cache.bounds[3 * pid + 1]!) + 2 * cache.bounds[3 * pid + 2]!;
+            len += cache.len[4 * pid + sk]!;
+          } else {
+            loadNet(nets, pid);
+            if (!projectNet(s.viewProjection, s.width, s.height)) behind = 1;
+            netLineBounds(sh, 4 * pid);
+            netSideBound(sk, sh, 4 * pid, SIDE);
+            M = SIDE[0]!;
+            len += SIDE[1]!;
+          }
         } else {
-          const [Ms, ls, b] = cellSideEstimate(nets, s, p, l, sk);
-          if (b) behind = 1;
-          M = Ms;
-          len += ls;
+          cellSideEstimate(nets, s, p, l, sk);
+          if (ESTIMATE[2]) behind = 1;
+          M = ESTIMATE[0]!;
+          len += ESTIMATE[1]!;
         }
         bound = Math.max(bound, c * c * Nc * Nc * M);
       }
     }
   }
-  return [bound, len, behind];
+  SIDE_BOUND[0] = bound;
+  SIDE_BOUND[1] = len;
+  SIDE_BOUND[2] = behind;
+}
+/** faceSideBound's result: bound, length, behind. */
+const SIDE_BOUND = new Float64Array(3);
+
+/**
+ * What the bound path measures on each face, before the edges and faces combine it into factors
+ * (factorsFromBounds): per face its bound and flags, per face corner slot (faceOffsets) the
+ * bound, the length and the behind flag of that local side. Faces are independent here, so
+ * threads may fill disjoint face ranges (src/cpu/pool.ts) and the factors do not change.
+ */
+export interface FaceBounds {
+  /** Per face: max N²·B over its leaves. */
+  face: Float64Array;
+  /** Per face: bit 0 a point behind the eye, bit 1 culled, bit 2 measured (a used face). */
+  faceFlags: Uint8Array;
+  /** Per face corner slot: faceSideBound's bound, length and behind flag of that side. */
+  side: Float64Array;
+  sideLength: Float64Array;
+  sideBehind: Uint8Array;
+}
+
+/** FaceBounds for a level (in SharedArrayBuffers when `shared`, for threads). */
+export function allocateFaceBounds(base: Level, shared = false): FaceBounds {
+  const buf = (bytes: number) => (shared ? new SharedArrayBuffer(bytes) : new ArrayBuffer(bytes));
+  const nF = base.numFaces;
+  const slots = base.faceOffsets[nF]!;
+  return {
+    face: new Float64Array(buf(8 * nF)),
+    faceFlags: new Uint8Array(buf(nF)),
+    side: new Float64Array(buf(8 * slots)),
+    sideLength: new Float64Array(buf(8 * slots)),
+    sideBehind: new Uint8Array(buf(slots)),
+  };
+}
+
+/** Per-face work of the bound path (cells walked), for splitting faces between threads: prefix sums, numFaces + 1. */
+export function boundWork(plan: Plan, base: Level): Float64Array {
+  const nF = base.numFaces;
+  const work = new Float64Array(nF + 1);
+  for (let f = 0; f < nF; f++) {
+    const n = base.faceOffsets[f + 1]! - base.faceOffsets[f]!;
+    const p0 = plan.facePtexOffset[f]!;
+    let w = 0;
+    // Each region is walked once for the face and about once more for a side.
+    for (let c = 0; c < (n === 4 ? 1 : n); c++) w += 2 << (2 * plan.ptexDepth[p0 + c]!);
+    work[f + 1] = work[f]! + w;
+  }
+  return work;
 }
 
 /**
- * Factors from bounds (no displacement map; the GPU's path with `displaced` 0). Every ptex face
- * is walked region by region (its 2^depth × 2^depth regions, plan.ptexDepth) and each region down
- * its cell tree (cellLeaves):
- * - a leaf that is a stored patch (every one away from the extraordinary vertices) is measured on
- *   its control net, projected to pixels: netFaceBound for a face, netSideBound for an edge. A
- *   leaf of parameter size 1/N, over which a chord spans 1/k of the ptex face, deviates by at
- *   most N² M / (8 k²) (M in the leaf's own units), so k = ⌈√(N² M / 8ε)⌉; a half edge of a
- *   triangle or n-gon spans half the edge (×4 under the root). The net's hull holds the patch, so
- *   the frustum test on the net is exact; the back-face test takes the net's 9 facets.
- * - a leaf that is no patch (at an extraordinary vertex: a ring sector, an inner cell) is
- *   estimated from samples (cellFaceEstimate, cellSideEstimate) and culled on them.
- * The cost per face is fixed by its cells, not by any sampling density.
+ * The bound path's measurements of faces [f0, f1) into `out` (WGSL boundFaceFactor's walk and
+ * faceSideBound for each of the face's sides): the face's walk first, which keeps what it
+ * measured on each patch (NET_CACHE) for the side walks after it.
  */
-export function boundedFactors(plan: Plan, base: Level, layout: TessLayout, nets: ControlNets, s: AdaptiveSettings): AdaptiveFactors {
-  const eps = s.errorPx ?? ADAPTIVE_DEFAULTS.errorPx;
-  const maxSeg = s.maxSegmentPx ?? ADAPTIVE_DEFAULTS.maxSegmentPx;
-  const maxFactor = s.maxFactor ?? ADAPTIVE_DEFAULTS.maxFactor;
+export function boundFaces(
+  plan: Plan,
+  base: Level,
+  layout: TessLayout,
+  nets: ControlNets,
+  s: AdaptiveSettings,
+  f0: number,
+  f1: number,
+  out: FaceBounds,
+): void {
   const margin = s.cull === false ? -1 : (s.cullMargin ?? ADAPTIVE_DEFAULTS.cullMargin);
   const backCos = s.cull === false ? 2 : (s.backfaceCos ?? ADAPTIVE_DEFAULTS.backfaceCos);
   const d = nets.descent;
-  const edge = new Uint32Array(base.numEdges);
-  const face = new Uint32Array(base.numFaces);
-  const inNonQuad = new Uint8Array(base.numEdges);
-  for (let f = 0; f < base.numFaces; f++) {
-    if (!layout.faceUsed[f]) continue;
-    const o = base.faceOffsets[f]!;
-    const n = base.faceOffsets[f + 1]! - o;
-    if (n !== 4) for (let k = 0; k < n; k++) inNonQuad[base.faceEdges[o + k]!] = 1;
-  }
-  for (let e = 0; e < base.numEdges; e++) {
-    const owner = layout.edgeOwner[e]!;
-    if (owner < 0) continue;
-    // Every face on the edge bounds it (each has its own strip of triangles along it; across a
-    // crease the surfaces differ), the owner gives its length.
-    let behind = false;
-    let bound = 0;
-    let len = 0;
-    for (let i = base.edgeFaceOffsets[e]!; i < base.edgeFaceOffsets[e + 1]!; i++) {
-      const f = base.edgeFaces[i]!;
-      if (!layout.faceUsed[f]) continue;
-      const [b, l, back] = faceSideBound(plan, base, nets, s, f, base.edgeFaceEdge[i]!);
-      bound = Math.max(bound, b);
-      if (f === owner) len = l;
-      if (back) behind = true;
-    }
-    let factor = maxFactor;
-    if (!behind) {
-      factor = Math.max(1, Math.ceil(Math.sqrt(bound / (8 * eps))), maxSeg > 0 ? Math.ceil(len / maxSeg) : 1);
-      factor = Math.min(factor, maxFactor);
-    }
-    if (inNonQuad[e] && factor % 2) factor = factor + 1 > maxFactor ? factor - 1 : factor + 1;
-    if (inNonQuad[e] && factor < 2) factor = 2;
-    edge[e] = factor;
-  }
-  for (let f = 0; f < base.numFaces; f++) {
+  const sh = d.patchSharpness;
+  newNetPass(sh.length >> 2);
+  const cache = NET_CACHE;
+  const st: CullState = { outside: 0b111111, allBack: true };
+  for (let f = f0; f < f1; f++) {
     if (!layout.faceUsed[f]) continue;
     const o = base.faceOffsets[f]!;
     const n = base.faceOffsets[f + 1]! - o;
     const p0 = plan.facePtexOffset[f]!;
     const domains = n === 4 ? 1 : n;
-    const st: CullState = { outside: 0b111111, allBack: true };
+    // The sides whose walks come after this one: a quad's 4, sides 0 and 3 of a sub-face.
+    const walked = n === 4 ? 0b1111 : 0b1001;
+    st.outside = 0b111111;
+    st.allBack = true;
+    newFaceSamples();
     let bound = 0;
     let behind = false;
     for (let c = 0; c < domains; c++) {
@@ -935,25 +1063,122 @@ export function boundedFactors(plan: Plan, base: Level, layout: TessLayout, nets
             const pid = d.cells[cell + 1]!;
             loadNet(nets, pid);
             netCull(st, s, margin, backCos);
-            if (!projectNet(s.viewProjection, s.width, s.height)) behind = true;
-            B = netFaceBound(d.patchSharpness.subarray(4 * pid, 4 * pid + 4));
+            const front = projectNet(s.viewProjection, s.width, s.height);
+            if (!front) behind = true;
+            netLineBounds(sh, 4 * pid);
+            B = netFaceBound();
+            // Kept for the side walks: the bounds, and the lengths of the walked sides this leaf is on.
+            const x = LEAVES[4 * l + 2]!;
+            const y = LEAVES[4 * l + 3]!;
+            const on = walked & ((y === 0 ? 1 : 0) | (x === Nc - 1 ? 2 : 0) | (y === Nc - 1 ? 4 : 0) | (x === 0 ? 8 : 0));
+            cache.stamp[pid] = cache.pass;
+            cache.bounds[3 * pid] = NET_BOUNDS[0]!;
+            cache.bounds[3 * pid + 1] = NET_BOUNDS[1]!;
+            cache.bounds[3 * pid + 2] = NET_BOUNDS[2]!;
+            for (let k = 0; k < 4; k++) {
+              if (!(on & (1 << k))) continue;
+              netSideBound(k, sh, 4 * pid, SIDE);
+              cache.len[4 * pid + k] = SIDE[1]!;
+            }
+            cache.flags[pid] = on | (front ? 0 : 16);
           } else {
-            const [Bs, b] = cellFaceEstimate(nets, s, st, margin, backCos, p, l);
-            if (b) behind = true;
-            B = Bs;
+            cellFaceEstimate(nets, s, st, margin, backCos, p, l);
+            if (ESTIMATE[1]) behind = true;
+            B = ESTIMATE[0]!;
           }
           bound = Math.max(bound, Nc * Nc * B);
         }
       }
     }
     const culled = (margin >= 0 && st.outside !== 0) || (backCos < 1 && st.allBack);
-    if (culled) continue;
+    out.face[f] = bound;
+    out.faceFlags[f] = (behind ? 1 : 0) | (culled ? 2 : 0) | 4;
+    for (let k = 0; k < n; k++) {
+      faceSideBound(plan, base, nets, s, f, k);
+      out.side[o + k] = SIDE_BOUND[0]!;
+      out.sideLength[o + k] = SIDE_BOUND[1]!;
+      out.sideBehind[o + k] = SIDE_BOUND[2]!;
+    }
+  }
+}
+
+/**
+ * The factors from the faces' measurements (boundFaces over every used face; WGSL
+ * boundEdgeFactor and boundFaceFactor): every face on an edge bounds it (each has its own strip
+ * of triangles along it; across a crease the surfaces differ), the owner gives its length; a
+ * face's interior factor is its bound's, at least the mean of its sides.
+ */
+export function factorsFromBounds(base: Level, layout: TessLayout, s: AdaptiveSettings, b: FaceBounds): AdaptiveFactors {
+  const eps = s.errorPx ?? ADAPTIVE_DEFAULTS.errorPx;
+  const maxSeg = s.maxSegmentPx ?? ADAPTIVE_DEFAULTS.maxSegmentPx;
+  const maxFactor = s.maxFactor ?? ADAPTIVE_DEFAULTS.maxFactor;
+  const edge = new Uint32Array(base.numEdges);
+  const face = new Uint32Array(base.numFaces);
+  const inNonQuad = new Uint8Array(base.numEdges);
+  for (let f = 0; f < base.numFaces; f++) {
+    if (!layout.faceUsed[f]) continue;
+    const o = base.faceOffsets[f]!;
+    const n = base.faceOffsets[f + 1]! - o;
+    if (n !== 4) for (let k = 0; k < n; k++) inNonQuad[base.faceEdges[o + k]!] = 1;
+  }
+  for (let e = 0; e < base.numEdges; e++) {
+    const owner = layout.edgeOwner[e]!;
+    if (owner < 0) continue;
+    let behind = false;
+    let bound = 0;
+    let len = 0;
+    for (let i = base.edgeFaceOffsets[e]!; i < base.edgeFaceOffsets[e + 1]!; i++) {
+      const f = base.edgeFaces[i]!;
+      if (!layout.faceUsed[f]) continue;
+      const slot = base.faceOffsets[f]! + base.edgeFaceEdge[i]!;
+      bound = Math.max(bound, b.side[slot]!);
+      if (f === owner) len = b.sideLength[slot]!;
+      if (b.sideBehind[slot]) behind = true;
+    }
+    let factor = maxFactor;
+    if (!behind) {
+      factor = Math.max(1, Math.ceil(Math.sqrt(bound / (8 * eps))), maxSeg > 0 ? Math.ceil(len / maxSeg) : 1);
+      factor = Math.min(factor, maxFactor);
+    }
+    if (inNonQuad[e] && factor % 2) factor = factor + 1 > maxFactor ? factor - 1 : factor + 1;
+    if (inNonQuad[e] && factor < 2) factor = 2;
+    edge[e] = factor;
+  }
+  for (let f = 0; f < base.numFaces; f++) {
+    if (!layout.faceUsed[f]) continue;
+    const flags = b.faceFlags[f]!;
+    if (!(flags & 4)) throw new Error(`factorsFromBounds: face ${f} was not measured`);
+    if (flags & 2) continue; // culled
+    const o = base.faceOffsets[f]!;
+    const n = base.faceOffsets[f + 1]! - o;
     let sides = 0;
     for (let k = 0; k < n; k++) sides += edge[base.faceEdges[o + k]!]!;
     const mean = n === 4 ? sides / 4 : sides / (2 * n);
-    let mf = behind ? maxFactor : Math.max(Math.ceil(Math.sqrt(bound / (8 * eps))), Math.ceil(mean));
+    let mf = flags & 1 ? maxFactor : Math.max(Math.ceil(Math.sqrt(b.face[f]! / (8 * eps))), Math.ceil(mean));
     mf = Math.min(Math.max(mf, 2), maxFactor);
     face[f] = mf;
   }
   return { edge, face };
+}
+
+/**
+ * Factors from bounds (no displacement map; the GPU's path with `displaced` 0). Every ptex face
+ * is walked region by region (its 2^depth × 2^depth regions, plan.ptexDepth) and each region down
+ * its cell tree (cellLeaves):
+ * - a leaf that is a stored patch (every one away from the extraordinary vertices) is measured on
+ *   its control net, projected to pixels: netFaceBound for a face, netSideBound for an edge. A
+ *   leaf of parameter size 1/N, over which a chord spans 1/k of the ptex face, deviates by at
+ *   most N² M / (8 k²) (M in the leaf's own units), so k = ⌈√(N² M / 8ε)⌉; a half edge of a
+ *   triangle or n-gon spans half the edge (×4 under the root). The net's hull holds the patch, so
+ *   the frustum test on the net is exact; the back-face test takes the net's 9 facets.
+ * - a leaf that is no patch (at an extraordinary vertex: a ring sector, an inner cell) is
+ *   estimated from samples (cellFaceEstimate, cellSideEstimate) and culled on them.
+ * The cost per face is fixed by its cells, not by any sampling density. The faces are measured
+ * first (boundFaces: independent, so any split between threads gives the same factors), then
+ * combined (factorsFromBounds).
+ */
+export function boundedFactors(plan: Plan, base: Level, layout: TessLayout, nets: ControlNets, s: AdaptiveSettings): AdaptiveFactors {
+  const bounds = allocateFaceBounds(base);
+  boundFaces(plan, base, layout, nets, s, 0, base.numFaces, bounds);
+  return factorsFromBounds(base, layout, s, bounds);
 }

@@ -1,7 +1,8 @@
 /**
  * The fast CPU tessellator on several threads (src/node/cpuThreads.ts): the same bytes with 1,
  * 2 and 3 threads — positions, normals and triangles, uniform and adaptive — and the same bytes
- * as the single-thread CpuTessellator; a new cage (setCage) reaches the workers.
+ * as the single-thread CpuTessellator; the adaptive factor pass with its faces measured on the
+ * threads gives the single thread's factors; a new cage (setCage) reaches the workers.
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -49,13 +50,8 @@ describe('CPU threads: the same bytes whatever the thread count', () => {
     open.push(...pools);
     const box = bounds(cage.positions);
     const camera = frameCamera(box.min, box.max, 400, 300);
-    const factors = single.factors({
-      viewProjection: viewProjection(camera, 400, 300),
-      eye: camera.eye,
-      width: 400,
-      height: 300,
-      errorPx: 0.5,
-    });
+    const settings = { viewProjection: viewProjection(camera, 400, 300), eye: camera.eye, width: 400, height: 300, errorPx: 0.5 };
+    const factors = single.factors(settings);
     const want = single.uniform(6);
     const wantAdaptive = single.adaptive(factors);
     for (const pool of pools) {
@@ -63,6 +59,11 @@ describe('CPU threads: the same bytes whatever the thread count', () => {
       expect(got.threads).toBe(pool.threads);
       expectSameBytes(got, want, `uniform, ${pool.threads} threads`);
       expectSameBytes(await pool.adaptive(factors), wantAdaptive, `adaptive, ${pool.threads} threads`);
+      // The factor pass with the faces measured on the threads: the same factors.
+      const got2 = await pool.factors(settings);
+      expect(got2.threads).toBe(pool.threads);
+      expect(Array.from(got2.edge), `edge factors, ${pool.threads} threads`).toEqual(Array.from(factors.edge));
+      expect(Array.from(got2.face), `face factors, ${pool.threads} threads`).toEqual(Array.from(factors.face));
     }
     // A moved cage: the workers read the new points.
     const moved = cage.positions.map((x, i) => x + 0.01 * Math.sin(i));
@@ -71,5 +72,12 @@ describe('CPU threads: the same bytes whatever the thread count', () => {
     const after = single.uniform(4);
     expect(Buffer.from(after.positions.buffer).equals(Buffer.from(single.uniform(4).positions.buffer))).toBe(true);
     for (const pool of pools) expectSameBytes(await pool.uniform(4), after, `moved, ${pool.threads} threads`);
+    // The workers' factor pass reads the new points too.
+    const movedFactors = single.factors(settings);
+    for (const pool of pools) {
+      const got = await pool.factors(settings);
+      expect(Array.from(got.edge), `moved edge factors, ${pool.threads} threads`).toEqual(Array.from(movedFactors.edge));
+      expect(Array.from(got.face), `moved face factors, ${pool.threads} threads`).toEqual(Array.from(movedFactors.face));
+    }
   });
 });

@@ -130,14 +130,16 @@ async function onCpu(
       const box = bounds(mesh.positions.length ? mesh.positions : cage.positions);
       const camera = frameCamera(box.min, box.max, view.width, view.height, view.camera);
       const vp = viewProjection(camera, view.width, view.height);
-      const factors = adaptiveFactors(plan, base, pool.layout, surface, {
+      const settings = {
         viewProjection: vp,
         eye: camera.eye,
         width: view.width,
         height: view.height,
         errorPx: view.errorPx,
         cull: view.cull,
-      });
+      };
+      // The limit surface's factors on the pool's threads; a displaced surface's from samples, on this one.
+      const factors = displaced ? adaptiveFactors(plan, base, pool.layout, surface, settings) : await pool.factors(settings);
       mesh = displaced ? tessellateAdaptive(plan, base, surface, factors) : await pool.adaptive(factors, report);
       what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
       if (uvPool) uvs = toUV(await uvPool.adaptive(uvFactors(base, sp.uv!.plan.base, factors), report));
