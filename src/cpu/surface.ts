@@ -43,10 +43,13 @@ export class FastSurface {
   readonly points: Float64Array;
   private readonly rings: FastRings;
   private readonly sample = new Float64Array(12);
-  /** The 16 control points of the current patch (x, y, z each; zero beyond an infinitely sharp line). */
+  /** The 16 control points of the current stored patch (x, y, z each; zero beyond an infinitely sharp line). */
   private readonly cps = new Float64Array(48);
-  /** One row reduced: 4 points along it, then 4 of ∂v (x, y, z each). */
+  /** One row of it reduced: 4 points along it, then 4 of ∂v (x, y, z each). */
   private readonly line = new Float64Array(24);
+  /** The same for the current ring block patch (ringPoint), apart: an EV's faces alternate between the two. */
+  private readonly ringCps = new Float64Array(48);
+  private readonly ringLine = new Float64Array(24);
   private readonly wv = new Float64Array(4);
   private readonly dwv = new Float64Array(4);
   private readonly wu = new Float64Array(4);
@@ -59,7 +62,7 @@ export class FastSurface {
   private readonly ringPatches = new Map<number, Int32Array>();
   /** The stored patch whose points `cps` holds (−1: none, or the points changed since). */
   private loadedPatch = -1;
-  /** The ring block patch (ringPoint's key) whose points `cps` holds (−1: none), and the t `line` was reduced at for it (NaN: none). */
+  /** The ring block patch (ringPoint's key) whose points `ringCps` holds (−1: none), and the t `ringLine` was reduced at (NaN: none). */
   private loadedRing = -1;
   private ringLineT = Number.NaN;
 
@@ -132,8 +135,8 @@ export class FastSurface {
     weights(u * nd - (x >> (e & 1)), sh[4 * pid]!, sh[4 * pid + 1]!, this.wu, this.dwu);
     weights(v * nd - (y >> (e & 1)), sh[4 * pid + 2]!, sh[4 * pid + 3]!, this.wv, this.dwv);
     this.loadPatch(pid);
-    this.reduceRow(this.wv, this.dwv);
-    this.lineSample(this.wu, 0, this.dwu, 0, nd, out);
+    this.reduceRow(this.cps, this.line, this.wv, this.dwv);
+    this.lineSample(this.line, this.wu, 0, this.dwu, 0, nd, out);
     return true;
   }
 
@@ -251,10 +254,10 @@ export class FastSurface {
     bsplineWeights(s, this.wu, this.dwu);
     if (t !== this.ringLineT) {
       bsplineWeights(t, this.wv, this.dwv);
-      this.reduceRow(this.wv, this.dwv);
+      this.reduceRow(this.ringCps, this.ringLine, this.wv, this.dwv);
       this.ringLineT = t;
     }
-    this.lineSample(this.wu, 0, this.dwu, 0, scale, out);
+    this.lineSample(this.ringLine, this.wu, 0, this.dwu, 0, scale, out);
     return true;
   }
 
@@ -275,25 +278,22 @@ export class FastSurface {
       for (let g = 0; g < 16; g++) ids[g] = first + ringSlotAround(i, im, ip, ip2, L[2 * g]!, L[2 * g + 1]!);
       this.ringPatches.set(key, ids);
     }
-    this.loadPoints(ids, 0);
+    this.loadPoints(ids, 0, this.ringCps);
     this.loadedRing = key;
+    this.ringLineT = Number.NaN;
   }
 
   /** Patch pid's control points into `cps` (zero where the id is −1). */
   private loadPatch(pid: number): void {
     // Neighbouring blocks often read the same patch (a patch spans 2 × 2 line regions next to a ring cell).
     if (pid === this.loadedPatch) return;
-    this.loadPoints(this.descent.patchPoints, 16 * pid);
+    this.loadPoints(this.descent.patchPoints, 16 * pid, this.cps);
     this.loadedPatch = pid;
   }
 
   /** 16 point ids ids[at..at+15] into `cps` (zero where the id is −1). */
-  private loadPoints(ids: Int32Array, at: number): void {
-    this.loadedPatch = -1;
-    this.loadedRing = -1;
-    this.ringLineT = Number.NaN;
+  private loadPoints(ids: Int32Array, at: number, q: Float64Array): void {
     const P = this.points;
-    const q = this.cps;
     for (let g = 0; g < 16; g++) {
       const p = ids[at + g]!;
       if (p < 0) {
@@ -307,10 +307,7 @@ export class FastSurface {
   }
 
   /** The loaded patch reduced across its rows with weights wv, dwv: `line` = 4 points along u, then 4 of ∂/∂t. */
-  private reduceRow(wv: Float64Array, dwv: Float64Array): void {
-    this.ringLineT = Number.NaN;
-    const q = this.cps;
-    const l = this.line;
+  private reduceRow(q: Float64Array, l: Float64Array, wv: Float64Array, dwv: Float64Array): void {
     const w0 = wv[0]!;
     const w1 = wv[1]!;
     const w2 = wv[2]!;
@@ -331,8 +328,7 @@ export class FastSurface {
   }
 
   /** One point of the reduced row: column weights w[at..at+3], dw[dAt..dAt+3]; derivatives times `scale`. */
-  private lineSample(w: Float64Array, at: number, dw: Float64Array, dAt: number, scale: number, s: Float64Array): void {
-    const l = this.line;
+  private lineSample(l: Float64Array, w: Float64Array, at: number, dw: Float64Array, dAt: number, scale: number, s: Float64Array): void {
     const a0 = w[at]!;
     const a1 = w[at + 1]!;
     const a2 = w[at + 2]!;
@@ -406,19 +402,88 @@ export class FastSurface {
       }
     }
     this.loadPatch(pid);
-    const s = this.sample;
-    const { positions: P, normals: N } = out;
     for (let j = ja; j <= jb; j++) {
       const t = (j / S) * nd - Y;
       weights(t, sv0, sv1, this.wv, this.dwv);
-      this.reduceRow(this.wv, this.dwv);
-      for (let i = ia; i <= ib; i++) {
-        const at = 8 * (i - first);
-        this.lineSample(cols, at, cols, at + 4, nd, s);
-        const o = 3 * (base + di * i + dj * j);
-        P[o] = s[0]!;
-        P[o + 1] = s[1]!;
-        P[o + 2] = s[2]!;
+      this.reduceRow(this.cps, this.line, this.wv, this.dwv);
+      this.rowSamples(cols, first, ia, ib, nd, base + dj * j, di, out);
+    }
+  }
+
+  /**
+   * The points i ∈ [ia, ib] of the reduced row (`line`) with column weights cols[8(i − first)..]
+   * into output vertex rowBase + di·i: lineSample's arithmetic, term for term (the same bits),
+   * with the row in locals and the results written straight to the output.
+   */
+  private rowSamples(
+    cols: Float64Array,
+    first: number,
+    ia: number,
+    ib: number,
+    scale: number,
+    rowBase: number,
+    di: number,
+    out: VertexOutput,
+  ): void {
+    const l = this.line;
+    const { positions: P, normals: N } = out;
+    const x0 = l[0]!,
+      y0 = l[1]!,
+      z0 = l[2]!,
+      x1 = l[3]!,
+      y1 = l[4]!,
+      z1 = l[5]!;
+    const x2 = l[6]!,
+      y2 = l[7]!,
+      z2 = l[8]!,
+      x3 = l[9]!,
+      y3 = l[10]!,
+      z3 = l[11]!;
+    const vx0 = l[12]!,
+      vy0 = l[13]!,
+      vz0 = l[14]!,
+      vx1 = l[15]!,
+      vy1 = l[16]!,
+      vz1 = l[17]!;
+    const vx2 = l[18]!,
+      vy2 = l[19]!,
+      vz2 = l[20]!,
+      vx3 = l[21]!,
+      vy3 = l[22]!,
+      vz3 = l[23]!;
+    for (let i = ia; i <= ib; i++) {
+      const at = 8 * (i - first);
+      const a0 = cols[at]!,
+        a1 = cols[at + 1]!,
+        a2 = cols[at + 2]!,
+        a3 = cols[at + 3]!;
+      const b0 = cols[at + 4]!,
+        b1 = cols[at + 5]!,
+        b2 = cols[at + 6]!,
+        b3 = cols[at + 7]!;
+      const ux = scale * (b0 * x0 + b1 * x1 + b2 * x2 + b3 * x3);
+      const uy = scale * (b0 * y0 + b1 * y1 + b2 * y2 + b3 * y3);
+      const uz = scale * (b0 * z0 + b1 * z1 + b2 * z2 + b3 * z3);
+      const wx = scale * (a0 * vx0 + a1 * vx1 + a2 * vx2 + a3 * vx3);
+      const wy = scale * (a0 * vy0 + a1 * vy1 + a2 * vy2 + a3 * vy3);
+      const wz = scale * (a0 * vz0 + a1 * vz1 + a2 * vz2 + a3 * vz3);
+      const o = 3 * (rowBase + di * i);
+      P[o] = a0 * x0 + a1 * x1 + a2 * x2 + a3 * x3;
+      P[o + 1] = a0 * y0 + a1 * y1 + a2 * y2 + a3 * y3;
+      P[o + 2] = a0 * z0 + a1 * z1 + a2 * z2 + a3 * z3;
+      const nx = uy * wz - uz * wy;
+      const ny = uz * wx - ux * wz;
+      const nz = ux * wy - uy * wx;
+      const len2 = nx * nx + ny * ny + nz * nz;
+      if (len2 > 1e-200) {
+        const k = 1 / Math.sqrt(len2);
+        N[o] = nx * k;
+        N[o + 1] = ny * k;
+        N[o + 2] = nz * k;
+      } else {
+        // A degenerate normal: the evaluator's own rule on the full sample.
+        const s = this.sample;
+        this.lineSample(l, cols, at, cols, at + 4, scale, s);
         N[o] = s[9]!;
         N[o + 1] = s[10]!;
         N[o + 2] = s[11]!;
