@@ -37,6 +37,8 @@ export function descentPointCount(d: Descent): number {
   return d.ringPointBase + d.numRingPoints;
 }
 
+const RING_CACHE = 256;
+
 export class FastSurface {
   /** The mirror, for the points that go one by one (and the subdivision pass). */
   private readonly mirror: DescentEvaluator;
@@ -60,6 +62,9 @@ export class FastSurface {
   private readonly smoothColumns = new Map<number, Float64Array>();
   /** Ring block patches' point ids by (ring cell, block, quadrant) (ringPoint). */
   private readonly ringPatches = new Map<number, Int32Array>();
+  /** The last ring patches' keys and point ids by key mod RING_CACHE. */
+  private readonly ringCacheKey = new Int32Array(RING_CACHE).fill(-1);
+  private readonly ringCacheIds = new Int32Array(16 * RING_CACHE);
   /** The stored patch whose points `cps` holds (−1: none, or the points changed since). */
   private loadedPatch = -1;
   /** The ring block patch (ringPoint's key) whose points `ringCps` holds (−1: none), and the t `ringLine` was reduced at (NaN: none). */
@@ -263,6 +268,14 @@ export class FastSurface {
 
   /** Ring block patch `key` (cell c, block, quadrant q) into `cps`: its 16 point ids, kept per key. */
   private loadRing(key: number, c: number, block: number, q: number, k0: number, R: number): void {
+    // A direct-mapped cache of the last keys in front of the map (a map lookup costs more than the 48 loads).
+    const slot = key & (RING_CACHE - 1);
+    if (this.ringCacheKey[slot] === key) {
+      this.loadPoints(this.ringCacheIds, 16 * slot, this.ringCps);
+      this.loadedRing = key;
+      this.ringLineT = Number.NaN;
+      return;
+    }
     const d = this.descent;
     let ids = this.ringPatches.get(key);
     if (!ids) {
@@ -278,6 +291,8 @@ export class FastSurface {
       for (let g = 0; g < 16; g++) ids[g] = first + ringSlotAround(i, im, ip, ip2, L[2 * g]!, L[2 * g + 1]!);
       this.ringPatches.set(key, ids);
     }
+    this.ringCacheKey[slot] = key;
+    this.ringCacheIds.set(ids, 16 * slot);
     this.loadPoints(ids, 0, this.ringCps);
     this.loadedRing = key;
     this.ringLineT = Number.NaN;
