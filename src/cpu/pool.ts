@@ -59,6 +59,14 @@ const MIN_CHUNK_WORK = 40_000;
  * patch is loaded, projected and bounded; measured on Suzanne, Big Guy and Monster Frog).
  */
 const FACTOR_WORK_PER_UNIT = 50;
+/**
+ * boundWork units (about 2 µs each on one thread) below which the factor pass starts no workers:
+ * it uses those already running (a renderer's next frames), else this thread. A worker's start
+ * and its first passes, before its JIT has compiled the walk, cost more than a small pass
+ * (Suzanne's 4 600 units: about 10 ms warm on one thread; a cold start of two workers took
+ * several hundred ms on a loaded machine). Imrod's pass is 158 000 units.
+ */
+const FACTOR_START_UNITS = 20_000;
 
 /** Whether this thread can share memory with workers (Node; a cross-origin isolated page). */
 export function canShareMemory(): boolean {
@@ -106,13 +114,17 @@ export class CpuPool {
    * The adaptive factor pass over the fast surface (tess/factors.ts adaptiveFactors' bound path):
    * the faces measured on the threads (boundFaces, each face independent), the factors combined
    * from them on this thread (factorsFromBounds) — the same factors whatever the thread count.
+   * A small pass starts no workers (FACTOR_START_UNITS; unless minWorkPerThread is 0) but uses
+   * those running.
    */
   async factors(settings: AdaptiveSettings, opts: CpuTessellateOptions = {}): Promise<AdaptiveFactors & { threads: number }> {
     const { plan, layout } = this;
     const base = plan.base;
     const nF = base.numFaces;
     const work = boundWork(plan, base);
-    const threads = this.threadsFor(FACTOR_WORK_PER_UNIT * work[nF]!);
+    const wanted = this.threadsFor(FACTOR_WORK_PER_UNIT * work[nF]!);
+    const start = work[nF]! >= FACTOR_START_UNITS || this.minWork === 0;
+    const threads = start ? wanted : Math.min(wanted, Math.max(1, this.workers.length));
     const out = allocateFaceBounds(base, threads > 1);
     if (threads === 1) boundFaces(plan, base, layout, this.surface, settings, 0, nF, out);
     else {
