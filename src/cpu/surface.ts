@@ -37,8 +37,6 @@ export function descentPointCount(d: Descent): number {
   return d.ringPointBase + d.numRingPoints;
 }
 
-const RING_CACHE = 256;
-
 export class FastSurface {
   /** The mirror, for the points that go one by one (and the subdivision pass). */
   private readonly mirror: DescentEvaluator;
@@ -52,6 +50,7 @@ export class FastSurface {
   /** The same for the current ring block patch (ringPoint), apart: an EV's faces alternate between the two. */
   private readonly ringCps = new Float64Array(48);
   private readonly ringLine = new Float64Array(24);
+  private readonly lattice = new Int32Array(32);
   private readonly wv = new Float64Array(4);
   private readonly dwv = new Float64Array(4);
   private readonly wu = new Float64Array(4);
@@ -60,14 +59,19 @@ export class FastSurface {
   private sharpColumns = new Float64Array(8 * 65);
   /** Smooth u weights per (S, region count, region): 8 per column i ∈ [0, S]. */
   private readonly smoothColumns = new Map<number, Float64Array>();
-  /** Ring block patches' point ids by (ring cell, block, quadrant) (ringPoint). */
-  private readonly ringPatches = new Map<number, Int32Array>();
-  /** The last ring patches' keys and point ids by key mod RING_CACHE. */
-  private readonly ringCacheKey = new Int32Array(RING_CACHE).fill(-1);
-  private readonly ringCacheIds = new Int32Array(16 * RING_CACHE);
+  /**
+   * Ring block patches' point ids, in a flat table filled on first use: a ring cell's entries
+   * (4 quadrants per block) from `ringEntryOf[cell]` (−1: none yet), 16 ids each, `ringFilled`
+   * once computed. (A map of 16-id arrays cost more to look up than the 48 point loads, and
+   * more memory.)
+   */
+  private ringEntryOf: Int32Array;
+  private ringIds = new Int32Array(0);
+  private ringFilled = new Uint8Array(0);
+  private ringEntries = 0;
   /** The stored patch whose points `cps` holds (−1: none, or the points changed since). */
   private loadedPatch = -1;
-  /** The ring block patch (ringPoint's key) whose points `ringCps` holds (−1: none), and the t `ringLine` was reduced at (NaN: none). */
+  /** The ring block patch (its table entry) whose points `ringCps` holds (−1: none), and the t `ringLine` was reduced at (NaN: none). */
   private loadedRing = -1;
   private ringLineT = Number.NaN;
 
@@ -82,6 +86,7 @@ export class FastSurface {
     points?: Float64Array,
   ) {
     this.mirror = new DescentEvaluator(plan, descent, null, points);
+    this.ringEntryOf = new Int32Array(descent.cells.length).fill(-1);
     this.points = this.mirror.points;
     this.rings = new FastRings(descent);
     if (cagePositions) this.setCage(cagePositions);
@@ -253,9 +258,11 @@ export class FastSurface {
       q = qy * 2 + qx;
       if (QUADRANT_CORNER[q] !== k0) break;
     }
-    const key = c * 64 + block * 4 + q;
+    let entry = this.ringEntryOf[c]!;
+    if (entry < 0) entry = this.newRingEntries(c, blocks);
+    entry += 4 * block + q;
     // The points of a row that end on the same block patch share its points and, at the same t, its reduced row.
-    if (key !== this.loadedRing) this.loadRing(key, c, block, q, k0, R);
+    if (entry !== this.loadedRing) this.loadRing(entry, c, block, q, k0, R);
     bsplineWeights(s, this.wu, this.dwu);
     if (t !== this.ringLineT) {
       bsplineWeights(t, this.wv, this.dwv);
@@ -267,35 +274,41 @@ export class FastSurface {
   }
 
   /** Ring block patch `key` (cell c, block, quadrant q) into `cps`: its 16 point ids, kept per key. */
-  private loadRing(key: number, c: number, block: number, q: number, k0: number, R: number): void {
-    // A direct-mapped cache of the last keys in front of the map (a map lookup costs more than the 48 loads).
-    const slot = key & (RING_CACHE - 1);
-    if (this.ringCacheKey[slot] === key) {
-      this.loadPoints(this.ringCacheIds, 16 * slot, this.ringCps);
-      this.loadedRing = key;
-      this.ringLineT = Number.NaN;
-      return;
-    }
-    const d = this.descent;
-    let ids = this.ringPatches.get(key);
-    if (!ids) {
+  private loadRing(entry: number, c: number, block: number, q: number, k0: number, R: number): void {
+    if (!this.ringFilled[entry]) {
+      const d = this.descent;
       const ringN = d.rings[R]!;
       const i = d.cells[c + 2]!;
       const im = i === 0 ? ringN - 1 : i - 1;
       const ip = i + 1 === ringN ? 0 : i + 1;
       const ip2 = ip + 1 === ringN ? 0 : ip + 1;
       const first = d.ringPointBase + d.rings[R + 4]! + (block + 1) * ringBlockSize(ringN);
-      const L = new Int32Array(32);
+      const L = this.lattice;
       ringPatchLattice(k0, q & 1, q >> 1, L);
-      ids = new Int32Array(16);
-      for (let g = 0; g < 16; g++) ids[g] = first + ringSlotAround(i, im, ip, ip2, L[2 * g]!, L[2 * g + 1]!);
-      this.ringPatches.set(key, ids);
+      for (let g = 0; g < 16; g++) this.ringIds[16 * entry + g] = first + ringSlotAround(i, im, ip, ip2, L[2 * g]!, L[2 * g + 1]!);
+      this.ringFilled[entry] = 1;
     }
-    this.ringCacheKey[slot] = key;
-    this.ringCacheIds.set(ids, 16 * slot);
-    this.loadPoints(ids, 0, this.ringCps);
-    this.loadedRing = key;
+    this.loadPoints(this.ringIds, 16 * entry, this.ringCps);
+    this.loadedRing = entry;
     this.ringLineT = Number.NaN;
+  }
+
+  /** Table entries for ring cell c's `blocks` blocks × 4 quadrants (the table doubles when full): the first entry. */
+  private newRingEntries(c: number, blocks: number): number {
+    const first = this.ringEntries;
+    const need = first + 4 * blocks;
+    if (need > this.ringFilled.length) {
+      const size = Math.max(need, 2 * this.ringFilled.length, 1024);
+      const ids = new Int32Array(16 * size);
+      ids.set(this.ringIds);
+      this.ringIds = ids;
+      const filled = new Uint8Array(size);
+      filled.set(this.ringFilled);
+      this.ringFilled = filled;
+    }
+    this.ringEntries = need;
+    this.ringEntryOf[c] = first;
+    return first;
   }
 
   /** Patch pid's control points into `cps` (zero where the id is −1). */
