@@ -55,16 +55,17 @@ const CHUNKS_PER_THREAD = 8;
 const MIN_CHUNK_WORK = 40_000;
 /**
  * The factor pass's work per unit of boundWork (half a region walked), in output vertices +
- * triangles of the same time (a unit costs about 50× an output vertex or triangle: a region's
- * patch is loaded, projected and bounded; measured on Suzanne, Big Guy and Monster Frog).
+ * triangles of the same time (a unit, about 1.2–1.7 µs of one thread, costs about 30× an output
+ * vertex or triangle of the writers: a region's patch is loaded, projected and bounded; measured
+ * on Suzanne, Big Guy and Monster Frog).
  */
-const FACTOR_WORK_PER_UNIT = 50;
+const FACTOR_WORK_PER_UNIT = 30;
 /**
- * boundWork units (about 2 µs each on one thread) below which the factor pass starts no workers:
- * it uses those already running (a renderer's next frames), else this thread. A worker's start
- * and its first passes, before its JIT has compiled the walk, cost more than a small pass
- * (Suzanne's 4 600 units: about 10 ms warm on one thread; a cold start of two workers took
- * several hundred ms on a loaded machine). Imrod's pass is 158 000 units.
+ * boundWork units below which the factor pass starts no workers: it uses those already running
+ * (a renderer's next frames), else this thread. A worker's start and its first passes, before
+ * its JIT has compiled the walk, cost more than a small pass (Suzanne's 4 600 units: about 6 ms
+ * warm on one thread; a cold start of two workers took several hundred ms on a loaded
+ * machine). Imrod's pass is 158 000 units.
  */
 const FACTOR_START_UNITS = 20_000;
 

@@ -91,7 +91,7 @@ function isBounded(e: Pick<LimitEvaluator, 'evaluate'>): e is BoundedSurface {
  * k = 1 + margin. adaptive.wgsl's faceFactors computes the same.
  */
 export function cullSlopes(m: ArrayLike<number>, margin: number): [number, number, number, number] {
-  const row = (r: number) => Math.hypot(m[r]!, m[4 + r]!, m[8 + r]!);
+  const row = (r: number) => length3(m[r]!, m[4 + r]!, m[8 + r]!);
   const k = 1 + margin;
   const w = row(3);
   return [row(0) + k * w, row(1) + k * w, w, row(2) + k * w];
@@ -131,6 +131,20 @@ function project(
   out[at] = ((cx / cw) * 0.5 + 0.5) * width;
   out[at + 1] = (0.5 - (cy / cw) * 0.5) * height;
   return true;
+}
+
+/**
+ * |(x, y)| as WGSL's length() computes it, √(x² + y²) (Math.hypot, which guards against
+ * overflow and differs from this in the last bit about a third of the time, costs about 20×
+ * as much in V8; pixel coordinates are far from overflowing).
+ */
+function length2(x: number, y: number): number {
+  return Math.sqrt(x * x + y * y);
+}
+
+/** |(x, y, z)| as WGSL's length(): √(x² + y² + z²). */
+function length3(x: number, y: number, z: number): number {
+  return Math.sqrt(x * x + y * y + z * z);
 }
 
 /**
@@ -194,8 +208,8 @@ export function sampledFactors(
       let d = 0;
       let len = 0;
       for (let i = 1; i < 4; i++)
-        d = Math.max(d, Math.hypot(px[2 * i - 2]! - 2 * px[2 * i]! + px[2 * i + 2]!, px[2 * i - 1]! - 2 * px[2 * i + 1]! + px[2 * i + 3]!));
-      for (let i = 0; i < 4; i++) len += Math.hypot(px[2 * i + 2]! - px[2 * i]!, px[2 * i + 3]! - px[2 * i + 1]!);
+        d = Math.max(d, length2(px[2 * i - 2]! - 2 * px[2 * i]! + px[2 * i + 2]!, px[2 * i - 1]! - 2 * px[2 * i + 1]! + px[2 * i + 3]!));
+      for (let i = 0; i < 4; i++) len += length2(px[2 * i + 2]! - px[2 * i]!, px[2 * i + 3]! - px[2 * i + 1]!);
       factor = Math.max(1, Math.ceil(Math.sqrt((2 * ERROR_SAFETY * d) / eps)), maxSeg > 0 ? Math.ceil(len / maxSeg) : 1);
       factor = Math.min(factor, maxFactor);
     }
@@ -256,7 +270,7 @@ export function sampledFactors(
           toEye[0] = s.eye[0]! - x;
           toEye[1] = s.eye[1]! - y;
           toEye[2] = s.eye[2]! - z;
-          const l = Math.hypot(toEye[0]!, toEye[1]!, toEye[2]!);
+          const l = length3(toEye[0]!, toEye[1]!, toEye[2]!);
           const dn = l > 0 ? (sample[9]! * toEye[0]! + sample[10]! * toEye[1]! + sample[11]! * toEye[2]!) / l : 0;
           if (!(dn < -backCos)) allBack = false;
           if (!project(m, x, y, z, s.width, s.height, grid, 2 * (G * j + i))) behind = true;
@@ -267,14 +281,11 @@ export function sampledFactors(
         for (let r = 0; r < G; r++) {
           for (let q = 1; q < G - 1; q++) {
             const a = 2 * (G * r + q);
-            d = Math.max(d, Math.hypot(grid[a - 2]! - 2 * grid[a]! + grid[a + 2]!, grid[a - 1]! - 2 * grid[a + 1]! + grid[a + 3]!));
+            d = Math.max(d, length2(grid[a - 2]! - 2 * grid[a]! + grid[a + 2]!, grid[a - 1]! - 2 * grid[a + 1]! + grid[a + 3]!));
             const b = 2 * (G * q + r);
             d = Math.max(
               d,
-              Math.hypot(
-                grid[b - 2 * G]! - 2 * grid[b]! + grid[b + 2 * G]!,
-                grid[b - 2 * G + 1]! - 2 * grid[b + 1]! + grid[b + 2 * G + 1]!,
-              ),
+              length2(grid[b - 2 * G]! - 2 * grid[b]! + grid[b + 2 * G]!, grid[b - 2 * G + 1]! - 2 * grid[b + 1]! + grid[b + 2 * G + 1]!),
             );
           }
         }
@@ -384,8 +395,8 @@ function projectNet(m: ArrayLike<number>, width: number, height: number): boolea
 /** Largest second difference of a control polygon of 4 pixel points (x y each; WGSL secondDifference). */
 function secondDifference(q: Float64Array): number {
   return Math.max(
-    Math.hypot(q[0]! - 2 * q[2]! + q[4]!, q[1]! - 2 * q[3]! + q[5]!),
-    Math.hypot(q[2]! - 2 * q[4]! + q[6]!, q[3]! - 2 * q[5]! + q[7]!),
+    length2(q[0]! - 2 * q[2]! + q[4]!, q[1]! - 2 * q[3]! + q[5]!),
+    length2(q[2]! - 2 * q[4]! + q[6]!, q[3]! - 2 * q[5]! + q[7]!),
   );
 }
 
@@ -520,7 +531,7 @@ function netLineBounds(sh: ArrayLike<number>, at: number): void {
       const a = 2 * (4 * j + i);
       const tx = NET_PX[a + 10]! - NET_PX[a + 8]! - NET_PX[a + 2]! + NET_PX[a]!;
       const ty = NET_PX[a + 11]! - NET_PX[a + 9]! - NET_PX[a + 3]! + NET_PX[a + 1]!;
-      muv = Math.max(muv, Math.hypot(tx, ty));
+      muv = Math.max(muv, length2(tx, ty));
     }
   }
   NET_BOUNDS[0] = muu;
@@ -566,7 +577,7 @@ function netSideBound(k: number, sh: ArrayLike<number>, at: number, out: Float64
   let y1 = 0;
   endWeights(1, sa, sb);
   for (let a = 0; a < 4; a++) (x1 += CW[a]! * CURVE[2 * a]!), (y1 += CW[a]! * CURVE[2 * a + 1]!);
-  out[1] = Math.hypot(x1 - x0, y1 - y0);
+  out[1] = length2(x1 - x0, y1 - y0);
 }
 
 /** curveWeights(t, a, b) into CW for t = 0 or 1; a smooth line's (a = b = 0) kept from one call (the same numbers). */
@@ -692,7 +703,7 @@ function cullNormal(
   const tx = eye[0]! - x;
   const ty = eye[1]! - y;
   const tz = eye[2]! - z;
-  const l = Math.hypot(tx, ty, tz) * Math.hypot(nx, ny, nz);
+  const l = length3(tx, ty, tz) * length3(nx, ny, nz);
   const dn = l > 0 ? (nx * tx + ny * ty + nz * tz) / l : 0;
   if (!(dn < -backCos)) st.allBack = false;
 }
@@ -765,11 +776,11 @@ function cellSideEstimate(nets: ControlNets, s: AdaptiveSettings, p: number, lea
       if (!project(s.viewProjection, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!, s.width, s.height, PX, 2 * i)) behind = 1;
     }
     // |C''| ≈ 4 Δ² on either line (spacing ½), |S_uv| ≈ 2 Δ_uv (spacing 1 along, ½ across): as netSideBound, C'' plus twice the twist.
-    const side = Math.hypot(PX[0]! - 2 * PX[2]! + PX[4]!, PX[1]! - 2 * PX[3]! + PX[5]!);
-    const inner = Math.hypot(PX[6]! - 2 * PX[8]! + PX[10]!, PX[7]! - 2 * PX[9]! + PX[11]!);
-    const twist = Math.hypot(PX[10]! - PX[6]! - PX[4]! + PX[0]!, PX[11]! - PX[7]! - PX[5]! + PX[1]!);
+    const side = length2(PX[0]! - 2 * PX[2]! + PX[4]!, PX[1]! - 2 * PX[3]! + PX[5]!);
+    const inner = length2(PX[6]! - 2 * PX[8]! + PX[10]!, PX[7]! - 2 * PX[9]! + PX[11]!);
+    const twist = length2(PX[10]! - PX[6]! - PX[4]! + PX[0]!, PX[11]! - PX[7]! - PX[5]! + PX[1]!);
     M = Math.max(M, (CELL_SAFETY * (4 * Math.max(side, inner) + 4 * twist)) / (z * z));
-    if (level === 0) len = Math.hypot(PX[2]! - PX[0]!, PX[3]! - PX[1]!) + Math.hypot(PX[4]! - PX[2]!, PX[5]! - PX[3]!);
+    if (level === 0) len = length2(PX[2]! - PX[0]!, PX[3]! - PX[1]!) + length2(PX[4]! - PX[2]!, PX[5]! - PX[3]!);
   }
   ESTIMATE[0] = M;
   ESTIMATE[1] = len;
@@ -818,11 +829,11 @@ function cellFaceEstimate(
     let mvv = 0;
     for (let r = 0; r < 3; r++) {
       const a = 6 * r;
-      muu = Math.max(muu, Math.hypot(PX[a]! - 2 * PX[a + 2]! + PX[a + 4]!, PX[a + 1]! - 2 * PX[a + 3]! + PX[a + 5]!));
+      muu = Math.max(muu, length2(PX[a]! - 2 * PX[a + 2]! + PX[a + 4]!, PX[a + 1]! - 2 * PX[a + 3]! + PX[a + 5]!));
       const b = 2 * r;
-      mvv = Math.max(mvv, Math.hypot(PX[b]! - 2 * PX[b + 6]! + PX[b + 12]!, PX[b + 1]! - 2 * PX[b + 7]! + PX[b + 13]!));
+      mvv = Math.max(mvv, length2(PX[b]! - 2 * PX[b + 6]! + PX[b + 12]!, PX[b + 1]! - 2 * PX[b + 7]! + PX[b + 13]!));
     }
-    const muv = Math.hypot(PX[16]! - PX[12]! - PX[4]! + PX[0]!, PX[17]! - PX[13]! - PX[5]! + PX[1]!);
+    const muv = length2(PX[16]! - PX[12]! - PX[4]! + PX[0]!, PX[17]! - PX[13]! - PX[5]! + PX[1]!);
     B = Math.max(B, (CELL_SAFETY * (4 * muu + 2 * muv + 4 * mvv)) / (z * z));
   }
   ESTIMATE[0] = B;
