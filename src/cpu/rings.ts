@@ -191,12 +191,19 @@ export class FastRings {
     const lastFrom = first + (blocks - 1) * size;
     for (let b = 0; b < 2; b++) {
       const r = at + 3 * b;
-      const q = (k: number) => 3 * (lastFrom + s[r + k]!);
-      const [d0, e2, d1, e0, , e1, d3, e3, d2] = [0, 1, 2, 3, 4, 5, 6, 7, 8].map(q) as number[];
+      // Lattice slots 0..8 of row b − 1..b + 1 (no closures or arrays: this runs per sector and frame).
+      const d0 = 3 * (lastFrom + s[r]!);
+      const e2 = 3 * (lastFrom + s[r + 1]!);
+      const d1 = 3 * (lastFrom + s[r + 2]!);
+      const e0 = 3 * (lastFrom + s[r + 3]!);
+      const e1 = 3 * (lastFrom + s[r + 5]!);
+      const d3 = 3 * (lastFrom + s[r + 6]!);
+      const e3 = 3 * (lastFrom + s[r + 7]!);
+      const d2 = 3 * (lastFrom + s[r + 8]!);
       const T = this.tangents;
       for (let c = 0; c < 3; c++) {
-        T[c] = P[d1! + c]! - P[d0! + c]! + 4 * (P[e1! + c]! - P[e0! + c]!) + P[d2! + c]! - P[d3! + c]!;
-        T[3 + c] = P[d3! + c]! - P[d0! + c]! + 4 * (P[e3! + c]! - P[e2! + c]!) + P[d2! + c]! - P[d1! + c]!;
+        T[c] = P[d1 + c]! - P[d0 + c]! + 4 * (P[e1 + c]! - P[e0 + c]!) + P[d2 + c]! - P[d3 + c]!;
+        T[3 + c] = P[d3 + c]! - P[d0 + c]! + 4 * (P[e3 + c]! - P[e2 + c]!) + P[d2 + c]! - P[d1 + c]!;
       }
       unitCross(T, P, 3 * (extra + ringSectorNormal(n, i, b)));
     }
