@@ -18,7 +18,15 @@ import { compileDescent } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { adaptiveOutputSize } from '../../src/tess/adaptive.js';
 import { domainTriangles, screenError } from '../../src/tess/error.js';
-import { type BoundedSurface, adaptiveFactors, cullSlopes, curveBound } from '../../src/tess/factors.js';
+import {
+  type BoundedSurface,
+  type FaceBounds,
+  adaptiveFactors,
+  allocateFaceBounds,
+  boundFaces,
+  cullSlopes,
+  curveBound,
+} from '../../src/tess/factors.js';
 import { displacementBound } from '../../src/eval/displacement.js';
 import { tessLayout } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
@@ -161,6 +169,38 @@ describe('factors from bounds: models and shared shapes', () => {
         expect(e.max, `${path} seed ${seed}`).toBeLessThanOrEqual(0.75);
         expect(e.samples).toBeGreaterThan(0);
       }
+    },
+    120_000,
+  );
+
+  // boundFaces keeps state between its walks (each patch's bounds for its face's side walks,
+  // the samples of the cells at extraordinary vertices per face): a face measured alone, in any
+  // order, each right after the same face of a moved cage under another camera, must give the
+  // bytes of one pass over all faces — what lets threads split the faces anyhow.
+  test.each(['models/suzanne.obj', 'opensubdiv/catmark_fan.obj', 'opensubdiv/catmark_cube_creases2.obj'])(
+    '%s: boundFaces face by face, interleaved with a moved cage and camera, gives one pass’s bytes',
+    (path) => {
+      const s = setup(parseObj(readFileSync(shared(path), 'utf8')).cage);
+      const settings = (seed: number) => {
+        const cam = camera(s.cage, seed);
+        return { viewProjection: viewProjection(cam, W, H), eye: cam.eye, width: W, height: H, errorPx: 0.5 };
+      };
+      const a = settings(1);
+      const b = settings(2);
+      const nF = s.base.numFaces;
+      const whole = allocateFaceBounds(s.base);
+      boundFaces(s.plan, s.base, s.layout, s.de, a, 0, nF, whole);
+      const split = allocateFaceBounds(s.base);
+      const other = allocateFaceBounds(s.base);
+      const moved = s.cage.positions.map((x, i) => x + 0.05 * Math.sin(i));
+      const de2 = new DescentEvaluator(s.plan, s.de.descent, moved);
+      for (let f = nF - 1; f >= 0; f--) {
+        boundFaces(s.plan, s.base, s.layout, de2, b, f, f + 1, other);
+        boundFaces(s.plan, s.base, s.layout, s.de, a, f, f + 1, split);
+      }
+      const bytes = (x: FaceBounds) => [x.face, x.faceFlags, x.side, x.sideLength, x.sideBehind].map((t) => Buffer.from(t.buffer));
+      const [w, p] = [bytes(whole), bytes(split)];
+      for (let k = 0; k < w.length; k++) expect(p[k]!.equals(w[k]!), `${path}: array ${k}`).toBe(true);
     },
     120_000,
   );
