@@ -43,10 +43,14 @@ export class FastSurface {
   readonly points: Float64Array;
   private readonly rings: FastRings;
   private readonly sample = new Float64Array(12);
-  /** The 16 control points of the current patch (x, y, z each; zero beyond an infinitely sharp line). */
+  /** The 16 control points of the current stored patch (x, y, z each; zero beyond an infinitely sharp line). */
   private readonly cps = new Float64Array(48);
-  /** One row reduced: 4 points along it, then 4 of ∂v (x, y, z each). */
+  /** One row of it reduced: 4 points along it, then 4 of ∂v (x, y, z each). */
   private readonly line = new Float64Array(24);
+  /** The same for the current ring block patch (ringPoint), apart: an EV's faces alternate between the two. */
+  private readonly ringCps = new Float64Array(48);
+  private readonly ringLine = new Float64Array(24);
+  private readonly lattice = new Int32Array(32);
   private readonly wv = new Float64Array(4);
   private readonly dwv = new Float64Array(4);
   private readonly wu = new Float64Array(4);
@@ -55,10 +59,21 @@ export class FastSurface {
   private sharpColumns = new Float64Array(8 * 65);
   /** Smooth u weights per (S, region count, region): 8 per column i ∈ [0, S]. */
   private readonly smoothColumns = new Map<number, Float64Array>();
-  /** Ring block patches' point ids by (ring cell, block, quadrant) (ringPoint). */
-  private readonly ringPatches = new Map<number, Int32Array>();
+  /**
+   * Ring block patches' point ids, in a flat table filled on first use: a ring cell's entries
+   * (4 quadrants per block) from `ringEntryOf[cell]` (−1: none yet), 16 ids each, `ringFilled`
+   * once computed. (A map of 16-id arrays cost more to look up than the 48 point loads, and
+   * more memory.)
+   */
+  private ringEntryOf: Int32Array;
+  private ringIds = new Int32Array(0);
+  private ringFilled = new Uint8Array(0);
+  private ringEntries = 0;
   /** The stored patch whose points `cps` holds (−1: none, or the points changed since). */
   private loadedPatch = -1;
+  /** The ring block patch (its table entry) whose points `ringCps` holds (−1: none), and the t `ringLine` was reduced at (NaN: none). */
+  private loadedRing = -1;
+  private ringLineT = Number.NaN;
 
   /**
    * `points`: the subdivision pass already run (shared between threads); otherwise it runs
@@ -71,6 +86,7 @@ export class FastSurface {
     points?: Float64Array,
   ) {
     this.mirror = new DescentEvaluator(plan, descent, null, points);
+    this.ringEntryOf = new Int32Array(descent.cells.length).fill(-1);
     this.points = this.mirror.points;
     this.rings = new FastRings(descent);
     if (cagePositions) this.setCage(cagePositions);
@@ -95,6 +111,7 @@ export class FastSurface {
       throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cagePositions.length / 3}`);
     }
     this.loadedPatch = -1;
+    this.loadedRing = -1;
     applyPlanStencils(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, plan.numBaseVertices, cagePositions, P);
     applyStencilRows(d.pointOffsets, d.pointSources, d.pointWeights, P, P, d.numPlanPoints);
     this.rings.run(P);
@@ -103,6 +120,7 @@ export class FastSurface {
   /** The shared points changed under this evaluator (another thread ran setCage): forget what it loaded from them. */
   pointsChanged(): void {
     this.loadedPatch = -1;
+    this.loadedRing = -1;
   }
 
   /**
@@ -119,15 +137,16 @@ export class FastSurface {
     const x = Math.min(n - 1, Math.floor(u * n));
     const y = Math.min(n - 1, Math.floor(v * n));
     const e = this.regionPatchEntry(ptex, lines, depth, x, y);
-    if (e < 0) return this.mirror.evaluate(ptex, u, v, out);
+    // No stored patch: a ring cell's regular patches as the tessellation evaluates them (pointBlock), else the mirror.
+    if (e < 0) return this.ringPoint(ptex, u, v, out) || this.mirror.evaluate(ptex, u, v, out);
     const pid = e >> 1;
     const nd = n >> (e & 1);
     const sh = d.patchSharpness;
     weights(u * nd - (x >> (e & 1)), sh[4 * pid]!, sh[4 * pid + 1]!, this.wu, this.dwu);
     weights(v * nd - (y >> (e & 1)), sh[4 * pid + 2]!, sh[4 * pid + 3]!, this.wv, this.dwv);
     this.loadPatch(pid);
-    this.reduceRow(this.wv, this.dwv);
-    this.lineSample(this.wu, 0, this.dwu, 0, nd, out);
+    this.reduceRow(this.cps, this.line, this.wv, this.dwv);
+    this.lineSample(this.line, this.wu, 0, this.dwu, 0, nd, out);
     return true;
   }
 
@@ -239,42 +258,70 @@ export class FastSurface {
       q = qy * 2 + qx;
       if (QUADRANT_CORNER[q] !== k0) break;
     }
-    const key = c * 64 + block * 4 + q;
-    let ids = this.ringPatches.get(key);
-    if (!ids) {
+    let entry = this.ringEntryOf[c]!;
+    if (entry < 0) entry = this.newRingEntries(c, blocks);
+    entry += 4 * block + q;
+    // The points of a row that end on the same block patch share its points and, at the same t, its reduced row.
+    if (entry !== this.loadedRing) this.loadRing(entry, c, block, q, k0, R);
+    bsplineWeights(s, this.wu, this.dwu);
+    if (t !== this.ringLineT) {
+      bsplineWeights(t, this.wv, this.dwv);
+      this.reduceRow(this.ringCps, this.ringLine, this.wv, this.dwv);
+      this.ringLineT = t;
+    }
+    this.lineSample(this.ringLine, this.wu, 0, this.dwu, 0, scale, out);
+    return true;
+  }
+
+  /** Ring block patch `key` (cell c, block, quadrant q) into `cps`: its 16 point ids, kept per key. */
+  private loadRing(entry: number, c: number, block: number, q: number, k0: number, R: number): void {
+    if (!this.ringFilled[entry]) {
+      const d = this.descent;
       const ringN = d.rings[R]!;
       const i = d.cells[c + 2]!;
       const im = i === 0 ? ringN - 1 : i - 1;
       const ip = i + 1 === ringN ? 0 : i + 1;
       const ip2 = ip + 1 === ringN ? 0 : ip + 1;
       const first = d.ringPointBase + d.rings[R + 4]! + (block + 1) * ringBlockSize(ringN);
-      const L = new Int32Array(32);
+      const L = this.lattice;
       ringPatchLattice(k0, q & 1, q >> 1, L);
-      ids = new Int32Array(16);
-      for (let g = 0; g < 16; g++) ids[g] = first + ringSlotAround(i, im, ip, ip2, L[2 * g]!, L[2 * g + 1]!);
-      this.ringPatches.set(key, ids);
+      for (let g = 0; g < 16; g++) this.ringIds[16 * entry + g] = first + ringSlotAround(i, im, ip, ip2, L[2 * g]!, L[2 * g + 1]!);
+      this.ringFilled[entry] = 1;
     }
-    bsplineWeights(s, this.wu, this.dwu);
-    bsplineWeights(t, this.wv, this.dwv);
-    this.loadPoints(ids, 0);
-    this.reduceRow(this.wv, this.dwv);
-    this.lineSample(this.wu, 0, this.dwu, 0, scale, out);
-    return true;
+    this.loadPoints(this.ringIds, 16 * entry, this.ringCps);
+    this.loadedRing = entry;
+    this.ringLineT = Number.NaN;
+  }
+
+  /** Table entries for ring cell c's `blocks` blocks × 4 quadrants (the table doubles when full): the first entry. */
+  private newRingEntries(c: number, blocks: number): number {
+    const first = this.ringEntries;
+    const need = first + 4 * blocks;
+    if (need > this.ringFilled.length) {
+      const size = Math.max(need, 2 * this.ringFilled.length, 1024);
+      const ids = new Int32Array(16 * size);
+      ids.set(this.ringIds);
+      this.ringIds = ids;
+      const filled = new Uint8Array(size);
+      filled.set(this.ringFilled);
+      this.ringFilled = filled;
+    }
+    this.ringEntries = need;
+    this.ringEntryOf[c] = first;
+    return first;
   }
 
   /** Patch pid's control points into `cps` (zero where the id is −1). */
   private loadPatch(pid: number): void {
     // Neighbouring blocks often read the same patch (a patch spans 2 × 2 line regions next to a ring cell).
     if (pid === this.loadedPatch) return;
-    this.loadPoints(this.descent.patchPoints, 16 * pid);
+    this.loadPoints(this.descent.patchPoints, 16 * pid, this.cps);
     this.loadedPatch = pid;
   }
 
   /** 16 point ids ids[at..at+15] into `cps` (zero where the id is −1). */
-  private loadPoints(ids: Int32Array, at: number): void {
-    this.loadedPatch = -1;
+  private loadPoints(ids: Int32Array, at: number, q: Float64Array): void {
     const P = this.points;
-    const q = this.cps;
     for (let g = 0; g < 16; g++) {
       const p = ids[at + g]!;
       if (p < 0) {
@@ -288,9 +335,7 @@ export class FastSurface {
   }
 
   /** The loaded patch reduced across its rows with weights wv, dwv: `line` = 4 points along u, then 4 of ∂/∂t. */
-  private reduceRow(wv: Float64Array, dwv: Float64Array): void {
-    const q = this.cps;
-    const l = this.line;
+  private reduceRow(q: Float64Array, l: Float64Array, wv: Float64Array, dwv: Float64Array): void {
     const w0 = wv[0]!;
     const w1 = wv[1]!;
     const w2 = wv[2]!;
@@ -311,8 +356,7 @@ export class FastSurface {
   }
 
   /** One point of the reduced row: column weights w[at..at+3], dw[dAt..dAt+3]; derivatives times `scale`. */
-  private lineSample(w: Float64Array, at: number, dw: Float64Array, dAt: number, scale: number, s: Float64Array): void {
-    const l = this.line;
+  private lineSample(l: Float64Array, w: Float64Array, at: number, dw: Float64Array, dAt: number, scale: number, s: Float64Array): void {
     const a0 = w[at]!;
     const a1 = w[at + 1]!;
     const a2 = w[at + 2]!;
@@ -386,19 +430,88 @@ export class FastSurface {
       }
     }
     this.loadPatch(pid);
-    const s = this.sample;
-    const { positions: P, normals: N } = out;
     for (let j = ja; j <= jb; j++) {
       const t = (j / S) * nd - Y;
       weights(t, sv0, sv1, this.wv, this.dwv);
-      this.reduceRow(this.wv, this.dwv);
-      for (let i = ia; i <= ib; i++) {
-        const at = 8 * (i - first);
-        this.lineSample(cols, at, cols, at + 4, nd, s);
-        const o = 3 * (base + di * i + dj * j);
-        P[o] = s[0]!;
-        P[o + 1] = s[1]!;
-        P[o + 2] = s[2]!;
+      this.reduceRow(this.cps, this.line, this.wv, this.dwv);
+      this.rowSamples(cols, first, ia, ib, nd, base + dj * j, di, out);
+    }
+  }
+
+  /**
+   * The points i ∈ [ia, ib] of the reduced row (`line`) with column weights cols[8(i − first)..]
+   * into output vertex rowBase + di·i: lineSample's arithmetic, term for term (the same bits),
+   * with the row in locals and the results written straight to the output.
+   */
+  private rowSamples(
+    cols: Float64Array,
+    first: number,
+    ia: number,
+    ib: number,
+    scale: number,
+    rowBase: number,
+    di: number,
+    out: VertexOutput,
+  ): void {
+    const l = this.line;
+    const { positions: P, normals: N } = out;
+    const x0 = l[0]!,
+      y0 = l[1]!,
+      z0 = l[2]!,
+      x1 = l[3]!,
+      y1 = l[4]!,
+      z1 = l[5]!;
+    const x2 = l[6]!,
+      y2 = l[7]!,
+      z2 = l[8]!,
+      x3 = l[9]!,
+      y3 = l[10]!,
+      z3 = l[11]!;
+    const vx0 = l[12]!,
+      vy0 = l[13]!,
+      vz0 = l[14]!,
+      vx1 = l[15]!,
+      vy1 = l[16]!,
+      vz1 = l[17]!;
+    const vx2 = l[18]!,
+      vy2 = l[19]!,
+      vz2 = l[20]!,
+      vx3 = l[21]!,
+      vy3 = l[22]!,
+      vz3 = l[23]!;
+    for (let i = ia; i <= ib; i++) {
+      const at = 8 * (i - first);
+      const a0 = cols[at]!,
+        a1 = cols[at + 1]!,
+        a2 = cols[at + 2]!,
+        a3 = cols[at + 3]!;
+      const b0 = cols[at + 4]!,
+        b1 = cols[at + 5]!,
+        b2 = cols[at + 6]!,
+        b3 = cols[at + 7]!;
+      const ux = scale * (b0 * x0 + b1 * x1 + b2 * x2 + b3 * x3);
+      const uy = scale * (b0 * y0 + b1 * y1 + b2 * y2 + b3 * y3);
+      const uz = scale * (b0 * z0 + b1 * z1 + b2 * z2 + b3 * z3);
+      const wx = scale * (a0 * vx0 + a1 * vx1 + a2 * vx2 + a3 * vx3);
+      const wy = scale * (a0 * vy0 + a1 * vy1 + a2 * vy2 + a3 * vy3);
+      const wz = scale * (a0 * vz0 + a1 * vz1 + a2 * vz2 + a3 * vz3);
+      const o = 3 * (rowBase + di * i);
+      P[o] = a0 * x0 + a1 * x1 + a2 * x2 + a3 * x3;
+      P[o + 1] = a0 * y0 + a1 * y1 + a2 * y2 + a3 * y3;
+      P[o + 2] = a0 * z0 + a1 * z1 + a2 * z2 + a3 * z3;
+      const nx = uy * wz - uz * wy;
+      const ny = uz * wx - ux * wz;
+      const nz = ux * wy - uy * wx;
+      const len2 = nx * nx + ny * ny + nz * nz;
+      if (len2 > 1e-200) {
+        const k = 1 / Math.sqrt(len2);
+        N[o] = nx * k;
+        N[o + 1] = ny * k;
+        N[o + 2] = nz * k;
+      } else {
+        // A degenerate normal: the evaluator's own rule on the full sample.
+        const s = this.sample;
+        this.lineSample(l, cols, at, cols, at + 4, scale, s);
         N[o] = s[9]!;
         N[o + 1] = s[10]!;
         N[o + 2] = s[11]!;
