@@ -103,7 +103,7 @@ export { refineUniform, MAX_UNIFORM_LEVEL, type UniformRefinement, type RefineOp
 export { LimitEvaluator, evaluateLimit, type LimitOptions, type LimitSample } from './eval/limit.js';
 export { tessellateUniform, type Tessellation, type TessLayout } from './tess/uniform.js';
 export { tessellateAdaptive, adaptiveCounts, MAX_ADAPTIVE_FACTOR, type AdaptiveFactors, type AdaptiveCounts } from './tess/adaptive.js';
-export { adaptiveFactors, type BoundedSurface } from './tess/factors.js';
+export { adaptiveFactors, type BoundedSurface, type FaceBounds } from './tess/factors.js';
 
 // The fast CPU tessellator: the GPU's compiled plan on the CPU (float64), where there is no GPU (docs/cpu.md);
 // every core of a browser: CpuWorkers (Web Workers running ccsubdiv/cpu-worker); in Node: CpuThreads (ccsubdiv/node).
