@@ -16,7 +16,7 @@
  * WebGPU globals at load time.
  */
 import { CellKind, LINE_DEPTH, NO_LINES, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE } from '../plan/records.js';
-import { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, MAX_CELL_LEAVES, RING_LEVELS } from '../tess/factorConstants.js';
+import { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, LEAF_CELLS, MAX_CELL_LEAVES, RING_LEVELS } from '../tess/factorConstants.js';
 
 // ---------------------------------------------------------------------------------------------
 // The plan table: a header of TABLE_HEADER_WORDS u32, word i the offset of section i (an array
@@ -133,6 +133,7 @@ export const WGSL_CONSTANTS: readonly { name: string; type: WgslScalar; value: n
   { name: 'CELL_LEVELS', type: 'u32', value: CELL_LEVELS, doc: 'levels a valence-3 ring sector is estimated on' },
   { name: 'RING_LEVELS', type: 'u32', value: RING_LEVELS, doc: 'levels a ring sector of another valence is estimated on' },
   { name: 'MAX_CELL_LEAVES', type: 'u32', value: MAX_CELL_LEAVES, doc: "leaf cells of one region's cell tree (cellLeaves)" },
+  { name: 'LEAF_CELLS', type: 'u32', value: LEAF_CELLS, doc: 'finest leaf cells per ptex side the factor bound descends to (cellLeaves)' },
   { name: 'FINE_LINES_S', type: 'u32', value: FINE_LINES_S, doc: 'samples per side from which quarters go by lines' },
   { name: 'MAPPED_STRIDE', type: 'u32', value: MAPPED_STRIDE, doc: 'floats per vertex of the mapped buffer' },
   { name: 'C_SCALE', type: 'u32', value: ADAPTIVE_CONTROL.SCALE, doc: "adaptive control words: the budget step's scale" },

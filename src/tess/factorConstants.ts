@@ -44,3 +44,14 @@ export const RING_LEVELS = 1;
 
 /** Most leaf cells one region's cell tree gives the factor bound (factors.ts cellLeaves, its stack too). */
 export const MAX_CELL_LEAVES = 48;
+
+/**
+ * The finest leaf cells the factor bound descends to: 1/LEAF_CELLS of a ptex face per side. Below
+ * it (the cells down to the plan's level 10 at an extraordinary or feature vertex) a split cell is
+ * taken as one leaf and estimated from samples over its whole extent. A segment of the output is
+ * never shorter than 1/64 of a face (the largest factor), so its chord error is the curvature at
+ * that scale; and the deeper cells' second differences, of samples 2^−11 of a face apart, are
+ * float32 rounding noise on the GPU times N² (10⁶ at level 10): `catmark_fan` got factors of 5–7
+ * on the GPU where the CPU's float64 gave 1–2.
+ */
+export const LEAF_CELLS = 64;

@@ -44,7 +44,7 @@ import type { Plan } from '../plan/plan.js';
 import type { Level } from '../topology/level.js';
 import type { AdaptiveFactors } from './adaptive.js';
 import type { TessLayout } from './uniform.js';
-import { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, MAX_CELL_LEAVES, RING_LEVELS } from './factorConstants.js';
+import { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, LEAF_CELLS, MAX_CELL_LEAVES, RING_LEVELS } from './factorConstants.js';
 
 export interface AdaptiveSettings {
   /** Column-major 4×4 view-projection (WebGPU clip space, z ∈ [0, 1]). */
@@ -67,7 +67,7 @@ export interface AdaptiveSettings {
 }
 
 // ERROR_SAFETY and FACE_GRID live in factorConstants.ts (a leaf the shader generator reads).
-export { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, MAX_CELL_LEAVES, RING_LEVELS };
+export { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, LEAF_CELLS, MAX_CELL_LEAVES, RING_LEVELS };
 
 /**
  * A surface within `bound` of a smooth base surface `positions` (DisplacedEvaluator): the
@@ -613,7 +613,8 @@ const ST = new Float64Array(2);
 
 /**
  * The leaf cells (patch, inner, ring) of the cell tree at `root`, cell (x, y) of N × N in its
- * ptex face, down its split cells (quadrant q = 2·qy + qx halves both ways); with `side` ≥ 0
+ * ptex face, down its split cells (quadrant q = 2·qy + qx halves both ways) to LEAF_CELLS per
+ * side (a split cell there is one leaf, estimated from samples); with `side` ≥ 0
  * only those touching that local side (WGSL cellLeaves). Into `out`, four words a leaf: cell id,
  * N, x, y (the leaf is cell (x, y) of N × N of the ptex face); returns the count.
  */
@@ -632,7 +633,7 @@ export function cellLeaves(d: Descent, root: number, N: number, x: number, y: nu
     const cx = stack[4 * top + 2]!;
     const cy = stack[4 * top + 3]!;
     if (c < 0) continue;
-    if (d.cells[c] !== CellKind.Split) {
+    if (d.cells[c] !== CellKind.Split || n >= LEAF_CELLS) {
       out[4 * count] = c;
       out[4 * count + 1] = n;
       out[4 * count + 2] = cx;

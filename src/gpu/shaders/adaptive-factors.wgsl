@@ -389,7 +389,7 @@ fn cellLeaves(root: i32, n0: i32, x: i32, y: i32, side: i32) -> u32 {
     top--;
     let e = cellStack[top];
     if (e.x < 0) { continue; }
-    if (cellWord(e.x, 0u) != CELL_SPLIT) {
+    if (cellWord(e.x, 0u) != CELL_SPLIT || e.y >= i32(LEAF_CELLS)) {
       leaves[count] = e;
       count++;
       continue;
