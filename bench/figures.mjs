@@ -119,7 +119,7 @@ import { renderToPng } from '../dist/node/renderPng.js';
 async function gpuPicture(name, cage, K, opts) {
   const { device } = await requestNodeDevice();
   const gpu = prepareSurface(device, cage, { uvs: false });
-  const bounds = await gpu.measureBounds(K); // leaves K encoded: the picture's tessellation
+  const bounds = await gpu.measureBounds(K, { triangleInfo: true }); // leaves K encoded: the picture's tessellation
   const png = await renderToPng(device, { ...gpu.buffers, bounds }, { width: 640, height: 480, ...opts });
   writeFileSync(join(root, 'docs', 'img', name), png);
   console.log(`wrote docs/img/${name}`);
@@ -137,7 +137,7 @@ async function hardEdgePictures(name, cage, K, opts) {
   const gpu = prepareSurface(device, cage, { uvs: false });
   const bounds = await gpu.measureBounds(K);
   const enc = device.createCommandEncoder();
-  gpu.encode(enc, { segments: K, hardEdges: true });
+  gpu.encode(enc, { segments: K, hardEdges: true, triangleInfo: true });
   device.queue.submit([enc.finish()]);
   await gpu.ready();
   const split = gpu.hardEdgeBuffers;

@@ -758,7 +758,9 @@ function draw(now: number): void {
   let tessellated = true;
   if (fixed) {
     // Textured modes: the UV cage through its own passes at the same K.
-    const r = surface.encode(encoder, { segments: settings.segments, timestampWrites, uvs: textured, displace });
+    // The triangles' codes only where a pane reads them: a wireframe (the split view's are), the 'regions' and 'factors' colours.
+    const triangleInfo = split || settings.wireframe || settings.color === 'regions' || settings.color === 'factors';
+    const r = surface.encode(encoder, { segments: settings.segments, timestampWrites, uvs: textured, displace, triangleInfo });
     tessellated = r.segments > 0;
     if (!split) adaptiveUnread = null;
     state.stats = {

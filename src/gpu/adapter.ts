@@ -15,6 +15,16 @@ export function faceWorkgroupSize(device: GPUDevice): number {
 }
 
 /**
+ * Threads per workgroup of the uniform pass's flat writers (a thread per work item of every
+ * face, tessellate.wgsl): 64 on a GPU and on a CPU emulator alike — a workgroup there is 16 SIMD
+ * groups of 4 run in turn, and the flat grid leaves idle threads only in its last workgroup.
+ * bench/tuning.mjs measures 16, 64 and 256.
+ */
+export function writeWorkgroupSize(_device: GPUDevice): number {
+  return 64;
+}
+
+/**
  * Interior points of one row that one thread of the uniform writer evaluates in turn (its
  * work item; evaluateRowSample in evaluate.wgsl reduces a stored patch's row once for them):
  * a whole row on a CPU emulator, whose 4 threads per face each take rows; 4 on a GPU, whose

@@ -494,11 +494,11 @@ export class GpuSurface {
    * The bounds of the limit surface (displaced where a map is set) from a uniform tessellation
    * at K (2 by default, as the CLI and the viewer frame), read back; the cage's where nothing
    * fits. Leaves that tessellation encoded (with the UV pass where `uvs`, and always where
-   * a map displaces it).
+   * a map displaces it; with the triangles' codes where `triangleInfo`, for a picture drawn from it).
    */
-  async measureBounds(segments = 2, opts: { uvs?: boolean } = {}): Promise<Box> {
+  async measureBounds(segments = 2, opts: { uvs?: boolean; triangleInfo?: boolean } = {}): Promise<Box> {
     const enc = this.device.createCommandEncoder({ label: 'ccsubdiv bounds' });
-    this.encode(enc, { segments, uvs: opts.uvs ?? false });
+    this.encode(enc, { segments, uvs: opts.uvs ?? false, triangleInfo: opts.triangleInfo ?? false });
     this.device.queue.submit([enc.finish()]);
     const t = await this.readTessellation();
     this.box = t.positions.length ? bounds(t.positions) : bounds(this.cage.positions);

@@ -97,6 +97,25 @@ export const TriangleInfo = {
 export const FINE_LINES_S = 8;
 
 /**
+ * The uniform pass's flat writers (tessellate.wgsl), in the order of their indirect dispatch
+ * grids (3 words each) in the `writeArgs` buffer `finish` fills. INFO (the region codes) is
+ * recorded only when asked for.
+ */
+export const UNIFORM_WRITERS = [
+  'writeRows',
+  'writePoints',
+  'writeStretches',
+  'writeSidePoints',
+  'writeCells',
+  'writeWalks',
+  'writeInfo',
+] as const;
+/** Pairs of work counts per face of the uniform pass (tessellate.wgsl faceWork). */
+export const WORK_KINDS = 4;
+/** Work items per entry of the uniform writers' face lookup table (tessellate.wgsl blockFace). */
+export const ITEM_BLOCK = 16;
+
+/**
  * The adaptive pass's control words after the factors in its `factors` buffer (edges, faces,
  * then these): the budget step's scale (f32 bits) and the edge section's size; 4 words in all.
  */
@@ -134,6 +153,17 @@ export const WGSL_CONSTANTS: readonly { name: string; type: WgslScalar; value: n
   { name: 'RING_LEVELS', type: 'u32', value: RING_LEVELS, doc: 'levels a ring sector of another valence is estimated on' },
   { name: 'MAX_CELL_LEAVES', type: 'u32', value: MAX_CELL_LEAVES, doc: "leaf cells of one region's cell tree (cellLeaves)" },
   { name: 'FINE_LINES_S', type: 'u32', value: FINE_LINES_S, doc: 'samples per side from which quarters go by lines' },
+  { name: 'WORK_KINDS', type: 'u32', value: WORK_KINDS, doc: 'pairs of work counts per face (tessellate.wgsl faceWork)' },
+  { name: 'ITEM_BLOCK', type: 'u32', value: ITEM_BLOCK, doc: 'work items per entry of blockFace (tessellate.wgsl)' },
+  ...UNIFORM_WRITERS.map((w, k) => ({
+    name: `WRITER_${w
+      .slice(5)
+      .replace(/([a-z])([A-Z])/g, '$1_$2')
+      .toUpperCase()}`,
+    type: 'u32' as const,
+    value: k,
+    doc: `${w}'s indirect grid in writeArgs (UNIFORM_WRITERS)`,
+  })),
   { name: 'MAPPED_STRIDE', type: 'u32', value: MAPPED_STRIDE, doc: 'floats per vertex of the mapped buffer' },
   { name: 'C_SCALE', type: 'u32', value: ADAPTIVE_CONTROL.SCALE, doc: "adaptive control words: the budget step's scale" },
   { name: 'C_EDGE_TOTAL', type: 'u32', value: ADAPTIVE_CONTROL.EDGE_TOTAL, doc: "the edge section's size" },
@@ -232,7 +262,7 @@ export const TESS_UNIFORM = wgslStruct('Tess', 'uniform tessellation settings (t
   segments: ['u32', 'K (even when the cage has non-quads)'],
   maxVertices: ['u32', 'capacity of `vertices` (in vertices)'],
   maxTriangles: ['u32', 'capacity of `indices` (in triangles)'],
-  pad: ['u32', ''],
+  blockStride: ['u32', 'entries per writer in `blockFace` (tessellate.wgsl markBlocks)'],
 });
 
 /** The uniform pass's totals (tessellate.wgsl `stats`, a storage buffer read back by readStats). */

@@ -23,7 +23,7 @@ import { type Descent, RING_STRIDE, compileDescent, gridRingSteps, ringPointCoun
 import type { Plan } from '../plan/plan.js';
 import { type TessLayout, type Tessellation, tessLayout } from '../tess/uniform.js';
 import type { Level } from '../topology/level.js';
-import { faceWorkgroupSize, ringDispatchMode, rowRunLength } from './adapter.js';
+import { faceWorkgroupSize, ringDispatchMode, rowRunLength, writeWorkgroupSize } from './adapter.js';
 import { type AdaptiveDisplacementInputs, AdaptivePass, type AdaptiveTessellationSettings } from './adaptivePass.js';
 import { GpuResources, type PassTimestampWrites } from './dispatch.js';
 import { INDEXED_DRAW_ARGS_OFFSET, OutputBuffers } from './output.js';
@@ -34,7 +34,7 @@ import { PrefixSum } from './scan.js';
 import { SubdivisionPass } from './subdivisionPass.js';
 import { UniformPass } from './uniformPass.js';
 
-export { faceWorkgroupSize, ringDispatchMode, rowRunLength } from './adapter.js';
+export { faceWorkgroupSize, ringDispatchMode, rowRunLength, writeWorkgroupSize } from './adapter.js';
 export type { AdaptiveDisplacementInputs, AdaptiveTessellationSettings } from './adaptivePass.js';
 export type { PassTimestampWrites } from './dispatch.js';
 
@@ -53,6 +53,8 @@ export interface GpuSubdivisionOptions {
   faceThreads?: number;
   /** Interior points of one row per work item of the uniform writer (default: rowRunLength(device)). */
   rowRun?: number;
+  /** Threads per workgroup of the uniform pass's flat writers (default: writeWorkgroupSize(device)). */
+  writeThreads?: number;
   /** The ring iteration in one dispatch per chunk or a dispatch per block (default: ringDispatchMode(device)). */
   ringDispatch?: 'one' | 'per-block';
   /**
@@ -100,6 +102,12 @@ export interface TessellationSettings {
   /** Optional GPU timestamps of the passes. */
   timestampWrites?: PassTimestampWrites;
   /**
+   * Also write `buffers.triangleInfo` (each triangle's region code, tessellation factor and the
+   * wireframe's hidden diagonal): SurfaceRenderer's wireframe and its 'regions' and 'factors'
+   * colourings read it. Default false: one dispatch fewer, and 4 bytes per triangle not written.
+   */
+  triangleInfo?: boolean;
+  /**
    * Test hook: keep K even when the output does not fit the allocated buffers (exercises the
    * GPU's own overflow guard). Default false.
    */
@@ -132,6 +140,8 @@ export class GpuSubdivision {
   readonly faceThreads: number;
   /** Interior points of one row per work item of the uniform writer. */
   readonly rowRun: number;
+  /** Threads per workgroup of the uniform pass's flat writers (writeWorkgroupSize). */
+  readonly writeThreads: number;
   private readonly numBase: number;
   /** Every point after the cage: plan points, derived points, ring points (the descent's numbering). */
   private readonly numPoints: number;
@@ -192,6 +202,10 @@ export class GpuSubdivision {
     if (!Number.isInteger(this.rowRun) || this.rowRun < 1) {
       throw new CcError('option', `rowRun must be a positive integer, got ${opts.rowRun}`);
     }
+    this.writeThreads = opts.writeThreads ?? writeWorkgroupSize(device);
+    if (!Number.isInteger(this.writeThreads) || this.writeThreads < 1 || this.writeThreads > maxThreads) {
+      throw new CcError('option', `writeThreads must be an integer from 1 to ${maxThreads}, got ${opts.writeThreads}`);
+    }
     this.ringDispatch = opts.ringDispatch ?? ringDispatchMode(device);
     if (this.ringDispatch !== 'one' && this.ringDispatch !== 'per-block') {
       throw new CcError('option', `ringDispatch must be 'one' or 'per-block', got ${String(this.ringDispatch)}`);
@@ -243,7 +257,7 @@ export class GpuSubdivision {
     this.scan = new PrefixSum(res);
     this.output = new OutputBuffers(res);
     this.buffers = this.output.buffers;
-    const kernel = { faceThreads: this.faceThreads, rowRun: this.rowRun };
+    const kernel = { writeThreads: this.writeThreads, rowRun: this.rowRun };
     this.uniform = new UniformPass(res, base, this.layout, this.planTable, this.points, this.output, this.scan, kernel, {
       maxBinding,
       maxTriangles: opts.maxTriangles ?? 2 ** 24,
@@ -330,7 +344,8 @@ export class GpuSubdivision {
     const K = this.uniform.segmentsFor(settings.segments, noDegrade);
     const steps = this.fullRings ? this.ringMaxSteps : this.ringStepsFor(Math.max(1, K));
     this.ensureSubdivided(encoder, steps, settings.timestampWrites?.subdivision);
-    const size = this.uniform.encode(encoder, K, noDegrade, settings.timestampWrites?.tessellation);
+    const info = settings.triangleInfo ?? false;
+    const size = this.uniform.encode(encoder, K, noDegrade, info, settings.timestampWrites?.tessellation);
     this.lastEncoded = { segments: K, ...size, degraded: K === 0 || K !== settings.segments };
     this.lastMode = 'uniform';
     return this.lastEncoded;

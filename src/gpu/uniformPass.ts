@@ -1,14 +1,17 @@
 /**
- * The uniform tessellation pass (shaders/tessellate.wgsl): per-face counts → prefix sum →
- * totals and indirect draw arguments → one workgroup per face writing its points and triangles,
- * with K segments per quad ptex face edge. The output's size is known in closed form
- * (outputSize), so K is lowered to what fits the budget and the device (fittingSegments).
+ * The uniform tessellation pass (shaders/tessellate.wgsl): per-face work counts → one prefix sum
+ * → totals, indirect draw arguments and the writers' indirect grids → six flat writers (a thread
+ * per work item of every face: rows and points of the interior, stretches and points of the grid
+ * boundaries, interior cells and boundary walks of the triangles), and a seventh for the
+ * triangles' region codes when asked for. K segments per quad ptex face edge. The output's size is
+ * known in closed form (outputSize), so K is lowered to what fits the budget and the device
+ * (fittingSegments).
  */
 import { CcError } from '../mesh/errors.js';
 import type { TessLayout } from '../tess/uniform.js';
 import type { Level } from '../topology/level.js';
 import { type GpuResources, WORKGROUP, bufferLayoutEntry, grid, passDescriptor } from './dispatch.js';
-import { FINE_LINES_S, TESS_STATS, TESS_UNIFORM, fieldOffset, packStruct } from './layout.js';
+import { FINE_LINES_S, ITEM_BLOCK, TESS_STATS, TESS_UNIFORM, UNIFORM_WRITERS, WORK_KINDS, fieldOffset, packStruct } from './layout.js';
 import { INDEX_BYTES, type OutputBuffers, VERTEX_BYTES } from './output.js';
 import type { PointBuffers } from './points.js';
 import type { PrefixSum, ScanChain } from './scan.js';
@@ -22,20 +25,54 @@ interface FaceCounts {
   nonQuads: boolean;
 }
 
+type Writer = (typeof UNIFORM_WRITERS)[number];
+
+/** The overrides each entry point reads (a pipeline sets only those). */
+const ENTRY_OVERRIDES: Record<
+  'countFaces' | 'finish' | 'markBlocks' | Writer,
+  readonly ('WRITE_THREADS' | 'ROW_RUN' | 'SUB_FACE_LINES')[]
+> = {
+  countFaces: ['ROW_RUN', 'SUB_FACE_LINES'],
+  finish: ['WRITE_THREADS'],
+  markBlocks: [],
+  writeRows: ['WRITE_THREADS', 'ROW_RUN', 'SUB_FACE_LINES'],
+  writePoints: ['WRITE_THREADS', 'SUB_FACE_LINES'],
+  writeStretches: ['WRITE_THREADS', 'SUB_FACE_LINES'],
+  writeSidePoints: ['WRITE_THREADS', 'SUB_FACE_LINES'],
+  writeCells: ['WRITE_THREADS'],
+  writeWalks: ['WRITE_THREADS'],
+  writeInfo: ['WRITE_THREADS'],
+};
+
+/** The writers every frame records (writeInfo only when asked for). */
+const FRAME_WRITERS: readonly Writer[] = UNIFORM_WRITERS.filter((w) => w !== 'writeInfo');
+
 export class UniformPass {
-  /** Per-face (vertex block, triangles) counts, scanned in place into offsets. */
+  /**
+   * Per-face work counts, scanned in place into offsets: WORK_KINDS pairs per face, kind-major,
+   * and one more for the grand total (tessellate.wgsl faceWork). The first nF pairs are
+   * (vertex block, triangles): the tessellation's offsets, which the displacement reads.
+   */
   readonly faceCounts: GPUBuffer;
   private readonly counts: FaceCounts;
   /** Tessellation settings (K, capacities). */
   private readonly tessUniform: GPUBuffer;
+  /** The writers' indirect dispatch grids (finish writes them). */
+  private readonly writeArgs: GPUBuffer;
+  /** Per writer, the face of every ITEM_BLOCK-th item (markBlocks), sized for the output's capacity. */
+  private blockFace!: GPUBuffer;
+  /** Entries per writer in blockFace. */
+  private blockStride = 0;
   /** The prefix sum over the per-face counts. */
   readonly faceScan: ScanChain;
-  private readonly bindGroupLayout: GPUBindGroupLayout;
-  private readonly countPipeline: GPUComputePipeline;
-  private readonly finishPipeline: GPUComputePipeline;
-  private readonly writePipeline: GPUComputePipeline;
-  private readonly writeSubLinesPipeline: GPUComputePipeline;
-  private bindGroup!: GPUBindGroup;
+  private readonly countLayout: GPUPipelineLayout;
+  private readonly writeLayout: GPUPipelineLayout;
+  private readonly countBindGroupLayout: GPUBindGroupLayout;
+  private readonly writeBindGroupLayout: GPUBindGroupLayout;
+  private readonly module: GPUShaderModule;
+  private readonly pipelines = new Map<string, GPUComputePipeline>();
+  private countBindGroup!: GPUBindGroup;
+  private writeBindGroup!: GPUBindGroup;
 
   constructor(
     private readonly res: GpuResources,
@@ -45,7 +82,7 @@ export class UniformPass {
     private readonly points: PointBuffers,
     private readonly output: OutputBuffers,
     private readonly scan: PrefixSum,
-    kernel: { faceThreads: number; rowRun: number },
+    private readonly kernel: { writeThreads: number; rowRun: number },
     /** The largest output buffer (bytes) and the triangle budget. */
     private readonly limits: { maxBinding: number; maxTriangles: number },
   ) {
@@ -54,31 +91,69 @@ export class UniformPass {
     const nF = base.numFaces;
     this.tessUniform = res.createBuffer('tessellation uniform', TESS_UNIFORM.size, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
     const countsUsage = GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST | GPUBufferUsage.COPY_SRC;
-    this.faceCounts = res.createBuffer('face counts', 8 * Math.max(1, nF), countsUsage);
-    // One explicit layout shared by its three entry points.
-    this.bindGroupLayout = device.createBindGroupLayout({
-      label: 'ccsubdiv tessellate',
+    this.faceCounts = res.createBuffer('face work', 8 * (WORK_KINDS * nF + 1), countsUsage);
+    this.writeArgs = res.createBuffer(
+      'writer dispatch grids',
+      12 * UNIFORM_WRITERS.length,
+      GPUBufferUsage.STORAGE | GPUBufferUsage.INDIRECT,
+    );
+    // Two layouts: counting and finishing (which writes the writers' indirect grids), and the
+    // writers (which dispatch from them, so may not bind them).
+    this.countBindGroupLayout = device.createBindGroupLayout({
+      label: 'ccsubdiv tessellate counts',
+      entries: [
+        bufferLayoutEntry(0, 'uniform'),
+        bufferLayoutEntry(1, 'read-only-storage'),
+        ...[3, 7, 8, 9, 10].map((b) => bufferLayoutEntry(b, 'storage')),
+      ],
+    });
+    this.writeBindGroupLayout = device.createBindGroupLayout({
+      label: 'ccsubdiv tessellate writers',
       entries: [
         bufferLayoutEntry(0, 'uniform'),
         bufferLayoutEntry(1, 'read-only-storage'),
         ...points.layoutEntries(2, 'read-only-storage'),
-        ...[3, 4, 5, 6, 7, 8].map((b) => bufferLayoutEntry(b, 'storage')),
+        ...[3, 4, 5, 6, 10].map((b) => bufferLayoutEntry(b, 'storage')),
       ],
     });
-    const module = device.createShaderModule({ label: 'ccsubdiv tessellate', code: [tessellateWgsl, points.wgsl(2, 'read')].join('\n') });
-    const pipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [this.bindGroupLayout] });
-    const entry = (entryPoint: string, constants?: Record<string, number>) =>
-      device.createComputePipeline({ label: `ccsubdiv ${entryPoint}`, layout: pipelineLayout, compute: { module, entryPoint, constants } });
-    this.countPipeline = entry('countFaces');
-    this.finishPipeline = entry('finish');
-    // The writer without sub-face lines, and (for a cage with triangles or n-gons) with them,
-    // for K/2 ≥ FINE_LINES_S (tessellate.wgsl SUB_FACE_LINES).
-    const writer = { FACE_THREADS: kernel.faceThreads, ROW_RUN: Math.min(kernel.rowRun, 1 << 16) };
-    this.writePipeline = entry('writeFaces', { ...writer, SUB_FACE_LINES: 0 });
-    this.writeSubLinesPipeline = this.counts.nonQuads ? entry('writeFaces', { ...writer, SUB_FACE_LINES: 1 }) : this.writePipeline;
-    this.faceScan = scan.chain(this.faceCounts, Math.max(1, nF));
-    this.makeBindGroup();
-    output.onRealloc(() => this.makeBindGroup());
+    this.module = device.createShaderModule({ label: 'ccsubdiv tessellate', code: [tessellateWgsl, points.wgsl(2, 'read')].join('\n') });
+    this.countLayout = device.createPipelineLayout({ bindGroupLayouts: [this.countBindGroupLayout] });
+    this.writeLayout = device.createPipelineLayout({ bindGroupLayouts: [this.writeBindGroupLayout] });
+    // The pipelines every frame uses, without sub-face lines; the rest on first use.
+    this.pipeline('countFaces', false);
+    this.pipeline('finish', false);
+    this.pipeline('markBlocks', false);
+    for (const w of FRAME_WRITERS) this.pipeline(w, false);
+    this.faceScan = scan.chain(this.faceCounts, WORK_KINDS * nF + 1);
+    this.makeBindGroups();
+    output.onRealloc(() => this.makeBindGroups());
+  }
+
+  /**
+   * The pipeline of one entry point, with or without sub-face lines for a cage with triangles or
+   * n-gons (tessellate.wgsl SUB_FACE_LINES: taken where K/2 ≥ FINE_LINES_S), made on first use.
+   */
+  private pipeline(entryPoint: keyof typeof ENTRY_OVERRIDES, subFaceLines: boolean): GPUComputePipeline {
+    const lines = subFaceLines && this.counts.nonQuads && ENTRY_OVERRIDES[entryPoint].includes('SUB_FACE_LINES');
+    const key = `${entryPoint}${lines ? ' lines' : ''}`;
+    let p = this.pipelines.get(key);
+    if (!p) {
+      const values = {
+        WRITE_THREADS: this.kernel.writeThreads,
+        ROW_RUN: Math.min(this.kernel.rowRun, 1 << 16),
+        SUB_FACE_LINES: lines ? 1 : 0,
+      };
+      const constants = Object.fromEntries(ENTRY_OVERRIDES[entryPoint].map((k) => [k, values[k]]));
+      const counting = entryPoint === 'countFaces' || entryPoint === 'finish' || entryPoint === 'markBlocks';
+      const layout = counting ? this.countLayout : this.writeLayout;
+      p = this.res.device.createComputePipeline({
+        label: `ccsubdiv ${key}`,
+        layout,
+        compute: { module: this.module, entryPoint, constants },
+      });
+      this.pipelines.set(key, p);
+    }
+    return p;
   }
 
   /** Whether the cage has non-hole triangles or n-gons (K must be even). */
@@ -125,11 +200,14 @@ export class UniformPass {
   /**
    * Records the pass with K segments (0: nothing fits, an empty draw); grows the output
    * buffers first unless `noDegrade` (the GPU's own overflow guard then stops the writes).
+   * `triangleInfo`: also write the triangles' region codes (writeInfo). Returns the output's
+   * size and the dispatches recorded.
    */
   encode(
     encoder: GPUCommandEncoder,
     K: number,
     noDegrade: boolean,
+    triangleInfo: boolean,
     timestampWrites?: GPUComputePassTimestampWrites,
   ): { vertices: number; triangles: number } {
     const device = this.res.device;
@@ -142,21 +220,28 @@ export class UniformPass {
     const nF = this.base.numFaces;
     const settings = new ArrayBuffer(TESS_UNIFORM.size);
     const { vertices, triangles } = this.output.capacity;
-    packStruct(TESS_UNIFORM, { segments: K, maxVertices: vertices, maxTriangles: triangles }, settings);
+    packStruct(TESS_UNIFORM, { segments: K, maxVertices: vertices, maxTriangles: triangles, blockStride: this.blockStride }, settings);
     device.queue.writeBuffer(this.tessUniform, 0, settings);
+    const lines = this.counts.nonQuads && K / 2 >= FINE_LINES_S;
     const pass = encoder.beginComputePass(passDescriptor('ccsubdiv tessellation', timestampWrites));
-    pass.setBindGroup(0, this.bindGroup);
     if (nF > 0) {
-      pass.setPipeline(this.countPipeline);
+      pass.setBindGroup(0, this.countBindGroup);
+      pass.setPipeline(this.pipeline('countFaces', lines));
       pass.dispatchWorkgroups(...grid(Math.ceil(nF / WORKGROUP)));
       this.scan.encode(pass, this.faceScan);
     }
-    pass.setBindGroup(0, this.bindGroup);
-    pass.setPipeline(this.finishPipeline);
+    pass.setBindGroup(0, this.countBindGroup);
+    pass.setPipeline(this.pipeline('finish', lines));
     pass.dispatchWorkgroups(1);
     if (nF > 0) {
-      pass.setPipeline(K / 2 >= FINE_LINES_S ? this.writeSubLinesPipeline : this.writePipeline);
-      pass.dispatchWorkgroups(...grid(nF));
+      pass.setPipeline(this.pipeline('markBlocks', lines));
+      pass.dispatchWorkgroups(...grid(Math.ceil(nF / WORKGROUP)));
+      // Each writer's grid is on the GPU (finish): as many threads as it has items, none on overflow.
+      pass.setBindGroup(0, this.writeBindGroup);
+      for (const w of triangleInfo ? UNIFORM_WRITERS : FRAME_WRITERS) {
+        pass.setPipeline(this.pipeline(w, lines));
+        pass.dispatchWorkgroupsIndirect(this.writeArgs, 12 * UNIFORM_WRITERS.indexOf(w));
+      }
     }
     pass.end();
     return size;
@@ -171,14 +256,35 @@ export class UniformPass {
 
   /** Every buffer the pass made. */
   buffers(): GPUBuffer[] {
-    return [this.tessUniform, this.faceCounts, ...this.faceScan.levels.flatMap((l) => [l.sums, l.uniform])];
+    return [this.tessUniform, this.faceCounts, this.writeArgs, this.blockFace, ...this.faceScan.levels.flatMap((l) => [l.sums, l.uniform])];
   }
 
-  private makeBindGroup(): void {
+  private makeBindGroups(): void {
     const b = (buffer: GPUBuffer): GPUBindGroupEntry['resource'] => ({ buffer });
     const out = this.output.buffers;
-    this.bindGroup = this.res.device.createBindGroup({
-      layout: this.bindGroupLayout,
+    // Every writer's items are at most the output's vertices (points, rows), its triangles
+    // (cells, walks, codes) or 16 per ptex face (stretches: 4 sides × up to 4 regions).
+    const { vertices, triangles } = this.output.capacity;
+    const stride = Math.ceil((vertices + triangles + 16 * (this.counts.quads + this.counts.otherCorners)) / ITEM_BLOCK) + 1;
+    if (stride !== this.blockStride) {
+      this.blockFace?.destroy();
+      this.blockStride = stride;
+      this.blockFace = this.res.createBuffer('writer face blocks', 4 * stride * UNIFORM_WRITERS.length, GPUBufferUsage.STORAGE);
+    }
+    this.countBindGroup = this.res.device.createBindGroup({
+      layout: this.countBindGroupLayout,
+      entries: [
+        { binding: 0, resource: b(this.tessUniform) },
+        { binding: 1, resource: b(this.planTable) },
+        { binding: 3, resource: b(this.faceCounts) },
+        { binding: 7, resource: b(out.stats) },
+        { binding: 8, resource: b(out.drawArgs) },
+        { binding: 9, resource: b(this.writeArgs) },
+        { binding: 10, resource: b(this.blockFace) },
+      ],
+    });
+    this.writeBindGroup = this.res.device.createBindGroup({
+      layout: this.writeBindGroupLayout,
       entries: [
         { binding: 0, resource: b(this.tessUniform) },
         { binding: 1, resource: b(this.planTable) },
@@ -187,8 +293,7 @@ export class UniformPass {
         { binding: 4, resource: b(out.vertices) },
         { binding: 5, resource: b(out.indices) },
         { binding: 6, resource: b(out.triangleInfo) },
-        { binding: 7, resource: b(out.stats) },
-        { binding: 8, resource: b(out.drawArgs) },
+        { binding: 10, resource: b(this.blockFace) },
       ],
     });
   }

@@ -10,7 +10,14 @@ import { afterAll, beforeAll, describe, expect, test } from 'vitest';
 import { DescentEvaluator } from '../../src/eval/descentEval.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
 import { viewProjection } from '../../src/gpu/camera.js';
-import { GpuSubdivision, faceWorkgroupSize, ringDispatchMode, rowRunLength } from '../../src/gpu/subdivision.js';
+import {
+  GpuSubdivision,
+  type TessellationSettings,
+  faceWorkgroupSize,
+  ringDispatchMode,
+  rowRunLength,
+  writeWorkgroupSize,
+} from '../../src/gpu/subdivision.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import { type Cage, makeCage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
@@ -54,7 +61,7 @@ function ringNormalSlots(d: Descent): Uint8Array {
   return slot;
 }
 
-async function run(gpu: GpuSubdivision, K: number, extra: { noDegrade?: boolean } = {}) {
+async function run(gpu: GpuSubdivision, K: number, extra: { noDegrade?: boolean; triangleInfo?: boolean } = {}) {
   device.pushErrorScope('validation');
   const enc = device.createCommandEncoder();
   const r = gpu.encode(enc, { segments: K, ...extra });
@@ -231,6 +238,102 @@ describe.skipIf(skip)('threads per face', () => {
     expect(() => new GpuSubdivision(device, plan, base, { descent, faceThreads: 3 })).toThrow(/faceThreads must be an integer from 4/);
   });
 });
+
+describe.skipIf(skip)('the flat uniform writers', () => {
+  test.each(['pyramid', 'catmark_hole_test2.obj'])(
+    "the adapter's writer workgroup (writeWorkgroupSize), 1, 7 and 256 threads write the same output (%s: sub-faces, holes)",
+    async (name) => {
+      const cage = name.endsWith('.obj') ? shared(name) : BUILTIN_CAGES[name]!();
+      const plan = buildPlan(cage, { finestLevel: 8 });
+      const base = buildTopology(cage).level;
+      const descent = compileDescent(plan);
+      const outputs: Awaited<ReturnType<GpuSubdivision['readTessellation']>>[] = [];
+      for (const writeThreads of [...new Set([writeWorkgroupSize(device), 1, 7, 256])]) {
+        const gpu = new GpuSubdivision(device, plan, base, { descent, writeThreads });
+        try {
+          expect(gpu.writeThreads).toBe(writeThreads);
+          gpu.setCage(cage.positions);
+          await run(gpu, 6);
+          outputs.push(await gpu.readTessellation());
+        } finally {
+          gpu.destroy();
+        }
+      }
+      // The CPU mirror, index for index.
+      const cpu = tessellateUniform(plan, base, new LimitEvaluator(plan, cage.positions), 6);
+      expect(outputs[0]!.triangles).toEqual(cpu.triangles);
+      for (const o of outputs.slice(1)) {
+        expect(o.triangles).toEqual(outputs[0]!.triangles);
+        expect(o.positions).toEqual(outputs[0]!.positions);
+        expect(o.normals).toEqual(outputs[0]!.normals);
+      }
+      expect(() => new GpuSubdivision(device, plan, base, { descent, writeThreads: 0 })).toThrow(/writeThreads must be an integer from 1/);
+    },
+  );
+
+  test('a static frame records count, scan, finish, markBlocks and six writers; triangleInfo only when asked for', async () => {
+    const c = BUILTIN_CAGES.cube!();
+    const gpu = new GpuSubdivision(device, buildPlan(c), buildTopology(c).level);
+    try {
+      gpu.setCage(c.positions);
+      await run(gpu, 4); // the subdivision pass, and the buffers sized
+      const triangles = gpu.outputSize(4).triangles;
+      const plain = await countDispatches(gpu, { segments: 4 });
+      // The cube's 6 faces: 4·6 + 1 counts, one scan block.
+      expect(plain).toEqual({ 'ccsubdiv tessellation': 1 + 1 + 1 + 1 + 6 });
+      const untouched = new Uint32Array(await readBuffer(gpu.buffers.triangleInfo, 4 * triangles));
+      // Never written: as created (zero; every code written has a hidden diagonal, so is not).
+      expect(untouched.every((w) => w === 0)).toBe(true);
+      const without = await gpu.readTessellation();
+      expect(await countDispatches(gpu, { segments: 4, triangleInfo: true })).toEqual({ 'ccsubdiv tessellation': 11 });
+      const info = new Uint32Array(await readBuffer(gpu.buffers.triangleInfo, 4 * triangles));
+      // Every triangle's code: the cube's faces are Subdiv-1 ring sections (code 5) with the factor K
+      // and one of the two hidden diagonals.
+      for (const w of info) {
+        expect(w & 7).toBe(5);
+        expect((w >>> 8) & 255).toBe(4);
+        expect([2, 3]).toContain((w >>> 3) & 3);
+      }
+      const withInfo = await gpu.readTessellation();
+      expect(withInfo.triangles).toEqual(without.triangles);
+      expect(withInfo.positions).toEqual(without.positions);
+    } finally {
+      gpu.destroy();
+    }
+  });
+});
+
+/** The dispatches (direct and indirect) one encode records, per compute pass label. */
+async function countDispatches(gpu: GpuSubdivision, settings: TessellationSettings): Promise<Record<string, number>> {
+  const enc = device.createCommandEncoder();
+  const counts: Record<string, number> = {};
+  const counting = new Proxy(enc, {
+    get(target, key) {
+      if (key === 'beginComputePass') {
+        return (descriptor: GPUComputePassDescriptor) => {
+          const pass = target.beginComputePass(descriptor);
+          const label = descriptor.label ?? '';
+          counts[label] = 0;
+          return new Proxy(pass, {
+            get(p, k) {
+              const v = Reflect.get(p, k) as unknown;
+              if (typeof v !== 'function') return v;
+              if (k === 'dispatchWorkgroups' || k === 'dispatchWorkgroupsIndirect') counts[label]!++;
+              return (v as (...a: unknown[]) => unknown).bind(p);
+            },
+          });
+        };
+      }
+      const v = Reflect.get(target, key) as unknown;
+      return typeof v === 'function' ? (v as (...a: unknown[]) => unknown).bind(target) : v;
+    },
+  });
+  device.pushErrorScope('validation');
+  gpu.encode(counting, settings);
+  device.queue.submit([enc.finish()]);
+  expect((await device.popErrorScope())?.message ?? null).toBeNull();
+  return counts;
+}
 
 describe.skipIf(skip)('rows of one-patch faces', () => {
   test.each(['catmark_edgecorner.obj', 'cube', 'pyramid'])(
@@ -696,7 +799,7 @@ describe.skipIf(skip)('colour modes of the GPU output', () => {
     const gpu = new GpuSubdivision(device, buildPlan(c), buildTopology(c).level);
     try {
       gpu.setCage(c.positions);
-      const r = await run(gpu, 16);
+      const r = await run(gpu, 16, { triangleInfo: true });
       const info = new Uint32Array(await readBuffer(gpu.buffers.triangleInfo, 4 * r.triangles));
       const levels = new Set<number>();
       for (const w of info) if ((w & 7) === 5) levels.add((w >>> 16) & 15);
@@ -717,7 +820,7 @@ describe.skipIf(skip)('colour modes of the GPU output', () => {
     try {
       gpu.setCage(c.positions);
       const centre = async (K: number, colorMode: 'factors' | 'normals') => {
-        await run(gpu, K);
+        await run(gpu, K, { triangleInfo: colorMode === 'factors' });
         const box = bounds((await gpu.readTessellation()).positions);
         const rgb = await renderToRgb(device, { ...gpu.buffers, bounds: box }, { width: 32, height: 24, colorMode });
         const at = 3 * (12 * 32 + 16);

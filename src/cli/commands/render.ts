@@ -123,7 +123,9 @@ ${SUBDIVISION_HELP}`,
       const surface = new GpuSurface(nd.device, sp, displaced ? { displacement: { map: displaced.map, ...displaced.opts } } : {});
       try {
         // Framed by the surface itself: the K it draws (fixed), or K = 2 (adaptive); displaced where there is a map.
-        const box = await surface.measureBounds(adaptive ? 2 : segments, { uvs: !adaptive && needUVs });
+        // The triangles' codes only for what reads them: the wireframe's hidden diagonals, the 'regions' and 'factors' colours.
+        const triangleInfo = args.options.has('wireframe') || colorMode === 'regions' || colorMode === 'factors';
+        const box = await surface.measureBounds(adaptive ? 2 : segments, { uvs: !adaptive && needUVs, triangleInfo });
         const fixed = surface.encoded!;
         if (!adaptive && fixed.segments !== segments)
           console.error(`ccsubdiv: warning: the output for ${segments} segments does not fit this device; used ${fixed.segments}`);
@@ -152,7 +154,7 @@ ${SUBDIVISION_HELP}`,
         const hardEdges = !adaptive && !displaced && !args.options.has('shared-normals') && surface.normalCage.split;
         if (hardEdges) {
           const enc = nd.device.createCommandEncoder();
-          surface.encode(enc, { segments: fixed.segments, uvs: needUVs, hardEdges: true });
+          surface.encode(enc, { segments: fixed.segments, uvs: needUVs, hardEdges: true, triangleInfo });
           nd.device.queue.submit([enc.finish()]);
           await surface.ready();
         }

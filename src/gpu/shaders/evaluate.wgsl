@@ -168,7 +168,18 @@ fn patchLineReduce(pid: i32, x: f32, column: bool) {
 // order), its derivatives times `scale` (∂/∂(s, t) to ∂/∂(u, v), as evaluatePtex's scale).
 fn patchLineSample(pid: i32, y: f32, scale: f32) -> Sample {
   let sh = plan[H_PATCH_SHARP] + 4u * u32(pid) + select(0u, 2u, lineColumn);
-  let cw = curveWeights(y, bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u]));
+  return patchLineSampleWith(curveWeights(y, bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u])), scale);
+}
+
+// Whether the reduced line of patch `pid` has no sharpness at either end of its samples'
+// direction: its samples' weights are then bsplineWeights (curveWeights returns them as they are).
+fn patchLineSmooth(pid: i32) -> bool {
+  let sh = plan[H_PATCH_SHARP] + 4u * u32(pid) + select(0u, 2u, lineColumn);
+  return bitcast<f32>(plan[sh]) <= 0.0 && bitcast<f32>(plan[sh + 1u]) <= 0.0;
+}
+
+// patchLineSample from the samples' weights along the line.
+fn patchLineSampleWith(cw: Curve, scale: f32) -> Sample {
   let along = lineCurve * cw.dw;
   let across = lineCurveAcross * cw.w;
   var out: Sample;

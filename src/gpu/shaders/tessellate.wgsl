@@ -1,13 +1,19 @@
 // The uniform tessellation pass (mirror: tessellateUniform in src/tess/uniform.ts, whose
-// header comment is the layout contract). Three steps: `countFaces` writes each face's
-// (vertex block, triangle count); a prefix sum (scan.wgsl) turns them into offsets;
-// `finish` writes the totals and the indirect draw arguments; `writeFaces` (one workgroup per
-// face) evaluates every point the face owns and writes its triangles.
+// header comment is the layout contract). `countFaces` writes each face's work, four pairs of
+// counts (faceWork, below); one prefix sum (scan.wgsl) turns them into offsets; `finish` writes
+// the totals, the indirect draw arguments and the writers' indirect dispatch grids; then six flat
+// writers, each a thread per work item of every face (found by a binary search over the
+// offsets), write the points and the triangles; a seventh, `writeInfo`, the triangles' region
+// codes, only when the caller asks for them (the 'regions' and 'factors' colourings, the
+// wireframe's hidden diagonals).
 //
-// Written for an emulator as much as for a GPU: SwiftShader runs each block of a shader under a
-// lane mask whether any lane takes it or not (both sides of every branch, every loop body at
-// least once), so work of different kinds goes in loops of its own over flat work lists, each
-// empty for the faces that have none of it, rather than behind a branch per point.
+// Flat, not a workgroup per face: a CPU emulator such as SwiftShader runs each block of a shader
+// under a lane mask whether any lane takes it or not (both sides of every branch, every loop
+// body at least once), so a workgroup per face paid the whole writer's code once per face — at
+// K = 4 on Big Guy an empty writer cost half the pass. Each writer here is a small entry point of
+// its own with one kind of work, and a SIMD group's lanes take items of neighbouring faces; on a
+// GPU the same shape gives full waves whatever a face's size, and writes that neighbouring
+// threads make to neighbouring slots.
 
 // #include "evaluate.wgsl"
 // #include "tess-common.wgsl"
@@ -17,12 +23,25 @@
 @group(0) @binding(0) var<uniform> tess: Tess;
 @group(0) @binding(1) var<storage, read> plan: array<u32>;
 // Binding 2: the points (src/gpu/points.ts declares them and pointAt).
-@group(0) @binding(3) var<storage, read_write> faceCounts: array<vec2u>; // counts, then (scanned) offsets
+// The faces' work, WORK_KINDS pairs per face, kind-major (pair k of face f at k·nF + f), and
+// one more (0, 0) whose scanned value is the grand total: counts, then (scanned) offsets. Pair 0
+// is (vertex block, triangles) (displace.wgsl reads it as the tessellation's offsets); pair 1
+// (interior row runs in patch regions, interior points elsewhere); pair 2 (side stretches in
+// patch regions, side points elsewhere); pair 3 (interior cells, boundary walks).
+@group(0) @binding(3) var<storage, read_write> faceWork: array<vec2u>;
 @group(0) @binding(4) var<storage, read_write> vertices: array<f32>;    // position, normal
 @group(0) @binding(5) var<storage, read_write> indices: array<u32>;
 @group(0) @binding(6) var<storage, read_write> triangleInfo: array<u32>;
 @group(0) @binding(7) var<storage, read_write> stats: Stats;
 @group(0) @binding(8) var<storage, read_write> drawArgs: array<u32, 13>; // [0..3] drawIndirect; [8..12] drawIndexedIndirect (GpuSubdivision.INDEXED_DRAW_ARGS_OFFSET)
+// The writers' dispatchWorkgroupsIndirect grids, 3 words each, in WRITER_* order (finish).
+@group(0) @binding(9) var<storage, read_write> writeArgs: array<u32, 21>;
+// Per writer (tess.blockStride entries each), the face holding its item b·ITEM_BLOCK: where a
+// writer thread's search for its face starts (markBlocks, findItem).
+@group(0) @binding(10) var<storage, read_write> blockFace: array<u32>;
+
+// Threads per workgroup of the writers (GpuSubdivision sets it: writeWorkgroupSize).
+override WRITE_THREADS: u32 = 64u;
 
 // (vertex block size, triangles) of face f for K = tess.segments (tessLayout's faceInteriorCount).
 fn faceCount(f: u32) -> vec2u {
@@ -38,21 +57,46 @@ fn faceCount(f: u32) -> vec2u {
   return vec2u(1u + n * (M - 1u) + n * (M - 1u) * (M - 1u), 2u * n * M * M);
 }
 
+// One thread per face: its four pairs of work counts (faceWork), zero for a hole.
 @compute @workgroup_size(64)
 fn countFaces(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let f = id.x + id.y * groups.x * 64u;
-  if (f < plan[H_NUM_FACES]) {
-    faceCounts[f] = faceCount(f);
-  }
+  let nF = plan[H_NUM_FACES];
+  if (f == 0u) { faceWork[WORK_KINDS * nF] = vec2u(0u); }
+  if (f >= nF) { return; }
+  let used = faceWord(f, 3u) != 0u;
+  let n = faceWord(f, 1u);
+  let quad = n == 4u;
+  let K = tess.segments;
+  let S = select(K / 2u, K, quad);
+  let subs = select(n, 1u, quad);
+  let fr = faceRegions(quad, faceWord(f, 2u), subs, S);
+  let cin = select(0u, S - 2u, S > 2u);
+  faceWork[f] = faceCount(f);
+  faceWork[nF + f] = select(vec2u(0u), interiorWork(fr, S), used);
+  faceWork[2u * nF + f] = select(vec2u(0u), sideWork(fr, S), used);
+  faceWork[3u * nF + f] = select(vec2u(0u), vec2u(subs * cin * cin, select(subs * 4u, subs, S == 1u)), used);
+}
+
+// The grid of `items` threads of WRITE_THREADS each (dispatch.ts grid: x ≤ 65535), or none.
+fn writeGrid(w: u32, items: u32, overflow: bool) {
+  let groups = select((items + WRITE_THREADS - 1u) / WRITE_THREADS, 0u, overflow);
+  let x = max(1u, min(groups, 65535u));
+  writeArgs[3u * w] = select(x, 0u, groups == 0u);
+  writeArgs[3u * w + 1u] = max(1u, (groups + x - 1u) / x);
+  writeArgs[3u * w + 2u] = 1u;
+}
+
+// Pair k's total over every face (one component each): its offset where pair k + 1 starts.
+fn workTotal(k: u32) -> vec2u {
+  let nF = plan[H_NUM_FACES];
+  return faceWork[(k + 1u) * nF] - faceWork[k * nF];
 }
 
 @compute @workgroup_size(1)
 fn finish() {
   let nF = plan[H_NUM_FACES];
-  var total = vec2u(0u);
-  if (nF > 0u) {
-    total = faceCounts[nF - 1u] + faceCount(nF - 1u);
-  }
+  let total = faceWork[nF]; // pair 0 starts at 0: pair 1's first offset is its total
   let nv = faceSection(tess.segments) + total.x;
   stats.vertices = nv;
   stats.triangles = total.y;
@@ -68,11 +112,112 @@ fn finish() {
   drawArgs[10] = 0u;
   drawArgs[11] = 0u;
   drawArgs[12] = 0u;
+  let points = workTotal(1u);
+  let sides = workTotal(2u);
+  let cells = workTotal(3u);
+  writeGrid(WRITER_ROWS, points.x, overflow);
+  writeGrid(WRITER_POINTS, points.y, overflow);
+  writeGrid(WRITER_STRETCHES, sides.x, overflow);
+  writeGrid(WRITER_SIDE_POINTS, sides.y, overflow);
+  writeGrid(WRITER_CELLS, cells.x, overflow);
+  writeGrid(WRITER_WALKS, cells.y, overflow);
+  writeGrid(WRITER_INFO, total.y / 2u, overflow);
 }
 
-// Triangles of cell (i, j) of sub-face c (corner slots a, b, cc, d), at index 2·(c·S² + i + j·S);
-// their region code too unless it is 0xffffffff (writeCellCodes writes it).
-fn writeCell(S: u32, first: u32, c: u32, i: u32, j: u32, a: u32, b: u32, cc: u32, d: u32, code: u32) {
+// ---- The writers' common part: a thread's item and its face. ----
+
+// A writer thread's item number (the grid is 2D past 65535 workgroups).
+fn writerItem(id: vec3u, groups: vec3u) -> u32 {
+  return id.x + id.y * groups.x * WRITE_THREADS;
+}
+
+// Writer w's items: pair k's component comp (0: x, 1: y) of faceWork, in that component's
+// units (writeInfo's are triangles, two per item).
+fn writerPair(w: u32) -> vec2u {
+  var kc = array<vec2u, 7>(vec2u(1u, 0u), vec2u(1u, 1u), vec2u(2u, 0u), vec2u(2u, 1u), vec2u(3u, 0u), vec2u(3u, 1u), vec2u(0u, 1u));
+  return kc[w];
+}
+
+// After the scan, a thread per face: for each writer, the face of every ITEM_BLOCK-th item
+// (blockFace), so that a writer thread searches only the faces of its own block.
+@compute @workgroup_size(64)
+fn markBlocks(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let f = id.x + id.y * groups.x * 64u;
+  let nF = plan[H_NUM_FACES];
+  if (f >= nF) { return; }
+  for (var w = 0u; w < 7u; w++) {
+    let kc = writerPair(w);
+    let first = kc.x * nF;
+    let base = faceWork[first][kc.y];
+    let s = faceWork[first + f][kc.y] - base;
+    let e = faceWork[first + f + 1u][kc.y] - base;
+    let stride = tess.blockStride;
+    let b0 = (s + ITEM_BLOCK - 1u) / ITEM_BLOCK;
+    let b1 = min((e + ITEM_BLOCK - 1u) / ITEM_BLOCK, stride);
+    for (var b = b0; b < b1; b++) {
+      blockFace[w * stride + b] = f;
+    }
+  }
+}
+
+// Writer w's item at v (its component's units): the face holding it — the last face whose
+// offset is at most v (faces with none share the next face's offset and lose to it), between
+// the faces of v's block and the next block (blockFace) — and v's place within that face, or
+// nF when v is past the total (the grid's last workgroup). A binary search by powers of two with
+// a select per step, not a branch (an emulator runs every block of a loop body each step).
+fn findItem(w: u32, v: u32) -> vec2u {
+  let kc = writerPair(w);
+  let nF = plan[H_NUM_FACES];
+  let first = kc.x * nF;
+  let base = faceWork[first][kc.y];
+  let total = faceWork[first + nF][kc.y] - base;
+  if (v >= total) { return vec2u(nF, 0u); }
+  let b = v / ITEM_BLOCK;
+  var f = blockFace[w * tess.blockStride + b];
+  let last = select(nF - 1u, blockFace[w * tess.blockStride + b + 1u], (b + 1u) * ITEM_BLOCK < total);
+  let span = last - f;
+  for (var step = select(0u, 1u << firstLeadingBit(span), span > 0u); step > 0u; step >>= 1u) {
+    let next = f + step;
+    f = select(f, next, (next <= last) & (faceWork[first + min(next, last)][kc.y] - base <= v));
+  }
+  return vec2u(f, v - (faceWork[first + f][kc.y] - base));
+}
+
+// What every writer reads of its face f.
+struct Face {
+  f: u32,
+  o: u32,
+  n: u32,
+  kind: u32,
+  p0: u32,
+  K: u32,
+  quad: bool,
+  S: u32,
+  subs: u32,
+  block: u32,      // the first slot of its vertex block
+  first: u32,      // its first triangle
+  interior: u32,   // the first slot of its sub-faces' interior points
+};
+
+fn faceOf(f: u32) -> Face {
+  var fc: Face;
+  fc.f = f;
+  fc.o = faceWord(f, 0u);
+  fc.n = faceWord(f, 1u);
+  fc.p0 = faceWord(f, 2u);
+  fc.kind = faceWord(f, 3u);
+  fc.K = tess.segments;
+  fc.quad = fc.n == 4u;
+  fc.S = select(fc.K / 2u, fc.K, fc.quad);
+  fc.subs = select(fc.n, 1u, fc.quad);
+  fc.block = faceSection(fc.K) + faceWork[f].x;
+  fc.first = faceWork[f].y;
+  fc.interior = select(fc.block + 1u + fc.n * (fc.S - 1u), fc.block, fc.quad);
+  return fc;
+}
+
+// Triangles of cell (i, j) of sub-face c (corner slots a, b, cc, d), at index 2·(c·S² + i + j·S).
+fn writeCell(S: u32, first: u32, c: u32, i: u32, j: u32, a: u32, b: u32, cc: u32, d: u32) {
   let t = first + 2u * (c * S * S + i + j * S);
   if (t + 1u >= tess.maxTriangles) { return; }
   indices[3u * t] = a;
@@ -81,26 +226,6 @@ fn writeCell(S: u32, first: u32, c: u32, i: u32, j: u32, a: u32, b: u32, cc: u32
   indices[3u * t + 3u] = a;
   indices[3u * t + 4u] = cc;
   indices[3u * t + 5u] = d;
-  if (code != 0xffffffffu) {
-    triangleInfo[t] = code | HIDE_EDGE_1;
-    triangleInfo[t + 1u] = code | HIDE_EDGE_2;
-  }
-}
-
-// One workgroup per face: its points (writeFacePoints), then its triangles (writeFaceCells).
-@compute @workgroup_size(FACE_THREADS)
-fn writeFaces(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index) lid: u32, @builtin(num_workgroups) groups: vec3u) {
-  let f = wid.x + wid.y * groups.x;
-  if (f >= plan[H_NUM_FACES] || stats.overflow != 0u) { return; }
-  let kind = faceWord(f, 3u);
-  if (kind == 0u) { return; }
-  let o = faceWord(f, 0u);
-  let n = faceWord(f, 1u);
-  let p0 = faceWord(f, 2u);
-  let K = tess.segments;
-  let block = faceSection(K) + faceCounts[f].x;
-  writeFacePoints(f, lid, o, n, p0, K, block);
-  writeFaceCells(f, lid, o, n, kind, p0, K, block, faceCounts[f].y);
 }
 
 // The region code of every cell of ptex face `ptex` when it is one (when the ptex face is a
@@ -112,88 +237,102 @@ fn constantCode(faceKind: u32, ptex: u32, S: u32) -> u32 {
   return (faceKind - 1u) | (min(S, 255u) << 8u);
 }
 
-// ---- The triangles of one face (writeFaces): two per cell of each sub-face's S×S grid. ----
-//
-// Interior cells take their four slots by arithmetic. The boundary cells are walked side by side,
-// a work item per side: its S points looked up once each (ringSlot) and carried from one cell to
-// the next, plus the previous side's last point (4(S − 1) cells per sub-face, S = 1 one cell).
-// The region code is the face's one code when it has one (constantCode: a quad that is one patch
-// region); the other faces' codes, which vary (a ring walk per cell, regionCode), are written by
-// writeCellCodes in a loop of their own, so that only they pay for it (an emulator runs every
-// branch: see writeFacePoints).
-fn writeFaceCells(f: u32, lid: u32, o: u32, n: u32, kind: u32, p0: u32, K: u32, block: u32, first: u32) {
-  let quad = n == 4u;
-  let S = select(K / 2u, K, quad);
-  let subs = select(n, 1u, quad);
+// ---- The triangles: two per cell of each sub-face's S×S grid. ----
+
+// Interior cells (i, j) ∈ [1, S−2]², a thread each: their slots by arithmetic.
+@compute @workgroup_size(WRITE_THREADS)
+fn writeCells(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let it = findItem(WRITER_CELLS, writerItem(id, groups));
+  if (it.x >= plan[H_NUM_FACES]) { return; }
+  let fc = faceOf(it.x);
+  let S = fc.S;
   let inner = S - 1u;
-  let nInner = inner * inner;
-  let interiorBase = select(block + 1u + n * inner, block, quad);
-  let code = select(0xffffffffu, constantCode(kind, p0, S), quad);
-  // Interior cells: (i, j) ∈ [1, S−2]².
-  let cin = select(0u, S - 2u, S > 2u);
-  let nCin = cin * cin;
-  for (var idx = lid; idx < subs * nCin; idx += FACE_THREADS) {
-    let c = idx / nCin;
-    let r = idx - c * nCin;
-    let i = r % cin + 1u;
-    let j = r / cin + 1u;
-    let a = interiorBase + c * nInner + (i - 1u) + (j - 1u) * inner;
-    writeCell(S, first, c, i, j, a, a + 1u, a + 1u + inner, a + inner, code);
-  }
-  // Boundary cells, side by side. Side 0's cell t is (t, 0), side 1's (S−1, t), side 2's
-  // (S−1−t, S−1), side 3's (0, S−1−t), for t < S − 1: between the side's points t and t + 1,
-  // with one interior corner and one that is interior but for t = 0 (the previous side's last point).
-  for (var idx = lid; idx < select(subs * 4u, 0u, S == 1u); idx += FACE_THREADS) {
-    let c = idx / 4u;
-    let side = idx % 4u;
-    let i0 = interiorBase + c * nInner;
-    let last = ringSlot(f, o, n, block, c, (side + 3u) % 4u, S - 1u, K).slot;
-    var here = ringSlot(f, o, n, block, c, side, 0u, K).slot;
-    for (var t = 0u; t + 1u < S; t++) {
-      let next = ringSlot(f, o, n, block, c, side, t + 1u, K).slot;
-      // g: the cell (i, j); the always-interior corner and the other one (sidePoint's order: a, b, cc, d).
-      var g: vec2u;
-      var w: vec4u;
-      if (side == 0u) {
-        g = vec2u(t, 0u);
-        w = vec4u(here, next, i0 + t, select(i0 + t - 1u, last, t == 0u));                 // a, b, cc = (t+1, 1), d = (t, 1)
-      } else if (side == 1u) {
-        g = vec2u(S - 1u, t);
-        w = vec4u(select(i0 + (S - 2u) + (t - 1u) * inner, last, t == 0u), here, next, i0 + (S - 2u) + t * inner);
-      } else if (side == 2u) {
-        g = vec2u(S - 1u - t, S - 1u);
-        w = vec4u(i0 + (S - 2u - t) + (S - 2u) * inner, select(i0 + (S - 1u - t) + (S - 2u) * inner, last, t == 0u), here, next);
-      } else {
-        g = vec2u(0u, S - 1u - t);
-        w = vec4u(next, i0 + (S - 2u - t) * inner, select(i0 + (S - 1u - t) * inner, last, t == 0u), here);
-      }
-      writeCell(S, first, c, g.x, g.y, w.x, w.y, w.z, w.w, code);
-      here = next;
-    }
-  }
-  // S = 1: one cell per sub-face, all four corners on the boundary.
-  for (var c = lid; c < select(0u, subs, S == 1u); c += FACE_THREADS) {
+  let cin = S - 2u;
+  let c = it.y / (cin * cin);
+  let r = it.y - c * cin * cin;
+  let i = r % cin + 1u;
+  let j = r / cin + 1u;
+  let a = fc.interior + c * inner * inner + (i - 1u) + (j - 1u) * inner;
+  writeCell(S, fc.first, c, i, j, a, a + 1u, a + 1u + inner, a + inner);
+}
+
+// Boundary cells, a thread per side of a sub-face walking its cells (S = 1: a thread per
+// sub-face's one cell, all four corners on the boundary). Side 0's cell t is (t, 0), side 1's
+// (S−1, t), side 2's (S−1−t, S−1), side 3's (0, S−1−t), for t < S − 1: between the side's points
+// t and t + 1, with one interior corner and one that is interior but for t = 0 (the previous
+// side's last point); the side's points are looked up once each (ringSlot) and carried from one
+// cell to the next.
+@compute @workgroup_size(WRITE_THREADS)
+fn writeWalks(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let it = findItem(WRITER_WALKS, writerItem(id, groups));
+  if (it.x >= plan[H_NUM_FACES]) { return; }
+  let fc = faceOf(it.x);
+  let f = fc.f;
+  let o = fc.o;
+  let n = fc.n;
+  let K = fc.K;
+  let S = fc.S;
+  let block = fc.block;
+  let first = fc.first;
+  let inner = S - 1u;
+  if (S == 1u) {
+    let c = it.y;
     writeCell(S, first, c, 0u, 0u, ringSlot(f, o, n, block, c, 0u, 0u, K).slot, ringSlot(f, o, n, block, c, 1u, 0u, K).slot,
-              ringSlot(f, o, n, block, c, 2u, 0u, K).slot, ringSlot(f, o, n, block, c, 3u, 0u, K).slot, code);
+              ringSlot(f, o, n, block, c, 2u, 0u, K).slot, ringSlot(f, o, n, block, c, 3u, 0u, K).slot);
+    return;
   }
-  writeCellCodes(lid, kind, p0, S, subs, first, code);
+  let c = it.y / 4u;
+  let side = it.y % 4u;
+  let i0 = fc.interior + c * inner * inner;
+  let last = ringSlot(f, o, n, block, c, (side + 3u) % 4u, S - 1u, K).slot;
+  var here = ringSlot(f, o, n, block, c, side, 0u, K).slot;
+  for (var t = 0u; t + 1u < S; t++) {
+    let next = ringSlot(f, o, n, block, c, side, t + 1u, K).slot;
+    // g: the cell (i, j); the always-interior corner and the other one (sidePoint's order: a, b, cc, d).
+    var g: vec2u;
+    var w: vec4u;
+    if (side == 0u) {
+      g = vec2u(t, 0u);
+      w = vec4u(here, next, i0 + t, select(i0 + t - 1u, last, t == 0u));                 // a, b, cc = (t+1, 1), d = (t, 1)
+    } else if (side == 1u) {
+      g = vec2u(S - 1u, t);
+      w = vec4u(select(i0 + (S - 2u) + (t - 1u) * inner, last, t == 0u), here, next, i0 + (S - 2u) + t * inner);
+    } else if (side == 2u) {
+      g = vec2u(S - 1u - t, S - 1u);
+      w = vec4u(i0 + (S - 2u - t) + (S - 2u) * inner, select(i0 + (S - 1u - t) + (S - 2u) * inner, last, t == 0u), here, next);
+    } else {
+      g = vec2u(0u, S - 1u - t);
+      w = vec4u(next, i0 + (S - 2u - t) * inner, select(i0 + (S - 1u - t) * inner, last, t == 0u), here);
+    }
+    writeCell(S, first, c, g.x, g.y, w.x, w.y, w.z, w.w);
+    here = next;
+  }
 }
 
-// The region code of each cell of a face without one code (writeFaceCells; none for the others).
-fn writeCellCodes(lid: u32, kind: u32, p0: u32, S: u32, subs: u32, first: u32, code: u32) {
+// The region code of each cell (triangleInfo), a thread per cell, with the hidden diagonal of
+// its two triangles: the face's one code where it has one, else the code at the cell's centre.
+// Recorded only when the caller asks (TessellationSettings.triangleInfo).
+@compute @workgroup_size(WRITE_THREADS)
+fn writeInfo(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let it = findItem(WRITER_INFO, 2u * writerItem(id, groups));
+  if (it.x >= plan[H_NUM_FACES]) { return; }
+  let fc = faceOf(it.x);
+  let S = fc.S;
+  let idx = it.y / 2u;
+  let t = fc.first + it.y;
+  if (t + 1u >= tess.maxTriangles) { return; }
   let cells = S * S;
-  for (var idx = lid; idx < select(0u, subs * cells, code == 0xffffffffu); idx += FACE_THREADS) {
-    let c = idx / cells;
-    let r = idx - c * cells;
-    let t = first + 2u * idx;
-    if (t + 1u >= tess.maxTriangles) { continue; }
-    let cellCode = regionCode(kind, p0 + c, (f32(r % S) + 0.5) / f32(S), (f32(r / S) + 0.5) / f32(S)) | (min(S, 255u) << 8u);
-    triangleInfo[t] = cellCode | HIDE_EDGE_1;
-    triangleInfo[t + 1u] = cellCode | HIDE_EDGE_2;
+  let c = idx / cells;
+  let r = idx - c * cells;
+  var code = select(0xffffffffu, constantCode(fc.kind, fc.p0, S), fc.quad);
+  if (code == 0xffffffffu) {
+    code = regionCode(fc.kind, fc.p0 + c, (f32(r % S) + 0.5) / f32(S), (f32(r / S) + 0.5) / f32(S)) | (min(S, 255u) << 8u);
   }
+  triangleInfo[t] = code | HIDE_EDGE_1;
+  triangleInfo[t + 1u] = code | HIDE_EDGE_2;
 }
 
-// ---- Interior points of a face by lines of its patches (writeFacePoints, below). ----
+// ---- Interior points of a face by lines of its patches (writeRows, writePoints, below). ----
 //
 // A ptex face splits into line regions (plan/lineRegions.ts: 2^L × 2^L, L ≤ LINE_DEPTH: a
 // quad's regions or, next to a ring cell, their quarters; a sub-face's, L ≤ 1). A line region
@@ -309,76 +448,101 @@ fn interiorWork(fr: FaceRegions, S: u32) -> vec2u {
   return work;
 }
 
-// Thread lid's share of the interior points (i, j) ∈ [1, S−1]² of the face's sub-faces p0 + c,
-// point (i, j) of sub-face c at slot base + c·(S−1)² + (i−1) + (j−1)(S−1), below `capacity`.
-fn writeInteriorPoints(lid: u32, fr: FaceRegions, p0: u32, S: u32, base: u32, capacity: u32) {
+// The interior points (i, j) ∈ [1, S−1]² of the face's sub-faces p0 + c, point (i, j) of
+// sub-face c at slot fc.interior + c·(S−1)² + (i−1) + (j−1)(S−1), below the capacity.
+
+// Rows of patch regions, a thread per run of up to ROW_RUN points of a row: the item's sub-face
+// and region cr found by a scan over the face's regions, the patch reduced once for the run.
+@compute @workgroup_size(WRITE_THREADS)
+fn writeRows(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let it = findItem(WRITER_ROWS, writerItem(id, groups));
+  if (it.x >= plan[H_NUM_FACES]) { return; }
+  let fc = faceOf(it.x);
+  let S = fc.S;
+  let fr = faceRegions(fc.quad, fc.p0, fc.subs, S);
   let inner = S - 1u;
   let nInner = inner * inner;
   let fsf = f32(S);
   let nr = fr.n;
   let per = nr * nr;
-  let work = interiorWork(fr, S);
-  // Rows of patch regions: item k's sub-face and region cr (a scan) and its run.
-  for (var idx = lid; idx < work.x; idx += FACE_THREADS) {
-    var k = idx;
-    var cr = 0u;
-    var ri = vec2u(0u);
-    var rj = vec2u(0u);
-    var runs = 0u;
-    for (; cr < fr.subs * per; cr++) {
-      let r = cr % per;
-      ri = regionInterior(r % nr, nr, S);
-      rj = regionInterior(r / nr, nr, S);
-      runs = (ri.y - ri.x + ROW_RUN - 1u) / ROW_RUN;
-      let count = select(0u, (rj.y - rj.x) * runs, isLineRegion(fr, cr));
-      if (k < count) { break; }
-      k -= count;
-    }
-    let c = cr / per;
-    let rx = (cr % per) % nr;
-    let ry = (cr % per) / nr;
-    // The patch's coordinates: its domain is n >> shift per side, at (rx, ry) >> shift.
-    let lp = regionLinePatch(fr, p0 + c, rx, ry);
-    let pid = lp.x;
-    let pn = f32(nr >> u32(lp.y));
-    let j = rj.x + k / runs;
-    let i0 = ri.x + (k % runs) * ROW_RUN;
-    let i1 = min(i0 + ROW_RUN, ri.y);
-    patchLineReduce(pid, (f32(j) / fsf) * pn - f32(ry >> u32(lp.y)), false);
-    let rowSlot = base + c * nInner + (j - 1u) * inner - 1u; // + i
-    for (var i = i0; i < i1; i++) {
-      let smp = patchLineSample(pid, (f32(i) / fsf) * pn - f32(rx >> u32(lp.y)), pn);
-      if (rowSlot + i < capacity) { storeSample(rowSlot + i, smp); }
-    }
+  var k = it.y;
+  var cr = 0u;
+  var ri = vec2u(0u);
+  var rj = vec2u(0u);
+  var runs = 0u;
+  for (; cr < fr.subs * per; cr++) {
+    let r = cr % per;
+    ri = regionInterior(r % nr, nr, S);
+    rj = regionInterior(r / nr, nr, S);
+    runs = (ri.y - ri.x + ROW_RUN - 1u) / ROW_RUN;
+    let count = select(0u, (rj.y - rj.x) * runs, isLineRegion(fr, cr));
+    if (k < count) { break; }
+    k -= count;
   }
-  // Interior points elsewhere: the sub-face and region found by a scan (without sub-face lines,
-  // the sub-face by a division: each has the same points).
-  for (var idx = lid; idx < work.y; idx += FACE_THREADS) {
-    let each = select(idx / (work.y / fr.subs), 0u, SUB_FACE_LINES);
-    var k = idx - each * (work.y / fr.subs);
-    var cr = each * per;
-    var ri = vec2u(0u);
-    var rj = vec2u(0u);
-    for (; cr < select(each + 1u, fr.subs, SUB_FACE_LINES) * per; cr++) {
-      let r = cr % per;
-      ri = regionInterior(r % nr, nr, S);
-      rj = regionInterior(r / nr, nr, S);
-      let count = select((rj.y - rj.x) * (ri.y - ri.x), 0u, isLineRegion(fr, cr));
-      if (k < count) { break; }
-      k -= count;
-    }
-    let c = cr / per;
-    let cols = ri.y - ri.x;
-    let i = ri.x + k % cols;
-    let j = rj.x + k / cols;
-    storeVertex(base + c * nInner + (j - 1u) * inner + i - 1u, capacity, p0 + c, f32(i) / fsf, f32(j) / fsf);
+  let c = cr / per;
+  let rx = (cr % per) % nr;
+  let ry = (cr % per) / nr;
+  // The patch's coordinates: its domain is n >> shift per side, at (rx, ry) >> shift.
+  let lp = regionLinePatch(fr, fc.p0 + c, rx, ry);
+  let pid = lp.x;
+  let pn = f32(nr >> u32(lp.y));
+  let j = rj.x + k / runs;
+  let i0 = ri.x + (k % runs) * ROW_RUN;
+  let i1 = min(i0 + ROW_RUN, ri.y);
+  patchLineReduce(pid, (f32(j) / fsf) * pn - f32(ry >> u32(lp.y)), false);
+  let rowSlot = fc.interior + c * nInner + (j - 1u) * inner - 1u; // + i
+  // Along a line with no sharpness the samples' weights are plain B-spline weights (the same
+  // numbers curveWeights gives there); a loop each, so a run pays for curveWeights' loop only
+  // where the line has sharpness.
+  let plain = patchLineSmooth(pid);
+  for (var i = i0; i < select(i0, i1, plain); i++) {
+    let smp = patchLineSampleWith(bsplineWeights((f32(i) / fsf) * pn - f32(rx >> u32(lp.y))), pn);
+    if (rowSlot + i < tess.maxVertices) { storeSample(rowSlot + i, smp); }
+  }
+  for (var i = i0; i < select(i1, i0, plain); i++) {
+    let smp = patchLineSample(pid, (f32(i) / fsf) * pn - f32(rx >> u32(lp.y)), pn);
+    if (rowSlot + i < tess.maxVertices) { storeSample(rowSlot + i, smp); }
   }
 }
 
-// ---- The points of one face (writeFaces): the interior (writeInteriorPoints, above), then
-// the points on each sub-face's grid boundary this face owns: in a quad's patch regions (see
-// writeInteriorPoints) a work item per stretch of a side, the patch reduced once for it;
-// elsewhere point by point. ----
+// Interior points elsewhere, a thread each: the sub-face and region found by a scan (without
+// sub-face lines, the sub-face by a division: each has the same points).
+@compute @workgroup_size(WRITE_THREADS)
+fn writePoints(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let it = findItem(WRITER_POINTS, writerItem(id, groups));
+  if (it.x >= plan[H_NUM_FACES]) { return; }
+  let fc = faceOf(it.x);
+  let S = fc.S;
+  let fr = faceRegions(fc.quad, fc.p0, fc.subs, S);
+  let inner = S - 1u;
+  let nInner = inner * inner;
+  let fsf = f32(S);
+  let nr = fr.n;
+  let per = nr * nr;
+  let all = faceWork[plan[H_NUM_FACES] + fc.f + 1u].y - faceWork[plan[H_NUM_FACES] + fc.f].y; // this face's points
+  let each = select(it.y / (all / fr.subs), 0u, SUB_FACE_LINES);
+  var k = it.y - each * (all / fr.subs);
+  var cr = each * per;
+  var ri = vec2u(0u);
+  var rj = vec2u(0u);
+  for (; cr < select(each + 1u, fr.subs, SUB_FACE_LINES) * per; cr++) {
+    let r = cr % per;
+    ri = regionInterior(r % nr, nr, S);
+    rj = regionInterior(r / nr, nr, S);
+    let count = select((rj.y - rj.x) * (ri.y - ri.x), 0u, isLineRegion(fr, cr));
+    if (k < count) { break; }
+    k -= count;
+  }
+  let c = cr / per;
+  let cols = ri.y - ri.x;
+  let i = ri.x + k % cols;
+  let j = rj.x + k / cols;
+  storeVertex(fc.interior + c * nInner + (j - 1u) * inner + i - 1u, tess.maxVertices, fc.p0 + c, f32(i) / fsf, f32(j) / fsf);
+}
+
+// ---- The points on each sub-face's grid boundary that this face owns (face-points.wgsl's
+// ringSlot): in patch regions a thread per stretch of a side, the patch reduced once for it;
+// elsewhere a thread per point. ----
 
 // Grid coordinates a ∈ [x, y) along side `side` in region q of n (sides 0 and 1 hold a = t of
 // [0, S), sides 2 and 3 a = S − t of (0, S]; sidePoint's numbering).
@@ -407,69 +571,87 @@ fn sideWork(fr: FaceRegions, S: u32) -> vec2u {
   return work;
 }
 
-fn writeFacePoints(f: u32, lid: u32, o: u32, n: u32, p0: u32, K: u32, block: u32) {
-  let quad = n == 4u;
-  let S = select(K / 2u, K, quad);
-  let subs = select(n, 1u, quad);
-  let inner = S - 1u;
-  // Slots of sub-face c's interior (i, j) ∈ [1, S−1]² start at block (+ 1 + n(S−1)) + c·(S−1)².
-  let fr = faceRegions(quad, p0, subs, S);
-  writeInteriorPoints(lid, fr, p0, S, select(block + 1u + n * inner, block, quad), tess.maxVertices);
+// Boundary stretches in patch regions, sub-face c's side `side`, stretch q: the points this
+// face owns.
+@compute @workgroup_size(WRITE_THREADS)
+fn writeStretches(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let it = findItem(WRITER_STRETCHES, writerItem(id, groups));
+  if (it.x >= plan[H_NUM_FACES]) { return; }
+  let fc = faceOf(it.x);
+  let f = fc.f;
+  let S = fc.S;
+  let K = fc.K;
+  let fr = faceRegions(fc.quad, fc.p0, fc.subs, S);
   let fsf = f32(S);
   let nr = fr.n;
-  let work = sideWork(fr, S);
-  // Boundary stretches in patch regions, sub-face c's side `side`, stretch q: the points this
-  // face owns (face-points.wgsl's ringSlot).
-  for (var idx = lid; idx < work.x; idx += FACE_THREADS) {
-    var k = idx;
-    var cu = 0u;
-    for (; cu < subs * 4u * nr; cu++) {
-      let u = cu % (4u * nr);
-      let g = sideRegion(u / nr, u % nr, nr);
-      if (isLineRegion(fr, (cu / (4u * nr)) * nr * nr + g.y * nr + g.x)) {
-        if (k == 0u) { break; }
-        k -= 1u;
-      }
-    }
-    let c = cu / (4u * nr);
-    let side = (cu % (4u * nr)) / nr;
-    let q = cu % nr;
-    let g = sideRegion(side, q, nr);
-    let lp = regionLinePatch(fr, p0 + c, g.x, g.y);
-    let pid = lp.x;
-    let pn = f32(nr >> u32(lp.y));
-    let st = sideStretch(side, q, nr, S);
-    let far = side == 1u || side == 2u; // on i = S or j = S (the patch's far edge too: it ends where the face does)
-    patchLineReduce(pid, select(0.0, 1.0, far), side == 1u || side == 3u);
-    for (var a = st.x; a < st.y; a++) {
-      // Without sub-face lines only quads have these stretches (quadSlot: ringSlot without the n-gon cases).
-      var p = quadSlot(f, o, side, select(a, S - a, side >= 2u), K);
-      if (SUB_FACE_LINES) { p = ringSlot(f, o, n, block, c, side, select(a, S - a, side >= 2u), K); }
-      let smp = patchLineSample(pid, (f32(a) / fsf) * pn - f32(q >> u32(lp.y)), pn);
-      if (p.write && p.slot < tess.maxVertices) { storeSample(p.slot, smp); }
+  var k = it.y;
+  var cu = 0u;
+  for (; cu < fc.subs * 4u * nr; cu++) {
+    let u = cu % (4u * nr);
+    let g = sideRegion(u / nr, u % nr, nr);
+    if (isLineRegion(fr, (cu / (4u * nr)) * nr * nr + g.y * nr + g.x)) {
+      if (k == 0u) { break; }
+      k -= 1u;
     }
   }
-  // Boundary points elsewhere: sub-face c and its stretch found by a scan (without sub-face
-  // lines, the sub-face by a division).
-  for (var idx = lid; idx < work.y; idx += FACE_THREADS) {
-    let each = select(idx / (work.y / subs), 0u, SUB_FACE_LINES);
-    var k = idx - each * (work.y / subs);
-    var cu = each * 4u * nr;
-    var st = vec2u(0u);
-    for (; cu < select(each + 1u, subs, SUB_FACE_LINES) * 4u * nr; cu++) {
-      let u = cu % (4u * nr);
-      let g = sideRegion(u / nr, u % nr, nr);
-      st = sideStretch(u / nr, u % nr, nr, S);
-      let count = select(st.y - st.x, 0u, isLineRegion(fr, (cu / (4u * nr)) * nr * nr + g.y * nr + g.x));
-      if (k < count) { break; }
-      k -= count;
-    }
-    let c = cu / (4u * nr);
-    let side = (cu % (4u * nr)) / nr;
-    let a = st.x + k;
-    let t = select(a, S - a, side >= 2u);
-    let p = ringSlot(f, o, n, block, c, side, t, K);
-    let g = sidePoint(side, t, S);
-    if (p.write) { storeVertex(p.slot, tess.maxVertices, p0 + c, f32(g.x) / fsf, f32(g.y) / fsf); }
+  let c = cu / (4u * nr);
+  let side = (cu % (4u * nr)) / nr;
+  let q = cu % nr;
+  let g = sideRegion(side, q, nr);
+  let lp = regionLinePatch(fr, fc.p0 + c, g.x, g.y);
+  let pid = lp.x;
+  let pn = f32(nr >> u32(lp.y));
+  let st = sideStretch(side, q, nr, S);
+  let far = side == 1u || side == 2u; // on i = S or j = S (the patch's far edge too: it ends where the face does)
+  patchLineReduce(pid, select(0.0, 1.0, far), side == 1u || side == 3u);
+  // As writeRows: a loop for a line without sharpness, one for a line with.
+  let plain = patchLineSmooth(pid);
+  for (var a = st.x; a < select(st.x, st.y, plain); a++) {
+    // Without sub-face lines only quads have these stretches (quadSlot: ringSlot without the n-gon cases).
+    var p = quadSlot(f, fc.o, side, select(a, S - a, side >= 2u), K);
+    if (SUB_FACE_LINES) { p = ringSlot(f, fc.o, fc.n, fc.block, c, side, select(a, S - a, side >= 2u), K); }
+    let smp = patchLineSampleWith(bsplineWeights((f32(a) / fsf) * pn - f32(q >> u32(lp.y))), pn);
+    if (p.write && p.slot < tess.maxVertices) { storeSample(p.slot, smp); }
   }
+  for (var a = st.x; a < select(st.y, st.x, plain); a++) {
+    var p = quadSlot(f, fc.o, side, select(a, S - a, side >= 2u), K);
+    if (SUB_FACE_LINES) { p = ringSlot(f, fc.o, fc.n, fc.block, c, side, select(a, S - a, side >= 2u), K); }
+    let smp = patchLineSample(pid, (f32(a) / fsf) * pn - f32(q >> u32(lp.y)), pn);
+    if (p.write && p.slot < tess.maxVertices) { storeSample(p.slot, smp); }
+  }
+}
+
+// Boundary points elsewhere, a thread each: sub-face c and its stretch found by a scan (without
+// sub-face lines, the sub-face by a division).
+@compute @workgroup_size(WRITE_THREADS)
+fn writeSidePoints(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let it = findItem(WRITER_SIDE_POINTS, writerItem(id, groups));
+  if (it.x >= plan[H_NUM_FACES]) { return; }
+  let fc = faceOf(it.x);
+  let f = fc.f;
+  let S = fc.S;
+  let subs = fc.subs;
+  let fr = faceRegions(fc.quad, fc.p0, subs, S);
+  let fsf = f32(S);
+  let nr = fr.n;
+  let all = faceWork[2u * plan[H_NUM_FACES] + f + 1u].y - faceWork[2u * plan[H_NUM_FACES] + f].y; // this face's points
+  let each = select(it.y / (all / subs), 0u, SUB_FACE_LINES);
+  var k = it.y - each * (all / subs);
+  var cu = each * 4u * nr;
+  var st = vec2u(0u);
+  for (; cu < select(each + 1u, subs, SUB_FACE_LINES) * 4u * nr; cu++) {
+    let u = cu % (4u * nr);
+    let g = sideRegion(u / nr, u % nr, nr);
+    st = sideStretch(u / nr, u % nr, nr, S);
+    let count = select(st.y - st.x, 0u, isLineRegion(fr, (cu / (4u * nr)) * nr * nr + g.y * nr + g.x));
+    if (k < count) { break; }
+    k -= count;
+  }
+  let c = cu / (4u * nr);
+  let side = (cu % (4u * nr)) / nr;
+  let a = st.x + k;
+  let t = select(a, S - a, side >= 2u);
+  let p = ringSlot(f, fc.o, fc.n, fc.block, c, side, t, fc.K);
+  let g = sidePoint(side, t, S);
+  if (p.write) { storeVertex(p.slot, tess.maxVertices, fc.p0 + c, f32(g.x) / fsf, f32(g.y) / fsf); }
 }
