@@ -91,7 +91,8 @@ export class UniformPass {
     const nF = base.numFaces;
     this.tessUniform = res.createBuffer('tessellation uniform', TESS_UNIFORM.size, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
     const countsUsage = GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST | GPUBufferUsage.COPY_SRC;
-    this.faceCounts = res.createBuffer('face work', 8 * (WORK_KINDS * nF + 1), countsUsage);
+    // The scanned pairs and their total, then each face's line regions (2 pairs: tessellate.wgsl regionsAt).
+    this.faceCounts = res.createBuffer('face work', 8 * (WORK_KINDS * nF + 1 + 2 * nF), countsUsage);
     this.writeArgs = res.createBuffer(
       'writer dispatch grids',
       12 * UNIFORM_WRITERS.length,

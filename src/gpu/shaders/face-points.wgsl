@@ -90,6 +90,56 @@ fn ringSlot(f: u32, o: u32, n: u32, block: u32, c: u32, s: u32, t: u32, K: u32) 
   }
 }
 
+// Side s of sub-face c's grid boundary (ringSlot's numbering), looked up once for all its
+// points: its point t = 0, and the others' slots base + t or base − t (every point past the first
+// is on one edge of the face, a spoke or the spoke before, so its slot is linear in t) and
+// whether this face writes them. The walks and stretches that step along a side read their
+// points through it (sideSlot), one lookup per side instead of ringSlot's per point.
+struct SideSlots {
+  first: Point,
+  base: u32,
+  up: bool,      // base + t (else base − t)
+  write: bool,   // for t > 0
+};
+
+fn sideSlots(f: u32, o: u32, n: u32, block: u32, c: u32, s: u32, K: u32) -> SideSlots {
+  let M = K / 2u;
+  let prev = (c + n - 1u) % n;
+  let quad = n == 4u;
+  // The edge the side runs along (sides 0 and 3, and a quad's every side), and from which step.
+  let k = select(select(prev, c, s == 0u), s, quad);
+  let e = plan[plan[H_FACE_EDGES] + o + k];
+  let forward = plan[plan[H_EDGE_VERTICES] + 2u * e] == plan[plan[H_FACE_VERTICES] + o + k];
+  let step0 = select(M, 0u, quad || s == 0u);      // edgePoint's tk = step0 + t
+  let row = edgeSection() + u32(planI32(plan[H_EDGE_RANK] + e)) * (K - 1u);
+  let owned = planI32(plan[H_EDGE_OWNER] + e) == i32(f);
+  var ss: SideSlots;
+  // edgePoint: row + (forward ? tk : K − tk) − 1.
+  ss.base = select(row + K - step0 - 1u, row + step0 - 1u, forward);
+  ss.up = forward;
+  ss.write = owned;
+  if (!quad && s == 1u) { // spoke c: block + 1 + c(M − 1) + (t − 1)
+    ss.base = block + c * (M - 1u);
+    ss.up = true;
+    ss.write = true;
+  }
+  if (!quad && s == 2u) { // spoke c − 1 from the centre: block + 1 + prev(M − 1) + (M − t − 1)
+    ss.base = block + prev * (M - 1u) + M;
+    ss.up = false;
+    ss.write = false;
+  }
+  ss.first = ringSlot(f, o, n, block, c, s, 0u, K);
+  return ss;
+}
+
+// Point t of a side (sideSlots): ringSlot(…, s, t, K).
+fn sideSlot(ss: SideSlots, t: u32) -> Point {
+  var p: Point;
+  p.slot = select(select(ss.base - t, ss.base + t, ss.up), ss.first.slot, t == 0u);
+  p.write = select(ss.write, ss.first.write, t == 0u);
+  return p;
+}
+
 // (i, j) of boundary point t along side s of an S×S grid (ringSlot's numbering).
 fn sidePoint(s: u32, t: u32, S: u32) -> vec2u {
   var q = vec2u(0u, S - t);

@@ -27,7 +27,9 @@
 // one more (0, 0) whose scanned value is the grand total: counts, then (scanned) offsets. Pair 0
 // is (vertex block, triangles) (displace.wgsl reads it as the tessellation's offsets); pair 1
 // (interior row runs in patch regions, interior points elsewhere); pair 2 (side stretches in
-// patch regions, side points elsewhere); pair 3 (interior cells, boundary walks).
+// patch regions, side points elsewhere); pair 3 (interior cells, boundary walks). After them,
+// not scanned, each face's FaceRegions as two pairs (regionsAt): countFaces finds them once, the
+// writers read them.
 @group(0) @binding(3) var<storage, read_write> faceWork: array<vec2u>;
 @group(0) @binding(4) var<storage, read_write> vertices: array<f32>;    // position, normal
 @group(0) @binding(5) var<storage, read_write> indices: array<u32>;
@@ -71,6 +73,9 @@ fn countFaces(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups)
   let S = select(K / 2u, K, quad);
   let subs = select(n, 1u, quad);
   let fr = faceRegions(quad, faceWord(f, 2u), subs, S);
+  let at = regionsAt(f);
+  faceWork[at] = vec2u(fr.n, fr.patches);
+  faceWork[at + 1u] = vec2u(fr.coarse, fr.subs);
   let cin = select(0u, S - 2u, S > 2u);
   faceWork[f] = faceCount(f);
   faceWork[nF + f] = select(vec2u(0u), interiorWork(fr, S), used);
@@ -183,6 +188,24 @@ fn findItem(w: u32, v: u32) -> vec2u {
   return vec2u(f, v - (faceWork[first + f][kc.y] - base));
 }
 
+// Where face f's FaceRegions are in faceWork (after the scanned pairs and the total).
+fn regionsAt(f: u32) -> u32 {
+  return WORK_KINDS * plan[H_NUM_FACES] + 1u + 2u * f;
+}
+
+// Face f's FaceRegions, as countFaces found them.
+fn regionsOf(f: u32) -> FaceRegions {
+  let at = regionsAt(f);
+  let a = faceWork[at];
+  let b = faceWork[at + 1u];
+  var fr: FaceRegions;
+  fr.n = a.x;
+  fr.patches = a.y;
+  fr.coarse = b.x;
+  fr.subs = b.y;
+  return fr;
+}
+
 // What every writer reads of its face f.
 struct Face {
   f: u32,
@@ -284,10 +307,11 @@ fn writeWalks(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups)
   let c = it.y / 4u;
   let side = it.y % 4u;
   let i0 = fc.interior + c * inner * inner;
-  let last = ringSlot(f, o, n, block, c, (side + 3u) % 4u, S - 1u, K).slot;
-  var here = ringSlot(f, o, n, block, c, side, 0u, K).slot;
+  let last = sideSlot(sideSlots(f, o, n, block, c, (side + 3u) % 4u, K), S - 1u).slot;
+  let along = sideSlots(f, o, n, block, c, side, K);
+  var here = along.first.slot;
   for (var t = 0u; t + 1u < S; t++) {
-    let next = ringSlot(f, o, n, block, c, side, t + 1u, K).slot;
+    let next = sideSlot(along, t + 1u).slot;
     // g: the cell (i, j); the always-interior corner and the other one (sidePoint's order: a, b, cc, d).
     var g: vec2u;
     var w: vec4u;
@@ -370,7 +394,7 @@ fn lineRegionPatch(ptex: u32, x: u32, y: u32) -> vec2i {
 // min(n − 1, floor(u·n)) at u = i/S, in integers (the same split: i·n/S is a dyadic rational
 // exactly where it is an integer, and at least 1/S from one elsewhere).
 fn regionFirst(x: u32, n: u32, S: u32) -> u32 {
-  return (x * S + n - 1u) / n;
+  return (x * S + n - 1u) >> countTrailingZeros(n); // n: a power of two
 }
 
 // Interior grid indices [x, y) of region q of n along one direction.
@@ -435,9 +459,9 @@ fn interiorWork(fr: FaceRegions, S: u32) -> vec2u {
   var work = vec2u(0u);
   let per = fr.n * fr.n;
   for (var cr = 0u; cr < fr.subs * per; cr++) {
-    let r = cr % per;
-    let ri = regionInterior(r % fr.n, fr.n, S);
-    let rj = regionInterior(r / fr.n, fr.n, S);
+    let r = cr & (per - 1u);
+    let ri = regionInterior(r & (fr.n - 1u), fr.n, S);
+    let rj = regionInterior(r >> countTrailingZeros(fr.n), fr.n, S);
     let cols = ri.y - ri.x;
     if (isLineRegion(fr, cr)) {
       work.x += (rj.y - rj.x) * ((cols + ROW_RUN - 1u) / ROW_RUN);
@@ -459,7 +483,7 @@ fn writeRows(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) 
   if (it.x >= plan[H_NUM_FACES]) { return; }
   let fc = faceOf(it.x);
   let S = fc.S;
-  let fr = faceRegions(fc.quad, fc.p0, fc.subs, S);
+  let fr = regionsOf(fc.f);
   let inner = S - 1u;
   let nInner = inner * inner;
   let fsf = f32(S);
@@ -471,17 +495,17 @@ fn writeRows(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) 
   var rj = vec2u(0u);
   var runs = 0u;
   for (; cr < fr.subs * per; cr++) {
-    let r = cr % per;
-    ri = regionInterior(r % nr, nr, S);
-    rj = regionInterior(r / nr, nr, S);
+    let r = cr & (per - 1u);
+    ri = regionInterior(r & (nr - 1u), nr, S);
+    rj = regionInterior(r >> countTrailingZeros(nr), nr, S);
     runs = (ri.y - ri.x + ROW_RUN - 1u) / ROW_RUN;
     let count = select(0u, (rj.y - rj.x) * runs, isLineRegion(fr, cr));
     if (k < count) { break; }
     k -= count;
   }
-  let c = cr / per;
-  let rx = (cr % per) % nr;
-  let ry = (cr % per) / nr;
+  let c = cr >> countTrailingZeros(per);
+  let rx = cr & (nr - 1u);
+  let ry = (cr & (per - 1u)) >> countTrailingZeros(nr);
   // The patch's coordinates: its domain is n >> shift per side, at (rx, ry) >> shift.
   let lp = regionLinePatch(fr, fc.p0 + c, rx, ry);
   let pid = lp.x;
@@ -513,7 +537,7 @@ fn writePoints(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   if (it.x >= plan[H_NUM_FACES]) { return; }
   let fc = faceOf(it.x);
   let S = fc.S;
-  let fr = faceRegions(fc.quad, fc.p0, fc.subs, S);
+  let fr = regionsOf(fc.f);
   let inner = S - 1u;
   let nInner = inner * inner;
   let fsf = f32(S);
@@ -526,14 +550,14 @@ fn writePoints(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   var ri = vec2u(0u);
   var rj = vec2u(0u);
   for (; cr < select(each + 1u, fr.subs, SUB_FACE_LINES) * per; cr++) {
-    let r = cr % per;
-    ri = regionInterior(r % nr, nr, S);
-    rj = regionInterior(r / nr, nr, S);
+    let r = cr & (per - 1u);
+    ri = regionInterior(r & (nr - 1u), nr, S);
+    rj = regionInterior(r >> countTrailingZeros(nr), nr, S);
     let count = select((rj.y - rj.x) * (ri.y - ri.x), 0u, isLineRegion(fr, cr));
     if (k < count) { break; }
     k -= count;
   }
-  let c = cr / per;
+  let c = cr >> countTrailingZeros(per);
   let cols = ri.y - ri.x;
   let i = ri.x + k % cols;
   let j = rj.x + k / cols;
@@ -562,11 +586,12 @@ fn sideRegion(side: u32, q: u32, n: u32) -> vec2u {
 fn sideWork(fr: FaceRegions, S: u32) -> vec2u {
   var work = vec2u(0u);
   let n = fr.n;
+  let l = countTrailingZeros(n); // n: a power of two
   for (var cu = 0u; cu < fr.subs * 4u * n; cu++) {
-    let u = cu % (4u * n);
-    let g = sideRegion(u / n, u % n, n);
-    let st = sideStretch(u / n, u % n, n, S);
-    if (isLineRegion(fr, (cu / (4u * n)) * n * n + g.y * n + g.x)) { work.x += 1u; } else { work.y += st.y - st.x; }
+    let u = cu & (4u * n - 1u);
+    let g = sideRegion(u >> l, u & (n - 1u), n);
+    let st = sideStretch(u >> l, u & (n - 1u), n, S);
+    if (isLineRegion(fr, ((cu >> (l + 2u)) << (2u * l)) + g.y * n + g.x)) { work.x += 1u; } else { work.y += st.y - st.x; }
   }
   return work;
 }
@@ -581,22 +606,23 @@ fn writeStretches(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgro
   let f = fc.f;
   let S = fc.S;
   let K = fc.K;
-  let fr = faceRegions(fc.quad, fc.p0, fc.subs, S);
+  let fr = regionsOf(fc.f);
   let fsf = f32(S);
   let nr = fr.n;
+  let l = countTrailingZeros(nr); // nr: a power of two
   var k = it.y;
   var cu = 0u;
   for (; cu < fc.subs * 4u * nr; cu++) {
-    let u = cu % (4u * nr);
-    let g = sideRegion(u / nr, u % nr, nr);
-    if (isLineRegion(fr, (cu / (4u * nr)) * nr * nr + g.y * nr + g.x)) {
+    let u = cu & (4u * nr - 1u);
+    let g = sideRegion(u >> l, u & (nr - 1u), nr);
+    if (isLineRegion(fr, ((cu >> (l + 2u)) << (2u * l)) + g.y * nr + g.x)) {
       if (k == 0u) { break; }
       k -= 1u;
     }
   }
-  let c = cu / (4u * nr);
-  let side = (cu % (4u * nr)) / nr;
-  let q = cu % nr;
+  let c = cu >> (l + 2u);
+  let side = (cu & (4u * nr - 1u)) >> l;
+  let q = cu & (nr - 1u);
   let g = sideRegion(side, q, nr);
   let lp = regionLinePatch(fr, fc.p0 + c, g.x, g.y);
   let pid = lp.x;
@@ -604,18 +630,17 @@ fn writeStretches(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgro
   let st = sideStretch(side, q, nr, S);
   let far = side == 1u || side == 2u; // on i = S or j = S (the patch's far edge too: it ends where the face does)
   patchLineReduce(pid, select(0.0, 1.0, far), side == 1u || side == 3u);
-  // As writeRows: a loop for a line without sharpness, one for a line with.
+  // As writeRows: a loop for a line without sharpness, one for a line with. The side's slots
+  // are looked up once (sideSlots; without sub-face lines only quads have these stretches).
   let plain = patchLineSmooth(pid);
+  let ss = sideSlots(f, fc.o, select(4u, fc.n, SUB_FACE_LINES), fc.block, c, side, K);
   for (var a = st.x; a < select(st.x, st.y, plain); a++) {
-    // Without sub-face lines only quads have these stretches (quadSlot: ringSlot without the n-gon cases).
-    var p = quadSlot(f, fc.o, side, select(a, S - a, side >= 2u), K);
-    if (SUB_FACE_LINES) { p = ringSlot(f, fc.o, fc.n, fc.block, c, side, select(a, S - a, side >= 2u), K); }
+    let p = sideSlot(ss, select(a, S - a, side >= 2u));
     let smp = patchLineSampleWith(bsplineWeights((f32(a) / fsf) * pn - f32(q >> u32(lp.y))), pn);
     if (p.write && p.slot < tess.maxVertices) { storeSample(p.slot, smp); }
   }
   for (var a = st.x; a < select(st.y, st.x, plain); a++) {
-    var p = quadSlot(f, fc.o, side, select(a, S - a, side >= 2u), K);
-    if (SUB_FACE_LINES) { p = ringSlot(f, fc.o, fc.n, fc.block, c, side, select(a, S - a, side >= 2u), K); }
+    let p = sideSlot(ss, select(a, S - a, side >= 2u));
     let smp = patchLineSample(pid, (f32(a) / fsf) * pn - f32(q >> u32(lp.y)), pn);
     if (p.write && p.slot < tess.maxVertices) { storeSample(p.slot, smp); }
   }
@@ -631,24 +656,25 @@ fn writeSidePoints(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgr
   let f = fc.f;
   let S = fc.S;
   let subs = fc.subs;
-  let fr = faceRegions(fc.quad, fc.p0, subs, S);
+  let fr = regionsOf(f);
   let fsf = f32(S);
   let nr = fr.n;
+  let l = countTrailingZeros(nr); // nr: a power of two
   let all = faceWork[2u * plan[H_NUM_FACES] + f + 1u].y - faceWork[2u * plan[H_NUM_FACES] + f].y; // this face's points
   let each = select(it.y / (all / subs), 0u, SUB_FACE_LINES);
   var k = it.y - each * (all / subs);
   var cu = each * 4u * nr;
   var st = vec2u(0u);
   for (; cu < select(each + 1u, subs, SUB_FACE_LINES) * 4u * nr; cu++) {
-    let u = cu % (4u * nr);
-    let g = sideRegion(u / nr, u % nr, nr);
-    st = sideStretch(u / nr, u % nr, nr, S);
-    let count = select(st.y - st.x, 0u, isLineRegion(fr, (cu / (4u * nr)) * nr * nr + g.y * nr + g.x));
+    let u = cu & (4u * nr - 1u);
+    let g = sideRegion(u >> l, u & (nr - 1u), nr);
+    st = sideStretch(u >> l, u & (nr - 1u), nr, S);
+    let count = select(st.y - st.x, 0u, isLineRegion(fr, ((cu >> (l + 2u)) << (2u * l)) + g.y * nr + g.x));
     if (k < count) { break; }
     k -= count;
   }
-  let c = cu / (4u * nr);
-  let side = (cu % (4u * nr)) / nr;
+  let c = cu >> (l + 2u);
+  let side = (cu & (4u * nr - 1u)) >> l;
   let a = st.x + k;
   let t = select(a, S - a, side >= 2u);
   let p = ringSlot(f, fc.o, fc.n, fc.block, c, side, t, fc.K);
