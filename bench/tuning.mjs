@@ -1,7 +1,8 @@
 #!/usr/bin/env node
 // The choices GpuSubdivision makes from the adapter, measured on it: the ring iteration in one
-// dispatch per chunk or a dispatch per level (ringDispatchMode), and the uniform writer's
-// threads per face and points per row work item (faceWorkgroupSize, rowRunLength). On a CPU
+// dispatch per chunk or a dispatch per level (ringDispatchMode), the uniform pass's flat writers'
+// workgroup size and points per row work item (writeWorkgroupSize, rowRunLength), and the
+// adaptive writer's threads per face (faceWorkgroupSize, at 1 px on the framed view). On a CPU
 // emulator the defaults were measured (docs/gpu.md); on a GPU they are reasoned guesses, and
 // this table is what checks them. Timestamp queries where the device has them (else the wall
 // clock, labelled); medians of the frames after a warm-up; the four models at the bench's fixed
@@ -20,7 +21,10 @@ const argv = process.argv.slice(2);
 const opt = (name, fallback) => (argv.includes(name) ? argv[argv.indexOf(name) + 1] : fallback);
 const { requestNodeDevice } = await import('../dist/node/gpu.js');
 const { readObjFile } = await import('../dist/node/files.js');
-const { GpuSubdivision, faceWorkgroupSize, ringDispatchMode, rowRunLength } = await import('../dist/gpu/subdivision.js');
+const { GpuSubdivision, faceWorkgroupSize, ringDispatchMode, rowRunLength, writeWorkgroupSize } = await import(
+  '../dist/gpu/subdivision.js'
+);
+const { bounds, frameCamera, viewProjection } = await import('../dist/gpu/camera.js');
 const { PassTimer, segmentsForTris, isSwiftShader, SWIFTSHADER_TRIS, ARTICLE_TRIS } = await import('../dist/node/bench.js');
 const { buildPlan } = await import('../dist/plan/plan.js');
 const { compileDescent } = await import('../dist/plan/descent.js');
@@ -93,10 +97,10 @@ for (const name of ['suzanne', 'bigguy', 'monsterfrog', 'imrod']) {
     });
     g.destroy();
   }
-  // Uniform tessellation pass: threads per face × points per row work item.
-  for (const faceThreads of [4, 64]) {
+  // Uniform tessellation pass: the flat writers' workgroup size × points per row work item.
+  for (const writeThreads of [16, 64, 256]) {
     for (const rowRun of [1, 4, 1 << 16]) {
-      const g = make({ faceThreads, rowRun });
+      const g = make({ writeThreads, rowRun });
       const enc0 = device.createCommandEncoder();
       g.encode(enc0, { segments: K });
       device.queue.submit([enc0.finish()]);
@@ -104,8 +108,8 @@ for (const name of ['suzanne', 'bigguy', 'monsterfrog', 'imrod']) {
       rows.push({
         name,
         what: 'tessellation pass',
-        variant: `${faceThreads} threads per face, rows in runs of ${rowRun === 1 << 16 ? 'a whole row' : rowRun}`,
-        chosen: faceThreads === faceWorkgroupSize(device) && rowRun === rowRunLength(device),
+        variant: `${writeThreads} threads per writer workgroup, rows in runs of ${rowRun === 1 << 16 ? 'a whole row' : rowRun}`,
+        chosen: writeThreads === writeWorkgroupSize(device) && rowRun === rowRunLength(device),
         ms,
         K,
         triangles: g.outputSize(K).triangles,
@@ -113,13 +117,34 @@ for (const name of ['suzanne', 'bigguy', 'monsterfrog', 'imrod']) {
       g.destroy();
     }
   }
+  // Adaptive pass (1 px, the model framed at 640×480): threads per face of its writer.
+  const box = bounds(cage.positions);
+  const camera = frameCamera(box.min, box.max, 640, 480);
+  const view = { viewProjection: viewProjection(camera, 640, 480), eye: camera.eye, width: 640, height: 480, errorPx: 1 };
+  for (const faceThreads of [4, 64]) {
+    const g = make({ faceThreads });
+    const enc0 = device.createCommandEncoder();
+    g.encodeAdaptive(enc0, view);
+    device.queue.submit([enc0.finish()]);
+    const ms = await time(null, (enc, tw) => g.encodeAdaptive(enc, { ...view, timestampWrites: { tessellation: tw } }));
+    const stats = await g.readStats();
+    rows.push({
+      name,
+      what: 'adaptive pass',
+      variant: `${faceThreads} threads per face`,
+      chosen: faceThreads === faceWorkgroupSize(device),
+      ms,
+      triangles: stats.triangles,
+    });
+    g.destroy();
+  }
   console.error(`bench/tuning: ${name} done`);
 }
 
 const f3 = (x) => x.toFixed(3);
 const lines = [];
 lines.push(
-  `Device: ${adapterName}${swift ? ' — SwiftShader is CPU emulation (no GPU on this machine): these times say nothing about GPU speed' : ''}. Date ${new Date().toISOString().slice(0, 10)}, commit ${commitOf(root)}, CPU ${cpus()[0]?.model ?? '?'} × ${cpus().length}, load average ${load0.toFixed(1)} → ${loadavg()[0].toFixed(1)}. Medians of ${frames} frames after ${warmup} warm-up; timing: ${timer.kind}${timer.kind === 'wall' ? ' (submit to onSubmittedWorkDone: the device has no timestamp queries)' : ' (GPU timestamp queries)'}. "chosen": what GpuSubdivision picks on this adapter (ringDispatchMode, faceWorkgroupSize, rowRunLength). Written by \`bench/tuning.mjs\`.`,
+  `Device: ${adapterName}${swift ? ' — SwiftShader is CPU emulation (no GPU on this machine): these times say nothing about GPU speed' : ''}. Date ${new Date().toISOString().slice(0, 10)}, commit ${commitOf(root)}, CPU ${cpus()[0]?.model ?? '?'} × ${cpus().length}, load average ${load0.toFixed(1)} → ${loadavg()[0].toFixed(1)}. Medians of ${frames} frames after ${warmup} warm-up; timing: ${timer.kind}${timer.kind === 'wall' ? ' (submit to onSubmittedWorkDone: the device has no timestamp queries)' : ' (GPU timestamp queries)'}. "chosen": what GpuSubdivision picks on this adapter (ringDispatchMode, writeWorkgroupSize, rowRunLength, faceWorkgroupSize). Written by \`bench/tuning.mjs\`.`,
 );
 lines.push('');
 lines.push('| mesh | ring iteration | chosen | subdivision ms, every level | subdivision ms, uniform frame at K (levels) |');
@@ -129,12 +154,17 @@ for (const r of rows.filter((x) => x.what === 'subdivision pass'))
     `| ${r.name} | ${r.variant.replace('ring iteration ', '')} | ${r.chosen ? 'yes' : ''} | ${f3(r.full)} (${r.maxSteps}) | ${f3(r.frame)} (K = ${r.K}: ${r.frameSteps}) |`,
   );
 lines.push('');
-lines.push('| mesh | K | triangles | uniform writer | chosen | tessellation ms | tri/ms |');
+lines.push('| mesh | K | triangles | uniform writers | chosen | tessellation ms | tri/ms |');
 lines.push('| --- | ---: | ---: | --- | --- | ---: | ---: |');
 for (const r of rows.filter((x) => x.what === 'tessellation pass'))
   lines.push(
     `| ${r.name} | ${r.K} | ${r.triangles} | ${r.variant} | ${r.chosen ? 'yes' : ''} | ${f3(r.ms)} | ${Math.round(r.triangles / r.ms).toLocaleString('en-US')} |`,
   );
+lines.push('');
+lines.push('| mesh | adaptive triangles (1 px, 640×480) | adaptive writer | chosen | adaptive pass ms |');
+lines.push('| --- | ---: | --- | --- | ---: |');
+for (const r of rows.filter((x) => x.what === 'adaptive pass'))
+  lines.push(`| ${r.name} | ${r.triangles} | ${r.variant} | ${r.chosen ? 'yes' : ''} | ${f3(r.ms)} |`);
 const table = lines.join('\n');
 console.log(table);
 if (!argv.includes('--no-doc')) replaceSection(join(root, 'docs', 'benchmarks.md'), 'Tuning choices (`bench/tuning.mjs`)', table);

@@ -4,8 +4,8 @@
  */
 
 /**
- * Threads per workgroup for the kernels that give each cage face one workgroup (tessellation,
- * displacement): 64 on a GPU; 4 on a CPU emulator (SwiftShader, llvmpipe, WARP), which runs
+ * Threads per workgroup for the kernels that give each cage face one workgroup (the adaptive
+ * writer, the displacement's sampler): 64 on a GPU; 4 on a CPU emulator (SwiftShader, llvmpipe, WARP), which runs
  * a workgroup's invocations one SIMD group of 4 after another, the idle ones too, so a face's
  * few points would pay for 60 idle threads (1.7× on Big Guy at K = 10, 6.8× at K = 2; see
  * docs/benchmarks.md). The adapter is known from `device.adapterInfo` where the browser has it.
@@ -25,10 +25,11 @@ export function writeWorkgroupSize(_device: GPUDevice): number {
 }
 
 /**
- * Interior points of one row that one thread of the uniform writer evaluates in turn (its
- * work item; evaluateRowSample in evaluate.wgsl reduces a stored patch's row once for them):
- * a whole row on a CPU emulator, whose 4 threads per face each take rows; 4 on a GPU, whose
- * 64 threads per face would otherwise outnumber the rows (a guess: no GPU has measured it).
+ * Interior points of one row that one thread of the uniform pass's row writer evaluates in turn
+ * (its work item; patchLineReduce in evaluate.wgsl reduces a stored patch's row once for them):
+ * a whole row on a CPU emulator, which runs a SIMD group's 4 lanes in step and pays per item; 4
+ * on a GPU, for more and shorter items across its wide waves (a guess: no GPU has measured it;
+ * bench/tuning.mjs does).
  */
 export function rowRunLength(device: GPUDevice): number {
   return isCpuEmulator(device) ? 1 << 16 : 4;

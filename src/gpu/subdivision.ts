@@ -49,7 +49,7 @@ export interface GpuSubdivisionOptions {
   maxBufferBytes?: number;
   /** Test hook: fewer points per storage binding than the device's limit allows, to exercise the split point buffer (src/gpu/points.ts). */
   maxPointsPerBinding?: number;
-  /** Threads per face of the per-face tessellation kernels (default: faceWorkgroupSize(device)). */
+  /** Threads per face of the per-face kernels: the adaptive writer, the displacement's sampler (default: faceWorkgroupSize(device)). */
   faceThreads?: number;
   /** Interior points of one row per work item of the uniform writer (default: rowRunLength(device)). */
   rowRun?: number;

@@ -41,8 +41,14 @@ export interface BenchResult {
   view: string | null;
   outputTris: number;
   outputVertices: number;
-  /** Bytes the tessellation pass writes: 24 per vertex (position, normal), 16 per triangle (3 indices, info word). */
+  /**
+   * Bytes the tessellation pass writes: 24 per vertex (position, normal), 12 per triangle (3
+   * indices) in fixed mode (the info word only when asked for, which the bench does not), 16 in
+   * adaptive mode (whose writer always writes it).
+   */
   outputBytes: number;
+  /** tessellationMs per output vertex, in ns. */
+  nsPerVertex: number;
   /** Median GPU time of the subdivision pass per frame (0 when not animated: it ran once). */
   subdivisionMs: number;
   tessellationMs: number;
@@ -167,7 +173,8 @@ export const ARTICLE_TRIS: Record<string, number> = { suzanne: 15.9e6, bigguy: 1
 export const SWIFTSHADER_TRIS = 300_000;
 
 const VERTEX_BYTES = 24;
-const TRIANGLE_BYTES = 16;
+/** Fixed mode: 3 indices (triangleInfo not asked for); adaptive: and the info word. */
+const TRIANGLE_BYTES = { fixed: 12, adaptive: 16 } as const;
 
 export function isSwiftShader(adapterName: string): boolean {
   return /swiftshader/i.test(adapterName);
@@ -448,7 +455,7 @@ function row(
     tessellationMs = animated && staticWall !== null ? staticWall : w;
     subdivisionMs = animated && staticWall !== null ? Math.max(0, w - staticWall) : 0;
   }
-  const outputBytes = VERTEX_BYTES * size.vertices + TRIANGLE_BYTES * size.triangles;
+  const outputBytes = VERTEX_BYTES * size.vertices + TRIANGLE_BYTES[mode] * size.triangles;
   return {
     mesh: m.name,
     mode,
@@ -459,6 +466,7 @@ function row(
     outputBytes,
     subdivisionMs,
     tessellationMs,
+    nsPerVertex: (1e6 * tessellationMs) / size.vertices,
     triPerMs: size.triangles / (subdivisionMs + tessellationMs),
     limitFraction: null,
     timing,
@@ -653,7 +661,7 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
         const r = row(m, 'fixed', animated, size, times, staticWall, timer.kind, { segments: K, errorPx: null, view: null });
         modelRows.push(r);
         log(
-          `  fixed ${animated ? 'animated' : 'static  '}: subdivision ${r.subdivisionMs.toFixed(3)} ms, tessellation ${r.tessellationMs.toFixed(3)} ms, ${Math.round(r.triPerMs)} tri/ms (${r.timing})`,
+          `  fixed ${animated ? 'animated' : 'static  '}: subdivision ${r.subdivisionMs.toFixed(3)} ms, tessellation ${r.tessellationMs.toFixed(3)} ms, ${Math.round(r.triPerMs)} tri/ms, ${r.nsPerVertex.toFixed(0)} ns/vertex (${r.timing})`,
         );
       }
     }
@@ -755,7 +763,7 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
       const lim = await measureLimit(
         device,
         model.name,
-        VERTEX_BYTES * size.vertices + TRIANGLE_BYTES * size.triangles,
+        VERTEX_BYTES * size.vertices + TRIANGLE_BYTES.fixed * size.triangles,
         frames,
         warmup,
         opts.wall,
@@ -833,7 +841,7 @@ export function benchMarkdown(r: BenchReport): string {
   if (r.limits.length) {
     out.push('');
     out.push(
-      'Same-device limit, for the bytes the fixed tessellation writes (24 per vertex, 16 per triangle): a trivial kernel writing them (the faster of one `vec4<u32>` per thread and 16 per thread in a grid-stride loop) and a `copyBufferToBuffer` of that size; the faster of kernel and copy is the limit "of write limit" divides by.',
+      'Same-device limit, for the bytes the fixed tessellation writes (24 per vertex, 12 per triangle): a trivial kernel writing them (the faster of one `vec4<u32>` per thread and 16 per thread in a grid-stride loop) and a `copyBufferToBuffer` of that size; the faster of kernel and copy is the limit "of write limit" divides by.',
     );
     out.push('');
     out.push('| mesh | MB | write kernel ms | GB/s | kernel | copy ms | GB/s | limit | timing |');
@@ -843,15 +851,21 @@ export function benchMarkdown(r: BenchReport): string {
         `| ${l.mesh} | ${(l.bytes / 1e6).toFixed(1)} | ${f(l.writeMs)} | ${f(l.bytes / l.writeMs / 1e6, 2)} | ${l.writeKernel} | ${f(l.copyMs)} | ${f(l.bytes / l.copyMs / 1e6, 2)} | ${l.chosen} | ${l.timing} |`,
       );
     out.push('');
-    out.push('Our tessellation against the write kernel alone (not the copy):');
+    out.push(
+      'Our tessellation against the write kernel alone (not the copy), and per output vertex: the pass, and the write kernel writing the fixed output of the same model (24 bytes per vertex, 12 per triangle):',
+    );
     out.push('');
-    out.push('| mesh | mode | animated | tessellation GB/s | of write kernel |');
-    out.push('| --- | --- | --- | ---: | ---: |');
+    out.push('| mesh | mode | animated | tessellation GB/s | of write kernel | ns/vertex | write kernel ns/vertex |');
+    out.push('| --- | --- | --- | ---: | ---: | ---: | ---: |');
     for (const x of r.results) {
       const l = r.limits.find((y) => y.mesh === x.mesh);
       if (!l) continue;
       const rate = x.outputBytes / x.tessellationMs;
-      out.push(`| ${x.mesh} | ${x.mode} | ${x.animated ? 'yes' : 'no'} | ${f(rate / 1e6, 3)} | ${percent(rate / (l.bytes / l.writeMs))} |`);
+      const fixedRow = r.results.find((y) => y.mesh === x.mesh && y.mode === 'fixed');
+      const kernelNs = fixedRow ? f((1e6 * l.writeMs) / fixedRow.outputVertices, 1) : '–';
+      out.push(
+        `| ${x.mesh} | ${x.mode} | ${x.animated ? 'yes' : 'no'} | ${f(rate / 1e6, 3)} | ${percent(rate / (l.bytes / l.writeMs))} | ${f(x.nsPerVertex, 1)} | ${kernelNs} |`,
+      );
     }
   }
   if (r.peers.length) {
