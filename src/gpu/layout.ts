@@ -97,6 +97,15 @@ export const TriangleInfo = {
 export const FINE_LINES_S = 8;
 
 /**
+ * Samples per side from which the patch regions of triangles' and n-gons' sub-faces go by lines
+ * (tessellate.wgsl faceRegions); the uniform pass picks the writers with sub-face lines for
+ * K/2 ≥ this. 8 (FINE_LINES_S) while the writer ran a workgroup per face and every item scanned
+ * all sub-faces' regions; with the regions found once per face, 3: Imrod at K = 6 0.84× the
+ * SwiftShader CPU time (918 → 774 ms), neutral at K = 4 and on Suzanne at K = 6.
+ */
+export const SUB_FACE_LINES_S = 3;
+
+/**
  * The uniform pass's flat writers (tessellate.wgsl), in the order of their indirect dispatch
  * grids (3 words each) in the `writeArgs` buffer `finish` fills. INFO (the region codes) is
  * recorded only when asked for.
@@ -153,6 +162,12 @@ export const WGSL_CONSTANTS: readonly { name: string; type: WgslScalar; value: n
   { name: 'RING_LEVELS', type: 'u32', value: RING_LEVELS, doc: 'levels a ring sector of another valence is estimated on' },
   { name: 'MAX_CELL_LEAVES', type: 'u32', value: MAX_CELL_LEAVES, doc: "leaf cells of one region's cell tree (cellLeaves)" },
   { name: 'FINE_LINES_S', type: 'u32', value: FINE_LINES_S, doc: 'samples per side from which quarters go by lines' },
+  {
+    name: 'SUB_FACE_LINES_S',
+    type: 'u32',
+    value: SUB_FACE_LINES_S,
+    doc: "samples per side from which sub-faces' patch regions go by lines",
+  },
   { name: 'WORK_KINDS', type: 'u32', value: WORK_KINDS, doc: 'pairs of work counts per face (tessellate.wgsl faceWork)' },
   { name: 'ITEM_BLOCK', type: 'u32', value: ITEM_BLOCK, doc: 'work items per entry of blockFace (tessellate.wgsl)' },
   ...UNIFORM_WRITERS.map((w, k) => ({

@@ -11,7 +11,7 @@ import { CcError } from '../mesh/errors.js';
 import type { TessLayout } from '../tess/uniform.js';
 import type { Level } from '../topology/level.js';
 import { type GpuResources, WORKGROUP, bufferLayoutEntry, grid, passDescriptor } from './dispatch.js';
-import { FINE_LINES_S, ITEM_BLOCK, TESS_STATS, TESS_UNIFORM, UNIFORM_WRITERS, WORK_KINDS, fieldOffset, packStruct } from './layout.js';
+import { ITEM_BLOCK, SUB_FACE_LINES_S, TESS_STATS, TESS_UNIFORM, UNIFORM_WRITERS, WORK_KINDS, fieldOffset, packStruct } from './layout.js';
 import { INDEX_BYTES, type OutputBuffers, VERTEX_BYTES } from './output.js';
 import type { PointBuffers } from './points.js';
 import type { PrefixSum, ScanChain } from './scan.js';
@@ -132,7 +132,7 @@ export class UniformPass {
 
   /**
    * The pipeline of one entry point, with or without sub-face lines for a cage with triangles or
-   * n-gons (tessellate.wgsl SUB_FACE_LINES: taken where K/2 ≥ FINE_LINES_S), made on first use.
+   * n-gons (tessellate.wgsl SUB_FACE_LINES: taken where K/2 ≥ SUB_FACE_LINES_S), made on first use.
    */
   private pipeline(entryPoint: keyof typeof ENTRY_OVERRIDES, subFaceLines: boolean): GPUComputePipeline {
     const lines = subFaceLines && this.counts.nonQuads && ENTRY_OVERRIDES[entryPoint].includes('SUB_FACE_LINES');
@@ -223,7 +223,7 @@ export class UniformPass {
     const { vertices, triangles } = this.output.capacity;
     packStruct(TESS_UNIFORM, { segments: K, maxVertices: vertices, maxTriangles: triangles, blockStride: this.blockStride }, settings);
     device.queue.writeBuffer(this.tessUniform, 0, settings);
-    const lines = this.counts.nonQuads && K / 2 >= FINE_LINES_S;
+    const lines = this.counts.nonQuads && K / 2 >= SUB_FACE_LINES_S;
     const pass = encoder.beginComputePass(passDescriptor('ccsubdiv tessellation', timestampWrites));
     if (nF > 0) {
       pass.setBindGroup(0, this.countBindGroup);

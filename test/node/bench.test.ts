@@ -66,6 +66,11 @@ describe.skipIf(NO_GPU)('ccsubdiv bench', () => {
     }
     const fixed = report.results.find((x) => x.mode === 'fixed' && x.animated)!;
     expect(fixed.outputTris).toBe(6 * 2 * 4 * 4); // six quads, K = 4
+    // What each pass writes: 24 bytes a vertex, 12 a triangle fixed (no triangleInfo asked for), 16 adaptive.
+    for (const x of report.results) {
+      expect(x.outputBytes).toBe(24 * x.outputVertices + (x.mode === 'fixed' ? 12 : 16) * x.outputTris);
+      expect(x.nsPerVertex).toBeCloseTo((1e6 * x.tessellationMs) / x.outputVertices, 9);
+    }
     expect(report.limits).toHaveLength(1);
     // The OpenSubdiv binary is missing here (--osd points nowhere): said so; our CPU evaluator still runs.
     expect(report.skipped.some((s) => s.includes('OpenSubdiv'))).toBe(true);
@@ -81,6 +86,7 @@ describe.skipIf(NO_GPU)('ccsubdiv bench', () => {
     const md = benchMarkdown(report);
     expect(md).toContain('| cube | fixed K=4 | yes |');
     expect(md).toContain('| adaptive / fixed |');
+    expect(md).toContain('| of write kernel | ns/vertex | write kernel ns/vertex |');
     expect(md).toContain(report.device);
   });
 

@@ -417,19 +417,19 @@ struct FaceRegions {
 // Below this many samples per side a line region of a quarter of a region — a quad's next to a
 // ring cell, any of a sub-face's at n = 2 — holds too few points to pay for its reduction
 // (SwiftShader, Monster Frog at K = 6: 1.27× the time; Big Guy at K = 10: 0.78×): a quad then
-// takes its coarse regions (the line regions' parents), a sub-face goes point by point.
-// FINE_LINES_S: src/gpu/layout.ts.
+// takes its coarse regions (the line regions' parents). A sub-face goes by lines from
+// SUB_FACE_LINES_S samples per side (since the writers read its regions, found once per face),
+// point by point below. FINE_LINES_S, SUB_FACE_LINES_S: src/gpu/layout.ts.
 
 // Whether sub-faces of triangles and n-gons have line regions in this pipeline (GpuSubdivision
-// makes one with and one without and takes this one where K/2 ≥ FINE_LINES_S). Without, every
-// sub-face of a face has the same work and the scans below start at its own (a constant the
-// shader compiler folds: SwiftShader runs spirv-opt, whose dead-branch pass drops the rest; the
-// scans over all sub-faces cost Imrod 1.4× the time at K = 6, where no sub-face has lines).
+// makes one with and one without and takes this one where K/2 ≥ SUB_FACE_LINES_S). Without,
+// every sub-face of a face has the same work and the scans below start at its own (a constant
+// the shader compiler folds: SwiftShader runs spirv-opt, whose dead-branch pass drops the rest).
 override SUB_FACE_LINES: bool = true;
 
 fn faceRegions(quad: bool, p0: u32, subs: u32, S: u32) -> FaceRegions {
   let depth = lineDepth(p0);
-  let lines = depth <= LINE_DEPTH && (quad || (SUB_FACE_LINES && S >= FINE_LINES_S));
+  let lines = depth <= LINE_DEPTH && (quad || (SUB_FACE_LINES && S >= SUB_FACE_LINES_S));
   var fr: FaceRegions;
   fr.subs = subs;
   fr.coarse = select(0u, depth - plan[plan[H_PTEX] + 2u * p0], quad && lines && S < FINE_LINES_S);
