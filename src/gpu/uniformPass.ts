@@ -120,11 +120,7 @@ export class UniformPass {
     this.module = device.createShaderModule({ label: 'ccsubdiv tessellate', code: [tessellateWgsl, points.wgsl(2, 'read')].join('\n') });
     this.countLayout = device.createPipelineLayout({ bindGroupLayouts: [this.countBindGroupLayout] });
     this.writeLayout = device.createPipelineLayout({ bindGroupLayouts: [this.writeBindGroupLayout] });
-    // The pipelines every frame uses, without sub-face lines; the rest on first use.
-    this.pipeline('countFaces', false);
-    this.pipeline('finish', false);
-    this.pipeline('markBlocks', false);
-    for (const w of FRAME_WRITERS) this.pipeline(w, false);
+    // The pipelines are made on first use: a frame compiles only the variant its K takes.
     this.faceScan = scan.chain(this.faceCounts, WORK_KINDS * nF + 1);
     this.makeBindGroups();
     output.onRealloc(() => this.makeBindGroups());
