@@ -166,10 +166,10 @@ describe.skipIf(skip)('GPU = CPU mirror', () => {
     // apart: valence 360 makes its sectors 1° wide, 4° measured there, 0.01° elsewhere.
     expect(r.maxSlotDeg).toBeLessThan(name === 'catmark_pole360.obj' ? 6 : 0.5);
     expect(r.maxP).toBeLessThan(5e-5);
-    // float32: du × dv is ill-conditioned at a few degenerate corners, and where the surface has
-    // no normal (smooth boundary corners, valence 2) the inner cell's mean of its other corners'
-    // normals can take a near-degenerate one on one side only (0.82° on catmark_gregory_test8).
-    expect(r.maxNormalDeg).toBeLessThan(1);
+    // Corners without a normal of their own (smooth boundary corners, valence 2) take it 1/64
+    // inside on both sides (VANISHING_STEP): 0.024° measured (catmark_nonman_bareverts), where
+    // the Gregory patch's own du × dv there was float32 noise (180°).
+    expect(r.maxNormalDeg).toBeLessThan(0.5);
   });
 });
 
@@ -471,7 +471,7 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
   }, 240_000);
 
   test('more chunks than the device has storage bindings for, or a ring larger than one, is a clear gpu error', () => {
-    // Finest level 8: rings small enough that 300 points per binding fit each one.
+    // Finest level 8: rings small enough that 400 points per binding (a valence-3 ring with its Gregory cells: 340) fit each one.
     const cage = BUILTIN_CAGES.pyramid!();
     const plan = buildPlan(cage, { finestLevel: 8 });
     const base = buildTopology(cage).level;
@@ -482,10 +482,10 @@ describe.skipIf(skip)('the point buffer over several storage bindings', () => {
     const firstRingPoints = ringPointCount(descent.rings[RING_STRIDE * firstRing]!, descent.rings[RING_STRIDE * firstRing + 2]!);
     expect(descent.rings[RING_STRIDE * firstRing]).toBe(3);
     expect(firstRingPoints).toBeGreaterThan(100);
-    expect(firstRingPoints).toBeLessThan(300);
-    expect(device.limits.maxStorageBuffersPerShaderStage).toBeLessThan(7 + total / 300);
-    expect(() => new GpuSubdivision(device, plan, base, { maxPointsPerBinding: 300 })).toThrow(
-      /points buffer needs \d+ bytes, \d+ storage bindings of at most 4800 bytes: .* more than this device allows per shader stage/,
+    expect(firstRingPoints).toBeLessThan(400);
+    expect(device.limits.maxStorageBuffersPerShaderStage).toBeLessThan(7 + total / 400);
+    expect(() => new GpuSubdivision(device, plan, base, { maxPointsPerBinding: 400 })).toThrow(
+      /points buffer needs \d+ bytes, \d+ storage bindings of at most 6400 bytes: .* more than this device allows per shader stage/,
     );
     expect(() => new GpuSubdivision(device, plan, base, { maxPointsPerBinding: 100 })).toThrow(
       `a ring of valence 3 needs ${firstRingPoints} points, more than one storage binding of this device holds (100)`,
