@@ -16,7 +16,7 @@
  * WebGPU globals at load time.
  */
 import { CellKind, LINE_DEPTH, NO_LINES, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE } from '../plan/records.js';
-import { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, MAX_CELL_LEAVES, RING_LEVELS } from '../tess/factorConstants.js';
+import { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, LEAF_CELLS, MAX_CELL_LEAVES, RING_LEVELS } from '../tess/factorConstants.js';
 
 // ---------------------------------------------------------------------------------------------
 // The plan table: a header of TABLE_HEADER_WORDS u32, word i the offset of section i (an array
@@ -97,6 +97,34 @@ export const TriangleInfo = {
 export const FINE_LINES_S = 8;
 
 /**
+ * Samples per side from which the patch regions of triangles' and n-gons' sub-faces go by lines
+ * (tessellate.wgsl faceRegions); the uniform pass picks the writers with sub-face lines for
+ * K/2 ≥ this. 8 (FINE_LINES_S) while the writer ran a workgroup per face and every item scanned
+ * all sub-faces' regions; with the regions found once per face, 3: Imrod at K = 6 0.84× the
+ * SwiftShader CPU time (918 → 774 ms), neutral at K = 4 and on Suzanne at K = 6.
+ */
+export const SUB_FACE_LINES_S = 3;
+
+/**
+ * The uniform pass's flat writers (tessellate.wgsl), in the order of their indirect dispatch
+ * grids (3 words each) in the `writeArgs` buffer `finish` fills. INFO (the region codes) is
+ * recorded only when asked for.
+ */
+export const UNIFORM_WRITERS = [
+  'writeRows',
+  'writePoints',
+  'writeStretches',
+  'writeSidePoints',
+  'writeCells',
+  'writeWalks',
+  'writeInfo',
+] as const;
+/** Pairs of work counts per face of the uniform pass (tessellate.wgsl faceWork). */
+export const WORK_KINDS = 4;
+/** Work items per entry of the uniform writers' face lookup table (tessellate.wgsl blockFace). */
+export const ITEM_BLOCK = 16;
+
+/**
  * The adaptive pass's control words after the factors in its `factors` buffer (edges, faces,
  * then these): the budget step's scale (f32 bits) and the edge section's size; 4 words in all.
  */
@@ -133,7 +161,25 @@ export const WGSL_CONSTANTS: readonly { name: string; type: WgslScalar; value: n
   { name: 'CELL_LEVELS', type: 'u32', value: CELL_LEVELS, doc: 'levels a valence-3 ring sector is estimated on' },
   { name: 'RING_LEVELS', type: 'u32', value: RING_LEVELS, doc: 'levels a ring sector of another valence is estimated on' },
   { name: 'MAX_CELL_LEAVES', type: 'u32', value: MAX_CELL_LEAVES, doc: "leaf cells of one region's cell tree (cellLeaves)" },
+  { name: 'LEAF_CELLS', type: 'u32', value: LEAF_CELLS, doc: 'finest leaf cells per ptex side the factor bound descends to (cellLeaves)' },
   { name: 'FINE_LINES_S', type: 'u32', value: FINE_LINES_S, doc: 'samples per side from which quarters go by lines' },
+  {
+    name: 'SUB_FACE_LINES_S',
+    type: 'u32',
+    value: SUB_FACE_LINES_S,
+    doc: "samples per side from which sub-faces' patch regions go by lines",
+  },
+  { name: 'WORK_KINDS', type: 'u32', value: WORK_KINDS, doc: 'pairs of work counts per face (tessellate.wgsl faceWork)' },
+  { name: 'ITEM_BLOCK', type: 'u32', value: ITEM_BLOCK, doc: 'work items per entry of blockFace (tessellate.wgsl)' },
+  ...UNIFORM_WRITERS.map((w, k) => ({
+    name: `WRITER_${w
+      .slice(5)
+      .replace(/([a-z])([A-Z])/g, '$1_$2')
+      .toUpperCase()}`,
+    type: 'u32' as const,
+    value: k,
+    doc: `${w}'s indirect grid in writeArgs (UNIFORM_WRITERS)`,
+  })),
   { name: 'MAPPED_STRIDE', type: 'u32', value: MAPPED_STRIDE, doc: 'floats per vertex of the mapped buffer' },
   { name: 'C_SCALE', type: 'u32', value: ADAPTIVE_CONTROL.SCALE, doc: "adaptive control words: the budget step's scale" },
   { name: 'C_EDGE_TOTAL', type: 'u32', value: ADAPTIVE_CONTROL.EDGE_TOTAL, doc: "the edge section's size" },
@@ -232,7 +278,7 @@ export const TESS_UNIFORM = wgslStruct('Tess', 'uniform tessellation settings (t
   segments: ['u32', 'K (even when the cage has non-quads)'],
   maxVertices: ['u32', 'capacity of `vertices` (in vertices)'],
   maxTriangles: ['u32', 'capacity of `indices` (in triangles)'],
-  pad: ['u32', ''],
+  blockStride: ['u32', 'entries per writer in `blockFace` (tessellate.wgsl markBlocks)'],
 });
 
 /** The uniform pass's totals (tessellate.wgsl `stats`, a storage buffer read back by readStats). */
