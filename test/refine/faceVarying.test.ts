@@ -8,7 +8,15 @@ import { describe, expect, it } from 'vitest';
 import { UVEvaluator } from '../../src/eval/uv.js';
 import { makeCage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
-import { bowtieUVs, buildUVCage, cornerUVs, faceVaryingFromCode, parseFaceVarying, refineUV } from '../../src/refine/faceVarying.js';
+import {
+  bowtieUVs,
+  buildUVCage,
+  cornerUVs,
+  faceVaryingFromCode,
+  hasUVs,
+  parseFaceVarying,
+  refineUV,
+} from '../../src/refine/faceVarying.js';
 import { thrown } from '../helpers.js';
 
 /** A 3×1 strip of quads; the middle quad's UVs are cut from the others' (two seams). */
@@ -56,6 +64,54 @@ describe('bad input', () => {
     const e = thrown(() => buildUVCage({ ...c, uvs: new Float64Array(2), faceUVs: Uint32Array.from([0, 0, 3]) }, { file: 'c.obj' }));
     expect(e.location).toMatchObject({ file: 'c.obj', face: 0 });
     expect(e.message).toContain('texture index 3 is out of range');
+  });
+  it('buildUVCage: an odd uv count, a non-finite uv; locations carry the file only when given', () => {
+    const c = makeCage([0, 0, 0, 1, 0, 0, 0, 1, 0], [[0, 1, 2]]);
+    const odd = thrown(() => buildUVCage({ ...c, uvs: new Float64Array(3), faceUVs: new Uint32Array(3) }, { file: 'd.obj' }));
+    expect([odd.kind, odd.detail, odd.location]).toEqual([
+      'topology',
+      'cage.uvs has 3 numbers; 2 per texture coordinate are needed',
+      { file: 'd.obj' },
+    ]);
+    const nan = thrown(() => buildUVCage({ ...c, uvs: Float64Array.of(0, 0, 1, Number.NaN), faceUVs: Uint32Array.of(0, 1, 0) }));
+    expect([nan.kind, nan.detail, nan.location]).toEqual(['geometry', 'texture coordinate 1 is not finite', {}]);
+    const none = thrown(() => buildUVCage(c, { file: 'e.obj' }));
+    expect([none.kind, none.location]).toEqual(['topology', { file: 'e.obj' }]);
+    expect(none.detail).toBe('the cage has no texture coordinates (vt with per-corner indices)');
+    const short = thrown(() => buildUVCage({ ...c, uvs: new Float64Array(2), faceUVs: new Uint32Array(2) }));
+    expect(short.detail).toBe('2 texture indices for 3 face corners; every corner needs one');
+    const range = thrown(() => buildUVCage({ ...c, uvs: new Float64Array(2), faceUVs: Uint32Array.from([0, 1, 0]) }));
+    expect([range.detail, range.location]).toEqual(['texture index 1 is out of range (the cage has 1 texture coordinates)', { face: 0 }]);
+    // The last index in range is accepted.
+    expect(buildUVCage({ ...c, uvs: new Float64Array(4), faceUVs: Uint32Array.from([0, 1, 0]) }).cage.positions.length).toBe(9);
+  });
+  it('hasUVs: a complete layout with at least one uv', () => {
+    const c = makeCage([0, 0, 0, 1, 0, 0, 0, 1, 0], [[0, 1, 2]]);
+    expect(hasUVs(c)).toBe(false);
+    expect(hasUVs({ ...c, uvs: new Float64Array(2) })).toBe(false);
+    expect(hasUVs({ ...c, faceUVs: new Uint32Array(3) })).toBe(false);
+    expect(hasUVs({ ...c, uvs: new Float64Array(0), faceUVs: new Uint32Array(3) })).toBe(false);
+    expect(hasUVs({ ...c, uvs: new Float64Array(2), faceUVs: new Uint32Array(3) })).toBe(true);
+  });
+  it('modes by number: 0..5 only, integers only', () => {
+    expect([0, 1, 2, 3, 4, 5].map(faceVaryingFromCode)).toEqual([
+      'none',
+      'corners-only',
+      'corners-plus1',
+      'corners-plus2',
+      'boundaries',
+      'all',
+    ]);
+    for (const bad of [-1, 6, 1.5]) {
+      const e = thrown(() => faceVaryingFromCode(bad));
+      expect([e.kind, e.detail]).toEqual(['option', `face-varying interpolation must be an integer from 0 to 5, got ${bad}`]);
+    }
+    expect(parseFaceVarying('0')).toBe('none');
+    for (const bad of ['6', '01', ' 1', 'all ']) {
+      expect(thrown(() => parseFaceVarying(bad)).detail).toBe(
+        `face-varying interpolation must be one of none, corners-only, corners-plus1, corners-plus2, boundaries, all (or 0..5), got '${bad}'`,
+      );
+    }
   });
   it('modes by name and number', () => {
     expect(parseFaceVarying('corners-plus2')).toBe('corners-plus2');
@@ -165,5 +221,75 @@ describe('bowtie UVs: a uv index in two separate fans around a vertex (OpenSubdi
       [0.5, 0.6],
       [0.5, 0.6],
     ]);
+  });
+});
+
+describe('the UV cage of two quads without a seam, field by field', () => {
+  // 3 — 4 — 5
+  // |   |   |    faces (0 1 4 3) and (1 2 5 4); uv index = vertex index, UV = position / 2;
+  // 0 — 1 — 2    crease 1–4 (2.5), corner 0 (3), face 1 a hole.
+  const cage = makeCage(
+    [0, 0, 0, 1, 0, 0, 2, 0, 0, 0, 1, 0, 1, 1, 0, 2, 1, 0],
+    [
+      [0, 1, 4, 3],
+      [1, 2, 5, 4],
+    ],
+    {
+      uvs: Float64Array.from([0, 0, 0.5, 0, 1, 0, 0, 0.5, 0.5, 0.5, 1, 0.5]),
+      faceUVs: Uint32Array.from([0, 1, 4, 3, 1, 2, 5, 4]),
+      creaseVertices: Uint32Array.of(1, 4),
+      creaseSharpness: Float32Array.of(2.5),
+      cornerVertices: Uint32Array.of(0),
+      cornerSharpness: Float32Array.of(3),
+      holes: Uint32Array.of(1),
+    },
+  );
+
+  it('none: one UV vertex per vertex in order of first use; the mesh sharpness on every face-corner edge', () => {
+    const uv = buildUVCage(cage, { mode: 'none' });
+    expect([uv.mode, uv.linear, uv.sharpenedValues]).toEqual(['none', false, 0]);
+    expect(Array.from(uv.meshVertex)).toEqual([0, 1, 4, 3, 2, 5]);
+    expect(Array.from(uv.uvIndex)).toEqual([0, 1, 4, 3, 2, 5]);
+    const c = uv.cage;
+    expect(Array.from(c.faceVertices)).toEqual([0, 1, 2, 3, 1, 4, 5, 2]);
+    expect(Array.from(c.faceOffsets)).toEqual([0, 4, 8]);
+    expect(Array.from(c.positions)).toEqual([0, 0, 0, 0.5, 0, 0, 0.5, 0.5, 0, 0, 0.5, 0, 1, 0, 0, 1, 0.5, 0]);
+    // Face 0's edges 0–1, 1–4, 4–3, 3–0, then face 1's 1–2, 2–5, 5–4, 4–1 (as UV vertices).
+    expect(Array.from(c.creaseVertices)).toEqual([0, 1, 1, 2, 2, 3, 3, 0, 1, 4, 4, 5, 5, 2, 2, 1]);
+    expect(Array.from(c.creaseSharpness)).toEqual([10, 2.5, 10, 10, 10, 10, 10, 2.5]);
+    expect(Array.from(c.cornerVertices)).toEqual([0]);
+    expect(Array.from(c.cornerSharpness)).toEqual([3]);
+    expect(Array.from(c.holes)).toEqual([1]);
+    expect(c.options).toEqual({ boundary: 'edge-only', creasing: 'uniform', triangles: 'catmark' });
+  });
+
+  it("the options: overrides reach the mesh (edge-and-corner sharpens its corners) and the UV cage's rules", () => {
+    const uv = buildUVCage(cage, { mode: 'none', boundary: 'edge-and-corner', creasing: 'chaikin', triangles: 'smooth' });
+    expect(uv.cage.options).toEqual({ boundary: 'edge-only', creasing: 'chaikin', triangles: 'smooth' });
+    // Mesh corners 0, 3, 2, 5 (one face each) are UV vertices 0, 3, 4, 5.
+    expect(Array.from(uv.cage.cornerVertices)).toEqual([0, 3, 4, 5]);
+    const own = { ...cage, options: { boundary: 'edge-and-corner', creasing: 'chaikin', triangles: 'smooth' } as const };
+    expect(buildUVCage(own, { mode: 'none' }).cage).toEqual(uv.cage);
+  });
+
+  it('corners-only: the four one-face values become corners (10)', () => {
+    const uv = buildUVCage(cage, { mode: 'corners-only' });
+    expect(uv.sharpenedValues).toBe(4); // 0 was a corner (3): made infinitely sharp, so counted too
+    expect(Array.from(uv.cage.cornerVertices)).toEqual([0, 3, 4, 5]);
+    expect(Array.from(uv.cage.cornerSharpness)).toEqual([10, 10, 10, 10]);
+  });
+
+  it('all: every edge and value infinitely sharp, nothing counted as sharpened', () => {
+    const uv = buildUVCage(cage, { mode: 'all' });
+    expect([uv.linear, uv.sharpenedValues]).toEqual([true, 0]);
+    expect(Array.from(uv.cage.creaseSharpness)).toEqual(new Array(8).fill(10));
+    expect(Array.from(uv.cage.cornerVertices)).toEqual([0, 1, 2, 3, 4, 5]);
+    expect(Array.from(uv.cage.cornerSharpness)).toEqual(new Array(6).fill(10));
+  });
+
+  it('errors in the mesh name the file given', () => {
+    const bad = { ...cage, faceVertices: Uint32Array.from([0, 1, 4, 3, 1, 2, 9, 4]) };
+    expect(thrown(() => buildUVCage(bad, { file: 'f.obj' })).location).toMatchObject({ file: 'f.obj' });
+    expect(thrown(() => buildUVCage(bad)).location).not.toHaveProperty('file');
   });
 });

@@ -6,6 +6,7 @@ import { describe, expect, it } from 'vitest';
 import { creasedCubeCage, cubeCage, gridCage, pyramidCage, torusCage } from '../../src/mesh/builtin.js';
 import { type Cage, makeCage } from '../../src/mesh/cage.js';
 import { interpolateLevel } from '../../src/refine/interpolate.js';
+import { buildUVCage, refineUV } from '../../src/refine/faceVarying.js';
 import { refinedCage } from '../../src/refine/output.js';
 import { MAX_UNIFORM_LEVEL, refineUniform, surfaceFaces } from '../../src/refine/uniform.js';
 import { Rule } from '../../src/rules/crease.js';
@@ -218,6 +219,16 @@ describe('creases', () => {
     expect(maxDiff(smooth, sharp)).toBeGreaterThan(0.01); // the test is not vacuous
   });
 
+  it('a corner of sharpness 0.5 turns smooth with weight 0.5: halfway between the corner and the smooth point', () => {
+    const c = cubeCage();
+    c.cornerVertices = Uint32Array.of(6);
+    c.cornerSharpness = Float32Array.of(0.5);
+    const r = refineUniform(c, 1);
+    expect([r.levels[0]!.vertexRule[6], r.levels[1]!.vertexRule[6]]).toEqual([Rule.Corner, Rule.Smooth]);
+    // ½·½ + ½·5/18 = 7/18 in each coordinate.
+    expectPoint(pos(r.positions[1]!, 6), [7 / 18, 7 / 18, 7 / 18]);
+  });
+
   it('a sharp corner stays put while sharp, then moves', () => {
     const c = cubeCage();
     c.cornerVertices = Uint32Array.of(6);
@@ -248,6 +259,26 @@ describe('creases', () => {
     const tagged = mk();
     tagged.options.creasing = 'chaikin';
     expect(maxDiff(refineUniform(tagged, 2).positions[2]!, c.positions[2]!)).toBe(0);
+  });
+});
+
+describe('a crease vertex right after vertices blending crease and smooth', () => {
+  // Top loop 4–5 (0.5), 5–6, 6–7, 7–4 (2): vertices 4 and 5 turn from crease to dart (their
+  // masks carry face weights), 6 and 7 stay creases, whose masks have none: ¾·v + ⅛·(neighbours).
+  it('gets the plain crease mask', () => {
+    const c = withCrease(cubeCage(), [4, 5, 5, 6, 6, 7, 7, 4], [0.5, 2, 2, 2]);
+    const r = refineUniform(c, 1);
+    expect(r.levels[0]!.vertexRule[5]).toBe(Rule.Crease);
+    expect(r.levels[1]!.vertexRule[5]).toBe(Rule.Dart);
+    const v = (i: number) => pos(c.positions, i);
+    expectPoint(
+      pos(r.positions[1]!, 6),
+      [0, 1, 2].map((k) => 0.75 * v(6)[k]! + 0.125 * (v(5)[k]! + v(7)[k]!)),
+    );
+    expectPoint(
+      pos(r.positions[1]!, 7),
+      [0, 1, 2].map((k) => 0.75 * v(7)[k]! + 0.125 * (v(6)[k]! + v(4)[k]!)),
+    );
   });
 });
 
@@ -287,7 +318,7 @@ describe('holes', () => {
     expect(Array.from(r.levels[1]!.faceHole).flatMap((h, f) => (h ? [f] : []))).toEqual([0, 1, 2, 3]);
     expect(Array.from(r.levels[2]!.faceHole).flatMap((h, f) => (h ? [f] : []))).toEqual(Array.from({ length: 16 }, (_, i) => i));
     expect(surfaceFaces(r.levels[2]!).length).toBe(96 - 16);
-    expect(surfaceFaces(r.levels[2]!)[0]).toBe(16);
+    expect(Array.from(surfaceFaces(r.levels[2]!))).toEqual(Array.from({ length: 80 }, (_, i) => 16 + i));
   });
 
   it('do not change positions: a hole only removes faces', () => {
@@ -325,6 +356,14 @@ describe('refineUniform: levels, options and limits', () => {
     expect(e.location).toEqual({ file: 'c.obj' });
     expect(e.detail).toContain('384 faces');
     expect(thrown(() => refineUniform(cubeCage(), 0, { maxFaces: 5 })).kind).toBe('limit');
+    // Level 0 counts faces, not corners / 4 (the pyramid: 5 faces, 16 corners).
+    expect(refineUniform(pyramidCage(), 0, { maxFaces: 5 }).levels).toHaveLength(1);
+    expect(thrown(() => refineUniform(pyramidCage(), 0, { maxFaces: 4 })).detail).toContain(
+      'level 0 would make 5 faces, more than the limit of 4',
+    );
+    // Level 1: one quad per corner (16); level 2: 64.
+    expect(thrown(() => refineUniform(pyramidCage(), 2, { maxFaces: 63 })).detail).toContain('level 2 would make 64 faces');
+    expect(thrown(() => refineUniform(pyramidCage(), 0, { maxFaces: 4 })).location).toStrictEqual({});
     // The default limit (2^25) refuses level 12 of a cube (~10^8 faces) at once.
     const t0 = performance.now();
     expect(thrown(() => refineUniform(cubeCage(), MAX_UNIFORM_LEVEL)).kind).toBe('limit');
@@ -334,6 +373,8 @@ describe('refineUniform: levels, options and limits', () => {
   it('topology errors name the file given', () => {
     const e = thrown(() => refineUniform(makeCage([0, 0, 0], [[0, 0]]), 1, { file: 'bad.obj' }));
     expect(e.location).toEqual({ file: 'bad.obj', face: 0 });
+    // Without a file, no file key at all (not one set to undefined).
+    expect(thrown(() => refineUniform(makeCage([0, 0, 0], [[0, 0]]), 1)).location).toStrictEqual({ face: 0 });
   });
 
   it('smooth triangles change a mesh with triangles, not an all-quad mesh', () => {
@@ -356,6 +397,11 @@ describe('refineUniform: levels, options and limits', () => {
     const expected = [0, 1, 2].map((k) => 0.03 * (v(0)[k]! + v(4)[k]!) + 0.47 * (f1[k]! + f4[k]!));
     const got = pos(p1.positions[1]!, ep);
     for (let k = 0; k < 3; k++) expect(got[k]).toBeCloseTo(expected[k]!, 14);
+    // Edge 0–1 between the base quad (0 1 2 3) and the triangle (1 0 4): face weights ½(0.47 + ¼)
+    // = 0.36 each, 0.14 on each end; the quad's point is the origin.
+    const mixed = pos(p1.positions[1]!, 5 + 5 + findEdge(L0, 0, 1));
+    const f0 = fp(1, 0, 4);
+    for (let k = 0; k < 3; k++) expect(mixed[k]).toBeCloseTo(0.14 * (v(0)[k]! + v(1)[k]!) + 0.36 * f0[k]!, 14);
     // The cage's own option does the same as the override.
     const tagged = pyramidCage();
     tagged.options.triangles = 'smooth';
@@ -411,6 +457,71 @@ describe('refinedCage', () => {
     expect(out.faceOffsets.length - 1).toBe(20);
     expect(out.positions.length / 3).toBe(25); // the face point of the hole is gone
     expect(out.holes.length).toBe(0);
+  });
+
+  it('writes the refined UVs of the faces it keeps, each UV-cage vertex once in order of first use', () => {
+    // Three quads in a row, the middle one cut off in UV (two seams) and the last one a hole.
+    const P = [0, 0, 0, 1, 0, 0, 2, 0, 0, 3, 0, 0, 0, 1, 0, 1, 1, 0, 2, 1, 0, 3, 1, 0];
+    const faces = [
+      [0, 1, 5, 4],
+      [1, 2, 6, 5],
+      [2, 3, 7, 6],
+    ];
+    const uvs = Float64Array.from([0, 0, 0.3, 0, 0.3, 1, 0, 1, 0.4, 0, 0.6, 0, 0.6, 1, 0.4, 1]);
+    const faceUVs = Uint32Array.from([0, 1, 2, 3, 4, 5, 6, 7, 1, 4, 7, 2]);
+    const cage = makeCage(P, faces, { uvs, faceUVs, holes: Uint32Array.of(2) });
+    const r = refineUniform(cage, 1);
+    const uvR = refineUV(buildUVCage(cage, { mode: 'all' }), 1);
+    const out = refinedCage(r, 1, uvR);
+    const ul = uvR.levels[1]!;
+    const UP = uvR.positions[1]!;
+    // 8 written quads; per face, the UV cage's 9 refined vertices: 18 in all (no UV shared across the seam).
+    expect(out.faceOffsets.length - 1).toBe(8);
+    expect(out.faceUVs!.length).toBe(32);
+    expect(out.uvs!.length).toBe(2 * 18);
+    const seen: number[] = [];
+    for (let k = 0; k < 32; k++) {
+      const w = ul.faceVertices[k]!; // the written faces are the first 8 (the hole's children come last)
+      if (!seen.includes(w)) seen.push(w);
+      expect(out.faceUVs![k]).toBe(seen.indexOf(w));
+      expect([out.uvs![2 * out.faceUVs![k]!], out.uvs![2 * out.faceUVs![k]! + 1]]).toEqual([UP[3 * w], UP[3 * w + 1]]);
+    }
+    // Bilinear: face 1's centre is the middle of its UV rectangle.
+    const fp1 = uvR.levels[0]!.numVertices + 1;
+    expect([UP[3 * fp1], UP[3 * fp1 + 1]]).toEqual([0.5, 0.5]);
+    expect(out.uvs).toBeInstanceOf(Float64Array);
+    expect(out.faceUVs).toBeInstanceOf(Uint32Array);
+    expect(refinedCage(r, 1).uvs).toBeUndefined();
+  });
+
+  it('writes a crease or corner only where its vertices are kept (vertex 0 is kept as 0)', () => {
+    const c = withCrease(cubeCage(), [0, 1, 0, 3], [1.5, 2]);
+    const back = refinedCage(refineUniform(c, 0), 0);
+    // Face 0 (0 3 2 1) renumbers 0 3 2 1 → 0 1 2 3; edge 0–3 comes first (as 0→3), then 1→0.
+    expect(Array.from(back.creaseVertices)).toEqual([0, 1, 3, 0]);
+    expect(Array.from(back.creaseSharpness)).toEqual([2, 1.5]);
+    // Two holes sharing the crease 1–5: vertex 1 is in no kept face, 5 is (the triangle).
+    const P = [0, 0, 0, 1, 0, 0, 2, 0, 0, 3, 0, 0, 0, 1, 0, 1, 1, 0, 2, 1, 0, 3, 1, 0, 0.5, 2, 0];
+    const holed = makeCage(
+      P,
+      [
+        [0, 1, 5, 4],
+        [1, 2, 6, 5],
+        [4, 5, 8],
+      ],
+      {
+        holes: Uint32Array.of(0, 1),
+        creaseVertices: Uint32Array.of(1, 5),
+        creaseSharpness: Float32Array.of(3),
+        cornerVertices: Uint32Array.of(0, 8),
+        cornerSharpness: Float32Array.of(2, 4),
+      },
+    );
+    const out = refinedCage(refineUniform(holed, 0), 0);
+    expect(out.positions.length / 3).toBe(3);
+    expect(Array.from(out.creaseVertices)).toEqual([]);
+    expect(Array.from(out.cornerVertices)).toEqual([2]);
+    expect(Array.from(out.cornerSharpness)).toEqual([4]);
   });
 
   it('drops unused vertices and does not write boundary sharpness as tags', () => {
