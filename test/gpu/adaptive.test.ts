@@ -5,6 +5,8 @@
  * closed cages stay closed indexed manifolds at seeded random cameras, off-screen faces emit
  * nothing, the triangle budget is never exceeded.
  */
+import { existsSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, test } from 'vitest';
 import { DescentEvaluator } from '../../src/eval/descentEval.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
@@ -12,6 +14,7 @@ import { compileDescent } from '../../src/plan/descent.js';
 import { frameCamera, viewProjection, bounds, type Camera } from '../../src/gpu/camera.js';
 import { GpuSubdivision } from '../../src/gpu/subdivision.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
+import { parseObj } from '../../src/mesh/obj.js';
 import type { Cage } from '../../src/mesh/cage.js';
 import { requestNodeDevice } from '../../src/node/gpu.js';
 import { buildPlan } from '../../src/plan/plan.js';
@@ -21,6 +24,7 @@ import { tessLayout } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
 
 const skip = process.env.CCSUBDIV_NO_GPU === '1';
+const FAN = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes', 'opensubdiv', 'catmark_fan.obj');
 let device: GPUDevice;
 beforeAll(async () => {
   if (skip) return;
@@ -124,6 +128,42 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
       }
     },
     180_000,
+  );
+
+  // The descent's level-10 cells at catmark_fan's non-manifold vertices: without LEAF_CELLS (on
+  // either side) their float32 second differences times N² gave the GPU factors of 5–7 where
+  // the CPU's float64 gave 1–2; now a ceil at a float32/float64 boundary is all that differs.
+  test.skipIf(!existsSync(FAN))(
+    'catmark_fan: GPU and CPU factors within 1 (leaf cells no finer than LEAF_CELLS)',
+    { timeout: 180_000 },
+    async () => {
+      const { cage } = parseObj(readFileSync(FAN, 'utf8'), { file: FAN });
+      const plan = buildPlan(cage);
+      const base = buildTopology(cage).level;
+      const descent = compileDescent(plan);
+      const gpu = new GpuSubdivision(device, plan, base, { descent, maxAdaptiveTriangles: 1 << 18 });
+      try {
+        gpu.setCage(cage.positions);
+        const box = bounds(cage.positions);
+        const camera = frameCamera(box.min, box.max, W, H);
+        await runAdaptive(gpu, camera, { cull: false, errorPx: 1 });
+        const got = await gpu.readFactors();
+        const cpu = adaptiveFactors(plan, base, tessLayout(plan, base), new DescentEvaluator(plan, descent, cage.positions), {
+          viewProjection: viewProjection(camera, W, H),
+          eye: camera.eye,
+          width: W,
+          height: H,
+          errorPx: 1,
+          ...NO_CULL,
+        });
+        let most = 0;
+        for (let e = 0; e < cpu.edge.length; e++) most = Math.max(most, Math.abs(got.edge[e]! - cpu.edge[e]!));
+        for (let f = 0; f < cpu.face.length; f++) most = Math.max(most, Math.abs(got.face[f]! - cpu.face[f]!));
+        expect(most).toBeLessThanOrEqual(1);
+      } finally {
+        gpu.destroy();
+      }
+    },
   );
 
   test('a finer error target gives more triangles; faces behind the camera or off screen emit nothing', async () => {
