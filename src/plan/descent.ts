@@ -529,7 +529,7 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
 
   // Renumber derived points by wave (stable), and every reference to them.
   const nD = dWave.length;
-  const waves = dWave.toArray();
+  const waves = dWave.take();
   let numWaves = 0;
   for (let i = 0; i < nD; i++) numWaves = Math.max(numWaves, waves[i]!);
   const waveOffsets = new Uint32Array(numWaves + 1);
@@ -541,9 +541,9 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
   const newId = new Int32Array(nD);
   for (let i = 0; i < nD; i++) newId[i] = next[waves[i]!]!++;
   const remap = (p: number): number => (p >= numPlanPoints ? numPlanPoints + newId[p - numPlanPoints]! : p);
-  const srcOff = dOffsets.toArray();
-  const srcIds = dSources.toArray();
-  const srcW = dWeights.toArray();
+  const srcOff = dOffsets.take();
+  let srcIds: Int32Array | null = dSources.take();
+  let srcW: Float64Array | null = dWeights.take();
   const sizes = new Uint32Array(nD);
   for (let i = 0; i < nD; i++) sizes[newId[i]!] = srcOff[i + 1]! - srcOff[i]!;
   const pointOffsets = new Uint32Array(nD + 1);
@@ -557,9 +557,12 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
       pointWeights[at++] = srcW[k]!;
     }
   }
-  const pp = patchPoints.toArray();
-  for (let i = plan.patchPoints.length; i < pp.length; i++) if (pp[i]! >= 0) pp[i] = remap(pp[i]!);
-  const cc = cells.toArray();
+  srcIds = srcW = null; // let go before the tables below
+  for (let i = plan.patchPoints.length; i < patchPoints.length; i++) {
+    const p = patchPoints.get(i);
+    if (p >= 0) patchPoints.set(i, remap(p));
+  }
+  const cc = cells.take();
   // Point references: an inner cell's words 1..12, or 13 alone where it has a Gregory patch (word
   // 1 is then its corner bits), a split's 6..17 (present when its mask is not 0).
   for (let c = 0; c < cc.length; ) {
@@ -572,7 +575,9 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
   // Rings: sources remapped; sector threads ordered by blocks (most first).
   const rings = Uint32Array.from(ringRecords);
   const numRings = rings.length / RING_STRIDE;
-  const ringSources = Uint32Array.from(ringSrc.toArray(), remap);
+  const ringSrcIds = ringSrc.take();
+  const ringSources = new Uint32Array(ringSrcIds.length);
+  for (let i = 0; i < ringSources.length; i++) ringSources[i] = remap(ringSrcIds[i]!);
   const order = Array.from({ length: numRings }, (_, r) => r).sort(
     (a, b) => rings[RING_STRIDE * b + 2]! - rings[RING_STRIDE * a + 2]! || a - b,
   );
@@ -589,14 +594,7 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
     for (const r of order) if (rings[RING_STRIDE * r + 2]! - 1 > dStep) k += rings[RING_STRIDE * r]!;
     ringStepThreads[dStep] = k;
   }
-  const lines = compileLineRegions(plan, {
-    cells: cc,
-    regionCell,
-    rings,
-    ringPointBase: numPlanPoints + nD,
-    patchPoints: pp,
-    patchSharpness: patchSharpness.toArray(),
-  });
+  const lines = compileLineRegions(plan, { cells: cc, regionCell, rings, ringPointBase: numPlanPoints + nD }, patchPoints, patchSharpness);
   opts.onProgress?.('descent', 1);
   return {
     numPlanPoints,
@@ -611,8 +609,8 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
     pointSources,
     pointWeights,
     waveOffsets,
-    patchPoints: lines.patchPoints,
-    patchSharpness: lines.patchSharpness,
+    patchPoints: patchPoints.take(),
+    patchSharpness: patchSharpness.take(),
     cells: cc,
     regionCell,
     lineRegions: lines.lineRegions,

@@ -19,6 +19,7 @@
  * the writer marks a face's line regions in one 32-bit mask, sub-faces × 4^L of them. Their
  * ring cells stay point by point.
  */
+import { Growable } from './growable.js';
 import type { Plan } from './plan.js';
 import { CellKind, type Descent, LINE_DEPTH, NO_LINES, RING_STRIDE } from './records.js';
 import { QUADRANT_CORNER, ringBlockSize, ringPatchLattice, ringSlotAround } from './sectorRing.js';
@@ -30,27 +31,27 @@ export interface LineRegions {
   lineRegions: Uint32Array;
   /** Per line region: (patch id << 1) | shift, shift 1 when the patch spans the region's parent (2 × 2 of them); −1: none. */
   entries: Int32Array;
-  /** The patches, the descent's followed by the rings' block patches. */
-  patchPoints: Int32Array;
-  patchSharpness: Float32Array;
   /** Patch id of the first ring block patch; per ring block patch, its ring (the GPU moves each ring's points: points.ts ringLayout). */
   ringPatchFirst: number;
   ringPatchRing: Uint32Array;
 }
 
 /**
- * The line regions of every ptex face, from the descent's cells and rings (records.ts).
+ * The line regions of every ptex face, from the descent's cells and rings (records.ts). The
+ * rings' block patches are appended to the descent's patches (`patchPoints`, `patchSharpness`:
+ * its tables being built, grown in place rather than copied).
  */
 export function compileLineRegions(
   plan: Plan,
-  d: Pick<Descent, 'cells' | 'regionCell' | 'rings' | 'ringPointBase' | 'patchPoints' | 'patchSharpness'>,
+  d: Pick<Descent, 'cells' | 'regionCell' | 'rings' | 'ringPointBase'>,
+  patchPoints: Growable<Int32ArrayConstructor>,
+  patchSharpness: Growable<Float32ArrayConstructor>,
 ): LineRegions {
   const nPtex = plan.ptexDepth.length;
   const lineRegions = new Uint32Array(2 * nPtex);
-  const entries: number[] = [];
-  const ringPatches: number[] = [];
-  const ringPatchRing: number[] = [];
-  const ringPatchFirst = d.patchPoints.length / 16;
+  const entries = new Growable(Int32Array);
+  const ringPatchRing = new Growable(Uint32Array);
+  const ringPatchFirst = patchPoints.length / 16;
   const lattice = new Int32Array(32);
   const nFaces = plan.facePtexOffset.length - 1;
   for (let f = 0; f < nFaces; f++) {
@@ -105,8 +106,9 @@ export function compileLineRegions(
         const ip2 = ip + 1 === ringN ? 0 : ip + 1;
         const first = d.ringPointBase + d.rings[R + 4]! + ringBlockSize(ringN);
         ringPatchLattice(k0, qx, qy, lattice);
-        for (let g = 0; g < 16; g++) ringPatches.push(first + ringSlotAround(i, im, ip, ip2, lattice[2 * g]!, lattice[2 * g + 1]!));
+        for (let g = 0; g < 16; g++) patchPoints.push(first + ringSlotAround(i, im, ip, ip2, lattice[2 * g]!, lattice[2 * g + 1]!));
         ringPatchRing.push(d.cells[c + 1]!);
+        for (let k = 0; k < 4; k++) patchSharpness.push(0);
         entry = (ringPatchFirst + ringPatchRing.length - 1) << 1;
       }
     }
@@ -115,17 +117,10 @@ export function compileLineRegions(
   function rootOf(p: number, x: number, y: number): number {
     return d.regionCell[plan.ptexRegionOffset[p]! + y * (1 << plan.ptexDepth[p]!) + x]!;
   }
-  const patchPoints = new Int32Array(d.patchPoints.length + ringPatches.length);
-  patchPoints.set(d.patchPoints);
-  patchPoints.set(ringPatches, d.patchPoints.length);
-  const patchSharpness = new Float32Array(d.patchSharpness.length + 4 * ringPatchRing.length);
-  patchSharpness.set(d.patchSharpness);
   return {
     lineRegions,
-    entries: Int32Array.from(entries),
-    patchPoints,
-    patchSharpness,
+    entries: entries.take(),
     ringPatchFirst,
-    ringPatchRing: Uint32Array.from(ringPatchRing),
+    ringPatchRing: ringPatchRing.take(),
   };
 }

@@ -23,9 +23,11 @@
  */
 import { type Cage, type SubdivisionOptions, numFaces } from '../mesh/cage.js';
 import { CcError } from '../mesh/errors.js';
+import { type GlobalLevel, childIds, refinedGlobal } from '../refine/childIds.js';
 import { refineTopology } from '../refine/refineLevel.js';
 import { buildTopology } from '../topology/build.js';
 import type { Level } from '../topology/level.js';
+import { SubLevelScratch, faceRings, restrictLevel } from '../topology/subLevel.js';
 import {
   anchorNeighbourhood,
   faceNeighbourhood,
@@ -72,6 +74,14 @@ export interface PlanOptions {
    * progress line); not stored.
    */
   onProgress?: ProgressCallback;
+  /**
+   * Cage faces refined at a time (default PLAN_CHUNK_FACES): the builder's working memory is
+   * that of one chunk and its margin. The plan does not depend on it; Infinity refines the
+   * whole cage at once (what the tests compare the chunked build against).
+   */
+  chunkFaces?: number;
+  /** Vertex-rings of margin around a chunk (default CHUNK_MARGIN_RINGS; fewer give wrong plans: for the tests that show it matters). */
+  chunkMarginRings?: number;
 }
 
 /** A long build's progress: its stage and the fraction of it done (0 to 1). */
@@ -205,6 +215,38 @@ function cellFaces(levels: Level[], l: number, f: number, d: number): number[] {
   return out;
 }
 
+/**
+ * Cage faces refined together (PlanOptions.chunkFaces): the plan builder refines the faces that
+ * need levels 1 and 2 a chunk at a time, never the whole cage, so its working memory is that of
+ * one chunk however large the cage (docs/robustness.md, "Scaling"). 8 k faces and their margin
+ * refine to about 40 MB; the margin costs about 20 % more refinement on the scaling cage.
+ */
+export const PLAN_CHUNK_FACES = 8192;
+
+/**
+ * Vertex-rings of cage faces around a chunk's faces that its refinement holds: everything a
+ * face's regions read lies within them, exactly as in the refinement of the whole cage. A
+ * level-2 cell's 3-ring (the anchor's local mesh) stays inside the cage faces two rings
+ * around its face; its points' stencils reach one ring further through level 1 and one more
+ * through level 0, whose masks and tags (Chaikin's edge sharpness reads the edges around both
+ * ends) read one more. test/plan/chunks.test.ts holds the plans of one-face chunks to those of
+ * the whole cage byte for byte, and fails with one ring fewer.
+ */
+export const CHUNK_MARGIN_RINGS = 5;
+
+/**
+ * Levels of a part of the cage, and the global id (in the refinement of the whole cage) of
+ * each of their vertices and faces (null: the ids are global, the part is the whole level).
+ */
+interface Part {
+  levels: Level[];
+  vertexIds: (Uint32Array | null)[];
+  faceIds: (Uint32Array | null)[];
+}
+
+/** Thrown inside the chunked build when a stencil would be a shared row: the whole-cage build takes over. */
+const NEEDS_SHARED_ROWS = Symbol('shared rows');
+
 export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
   const options: SubdivisionOptions = {
     boundary: opts.boundary ?? cage.options.boundary,
@@ -215,19 +257,94 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
   if (!Number.isInteger(finestLevel) || finestLevel < 2 || finestLevel > 16) {
     throw new CcError('option', `finest level must be an integer from 2 to 16, got ${finestLevel}`);
   }
+  const chunkFaces = opts.chunkFaces ?? PLAN_CHUNK_FACES;
+  if (!(chunkFaces >= 1)) throw new CcError('option', `chunk size must be at least 1 face, got ${chunkFaces}`);
   const topo = buildTopology({ ...cage, options }, opts.file !== undefined ? { file: opts.file } : {});
-  const l0 = topo.level;
-  const l1 = refineTopology(l0, options.creasing);
-  const l2 = refineTopology(l1, options.creasing);
-  const levels = [l0, l1, l2];
-  const stencils = new StencilBuilder(levels, options, { shareAbove: opts.stencilShareAbove ?? SHARED_STENCIL_SIZE });
+  // Progress never runs backwards, even when the whole-cage build takes over from the chunked one.
+  const user = opts.onProgress;
+  const reached = new Map<string, number>();
+  const onProgress: ProgressCallback | undefined = user
+    ? (stage, fraction) => {
+        const f = Math.max(reached.get(stage) ?? 0, fraction);
+        reached.set(stage, f);
+        user(stage, f);
+      }
+    : undefined;
+  if (chunkFaces < numFaces(cage)) {
+    try {
+      return buildPlanOf(topo.level, options, finestLevel, opts, onProgress, chunkFaces);
+    } catch (e) {
+      // Shared rows (large faces and valences) are numbered in the order the whole-cage
+      // build names them, after every other point: that build does them.
+      if (e !== NEEDS_SHARED_ROWS) throw e;
+    }
+  }
+  return buildPlanOf(topo.level, options, finestLevel, opts, onProgress, Number.POSITIVE_INFINITY);
+}
 
-  const nF = numFaces(cage);
+function buildPlanOf(
+  l0: Level,
+  options: SubdivisionOptions,
+  finestLevel: number,
+  opts: PlanOptions,
+  onProgress: ProgressCallback | undefined,
+  chunkFaces: number,
+): Plan {
+  const nF = l0.numFaces;
+  const whole = chunkFaces >= nF;
+  const shareAbove = opts.stencilShareAbove ?? SHARED_STENCIL_SIZE;
+  const g0: GlobalLevel = {
+    numVertices: l0.numVertices,
+    numFaces: nF,
+    numEdges: l0.numEdges,
+    numCorners: l0.faceVertices.length,
+    firstCorner: (f) => l0.faceOffsets[f]!,
+  };
+  const g1 = refinedGlobal(g0);
+  const g2 = refinedGlobal(g1);
+  const globalVertices = [g0.numVertices, g1.numVertices, g2.numVertices];
+
+  // The whole cage's levels (whole), or level 0 alone for the regular faces of chunks.
+  const wholePart: Part | null = whole
+    ? (() => {
+        const l1 = refineTopology(l0, options.creasing);
+        return { levels: [l0, l1, refineTopology(l1, options.creasing)], vertexIds: [null, null, null], faceIds: [null, null, null] };
+      })()
+    : null;
+  const basePart: Part = wholePart ?? { levels: [l0], vertexIds: [null], faceIds: [null] };
+  const marginRings = opts.chunkMarginRings ?? CHUNK_MARGIN_RINGS;
+  const scratch = whole ? null : new SubLevelScratch(l0);
+  const faceMark = whole ? null : new Uint8Array(nF);
+  const vertexMark = whole ? null : new Uint8Array(l0.numVertices);
+  /** The levels 0 … 2 (1 for bilinear plans) of the faces `need` and their margin. */
+  const chunkPart = (need: number[]): Part => {
+    const s0 = restrictLevel(scratch!, faceRings(l0, need, marginRings, faceMark!, vertexMark!));
+    const s1 = refineTopology(s0.level, options.creasing);
+    const ids1 = childIds(s0.level, s0, g0, s1);
+    if (opts.bilinear) return { levels: [s0.level, s1], vertexIds: [s0.vertices, ids1.vertices], faceIds: [s0.faces, ids1.faces] };
+    const s2 = refineTopology(s1, options.creasing);
+    const ids2 = childIds(s1, ids1, g1, s2);
+    return {
+      levels: [s0.level, s1, s2],
+      vertexIds: [s0.vertices, ids1.vertices, ids2.vertices],
+      faceIds: [s0.faces, ids1.faces, ids2.faces],
+    };
+  };
+  const globalVertex = (P: Part, k: number, v: number): number => {
+    const ids = P.vertexIds[k];
+    return ids ? ids[v]! : v;
+  };
+  const globalFace = (P: Part, k: number, f: number): number => {
+    const ids = P.faceIds[k];
+    return ids ? ids[f]! : f;
+  };
+
   const faceKind = new Uint8Array(nF);
   const facePtexOffset = new Uint32Array(nF + 1);
-  const ptexDepth: number[] = [];
-  const ptexRootLevel: number[] = [];
-  const ptexRegionOffset: number[] = [0];
+  const ptexDepth = new Growable(Uint8Array);
+  const ptexRootLevel = new Growable(Uint8Array);
+  const ptexRegionOffset = new Growable(Uint32Array);
+  ptexRegionOffset.push(0);
   const regionKind = new Growable(Uint8Array);
   const regionLevel = new Growable(Uint8Array);
   const regionIndex = new Growable(Uint32Array);
@@ -235,61 +352,84 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
   const patchPoints = new Growable(Int32Array);
   const patchSharpness = new Growable(Float32Array);
 
-  // Points, deduplicated by (level, vertex).
-  const pointIds = new Map<number, number>();
-  const pointKeys: number[] = [];
-  const pointOf = (level: number, v: number): number => {
-    const key = level * 0x10000000 + v;
-    let id = pointIds.get(key);
-    if (id === undefined) {
-      id = pointKeys.length;
-      pointKeys.push(key);
-      pointIds.set(key, id);
+  // Points, deduplicated by (level, global vertex): per level an index over the whole level's
+  // vertices (id + 1; 4 bytes per vertex, a tenth of a Map entry), and per point its level, its
+  // global vertex and (for the chunk being built) its vertex in the chunk's levels.
+  const pointIndex: (Int32Array | null)[] = [null, null, null];
+  const pointLevel = new Growable(Uint8Array);
+  const pointVertex = new Growable(Uint32Array);
+  const pointInPart = new Growable(Uint32Array);
+  let partFirstPoint = 0;
+  const pointOf = (P: Part, level: number, v: number): number => {
+    const g = globalVertex(P, level, v);
+    let index = pointIndex[level];
+    if (!index) index = pointIndex[level] = new Int32Array(globalVertices[level]!);
+    let id = index[g]! - 1;
+    if (id < 0) {
+      id = pointLevel.length;
+      index[g] = id + 1;
+      pointLevel.push(level);
+      pointVertex.push(g);
+      pointInPart.push(v);
     }
     return id;
   };
 
-  // Local meshes.
+  // Local meshes, and the global id of each of their faces (ascending per mesh: found by bisection).
   const local = {
-    vertexOffsets: [0],
+    vertexOffsets: new Growable(Uint32Array),
     vertexPoints: new Growable(Uint32Array),
-    faceOffsets: [0],
+    faceOffsets: new Growable(Uint32Array),
     faceVertexOffsets: new Growable(Uint32Array),
     faceVertices: new Growable(Uint32Array),
-    creaseOffsets: [0],
-    creaseVertices: [] as number[],
-    creaseSharpness: [] as number[],
-    cornerOffsets: [0],
-    cornerVertices: [] as number[],
-    cornerSharpness: [] as number[],
-    center: [] as number[],
-    anchor: [] as number[],
+    faceIds: new Growable(Uint32Array),
+    creaseOffsets: new Growable(Uint32Array),
+    creaseVertices: new Growable(Uint32Array),
+    creaseSharpness: new Growable(Float32Array),
+    cornerOffsets: new Growable(Uint32Array),
+    cornerVertices: new Growable(Uint32Array),
+    cornerSharpness: new Growable(Float32Array),
+    center: new Growable(Int32Array),
+    anchor: new Growable(Int32Array),
   };
-  local.faceVertexOffsets.push(0);
-  const ringIds = new Map<number, { id: number; faceLocal: Map<number, number> }>();
-  const anchorIds = new Map<number, { id: number; faceLocal: Map<number, number> }>();
-  const addLocalMesh = (k: number, faces: number[], center: number, anchor = -1): { id: number; faceLocal: Map<number, number> } => {
-    const lv = levels[k]!;
+  for (const g of [local.vertexOffsets, local.faceOffsets, local.faceVertexOffsets, local.creaseOffsets, local.cornerOffsets]) g.push(0);
+  const meshKey = (k: number, g: number) => k * 2 ** 32 + g;
+  const ringIds = new Map<number, number>();
+  const anchorIds = new Map<number, number>();
+  /** The local face of mesh `mesh` that is global face `g` of its level. */
+  const localFaceOf = (mesh: number, g: number): number => {
+    const first = local.faceOffsets.get(mesh);
+    let lo = first;
+    let hi = local.faceOffsets.get(mesh + 1) - 1;
+    while (lo < hi) {
+      const mid = (lo + hi) >> 1;
+      if (local.faceIds.get(mid) < g) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo - first;
+  };
+  const addLocalMesh = (P: Part, k: number, faces: number[], center: number, anchor = -1): number => {
+    const lv = P.levels[k]!;
     const localOf = new Map<number, number>();
-    const faceLocal = new Map<number, number>();
     const edges = new Set<number>();
-    faces.forEach((f, i) => {
-      faceLocal.set(f, i);
+    for (const f of faces) {
+      local.faceIds.push(globalFace(P, k, f));
       for (let q = lv.faceOffsets[f]!; q < lv.faceOffsets[f + 1]!; q++) {
         const v = lv.faceVertices[q]!;
         if (!localOf.has(v)) {
           localOf.set(v, localOf.size);
-          local.vertexPoints.push(pointOf(k, v));
+          local.vertexPoints.push(pointOf(P, k, v));
         }
         local.faceVertices.push(localOf.get(v)!);
         edges.add(lv.faceEdges[q]!);
       }
       local.faceVertexOffsets.push(local.faceVertices.length);
-    });
+    }
     for (const e of [...edges].sort((a, b) => a - b)) {
       const s = lv.edgeSharpness[e]!;
       if (s > 0) {
-        local.creaseVertices.push(localOf.get(lv.edgeVertices[2 * e]!)!, localOf.get(lv.edgeVertices[2 * e + 1]!)!);
+        local.creaseVertices.push(localOf.get(lv.edgeVertices[2 * e]!)!);
+        local.creaseVertices.push(localOf.get(lv.edgeVertices[2 * e + 1]!)!);
         local.creaseSharpness.push(s);
       }
     }
@@ -306,19 +446,19 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
     local.cornerOffsets.push(local.cornerSharpness.length);
     local.center.push(center >= 0 ? localOf.get(center)! : -1);
     local.anchor.push(anchor >= 0 ? localOf.get(anchor)! : -1);
-    return { id: local.center.length - 1, faceLocal };
+    return local.center.length - 1;
   };
 
   const grid = new Int32Array(16);
   const sharp = new Float32Array(4);
-  const resolvable = (k: number, f: number): boolean => {
-    const lv = levels[k]!;
+  const resolvable = (P: Part, k: number, f: number): boolean => {
+    const lv = P.levels[k]!;
     if (isRegularPatch(lv, f)) return true;
     const irr = irregularCorners(lv, f);
     return irr.length === 1 && ringIsClean(lv, lv.faceVertices[lv.faceOffsets[f]! + irr[0]!]!);
   };
-  const emitRegion = (k: number, f: number): void => {
-    const lv = levels[k]!;
+  const emitRegion = (P: Part, k: number, f: number): void => {
+    const lv = P.levels[k]!;
     regionLevel.push(k);
     if (lv.faceHole[f]) {
       regionKind.push(RegionKind.None);
@@ -332,45 +472,45 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
       regionKind.push(RegionKind.Patch);
       regionIndex.push(patchSharpness.length / 4);
       regionLocalFace.push(0);
-      for (let i = 0; i < 16; i++) patchPoints.push(grid[i]! >= 0 ? pointOf(k, grid[i]!) : -1);
+      for (let i = 0; i < 16; i++) patchPoints.push(grid[i]! >= 0 ? pointOf(P, k, grid[i]!) : -1);
       for (let i = 0; i < 4; i++) patchSharpness.push(sharp[i]!);
       return;
     }
     const irr = irregularCorners(lv, f);
     const corner = irr.length === 1 ? lv.faceVertices[lv.faceOffsets[f]! + irr[0]!]! : -1;
     if (corner >= 0 && ringIsClean(lv, corner)) {
-      const key = k * 0x10000000 + corner;
+      const key = meshKey(k, globalVertex(P, k, corner));
       let ring = ringIds.get(key);
-      if (!ring) {
-        ring = addLocalMesh(k, faceNeighbourhood(lv, [corner]), corner);
+      if (ring === undefined) {
+        ring = addLocalMesh(P, k, faceNeighbourhood(lv, [corner]), corner);
         ringIds.set(key, ring);
       }
       regionKind.push(RegionKind.Ring);
-      regionIndex.push(ring.id);
-      regionLocalFace.push(ring.faceLocal.get(f)!);
+      regionIndex.push(ring);
+      regionLocalFace.push(localFaceOf(ring, globalFace(P, k, f)));
       return;
     }
     // Shared by all cells around one irregular corner (the anchor): its 3-ring.
     const anchor = lv.faceVertices[lv.faceOffsets[f]! + (irr[0] ?? 0)]!; // a non-patch cell always has one
-    const key = k * 0x10000000 + anchor;
+    const key = meshKey(k, globalVertex(P, k, anchor));
     let mesh = anchorIds.get(key);
-    if (!mesh) {
-      mesh = addLocalMesh(k, anchorNeighbourhood(lv, anchor), -1, anchor);
+    if (mesh === undefined) {
+      mesh = addLocalMesh(P, k, anchorNeighbourhood(lv, anchor), -1, anchor);
       anchorIds.set(key, mesh);
     }
     regionKind.push(RegionKind.Local);
-    regionIndex.push(mesh.id);
-    regionLocalFace.push(mesh.faceLocal.get(f)!);
+    regionIndex.push(mesh);
+    regionLocalFace.push(localFaceOf(mesh, globalFace(P, k, f)));
   };
-  const emitPtex = (rootLevel: number, root: number, depth: number): void => {
+  const emitPtex = (P: Part, rootLevel: number, root: number, depth: number): void => {
     ptexDepth.push(depth);
     ptexRootLevel.push(rootLevel);
-    for (const f of cellFaces(levels, rootLevel, root, depth)) emitRegion(rootLevel + depth, f);
+    for (const f of cellFaces(P.levels, rootLevel, root, depth)) emitRegion(P, rootLevel + depth, f);
     ptexRegionOffset.push(regionKind.length);
   };
 
-  const emitBilinear = (k: number, f: number): void => {
-    const lv = levels[k]!;
+  const emitBilinear = (P: Part, k: number, f: number): void => {
+    const lv = P.levels[k]!;
     ptexDepth.push(0);
     ptexRootLevel.push(k);
     regionLevel.push(k);
@@ -384,116 +524,179 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
       regionLocalFace.push(0);
       const o = lv.faceOffsets[f]!;
       grid.fill(-1);
-      grid[5] = pointOf(k, lv.faceVertices[o]!);
-      grid[6] = pointOf(k, lv.faceVertices[o + 1]!);
-      grid[10] = pointOf(k, lv.faceVertices[o + 2]!);
-      grid[9] = pointOf(k, lv.faceVertices[o + 3]!);
+      grid[5] = pointOf(P, k, lv.faceVertices[o]!);
+      grid[6] = pointOf(P, k, lv.faceVertices[o + 1]!);
+      grid[10] = pointOf(P, k, lv.faceVertices[o + 2]!);
+      grid[9] = pointOf(P, k, lv.faceVertices[o + 3]!);
       for (let i = 0; i < 16; i++) patchPoints.push(grid[i]!);
       for (let i = 0; i < 4; i++) patchSharpness.push(10);
     }
     ptexRegionOffset.push(regionKind.length);
   };
 
-  const onProgress = opts.onProgress;
-  const faceStride = Math.max(1, Math.ceil(nF / PROGRESS_STEPS));
-  for (let f = 0; f < nF; f++) {
-    if (onProgress && f % faceStride === 0) onProgress('plan', f / nF);
-    facePtexOffset[f] = ptexDepth.length;
-    const o = l0.faceOffsets[f]!;
-    const n = l0.faceOffsets[f + 1]! - o;
-    if (opts.bilinear) {
-      faceKind[f] = l0.faceHole[f] ? FaceKind.Hole : n === 4 ? FaceKind.Regular : n === 3 ? FaceKind.Triangle : FaceKind.Ngon;
-      if (n === 4) emitBilinear(0, f);
-      else for (let j = 0; j < n; j++) emitBilinear(1, o + j);
-      continue;
-    }
-    if (n === 4) {
-      let depth: number;
-      if (l0.faceHole[f]) {
-        faceKind[f] = FaceKind.Hole;
-        depth = 0;
-      } else if (isRegularPatch(l0, f)) {
-        faceKind[f] = FaceKind.Regular;
-        depth = 0;
-      } else if ([0, 1, 2, 3].every((j) => resolvable(1, o + j))) {
-        faceKind[f] = FaceKind.Subdiv1;
-        depth = 1;
-      } else {
-        faceKind[f] = FaceKind.Subdiv2;
-        depth = 2;
-      }
-      emitPtex(0, f, depth);
-    } else {
-      faceKind[f] = l0.faceHole[f] ? FaceKind.Hole : n === 3 ? FaceKind.Triangle : FaceKind.Ngon;
-      for (let j = 0; j < n; j++) emitPtex(1, o + j, 1);
-    }
-  }
-  facePtexOffset[nF] = ptexDepth.length;
-
-  // Stencils of all points, and of the shared rows they name (points too, appended as they
-  // are first named; a shared row names only rows before it, so the loop meets each once).
+  // Stencils: of a chunk's points, built while its levels live (chunked), or of all points at
+  // the end (whole cage: the only build with shared rows, which it names as it meets them).
   const n0 = l0.numVertices;
   const rowV: number[] = [];
   const rowW: number[] = [];
-  const tmpOffsets = new Growable(Uint32Array);
-  tmpOffsets.push(0);
+  const stencilEnds = new Growable(Uint32Array);
+  stencilEnds.push(0);
   const sv = new Growable(Uint32Array);
   const sw = new Growable(Float64Array);
-  onProgress?.('plan', 1);
-  const pointStride = Math.max(1, Math.ceil(pointKeys.length / PROGRESS_STEPS));
-  for (let i = 0; i < pointKeys.length; i++) {
-    if (onProgress && i % pointStride === 0) onProgress('stencils', i / pointKeys.length);
-    const key = pointKeys[i]!;
-    rowV.length = 0;
-    rowW.length = 0;
-    stencils.appendTo(Math.floor(key / 0x10000000), key % 0x10000000, rowV, rowW);
-    for (let q = 0; q < rowV.length; q++) {
-      const b = rowV[q]!;
-      if (b < n0) sv.push(b);
-      else {
-        const [k, v] = stencils.sharedKey(b - n0);
-        sv.push(n0 + pointOf(k, v));
+  const partStencils = (P: Part | null): void => {
+    const builder = P && P.levels.length > 1 ? new StencilBuilder(P.levels, options, { shareAbove }) : null;
+    const base = P?.vertexIds[0];
+    for (let i = partFirstPoint; i < pointLevel.length; i++) {
+      const k = pointLevel.get(i);
+      if (k === 0) {
+        sv.push(pointVertex.get(i));
+        sw.push(1);
+      } else {
+        rowV.length = 0;
+        rowW.length = 0;
+        builder!.appendTo(k, pointInPart.get(i - partFirstPoint), rowV, rowW);
+        if (builder!.numShared) throw NEEDS_SHARED_ROWS;
+        for (let q = 0; q < rowV.length; q++) {
+          sv.push(base ? base[rowV[q]!]! : rowV[q]!);
+          sw.push(rowW[q]!);
+        }
       }
-      sw.push(rowW[q]!);
+      stencilEnds.push(sv.length);
     }
-    tmpOffsets.push(sv.length);
-  }
-  // Points in wave order (stable; one wave, the identity, when nothing is shared), and every
-  // point id renumbered: patches, local meshes, the shared rows' sources.
-  const numPoints = pointKeys.length;
-  const pointWave = new Uint8Array(numPoints);
-  let numWaves = 1;
-  for (let i = 0; i < numPoints; i++) {
-    const key = pointKeys[i]!;
-    pointWave[i] = stencils.wave(Math.floor(key / 0x10000000), key % 0x10000000);
-    numWaves = Math.max(numWaves, pointWave[i]! + 1);
-  }
-  const pointWaveOffsets = new Uint32Array(numWaves + 1);
-  for (let i = 0; i < numPoints; i++) pointWaveOffsets[pointWave[i]! + 1]!++;
-  for (let w = 0; w < numWaves; w++) pointWaveOffsets[w + 1]! += pointWaveOffsets[w]!;
-  const nextInWave = pointWaveOffsets.slice(0, numWaves);
-  const newId = new Uint32Array(numPoints);
-  for (let i = 0; i < numPoints; i++) newId[i] = nextInWave[pointWave[i]!]!++;
-  const oldOffsets = tmpOffsets.toArray();
-  const oldV = sv.toArray();
-  const oldW = sw.toArray();
-  const stencilOffsets = new Uint32Array(numPoints + 1);
-  for (let i = 0; i < numPoints; i++) stencilOffsets[newId[i]! + 1] = oldOffsets[i + 1]! - oldOffsets[i]!;
-  for (let i = 0; i < numPoints; i++) stencilOffsets[i + 1]! += stencilOffsets[i]!;
-  const stencilVertices = new Uint32Array(oldV.length);
-  const stencilWeights = new Float64Array(oldV.length);
-  for (let i = 0; i < numPoints; i++) {
-    let at = stencilOffsets[newId[i]!]!;
-    for (let q = oldOffsets[i]!; q < oldOffsets[i + 1]!; q++) {
-      const b = oldV[q]!;
-      stencilVertices[at] = b < n0 ? b : n0 + newId[b - n0]!;
-      stencilWeights[at++] = oldW[q]!;
+  };
+
+  const faceStride = Math.max(1, Math.ceil(nF / PROGRESS_STEPS));
+  const bilinear = opts.bilinear === true;
+  const need: number[] = [];
+  const atLevel0 = new Uint8Array(Math.min(nF, chunkFaces));
+  for (let a = 0; a < nF; a += chunkFaces) {
+    const b = Math.min(nF, a + chunkFaces);
+    // Hole and regular quads are level-0 regions; every other face needs levels 1 and 2.
+    need.length = 0;
+    for (let f = a; f < b; f++) {
+      const n = l0.faceOffsets[f + 1]! - l0.faceOffsets[f]!;
+      const level0 = n === 4 && (bilinear || l0.faceHole[f] || isRegularPatch(l0, f));
+      atLevel0[f - a] = level0 ? 1 : 0;
+      if (level0) faceKind[f] = l0.faceHole[f] ? FaceKind.Hole : FaceKind.Regular;
+      else need.push(f);
     }
+    const P = wholePart ?? (need.length ? chunkPart(need) : null);
+    const partFace = (f: number) => (whole ? f : scratch!.faceSub[f]!);
+    partFirstPoint = pointLevel.length;
+    pointInPart.truncate(0);
+    for (let f = a; f < b; f++) {
+      if (onProgress && f % faceStride === 0) onProgress('plan', f / nF);
+      facePtexOffset[f] = ptexDepth.length;
+      const n = l0.faceOffsets[f + 1]! - l0.faceOffsets[f]!;
+      if (bilinear) {
+        if (n === 4) emitBilinear(basePart, 0, f);
+        else {
+          faceKind[f] = l0.faceHole[f] ? FaceKind.Hole : n === 3 ? FaceKind.Triangle : FaceKind.Ngon;
+          const fs = partFace(f);
+          const o = P!.levels[0]!.faceOffsets[fs]!;
+          for (let j = 0; j < n; j++) emitBilinear(P!, 1, o + j);
+        }
+        continue;
+      }
+      if (atLevel0[f - a]) {
+        emitPtex(basePart, 0, f, 0);
+        continue;
+      }
+      const fs = partFace(f);
+      const o = P!.levels[0]!.faceOffsets[fs]!;
+      if (n === 4) {
+        let depth: number;
+        if ([0, 1, 2, 3].every((j) => resolvable(P!, 1, o + j))) {
+          faceKind[f] = FaceKind.Subdiv1;
+          depth = 1;
+        } else {
+          faceKind[f] = FaceKind.Subdiv2;
+          depth = 2;
+        }
+        emitPtex(P!, 0, fs, depth);
+      } else {
+        faceKind[f] = l0.faceHole[f] ? FaceKind.Hole : n === 3 ? FaceKind.Triangle : FaceKind.Ngon;
+        for (let j = 0; j < n; j++) emitPtex(P!, 1, o + j, 1);
+      }
+    }
+    if (!whole) partStencils(P);
   }
-  const patchPointIds = patchPoints.toArray();
-  for (let i = 0; i < patchPointIds.length; i++) if (patchPointIds[i]! >= 0) patchPointIds[i] = newId[patchPointIds[i]!]!;
-  const localVertexPoints = local.vertexPoints.toArray();
-  for (let i = 0; i < localVertexPoints.length; i++) localVertexPoints[i] = newId[localVertexPoints[i]!]!;
+  facePtexOffset[nF] = ptexDepth.length;
+  onProgress?.('plan', 1);
+  onProgress?.('stencils', 0);
+
+  const numPoints = pointLevel.length;
+  let stencilOffsets: Uint32Array;
+  let stencilVertices: Uint32Array;
+  let stencilWeights: Float64Array;
+  let pointWaveOffsets: Uint32Array;
+  let patchPointIds: Int32Array;
+  let localVertexPoints: Uint32Array;
+  if (!whole) {
+    // One wave (no shared rows), the points in the order they were named.
+    stencilOffsets = stencilEnds.take();
+    stencilVertices = sv.take();
+    stencilWeights = sw.take();
+    pointWaveOffsets = Uint32Array.of(0, numPoints);
+    patchPointIds = patchPoints.take();
+    localVertexPoints = local.vertexPoints.take();
+  } else {
+    // Stencils of all points, and of the shared rows they name (points too, appended as they
+    // are first named; a shared row names only rows before it, so the loop meets each once).
+    const stencils = new StencilBuilder(wholePart!.levels, options, { shareAbove });
+    const pointStride = Math.max(1, Math.ceil(numPoints / PROGRESS_STEPS));
+    for (let i = 0; i < pointLevel.length; i++) {
+      if (onProgress && i % pointStride === 0) onProgress('stencils', i / pointLevel.length);
+      rowV.length = 0;
+      rowW.length = 0;
+      stencils.appendTo(pointLevel.get(i), pointVertex.get(i), rowV, rowW);
+      for (let q = 0; q < rowV.length; q++) {
+        const b = rowV[q]!;
+        if (b < n0) sv.push(b);
+        else {
+          const [k, v] = stencils.sharedKey(b - n0);
+          sv.push(n0 + pointOf(wholePart!, k, v));
+        }
+        sw.push(rowW[q]!);
+      }
+      stencilEnds.push(sv.length);
+    }
+    // Points in wave order (stable; one wave, the identity, when nothing is shared), and every
+    // point id renumbered: patches, local meshes, the shared rows' sources.
+    const allPoints = pointLevel.length;
+    const pointWave = new Uint8Array(allPoints);
+    let numWaves = 1;
+    for (let i = 0; i < allPoints; i++) {
+      pointWave[i] = stencils.wave(pointLevel.get(i), pointVertex.get(i));
+      numWaves = Math.max(numWaves, pointWave[i]! + 1);
+    }
+    pointWaveOffsets = new Uint32Array(numWaves + 1);
+    for (let i = 0; i < allPoints; i++) pointWaveOffsets[pointWave[i]! + 1]!++;
+    for (let w = 0; w < numWaves; w++) pointWaveOffsets[w + 1]! += pointWaveOffsets[w]!;
+    const nextInWave = pointWaveOffsets.slice(0, numWaves);
+    const newId = new Uint32Array(allPoints);
+    for (let i = 0; i < allPoints; i++) newId[i] = nextInWave[pointWave[i]!]!++;
+    const oldOffsets = stencilEnds.take();
+    const oldV = sv.take();
+    const oldW = sw.take();
+    stencilOffsets = new Uint32Array(allPoints + 1);
+    for (let i = 0; i < allPoints; i++) stencilOffsets[newId[i]! + 1] = oldOffsets[i + 1]! - oldOffsets[i]!;
+    for (let i = 0; i < allPoints; i++) stencilOffsets[i + 1]! += stencilOffsets[i]!;
+    stencilVertices = new Uint32Array(oldV.length);
+    stencilWeights = new Float64Array(oldV.length);
+    for (let i = 0; i < allPoints; i++) {
+      let at = stencilOffsets[newId[i]!]!;
+      for (let q = oldOffsets[i]!; q < oldOffsets[i + 1]!; q++) {
+        const b = oldV[q]!;
+        stencilVertices[at] = b < n0 ? b : n0 + newId[b - n0]!;
+        stencilWeights[at++] = oldW[q]!;
+      }
+    }
+    patchPointIds = patchPoints.take();
+    for (let i = 0; i < patchPointIds.length; i++) if (patchPointIds[i]! >= 0) patchPointIds[i] = newId[patchPointIds[i]!]!;
+    localVertexPoints = local.vertexPoints.take();
+    for (let i = 0; i < localVertexPoints.length; i++) localVertexPoints[i] = newId[localVertexPoints[i]!]!;
+  }
   onProgress?.('stencils', 1);
 
   return {
@@ -503,31 +706,31 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
     base: l0,
     faceKind,
     facePtexOffset,
-    ptexDepth: Uint8Array.from(ptexDepth),
-    ptexRegionOffset: Uint32Array.from(ptexRegionOffset),
-    ptexRootLevel: Uint8Array.from(ptexRootLevel),
-    regionKind: regionKind.toArray(),
-    regionLevel: regionLevel.toArray(),
-    regionIndex: regionIndex.toArray(),
-    regionLocalFace: regionLocalFace.toArray(),
+    ptexDepth: ptexDepth.take(),
+    ptexRegionOffset: ptexRegionOffset.take(),
+    ptexRootLevel: ptexRootLevel.take(),
+    regionKind: regionKind.take(),
+    regionLevel: regionLevel.take(),
+    regionIndex: regionIndex.take(),
+    regionLocalFace: regionLocalFace.take(),
     patchPoints: patchPointIds,
-    patchSharpness: patchSharpness.toArray(),
+    patchSharpness: patchSharpness.take(),
     stencilOffsets,
     stencilVertices,
     stencilWeights,
     pointWaveOffsets,
-    localVertexOffsets: Uint32Array.from(local.vertexOffsets),
+    localVertexOffsets: local.vertexOffsets.take(),
     localVertexPoints,
-    localFaceOffsets: Uint32Array.from(local.faceOffsets),
-    localFaceVertexOffsets: local.faceVertexOffsets.toArray(),
-    localFaceVertices: local.faceVertices.toArray(),
-    localCreaseOffsets: Uint32Array.from(local.creaseOffsets),
-    localCreaseVertices: Uint32Array.from(local.creaseVertices),
-    localCreaseSharpness: Float32Array.from(local.creaseSharpness),
-    localCornerOffsets: Uint32Array.from(local.cornerOffsets),
-    localCornerVertices: Uint32Array.from(local.cornerVertices),
-    localCornerSharpness: Float32Array.from(local.cornerSharpness),
-    localCenter: Int32Array.from(local.center),
-    localAnchor: Int32Array.from(local.anchor),
+    localFaceOffsets: local.faceOffsets.take(),
+    localFaceVertexOffsets: local.faceVertexOffsets.take(),
+    localFaceVertices: local.faceVertices.take(),
+    localCreaseOffsets: local.creaseOffsets.take(),
+    localCreaseVertices: local.creaseVertices.take(),
+    localCreaseSharpness: local.creaseSharpness.take(),
+    localCornerOffsets: local.cornerOffsets.take(),
+    localCornerVertices: local.cornerVertices.take(),
+    localCornerSharpness: local.cornerSharpness.take(),
+    localCenter: local.center.take(),
+    localAnchor: local.anchor.take(),
   };
 }
