@@ -15,7 +15,8 @@
 //
 // usage: node bench/scaling.mjs [--max FACES] [--gpu-max FACES] [--no-doc]
 //        node bench/scaling.mjs --valence [--max VALENCE] [--max-ngon N] [--ngons N,N,…] [--gpu-max FACES] [--no-ngon | --ngon-only] [--no-doc]
-import { execFileSync } from 'node:child_process';
+import { execFileSync, spawnSync } from 'node:child_process';
+import { existsSync } from 'node:fs';
 import { cpus } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -49,26 +50,8 @@ if (argv[0] === '--one') {
     for (let i = 0; i < target; i++) faces.push([target, (i + 1) % target, i]);
     generated = makeCage(p, faces);
   } else {
-    const rows = Math.max(4, Math.round(Math.sqrt(target / 2)));
-    const cols = Math.max(4, Math.round(target / rows));
-    const p = [];
-    for (let i = 0; i < rows; i++) {
-      const a = (2 * Math.PI * i) / rows;
-      for (let j = 0; j < cols; j++) {
-        const b = (2 * Math.PI * j) / cols;
-        p.push((3 + Math.cos(a)) * Math.cos(b), Math.sin(a), (3 + Math.cos(a)) * Math.sin(b));
-      }
-    }
-    const faces = [];
-    const at = (i, j) => (i % rows) * cols + (j % cols);
-    for (let i = 0; i < rows; i++) {
-      for (let j = 0; j < cols; j++) {
-        const q = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)];
-        if ((i * 7 + j * 3) % 16 === 0) faces.push([q[0], q[1], q[2]], [q[0], q[2], q[3]]);
-        else faces.push(q);
-      }
-    }
-    generated = makeCage(p, faces);
+    const { torusCage } = await import('./scalingCage.mjs');
+    generated = torusCage(target);
   }
   const faces = { length: generated.faceOffsets.length - 1 };
   const text = writeObj(generated);
@@ -77,10 +60,13 @@ if (argv[0] === '--one') {
   const { cage } = parseObj(text);
   t.parse = performance.now() - t0;
   let plan;
+  let rssBefore = 0;
   try {
     t0 = performance.now();
     buildTopology(cage); // timed on its own (the plan builds and keeps its own: plan.base)
     t.topology = performance.now() - t0;
+    globalThis.gc?.(); // (--expose-gc, which the table's runs pass) a clean baseline for the plan's peak
+    rssBefore = process.memoryUsage().rss;
     t0 = performance.now();
     plan = buildPlan(cage);
     t.plan = performance.now() - t0;
@@ -90,6 +76,16 @@ if (argv[0] === '--one') {
     console.log(JSON.stringify({ faces: faces.length, ngon: target, refused: e.message }));
     process.exit(0);
   }
+  // The descent (CPU work the GPU path needs, and a baked plan holds) right after the plan: the
+  // growth of the process's peak resident set over the two is the plan builder's peak memory.
+  // (The valence and face-size tables compile it only where they run the GPU, as before.)
+  const { compileDescent, descentBytes } = await import('../dist/plan/descent.js');
+  const withDescent = (!valence && !ngon) || faces.length <= Number(argv[2] ?? 0);
+  t0 = performance.now();
+  const descent = withDescent ? compileDescent(plan) : null;
+  const descentMs = performance.now() - t0;
+  const planPeak = process.resourceUsage().maxRSS * 1024 - rssBefore;
+  const tablesBytes = planBytes(plan) + (descent ? descentBytes(descent) : 0);
   t0 = performance.now();
   const ev = new LimitEvaluator(plan, cage.positions);
   const mesh = tessellateUniform(plan, plan.base, ev, 2);
@@ -99,16 +95,15 @@ if (argv[0] === '--one') {
   // timestamp queries (wall clock to onSubmittedWorkDone where there are none), median of 5
   // frames after one warm-up (3 from 500 k faces: a SwiftShader frame there takes a minute).
   const gpu = {};
+  if (descent) {
+    gpu.descent = descentMs;
+    gpu.descentBytes = descentBytes(descent);
+  }
   if (faces.length <= Number(argv[2] ?? 0)) {
-    const { compileDescent, descentBytes } = await import('../dist/plan/descent.js');
     const { GpuSubdivision } = await import('../dist/gpu/subdivision.js');
     const { requestNodeDevice } = await import('../dist/node/gpu.js');
     const { PassTimer } = await import('../dist/node/bench.js');
     const { device, adapterName } = await requestNodeDevice();
-    t0 = performance.now();
-    const descent = compileDescent(plan);
-    gpu.descent = performance.now() - t0;
-    gpu.descentBytes = descentBytes(descent);
     let g;
     try {
       g = new GpuSubdivision(device, plan, plan.base, { descent, maxTriangles: 2 ** 26 });
@@ -124,6 +119,8 @@ if (argv[0] === '--one') {
           ...t,
           gpu,
           planBytes: planBytes(plan),
+          planPeak,
+          tablesBytes,
           triangles: mesh.triangles.length / 3,
           peakMB: process.resourceUsage().maxRSS / 1024,
         }),
@@ -164,10 +161,55 @@ if (argv[0] === '--one') {
       ...t,
       gpu,
       planBytes: planBytes(plan),
+      planPeak,
+      tablesBytes,
       triangles: mesh.triangles.length / 3,
       peakMB: process.resourceUsage().maxRSS / 1024,
     }),
   );
+  process.exit(0);
+}
+
+if (argv[0] === '--osd') {
+  // OpenSubdiv's setup on the same cage (bench/osd_bench.cpp `evaluate` at one point: Far
+  // adaptive refinement to the isolation level, PatchTable with Gregory end caps, StencilTable
+  // of the refined and local points, PatchMap): its peak resident set, per isolation level.
+  const { torusCage } = await import('./scalingCage.mjs');
+  const { osdTopologyText } = await import('../dist/node/bench.js');
+  const { mkdtempSync, rmSync, writeFileSync } = await import('node:fs');
+  const { tmpdir } = await import('node:os');
+  const cage = torusCage(Number(argv[1]));
+  const dir = mkdtempSync(join(tmpdir(), 'ccsubdiv-scaling-'));
+  const topo = join(dir, 'topo.txt');
+  writeFileSync(topo, osdTopologyText(cage));
+  const out = { faces: cage.faceOffsets.length - 1 };
+  for (const isolation of argv[2].split(',')) {
+    const r = spawnSync(
+      '/usr/bin/time',
+      [
+        '-f',
+        'maxrss %M',
+        join(root, 'build', 'osd_bench'),
+        'evaluate',
+        topo,
+        '--points',
+        '1',
+        '--reps',
+        '1',
+        '--threads',
+        '1',
+        '--isolation',
+        isolation,
+      ],
+      { encoding: 'utf8' },
+    );
+    const m = /maxrss (\d+)/.exec(r.stderr ?? '');
+    if (r.status !== 0 || !m) throw new Error(`osd_bench failed: ${r.stderr}`);
+    out[`iso${isolation}`] = Number(m[1]) * 1024;
+    out[`iso${isolation}Ms`] = JSON.parse(r.stdout.trim().split('\n').pop()).setupMs;
+  }
+  rmSync(dir, { recursive: true, force: true });
+  console.log(JSON.stringify(out));
   process.exit(0);
 }
 
@@ -183,40 +225,65 @@ let max = 1_000_000;
 // about a minute.
 let gpuMax = 1_100_000;
 let writeDoc = true;
+// OpenSubdiv's setup peak up to here (build/osd_bench, bench/build-osd.sh): about 40 KB per face
+// at isolation 6 and 70 KB at 10, so 100 k faces already take 4 and 7 GB.
+let osdMax = 110_000;
 for (let i = 0; i < argv.length; i++) {
   if (argv[i] === '--max') max = Number(argv[++i]);
   else if (argv[i] === '--gpu-max') gpuMax = Number(argv[++i]);
+  else if (argv[i] === '--osd-max') osdMax = Number(argv[++i]);
   else if (argv[i] === '--no-doc') writeDoc = false;
 }
+const osdBin = join(root, 'build', 'osd_bench');
+const haveOsd = existsSync(osdBin) && existsSync('/usr/bin/time');
 const sizes = [1_000, 10_000, 100_000, 500_000, 1_000_000].filter((n) => n <= max);
 
 const results = [];
 for (const n of sizes) {
   const out = execFileSync(
     process.execPath,
-    ['--max-old-space-size=16384', fileURLToPath(import.meta.url), '--one', String(n), String(gpuMax)],
+    ['--max-old-space-size=16384', '--expose-gc', fileURLToPath(import.meta.url), '--one', String(n), String(gpuMax)],
     { encoding: 'utf8', maxBuffer: 1 << 20 },
   );
   const r = JSON.parse(out.trim().split('\n').pop());
+  if (haveOsd && n <= osdMax) {
+    const o = execFileSync(process.execPath, [fileURLToPath(import.meta.url), '--osd', String(n), '6,10'], {
+      encoding: 'utf8',
+      maxBuffer: 1 << 20,
+    });
+    r.osd = JSON.parse(o.trim().split('\n').pop());
+  }
   results.push(r);
   console.error(
-    `  ${r.faces} faces: parse ${r.parse.toFixed(0)} ms, topology ${r.topology.toFixed(0)} ms, plan ${r.plan.toFixed(0)} ms, tessellate ${r.tessellate.toFixed(0)} ms, peak ${r.peakMB.toFixed(0)} MB`,
+    `  ${r.faces} faces: parse ${r.parse.toFixed(0)} ms, topology ${r.topology.toFixed(0)} ms, plan ${r.plan.toFixed(0)} ms, tessellate ${r.tessellate.toFixed(0)} ms, plan + descent peak ${(r.planPeak / r.faces).toFixed(0)} B/face, peak ${r.peakMB.toFixed(0)} MB`,
   );
 }
 const us = (ms, f) => ((1000 * ms) / f).toFixed(2);
+const perFace = (bytes, r) => (bytes / r.faces).toFixed(0);
+// Peak memory beside OpenSubdiv's, where osd_bench ran.
+const memTable = [
+  '| faces | ours: plan + descent peak bytes/face | ours: plan + descent tables bytes/face | OpenSubdiv setup peak bytes/face, isolation 6 | isolation 10 | OpenSubdiv setup ms, isolation 6 | isolation 10 |',
+  '| ---: | ---: | ---: | ---: | ---: | ---: | ---: |',
+  ...results
+    .filter((r) => r.osd)
+    .map(
+      (r) =>
+        `| ${r.faces} | ${perFace(r.planPeak, r)} | ${perFace(r.tablesBytes, r)} | ${perFace(r.osd.iso6, r)} | ${perFace(r.osd.iso10, r)} | ${r.osd.iso6Ms.toFixed(0)} | ${r.osd.iso10Ms.toFixed(0)} |`,
+    ),
+];
 const table = [
-  '| faces | parse µs/face | topology µs/face | plan µs/face | tessellate µs/face | plan bytes/face | descent µs/face | GPU bytes/face | GPU subdivision µs/face | GPU tessellation µs/face | peak MB |',
-  '| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |',
+  '| faces | parse µs/face | topology µs/face | plan µs/face | tessellate µs/face | plan bytes/face | descent µs/face | plan + descent peak bytes/face | GPU bytes/face | GPU subdivision µs/face | GPU tessellation µs/face | peak MB |',
+  '| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |',
   ...results.map((r) => {
     const g = r.gpu ?? {};
     const pass = (k) => (g[k] !== undefined ? us(g[k], r.faces) : '–');
     if (g.error)
-      return `| ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${us(g.descent, r.faces)} | does not fit: ${g.error} ||| ${r.peakMB.toFixed(0)} |`;
+      return `| ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${us(g.descent, r.faces)} | ${perFace(r.planPeak, r)} | does not fit: ${g.error} ||| ${r.peakMB.toFixed(0)} |`;
     const gpuCols =
       g.frame !== undefined
-        ? `${us(g.descent, r.faces)} | ${(g.gpuBytes / r.faces).toFixed(0)}${g.pointBindings > 1 ? ` (points in ${g.pointBindings} bindings)` : ''} | ${pass('subdivision')} | ${g.timing === 'timestamp' ? pass('tessellation') : `${us(g.frame, r.faces)} (frame, wall)`}`
-        : '– | – | – | –';
-    return `| ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${gpuCols} | ${r.peakMB.toFixed(0)} |`;
+        ? `${(g.gpuBytes / r.faces).toFixed(0)}${g.pointBindings > 1 ? ` (points in ${g.pointBindings} bindings)` : ''} | ${pass('subdivision')} | ${g.timing === 'timestamp' ? pass('tessellation') : `${us(g.frame, r.faces)} (frame, wall)`}`
+        : '– | – | –';
+    return `| ${r.faces} | ${us(r.parse, r.faces)} | ${us(r.topology, r.faces)} | ${us(r.plan, r.faces)} | ${us(r.tessellate, r.faces)} | ${(r.planBytes / r.faces).toFixed(0)} | ${us(g.descent, r.faces)} | ${perFace(r.planPeak, r)} | ${gpuCols} | ${r.peakMB.toFixed(0)} |`;
   }),
 ];
 const ref = results.find((r) => r.faces >= 9000 && r.faces <= 11000);
@@ -230,9 +297,13 @@ const gpuRatio = (k) =>
 const gpuSummary = bigGpu
   ? ` GPU (SwiftShader) at ${bigGpu.faces} faces relative to 10 k: subdivision pass ${gpuRatio('subdivision')}×, tessellation pass ${gpuRatio('tessellation')}×, buffers ${ref?.gpu?.gpuBytes ? (bigGpu.gpu.gpuBytes / bigGpu.faces / (ref.gpu.gpuBytes / ref.faces)).toFixed(2) : 'n/a'}× per face.`
   : '';
-const summary = `Per-face cost at ${big.faces} faces relative to 10 k: parse ${ratio('parse')}×, topology ${ratio('topology')}×, plan ${ratio('plan')}×, tessellation ${ratio('tessellate')}× (target ≤ 1.5×).${gpuSummary}`;
+const summary = `Per-face cost at ${big.faces} faces relative to 10 k: parse ${ratio('parse')}×, topology ${ratio('topology')}×, plan ${ratio('plan')}×, tessellation ${ratio('tessellate')}×, plan + descent peak memory ${ratio('planPeak')}× (target ≤ 1.5×).${gpuSummary}`;
 const header = `Measured ${new Date().toISOString().slice(0, 10)}, commit ${commitOf(root)}, ${cpus()[0]?.model ?? 'CPU'} × ${cpus().length}, Node ${process.version}; one fresh process per size, peak = maximum resident set size of that process.`;
-console.log(`\nScaling (${header})\n\n${table.join('\n')}\n\n${summary}`);
+const memNote =
+  'Plan + descent peak: how much the peak resident set of the process grew over `buildPlan` and `compileDescent` (from its resident set just before, after a garbage collection), per cage face; tables: the bytes of the plan and descent they return (`planBytes` + `descentBytes`), which the peak cannot go below. OpenSubdiv: the peak resident set of `build/osd_bench evaluate` at one point (Far adaptive refinement to the isolation level, PatchTable with Gregory end caps, StencilTable of the refined and local points, PatchMap; one thread), the same cage, up to ' +
+  osdMax +
+  ' faces.';
+console.log(`\nScaling (${header})\n\n${table.join('\n')}\n\n${summary}\n\n${memTable.join('\n')}\n\n${memNote}`);
 if (writeDoc) {
   replaceSection(
     join(root, 'docs', 'benchmarks.md'),
@@ -249,6 +320,7 @@ if (writeDoc) {
       ...table,
       '',
       summary,
+      ...(memTable.length > 2 ? ['', ...memTable, '', memNote] : []),
     ].join('\n'),
   );
   console.log('\nwrote docs/benchmarks.md');
