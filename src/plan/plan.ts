@@ -225,14 +225,15 @@ export const PLAN_CHUNK_FACES = 8192;
 
 /**
  * Vertex-rings of cage faces around a chunk's faces that its refinement holds: everything a
- * face's regions read lies within them, exactly as in the refinement of the whole cage. A
- * level-2 cell's 3-ring (the anchor's local mesh) stays inside the cage faces two rings
- * around its face; its points' stencils reach one ring further through level 1 and one more
- * through level 0, whose masks and tags (Chaikin's edge sharpness reads the edges around both
- * ends) read one more. test/plan/chunks.test.ts holds the plans of one-face chunks to those of
- * the whole cage byte for byte, and fails with one ring fewer.
+ * face f's regions read lies within them, exactly as in the refinement of the whole cage. The
+ * local meshes of f's level-2 cells (an anchor's 3-ring at most) lie in the cage faces one ring
+ * around f; the level-1 masks of their points read level-1 neighbourhoods one ring further;
+ * the level-0 masks of those level-1 points, and the tags they read (Chaikin's sharpness of a
+ * half edge reads the edges at its end), need the whole one-ring of cage vertices two rings
+ * out: three rings. test/plan/chunks.test.ts holds one-face chunks to the whole cage byte for
+ * byte; with one ring they differ (on the shared shapes, two rings already agree).
  */
-export const CHUNK_MARGIN_RINGS = 5;
+export const CHUNK_MARGIN_RINGS = 3;
 
 /**
  * Levels of a part of the cage, and the global id (in the refinement of the whole cage) of
@@ -258,7 +259,9 @@ export function buildPlan(cage: Cage, opts: PlanOptions = {}): Plan {
     throw new CcError('option', `finest level must be an integer from 2 to 16, got ${finestLevel}`);
   }
   const chunkFaces = opts.chunkFaces ?? PLAN_CHUNK_FACES;
-  if (!(chunkFaces >= 1)) throw new CcError('option', `chunk size must be at least 1 face, got ${chunkFaces}`);
+  if (!(chunkFaces === Number.POSITIVE_INFINITY || (Number.isInteger(chunkFaces) && chunkFaces >= 1))) {
+    throw new CcError('option', `chunk size must be a whole number of faces from 1 (or Infinity), got ${chunkFaces}`);
+  }
   const topo = buildTopology({ ...cage, options }, opts.file !== undefined ? { file: opts.file } : {});
   // Progress never runs backwards, even when the whole-cage build takes over from the chunked one.
   const user = opts.onProgress;

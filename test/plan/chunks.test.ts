@@ -105,7 +105,8 @@ describe('chunked plan build', () => {
     }
   });
 
-  it('refuses a chunk size below one face', () => {
-    expect(() => buildPlan(BUILTIN_CAGES.cube!(), { chunkFaces: 0 })).toThrow(/chunk size/);
+  it('refuses a chunk size that is not a whole number of faces from 1', () => {
+    for (const chunkFaces of [0, -3, 2.5, Number.NaN])
+      expect(() => buildPlan(BUILTIN_CAGES.cube!(), { chunkFaces }), `${chunkFaces}`).toThrow(/chunk size/);
   });
 });
