@@ -311,9 +311,9 @@ if (writeDoc) {
     [
       header,
       '',
-      'Closed torus grids of quads with one quad in 16 split into two triangles (valence-3 and -5 vertices). Stages: OBJ parse, level-0 topology, plan build, CPU limit tessellation at 2×2 per ptex face; for the GPU (up to ' +
+      'Closed torus grids of quads with one quad in 16 split into two triangles (valence-3 and -5 vertices). Stages: OBJ parse, level-0 topology, plan build, the descent compiled on the CPU, CPU limit tessellation at 2×2 per ptex face; for the GPU (up to ' +
         gpuMax +
-        ' faces): the descent compiled on the CPU, the GPU buffers it holds (tables, ring points, output at 2×2), and the subdivision and tessellation passes at 2×2 (timestamp queries, median of 5 frames, 3 from 500 k faces, on ' +
+        ' faces): the GPU buffers it holds (tables, ring points, output at 2×2), and the subdivision and tessellation passes at 2×2 (timestamp queries, median of 5 frames, 3 from 500 k faces, on ' +
         (results.find((r) => r.gpu?.adapter)?.gpu.adapter ?? 'no adapter') +
         ' — SwiftShader is CPU emulation, not GPU speed). Written by `bench/scaling.mjs` (`make bench`).',
       '',
