@@ -293,3 +293,218 @@ describe('the UV cage of two quads without a seam, field by field', () => {
     expect(thrown(() => buildUVCage(bad)).location).not.toHaveProperty('file');
   });
 });
+
+/**
+ * An n×n grid of unit quads: vertex (x, y) is y(n+1) + x, face (i, j) is jn + i with corners
+ * (v, v+1, v+n+2, v+n+1) for v = j(n+1) + i. `uvOf(face, vertex)` gives each corner's uv index:
+ * the vertex itself, or vertex + V·k for the k-th extra value of a seam vertex (V vertices).
+ */
+function gridCage(n: number, uvOf: (face: number, vertex: number) => number, extra: Parameters<typeof makeCage>[2] = {}) {
+  const side = n + 1;
+  const V = side * side;
+  const positions: number[] = [];
+  for (let y = 0; y <= n; y++) for (let x = 0; x <= n; x++) positions.push(x, y, 0);
+  const faces: number[][] = [];
+  for (let j = 0; j < n; j++)
+    for (let i = 0; i < n; i++) {
+      const v = j * side + i;
+      faces.push([v, v + 1, v + side + 1, v + side]);
+    }
+  const faceUVs = faces.flatMap((f, fi) => f.map((v) => uvOf(fi, v)));
+  const nUV = Math.max(...faceUVs) + 1;
+  const uvs = new Float64Array(2 * nUV);
+  for (let id = 0; id < nUV; id++) {
+    const b = id % V;
+    uvs[2 * id] = (b % side) / n + 0.01 * Math.floor(id / V);
+    uvs[2 * id + 1] = Math.floor(b / side) / n;
+  }
+  return makeCage(positions, faces, { ...extra, uvs, faceUVs: Uint32Array.from(faceUVs) });
+}
+
+/** The UV cage's corner tags as "mesh vertex/uv index" (":s" when not infinitely sharp), in order. */
+function cornerTags(uv: ReturnType<typeof buildUVCage>): string[] {
+  const c = uv.cage;
+  const tags = Array.from(c.cornerVertices, (w, i) => ({ v: uv.meshVertex[w]!, t: uv.uvIndex[w]!, s: c.cornerSharpness[i]! }));
+  tags.sort((a, b) => a.v - b.v || a.t - b.t);
+  return tags.map(({ v, t, s }) => `${v}/${t}${s === 10 ? '' : `:${s}`}`);
+}
+
+const MODES = ['none', 'corners-only', 'corners-plus1', 'corners-plus2', 'boundaries', 'all'] as const;
+/** Corner tags and sharpened-value count per mode. */
+function byMode(cage: ReturnType<typeof makeCage>) {
+  return Object.fromEntries(
+    MODES.map((mode) => {
+      const uv = buildUVCage(cage, { mode });
+      return [mode, { corners: cornerTags(uv), sharpened: uv.sharpenedValues }];
+    }),
+  );
+}
+
+/**
+ * Hand-derived from FVarLevel::completeTopologyFromFaceValues' rules (the comment of
+ * `cornerValues`) on 3×3 grids (vertices 0..15, faces 0..8; edge-only boundaries, so the mesh's
+ * own corners 0, 3, 12, 15 are smooth): which values each mode makes corners.
+ */
+describe('face-varying modes: which values become corners', () => {
+  const V = 16;
+  const col = (f: number) => f % 3;
+  const BOUNDARY = [0, 1, 2, 3, 4, 7, 8, 11, 12, 13, 14, 15];
+
+  // A seam up the line x = 1 from the border (vertex 1) through vertex 5 to vertex 9, where it
+  // ends inside (a dart). Faces of column ≥ 1 use a second value at 1 and 5.
+  const dartUV = (f: number, v: number) => (col(f) >= 1 && (v === 1 || v === 5) ? v + V : v);
+  const ONE_FACE = ['0/0', '1/1', '1/17', '3/3', '12/12', '15/15'];
+
+  it('a seam ending inside (a dart): corners-plus2 and boundaries sharpen its end, the others keep it smooth', () => {
+    const m = byMode(gridCage(3, dartUV));
+    expect(m.none).toEqual({ corners: [], sharpened: 0 });
+    // One-face values: the mesh's corners and the two values at the seam's border end.
+    expect(m['corners-only']).toEqual({ corners: ONE_FACE, sharpened: 6 });
+    expect(m['corners-plus1']).toEqual({ corners: ONE_FACE, sharpened: 6 });
+    expect(m['corners-plus2']).toEqual({ corners: [...ONE_FACE.slice(0, 4), '9/9', '12/12', '15/15'], sharpened: 7 });
+    // Every value on the mesh boundary and on the seam.
+    const all = [...BOUNDARY.map((v) => `${v}/${v}`), '1/17', '5/5', '5/21', '9/9'];
+    const key = (t: string) => t.split('/').map(Number) as [number, number];
+    const order = (s: string[]) => [...s].sort((a, b) => key(a)[0] - key(b)[0] || key(a)[1] - key(b)[1]);
+    expect(m.boundaries).toEqual({ corners: order(all), sharpened: 16 });
+    expect(m.all.sharpened).toBe(0);
+    expect(m.all.corners).toHaveLength(18);
+  });
+
+  it('three values at a vertex (a junction): corners-plus1/2 and boundaries sharpen all three', () => {
+    // Vertex 5 has a value for face 0 (+16), one for face 1 (+32) and the plain one for faces
+    // 3 and 4; the seams 1–5, 4–5 and 5–6 end at the border (1, 4) and inside (6, a dart).
+    const cage = gridCage(3, (f, v) =>
+      f === 0 && (v === 1 || v === 4 || v === 5) ? v + V : f === 1 && (v === 1 || v === 5) ? v + 2 * V : v,
+    );
+    const m = byMode(cage);
+    expect(m.none).toEqual({ corners: [], sharpened: 0 });
+    const oneFace = ['0/0', '1/17', '1/33', '3/3', '4/4', '4/20', '5/21', '5/37', '12/12', '15/15'];
+    expect(m['corners-only']).toEqual({ corners: oneFace, sharpened: 10 });
+    const junction = ['0/0', '1/17', '1/33', '3/3', '4/4', '4/20', '5/5', '5/21', '5/37', '12/12', '15/15'];
+    expect(m['corners-plus1']).toEqual({ corners: junction, sharpened: 11 });
+    expect(m['corners-plus2']).toEqual({ corners: [...junction.slice(0, 9), '6/6', '12/12', '15/15'], sharpened: 12 });
+    expect(m.boundaries.sharpened).toBe(18); // 14 values on the border, 3 at 5, 1 at 6
+    expect(m.boundaries.corners).toEqual(expect.arrayContaining(['5/5', '5/21', '5/37', '6/6', '4/20', '1/33']));
+  });
+
+  it('an infinitely sharp edge inside one span: that value is a corner in every mode, both are in corners-plus1/2', () => {
+    // The dart seam, and edge 4–5 (inside the span of 5's first value, faces 0 and 3) at ∞.
+    const cage = gridCage(3, dartUV, { creaseVertices: Uint32Array.of(4, 5), creaseSharpness: Float32Array.of(10) });
+    const m = byMode(cage);
+    expect(m.none).toEqual({ corners: ['5/5'], sharpened: 1 });
+    expect(m['corners-only']).toEqual({ corners: [...ONE_FACE.slice(0, 3), '3/3', '5/5', '12/12', '15/15'], sharpened: 7 });
+    expect(m['corners-plus1']).toEqual({ corners: [...ONE_FACE.slice(0, 4), '5/5', '5/21', '12/12', '15/15'], sharpened: 8 });
+    expect(m['corners-plus2'].corners).toEqual([...ONE_FACE.slice(0, 4), '5/5', '5/21', '9/9', '12/12', '15/15']);
+  });
+
+  it('a semisharp edge inside one span: corners-plus1/2 give the other value its sharpness (dependent sharpness)', () => {
+    const crease = (a: number, b: number, s: number) => ({ creaseVertices: Uint32Array.of(a, b), creaseSharpness: Float32Array.of(s) });
+    // Edge 4–5 (2.5) is in the span of 5's first value: its second value (5/21) gets 2.5.
+    const left = byMode(gridCage(3, dartUV, crease(4, 5, 2.5)));
+    expect(left['corners-plus1']).toEqual({ corners: [...ONE_FACE.slice(0, 4), '5/21:2.5', '12/12', '15/15'], sharpened: 6 });
+    expect(left['corners-plus2'].corners).toContain('5/21:2.5');
+    expect(left['corners-only']).toEqual({ corners: ONE_FACE, sharpened: 6 });
+    expect(left.none.corners).toEqual([]);
+    expect(left.boundaries.corners).toEqual(expect.arrayContaining(['5/5', '5/21']));
+    // Edge 5–6 (1.5) is in the span of the second value: the first (5/5) gets 1.5.
+    const right = byMode(gridCage(3, dartUV, crease(5, 6, 1.5)));
+    expect(right['corners-plus1'].corners).toEqual([...ONE_FACE.slice(0, 4), '5/5:1.5', '12/12', '15/15']);
+    // Semisharp edges in both spans: neither value depends on the other.
+    const both = gridCage(3, dartUV, { creaseVertices: Uint32Array.of(4, 5, 5, 6), creaseSharpness: Float32Array.of(2.5, 1.5) });
+    expect(byMode(both)['corners-plus1'].corners).toEqual(ONE_FACE);
+    // A corner tag on the vertex: the larger of the two sharpnesses.
+    const tagged = gridCage(3, dartUV, { ...crease(4, 5, 2.5), cornerVertices: Uint32Array.of(5), cornerSharpness: Float32Array.of(4) });
+    expect(byMode(tagged)['corners-plus1'].corners).toEqual([...ONE_FACE.slice(0, 4), '5/5:4', '5/21:4', '12/12', '15/15']);
+  });
+
+  it('a non-manifold seam vertex: every value is a corner, also in none (the mesh makes it one already)', () => {
+    // Two quads over edge 0–1 and a third (a fin) over the same edge with its own values there.
+    const cage = makeCage(
+      [0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 1, -1, 0, 0, -1, 0, 1, 0, 1, 0, 0, 1],
+      [
+        [0, 1, 2, 3],
+        [1, 0, 5, 4],
+        [0, 1, 6, 7],
+      ],
+      {
+        uvs: Float64Array.from([0, 0.5, 1, 0.5, 1, 1, 0, 1, 1, 0, 0, 0, 0, 0.4, 1, 0.4, 1, 0, 0, 0]),
+        faceUVs: Uint32Array.from([0, 1, 2, 3, 1, 0, 5, 4, 6, 7, 8, 9]),
+      },
+    );
+    const uv = buildUVCage(cage, { mode: 'none' });
+    expect(cornerTags(uv)).toEqual(['0/0', '0/6', '1/1', '1/7']);
+    expect(uv.sharpenedValues).toBe(0);
+    // The fin is its own piece of the UV cage; faces 0 and 1 share a manifold UV edge: no bowtie.
+    expect(bowtieUVs(uv)).toBe(0);
+  });
+
+  it('three faces on one UV edge: its ends are non-manifold through that edge, not bowties', () => {
+    const cage = makeCage(
+      [0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 1, -1, 0, 0, -1, 0, 1, 0, 1, 0, 0, 1],
+      [
+        [0, 1, 2, 3],
+        [1, 0, 5, 4],
+        [0, 1, 6, 7],
+      ],
+      {
+        uvs: Float64Array.from([0, 0.5, 1, 0.5, 1, 1, 0, 1, 1, 0, 0, 0, 1, 1, 0, 1]),
+        faceUVs: Uint32Array.from([0, 1, 2, 3, 1, 0, 5, 4, 0, 1, 6, 7]),
+      },
+    );
+    expect(bowtieUVs(buildUVCage(cage, { mode: 'none' }))).toBe(0);
+  });
+
+  it('edge-and-corner: the mesh already makes its one-face corners sharp, none adds them again', () => {
+    const m = byMode(gridCage(3, dartUV, { options: { boundary: 'edge-and-corner' } }));
+    expect(m.none).toEqual({ corners: ['0/0', '3/3', '12/12', '15/15'], sharpened: 0 });
+    expect(m['corners-only']).toEqual({ corners: ONE_FACE, sharpened: 2 });
+  });
+});
+
+describe('all: bilinear subdivision, exactly', () => {
+  // A unit quad and a triangle on its right edge; uv = position.
+  const cage = makeCage(
+    [0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 2, 0.5, 0],
+    [
+      [0, 1, 2, 3],
+      [1, 4, 2],
+    ],
+    { uvs: Float64Array.from([0, 0, 1, 0, 1, 1, 0, 1, 2, 0.5]), faceUVs: Uint32Array.from([0, 1, 2, 3, 1, 4, 2]) },
+  );
+  it('level 1: the vertices, then the face centroids, then the edge midpoints', () => {
+    const uv = buildUVCage(cage, { mode: 'all' });
+    const r = refineUV(uv, 2);
+    const l0 = r.levels[0]!;
+    const p1 = r.positions[1]!;
+    const xy = (p: Float64Array, i: number) => [p[3 * i]!, p[3 * i + 1]!, p[3 * i + 2]!];
+    for (let v = 0; v < 5; v++) expect(xy(p1, v)).toEqual(xy(r.positions[0]!, v));
+    expect(xy(p1, 5)).toEqual([0.5, 0.5, 0]);
+    expect(xy(p1, 6)[0]).toBeCloseTo(4 / 3, 15);
+    expect(xy(p1, 6)[1]).toBeCloseTo(0.5, 15);
+    for (let e = 0; e < l0.numEdges; e++) {
+      const [a, b] = [l0.edgeVertices[2 * e]!, l0.edgeVertices[2 * e + 1]!];
+      const mid = [0, 1, 2].map((c) => 0.5 * r.positions[0]![3 * a + c]! + 0.5 * r.positions[0]![3 * b + c]!);
+      expect(xy(p1, 7 + e)).toEqual(mid);
+    }
+    expect(p1.length).toBe(3 * (5 + 2 + l0.numEdges));
+    // Level 2: a child quad's centroid is the mean of its four corners (each a level-1 point).
+    const l1 = r.levels[1]!;
+    const p2 = r.positions[2]!;
+    for (let f = 0; f < l1.numFaces; f++) {
+      const o = l1.faceOffsets[f]!;
+      const n = l1.faceOffsets[f + 1]! - o;
+      for (let c = 0; c < 2; c++) {
+        let s = 0;
+        for (let i = 0; i < n; i++) s += p1[3 * l1.faceVertices[o + i]! + c]!;
+        expect(p2[3 * (l1.numVertices + f) + c]).toBeCloseTo(s / n, 15);
+      }
+    }
+    // cornerUVs: (u, v) of every face corner of the level, in corner order.
+    const c1 = cornerUVs(l1, p1);
+    expect(c1.length).toBe(2 * l1.faceVertices.length);
+    for (let k = 0; k < l1.faceVertices.length; k++) {
+      expect([c1[2 * k], c1[2 * k + 1]]).toEqual(xy(p1, l1.faceVertices[k]!).slice(0, 2));
+    }
+  });
+});
