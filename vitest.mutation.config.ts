@@ -20,4 +20,5 @@ const modules = (process.env.MUTATE ?? Object.keys(TESTS).join(',')).split(',').
 const include = [...new Set(modules.flatMap((m) => TESTS[m] ?? []))].map((t) => (t.endsWith('.ts') ? t : `${t}/**/*.test.ts`));
 
 // Not mergeConfig: it would append this include list to the base's instead of replacing it.
-export default defineConfig({ ...base, test: { ...base.test, include } });
+// CCSUBDIV_MUTATION: the loops over every shared shape run a sample (test/helpers.ts mutationSample).
+export default defineConfig({ ...base, test: { ...base.test, include, env: { ...base.test?.env, CCSUBDIV_MUTATION: '1' } } });

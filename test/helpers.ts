@@ -196,3 +196,15 @@ export function seededCamera(cage: Cage, seed: number, w: number, h: number): Ca
     fovDeg: 45,
   });
 }
+
+/**
+ * Under `make mutation` (vitest.mutation.config.ts sets CCSUBDIV_MUTATION=1) a loop over every
+ * shared shape keeps only `sample`: each surviving mutant reruns every test that covers it, and
+ * the full loops (every shape with UVs welded, every shape's adaptive error) cost minutes per
+ * mutant. Elsewhere: `all`. Throws when the sample names something `all` lacks.
+ */
+export function mutationSample<T>(all: readonly T[], sample: readonly T[]): T[] {
+  if (process.env.CCSUBDIV_MUTATION !== '1') return [...all];
+  for (const s of sample) if (!all.includes(s)) throw new Error(`mutationSample: ${String(s)} is not in the list`);
+  return all.filter((x) => sample.includes(x));
+}

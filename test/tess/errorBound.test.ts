@@ -22,7 +22,7 @@ import { locatedTessellation, meshScreenError } from '../../src/tess/error.js';
 import { adaptiveFactors } from '../../src/tess/factors.js';
 import { tessLayout } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
-import { seededCamera } from '../helpers.js';
+import { mutationSample, seededCamera } from '../helpers.js';
 
 const W = 320;
 const H = 240;
@@ -91,7 +91,27 @@ function holdsTheBound(path: string): void {
 }
 
 describe('the adaptive error bound, measured on the written triangles', () => {
-  test.each(SHAPES.filter((p) => !SLOW.has(p)))('%s: largest on-screen error ≤ 1.5× the target', holdsTheBound, 300_000);
+  // Under `make mutation` fourteen of the fast ones (test/helpers.ts).
+  const measured = mutationSample(
+    SHAPES.filter((p) => !SLOW.has(p)),
+    [
+      'cube',
+      'torus',
+      'edgecorner',
+      'edgenone',
+      'tent_creases0',
+      'flap',
+      'flap2',
+      'dart_edgecorner',
+      'dart_edgeonly',
+      'fvar_bound1',
+      'hole_test1',
+      'chaikin2',
+      'nonman_bareverts',
+      'square_hedit0',
+    ].map((s) => `opensubdiv/catmark_${s}.obj`),
+  );
+  test.each(measured)('%s: largest on-screen error ≤ 1.5× the target', holdsTheBound, 300_000);
   // Reported as skipped, not left out, unless CCSUBDIV_FULL=1 runs them.
   test.skipIf(!full).each(SHAPES.filter((p) => SLOW.has(p)))('%s (slow to compile: CCSUBDIV_FULL=1)', holdsTheBound, 600_000);
 

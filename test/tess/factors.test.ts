@@ -30,7 +30,7 @@ import {
 import { displacementBound } from '../../src/eval/displacement.js';
 import { tessLayout } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
-import { seededCamera } from '../helpers.js';
+import { mutationSample, seededCamera } from '../helpers.js';
 
 const W = 400;
 const H = 300;
@@ -150,14 +150,21 @@ describe('factors from bounds: models and shared shapes', () => {
   const shared = (path: string) => fileURLToPath(new URL(`../../../shared/meshes/${path}`, import.meta.url));
   // The models (their patches bounded, their ring sectors estimated) and shared shapes with
   // infinitely sharp creases, semisharp corners and boundaries, at two seeded cameras each.
-  test.each([
-    'models/bigguy.obj',
-    'models/suzanne.obj',
-    'opensubdiv/catmark_inf_crease0.obj',
-    'opensubdiv/catmark_cube_creases2.obj',
-    'opensubdiv/catmark_edgeonly.obj',
-    'opensubdiv/catmark_dart_edgecorner.obj',
-  ])(
+  // Under `make mutation` the three small shared shapes only (test/helpers.ts), here and below.
+  const small = ['opensubdiv/catmark_cube_creases2.obj', 'opensubdiv/catmark_edgeonly.obj', 'opensubdiv/catmark_dart_edgecorner.obj'];
+  test.each(
+    mutationSample(
+      [
+        'models/bigguy.obj',
+        'models/suzanne.obj',
+        'opensubdiv/catmark_inf_crease0.obj',
+        'opensubdiv/catmark_cube_creases2.obj',
+        'opensubdiv/catmark_edgeonly.obj',
+        'opensubdiv/catmark_dart_edgecorner.obj',
+      ],
+      small,
+    ),
+  )(
     '%s: largest on-screen error ≤ 1.5× the target',
     (path) => {
       const s = setup(parseObj(readFileSync(shared(path), 'utf8')).cage);
@@ -177,7 +184,9 @@ describe('factors from bounds: models and shared shapes', () => {
   // the samples of the cells at extraordinary vertices per face): a face measured alone, in any
   // order, each right after the same face of a moved cage under another camera, must give the
   // bytes of one pass over all faces — what lets threads split the faces anyhow.
-  test.each(['models/suzanne.obj', 'opensubdiv/catmark_fan.obj', 'opensubdiv/catmark_cube_creases2.obj'])(
+  test.each(
+    mutationSample(['models/suzanne.obj', 'opensubdiv/catmark_fan.obj', 'opensubdiv/catmark_cube_creases2.obj'], small.slice(0, 1)),
+  )(
     '%s: boundFaces face by face, interleaved with a moved cage and camera, gives one pass’s bytes',
     (path) => {
       const s = setup(parseObj(readFileSync(shared(path), 'utf8')).cage);

@@ -20,7 +20,7 @@ import { type Tessellation, tessellateUniform } from '../../src/tess/uniform.js'
 import { type UVTessellation, tessellateUVAdaptive, tessellateUVUniform } from '../../src/tess/uv.js';
 import { TEXTURED_VERTEX_FLOATS, uvWeldable, weldUVs } from '../../src/tess/uvWeld.js';
 import { buildTopology } from '../../src/topology/build.js';
-import { UV_CUBE } from '../helpers.js';
+import { UV_CUBE, mutationSample } from '../helpers.js';
 
 const shapes = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes', 'opensubdiv');
 
@@ -97,7 +97,18 @@ describe('weldUVs on every shared shape with UVs (uniform K = 4)', () => {
   });
   it('has shapes to weld', () => expect(withUVs.length).toBeGreaterThan(20));
   // Its own limit, as the conformance tests set theirs: catmark_car takes 32 s alone at load 9, more beside another file.
-  it.each(withUVs)('%s', { timeout: 300_000 }, (f) => {
+  // Under `make mutation` a few fast shapes, the one not weldable among them (test/helpers.ts).
+  const welded = mutationSample(withUVs, [
+    'catmark_pyramid.obj',
+    'catmark_flap.obj',
+    'catmark_fvar_bound3.obj',
+    'catmark_val2_back2back.obj',
+    'catmark_hole_test4.obj',
+    'catmark_gregory_test2.obj',
+    'catmark_cube_creases2.obj',
+    'catmark_nonman_edges.obj',
+  ]);
+  it.each(welded)('%s', { timeout: 300_000 }, (f) => {
     const { cage } = parseObj(readFileSync(join(shapes, f), 'utf8'), { file: f });
     const plan = buildPlan(cage);
     const mesh = tessellateUniform(plan, plan.base, new LimitEvaluator(plan, cage.positions), 4);
