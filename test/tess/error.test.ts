@@ -1,0 +1,300 @@
+/**
+ * The error measures of src/tess/error.ts held to exact values: `domainTriangles` lists the
+ * (ptex, u, v) of every triangle the tessellators write (their corners' limit points, to
+ * rounding), and `screenError` / `meshScreenError` give hand-computed pixels on a surface and
+ * a projection simple enough to do by hand (S(u, v) = (u, v + u², 0), image = the xy plane),
+ * with their skips (failed evaluations, points off screen or behind the eye), the per-vertex
+ * corner count, Gauss-Newton for corners recorded elsewhere, and unlocated triangles.
+ */
+import { describe, expect, it } from 'vitest';
+import { LimitEvaluator } from '../../src/eval/limit.js';
+import { cubeCage, pyramidCage, torusCage } from '../../src/mesh/builtin.js';
+import type { Cage } from '../../src/mesh/cage.js';
+import { buildPlan } from '../../src/plan/plan.js';
+import { type AdaptiveFactors, tessellateAdaptive } from '../../src/tess/adaptive.js';
+import { type LocatedMesh, type SurfaceEvaluator, domainTriangles, meshScreenError, screenError } from '../../src/tess/error.js';
+import { tessellateUniform } from '../../src/tess/uniform.js';
+import { buildTopology } from '../../src/topology/build.js';
+
+function setup(cage: Cage) {
+  const plan = buildPlan(cage);
+  const base = buildTopology(cage).level;
+  return { plan, base, ev: new LimitEvaluator(plan, cage.positions) };
+}
+
+/** Factors from a fixed sequence: edges 1..7 (even on a non-quad's edges), faces 2..6, face `culled` 0. */
+function factors(s: ReturnType<typeof setup>, culled: number): AdaptiveFactors {
+  const { base } = s;
+  let x = 12345;
+  const next = (n: number) => ((x = (x * 1103515245 + 12345) >>> 0) >>> 8) % n;
+  const edge = new Uint32Array(base.numEdges);
+  const even = new Uint8Array(base.numEdges);
+  for (let f = 0; f < base.numFaces; f++) {
+    const n = base.faceOffsets[f + 1]! - base.faceOffsets[f]!;
+    for (let k = base.faceOffsets[f]!; k < base.faceOffsets[f + 1]!; k++) if (n !== 4) even[base.faceEdges[k]!] = 1;
+  }
+  for (let e = 0; e < base.numEdges; e++) edge[e] = even[e] ? 2 * (1 + next(3)) : 1 + next(7);
+  const face = new Uint32Array(base.numFaces);
+  for (let f = 0; f < base.numFaces; f++) face[f] = f === culled ? 0 : 2 + next(5);
+  return { edge, face };
+}
+
+/** Largest distance between each written triangle corner and the limit point of its listed (ptex, u, v). */
+function worstCorner(s: ReturnType<typeof setup>, t: { positions: Float64Array; triangles: Uint32Array }, dt: Float64Array): number {
+  expect(dt.length).toBe(3 * t.triangles.length);
+  const out = new Float64Array(12);
+  let worst = 0;
+  for (let c = 0; c < t.triangles.length; c++) {
+    expect(s.ev.evaluate(dt[3 * c]!, dt[3 * c + 1]!, dt[3 * c + 2]!, out)).toBe(true);
+    const x = t.triangles[c]!;
+    for (let q = 0; q < 3; q++) worst = Math.max(worst, Math.abs(t.positions[3 * x + q]! - out[q]!));
+  }
+  return worst;
+}
+
+describe('domainTriangles: the (ptex, u, v) of every written triangle, in output order', () => {
+  const cube = { ...cubeCage(), holes: Uint32Array.of(2) };
+  const cases = [
+    ['the cube with a hole', cube],
+    ['the pyramid (triangles)', pyramidCage()],
+    ['a torus', torusCage(4, 3)],
+  ] as const;
+  it.each(cases)('%s, uniform K = 2 and 4', (_name, cage) => {
+    const s = setup(cage);
+    for (const K of [2, 4]) {
+      const t = tessellateUniform(s.plan, s.base, s.ev, K);
+      expect(worstCorner(s, t, domainTriangles(s.plan, s.base, { segments: K }))).toBeLessThan(1e-12);
+    }
+  });
+  it.each(cases)('%s, adaptive, face 1 culled', (_name, cage) => {
+    const s = setup(cage);
+    const F = factors(s, 1);
+    const t = tessellateAdaptive(s.plan, s.base, s.ev, F);
+    expect(worstCorner(s, t, domainTriangles(s.plan, s.base, { factors: F }))).toBeLessThan(1e-12);
+  });
+  it('adaptive: one quad of the cube at m = 3 with sides 1, 2, 3, 5 lists its 2·(m−2)² + Σ sides + 4(m−2) triangles', () => {
+    const s = setup(cubeCage());
+    const F = factors(s, -1);
+    const o = s.base.faceOffsets[0]!;
+    [1, 2, 3, 5].forEach((k, i) => (F.edge[s.base.faceEdges[o + i]!] = k));
+    F.face[0] = 3;
+    for (let f = 1; f < 6; f++) F.face[f] = 0;
+    const dt = domainTriangles(s.plan, s.base, { factors: F });
+    expect(dt.length / 9).toBe(2 + 11 + 4);
+    // The interior's first cell comes first: (1/3, 1/3), (2/3, 1/3), (2/3, 2/3).
+    expect(Array.from(dt.subarray(0, 9))).toEqual([0, 1 / 3, 1 / 3, 0, 2 / 3, 1 / 3, 0, 2 / 3, 2 / 3]);
+  });
+});
+
+/** S(u, v) = (u, v + u², 0) with its derivatives; ptex `bad` fails. */
+function surface(bad = -1): SurfaceEvaluator {
+  return {
+    evaluate(p, u, v, out) {
+      if (p === bad) return false;
+      out.fill(0);
+      out[0] = u;
+      out[1] = v + u * u;
+      out[3] = 1;
+      out[4] = 2 * u;
+      out[7] = 1;
+      return true;
+    },
+  };
+}
+/** Clip space = world / 4 (w = 1), 8 × 8 pixels: a world point (x, y) is pixel (x + 4, 4 − y). */
+const FLAT = { viewProjection: [0.25, 0, 0, 0, 0, 0.25, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], width: 8, height: 8 };
+
+describe('screenError: the limit surface against the triangle at its centroid and edge midpoints', () => {
+  // Corners (0,0), (1,0), (0,1) of ptex 0. At barycentric (a, b, c) the triangle is at y = b + c,
+  // the surface at y = c + b²: the error is b − b², in pixels here.
+  const tri = [0, 0, 0, 0, 1, 0, 0, 0, 1];
+  it('one triangle: max 1/4 (the midpoints with b = 1/2), mean (2/9 + 1/4 + 1/4 + 0) / 4', () => {
+    const e = screenError(surface(), Float64Array.from(tri), FLAT);
+    expect(e.samples).toBe(4);
+    expect(e.max).toBeCloseTo(0.25, 15);
+    expect(e.mean).toBeCloseTo((2 / 9 + 0.5) / 4, 15);
+  });
+  it('a triangle whose corner does not evaluate is skipped; no samples, mean 0', () => {
+    const e = screenError(surface(3), Float64Array.from([...tri, 3, 0, 0, 3, 1, 0, 3, 0, 1]), FLAT);
+    expect(e.samples).toBe(4);
+    expect(screenError(surface(0), Float64Array.from(tri), FLAT)).toEqual({ max: 0, mean: 0, samples: 0 });
+  });
+  it('samples behind the eye or outside the image (10 % margin) are skipped', () => {
+    // Clip x = x/4 + s at the sites' u (and the line's x) 1/3, 1/2, 1/2, 0; clip y = y/4 + t at the
+    // line's y 2/3, 1/2, 1 (the largest), 1/2.
+    const shifted = (s: number, t: number) => ({ ...FLAT, viewProjection: [0.25, 0, 0, 0, 0, 0.25, 0, 0, 0, 0, 1, 0, s, t, 0, 1] });
+    const samples = (s: number, t: number) => screenError(surface(), Float64Array.from(tri), shifted(s, t)).samples;
+    expect(samples(0.95, 0)).toBe(4); // x ≤ 1.075
+    expect(samples(1, 0)).toBe(2); // the two at u = 1/2: 1.125
+    expect(samples(-1.12, 0)).toBe(3); // the one at u = 0: −1.12
+    expect(samples(0, 0.9)).toBe(3); // the line at y = 1: 1.15
+    expect(samples(0, -1.12)).toBe(4); // the surface's lowest y is 1/4 (b = 1/2, c = 0): −1.0575
+    expect(samples(0, -1.2)).toBe(3); // … −1.1375, and the line's there (1/2) −1.075: that site leaves
+    // w = 0 (≤ 1e-9): behind the eye.
+    const behind = { ...FLAT, viewProjection: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0] };
+    expect(screenError(surface(), Float64Array.from(tri), behind).samples).toBe(0);
+  });
+  it('a general projection: the same as projecting each point by hand', () => {
+    const M = [0.9, 0.1, 0.05, 0.2, -0.2, 1.1, 0.1, 0.3, 0.3, -0.1, 1.2, 0.1, 0.05, -0.1, 0.2, 1.4];
+    const o = { viewProjection: M, width: 640, height: 480 };
+    const px = (x: number, y: number, z: number) => {
+      const w = M[3]! * x + M[7]! * y + M[11]! * z + M[15]!;
+      return [
+        ((M[0]! * x + M[4]! * y + M[8]! * z + M[12]!) / w) * 320 + 320,
+        240 - ((M[1]! * x + M[5]! * y + M[9]! * z + M[13]!) / w) * 240,
+      ];
+    };
+    const S = (u: number, v: number) => [u, v + u * u, 0] as const;
+    const sites = [
+      [1 / 3, 1 / 3, 1 / 3],
+      [0.5, 0.5, 0],
+      [0, 0.5, 0.5],
+      [0.5, 0, 0.5],
+    ];
+    const d = sites.map(([a, b, c]) => {
+      const [p, q] = [px(...S(b!, c!)), px(b!, b! + c!, 0)];
+      return Math.hypot(p[0]! - q[0]!, p[1]! - q[1]!);
+    });
+    const e = screenError(surface(), Float64Array.from(tri), o);
+    expect(e.samples).toBe(4);
+    expect(e.max).toBeCloseTo(Math.max(...d), 10);
+    expect(e.mean).toBeCloseTo(d.reduce((x, y) => x + y) / 4, 10);
+  });
+});
+
+describe('meshScreenError: written triangles against the reference surface at ten sites', () => {
+  /** Vertices at S(u, v) of ptex 0, recorded there (or −1: not recorded). */
+  const mesh = (uvs: number[][], triangles: number[], recorded = uvs.map(() => 0)): LocatedMesh => ({
+    positions: Float64Array.from(uvs.flatMap(([u, v]) => [u!, v! + u! * u!, 0])),
+    triangles: Uint32Array.from(triangles),
+    ptex: Int32Array.from(recorded),
+    uv: Float64Array.from(uvs.flat()),
+  });
+  // Error b − b² at (a, b, c): corners 0; midpoints 1/4, 1/4, 0; centroid 2/9; (4,1,1)/6 sites 5/36, 2/9, 5/36.
+  const ONE = 0.25 + 0.25 + 2 / 9 + 5 / 36 + 2 / 9 + 5 / 36;
+  it('one triangle: ten samples, max 1/4 at the first midpoint, mean (sum of the ten) / 10', () => {
+    const e = meshScreenError(
+      surface(),
+      mesh(
+        [
+          [0, 0],
+          [1, 0],
+          [0, 1],
+        ],
+        [0, 1, 2],
+      ),
+      FLAT,
+    );
+    expect(e.samples).toBe(10);
+    expect(e.unlocated).toBe(0);
+    expect(e.worst).toBe(0);
+    expect(e.max).toBeCloseTo(0.25, 15);
+    expect(e.mean).toBeCloseTo(ONE / 10, 15);
+  });
+  it('a second triangle sharing two corners measures only its new corner; worst names the worse triangle', () => {
+    // Triangle 1: (1,0), (1,1), (0,1): at (a, b, c) u = a + b, and the error is u − u².
+    const m = mesh(
+      [
+        [0, 0],
+        [1, 0],
+        [0, 1],
+        [1, 1],
+      ],
+      [0, 1, 2, 1, 3, 2],
+    );
+    const e = meshScreenError(surface(), m, FLAT);
+    expect(e.samples).toBe(10 + 7 + 1);
+    expect(e.unlocated).toBe(0);
+    // Its sites: midpoints 0, 1/4, 1/4; centroid 2/9; (4,1,1)/6: 5/36, 5/36, 2/9 — triangle 0's sum.
+    expect(e.max).toBeCloseTo(0.25, 15);
+    expect(e.mean).toBeCloseTo((2 * ONE) / 18, 15);
+    expect(e.worst).toBe(0);
+  });
+  it('a corner recorded on no face is found on the others’ face by Gauss-Newton', () => {
+    const recorded = meshScreenError(
+      surface(),
+      mesh(
+        [
+          [0, 0],
+          [0.7, 0.1],
+          [0.2, 0.9],
+        ],
+        [0, 1, 2],
+      ),
+      FLAT,
+    );
+    const found = meshScreenError(
+      surface(),
+      mesh(
+        [
+          [0, 0],
+          [0.7, 0.1],
+          [0.2, 0.9],
+        ],
+        [0, 1, 2],
+        [0, -1, 0],
+      ),
+      FLAT,
+    );
+    expect(found.samples).toBe(10);
+    expect(found.max).toBeCloseTo(recorded.max, 9);
+    expect(found.mean).toBeCloseTo(recorded.mean, 9);
+    // Two corners unrecorded: found from the one left.
+    const two = meshScreenError(
+      surface(),
+      mesh(
+        [
+          [0, 0],
+          [0.7, 0.1],
+          [0.2, 0.9],
+        ],
+        [0, 1, 2],
+        [-1, -1, 0],
+      ),
+      FLAT,
+    );
+    expect(two.max).toBeCloseTo(recorded.max, 9);
+  });
+  it('a triangle with no recorded corner is unlocated; one whose face fails is skipped', () => {
+    const e = meshScreenError(
+      surface(),
+      mesh(
+        [
+          [0, 0],
+          [1, 0],
+          [0, 1],
+        ],
+        [0, 1, 2],
+        [-1, -1, -1],
+      ),
+      FLAT,
+    );
+    expect([e.unlocated, e.samples, e.max, e.mean, e.worst]).toEqual([1, 0, 0, 0, -1]);
+    const failed = meshScreenError(
+      surface(0),
+      mesh(
+        [
+          [0, 0],
+          [1, 0],
+          [0, 1],
+        ],
+        [0, 1, 2],
+      ),
+      FLAT,
+    );
+    expect([failed.unlocated, failed.samples]).toEqual([0, 0]);
+  });
+  it('a written vertex off the surface: its corner sample is the distance', () => {
+    const m = mesh(
+      [
+        [0, 0],
+        [1, 0],
+        [0, 1],
+      ],
+      [0, 1, 2],
+    );
+    m.positions[7] += 0.5; // vertex 2 (0, 1) moved up by 0.5, still recorded at (0, 1)
+    const e = meshScreenError(surface(), m, FLAT);
+    expect(e.max).toBeCloseTo(0.5, 15);
+  });
+});
