@@ -8,7 +8,7 @@ import { LimitEvaluator } from '../../src/eval/limit.js';
 import { cubeCage, gridCage, pyramidCage, torusCage } from '../../src/mesh/builtin.js';
 import type { Cage } from '../../src/mesh/cage.js';
 import { buildPlan } from '../../src/plan/plan.js';
-import { type Tessellation, tessellateUniform } from '../../src/tess/uniform.js';
+import { type Tessellation, faceBlockOffsets, tessLayout, tessellateUniform } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
 import { thrown } from '../helpers.js';
 
@@ -198,5 +198,31 @@ describe('option errors', () => {
   it('odd K is fine on an all-quad cage; K outside 1..1024 or fractional is an option error', () => {
     expect(tessellate(cubeCage(), 1).triangles.length / 3).toBe(12);
     for (const K of [0, -2, 1025, 2.5, NaN]) expect(thrown(() => tessellate(cubeCage(), K)).kind).toBe('option');
+  });
+});
+
+describe('32-bit limits', () => {
+  it('more than 2^32 vertices: faceBlockOffsets refuses (no allocation); just under, the exact offsets', () => {
+    // A 64 × 64 grid at K = 1024: 4 225 cage vertices + 8 320 edges × 1 023 + 4 096 faces × 1 023² > 2^32.
+    const cage = gridCage(64);
+    const plan = buildPlan(cage);
+    const base = buildTopology(cage).level;
+    const layout = tessLayout(plan, base);
+    const e = thrown(() => faceBlockOffsets(layout, base, 1024));
+    expect([e.kind, e.detail]).toEqual(['limit', 'tessellation with 1024 segments has more than 2^32 vertices']);
+    expect(thrown(() => tessellateUniform(plan, base, new LimitEvaluator(plan, cage.positions), 1024)).kind).toBe('limit');
+    // K = 1000: 4 225 + 8 320·999 + 4 096·999² = 4 096 128 001 vertices, under 2^32: the exact offsets.
+    const blocks = faceBlockOffsets(layout, base, 1000);
+    expect(blocks[0]).toBe(4225 + 8320 * 999);
+    expect(blocks[1]! - blocks[0]!).toBe(999 * 999);
+    expect(blocks[4096]).toBe(4225 + 8320 * 999 + 4096 * 999 * 999);
+  });
+  it('more than 2^32 triangle indices: an error before anything is allocated', () => {
+    // 729 quads at K = 1024: 3 · 729 · 2 · 1024² = 4.59·10⁹ indices, 763 M vertices.
+    const cage = gridCage(27);
+    const plan = buildPlan(cage);
+    const base = buildTopology(cage).level;
+    const e = thrown(() => tessellateUniform(plan, base, new LimitEvaluator(plan, cage.positions), 1024));
+    expect([e.kind, e.detail]).toEqual(['limit', 'tessellation with 1024 segments has more than 2^32 triangle indices']);
   });
 });
