@@ -91,25 +91,11 @@ function holdsTheBound(path: string): void {
 }
 
 describe('the adaptive error bound, measured on the written triangles', () => {
-  // Under `make mutation` fourteen of the fast ones (test/helpers.ts).
+  // Under `make mutation` five of the fast ones: smooth, a boundary corner, a dart, face-varying
+  // boundaries, Chaikin creases (test/helpers.ts).
   const measured = mutationSample(
     SHAPES.filter((p) => !SLOW.has(p)),
-    [
-      'cube',
-      'torus',
-      'edgecorner',
-      'edgenone',
-      'tent_creases0',
-      'flap',
-      'flap2',
-      'dart_edgecorner',
-      'dart_edgeonly',
-      'fvar_bound1',
-      'hole_test1',
-      'chaikin2',
-      'nonman_bareverts',
-      'square_hedit0',
-    ].map((s) => `opensubdiv/catmark_${s}.obj`),
+    ['cube', 'edgecorner', 'dart_edgecorner', 'fvar_bound1', 'chaikin2'].map((s) => `opensubdiv/catmark_${s}.obj`),
   );
   test.each(measured)('%s: largest on-screen error ≤ 1.5× the target', holdsTheBound, 300_000);
   // Reported as skipped, not left out, unless CCSUBDIV_FULL=1 runs them.
