@@ -74,14 +74,23 @@ describe('bad input', () => {
       { file: 'd.obj' },
     ]);
     const nan = thrown(() => buildUVCage({ ...c, uvs: Float64Array.of(0, 0, 1, Number.NaN), faceUVs: Uint32Array.of(0, 1, 0) }));
-    expect([nan.kind, nan.detail, nan.location]).toEqual(['geometry', 'texture coordinate 1 is not finite', {}]);
+    expect([nan.kind, nan.detail, nan.location]).toStrictEqual(['geometry', 'texture coordinate 1 is not finite', {}]);
+    // UVs without per-corner indices (or the reverse) are no UVs.
+    expect(thrown(() => buildUVCage({ ...c, uvs: new Float64Array(2) })).detail).toBe(
+      'the cage has no texture coordinates (vt with per-corner indices)',
+    );
+    expect(thrown(() => buildUVCage({ ...c, faceUVs: new Uint32Array(3) })).kind).toBe('topology');
     const none = thrown(() => buildUVCage(c, { file: 'e.obj' }));
     expect([none.kind, none.location]).toEqual(['topology', { file: 'e.obj' }]);
     expect(none.detail).toBe('the cage has no texture coordinates (vt with per-corner indices)');
     const short = thrown(() => buildUVCage({ ...c, uvs: new Float64Array(2), faceUVs: new Uint32Array(2) }));
-    expect(short.detail).toBe('2 texture indices for 3 face corners; every corner needs one');
+    expect([short.kind, short.detail]).toEqual(['topology', '2 texture indices for 3 face corners; every corner needs one']);
     const range = thrown(() => buildUVCage({ ...c, uvs: new Float64Array(2), faceUVs: Uint32Array.from([0, 1, 0]) }));
-    expect([range.detail, range.location]).toEqual(['texture index 1 is out of range (the cage has 1 texture coordinates)', { face: 0 }]);
+    expect([range.kind, range.detail, range.location]).toStrictEqual([
+      'topology',
+      'texture index 1 is out of range (the cage has 1 texture coordinates)',
+      { face: 0 },
+    ]);
     // The last index in range is accepted.
     expect(buildUVCage({ ...c, uvs: new Float64Array(4), faceUVs: Uint32Array.from([0, 1, 0]) }).cage.positions.length).toBe(9);
   });
@@ -108,6 +117,7 @@ describe('bad input', () => {
     }
     expect(parseFaceVarying('0')).toBe('none');
     for (const bad of ['6', '01', ' 1', 'all ']) {
+      expect(thrown(() => parseFaceVarying(bad)).kind).toBe('option');
       expect(thrown(() => parseFaceVarying(bad)).detail).toBe(
         `face-varying interpolation must be one of none, corners-only, corners-plus1, corners-plus2, boundaries, all (or 0..5), got '${bad}'`,
       );
@@ -201,6 +211,8 @@ describe('bowtie UVs: a uv index in two separate fans around a vertex (OpenSubdi
   it('the centre has three values: a (in two fans), b in face 1, b in face 2', () => {
     const { uv, ws } = centre('none');
     expect(ws.map((w) => uv.uvIndex[w])).toEqual([0, 1, 1]);
+    // a's span is disjoint (two fans): tagged a corner even in none; each b spans one face.
+    expect(cornerTags(uv)).toEqual(['4/0']);
     // a is left in two fans: the one bowtie value of the UV cage.
     expect(bowtieUVs(uv)).toBe(1);
   });
@@ -455,6 +467,32 @@ describe('face-varying modes: which values become corners', () => {
     expect(bowtieUVs(buildUVCage(cage, { mode: 'none' }))).toBe(0);
   });
 
+  it('one value of an interior vertex spans one face: corners-plus2 sharpens its sibling too, either way round', () => {
+    // The seam 1–5–4 cuts face 0 off at vertex 5 (its value is used first), or 5–6–…: the seam
+    // 9–5–6 cuts face 4 off (the plain value, faces 0, 1, 3, comes first).
+    const first = byMode(gridCage(3, (f, v) => (f === 0 && (v === 1 || v === 4 || v === 5) ? v + V : v)));
+    expect(first['corners-plus1'].corners).toContain('5/21');
+    expect(first['corners-plus1'].corners).not.toContain('5/5');
+    expect(first['corners-plus2'].corners).toEqual(expect.arrayContaining(['5/5', '5/21']));
+    const last = byMode(gridCage(3, (f, v) => (f === 4 && (v === 5 || v === 6 || v === 9) ? v + V : v)));
+    expect(last['corners-plus1'].corners).toContain('5/21');
+    expect(last['corners-plus1'].corners).not.toContain('5/5');
+    expect(last['corners-plus2'].corners).toEqual(expect.arrayContaining(['5/5', '5/21']));
+    expect(last['corners-only'].corners).not.toContain('5/5');
+  });
+
+  it("a semisharp edge at the next vertex's value is not the dart's (the two-value rule needs two values)", () => {
+    // Vertex 10's value follows 9's in the value list; edge 10–11 (2) is in its span only.
+    const m = byMode(gridCage(3, dartUV, { creaseVertices: Uint32Array.of(10, 11), creaseSharpness: Float32Array.of(2) }));
+    expect(m['corners-plus1']).toEqual({ corners: ONE_FACE, sharpened: 6 });
+  });
+
+  it('only sharp edges become UV-cage creases (a smooth interior edge is none)', () => {
+    const uv = buildUVCage(gridCage(3, dartUV), { mode: 'none' });
+    // The 12 boundary edges (∞); the seam is smooth in the mesh: the UV cage's boundary there.
+    expect(Array.from(uv.cage.creaseSharpness)).toEqual(new Array(12).fill(10));
+  });
+
   it('edge-and-corner: the mesh already makes its one-face corners sharp, none adds them again', () => {
     const m = byMode(gridCage(3, dartUV, { options: { boundary: 'edge-and-corner' } }));
     expect(m.none).toEqual({ corners: ['0/0', '3/3', '12/12', '15/15'], sharpened: 0 });
@@ -506,5 +544,45 @@ describe('all: bilinear subdivision, exactly', () => {
     for (let k = 0; k < l1.faceVertices.length; k++) {
       expect([c1[2 * k], c1[2 * k + 1]]).toEqual(xy(p1, l1.faceVertices[k]!).slice(0, 2));
     }
+  });
+});
+
+describe('sibling numbering (OpenSubdiv 3.5) beyond two values', () => {
+  /** UV-cage vertices of mesh vertex 0 and their uv indices. */
+  const valuesAt0 = (cage: ReturnType<typeof makeCage>) => {
+    const uv = buildUVCage(cage, { mode: 'none' });
+    return [...uv.meshVertex.keys()].filter((w) => uv.meshVertex[w] === 0).map((w) => uv.uvIndex[w]);
+  };
+  /** n triangles around vertex 0 (ring 1..n, closed fan); `uvAt0[i]` is triangle i's uv index at 0, ring vertex k has uv 10 + k. */
+  const fan = (uvAt0: number[]) => {
+    const n = uvAt0.length;
+    const positions = [0, 0, 0];
+    for (let k = 0; k < n; k++) positions.push(Math.cos((2 * Math.PI * k) / n), Math.sin((2 * Math.PI * k) / n), 0);
+    const faces = uvAt0.map((_, i) => [0, 1 + i, 1 + ((i + 1) % n)]);
+    const faceUVs = faces.flatMap((f, i) => f.map((v) => (v === 0 ? uvAt0[i]! : 10 + v)));
+    return makeCage(positions, faces, { uvs: new Float64Array(2 * (11 + n)), faceUVs: Uint32Array.from(faceUVs) });
+  };
+  it('five values around a vertex: five siblings (a lookup that finds nothing makes a new one each time)', () => {
+    expect(valuesAt0(fan([0, 1, 2, 3, 4]))).toEqual([0, 1, 2, 3, 4]);
+  });
+  it('a b c b around a vertex: from three values on the lookup is complete, b is one sibling in two fans', () => {
+    expect(valuesAt0(fan([0, 1, 2, 1])).sort()).toEqual([0, 1, 2]);
+  });
+  it('a b a b at a non-manifold vertex (two fans of two quads): the complete lookup, two siblings', () => {
+    // Fan 1: quads 0 and 1 over edge 0–3; fan 2: quads 2 and 3 over edge 0–8, on the other side.
+    const cage = makeCage(
+      [0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, -1, 1, 0, -1, 0, 0, 0, -1, 0.5, 1, -1, 0.5, 1, 0, 0.5, 1, 1, 0.5, 0, 1, 0.5],
+      [
+        [0, 1, 2, 3],
+        [0, 3, 4, 5],
+        [0, 6, 7, 8],
+        [0, 8, 9, 10],
+      ],
+      {
+        uvs: new Float64Array(2 * 20),
+        faceUVs: Uint32Array.from([0, 11, 12, 13, 1, 13, 14, 15, 0, 16, 17, 18, 1, 18, 19, 10]),
+      },
+    );
+    expect(valuesAt0(cage)).toEqual([0, 1]);
   });
 });
