@@ -17,7 +17,10 @@ const TESTS: Record<string, string[]> = {
   tess: ['test/tess'],
 };
 const modules = (process.env.MUTATE ?? Object.keys(TESTS).join(',')).split(',').filter(Boolean);
-const include = [...new Set(modules.flatMap((m) => TESTS[m] ?? []))].map((t) => (t.endsWith('.ts') ? t : `${t}/**/*.test.ts`));
+// MUTATION_TESTS (comma-separated files or folders) replaces the module's list: a file's own
+// tests, for a run over one file (`--mutate`) whose module's tests take minutes per mutant.
+const chosen = process.env.MUTATION_TESTS?.split(',').filter(Boolean) ?? modules.flatMap((m) => TESTS[m] ?? []);
+const include = [...new Set(chosen)].map((t) => (t.endsWith('.ts') ? t : `${t}/**/*.test.ts`));
 
 // Not mergeConfig: it would append this include list to the base's instead of replacing it.
 // CCSUBDIV_MUTATION: the loops over every shared shape run a sample (test/helpers.ts mutationSample).
