@@ -198,6 +198,7 @@ describe('option errors', () => {
   it('odd K is fine on an all-quad cage; K outside 1..1024 or fractional is an option error', () => {
     expect(tessellate(cubeCage(), 1).triangles.length / 3).toBe(12);
     for (const K of [0, -2, 1025, 2.5, NaN]) expect(thrown(() => tessellate(cubeCage(), K)).kind).toBe('option');
+    expect(thrown(() => tessellate(cubeCage(), 1025)).detail).toBe('segments must be an integer from 1 to 1024, got 1025');
   });
 });
 

@@ -12,7 +12,7 @@ import { parseObj } from '../../src/mesh/obj.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { tessellateAdaptive } from '../../src/tess/adaptive.js';
 import { tessellateUniform } from '../../src/tess/uniform.js';
-import { tessellateUVAdaptive, tessellateUVUniform } from '../../src/tess/uv.js';
+import { tessellateUVAdaptive, tessellateUVUniform, uvFactors } from '../../src/tess/uv.js';
 import { buildTopology } from '../../src/topology/build.js';
 import { UV_CUBE } from '../helpers.js';
 
@@ -88,6 +88,11 @@ describe('UV tessellation', () => {
     const mesh = tessellateAdaptive(plan, base, ev, { edge, face });
     const t = tessellateUVAdaptive(uvEv.plan, uvBase, uvLimit, base, { edge, face });
     expect(t.uvTriangles.length).toBe(mesh.triangles.length);
+    // uvFactors: each UV edge gets its mesh edge's factor, the face factors are a copy.
+    const carried = uvFactors(base, uvBase, { edge, face });
+    for (let k = 0; k < uvBase.faceEdges.length; k++) expect(carried.edge[uvBase.faceEdges[k]!]).toBe(edge[base.faceEdges[k]!]);
+    expect(carried.face).not.toBe(face);
+    expect(Array.from(carried.face)).toEqual(Array.from(face));
     // Every UV index is in range and its UV inside the layout's box.
     for (const w of t.uvTriangles) {
       expect(w).toBeLessThan(t.uvs.length / 2);

@@ -20,7 +20,7 @@ import { type Tessellation, tessellateUniform } from '../../src/tess/uniform.js'
 import { type UVTessellation, tessellateUVAdaptive, tessellateUVUniform } from '../../src/tess/uv.js';
 import { TEXTURED_VERTEX_FLOATS, uvWeldable, weldUVs } from '../../src/tess/uvWeld.js';
 import { buildTopology } from '../../src/topology/build.js';
-import { UV_CUBE, mutationSample } from '../helpers.js';
+import { UV_CUBE, mutationSample, thrown } from '../helpers.js';
 
 const shapes = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes', 'opensubdiv');
 
@@ -83,6 +83,75 @@ describe('weldUVs', () => {
     const outOfRange = uv.uvTriangles.slice();
     outOfRange[5] = uv.uvs.length;
     expect(() => weldUVs(mesh, { ...uv, uvTriangles: outOfRange })).toThrow(/UV vertex \d+ of/);
+  });
+});
+
+describe('weldUVs and uvWeldable, word for word', () => {
+  const { cage } = parseObj(UV_CUBE);
+  const plan = buildPlan(cage);
+  const base = buildTopology(cage).level;
+  const uvEv = new UVEvaluator(cage);
+  const uvBase = buildTopology(uvEv.uv.cage).level;
+  const mesh = tessellateUniform(plan, base, new LimitEvaluator(plan, cage.positions), 2);
+  const uv = tessellateUVUniform(uvEv.plan, uvBase, new LimitEvaluator(uvEv.plan, uvEv.uv.cage.positions), 2);
+  const nMesh = mesh.positions.length / 3;
+  const nUV = uv.uvs.length / 2;
+  const error = (m: Tessellation, u: UVTessellation) => {
+    const e = thrown(() => weldUVs(m, u));
+    return [e.kind, e.detail];
+  };
+
+  it('the errors: other triangle counts, an index one past the end (either stream), a UV vertex on two mesh vertices', () => {
+    const nT = mesh.triangles.length / 3;
+    expect(error(mesh, { ...uv, uvTriangles: uv.uvTriangles.subarray(3) })).toEqual([
+      'option',
+      `UV weld: the mesh has ${nT} triangles, its UVs ${nT - 1}`,
+    ]);
+    const pastMesh = mesh.triangles.slice();
+    pastMesh[4] = nMesh;
+    expect(error({ ...mesh, triangles: pastMesh }, uv)).toEqual([
+      'option',
+      `UV weld: triangle 1 uses vertex ${nMesh} of ${nMesh} and UV vertex ${uv.uvTriangles[4]} of ${nUV}`,
+    ]);
+    const pastUV = uv.uvTriangles.slice();
+    pastUV[7] = nUV;
+    expect(error(mesh, { ...uv, uvTriangles: pastUV })).toEqual([
+      'option',
+      `UV weld: triangle 2 uses vertex ${mesh.triangles[7]} of ${nMesh} and UV vertex ${nUV} of ${nUV}`,
+    ]);
+    // Corner 4 (triangle 1) takes the UV vertex of corner 0, which lies on another mesh vertex.
+    const crossed = uv.uvTriangles.slice();
+    crossed[4] = crossed[0]!;
+    expect(mesh.triangles[4]).not.toBe(mesh.triangles[0]);
+    expect(error(mesh, { ...uv, uvTriangles: crossed })).toEqual([
+      'option',
+      `UV weld: UV vertex ${crossed[0]} lies on mesh vertices ${mesh.triangles[0]} and ${mesh.triangles[4]} (triangle 1)`,
+    ]);
+  });
+
+  it('a UV vertex no triangle uses is zeros; the indices are a copy', () => {
+    const extra = { uvs: Float64Array.from([...uv.uvs, 0.5, 0.5]), uvTriangles: uv.uvTriangles };
+    const w = weldUVs(mesh, extra);
+    expect(Array.from(w.vertices.subarray(TEXTURED_VERTEX_FLOATS * nUV))).toEqual(new Array(TEXTURED_VERTEX_FLOATS).fill(0));
+    expect(w.indices).not.toBe(uv.uvTriangles);
+    expect(Array.from(w.indices)).toEqual(Array.from(uv.uvTriangles));
+  });
+
+  it('uvWeldable: other faces, a UV vertex on two mesh vertices, each with its reason', () => {
+    expect(uvWeldable(base, uvBase)).toEqual({ ok: true });
+    const two = buildTopology(parseObj('v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n').cage).level;
+    expect(uvWeldable(base, two)).toEqual({ ok: false, reason: 'the UV cage has other faces than the mesh' });
+    // Two quads over four vertices each: the "UV cage" joins mesh vertices 4 and 0 (corner 4 of face 1).
+    const apart = buildTopology(
+      parseObj('v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 3 0 0\nv 3 1 0\nv 2 1 0\nf 1 2 3 4\nf 5 6 7 8\n').cage,
+    ).level;
+    const joined = buildTopology(
+      parseObj('v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 3 0 0\nv 3 1 0\nv 2 1 0\nf 1 2 3 4\nf 1 5 6 7\n').cage,
+    ).level;
+    expect(uvWeldable(apart, joined)).toEqual({
+      ok: false,
+      reason: 'UV-cage vertex 0 lies on mesh vertexs 0 and 4, which the surface keeps apart',
+    });
   });
 });
 
