@@ -151,7 +151,7 @@ describe('screenError: the limit surface against the triangle at its centroid an
       [0, 0.5, 0.5],
       [0.5, 0, 0.5],
     ];
-    const d = sites.map(([a, b, c]) => {
+    const d = sites.map(([, b, c]) => {
       const [p, q] = [px(...S(b!, c!)), px(b!, b! + c!, 0)];
       return Math.hypot(p[0]! - q[0]!, p[1]! - q[1]!);
     });
