@@ -50,6 +50,18 @@ export class DescentEvaluator {
   private readonly tangentPair = new Float64Array(6);
   /** Whether the last evaluateCells was exactly on a corner whose tangents vanish. */
   private lastVanishing = false;
+  /** Whether the last evaluateCells took the corner short cut (Form.Corner). */
+  private lastCorner = false;
+  /**
+   * Whether a sample exactly on an irregular corner takes du and dv from the finest level
+   * (evaluate's second pass: OpenSubdiv's derivatives there, as LimitEvaluator gives them)
+   * instead of the short cut's chords. On by default. evaluate.wgsl has no such pass: the GPU
+   * outputs no du, dv but to the displacement's vector frame, and float32 points of the finest
+   * level do not resolve them (tried: 0.108° of displaced normals and 7.1e-6 × diagonal against
+   * 0.021° and 2.8e-7 with the chords, catmark_cube) — so the GPU's CPU mirrors (FastSurface,
+   * the ring-step test) turn it off.
+   */
+  exactCornerDerivatives = true;
   private readonly inside = new Float64Array(12);
   /** Form.Gregory: the cell's 20 Gregory points (x, y, z each) by cell corner. */
   private readonly gregory = new Float64Array(60);
@@ -288,20 +300,32 @@ export class DescentEvaluator {
    * cell on toward its EV block by block; then one of three forms (Form) is evaluated.
    */
   evaluate(ptex: number, u: number, v: number, out: Float64Array): boolean {
-    // On a corner whose tangents vanish (evaluateGregory's result), the normal from a second
-    // pass VANISHING_STEP into the face (evaluatePtex's loop; position, du and dv stay).
-    const ok = this.evaluateCells(ptex, u, v, out);
-    if (!ok || !this.lastVanishing) return ok;
+    // A second pass where the first one needs it: exactly on an irregular corner (the short
+    // cut: exact position and normal), du and dv from the descent without the short cut, to the
+    // finest level's patch as OpenSubdiv evaluates there (CPU only: exactCornerDerivatives); on a
+    // corner whose tangents vanish (evaluateGregory's result), the normal VANISHING_STEP into the
+    // face (evaluatePtex's loop).
+    const ok = this.evaluateCells(ptex, u, v, out, true);
+    if (!ok) return ok;
     const inside = this.inside;
-    this.evaluateCells(ptex, u + (0.5 - u) * VANISHING_STEP, v + (0.5 - v) * VANISHING_STEP, inside);
-    for (let i = 9; i < 12; i++) out[i] = inside[i]!;
+    if (this.lastCorner && this.exactCornerDerivatives) {
+      const steps = this.ringStepsRead;
+      this.evaluateCells(ptex, u, v, inside, false);
+      for (let i = 3; i < 9; i++) out[i] = inside[i]!;
+      this.ringStepsRead = Math.max(steps, this.ringStepsRead);
+    } else if (this.lastVanishing) {
+      this.evaluateCells(ptex, u + (0.5 - u) * VANISHING_STEP, v + (0.5 - v) * VANISHING_STEP, inside, true);
+      for (let i = 9; i < 12; i++) out[i] = inside[i]!;
+    }
     this.lastVanishing = false;
+    this.lastCorner = false;
     return true;
   }
 
   /** The descent of evaluate (WGSL evaluateCells); sets lastVanishing. */
-  private evaluateCells(ptex: number, u: number, v: number, out: Float64Array): boolean {
+  private evaluateCells(ptex: number, u: number, v: number, out: Float64Array, shortCut: boolean): boolean {
     this.lastVanishing = false;
+    this.lastCorner = false;
     const { plan, descent: d } = this;
     this.ringStepsRead = 0;
     const cells = d.cells;
@@ -352,7 +376,7 @@ export class DescentEvaluator {
       // Split: a sample exactly on an irregular corner with an exact limit takes the short cut:
       // its normal from the exact one-sided limit tangents (cell words 10 + 2k, 11 + 2k).
       const mask = cells[base + 5]!;
-      if (mask !== 0 && (s === 0 || s === 1) && (t === 0 || t === 1)) {
+      if (mask !== 0 && shortCut && (s === 0 || s === 1) && (t === 0 || t === 1)) {
         k = s === 0 ? (t === 0 ? 0 : 3) : t === 0 ? 1 : 2;
         if ((mask >> k) & 1) {
           form = Form.Corner;
@@ -391,7 +415,7 @@ export class DescentEvaluator {
           form = Form.Gregory;
           break;
         }
-        if (block === 0 && s === CORNER_X[k0] && t === CORNER_Y[k0]) {
+        if (block === 0 && shortCut && s === CORNER_X[k0] && t === CORNER_Y[k0]) {
           form = Form.Corner;
           break;
         }
@@ -448,6 +472,7 @@ export class DescentEvaluator {
       this.innerSample(ids[0]!, ids[1]!, ids[2]!, ids[3]!, s, t, scale, N, out);
     } else if (form === Form.Corner) {
       this.cornerSample(ids[0]!, ids[1]!, ids[2]!, k, nrm, scale, out);
+      this.lastCorner = true;
     } else {
       out.fill(0, 0, 9);
       normalFromDerivatives(out);

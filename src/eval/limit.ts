@@ -74,7 +74,7 @@ const QUADRANT_CORNER = [0, 1, 3, 2];
 export class LimitEvaluator {
   /**
    * How the last sample was evaluated: 1 on a patch (exact), 2 at an irregular corner's limit
-   * point (exact position and normal), 3 in an innermost cell (position interpolated between
+   * point (exact position and normal; du, dv of the finest level's patch there), 3 in an innermost cell (position interpolated between
    * exact corner limit points, normal between their exact one-sided limit normals), 0 no surface.
    */
   lastSampleKind = 0;
@@ -86,7 +86,10 @@ export class LimitEvaluator {
   lastSampleNearDegenerate = false;
   /** Whether the last innermost-cell sample was exactly on a corner whose tangents vanish (evaluateGregory). */
   private lastVanishing = false;
+  /** Off while evaluate takes an irregular corner's du and dv from the finest level (the descent without evalCorner). */
+  private cornerShortCut = true;
   private readonly inside = new Float64Array(12);
+  private readonly atCorner = new Float64Array(12);
   /** Plan points (x, y, z each): the stencils applied to the cage positions. */
   readonly points: Float64Array;
   private readonly roots = new Map<number, MiniNode>();
@@ -183,7 +186,20 @@ export class LimitEvaluator {
       this.lastSampleKind = 0;
     }
     if (ok && this.lastSampleKind === 1) normalFromDerivatives(out);
-    if (ok && this.lastVanishing) {
+    if (ok && this.lastSampleKind === 2) {
+      // Exactly on an irregular corner: position and normal are the exact limit's (evalCorner),
+      // du and dv OpenSubdiv's — the derivatives of the patch at the finest level there (a
+      // Gregory end cap, or the regular patch a feature corner becomes): the descent again
+      // without the short cut. Kind and flags stay this sample's.
+      const near = this.lastSampleNearDegenerate;
+      this.cornerShortCut = false;
+      this.evaluate(ptex, u, v, this.atCorner);
+      this.cornerShortCut = true;
+      for (let i = 3; i < 9; i++) out[i] = this.atCorner[i]!;
+      this.lastSampleKind = 2;
+      this.lastSampleNearDegenerate = near;
+      this.lastVanishing = false;
+    } else if (ok && this.lastVanishing) {
       // Exactly on a corner whose tangents vanish (evaluateGregory): the normal VANISHING_STEP
       // into the face, as DescentEvaluator and the GPU take it. Kind and flags stay this sample's.
       const kind = this.lastSampleKind;
@@ -272,7 +288,7 @@ export class LimitEvaluator {
     }
     // A sample exactly on an irregular corner: the surface passes through that vertex's limit
     // point, so no further subdivision is needed (and a 9×9 grid never recurses deeply).
-    if ((s === 0 || s === 1) && (t === 0 || t === 1)) {
+    if (this.cornerShortCut && (s === 0 || s === 1) && (t === 0 || t === 1)) {
       const k = s === 0 ? (t === 0 ? 0 : 3) : t === 0 ? 1 : 2;
       if (irregularCorners(lv, face).includes(k) && cornerIsExact(lv, face, k)) {
         this.evalCorner(node, face, k, scale, out);
@@ -374,7 +390,8 @@ export class LimitEvaluator {
   /**
    * At corner k of a cell whose vertex is irregular: the exact limit point, the exact
    * one-sided limit normal (oneSidedTangentWeights), and as du, dv the cell's edge chords to
-   * its neighbouring corners' limit points projected onto that normal's tangent plane.
+   * its neighbouring corners' limit points projected onto that normal's tangent plane — which
+   * evaluate then replaces by the finest level's (its second descent, without this short cut).
    */
   private evalCorner(node: MiniNode, face: number, k: number, scale: number, out: Float64Array): void {
     this.lastSampleKind = 2;

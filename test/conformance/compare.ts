@@ -44,8 +44,8 @@ export interface LimitRow {
   maxDerivativeError: number;
   /**
    * The same at every other sample (ours an innermost cell, OpenSubdiv's an end cap or a patch
-   * beside one) but those exactly on an irregular corner above the finest level (our kind 2,
-   * the corner short cut: du, dv there are chords, not OpenSubdiv's end-cap derivatives).
+   * beside one), those exactly on an irregular corner included (our kind 2, the corner short
+   * cut: du, dv there from the descent to the finest level, as OpenSubdiv's end cap).
    */
   maxInnerDerivativeError: number;
   /**
@@ -138,7 +138,7 @@ export function compareRefine(
  * compareLimit's position and derivative bounds, each at most 10× the worst measured over all
  * shapes (docs/conformance.md): on the grid (× diagonal; measured 2.0e-7), where both evaluate a
  * regular patch (× diagonal; 1.5e-14: float64 rounding) and du, dv there (relative; 5.3e-10),
- * and du, dv at every other sample but the exact corners (innerDerivatives, relative; 3.0e-7,
+ * and du, dv at every other sample, the exact corners included (innerDerivatives, relative; 3.0e-7,
  * catmark_val2_nonman; INNER_DERIVATIVE_EXCEPTIONS apart).
  */
 export const LIMIT_BOUNDS = { grid: 2e-6, regular: 1e-13, derivatives: 5e-9, innerDerivatives: 1e-6 } as const;
@@ -310,7 +310,7 @@ export function compareLimit(
       kk.max = Math.max(kk.max, deg);
       byKind.set(key, kk);
       const bothRegular = regular && ev.lastSampleKind === 1;
-      if (ev.lastSampleKind !== 2) {
+      {
         for (const d of [3, 6]) {
           const len = Math.hypot(
             osd.du[3 * k]!,

@@ -409,6 +409,7 @@ describe('ring steps a uniform grid reads', () => {
   test.each(named)('%s: gridRingSteps(K) is the most any sample reads (or one more)', (name, file) => {
     const { cage, plan, descent } = compiledShape(file);
     const mirror = new DescentEvaluator(plan, descent, cage.positions);
+    mirror.exactCornerDerivatives = false; // as the GPU's writers evaluate (no finest-level pass at corners)
     const steps = gridRingSteps(plan, descent);
     const out = new Float64Array(12);
     const nonQuads = plan.ptexRootLevel.some((r) => r > 0);
