@@ -71,3 +71,24 @@ describe('tessellate: hard edges', () => {
     expect(widest).toBeGreaterThan(0.5);
   });
 });
+
+describe('render: hard edges', () => {
+  const skipGpu = process.env.CCSUBDIV_NO_GPU === '1';
+  const render = (out: string, ...extra: string[]) => {
+    const r = spawnSync(process.execPath, [CLI, 'render', CREASES2, '--size', '96x96', '-o', out, ...extra], {
+      encoding: 'utf8',
+      timeout: 240_000,
+    });
+    expect(r.status, r.stderr).toBe(0);
+    return { png: readFileSync(out), stdout: r.stdout };
+  };
+  it.skipIf(skipGpu)('--adaptive draws split normals too; --shared-normals does not', { timeout: 600_000 }, () => {
+    const split = render(join(tmp, 'split.png'), '--adaptive', '--error-px', '1');
+    const shared = render(join(tmp, 'shared.png'), '--adaptive', '--error-px', '1', '--shared-normals');
+    expect(split.stdout).toContain('normals split along hard edges');
+    expect(shared.stdout).not.toContain('normals split');
+    // The same triangles (the line's count), shaded differently along the hard edges.
+    expect(split.stdout.match(/(\d+) triangles/)![1]).toBe(shared.stdout.match(/(\d+) triangles/)![1]);
+    expect(split.png.equals(shared.png)).toBe(false);
+  });
+});

@@ -310,21 +310,19 @@ export function compareLimit(
       kk.max = Math.max(kk.max, deg);
       byKind.set(key, kk);
       const bothRegular = regular && ev.lastSampleKind === 1;
-      {
-        for (const d of [3, 6]) {
-          const len = Math.hypot(
-            osd.du[3 * k]!,
-            osd.du[3 * k + 1]!,
-            osd.du[3 * k + 2]!,
-            osd.dv[3 * k]!,
-            osd.dv[3 * k + 1]!,
-            osd.dv[3 * k + 2]!,
-          );
-          const ref = d === 3 ? osd.du : osd.dv;
-          const de = Math.hypot(out[d]! - ref[3 * k]!, out[d + 1]! - ref[3 * k + 1]!, out[d + 2]! - ref[3 * k + 2]!) / len;
-          if (bothRegular) maxDerivativeError = Math.max(maxDerivativeError, de);
-          else maxInnerDerivativeError = Math.max(maxInnerDerivativeError, de);
-        }
+      for (const d of [3, 6]) {
+        const len = Math.hypot(
+          osd.du[3 * k]!,
+          osd.du[3 * k + 1]!,
+          osd.du[3 * k + 2]!,
+          osd.dv[3 * k]!,
+          osd.dv[3 * k + 1]!,
+          osd.dv[3 * k + 2]!,
+        );
+        const ref = d === 3 ? osd.du : osd.dv;
+        const de = Math.hypot(out[d]! - ref[3 * k]!, out[d + 1]! - ref[3 * k + 1]!, out[d + 2]! - ref[3 * k + 2]!) / len;
+        if (bothRegular) maxDerivativeError = Math.max(maxDerivativeError, de);
+        else maxInnerDerivativeError = Math.max(maxInnerDerivativeError, de);
       }
     }
   }

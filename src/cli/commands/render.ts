@@ -149,10 +149,11 @@ ${SUBDIVISION_HELP}`,
           throw new CcError('limit', `the UVs for ${segments} segments do not fit this device; use fewer --segments`);
         }
         if (displaced) what += displacementNote(displaced);
-        // Hard edges (uniform, undisplaced): the K encoded again with the hard-edged output, whose
-        // vertices (one per position and normal side, the same 24-byte layout) and indices are drawn.
-        const hardEdges = !adaptive && !displaced && !args.options.has('shared-normals') && surface.normalCage.split;
-        if (hardEdges) {
+        // Hard edges (undisplaced): the hard-edged output, whose vertices (one per position and
+        // normal side, the same 24-byte layout) and indices are drawn — uniform: the K encoded
+        // again with it; adaptive: the CPU's split normals for the GPU's factors, welded on the GPU.
+        const hardEdges = !displaced && !args.options.has('shared-normals') && surface.normalCage.split && triangles > 0;
+        if (hardEdges && !adaptive) {
           const enc = nd.device.createCommandEncoder();
           surface.encode(enc, { segments: fixed.segments, uvs: needUVs, hardEdges: true, triangleInfo });
           nd.device.queue.submit([enc.finish()]);
@@ -160,8 +161,11 @@ ${SUBDIVISION_HELP}`,
         }
         // UVs: the UV cage's pass at the same K (fixed), or the CPU's UVs for the GPU's factors (adaptive).
         let buffers = colorUVs ? await surface.renderBuffers() : surface.buffers;
-        const split = hardEdges ? surface.hardEdgeBuffers : null;
-        if (split) buffers = { ...buffers, vertices: split.vertices, indices: split.indices };
+        const split = !hardEdges ? null : adaptive ? await surface.weldAdaptiveNormals() : surface.hardEdgeBuffers;
+        if (split) {
+          buffers = { ...buffers, vertices: split.vertices, indices: split.indices };
+          what += ', normals split along hard edges';
+        }
         const png = await renderToPng(
           nd.device,
           { ...buffers, bounds: box },
