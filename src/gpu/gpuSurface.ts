@@ -135,13 +135,16 @@ export interface SurfaceTessellationSettings extends TessellationSettings {
   displace?: boolean;
   /**
    * Also weld the mesh's output and its UVs into the textured output (`texturedBuffers`: one
-   * vertex per UV vertex with position, normal and uv; default false). Needs the UV pass.
+   * vertex per UV vertex with position, normal and uv; default false). Needs the UV pass. With
+   * `hardEdges` as well, its normals are split too: one vertex per (position, normal side, UV
+   * vertex), from the textured normal cage's passes (tess/hardEdges.ts `normalCage(base, uvBase)`).
    */
   textured?: boolean;
   /**
    * Also make the hard-edged output (`hardEdgeBuffers`: one vertex per (position, normal side),
    * the normal split along infinitely sharp creases and at corners; default false): the normal
-   * cage's passes at the K used and the normal weld. Not with a displacement.
+   * cage's passes at the K used and the normal weld — and with `textured`, the textured output's
+   * normals split likewise. Not with a displacement.
    */
   hardEdges?: boolean;
 }
@@ -184,8 +187,15 @@ export class GpuSurface {
   private uploaded: { uvs: GPUBuffer; uvIndices: GPUBuffer; uvStride: number; destroy(): void } | null = null;
   /** Made on first use (a textured encode or weldAdaptiveUVs). */
   private texturedOutput: TexturedOutput | null = null;
-  /** Whether the last encode's output is in `texturedOutput`. */
+  /** Whether the last encode's output is in `texturedOutput` (or, with split normals, `shadedTexturedOutput`). */
   private texturedCurrent = false;
+  /** The textured normal cage (split by hard edges and UV seams): made on first use, with its passes and weld. */
+  private texturedNormals: NormalCage | null = null;
+  private texturedNormalPasses: GpuSubdivision | null = null;
+  private shadedTexturedOutput: TexturedOutput | null = null;
+  /** Whether the textured output of the last encode has its normals split (`shadedTexturedOutput`). */
+  private texturedShaded = false;
+  private uploadedTexturedNormals: { destroy(): void } | null = null;
   private normals: NormalCage | null = null;
   /** The normal cage's passes (the mesh's plan over the normal cage's layout): made on first use. */
   private normalPasses: GpuSubdivision | null = null;
@@ -269,6 +279,7 @@ export class GpuSurface {
   setCage(positions: ArrayLike<number>): void {
     this.mesh.setCage(positions);
     this.normalPasses?.setCage(positions);
+    this.texturedNormalPasses?.setCage(positions);
     this.cagePositions = Float64Array.from(positions);
   }
 
@@ -289,6 +300,36 @@ export class GpuSurface {
       this.normalPasses.setCage(this.cagePositions);
     }
     return this.normalPasses;
+  }
+
+  /** The textured normal cage (hard edges and UV seams split): the vertex set of the textured hard-edged output. */
+  get texturedNormalCage(): NormalCage | null {
+    if (!this.prepared.uv) return null;
+    this.texturedNormals ??= normalCage(this.plan.base, this.prepared.uv.plan.base);
+    return this.texturedNormals;
+  }
+
+  /** The textured normal cage's passes (the mesh's plan and cage over its layout): made on first use. */
+  private get texturedHardEdgePasses(): GpuSubdivision {
+    if (!this.texturedNormalPasses) {
+      this.texturedNormalPasses = new GpuSubdivision(this.device, this.plan, this.texturedNormalCage!.level, {
+        ...this.gpuOptions,
+        descent: this.prepared.descent,
+      });
+      this.texturedNormalPasses.setCage(this.cagePositions);
+    }
+    return this.texturedNormalPasses;
+  }
+
+  private shadedTextured(): TexturedOutput {
+    if (!this.shadedTexturedOutput) {
+      const limits = this.device.limits;
+      this.shadedTexturedOutput = new TexturedOutput(
+        new GpuResources(this.device, Math.min(limits.maxStorageBufferBindingSize, limits.maxBufferSize)),
+        'texturedHardEdges',
+      );
+    }
+    return this.shadedTexturedOutput;
   }
 
   private shaded(): TexturedOutput {
@@ -332,11 +373,12 @@ export class GpuSurface {
       uvVertices = u.vertices;
     }
     if (disp && uvMatch) disp.encode(encoder);
-    const welded = weld !== null && uvMatch;
+    let welded = weld !== null && uvMatch;
+    this.texturedShaded = false;
     if (welded) {
       const m = this.mesh.buffers;
       const u = this.uv!.buffers;
-      weld.encode(encoder, {
+      const source = {
         meshVertices: m.vertices,
         meshIndices: m.indices,
         meshVertexCount: r.vertices,
@@ -345,7 +387,21 @@ export class GpuSurface {
         uvStride: 6,
         uvVertexCount: uvVertices,
         triangles: r.triangles,
-      });
+      };
+      if (hardEdges && this.normalCage.split) {
+        // Split normals in the textured output: the textured normal cage's passes at the same K, then the three-source weld.
+        const passes = this.texturedHardEdgePasses;
+        const n = passes.encode(encoder, { segments: r.segments });
+        welded = n.segments === r.segments;
+        if (welded) {
+          const b = passes.buffers;
+          this.shadedTextured().encode(encoder, {
+            ...source,
+            normals: { vertices: b.vertices, indices: b.indices, vertexCount: n.vertices },
+          });
+          this.texturedShaded = true;
+        }
+      } else weld!.encode(encoder, source);
     }
     this.texturedCurrent = welded;
     this.hardEdgesCurrent = null;
@@ -409,6 +465,8 @@ export class GpuSurface {
     await this.texturedOutput?.ready();
     await this.normalPasses?.ready();
     await this.shadedOutput?.ready();
+    await this.texturedNormalPasses?.ready();
+    await this.shadedTexturedOutput?.ready();
   }
 
   /** The GPU's totals of the last tessellation (vertices, triangles, overflow). */
@@ -571,18 +629,23 @@ export class GpuSurface {
    * `weldAdaptiveUVs` did not follow it (adaptive), or the surface has no UVs.
    */
   get texturedBuffers(): TexturedBuffers | null {
-    return this.texturedCurrent && this.texturedOutput ? this.texturedOutput.buffers : null;
+    const out = this.texturedShaded ? this.shadedTexturedOutput : this.texturedOutput;
+    return this.texturedCurrent && out ? out.buffers : null;
   }
 
   /**
    * The textured output of the last adaptive frame (after its submit): the UVs are the CPU's UV
    * tessellation for the GPU's factors (readUVs: the factors and totals are read back, not the
-   * vertices), uploaded and welded with the mesh's output on the GPU. Null without UVs.
+   * vertices), uploaded and welded with the mesh's output on the GPU. Null without UVs. With
+   * `{ hardEdges: true }` (undisplaced frames), its normals split along hard edges: the CPU's
+   * textured-normal-cage normals for the GPU's factors, uploaded, and the three-source weld.
    */
-  async weldAdaptiveUVs(): Promise<TexturedBuffers | null> {
+  async weldAdaptiveUVs(opts: { hardEdges?: boolean } = {}): Promise<TexturedBuffers | null> {
     if (this.last?.mode !== 'adaptive' || !this.hasUVs) return null;
+    const weld = this.textured(); // refuses a surface whose UVs cannot be welded, before any work
     const [uv, stats] = await Promise.all([this.readUVs(), this.mesh.readStats()]);
     if (!uv) return null;
+    const split = opts.hardEdges === true && !this.last.displaced && this.normalCage.split;
     this.uploaded?.destroy();
     this.uploaded = uploadUVs(this.device, uv.uvs, uv.uvTriangles);
     const encoder = this.device.createCommandEncoder({ label: 'ccsubdiv weld adaptive UVs' });
@@ -590,7 +653,7 @@ export class GpuSurface {
     const triangles = uv.uvTriangles.length / 3;
     if (stats.overflow || triangles !== stats.triangles)
       throw new Error(`adaptive UVs: ${triangles} triangles, the GPU's frame ${stats.triangles}${stats.overflow ? ' (over budget)' : ''}`);
-    this.textured().encode(encoder, {
+    const source = {
       meshVertices: m.vertices,
       meshIndices: m.indices,
       meshVertexCount: stats.vertices,
@@ -599,10 +662,22 @@ export class GpuSurface {
       uvStride: this.uploaded.uvStride,
       uvVertexCount: uv.uvs.length / 2,
       triangles,
-    });
+    };
+    this.uploadedTexturedNormals?.destroy();
+    this.uploadedTexturedNormals = null;
+    if (split) {
+      const evaluator = new LimitEvaluator(this.plan, this.cagePositions);
+      const n = tessellateNormalsAdaptive(this.plan, this.texturedNormalCage!, evaluator, await this.mesh.readFactors());
+      if (n.normalTriangles.length !== 3 * triangles)
+        throw new Error(`adaptive split normals: ${n.normalTriangles.length / 3} triangles, the GPU's frame ${triangles}`);
+      const up = uploadNormals(this.device, n);
+      this.uploadedTexturedNormals = up;
+      this.shadedTextured().encode(encoder, { ...source, normals: up });
+    } else weld.encode(encoder, source);
     this.device.queue.submit([encoder.finish()]);
     this.texturedCurrent = true;
-    return this.texturedOutput!.buffers;
+    this.texturedShaded = split;
+    return (split ? this.shadedTexturedOutput! : this.texturedOutput!).buffers;
   }
 
   /**
@@ -654,14 +729,8 @@ export class GpuSurface {
     const n = (await this.readNormals())!;
     const triangles = n.normalTriangles.length / 3;
     if (triangles !== stats.triangles) throw new Error(`adaptive normals: ${triangles} triangles, the GPU's frame ${stats.triangles}`);
-    // Uploaded as the normal cage's passes write them: 6 floats per vertex, the normal at 3.
-    const count = n.normals.length / 3;
-    const records = new Float32Array(6 * Math.max(1, count));
-    for (let i = 0; i < count; i++) for (let k = 0; k < 3; k++) records[6 * i + 3 + k] = n.normals[3 * i + k]!;
     this.uploadedNormals?.destroy();
-    const make = (label: string, d: Float32Array | Uint32Array): GPUBuffer => bufferWithData(this.device, label, d, GPUBufferUsage.STORAGE);
-    const vertices = make('ccsubdiv adaptive split normals', records);
-    const indices = make('ccsubdiv adaptive normal indices', n.normalTriangles.length ? n.normalTriangles : new Uint32Array(3));
+    const { vertices, indices, vertexCount: count } = uploadNormals(this.device, n);
     this.uploadedNormals = {
       destroy() {
         vertices.destroy();
@@ -708,8 +777,9 @@ export class GpuSurface {
   /** The textured output, read back (after the submit of its encode): weldUVs's arrays. Null when there is none. */
   async readTextured(): Promise<{ vertices: Float32Array; indices: Uint32Array } | null> {
     if (!this.texturedBuffers) return null;
-    await this.texturedOutput!.ready();
-    return this.texturedOutput!.read();
+    const out = this.texturedShaded ? this.shadedTexturedOutput! : this.texturedOutput!;
+    await out.ready();
+    return out.read();
   }
 
   /** Frees every GPU buffer (the SurfacePlan stays usable for another GpuSurface). */
@@ -717,6 +787,13 @@ export class GpuSurface {
     this.texturedOutput?.destroy();
     this.texturedOutput = null;
     this.texturedCurrent = false;
+    this.shadedTexturedOutput?.destroy();
+    this.shadedTexturedOutput = null;
+    this.texturedShaded = false;
+    this.texturedNormalPasses?.destroy();
+    this.texturedNormalPasses = null;
+    this.uploadedTexturedNormals?.destroy();
+    this.uploadedTexturedNormals = null;
     this.shadedOutput?.destroy();
     this.shadedOutput = null;
     this.normalPasses?.destroy();
@@ -732,4 +809,33 @@ export class GpuSurface {
     this.uvPasses = null;
     this.mesh.destroy();
   }
+}
+
+/**
+ * Split normals uploaded as the normal cage's passes write them (6 floats per vertex, the
+ * normal at 3) with their index stream: a weld's `normals` source, freed by `destroy`.
+ */
+function uploadNormals(
+  device: GPUDevice,
+  n: NormalTessellation,
+): { vertices: GPUBuffer; indices: GPUBuffer; vertexCount: number; destroy(): void } {
+  const count = n.normals.length / 3;
+  const records = new Float32Array(6 * Math.max(1, count));
+  for (let i = 0; i < count; i++) for (let k = 0; k < 3; k++) records[6 * i + 3 + k] = n.normals[3 * i + k]!;
+  const vertices = bufferWithData(device, 'ccsubdiv adaptive split normals', records, GPUBufferUsage.STORAGE);
+  const indices = bufferWithData(
+    device,
+    'ccsubdiv adaptive normal indices',
+    n.normalTriangles.length ? n.normalTriangles : new Uint32Array(3),
+    GPUBufferUsage.STORAGE,
+  );
+  return {
+    vertices,
+    indices,
+    vertexCount: count,
+    destroy() {
+      vertices.destroy();
+      indices.destroy();
+    },
+  };
 }

@@ -351,8 +351,15 @@ export const TEXTURED_UNIFORM = wgslStruct(
   {
     corners: ['u32', 'triangle corners to weld (3 per triangle)'],
     meshVertices: ['u32', "vertices of the mesh's output"],
-    uvVertices: ['u32', 'vertices of the UV (normal) output, and of the welded output'],
+    uvVertices: ['u32', "vertices of the UV (normal) output, and of the welded output but weldShadedUVs's"],
     uvStride: ['u32', 'floats per UV (normal) vertex in `uvVertices` (u, v first; the normal at 3)'],
+    normalVertices: [
+      'u32',
+      "weldShadedUVs: vertices of the textured normal cage's output (6 floats, the normal at 3), and of the welded output",
+    ],
+    pad0: ['u32', ''],
+    pad1: ['u32', ''],
+    pad2: ['u32', ''],
   },
 );
 

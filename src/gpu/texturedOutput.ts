@@ -9,7 +9,9 @@
  * The same class makes the hard-edged output (`kind: 'hardEdges'`, entry point weldNormals,
  * mirror tess/hardEdges.ts `weldNormals`): the mesh's vertices and the normal cage's output
  * welded into one vertex per normal vertex — position, normal; 24 bytes — the normal split
- * along hard edges, the positions bit-identical copies.
+ * along hard edges, the positions bit-identical copies. And both (`kind: 'texturedHardEdges'`,
+ * weldShadedUVs): the textured output whose normals are split along hard edges too, one
+ * 32-byte vertex per vertex of the textured normal cage (split by hard edges and seams).
  */
 import { SHADED_VERTEX_FLOATS } from '../tess/hardEdges.js';
 import { TEXTURED_VERTEX_FLOATS } from '../tess/uvWeld.js';
@@ -23,8 +25,15 @@ export const TEXTURED_VERTEX_BYTES = 4 * TEXTURED_VERTEX_FLOATS;
 /** Bytes per hard-edged vertex: position float32x3 at 0, normal float32x3 at 12. */
 export const SHADED_VERTEX_BYTES = 4 * SHADED_VERTEX_FLOATS;
 
-/** Which weld: UVs (the textured output) or split normals (the hard-edged output). */
-export type WeldKind = 'textured' | 'hardEdges';
+/**
+ * Which weld: UVs (the textured output), split normals (the hard-edged output), or both (the
+ * textured output with its normals split along hard edges: entry weldShadedUVs, mirror
+ * tess/uvWeld.ts `weldShadedUVs`, one vertex per textured-normal-cage vertex).
+ */
+export type WeldKind = 'textured' | 'hardEdges' | 'texturedHardEdges';
+
+const ENTRY: Record<WeldKind, string> = { textured: 'weldUVs', hardEdges: 'weldNormals', texturedHardEdges: 'weldShadedUVs' };
+const PASS_LABEL: Record<WeldKind, string> = { textured: 'weld UVs', hardEdges: 'weld normals', texturedHardEdges: 'weld UVs and normals' };
 
 /**
  * The inputs of one weld: the mesh's output and a UV output that is triangle for triangle the
@@ -41,6 +50,8 @@ export interface WeldSource {
   uvStride: number;
   uvVertexCount: number;
   triangles: number;
+  /** texturedHardEdges: the textured normal cage's output (6 floats per vertex, the normal at 3), triangle for triangle the mesh's. */
+  normals?: { vertices: GPUBuffer; indices: GPUBuffer; vertexCount: number };
 }
 
 /** What an engine binds: `vertices` (VERTEX), `indices` (INDEX, uint32), `vertexCount` of them written. */
@@ -69,7 +80,7 @@ export class TexturedOutput {
     readonly res: GpuResources,
     readonly kind: WeldKind = 'textured',
   ) {
-    this.vertexBytes = kind === 'textured' ? TEXTURED_VERTEX_BYTES : SHADED_VERTEX_BYTES;
+    this.vertexBytes = kind === 'hardEdges' ? SHADED_VERTEX_BYTES : TEXTURED_VERTEX_BYTES;
     const device = res.device;
     this.layout = device.createBindGroupLayout({
       label: 'ccsubdiv textured output',
@@ -78,17 +89,18 @@ export class TexturedOutput {
         ...[1, 2, 3, 4].map((b) => bufferLayoutEntry(b, 'read-only-storage')),
         bufferLayoutEntry(5, 'storage'),
         bufferLayoutEntry(6, 'storage'),
+        ...(kind === 'texturedHardEdges' ? [7, 8].map((b) => bufferLayoutEntry(b, 'read-only-storage')) : []),
       ],
     });
     this.pipeline = device.createComputePipeline({
-      label: `ccsubdiv ${kind === 'textured' ? 'weld UVs' : 'weld normals'}`,
+      label: `ccsubdiv ${PASS_LABEL[kind]}`,
       layout: device.createPipelineLayout({ bindGroupLayouts: [this.layout] }),
       compute: {
         module: device.createShaderModule({ label: 'ccsubdiv textured', code: texturedWgsl }),
-        entryPoint: kind === 'textured' ? 'weldUVs' : 'weldNormals',
+        entryPoint: ENTRY[kind],
       },
     });
-    this.uniform = res.createBuffer('textured uniform', 16, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
+    this.uniform = res.createBuffer('textured uniform', TEXTURED_UNIFORM.size, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
     this.vertices = this.makeVertices(1);
     this.indices = this.makeIndices(1);
   }
@@ -105,8 +117,12 @@ export class TexturedOutput {
 
   /** Records the weld of `src` into `encoder` (after the passes that wrote `src`). */
   encode(encoder: GPUCommandEncoder, src: WeldSource): void {
-    if (src.uvVertexCount > this.capacity.vertices || src.triangles > this.capacity.triangles) {
-      const v = Math.max(src.uvVertexCount, this.capacity.vertices);
+    const normals = this.kind === 'texturedHardEdges' ? src.normals : undefined;
+    if (this.kind === 'texturedHardEdges' && !normals)
+      throw new Error("weldShadedUVs needs the textured normal cage's output (src.normals)");
+    const outVertices = normals ? normals.vertexCount : src.uvVertexCount;
+    if (outVertices > this.capacity.vertices || src.triangles > this.capacity.triangles) {
+      const v = Math.max(outVertices, this.capacity.vertices);
       const t = Math.max(src.triangles, this.capacity.triangles);
       this.vertices.destroy();
       this.indices.destroy();
@@ -115,26 +131,41 @@ export class TexturedOutput {
       this.capacity = { vertices: v, triangles: t };
       this.version++;
     }
-    const settings = new ArrayBuffer(16);
+    const settings = new ArrayBuffer(TEXTURED_UNIFORM.size);
     const corners = 3 * src.triangles;
     packStruct(
       TEXTURED_UNIFORM,
-      { corners, meshVertices: src.meshVertexCount, uvVertices: src.uvVertexCount, uvStride: src.uvStride },
+      {
+        corners,
+        meshVertices: src.meshVertexCount,
+        uvVertices: src.uvVertexCount,
+        uvStride: src.uvStride,
+        normalVertices: normals?.vertexCount ?? 0,
+      },
       settings,
     );
     this.res.device.queue.writeBuffer(this.uniform, 0, settings);
-    this.written = { vertices: src.uvVertexCount, triangles: src.triangles };
+    this.written = { vertices: outVertices, triangles: src.triangles };
     if (corners === 0) return;
     const buffer = (b: GPUBuffer) => ({ buffer: b });
     const group = this.res.device.createBindGroup({
       label: 'ccsubdiv textured output',
       layout: this.layout,
-      entries: [this.uniform, src.meshVertices, src.meshIndices, src.uvs, src.uvIndices, this.vertices, this.indices].map((b, binding) => ({
+      entries: [
+        this.uniform,
+        src.meshVertices,
+        src.meshIndices,
+        src.uvs,
+        src.uvIndices,
+        this.vertices,
+        this.indices,
+        ...(normals ? [normals.vertices, normals.indices] : []),
+      ].map((b, binding) => ({
         binding,
         resource: buffer(b),
       })),
     });
-    const pass = encoder.beginComputePass({ label: `ccsubdiv ${this.kind === 'textured' ? 'weld UVs' : 'weld normals'}` });
+    const pass = encoder.beginComputePass({ label: `ccsubdiv ${PASS_LABEL[this.kind]}` });
     pass.setPipeline(this.pipeline);
     pass.setBindGroup(0, group);
     pass.dispatchWorkgroups(...threadGrid(corners));
@@ -164,7 +195,7 @@ export class TexturedOutput {
   /** Resolves once the device accepted the buffers; throws the `gpu` CcError of a refused one. */
   async ready(): Promise<void> {
     await this.res.allocations.settled();
-    this.res.allocations.check(`the ${this.kind === 'textured' ? 'textured' : 'hard-edged'} output is too large for this device's memory`);
+    this.res.allocations.check(`the ${this.kind === 'hardEdges' ? 'hard-edged' : 'textured'} output is too large for this device's memory`);
   }
 
   destroy(): void {

@@ -81,12 +81,24 @@ export function isCornerVertex(base: Level, v: number): boolean {
   return hard >= 3;
 }
 
-/** The normal cage of a level 0 (header comment). */
-export function normalCage(base: Level): NormalCage {
+/**
+ * The normal cage of a level 0 (header comment). With `uv`, the UV cage of the same faces
+ * (`buildUVPlan`'s level 0, corner for corner the mesh's): split along its seams too — the
+ * **textured normal cage**, one vertex per (position, normal side, UV vertex), whose output is
+ * the vertex set of the textured hard-edged output (`weldShadedUVs`). Two face corners at a
+ * vertex are then one side only where a soft edge joins them whose UV is continuous at that
+ * end, and a soft edge is split per face where its UV is not at either end (a seam), as a hard
+ * one is. Each side is owned by the lowest face on it, which lies on the normal side it splits:
+ * its normal is that side's one-sided limit normal.
+ */
+export function normalCage(base: Level, uv?: Level): NormalCage {
   const fo = base.faceOffsets;
   const fv = base.faceVertices;
   const fe = base.faceEdges;
   const nC = fv.length;
+  if (uv && (uv.faceVertices.length !== nC || uv.numFaces !== base.numFaces))
+    throw new CcError('option', `the UV cage has ${uv.faceVertices.length} face corners, the mesh ${nC}: build it from the same cage`);
+  const uvOf = uv?.faceVertices;
   const faceOf = ownersOf(fo);
   const corner = new Uint8Array(base.numVertices);
   for (let v = 0; v < base.numVertices; v++) corner[v] = isCornerVertex(base, v) ? 1 : 0;
@@ -107,15 +119,23 @@ export function normalCage(base: Level): NormalCage {
     const n = fo[f + 1]! - fo[f]!;
     return fv[c] === u ? c : fo[f]! + ((c - fo[f]! + 1) % n);
   };
+  /** Whether soft edge e (two faces) is a UV seam: its faces' UV vertices differ at one of its ends. */
+  const seam = new Uint8Array(base.numEdges);
   for (let e = 0; e < base.numEdges; e++) {
     const a = base.edgeFaceOffsets[e]!;
     if (base.edgeFaceOffsets[e + 1]! - a !== 2 || isHardEdge(base, e)) continue;
     const c0 = fo[base.edgeFaces[a]!]! + base.edgeFaceEdge[a]!;
     const c1 = fo[base.edgeFaces[a + 1]!]! + base.edgeFaceEdge[a + 1]!;
     for (const u of [base.edgeVertices[2 * e]!, base.edgeVertices[2 * e + 1]!]) {
+      const k0 = cornerAt(c0, u);
+      const k1 = cornerAt(c1, u);
+      if (uvOf && uvOf[k0] !== uvOf[k1]) {
+        seam[e] = 1;
+        continue;
+      }
       if (corner[u]) continue;
-      const r0 = find(cornerAt(c0, u));
-      const r1 = find(cornerAt(c1, u));
+      const r0 = find(k0);
+      const r1 = find(k1);
       if (r0 !== r1) parent[Math.max(r0, r1)] = Math.min(r0, r1);
     }
   }
@@ -140,7 +160,7 @@ export function normalCage(base: Level): NormalCage {
     return fo[f]! + ((k - fo[f]! + 1) % (fo[f + 1]! - fo[f]!));
   };
 
-  // Edges in order of first corner: a hard edge one per corner, a soft one whole.
+  // Edges in order of first corner: a hard edge (or a seam) one per corner, a soft one whole.
   const faceEdges = new Uint32Array(nC).fill(0xffffffff);
   const edgeVerticesList: number[] = [];
   const meshEdgeList: number[] = [];
@@ -151,7 +171,7 @@ export function normalCage(base: Level): NormalCage {
     faceEdges[k] = id;
     edgeVerticesList.push(faceVertices[k]!, faceVertices[next(k)]!);
     meshEdgeList.push(e);
-    if (isHardEdge(base, e)) continue;
+    if (isHardEdge(base, e) || seam[e]) continue;
     for (let q = base.edgeFaceOffsets[e]!; q < base.edgeFaceOffsets[e + 1]!; q++)
       faceEdges[fo[base.edgeFaces[q]!]! + base.edgeFaceEdge[q]!] = id;
   }

@@ -15,6 +15,7 @@
  */
 import { CcError } from '../mesh/errors.js';
 import type { Level } from '../topology/level.js';
+import type { NormalTessellation } from './hardEdges.js';
 import type { UVTessellation } from './uv.js';
 import type { Tessellation } from './uniform.js';
 
@@ -90,4 +91,57 @@ export function weldUVs(mesh: Tessellation, uv: UVTessellation): TexturedTessell
     out[o + 7] = uv.uvs[2 * t + 1]!;
   }
   return { vertices: out, indices: uvTri.slice() };
+}
+
+/**
+ * The textured hard-edged output (`weldShadedUVs` of the GPU pass, on the CPU): the mesh's
+ * tessellation, its UVs and the normals of the textured normal cage (`normalCage(base, uvBase)`,
+ * tess/hardEdges.ts: split along hard edges and UV seams both) welded into one vertex per
+ * normal vertex — the mesh vertex's position (bit-identical copies across a split), the
+ * vertex's own one-sided normal and the UV vertex's uv — indexed by the normal stream. Every
+ * textured-normal-cage vertex lies on one mesh vertex and one UV vertex; throws where the three
+ * do not correspond (other triangle counts, an index out of range, a normal vertex on two mesh
+ * or UV vertices).
+ */
+export function weldShadedUVs(mesh: Tessellation, uv: UVTessellation, normals: NormalTessellation): TexturedTessellation {
+  const tri = mesh.triangles;
+  const uvTri = uv.uvTriangles;
+  const nTri = normals.normalTriangles;
+  if (tri.length !== uvTri.length || tri.length !== nTri.length)
+    throw new CcError(
+      'option',
+      `textured weld: the mesh has ${tri.length / 3} triangles, its UVs ${uvTri.length / 3}, its normals ${nTri.length / 3}`,
+    );
+  const nMesh = mesh.positions.length / 3;
+  const nUV = uv.uvs.length / 2;
+  const nNormal = normals.normals.length / 3;
+  const meshOf = new Int32Array(nNormal).fill(-1);
+  const uvOf = new Int32Array(nNormal).fill(-1);
+  for (let c = 0; c < tri.length; c++) {
+    const m = tri[c]!;
+    const t = uvTri[c]!;
+    const s = nTri[c]!;
+    const at = `triangle ${Math.floor(c / 3)}`;
+    if (m >= nMesh || t >= nUV || s >= nNormal)
+      throw new CcError('option', `textured weld: ${at} uses vertex ${m} of ${nMesh}, UV ${t} of ${nUV} and normal ${s} of ${nNormal}`);
+    if (meshOf[s] === -1) {
+      meshOf[s] = m;
+      uvOf[s] = t;
+    } else if (meshOf[s] !== m || uvOf[s] !== t)
+      throw new CcError('option', `textured weld: normal ${s} lies on mesh vertices ${meshOf[s]}, ${m} or UVs ${uvOf[s]}, ${t} (${at})`);
+  }
+  const out = new Float32Array(TEXTURED_VERTEX_FLOATS * nNormal);
+  for (let s = 0; s < nNormal; s++) {
+    const m = meshOf[s]!;
+    if (m < 0) continue; // a normal vertex no triangle uses: zeros here, not written on the GPU
+    const t = uvOf[s]!;
+    const o = TEXTURED_VERTEX_FLOATS * s;
+    for (let k = 0; k < 3; k++) {
+      out[o + k] = mesh.positions[3 * m + k]!;
+      out[o + 3 + k] = normals.normals[3 * s + k]!;
+    }
+    out[o + 6] = uv.uvs[2 * t]!;
+    out[o + 7] = uv.uvs[2 * t + 1]!;
+  }
+  return { vertices: out, indices: nTri.slice() };
 }

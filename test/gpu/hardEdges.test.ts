@@ -14,6 +14,7 @@ import { prepareSurface } from '../../src/gpu/gpuSurface.js';
 import { cubeCage, creasedCubeCage } from '../../src/mesh/builtin.js';
 import { parseObj } from '../../src/mesh/obj.js';
 import { tessellateNormalsUniform, weldNormals } from '../../src/tess/hardEdges.js';
+import { TEXTURED_VERTEX_FLOATS, weldShadedUVs } from '../../src/tess/uvWeld.js';
 import { tessellateUniform } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
 import { NO_GPU, expectNoGpuErrors, testDevice } from './device.js';
@@ -90,6 +91,106 @@ describe.skipIf(NO_GPU)('hard-edged output on the GPU', () => {
       }
     });
   }
+
+  /**
+   * Per triangle corner c of the textured output `tex` (8 floats a vertex): the position is the
+   * mesh's vertex's bit for bit, the uv the UV stream's, the normal the hard-edged output's for
+   * the same corner (`normalAt(c)`) within `deg` — so every split (hard edge, seam, both) holds.
+   */
+  function expectCornersAgree(
+    tex: { vertices: Float32Array; indices: Uint32Array },
+    mesh: { positions: Float64Array; triangles: Uint32Array },
+    uvs: { uvs: Float64Array; uvTriangles: Uint32Array },
+    normalAt: (c: number) => number[],
+    deg: number,
+  ): void {
+    const F = TEXTURED_VERTEX_FLOATS;
+    let worst = 0;
+    for (let c = 0; c < mesh.triangles.length; c++) {
+      const s = tex.indices[c]!;
+      const m = mesh.triangles[c]!;
+      const t = uvs.uvTriangles[c]!;
+      for (let k = 0; k < 3; k++) expect(tex.vertices[F * s + k]).toBe(Math.fround(mesh.positions[3 * m + k]!));
+      for (let k = 0; k < 2; k++) expect(tex.vertices[F * s + 6 + k]).toBe(Math.fround(uvs.uvs[2 * t + k]!));
+      // The angle by atan2(|a × b|, a · b): acos of a float32 near-unit dot product is off by 0.01°.
+      const n = normalAt(c);
+      const [ax, ay, az] = [tex.vertices[F * s + 3]!, tex.vertices[F * s + 4]!, tex.vertices[F * s + 5]!];
+      const cross = Math.sqrt((ay * n[2]! - az * n[1]!) ** 2 + (az * n[0]! - ax * n[2]!) ** 2 + (ax * n[1]! - ay * n[0]!) ** 2);
+      worst = Math.max(worst, (Math.atan2(cross, ax * n[0]! + ay * n[1]! + az * n[2]!) * 180) / Math.PI);
+    }
+    expect(worst).toBeLessThan(deg);
+  }
+
+  // The textured output with hard edges: catmark_cube_creases2 has UV seams and hard edges.
+  test('textured and hard edges: one vertex per (position, normal side, uv), GPU = CPU, uniform and adaptive', {
+    timeout: 300_000,
+  }, async () => {
+    const cage = parseObj(readFileSync(join(shapes, 'catmark_cube_creases2.obj'), 'utf8')).cage;
+    const surface = prepareSurface(device, cage);
+    try {
+      const K = 4;
+      await expectNoGpuErrors(device, async () => {
+        const enc = device.createCommandEncoder();
+        const e = surface.encode(enc, { segments: K, textured: true, hardEdges: true });
+        expect(e.textured && e.hardEdges).toBe(true);
+        device.queue.submit([enc.finish()]);
+        await surface.ready();
+      });
+      const { mesh, uvs } = await surface.read();
+      const cage3 = surface.texturedNormalCage!;
+      expect(cage3.split).toBe(true);
+      // The index stream is the textured normal cage's layout; its normals the CPU's to float32.
+      const ev = new LimitEvaluator(surface.plan, cage.positions);
+      const cpu = tessellateNormalsUniform(surface.plan, cage3, ev, K);
+      const tex = (await surface.readTextured())!;
+      expect(tex.indices).toEqual(cpu.normalTriangles);
+      const count = cpu.normals.length / 3;
+      expect(surface.texturedBuffers!.vertexCount).toBe(count);
+      // More vertices than either split alone: the UVs' (seams) and the normals' (hard edges).
+      const hard = (await surface.readHardEdges())!;
+      expect(count).toBeGreaterThan(uvs!.uvs.length / 2);
+      expect(count).toBeGreaterThan(hard.vertices.length / 6);
+      // Each corner: the mesh's position, the UV stream's uv, the hard-edged output's normal (its side's).
+      expectCornersAgree(
+        tex,
+        mesh,
+        uvs!,
+        (c) => Array.from(hard.vertices.subarray(6 * hard.indices[c]! + 3, 6 * hard.indices[c]! + 6)),
+        3e-5, // measured 3.0e-6° (the two outputs' owner faces differ, float32)
+      );
+      // And weldShadedUVs, the CPU mirror, of the same inputs gives the same positions and uvs bit for bit.
+      const want = weldShadedUVs(mesh, uvs!, cpu);
+      for (const s of want.indices)
+        for (const k of [0, 1, 2, 6, 7])
+          expect(tex.vertices[TEXTURED_VERTEX_FLOATS * s + k]).toBe(want.vertices[TEXTURED_VERTEX_FLOATS * s + k]);
+      // Without hardEdges: the plain textured output (one vertex per UV vertex).
+      let enc = device.createCommandEncoder();
+      surface.encode(enc, { segments: K, textured: true });
+      device.queue.submit([enc.finish()]);
+      expect(surface.texturedBuffers!.vertexCount).toBe(uvs!.uvs.length / 2);
+
+      // Adaptive: the CPU's textured-normal-cage normals for the GPU's factors, welded on the GPU.
+      await surface.measureBounds(2);
+      enc = device.createCommandEncoder();
+      surface.encodeAdaptive(enc, { ...surface.view(64, 48, { errorPx: 2 }).settings, cull: false });
+      device.queue.submit([enc.finish()]);
+      const a = await surface.read(undefined, { hardEdges: true });
+      const b = (await surface.weldAdaptiveUVs({ hardEdges: true }))!;
+      expect(b.triangleCount).toBe(a.mesh.triangles.length / 3);
+      const atex = (await surface.readTextured())!;
+      const n = a.normals!;
+      expectCornersAgree(
+        atex,
+        a.mesh,
+        a.uvs!,
+        (c) => Array.from(n.normals.subarray(3 * n.normalTriangles[c]!, 3 * n.normalTriangles[c]! + 3)),
+        1e-5, // measured 1.1e-6°: the same CPU normal, float32 of it
+      );
+      expect(b.vertexCount).toBeGreaterThan(n.normals.length / 3);
+    } finally {
+      surface.destroy();
+    }
+  });
 
   test('no hard edge (semisharp creases): the mesh’s own buffers', async () => {
     const surface = prepareSurface(device, creasedCubeCage(2.5));

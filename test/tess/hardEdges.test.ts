@@ -11,6 +11,7 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { LimitEvaluator } from '../../src/eval/limit.js';
+import { buildUVPlan } from '../../src/eval/uv.js';
 import { creasedCubeCage, cubeCage, torusCage } from '../../src/mesh/builtin.js';
 import { type Cage, makeCage } from '../../src/mesh/cage.js';
 import { splitTessellation } from '../../src/mesh/gltf.js';
@@ -25,6 +26,8 @@ import {
   weldNormals,
 } from '../../src/tess/hardEdges.js';
 import { type Tessellation, tessellateUniform } from '../../src/tess/uniform.js';
+import { tessellateUVAdaptive, tessellateUVUniform } from '../../src/tess/uv.js';
+import { weldShadedUVs } from '../../src/tess/uvWeld.js';
 import { buildTopology } from '../../src/topology/build.js';
 
 const SHARED = '../shared/meshes/opensubdiv';
@@ -255,5 +258,87 @@ describe('split normals', () => {
     const g = splitTessellation(cage, parts, mesh, undefined, n);
     expect(g.meshes[0]!.positions.length / 3).toBe(24);
     expect(splitTessellation(cage, parts, mesh).meshes[0]!.positions.length / 3).toBe(8);
+  });
+});
+
+describe('the textured normal cage (hard edges and UV seams both)', () => {
+  // catmark_cube_creases2: UV seams, infinitely sharp and semisharp creases.
+  const cage = shared('catmark_cube_creases2');
+  const plan = buildPlan(cage);
+  const uv = buildUVPlan(cage);
+  const ev = new LimitEvaluator(plan, cage.positions);
+  const uvEv = new LimitEvaluator(uv.plan, uv.uv.cage.positions);
+
+  it('is exactly the (normal side, UV vertex) pairs of the corners, uniform and adaptive', () => {
+    const nc = normalCage(plan.base);
+    const tc = normalCage(plan.base, uv.plan.base);
+    expect(tc.split).toBe(true);
+    const edge = Uint32Array.from({ length: plan.base.numEdges }, (_, i) => 1 + ((5 * i) % 4));
+    const factors: AdaptiveFactors = { edge, face: Uint32Array.from({ length: plan.base.numFaces }, (_, i) => 2 + (i % 3)) };
+    for (const K of [1, 3, 4]) {
+      const normals = tessellateNormalsUniform(plan, nc, ev, K);
+      const both = tessellateNormalsUniform(plan, tc, ev, K);
+      const uvs = tessellateUVUniform(uv.plan, uv.plan.base, uvEv, K);
+      const cases = [
+        { normals, both, uvs: uvs.uvTriangles },
+        {
+          normals: tessellateNormalsAdaptive(plan, nc, ev, factors),
+          both: tessellateNormalsAdaptive(plan, tc, ev, factors),
+          uvs: tessellateUVAdaptive(uv.plan, uv.plan.base, uvEv, plan.base, factors).uvTriangles,
+        },
+      ];
+      for (const c of cases) {
+        // Each textured-normal vertex is one (normal vertex, UV vertex) pair, and each pair one vertex.
+        const pairOf = new Map<number, string>();
+        const vertexOf = new Map<string, number>();
+        for (let k = 0; k < c.both.normalTriangles.length; k++) {
+          const v = c.both.normalTriangles[k]!;
+          const pair = `${c.normals.normalTriangles[k]}/${c.uvs[k]}`;
+          expect(pairOf.get(v) ?? pair, `K = ${K} corner ${k}`).toBe(pair);
+          expect(vertexOf.get(pair) ?? v, `K = ${K} corner ${k}`).toBe(v);
+          pairOf.set(v, pair);
+          vertexOf.set(pair, v);
+          // Its normal is its side's.
+          const a = c.normals.normalTriangles[k]!;
+          let dot = 0;
+          for (let i = 0; i < 3; i++) dot += c.normals.normals[3 * a + i]! * c.both.normals[3 * v + i]!;
+          expect(dot).toBeGreaterThan(1 - 1e-12);
+        }
+      }
+    }
+    // More than either split alone.
+    const K = 4;
+    const count = (t: NormalTessellation) => new Set(t.normalTriangles).size;
+    expect(count(tessellateNormalsUniform(plan, tc, ev, K))).toBeGreaterThan(count(tessellateNormalsUniform(plan, nc, ev, K)));
+    expect(count(tessellateNormalsUniform(plan, tc, ev, K))).toBeGreaterThan(
+      new Set(tessellateUVUniform(uv.plan, uv.plan.base, uvEv, K).uvTriangles).size,
+    );
+  });
+
+  it('weldShadedUVs: position of the mesh vertex, normal of its side, uv of its UV vertex; refuses what does not correspond', () => {
+    const K = 3;
+    const tc = normalCage(plan.base, uv.plan.base);
+    const mesh = tessellateUniform(plan, plan.base, ev, K);
+    const uvs = tessellateUVUniform(uv.plan, uv.plan.base, uvEv, K);
+    const normals = tessellateNormalsUniform(plan, tc, ev, K);
+    const w = weldShadedUVs(mesh, uvs, normals);
+    expect(w.indices).toEqual(normals.normalTriangles);
+    for (let c = 0; c < mesh.triangles.length; c++) {
+      const s = w.indices[c]!;
+      const m = mesh.triangles[c]!;
+      const t = uvs.uvTriangles[c]!;
+      for (let k = 0; k < 3; k++) expect(w.vertices[8 * s + k]).toBe(Math.fround(mesh.positions[3 * m + k]!));
+      for (let k = 0; k < 3; k++) expect(w.vertices[8 * s + 3 + k]).toBe(Math.fround(normals.normals[3 * s + k]!));
+      for (let k = 0; k < 2; k++) expect(w.vertices[8 * s + 6 + k]).toBe(Math.fround(uvs.uvs[2 * t + k]!));
+    }
+    // The plain normal cage's normals are not split by the seams: a vertex on two UV vertices.
+    expect(() => weldShadedUVs(mesh, uvs, tessellateNormalsUniform(plan, normalCage(plan.base), ev, K))).toThrow(
+      /textured weld: normal \d+ lies on mesh vertices/,
+    );
+    expect(() => weldShadedUVs(mesh, { uvs: uvs.uvs, uvTriangles: uvs.uvTriangles.slice(3) }, normals)).toThrow(/triangles/);
+  });
+
+  it('refuses a UV cage of other faces', () => {
+    expect(() => normalCage(plan.base, buildTopology(torusCage()).level)).toThrow(/face corners/);
   });
 });

@@ -49,3 +49,28 @@ fn weldNormals(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   }
   indices[c] = t;
 }
+
+// The textured hard-edged output: the mesh's vertices, its UVs and the textured normal cage's
+// output (split along hard edges and UV seams: src/tess/hardEdges.ts normalCage(base, uvBase))
+// welded into one vertex per normal vertex (position, normal, uv: 8 floats), indexed by the
+// normal stream. A line-by-line mirror of weldShadedUVs (src/tess/uvWeld.ts): every such vertex
+// lies on one mesh vertex and one UV vertex, so the threads that meet at it write the same values.
+@group(0) @binding(7) var<storage, read> normalVertices: array<f32>;
+@group(0) @binding(8) var<storage, read> normalIndices: array<u32>;
+
+@compute @workgroup_size(64)
+fn weldShadedUVs(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let c = id.x + id.y * groups.x * 64u;
+  if (c >= weld.corners) { return; }
+  let m = meshIndices[c];
+  let t = uvIndices[c];
+  let s = normalIndices[c];
+  if (m >= weld.meshVertices || t >= weld.uvVertices || s >= weld.normalVertices) { return; } // out of range: weldShadedUVs throws, the GPU skips
+  for (var k = 0u; k < 3u; k++) {
+    vertices[8u * s + k] = meshVertices[6u * m + k];
+    vertices[8u * s + 3u + k] = normalVertices[6u * s + 3u + k];
+  }
+  vertices[8u * s + 6u] = uvVertices[weld.uvStride * t];
+  vertices[8u * s + 7u] = uvVertices[weld.uvStride * t + 1u];
+  indices[c] = s;
+}
