@@ -9,7 +9,8 @@
  * Two halves: `planSurface` is the CPU work (no device; keep it to rebuild the GPU half after a
  * device loss), `new GpuSurface(device, plan)` uploads it. `prepareSurface` does both.
  */
-import type { DisplacementMap } from '../eval/displacement.js';
+import { DisplacedEvaluator, type DisplacementMap } from '../eval/displacement.js';
+import { DescentEvaluator } from '../eval/descentEval.js';
 import { LimitEvaluator } from '../eval/limit.js';
 import { type UVPlan, buildUVPlan } from '../eval/uv.js';
 import type { Cage } from '../mesh/cage.js';
@@ -144,7 +145,8 @@ export interface SurfaceTessellationSettings extends TessellationSettings {
    * Also make the hard-edged output (`hardEdgeBuffers`: one vertex per (position, normal side),
    * the normal split along infinitely sharp creases and at corners; default false): the normal
    * cage's passes at the K used and the normal weld — and with `textured`, the textured output's
-   * normals split likewise. Not with a displacement.
+   * normals split likewise. With a displacement, the normal cage's output is displaced too: each
+   * side's normal is the displaced surface's seen from that side's faces (positions the mesh's).
    */
   hardEdges?: boolean;
 }
@@ -181,6 +183,10 @@ export class GpuSurface {
   readonly mesh: GpuSubdivision;
   private uvPasses: GpuSubdivision | null = null;
   private disp: GpuDisplacement | null = null;
+  /** The map and options of `disp`, for the split normals' own displacement (GPU) and the CPU's (adaptive). */
+  private dispSource: SurfaceDisplacement | null = null;
+  /** Per split-normal passes (the normal cage's, the textured normal cage's): their displacement as the mesh's, made on first use. */
+  private normalDisps = new Map<GpuSubdivision, GpuDisplacement>();
   private last: LastEncode | null = null;
   private box: Box | null = null;
   private uvEvaluator: LimitEvaluator | null = null;
@@ -267,12 +273,60 @@ export class GpuSurface {
   setDisplacement(d: SurfaceDisplacement | null): GpuDisplacement | null {
     this.disp?.destroy();
     this.disp = null;
+    for (const d of this.normalDisps.values()) d.destroy();
+    this.normalDisps.clear();
+    this.dispSource = null;
     if (d === null) return null;
     if (!this.hasUVs)
       throw new CcError('option', 'displacement needs texture coordinates (vt with per-corner indices), and this surface has none');
     const { map, ...opts } = d;
     this.disp = new GpuDisplacement(this.device, this.mesh, this.uv!, map, opts);
+    this.dispSource = d;
     return this.disp;
+  }
+
+  /**
+   * The normal cage's passes' displacement (hard edges on a displaced surface): the same map,
+   * options and current scale as the mesh's, so each split vertex's normal is that of the
+   * displaced surface seen from its own side's faces.
+   */
+  private normalDisplacement(passes: GpuSubdivision): GpuDisplacement {
+    let d = this.normalDisps.get(passes);
+    if (!d) {
+      const { map, ...opts } = this.dispSource!;
+      d = new GpuDisplacement(this.device, passes, this.uv!, map, opts);
+      this.normalDisps.set(passes, d);
+    }
+    d.setScale(this.disp!.scale);
+    return d;
+  }
+
+  /**
+   * The displaced surface on the CPU as the GPU evaluates it (adaptive split normals of a
+   * displaced frame): DisplacedEvaluator over the descent mirrors of the positions' and the UVs'
+   * plans, with the short cut's chords at irregular corners (the GPU's vector frame there).
+   */
+  private displacedEvaluator(): DisplacedEvaluator {
+    const positions = new DescentEvaluator(this.plan, this.prepared.descent, this.cagePositions);
+    positions.exactCornerDerivatives = false;
+    const u = this.prepared.uv!;
+    const uvEv = new DescentEvaluator(u.plan, u.descent, u.uv.cage.positions);
+    uvEv.exactCornerDerivatives = false;
+    const t = new Float64Array(12);
+    const uvs = {
+      evaluate: (p: number, a: number, b: number, out: Float64Array) => {
+        const ok = uvEv.evaluate(p, a, b, t);
+        out[0] = t[0]!;
+        out[1] = t[1]!;
+        out[2] = t[3]!;
+        out[3] = t[4]!;
+        out[4] = t[6]!;
+        out[5] = t[7]!;
+        return ok;
+      },
+    };
+    const { map, maxAdaptiveVertices: _, ...opts } = this.dispSource!;
+    return new DisplacedEvaluator(positions, uvs, map, { ...opts, scale: this.disp!.scale });
   }
 
   /** New cage positions (animation): the next encode runs the subdivision pass again. The UVs stay. */
@@ -361,8 +415,6 @@ export class GpuSurface {
   encode(encoder: GPUCommandEncoder, settings: SurfaceTessellationSettings): EncodedSurface {
     const { uvs, displace, textured, hardEdges, ...rest } = settings;
     const weld = textured ? this.textured() : null; // refuses before anything is recorded
-    if (hardEdges && displace !== false && this.disp)
-      throw new CcError('option', 'the hard-edged output is for the undisplaced surface: encode it with displace: false');
     const r = this.mesh.encode(encoder, rest);
     const disp = displace !== false ? this.disp : null;
     let uvMatch = false;
@@ -394,6 +446,7 @@ export class GpuSurface {
         const n = passes.encode(encoder, { segments: r.segments });
         welded = n.segments === r.segments;
         if (welded) {
+          if (disp) this.normalDisplacement(passes).encode(encoder);
           const b = passes.buffers;
           this.shadedTextured().encode(encoder, {
             ...source,
@@ -411,6 +464,8 @@ export class GpuSurface {
       else {
         const n = passes.encode(encoder, { segments: r.segments });
         if (n.segments === r.segments) {
+          // Displaced: the normal cage's output displaced too (its normals; the positions are the mesh's).
+          if (disp && uvMatch) this.normalDisplacement(passes).encode(encoder);
           const m = this.mesh.buffers;
           this.shaded().encode(encoder, {
             meshVertices: m.vertices,
@@ -462,6 +517,7 @@ export class GpuSurface {
     await this.mesh.ready();
     await this.uvPasses?.ready();
     await this.disp?.ready();
+    for (const d of this.normalDisps.values()) await d.ready();
     await this.texturedOutput?.ready();
     await this.normalPasses?.ready();
     await this.shadedOutput?.ready();
@@ -516,7 +572,8 @@ export class GpuSurface {
    * The normals of the last encode split along hard edges, triangle for triangle the mesh's:
    * uniform, the normal cage's passes (null unless the encode asked for `hardEdges`); adaptive,
    * the CPU's normal tessellation for the GPU's factors (tess/hardEdges.ts, as readUVs). Null
-   * where nothing splits (the mesh's own normals are the split ones) or displaced.
+   * where nothing splits (the mesh's own normals are the split ones). Displaced adaptive: the
+   * displaced surface's, from DisplacedEvaluator over the GPU's plan mirrors (displacedEvaluator).
    */
   async readNormals(): Promise<NormalTessellation | null> {
     if (!this.last || !this.normalCage.split) return null;
@@ -525,8 +582,8 @@ export class GpuSurface {
       const t = await this.normalPasses!.readTessellation();
       return { normals: t.normals, normalTriangles: t.triangles };
     }
-    if (this.last.displaced) return null;
-    const evaluator = new LimitEvaluator(this.plan, this.cagePositions);
+    // Displaced: each side's normal of the displaced surface, from its own faces (the GPU's displaced field, on the CPU).
+    const evaluator = this.last.displaced ? this.displacedEvaluator() : new LimitEvaluator(this.plan, this.cagePositions);
     return tessellateNormalsAdaptive(this.plan, this.normalCage, evaluator, await this.mesh.readFactors());
   }
 
@@ -637,7 +694,7 @@ export class GpuSurface {
    * The textured output of the last adaptive frame (after its submit): the UVs are the CPU's UV
    * tessellation for the GPU's factors (readUVs: the factors and totals are read back, not the
    * vertices), uploaded and welded with the mesh's output on the GPU. Null without UVs. With
-   * `{ hardEdges: true }` (undisplaced frames), its normals split along hard edges: the CPU's
+   * `{ hardEdges: true }`, its normals split along hard edges (displaced ones too): the CPU's
    * textured-normal-cage normals for the GPU's factors, uploaded, and the three-source weld.
    */
   async weldAdaptiveUVs(opts: { hardEdges?: boolean } = {}): Promise<TexturedBuffers | null> {
@@ -645,7 +702,7 @@ export class GpuSurface {
     const weld = this.textured(); // refuses a surface whose UVs cannot be welded, before any work
     const [uv, stats] = await Promise.all([this.readUVs(), this.mesh.readStats()]);
     if (!uv) return null;
-    const split = opts.hardEdges === true && !this.last.displaced && this.normalCage.split;
+    const split = opts.hardEdges === true && this.normalCage.split;
     this.uploaded?.destroy();
     this.uploaded = uploadUVs(this.device, uv.uvs, uv.uvTriangles);
     const encoder = this.device.createCommandEncoder({ label: 'ccsubdiv weld adaptive UVs' });
@@ -666,7 +723,7 @@ export class GpuSurface {
     this.uploadedTexturedNormals?.destroy();
     this.uploadedTexturedNormals = null;
     if (split) {
-      const evaluator = new LimitEvaluator(this.plan, this.cagePositions);
+      const evaluator = this.last.displaced ? this.displacedEvaluator() : new LimitEvaluator(this.plan, this.cagePositions);
       const n = tessellateNormalsAdaptive(this.plan, this.texturedNormalCage!, evaluator, await this.mesh.readFactors());
       if (n.normalTriangles.length !== 3 * triangles)
         throw new Error(`adaptive split normals: ${n.normalTriangles.length / 3} triangles, the GPU's frame ${triangles}`);
@@ -708,10 +765,10 @@ export class GpuSurface {
    * The hard-edged output of the last adaptive frame (after its submit): the split normals are
    * the CPU's for the GPU's factors (readNormals: the factors and totals are read back, not the
    * vertices), uploaded and welded with the mesh's output on the GPU, as weldAdaptiveUVs. The
-   * mesh's own buffers where nothing splits; null before an undisplaced adaptive frame.
+   * mesh's own buffers where nothing splits; null before an adaptive frame.
    */
   async weldAdaptiveNormals(): Promise<TexturedBuffers | null> {
-    if (this.last?.mode !== 'adaptive' || this.last.displaced) return null;
+    if (this.last?.mode !== 'adaptive') return null;
     const stats = await this.mesh.readStats();
     if (stats.overflow) throw new Error(`adaptive normals: the GPU's frame is over budget (${stats.triangles} triangles)`);
     if (!this.normalCage.split) {
@@ -803,6 +860,8 @@ export class GpuSurface {
     this.uploadedNormals = null;
     this.disp?.destroy();
     this.disp = null;
+    for (const d of this.normalDisps.values()) d.destroy();
+    this.normalDisps.clear();
     this.uploaded?.destroy();
     this.uploaded = null;
     this.uvPasses?.destroy();

@@ -6,7 +6,7 @@
  * normal per position. Needs `npm run build` (dist/cli/main.js), as test/cli/cli.test.ts.
  */
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -69,6 +69,33 @@ describe('tessellate: hard edges', () => {
         for (const q of ns) widest = Math.max(widest, Math.acos(Math.min(1, p[0]! * q[0]! + p[1]! * q[1]! + p[2]! * q[2]!)));
     }
     expect(widest).toBeGreaterThan(0.5);
+  });
+});
+
+describe('tessellate: hard edges of a displaced surface', () => {
+  it('--displacement splits vn too: one v per position, each side its own displaced normal', async () => {
+    const { encodePfm } = await import('../../src/node/displacementMap.js');
+    const R = 32;
+    const data = new Float32Array(R * R).map((_, i) => 0.5 + 0.5 * Math.sin((2 * Math.PI * 3 * (i % R)) / R));
+    const map = join(tmp, 'bumps.pfm');
+    writeFileSync(map, encodePfm({ width: R, height: R, channels: 1, data }));
+    const disp = ['--displacement', map, '--displacement-scale', '0.2'];
+    const split = tessellate(join(tmp, 'disp-split.obj'), ...disp);
+    const shared = tessellate(join(tmp, 'disp-shared.obj'), ...disp, '--shared-normals');
+    const a = parseObj(split.text).cage;
+    const b = parseObj(shared.text).cage;
+    expect(a.positions).toEqual(b.positions);
+    expect(a.faceVertices).toEqual(b.faceVertices);
+    const s = normalIndices(split.text);
+    const o = normalIndices(shared.text);
+    expect(o.vn.length).toBe(a.positions.length / 3);
+    expect(s.vn.length).toBeGreaterThan(o.vn.length);
+    expect(split.stdout).toContain(`${s.vn.length} normals (split along hard edges)`);
+    // The displaced surface: positions moved from the undisplaced one's.
+    const flat = parseObj(tessellate(join(tmp, 'flat.obj')).text).cage;
+    let moved = 0;
+    for (let i = 0; i < a.positions.length; i++) moved = Math.max(moved, Math.abs(a.positions[i]! - flat.positions[i]!));
+    expect(moved).toBeGreaterThan(0.05);
   });
 });
 

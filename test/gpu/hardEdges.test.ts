@@ -9,7 +9,9 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, test } from 'vitest';
+import { DisplacedEvaluator } from '../../src/eval/displacement.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
+import { UVEvaluator } from '../../src/eval/uv.js';
 import { prepareSurface } from '../../src/gpu/gpuSurface.js';
 import { cubeCage, creasedCubeCage } from '../../src/mesh/builtin.js';
 import { parseObj } from '../../src/mesh/obj.js';
@@ -17,7 +19,7 @@ import { tessellateNormalsUniform, weldNormals } from '../../src/tess/hardEdges.
 import { TEXTURED_VERTEX_FLOATS, weldShadedUVs } from '../../src/tess/uvWeld.js';
 import { tessellateUniform } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
-import { NO_GPU, expectNoGpuErrors, testDevice } from './device.js';
+import { NO_GPU, expectNoGpuErrors, proceduralMap, testDevice } from './device.js';
 
 let device: GPUDevice;
 beforeAll(async () => {
@@ -26,6 +28,13 @@ beforeAll(async () => {
 afterAll(() => device?.destroy());
 
 const shapes = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes', 'opensubdiv');
+
+/** The angle (rad) between two 3-vectors at a[i], b[j], by atan2 (acos of a float32 near-unit dot loses digits). */
+function angle(a: ArrayLike<number>, i: number, b: ArrayLike<number>, j: number): number {
+  const [ax, ay, az] = [a[i]!, a[i + 1]!, a[i + 2]!];
+  const [bx, by, bz] = [b[j]!, b[j + 1]!, b[j + 2]!];
+  return Math.atan2(Math.hypot(ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx), ax * bx + ay * by + az * bz);
+}
 
 function sharpCube() {
   const c = cubeCage();
@@ -187,6 +196,81 @@ describe.skipIf(NO_GPU)('hard-edged output on the GPU', () => {
         1e-5, // measured 1.1e-6°: the same CPU normal, float32 of it
       );
       expect(b.vertexCount).toBeGreaterThan(n.normals.length / 3);
+    } finally {
+      surface.destroy();
+    }
+  });
+
+  // A displaced hard-edged surface: the normal cage's passes displaced as the mesh's.
+  test('displaced: split normals of the displaced surface, GPU = CPU, uniform and adaptive', { timeout: 300_000 }, async () => {
+    const cage = parseObj(readFileSync(join(shapes, 'catmark_cube_creases2.obj'), 'utf8')).cage;
+    const map = proceduralMap(64, 1);
+    const surface = prepareSurface(device, cage, { displacement: { map, scale: 0.15 } });
+    try {
+      const K = 4;
+      await expectNoGpuErrors(device, async () => {
+        const enc = device.createCommandEncoder();
+        const e = surface.encode(enc, { segments: K, hardEdges: true });
+        expect(e.displaced && e.hardEdges).toBe(true);
+        device.queue.submit([enc.finish()]);
+        await surface.ready();
+      });
+      const { mesh, normals } = await surface.read(undefined, { hardEdges: true });
+      const ev = new DisplacedEvaluator(new LimitEvaluator(surface.plan, cage.positions), new UVEvaluator(cage), map, { scale: 0.15 });
+      const cpuMesh = tessellateUniform(surface.plan, surface.plan.base, ev, K);
+      const cpu = tessellateNormalsUniform(surface.plan, surface.normalCage, ev, K);
+      expect(normals!.normalTriangles).toEqual(cpu.normalTriangles);
+      // The displaced GPU = CPU bounds of test/gpu/displacement.test.ts: 0.1° (ptex corners), positions float32.
+      let worstDeg = 0;
+      for (let i = 0; i < cpu.normals.length; i += 3)
+        worstDeg = Math.max(worstDeg, (angle(normals!.normals, i, cpu.normals, i) * 180) / Math.PI);
+      expect(worstDeg).toBeLessThan(0.1);
+      // Positions (the mesh's own displacement pass): the displaced CPU surface's within 2.0e-5
+      // measured (5.9e-6 × the diagonal; catmark_cube's are 1e-7: the creases lose digits), moved by the map.
+      const flat = tessellateUniform(surface.plan, surface.plan.base, new LimitEvaluator(surface.plan, cage.positions), K).positions;
+      let perr = 0;
+      let moved = 0;
+      for (let i = 0; i < mesh.positions.length; i++) {
+        perr = Math.max(perr, Math.abs(mesh.positions[i]! - cpuMesh.positions[i]!));
+        moved = Math.max(moved, Math.abs(mesh.positions[i]! - flat[i]!));
+      }
+      expect(perr).toBeLessThan(1e-4);
+      expect(moved).toBeGreaterThan(0.05);
+      // The weld: displaced positions, bit for bit the mesh's.
+      const got = (await surface.readHardEdges())!;
+      const want = weldNormals(mesh, normals!);
+      expect(got.indices).toEqual(want.indices);
+      expect(got.vertices).toEqual(want.vertices);
+
+      // Adaptive: the CPU's split normals of the displaced surface for the GPU's factors.
+      await surface.measureBounds(2);
+      const enc = device.createCommandEncoder();
+      surface.encodeAdaptive(enc, { ...surface.view(64, 48, { errorPx: 2 }).settings, cull: false });
+      device.queue.submit([enc.finish()]);
+      const a = await surface.read(undefined, { hardEdges: true });
+      expect(a.normals!.normalTriangles.length).toBe(a.mesh.triangles.length);
+      const b = (await surface.weldAdaptiveNormals())!;
+      expect(b.triangleCount).toBe(a.mesh.triangles.length / 3);
+      const aw = weldNormals(a.mesh, a.normals!);
+      expect(aw.vertices.length / 6).toBeGreaterThan(a.mesh.positions.length / 3);
+      const ag = (await surface.readHardEdges())!;
+      expect(ag.indices).toEqual(aw.indices);
+      // Against the GPU's own displaced normals at the unsplit vertices: the CPU's displaced field is the GPU's.
+      let adaptiveDeg = 0;
+      const perMesh = new Map<number, Set<number>>();
+      for (let c = 0; c < a.mesh.triangles.length; c++)
+        (perMesh.get(a.mesh.triangles[c]!) ?? perMesh.set(a.mesh.triangles[c]!, new Set()).get(a.mesh.triangles[c]!)!).add(
+          a.normals!.normalTriangles[c]!,
+        );
+      for (let c = 0; c < a.mesh.triangles.length; c++) {
+        const m = a.mesh.triangles[c]!;
+        if (perMesh.get(m)!.size > 1) continue;
+        adaptiveDeg = Math.max(
+          adaptiveDeg,
+          (angle(a.normals!.normals, 3 * a.normals!.normalTriangles[c]!, a.mesh.normals, 3 * m) * 180) / Math.PI,
+        );
+      }
+      expect(adaptiveDeg).toBeLessThan(0.1);
     } finally {
       surface.destroy();
     }

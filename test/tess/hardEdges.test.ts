@@ -11,7 +11,8 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { LimitEvaluator } from '../../src/eval/limit.js';
-import { buildUVPlan } from '../../src/eval/uv.js';
+import { DisplacedEvaluator } from '../../src/eval/displacement.js';
+import { UVEvaluator, buildUVPlan } from '../../src/eval/uv.js';
 import { creasedCubeCage, cubeCage, torusCage } from '../../src/mesh/builtin.js';
 import { type Cage, makeCage } from '../../src/mesh/cage.js';
 import { splitTessellation } from '../../src/mesh/gltf.js';
@@ -29,8 +30,17 @@ import { type Tessellation, tessellateUniform } from '../../src/tess/uniform.js'
 import { tessellateUVAdaptive, tessellateUVUniform } from '../../src/tess/uv.js';
 import { weldShadedUVs } from '../../src/tess/uvWeld.js';
 import { buildTopology } from '../../src/topology/build.js';
+import { proceduralMap } from '../gpu/device.js';
 
 const SHARED = '../shared/meshes/opensubdiv';
+/**
+ * Largest angle (rad) between a displaced corner's normal and its own face's displaced normal
+ * there, split or unsplit vertex alike: the displaced normal comes from one-sided differences
+ * inside the owner face (DisplacedEvaluator.CORNER_STEP), which the faces of one side see from
+ * their own directions — measured at K = 4 on catmark_cube_creases2: split 0.23 / 0.34, unsplit
+ * 0.25 / 0.32 (scalar / vector map), against 2.9 / 2.1 for the shared normal at the split ones.
+ */
+const SPLIT_DISPLACED = 0.4;
 
 /** The cube with every edge infinitely sharp: every cage vertex a corner of three sides. */
 function sharpCube(): Cage {
@@ -259,6 +269,62 @@ describe('split normals', () => {
     expect(g.meshes[0]!.positions.length / 3).toBe(24);
     expect(splitTessellation(cage, parts, mesh).meshes[0]!.positions.length / 3).toBe(8);
   });
+});
+
+describe('split normals of a displaced surface', () => {
+  // catmark_cube_creases2 with UVs, displaced by test/gpu/device.ts's procedural map.
+  const cage = shared('catmark_cube_creases2');
+  const plan = buildPlan(cage);
+  for (const vector of [false, true]) {
+    it(`${vector ? 'vector' : 'scalar'} map: each corner its own side's displaced normal; positions the displaced mesh's`, () => {
+      const K = 4;
+      const ev = new DisplacedEvaluator(
+        new LimitEvaluator(plan, cage.positions),
+        new UVEvaluator(cage),
+        proceduralMap(64, vector ? 3 : 1),
+        {
+          scale: 0.15,
+          vector,
+        },
+      );
+      const mesh = tessellateUniform(plan, plan.base, ev, K);
+      const normals = tessellateNormalsUniform(plan, normalCage(plan.base), ev, K);
+      expect(normals.normalTriangles.length).toBe(mesh.triangles.length);
+      const samples = cornerSamples(plan.base.numFaces, K);
+      const s = new Float64Array(12);
+      // Mesh vertices carrying more than one normal vertex: the split ones.
+      const sides = new Map<number, Set<number>>();
+      for (let c = 0; c < mesh.triangles.length; c++)
+        (sides.get(mesh.triangles[c]!) ?? sides.set(mesh.triangles[c]!, new Set()).get(mesh.triangles[c]!)!).add(
+          normals.normalTriangles[c]!,
+        );
+      let split = 0;
+      let sharedErr = 0;
+      let soft = 0;
+      for (let c = 0; c < mesh.triangles.length; c++) {
+        ev.evaluate(samples[3 * c]!, samples[3 * c + 1]!, samples[3 * c + 2]!, s);
+        const e = angle(normals.normals, 3 * normals.normalTriangles[c]!, s, 9);
+        if (sides.get(mesh.triangles[c]!)!.size < 2) soft = Math.max(soft, e);
+        else {
+          split = Math.max(split, e);
+          sharedErr = Math.max(sharedErr, angle(mesh.normals, 3 * mesh.triangles[c]!, s, 9));
+        }
+      }
+      // Each side's normal is its owner face's displaced normal (one-sided differences from
+      // inside that face): the other faces of the side see it as closely at the split vertices
+      // as all faces of an unsplit vertex see theirs; the shared normal is the other side's.
+      expect(split).toBeLessThan(SPLIT_DISPLACED);
+      expect(soft).toBeLessThan(SPLIT_DISPLACED);
+      expect(sharedErr).toBeGreaterThan(1);
+      expectClosed(mesh.triangles);
+      const welded = weldNormals(mesh, normals);
+      for (let c = 0; c < mesh.triangles.length; c++) {
+        const m = mesh.triangles[c]!;
+        const t = normals.normalTriangles[c]!;
+        for (let k = 0; k < 3; k++) expect(welded.vertices[6 * t + k]).toBe(Math.fround(mesh.positions[3 * m + k]!));
+      }
+    });
+  }
 });
 
 describe('the textured normal cage (hard edges and UV seams both)', () => {

@@ -49,7 +49,7 @@ export const render: Command = {
   --uv-interpolation MODE face-varying rule of the UVs (uv and texture colours)
   --camera eye=x,y,z,target=x,y,z,fov=deg   the camera (default: framing the model)
   --shared-normals        one normal per position: hard edges (infinitely sharp creases, corners)
-                          shaded soft (default: split normals, --segments K without a map)
+                          shaded soft (default: split normals)
 ${DISPLACEMENT_HELP}
 ${SUBDIVISION_HELP}`,
   async run(argv) {
@@ -149,10 +149,10 @@ ${SUBDIVISION_HELP}`,
           throw new CcError('limit', `the UVs for ${segments} segments do not fit this device; use fewer --segments`);
         }
         if (displaced) what += displacementNote(displaced);
-        // Hard edges (undisplaced): the hard-edged output, whose vertices (one per position and
+        // Hard edges (displaced too): the hard-edged output, whose vertices (one per position and
         // normal side, the same 24-byte layout) and indices are drawn — uniform: the K encoded
         // again with it; adaptive: the CPU's split normals for the GPU's factors, welded on the GPU.
-        const hardEdges = !displaced && !args.options.has('shared-normals') && surface.normalCage.split && triangles > 0;
+        const hardEdges = !args.options.has('shared-normals') && surface.normalCage.split && triangles > 0;
         if (hardEdges && !adaptive) {
           const enc = nd.device.createCommandEncoder();
           surface.encode(enc, { segments: fixed.segments, uvs: needUVs, hardEdges: true, triangleInfo });

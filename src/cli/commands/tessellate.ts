@@ -13,7 +13,7 @@ import { tessellateAdaptive } from '../../tess/adaptive.js';
 import { adaptiveFactors } from '../../tess/factors.js';
 import { type Tessellation, tessellateUniform } from '../../tess/uniform.js';
 import { type UVTessellation, uvFactors } from '../../tess/uv.js';
-import { type NormalTessellation, normalCage } from '../../tess/hardEdges.js';
+import { type NormalTessellation, normalCage, tessellateNormalsAdaptive, tessellateNormalsUniform } from '../../tess/hardEdges.js';
 import { frameCamera, viewProjection } from '../../gpu/camera.js';
 import {
   type Command,
@@ -143,10 +143,11 @@ async function onCpu(
       mesh = displaced ? tessellateAdaptive(plan, base, surface, factors) : await pool.adaptive(factors, report);
       what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
       if (uvPool) uvs = toUV(await uvPool.adaptive(uvFactors(base, sp.uv!.plan.base, factors), report));
-      if (hardEdges) normals = pool.splitNormals({ factors });
+      // Displaced: each side's normal from the displaced surface seen from its own faces (one thread).
+      if (hardEdges) normals = displaced ? tessellateNormalsAdaptive(plan, normalCage(base), surface, factors) : pool.splitNormals({ factors });
     } else {
       if (uvPool) uvs = toUV(await uvPool.uniform(K, report));
-      if (hardEdges) normals = pool.splitNormals({ segments: K });
+      if (hardEdges) normals = displaced ? tessellateNormalsUniform(plan, normalCage(base), surface, K) : pool.splitNormals({ segments: K });
     }
     return { mesh, uvs, normals, what, threads: mesh.threads ?? 1 };
   } finally {
@@ -196,8 +197,8 @@ export const tessellate: Command = {
   --uv-interpolation MODE face-varying rule for the UVs; --no-uvs leaves them out
   --shared-normals        one normal per position, also on infinitely sharp creases and corners
                           (default: each side of a hard edge its own one-sided normal, positions
-                          shared: OBJ f v//vn with a normal index per corner; not with
-                          --displacement, whose normals stay shared)
+                          shared: OBJ f v//vn with a normal index per corner; with
+                          --displacement each side's normal of the displaced surface)
 ${DISPLACEMENT_HELP}
 ${SUBDIVISION_HELP}`,
   async run(argv) {
@@ -268,8 +269,8 @@ ${SUBDIVISION_HELP}`,
       nd = null;
     }
     const t0 = performance.now();
-    // Split normals where the cage has hard edges (and the surface is not displaced).
-    const hardEdges = !args.options.has('shared-normals') && !displaced && normalCage(sp.plan.base).split;
+    // Split normals where the cage has hard edges (displaced too: each side's normal of the displaced surface).
+    const hardEdges = !args.options.has('shared-normals') && normalCage(sp.plan.base).split;
     let result: { mesh: Tessellation; uvs: UVTessellation | null; normals: NormalTessellation | null; what: string; threads?: number };
     if (nd) {
       console.error(`ccsubdiv: tessellating on the GPU: ${nd.adapterName}`);
