@@ -146,6 +146,8 @@ const state = {
   /** The displacement map's size, if one was opened; whether the last frame drew the displaced surface. */
   displacement: null as { width: number; height: number; channels: number; depth: number } | null,
   drawnDisplaced: false,
+  /** Whether the last frame drew normals split along hard edges (fixed K on a cage with infinitely sharp creases or corners). */
+  drawnSplitNormals: false,
   /** The last GLB saved (Save .glb). */
   saved: null as { name: string; bytes: number; meshes: number; triangles: number } | null,
   error: '',
@@ -760,7 +762,15 @@ function draw(now: number): void {
     // Textured modes: the UV cage through its own passes at the same K.
     // The triangles' codes only where a pane reads them: a wireframe (the split view's are), the 'regions' and 'factors' colours.
     const triangleInfo = split || settings.wireframe || settings.color === 'regions' || settings.color === 'factors';
-    const r = surface.encode(encoder, { segments: settings.segments, timestampWrites, uvs: textured, displace, triangleInfo });
+    // Hard edges shaded hard: the normal cage's passes and weld where the cage has any (GpuSurface hardEdges).
+    const r = surface.encode(encoder, {
+      segments: settings.segments,
+      timestampWrites,
+      uvs: textured,
+      displace,
+      triangleInfo,
+      hardEdges: true,
+    });
     tessellated = r.segments > 0;
     if (!split) adaptiveUnread = null;
     state.stats = {
@@ -796,7 +806,11 @@ function draw(now: number): void {
   }
   // Adaptive: no UVs on the GPU (the factors come from the positions' pass), so textured modes draw shaded.
   const colorOf = (b: { uvs?: GPUBuffer }): ColorMode => (textured && !b.uvs ? 'shaded' : settings.color);
-  const first = surface.buffers;
+  // Fixed K: the hard-edged output's vertices and indices (the mesh's own where nothing splits);
+  // adaptive frames draw one normal per position (their split normals would need the CPU each frame).
+  const hard = fixed && surface.normalCage.split ? surface.hardEdgeBuffers : null;
+  state.drawnSplitNormals = hard !== null;
+  const first = hard ? { ...surface.buffers, vertices: hard.vertices, indices: hard.indices } : surface.buffers;
   const draws: { buffers: typeof first; wireframe: boolean; colorMode: ColorMode }[] = split
     ? [
         { buffers: first, wireframe: true, colorMode: colorOf(first) },

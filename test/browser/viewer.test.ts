@@ -57,6 +57,7 @@ interface ViewerState {
   drawnColor: string;
   displacement: { width: number; height: number; channels: number } | null;
   drawnDisplaced: boolean;
+  drawnSplitNormals: boolean;
 }
 declare global {
   interface Window {
@@ -380,6 +381,19 @@ describe.skipIf(NO_GPU)('the viewer in Chromium', () => {
     console.log(
       `creases: ${lines} orange pixels; animating: ${a.frames - f0} frames, subdivision pass ${a.timings.subdivisionMs} ms, tessellation ${a.timings.tessellationMs} ms (SwiftShader)`,
     );
+  }, 60_000);
+
+  it('hard edges shade hard at fixed K: an infinitely sharp crease draws split normals, a semisharp one does not', async () => {
+    const sharp = BUILTIN_CAGES['creased-cube']!();
+    sharp.creaseSharpness = new Float32Array(sharp.creaseSharpness.length).fill(10);
+    await page.locator('#file').setInputFiles({ name: 'sharp.obj', mimeType: 'text/plain', buffer: Buffer.from(writeObj(sharp)) });
+    const opened = await settled(page, `s.model === 'sharp.obj'`);
+    expect(opened.error).toBe('');
+    expect(opened.drawnSplitNormals).toBe(true);
+    const soft = BUILTIN_CAGES['creased-cube']!();
+    await page.locator('#file').setInputFiles({ name: 'soft.obj', mimeType: 'text/plain', buffer: Buffer.from(writeObj(soft)) });
+    const semisharp = await settled(page, `s.model === 'soft.obj'`);
+    expect(semisharp.drawnSplitNormals).toBe(false);
   }, 60_000);
 
   it('device loss shows a message in the alert and Reload recreates the device and the model', async () => {
