@@ -9,7 +9,8 @@
  * Two halves: `planSurface` is the CPU work (no device; keep it to rebuild the GPU half after a
  * device loss), `new GpuSurface(device, plan)` uploads it. `prepareSurface` does both.
  */
-import type { DisplacementMap } from '../eval/displacement.js';
+import { DisplacedEvaluator, type DisplacementMap } from '../eval/displacement.js';
+import { DescentEvaluator } from '../eval/descentEval.js';
 import { LimitEvaluator } from '../eval/limit.js';
 import { type UVPlan, buildUVPlan } from '../eval/uv.js';
 import type { Cage } from '../mesh/cage.js';
@@ -135,13 +136,17 @@ export interface SurfaceTessellationSettings extends TessellationSettings {
   displace?: boolean;
   /**
    * Also weld the mesh's output and its UVs into the textured output (`texturedBuffers`: one
-   * vertex per UV vertex with position, normal and uv; default false). Needs the UV pass.
+   * vertex per UV vertex with position, normal and uv; default false). Needs the UV pass. With
+   * `hardEdges` as well, its normals are split too: one vertex per (position, normal side, UV
+   * vertex), from the textured normal cage's passes (tess/hardEdges.ts `normalCage(base, uvBase)`).
    */
   textured?: boolean;
   /**
    * Also make the hard-edged output (`hardEdgeBuffers`: one vertex per (position, normal side),
    * the normal split along infinitely sharp creases and at corners; default false): the normal
-   * cage's passes at the K used and the normal weld. Not with a displacement.
+   * cage's passes at the K used and the normal weld — and with `textured`, the textured output's
+   * normals split likewise. With a displacement, the normal cage's output is displaced too: each
+   * side's normal is the displaced surface's seen from that side's faces (positions the mesh's).
    */
   hardEdges?: boolean;
 }
@@ -178,14 +183,25 @@ export class GpuSurface {
   readonly mesh: GpuSubdivision;
   private uvPasses: GpuSubdivision | null = null;
   private disp: GpuDisplacement | null = null;
+  /** The map and options of `disp`, for the split normals' own displacement (GPU) and the CPU's (adaptive). */
+  private dispSource: SurfaceDisplacement | null = null;
+  /** Per split-normal passes (the normal cage's, the textured normal cage's): their displacement as the mesh's, made on first use. */
+  private normalDisps = new Map<GpuSubdivision, GpuDisplacement>();
   private last: LastEncode | null = null;
   private box: Box | null = null;
   private uvEvaluator: LimitEvaluator | null = null;
   private uploaded: { uvs: GPUBuffer; uvIndices: GPUBuffer; uvStride: number; destroy(): void } | null = null;
   /** Made on first use (a textured encode or weldAdaptiveUVs). */
   private texturedOutput: TexturedOutput | null = null;
-  /** Whether the last encode's output is in `texturedOutput`. */
+  /** Whether the last encode's output is in `texturedOutput` (or, with split normals, `shadedTexturedOutput`). */
   private texturedCurrent = false;
+  /** The textured normal cage (split by hard edges and UV seams): made on first use, with its passes and weld. */
+  private texturedNormals: NormalCage | null = null;
+  private texturedNormalPasses: GpuSubdivision | null = null;
+  private shadedTexturedOutput: TexturedOutput | null = null;
+  /** Whether the textured output of the last encode has its normals split (`shadedTexturedOutput`). */
+  private texturedShaded = false;
+  private uploadedTexturedNormals: { destroy(): void } | null = null;
   private normals: NormalCage | null = null;
   /** The normal cage's passes (the mesh's plan over the normal cage's layout): made on first use. */
   private normalPasses: GpuSubdivision | null = null;
@@ -257,18 +273,67 @@ export class GpuSurface {
   setDisplacement(d: SurfaceDisplacement | null): GpuDisplacement | null {
     this.disp?.destroy();
     this.disp = null;
+    for (const d of this.normalDisps.values()) d.destroy();
+    this.normalDisps.clear();
+    this.dispSource = null;
     if (d === null) return null;
     if (!this.hasUVs)
       throw new CcError('option', 'displacement needs texture coordinates (vt with per-corner indices), and this surface has none');
     const { map, ...opts } = d;
     this.disp = new GpuDisplacement(this.device, this.mesh, this.uv!, map, opts);
+    this.dispSource = d;
     return this.disp;
+  }
+
+  /**
+   * The normal cage's passes' displacement (hard edges on a displaced surface): the same map,
+   * options and current scale as the mesh's, so each split vertex's normal is that of the
+   * displaced surface seen from its own side's faces.
+   */
+  private normalDisplacement(passes: GpuSubdivision): GpuDisplacement {
+    let d = this.normalDisps.get(passes);
+    if (!d) {
+      const { map, ...opts } = this.dispSource!;
+      d = new GpuDisplacement(this.device, passes, this.uv!, map, opts);
+      this.normalDisps.set(passes, d);
+    }
+    d.setScale(this.disp!.scale);
+    return d;
+  }
+
+  /**
+   * The displaced surface on the CPU as the GPU evaluates it (adaptive split normals of a
+   * displaced frame): DisplacedEvaluator over the descent mirrors of the positions' and the UVs'
+   * plans, with the short cut's chords at irregular corners (the GPU's vector frame there).
+   */
+  private displacedEvaluator(): DisplacedEvaluator {
+    const positions = new DescentEvaluator(this.plan, this.prepared.descent, this.cagePositions);
+    positions.exactCornerDerivatives = false;
+    const u = this.prepared.uv!;
+    const uvEv = new DescentEvaluator(u.plan, u.descent, u.uv.cage.positions);
+    uvEv.exactCornerDerivatives = false;
+    const t = new Float64Array(12);
+    const uvs = {
+      evaluate: (p: number, a: number, b: number, out: Float64Array) => {
+        const ok = uvEv.evaluate(p, a, b, t);
+        out[0] = t[0]!;
+        out[1] = t[1]!;
+        out[2] = t[3]!;
+        out[3] = t[4]!;
+        out[4] = t[6]!;
+        out[5] = t[7]!;
+        return ok;
+      },
+    };
+    const { map, maxAdaptiveVertices: _, ...opts } = this.dispSource!;
+    return new DisplacedEvaluator(positions, uvs, map, { ...opts, scale: this.disp!.scale });
   }
 
   /** New cage positions (animation): the next encode runs the subdivision pass again. The UVs stay. */
   setCage(positions: ArrayLike<number>): void {
     this.mesh.setCage(positions);
     this.normalPasses?.setCage(positions);
+    this.texturedNormalPasses?.setCage(positions);
     this.cagePositions = Float64Array.from(positions);
   }
 
@@ -289,6 +354,36 @@ export class GpuSurface {
       this.normalPasses.setCage(this.cagePositions);
     }
     return this.normalPasses;
+  }
+
+  /** The textured normal cage (hard edges and UV seams split): the vertex set of the textured hard-edged output. */
+  get texturedNormalCage(): NormalCage | null {
+    if (!this.prepared.uv) return null;
+    this.texturedNormals ??= normalCage(this.plan.base, this.prepared.uv.plan.base);
+    return this.texturedNormals;
+  }
+
+  /** The textured normal cage's passes (the mesh's plan and cage over its layout): made on first use. */
+  private get texturedHardEdgePasses(): GpuSubdivision {
+    if (!this.texturedNormalPasses) {
+      this.texturedNormalPasses = new GpuSubdivision(this.device, this.plan, this.texturedNormalCage!.level, {
+        ...this.gpuOptions,
+        descent: this.prepared.descent,
+      });
+      this.texturedNormalPasses.setCage(this.cagePositions);
+    }
+    return this.texturedNormalPasses;
+  }
+
+  private shadedTextured(): TexturedOutput {
+    if (!this.shadedTexturedOutput) {
+      const limits = this.device.limits;
+      this.shadedTexturedOutput = new TexturedOutput(
+        new GpuResources(this.device, Math.min(limits.maxStorageBufferBindingSize, limits.maxBufferSize)),
+        'texturedHardEdges',
+      );
+    }
+    return this.shadedTexturedOutput;
   }
 
   private shaded(): TexturedOutput {
@@ -320,8 +415,6 @@ export class GpuSurface {
   encode(encoder: GPUCommandEncoder, settings: SurfaceTessellationSettings): EncodedSurface {
     const { uvs, displace, textured, hardEdges, ...rest } = settings;
     const weld = textured ? this.textured() : null; // refuses before anything is recorded
-    if (hardEdges && displace !== false && this.disp)
-      throw new CcError('option', 'the hard-edged output is for the undisplaced surface: encode it with displace: false');
     const r = this.mesh.encode(encoder, rest);
     const disp = displace !== false ? this.disp : null;
     let uvMatch = false;
@@ -332,11 +425,12 @@ export class GpuSurface {
       uvVertices = u.vertices;
     }
     if (disp && uvMatch) disp.encode(encoder);
-    const welded = weld !== null && uvMatch;
+    let welded = weld !== null && uvMatch;
+    this.texturedShaded = false;
     if (welded) {
       const m = this.mesh.buffers;
       const u = this.uv!.buffers;
-      weld.encode(encoder, {
+      const source = {
         meshVertices: m.vertices,
         meshIndices: m.indices,
         meshVertexCount: r.vertices,
@@ -345,7 +439,22 @@ export class GpuSurface {
         uvStride: 6,
         uvVertexCount: uvVertices,
         triangles: r.triangles,
-      });
+      };
+      if (hardEdges && this.normalCage.split) {
+        // Split normals in the textured output: the textured normal cage's passes at the same K, then the three-source weld.
+        const passes = this.texturedHardEdgePasses;
+        const n = passes.encode(encoder, { segments: r.segments });
+        welded = n.segments === r.segments;
+        if (welded) {
+          if (disp) this.normalDisplacement(passes).encode(encoder);
+          const b = passes.buffers;
+          this.shadedTextured().encode(encoder, {
+            ...source,
+            normals: { vertices: b.vertices, indices: b.indices, vertexCount: n.vertices },
+          });
+          this.texturedShaded = true;
+        }
+      } else weld!.encode(encoder, source);
     }
     this.texturedCurrent = welded;
     this.hardEdgesCurrent = null;
@@ -355,6 +464,8 @@ export class GpuSurface {
       else {
         const n = passes.encode(encoder, { segments: r.segments });
         if (n.segments === r.segments) {
+          // Displaced: the normal cage's output displaced too (its normals; the positions are the mesh's).
+          if (disp && uvMatch) this.normalDisplacement(passes).encode(encoder);
           const m = this.mesh.buffers;
           this.shaded().encode(encoder, {
             meshVertices: m.vertices,
@@ -406,9 +517,12 @@ export class GpuSurface {
     await this.mesh.ready();
     await this.uvPasses?.ready();
     await this.disp?.ready();
+    for (const d of this.normalDisps.values()) await d.ready();
     await this.texturedOutput?.ready();
     await this.normalPasses?.ready();
     await this.shadedOutput?.ready();
+    await this.texturedNormalPasses?.ready();
+    await this.shadedTexturedOutput?.ready();
   }
 
   /** The GPU's totals of the last tessellation (vertices, triangles, overflow). */
@@ -458,7 +572,8 @@ export class GpuSurface {
    * The normals of the last encode split along hard edges, triangle for triangle the mesh's:
    * uniform, the normal cage's passes (null unless the encode asked for `hardEdges`); adaptive,
    * the CPU's normal tessellation for the GPU's factors (tess/hardEdges.ts, as readUVs). Null
-   * where nothing splits (the mesh's own normals are the split ones) or displaced.
+   * where nothing splits (the mesh's own normals are the split ones). Displaced adaptive: the
+   * displaced surface's, from DisplacedEvaluator over the GPU's plan mirrors (displacedEvaluator).
    */
   async readNormals(): Promise<NormalTessellation | null> {
     if (!this.last || !this.normalCage.split) return null;
@@ -467,8 +582,8 @@ export class GpuSurface {
       const t = await this.normalPasses!.readTessellation();
       return { normals: t.normals, normalTriangles: t.triangles };
     }
-    if (this.last.displaced) return null;
-    const evaluator = new LimitEvaluator(this.plan, this.cagePositions);
+    // Displaced: each side's normal of the displaced surface, from its own faces (the GPU's displaced field, on the CPU).
+    const evaluator = this.last.displaced ? this.displacedEvaluator() : new LimitEvaluator(this.plan, this.cagePositions);
     return tessellateNormalsAdaptive(this.plan, this.normalCage, evaluator, await this.mesh.readFactors());
   }
 
@@ -571,18 +686,23 @@ export class GpuSurface {
    * `weldAdaptiveUVs` did not follow it (adaptive), or the surface has no UVs.
    */
   get texturedBuffers(): TexturedBuffers | null {
-    return this.texturedCurrent && this.texturedOutput ? this.texturedOutput.buffers : null;
+    const out = this.texturedShaded ? this.shadedTexturedOutput : this.texturedOutput;
+    return this.texturedCurrent && out ? out.buffers : null;
   }
 
   /**
    * The textured output of the last adaptive frame (after its submit): the UVs are the CPU's UV
    * tessellation for the GPU's factors (readUVs: the factors and totals are read back, not the
-   * vertices), uploaded and welded with the mesh's output on the GPU. Null without UVs.
+   * vertices), uploaded and welded with the mesh's output on the GPU. Null without UVs. With
+   * `{ hardEdges: true }`, its normals split along hard edges (displaced ones too): the CPU's
+   * textured-normal-cage normals for the GPU's factors, uploaded, and the three-source weld.
    */
-  async weldAdaptiveUVs(): Promise<TexturedBuffers | null> {
+  async weldAdaptiveUVs(opts: { hardEdges?: boolean } = {}): Promise<TexturedBuffers | null> {
     if (this.last?.mode !== 'adaptive' || !this.hasUVs) return null;
+    const weld = this.textured(); // refuses a surface whose UVs cannot be welded, before any work
     const [uv, stats] = await Promise.all([this.readUVs(), this.mesh.readStats()]);
     if (!uv) return null;
+    const split = opts.hardEdges === true && this.normalCage.split;
     this.uploaded?.destroy();
     this.uploaded = uploadUVs(this.device, uv.uvs, uv.uvTriangles);
     const encoder = this.device.createCommandEncoder({ label: 'ccsubdiv weld adaptive UVs' });
@@ -590,7 +710,7 @@ export class GpuSurface {
     const triangles = uv.uvTriangles.length / 3;
     if (stats.overflow || triangles !== stats.triangles)
       throw new Error(`adaptive UVs: ${triangles} triangles, the GPU's frame ${stats.triangles}${stats.overflow ? ' (over budget)' : ''}`);
-    this.textured().encode(encoder, {
+    const source = {
       meshVertices: m.vertices,
       meshIndices: m.indices,
       meshVertexCount: stats.vertices,
@@ -599,10 +719,22 @@ export class GpuSurface {
       uvStride: this.uploaded.uvStride,
       uvVertexCount: uv.uvs.length / 2,
       triangles,
-    });
+    };
+    this.uploadedTexturedNormals?.destroy();
+    this.uploadedTexturedNormals = null;
+    if (split) {
+      const evaluator = this.last.displaced ? this.displacedEvaluator() : new LimitEvaluator(this.plan, this.cagePositions);
+      const n = tessellateNormalsAdaptive(this.plan, this.texturedNormalCage!, evaluator, await this.mesh.readFactors());
+      if (n.normalTriangles.length !== 3 * triangles)
+        throw new Error(`adaptive split normals: ${n.normalTriangles.length / 3} triangles, the GPU's frame ${triangles}`);
+      const up = uploadNormals(this.device, n);
+      this.uploadedTexturedNormals = up;
+      this.shadedTextured().encode(encoder, { ...source, normals: up });
+    } else weld.encode(encoder, source);
     this.device.queue.submit([encoder.finish()]);
     this.texturedCurrent = true;
-    return this.texturedOutput!.buffers;
+    this.texturedShaded = split;
+    return (split ? this.shadedTexturedOutput! : this.texturedOutput!).buffers;
   }
 
   /**
@@ -633,10 +765,10 @@ export class GpuSurface {
    * The hard-edged output of the last adaptive frame (after its submit): the split normals are
    * the CPU's for the GPU's factors (readNormals: the factors and totals are read back, not the
    * vertices), uploaded and welded with the mesh's output on the GPU, as weldAdaptiveUVs. The
-   * mesh's own buffers where nothing splits; null before an undisplaced adaptive frame.
+   * mesh's own buffers where nothing splits; null before an adaptive frame.
    */
   async weldAdaptiveNormals(): Promise<TexturedBuffers | null> {
-    if (this.last?.mode !== 'adaptive' || this.last.displaced) return null;
+    if (this.last?.mode !== 'adaptive') return null;
     const stats = await this.mesh.readStats();
     if (stats.overflow) throw new Error(`adaptive normals: the GPU's frame is over budget (${stats.triangles} triangles)`);
     if (!this.normalCage.split) {
@@ -654,14 +786,8 @@ export class GpuSurface {
     const n = (await this.readNormals())!;
     const triangles = n.normalTriangles.length / 3;
     if (triangles !== stats.triangles) throw new Error(`adaptive normals: ${triangles} triangles, the GPU's frame ${stats.triangles}`);
-    // Uploaded as the normal cage's passes write them: 6 floats per vertex, the normal at 3.
-    const count = n.normals.length / 3;
-    const records = new Float32Array(6 * Math.max(1, count));
-    for (let i = 0; i < count; i++) for (let k = 0; k < 3; k++) records[6 * i + 3 + k] = n.normals[3 * i + k]!;
     this.uploadedNormals?.destroy();
-    const make = (label: string, d: Float32Array | Uint32Array): GPUBuffer => bufferWithData(this.device, label, d, GPUBufferUsage.STORAGE);
-    const vertices = make('ccsubdiv adaptive split normals', records);
-    const indices = make('ccsubdiv adaptive normal indices', n.normalTriangles.length ? n.normalTriangles : new Uint32Array(3));
+    const { vertices, indices, vertexCount: count } = uploadNormals(this.device, n);
     this.uploadedNormals = {
       destroy() {
         vertices.destroy();
@@ -708,8 +834,9 @@ export class GpuSurface {
   /** The textured output, read back (after the submit of its encode): weldUVs's arrays. Null when there is none. */
   async readTextured(): Promise<{ vertices: Float32Array; indices: Uint32Array } | null> {
     if (!this.texturedBuffers) return null;
-    await this.texturedOutput!.ready();
-    return this.texturedOutput!.read();
+    const out = this.texturedShaded ? this.shadedTexturedOutput! : this.texturedOutput!;
+    await out.ready();
+    return out.read();
   }
 
   /** Frees every GPU buffer (the SurfacePlan stays usable for another GpuSurface). */
@@ -717,6 +844,13 @@ export class GpuSurface {
     this.texturedOutput?.destroy();
     this.texturedOutput = null;
     this.texturedCurrent = false;
+    this.shadedTexturedOutput?.destroy();
+    this.shadedTexturedOutput = null;
+    this.texturedShaded = false;
+    this.texturedNormalPasses?.destroy();
+    this.texturedNormalPasses = null;
+    this.uploadedTexturedNormals?.destroy();
+    this.uploadedTexturedNormals = null;
     this.shadedOutput?.destroy();
     this.shadedOutput = null;
     this.normalPasses?.destroy();
@@ -726,10 +860,41 @@ export class GpuSurface {
     this.uploadedNormals = null;
     this.disp?.destroy();
     this.disp = null;
+    for (const d of this.normalDisps.values()) d.destroy();
+    this.normalDisps.clear();
     this.uploaded?.destroy();
     this.uploaded = null;
     this.uvPasses?.destroy();
     this.uvPasses = null;
     this.mesh.destroy();
   }
+}
+
+/**
+ * Split normals uploaded as the normal cage's passes write them (6 floats per vertex, the
+ * normal at 3) with their index stream: a weld's `normals` source, freed by `destroy`.
+ */
+function uploadNormals(
+  device: GPUDevice,
+  n: NormalTessellation,
+): { vertices: GPUBuffer; indices: GPUBuffer; vertexCount: number; destroy(): void } {
+  const count = n.normals.length / 3;
+  const records = new Float32Array(6 * Math.max(1, count));
+  for (let i = 0; i < count; i++) for (let k = 0; k < 3; k++) records[6 * i + 3 + k] = n.normals[3 * i + k]!;
+  const vertices = bufferWithData(device, 'ccsubdiv adaptive split normals', records, GPUBufferUsage.STORAGE);
+  const indices = bufferWithData(
+    device,
+    'ccsubdiv adaptive normal indices',
+    n.normalTriangles.length ? n.normalTriangles : new Uint32Array(3),
+    GPUBufferUsage.STORAGE,
+  );
+  return {
+    vertices,
+    indices,
+    vertexCount: count,
+    destroy() {
+      vertices.destroy();
+      indices.destroy();
+    },
+  };
 }
