@@ -31,7 +31,16 @@ export interface AdaptiveTessellationSettings {
   cull?: boolean;
   /** Optional GPU timestamps of the passes. */
   timestampWrites?: PassTimestampWrites;
+  /**
+   * Optional timestamps of the adaptive pass's stages, each then recorded as a compute pass of its
+   * own (ADAPTIVE_STAGES: factors, first count, budget step and second count, writer) — for
+   * bench/adaptive-stages.mjs; a frame leaves it out (one pass). @internal
+   */
+  stageTimestamps?: (stage: (typeof ADAPTIVE_STAGES)[number]) => GPUComputePassTimestampWrites | undefined;
 }
+
+/** The stages stageTimestamps times, in the order they run. */
+export const ADAPTIVE_STAGES = ['factors', 'count', 'recount', 'write'] as const;
 
 /**
  * What GpuDisplacement.encodeAdaptive hands encodeAdaptive (adaptive.wgsl's header): the
@@ -50,14 +59,27 @@ export interface AdaptiveDisplacementInputs {
 
 /** Bytes between the two rounds' uniforms. */
 const ROUND_STRIDE = 256;
-const ENTRY_POINTS = ['edgeFactors', 'faceFactors', 'scaleFactors', 'countAdaptive', 'finishAdaptive', 'writeAdaptive'] as const;
+const ENTRY_POINTS = [
+  'leafPatches',
+  'leafEstimates',
+  'edgeFactors',
+  'faceFactors',
+  'sampledEdgeFactors',
+  'sampledFaceFactors',
+  'scaleFactors',
+  'countAdaptive',
+  'finishAdaptive',
+  'writeAdaptive',
+] as const;
+/** The entry points of the factor layout. */
+const FACTOR_ENTRIES: readonly string[] = ENTRY_POINTS.slice(0, 6);
 
 export class AdaptivePass {
   private readonly pipelines: Record<(typeof ENTRY_POINTS)[number], GPUComputePipeline>;
   private readonly layout: GPUBindGroupLayout;
   /**
-   * The factor pipelines' own layout (uniform, plan, points, factors, factor surface): the
-   * others' eight storage buffers leave no room for a ninth.
+   * The factor pipelines' own layout (uniform, plan, points, factors, factor surface, leaf
+   * table): the others' eight storage buffers leave no room for a ninth.
    */
   private readonly factorLayout: GPUBindGroupLayout;
   /** Stands in for the factor surface when no map drives the pass. */
@@ -70,6 +92,11 @@ export class AdaptivePass {
   private readonly counts: GPUBuffer;
   /** Edge factors, face factors, then control words (budget scale, edge-section size). */
   readonly factors: GPUBuffer;
+  /** The factor leaves and their per-frame results (factorLeaves.ts). */
+  private readonly leafTable: GPUBuffer;
+  /** Leaves that are stored patches, and the others (each measured by a dispatch of its own). */
+  private readonly patchLeaves: number;
+  private readonly estimateLeaves: number;
   private readonly scanChain: ScanChain;
   private bindGroups: [GPUBindGroup, GPUBindGroup];
 
@@ -78,6 +105,8 @@ export class AdaptivePass {
     private readonly base: Level,
     layout: TessLayout,
     private readonly planTable: GPUBuffer,
+    /** factorLeafTable of the plan. */
+    leaves: Uint32Array<ArrayBuffer>,
     private readonly points: PointBuffers,
     private readonly output: OutputBuffers,
     private readonly scan: PrefixSum,
@@ -106,12 +135,13 @@ export class AdaptivePass {
         ...points.layoutEntries(2, 'read-only-storage'),
         entry(4, 'storage'),
         entry(9, 'read-only-storage'),
+        entry(10, 'storage'),
       ],
     });
     const module = device.createShaderModule({ label: 'ccsubdiv adaptive', code: [adaptiveWgsl, points.wgsl(2, 'read')].join('\n') });
     const pipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [this.layout] });
     const factorPipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [this.factorLayout] });
-    const layoutOf = (n: string) => (n === 'edgeFactors' || n === 'faceFactors' ? factorPipelineLayout : pipelineLayout);
+    const layoutOf = (n: string) => (FACTOR_ENTRIES.includes(n) ? factorPipelineLayout : pipelineLayout);
     const pipeline = (n: (typeof ENTRY_POINTS)[number]) =>
       device.createComputePipeline({
         label: `ccsubdiv ${n}`,
@@ -125,6 +155,14 @@ export class AdaptivePass {
     const factorWords = nE + nF + ADAPTIVE_CONTROL.WORDS;
     this.factors = res.createBuffer('adaptive factors', 4 * factorWords, GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
     this.scanChain = scan.chain(this.counts, Math.max(1, nF + nE));
+    this.leafTable = res.createBuffer(
+      'adaptive factor leaves',
+      4 * Math.max(1, leaves.length),
+      GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST,
+    );
+    device.queue.writeBuffer(this.leafTable, 0, leaves);
+    this.patchLeaves = leaves[2]!;
+    this.estimateLeaves = leaves[4]!;
     // Output sized for the budget: T triangles need about T/2 vertices on a closed surface; edge
     // samples of culled faces come on top (at most maxFactor − 1 per edge, bounded here by 4).
     const maxBinding = res.maxBinding;
@@ -173,14 +211,36 @@ export class AdaptivePass {
     this.res.device.queue.writeBuffer(this.uniform, 0, data);
     const nF = this.base.numFaces;
     const nE = this.base.numEdges;
-    const pass = encoder.beginComputePass(passDescriptor('ccsubdiv adaptive tessellation', settings.timestampWrites?.tessellation));
+    const stages = settings.stageTimestamps;
+    let pass = encoder.beginComputePass(
+      passDescriptor('ccsubdiv adaptive tessellation', stages ? stages('factors') : settings.timestampWrites?.tessellation),
+    );
+    // Bench only (stageTimestamps): each stage its own pass, timed.
+    const nextStage = (stage: (typeof ADAPTIVE_STAGES)[number]) => {
+      if (!stages) return;
+      pass.end();
+      pass = encoder.beginComputePass(passDescriptor(`ccsubdiv adaptive ${stage}`, stages(stage)));
+    };
     const P = this.pipelines;
     pass.setBindGroup(0, this.factorBindGroup(displacement?.factorSurface ?? this.noSurface));
-    pass.setPipeline(P.edgeFactors);
-    pass.dispatchWorkgroups(...threadGrid(nE));
-    pass.setPipeline(P.faceFactors);
-    pass.dispatchWorkgroups(...threadGrid(nF));
+    if (displacement) {
+      pass.setPipeline(P.sampledEdgeFactors);
+      pass.dispatchWorkgroups(...threadGrid(nE));
+      pass.setPipeline(P.sampledFaceFactors);
+      pass.dispatchWorkgroups(...threadGrid(nF));
+    } else {
+      // A thread per leaf cell, each kind of leaf its own dispatch; then the edges and faces read them.
+      pass.setPipeline(P.leafPatches);
+      pass.dispatchWorkgroups(...threadGrid(this.patchLeaves));
+      pass.setPipeline(P.leafEstimates);
+      pass.dispatchWorkgroups(...threadGrid(this.estimateLeaves));
+      pass.setPipeline(P.edgeFactors);
+      pass.dispatchWorkgroups(...threadGrid(nE));
+      pass.setPipeline(P.faceFactors);
+      pass.dispatchWorkgroups(...threadGrid(nF));
+    }
     for (const round of [0, 1] as const) {
+      nextStage(round === 0 ? 'count' : 'recount');
       pass.setBindGroup(0, this.bindGroups[round]);
       if (round === 1) {
         pass.setPipeline(P.scaleFactors);
@@ -193,6 +253,8 @@ export class AdaptivePass {
       pass.setPipeline(P.finishAdaptive);
       pass.dispatchWorkgroups(1);
     }
+    nextStage('write');
+    if (stages) pass.setBindGroup(0, this.bindGroups[1]);
     pass.setPipeline(P.writeAdaptive);
     pass.dispatchWorkgroups(...grid(Math.max(1, nF)));
     pass.end();
@@ -213,7 +275,14 @@ export class AdaptivePass {
 
   /** Every buffer the pass made. */
   buffers(): GPUBuffer[] {
-    return [...this.scanChain.levels.flatMap((l) => [l.sums, l.uniform]), this.counts, this.factors, this.uniform, this.noSurface];
+    return [
+      ...this.scanChain.levels.flatMap((l) => [l.sums, l.uniform]),
+      this.counts,
+      this.factors,
+      this.uniform,
+      this.noSurface,
+      this.leafTable,
+    ];
   }
 
   /** The factor pipelines' bind group for this factor surface (made again only when it changes). */
@@ -228,6 +297,7 @@ export class AdaptivePass {
         ...this.points.entries(2),
         { binding: 4, resource: { buffer: this.factors } },
         { binding: 9, resource: { buffer: surface } },
+        { binding: 10, resource: { buffer: this.leafTable } },
       ],
     });
     this.factorGroup = { surface, group };

@@ -130,6 +130,12 @@ export const ITEM_BLOCK = 16;
  */
 export const ADAPTIVE_CONTROL = { SCALE: 0, EDGE_TOTAL: 1, WORDS: 4 } as const;
 
+/**
+ * The adaptive factors' leaf table (src/gpu/factorLeaves.ts): header words, words per leaf, the
+ * first result word of a leaf, and the flag of a leaf on its ptex face's walk.
+ */
+export const LEAF_TABLE = { HEADER: 8, WORDS: 20, RESULTS: 8, ON_FACE: 16 } as const;
+
 /** Floats per vertex of displacement's mapped buffer (5 samples × (3 map values, 2 frame coefficients)). */
 export const MAPPED_STRIDE = 25;
 
@@ -183,6 +189,10 @@ export const WGSL_CONSTANTS: readonly { name: string; type: WgslScalar; value: n
   { name: 'MAPPED_STRIDE', type: 'u32', value: MAPPED_STRIDE, doc: 'floats per vertex of the mapped buffer' },
   { name: 'C_SCALE', type: 'u32', value: ADAPTIVE_CONTROL.SCALE, doc: "adaptive control words: the budget step's scale" },
   { name: 'C_EDGE_TOTAL', type: 'u32', value: ADAPTIVE_CONTROL.EDGE_TOTAL, doc: "the edge section's size" },
+  { name: 'LEAF_HEADER', type: 'u32', value: LEAF_TABLE.HEADER, doc: 'factor leaf table (factorLeaves.ts): header words' },
+  { name: 'LEAF_WORDS', type: 'u32', value: LEAF_TABLE.WORDS, doc: 'words per leaf' },
+  { name: 'LEAF_RESULTS', type: 'u32', value: LEAF_TABLE.RESULTS, doc: "a leaf's first result word" },
+  { name: 'LEAF_ON_FACE', type: 'u32', value: LEAF_TABLE.ON_FACE, doc: "leaf flag: on its ptex face's walk" },
   { name: 'HIDE_EDGE_1', type: 'u32', value: TriangleInfo.HIDE_EDGE_1, doc: 'triangleInfo bits 3–4 (TriangleInfo)' },
   { name: 'HIDE_EDGE_2', type: 'u32', value: TriangleInfo.HIDE_EDGE_2, doc: '' },
 ];

@@ -25,6 +25,7 @@ import { type TessLayout, type Tessellation, tessLayout } from '../tess/uniform.
 import type { Level } from '../topology/level.js';
 import { faceWorkgroupSize, ringDispatchMode, rowRunLength, writeWorkgroupSize } from './adapter.js';
 import { type AdaptiveDisplacementInputs, AdaptivePass, type AdaptiveTessellationSettings } from './adaptivePass.js';
+import { factorLeafTable } from './factorLeaves.js';
 import { GpuResources, type PassTimestampWrites } from './dispatch.js';
 import { INDEXED_DRAW_ARGS_OFFSET, OutputBuffers } from './output.js';
 import { buildPlanTable } from './planTable.js';
@@ -409,6 +410,7 @@ export class GpuSubdivision {
       this.base,
       this.layout,
       this.planTable,
+      factorLeafTable(this.plan, this.base, this.layout, this.descent),
       this.points,
       this.output,
       this.scan,

@@ -71,22 +71,47 @@ fn inNonQuad(e: u32) -> bool {
   return plan[plan[H_EDGE_FLAGS] + e] != 0u;
 }
 
+// The even rule of edges of triangles and n-gons (their halves belong to two ptex faces).
+fn evenEdgeFactor(e: u32, factor: u32) -> u32 {
+  var k = factor;
+  if (inNonQuad(e) && (k % 2u) != 0u) { k = select(k + 1u, k - 1u, k + 1u > ad.maxFactor); }
+  if (inNonQuad(e) && k < 2u) { k = 2u; }
+  return k;
+}
+
+// The edge's owner face and its local side (k), or none: (owner, k, 0) / (0, 0, 1).
+fn edgeOwnerSide(e: u32) -> vec3u {
+  let owner = planI32(plan[H_EDGE_OWNER] + e);
+  if (owner < 0) { return vec3u(0u, 0u, 1u); }
+  let f = u32(owner);
+  let o = faceWord(f, 0u);
+  var k = 0u;
+  while (k < faceWord(f, 1u) && plan[plan[H_FACE_EDGES] + o + k] != e) { k++; }
+  return vec3u(f, k, 0u);
+}
+
+// Edge factors from bounds: each edge's faces' sides, read from their leaves' results
+// (leafPatches, leafEstimates ran before). One entry point per path (bounds, samples): an
+// emulator would run both sides of a branch between them.
 @compute @workgroup_size(64)
 fn edgeFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let thread = id.x + id.y * groups.x * 64u;
   if (thread >= numEdges()) { return; }
   let e = plan[plan[H_EDGE_ORDER] + thread];
-  let owner = planI32(plan[H_EDGE_OWNER] + e);
-  if (owner < 0) { factors[e] = 0u; return; }
-  let f = u32(owner);
-  let o = faceWord(f, 0u);
-  var k = 0u;
-  while (k < faceWord(f, 1u) && plan[plan[H_FACE_EDGES] + o + k] != e) { k++; }
-  var factor = 0u;
-  if (ad.displaced != 0u) { factor = sampledEdgeFactor(e, f, k); } else { factor = boundEdgeFactor(e, f); }
-  if (inNonQuad(e) && (factor % 2u) != 0u) { factor = select(factor + 1u, factor - 1u, factor + 1u > ad.maxFactor); }
-  if (inNonQuad(e) && factor < 2u) { factor = 2u; }
-  factors[e] = factor;
+  let os = edgeOwnerSide(e);
+  if (os.z != 0u) { factors[e] = 0u; return; }
+  factors[e] = evenEdgeFactor(e, boundEdgeFactor(e, os.x));
+}
+
+// Edge factors of the displaced surface, from its samples (GpuDisplacement).
+@compute @workgroup_size(64)
+fn sampledEdgeFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let thread = id.x + id.y * groups.x * 64u;
+  if (thread >= numEdges()) { return; }
+  let e = plan[plan[H_EDGE_ORDER] + thread];
+  let os = edgeOwnerSide(e);
+  if (os.z != 0u) { factors[e] = 0u; return; }
+  factors[e] = evenEdgeFactor(e, sampledEdgeFactor(e, os.x, os.y));
 }
 
 @compute @workgroup_size(64)
@@ -96,7 +121,17 @@ fn faceFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   let f = plan[plan[H_FACE_ORDER] + thread];
   let at = numEdges() + f;
   if (faceWord(f, 3u) == 0u) { factors[at] = 0u; return; }
-  if (ad.displaced != 0u) { factors[at] = sampledFaceFactor(f); } else { factors[at] = boundFaceFactor(f); }
+  factors[at] = boundFaceFactor(f);
+}
+
+@compute @workgroup_size(64)
+fn sampledFaceFactors(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let thread = id.x + id.y * groups.x * 64u;
+  if (thread >= numFaces()) { return; }
+  let f = plan[plan[H_FACE_ORDER] + thread];
+  let at = numEdges() + f;
+  if (faceWord(f, 3u) == 0u) { factors[at] = 0u; return; }
+  factors[at] = sampledFaceFactor(f);
 }
 
 // The factor of local edge k of face f from its 5 samples (sampledFactors; before the even rule).
@@ -196,12 +231,11 @@ fn sampledFaceFactor(f: u32) -> u32 {
 // its projected control net, any other leaf cell (at an extraordinary vertex) estimated from a
 // few samples of its own. ----
 
-// loadNet's 4×4 control net (index 4j + i, i along u), projectNet's pixels, cellLeaves' leaves
-// (cell id, N, x, y) and its stack, and the culling state of the face being measured.
+// loadNet's 4×4 control net (index 4j + i, i along u), projectNet's pixels, the leaf being
+// estimated (cell id, N, x, y), and the culling state of the leaf being measured.
 var<private> net: array<vec3f, 16>;
 var<private> netPx: array<vec2f, 16>;
-var<private> leaves: array<vec4i, MAX_CELL_LEAVES>;
-var<private> cellStack: array<vec4i, MAX_CELL_LEAVES>;
+var<private> leaves: array<vec4i, 1>;
 var<private> cullOutside: u32;
 var<private> cullAllBack: bool;
 
@@ -307,8 +341,11 @@ fn curveBound(q: array<vec2f, 4>, a: f32, b: f32) -> f32 {
   return sharpChain(q, a, b);
 }
 
-// M_uu + 2 M_uv + M_vv of the projected net (Filip, Magedson, Markot 1986).
-fn netFaceBound(sh: vec4f) -> f32 {
+// (M_uu, M_vv, M_uv) of the projected net (Filip, Magedson, Markot 1986): the face's bound is
+// M_uu + 2 M_uv + M_vv, a side along u's M_uu + 2 M_uv (every line of the net along the side:
+// the strip along it reaches into the patch, and the twist), along v's M_vv + 2 M_uv
+// (tess/factors.ts netLineBounds).
+fn netBounds(sh: vec4f) -> vec3f {
   var muu = 0.0;
   var mvv = 0.0;
   var muv = 0.0;
@@ -322,11 +359,11 @@ fn netFaceBound(sh: vec4f) -> f32 {
       muv = max(muv, length(netPx[a + 5u] - netPx[a + 4u] - netPx[a + 1u] + netPx[a]));
     }
   }
-  return muu + 2.0 * muv + mvv;
+  return vec3f(muu, mvv, muv);
 }
 
-// The projected net's boundary curve on local side k: (sup |C''|, its chord length in pixels).
-fn netSideBound(k: u32, sh: vec4f) -> vec2f {
+// The chord length in pixels of the projected net's boundary curve on local side k (netSideBound's length).
+fn netSideLength(k: u32, sh: vec4f) -> f32 {
   let alongU = k == 0u || k == 2u;
   let across = curveWeights(select(0.0, 1.0, k == 1u || k == 2u), select(sh.x, sh.z, alongU), select(sh.y, sh.w, alongU));
   var q: array<vec2f, 4>;
@@ -341,21 +378,7 @@ fn netSideBound(k: u32, sh: vec4f) -> vec2f {
   let w1 = curveWeights(1.0, sa, sb).w;
   let p0 = w0.x * q[0] + w0.y * q[1] + w0.z * q[2] + w0.w * q[3];
   let p1 = w1.x * q[0] + w1.y * q[1] + w1.z * q[2] + w1.w * q[3];
-  // The bound: every line of the net along the side (the strip along it reaches into the patch), and the twist.
-  var m = 0.0;
-  for (var b = 0u; b < 4u; b++) {
-    var line: array<vec2f, 4>;
-    for (var a = 0u; a < 4u; a++) { line[a] = netPx[select(4u * a + b, 4u * b + a, alongU)]; }
-    m = max(m, curveBound(line, sa, sb));
-  }
-  var muv = 0.0;
-  for (var j = 0u; j < 3u; j++) {
-    for (var i = 0u; i < 3u; i++) {
-      let g = 4u * j + i;
-      muv = max(muv, length(netPx[g + 5u] - netPx[g + 4u] - netPx[g + 1u] + netPx[g]));
-    }
-  }
-  return vec2f(m + 2.0 * muv, length(p1 - p0));
+  return length(p1 - p0);
 }
 
 // (u, v) of local (s, t) in cell (x, y) of N × N of a ptex face.
@@ -377,33 +400,6 @@ fn cellSideParam(k: u32, t: f32) -> vec2f {
   if (k == 1u) { return vec2f(1.0, t); }
   if (k == 2u) { return vec2f(1.0 - t, 1.0); }
   return vec2f(0.0, 1.0 - t);
-}
-
-// The leaf cells under `root` (cell (x, y) of N × N), down its split cells; with side ≥ 0 only
-// those touching that local side. Into `leaves`; returns the count.
-fn cellLeaves(root: i32, n0: i32, x: i32, y: i32, side: i32) -> u32 {
-  var count = 0u;
-  cellStack[0] = vec4i(root, n0, x, y);
-  var top = 1u;
-  while (top > 0u && count < MAX_CELL_LEAVES) {
-    top--;
-    let e = cellStack[top];
-    if (e.x < 0) { continue; }
-    if (cellWord(e.x, 0u) != CELL_SPLIT || e.y >= i32(LEAF_CELLS)) {
-      leaves[count] = e;
-      count++;
-      continue;
-    }
-    for (var q = 0u; q < 4u; q++) {
-      let qx = i32(q & 1u);
-      let qy = i32(q >> 1u);
-      let off = (side == 0 && qy != 0) || (side == 1 && qx != 1) || (side == 2 && qy != 1) || (side == 3 && qx != 0);
-      if (off || top >= MAX_CELL_LEAVES) { continue; }
-      cellStack[top] = vec4i(cellWord(e.x, 1u + q), 2 * e.y, 2 * e.z + qx, 2 * e.w + qy);
-      top++;
-    }
-  }
-  return count;
 }
 
 // Levels a leaf cell is estimated on: a ring sector CELL_LEVELS at valence 3, else RING_LEVELS; an inner cell 1.
@@ -523,7 +519,83 @@ fn cellFaceEstimate(p: u32, leaf: u32) -> vec2f {
   return vec2f(b, behind);
 }
 
-// Side k of face f: (N²·M over the leaf cells along it, its length in pixels, 1: a point behind the eye).
+// ---- The leaves, a thread each (the table: src/gpu/factorLeaves.ts; `leafTable`'s header gives
+// the offsets), then the faces and edges reading their results. ----
+
+fn leafRecord(l: u32) -> u32 { return leafTable[0] + LEAF_WORDS * l; }
+fn ptexLeaves(p: u32) -> vec2u { return vec2u(leafTable[LEAF_HEADER + p], leafTable[LEAF_HEADER + p + 1u]); }
+
+// A leaf's results (words LEAF_RESULTS.. of its record): its face bound, flags (bits 0–5 the
+// frustum planes all its points are beyond, bit 6 all its facets back-facing, bit 7 a point
+// behind the eye, bit 8 + k: a point of side k behind the eye), the bound and the length of
+// each local side k it is on.
+fn storeLeaf(r: u32, b: f32, flags: u32) {
+  leafTable[r + LEAF_RESULTS] = bitcast<u32>(b);
+  leafTable[r + LEAF_RESULTS + 1u] = flags;
+}
+
+fn storeLeafSide(r: u32, k: u32, m: f32, len: f32) {
+  leafTable[r + LEAF_RESULTS + 2u + k] = bitcast<u32>(m);
+  leafTable[r + LEAF_RESULTS + 6u + k] = bitcast<u32>(len);
+}
+
+fn cullFlags(behind: bool) -> u32 {
+  return cullOutside | select(0u, 64u, cullAllBack) | select(0u, 128u, behind);
+}
+
+// Every leaf that is a stored patch: its projected net (netBounds), culled on the net; the
+// sides it is on from the same bounds.
+@compute @workgroup_size(64)
+fn leafPatches(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let thread = id.x + id.y * groups.x * 64u;
+  if (thread >= leafTable[2]) { return; }
+  let r = leafRecord(leafTable[leafTable[1] + thread]);
+  let pid = cellWord(i32(leafTable[r]), 1u);
+  loadNet(pid);
+  cullOutside = 63u;
+  cullAllBack = true;
+  netCull();
+  let front = projectNet();
+  let sh = patchSharp(pid);
+  let nb = netBounds(sh);
+  var flags = cullFlags(!front);
+  if (!front) { flags |= 0xf00u; }
+  storeLeaf(r, nb.x + 2.0 * nb.z + nb.y, flags);
+  // Only the sides it is on (a loop over their bits: no thread runs a side it is not on).
+  var sides = leafTable[r + 5u] & 15u;
+  while (sides != 0u) {
+    let k = firstTrailingBit(sides);
+    sides &= sides - 1u;
+    storeLeafSide(r, k, select(nb.y, nb.x, k == 0u || k == 2u) + 2.0 * nb.z, netSideLength(k, sh));
+  }
+}
+
+// Every leaf that is no patch (at an extraordinary vertex): estimated from its samples
+// (cellFaceEstimate, cellSideEstimate on each side it is on), culled on them.
+@compute @workgroup_size(64)
+fn leafEstimates(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let thread = id.x + id.y * groups.x * 64u;
+  if (thread >= leafTable[4]) { return; }
+  let r = leafRecord(leafTable[leafTable[3] + thread]);
+  let p = leafTable[r + 4u];
+  leaves[0] = vec4i(i32(leafTable[r]), i32(leafTable[r + 1u]), i32(leafTable[r + 2u]), i32(leafTable[r + 3u]));
+  cullOutside = 63u;
+  cullAllBack = true;
+  let es = cellFaceEstimate(p, 0u);
+  var flags = cullFlags(es.y != 0.0);
+  var sides = leafTable[r + 5u] & 15u;
+  while (sides != 0u) {
+    let k = firstTrailingBit(sides);
+    sides &= sides - 1u;
+    let ss = cellSideEstimate(p, 0u, k);
+    if (ss.z != 0.0) { flags |= 256u << k; }
+    storeLeafSide(r, k, ss.x, ss.y);
+  }
+  storeLeaf(r, es.x, flags);
+}
+
+// Side k of face f: (N²·M over the leaf cells along it, its length in pixels, 1: a point behind
+// the eye), from its leaves' results in walk order (tess/factors.ts faceSideBound).
 fn faceSideBound(f: u32, k: u32) -> vec3f {
   let n = faceWord(f, 1u);
   let p0 = faceWord(f, 2u);
@@ -541,30 +613,15 @@ fn faceSideBound(f: u32, k: u32) -> vec3f {
       p = select(p0 + (k + 1u) % n, p0 + k, h == 0u);
       sk = select(3u, 0u, h == 0u);
     }
-    let N = 1u << plan[plan[H_PTEX] + 2u * p];
-    let first = plan[H_REGION_CELL] + plan[plan[H_PTEX] + 2u * p + 1u];
-    for (var r = 0u; r < N; r++) {
-      let xy = sideRegionOf(N, sk, r);
-      let count = cellLeaves(planI32(first + xy.y * N + xy.x), i32(N), i32(xy.x), i32(xy.y), i32(sk));
-      for (var l = 0u; l < count; l++) {
-        let cell = leaves[l];
-        var m = 0.0;
-        if (cellWord(cell.x, 0u) == CELL_PATCH) {
-          let pid = cellWord(cell.x, 1u);
-          loadNet(pid);
-          if (!projectNet()) { behind = 1.0; }
-          let sb = netSideBound(sk, patchSharp(pid));
-          m = sb.x;
-          len += sb.y;
-        } else {
-          let es = cellSideEstimate(p, l, sk);
-          if (es.z != 0.0) { behind = 1.0; }
-          m = es.x;
-          len += es.y;
-        }
-        let nc = f32(cell.y);
-        bound = max(bound, c * c * nc * nc * m);
-      }
+    let range = ptexLeaves(p);
+    for (var l = range.x; l < range.y; l++) {
+      let r = leafRecord(l);
+      if ((leafTable[r + 5u] & (1u << sk)) == 0u) { continue; }
+      let m = bitcast<f32>(leafTable[r + LEAF_RESULTS + 2u + sk]);
+      len += bitcast<f32>(leafTable[r + LEAF_RESULTS + 6u + sk]);
+      if ((leafTable[r + LEAF_RESULTS + 1u] & (256u << sk)) != 0u) { behind = 1.0; }
+      let nc = f32(i32(leafTable[r + 1u]));
+      bound = max(bound, c * c * nc * nc * m);
     }
   }
   return vec3f(bound, len, behind);
@@ -593,42 +650,31 @@ fn boundEdgeFactor(e: u32, owner: u32) -> u32 {
   return factor;
 }
 
-// The interior factor of face f from bounds, or 0 when culled (boundedFactors).
+// The interior factor of face f from bounds, or 0 when culled (boundedFactors): its leaves on
+// the face walk, in walk order.
 fn boundFaceFactor(f: u32) -> u32 {
   let o = faceWord(f, 0u);
   let n = faceWord(f, 1u);
   let p0 = faceWord(f, 2u);
   let domains = select(n, 1u, n == 4u);
-  cullOutside = 63u;
-  cullAllBack = true;
+  var outside = 63u;
+  var allBack = true;
   var bound = 0.0;
   var behind = false;
   for (var c = 0u; c < domains; c++) {
-    let p = p0 + c;
-    let N = 1u << plan[plan[H_PTEX] + 2u * p];
-    let first = plan[H_REGION_CELL] + plan[plan[H_PTEX] + 2u * p + 1u];
-    for (var r = 0u; r < N * N; r++) {
-      let count = cellLeaves(planI32(first + r), i32(N), i32(r % N), i32(r / N), -1);
-      for (var l = 0u; l < count; l++) {
-        let cell = leaves[l];
-        var b = 0.0;
-        if (cellWord(cell.x, 0u) == CELL_PATCH) {
-          let pid = cellWord(cell.x, 1u);
-          loadNet(pid);
-          netCull();
-          if (!projectNet()) { behind = true; }
-          b = netFaceBound(patchSharp(pid));
-        } else {
-          let es = cellFaceEstimate(p, l);
-          if (es.y != 0.0) { behind = true; }
-          b = es.x;
-        }
-        let nc = f32(cell.y);
-        bound = max(bound, nc * nc * b);
-      }
+    let range = ptexLeaves(p0 + c);
+    for (var l = range.x; l < range.y; l++) {
+      let r = leafRecord(l);
+      if ((leafTable[r + 5u] & LEAF_ON_FACE) == 0u) { continue; }
+      let flags = leafTable[r + LEAF_RESULTS + 1u];
+      outside &= flags & 63u;
+      if ((flags & 64u) == 0u) { allBack = false; }
+      if ((flags & 128u) != 0u) { behind = true; }
+      let nc = f32(i32(leafTable[r + 1u]));
+      bound = max(bound, nc * nc * bitcast<f32>(leafTable[r + LEAF_RESULTS]));
     }
   }
-  let culled = (ad.cullMargin >= 0.0 && cullOutside != 0u) || (ad.backfaceCos < 1.0 && cullAllBack);
+  let culled = (ad.cullMargin >= 0.0 && outside != 0u) || (ad.backfaceCos < 1.0 && allBack);
   if (culled) { return 0u; }
   var sides = 0u;
   for (var k = 0u; k < n; k++) { sides += edgeFactor(plan[plan[H_FACE_EDGES] + o + k]); }

@@ -28,6 +28,8 @@
 // Displaced only (edgeFactors, faceFactors): per factor sample the displaced position, the
 // displaced normal and the smooth limit point (3 vec4f; displace.wgsl displaceSamples).
 @group(0) @binding(9) var<storage, read> factorSurface: array<vec4f>;
+// Without a map (the leaf and bound entry points): the factor leaves and their results (src/gpu/factorLeaves.ts).
+@group(0) @binding(10) var<storage, read_write> leafTable: array<u32>;
 
 // FACE_GRID (samples per side of the grid a face's interior factor is estimated on) and
 // ERROR_SAFETY (the sampled second differences are multiplied by it): tess/factorConstants.ts.
