@@ -756,10 +756,10 @@ function draw(now: number): void {
   // The first surface: fixed K (or adaptive in the single view); the split view's adaptive pane is the second.
   const timestampWrites = timer?.begin(now);
   let tessellated = true;
+  // The triangles' codes only where a pane reads them: a wireframe (the split view's are), the 'regions' and 'factors' colours.
+  const triangleInfo = split || settings.wireframe || settings.color === 'regions' || settings.color === 'factors';
   if (fixed) {
     // Textured modes: the UV cage through its own passes at the same K.
-    // The triangles' codes only where a pane reads them: a wireframe (the split view's are), the 'regions' and 'factors' colours.
-    const triangleInfo = split || settings.wireframe || settings.color === 'regions' || settings.color === 'factors';
     const r = surface.encode(encoder, { segments: settings.segments, timestampWrites, uvs: textured, displace, triangleInfo });
     tessellated = r.segments > 0;
     if (!split) adaptiveUnread = null;
@@ -773,7 +773,15 @@ function draw(now: number): void {
     };
     state.drawnDisplaced = r.displaced;
   } else {
-    const adaptiveSettings = { viewProjection: vp, eye: camera.eye, width: pw, height: ph, errorPx: settings.errorPx, timestampWrites };
+    const adaptiveSettings = {
+      viewProjection: vp,
+      eye: camera.eye,
+      width: pw,
+      height: ph,
+      errorPx: settings.errorPx,
+      timestampWrites,
+      triangleInfo,
+    };
     state.drawnDisplaced = surface.encodeAdaptive(encoder, adaptiveSettings, { displace }).displaced;
     const info = { model: model.name, mode: 'adaptive' as const, errorPx: settings.errorPx, vertices: 0, triangles: 0 };
     adaptiveUnread = { ...info, from: surface, pane: null };
@@ -789,6 +797,7 @@ function draw(now: number): void {
       height: ph,
       errorPx: settings.errorPx,
       timestampWrites: splitStamps,
+      triangleInfo,
     };
     splitSurface.encodeAdaptive(encoder, adaptiveSettings, { displace: false });
     const info = { model: model.name, mode: 'adaptive' as const, errorPx: settings.errorPx, vertices: 0, triangles: 0 };

@@ -7,7 +7,7 @@ import { CcError } from '../mesh/errors.js';
 import { ADAPTIVE_DEFAULTS } from '../tess/factors.js';
 import type { TessLayout } from '../tess/uniform.js';
 import type { Level } from '../topology/level.js';
-import { type GpuResources, type PassTimestampWrites, bufferLayoutEntry, grid, passDescriptor, threadGrid } from './dispatch.js';
+import { type GpuResources, type PassTimestampWrites, bufferLayoutEntry, passDescriptor, threadGrid } from './dispatch.js';
 import { ADAPTIVE_CONTROL, ADAPTIVE_UNIFORM, packStruct } from './layout.js';
 import { INDEX_BYTES, type OutputBuffers, VERTEX_BYTES } from './output.js';
 import type { PointBuffers } from './points.js';
@@ -29,18 +29,20 @@ export interface AdaptiveTessellationSettings {
   backfaceCos?: number;
   /** false: no frustum or back-face culling (cullMargin and backfaceCos ignored): the whole surface, closed for a closed cage. */
   cull?: boolean;
+  /** Also write `buffers.triangleInfo` (each triangle's region code and factor: the 'regions' and 'factors' colourings, the wireframe). */
+  triangleInfo?: boolean;
   /** Optional GPU timestamps of the passes. */
   timestampWrites?: PassTimestampWrites;
   /**
    * Optional timestamps of the adaptive pass's stages, each then recorded as a compute pass of its
-   * own (ADAPTIVE_STAGES: factors, first count, budget step and second count, writer) — for
+   * own (ADAPTIVE_STAGES: factors, first count, budget step and second count, points, triangles) — for
    * bench/adaptive-stages.mjs; a frame leaves it out (one pass). @internal
    */
   stageTimestamps?: (stage: (typeof ADAPTIVE_STAGES)[number]) => GPUComputePassTimestampWrites | undefined;
 }
 
 /** The stages stageTimestamps times, in the order they run. */
-export const ADAPTIVE_STAGES = ['factors', 'count', 'recount', 'write'] as const;
+export const ADAPTIVE_STAGES = ['factors', 'count', 'recount', 'points', 'triangles'] as const;
 
 /**
  * What GpuDisplacement.encodeAdaptive hands encodeAdaptive (adaptive.wgsl's header): the
@@ -69,14 +71,27 @@ const ENTRY_POINTS = [
   'scaleFactors',
   'countAdaptive',
   'finishAdaptive',
-  'writeAdaptive',
+  'writeAdaptivePoints',
+  'writeAdaptiveTriangles',
 ] as const;
-/** The entry points of the factor layout. */
+type Entry = (typeof ENTRY_POINTS)[number];
+/** The entry points of the factor layout, and of the writers' (the others count). */
 const FACTOR_ENTRIES: readonly string[] = ENTRY_POINTS.slice(0, 6);
+const WRITER_ENTRIES: readonly string[] = ['writeAdaptivePoints', 'writeAdaptiveTriangles'];
+/** Bytes of the writers' indirect grids (points, triangles). */
+const WRITE_ARGS_BYTES = 24;
 
 export class AdaptivePass {
-  private readonly pipelines: Record<(typeof ENTRY_POINTS)[number], GPUComputePipeline>;
+  /** The pipelines, made on first use (the triangle writer with and without triangleInfo). */
+  private readonly pipelines = new Map<string, GPUComputePipeline>();
+  private readonly module: GPUShaderModule;
+  private readonly pipelineLayouts: { factor: GPUPipelineLayout; count: GPUPipelineLayout; write: GPUPipelineLayout };
+  /** Counting and finishing (which writes the writers' indirect grids), and the writers (which dispatch from them). */
   private readonly layout: GPUBindGroupLayout;
+  private readonly writeLayout: GPUBindGroupLayout;
+  /** The writers' indirect grids (finishAdaptive). */
+  private readonly writeArgs: GPUBuffer;
+  private writeBindGroup!: GPUBindGroup;
   /**
    * The factor pipelines' own layout (uniform, plan, points, factors, factor surface, leaf
    * table): the others' eight storage buffers leave no room for a ninth.
@@ -110,7 +125,8 @@ export class AdaptivePass {
     private readonly points: PointBuffers,
     private readonly output: OutputBuffers,
     private readonly scan: PrefixSum,
-    faceThreads: number,
+    /** Threads per workgroup of the writers (writeWorkgroupSize). */
+    private readonly writeThreads: number,
     /** The triangle budget (default 2²²). */
     private readonly maxTriangles: number,
   ) {
@@ -119,12 +135,16 @@ export class AdaptivePass {
     const nE = base.numEdges;
     const entry = bufferLayoutEntry;
     this.layout = device.createBindGroupLayout({
-      label: 'ccsubdiv adaptive',
+      label: 'ccsubdiv adaptive counts',
+      entries: [entry(0, 'uniform'), entry(1, 'read-only-storage'), ...[3, 4, 8, 11].map((b) => entry(b, 'storage'))],
+    });
+    this.writeLayout = device.createBindGroupLayout({
+      label: 'ccsubdiv adaptive writers',
       entries: [
         entry(0, 'uniform'),
         entry(1, 'read-only-storage'),
         ...points.layoutEntries(2, 'read-only-storage'),
-        ...[3, 4, 5, 6, 7, 8].map((b) => entry(b, 'storage')),
+        ...[3, 4, 5, 6, 7].map((b) => entry(b, 'storage')),
       ],
     });
     this.factorLayout = device.createBindGroupLayout({
@@ -138,17 +158,10 @@ export class AdaptivePass {
         entry(10, 'storage'),
       ],
     });
-    const module = device.createShaderModule({ label: 'ccsubdiv adaptive', code: [adaptiveWgsl, points.wgsl(2, 'read')].join('\n') });
-    const pipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [this.layout] });
-    const factorPipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [this.factorLayout] });
-    const layoutOf = (n: string) => (FACTOR_ENTRIES.includes(n) ? factorPipelineLayout : pipelineLayout);
-    const pipeline = (n: (typeof ENTRY_POINTS)[number]) =>
-      device.createComputePipeline({
-        label: `ccsubdiv ${n}`,
-        layout: layoutOf(n),
-        compute: { module, entryPoint: n, constants: n === 'writeAdaptive' ? { FACE_THREADS: faceThreads } : undefined },
-      });
-    this.pipelines = Object.fromEntries(ENTRY_POINTS.map((n) => [n, pipeline(n)])) as AdaptivePass['pipelines'];
+    this.module = device.createShaderModule({ label: 'ccsubdiv adaptive', code: [adaptiveWgsl, points.wgsl(2, 'read')].join('\n') });
+    const layoutOf = (g: GPUBindGroupLayout) => device.createPipelineLayout({ bindGroupLayouts: [g] });
+    this.pipelineLayouts = { factor: layoutOf(this.factorLayout), count: layoutOf(this.layout), write: layoutOf(this.writeLayout) };
+    this.writeArgs = res.createBuffer('adaptive writer grids', WRITE_ARGS_BYTES, GPUBufferUsage.STORAGE | GPUBufferUsage.INDIRECT);
     this.noSurface = res.createBuffer('no factor surface', 48, GPUBufferUsage.STORAGE);
     this.uniform = res.createBuffer('adaptive uniforms', 2 * ROUND_STRIDE, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
     this.counts = res.createBuffer('adaptive counts', 8 * Math.max(1, nF + nE), GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
@@ -173,6 +186,27 @@ export class AdaptivePass {
     output.onRealloc(() => {
       this.bindGroups = this.makeBindGroups();
     });
+  }
+
+  /** The pipeline of an entry point (the triangle writer: with triangleInfo or not), made on first use. */
+  private pipeline(n: Entry, info = false): GPUComputePipeline {
+    const key = `${n}${info ? ' info' : ''}`;
+    let p = this.pipelines.get(key);
+    if (!p) {
+      const L = this.pipelineLayouts;
+      const layout = FACTOR_ENTRIES.includes(n) ? L.factor : WRITER_ENTRIES.includes(n) ? L.write : L.count;
+      // Each pipeline sets only the overrides its entry point reads.
+      const constants: Record<string, number> = {};
+      if (n === 'finishAdaptive' || WRITER_ENTRIES.includes(n)) constants.WRITE_THREADS = this.writeThreads;
+      if (n === 'writeAdaptiveTriangles') constants.WRITE_INFO = info ? 1 : 0;
+      p = this.res.device.createComputePipeline({
+        label: `ccsubdiv ${key}`,
+        layout,
+        compute: { module: this.module, entryPoint: n, constants },
+      });
+      this.pipelines.set(key, p);
+    }
+    return p;
   }
 
   /** Records the pass (after the subdivision pass). */
@@ -221,42 +255,46 @@ export class AdaptivePass {
       pass.end();
       pass = encoder.beginComputePass(passDescriptor(`ccsubdiv adaptive ${stage}`, stages(stage)));
     };
-    const P = this.pipelines;
     pass.setBindGroup(0, this.factorBindGroup(displacement?.factorSurface ?? this.noSurface));
     if (displacement) {
-      pass.setPipeline(P.sampledEdgeFactors);
+      pass.setPipeline(this.pipeline('sampledEdgeFactors'));
       pass.dispatchWorkgroups(...threadGrid(nE));
-      pass.setPipeline(P.sampledFaceFactors);
+      pass.setPipeline(this.pipeline('sampledFaceFactors'));
       pass.dispatchWorkgroups(...threadGrid(nF));
     } else {
       // A thread per leaf cell, each kind of leaf its own dispatch; then the edges and faces read them.
-      pass.setPipeline(P.leafPatches);
+      pass.setPipeline(this.pipeline('leafPatches'));
       pass.dispatchWorkgroups(...threadGrid(this.patchLeaves));
-      pass.setPipeline(P.leafEstimates);
+      pass.setPipeline(this.pipeline('leafEstimates'));
       pass.dispatchWorkgroups(...threadGrid(this.estimateLeaves));
-      pass.setPipeline(P.edgeFactors);
+      pass.setPipeline(this.pipeline('edgeFactors'));
       pass.dispatchWorkgroups(...threadGrid(nE));
-      pass.setPipeline(P.faceFactors);
+      pass.setPipeline(this.pipeline('faceFactors'));
       pass.dispatchWorkgroups(...threadGrid(nF));
     }
     for (const round of [0, 1] as const) {
       nextStage(round === 0 ? 'count' : 'recount');
       pass.setBindGroup(0, this.bindGroups[round]);
       if (round === 1) {
-        pass.setPipeline(P.scaleFactors);
+        pass.setPipeline(this.pipeline('scaleFactors'));
         pass.dispatchWorkgroups(...threadGrid(nE + nF));
       }
-      pass.setPipeline(P.countAdaptive);
+      pass.setPipeline(this.pipeline('countAdaptive'));
       pass.dispatchWorkgroups(...threadGrid(nE + nF));
       this.scan.encode(pass, this.scanChain);
       pass.setBindGroup(0, this.bindGroups[round]);
-      pass.setPipeline(P.finishAdaptive);
+      pass.setPipeline(this.pipeline('finishAdaptive'));
       pass.dispatchWorkgroups(1);
     }
-    nextStage('write');
-    if (stages) pass.setBindGroup(0, this.bindGroups[1]);
-    pass.setPipeline(P.writeAdaptive);
-    pass.dispatchWorkgroups(...grid(Math.max(1, nF)));
+    // The writers: a thread per point and per triangle, their grids on the GPU (finishAdaptive; none on overflow).
+    nextStage('points');
+    pass.setBindGroup(0, this.writeBindGroup);
+    pass.setPipeline(this.pipeline('writeAdaptivePoints'));
+    pass.dispatchWorkgroupsIndirect(this.writeArgs, 0);
+    nextStage('triangles');
+    if (stages) pass.setBindGroup(0, this.writeBindGroup);
+    pass.setPipeline(this.pipeline('writeAdaptiveTriangles', settings.triangleInfo === true));
+    pass.dispatchWorkgroupsIndirect(this.writeArgs, 12);
     pass.end();
   }
 
@@ -282,6 +320,7 @@ export class AdaptivePass {
       this.uniform,
       this.noSurface,
       this.leafTable,
+      this.writeArgs,
     ];
   }
 
@@ -304,7 +343,7 @@ export class AdaptivePass {
     return group;
   }
 
-  /** Both rounds' bind groups (again after the output buffers were reallocated). */
+  /** Both rounds' bind groups and the writers' (again after the output buffers were reallocated). */
   private makeBindGroups(): [GPUBindGroup, GPUBindGroup] {
     const out = this.output.buffers;
     const bind = (round: number) =>
@@ -313,15 +352,25 @@ export class AdaptivePass {
         entries: [
           { binding: 0, resource: { buffer: this.uniform, offset: ROUND_STRIDE * round, size: ADAPTIVE_UNIFORM.size } },
           { binding: 1, resource: { buffer: this.planTable } },
-          ...this.points.entries(2),
           { binding: 3, resource: { buffer: this.counts } },
           { binding: 4, resource: { buffer: this.factors } },
-          { binding: 5, resource: { buffer: out.vertices } },
-          { binding: 6, resource: { buffer: out.indices } },
-          { binding: 7, resource: { buffer: out.triangleInfo } },
           { binding: 8, resource: { buffer: out.drawArgs } },
+          { binding: 11, resource: { buffer: this.writeArgs } },
         ],
       });
+    this.writeBindGroup = this.res.device.createBindGroup({
+      layout: this.writeLayout,
+      entries: [
+        { binding: 0, resource: { buffer: this.uniform, offset: ROUND_STRIDE, size: ADAPTIVE_UNIFORM.size } },
+        { binding: 1, resource: { buffer: this.planTable } },
+        ...this.points.entries(2),
+        { binding: 3, resource: { buffer: this.counts } },
+        { binding: 4, resource: { buffer: this.factors } },
+        { binding: 5, resource: { buffer: out.vertices } },
+        { binding: 6, resource: { buffer: out.indices } },
+        { binding: 7, resource: { buffer: out.triangleInfo } },
+      ],
+    });
     return [bind(0), bind(1)];
   }
 }

@@ -128,7 +128,7 @@ export const ITEM_BLOCK = 16;
  * The adaptive pass's control words after the factors in its `factors` buffer (edges, faces,
  * then these): the budget step's scale (f32 bits) and the edge section's size; 4 words in all.
  */
-export const ADAPTIVE_CONTROL = { SCALE: 0, EDGE_TOTAL: 1, WORDS: 4 } as const;
+export const ADAPTIVE_CONTROL = { SCALE: 0, EDGE_TOTAL: 1, FACE_BLOCKS: 2, TRIANGLES: 3, WORDS: 4 } as const;
 
 /**
  * The adaptive factors' leaf table (src/gpu/factorLeaves.ts): header words, words per leaf, the
@@ -189,6 +189,13 @@ export const WGSL_CONSTANTS: readonly { name: string; type: WgslScalar; value: n
   { name: 'MAPPED_STRIDE', type: 'u32', value: MAPPED_STRIDE, doc: 'floats per vertex of the mapped buffer' },
   { name: 'C_SCALE', type: 'u32', value: ADAPTIVE_CONTROL.SCALE, doc: "adaptive control words: the budget step's scale" },
   { name: 'C_EDGE_TOTAL', type: 'u32', value: ADAPTIVE_CONTROL.EDGE_TOTAL, doc: "the edge section's size" },
+  {
+    name: 'C_FACE_BLOCKS',
+    type: 'u32',
+    value: ADAPTIVE_CONTROL.FACE_BLOCKS,
+    doc: "the face blocks' points (the writers' share after the edges)",
+  },
+  { name: 'C_TRIANGLES', type: 'u32', value: ADAPTIVE_CONTROL.TRIANGLES, doc: 'the triangles to write' },
   { name: 'LEAF_HEADER', type: 'u32', value: LEAF_TABLE.HEADER, doc: 'factor leaf table (factorLeaves.ts): header words' },
   { name: 'LEAF_WORDS', type: 'u32', value: LEAF_TABLE.WORDS, doc: 'words per leaf' },
   { name: 'LEAF_RESULTS', type: 'u32', value: LEAF_TABLE.RESULTS, doc: "a leaf's first result word" },

@@ -50,11 +50,11 @@ export interface GpuSubdivisionOptions {
   maxBufferBytes?: number;
   /** Test hook: fewer points per storage binding than the device's limit allows, to exercise the split point buffer (src/gpu/points.ts). */
   maxPointsPerBinding?: number;
-  /** Threads per face of the per-face kernels: the adaptive writer, the displacement's sampler (default: faceWorkgroupSize(device)). */
+  /** Threads per face of the displacement's per-face sampler (default: faceWorkgroupSize(device)). */
   faceThreads?: number;
   /** Interior points of one row per work item of the uniform writer (default: rowRunLength(device)). */
   rowRun?: number;
-  /** Threads per workgroup of the uniform pass's flat writers (default: writeWorkgroupSize(device)). */
+  /** Threads per workgroup of the uniform and adaptive passes' flat writers (default: writeWorkgroupSize(device)). */
   writeThreads?: number;
   /** The ring iteration in one dispatch per chunk or a dispatch per block (default: ringDispatchMode(device)). */
   ringDispatch?: 'one' | 'per-block';
@@ -141,7 +141,7 @@ export class GpuSubdivision {
   readonly faceThreads: number;
   /** Interior points of one row per work item of the uniform writer. */
   readonly rowRun: number;
-  /** Threads per workgroup of the uniform pass's flat writers (writeWorkgroupSize). */
+  /** Threads per workgroup of the uniform and adaptive passes' flat writers (writeWorkgroupSize). */
   readonly writeThreads: number;
   private readonly numBase: number;
   /** Every point after the cage: plan points, derived points, ring points (the descent's numbering). */
@@ -194,7 +194,7 @@ export class GpuSubdivision {
     this.layout = tessLayout(plan, base);
     this.maxTrianglesAdaptive = opts.maxAdaptiveTriangles ?? 2 ** 22;
     this.faceThreads = opts.faceThreads ?? faceWorkgroupSize(device);
-    // At least 4: the adaptive writer gives each of a domain's four strips its own thread.
+    // At least 4 (the adaptive writer once gave each of a domain's four strips a thread; the bound is kept for the option's users).
     const maxThreads = device.limits.maxComputeInvocationsPerWorkgroup;
     if (!Number.isInteger(this.faceThreads) || this.faceThreads < 4 || this.faceThreads > maxThreads) {
       throw new CcError('option', `faceThreads must be an integer from 4 to ${maxThreads}, got ${opts.faceThreads}`);
@@ -414,7 +414,7 @@ export class GpuSubdivision {
       this.points,
       this.output,
       this.scan,
-      this.faceThreads,
+      this.writeThreads,
       this.maxTrianglesAdaptive,
     );
     return this.adaptive;

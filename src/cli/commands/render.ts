@@ -135,7 +135,7 @@ ${SUBDIVISION_HELP}`,
           const view = surface.view(width, height, { camera, errorPx });
           const enc = nd.device.createCommandEncoder();
           // With a map: GpuDisplacement's adaptive pass (factors and culling on the displaced surface, its output displaced).
-          surface.encodeAdaptive(enc, { ...view.settings, cull });
+          surface.encodeAdaptive(enc, { ...view.settings, cull, triangleInfo });
           nd.device.queue.submit([enc.finish()]);
           await surface.ready();
           const stats = await surface.readStats();

@@ -9,7 +9,7 @@
 // smooth limit point of every factor sample (slots: factorSlot); the metric runs on the displaced
 // points, the frustum test on the smooth ones grown to balls of radius `ad.cullRadius` (the map's
 // largest displacement; tess/factors.ts has the argument), the back-face test on the displaced
-// normals. And writeAdaptive stores each vertex's (ptex, u, v) instead of evaluating it (the
+// normals. And writeAdaptivePoints stores each vertex's (ptex, u, v) instead of evaluating it (the
 // displacement pass evaluates and displaces it): (f32(ptex), u, v) in the position's place.
 
 // #include "evaluate.wgsl"
@@ -25,6 +25,7 @@
 @group(0) @binding(6) var<storage, read_write> indices: array<u32>;
 @group(0) @binding(7) var<storage, read_write> triangleInfo: array<u32>;
 @group(0) @binding(8) var<storage, read_write> drawArgs: array<u32>;   // 4 draw words, then vertices, triangles, overflow; [8..12] the indexed draw's 5 words
+@group(0) @binding(11) var<storage, read_write> writeArgs: array<u32>;  // the writers' indirect grids (points, triangles: 3 words each)
 // Displaced only (edgeFactors, faceFactors): per factor sample the displaced position, the
 // displaced normal and the smooth limit point (3 vec4f; displace.wgsl displaceSamples).
 @group(0) @binding(9) var<storage, read> factorSurface: array<vec4f>;
@@ -35,7 +36,21 @@
 // ERROR_SAFETY (the sampled second differences are multiplied by it): tess/factorConstants.ts.
 
 // Control words after the factors (C_SCALE: the budget scale, f32 bits; C_EDGE_TOTAL: the
-// edge-section size): src/gpu/layout.ts ADAPTIVE_CONTROL.
+// edge-section size; C_FACE_BLOCKS, C_TRIANGLES: the face blocks' points and the triangles to
+// write): src/gpu/layout.ts ADAPTIVE_CONTROL.
+
+// Threads per workgroup of the writers (writeWorkgroupSize), and whether they write triangleInfo.
+override WRITE_THREADS: u32 = 64u;
+override WRITE_INFO: bool = false;
+
+// The indirect grid of n threads of WRITE_THREADS at writeArgs[at] (none when n = 0).
+fn writeGrid(at: u32, n: u32) {
+  let groups = (n + WRITE_THREADS - 1u) / WRITE_THREADS;
+  let x = min(groups, 65535u);
+  writeArgs[at] = x;
+  writeArgs[at + 1u] = select(0u, (groups + x - 1u) / max(x, 1u), x > 0u);
+  writeArgs[at + 2u] = 1u;
+}
 
 fn numFaces() -> u32 { return plan[H_NUM_FACES]; }
 fn numEdges() -> u32 { return plan[H_NUM_EDGES]; }
@@ -113,6 +128,10 @@ fn finishAdaptive() {
     factors[nE + nF + C_SCALE] = bitcast<u32>(scale);
   }
   let overflow = nv > ad.maxVertices || nt > ad.maxTriangles;
+  factors[nE + nF + C_FACE_BLOCKS] = faceBlocks;
+  factors[nE + nF + C_TRIANGLES] = nt;
+  writeGrid(0u, select(plan[H_NUM_BASE] + edgeTotal + faceBlocks, 0u, overflow));
+  writeGrid(3u, select(nt, 0u, overflow));
   drawArgs[0] = select(3u * nt, 0u, overflow);
   drawArgs[1] = 1u;
   drawArgs[2] = 0u;
@@ -209,68 +228,67 @@ fn emit(t: u32, a: u32, b: u32, c: u32, code: u32) {
   indices[3u * t] = a;
   indices[3u * t + 1u] = b;
   indices[3u * t + 2u] = c;
-  triangleInfo[t] = code;
+  // The region codes only when asked for (the 'regions' and 'factors' colourings, the wireframe).
+  if (WRITE_INFO) { triangleInfo[t] = code; }
 }
 
-fn ownsEdge(f: u32, e: u32) -> bool {
-  return planI32(plan[H_EDGE_OWNER] + e) == i32(f);
+// The last of `count` scanned entries from `first` of `counts` (component `y`: triangles, else
+// vertices) whose offset, less `base`, is at most `i`: the one item i falls in.
+fn lastAtMost(i: u32, first: u32, count: u32, y: bool, base: u32) -> u32 {
+  var lo = 0u;
+  var hi = count - 1u;
+  while (lo < hi) {
+    let mid = (lo + hi + 1u) / 2u;
+    let at = select(counts[first + mid].x, counts[first + mid].y, y) - base;
+    if (at <= i) { lo = mid; } else { hi = mid - 1u; }
+  }
+  return lo;
 }
 
-@compute @workgroup_size(FACE_THREADS)
-fn writeAdaptive(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_index) lid: u32, @builtin(num_workgroups) groups: vec3u) {
-  let f = wid.x + wid.y * groups.x;
-  if (f >= numFaces() || drawArgs[6] != 0u) { return; }
-  let kind = faceWord(f, 3u);
-  let m = faceFactor(f);
-  if (kind == 0u) { return; }
-  // A culled face (m = 0) emits no interior and no triangles, but still writes the edge
-  // samples and corners it owns: its neighbours may be drawn.
-  let o = faceWord(f, 0u);
-  let n = faceWord(f, 1u);
-  let p0 = faceWord(f, 2u);
-  let quad = n == 4u;
-  let domains = select(n, 1u, quad);
-  let mf = f32(m);
-  let drawn = m > 0u;
-  // Interior points of every domain. (Not by lines of the patches, as the uniform writer's: at
-  // the few interior points per face of 1 px, the extra loops cost more than they save on
-  // SwiftShader — Big Guy 1.2x slower — which runs every loop body at least once.)
-  for (var idx = lid; drawn && idx < domains * (m - 1u) * (m - 1u); idx += FACE_THREADS) {
-    let c = idx / ((m - 1u) * (m - 1u));
-    let r = idx % ((m - 1u) * (m - 1u));
-    let i = r % (m - 1u) + 1u;
-    let j = r / (m - 1u) + 1u;
-    writeVertexAt(interiorSlot(f, c, i, j), p0 + c, f32(i) / mf, f32(j) / mf);
-  }
-  // Non-quads: the centre (sub-face 0) and spoke c on sub-face c's column u = 1.
-  if (!quad && drawn) {
-    for (var idx = lid; idx < 1u + n * (m - 1u); idx += FACE_THREADS) {
-      let c = select((idx - 1u) / (m - 1u), 0u, idx == 0u);
-      let j = select((idx - 1u) % (m - 1u) + 1u, m, idx == 0u); // the centre: sub-face 0's (1, 1)
-      writeVertexAt(select(spokeSlot(f, c, j), faceBase(f), idx == 0u), p0 + c, 1.0, f32(j) / mf);
-    }
-  }
-  // Edge samples this face owns (each local edge: tk = 1 .. k_e − 1 from corner k).
-  var total = 0u;
-  for (var k = 0u; k < n; k++) { total += edgeCount(plan[plan[H_FACE_EDGES] + o + k]); }
-  for (var idx = lid; idx < total; idx += FACE_THREADS) {
+// The writers: a thread per output point (writeAdaptivePoints) and per triangle
+// (writeAdaptiveTriangles), each finding its face, edge or vertex from the prefix sum, as the
+// uniform pass's flat writers do; finishAdaptive sizes their indirect grids (none on overflow).
+// Each branch below only chooses where and what: the one evaluation is after them.
+@compute @workgroup_size(WRITE_THREADS)
+fn writeAdaptivePoints(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let i = id.x + id.y * groups.x * WRITE_THREADS;
+  let nV = plan[H_NUM_BASE];
+  let nF = numFaces();
+  let edgeTotal = control(C_EDGE_TOTAL);
+  if (i >= nV + edgeTotal + control(C_FACE_BLOCKS)) { return; }
+  var slot = 0u;
+  var ptex = 0u;
+  var uv = vec2f(0.0);
+  var write = true;
+  if (i < nV) {
+    // Cage vertex i: its owner face writes it, at its lowest local corner holding it.
+    let owner = planI32(plan[H_VERTEX_OWNER] + i);
+    write = owner >= 0;
+    let f = u32(max(owner, 0));
+    let o = faceWord(f, 0u);
+    let n = faceWord(f, 1u);
+    let p0 = faceWord(f, 2u);
     var k = 0u;
-    var rest = idx;
-    loop {
-      let cnt = edgeCount(plan[plan[H_FACE_EDGES] + o + k]);
-      if (rest < cnt) { break; }
-      rest -= cnt;
-      k++;
-    }
-    let e = plan[plan[H_FACE_EDGES] + o + k];
-    if (!ownsEdge(f, e)) { continue; }
+    while (k + 1u < n && plan[plan[H_FACE_VERTICES] + o + k] != i) { k++; }
+    let q = select(vec3f(f32(p0 + k), 0.0, 0.0), edgeParam(f, k, 0.0), n == 4u);
+    slot = cornerSlot(f, k);
+    ptex = select(p0 + k, u32(q.x), n == 4u);
+    uv = q.yz;
+  } else if (i < nV + edgeTotal) {
+    // Sample s (1 .. k_e − 1 from the edge's first vertex) of edge e, written by its owner face.
+    let r = i - nV;
+    let e = lastAtMost(r, nF, numEdges(), false, counts[nF].x);
+    let s = r - (counts[nF + e].x - counts[nF].x) + 1u;
+    let f = u32(max(planI32(plan[H_EDGE_OWNER] + e), 0));
+    let o = faceWord(f, 0u);
+    let n = faceWord(f, 1u);
+    let p0 = faceWord(f, 2u);
+    var k = 0u;
+    while (k + 1u < n && plan[plan[H_FACE_EDGES] + o + k] != e) { k++; }
     let ke = edgeFactor(e);
-    let tk = rest + 1u;
-    // Where it is evaluated, chosen by selects and evaluated at one call (each branch holding a
-    // call would run every call on an emulator: see tessellate.wgsl's header).
-    var ptex = p0;
-    var uv: vec2f;
-    if (quad) {
+    let tk = select(ke - s, s, plan[plan[H_EDGE_VERTICES] + 2u * e] == plan[plan[H_FACE_VERTICES] + o + k]);
+    ptex = p0;
+    if (n == 4u) {
       // As tessellateAdaptive writes them: (k_e − t)/k_e on sides 2 and 3, not 1 − t/k_e.
       let a = f32(tk) / f32(ke);
       let b = f32(ke - tk) / f32(ke);
@@ -285,57 +303,167 @@ fn writeAdaptive(@builtin(workgroup_id) wid: vec3u, @builtin(local_invocation_in
       ptex = p0 + (k + 1u) % n;
       uv = vec2f(0.0, f32(ke - tk) / f32(ke / 2u));
     }
-    writeVertexAt(edgePointSlot(f, k, tk), ptex, uv.x, uv.y);
-  }
-  // Corners this face owns, at its lowest local corner holding the vertex.
-  for (var k = lid; k < n; k += FACE_THREADS) {
-    let v = plan[plan[H_FACE_VERTICES] + o + k];
-    var first = planI32(plan[H_VERTEX_OWNER] + v) == i32(f);
-    for (var q = 0u; q < k; q++) {
-      if (plan[plan[H_FACE_VERTICES] + o + q] == v) { first = false; }
+    slot = edgeSlot(e, s);
+  } else {
+    // Point r of face f's block: a quad's interior; a non-quad's centre, spokes, then its domains' interiors.
+    let r0 = i - nV - edgeTotal;
+    let f = lastAtMost(r0, 0u, nF, false, 0u);
+    let r = r0 - counts[f].x;
+    let m = faceFactor(f);
+    let n = faceWord(f, 1u);
+    let p0 = faceWord(f, 2u);
+    let mf = f32(m);
+    slot = faceBase(f) + r;
+    let spokes = select(1u + n * (m - 1u), 0u, n == 4u);
+    if (r < spokes) {
+      // r = 0: the centre (sub-face 0's (1, 1)); then spoke c on sub-face c's column u = 1.
+      let c = select((r - 1u) / (m - 1u), 0u, r == 0u);
+      let j = select((r - 1u) % (m - 1u) + 1u, m, r == 0u);
+      ptex = p0 + c;
+      uv = vec2f(1.0, f32(j) / mf);
+    } else {
+      let q = r - spokes;
+      let c = q / ((m - 1u) * (m - 1u));
+      let rr = q % ((m - 1u) * (m - 1u));
+      ptex = p0 + c;
+      uv = vec2f(f32(rr % (m - 1u) + 1u) / mf, f32(rr / (m - 1u) + 1u) / mf);
     }
-    if (!first) { continue; }
-    let q = select(vec3f(f32(p0 + k), 0.0, 0.0), edgeParam(f, k, 0.0), quad);
-    writeVertexAt(cornerSlot(f, k), select(p0 + k, u32(q.x), quad), q.y, q.z);
   }
-  if (!drawn) { return; }
-  // Triangles: per domain its inner cells, then its four strips (one thread per strip).
-  var t0 = counts[f].y;
-  for (var c = 0u; c < domains; c++) {
-    let sides = domainSides(f, c);
-    let cells = (m - 2u) * (m - 2u);
-    let code = regionCode(kind, p0 + c, 0.5, 0.5) | (min(m, 255u) << 8u);
-    for (var idx = lid; idx < cells; idx += FACE_THREADS) {
-      let i = idx % (m - 2u) + 1u;
-      let j = idx / (m - 2u) + 1u;
-      let a = interiorSlot(f, c, i, j);
-      let b = interiorSlot(f, c, i + 1u, j);
-      let cc = interiorSlot(f, c, i + 1u, j + 1u);
-      let d = interiorSlot(f, c, i, j + 1u);
-      emit(t0 + 2u * idx, a, b, cc, code | HIDE_EDGE_1);
-      emit(t0 + 2u * idx + 1u, a, cc, d, code | HIDE_EDGE_2);
-    }
-    // The four strips side by side, a thread each (an emulator would run a strip per thread in
-    // turn, the others masked); strip k's triangles follow strips 0 .. k − 1's.
-    let ts = t0 + 2u * cells;
-    for (var k = lid; k < 4u; k += FACE_THREADS) {
-      var t = ts;
-      for (var q = 0u; q < k; q++) { t += sides[q] + m - 2u; }
-      let sk = sides[k];
-      var a = 0u;
-      var b = 0u;
-      loop {
-        if (a >= sk && b >= m - 2u) { break; }
-        // (outer a, outer a + 1, inner b) or (outer a, inner b + 1, inner b): one expression for
-        // both, not a branch whose sides would both run.
-        let outer = b == m - 2u || (a < sk && (a + 1u) * m <= (b + 2u) * sk);
-        let second = select(innerSlot(f, c, k, b + 1u), outerSlot(f, c, k, a + 1u, sides), outer);
-        emit(t, outerSlot(f, c, k, a, sides), second, innerSlot(f, c, k, b), code);
-        a += select(0u, 1u, outer);
-        b += select(1u, 0u, outer);
-        t++;
-      }
-    }
-    t0 = ts + sides.x + sides.y + sides.z + sides.w + 4u * (m - 2u);
+  if (write) { writeVertexAt(slot, ptex, uv.x, uv.y); }
+}
+
+// The step of a strip's walk at which it leaves outer point a (0 ≤ a < s_k): a, plus the inner
+// points taken before it — those b < m − 2 with (b + 2)·s_k < (a + 1)·m, the walk's comparison
+// with its ties to the outer side.
+fn outerStep(a: u32, sk: u32, m: u32) -> u32 {
+  let q = ((a + 1u) * m - 1u) / sk;
+  return a + min(m - 2u, select(0u, q - 1u, q >= 1u));
+}
+
+// Slot of sample tk of edge e read from corner `corner` of its face, linear in tk (0 < tk < k_e):
+// (base, +1 or −1 per step) — edgePointSlot's edge slots.
+fn edgeLine(e: u32, corner: u32) -> vec2u {
+  let e0 = edgeSlot(e, 0u);
+  if (plan[plan[H_EDGE_VERTICES] + 2u * e] == corner) { return vec2u(e0, 1u); }
+  return vec2u(e0 + edgeFactor(e), 0xffffffffu);
+}
+
+// The outer points of side k of domain c, looked up once for its strip: point 0, point s_k, and
+// the ones between as base + step·a (outerSlot's slots: the side runs along one edge or spoke).
+struct StripSlots {
+  first: u32,
+  last: u32,
+  base: u32,
+  step: u32,
+};
+
+fn stripSlots(f: u32, c: u32, k: u32, sides: vec4u, m: u32, block: u32) -> StripSlots {
+  let o = faceWord(f, 0u);
+  let n = faceWord(f, 1u);
+  let quad = n == 4u;
+  let prev = (c + n - 1u) % n;
+  // The edge the side is on or starts from (quads: edge k; sub-faces: edge c or c − 1).
+  let ek = select(select(prev, c, k <= 1u), k, quad);
+  let e = plan[plan[H_FACE_EDGES] + o + ek];
+  let line = edgeLine(e, plan[plan[H_FACE_VERTICES] + o + ek]);
+  let half = edgeFactor(e) / 2u;
+  var ss: StripSlots;
+  ss.base = line.x;
+  ss.step = line.y;
+  if (quad) {
+    ss.first = cornerSlot(f, k);
+    ss.last = cornerSlot(f, (k + 1u) % n);
+    return ss;
   }
+  if (k == 0u) {
+    ss.first = cornerSlot(f, c);
+    ss.last = line.x + line.y * sides.x;
+  } else if (k == 1u) {
+    // Spoke c from the edge's midpoint to the centre (the block's first point).
+    ss.first = line.x + line.y * half;
+    ss.last = block;
+    ss.base = block + c * (m - 1u);
+    ss.step = 1u;
+  } else if (k == 2u) {
+    // Spoke c − 1 from the centre to edge c − 1's midpoint.
+    ss.first = block;
+    ss.last = line.x + line.y * half;
+    ss.base = block + prev * (m - 1u) + m;
+    ss.step = 0xffffffffu;
+  } else {
+    // Edge c − 1 from its midpoint (k_{c−1}/2 steps from corner c − 1) to corner c.
+    ss.first = line.x + line.y * sides.w;
+    ss.last = cornerSlot(f, c);
+    ss.base = line.x + line.y * sides.w;
+  }
+  return ss;
+}
+
+fn stripOuter(ss: StripSlots, a: u32, sk: u32) -> u32 {
+  return select(select(ss.base + ss.step * a, ss.last, a == sk), ss.first, a == 0u);
+}
+
+@compute @workgroup_size(WRITE_THREADS)
+fn writeAdaptiveTriangles(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let t = id.x + id.y * groups.x * WRITE_THREADS;
+  if (t >= control(C_TRIANGLES)) { return; }
+  let f = lastAtMost(t, 0u, numFaces(), true, 0u);
+  let kind = faceWord(f, 3u);
+  let m = faceFactor(f);
+  let n = faceWord(f, 1u);
+  let p0 = faceWord(f, 2u);
+  let domains = select(n, 1u, n == 4u);
+  // Per domain its inner cells, then its four strips (tessellateAdaptive's order).
+  var lt = t - counts[f].y;
+  var c = 0u;
+  var sides = domainSides(f, 0u);
+  loop {
+    let dt = domainTriangles(sides, m);
+    if (lt < dt || c + 1u >= domains) { break; }
+    lt -= dt;
+    c++;
+    sides = domainSides(f, c);
+  }
+  let code = regionCode(kind, p0 + c, 0.5, 0.5) | (min(m, 255u) << 8u);
+  let block = faceBase(f);
+  // interiorSlot(f, c, i, j) = interior + (i − 1) + (j − 1)(m − 1).
+  let interior = select(block + 1u + n * (m - 1u) + c * (m - 1u) * (m - 1u), block, n == 4u);
+  let cells = (m - 2u) * (m - 2u);
+  if (lt < 2u * cells) {
+    let idx = lt / 2u;
+    let a = interior + idx % (m - 2u) + (idx / (m - 2u)) * (m - 1u);
+    let odd = (lt & 1u) != 0u;
+    // (i, j), (i + 1, j), (i + 1, j + 1); or (i, j), (i + 1, j + 1), (i, j + 1).
+    emit(t, a, select(a + 1u, a + m, odd), select(a + m, a + m - 1u, odd), code | select(HIDE_EDGE_1, HIDE_EDGE_2, odd));
+    return;
+  }
+  // Step st of strip k: the walk's state (a outer, b inner points behind it) from outerStep.
+  var st = lt - 2u * cells;
+  var k = 0u;
+  loop {
+    let len = sides[k] + m - 2u;
+    if (st < len || k == 3u) { break; }
+    st -= len;
+    k++;
+  }
+  let sk = sides[k];
+  var lo = 0u;
+  var hi = sk;
+  while (lo < hi) {
+    let mid = (lo + hi) / 2u;
+    if (outerStep(mid, sk, m) < st) { lo = mid + 1u; } else { hi = mid; }
+  }
+  let a = lo;
+  let b = st - a;
+  let ss = stripSlots(f, c, k, sides, m, block);
+  // innerSlot(f, c, k, b) = innerBase + innerStep · b along the interior's outermost row.
+  var innerBase = interior;
+  var innerStep = 1u;
+  if (k == 1u) { innerBase = interior + m - 2u; innerStep = m - 1u; }
+  if (k == 2u) { innerBase = interior + (m - 2u) + (m - 2u) * (m - 1u); innerStep = 0xffffffffu; }
+  if (k == 3u) { innerBase = interior + (m - 2u) * (m - 1u); innerStep = 1u - m; }
+  // (outer a, outer a + 1, inner b) or (outer a, inner b + 1, inner b), as the walk's step.
+  let outer = b == m - 2u || (a < sk && (a + 1u) * m <= (b + 2u) * sk);
+  let second = select(innerBase + innerStep * (b + 1u), stripOuter(ss, a + 1u, sk), outer);
+  emit(t, stripOuter(ss, a, sk), second, innerBase + innerStep * b, code);
 }
