@@ -2,7 +2,7 @@
 // The choices GpuSubdivision makes from the adapter, measured on it: the ring iteration in one
 // dispatch per chunk or a dispatch per level (ringDispatchMode), the uniform pass's flat writers'
 // workgroup size and points per row work item (writeWorkgroupSize, rowRunLength), and the
-// adaptive writer's threads per face (faceWorkgroupSize, at 1 px on the framed view). On a CPU
+// adaptive pass's flat writers' workgroup size (writeWorkgroupSize, at 1 px on the framed view). On a CPU
 // emulator the defaults were measured (docs/gpu.md); on a GPU they are reasoned guesses, and
 // this table is what checks them. Timestamp queries where the device has them (else the wall
 // clock, labelled); medians of the frames after a warm-up; the four models at the bench's fixed
@@ -21,7 +21,7 @@ const argv = process.argv.slice(2);
 const opt = (name, fallback) => (argv.includes(name) ? argv[argv.indexOf(name) + 1] : fallback);
 const { requestNodeDevice } = await import('../dist/node/gpu.js');
 const { readObjFile } = await import('../dist/node/files.js');
-const { GpuSubdivision, faceWorkgroupSize, ringDispatchMode, rowRunLength, writeWorkgroupSize } = await import(
+const { GpuSubdivision, ringDispatchMode, rowRunLength, writeWorkgroupSize } = await import(
   '../dist/gpu/subdivision.js'
 );
 const { bounds, frameCamera, viewProjection } = await import('../dist/gpu/camera.js');
@@ -117,12 +117,12 @@ for (const name of ['suzanne', 'bigguy', 'monsterfrog', 'imrod']) {
       g.destroy();
     }
   }
-  // Adaptive pass (1 px, the model framed at 640×480): threads per face of its writer.
+  // Adaptive pass (1 px, the model framed at 640×480): the workgroup size of its flat writers (writeWorkgroupSize, as the uniform pass's).
   const box = bounds(cage.positions);
   const camera = frameCamera(box.min, box.max, 640, 480);
   const view = { viewProjection: viewProjection(camera, 640, 480), eye: camera.eye, width: 640, height: 480, errorPx: 1 };
-  for (const faceThreads of [4, 64]) {
-    const g = make({ faceThreads });
+  for (const writeThreads of [16, 64, 256]) {
+    const g = make({ writeThreads });
     const enc0 = device.createCommandEncoder();
     g.encodeAdaptive(enc0, view);
     device.queue.submit([enc0.finish()]);
@@ -131,8 +131,8 @@ for (const name of ['suzanne', 'bigguy', 'monsterfrog', 'imrod']) {
     rows.push({
       name,
       what: 'adaptive pass',
-      variant: `${faceThreads} threads per face`,
-      chosen: faceThreads === faceWorkgroupSize(device),
+      variant: `${writeThreads} threads per writer workgroup`,
+      chosen: writeThreads === writeWorkgroupSize(device),
       ms,
       triangles: stats.triangles,
     });
@@ -144,7 +144,7 @@ for (const name of ['suzanne', 'bigguy', 'monsterfrog', 'imrod']) {
 const f3 = (x) => x.toFixed(3);
 const lines = [];
 lines.push(
-  `Device: ${adapterName}${swift ? ' — SwiftShader is CPU emulation (no GPU on this machine): these times say nothing about GPU speed' : ''}. Date ${new Date().toISOString().slice(0, 10)}, commit ${commitOf(root)}, CPU ${cpus()[0]?.model ?? '?'} × ${cpus().length}, load average ${load0.toFixed(1)} → ${loadavg()[0].toFixed(1)}. Medians of ${frames} frames after ${warmup} warm-up; timing: ${timer.kind}${timer.kind === 'wall' ? ' (submit to onSubmittedWorkDone: the device has no timestamp queries)' : ' (GPU timestamp queries)'}. "chosen": what GpuSubdivision picks on this adapter (ringDispatchMode, writeWorkgroupSize, rowRunLength, faceWorkgroupSize). Written by \`bench/tuning.mjs\`.`,
+  `Device: ${adapterName}${swift ? ' — SwiftShader is CPU emulation (no GPU on this machine): these times say nothing about GPU speed' : ''}. Date ${new Date().toISOString().slice(0, 10)}, commit ${commitOf(root)}, CPU ${cpus()[0]?.model ?? '?'} × ${cpus().length}, load average ${load0.toFixed(1)} → ${loadavg()[0].toFixed(1)}. Medians of ${frames} frames after ${warmup} warm-up; timing: ${timer.kind}${timer.kind === 'wall' ? ' (submit to onSubmittedWorkDone: the device has no timestamp queries)' : ' (GPU timestamp queries)'}. "chosen": what GpuSubdivision picks on this adapter (ringDispatchMode, writeWorkgroupSize, rowRunLength). Written by \`bench/tuning.mjs\`.`,
 );
 lines.push('');
 lines.push('| mesh | ring iteration | chosen | subdivision ms, every level | subdivision ms, uniform frame at K (levels) |');

@@ -83,6 +83,18 @@ function closedManifold(tris: Uint32Array): number {
 
 const NO_CULL = { cullMargin: -1, backfaceCos: 2 };
 
+/** The first `n` words of a GPU buffer. */
+async function readWords(buffer: GPUBuffer, n: number): Promise<Uint32Array> {
+  const staging = device.createBuffer({ size: Math.max(4, 4 * n), usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST });
+  const enc = device.createCommandEncoder();
+  enc.copyBufferToBuffer(buffer, 0, staging, 0, Math.max(4, 4 * n));
+  device.queue.submit([enc.finish()]);
+  await staging.mapAsync(GPUMapMode.READ);
+  const words = new Uint32Array(staging.getMappedRange().slice(0, 4 * n));
+  staging.destroy();
+  return words;
+}
+
 describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
   test.each(['cube', 'creased-cube', 'torus', 'pyramid'])(
     '%s: GPU = CPU (factors, layout, positions) at seeded cameras; closed',
@@ -208,6 +220,101 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
       } finally {
         gpu.destroy();
       }
+    }
+  });
+
+  // The flat writers (a thread per point, a thread per triangle: the strip walk's state in closed
+  // form) against tessellateAdaptive on faces of every kind: triangles and n-gons (sub-faces,
+  // spokes, the centre), creases, holes, culled faces whose edge samples neighbours use.
+  test.each([
+    ['catmark_pyramid_creases2.obj', true],
+    ['catmark_hole_test2.obj', true],
+    ['catmark_smoothtris1.obj', false],
+    ['catmark_nonman_verts.obj', true],
+  ] as const)('%s: the flat writers give the CPU output index for index (culled: %s)', { timeout: 180_000 }, async (file, cull) => {
+    const path = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes', 'opensubdiv', file);
+    if (!existsSync(path)) return;
+    const { cage } = parseObj(readFileSync(path, 'utf8'), { file: path });
+    const plan = buildPlan(cage);
+    const base = buildTopology(cage).level;
+    const gpu = new GpuSubdivision(device, plan, base, { maxAdaptiveTriangles: 1 << 18 });
+    try {
+      gpu.setCage(cage.positions);
+      const camera = randomCamera(cage, file.length);
+      const stats = await runAdaptive(gpu, camera, { cull, errorPx: 0.25 });
+      const factors = await gpu.readFactors();
+      // (hole_test2's camera culls faces: their owned edge samples are still written for the neighbours.)
+      if (file === 'catmark_hole_test2.obj')
+        expect(Array.from(factors.face).some((m, f) => m === 0 && base.faceOffsets[f + 1]! > base.faceOffsets[f]!)).toBe(true);
+      const got = await gpu.readTessellation();
+      const want = tessellateAdaptive(plan, base, new LimitEvaluator(plan, cage.positions), factors);
+      expect(stats.triangles).toBeGreaterThan(100);
+      expect(got.triangles).toEqual(want.triangles);
+      let maxP = 0;
+      for (let i = 0; i < want.positions.length; i++) maxP = Math.max(maxP, Math.abs(got.positions[i]! - want.positions[i]!));
+      expect(maxP).toBeLessThan(1e-3);
+    } finally {
+      gpu.destroy();
+    }
+  });
+
+  test('triangleInfo is written only when asked for; an adaptive frame records 9 + 4L dispatches', async () => {
+    const cage = BUILTIN_CAGES.pyramid!();
+    const plan = buildPlan(cage);
+    const base = buildTopology(cage).level;
+    const gpu = new GpuSubdivision(device, plan, base, { maxAdaptiveTriangles: 1 << 16 });
+    try {
+      gpu.setCage(cage.positions);
+      const camera = randomCamera(cage, 5);
+      const settings = { viewProjection: viewProjection(camera, W, H), eye: camera.eye, width: W, height: H, cull: false, errorPx: 0.5 };
+      // A frame at 2 px with the codes written; the info buffer (not writable from the host) keeps them.
+      await runAdaptive(gpu, camera, { cull: false, errorPx: 2, triangleInfo: true });
+      const coarse = await gpu.readStats();
+      const info = gpu.buffers.triangleInfo;
+      const codes = await readWords(info, coarse.triangles);
+      expect(codes.every((w) => ((w >> 8) & 255) >= 2)).toBe(true);
+      // Count the dispatches of one frame: the factors 4 (patch leaves, other leaves, edges, faces),
+      // two rounds of count + prefix sum (2L − 1) + finish, the budget step, the 2 writers.
+      const counts: Record<string, number> = {};
+      const enc = device.createCommandEncoder();
+      const counting = new Proxy(enc, {
+        get(target, key) {
+          if (key === 'beginComputePass') {
+            return (d: GPUComputePassDescriptor) => {
+              const pass = target.beginComputePass(d);
+              counts[d.label ?? ''] = 0;
+              return new Proxy(pass, {
+                get(p, k) {
+                  const v = Reflect.get(p, k) as unknown;
+                  if (typeof v !== 'function') return v;
+                  if (k === 'dispatchWorkgroups' || k === 'dispatchWorkgroupsIndirect') counts[d.label ?? '']!++;
+                  return (v as (...a: unknown[]) => unknown).bind(p);
+                },
+              });
+            };
+          }
+          const v = Reflect.get(target, key) as unknown;
+          return typeof v === 'function' ? (v as (...a: unknown[]) => unknown).bind(target) : v;
+        },
+      });
+      gpu.encodeAdaptive(counting, settings);
+      device.queue.submit([enc.finish()]);
+      const L = base.numFaces + base.numEdges <= 1024 ? 1 : 2;
+      expect(counts).toEqual({ 'ccsubdiv adaptive tessellation': 9 + 4 * L });
+      // That frame (0.5 px: other factors, other codes) did not write them.
+      const stats = await gpu.readStats();
+      expect(stats.triangles).toBeGreaterThan(coarse.triangles);
+      expect(await readWords(info, coarse.triangles)).toEqual(codes);
+      const enc2 = device.createCommandEncoder();
+      gpu.encodeAdaptive(enc2, { ...settings, triangleInfo: true });
+      device.queue.submit([enc2.finish()]);
+      const written = await readWords(info, stats.triangles);
+      const faceFactors = new Set(Array.from((await gpu.readFactors()).face));
+      // Each triangle's code carries its face's interior factor in bits 8–15: this frame's, not the coarse one's.
+      expect(written.every((w) => faceFactors.has((w >> 8) & 255))).toBe(true);
+      expect(written.subarray(0, coarse.triangles)).not.toEqual(codes);
+    } finally {
+      gpu.destroy();
     }
   });
 });

@@ -358,7 +358,8 @@ describe.skipIf(skip)('rows of one-patch faces', () => {
         [64, 3],
         [64, 1 << 16],
       ] as const) {
-        const gpu = new GpuSubdivision(device, plan, base, { descent, faceThreads, rowRun });
+        // The flat writers (uniform and adaptive) with the same thread counts.
+        const gpu = new GpuSubdivision(device, plan, base, { descent, faceThreads, rowRun, writeThreads: faceThreads });
         try {
           expect(gpu.rowRun).toBe(rowRun ?? rowRunLength(device));
           gpu.setCage(cage.positions);

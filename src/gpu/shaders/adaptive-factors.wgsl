@@ -386,14 +386,6 @@ fn cellParam(n: i32, x: i32, y: i32, s: f32, t: f32) -> vec2f {
   return vec2f((f32(x) + s) / f32(n), (f32(y) + t) / f32(n));
 }
 
-// Region (x, y) of the r-th region along local side k of a ptex face with N × N regions.
-fn sideRegionOf(n: u32, k: u32, r: u32) -> vec2u {
-  if (k == 0u) { return vec2u(r, 0u); }
-  if (k == 1u) { return vec2u(n - 1u, r); }
-  if (k == 2u) { return vec2u(r, n - 1u); }
-  return vec2u(0u, r);
-}
-
 // Local (s, t) of the point at t along side k of a cell, from its corner k.
 fn cellSideParam(k: u32, t: f32) -> vec2f {
   if (k == 0u) { return vec2f(t, 0.0); }
