@@ -21,9 +21,7 @@ const argv = process.argv.slice(2);
 const opt = (name, fallback) => (argv.includes(name) ? argv[argv.indexOf(name) + 1] : fallback);
 const { requestNodeDevice } = await import('../dist/node/gpu.js');
 const { readObjFile } = await import('../dist/node/files.js');
-const { GpuSubdivision, ringDispatchMode, rowRunLength, writeWorkgroupSize } = await import(
-  '../dist/gpu/subdivision.js'
-);
+const { GpuSubdivision, ringDispatchMode, rowRunLength, writeWorkgroupSize } = await import('../dist/gpu/subdivision.js');
 const { bounds, frameCamera, viewProjection } = await import('../dist/gpu/camera.js');
 const { PassTimer, segmentsForTris, isSwiftShader, SWIFTSHADER_TRIS, ARTICLE_TRIS } = await import('../dist/node/bench.js');
 const { buildPlan } = await import('../dist/plan/plan.js');

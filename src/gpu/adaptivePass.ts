@@ -35,14 +35,14 @@ export interface AdaptiveTessellationSettings {
   timestampWrites?: PassTimestampWrites;
   /**
    * Optional timestamps of the adaptive pass's stages, each then recorded as a compute pass of its
-   * own (ADAPTIVE_STAGES: factors, first count, budget step and second count, points, triangles) — for
+   * own (ADAPTIVE_STAGES: the patch leaves, the other leaves, the edge and face factors, first count, budget step and second count, points, triangles; with a map the first pass holds the sampled factors) — for
    * bench/adaptive-stages.mjs; a frame leaves it out (one pass). @internal
    */
   stageTimestamps?: (stage: (typeof ADAPTIVE_STAGES)[number]) => GPUComputePassTimestampWrites | undefined;
 }
 
 /** The stages stageTimestamps times, in the order they run. */
-export const ADAPTIVE_STAGES = ['factors', 'count', 'recount', 'points', 'triangles'] as const;
+export const ADAPTIVE_STAGES = ['patch leaves', 'other leaves', 'factors', 'count', 'recount', 'points', 'triangles'] as const;
 
 /**
  * What GpuDisplacement.encodeAdaptive hands encodeAdaptive (adaptive.wgsl's header): the
@@ -64,6 +64,7 @@ const ROUND_STRIDE = 256;
 const ENTRY_POINTS = [
   'leafPatches',
   'leafEstimates',
+  'leafEstimatesDeep',
   'edgeFactors',
   'faceFactors',
   'sampledEdgeFactors',
@@ -76,7 +77,7 @@ const ENTRY_POINTS = [
 ] as const;
 type Entry = (typeof ENTRY_POINTS)[number];
 /** The entry points of the factor layout, and of the writers' (the others count). */
-const FACTOR_ENTRIES: readonly string[] = ENTRY_POINTS.slice(0, 6);
+const FACTOR_ENTRIES: readonly string[] = ENTRY_POINTS.slice(0, 7);
 const WRITER_ENTRIES: readonly string[] = ['writeAdaptivePoints', 'writeAdaptiveTriangles'];
 /** Bytes of the writers' indirect grids (points, triangles). */
 const WRITE_ARGS_BYTES = 24;
@@ -112,6 +113,7 @@ export class AdaptivePass {
   /** Leaves that are stored patches, and the others (each measured by a dispatch of its own). */
   private readonly patchLeaves: number;
   private readonly estimateLeaves: number;
+  private readonly deepEstimateLeaves: number;
   private readonly scanChain: ScanChain;
   private bindGroups: [GPUBindGroup, GPUBindGroup];
 
@@ -176,6 +178,7 @@ export class AdaptivePass {
     device.queue.writeBuffer(this.leafTable, 0, leaves);
     this.patchLeaves = leaves[2]!;
     this.estimateLeaves = leaves[4]!;
+    this.deepEstimateLeaves = leaves[7]!;
     // Output sized for the budget: T triangles need about T/2 vertices on a closed surface; edge
     // samples of culled faces come on top (at most maxFactor − 1 per edge, bounded here by 4).
     const maxBinding = res.maxBinding;
@@ -247,7 +250,7 @@ export class AdaptivePass {
     const nE = this.base.numEdges;
     const stages = settings.stageTimestamps;
     let pass = encoder.beginComputePass(
-      passDescriptor('ccsubdiv adaptive tessellation', stages ? stages('factors') : settings.timestampWrites?.tessellation),
+      passDescriptor('ccsubdiv adaptive tessellation', stages ? stages('patch leaves') : settings.timestampWrites?.tessellation),
     );
     // Bench only (stageTimestamps): each stage its own pass, timed.
     const nextStage = (stage: (typeof ADAPTIVE_STAGES)[number]) => {
@@ -265,8 +268,14 @@ export class AdaptivePass {
       // A thread per leaf cell, each kind of leaf its own dispatch; then the edges and faces read them.
       pass.setPipeline(this.pipeline('leafPatches'));
       pass.dispatchWorkgroups(...threadGrid(this.patchLeaves));
+      nextStage('other leaves');
+      if (stages) pass.setBindGroup(0, this.factorBindGroup(this.noSurface));
       pass.setPipeline(this.pipeline('leafEstimates'));
       pass.dispatchWorkgroups(...threadGrid(this.estimateLeaves));
+      pass.setPipeline(this.pipeline('leafEstimatesDeep'));
+      pass.dispatchWorkgroups(...threadGrid(this.deepEstimateLeaves));
+      nextStage('factors');
+      if (stages) pass.setBindGroup(0, this.factorBindGroup(this.noSurface));
       pass.setPipeline(this.pipeline('edgeFactors'));
       pass.dispatchWorkgroups(...threadGrid(nE));
       pass.setPipeline(this.pipeline('faceFactors'));

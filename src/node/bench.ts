@@ -173,8 +173,8 @@ export const ARTICLE_TRIS: Record<string, number> = { suzanne: 15.9e6, bigguy: 1
 export const SWIFTSHADER_TRIS = 300_000;
 
 const VERTEX_BYTES = 24;
-/** Fixed mode: 3 indices (triangleInfo not asked for); adaptive: and the info word. */
-const TRIANGLE_BYTES = { fixed: 12, adaptive: 16 } as const;
+/** 3 indices a triangle, either mode (triangleInfo is not asked for). */
+const TRIANGLE_BYTES = { fixed: 12, adaptive: 12 } as const;
 
 export function isSwiftShader(adapterName: string): boolean {
   return /swiftshader/i.test(adapterName);

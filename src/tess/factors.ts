@@ -659,7 +659,7 @@ const CELL_STACK = new Int32Array(4 * MAX_CELL_LEAVES);
 const LEAVES = new Int32Array(4 * MAX_CELL_LEAVES);
 
 /** Levels a leaf cell is estimated on (WGSL cellLevels): a ring sector CELL_LEVELS at valence 3, else RING_LEVELS; an inner cell 1. */
-function cellLevels(d: Descent, cell: number): number {
+export function cellLevels(d: Descent, cell: number): number {
   if (d.cells[cell] !== CellKind.Ring) return 1;
   return d.rings[RING_STRIDE * d.cells[cell + 1]!] === 3 ? CELL_LEVELS : RING_LEVELS;
 }

@@ -66,9 +66,9 @@ describe.skipIf(NO_GPU)('ccsubdiv bench', () => {
     }
     const fixed = report.results.find((x) => x.mode === 'fixed' && x.animated)!;
     expect(fixed.outputTris).toBe(6 * 2 * 4 * 4); // six quads, K = 4
-    // What each pass writes: 24 bytes a vertex, 12 a triangle fixed (no triangleInfo asked for), 16 adaptive.
+    // What each pass writes: 24 bytes a vertex, 12 a triangle (no triangleInfo asked for, either mode).
     for (const x of report.results) {
-      expect(x.outputBytes).toBe(24 * x.outputVertices + (x.mode === 'fixed' ? 12 : 16) * x.outputTris);
+      expect(x.outputBytes).toBe(24 * x.outputVertices + 12 * x.outputTris);
       expect(x.nsPerVertex).toBeCloseTo((1e6 * x.tessellationMs) / x.outputVertices, 9);
     }
     expect(report.limits).toHaveLength(1);

@@ -236,6 +236,9 @@ fn sampledFaceFactor(f: u32) -> u32 {
 var<private> net: array<vec3f, 16>;
 var<private> netPx: array<vec2f, 16>;
 var<private> leaves: array<vec4i, 1>;
+// cellFaceEstimate's level-0 grid of samples in pixels and which of them are behind the eye.
+var<private> gridPx: array<vec2f, 9>;
+var<private> gridBehind: u32;
 var<private> cullOutside: u32;
 var<private> cullAllBack: bool;
 
@@ -477,9 +480,35 @@ fn cellSideEstimate(p: u32, leaf: u32, k: u32) -> vec3f {
   return vec3f(m, len, behind);
 }
 
+// cellSideEstimate of a leaf estimated on one level, from cellFaceEstimate's grid: side k's three
+// samples and the three half the cell inside it are the grid's (the same (u, v), so the same
+// points): the same numbers, no evaluation.
+fn cellSideFromGrid(k: u32) -> vec3f {
+  var px: array<vec2f, 6>;
+  var behind = 0.0;
+  for (var i = 0u; i < 6u; i++) {
+    let j = i % 3u;
+    let inner = i >= 3u;
+    var q = select(j, 3u + j, inner);
+    if (k == 1u) { q = 3u * j + select(2u, 1u, inner); }
+    if (k == 2u) { q = select(8u - j, 5u - j, inner); }
+    if (k == 3u) { q = select(6u - 3u * j, 7u - 3u * j, inner); }
+    px[i] = gridPx[q];
+    if ((gridBehind & (1u << q)) != 0u) { behind = 1.0; }
+  }
+  let z = 1.0;
+  let side = length(px[0] - 2.0 * px[1] + px[2]);
+  let inner = length(px[3] - 2.0 * px[4] + px[5]);
+  let twist = length(px[5] - px[3] - px[2] + px[0]);
+  let m = max(0.0, CELL_SAFETY * (4.0 * max(side, inner) + 4.0 * twist) / (z * z));
+  let len = length(px[1] - px[0]) + length(px[2] - px[1]);
+  return vec3f(m, len, behind);
+}
+
 // Estimated (M_uu + 2 M_uv + M_vv, 1: a sample behind the eye) of leaf `leaf`, no patch; its samples culled.
 fn cellFaceEstimate(p: u32, leaf: u32) -> vec2f {
   let cell = leaves[leaf];
+  gridBehind = 0u;
   var k0 = 0u;
   if (cellWord(cell.x, 0u) == CELL_RING) { k0 = u32(cellWord(cell.x, 3u)); }
   let levels = cellLevels(cell.x);
@@ -498,7 +527,10 @@ fn cellFaceEstimate(p: u32, leaf: u32) -> vec2f {
       let pr = project(s.position);
       px[q] = pr.xy;
       if (pr.z == 0.0) { behind = 1.0; }
+      if (level == 0u && pr.z == 0.0) { gridBehind |= 1u << q; }
     }
+    // Level 0's grid, for the sides (cellSideFromGrid).
+    if (level == 0u) { gridPx = px; }
     var muu = 0.0;
     var mvv = 0.0;
     for (var r = 0u; r < 3u; r++) {
@@ -563,27 +595,51 @@ fn leafPatches(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
 }
 
 // Every leaf that is no patch (at an extraordinary vertex): estimated from its samples
-// (cellFaceEstimate, cellSideEstimate on each side it is on), culled on them.
-@compute @workgroup_size(64)
-fn leafEstimates(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
-  let thread = id.x + id.y * groups.x * 64u;
-  if (thread >= leafTable[4]) { return; }
-  let r = leafRecord(leafTable[leafTable[3] + thread]);
+// (cellFaceEstimate, cellSideEstimate on each side it is on), culled on them. Those estimated on
+// one level (leafEstimates) take their sides from the face grid; the others (leafEstimatesDeep,
+// valence-3 ring sectors) sample each side again: two dispatches, so that neither runs the
+// other's code.
+// The leaf's face estimate (and its cull flags) into its results; its record offset.
+fn leafFaceEstimate(list: u32, thread: u32) -> vec2u {
+  let r = leafRecord(leafTable[list + thread]);
   let p = leafTable[r + 4u];
   leaves[0] = vec4i(i32(leafTable[r]), i32(leafTable[r + 1u]), i32(leafTable[r + 2u]), i32(leafTable[r + 3u]));
   cullOutside = 63u;
   cullAllBack = true;
   let es = cellFaceEstimate(p, 0u);
-  var flags = cullFlags(es.y != 0.0);
-  var sides = leafTable[r + 5u] & 15u;
+  storeLeaf(r, es.x, cullFlags(es.y != 0.0));
+  return vec2u(r, p);
+}
+
+fn storeLeafSideEstimate(r: u32, k: u32, ss: vec3f) {
+  if (ss.z != 0.0) { leafTable[r + LEAF_RESULTS + 1u] |= 256u << k; }
+  storeLeafSide(r, k, ss.x, ss.y);
+}
+
+@compute @workgroup_size(64)
+fn leafEstimates(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let thread = id.x + id.y * groups.x * 64u;
+  if (thread >= leafTable[4]) { return; }
+  let rp = leafFaceEstimate(leafTable[3], thread);
+  var sides = leafTable[rp.x + 5u] & 15u;
   while (sides != 0u) {
     let k = firstTrailingBit(sides);
     sides &= sides - 1u;
-    let ss = cellSideEstimate(p, 0u, k);
-    if (ss.z != 0.0) { flags |= 256u << k; }
-    storeLeafSide(r, k, ss.x, ss.y);
+    storeLeafSideEstimate(rp.x, k, cellSideFromGrid(k));
   }
-  storeLeaf(r, es.x, flags);
+}
+
+@compute @workgroup_size(64)
+fn leafEstimatesDeep(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let thread = id.x + id.y * groups.x * 64u;
+  if (thread >= leafTable[7]) { return; }
+  let rp = leafFaceEstimate(leafTable[6], thread);
+  var sides = leafTable[rp.x + 5u] & 15u;
+  while (sides != 0u) {
+    let k = firstTrailingBit(sides);
+    sides &= sides - 1u;
+    storeLeafSideEstimate(rp.x, k, cellSideEstimate(rp.y, 0u, k));
+  }
 }
 
 // Side k of face f: (N²·M over the leaf cells along it, its length in pixels, 1: a point behind
