@@ -258,7 +258,7 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
     }
   });
 
-  test('triangleInfo is written only when asked for; an adaptive frame records 9 + 4L dispatches', async () => {
+  test('triangleInfo is written only when asked for; an adaptive frame records 10 + 4L dispatches', async () => {
     const cage = BUILTIN_CAGES.pyramid!();
     const plan = buildPlan(cage);
     const base = buildTopology(cage).level;
@@ -273,7 +273,7 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
       const info = gpu.buffers.triangleInfo;
       const codes = await readWords(info, coarse.triangles);
       expect(codes.every((w) => ((w >> 8) & 255) >= 2)).toBe(true);
-      // Count the dispatches of one frame: the factors 4 (patch leaves, other leaves, edges, faces),
+      // Count the dispatches of one frame: the factors 5 (patch leaves, one-level and deeper other leaves, edges, faces),
       // two rounds of count + prefix sum (2L − 1) + finish, the budget step, the 2 writers.
       const counts: Record<string, number> = {};
       const enc = device.createCommandEncoder();
@@ -300,7 +300,7 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
       gpu.encodeAdaptive(counting, settings);
       device.queue.submit([enc.finish()]);
       const L = base.numFaces + base.numEdges <= 1024 ? 1 : 2;
-      expect(counts).toEqual({ 'ccsubdiv adaptive tessellation': 9 + 4 * L });
+      expect(counts).toEqual({ 'ccsubdiv adaptive tessellation': 10 + 4 * L });
       // That frame (0.5 px: other factors, other codes) did not write them.
       const stats = await gpu.readStats();
       expect(stats.triangles).toBeGreaterThan(coarse.triangles);
