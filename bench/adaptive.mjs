@@ -73,7 +73,7 @@ for (const v of views) {
   const vp = viewProjection(camera, W, H);
   const fixedAt = async (K) => {
     enc = device.createCommandEncoder();
-    const r = gpu.encode(enc, { segments: K });
+    const r = gpu.encode(enc, { segments: K, triangleInfo: K === 8 }); // K = 8 is drawn as a wireframe below
     device.queue.submit([enc.finish()]);
     return r;
   };
@@ -93,7 +93,7 @@ for (const v of views) {
       );
   }
   enc = device.createCommandEncoder();
-  gpu.encodeAdaptive(enc, { viewProjection: vp, eye: camera.eye, width: W, height: H, errorPx: TARGET });
+  gpu.encodeAdaptive(enc, { viewProjection: vp, eye: camera.eye, width: W, height: H, errorPx: TARGET, triangleInfo: true }); // the wireframe's hidden diagonals
   device.queue.submit([enc.finish()]);
   const stats = await gpu.readStats();
   const factors = await gpu.mesh.readFactors();
