@@ -24,6 +24,7 @@ import { tessLayout } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
 
 const skip = process.env.CCSUBDIV_NO_GPU === '1';
+const SUZANNE = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes', 'models', 'suzanne.obj');
 const FAN = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes', 'opensubdiv', 'catmark_fan.obj');
 let device: GPUDevice;
 beforeAll(async () => {
@@ -313,6 +314,38 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
       // Each triangle's code carries its face's interior factor in bits 8–15: this frame's, not the coarse one's.
       expect(written.every((w) => faceFactors.has((w >> 8) & 255))).toBe(true);
       expect(written.subarray(0, coarse.triangles)).not.toEqual(codes);
+    } finally {
+      gpu.destroy();
+    }
+  });
+
+  // Suzanne's extraordinary cells (valence 3 and 5): most are estimated on one level, their
+  // sides read from their face grid (leafEstimates), the valence-3 sectors sampled again
+  // (leafEstimatesDeep). A wrong grid index changes some of these 1,505 factors.
+  test.skipIf(!existsSync(SUZANNE))("suzanne: the leaf-cell factors are the CPU bound's", { timeout: 180_000 }, async () => {
+    const { cage } = parseObj(readFileSync(SUZANNE, 'utf8'), { file: SUZANNE });
+    const plan = buildPlan(cage);
+    const base = buildTopology(cage).level;
+    const descent = compileDescent(plan);
+    const gpu = new GpuSubdivision(device, plan, base, { descent, maxAdaptiveTriangles: 1 << 18 });
+    try {
+      gpu.setCage(cage.positions);
+      const box = bounds(cage.positions);
+      const camera = frameCamera(box.min, box.max, W, H);
+      await runAdaptive(gpu, camera, { errorPx: 0.5 });
+      const got = await gpu.readFactors();
+      const cpu = adaptiveFactors(plan, base, tessLayout(plan, base), new DescentEvaluator(plan, descent, cage.positions), {
+        viewProjection: viewProjection(camera, W, H),
+        eye: camera.eye,
+        width: W,
+        height: H,
+        errorPx: 0.5,
+      });
+      let differ = 0;
+      for (let e = 0; e < cpu.edge.length; e++) differ += got.edge[e] === cpu.edge[e] ? 0 : 1;
+      for (let f = 0; f < cpu.face.length; f++) differ += got.face[f] === cpu.face[f] ? 0 : 1;
+      // float32 on the GPU, float64 on the CPU: equal on this view.
+      expect(differ).toBe(0);
     } finally {
       gpu.destroy();
     }
