@@ -144,10 +144,12 @@ async function onCpu(
       what = `adaptive, ${view.errorPx} px at ${view.width}×${view.height}`;
       if (uvPool) uvs = toUV(await uvPool.adaptive(uvFactors(base, sp.uv!.plan.base, factors), report));
       // Displaced: each side's normal from the displaced surface seen from its own faces (one thread).
-      if (hardEdges) normals = displaced ? tessellateNormalsAdaptive(plan, normalCage(base), surface, factors) : pool.splitNormals({ factors });
+      if (hardEdges)
+        normals = displaced ? tessellateNormalsAdaptive(plan, normalCage(base), surface, factors) : pool.splitNormals({ factors });
     } else {
       if (uvPool) uvs = toUV(await uvPool.uniform(K, report));
-      if (hardEdges) normals = displaced ? tessellateNormalsUniform(plan, normalCage(base), surface, K) : pool.splitNormals({ segments: K });
+      if (hardEdges)
+        normals = displaced ? tessellateNormalsUniform(plan, normalCage(base), surface, K) : pool.splitNormals({ segments: K });
     }
     return { mesh, uvs, normals, what, threads: mesh.threads ?? 1 };
   } finally {
