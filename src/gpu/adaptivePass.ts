@@ -7,7 +7,7 @@ import { CcError } from '../mesh/errors.js';
 import { ADAPTIVE_DEFAULTS } from '../tess/factors.js';
 import type { TessLayout } from '../tess/uniform.js';
 import type { Level } from '../topology/level.js';
-import { type GpuResources, type PassTimestampWrites, bufferLayoutEntry, grid, passDescriptor, threadGrid } from './dispatch.js';
+import { type GpuResources, type PassTimestampWrites, bufferLayoutEntry, passDescriptor, threadGrid } from './dispatch.js';
 import { ADAPTIVE_CONTROL, ADAPTIVE_UNIFORM, packStruct } from './layout.js';
 import { INDEX_BYTES, type OutputBuffers, VERTEX_BYTES } from './output.js';
 import type { PointBuffers } from './points.js';
@@ -29,9 +29,20 @@ export interface AdaptiveTessellationSettings {
   backfaceCos?: number;
   /** false: no frustum or back-face culling (cullMargin and backfaceCos ignored): the whole surface, closed for a closed cage. */
   cull?: boolean;
+  /** Also write `buffers.triangleInfo` (each triangle's region code and factor: the 'regions' and 'factors' colourings, the wireframe). */
+  triangleInfo?: boolean;
   /** Optional GPU timestamps of the passes. */
   timestampWrites?: PassTimestampWrites;
+  /**
+   * Optional timestamps of the adaptive pass's stages, each then recorded as a compute pass of its
+   * own (ADAPTIVE_STAGES: the patch leaves, the other leaves, the edge and face factors, first count, budget step and second count, points, triangles; with a map the first pass holds the sampled factors) — for
+   * bench/adaptive-stages.mjs; a frame leaves it out (one pass). @internal
+   */
+  stageTimestamps?: (stage: (typeof ADAPTIVE_STAGES)[number]) => GPUComputePassTimestampWrites | undefined;
 }
+
+/** The stages stageTimestamps times, in the order they run. */
+export const ADAPTIVE_STAGES = ['patch leaves', 'other leaves', 'factors', 'count', 'recount', 'points', 'triangles'] as const;
 
 /**
  * What GpuDisplacement.encodeAdaptive hands encodeAdaptive (adaptive.wgsl's header): the
@@ -50,14 +61,41 @@ export interface AdaptiveDisplacementInputs {
 
 /** Bytes between the two rounds' uniforms. */
 const ROUND_STRIDE = 256;
-const ENTRY_POINTS = ['edgeFactors', 'faceFactors', 'scaleFactors', 'countAdaptive', 'finishAdaptive', 'writeAdaptive'] as const;
+const ENTRY_POINTS = [
+  'leafPatches',
+  'leafEstimates',
+  'leafEstimatesDeep',
+  'edgeFactors',
+  'faceFactors',
+  'sampledEdgeFactors',
+  'sampledFaceFactors',
+  'scaleFactors',
+  'countAdaptive',
+  'finishAdaptive',
+  'writeAdaptivePoints',
+  'writeAdaptiveTriangles',
+] as const;
+type Entry = (typeof ENTRY_POINTS)[number];
+/** The entry points of the factor layout, and of the writers' (the others count). */
+const FACTOR_ENTRIES: readonly string[] = ENTRY_POINTS.slice(0, 7);
+const WRITER_ENTRIES: readonly string[] = ['writeAdaptivePoints', 'writeAdaptiveTriangles'];
+/** Bytes of the writers' indirect grids (points, triangles). */
+const WRITE_ARGS_BYTES = 24;
 
 export class AdaptivePass {
-  private readonly pipelines: Record<(typeof ENTRY_POINTS)[number], GPUComputePipeline>;
+  /** The pipelines, made on first use (the triangle writer with and without triangleInfo). */
+  private readonly pipelines = new Map<string, GPUComputePipeline>();
+  private readonly module: GPUShaderModule;
+  private readonly pipelineLayouts: { factor: GPUPipelineLayout; count: GPUPipelineLayout; write: GPUPipelineLayout };
+  /** Counting and finishing (which writes the writers' indirect grids), and the writers (which dispatch from them). */
   private readonly layout: GPUBindGroupLayout;
+  private readonly writeLayout: GPUBindGroupLayout;
+  /** The writers' indirect grids (finishAdaptive). */
+  private readonly writeArgs: GPUBuffer;
+  private writeBindGroup!: GPUBindGroup;
   /**
-   * The factor pipelines' own layout (uniform, plan, points, factors, factor surface): the
-   * others' eight storage buffers leave no room for a ninth.
+   * The factor pipelines' own layout (uniform, plan, points, factors, factor surface, leaf
+   * table): the others' eight storage buffers leave no room for a ninth.
    */
   private readonly factorLayout: GPUBindGroupLayout;
   /** Stands in for the factor surface when no map drives the pass. */
@@ -70,6 +108,12 @@ export class AdaptivePass {
   private readonly counts: GPUBuffer;
   /** Edge factors, face factors, then control words (budget scale, edge-section size). */
   readonly factors: GPUBuffer;
+  /** The factor leaves and their per-frame results (factorLeaves.ts). */
+  private readonly leafTable: GPUBuffer;
+  /** Leaves that are stored patches, and the others (each measured by a dispatch of its own). */
+  private readonly patchLeaves: number;
+  private readonly estimateLeaves: number;
+  private readonly deepEstimateLeaves: number;
   private readonly scanChain: ScanChain;
   private bindGroups: [GPUBindGroup, GPUBindGroup];
 
@@ -78,10 +122,13 @@ export class AdaptivePass {
     private readonly base: Level,
     layout: TessLayout,
     private readonly planTable: GPUBuffer,
+    /** factorLeafTable of the plan. */
+    leaves: Uint32Array<ArrayBuffer>,
     private readonly points: PointBuffers,
     private readonly output: OutputBuffers,
     private readonly scan: PrefixSum,
-    faceThreads: number,
+    /** Threads per workgroup of the writers (writeWorkgroupSize). */
+    private readonly writeThreads: number,
     /** The triangle budget (default 2²²). */
     private readonly maxTriangles: number,
   ) {
@@ -90,12 +137,16 @@ export class AdaptivePass {
     const nE = base.numEdges;
     const entry = bufferLayoutEntry;
     this.layout = device.createBindGroupLayout({
-      label: 'ccsubdiv adaptive',
+      label: 'ccsubdiv adaptive counts',
+      entries: [entry(0, 'uniform'), entry(1, 'read-only-storage'), ...[3, 4, 8, 11].map((b) => entry(b, 'storage'))],
+    });
+    this.writeLayout = device.createBindGroupLayout({
+      label: 'ccsubdiv adaptive writers',
       entries: [
         entry(0, 'uniform'),
         entry(1, 'read-only-storage'),
         ...points.layoutEntries(2, 'read-only-storage'),
-        ...[3, 4, 5, 6, 7, 8].map((b) => entry(b, 'storage')),
+        ...[3, 4, 5, 6, 7].map((b) => entry(b, 'storage')),
       ],
     });
     this.factorLayout = device.createBindGroupLayout({
@@ -106,25 +157,28 @@ export class AdaptivePass {
         ...points.layoutEntries(2, 'read-only-storage'),
         entry(4, 'storage'),
         entry(9, 'read-only-storage'),
+        entry(10, 'storage'),
       ],
     });
-    const module = device.createShaderModule({ label: 'ccsubdiv adaptive', code: [adaptiveWgsl, points.wgsl(2, 'read')].join('\n') });
-    const pipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [this.layout] });
-    const factorPipelineLayout = device.createPipelineLayout({ bindGroupLayouts: [this.factorLayout] });
-    const layoutOf = (n: string) => (n === 'edgeFactors' || n === 'faceFactors' ? factorPipelineLayout : pipelineLayout);
-    const pipeline = (n: (typeof ENTRY_POINTS)[number]) =>
-      device.createComputePipeline({
-        label: `ccsubdiv ${n}`,
-        layout: layoutOf(n),
-        compute: { module, entryPoint: n, constants: n === 'writeAdaptive' ? { FACE_THREADS: faceThreads } : undefined },
-      });
-    this.pipelines = Object.fromEntries(ENTRY_POINTS.map((n) => [n, pipeline(n)])) as AdaptivePass['pipelines'];
+    this.module = device.createShaderModule({ label: 'ccsubdiv adaptive', code: [adaptiveWgsl, points.wgsl(2, 'read')].join('\n') });
+    const layoutOf = (g: GPUBindGroupLayout) => device.createPipelineLayout({ bindGroupLayouts: [g] });
+    this.pipelineLayouts = { factor: layoutOf(this.factorLayout), count: layoutOf(this.layout), write: layoutOf(this.writeLayout) };
+    this.writeArgs = res.createBuffer('adaptive writer grids', WRITE_ARGS_BYTES, GPUBufferUsage.STORAGE | GPUBufferUsage.INDIRECT);
     this.noSurface = res.createBuffer('no factor surface', 48, GPUBufferUsage.STORAGE);
     this.uniform = res.createBuffer('adaptive uniforms', 2 * ROUND_STRIDE, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
     this.counts = res.createBuffer('adaptive counts', 8 * Math.max(1, nF + nE), GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
     const factorWords = nE + nF + ADAPTIVE_CONTROL.WORDS;
     this.factors = res.createBuffer('adaptive factors', 4 * factorWords, GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
     this.scanChain = scan.chain(this.counts, Math.max(1, nF + nE));
+    this.leafTable = res.createBuffer(
+      'adaptive factor leaves',
+      4 * Math.max(1, leaves.length),
+      GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST,
+    );
+    device.queue.writeBuffer(this.leafTable, 0, leaves);
+    this.patchLeaves = leaves[2]!;
+    this.estimateLeaves = leaves[4]!;
+    this.deepEstimateLeaves = leaves[7]!;
     // Output sized for the budget: T triangles need about T/2 vertices on a closed surface; edge
     // samples of culled faces come on top (at most maxFactor − 1 per edge, bounded here by 4).
     const maxBinding = res.maxBinding;
@@ -135,6 +189,27 @@ export class AdaptivePass {
     output.onRealloc(() => {
       this.bindGroups = this.makeBindGroups();
     });
+  }
+
+  /** The pipeline of an entry point (the triangle writer: with triangleInfo or not), made on first use. */
+  private pipeline(n: Entry, info = false): GPUComputePipeline {
+    const key = `${n}${info ? ' info' : ''}`;
+    let p = this.pipelines.get(key);
+    if (!p) {
+      const L = this.pipelineLayouts;
+      const layout = FACTOR_ENTRIES.includes(n) ? L.factor : WRITER_ENTRIES.includes(n) ? L.write : L.count;
+      // Each pipeline sets only the overrides its entry point reads.
+      const constants: Record<string, number> = {};
+      if (n === 'finishAdaptive' || WRITER_ENTRIES.includes(n)) constants.WRITE_THREADS = this.writeThreads;
+      if (n === 'writeAdaptiveTriangles') constants.WRITE_INFO = info ? 1 : 0;
+      p = this.res.device.createComputePipeline({
+        label: `ccsubdiv ${key}`,
+        layout,
+        compute: { module: this.module, entryPoint: n, constants },
+      });
+      this.pipelines.set(key, p);
+    }
+    return p;
   }
 
   /** Records the pass (after the subdivision pass). */
@@ -173,28 +248,62 @@ export class AdaptivePass {
     this.res.device.queue.writeBuffer(this.uniform, 0, data);
     const nF = this.base.numFaces;
     const nE = this.base.numEdges;
-    const pass = encoder.beginComputePass(passDescriptor('ccsubdiv adaptive tessellation', settings.timestampWrites?.tessellation));
-    const P = this.pipelines;
+    const stages = settings.stageTimestamps;
+    let pass = encoder.beginComputePass(
+      passDescriptor('ccsubdiv adaptive tessellation', stages ? stages('patch leaves') : settings.timestampWrites?.tessellation),
+    );
+    // Bench only (stageTimestamps): each stage its own pass, timed.
+    const nextStage = (stage: (typeof ADAPTIVE_STAGES)[number]) => {
+      if (!stages) return;
+      pass.end();
+      pass = encoder.beginComputePass(passDescriptor(`ccsubdiv adaptive ${stage}`, stages(stage)));
+    };
     pass.setBindGroup(0, this.factorBindGroup(displacement?.factorSurface ?? this.noSurface));
-    pass.setPipeline(P.edgeFactors);
-    pass.dispatchWorkgroups(...threadGrid(nE));
-    pass.setPipeline(P.faceFactors);
-    pass.dispatchWorkgroups(...threadGrid(nF));
+    if (displacement) {
+      pass.setPipeline(this.pipeline('sampledEdgeFactors'));
+      pass.dispatchWorkgroups(...threadGrid(nE));
+      pass.setPipeline(this.pipeline('sampledFaceFactors'));
+      pass.dispatchWorkgroups(...threadGrid(nF));
+    } else {
+      // A thread per leaf cell, each kind of leaf its own dispatch; then the edges and faces read them.
+      pass.setPipeline(this.pipeline('leafPatches'));
+      pass.dispatchWorkgroups(...threadGrid(this.patchLeaves));
+      nextStage('other leaves');
+      if (stages) pass.setBindGroup(0, this.factorBindGroup(this.noSurface));
+      pass.setPipeline(this.pipeline('leafEstimates'));
+      pass.dispatchWorkgroups(...threadGrid(this.estimateLeaves));
+      pass.setPipeline(this.pipeline('leafEstimatesDeep'));
+      pass.dispatchWorkgroups(...threadGrid(this.deepEstimateLeaves));
+      nextStage('factors');
+      if (stages) pass.setBindGroup(0, this.factorBindGroup(this.noSurface));
+      pass.setPipeline(this.pipeline('edgeFactors'));
+      pass.dispatchWorkgroups(...threadGrid(nE));
+      pass.setPipeline(this.pipeline('faceFactors'));
+      pass.dispatchWorkgroups(...threadGrid(nF));
+    }
     for (const round of [0, 1] as const) {
+      nextStage(round === 0 ? 'count' : 'recount');
       pass.setBindGroup(0, this.bindGroups[round]);
       if (round === 1) {
-        pass.setPipeline(P.scaleFactors);
+        pass.setPipeline(this.pipeline('scaleFactors'));
         pass.dispatchWorkgroups(...threadGrid(nE + nF));
       }
-      pass.setPipeline(P.countAdaptive);
+      pass.setPipeline(this.pipeline('countAdaptive'));
       pass.dispatchWorkgroups(...threadGrid(nE + nF));
       this.scan.encode(pass, this.scanChain);
       pass.setBindGroup(0, this.bindGroups[round]);
-      pass.setPipeline(P.finishAdaptive);
+      pass.setPipeline(this.pipeline('finishAdaptive'));
       pass.dispatchWorkgroups(1);
     }
-    pass.setPipeline(P.writeAdaptive);
-    pass.dispatchWorkgroups(...grid(Math.max(1, nF)));
+    // The writers: a thread per point and per triangle, their grids on the GPU (finishAdaptive; none on overflow).
+    nextStage('points');
+    pass.setBindGroup(0, this.writeBindGroup);
+    pass.setPipeline(this.pipeline('writeAdaptivePoints'));
+    pass.dispatchWorkgroupsIndirect(this.writeArgs, 0);
+    nextStage('triangles');
+    if (stages) pass.setBindGroup(0, this.writeBindGroup);
+    pass.setPipeline(this.pipeline('writeAdaptiveTriangles', settings.triangleInfo === true));
+    pass.dispatchWorkgroupsIndirect(this.writeArgs, 12);
     pass.end();
   }
 
@@ -213,7 +322,15 @@ export class AdaptivePass {
 
   /** Every buffer the pass made. */
   buffers(): GPUBuffer[] {
-    return [...this.scanChain.levels.flatMap((l) => [l.sums, l.uniform]), this.counts, this.factors, this.uniform, this.noSurface];
+    return [
+      ...this.scanChain.levels.flatMap((l) => [l.sums, l.uniform]),
+      this.counts,
+      this.factors,
+      this.uniform,
+      this.noSurface,
+      this.leafTable,
+      this.writeArgs,
+    ];
   }
 
   /** The factor pipelines' bind group for this factor surface (made again only when it changes). */
@@ -228,13 +345,14 @@ export class AdaptivePass {
         ...this.points.entries(2),
         { binding: 4, resource: { buffer: this.factors } },
         { binding: 9, resource: { buffer: surface } },
+        { binding: 10, resource: { buffer: this.leafTable } },
       ],
     });
     this.factorGroup = { surface, group };
     return group;
   }
 
-  /** Both rounds' bind groups (again after the output buffers were reallocated). */
+  /** Both rounds' bind groups and the writers' (again after the output buffers were reallocated). */
   private makeBindGroups(): [GPUBindGroup, GPUBindGroup] {
     const out = this.output.buffers;
     const bind = (round: number) =>
@@ -243,15 +361,25 @@ export class AdaptivePass {
         entries: [
           { binding: 0, resource: { buffer: this.uniform, offset: ROUND_STRIDE * round, size: ADAPTIVE_UNIFORM.size } },
           { binding: 1, resource: { buffer: this.planTable } },
-          ...this.points.entries(2),
           { binding: 3, resource: { buffer: this.counts } },
           { binding: 4, resource: { buffer: this.factors } },
-          { binding: 5, resource: { buffer: out.vertices } },
-          { binding: 6, resource: { buffer: out.indices } },
-          { binding: 7, resource: { buffer: out.triangleInfo } },
           { binding: 8, resource: { buffer: out.drawArgs } },
+          { binding: 11, resource: { buffer: this.writeArgs } },
         ],
       });
+    this.writeBindGroup = this.res.device.createBindGroup({
+      layout: this.writeLayout,
+      entries: [
+        { binding: 0, resource: { buffer: this.uniform, offset: ROUND_STRIDE, size: ADAPTIVE_UNIFORM.size } },
+        { binding: 1, resource: { buffer: this.planTable } },
+        ...this.points.entries(2),
+        { binding: 3, resource: { buffer: this.counts } },
+        { binding: 4, resource: { buffer: this.factors } },
+        { binding: 5, resource: { buffer: out.vertices } },
+        { binding: 6, resource: { buffer: out.indices } },
+        { binding: 7, resource: { buffer: out.triangleInfo } },
+      ],
+    });
     return [bind(0), bind(1)];
   }
 }
