@@ -11,6 +11,8 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { LimitEvaluator } from '../../src/eval/limit.js';
+import { DisplacedEvaluator } from '../../src/eval/displacement.js';
+import { UVEvaluator, buildUVPlan } from '../../src/eval/uv.js';
 import { creasedCubeCage, cubeCage, torusCage } from '../../src/mesh/builtin.js';
 import { type Cage, makeCage } from '../../src/mesh/cage.js';
 import { splitTessellation } from '../../src/mesh/gltf.js';
@@ -25,9 +27,20 @@ import {
   weldNormals,
 } from '../../src/tess/hardEdges.js';
 import { type Tessellation, tessellateUniform } from '../../src/tess/uniform.js';
+import { tessellateUVAdaptive, tessellateUVUniform } from '../../src/tess/uv.js';
+import { weldShadedUVs } from '../../src/tess/uvWeld.js';
 import { buildTopology } from '../../src/topology/build.js';
+import { proceduralMap } from '../gpu/device.js';
 
 const SHARED = '../shared/meshes/opensubdiv';
+/**
+ * Largest angle (rad) between a displaced corner's normal and its own face's displaced normal
+ * there, split or unsplit vertex alike: the displaced normal comes from one-sided differences
+ * inside the owner face (DisplacedEvaluator.CORNER_STEP), which the faces of one side see from
+ * their own directions — measured at K = 4 on catmark_cube_creases2: split 0.23 / 0.34, unsplit
+ * 0.25 / 0.32 (scalar / vector map), against 2.9 / 2.1 for the shared normal at the split ones.
+ */
+const SPLIT_DISPLACED = 0.4;
 
 /** The cube with every edge infinitely sharp: every cage vertex a corner of three sides. */
 function sharpCube(): Cage {
@@ -255,5 +268,143 @@ describe('split normals', () => {
     const g = splitTessellation(cage, parts, mesh, undefined, n);
     expect(g.meshes[0]!.positions.length / 3).toBe(24);
     expect(splitTessellation(cage, parts, mesh).meshes[0]!.positions.length / 3).toBe(8);
+  });
+});
+
+describe('split normals of a displaced surface', () => {
+  // catmark_cube_creases2 with UVs, displaced by test/gpu/device.ts's procedural map.
+  const cage = shared('catmark_cube_creases2');
+  const plan = buildPlan(cage);
+  for (const vector of [false, true]) {
+    it(`${vector ? 'vector' : 'scalar'} map: each corner its own side's displaced normal; positions the displaced mesh's`, () => {
+      const K = 4;
+      const ev = new DisplacedEvaluator(
+        new LimitEvaluator(plan, cage.positions),
+        new UVEvaluator(cage),
+        proceduralMap(64, vector ? 3 : 1),
+        {
+          scale: 0.15,
+          vector,
+        },
+      );
+      const mesh = tessellateUniform(plan, plan.base, ev, K);
+      const normals = tessellateNormalsUniform(plan, normalCage(plan.base), ev, K);
+      expect(normals.normalTriangles.length).toBe(mesh.triangles.length);
+      const samples = cornerSamples(plan.base.numFaces, K);
+      const s = new Float64Array(12);
+      // Mesh vertices carrying more than one normal vertex: the split ones.
+      const sides = new Map<number, Set<number>>();
+      for (let c = 0; c < mesh.triangles.length; c++)
+        (sides.get(mesh.triangles[c]!) ?? sides.set(mesh.triangles[c]!, new Set()).get(mesh.triangles[c]!)!).add(
+          normals.normalTriangles[c]!,
+        );
+      let split = 0;
+      let sharedErr = 0;
+      let soft = 0;
+      for (let c = 0; c < mesh.triangles.length; c++) {
+        ev.evaluate(samples[3 * c]!, samples[3 * c + 1]!, samples[3 * c + 2]!, s);
+        const e = angle(normals.normals, 3 * normals.normalTriangles[c]!, s, 9);
+        if (sides.get(mesh.triangles[c]!)!.size < 2) soft = Math.max(soft, e);
+        else {
+          split = Math.max(split, e);
+          sharedErr = Math.max(sharedErr, angle(mesh.normals, 3 * mesh.triangles[c]!, s, 9));
+        }
+      }
+      // Each side's normal is its owner face's displaced normal (one-sided differences from
+      // inside that face): the other faces of the side see it as closely at the split vertices
+      // as all faces of an unsplit vertex see theirs; the shared normal is the other side's.
+      expect(split).toBeLessThan(SPLIT_DISPLACED);
+      expect(soft).toBeLessThan(SPLIT_DISPLACED);
+      expect(sharedErr).toBeGreaterThan(1);
+      expectClosed(mesh.triangles);
+      const welded = weldNormals(mesh, normals);
+      for (let c = 0; c < mesh.triangles.length; c++) {
+        const m = mesh.triangles[c]!;
+        const t = normals.normalTriangles[c]!;
+        for (let k = 0; k < 3; k++) expect(welded.vertices[6 * t + k]).toBe(Math.fround(mesh.positions[3 * m + k]!));
+      }
+    });
+  }
+});
+
+describe('the textured normal cage (hard edges and UV seams both)', () => {
+  // catmark_cube_creases2: UV seams, infinitely sharp and semisharp creases.
+  const cage = shared('catmark_cube_creases2');
+  const plan = buildPlan(cage);
+  const uv = buildUVPlan(cage);
+  const ev = new LimitEvaluator(plan, cage.positions);
+  const uvEv = new LimitEvaluator(uv.plan, uv.uv.cage.positions);
+
+  it('is exactly the (normal side, UV vertex) pairs of the corners, uniform and adaptive', () => {
+    const nc = normalCage(plan.base);
+    const tc = normalCage(plan.base, uv.plan.base);
+    expect(tc.split).toBe(true);
+    const edge = Uint32Array.from({ length: plan.base.numEdges }, (_, i) => 1 + ((5 * i) % 4));
+    const factors: AdaptiveFactors = { edge, face: Uint32Array.from({ length: plan.base.numFaces }, (_, i) => 2 + (i % 3)) };
+    for (const K of [1, 3, 4]) {
+      const normals = tessellateNormalsUniform(plan, nc, ev, K);
+      const both = tessellateNormalsUniform(plan, tc, ev, K);
+      const uvs = tessellateUVUniform(uv.plan, uv.plan.base, uvEv, K);
+      const cases = [
+        { normals, both, uvs: uvs.uvTriangles },
+        {
+          normals: tessellateNormalsAdaptive(plan, nc, ev, factors),
+          both: tessellateNormalsAdaptive(plan, tc, ev, factors),
+          uvs: tessellateUVAdaptive(uv.plan, uv.plan.base, uvEv, plan.base, factors).uvTriangles,
+        },
+      ];
+      for (const c of cases) {
+        // Each textured-normal vertex is one (normal vertex, UV vertex) pair, and each pair one vertex.
+        const pairOf = new Map<number, string>();
+        const vertexOf = new Map<string, number>();
+        for (let k = 0; k < c.both.normalTriangles.length; k++) {
+          const v = c.both.normalTriangles[k]!;
+          const pair = `${c.normals.normalTriangles[k]}/${c.uvs[k]}`;
+          expect(pairOf.get(v) ?? pair, `K = ${K} corner ${k}`).toBe(pair);
+          expect(vertexOf.get(pair) ?? v, `K = ${K} corner ${k}`).toBe(v);
+          pairOf.set(v, pair);
+          vertexOf.set(pair, v);
+          // Its normal is its side's.
+          const a = c.normals.normalTriangles[k]!;
+          let dot = 0;
+          for (let i = 0; i < 3; i++) dot += c.normals.normals[3 * a + i]! * c.both.normals[3 * v + i]!;
+          expect(dot).toBeGreaterThan(1 - 1e-12);
+        }
+      }
+    }
+    // More than either split alone.
+    const K = 4;
+    const count = (t: NormalTessellation) => new Set(t.normalTriangles).size;
+    expect(count(tessellateNormalsUniform(plan, tc, ev, K))).toBeGreaterThan(count(tessellateNormalsUniform(plan, nc, ev, K)));
+    expect(count(tessellateNormalsUniform(plan, tc, ev, K))).toBeGreaterThan(
+      new Set(tessellateUVUniform(uv.plan, uv.plan.base, uvEv, K).uvTriangles).size,
+    );
+  });
+
+  it('weldShadedUVs: position of the mesh vertex, normal of its side, uv of its UV vertex; refuses what does not correspond', () => {
+    const K = 3;
+    const tc = normalCage(plan.base, uv.plan.base);
+    const mesh = tessellateUniform(plan, plan.base, ev, K);
+    const uvs = tessellateUVUniform(uv.plan, uv.plan.base, uvEv, K);
+    const normals = tessellateNormalsUniform(plan, tc, ev, K);
+    const w = weldShadedUVs(mesh, uvs, normals);
+    expect(w.indices).toEqual(normals.normalTriangles);
+    for (let c = 0; c < mesh.triangles.length; c++) {
+      const s = w.indices[c]!;
+      const m = mesh.triangles[c]!;
+      const t = uvs.uvTriangles[c]!;
+      for (let k = 0; k < 3; k++) expect(w.vertices[8 * s + k]).toBe(Math.fround(mesh.positions[3 * m + k]!));
+      for (let k = 0; k < 3; k++) expect(w.vertices[8 * s + 3 + k]).toBe(Math.fround(normals.normals[3 * s + k]!));
+      for (let k = 0; k < 2; k++) expect(w.vertices[8 * s + 6 + k]).toBe(Math.fround(uvs.uvs[2 * t + k]!));
+    }
+    // The plain normal cage's normals are not split by the seams: a vertex on two UV vertices.
+    expect(() => weldShadedUVs(mesh, uvs, tessellateNormalsUniform(plan, normalCage(plan.base), ev, K))).toThrow(
+      /textured weld: normal \d+ lies on mesh vertices/,
+    );
+    expect(() => weldShadedUVs(mesh, { uvs: uvs.uvs, uvTriangles: uvs.uvTriangles.slice(3) }, normals)).toThrow(/triangles/);
+  });
+
+  it('refuses a UV cage of other faces', () => {
+    expect(() => normalCage(plan.base, buildTopology(torusCage()).level)).toThrow(/face corners/);
   });
 });
