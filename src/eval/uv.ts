@@ -52,14 +52,27 @@ export class UVEvaluator {
    * (NaNs) where the face has no surface.
    */
   evaluate(ptex: number, u: number, v: number, out: Float64Array): boolean {
-    const t = this.tmp;
-    const ok = this.ev.evaluate(ptex, u, v, t);
-    out[0] = t[0]!;
-    out[1] = t[1]!;
-    out[2] = t[3]!;
-    out[3] = t[4]!;
-    out[4] = t[6]!;
-    out[5] = t[7]!;
-    return ok;
+    return uvSample(this.ev, this.tmp, ptex, u, v, out);
   }
+}
+
+/** UVEvaluator.evaluate's 6 numbers from an evaluator of a UV plan (positions u, v, 0), with `t` (12) as scratch. */
+function uvSample(ev: Pick<LimitEvaluator, 'evaluate'>, t: Float64Array, ptex: number, u: number, v: number, out: Float64Array): boolean {
+  const ok = ev.evaluate(ptex, u, v, t);
+  out[0] = t[0]!;
+  out[1] = t[1]!;
+  out[2] = t[3]!;
+  out[3] = t[4]!;
+  out[4] = t[6]!;
+  out[5] = t[7]!;
+  return ok;
+}
+
+/**
+ * UVEvaluator's `evaluate` over any evaluator of a UV plan — the fast CPU surface or a descent
+ * mirror of the GPU's — for DisplacedEvaluator's `uvs`.
+ */
+export function uvSamples(ev: Pick<LimitEvaluator, 'evaluate'>): Pick<UVEvaluator, 'evaluate'> {
+  const t = new Float64Array(12);
+  return { evaluate: (ptex, u, v, out) => uvSample(ev, t, ptex, u, v, out) };
 }

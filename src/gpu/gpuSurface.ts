@@ -12,7 +12,7 @@
 import { DisplacedEvaluator, type DisplacementMap } from '../eval/displacement.js';
 import { DescentEvaluator } from '../eval/descentEval.js';
 import { LimitEvaluator } from '../eval/limit.js';
-import { type UVPlan, buildUVPlan } from '../eval/uv.js';
+import { type UVPlan, buildUVPlan, uvSamples } from '../eval/uv.js';
 import type { Cage } from '../mesh/cage.js';
 import { CcError } from '../mesh/errors.js';
 import { type Descent, compileDescent } from '../plan/descent.js';
@@ -312,21 +312,8 @@ export class GpuSurface {
     const u = this.prepared.uv!;
     const uvEv = new DescentEvaluator(u.plan, u.descent, u.uv.cage.positions);
     uvEv.exactCornerDerivatives = false;
-    const t = new Float64Array(12);
-    const uvs = {
-      evaluate: (p: number, a: number, b: number, out: Float64Array) => {
-        const ok = uvEv.evaluate(p, a, b, t);
-        out[0] = t[0]!;
-        out[1] = t[1]!;
-        out[2] = t[3]!;
-        out[3] = t[4]!;
-        out[4] = t[6]!;
-        out[5] = t[7]!;
-        return ok;
-      },
-    };
     const { map, maxAdaptiveVertices: _, ...opts } = this.dispSource!;
-    return new DisplacedEvaluator(positions, uvs, map, { ...opts, scale: this.disp!.scale });
+    return new DisplacedEvaluator(positions, uvSamples(uvEv), map, { ...opts, scale: this.disp!.scale });
   }
 
   /** New cage positions (animation): the next encode runs the subdivision pass again. The UVs stay. */

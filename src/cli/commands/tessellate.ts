@@ -1,6 +1,7 @@
 import { availableParallelism } from 'node:os';
 import { performance } from 'node:perf_hooks';
 import { DisplacedEvaluator } from '../../eval/displacement.js';
+import { uvSamples } from '../../eval/uv.js';
 import type { LimitEvaluator } from '../../eval/limit.js';
 import { isCpuEmulatorInfo } from '../../gpu/adapter.js';
 import { CpuThreads } from '../../node/cpuThreads.js';
@@ -106,21 +107,7 @@ async function onCpu(
     let surface: Pick<LimitEvaluator, 'evaluate'> = pool.surface;
     if (displaced) {
       // The limit surface moved by the map at the limit UVs; the tessellators and the adaptive factors see the displaced surface.
-      const t = new Float64Array(12);
-      const uvSurface = uvPool!.surface;
-      const uvSamples = {
-        evaluate: (p: number, u: number, v: number, out: Float64Array) => {
-          const ok = uvSurface.evaluate(p, u, v, t);
-          out[0] = t[0]!;
-          out[1] = t[1]!;
-          out[2] = t[3]!;
-          out[3] = t[4]!;
-          out[4] = t[6]!;
-          out[5] = t[7]!;
-          return ok;
-        },
-      };
-      surface = new DisplacedEvaluator(surface as LimitEvaluator, uvSamples, displaced.map, displaced.opts);
+      surface = new DisplacedEvaluator(surface as LimitEvaluator, uvSamples(uvPool!.surface), displaced.map, displaced.opts);
     }
     let mesh: Tessellation & { threads?: number } = displaced ? tessellateUniform(plan, base, surface, K) : await pool.uniform(K, report);
     let uvs: UVTessellation | null = null;
