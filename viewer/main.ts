@@ -136,6 +136,8 @@ const state = {
   gpuBytes: 0,
   /** Samples in the rolling plot of pass times. */
   plotSamples: 0,
+  /** Of those, the points each pass's line has (a pass that did not run in a frame has none). */
+  plotPoints: { subdivision: 0, tessellation: 0 },
   /** Frames whose GPU work finished. */
   frames: 0,
   /** The model has UVs (the textured modes draw them); the texture image's size, if one was opened. */
@@ -949,7 +951,11 @@ function updateOverlay(now: number): void {
 
 let plotContext: CanvasRenderingContext2D | null = null;
 
-/** The rolling plot: each pass's GPU times over the last HISTORY_MS (the first surface's, or both in the split view), scaled to the largest. */
+/**
+ * The rolling plot: each pass's GPU times over the last HISTORY_MS (the first surface's, or both
+ * in the split view, dashed), all scaled to the largest. Two lanes, subdivision above and
+ * tessellation below, so that neither line hides the other when the passes take about as long.
+ */
 function drawPlot(now: number): void {
   const plot = $<HTMLCanvasElement>('plot');
   // A CPU-backed canvas: drawing it never waits on the GPU process (busy with the surface's work).
@@ -963,23 +969,30 @@ function drawPlot(now: number): void {
   g.fillRect(0, 0, W, H);
   let max = 0;
   let samples = 0;
+  const points = { subdivision: 0, tessellation: 0 };
   for (const t of timers) {
     for (const h of t.history) {
       if (h.t < now - HISTORY_MS) continue;
       samples++;
+      if (h.subdivisionMs !== null) points.subdivision++;
+      if (h.tessellationMs !== null) points.tessellation++;
       max = Math.max(max, h.subdivisionMs ?? 0, h.tessellationMs ?? 0);
     }
   }
   state.plotSamples = samples;
+  state.plotPoints = points;
   $('plot-scale').textContent = timers.length === 0 ? 'n/a (no timestamp-query)' : samples ? `top ${formatMs(max)}` : 'no samples yet';
+  const lane = H / 2;
+  g.fillStyle = '#dde2ea';
+  g.fillRect(0, Math.floor(lane), W, 1);
   if (!samples || max <= 0) return;
   const x = (t: number) => W - ((now - t) / HISTORY_MS) * W;
-  const y = (ms: number) => H - 2 - (ms / max) * (H - 6);
   timers.forEach((t, k) => {
-    for (const [key, colour] of [
-      ['subdivisionMs', '#d9731a'],
-      ['tessellationMs', '#1a5fd6'],
+    for (const [key, colour, bottom] of [
+      ['subdivisionMs', '#d9731a', lane],
+      ['tessellationMs', '#1a5fd6', H],
     ] as const) {
+      const y = (ms: number) => bottom - 2 - (ms / max) * (lane - 5);
       g.strokeStyle = colour;
       g.fillStyle = colour;
       g.setLineDash(k ? [3, 2] : []);

@@ -51,6 +51,7 @@ interface ViewerState {
   panes: Pane[];
   gpuBytes: number;
   plotSamples: number;
+  plotPoints: { subdivision: number; tessellation: number };
   frames: number;
   idle: boolean;
   error: string;
@@ -520,7 +521,7 @@ describe.skipIf(NO_GPU)('the viewer as a product', () => {
     await page.waitForFunction(
       (f) => {
         const s = (window as unknown as { __ccsubdiv: Snapshot }).__ccsubdiv;
-        return s.frames >= f + 8 && s.plotSamples >= 3;
+        return s.frames >= f + 8 && s.plotPoints.subdivision >= 3 && s.plotPoints.tessellation >= 3;
       },
       s0.frames,
       { timeout: 60_000 },
@@ -536,21 +537,26 @@ describe.skipIf(NO_GPU)('the viewer as a product', () => {
     expect(s.gpuBytes).toBeGreaterThan(2 * 4 * 4 * 1280 * 800);
     expect(Number(memory!.split(' ')[0])).toBeCloseTo(s.gpuBytes / 2 ** 20, 0);
     expect(await page.locator('#plot-scale').textContent()).toMatch(/^top [\d.]+ (ms|µs)$/);
-    // The plot has both passes' lines (orange subdivision, blue tessellation) on its grey ground.
+    // The plot has both passes' lines on its grey ground, each in its lane: orange subdivision
+    // above, blue tessellation below (so neither hides the other), and no colour in the other's lane.
     const colours = await page.locator('#plot').evaluate((c) => {
-      const px = (c as HTMLCanvasElement)
-        .getContext('2d')!
-        .getImageData(0, 0, (c as HTMLCanvasElement).width, (c as HTMLCanvasElement).height).data;
-      let orange = 0;
-      let blue = 0;
+      const canvas = c as HTMLCanvasElement;
+      const px = canvas.getContext('2d')!.getImageData(0, 0, canvas.width, canvas.height).data;
+      const lanes = [
+        { orange: 0, blue: 0 },
+        { orange: 0, blue: 0 },
+      ];
       for (let i = 0; i < px.length; i += 4) {
-        if (px[i]! > 180 && px[i + 2]! < 80) orange++;
-        if (px[i + 2]! > 180 && px[i]! < 80) blue++;
+        const lane = lanes[Math.floor(i / 4 / canvas.width) < canvas.height / 2 ? 0 : 1]!;
+        if (px[i]! > 180 && px[i + 2]! < 80) lane.orange++;
+        if (px[i + 2]! > 180 && px[i]! < 80) lane.blue++;
       }
-      return { orange, blue };
+      return lanes;
     });
-    expect(colours.orange).toBeGreaterThan(5);
-    expect(colours.blue).toBeGreaterThan(5);
+    expect(colours[0]!.orange).toBeGreaterThan(5);
+    expect(colours[1]!.blue).toBeGreaterThan(5);
+    expect(colours[0]!.blue).toBe(0);
+    expect(colours[1]!.orange).toBe(0);
     await page.locator('#animate').uncheck();
     await settled(page, '!s.settings.animate');
     console.log(`stats: ${rate} triangles per ms, ${memory} held, ${s.plotSamples} samples in the plot (SwiftShader)`);
