@@ -30,7 +30,9 @@ import { type Tessellation, tessellateUniform } from '../../src/tess/uniform.js'
 import { tessellateUVAdaptive, tessellateUVUniform } from '../../src/tess/uv.js';
 import { weldShadedUVs } from '../../src/tess/uvWeld.js';
 import { buildTopology } from '../../src/topology/build.js';
+import type { Level } from '../../src/topology/level.js';
 import { proceduralMap } from '../gpu/device.js';
+import { thrown } from '../helpers.js';
 
 const SHARED = '../shared/meshes/opensubdiv';
 /**
@@ -406,5 +408,297 @@ describe('the textured normal cage (hard edges and UV seams both)', () => {
 
   it('refuses a UV cage of other faces', () => {
     expect(() => normalCage(plan.base, buildTopology(torusCage()).level)).toThrow(/face corners/);
+  });
+});
+
+/**
+ * The normal cage's sides and edges as the header of src/tess/hardEdges.ts defines them, derived
+ * corner by corner without its union-find: two face corners at v are one side when a soft
+ * (finite, manifold) edge at v runs between their faces with the same UV vertex at v, and v is
+ * not a corner (infinite vertex sharpness, non-manifold, or three or more hard edges); sides are
+ * numbered by mesh vertex, then by first corner; edges in order of first corner, a hard edge or a
+ * UV seam once per corner, a soft one whole, its ends those of its first corner.
+ */
+function expectedNormalCage(base: Level, uv?: Level) {
+  const fo = base.faceOffsets;
+  const fv = base.faceVertices;
+  const nC = fv.length;
+  const faceOfCorner = new Uint32Array(nC);
+  for (let f = 0; f < base.numFaces; f++) for (let k = fo[f]!; k < fo[f + 1]!; k++) faceOfCorner[k] = f;
+  const nextCorner = (k: number) => {
+    const f = faceOfCorner[k]!;
+    return k + 1 < fo[f + 1]! ? k + 1 : fo[f]!;
+  };
+  const hard = (e: number) => base.edgeSharpness[e]! >= 10 || base.edgeNonManifold[e] === 1;
+  const isCorner = (v: number) => {
+    if (base.vertexSharpness[v]! >= 10 || base.vertexNonManifold[v] === 1) return true;
+    let n = 0;
+    for (let e = 0; e < base.numEdges; e++) if ((base.edgeVertices[2 * e] === v || base.edgeVertices[2 * e + 1] === v) && hard(e)) n++;
+    return n >= 3;
+  };
+  // The corners of each edge (from the face loops) and its two faces' corners at each end.
+  const cornersOf = new Map<number, number[]>();
+  for (let k = 0; k < nC; k++) cornersOf.set(base.faceEdges[k]!, [...(cornersOf.get(base.faceEdges[k]!) ?? []), k]);
+  const atEnd = (k: number, v: number) => (fv[k] === v ? k : nextCorner(k));
+  const uvAt = (k: number) => (uv ? uv.faceVertices[k]! : 0);
+  const seam = new Uint8Array(base.numEdges);
+  const joined: [number, number][] = [];
+  for (const [e, ks] of cornersOf) {
+    if (ks.length !== 2 || hard(e)) continue;
+    for (const v of [base.edgeVertices[2 * e]!, base.edgeVertices[2 * e + 1]!]) {
+      const a = atEnd(ks[0]!, v);
+      const b = atEnd(ks[1]!, v);
+      if (uvAt(a) !== uvAt(b)) seam[e] = 1;
+      else if (!isCorner(v)) joined.push([a, b]);
+    }
+  }
+  // Sides: connected components of the joins, by flooding from each corner in order.
+  const component = new Int32Array(nC).fill(-1);
+  const rank = new Int32Array(nC);
+  const sidesAt = new Uint32Array(base.numVertices);
+  for (let k = 0; k < nC; k++) {
+    if (component[k]! >= 0) continue;
+    component[k] = k;
+    rank[k] = sidesAt[fv[k]!]!++;
+    for (let grew = true; grew; ) {
+      grew = false;
+      for (const [a, b] of joined) {
+        if (component[a] === k && component[b]! < 0) component[b] = k;
+        else if (component[b] === k && component[a]! < 0) component[a] = k;
+        else continue;
+        grew = true;
+      }
+    }
+  }
+  const firstSide = new Uint32Array(base.numVertices + 1);
+  for (let v = 0; v < base.numVertices; v++) firstSide[v + 1] = firstSide[v]! + sidesAt[v]!;
+  const faceVertices = Uint32Array.from({ length: nC }, (_, k) => firstSide[fv[k]!]! + rank[component[k]!]!);
+  const faceEdges = new Uint32Array(nC).fill(0xffffffff);
+  const edgeVertices: number[] = [];
+  const meshEdge: number[] = [];
+  for (let k = 0; k < nC; k++) {
+    if (faceEdges[k] !== 0xffffffff) continue;
+    const e = base.faceEdges[k]!;
+    const whole = !hard(e) && !seam[e];
+    for (const q of whole ? cornersOf.get(e)! : [k]) faceEdges[q] = meshEdge.length;
+    edgeVertices.push(faceVertices[k]!, faceVertices[nextCorner(k)]!);
+    meshEdge.push(e);
+  }
+  return { numVertices: firstSide[base.numVertices]!, faceVertices, faceEdges, edgeVertices, meshEdge };
+}
+
+/**
+ * The normal cage's incidence tables point where they claim (test/helpers.ts expectConsistent),
+ * except that a face edge's ends are compared by mesh vertex: a soft edge keeps the ends of its
+ * first corner, and at a split end the other face's side differs (the header: harmless).
+ */
+function expectConsistentOverMesh(l: Level, meshVertex: Uint32Array): void {
+  const bad: string[] = [];
+  expect(l.vertexFaceOffsets.length).toBe(l.numVertices + 1);
+  expect(l.vertexEdgeOffsets.length).toBe(l.numVertices + 1);
+  expect(l.edgeFaceOffsets.length).toBe(l.numEdges + 1);
+  expect(l.vertexFaceOffsets[l.numVertices]).toBe(l.faceVertices.length);
+  expect(l.vertexEdgeOffsets[l.numVertices]).toBe(2 * l.numEdges);
+  expect(l.edgeFaceOffsets[l.numEdges]).toBe(l.faceVertices.length);
+  for (let v = 0; v < l.numVertices; v++) {
+    for (let k = l.vertexFaceOffsets[v]!; k < l.vertexFaceOffsets[v + 1]!; k++)
+      if (l.faceVertices[l.faceOffsets[l.vertexFaces[k]!]! + l.vertexFaceCorner[k]!] !== v) bad.push(`vertex ${v}: corner ${k}`);
+    for (let k = l.vertexEdgeOffsets[v]!; k < l.vertexEdgeOffsets[v + 1]!; k++)
+      if (l.edgeVertices[2 * l.vertexEdges[k]! + l.vertexEdgeEnd[k]!] !== v) bad.push(`vertex ${v}: edge end ${k}`);
+  }
+  for (let e = 0; e < l.numEdges; e++)
+    for (let k = l.edgeFaceOffsets[e]!; k < l.edgeFaceOffsets[e + 1]!; k++)
+      if (l.faceEdges[l.faceOffsets[l.edgeFaces[k]!]! + l.edgeFaceEdge[k]!] !== e) bad.push(`edge ${e}: face edge ${k}`);
+  for (let f = 0; f < l.numFaces; f++) {
+    const o = l.faceOffsets[f]!;
+    const n = l.faceOffsets[f + 1]! - o;
+    for (let i = 0; i < n; i++) {
+      const e = l.faceEdges[o + i]!;
+      const ends = [meshVertex[l.edgeVertices[2 * e]!], meshVertex[l.edgeVertices[2 * e + 1]!]].sort();
+      const corners = [meshVertex[l.faceVertices[o + i]!], meshVertex[l.faceVertices[o + ((i + 1) % n)]!]].sort();
+      if (ends.join() !== corners.join()) bad.push(`face ${f} edge ${i}`);
+    }
+  }
+  expect(bad.slice(0, 5)).toEqual([]);
+}
+
+/** A 2 × 1 × 1 box split by an inner wall: the wall's four edges have three faces (non-manifold), their vertices five faces and four edges — an interior non-manifold crease, which keeps its finite sharpness. */
+function twoRoomBox(): Cage {
+  const p: number[] = [];
+  for (let z = 0; z < 2; z++) for (let y = 0; y < 2; y++) for (let x = 0; x < 3; x++) p.push(x, y, z);
+  const v = (x: number, y: number, z: number) => x + 3 * y + 6 * z;
+  const faces: number[][] = [];
+  for (let x = 0; x < 2; x++) {
+    faces.push([v(x, 0, 0), v(x, 1, 0), v(x + 1, 1, 0), v(x + 1, 0, 0)]); // z = 0
+    faces.push([v(x, 0, 1), v(x + 1, 0, 1), v(x + 1, 1, 1), v(x, 1, 1)]); // z = 1
+    faces.push([v(x, 0, 0), v(x + 1, 0, 0), v(x + 1, 0, 1), v(x, 0, 1)]); // y = 0
+    faces.push([v(x, 1, 0), v(x, 1, 1), v(x + 1, 1, 1), v(x + 1, 1, 0)]); // y = 1
+  }
+  faces.push([v(0, 0, 0), v(0, 0, 1), v(0, 1, 1), v(0, 1, 0)]);
+  faces.push([v(2, 0, 0), v(2, 1, 0), v(2, 1, 1), v(2, 0, 1)]);
+  faces.push([v(1, 0, 0), v(1, 1, 0), v(1, 1, 1), v(1, 0, 1)]); // the wall
+  return makeCage(p, faces);
+}
+
+/** The torus with edges `sharp` (indices into its level's edges) infinitely sharp. */
+function torusWithSharp(count: number): Cage {
+  const cage = torusCage();
+  const { level } = buildTopology(cage);
+  const k0 = level.vertexEdgeOffsets[0]!;
+  const sharp = Array.from({ length: count }, (_, i) => level.vertexEdges[k0 + i]!);
+  cage.creaseVertices = Uint32Array.from(sharp.flatMap((e) => [level.edgeVertices[2 * e]!, level.edgeVertices[2 * e + 1]!]));
+  cage.creaseSharpness = new Float32Array(count).fill(10);
+  return cage;
+}
+
+describe('normal cage, table by table', () => {
+  const cases: [string, Cage, boolean][] = [
+    ['the sharp cube', sharpCube(), false],
+    ['catmark_cube_creases2', shared('catmark_cube_creases2'), false],
+    ['catmark_cube_creases2 with its UVs', shared('catmark_cube_creases2'), true],
+    ['catmark_cube_corner4', shared('catmark_cube_corner4'), false],
+    ['the torus, one sharp edge (a dart at each end)', torusWithSharp(1), false],
+    ['the torus, three sharp edges at a vertex', torusWithSharp(3), false],
+    ['a box with an inner wall (non-manifold)', twoRoomBox(), false],
+    ['the cube with a hole', { ...cubeCage(), holes: Uint32Array.of(2) }, false],
+  ];
+  for (const [name, cage, textured] of cases) {
+    it(`${name}: sides, edges and copied tags as the header defines them`, () => {
+      const base = buildTopology(cage).level;
+      const uv = textured ? buildUVPlan(cage).plan.base : undefined;
+      const n = normalCage(base, uv);
+      const want = expectedNormalCage(base, uv);
+      const l = n.level;
+      expect(l.numVertices).toBe(want.numVertices);
+      expect(Array.from(l.faceVertices)).toEqual(Array.from(want.faceVertices));
+      expect(Array.from(l.faceEdges)).toEqual(Array.from(want.faceEdges));
+      expect(Array.from(l.edgeVertices)).toEqual(want.edgeVertices);
+      expect(Array.from(n.meshEdge)).toEqual(want.meshEdge);
+      expect(l.numEdges).toBe(want.meshEdge.length);
+      expect(l.numFaces).toBe(base.numFaces);
+      expect(l.faceOffsets).toEqual(base.faceOffsets);
+      expect(l.faceHole).toEqual(base.faceHole);
+      for (let k = 0; k < base.faceVertices.length; k++) expect(n.meshVertex[l.faceVertices[k]!]).toBe(base.faceVertices[k]);
+      for (let s = 0; s < l.numVertices; s++) {
+        const v = n.meshVertex[s]!;
+        expect([l.vertexSharpness[s], l.vertexRule[s], l.vertexNonManifold[s]]).toEqual([
+          base.vertexSharpness[v],
+          base.vertexRule[v],
+          base.vertexNonManifold[v],
+        ]);
+      }
+      for (let e = 0; e < l.numEdges; e++) {
+        const m = n.meshEdge[e]!;
+        expect([l.edgeSharpness[e], l.edgeNonManifold[e]]).toEqual([base.edgeSharpness[m], base.edgeNonManifold[m]]);
+      }
+      expectConsistentOverMesh(l, n.meshVertex);
+      const split = want.numVertices !== base.numVertices || want.meshEdge.length !== base.numEdges;
+      expect(n.split).toBe(split);
+    });
+  }
+
+  it('split: a corner of soft edges splits vertices only, a lone sharp edge edges only', () => {
+    const corner = normalCage(buildTopology(shared('catmark_cube_corner4')).level);
+    expect([corner.split, corner.level.numVertices, corner.level.numEdges]).toEqual([true, 10, 12]);
+    const dart = buildTopology(torusWithSharp(1)).level;
+    const d = normalCage(dart);
+    expect([d.split, d.level.numVertices, d.level.numEdges]).toEqual([true, dart.numVertices, dart.numEdges + 1]);
+    // An unused cage vertex has no side: not a split.
+    const cube = cubeCage();
+    const extra = makeCage(
+      [...cube.positions, 5, 5, 5],
+      Array.from({ length: 6 }, (_, f) => Array.from(cube.faceVertices.subarray(cube.faceOffsets[f]!, cube.faceOffsets[f + 1]!))),
+    );
+    const e = normalCage(buildTopology(extra).level);
+    expect([e.split, e.level.numVertices]).toEqual([false, 8]);
+  });
+
+  it('refuses a UV cage of other faces or other corners, by kind and count', () => {
+    const strip = buildTopology(
+      makeCage(
+        [0, 0, 0, 1, 0, 0, 2, 0, 0, 3, 0, 0, 0, 1, 0, 1, 1, 0, 2, 1, 0, 3, 1, 0],
+        [
+          [0, 1, 5, 4],
+          [1, 2, 6, 5],
+          [2, 3, 7, 6],
+        ],
+      ),
+    ).level;
+    // Four triangles: the same 12 corners over other faces.
+    const tris = buildTopology(
+      makeCage(
+        [0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0],
+        [
+          [0, 1, 2],
+          [1, 3, 2],
+          [0, 2, 1],
+          [1, 2, 3],
+        ],
+      ),
+    ).level;
+    const a = thrown(() => normalCage(strip, tris));
+    expect(a.kind).toBe('option');
+    expect(a.message).toContain('the UV cage has 12 face corners, the mesh 12: build it from the same cage');
+    // Three triangles: the same three faces, 9 corners.
+    const three = buildTopology(
+      makeCage(
+        [0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0],
+        [
+          [0, 1, 2],
+          [1, 3, 2],
+          [0, 2, 3],
+        ],
+      ),
+    ).level;
+    expect(thrown(() => normalCage(strip, three)).message).toContain('the UV cage has 9 face corners, the mesh 12');
+  });
+});
+
+describe('weldNormals', () => {
+  // Two triangles over four mesh vertices; the normal stream splits vertex 2 in two.
+  const mesh = {
+    positions: Float64Array.from([0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 1]),
+    normals: new Float64Array(12),
+    triangles: Uint32Array.from([0, 1, 2, 0, 2, 3]),
+  } as unknown as Tessellation;
+  const normals: NormalTessellation = {
+    normals: Float64Array.from([0, 0, 1, 0, 1, 0, 1, 0, 0, 0.6, 0.8, 0, 0, 0.8, 0.6, 9, 9, 9]),
+    normalTriangles: Uint32Array.from([0, 1, 2, 0, 3, 4]),
+  };
+
+  it('copies each normal vertex its mesh position and its own normal; an unused one stays zero', () => {
+    const w = weldNormals(mesh, normals);
+    expect(Array.from(w.vertices)).toEqual(
+      Array.from(
+        Float32Array.from([
+          ...[0, 0, 0, 0, 0, 1],
+          ...[1, 0, 0, 0, 1, 0],
+          ...[1, 1, 0, 1, 0, 0],
+          ...[1, 1, 0, 0.6, 0.8, 0],
+          ...[0, 1, 1, 0, 0.8, 0.6],
+          ...[0, 0, 0, 0, 0, 0],
+        ]),
+      ),
+    );
+    expect(Array.from(w.indices)).toEqual([0, 1, 2, 0, 3, 4]);
+    expect(w.indices).not.toBe(normals.normalTriangles);
+  });
+
+  it('refuses streams that do not correspond, word for word', () => {
+    const bad = (normalTriangles: number[], triangles = mesh.triangles) =>
+      thrown(() =>
+        weldNormals({ ...mesh, triangles } as Tessellation, {
+          normals: normals.normals,
+          normalTriangles: Uint32Array.from(normalTriangles),
+        }),
+      );
+    let e = bad([0, 1, 2]);
+    expect([e.kind, e.message]).toEqual(['option', 'normal weld: the mesh has 2 triangles, its normals 1']);
+    e = bad([0, 1, 2, 0, 3, 6]);
+    expect([e.kind, e.message]).toEqual(['option', 'normal weld: triangle 1 uses vertex 3 of 4 and normal 6 of 6']);
+    e = bad([0, 1, 2, 0, 3, 4], Uint32Array.from([0, 1, 2, 0, 2, 4]));
+    expect([e.kind, e.message]).toEqual(['option', 'normal weld: triangle 1 uses vertex 4 of 4 and normal 4 of 6']);
+    e = bad([0, 1, 2, 0, 3, 2]);
+    expect([e.kind, e.message]).toEqual(['option', 'normal weld: normal 2 lies on mesh vertices 2 and 3 (triangle 1)']);
   });
 });
