@@ -298,3 +298,133 @@ describe('meshScreenError: written triangles against the reference surface at te
     expect(e.max).toBeCloseTo(0.5, 15);
   });
 });
+
+/** S(u, v) = (u + v², v + u², u·v): off every triangle in x, y and z, with its derivatives. */
+const CURVED: SurfaceEvaluator = {
+  evaluate(_p, u, v, out) {
+    out.fill(0);
+    out.set([u + v * v, v + u * u, u * v, 1, 2 * u, v, 2 * v, 1, u]);
+    return true;
+  },
+};
+const curved = (u: number, v: number) => [u + v * v, v + u * u, u * v] as const;
+/** A projection with every term set (w varies with x, y and z), 640 × 480 pixels. */
+const GENERAL = {
+  viewProjection: [0.9, 0.1, 0.05, 0.2, -0.2, 1.1, 0.1, 0.3, 0.3, -0.1, 1.2, 0.1, 0.05, -0.1, 0.2, 1.4],
+  width: 640,
+  height: 480,
+};
+/** Pixel of a world point under GENERAL, by hand. */
+function generalPixel(x: number, y: number, z: number): [number, number] {
+  const M = GENERAL.viewProjection;
+  const w = M[3]! * x + M[7]! * y + M[11]! * z + M[15]!;
+  return [((M[0]! * x + M[4]! * y + M[8]! * z + M[12]!) / w) * 320 + 320, 240 - ((M[1]! * x + M[5]! * y + M[9]! * z + M[13]!) / w) * 240];
+}
+/** Distance in pixels between S at barycentric (a, b, c) of the (u, v) triangle and the chord's point there. */
+function siteError(uv: number[][], [a, b, c]: readonly number[]): number {
+  const u = a! * uv[0]![0]! + b! * uv[1]![0]! + c! * uv[2]![0]!;
+  const v = a! * uv[0]![1]! + b! * uv[1]![1]! + c! * uv[2]![1]!;
+  const corners = uv.map(([cu, cv]) => curved(cu!, cv!));
+  const chord = [0, 1, 2].map((q) => a! * corners[0]![q]! + b! * corners[1]![q]! + c! * corners[2]![q]!);
+  const p = generalPixel(...curved(u, v));
+  const l = generalPixel(chord[0]!, chord[1]!, chord[2]!);
+  return Math.hypot(p[0] - l[0], p[1] - l[1]);
+}
+
+describe('errors off the plane, under a general projection', () => {
+  const uv = [
+    [0.1, 0.2],
+    [0.9, 0.3],
+    [0.4, 0.8],
+  ];
+  const triangle = Float64Array.from(uv.flatMap(([u, v]) => [0, u!, v!]));
+  it('screenError: the four sites, projected by hand', () => {
+    const d = [
+      [1 / 3, 1 / 3, 1 / 3],
+      [0.5, 0.5, 0],
+      [0, 0.5, 0.5],
+      [0.5, 0, 0.5],
+    ].map((site) => siteError(uv, site));
+    const e = screenError(CURVED, triangle, GENERAL);
+    expect(e.samples).toBe(4);
+    expect(e.max).toBeCloseTo(Math.max(...d), 9);
+    expect(e.mean).toBeCloseTo(d.reduce((x, y) => x + y) / 4, 9);
+    expect(Math.min(...d)).toBeGreaterThan(0.5); // every site is off in pixels, not only in y
+  });
+  it('meshScreenError: the ten sites, projected by hand, and one unrecorded corner found by Gauss-Newton', () => {
+    const sites = [
+      [1, 0, 0],
+      [0, 1, 0],
+      [0, 0, 1],
+      [0.5, 0.5, 0],
+      [0, 0.5, 0.5],
+      [0.5, 0, 0.5],
+      [1 / 3, 1 / 3, 1 / 3],
+      [4 / 6, 1 / 6, 1 / 6],
+      [1 / 6, 4 / 6, 1 / 6],
+      [1 / 6, 1 / 6, 4 / 6],
+    ];
+    const d = sites.map((site) => siteError(uv, site));
+    const located = (recorded: number[]): LocatedMesh => ({
+      positions: Float64Array.from(uv.flatMap(([u, v]) => curved(u!, v!))),
+      triangles: Uint32Array.of(0, 1, 2),
+      ptex: Int32Array.from(recorded),
+      uv: Float64Array.from(uv.flat()),
+    });
+    for (const recorded of [
+      [0, 0, 0],
+      [0, -1, 0],
+    ]) {
+      const e = meshScreenError(CURVED, located(recorded), GENERAL);
+      expect(e.samples).toBe(10);
+      expect(e.max).toBeCloseTo(Math.max(...d), 7);
+      expect(e.mean).toBeCloseTo(d.reduce((x, y) => x + y) / 10, 7);
+    }
+    // A corner written off the surface along its normal, unrecorded: Gauss-Newton finds the
+    // foot of that normal (its nearest point), so the measure is the recorded one's.
+    const [u1, v1] = uv[1]!;
+    const su = [1, 2 * u1!, v1!];
+    const sv = [2 * v1!, 1, u1!];
+    const n = [su[1]! * sv[2]! - su[2]! * sv[1]!, su[2]! * sv[0]! - su[0]! * sv[2]!, su[0]! * sv[1]! - su[1]! * sv[0]!];
+    const len = Math.hypot(n[0]!, n[1]!, n[2]!);
+    const lifted = (recorded: number[]) => {
+      const m = located(recorded);
+      for (let q = 0; q < 3; q++) m.positions[3 + q] += (0.01 * n[q]!) / len;
+      return m;
+    };
+    const want = meshScreenError(CURVED, lifted([0, 0, 0]), GENERAL);
+    const found = meshScreenError(CURVED, lifted([0, -1, 0]), GENERAL);
+    expect(Math.abs(want.mean - d.reduce((x, y) => x + y) / 10)).toBeGreaterThan(0.03); // the lift shows (0.061 px)
+    expect(found.max).toBeCloseTo(want.max, 7);
+    expect(found.mean).toBeCloseTo(want.mean, 7);
+    // A corner written off the surface by (0.01, −0.02, 0.03): its sample is that offset projected.
+    const m = located([0, 0, 0]);
+    m.positions.set([m.positions[3]! + 0.01, m.positions[4]! - 0.02, m.positions[5]! + 0.03], 3);
+    const off = generalPixel(m.positions[3]!, m.positions[4]!, m.positions[5]!);
+    const on = generalPixel(...curved(0.9, 0.3));
+    expect(meshScreenError(CURVED, m, GENERAL).max).toBeGreaterThanOrEqual(Math.hypot(off[0] - on[0], off[1] - on[1]) - 1e-9);
+  });
+  it('meshScreenError skips what leaves the image (10 % margin) or lies behind the eye', () => {
+    // FLAT shifted: clip x = x/4 + s, y = y/4 + t, w = 1. The flat triangle (0,0), (1,0), (0,1) of S(u, v) = (u, v + u², 0):
+    // its ten sites' surface points have x = u ∈ {0, 1, 1/2, 1/3, 2/3, 1/6}, y ≤ 1.
+    const tri: LocatedMesh = {
+      positions: Float64Array.from([0, 0, 0, 1, 1, 0, 0, 1, 0]),
+      triangles: Uint32Array.of(0, 1, 2),
+      ptex: Int32Array.of(0, 0, 0),
+      uv: Float64Array.of(0, 0, 1, 0, 0, 1),
+    };
+    const shifted = (s: number, t: number) => ({ ...FLAT, viewProjection: [0.25, 0, 0, 0, 0, 0.25, 0, 0, 0, 0, 1, 0, s, t, 0, 1] });
+    const samples = (s: number, t: number) => meshScreenError(surface(), tri, shifted(s, t)).samples;
+    expect(samples(0, 0)).toBe(10);
+    expect(samples(0.85, 0)).toBe(10); // x/4 + 0.85 ≤ 1.1
+    // Both points of a site have x = b (the site's second barycentric): clip x = b/4 + s.
+    expect(samples(0.9, 0)).toBe(9); // b > 0.8: corner 1
+    expect(samples(0.95, 0)).toBe(8); // b > 0.6: corner 1 and (1/6, 4/6, 1/6)
+    expect(samples(1, 0)).toBe(6); // b > 0.4: also the midpoints (½, ½, 0) and (0, ½, ½)
+    expect(samples(-1.12, 0)).toBe(7); // b < 0.08: corners 0 and 2, the midpoint (½, 0, ½)
+    // y: the surface's c + b², the chord's b + c, largest (1) at corners 1 and 2 and the chord of (0, ½, ½).
+    expect(samples(0, 0.84)).toBe(10);
+    expect(samples(0, 0.86)).toBe(7);
+    expect(meshScreenError(surface(), tri, { ...FLAT, viewProjection: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0] }).samples).toBe(0);
+  });
+});
