@@ -9,10 +9,17 @@
 import { describe, expect, it } from 'vitest';
 import { LimitEvaluator } from '../../src/eval/limit.js';
 import { cubeCage, pyramidCage, torusCage } from '../../src/mesh/builtin.js';
-import type { Cage } from '../../src/mesh/cage.js';
+import { type Cage, makeCage } from '../../src/mesh/cage.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { type AdaptiveFactors, tessellateAdaptive } from '../../src/tess/adaptive.js';
-import { type LocatedMesh, type SurfaceEvaluator, domainTriangles, meshScreenError, screenError } from '../../src/tess/error.js';
+import {
+  type LocatedMesh,
+  type SurfaceEvaluator,
+  domainTriangles,
+  locatedTessellation,
+  meshScreenError,
+  screenError,
+} from '../../src/tess/error.js';
 import { tessellateUniform } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
 
@@ -426,5 +433,115 @@ describe('errors off the plane, under a general projection', () => {
     expect(samples(0, 0.84)).toBe(10);
     expect(samples(0, 0.86)).toBe(7);
     expect(meshScreenError(surface(), tri, { ...FLAT, viewProjection: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0] }).samples).toBe(0);
+  });
+});
+
+describe('locatedTessellation and meshScreenError on a written mesh', () => {
+  // Every site projected by hand: clip = 0.3·world + (0, 0, 0, 1 + 0.05 z), 200 × 200 pixels.
+  const CAMERA = { viewProjection: [0.3, 0, 0, 0, 0, 0.3, 0, 0, 0, 0, 0.3, 0.05, 0, 0, 0, 1], width: 200, height: 200 };
+  const project = (p: ArrayLike<number>): [number, number] => {
+    const w = 1 + 0.05 * p[2]!;
+    return [((0.3 * p[0]!) / w) * 100 + 100, 100 - ((0.3 * p[1]!) / w) * 100];
+  };
+  const SITES = [
+    [0.5, 0.5, 0],
+    [0, 0.5, 0.5],
+    [0.5, 0, 0.5],
+    [1 / 3, 1 / 3, 1 / 3],
+    [4 / 6, 1 / 6, 1 / 6],
+    [1 / 6, 4 / 6, 1 / 6],
+    [1 / 6, 1 / 6, 4 / 6],
+  ];
+  // A strip of three quads, bent: its shared edges run across the strip, so every triangle has a
+  // corner that only its own face evaluates (the face meshScreenError locates it in). Where all
+  // three corners lie on ptex edges other faces wrote last — the corner cell at a cube corner —
+  // it picks among the corners' faces only, none of which is the triangle's (reported, issue 26).
+  const strip = makeCage(
+    [0, 0, 0, 1, 0, 0.4, 2, 0, -0.3, 3, 0, 0.2, 0, 1, 0.3, 1, 1, -0.2, 2, 1, 0.5, 3, 1, 0],
+    [
+      [0, 1, 5, 4],
+      [1, 2, 6, 5],
+      [2, 3, 7, 6],
+    ],
+  );
+  const cases = [
+    ['a bent strip, uniform K = 2', strip, () => ({ segments: 2 }) as const],
+    ['a bent strip, uniform K = 3', strip, () => ({ segments: 3 }) as const],
+    [
+      'a bent strip, adaptive',
+      strip,
+      (s: ReturnType<typeof setup>) =>
+        ({
+          factors: { edge: Uint32Array.from({ length: s.base.numEdges }, (_, e) => 1 + (e % 4)), face: Uint32Array.of(3, 4, 5) },
+        }) as const,
+    ],
+  ] as const;
+  it.each(cases)('%s: each vertex where it was evaluated; the error at the seven inner sites, each corner once', (_name, cage, mode) => {
+    const s = setup(cage);
+    const m = mode(s);
+    const run = (ev: SurfaceEvaluator) =>
+      'segments' in m
+        ? tessellateUniform(s.plan, s.base, ev as LimitEvaluator, m.segments)
+        : tessellateAdaptive(s.plan, s.base, ev as LimitEvaluator, m.factors);
+    const { tess, mesh } = locatedTessellation(s.ev, run);
+    const direct = run(s.ev);
+    expect(tess.positions).toEqual(direct.positions);
+    expect(mesh.triangles).toBe(tess.triangles);
+    expect(mesh.positions).toBe(tess.positions);
+    const out = new Float64Array(12);
+    const n = tess.positions.length / 3;
+    expect(mesh.ptex.length).toBe(n);
+    expect(mesh.uv.length).toBe(2 * n);
+    for (let i = 0; i < n; i++) {
+      expect(mesh.ptex[i]).toBeGreaterThanOrEqual(0);
+      expect(s.ev.evaluate(mesh.ptex[i]!, mesh.uv[2 * i]!, mesh.uv[2 * i + 1]!, out)).toBe(true);
+      expect(Array.from(out.subarray(0, 3))).toEqual(Array.from(tess.positions.subarray(3 * i, 3 * i + 3)));
+    }
+    // The reference, from each triangle's own domain (domainTriangles, checked above against the
+    // written corners): the seven inner sites, and a zero per (vertex, ptex face) for the corners.
+    const dt = domainTriangles(s.plan, s.base, m);
+    const T = tess.triangles;
+    const P = tess.positions;
+    let max = 0;
+    let sum = 0;
+    let count = 0;
+    let worst = -1;
+    const corners = new Set<string>();
+    for (let t = 0; t < T.length / 3; t++) {
+      const p = dt[9 * t]!;
+      for (let k = 0; k < 3; k++) corners.add(`${T[3 * t + k]}/${p}`);
+      for (const [a, b, c] of SITES) {
+        const u = a! * dt[9 * t + 1]! + b! * dt[9 * t + 4]! + c! * dt[9 * t + 7]!;
+        const v = a! * dt[9 * t + 2]! + b! * dt[9 * t + 5]! + c! * dt[9 * t + 8]!;
+        expect(s.ev.evaluate(p, u, v, out)).toBe(true);
+        const chord = [0, 1, 2].map((q) => a! * P[3 * T[3 * t]! + q]! + b! * P[3 * T[3 * t + 1]! + q]! + c! * P[3 * T[3 * t + 2]! + q]!);
+        const [x0, y0] = project(out);
+        const [x1, y1] = project(chord);
+        const d = Math.hypot(x0 - x1, y0 - y1);
+        if (d > max) worst = t;
+        max = Math.max(max, d);
+        sum += d;
+        count++;
+      }
+    }
+    const e = meshScreenError(s.ev, mesh, CAMERA);
+    expect(e.unlocated).toBe(0);
+    expect(e.samples).toBe(count + corners.size);
+    expect(e.max).toBeCloseTo(max, 9);
+    expect(e.mean).toBeCloseTo(sum / e.samples, 9);
+    expect(e.worst).toBe(worst);
+    expect(max).toBeGreaterThan(0.1);
+  });
+  it('a written vertex the evaluator never returned keeps ptex −1', () => {
+    const s = setup(strip);
+    const { mesh } = locatedTessellation(s.ev, (r) => {
+      const t = tessellateUniform(s.plan, s.base, r as LimitEvaluator, 1);
+      return { positions: Float64Array.from([...t.positions, 9, 9, 9]), triangles: t.triangles };
+    });
+    const n = mesh.positions.length / 3;
+    expect(n).toBe(9);
+    expect(mesh.ptex[n - 1]).toBe(-1);
+    expect(Array.from(mesh.uv.subarray(2 * n - 2))).toEqual([0, 0]);
+    expect(Array.from(mesh.ptex.subarray(0, n - 1)).every((p) => p >= 0)).toBe(true);
   });
 });
