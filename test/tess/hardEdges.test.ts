@@ -13,7 +13,7 @@ import { describe, expect, it } from 'vitest';
 import { LimitEvaluator } from '../../src/eval/limit.js';
 import { DisplacedEvaluator } from '../../src/eval/displacement.js';
 import { UVEvaluator, buildUVPlan } from '../../src/eval/uv.js';
-import { creasedCubeCage, cubeCage, torusCage } from '../../src/mesh/builtin.js';
+import { creasedCubeCage, cubeCage, pyramidCage, torusCage } from '../../src/mesh/builtin.js';
 import { type Cage, makeCage } from '../../src/mesh/cage.js';
 import { splitTessellation } from '../../src/mesh/gltf.js';
 import { parseObj, writeObj } from '../../src/mesh/obj.js';
@@ -46,7 +46,11 @@ const SPLIT_DISPLACED = 0.4;
 
 /** The cube with every edge infinitely sharp: every cage vertex a corner of three sides. */
 function sharpCube(): Cage {
-  const c = cubeCage();
+  return allSharp(cubeCage());
+}
+
+/** A cage with every edge infinitely sharp. */
+function allSharp(c: Cage): Cage {
   const { level } = buildTopology(c);
   c.creaseVertices = level.edgeVertices.slice();
   c.creaseSharpness = new Float32Array(level.numEdges).fill(10);
@@ -540,9 +544,13 @@ function twoRoomBox(): Cage {
   return makeCage(p, faces);
 }
 
-/** The torus with edges `sharp` (indices into its level's edges) infinitely sharp. */
+/** The torus with `count` of vertex 0's edges infinitely sharp. */
 function torusWithSharp(count: number): Cage {
-  const cage = torusCage();
+  return withSharp(torusCage(), count);
+}
+
+/** `cage` with `count` of vertex 0's edges infinitely sharp. */
+function withSharp(cage: Cage, count: number): Cage {
   const { level } = buildTopology(cage);
   const k0 = level.vertexEdgeOffsets[0]!;
   const sharp = Array.from({ length: count }, (_, i) => level.vertexEdges[k0 + i]!);
@@ -554,6 +562,8 @@ function torusWithSharp(count: number): Cage {
 describe('normal cage, table by table', () => {
   const cases: [string, Cage, boolean][] = [
     ['the sharp cube', sharpCube(), false],
+    ['the pyramid, every edge sharp (triangles after a quad)', allSharp(pyramidCage()), false],
+    ['the pyramid, a crease through vertex 0', withSharp(pyramidCage(), 2), false],
     ['catmark_cube_creases2', shared('catmark_cube_creases2'), false],
     ['catmark_cube_creases2 with its UVs', shared('catmark_cube_creases2'), true],
     ['catmark_cube_corner4', shared('catmark_cube_corner4'), false],
