@@ -7,8 +7,9 @@
  * against well under one here. Same formulas, same order of sums as the mirror.
  */
 import { CcError } from '../mesh/errors.js';
-import { sectorGregory, unitCross } from '../eval/descentEval.js';
+import { unitCross } from '../eval/descentEval.js';
 import { type Descent, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE, ringSectorGregory, ringSectorNormal } from '../plan/descent.js';
+import { tangentCoefficient } from '../plan/gregoryMasks.js';
 import { RING_SECTOR_POINTS, ringBlockSize, ringSlotAround } from '../plan/sectorRing.js';
 
 /** Input lattice point (a, b), a ∈ [0, 2], b ∈ [−1, 2], at table index 3(b + 1) + a. */
@@ -25,6 +26,14 @@ export class FastRings {
   private readonly cosSin: Float32Array;
   /** Two tangents (a, b) of the normal being made: scratch of limits(). */
   private readonly tangents = new Float64Array(6);
+  /** The current ring's cos kθ, θ = 2π/n, at k + n for k ∈ [−n, n] (sectorGregory's Math.cos calls, made once per ring). */
+  private cosK = new Float64Array(0);
+  /** The current ring's sectorGregory constants: cos θ, its tangent scale tc and 4 tc (1 + cos θ). */
+  private cos0 = 0;
+  private tc = 0;
+  private edgeScale = 0;
+  /** Three regular corners' Gregory points (P, Ep, Em, Rp, Rm each): scratch of gregory(). */
+  private readonly corners = new Float64Array(15);
 
   constructor(private readonly d: Descent) {
     const T = d.ringThreads.length;
@@ -78,6 +87,7 @@ export class FastRings {
       const n = d.rings[R]!;
       const steps = d.rings[R + 2]! - 1;
       for (let step = 0; step < steps; step++) for (let th = first; th < first + n; th++) this.step(P, th, step);
+      this.ringConstants(n);
       for (let th = first; th < first + n; th++) this.limits(P, th);
       first += n;
     }
@@ -208,19 +218,7 @@ export class FastRings {
       unitCross(T, P, 3 * (extra + ringSectorNormal(n, i, b)));
     }
     // The innermost cell's Gregory patch (DescentEvaluator.ringGregory), sectors i and i + 1 seen from each.
-    const ip = t[7 * th + 6]!;
-    const im = i === 0 ? n - 1 : i - 1;
-    const ip2 = ip + 1 === n ? 0 : ip + 1;
-    const ip3 = ip2 + 1 === n ? 0 : ip2 + 1;
-    sectorGregory(
-      P,
-      n,
-      i,
-      (a, b) => lastFrom + ringSlotAround(i, im, ip, ip2, a, b),
-      (a, b) => lastFrom + ringSlotAround(ip, i, ip2, ip3, a, b),
-      lastFrom + 1,
-      extra + ringSectorGregory(n, i),
-    );
+    this.gregory(P, th, n, i, lastFrom, extra + ringSectorGregory(n, i));
     if (i !== 0) return;
     for (let last = 0; last < 2; last++) {
       const from = first + (last ? blocks - 1 : 0) * size;
@@ -284,4 +282,149 @@ export class FastRings {
     P[o + 1] = len > 0 ? ny / len : 0;
     P[o + 2] = len > 0 ? nz / len : 0;
   }
+
+  /** sectorGregory's per-ring values for valence n, the same expressions (so the same bits). */
+  private ringConstants(n: number): void {
+    if (this.cosK.length < 2 * n + 1) this.cosK = new Float64Array(2 * n + 1);
+    const theta = (2 * Math.PI) / n;
+    for (let k = -n; k <= n; k++) this.cosK[k + n] = Math.cos(theta * k);
+    this.cos0 = Math.cos(theta);
+    this.tc = (tangentCoefficient(n) * 0.5) / (n + 5);
+    this.edgeScale = 4 * this.tc * (1 + this.cos0);
+  }
+
+  /**
+   * sectorGregory (descentEval.ts; ring.wgsl ringGregory) for sector i of thread th at the block
+   * from `lastFrom`, into points first..first + 19: the same sums in the same order, with the
+   * lattice read through the tabled slots (sector i's, and sector i + 1's from its own thread)
+   * instead of closures, and the cosines from the ring's table — the mirror's bits, without its
+   * allocations (Imrod's 23 700 sectors: this was most of the ring pass).
+   */
+  private gregory(P: Float64Array, th: number, n: number, i: number, lastFrom: number, first: number): void {
+    const s = this.slots;
+    const at = 12 * th;
+    const ip = this.thread[7 * th + 6]!;
+    const atU = 12 * (th - i + ip); // sector i + 1's thread: a ring's threads are contiguous
+    const ring = lastFrom + 1;
+    const cosK = this.cosK;
+    const { cos0, tc, edgeScale } = this;
+    const C = this.corners;
+    // e_m, f_m of sectors i − 1 .. i + 2 (the face points' differences), mod n.
+    const ePrev = 3 * (ring + 12 * (i === 0 ? n - 1 : i - 1));
+    const eI = 3 * (ring + 12 * i);
+    const eNext = 3 * (ring + 12 * ip);
+    const eNext2 = 3 * (ring + 12 * (ip + 1 === n ? 0 : ip + 1));
+    const v = 3 * (lastFrom + s[at + IN(0, 0)]!);
+    const x1At = 3 * (lastFrom + s[at + IN(1, 0)]!);
+    const x2At = 3 * (lastFrom + s[at + IN(1, 1)]!);
+    const x3At = 3 * (lastFrom + s[at + IN(0, 1)]!);
+    for (let c = 0; c < 3; c++) {
+      regularCorner(P, s, lastFrom, at, 1, 0, 0, 1, -1, 0, c, C, 0);
+      regularCorner(P, s, lastFrom, at, 1, 1, -1, 0, 0, -1, c, C, 5);
+      regularCorner(P, s, lastFrom, atU, 1, 0, -1, 0, 0, -1, c, C, 10);
+      const v0 = P[v + c]!;
+      let se = 0;
+      let sf = 0;
+      let tp = 0;
+      let tm = 0;
+      for (let m = 0; m < n; m++) {
+        const em = P[3 * (ring + 12 * m) + c]! - v0;
+        const fm = P[3 * (ring + 12 * m + 3) + c]! - v0;
+        se += em;
+        sf += fm;
+        const ca = cosK[m - i + n]!;
+        const cn = cosK[m - i + 1 + n]!;
+        const cp = cosK[m - i - 1 + n]!;
+        tp += edgeScale * ca * em + tc * (ca + cn) * fm;
+        tm += edgeScale * cp * em + tc * (cp + ca) * fm;
+      }
+      const p0 = v0 + (4 * se + sf) / (n * (n + 5));
+      const ep0 = p0 + tp;
+      const em0 = p0 + tm;
+      const x1 = P[x1At + c]!;
+      const x2 = P[x2At + c]!;
+      const x3 = P[x3At + c]!;
+      const eC = P[eI + c]! - v0;
+      const e1 = P[eNext + c]! - v0;
+      const e2 = P[eNext2 + c]! - v0;
+      const ePrevC = P[ePrev + c]! - v0;
+      const f0 = P[eI + 9 + c]! - v0;
+      const f1 = P[eNext + 9 + c]! - v0;
+      const fPrevC = P[ePrev + 9 + c]! - v0;
+      const fp0 = ((3 - 2 * cos0) / 3) * ep0 + ((2 * cos0) / 3) * C[2]! + (1 / 9) * (e1 - ePrevC) + (1 / 18) * (f0 - fPrevC);
+      const fm0 = ((3 - 2 * cos0) / 3) * em0 + ((2 * cos0) / 3) * C[11]! - ((1 / 9) * (e2 - eC) + (1 / 18) * (f1 - f0));
+      const fp1 = (4 / 9) * x1 + (2 / 9) * (v0 + x2) + (1 / 9) * x3;
+      const fm1 = (cos0 / 3) * C[0]! + ((3 - cos0) / 3) * C[2]! - C[4]!;
+      const f2 = (4 / 9) * x2 + (2 / 9) * (x1 + x3) + (1 / 9) * v0;
+      const fp3 = (cos0 / 3) * C[10]! + ((3 - cos0) / 3) * C[11]! + C[13]!;
+      const fm3 = (4 / 9) * x3 + (2 / 9) * (x2 + v0) + (1 / 9) * x1;
+      const o = 3 * first + c;
+      P[o] = p0;
+      P[o + 3] = ep0;
+      P[o + 6] = em0;
+      P[o + 9] = fp0;
+      P[o + 12] = fm0;
+      P[o + 15] = C[0]!;
+      P[o + 18] = C[1]!;
+      P[o + 21] = C[2]!;
+      P[o + 24] = fp1;
+      P[o + 27] = fm1;
+      P[o + 30] = C[5]!;
+      P[o + 33] = C[6]!;
+      P[o + 36] = C[7]!;
+      P[o + 39] = f2;
+      P[o + 42] = f2;
+      P[o + 45] = C[10]!;
+      P[o + 48] = C[11]!;
+      P[o + 51] = C[12]!;
+      P[o + 54] = fp3;
+      P[o + 57] = fm3;
+    }
+  }
+}
+
+/**
+ * sectorGregory's `regular`: a regular corner at (a, b) toward its next corner (ux, uy), its
+ * previous (vx, vy): [P, Ep, Em, Rp, Rm] into out[k..k + 4], term for term. Lattice point
+ * (a, b), a ∈ [0, 2], b ∈ [−1, 2], of thread `at`'s sector is slot s[at + IN(a, b)] of the block
+ * from `from` (no closures: this runs 9 times per sector and frame).
+ */
+function regularCorner(
+  P: Float64Array,
+  s: Int32Array,
+  from: number,
+  at: number,
+  a: number,
+  b: number,
+  ux: number,
+  uy: number,
+  vx: number,
+  vy: number,
+  c: number,
+  out: Float64Array,
+  k: number,
+): void {
+  const o = at + IN(a, b); // (a + dx, b + dy) at o + dx + 3 dy
+  const f = 3 * from + c;
+  const x0 = P[f + 3 * s[o]!]!;
+  const xu = P[f + 3 * s[o + ux + 3 * uy]!]!;
+  const xmu = P[f + 3 * s[o - ux - 3 * uy]!]!;
+  const xv = P[f + 3 * s[o + vx + 3 * vy]!]!;
+  const xmv = P[f + 3 * s[o - vx - 3 * vy]!]!;
+  const xuv = P[f + 3 * s[o + ux + vx + 3 * (uy + vy)]!]!;
+  const xumv = P[f + 3 * s[o + ux - vx + 3 * (uy - vy)]!]!;
+  const xvmu = P[f + 3 * s[o + vx - ux + 3 * (vy - uy)]!]!;
+  const x10 = P[f + 3 * s[o + 1]!]!;
+  const xm0 = P[f + 3 * s[o - 1]!]!;
+  const x01 = P[f + 3 * s[o + 3]!]!;
+  const x0m = P[f + 3 * s[o - 3]!]!;
+  const x11 = P[f + 3 * s[o + 4]!]!;
+  const xm1 = P[f + 3 * s[o + 2]!]!;
+  const x1m = P[f + 3 * s[o - 2]!]!;
+  const xmm = P[f + 3 * s[o - 4]!]!;
+  out[k] = (16 * x0 + 4 * (x10 + xm0 + x01 + x0m) + x11 + xm1 + x1m + xmm) / 36;
+  out[k + 1] = (4 / 9) * x0 + (2 / 9) * xu + (1 / 9) * (xv + xmv) + (1 / 18) * (xuv + xumv);
+  out[k + 2] = (4 / 9) * x0 + (2 / 9) * xv + (1 / 9) * (xu + xmu) + (1 / 18) * (xuv + xvmu);
+  out[k + 3] = (1 / 9) * (xv - xmv) + (1 / 18) * (xuv - xumv);
+  out[k + 4] = (1 / 9) * (xmu - xu) + (1 / 18) * (xvmu - xuv);
 }
