@@ -68,6 +68,14 @@ const FACTOR_WORK_PER_UNIT = 30;
  * machine). Imrod's pass is 158 000 units.
  */
 const FACTOR_START_UNITS = 20_000;
+/**
+ * Ring points (FastRings: about 15 ns each on one thread) per thread below which the ring
+ * iteration runs on fewer threads: a round of messages costs about a millisecond on a loaded
+ * machine. Suzanne's 66 000 run here, Big Guy's 116 000 on two threads, Imrod's 3.3 million on all.
+ */
+const MIN_RING_POINTS_PER_THREAD = 50_000;
+/** Ring points below which a range of rings is not split further. */
+const MIN_RING_CHUNK = 20_000;
 
 /** Whether this thread can share memory with workers (Node; a cross-origin isolated page). */
 export function canShareMemory(): boolean {
@@ -79,7 +87,9 @@ export function canShareMemory(): boolean {
 export class CpuPool {
   /** Threads the tessellator may use. */
   readonly threads: number;
-  readonly surface: FastSurface;
+  private readonly fast: FastSurface;
+  /** setCage ran the plan points but not yet the ring iteration (the next job runs it on its threads). */
+  private ringsPending = false;
   readonly layout: TessLayout;
   private normalCage: NormalCage | undefined;
   private normalLayout: TessLayout | undefined;
@@ -102,13 +112,57 @@ export class CpuPool {
     const descent = opts.descent ?? compileDescent(plan);
     const n = 3 * descentPointCount(descent);
     const points = this.threads > 1 ? new Float64Array(new SharedArrayBuffer(8 * n)) : new Float64Array(n);
-    this.surface = new FastSurface(plan, descent, cagePositions, points);
+    this.fast = new FastSurface(plan, descent, cagePositions, points);
     this.layout = tessLayout(plan, plan.base);
   }
 
-  /** New cage positions (same topology): the subdivision pass, on this thread, into the shared points. */
+  /** The fast surface over the current cage (its subdivision pass complete). */
+  get surface(): FastSurface {
+    this.ringsHere();
+    return this.fast;
+  }
+
+  /**
+   * New cage positions (same topology): the subdivision pass into the shared points — the plan
+   * points and the descent's waves here; with several threads the ring iteration waits for the
+   * next job, which splits the rings between its threads (each ring reads only its sources and
+   * its own points: the same bits whatever the split).
+   */
   setCage(cagePositions: Float64Array): void {
-    this.surface.setCage(cagePositions);
+    if (this.threads > 1 && this.fast.rings.numRings > 0) {
+      this.fast.setPlanPoints(cagePositions);
+      this.ringsPending = true;
+    } else this.fast.setCage(cagePositions);
+  }
+
+  /** The pending ring iteration on this thread. */
+  private ringsHere(): void {
+    if (!this.ringsPending) return;
+    this.ringsPending = false;
+    this.fast.rings.run(this.fast.points);
+  }
+
+  /** The pending ring iteration on up to `threads` threads (fewer for few ring points, unless minWorkPerThread is 0). */
+  private async settleRings(threads: number): Promise<void> {
+    if (!this.ringsPending) return;
+    const rings = this.fast.rings;
+    const points = rings.ringWork[rings.numRings]!;
+    const t = this.minWork === 0 ? threads : Math.min(threads, Math.max(1, Math.floor(points / MIN_RING_POINTS_PER_THREAD)));
+    if (t === 1) return this.ringsHere();
+    this.ringsPending = false;
+    const chunks = Math.max(t, Math.min(4 * t, Math.ceil(points / MIN_RING_CHUNK)));
+    try {
+      await this.dispatch(
+        t,
+        { kind: 'rings' },
+        workChunks((k) => rings.ringWork[k]!, rings.numRings, chunks),
+        {},
+      );
+    } catch (e) {
+      this.ringsPending = true; // run again by the next job
+      throw e;
+    }
+    this.fast.pointsChanged();
   }
 
   /**
@@ -126,8 +180,9 @@ export class CpuPool {
     const wanted = this.threadsFor(FACTOR_WORK_PER_UNIT * work[nF]!);
     const start = work[nF]! >= FACTOR_START_UNITS || this.minWork === 0;
     const threads = start ? wanted : Math.min(wanted, Math.max(1, this.workers.length));
+    await this.settleRings(threads);
     const out = allocateFaceBounds(base, threads > 1);
-    if (threads === 1) boundFaces(plan, base, layout, this.surface, settings, 0, nF, out);
+    if (threads === 1) boundFaces(plan, base, layout, this.fast, settings, 0, nF, out);
     else {
       const chunks = Math.max(
         threads,
@@ -173,11 +228,12 @@ export class CpuPool {
   private async run(job: TessJob, opts: CpuTessellateOptions): Promise<Tessellation & { threads: number }> {
     const nF = this.plan.base.numFaces;
     const threads = this.threadsFor(job.vertices + job.triangles);
+    await this.settleRings(threads);
     if (threads === 1) {
       const out = allocateOutput(job);
       const bounds = opts.onProgress ? faceChunks(job, nF, 20) : [0, nF];
       for (let c = 0; c + 1 < bounds.length; c++) {
-        writeFaces(this.surface, this.plan, this.plan.base, this.layout, job, bounds[c]!, bounds[c + 1]!, out);
+        writeFaces(this.fast, this.plan, this.plan.base, this.layout, job, bounds[c]!, bounds[c + 1]!, out);
         opts.onProgress?.('tessellate', bounds[c + 1]! / nF);
       }
       return { ...out, threads };
@@ -197,7 +253,7 @@ export class CpuPool {
     for (const w of workers) w.hold();
     for (const w of workers) w.post(setup);
     const chunks = bounds.length - 1;
-    const stage = setup.kind === 'bounds' ? 'factors' : 'tessellate';
+    const stage = setup.kind === 'bounds' ? 'factors' : setup.kind === 'rings' ? 'rings' : 'tessellate';
     await new Promise<void>((resolve, reject) => {
       let next = 0;
       let done = 0;
@@ -217,7 +273,12 @@ export class CpuPool {
         if (failed) return;
         failed = true;
         cleanup();
-        reject(new CcError('limit', `CPU ${stage === 'factors' ? 'factor' : 'tessellation'} thread failed: ${message}`));
+        reject(
+          new CcError(
+            'limit',
+            `CPU ${stage === 'factors' ? 'factor' : stage === 'rings' ? 'subdivision' : 'tessellation'} thread failed: ${message}`,
+          ),
+        );
       };
       for (const w of workers) {
         w.listen((r) => {
@@ -239,7 +300,7 @@ export class CpuPool {
     while (this.workers.length < n) {
       const w = this.createWorker();
       w.release();
-      w.post({ kind: 'init', plan: this.plan, descent: this.surface.descent, points: this.surface.points });
+      w.post({ kind: 'init', plan: this.plan, descent: this.fast.descent, points: this.fast.points });
       this.workers.push(w);
     }
     return this.workers.slice(0, n);

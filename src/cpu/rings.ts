@@ -21,8 +21,15 @@ export class FastRings {
   private readonly thread: Int32Array;
   /** Per sector thread: 12 input slots (relative to the block's first point). */
   private readonly slots: Int32Array;
-  /** Block 0's copies: (destination point, source point) pairs. */
+  /** Block 0's copies: (destination point, source point) pairs, sector thread th's from pair copyAt[th]. */
   private readonly copies: Int32Array;
+  private readonly copyAt: Int32Array;
+  /**
+   * The rings in sector-thread order: ring k's threads are [ringFirst[k], ringFirst[k + 1]), and
+   * ringWork[k] the points rings [0, k) write (a prefix sum: the work to split between threads).
+   */
+  readonly ringFirst: Int32Array;
+  readonly ringWork: Float64Array;
   private readonly cosSin: Float32Array;
   /** Two tangents (a, b) of the normal being made: scratch of limits(). */
   private readonly tangents = new Float64Array(6);
@@ -41,6 +48,9 @@ export class FastRings {
     this.slots = new Int32Array(12 * T);
     this.cosSin = new Float32Array(3 * T);
     const copies: number[] = [];
+    this.copyAt = new Int32Array(T + 1);
+    const firsts: number[] = [];
+    const work: number[] = [0];
     const f32 = new Float32Array(d.rings.buffer, d.rings.byteOffset, d.rings.length);
     for (let th = 0; th < T; th++) {
       const r = d.ringThreads[th]!;
@@ -50,6 +60,11 @@ export class FastRings {
       const first = d.ringPointBase + d.rings[R + 4]!;
       const size = ringBlockSize(n);
       const i = th - d.rings[R + 5]!;
+      if (i === 0) {
+        firsts.push(th);
+        work.push(work[work.length - 1]! + blocks * size);
+      }
+      this.copyAt[th] = copies.length / 2;
       const im = i === 0 ? n - 1 : i - 1;
       const ip = i + 1 === n ? 0 : i + 1;
       const ip2 = ip + 1 === n ? 0 : ip + 1;
@@ -64,14 +79,32 @@ export class FastRings {
       }
     }
     this.copies = Int32Array.from(copies);
+    this.copyAt[T] = copies.length / 2;
+    firsts.push(T);
+    this.ringFirst = Int32Array.from(firsts);
+    this.ringWork = Float64Array.from(work);
+  }
+
+  /** Rings in the descent. */
+  get numRings(): number {
+    return this.ringFirst.length - 1;
   }
 
   /** Every ring's blocks and limit points into P (x, y, z per point id), from its sources already in P. */
   run(P: Float64Array): void {
+    this.runRings(P, 0, this.numRings);
+  }
+
+  /**
+   * Rings [r0, r1) (in ringFirst's order) into P. A ring reads only its sources (plan and derived
+   * points) and its own points, so rings can go to different threads in any split: the same bits.
+   */
+  runRings(P: Float64Array, r0: number, r1: number): void {
     const d = this.d;
     if (P.length < 3 * (d.ringPointBase + d.numRingPoints)) throw new CcError('option', 'FastRings: the point buffer is too short');
     const c = this.copies;
-    for (let k = 0; k < c.length; k += 2) {
+    const rf = this.ringFirst;
+    for (let k = 2 * this.copyAt[rf[r0]!]!, end = 2 * this.copyAt[rf[r1]!]!; k < end; k += 2) {
       const to = 3 * c[k]!;
       const from = 3 * c[k + 1]!;
       P[to] = P[from]!;
@@ -81,15 +114,14 @@ export class FastRings {
     // Ring by ring (its sectors' threads are contiguous): every step of one ring while its blocks
     // are in cache — the GPU's order (step by step over all rings) streams every ring's points
     // once per step (Imrod: 6000 rings, 56 MB). A ring's steps read only its own points.
-    const T = d.ringThreads.length;
-    for (let first = 0; first < T; ) {
+    for (let r = r0; r < r1; r++) {
+      const first = rf[r]!;
       const R = RING_STRIDE * d.ringThreads[first]!;
       const n = d.rings[R]!;
       const steps = d.rings[R + 2]! - 1;
       for (let step = 0; step < steps; step++) for (let th = first; th < first + n; th++) this.step(P, th, step);
       this.ringConstants(n);
       for (let th = first; th < first + n; th++) this.limits(P, th);
-      first += n;
     }
   }
 

@@ -41,7 +41,8 @@ export class FastSurface {
   /** The mirror, for the points that go one by one (and the subdivision pass). */
   private readonly mirror: DescentEvaluator;
   readonly points: Float64Array;
-  private readonly rings: FastRings;
+  /** The ring iteration of the subdivision pass (its rings can be split between threads: CpuPool). */
+  readonly rings: FastRings;
   private readonly sample = new Float64Array(12);
   /** The 16 control points of the current stored patch (x, y, z each; zero beyond an infinitely sharp line). */
   private readonly cps = new Float64Array(48);
@@ -110,6 +111,15 @@ export class FastSurface {
    * its stencil over the cage, the descent's waves in order, then the ring iteration (FastRings).
    */
   setCage(cagePositions: Float64Array): void {
+    this.setPlanPoints(cagePositions);
+    this.rings.run(this.points);
+  }
+
+  /**
+   * The subdivision pass without its ring iteration: the plan points and the descent's waves.
+   * The rings then run by ranges (`rings.runRings`, on any threads) before the surface is read.
+   */
+  setPlanPoints(cagePositions: Float64Array): void {
     const { plan, descent: d, points: P } = this;
     if (cagePositions.length !== plan.numBaseVertices * 3) {
       throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cagePositions.length / 3}`);
@@ -118,7 +128,6 @@ export class FastSurface {
     this.loadedRing = -1;
     applyPlanStencils(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, plan.numBaseVertices, cagePositions, P);
     applyStencilRows(d.pointOffsets, d.pointSources, d.pointWeights, P, P, d.numPlanPoints);
-    this.rings.run(P);
   }
 
   /** The shared points changed under this evaluator (another thread ran setCage): forget what it loaded from them. */

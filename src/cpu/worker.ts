@@ -4,8 +4,9 @@
  * `init` brings the plan, its descent and the shared point buffer (the subdivision pass runs
  * once, on the caller's thread, into a SharedArrayBuffer); `job` the offsets of one output and
  * its shared output arrays, or `bounds` the settings of an adaptive factor pass and its shared
- * per-face measurements (tess/factors.ts boundFaces); `faces` a range of faces to write or to
- * measure. Every face writes only its own output, so the bytes do not depend on which thread
+ * per-face measurements (tess/factors.ts boundFaces), or `rings` the ring iteration of the
+ * subdivision pass (FastRings, into the shared points); `faces` a range of faces to write or to
+ * measure, or of rings to run. Every face writes only its own output, so the bytes do not depend on which thread
  * wrote which range.
  */
 import type { Descent } from '../plan/descent.js';
@@ -19,6 +20,7 @@ export type WorkerRequest =
   | { kind: 'init'; plan: Plan; descent: Descent; points: Float64Array }
   | { kind: 'job'; job: TessJob; out: TessOutput }
   | { kind: 'bounds'; settings: AdaptiveSettings; out: FaceBounds }
+  | { kind: 'rings' }
   | { kind: 'faces'; id: number; start: number; end: number };
 
 export type WorkerReply = { kind: 'done'; id: number } | { kind: 'error'; id: number; message: string };
@@ -31,6 +33,7 @@ export function workerHandler(): (m: WorkerRequest) => WorkerReply | null {
   let job: TessJob | null = null;
   let out: TessOutput | null = null;
   let bounds: { settings: AdaptiveSettings; out: FaceBounds } | null = null;
+  let rings = false;
   return (m) => {
     if (m.kind === 'init') {
       plan = m.plan;
@@ -38,7 +41,8 @@ export function workerHandler(): (m: WorkerRequest) => WorkerReply | null {
       layout = tessLayout(m.plan, m.plan.base);
       return null;
     }
-    if (m.kind === 'job' || m.kind === 'bounds') {
+    if (m.kind === 'job' || m.kind === 'bounds' || m.kind === 'rings') {
+      rings = m.kind === 'rings';
       job = m.kind === 'job' ? m.job : null;
       out = m.kind === 'job' ? m.out : null;
       bounds = m.kind === 'bounds' ? { settings: m.settings, out: m.out } : null;
@@ -46,8 +50,9 @@ export function workerHandler(): (m: WorkerRequest) => WorkerReply | null {
       return null;
     }
     try {
-      if (!surface || !plan || !layout || !((job && out) || bounds)) throw new Error('worker: faces before init and job');
-      if (bounds) boundFaces(plan, plan.base, layout, surface, bounds.settings, m.start, m.end, bounds.out);
+      if (!surface || !plan || !layout || !((job && out) || bounds || rings)) throw new Error('worker: faces before init and job');
+      if (rings) surface.rings.runRings(surface.points, m.start, m.end);
+      else if (bounds) boundFaces(plan, plan.base, layout, surface, bounds.settings, m.start, m.end, bounds.out);
       else writeFaces(surface, plan, plan.base, layout, job!, m.start, m.end, out!);
       return { kind: 'done', id: m.id };
     } catch (e) {

@@ -2,7 +2,9 @@
  * The fast CPU tessellator on several threads (src/node/cpuThreads.ts): the same bytes with 1,
  * 2 and 3 threads — positions, normals and triangles, uniform and adaptive — and the same bytes
  * as the single-thread CpuTessellator; the adaptive factor pass with its faces measured on the
- * threads gives the single thread's factors; a new cage (setCage) reaches the workers.
+ * threads gives the single thread's factors; a new cage (setCage) reaches the workers, its ring
+ * iteration split between the threads of the job that follows (a tessellation or the factor
+ * pass) or run on the caller's thread when the points are read first (`surface`).
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -78,6 +80,29 @@ describe('CPU threads: the same bytes whatever the thread count', () => {
       const got = await pool.factors(settings);
       expect(Array.from(got.edge), `moved edge factors, ${pool.threads} threads`).toEqual(Array.from(movedFactors.edge));
       expect(Array.from(got.face), `moved face factors, ${pool.threads} threads`).toEqual(Array.from(movedFactors.face));
+    }
+    // Another cage whose first job is the factor pass (the rings on its threads), then the points read directly.
+    const moved2 = cage.positions.map((x, i) => x - 0.02 * Math.cos(i));
+    single.setCage(moved2);
+    const points2 = Float64Array.from(single.surface.points);
+    const factors2 = single.factors(settings);
+    for (const pool of pools) {
+      pool.setCage(moved2);
+      const got = await pool.factors(settings);
+      expect(Array.from(got.edge), `second cage's edge factors, ${pool.threads} threads`).toEqual(Array.from(factors2.edge));
+      expect(Array.from(got.face), `second cage's face factors, ${pool.threads} threads`).toEqual(Array.from(factors2.face));
+      expect(
+        Buffer.from(pool.surface.points.buffer).equals(Buffer.from(points2.buffer)),
+        `second cage's points, ${pool.threads} threads`,
+      ).toBe(true);
+      pool.setCage(moved); // its rings pending until the points are read
+    }
+    single.setCage(moved);
+    for (const pool of pools) {
+      expect(
+        Buffer.from(pool.surface.points.buffer).equals(Buffer.from(single.surface.points.buffer)),
+        `points read first, ${pool.threads} threads`,
+      ).toBe(true);
     }
   });
 });
