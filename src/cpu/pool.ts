@@ -90,6 +90,7 @@ export class CpuPool {
   private readonly fast: FastSurface;
   /** setCage ran the plan points but not yet the ring iteration (the next job runs it on its threads). */
   private ringsPending = false;
+  private lastUniform: Extract<TessJob, { kind: 'uniform' }> | undefined;
   readonly layout: TessLayout;
   private normalCage: NormalCage | undefined;
   private normalLayout: TessLayout | undefined;
@@ -195,7 +196,9 @@ export class CpuPool {
   }
 
   uniform(segments: number, opts: CpuTessellateOptions = {}): Promise<Tessellation & { threads: number }> {
-    return this.run(uniformJob(this.plan.base, this.layout, segments), opts);
+    // The offsets depend on K alone (the topology is fixed): kept for the next frame at the same K.
+    if (this.lastUniform?.K !== segments) this.lastUniform = uniformJob(this.plan.base, this.layout, segments);
+    return this.run(this.lastUniform, opts);
   }
 
   adaptive(factors: AdaptiveFactors, opts: CpuTessellateOptions = {}): Promise<Tessellation & { threads: number }> {
@@ -293,6 +296,10 @@ export class CpuPool {
         }, fail);
         give(w);
       }
+      // A second range queued behind each worker's first: it starts the next as soon as it is
+      // done, not after a round trip through this thread (a millisecond or more when the machine
+      // is loaded). Which worker writes which range does not change a byte.
+      for (const w of workers) give(w);
     });
   }
 

@@ -33,7 +33,7 @@ export type TessJob =
 const MAX_INDEX = 0xffffffff;
 
 /** Offsets of a uniform tessellation with K segments (the checks and errors of tessellateUniform). */
-export function uniformJob(base: Level, layout: TessLayout, segments: number): TessJob {
+export function uniformJob(base: Level, layout: TessLayout, segments: number): Extract<TessJob, { kind: 'uniform' }> {
   const K = segments;
   if (!Number.isInteger(K) || K < 1 || K > 1024) throw new CcError('option', `segments must be an integer from 1 to 1024, got ${segments}`);
   const nF = base.numFaces;
@@ -134,6 +134,42 @@ function writeUniformFaces(
       }
     }
   };
+  /**
+   * emitGrid(K) for a quad whose interior point (i, j), 0 < i, j < K, is block + (j − 1)(K − 1) +
+   * i − 1: the same triangles in the same order, the interior indices by arithmetic (only the
+   * grid's border is filled).
+   */
+  const emitQuad = (G: number, block: number): void => {
+    const w = G + 1;
+    const g1 = G - 1;
+    for (let j = 0; j < G; j++) {
+      const inner = j > 0 && j < G - 1;
+      for (let i = 0; i < G; i++) {
+        let a: number;
+        let b: number;
+        let c: number;
+        let d: number;
+        if (inner && i > 0 && i < G - 1) {
+          a = block + (j - 1) * g1 + i - 1;
+          b = a + 1;
+          d = a + g1;
+          c = d + 1;
+        } else {
+          a = grid[j * w + i]!;
+          b = grid[j * w + i + 1]!;
+          c = grid[(j + 1) * w + i + 1]!;
+          d = grid[(j + 1) * w + i]!;
+        }
+        triangles[tri] = a;
+        triangles[tri + 1] = b;
+        triangles[tri + 2] = c;
+        triangles[tri + 3] = a;
+        triangles[tri + 4] = c;
+        triangles[tri + 5] = d;
+        tri += 6;
+      }
+    }
+  };
   for (let f = f0; f < f1; f++) {
     if (!faceUsed[f]) continue;
     const o = fo[f]!;
@@ -178,11 +214,15 @@ function writeUniformFaces(
         grid[K * w + (K - t)] = edgePoint(fe[o + 2]!, c2, t);
         grid[(K - t) * w] = edgePoint(fe[o + 3]!, c3, t);
       }
-      for (let j = 1; j < K; j++) {
-        const row = block + (j - 1) * (K - 1) - 1;
-        for (let i = 1; i < K; i++) grid[j * w + i] = row + i;
+      // The interior points next to the border (the border cells' inner corners): the rest goes by arithmetic.
+      const inner = (i: number, j: number): number => block + (j - 1) * (K - 1) + i - 1;
+      for (let t = 1; t < K; t++) {
+        grid[w + t] = inner(t, 1);
+        grid[(K - 1) * w + t] = inner(t, K - 1);
+        grid[t * w + 1] = inner(1, t);
+        grid[t * w + K - 1] = inner(K - 1, t);
       }
-      emitGrid(K);
+      emitQuad(K, block);
     } else {
       const m1 = M - 1;
       const spokes = block + 1;

@@ -24,6 +24,7 @@ export class CpuTessellator {
   readonly layout: TessLayout;
   private normalCage: NormalCage | undefined;
   private normalLayout: TessLayout | undefined;
+  private lastUniform: Extract<TessJob, { kind: 'uniform' }> | undefined;
 
   /**
    * `descent`: the plan's compiled descent (compiled here when left out — once per topology;
@@ -49,7 +50,9 @@ export class CpuTessellator {
 
   /** K × K per quad ptex face (K/2 for the ptex faces of triangles and n-gons): tessellateUniform's output. */
   uniform(segments: number, opts: CpuTessellateOptions = {}): Tessellation {
-    return this.run(uniformJob(this.plan.base, this.layout, segments), opts);
+    // The offsets depend on K alone (the topology is fixed): kept for the next frame at the same K.
+    if (this.lastUniform?.K !== segments) this.lastUniform = uniformJob(this.plan.base, this.layout, segments);
+    return this.run(this.lastUniform, opts);
   }
 
   /** The adaptive factor pass (tess/factors.ts adaptiveFactors) over this surface. */
