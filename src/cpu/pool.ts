@@ -88,8 +88,6 @@ export class CpuPool {
   /** Threads the tessellator may use. */
   readonly threads: number;
   private readonly fast: FastSurface;
-  /** setCage ran the plan points but not yet the ring iteration (the next job runs it on its threads). */
-  private ringsPending = false;
   private lastUniform: Extract<TessJob, { kind: 'uniform' }> | undefined;
   readonly layout: TessLayout;
   private normalCage: NormalCage | undefined;
@@ -119,51 +117,33 @@ export class CpuPool {
 
   /** The fast surface over the current cage (its subdivision pass complete). */
   get surface(): FastSurface {
-    this.ringsHere();
+    this.fast.completeRings();
     return this.fast;
   }
 
   /**
    * New cage positions (same topology): the subdivision pass into the shared points — the plan
-   * points and the descent's waves here; with several threads the ring iteration waits for the
-   * next job, which splits the rings between its threads (each ring reads only its sources and
-   * its own points: the same bits whatever the split).
+   * points and the descent's waves here; the ring iteration waits for the next job, which runs
+   * it as deep as it reads (a uniform grid at K: gridRingSteps, as the GPU) and with several
+   * threads splits the rings between them (each ring reads only its sources and its own
+   * points: the same bits whatever the split).
    */
   setCage(cagePositions: Float64Array): void {
-    if (this.threads > 1 && this.fast.rings.numRings > 0) {
-      this.fast.setPlanPoints(cagePositions);
-      this.ringsPending = true;
-    } else this.fast.setCage(cagePositions);
+    this.fast.setPlanPoints(cagePositions);
   }
 
-  /** The pending ring iteration on this thread. */
-  private ringsHere(): void {
-    if (!this.ringsPending) return;
-    this.ringsPending = false;
-    this.fast.rings.run(this.fast.points);
-  }
-
-  /** The pending ring iteration on up to `threads` threads (fewer for few ring points, unless minWorkPerThread is 0). */
-  private async settleRings(threads: number): Promise<void> {
-    if (!this.ringsPending) return;
-    const rings = this.fast.rings;
+  /** The ring iteration up to `steps` block steps on up to `threads` threads (fewer for few ring points, unless minWorkPerThread is 0). */
+  private async settleRings(threads: number, steps = Number.POSITIVE_INFINITY): Promise<void> {
+    const fast = this.fast;
+    if (fast.ringSteps >= steps) return;
+    const rings = fast.rings;
     const points = rings.ringWork[rings.numRings]!;
     const t = this.minWork === 0 ? threads : Math.min(threads, Math.max(1, Math.floor(points / MIN_RING_POINTS_PER_THREAD)));
-    if (t === 1) return this.ringsHere();
-    this.ringsPending = false;
+    if (t === 1) return fast.completeRings(steps);
     const chunks = Math.max(t, Math.min(4 * t, Math.ceil(points / MIN_RING_CHUNK)));
-    try {
-      await this.dispatch(
-        t,
-        { kind: 'rings' },
-        workChunks((k) => rings.ringWork[k]!, rings.numRings, chunks),
-        {},
-      );
-    } catch (e) {
-      this.ringsPending = true; // run again by the next job
-      throw e;
-    }
-    this.fast.pointsChanged();
+    const bounds = workChunks((k) => rings.ringWork[k]!, rings.numRings, chunks);
+    await this.dispatch(t, { kind: 'rings', from: Math.max(0, fast.ringSteps), to: steps }, bounds, {});
+    fast.ringsRan(steps);
   }
 
   /**
@@ -231,7 +211,7 @@ export class CpuPool {
   private async run(job: TessJob, opts: CpuTessellateOptions): Promise<Tessellation & { threads: number }> {
     const nF = this.plan.base.numFaces;
     const threads = this.threadsFor(job.vertices + job.triangles);
-    await this.settleRings(threads);
+    await this.settleRings(threads, job.kind === 'uniform' ? this.fast.uniformRingSteps(job.K) : Number.POSITIVE_INFINITY);
     if (threads === 1) {
       const out = allocateOutput(job);
       const bounds = opts.onProgress ? faceChunks(job, nF, 20) : [0, nF];

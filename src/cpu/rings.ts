@@ -96,20 +96,27 @@ export class FastRings {
   }
 
   /**
-   * Rings [r0, r1) (in ringFirst's order) into P. A ring reads only its sources (plan and derived
-   * points) and its own points, so rings can go to different threads in any split: the same bits.
+   * Rings [r0, r1) (in ringFirst's order) into P, block steps [from, to) of each (to: at most its
+   * own blocks − 1): from = 0 copies block 0 from the sources and makes the first block's limit
+   * points; a ring that reaches its last block gets that block's limit points, normals and
+   * Gregory points. So a pass may stop short (a uniform grid reads no deeper:
+   * plan/descent.ts gridRingSteps, as the GPU's ringStepsFor) and a later one complete it.
+   * A ring reads only its sources (plan and derived points) and its own points, so rings can go
+   * to different threads in any split, and the steps to any passes: the same bits.
    */
-  runRings(P: Float64Array, r0: number, r1: number): void {
+  runRings(P: Float64Array, r0: number, r1: number, from = 0, to = Number.POSITIVE_INFINITY): void {
     const d = this.d;
     if (P.length < 3 * (d.ringPointBase + d.numRingPoints)) throw new CcError('option', 'FastRings: the point buffer is too short');
     const c = this.copies;
     const rf = this.ringFirst;
-    for (let k = 2 * this.copyAt[rf[r0]!]!, end = 2 * this.copyAt[rf[r1]!]!; k < end; k += 2) {
-      const to = 3 * c[k]!;
-      const from = 3 * c[k + 1]!;
-      P[to] = P[from]!;
-      P[to + 1] = P[from + 1]!;
-      P[to + 2] = P[from + 2]!;
+    if (from === 0) {
+      for (let k = 2 * this.copyAt[rf[r0]!]!, end = 2 * this.copyAt[rf[r1]!]!; k < end; k += 2) {
+        const to = 3 * c[k]!;
+        const from = 3 * c[k + 1]!;
+        P[to] = P[from]!;
+        P[to + 1] = P[from + 1]!;
+        P[to + 2] = P[from + 2]!;
+      }
     }
     // Ring by ring (its sectors' threads are contiguous): every step of one ring while its blocks
     // are in cache — the GPU's order (step by step over all rings) streams every ring's points
@@ -118,10 +125,13 @@ export class FastRings {
       const first = rf[r]!;
       const R = RING_STRIDE * d.ringThreads[first]!;
       const n = d.rings[R]!;
-      const steps = d.rings[R + 2]! - 1;
-      for (let step = 0; step < steps; step++) for (let th = first; th < first + n; th++) this.step(P, th, step);
-      this.ringConstants(n);
-      for (let th = first; th < first + n; th++) this.limits(P, th);
+      const full = d.rings[R + 2]! - 1;
+      if (from > 0 && from >= full) continue; // complete since an earlier pass
+      const end = Math.min(to, full);
+      for (let step = from; step < end; step++) for (let th = first; th < first + n; th++) this.step(P, th, step);
+      const last = end === full;
+      if (last) this.ringConstants(n);
+      for (let th = first; th < first + n; th++) this.limits(P, th, from === 0, last);
     }
   }
 
@@ -196,7 +206,7 @@ export class FastRings {
   }
 
   /** The limit points (and, sector 0, the EV's limit points and unit normal) a ring's cells read (ringLimits). */
-  private limits(P: Float64Array, th: number): void {
+  private limits(P: Float64Array, th: number, firstBlock: boolean, lastBlock: boolean): void {
     const t = this.thread;
     const n = t[7 * th]!;
     const blocks = t[7 * th + 1]!;
@@ -207,6 +217,7 @@ export class FastRings {
     const s = this.slots;
     const at = 12 * th;
     for (let last = 0; last < 2; last++) {
+      if (last ? !lastBlock : !firstBlock) continue;
       const from = first + (last ? blocks - 1 : 0) * size;
       for (let b = 0; b < 2; b++) {
         // The regular limit mask at (1, b), b = 0: e_i, b = 1: f_i; its 3 × 3 lattice at 3(y + 1) + x.
@@ -231,7 +242,7 @@ export class FastRings {
     // The unit limit normals of e_i and f_i at the last block (the innermost cells' corners):
     // the B-spline tangents along a and b of a regular vertex, (1, 4, 1)-weighted differences.
     const lastFrom = first + (blocks - 1) * size;
-    for (let b = 0; b < 2; b++) {
+    for (let b = 0; b < 2 && lastBlock; b++) {
       const r = at + 3 * b;
       // Lattice slots 0..8 of row b − 1..b + 1 (no closures or arrays: this runs per sector and frame).
       const d0 = 3 * (lastFrom + s[r]!);
@@ -250,9 +261,10 @@ export class FastRings {
       unitCross(T, P, 3 * (extra + ringSectorNormal(n, i, b)));
     }
     // The innermost cell's Gregory patch (DescentEvaluator.ringGregory), sectors i and i + 1 seen from each.
-    this.gregory(P, th, n, i, lastFrom, extra + ringSectorGregory(n, i));
+    if (lastBlock) this.gregory(P, th, n, i, lastFrom, extra + ringSectorGregory(n, i));
     if (i !== 0) return;
     for (let last = 0; last < 2; last++) {
+      if (last ? !lastBlock : !firstBlock) continue;
       const from = first + (last ? blocks - 1 : 0) * size;
       for (let c = 0; c < 3; c++) {
         const v0 = P[3 * from + c]!;
@@ -265,6 +277,7 @@ export class FastRings {
         P[3 * (extra + last) + c] = v0 + (4 * se + sf) / (n * (n + 5));
       }
     }
+    if (!firstBlock) return;
     // The EV's unit limit normal at the first block: the tangent masks (limitMasks.ts) on offsets from the EV.
     const cosT = this.cosSin[3 * th]!;
     const sinT = this.cosSin[3 * th + 1]!;

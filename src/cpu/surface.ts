@@ -18,7 +18,7 @@
  */
 import { bsplineWeights, curveWeights } from '../eval/bspline.js';
 import { DescentEvaluator, normalFromDerivatives } from '../eval/descentEval.js';
-import { type Descent, regionPatch } from '../plan/descent.js';
+import { type Descent, gridRingSteps, regionPatch } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
 import { CellKind, NO_LINES, RING_STRIDE } from '../plan/records.js';
 import { CORNER_X, CORNER_Y, QUADRANT_CORNER, ringBlockSize, ringPatchLattice, ringSlotAround } from '../plan/sectorRing.js';
@@ -112,7 +112,34 @@ export class FastSurface {
    */
   setCage(cagePositions: Float64Array): void {
     this.setPlanPoints(cagePositions);
-    this.rings.run(this.points);
+    this.completeRings();
+  }
+
+  /**
+   * Block steps every ring holds since the last setPlanPoints (−1: none; Infinity: all — the
+   * surface complete). Set by completeRings, or by whoever ran the rings' ranges elsewhere
+   * (CpuPool's workers) through `ringsRan`.
+   */
+  ringSteps = Number.POSITIVE_INFINITY;
+  private gridSteps: ((K: number) => number) | null = null;
+
+  /** Ring steps a uniform grid at K reads (gridRingSteps, the GPU's ringStepsFor): deeper blocks are not sampled. */
+  uniformRingSteps(K: number): number {
+    this.gridSteps ??= gridRingSteps(this.plan, this.descent);
+    return this.gridSteps(Math.max(1, K));
+  }
+
+  /** The ring iteration on this thread up to `steps` block steps (default: all), from where it stands. */
+  completeRings(steps = Number.POSITIVE_INFINITY): void {
+    if (this.ringSteps >= steps) return;
+    this.rings.runRings(this.points, 0, this.rings.numRings, Math.max(0, this.ringSteps), steps);
+    this.ringsRan(steps);
+  }
+
+  /** The rings now hold `steps` block steps (run here or on other threads into the shared points). */
+  ringsRan(steps: number): void {
+    this.ringSteps = steps;
+    this.pointsChanged();
   }
 
   /**
@@ -126,6 +153,7 @@ export class FastSurface {
     }
     this.loadedPatch = -1;
     this.loadedRing = -1;
+    this.ringSteps = -1;
     applyPlanStencils(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, plan.numBaseVertices, cagePositions, P);
     applyStencilRows(d.pointOffsets, d.pointSources, d.pointWeights, P, P, d.numPlanPoints);
   }

@@ -20,7 +20,7 @@ export interface CpuTessellateOptions {
 }
 
 export class CpuTessellator {
-  readonly surface: FastSurface;
+  private readonly fast: FastSurface;
   readonly layout: TessLayout;
   private normalCage: NormalCage | undefined;
   private normalLayout: TessLayout | undefined;
@@ -35,23 +35,33 @@ export class CpuTessellator {
     cagePositions: Float64Array,
     descent?: Descent,
   ) {
-    this.surface = new FastSurface(plan, descent ?? compileDescent(plan), cagePositions);
+    this.fast = new FastSurface(plan, descent ?? compileDescent(plan), cagePositions);
     this.layout = tessLayout(plan, plan.base);
   }
 
-  get descent(): Descent {
-    return this.surface.descent;
+  /** The fast surface over the current cage (its ring iteration complete). */
+  get surface(): FastSurface {
+    this.fast.completeRings();
+    return this.fast;
   }
 
-  /** New cage positions (same topology): the subdivision pass once, in float64. */
+  get descent(): Descent {
+    return this.fast.descent;
+  }
+
+  /**
+   * New cage positions (same topology): the subdivision pass once, in float64 — its ring
+   * iteration as deep as the next output reads (a uniform grid at K: gridRingSteps, as the GPU).
+   */
   setCage(cagePositions: Float64Array): void {
-    this.surface.setCage(cagePositions);
+    this.fast.setPlanPoints(cagePositions);
   }
 
   /** K × K per quad ptex face (K/2 for the ptex faces of triangles and n-gons): tessellateUniform's output. */
   uniform(segments: number, opts: CpuTessellateOptions = {}): Tessellation {
     // The offsets depend on K alone (the topology is fixed): kept for the next frame at the same K.
     if (this.lastUniform?.K !== segments) this.lastUniform = uniformJob(this.plan.base, this.layout, segments);
+    this.fast.completeRings(this.fast.uniformRingSteps(segments));
     return this.run(this.lastUniform, opts);
   }
 
@@ -73,7 +83,9 @@ export class CpuTessellator {
 
   /** Adaptive output for these factors: tessellateAdaptive's output. */
   adaptive(factors: AdaptiveFactors, opts: CpuTessellateOptions = {}): Tessellation {
-    return this.run(adaptiveJob(this.plan.base, this.layout, factors), opts);
+    const job = adaptiveJob(this.plan.base, this.layout, factors);
+    this.fast.completeRings();
+    return this.run(job, opts);
   }
 
   private run(job: TessJob, opts: CpuTessellateOptions): Tessellation {
@@ -82,7 +94,7 @@ export class CpuTessellator {
     // Chunks only to report progress between them (the bytes do not depend on them).
     const bounds = opts.onProgress ? faceChunks(job, nF, 20) : [0, nF];
     for (let c = 0; c + 1 < bounds.length; c++) {
-      writeFaces(this.surface, this.plan, this.plan.base, this.layout, job, bounds[c]!, bounds[c + 1]!, out);
+      writeFaces(this.fast, this.plan, this.plan.base, this.layout, job, bounds[c]!, bounds[c + 1]!, out);
       opts.onProgress?.('tessellate', bounds[c + 1]! / nF);
     }
     return out;

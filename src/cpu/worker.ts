@@ -20,7 +20,7 @@ export type WorkerRequest =
   | { kind: 'init'; plan: Plan; descent: Descent; points: Float64Array }
   | { kind: 'job'; job: TessJob; out: TessOutput }
   | { kind: 'bounds'; settings: AdaptiveSettings; out: FaceBounds }
-  | { kind: 'rings' }
+  | { kind: 'rings'; from: number; to: number }
   | { kind: 'faces'; id: number; start: number; end: number };
 
 export type WorkerReply = { kind: 'done'; id: number } | { kind: 'error'; id: number; message: string };
@@ -33,7 +33,7 @@ export function workerHandler(): (m: WorkerRequest) => WorkerReply | null {
   let job: TessJob | null = null;
   let out: TessOutput | null = null;
   let bounds: { settings: AdaptiveSettings; out: FaceBounds } | null = null;
-  let rings = false;
+  let rings: { from: number; to: number } | null = null;
   return (m) => {
     if (m.kind === 'init') {
       plan = m.plan;
@@ -42,7 +42,7 @@ export function workerHandler(): (m: WorkerRequest) => WorkerReply | null {
       return null;
     }
     if (m.kind === 'job' || m.kind === 'bounds' || m.kind === 'rings') {
-      rings = m.kind === 'rings';
+      rings = m.kind === 'rings' ? { from: m.from, to: m.to } : null;
       job = m.kind === 'job' ? m.job : null;
       out = m.kind === 'job' ? m.out : null;
       bounds = m.kind === 'bounds' ? { settings: m.settings, out: m.out } : null;
@@ -51,7 +51,7 @@ export function workerHandler(): (m: WorkerRequest) => WorkerReply | null {
     }
     try {
       if (!surface || !plan || !layout || !((job && out) || bounds || rings)) throw new Error('worker: faces before init and job');
-      if (rings) surface.rings.runRings(surface.points, m.start, m.end);
+      if (rings) surface.rings.runRings(surface.points, m.start, m.end, rings.from, rings.to);
       else if (bounds) boundFaces(plan, plan.base, layout, surface, bounds.settings, m.start, m.end, bounds.out);
       else writeFaces(surface, plan, plan.base, layout, job!, m.start, m.end, out!);
       return { kind: 'done', id: m.id };

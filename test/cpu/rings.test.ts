@@ -8,6 +8,9 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, test } from 'vitest';
 import { FastRings } from '../../src/cpu/rings.js';
+import { CpuTessellator } from '../../src/cpu/tessellator.js';
+import { bounds, frameCamera, viewProjection } from '../../src/gpu/camera.js';
+import { CpuThreads } from '../../src/node/cpuThreads.js';
 import { DescentEvaluator } from '../../src/eval/descentEval.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import { parseObj } from '../../src/mesh/obj.js';
@@ -48,4 +51,57 @@ describe('FastRings = the mirror ring pass', () => {
     expect(r.floats).toBeGreaterThan(0);
     expect(r.differing).toBe(0);
   });
+});
+
+describe('a uniform frame steps the rings only as deep as its grid reads', () => {
+  const same = (a: Float64Array | Uint32Array, b: Float64Array | Uint32Array) =>
+    Buffer.from(a.buffer, a.byteOffset, a.byteLength).equals(Buffer.from(b.buffer, b.byteOffset, b.byteLength));
+  test.each(['catmark_pole8', 'catmark_hole_test1'])(
+    '%s: the bytes of the full pass, then completed for adaptive',
+    { timeout: 120_000 },
+    async (name) => {
+      const file = `../shared/meshes/opensubdiv/${name}.obj`;
+      const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
+      const plan = buildPlan(cage);
+      const descent = compileDescent(plan);
+      const moved = cage.positions.map((x, i) => x + 0.03 * Math.sin(3 * i));
+      const full = new CpuTessellator(plan, moved, descent); // the constructor's pass is complete
+      const one = new CpuTessellator(plan, cage.positions, descent);
+      const pool = new CpuThreads(plan, cage.positions, { descent, threads: 2, minWorkPerThread: 0 });
+      try {
+        const box = bounds(moved);
+        const camera = frameCamera(box.min, box.max, 400, 300);
+        const factors = full.factors({
+          viewProjection: viewProjection(camera, 400, 300),
+          eye: camera.eye,
+          width: 400,
+          height: 300,
+          errorPx: 0.5,
+        });
+        for (const K of [2, 4, 8]) {
+          const want = full.uniform(K);
+          one.setCage(moved);
+          pool.setCage(moved);
+          const got = [one.uniform(K), await pool.uniform(K)];
+          // Short of the rings' deepest blocks (the test would not hold the shortcut otherwise).
+          const steps = one['fast'].ringSteps;
+          expect(steps, `K = ${K}`).toBeLessThan(Number.POSITIVE_INFINITY);
+          expect(steps).toBe(pool['fast'].ringSteps);
+          for (const g of got) {
+            expect(
+              same(g.positions, want.positions) && same(g.normals, want.normals) && same(g.triangles, want.triangles),
+              `uniform K = ${K}`,
+            ).toBe(true);
+          }
+          // The next adaptive frame completes the rings (on the pool's threads): the full pass's bytes.
+          const wantA = full.adaptive(factors);
+          for (const g of [one.adaptive(factors), await pool.adaptive(factors)]) {
+            expect(same(g.positions, wantA.positions) && same(g.normals, wantA.normals), `adaptive after K = ${K}`).toBe(true);
+          }
+        }
+      } finally {
+        await pool.close();
+      }
+    },
+  );
 });
