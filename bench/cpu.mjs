@@ -10,7 +10,7 @@
 // Threads: at most --threads (default every core), as many as CpuThreads picks for the output
 // (fewer for small ones), and OpenSubdiv on the same number.
 //
-// usage: node bench/cpu.mjs [--model suzanne|bigguy|monsterfrog|imrod] [--threads N] [--reps R] [--no-doc]
+// usage: node bench/cpu.mjs [--model suzanne|bigguy|monsterfrog|imrod] [--threads N] [--reps R] [--idle-ms MS] [--no-doc]
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { cpus, loadavg, tmpdir } from 'node:os';
@@ -29,6 +29,8 @@ const models = opt('model') ? [opt('model')] : Object.keys(K_OF);
 const threads = Number(opt('threads', String(cpus().length)));
 const reps = Number(opt('reps', '7'));
 const writeDoc = !argv.includes('--no-doc');
+/** Milliseconds idle before each timed frame (ours; OpenSubdiv's frames start a fresh process). */
+const IDLE_MS = Number(opt('idle-ms', '50'));
 
 const { parseObj } = await import('../dist/mesh/obj.js');
 const { buildPlan } = await import('../dist/plan/plan.js');
@@ -87,6 +89,10 @@ for (const name of models) {
     await fn(); // warm-up: worker start, JIT
     const ms = [];
     for (let r = 0; r < reps; r++) {
+      // An idle gap before each frame, as OpenSubdiv's side has (a fresh process per frame): on a
+      // loaded machine the scheduler runs a task that just woke at once, and preempts one that has
+      // run for seconds, so back-to-back frames would be timed under a handicap the peer has not.
+      await new Promise((resolve) => setTimeout(resolve, IDLE_MS));
       const t0 = performance.now();
       await fn();
       ms.push(performance.now() - t0);
@@ -173,7 +179,7 @@ const table = `Measured ${first?.date ?? ''}, commit ${first?.commit ?? ''}, ${c
   .map((r) => `${r.load[0].toFixed(1)} → ${r.load[1].toFixed(1)}`)
   .join(
     ', ',
-  )} (other jobs on the machine slow both sides alike; ratios are from the same run of each model). Both sides on the same threads (the threads column: at most ${threads}; the CPU tessellator's own choice, fewer for outputs under 50 000 vertices + triangles per thread, and OpenSubdiv on as many); the best of ${reps} frames after a warm-up on both sides (on a machine this loaded a median moves by ±50 % from run to run; the best frame is the least disturbed one).
+  )} (other jobs on the machine slow both sides alike; ratios are from the same run of each model). Both sides on the same threads (the threads column: at most ${threads}; the CPU tessellator's own choice, fewer for outputs under 50 000 vertices + triangles per thread, and OpenSubdiv on as many); the best of ${reps} frames after a warm-up on both sides, each of ours after ${IDLE_MS} ms idle as OpenSubdiv's each start a fresh process (on a loaded machine the scheduler preempts a task that has run for seconds, not one that just woke); on a machine this loaded a median moves by ±50 % from run to run; the best frame is the least disturbed one.
 
 | mesh | mode | tris | vertices | threads | ours ms / frame | ours ns / vertex | ours tri/ms | OpenSubdiv ms (stencils + EvaluateBasis) | OpenSubdiv ns / vertex | OpenSubdiv tri/ms | ours / OpenSubdiv |
 | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |
