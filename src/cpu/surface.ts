@@ -18,7 +18,7 @@
  */
 import { bsplineWeights, curveWeights } from '../eval/bspline.js';
 import { DescentEvaluator, normalFromDerivatives } from '../eval/descentEval.js';
-import { type Descent, regionPatch } from '../plan/descent.js';
+import { type Descent, gridRingSteps, regionPatch } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
 import { CellKind, NO_LINES, RING_STRIDE } from '../plan/records.js';
 import { CORNER_X, CORNER_Y, QUADRANT_CORNER, ringBlockSize, ringPatchLattice, ringSlotAround } from '../plan/sectorRing.js';
@@ -41,7 +41,8 @@ export class FastSurface {
   /** The mirror, for the points that go one by one (and the subdivision pass). */
   private readonly mirror: DescentEvaluator;
   readonly points: Float64Array;
-  private readonly rings: FastRings;
+  /** The ring iteration of the subdivision pass (its rings can be split between threads: CpuPool). */
+  readonly rings: FastRings;
   private readonly sample = new Float64Array(12);
   /** The 16 control points of the current stored patch (x, y, z each; zero beyond an infinitely sharp line). */
   private readonly cps = new Float64Array(48);
@@ -110,15 +111,51 @@ export class FastSurface {
    * its stencil over the cage, the descent's waves in order, then the ring iteration (FastRings).
    */
   setCage(cagePositions: Float64Array): void {
+    this.setPlanPoints(cagePositions);
+    this.completeRings();
+  }
+
+  /**
+   * Block steps every ring holds since the last setPlanPoints (−1: none; Infinity: all — the
+   * surface complete). Set by completeRings, or by whoever ran the rings' ranges elsewhere
+   * (CpuPool's workers) through `ringsRan`.
+   */
+  ringSteps = Number.POSITIVE_INFINITY;
+  private gridSteps: ((K: number) => number) | null = null;
+
+  /** Ring steps a uniform grid at K reads (gridRingSteps, the GPU's ringStepsFor): deeper blocks are not sampled. */
+  uniformRingSteps(K: number): number {
+    this.gridSteps ??= gridRingSteps(this.plan, this.descent);
+    return this.gridSteps(Math.max(1, K));
+  }
+
+  /** The ring iteration on this thread up to `steps` block steps (default: all), from where it stands. */
+  completeRings(steps = Number.POSITIVE_INFINITY): void {
+    if (this.ringSteps >= steps) return;
+    this.rings.runRings(this.points, 0, this.rings.numRings, Math.max(0, this.ringSteps), steps);
+    this.ringsRan(steps);
+  }
+
+  /** The rings now hold `steps` block steps (run here or on other threads into the shared points). */
+  ringsRan(steps: number): void {
+    this.ringSteps = steps;
+    this.pointsChanged();
+  }
+
+  /**
+   * The subdivision pass without its ring iteration: the plan points and the descent's waves.
+   * The rings then run by ranges (`rings.runRings`, on any threads) before the surface is read.
+   */
+  setPlanPoints(cagePositions: Float64Array): void {
     const { plan, descent: d, points: P } = this;
     if (cagePositions.length !== plan.numBaseVertices * 3) {
       throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cagePositions.length / 3}`);
     }
     this.loadedPatch = -1;
     this.loadedRing = -1;
+    this.ringSteps = -1;
     applyPlanStencils(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, plan.numBaseVertices, cagePositions, P);
     applyStencilRows(d.pointOffsets, d.pointSources, d.pointWeights, P, P, d.numPlanPoints);
-    this.rings.run(P);
   }
 
   /** The shared points changed under this evaluator (another thread ran setCage): forget what it loaded from them. */
