@@ -68,6 +68,14 @@ const FACTOR_WORK_PER_UNIT = 30;
  * machine). Imrod's pass is 158 000 units.
  */
 const FACTOR_START_UNITS = 20_000;
+/**
+ * Ring points (FastRings: about 15 ns each on one thread) per thread below which the ring
+ * iteration runs on fewer threads: a round of messages costs about a millisecond on a loaded
+ * machine. Suzanne's 66 000 run here, Big Guy's 116 000 on two threads, Imrod's 3.3 million on all.
+ */
+const MIN_RING_POINTS_PER_THREAD = 50_000;
+/** Ring points below which a range of rings is not split further. */
+const MIN_RING_CHUNK = 20_000;
 
 /** Whether this thread can share memory with workers (Node; a cross-origin isolated page). */
 export function canShareMemory(): boolean {
@@ -79,7 +87,8 @@ export function canShareMemory(): boolean {
 export class CpuPool {
   /** Threads the tessellator may use. */
   readonly threads: number;
-  readonly surface: FastSurface;
+  private readonly fast: FastSurface;
+  private lastUniform: Extract<TessJob, { kind: 'uniform' }> | undefined;
   readonly layout: TessLayout;
   private normalCage: NormalCage | undefined;
   private normalLayout: TessLayout | undefined;
@@ -102,13 +111,39 @@ export class CpuPool {
     const descent = opts.descent ?? compileDescent(plan);
     const n = 3 * descentPointCount(descent);
     const points = this.threads > 1 ? new Float64Array(new SharedArrayBuffer(8 * n)) : new Float64Array(n);
-    this.surface = new FastSurface(plan, descent, cagePositions, points);
+    this.fast = new FastSurface(plan, descent, cagePositions, points);
     this.layout = tessLayout(plan, plan.base);
   }
 
-  /** New cage positions (same topology): the subdivision pass, on this thread, into the shared points. */
+  /** The fast surface over the current cage (its subdivision pass complete). */
+  get surface(): FastSurface {
+    this.fast.completeRings();
+    return this.fast;
+  }
+
+  /**
+   * New cage positions (same topology): the subdivision pass into the shared points — the plan
+   * points and the descent's waves here; the ring iteration waits for the next job, which runs
+   * it as deep as it reads (a uniform grid at K: gridRingSteps, as the GPU) and with several
+   * threads splits the rings between them (each ring reads only its sources and its own
+   * points: the same bits whatever the split).
+   */
   setCage(cagePositions: Float64Array): void {
-    this.surface.setCage(cagePositions);
+    this.fast.setPlanPoints(cagePositions);
+  }
+
+  /** The ring iteration up to `steps` block steps on up to `threads` threads (fewer for few ring points, unless minWorkPerThread is 0). */
+  private async settleRings(threads: number, steps = Number.POSITIVE_INFINITY): Promise<void> {
+    const fast = this.fast;
+    if (fast.ringSteps >= steps) return;
+    const rings = fast.rings;
+    const points = rings.ringWork[rings.numRings]!;
+    const t = this.minWork === 0 ? threads : Math.min(threads, Math.max(1, Math.floor(points / MIN_RING_POINTS_PER_THREAD)));
+    if (t === 1) return fast.completeRings(steps);
+    const chunks = Math.max(t, Math.min(4 * t, Math.ceil(points / MIN_RING_CHUNK)));
+    const bounds = workChunks((k) => rings.ringWork[k]!, rings.numRings, chunks);
+    await this.dispatch(t, { kind: 'rings', from: Math.max(0, fast.ringSteps), to: steps }, bounds, {});
+    fast.ringsRan(steps);
   }
 
   /**
@@ -126,8 +161,9 @@ export class CpuPool {
     const wanted = this.threadsFor(FACTOR_WORK_PER_UNIT * work[nF]!);
     const start = work[nF]! >= FACTOR_START_UNITS || this.minWork === 0;
     const threads = start ? wanted : Math.min(wanted, Math.max(1, this.workers.length));
+    await this.settleRings(threads);
     const out = allocateFaceBounds(base, threads > 1);
-    if (threads === 1) boundFaces(plan, base, layout, this.surface, settings, 0, nF, out);
+    if (threads === 1) boundFaces(plan, base, layout, this.fast, settings, 0, nF, out);
     else {
       const chunks = Math.max(
         threads,
@@ -140,7 +176,9 @@ export class CpuPool {
   }
 
   uniform(segments: number, opts: CpuTessellateOptions = {}): Promise<Tessellation & { threads: number }> {
-    return this.run(uniformJob(this.plan.base, this.layout, segments), opts);
+    // The offsets depend on K alone (the topology is fixed): kept for the next frame at the same K.
+    if (this.lastUniform?.K !== segments) this.lastUniform = uniformJob(this.plan.base, this.layout, segments);
+    return this.run(this.lastUniform, opts);
   }
 
   adaptive(factors: AdaptiveFactors, opts: CpuTessellateOptions = {}): Promise<Tessellation & { threads: number }> {
@@ -173,11 +211,12 @@ export class CpuPool {
   private async run(job: TessJob, opts: CpuTessellateOptions): Promise<Tessellation & { threads: number }> {
     const nF = this.plan.base.numFaces;
     const threads = this.threadsFor(job.vertices + job.triangles);
+    await this.settleRings(threads, job.kind === 'uniform' ? this.fast.uniformRingSteps(job.K) : Number.POSITIVE_INFINITY);
     if (threads === 1) {
       const out = allocateOutput(job);
       const bounds = opts.onProgress ? faceChunks(job, nF, 20) : [0, nF];
       for (let c = 0; c + 1 < bounds.length; c++) {
-        writeFaces(this.surface, this.plan, this.plan.base, this.layout, job, bounds[c]!, bounds[c + 1]!, out);
+        writeFaces(this.fast, this.plan, this.plan.base, this.layout, job, bounds[c]!, bounds[c + 1]!, out);
         opts.onProgress?.('tessellate', bounds[c + 1]! / nF);
       }
       return { ...out, threads };
@@ -197,7 +236,7 @@ export class CpuPool {
     for (const w of workers) w.hold();
     for (const w of workers) w.post(setup);
     const chunks = bounds.length - 1;
-    const stage = setup.kind === 'bounds' ? 'factors' : 'tessellate';
+    const stage = setup.kind === 'bounds' ? 'factors' : setup.kind === 'rings' ? 'rings' : 'tessellate';
     await new Promise<void>((resolve, reject) => {
       let next = 0;
       let done = 0;
@@ -217,7 +256,12 @@ export class CpuPool {
         if (failed) return;
         failed = true;
         cleanup();
-        reject(new CcError('limit', `CPU ${stage === 'factors' ? 'factor' : 'tessellation'} thread failed: ${message}`));
+        reject(
+          new CcError(
+            'limit',
+            `CPU ${stage === 'factors' ? 'factor' : stage === 'rings' ? 'subdivision' : 'tessellation'} thread failed: ${message}`,
+          ),
+        );
       };
       for (const w of workers) {
         w.listen((r) => {
@@ -232,6 +276,10 @@ export class CpuPool {
         }, fail);
         give(w);
       }
+      // A second range queued behind each worker's first: it starts the next as soon as it is
+      // done, not after a round trip through this thread (a millisecond or more when the machine
+      // is loaded). Which worker writes which range does not change a byte.
+      for (const w of workers) give(w);
     });
   }
 
@@ -239,7 +287,7 @@ export class CpuPool {
     while (this.workers.length < n) {
       const w = this.createWorker();
       w.release();
-      w.post({ kind: 'init', plan: this.plan, descent: this.surface.descent, points: this.surface.points });
+      w.post({ kind: 'init', plan: this.plan, descent: this.fast.descent, points: this.fast.points });
       this.workers.push(w);
     }
     return this.workers.slice(0, n);
