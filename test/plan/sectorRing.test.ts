@@ -11,7 +11,17 @@ import { cubeCage, creasedCubeCage, gridCage } from '../../src/mesh/builtin.js';
 import { parseObj } from '../../src/mesh/obj.js';
 import { CellKind, RING_STRIDE, cellSize, compileDescent, descentBytes } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
-import { RING_SECTOR_POINTS, ringBlockSize, ringSlot, ringSlotAround, sectorRing } from '../../src/plan/sectorRing.js';
+import {
+  CORNER_X,
+  CORNER_Y,
+  QUADRANT_CORNER,
+  RING_SECTOR_POINTS,
+  ringBlockSize,
+  ringPatchLattice,
+  ringSlot,
+  ringSlotAround,
+  sectorRing,
+} from '../../src/plan/sectorRing.js';
 import { planLocalCage } from '../../src/plan/localMesh.js';
 import { buildTopology, findEdge } from '../../src/topology/build.js';
 import type { Level } from '../../src/topology/level.js';
@@ -117,5 +127,42 @@ describe('the descent of smooth rings', () => {
     for (let r = 0; r < d.rings.length / RING_STRIDE; r++) sectors += d.rings[RING_STRIDE * r]!;
     expect(d.ringThreads.length).toBe(sectors);
     for (let s = 1; s < d.ringStepThreads.length; s++) expect(d.ringStepThreads[s]!).toBeLessThanOrEqual(d.ringStepThreads[s - 1]!);
+  });
+});
+
+describe('ringPatchLattice', () => {
+  test('the 4 × 4 grid around each quadrant, for each EV corner: the face frame turned onto the sector', () => {
+    // Face-frame lattice point (X, Y) of the cell [0, 2]² in sector coordinates (a toward corner
+    // k0 + 1, b toward k0 + 3), by hand: k0 = 0 (X, Y), 1 (Y, 2 − X), 2 (2 − X, 2 − Y), 3 (2 − Y, X).
+    const turn = [
+      (X: number, Y: number) => [X, Y],
+      (X: number, Y: number) => [Y, 2 - X],
+      (X: number, Y: number) => [2 - X, 2 - Y],
+      (X: number, Y: number) => [2 - Y, X],
+    ];
+    const out = new Int32Array(32);
+    for (let k0 = 0; k0 < 4; k0++) {
+      for (const [qx, qy] of [
+        [0, 0],
+        [1, 0],
+        [0, 1],
+        [1, 1],
+      ]) {
+        out.fill(99);
+        ringPatchLattice(k0, qx!, qy!, out);
+        const want: number[] = [];
+        for (let gj = 0; gj < 4; gj++) for (let gi = 0; gi < 4; gi++) want.push(...turn[k0]!(qx! - 1 + gi, qy! - 1 + gj));
+        expect(Array.from(out), `k0 ${k0} quadrant (${qx}, ${qy})`).toEqual(want);
+      }
+    }
+  });
+  test('CORNER_X, CORNER_Y and QUADRANT_CORNER: corner k at its (u, v), quadrant (qx, qy) at corner (qx, qy)', () => {
+    expect([0, 1, 2, 3].map((k) => [CORNER_X[k], CORNER_Y[k]])).toEqual([
+      [0, 0],
+      [1, 0],
+      [1, 1],
+      [0, 1],
+    ]);
+    for (let q = 0; q < 4; q++) expect([CORNER_X[QUADRANT_CORNER[q]!], CORNER_Y[QUADRANT_CORNER[q]!]]).toEqual([q & 1, q >> 1]);
   });
 });
