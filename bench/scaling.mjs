@@ -85,7 +85,7 @@ if (argv[0] === '--one') {
   const descent = withDescent ? compileDescent(plan) : null;
   const descentMs = performance.now() - t0;
   const planPeak = process.resourceUsage().maxRSS * 1024 - rssBefore;
-  const tablesBytes = planBytes(plan) + (descent ? descentBytes(descent) : 0);
+  const tablesBytes = planBytes(plan) + (descent ? descentBytes(descent, plan) : 0);
   t0 = performance.now();
   const ev = new LimitEvaluator(plan, cage.positions);
   const mesh = tessellateUniform(plan, plan.base, ev, 2);

@@ -116,7 +116,7 @@ export class FastSurface {
     }
     this.loadedPatch = -1;
     this.loadedRing = -1;
-    applyPlanStencils(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, plan.numBaseVertices, cagePositions, P);
+    applyPlanStencils(plan, cagePositions, P);
     applyStencilRows(d.pointOffsets, d.pointSources, d.pointWeights, P, P, d.numPlanPoints);
     this.rings.run(P);
   }

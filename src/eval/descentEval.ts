@@ -89,7 +89,7 @@ export class DescentEvaluator {
     if (cage.length !== plan.numBaseVertices * 3) {
       throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cage.length / 3}`);
     }
-    applyPlanStencils(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, plan.numBaseVertices, cage, P);
+    applyPlanStencils(plan, cage, P);
     // Waves in order (each reads only earlier ones; within a wave the order is free).
     applyStencilRows(d.pointOffsets, d.pointSources, d.pointWeights, P, P, d.numPlanPoints);
     // The ring iteration (shaders/ring.wgsl): one thread per sector; a dispatch per step.

@@ -142,7 +142,7 @@ export class LimitEvaluator {
       throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cagePositions.length / 3}`);
     }
     // The subdivision pass of the CPU mirror: every plan point from its stencil.
-    applyPlanStencils(plan.stencilOffsets, plan.stencilVertices, plan.stencilWeights, plan.numBaseVertices, cagePositions, this.points);
+    applyPlanStencils(plan, cagePositions, this.points);
     this.roots.clear();
     this.verticesBuilt = 0;
   }

@@ -542,7 +542,12 @@ function stencilTable(plan: Plan, d: Descent): GpuTables['stencils'] {
   sources.set(plan.stencilVertices);
   for (let i = 0; i < d.pointSources.length; i++) sources[nPlanEntries + i] = d.pointSources[i]! + numBase; // point ids → buffer index
   const weights = new Float32Array(sources.length);
-  for (let i = 0; i < nPlanEntries; i++) weights[i] = plan.stencilWeights[i]!;
+  // The plan's shared weight rows, one weight per entry again (the GPU reads them by entry).
+  const { stencilOffsets: rows, stencilWeightOffsets: weightAt, stencilWeightRows: weightRows } = plan;
+  for (let p = 0; p + 1 < rows.length; p++) {
+    const w0 = weightAt[p]! - rows[p]!;
+    for (let k = rows[p]!; k < rows[p + 1]!; k++) weights[k] = weightRows[w0 + k]!;
+  }
   for (let i = 0; i < d.pointWeights.length; i++) weights[nPlanEntries + i] = d.pointWeights[i]!;
   return { offsets, sources, weights };
 }

@@ -238,10 +238,13 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
   const meshPoints = (): number => dWave.length - meshStart;
   let overBudget = false;
 
+  // The descent's patches: the plan's, then those it adds (cells of local meshes, rings' block
+  // patches), numbered on from the plan's. Only the added ones are built here; the plan's
+  // tables are not copied unless patches are added (a cage of regular and ring regions adds
+  // none, and its descent shares the plan's tables: half a kilobyte per face of a big cage).
+  const planPatches = plan.patchSharpness.length / 4;
   const patchPoints = new Growable(Int32Array);
   const patchSharpness = new Growable(Float32Array);
-  for (let i = 0; i < plan.patchPoints.length; i++) patchPoints.push(plan.patchPoints[i]!);
-  for (let i = 0; i < plan.patchSharpness.length; i++) patchSharpness.push(plan.patchSharpness[i]!);
   const cells = new Growable(Int32Array);
   /** A new record of `size` words (all −1); its id is its word offset. */
   const newCell = (size: number): number => {
@@ -310,7 +313,7 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
     lineSharpness(lv, f, sharp);
     for (let i = 0; i < 16; i++) patchPoints.push(grid[i]! >= 0 ? pointOf(grid[i]!) : -1);
     for (let i = 0; i < 4; i++) patchSharpness.push(sharp[i]!);
-    return patchSharpness.length / 4 - 1;
+    return planPatches + patchSharpness.length / 4 - 1;
   };
   const patchCell = (lv: Level, f: number, pointOf: (v: number) => number): number => {
     const c = newCell(cellSize(CellKind.Patch));
@@ -558,7 +561,7 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
     }
   }
   srcIds = srcW = null; // let go before the tables below
-  for (let i = plan.patchPoints.length; i < patchPoints.length; i++) {
+  for (let i = 0; i < patchPoints.length; i++) {
     const p = patchPoints.get(i);
     if (p >= 0) patchPoints.set(i, remap(p));
   }
@@ -595,6 +598,9 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
     ringStepThreads[dStep] = k;
   }
   const lines = compileLineRegions(plan, { cells: cc, regionCell, rings, ringPointBase: numPlanPoints + nD }, patchPoints, patchSharpness);
+  const added = patchSharpness.length > 0;
+  const allPatchPoints = added ? concat(plan.patchPoints, patchPoints.take()) : plan.patchPoints;
+  const allPatchSharpness = added ? concat(plan.patchSharpness, patchSharpness.take()) : plan.patchSharpness;
   opts.onProgress?.('descent', 1);
   return {
     numPlanPoints,
@@ -609,8 +615,8 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
     pointSources,
     pointWeights,
     waveOffsets,
-    patchPoints: patchPoints.take(),
-    patchSharpness: patchSharpness.take(),
+    patchPoints: allPatchPoints,
+    patchSharpness: allPatchSharpness,
     cells: cc,
     regionCell,
     lineRegions: lines.lineRegions,
@@ -623,9 +629,22 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
   };
 }
 
-/** Byte size of a descent's arrays. */
-export function descentBytes(d: Descent): number {
+/** a then b, in one new array. */
+function concat<T extends Int32Array | Float32Array>(a: T, b: T): T {
+  const out = new (a.constructor as new (n: number) => T)(a.length + b.length);
+  out.set(a);
+  out.set(b, a.length);
+  return out;
+}
+
+/**
+ * Byte size of a descent's arrays; with `plan`, less the arrays it shares with that plan (the
+ * patch tables, when the descent adds no patch).
+ */
+export function descentBytes(d: Descent, plan?: Plan): number {
+  const shared = new Set<ArrayBufferLike>();
+  if (plan) for (const v of Object.values(plan)) if (ArrayBuffer.isView(v)) shared.add(v.buffer);
   let n = 0;
-  for (const v of Object.values(d)) if (ArrayBuffer.isView(v)) n += v.byteLength;
+  for (const v of Object.values(d)) if (ArrayBuffer.isView(v) && !shared.has(v.buffer)) n += v.byteLength;
   return n;
 }

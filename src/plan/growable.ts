@@ -1,22 +1,34 @@
 /**
  * An append-only typed array: plan tables reach hundreds of millions of entries on
- * million-face cages, past what a plain JS array may hold. Small, it doubles as it grows;
- * from BLOCK entries on it grows by whole blocks instead, so that growing never copies (a
- * doubling array held up to three times its final size at once: the old buffer, the new one,
- * and the exact copy `toArray` returns), and `take` hands the entries over block by block,
- * freeing each as it goes: at most one block of slack on top of the result.
+ * million-face cages, past what a plain JS array may hold. Small, it doubles as it grows (up to
+ * DOUBLING_BYTES); then it grows by whole blocks of 64 MiB instead, so that growing never
+ * copies (a doubling array held up to three times its final size at once: the old buffer, the
+ * new one, and the exact copy `toArray` returns), and `take` hands the entries over block by
+ * block, freeing each as it goes.
+ *
+ * Why blocks of 64 MiB: resident memory, not just live bytes. A block's pages become resident
+ * only when written, so the unwritten rest of the last block costs address space, not memory.
+ * And an allocation that size is always its own mapping (glibc's malloc maps anything above
+ * 32 MiB, its largest mmap threshold), given back to the system when freed. Blocks of a few MiB
+ * came from the malloc heap once its threshold had risen, and the heap kept their pages after
+ * `take` freed them: the plan builder's peak resident set was 1 KB per cage face above its live
+ * tables at 200 k faces.
  */
 type TypedCtor = Int32ArrayConstructor | Uint32ArrayConstructor | Float32ArrayConstructor | Float64ArrayConstructor | Uint8ArrayConstructor;
 const KINDS: readonly TypedCtor[] = [Uint8Array, Uint32Array, Int32Array, Float32Array, Float64Array];
 
-/** Entries per block once grown: 2^20 (8 MB of float64). */
-const BLOCK_BITS = 20;
-const BLOCK = 1 << BLOCK_BITS;
-const BLOCK_MASK = BLOCK - 1;
+/** Bytes per block once grown: 2^26, above glibc's largest mmap threshold (32 MiB). */
+const BLOCK_BYTES_LOG2 = 26;
+/** Up to this many bytes the first block doubles; past it, it becomes a whole block. */
+const DOUBLING_BYTES = 1 << 20;
 
 export class Growable<C extends TypedCtor> {
-  /** Blocks 0 … n − 1: block 0 doubles up to BLOCK entries, later ones are BLOCK long. */
+  /** Blocks 0 … n − 1: block 0 doubles up to DOUBLING_BYTES then is `block` entries long, as later ones are. */
   private blocks: InstanceType<C>[];
+  /** Entries per block (2^bits: 64 MiB of this kind) and their index mask. */
+  private readonly bits: number;
+  private readonly block: number;
+  private readonly mask: number;
   /** The last block, and the index of its first entry. */
   private data: InstanceType<C>;
   private base = 0;
@@ -28,7 +40,10 @@ export class Growable<C extends TypedCtor> {
     private readonly ctor: C,
     private readonly capacity = 1024,
   ) {
-    this.data = new ctor(Math.min(capacity, BLOCK)) as InstanceType<C>;
+    this.bits = BLOCK_BYTES_LOG2 - Math.log2(ctor.BYTES_PER_ELEMENT);
+    this.block = 2 ** this.bits;
+    this.mask = this.block - 1;
+    this.data = new ctor(this.firstSize()) as InstanceType<C>;
     this.blocks = [this.data];
     this.kind = KINDS.indexOf(ctor);
   }
@@ -59,45 +74,59 @@ export class Growable<C extends TypedCtor> {
     }
   }
 
+  /** The first block's first size: `capacity`, within the doubling range. */
+  private firstSize(): number {
+    return Math.max(1, Math.min(this.capacity, DOUBLING_BYTES / this.ctor.BYTES_PER_ELEMENT, this.block));
+  }
+
   private grow(): void {
-    if (this.data.length < BLOCK) {
-      const bigger = new this.ctor(Math.min(BLOCK, this.data.length * 2)) as InstanceType<C>;
+    if (this.data.length < this.block) {
+      const doubled = this.data.length * 2;
+      const bigger = new this.ctor(doubled * this.ctor.BYTES_PER_ELEMENT > DOUBLING_BYTES ? this.block : doubled) as InstanceType<C>;
       bigger.set(this.data as never);
       this.data = bigger;
       this.blocks[0] = bigger;
     } else {
-      this.base += BLOCK;
-      this.data = new this.ctor(BLOCK) as InstanceType<C>;
+      this.base += this.block;
+      this.data = new this.ctor(this.block) as InstanceType<C>;
       this.blocks.push(this.data);
     }
   }
 
   /** Entry i (< length). */
   get(i: number): number {
-    return this.blocks[i >>> BLOCK_BITS]![i & BLOCK_MASK]!;
+    return this.blocks[i >>> this.bits]![i & this.mask]!;
   }
 
   /** Overwrites entry i (< length). */
   set(i: number, value: number): void {
-    this.blocks[i >>> BLOCK_BITS]![i & BLOCK_MASK] = value;
+    this.blocks[i >>> this.bits]![i & this.mask] = value;
   }
 
   /** Drops the entries from n on (n ≤ length): a compile step rolled back. */
   truncate(n: number): void {
     this.length = Math.min(this.length, n);
-    const keep = Math.max(1, Math.ceil(this.length / BLOCK));
+    const keep = Math.max(1, Math.ceil(this.length / this.block));
     if (keep < this.blocks.length && this.blocks.length > 1) {
       this.blocks.length = keep;
       this.data = this.blocks[keep - 1]!;
-      this.base = (keep - 1) * BLOCK;
+      this.base = (keep - 1) * this.block;
     }
+  }
+
+  /** Empties it and lets its blocks go (a working table no longer needed: not held through the copies that follow). */
+  release(): void {
+    this.data = new this.ctor(this.firstSize()) as InstanceType<C>;
+    this.blocks = [this.data];
+    this.base = 0;
+    this.length = 0;
   }
 
   /** The filled part, as a typed array of exactly `length` (copied). */
   toArray(): InstanceType<C> {
     const out = new this.ctor(this.length) as InstanceType<C>;
     for (let b = 0; b < this.blocks.length; b++) {
-      const from = b * BLOCK;
+      const from = b * this.block;
       const n = Math.min(this.length - from, this.blocks[b]!.length);
       if (n <= 0) break;
       out.set(this.blocks[b]!.subarray(0, n) as never, from);
@@ -113,12 +142,12 @@ export class Growable<C extends TypedCtor> {
   take(): InstanceType<C> {
     const out = new this.ctor(this.length) as InstanceType<C>;
     for (let b = 0; b < this.blocks.length; b++) {
-      const from = b * BLOCK;
+      const from = b * this.block;
       const n = Math.min(this.length - from, this.blocks[b]!.length);
       if (n > 0) out.set(this.blocks[b]!.subarray(0, n) as never, from);
       this.blocks[b] = undefined as never; // freed now, not when the last block is copied
     }
-    this.data = new this.ctor(Math.min(this.capacity, BLOCK)) as InstanceType<C>;
+    this.data = new this.ctor(this.firstSize()) as InstanceType<C>;
     this.blocks = [this.data];
     this.base = 0;
     this.length = 0;

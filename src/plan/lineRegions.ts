@@ -38,8 +38,9 @@ export interface LineRegions {
 
 /**
  * The line regions of every ptex face, from the descent's cells and rings (records.ts). The
- * rings' block patches are appended to the descent's patches (`patchPoints`, `patchSharpness`:
- * its tables being built, grown in place rather than copied).
+ * rings' block patches are appended to the patches the descent adds to the plan's
+ * (`patchPoints`, `patchSharpness`: its tables being built, numbered on from the plan's
+ * patches, grown in place rather than copied).
  */
 export function compileLineRegions(
   plan: Plan,
@@ -51,7 +52,7 @@ export function compileLineRegions(
   const lineRegions = new Uint32Array(2 * nPtex);
   const entries = new Growable(Int32Array);
   const ringPatchRing = new Growable(Uint32Array);
-  const ringPatchFirst = patchPoints.length / 16;
+  const ringPatchFirst = plan.patchSharpness.length / 4 + patchPoints.length / 16;
   const lattice = new Int32Array(32);
   const nFaces = plan.facePtexOffset.length - 1;
   for (let f = 0; f < nFaces; f++) {

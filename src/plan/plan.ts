@@ -39,6 +39,7 @@ import {
 } from './regular.js';
 import { Growable } from './growable.js';
 import { StencilBuilder } from './stencils.js';
+import { WeightRows } from './weightRows.js';
 
 /** How a base face is split (`Plan.faceKind`). */
 export const FaceKind = { Hole: 0, Regular: 1, Subdiv1: 2, Subdiv2: 3, Triangle: 4, Ngon: 5 } as const;
@@ -123,14 +124,22 @@ export interface Plan {
   /**
    * Points: stencils (CSR) over cage vertices — a source s < numBaseVertices — and over points
    * of earlier waves — s ≥ numBaseVertices names point s − numBaseVertices, the numbering of
-   * the GPU's point buffer (cage vertices, then points). Weights are float64 here; the GPU
-   * upload narrows them. A stencil of more than SHARED_STENCIL_SIZE entries is not copied into
-   * the stencils that use it but named by them (stencils.ts: what keeps an n-gon's or a pole's
-   * stencils linear); cages without such stencils have one wave, every source a cage vertex.
+   * the GPU's point buffer (cage vertices, then points). A stencil of more than
+   * SHARED_STENCIL_SIZE entries is not copied into the stencils that use it but named by them
+   * (stencils.ts: what keeps an n-gon's or a pole's stencils linear); cages without such
+   * stencils have one wave, every source a cage vertex.
+   *
+   * Weights are float64, stored once per distinct row (weightRows.ts: a big cage has a few
+   * hundred): entry k of point i, k in [stencilOffsets[i], stencilOffsets[i + 1]), weighs
+   * `stencilWeightRows[stencilWeightOffsets[i] + k − stencilOffsets[i]]`. The GPU upload
+   * expands and narrows them.
    */
   stencilOffsets: Uint32Array;
   stencilVertices: Uint32Array;
-  stencilWeights: Float64Array;
+  /** Per point: where its weights start in stencilWeightRows. */
+  stencilWeightOffsets: Uint32Array;
+  /** The distinct weight rows, end to end. */
+  stencilWeightRows: Float64Array;
   /** Points per wave: wave w is points [pointWaveOffsets[w], pointWaveOffsets[w + 1]) and names only points of waves before it. */
   pointWaveOffsets: Uint32Array;
 
@@ -545,7 +554,9 @@ function buildPlanOf(
   const stencilEnds = new Growable(Uint32Array);
   stencilEnds.push(0);
   const sv = new Growable(Uint32Array);
-  const sw = new Growable(Float64Array);
+  const weightRows = new WeightRows();
+  const weightStarts = new Growable(Uint32Array);
+  const ONE = [1];
   const partStencils = (P: Part | null): void => {
     const builder = P && P.levels.length > 1 ? new StencilBuilder(P.levels, options, { shareAbove }) : null;
     const base = P?.vertexIds[0];
@@ -553,16 +564,14 @@ function buildPlanOf(
       const k = pointLevel.get(i);
       if (k === 0) {
         sv.push(pointVertex.get(i));
-        sw.push(1);
+        weightStarts.push(weightRows.add(ONE));
       } else {
         rowV.length = 0;
         rowW.length = 0;
         builder!.appendTo(k, pointInPart.get(i - partFirstPoint), rowV, rowW);
         if (builder!.numShared) throw NEEDS_SHARED_ROWS;
-        for (let q = 0; q < rowV.length; q++) {
-          sv.push(base ? base[rowV[q]!]! : rowV[q]!);
-          sw.push(rowW[q]!);
-        }
+        for (let q = 0; q < rowV.length; q++) sv.push(base ? base[rowV[q]!]! : rowV[q]!);
+        weightStarts.push(weightRows.add(rowW));
       }
       stencilEnds.push(sv.length);
     }
@@ -631,15 +640,21 @@ function buildPlanOf(
   const numPoints = pointLevel.length;
   let stencilOffsets: Uint32Array;
   let stencilVertices: Uint32Array;
-  let stencilWeights: Float64Array;
+  let stencilWeightOffsets: Uint32Array;
   let pointWaveOffsets: Uint32Array;
   let patchPointIds: Int32Array;
   let localVertexPoints: Uint32Array;
   if (!whole) {
+    // The points' working tables are done with: let them go before the tables are copied out
+    // (the copies are the builder's peak).
+    pointLevel.release();
+    pointVertex.release();
+    pointInPart.release();
+    pointIndex.fill(null);
     // One wave (no shared rows), the points in the order they were named.
     stencilOffsets = stencilEnds.take();
     stencilVertices = sv.take();
-    stencilWeights = sw.take();
+    stencilWeightOffsets = weightStarts.take();
     pointWaveOffsets = Uint32Array.of(0, numPoints);
     patchPointIds = patchPoints.take();
     localVertexPoints = local.vertexPoints.take();
@@ -660,8 +675,8 @@ function buildPlanOf(
           const [k, v] = stencils.sharedKey(b - n0);
           sv.push(n0 + pointOf(wholePart!, k, v));
         }
-        sw.push(rowW[q]!);
       }
+      weightStarts.push(weightRows.add(rowW));
       stencilEnds.push(sv.length);
     }
     // Points in wave order (stable; one wave, the identity, when nothing is shared), and every
@@ -681,18 +696,18 @@ function buildPlanOf(
     for (let i = 0; i < allPoints; i++) newId[i] = nextInWave[pointWave[i]!]!++;
     const oldOffsets = stencilEnds.take();
     const oldV = sv.take();
-    const oldW = sw.take();
+    const oldStarts = weightStarts.take();
     stencilOffsets = new Uint32Array(allPoints + 1);
     for (let i = 0; i < allPoints; i++) stencilOffsets[newId[i]! + 1] = oldOffsets[i + 1]! - oldOffsets[i]!;
     for (let i = 0; i < allPoints; i++) stencilOffsets[i + 1]! += stencilOffsets[i]!;
     stencilVertices = new Uint32Array(oldV.length);
-    stencilWeights = new Float64Array(oldV.length);
+    stencilWeightOffsets = new Uint32Array(allPoints);
     for (let i = 0; i < allPoints; i++) {
       let at = stencilOffsets[newId[i]!]!;
+      stencilWeightOffsets[newId[i]!] = oldStarts[i]!;
       for (let q = oldOffsets[i]!; q < oldOffsets[i + 1]!; q++) {
         const b = oldV[q]!;
-        stencilVertices[at] = b < n0 ? b : n0 + newId[b - n0]!;
-        stencilWeights[at++] = oldW[q]!;
+        stencilVertices[at++] = b < n0 ? b : n0 + newId[b - n0]!;
       }
     }
     patchPointIds = patchPoints.take();
@@ -720,7 +735,8 @@ function buildPlanOf(
     patchSharpness: patchSharpness.take(),
     stencilOffsets,
     stencilVertices,
-    stencilWeights,
+    stencilWeightOffsets,
+    stencilWeightRows: weightRows.take(),
     pointWaveOffsets,
     localVertexOffsets: local.vertexOffsets.take(),
     localVertexPoints,

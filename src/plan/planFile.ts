@@ -27,9 +27,11 @@ import { type Plan, type PlanOptions, buildPlan } from './plan.js';
  * The format version this library writes and reads; files of any other are refused. 2: plan
  * stencils may name earlier points (shared rows), Plan.pointWaveOffsets; 3: inner cells of 13
  * words, Descent.meshFinestLevel; 4: inner cells of 14 words (the Gregory patch's first point)
- * and 26n extra points per ring (the sectors' Gregory patches).
+ * and 26n extra points per ring (the sectors' Gregory patches); 5: stencil weights stored once
+ * per distinct row (Plan.stencilWeightOffsets, stencilWeightRows), an array two parts share
+ * stored once.
  */
-export const PLAN_FORMAT_VERSION = 4;
+export const PLAN_FORMAT_VERSION = 5;
 const MAGIC = [0x43, 0x43, 0x50, 0x4c, 0x41, 0x4e, 0x0d, 0x0a]; // "CCPLAN\r\n"
 const HEAD = 24;
 
@@ -65,6 +67,9 @@ const align8 = (n: number) => Math.ceil(n / 8) * 8;
 /** The baked plan as bytes (`ccsubdiv plan` writes them to a `.ccplan` file). */
 export function serializePlan(baked: BakedPlan, library = 'ccsubdiv'): Uint8Array {
   const arrays: { data: ArrayBufferView; at: number }[] = [];
+  // An array two parts share (the descent's patch tables are the plan's when it adds no
+  // patch) is stored once; both fields name it, and loadPlan gives them one array again.
+  const stored = new Map<ArrayBufferView, Field>();
   let payload = 0;
   const part = (obj: object, name: string): Part => {
     const out: Part = {};
@@ -74,7 +79,13 @@ export function serializePlan(baked: BakedPlan, library = 'ccsubdiv'): Uint8Arra
         const type = value.constructor.name as ArrayName;
         if (!(type in ARRAY_TYPES))
           throw new CcError('option', `serializePlan: ${name}.${key} is a ${type}, which the format does not store`);
+        const seen = stored.get(value);
+        if (seen) {
+          out[key] = seen;
+          continue;
+        }
         out[key] = { a: type, o: payload, n: (value as Uint8Array).length };
+        stored.set(value, out[key]);
         arrays.push({ data: value, at: payload });
         payload = align8(payload + value.byteLength);
       } else if (
@@ -158,6 +169,7 @@ export function loadPlan(bytes: Uint8Array, opts: LoadPlanOptions = {}): BakedPl
     return fail('damaged plan file: unreadable header');
   }
   const start = align8(HEAD + jsonLength);
+  const loaded = new Map<string, ArrayBufferView>(); // by type, offset and length: one array per stored array
   const read = (name: string): Record<string, unknown> => {
     const p = header.parts?.[name];
     if (!p || typeof p !== 'object') return fail(`damaged plan file: no ${name} in its header`);
@@ -173,10 +185,17 @@ export function loadPlan(bytes: Uint8Array, opts: LoadPlanOptions = {}): BakedPl
       const begin = start + f.o;
       const end = begin + f.n * Type.BYTES_PER_ELEMENT;
       if (end > total) return fail(`damaged plan file: ${name}.${key} runs past the end`);
+      const id = `${f.a} ${f.o} ${f.n}`;
+      const again = loaded.get(id);
+      if (again) {
+        out[key] = again;
+        continue;
+      }
       // A copy: the arrays are then aligned and independent of the caller's bytes.
       const copy = new Uint8Array(end - begin);
       copy.set(bytes.subarray(begin, end));
       out[key] = new Type(copy.buffer);
+      loaded.set(id, out[key] as ArrayBufferView);
     }
     return out;
   };

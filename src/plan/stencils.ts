@@ -19,6 +19,7 @@
 import type { SubdivisionOptions } from '../mesh/cage.js';
 import { StepMasks, farEnd } from '../refine/masks.js';
 import type { Level } from '../topology/level.js';
+import type { Plan } from './plan.js';
 
 export interface Stencil {
   vertices: Uint32Array;
@@ -261,24 +262,26 @@ export function applyStencilRows(
 
 /**
  * The plan's points from the cage (the CPU's subdivision pass): row i writes
- * points[3i ..] = Σ weight · (source < numBase ? cage[3·source ..] : points[3·(source − numBase) ..]).
+ * points[3i ..] = Σ weight · (source < numBase ? cage[3·source ..] : points[3·(source − numBase) ..]),
+ * its weights from the shared rows (Plan.stencilWeightOffsets, stencilWeightRows).
  * Rows are in wave order (a row names only points of earlier waves, Plan.pointWaveOffsets), so
  * one pass in row order sees every point it names already written.
  */
 export function applyPlanStencils(
-  offsets: ArrayLike<number>,
-  sources: ArrayLike<number>,
-  weights: ArrayLike<number>,
-  numBase: number,
+  plan: Pick<Plan, 'stencilOffsets' | 'stencilVertices' | 'stencilWeightOffsets' | 'stencilWeightRows' | 'numBaseVertices'>,
   cage: Float64Array,
   points: Float64Array,
 ): void {
+  const { stencilOffsets: offsets, stencilVertices: sources, stencilWeightOffsets: weightAt, stencilWeightRows: weights } = plan;
+  const numBase = plan.numBaseVertices;
   for (let i = 0; i < offsets.length - 1; i++) {
     let x = 0;
     let y = 0;
     let z = 0;
-    for (let k = offsets[i]!; k < offsets[i + 1]!; k++) {
-      const w = weights[k]!;
+    const first = offsets[i]!;
+    const w0 = weightAt[i]! - first;
+    for (let k = first; k < offsets[i + 1]!; k++) {
+      const w = weights[w0 + k]!;
       const s = sources[k]!;
       const src = s < numBase ? cage : points;
       const b = 3 * (s < numBase ? s : s - numBase);
@@ -290,4 +293,15 @@ export function applyPlanStencils(
     points[3 * i + 1] = y;
     points[3 * i + 2] = z;
   }
+}
+
+/** The plan's weights one per stencil entry, in entry order (the shared rows expanded: for checks and exports). */
+export function stencilEntryWeights(plan: Pick<Plan, 'stencilOffsets' | 'stencilWeightOffsets' | 'stencilWeightRows'>): Float64Array {
+  const { stencilOffsets: offsets, stencilWeightOffsets: weightAt, stencilWeightRows: rows } = plan;
+  const out = new Float64Array(offsets[offsets.length - 1] ?? 0);
+  for (let i = 0; i + 1 < offsets.length; i++) {
+    const w0 = weightAt[i]! - offsets[i]!;
+    for (let k = offsets[i]!; k < offsets[i + 1]!; k++) out[k] = rows[w0 + k]!;
+  }
+  return out;
 }

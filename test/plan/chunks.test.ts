@@ -81,7 +81,7 @@ describe('chunked plan build', () => {
   it('a margin of one ring fewer changes plans: the margin is what keeps them exact', () => {
     const cage = shared('opensubdiv/catmark_nonman_edges.obj');
     const whole = buildPlan(cage, { chunkFaces: Number.POSITIVE_INFINITY });
-    expect(differingTables(whole, buildPlan(cage, { chunkFaces: 1, chunkMarginRings: 1 }))).toContain('stencilWeights');
+    expect(differingTables(whole, buildPlan(cage, { chunkFaces: 1, chunkMarginRings: 1 }))).toContain('stencilVertices');
     expect(CHUNK_MARGIN_RINGS).toBeGreaterThan(1);
   });
 

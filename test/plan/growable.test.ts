@@ -1,16 +1,18 @@
 /**
  * Growable (src/plan/growable.ts), the builders' append-only tables: doubling while small, then
- * whole blocks of 2^20 entries (never copied while growing); get/set/truncate across block
+ * whole blocks of 64 MiB (never copied while growing); get/set/truncate across block
  * boundaries; toArray and take give exactly the entries pushed, and take leaves it empty.
  */
 import { describe, expect, it } from 'vitest';
 import { Growable } from '../../src/plan/growable.js';
 
-const BLOCK = 1 << 20;
+/** Entries per block: 64 MiB of the kind. */
+const blockOf = (ctor: { BYTES_PER_ELEMENT: number }) => 2 ** 26 / ctor.BYTES_PER_ELEMENT;
 
 describe('Growable', () => {
   it('holds every entry across blocks, by push, get and set', () => {
     const g = new Growable(Int32Array, 4);
+    const BLOCK = blockOf(Int32Array);
     const n = 2 * BLOCK + 12345;
     for (let i = 0; i < n; i++) g.push(i * 3 - 7);
     expect(g.length).toBe(n);
@@ -28,6 +30,7 @@ describe('Growable', () => {
 
   it('truncates back into an earlier block and grows again from there', () => {
     const g = new Growable(Float64Array);
+    const BLOCK = blockOf(Float64Array);
     for (let i = 0; i < BLOCK + 10; i++) g.push(i + 0.5);
     g.truncate(BLOCK - 3);
     expect(g.length).toBe(BLOCK - 3);
@@ -43,6 +46,7 @@ describe('Growable', () => {
 
   it('take hands over the entries and leaves it empty and usable', () => {
     const g = new Growable(Uint8Array);
+    const BLOCK = blockOf(Uint8Array);
     for (let i = 0; i < BLOCK + 3; i++) g.push(i & 255);
     const a = g.take();
     expect(a.length).toBe(BLOCK + 3);

@@ -11,6 +11,7 @@ import { BUILTIN_CAGES, creasedCubeCage, cubeCage, gridCage, pyramidCage, torusC
 import type { Cage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
 import { FaceKind, type Plan, RegionKind, buildPlan, planBytes, planStats } from '../../src/plan/plan.js';
+import { stencilEntryWeights } from '../../src/plan/stencils.js';
 import { thrown } from '../helpers.js';
 
 const shared = (name: string): Cage =>
@@ -58,7 +59,12 @@ function expectWellFormed(plan: Plan, cage: Cage): void {
     if ([5, 6, 9, 10].includes(i % 16)) expect(g).toBeGreaterThanOrEqual(0);
   }
   for (const p of plan.localVertexPoints) expect(p).toBeLessThan(nPoints);
-  expect(plan.stencilVertices.length).toBe(plan.stencilWeights.length);
+  expect(plan.stencilWeightOffsets.length).toBe(nPoints);
+  // Every point's row lies inside the shared rows.
+  for (let i = 0; i < nPoints; i++)
+    expect(plan.stencilWeightOffsets[i]! + plan.stencilOffsets[i + 1]! - plan.stencilOffsets[i]!).toBeLessThanOrEqual(
+      plan.stencilWeightRows.length,
+    );
   // Sources: cage vertices, or points of an earlier wave (shared rows); the waves cover the points.
   const waves = plan.pointWaveOffsets;
   expect([waves[0], waves[waves.length - 1]]).toEqual([0, nPoints]);
@@ -73,9 +79,10 @@ function expectWellFormed(plan: Plan, cage: Cage): void {
 /** The largest |Σ weights − 1| over all stencils. */
 function worstAffineError(plan: Plan): number {
   let worst = 0;
+  const weights = stencilEntryWeights(plan);
   for (let i = 0; i + 1 < plan.stencilOffsets.length; i++) {
     let s = 0;
-    for (let k = plan.stencilOffsets[i]!; k < plan.stencilOffsets[i + 1]!; k++) s += plan.stencilWeights[k]!;
+    for (let k = plan.stencilOffsets[i]!; k < plan.stencilOffsets[i + 1]!; k++) s += weights[k]!;
     worst = Math.max(worst, Math.abs(s - 1));
   }
   return worst;
@@ -111,7 +118,7 @@ describe('torus: every face regular', () => {
     const seen = new Set<number>();
     for (let i = 0; i < 48; i++) {
       expect(plan.stencilOffsets[i + 1]! - plan.stencilOffsets[i]!).toBe(1);
-      expect(plan.stencilWeights[plan.stencilOffsets[i]!]).toBe(1);
+      expect(stencilEntryWeights(plan)[plan.stencilOffsets[i]!]).toBe(1);
       seen.add(plan.stencilVertices[plan.stencilOffsets[i]!]!);
     }
     expect(seen.size).toBe(48);
@@ -174,9 +181,10 @@ describe('cube: every vertex extraordinary (valence 3)', () => {
   it('points are the 26 vertices of level 1; a level-1 vertex point has the vertex-point stencil', () => {
     expect(stats.points).toBe(26);
     const stencils: Map<number, number>[] = [];
+    const weights = stencilEntryWeights(plan);
     for (let i = 0; i < 26; i++) {
       const m = new Map<number, number>();
-      for (let k = plan.stencilOffsets[i]!; k < plan.stencilOffsets[i + 1]!; k++) m.set(plan.stencilVertices[k]!, plan.stencilWeights[k]!);
+      for (let k = plan.stencilOffsets[i]!; k < plan.stencilOffsets[i + 1]!; k++) m.set(plan.stencilVertices[k]!, weights[k]!);
       stencils.push(m);
     }
     // Of the 26 points, 8 have 7-entry stencils (a vertex: itself, 3 neighbours, 3 diagonals),
@@ -363,7 +371,8 @@ const TYPED_FIELDS = [
   'patchSharpness',
   'stencilOffsets',
   'stencilVertices',
-  'stencilWeights',
+  'stencilWeightOffsets',
+  'stencilWeightRows',
   'localVertexOffsets',
   'localVertexPoints',
   'localFaceOffsets',
@@ -415,7 +424,7 @@ describe.each(SHAPES)('%s', (_name, make) => {
     expect(s.regions.patch + s.regions.ring + s.regions.local + s.regions.none).toBe(plan.regionKind.length);
     expect(Object.values(s.faces).reduce((a, b) => a + b, 0)).toBe(cage.faceOffsets.length - 1);
     expect(s.points).toBe(plan.stencilOffsets.length - 1);
-    expect(s.stencilEntries).toBe(plan.stencilWeights.length);
+    expect(s.stencilEntries).toBe(plan.stencilVertices.length);
     expect(s.rings + s.localMeshes).toBe(plan.localCenter.length);
   });
 });

@@ -1,0 +1,52 @@
+import { describe, expect, it } from 'vitest';
+import { torusCage } from '../../src/mesh/builtin.js';
+import { buildPlan } from '../../src/plan/plan.js';
+import { stencilEntryWeights } from '../../src/plan/stencils.js';
+import { WeightRows } from '../../src/plan/weightRows.js';
+
+describe('shared stencil weight rows', () => {
+  it('an equal row is stored once; any difference (a weight, its bits, the length) is a new row', () => {
+    const t = new WeightRows();
+    const a = t.add([0.25, 0.5, 0.25]);
+    expect(t.add([0.25, 0.5, 0.25])).toBe(a);
+    const b = t.add([0.25, 0.5]);
+    const c = t.add([0.25, 0.5, 0.25, 0]);
+    const d = t.add([0.25, 0.5, 0.2500000000000001]);
+    const z = t.add([0]);
+    const nz = t.add([-0]);
+    expect(new Set([a, b, c, d, z, nz]).size).toBe(6);
+    expect(t.size).toBe(6);
+    // Only the first n of a longer scratch row count.
+    expect(t.add([0.25, 0.5, 0.25, 99], 3)).toBe(a);
+    const w = t.take();
+    expect(Array.from(w.subarray(a, a + 3))).toEqual([0.25, 0.5, 0.25]);
+    expect(Array.from(w.subarray(d, d + 3))).toEqual([0.25, 0.5, 0.2500000000000001]);
+    expect(Object.is(w[nz], -0)).toBe(true);
+    expect(Object.is(w[z], 0)).toBe(true);
+  });
+
+  it('survives growing its hash table: thousands of rows, each found again at its offset', () => {
+    const t = new WeightRows();
+    const at: number[] = [];
+    for (let i = 0; i < 5000; i++) at.push(t.add([i / 7, 1 - i / 7, i % 3]));
+    for (let i = 0; i < 5000; i++) expect(t.add([i / 7, 1 - i / 7, i % 3])).toBe(at[i]);
+    expect(t.size).toBe(5000);
+    const w = t.take();
+    expect(w.length).toBe(15000);
+    for (let i = 0; i < 5000; i += 499) expect(w[at[i]! + 1]).toBe(1 - i / 7);
+  });
+
+  it('a cage has far fewer rows than points, and each point reads its own stencil back', () => {
+    const plan = buildPlan(torusCage());
+    const points = plan.stencilOffsets.length - 1;
+    const entries = plan.stencilVertices.length;
+    expect(plan.stencilWeightRows.length).toBeLessThan(entries / 4);
+    const w = stencilEntryWeights(plan);
+    expect(w.length).toBe(entries);
+    for (let i = 0; i < points; i++) {
+      let s = 0;
+      for (let k = plan.stencilOffsets[i]!; k < plan.stencilOffsets[i + 1]!; k++) s += w[k]!;
+      expect(Math.abs(s - 1)).toBeLessThan(1e-14);
+    }
+  });
+});
