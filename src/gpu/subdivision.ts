@@ -21,6 +21,7 @@
 import { CcError } from '../mesh/errors.js';
 import { type Descent, RING_STRIDE, compileDescent, gridRingSteps, ringPointCount } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
+import { WeightRows } from '../plan/weightRows.js';
 import { type TessLayout, type Tessellation, tessLayout } from '../tess/uniform.js';
 import type { Level } from '../topology/level.js';
 import { faceWorkgroupSize, ringDispatchMode, rowRunLength, writeWorkgroupSize } from './adapter.js';
@@ -71,7 +72,20 @@ export interface GpuTables {
   /** Points per storage binding they were laid out for (`pointsPerBinding`). */
   chunkPoints: number;
   planTable: Uint32Array<ArrayBuffer>;
-  stencils: { offsets: Uint32Array<ArrayBuffer>; sources: Uint32Array<ArrayBuffer>; weights: Float32Array<ArrayBuffer> };
+  stencils: StencilRows;
+}
+
+/**
+ * The CSR table of every plan and derived point, as the subdivision pass reads it: rows
+ * (`offsets`), entries (`sources`: point-buffer indices), and the weights once per distinct
+ * float32 row (`weights`; row r's start in it: `weightOffsets[r]`), as the plan stores its own
+ * (src/plan/weightRows.ts): a few hundred rows where the entries are millions.
+ */
+export interface StencilRows {
+  offsets: Uint32Array<ArrayBuffer>;
+  sources: Uint32Array<ArrayBuffer>;
+  weightOffsets: Uint32Array<ArrayBuffer>;
+  weights: Float32Array<ArrayBuffer>;
 }
 
 /**
@@ -530,24 +544,33 @@ export interface DisplacementInputs {
   numVertices: number;
 }
 
-/** The CSR table of every plan and derived point (rows: offsets; entries: sources as point-buffer indices, weights). */
-function stencilTable(plan: Plan, d: Descent): GpuTables['stencils'] {
+/** The CSR table of every plan and derived point (StencilRows): the plan's rows, then the descent's. */
+function stencilTable(plan: Plan, d: Descent): StencilRows {
   const numBase = plan.numBaseVertices;
   const numDerived = d.pointOffsets.length - 1;
   const nPlanEntries = plan.stencilVertices.length;
-  const offsets = new Uint32Array(d.numPlanPoints + numDerived + 1);
+  const numRows = d.numPlanPoints + numDerived;
+  const offsets = new Uint32Array(numRows + 1);
   offsets.set(plan.stencilOffsets);
   for (let i = 1; i <= numDerived; i++) offsets[d.numPlanPoints + i] = nPlanEntries + d.pointOffsets[i]!;
   const sources = new Uint32Array(Math.max(1, nPlanEntries + d.pointSources.length));
   sources.set(plan.stencilVertices);
   for (let i = 0; i < d.pointSources.length; i++) sources[nPlanEntries + i] = d.pointSources[i]! + numBase; // point ids → buffer index
-  const weights = new Float32Array(sources.length);
-  // The plan's shared weight rows, one weight per entry again (the GPU reads them by entry).
-  const { stencilOffsets: rows, stencilWeightOffsets: weightAt, stencilWeightRows: weightRows } = plan;
-  for (let p = 0; p + 1 < rows.length; p++) {
-    const w0 = weightAt[p]! - rows[p]!;
-    for (let k = rows[p]!; k < rows[p + 1]!; k++) weights[k] = weightRows[w0 + k]!;
+  // Every row's weights narrowed to float32, and stored once per distinct float32 row.
+  const rows = new WeightRows();
+  const row: number[] = [];
+  const weightOffsets = new Uint32Array(Math.max(1, numRows));
+  const { stencilOffsets: planRows, stencilWeightOffsets: weightAt, stencilWeightRows: planWeights } = plan;
+  for (let p = 0; p < d.numPlanPoints; p++) {
+    row.length = 0;
+    for (let k = weightAt[p]!, n = planRows[p + 1]! - planRows[p]!; n > 0; k++, n--) row.push(Math.fround(planWeights[k]!));
+    weightOffsets[p] = rows.add(row);
   }
-  for (let i = 0; i < d.pointWeights.length; i++) weights[nPlanEntries + i] = d.pointWeights[i]!;
-  return { offsets, sources, weights };
+  for (let i = 0; i < numDerived; i++) {
+    row.length = 0;
+    for (let k = d.pointOffsets[i]!; k < d.pointOffsets[i + 1]!; k++) row.push(Math.fround(d.pointWeights[k]!));
+    weightOffsets[d.numPlanPoints + i] = rows.add(row);
+  }
+  const weights = Float32Array.from(rows.take());
+  return { offsets, sources, weightOffsets, weights: weights.length ? weights : new Float32Array(1) };
 }

@@ -8,6 +8,7 @@ import type { Descent } from '../plan/descent.js';
 import { type GpuResources, WORKGROUP, grid, passDescriptor } from './dispatch.js';
 import { RING_PASS, WAVE_ROWS, packStruct } from './layout.js';
 import type { PointBuffers, PointView, RingLayout, ringWorkgroups } from './points.js';
+import type { StencilRows } from './subdivision.js';
 import { ringWgsl, subdivideWgsl } from './shaders/generated.js';
 
 /** Bytes between the per-dispatch uniform slots (minUniformBufferOffsetAlignment's most). */
@@ -28,6 +29,7 @@ export class SubdivisionPass {
   /** CSR row offsets / sources / weights of every plan and derived point. */
   private readonly rowOffsets: GPUBuffer;
   private readonly rowSources: GPUBuffer;
+  private readonly rowWeightOffsets: GPUBuffer;
   private readonly rowWeights: GPUBuffer;
   /** One 256-byte uniform slot per wave: the row range each subdivision dispatch covers. */
   private readonly waveUniforms: GPUBuffer;
@@ -50,7 +52,7 @@ export class SubdivisionPass {
     private readonly res: GpuResources,
     d: Descent,
     numBase: number,
-    stencils: { offsets: Uint32Array<ArrayBuffer>; sources: Uint32Array<ArrayBuffer>; weights: Float32Array<ArrayBuffer> },
+    stencils: StencilRows,
     points: PointBuffers,
     planTable: GPUBuffer,
     rings: RingLayout,
@@ -61,7 +63,8 @@ export class SubdivisionPass {
     const device = res.device;
     this.rowOffsets = res.upload('stencil offsets', stencils.offsets);
     this.rowSources = res.upload('stencil sources', stencils.sources);
-    this.rowWeights = res.upload('stencil weights', stencils.weights);
+    this.rowWeightOffsets = res.upload('stencil weight offsets', stencils.weightOffsets);
+    this.rowWeights = res.upload('stencil weight rows', stencils.weights);
 
     // One uniform slot and bind group per wave: the plan's (one, unless it has shared rows), then the derived points'.
     for (let w = 0; w + 1 < d.planWaveOffsets.length; w++)
@@ -79,7 +82,7 @@ export class SubdivisionPass {
     const stencilView: PointView = numBase + d.ringPointBase <= points.chunkPoints ? { pointChunk: 0 } : {};
     const subdivideModule = device.createShaderModule({
       label: 'ccsubdiv subdivide',
-      code: [subdivideWgsl, points.wgsl(4, 'read_write', stencilView)].join('\n'),
+      code: [subdivideWgsl, points.wgsl(5, 'read_write', stencilView)].join('\n'),
     });
     this.subdividePipeline = device.createComputePipeline({
       label: 'ccsubdiv subdivide',
@@ -94,8 +97,9 @@ export class SubdivisionPass {
             { binding: 0, resource: { buffer: this.waveUniforms, offset: UNIFORM_SLOT * w, size: WAVE_ROWS.size } },
             { binding: 1, resource: { buffer: this.rowOffsets } },
             { binding: 2, resource: { buffer: this.rowSources } },
-            { binding: 3, resource: { buffer: this.rowWeights } },
-            ...points.entries(4, stencilView),
+            { binding: 3, resource: { buffer: this.rowWeightOffsets } },
+            { binding: 4, resource: { buffer: this.rowWeights } },
+            ...points.entries(5, stencilView),
           ],
         }),
       );
@@ -197,6 +201,14 @@ export class SubdivisionPass {
 
   /** Every buffer the pass made. */
   buffers(): GPUBuffer[] {
-    return [this.rowOffsets, this.rowSources, this.rowWeights, this.waveUniforms, this.ringUniforms, this.ringGroups];
+    return [
+      this.rowOffsets,
+      this.rowSources,
+      this.rowWeightOffsets,
+      this.rowWeights,
+      this.waveUniforms,
+      this.ringUniforms,
+      this.ringGroups,
+    ];
   }
 }

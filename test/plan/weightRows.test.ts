@@ -1,5 +1,7 @@
 import { describe, expect, it } from 'vitest';
-import { torusCage } from '../../src/mesh/builtin.js';
+import { gpuTables } from '../../src/gpu/subdivision.js';
+import { cubeCage, torusCage } from '../../src/mesh/builtin.js';
+import { compileDescent } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { stencilEntryWeights } from '../../src/plan/stencils.js';
 import { WeightRows } from '../../src/plan/weightRows.js';
@@ -47,6 +49,28 @@ describe('shared stencil weight rows', () => {
       let s = 0;
       for (let k = plan.stencilOffsets[i]!; k < plan.stencilOffsets[i + 1]!; k++) s += w[k]!;
       expect(Math.abs(s - 1)).toBeLessThan(1e-14);
+    }
+  });
+
+  it("the GPU's stencil table: float32 rows stored once, each entry's weight the plan's or the descent's, narrowed", () => {
+    for (const [cage, big] of [
+      [torusCage(), true],
+      [cubeCage(), false],
+    ] as const) {
+      const plan = buildPlan(cage);
+      const d = compileDescent(plan);
+      const t = gpuTables(plan, d, 1 << 20).stencils;
+      const rows = t.offsets.length - 1;
+      expect(rows).toBe(d.numPlanPoints + d.pointOffsets.length - 1);
+      expect(t.weights.length).toBeLessThan(big ? t.sources.length / 4 : t.sources.length);
+      const planWeights = stencilEntryWeights(plan);
+      const entries = plan.stencilVertices.length;
+      for (let r = 0; r < rows; r++) {
+        for (let k = t.offsets[r]!; k < t.offsets[r + 1]!; k++) {
+          const want = k < entries ? planWeights[k]! : d.pointWeights[k - entries]!;
+          expect(t.weights[t.weightOffsets[r]! + k - t.offsets[r]!]).toBe(Math.fround(want));
+        }
+      }
     }
   });
 });

@@ -9,8 +9,10 @@
 @group(0) @binding(0) var<uniform> rows: Rows;
 @group(0) @binding(1) var<storage, read> rowOffsets: array<u32>;
 @group(0) @binding(2) var<storage, read> sources: array<u32>;
-@group(0) @binding(3) var<storage, read> weights: array<f32>;
-// Binding 4: the points, read_write (src/gpu/points.ts declares them and pointAt / setPointAt).
+// The weights, once per distinct row (StencilRows in src/gpu/subdivision.ts): row r's start.
+@group(0) @binding(3) var<storage, read> weightOffsets: array<u32>;
+@group(0) @binding(4) var<storage, read> weights: array<f32>;
+// Binding 5: the points, read_write (src/gpu/points.ts declares them and pointAt / setPointAt).
 
 @compute @workgroup_size(64)
 fn applyRows(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
@@ -19,8 +21,10 @@ fn applyRows(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) 
     return;
   }
   var p = vec3f(0.0);
-  for (var k = rowOffsets[r]; k < rowOffsets[r + 1u]; k++) {
-    p += weights[k] * pointAt(sources[k]).xyz;
+  let first = rowOffsets[r];
+  let w = weightOffsets[r];
+  for (var k = first; k < rowOffsets[r + 1u]; k++) {
+    p += weights[w + (k - first)] * pointAt(sources[k]).xyz;
   }
   setPointAt(rows.dstBase + r, vec4f(p, 1.0));
 }
