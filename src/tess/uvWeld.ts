@@ -43,14 +43,14 @@ export function uvWeldable(meshBase: Level, uvBase: Level): { ok: true } | { ok:
   const n = meshBase.faceVertices.length;
   if (uvBase.faceVertices.length !== n) return { ok: false, reason: 'the UV cage has other faces than the mesh' };
   for (let k = 0; k < n; k++) {
-    const pairs: [Int32Array, number, number, string][] = [
-      [vertexOf, uvBase.faceVertices[k]!, meshBase.faceVertices[k]!, 'vertex'],
-      [edgeOf, uvBase.faceEdges[k]!, meshBase.faceEdges[k]!, 'edge'],
+    const pairs: [Int32Array, number, number, string, string][] = [
+      [vertexOf, uvBase.faceVertices[k]!, meshBase.faceVertices[k]!, 'vertex', 'vertices'],
+      [edgeOf, uvBase.faceEdges[k]!, meshBase.faceEdges[k]!, 'edge', 'edges'],
     ];
-    for (const [of, u, m, what] of pairs) {
+    for (const [of, u, m, what, plural] of pairs) {
       if (of[u] === -1) of[u] = m;
       else if (of[u] !== m)
-        return { ok: false, reason: `UV-cage ${what} ${u} lies on mesh ${what}s ${of[u]} and ${m}, which the surface keeps apart` };
+        return { ok: false, reason: `UV-cage ${what} ${u} lies on mesh ${plural} ${of[u]} and ${m}, which the surface keeps apart` };
     }
   }
   return { ok: true };

@@ -150,7 +150,7 @@ describe('weldUVs and uvWeldable, word for word', () => {
     ).level;
     expect(uvWeldable(apart, joined)).toEqual({
       ok: false,
-      reason: 'UV-cage vertex 0 lies on mesh vertexs 0 and 4, which the surface keeps apart',
+      reason: 'UV-cage vertex 0 lies on mesh vertices 0 and 4, which the surface keeps apart',
     });
   });
 });
