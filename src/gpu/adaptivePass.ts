@@ -64,7 +64,7 @@ const ROUND_STRIDE = 256;
 const ENTRY_POINTS = [
   'leafPatches',
   'leafEstimates',
-  'leafEstimatesDeep',
+  'leafRings',
   'edgeFactors',
   'faceFactors',
   'sampledEdgeFactors',
@@ -113,7 +113,7 @@ export class AdaptivePass {
   /** Leaves that are stored patches, and the others (each measured by a dispatch of its own). */
   private readonly patchLeaves: number;
   private readonly estimateLeaves: number;
-  private readonly deepEstimateLeaves: number;
+  private readonly ringLeaves: number;
   private readonly scanChain: ScanChain;
   private bindGroups: [GPUBindGroup, GPUBindGroup];
 
@@ -178,7 +178,7 @@ export class AdaptivePass {
     device.queue.writeBuffer(this.leafTable, 0, leaves);
     this.patchLeaves = leaves[2]!;
     this.estimateLeaves = leaves[4]!;
-    this.deepEstimateLeaves = leaves[7]!;
+    this.ringLeaves = leaves[7]!;
     // Output sized for the budget: T triangles need about T/2 vertices on a closed surface; edge
     // samples of culled faces come on top (at most maxFactor − 1 per edge, bounded here by 4).
     const maxBinding = res.maxBinding;
@@ -272,8 +272,8 @@ export class AdaptivePass {
       if (stages) pass.setBindGroup(0, this.factorBindGroup(this.noSurface));
       pass.setPipeline(this.pipeline('leafEstimates'));
       pass.dispatchWorkgroups(...threadGrid(this.estimateLeaves));
-      pass.setPipeline(this.pipeline('leafEstimatesDeep'));
-      pass.dispatchWorkgroups(...threadGrid(this.deepEstimateLeaves));
+      pass.setPipeline(this.pipeline('leafRings'));
+      pass.dispatchWorkgroups(...threadGrid(this.ringLeaves));
       nextStage('factors');
       if (stages) pass.setBindGroup(0, this.factorBindGroup(this.noSurface));
       pass.setPipeline(this.pipeline('edgeFactors'));

@@ -4,8 +4,8 @@
  * The cell trees depend on the plan only, not on the camera, so the walk of every ptex face's
  * regions down to their leaves (tess/factors.ts cellLeaves, the walk the bound's face and side
  * measures take) is done here once: a thread per leaf then measures it, each kind of leaf in a
- * dispatch of its own (a stored patch on its projected net, a cell at an extraordinary vertex on
- * its samples: no thread runs the other kind's code), and a face's or an edge's thread reads its
+ * dispatch of its own (a stored patch on its projected net, a ring sector on its ring's patches'
+ * nets, a cell with no net on its samples: no thread runs another kind's code), and a face's or an edge's thread reads its
  * leaves' results in walk order — the same numbers, combined in the same order, as a walk per face
  * and per side would give.
  *
@@ -14,22 +14,22 @@
  * MAX_CELL_LEAVES: then that region's side walk is added after its leaves as side-only entries,
  * and its face leaves lose that side, so that every side still reads the side walk's leaves.
  *
- * The leaves that are no patch come in two lists: those estimated on one level (every cell but a
- * valence-3 ring sector), whose sides' samples are their face grid's own border and middle lines
- * (`leafEstimates`), and the others (`leafEstimatesDeep`, each side sampled again).
+ * The leaves that are no stored patch come in two lists: the ring sectors, bounded on the nets of
+ * their ring's regular patches (`leafRings`), and the cells with no net (inner cells, split cells
+ * clipped at LEAF_CELLS), estimated from a grid of samples whose border and middle lines are
+ * their sides' samples too (`leafEstimates`).
  *
  * Layout (u32 words): a header (LEAF_HEADER words: the offset of the records, of the patch list
- * and its length, of the one-level estimate list and its length, the number of leaves, of the
- * deeper estimate list and its length), the first leaf of every ptex face (numPtex + 1, from
+ * and its length, of the estimate list and its length, the number of leaves, of the ring list
+ * and its length), the first leaf of every ptex face (numPtex + 1, from
  * LEAF_HEADER), then LEAF_WORDS words per leaf (cell id, N, x, y, ptex, flags: bits 0–3 on side
  * k, bit 4 on the face walk; then its results, written per frame: LEAF_RESULTS in
- * adaptive-factors.wgsl), the patch leaves' indices, the estimate leaves' indices (one level, then
- * deeper).
+ * adaptive-factors.wgsl), the patch leaves' indices, the estimate leaves' indices, the ring leaves'.
  */
 import type { Plan } from '../plan/plan.js';
 import type { Descent } from '../plan/descent.js';
 import { CellKind } from '../plan/records.js';
-import { MAX_CELL_LEAVES, cellLeaves, cellLevels } from '../tess/factors.js';
+import { MAX_CELL_LEAVES, cellLeaves } from '../tess/factors.js';
 import type { TessLayout } from '../tess/uniform.js';
 import { LEAF_TABLE } from './layout.js';
 import type { Level } from '../topology/level.js';
@@ -86,23 +86,23 @@ export function factorLeafTable(plan: Plan, base: Level, layout: TessLayout, des
   ptexStart[numPtex] = numLeaves;
   const patches: number[] = [];
   const estimates: number[] = [];
-  const deep: number[] = [];
+  const rings: number[] = [];
   for (let l = 0; l < numLeaves; l++) {
-    const cell = leaves[6 * l]!;
-    (descent.cells[cell] === CellKind.Patch ? patches : cellLevels(descent, cell) === 1 ? estimates : deep).push(l);
+    const kind = descent.cells[leaves[6 * l]!];
+    (kind === CellKind.Patch ? patches : kind === CellKind.Ring ? rings : estimates).push(l);
   }
   const records = LEAF_HEADER + numPtex + 1;
   const patchList = records + LEAF_WORDS * numLeaves;
   const estimateList = patchList + patches.length;
-  const deepList = estimateList + estimates.length;
-  const table = new Uint32Array(deepList + deep.length);
-  table.set([records, patchList, patches.length, estimateList, estimates.length, numLeaves, deepList, deep.length]);
+  const ringList = estimateList + estimates.length;
+  const table = new Uint32Array(ringList + rings.length);
+  table.set([records, patchList, patches.length, estimateList, estimates.length, numLeaves, ringList, rings.length]);
   table.set(ptexStart, LEAF_HEADER);
   for (let l = 0; l < numLeaves; l++) {
     for (let w = 0; w < 6; w++) table[records + LEAF_WORDS * l + w] = leaves[6 * l + w]! >>> 0;
   }
   table.set(patches, patchList);
   table.set(estimates, estimateList);
-  table.set(deep, deepList);
+  table.set(rings, ringList);
   return table;
 }

@@ -16,7 +16,7 @@
  * WebGPU globals at load time.
  */
 import { CellKind, LINE_DEPTH, NO_LINES, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE } from '../plan/records.js';
-import { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, LEAF_CELLS, MAX_CELL_LEAVES, RING_LEVELS } from '../tess/factorConstants.js';
+import { CELL_SAFETY, ERROR_SAFETY, FACE_GRID, LEAF_CELLS, MAX_CELL_LEAVES } from '../tess/factorConstants.js';
 
 // ---------------------------------------------------------------------------------------------
 // The plan table: a header of TABLE_HEADER_WORDS u32, word i the offset of section i (an array
@@ -163,9 +163,12 @@ export const WGSL_CONSTANTS: readonly { name: string; type: WgslScalar; value: n
   { name: 'LINE_DEPTH', type: 'u32', value: LINE_DEPTH, doc: 'deepest line depth (plan/lineRegions.ts)' },
   { name: 'FACE_GRID', type: 'u32', value: FACE_GRID, doc: "samples per side of a face's interior factor grid" },
   { name: 'ERROR_SAFETY', type: 'float', value: ERROR_SAFETY, doc: 'the sampled second differences are multiplied by it' },
-  { name: 'CELL_SAFETY', type: 'float', value: CELL_SAFETY, doc: "the bound path's sampled cells: their second differences times it" },
-  { name: 'CELL_LEVELS', type: 'u32', value: CELL_LEVELS, doc: 'levels a valence-3 ring sector is estimated on' },
-  { name: 'RING_LEVELS', type: 'u32', value: RING_LEVELS, doc: 'levels a ring sector of another valence is estimated on' },
+  {
+    name: 'CELL_SAFETY',
+    type: 'float',
+    value: CELL_SAFETY,
+    doc: "the bound path's sampled cells (no net): their second differences times it",
+  },
   { name: 'MAX_CELL_LEAVES', type: 'u32', value: MAX_CELL_LEAVES, doc: "leaf cells of one region's cell tree (cellLeaves)" },
   { name: 'LEAF_CELLS', type: 'u32', value: LEAF_CELLS, doc: 'finest leaf cells per ptex side the factor bound descends to (cellLeaves)' },
   { name: 'FINE_LINES_S', type: 'u32', value: FINE_LINES_S, doc: 'samples per side from which quarters go by lines' },

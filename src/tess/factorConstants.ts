@@ -1,5 +1,5 @@
 /**
- * The adaptive factors' two constants, shared by the CPU metric (tess/factors.ts) and
+ * The adaptive factors' constants, shared by the CPU metric (tess/factors.ts) and
  * adaptive.wgsl (src/gpu/layout.ts hands them to scripts/wgsl.mjs, which declares them in
  * WGSL). A leaf module: no imports, so that the generator can load it without a TypeScript
  * loader.
@@ -16,31 +16,13 @@ export const ERROR_SAFETY = 4;
 export const FACE_GRID = 5;
 
 /**
- * Factors from bounds (tess/factors.ts boundedFactors): the cells that are no stored patch (at
- * an extraordinary vertex: ring sectors, inner cells) are estimated from a 3 × 3 grid of samples,
- * whose second differences are multiplied by this. Measured (docs/adaptive.md): 1 leaves the
- * cube at 1.5–2.6× the target, 1.5 keeps every shape and model within 1.2×.
+ * Factors from bounds (tess/factors.ts boundedFactors): the leaf cells with no control net (inner
+ * cells at an extraordinary vertex, split cells clipped at LEAF_CELLS) are estimated from a 3 × 3
+ * grid of samples, whose second differences are multiplied by this (ring sectors are bounded on
+ * their ring's patches instead). Measured when every cell at an extraordinary vertex was
+ * estimated (docs/adaptive.md): 1 left the cube at 1.5–2.6× the target, 1.5 within 1.2×.
  */
 export const CELL_SAFETY = 1.5;
-
-/**
- * A ring sector of valence 3 is also estimated on the 1/2 and 1/4 of it at its extraordinary
- * vertex (levels 0 … CELL_LEVELS − 1): there the curvature of Catmull-Clark's limit surface grows
- * without bound (its subsubdominant eigenvalue exceeds the square of the subdominant one), so one
- * grid over the whole sector underestimates it.
- */
-export const CELL_LEVELS = 3;
-
-/**
- * Levels a ring sector of any other valence is estimated on (1: one grid over the sector; 2: also
- * the ½ of it at its vertex). The curvature stays bounded there, but the second derivatives in
- * the ptex parameters grow toward the vertex (like (2λ)² per halving, λ > ½ the subdominant
- * eigenvalue at valence ≥ 5). Measured (400 × 300, 0.5 px, two seeded cameras): 2 takes
- * `catmark_fvar_bound3` (valence 6) from 2.5× to 1.8× the target and `catmark_gregory_test5`
- * from 1.7× to 1.2×, for 34 % more triangles on Suzanne, 14 % on Big Guy and twice as many on
- * `catmark_bishop` (320 × 240, 1 px), whose errors were within the target already: so 1.
- */
-export const RING_LEVELS = 1;
 
 /** Most leaf cells one region's cell tree gives the factor bound (factors.ts cellLeaves, its stack too). */
 export const MAX_CELL_LEAVES = 48;

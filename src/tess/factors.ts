@@ -37,14 +37,14 @@
  */
 import { curveWeights } from '../eval/bspline.js';
 import type { LimitEvaluator } from '../eval/limit.js';
-import { CellKind, type Descent, RING_STRIDE } from '../plan/records.js';
-import { CORNER_X, CORNER_Y } from '../plan/sectorRing.js';
+import { CellKind, type Descent, RING_NORMAL_SLOT, RING_STRIDE } from '../plan/records.js';
+import { CORNER_X, CORNER_Y, QUADRANT_CORNER, ringBlockSize, ringPatchLattice, ringSlotAround } from '../plan/sectorRing.js';
 import { decrementSharpness, isInfinite, isSemiSharp } from '../rules/crease.js';
 import type { Plan } from '../plan/plan.js';
 import type { Level } from '../topology/level.js';
 import type { AdaptiveFactors } from './adaptive.js';
 import type { TessLayout } from './uniform.js';
-import { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, LEAF_CELLS, MAX_CELL_LEAVES, RING_LEVELS } from './factorConstants.js';
+import { CELL_SAFETY, ERROR_SAFETY, FACE_GRID, LEAF_CELLS, MAX_CELL_LEAVES } from './factorConstants.js';
 
 export interface AdaptiveSettings {
   /** Column-major 4×4 view-projection (WebGPU clip space, z ∈ [0, 1]). */
@@ -67,7 +67,7 @@ export interface AdaptiveSettings {
 }
 
 // ERROR_SAFETY and FACE_GRID live in factorConstants.ts (a leaf the shader generator reads).
-export { CELL_LEVELS, CELL_SAFETY, ERROR_SAFETY, FACE_GRID, LEAF_CELLS, MAX_CELL_LEAVES, RING_LEVELS };
+export { CELL_SAFETY, ERROR_SAFETY, FACE_GRID, LEAF_CELLS, MAX_CELL_LEAVES };
 
 /**
  * A surface within `bound` of a smooth base surface `positions` (DisplacedEvaluator): the
@@ -658,12 +658,6 @@ export function cellLeaves(d: Descent, root: number, N: number, x: number, y: nu
 const CELL_STACK = new Int32Array(4 * MAX_CELL_LEAVES);
 const LEAVES = new Int32Array(4 * MAX_CELL_LEAVES);
 
-/** Levels a leaf cell is estimated on (WGSL cellLevels): a ring sector CELL_LEVELS at valence 3, else RING_LEVELS; an inner cell 1. */
-export function cellLevels(d: Descent, cell: number): number {
-  if (d.cells[cell] !== CellKind.Ring) return 1;
-  return d.rings[RING_STRIDE * d.cells[cell + 1]!] === 3 ? CELL_LEVELS : RING_LEVELS;
-}
-
 /** The frustum and back-face tests of a face, point by point (WGSL's cullOutside, cullAllBack). */
 interface CullState {
   outside: number;
@@ -741,58 +735,42 @@ function netCull(st: CullState, s: AdaptiveSettings, margin: number, backCos: nu
 }
 
 /**
- * Estimated sup |C''| + 2 |S_uv| along local side k of a leaf cell that is no patch, in the cell's
- * units, and the side's chord length in pixels (WGSL cellSideEstimate): 3 samples on the side and
- * 3 on the line half the cell inside it (spacing ½ along: |C''| ≈ 4 Δ² on either line; the twist
- * of the two lines' ends, ½ across: |S_uv| ≈ 2 Δ_uv), times CELL_SAFETY — as netSideBound does
- * for a patch, since the strip of triangles along the side reaches into the cell (the side's own
- * curve alone left `catmark_fan` at 3.2× the target beside a side of factor 1); on a ring sector
- * whose vertex is on this side, also on the ½ (and at valence 3 the ¼) of the side next to it
- * (cellLevels). Into ESTIMATE: M, the length, 1 or 0 (a sample behind the eye).
+ * Estimated sup |C''| + 2 |S_uv| along local side k of a leaf cell that has no net (an inner
+ * cell, or a split cell clipped at LEAF_CELLS), in the cell's units, and the side's chord length
+ * in pixels (WGSL cellSideFromGrid, which reads the same points from the face grid): 3 samples on
+ * the side and 3 on the line half the cell inside it (spacing ½ along: |C''| ≈ 4 Δ² on either
+ * line; the twist of the two lines' ends, ½ across: |S_uv| ≈ 2 Δ_uv), times CELL_SAFETY — as
+ * netSideBound does for a patch, since the strip of triangles along the side reaches into the
+ * cell (the side's own curve alone left `catmark_fan` at 3.2× the target beside a side of factor
+ * 1). Into ESTIMATE: M, the length, 1 or 0 (a sample behind the eye).
  */
 function cellSideEstimate(nets: ControlNets, s: AdaptiveSettings, p: number, leaf: number, k: number): void {
-  const d = nets.descent;
-  const cell = LEAVES[4 * leaf]!;
-  const k0 = d.cells[cell] === CellKind.Ring ? d.cells[cell + 3]! : 0;
-  const ox = CORNER_X[k0]!;
-  const oy = CORNER_Y[k0]!;
-  // Where the vertex is along the side (t), and whether it is on it.
-  const tv = k === 0 ? ox : k === 1 ? oy : k === 2 ? 1 - ox : 1 - oy;
-  const on = k === 0 ? oy === 0 : k === 1 ? ox === 1 : k === 2 ? oy === 1 : ox === 0;
-  const levels = on ? cellLevels(d, cell) : 1;
-  let M = 0;
-  let len = 0;
   let behind = 0;
   // Inward across the side (local s, t): the strip along it reaches into the cell.
   const ix = k === 1 ? -1 : k === 3 ? 1 : 0;
   const iy = k === 0 ? 1 : k === 2 ? -1 : 0;
-  for (let level = 0; level < levels; level++) {
-    const z = 1 / (1 << level);
-    // Three samples on the side, three on the line half the (sub)cell inside it.
-    for (let i = 0; i < 6; i++) {
-      cellSideParam(k, tv * (1 - z) + (z * (i % 3)) / 2);
-      const w = i < 3 ? 0 : z / 2;
-      cellParam(LEAVES[4 * leaf + 1]!, LEAVES[4 * leaf + 2]!, LEAVES[4 * leaf + 3]!, ST[0]! + w * ix, ST[1]! + w * iy);
-      sampleAt(nets, p, UV[0]!, UV[1]!);
-      if (!project(s.viewProjection, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!, s.width, s.height, PX, 2 * i)) behind = 1;
-    }
-    // |C''| ≈ 4 Δ² on either line (spacing ½), |S_uv| ≈ 2 Δ_uv (spacing 1 along, ½ across): as netSideBound, C'' plus twice the twist.
-    const side = length2(PX[0]! - 2 * PX[2]! + PX[4]!, PX[1]! - 2 * PX[3]! + PX[5]!);
-    const inner = length2(PX[6]! - 2 * PX[8]! + PX[10]!, PX[7]! - 2 * PX[9]! + PX[11]!);
-    const twist = length2(PX[10]! - PX[6]! - PX[4]! + PX[0]!, PX[11]! - PX[7]! - PX[5]! + PX[1]!);
-    M = Math.max(M, (CELL_SAFETY * (4 * Math.max(side, inner) + 4 * twist)) / (z * z));
-    if (level === 0) len = length2(PX[2]! - PX[0]!, PX[3]! - PX[1]!) + length2(PX[4]! - PX[2]!, PX[5]! - PX[3]!);
+  // Three samples on the side, three on the line half the cell inside it.
+  for (let i = 0; i < 6; i++) {
+    cellSideParam(k, (i % 3) / 2);
+    const w = i < 3 ? 0 : 0.5;
+    cellParam(LEAVES[4 * leaf + 1]!, LEAVES[4 * leaf + 2]!, LEAVES[4 * leaf + 3]!, ST[0]! + w * ix, ST[1]! + w * iy);
+    sampleAt(nets, p, UV[0]!, UV[1]!);
+    if (!project(s.viewProjection, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!, s.width, s.height, PX, 2 * i)) behind = 1;
   }
-  ESTIMATE[0] = M;
-  ESTIMATE[1] = len;
+  // |C''| ≈ 4 Δ² on either line (spacing ½), |S_uv| ≈ 2 Δ_uv (spacing 1 along, ½ across): as netSideBound, C'' plus twice the twist.
+  const side = length2(PX[0]! - 2 * PX[2]! + PX[4]!, PX[1]! - 2 * PX[3]! + PX[5]!);
+  const inner = length2(PX[6]! - 2 * PX[8]! + PX[10]!, PX[7]! - 2 * PX[9]! + PX[11]!);
+  const twist = length2(PX[10]! - PX[6]! - PX[4]! + PX[0]!, PX[11]! - PX[7]! - PX[5]! + PX[1]!);
+  ESTIMATE[0] = CELL_SAFETY * (4 * Math.max(side, inner) + 4 * twist);
+  ESTIMATE[1] = length2(PX[2]! - PX[0]!, PX[3]! - PX[1]!) + length2(PX[4]! - PX[2]!, PX[5]! - PX[3]!);
   ESTIMATE[2] = behind;
 }
 
 /**
- * Estimated M_uu + 2 M_uv + M_vv of a leaf cell that is no patch, in the cell's units (WGSL
- * cellFaceEstimate): a 3 × 3 grid of samples (spacing ½: |S_uu| ≈ 4 Δ², |S_uv| ≈ the corners'
- * twist), times CELL_SAFETY; on a valence-3 ring sector also the ½ × ½ and ¼ × ¼ of it at its
- * vertex. Every sample goes through the culling tests. Into ESTIMATE: B, 1 or 0 (a sample behind the eye).
+ * Estimated M_uu + 2 M_uv + M_vv of a leaf cell that has no net (an inner cell, or a split cell
+ * clipped at LEAF_CELLS), in the cell's units (WGSL cellFaceEstimate): a 3 × 3 grid of samples
+ * (spacing ½: |S_uu| ≈ 4 Δ², |S_uv| ≈ the corners' twist), times CELL_SAFETY. Every sample goes
+ * through the culling tests. Into ESTIMATE: B, 1 or 0 (a sample behind the eye).
  */
 function cellFaceEstimate(
   nets: ControlNets,
@@ -803,43 +781,142 @@ function cellFaceEstimate(
   p: number,
   leaf: number,
 ): void {
-  const d = nets.descent;
-  const cell = LEAVES[4 * leaf]!;
-  const k0 = d.cells[cell] === CellKind.Ring ? d.cells[cell + 3]! : 0;
-  const levels = cellLevels(d, cell);
-  let B = 0;
   let behind = 0;
-  for (let level = 0; level < levels; level++) {
-    const z = 1 / (1 << level);
-    const s0 = CORNER_X[k0]! * (1 - z);
-    const t0 = CORNER_Y[k0]! * (1 - z);
-    for (let q = 0; q < 9; q++) {
-      cellParam(
-        LEAVES[4 * leaf + 1]!,
-        LEAVES[4 * leaf + 2]!,
-        LEAVES[4 * leaf + 3]!,
-        s0 + (z * (q % 3)) / 2,
-        t0 + (z * Math.floor(q / 3)) / 2,
-      );
-      sampleAt(nets, p, UV[0]!, UV[1]!);
-      cullPoint(st, s.viewProjection, margin, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!);
-      cullNormal(st, s.eye, backCos, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!, SAMPLE[9]!, SAMPLE[10]!, SAMPLE[11]!);
-      if (!project(s.viewProjection, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!, s.width, s.height, PX, 2 * q)) behind = 1;
-    }
-    let muu = 0;
-    let mvv = 0;
-    for (let r = 0; r < 3; r++) {
-      const a = 6 * r;
-      muu = Math.max(muu, length2(PX[a]! - 2 * PX[a + 2]! + PX[a + 4]!, PX[a + 1]! - 2 * PX[a + 3]! + PX[a + 5]!));
-      const b = 2 * r;
-      mvv = Math.max(mvv, length2(PX[b]! - 2 * PX[b + 6]! + PX[b + 12]!, PX[b + 1]! - 2 * PX[b + 7]! + PX[b + 13]!));
-    }
-    const muv = length2(PX[16]! - PX[12]! - PX[4]! + PX[0]!, PX[17]! - PX[13]! - PX[5]! + PX[1]!);
-    B = Math.max(B, (CELL_SAFETY * (4 * muu + 2 * muv + 4 * mvv)) / (z * z));
+  for (let q = 0; q < 9; q++) {
+    cellParam(LEAVES[4 * leaf + 1]!, LEAVES[4 * leaf + 2]!, LEAVES[4 * leaf + 3]!, (q % 3) / 2, Math.floor(q / 3) / 2);
+    sampleAt(nets, p, UV[0]!, UV[1]!);
+    cullPoint(st, s.viewProjection, margin, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!);
+    cullNormal(st, s.eye, backCos, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!, SAMPLE[9]!, SAMPLE[10]!, SAMPLE[11]!);
+    if (!project(s.viewProjection, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!, s.width, s.height, PX, 2 * q)) behind = 1;
   }
-  ESTIMATE[0] = B;
+  let muu = 0;
+  let mvv = 0;
+  for (let r = 0; r < 3; r++) {
+    const a = 6 * r;
+    muu = Math.max(muu, length2(PX[a]! - 2 * PX[a + 2]! + PX[a + 4]!, PX[a + 1]! - 2 * PX[a + 3]! + PX[a + 5]!));
+    const b = 2 * r;
+    mvv = Math.max(mvv, length2(PX[b]! - 2 * PX[b + 6]! + PX[b + 12]!, PX[b + 1]! - 2 * PX[b + 7]! + PX[b + 13]!));
+  }
+  const muv = length2(PX[16]! - PX[12]! - PX[4]! + PX[0]!, PX[17]! - PX[13]! - PX[5]! + PX[1]!);
+  ESTIMATE[0] = CELL_SAFETY * (4 * muu + 2 * muv + 4 * mvv);
   ESTIMATE[1] = behind;
 }
+
+/** The ring iteration's nets are smooth: no line sharpness (netLineBounds, netSideBound read it). */
+const NO_SHARPNESS = new Float32Array(4);
+const LATTICE = new Int32Array(32);
+
+/**
+ * The net of the regular patch of block `block` around quadrant (qx, qy) of a ring cell (EV at
+ * its corner k0) into NET (WGSL loadRingNet): the 4×4 lattice points the evaluator sums there
+ * (ringPatchLattice, DescentEvaluator's Form.Patch of a ring cell), from the points the ring
+ * iteration wrote. `first` is the ring's first point, `size` its block size, `i`, `im`, `ip`, `ip2`
+ * the sector and its neighbours.
+ */
+function loadRingNet(
+  nets: ControlNets,
+  first: number,
+  size: number,
+  i: number,
+  im: number,
+  ip: number,
+  ip2: number,
+  block: number,
+  k0: number,
+  qx: number,
+  qy: number,
+): void {
+  ringPatchLattice(k0, qx, qy, LATTICE);
+  for (let g = 0; g < 16; g++) {
+    const id = first + block * size + ringSlotAround(i, im, ip, ip2, LATTICE[2 * g]!, LATTICE[2 * g + 1]!);
+    for (let c = 0; c < 3; c++) NET[3 * g + c] = nets.points[3 * id + c]!;
+  }
+}
+
+/**
+ * Bounds of a leaf that is a ring sector (a cell of a smooth irregular ring, its extraordinary
+ * vertex at the cell's corner k0; WGSL ringLeafBound): the ring iteration refines it into three
+ * regular bicubic patches per level and the same sector one level down (plan/sectorRing.ts), and
+ * the evaluator sums exactly those patches' nets. So each is bounded like a stored patch (its
+ * projected net, Filip et al.; netLineBounds), its bound scaled to its size z in the cell
+ * (× 1/z²): the face's B, and for each cell side it lies on, the side's M and its chord length.
+ * Level after level toward the vertex, until the patches are no larger than the triangles their
+ * bound asks for (need · z² ≤ 8ε: a triangle of the factor √(N² need / 8ε) spans at least a
+ * patch, so the finer levels lie inside triangles measured at this scale — their own bounds in
+ * the ptex parameters grow like (4λ)^level toward a vertex of valence > 4, the chord error of a
+ * triangle over them shrinks like λ^level) or than 1/LEAF_CELLS of the ptex face (the shortest
+ * segment), or the ring's last block. What is left, the sub-cell at the vertex below that level,
+ * is estimated: it takes the last level's side lengths, and the culling tests take the vertex's
+ * limit point and normal. Into RING_BOUND: B, behind (0 or 1), then per side k the side's M and
+ * length. `st` null: no culling (a side walk).
+ */
+function ringLeafBound(nets: ControlNets, s: AdaptiveSettings, st: CullState | null, margin: number, backCos: number, leaf: number): void {
+  const d = nets.descent;
+  const cell = LEAVES[4 * leaf]!;
+  const Nc = LEAVES[4 * leaf + 1]!;
+  const R = RING_STRIDE * d.cells[cell + 1]!;
+  const i = d.cells[cell + 2]!;
+  const k0 = d.cells[cell + 3]!;
+  const n = d.rings[R]!;
+  const blocks = d.rings[R + 2]!;
+  const first = d.ringPointBase + d.rings[R + 4]!;
+  const size = ringBlockSize(n);
+  const im = i === 0 ? n - 1 : i - 1;
+  const ip = i + 1 === n ? 0 : i + 1;
+  const ip2 = ip + 1 === n ? 0 : ip + 1;
+  const eps = s.errorPx ?? ADAPTIVE_DEFAULTS.errorPx;
+  const ox = CORNER_X[k0]!;
+  const oy = CORNER_Y[k0]!;
+  const out = RING_BOUND;
+  out.fill(0);
+  const last = RING_LAST.fill(0);
+  let need = 0;
+  let behind = 0;
+  for (let block = 0; block + 1 < blocks; block++) {
+    // The sub-cell at the vertex (size zc, its corner k0 at the cell's) and its three patches of size z.
+    const zc = 1 / (1 << block);
+    const z = zc / 2;
+    for (let q = 0; q < 4; q++) {
+      if (QUADRANT_CORNER[q] === k0) continue;
+      const qx = q & 1;
+      const qy = q >> 1;
+      loadRingNet(nets, first, size, i, im, ip, ip2, block + 1, k0, qx, qy);
+      if (st) netCull(st, s, margin, backCos);
+      if (!projectNet(s.viewProjection, s.width, s.height)) behind = 1;
+      netLineBounds(NO_SHARPNESS, 0);
+      const scale = 1 / (z * z);
+      out[0] = Math.max(out[0]!, scale * netFaceBound());
+      // The cell sides the patch lies on (its extent in the cell: x0 … x0 + z, y0 … y0 + z).
+      const x0 = ox * (1 - zc) + qx * z;
+      const y0 = oy * (1 - zc) + qy * z;
+      const on = (y0 === 0 ? 1 : 0) | (x0 + z === 1 ? 2 : 0) | (y0 + z === 1 ? 4 : 0) | (x0 === 0 ? 8 : 0);
+      for (let k = 0; k < 4; k++) {
+        if (!(on & (1 << k))) continue;
+        netSideBound(k, NO_SHARPNESS, 0, SIDE);
+        out[2 + k] = Math.max(out[2 + k]!, scale * SIDE[0]!);
+        out[6 + k] = out[6 + k]! + SIDE[1]!;
+        last[k] = SIDE[1]!;
+      }
+    }
+    need = Math.max(need, out[0]!, out[2]!, out[3]!, out[4]!, out[5]!);
+    if (need * z * z <= 8 * eps || Nc / z >= LEAF_CELLS) break;
+  }
+  // The sub-cell left at the vertex: as long along its two sides as the last patch beside it.
+  out[6 + k0] = out[6 + k0]! + last[k0]!;
+  out[6 + ((k0 + 3) & 3)] = out[6 + ((k0 + 3) & 3)]! + last[(k0 + 3) & 3]!;
+  if (st) {
+    const ev = first + blocks * size;
+    const P = nets.points;
+    cullPoint(st, s.viewProjection, margin, P[3 * ev]!, P[3 * ev + 1]!, P[3 * ev + 2]!);
+    const nv = ev + RING_NORMAL_SLOT;
+    cullNormal(st, s.eye, backCos, P[3 * ev]!, P[3 * ev + 1]!, P[3 * ev + 2]!, P[3 * nv]!, P[3 * nv + 1]!, P[3 * nv + 2]!);
+  }
+  out[1] = behind;
+}
+/** ringLeafBound's result: B, behind, side M ×4, side length ×4. */
+const RING_BOUND = new Float64Array(10);
+/** The last patch's length along each side (ringLeafBound). */
+const RING_LAST = new Float64Array(4);
 const SAMPLE = new Float64Array(12);
 const PX = new Float64Array(18);
 const SIDE = new Float64Array(2);
@@ -865,6 +942,30 @@ const MEMO = {
 function newFaceSamples(): void {
   MEMO.face++;
   MEMO.used = 0;
+  RING_CACHE.count = 0;
+}
+
+/**
+ * What a face's walk measured on its ring sector leaves (ringLeafBound's RING_BOUND, with the
+ * sides), for the walks of its sides: the same call on the same cell, so the same numbers. By
+ * ptex face and cell; emptied per face (newFaceSamples).
+ */
+const RING_CACHE = { count: 0, ptex: new Int32Array(64), cell: new Int32Array(64), data: new Float64Array(640) };
+
+function keepRing(p: number, cell: number): void {
+  const c = RING_CACHE;
+  if (c.count >= 64) return;
+  c.ptex[c.count] = p;
+  c.cell[c.count] = cell;
+  c.data.set(RING_BOUND, 10 * c.count);
+  c.count++;
+}
+
+/** The RING_CACHE entry of (ptex, cell), or −1. */
+function ringCached(p: number, cell: number): number {
+  const c = RING_CACHE;
+  for (let i = 0; i < c.count; i++) if (c.ptex[i] === p && c.cell[i] === cell) return i;
+  return -1;
 }
 
 /** nets.evaluate(p, u, v) into SAMPLE, once per face and point (the same numbers: evaluate is a function of its arguments). */
@@ -964,6 +1065,13 @@ function faceSideBound(plan: Plan, base: Level, nets: ControlNets, s: AdaptiveSe
             M = SIDE[0]!;
             len += SIDE[1]!;
           }
+        } else if (d.cells[cell] === CellKind.Ring) {
+          const at = ringCached(p, cell);
+          if (at < 0) ringLeafBound(nets, s, null, 0, 0, l);
+          const r = at < 0 ? RING_BOUND : RING_CACHE.data.subarray(10 * at, 10 * at + 10);
+          if (r[1]) behind = 1;
+          M = r[2 + sk]!;
+          len += r[6 + sk]!;
         } else {
           cellSideEstimate(nets, s, p, l, sk);
           if (ESTIMATE[2]) behind = 1;
@@ -1093,6 +1201,11 @@ export function boundFaces(
               cache.len[4 * pid + k] = SIDE[1]!;
             }
             cache.flags[pid] = on | (front ? 0 : 16);
+          } else if (d.cells[cell] === CellKind.Ring) {
+            ringLeafBound(nets, s, st, margin, backCos, l);
+            if (RING_BOUND[1]) behind = true;
+            B = RING_BOUND[0]!;
+            keepRing(p, cell);
           } else {
             cellFaceEstimate(nets, s, st, margin, backCos, p, l);
             if (ESTIMATE[1]) behind = true;

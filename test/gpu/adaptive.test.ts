@@ -274,7 +274,7 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
       const info = gpu.buffers.triangleInfo;
       const codes = await readWords(info, coarse.triangles);
       expect(codes.every((w) => ((w >> 8) & 255) >= 2)).toBe(true);
-      // Count the dispatches of one frame: the factors 5 (patch leaves, one-level and deeper other leaves, edges, faces),
+      // Count the dispatches of one frame: the factors 5 (patch leaves, estimated and ring leaves, edges, faces),
       // two rounds of count + prefix sum (2L − 1) + finish, the budget step, the 2 writers.
       const counts: Record<string, number> = {};
       const enc = device.createCommandEncoder();
@@ -319,9 +319,10 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
     }
   });
 
-  // Suzanne's extraordinary cells (valence 3 and 5): most are estimated on one level, their
-  // sides read from their face grid (leafEstimates), the valence-3 sectors sampled again
-  // (leafEstimatesDeep). A wrong grid index changes some of these 1,505 factors.
+  // Suzanne's extraordinary cells (valence 3 and 5): the ring sectors bounded on their ring's
+  // patches (leafRings: loadRingNet's lattice, the level walk), the cells with no net estimated,
+  // their sides read from their face grid (leafEstimates). A wrong lattice point or grid index
+  // changes some of these 1,505 factors.
   test.skipIf(!existsSync(SUZANNE))("suzanne: the leaf-cell factors are the CPU bound's", { timeout: 180_000 }, async () => {
     const { cage } = parseObj(readFileSync(SUZANNE, 'utf8'), { file: SUZANNE });
     const plan = buildPlan(cage);

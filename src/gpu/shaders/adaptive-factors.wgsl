@@ -397,12 +397,6 @@ fn cellSideParam(k: u32, t: f32) -> vec2f {
   return vec2f(0.0, 1.0 - t);
 }
 
-// Levels a leaf cell is estimated on: a ring sector CELL_LEVELS at valence 3, else RING_LEVELS; an inner cell 1.
-fn cellLevels(cell: i32) -> u32 {
-  if (cellWord(cell, 0u) != CELL_RING) { return 1u; }
-  return select(RING_LEVELS, CELL_LEVELS, ringWord(u32(cellWord(cell, 1u)), 0u) == 3u);
-}
-
 // A point's frustum bits into cullOutside (all beyond one plane: culled).
 fn cullPoint(p: vec3f) {
   let c = ad.viewProjection * vec4f(p, 1.0);
@@ -437,50 +431,88 @@ fn netCull() {
   }
 }
 
-// Estimated (sup |C''|, chord length, 1: a sample behind the eye) along side k of leaf `leaf`, no patch.
-fn cellSideEstimate(p: u32, leaf: u32, k: u32) -> vec3f {
-  let cell = leaves[leaf];
-  var k0 = 0u;
-  if (cellWord(cell.x, 0u) == CELL_RING) { k0 = u32(cellWord(cell.x, 3u)); }
-  let ox = f32(cornerX(k0));
-  let oy = f32(cornerY(k0));
-  var tv = 1.0 - oy;
-  if (k == 0u) { tv = ox; }
-  if (k == 1u) { tv = oy; }
-  if (k == 2u) { tv = 1.0 - ox; }
-  let on = (k == 0u && oy == 0.0) || (k == 1u && ox == 1.0) || (k == 2u && oy == 1.0) || (k == 3u && ox == 0.0);
-  var levels = 1u;
-  if (on) { levels = cellLevels(cell.x); }
-  var m = 0.0;
-  var len = 0.0;
-  var behind = 0.0;
-  var px: array<vec2f, 6>;
-  // Inward across the side (local s, t): the strip along it reaches into the cell.
-  var inward = vec2f(0.0, 1.0);
-  if (k == 1u) { inward = vec2f(-1.0, 0.0); }
-  if (k == 2u) { inward = vec2f(0.0, -1.0); }
-  if (k == 3u) { inward = vec2f(1.0, 0.0); }
-  for (var level = 0u; level < levels; level++) {
-    let z = 1.0 / f32(1u << level);
-    // Three samples on the side, three on the line half the (sub)cell inside it.
-    for (var i = 0u; i < 6u; i++) {
-      let st = cellSideParam(k, tv * (1.0 - z) + z * f32(i % 3u) / 2.0) + select(0.0, z / 2.0, i >= 3u) * inward;
-      let uv = cellParam(cell.y, cell.z, cell.w, st.x, st.y);
-      let q = project(evaluatePtex(p, uv.x, uv.y).position);
-      px[i] = q.xy;
-      if (q.z == 0.0) { behind = 1.0; }
+// The net of block `block`'s regular patch around quadrant (qx, qy) of a ring cell, its EV at
+// corner k0, into `net` (tess/factors.ts loadRingNet): the lattice points evaluatePtex sums there.
+fn loadRingNet(w: RingView, block: u32, k0: u32, qx: i32, qy: i32) {
+  let ox = cornerX(k0);
+  let oy = cornerY(k0);
+  let ax = cornerX((k0 + 1u) & 3u) - ox;
+  let ay = cornerY((k0 + 1u) & 3u) - oy;
+  let bx = cornerX((k0 + 3u) & 3u) - ox;
+  let by = cornerY((k0 + 3u) & 3u) - oy;
+  for (var gj = 0; gj < 4; gj++) {
+    for (var gi = 0; gi < 4; gi++) {
+      let x = qx - 1 + gi - 2 * ox;
+      let y = qy - 1 + gj - 2 * oy;
+      net[4 * gj + gi] = point(ringAt(w, block, x * ax + y * ay, x * bx + y * by));
     }
-    // |C''| ≈ 4 Δ² on either line (spacing ½), |S_uv| ≈ 2 Δ_uv: as netSideBound, C'' plus twice the twist.
-    let side = length(px[0] - 2.0 * px[1] + px[2]);
-    let inner = length(px[3] - 2.0 * px[4] + px[5]);
-    let twist = length(px[5] - px[3] - px[2] + px[0]);
-    m = max(m, CELL_SAFETY * (4.0 * max(side, inner) + 4.0 * twist) / (z * z));
-    if (level == 0u) { len = length(px[1] - px[0]) + length(px[2] - px[1]); }
   }
-  return vec3f(m, len, behind);
 }
 
-// cellSideEstimate of a leaf estimated on one level, from cellFaceEstimate's grid: side k's three
+// ringLeafBound's results: the face's B, 1 when a point is behind the eye, per side k its M and length.
+struct RingBound {
+  b: f32,
+  behind: f32,
+  m: vec4f,
+  len: vec4f,
+};
+
+// Bounds of a ring sector leaf from the nets of the ring iteration's regular patches, level by
+// level toward its EV until they are no larger than the triangles they ask for, or than
+// 1/LEAF_CELLS of the ptex face (tess/factors.ts ringLeafBound, which gives the argument); the
+// sub-cell left at the EV takes the last level's side lengths and is culled on its limit point
+// and normal.
+fn ringLeafBound(cell: i32, nc: f32) -> RingBound {
+  let w = ringView(u32(cellWord(cell, 1u)), u32(cellWord(cell, 2u)));
+  let k0 = u32(cellWord(cell, 3u));
+  let ox = f32(cornerX(k0));
+  let oy = f32(cornerY(k0));
+  let zero = vec4f(0.0);
+  var rb: RingBound;
+  rb.b = 0.0;
+  rb.behind = 0.0;
+  rb.m = zero;
+  rb.len = zero;
+  var last = zero;
+  var need = 0.0;
+  for (var block = 0u; block + 1u < w.blocks; block++) {
+    let zc = 1.0 / f32(1u << block);
+    let z = zc / 2.0;
+    for (var q = 0u; q < 4u; q++) {
+      let qx = q & 1u;
+      let qy = q >> 1u;
+      if (quadrantCorner(qx, qy) == k0) { continue; }
+      loadRingNet(w, block + 1u, k0, i32(qx), i32(qy));
+      netCull();
+      if (!projectNet()) { rb.behind = 1.0; }
+      let nb = netBounds(zero);
+      let scale = 1.0 / (z * z);
+      rb.b = max(rb.b, scale * (nb.x + 2.0 * nb.z + nb.y));
+      // The cell sides the patch lies on (its extent in the cell: x0 … x0 + z, y0 … y0 + z).
+      let x0 = ox * (1.0 - zc) + f32(qx) * z;
+      let y0 = oy * (1.0 - zc) + f32(qy) * z;
+      let on = select(0u, 1u, y0 == 0.0) | select(0u, 2u, x0 + z == 1.0) | select(0u, 4u, y0 + z == 1.0) | select(0u, 8u, x0 == 0.0);
+      for (var k = 0u; k < 4u; k++) {
+        if ((on & (1u << k)) == 0u) { continue; }
+        let len = netSideLength(k, zero);
+        rb.m[k] = max(rb.m[k], scale * (select(nb.y, nb.x, k == 0u || k == 2u) + 2.0 * nb.z));
+        rb.len[k] = rb.len[k] + len;
+        last[k] = len;
+      }
+    }
+    need = max(need, max(rb.b, max(max(rb.m.x, rb.m.y), max(rb.m.z, rb.m.w))));
+    if (need * z * z <= 8.0 * ad.errorPx || nc / z >= f32(LEAF_CELLS)) { break; }
+  }
+  // The sub-cell left at the vertex: as long along its two sides as the last patch beside it.
+  rb.len[k0] = rb.len[k0] + last[k0];
+  rb.len[(k0 + 3u) & 3u] = rb.len[(k0 + 3u) & 3u] + last[(k0 + 3u) & 3u];
+  let ev = point(i32(w.extra));
+  cullPoint(ev);
+  cullNormal(ev, point(i32(w.extra) + RING_NORMAL_SLOT));
+  return rb;
+}
+
+// cellSideEstimate of a leaf with no net, from cellFaceEstimate's grid: side k's three
 // samples and the three half the cell inside it are the grid's (the same (u, v), so the same
 // points): the same numbers, no evaluation.
 fn cellSideFromGrid(k: u32) -> vec3f {
@@ -496,51 +528,41 @@ fn cellSideFromGrid(k: u32) -> vec3f {
     px[i] = gridPx[q];
     if ((gridBehind & (1u << q)) != 0u) { behind = 1.0; }
   }
-  let z = 1.0;
   let side = length(px[0] - 2.0 * px[1] + px[2]);
   let inner = length(px[3] - 2.0 * px[4] + px[5]);
   let twist = length(px[5] - px[3] - px[2] + px[0]);
-  let m = max(0.0, CELL_SAFETY * (4.0 * max(side, inner) + 4.0 * twist) / (z * z));
+  let m = CELL_SAFETY * (4.0 * max(side, inner) + 4.0 * twist);
   let len = length(px[1] - px[0]) + length(px[2] - px[1]);
   return vec3f(m, len, behind);
 }
 
-// Estimated (M_uu + 2 M_uv + M_vv, 1: a sample behind the eye) of leaf `leaf`, no patch; its samples culled.
+// Estimated (M_uu + 2 M_uv + M_vv, 1: a sample behind the eye) of leaf `leaf`, a cell with no
+// net (an inner cell, a split cell clipped at LEAF_CELLS); its samples culled.
 fn cellFaceEstimate(p: u32, leaf: u32) -> vec2f {
   let cell = leaves[leaf];
   gridBehind = 0u;
-  var k0 = 0u;
-  if (cellWord(cell.x, 0u) == CELL_RING) { k0 = u32(cellWord(cell.x, 3u)); }
-  let levels = cellLevels(cell.x);
-  var b = 0.0;
   var behind = 0.0;
-  var px: array<vec2f, 9>;
-  for (var level = 0u; level < levels; level++) {
-    let z = 1.0 / f32(1u << level);
-    let s0 = f32(cornerX(k0)) * (1.0 - z);
-    let t0 = f32(cornerY(k0)) * (1.0 - z);
-    for (var q = 0u; q < 9u; q++) {
-      let uv = cellParam(cell.y, cell.z, cell.w, s0 + z * f32(q % 3u) / 2.0, t0 + z * f32(q / 3u) / 2.0);
-      let s = evaluatePtex(p, uv.x, uv.y);
-      cullPoint(s.position);
-      cullNormal(s.position, s.normal);
-      let pr = project(s.position);
-      px[q] = pr.xy;
-      if (pr.z == 0.0) { behind = 1.0; }
-      if (level == 0u && pr.z == 0.0) { gridBehind |= 1u << q; }
+  for (var q = 0u; q < 9u; q++) {
+    let uv = cellParam(cell.y, cell.z, cell.w, f32(q % 3u) / 2.0, f32(q / 3u) / 2.0);
+    let s = evaluatePtex(p, uv.x, uv.y);
+    cullPoint(s.position);
+    cullNormal(s.position, s.normal);
+    let pr = project(s.position);
+    gridPx[q] = pr.xy;
+    if (pr.z == 0.0) {
+      behind = 1.0;
+      gridBehind |= 1u << q;
     }
-    // Level 0's grid, for the sides (cellSideFromGrid).
-    if (level == 0u) { gridPx = px; }
-    var muu = 0.0;
-    var mvv = 0.0;
-    for (var r = 0u; r < 3u; r++) {
-      muu = max(muu, length(px[3u * r] - 2.0 * px[3u * r + 1u] + px[3u * r + 2u]));
-      mvv = max(mvv, length(px[r] - 2.0 * px[r + 3u] + px[r + 6u]));
-    }
-    let muv = length(px[8] - px[6] - px[2] + px[0]);
-    b = max(b, CELL_SAFETY * (4.0 * muu + 2.0 * muv + 4.0 * mvv) / (z * z));
   }
-  return vec2f(b, behind);
+  // The grid stays in gridPx for the sides (cellSideFromGrid).
+  var muu = 0.0;
+  var mvv = 0.0;
+  for (var r = 0u; r < 3u; r++) {
+    muu = max(muu, length(gridPx[3u * r] - 2.0 * gridPx[3u * r + 1u] + gridPx[3u * r + 2u]));
+    mvv = max(mvv, length(gridPx[r] - 2.0 * gridPx[r + 3u] + gridPx[r + 6u]));
+  }
+  let muv = length(gridPx[8] - gridPx[6] - gridPx[2] + gridPx[0]);
+  return vec2f(CELL_SAFETY * (4.0 * muu + 2.0 * muv + 4.0 * mvv), behind);
 }
 
 // ---- The leaves, a thread each (the table: src/gpu/factorLeaves.ts; `leafTable`'s header gives
@@ -594,11 +616,9 @@ fn leafPatches(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups
   }
 }
 
-// Every leaf that is no patch (at an extraordinary vertex): estimated from its samples
-// (cellFaceEstimate, cellSideEstimate on each side it is on), culled on them. Those estimated on
-// one level (leafEstimates) take their sides from the face grid; the others (leafEstimatesDeep,
-// valence-3 ring sectors) sample each side again: two dispatches, so that neither runs the
-// other's code.
+// Every leaf that has no net (an inner cell at an extraordinary vertex, a split cell clipped at
+// LEAF_CELLS): estimated from a 3 × 3 grid of its samples (cellFaceEstimate), its sides from the
+// same grid (cellSideFromGrid), culled on them.
 // The leaf's face estimate (and its cull flags) into its results; its record offset.
 fn leafFaceEstimate(list: u32, thread: u32) -> vec2u {
   let r = leafRecord(leafTable[list + thread]);
@@ -629,16 +649,24 @@ fn leafEstimates(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgrou
   }
 }
 
+// Every leaf that is a ring sector: bounded on the nets of its ring's regular patches
+// (ringLeafBound), culled on them; the sides it is on from the same walk.
 @compute @workgroup_size(64)
-fn leafEstimatesDeep(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+fn leafRings(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let thread = id.x + id.y * groups.x * 64u;
   if (thread >= leafTable[7]) { return; }
-  let rp = leafFaceEstimate(leafTable[6], thread);
-  var sides = leafTable[rp.x + 5u] & 15u;
+  let r = leafRecord(leafTable[leafTable[6] + thread]);
+  cullOutside = 63u;
+  cullAllBack = true;
+  let rb = ringLeafBound(i32(leafTable[r]), f32(i32(leafTable[r + 1u])));
+  var flags = cullFlags(rb.behind != 0.0);
+  if (rb.behind != 0.0) { flags |= 0xf00u; }
+  storeLeaf(r, rb.b, flags);
+  var sides = leafTable[r + 5u] & 15u;
   while (sides != 0u) {
     let k = firstTrailingBit(sides);
     sides &= sides - 1u;
-    storeLeafSideEstimate(rp.x, k, cellSideEstimate(rp.y, 0u, k));
+    storeLeafSide(r, k, rb.m[k], rb.len[k]);
   }
 }
 
