@@ -16,7 +16,7 @@
  * WebGPU globals at load time.
  */
 import { CellKind, LINE_DEPTH, NO_LINES, RING_NORMAL_SLOT, RING_SECTOR_LIMITS, RING_STRIDE } from '../plan/records.js';
-import { CELL_SAFETY, ERROR_SAFETY, FACE_GRID, LEAF_CELLS, MAX_CELL_LEAVES } from '../tess/factorConstants.js';
+import { CELL_SAFETY, ERROR_SAFETY, FACE_GRID, LEAF_CELLS, MAX_CELL_LEAVES, RING_STOP } from '../tess/factorConstants.js';
 
 // ---------------------------------------------------------------------------------------------
 // The plan table: a header of TABLE_HEADER_WORDS u32, word i the offset of section i (an array
@@ -170,6 +170,7 @@ export const WGSL_CONSTANTS: readonly { name: string; type: WgslScalar; value: n
     doc: "the bound path's sampled cells (no net): their second differences times it",
   },
   { name: 'MAX_CELL_LEAVES', type: 'u32', value: MAX_CELL_LEAVES, doc: "leaf cells of one region's cell tree (cellLeaves)" },
+  { name: 'RING_STOP', type: 'float', value: RING_STOP, doc: "where a ring sector's bound stops descending (factors.ts ringLeafBound)" },
   { name: 'LEAF_CELLS', type: 'u32', value: LEAF_CELLS, doc: 'finest leaf cells per ptex side the factor bound descends to (cellLeaves)' },
   { name: 'FINE_LINES_S', type: 'u32', value: FINE_LINES_S, doc: 'samples per side from which quarters go by lines' },
   {

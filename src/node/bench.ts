@@ -19,7 +19,7 @@ import { CcError } from '../mesh/errors.js';
 import { type Plan, FaceKind } from '../plan/plan.js';
 import { LimitEvaluator } from '../eval/limit.js';
 import { DescentEvaluator } from '../eval/descentEval.js';
-import { domainTriangles, screenError } from '../tess/error.js';
+import { domainTriangles, matchingFixedK, screenError } from '../tess/error.js';
 import { CpuThreads } from './cpuThreads.js';
 import { tessellateUniform } from '../tess/uniform.js';
 import type { GpuSubdivision } from '../gpu/subdivision.js';
@@ -706,24 +706,10 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
         const factors = await surface.mesh.readFactors();
         const adaptiveMax = screenError(nets, domainTriangles(plan, plan.base, { factors }), view).max;
         const step = prepared.nonQuads ? 2 : 1;
-        const errors = new Map<number, number>();
-        const fixedMax = (k: number) => {
-          if (!errors.has(k)) errors.set(k, screenError(nets, domainTriangles(plan, plan.base, { segments: k }), view).max);
-          return errors.get(k)!;
-        };
-        let hi = step;
-        while (hi < 64 && fixedMax(hi) > adaptiveMax) hi *= 2;
-        let lo = hi / 2;
-        if (fixedMax(hi) <= adaptiveMax) {
-          while (hi - lo > step) {
-            const mid = lo + step * Math.floor((hi - lo) / (2 * step));
-            if (fixedMax(mid) <= adaptiveMax) hi = mid;
-            else lo = mid;
-          }
-        }
-        const matchK = fixedMax(hi) <= adaptiveMax ? hi : null;
+        const match = matchingFixedK(nets, plan, plan.base, view, adaptiveMax, step);
+        const matchK = match ? match.segments : null;
         log(
-          `  same accuracy: adaptive ${adaptiveMax.toFixed(2)} px, fixed K = ${matchK ?? '> 64'} (${matchK ? fixedMax(matchK).toFixed(2) : '–'} px)`,
+          `  same accuracy: adaptive ${adaptiveMax.toFixed(2)} px, fixed K = ${matchK ?? '> 64'} (${match ? match.maxPx.toFixed(2) : '–'} px)`,
         );
         if (matchK !== null) {
           const kFit = gpu.fittingSegments(matchK);
@@ -747,7 +733,7 @@ export async function runBench(device: GPUDevice, models: BenchModel[], opts: Be
               adaptiveMaxPx: adaptiveMax,
               segments: kFit,
               fixedTris: kSize.triangles,
-              fixedMaxPx: fixedMax(matchK),
+              fixedMaxPx: match!.maxPx,
               adaptiveMs,
               fixedMs,
               ratio: adaptiveMs / fixedMs,

@@ -87,6 +87,38 @@ export interface ScreenErrorOptions {
 }
 
 /**
+ * The fixed tessellation at the same accuracy as an adaptive one (`ccsubdiv bench --mode both`):
+ * the smallest K (a multiple of `step`: 2 where the cage has non-quads) whose largest on-screen
+ * error (screenError, same view) is at most `adaptiveMax` — doubling, then halving the interval
+ * (the error falls with K) — with that error, or null when even K = 64 is less accurate.
+ */
+export function matchingFixedK(
+  evaluator: SurfaceEvaluator,
+  plan: Plan,
+  base: Level,
+  view: ScreenErrorOptions,
+  adaptiveMax: number,
+  step: number,
+): { segments: number; maxPx: number } | null {
+  const errors = new Map<number, number>();
+  const fixedMax = (k: number) => {
+    if (!errors.has(k)) errors.set(k, screenError(evaluator, domainTriangles(plan, base, { segments: k }), view).max);
+    return errors.get(k)!;
+  };
+  let hi = step;
+  while (hi < 64 && fixedMax(hi) > adaptiveMax) hi *= 2;
+  let lo = hi / 2;
+  if (fixedMax(hi) <= adaptiveMax) {
+    while (hi - lo > step) {
+      const mid = lo + step * Math.floor((hi - lo) / (2 * step));
+      if (fixedMax(mid) <= adaptiveMax) hi = mid;
+      else lo = mid;
+    }
+  }
+  return fixedMax(hi) <= adaptiveMax ? { segments: hi, maxPx: fixedMax(hi) } : null;
+}
+
+/**
  * Max and mean on-screen distance (pixels) between the limit surface and the tessellation's
  * triangles (domainTriangles), at each triangle's centroid and edge midpoints; samples behind
  * the eye or outside the image (with a 10 % margin) are skipped.

@@ -24,6 +24,19 @@ export const FACE_GRID = 5;
  */
 export const CELL_SAFETY = 1.5;
 
+/**
+ * Where a ring sector's bound stops descending toward its extraordinary vertex (tess/factors.ts
+ * ringLeafBound): at the level whose patches have a bound in their own parameters of at most
+ * 8ε · RING_STOP, i.e. where the triangles the bound asks for are at least 1/√RING_STOP of a
+ * patch across; the levels below are inside those triangles (estimated, not bounded). Measured
+ * (200 × 150, 0.5 px, seed 1; meshScreenError / target, triangles): 1 gives
+ * `catmark_smoothtris0` 0.72× with 789 k triangles and `catmark_pole360` 0.60× with 1.5 M (the
+ * nets' bounds grow like (4λ)^level toward a vertex of valence > 4, and Filip's bound is not
+ * tight); 4 gives 0.95× with 133 k and `catmark_fvar_bound3` 0.69× (1: 0.36× with 6× the
+ * triangles); 16 leaves `catmark_smoothtris0` at 1.66×.
+ */
+export const RING_STOP = 4;
+
 /** Most leaf cells one region's cell tree gives the factor bound (factors.ts cellLeaves, its stack too). */
 export const MAX_CELL_LEAVES = 48;
 

@@ -44,7 +44,7 @@ import type { Plan } from '../plan/plan.js';
 import type { Level } from '../topology/level.js';
 import type { AdaptiveFactors } from './adaptive.js';
 import type { TessLayout } from './uniform.js';
-import { CELL_SAFETY, ERROR_SAFETY, FACE_GRID, LEAF_CELLS, MAX_CELL_LEAVES } from './factorConstants.js';
+import { CELL_SAFETY, ERROR_SAFETY, FACE_GRID, LEAF_CELLS, MAX_CELL_LEAVES, RING_STOP } from './factorConstants.js';
 
 export interface AdaptiveSettings {
   /** Column-major 4×4 view-projection (WebGPU clip space, z ∈ [0, 1]). */
@@ -67,7 +67,7 @@ export interface AdaptiveSettings {
 }
 
 // ERROR_SAFETY and FACE_GRID live in factorConstants.ts (a leaf the shader generator reads).
-export { CELL_SAFETY, ERROR_SAFETY, FACE_GRID, LEAF_CELLS, MAX_CELL_LEAVES };
+export { CELL_SAFETY, ERROR_SAFETY, FACE_GRID, LEAF_CELLS, MAX_CELL_LEAVES, RING_STOP };
 
 /**
  * A surface within `bound` of a smooth base surface `positions` (DisplacedEvaluator): the
@@ -840,12 +840,12 @@ function loadRingNet(
  * the evaluator sums exactly those patches' nets. So each is bounded like a stored patch (its
  * projected net, Filip et al.; netLineBounds), its bound scaled to its size z in the cell
  * (× 1/z²): the face's B, and for each cell side it lies on, the side's M and its chord length.
- * Level after level toward the vertex, until the patches are no larger than the triangles their
- * bound asks for (need · z² ≤ 8ε: a triangle of the factor √(N² need / 8ε) spans at least a
- * patch, so the finer levels lie inside triangles measured at this scale — their own bounds in
- * the ptex parameters grow like (4λ)^level toward a vertex of valence > 4, the chord error of a
- * triangle over them shrinks like λ^level) or than 1/LEAF_CELLS of the ptex face (the shortest
- * segment), or the ring's last block. What is left, the sub-cell at the vertex below that level,
+ * Level after level toward the vertex, until the patches are no larger than about the triangles
+ * their bound asks for (need · z² ≤ 8ε · RING_STOP: a triangle of the factor √(N² need / 8ε)
+ * spans at least 1/√RING_STOP of a patch, so the finer levels lie inside triangles measured at
+ * this scale — their own bounds in the ptex parameters grow like (4λ)^level toward a vertex of
+ * valence > 4, the chord error of a triangle over them shrinks like λ^level) or than
+ * 1/LEAF_CELLS of the ptex face (the shortest segment), or the ring's last block. What is left, the sub-cell at the vertex below that level,
  * is estimated: it takes the last level's side lengths, and the culling tests take the vertex's
  * limit point and normal. Into RING_BOUND: B, behind (0 or 1), then per side k the side's M and
  * length. `st` null: no culling (a side walk).
@@ -899,7 +899,7 @@ function ringLeafBound(nets: ControlNets, s: AdaptiveSettings, st: CullState | n
       }
     }
     need = Math.max(need, out[0]!, out[2]!, out[3]!, out[4]!, out[5]!);
-    if (need * z * z <= 8 * eps || Nc / z >= LEAF_CELLS) break;
+    if (need * z * z <= 8 * RING_STOP * eps || Nc / z >= LEAF_CELLS) break;
   }
   // The sub-cell left at the vertex: as long along its two sides as the last patch beside it.
   out[6 + k0] = out[6 + k0]! + last[k0]!;

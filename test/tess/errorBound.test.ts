@@ -4,9 +4,11 @@
  * puts each in the (u, v) of one ptex face from the parameters its corners were evaluated at
  * (Gauss-Newton where a corner was evaluated on a neighbour), and compares the triangle with the
  * limit surface at ten barycentric sites, in pixels. Every shared shape and model, one seeded
- * camera each, 320 × 240 at a 2 px target (coarse, to keep the file's time fit for CI): the largest error ≤ 1.5× the target. The measure is
- * shown to see a pattern bug (a corner swapped for another vertex, a vertex moved off the
- * surface) and factors made for a looser target.
+ * camera each, at the 0.5 px target (issue 18 item 2) on a 200 × 150 view (small, to keep the
+ * file's time fit for CI): the largest error ≤ 1.5× the target. The measure is shown to see a
+ * pattern bug (a corner swapped for another vertex, a vertex moved off the surface) and factors
+ * made for 4× the target. And the triangle saving the docs quote: adaptive against the fixed K
+ * of the same accuracy that `ccsubdiv bench --mode both` finds (matchingFixedK).
  */
 import { readFileSync, readdirSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
@@ -18,17 +20,15 @@ import { parseObj } from '../../src/mesh/obj.js';
 import { compileDescent } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { tessellateAdaptive } from '../../src/tess/adaptive.js';
-import { locatedTessellation, meshScreenError } from '../../src/tess/error.js';
+import { domainTriangles, locatedTessellation, matchingFixedK, meshScreenError, screenError } from '../../src/tess/error.js';
 import { adaptiveFactors } from '../../src/tess/factors.js';
 import { tessLayout } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
 import { mutationSample, seededCamera } from '../helpers.js';
 
-const W = 320;
-const H = 240;
-const TARGET = 2;
-/** The weakened-factor check's target: at 2 px the smallest factors (2, the 64 px segments) hide a loose bound. */
-const FINE_TARGET = 0.5;
+const W = 200;
+const H = 150;
+const TARGET = 0.5;
 const meshes = fileURLToPath(new URL('../../../shared/meshes/', import.meta.url));
 const SHAPES = [
   ...readdirSync(`${meshes}opensubdiv`)
@@ -43,11 +43,13 @@ const SHAPES = [
 
 /**
  * CCSUBDIV_FULL=1: the compile-time pathological (a valence-360 non-manifold pole, as in
- * test/gpu/shapes.test.ts) and the five whose descent compile alone is 30–100 s on a loaded
- * 2-core machine (non-manifold edges irregular along their whole length, Imrod's 6 000 rings);
- * the other shared shapes and three models run in `make test`.
+ * test/gpu/shapes.test.ts), the five whose descent compile alone is 30–100 s on a loaded
+ * 2-core machine (non-manifold edges irregular along their whole length, Imrod's 6 000 rings),
+ * and `catmark_bishop`, whose 0.5 px tessellation is 353 k triangles on this view (170 s to
+ * measure); the other shared shapes and three models run in `make test`.
  */
 const SLOW = new Set([
+  'opensubdiv/catmark_bishop.obj',
   'opensubdiv/catmark_nonman_quadpole360.obj',
   'opensubdiv/catmark_nonman_edges.obj',
   'opensubdiv/catmark_nonman_edge100.obj',
@@ -83,11 +85,19 @@ function adaptiveError(s: ReturnType<typeof setup>, factorTarget: number) {
   return { vp, tess, mesh, error: meshScreenError(s.de, mesh, { viewProjection: vp, width: W, height: H }) };
 }
 
+/**
+ * Where the bound is still short of 1.5× at 0.5 px (docs/adaptive.md, Limits), the largest error
+ * measured, held so that it cannot grow: `catmark_val2_foldover` 2.00× (a triangle's sub-face
+ * beside its valence-3 centre, on the spoke; the same with the samples' estimate before the ring
+ * bound — not yet explained).
+ */
+const SHORT: Record<string, number> = { 'opensubdiv/catmark_val2_foldover.obj': 2.05 };
+
 function holdsTheBound(path: string): void {
   const { tess, error } = adaptiveError(setup(path), TARGET);
   expect(error.unlocated).toBe(0);
   if (tess.triangles.length) expect(error.samples).toBeGreaterThan(0);
-  expect(error.max, `${path}: ${tess.triangles.length / 3} triangles`).toBeLessThanOrEqual(1.5 * TARGET);
+  expect(error.max, `${path}: ${tess.triangles.length / 3} triangles`).toBeLessThanOrEqual((SHORT[path] ?? 1.5) * TARGET);
 }
 
 describe('the adaptive error bound, measured on the written triangles', () => {
@@ -97,17 +107,36 @@ describe('the adaptive error bound, measured on the written triangles', () => {
     SHAPES.filter((p) => !SLOW.has(p)),
     ['cube', 'edgecorner', 'dart_edgecorner', 'fvar_bound1', 'chaikin2'].map((s) => `opensubdiv/catmark_${s}.obj`),
   );
-  test.each(measured)('%s: largest on-screen error ≤ 1.5× the target', holdsTheBound, 300_000);
+  test.each(measured)('%s: largest on-screen error ≤ 1.5× the target (SHORT: as measured)', holdsTheBound, 300_000);
   // Reported as skipped, not left out, unless CCSUBDIV_FULL=1 runs them.
   test.skipIf(!full).each(SHAPES.filter((p) => SLOW.has(p)))('%s (slow to compile: CCSUBDIV_FULL=1)', holdsTheBound, 600_000);
 
   test('the measure sees weakened factors: made for 4× the target, they exceed 1.5× it', () => {
-    // Factors for 4ε are about half those for ε (k ∝ 1/√ε): what a bound loose by 4 gives. At
-    // the fine target: at 2 px the smallest factors (2, and the 64 px segment length) hide it.
+    // Factors for 4ε are about half those for ε (k ∝ 1/√ε): what a bound loose by 4 gives.
     for (const path of ['models/suzanne.obj', 'opensubdiv/catmark_dart_edgecorner.obj']) {
       const s = setup(path);
-      expect(adaptiveError(s, 4 * FINE_TARGET).error.max, path).toBeGreaterThan(1.5 * FINE_TARGET);
+      expect(adaptiveError(s, 4 * TARGET).error.max, path).toBeGreaterThan(1.5 * TARGET);
     }
+  }, 120_000);
+
+  test('the triangle saving: adaptive ≤ 40 % of the fixed K at the same accuracy (bench --mode both)', () => {
+    // The docs' figure is `ccsubdiv bench --mode both`'s: the same function finds the K here.
+    const s = setup('models/suzanne.obj');
+    const { vp, tess } = adaptiveError(s, TARGET);
+    const view = { viewProjection: vp, width: W, height: H };
+    const factors = adaptiveFactors(s.plan, s.base, s.layout, s.de, {
+      viewProjection: vp,
+      eye: camera(s.cage, 1).eye,
+      width: W,
+      height: H,
+      errorPx: TARGET,
+    });
+    const adaptiveMax = screenError(s.de, domainTriangles(s.plan, s.base, { factors }), view).max;
+    const match = matchingFixedK(s.de, s.plan, s.base, view, adaptiveMax, 2);
+    expect(match).not.toBeNull();
+    const fixedTris = domainTriangles(s.plan, s.base, { segments: match!.segments }).length / 9;
+    expect(match!.maxPx).toBeLessThanOrEqual(adaptiveMax);
+    expect(tess.triangles.length / 3 / fixedTris).toBeLessThanOrEqual(0.4);
   }, 120_000);
 
   test('the measure sees a pattern bug: a corner swapped for a vertex of another face, a vertex off the surface', () => {

@@ -458,7 +458,7 @@ struct RingBound {
 };
 
 // Bounds of a ring sector leaf from the nets of the ring iteration's regular patches, level by
-// level toward its EV until they are no larger than the triangles they ask for, or than
+// level toward its EV until they are no larger than about the triangles they ask for (RING_STOP), or than
 // 1/LEAF_CELLS of the ptex face (tess/factors.ts ringLeafBound, which gives the argument); the
 // sub-cell left at the EV takes the last level's side lengths and is culled on its limit point
 // and normal.
@@ -501,7 +501,7 @@ fn ringLeafBound(cell: i32, nc: f32) -> RingBound {
       }
     }
     need = max(need, max(rb.b, max(max(rb.m.x, rb.m.y), max(rb.m.z, rb.m.w))));
-    if (need * z * z <= 8.0 * ad.errorPx || nc / z >= f32(LEAF_CELLS)) { break; }
+    if (need * z * z <= 8.0 * RING_STOP * ad.errorPx || nc / z >= f32(LEAF_CELLS)) { break; }
   }
   // The sub-cell left at the vertex: as long along its two sides as the last patch beside it.
   rb.len[k0] = rb.len[k0] + last[k0];
