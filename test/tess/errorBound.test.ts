@@ -87,9 +87,10 @@ function adaptiveError(s: ReturnType<typeof setup>, factorTarget: number) {
 
 /**
  * Where the bound is still short of 1.5× at 0.5 px (docs/adaptive.md, Limits), the largest error
- * measured, held so that it cannot grow: `catmark_val2_foldover` 2.00× (a triangle's sub-face
- * beside its valence-3 centre, on the spoke; the same with the samples' estimate before the ring
- * bound — not yet explained).
+ * measured, held so that it cannot grow: `catmark_val2_foldover` 2.00× — at a triangle's
+ * spoke, and no tessellation error: with every factor ×2 and ×4 it is 1.05 and 1.09 px (it does
+ * not shrink), so it is where a spoke corner evaluated on the neighbouring sub-face is found
+ * again on this one (Gauss-Newton on a folded surface) or the two sub-faces disagree.
  */
 const SHORT: Record<string, number> = { 'opensubdiv/catmark_val2_foldover.obj': 2.05 };
 
