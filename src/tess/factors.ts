@@ -924,7 +924,7 @@ const SIDE = new Float64Array(2);
 const ESTIMATE = new Float64Array(3);
 
 /**
- * The samples of one face's cells that are no patch, by (ptex, u, v): a side's samples are
+ * The samples of one face's cells that have no net, by (ptex, u, v): a side's samples are
  * mostly its cell's face samples again (the 3 × 3 grid's border and middle lines), so each is
  * evaluated once per face (`newFaceSamples` forgets them). Open addressing; a slot is live when
  * its stamp is the current face's.
@@ -1296,8 +1296,10 @@ export function factorsFromBounds(base: Level, layout: TessLayout, s: AdaptiveSe
  *   most N² M / (8 k²) (M in the leaf's own units), so k = ⌈√(N² M / 8ε)⌉; a half edge of a
  *   triangle or n-gon spans half the edge (×4 under the root). The net's hull holds the patch, so
  *   the frustum test on the net is exact; the back-face test takes the net's 9 facets.
- * - a leaf that is no patch (at an extraordinary vertex: a ring sector, an inner cell) is
- *   estimated from samples (cellFaceEstimate, cellSideEstimate) and culled on them.
+ * - a leaf that is a ring sector (at a smooth extraordinary vertex) is bounded on the nets of
+ *   its ring's regular patches, level by level toward the vertex (ringLeafBound);
+ * - a leaf that has no net (an inner cell, a split cell clipped at LEAF_CELLS) is estimated from
+ *   samples (cellFaceEstimate, cellSideEstimate) and culled on them.
  * The cost per face is fixed by its cells, not by any sampling density. The faces are measured
  * first (boundFaces: independent, so any split between threads gives the same factors), then
  * combined (factorsFromBounds).

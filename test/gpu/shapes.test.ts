@@ -2,11 +2,15 @@
  * docs/architecture.md, Testing 3: the GPU against its CPU mirror on every shared shape and model
  * (SwiftShader in CI). Uniform tessellation at K = 2: the same triangles index for index and
  * positions within float32 rounding of the CPU's; adaptive tessellation at the framed camera:
- * the GPU's output equals tessellateAdaptive run with the GPU's own factors.
+ * the GPU's output equals tessellateAdaptive run with the GPU's own factors, and the GPU's
+ * factors (float32) are the CPU bound's (float64): identical but on the shapes listed in
+ * FACTOR_DIFFS, where as many as measured differ, by 1 (a ceil at an integer boundary:
+ * docs/adaptive.md, Factors).
  */
 import { existsSync, readFileSync, readdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, test } from 'vitest';
+import { DescentEvaluator } from '../../src/eval/descentEval.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
 import { bounds, frameCamera, viewProjection } from '../../src/gpu/camera.js';
 import { GpuSubdivision } from '../../src/gpu/subdivision.js';
@@ -15,7 +19,8 @@ import { requestNodeDevice } from '../../src/node/gpu.js';
 import { compileDescent } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { tessellateAdaptive } from '../../src/tess/adaptive.js';
-import { tessellateUniform } from '../../src/tess/uniform.js';
+import { adaptiveFactors } from '../../src/tess/factors.js';
+import { tessLayout, tessellateUniform } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
 import { bboxDiagonal } from '../helpers.js';
 
@@ -29,6 +34,8 @@ for (const d of ['opensubdiv', 'models']) {
 /** Compile-time pathological (a valence-360 non-manifold pole; see test/eval/descent.test.ts): CCSUBDIV_FULL=1. */
 const SLOW = new Set(['opensubdiv/catmark_nonman_quadpole360.obj']);
 const full = process.env.CCSUBDIV_FULL === '1';
+/** Factors (of edges and faces) measured to differ, by 1, between GPU and CPU at this file's view (SwiftShader). */
+const FACTOR_DIFFS: Record<string, number> = {};
 
 let device: GPUDevice;
 beforeAll(async () => {
@@ -44,7 +51,8 @@ const shapeTests = (name: string, file: string) => {
     const { cage } = parseObj(readFileSync(file, 'utf8'), { file });
     const plan = buildPlan(cage);
     const base = buildTopology(cage).level;
-    const gpu = new GpuSubdivision(device, plan, base, { descent: compileDescent(plan), maxAdaptiveTriangles: 1 << 20 });
+    const descent = compileDescent(plan);
+    const gpu = new GpuSubdivision(device, plan, base, { descent, maxAdaptiveTriangles: 1 << 20 });
     const ev = new LimitEvaluator(plan, cage.positions);
     const diag = bboxDiagonal(cage);
     try {
@@ -64,12 +72,29 @@ const shapeTests = (name: string, file: string) => {
       const box = bounds(want.positions.length ? want.positions : cage.positions);
       const camera = frameCamera(box.min, box.max, 320, 240);
       enc = device.createCommandEncoder();
-      gpu.encodeAdaptive(enc, { viewProjection: viewProjection(camera, 320, 240), eye: camera.eye, width: 320, height: 240, errorPx: 1 });
+      const settings = { viewProjection: viewProjection(camera, 320, 240), eye: camera.eye, width: 320, height: 240, errorPx: 1 };
+      gpu.encodeAdaptive(enc, settings);
       device.queue.submit([enc.finish()]);
       const stats = await gpu.readStats();
       expect(stats.overflow).toBe(false);
       const adaptive = await gpu.readTessellation();
-      const cpu = tessellateAdaptive(plan, base, ev, await gpu.readFactors());
+      const factors = await gpu.readFactors();
+      const cpuFactors = adaptiveFactors(plan, base, tessLayout(plan, base), new DescentEvaluator(plan, descent, cage.positions), settings);
+      let differ = 0;
+      let most = 0;
+      const count = (a: Uint32Array, b: Uint32Array) => {
+        for (let i = 0; i < a.length; i++) {
+          const d = Math.abs(a[i]! - b[i]!);
+          if (d) differ++;
+          most = Math.max(most, d);
+        }
+      };
+      count(factors.edge, cpuFactors.edge);
+      count(factors.face, cpuFactors.face);
+      if (differ) console.log(`${name}: ${differ} factors differ (at most by ${most})`);
+      expect(most, `${name}: GPU factors against the CPU's`).toBeLessThanOrEqual(1);
+      expect(differ, `${name}: GPU factors that differ from the CPU's`).toBeLessThanOrEqual(FACTOR_DIFFS[name] ?? 0);
+      const cpu = tessellateAdaptive(plan, base, ev, factors);
       expect(adaptive.triangles).toEqual(cpu.triangles);
       let maxA = 0;
       // Only vertices the triangles use: a culled face's unreferenced edge samples are still written, equally.

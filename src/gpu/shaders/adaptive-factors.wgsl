@@ -228,8 +228,8 @@ fn sampledFaceFactor(f: u32) -> u32 {
 
 // ---- Factors from bounds on the control nets (boundedFactors in tess/factors.ts, whose comments
 // give the argument): each region of a ptex face down its cell tree; a stored patch measured on
-// its projected control net, any other leaf cell (at an extraordinary vertex) estimated from a
-// few samples of its own. ----
+// its projected control net, a ring sector on its ring's regular patches' nets, a leaf cell
+// with no net (an inner cell, a clipped split cell) estimated from a few samples of its own. ----
 
 // loadNet's 4×4 control net (index 4j + i, i along u), projectNet's pixels, the leaf being
 // estimated (cell id, N, x, y), and the culling state of the leaf being measured.
