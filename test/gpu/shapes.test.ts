@@ -4,8 +4,8 @@
  * positions within float32 rounding of the CPU's; adaptive tessellation at the framed camera:
  * the GPU's output equals tessellateAdaptive run with the GPU's own factors, and the GPU's
  * factors (float32) are the CPU bound's (float64): identical but on the shapes listed in
- * FACTOR_DIFFS, where as many as measured differ, by 1 (a ceil at an integer boundary:
- * docs/adaptive.md, Factors).
+ * FACTOR_DIFFS, where at most as many as measured differ, by 1 (a ceil at an integer boundary,
+ * docs/adaptive.md, Factors; 2 on an even edge).
  */
 import { existsSync, readFileSync, readdirSync } from 'node:fs';
 import { join } from 'node:path';
@@ -34,8 +34,22 @@ for (const d of ['opensubdiv', 'models']) {
 /** Compile-time pathological (a valence-360 non-manifold pole; see test/eval/descent.test.ts): CCSUBDIV_FULL=1. */
 const SLOW = new Set(['opensubdiv/catmark_nonman_quadpole360.obj']);
 const full = process.env.CCSUBDIV_FULL === '1';
-/** Factors (of edges and faces) measured to differ, by 1, between GPU and CPU at this file's view (SwiftShader). */
-const FACTOR_DIFFS: Record<string, number> = {};
+/**
+ * Factors (of edges and faces) measured to differ between GPU and CPU at this file's view
+ * (SwiftShader, commit of the ring bound): how many, and by at most how much — 1, or 2 on the
+ * even edges of triangles and n-gons (a raw factor 1 apart, made even). Every other shape: none.
+ */
+const FACTOR_DIFFS: Record<string, [count: number, most: number]> = {
+  'opensubdiv/catmark_car.obj': [2, 1],
+  'opensubdiv/catmark_chaikin1.obj': [2, 1],
+  'opensubdiv/catmark_cubes_infsharp.obj': [1, 1],
+  'opensubdiv/catmark_fan.obj': [3, 1],
+  'opensubdiv/catmark_tent.obj': [1, 1],
+  'opensubdiv/catmark_val2_nonman.obj': [1, 2],
+  'models/armorguy.obj': [10, 1],
+  'models/imrod.obj': [1, 1],
+  'models/suzanne_tri.obj': [1, 2],
+};
 
 let device: GPUDevice;
 beforeAll(async () => {
@@ -92,8 +106,9 @@ const shapeTests = (name: string, file: string) => {
       count(factors.edge, cpuFactors.edge);
       count(factors.face, cpuFactors.face);
       if (differ) console.log(`${name}: ${differ} factors differ (at most by ${most})`);
-      expect(most, `${name}: GPU factors against the CPU's`).toBeLessThanOrEqual(1);
-      expect(differ, `${name}: GPU factors that differ from the CPU's`).toBeLessThanOrEqual(FACTOR_DIFFS[name] ?? 0);
+      const [allowed, by] = FACTOR_DIFFS[name] ?? [0, 0];
+      expect(differ, `${name}: GPU factors that differ from the CPU's`).toBeLessThanOrEqual(allowed);
+      expect(most, `${name}: GPU factors against the CPU's`).toBeLessThanOrEqual(by);
       const cpu = tessellateAdaptive(plan, base, ev, factors);
       expect(adaptive.triangles).toEqual(cpu.triangles);
       let maxA = 0;
