@@ -299,6 +299,24 @@ export function meshScreenError(
   /** (vertex, ptex face) → (u, v, residual) found by Gauss-Newton. */
   const located = new Map<number, [number, number, number]>();
   const cornersDone = new Set<number>();
+  // Per vertex, the ptex faces its triangles' corners were recorded on: where a triangle's own
+  // corners name no face that holds it (all three recorded on neighbours: the cell at a cube's
+  // corner), the faces around them do.
+  const around: number[][] = [];
+  const aroundOf = (v: number): number[] => {
+    let a = around[v];
+    if (!a) around[v] = a = [];
+    return a;
+  };
+  for (let t = 0; t < T.length; t += 3) {
+    for (let q = 0; q < 3; q++) {
+      const a = aroundOf(T[t + q]!);
+      for (let w = 0; w < 3; w++) {
+        const p = ptex[T[t + w]!]!;
+        if (p >= 0 && !a.includes(p)) a.push(p);
+      }
+    }
+  }
   for (let t = 0; t < T.length; t += 3) {
     // The ptex face: among the corners' own faces, the one that holds all three corners best,
     // the face of two corners first (a triangle lies in one face: it holds them to rounding).
@@ -317,7 +335,11 @@ export function meshScreenError(
             : [p0, p0 === p1 ? p2 : p1]
           : [p0, p1, p2];
     const tol = 1e-9 * (1 + Math.hypot(X[3 * T[t]!]!, X[3 * T[t]! + 1]!, X[3 * T[t]! + 2]!));
-    for (let j = 0; j < order.length && faceResidual > tol; j++) {
+    const corners = order.length;
+    for (let j = 0; faceResidual > tol; j++) {
+      // None of the corners' own faces holds the triangle: then the faces around its corners.
+      if (j === corners) for (let q = 0; q < 3; q++) for (const p of around[T[t + q]!]!) if (!order.includes(p)) order.push(p);
+      if (j >= order.length) break;
       const p = order[j]!;
       if (p < 0) continue;
       let residual = 0;

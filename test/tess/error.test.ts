@@ -453,9 +453,9 @@ describe('locatedTessellation and meshScreenError on a written mesh', () => {
     [1 / 6, 1 / 6, 4 / 6],
   ];
   // A strip of three quads, bent: its shared edges run across the strip, so every triangle has a
-  // corner that only its own face evaluates (the face meshScreenError locates it in). Where all
-  // three corners lie on ptex edges other faces wrote last — the corner cell at a cube corner —
-  // it picks among the corners' faces only, none of which is the triangle's (reported, issue 26).
+  // corner that only its own face evaluates (the face meshScreenError locates it in). The cube
+  // at K = 2: in the corner cell at a cube corner all three corners lie on ptex edges that other
+  // faces wrote last, so no corner names the triangle's face; the faces around the corners do.
   const strip = makeCage(
     [0, 0, 0, 1, 0, 0.4, 2, 0, -0.3, 3, 0, 0.2, 0, 1, 0.3, 1, 1, -0.2, 2, 1, 0.5, 3, 1, 0],
     [
@@ -467,6 +467,7 @@ describe('locatedTessellation and meshScreenError on a written mesh', () => {
   const cases = [
     ['a bent strip, uniform K = 2', strip, () => ({ segments: 2 }) as const],
     ['a bent strip, uniform K = 3', strip, () => ({ segments: 3 }) as const],
+    ['the cube, uniform K = 2 (corner cells: no corner recorded on its own face)', cubeCage(), () => ({ segments: 2 }) as const],
     [
       'a bent strip, adaptive',
       strip,
@@ -505,7 +506,7 @@ describe('locatedTessellation and meshScreenError on a written mesh', () => {
     let max = 0;
     let sum = 0;
     let count = 0;
-    let worst = -1;
+    const worstOf = new Float64Array(T.length / 3);
     const corners = new Set<string>();
     for (let t = 0; t < T.length / 3; t++) {
       const p = dt[9 * t]!;
@@ -518,7 +519,7 @@ describe('locatedTessellation and meshScreenError on a written mesh', () => {
         const [x0, y0] = project(out);
         const [x1, y1] = project(chord);
         const d = Math.hypot(x0 - x1, y0 - y1);
-        if (d > max) worst = t;
+        worstOf[t] = Math.max(worstOf[t]!, d);
         max = Math.max(max, d);
         sum += d;
         count++;
@@ -529,7 +530,8 @@ describe('locatedTessellation and meshScreenError on a written mesh', () => {
     expect(e.samples).toBe(count + corners.size);
     expect(e.max).toBeCloseTo(max, 9);
     expect(e.mean).toBeCloseTo(sum / e.samples, 9);
-    expect(e.worst).toBe(worst);
+    // The worst triangle: one whose own error is the largest (the cube's symmetric ones tie to rounding).
+    expect(worstOf[e.worst]).toBeCloseTo(max, 9);
     expect(max).toBeGreaterThan(0.1);
   });
   it('a written vertex the evaluator never returned keeps ptex −1', () => {
