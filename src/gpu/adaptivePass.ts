@@ -72,15 +72,16 @@ const ENTRY_POINTS = [
   'scaleFactors',
   'countAdaptive',
   'finishAdaptive',
+  'writeAdaptivePatchPoints',
   'writeAdaptivePoints',
   'writeAdaptiveTriangles',
 ] as const;
 type Entry = (typeof ENTRY_POINTS)[number];
 /** The entry points of the factor layout, and of the writers' (the others count). */
 const FACTOR_ENTRIES: readonly string[] = ENTRY_POINTS.slice(0, 7);
-const WRITER_ENTRIES: readonly string[] = ['writeAdaptivePoints', 'writeAdaptiveTriangles'];
-/** Bytes of the writers' indirect grids (points, triangles). */
-const WRITE_ARGS_BYTES = 24;
+const WRITER_ENTRIES: readonly string[] = ['writeAdaptivePatchPoints', 'writeAdaptivePoints', 'writeAdaptiveTriangles'];
+/** Bytes of the writers' indirect grids (points, triangles, points in stored patches). */
+const WRITE_ARGS_BYTES = 36;
 
 export class AdaptivePass {
   /** The pipelines, made on first use (the triangle writer with and without triangleInfo). */
@@ -166,10 +167,12 @@ export class AdaptivePass {
     this.writeArgs = res.createBuffer('adaptive writer grids', WRITE_ARGS_BYTES, GPUBufferUsage.STORAGE | GPUBufferUsage.INDIRECT);
     this.noSurface = res.createBuffer('no factor surface', 48, GPUBufferUsage.STORAGE);
     this.uniform = res.createBuffer('adaptive uniforms', 2 * ROUND_STRIDE, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
-    this.counts = res.createBuffer('adaptive counts', 8 * Math.max(1, nF + nE), GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
+    // Faces, edges, then the faces' block points by form (adaptive.wgsl facePatchSplit).
+    const countEntries = Math.max(1, 2 * nF + nE);
+    this.counts = res.createBuffer('adaptive counts', 8 * countEntries, GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
     const factorWords = nE + nF + ADAPTIVE_CONTROL.WORDS;
     this.factors = res.createBuffer('adaptive factors', 4 * factorWords, GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
-    this.scanChain = scan.chain(this.counts, Math.max(1, nF + nE));
+    this.scanChain = scan.chain(this.counts, countEntries);
     this.leafTable = res.createBuffer(
       'adaptive factor leaves',
       4 * Math.max(1, leaves.length),
@@ -289,15 +292,18 @@ export class AdaptivePass {
         pass.dispatchWorkgroups(...threadGrid(nE + nF));
       }
       pass.setPipeline(this.pipeline('countAdaptive'));
-      pass.dispatchWorkgroups(...threadGrid(nE + nF));
+      pass.dispatchWorkgroups(...threadGrid(nE + 2 * nF));
       this.scan.encode(pass, this.scanChain);
       pass.setBindGroup(0, this.bindGroups[round]);
       pass.setPipeline(this.pipeline('finishAdaptive'));
       pass.dispatchWorkgroups(1);
     }
-    // The writers: a thread per point and per triangle, their grids on the GPU (finishAdaptive; none on overflow).
+    // The writers: a thread per point (those in stored-patch regions, then the others) and per
+    // triangle, their grids on the GPU (finishAdaptive; none on overflow).
     nextStage('points');
     pass.setBindGroup(0, this.writeBindGroup);
+    pass.setPipeline(this.pipeline('writeAdaptivePatchPoints'));
+    pass.dispatchWorkgroupsIndirect(this.writeArgs, 24);
     pass.setPipeline(this.pipeline('writeAdaptivePoints'));
     pass.dispatchWorkgroupsIndirect(this.writeArgs, 0);
     nextStage('triangles');

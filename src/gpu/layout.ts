@@ -126,9 +126,10 @@ export const ITEM_BLOCK = 16;
 
 /**
  * The adaptive pass's control words after the factors in its `factors` buffer (edges, faces,
- * then these): the budget step's scale (f32 bits) and the edge section's size; 4 words in all.
+ * then these): the budget step's scale (f32 bits), the edge section's size, the face blocks'
+ * points, the triangles and the face blocks' points writeAdaptivePatchPoints writes; 5 words in all.
  */
-export const ADAPTIVE_CONTROL = { SCALE: 0, EDGE_TOTAL: 1, FACE_BLOCKS: 2, TRIANGLES: 3, WORDS: 4 } as const;
+export const ADAPTIVE_CONTROL = { SCALE: 0, EDGE_TOTAL: 1, FACE_BLOCKS: 2, TRIANGLES: 3, PATCH_POINTS: 4, WORDS: 5 } as const;
 
 /**
  * The adaptive factors' leaf table (src/gpu/factorLeaves.ts): header words, words per leaf, the
@@ -196,6 +197,12 @@ export const WGSL_CONSTANTS: readonly { name: string; type: WgslScalar; value: n
     doc: "the face blocks' points (the writers' share after the edges)",
   },
   { name: 'C_TRIANGLES', type: 'u32', value: ADAPTIVE_CONTROL.TRIANGLES, doc: 'the triangles to write' },
+  {
+    name: 'C_PATCH_POINTS',
+    type: 'u32',
+    value: ADAPTIVE_CONTROL.PATCH_POINTS,
+    doc: "the face blocks' points of faces all stored patches (writeAdaptivePatchPoints's share)",
+  },
   { name: 'LEAF_HEADER', type: 'u32', value: LEAF_TABLE.HEADER, doc: 'factor leaf table (factorLeaves.ts): header words' },
   { name: 'LEAF_WORDS', type: 'u32', value: LEAF_TABLE.WORDS, doc: 'words per leaf' },
   { name: 'LEAF_RESULTS', type: 'u32', value: LEAF_TABLE.RESULTS, doc: "a leaf's first result word" },

@@ -10,7 +10,7 @@ import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, test } from 'vitest';
 import { DescentEvaluator } from '../../src/eval/descentEval.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
-import { compileDescent } from '../../src/plan/descent.js';
+import { compileDescent, regionPatch } from '../../src/plan/descent.js';
 import { frameCamera, viewProjection, bounds, type Camera } from '../../src/gpu/camera.js';
 import { GpuSubdivision } from '../../src/gpu/subdivision.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
@@ -18,6 +18,7 @@ import { parseObj } from '../../src/mesh/obj.js';
 import type { Cage } from '../../src/mesh/cage.js';
 import { requestNodeDevice } from '../../src/node/gpu.js';
 import { buildPlan } from '../../src/plan/plan.js';
+import { ADAPTIVE_CONTROL } from '../../src/gpu/layout.js';
 import { tessellateAdaptive } from '../../src/tess/adaptive.js';
 import { adaptiveFactors } from '../../src/tess/factors.js';
 import { tessLayout } from '../../src/tess/uniform.js';
@@ -259,7 +260,7 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
     }
   });
 
-  test('triangleInfo is written only when asked for; an adaptive frame records 10 + 4L dispatches', async () => {
+  test('triangleInfo is written only when asked for; an adaptive frame records 11 + 4L dispatches', async () => {
     const cage = BUILTIN_CAGES.pyramid!();
     const plan = buildPlan(cage);
     const base = buildTopology(cage).level;
@@ -275,7 +276,8 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
       const codes = await readWords(info, coarse.triangles);
       expect(codes.every((w) => ((w >> 8) & 255) >= 2)).toBe(true);
       // Count the dispatches of one frame: the factors 5 (patch leaves, one-level and deeper other leaves, edges, faces),
-      // two rounds of count + prefix sum (2L − 1) + finish, the budget step, the 2 writers.
+      // two rounds of count + prefix sum (2L − 1, over faces, edges and faces again) + finish, the
+      // budget step, the 3 writers (points in stored patches, other points, triangles).
       const counts: Record<string, number> = {};
       const enc = device.createCommandEncoder();
       const counting = new Proxy(enc, {
@@ -300,8 +302,8 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
       });
       gpu.encodeAdaptive(counting, settings);
       device.queue.submit([enc.finish()]);
-      const L = base.numFaces + base.numEdges <= 1024 ? 1 : 2;
-      expect(counts).toEqual({ 'ccsubdiv adaptive tessellation': 10 + 4 * L });
+      const L = 2 * base.numFaces + base.numEdges <= 1024 ? 1 : 2;
+      expect(counts).toEqual({ 'ccsubdiv adaptive tessellation': 11 + 4 * L });
       // That frame (0.5 px: other factors, other codes) did not write them.
       const stats = await gpu.readStats();
       expect(stats.triangles).toBeGreaterThan(coarse.triangles);
@@ -322,6 +324,63 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
   // Suzanne's extraordinary cells (valence 3 and 5): most are estimated on one level, their
   // sides read from their face grid (leafEstimates), the valence-3 sectors sampled again
   // (leafEstimatesDeep). A wrong grid index changes some of these 1,505 factors.
+  // The points writers' split (adaptive.wgsl facePatchSplit): the face blocks' points in
+  // stored-patch regions go to writeAdaptivePatchPoints (that patch alone), the rest through
+  // evaluatePtex. Suzanne has both (ring sections, triangles' sub-faces, whole-patch quads).
+  test.skipIf(!existsSync(SUZANNE))(
+    'suzanne: the patch points writer takes exactly the points in stored-patch regions; GPU = CPU',
+    { timeout: 180_000 },
+    async () => {
+      const { cage } = parseObj(readFileSync(SUZANNE, 'utf8'), { file: SUZANNE });
+      const plan = buildPlan(cage);
+      const base = buildTopology(cage).level;
+      const descent = compileDescent(plan);
+      const gpu = new GpuSubdivision(device, plan, base, { descent, maxAdaptiveTriangles: 1 << 18 });
+      try {
+        gpu.setCage(cage.positions);
+        const box = bounds(cage.positions);
+        const camera = frameCamera(box.min, box.max, W, H);
+        await runAdaptive(gpu, camera, { cull: false, errorPx: 0.5 });
+        const factors = await gpu.readFactors();
+        const layout = tessLayout(plan, base);
+        // The face blocks' interior grid points (i, j)/m whose region (regionPoint's, in float32) is a stored patch.
+        let want = 0;
+        for (let f = 0; f < base.numFaces; f++) {
+          const m = factors.face[f]!;
+          if (!layout.faceUsed[f] || m === 0) continue;
+          const n = base.faceOffsets[f + 1]! - base.faceOffsets[f]!;
+          for (let c = 0; c < (n === 4 ? 1 : n); c++) {
+            const p = plan.facePtexOffset[f]! + c;
+            const nr = 1 << plan.ptexDepth[p]!;
+            const region = (i: number) => Math.min(nr - 1, Math.floor(Math.fround(i / m) * nr));
+            for (let j = 1; j < m; j++) for (let i = 1; i < m; i++) if (regionPatch(plan, descent, p, region(i), region(j)) >= 0) want++;
+          }
+        }
+        const adaptive = (gpu as unknown as { adaptive: { factors: GPUBuffer } }).adaptive;
+        const words = await readWords(adaptive.factors, base.numEdges + base.numFaces + ADAPTIVE_CONTROL.WORDS);
+        const control = words.subarray(base.numEdges + base.numFaces);
+        expect(control[ADAPTIVE_CONTROL.PATCH_POINTS]).toBe(want);
+        expect(want).toBeGreaterThan(control[ADAPTIVE_CONTROL.FACE_BLOCKS]! / 2);
+        expect(want).toBeLessThan(control[ADAPTIVE_CONTROL.FACE_BLOCKS]!);
+        // Both writers' points: index for index the CPU's tessellation with the GPU's factors.
+        const got = await gpu.readTessellation();
+        const cpu = tessellateAdaptive(plan, base, new LimitEvaluator(plan, cage.positions), factors);
+        expect(got.triangles).toEqual(cpu.triangles);
+        let maxP = 0;
+        let maxN = 0;
+        for (let i = 0; i < cpu.positions.length; i++) {
+          maxP = Math.max(maxP, Math.abs(got.positions[i]! - cpu.positions[i]!));
+          maxN = Math.max(maxN, Math.abs(got.normals[i]! - cpu.normals[i]!));
+        }
+        const diag = Math.hypot(box.max[0] - box.min[0], box.max[1] - box.min[1], box.max[2] - box.min[2]);
+        expect(maxP / diag).toBeLessThan(5e-5);
+        expect(maxN).toBeLessThan(1e-2);
+      } finally {
+        gpu.destroy();
+      }
+    },
+  );
+
   test.skipIf(!existsSync(SUZANNE))("suzanne: the leaf-cell factors are the CPU bound's", { timeout: 180_000 }, async () => {
     const { cage } = parseObj(readFileSync(SUZANNE, 'utf8'), { file: SUZANNE });
     const plan = buildPlan(cage);

@@ -19,13 +19,13 @@
 @group(0) @binding(0) var<uniform> ad: Adaptive;
 @group(0) @binding(1) var<storage, read> plan: array<u32>;
 // Binding 2: the points (src/gpu/points.ts declares them and pointAt).
-@group(0) @binding(3) var<storage, read_write> counts: array<vec2u>;   // faces, then edges
+@group(0) @binding(3) var<storage, read_write> counts: array<vec2u>;   // faces, edges, then faces' points by form (countAdaptive)
 @group(0) @binding(4) var<storage, read_write> factors: array<u32>;    // edges, faces, then CONTROL words
 @group(0) @binding(5) var<storage, read_write> vertices: array<f32>;
 @group(0) @binding(6) var<storage, read_write> indices: array<u32>;
 @group(0) @binding(7) var<storage, read_write> triangleInfo: array<u32>;
 @group(0) @binding(8) var<storage, read_write> drawArgs: array<u32>;   // 4 draw words, then vertices, triangles, overflow; [8..12] the indexed draw's 5 words
-@group(0) @binding(11) var<storage, read_write> writeArgs: array<u32>;  // the writers' indirect grids (points, triangles: 3 words each)
+@group(0) @binding(11) var<storage, read_write> writeArgs: array<u32>;  // the writers' indirect grids (points, triangles, patch points: 3 words each)
 // Displaced only (edgeFactors, faceFactors): per factor sample the displaced position, the
 // displaced normal and the smooth limit point (3 vec4f; displace.wgsl displaceSamples).
 @group(0) @binding(9) var<storage, read> factorSurface: array<vec4f>;
@@ -94,14 +94,114 @@ fn edgeCount(e: u32) -> u32 {
   return select(0u, k - 1u, k > 0u);
 }
 
+// ---- The face blocks' points by form (GPU only: the points writer's work split) ----
+// A sub-face's interior grid points (i, j)/m, i, j ∈ [1, m − 1], that fall in a region whose root
+// cell is a stored patch are written by writeAdaptivePatchPoints, which evaluates that patch and
+// nothing else (storedPatchSample); the other points of the blocks, a non-quad's centre and
+// spokes, the cage corners and the edge samples by writeAdaptivePoints (evaluatePtex). An
+// emulator runs every form evaluatePtex may end in for every point (both sides of each branch), a
+// GPU every form its wave diverges on; most of a character mesh is stored patches (docs/gpu.md).
+// countAdaptive counts each face's share of the two lists in counts' third section (after the
+// edges: patch points in x, the others in y), scanned with the rest; the writers find a point's
+// face there by binary search, its region by a walk over the face's regions.
+
+// The first grid index i ∈ [1, m] of region column x of 2^depth (regionPoint's x = ⌊(i/m)·2^depth⌋):
+// ⌈x·m/2^depth⌉, one more where the float quotient lands below x/2^depth (an exact quotient might,
+// within WGSL's division accuracy; an inexact one is at least 1/(m·2^depth) from it, far beyond
+// rounding); 1 for x = 0, m for x = 2^depth. Branch free: an emulator runs every branch.
+fn regionStart(x: u32, depth: u32, m: u32) -> u32 {
+  let nr = 1u << depth;
+  let b = (x * m + nr - 1u) >> depth;
+  return max(1u, select(b, b + 1u, u32(floor(f32(b) / f32(m) * f32(nr))) < x));
+}
+
+// (points in stored-patch regions, the other points) of face f's block; 0 for holes and culled faces.
+fn facePatchSplit(f: u32) -> vec2u {
+  let m = faceFactor(f);
+  if (faceWord(f, 3u) == 0u || m == 0u) { return vec2u(0u); }
+  let n = faceWord(f, 1u);
+  let p0 = faceWord(f, 2u);
+  var onPatches = 0u;
+  for (var c = 0u; c < select(n, 1u, n == 4u); c++) {
+    let depth = plan[plan[H_PTEX] + 2u * (p0 + c)];
+    let nr = 1u << depth;
+    for (var k = 0u; k < nr * nr; k++) {
+      let x = k % nr;
+      let y = k / nr;
+      let w = regionStart(x + 1u, depth, m) - regionStart(x, depth, m);
+      let h = regionStart(y + 1u, depth, m) - regionStart(y, depth, m);
+      onPatches += select(0u, w * h, regionPatch(p0 + c, x, y) >= 0);
+    }
+  }
+  let block = select(1u + n * (m - 1u) + n * (m - 1u) * (m - 1u), (m - 1u) * (m - 1u), n == 4u);
+  return vec2u(onPatches, block - onPatches);
+}
+
+// Point r of face f's list of points in stored-patch regions (onPatches), or of its other points past
+// a non-quad's centre and spokes: its place in the block, ptex face, grid (i, j) and region.
+struct SplitPoint {
+  at: u32,
+  ptex: u32,
+  i: u32,
+  j: u32,
+  x: u32,
+  y: u32,
+  nr: u32,
+  pid: i32,
+};
+
+fn splitPoint(f: u32, r: u32, onPatches: bool) -> SplitPoint {
+  let m = faceFactor(f);
+  let n = faceWord(f, 1u);
+  let p0 = faceWord(f, 2u);
+  var sp: SplitPoint;
+  var q = r;
+  var c = 0u;
+  var found = false;
+  // Sub-face by sub-face, region by region in row order, as facePatchSplit counts them.
+  for (var cc = 0u; cc < select(n, 1u, n == 4u) && !found; cc++) {
+    let depth = plan[plan[H_PTEX] + 2u * (p0 + cc)];
+    let nr = 1u << depth;
+    for (var k = 0u; k < nr * nr && !found; k++) {
+      let x = k % nr;
+      let y = k / nr;
+      let pid = regionPatch(p0 + cc, x, y);
+      let x0 = regionStart(x, depth, m);
+      let y0 = regionStart(y, depth, m);
+      let w = regionStart(x + 1u, depth, m) - x0;
+      let a = select(0u, w * (regionStart(y + 1u, depth, m) - y0), (pid >= 0) == onPatches);
+      if (q < a) {
+        found = true;
+        c = cc;
+        sp.i = x0 + q % w;
+        sp.j = y0 + q / w;
+        sp.x = x;
+        sp.y = y;
+        sp.nr = nr;
+        sp.pid = pid;
+      } else {
+        q -= a;
+      }
+    }
+  }
+  sp.ptex = p0 + c;
+  // interiorSlot(f, c, i, j) less faceBase(f).
+  sp.at = select(1u + n * (m - 1u) + c * (m - 1u) * (m - 1u), 0u, n == 4u) + (sp.i - 1u) + (sp.j - 1u) * (m - 1u);
+  return sp;
+}
+
+// The counts' sections: faces (vertex block, triangles), edges (samples, 0), faces again (facePatchSplit).
 @compute @workgroup_size(64)
 fn countAdaptive(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let i = id.x + id.y * groups.x * 64u;
   let nF = numFaces();
+  let nE = numEdges();
   if (i < nF) {
     counts[i] = adaptiveFaceCount(i);
-  } else if (i < nF + numEdges()) {
+  } else if (i < nF + nE) {
     counts[i] = vec2u(edgeCount(i - nF), 0u);
+  } else if (i < 2u * nF + nE) {
+    counts[i] = facePatchSplit(i - nF - nE);
   }
 }
 
@@ -128,10 +228,15 @@ fn finishAdaptive() {
     factors[nE + nF + C_SCALE] = bitcast<u32>(scale);
   }
   let overflow = nv > ad.maxVertices || nt > ad.maxTriangles;
+  // The face blocks' points in stored-patch regions (the third section's x total).
+  var patchPoints = 0u;
+  if (nF > 0u) { patchPoints = counts[nF + nE + nF - 1u].x + facePatchSplit(nF - 1u).x - counts[nF + nE].x; }
   factors[nE + nF + C_FACE_BLOCKS] = faceBlocks;
   factors[nE + nF + C_TRIANGLES] = nt;
-  writeGrid(0u, select(plan[H_NUM_BASE] + edgeTotal + faceBlocks, 0u, overflow));
+  factors[nE + nF + C_PATCH_POINTS] = patchPoints;
+  writeGrid(0u, select(plan[H_NUM_BASE] + edgeTotal + faceBlocks - patchPoints, 0u, overflow));
   writeGrid(3u, select(nt, 0u, overflow));
+  writeGrid(6u, select(patchPoints, 0u, overflow));
   drawArgs[0] = select(3u * nt, 0u, overflow);
   drawArgs[1] = 1u;
   drawArgs[2] = 0u;
@@ -213,14 +318,18 @@ fn innerSlot(f: u32, c: u32, k: u32, b: u32) -> u32 {
 
 fn writeVertexAt(slot: u32, ptex: u32, u: f32, v: f32) {
   if (ad.displaced != 0u) {
-    // The displacement pass evaluates it (header): the sample, ptex as a float (exact below 2^24).
-    if (slot >= ad.maxVertices) { return; }
-    vertices[6u * slot] = f32(ptex);
-    vertices[6u * slot + 1u] = u;
-    vertices[6u * slot + 2u] = v;
+    writeSampleAt(slot, ptex, u, v);
     return;
   }
   storeVertex(slot, ad.maxVertices, ptex, u, v);
+}
+
+// With a map: the displacement pass evaluates the vertex (header); the sample, ptex as a float (exact below 2^24).
+fn writeSampleAt(slot: u32, ptex: u32, u: f32, v: f32) {
+  if (slot >= ad.maxVertices) { return; }
+  vertices[6u * slot] = f32(ptex);
+  vertices[6u * slot + 1u] = u;
+  vertices[6u * slot + 2u] = v;
 }
 
 fn emit(t: u32, a: u32, b: u32, c: u32, code: u32) {
@@ -232,8 +341,8 @@ fn emit(t: u32, a: u32, b: u32, c: u32, code: u32) {
   if (WRITE_INFO) { triangleInfo[t] = code; }
 }
 
-// The last of `count` scanned entries from `first` of `counts` (component `y`: triangles, else
-// vertices) whose offset, less `base`, is at most `i`: the one item i falls in.
+// The last of `count` scanned entries from `first` of `counts` (component `y`, else `x`) whose
+// offset, less `base`, is at most `i`: the one item i falls in.
 fn lastAtMost(i: u32, first: u32, count: u32, y: bool, base: u32) -> u32 {
   var lo = 0u;
   var hi = count - 1u;
@@ -255,7 +364,7 @@ fn writeAdaptivePoints(@builtin(global_invocation_id) id: vec3u, @builtin(num_wo
   let nV = plan[H_NUM_BASE];
   let nF = numFaces();
   let edgeTotal = control(C_EDGE_TOTAL);
-  if (i >= nV + edgeTotal + control(C_FACE_BLOCKS)) { return; }
+  if (i >= nV + edgeTotal + control(C_FACE_BLOCKS) - control(C_PATCH_POINTS)) { return; }
   var slot = 0u;
   var ptex = 0u;
   var uv = vec2f(0.0);
@@ -305,15 +414,17 @@ fn writeAdaptivePoints(@builtin(global_invocation_id) id: vec3u, @builtin(num_wo
     }
     slot = edgeSlot(e, s);
   } else {
-    // Point r of face f's block: a quad's interior; a non-quad's centre, spokes, then its domains' interiors.
+    // Point r of face f's other points (facePatchSplit's y, scanned in counts' third section): a
+    // non-quad's centre and spokes, then its sub-faces' interior points outside stored patches
+    // (a quad: its interior points outside them).
+    let s3 = nF + numEdges();
     let r0 = i - nV - edgeTotal;
-    let f = lastAtMost(r0, 0u, nF, false, 0u);
-    let r = r0 - counts[f].x;
+    let f = lastAtMost(r0, s3, nF, true, counts[s3].y);
+    let r = r0 - (counts[s3 + f].y - counts[s3].y);
     let m = faceFactor(f);
     let n = faceWord(f, 1u);
     let p0 = faceWord(f, 2u);
     let mf = f32(m);
-    slot = faceBase(f) + r;
     let spokes = select(1u + n * (m - 1u), 0u, n == 4u);
     if (r < spokes) {
       // r = 0: the centre (sub-face 0's (1, 1)); then spoke c on sub-face c's column u = 1.
@@ -321,15 +432,39 @@ fn writeAdaptivePoints(@builtin(global_invocation_id) id: vec3u, @builtin(num_wo
       let j = select((r - 1u) % (m - 1u) + 1u, m, r == 0u);
       ptex = p0 + c;
       uv = vec2f(1.0, f32(j) / mf);
+      slot = faceBase(f) + r;
     } else {
-      let q = r - spokes;
-      let c = q / ((m - 1u) * (m - 1u));
-      let rr = q % ((m - 1u) * (m - 1u));
-      ptex = p0 + c;
-      uv = vec2f(f32(rr % (m - 1u) + 1u) / mf, f32(rr / (m - 1u) + 1u) / mf);
+      let sp = splitPoint(f, r - spokes, false);
+      ptex = sp.ptex;
+      uv = vec2f(f32(sp.i) / mf, f32(sp.j) / mf);
+      slot = faceBase(f) + sp.at;
     }
   }
   if (write) { writeVertexAt(slot, ptex, uv.x, uv.y); }
+}
+
+// A thread per face-block point in a stored-patch region (facePatchSplit's x, scanned in counts'
+// third section): that patch evaluated at it, and no other form (storedPatchSample).
+@compute @workgroup_size(WRITE_THREADS)
+fn writeAdaptivePatchPoints(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let i = id.x + id.y * groups.x * WRITE_THREADS;
+  if (i >= control(C_PATCH_POINTS)) { return; }
+  let nF = numFaces();
+  let s3 = nF + numEdges();
+  let f = lastAtMost(i, s3, nF, false, counts[s3].x);
+  let sp = splitPoint(f, i - (counts[s3 + f].x - counts[s3].x), true);
+  let mf = f32(faceFactor(f));
+  let u = f32(sp.i) / mf;
+  let v = f32(sp.j) / mf;
+  let slot = faceBase(f) + sp.at;
+  // Not writeVertexAt: an emulator would run its evaluatePtex for every point (both sides of a branch).
+  if (ad.displaced != 0u) {
+    writeSampleAt(slot, sp.ptex, u, v);
+  } else if (slot < ad.maxVertices) {
+    // regionPoint's (s, t) and scale in region (x, y), as evaluatePtex finds them.
+    let nf = f32(sp.nr);
+    storeSample(slot, storedPatchSample(sp.pid, u * nf - f32(sp.x), v * nf - f32(sp.y), nf));
+  }
 }
 
 // The step of a strip's walk at which it leaves outer point a (0 ≤ a < s_k): a, plus the inner

@@ -105,25 +105,38 @@ fn bsplineWeights(t: f32) -> Curve {
 // pass on SwiftShader).
 var<private> patchGrid: array<i32, 16>;
 
-// Σ over patchGrid (−1: beyond an infinitely sharp line, weight zero).
+// Σ over patchGrid (−1: beyond an infinitely sharp line, weight zero), row by row, each row's 4
+// terms written out: constant indices into patchGrid and the weights (an emulator gathers every
+// dynamically indexed element lane by lane; the same sums in the same order as a double loop).
 fn patchSum(cu: Curve, cv: Curve, scale: f32) -> Sample {
   var out: Sample;
   out.position = vec3f(0.0);
   out.du = vec3f(0.0);
   out.dv = vec3f(0.0);
-  for (var j = 0u; j < 4u; j++) {
-    for (var i = 0u; i < 4u; i++) {
-      let g = patchGrid[4u * j + i];
-      if (g < 0) { continue; }
-      let p = point(g);
-      out.position += (cv.w[j] * cu.w[i]) * p;
-      out.du += (cv.w[j] * cu.dw[i]) * p;
-      out.dv += (cv.dw[j] * cu.w[i]) * p;
-    }
-  }
+  patchRow(&out, 0u, cu, cv.w.x, cv.dw.x);
+  patchRow(&out, 4u, cu, cv.w.y, cv.dw.y);
+  patchRow(&out, 8u, cu, cv.w.z, cv.dw.z);
+  patchRow(&out, 12u, cu, cv.w.w, cv.dw.w);
   out.du *= scale;
   out.dv *= scale;
   return out;
+}
+
+// Row j of patchSum (grid points k .. k + 3, k = 4j) with that row's weight wv and derivative dwv.
+fn patchRow(out: ptr<function, Sample>, k: u32, cu: Curve, wv: f32, dwv: f32) {
+  patchTerm(out, patchGrid[k], cu.w.x, cu.dw.x, wv, dwv);
+  patchTerm(out, patchGrid[k + 1u], cu.w.y, cu.dw.y, wv, dwv);
+  patchTerm(out, patchGrid[k + 2u], cu.w.z, cu.dw.z, wv, dwv);
+  patchTerm(out, patchGrid[k + 3u], cu.w.w, cu.dw.w, wv, dwv);
+}
+
+// One term of patchSum: grid point id g (−1: none) with weights wu, dwu along u and wv, dwv along v.
+fn patchTerm(out: ptr<function, Sample>, g: i32, wu: f32, dwu: f32, wv: f32, dwv: f32) {
+  if (g < 0) { return; }
+  let p = point(g);
+  (*out).position += (wv * wu) * p;
+  (*out).du += (wv * dwu) * p;
+  (*out).dv += (dwv * wu) * p;
 }
 
 // ---- Lines of a stored patch (DescentEvaluator.patchLineReduce / patchLineSample): patchSum
@@ -198,6 +211,21 @@ fn regionPatch(ptex: u32, x: u32, y: u32) -> i32 {
   let c = planI32(plan[H_REGION_CELL] + plan[plan[H_PTEX] + 2u * ptex + 1u] + y * n + x);
   if (c < 0 || cellWord(c, 0u) != CELL_PATCH) { return -1; }
   return cellWord(c, 1u);
+}
+
+// Stored patch `pid` at (s, t) of the region it is the root cell of, derivatives times `scale`:
+// evaluateCells's patch form on its first level, the same operations in the same order, for
+// a writer that knows its sample's region is that patch (adaptive.wgsl writeAdaptivePatchPoints)
+// and so runs none of the other forms.
+fn storedPatchSample(pid: i32, s: f32, t: f32, scale: f32) -> Sample {
+  let sh = plan[H_PATCH_SHARP] + 4u * u32(pid);
+  let cu = curveWeights(s, bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u]));
+  let cv = curveWeights(t, bitcast<f32>(plan[sh + 2u]), bitcast<f32>(plan[sh + 3u]));
+  let base = plan[H_PATCH_POINTS] + 16u * u32(pid);
+  for (var i = 0u; i < 16u; i++) { patchGrid[i] = planI32(base + i); }
+  var out = withNormal(patchSum(cu, cv, scale));
+  out.ok = true;
+  return out;
 }
 
 // normalFromDerivatives: du × dv normalised, zero where it vanishes.
