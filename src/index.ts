@@ -66,6 +66,7 @@ export {
   gpuTables,
   pointsPerBinding,
   type GpuTables,
+  type StencilRows,
   type PassTimestampWrites,
   type TessellationSettings,
   type EncodedTessellation,
@@ -113,6 +114,7 @@ export { CpuPool, canShareMemory, type CpuPoolOptions, type PoolWorker } from '.
 export type { WorkerRequest, WorkerReply } from './cpu/worker.js';
 export type { TessJob, TessOutput } from './cpu/tessellate.js';
 export { FastSurface, type VertexOutput } from './cpu/surface.js';
+export type { FastRings } from './cpu/rings.js';
 
 // UVs (face-varying) and displacement maps.
 export { buildUVCage, hasUVs, DEFAULT_FACE_VARYING, type UVCage, type UVCageOptions } from './refine/faceVarying.js';
