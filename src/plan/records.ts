@@ -91,7 +91,8 @@ export interface Descent {
   waveOffsets: Uint32Array;
   /**
    * All patches: the plan's first (same ids), then the descent's. 16 point ids (−1 where
-   * unused) and 4 line sharpnesses.
+   * unused) and 4 line sharpnesses. Where the descent adds no patch these are the plan's own
+   * arrays, not copies (compileDescent): read-only, as every table here.
    */
   patchPoints: Int32Array;
   patchSharpness: Float32Array;
