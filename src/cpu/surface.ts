@@ -87,9 +87,9 @@ export class FastSurface {
     points?: Float64Array,
   ) {
     this.mirror = new DescentEvaluator(plan, descent, null, points);
-    // As the GPU evaluates: an irregular corner's du, dv are the short cut's chords (evaluate.wgsl
-    // has no finest-level pass: float32 does not resolve the derivatives there), so a displaced
-    // surface's vector frame here is the GPU's.
+    // As the GPU evaluates: an irregular corner's du, dv are the short cut's exact limit tangents
+    // (evaluate.wgsl has no finest-level pass: float32 does not resolve the derivatives there), so
+    // a displaced surface's vector frame here is the GPU's.
     this.mirror.exactCornerDerivatives = false;
     this.ringEntryOf = new Int32Array(descent.cells.length).fill(-1);
     this.points = this.mirror.points;

@@ -48,6 +48,9 @@ export class DescentEvaluator {
   /** Unit normals at a cell's four corners (Form.Inner), or the corner's (Form.Corner) first. */
   private readonly cornerNormals = new Float64Array(12);
   private readonly tangentPair = new Float64Array(6);
+  /** Form.Corner: the exact one-sided limit tangents toward the next and the previous corner, where cornerTangentsExact. */
+  private readonly cornerTangents = new Float64Array(6);
+  private cornerTangentsExact = false;
   /** Whether the last evaluateCells was exactly on a corner whose tangents vanish. */
   private lastVanishing = false;
   /** Whether the last evaluateCells took the corner short cut (Form.Corner). */
@@ -55,11 +58,12 @@ export class DescentEvaluator {
   /**
    * Whether a sample exactly on an irregular corner takes du and dv from the finest level
    * (evaluate's second pass: OpenSubdiv's derivatives there, as LimitEvaluator gives them)
-   * instead of the short cut's chords. On by default. evaluate.wgsl has no such pass: the GPU
-   * outputs no du, dv but to the displacement's vector frame, and float32 points of the finest
-   * level do not resolve them (tried: 0.108° of displaced normals and 7.1e-6 × diagonal against
-   * 0.021° and 2.8e-7 with the chords, catmark_cube) — so the GPU's CPU mirrors (FastSurface,
-   * the ring-step test) turn it off.
+   * instead of the short cut's exact one-sided limit tangents (the same directions and ratio,
+   * another scale: OpenSubdiv's grow like (2λ)^10; chords where the plan has no tangents). On
+   * by default. evaluate.wgsl has no such pass: the GPU outputs no du, dv but to the
+   * displacement's vector frame, and float32 points of the finest level do not resolve them
+   * (tried: 0.108° of displaced normals and 7.1e-6 × diagonal on catmark_cube) — so the GPU's
+   * CPU mirrors (FastSurface, the ring-step test) turn it off.
    */
   exactCornerDerivatives = true;
   private readonly inside = new Float64Array(12);
@@ -344,6 +348,7 @@ export class DescentEvaluator {
     let form = Form.None;
     let pid = -1; // Form.Patch: the stored patch, or −1: the ring block's patch around quadrant (qx, qy)
     const ids = [-1, -1, -1, -1]; // Form.Inner: the corners' limit points; Form.Corner: lk, ln, lp
+    this.cornerTangentsExact = false; // Form.Corner: cornerTangents holds the exact limit tangents
     let k = 0; // Form.Corner: the corner
     let nrm = [0, 0, 0]; // Form.Corner: the unit limit normal there (zero: none)
     let vanishing = 0; // Form.Gregory: the cell's corners whose tangents vanish (bits)
@@ -384,6 +389,7 @@ export class DescentEvaluator {
           ids[1] = cells[base + 6 + ((k + 1) & 3)]!;
           ids[2] = cells[base + 6 + ((k + 3) & 3)]!;
           this.tangentNormal(cells[base + 10 + 2 * k]!, cells[base + 11 + 2 * k]!, N, 0);
+          this.cornerTangentPoints(cells[base + 10 + 2 * k]!, cells[base + 11 + 2 * k]!);
           nrm = [N[0]!, N[1]!, N[2]!];
           break;
         }
@@ -441,6 +447,7 @@ export class DescentEvaluator {
         ids[1] = this.ringCornerLimit(w, k0, (k0 + 1) & 3, 0);
         ids[2] = this.ringCornerLimit(w, k0, (k0 + 3) & 3, 0);
         nrm = this.vec(w.extra + RING_NORMAL_SLOT);
+        this.ringCornerTangents(cells[base + 1]!, w);
       }
     }
     // 3. Evaluate the form.
@@ -619,15 +626,65 @@ export class DescentEvaluator {
     blendNormals(N, [(1 - s) * (1 - t), s * (1 - t), s * t, (1 - s) * t], out);
   }
 
+  /** Form.Corner on a split cell: its stored one-sided limit tangents tn, tp (toward the next and the previous corner) into cornerTangents; none where tn < 0. */
+  private cornerTangentPoints(tn: number, tp: number): void {
+    if (tn < 0) return;
+    const T = this.cornerTangents;
+    for (let c = 0; c < 3; c++) {
+      T[c] = this.point(tn, c);
+      T[3 + c] = this.point(tp, c);
+    }
+    this.cornerTangentsExact = true;
+  }
+
+  /**
+   * Form.Corner on ring r's EV, sector w.i: the exact limit tangents toward e_i and e_{i+1} (the
+   * sector's next and previous corner) into cornerTangents — the ring's normal masks
+   * (ringLimits) rotated to the sector: along e_m, Σ_j 4 cos((j − m)θ) e_j + faceScale
+   * (cos((j − m)θ) + cos((j + 1 − m)θ)) f_j over block 0, as offsets from the EV.
+   */
+  private ringCornerTangents(r: number, w: RingView): void {
+    const d = this.descent;
+    const P = this.points;
+    const f32 = new Float32Array(d.rings.buffer, d.rings.byteOffset + 4 * (RING_STRIDE * r + 6), 3);
+    const cosT = f32[0]!;
+    const sinT = f32[1]!;
+    const faceScale = f32[2]!;
+    const T = this.cornerTangents.fill(0);
+    const v = this.ringAt(w, 0, 0, 0);
+    let cj = 1;
+    let sj = 0;
+    for (let j = 0; j < w.n; j++) {
+      const q = (w.i + j) % w.n;
+      const cNext = cj * cosT - sj * sinT;
+      const cPrev = cj * cosT + sj * sinT;
+      for (let c = 0; c < 3; c++) {
+        const e = P[3 * (w.first + 1 + 12 * q) + c]! - P[3 * v + c]!;
+        const f = P[3 * (w.first + 4 + 12 * q) + c]! - P[3 * v + c]!;
+        T[c]! += 4 * cj * e + faceScale * (cj + cNext) * f;
+        T[3 + c]! += 4 * cPrev * e + faceScale * (cPrev + cj) * f;
+      }
+      const sNext = sj * cosT + cj * sinT;
+      cj = cNext;
+      sj = sNext;
+    }
+    this.cornerTangentsExact = true;
+  }
+
   /**
    * A sample on corner k of a cell: limit point lk; the normal nrm (the corner's unit
-   * one-sided limit normal), du, dv the chords to the neighbouring corners' limit points ln
-   * (next) and lp (previous) projected onto its tangent plane; where nrm is zero, du × dv.
+   * one-sided limit normal); du, dv the exact one-sided limit tangents toward the next and the
+   * previous corner where the plan has them (cornerTangents) — their directions are the
+   * limit's, so a displacement's vector frame there is OpenSubdiv's — else the chords to the
+   * neighbouring corners' limit points ln (next) and lp (previous); projected onto the tangent
+   * plane; where nrm is zero, du × dv.
    */
   private cornerSample(lk: number, ln: number, lp: number, k: number, nrm: number[], scale: number, out: Float64Array): void {
+    const T = this.cornerTangents;
+    const exact = this.cornerTangentsExact;
     for (let c = 0; c < 3; c++) {
-      const a = this.point(ln, c) - this.point(lk, c);
-      const b = this.point(lp, c) - this.point(lk, c);
+      const a = exact ? T[c]! : this.point(ln, c) - this.point(lk, c);
+      const b = exact ? T[3 + c]! : this.point(lp, c) - this.point(lk, c);
       // Corner 0: next is +u, prev is +v; corner 1: next is +v, prev is −u; and so on around.
       out[3 + c] = scale * (k === 0 ? a : k === 1 ? -b : k === 2 ? -a : b);
       out[6 + c] = scale * (k === 0 ? b : k === 1 ? a : k === 2 ? -b : -a);
@@ -659,7 +716,7 @@ enum Form {
   Patch = 1,
   /** Bilinear between four limit points (an inner cell without a Gregory patch). */
   Inner = 2,
-  /** Exactly on a cell corner: its limit point and the chords to its neighbours'. */
+  /** Exactly on a cell corner: its limit point and its exact limit tangents (or the chords to its neighbours'). */
   Corner = 3,
   /** 20 points: the innermost cell's Gregory patch (OpenSubdiv's end cap; eval/gregory.ts). */
   Gregory = 4,

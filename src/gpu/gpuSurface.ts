@@ -304,7 +304,7 @@ export class GpuSurface {
   /**
    * The displaced surface on the CPU as the GPU evaluates it (adaptive split normals of a
    * displaced frame): DisplacedEvaluator over the descent mirrors of the positions' and the UVs'
-   * plans, with the short cut's chords at irregular corners (the GPU's vector frame there).
+   * plans, with the short cut's limit tangents at irregular corners (the GPU's vector frame there).
    */
   private displacedEvaluator(): DisplacedEvaluator {
     const positions = new DescentEvaluator(this.plan, this.prepared.descent, this.cagePositions);

@@ -42,6 +42,8 @@ describe.skipIf(NO_GPU)('GPU displacement = DisplacedEvaluator', () => {
     ['catmark_cube.obj', 6, false, 0.5, false, false],
     ['catmark_cube.obj', 4, true, 0, false, true],
     ['catmark_cube.obj', 4, false, 0.5, true, false],
+    ['catmark_cube_creases1.obj', 4, true, 0, false, false],
+    ['catmark_pyramid_creases1.obj', 4, true, 0, false, false],
   ];
   test.each(cases)(
     '%s, K = %d, vector %s, mid %d, points split %s, made after the encodes %s',

@@ -353,11 +353,13 @@ fn innerSample(p0: vec3f, p1: vec3f, p2: vec3f, p3: vec3f, s: f32, t: f32, scale
 }
 
 // A sample on corner k of a cell: limit point lk; the normal n0 (the corner's unit one-sided
-// limit normal), du, dv the chords to the neighbouring corners' limit points ln (next) and lp
-// (previous) projected onto its tangent plane; where n0 is zero, du × dv.
-fn cornerSample(lk: vec3f, ln: vec3f, lp: vec3f, k: u32, n0: vec3f, scale: f32) -> Sample {
-  let a = ln - lk;
-  let b = lp - lk;
+// limit normal); du, dv the exact one-sided limit tangents tn, tp toward the next and the
+// previous corner where `exact` (their directions are the limit's, so a displacement's vector
+// frame there is OpenSubdiv's), else the chords to the neighbouring corners' limit points ln
+// (next) and lp (previous); projected onto its tangent plane; where n0 is zero, du × dv.
+fn cornerSample(lk: vec3f, ln: vec3f, lp: vec3f, k: u32, n0: vec3f, scale: f32, tn: vec3f, tp: vec3f, exact: bool) -> Sample {
+  let a = select(ln - lk, tn, exact);
+  let b = select(lp - lk, tp, exact);
   // Corner 0: next is +u, prev is +v; corner 1: next is +v, prev is −u; and so on around.
   var du = a;
   var dv = b;
@@ -426,6 +428,33 @@ fn cornerX(k: u32) -> i32 { return select(0, 1, k == 1u || k == 2u); }
 fn cornerY(k: u32) -> i32 { return select(0, 1, k >= 2u); }
 fn quadrantCorner(qx: u32, qy: u32) -> u32 { return select(qx, 3u - qx, qy == 1u); }
 
+// The exact limit tangents at ring r's EV toward sector w.i's e_i and e_{i+1} (its next and
+// previous corner; descentEval.ts ringCornerTangents): ring.wgsl's normal masks rotated to the
+// sector, along e_m Σ_j 4 cos((j − m)θ) e_j + faceScale (cos((j − m)θ) + cos((j + 1 − m)θ)) f_j
+// over block 0, as offsets from the EV.
+fn ringCornerTangents(r: u32, w: RingView) -> array<vec3f, 2> {
+  let cosT = bitcast<f32>(ringWord(r, 6u));
+  let sinT = bitcast<f32>(ringWord(r, 7u));
+  let faceScale = bitcast<f32>(ringWord(r, 8u));
+  let v = point(ringAt(w, 0u, 0, 0));
+  var t = array<vec3f, 2>(vec3f(0.0), vec3f(0.0));
+  var cj = 1.0;
+  var sj = 0.0;
+  for (var j = 0u; j < w.n; j++) {
+    let q = (w.i + j) % w.n;
+    let cNext = cj * cosT - sj * sinT;
+    let cPrev = cj * cosT + sj * sinT;
+    let e = point(i32(w.first + 1u + 12u * q)) - v;
+    let f = point(i32(w.first + 4u + 12u * q)) - v;
+    t[0] += 4.0 * cj * e + faceScale * (cj + cNext) * f;
+    t[1] += 4.0 * cPrev * e + faceScale * (cPrev + cj) * f;
+    let sNext = sj * cosT + cj * sinT;
+    cj = cNext;
+    sj = sNext;
+  }
+  return t;
+}
+
 // Point id of the unit limit normal of sector i's e_i (slot 0) or f_i (slot 1) at the last block (descent.ts ringSectorNormal).
 fn ringSectorNormal(w: RingView, i: u32, slot: u32) -> i32 {
   return i32(w.extra + RING_SECTOR_LIMITS + 4u * w.n + 2u * i + slot);
@@ -474,7 +503,7 @@ fn regionPoint(ptex: u32, u: f32, v: f32) -> RegionPoint {
 const FORM_NONE = 0u;
 const FORM_PATCH = 1u;   // 16 points: a stored patch (curve weights with its sharpness) or a ring block's regular patch
 const FORM_INNER = 2u;   // bilinear between four limit points (an inner cell without a Gregory patch)
-const FORM_CORNER = 3u;  // exactly on a cell corner: its limit point and the chords to its neighbours'
+const FORM_CORNER = 3u;  // exactly on a cell corner: its limit point and its exact tangents (or the chords to its neighbours')
 const FORM_GREGORY = 4u; // 20 points: the innermost cell's Gregory patch (OpenSubdiv's end cap)
 
 // How far toward the ptex face's centre (a fraction of the way) the normal of a corner without
@@ -521,6 +550,8 @@ fn evaluateCells(ptex: u32, u: f32, v: f32) -> Sample {
   var ids = vec4i(-1);     // FORM_INNER: the corners' limit points; FORM_CORNER: lk, ln, lp; FORM_GREGORY: its first point
   var k = 0u;              // FORM_CORNER: the corner; FORM_GREGORY: the cell corner of the patch's corner 0
   var nrm = vec3f(0.0);    // FORM_CORNER: the unit limit normal there (zero: none)
+  var tangents = array<vec3f, 2>(vec3f(0.0), vec3f(0.0)); // FORM_CORNER: the exact limit tangents toward the next and the previous corner,
+  var exactTangents = false;                               // where the plan has them (else the chords)
   var vanishing = 0u;      // FORM_GREGORY: the cell's corners whose tangents vanish (bits)
   // 1. Down the cell tree to a patch, an inner cell, a ring cell or an irregular corner.
   for (var level = 0; level < 32; level++) {
@@ -555,6 +586,11 @@ fn evaluateCells(ptex: u32, u: f32, v: f32) -> Sample {
         form = FORM_CORNER;
         ids = vec4i(cellWord(c, 6u + k), cellWord(c, 6u + ((k + 1u) & 3u)), cellWord(c, 6u + ((k + 3u) & 3u)), -1);
         nrm = tangentNormal(cellWord(c, 10u + 2u * k), cellWord(c, 11u + 2u * k));
+        let tn = cellWord(c, 10u + 2u * k);
+        if (tn >= 0) {
+          tangents = array<vec3f, 2>(point(tn), point(cellWord(c, 11u + 2u * k)));
+          exactTangents = true;
+        }
         break;
       }
     }
@@ -604,6 +640,8 @@ fn evaluateCells(ptex: u32, u: f32, v: f32) -> Sample {
       k = k0;
       ids = vec4i(ringCornerLimit(w, k0, k0, 0u), ringCornerLimit(w, k0, (k0 + 1u) & 3u, 0u), ringCornerLimit(w, k0, (k0 + 3u) & 3u, 0u), -1);
       nrm = point(i32(w.extra) + RING_NORMAL_SLOT);
+      tangents = ringCornerTangents(u32(cellWord(c, 1u)), w);
+      exactTangents = true;
     }
   }
   // 3. Evaluate the form.
@@ -641,7 +679,7 @@ fn evaluateCells(ptex: u32, u: f32, v: f32) -> Sample {
   } else if (form == FORM_INNER) {
     out = innerSample(point(ids.x), point(ids.y), point(ids.z), point(ids.w), s, t, scale);
   } else if (form == FORM_CORNER) {
-    out = cornerSample(point(ids.x), point(ids.y), point(ids.z), k, nrm, scale);
+    out = cornerSample(point(ids.x), point(ids.y), point(ids.z), k, nrm, scale, tangents[0], tangents[1], exactTangents);
   }
   out.ok = form != FORM_NONE;
   return out;
