@@ -336,7 +336,12 @@ export function meshScreenError(
           : [p0, p1, p2];
     const tol = 1e-9 * (1 + Math.hypot(X[3 * T[t]!]!, X[3 * T[t]! + 1]!, X[3 * T[t]! + 2]!));
     const corners = order.length;
-    for (let j = 0; faceResidual > tol; j++) {
+    // A face that holds all three corners (to rounding) with the smallest (u, v) triangle: where
+    // the surface folds over itself (catmark_val2_foldover), a corner of a neighbouring sub-face
+    // is also on this one's other sheet, far away in (u, v) — a triangle across the fold, not the
+    // small one the tessellation wrote in its own domain.
+    let faceSpread = Number.POSITIVE_INFINITY;
+    for (let j = 0; j < corners || faceResidual > tol; j++) {
       // None of the corners' own faces holds the triangle: then the faces around its corners.
       if (j === corners) for (let q = 0; q < 3; q++) for (const p of around[T[t + q]!]!) if (!order.includes(p)) order.push(p);
       if (j >= order.length) break;
@@ -372,8 +377,18 @@ export function meshScreenError(
         residual = Math.max(residual, r);
         located.set(key, [cu[q]!, cv[q]!, r]);
       }
-      if (residual < faceResidual) {
+      const spread = Math.max(
+        Math.abs(cu[0]! - cu[1]!),
+        Math.abs(cu[1]! - cu[2]!),
+        Math.abs(cu[2]! - cu[0]!),
+        Math.abs(cv[0]! - cv[1]!),
+        Math.abs(cv[1]! - cv[2]!),
+        Math.abs(cv[2]! - cv[0]!),
+      );
+      const holds = residual <= tol;
+      if (holds ? !(faceResidual <= tol) || spread < faceSpread : residual < faceResidual) {
         faceResidual = residual;
+        faceSpread = spread;
         face = p;
         best.set([cu[0]!, cu[1]!, cu[2]!, cv[0]!, cv[1]!, cv[2]!]);
       }

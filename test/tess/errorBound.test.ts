@@ -85,20 +85,11 @@ function adaptiveError(s: ReturnType<typeof setup>, factorTarget: number) {
   return { vp, tess, mesh, error: meshScreenError(s.de, mesh, { viewProjection: vp, width: W, height: H }) };
 }
 
-/**
- * Where the bound is still short of 1.5× at 0.5 px (docs/adaptive.md, Limits), the largest error
- * measured, held so that it cannot grow: `catmark_val2_foldover` 2.00× — at a triangle's
- * spoke, and no tessellation error: with every factor ×2 and ×4 it is 1.05 and 1.09 px (it does
- * not shrink), so it is where a spoke corner evaluated on the neighbouring sub-face is found
- * again on this one (Gauss-Newton on a folded surface) or the two sub-faces disagree.
- */
-const SHORT: Record<string, number> = { 'opensubdiv/catmark_val2_foldover.obj': 2.05 };
-
 function holdsTheBound(path: string): void {
   const { tess, error } = adaptiveError(setup(path), TARGET);
   expect(error.unlocated).toBe(0);
   if (tess.triangles.length) expect(error.samples).toBeGreaterThan(0);
-  expect(error.max, `${path}: ${tess.triangles.length / 3} triangles`).toBeLessThanOrEqual((SHORT[path] ?? 1.5) * TARGET);
+  expect(error.max, `${path}: ${tess.triangles.length / 3} triangles`).toBeLessThanOrEqual(1.5 * TARGET);
 }
 
 describe('the adaptive error bound, measured on the written triangles', () => {
@@ -108,7 +99,7 @@ describe('the adaptive error bound, measured on the written triangles', () => {
     SHAPES.filter((p) => !SLOW.has(p)),
     ['cube', 'edgecorner', 'dart_edgecorner', 'fvar_bound1', 'chaikin2'].map((s) => `opensubdiv/catmark_${s}.obj`),
   );
-  test.each(measured)('%s: largest on-screen error ≤ 1.5× the target (SHORT: as measured)', holdsTheBound, 300_000);
+  test.each(measured)('%s: largest on-screen error ≤ 1.5× the target', holdsTheBound, 300_000);
   // Reported as skipped, not left out, unless CCSUBDIV_FULL=1 runs them.
   test.skipIf(!full).each(SHAPES.filter((p) => SLOW.has(p)))('%s (slow to compile: CCSUBDIV_FULL=1)', holdsTheBound, 600_000);
 
@@ -118,6 +109,27 @@ describe('the adaptive error bound, measured on the written triangles', () => {
       const s = setup(path);
       expect(adaptiveError(s, 4 * TARGET).error.max, path).toBeGreaterThan(1.5 * TARGET);
     }
+  }, 120_000);
+
+  test('the measure follows a folded surface: on catmark_val2_foldover the error falls with density', () => {
+    // Its sub-faces fold over each other in one plane, so a corner recorded on a neighbouring
+    // sub-face is also on this one's other sheet, far away in (u, v): the triangle must be put in
+    // the face that holds its corners in the smallest (u, v) triangle (the one it was written
+    // in), or the measure compares it with the wrong sheet — 1.0, 1.05 and 1.09 px at factors
+    // ×1, ×2, ×4, not converging. Measured now: 0.53, 0.25, 0.14 px.
+    const s = setup('opensubdiv/catmark_val2_foldover.obj');
+    const cam = camera(s.cage, 1);
+    const view = { viewProjection: viewProjection(cam, W, H), width: W, height: H };
+    const F = adaptiveFactors(s.plan, s.base, s.layout, s.de, { ...view, eye: cam.eye, errorPx: TARGET });
+    const errorAt = (times: number) => {
+      const edge = F.edge.map((e) => Math.min(64, times * e));
+      const face = F.face.map((f) => Math.min(64, times * f));
+      const { mesh } = locatedTessellation(s.de, (recording) => tessellateAdaptive(s.plan, s.base, recording, { ...F, edge, face }));
+      return meshScreenError(s.de, mesh, view).max;
+    };
+    const [e1, e4] = [errorAt(1), errorAt(4)];
+    expect(e1).toBeLessThanOrEqual(1.5 * TARGET);
+    expect(e4).toBeLessThan(0.5 * e1);
   }, 120_000);
 
   test('the triangle saving: adaptive ≤ 40 % of the fixed K at the same accuracy (bench --mode both)', () => {
