@@ -182,9 +182,10 @@ export class FastSurface {
     if (e < 0) return this.ringPoint(ptex, u, v, out) || this.mirror.evaluate(ptex, u, v, out);
     const pid = e >> 1;
     const nd = n >> (e & 1);
-    const sh = d.patchSharpness;
-    weights(u * nd - (x >> (e & 1)), sh[4 * pid]!, sh[4 * pid + 1]!, this.wu, this.dwu);
-    weights(v * nd - (y >> (e & 1)), sh[4 * pid + 2]!, sh[4 * pid + 3]!, this.wv, this.dwv);
+    const sh = d.patchSharpnessRows;
+    const so = d.patchSharpnessOffsets[pid]!;
+    weights(u * nd - (x >> (e & 1)), sh[so]!, sh[so + 1]!, this.wu, this.dwu);
+    weights(v * nd - (y >> (e & 1)), sh[so + 2]!, sh[so + 3]!, this.wv, this.dwv);
     this.loadPatch(pid);
     this.reduceRow(this.cps, this.line, this.wv, this.dwv);
     this.lineSample(this.line, this.wu, 0, this.dwu, 0, nd, out);
@@ -447,11 +448,12 @@ export class FastSurface {
     dj: number,
     out: VertexOutput,
   ): void {
-    const sh = this.descent.patchSharpness;
-    const su0 = sh[4 * pid]!;
-    const su1 = sh[4 * pid + 1]!;
-    const sv0 = sh[4 * pid + 2]!;
-    const sv1 = sh[4 * pid + 3]!;
+    const sh = this.descent.patchSharpnessRows;
+    const so = this.descent.patchSharpnessOffsets[pid]!;
+    const su0 = sh[so]!;
+    const su1 = sh[so + 1]!;
+    const sv0 = sh[so + 2]!;
+    const sv1 = sh[so + 3]!;
     // Column weights: 8 per column (4 of B, 4 of B'), at 8i (smooth, shared) or 8(i − ia) (sharp).
     let cols: Float64Array;
     let first: number;

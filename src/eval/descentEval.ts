@@ -447,8 +447,9 @@ export class DescentEvaluator {
     if (form === Form.Patch) {
       const { wu, dwu, wv, dwv, grid } = this;
       if (pid >= 0) {
-        curveWeights(s, d.patchSharpness[4 * pid]!, d.patchSharpness[4 * pid + 1]!, wu, dwu);
-        curveWeights(t, d.patchSharpness[4 * pid + 2]!, d.patchSharpness[4 * pid + 3]!, wv, dwv);
+        const sh = d.patchSharpnessOffsets[pid]!;
+        curveWeights(s, d.patchSharpnessRows[sh]!, d.patchSharpnessRows[sh + 1]!, wu, dwu);
+        curveWeights(t, d.patchSharpnessRows[sh + 2]!, d.patchSharpnessRows[sh + 3]!, wv, dwv);
         for (let i = 0; i < 16; i++) grid[i] = d.patchPoints[16 * pid + i]!;
       } else {
         // Block + 1's 4×4 grid around quadrant (qx, qy) of the cell (ringPatchLattice).
@@ -499,8 +500,8 @@ export class DescentEvaluator {
    */
   patchLineReduce(pid: number, x: number, column: boolean): void {
     const d = this.descent;
-    const sh = 4 * pid + (column ? 0 : 2);
-    curveWeights(x, d.patchSharpness[sh]!, d.patchSharpness[sh + 1]!, this.wv, this.dwv);
+    const sh = d.patchSharpnessOffsets[pid]! + (column ? 0 : 2);
+    curveWeights(x, d.patchSharpnessRows[sh]!, d.patchSharpnessRows[sh + 1]!, this.wv, this.dwv);
     // Grid index of (along a, across b): a row's P(a, b) is 4b + a, a column's P(b, a) is 4a + b.
     const da = column ? 4 : 1;
     const db = column ? 1 : 4;
@@ -524,8 +525,8 @@ export class DescentEvaluator {
    */
   patchLineSample(pid: number, y: number, scale: number, out: Float64Array): void {
     const d = this.descent;
-    const sh = 4 * pid + (this.lineColumn ? 2 : 0);
-    curveWeights(y, d.patchSharpness[sh]!, d.patchSharpness[sh + 1]!, this.wu, this.dwu);
+    const sh = d.patchSharpnessOffsets[pid]! + (this.lineColumn ? 2 : 0);
+    curveWeights(y, d.patchSharpnessRows[sh]!, d.patchSharpnessRows[sh + 1]!, this.wu, this.dwu);
     const q = this.line;
     const along = this.lineColumn ? 6 : 3;
     const across = this.lineColumn ? 3 : 6;

@@ -175,7 +175,7 @@ export class LimitEvaluator {
     if (kind === RegionKind.Patch) {
       const p = plan.regionIndex[r]!;
       for (let i = 0; i < 16; i++) this.grid[i] = plan.patchPoints[16 * p + i]!;
-      for (let i = 0; i < 4; i++) this.sharp[i] = plan.patchSharpness[4 * p + i]!;
+      for (let i = 0; i < 4; i++) this.sharp[i] = plan.patchSharpnessRows[plan.patchSharpnessOffsets[p]! + i]!;
       this.evalPatch(this.points, this.grid, this.sharp, s, t, n, out);
     } else if (kind === RegionKind.Ring || kind === RegionKind.Local) {
       const node = this.root(plan.regionIndex[r]!, plan.regionLevel[r]!);

@@ -46,6 +46,7 @@ import { neighbourhoodCage, planLocalCage } from './localMesh.js';
 import { CORNER_X, CORNER_Y, QUADRANT_CORNER, type SectorRing, ringBlockSize, sectorRing } from './sectorRing.js';
 import { compileLineRegions } from './lineRegions.js';
 import { CellKind, type Descent, NO_LINES, RING_SECTOR_LIMITS, RING_STRIDE, cellSize } from './records.js';
+import { WeightRows } from './weightRows.js';
 
 export {
   CellKind,
@@ -242,9 +243,13 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
   // patches), numbered on from the plan's. Only the added ones are built here; the plan's
   // tables are not copied unless patches are added (a cage of regular and ring regions adds
   // none, and its descent shares the plan's tables: half a kilobyte per face of a big cage).
-  const planPatches = plan.patchSharpness.length / 4;
+  const planPatches = plan.patchSharpnessOffsets.length;
   const patchPoints = new Growable(Int32Array);
-  const patchSharpness = new Growable(Float32Array);
+  const patchSharpnessOffsets = new Growable(Uint32Array);
+  // The plan's distinct fours first, in order: each keeps its offset.
+  const sharpnessRows = new WeightRows(Float32Array);
+  for (let o = 0; o < plan.patchSharpnessRows.length; o += 4) sharpnessRows.add(plan.patchSharpnessRows.subarray(o, o + 4));
+  const planSharpnessRows = sharpnessRows.size;
   const cells = new Growable(Int32Array);
   /** A new record of `size` words (all −1); its id is its word offset. */
   const newCell = (size: number): number => {
@@ -312,8 +317,8 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
     gatherGrid(lv, f, grid);
     lineSharpness(lv, f, sharp);
     for (let i = 0; i < 16; i++) patchPoints.push(grid[i]! >= 0 ? pointOf(grid[i]!) : -1);
-    for (let i = 0; i < 4; i++) patchSharpness.push(sharp[i]!);
-    return planPatches + patchSharpness.length / 4 - 1;
+    patchSharpnessOffsets.push(sharpnessRows.add(sharp));
+    return planPatches + patchSharpnessOffsets.length - 1;
   };
   const patchCell = (lv: Level, f: number, pointOf: (v: number) => number): number => {
     const c = newCell(cellSize(CellKind.Patch));
@@ -495,7 +500,7 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
     if (onProgress && meshesDone++ % meshStride === 0) onProgress('descent', (meshesDone - 1) / byMesh.size);
     const rootLevel = plan.regionLevel[regions[0]!]!;
     // What a compile of this mesh appends, to roll back to.
-    const mark = [dWave, dOffsets, dSources, dWeights, patchPoints, patchSharpness, cells, ringSrc].map((g) => g.length);
+    const mark = [dWave, dOffsets, dSources, dWeights, patchPoints, patchSharpnessOffsets, cells, ringSrc].map((g) => g.length);
     const marks = { rings: ringRecords.length, ringPoints };
     meshStart = dWave.length;
     const compileMesh = (level: number): boolean => {
@@ -506,7 +511,7 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
       return !overBudget || level <= rootLevel;
     };
     const rollBack = () => {
-      [dWave, dOffsets, dSources, dWeights, patchPoints, patchSharpness, cells, ringSrc].forEach((g, i) => g.truncate(mark[i]!));
+      [dWave, dOffsets, dSources, dWeights, patchPoints, patchSharpnessOffsets, cells, ringSrc].forEach((g, i) => g.truncate(mark[i]!));
       ringRecords.length = marks.rings;
       ringPoints = marks.ringPoints;
     };
@@ -597,10 +602,13 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
     for (const r of order) if (rings[RING_STRIDE * r + 2]! - 1 > dStep) k += rings[RING_STRIDE * r]!;
     ringStepThreads[dStep] = k;
   }
-  const lines = compileLineRegions(plan, { cells: cc, regionCell, rings, ringPointBase: numPlanPoints + nD }, patchPoints, patchSharpness);
-  const added = patchSharpness.length > 0;
+  const lines = compileLineRegions(plan, { cells: cc, regionCell, rings, ringPointBase: numPlanPoints + nD }, patchPoints, (sharp) =>
+    patchSharpnessOffsets.push(sharpnessRows.add(sharp)),
+  );
+  const added = patchSharpnessOffsets.length > 0;
   const allPatchPoints = added ? concat(plan.patchPoints, patchPoints.take()) : plan.patchPoints;
-  const allPatchSharpness = added ? concat(plan.patchSharpness, patchSharpness.take()) : plan.patchSharpness;
+  const allSharpnessOffsets = added ? concat(plan.patchSharpnessOffsets, patchSharpnessOffsets.take()) : plan.patchSharpnessOffsets;
+  const allSharpnessRows = sharpnessRows.size > planSharpnessRows ? sharpnessRows.take() : plan.patchSharpnessRows;
   opts.onProgress?.('descent', 1);
   return {
     numPlanPoints,
@@ -616,7 +624,8 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
     pointWeights,
     waveOffsets,
     patchPoints: allPatchPoints,
-    patchSharpness: allPatchSharpness,
+    patchSharpnessOffsets: allSharpnessOffsets,
+    patchSharpnessRows: allSharpnessRows,
     cells: cc,
     regionCell,
     lineRegions: lines.lineRegions,
@@ -630,7 +639,7 @@ export function compileDescent(plan: Plan, opts: DescentOptions = {}): Descent {
 }
 
 /** a then b, in one new array. */
-function concat<T extends Int32Array | Float32Array>(a: T, b: T): T {
+function concat<T extends Int32Array | Uint32Array>(a: T, b: T): T {
   const out = new (a.constructor as new (n: number) => T)(a.length + b.length);
   out.set(a);
   out.set(b, a.length);

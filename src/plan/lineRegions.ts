@@ -39,20 +39,21 @@ export interface LineRegions {
 /**
  * The line regions of every ptex face, from the descent's cells and rings (records.ts). The
  * rings' block patches are appended to the patches the descent adds to the plan's
- * (`patchPoints`, `patchSharpness`: its tables being built, numbered on from the plan's
- * patches, grown in place rather than copied).
+ * (`patchPoints`, its table being built, numbered on from the plan's patches, grown in place
+ * rather than copied; `addSharpness` appends a patch's four line sharpnesses).
  */
 export function compileLineRegions(
   plan: Plan,
   d: Pick<Descent, 'cells' | 'regionCell' | 'rings' | 'ringPointBase'>,
   patchPoints: Growable<Int32ArrayConstructor>,
-  patchSharpness: Growable<Float32ArrayConstructor>,
+  addSharpness: (sharp: Float32Array) => void,
 ): LineRegions {
   const nPtex = plan.ptexDepth.length;
   const lineRegions = new Uint32Array(2 * nPtex);
   const entries = new Growable(Int32Array);
   const ringPatchRing = new Growable(Uint32Array);
-  const ringPatchFirst = plan.patchSharpness.length / 4 + patchPoints.length / 16;
+  const ringPatchFirst = plan.patchSharpnessOffsets.length + patchPoints.length / 16;
+  const smooth = new Float32Array(4);
   const lattice = new Int32Array(32);
   const nFaces = plan.facePtexOffset.length - 1;
   for (let f = 0; f < nFaces; f++) {
@@ -109,7 +110,7 @@ export function compileLineRegions(
         ringPatchLattice(k0, qx, qy, lattice);
         for (let g = 0; g < 16; g++) patchPoints.push(first + ringSlotAround(i, im, ip, ip2, lattice[2 * g]!, lattice[2 * g + 1]!));
         ringPatchRing.push(d.cells[c + 1]!);
-        for (let k = 0; k < 4; k++) patchSharpness.push(0);
+        addSharpness(smooth);
         entry = (ringPatchFirst + ringPatchRing.length - 1) << 1;
       }
     }

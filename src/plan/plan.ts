@@ -24,6 +24,7 @@
 import { type Cage, type SubdivisionOptions, numFaces } from '../mesh/cage.js';
 import { CcError } from '../mesh/errors.js';
 import { type GlobalLevel, childIds, refinedGlobal } from '../refine/childIds.js';
+import { SHARPNESS_INFINITE } from '../rules/crease.js';
 import { refineTopology } from '../refine/refineLevel.js';
 import { buildTopology } from '../topology/build.js';
 import type { Level } from '../topology/level.js';
@@ -117,9 +118,15 @@ export interface Plan {
   regionIndex: Uint32Array;
   regionLocalFace: Uint32Array;
 
-  /** Per patch: 16 point ids (row-major grid, i along u; −1 beyond an infinitely sharp line) and the sharpness of its grid lines [u = 0, u = 1, v = 0, v = 1]. */
+  /** Per patch: 16 point ids (row-major grid, i along u; −1 beyond an infinitely sharp line). */
   patchPoints: Int32Array;
-  patchSharpness: Float32Array;
+  /**
+   * The sharpness of each patch's grid lines [u = 0, u = 1, v = 0, v = 1], stored once per
+   * distinct four (weightRows.ts; a cage has a handful: all zero where nothing is creased):
+   * patch p's four are `patchSharpnessRows[patchSharpnessOffsets[p] + i]`, i < 4.
+   */
+  patchSharpnessOffsets: Uint32Array;
+  patchSharpnessRows: Float32Array;
 
   /**
    * Points: stencils (CSR) over cage vertices — a source s < numBaseVertices — and over points
@@ -180,6 +187,12 @@ export function planBytes(plan: Plan): number {
   return n;
 }
 
+/** Patch p's four line sharpnesses [u = 0, u = 1, v = 0, v = 1]: a view of its shared row (of a plan or a descent). */
+export function patchLineSharpness(t: Pick<Plan, 'patchSharpnessOffsets' | 'patchSharpnessRows'>, p: number): Float32Array {
+  const o = t.patchSharpnessOffsets[p]!;
+  return t.patchSharpnessRows.subarray(o, o + 4);
+}
+
 /** Counts for reports: faces by kind, regions by kind, rings, points, stencil entries. */
 export function planStats(plan: Plan) {
   const faces: Record<string, number> = {};
@@ -197,7 +210,7 @@ export function planStats(plan: Plan) {
     faces,
     ptexFaces: plan.ptexDepth.length,
     regions,
-    patches: plan.patchSharpness.length / 4,
+    patches: plan.patchSharpnessOffsets.length,
     rings,
     localMeshes: plan.localCenter.length - rings,
     points: plan.stencilOffsets.length - 1,
@@ -205,6 +218,9 @@ export function planStats(plan: Plan) {
     bytes: planBytes(plan),
   };
 }
+
+/** A bilinear patch's lines: infinitely sharp on all four sides, so its curves are linear. */
+const BILINEAR_SHARPNESS = Float32Array.of(SHARPNESS_INFINITE, SHARPNESS_INFINITE, SHARPNESS_INFINITE, SHARPNESS_INFINITE);
 
 const QUADRANT_CORNER = [0, 1, 3, 2]; // cell (x, y) of a quad → child at corner: (0,0)→0 (1,0)→1 (0,1)→3 (1,1)→2
 
@@ -362,7 +378,8 @@ function buildPlanOf(
   const regionIndex = new Growable(Uint32Array);
   const regionLocalFace = new Growable(Uint32Array);
   const patchPoints = new Growable(Int32Array);
-  const patchSharpness = new Growable(Float32Array);
+  const patchSharpnessOffsets = new Growable(Uint32Array);
+  const sharpnessRows = new WeightRows(Float32Array);
 
   // Points, deduplicated by (level, global vertex): per level an index over the whole level's
   // vertices (id + 1; 4 bytes per vertex, a tenth of a Map entry), and per point its level, its
@@ -482,10 +499,10 @@ function buildPlanOf(
       gatherGrid(lv, f, grid);
       lineSharpness(lv, f, sharp);
       regionKind.push(RegionKind.Patch);
-      regionIndex.push(patchSharpness.length / 4);
+      regionIndex.push(patchSharpnessOffsets.length);
       regionLocalFace.push(0);
       for (let i = 0; i < 16; i++) patchPoints.push(grid[i]! >= 0 ? pointOf(P, k, grid[i]!) : -1);
-      for (let i = 0; i < 4; i++) patchSharpness.push(sharp[i]!);
+      patchSharpnessOffsets.push(sharpnessRows.add(sharp));
       return;
     }
     const irr = irregularCorners(lv, f);
@@ -532,7 +549,7 @@ function buildPlanOf(
       regionLocalFace.push(0);
     } else {
       regionKind.push(RegionKind.Patch);
-      regionIndex.push(patchSharpness.length / 4);
+      regionIndex.push(patchSharpnessOffsets.length);
       regionLocalFace.push(0);
       const o = lv.faceOffsets[f]!;
       grid.fill(-1);
@@ -541,7 +558,7 @@ function buildPlanOf(
       grid[10] = pointOf(P, k, lv.faceVertices[o + 2]!);
       grid[9] = pointOf(P, k, lv.faceVertices[o + 3]!);
       for (let i = 0; i < 16; i++) patchPoints.push(grid[i]!);
-      for (let i = 0; i < 4; i++) patchSharpness.push(10);
+      patchSharpnessOffsets.push(sharpnessRows.add(BILINEAR_SHARPNESS));
     }
     ptexRegionOffset.push(regionKind.length);
   };
@@ -732,7 +749,8 @@ function buildPlanOf(
     regionIndex: regionIndex.take(),
     regionLocalFace: regionLocalFace.take(),
     patchPoints: patchPointIds,
-    patchSharpness: patchSharpness.take(),
+    patchSharpnessOffsets: patchSharpnessOffsets.take(),
+    patchSharpnessRows: sharpnessRows.take(),
     stencilOffsets,
     stencilVertices,
     stencilWeightOffsets,

@@ -29,9 +29,9 @@ import { type Plan, type PlanOptions, buildPlan } from './plan.js';
  * words, Descent.meshFinestLevel; 4: inner cells of 14 words (the Gregory patch's first point)
  * and 26n extra points per ring (the sectors' Gregory patches); 5: stencil weights stored once
  * per distinct row (Plan.stencilWeightOffsets, stencilWeightRows), an array two parts share
- * stored once.
+ * stored once; 6: patch line sharpnesses likewise (patchSharpnessOffsets, patchSharpnessRows).
  */
-export const PLAN_FORMAT_VERSION = 5;
+export const PLAN_FORMAT_VERSION = 6;
 const MAGIC = [0x43, 0x43, 0x50, 0x4c, 0x41, 0x4e, 0x0d, 0x0a]; // "CCPLAN\r\n"
 const HEAD = 24;
 

@@ -91,11 +91,14 @@ export interface Descent {
   waveOffsets: Uint32Array;
   /**
    * All patches: the plan's first (same ids), then the descent's. 16 point ids (−1 where
-   * unused) and 4 line sharpnesses. Where the descent adds no patch these are the plan's own
-   * arrays, not copies (compileDescent): read-only, as every table here.
+   * unused) and where its 4 line sharpnesses start in `patchSharpnessRows` (distinct fours,
+   * the plan's first, as Plan.patchSharpnessRows). Where the descent adds no patch (or no new
+   * four) these are the plan's own arrays, not copies (compileDescent): read-only, as every
+   * table here.
    */
   patchPoints: Int32Array;
-  patchSharpness: Float32Array;
+  patchSharpnessOffsets: Uint32Array;
+  patchSharpnessRows: Float32Array;
   /** Cell records, variable-length (see cellSize); a cell id is its record's word offset. */
   cells: Int32Array;
   /** Per region: its root cell (word offset in `cells`), or −1 (no surface). */

@@ -8,12 +8,18 @@
  *
  * Rows are equal when their weights are bit for bit equal (0 and −0 differ), so sharing them
  * changes no sum anywhere: every evaluator reads the very weights it read before.
+ *
+ * The same set, of float32 rows, stores the patches' line sharpnesses once each
+ * (Plan.patchSharpnessRows): four per patch, and a cage has a handful of distinct fours (all
+ * zero where nothing is creased), so 16 bytes a patch become 4.
  */
 import { Growable } from './growable.js';
 
+type RowCtor = Float64ArrayConstructor | Float32ArrayConstructor;
+
 /** Open-addressing hash set of weight rows; `add` returns where a row's weights start in `take()`. */
-export class WeightRows {
-  private readonly weights = new Growable(Float64Array);
+export class WeightRows<C extends RowCtor = Float64ArrayConstructor> {
+  private readonly weights: Growable<C>;
   /** Per distinct row: its first weight and its length. */
   private readonly starts = new Growable(Uint32Array);
   private readonly lengths = new Growable(Uint32Array);
@@ -21,6 +27,13 @@ export class WeightRows {
   private slots = new Int32Array(1024);
   private readonly bits = new Float64Array(1);
   private readonly words = new Uint32Array(this.bits.buffer);
+  /** A row's values as the table stores them (rounded to float32 for a float32 table), so equal means equal as stored. */
+  private row: Float32Array | null;
+
+  constructor(ctor: C = Float64Array as C) {
+    this.weights = new Growable(ctor);
+    this.row = ctor === Float32Array ? new Float32Array(16) : null;
+  }
 
   /** The distinct rows so far. */
   get size(): number {
@@ -28,7 +41,8 @@ export class WeightRows {
   }
 
   /** The offset of the row `w[0 .. n)` in the table (an existing equal row's, or a new one's). */
-  add(w: ArrayLike<number>, n: number = w.length): number {
+  add(values: ArrayLike<number>, n: number = values.length): number {
+    const w = this.stored(values, n);
     const h = this.hash(w, n);
     const mask = this.slots.length - 1;
     for (let s = h & mask; ; s = (s + 1) & mask) {
@@ -47,8 +61,16 @@ export class WeightRows {
   }
 
   /** The distinct rows' weights, end to end (the builder hands them over; the table is spent). */
-  take(): Float64Array {
+  take(): InstanceType<C> {
     return this.weights.take();
+  }
+
+  /** `values[0 .. n)` as the table would store them. */
+  private stored(values: ArrayLike<number>, n: number): ArrayLike<number> {
+    if (!this.row) return values;
+    if (this.row.length < n) this.row = new Float32Array(n);
+    for (let i = 0; i < n; i++) this.row[i] = values[i]!;
+    return this.row;
   }
 
   private equal(start: number, w: ArrayLike<number>, n: number): boolean {

@@ -374,14 +374,15 @@ function loadNet(nets: ControlNets, pid: number): void {
     const id = d.patchPoints[16 * pid + g]!;
     for (let c = 0; c < 3; c++) NET[3 * g + c] = id >= 0 ? nets.points[3 * id + c]! : 0;
   }
-  const sh = 4 * pid;
+  const rows = d.patchSharpnessRows;
+  const sh = d.patchSharpnessOffsets[pid]!;
   for (let j = 0; j < 4; j++) {
-    if (isInfinite(d.patchSharpness[sh]!)) phantom(4 * j, 4 * j + 1, 4 * j + 2);
-    if (isInfinite(d.patchSharpness[sh + 1]!)) phantom(4 * j + 3, 4 * j + 2, 4 * j + 1);
+    if (isInfinite(rows[sh]!)) phantom(4 * j, 4 * j + 1, 4 * j + 2);
+    if (isInfinite(rows[sh + 1]!)) phantom(4 * j + 3, 4 * j + 2, 4 * j + 1);
   }
   for (let i = 0; i < 4; i++) {
-    if (isInfinite(d.patchSharpness[sh + 2]!)) phantom(i, 4 + i, 8 + i);
-    if (isInfinite(d.patchSharpness[sh + 3]!)) phantom(12 + i, 8 + i, 4 + i);
+    if (isInfinite(rows[sh + 2]!)) phantom(i, 4 + i, 8 + i);
+    if (isInfinite(rows[sh + 3]!)) phantom(12 + i, 8 + i, 4 + i);
   }
 }
 
@@ -1030,7 +1031,8 @@ function newNetPass(patches: number): void {
  */
 function faceSideBound(plan: Plan, base: Level, nets: ControlNets, s: AdaptiveSettings, f: number, k: number): void {
   const d = nets.descent;
-  const sh = d.patchSharpness;
+  const sh = d.patchSharpnessRows;
+  const shAt = d.patchSharpnessOffsets;
   const cache = NET_CACHE;
   const n = base.faceOffsets[f + 1]! - base.faceOffsets[f]!;
   const p0 = plan.facePtexOffset[f]!;
@@ -1060,8 +1062,8 @@ function faceSideBound(plan: Plan, base: Level, nets: ControlNets, s: AdaptiveSe
           } else {
             loadNet(nets, pid);
             if (!projectNet(s.viewProjection, s.width, s.height)) behind = 1;
-            netLineBounds(sh, 4 * pid);
-            netSideBound(sk, sh, 4 * pid, SIDE);
+            netLineBounds(sh, shAt[pid]!);
+            netSideBound(sk, sh, shAt[pid]!, SIDE);
             M = SIDE[0]!;
             len += SIDE[1]!;
           }
@@ -1153,8 +1155,9 @@ export function boundFaces(
   const margin = s.cull === false ? -1 : (s.cullMargin ?? ADAPTIVE_DEFAULTS.cullMargin);
   const backCos = s.cull === false ? 2 : (s.backfaceCos ?? ADAPTIVE_DEFAULTS.backfaceCos);
   const d = nets.descent;
-  const sh = d.patchSharpness;
-  newNetPass(sh.length >> 2);
+  const sh = d.patchSharpnessRows;
+  const shAt = d.patchSharpnessOffsets;
+  newNetPass(shAt.length);
   const cache = NET_CACHE;
   const st: CullState = { outside: 0b111111, allBack: true };
   for (let f = f0; f < f1; f++) {
@@ -1185,7 +1188,7 @@ export function boundFaces(
             netCull(st, s, margin, backCos);
             const front = projectNet(s.viewProjection, s.width, s.height);
             if (!front) behind = true;
-            netLineBounds(sh, 4 * pid);
+            netLineBounds(sh, shAt[pid]!);
             B = netFaceBound();
             // Kept for the side walks: the bounds, and the lengths of the walked sides this leaf is on.
             const x = LEAVES[4 * l + 2]!;
@@ -1197,7 +1200,7 @@ export function boundFaces(
             cache.bounds[3 * pid + 2] = NET_BOUNDS[2]!;
             for (let k = 0; k < 4; k++) {
               if (!(on & (1 << k))) continue;
-              netSideBound(k, sh, 4 * pid, SIDE);
+              netSideBound(k, sh, shAt[pid]!, SIDE);
               cache.len[4 * pid + k] = SIDE[1]!;
             }
             cache.flags[pid] = on | (front ? 0 : 16);

@@ -13,7 +13,7 @@ import type { Cage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
 import { CellKind, type Descent, compileDescent, gridRingSteps } from '../../src/plan/descent.js';
 import { NO_LINES } from '../../src/plan/lineRegions.js';
-import { type Plan, buildPlan } from '../../src/plan/plan.js';
+import { type Plan, buildPlan, patchLineSharpness } from '../../src/plan/plan.js';
 import { bboxDiagonal } from '../helpers.js';
 
 const sharedMeshes = join(import.meta.dirname, '..', '..', '..', 'shared', 'meshes');
@@ -359,7 +359,7 @@ describe("patch lines = the descent walk (line regions: stored patches, quarters
           const part = 1 << shift;
           if (pd > 0 || shift > 0) deep++;
           if (pid >= d.ringPatchFirst) ringLines++;
-          if (d.patchSharpness.subarray(4 * pid, 4 * pid + 4).some((x) => x > 0)) sharp++;
+          if (patchLineSharpness(d, pid).some((x) => x > 0)) sharp++;
           for (const column of [false, true]) {
             for (const x of [0, 0.3, 1]) {
               // A row v = const (column false) or a column u = const, in the patch's coordinates.

@@ -42,7 +42,7 @@ interface Census {
  */
 function walkCells(d: Descent, size: (kind: number, mask: number) => number = cellSize): { problems: string[]; census: Census } {
   const cells = d.cells;
-  const numPatches = d.patchSharpness.length / 4;
+  const numPatches = d.patchSharpnessOffsets.length;
   const numRings = d.rings.length / RING_STRIDE;
   const numPoints = d.ringPointBase; // cells name plan and derived points, never ring points
   const problems: string[] = [];

@@ -10,7 +10,7 @@ import { describe, expect, it } from 'vitest';
 import { BUILTIN_CAGES, creasedCubeCage, cubeCage, gridCage, pyramidCage, torusCage } from '../../src/mesh/builtin.js';
 import type { Cage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
-import { FaceKind, type Plan, RegionKind, buildPlan, planBytes, planStats } from '../../src/plan/plan.js';
+import { FaceKind, type Plan, RegionKind, buildPlan, patchLineSharpness, planBytes, planStats } from '../../src/plan/plan.js';
 import { stencilEntryWeights } from '../../src/plan/stencils.js';
 import { thrown } from '../helpers.js';
 
@@ -38,8 +38,15 @@ function expectWellFormed(plan: Plan, cage: Cage): void {
   const nR = plan.regionKind.length;
   expect(plan.ptexRegionOffset[nP]).toBe(nR);
   expect([plan.regionLevel.length, plan.regionIndex.length, plan.regionLocalFace.length]).toEqual([nR, nR, nR]);
-  const nPatches = plan.patchSharpness.length / 4;
+  const nPatches = plan.patchSharpnessOffsets.length;
   expect(plan.patchPoints.length).toBe(16 * nPatches);
+  // Line sharpnesses: fours stored once each, every patch's offset at the start of one.
+  const rows = plan.patchSharpnessRows;
+  expect(rows.length % 4).toBe(0);
+  const distinct = new Set<string>();
+  for (let o = 0; o < rows.length; o += 4) distinct.add(Array.from(rows.subarray(o, o + 4)).join());
+  expect(distinct.size).toBe(rows.length / 4);
+  for (const o of plan.patchSharpnessOffsets) expect(o % 4 === 0 && o < rows.length).toBe(true);
   const nPoints = plan.stencilOffsets.length - 1;
   const nLocal = plan.localCenter.length;
   for (let r = 0; r < nR; r++) {
@@ -109,7 +116,7 @@ describe('torus: every face regular', () => {
     });
     // Smooth, closed: no patch runs off a boundary, no crease lines.
     expect(Array.from(plan.patchPoints).every((g) => g >= 0)).toBe(true);
-    expect(Array.from(plan.patchSharpness).every((s) => s === 0)).toBe(true);
+    expect(Array.from(plan.patchSharpnessRows)).toEqual([0, 0, 0, 0]); // one row, shared by all 48
   });
 
   it('only level-0 points, each with the identity stencil', () => {
@@ -275,12 +282,12 @@ describe('open grid: boundaries and corners', () => {
     for (let f = 0; f < 16; f++) expect(plan.faceKind[f]).toBe(corners.includes(f) ? FaceKind.Subdiv1 : FaceKind.Regular);
     // Boundary patches have an infinitely sharp grid line and −1 beyond it.
     let boundaryLines = 0;
-    for (let p = 0; p < stats.patches; p++) for (let i = 0; i < 4; i++) if (plan.patchSharpness[4 * p + i]! >= 10) boundaryLines++;
+    for (let p = 0; p < stats.patches; p++) for (let i = 0; i < 4; i++) if (patchLineSharpness(plan, p)[i]! >= 10) boundaryLines++;
     // 8 regular faces along the border with one boundary line each; of the 3 patch cells of
     // a corner face, the two along the border have one.
     expect(boundaryLines).toBe(8 + 4 * 2);
     for (let p = 0; p < stats.patches; p++) {
-      const sharp = Array.from(plan.patchSharpness.subarray(4 * p, 4 * p + 4));
+      const sharp = Array.from(patchLineSharpness(plan, p));
       const grid = Array.from(plan.patchPoints.subarray(16 * p, 16 * p + 16));
       for (let j = 0; j < 4; j++) {
         for (let i = 0; i < 4; i++) {
@@ -308,7 +315,7 @@ describe('open grid: boundaries and corners', () => {
     expect(planStats(buildPlan(gridCage(4), { boundary: 'edge-and-corner' })).regions.patch).toBe(16);
     // A corner face's patch: two infinitely sharp lines, and the outer row and column absent.
     const p = plan.regionIndex[plan.ptexRegionOffset[0]!]!;
-    expect(Array.from(plan.patchSharpness.subarray(4 * p, 4 * p + 4)).filter((s) => s >= 10)).toHaveLength(2);
+    expect(Array.from(patchLineSharpness(plan, p)).filter((s) => s >= 10)).toHaveLength(2);
     expect(count(plan.patchPoints.subarray(16 * p, 16 * p + 16), -1)).toBe(7);
   });
 
@@ -368,7 +375,8 @@ const TYPED_FIELDS = [
   'regionIndex',
   'regionLocalFace',
   'patchPoints',
-  'patchSharpness',
+  'patchSharpnessOffsets',
+  'patchSharpnessRows',
   'stencilOffsets',
   'stencilVertices',
   'stencilWeightOffsets',

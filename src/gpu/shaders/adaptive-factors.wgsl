@@ -243,7 +243,7 @@ var<private> cullOutside: u32;
 var<private> cullAllBack: bool;
 
 fn patchSharp(pid: i32) -> vec4f {
-  let sh = plan[H_PATCH_SHARP] + 4u * u32(pid);
+  let sh = patchSharpAt(pid);
   return vec4f(bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u]), bitcast<f32>(plan[sh + 2u]), bitcast<f32>(plan[sh + 3u]));
 }
 

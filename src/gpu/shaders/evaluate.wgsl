@@ -150,6 +150,12 @@ var<private> lineCurve: mat4x3f;
 var<private> lineCurveAcross: mat4x3f;
 var<private> lineColumn: bool;
 
+// The word of stored patch `pid`'s first line sharpness [u = 0, u = 1, v = 0, v = 1]: patches
+// share their distinct fours (Plan.patchSharpnessRows), so one offset per patch finds them.
+fn patchSharpAt(pid: i32) -> u32 {
+  return plan[H_PATCH_SHARP] + plan[plan[H_PATCH_SHARP_AT] + u32(pid)];
+}
+
 // Grid point of a stored patch (an id of −1, beyond an infinitely sharp line, weighs zero).
 fn patchPoint(word: u32) -> vec3f {
   let g = planI32(word);
@@ -159,7 +165,7 @@ fn patchPoint(word: u32) -> vec3f {
 // Reduce stored patch `pid` across a line: the row v = x (column: false), lineCurve's column i
 // = Σ_j w_j(x) P(i, j); or the column u = x (true), lineCurve's column j = Σ_i w_i(x) P(i, j).
 fn patchLineReduce(pid: i32, x: f32, column: bool) {
-  let sh = plan[H_PATCH_SHARP] + 4u * u32(pid) + select(2u, 0u, column);
+  let sh = patchSharpAt(pid) + select(2u, 0u, column);
   let cw = curveWeights(x, bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u]));
   let base = plan[H_PATCH_POINTS] + 16u * u32(pid);
   // Grid word of (along a, across b): a row's P(a, b) is at 4b + a, a column's P(b, a) at 4a + b.
@@ -181,14 +187,14 @@ fn patchLineReduce(pid: i32, x: f32, column: bool) {
 // The sample at y along the reduced line of patch `pid` (patchSum's result, summed in another
 // order), its derivatives times `scale` (∂/∂(s, t) to ∂/∂(u, v), as evaluatePtex's scale).
 fn patchLineSample(pid: i32, y: f32, scale: f32) -> Sample {
-  let sh = plan[H_PATCH_SHARP] + 4u * u32(pid) + select(0u, 2u, lineColumn);
+  let sh = patchSharpAt(pid) + select(0u, 2u, lineColumn);
   return patchLineSampleWith(curveWeights(y, bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u])), scale);
 }
 
 // Whether the reduced line of patch `pid` has no sharpness at either end of its samples'
 // direction: its samples' weights are then bsplineWeights (curveWeights returns them as they are).
 fn patchLineSmooth(pid: i32) -> bool {
-  let sh = plan[H_PATCH_SHARP] + 4u * u32(pid) + select(0u, 2u, lineColumn);
+  let sh = patchSharpAt(pid) + select(0u, 2u, lineColumn);
   return bitcast<f32>(plan[sh]) <= 0.0 && bitcast<f32>(plan[sh + 1u]) <= 0.0;
 }
 
@@ -218,7 +224,7 @@ fn regionPatch(ptex: u32, x: u32, y: u32) -> i32 {
 // a writer that knows its sample's region is that patch (adaptive.wgsl writeAdaptivePatchPoints)
 // and so runs none of the other forms.
 fn storedPatchSample(pid: i32, s: f32, t: f32, scale: f32) -> Sample {
-  let sh = plan[H_PATCH_SHARP] + 4u * u32(pid);
+  let sh = patchSharpAt(pid);
   let cu = curveWeights(s, bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u]));
   let cv = curveWeights(t, bitcast<f32>(plan[sh + 2u]), bitcast<f32>(plan[sh + 3u]));
   let base = plan[H_PATCH_POINTS] + 16u * u32(pid);
@@ -611,7 +617,7 @@ fn evaluateCells(ptex: u32, u: f32, v: f32) -> Sample {
     var cu: Curve;
     var cv: Curve;
     if (pid >= 0) {
-      let sh = plan[H_PATCH_SHARP] + 4u * u32(pid);
+      let sh = patchSharpAt(pid);
       cu = curveWeights(s, bitcast<f32>(plan[sh]), bitcast<f32>(plan[sh + 1u]));
       cv = curveWeights(t, bitcast<f32>(plan[sh + 2u]), bitcast<f32>(plan[sh + 3u]));
       let base = plan[H_PATCH_POINTS] + 16u * u32(pid);
