@@ -122,6 +122,20 @@ export class Growable<C extends TypedCtor> {
     this.length = 0;
   }
 
+  /**
+   * Hands the filled part to `visit` block by block, in order (each block's first `n`
+   * entries), letting each go once visited: the Growable is empty afterwards. For a reader
+   * that turns the entries into something else (PackedIds decoding into its table).
+   */
+  drain(visit: (block: InstanceType<C>, n: number) => void): void {
+    for (let b = 0; b < this.blocks.length; b++) {
+      const n = Math.min(this.length - b * this.block, this.blocks[b]!.length);
+      if (n > 0) visit(this.blocks[b]!, n);
+      this.blocks[b] = undefined as never;
+    }
+    this.release();
+  }
+
   /** The filled part, as a typed array of exactly `length` (copied). */
   toArray(): InstanceType<C> {
     const out = new this.ctor(this.length) as InstanceType<C>;

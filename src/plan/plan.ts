@@ -39,6 +39,7 @@ import {
   ringIsClean,
 } from './regular.js';
 import { Growable } from './growable.js';
+import { PackedIds } from './packedIds.js';
 import { StencilBuilder } from './stencils.js';
 import { WeightRows } from './weightRows.js';
 
@@ -377,7 +378,7 @@ function buildPlanOf(
   const regionLevel = new Growable(Uint8Array);
   const regionIndex = new Growable(Uint32Array);
   const regionLocalFace = new Growable(Uint32Array);
-  const patchPoints = new Growable(Int32Array);
+  const patchPoints = new PackedIds();
   const patchSharpnessOffsets = new Growable(Uint32Array);
   const sharpnessRows = new WeightRows(Float32Array);
 
@@ -570,7 +571,7 @@ function buildPlanOf(
   const rowW: number[] = [];
   const stencilEnds = new Growable(Uint32Array);
   stencilEnds.push(0);
-  const sv = new Growable(Uint32Array);
+  const sv = new PackedIds();
   const weightRows = new WeightRows();
   const weightStarts = new Growable(Uint32Array);
   const ONE = [1];
@@ -670,10 +671,10 @@ function buildPlanOf(
     pointIndex.fill(null);
     // One wave (no shared rows), the points in the order they were named.
     stencilOffsets = stencilEnds.take();
-    stencilVertices = sv.take();
+    stencilVertices = sv.take(Uint32Array);
     stencilWeightOffsets = weightStarts.take();
     pointWaveOffsets = Uint32Array.of(0, numPoints);
-    patchPointIds = patchPoints.take();
+    patchPointIds = patchPoints.take(Int32Array);
     localVertexPoints = local.vertexPoints.take();
   } else {
     // Stencils of all points, and of the shared rows they name (points too, appended as they
@@ -712,7 +713,7 @@ function buildPlanOf(
     const newId = new Uint32Array(allPoints);
     for (let i = 0; i < allPoints; i++) newId[i] = nextInWave[pointWave[i]!]!++;
     const oldOffsets = stencilEnds.take();
-    const oldV = sv.take();
+    const oldV = sv.take(Uint32Array);
     const oldStarts = weightStarts.take();
     stencilOffsets = new Uint32Array(allPoints + 1);
     for (let i = 0; i < allPoints; i++) stencilOffsets[newId[i]! + 1] = oldOffsets[i + 1]! - oldOffsets[i]!;
@@ -727,7 +728,7 @@ function buildPlanOf(
         stencilVertices[at++] = b < n0 ? b : n0 + newId[b - n0]!;
       }
     }
-    patchPointIds = patchPoints.take();
+    patchPointIds = patchPoints.take(Int32Array);
     for (let i = 0; i < patchPointIds.length; i++) if (patchPointIds[i]! >= 0) patchPointIds[i] = newId[patchPointIds[i]!]!;
     localVertexPoints = local.vertexPoints.take();
     for (let i = 0; i < localVertexPoints.length; i++) localVertexPoints[i] = newId[localVertexPoints[i]!]!;

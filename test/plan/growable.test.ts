@@ -2,9 +2,11 @@
  * Growable (src/plan/growable.ts), the builders' append-only tables: doubling while small, then
  * whole blocks of 64 MiB (never copied while growing); get/set/truncate across block
  * boundaries; toArray and take give exactly the entries pushed, and take leaves it empty.
+ * PackedIds (src/plan/packedIds.ts), the builder's packed id lists: every id back, in order.
  */
 import { describe, expect, it } from 'vitest';
 import { Growable } from '../../src/plan/growable.js';
+import { PackedIds } from '../../src/plan/packedIds.js';
 
 /** Entries per block: 64 MiB of the kind. */
 const blockOf = (ctor: { BYTES_PER_ELEMENT: number }) => 2 ** 26 / ctor.BYTES_PER_ELEMENT;
@@ -55,5 +57,37 @@ describe('Growable', () => {
     expect(g.toArray().length).toBe(0);
     g.push(5);
     expect(Array.from(g.take())).toEqual([5]);
+  });
+});
+
+describe('PackedIds', () => {
+  it('gives back every id in order: −1, 0, far jumps both ways, the largest id', () => {
+    const ids = [0, 0, -1, 5, 4, 2 ** 31 - 1, 0, -1, -1, 2 ** 31 - 1, 127, 128, 63, 64, -1, 1 << 20, (1 << 20) - 64];
+    let seed = 7;
+    for (let i = 0; i < 5000; i++) {
+      seed = (seed * 1103515245 + 12345) % 2 ** 31;
+      ids.push(seed % 3 === 0 ? -1 : seed % 2 ** (1 + (i % 31)));
+    }
+    const p = new PackedIds();
+    for (const id of ids) p.push(id);
+    expect(p.length).toBe(ids.length);
+    const out = p.take(Int32Array);
+    expect(out).toBeInstanceOf(Int32Array);
+    expect(Array.from(out)).toEqual(ids);
+    expect(p.length).toBe(0);
+    p.push(3);
+    expect(Array.from(p.take(Uint32Array))).toEqual([3]);
+    expect(new PackedIds().take(Uint32Array).length).toBe(0);
+  });
+
+  it('packs neighbouring ids into a byte or two, across the 64 MiB blocks of its bytes', () => {
+    // Ids a few thousand apart take two bytes each: 34 M of them fill more than one block.
+    const p = new PackedIds();
+    const n = 34_000_000;
+    for (let i = 0; i < n; i++) p.push((i & 1) * 4000 + (i >> 1));
+    expect((p as unknown as { bytes: Growable<Uint8ArrayConstructor> }).bytes.length).toBe(2 * n - 1);
+    const out = p.take(Uint32Array);
+    expect(out.length).toBe(n);
+    for (const i of [0, 1, 2, 33_554_431, 33_554_432, 33_554_433, n - 1]) expect(out[i]).toBe((i & 1) * 4000 + (i >> 1));
   });
 });
