@@ -88,7 +88,7 @@ describe.skipIf(NO_GPU)('ccsubdiv bench', () => {
     expect(md).toContain('| adaptive / fixed |');
     expect(md).toContain('| of write kernel | ns/vertex | write kernel ns/vertex |');
     expect(md).toContain(report.device);
-  });
+  }, 150_000); // the child's own limit is 120 s: a loaded machine takes over a minute
 
   it('--wall: the wall-clock fallback (devices without timestamp queries) is labelled so', () => {
     const r = spawnSync(
