@@ -213,7 +213,8 @@ export class CpuPool {
     const threads = this.threadsFor(job.vertices + job.triangles);
     await this.settleRings(threads, job.kind === 'uniform' ? this.fast.uniformRingSteps(job.K) : Number.POSITIVE_INFINITY);
     if (threads === 1) {
-      const out = allocateOutput(job);
+      // Shared memory where the pool has threads: the caller's next frame may reuse it on several (`into`).
+      const out = allocateOutput(job, this.threads > 1, opts.into);
       const bounds = opts.onProgress ? faceChunks(job, nF, 20) : [0, nF];
       for (let c = 0; c + 1 < bounds.length; c++) {
         writeFaces(this.fast, this.plan, this.plan.base, this.layout, job, bounds[c]!, bounds[c + 1]!, out);
@@ -221,7 +222,7 @@ export class CpuPool {
       }
       return { ...out, threads };
     }
-    const out = allocateOutput(job, true);
+    const out = allocateOutput(job, true, opts.into);
     // Each chunk costs a message round trip (a millisecond or more on a loaded machine): no more than the work needs.
     const work = job.vertices + job.triangles;
     const bounds = faceChunks(job, nF, Math.max(threads, Math.min(threads * CHUNKS_PER_THREAD, Math.ceil(work / MIN_CHUNK_WORK))));

@@ -27,6 +27,9 @@ import { CcError } from '../mesh/errors.js';
 import { FastRings } from './rings.js';
 
 /** Where a block of grid points goes: positions and normals (x, y, z per vertex). */
+/** Stored patches whose control points FastSurface keeps loaded (a power of two). */
+const PATCH_SLOTS = 16;
+
 export interface VertexOutput {
   positions: Float64Array;
   normals: Float64Array;
@@ -44,8 +47,14 @@ export class FastSurface {
   /** The ring iteration of the subdivision pass (its rings can be split between threads: CpuPool). */
   readonly rings: FastRings;
   private readonly sample = new Float64Array(12);
-  /** The 16 control points of the current stored patch (x, y, z each; zero beyond an infinitely sharp line). */
-  private readonly cps = new Float64Array(48);
+  /**
+   * The 16 control points of recently read stored patches (x, y, z each; zero beyond an
+   * infinitely sharp line), 48 per slot, patch pid in slot pid mod PATCH_SLOTS (`patchTag`: its
+   * pid, −1: none): a face's corners, edges and interior are separate blocks over the same few
+   * patches, and each load is 48 scattered reads.
+   */
+  private readonly patchCache = new Float64Array(48 * PATCH_SLOTS);
+  private readonly patchTag = new Int32Array(PATCH_SLOTS).fill(-1);
   /** One row of it reduced: 4 points along it, then 4 of ∂v (x, y, z each). */
   private readonly line = new Float64Array(24);
   /** The same for the current ring block patch (ringPoint), apart: an EV's faces alternate between the two. */
@@ -56,10 +65,11 @@ export class FastSurface {
   private readonly dwv = new Float64Array(4);
   private readonly wu = new Float64Array(4);
   private readonly dwu = new Float64Array(4);
-  /** u weights (4) and their derivatives (4) per column of a block, for a sharp patch. */
-  private sharpColumns = new Float64Array(8 * 65);
-  /** Smooth u weights per (S, region count, region): 8 per column i ∈ [0, S]. */
-  private readonly smoothColumns = new Map<number, Float64Array>();
+  /** u (v) weights (4) and their derivatives (4) per column (row) of a block, for a sharp patch. */
+  private sharpColumns: Float64Array = new Float64Array(8 * 65);
+  private sharpRows: Float64Array = new Float64Array(8 * 65);
+  /** Smooth B-spline weights per grid size S, then per (region count nd, region X) at nd·4 + X: 8 per column (row) i ∈ [0, S]. */
+  private readonly smoothColumns: ((Float64Array | undefined)[] | undefined)[] = new Array(1025).fill(undefined);
   /**
    * Ring block patches' point ids, in a flat table filled on first use: a ring cell's entries
    * (4 quadrants per block) from `ringEntryOf[cell]` (−1: none yet), 16 ids each, `ringFilled`
@@ -70,8 +80,6 @@ export class FastSurface {
   private ringIds = new Int32Array(0);
   private ringFilled = new Uint8Array(0);
   private ringEntries = 0;
-  /** The stored patch whose points `cps` holds (−1: none, or the points changed since). */
-  private loadedPatch = -1;
   /** The ring block patch (its table entry) whose points `ringCps` holds (−1: none), and the t `ringLine` was reduced at (NaN: none). */
   private loadedRing = -1;
   private ringLineT = Number.NaN;
@@ -151,7 +159,7 @@ export class FastSurface {
     if (cagePositions.length !== plan.numBaseVertices * 3) {
       throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cagePositions.length / 3}`);
     }
-    this.loadedPatch = -1;
+    this.patchTag.fill(-1);
     this.loadedRing = -1;
     this.ringSteps = -1;
     applyPlanStencils(plan, cagePositions, P);
@@ -160,7 +168,7 @@ export class FastSurface {
 
   /** The shared points changed under this evaluator (another thread ran setCage): forget what it loaded from them. */
   pointsChanged(): void {
-    this.loadedPatch = -1;
+    this.patchTag.fill(-1);
     this.loadedRing = -1;
   }
 
@@ -185,8 +193,7 @@ export class FastSurface {
     const sh = d.patchSharpness;
     weights(u * nd - (x >> (e & 1)), sh[4 * pid]!, sh[4 * pid + 1]!, this.wu, this.dwu);
     weights(v * nd - (y >> (e & 1)), sh[4 * pid + 2]!, sh[4 * pid + 3]!, this.wv, this.dwv);
-    this.loadPatch(pid);
-    this.reduceRow(this.cps, this.line, this.wv, this.dwv);
+    this.reduceRow(this.patchCache, this.loadPatch(pid), this.line, this.wv, this.dwv);
     this.lineSample(this.line, this.wu, 0, this.dwu, 0, nd, out);
     return true;
   }
@@ -213,12 +220,15 @@ export class FastSurface {
     const lines = L !== NO_LINES;
     const depth = lines ? L : this.plan.ptexDepth[ptex]!;
     const n = 1 << depth;
-    for (let y = 0; y < n; y++) {
+    // Index i lies in region ⌊i·n/S⌋ (the last one for i = S): only the regions the ranges reach.
+    const x0 = regionOf(i0, n, S);
+    const x1 = regionOf(i1, n, S);
+    for (let y = regionOf(j0, n, S), y1 = regionOf(j1, n, S); y <= y1; y++) {
       // Rows of region y: the first index ⌈y·S/n⌉ (regionFirst in tessellate.wgsl) to the next's − 1, S in the last.
       const ja = Math.max(j0, regionFirst(y, n, S));
       const jb = Math.min(j1, y === n - 1 ? S : regionFirst(y + 1, n, S) - 1);
       if (ja > jb) continue;
-      for (let x = 0; x < n; x++) {
+      for (let x = x0; x <= x1; x++) {
         const ia = Math.max(i0, regionFirst(x, n, S));
         const ib = Math.min(i1, x === n - 1 ? S : regionFirst(x + 1, n, S) - 1);
         if (ia > ib) continue;
@@ -307,7 +317,7 @@ export class FastSurface {
     bsplineWeights(s, this.wu, this.dwu);
     if (t !== this.ringLineT) {
       bsplineWeights(t, this.wv, this.dwv);
-      this.reduceRow(this.ringCps, this.ringLine, this.wv, this.dwv);
+      this.reduceRow(this.ringCps, 0, this.ringLine, this.wv, this.dwv);
       this.ringLineT = t;
     }
     this.lineSample(this.ringLine, this.wu, 0, this.dwu, 0, scale, out);
@@ -352,31 +362,34 @@ export class FastSurface {
     return first;
   }
 
-  /** Patch pid's control points into `cps` (zero where the id is −1). */
-  private loadPatch(pid: number): void {
-    // Neighbouring blocks often read the same patch (a patch spans 2 × 2 line regions next to a ring cell).
-    if (pid === this.loadedPatch) return;
-    this.loadPoints(this.descent.patchPoints, 16 * pid, this.cps);
-    this.loadedPatch = pid;
+  /** Patch pid's control points in `patchCache` (loaded unless its slot holds them): their offset there. */
+  private loadPatch(pid: number): number {
+    const slot = pid & (PATCH_SLOTS - 1);
+    if (this.patchTag[slot] !== pid) {
+      this.loadPoints(this.descent.patchPoints, 16 * pid, this.patchCache, 48 * slot);
+      this.patchTag[slot] = pid;
+    }
+    return 48 * slot;
   }
 
-  /** 16 point ids ids[at..at+15] into `cps` (zero where the id is −1). */
-  private loadPoints(ids: Int32Array, at: number, q: Float64Array): void {
+  /** 16 point ids ids[at..at+15] into q[qAt..qAt+47] (zero where the id is −1). */
+  private loadPoints(ids: Int32Array, at: number, q: Float64Array, qAt = 0): void {
     const P = this.points;
     for (let g = 0; g < 16; g++) {
       const p = ids[at + g]!;
+      const o = qAt + 3 * g;
       if (p < 0) {
-        q[3 * g] = q[3 * g + 1] = q[3 * g + 2] = 0;
+        q[o] = q[o + 1] = q[o + 2] = 0;
       } else {
-        q[3 * g] = P[3 * p]!;
-        q[3 * g + 1] = P[3 * p + 1]!;
-        q[3 * g + 2] = P[3 * p + 2]!;
+        q[o] = P[3 * p]!;
+        q[o + 1] = P[3 * p + 1]!;
+        q[o + 2] = P[3 * p + 2]!;
       }
     }
   }
 
   /** The loaded patch reduced across its rows with weights wv, dwv: `line` = 4 points along u, then 4 of ∂/∂t. */
-  private reduceRow(q: Float64Array, l: Float64Array, wv: Float64Array, dwv: Float64Array): void {
+  private reduceRow(q: Float64Array, qAt: number, l: Float64Array, wv: Float64Array, dwv: Float64Array): void {
     const w0 = wv[0]!;
     const w1 = wv[1]!;
     const w2 = wv[2]!;
@@ -387,10 +400,10 @@ export class FastSurface {
     const d3 = dwv[3]!;
     for (let k = 0; k < 12; k++) {
       // k = 3a + c: point a of the row, coordinate c; grid row b at 12b + k.
-      const p0 = q[k]!;
-      const p1 = q[12 + k]!;
-      const p2 = q[24 + k]!;
-      const p3 = q[36 + k]!;
+      const p0 = q[qAt + k]!;
+      const p1 = q[qAt + 12 + k]!;
+      const p2 = q[qAt + 24 + k]!;
+      const p3 = q[qAt + 36 + k]!;
       l[k] = w0 * p0 + w1 * p1 + w2 * p2 + w3 * p3;
       l[12 + k] = d0 * p0 + d1 * p1 + d2 * p2 + d3 * p3;
     }
@@ -430,7 +443,11 @@ export class FastSurface {
 
   /**
    * The points of columns [ia, ib] × rows [ja, jb] (grid size S) on patch pid, whose domain is
-   * region (X, Y) of nd × nd in the ptex face.
+   * region (X, Y) of nd × nd in the ptex face. The patch is reduced along the block's longer
+   * side: by rows (each row's 4 points along u and 4 of ∂v, then a 4-term sum per point) when
+   * it has at least as many columns as rows, else by columns (each column's 4 points along v and
+   * 4 of ∂u) — an adaptive frame's blocks are short (a vertical edge's samples are one per row),
+   * and a reduction costs 96 multiply-adds against 36 per point.
    */
   private patchBlock(
     pid: number,
@@ -452,30 +469,118 @@ export class FastSurface {
     const su1 = sh[4 * pid + 1]!;
     const sv0 = sh[4 * pid + 2]!;
     const sv1 = sh[4 * pid + 3]!;
-    // Column weights: 8 per column (4 of B, 4 of B'), at 8i (smooth, shared) or 8(i − ia) (sharp).
+    // Weights: 8 per column (row) — 4 of B, 4 of B' — at 8i (smooth, shared per (S, nd, X)) or 8(i − ia) (sharp, this block's).
     let cols: Float64Array;
-    let first: number;
-    if (su0 === 0 && su1 === 0) {
-      cols = this.smoothTable(S, nd, X);
-      first = 0;
+    let firstCol = 0;
+    if (su0 === 0 && su1 === 0) cols = this.smoothTable(S, nd, X);
+    else {
+      cols = this.sharpColumns = sharpTable(this.sharpColumns, S, nd, X, ia, ib, su0, su1, this.wu, this.dwu);
+      firstCol = ia;
+    }
+    let rows: Float64Array;
+    let firstRow = 0;
+    if (sv0 === 0 && sv1 === 0) rows = this.smoothTable(S, nd, Y);
+    else {
+      rows = this.sharpRows = sharpTable(this.sharpRows, S, nd, Y, ja, jb, sv0, sv1, this.wv, this.dwv);
+      firstRow = ja;
+    }
+    const q = this.loadPatch(pid);
+    if (ib - ia >= jb - ja) {
+      for (let j = ja; j <= jb; j++) {
+        reduceAt(this.patchCache, q, this.line, rows, 8 * (j - firstRow), 12, 3);
+        this.rowSamples(cols, firstCol, ia, ib, nd, base + dj * j, di, out);
+      }
     } else {
-      if (this.sharpColumns.length < 8 * (ib - ia + 1)) this.sharpColumns = new Float64Array(8 * (ib - ia + 1));
-      cols = this.sharpColumns;
-      first = ia;
       for (let i = ia; i <= ib; i++) {
-        curveWeights((i / S) * nd - X, su0, su1, this.wu, this.dwu);
-        for (let k = 0; k < 4; k++) {
-          cols[8 * (i - ia) + k] = this.wu[k]!;
-          cols[8 * (i - ia) + 4 + k] = this.dwu[k]!;
-        }
+        reduceAt(this.patchCache, q, this.line, cols, 8 * (i - firstCol), 3, 12);
+        this.columnSamples(rows, firstRow, ja, jb, nd, base + di * i, dj, out);
       }
     }
-    this.loadPatch(pid);
+  }
+
+  /**
+   * The points j ∈ [ja, jb] of the reduced column (`line`: 4 points along v, then 4 of ∂u) with
+   * row weights rows[8(j − first)..] into output vertex colBase + dj·j: rowSamples transposed.
+   */
+  private columnSamples(
+    rows: Float64Array,
+    first: number,
+    ja: number,
+    jb: number,
+    scale: number,
+    colBase: number,
+    dj: number,
+    out: VertexOutput,
+  ): void {
+    const l = this.line;
+    const { positions: P, normals: N } = out;
+    const x0 = l[0]!,
+      y0 = l[1]!,
+      z0 = l[2]!,
+      x1 = l[3]!,
+      y1 = l[4]!,
+      z1 = l[5]!;
+    const x2 = l[6]!,
+      y2 = l[7]!,
+      z2 = l[8]!,
+      x3 = l[9]!,
+      y3 = l[10]!,
+      z3 = l[11]!;
+    const ux0 = l[12]!,
+      uy0 = l[13]!,
+      uz0 = l[14]!,
+      ux1 = l[15]!,
+      uy1 = l[16]!,
+      uz1 = l[17]!;
+    const ux2 = l[18]!,
+      uy2 = l[19]!,
+      uz2 = l[20]!,
+      ux3 = l[21]!,
+      uy3 = l[22]!,
+      uz3 = l[23]!;
     for (let j = ja; j <= jb; j++) {
-      const t = (j / S) * nd - Y;
-      weights(t, sv0, sv1, this.wv, this.dwv);
-      this.reduceRow(this.cps, this.line, this.wv, this.dwv);
-      this.rowSamples(cols, first, ia, ib, nd, base + dj * j, di, out);
+      const at = 8 * (j - first);
+      const a0 = rows[at]!,
+        a1 = rows[at + 1]!,
+        a2 = rows[at + 2]!,
+        a3 = rows[at + 3]!;
+      const b0 = rows[at + 4]!,
+        b1 = rows[at + 5]!,
+        b2 = rows[at + 6]!,
+        b3 = rows[at + 7]!;
+      const ux = scale * (a0 * ux0 + a1 * ux1 + a2 * ux2 + a3 * ux3);
+      const uy = scale * (a0 * uy0 + a1 * uy1 + a2 * uy2 + a3 * uy3);
+      const uz = scale * (a0 * uz0 + a1 * uz1 + a2 * uz2 + a3 * uz3);
+      const wx = scale * (b0 * x0 + b1 * x1 + b2 * x2 + b3 * x3);
+      const wy = scale * (b0 * y0 + b1 * y1 + b2 * y2 + b3 * y3);
+      const wz = scale * (b0 * z0 + b1 * z1 + b2 * z2 + b3 * z3);
+      const o = 3 * (colBase + dj * j);
+      P[o] = a0 * x0 + a1 * x1 + a2 * x2 + a3 * x3;
+      P[o + 1] = a0 * y0 + a1 * y1 + a2 * y2 + a3 * y3;
+      P[o + 2] = a0 * z0 + a1 * z1 + a2 * z2 + a3 * z3;
+      const nx = uy * wz - uz * wy;
+      const ny = uz * wx - ux * wz;
+      const nz = ux * wy - uy * wx;
+      const len2 = nx * nx + ny * ny + nz * nz;
+      if (len2 > 1e-200) {
+        const k = 1 / Math.sqrt(len2);
+        N[o] = nx * k;
+        N[o + 1] = ny * k;
+        N[o + 2] = nz * k;
+      } else {
+        // A degenerate normal: the evaluator's own rule on the full sample.
+        const s = this.sample;
+        s[3] = ux;
+        s[4] = uy;
+        s[5] = uz;
+        s[6] = wx;
+        s[7] = wy;
+        s[8] = wz;
+        normalFromDerivatives(s);
+        N[o] = s[9]!;
+        N[o + 1] = s[10]!;
+        N[o + 2] = s[11]!;
+      }
     }
   }
 
@@ -560,11 +665,12 @@ export class FastSurface {
     }
   }
 
-  /** Smooth B-spline weights of the columns i ∈ [0, S] that fall in region X of nd (others unset): 8 per column. */
+  /** Smooth B-spline weights of the columns (rows) i ∈ [0, S] that fall in region X of nd (others unset): 8 per column. */
   private smoothTable(S: number, nd: number, X: number): Float64Array {
-    const key = S * 32 + nd * 4 + X; // nd ∈ {1, 2, 4}, X < nd: nd·4 + X is unique below 32
-    let t = this.smoothColumns.get(key);
-    if (!t) {
+    // nd ∈ {1, 2, 4}, X < nd: nd·4 + X is unique below 32.
+    const perS = (this.smoothColumns[S] ??= new Array<Float64Array | undefined>(32).fill(undefined));
+    let t = perS[nd * 4 + X];
+    if (t === undefined) {
       t = new Float64Array(8 * (S + 1));
       const first = regionFirst(X, nd, S);
       const last = X === nd - 1 ? S : regionFirst(X + 1, nd, S) - 1;
@@ -576,15 +682,75 @@ export class FastSurface {
           t[8 * i + 4 + k] = this.dwu[k]!;
         }
       }
-      this.smoothColumns.set(key, t);
+      perS[nd * 4 + X] = t;
     }
     return t;
   }
 }
 
+/** The region (of n) that grid index i (of 0..S) lies in: the last x with regionFirst(x) ≤ i. */
+function regionOf(i: number, n: number, S: number): number {
+  return Math.min(n - 1, Math.floor((i * n) / S));
+}
+
 /** The first grid index (of 0..S) in region x of n along one direction: ⌈x·S/n⌉ (tessellate.wgsl regionFirst). */
 function regionFirst(x: number, n: number, S: number): number {
   return Math.floor((x * S + n - 1) / n);
+}
+
+/**
+ * Weights of a sharp curve (curveWeights) at the columns (rows) i ∈ [ia, ib] of region X of nd,
+ * grid size S: 8 per column at 8(i − ia), in `t` or a larger array (returned).
+ */
+function sharpTable(
+  t: Float64Array,
+  S: number,
+  nd: number,
+  X: number,
+  ia: number,
+  ib: number,
+  s1: number,
+  s2: number,
+  w: Float64Array,
+  dw: Float64Array,
+): Float64Array {
+  if (t.length < 8 * (ib - ia + 1)) t = new Float64Array(8 * (ib - ia + 1));
+  for (let i = ia; i <= ib; i++) {
+    curveWeights((i / S) * nd - X, s1, s2, w, dw);
+    for (let k = 0; k < 4; k++) {
+      t[8 * (i - ia) + k] = w[k]!;
+      t[8 * (i - ia) + 4 + k] = dw[k]!;
+    }
+  }
+  return t;
+}
+
+/**
+ * A patch's 16 control points q (x, y, z at qAt + 12b + 3a: row b, column a) reduced along one
+ * direction with the weights w[at..at+3] and derivatives w[at+4..at+7]: `l` = 4 points along
+ * the other direction, then 4 of the derivative. By rows (stride 12 between the summed points,
+ * 3 between the results): reduceRow's sums; by columns: strides 3 and 12.
+ */
+function reduceAt(q: Float64Array, qAt: number, l: Float64Array, w: Float64Array, at: number, sum: number, next: number): void {
+  const w0 = w[at]!;
+  const w1 = w[at + 1]!;
+  const w2 = w[at + 2]!;
+  const w3 = w[at + 3]!;
+  const d0 = w[at + 4]!;
+  const d1 = w[at + 5]!;
+  const d2 = w[at + 6]!;
+  const d3 = w[at + 7]!;
+  for (let a = 0; a < 4; a++) {
+    for (let c = 0; c < 3; c++) {
+      const k = qAt + next * a + c;
+      const p0 = q[k]!;
+      const p1 = q[k + sum]!;
+      const p2 = q[k + 2 * sum]!;
+      const p3 = q[k + 3 * sum]!;
+      l[3 * a + c] = w0 * p0 + w1 * p1 + w2 * p2 + w3 * p3;
+      l[12 + 3 * a + c] = d0 * p0 + d1 * p1 + d2 * p2 + d3 * p3;
+    }
+  }
 }
 
 /** A curve's weights: the uniform B-spline's where both ends are smooth (what curveWeights reduces to there), else curveWeights. */

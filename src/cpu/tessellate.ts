@@ -61,14 +61,28 @@ export function adaptiveJob(base: Level, layout: TessLayout, factors: AdaptiveFa
   return { kind: 'adaptive', factors, ...adaptiveCounts(layout, base, factors) };
 }
 
-/** Output arrays for a job (plain ArrayBuffers, or SharedArrayBuffers for threads). */
-export function allocateOutput(job: TessJob, shared = false): TessOutput {
-  const f64 = (n: number) => (shared ? new Float64Array(new SharedArrayBuffer(8 * n)) : new Float64Array(n));
-  return {
-    positions: f64(3 * job.vertices),
-    normals: f64(3 * job.vertices),
-    triangles: shared ? new Uint32Array(new SharedArrayBuffer(4 * 3 * job.triangles)) : new Uint32Array(3 * job.triangles),
+/**
+ * Output arrays for a job (plain ArrayBuffers, or SharedArrayBuffers for threads). `into`: arrays
+ * to reuse (a previous frame's output) — where each is long enough (and, for threads, shares
+ * memory) the result is a view of its first elements, so a frame allocates nothing and leaves the
+ * garbage collector nothing to do; otherwise that array is new. Every output element is written
+ * (each vertex by the face that owns it, each triangle by its face), so what `into` held before
+ * does not show through.
+ */
+export function allocateOutput(job: TessJob, shared = false, into?: Partial<TessOutput>): TessOutput {
+  const f64 = (n: number, old: Float64Array | undefined): Float64Array => {
+    if (old && old.length >= n && (!shared || old.buffer instanceof SharedArrayBuffer)) return old.subarray(0, n);
+    return shared ? new Float64Array(new SharedArrayBuffer(8 * n)) : new Float64Array(n);
   };
+  const n = 3 * job.triangles;
+  const old = into?.triangles;
+  const triangles =
+    old && old.length >= n && (!shared || old.buffer instanceof SharedArrayBuffer)
+      ? old.subarray(0, n)
+      : shared
+        ? new Uint32Array(new SharedArrayBuffer(4 * n))
+        : new Uint32Array(n);
+  return { positions: f64(3 * job.vertices, into?.positions), normals: f64(3 * job.vertices, into?.normals), triangles };
 }
 
 /** Writes faces [f0, f1) of the job into out (their owned vertices and their triangles). */

@@ -12,11 +12,28 @@ import { type AdaptiveSettings, adaptiveFactors } from '../tess/factors.js';
 import { type NormalCage, type NormalTessellation, normalCage } from '../tess/hardEdges.js';
 import { type TessLayout, type Tessellation, tessLayout } from '../tess/uniform.js';
 import { FastSurface } from './surface.js';
-import { type TessJob, adaptiveJob, allocateOutput, faceChunks, uniformJob, writeFaces, writeNormals } from './tessellate.js';
+import {
+  type TessJob,
+  type TessOutput,
+  adaptiveJob,
+  allocateOutput,
+  faceChunks,
+  uniformJob,
+  writeFaces,
+  writeNormals,
+} from './tessellate.js';
 
 export interface CpuTessellateOptions {
   /** Called as the faces are written ('tessellate', 0 … 1). */
   onProgress?: ProgressCallback;
+  /**
+   * Arrays to write the output into — typically the previous frame's result: each one long
+   * enough is reused (the result is a view of its first elements, and what it held is
+   * overwritten), any other is allocated anew. A renderer's frame then allocates no output and
+   * leaves the garbage collector nothing to collect. On several threads (CpuThreads,
+   * CpuWorkers) only arrays over a SharedArrayBuffer are reused (the pool's own outputs are).
+   */
+  into?: Partial<TessOutput>;
 }
 
 export class CpuTessellator {
@@ -89,7 +106,7 @@ export class CpuTessellator {
   }
 
   private run(job: TessJob, opts: CpuTessellateOptions): Tessellation {
-    const out = allocateOutput(job);
+    const out = allocateOutput(job, false, opts.into);
     const nF = this.plan.base.numFaces;
     // Chunks only to report progress between them (the bytes do not depend on them).
     const bounds = opts.onProgress ? faceChunks(job, nF, 20) : [0, nF];

@@ -106,3 +106,58 @@ describe('CPU threads: the same bytes whatever the thread count', () => {
     }
   });
 });
+
+describe('CPU output reuse (`into`)', () => {
+  test('a previous frame’s arrays, filled with garbage, give the fresh output’s bytes in place', { timeout: 300_000 }, async () => {
+    const cage = BUILTIN_CAGES.pyramid!();
+    const plan = buildPlan(cage);
+    const descent = compileDescent(plan);
+    const single = new CpuTessellator(plan, cage.positions, descent);
+    const pools = [1, 2].map((threads) => new CpuThreads(plan, cage.positions, { descent, threads, minWorkPerThread: 0 }));
+    open.push(...pools);
+    const box = bounds(cage.positions);
+    const camera = frameCamera(box.min, box.max, 400, 300);
+    const settings = { viewProjection: viewProjection(camera, 400, 300), eye: camera.eye, width: 400, height: 300, errorPx: 0.5 };
+    const factors = single.factors(settings);
+    const garbage = <T extends Tessellation>(t: T): T => {
+      t.positions.fill(Number.NaN);
+      t.normals.fill(-7);
+      t.triangles.fill(0xdeadbeef);
+      return t;
+    };
+    const wantUniform = single.uniform(6);
+    const wantAdaptive = single.adaptive(factors);
+    // One thread: a larger previous output (K = 16) is reused for K = 6 and the adaptive output.
+    const big = garbage(single.uniform(16));
+    expect(big.positions.length).toBeGreaterThan(wantAdaptive.positions.length);
+    const u = single.uniform(6, { into: big });
+    expect(u.positions.buffer).toBe(big.positions.buffer);
+    expect(u.triangles.buffer).toBe(big.triangles.buffer);
+    expectSameBytes(u, wantUniform, 'uniform into a larger output');
+    const a = single.adaptive(factors, { into: garbage(big) });
+    expect(a.normals.buffer).toBe(big.normals.buffer);
+    expectSameBytes(a, wantAdaptive, 'adaptive into the uniform output');
+    // Too short: new arrays, the old ones untouched.
+    const small = single.uniform(2);
+    const before = Float64Array.from(small.positions);
+    const fresh = single.uniform(6, { into: small });
+    expect(fresh.positions.buffer).not.toBe(small.positions.buffer);
+    expect(Array.from(small.positions)).toEqual(Array.from(before));
+    expectSameBytes(fresh, wantUniform, 'uniform, into too short');
+    for (const pool of pools) {
+      const prev = garbage(await pool.uniform(16));
+      const gotU = await pool.uniform(6, { into: prev });
+      expect(gotU.positions.buffer, `${pool.threads} threads: reused`).toBe(prev.positions.buffer);
+      expectSameBytes(gotU, wantUniform, `uniform into the previous output, ${pool.threads} threads`);
+      const gotA = await pool.adaptive(factors, { into: garbage(prev) });
+      expect(gotA.triangles.buffer).toBe(prev.triangles.buffer);
+      expectSameBytes(gotA, wantAdaptive, `adaptive into the previous output, ${pool.threads} threads`);
+    }
+    // Several threads write only shared memory: a plain array is not reused there.
+    const plain = garbage(single.uniform(8));
+    const two = pools[1]!;
+    const gotPlain = await two.uniform(6, { into: plain });
+    expect(gotPlain.positions.buffer).not.toBe(plain.positions.buffer);
+    expectSameBytes(gotPlain, wantUniform, 'uniform, 2 threads, into a plain array');
+  });
+});
