@@ -10,7 +10,12 @@
 // Threads: at most --threads (default every core), as many as CpuThreads picks for the output
 // (fewer for small ones), and OpenSubdiv on the same number.
 //
-// usage: node bench/cpu.mjs [--model suzanne|bigguy|monsterfrog|imrod] [--threads N] [--reps R] [--idle-ms MS] [--no-doc]
+// Warm-up: frames until --warmup-ms (default 1000) have passed, at least 3 and at most 100 — a
+// JIT-compiled frame reaches its steady speed only after V8 has optimised its functions (a small
+// adaptive frame took 10–15 frames, on every worker); OpenSubdiv's side is compiled ahead of time.
+// Each of our frames writes into the previous frame's arrays (`into`), as a renderer would.
+//
+// usage: node bench/cpu.mjs [--model suzanne|bigguy|monsterfrog|imrod] [--threads N] [--reps R] [--idle-ms MS] [--warmup-ms MS] [--no-doc]
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { cpus, loadavg, tmpdir } from 'node:os';
@@ -31,6 +36,8 @@ const reps = Number(opt('reps', '7'));
 const writeDoc = !argv.includes('--no-doc');
 /** Milliseconds idle before each timed frame (ours; OpenSubdiv's frames start a fresh process). */
 const IDLE_MS = Number(opt('idle-ms', '50'));
+/** Milliseconds of warm-up frames before the timed ones (at least 3 frames, at most 100). */
+const WARMUP_MS = Number(opt('warmup-ms', '1000'));
 
 const { parseObj } = await import('../dist/mesh/obj.js');
 const { buildPlan } = await import('../dist/plan/plan.js');
@@ -86,7 +93,9 @@ for (const name of models) {
   // The library's own choice of threads (at most `threads`; fewer for small outputs, where a worker's messages cost more than its work), OpenSubdiv then on as many.
   const pool = new CpuThreads(plan, cage.positions, { descent, threads });
   const frames = async (fn) => {
-    await fn(); // warm-up: worker start, JIT
+    // Warm-up: worker start, then V8's tiers (interpreter, baseline, optimised) on every thread.
+    const w0 = performance.now();
+    for (let k = 0; k < 100 && (k < 3 || performance.now() - w0 < WARMUP_MS); k++) await fn();
     const ms = [];
     for (let r = 0; r < reps; r++) {
       // An idle gap before each frame, as OpenSubdiv's side has (a fresh process per frame): on a
@@ -103,7 +112,7 @@ for (const name of models) {
   let out;
   const uniformMs = await frames(async () => {
     pool.setCage(cage.positions);
-    out = await pool.uniform(K);
+    out = await pool.uniform(K, { into: out });
   });
   const uniform = { K, vertices: out.positions.length / 3, triangles: out.triangles.length / 3, threads: out.threads, ms: uniformMs };
   // Adaptive: framed by the K = 2 surface, as `ccsubdiv tessellate --adaptive`.
@@ -116,7 +125,7 @@ for (const name of models) {
   });
   const tessMs = await frames(async () => {
     pool.setCage(cage.positions);
-    out = await pool.adaptive(factors);
+    out = await pool.adaptive(factors, { into: out });
   });
   const adaptive = {
     vertices: out.positions.length / 3,
@@ -179,7 +188,7 @@ const table = `Measured ${first?.date ?? ''}, commit ${first?.commit ?? ''}, ${c
   .map((r) => `${r.load[0].toFixed(1)} → ${r.load[1].toFixed(1)}`)
   .join(
     ', ',
-  )} (other jobs on the machine slow both sides alike; ratios are from the same run of each model). Both sides on the same threads (the threads column: at most ${threads}; the CPU tessellator's own choice, fewer for outputs under 50 000 vertices + triangles per thread, and OpenSubdiv on as many); the best of ${reps} frames after a warm-up on both sides, each of ours after ${IDLE_MS} ms idle as OpenSubdiv's each start a fresh process (on a loaded machine the scheduler preempts a task that has run for seconds, not one that just woke); on a machine this loaded a median moves by ±50 % from run to run; the best frame is the least disturbed one.
+  )} (other jobs on the machine slow both sides alike; ratios are from the same run of each model). Both sides on the same threads (the threads column: at most ${threads}; the CPU tessellator's own choice, fewer for outputs under 50 000 vertices + triangles per thread, and OpenSubdiv on as many); the best of ${reps} frames after a warm-up on both sides (ours: ${WARMUP_MS} ms of frames, at least 3 — V8 optimises a function only after it has run a while, on each worker — each frame writing into the previous frame's arrays as a renderer does; OpenSubdiv's: one frame of compiled code), each of ours after ${IDLE_MS} ms idle as OpenSubdiv's each start a fresh process (on a loaded machine the scheduler preempts a task that has run for seconds, not one that just woke); on a machine this loaded a median moves by ±50 % from run to run; the best frame is the least disturbed one.
 
 | mesh | mode | tris | vertices | threads | ours ms / frame | ours ns / vertex | ours tri/ms | OpenSubdiv ms (stencils + EvaluateBasis) | OpenSubdiv ns / vertex | OpenSubdiv tri/ms | ours / OpenSubdiv |
 | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |

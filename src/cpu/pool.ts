@@ -211,7 +211,8 @@ export class CpuPool {
   private async run(job: TessJob, opts: CpuTessellateOptions): Promise<Tessellation & { threads: number }> {
     const nF = this.plan.base.numFaces;
     const threads = this.threadsFor(job.vertices + job.triangles);
-    await this.settleRings(threads, job.kind === 'uniform' ? this.fast.uniformRingSteps(job.K) : Number.POSITIVE_INFINITY);
+    const fast = this.fast;
+    await this.settleRings(threads, job.kind === 'uniform' ? fast.uniformRingSteps(job.K) : fast.adaptiveRingSteps(job.factors));
     if (threads === 1) {
       // Shared memory where the pool has threads: the caller's next frame may reuse it on several (`into`).
       const out = allocateOutput(job, this.threads > 1, opts.into);

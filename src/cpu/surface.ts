@@ -18,12 +18,13 @@
  */
 import { bsplineWeights, curveWeights } from '../eval/bspline.js';
 import { DescentEvaluator, normalFromDerivatives } from '../eval/descentEval.js';
-import { type Descent, gridRingSteps, regionPatch } from '../plan/descent.js';
+import { type Descent, gridRingSteps, regionPatch, ringCellSteps } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
 import { CellKind, NO_LINES, RING_STRIDE } from '../plan/records.js';
 import { CORNER_X, CORNER_Y, QUADRANT_CORNER, ringBlockSize, ringPatchLattice, ringSlotAround } from '../plan/sectorRing.js';
 import { applyPlanStencils, applyStencilRows } from '../plan/stencils.js';
 import { CcError } from '../mesh/errors.js';
+import type { AdaptiveFactors } from '../tess/adaptive.js';
 import { FastRings } from './rings.js';
 
 /** Where a block of grid points goes: positions and normals (x, y, z per vertex). */
@@ -135,6 +136,47 @@ export class FastSurface {
   uniformRingSteps(K: number): number {
     this.gridSteps ??= gridRingSteps(this.plan, this.descent);
     return this.gridSteps(Math.max(1, K));
+  }
+
+  private ringCells: ReturnType<typeof ringCellSteps> | null = null;
+  private ptexFace: Int32Array | null = null;
+
+  /**
+   * Ring steps an adaptive frame with these factors reads: the most over the ring cells of
+   * gridRingSteps' rule for every grid its ptex face is sampled at — the face's factor (its
+   * interior), its sides' factors (the edge samples; halved on a triangle's or n-gon's sub-face)
+   * and 1 (the corners), each taken as a whole grid (a superset of the samples). Coarse
+   * factors near every EV stop the rings well short of their blocks (Big Guy at 0.5 px: 4 of 9).
+   */
+  adaptiveRingSteps(factors: AdaptiveFactors): number {
+    const { plan } = this;
+    const cells = (this.ringCells ??= ringCellSteps(plan, this.descent));
+    if (!this.ptexFace) {
+      const fp = plan.facePtexOffset;
+      const pf = new Int32Array(plan.ptexDepth.length);
+      for (let f = 0; f < plan.base.numFaces; f++) pf.fill(f, fp[f]!, fp[f + 1]!);
+      this.ptexFace = pf;
+    }
+    const { faceOffsets: fo, faceEdges: fe } = plan.base;
+    const kE = factors.edge;
+    let most = 0;
+    for (let k = 0; k < cells.count; k++) {
+      if (most >= cells.most(k)) continue;
+      const p = cells.ptex[k]!;
+      const f = this.ptexFace[p]!;
+      const o = fo[f]!;
+      const n = fo[f + 1]! - o;
+      const m = factors.face[f]!;
+      most = Math.max(most, cells.steps(k, 1));
+      if (m > 0) most = Math.max(most, cells.steps(k, m));
+      if (n === 4) {
+        for (let e = 0; e < 4; e++) most = Math.max(most, cells.steps(k, kE[fe[o + e]!]!));
+      } else {
+        const c = p - plan.facePtexOffset[f]!;
+        most = Math.max(most, cells.steps(k, kE[fe[o + c]!]! / 2), cells.steps(k, kE[fe[o + ((c + n - 1) % n)]!]! / 2));
+      }
+    }
+    return most;
   }
 
   /** The ring iteration on this thread up to `steps` block steps (default: all), from where it stands. */

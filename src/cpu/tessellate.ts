@@ -434,7 +434,11 @@ function writeAdaptiveFaces(
         sides[1] = m;
         sides[2] = m;
         sides[3] = hp;
-        const [O0, O1, O2, O3] = outer as [Uint32Array, Uint32Array, Uint32Array, Uint32Array];
+        // (Indexed, not destructured: an array pattern runs the iterator protocol per sub-face.)
+        const O0 = outer[0]!;
+        const O1 = outer[1]!;
+        const O2 = outer[2]!;
+        const O3 = outer[3]!;
         for (let a = 0; a <= h; a++) O0[a] = along(o, n, c, a);
         O1[0] = O0[h]!;
         for (let a = 1; a < m; a++) O1[a] = spokes + c * m1 + (a - 1);

@@ -101,7 +101,7 @@ export class CpuTessellator {
   /** Adaptive output for these factors: tessellateAdaptive's output. */
   adaptive(factors: AdaptiveFactors, opts: CpuTessellateOptions = {}): Tessellation {
     const job = adaptiveJob(this.plan.base, this.layout, factors);
-    this.fast.completeRings();
+    this.fast.completeRings(this.fast.adaptiveRingSteps(factors));
     return this.run(job, opts);
   }
 

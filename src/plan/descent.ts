@@ -101,7 +101,32 @@ export function regionPatch(plan: Plan, d: Descent, ptex: number, x: number, y: 
  * with these steps (same bytes as the full pass) and with one fewer (different bytes).
  */
 export function gridRingSteps(plan: Plan, d: Descent): (K: number) => number {
-  // The ring cells: ptex root level, depth, EV position at that depth (units 2^−depth) and the
+  const cells = ringCellSteps(plan, d);
+  const memo = new Map<number, number>();
+  return (K: number) => {
+    let most = memo.get(K);
+    if (most !== undefined) return most;
+    most = 0;
+    for (let k = 0; k < cells.count; k++) {
+      if (most >= cells.most(k)) continue;
+      most = Math.max(most, cells.steps(k, K >> plan.ptexRootLevel[cells.ptex[k]!]!));
+    }
+    memo.set(K, most);
+    return most;
+  };
+}
+
+/**
+ * The ring cells of a plan's ptex faces (`ptex[k]`: cell k's ptex face) and the block steps a
+ * grid of S × S samples (i, j)/S over that ptex face reads in cell k (`steps(k, S)`: gridRingSteps'
+ * rule, at most `most(k)`, its ring's blocks − 1) — for any set of grids over the ptex faces (an
+ * adaptive frame's: a face's factor and its edges') the most over their cells and sizes.
+ */
+export function ringCellSteps(
+  plan: Plan,
+  d: Descent,
+): { count: number; ptex: Int32Array; most: (k: number) => number; steps: (k: number, S: number) => number } {
+  // The ring cells: ptex face, depth, EV position at that depth (units 2^−depth) and the
   // cell's columns/rows, and the ring's most steps.
   const cells: number[] = [];
   const visit = (c: number, p: number, depth: number, cx: number, cy: number) => {
@@ -112,7 +137,7 @@ export function gridRingSteps(plan: Plan, d: Descent): (K: number) => number {
     } else if (kind === CellKind.Ring) {
       const k0 = d.cells[c + 3]!;
       const steps = d.rings[RING_STRIDE * d.cells[c + 1]! + 2]! - 1;
-      cells.push(plan.ptexRootLevel[p]!, depth, cx, cy, CORNER_X[k0]!, CORNER_Y[k0]!, steps);
+      cells.push(p, depth, cx, cy, CORNER_X[k0]!, CORNER_Y[k0]!, steps);
     }
   };
   for (let p = 0; p < plan.ptexDepth.length; p++) {
@@ -121,43 +146,69 @@ export function gridRingSteps(plan: Plan, d: Descent): (K: number) => number {
       for (let x = 0; x < n; x++) visit(d.regionCell[plan.ptexRegionOffset[p]! + y * n + x]!, p, plan.ptexDepth[p]!, x, y);
     }
   }
-  // The two smallest distances (numerators over S, cell units) from edge e·2^−depth of the
-  // grid columns the cell [c, c + 1)·2^−depth holds (u = 1 with the last cell): none → [].
-  const nearest = (S: number, depth: number, c: number, atFar: number): number[] => {
+  const count = cells.length / 7;
+  const table = Int32Array.from(cells);
+  const ptex = new Int32Array(count);
+  for (let k = 0; k < count; k++) ptex[k] = table[7 * k]!;
+  // The two smallest distances (numerators over S, cell units) from edge e·2^−depth of the grid
+  // columns the cell [c, c + 1)·2^−depth holds (u = 1 with the last cell), into near[at], near[at + 1]:
+  // −1 where there is none (no column: both). No arrays: an adaptive frame asks per cell and size.
+  const near = new Float64Array(4);
+  const nearest = (S: number, depth: number, c: number, atFar: number, at: number): void => {
     const n = 2 ** depth;
     const first = Math.ceil((c * S) / n);
     let last = Math.ceil(((c + 1) * S) / n) - 1;
     if (c === n - 1) last = S;
-    if (last < first) return [];
+    near[at] = near[at + 1] = -1;
+    if (last < first) return;
     const e = c + atFar;
-    const dist = (i: number) => Math.abs(i * n - e * S);
-    const ends = atFar ? [last, last - 1] : [first, first + 1];
-    return ends.filter((i) => i >= first && i <= last).map(dist);
+    near[at] = Math.abs((atFar ? last : first) * n - e * S);
+    if (last > first) near[at + 1] = Math.abs((atFar ? last - 1 : first + 1) * n - e * S);
   };
-  const memo = new Map<number, number>();
-  return (K: number) => {
-    let most = memo.get(K);
-    if (most !== undefined) return most;
-    most = 0;
-    for (let k = 0; k < cells.length; k += 7) {
-      const depth = cells[k + 1]!;
-      const steps = cells[k + 6]!;
-      if (most >= steps) continue;
-      const S = K >> cells[k]!;
-      const a = nearest(S, depth, cells[k + 2]!, cells[k + 4]!);
-      const b = nearest(S, depth, cells[k + 3]!, cells[k + 5]!);
-      if (a.length === 0 || b.length === 0) continue;
-      // The nearest sample not on the EV (max of the two offsets; on the EV's row or column the next one).
-      const dN = a[0]! > 0 || b[0]! > 0 ? Math.max(a[0]!, b[0]!) : Math.min(a[1] ?? Infinity, b[1] ?? Infinity);
-      if (!Number.isFinite(dN)) continue;
-      // First block b at which 2^b·d exceeds ½ by more than float32's error there (2^(depth + b)·2^−22).
-      let blk = 0;
-      while (blk < steps && (2 ** (blk + 1) * dN - S) / (2 * S) <= 2 ** (depth + blk - 22)) blk++;
-      most = Math.max(most, Math.min(steps, blk + 1));
+  const compute = (k: number, S: number): number => {
+    const at = 7 * k;
+    const depth = table[at + 1]!;
+    const most = table[at + 6]!;
+    nearest(S, depth, table[at + 2]!, table[at + 4]!, 0);
+    nearest(S, depth, table[at + 3]!, table[at + 5]!, 2);
+    if (near[0]! < 0 || near[2]! < 0) return 0;
+    // The nearest sample not on the EV (max of the two offsets; on the EV's row or column the next one).
+    const a1 = near[1]! < 0 ? Number.POSITIVE_INFINITY : near[1]!;
+    const b1 = near[3]! < 0 ? Number.POSITIVE_INFINITY : near[3]!;
+    const dN = near[0]! > 0 || near[2]! > 0 ? Math.max(near[0]!, near[2]!) : Math.min(a1, b1);
+    if (!Number.isFinite(dN)) return 0;
+    // First block b at which 2^b·d exceeds ½ by more than float32's error there (2^(depth + b)·2^−22).
+    // (Powers of two kept by doubling: exact, and no Math.pow per step.)
+    let blk = 0;
+    let grow = 2; // 2^(blk + 1)
+    let margin = 2 ** (depth - 22); // 2^(depth + blk − 22)
+    while (blk < most && (grow * dN - S) / (2 * S) <= margin) {
+      blk++;
+      grow *= 2;
+      margin *= 2;
     }
-    memo.set(K, most);
-    return most;
+    return Math.min(most, blk + 1);
   };
+  // Cells alike in all but their ptex face (depth, position, EV corner, ring steps) read alike:
+  // the answers are kept per kind of cell and S ≤ MEMO_S (−1: not yet), a few hundred kinds.
+  const MEMO_S = 1024;
+  const kindOf = new Int32Array(count);
+  const kinds = new Map<string, number>();
+  for (let k = 0; k < count; k++) {
+    const key = Array.from(table.subarray(7 * k + 1, 7 * k + 7)).join(',');
+    let id = kinds.get(key);
+    if (id === undefined) kinds.set(key, (id = kinds.size));
+    kindOf[k] = id;
+  }
+  const memo = new Int8Array(kinds.size * (MEMO_S + 1)).fill(-1);
+  const steps = (k: number, S: number): number => {
+    if (!(S >= 0 && S <= MEMO_S && Number.isInteger(S))) return compute(k, S);
+    const at = kindOf[k]! * (MEMO_S + 1) + S;
+    let r = memo[at]!;
+    if (r < 0) memo[at] = r = compute(k, S);
+    return r;
+  };
+  return { count, ptex, most: (k) => table[7 * k + 6]!, steps };
 }
 
 /**
