@@ -529,12 +529,12 @@ export class FastSurface {
     const q = this.loadPatch(pid);
     if (ib - ia >= jb - ja) {
       for (let j = ja; j <= jb; j++) {
-        reduceAt(this.patchCache, q, this.line, rows, 8 * (j - firstRow), 12, 3);
+        reduceRows(this.patchCache, q, this.line, rows, 8 * (j - firstRow));
         this.rowSamples(cols, firstCol, ia, ib, nd, base + dj * j, di, out);
       }
     } else {
       for (let i = ia; i <= ib; i++) {
-        reduceAt(this.patchCache, q, this.line, cols, 8 * (i - firstCol), 3, 12);
+        reduceColumns(this.patchCache, q, this.line, cols, 8 * (i - firstCol));
         this.columnSamples(rows, firstRow, ja, jb, nd, base + di * i, dj, out);
       }
     }
@@ -768,12 +768,11 @@ function sharpTable(
 }
 
 /**
- * A patch's 16 control points q (x, y, z at qAt + 12b + 3a: row b, column a) reduced along one
- * direction with the weights w[at..at+3] and derivatives w[at+4..at+7]: `l` = 4 points along
- * the other direction, then 4 of the derivative. By rows (stride 12 between the summed points,
- * 3 between the results): reduceRow's sums; by columns: strides 3 and 12.
+ * A patch's 16 control points q (x, y, z at qAt + 12b + 3a: row b, column a) reduced across its
+ * rows with the weights w[at..at+3] and derivatives w[at+4..at+7]: `l` = 4 points along u (at
+ * 3a), then 4 of the v derivative (at 12 + 3a) — reduceRow's sums, term for term.
  */
-function reduceAt(q: Float64Array, qAt: number, l: Float64Array, w: Float64Array, at: number, sum: number, next: number): void {
+function reduceRows(q: Float64Array, qAt: number, l: Float64Array, w: Float64Array, at: number): void {
   const w0 = w[at]!;
   const w1 = w[at + 1]!;
   const w2 = w[at + 2]!;
@@ -782,15 +781,35 @@ function reduceAt(q: Float64Array, qAt: number, l: Float64Array, w: Float64Array
   const d1 = w[at + 5]!;
   const d2 = w[at + 6]!;
   const d3 = w[at + 7]!;
-  for (let a = 0; a < 4; a++) {
+  for (let k = 0; k < 12; k++) {
+    const p0 = q[qAt + k]!;
+    const p1 = q[qAt + 12 + k]!;
+    const p2 = q[qAt + 24 + k]!;
+    const p3 = q[qAt + 36 + k]!;
+    l[k] = w0 * p0 + w1 * p1 + w2 * p2 + w3 * p3;
+    l[12 + k] = d0 * p0 + d1 * p1 + d2 * p2 + d3 * p3;
+  }
+}
+
+/** The same across its columns: `l` = 4 points along v (at 3b), then 4 of the u derivative (at 12 + 3b). */
+function reduceColumns(q: Float64Array, qAt: number, l: Float64Array, w: Float64Array, at: number): void {
+  const w0 = w[at]!;
+  const w1 = w[at + 1]!;
+  const w2 = w[at + 2]!;
+  const w3 = w[at + 3]!;
+  const d0 = w[at + 4]!;
+  const d1 = w[at + 5]!;
+  const d2 = w[at + 6]!;
+  const d3 = w[at + 7]!;
+  for (let b = 0; b < 4; b++) {
     for (let c = 0; c < 3; c++) {
-      const k = qAt + next * a + c;
-      const p0 = q[k]!;
-      const p1 = q[k + sum]!;
-      const p2 = q[k + 2 * sum]!;
-      const p3 = q[k + 3 * sum]!;
-      l[3 * a + c] = w0 * p0 + w1 * p1 + w2 * p2 + w3 * p3;
-      l[12 + 3 * a + c] = d0 * p0 + d1 * p1 + d2 * p2 + d3 * p3;
+      const o = qAt + 12 * b + c;
+      const p0 = q[o]!;
+      const p1 = q[o + 3]!;
+      const p2 = q[o + 6]!;
+      const p3 = q[o + 9]!;
+      l[3 * b + c] = w0 * p0 + w1 * p1 + w2 * p2 + w3 * p3;
+      l[12 + 3 * b + c] = d0 * p0 + d1 * p1 + d2 * p2 + d3 * p3;
     }
   }
 }
