@@ -305,7 +305,7 @@ export class FastSurface {
     const { positions: P, normals: N } = out;
     for (let j = ja; j <= jb; j++) {
       for (let i = ia; i <= ib; i++) {
-        if (!this.ringPoint(ptex, i / S, j / S, s)) this.mirror.evaluate(ptex, i / S, j / S, s);
+        if (!this.ringPoint(ptex, i / S, j / S, s, true)) this.mirror.evaluate(ptex, i / S, j / S, s);
         const o = 3 * (base + di * i + dj * j);
         P[o] = s[0]!;
         P[o + 1] = s[1]!;
@@ -324,21 +324,50 @@ export class FastSurface {
    * quadrant). False — the mirror takes it — on the EV itself (the corner short cut) and in the
    * last block (bilinear between limit points), or for any other cell.
    */
-  private ringPoint(ptex: number, u: number, v: number, out: Float64Array): boolean {
+  private ringPoint(ptex: number, u: number, v: number, out: Float64Array, splits = false): boolean {
     const { plan, descent: d } = this;
     const depth = plan.ptexDepth[ptex]!;
     const n = 1 << depth;
     const x = Math.min(n - 1, Math.floor(u * n));
     const y = Math.min(n - 1, Math.floor(v * n));
-    const c = d.regionCell[plan.ptexRegionOffset[ptex]! + y * n + x]!;
-    if (c < 0 || d.cells[c] !== CellKind.Ring) return false;
+    let c = d.regionCell[plan.ptexRegionOffset[ptex]! + y * n + x]!;
     let s = u * n - x;
     let t = v * n - y;
+    let scale = n;
+    if (splits) {
+      // A region split deeper than its line regions (Imrod: most of the points the mirror took):
+      // down its split cells as evaluateCells goes, to a stored patch or a ring cell; the mirror
+      // keeps the corner short cut (a sample on an irregular corner with an exact limit).
+      const cells = d.cells;
+      for (let level = 0; c >= 0 && cells[c] === CellKind.Split && level < 32; level++) {
+        const mask = cells[c + 5]!;
+        if (mask !== 0 && (s === 0 || s === 1) && (t === 0 || t === 1)) {
+          const k = s === 0 ? (t === 0 ? 0 : 3) : t === 0 ? 1 : 2;
+          if ((mask >> k) & 1) return false;
+        }
+        const qx = s < 0.5 ? 0 : 1;
+        const qy = t < 0.5 ? 0 : 1;
+        c = cells[c + 1 + qy * 2 + qx]!;
+        s = 2 * s - qx;
+        t = 2 * t - qy;
+        scale *= 2;
+      }
+      if (c >= 0 && cells[c] === CellKind.Patch) {
+        // The stored patch at the cell's own coordinates, as evaluate's line-region patches.
+        const pid = cells[c + 1]!;
+        const sh = d.patchSharpness;
+        weights(s, sh[4 * pid]!, sh[4 * pid + 1]!, this.wu, this.dwu);
+        weights(t, sh[4 * pid + 2]!, sh[4 * pid + 3]!, this.wv, this.dwv);
+        this.reduceRow(this.patchCache, this.loadPatch(pid), this.line, this.wv, this.dwv);
+        this.lineSample(this.line, this.wu, 0, this.dwu, 0, scale, out);
+        return true;
+      }
+    }
+    if (c < 0 || d.cells[c] !== CellKind.Ring) return false;
     const k0 = d.cells[c + 3]!;
     const R = RING_STRIDE * d.cells[c + 1]!;
     const blocks = d.rings[R + 2]!;
     if (s === CORNER_X[k0] && t === CORNER_Y[k0]) return false;
-    let scale = n;
     let block = 0;
     let q = 0;
     for (; ; block++) {
