@@ -329,7 +329,7 @@ export function scaleFactors(base: Level, layout: TessLayout, factors: AdaptiveF
 
 /**
  * What the bound path reads (DescentEvaluator): the plan's stored patches (16 point ids and 4
- * line sharpnesses each, `Descent.patchPoints` / `patchSharpness`), the points they index
+ * line sharpnesses each, `Descent.patchPoints` / `patchSharpnessRows`), the points they index
  * (`points`, x y z per plan point) and the surface itself, for the regions that are no patch.
  */
 export interface ControlNets {
