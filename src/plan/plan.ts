@@ -24,6 +24,7 @@
 import { type Cage, type SubdivisionOptions, numFaces } from '../mesh/cage.js';
 import { CcError } from '../mesh/errors.js';
 import { type GlobalLevel, childIds, refinedGlobal } from '../refine/childIds.js';
+import { SHARPNESS_INFINITE } from '../rules/crease.js';
 import { refineTopology } from '../refine/refineLevel.js';
 import { buildTopology } from '../topology/build.js';
 import type { Level } from '../topology/level.js';
@@ -38,6 +39,7 @@ import {
   ringIsClean,
 } from './regular.js';
 import { Growable } from './growable.js';
+import { PackedIds } from './packedIds.js';
 import { StencilBuilder } from './stencils.js';
 import { WeightRows } from './weightRows.js';
 
@@ -117,9 +119,15 @@ export interface Plan {
   regionIndex: Uint32Array;
   regionLocalFace: Uint32Array;
 
-  /** Per patch: 16 point ids (row-major grid, i along u; −1 beyond an infinitely sharp line) and the sharpness of its grid lines [u = 0, u = 1, v = 0, v = 1]. */
+  /** Per patch: 16 point ids (row-major grid, i along u; −1 beyond an infinitely sharp line). */
   patchPoints: Int32Array;
-  patchSharpness: Float32Array;
+  /**
+   * The sharpness of each patch's grid lines [u = 0, u = 1, v = 0, v = 1], stored once per
+   * distinct four (weightRows.ts; a cage has a handful: all zero where nothing is creased):
+   * patch p's four are `patchSharpnessRows[patchSharpnessOffsets[p] + i]`, i < 4.
+   */
+  patchSharpnessOffsets: Uint32Array;
+  patchSharpnessRows: Float32Array;
 
   /**
    * Points: stencils (CSR) over cage vertices — a source s < numBaseVertices — and over points
@@ -180,6 +188,12 @@ export function planBytes(plan: Plan): number {
   return n;
 }
 
+/** Patch p's four line sharpnesses [u = 0, u = 1, v = 0, v = 1]: a view of its shared row (of a plan or a descent). */
+export function patchLineSharpness(t: Pick<Plan, 'patchSharpnessOffsets' | 'patchSharpnessRows'>, p: number): Float32Array {
+  const o = t.patchSharpnessOffsets[p]!;
+  return t.patchSharpnessRows.subarray(o, o + 4);
+}
+
 /** Counts for reports: faces by kind, regions by kind, rings, points, stencil entries. */
 export function planStats(plan: Plan) {
   const faces: Record<string, number> = {};
@@ -197,7 +211,7 @@ export function planStats(plan: Plan) {
     faces,
     ptexFaces: plan.ptexDepth.length,
     regions,
-    patches: plan.patchSharpness.length / 4,
+    patches: plan.patchSharpnessOffsets.length,
     rings,
     localMeshes: plan.localCenter.length - rings,
     points: plan.stencilOffsets.length - 1,
@@ -205,6 +219,9 @@ export function planStats(plan: Plan) {
     bytes: planBytes(plan),
   };
 }
+
+/** A bilinear patch's lines: infinitely sharp on all four sides, so its curves are linear. */
+const BILINEAR_SHARPNESS = Float32Array.of(SHARPNESS_INFINITE, SHARPNESS_INFINITE, SHARPNESS_INFINITE, SHARPNESS_INFINITE);
 
 const QUADRANT_CORNER = [0, 1, 3, 2]; // cell (x, y) of a quad → child at corner: (0,0)→0 (1,0)→1 (0,1)→3 (1,1)→2
 
@@ -361,8 +378,9 @@ function buildPlanOf(
   const regionLevel = new Growable(Uint8Array);
   const regionIndex = new Growable(Uint32Array);
   const regionLocalFace = new Growable(Uint32Array);
-  const patchPoints = new Growable(Int32Array);
-  const patchSharpness = new Growable(Float32Array);
+  const patchPoints = new PackedIds();
+  const patchSharpnessOffsets = new Growable(Uint32Array);
+  const sharpnessRows = new WeightRows(Float32Array);
 
   // Points, deduplicated by (level, global vertex): per level an index over the whole level's
   // vertices (id + 1; 4 bytes per vertex, a tenth of a Map entry), and per point its level, its
@@ -482,10 +500,10 @@ function buildPlanOf(
       gatherGrid(lv, f, grid);
       lineSharpness(lv, f, sharp);
       regionKind.push(RegionKind.Patch);
-      regionIndex.push(patchSharpness.length / 4);
+      regionIndex.push(patchSharpnessOffsets.length);
       regionLocalFace.push(0);
       for (let i = 0; i < 16; i++) patchPoints.push(grid[i]! >= 0 ? pointOf(P, k, grid[i]!) : -1);
-      for (let i = 0; i < 4; i++) patchSharpness.push(sharp[i]!);
+      patchSharpnessOffsets.push(sharpnessRows.add(sharp));
       return;
     }
     const irr = irregularCorners(lv, f);
@@ -532,7 +550,7 @@ function buildPlanOf(
       regionLocalFace.push(0);
     } else {
       regionKind.push(RegionKind.Patch);
-      regionIndex.push(patchSharpness.length / 4);
+      regionIndex.push(patchSharpnessOffsets.length);
       regionLocalFace.push(0);
       const o = lv.faceOffsets[f]!;
       grid.fill(-1);
@@ -541,7 +559,7 @@ function buildPlanOf(
       grid[10] = pointOf(P, k, lv.faceVertices[o + 2]!);
       grid[9] = pointOf(P, k, lv.faceVertices[o + 3]!);
       for (let i = 0; i < 16; i++) patchPoints.push(grid[i]!);
-      for (let i = 0; i < 4; i++) patchSharpness.push(10);
+      patchSharpnessOffsets.push(sharpnessRows.add(BILINEAR_SHARPNESS));
     }
     ptexRegionOffset.push(regionKind.length);
   };
@@ -553,7 +571,7 @@ function buildPlanOf(
   const rowW: number[] = [];
   const stencilEnds = new Growable(Uint32Array);
   stencilEnds.push(0);
-  const sv = new Growable(Uint32Array);
+  const sv = new PackedIds();
   const weightRows = new WeightRows();
   const weightStarts = new Growable(Uint32Array);
   const ONE = [1];
@@ -653,10 +671,10 @@ function buildPlanOf(
     pointIndex.fill(null);
     // One wave (no shared rows), the points in the order they were named.
     stencilOffsets = stencilEnds.take();
-    stencilVertices = sv.take();
+    stencilVertices = sv.take(Uint32Array);
     stencilWeightOffsets = weightStarts.take();
     pointWaveOffsets = Uint32Array.of(0, numPoints);
-    patchPointIds = patchPoints.take();
+    patchPointIds = patchPoints.take(Int32Array);
     localVertexPoints = local.vertexPoints.take();
   } else {
     // Stencils of all points, and of the shared rows they name (points too, appended as they
@@ -695,7 +713,7 @@ function buildPlanOf(
     const newId = new Uint32Array(allPoints);
     for (let i = 0; i < allPoints; i++) newId[i] = nextInWave[pointWave[i]!]!++;
     const oldOffsets = stencilEnds.take();
-    const oldV = sv.take();
+    const oldV = sv.take(Uint32Array);
     const oldStarts = weightStarts.take();
     stencilOffsets = new Uint32Array(allPoints + 1);
     for (let i = 0; i < allPoints; i++) stencilOffsets[newId[i]! + 1] = oldOffsets[i + 1]! - oldOffsets[i]!;
@@ -710,7 +728,7 @@ function buildPlanOf(
         stencilVertices[at++] = b < n0 ? b : n0 + newId[b - n0]!;
       }
     }
-    patchPointIds = patchPoints.take();
+    patchPointIds = patchPoints.take(Int32Array);
     for (let i = 0; i < patchPointIds.length; i++) if (patchPointIds[i]! >= 0) patchPointIds[i] = newId[patchPointIds[i]!]!;
     localVertexPoints = local.vertexPoints.take();
     for (let i = 0; i < localVertexPoints.length; i++) localVertexPoints[i] = newId[localVertexPoints[i]!]!;
@@ -732,7 +750,8 @@ function buildPlanOf(
     regionIndex: regionIndex.take(),
     regionLocalFace: regionLocalFace.take(),
     patchPoints: patchPointIds,
-    patchSharpness: patchSharpness.take(),
+    patchSharpnessOffsets: patchSharpnessOffsets.take(),
+    patchSharpnessRows: sharpnessRows.take(),
     stencilOffsets,
     stencilVertices,
     stencilWeightOffsets,
