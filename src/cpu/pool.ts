@@ -55,19 +55,21 @@ const CHUNKS_PER_THREAD = 8;
 const MIN_CHUNK_WORK = 40_000;
 /**
  * The factor pass's work per unit of boundWork (half a region walked), in output vertices +
- * triangles of the same time (a unit, about 1.2–1.7 µs of one thread, costs about 30× an output
+ * triangles of the same time (a unit, about 0.5–0.6 µs of one thread, costs about 12× an output
  * vertex or triangle of the writers: a region's patch is loaded, projected and bounded; measured
- * on Suzanne, Big Guy and Monster Frog).
+ * on Suzanne, Big Guy, Monster Frog and Imrod). So the pass takes as many threads as a
+ * tessellation of the same time would (minWorkPerThread): Suzanne's, Big Guy's and Monster
+ * Frog's run on one, Imrod's on every core.
  */
-const FACTOR_WORK_PER_UNIT = 30;
+const FACTOR_WORK_PER_UNIT = 12;
 /**
  * boundWork units below which the factor pass starts no workers: it uses those already running
  * (a renderer's next frames), else this thread. A worker's start and its first passes, before
- * its JIT has compiled the walk, cost more than a small pass (Suzanne's 4 600 units: about 6 ms
+ * its JIT has compiled the walk, cost more than a small pass (Suzanne's 4 600 units: about 2.5 ms
  * warm on one thread; a cold start of two workers took several hundred ms on a loaded
- * machine). Imrod's pass is 158 000 units.
+ * machine). Imrod's pass is 158 000 units (about 85 ms on one thread).
  */
-const FACTOR_START_UNITS = 20_000;
+const FACTOR_START_UNITS = 50_000;
 /**
  * Ring points (FastRings: about 15 ns each on one thread) per thread below which the ring
  * iteration runs on fewer threads: a round of messages costs about a millisecond on a loaded

@@ -357,39 +357,162 @@ const BOTH_RIGHT = new Float64Array(8);
 const CW = new Float64Array(4);
 const CDW = new Float64Array(4);
 
-/** P[to] = 2 P[a] − P[b] (xyz, in NET): curveWeights' phantom point beyond an infinitely sharp line. */
+/** P[to] = 2 P[a] − P[b] (xyz, in NET): curveWeights' phantom point beyond an infinitely sharp line; not a point of the plan (NET_ID −1). */
 function phantom(to: number, a: number, b: number): void {
   for (let c = 0; c < 3; c++) NET[3 * to + c] = 2 * NET[3 * a + c]! - NET[3 * b + c]!;
+  NET_ID[to] = -1;
+}
+
+/** The plan point behind each of NET's 16 points (projectNet's cache key), −1 for a phantom. */
+const NET_ID = new Int32Array(16);
+/**
+ * Whether NET holds the world points yet: a net of plan points only is loaded lazily (projectNet
+ * reads a point's coordinates where it projects it; netCull loads them for its facets), since
+ * most nets need neither (their points projected by an earlier net, their face's facing decided).
+ */
+let netLoaded = false;
+
+/** NET's world points from NET_ID (a net without phantoms). */
+function fillNet(P: Float64Array): void {
+  for (let g = 0; g < 16; g++) {
+    const id = NET_ID[g]!;
+    NET[3 * g] = P[3 * id]!;
+    NET[3 * g + 1] = P[3 * id + 1]!;
+    NET[3 * g + 2] = P[3 * id + 2]!;
+  }
+  netLoaded = true;
 }
 
 /**
  * Stored patch `pid`'s control net in world space (WGSL loadNet): its 16 points, and where a
  * line end is infinitely sharp the phantom points curveWeights puts there (2·P1 − P2, columns 0
  * and 3 along u, rows 0 and 3 along v; the ids there are −1). The patch is then exactly the
- * uniform bicubic B-spline of this net for smooth and infinitely sharp lines.
+ * uniform bicubic B-spline of this net for smooth and infinitely sharp lines. Without phantoms
+ * only the ids are read here (netLoaded).
  */
 function loadNet(nets: ControlNets, pid: number): void {
   const d = nets.descent;
+  const P = nets.points;
+  const ids = d.patchPoints;
+  let missing = false;
   for (let g = 0; g < 16; g++) {
-    const id = d.patchPoints[16 * pid + g]!;
-    for (let c = 0; c < 3; c++) NET[3 * g + c] = id >= 0 ? nets.points[3 * id + c]! : 0;
+    const id = ids[16 * pid + g]!;
+    NET_ID[g] = id;
+    if (id < 0) missing = true;
   }
   const sh = 4 * pid;
+  const u0 = isInfinite(d.patchSharpness[sh]!);
+  const u1 = isInfinite(d.patchSharpness[sh + 1]!);
+  const v0 = isInfinite(d.patchSharpness[sh + 2]!);
+  const v1 = isInfinite(d.patchSharpness[sh + 3]!);
+  netLoaded = false;
+  if (!(missing || u0 || u1 || v0 || v1)) return;
+  for (let g = 0; g < 16; g++) {
+    const id = NET_ID[g]!;
+    if (id >= 0) {
+      NET[3 * g] = P[3 * id]!;
+      NET[3 * g + 1] = P[3 * id + 1]!;
+      NET[3 * g + 2] = P[3 * id + 2]!;
+    } else NET[3 * g] = NET[3 * g + 1] = NET[3 * g + 2] = 0;
+  }
+  netLoaded = true;
   for (let j = 0; j < 4; j++) {
-    if (isInfinite(d.patchSharpness[sh]!)) phantom(4 * j, 4 * j + 1, 4 * j + 2);
-    if (isInfinite(d.patchSharpness[sh + 1]!)) phantom(4 * j + 3, 4 * j + 2, 4 * j + 1);
+    if (u0) phantom(4 * j, 4 * j + 1, 4 * j + 2);
+    if (u1) phantom(4 * j + 3, 4 * j + 2, 4 * j + 1);
   }
   for (let i = 0; i < 4; i++) {
-    if (isInfinite(d.patchSharpness[sh + 2]!)) phantom(i, 4 + i, 8 + i);
-    if (isInfinite(d.patchSharpness[sh + 3]!)) phantom(12 + i, 8 + i, 4 + i);
+    if (v0) phantom(i, 4 + i, 8 + i);
+    if (v1) phantom(12 + i, 8 + i, 4 + i);
   }
 }
 
-/** NET in pixels (WGSL projectNet): false when a point is behind the eye. */
-function projectNet(m: ArrayLike<number>, width: number, height: number): boolean {
-  let front = true;
-  for (let g = 0; g < 16; g++) if (!project(m, NET[3 * g]!, NET[3 * g + 1]!, NET[3 * g + 2]!, width, height, NET_PX, 2 * g)) front = false;
-  return front;
+/**
+ * The pass's projected points (one thread's): a plan point is read by up to 16 nets (the patches
+ * around it, a ring's three patches a level and its neighbour sectors' — Big Guy's 4 778 patches
+ * read 15 000 points, Imrod's 60 000 read 109 000), so projectNet projects each once per pass and
+ * keeps its pixels and its frustum bits (cullPoint's; bit 6: behind the eye, no pixels) by point
+ * id: functions of the point and the camera, so the same numbers. Direct-mapped by the id's low
+ * bits (a slot holds the last id there); newNetPass empties it.
+ */
+const POINT_SLOTS = 1 << 15;
+const POINT_CACHE = {
+  id: new Int32Array(POINT_SLOTS).fill(-1),
+  px: new Float64Array(2 * POINT_SLOTS),
+  bits: new Uint8Array(POINT_SLOTS),
+  /** The pass's frustum margin (the bits'). */
+  margin: 0,
+};
+/** projectNet's frustum bits of NET's points (cullPoint's), ANDed: the planes every point is beyond (netCull). */
+let netOutside = 0;
+const BEHIND_BIT = 64;
+
+/** The frustum bits (cullPoint's) and pixels (project's: into px[at], px[at + 1] unless behind, BEHIND_BIT then) of a world point. */
+function projectPoint(
+  m: ArrayLike<number>,
+  width: number,
+  height: number,
+  margin: number,
+  x: number,
+  y: number,
+  z: number,
+  px: Float64Array,
+  at: number,
+): number {
+  // cullPoint's and project's clip coordinates: the same expressions.
+  const cx = m[0]! * x + m[4]! * y + m[8]! * z + m[12]!;
+  const cy = m[1]! * x + m[5]! * y + m[9]! * z + m[13]!;
+  const cz = m[2]! * x + m[6]! * y + m[10]! * z + m[14]!;
+  const cw = m[3]! * x + m[7]! * y + m[11]! * z + m[15]!;
+  const w = Math.abs(cw) * (1 + margin);
+  let bits = 0;
+  if (cx < -w) bits |= 1;
+  if (cx > w) bits |= 2;
+  if (cy < -w) bits |= 4;
+  if (cy > w) bits |= 8;
+  if (cw <= 0) bits |= 16;
+  if (cz > w) bits |= 32;
+  if (!(cw > 1e-9)) return bits | BEHIND_BIT;
+  px[at] = ((cx / cw) * 0.5 + 0.5) * width;
+  px[at + 1] = (0.5 - (cy / cw) * 0.5) * height;
+  return bits;
+}
+
+/**
+ * NET in pixels (WGSL projectNet): false when a point is behind the eye (its pixels are then
+ * left as they were, as project leaves them). Also the frustum planes every point is beyond
+ * (cullPoint's bits, ANDed) into netOutside, for netCull. A plan point's pixels and bits come
+ * from POINT_CACHE after its first net.
+ */
+function projectNet(s: AdaptiveSettings, P: Float64Array): boolean {
+  const m = s.viewProjection;
+  const c = POINT_CACHE;
+  const cid = c.id;
+  const cpx = c.px;
+  const cbits = c.bits;
+  const px = NET_PX;
+  let all = 63;
+  let behind = 0;
+  for (let g = 0; g < 16; g++) {
+    const id = NET_ID[g]!;
+    let bits: number;
+    if (id < 0) bits = projectPoint(m, s.width, s.height, c.margin, NET[3 * g]!, NET[3 * g + 1]!, NET[3 * g + 2]!, px, 2 * g);
+    else {
+      const slot = id & (POINT_SLOTS - 1);
+      if (cid[slot] !== id) {
+        cid[slot] = id;
+        cbits[slot] = projectPoint(m, s.width, s.height, c.margin, P[3 * id]!, P[3 * id + 1]!, P[3 * id + 2]!, cpx, 2 * slot);
+      }
+      bits = cbits[slot]!;
+      if (!(bits & BEHIND_BIT)) {
+        px[2 * g] = cpx[2 * slot]!;
+        px[2 * g + 1] = cpx[2 * slot + 1]!;
+      }
+    }
+    all &= bits;
+    behind |= bits;
+  }
+  netOutside = all;
+  return !(behind & BEHIND_BIT);
 }
 
 /** Largest second difference of a control polygon of 4 pixel points (x y each; WGSL secondDifference). */
@@ -500,8 +623,15 @@ function netFaceBound(): number {
 /** netLineBounds' result: M_uu, M_vv, M_uv of the projected net. */
 const NET_BOUNDS = new Float64Array(3);
 
+/** netLineBounds of a projected net given in pixels (`px`: x y for 16 points, index 4j + i) and its 4 line sharpnesses, into out (M_uu, M_vv, M_uv). */
+export function projectedNetBounds(px: ArrayLike<number>, sh: ArrayLike<number>, out: Float64Array): void {
+  for (let k = 0; k < 32; k++) NET_PX[k] = px[k]!;
+  netLineBounds(sh, 0);
+  out.set(NET_BOUNDS);
+}
+
 /**
- * The three bounds of the projected net that netFaceBound sums and netSideBound reads (M_uu for
+ * The three bounds of the projected net that netFaceBound sums and netSideM reads (M_uu for
  * sides 0 and 2, M_vv for 1 and 3, M_uv for all: the side's lines are the face's rows or
  * columns, the same curveBound calls), computed once per net into NET_BOUNDS. Sharpnesses:
  * sh[at..at+3] (u0, u1, v0, v1).
@@ -513,77 +643,140 @@ function netLineBounds(sh: ArrayLike<number>, at: number): void {
   const sv1 = sh[at + 3]!;
   let muu = 0;
   let mvv = 0;
-  let muv = 0;
-  for (let r = 0; r < 4; r++) {
-    for (let i = 0; i < 4; i++) {
-      CURVE[2 * i] = NET_PX[2 * (4 * r + i)]!;
-      CURVE[2 * i + 1] = NET_PX[2 * (4 * r + i) + 1]!;
+  if (isSemiSharp(su0) || isSemiSharp(su1) || isSemiSharp(sv0) || isSemiSharp(sv1)) {
+    for (let r = 0; r < 4; r++) {
+      for (let i = 0; i < 4; i++) {
+        CURVE[2 * i] = NET_PX[2 * (4 * r + i)]!;
+        CURVE[2 * i + 1] = NET_PX[2 * (4 * r + i) + 1]!;
+      }
+      muu = Math.max(muu, curveBound(CURVE, su0, su1));
+      for (let j = 0; j < 4; j++) {
+        CURVE[2 * j] = NET_PX[2 * (4 * j + r)]!;
+        CURVE[2 * j + 1] = NET_PX[2 * (4 * j + r) + 1]!;
+      }
+      mvv = Math.max(mvv, curveBound(CURVE, sv0, sv1));
     }
-    muu = Math.max(muu, curveBound(CURVE, su0, su1));
-    for (let j = 0; j < 4; j++) {
-      CURVE[2 * j] = NET_PX[2 * (4 * j + r)]!;
-      CURVE[2 * j + 1] = NET_PX[2 * (4 * j + r) + 1]!;
-    }
-    mvv = Math.max(mvv, curveBound(CURVE, sv0, sv1));
+  } else {
+    // No semisharp end: every curveBound is curvePhantoms then secondDifference (sharpChain's first step).
+    muu = linesBound(2, 8, isInfinite(su0), isInfinite(su1));
+    mvv = linesBound(8, 2, isInfinite(sv0), isInfinite(sv1));
   }
+  // The largest twist difference, as √ of the largest square (see linesBound).
+  let t2 = 0;
   for (let j = 0; j < 3; j++) {
     for (let i = 0; i < 3; i++) {
       const a = 2 * (4 * j + i);
       const tx = NET_PX[a + 10]! - NET_PX[a + 8]! - NET_PX[a + 2]! + NET_PX[a]!;
       const ty = NET_PX[a + 11]! - NET_PX[a + 9]! - NET_PX[a + 3]! + NET_PX[a + 1]!;
-      muv = Math.max(muv, length2(tx, ty));
+      t2 = Math.max(t2, tx * tx + ty * ty);
     }
   }
   NET_BOUNDS[0] = muu;
   NET_BOUNDS[1] = mvv;
-  NET_BOUNDS[2] = muv;
+  NET_BOUNDS[2] = Math.sqrt(t2);
 }
 
 /**
- * Along local side k of the projected net (0: v = 0, 1: u = 1, 2: v = 1, 3: u = 0): sup |C''| over
- * the net's 4 lines in the side's direction (curveBound; S_uu or S_vv over the whole patch, a
- * convex combination of them), and the chord length in pixels of the side's boundary curve (its
- * 4 control points: the lines weighted by curveWeights across the side; WGSL netSideBound).
+ * max over the 4 lines of NET_PX in one direction of curveBound without a semisharp end: each
+ * line's pixel polygon with its phantom ends (curvePhantoms, where `phantomA` / `phantomB`: an
+ * infinitely sharp end), its secondDifference. Point i of line l is at 2·(l·across + i·along)/2
+ * (rows: along 2, across 8; columns: along 8, across 2). The largest of the 8 lengths is taken
+ * as √ of the largest of their squares: √ is correctly rounded, so monotonic, and
+ * max(√a, √b) = √max(a, b) exactly — one root instead of 8, the same number.
  */
-function netSideBound(k: number, sh: ArrayLike<number>, at: number, out: Float64Array): void {
+function linesBound(along: number, across: number, phantomA: boolean, phantomB: boolean): number {
+  const q = NET_PX;
+  let d2 = 0;
+  for (let l = 0; l < 4; l++) {
+    const o = l * across;
+    let x0 = q[o]!;
+    let y0 = q[o + 1]!;
+    const x1 = q[o + along]!;
+    const y1 = q[o + along + 1]!;
+    const x2 = q[o + 2 * along]!;
+    const y2 = q[o + 2 * along + 1]!;
+    let x3 = q[o + 3 * along]!;
+    let y3 = q[o + 3 * along + 1]!;
+    if (phantomA) {
+      x0 = 2 * x1 - x2;
+      y0 = 2 * y1 - y2;
+    }
+    if (phantomB) {
+      x3 = 2 * x2 - x1;
+      y3 = 2 * y2 - y1;
+    }
+    const ax = x0 - 2 * x1 + x2;
+    const ay = y0 - 2 * y1 + y2;
+    const bx = x1 - 2 * x2 + x3;
+    const by = y1 - 2 * y2 + y3;
+    d2 = Math.max(d2, ax * ax + ay * ay, bx * bx + by * by);
+  }
+  return Math.sqrt(d2);
+}
+
+/**
+ * Along local side k of the projected net (0: v = 0, 1: u = 1, 2: v = 1, 3: u = 0; WGSL's side
+ * bound in boundEdgeFactor): sup |C''| over the net's 4 lines in the side's direction
+ * (curveBound; S_uu or S_vv over the whole patch, a convex combination of them) — every line of
+ * the net along the side, not its boundary curve alone: the strip of triangles along the side
+ * spans 1/k of it into the patch, where the curve may bend more (a straight crease line beside a
+ * curved surface): the rows' M_uu or the columns' M_vv. And the twist: a strip triangle spans
+ * 1/k along the side and 1/m across, its error has the term 2 M_uv / (8 k m) ≤ 2 M_uv / (8 k²)
+ * where m ≥ k. Both from netLineBounds (NET_BOUNDS).
+ */
+function netSideM(k: number): number {
+  return (k === 0 || k === 2 ? NET_BOUNDS[0]! : NET_BOUNDS[1]!) + 2 * NET_BOUNDS[2]!;
+}
+
+/**
+ * The chord length in pixels of the projected net's boundary curve on local side k (WGSL
+ * netSideLength): its 4 control points are the lines weighted by curveWeights across the side.
+ */
+function netSideLength(k: number, sh: ArrayLike<number>, at: number): number {
   const alongU = k === 0 || k === 2;
   // Across the side: weights of the other direction at its end (0 or 1).
-  endWeights(k === 1 || k === 2 ? 1 : 0, alongU ? sh[at + 2]! : sh[at]!, alongU ? sh[at + 3]! : sh[at + 1]!);
+  const across = endWeights(k === 1 || k === 2 ? 1 : 0, alongU ? sh[at + 2]! : sh[at]!, alongU ? sh[at + 3]! : sh[at + 1]!);
+  const w0 = across[0]!;
+  const w1 = across[1]!;
+  const w2 = across[2]!;
+  const w3 = across[3]!;
+  // Point b of the side's line a: alongU, 4b + a; else 4a + b.
+  const sa = alongU ? 2 : 8;
+  const sb = alongU ? 8 : 2;
   for (let a = 0; a < 4; a++) {
+    const g = a * sa;
     let x = 0;
     let y = 0;
-    for (let b = 0; b < 4; b++) {
-      const g = alongU ? 4 * b + a : 4 * a + b;
-      x += CW[b]! * NET_PX[2 * g]!;
-      y += CW[b]! * NET_PX[2 * g + 1]!;
-    }
+    x += w0 * NET_PX[g]!;
+    y += w0 * NET_PX[g + 1]!;
+    x += w1 * NET_PX[g + sb]!;
+    y += w1 * NET_PX[g + sb + 1]!;
+    x += w2 * NET_PX[g + 2 * sb]!;
+    y += w2 * NET_PX[g + 2 * sb + 1]!;
+    x += w3 * NET_PX[g + 3 * sb]!;
+    y += w3 * NET_PX[g + 3 * sb + 1]!;
     CURVE[2 * a] = x;
     CURVE[2 * a + 1] = y;
   }
-  const sa = alongU ? sh[at]! : sh[at + 2]!;
-  const sb = alongU ? sh[at + 1]! : sh[at + 3]!;
-  // The bound: every line of the net along the side, not its boundary curve alone — the strip of
-  // triangles along the side spans 1/k of it into the patch, where the curve may bend more (a
-  // straight crease line beside a curved surface): the rows' M_uu or the columns' M_vv. And the
-  // twist: a strip triangle spans 1/k along the side and 1/m across, its error has the term
-  // 2 M_uv / (8 k m) ≤ 2 M_uv / (8 k²) where m ≥ k. Both from netLineBounds.
-  out[0] = (alongU ? NET_BOUNDS[0]! : NET_BOUNDS[1]!) + 2 * NET_BOUNDS[2]!;
+  const ea = alongU ? sh[at]! : sh[at + 2]!;
+  const eb = alongU ? sh[at + 1]! : sh[at + 3]!;
   // The side's end points: the curve at 0 and 1.
   let x0 = 0;
   let y0 = 0;
-  endWeights(0, sa, sb);
-  for (let a = 0; a < 4; a++) (x0 += CW[a]! * CURVE[2 * a]!), (y0 += CW[a]! * CURVE[2 * a + 1]!);
+  const c0 = endWeights(0, ea, eb);
+  for (let a = 0; a < 4; a++) (x0 += c0[a]! * CURVE[2 * a]!), (y0 += c0[a]! * CURVE[2 * a + 1]!);
   let x1 = 0;
   let y1 = 0;
-  endWeights(1, sa, sb);
-  for (let a = 0; a < 4; a++) (x1 += CW[a]! * CURVE[2 * a]!), (y1 += CW[a]! * CURVE[2 * a + 1]!);
-  out[1] = length2(x1 - x0, y1 - y0);
+  const c1 = endWeights(1, ea, eb);
+  for (let a = 0; a < 4; a++) (x1 += c1[a]! * CURVE[2 * a]!), (y1 += c1[a]! * CURVE[2 * a + 1]!);
+  return length2(x1 - x0, y1 - y0);
 }
 
-/** curveWeights(t, a, b) into CW for t = 0 or 1; a smooth line's (a = b = 0) kept from one call (the same numbers). */
-function endWeights(t: number, a: number, b: number): void {
-  if (a === 0 && b === 0) CW.set(t === 0 ? SMOOTH_AT_0 : SMOOTH_AT_1);
-  else curveWeights(t, a, b, CW, CDW);
+/** curveWeights(t, a, b) for t = 0 or 1 (in CW, or a smooth line's, a = b = 0, kept from one call: the same numbers); read before the next call. */
+function endWeights(t: number, a: number, b: number): Float64Array {
+  if (a === 0 && b === 0) return t === 0 ? SMOOTH_AT_0 : SMOOTH_AT_1;
+  curveWeights(t, a, b, CW, CDW);
+  return CW;
 }
 const SMOOTH_AT_0 = new Float64Array(4);
 const SMOOTH_AT_1 = new Float64Array(4);
@@ -619,6 +812,15 @@ const ST = new Float64Array(2);
  * N, x, y (the leaf is cell (x, y) of N × N of the ptex face); returns the count.
  */
 export function cellLeaves(d: Descent, root: number, N: number, x: number, y: number, side: number, out: Int32Array): number {
+  if (root < 0) return 0;
+  if (d.cells[root] !== CellKind.Split || N >= LEAF_CELLS) {
+    // The root is the leaf (most regions): what the walk below gives, without its stack.
+    out[0] = root;
+    out[1] = N;
+    out[2] = x;
+    out[3] = y;
+    return 1;
+  }
   const stack = CELL_STACK;
   let count = 0;
   stack[0] = root;
@@ -706,10 +908,13 @@ function cullNormal(
 /**
  * The culling tests on NET (WGSL netCull): its 16 points (the patch lies in their convex hull, so
  * a net beyond one plane is a patch beyond it) and its 9 facets' normals (the cross product of a
- * facet's diagonals, twice its mean du × dv) at their centres.
+ * facet's diagonals, twice its mean du × dv) at their centres. After projectNet, whose frustum
+ * bits of the points it takes (the pass's margin).
  */
-function netCull(st: CullState, s: AdaptiveSettings, margin: number, backCos: number): void {
-  for (let g = 0; g < 16 && st.outside !== 0; g++) cullPoint(st, s.viewProjection, margin, NET[3 * g]!, NET[3 * g + 1]!, NET[3 * g + 2]!);
+function netCull(st: CullState, s: AdaptiveSettings, backCos: number, P: Float64Array): void {
+  // cullPoint on each point: the planes all are beyond, projectNet's netOutside (an AND, in any order).
+  st.outside &= netOutside;
+  if (st.allBack && !netLoaded) fillNet(P);
   for (let j = 0; j < 3 && st.allBack; j++) {
     for (let i = 0; i < 3; i++) {
       const a = 3 * (4 * j + i);
@@ -740,7 +945,7 @@ function netCull(st: CullState, s: AdaptiveSettings, margin: number, backCos: nu
  * in pixels (WGSL cellSideFromGrid, which reads the same points from the face grid): 3 samples on
  * the side and 3 on the line half the cell inside it (spacing ½ along: |C''| ≈ 4 Δ² on either
  * line; the twist of the two lines' ends, ½ across: |S_uv| ≈ 2 Δ_uv), times CELL_SAFETY — as
- * netSideBound does for a patch, since the strip of triangles along the side reaches into the
+ * netSideM does for a patch, since the strip of triangles along the side reaches into the
  * cell (the side's own curve alone left `catmark_fan` at 3.2× the target beside a side of factor
  * 1). Into ESTIMATE: M, the length, 1 or 0 (a sample behind the eye).
  */
@@ -757,7 +962,7 @@ function cellSideEstimate(nets: ControlNets, s: AdaptiveSettings, p: number, lea
     sampleAt(nets, p, UV[0]!, UV[1]!);
     if (!project(s.viewProjection, SAMPLE[0]!, SAMPLE[1]!, SAMPLE[2]!, s.width, s.height, PX, 2 * i)) behind = 1;
   }
-  // |C''| ≈ 4 Δ² on either line (spacing ½), |S_uv| ≈ 2 Δ_uv (spacing 1 along, ½ across): as netSideBound, C'' plus twice the twist.
+  // |C''| ≈ 4 Δ² on either line (spacing ½), |S_uv| ≈ 2 Δ_uv (spacing 1 along, ½ across): as netSideM, C'' plus twice the twist.
   const side = length2(PX[0]! - 2 * PX[2]! + PX[4]!, PX[1]! - 2 * PX[3]! + PX[5]!);
   const inner = length2(PX[6]! - 2 * PX[8]! + PX[10]!, PX[7]! - 2 * PX[9]! + PX[11]!);
   const twist = length2(PX[10]! - PX[6]! - PX[4]! + PX[0]!, PX[11]! - PX[7]! - PX[5]! + PX[1]!);
@@ -802,19 +1007,18 @@ function cellFaceEstimate(
   ESTIMATE[1] = behind;
 }
 
-/** The ring iteration's nets are smooth: no line sharpness (netLineBounds, netSideBound read it). */
+/** The ring iteration's nets are smooth: no line sharpness (netLineBounds, netSideLength read it). */
 const NO_SHARPNESS = new Float32Array(4);
-const LATTICE = new Int32Array(32);
 
 /**
  * The net of the regular patch of block `block` around quadrant (qx, qy) of a ring cell (EV at
  * its corner k0) into NET (WGSL loadRingNet): the 4×4 lattice points the evaluator sums there
  * (ringPatchLattice, DescentEvaluator's Form.Patch of a ring cell), from the points the ring
- * iteration wrote. `first` is the ring's first point, `size` its block size, `i`, `im`, `ip`, `ip2`
- * the sector and its neighbours.
+ * iteration wrote: their ids into NET_ID (the points themselves when read, netLoaded). `first`
+ * is the ring's first point, `size` its block size, `i`, `im`, `ip`, `ip2` the sector and its
+ * neighbours.
  */
 function loadRingNet(
-  nets: ControlNets,
   first: number,
   size: number,
   i: number,
@@ -826,11 +1030,46 @@ function loadRingNet(
   qx: number,
   qy: number,
 ): void {
-  ringPatchLattice(k0, qx, qy, LATTICE);
-  for (let g = 0; g < 16; g++) {
-    const id = first + block * size + ringSlotAround(i, im, ip, ip2, LATTICE[2 * g]!, LATTICE[2 * g + 1]!);
-    for (let c = 0; c < 3; c++) NET[3 * g + c] = nets.points[3 * id + c]!;
+  const b0 = first + block * size;
+  for (let g = 0; g < 16; g++) NET_ID[g] = b0 + ringNetSlot(k0, qx, qy, g, i, im, ip, ip2);
+  // Its world points when read (netLoaded).
+  netLoaded = false;
+}
+
+/**
+ * loadRingNet's slots, tabled once: for each EV corner k0, quadrant 2·qy + qx and grid point g,
+ * ringSlotAround(i, im, ip, ip2, ringPatchLattice's (a, b)) as which sector it lies in (0: the EV,
+ * slot 0; 1–4: im, ip2, ip, i) and its offset there (slot 1 + 12·sector + offset) — the same slots
+ * without the lattice and its branches per point.
+ */
+const RING_NET_SLOTS = (() => {
+  const t = new Int8Array(4 * 4 * 32);
+  const lattice = new Int32Array(32);
+  // Stand-ins 1–4 for im, ip2, ip, i: ringSlotAround's slot names its sector and offset.
+  for (let k0 = 0; k0 < 4; k0++) {
+    for (let q = 0; q < 4; q++) {
+      ringPatchLattice(k0, q & 1, q >> 1, lattice);
+      for (let g = 0; g < 16; g++) {
+        const slot = ringSlotAround(4, 1, 3, 2, lattice[2 * g]!, lattice[2 * g + 1]!);
+        t[32 * (4 * k0 + q) + 2 * g] = slot === 0 ? 0 : Math.floor((slot - 1) / 12);
+        t[32 * (4 * k0 + q) + 2 * g + 1] = slot === 0 ? 0 : (slot - 1) % 12;
+      }
+    }
   }
+  return t;
+})();
+
+/**
+ * The slot in its block of grid point g of the regular patch around quadrant (qx, qy) of a ring
+ * cell (EV at corner k0) of sector i, neighbours im, ip, ip2: ringSlotAround of ringPatchLattice's
+ * (a, b), from RING_NET_SLOTS (loadRingNet).
+ */
+export function ringNetSlot(k0: number, qx: number, qy: number, g: number, i: number, im: number, ip: number, ip2: number): number {
+  const at = 32 * (4 * k0 + 2 * qy + qx) + 2 * g;
+  const sector = RING_NET_SLOTS[at]!;
+  if (sector === 0) return 0;
+  const s = sector === 1 ? im : sector === 2 ? ip2 : sector === 3 ? ip : i;
+  return 1 + 12 * s + RING_NET_SLOTS[at + 1]!;
 }
 
 /**
@@ -848,9 +1087,18 @@ function loadRingNet(
  * 1/LEAF_CELLS of the ptex face (the shortest segment), or the ring's last block. What is left, the sub-cell at the vertex below that level,
  * is estimated: it takes the last level's side lengths, and the culling tests take the vertex's
  * limit point and normal. Into RING_BOUND: B, behind (0 or 1), then per side k the side's M and
- * length. `st` null: no culling (a side walk).
+ * length — the length only for the sides in the mask `lengths` (the factors read a side's length
+ * where its face owns the edge; 0 elsewhere). `st` null: no culling (a side walk).
  */
-function ringLeafBound(nets: ControlNets, s: AdaptiveSettings, st: CullState | null, margin: number, backCos: number, leaf: number): void {
+function ringLeafBound(
+  nets: ControlNets,
+  s: AdaptiveSettings,
+  st: CullState | null,
+  margin: number,
+  backCos: number,
+  leaf: number,
+  lengths: number,
+): void {
   const d = nets.descent;
   const cell = LEAVES[4 * leaf]!;
   const Nc = LEAVES[4 * leaf + 1]!;
@@ -868,10 +1116,12 @@ function ringLeafBound(nets: ControlNets, s: AdaptiveSettings, st: CullState | n
   const ox = CORNER_X[k0]!;
   const oy = CORNER_Y[k0]!;
   const out = RING_BOUND;
-  out.fill(0);
-  const last = RING_LAST.fill(0);
+  for (let k = 0; k < 10; k++) out[k] = 0;
+  const last = RING_LAST;
+  for (let k = 0; k < 4; k++) last[k] = 0;
   let need = 0;
   let behind = 0;
+  const P = nets.points;
   for (let block = 0; block + 1 < blocks; block++) {
     // The sub-cell at the vertex (size zc, its corner k0 at the cell's) and its three patches of size z.
     const zc = 1 / (1 << block);
@@ -880,9 +1130,9 @@ function ringLeafBound(nets: ControlNets, s: AdaptiveSettings, st: CullState | n
       if (QUADRANT_CORNER[q] === k0) continue;
       const qx = q & 1;
       const qy = q >> 1;
-      loadRingNet(nets, first, size, i, im, ip, ip2, block + 1, k0, qx, qy);
-      if (st) netCull(st, s, margin, backCos);
-      if (!projectNet(s.viewProjection, s.width, s.height)) behind = 1;
+      loadRingNet(first, size, i, im, ip, ip2, block + 1, k0, qx, qy);
+      if (!projectNet(s, P)) behind = 1;
+      if (st) netCull(st, s, backCos, P);
       netLineBounds(NO_SHARPNESS, 0);
       const scale = 1 / (z * z);
       out[0] = Math.max(out[0]!, scale * netFaceBound());
@@ -892,10 +1142,11 @@ function ringLeafBound(nets: ControlNets, s: AdaptiveSettings, st: CullState | n
       const on = (y0 === 0 ? 1 : 0) | (x0 + z === 1 ? 2 : 0) | (y0 + z === 1 ? 4 : 0) | (x0 === 0 ? 8 : 0);
       for (let k = 0; k < 4; k++) {
         if (!(on & (1 << k))) continue;
-        netSideBound(k, NO_SHARPNESS, 0, SIDE);
-        out[2 + k] = Math.max(out[2 + k]!, scale * SIDE[0]!);
-        out[6 + k] = out[6 + k]! + SIDE[1]!;
-        last[k] = SIDE[1]!;
+        out[2 + k] = Math.max(out[2 + k]!, scale * netSideM(k));
+        if (!(lengths & (1 << k))) continue;
+        const len = netSideLength(k, NO_SHARPNESS, 0);
+        out[6 + k] = out[6 + k]! + len;
+        last[k] = len;
       }
     }
     need = Math.max(need, out[0]!, out[2]!, out[3]!, out[4]!, out[5]!);
@@ -906,7 +1157,6 @@ function ringLeafBound(nets: ControlNets, s: AdaptiveSettings, st: CullState | n
   out[6 + ((k0 + 3) & 3)] = out[6 + ((k0 + 3) & 3)]! + last[(k0 + 3) & 3]!;
   if (st) {
     const ev = first + blocks * size;
-    const P = nets.points;
     cullPoint(st, s.viewProjection, margin, P[3 * ev]!, P[3 * ev + 1]!, P[3 * ev + 2]!);
     const nv = ev + RING_NORMAL_SLOT;
     cullNormal(st, s.eye, backCos, P[3 * ev]!, P[3 * ev + 1]!, P[3 * ev + 2]!, P[3 * nv]!, P[3 * nv + 1]!, P[3 * nv + 2]!);
@@ -919,7 +1169,6 @@ const RING_BOUND = new Float64Array(10);
 const RING_LAST = new Float64Array(4);
 const SAMPLE = new Float64Array(12);
 const PX = new Float64Array(18);
-const SIDE = new Float64Array(2);
 /** cellSideEstimate's and cellFaceEstimate's results. */
 const ESTIMATE = new Float64Array(3);
 
@@ -993,7 +1242,7 @@ function sampleAt(nets: ControlNets, p: number, u: number, v: number): void {
 /**
  * What a face's walk measured on its stored patches, for the walks of its sides (one thread's
  * state): a patch lies on its face's walk and on the walks of up to 4 of its sides, which read
- * its net's bounds (netLineBounds), its side lengths (netSideBound) and whether it reaches behind
+ * its net's bounds (netLineBounds), its side lengths (netSideLength) and whether it reaches behind
  * the eye from here instead of loading and projecting the net again — the same calls on the same
  * net, so the same numbers. By patch id; `stamp` marks the entries of the current `pass`.
  */
@@ -1002,14 +1251,16 @@ const NET_CACHE = {
   stamp: new Int32Array(0),
   /** M_uu, M_vv, M_uv per patch. */
   bounds: new Float64Array(0),
-  /** The length of side k (netSideBound) per patch, 4 each. */
+  /** The length of side k (netSideLength) per patch, 4 each; kept for the sides whose edge the face owns. */
   len: new Float64Array(0),
   /** Bit k: side k's length is kept; bit 4: a point of the net is behind the eye. */
   flags: new Uint8Array(0),
 };
 
 /** A new pass over the net cache (sized for `patches`): every entry of an earlier pass is stale. */
-function newNetPass(patches: number): void {
+function newNetPass(patches: number, margin: number): void {
+  POINT_CACHE.id.fill(-1);
+  POINT_CACHE.margin = margin;
   const c = NET_CACHE;
   if (c.stamp.length < patches) {
     c.stamp = new Int32Array(patches);
@@ -1028,11 +1279,13 @@ function newNetPass(patches: number): void {
  * eye, into SIDE_BOUND. A quad's side k is side k of its ptex face; a triangle's or n-gon's, side
  * 0 of sub-face k and side 3 of the next. A patch the face's walk measured comes from NET_CACHE.
  */
-function faceSideBound(plan: Plan, base: Level, nets: ControlNets, s: AdaptiveSettings, f: number, k: number): void {
+function faceSideBound(plan: Plan, base: Level, layout: TessLayout, nets: ControlNets, s: AdaptiveSettings, f: number, k: number): void {
   const d = nets.descent;
   const sh = d.patchSharpness;
   const cache = NET_CACHE;
   const n = base.faceOffsets[f + 1]! - base.faceOffsets[f]!;
+  // The factors read a side's length from the edge's owner alone (factorsFromBounds): 0 elsewhere.
+  const wantLength = layout.edgeOwner[base.faceEdges[base.faceOffsets[f]! + k]!] === f;
   const p0 = plan.facePtexOffset[f]!;
   let behind = 0;
   let bound = 0;
@@ -1056,27 +1309,27 @@ function faceSideBound(plan: Plan, base: Level, nets: ControlNets, s: AdaptiveSe
           if (cache.stamp[pid] === cache.pass && cache.flags[pid]! & (1 << sk)) {
             if (cache.flags[pid]! & 16) behind = 1;
             M = (sk === 0 || sk === 2 ? cache.bounds[3 * pid]! : cache.bounds[3 * pid + 1]!) + 2 * cache.bounds[3 * pid + 2]!;
-            len += cache.len[4 * pid + sk]!;
+            if (wantLength) len += cache.len[4 * pid + sk]!;
           } else {
             loadNet(nets, pid);
-            if (!projectNet(s.viewProjection, s.width, s.height)) behind = 1;
+            if (!projectNet(s, nets.points)) behind = 1;
             netLineBounds(sh, 4 * pid);
-            netSideBound(sk, sh, 4 * pid, SIDE);
-            M = SIDE[0]!;
-            len += SIDE[1]!;
+            M = netSideM(sk);
+            if (wantLength) len += netSideLength(sk, sh, 4 * pid);
           }
         } else if (d.cells[cell] === CellKind.Ring) {
           const at = ringCached(p, cell);
-          if (at < 0) ringLeafBound(nets, s, null, 0, 0, l);
-          const r = at < 0 ? RING_BOUND : RING_CACHE.data.subarray(10 * at, 10 * at + 10);
-          if (r[1]) behind = 1;
-          M = r[2 + sk]!;
-          len += r[6 + sk]!;
+          if (at < 0) ringLeafBound(nets, s, null, 0, 0, l, wantLength ? 1 << sk : 0);
+          const r = at < 0 ? RING_BOUND : RING_CACHE.data;
+          const r0 = at < 0 ? 0 : 10 * at;
+          if (r[r0 + 1]) behind = 1;
+          M = r[r0 + 2 + sk]!;
+          if (wantLength) len += r[r0 + 6 + sk]!;
         } else {
           cellSideEstimate(nets, s, p, l, sk);
           if (ESTIMATE[2]) behind = 1;
           M = ESTIMATE[0]!;
-          len += ESTIMATE[1]!;
+          if (wantLength) len += ESTIMATE[1]!;
         }
         bound = Math.max(bound, c * c * Nc * Nc * M);
       }
@@ -1154,7 +1407,7 @@ export function boundFaces(
   const backCos = s.cull === false ? 2 : (s.backfaceCos ?? ADAPTIVE_DEFAULTS.backfaceCos);
   const d = nets.descent;
   const sh = d.patchSharpness;
-  newNetPass(sh.length >> 2);
+  newNetPass(sh.length >> 2, margin);
   const cache = NET_CACHE;
   const st: CullState = { outside: 0b111111, allBack: true };
   for (let f = f0; f < f1; f++) {
@@ -1165,6 +1418,8 @@ export function boundFaces(
     const domains = n === 4 ? 1 : n;
     // The sides whose walks come after this one: a quad's 4, sides 0 and 3 of a sub-face.
     const walked = n === 4 ? 0b1111 : 0b1001;
+    const owner = layout.edgeOwner;
+    const E = base.faceEdges;
     st.outside = 0b111111;
     st.allBack = true;
     newFaceSamples();
@@ -1173,36 +1428,41 @@ export function boundFaces(
     for (let c = 0; c < domains; c++) {
       const p = p0 + c;
       const N = 1 << plan.ptexDepth[p]!;
+      // The walked sides whose lengths the factors read (the owner's; a sub-face's side 0 is half of edge c, side 3 of edge c − 1).
+      const owned =
+        n === 4
+          ? (owner[E[o]!] === f ? 1 : 0) |
+            (owner[E[o + 1]!] === f ? 2 : 0) |
+            (owner[E[o + 2]!] === f ? 4 : 0) |
+            (owner[E[o + 3]!] === f ? 8 : 0)
+          : (owner[E[o + c]!] === f ? 1 : 0) | (owner[E[o + ((c + n - 1) % n)]!] === f ? 8 : 0);
       for (let r = 0; r < N * N; r++) {
         const leaves = cellLeaves(d, d.regionCell[plan.ptexRegionOffset[p]! + r]!, N, r % N, Math.floor(r / N), -1, LEAVES);
         for (let l = 0; l < leaves; l++) {
           const cell = LEAVES[4 * l]!;
           const Nc = LEAVES[4 * l + 1]!;
           let B = 0;
+          const x = LEAVES[4 * l + 2]!;
+          const y = LEAVES[4 * l + 3]!;
+          // The walked sides this leaf is on.
+          const on = walked & ((y === 0 ? 1 : 0) | (x === Nc - 1 ? 2 : 0) | (y === Nc - 1 ? 4 : 0) | (x === 0 ? 8 : 0));
           if (d.cells[cell] === CellKind.Patch) {
             const pid = d.cells[cell + 1]!;
             loadNet(nets, pid);
-            netCull(st, s, margin, backCos);
-            const front = projectNet(s.viewProjection, s.width, s.height);
+            const front = projectNet(s, nets.points);
+            netCull(st, s, backCos, nets.points);
             if (!front) behind = true;
             netLineBounds(sh, 4 * pid);
             B = netFaceBound();
-            // Kept for the side walks: the bounds, and the lengths of the walked sides this leaf is on.
-            const x = LEAVES[4 * l + 2]!;
-            const y = LEAVES[4 * l + 3]!;
-            const on = walked & ((y === 0 ? 1 : 0) | (x === Nc - 1 ? 2 : 0) | (y === Nc - 1 ? 4 : 0) | (x === 0 ? 8 : 0));
+            // Kept for the side walks: the bounds, and the lengths of the owned walked sides this leaf is on.
             cache.stamp[pid] = cache.pass;
             cache.bounds[3 * pid] = NET_BOUNDS[0]!;
             cache.bounds[3 * pid + 1] = NET_BOUNDS[1]!;
             cache.bounds[3 * pid + 2] = NET_BOUNDS[2]!;
-            for (let k = 0; k < 4; k++) {
-              if (!(on & (1 << k))) continue;
-              netSideBound(k, sh, 4 * pid, SIDE);
-              cache.len[4 * pid + k] = SIDE[1]!;
-            }
+            for (let k = 0; k < 4; k++) if (on & owned & (1 << k)) cache.len[4 * pid + k] = netSideLength(k, sh, 4 * pid);
             cache.flags[pid] = on | (front ? 0 : 16);
           } else if (d.cells[cell] === CellKind.Ring) {
-            ringLeafBound(nets, s, st, margin, backCos, l);
+            ringLeafBound(nets, s, st, margin, backCos, l, on & owned);
             if (RING_BOUND[1]) behind = true;
             B = RING_BOUND[0]!;
             keepRing(p, cell);
@@ -1219,7 +1479,7 @@ export function boundFaces(
     out.face[f] = bound;
     out.faceFlags[f] = (behind ? 1 : 0) | (culled ? 2 : 0) | 4;
     for (let k = 0; k < n; k++) {
-      faceSideBound(plan, base, nets, s, f, k);
+      faceSideBound(plan, base, layout, nets, s, f, k);
       out.side[o + k] = SIDE_BOUND[0]!;
       out.sideLength[o + k] = SIDE_BOUND[1]!;
       out.sideBehind[o + k] = SIDE_BOUND[2]!;
@@ -1291,7 +1551,7 @@ export function factorsFromBounds(base: Level, layout: TessLayout, s: AdaptiveSe
  * is walked region by region (its 2^depth × 2^depth regions, plan.ptexDepth) and each region down
  * its cell tree (cellLeaves):
  * - a leaf that is a stored patch (every one away from the extraordinary vertices) is measured on
- *   its control net, projected to pixels: netFaceBound for a face, netSideBound for an edge. A
+ *   its control net, projected to pixels: netFaceBound for a face, netSideM and netSideLength for an edge. A
  *   leaf of parameter size 1/N, over which a chord spans 1/k of the ptex face, deviates by at
  *   most N² M / (8 k²) (M in the leaf's own units), so k = ⌈√(N² M / 8ε)⌉; a half edge of a
  *   triangle or n-gon spans half the edge (×4 under the root). The net's hull holds the patch, so

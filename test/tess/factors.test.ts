@@ -10,7 +10,7 @@ import { describe, expect, test } from 'vitest';
 import { curveWeights } from '../../src/eval/bspline.js';
 import { DescentEvaluator } from '../../src/eval/descentEval.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
-import { type Camera, viewProjection } from '../../src/gpu/camera.js';
+import { type Camera, bounds, frameCamera, viewProjection } from '../../src/gpu/camera.js';
 import { BUILTIN_CAGES } from '../../src/mesh/builtin.js';
 import type { Cage } from '../../src/mesh/cage.js';
 import { parseObj } from '../../src/mesh/obj.js';
@@ -26,7 +26,11 @@ import {
   boundFaces,
   cullSlopes,
   curveBound,
+  edgeSampleParam,
+  projectedNetBounds,
+  ringNetSlot,
 } from '../../src/tess/factors.js';
+import { QUADRANT_CORNER, ringPatchLattice, ringSlotAround } from '../../src/plan/sectorRing.js';
 import { displacementBound } from '../../src/eval/displacement.js';
 import { tessLayout } from '../../src/tess/uniform.js';
 import { buildTopology } from '../../src/topology/build.js';
@@ -259,4 +263,136 @@ describe('factors from bounds: models and shared shapes', () => {
       }
     }
   });
+
+  // netLineBounds takes nets without a semisharp line by a shorter road (one root of the largest
+  // squared second difference per direction, the pixel phantoms inline): it must give the
+  // numbers of curveBound over the rows and columns and of the largest twist, bit for bit, for
+  // smooth and infinitely sharp ends — and semisharp nets keep curveBound itself.
+  test('the net bounds: curveBound over the rows and columns and the largest twist, bit for bit, whatever the sharpness', () => {
+    let x = 11;
+    const rnd = () => (x = (x * 1103515245 + 12345) >>> 0) / 2 ** 32;
+    const out = new Float64Array(3);
+    const line = new Float64Array(8);
+    for (const sh of [
+      [0, 0, 0, 0],
+      [10, 0, 0, 0],
+      [0, 10, 0, 10],
+      [10, 10, 10, 10],
+      [0, 0, 10, 0],
+      [2.5, 0, 0, 0],
+      [0, 0, 1.5, 10],
+      [0.5, 3, 0, 0],
+    ]) {
+      for (let trial = 0; trial < 50; trial++) {
+        const px = Float64Array.from({ length: 32 }, () => 1000 * rnd());
+        projectedNetBounds(px, sh, out);
+        let muu = 0;
+        let mvv = 0;
+        for (let r = 0; r < 4; r++) {
+          for (let i = 0; i < 4; i++) (line[2 * i] = px[2 * (4 * r + i)]!), (line[2 * i + 1] = px[2 * (4 * r + i) + 1]!);
+          muu = Math.max(muu, curveBound(line, sh[0]!, sh[1]!));
+          for (let j = 0; j < 4; j++) (line[2 * j] = px[2 * (4 * j + r)]!), (line[2 * j + 1] = px[2 * (4 * j + r) + 1]!);
+          mvv = Math.max(mvv, curveBound(line, sh[2]!, sh[3]!));
+        }
+        let muv = 0;
+        for (let j = 0; j < 3; j++) {
+          for (let i = 0; i < 3; i++) {
+            const a = 2 * (4 * j + i);
+            const tx = px[a + 10]! - px[a + 8]! - px[a + 2]! + px[a]!;
+            const ty = px[a + 11]! - px[a + 9]! - px[a + 3]! + px[a + 1]!;
+            muv = Math.max(muv, Math.sqrt(tx * tx + ty * ty));
+          }
+        }
+        expect([...out], `sharpness ${sh}`).toEqual([muu, mvv, muv]);
+      }
+    }
+  });
+
+  // loadRingNet names a ring patch's points from a table made once (RING_NET_SLOTS): it must
+  // name the slots ringSlotAround gives for ringPatchLattice's (a, b), for every corner, quadrant
+  // off the EV, grid point, valence and sector.
+  test('ringNetSlot: ringSlotAround of ringPatchLattice, every corner, quadrant, point, valence and sector', () => {
+    const lattice = new Int32Array(32);
+    let checked = 0;
+    for (let n = 3; n <= 9; n++) {
+      for (let i = 0; i < n; i++) {
+        const im = (i + n - 1) % n;
+        const ip = (i + 1) % n;
+        const ip2 = (i + 2) % n;
+        for (let k0 = 0; k0 < 4; k0++) {
+          for (let q = 0; q < 4; q++) {
+            // The quadrant at the EV is the next block's, never a patch of this one (ringLeafBound skips it).
+            if (QUADRANT_CORNER[q] === k0) continue;
+            ringPatchLattice(k0, q & 1, q >> 1, lattice);
+            for (let g = 0; g < 16; g++) {
+              const want = ringSlotAround(i, im, ip, ip2, lattice[2 * g]!, lattice[2 * g + 1]!);
+              expect(ringNetSlot(k0, q & 1, q >> 1, g, i, im, ip, ip2), `n ${n} i ${i} k0 ${k0} q ${q} g ${g}`).toBe(want);
+              checked++;
+            }
+          }
+        }
+      }
+    }
+    expect(checked).toBe(3 * 4 * 16 * 42);
+  });
+
+  // The factors read a side's length from the face that owns its edge alone (factorsFromBounds),
+  // so boundFaces measures those lengths only: an owned side of a face in front of the eye has
+  // its chord length, every other side 0 — quads, triangles and n-gons (a sub-face's sides 0 and
+  // 3 are halves of two edges). The chords of a side's leaves join points of the projected edge
+  // curve (to the perspective's difference, and at an extraordinary vertex the ring's last
+  // sub-cell is estimated), so their sum lies about between the distance of the edge's projected
+  // ends and the projected curve's length: within half and 1.5× of them here.
+  test.each(
+    mutationSample(
+      ['models/suzanne.obj', 'opensubdiv/catmark_fan.obj', 'opensubdiv/catmark_smoothtris0.obj', 'opensubdiv/catmark_pyramid.obj'],
+      ['opensubdiv/catmark_fan.obj'],
+    ),
+  )(
+    '%s: side lengths measured where the face owns the edge, 0 elsewhere',
+    (path) => {
+      const s = setup(parseObj(readFileSync(shared(path), 'utf8')).cage);
+      const cam = frameCamera(bounds(s.cage.positions).min, bounds(s.cage.positions).max, W, H);
+      const vp = viewProjection(cam, W, H);
+      const settings = { viewProjection: vp, eye: cam.eye, width: W, height: H, errorPx: 0.5 };
+      const out = allocateFaceBounds(s.base);
+      boundFaces(s.plan, s.base, s.layout, s.de, settings, 0, s.base.numFaces, out);
+      const sample = new Float64Array(12);
+      const pixel = (f: number, k: number, t: number): [number, number] => {
+        const [p, u, v] = edgeSampleParam(s.plan, s.base, f, k, t);
+        s.de.evaluate(p, u, v, sample);
+        const [x, y, z] = [sample[0]!, sample[1]!, sample[2]!];
+        const w = vp[3]! * x + vp[7]! * y + vp[11]! * z + vp[15]!;
+        return [
+          ((vp[0]! * x + vp[4]! * y + vp[8]! * z + vp[12]!) / w) * 0.5 * W,
+          ((vp[1]! * x + vp[5]! * y + vp[9]! * z + vp[13]!) / w) * 0.5 * H,
+        ];
+      };
+      let owned = 0;
+      for (let f = 0; f < s.base.numFaces; f++) {
+        if (!s.layout.faceUsed[f] || out.faceFlags[f]! & 1) continue;
+        const o = s.base.faceOffsets[f]!;
+        for (let k = 0; k < s.base.faceOffsets[f + 1]! - o; k++) {
+          const len = out.sideLength[o + k]!;
+          if (s.layout.edgeOwner[s.base.faceEdges[o + k]!] !== f) {
+            expect(len, `${path} face ${f} side ${k}`).toBe(0);
+            continue;
+          }
+          owned++;
+          const [x0, y0] = pixel(f, k, 0);
+          const [x1, y1] = pixel(f, k, 1);
+          let arc = 0;
+          for (let i = 0, [xa, ya] = [x0, y0]; i < 64; i++) {
+            const [xb, yb] = pixel(f, k, (i + 1) / 64);
+            arc += Math.hypot(xb - xa, yb - ya);
+            [xa, ya] = [xb, yb];
+          }
+          expect(len, `${path} face ${f} side ${k}`).toBeGreaterThanOrEqual(0.5 * Math.hypot(x1 - x0, y1 - y0));
+          expect(len, `${path} face ${f} side ${k}`).toBeLessThanOrEqual(1.5 * arc + 1e-9);
+        }
+      }
+      expect(owned).toBeGreaterThan(4);
+    },
+    120_000,
+  );
 });

@@ -365,7 +365,7 @@ fn netBounds(sh: vec4f) -> vec3f {
   return vec3f(muu, mvv, muv);
 }
 
-// The chord length in pixels of the projected net's boundary curve on local side k (netSideBound's length).
+// The chord length in pixels of the projected net's boundary curve on local side k (tess/factors.ts netSideLength).
 fn netSideLength(k: u32, sh: vec4f) -> f32 {
   let alongU = k == 0u || k == 2u;
   let across = curveWeights(select(0.0, 1.0, k == 1u || k == 2u), select(sh.x, sh.z, alongU), select(sh.y, sh.w, alongU));
