@@ -436,9 +436,10 @@ function loadNet(nets: ControlNets, pid: number): void {
  */
 const POINT_SLOTS = 1 << 15;
 const POINT_CACHE = {
-  id: new Int32Array(POINT_SLOTS).fill(-1),
-  px: new Float64Array(2 * POINT_SLOTS),
-  bits: new Uint8Array(POINT_SLOTS),
+  // Allocated by the first pass (newNetPass): 672 KB a thread.
+  id: new Int32Array(0),
+  px: new Float64Array(0),
+  bits: new Uint8Array(0),
   /** The pass's frustum margin (the bits'). */
   margin: 0,
 };
@@ -679,8 +680,8 @@ function netLineBounds(sh: ArrayLike<number>, at: number): void {
 /**
  * max over the 4 lines of NET_PX in one direction of curveBound without a semisharp end: each
  * line's pixel polygon with its phantom ends (curvePhantoms, where `phantomA` / `phantomB`: an
- * infinitely sharp end), its secondDifference. Point i of line l is at 2·(l·across + i·along)/2
- * (rows: along 2, across 8; columns: along 8, across 2). The largest of the 8 lengths is taken
+ * infinitely sharp end), its secondDifference. Point i of line l has its x at NET_PX[l·across +
+ * i·along], its y next to it (rows: along 2, across 8; columns: along 8, across 2). The largest of the 8 lengths is taken
  * as √ of the largest of their squares: √ is correctly rounded, so monotonic, and
  * max(√a, √b) = √max(a, b) exactly — one root instead of 8, the same number.
  */
@@ -1259,8 +1260,14 @@ const NET_CACHE = {
 
 /** A new pass over the net cache (sized for `patches`): every entry of an earlier pass is stale. */
 function newNetPass(patches: number, margin: number): void {
-  POINT_CACHE.id.fill(-1);
-  POINT_CACHE.margin = margin;
+  const pc = POINT_CACHE;
+  if (pc.id.length === 0) {
+    pc.id = new Int32Array(POINT_SLOTS);
+    pc.px = new Float64Array(2 * POINT_SLOTS);
+    pc.bits = new Uint8Array(POINT_SLOTS);
+  }
+  pc.id.fill(-1);
+  pc.margin = margin;
   const c = NET_CACHE;
   if (c.stamp.length < patches) {
     c.stamp = new Int32Array(patches);
