@@ -329,7 +329,7 @@ export function scaleFactors(base: Level, layout: TessLayout, factors: AdaptiveF
 
 /**
  * What the bound path reads (DescentEvaluator): the plan's stored patches (16 point ids and 4
- * line sharpnesses each, `Descent.patchPoints` / `patchSharpness`), the points they index
+ * line sharpnesses each, `Descent.patchPoints` / `patchSharpnessRows`), the points they index
  * (`points`, x y z per plan point) and the surface itself, for the regions that are no patch.
  */
 export interface ControlNets {
@@ -400,11 +400,12 @@ function loadNet(nets: ControlNets, pid: number): void {
     NET_ID[g] = id;
     if (id < 0) missing = true;
   }
-  const sh = 4 * pid;
-  const u0 = isInfinite(d.patchSharpness[sh]!);
-  const u1 = isInfinite(d.patchSharpness[sh + 1]!);
-  const v0 = isInfinite(d.patchSharpness[sh + 2]!);
-  const v1 = isInfinite(d.patchSharpness[sh + 3]!);
+  const rows = d.patchSharpnessRows;
+  const sh = d.patchSharpnessOffsets[pid]!;
+  const u0 = isInfinite(rows[sh]!);
+  const u1 = isInfinite(rows[sh + 1]!);
+  const v0 = isInfinite(rows[sh + 2]!);
+  const v1 = isInfinite(rows[sh + 3]!);
   netLoaded = false;
   if (!(missing || u0 || u1 || v0 || v1)) return;
   for (let g = 0; g < 16; g++) {
@@ -1288,7 +1289,8 @@ function newNetPass(patches: number, margin: number): void {
  */
 function faceSideBound(plan: Plan, base: Level, layout: TessLayout, nets: ControlNets, s: AdaptiveSettings, f: number, k: number): void {
   const d = nets.descent;
-  const sh = d.patchSharpness;
+  const sh = d.patchSharpnessRows;
+  const shAt = d.patchSharpnessOffsets;
   const cache = NET_CACHE;
   const n = base.faceOffsets[f + 1]! - base.faceOffsets[f]!;
   // The factors read a side's length from the edge's owner alone (factorsFromBounds): 0 elsewhere.
@@ -1320,9 +1322,9 @@ function faceSideBound(plan: Plan, base: Level, layout: TessLayout, nets: Contro
           } else {
             loadNet(nets, pid);
             if (!projectNet(s, nets.points)) behind = 1;
-            netLineBounds(sh, 4 * pid);
+            netLineBounds(sh, shAt[pid]!);
             M = netSideM(sk);
-            if (wantLength) len += netSideLength(sk, sh, 4 * pid);
+            if (wantLength) len += netSideLength(sk, sh, shAt[pid]!);
           }
         } else if (d.cells[cell] === CellKind.Ring) {
           const at = ringCached(p, cell);
@@ -1413,8 +1415,9 @@ export function boundFaces(
   const margin = s.cull === false ? -1 : (s.cullMargin ?? ADAPTIVE_DEFAULTS.cullMargin);
   const backCos = s.cull === false ? 2 : (s.backfaceCos ?? ADAPTIVE_DEFAULTS.backfaceCos);
   const d = nets.descent;
-  const sh = d.patchSharpness;
-  newNetPass(sh.length >> 2, margin);
+  const sh = d.patchSharpnessRows;
+  const shAt = d.patchSharpnessOffsets;
+  newNetPass(shAt.length, margin);
   const cache = NET_CACHE;
   const st: CullState = { outside: 0b111111, allBack: true };
   for (let f = f0; f < f1; f++) {
@@ -1459,14 +1462,14 @@ export function boundFaces(
             const front = projectNet(s, nets.points);
             netCull(st, s, backCos, nets.points);
             if (!front) behind = true;
-            netLineBounds(sh, 4 * pid);
+            netLineBounds(sh, shAt[pid]!);
             B = netFaceBound();
             // Kept for the side walks: the bounds, and the lengths of the owned walked sides this leaf is on.
             cache.stamp[pid] = cache.pass;
             cache.bounds[3 * pid] = NET_BOUNDS[0]!;
             cache.bounds[3 * pid + 1] = NET_BOUNDS[1]!;
             cache.bounds[3 * pid + 2] = NET_BOUNDS[2]!;
-            for (let k = 0; k < 4; k++) if (on & owned & (1 << k)) cache.len[4 * pid + k] = netSideLength(k, sh, 4 * pid);
+            for (let k = 0; k < 4; k++) if (on & owned & (1 << k)) cache.len[4 * pid + k] = netSideLength(k, sh, shAt[pid]!);
             cache.flags[pid] = on | (front ? 0 : 16);
           } else if (d.cells[cell] === CellKind.Ring) {
             ringLeafBound(nets, s, st, margin, backCos, l, on & owned);
