@@ -228,7 +228,7 @@ export function parsePfm(bytes: Uint8Array, file = 'map.pfm'): DisplacementMap {
   const width = Number(token());
   const height = Number(token());
   const scale = Number(token());
-  p++; // the single whitespace byte before the data
+  p = Math.min(p + 1, bytes.length); // the single whitespace byte before the data (none at the end of a bare header)
   if (!(Number.isInteger(width) && Number.isInteger(height) && width >= 1 && height >= 1 && width <= 16384 && height <= 16384))
     fail(`bad size ${width}×${height}`);
   if (!Number.isFinite(scale) || scale === 0) fail(`bad scale '${scale}'`);

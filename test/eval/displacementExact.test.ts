@@ -134,7 +134,8 @@ describe('validation and bounds', () => {
     expect(e({ channels: 2, data: new Float32Array(8) }, true).message).toBe(
       'vector displacement needs a map with 3 channels (RGB), this one has 2',
     );
-    expect(e({ width: 1.5 }).kind).toBe('option');
+    for (const m of [{ width: 1.5 }, { data: new Float32Array(5) }]) expect(e(m).kind).toBe('option');
+    expect(e({ channels: 2, data: new Float32Array(8) }, true).kind).toBe('option');
     // 1 × 1 and 3 channels for vectors are fine.
     validateDisplacementMap({ width: 1, height: 1, channels: 3, data: new Float32Array(3) }, true);
     validateDisplacementMap({ width: 1, height: 1, channels: 1, data: new Float32Array(1) }, false);
@@ -158,7 +159,9 @@ describe('validation and bounds', () => {
 });
 
 describe('DisplacedEvaluator.point: the displaced point over a known frame', () => {
-  const N = unit([1, 2, 2]);
+  // N not orthogonal to Pu and Pv (a stand-in, as the exact corner normal beside the finest
+  // level's derivatives is): T must be made orthogonal to it.
+  const N = unit([1, 2, 3]);
   const P0: V3 = [0.5, -1, 2];
   const Pu: V3 = [2, 0, -1];
   const Pv: V3 = [0.5, 1, -1.25];
@@ -221,6 +224,8 @@ describe('DisplacedEvaluator.point: the displaced point over a known frame', () 
 
   it('refuses a non-finite scale or mid-level, word for word', () => {
     const uvs = linearUVs(1, 0, 0, 1);
+    expect(thrown(() => new DisplacedEvaluator(pos, uvs, constant(1), { mid: Number.NaN })).kind).toBe('option');
+    expect(thrown(() => new DisplacedEvaluator(pos, uvs, constant(1), { scale: Infinity })).kind).toBe('option');
     expect(thrown(() => new DisplacedEvaluator(pos, uvs, constant(1), { mid: Infinity })).message).toBe(
       'displacement mid-level must be a finite number, got Infinity',
     );
@@ -345,6 +350,9 @@ describe('PFM', () => {
       "m.pfm: not a PFM file (magic 'P6', expected PF or Pf) (PFM float map)",
     );
     expect(e(new TextEncoder().encode('P6aaaaaaaaaa 1 1')).message).toContain("magic 'P6aaaaaa'");
+    expect(e(new TextEncoder().encode('P6')).kind).toBe('parse');
+    // A bare header, without the whitespace byte before the data: no data, not −1 bytes of it.
+    expect(e(new TextEncoder().encode('Pf\n1 1\n-1')).message).toBe('m.pfm: data is short: 0 bytes for 1×1×1 floats (PFM float map)');
     expect(e(pfm('Pf\n0 1\n-1\n', [], true)).message).toBe('m.pfm: bad size 0×1 (PFM float map)');
     expect(e(pfm('Pf\n1 0\n-1\n', [], true)).message).toBe('m.pfm: bad size 1×0 (PFM float map)');
     expect(e(pfm('Pf\n1.5 1\n-1\n', [0], true)).message).toBe('m.pfm: bad size 1.5×1 (PFM float map)');
@@ -382,9 +390,8 @@ describe('PFM', () => {
     const view = new DataView(bytes.buffer, head.length);
     expect([0, 1, 2, 3].map((i) => view.getFloat32(4 * i, true))).toEqual([3, 4, 1, 2]);
     expect(new TextDecoder().decode(encodePfm(constant(1, 2, 3)).subarray(0, 9))).toBe('PF\n1 1\n-1');
-    expect(thrown(() => encodePfm({ width: 1, height: 1, channels: 2, data: new Float32Array(2) })).message).toBe(
-      'PFM holds 1 or 3 channels, not 2',
-    );
+    const two = thrown(() => encodePfm({ width: 1, height: 1, channels: 2, data: new Float32Array(2) }));
+    expect([two.kind, two.message]).toEqual(['option', 'PFM holds 1 or 3 channels, not 2']);
   });
 });
 
@@ -417,6 +424,7 @@ describe('maps from decoded images', () => {
     const v = mapFromRgba(rgba, 1, 2, true);
     expect([v.width, v.height, v.channels]).toEqual([1, 2, 3]);
     expect(Array.from(v.data)).toEqual([1, -1, (2 * 51) / 255 - 1, -1, 1, (2 * 102) / 255 - 1].map(Math.fround));
-    expect(thrown(() => mapFromRgba(rgba, 2, 2, false)).message).toBe('image: 8 bytes for 2×2 RGBA pixels');
+    const short = thrown(() => mapFromRgba(rgba, 2, 2, false));
+    expect([short.kind, short.message]).toEqual(['option', 'image: 8 bytes for 2×2 RGBA pixels']);
   });
 });

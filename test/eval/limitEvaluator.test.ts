@@ -13,7 +13,11 @@ import { LimitEvaluator, evaluateLimit } from '../../src/eval/limit.js';
 import { cubeCage, gridCage, poleCage, pyramidCage } from '../../src/mesh/builtin.js';
 import type { Cage } from '../../src/mesh/cage.js';
 import { buildPlan } from '../../src/plan/plan.js';
-import { thrown } from '../helpers.js';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { parseObj } from '../../src/mesh/obj.js';
+import { repoRoot } from '../conformance/osdResult.js';
+import { mutationSample, thrown } from '../helpers.js';
 
 /** Grid samples and samples toward every corner (2^-1 … 2^-12), as the conformance test takes them. */
 function sites(): [number, number][] {
@@ -51,7 +55,9 @@ const CAGES: [string, () => Cage][] = [
 ];
 
 describe('meshFinestLevel', () => {
-  it.each(CAGES)('%s: level L for every local mesh is the plan built with finest level L', (_name, make) => {
+  // Under `make mutation` (CCSUBDIV_MUTATION=1) two of the four cages (test/helpers.ts mutationSample).
+  const cages = mutationSample(CAGES, [CAGES[0]!, CAGES[2]!]);
+  it.each(cages)('%s: level L for every local mesh is the plan built with finest level L', (_name, make) => {
     const cage = make();
     const plan = buildPlan(cage);
     const meshes = plan.localVertexOffsets.length - 1;
@@ -95,6 +101,8 @@ describe('the local-mesh cache and setCage', () => {
     const cage = cubeCage();
     const ev = new LimitEvaluator(buildPlan(cage), cage.positions);
     const out = new Float64Array(12);
+    expect(ev.numPtexFaces).toBe(6);
+    expect(new LimitEvaluator(buildPlan(pyramidCage()), pyramidCage().positions).numPtexFaces).toBe(13);
     expect(ev.localVerticesBuilt).toBe(0);
     ev.evaluate(0, 0.01, 0.01, out);
     const once = ev.localVerticesBuilt;
@@ -216,5 +224,82 @@ describe('a corner whose one-sided tangents vanish (boundary corners with one fa
     // Away from the grid's corners nothing is near-degenerate.
     ev.evaluate(0, 0.5, 0.5, corner);
     expect(ev.lastSampleNearDegenerate).toBe(false);
+  });
+});
+
+describe('lastSampleNearDegenerate', () => {
+  const shared = (name: string) => {
+    const file = join(repoRoot, '..', 'shared', 'meshes', 'opensubdiv', name);
+    return parseObj(readFileSync(file, 'utf8'), { file }).cage;
+  };
+
+  it('set in an innermost cell with a corner without a one-sided normal, clear in one without', () => {
+    const corner = 2 ** -12;
+    // The 2 × 2 grid: ptex face f's grid corner is its corner with no other face.
+    const grid = gridCage(2);
+    const g = new LimitEvaluator(buildPlan(grid), grid.positions);
+    const out = new Float64Array(12);
+    let flagged = 0;
+    for (let f = 0; f < 4; f++) {
+      for (const [u, v] of [
+        [corner, corner],
+        [1 - corner, corner],
+        [1 - corner, 1 - corner],
+        [corner, 1 - corner],
+      ] as const) {
+        g.evaluate(f, u, v, out);
+        if (g.lastSampleKind === 3 && g.lastSampleNearDegenerate) flagged++;
+      }
+    }
+    expect(flagged).toBe(4); // one corner-ward sample per face
+    // The cube: every corner has a one-sided normal, so no innermost cell is flagged.
+    const cube = cubeCage();
+    const c = new LimitEvaluator(buildPlan(cube), cube.positions);
+    let cells = 0;
+    for (let f = 0; f < 6; f++) {
+      c.evaluate(f, corner, corner, out);
+      expect(c.lastSampleKind).toBe(3);
+      expect(c.lastSampleNearDegenerate).toBe(false);
+      cells++;
+    }
+    expect(cells).toBe(6);
+  });
+
+  it('never set at an exact irregular corner (kind 2), and cleared by the next sample', () => {
+    const cage = shared('catmark_gregory_test4.obj');
+    const ev = new LimitEvaluator(buildPlan(cage), cage.positions);
+    const out = new Float64Array(12);
+    let exact = 0;
+    for (let f = 0; f < ev.numPtexFaces; f++) {
+      for (const [u, v] of [
+        [0, 0],
+        [1, 0],
+        [1, 1],
+        [0, 1],
+      ] as const) {
+        ev.evaluate(f, u, v, out);
+        if (ev.lastSampleKind !== 2) continue;
+        exact++;
+        expect(ev.lastSampleNearDegenerate).toBe(false);
+      }
+    }
+    expect(exact).toBeGreaterThan(0);
+    const grid = gridCage(2);
+    const g = new LimitEvaluator(buildPlan(grid), grid.positions);
+    const d = 2 ** -12;
+    const flagged = (
+      [
+        [d, d],
+        [1 - d, d],
+        [1 - d, 1 - d],
+        [d, 1 - d],
+      ] as const
+    ).filter(([u, v]) => (g.evaluate(0, u, v, out), g.lastSampleNearDegenerate));
+    expect(flagged.length).toBe(1);
+    g.evaluate(0, flagged[0]![0], flagged[0]![1], out);
+    expect(g.lastSampleNearDegenerate).toBe(true);
+    g.evaluate(0, 0.5, 0.5, out);
+    expect(g.lastSampleKind).toBe(1);
+    expect(g.lastSampleNearDegenerate).toBe(false);
   });
 });

@@ -15,6 +15,7 @@ import { describe, expect, it } from 'vitest';
 import { parseObj } from '../../src/mesh/obj.js';
 import { compareLimit } from '../conformance/compare.js';
 import { repoRoot } from '../conformance/osdResult.js';
+import { mutationSample } from '../helpers.js';
 
 const SHAPES = [
   'catmark_cube.obj',
@@ -30,7 +31,15 @@ const SHAPES = [
 ];
 
 describe('the limit surface of small cages is OpenSubdiv’s (grid and corner samples, P, N, du, dv)', () => {
-  it.each(SHAPES)(
+  // Under `make mutation` (CCSUBDIV_MUTATION=1) five of the ten (test/helpers.ts mutationSample).
+  const shapes = mutationSample(SHAPES, [
+    'catmark_cube.obj',
+    'catmark_pyramid.obj',
+    'catmark_flap.obj',
+    'catmark_chaikin2.obj',
+    'catmark_gregory_test4.obj',
+  ]);
+  it.each(shapes)(
     '%s',
     (name) => {
       const file = join(repoRoot, '..', 'shared', 'meshes', 'opensubdiv', name);
