@@ -406,6 +406,15 @@ describe('maps from decoded images', () => {
     expect(Array.from(rgba.data)).toEqual([0.25, 0.5]);
   });
 
+  it('every pixel of a taller-than-wide image, in order', () => {
+    const tall = { width: 1, height: 3, channels: 2, data: Float32Array.of(0.25, 1, 0.5, 1, 0.75, 0) };
+    const m = mapFromSamples(tall, false);
+    expect([m.width, m.height, m.channels]).toEqual([1, 3, 1]);
+    expect(Array.from(m.data)).toEqual([0.25, 0.5, 0.75]);
+    const rgba = Uint8Array.of(255, 0, 0, 0, 51, 0, 0, 0, 0, 0, 0, 0);
+    expect(Array.from(mapFromRgba(rgba, 1, 3, false).data)).toEqual([1, 0.2, 0].map(Math.fround));
+  });
+
   it('vector: 2·value − 1 of RGB, alpha ignored; a grey image is refused, naming the file', () => {
     const m = mapFromSamples(img(4, [0.25, 0.75, 1, 0.5, 0.5, 0, 0.125, 1]), true);
     expect(m.channels).toBe(3);
