@@ -55,19 +55,21 @@ const CHUNKS_PER_THREAD = 8;
 const MIN_CHUNK_WORK = 40_000;
 /**
  * The factor pass's work per unit of boundWork (half a region walked), in output vertices +
- * triangles of the same time (a unit, about 1.2–1.7 µs of one thread, costs about 30× an output
+ * triangles of the same time (a unit, about 0.5–0.6 µs of one thread, costs about 12× an output
  * vertex or triangle of the writers: a region's patch is loaded, projected and bounded; measured
- * on Suzanne, Big Guy and Monster Frog).
+ * on Suzanne, Big Guy, Monster Frog and Imrod). So the pass takes as many threads as a
+ * tessellation of the same time would (minWorkPerThread): Suzanne's, Big Guy's and Monster
+ * Frog's run on one, Imrod's on every core.
  */
-const FACTOR_WORK_PER_UNIT = 30;
+const FACTOR_WORK_PER_UNIT = 12;
 /**
  * boundWork units below which the factor pass starts no workers: it uses those already running
  * (a renderer's next frames), else this thread. A worker's start and its first passes, before
- * its JIT has compiled the walk, cost more than a small pass (Suzanne's 4 600 units: about 6 ms
+ * its JIT has compiled the walk, cost more than a small pass (Suzanne's 4 600 units: about 2.5 ms
  * warm on one thread; a cold start of two workers took several hundred ms on a loaded
- * machine). Imrod's pass is 158 000 units.
+ * machine). Imrod's pass is 158 000 units (about 85 ms on one thread).
  */
-const FACTOR_START_UNITS = 20_000;
+const FACTOR_START_UNITS = 50_000;
 /**
  * Ring points (FastRings: about 15 ns each on one thread) per thread below which the ring
  * iteration runs on fewer threads: a round of messages costs about a millisecond on a loaded
@@ -211,9 +213,11 @@ export class CpuPool {
   private async run(job: TessJob, opts: CpuTessellateOptions): Promise<Tessellation & { threads: number }> {
     const nF = this.plan.base.numFaces;
     const threads = this.threadsFor(job.vertices + job.triangles);
-    await this.settleRings(threads, job.kind === 'uniform' ? this.fast.uniformRingSteps(job.K) : Number.POSITIVE_INFINITY);
+    const fast = this.fast;
+    await this.settleRings(threads, job.kind === 'uniform' ? fast.uniformRingSteps(job.K) : fast.adaptiveRingSteps(job.factors));
     if (threads === 1) {
-      const out = allocateOutput(job);
+      // Shared memory where the pool has threads: the caller's next frame may reuse it on several (`into`).
+      const out = allocateOutput(job, this.threads > 1, opts.into);
       const bounds = opts.onProgress ? faceChunks(job, nF, 20) : [0, nF];
       for (let c = 0; c + 1 < bounds.length; c++) {
         writeFaces(this.fast, this.plan, this.plan.base, this.layout, job, bounds[c]!, bounds[c + 1]!, out);
@@ -221,7 +225,7 @@ export class CpuPool {
       }
       return { ...out, threads };
     }
-    const out = allocateOutput(job, true);
+    const out = allocateOutput(job, true, opts.into);
     // Each chunk costs a message round trip (a millisecond or more on a loaded machine): no more than the work needs.
     const work = job.vertices + job.triangles;
     const bounds = faceChunks(job, nF, Math.max(threads, Math.min(threads * CHUNKS_PER_THREAD, Math.ceil(work / MIN_CHUNK_WORK))));
