@@ -12,6 +12,7 @@ import { UVEvaluator, buildUVPlan, uvSamples } from '../../src/eval/uv.js';
 import { cubeCage, gridCage, pyramidCage, torusCage } from '../../src/mesh/builtin.js';
 import type { Cage } from '../../src/mesh/cage.js';
 import { buildPlan } from '../../src/plan/plan.js';
+import { thrown } from '../helpers.js';
 
 /** The cage with UV (x, z) at each vertex, one UV per vertex. */
 function withXZ(cage: Cage): Cage {
@@ -142,5 +143,35 @@ describe('options, holes, uvSamples', () => {
         if (okA) expect(Array.from(b)).toEqual(Array.from(a));
       }
     }
+  });
+});
+
+describe('the UV plan as built', () => {
+  it('mode all is the bilinear plan of the UV cage (levels 0 and 1 only), not its Catmull-Clark plan', () => {
+    // The pyramid's triangles: a Catmull-Clark plan (even of an all-sharp cage) builds level 2
+    // around them, the bilinear one stops at level 1, so the two plans differ.
+    const cage = withXZ(pyramidCage());
+    const { uv, plan } = buildUVPlan(cage, { mode: 'all' });
+    expect(uv.linear).toBe(true);
+    expect(plan).toEqual(buildPlan(uv.cage, { bilinear: true }));
+    expect(plan.stencilOffsets.length).toBeLessThan(buildPlan(uv.cage).stencilOffsets.length);
+    // Mode none: the Catmull-Clark plan, at the finest level asked for.
+    const none = buildUVPlan(cage, { mode: 'none', finestLevel: 5 });
+    expect(none.plan).toEqual(buildPlan(none.uv.cage, { bilinear: false, finestLevel: 5 }));
+  });
+
+  it('an error of the UV cage’s own topology names the file (a UV beyond ±1e150, mode all)', () => {
+    // validateUVs checks that UVs are finite; the UV cage's positions (u, v, 0) are then held to
+    // the mesh's coordinate limit by buildPlan, which names the file uv.ts passes on. (Mode all:
+    // the other modes meet the limit first in buildUVCage's own buildTopology, which is not
+    // given the file — src/refine, noted in docs/robustness.md.)
+    const cage = withXZ(cubeCage());
+    cage.uvs![2] = 1e200;
+    const e = thrown(() => buildUVPlan(cage, { mode: 'all', file: 'cube.obj' }));
+    expect(e.kind).toBe('geometry');
+    expect(e.location.file).toBe('cube.obj');
+    expect(e.message).toMatch(/^cube\.obj: vertex \d+: position \(1e\+200, /);
+    expect(thrown(() => new UVEvaluator(cage, { mode: 'all', file: 'cube.obj' })).location.file).toBe('cube.obj');
+    expect(thrown(() => buildUVPlan(cage, { mode: 'all' })).location.file).toBeUndefined();
   });
 });
