@@ -544,3 +544,72 @@ describe('unitCross, normalFromDerivatives, blendNormals', () => {
     for (let i = 0; i < 3; i++) expect(out[9 + i]!).toBeCloseTo(c[i]! / lc, 14);
   });
 });
+
+describe('the ring pass’s limit points and normals (the points the GPU reads)', () => {
+  // Per ring (records.ts): the EV's limit point at the first and the last block and its unit
+  // normal; per sector the limit points of e_i, f_i at both blocks and their unit normals at the
+  // last — which the CPU walk itself mostly does not read (the corner short cut takes exact
+  // tangents, the Gregory cell its 20 points), so they are held here to the reference at the
+  // ring cell's corners: block b's cell is the region's 2^-b toward the EV.
+  // (Normals to 1e-7: the rings store cos θ, sin θ as float32, as the GPU reads them.)
+  it.each([
+    ['built-in cube', BUILTIN_CAGES.cube!, 10],
+    ['built-in pyramid', BUILTIN_CAGES.pyramid!, 4],
+    ['catmark_cube_corner4 (a ring beside corners)', shape('catmark_cube_corner4.obj'), 4],
+  ])('%s', (_name, make, finestLevel) => {
+    const { cage, plan, descent: d } = build(make, finestLevel);
+    const mirror = new DescentEvaluator(plan, d, cage.positions);
+    const ref = new LimitEvaluator(plan, cage.positions);
+    const diag = bboxDiagonal(cage);
+    const P = mirror.points;
+    const o = new Float64Array(12);
+    let checked = 0;
+    const near = (id: number, at: number, what: string) => {
+      expect(
+        Math.hypot(P[3 * id]! - o[at]!, P[3 * id + 1]! - o[at + 1]!, P[3 * id + 2]! - o[at + 2]!) / (at ? 1 : diag),
+        what,
+      ).toBeLessThan(at ? 1e-7 : 1e-14);
+      checked++;
+    };
+    for (let p = 0; p < plan.ptexDepth.length; p++) {
+      const n = 1 << plan.ptexDepth[p]!;
+      for (let r = 0; r < n * n; r++) {
+        const cell = d.regionCell[plan.ptexRegionOffset[p]! + r]!;
+        if (cell < 0 || d.cells[cell] !== CellKind.Ring) continue;
+        const ring = d.cells[cell + 1]!;
+        const i = d.cells[cell + 2]!;
+        const k0 = d.cells[cell + 3]!;
+        const R = RING_STRIDE * ring;
+        const valence = d.rings[R]!;
+        const blocks = d.rings[R + 2]!;
+        const extra = d.ringPointBase + d.rings[R + 4]! + blocks * (12 * valence + 1);
+        // Cell corner k at block b, in ptex (u, v).
+        const corner = (k: number, b: number): [number, number] => {
+          const h = 2 ** -b;
+          const ex = k0 === 1 || k0 === 2 ? 1 : 0;
+          const ey = k0 >= 2 ? 1 : 0;
+          const kx = k === 1 || k === 2 ? 1 : 0;
+          const ky = k >= 2 ? 1 : 0;
+          return [((r % n) + ex + (kx - ex) * h) / n, (Math.floor(r / n) + ey + (ky - ey) * h) / n];
+        };
+        const [eu, ev] = corner(k0, 0);
+        expect(ref.evaluate(p, eu, ev, o)).toBe(true);
+        near(extra, 0, 'EV, first block');
+        near(extra + 1, 0, 'EV, last block');
+        near(extra + 2, 9, 'EV normal');
+        for (const [last, b] of [
+          [0, 0],
+          [1, blocks - 1],
+        ] as const) {
+          for (const slot of [0, 1]) {
+            const [u, v] = corner((k0 + 1 + slot) & 3, b);
+            expect(ref.evaluate(p, u, v, o)).toBe(true);
+            near(extra + 3 + 4 * i + 2 * last + slot, 0, `sector ${i} slot ${slot}, block ${b}`);
+            if (last) near(extra + 3 + 4 * valence + 2 * i + slot, 9, `sector ${i} slot ${slot} normal`);
+          }
+        }
+      }
+    }
+    expect(checked).toBeGreaterThan(0);
+  });
+});

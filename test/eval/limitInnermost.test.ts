@@ -109,7 +109,7 @@ describe('the interpolated innermost cell (no Gregory patch: a triangle at a cor
 });
 
 describe('lastSampleNearDegenerate on a flat cage', () => {
-  it('is clear in the innermost cells of an interior valence-5 vertex whose normals are ±z', () => {
+  it('is clear in the innermost cells and on the corner of an interior valence-5 vertex whose normals are ±z', () => {
     // A flat disk around a valence-5 vertex: every one-sided normal is (0, 0, ±1), with zero
     // components — only a normal that is zero as a whole marks a corner without one.
     const n = 5;
@@ -133,5 +133,12 @@ describe('lastSampleNearDegenerate on a flat cage', () => {
       expect(ev.lastSampleNearDegenerate).toBe(false);
     }
     expect(cells).toBe(n);
+    // Exactly on the EV (the corner short cut, kind 2): its normal (0, 0, ±1) is a normal.
+    for (let f = 0; f < ev.numPtexFaces; f++) {
+      ev.evaluate(f, 0, 0, out);
+      expect(ev.lastSampleKind).toBe(2);
+      expect(Math.abs(out[11]!)).toBeCloseTo(1, 12);
+      expect(ev.lastSampleNearDegenerate).toBe(false);
+    }
   });
 });
