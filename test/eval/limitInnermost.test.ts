@@ -13,10 +13,11 @@
  * Also here: the near-degenerate flag on a flat cage (unit normals with zero components).
  */
 import { describe, expect, it } from 'vitest';
-import { blendNormals } from '../../src/eval/descentEval.js';
+import { DescentEvaluator, VANISHING_STEP, blendNormals, normalFromDerivatives } from '../../src/eval/descentEval.js';
 import { LimitEvaluator } from '../../src/eval/limit.js';
-import { cubeCage } from '../../src/mesh/builtin.js';
+import { cubeCage, gridCage } from '../../src/mesh/builtin.js';
 import { type Cage, makeCage } from '../../src/mesh/cage.js';
+import { compileDescent } from '../../src/plan/descent.js';
 import { buildPlan } from '../../src/plan/plan.js';
 import { buildTopology } from '../../src/topology/build.js';
 
@@ -109,16 +110,20 @@ describe('the interpolated innermost cell (no Gregory patch: a triangle at a cor
 });
 
 describe('lastSampleNearDegenerate on a flat cage', () => {
-  it('is clear in the innermost cells and on the corner of an interior valence-5 vertex whose normals are ±z', () => {
-    // A flat disk around a valence-5 vertex: every one-sided normal is (0, 0, ±1), with zero
-    // components — only a normal that is zero as a whole marks a corner without one.
+  it.each([0, 1, 2])('is clear in the innermost cells and on the corner of a flat valence-5 vertex (normal axis %i)', (axis) => {
+    // A flat disk around a valence-5 vertex in the plane normal to coordinate `axis`: every
+    // one-sided normal is ±(that axis), with two zero components — only a normal that is zero
+    // as a whole marks a corner without one (the three planes hold each component's test).
     const n = 5;
     const p = [0, 0, 0];
     const faces: number[][] = [];
     for (let j = 0; j < 2 * n; j++) {
       const a = (Math.PI * j) / n;
       const r = j % 2 ? 1.2 : 1;
-      p.push(r * Math.cos(a), r * Math.sin(a), 0);
+      const q = [0, 0, 0];
+      q[(axis + 1) % 3] = r * Math.cos(a);
+      q[(axis + 2) % 3] = r * Math.sin(a);
+      p.push(...q);
     }
     for (let i = 0; i < n; i++) faces.push([0, 1 + 2 * i, 1 + ((2 * i + 1) % (2 * n)), 1 + ((2 * i + 2) % (2 * n))]);
     const cage = makeCage(p, faces);
@@ -129,16 +134,58 @@ describe('lastSampleNearDegenerate on a flat cage', () => {
       ev.evaluate(f, 2 ** -8, 2 ** -8, out);
       if (ev.lastSampleKind !== 3) continue;
       cells++;
-      expect(Math.abs(out[11]!)).toBeCloseTo(1, 12);
+      expect(Math.abs(out[9 + axis]!)).toBeCloseTo(1, 12);
       expect(ev.lastSampleNearDegenerate).toBe(false);
     }
     expect(cells).toBe(n);
-    // Exactly on the EV (the corner short cut, kind 2): its normal (0, 0, ±1) is a normal.
+    // Exactly on the EV (the corner short cut, kind 2): its normal is a normal.
     for (let f = 0; f < ev.numPtexFaces; f++) {
       ev.evaluate(f, 0, 0, out);
       expect(ev.lastSampleKind).toBe(2);
-      expect(Math.abs(out[11]!)).toBeCloseTo(1, 12);
+      expect(Math.abs(out[9 + axis]!)).toBeCloseTo(1, 12);
       expect(ev.lastSampleNearDegenerate).toBe(false);
     }
+  });
+});
+
+describe('a corner whose tangents vanish, on a bent grid', () => {
+  it('takes its normal from VANISHING_STEP inside the face (reference and descent mirror)', () => {
+    // The 2 × 2 grid's four outer corners (one face each, smooth boundary: edge-only) have
+    // parallel one-sided tangents: du × dv there is rounding noise. Bent, so that the noise's
+    // direction is not the surface's (on the flat grid every normal is ±y, the noise's too).
+    const grid = gridCage(2);
+    const p = grid.positions;
+    for (let i = 0; i < p.length; i += 3) p[i + 1] = 0.4 * p[i]! * p[i]! - 0.3 * p[i + 2]! + 0.2 * p[i]! * p[i + 2]!;
+    const cage = makeCage(
+      p,
+      [0, 1, 2, 3].map((f) => Array.from(grid.faceVertices.subarray(4 * f, 4 * f + 4))),
+      {
+        options: { boundary: 'edge-only' },
+      },
+    );
+    const plan = buildPlan(cage, { finestLevel: 4 });
+    const ref = new LimitEvaluator(plan, cage.positions);
+    const mirror = new DescentEvaluator(plan, compileDescent(plan), cage.positions);
+    const corner = new Float64Array(12);
+    const inside = new Float64Array(12);
+    let vanishing = 0;
+    for (const ev of [ref, mirror]) {
+      for (let f = 0; f < 4; f++) {
+        for (const [u, v] of CORNERS) {
+          expect(ev.evaluate(f, u, v, corner)).toBe(true);
+          expect(ev.evaluate(f, u + (0.5 - u) * VANISHING_STEP, v + (0.5 - v) * VANISHING_STEP, inside)).toBe(true);
+          if (ev === ref && ref.lastSampleKind === 1) continue;
+          const own = new Float64Array(12);
+          own.set(corner.subarray(3, 9), 3);
+          normalFromDerivatives(own);
+          // du × dv at the grid's corner is noise: far from the normal inside.
+          if (Math.abs(own[9]! * inside[9]! + own[10]! * inside[10]! + own[11]! * inside[11]!) > 0.999) continue;
+          vanishing++;
+          expect(Array.from(corner.subarray(9, 12))).toEqual(Array.from(inside.subarray(9, 12)));
+        }
+      }
+    }
+    // Both evaluators, each of the four grid corners.
+    expect(vanishing).toBe(8);
   });
 });
