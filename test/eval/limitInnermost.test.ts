@@ -138,12 +138,23 @@ describe('lastSampleNearDegenerate on a flat cage', () => {
       expect(ev.lastSampleNearDegenerate).toBe(false);
     }
     expect(cells).toBe(n);
-    // Exactly on the EV (the corner short cut, kind 2): its normal is a normal.
-    for (let f = 0; f < ev.numPtexFaces; f++) {
-      ev.evaluate(f, 0, 0, out);
-      expect(ev.lastSampleKind).toBe(2);
-      expect(Math.abs(out[9 + axis]!)).toBeCloseTo(1, 12);
-      expect(ev.lastSampleNearDegenerate).toBe(false);
+    // Exactly on the EV (the corner short cut, kind 2): its normal is a normal — with the EV as
+    // each face's corner 0 and, the faces' corners turned, as corner 3.
+    const turned = makeCage(
+      p,
+      faces.map(([a, b, c, d]) => [b!, c!, d!, a!]),
+    );
+    const evTurned = new LimitEvaluator(buildPlan(turned, { finestLevel: 3 }), turned.positions);
+    for (const [e, u, v] of [
+      [ev, 0, 0],
+      [evTurned, 0, 1],
+    ] as const) {
+      for (let f = 0; f < e.numPtexFaces; f++) {
+        e.evaluate(f, u, v, out);
+        expect(e.lastSampleKind).toBe(2);
+        expect(Math.abs(out[9 + axis]!)).toBeCloseTo(1, 12);
+        expect(e.lastSampleNearDegenerate).toBe(false);
+      }
     }
   });
 });
