@@ -179,7 +179,8 @@ export function loadPlan(bytes: Uint8Array, opts: LoadPlanOptions = {}): BakedPl
         out[key] = f.v;
         continue;
       }
-      const Type = ARRAY_TYPES[f.a];
+      // Own keys only: a name such as "toString" would otherwise find Object.prototype's.
+      const Type = Object.hasOwn(ARRAY_TYPES, f.a) ? ARRAY_TYPES[f.a] : undefined;
       if (!Type || !Number.isInteger(f.o) || !Number.isInteger(f.n) || f.o < 0 || f.n < 0)
         return fail(`damaged plan file: bad entry ${name}.${key}`);
       const begin = start + f.o;

@@ -74,3 +74,41 @@ describe('shared stencil weight rows', () => {
     }
   });
 });
+
+describe('shared weight rows of float32 (the patches line sharpnesses)', () => {
+  it('rows equal as float32 are one row; the table is float32; rows longer than the 16-entry scratch row', () => {
+    const t = new WeightRows(Float32Array);
+    const a = t.add([0.1, 0.2, 0.7]);
+    // Different doubles, the same floats: one row.
+    expect(t.add([Math.fround(0.1), Math.fround(0.2), Math.fround(0.7)])).toBe(a);
+    expect(t.add([0.1 + 1e-12, 0.2, 0.7])).toBe(a);
+    const b = t.add([0.1, 0.2, 0.7000001]);
+    expect(b).not.toBe(a);
+    const long = Array.from({ length: 20 }, (_, i) => i / 3);
+    const c = t.add(long);
+    const d = t.add(long.slice(0, 17));
+    expect(t.add(long.map((x) => Math.fround(x)))).toBe(c);
+    expect(t.add([...long, 9], 20)).toBe(c);
+    expect(new Set([a, b, c, d]).size).toBe(4);
+    expect(t.size).toBe(4);
+    const w = t.take();
+    expect(w).toBeInstanceOf(Float32Array);
+    expect(w.length).toBe(3 + 3 + 20 + 17);
+    expect(Array.from(w.subarray(c, c + 20))).toEqual(long.map((x) => Math.fround(x)));
+    expect(Array.from(w.subarray(d, d + 17))).toEqual(long.slice(0, 17).map((x) => Math.fround(x)));
+    expect(Array.from(w.subarray(a, a + 3))).toEqual([0.1, 0.2, 0.7].map((x) => Math.fround(x)));
+  });
+
+  it('offsets are where each row starts, rows end to end in order of first sight', () => {
+    const t = new WeightRows();
+    expect(t.add([1, 2])).toBe(0);
+    expect(t.add([3])).toBe(2);
+    expect(t.add([1, 2])).toBe(0);
+    expect(t.add([4, 5, 6])).toBe(3);
+    expect(t.add([3])).toBe(2);
+    expect(t.add([])).toBe(6);
+    expect(t.add([])).toBe(6);
+    expect(t.size).toBe(4);
+    expect(Array.from(t.take())).toEqual([1, 2, 3, 4, 5, 6]);
+  });
+});
