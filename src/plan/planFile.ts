@@ -126,13 +126,20 @@ export function serializePlan(baked: BakedPlan, library = 'ccsubdiv'): Uint8Arra
   return bytes;
 }
 
-/** A JSON-only object (the subdivision options): plain objects of numbers, strings and booleans. */
+/**
+ * A JSON-only object (the subdivision options): plain objects and arrays of null, strings,
+ * booleans, finite numbers and such objects — what JSON.stringify writes and JSON.parse gives
+ * back as it was (a function or NaN inside would come back as null).
+ */
 function isPlain(v: object): boolean {
-  if (Array.isArray(v)) return v.every((x) => x === null || typeof x !== 'object' || isPlain(x));
-  if (Object.getPrototypeOf(v) !== Object.prototype) return false;
-  return Object.values(v).every(
-    (x) => x === null || ['number', 'string', 'boolean'].includes(typeof x) || (typeof x === 'object' && isPlain(x)),
-  );
+  if (!Array.isArray(v) && Object.getPrototypeOf(v) !== Object.prototype) return false;
+  return Object.values(v).every(isJsonValue);
+}
+
+function isJsonValue(x: unknown): boolean {
+  if (x === null || typeof x === 'string' || typeof x === 'boolean') return true;
+  if (typeof x === 'number') return Number.isFinite(x);
+  return typeof x === 'object' && isPlain(x);
 }
 
 export interface LoadPlanOptions {

@@ -305,6 +305,8 @@ describe('PackedIds', () => {
     expect(sizes([8191])).toBe(2);
     expect(sizes([8192])).toBe(3);
     expect(sizes([-1, -1, 5, -1])).toBe(4);
+    // −1 is no difference: the id after it is near the one before it (one byte, not two for each).
+    expect(sizes([1000, -1, 1001])).toBe(4);
     expect(sizes([2 ** 31 - 1, 0])).toBe(10);
     const p = new PackedIds();
     for (const id of [63, 64, 0, 2 ** 31 - 1]) p.push(id);

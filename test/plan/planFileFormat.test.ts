@@ -211,7 +211,7 @@ describe('the .ccplan layout', () => {
       zero: 0,
       negative: -2.5,
       list: [1, 'a', null, { deep: [true, { n: 3 }] }],
-      nested: { a: { b: null } },
+      nested: { a: { b: null, n: 1.5, s: 'x', t: true } },
       gone: undefined,
     };
     const bytes = serializePlan({ ...baked, cage: { ...baked.cage, ...extra } as unknown as Cage });
@@ -224,9 +224,11 @@ describe('the .ccplan layout', () => {
 });
 
 describe('serializePlan refuses what it cannot store', () => {
-  const refusal = (field: Record<string, unknown>, part: 'cage' | 'plan' | 'descent' = 'cage'): string => {
+  const refusal = (field: Record<string, unknown>, part: 'cage' | 'plan' | 'base' | 'descent' = 'cage'): string => {
     const baked = bakePlan(pyramidCage());
-    const b = { ...baked, [part]: { ...baked[part], ...field } } as unknown as BakedPlan;
+    const b = (part === 'base'
+      ? { ...baked, plan: { ...baked.plan, base: { ...baked.plan.base, ...field } } }
+      : { ...baked, [part]: { ...baked[part], ...field } }) as unknown as BakedPlan;
     const e = errorOf(() => serializePlan(b));
     expect(e.kind).toBe('option');
     return e.message;
@@ -249,6 +251,16 @@ describe('serializePlan refuses what it cannot store', () => {
     expect(refusal({ m: { a: () => 0 } })).toBe('serializePlan: cage.m (object) is not storable');
     expect(refusal({ s: Symbol('s') })).toBe('serializePlan: cage.s (symbol) is not storable');
     expect(refusal({ s: 1n })).toBe('serializePlan: cage.s (bigint) is not storable');
+    // One value that is not plain among plain ones; a function or a non-finite number inside an
+    // array or object (JSON would write null for it: silently another value).
+    expect(refusal({ m: { a: 1, b: new Date(0) } })).toBe('serializePlan: cage.m (object) is not storable');
+    expect(refusal({ m: [1, () => 0] })).toBe('serializePlan: cage.m (object) is not storable');
+    expect(refusal({ m: [[Number.NaN]] })).toBe('serializePlan: cage.m (object) is not storable');
+    expect(refusal({ m: { a: { b: Number.POSITIVE_INFINITY } } })).toBe('serializePlan: cage.m (object) is not storable');
+    expect(refusal({ m: [Symbol('s')] })).toBe('serializePlan: cage.m (object) is not storable');
+    expect(refusal({ m: { u: undefined } })).toBe('serializePlan: cage.m (object) is not storable');
+    // The base level's fields are named as base's.
+    expect(refusal({ m: new Map() }, 'base')).toBe('serializePlan: base.m (object) is not storable');
   });
 });
 

@@ -99,6 +99,17 @@ describe('shared weight rows of float32 (the patches line sharpnesses)', () => {
     expect(Array.from(w.subarray(a, a + 3))).toEqual([0.1, 0.2, 0.7].map((x) => Math.fround(x)));
   });
 
+  it('rows that are prefixes of each other are different rows, each found again at its own offset', () => {
+    // 600 rows 1/7, 2/7, … k/7 of every length k: rows end to end, row k at k(k − 1)/2.
+    const t = new WeightRows();
+    const row = (k: number) => Array.from({ length: k }, (_, i) => (i + 1) / 7);
+    for (let k = 1; k <= 600; k++) expect(t.add(row(k))).toBe((k * (k - 1)) / 2);
+    for (let k = 600; k >= 1; k--) expect(t.add(row(k))).toBe((k * (k - 1)) / 2);
+    // A longer scratch row, only its first n counted.
+    for (let k = 1; k <= 600; k += 37) expect(t.add(row(600), k)).toBe((k * (k - 1)) / 2);
+    expect(t.size).toBe(600);
+  });
+
   it('offsets are where each row starts, rows end to end in order of first sight', () => {
     const t = new WeightRows();
     expect(t.add([1, 2])).toBe(0);
