@@ -176,6 +176,120 @@ describe('isRegularVertex', () => {
     expect(isRegularVertex(bowtie, 2)).toBe(false);
   });
 
+  it('the same answer whatever the order of its edges (refined levels keep none): every order of the centre’s four', () => {
+    const n = 4;
+    const c = at(n, 2, 2);
+    const perms: number[][] = [];
+    const permute = (done: number[], left: number[]) => {
+      if (!left.length) perms.push(done);
+      for (const x of left)
+        permute(
+          [...done, x],
+          left.filter((y) => y !== x),
+        );
+    };
+    permute([], [0, 1, 2, 3]);
+    expect(perms.length).toBe(24);
+    for (const [creases, corners, want] of [
+      [[], [], true],
+      [row(n, 2, 2), [], true],
+      [col(n, 2, 2), [], true],
+      [row(n, 2, 2).slice(0, 2), [], false],
+      [col(n, 2, 2).slice(0, 2), [], false],
+      [col(n, 2, 2).slice(2), [], false],
+      [[...row(n, 2, 2), ...col(n, 2, 3)], [], false],
+      [[...row(n, 2, 10), ...col(n, 2, 3)], [], true],
+      [[...row(n, 2, 10), ...col(n, 2, 10)], [[2, 2, 1]], true],
+      [row(n, 2, 10), [[2, 2, 1]], false],
+    ] as [number[][], number[][], boolean][]) {
+      const lv = levelOf(grid(n, creases, corners));
+      expect(isRegularVertex(lv, c)).toBe(want);
+      const e0 = lv.vertexEdgeOffsets[c]!;
+      for (const p of perms) {
+        const vertexEdges = lv.vertexEdges.slice();
+        for (let i = 0; i < 4; i++) vertexEdges[e0 + i] = lv.vertexEdges[e0 + p[i]!]!;
+        expect(isRegularVertex({ ...lv, vertexEdges }, c), `${JSON.stringify(creases)} order ${p}`).toBe(want);
+      }
+    }
+  });
+
+  it('a vertex the level marks non-manifold is not regular, whatever its faces', () => {
+    const lv = levelOf(grid(3));
+    const v = at(3, 1, 1);
+    expect(isRegularVertex(lv, v)).toBe(true);
+    expect(ringIsClean(levelOf(grid(4)), at(4, 2, 2))).toBe(true);
+    const marked = lv.vertexNonManifold.slice();
+    marked[v] = 1;
+    expect(isRegularVertex({ ...lv, vertexNonManifold: marked }, v)).toBe(false);
+    const g = levelOf(grid(4));
+    const m2 = g.vertexNonManifold.slice();
+    m2[at(4, 2, 2)] = 1;
+    expect(ringIsClean({ ...g, vertexNonManifold: m2 }, at(4, 2, 2))).toBe(false);
+  });
+
+  it('a corner by rule needs two edges and one face: sharp corners of other shapes are not regular', () => {
+    // The cube's corner 0 tagged infinitely sharp (valence 3, three faces).
+    const cube = cubeCage();
+    const sharpCube = levelOf({ ...cube, cornerVertices: Uint32Array.of(0), cornerSharpness: Float32Array.of(10) });
+    expect(isRegularVertex(sharpCube, 0)).toBe(false);
+    // Valence 2 inside: two quads sharing both edges at vertex 0, tagged infinitely sharp.
+    const val2 = makeCage(
+      [0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 1, 1, 1, -1],
+      [
+        [0, 1, 3, 2],
+        [0, 2, 4, 1],
+      ],
+      { cornerVertices: Uint32Array.of(0), cornerSharpness: Float32Array.of(10) },
+    );
+    const l2 = levelOf(val2);
+    expect(l2.vertexEdgeOffsets[1]! - l2.vertexEdgeOffsets[0]!).toBe(2);
+    expect(isRegularVertex(l2, 0)).toBe(false);
+    // A valence-5 vertex (more than four faces).
+    const five = levelOf(
+      makeCage(
+        [0, 0, 0, ...Array.from({ length: 10 }, (_, k) => [Math.cos((k * Math.PI) / 5), Math.sin((k * Math.PI) / 5), 0]).flat()],
+        Array.from({ length: 5 }, (_, k) => [0, 1 + 2 * k, 2 + 2 * k, 1 + ((2 * k + 2) % 10)]),
+      ),
+    );
+    expect(isRegularVertex(five, 0)).toBe(false);
+    // Four edges but three faces (a concave boundary corner), even with every edge infinitely sharp.
+    const lShape = makeCage(
+      [0, 0, 0, 1, 0, 0, 2, 0, 0, 0, 1, 0, 1, 1, 0, 2, 1, 0, 0, 2, 0, 1, 2, 0],
+      [
+        [0, 1, 4, 3],
+        [1, 2, 5, 4],
+        [3, 4, 7, 6],
+      ],
+      { creaseVertices: Uint32Array.from([1, 4, 3, 4]), creaseSharpness: Float32Array.from([10, 10]) },
+    );
+    expect(isRegularVertex(levelOf(lShape), 4)).toBe(false);
+  });
+
+  it('an edge-only grid corner numbered just before an interior vertex is still not regular', () => {
+    // A 2 × 2 grid: vertex 0 its corner (0, 0), vertex 1 its centre (1, 1), the rest around.
+    const xy = [
+      [0, 0],
+      [1, 1],
+      [1, 0],
+      [2, 0],
+      [2, 1],
+      [2, 2],
+      [1, 2],
+      [0, 2],
+      [0, 1],
+    ];
+    const id = (x: number, y: number) => xy.findIndex(([a, b]) => a === x && b === y);
+    const faces: number[][] = [];
+    for (let j = 0; j < 2; j++) for (let i = 0; i < 2; i++) faces.push([id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+    const lv = levelOf(
+      makeCage(
+        xy.flatMap(([x, y]) => [x!, y!, 0]),
+        faces,
+      ),
+    );
+    expect(Array.from({ length: 9 }, (_, v) => isRegularVertex(lv, v))).toEqual([false, true, true, false, true, false, true, false, true]);
+  });
+
   it('on refined levels (edges in no rotational order): the same rule', () => {
     // The cube refined twice: its 8 corners keep valence 3, every other vertex is a smooth valence-4 one.
     let cube = levelOf(cubeCage());
@@ -324,8 +438,11 @@ describe('the 4 × 4 grid of a quad', () => {
     // A semisharp half line makes its end irregular, and the faces there no patches.
     const half = levelOf(grid(n, row(n, 1, 2).slice(0, 2), [], 'edge-and-corner'));
     expect(Array.from({ length: n * n }, (_, f) => (isRegularPatch(half, f) ? 1 : 0))).toEqual([1, 0, 0, 1, 0, 0, 1, 1, 1]);
-    // Not a quad.
-    expect(isRegularPatch(levelOf(pyramidCage()), 0)).toBe(false);
+    // Not a quad: none of the pyramid's faces (its base, its triangles).
+    const pyramid = levelOf(pyramidCage());
+    for (let f = 0; f < pyramid.numFaces; f++) expect(isRegularPatch(pyramid, f)).toBe(false);
+    // The last face ((2, 2), started at corner 2: (3, 3) is its corner 0).
+    expect(irregularCorners(lv, 8)).toEqual([0]);
   });
 });
 
@@ -409,6 +526,9 @@ describe('rings and neighbourhoods', () => {
     expect(poleNear(level, [firstFree])).toBe(-1);
     expect(poleNear(level, [firstFree, 1])).toBe(centre);
     expect(poleNear(level, [firstFree + 2, firstFree + 3])).toBe(-1);
+    // The last strip face's corners: two faces from the pole (the next face in the list is the pole's).
+    const last = 1 + 2 * (POLE_VALENCE + 2) + 2 * 5;
+    expect(poleNear(level, [last, last + 1])).toBe(-1);
     const hood = new Set(poleNeighbourhood(level, centre));
     expect(hood.size).toBeLessThan(level.numFaces);
     expect(hood.has(farthest)).toBe(false);
@@ -450,18 +570,20 @@ function wheelWithTail(n: number, length: number): { level: Level; centre: numbe
   for (let k = 0; k < n; k++) positions.push(Math.cos((2 * Math.PI * k) / n), Math.sin((2 * Math.PI * k) / n), 0);
   for (let k = 0; k < n; k++)
     positions.push(1.5 * Math.cos((2 * Math.PI * (k + 0.5)) / n), 1.5 * Math.sin((2 * Math.PI * (k + 0.5)) / n), 0);
+  // The strip first, along the edge spoke 0 (vertex 1) – rim 0 (vertex 1 + n), outward, each
+  // face listed from its outer corner: a face's next face in the list starts at a vertex it does
+  // not have (the last strip face's next one at the pole).
   const faces: number[][] = [];
-  for (let k = 0; k < n; k++) faces.push([0, 1 + k, 1 + n + k, 1 + ((k + 1) % n)]);
-  // The strip: along the edge spoke 0 (vertex 1) – rim 0 (vertex 1 + n), outward.
   let a = 1;
   let b = 1 + n;
   for (let s = 0; s < length; s++) {
     const c = positions.length / 3;
     positions.push(1 + s + 1, -0.5, 0, 1 + s + 1.5, 0.5, 0);
-    faces.push([a, c, c + 1, b]);
+    faces.push([c, c + 1, b, a]);
     a = c;
     b = c + 1;
   }
+  for (let k = 0; k < n; k++) faces.push([0, 1 + k, 1 + n + k, 1 + ((k + 1) % n)]);
   const level = levelOf(makeCage(positions, faces));
-  return { level, centre: 0, farthest: faces.length - 1 };
+  return { level, centre: 0, farthest: length - 1 };
 }

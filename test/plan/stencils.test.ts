@@ -127,6 +127,22 @@ describe('StencilBuilder', () => {
     expect(Array.from(corner.weights)).toEqual([0.125, 0.125, 0.75]);
   });
 
+  it('a crease vertex: only the crease neighbours and itself, no entry of weight 0 for its smooth edges', () => {
+    // A 4 × 4 grid with an infinitely sharp line through row 2: vertex (2, 2) = 12 takes the crease rule.
+    const positions: number[] = [];
+    for (let j = 0; j <= 4; j++) for (let i = 0; i <= 4; i++) positions.push(i, j, 0);
+    const faces: number[][] = [];
+    for (let j = 0; j < 4; j++) for (let i = 0; i < 4; i++) faces.push([5 * j + i, 5 * j + i + 1, 5 * j + i + 6, 5 * j + i + 5]);
+    const cage = makeCage(positions, faces, {
+      creaseVertices: Uint32Array.from([10, 11, 11, 12, 12, 13, 13, 14]),
+      creaseSharpness: Float32Array.from([10, 10, 10, 10]),
+    });
+    const r = refineUniform(cage, 1);
+    const s = new StencilBuilder(r.levels, r.options).get(1, 12);
+    expect(Array.from(s.vertices)).toEqual([11, 12, 13]);
+    expect(Array.from(s.weights)).toEqual([0.125, 0.75, 0.125]);
+  });
+
   it('shared rows: a stencil above shareAbove entries is named once, as a source past the cage vertices, in a later wave', () => {
     const cage = ngonCage();
     const r = refineUniform(cage, 3);
@@ -204,20 +220,21 @@ describe('StencilBuilder', () => {
 describe('the appliers', () => {
   it('applyStencilRows: row i at dst[3(at + i)], in place reading earlier rows', () => {
     const src = Float64Array.from([1, 2, 3, 10, 20, 30, -1, 0, 5]);
-    const dst = new Float64Array(12).fill(9);
+    const dst = new Float64Array(18).fill(9);
     applyStencilRows([0, 2, 3, 3], [0, 1, 2], [0.5, 0.25, 2], src, dst, 1);
-    expect(Array.from(dst)).toEqual([9, 9, 9, 3, 6, 9, -2, 0, 10, 0, 0, 0]);
+    // Rows 1, 2, 3 (the last empty: zeros); nothing written before or after them.
+    expect(Array.from(dst)).toEqual([9, 9, 9, 3, 6, 9, -2, 0, 10, 0, 0, 0, 9, 9, 9, 9, 9, 9]);
     // In place: row 1 reads the point row 0 wrote (point 3).
-    const pts = Float64Array.from([1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0]);
+    const pts = Float64Array.from([1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 7, 7, 7]);
     applyStencilRows([0, 3, 5], [0, 1, 2, 3, 0], [0.5, 0.25, 0.25, 2, -1], pts, pts, 3);
-    expect(Array.from(pts.subarray(9))).toEqual([0.5, 0.25, 0.25, 0, 0.5, 0.5]);
+    expect(Array.from(pts.subarray(9))).toEqual([0.5, 0.25, 0.25, 0, 0.5, 0.5, 7, 7, 7]);
     applyStencilRows([0], [], [], src, dst);
     applyStencilRows([], [], [], src, dst);
   });
 
   it('applyPlanStencils: cage sources below numBase, earlier points above; weights through shared rows', () => {
-    const cage = Float64Array.from([1, 0, 0, 0, 2, 0]);
-    const points = new Float64Array(9).fill(5);
+    const cage = Float64Array.from([1, 0, 2, 0, 2, -4]);
+    const points = new Float64Array(12).fill(5);
     applyPlanStencils(
       {
         numBaseVertices: 2,
@@ -231,7 +248,7 @@ describe('the appliers', () => {
       points,
     );
     // Point 0 = (cage 0 + cage 1) / 2; point 1 = (point 0 + cage 1) / 2; point 2 = 3 · point 1.
-    expect(Array.from(points)).toEqual([0.5, 1, 0, 0.25, 1.5, 0, 0.75, 4.5, 0]);
+    expect(Array.from(points)).toEqual([0.5, 1, -1, 0.25, 1.5, -2.5, 0.75, 4.5, -7.5, 5, 5, 5]);
   });
 
   it('stencilEntryWeights: one weight per entry, the shared rows expanded', () => {
