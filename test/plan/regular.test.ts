@@ -262,7 +262,22 @@ describe('isRegularVertex', () => {
       ],
       { creaseVertices: Uint32Array.from([1, 4, 3, 4]), creaseSharpness: Float32Array.from([10, 10]) },
     );
-    expect(isRegularVertex(levelOf(lShape), 4)).toBe(false);
+    const l = levelOf(lShape);
+    expect(isRegularVertex(l, 4)).toBe(false);
+    // In every order of its four edges (a refined level's need not start at a boundary edge).
+    const e0 = l.vertexEdgeOffsets[4]!;
+    for (const p of [
+      [1, 2, 3, 0],
+      [2, 3, 0, 1],
+      [3, 0, 1, 2],
+      [1, 0, 2, 3],
+      [2, 0, 1, 3],
+      [0, 2, 1, 3],
+    ]) {
+      const vertexEdges = l.vertexEdges.slice();
+      for (let i = 0; i < 4; i++) vertexEdges[e0 + i] = l.vertexEdges[e0 + p[i]!]!;
+      expect(isRegularVertex({ ...l, vertexEdges }, 4), `order ${p}`).toBe(false);
+    }
   });
 
   it('an edge-only grid corner numbered just before an interior vertex is still not regular', () => {
