@@ -7,7 +7,7 @@
  * rings; the 2-ring, 3-ring and pole neighbourhoods against breadth-first searches written here.
  */
 import { describe, expect, it } from 'vitest';
-import { cubeCage, pyramidCage } from '../../src/mesh/builtin.js';
+import { cubeCage, poleCage, pyramidCage } from '../../src/mesh/builtin.js';
 import { type Cage, makeCage } from '../../src/mesh/cage.js';
 import {
   POLE_VALENCE,
@@ -534,6 +534,18 @@ describe('rings and neighbourhoods', () => {
         for (const f of faceNeighbourhood(level, [spoke(k), rim(k)])) expect(hood).toContain(f);
       }
     }
+    // Two poles (a spindle of one ring of quads): a corner that is a pole is the answer before a
+    // pole that another corner shares a face with.
+    const n = POLE_VALENCE + 1;
+    const spindle = levelOf(poleCage(n, 1));
+    const bottom = 1 + 4 * n;
+    const ringVertex = (k: number, j: number) => 1 + 2 * n * k + j;
+    expect(poleNear(spindle, [ringVertex(1, 0), 0])).toBe(0);
+    expect(poleNear(spindle, [ringVertex(1, 0), ringVertex(0, 0)])).toBe(bottom);
+    expect(poleNear(spindle, [ringVertex(0, 3), bottom])).toBe(bottom);
+    // Two rings of quads: the middle ring's vertices share no face with a pole.
+    const long = levelOf(poleCage(n, 2));
+    for (let j = 0; j < 2 * n; j++) expect(poleNear(long, [ringVertex(1, j)]), `middle ${j}`).toBe(-1);
     // A pole on a long strip: two face steps reach only so far.
     const { level, centre, farthest } = wheelWithTail(POLE_VALENCE + 2, 6);
     // The strip's first free vertex shares a face with spoke 0, none with the pole.
