@@ -85,7 +85,7 @@ const FACES: Face[] = [
   [{ depth: 1, regions: [SPLIT, INNER, RING_A, -1] }],
 ];
 
-function build(faces: Face[] = FACES) {
+function build(faces: Face[] = FACES, table: Int32Array = cells()) {
   const facePtexOffset = [0];
   const ptexDepth: number[] = [];
   const ptexRootLevel: number[] = [];
@@ -114,7 +114,7 @@ function build(faces: Face[] = FACES) {
   const sharpness: number[][] = [];
   const lr = compileLineRegions(
     plan,
-    { cells: cells(), regionCell: Int32Array.from(regionCell), rings: RINGS, ringPointBase: RING_POINT_BASE },
+    { cells: table, regionCell: Int32Array.from(regionCell), rings: RINGS, ringPointBase: RING_POINT_BASE },
     patchPoints,
     (s) => sharpness.push(Array.from(s)),
   );
@@ -227,6 +227,12 @@ describe('compileLineRegions', () => {
       expect(Array.from(points.subarray(32 + 16 * q, 48 + 16 * q)), `ring patch ${q}`).toEqual(ringPatch(5, sector, k0, qx, qy));
     }
     expect(sharpness).toEqual(new Array(18).fill([0, 0, 0, 0]));
+  });
+
+  it('a patch cell at word 0', () => {
+    const { lr } = build([[{ depth: 1, regions: [0, -1, 0, 2] }]], Int32Array.from([CellKind.Patch, 9, CellKind.Patch, 3]));
+    expect(Array.from(lr.lineRegions)).toEqual([1, 0]);
+    expect(Array.from(lr.entries)).toEqual([patch(9), -1, patch(9), patch(3)]);
   });
 
   it('a quad of depth 1 whose ring cell has no block 1 still goes one level deeper, with no ring patches', () => {
