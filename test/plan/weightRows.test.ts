@@ -100,13 +100,15 @@ describe('shared weight rows of float32 (the patches line sharpnesses)', () => {
   });
 
   it('rows that are prefixes of each other are different rows, each found again at its own offset', () => {
-    // 600 rows 1/7, 2/7, … k/7 of every length k: rows end to end, row k at k(k − 1)/2.
+    // 600 rows 1/7, 2/7, … k/7 of every length k, longest first (so that a shorter row's probe
+    // meets longer rows that start as it does): rows end to end, row k after rows 600 … k + 1.
     const t = new WeightRows();
     const row = (k: number) => Array.from({ length: k }, (_, i) => (i + 1) / 7);
-    for (let k = 1; k <= 600; k++) expect(t.add(row(k))).toBe((k * (k - 1)) / 2);
-    for (let k = 600; k >= 1; k--) expect(t.add(row(k))).toBe((k * (k - 1)) / 2);
+    const at = (k: number) => (600 * 601) / 2 - (k * (k + 1)) / 2;
+    for (let k = 600; k >= 1; k--) expect(t.add(row(k))).toBe(at(k));
+    for (let k = 1; k <= 600; k++) expect(t.add(row(k))).toBe(at(k));
     // A longer scratch row, only its first n counted.
-    for (let k = 1; k <= 600; k += 37) expect(t.add(row(600), k)).toBe((k * (k - 1)) / 2);
+    for (let k = 1; k <= 600; k += 37) expect(t.add(row(600), k)).toBe(at(k));
     expect(t.size).toBe(600);
   });
 
