@@ -47,12 +47,22 @@ export interface CpuPoolOptions {
    * ms to start and to feed): default 50 000; 0 always uses every thread.
    */
   minWorkPerThread?: number;
+  /**
+   * Whether the caller's thread is one of the `threads`, claiming ranges beside `threads − 1`
+   * workers (CpuThreads' default: it would otherwise sit idle through the job), or only waits
+   * for `threads` workers (CpuWorkers' default: a page's main thread is kept free for the page).
+   */
+  callerWorks?: boolean;
 }
 
-/** Chunks per thread: small enough to balance faces of unequal cost, large enough that messages cost nothing. */
-const CHUNKS_PER_THREAD = 8;
-/** Output vertices + triangles below which a chunk is not split further. */
-const MIN_CHUNK_WORK = 40_000;
+/**
+ * Chunks per thread: small enough to balance faces of unequal cost (a thread that is done claims
+ * the next; at the end the others wait at most for one chunk), large enough that their replies
+ * (one message each, read by the caller when its own share is done) cost nothing.
+ */
+const CHUNKS_PER_THREAD = 16;
+/** Output vertices + triangles below which a chunk is not split further (about 0.3 ms of one thread). */
+const MIN_CHUNK_WORK = 10_000;
 /**
  * The factor pass's work per unit of boundWork (half a region walked), in output vertices +
  * triangles of the same time (a unit, about 0.5–0.6 µs of one thread, costs about 12× an output
@@ -95,7 +105,10 @@ export class CpuPool {
   private normalCage: NormalCage | undefined;
   private normalLayout: TessLayout | undefined;
   private readonly minWork: number;
+  private readonly callerWorks: boolean;
   private workers: PoolWorker[] = [];
+  /** The ranges of the last job run on several threads, and how many of them the caller's thread ran (for tests). */
+  lastSplit = { ranges: 0, callerRanges: 0 };
 
   constructor(
     readonly plan: Plan,
@@ -103,6 +116,8 @@ export class CpuPool {
     opts: CpuPoolOptions,
     defaultThreads: number,
     private readonly createWorker: () => PoolWorker,
+    /** callerWorks' default (CpuThreads: true; CpuWorkers: false). */
+    callerWorksByDefault = false,
   ) {
     const cap = opts.threads ?? defaultThreads;
     if (!Number.isInteger(cap) || cap < 1 || cap > 1024)
@@ -110,6 +125,7 @@ export class CpuPool {
     // Without shared memory the workers could not read the points or write the output: one thread.
     this.threads = canShareMemory() ? cap : 1;
     this.minWork = opts.minWorkPerThread ?? 50_000;
+    this.callerWorks = opts.callerWorks ?? callerWorksByDefault;
     const descent = opts.descent ?? compileDescent(plan);
     const n = 3 * descentPointCount(descent);
     const points = this.threads > 1 ? new Float64Array(new SharedArrayBuffer(8 * n)) : new Float64Array(n);
@@ -144,7 +160,10 @@ export class CpuPool {
     if (t === 1) return fast.completeRings(steps);
     const chunks = Math.max(t, Math.min(4 * t, Math.ceil(points / MIN_RING_CHUNK)));
     const bounds = workChunks((k) => rings.ringWork[k]!, rings.numRings, chunks);
-    await this.dispatch(t, { kind: 'rings', from: Math.max(0, fast.ringSteps), to: steps }, bounds, {});
+    const from = Math.max(0, fast.ringSteps);
+    await this.dispatch(t, { kind: 'rings', from, to: steps }, bounds, {}, (start, end) =>
+      rings.runRings(fast.points, start, end, from, steps),
+    );
     fast.ringsRan(steps);
   }
 
@@ -172,7 +191,9 @@ export class CpuPool {
         Math.min(threads * CHUNKS_PER_THREAD, Math.ceil((FACTOR_WORK_PER_UNIT * work[nF]!) / MIN_CHUNK_WORK)),
       );
       const bounds = workChunks((f) => work[f]!, nF, chunks);
-      await this.dispatch(threads, { kind: 'bounds', settings: plainSettings(settings), out }, bounds, opts);
+      await this.dispatch(threads, { kind: 'bounds', settings: plainSettings(settings), out }, bounds, opts, (start, end) =>
+        boundFaces(plan, base, layout, this.fast, settings, start, end, out),
+      );
     }
     return { ...factorsFromBounds(base, layout, settings, out), threads };
   }
@@ -229,62 +250,88 @@ export class CpuPool {
     // Each chunk costs a message round trip (a millisecond or more on a loaded machine): no more than the work needs.
     const work = job.vertices + job.triangles;
     const bounds = faceChunks(job, nF, Math.max(threads, Math.min(threads * CHUNKS_PER_THREAD, Math.ceil(work / MIN_CHUNK_WORK))));
-    await this.dispatch(threads, { kind: 'job', job, out }, bounds, opts);
+    await this.dispatch(threads, { kind: 'job', job, out }, bounds, opts, (start, end) =>
+      writeFaces(fast, this.plan, this.plan.base, this.layout, job, start, end, out),
+    );
     return { ...out, threads };
   }
 
-  /** The face ranges [bounds[i], bounds[i + 1]) of one job (`setup`) handed to whichever of `threads` workers is free. */
-  private async dispatch(threads: number, setup: WorkerRequest, bounds: number[], opts: CpuTessellateOptions): Promise<void> {
-    const workers = this.startWorkers(threads);
+  /**
+   * The face ranges [bounds[i], bounds[i + 1]) of one job (`setup`) on `threads` threads: each
+   * thread claims the next range from a counter in shared memory (Atomics.add) until none is
+   * left, so no range waits for a message round trip and a thread that finishes early takes
+   * more. Where the caller's thread works (`callerWorks`: Node), it is one of the `threads` and
+   * runs `local` on the ranges it claims while `threads − 1` workers run the others; the
+   * workers' replies (one per range) are read when it is done. Which thread wrote which range
+   * does not change a byte.
+   */
+  private async dispatch(
+    threads: number,
+    setup: WorkerRequest,
+    bounds: number[],
+    opts: CpuTessellateOptions,
+    local: (start: number, end: number) => void,
+  ): Promise<void> {
+    const callerWorks = this.callerWorks;
+    const workers = this.startWorkers(callerWorks ? threads - 1 : threads);
+    const chunks = bounds.length - 1;
+    const next = new Int32Array(new SharedArrayBuffer(4));
+    const claim: WorkerRequest = { kind: 'claim', next, bounds: Int32Array.from(bounds) };
     // Held while they work (in Node an unreferenced worker would let the process exit under the await).
     for (const w of workers) w.hold();
-    for (const w of workers) w.post(setup);
-    const chunks = bounds.length - 1;
+    for (const w of workers) {
+      w.post(setup);
+      w.post(claim);
+    }
     const stage = setup.kind === 'bounds' ? 'factors' : setup.kind === 'rings' ? 'rings' : 'tessellate';
-    await new Promise<void>((resolve, reject) => {
-      let next = 0;
-      let done = 0;
-      let failed = false;
-      const give = (w: PoolWorker) => {
-        if (next >= chunks) return;
-        const id = next++;
-        w.post({ kind: 'faces', id, start: bounds[id]!, end: bounds[id + 1]! });
-      };
-      const cleanup = () => {
-        for (const w of workers) {
-          w.unlisten();
-          w.release();
-        }
-      };
-      const fail = (message: string) => {
-        if (failed) return;
-        failed = true;
-        cleanup();
-        reject(
-          new CcError(
-            'limit',
-            `CPU ${stage === 'factors' ? 'factor' : stage === 'rings' ? 'subdivision' : 'tessellation'} thread failed: ${message}`,
-          ),
-        );
-      };
+    let done = 0;
+    let failed: CcError | null = null;
+    let finish: (() => void) | null = null;
+    const cleanup = () => {
       for (const w of workers) {
-        w.listen((r) => {
-          if (failed) return;
-          if (r.kind === 'error') return fail(r.message);
-          done++;
-          if (stage === 'tessellate') opts.onProgress?.('tessellate', done / chunks);
-          if (done === chunks) {
-            cleanup();
-            resolve();
-          } else give(w);
-        }, fail);
-        give(w);
+        w.unlisten();
+        w.release();
       }
-      // A second range queued behind each worker's first: it starts the next as soon as it is
-      // done, not after a round trip through this thread (a millisecond or more when the machine
-      // is loaded). Which worker writes which range does not change a byte.
-      for (const w of workers) give(w);
-    });
+    };
+    const fail = (message: string) => {
+      if (failed) return;
+      failed = new CcError(
+        'limit',
+        `CPU ${stage === 'factors' ? 'factor' : stage === 'rings' ? 'subdivision' : 'tessellation'} thread failed: ${message}`,
+      );
+      finish?.();
+    };
+    const ranDone = () => {
+      done++;
+      if (stage === 'tessellate') opts.onProgress?.('tessellate', done / chunks);
+      if (done === chunks) finish?.();
+    };
+    for (const w of workers) {
+      w.listen((r) => {
+        if (failed) return;
+        if (r.kind === 'error') fail(r.message);
+        else ranDone();
+      }, fail);
+    }
+    let mine = 0;
+    if (callerWorks) {
+      try {
+        for (let c = Atomics.add(next, 0, 1); c < chunks && !failed; c = Atomics.add(next, 0, 1)) {
+          local(bounds[c]!, bounds[c + 1]!);
+          mine++;
+          ranDone();
+        }
+      } catch (e) {
+        // No range is left for the workers to claim (they stop at their current one).
+        Atomics.store(next, 0, chunks);
+        cleanup();
+        throw e;
+      }
+    }
+    if (done < chunks && !failed) await new Promise<void>((resolve) => (finish = resolve));
+    cleanup();
+    if (failed) throw failed;
+    this.lastSplit = { ranges: chunks, callerRanges: mine };
   }
 
   private startWorkers(n: number): PoolWorker[] {

@@ -4,12 +4,9 @@
  */
 import { type WorkerRequest, workerHandler } from './worker.js';
 
-const handle = workerHandler();
 const scope = globalThis as unknown as {
   onmessage: ((e: { data: WorkerRequest }) => void) | null;
   postMessage(m: unknown): void;
 };
-scope.onmessage = (e) => {
-  const reply = handle(e.data);
-  if (reply) scope.postMessage(reply);
-};
+const handle = workerHandler((r) => scope.postMessage(r));
+scope.onmessage = (e) => handle(e.data);

@@ -5,9 +5,11 @@
  * once, on the caller's thread, into a SharedArrayBuffer); `job` the offsets of one output and
  * its shared output arrays, or `bounds` the settings of an adaptive factor pass and its shared
  * per-face measurements (tess/factors.ts boundFaces), or `rings` the ring iteration of the
- * subdivision pass (FastRings, into the shared points); `faces` a range of faces to write or to
- * measure, or of rings to run. Every face writes only its own output, so the bytes do not depend on which thread
- * wrote which range.
+ * subdivision pass (FastRings, into the shared points); `claim` the ranges of faces to write or
+ * to measure, or of rings to run: the worker claims them one at a time from a shared counter
+ * (Atomics.add, as the caller's thread and the other workers do) until none is left, replying
+ * `done` per range. Every face writes only its own output, so the bytes do not depend on which
+ * thread wrote which range.
  */
 import type { Descent } from '../plan/descent.js';
 import type { Plan } from '../plan/plan.js';
@@ -21,12 +23,16 @@ export type WorkerRequest =
   | { kind: 'job'; job: TessJob; out: TessOutput }
   | { kind: 'bounds'; settings: AdaptiveSettings; out: FaceBounds }
   | { kind: 'rings'; from: number; to: number }
-  | { kind: 'faces'; id: number; start: number; end: number };
+  /**
+   * Ranges [bounds[c], bounds[c + 1]) for c = Atomics.add(next, 0, 1) while c < bounds.length − 1
+   * (`next`: a counter in shared memory, fresh per job, that every thread of the job claims from).
+   */
+  | { kind: 'claim'; next: Int32Array; bounds: Int32Array };
 
 export type WorkerReply = { kind: 'done'; id: number } | { kind: 'error'; id: number; message: string };
 
-/** A worker's state and its message handler (the reply for `faces` messages, none for the others). */
-export function workerHandler(): (m: WorkerRequest) => WorkerReply | null {
+/** A worker's state and its message handler (`reply`: posts to the pool — per claimed range, none for the other messages). */
+export function workerHandler(reply: (r: WorkerReply) => void): (m: WorkerRequest) => void {
   let surface: FastSurface | null = null;
   let plan: Plan | null = null;
   let layout: TessLayout | null = null;
@@ -39,7 +45,7 @@ export function workerHandler(): (m: WorkerRequest) => WorkerReply | null {
       plan = m.plan;
       surface = new FastSurface(m.plan, m.descent, null, m.points);
       layout = tessLayout(m.plan, m.plan.base);
-      return null;
+      return;
     }
     if (m.kind === 'job' || m.kind === 'bounds' || m.kind === 'rings') {
       rings = m.kind === 'rings' ? { from: m.from, to: m.to } : null;
@@ -47,16 +53,22 @@ export function workerHandler(): (m: WorkerRequest) => WorkerReply | null {
       out = m.kind === 'job' ? m.out : null;
       bounds = m.kind === 'bounds' ? { settings: m.settings, out: m.out } : null;
       surface?.pointsChanged(); // a new frame: the caller may have run setCage on the shared points
-      return null;
+      return;
     }
-    try {
-      if (!surface || !plan || !layout || !((job && out) || bounds || rings)) throw new Error('worker: faces before init and job');
-      if (rings) surface.rings.runRings(surface.points, m.start, m.end, rings.from, rings.to);
-      else if (bounds) boundFaces(plan, plan.base, layout, surface, bounds.settings, m.start, m.end, bounds.out);
-      else writeFaces(surface, plan, plan.base, layout, job!, m.start, m.end, out!);
-      return { kind: 'done', id: m.id };
-    } catch (e) {
-      return { kind: 'error', id: m.id, message: e instanceof Error ? e.message : String(e) };
+    const chunks = m.bounds.length - 1;
+    for (let c = Atomics.add(m.next, 0, 1); c < chunks; c = Atomics.add(m.next, 0, 1)) {
+      const start = m.bounds[c]!;
+      const end = m.bounds[c + 1]!;
+      try {
+        if (!surface || !plan || !layout || !((job && out) || bounds || rings)) throw new Error('worker: faces before init and job');
+        if (rings) surface.rings.runRings(surface.points, start, end, rings.from, rings.to);
+        else if (bounds) boundFaces(plan, plan.base, layout, surface, bounds.settings, start, end, bounds.out);
+        else writeFaces(surface, plan, plan.base, layout, job!, start, end, out!);
+      } catch (e) {
+        reply({ kind: 'error', id: c, message: e instanceof Error ? e.message : String(e) });
+        return;
+      }
+      reply({ kind: 'done', id: c });
     }
   };
 }

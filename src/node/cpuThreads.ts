@@ -54,6 +54,6 @@ function poolWorker(): PoolWorker {
 
 export class CpuThreads extends CpuPool {
   constructor(plan: Plan, cagePositions: Float64Array, opts: CpuThreadsOptions = {}) {
-    super(plan, cagePositions, opts, availableParallelism(), poolWorker);
+    super(plan, cagePositions, opts, availableParallelism(), poolWorker, true);
   }
 }

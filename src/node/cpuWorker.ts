@@ -5,8 +5,5 @@
 import { parentPort } from 'node:worker_threads';
 import { type WorkerRequest, workerHandler } from '../cpu/worker.js';
 
-const handle = workerHandler();
-parentPort!.on('message', (m: WorkerRequest) => {
-  const reply = handle(m);
-  if (reply) parentPort!.postMessage(reply);
-});
+const handle = workerHandler((r) => parentPort!.postMessage(r));
+parentPort!.on('message', (m: WorkerRequest) => handle(m));

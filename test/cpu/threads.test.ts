@@ -48,7 +48,11 @@ describe('CPU threads: the same bytes whatever the thread count', () => {
     const plan = buildPlan(cage);
     const descent = compileDescent(plan);
     const single = new CpuTessellator(plan, cage.positions, descent);
-    const pools = [1, 2, 3].map((threads) => new CpuThreads(plan, cage.positions, { descent, threads, minWorkPerThread: 0 }));
+    // The caller's thread among the threads (CpuThreads' default), and the workers alone (CpuWorkers' default).
+    const pools = [
+      ...[1, 2, 3].map((threads) => new CpuThreads(plan, cage.positions, { descent, threads, minWorkPerThread: 0 })),
+      ...[2, 3].map((threads) => new CpuThreads(plan, cage.positions, { descent, threads, minWorkPerThread: 0, callerWorks: false })),
+    ];
     open.push(...pools);
     const box = bounds(cage.positions);
     const camera = frameCamera(box.min, box.max, 400, 300);
@@ -56,11 +60,16 @@ describe('CPU threads: the same bytes whatever the thread count', () => {
     const factors = single.factors(settings);
     const want = single.uniform(6);
     const wantAdaptive = single.adaptive(factors);
-    for (const pool of pools) {
+    for (const [k, pool] of pools.entries()) {
       const got = await pool.uniform(6);
       expect(got.threads).toBe(pool.threads);
       expectSameBytes(got, want, `uniform, ${pool.threads} threads`);
       expectSameBytes(await pool.adaptive(factors), wantAdaptive, `adaptive, ${pool.threads} threads`);
+      if (pool.threads > 1) {
+        // Several ranges, claimed by the threads; without the caller's thread the workers ran them all.
+        expect(pool.lastSplit.ranges, `ranges, ${pool.threads} threads`).toBeGreaterThan(1);
+        if (k >= 3) expect(pool.lastSplit.callerRanges, 'the caller ran none').toBe(0);
+      }
       // The factor pass with the faces measured on the threads: the same factors.
       const got2 = await pool.factors(settings);
       expect(got2.threads).toBe(pool.threads);
