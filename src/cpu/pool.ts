@@ -19,7 +19,7 @@ import { type AdaptiveSettings, allocateFaceBounds, boundFaces, boundWork, facto
 import { type NormalCage, type NormalTessellation, normalCage } from '../tess/hardEdges.js';
 import { type TessLayout, type Tessellation, tessLayout } from '../tess/uniform.js';
 import { FastSurface, descentPointCount } from './surface.js';
-import { type TessJob, adaptiveJob, allocateOutput, faceChunks, uniformJob, workChunks, writeFaces, writeNormals } from './tessellate.js';
+import { AdaptiveJobs, type TessJob, allocateOutput, faceChunks, uniformJob, workChunks, writeFaces, writeNormals } from './tessellate.js';
 import type { CpuTessellateOptions } from './tessellator.js';
 import type { WorkerReply, WorkerRequest } from './worker.js';
 
@@ -102,6 +102,7 @@ export class CpuPool {
   private readonly fast: FastSurface;
   private lastUniform: Extract<TessJob, { kind: 'uniform' }> | undefined;
   readonly layout: TessLayout;
+  private readonly adaptiveJobs: AdaptiveJobs;
   private normalCage: NormalCage | undefined;
   private normalLayout: TessLayout | undefined;
   private readonly minWork: number;
@@ -131,6 +132,7 @@ export class CpuPool {
     const points = this.threads > 1 ? new Float64Array(new SharedArrayBuffer(8 * n)) : new Float64Array(n);
     this.fast = new FastSurface(plan, descent, cagePositions, points);
     this.layout = tessLayout(plan, plan.base);
+    this.adaptiveJobs = new AdaptiveJobs(plan.base, this.layout);
   }
 
   /** The fast surface over the current cage (its subdivision pass complete). */
@@ -205,7 +207,7 @@ export class CpuPool {
   }
 
   adaptive(factors: AdaptiveFactors, opts: CpuTessellateOptions = {}): Promise<Tessellation & { threads: number }> {
-    return this.run(adaptiveJob(this.plan.base, this.layout, factors), opts);
+    return this.run(this.adaptiveJobs.get(factors), opts);
   }
 
   /**

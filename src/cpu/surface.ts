@@ -30,6 +30,8 @@ import { FastRings } from './rings.js';
 /** Where a block of grid points goes: positions and normals (x, y, z per vertex). */
 /** Stored patches whose control points FastSurface keeps loaded (a power of two). */
 const PATCH_SLOTS = 16;
+/** Ring block patches whose control points FastSurface keeps loaded (a power of two). */
+const RING_SLOTS = 8;
 
 export interface VertexOutput {
   positions: Float64Array;
@@ -59,8 +61,17 @@ export class FastSurface {
   /** One row of it reduced: 4 points along it, then 4 of ∂v (x, y, z each). */
   private readonly line = new Float64Array(24);
   /** The same for the current ring block patch (ringPoint), apart: an EV's faces alternate between the two. */
-  private readonly ringCps = new Float64Array(48);
-  private readonly ringLine = new Float64Array(24);
+  /**
+   * The control points of recently read ring block patches (48 per slot, entry e in slot
+   * e mod RING_SLOTS, `ringTag`: its entry, −1: none), apart from the stored patches' (an EV's
+   * faces alternate between the two), and each slot's row reduced at `ringLineT` (NaN: none):
+   * a block's rows visit the same few block patches (quadrants of the blocks toward the EV)
+   * row after row, and each load is 48 scattered reads of ring points.
+   */
+  private readonly ringCps = new Float64Array(48 * RING_SLOTS);
+  private readonly ringLine = new Float64Array(24 * RING_SLOTS);
+  private readonly ringTag = new Int32Array(RING_SLOTS).fill(-1);
+  private readonly ringLineT = new Float64Array(RING_SLOTS).fill(Number.NaN);
   private readonly lattice = new Int32Array(32);
   private readonly wv = new Float64Array(4);
   private readonly dwv = new Float64Array(4);
@@ -69,8 +80,10 @@ export class FastSurface {
   /** u (v) weights (4) and their derivatives (4) per column (row) of a block, for a sharp patch. */
   private sharpColumns: Float64Array = new Float64Array(8 * 65);
   private sharpRows: Float64Array = new Float64Array(8 * 65);
-  /** Smooth B-spline weights per grid size S, then per (region count nd, region X) at nd·4 + X: 8 per column (row) i ∈ [0, S]. */
-  private readonly smoothColumns: ((Float64Array | undefined)[] | undefined)[] = new Array(1025).fill(undefined);
+  /** Smooth B-spline weights per (grid size S, region count nd, region X) at 32·S + 4·nd + X: 8 per column (row) i ∈ [0, S]. */
+  private readonly smoothColumns: (Float64Array | undefined)[] = new Array(32 * 1025).fill(undefined);
+  /** Per stored patch: 1 where none of its four curve ends is sharp (its weights are the shared smooth tables'). */
+  private readonly smoothPatch: Uint8Array;
   /**
    * Ring block patches' point ids, in a flat table filled on first use: a ring cell's entries
    * (4 quadrants per block) from `ringEntryOf[cell]` (−1: none yet), 16 ids each, `ringFilled`
@@ -81,9 +94,6 @@ export class FastSurface {
   private ringIds = new Int32Array(0);
   private ringFilled = new Uint8Array(0);
   private ringEntries = 0;
-  /** The ring block patch (its table entry) whose points `ringCps` holds (−1: none), and the t `ringLine` was reduced at (NaN: none). */
-  private loadedRing = -1;
-  private ringLineT = Number.NaN;
 
   /**
    * `points`: the subdivision pass already run (shared between threads); otherwise it runs
@@ -101,6 +111,13 @@ export class FastSurface {
     // a displaced surface's vector frame here is the GPU's.
     this.mirror.exactCornerDerivatives = false;
     this.ringEntryOf = new Int32Array(descent.cells.length).fill(-1);
+    const so = descent.patchSharpnessOffsets;
+    const sh = descent.patchSharpnessRows;
+    this.smoothPatch = new Uint8Array(so.length);
+    for (let pid = 0; pid < so.length; pid++) {
+      const o = so[pid]!;
+      this.smoothPatch[pid] = sh[o] === 0 && sh[o + 1] === 0 && sh[o + 2] === 0 && sh[o + 3] === 0 ? 1 : 0;
+    }
     this.points = this.mirror.points;
     this.rings = new FastRings(descent);
     if (cagePositions) this.setCage(cagePositions);
@@ -202,7 +219,7 @@ export class FastSurface {
       throw new CcError('option', `the plan is for ${plan.numBaseVertices} vertices, got positions for ${cagePositions.length / 3}`);
     }
     this.patchTag.fill(-1);
-    this.loadedRing = -1;
+    this.ringTag.fill(-1);
     this.ringSteps = -1;
     applyPlanStencils(plan, cagePositions, P);
     applyStencilRows(d.pointOffsets, d.pointSources, d.pointWeights, P, P, d.numPlanPoints);
@@ -211,7 +228,7 @@ export class FastSurface {
   /** The shared points changed under this evaluator (another thread ran setCage): forget what it loaded from them. */
   pointsChanged(): void {
     this.patchTag.fill(-1);
-    this.loadedRing = -1;
+    this.ringTag.fill(-1);
   }
 
   /**
@@ -268,12 +285,12 @@ export class FastSurface {
     const x1 = regionOf(i1, n, S);
     for (let y = regionOf(j0, n, S), y1 = regionOf(j1, n, S); y <= y1; y++) {
       // Rows of region y: the first index ⌈y·S/n⌉ (regionFirst in tessellate.wgsl) to the next's − 1, S in the last.
-      const ja = Math.max(j0, regionFirst(y, n, S));
-      const jb = Math.min(j1, y === n - 1 ? S : regionFirst(y + 1, n, S) - 1);
+      const ja = Math.max(j0, regionFirst(y, depth, S));
+      const jb = Math.min(j1, y === n - 1 ? S : regionFirst(y + 1, depth, S) - 1);
       if (ja > jb) continue;
       for (let x = x0; x <= x1; x++) {
-        const ia = Math.max(i0, regionFirst(x, n, S));
-        const ib = Math.min(i1, x === n - 1 ? S : regionFirst(x + 1, n, S) - 1);
+        const ia = Math.max(i0, regionFirst(x, depth, S));
+        const ib = Math.min(i1, x === n - 1 ? S : regionFirst(x + 1, depth, S) - 1);
         if (ia > ib) continue;
         const e = this.regionPatchEntry(ptex, lines, depth, x, y);
         if (e >= 0) this.patchBlock(e >> 1, n >> (e & 1), x >> (e & 1), y >> (e & 1), S, ia, ib, ja, jb, base, di, dj, out);
@@ -385,20 +402,21 @@ export class FastSurface {
     let entry = this.ringEntryOf[c]!;
     if (entry < 0) entry = this.newRingEntries(c, blocks);
     entry += 4 * block + q;
-    // The points of a row that end on the same block patch share its points and, at the same t, its reduced row.
-    if (entry !== this.loadedRing) this.loadRing(entry, c, block, q, k0, R);
+    // The points that end on the same block patch share its points and, at the same t, its reduced row.
+    const slot = entry & (RING_SLOTS - 1);
+    if (this.ringTag[slot] !== entry) this.loadRing(entry, slot, c, block, q, k0, R);
     bsplineWeights(s, this.wu, this.dwu);
-    if (t !== this.ringLineT) {
+    if (t !== this.ringLineT[slot]) {
       bsplineWeights(t, this.wv, this.dwv);
-      this.reduceRow(this.ringCps, 0, this.ringLine, this.wv, this.dwv);
-      this.ringLineT = t;
+      this.reduceRow(this.ringCps, 48 * slot, this.ringLine, this.wv, this.dwv, 24 * slot);
+      this.ringLineT[slot] = t;
     }
-    this.lineSample(this.ringLine, this.wu, 0, this.dwu, 0, scale, out);
+    this.lineSample(this.ringLine, this.wu, 0, this.dwu, 0, scale, out, 24 * slot);
     return true;
   }
 
-  /** Ring block patch `key` (cell c, block, quadrant q) into `cps`: its 16 point ids, kept per key. */
-  private loadRing(entry: number, c: number, block: number, q: number, k0: number, R: number): void {
+  /** Ring block patch `entry` (cell c, block, quadrant q) into ring slot `slot`: its 16 point ids, kept per entry. */
+  private loadRing(entry: number, slot: number, c: number, block: number, q: number, k0: number, R: number): void {
     if (!this.ringFilled[entry]) {
       const d = this.descent;
       const ringN = d.rings[R]!;
@@ -412,9 +430,9 @@ export class FastSurface {
       for (let g = 0; g < 16; g++) this.ringIds[16 * entry + g] = first + ringSlotAround(i, im, ip, ip2, L[2 * g]!, L[2 * g + 1]!);
       this.ringFilled[entry] = 1;
     }
-    this.loadPoints(this.ringIds, 16 * entry, this.ringCps);
-    this.loadedRing = entry;
-    this.ringLineT = Number.NaN;
+    this.loadPoints(this.ringIds, 16 * entry, this.ringCps, 48 * slot);
+    this.ringTag[slot] = entry;
+    this.ringLineT[slot] = Number.NaN;
   }
 
   /** Table entries for ring cell c's `blocks` blocks × 4 quadrants (the table doubles when full): the first entry. */
@@ -462,7 +480,7 @@ export class FastSurface {
   }
 
   /** The loaded patch reduced across its rows with weights wv, dwv: `line` = 4 points along u, then 4 of ∂/∂t. */
-  private reduceRow(q: Float64Array, qAt: number, l: Float64Array, wv: Float64Array, dwv: Float64Array): void {
+  private reduceRow(q: Float64Array, qAt: number, l: Float64Array, wv: Float64Array, dwv: Float64Array, lAt = 0): void {
     const w0 = wv[0]!;
     const w1 = wv[1]!;
     const w2 = wv[2]!;
@@ -477,13 +495,22 @@ export class FastSurface {
       const p1 = q[qAt + 12 + k]!;
       const p2 = q[qAt + 24 + k]!;
       const p3 = q[qAt + 36 + k]!;
-      l[k] = w0 * p0 + w1 * p1 + w2 * p2 + w3 * p3;
-      l[12 + k] = d0 * p0 + d1 * p1 + d2 * p2 + d3 * p3;
+      l[lAt + k] = w0 * p0 + w1 * p1 + w2 * p2 + w3 * p3;
+      l[lAt + 12 + k] = d0 * p0 + d1 * p1 + d2 * p2 + d3 * p3;
     }
   }
 
   /** One point of the reduced row: column weights w[at..at+3], dw[dAt..dAt+3]; derivatives times `scale`. */
-  private lineSample(l: Float64Array, w: Float64Array, at: number, dw: Float64Array, dAt: number, scale: number, s: Float64Array): void {
+  private lineSample(
+    l: Float64Array,
+    w: Float64Array,
+    at: number,
+    dw: Float64Array,
+    dAt: number,
+    scale: number,
+    s: Float64Array,
+    lAt = 0,
+  ): void {
     const a0 = w[at]!;
     const a1 = w[at + 1]!;
     const a2 = w[at + 2]!;
@@ -493,13 +520,13 @@ export class FastSurface {
     const b2 = dw[dAt + 2]!;
     const b3 = dw[dAt + 3]!;
     for (let c = 0; c < 3; c++) {
-      const q0 = l[c]!;
-      const q1 = l[3 + c]!;
-      const q2 = l[6 + c]!;
-      const q3 = l[9 + c]!;
+      const q0 = l[lAt + c]!;
+      const q1 = l[lAt + 3 + c]!;
+      const q2 = l[lAt + 6 + c]!;
+      const q3 = l[lAt + 9 + c]!;
       s[c] = a0 * q0 + a1 * q1 + a2 * q2 + a3 * q3;
       s[3 + c] = scale * (b0 * q0 + b1 * q1 + b2 * q2 + b3 * q3);
-      s[6 + c] = scale * (a0 * l[12 + c]! + a1 * l[15 + c]! + a2 * l[18 + c]! + a3 * l[21 + c]!);
+      s[6 + c] = scale * (a0 * l[lAt + 12 + c]! + a1 * l[lAt + 15 + c]! + a2 * l[lAt + 18 + c]! + a3 * l[lAt + 21 + c]!);
     }
     // The unit normal du × dv / |du × dv|; where it vanishes, the evaluator's own rule (normalFromDerivatives).
     const nx = s[4]! * s[8]! - s[5]! * s[7]!;
@@ -537,26 +564,31 @@ export class FastSurface {
     dj: number,
     out: VertexOutput,
   ): void {
-    const sh = this.descent.patchSharpnessRows;
-    const so = this.descent.patchSharpnessOffsets[pid]!;
-    const su0 = sh[so]!;
-    const su1 = sh[so + 1]!;
-    const sv0 = sh[so + 2]!;
-    const sv1 = sh[so + 3]!;
     // Weights: 8 per column (row) — 4 of B, 4 of B' — at 8i (smooth, shared per (S, nd, X)) or 8(i − ia) (sharp, this block's).
     let cols: Float64Array;
-    let firstCol = 0;
-    if (su0 === 0 && su1 === 0) cols = this.smoothTable(S, nd, X);
-    else {
-      cols = this.sharpColumns = sharpTable(this.sharpColumns, S, nd, X, ia, ib, su0, su1, this.wu, this.dwu);
-      firstCol = ia;
-    }
     let rows: Float64Array;
+    let firstCol = 0;
     let firstRow = 0;
-    if (sv0 === 0 && sv1 === 0) rows = this.smoothTable(S, nd, Y);
-    else {
-      rows = this.sharpRows = sharpTable(this.sharpRows, S, nd, Y, ja, jb, sv0, sv1, this.wv, this.dwv);
-      firstRow = ja;
+    if (this.smoothPatch[pid] === 1) {
+      cols = this.smoothTable(S, nd, X);
+      rows = this.smoothTable(S, nd, Y);
+    } else {
+      const sh = this.descent.patchSharpnessRows;
+      const so = this.descent.patchSharpnessOffsets[pid]!;
+      const su0 = sh[so]!;
+      const su1 = sh[so + 1]!;
+      const sv0 = sh[so + 2]!;
+      const sv1 = sh[so + 3]!;
+      if (su0 === 0 && su1 === 0) cols = this.smoothTable(S, nd, X);
+      else {
+        cols = this.sharpColumns = sharpTable(this.sharpColumns, S, nd, X, ia, ib, su0, su1, this.wu, this.dwu);
+        firstCol = ia;
+      }
+      if (sv0 === 0 && sv1 === 0) rows = this.smoothTable(S, nd, Y);
+      else {
+        rows = this.sharpRows = sharpTable(this.sharpRows, S, nd, Y, ja, jb, sv0, sv1, this.wv, this.dwv);
+        firstRow = ja;
+      }
     }
     const q = this.loadPatch(pid);
     if (ib - ia >= jb - ja) {
@@ -742,12 +774,12 @@ export class FastSurface {
   /** Smooth B-spline weights of the columns (rows) i ∈ [0, S] that fall in region X of nd (others unset): 8 per column. */
   private smoothTable(S: number, nd: number, X: number): Float64Array {
     // nd ∈ {1, 2, 4}, X < nd: nd·4 + X is unique below 32.
-    const perS = (this.smoothColumns[S] ??= new Array<Float64Array | undefined>(32).fill(undefined));
-    let t = perS[nd * 4 + X];
+    const key = 32 * S + nd * 4 + X;
+    let t = this.smoothColumns[key];
     if (t === undefined) {
       t = new Float64Array(8 * (S + 1));
-      const first = regionFirst(X, nd, S);
-      const last = X === nd - 1 ? S : regionFirst(X + 1, nd, S) - 1;
+      const first = regionFirst(X, 31 - Math.clz32(nd), S);
+      const last = X === nd - 1 ? S : regionFirst(X + 1, 31 - Math.clz32(nd), S) - 1;
       // The columns of region X of nd are those of its line regions (2X, 2X + 1 of 2nd when the patch spans two).
       for (let i = first; i <= last; i++) {
         bsplineWeights((i / S) * nd - X, this.wu, this.dwu);
@@ -756,7 +788,7 @@ export class FastSurface {
           t[8 * i + 4 + k] = this.dwu[k]!;
         }
       }
-      perS[nd * 4 + X] = t;
+      this.smoothColumns[key] = t;
     }
     return t;
   }
@@ -767,9 +799,9 @@ function regionOf(i: number, n: number, S: number): number {
   return Math.min(n - 1, Math.floor((i * n) / S));
 }
 
-/** The first grid index (of 0..S) in region x of n along one direction: ⌈x·S/n⌉ (tessellate.wgsl regionFirst). */
-function regionFirst(x: number, n: number, S: number): number {
-  return Math.floor((x * S + n - 1) / n);
+/** The first grid index (of 0..S) in region x of n = 2^depth along one direction: ⌈x·S/n⌉ (tessellate.wgsl regionFirst), by a shift. */
+function regionFirst(x: number, depth: number, S: number): number {
+  return (x * S + (1 << depth) - 1) >> depth;
 }
 
 /**

@@ -56,9 +56,39 @@ export function uniformJob(base: Level, layout: TessLayout, segments: number): E
 }
 
 /** Offsets of an adaptive tessellation (the factors validated as tessellateAdaptive does). */
-export function adaptiveJob(base: Level, layout: TessLayout, factors: AdaptiveFactors): TessJob {
+export function adaptiveJob(base: Level, layout: TessLayout, factors: AdaptiveFactors): Extract<TessJob, { kind: 'adaptive' }> {
   validateAdaptiveFactors(layout, base, factors);
   return { kind: 'adaptive', factors, ...adaptiveCounts(layout, base, factors) };
+}
+
+/**
+ * adaptiveJob, kept for the next frame: a renderer's frames reuse their factors (the view has not
+ * moved), so a frame whose factors hold the same numbers as the last one's takes the last job
+ * (its offsets, over a copy of those factors) instead of validating and counting again.
+ */
+export class AdaptiveJobs {
+  private last: Extract<TessJob, { kind: 'adaptive' }> | null = null;
+
+  constructor(
+    private readonly base: Level,
+    private readonly layout: TessLayout,
+  ) {}
+
+  get(factors: AdaptiveFactors): Extract<TessJob, { kind: 'adaptive' }> {
+    const last = this.last;
+    if (last && sameNumbers(last.factors.edge, factors.edge) && sameNumbers(last.factors.face, factors.face)) return last;
+    const job = adaptiveJob(this.base, this.layout, factors);
+    // Copies: the caller may change its arrays after this frame.
+    const kept = { ...job, factors: { edge: Uint32Array.from(factors.edge), face: Uint32Array.from(factors.face) } };
+    this.last = kept;
+    return kept;
+  }
+}
+
+function sameNumbers(a: Uint32Array, b: unknown): boolean {
+  if (!(b instanceof Uint32Array) || a.length !== b.length) return false;
+  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
+  return true;
 }
 
 /**
@@ -305,13 +335,22 @@ function writeAdaptiveFaces(
   const { faceUsed, vertexOwner, vertexSlot, edgeOwner } = layout;
   const triangles = out.triangles;
   const edgeBase = layout.numUsedVertices - 1; // + edgeOffset + s
-  /** Output index of the point t ∈ [0, k_e] steps along local edge k of the face at o (n corners), from corner k. */
-  const along = (o: number, n: number, k: number, t: number): number => {
+  /**
+   * Output indices of the points t = from … from + count steps along local edge k of the face at
+   * o (n corners), from corner k, into O[0 … count] (the edge's own samples, its corners' slots
+   * at t = 0 and t = k_e).
+   */
+  const along = (O: Uint32Array, o: number, n: number, k: number, from: number, count: number): void => {
     const e = fe[o + k]!;
     const K = kE[e]!;
-    if (t === 0) return vertexSlot[fv[o + k]!]!;
-    if (t === K) return vertexSlot[fv[o + ((k + 1) % n)]!]!;
-    return edgeBase + edgeOffsets[e]! + (ev[2 * e] === fv[o + k] ? t : K - t);
+    const v0 = vertexSlot[fv[o + k]!]!;
+    const v1 = vertexSlot[fv[o + ((k + 1) % n)]!]!;
+    const first = edgeBase + edgeOffsets[e]!;
+    const forward = ev[2 * e] === fv[o + k];
+    for (let a = 0; a <= count; a++) {
+      const t = from + a;
+      O[a] = t === 0 ? v0 : t === K ? v1 : first + (forward ? t : K - t);
+    }
   };
   let maxFactor = 2;
   for (let f = f0; f < f1; f++) {
@@ -400,8 +439,7 @@ function writeAdaptiveFaces(
       for (let k = 0; k < 4; k++) {
         const s = kE[fe[o + k]!]!;
         sides[k] = s;
-        const O = outer[k]!;
-        for (let a = 0; a <= s; a++) O[a] = along(o, 4, k, a);
+        along(outer[k]!, o, 4, k, 0, s);
       }
       emitDomain(m, block);
     } else {
@@ -439,13 +477,13 @@ function writeAdaptiveFaces(
         const O1 = outer[1]!;
         const O2 = outer[2]!;
         const O3 = outer[3]!;
-        for (let a = 0; a <= h; a++) O0[a] = along(o, n, c, a);
+        along(O0, o, n, c, 0, h);
         O1[0] = O0[h]!;
         for (let a = 1; a < m; a++) O1[a] = spokes + c * m1 + (a - 1);
         O1[m] = block;
         O2[0] = block;
         for (let a = 1; a < m; a++) O2[a] = spokes + cp * m1 + (m - a - 1);
-        for (let a = 0; a <= hp; a++) O3[a] = along(o, n, cp, hp + a);
+        along(O3, o, n, cp, hp, hp);
         O2[m] = O3[0]!;
         emitDomain(m, inner + c * m1 * m1);
       }

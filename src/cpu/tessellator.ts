@@ -13,9 +13,9 @@ import { type NormalCage, type NormalTessellation, normalCage } from '../tess/ha
 import { type TessLayout, type Tessellation, tessLayout } from '../tess/uniform.js';
 import { FastSurface } from './surface.js';
 import {
+  AdaptiveJobs,
   type TessJob,
   type TessOutput,
-  adaptiveJob,
   allocateOutput,
   faceChunks,
   uniformJob,
@@ -42,6 +42,7 @@ export class CpuTessellator {
   private normalCage: NormalCage | undefined;
   private normalLayout: TessLayout | undefined;
   private lastUniform: Extract<TessJob, { kind: 'uniform' }> | undefined;
+  private readonly adaptiveJobs: AdaptiveJobs;
 
   /**
    * `descent`: the plan's compiled descent (compiled here when left out — once per topology;
@@ -54,6 +55,7 @@ export class CpuTessellator {
   ) {
     this.fast = new FastSurface(plan, descent ?? compileDescent(plan), cagePositions);
     this.layout = tessLayout(plan, plan.base);
+    this.adaptiveJobs = new AdaptiveJobs(plan.base, this.layout);
   }
 
   /** The fast surface over the current cage (its ring iteration complete). */
@@ -100,7 +102,7 @@ export class CpuTessellator {
 
   /** Adaptive output for these factors: tessellateAdaptive's output. */
   adaptive(factors: AdaptiveFactors, opts: CpuTessellateOptions = {}): Tessellation {
-    const job = adaptiveJob(this.plan.base, this.layout, factors);
+    const job = this.adaptiveJobs.get(factors);
     this.fast.completeRings(this.fast.adaptiveRingSteps(factors));
     return this.run(job, opts);
   }

@@ -170,3 +170,35 @@ describe('CPU output reuse (`into`)', () => {
     expectSameBytes(gotPlain, wantUniform, 'uniform, 2 threads, into a plain array');
   });
 });
+
+describe('adaptive frames with the last frame’s factors', () => {
+  test('factors changed in place give the new output; bad ones still fail', { timeout: 300_000 }, async () => {
+    const cage = BUILTIN_CAGES.pyramid!();
+    const plan = buildPlan(cage);
+    const descent = compileDescent(plan);
+    const single = new CpuTessellator(plan, cage.positions, descent);
+    const pool = new CpuThreads(plan, cage.positions, { descent, threads: 2, minWorkPerThread: 0 });
+    open.push(pool);
+    const box = bounds(cage.positions);
+    const camera = frameCamera(box.min, box.max, 400, 300);
+    const settings = { viewProjection: viewProjection(camera, 400, 300), eye: camera.eye, width: 400, height: 300, errorPx: 0.5 };
+    const factors = single.factors(settings);
+    const first = single.adaptive(factors);
+    expectSameBytes(await pool.adaptive(factors), first, 'first frame, 2 threads');
+    // The same arrays, changed: a face's factor and an edge's (even: the pyramid has triangles).
+    factors.face[0] = factors.face[0]! + 2;
+    factors.edge[0] = factors.edge[0]! + 2;
+    const fresh = new CpuTessellator(plan, cage.positions, descent).adaptive({
+      edge: Uint32Array.from(factors.edge),
+      face: Uint32Array.from(factors.face),
+    });
+    expect(fresh.positions.length).toBeGreaterThan(first.positions.length);
+    expectSameBytes(single.adaptive(factors), fresh, 'changed in place, 1 thread');
+    expectSameBytes(await pool.adaptive(factors), fresh, 'changed in place, 2 threads');
+    // Equal numbers in new arrays: the same output.
+    expectSameBytes(single.adaptive({ edge: Uint32Array.from(factors.edge), face: Uint32Array.from(factors.face) }), fresh, 'copies');
+    factors.face[0] = 1; // neither culled (0) nor a grid (≥ 2)
+    expect(() => single.adaptive(factors)).toThrow(/face factor/);
+    expect(() => pool.adaptive(factors)).toThrow(/face factor/);
+  });
+});
