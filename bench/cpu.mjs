@@ -15,7 +15,8 @@
 // adaptive frame took 10–15 frames, on every worker); OpenSubdiv's side is compiled ahead of time.
 // Each of our frames writes into the previous frame's arrays (`into`), as a renderer would.
 //
-// usage: node bench/cpu.mjs [--model suzanne|bigguy|monsterfrog|imrod] [--threads N] [--reps R] [--idle-ms MS] [--warmup-ms MS] [--no-doc]
+// usage: node bench/cpu.mjs [--model suzanne|bigguy|monsterfrog|imrod] [--threads N] [--min-work W] [--reps R] [--idle-ms MS] [--warmup-ms MS] [--no-doc]
+// (--min-work: CpuThreads' minWorkPerThread, to compare thread choices; default the library's)
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { cpus, loadavg, tmpdir } from 'node:os';
@@ -32,6 +33,7 @@ const opt = (k, d) => {
 const K_OF = { suzanne: 18, bigguy: 10, monsterfrog: 11, imrod: 6 };
 const models = opt('model') ? [opt('model')] : Object.keys(K_OF);
 const threads = Number(opt('threads', String(cpus().length)));
+const minWork = opt('min-work') === undefined ? undefined : Number(opt('min-work'));
 const reps = Number(opt('reps', '7'));
 const writeDoc = !argv.includes('--no-doc');
 /** Milliseconds idle before each timed frame (ours; OpenSubdiv's frames start a fresh process). */
@@ -91,7 +93,7 @@ for (const name of models) {
   const descent = compileDescent(plan);
   const setupMs = performance.now() - t;
   // The library's own choice of threads (at most `threads`; fewer for small outputs, where a worker's messages cost more than its work), OpenSubdiv then on as many.
-  const pool = new CpuThreads(plan, cage.positions, { descent, threads });
+  const pool = new CpuThreads(plan, cage.positions, { descent, threads, ...(minWork === undefined ? {} : { minWorkPerThread: minWork }) });
   const frames = async (fn) => {
     // Warm-up: worker start, then V8's tiers (interpreter, baseline, optimised) on every thread.
     const w0 = performance.now();
@@ -188,7 +190,7 @@ const table = `Measured ${first?.date ?? ''}, commit ${first?.commit ?? ''}, ${c
   .map((r) => `${r.load[0].toFixed(1)} → ${r.load[1].toFixed(1)}`)
   .join(
     ', ',
-  )} (other jobs on the machine slow both sides alike; ratios are from the same run of each model). Both sides on the same threads (the threads column: at most ${threads}; the CPU tessellator's own choice, fewer for outputs under 50 000 vertices + triangles per thread, and OpenSubdiv on as many); the best of ${reps} frames after a warm-up on both sides (ours: ${WARMUP_MS} ms of frames, at least 3 — V8 optimises a function only after it has run a while, on each worker — each frame writing into the previous frame's arrays as a renderer does; OpenSubdiv's: one frame of compiled code), each of ours after ${IDLE_MS} ms idle as OpenSubdiv's each start a fresh process (on a loaded machine the scheduler preempts a task that has run for seconds, not one that just woke); on a machine this loaded a median moves by ±50 % from run to run; the best frame is the least disturbed one.
+  )} (other jobs on the machine slow both sides alike; ratios are from the same run of each model). Both sides on the same threads (the threads column: at most ${threads}; the CPU tessellator's own choice${minWork === undefined ? '' : ` with minWorkPerThread ${minWork}`} — fewer for outputs under ${(minWork ?? 25_000).toLocaleString('en-US')} vertices + triangles per thread, the caller's thread one of them — and OpenSubdiv on as many); the best of ${reps} frames after a warm-up on both sides (ours: ${WARMUP_MS} ms of frames, at least 3 — V8 optimises a function only after it has run a while, on each worker — each frame writing into the previous frame's arrays as a renderer does; OpenSubdiv's: one frame of compiled code), each of ours after ${IDLE_MS} ms idle as OpenSubdiv's each start a fresh process (on a loaded machine the scheduler preempts a task that has run for seconds, not one that just woke); on a machine this loaded a median moves by ±50 % from run to run; the best frame is the least disturbed one.
 
 | mesh | mode | tris | vertices | threads | ours ms / frame | ours ns / vertex | ours tri/ms | OpenSubdiv ms (stencils + EvaluateBasis) | OpenSubdiv ns / vertex | OpenSubdiv tri/ms | ours / OpenSubdiv |
 | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |

@@ -43,8 +43,10 @@ export interface CpuPoolOptions {
   /** The plan's descent (compiled here when left out). */
   descent?: Descent;
   /**
-   * Output vertices + triangles per thread below which fewer threads run (a worker costs a few
-   * ms to start and to feed): default 50 000; 0 always uses every thread.
+   * Output vertices + triangles per thread below which fewer threads run (a job wakes its
+   * workers and reads their replies: about 0.1 ms; 25 000 is about 1 ms of one thread): default
+   * 25 000; 0 always uses every thread. A job under 100 000 starts no worker (a cold worker costs
+   * tens of ms to start and to optimise its code) but uses those already running.
    */
   minWorkPerThread?: number;
   /**
@@ -64,12 +66,18 @@ const CHUNKS_PER_THREAD = 16;
 /** Output vertices + triangles below which a chunk is not split further (about 0.3 ms of one thread). */
 const MIN_CHUNK_WORK = 10_000;
 /**
+ * Output vertices + triangles below which a tessellation starts no worker, only uses those running
+ * (a renderer's next frames): a cold worker (its start, the plan's copy, V8 optimising its
+ * writers over its first frames) costs more than a job this small on the caller's thread.
+ */
+const START_WORK = 100_000;
+/**
  * The factor pass's work per unit of boundWork (half a region walked), in output vertices +
  * triangles of the same time (a unit, about 0.5–0.6 µs of one thread, costs about 12× an output
  * vertex or triangle of the writers: a region's patch is loaded, projected and bounded; measured
  * on Suzanne, Big Guy, Monster Frog and Imrod). So the pass takes as many threads as a
- * tessellation of the same time would (minWorkPerThread): Suzanne's, Big Guy's and Monster
- * Frog's run on one, Imrod's on every core.
+ * tessellation of the same time would (minWorkPerThread): Suzanne's (55 000), Big Guy's and
+ * Monster Frog's on two once the workers run, Imrod's on every core.
  */
 const FACTOR_WORK_PER_UNIT = 12;
 /**
@@ -81,9 +89,9 @@ const FACTOR_WORK_PER_UNIT = 12;
  */
 const FACTOR_START_UNITS = 50_000;
 /**
- * Ring points (FastRings: about 15 ns each on one thread) per thread below which the ring
- * iteration runs on fewer threads: a round of messages costs about a millisecond on a loaded
- * machine. Suzanne's 66 000 run here, Big Guy's 116 000 on two threads, Imrod's 3.3 million on all.
+ * Ring points (FastRings: about 15 ns each on one thread, fewer where a frame steps the rings
+ * only part way) per thread below which the ring iteration runs on fewer threads. Suzanne's
+ * 66 000 run here, Big Guy's 116 000 on two threads, Imrod's 3.3 million on all.
  */
 const MIN_RING_POINTS_PER_THREAD = 50_000;
 /** Ring points below which a range of rings is not split further. */
@@ -125,7 +133,7 @@ export class CpuPool {
       throw new CcError('option', `threads must be an integer from 1 to 1024, got ${opts.threads}`);
     // Without shared memory the workers could not read the points or write the output: one thread.
     this.threads = canShareMemory() ? cap : 1;
-    this.minWork = opts.minWorkPerThread ?? 50_000;
+    this.minWork = opts.minWorkPerThread ?? 25_000;
     this.callerWorks = opts.callerWorks ?? callerWorksByDefault;
     const descent = opts.descent ?? compileDescent(plan);
     const n = 3 * descentPointCount(descent);
@@ -183,7 +191,7 @@ export class CpuPool {
     const work = boundWork(plan, base);
     const wanted = this.threadsFor(FACTOR_WORK_PER_UNIT * work[nF]!);
     const start = work[nF]! >= FACTOR_START_UNITS || this.minWork === 0;
-    const threads = start ? wanted : Math.min(wanted, Math.max(1, this.workers.length));
+    const threads = start ? wanted : Math.min(wanted, this.runningThreads());
     await this.settleRings(threads);
     const out = allocateFaceBounds(base, threads > 1);
     if (threads === 1) boundFaces(plan, base, layout, this.fast, settings, 0, nF, out);
@@ -221,7 +229,12 @@ export class CpuPool {
     return writeNormals(this.surface, this.plan, this.normalCage, this.normalLayout, job);
   }
 
-  /** Threads a job of this many output vertices + triangles runs on. */
+  /** Threads a job can run on without starting a worker (the caller's thread, where it works, and the running workers). */
+  private runningThreads(): number {
+    return Math.max(1, (this.callerWorks ? 1 : 0) + this.workers.length);
+  }
+
+  /** Threads a job of this many output vertices + triangles runs on (once the workers run: see START_WORK). */
   threadsFor(work: number): number {
     return Math.max(1, Math.min(this.threads, this.minWork > 0 ? Math.floor(work / this.minWork) : this.threads));
   }
@@ -235,7 +248,9 @@ export class CpuPool {
 
   private async run(job: TessJob, opts: CpuTessellateOptions): Promise<Tessellation & { threads: number }> {
     const nF = this.plan.base.numFaces;
-    const threads = this.threadsFor(job.vertices + job.triangles);
+    const work = job.vertices + job.triangles;
+    const wanted = this.threadsFor(work);
+    const threads = work >= START_WORK || this.minWork === 0 ? wanted : Math.min(wanted, this.runningThreads());
     const fast = this.fast;
     await this.settleRings(threads, job.kind === 'uniform' ? fast.uniformRingSteps(job.K) : fast.adaptiveRingSteps(job.factors));
     if (threads === 1) {
@@ -249,8 +264,7 @@ export class CpuPool {
       return { ...out, threads };
     }
     const out = allocateOutput(job, true, opts.into);
-    // Each chunk costs a message round trip (a millisecond or more on a loaded machine): no more than the work needs.
-    const work = job.vertices + job.triangles;
+    // Each chunk costs a claim and a reply: no more than the work needs.
     const bounds = faceChunks(job, nF, Math.max(threads, Math.min(threads * CHUNKS_PER_THREAD, Math.ceil(work / MIN_CHUNK_WORK))));
     await this.dispatch(threads, { kind: 'job', job, out }, bounds, opts, (start, end) =>
       writeFaces(fast, this.plan, this.plan.base, this.layout, job, start, end, out),

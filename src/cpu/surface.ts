@@ -591,6 +591,9 @@ export class FastSurface {
       }
     }
     const q = this.loadPatch(pid);
+    // One point (most of an adaptive frame's blocks: a corner, a short edge's sample, a small
+    // interior's point in each region): the same sums in registers, without the reduced row.
+    if (ia === ib && ja === jb && onePoint(this.patchCache, q, cols, 8 * (ia - firstCol), rows, 8 * (ja - firstRow), nd, 3 * (base + di * ia + dj * ja), out)) return;
     if (ib - ia >= jb - ja) {
       for (let j = ja; j <= jb; j++) {
         reduceRows(this.patchCache, q, this.line, rows, 8 * (j - firstRow));
@@ -853,6 +856,84 @@ function reduceRows(q: Float64Array, qAt: number, l: Float64Array, w: Float64Arr
     l[k] = w0 * p0 + w1 * p1 + w2 * p2 + w3 * p3;
     l[12 + k] = d0 * p0 + d1 * p1 + d2 * p2 + d3 * p3;
   }
+}
+
+/**
+ * One grid point of a patch (control points q at qAt, column weights cols[ca..ca+7], row weights
+ * rows[ra..ra+7]) into output offset o: reduceRows then rowSamples' sums, term for term (the
+ * same bits), in registers. False — nothing written — where du × dv vanishes (the caller's
+ * general path then applies the evaluator's rule).
+ */
+function onePoint(
+  q: Float64Array,
+  qAt: number,
+  cols: Float64Array,
+  ca: number,
+  rows: Float64Array,
+  ra: number,
+  scale: number,
+  o: number,
+  out: VertexOutput,
+): boolean {
+  const w0 = rows[ra]!;
+  const w1 = rows[ra + 1]!;
+  const w2 = rows[ra + 2]!;
+  const w3 = rows[ra + 3]!;
+  const d0 = rows[ra + 4]!;
+  const d1 = rows[ra + 5]!;
+  const d2 = rows[ra + 6]!;
+  const d3 = rows[ra + 7]!;
+  const a0 = cols[ca]!;
+  const a1 = cols[ca + 1]!;
+  const a2 = cols[ca + 2]!;
+  const a3 = cols[ca + 3]!;
+  const b0 = cols[ca + 4]!;
+  const b1 = cols[ca + 5]!;
+  const b2 = cols[ca + 6]!;
+  const b3 = cols[ca + 7]!;
+  const P = out.positions;
+  let ux = 0;
+  let uy = 0;
+  let uz = 0;
+  let wx = 0;
+  let wy = 0;
+  let wz = 0;
+  for (let c = 0; c < 3; c++) {
+    // Column a of the row reduced with the row weights: l_a (position) and m_a (∂v), as reduceRows.
+    const k0 = qAt + c;
+    const l0 = w0 * q[k0]! + w1 * q[k0 + 12]! + w2 * q[k0 + 24]! + w3 * q[k0 + 36]!;
+    const m0 = d0 * q[k0]! + d1 * q[k0 + 12]! + d2 * q[k0 + 24]! + d3 * q[k0 + 36]!;
+    const l1 = w0 * q[k0 + 3]! + w1 * q[k0 + 15]! + w2 * q[k0 + 27]! + w3 * q[k0 + 39]!;
+    const m1 = d0 * q[k0 + 3]! + d1 * q[k0 + 15]! + d2 * q[k0 + 27]! + d3 * q[k0 + 39]!;
+    const l2 = w0 * q[k0 + 6]! + w1 * q[k0 + 18]! + w2 * q[k0 + 30]! + w3 * q[k0 + 42]!;
+    const m2 = d0 * q[k0 + 6]! + d1 * q[k0 + 18]! + d2 * q[k0 + 30]! + d3 * q[k0 + 42]!;
+    const l3 = w0 * q[k0 + 9]! + w1 * q[k0 + 21]! + w2 * q[k0 + 33]! + w3 * q[k0 + 45]!;
+    const m3 = d0 * q[k0 + 9]! + d1 * q[k0 + 21]! + d2 * q[k0 + 33]! + d3 * q[k0 + 45]!;
+    const u = scale * (b0 * l0 + b1 * l1 + b2 * l2 + b3 * l3);
+    const w = scale * (a0 * m0 + a1 * m1 + a2 * m2 + a3 * m3);
+    P[o + c] = a0 * l0 + a1 * l1 + a2 * l2 + a3 * l3;
+    if (c === 0) {
+      ux = u;
+      wx = w;
+    } else if (c === 1) {
+      uy = u;
+      wy = w;
+    } else {
+      uz = u;
+      wz = w;
+    }
+  }
+  const nx = uy * wz - uz * wy;
+  const ny = uz * wx - ux * wz;
+  const nz = ux * wy - uy * wx;
+  const len2 = nx * nx + ny * ny + nz * nz;
+  if (!(len2 > 1e-200)) return false;
+  const k = 1 / Math.sqrt(len2);
+  const N = out.normals;
+  N[o] = nx * k;
+  N[o + 1] = ny * k;
+  N[o + 2] = nz * k;
+  return true;
 }
 
 /** The same across its columns: `l` = 4 points along v (at 3b), then 4 of the u derivative (at 12 + 3b). */

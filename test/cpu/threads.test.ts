@@ -202,3 +202,26 @@ describe('adaptive frames with the last frame’s factors', () => {
     expect(() => pool.adaptive(factors)).toThrow(/face factor/);
   });
 });
+
+describe('how many threads a job takes', () => {
+  test('a small job starts no worker but uses those running', { timeout: 300_000 }, async () => {
+    const cage = BUILTIN_CAGES.pyramid!();
+    const plan = buildPlan(cage);
+    const descent = compileDescent(plan);
+    const single = new CpuTessellator(plan, cage.positions, descent);
+    const fresh = new CpuThreads(plan, cage.positions, { descent, threads: 2 });
+    const warm = new CpuThreads(plan, cage.positions, { descent, threads: 2 });
+    open.push(fresh, warm);
+    // K = 80: about 77 000 vertices + triangles, two threads’ worth (25 000 each) but under 100 000.
+    const small = await fresh.uniform(80);
+    expect(small.positions.length / 3 + small.triangles.length / 3).toBeLessThan(100_000);
+    expect(small.threads).toBe(1);
+    // K = 128 starts the worker; K = 80 then runs on it beside the caller's thread, the same bytes.
+    expect((await warm.uniform(128)).threads).toBe(2);
+    const again = await warm.uniform(80);
+    expect(again.threads).toBe(2);
+    expect(warm.lastSplit.ranges).toBeGreaterThan(1);
+    expectSameBytes(again, single.uniform(80), 'K = 80 on the running worker');
+    expectSameBytes(small, single.uniform(80), 'K = 80 on one thread');
+  });
+});
