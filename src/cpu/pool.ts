@@ -45,8 +45,9 @@ export interface CpuPoolOptions {
   /**
    * Output vertices + triangles per thread below which fewer threads run (a job wakes its
    * workers and reads their replies: about 0.1 ms; 25 000 is about 1 ms of one thread): default
-   * 25 000; 0 always uses every thread. A job under 100 000 starts no worker (a cold worker costs
-   * tens of ms to start and to optimise its code) but uses those already running.
+   * 25 000; 0 always uses every thread. A pool's first tessellation under 100 000 starts no
+   * worker (a cold worker costs tens of ms to start and to optimise its code; a one-shot run has
+   * no second frame to pay it back) but uses those already running.
    */
   minWorkPerThread?: number;
   /**
@@ -66,9 +67,10 @@ const CHUNKS_PER_THREAD = 16;
 /** Output vertices + triangles below which a chunk is not split further (about 0.3 ms of one thread). */
 const MIN_CHUNK_WORK = 10_000;
 /**
- * Output vertices + triangles below which a tessellation starts no worker, only uses those running
- * (a renderer's next frames): a cold worker (its start, the plan's copy, V8 optimising its
- * writers over its first frames) costs more than a job this small on the caller's thread.
+ * Output vertices + triangles below which a pool's first tessellation (a one-shot run's only
+ * one) starts no worker, only uses those running: a cold worker (its start, the plan's copy, V8
+ * optimising its writers over its first frames) costs more than a job this small on the caller's
+ * thread. A renderer's later frames take the threads their work asks for.
  */
 const START_WORK = 100_000;
 /**
@@ -116,6 +118,8 @@ export class CpuPool {
   private readonly minWork: number;
   private readonly callerWorks: boolean;
   private workers: PoolWorker[] = [];
+  /** Tessellations run (uniform and adaptive: the first one starts workers only for a large job). */
+  private tessellations = 0;
   /** The ranges of the last job run on several threads, and how many of them the caller's thread ran (for tests). */
   lastSplit = { ranges: 0, callerRanges: 0 };
 
@@ -250,7 +254,10 @@ export class CpuPool {
     const nF = this.plan.base.numFaces;
     const work = job.vertices + job.triangles;
     const wanted = this.threadsFor(work);
-    const threads = work >= START_WORK || this.minWork === 0 ? wanted : Math.min(wanted, this.runningThreads());
+    // The first tessellation of a pool (a one-shot run's only one) starts workers only for a large job.
+    const start = work >= START_WORK || this.minWork === 0 || this.tessellations > 0;
+    this.tessellations++;
+    const threads = start ? wanted : Math.min(wanted, this.runningThreads());
     const fast = this.fast;
     await this.settleRings(threads, job.kind === 'uniform' ? fast.uniformRingSteps(job.K) : fast.adaptiveRingSteps(job.factors));
     if (threads === 1) {

@@ -935,7 +935,7 @@ describe('GPU commands (WebGPU on SwiftShader in CI)', () => {
     ]);
   });
   it('tessellate --threads N: the same file for 1 and 2 threads; N is checked', { timeout: 240_000 }, () => {
-    // 6 × 128² quads: enough work for two threads (CpuThreads runs fewer below 50 000 vertices + triangles each).
+    // 6 × 128² quads: enough work for two threads (CpuThreads runs fewer below 25 000 vertices + triangles each, and starts no worker below 100 000).
     const one = cli('tessellate', CATMARK_CUBE, '--segments', '128', '--no-uvs', '-o', 't1.obj', '--backend', 'cpu', '--threads', '1');
     const two = cli('tessellate', CATMARK_CUBE, '--segments', '128', '--no-uvs', '-o', 't2.obj', '--backend', 'cpu', '--threads', '2');
     expect(one.status).toBe(0);

@@ -204,7 +204,7 @@ describe('adaptive frames with the last frame’s factors', () => {
 });
 
 describe('how many threads a job takes', () => {
-  test('a small job starts no worker but uses those running', { timeout: 300_000 }, async () => {
+  test('a small first job starts no worker but uses those running; the next frames take the threads', { timeout: 300_000 }, async () => {
     const cage = BUILTIN_CAGES.pyramid!();
     const plan = buildPlan(cage);
     const descent = compileDescent(plan);
@@ -223,5 +223,9 @@ describe('how many threads a job takes', () => {
     expect(warm.lastSplit.ranges).toBeGreaterThan(1);
     expectSameBytes(again, single.uniform(80), 'K = 80 on the running worker');
     expectSameBytes(small, single.uniform(80), 'K = 80 on one thread');
+    // A renderer's second frame: the threads its work asks for, the worker started now.
+    const second = await fresh.uniform(80);
+    expect(second.threads).toBe(2);
+    expectSameBytes(second, small, 'K = 80, the second frame on two threads');
   });
 });
