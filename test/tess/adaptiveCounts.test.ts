@@ -13,6 +13,7 @@ import {
   type AdaptiveFactors,
   MAX_ADAPTIVE_FACTOR,
   adaptiveCounts,
+  domainTriangleCount,
   tessellateAdaptive,
   validateAdaptiveFactors,
 } from '../../src/tess/adaptive.js';
@@ -94,6 +95,14 @@ describe('factor errors, word for word', () => {
 });
 
 describe('adaptiveCounts at the 32-bit limits', () => {
+  it('edge samples alone past 2^32 − 1: the same limit error, before any face is counted', () => {
+    const s = setup(cubeCage());
+    const F = factors(12, 6, 0x20000000, 2); // 12 × (2^29 − 1) > 2^32
+    const e = thrown(() => adaptiveCounts(s.layout, s.base, F));
+    expect(e.kind).toBe('limit');
+    expect(e.detail).toBe('adaptive tessellation has more than 2^32 vertices');
+  });
+
   it('vertices: 2^32 − 1 in all is allowed, one more is a limit error (faces culled: edge samples only)', () => {
     const s = setup(cubeCage());
     // 12 edges' samples (k − 1 each) + 8 cage vertices = 2^32 − 1.
@@ -125,12 +134,24 @@ describe('adaptiveCounts at the 32-bit limits', () => {
 });
 
 describe('what tessellateAdaptive reads', () => {
-  it("a hole's factors are never read, not even to size the scratch space", () => {
+  it('domainTriangleCount (the WGSL domainTriangles mirror): 2(m − 2)² + Σ (s_k + m − 2)', () => {
+    const spec = (m: number, s: number[]) => 2 * (m - 2) ** 2 + s.reduce((x, k) => x + k + m - 2, 0);
+    for (const [m, s] of [
+      [2, [1, 1, 1, 1]],
+      [5, [3, 6, 2, 4]],
+      [9, [1, 17, 4, 64]],
+    ] as [number, number[]][]) {
+      expect(domainTriangleCount(m, s[0]!, s[1]!, s[2]!, s[3]!)).toBe(spec(m, s));
+    }
+    expect(domainTriangleCount(5, 3, 6, 2, 4)).toBe(45);
+  });
+
+  it("a hole's factors are not validated: an out-of-range one is ignored", () => {
     const cage = cubeCage();
     cage.holes = Uint32Array.of(1);
     const s = setup(cage);
     const F = factors(12, 6, 2, 3);
-    F.face[1] = MAX_INDEX; // a scratch array sized by it would not fit in memory
+    F.face[1] = 5000; // past MAX_ADAPTIVE_FACTOR: an option error on any other face
     const t = tessellateAdaptive(s.plan, s.base, recorder(), F);
     expect(t.triangles.length / 3).toBe(5 * (2 + 4 + 8));
   });
@@ -151,6 +172,25 @@ describe('what tessellateAdaptive reads', () => {
       Array.from(t.triangles.subarray(3 * from), (i) => Array.from(t.positions.subarray(3 * i, 3 * i + 3)));
     expect(culled.triangles.length / 3).toBe(all.triangles.length / 3 - first);
     expect(corners(culled, 0)).toEqual(corners(all, first));
+  });
+
+  it('a culled triangle or n-gon evaluates its owned corners and edge samples but no centre', () => {
+    const s = setup(
+      makeCage(
+        [0, 0, 0, 1, 0, 0, 2, 1, 0, 1, 2, 0, 0, 1, 0, 3, 3, 0],
+        [
+          [0, 1, 2, 3, 4],
+          [1, 5, 2],
+        ],
+      ),
+    );
+    for (const culled of [0, 1]) {
+      const F = factors(s.base.numEdges, 2, 4, 3);
+      F.face[culled] = 0;
+      const ev = recorder();
+      const t = tessellateAdaptive(s.plan, s.base, ev, F);
+      expect(ev.calls, `face ${culled} culled`).toBe(t.positions.length / 3);
+    }
   });
 
   const positions = [0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 0, -1, 0, 1, -1, 0, 2, 2, 2, 3, 3, 0];
