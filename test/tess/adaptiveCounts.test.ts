@@ -174,7 +174,7 @@ describe('what tessellateAdaptive reads', () => {
     expect(corners(culled, 0)).toEqual(corners(all, first));
   });
 
-  it('a culled triangle or n-gon evaluates its owned corners and edge samples but no centre', () => {
+  it('a culled triangle or n-gon: its owned corners and edge samples, no centre, no triangles', () => {
     const s = setup(
       makeCage(
         [0, 0, 0, 1, 0, 0, 2, 1, 0, 1, 2, 0, 0, 1, 0, 3, 3, 0],
@@ -184,12 +184,21 @@ describe('what tessellateAdaptive reads', () => {
         ],
       ),
     );
-    for (const culled of [0, 1]) {
+    const full = tessellateAdaptive(s.plan, s.base, recorder(), factors(s.base.numEdges, 2, 4, 3));
+    const corners = (t: typeof full, from: number, to: number) =>
+      Array.from(t.triangles.subarray(3 * from, 3 * to), (i) => Array.from(t.positions.subarray(3 * i, 3 * i + 3)));
+    // m = 3: the pentagon 5·(2·1² + 6·3 − 8) + 5·4 = 80 triangles, the triangle 3·12 + 3·4 = 48.
+    expect(full.triangles.length / 3).toBe(128);
+    for (const [culled, kept] of [
+      [0, [80, 128]],
+      [1, [0, 80]],
+    ] as const) {
       const F = factors(s.base.numEdges, 2, 4, 3);
       F.face[culled] = 0;
       const ev = recorder();
       const t = tessellateAdaptive(s.plan, s.base, ev, F);
       expect(ev.calls, `face ${culled} culled`).toBe(t.positions.length / 3);
+      expect(corners(t, 0, t.triangles.length / 3)).toEqual(corners(full, kept[0], kept[1]));
     }
   });
 
