@@ -593,7 +593,12 @@ export class FastSurface {
     const q = this.loadPatch(pid);
     // One point (most of an adaptive frame's blocks: a corner, a short edge's sample, a small
     // interior's point in each region): the same sums in registers, without the reduced row.
-    if (ia === ib && ja === jb && onePoint(this.patchCache, q, cols, 8 * (ia - firstCol), rows, 8 * (ja - firstRow), nd, 3 * (base + di * ia + dj * ja), out)) return;
+    if (
+      ia === ib &&
+      ja === jb &&
+      onePoint(this.patchCache, q, cols, 8 * (ia - firstCol), rows, 8 * (ja - firstRow), nd, 3 * (base + di * ia + dj * ja), out)
+    )
+      return;
     if (ib - ia >= jb - ja) {
       for (let j = ja; j <= jb; j++) {
         reduceRows(this.patchCache, q, this.line, rows, 8 * (j - firstRow));
