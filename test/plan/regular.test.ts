@@ -280,6 +280,37 @@ describe('isRegularVertex', () => {
     }
   });
 
+  it('a boundary vertex of four faces with every edge infinitely sharp: not regular, in any order of its five edges', () => {
+    // A half fan: centre 0 on the boundary, spokes 1 … 5, outer corners 6 … 9; the three inner spokes creased.
+    const positions = [0, 0, 0];
+    for (let k = 0; k < 5; k++) positions.push(Math.cos((k * Math.PI) / 4), Math.sin((k * Math.PI) / 4), 0);
+    for (let k = 0; k < 4; k++) positions.push(1.5 * Math.cos(((k + 0.5) * Math.PI) / 4), 1.5 * Math.sin(((k + 0.5) * Math.PI) / 4), 0);
+    const faces = [0, 1, 2, 3].map((k) => [0, 1 + k, 6 + k, 2 + k]);
+    const lv = levelOf(
+      makeCage(positions, faces, {
+        creaseVertices: Uint32Array.from([0, 2, 0, 3, 0, 4]),
+        creaseSharpness: Float32Array.from([10, 10, 10]),
+      }),
+    );
+    const e0 = lv.vertexEdgeOffsets[0]!;
+    expect(lv.vertexEdgeOffsets[1]! - e0).toBe(5);
+    const perms: number[][] = [];
+    const permute = (done: number[], left: number[]) => {
+      if (!left.length) perms.push(done);
+      for (const x of left)
+        permute(
+          [...done, x],
+          left.filter((y) => y !== x),
+        );
+    };
+    permute([], [0, 1, 2, 3, 4]);
+    for (const p of perms) {
+      const vertexEdges = lv.vertexEdges.slice();
+      for (let i = 0; i < 5; i++) vertexEdges[e0 + i] = lv.vertexEdges[e0 + p[i]!]!;
+      expect(isRegularVertex({ ...lv, vertexEdges }, 0), `order ${p}`).toBe(false);
+    }
+  });
+
   it('an edge-only grid corner numbered just before an interior vertex is still not regular', () => {
     // A 2 × 2 grid: vertex 0 its corner (0, 0), vertex 1 its centre (1, 1), the rest around.
     const xy = [
