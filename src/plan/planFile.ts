@@ -126,13 +126,20 @@ export function serializePlan(baked: BakedPlan, library = 'ccsubdiv'): Uint8Arra
   return bytes;
 }
 
-/** A JSON-only object (the subdivision options): plain objects of numbers, strings and booleans. */
+/**
+ * A JSON-only object (the subdivision options): plain objects and arrays of null, strings,
+ * booleans, finite numbers and such objects — what JSON.stringify writes and JSON.parse gives
+ * back as it was (a function or NaN inside would come back as null).
+ */
 function isPlain(v: object): boolean {
-  if (Array.isArray(v)) return v.every((x) => x === null || typeof x !== 'object' || isPlain(x));
-  if (Object.getPrototypeOf(v) !== Object.prototype) return false;
-  return Object.values(v).every(
-    (x) => x === null || ['number', 'string', 'boolean'].includes(typeof x) || (typeof x === 'object' && isPlain(x)),
-  );
+  if (!Array.isArray(v) && Object.getPrototypeOf(v) !== Object.prototype) return false;
+  return Object.values(v).every(isJsonValue);
+}
+
+function isJsonValue(x: unknown): boolean {
+  if (x === null || typeof x === 'string' || typeof x === 'boolean') return true;
+  if (typeof x === 'number') return Number.isFinite(x);
+  return typeof x === 'object' && isPlain(x);
 }
 
 export interface LoadPlanOptions {
@@ -179,7 +186,8 @@ export function loadPlan(bytes: Uint8Array, opts: LoadPlanOptions = {}): BakedPl
         out[key] = f.v;
         continue;
       }
-      const Type = ARRAY_TYPES[f.a];
+      // Own keys only: a name such as "toString" would otherwise find Object.prototype's.
+      const Type = Object.hasOwn(ARRAY_TYPES, f.a) ? ARRAY_TYPES[f.a] : undefined;
       if (!Type || !Number.isInteger(f.o) || !Number.isInteger(f.n) || f.o < 0 || f.n < 0)
         return fail(`damaged plan file: bad entry ${name}.${key}`);
       const begin = start + f.o;
