@@ -1,14 +1,15 @@
 #!/usr/bin/env node
-// The adaptive pass's writers on their own: process CPU time of the points writers (in
-// stored-patch regions, then the others) and of the triangle writer, each recorded alone after
-// one whole adaptive frame on the framed view of `ccsubdiv bench --mode both` (static, 0.5 px),
-// and of the whole frame. On SwiftShader (CPU emulation) the passes run on this process's
+// The adaptive pass's stages on their own: process CPU time of the factor leaves, the edge and
+// face factors, the first count (with its prefix sum), the budget step and second count, the
+// points writers and the triangle writer, each recorded alone (onlyStages) after one whole
+// adaptive frame on the framed view of `ccsubdiv bench --mode both` (static, 0.5 px), and of the
+// whole frame. On SwiftShader (CPU emulation) the passes run on this process's
 // threads, so CPU time is the instruction-count proxy (bench/passcpu.mjs has the argument).
 // With `--against DIR` (a directory holding another build's dist/, e.g. a copy of main's) both
 // builds run in this process, frame by frame alternately, so the other jobs on the machine load
 // both alike: the table gives each one's median and the median of the per-round ratios.
 //
-// usage: node bench/adaptivecpu.mjs MODEL [--rounds N] [--size WxH] [--against DIR] [--models DIR]
+// usage: node bench/adaptivecpu.mjs MODEL [--rounds N] [--size WxH] [--against DIR] [--models DIR] [--tests A,B]
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -45,34 +46,28 @@ async function setup(dir) {
   };
   const frame = (enc) => surface.encodeAdaptive(enc, settings);
   await run(frame);
-  // The writers alone, reading what that frame counted (AdaptivePass's own pipelines and grids).
-  const pass = surface.mesh.adaptive;
-  // A build with the stored-patch points writer has its third indirect grid (bytes 24–35).
-  const split = pass.writeArgs.size >= 36;
-  const writers = (f) => (enc) => {
-    const p = enc.beginComputePass();
-    p.setBindGroup(0, pass.writeBindGroup);
-    f(p);
-    p.end();
+  // Each stage alone, reading what that frame left (AdaptiveTessellationSettings.onlyStages).
+  const only =
+    (...stages) =>
+    (enc) =>
+      surface.encodeAdaptive(enc, { ...settings, onlyStages: stages });
+  const tests = {
+    'factor leaves': only('patch leaves', 'other leaves'),
+    'edge and face factors': only('factors'),
+    'count + scan': only('count'),
+    'budget step + recount': only('recount'),
+    'points writers': only('points'),
+    'triangle writer': only('triangles'),
+    'adaptive frame': frame,
   };
-  const points = writers((p) => {
-    if (split) {
-      p.setPipeline(pass.pipeline('writeAdaptivePatchPoints'));
-      p.dispatchWorkgroupsIndirect(pass.writeArgs, 24);
-    }
-    p.setPipeline(pass.pipeline('writeAdaptivePoints'));
-    p.dispatchWorkgroupsIndirect(pass.writeArgs, 0);
-  });
-  const triangles = writers((p) => {
-    p.setPipeline(pass.pipeline('writeAdaptiveTriangles'));
-    p.dispatchWorkgroupsIndirect(pass.writeArgs, 12);
-  });
-  return { run, tests: { 'points writers': points, 'triangle writer': triangles, 'adaptive frame': frame } };
+  return { run, tests };
 }
 
 const builds = [await setup(root)];
 if (against) builds.push(await setup(against));
-const names = Object.keys(builds[0].tests);
+// --tests 'triangle writer,adaptive frame': only these rows.
+const picked = opt('--tests', null)?.split(',');
+const names = Object.keys(builds[0].tests).filter((k) => !picked || picked.includes(k));
 const times = builds.map(() => Object.fromEntries(names.map((k) => [k, []])));
 for (const b of builds) for (const k of names) await b.run(b.tests[k]); // warm-up
 for (let r = 0; r < rounds; r++) {

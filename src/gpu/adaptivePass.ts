@@ -39,6 +39,11 @@ export interface AdaptiveTessellationSettings {
    * bench/adaptive-stages.mjs; a frame leaves it out (one pass). @internal
    */
   stageTimestamps?: (stage: (typeof ADAPTIVE_STAGES)[number]) => GPUComputePassTimestampWrites | undefined;
+  /**
+   * Record only these stages' dispatches (the others' are left out): bench/adaptivecpu.mjs times
+   * each stage alone after a whole frame, which left what it reads in place. @internal
+   */
+  onlyStages?: readonly (typeof ADAPTIVE_STAGES)[number][];
 }
 
 /** The stages stageTimestamps times, in the order they run. */
@@ -252,14 +257,29 @@ export class AdaptivePass {
     const nF = this.base.numFaces;
     const nE = this.base.numEdges;
     const stages = settings.stageTimestamps;
-    let pass = encoder.beginComputePass(
+    const only = settings.onlyStages;
+    let stage: (typeof ADAPTIVE_STAGES)[number] = 'patch leaves';
+    let encoderPass = encoder.beginComputePass(
       passDescriptor('ccsubdiv adaptive tessellation', stages ? stages('patch leaves') : settings.timestampWrites?.tessellation),
     );
+    // Bench only (onlyStages): the dispatches of the stages left out are dropped.
+    const live = () => !only || only.includes(stage);
+    const pass = {
+      setPipeline: (p: GPUComputePipeline) => encoderPass.setPipeline(p),
+      setBindGroup: (i: number, g: GPUBindGroup) => encoderPass.setBindGroup(i, g),
+      dispatchWorkgroups: (x: number, y?: number, z?: number) => {
+        if (live()) encoderPass.dispatchWorkgroups(x, y, z);
+      },
+      dispatchWorkgroupsIndirect: (b: GPUBuffer, offset: number) => {
+        if (live()) encoderPass.dispatchWorkgroupsIndirect(b, offset);
+      },
+    } as GPUComputePassEncoder;
     // Bench only (stageTimestamps): each stage its own pass, timed.
-    const nextStage = (stage: (typeof ADAPTIVE_STAGES)[number]) => {
+    const nextStage = (next: (typeof ADAPTIVE_STAGES)[number]) => {
+      stage = next;
       if (!stages) return;
-      pass.end();
-      pass = encoder.beginComputePass(passDescriptor(`ccsubdiv adaptive ${stage}`, stages(stage)));
+      encoderPass.end();
+      encoderPass = encoder.beginComputePass(passDescriptor(`ccsubdiv adaptive ${next}`, stages(next)));
     };
     pass.setBindGroup(0, this.factorBindGroup(displacement?.factorSurface ?? this.noSurface));
     if (displacement) {
@@ -310,7 +330,7 @@ export class AdaptivePass {
     if (stages) pass.setBindGroup(0, this.writeBindGroup);
     pass.setPipeline(this.pipeline('writeAdaptiveTriangles', settings.triangleInfo === true));
     pass.dispatchWorkgroupsIndirect(this.writeArgs, 12);
-    pass.end();
+    encoderPass.end();
   }
 
   /** The GPU's totals of the last pass (vertices, triangles, overflow flag), after the draw words. */

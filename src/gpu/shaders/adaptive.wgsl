@@ -559,7 +559,9 @@ fn writeAdaptiveTriangles(@builtin(global_invocation_id) id: vec3u, @builtin(num
     c++;
     sides = domainSides(f, c);
   }
-  let code = regionCode(kind, p0 + c, 0.5, 0.5) | (min(m, 255u) << 8u);
+  // The region code only when asked for (its ring walk would run for every triangle otherwise).
+  var code = 0u;
+  if (WRITE_INFO) { code = regionCode(kind, p0 + c, 0.5, 0.5) | (min(m, 255u) << 8u); }
   let block = faceBase(f);
   // interiorSlot(f, c, i, j) = interior + (i − 1) + (j − 1)(m − 1).
   let interior = select(block + 1u + n * (m - 1u) + c * (m - 1u) * (m - 1u), block, n == 4u);
