@@ -8,7 +8,7 @@ import { ADAPTIVE_DEFAULTS } from '../tess/factors.js';
 import type { TessLayout } from '../tess/uniform.js';
 import type { Level } from '../topology/level.js';
 import { type GpuResources, type PassTimestampWrites, bufferLayoutEntry, passDescriptor, threadGrid } from './dispatch.js';
-import { ADAPTIVE_CONTROL, ADAPTIVE_UNIFORM, packStruct } from './layout.js';
+import { ADAPTIVE_CONTROL, ADAPTIVE_UNIFORM, RECOUNT, packStruct } from './layout.js';
 import { INDEX_BYTES, type OutputBuffers, VERTEX_BYTES } from './output.js';
 import type { PointBuffers } from './points.js';
 import type { PrefixSum, ScanChain } from './scan.js';
@@ -98,6 +98,10 @@ export class AdaptivePass {
   private readonly writeLayout: GPUBindGroupLayout;
   /** The writers' indirect grids (finishAdaptive). */
   private readonly writeArgs: GPUBuffer;
+  /** The second count round's indirect grids, and the same as sized here (layout.ts RECOUNT). */
+  private readonly recountArgs: GPUBuffer;
+  /** Stands in for recountArgs in the second round's bind group (which dispatches from it). */
+  private readonly noRecount: GPUBuffer;
   private writeBindGroup!: GPUBindGroup;
   /**
    * The factor pipelines' own layout (uniform, plan, points, factors, factor surface, leaf
@@ -144,7 +148,7 @@ export class AdaptivePass {
     const entry = bufferLayoutEntry;
     this.layout = device.createBindGroupLayout({
       label: 'ccsubdiv adaptive counts',
-      entries: [entry(0, 'uniform'), entry(1, 'read-only-storage'), ...[3, 4, 8, 11].map((b) => entry(b, 'storage'))],
+      entries: [entry(0, 'uniform'), entry(1, 'read-only-storage'), ...[3, 4, 8, 11, 12].map((b) => entry(b, 'storage'))],
     });
     this.writeLayout = device.createBindGroupLayout({
       label: 'ccsubdiv adaptive writers',
@@ -178,6 +182,22 @@ export class AdaptivePass {
     const factorWords = nE + nF + ADAPTIVE_CONTROL.WORDS;
     this.factors = res.createBuffer('adaptive factors', 4 * factorWords, GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
     this.scanChain = scan.chain(this.counts, countEntries);
+    // The second count round's grids as the first round's would be (budget step, count, prefix
+    // sum); finishAdaptive passes them on only when the budget step scales the factors.
+    this.recountArgs = res.createBuffer(
+      'adaptive recount grids',
+      4 * RECOUNT.WORDS,
+      GPUBufferUsage.STORAGE | GPUBufferUsage.INDIRECT | GPUBufferUsage.COPY_DST,
+    );
+    this.noRecount = res.createBuffer('no recount grids', 4 * RECOUNT.WORDS, GPUBufferUsage.STORAGE);
+    const recountGrids = [threadGrid(nE + nF), threadGrid(countEntries), ...scan.grids(this.scanChain)];
+    if (recountGrids.length > RECOUNT.DISPATCHES) {
+      throw new CcError(
+        'limit',
+        `the adaptive pass's prefix sum has ${recountGrids.length - 2} dispatches, more than ${RECOUNT.DISPATCHES - 2}`,
+      );
+    }
+    device.queue.writeBuffer(this.recountArgs, 4 * RECOUNT.GRIDS, new Uint32Array(recountGrids.flatMap(([x, y]) => [x, y, 1])));
     this.leafTable = res.createBuffer(
       'adaptive factor leaves',
       4 * Math.max(1, leaves.length),
@@ -307,13 +327,17 @@ export class AdaptivePass {
     for (const round of [0, 1] as const) {
       nextStage(round === 0 ? 'count' : 'recount');
       pass.setBindGroup(0, this.bindGroups[round]);
+      // The second round's dispatches have the grids the first round's finishAdaptive passed on:
+      // zeros (no work) when the budget step scaled nothing, so the first count stands.
+      const at = 4 * RECOUNT.ARGS;
       if (round === 1) {
         pass.setPipeline(this.pipeline('scaleFactors'));
-        pass.dispatchWorkgroups(...threadGrid(nE + nF));
+        pass.dispatchWorkgroupsIndirect(this.recountArgs, at);
       }
       pass.setPipeline(this.pipeline('countAdaptive'));
-      pass.dispatchWorkgroups(...threadGrid(nE + 2 * nF));
-      this.scan.encode(pass, this.scanChain);
+      if (round === 0) pass.dispatchWorkgroups(...threadGrid(nE + 2 * nF));
+      else pass.dispatchWorkgroupsIndirect(this.recountArgs, at + 12);
+      this.scan.encode(pass, this.scanChain, round === 1 ? { buffer: this.recountArgs, offset: at + 24 } : undefined);
       pass.setBindGroup(0, this.bindGroups[round]);
       pass.setPipeline(this.pipeline('finishAdaptive'));
       pass.dispatchWorkgroups(1);
@@ -356,6 +380,8 @@ export class AdaptivePass {
       this.noSurface,
       this.leafTable,
       this.writeArgs,
+      this.recountArgs,
+      this.noRecount,
     ];
   }
 
@@ -391,6 +417,7 @@ export class AdaptivePass {
           { binding: 4, resource: { buffer: this.factors } },
           { binding: 8, resource: { buffer: out.drawArgs } },
           { binding: 11, resource: { buffer: this.writeArgs } },
+          { binding: 12, resource: { buffer: round === 0 ? this.recountArgs : this.noRecount } },
         ],
       });
     this.writeBindGroup = this.res.device.createBindGroup({

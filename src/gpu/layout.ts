@@ -133,6 +133,15 @@ export const ITEM_BLOCK = 16;
 export const ADAPTIVE_CONTROL = { SCALE: 0, EDGE_TOTAL: 1, FACE_BLOCKS: 2, TRIANGLES: 3, PATCH_POINTS: 4, WORDS: 5 } as const;
 
 /**
+ * The adaptive pass's second count round, dispatched indirectly (src/gpu/adaptivePass.ts): its
+ * dispatches (the budget step, the count, the prefix sum's 2L − 1, at most 7 with L ≤ 3) as
+ * 3-word grids from word ARGS, and from word GRIDS the same grids as the CPU sized them;
+ * finishAdaptive's first round copies GRIDS to ARGS when the budget step scales the factors, and
+ * writes zeros otherwise: the second count is then no work, decided on the GPU.
+ */
+export const RECOUNT = { DISPATCHES: 7, ARGS: 0, GRIDS: 21, WORDS: 42 } as const;
+
+/**
  * The adaptive factors' leaf table (src/gpu/factorLeaves.ts): header words, words per leaf, the
  * first result word of a leaf, and the flag of a leaf on its ptex face's walk.
  */
@@ -208,6 +217,9 @@ export const WGSL_CONSTANTS: readonly { name: string; type: WgslScalar; value: n
     value: ADAPTIVE_CONTROL.PATCH_POINTS,
     doc: "the face blocks' points of faces all stored patches (writeAdaptivePatchPoints's share)",
   },
+  { name: 'RECOUNT_ARGS', type: 'u32', value: RECOUNT.ARGS, doc: "the second count round's indirect grids (RECOUNT)" },
+  { name: 'RECOUNT_GRIDS', type: 'u32', value: RECOUNT.GRIDS, doc: 'the same grids as sized on the CPU' },
+  { name: 'RECOUNT_WORDS', type: 'u32', value: 3 * RECOUNT.DISPATCHES, doc: 'words of each' },
   { name: 'LEAF_HEADER', type: 'u32', value: LEAF_TABLE.HEADER, doc: 'factor leaf table (factorLeaves.ts): header words' },
   { name: 'LEAF_WORDS', type: 'u32', value: LEAF_TABLE.WORDS, doc: 'words per leaf' },
   { name: 'LEAF_RESULTS', type: 'u32', value: LEAF_TABLE.RESULTS, doc: "a leaf's first result word" },

@@ -56,19 +56,37 @@ export class PrefixSum {
     }
   }
 
-  /** Records the chain's dispatches into `pass` (which then needs its own bind group again). */
-  encode(pass: GPUComputePassEncoder, chain: ScanChain): void {
+  /**
+   * Records the chain's dispatches into `pass` (which then needs its own bind group again); with
+   * `indirect`, dispatch k reads its grid from `indirect.buffer` at byte `indirect.offset + 12k`
+   * (the grids `grids` gives, or zeros: adaptivePass.ts's second count round).
+   */
+  encode(pass: GPUComputePassEncoder, chain: ScanChain, indirect?: { buffer: GPUBuffer; offset: number }): void {
     const n = chain.levels.length;
+    const grids = this.grids(chain);
+    let k = 0;
+    const dispatch = () => {
+      if (indirect) pass.dispatchWorkgroupsIndirect(indirect.buffer, indirect.offset + 12 * k);
+      else pass.dispatchWorkgroups(...grids[k]!);
+      k++;
+    };
     for (let l = 0; l < n; l++) {
       pass.setPipeline(this.blocksPipeline);
       pass.setBindGroup(0, chain.bindGroups[2 * l]!);
-      pass.dispatchWorkgroups(...grid(Math.ceil(chain.levels[l]!.count / SCAN_BLOCK)));
+      dispatch();
     }
     for (let l = n - 2; l >= 0; l--) {
       pass.setPipeline(this.addPipeline);
       pass.setBindGroup(0, chain.bindGroups[2 * l + 1]!);
-      pass.dispatchWorkgroups(...grid(Math.ceil(chain.levels[l]!.count / SCAN_BLOCK)));
+      dispatch();
     }
+  }
+
+  /** The grids of the chain's dispatches, in the order `encode` records them (2L − 1 of them). */
+  grids(chain: ScanChain): [number, number][] {
+    const n = chain.levels.length;
+    const blocks = (l: number) => grid(Math.ceil(chain.levels[l]!.count / SCAN_BLOCK));
+    return [...chain.levels.map((_, l) => blocks(l)), ...Array.from({ length: n - 1 }, (_, i) => blocks(n - 2 - i))];
   }
 }
 

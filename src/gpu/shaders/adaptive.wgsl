@@ -26,6 +26,8 @@
 @group(0) @binding(7) var<storage, read_write> triangleInfo: array<u32>;
 @group(0) @binding(8) var<storage, read_write> drawArgs: array<u32>;   // 4 draw words, then vertices, triangles, overflow; [8..12] the indexed draw's 5 words
 @group(0) @binding(11) var<storage, read_write> writeArgs: array<u32>;  // the writers' indirect grids (points, triangles, patch points: 3 words each)
+// The second count round's indirect grids (layout.ts RECOUNT; the first round's bind group only).
+@group(0) @binding(12) var<storage, read_write> recount: array<u32>;
 // Displaced only (edgeFactors, faceFactors): per factor sample the displaced position, the
 // displaced normal and the smooth limit point (3 vec4f; displace.wgsl displaceSamples).
 @group(0) @binding(9) var<storage, read> factorSurface: array<vec4f>;
@@ -226,6 +228,8 @@ fn finishAdaptive() {
     // The vertex capacity is a budget too (with a map it is the displacement's scratch, often the smaller).
     if (nv > ad.maxVertices) { scale = min(scale, sqrt(f32(ad.maxVertices) / f32(nv))); }
     factors[nE + nF + C_SCALE] = bitcast<u32>(scale);
+    // The second round (budget step, count, prefix sum) runs only when the scale changes something.
+    for (var w = 0u; w < RECOUNT_WORDS; w++) { recount[RECOUNT_ARGS + w] = select(0u, recount[RECOUNT_GRIDS + w], scale < 1.0); }
   }
   let overflow = nv > ad.maxVertices || nt > ad.maxTriangles;
   // The face blocks' points in stored-patch regions (the third section's x total).
