@@ -8,7 +8,7 @@ import { ADAPTIVE_DEFAULTS } from '../tess/factors.js';
 import type { TessLayout } from '../tess/uniform.js';
 import type { Level } from '../topology/level.js';
 import { type GpuResources, type PassTimestampWrites, bufferLayoutEntry, passDescriptor, threadGrid } from './dispatch.js';
-import { ADAPTIVE_CONTROL, ADAPTIVE_UNIFORM, RECOUNT, packStruct } from './layout.js';
+import { ADAPTIVE_CONTROL, ADAPTIVE_UNIFORM, ITEM_BLOCK, RECOUNT, packStruct } from './layout.js';
 import { INDEX_BYTES, type OutputBuffers, VERTEX_BYTES } from './output.js';
 import type { PointBuffers } from './points.js';
 import type { PrefixSum, ScanChain } from './scan.js';
@@ -77,6 +77,7 @@ const ENTRY_POINTS = [
   'scaleFactors',
   'countAdaptive',
   'finishAdaptive',
+  'markTriangleBlocks',
   'writeAdaptivePatchPoints',
   'writeAdaptivePoints',
   'writeAdaptiveTriangles',
@@ -178,7 +179,17 @@ export class AdaptivePass {
     this.uniform = res.createBuffer('adaptive uniforms', 2 * ROUND_STRIDE, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
     // Faces, edges, then the faces' block points by form (adaptive.wgsl facePatchSplit).
     const countEntries = Math.max(1, 2 * nF + nE);
-    this.counts = res.createBuffer('adaptive counts', 8 * countEntries, GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
+    // After them (not scanned), the face of every ITEM_BLOCK-th triangle (markTriangleBlocks) for
+    // the triangle budget; the buffer's length gives the shader the table's.
+    const maxBinding = res.maxBinding;
+    const triangles = Math.min(maxTriangles, Math.floor(maxBinding / INDEX_BYTES));
+    const vertices = Math.min(Math.floor(maxBinding / VERTEX_BYTES), triangles + layout.numUsedVertices + 4 * nE);
+    const triangleBlocks = Math.ceil(triangles / ITEM_BLOCK) + 1;
+    this.counts = res.createBuffer(
+      'adaptive counts',
+      8 * (countEntries + triangleBlocks),
+      GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC,
+    );
     const factorWords = nE + nF + ADAPTIVE_CONTROL.WORDS;
     this.factors = res.createBuffer('adaptive factors', 4 * factorWords, GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
     this.scanChain = scan.chain(this.counts, countEntries);
@@ -187,7 +198,7 @@ export class AdaptivePass {
     this.recountArgs = res.createBuffer(
       'adaptive recount grids',
       4 * RECOUNT.WORDS,
-      GPUBufferUsage.STORAGE | GPUBufferUsage.INDIRECT | GPUBufferUsage.COPY_DST,
+      GPUBufferUsage.STORAGE | GPUBufferUsage.INDIRECT | GPUBufferUsage.COPY_DST | GPUBufferUsage.COPY_SRC,
     );
     this.noRecount = res.createBuffer('no recount grids', 4 * RECOUNT.WORDS, GPUBufferUsage.STORAGE);
     const recountGrids = [threadGrid(nE + nF), threadGrid(countEntries), ...scan.grids(this.scanChain)];
@@ -207,11 +218,8 @@ export class AdaptivePass {
     this.patchLeaves = leaves[2]!;
     this.estimateLeaves = leaves[4]!;
     this.ringLeaves = leaves[7]!;
-    // Output sized for the budget: T triangles need about T/2 vertices on a closed surface; edge
-    // samples of culled faces come on top (at most maxFactor − 1 per edge, bounded here by 4).
-    const maxBinding = res.maxBinding;
-    const triangles = Math.min(maxTriangles, Math.floor(maxBinding / INDEX_BYTES));
-    const vertices = Math.min(Math.floor(maxBinding / VERTEX_BYTES), triangles + layout.numUsedVertices + 4 * nE);
+    // Output sized for the budget (above): T triangles need about T/2 vertices on a closed surface;
+    // edge samples of culled faces come on top (at most maxFactor − 1 per edge, bounded here by 4).
     output.ensure(vertices, triangles);
     this.bindGroups = this.makeBindGroups();
     output.onRealloc(() => {
@@ -351,7 +359,11 @@ export class AdaptivePass {
     pass.setPipeline(this.pipeline('writeAdaptivePoints'));
     pass.dispatchWorkgroupsIndirect(this.writeArgs, 0);
     nextStage('triangles');
-    if (stages) pass.setBindGroup(0, this.writeBindGroup);
+    // The face of every ITEM_BLOCK-th triangle, where the triangle writer's search starts.
+    pass.setBindGroup(0, this.bindGroups[1]);
+    pass.setPipeline(this.pipeline('markTriangleBlocks'));
+    pass.dispatchWorkgroups(...threadGrid(nF));
+    pass.setBindGroup(0, this.writeBindGroup);
     pass.setPipeline(this.pipeline('writeAdaptiveTriangles', settings.triangleInfo === true));
     pass.dispatchWorkgroupsIndirect(this.writeArgs, 12);
     encoderPass.end();

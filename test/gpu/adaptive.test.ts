@@ -18,7 +18,7 @@ import { parseObj } from '../../src/mesh/obj.js';
 import type { Cage } from '../../src/mesh/cage.js';
 import { requestNodeDevice } from '../../src/node/gpu.js';
 import { buildPlan } from '../../src/plan/plan.js';
-import { ADAPTIVE_CONTROL } from '../../src/gpu/layout.js';
+import { ADAPTIVE_CONTROL, RECOUNT } from '../../src/gpu/layout.js';
 import { tessellateAdaptive } from '../../src/tess/adaptive.js';
 import { adaptiveFactors } from '../../src/tess/factors.js';
 import { tessLayout } from '../../src/tess/uniform.js';
@@ -201,15 +201,23 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
     }
   });
 
+  // The second count round runs only when the budget step scales (finishAdaptive passes its grids
+  // on, else zeros): with a budget that binds its grids are the CPU's, with one that does not none.
   test('the triangle budget is never exceeded: factors are scaled down on the GPU, or nothing is drawn', async () => {
     const cage = BUILTIN_CAGES.torus!();
     const plan = buildPlan(cage);
     const base = buildTopology(cage).level;
-    for (const budget of [20_000, 3_000, 50]) {
+    for (const budget of [1 << 22, 20_000, 3_000, 50]) {
       const gpu = new GpuSubdivision(device, plan, base, { maxAdaptiveTriangles: budget });
       try {
         gpu.setCage(cage.positions);
         const stats = await runAdaptive(gpu, randomCamera(cage, 9), { errorPx: 0.05, ...NO_CULL });
+        const recount = await readWords((gpu as unknown as { adaptive: { recountArgs: GPUBuffer } }).adaptive.recountArgs, RECOUNT.WORDS);
+        const args = recount.subarray(RECOUNT.ARGS, RECOUNT.ARGS + 3 * RECOUNT.DISPATCHES);
+        const grids = recount.subarray(RECOUNT.GRIDS, RECOUNT.GRIDS + 3 * RECOUNT.DISPATCHES);
+        expect(grids[0]).toBeGreaterThan(0);
+        expect(Array.from(args)).toEqual(budget === 1 << 22 ? new Array(args.length).fill(0) : Array.from(grids));
+        if (budget === 1 << 22) expect(stats.triangles).toBeGreaterThan(20_000);
         if (stats.overflow) {
           const d = new Uint32Array((await gpu.readTessellation()).triangles);
           expect(d.length).toBe(0);
@@ -260,7 +268,7 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
     }
   });
 
-  test('triangleInfo is written only when asked for; an adaptive frame records 11 + 4L dispatches', async () => {
+  test('triangleInfo is written only when asked for; an adaptive frame records 12 + 4L dispatches', async () => {
     const cage = BUILTIN_CAGES.pyramid!();
     const plan = buildPlan(cage);
     const base = buildTopology(cage).level;
@@ -277,7 +285,8 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
       expect(codes.every((w) => ((w >> 8) & 255) >= 2)).toBe(true);
       // Count the dispatches of one frame: the factors 5 (patch leaves, estimated and ring leaves, edges, faces),
       // two rounds of count + prefix sum (2L − 1, over faces, edges and faces again) + finish, the
-      // budget step, the 3 writers (points in stored patches, other points, triangles).
+      // budget step (the second round's dispatches are indirect: no work unless it scales), the
+      // triangles' face table, the 3 writers (points in stored patches, other points, triangles).
       const counts: Record<string, number> = {};
       const enc = device.createCommandEncoder();
       const counting = new Proxy(enc, {
@@ -303,7 +312,7 @@ describe.skipIf(skip)('adaptive tessellation on the GPU', () => {
       gpu.encodeAdaptive(counting, settings);
       device.queue.submit([enc.finish()]);
       const L = 2 * base.numFaces + base.numEdges <= 1024 ? 1 : 2;
-      expect(counts).toEqual({ 'ccsubdiv adaptive tessellation': 11 + 4 * L });
+      expect(counts).toEqual({ 'ccsubdiv adaptive tessellation': 12 + 4 * L });
       // That frame (0.5 px: other factors, other codes) did not write them.
       const stats = await gpu.readStats();
       expect(stats.triangles).toBeGreaterThan(coarse.triangles);

@@ -542,11 +542,50 @@ fn stripOuter(ss: StripSlots, a: u32, sk: u32) -> u32 {
   return select(select(ss.base + ss.step * a, ss.last, a == sk), ss.first, a == 0u);
 }
 
+// The triangles' face table: after the scanned counts (faces, edges, faces again), entry b's x
+// is the face of triangle b·ITEM_BLOCK (markTriangleBlocks), for as many blocks as the buffer
+// holds (the triangle budget's).
+fn triangleBlocksAt() -> u32 { return 2u * numFaces() + numEdges(); }
+fn triangleBlockCount() -> u32 { return arrayLength(&counts) - triangleBlocksAt(); }
+
+// After the counts, a thread per face: the face of every ITEM_BLOCK-th triangle it holds, so that
+// a triangle writer thread searches only the faces of its own block (as tessellate.wgsl's markBlocks).
+@compute @workgroup_size(64)
+fn markTriangleBlocks(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let f = id.x + id.y * groups.x * 64u;
+  let nF = numFaces();
+  if (f >= nF) { return; }
+  let s = counts[f].y;
+  let e = select(control(C_TRIANGLES), counts[f + 1u].y, f + 1u < nF);
+  let at = triangleBlocksAt();
+  let b1 = min((e + ITEM_BLOCK - 1u) / ITEM_BLOCK, triangleBlockCount());
+  for (var b = (s + ITEM_BLOCK - 1u) / ITEM_BLOCK; b < b1; b++) { counts[at + b].x = f; }
+}
+
+// The face of triangle t < C_TRIANGLES (the last face whose scanned triangle offset is at most
+// t: lastAtMost over the faces' y), searched between the faces of t's block and the next
+// (markTriangleBlocks): by powers of two with a select per step, as tessellate.wgsl's findItem.
+fn triangleFace(t: u32) -> u32 {
+  let nF = numFaces();
+  let b = t / ITEM_BLOCK;
+  let blocks = triangleBlockCount();
+  let at = triangleBlocksAt();
+  var f = select(0u, counts[at + min(b, blocks - 1u)].x, b < blocks);
+  let inNext = b + 1u < blocks && (b + 1u) * ITEM_BLOCK < control(C_TRIANGLES);
+  let last = select(nF - 1u, counts[at + min(b + 1u, blocks - 1u)].x, inNext);
+  let span = last - f;
+  for (var step = select(0u, 1u << firstLeadingBit(span), span > 0u); step > 0u; step >>= 1u) {
+    let next = f + step;
+    f = select(f, next, (next <= last) & (counts[min(next, last)].y <= t));
+  }
+  return f;
+}
+
 @compute @workgroup_size(WRITE_THREADS)
 fn writeAdaptiveTriangles(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let t = id.x + id.y * groups.x * WRITE_THREADS;
   if (t >= control(C_TRIANGLES)) { return; }
-  let f = lastAtMost(t, 0u, numFaces(), true, 0u);
+  let f = triangleFace(t);
   let kind = faceWord(f, 3u);
   let m = faceFactor(f);
   let n = faceWord(f, 1u);
