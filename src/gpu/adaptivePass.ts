@@ -8,7 +8,7 @@ import { ADAPTIVE_DEFAULTS } from '../tess/factors.js';
 import type { TessLayout } from '../tess/uniform.js';
 import type { Level } from '../topology/level.js';
 import { type GpuResources, type PassTimestampWrites, bufferLayoutEntry, passDescriptor, threadGrid } from './dispatch.js';
-import { ADAPTIVE_CONTROL, ADAPTIVE_UNIFORM, packStruct } from './layout.js';
+import { ADAPTIVE_CONTROL, ADAPTIVE_UNIFORM, ITEM_BLOCK, RECOUNT, packStruct } from './layout.js';
 import { INDEX_BYTES, type OutputBuffers, VERTEX_BYTES } from './output.js';
 import type { PointBuffers } from './points.js';
 import type { PrefixSum, ScanChain } from './scan.js';
@@ -39,6 +39,11 @@ export interface AdaptiveTessellationSettings {
    * bench/adaptive-stages.mjs; a frame leaves it out (one pass). @internal
    */
   stageTimestamps?: (stage: (typeof ADAPTIVE_STAGES)[number]) => GPUComputePassTimestampWrites | undefined;
+  /**
+   * Record only these stages' dispatches (the others' are left out): bench/adaptivecpu.mjs times
+   * each stage alone after a whole frame, which left what it reads in place. @internal
+   */
+  onlyStages?: readonly (typeof ADAPTIVE_STAGES)[number][];
 }
 
 /** The stages stageTimestamps times, in the order they run. */
@@ -72,6 +77,7 @@ const ENTRY_POINTS = [
   'scaleFactors',
   'countAdaptive',
   'finishAdaptive',
+  'markTriangleBlocks',
   'writeAdaptivePatchPoints',
   'writeAdaptivePoints',
   'writeAdaptiveTriangles',
@@ -93,6 +99,10 @@ export class AdaptivePass {
   private readonly writeLayout: GPUBindGroupLayout;
   /** The writers' indirect grids (finishAdaptive). */
   private readonly writeArgs: GPUBuffer;
+  /** The second count round's indirect grids, and the same as sized here (layout.ts RECOUNT). */
+  private readonly recountArgs: GPUBuffer;
+  /** Stands in for recountArgs in the second round's bind group (which dispatches from it). */
+  private readonly noRecount: GPUBuffer;
   private writeBindGroup!: GPUBindGroup;
   /**
    * The factor pipelines' own layout (uniform, plan, points, factors, factor surface, leaf
@@ -139,7 +149,7 @@ export class AdaptivePass {
     const entry = bufferLayoutEntry;
     this.layout = device.createBindGroupLayout({
       label: 'ccsubdiv adaptive counts',
-      entries: [entry(0, 'uniform'), entry(1, 'read-only-storage'), ...[3, 4, 8, 11].map((b) => entry(b, 'storage'))],
+      entries: [entry(0, 'uniform'), entry(1, 'read-only-storage'), ...[3, 4, 8, 11, 12].map((b) => entry(b, 'storage'))],
     });
     this.writeLayout = device.createBindGroupLayout({
       label: 'ccsubdiv adaptive writers',
@@ -169,10 +179,36 @@ export class AdaptivePass {
     this.uniform = res.createBuffer('adaptive uniforms', 2 * ROUND_STRIDE, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
     // Faces, edges, then the faces' block points by form (adaptive.wgsl facePatchSplit).
     const countEntries = Math.max(1, 2 * nF + nE);
-    this.counts = res.createBuffer('adaptive counts', 8 * countEntries, GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
+    // After them (not scanned), the face of every ITEM_BLOCK-th triangle (markTriangleBlocks) for
+    // the triangle budget; the buffer's length gives the shader the table's.
+    const maxBinding = res.maxBinding;
+    const triangles = Math.min(maxTriangles, Math.floor(maxBinding / INDEX_BYTES));
+    const vertices = Math.min(Math.floor(maxBinding / VERTEX_BYTES), triangles + layout.numUsedVertices + 4 * nE);
+    const triangleBlocks = Math.ceil(triangles / ITEM_BLOCK) + 1;
+    this.counts = res.createBuffer(
+      'adaptive counts',
+      8 * (countEntries + triangleBlocks),
+      GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC,
+    );
     const factorWords = nE + nF + ADAPTIVE_CONTROL.WORDS;
     this.factors = res.createBuffer('adaptive factors', 4 * factorWords, GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
     this.scanChain = scan.chain(this.counts, countEntries);
+    // The second count round's grids as the first round's would be (budget step, count, prefix
+    // sum); finishAdaptive passes them on only when the budget step scales the factors.
+    this.recountArgs = res.createBuffer(
+      'adaptive recount grids',
+      4 * RECOUNT.WORDS,
+      GPUBufferUsage.STORAGE | GPUBufferUsage.INDIRECT | GPUBufferUsage.COPY_DST | GPUBufferUsage.COPY_SRC,
+    );
+    this.noRecount = res.createBuffer('no recount grids', 4 * RECOUNT.WORDS, GPUBufferUsage.STORAGE);
+    const recountGrids = [threadGrid(nE + nF), threadGrid(countEntries), ...scan.grids(this.scanChain)];
+    if (recountGrids.length > RECOUNT.DISPATCHES) {
+      throw new CcError(
+        'limit',
+        `the adaptive pass's prefix sum has ${recountGrids.length - 2} dispatches, more than ${RECOUNT.DISPATCHES - 2}`,
+      );
+    }
+    device.queue.writeBuffer(this.recountArgs, 4 * RECOUNT.GRIDS, new Uint32Array(recountGrids.flatMap(([x, y]) => [x, y, 1])));
     this.leafTable = res.createBuffer(
       'adaptive factor leaves',
       4 * Math.max(1, leaves.length),
@@ -182,11 +218,8 @@ export class AdaptivePass {
     this.patchLeaves = leaves[2]!;
     this.estimateLeaves = leaves[4]!;
     this.ringLeaves = leaves[7]!;
-    // Output sized for the budget: T triangles need about T/2 vertices on a closed surface; edge
-    // samples of culled faces come on top (at most maxFactor − 1 per edge, bounded here by 4).
-    const maxBinding = res.maxBinding;
-    const triangles = Math.min(maxTriangles, Math.floor(maxBinding / INDEX_BYTES));
-    const vertices = Math.min(Math.floor(maxBinding / VERTEX_BYTES), triangles + layout.numUsedVertices + 4 * nE);
+    // Output sized for the budget (above): T triangles need about T/2 vertices on a closed surface;
+    // edge samples of culled faces come on top (at most maxFactor − 1 per edge, bounded here by 4).
     output.ensure(vertices, triangles);
     this.bindGroups = this.makeBindGroups();
     output.onRealloc(() => {
@@ -252,14 +285,29 @@ export class AdaptivePass {
     const nF = this.base.numFaces;
     const nE = this.base.numEdges;
     const stages = settings.stageTimestamps;
-    let pass = encoder.beginComputePass(
+    const only = settings.onlyStages;
+    let stage: (typeof ADAPTIVE_STAGES)[number] = 'patch leaves';
+    let encoderPass = encoder.beginComputePass(
       passDescriptor('ccsubdiv adaptive tessellation', stages ? stages('patch leaves') : settings.timestampWrites?.tessellation),
     );
+    // Bench only (onlyStages): the dispatches of the stages left out are dropped.
+    const live = () => !only || only.includes(stage);
+    const pass = {
+      setPipeline: (p: GPUComputePipeline) => encoderPass.setPipeline(p),
+      setBindGroup: (i: number, g: GPUBindGroup) => encoderPass.setBindGroup(i, g),
+      dispatchWorkgroups: (x: number, y?: number, z?: number) => {
+        if (live()) encoderPass.dispatchWorkgroups(x, y, z);
+      },
+      dispatchWorkgroupsIndirect: (b: GPUBuffer, offset: number) => {
+        if (live()) encoderPass.dispatchWorkgroupsIndirect(b, offset);
+      },
+    } as GPUComputePassEncoder;
     // Bench only (stageTimestamps): each stage its own pass, timed.
-    const nextStage = (stage: (typeof ADAPTIVE_STAGES)[number]) => {
+    const nextStage = (next: (typeof ADAPTIVE_STAGES)[number]) => {
+      stage = next;
       if (!stages) return;
-      pass.end();
-      pass = encoder.beginComputePass(passDescriptor(`ccsubdiv adaptive ${stage}`, stages(stage)));
+      encoderPass.end();
+      encoderPass = encoder.beginComputePass(passDescriptor(`ccsubdiv adaptive ${next}`, stages(next)));
     };
     pass.setBindGroup(0, this.factorBindGroup(displacement?.factorSurface ?? this.noSurface));
     if (displacement) {
@@ -287,13 +335,17 @@ export class AdaptivePass {
     for (const round of [0, 1] as const) {
       nextStage(round === 0 ? 'count' : 'recount');
       pass.setBindGroup(0, this.bindGroups[round]);
+      // The second round's dispatches have the grids the first round's finishAdaptive passed on:
+      // zeros (no work) when the budget step scaled nothing, so the first count stands.
+      const at = 4 * RECOUNT.ARGS;
       if (round === 1) {
         pass.setPipeline(this.pipeline('scaleFactors'));
-        pass.dispatchWorkgroups(...threadGrid(nE + nF));
+        pass.dispatchWorkgroupsIndirect(this.recountArgs, at);
       }
       pass.setPipeline(this.pipeline('countAdaptive'));
-      pass.dispatchWorkgroups(...threadGrid(nE + 2 * nF));
-      this.scan.encode(pass, this.scanChain);
+      if (round === 0) pass.dispatchWorkgroups(...threadGrid(nE + 2 * nF));
+      else pass.dispatchWorkgroupsIndirect(this.recountArgs, at + 12);
+      this.scan.encode(pass, this.scanChain, round === 1 ? { buffer: this.recountArgs, offset: at + 24 } : undefined);
       pass.setBindGroup(0, this.bindGroups[round]);
       pass.setPipeline(this.pipeline('finishAdaptive'));
       pass.dispatchWorkgroups(1);
@@ -307,10 +359,14 @@ export class AdaptivePass {
     pass.setPipeline(this.pipeline('writeAdaptivePoints'));
     pass.dispatchWorkgroupsIndirect(this.writeArgs, 0);
     nextStage('triangles');
-    if (stages) pass.setBindGroup(0, this.writeBindGroup);
+    // The face of every ITEM_BLOCK-th triangle, where the triangle writer's search starts.
+    pass.setBindGroup(0, this.bindGroups[1]);
+    pass.setPipeline(this.pipeline('markTriangleBlocks'));
+    pass.dispatchWorkgroups(...threadGrid(nF));
+    pass.setBindGroup(0, this.writeBindGroup);
     pass.setPipeline(this.pipeline('writeAdaptiveTriangles', settings.triangleInfo === true));
     pass.dispatchWorkgroupsIndirect(this.writeArgs, 12);
-    pass.end();
+    encoderPass.end();
   }
 
   /** The GPU's totals of the last pass (vertices, triangles, overflow flag), after the draw words. */
@@ -336,6 +392,8 @@ export class AdaptivePass {
       this.noSurface,
       this.leafTable,
       this.writeArgs,
+      this.recountArgs,
+      this.noRecount,
     ];
   }
 
@@ -371,6 +429,7 @@ export class AdaptivePass {
           { binding: 4, resource: { buffer: this.factors } },
           { binding: 8, resource: { buffer: out.drawArgs } },
           { binding: 11, resource: { buffer: this.writeArgs } },
+          { binding: 12, resource: { buffer: round === 0 ? this.recountArgs : this.noRecount } },
         ],
       });
     this.writeBindGroup = this.res.device.createBindGroup({

@@ -48,7 +48,11 @@ describe('CPU threads: the same bytes whatever the thread count', () => {
     const plan = buildPlan(cage);
     const descent = compileDescent(plan);
     const single = new CpuTessellator(plan, cage.positions, descent);
-    const pools = [1, 2, 3].map((threads) => new CpuThreads(plan, cage.positions, { descent, threads, minWorkPerThread: 0 }));
+    // The caller's thread among the threads (CpuThreads' default), and the workers alone (CpuWorkers' default).
+    const pools = [
+      ...[1, 2, 3].map((threads) => new CpuThreads(plan, cage.positions, { descent, threads, minWorkPerThread: 0 })),
+      ...[2, 3].map((threads) => new CpuThreads(plan, cage.positions, { descent, threads, minWorkPerThread: 0, callerWorks: false })),
+    ];
     open.push(...pools);
     const box = bounds(cage.positions);
     const camera = frameCamera(box.min, box.max, 400, 300);
@@ -56,11 +60,16 @@ describe('CPU threads: the same bytes whatever the thread count', () => {
     const factors = single.factors(settings);
     const want = single.uniform(6);
     const wantAdaptive = single.adaptive(factors);
-    for (const pool of pools) {
+    for (const [k, pool] of pools.entries()) {
       const got = await pool.uniform(6);
       expect(got.threads).toBe(pool.threads);
       expectSameBytes(got, want, `uniform, ${pool.threads} threads`);
       expectSameBytes(await pool.adaptive(factors), wantAdaptive, `adaptive, ${pool.threads} threads`);
+      if (pool.threads > 1) {
+        // Several ranges, claimed by the threads; without the caller's thread the workers ran them all.
+        expect(pool.lastSplit.ranges, `ranges, ${pool.threads} threads`).toBeGreaterThan(1);
+        if (k >= 3) expect(pool.lastSplit.callerRanges, 'the caller ran none').toBe(0);
+      }
       // The factor pass with the faces measured on the threads: the same factors.
       const got2 = await pool.factors(settings);
       expect(got2.threads).toBe(pool.threads);
@@ -159,5 +168,64 @@ describe('CPU output reuse (`into`)', () => {
     const gotPlain = await two.uniform(6, { into: plain });
     expect(gotPlain.positions.buffer).not.toBe(plain.positions.buffer);
     expectSameBytes(gotPlain, wantUniform, 'uniform, 2 threads, into a plain array');
+  });
+});
+
+describe('adaptive frames with the last frame’s factors', () => {
+  test('factors changed in place give the new output; bad ones still fail', { timeout: 300_000 }, async () => {
+    const cage = BUILTIN_CAGES.pyramid!();
+    const plan = buildPlan(cage);
+    const descent = compileDescent(plan);
+    const single = new CpuTessellator(plan, cage.positions, descent);
+    const pool = new CpuThreads(plan, cage.positions, { descent, threads: 2, minWorkPerThread: 0 });
+    open.push(pool);
+    const box = bounds(cage.positions);
+    const camera = frameCamera(box.min, box.max, 400, 300);
+    const settings = { viewProjection: viewProjection(camera, 400, 300), eye: camera.eye, width: 400, height: 300, errorPx: 0.5 };
+    const factors = single.factors(settings);
+    const first = single.adaptive(factors);
+    expectSameBytes(await pool.adaptive(factors), first, 'first frame, 2 threads');
+    // The same arrays, changed: a face's factor and an edge's (even: the pyramid has triangles).
+    factors.face[0] = factors.face[0]! + 2;
+    factors.edge[0] = factors.edge[0]! + 2;
+    const fresh = new CpuTessellator(plan, cage.positions, descent).adaptive({
+      edge: Uint32Array.from(factors.edge),
+      face: Uint32Array.from(factors.face),
+    });
+    expect(fresh.positions.length).toBeGreaterThan(first.positions.length);
+    expectSameBytes(single.adaptive(factors), fresh, 'changed in place, 1 thread');
+    expectSameBytes(await pool.adaptive(factors), fresh, 'changed in place, 2 threads');
+    // Equal numbers in new arrays: the same output.
+    expectSameBytes(single.adaptive({ edge: Uint32Array.from(factors.edge), face: Uint32Array.from(factors.face) }), fresh, 'copies');
+    factors.face[0] = 1; // neither culled (0) nor a grid (≥ 2)
+    expect(() => single.adaptive(factors)).toThrow(/face factor/);
+    expect(() => pool.adaptive(factors)).toThrow(/face factor/);
+  });
+});
+
+describe('how many threads a job takes', () => {
+  test('a small first job starts no worker but uses those running; the next frames take the threads', { timeout: 300_000 }, async () => {
+    const cage = BUILTIN_CAGES.pyramid!();
+    const plan = buildPlan(cage);
+    const descent = compileDescent(plan);
+    const single = new CpuTessellator(plan, cage.positions, descent);
+    const fresh = new CpuThreads(plan, cage.positions, { descent, threads: 2 });
+    const warm = new CpuThreads(plan, cage.positions, { descent, threads: 2 });
+    open.push(fresh, warm);
+    // K = 80: about 77 000 vertices + triangles, two threads’ worth (25 000 each) but under 100 000.
+    const small = await fresh.uniform(80);
+    expect(small.positions.length / 3 + small.triangles.length / 3).toBeLessThan(100_000);
+    expect(small.threads).toBe(1);
+    // K = 128 starts the worker; K = 80 then runs on it beside the caller's thread, the same bytes.
+    expect((await warm.uniform(128)).threads).toBe(2);
+    const again = await warm.uniform(80);
+    expect(again.threads).toBe(2);
+    expect(warm.lastSplit.ranges).toBeGreaterThan(1);
+    expectSameBytes(again, single.uniform(80), 'K = 80 on the running worker');
+    expectSameBytes(small, single.uniform(80), 'K = 80 on one thread');
+    // A renderer's second frame: the threads its work asks for, the worker started now.
+    const second = await fresh.uniform(80);
+    expect(second.threads).toBe(2);
+    expectSameBytes(second, small, 'K = 80, the second frame on two threads');
   });
 });

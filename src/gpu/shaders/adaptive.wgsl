@@ -26,6 +26,8 @@
 @group(0) @binding(7) var<storage, read_write> triangleInfo: array<u32>;
 @group(0) @binding(8) var<storage, read_write> drawArgs: array<u32>;   // 4 draw words, then vertices, triangles, overflow; [8..12] the indexed draw's 5 words
 @group(0) @binding(11) var<storage, read_write> writeArgs: array<u32>;  // the writers' indirect grids (points, triangles, patch points: 3 words each)
+// The second count round's indirect grids (layout.ts RECOUNT; the first round's bind group only).
+@group(0) @binding(12) var<storage, read_write> recount: array<u32>;
 // Displaced only (edgeFactors, faceFactors): per factor sample the displaced position, the
 // displaced normal and the smooth limit point (3 vec4f; displace.wgsl displaceSamples).
 @group(0) @binding(9) var<storage, read> factorSurface: array<vec4f>;
@@ -226,6 +228,8 @@ fn finishAdaptive() {
     // The vertex capacity is a budget too (with a map it is the displacement's scratch, often the smaller).
     if (nv > ad.maxVertices) { scale = min(scale, sqrt(f32(ad.maxVertices) / f32(nv))); }
     factors[nE + nF + C_SCALE] = bitcast<u32>(scale);
+    // The second round (budget step, count, prefix sum) runs only when the scale changes something.
+    for (var w = 0u; w < RECOUNT_WORDS; w++) { recount[RECOUNT_ARGS + w] = select(0u, recount[RECOUNT_GRIDS + w], scale < 1.0); }
   }
   let overflow = nv > ad.maxVertices || nt > ad.maxTriangles;
   // The face blocks' points in stored-patch regions (the third section's x total).
@@ -538,11 +542,50 @@ fn stripOuter(ss: StripSlots, a: u32, sk: u32) -> u32 {
   return select(select(ss.base + ss.step * a, ss.last, a == sk), ss.first, a == 0u);
 }
 
+// The triangles' face table: after the scanned counts (faces, edges, faces again), entry b's x
+// is the face of triangle b·ITEM_BLOCK (markTriangleBlocks), for as many blocks as the buffer
+// holds (the triangle budget's).
+fn triangleBlocksAt() -> u32 { return 2u * numFaces() + numEdges(); }
+fn triangleBlockCount() -> u32 { return arrayLength(&counts) - triangleBlocksAt(); }
+
+// After the counts, a thread per face: the face of every ITEM_BLOCK-th triangle it holds, so that
+// a triangle writer thread searches only the faces of its own block (as tessellate.wgsl's markBlocks).
+@compute @workgroup_size(64)
+fn markTriangleBlocks(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let f = id.x + id.y * groups.x * 64u;
+  let nF = numFaces();
+  if (f >= nF) { return; }
+  let s = counts[f].y;
+  let e = select(control(C_TRIANGLES), counts[f + 1u].y, f + 1u < nF);
+  let at = triangleBlocksAt();
+  let b1 = min((e + ITEM_BLOCK - 1u) / ITEM_BLOCK, triangleBlockCount());
+  for (var b = (s + ITEM_BLOCK - 1u) / ITEM_BLOCK; b < b1; b++) { counts[at + b].x = f; }
+}
+
+// The face of triangle t < C_TRIANGLES (the last face whose scanned triangle offset is at most
+// t: lastAtMost over the faces' y), searched between the faces of t's block and the next
+// (markTriangleBlocks): by powers of two with a select per step, as tessellate.wgsl's findItem.
+fn triangleFace(t: u32) -> u32 {
+  let nF = numFaces();
+  let b = t / ITEM_BLOCK;
+  let blocks = triangleBlockCount();
+  let at = triangleBlocksAt();
+  var f = select(0u, counts[at + min(b, blocks - 1u)].x, b < blocks);
+  let inNext = b + 1u < blocks && (b + 1u) * ITEM_BLOCK < control(C_TRIANGLES);
+  let last = select(nF - 1u, counts[at + min(b + 1u, blocks - 1u)].x, inNext);
+  let span = last - f;
+  for (var step = select(0u, 1u << firstLeadingBit(span), span > 0u); step > 0u; step >>= 1u) {
+    let next = f + step;
+    f = select(f, next, (next <= last) & (counts[min(next, last)].y <= t));
+  }
+  return f;
+}
+
 @compute @workgroup_size(WRITE_THREADS)
 fn writeAdaptiveTriangles(@builtin(global_invocation_id) id: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let t = id.x + id.y * groups.x * WRITE_THREADS;
   if (t >= control(C_TRIANGLES)) { return; }
-  let f = lastAtMost(t, 0u, numFaces(), true, 0u);
+  let f = triangleFace(t);
   let kind = faceWord(f, 3u);
   let m = faceFactor(f);
   let n = faceWord(f, 1u);
@@ -559,7 +602,9 @@ fn writeAdaptiveTriangles(@builtin(global_invocation_id) id: vec3u, @builtin(num
     c++;
     sides = domainSides(f, c);
   }
-  let code = regionCode(kind, p0 + c, 0.5, 0.5) | (min(m, 255u) << 8u);
+  // The region code only when asked for (its ring walk would run for every triangle otherwise).
+  var code = 0u;
+  if (WRITE_INFO) { code = regionCode(kind, p0 + c, 0.5, 0.5) | (min(m, 255u) << 8u); }
   let block = faceBase(f);
   // interiorSlot(f, c, i, j) = interior + (i − 1) + (j − 1)(m − 1).
   let interior = select(block + 1u + n * (m - 1u) + c * (m - 1u) * (m - 1u), block, n == 4u);
